@@ -1,0 +1,126 @@
+cmake_minimum_required(VERSION 3.16)
+project(rearrange VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(REARRANGE_BUILD_TESTS "Build the test suite" ON)
+option(REARRANGE_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
+option(REARRANGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+
+if(REARRANGE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(assimp REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(ompl REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.71 REQUIRED COMPONENTS graph)
+find_package(Threads REQUIRED)
+
+# Debian's OMPL config appends Boost and ODE libraries it may not ship; link libompl alone.
+list(FILTER OMPL_LIBRARIES INCLUDE REGEX "libompl")
+
+set(REARRANGE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+
+# One library per layer of DESIGN.md, each linking the layer before it. Layers without
+# sources are header-only INTERFACE libraries.
+set(REARRANGE_LAYERS core geometry world robot collision roadmap mcr space primitives planners validate bench)
+set(_previous "")
+set(REARRANGE_LAYER_TARGETS "")
+foreach(layer IN LISTS REARRANGE_LAYERS)
+  file(GLOB_RECURSE _sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp")
+  set(_target rearrange_${layer})
+  if(_sources)
+    add_library(${_target} STATIC ${_sources})
+    set_target_properties(${_target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_include_directories(${_target} PUBLIC
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_compile_options(${_target} PRIVATE ${REARRANGE_WARNINGS})
+    set(_scope PUBLIC)
+  else()
+    add_library(${_target} INTERFACE)
+    target_include_directories(${_target} INTERFACE
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    set(_scope INTERFACE)
+  endif()
+  target_compile_features(${_target} ${_scope} cxx_std_17)
+  if(_previous)
+    target_link_libraries(${_target} ${_scope} ${_previous})
+  endif()
+  set_target_properties(${_target} PROPERTIES EXPORT_NAME ${layer})
+  add_library(rearrange::${layer} ALIAS ${_target})
+  list(APPEND REARRANGE_LAYER_TARGETS ${_target})
+  set(_previous ${_target})
+endforeach()
+
+# Third-party dependencies of each layer. PRIVATE ones stay out of the public headers (FCL and
+# assimp behind geometry's sources, urdfdom behind robot's, OMPL behind roadmap's).
+function(rearrange_layer_deps layer)
+  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE;PRIVATE_INCLUDES" ${ARGN})
+  get_target_property(_type rearrange_${layer} TYPE)
+  if(_type STREQUAL "INTERFACE_LIBRARY")
+    target_link_libraries(rearrange_${layer} INTERFACE ${ARG_PUBLIC})
+  else()
+    target_link_libraries(rearrange_${layer} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+    target_include_directories(rearrange_${layer} PRIVATE ${ARG_PRIVATE_INCLUDES})
+  endif()
+endfunction()
+rearrange_layer_deps(core PUBLIC Eigen3::Eigen Threads::Threads)
+rearrange_layer_deps(geometry PRIVATE fcl assimp::assimp)
+rearrange_layer_deps(collision PRIVATE fcl)
+rearrange_layer_deps(world PUBLIC nlohmann_json::nlohmann_json)
+rearrange_layer_deps(robot PRIVATE ${urdfdom_LIBRARIES} PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS})
+rearrange_layer_deps(roadmap PRIVATE ${OMPL_LIBRARIES} PRIVATE_INCLUDES ${OMPL_INCLUDE_DIRS})
+rearrange_layer_deps(primitives PUBLIC Boost::graph)
+
+add_library(rearrange INTERFACE)
+target_link_libraries(rearrange INTERFACE rearrange_bench)
+add_library(rearrange::rearrange ALIAS rearrange)
+
+# The command-line tool.
+file(GLOB_RECURSE REARRANGE_APP_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/apps/rearrange/*.cpp")
+find_package(CLI11 REQUIRED)
+add_executable(rearrange_cli ${REARRANGE_APP_SOURCES})
+set_target_properties(rearrange_cli PROPERTIES OUTPUT_NAME rearrange)
+target_link_libraries(rearrange_cli PRIVATE rearrange CLI11::CLI11)
+target_compile_options(rearrange_cli PRIVATE ${REARRANGE_WARNINGS})
+target_compile_definitions(rearrange_cli PRIVATE REARRANGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+if(REARRANGE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(REARRANGE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# Installation: headers, libraries, the CLI, data, and a CMake package exporting rearrange::rearrange.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/rearrange DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange)
+install(TARGETS ${REARRANGE_LAYER_TARGETS} rearrange EXPORT rearrangeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS rearrange_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT rearrangeTargets NAMESPACE rearrange:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rearrange)
+configure_package_config_file(cmake/rearrangeConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/rearrangeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rearrange)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rearrangeConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/rearrangeConfig.cmake ${PROJECT_BINARY_DIR}/rearrangeConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rearrange)

@@ -1,0 +1,18 @@
+// `rearrange version`: prints the library version.
+#include <iostream>
+
+#include "command.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  app.add_subcommand("version", "Print the version");
+  return [] {
+    std::cout << "rearrange 0.1.0\n";
+    return 0;
+  };
+});
+
+}  // namespace
+}  // namespace rearrange::cli

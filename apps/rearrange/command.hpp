@@ -1,0 +1,30 @@
+#pragma once
+// Subcommands register themselves here; main() parses and runs the chosen one.
+// Exit codes: 0 success, 1 not solved / invalid plan (per subcommand), 2 bad input, 3 as documented.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rearrange::cli {
+
+/// Adds a subcommand to `app` and returns the function that runs it (its exit code).
+using CommandSetup = std::function<std::function<int()>(CLI::App& app)>;
+
+struct CommandRegistry {
+  static std::vector<CommandSetup>& commands() {
+    static std::vector<CommandSetup> list;
+    return list;
+  }
+};
+
+/// Static registration: `static const CommandRegistrar reg(setupFunction);` in each cmd_*.cpp.
+struct CommandRegistrar {
+  explicit CommandRegistrar(CommandSetup setup) { CommandRegistry::commands().push_back(std::move(setup)); }
+};
+
+/// The data directory (robots, scenes, problems): $REARRANGE_DATA_DIR, else the source tree's.
+std::string dataDir();
+
+}  // namespace rearrange::cli

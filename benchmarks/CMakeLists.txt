@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB REARRANGE_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
+foreach(source IN LISTS REARRANGE_BENCH_SOURCES)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE rearrange benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE REARRANGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endforeach()

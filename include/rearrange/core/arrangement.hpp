@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// An arrangement: one PoseId per object. Equality is equality of the id vectors.
+
+#include <cstddef>
+#include <functional>
+#include <initializer_list>
+#include <vector>
+
+#include "rearrange/core/ids.hpp"
+
+namespace rearrange {
+
+class Arrangement {
+ public:
+  Arrangement() = default;
+  explicit Arrangement(std::vector<PoseId> poses) : poses_(std::move(poses)) {}
+  Arrangement(std::initializer_list<PoseId> poses) : poses_(poses) {}
+
+  std::size_t size() const { return poses_.size(); }
+  PoseId operator[](ObjectId o) const { return poses_[static_cast<std::size_t>(o)]; }
+  PoseId& operator[](ObjectId o) { return poses_[static_cast<std::size_t>(o)]; }
+  const std::vector<PoseId>& poses() const { return poses_; }
+
+  /// Objects whose pose differs between this and `other` (same size required).
+  std::vector<ObjectId> differingObjects(const Arrangement& other) const {
+    std::vector<ObjectId> out;
+    for (std::size_t i = 0; i < poses_.size(); ++i)
+      if (poses_[i] != other.poses_[i]) out.push_back(static_cast<ObjectId>(i));
+    return out;
+  }
+
+  friend bool operator==(const Arrangement& a, const Arrangement& b) { return a.poses_ == b.poses_; }
+  friend bool operator!=(const Arrangement& a, const Arrangement& b) { return !(a == b); }
+
+ private:
+  std::vector<PoseId> poses_;
+};
+
+/// Hash for unordered containers of arrangements.
+struct ArrangementHash {
+  std::size_t operator()(const Arrangement& a) const {
+    std::size_t h = 1469598103934665603ull;
+    for (PoseId p : a.poses()) h = (h ^ static_cast<std::size_t>(p)) * 1099511628211ull;
+    return h;
+  }
+};
+
+}  // namespace rearrange

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// A plan is a sequence of moves. A move transfers one object from one pose to another:
+/// transit home -> q(from, grasp) with the arm empty, transfer q(from, grasp) -> q(to, grasp)
+/// holding the object, transit q(to, grasp) -> home. Every move starts and ends at home, so moves
+/// compose in any order. Waypoints are joint-space configurations of the planning group (for the
+/// planar test space, the gripper's (x, y)).
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <vector>
+
+#include "rearrange/core/ids.hpp"
+
+namespace rearrange {
+
+/// A joint-space path: consecutive waypoints joined by straight lines in joint space.
+using JointPath = std::vector<Eigen::VectorXd>;
+
+/// One transfer of one object, with the arm motions that do it.
+struct Move {
+  ObjectId object = kInvalidId;
+  PoseId from = kInvalidId;
+  PoseId to = kInvalidId;
+  GraspId grasp = kInvalidId;
+  JointPath transitIn;   ///< home -> q(from, grasp), arm empty
+  JointPath transfer;    ///< q(from, grasp) -> q(to, grasp), holding `object`
+  JointPath transitOut;  ///< q(to, grasp) -> home, arm empty
+
+  /// The same move backwards: from and to swapped, segments reversed and swapped. Valid whenever
+  /// this move is (the motions are the same, run backwards).
+  Move reversed() const {
+    Move r;
+    r.object = object;
+    r.from = to;
+    r.to = from;
+    r.grasp = grasp;
+    r.transitIn.assign(transitOut.rbegin(), transitOut.rend());
+    r.transfer.assign(transfer.rbegin(), transfer.rend());
+    r.transitOut.assign(transitIn.rbegin(), transitIn.rend());
+    return r;
+  }
+};
+
+/// The moves of a rearrangement, in execution order.
+struct Plan {
+  std::vector<Move> moves;
+
+  void append(const std::vector<Move>& more) { moves.insert(moves.end(), more.begin(), more.end()); }
+};
+
+}  // namespace rearrange

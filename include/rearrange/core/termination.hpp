@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// When a planner or primitive must stop: a wall-clock deadline, a cap on counted work, or both.
+/// Passed by value into every solve/extend call (OMPL's PlannerTerminationCondition, as a value).
+/// Copies share one work counter, so work counted by a primitive inside a task planner counts
+/// against the planner's cap. Work units are: one task-planner iteration, one primitive search
+/// node (an mRS recursion or an fmRS MCR query). With only a work cap, runs are deterministic.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <memory>
+
+namespace rearrange {
+
+class Termination {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  /// Never stops on its own.
+  static Termination never() { return Termination(); }
+  /// Stops `seconds` after now.
+  static Termination afterSeconds(double seconds) { return Termination().withTimeLimit(seconds); }
+  /// Stops once `units` units of work have been counted.
+  static Termination afterWork(std::uint64_t units) { return Termination().withWorkLimit(units); }
+
+  /// This condition with a deadline `seconds` from now added (the earlier deadline wins).
+  Termination withTimeLimit(double seconds) const {
+    Termination t = *this;
+    const auto d = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(seconds));
+    if (!t.state_->hasDeadline || d < t.state_->deadline) {
+      t.state_ = std::make_shared<State>(*state_);
+      t.state_->hasDeadline = true;
+      t.state_->deadline = d;
+    }
+    return t;
+  }
+
+  /// This condition with a work cap added (shares the counter).
+  Termination withWorkLimit(std::uint64_t units) const {
+    Termination t = *this;
+    t.state_ = std::make_shared<State>(*state_);
+    t.state_->workLimit = units;
+    return t;
+  }
+
+  /// Counts `units` of work.
+  void count(std::uint64_t units = 1) const {
+    state_->work->fetch_add(units, std::memory_order_relaxed);
+  }
+
+  /// Work counted so far (by every copy).
+  std::uint64_t work() const { return state_->work->load(std::memory_order_relaxed); }
+
+  /// True once the deadline has passed or the work cap is reached.
+  bool shouldStop() const {
+    if (work() >= state_->workLimit) return true;
+    return state_->hasDeadline && Clock::now() >= state_->deadline;
+  }
+
+  /// Seconds since this condition (or the one it was derived from) was made.
+  double elapsedSeconds() const {
+    return std::chrono::duration<double>(Clock::now() - state_->start).count();
+  }
+
+  bool hasDeadline() const { return state_->hasDeadline; }
+
+ private:
+  struct State {
+    Clock::time_point start = Clock::now();
+    bool hasDeadline = false;
+    Clock::time_point deadline{};
+    std::uint64_t workLimit = std::numeric_limits<std::uint64_t>::max();
+    std::shared_ptr<std::atomic<std::uint64_t>> work = std::make_shared<std::atomic<std::uint64_t>>(0);
+  };
+  Termination() : state_(std::make_shared<State>()) {}
+  std::shared_ptr<State> state_;
+};
+
+}  // namespace rearrange

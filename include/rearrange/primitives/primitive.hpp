@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// Primitive: a local rearrangement planner between two arrangements. PickPlace, MRS (Alg. 1) and
+/// FMRS (Alg. 2 and 4) implement it; the task planners (Alg. 3 and the arrangement PRM) call any of
+/// them through this interface.
+
+#include <string>
+#include <vector>
+
+#include "rearrange/core/arrangement.hpp"
+#include "rearrange/core/counters.hpp"
+#include "rearrange/core/plan.hpp"
+#include "rearrange/core/termination.hpp"
+#include "rearrange/space/manipulation_space.hpp"
+
+namespace rearrange {
+
+/// The answer of Primitive::extend.
+struct ExtendResult {
+  std::vector<Move> moves;  ///< executable from `from` in order; empty if nothing moved
+  Arrangement reached;      ///< the arrangement after the moves (== `from` if none)
+  bool complete = false;    ///< reached == to
+  SearchCounters counters;
+};
+
+class Primitive {
+ public:
+  virtual ~Primitive() = default;
+
+  /// Short name used by the method registry ("pp", "mrs", "fmrs").
+  virtual std::string name() const = 0;
+
+  /// Moves objects from arrangement `from` towards `to`. With `partial` false the result is either
+  /// complete or has no moves; with `partial` true it may stop part-way (best effort). Counts one
+  /// unit of work per search node on `termination` and stops when it says so.
+  virtual ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
+                              const Termination& termination) = 0;
+};
+
+}  // namespace rearrange

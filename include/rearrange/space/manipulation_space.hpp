@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// ManipulationSpace: the one interface the rearrangement primitives call. It answers move
+/// queries (feasible and minimum-constraint-removal) over a fixed pose pool, and pose-level
+/// geometry (overlap, distance). ArmSpace implements it on the arm roadmap; PlanarSpace on a disc
+/// gripper in the plane, for fast exact tests.
+///
+/// Contract of a move (DESIGN.md): transit home -> q(from, g) with the arm empty, transfer
+/// q(from, g) -> q(to, g) holding the object in grasp g, transit q(to, g) -> home. The moved
+/// object's own pose is a hard obstacle for its transits; during transfer it is carried. The grasp
+/// is part of the search, so the labels of the three segments are minimised jointly.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "rearrange/core/counters.hpp"
+#include "rearrange/core/ids.hpp"
+#include "rearrange/core/plan.hpp"
+#include "rearrange/core/termination.hpp"
+
+namespace rearrange {
+
+/// How an MCR query treats label sets: greedy keeps the best (|labels|, length) per search state;
+/// exact keeps every non-dominated label set (optimal, slower).
+enum class McrMode { Greedy, Exact };
+
+/// A move of `object` from pose `from` to pose `to`.
+struct MoveQuery {
+  ObjectId object = kInvalidId;
+  PoseId from = kInvalidId;
+  PoseId to = kInvalidId;
+  /// Poses whose objects the move must not touch (the current poses of the other objects).
+  std::vector<PoseId> hard;
+  /// Poses whose collisions an MCR query counts and minimises (αI and αF of the others).
+  /// Ignored by feasible queries.
+  std::vector<PoseId> soft;
+};
+
+/// The answer to a MoveQuery.
+struct MoveResult {
+  bool found = false;
+  Move move;                   ///< the motion (object, from, to, grasp, waypoints) when found
+  std::vector<PoseId> labels;  ///< soft poses the move collides with, sorted ascending
+  double length = 0.0;         ///< path length in configuration space
+  SearchCounters counters;
+};
+
+class ManipulationSpace {
+ public:
+  virtual ~ManipulationSpace() = default;
+
+  /// Number of poses in the pool; valid PoseIds are 0..poseCount()-1.
+  virtual std::size_t poseCount() const = 0;
+  /// The object type a pose is for.
+  virtual TypeId poseType(PoseId pose) const = 0;
+  /// The poses of a type that some grasp reaches (candidates for sampling).
+  virtual const std::vector<PoseId>& reachablePoses(TypeId type) const = 0;
+  /// True iff objects placed at a and b would overlap (symmetric; a pose overlaps itself).
+  virtual bool posesOverlap(PoseId a, PoseId b) const = 0;
+  /// Distance between two placements (metres, planar position), used by arrangement distance.
+  virtual double poseDistance(PoseId a, PoseId b) const = 0;
+  /// Planar position of a pose (for nearest-neighbour structures).
+  virtual Eigen::Vector2d posePosition(PoseId pose) const = 0;
+
+  /// The shortest move whose labels against `query.hard` are empty; found == false if none.
+  virtual MoveResult feasibleMove(const MoveQuery& query, const Termination& termination) = 0;
+  /// The move minimising |labels ∩ query.soft|, then length, never touching query.hard.
+  virtual MoveResult mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) = 0;
+  /// The poses among `poses` that collide with the move (sorted ascending).
+  virtual std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) = 0;
+
+  /// The reverse of a move is a valid move (from and to swapped, segments reversed).
+  Move reverse(const Move& move) const { return move.reversed(); }
+};
+
+}  // namespace rearrange

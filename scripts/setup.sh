@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages rearrange needs (idempotent), then configures and builds Release.
+# Usage: scripts/setup.sh [build-dir]   (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR="${1:-build}"
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev liburdfdom-headers-dev
+  libompl-dev libboost-graph-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
+  libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3-matplotlib ompl-demos
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD_DIR" -j"$(nproc)"

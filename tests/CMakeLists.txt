@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# Every tests/<layer>/test_*.cpp is its own executable, linked to its layer's library, so a
+# module's tests build without the layers after it.
+file(GLOB_RECURSE REARRANGE_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
+foreach(source IN LISTS REARRANGE_TEST_SOURCES)
+  get_filename_component(name ${source} NAME_WE)
+  get_filename_component(dir ${source} DIRECTORY)
+  get_filename_component(layer ${dir} NAME)
+  set(target ${layer}_${name})
+  add_executable(${target} ${source})
+  if(TARGET rearrange_${layer})
+    target_link_libraries(${target} PRIVATE rearrange_${layer})
+  else()
+    target_link_libraries(${target} PRIVATE rearrange)
+  endif()
+  target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main)
+  target_compile_options(${target} PRIVATE ${REARRANGE_WARNINGS})
+  target_compile_definitions(${target} PRIVATE
+    REARRANGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    REARRANGE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    REARRANGE_CLI="$<TARGET_FILE:rearrange_cli>")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
+endforeach()

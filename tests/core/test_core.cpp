@@ -1,0 +1,83 @@
+#include <gtest/gtest.h>
+
+#include <unordered_set>
+
+#include "rearrange/core/arrangement.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/plan.hpp"
+#include "rearrange/core/rng.hpp"
+#include "rearrange/core/termination.hpp"
+
+using namespace rearrange;
+
+TEST(Rng, SameSeedSameSequence) {
+  Rng a(42), b(42), c(43);
+  bool differs = false;
+  for (int i = 0; i < 100; ++i) {
+    const double x = a.uniform01();
+    EXPECT_EQ(x, b.uniform01());
+    EXPECT_GE(x, 0.0);
+    EXPECT_LT(x, 1.0);
+    differs |= (x != c.uniform01());
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(Rng, IndexCoversRangeUniformly) {
+  Rng rng(7);
+  int counts[5] = {0, 0, 0, 0, 0};
+  for (int i = 0; i < 50000; ++i) ++counts[rng.index(5)];
+  for (int c : counts) EXPECT_NEAR(c, 10000, 500);
+}
+
+TEST(Termination, WorkCapIsSharedByCopies) {
+  const Termination t = Termination::afterWork(3);
+  const Termination copy = t;
+  EXPECT_FALSE(t.shouldStop());
+  copy.count(2);
+  EXPECT_FALSE(t.shouldStop());
+  t.count();
+  EXPECT_TRUE(copy.shouldStop());
+  EXPECT_EQ(t.work(), 3u);
+}
+
+TEST(Termination, DeadlineExpires) {
+  EXPECT_TRUE(Termination::afterSeconds(0.0).shouldStop());
+  EXPECT_FALSE(Termination::afterSeconds(1000.0).shouldStop());
+  EXPECT_FALSE(Termination::never().shouldStop());
+  // The earlier deadline wins when both are set.
+  EXPECT_TRUE(Termination::afterSeconds(1000.0).withTimeLimit(0.0).shouldStop());
+}
+
+TEST(Arrangement, EqualityHashAndDifference) {
+  const Arrangement a{1, 2, 3}, b{1, 2, 3}, c{1, 5, 3};
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  std::unordered_set<Arrangement, ArrangementHash> set{a, b, c};
+  EXPECT_EQ(set.size(), 2u);
+  EXPECT_EQ(a.differingObjects(c), std::vector<ObjectId>{1});
+}
+
+TEST(Move, ReversedSwapsAndReversesSegments) {
+  Move m;
+  m.object = 0;
+  m.from = 1;
+  m.to = 2;
+  m.grasp = 3;
+  m.transitIn = {Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0)};
+  m.transfer = {Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 2.0)};
+  m.transitOut = {Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Constant(1, 0.0)};
+  const Move r = m.reversed();
+  EXPECT_EQ(r.from, 2);
+  EXPECT_EQ(r.to, 1);
+  EXPECT_DOUBLE_EQ(r.transitIn.back()[0], 2.0);
+  EXPECT_DOUBLE_EQ(r.transfer.front()[0], 2.0);
+  EXPECT_DOUBLE_EQ(r.transfer.back()[0], 1.0);
+  EXPECT_DOUBLE_EQ(r.transitOut.front()[0], 1.0);
+}
+
+TEST(Error, CarriesSourceKindAndReason) {
+  const Error e(ErrorKind::Schema, "scene.json", "field 'objects' is missing");
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_STREQ(e.what(), "scene.json: field 'objects' is missing");
+}
