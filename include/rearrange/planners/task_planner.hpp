@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// TaskPlanner: the interface every method of the benchmark implements (mRS and fmRS alone via
+/// Direct, the arrangement PRM, Bi-RRT), in OMPL's manner: solve(termination), clear(), a status,
+/// and planner data as plain values.
+
+#include <cstdint>
+#include <string>
+
+#include "rearrange/core/instance.hpp"
+#include "rearrange/core/plan.hpp"
+#include "rearrange/core/termination.hpp"
+
+namespace rearrange {
+
+enum class PlannerStatus {
+  ExactSolution,  ///< plan() takes αI to αF
+  Timeout,        ///< the termination condition stopped the search
+  Failure,        ///< the method gave up (e.g. a monotone solver on a non-monotone instance)
+  InvalidStart,   ///< αI is not a valid arrangement
+  InvalidGoal,    ///< αF is not a valid arrangement
+};
+
+inline const char* toString(PlannerStatus s) {
+  switch (s) {
+    case PlannerStatus::ExactSolution: return "exact solution";
+    case PlannerStatus::Timeout: return "timeout";
+    case PlannerStatus::Failure: return "failure";
+    case PlannerStatus::InvalidStart: return "invalid start";
+    case PlannerStatus::InvalidGoal: return "invalid goal";
+  }
+  return "unknown";
+}
+
+/// Statistics of the last solve (OMPL's planner data and properties, as values).
+struct PlannerData {
+  std::uint64_t iterations = 0;
+  std::uint64_t startTreeSize = 0;   ///< Bi-RRT start tree / PRM vertices
+  std::uint64_t goalTreeSize = 0;    ///< Bi-RRT goal tree (0 for others)
+  std::uint64_t primitiveCalls = 0;
+  double primitiveSeconds = 0.0;     ///< wall time spent inside primitive calls
+  std::uint64_t queries = 0;         ///< move queries issued by the primitives
+  std::uint64_t nodesExpanded = 0;   ///< graph-search states expanded by those queries
+};
+
+class TaskPlanner {
+ public:
+  virtual ~TaskPlanner() = default;
+
+  /// Method name as the benchmark reports it, e.g. "birrt-fmrs".
+  virtual std::string name() const = 0;
+  /// Plans from instance.start to instance.goal until solved or `termination` says stop.
+  virtual PlannerStatus solve(const Instance& instance, const Termination& termination) = 0;
+  /// Forgets everything from previous solves (trees, roadmap, plan, data).
+  virtual void clear() = 0;
+  /// The plan found by the last solve (empty unless it returned ExactSolution).
+  virtual const Plan& plan() const = 0;
+  /// Statistics of the last solve.
+  virtual PlannerData data() const = 0;
+};
+
+}  // namespace rearrange
