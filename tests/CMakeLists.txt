@@ -22,3 +22,8 @@ foreach(source IN LISTS REARRANGE_TEST_SOURCES)
     REARRANGE_CLI="$<TARGET_FILE:rearrange_cli>")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
+
+# The installed package works for a downstream project (find_package(rearrange)).
+add_test(NAME install.consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
