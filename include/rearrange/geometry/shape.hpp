@@ -101,7 +101,16 @@ struct Aabb {
 };
 
 /// The AABB, in frame F, of `shape` placed at X_FS (exact for boxes, spheres, capsules, cylinders
-/// and meshes).
+/// and meshes; a mesh costs one transform per vertex). Dimensions are not validated here (see
+/// checkShape()); an empty mesh gives an empty Aabb.
+/// @throws Error(ErrorKind::InvalidArgument, "shape", ...) for a Mesh shape without a mesh.
 Aabb computeAabb(const Shape& shape, const Eigen::Isometry3d& X_FS);
+
+/// Checks that `shape` is usable: finite, positive box extents, radius and cylinder length
+/// (a capsule's segment length may be 0, a sphere's length is ignored), a Mesh with a mesh
+/// holding at least one triangle whose vertex indices are in range.
+/// @param source names the shape in the message (a file, link or object name).
+/// @throws Error(ErrorKind::InvalidArgument, source, reason) naming the bad dimension.
+void checkShape(const Shape& shape, const std::string& source = "shape");
 
 }  // namespace rearrange::geometry

@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// Loading triangle meshes from files (STL, OBJ, DAE, PLY and every other format assimp reads).
+/// assimp is used only in src/geometry, so including this header is cheap.
+
+#include <memory>
+#include <string>
+
+#include "rearrange/geometry/shape.hpp"
+
+namespace rearrange::geometry {
+
+/// Loads every triangle of every mesh of the file at `path` into one TriangleMesh, in the file's
+/// root frame (node transforms applied), each vertex multiplied component-wise by `scale`
+/// (e.g. 0.001 for a file in millimetres). Vertices are in metres once scaled. Polygons are
+/// triangulated, points and lines dropped. Loading the same (path, scale) twice returns the same
+/// shared mesh (a process-wide cache; safe to call from several threads).
+/// @throws Error(ErrorKind::MissingMesh, path, reason) when the file does not exist, cannot be
+///         parsed, or holds no triangle; Error(ErrorKind::InvalidArgument, "scale", ...) for a
+///         zero or non-finite scale.
+std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path,
+                                             const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+
+}  // namespace rearrange::geometry

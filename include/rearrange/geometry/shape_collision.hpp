@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// Exact (narrow-phase) collision test between two placed shapes, computed with FCL in
+/// src/geometry; including this header does not pull FCL in. For many queries against the same
+/// geometry, the collision layer's CollisionChecker is faster (it converts each shape once).
+
+#include <Eigen/Geometry>
+
+#include "rearrange/geometry/shape.hpp"
+
+namespace rearrange::geometry {
+
+/// True when shape `a` placed at X_WA and shape `b` placed at X_WB intersect (touching counts as
+/// intersecting within FCL's tolerance). Both poses are in the same frame W. Meshes are tested as
+/// triangle soups (surfaces, not solids): a mesh entirely inside another shape does not collide.
+/// @throws Error(ErrorKind::InvalidArgument, "shape", ...) for a shape with non-positive or
+///         non-finite dimensions, or a Mesh shape without triangles.
+bool shapesCollide(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                   const Eigen::Isometry3d& X_WB);
+
+}  // namespace rearrange::geometry

@@ -1,0 +1,78 @@
+#include "rearrange/geometry/mesh_loader.hpp"
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include "rearrange/core/error.hpp"
+
+namespace rearrange::geometry {
+
+namespace {
+
+void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
+                const Eigen::Vector3d& scale, TriangleMesh& out) {
+  const aiMatrix4x4 X = parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
+    const int offset = static_cast<int>(out.vertices.size());
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = X * mesh.mVertices[v];
+      out.vertices.emplace_back(scale.x() * p.x, scale.y() * p.y, scale.z() * p.z);
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
+      out.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
+                                 offset + static_cast<int>(face.mIndices[1]),
+                                 offset + static_cast<int>(face.mIndices[2]));
+    }
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], X, scale, out);
+}
+
+std::shared_ptr<const TriangleMesh> readMesh(const std::string& path, const Eigen::Vector3d& scale) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Error(ErrorKind::MissingMesh, path, "no such mesh file");
+  Assimp::Importer importer;
+  // Keep vertices where they are (no pre-transform): node transforms are applied by appendNode.
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
+    throw Error(ErrorKind::MissingMesh, path,
+                std::string("cannot load the mesh: ") + importer.GetErrorString());
+  auto mesh = std::make_shared<TriangleMesh>();
+  mesh->source = path;
+  appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, *mesh);
+  if (mesh->triangles.empty()) throw Error(ErrorKind::MissingMesh, path, "the file holds no triangle");
+  return mesh;
+}
+
+}  // namespace
+
+std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
+  if (!scale.allFinite() || (scale.array() == 0.0).any())
+    throw Error(ErrorKind::InvalidArgument, "scale",
+                "mesh scale must be finite and non-zero (mesh '" + path + "')");
+  std::error_code ec;
+  std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  const std::string key = ec ? path : canonical.string();
+
+  static std::mutex mutex;
+  static std::map<std::tuple<std::string, double, double, double>, std::shared_ptr<const TriangleMesh>> cache;
+  const auto cacheKey = std::make_tuple(key, scale.x(), scale.y(), scale.z());
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = cache.find(cacheKey); it != cache.end()) return it->second;
+  }
+  auto mesh = readMesh(path, scale);
+  std::lock_guard<std::mutex> lock(mutex);
+  return cache.emplace(cacheKey, std::move(mesh)).first->second;
+}
+
+}  // namespace rearrange::geometry
