@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// One benchmark run as data: what was solved, by which method, and what it cost. Every reporter
+/// (table, CSV, JSON, summary, OMPL log) reads these and nothing else.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rearrange::bench {
+
+struct RunRecord {
+  std::string env;           ///< "tabletop", "shelf", "beer"
+  int objects = 0;           ///< k
+  std::string method;        ///< registry name, e.g. "birrt-fmrs"
+  int run = 0;               ///< index of the instance within its (env, k) cell
+  std::uint64_t seed = 0;    ///< seed of the instance and of the method
+  bool solved = false;       ///< the method returned a plan AND the validator accepted it
+  bool valid = false;        ///< the validator accepted the plan (false if there was none)
+  std::string status;        ///< planner status ("exact solution", "timeout", ...)
+  std::string invalidReason; ///< the validator's first violation, for returned plans it rejected
+  double seconds = 0.0;      ///< wall time of solve(), precomputation excluded
+  double timeLimit = 0.0;    ///< the limit the run was given (0 = none)
+  double overrun = 0.0;      ///< max(0, seconds - timeLimit)
+  int moves = 0;             ///< object moves in the (post-processed) plan
+  std::uint64_t primitiveCalls = 0;
+  double primitiveSeconds = 0.0;
+  std::uint64_t iterations = 0;
+  std::uint64_t startTreeSize = 0;
+  std::uint64_t goalTreeSize = 0;
+  std::uint64_t queries = 0;
+  std::uint64_t nodesExpanded = 0;
+
+  /// True when a plan was returned but the validator rejected it: reported loudly.
+  bool invalidPlan() const { return status == "exact solution" && !valid; }
+};
+
+/// One aggregated (env, method, k) cell, per BENCHMARKS.md's protocol.
+struct CellSummary {
+  std::string env;
+  std::string method;
+  int objects = 0;
+  int runs = 0;
+  int solved = 0;
+  double successRatio = 0.0;
+  double meanSeconds = 0.0;    ///< over all runs, failures counted at the time they stopped
+  double medianSeconds = 0.0;  ///< over all runs
+  double meanMoves = 0.0;      ///< over solved runs (NaN if none)
+  double maxOverrun = 0.0;
+};
+
+/// Groups records by (env, method, k), in first-seen order of env and method, ascending k.
+std::vector<CellSummary> summarize(const std::vector<RunRecord>& records);
+
+}  // namespace rearrange::bench

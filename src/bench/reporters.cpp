@@ -1,0 +1,320 @@
+#include "rearrange/bench/reporters.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
+
+namespace rearrange::bench {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string fixed(double x, int digits) {
+  if (!std::isfinite(x)) return "nan";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << x;
+  return s.str();
+}
+
+std::vector<std::string> orderedUnique(const std::vector<RunRecord>& records,
+                                       std::string RunRecord::*field) {
+  std::vector<std::string> out;
+  for (const auto& r : records)
+    if (std::find(out.begin(), out.end(), r.*field) == out.end()) out.push_back(r.*field);
+  return out;
+}
+
+// Every per-run column, in one place, so CSV, JSON and the OMPL log agree.
+struct Column {
+  const char* name;
+  const char* omplType;
+  std::function<std::string(const RunRecord&)> text;
+};
+
+const std::vector<Column>& columns() {
+  static const std::vector<Column> list = {
+      {"env", "STRING", [](const RunRecord& r) { return r.env; }},
+      {"objects", "INTEGER", [](const RunRecord& r) { return std::to_string(r.objects); }},
+      {"method", "STRING", [](const RunRecord& r) { return r.method; }},
+      {"run", "INTEGER", [](const RunRecord& r) { return std::to_string(r.run); }},
+      {"seed", "INTEGER", [](const RunRecord& r) { return std::to_string(r.seed); }},
+      {"solved", "BOOLEAN", [](const RunRecord& r) { return std::string(r.solved ? "1" : "0"); }},
+      {"valid", "BOOLEAN", [](const RunRecord& r) { return std::string(r.valid ? "1" : "0"); }},
+      {"status", "STRING", [](const RunRecord& r) { return r.status; }},
+      {"time", "REAL", [](const RunRecord& r) { return fixed(r.seconds, 6); }},
+      {"time_limit", "REAL", [](const RunRecord& r) { return fixed(r.timeLimit, 3); }},
+      {"overrun", "REAL", [](const RunRecord& r) { return fixed(r.overrun, 6); }},
+      {"moves", "INTEGER", [](const RunRecord& r) { return std::to_string(r.moves); }},
+      {"primitive_calls", "INTEGER", [](const RunRecord& r) { return std::to_string(r.primitiveCalls); }},
+      {"primitive_time", "REAL", [](const RunRecord& r) { return fixed(r.primitiveSeconds, 6); }},
+      {"iterations", "INTEGER", [](const RunRecord& r) { return std::to_string(r.iterations); }},
+      {"start_tree_size", "INTEGER", [](const RunRecord& r) { return std::to_string(r.startTreeSize); }},
+      {"goal_tree_size", "INTEGER", [](const RunRecord& r) { return std::to_string(r.goalTreeSize); }},
+      {"queries", "INTEGER", [](const RunRecord& r) { return std::to_string(r.queries); }},
+      {"nodes_expanded", "INTEGER", [](const RunRecord& r) { return std::to_string(r.nodesExpanded); }},
+      {"invalid_reason", "STRING", [](const RunRecord& r) { return r.invalidReason; }},
+  };
+  return list;
+}
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+// OMPL log values are separated by "; ", so strings must not contain it or newlines.
+std::string omplField(std::string s) {
+  for (char& c : s)
+    if (c == ';' || c == '\n' || c == '\r') c = ',';
+  return s;
+}
+
+}  // namespace
+
+std::vector<CellSummary> summarize(const std::vector<RunRecord>& records) {
+  std::vector<CellSummary> cells;
+  for (const std::string& env : orderedUnique(records, &RunRecord::env)) {
+    for (const std::string& method : orderedUnique(records, &RunRecord::method)) {
+      std::set<int> ks;
+      for (const auto& r : records)
+        if (r.env == env && r.method == method) ks.insert(r.objects);
+      for (int k : ks) {
+        CellSummary c;
+        c.env = env;
+        c.method = method;
+        c.objects = k;
+        std::vector<double> times;
+        double movesSum = 0.0;
+        for (const auto& r : records) {
+          if (r.env != env || r.method != method || r.objects != k) continue;
+          ++c.runs;
+          times.push_back(r.seconds);
+          c.maxOverrun = std::max(c.maxOverrun, r.overrun);
+          if (r.solved) {
+            ++c.solved;
+            movesSum += r.moves;
+          }
+        }
+        c.successRatio = static_cast<double>(c.solved) / c.runs;
+        double sum = 0.0;
+        for (double t : times) sum += t;
+        c.meanSeconds = sum / c.runs;
+        c.medianSeconds = median(times);
+        c.meanMoves = c.solved ? movesSum / c.solved : std::numeric_limits<double>::quiet_NaN();
+        cells.push_back(c);
+      }
+    }
+  }
+  return cells;
+}
+
+std::string runsToCsv(const std::vector<RunRecord>& records) {
+  std::ostringstream out;
+  const auto& cols = columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i].name;
+  out << "\n";
+  for (const auto& r : records) {
+    for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << csvField(cols[i].text(r));
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string runsToJson(const std::vector<RunRecord>& records) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : records) {
+    rows.push_back({{"env", r.env},
+                    {"objects", r.objects},
+                    {"method", r.method},
+                    {"run", r.run},
+                    {"seed", r.seed},
+                    {"solved", r.solved},
+                    {"valid", r.valid},
+                    {"status", r.status},
+                    {"invalid_reason", r.invalidReason},
+                    {"seconds", r.seconds},
+                    {"time_limit", r.timeLimit},
+                    {"overrun", r.overrun},
+                    {"moves", r.moves},
+                    {"primitive_calls", r.primitiveCalls},
+                    {"primitive_seconds", r.primitiveSeconds},
+                    {"iterations", r.iterations},
+                    {"start_tree_size", r.startTreeSize},
+                    {"goal_tree_size", r.goalTreeSize},
+                    {"queries", r.queries},
+                    {"nodes_expanded", r.nodesExpanded}});
+  }
+  return nlohmann::json{{"runs", rows}}.dump(1) + "\n";
+}
+
+std::vector<RunRecord> runsFromJson(const std::string& text, const std::string& source) {
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorKind::Parse, source, e.what());
+  }
+  if (!doc.is_object() || !doc.contains("runs") || !doc["runs"].is_array())
+    throw Error(ErrorKind::Schema, source, "expected an object with a \"runs\" array");
+  std::vector<RunRecord> out;
+  std::size_t index = 0;
+  for (const auto& row : doc["runs"]) {
+    try {
+      RunRecord r;
+      r.env = row.at("env").get<std::string>();
+      r.objects = row.at("objects").get<int>();
+      r.method = row.at("method").get<std::string>();
+      r.run = row.at("run").get<int>();
+      r.seed = row.at("seed").get<std::uint64_t>();
+      r.solved = row.at("solved").get<bool>();
+      r.valid = row.at("valid").get<bool>();
+      r.status = row.at("status").get<std::string>();
+      r.invalidReason = row.at("invalid_reason").get<std::string>();
+      r.seconds = row.at("seconds").get<double>();
+      r.timeLimit = row.at("time_limit").get<double>();
+      r.overrun = row.at("overrun").get<double>();
+      r.moves = row.at("moves").get<int>();
+      r.primitiveCalls = row.at("primitive_calls").get<std::uint64_t>();
+      r.primitiveSeconds = row.at("primitive_seconds").get<double>();
+      r.iterations = row.at("iterations").get<std::uint64_t>();
+      r.startTreeSize = row.at("start_tree_size").get<std::uint64_t>();
+      r.goalTreeSize = row.at("goal_tree_size").get<std::uint64_t>();
+      r.queries = row.at("queries").get<std::uint64_t>();
+      r.nodesExpanded = row.at("nodes_expanded").get<std::uint64_t>();
+      out.push_back(std::move(r));
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(ErrorKind::Schema, source, "runs[" + std::to_string(index) + "]: " + e.what());
+    }
+    ++index;
+  }
+  return out;
+}
+
+std::string summaryMarkdown(const std::vector<RunRecord>& records, const BenchmarkInfo& info) {
+  std::ostringstream out;
+  out << "# Benchmark summary\n\n";
+  if (!info.command.empty()) out << "Command: `" << info.command << "`\n\n";
+  out << "Machine: " << info.host << "; started " << info.startedAt << "; seed " << info.seed
+      << "; time limit " << fixed(info.timeLimit, 1) << " s per run; total wall time "
+      << fixed(info.totalSeconds, 1) << " s.\n\n";
+  if (!info.precomputeSeconds.empty()) {
+    out << "Environment precomputation (roadmap, grasps, labels), excluded from run times:\n\n";
+    for (const auto& [env, s] : info.precomputeSeconds) out << "- " << env << ": " << fixed(s, 2) << " s\n";
+    out << "\n";
+  }
+  int invalid = 0;
+  for (const auto& r : records) invalid += r.invalidPlan() ? 1 : 0;
+  out << "Invalid plans (returned but rejected by the validator): " << invalid << "\n\n";
+  std::string env;
+  for (const CellSummary& c : summarize(records)) {
+    if (c.env != env) {
+      env = c.env;
+      out << "\n## " << env << "\n\n"
+          << "| method | k | runs | success | mean time (s) | median time (s) | mean moves | max overrun (s) |\n"
+          << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    }
+    out << "| " << c.method << " | " << c.objects << " | " << c.runs << " | "
+        << fixed(100.0 * c.successRatio, 0) << " % | " << fixed(c.meanSeconds, 3) << " | "
+        << fixed(c.medianSeconds, 3) << " | " << (c.solved ? fixed(c.meanMoves, 1) : "-") << " | "
+        << fixed(c.maxOverrun, 3) << " |\n";
+  }
+  return out.str();
+}
+
+std::string omplLog(const std::string& env, const std::vector<RunRecord>& records,
+                    const BenchmarkInfo& info) {
+  std::vector<RunRecord> mine;
+  for (const auto& r : records)
+    if (r.env == env) mine.push_back(r);
+  const std::vector<std::string> methods = orderedUnique(mine, &RunRecord::method);
+  std::size_t maxRuns = 0;
+  for (const auto& m : methods)
+    maxRuns = std::max<std::size_t>(
+        maxRuns, std::count_if(mine.begin(), mine.end(), [&](const RunRecord& r) { return r.method == m; }));
+
+  std::ostringstream out;
+  out << "rearrange version 0.1.0\n";
+  out << "Experiment rearrange_" << env << "\n";
+  out << "1 experiment properties\n";
+  out << "environment STRING = " << env << "\n";
+  out << "Running on " << (info.host.empty() ? "unknown" : info.host) << "\n";
+  out << "Starting at " << info.startedAt << "\n";
+  out << "<<<|\n" << omplField(info.command) << "\n|>>>\n";
+  out << info.seed << " is the random seed\n";
+  out << fixed(info.timeLimit, 3) << " seconds per run\n";
+  out << "0 MB per run\n";
+  out << maxRuns << " runs per planner\n";
+  out << fixed(info.totalSeconds, 3) << " seconds spent to collect the data\n";
+  out << "0 enum types\n";
+  out << methods.size() << " planners\n";
+  const auto& cols = columns();
+  for (const auto& method : methods) {
+    out << method << "\n";
+    out << "0 common properties\n";
+    std::size_t perRun = 0;
+    for (const auto& c : cols)
+      if (std::string(c.name) != "env" && std::string(c.name) != "method") ++perRun;
+    out << perRun << " properties for each run\n";
+    for (const auto& c : cols)
+      if (std::string(c.name) != "env" && std::string(c.name) != "method")
+        out << c.name << " " << c.omplType << "\n";
+    std::vector<const RunRecord*> runs;
+    for (const auto& r : mine)
+      if (r.method == method) runs.push_back(&r);
+    out << runs.size() << " runs\n";
+    for (const RunRecord* r : runs) {
+      for (const auto& c : cols)
+        if (std::string(c.name) != "env" && std::string(c.name) != "method")
+          out << omplField(c.text(*r)) << "; ";
+      out << "\n";
+    }
+    out << ".\n";
+  }
+  return out.str();
+}
+
+void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records) {
+  out << std::left << std::setw(10) << "env" << std::setw(12) << "method" << std::right
+      << std::setw(4) << "k" << std::setw(6) << "runs" << std::setw(9) << "success"
+      << std::setw(11) << "mean s" << std::setw(11) << "median s" << std::setw(8) << "moves" << "\n";
+  for (const CellSummary& c : summarize(records)) {
+    out << std::left << std::setw(10) << c.env << std::setw(12) << c.method << std::right
+        << std::setw(4) << c.objects << std::setw(6) << c.runs << std::setw(8)
+        << fixed(100.0 * c.successRatio, 0) << "%" << std::setw(11) << fixed(c.meanSeconds, 3)
+        << std::setw(11) << fixed(c.medianSeconds, 3) << std::setw(8)
+        << (c.solved ? fixed(c.meanMoves, 1) : "-") << "\n";
+  }
+}
+
+void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
+                  const BenchmarkInfo& info) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(ErrorKind::Io, dir, "cannot create directory: " + ec.message());
+  const std::filesystem::path base(dir);
+  writeFileAtomically((base / "runs.csv").string(), runsToCsv(records));
+  writeFileAtomically((base / "runs.json").string(), runsToJson(records));
+  writeFileAtomically((base / "summary.md").string(), summaryMarkdown(records, info));
+  for (const std::string& env : orderedUnique(records, &RunRecord::env))
+    writeFileAtomically((base / (env + ".log")).string(), omplLog(env, records, info));
+}
+
+}  // namespace rearrange::bench
