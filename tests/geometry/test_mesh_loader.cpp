@@ -1,0 +1,88 @@
+// Tests of loadMesh (geometry/mesh_loader.hpp).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/geometry/mesh_loader.hpp"
+
+namespace rearrange::geometry {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A temporary directory removed at the end of the test.
+class MeshFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rearrange_mesh_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  fs::path dir_;
+};
+
+// A cube with corners at +-1, six quad faces.
+const char* kCubeObj =
+    "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+TEST_F(MeshFiles, LoadsAnObjTriangulatedAndScaled) {
+  const std::string path = write("cube.obj", kCubeObj);
+  const auto mesh = loadMesh(path, Eigen::Vector3d(0.5, 1.0, 2.0));
+  ASSERT_TRUE(mesh);
+  EXPECT_EQ(mesh->triangles.size(), 12u);
+  EXPECT_EQ(mesh->source, path);
+  const Aabb box = computeAabb(Shape::fromMesh(mesh), Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(box.min.isApprox(Eigen::Vector3d(-0.5, -1.0, -2.0)));
+  EXPECT_TRUE(box.max.isApprox(Eigen::Vector3d(0.5, 1.0, 2.0)));
+  for (const Eigen::Vector3i& t : mesh->triangles)
+    EXPECT_TRUE((t.array() >= 0).all() && (t.array() < int(mesh->vertices.size())).all());
+}
+
+TEST_F(MeshFiles, LoadsAnAsciiStl) {
+  const std::string path = write("tri.stl",
+                                 "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                                 "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
+  const auto mesh = loadMesh(path);
+  EXPECT_EQ(mesh->triangles.size(), 1u);
+  EXPECT_EQ(mesh->vertices.size(), 3u);
+}
+
+TEST_F(MeshFiles, SamePathAndScaleShareOneMesh) {
+  const std::string path = write("cube.obj", kCubeObj);
+  EXPECT_EQ(loadMesh(path), loadMesh(path));
+  EXPECT_NE(loadMesh(path), loadMesh(path, Eigen::Vector3d::Constant(0.001)));
+}
+
+TEST_F(MeshFiles, MissingOrBrokenFilesRaiseMissingMeshNamingTheFile) {
+  const std::string missing = (dir_ / "nope.stl").string();
+  try {
+    loadMesh(missing);
+    FAIL() << "a missing mesh loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
+    EXPECT_EQ(e.source(), missing);
+  }
+  const std::string garbage = write("garbage.stl", "this is not a mesh\x01\x02");
+  try {
+    loadMesh(garbage);
+    FAIL() << "a garbage mesh loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
+    EXPECT_EQ(e.source(), garbage);
+  }
+  EXPECT_THROW(loadMesh(write("cube.obj", kCubeObj), Eigen::Vector3d(1, 0, 1)), Error);
+}
+
+}  // namespace
+}  // namespace rearrange::geometry

@@ -1,0 +1,80 @@
+// Tests of shapesCollide and the FCL conversion (geometry/shape_collision.hpp,
+// geometry/fcl_conversion.hpp).
+
+#include <gtest/gtest.h>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/geometry/fcl_conversion.hpp"
+#include "rearrange/geometry/shape_collision.hpp"
+
+namespace rearrange::geometry {
+namespace {
+
+Eigen::Isometry3d at(double x, double y, double z) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(x, y, z);
+  return X;
+}
+
+std::shared_ptr<const TriangleMesh> unitCube() {
+  auto mesh = std::make_shared<TriangleMesh>();
+  for (int i = 0; i < 8; ++i) mesh->vertices.emplace_back(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
+  mesh->triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                     {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return mesh;
+}
+
+TEST(ShapesCollide, SpheresCollideExactlyWhenCloserThanTheSumOfRadii) {
+  const Shape a = Shape::sphere(0.1), b = Shape::sphere(0.2);
+  EXPECT_TRUE(shapesCollide(a, at(0, 0, 0), b, at(0.29, 0, 0)));
+  EXPECT_FALSE(shapesCollide(a, at(0, 0, 0), b, at(0.31, 0, 0)));
+}
+
+TEST(ShapesCollide, BoxesRespectRotation) {
+  const Shape a = Shape::box({1.0, 0.1, 0.1});
+  Eigen::Isometry3d X = at(0, 0.45, 0);
+  EXPECT_FALSE(shapesCollide(a, at(0, 0, 0), a, X));  // parallel, 0.35 apart
+  X.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_TRUE(shapesCollide(a, at(0, 0, 0), a, X));  // rotated, it reaches y = -0.05
+}
+
+TEST(ShapesCollide, CylinderAxisIsZ) {
+  const Shape cylinder = Shape::cylinder(0.05, 1.0);
+  const Shape probe = Shape::sphere(0.01);
+  EXPECT_TRUE(shapesCollide(cylinder, at(0, 0, 0), probe, at(0, 0, 0.49)));
+  EXPECT_FALSE(shapesCollide(cylinder, at(0, 0, 0), probe, at(0.49, 0, 0)));
+  EXPECT_FALSE(shapesCollide(cylinder, at(0, 0, 0), probe, at(0, 0, 0.52)));
+  const Shape capsule = Shape::capsule(0.05, 1.0);  // caps reach z = +-0.55
+  EXPECT_TRUE(shapesCollide(capsule, at(0, 0, 0), probe, at(0, 0, 0.55)));
+  EXPECT_FALSE(shapesCollide(capsule, at(0, 0, 0), probe, at(0, 0, 0.57)));
+}
+
+TEST(ShapesCollide, MeshesCollideAsSurfaces) {
+  const Shape cube = Shape::fromMesh(unitCube());
+  EXPECT_TRUE(shapesCollide(cube, at(0, 0, 0), Shape::sphere(0.1), at(0.55, 0, 0)));
+  EXPECT_FALSE(shapesCollide(cube, at(0, 0, 0), Shape::sphere(0.1), at(0.65, 0, 0)));
+  EXPECT_TRUE(shapesCollide(cube, at(0, 0, 0), cube, at(0.9, 0.2, 0)));
+  EXPECT_FALSE(shapesCollide(cube, at(0, 0, 0), cube, at(1.1, 0, 0)));
+  EXPECT_FALSE(shapesCollide(cube, at(0, 0, 0), Shape::sphere(0.1), at(0, 0, 0)));  // inside
+}
+
+TEST(ShapesCollide, RejectsBadShapes) {
+  EXPECT_THROW(shapesCollide(Shape::sphere(-1), at(0, 0, 0), Shape::sphere(1), at(0, 0, 0)), Error);
+}
+
+TEST(FclConversion, ConvertsEachMeshOnceAndPrimitivesWithTheirDimensions) {
+  const Shape cube = Shape::fromMesh(unitCube());
+  const auto first = toFclGeometry(cube);
+  const Shape copy = cube;
+  EXPECT_EQ(first, toFclGeometry(copy));
+  EXPECT_NE(first, toFclGeometry(Shape::fromMesh(unitCube())));
+  const auto box = std::dynamic_pointer_cast<fcl::Boxd>(toFclGeometry(Shape::box({1, 2, 3})));
+  ASSERT_TRUE(box);
+  EXPECT_TRUE(box->side.isApprox(Eigen::Vector3d(1, 2, 3)));
+  const auto capsule = std::dynamic_pointer_cast<fcl::Capsuled>(toFclGeometry(Shape::capsule(0.1, 0.4)));
+  ASSERT_TRUE(capsule);
+  EXPECT_DOUBLE_EQ(capsule->lz, 0.4);
+}
+
+}  // namespace
+}  // namespace rearrange::geometry
