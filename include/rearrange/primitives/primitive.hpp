@@ -20,6 +20,9 @@ struct ExtendResult {
   std::vector<Move> moves;  ///< executable from `from` in order; empty if nothing moved
   Arrangement reached;      ///< the arrangement after the moves (== `from` if none)
   bool complete = false;    ///< reached == to
+  /// True iff the termination condition cut the search short (so an incomplete result is not a
+  /// proof that no solution of this primitive exists).
+  bool interrupted = false;
   SearchCounters counters;
 };
 
@@ -32,7 +35,9 @@ class Primitive {
 
   /// Moves objects from arrangement `from` towards `to`. With `partial` false the result is either
   /// complete or has no moves; with `partial` true it may stop part-way (best effort). Counts one
-  /// unit of work per search node on `termination` and stops when it says so.
+  /// unit of work per search node on `termination` and stops when it says so. Every returned
+  /// move is feasible in the arrangement it is executed in.
+  /// @throws Error (InvalidArgument) if `from` and `to` differ in size.
   virtual ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
                               const Termination& termination) = 0;
 };
