@@ -1,0 +1,423 @@
+#pragma once
+/// @file
+/// LayeredSearch: the one best-first search behind every move query (DESIGN.md, "MCR query"),
+/// on a roadmap::LabeledGraph whose edge labels come from a roadmap::LabelSource.
+///
+/// The search runs over layered states (layer, vertex). Each layer is a copy of the graph with
+/// its own label mode (transit, or transfer of a type in a grasp) and its own class of hard
+/// poses; a transition moves a path from (layer, v) to (toLayer, v) at no cost, and a state with
+/// an outgoing transition ends its layer's segment there (the path does not go on within that
+/// layer). Grasp vertices are entered only as a transition or the goal, so paths never pass
+/// through the grasp vertices of other poses. Single-segment queries use one layer
+/// (mcr/path_search.hpp); the whole move uses transit-in, one transfer layer per grasp, and
+/// transit-out (mcr/move_search.hpp).
+///
+/// Strategies (the paper's MCR search, after Hauser's minimum constraint removal):
+/// - Feasible: A* with hard constraints only: edges whose labels hit a hard pose of the layer's
+///   class, or that are blocked, are forbidden; the shortest remaining path is returned.
+/// - Greedy: each state keeps the single best (|labels ∩ P|, length) reached so far.
+/// - Exact: each state keeps every non-dominated (labels ∩ P, length): a label set S with length
+///   g dominates (S', g') iff S ⊆ S' and g <= g'. The first goal popped minimises |labels ∩ P|,
+///   then length.
+/// The open list is ordered lexicographically by (|labels ∩ P|, length + heuristic); the
+/// heuristic is the Euclidean distance to the nearest segment end plus the remaining layers'
+/// lower bounds, admissible and consistent because edge costs are Euclidean lengths.
+/// labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
+///
+/// Buffers (per-state arrays, label records, label-set words, the heap) are members reused by
+/// every query: keep one LayeredSearch per thread and pass it to the queries. The termination
+/// condition is checked every kTerminationInterval expansions.
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "rearrange/core/counters.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/ids.hpp"
+#include "rearrange/core/termination.hpp"
+#include "rearrange/roadmap/label_source.hpp"
+#include "rearrange/roadmap/labeled_graph.hpp"
+
+namespace rearrange::mcr {
+
+/// What a search minimises (see the file comment).
+enum class Strategy : std::uint8_t { Feasible, Greedy, Exact };
+
+/// One layer of the search: the label mode of its edges and which hard poses apply to it.
+struct SearchLayer {
+  roadmap::LabelMode mode;
+  int hardClass = 0;  ///< 0..7: a HardPose applies to this layer iff bit hardClass of its classes is set
+};
+
+/// A zero-cost switch from (layer, vertex) to (toLayer, vertex); toLayer > layer.
+struct LayerTransition {
+  int layer = 0;
+  VertexId vertex = kInvalidId;
+  int toLayer = 0;
+};
+
+/// A pose that no path may touch in the layers whose hard class is in `classes` (a bitmask).
+struct HardPose {
+  PoseId pose = kInvalidId;
+  std::uint8_t classes = 0xFF;
+};
+
+struct LayeredQuery {
+  std::vector<SearchLayer> layers;
+  std::vector<LayerTransition> transitions;
+  int startLayer = 0;
+  VertexId start = kInvalidId;
+  int goalLayer = 0;
+  VertexId goal = kInvalidId;
+  std::vector<HardPose> hard;
+  std::vector<PoseId> soft;  ///< P; ignored by Strategy::Feasible
+};
+
+/// One state of a found path and the edge that reached it (kInvalidId at the start and after a
+/// transition).
+struct PathStep {
+  int layer = 0;
+  VertexId vertex = kInvalidId;
+  EdgeId edge = kInvalidId;
+};
+
+struct LayeredResult {
+  bool found = false;
+  bool stopped = false;          ///< the termination condition ended the search
+  std::vector<PathStep> steps;   ///< start to goal; a transition repeats the vertex
+  std::vector<PoseId> labels;    ///< labels ∩ P of the path, sorted ascending
+  double length = 0.0;           ///< sum of edge costs
+  SearchCounters counters;       ///< queries = 1, states expanded, labels computed meanwhile
+};
+
+class LayeredSearch {
+ public:
+  static constexpr std::uint64_t kTerminationInterval = 256;
+
+  /// Runs `query` on `graph` with labels from `source`.
+  /// @throws Error(InvalidArgument) if the graph is not finalized, the query has no layer, a
+  ///         layer, vertex or hard class is out of range, or a transition does not go to a
+  ///         later layer or repeats a state.
+  LayeredResult search(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+                       const LayeredQuery& query, Strategy strategy, const Termination& termination) {
+    setup(graph, query, strategy);
+    LayeredResult result;
+    const std::uint64_t labelsBefore = source.labelsComputed();
+    result.counters.queries = 1;
+    run(graph, source, query, strategy, termination, result);
+    result.counters.labelsComputed = source.labelsComputed() - labelsBefore;
+    resetPoseMaps(query);
+    return result;
+  }
+
+ private:
+  static constexpr int kNoExit = -2;
+  static constexpr int kGoalExit = -1;
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  struct StateInfo {
+    std::uint32_t stamp = 0;
+    std::int32_t label = -1;  ///< Greedy: best label; Exact: head of the state's label list
+    std::int32_t exit = kNoExit;
+    bool closed = false;
+    bool hasHeuristic = false;
+    double heuristic = 0.0;
+  };
+  struct Label {
+    std::int32_t state;
+    std::int32_t parent;
+    std::int32_t set;    ///< index of the label set (words set * words_ ..)
+    std::int32_t count;  ///< |set|
+    std::int32_t next;   ///< Exact: next label of the same state
+    EdgeId edge;
+    double g;
+    bool dead;
+  };
+  struct HeapEntry {
+    std::int32_t count;
+    double f;
+    std::int32_t label;
+  };
+  struct HeapGreater {
+    bool operator()(const HeapEntry& a, const HeapEntry& b) const {
+      if (a.count != b.count) return a.count > b.count;
+      if (a.f != b.f) return a.f > b.f;
+      return a.label > b.label;
+    }
+  };
+  struct Exit {
+    VertexId vertex;
+    double value;  ///< lower bound on the cost from this exit to the goal
+  };
+
+  void setup(const roadmap::LabeledGraph& graph, const LayeredQuery& query, Strategy strategy) {
+    const char* where = "LayeredSearch";
+    if (!graph.finalized())
+      throw Error(ErrorKind::InvalidArgument, where, "the graph is not finalized");
+    const int layerCount = static_cast<int>(query.layers.size());
+    if (layerCount == 0) throw Error(ErrorKind::InvalidArgument, where, "the query has no layer");
+    const auto vertexCount = static_cast<VertexId>(graph.vertexCount());
+    auto checkState = [&](int layer, VertexId v, const char* what) {
+      if (layer < 0 || layer >= layerCount || v < 0 || v >= vertexCount)
+        throw Error(ErrorKind::InvalidArgument, where,
+                    std::string(what) + " (layer " + std::to_string(layer) + ", vertex " +
+                        std::to_string(v) + ") out of range");
+    };
+    checkState(query.startLayer, query.start, "start");
+    checkState(query.goalLayer, query.goal, "goal");
+    for (const SearchLayer& layer : query.layers)
+      if (layer.hardClass < 0 || layer.hardClass > 7)
+        throw Error(ErrorKind::InvalidArgument, where,
+                    "hard class " + std::to_string(layer.hardClass) + " out of range [0, 7]");
+
+    vertexCount_ = vertexCount;
+    const std::size_t stateCount = static_cast<std::size_t>(layerCount) * static_cast<std::size_t>(vertexCount);
+    if (states_.size() < stateCount) states_.resize(stateCount);
+    if (++stamp_ == 0) {
+      for (StateInfo& s : states_) s.stamp = 0;
+      stamp_ = 1;
+    }
+
+    // Segment ends.
+    touch(stateOf(query.goalLayer, query.goal)).exit = kGoalExit;
+    for (const LayerTransition& t : query.transitions) {
+      checkState(t.layer, t.vertex, "transition");
+      if (t.toLayer <= t.layer || t.toLayer >= layerCount)
+        throw Error(ErrorKind::InvalidArgument, where,
+                    "transition from layer " + std::to_string(t.layer) + " to layer " +
+                        std::to_string(t.toLayer) + " (must go to a later layer)");
+      StateInfo& s = touch(stateOf(t.layer, t.vertex));
+      if (s.exit != kNoExit)
+        throw Error(ErrorKind::InvalidArgument, where,
+                    "two segment ends at (layer " + std::to_string(t.layer) + ", vertex " +
+                        std::to_string(t.vertex) + ")");
+      s.exit = t.toLayer;
+    }
+
+    // Heuristic: per layer, its segment ends with a lower bound of the cost from there to the
+    // goal. Transitions go to later layers, so layers are done from the last one back.
+    exitBegin_.assign(static_cast<std::size_t>(layerCount) + 1, 0);
+    for (const LayerTransition& t : query.transitions) ++exitBegin_[static_cast<std::size_t>(t.layer) + 1];
+    ++exitBegin_[static_cast<std::size_t>(query.goalLayer) + 1];
+    for (int l = 0; l < layerCount; ++l) exitBegin_[l + 1] += exitBegin_[l];
+    exits_.resize(exitBegin_.back());
+    exitFill_.assign(exitBegin_.begin(), exitBegin_.end() - 1);
+    exits_[exitFill_[query.goalLayer]++] = Exit{query.goal, 0.0};
+    for (int l = layerCount - 1; l >= 0; --l)
+      for (const LayerTransition& t : query.transitions)
+        if (t.layer == l)
+          exits_[exitFill_[l]++] = Exit{t.vertex, heuristic(graph, t.toLayer, t.vertex)};
+
+    // Pose maps.
+    PoseId maxPose = -1;
+    for (const HardPose& h : query.hard) maxPose = std::max(maxPose, h.pose);
+    if (strategy != Strategy::Feasible)
+      for (PoseId p : query.soft) maxPose = std::max(maxPose, p);
+    if (maxPose >= 0 && static_cast<std::size_t>(maxPose) >= hardMask_.size()) {
+      hardMask_.resize(static_cast<std::size_t>(maxPose) + 1, 0);
+      softIndex_.resize(static_cast<std::size_t>(maxPose) + 1, -1);
+    }
+    for (const HardPose& h : query.hard)
+      if (h.pose >= 0) hardMask_[h.pose] |= h.classes;
+    softPoses_.clear();
+    if (strategy != Strategy::Feasible)
+      for (PoseId p : query.soft)
+        if (p >= 0 && softIndex_[p] < 0) {
+          softIndex_[p] = static_cast<std::int32_t>(softPoses_.size());
+          softPoses_.push_back(p);
+        }
+    words_ = (softPoses_.size() + 63) / 64;
+    edgeSet_.assign(words_, 0);
+
+    labels_.clear();
+    sets_.assign(words_, 0);  // set 0: the empty set
+    heap_.clear();
+  }
+
+  void resetPoseMaps(const LayeredQuery& query) {
+    for (const HardPose& h : query.hard)
+      if (h.pose >= 0) hardMask_[h.pose] = 0;
+    for (PoseId p : softPoses_) softIndex_[p] = -1;
+  }
+
+  void run(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source, const LayeredQuery& query,
+           Strategy strategy, const Termination& termination, LayeredResult& result) {
+    const bool exact = strategy == Strategy::Exact;
+    relax(stateOf(query.startLayer, query.start), -1, kInvalidId, 0, 0, 0.0,
+          heuristic(graph, query.startLayer, query.start), exact);
+    std::uint64_t expanded = 0;
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), HeapGreater());
+      const std::int32_t id = heap_.back().label;
+      heap_.pop_back();
+      if (labels_[id].dead) continue;
+      const std::int32_t state = labels_[id].state;
+      StateInfo& info = states_[state];
+      if (!exact) {
+        if (info.closed) continue;
+        info.closed = true;
+      }
+      if (++expanded % kTerminationInterval == 0 && termination.shouldStop()) {
+        result.stopped = true;
+        break;
+      }
+      const int layer = static_cast<int>(state / vertexCount_);
+      const VertexId v = static_cast<VertexId>(state % vertexCount_);
+      if (info.exit == kGoalExit) {
+        reconstruct(id, result);
+        break;
+      }
+      const Label parent = labels_[id];
+      if (info.exit >= 0) {
+        relax(stateOf(info.exit, v), id, kInvalidId, parent.set, parent.count, parent.g,
+              heuristic(graph, info.exit, v), exact);
+        continue;
+      }
+      const roadmap::LabelMode& mode = query.layers[layer].mode;
+      const auto classBit = static_cast<std::uint8_t>(1u << query.layers[layer].hardClass);
+      for (const roadmap::Neighbor& n : graph.neighbors(v)) {
+        const std::int32_t child = stateOf(layer, n.vertex);
+        StateInfo& childInfo = touch(child);
+        if (childInfo.exit == kNoExit && graph.kind(n.vertex) == roadmap::VertexKind::Grasp) continue;
+        if (!exact && childInfo.closed) continue;
+        const double h = heuristic(graph, layer, n.vertex);
+        if (h == kInf) continue;
+        const roadmap::EdgeLabels edgeLabels = source.labels(n.edge, mode);
+        if (edgeLabels.blocked) continue;
+        bool forbidden = false, soft = false;
+        for (PoseId p : edgeLabels.poses) {
+          if (static_cast<std::size_t>(p) >= hardMask_.size()) continue;
+          if (hardMask_[p] & classBit) {
+            forbidden = true;
+            break;
+          }
+          const std::int32_t bit = softIndex_[p];
+          if (bit >= 0) {
+            if (!soft) std::fill(edgeSet_.begin(), edgeSet_.end(), 0);
+            soft = true;
+            edgeSet_[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+          }
+        }
+        if (forbidden) continue;
+        std::int32_t set = parent.set, count = parent.count;
+        if (soft) {
+          const std::uint64_t* ps = setWords(parent.set);
+          count = 0;
+          for (std::size_t w = 0; w < words_; ++w) {
+            edgeSet_[w] |= ps[w];
+            count += popcount(edgeSet_[w]);
+          }
+          if (count != parent.count) set = -1;  // a new set, held in edgeSet_
+        }
+        relax(child, id, n.edge, set, count, parent.g + graph.edgeCost(n.edge), h, exact);
+      }
+    }
+    result.counters.nodesExpanded = expanded;
+  }
+
+  /// Offers a label (set index, or -1 for the set in edgeSet_) at `state`.
+  void relax(std::int32_t state, std::int32_t parent, EdgeId edge, std::int32_t set, std::int32_t count,
+             double g, double h, bool exact) {
+    StateInfo& info = touch(state);
+    if (!exact) {
+      if (info.label >= 0) {
+        Label& best = labels_[info.label];
+        if (best.count < count || (best.count == count && best.g <= g)) return;
+        best.dead = true;
+      }
+    } else {
+      const std::uint64_t* cand = set >= 0 ? setWords(set) : edgeSet_.data();
+      std::int32_t* link = &info.label;
+      while (*link >= 0) {
+        Label& other = labels_[*link];
+        if (other.count <= count && other.g <= g && subset(setWords(other.set), cand)) return;
+        if (count <= other.count && g <= other.g && subset(cand, setWords(other.set))) {
+          other.dead = true;
+          *link = other.next;
+        } else {
+          link = &other.next;
+        }
+      }
+    }
+    if (set < 0) {
+      set = static_cast<std::int32_t>(sets_.size() / std::max<std::size_t>(words_, 1));
+      sets_.insert(sets_.end(), edgeSet_.begin(), edgeSet_.end());
+    }
+    const auto id = static_cast<std::int32_t>(labels_.size());
+    labels_.push_back(Label{state, parent, set, count, exact ? info.label : -1, edge, g, false});
+    info.label = id;
+    heap_.push_back(HeapEntry{count, g + h, id});
+    std::push_heap(heap_.begin(), heap_.end(), HeapGreater());
+  }
+
+  void reconstruct(std::int32_t id, LayeredResult& result) const {
+    const Label& goal = labels_[id];
+    result.found = true;
+    result.length = goal.g;
+    for (std::int32_t l = id; l >= 0; l = labels_[l].parent) {
+      const Label& label = labels_[l];
+      result.steps.push_back(PathStep{static_cast<int>(label.state / vertexCount_),
+                                      static_cast<VertexId>(label.state % vertexCount_), label.edge});
+    }
+    std::reverse(result.steps.begin(), result.steps.end());
+    const std::uint64_t* words = setWords(goal.set);
+    for (std::size_t i = 0; i < softPoses_.size(); ++i)
+      if (words[i >> 6] >> (i & 63) & 1u) result.labels.push_back(softPoses_[i]);
+    std::sort(result.labels.begin(), result.labels.end());
+  }
+
+  /// Lower bound on the cost from (layer, v) to the goal; infinite if the layer has no end.
+  double heuristic(const roadmap::LabeledGraph& graph, int layer, VertexId v) {
+    StateInfo& info = touch(stateOf(layer, v));
+    if (!info.hasHeuristic) {
+      double best = kInf;
+      for (std::size_t e = exitBegin_[layer]; e < exitBegin_[layer + 1]; ++e)
+        best = std::min(best, graph.distance(v, exits_[e].vertex) + exits_[e].value);
+      info.heuristic = best;
+      info.hasHeuristic = true;
+    }
+    return info.heuristic;
+  }
+
+  std::int32_t stateOf(int layer, VertexId v) const {
+    return static_cast<std::int32_t>(layer) * vertexCount_ + v;
+  }
+
+  /// The state's info, reset first if this query has not touched it yet.
+  StateInfo& touch(std::int32_t state) {
+    StateInfo& s = states_[state];
+    if (s.stamp != stamp_) s = StateInfo{stamp_, -1, kNoExit, false, false, 0.0};
+    return s;
+  }
+
+  const std::uint64_t* setWords(std::int32_t set) const {
+    return sets_.data() + static_cast<std::size_t>(set) * words_;
+  }
+  bool subset(const std::uint64_t* a, const std::uint64_t* b) const {
+    for (std::size_t w = 0; w < words_; ++w)
+      if (a[w] & ~b[w]) return false;
+    return true;
+  }
+  static std::int32_t popcount(std::uint64_t x) { return __builtin_popcountll(x); }
+
+  std::int32_t vertexCount_ = 0;
+  std::uint32_t stamp_ = 0;
+  std::vector<StateInfo> states_;
+  std::vector<Exit> exits_;
+  std::vector<std::size_t> exitBegin_, exitFill_;
+  std::vector<std::uint8_t> hardMask_;
+  std::vector<std::int32_t> softIndex_;
+  std::vector<PoseId> softPoses_;
+  std::size_t words_ = 0;
+  std::vector<std::uint64_t> edgeSet_;
+  std::vector<Label> labels_;
+  std::vector<std::uint64_t> sets_;
+  std::vector<HeapEntry> heap_;
+};
+
+}  // namespace rearrange::mcr

@@ -1,0 +1,123 @@
+#pragma once
+/// @file
+/// The whole-move search of DESIGN.md ("MCR query"): one search over the layered graph
+///   transit-in  (home -> q(from, g), arm empty),
+///   transfer g  (q(from, g) -> q(to, g), holding an object of heldType in grasp g; one layer per
+///                grasp that both poses have),
+///   transit-out (q(to, g) -> home, arm empty),
+/// so the grasp is part of the search state and the union of the three segments' labels is
+/// minimised jointly (Strategy::Greedy / Exact), or the shortest move avoiding the hard poses is
+/// found (Strategy::Feasible, the feasible query). The moved object's own pose `from` is a hard
+/// obstacle for transit-in and `to` for transit-out; during transfer `from` is not an obstacle
+/// (the object is carried from there), even if it is listed in `hard`. Paths never pass through
+/// grasp vertices of other poses. Both the arm and the planar space answer move queries with
+/// this function; they supply only the graph and the labels.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rearrange/core/counters.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/ids.hpp"
+#include "rearrange/core/termination.hpp"
+#include "rearrange/mcr/layered_search.hpp"
+#include "rearrange/roadmap/label_source.hpp"
+#include "rearrange/roadmap/labeled_graph.hpp"
+
+namespace rearrange::mcr {
+
+struct MoveSearchQuery {
+  PoseId from = kInvalidId;
+  PoseId to = kInvalidId;
+  TypeId heldType = kInvalidId;  ///< type of the moved object (selects transfer labels)
+  std::vector<PoseId> hard;      ///< poses the move must not touch (other objects' current poses)
+  std::vector<PoseId> soft;      ///< P, whose hits are minimised (ignored by Strategy::Feasible)
+};
+
+struct MoveSearchResult {
+  bool found = false;
+  bool stopped = false;  ///< the termination condition ended the search
+  GraspId grasp = kInvalidId;
+  std::vector<VertexId> transitIn;   ///< home ... grasp vertex of (from, grasp)
+  std::vector<VertexId> transfer;    ///< grasp vertex of (from, grasp) ... of (to, grasp)
+  std::vector<VertexId> transitOut;  ///< grasp vertex of (to, grasp) ... home
+  std::vector<PoseId> labels;        ///< labels ∩ soft of the whole move, sorted ascending
+  double length = 0.0;               ///< total length of the three segments
+  SearchCounters counters;
+};
+
+/// Hard classes of the three kinds of layer.
+inline constexpr int kTransitInClass = 0;
+inline constexpr int kTransferClass = 1;
+inline constexpr int kTransitOutClass = 2;
+
+/// Searches the move of an object of query.heldType from query.from to query.to.
+/// @throws Error(InvalidArgument) if the graph has no home vertex or from == to, and as
+///         LayeredSearch::search does.
+inline MoveSearchResult findMove(LayeredSearch& search, const roadmap::LabeledGraph& graph,
+                                 roadmap::LabelSource& source, const MoveSearchQuery& query,
+                                 Strategy strategy, const Termination& termination = Termination::never()) {
+  if (graph.home() == kInvalidId)
+    throw Error(ErrorKind::InvalidArgument, "findMove", "the graph has no home vertex");
+  if (query.from == query.to)
+    throw Error(ErrorKind::InvalidArgument, "findMove",
+                "a move from pose " + std::to_string(query.from) + " to itself");
+  MoveSearchResult out;
+  out.counters.queries = 1;
+
+  // The grasps both poses have, each with its grasp vertices at from and to.
+  std::vector<std::pair<GraspId, std::pair<VertexId, VertexId>>> grasps;
+  for (const roadmap::GraspVertices& g : graph.graspsAt(query.from)) {
+    const VertexId at = graph.graspVertex(query.to, g.grasp);
+    if (at != kInvalidId) grasps.push_back({g.grasp, {g.vertex, at}});
+  }
+  if (grasps.empty()) return out;
+
+  const int outLayer = static_cast<int>(grasps.size()) + 1;
+  LayeredQuery layered;
+  layered.layers.push_back(SearchLayer{roadmap::LabelMode::transit(), kTransitInClass});
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    const int layer = static_cast<int>(i) + 1;
+    layered.layers.push_back(
+        SearchLayer{roadmap::LabelMode::transfer(query.heldType, grasps[i].first), kTransferClass});
+    layered.transitions.push_back(LayerTransition{0, grasps[i].second.first, layer});
+    layered.transitions.push_back(LayerTransition{layer, grasps[i].second.second, outLayer});
+  }
+  layered.layers.push_back(SearchLayer{roadmap::LabelMode::transit(), kTransitOutClass});
+  layered.startLayer = 0;
+  layered.start = graph.home();
+  layered.goalLayer = outLayer;
+  layered.goal = graph.home();
+
+  constexpr auto all = static_cast<std::uint8_t>(1u << kTransitInClass | 1u << kTransferClass |
+                                                 1u << kTransitOutClass);
+  layered.hard.reserve(query.hard.size() + 2);
+  for (PoseId p : query.hard)
+    layered.hard.push_back(HardPose{
+        p, p == query.from ? static_cast<std::uint8_t>(all & ~(1u << kTransferClass)) : all});
+  layered.hard.push_back(HardPose{query.from, 1u << kTransitInClass});
+  layered.hard.push_back(HardPose{query.to, 1u << kTransitOutClass});
+  layered.soft = query.soft;
+
+  LayeredResult r = search.search(graph, source, layered, strategy, termination);
+  out.found = r.found;
+  out.stopped = r.stopped;
+  out.labels = std::move(r.labels);
+  out.length = r.length;
+  out.counters = r.counters;
+  for (const PathStep& s : r.steps) {
+    if (s.layer == 0) {
+      out.transitIn.push_back(s.vertex);
+    } else if (s.layer == outLayer) {
+      out.transitOut.push_back(s.vertex);
+    } else {
+      out.grasp = grasps[static_cast<std::size_t>(s.layer) - 1].first;
+      out.transfer.push_back(s.vertex);
+    }
+  }
+  return out;
+}
+
+}  // namespace rearrange::mcr

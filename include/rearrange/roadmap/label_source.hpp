@@ -1,0 +1,166 @@
+#pragma once
+/// @file
+/// Edge labels (DESIGN.md, "Labels"): for an edge of a LabeledGraph and a motion mode, the pool
+/// poses whose object, placed there, collides with the motion along the edge. Transit mode is
+/// the empty arm (gripper); transfer mode is the arm holding an object of a type in a grasp, so
+/// the held object sweeps along too. An edge may also be blocked outright in a mode, whatever
+/// the objects (the held object would hit a static obstacle).
+///
+/// LabelSource is what the searches (mcr layer) read. CachedLabelSource does the caching every
+/// implementation needs: labels are computed on first request per (edge, mode), for all poses at
+/// once, and kept; poses appended to the pool later are labelled incrementally on the next
+/// request. Implementations (the planar space's exact geometry, the arm's FCL checks) supply
+/// only the three computations.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/ids.hpp"
+#include "rearrange/roadmap/span.hpp"
+
+namespace rearrange::roadmap {
+
+/// Transit (arm empty) or transfer (holding an object).
+enum class MotionKind : std::uint8_t { Transit, Transfer };
+
+/// The motion mode labels are computed for.
+struct LabelMode {
+  MotionKind kind = MotionKind::Transit;
+  TypeId heldType = kInvalidId;  ///< transfer only: the held object's type
+  GraspId grasp = kInvalidId;    ///< transfer only: the grasp holding it
+
+  static LabelMode transit() { return LabelMode{}; }
+  static LabelMode transfer(TypeId type, GraspId grasp) {
+    return LabelMode{MotionKind::Transfer, type, grasp};
+  }
+  friend bool operator==(const LabelMode& a, const LabelMode& b) {
+    return a.kind == b.kind && a.heldType == b.heldType && a.grasp == b.grasp;
+  }
+  friend bool operator!=(const LabelMode& a, const LabelMode& b) { return !(a == b); }
+};
+
+/// The labels of one edge in one mode.
+struct EdgeLabels {
+  bool blocked = false;  ///< the motion is invalid whatever the objects; `poses` is then empty
+  Span<PoseId> poses;    ///< colliding poses, sorted ascending; valid while the source lives
+};
+
+class LabelSource {
+ public:
+  virtual ~LabelSource() = default;
+  /// The labels of `edge` in `mode`.
+  /// @throws Error(InvalidArgument) for an edge or mode the source does not know.
+  virtual EdgeLabels labels(EdgeId edge, const LabelMode& mode) = 0;
+  /// Number of (edge, mode) label computations done so far (not served from a cache).
+  virtual std::uint64_t labelsComputed() const = 0;
+};
+
+/// A LabelSource that computes each (edge, mode) once and caches it. Transfer modes are indexed
+/// by (type, grasp) with 0 <= type < typeCount and 0 <= grasp < graspCount.
+class CachedLabelSource : public LabelSource {
+ public:
+  /// @throws Error(InvalidArgument) if typeCount or graspCount is zero.
+  CachedLabelSource(std::size_t typeCount, std::size_t graspCount)
+      : typeCount_(typeCount), graspCount_(graspCount), tables_(1 + typeCount * graspCount) {
+    if (typeCount == 0 || graspCount == 0)
+      throw Error(ErrorKind::InvalidArgument, "CachedLabelSource", "needs at least one type and one grasp");
+  }
+
+  EdgeLabels labels(EdgeId edge, const LabelMode& mode) final {
+    if (edge < 0 || static_cast<std::size_t>(edge) >= labeledEdgeCount())
+      throw Error(ErrorKind::InvalidArgument, "CachedLabelSource::labels",
+                  "edge " + std::to_string(edge) + " out of range [0, " +
+                      std::to_string(labeledEdgeCount()) + ")");
+    std::vector<Entry>& table = tables_[modeIndex(mode)];
+    if (static_cast<std::size_t>(edge) >= table.size()) table.resize(labeledEdgeCount());
+    Entry& entry = table[edge];
+    const auto poses = static_cast<PoseId>(labeledPoseCount());
+    bool counted = false;
+    if (entry.covered < 0) {
+      counted = true;
+      ++computed_;
+      entry.blocked = motionBlocked(edge, mode);
+      entry.covered = 0;
+    }
+    if (entry.covered < poses && !entry.blocked) {
+      if (!counted) ++computed_;
+      scratch_.assign(entry.data, entry.data + entry.size);
+      computeLabels(edge, mode, entry.covered, poses, scratch_);
+      if (scratch_.size() != entry.size) store(entry, scratch_);
+      entry.covered = poses;
+    }
+    return EdgeLabels{entry.blocked, Span<PoseId>(entry.data, entry.size)};
+  }
+
+  std::uint64_t labelsComputed() const final { return computed_; }
+
+  /// Forgets every cached label (e.g. after the geometry changed).
+  void clearCache() {
+    for (std::vector<Entry>& t : tables_) t.clear();
+    blocks_.clear();
+    blockFill_ = blockSize_ = 0;
+  }
+
+ protected:
+  /// Edges 0..labeledEdgeCount()-1 may be asked for.
+  virtual std::size_t labeledEdgeCount() const = 0;
+  /// Poses 0..labeledPoseCount()-1 are labelled.
+  virtual std::size_t labeledPoseCount() const = 0;
+  /// True iff the motion along `edge` in `mode` is invalid whatever the objects.
+  virtual bool motionBlocked(EdgeId edge, const LabelMode& mode) = 0;
+  /// Appends to `labels`, in increasing order, the poses in [firstPose, endPose) that collide
+  /// with the motion along `edge` in `mode`. `labels` holds the labels of the poses before
+  /// firstPose already.
+  virtual void computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
+                             std::vector<PoseId>& labels) = 0;
+
+ private:
+  struct Entry {
+    const PoseId* data = nullptr;
+    std::uint32_t size = 0;
+    PoseId covered = -1;  ///< poses [0, covered) are labelled; -1: not computed yet
+    bool blocked = false;
+  };
+
+  std::size_t modeIndex(const LabelMode& mode) const {
+    if (mode.kind == MotionKind::Transit) return 0;
+    if (mode.heldType < 0 || static_cast<std::size_t>(mode.heldType) >= typeCount_ || mode.grasp < 0 ||
+        static_cast<std::size_t>(mode.grasp) >= graspCount_)
+      throw Error(ErrorKind::InvalidArgument, "CachedLabelSource::labels",
+                  "transfer mode (type " + std::to_string(mode.heldType) + ", grasp " +
+                      std::to_string(mode.grasp) + ") out of range");
+    return 1 + static_cast<std::size_t>(mode.heldType) * graspCount_ + static_cast<std::size_t>(mode.grasp);
+  }
+
+  /// Copies `labels` into block storage that never moves, so spans stay valid.
+  void store(Entry& entry, const std::vector<PoseId>& labels) {
+    if (blockFill_ + labels.size() > blockSize_) {
+      blockSize_ = std::max<std::size_t>(kBlockSize, labels.size());
+      blocks_.push_back(std::make_unique<PoseId[]>(blockSize_));
+      blockFill_ = 0;
+    }
+    PoseId* out = blocks_.back().get() + blockFill_;
+    std::copy(labels.begin(), labels.end(), out);
+    blockFill_ += labels.size();
+    entry.data = out;
+    entry.size = static_cast<std::uint32_t>(labels.size());
+  }
+
+  static constexpr std::size_t kBlockSize = std::size_t{1} << 16;
+
+  std::size_t typeCount_;
+  std::size_t graspCount_;
+  std::vector<std::vector<Entry>> tables_;  ///< per mode, per edge
+  std::vector<std::unique_ptr<PoseId[]>> blocks_;
+  std::size_t blockFill_ = 0;
+  std::size_t blockSize_ = 0;
+  std::vector<PoseId> scratch_;
+  std::uint64_t computed_ = 0;
+};
+
+}  // namespace rearrange::roadmap

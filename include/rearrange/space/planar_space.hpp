@@ -1,0 +1,190 @@
+#pragma once
+/// @file
+/// PlanarSpace: a ManipulationSpace in the plane whose labels are exact, for fast tests of the
+/// primitives and task planners.
+///
+/// The world is a rectangle (metres) with static axis-aligned rectangular obstacles. Objects
+/// are discs, one radius per object type. The "arm" is a disc gripper of radius rg; its
+/// configuration is the gripper centre (x, y), so waypoints are 2-vectors. The pose pool is a
+/// list of (type, x, y); PoseId i is the i-th entry. Grasps are G approach directions at angles
+/// 2πg/G: grasp g at pose p puts the gripper centre at
+///     q(p, g) = p + (r_type + rg + clearance) · (cos 2πg/G, sin 2πg/G),
+/// and the pre-grasp vertex a further `retreat` out along the same direction. During transfer the
+/// object is carried rigidly at that offset from the gripper. A (pose, grasp) has vertices iff
+/// the gripper at q(p, g) and at the pre-grasp, and the approach between them, are inside the
+/// world and clear of the static obstacles; a pose is reachable iff one of its pre-grasp
+/// vertices joins the roadmap component of home.
+///
+/// The roadmap (a grid with diagonals, or seeded random samples joined to their k nearest
+/// neighbours) contains only gripper motions clear of the static obstacles. Labels are exact
+/// geometry: a pose labels a motion iff the swept gripper disc, or in transfer the swept held
+/// disc, comes closer to the pose's centre than the sum of the radii (touching is allowed).
+/// A transfer edge along which the held disc would leave the world or hit an obstacle is
+/// blocked. Move queries are mcr::findMove on the space's roadmap::LabeledGraph, so the planar
+/// space exercises exactly the search the arm uses.
+///
+/// checkPlan() replays a plan without the roadmap or the label cache: every segment is sampled
+/// densely and checked against the world, the obstacles and the resting discs.
+///
+/// Test scenes: planarCorridorSwap() (two objects in a dead-end corridor that must trade
+/// places: no monotone solution exists), planarOpenField(k, seed), planarClutteredField(k, seed).
+/// Each returns a PlanarProblem: the scene to build the space from and the instance on it.
+///
+/// Errors: the constructor and addPose() throw Error(InvalidArgument) for bad options,
+/// Error(UnknownName) for a pose of an unknown type, Error(NonFinite) for NaN coordinates,
+/// Error(OffSurface) for a disc not inside the world and Error(Overlap) for a disc touching a
+/// static obstacle or the gripper at home. Queries throw Error(InvalidArgument) for pose ids
+/// out of range, a move from a pose to itself, and Error(Mismatch) for from and to of
+/// different types.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rearrange/core/instance.hpp"
+#include "rearrange/core/plan.hpp"
+#include "rearrange/mcr/layered_search.hpp"
+#include "rearrange/roadmap/label_source.hpp"
+#include "rearrange/roadmap/labeled_graph.hpp"
+#include "rearrange/space/manipulation_space.hpp"
+
+namespace rearrange {
+
+/// An axis-aligned rectangle [xmin, xmax] × [ymin, ymax], metres.
+struct PlanarRect {
+  double xmin = 0.0;
+  double ymin = 0.0;
+  double xmax = 0.0;
+  double ymax = 0.0;
+};
+
+/// A placement: an object of `type` with its centre at (x, y), metres.
+struct PlanarPose {
+  TypeId type = 0;
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// How the planar roadmap is laid out.
+enum class PlanarRoadmap {
+  Grid,    ///< vertices every gridSpacing from the world's corner, joined to 8 neighbours
+  Random,  ///< randomSamples uniform samples, each joined to its `neighbors` nearest
+};
+
+struct PlanarSpaceOptions {
+  double gripperRadius = 0.03;  ///< rg, metres
+  double clearance = 0.01;      ///< gap between gripper and object at a grasp, metres
+  double retreat = 0.04;        ///< pre-grasp distance beyond the grasp configuration, metres
+  int grasps = 4;               ///< G: approach directions at angles 2πg/G
+  PlanarRoadmap roadmap = PlanarRoadmap::Grid;
+  double gridSpacing = 0.05;  ///< Grid: metres between neighbouring vertices
+  int randomSamples = 400;    ///< Random: number of roadmap samples
+  int neighbors = 8;          ///< Random roadmap, home and pre-grasps: nearest vertices joined
+  std::uint64_t seed = 1;     ///< Random: sampler seed
+};
+
+/// Everything a PlanarSpace is built from (a plain value, cheap to copy and edit).
+struct PlanarScene {
+  PlanarRect bounds{0.0, 0.0, 1.0, 1.0};
+  std::vector<PlanarRect> obstacles;
+  std::vector<double> typeRadii;  ///< disc radius per TypeId, metres
+  std::vector<PlanarPose> poses;  ///< the pose pool; PoseId i is poses[i]
+  Eigen::Vector2d home{0.05, 0.05};
+  PlanarSpaceOptions options;
+};
+
+/// A scene and an instance on its pose pool.
+struct PlanarProblem {
+  PlanarScene scene;
+  Instance instance;
+};
+
+class PlanarSpace final : public ManipulationSpace {
+ public:
+  /// Builds the roadmap, the grasp vertices of every pool pose, and an empty label cache.
+  /// @throws Error as described in the file comment.
+  explicit PlanarSpace(PlanarScene scene);
+  ~PlanarSpace() override;
+  PlanarSpace(const PlanarSpace&) = delete;
+  PlanarSpace& operator=(const PlanarSpace&) = delete;
+
+  // ManipulationSpace
+  std::size_t poseCount() const override { return scene_.poses.size(); }
+  TypeId poseType(PoseId pose) const override;
+  const std::vector<PoseId>& reachablePoses(TypeId type) const override;
+  bool posesOverlap(PoseId a, PoseId b) const override;
+  double poseDistance(PoseId a, PoseId b) const override;
+  Eigen::Vector2d posePosition(PoseId pose) const override;
+  MoveResult feasibleMove(const MoveQuery& query, const Termination& termination) override;
+  MoveResult mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) override;
+  std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) override;
+
+  /// Appends a pose to the pool (with its grasp vertices joined to the roadmap) and returns its
+  /// id. Cached labels are extended to it on their next use.
+  /// @throws Error as the constructor does for a bad pose.
+  PoseId addPose(const PlanarPose& pose);
+
+  /// True iff `pose` would be reachable if added (valid, and some grasp joins home's component).
+  bool reachable(const PlanarPose& pose) const;
+
+  /// The first violation of `plan` replayed from instance.start, or nullopt if it is valid and
+  /// ends at instance.goal. Independent of the roadmap and the label cache: every segment is
+  /// sampled at a step of min(rg, smallest radius)/4 against the world, the static obstacles,
+  /// the resting objects and (in transfer) the held disc; each move must start where its object
+  /// is, segments must join at home and at the grasp configurations.
+  std::optional<std::string> checkPlan(const Instance& instance, const Plan& plan) const;
+
+  /// True iff no two objects of `arrangement` overlap (pose ids must be in range).
+  bool validArrangement(const Arrangement& arrangement) const;
+
+  /// The gripper centre q(pose, grasp), metres (whether or not that configuration is valid).
+  Eigen::Vector2d graspConfiguration(PoseId pose, GraspId grasp) const;
+  /// The home configuration.
+  const Eigen::Vector2d& home() const { return scene_.home; }
+  const PlanarScene& scene() const { return scene_; }
+  /// Radius of the discs of `type`, metres.
+  double radius(TypeId type) const;
+  const roadmap::LabeledGraph& graph() const { return graph_; }
+  roadmap::LabelSource& labelSource();
+
+ private:
+  class Labels;
+
+  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy, const Termination& termination);
+  void checkPose(const PlanarPose& pose, const std::string& source) const;
+  void checkPoseId(PoseId pose, const char* where) const;
+  void buildRoadmap();
+  void addGraspVertices(PoseId pose);
+  /// Roadmap (or home) vertices a gripper at q joins with a clear segment, nearest first.
+  std::vector<VertexId> connectableVertices(const Eigen::Vector2d& q) const;
+  bool gripperClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  Eigen::Vector2d graspOffset(TypeId type, GraspId grasp) const;
+
+  PlanarScene scene_;
+  roadmap::LabeledGraph graph_;
+  std::vector<int> component_;  ///< connected component of each roadmap or home vertex
+  std::vector<std::vector<PoseId>> reachable_;
+  std::unique_ptr<Labels> labels_;
+  mcr::LayeredSearch search_;
+};
+
+/// Two objects of one type in a dead-end corridor, the deep one and the one at the mouth, that
+/// must trade places; buffer poses in the open area before the corridor. No monotone solution
+/// exists (each object's goal is occupied by the other, and the one at the mouth blocks every
+/// motion to the deep end); four moves through the buffers solve it.
+PlanarProblem planarCorridorSwap();
+
+/// k objects of one type at random valid starts and random valid goals in an empty 1 m square,
+/// with a grid of buffer poses; every start and goal is reachable.
+/// @throws Error(InvalidArgument) if k < 1 or the objects do not fit.
+PlanarProblem planarOpenField(int objects, std::uint64_t seed);
+
+/// k objects of two types among static obstacles in a 1 m square, packed more tightly, with a
+/// grid of buffer poses; every start and goal is reachable.
+/// @throws Error(InvalidArgument) if k < 1 or the objects do not fit.
+PlanarProblem planarClutteredField(int objects, std::uint64_t seed);
+
+}  // namespace rearrange
