@@ -1,0 +1,197 @@
+#pragma once
+/// @file
+/// FMRS: the fast monotone rearrangement solver (constraint graph over MCR paths).
+///
+/// @par Short description
+/// Alg. 2: for every object o not at its target, an MCR query from its current pose to its
+/// target, with soft set the current and target poses of the other moving objects and the poses
+/// of the objects that stay (those already at their target) as hard obstacles. The constraint
+/// graph of these paths (ConstraintGraph, Definition 1) gives the order: if it is acyclic the MCR
+/// moves are executed in topological order, with no search.
+/// Otherwise Alg. 4 decouples: the strongly connected components are visited in the topological
+/// order of the condensation; a single object gets a feasible query against the current poses of
+/// all others; a coupled component is solved recursively by Alg. 2 and 4 on its objects alone,
+/// every other object held where it currently is (fewer constraints than before, so other MCR
+/// paths and a different graph may result). A component that is the whole problem of its call
+/// cannot be decoupled further and is left where it is. The result is complete iff every object
+/// reaches its target (standalone fmRS); partial mode returns the moves made either way.
+/// One unit of work is counted per query (MCR or feasible). The MCR mode (greedy or exact) is an
+/// option, greedy by default.
+///
+/// @par External documentation
+/// A. Krontiris, K. E. Bekris, "Efficiently Solving General Rearrangement Tasks: A Fast Extension
+/// Primitive for an Incremental Sampling-Based Planner", ICRA 2016: Alg. 2 (fmRS) and Alg. 4
+/// (partial fmRS); MCR after K. Hauser, "The Minimum Constraint Removal Problem with Robotics
+/// Applications", WAFR 2012.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "rearrange/primitives/constraint_graph.hpp"
+#include "rearrange/primitives/move_check.hpp"
+#include "rearrange/primitives/primitive.hpp"
+
+namespace rearrange {
+
+struct FmrsOptions {
+  McrMode mcrMode = McrMode::Greedy;  ///< how the MCR queries of Alg. 2 treat label sets
+};
+
+/// What the last FMRS::extend found besides its moves.
+struct FmrsReport {
+  /// Coupled components (cycles) of the top-level constraint graph, in execution order, each
+  /// sorted by object id. Empty if that graph was acyclic.
+  std::vector<std::vector<ObjectId>> coupledComponents;
+  /// Objects not at their target in the reached arrangement, ascending.
+  std::vector<ObjectId> notPlaced;
+};
+
+class FMRS : public Primitive {
+ public:
+  /// The space must outlive this primitive.
+  explicit FMRS(ManipulationSpace& space, FmrsOptions options = {})
+      : space_(space), options_(options) {}
+
+  std::string name() const override { return "fmrs"; }
+
+  /// @throws Error (InvalidArgument) if `from` and `to` differ in size.
+  /// @throws std::logic_error if the space returns an infeasible move, or if an MCR move is blocked
+  /// where the acyclic constraint graph says it is free (inconsistent labels in the space).
+  ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
+                      const Termination& termination) override {
+    requireSameSize(from, to, "FMRS::extend");
+    Run run{to, termination, from, {}, {}, false};
+    report_ = FmrsReport{};
+    solve(run, from.differingObjects(to), true);
+    ExtendResult out;
+    out.counters = run.counters;
+    out.interrupted = run.interrupted;
+    out.complete = run.current == to;
+    if (out.complete || partial) {
+      out.moves = std::move(run.moves);
+      out.reached = run.current;
+    } else {
+      out.reached = from;
+    }
+    report_.notPlaced = out.reached.differingObjects(to);
+    return out;
+  }
+
+  /// The report of the last extend call.
+  const FmrsReport& lastReport() const { return report_; }
+
+ private:
+  struct Run {
+    const Arrangement& target;
+    const Termination& termination;
+    Arrangement current;
+    std::vector<Move> moves;
+    SearchCounters counters;
+    bool interrupted;
+  };
+
+  // False (and run.interrupted set) if the termination says stop; else counts one unit of work.
+  static bool startQuery(Run& run) {
+    if (run.termination.shouldStop()) {
+      run.interrupted = true;
+      return false;
+    }
+    run.termination.count();
+    return true;
+  }
+
+  static void apply(Run& run, Move move) {
+    run.current[move.object] = move.to;
+    run.moves.push_back(std::move(move));
+  }
+
+  // Alg. 2 and Alg. 4 on `objects` (all away from their targets); every other object stays put.
+  void solve(Run& run, const std::vector<ObjectId>& objects, bool top) {
+    if (objects.empty()) return;
+    const std::vector<bool> moving = membership(objects, run.current.size());
+    std::vector<PoseId> fixedPoses;
+    for (ObjectId o = 0; o < static_cast<ObjectId>(run.current.size()); ++o)
+      if (!moving[o]) fixedPoses.push_back(run.current[o]);
+
+    // Alg. 2 lines 1-2: one MCR move per object.
+    std::vector<MoveResult> paths(objects.size());
+    std::vector<std::vector<PoseId>> labels(objects.size());
+    bool allFound = true;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const ObjectId o = objects[i];
+      if (!startQuery(run)) return;
+      if (!targetClear(run, o, moving)) {
+        allFound = false;
+        continue;
+      }
+      MoveQuery query;
+      query.object = o;
+      query.from = run.current[o];
+      query.to = run.target[o];
+      query.hard = fixedPoses;
+      for (ObjectId other : objects) {
+        if (other == o) continue;
+        query.soft.push_back(run.current[other]);
+        query.soft.push_back(run.target[other]);
+      }
+      paths[i] = space_.mcrMove(query, options_.mcrMode, run.termination);
+      countQuery(run.counters, paths[i]);
+      allFound = allFound && paths[i].found;
+      if (paths[i].found) labels[i] = paths[i].labels;
+    }
+
+    // Alg. 2 lines 3-12: constraint graph; an acyclic one is executed in topological order.
+    const ConstraintGraph graph =
+        ConstraintGraph::fromLabels(objects, labels, run.current, run.target);
+    const std::vector<std::vector<ObjectId>> components = graph.components();
+    if (top) {
+      for (std::vector<ObjectId> c : components) {
+        if (c.size() < 2) continue;
+        std::sort(c.begin(), c.end());
+        report_.coupledComponents.push_back(std::move(c));
+      }
+    }
+    if (allFound && components.size() == objects.size()) {
+      for (const std::vector<ObjectId>& c : components) {
+        const std::size_t i = std::find(objects.begin(), objects.end(), c.front()) - objects.begin();
+        requireFeasibleIn(space_, paths[i].move, run.current, "FMRS (acyclic constraint graph)");
+        apply(run, std::move(paths[i].move));
+      }
+      return;
+    }
+
+    // Alg. 4: components in topological order of the condensation.
+    for (const std::vector<ObjectId>& c : components) {
+      if (c.size() == 1) {
+        if (!startQuery(run)) return;
+        MoveResult r = feasibleMoveIn(space_, run.current, c.front(), run.target[c.front()],
+                                      run.termination, run.counters);
+        if (r.found) apply(run, std::move(r.move));
+      } else if (c.size() < objects.size()) {
+        solve(run, c, false);
+        if (run.interrupted) return;
+      }
+    }
+  }
+
+  // True iff the target of `o` overlaps none of the objects that stay put.
+  bool targetClear(const Run& run, ObjectId o, const std::vector<bool>& moving) const {
+    for (ObjectId other = 0; other < static_cast<ObjectId>(run.current.size()); ++other)
+      if (!moving[other] && space_.posesOverlap(run.target[o], run.current[other]))
+        return false;
+    return true;
+  }
+
+  static std::vector<bool> membership(const std::vector<ObjectId>& objects, std::size_t n) {
+    std::vector<bool> in(n, false);
+    for (ObjectId o : objects) in[o] = true;
+    return in;
+  }
+
+  ManipulationSpace& space_;
+  FmrsOptions options_;
+  FmrsReport report_;
+};
+
+}  // namespace rearrange

@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include "fake_scenes.hpp"
+#include "rearrange/primitives/mrs.hpp"
+
+using namespace rearrange;
+using namespace rearrange::testing;
+
+TEST(MRS, FindsTheOnlyMonotoneOrderOfFig2) {
+  FakeScene s = fig2();
+  MRS mrs(s.space);
+  const ExtendResult r = mrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({B, A, D, C}));
+  EXPECT_EQ(r.reached, s.instance.goal);
+  Plan plan;
+  plan.append(r.moves);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, plan));
+  // Trying A first is a dead end, so the search backtracked: more queries than moves.
+  EXPECT_GT(r.counters.queries, 4u);
+}
+
+TEST(MRS, ProvesTheCorridorSwapHasNoMonotoneSolution) {
+  FakeScene s = corridorSwap();
+  MRS mrs(s.space);
+  const ExtendResult r = mrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
+  EXPECT_FALSE(r.complete);
+  EXPECT_FALSE(r.interrupted);
+  EXPECT_TRUE(r.moves.empty());
+}
+
+TEST(MRS, PartialReturnsTheDeepestSequence) {
+  // Fig. 3 bottom: only D can move.
+  FakeScene s = fig3Cycle();
+  MRS mrs(s.space);
+  const ExtendResult r = mrs.extend(s.instance.start, s.instance.goal, true, Termination::never());
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({D}));
+  Arrangement expected = s.instance.start;
+  expected[D] = goalOf(D);
+  EXPECT_EQ(r.reached, expected);
+}
+
+TEST(MRS, PartialKeepsTheDeepestBranchNotTheFirst) {
+  // Fig. 2 with C sent to a pose no path reaches: the first branch A, D dead-ends at depth 2
+  // (B is then blocked by A's goal); the later branch B, A, D reaches depth 3.
+  FakeScene s = fig2();
+  const PoseId nowhere = s.space.addPose(9.0, 9.0);
+  MRS mrs(s.space);
+  Arrangement to = s.instance.goal;
+  to[C] = nowhere;
+  const ExtendResult r = mrs.extend(s.instance.start, to, true, Termination::never());
+  EXPECT_FALSE(r.complete);
+  EXPECT_FALSE(r.interrupted);
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({B, A, D}));
+  const ExtendResult none = mrs.extend(s.instance.start, to, false, Termination::never());
+  EXPECT_TRUE(none.moves.empty());
+  EXPECT_EQ(none.reached, s.instance.start);
+}
+
+TEST(MRS, ObjectsAtTargetGetNoMove) {
+  FakeScene s = fig2();
+  MRS mrs(s.space);
+  Arrangement from = s.instance.start;
+  from[B] = goalOf(B);  // B already placed
+  const ExtendResult r = mrs.extend(from, s.instance.goal, false, Termination::never());
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({A, D, C}));
+}
+
+TEST(MRS, StopsWhenToldAndSaysSo) {
+  FakeScene s = fig2();
+  MRS mrs(s.space);
+  const Termination t = Termination::afterWork(3);
+  const ExtendResult r = mrs.extend(s.instance.start, s.instance.goal, false, t);
+  EXPECT_FALSE(r.complete);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.moves.empty());
+  EXPECT_EQ(t.work(), 3u);
+}
