@@ -1,0 +1,133 @@
+#pragma once
+/// @file
+/// A kinematic tree of links and joints read from a URDF file, with collision shapes in link
+/// frames and forward kinematics for a full joint vector. urdfdom is used only in src/robot, so
+/// including this header is cheap.
+///
+/// Frames: W is the frame of the root link (the URDF's root; for the SDA10F, `base_link` on the
+/// floor). Each link L has its URDF frame; X_WL is its pose in W. A joint's frame J sits at X_PJ
+/// (the URDF `<origin>`) in its parent link P, and the child link's frame is J moved by the joint
+/// (rotated about, or translated along, the unit axis given in J). Lengths in metres, angles in
+/// radians.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rearrange/geometry/shape.hpp"
+
+namespace rearrange::robot {
+
+enum class JointType { Revolute, Continuous, Prismatic, Fixed };
+
+/// "revolute", "continuous", "prismatic" or "fixed" (the URDF names).
+const char* toString(JointType type);
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::Fixed;
+  int parentLink = -1;                                   ///< index into RobotModel::links()
+  int childLink = -1;                                    ///< index into RobotModel::links()
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< joint frame in the parent link
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();       ///< unit axis, in the joint frame
+  double lower = 0.0;     ///< rad or m; -inf for continuous joints
+  double upper = 0.0;     ///< rad or m; +inf for continuous joints
+  double velocity = 0.0;  ///< velocity limit, rad/s or m/s (0 if the URDF gives none)
+  /// Index of this joint's value in the full joint vector; -1 for fixed and mimic joints.
+  int variable = -1;
+  /// A mimic joint's value is mimicMultiplier * value(mimicJoint) + mimicOffset.
+  int mimicJoint = -1;
+  double mimicMultiplier = 1.0;
+  double mimicOffset = 0.0;
+
+  bool movable() const { return type != JointType::Fixed; }
+  /// X_JC: the child link frame C in the joint frame J when the joint has `value`.
+  Eigen::Isometry3d motion(double value) const;
+};
+
+struct Link {
+  std::string name;
+  int parentJoint = -1;          ///< -1 for the root
+  std::vector<int> childJoints;  ///< indices into RobotModel::joints()
+  /// Collision shapes, each placed in the link frame (PlacedShape::X_FS is X_LS). A URDF cylinder
+  /// with two spheres of its radius centred on its end faces is read as one Capsule.
+  std::vector<geometry::PlacedShape> collision;
+};
+
+/// A robot read from URDF. Links are ordered so that every joint's parent link comes before its
+/// child link (the root is link 0), and joints in the order of their child links, so forward
+/// kinematics is one pass. Immutable once loaded; copying shares the meshes.
+class RobotModel {
+ public:
+  /// Reads the URDF file at `path`. Mesh file names may be absolute, relative to the URDF's
+  /// directory, `file://...`, or `package://NAME/REST`, found as DIR/NAME/REST, or as DIR/REST
+  /// when DIR itself is named NAME, for the first matching DIR of `packageDirs`.
+  /// Supported joints: revolute, continuous, prismatic, fixed, and mimic joints of those.
+  /// @throws Error(Io, path) when the file cannot be read; Error(Parse, path) for malformed XML or
+  ///         URDF (the parser's reason is in the message); Error(Robot, path) for a floating or
+  ///         planar joint or a bad mimic; Error(MissingMesh, mesh path) for a mesh that cannot be
+  ///         found or loaded; Error(InvalidArgument, "<link> collision") for a bad shape dimension.
+  static RobotModel loadUrdf(const std::string& path, const std::vector<std::string>& packageDirs = {});
+
+  /// As loadUrdf() for URDF text; `source` names it in messages and relative mesh paths are
+  /// resolved against `baseDirectory`.
+  static RobotModel parseUrdf(const std::string& xml, const std::string& source,
+                              const std::string& baseDirectory,
+                              const std::vector<std::string>& packageDirs = {});
+
+  const std::string& name() const { return name_; }
+  /// The file (or source) the model was read from.
+  const std::string& source() const { return source_; }
+  const std::vector<Link>& links() const { return links_; }
+  const std::vector<Joint>& joints() const { return joints_; }
+  const Link& link(int index) const { return links_.at(index); }
+  const Joint& joint(int index) const { return joints_.at(index); }
+
+  /// Index of the link or joint named `name`, or -1.
+  int findLink(const std::string& name) const;
+  int findJoint(const std::string& name) const;
+  /// Index of the link or joint named `name`.
+  /// @throws Error(UnknownName, name) naming the robot's file when there is none.
+  int linkIndex(const std::string& name) const;
+  int jointIndex(const std::string& name) const;
+
+  /// Size of the full joint vector: one value per movable joint that is not a mimic joint.
+  int variableCount() const { return static_cast<int>(variableJoints_.size()); }
+  /// The joint index of each entry of the full joint vector.
+  const std::vector<int>& variableJoints() const { return variableJoints_; }
+
+  /// The full joint vector with every joint at 0 except those named in `values`.
+  /// @throws Error(UnknownName, joint name) for a name that is not a joint;
+  ///         Error(InvalidArgument, joint name) for a fixed or mimic joint or a non-finite value.
+  Eigen::VectorXd configuration(const std::map<std::string, double>& values = {}) const;
+
+  /// The value of joint `joint` for the full joint vector `q` (0 for fixed joints; mimic joints
+  /// follow their master).
+  double jointValue(int joint, const Eigen::VectorXd& q) const;
+
+  /// Pose X_WL of every link (indexed like links()) for the full joint vector `q`. Joint values
+  /// are not checked against limits.
+  /// @throws Error(InvalidArgument, "q") when q.size() != variableCount().
+  std::vector<Eigen::Isometry3d> forwardKinematics(const Eigen::VectorXd& q) const;
+
+  /// The joints from link `base` down to link `tip`, in order from base to tip.
+  /// @throws Error(Robot, tip link name) when `tip` is not `base` or a descendant of it.
+  std::vector<int> chain(int base, int tip) const;
+
+ private:
+  RobotModel() = default;
+  friend class UrdfReader;
+
+  std::string name_;
+  std::string source_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  std::vector<int> variableJoints_;
+  std::map<std::string, int> linkByName_;
+  std::map<std::string, int> jointByName_;
+};
+
+}  // namespace rearrange::robot

@@ -1,0 +1,371 @@
+#include "rearrange/robot/robot_model.hpp"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/geometry/mesh_loader.hpp"
+
+namespace rearrange::robot {
+
+namespace fs = std::filesystem;
+
+const char* toString(JointType type) {
+  switch (type) {
+    case JointType::Revolute: return "revolute";
+    case JointType::Continuous: return "continuous";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Fixed: return "fixed";
+  }
+  return "unknown";
+}
+
+Eigen::Isometry3d Joint::motion(double value) const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  switch (type) {
+    case JointType::Revolute:
+    case JointType::Continuous:
+      X.linear() = Eigen::AngleAxisd(value, axis).toRotationMatrix();
+      break;
+    case JointType::Prismatic:
+      X.translation() = value * axis;
+      break;
+    case JointType::Fixed:
+      break;
+  }
+  return X;
+}
+
+namespace {
+
+/// Collects urdfdom's error messages (sent through console_bridge) so they can go into the Error.
+class MessageCollector : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+urdf::ModelInterfaceSharedPtr parseQuietly(const std::string& xml, std::string& messages) {
+  static std::mutex mutex;  // console_bridge's handler is process-wide
+  std::lock_guard<std::mutex> lock(mutex);
+  MessageCollector collector;
+  console_bridge::useOutputHandler(&collector);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    collector.messages += e.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  messages = collector.messages;
+  return model;
+}
+
+Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+bool startsWith(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+std::string resolveMeshPath(const std::string& filename, const std::string& baseDirectory,
+                            const std::vector<std::string>& packageDirs) {
+  if (startsWith(filename, "package://")) {
+    const std::string rest = filename.substr(10);
+    const std::size_t slash = rest.find('/');
+    const std::string package = rest.substr(0, slash);
+    const std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    std::error_code ec;
+    for (const std::string& dir : packageDirs) {
+      const fs::path nested = fs::path(dir) / package / inside;
+      if (fs::exists(nested, ec)) return nested.string();
+      const fs::path self = fs::path(dir) / inside;
+      if (fs::path(dir).lexically_normal().filename() == package ||
+          fs::path(dir).lexically_normal().parent_path().filename() == package)
+        if (fs::exists(self, ec)) return self.string();
+    }
+    std::string searched;
+    for (const std::string& dir : packageDirs) searched += (searched.empty() ? "" : ", ") + dir;
+    throw Error(ErrorKind::MissingMesh, filename,
+                "package '" + package + "' not found in the package search directories (" +
+                    (searched.empty() ? std::string("none given; add --package-path") : searched) + ")");
+  }
+  std::string path = startsWith(filename, "file://") ? filename.substr(7) : filename;
+  if (fs::path(path).is_relative()) path = (fs::path(baseDirectory) / path).string();
+  return path;
+}
+
+geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirectory,
+                        const std::vector<std::string>& packageDirs) {
+  switch (g.type) {
+    case urdf::Geometry::SPHERE:
+      return geometry::Shape::sphere(static_cast<const urdf::Sphere&>(g).radius);
+    case urdf::Geometry::BOX: {
+      const urdf::Vector3& d = static_cast<const urdf::Box&>(g).dim;
+      return geometry::Shape::box(Eigen::Vector3d(d.x, d.y, d.z));
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      return geometry::Shape::cylinder(c.radius, c.length);
+    }
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      return geometry::Shape::fromMesh(
+          geometry::loadMesh(resolveMeshPath(m.filename, baseDirectory, packageDirs),
+                             Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z)));
+    }
+  }
+  throw Error(ErrorKind::Parse, "geometry", "unknown URDF geometry type");
+}
+
+/// Replaces each cylinder that has two spheres of its radius centred on its end faces by one
+/// capsule (FCL's capsule test is exact and cheaper than three shapes).
+void mergeCapsules(std::vector<geometry::PlacedShape>& shapes) {
+  using geometry::ShapeKind;
+  const double tol = 1e-6;
+  for (std::size_t c = 0; c < shapes.size(); ++c) {
+    if (shapes[c].shape.kind != ShapeKind::Cylinder) continue;
+    const geometry::PlacedShape& cyl = shapes[c];
+    const Eigen::Vector3d ends[2] = {cyl.X_FS * Eigen::Vector3d(0, 0, 0.5 * cyl.shape.length),
+                                     cyl.X_FS * Eigen::Vector3d(0, 0, -0.5 * cyl.shape.length)};
+    int found[2] = {-1, -1};
+    for (std::size_t s = 0; s < shapes.size(); ++s) {
+      const geometry::PlacedShape& sph = shapes[s];
+      if (sph.shape.kind != ShapeKind::Sphere || std::abs(sph.shape.radius - cyl.shape.radius) > tol)
+        continue;
+      for (int e = 0; e < 2; ++e)
+        if (found[e] < 0 && (sph.X_FS.translation() - ends[e]).norm() < tol) {
+          found[e] = static_cast<int>(s);
+          break;
+        }
+    }
+    if (found[0] < 0 || found[1] < 0) continue;
+    shapes[c].shape = geometry::Shape::capsule(cyl.shape.radius, cyl.shape.length);
+    const int hi = std::max(found[0], found[1]), lo = std::min(found[0], found[1]);
+    shapes.erase(shapes.begin() + hi);
+    shapes.erase(shapes.begin() + lo);
+    c = static_cast<std::size_t>(-1);  // indices moved: scan again from the start
+  }
+}
+
+}  // namespace
+
+/// Builds a RobotModel from a parsed urdfdom model.
+class UrdfReader {
+ public:
+  static RobotModel read(const urdf::ModelInterface& urdf, const std::string& source,
+                         const std::string& baseDirectory, const std::vector<std::string>& packageDirs) {
+    RobotModel model;
+    model.name_ = urdf.getName();
+    model.source_ = source;
+    const urdf::LinkConstSharedPtr root = urdf.getRoot();
+    if (!root) throw Error(ErrorKind::Parse, source, "the URDF has no root link");
+
+    // Depth-first from the root: parents before children.
+    std::function<void(const urdf::Link&, int)> visit = [&](const urdf::Link& ul, int parentJoint) {
+      const int index = static_cast<int>(model.links_.size());
+      Link link;
+      link.name = ul.name;
+      link.parentJoint = parentJoint;
+      for (const urdf::CollisionSharedPtr& c : ul.collision_array) {
+        if (!c || !c->geometry) continue;
+        geometry::PlacedShape placed;
+        placed.shape = toShape(*c->geometry, baseDirectory, packageDirs);
+        placed.X_FS = toIsometry(c->origin);
+        placed.name = ul.name;
+        geometry::checkShape(placed.shape, ul.name + " collision");
+        link.collision.push_back(std::move(placed));
+      }
+      mergeCapsules(link.collision);
+      model.links_.push_back(std::move(link));
+      model.linkByName_[ul.name] = index;
+      if (parentJoint >= 0) model.joints_[parentJoint].childLink = index;
+      for (const urdf::JointSharedPtr& uj : ul.child_joints) {
+        const int j = addJoint(model, *uj, index, source);
+        model.links_[index].childJoints.push_back(j);
+        const urdf::LinkConstSharedPtr child = urdf.getLink(uj->child_link_name);
+        if (!child)
+          throw Error(ErrorKind::Robot, source,
+                      "joint '" + uj->name + "' names an unknown child link '" + uj->child_link_name + "'");
+        visit(*child, j);
+      }
+    };
+    visit(*root, -1);
+
+    // Joints were numbered in visiting order, which is also the order of their child links.
+    for (Joint& joint : model.joints_) {
+      if (!joint.movable()) continue;
+      const urdf::JointConstSharedPtr uj = urdf.getJoint(joint.name);
+      if (uj->mimic) {
+        const auto master = model.jointByName_.find(uj->mimic->joint_name);
+        if (master == model.jointByName_.end() || !model.joints_[master->second].movable() ||
+            model.joints_[master->second].mimicJoint >= 0 || master->second == model.jointByName_[joint.name])
+          throw Error(ErrorKind::Robot, source,
+                      "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +
+                          "', which is not a movable, non-mimic joint");
+        joint.mimicJoint = master->second;
+        joint.mimicMultiplier = uj->mimic->multiplier;
+        joint.mimicOffset = uj->mimic->offset;
+      } else {
+        joint.variable = static_cast<int>(model.variableJoints_.size());
+        model.variableJoints_.push_back(model.jointByName_[joint.name]);
+      }
+    }
+    return model;
+  }
+
+ private:
+  static int addJoint(RobotModel& model, const urdf::Joint& uj, int parentLink, const std::string& source) {
+    Joint joint;
+    joint.name = uj.name;
+    joint.parentLink = parentLink;
+    joint.X_PJ = toIsometry(uj.parent_to_joint_origin_transform);
+    switch (uj.type) {
+      case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
+      case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
+      case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
+      case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+      case urdf::Joint::FLOATING:
+      case urdf::Joint::PLANAR:
+        throw Error(ErrorKind::Robot, source,
+                    "joint '" + uj.name + "' is " +
+                        (uj.type == urdf::Joint::FLOATING ? "floating" : "planar") +
+                        "; only revolute, continuous, prismatic and fixed joints are supported");
+      default:
+        throw Error(ErrorKind::Robot, source, "joint '" + uj.name + "' has an unknown type");
+    }
+    if (joint.movable()) {
+      const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+      if (!axis.allFinite() || axis.norm() < 1e-9)
+        throw Error(ErrorKind::Robot, source, "joint '" + uj.name + "' has a zero axis");
+      joint.axis = axis.normalized();
+    }
+    if (joint.type == JointType::Continuous) {
+      joint.lower = -std::numeric_limits<double>::infinity();
+      joint.upper = std::numeric_limits<double>::infinity();
+    } else if (joint.movable() && uj.limits) {
+      joint.lower = uj.limits->lower;
+      joint.upper = uj.limits->upper;
+      if (!(joint.lower <= joint.upper))
+        throw Error(ErrorKind::Robot, source,
+                    "joint '" + uj.name + "' has lower limit above its upper limit");
+    }
+    if (uj.limits) joint.velocity = uj.limits->velocity;
+    const int index = static_cast<int>(model.joints_.size());
+    model.joints_.push_back(std::move(joint));
+    model.jointByName_[uj.name] = index;
+    return index;
+  }
+};
+
+RobotModel RobotModel::loadUrdf(const std::string& path, const std::vector<std::string>& packageDirs) {
+  std::ifstream in(path);
+  std::error_code ec;
+  if (!in || fs::is_directory(path, ec)) throw Error(ErrorKind::Io, path, "cannot read the URDF file");
+  std::stringstream text;
+  text << in.rdbuf();
+  const fs::path dir = fs::absolute(path, ec).parent_path();
+  return parseUrdf(text.str(), path, dir.string(), packageDirs);
+}
+
+RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source,
+                                 const std::string& baseDirectory,
+                                 const std::vector<std::string>& packageDirs) {
+  std::string messages;
+  const urdf::ModelInterfaceSharedPtr urdf = parseQuietly(xml, messages);
+  if (!urdf)
+    throw Error(ErrorKind::Parse, source,
+                "malformed URDF" + (messages.empty() ? std::string() : ": " + messages));
+  return UrdfReader::read(*urdf, source, baseDirectory, packageDirs);
+}
+
+int RobotModel::findLink(const std::string& name) const {
+  const auto it = linkByName_.find(name);
+  return it == linkByName_.end() ? -1 : it->second;
+}
+
+int RobotModel::findJoint(const std::string& name) const {
+  const auto it = jointByName_.find(name);
+  return it == jointByName_.end() ? -1 : it->second;
+}
+
+int RobotModel::linkIndex(const std::string& name) const {
+  const int index = findLink(name);
+  if (index < 0) throw Error(ErrorKind::UnknownName, name, "no such link in robot '" + source_ + "'");
+  return index;
+}
+
+int RobotModel::jointIndex(const std::string& name) const {
+  const int index = findJoint(name);
+  if (index < 0) throw Error(ErrorKind::UnknownName, name, "no such joint in robot '" + source_ + "'");
+  return index;
+}
+
+Eigen::VectorXd RobotModel::configuration(const std::map<std::string, double>& values) const {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(variableCount());
+  for (const auto& [name, value] : values) {
+    const Joint& joint = joints_[jointIndex(name)];
+    if (joint.variable < 0)
+      throw Error(ErrorKind::InvalidArgument, name,
+                  std::string("joint is ") + (joint.movable() ? "a mimic joint" : "fixed") +
+                      " and takes no value");
+    if (!std::isfinite(value)) throw Error(ErrorKind::InvalidArgument, name, "joint value is not finite");
+    q[joint.variable] = value;
+  }
+  return q;
+}
+
+double RobotModel::jointValue(int joint, const Eigen::VectorXd& q) const {
+  const Joint& j = joints_[joint];
+  if (j.variable >= 0) return q[j.variable];
+  if (j.mimicJoint >= 0) return j.mimicMultiplier * q[joints_[j.mimicJoint].variable] + j.mimicOffset;
+  return 0.0;
+}
+
+std::vector<Eigen::Isometry3d> RobotModel::forwardKinematics(const Eigen::VectorXd& q) const {
+  if (q.size() != variableCount())
+    throw Error(ErrorKind::InvalidArgument, "q",
+                "joint vector has " + std::to_string(q.size()) + " values, robot '" + name_ + "' has " +
+                    std::to_string(variableCount()));
+  std::vector<Eigen::Isometry3d> X_WL(links_.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    const Joint& joint = joints_[j];
+    X_WL[joint.childLink] = X_WL[joint.parentLink] * joint.X_PJ * joint.motion(jointValue(static_cast<int>(j), q));
+  }
+  return X_WL;
+}
+
+std::vector<int> RobotModel::chain(int base, int tip) const {
+  std::vector<int> joints;
+  int link = tip;
+  while (link != base) {
+    const int j = links_.at(link).parentJoint;
+    if (j < 0)
+      throw Error(ErrorKind::Robot, links_.at(tip).name,
+                  "link is not below link '" + links_.at(base).name + "' in robot '" + source_ + "'");
+    joints.push_back(j);
+    link = joints_[j].parentLink;
+  }
+  return {joints.rbegin(), joints.rend()};
+}
+
+}  // namespace rearrange::robot
