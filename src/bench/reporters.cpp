@@ -68,6 +68,7 @@ const std::vector<Column>& columns() {
       {"goal_tree_size", "INTEGER", [](const RunRecord& r) { return std::to_string(r.goalTreeSize); }},
       {"queries", "INTEGER", [](const RunRecord& r) { return std::to_string(r.queries); }},
       {"nodes_expanded", "INTEGER", [](const RunRecord& r) { return std::to_string(r.nodesExpanded); }},
+      {"plan_digest", "STRING", [](const RunRecord& r) { return r.planDigest; }},
       {"invalid_reason", "STRING", [](const RunRecord& r) { return r.invalidReason; }},
   };
   return list;
@@ -160,7 +161,8 @@ std::string runsToJson(const std::vector<RunRecord>& records) {
                     {"start_tree_size", r.startTreeSize},
                     {"goal_tree_size", r.goalTreeSize},
                     {"queries", r.queries},
-                    {"nodes_expanded", r.nodesExpanded}});
+                    {"nodes_expanded", r.nodesExpanded},
+                    {"plan_digest", r.planDigest}});
   }
   return nlohmann::json{{"runs", rows}}.dump(1) + "\n";
 }
@@ -199,6 +201,7 @@ std::vector<RunRecord> runsFromJson(const std::string& text, const std::string& 
       r.goalTreeSize = row.at("goal_tree_size").get<std::uint64_t>();
       r.queries = row.at("queries").get<std::uint64_t>();
       r.nodesExpanded = row.at("nodes_expanded").get<std::uint64_t>();
+      r.planDigest = row.at("plan_digest").get<std::string>();
       out.push_back(std::move(r));
     } catch (const nlohmann::json::exception& e) {
       throw Error(ErrorKind::Schema, source, "runs[" + std::to_string(index) + "]: " + e.what());

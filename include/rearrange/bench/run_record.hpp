@@ -30,6 +30,7 @@ struct RunRecord {
   std::uint64_t goalTreeSize = 0;
   std::uint64_t queries = 0;
   std::uint64_t nodesExpanded = 0;
+  std::string planDigest;    ///< hash of the plan's moves (object, from, to, grasp), "" if none
 
   /// True when a plan was returned but the validator rejected it: reported loudly.
   bool invalidPlan() const { return status == "exact solution" && !valid; }

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// A benchmark environment: a manipulation space, the instances the benchmark draws in it, and an
+/// independent validator of plans. ArmEnvironment (tabletop, shelf, beer) and PlanarEnvironment
+/// (a disc gripper, for fast tests of the whole pipeline) implement it.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "rearrange/core/instance.hpp"
+#include "rearrange/core/plan.hpp"
+#include "rearrange/space/manipulation_space.hpp"
+
+namespace rearrange::bench {
+
+class Environment {
+ public:
+  virtual ~Environment() = default;
+
+  /// "tabletop", "shelf", "beer", "planar".
+  virtual std::string name() const = 0;
+  /// The space every method of this environment plans in.
+  virtual ManipulationSpace& space() = 0;
+  /// The largest k this environment can pose.
+  virtual int maxObjects() const = 0;
+  /// The instance with k objects drawn from `seed` (deterministic in (k, seed); every method is
+  /// run on the same instance). @throws Error (InvalidArgument) if k is out of range.
+  virtual Instance makeInstance(int k, std::uint64_t seed) = 0;
+  /// nullopt if `plan` takes instance.start to instance.goal validly, else the first violation.
+  /// Uses nothing of the planners' state.
+  virtual std::optional<std::string> validate(const Instance& instance, const Plan& plan) = 0;
+  /// Writes `instance` as a problem file that `rearrange solve` accepts (atomically).
+  virtual void writeProblem(const Instance& instance, const std::string& path) = 0;
+  /// Wall time spent building (or loading) the environment: roadmap, grasps, labels.
+  virtual double precomputeSeconds() const = 0;
+};
+
+}  // namespace rearrange::bench

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Runs the benchmark protocol of BENCHMARKS.md in one environment: for every k and run index an
+/// instance drawn from the seed, solved by every requested method (each sees the same instance),
+/// every returned plan checked by the environment's validator. A shard (I of N) takes every N-th
+/// run of the enumeration, so shards together cover each run exactly once.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "rearrange/bench/environment.hpp"
+#include "rearrange/bench/run_record.hpp"
+
+namespace rearrange::bench {
+
+struct BenchmarkRequest {
+  std::vector<int> objectCounts;     ///< k values
+  std::vector<std::string> methods;  ///< registry names
+  int runs = 15;                     ///< instances per (k)
+  double timeLimit = 10.0;           ///< seconds per run (<= 0: none)
+  std::uint64_t workLimit = 0;       ///< work units per run (0: none); makes runs deterministic
+  std::uint64_t seed = 1;
+  int shardIndex = 0;
+  int shardCount = 1;
+};
+
+struct BenchmarkProgress {
+  std::size_t done = 0;
+  std::size_t total = 0;
+  std::size_t solved = 0;
+  double elapsedSeconds = 0.0;
+};
+
+/// The seed of instance `run` with k objects in `env`, derived from the user's seed.
+std::uint64_t instanceSeed(std::uint64_t seed, const std::string& env, int k, int run);
+
+/// Number of runs this shard of the request performs.
+std::size_t shardRunCount(const BenchmarkRequest& request);
+
+/// Runs this shard of the request; `onRun` is called after every run (for progress output).
+/// @throws Error (InvalidArgument) for a bad request (k out of range, no methods, bad shard).
+std::vector<RunRecord> runBenchmark(
+    Environment& env, const BenchmarkRequest& request,
+    const std::function<void(const RunRecord&, const BenchmarkProgress&)>& onRun = {});
+
+/// Writes the instances of the request (every k and run, ignoring shards) as problem files
+/// `<dir>/<env>_k<k>_run<r>.json`.
+void emitProblems(Environment& env, const BenchmarkRequest& request, const std::string& dir);
+
+}  // namespace rearrange::bench
