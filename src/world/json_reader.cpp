@@ -1,0 +1,267 @@
+#include "rearrange/world/json_reader.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "rearrange/core/file_io.hpp"
+#include "text.hpp"
+
+namespace rearrange::world {
+
+namespace {
+
+/// "line L column C" of the byte at 0-based `offset` of `text`.
+std::string location(const std::string& text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + " column " + std::to_string(column);
+}
+
+/// Tracks the path of the value being parsed, to detect and name duplicate keys.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(const std::string& source) : source_(source) {}
+
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+        frames_.push_back(Frame{false, 0, {}, {}});
+        break;
+      case Event::array_start:
+        frames_.push_back(Frame{true, 0, {}, {}});
+        break;
+      case Event::key: {
+        Frame& top = frames_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) {
+          std::string path = currentPath();
+          throw Error(ErrorKind::Parse, source_,
+                      "duplicate key '" + top.key + "'" +
+                          (frames_.size() > 1 ? " in " + path.substr(0, path.rfind('.')) : "") +
+                          " (each key may appear once per object)");
+        }
+        break;
+      }
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        valueDone();
+        break;
+      case Event::value:
+        valueDone();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::set<std::string> keys;
+    std::string key;
+  };
+
+  void valueDone() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+
+  std::string currentPath() const {
+    std::string path;
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        path += "[" + std::to_string(f.index) + "]";
+      } else {
+        if (!path.empty()) path += ".";
+        path += f.key;
+      }
+    }
+    return path;
+  }
+
+  const std::string& source_;
+  std::vector<Frame> frames_;
+};
+
+std::string typeName(const nlohmann::json& j) {
+  if (j.is_boolean()) return "a boolean";
+  if (j.is_number()) return "a number";
+  if (j.is_string()) return "a string";
+  if (j.is_array()) return "an array";
+  if (j.is_object()) return "an object";
+  return "null";
+}
+
+}  // namespace
+
+nlohmann::json parseJson(const std::string& text, const std::string& source) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw Error(ErrorKind::Parse, source, "the file is empty (expected a JSON document)");
+  try {
+    return nlohmann::json::parse(text, DuplicateKeyCheck(source));
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is the 1-based position of the last character read.
+    const std::string what = e.what();
+    const std::size_t column = what.find("column ");
+    const std::size_t colon = column == std::string::npos ? column : what.find(": ", column);
+    const std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
+    throw Error(ErrorKind::Parse, source,
+                location(text, e.byte > 0 ? e.byte - 1 : 0) + ": " + detail);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // Number overflow ("number overflow parsing '1e400'"): locate the literal for the message.
+    const std::string what = e.what();
+    const std::size_t open = what.find('\'');
+    const std::size_t close = open == std::string::npos ? open : what.find('\'', open + 1);
+    if (close == std::string::npos) throw Error(ErrorKind::NonFinite, source, what);
+    const std::string literal = what.substr(open + 1, close - open - 1);
+    throw Error(ErrorKind::NonFinite, source,
+                location(text, text.find(literal)) + ": number " + literal +
+                    " is too large for a double (every number must be finite)");
+  }
+}
+
+nlohmann::json readJsonFile(const std::string& path) { return parseJson(readTextFile(path), path); }
+
+JsonReader::JsonReader(const nlohmann::json& value, std::string source, std::string path)
+    : value_(&value), source_(std::move(source)), path_(std::move(path)) {}
+
+void JsonReader::fail(ErrorKind kind, const std::string& reason) const {
+  throw Error(kind, source_, (path_.empty() ? std::string("document root") : path_) + ": " + reason);
+}
+
+std::string JsonReader::describe() const {
+  if (value_->is_string()) return "a string (\"" + value_->get<std::string>() + "\")";
+  if (value_->is_boolean()) return value_->get<bool>() ? "true" : "false";
+  return typeName(*value_);
+}
+
+bool JsonReader::has(const std::string& key) const {
+  return value_->is_object() && value_->contains(key) && !(*value_)[key].is_null();
+}
+
+JsonReader JsonReader::field(const std::string& key) const {
+  if (auto f = optionalField(key)) return *f;
+  fail(ErrorKind::Schema, "missing required field '" + key + "'");
+}
+
+std::optional<JsonReader> JsonReader::optionalField(const std::string& key) const {
+  if (!value_->is_object()) fail(ErrorKind::Schema, "expected an object, got " + describe());
+  const auto it = value_->find(key);
+  if (it == value_->end() || it->is_null()) return std::nullopt;
+  return JsonReader(*it, source_, path_.empty() ? key : path_ + "." + key);
+}
+
+void JsonReader::allowOnly(std::initializer_list<const char*> keys) const {
+  if (!value_->is_object()) fail(ErrorKind::Schema, "expected an object, got " + describe());
+  for (const auto& item : value_->items()) {
+    bool known = false;
+    for (const char* k : keys) known |= item.key() == k;
+    if (known) continue;
+    std::string list;
+    for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + "'" + k + "'";
+    fail(ErrorKind::Schema, "unknown field '" + item.key() + "' (expected " +
+                                (list.empty() ? std::string("no field") : list) + ")");
+  }
+}
+
+std::vector<JsonReader> JsonReader::elements() const {
+  if (!value_->is_array()) fail(ErrorKind::Schema, "expected an array, got " + describe());
+  std::vector<JsonReader> out;
+  out.reserve(value_->size());
+  for (std::size_t i = 0; i < value_->size(); ++i)
+    out.emplace_back((*value_)[i], source_, path_ + "[" + std::to_string(i) + "]");
+  return out;
+}
+
+double JsonReader::number() const {
+  if (!value_->is_number()) fail(ErrorKind::Schema, "expected a number, got " + describe());
+  const double v = value_->get<double>();
+  if (!std::isfinite(v)) fail(ErrorKind::NonFinite, "the number must be finite");
+  if (std::abs(v) > kMaxMagnitude)
+    fail(ErrorKind::Schema, "the number " + formatNumber(v) + " is absurdly large (|value| must be <= " +
+                                formatNumber(kMaxMagnitude) + ")");
+  return v;
+}
+
+double JsonReader::number(double min, double max) const {
+  const double v = number();
+  if (v < min || v > max)
+    fail(ErrorKind::Schema, formatNumber(v) + " is out of range [" + formatNumber(min) + ", " +
+                                formatNumber(max) + "]");
+  return v;
+}
+
+double JsonReader::positiveNumber() const {
+  const double v = number();
+  if (!(v > 0.0)) fail(ErrorKind::Schema, formatNumber(v) + " must be positive");
+  return v;
+}
+
+double JsonReader::nonNegativeNumber() const {
+  const double v = number();
+  if (v < 0.0) fail(ErrorKind::Schema, formatNumber(v) + " must not be negative");
+  return v;
+}
+
+std::int64_t JsonReader::integer(std::int64_t min, std::int64_t max) const {
+  if (!value_->is_number()) fail(ErrorKind::Schema, "expected an integer, got " + describe());
+  std::int64_t v = 0;
+  if (value_->is_number_unsigned()) {
+    const auto u = value_->get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(max))
+      fail(ErrorKind::Schema, std::to_string(u) + " is out of range [" + std::to_string(min) +
+                                  ", " + std::to_string(max) + "]");
+    v = static_cast<std::int64_t>(u);
+  } else if (value_->is_number_integer()) {
+    v = value_->get<std::int64_t>();
+  } else {
+    fail(ErrorKind::Schema, "expected an integer, got " + formatNumber(value_->get<double>()));
+  }
+  if (v < min || v > max)
+    fail(ErrorKind::Schema, std::to_string(v) + " is out of range [" + std::to_string(min) + ", " +
+                                std::to_string(max) + "]");
+  return v;
+}
+
+std::uint64_t JsonReader::unsignedInteger() const {
+  if (value_->is_number_unsigned()) return value_->get<std::uint64_t>();
+  if (value_->is_number_integer())
+    fail(ErrorKind::Schema, std::to_string(value_->get<std::int64_t>()) + " must not be negative");
+  if (value_->is_number())
+    fail(ErrorKind::Schema,
+         "expected a non-negative integer, got " + formatNumber(value_->get<double>()));
+  fail(ErrorKind::Schema, "expected a non-negative integer, got " + describe());
+}
+
+bool JsonReader::boolean() const {
+  if (!value_->is_boolean()) fail(ErrorKind::Schema, "expected true or false, got " + describe());
+  return value_->get<bool>();
+}
+
+std::string JsonReader::string() const {
+  if (!value_->is_string()) fail(ErrorKind::Schema, "expected a string, got " + describe());
+  std::string s = value_->get<std::string>();
+  if (s.empty()) fail(ErrorKind::Schema, "the string must not be empty");
+  return s;
+}
+
+Eigen::VectorXd JsonReader::numbers(std::size_t size) const {
+  const std::vector<JsonReader> items = elements();
+  if (size > 0 && items.size() != size)
+    fail(ErrorKind::Schema, "expected an array of " + std::to_string(size) + " numbers, got " +
+                                std::to_string(items.size()) + " elements");
+  Eigen::VectorXd v(static_cast<Eigen::Index>(items.size()));
+  for (std::size_t i = 0; i < items.size(); ++i) v[static_cast<Eigen::Index>(i)] = items[i].number();
+  return v;
+}
+
+}  // namespace rearrange::world

@@ -1,0 +1,140 @@
+#include "rearrange/world/json_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
+
+using namespace rearrange;
+using namespace rearrange::world;
+
+namespace {
+
+/// The Error `f` throws (fails the test if none).
+Error errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no Error thrown";
+  return Error(ErrorKind::InvalidArgument, "", "");
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(ParseJson, SyntaxErrorNamesFileLineAndColumn) {
+  const Error e = errorOf([] { parseJson("{\n  \"a\": 1,\n  \"b\": x\n}", "f.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_EQ(e.source(), "f.json");
+  EXPECT_TRUE(contains(e.reason(), "line 3 column 8")) << e.reason();
+}
+
+TEST(ParseJson, EmptyAndBlankTextsAreParseErrors) {
+  EXPECT_EQ(errorOf([] { parseJson("", "f.json"); }).kind(), ErrorKind::Parse);
+  const Error e = errorOf([] { parseJson(" \n\t ", "f.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_TRUE(contains(e.reason(), "empty")) << e.reason();
+}
+
+TEST(ParseJson, TruncatedDocumentIsParseError) {
+  const Error e = errorOf([] { parseJson("{\"a\": [1, 2", "f.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_TRUE(contains(e.reason(), "line 1")) << e.reason();
+}
+
+TEST(ParseJson, OverflowingNumberIsNonFiniteWithItsLocation) {
+  const Error e = errorOf([] { parseJson("{\"a\": 1,\n \"b\": -1e400}", "f.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::NonFinite);
+  EXPECT_TRUE(contains(e.reason(), "line 2 column 7")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "1e400")) << e.reason();
+}
+
+TEST(ParseJson, DuplicateKeyIsParseErrorNamingItsPath) {
+  const Error e =
+      errorOf([] { parseJson(R"({"objects": [{"name": "a"}, {"name": "b", "name": "c"}]})", "f"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_TRUE(contains(e.reason(), "'name'")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "objects[1]")) << e.reason();
+  // The same key in different objects is fine.
+  EXPECT_NO_THROW(parseJson(R"({"a": {"x": 1}, "b": {"x": 2}})", "f"));
+}
+
+TEST(ReadJsonFile, MissingFileIsIo) {
+  rearrange::testing::TempDir dir;
+  EXPECT_EQ(errorOf([&] { readJsonFile(dir.file("none.json")); }).kind(), ErrorKind::Io);
+  EXPECT_EQ(readJsonFile(dir.write("ok.json", R"({"k": [1, 2]})"))["k"][1], 2);
+}
+
+TEST(JsonReader, FieldsCarryTheirPath) {
+  const nlohmann::json doc = parseJson(R"({"objects": [{"start": {"x": "abc"}}]})", "p.json");
+  const JsonReader root(doc, "p.json");
+  const JsonReader x = root.field("objects").elements()[0].field("start").field("x");
+  EXPECT_EQ(x.path(), "objects[0].start.x");
+  const Error e = errorOf([&] { x.number(); });
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_EQ(e.source(), "p.json");
+  EXPECT_TRUE(contains(e.reason(), "objects[0].start.x")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "string")) << e.reason();
+}
+
+TEST(JsonReader, MissingAndUnknownFieldsAreSchemaErrors) {
+  const nlohmann::json doc = parseJson(R"({"radius": 1, "hieght": 2})", "t.json");
+  const JsonReader root(doc, "t.json");
+  const Error missing = errorOf([&] { root.field("height"); });
+  EXPECT_EQ(missing.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(missing.reason(), "'height'")) << missing.reason();
+  const Error unknown = errorOf([&] { root.allowOnly({"radius", "height"}); });
+  EXPECT_EQ(unknown.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(unknown.reason(), "'hieght'")) << unknown.reason();
+  EXPECT_NO_THROW(root.allowOnly({"radius", "hieght"}));
+  EXPECT_FALSE(root.optionalField("height").has_value());
+  EXPECT_TRUE(root.has("radius"));
+}
+
+TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
+  const nlohmann::json doc =
+      parseJson(R"({"b": true, "big": 1e300, "neg": -2, "frac": 2.5, "ok": 0.25, "seed": 18446744073709551615})",
+                "n.json");
+  const JsonReader root(doc, "n.json");
+  EXPECT_EQ(errorOf([&] { root.field("b").number(); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("big").number(); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("neg").positiveNumber(); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("neg").nonNegativeNumber(); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("ok").number(0.5, 1.0); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("frac").integer(0, 10); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("neg").integer(0, 10); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("neg").unsignedInteger(); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(root.field("neg").integer(-5, 5), -2);
+  EXPECT_EQ(root.field("ok").number(0.0, 1.0), 0.25);
+  EXPECT_EQ(root.field("seed").unsignedInteger(), 18446744073709551615ull);
+}
+
+TEST(JsonReader, NonFiniteValuesBuiltInCodeAreRejected) {
+  const nlohmann::json doc = {{"x", std::numeric_limits<double>::quiet_NaN()}};
+  EXPECT_EQ(errorOf([&] { JsonReader(doc, "c").field("x").number(); }).kind(), ErrorKind::NonFinite);
+}
+
+TEST(JsonReader, NumberArraysHaveTheExpectedSize) {
+  const nlohmann::json doc = parseJson(R"({"v": [1, 2, 3], "s": "x", "m": [1, "2"]})", "a.json");
+  const JsonReader root(doc, "a.json");
+  EXPECT_EQ(root.field("v").numbers(3), Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(root.field("v").numbers().size(), 3);
+  EXPECT_EQ(errorOf([&] { root.field("v").numbers(2); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("s").numbers(); }).kind(), ErrorKind::Schema);
+  const Error e = errorOf([&] { root.field("m").numbers(); });
+  EXPECT_TRUE(contains(e.reason(), "m[1]")) << e.reason();
+}
+
+TEST(JsonReader, StringsAndBooleans) {
+  const nlohmann::json doc = parseJson(R"({"s": "", "t": "name", "b": false, "n": 1})", "s.json");
+  const JsonReader root(doc, "s.json");
+  EXPECT_EQ(errorOf([&] { root.field("s").string(); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(root.field("t").string(), "name");
+  EXPECT_FALSE(root.field("b").boolean());
+  EXPECT_EQ(errorOf([&] { root.field("n").boolean(); }).kind(), ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] { root.field("n").string(); }).kind(), ErrorKind::Schema);
+}
