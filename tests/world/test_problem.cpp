@@ -1,0 +1,293 @@
+#include "rearrange/world/problem.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "rearrange/core/error.hpp"
+#include "temp_dir.hpp"
+
+using namespace rearrange;
+using namespace rearrange::world;
+using rearrange::testing::TempDir;
+
+namespace {
+
+const std::string kData = REARRANGE_DATA_DIR;
+const std::string kTabletop = kData + "/scenes/tabletop.json";
+
+Error errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no Error thrown";
+  return Error(ErrorKind::InvalidArgument, "", "");
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+/// A problem on `scene` with the given objects array.
+std::string problemText(const std::string& objects, const std::string& scene = kTabletop) {
+  return R"({"scene": ")" + scene + R"(", "objects": )" + objects + "}";
+}
+
+/// Two cylinders on the tabletop; `a` and `b` replace the start/goal of the objects.
+std::string twoObjects(const std::string& aStart = R"({"x": 0.6, "y": 0.0})",
+                       const std::string& aGoal = R"({"x": 0.7, "y": 0.3})",
+                       const std::string& bStart = R"({"x": 0.6, "y": 0.2})",
+                       const std::string& bGoal = R"({"x": 0.6, "y": 0.4})") {
+  return R"([{"name": "a", "type": "cylinder", "start": )" + aStart + R"(, "goal": )" + aGoal +
+         R"(}, {"name": "b", "type": "cylinder", "start": )" + bStart + R"(, "goal": )" + bGoal + "}]";
+}
+
+/// Loads `text` as a problem file in `dir`; returns the Error, checking that it names the file.
+Error problemError(const TempDir& dir, const std::string& text) {
+  const std::string path = dir.write("problem.json", text);
+  const Error e = errorOf([&] { Problem::load(path); });
+  EXPECT_EQ(e.source(), path) << e.what();
+  return e;
+}
+
+}  // namespace
+
+TEST(Problem, LoadsWithDefaultHeightAndYaw) {
+  TempDir dir;
+  const Problem p = Problem::load(
+      dir.write("p.json", problemText(twoObjects(R"({"x": 0.6, "y": 0.0})",
+                                                 R"({"x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.5})"))));
+  ASSERT_EQ(p.objects.size(), 2u);
+  EXPECT_EQ(p.scene->name, "tabletop");
+  EXPECT_EQ(p.objects[0].name, "a");
+  EXPECT_EQ(p.objects[0].type, p.scene->findType("cylinder"));
+  EXPECT_TRUE(p.objects[0].start.translation().isApprox(Eigen::Vector3d(0.6, 0.0, 0.8)));
+  EXPECT_NEAR(placementYaw(p.objects[0].start), 0.0, 1e-12);
+  EXPECT_NEAR(placementYaw(p.objects[0].goal), 0.5, 1e-12);
+}
+
+TEST(Problem, SceneIsRelativeToTheProblemFile) {
+  TempDir dir;
+  dir.write("s.json", R"({"robot": {"urdf": "r.urdf", "planning": "r.json"},
+      "support_regions": [{"name": "t", "center": [0, 0], "size": [1, 1], "z": 0.5}],
+      "object_types": [{"name": "c", "shape": {"type": "cylinder", "radius": 0.03, "height": 0.2}}]})");
+  std::filesystem::create_directory(dir.file("problems"));
+  const Problem p = Problem::load(dir.write(
+      "problems/p.json",
+      R"({"scene": "../s.json", "objects": [{"name": "o", "type": "c", "start": {"x": 0, "y": 0}, "goal": {"x": 0.1, "y": 0}}]})"));
+  EXPECT_EQ(p.scene->source, dir.file("s.json"));
+  EXPECT_NEAR(p.objects[0].start.translation().z(), 0.5, 1e-12);
+}
+
+TEST(Problem, SaveRoundTripsAndKeepsTheFingerprint) {
+  TempDir dir;
+  const Problem p = Problem::load(dir.write("p.json", problemText(twoObjects())));
+  std::filesystem::create_directory(dir.file("out"));
+  p.save(dir.file("out/copy.json"));
+  const Problem q = Problem::load(dir.file("out/copy.json"));
+  EXPECT_EQ(q.scene->source, p.scene->source);
+  ASSERT_EQ(q.objects.size(), p.objects.size());
+  for (std::size_t i = 0; i < p.objects.size(); ++i) {
+    EXPECT_EQ(q.objects[i].name, p.objects[i].name);
+    EXPECT_TRUE(q.objects[i].start.isApprox(p.objects[i].start, 1e-15));
+    EXPECT_TRUE(q.objects[i].goal.isApprox(p.objects[i].goal, 1e-15));
+  }
+  EXPECT_EQ(q.fingerprint(), p.fingerprint());
+  EXPECT_EQ(p.fingerprint().size(), 16u);
+  Problem moved = p;
+  moved.objects[1].goal = makePlacement(0.6, 0.41, 0.8);
+  EXPECT_NE(moved.fingerprint(), p.fingerprint());
+  Problem renamed = p;
+  renamed.objects[0].name = "z";
+  EXPECT_NE(renamed.fingerprint(), p.fingerprint());
+}
+
+TEST(Problem, ToInstanceAddsProblemPosesToThePool) {
+  TempDir dir;
+  const Problem p = Problem::load(dir.write(
+      "p.json", problemText(twoObjects(R"({"x": 0.61, "y": 0.01})", R"({"x": 0.6, "y": 0.2})",
+                                       R"({"x": 0.6, "y": 0.2})", R"({"x": 0.61, "y": 0.01})"))));
+  PosePool pool = PosePool::generate(p.scene);
+  const std::size_t before = pool.size();
+  const Instance instance = p.toInstance(pool);
+  ASSERT_EQ(instance.objectCount(), 2u);
+  EXPECT_EQ(instance.objectTypes[0], p.objects[0].type);
+  // Object a's goal is b's start and the other way round: the same pose ids.
+  EXPECT_EQ(instance.start[0], instance.goal[1]);
+  EXPECT_EQ(instance.goal[0], instance.start[1]);
+  for (ObjectId o = 0; o < 2; ++o) {
+    EXPECT_TRUE(pool.X_WO(instance.start[o]).isApprox(p.objects[static_cast<std::size_t>(o)].start));
+    EXPECT_EQ(pool.type(instance.start[o]), p.objects[static_cast<std::size_t>(o)].type);
+  }
+  // (0.6, 0.2) is on the scene's 0.05 grid; (0.61, 0.01) is not and was added.
+  EXPECT_LT(instance.start[1], static_cast<PoseId>(before));
+  EXPECT_EQ(pool.size(), before + 1);
+  // Converting again adds nothing and gives the same ids.
+  const Instance again = p.toInstance(pool);
+  EXPECT_EQ(again.start, instance.start);
+  EXPECT_EQ(pool.size(), before + 1);
+}
+
+TEST(Problem, ToInstanceRefusesAPoolOfAnotherScene) {
+  TempDir dir;
+  const Problem p = Problem::load(dir.write("p.json", problemText(twoObjects())));
+  PosePool shelfPool(std::make_shared<const Scene>(Scene::load(kData + "/scenes/shelf.json")));
+  EXPECT_EQ(errorOf([&] { p.toInstance(shelfPool); }).kind(), ErrorKind::Mismatch);
+  // A pool of the same scene file loaded separately is accepted.
+  PosePool samePool(std::make_shared<const Scene>(Scene::load(kTabletop)));
+  EXPECT_NO_THROW(p.toInstance(samePool));
+}
+
+TEST(Problem, ValidatesProblemsBuiltInCode) {
+  Problem p;
+  p.scene = std::make_shared<const Scene>(Scene::load(kTabletop));
+  p.objects.push_back({"a", 0, makePlacement(0.6, 0.0, 0.8), makePlacement(0.7, 0.0, 0.8)});
+  EXPECT_NO_THROW(p.validate());
+  p.objects.push_back({"b", 0, makePlacement(0.62, 0.0, 0.8), makePlacement(0.6, 0.3, 0.8)});
+  const Error e = errorOf([&] { p.validate(); });
+  EXPECT_EQ(e.kind(), ErrorKind::Overlap);
+  EXPECT_EQ(e.source(), "problem");
+}
+
+// ---- Load-time errors: one per kind, naming the file and the JSON path.
+
+TEST(ProblemErrors, MissingProblemOrSceneFileIsIo) {
+  TempDir dir;
+  EXPECT_EQ(errorOf([&] { Problem::load(dir.file("none.json")); }).kind(), ErrorKind::Io);
+  const std::string path = dir.write("p.json", problemText(twoObjects(), dir.file("nosuchscene.json")));
+  const Error e = errorOf([&] { Problem::load(path); });
+  EXPECT_EQ(e.kind(), ErrorKind::Io);
+  EXPECT_EQ(e.source(), dir.file("nosuchscene.json"));
+}
+
+TEST(ProblemErrors, MalformedJsonIsParse) {
+  TempDir dir;
+  const Error e = problemError(dir, "{\"scene\": \"x.json\",\n \"objects\": [}");
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_TRUE(contains(e.reason(), "line 2")) << e.reason();
+  EXPECT_EQ(problemError(dir, "").kind(), ErrorKind::Parse);
+}
+
+TEST(ProblemErrors, MissingFieldIsSchemaWithPath) {
+  TempDir dir;
+  const Error e = problemError(
+      dir, problemText(R"([{"name": "a", "type": "cylinder", "start": {"x": 0.6, "y": 0.0}}])"));
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.reason(), "objects[0]")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "'goal'")) << e.reason();
+}
+
+TEST(ProblemErrors, StringWhereANumberBelongsIsSchema) {
+  TempDir dir;
+  const Error e = problemError(dir, problemText(twoObjects(R"({"x": "0.6", "y": 0.0})")));
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.reason(), "objects[0].start.x")) << e.reason();
+}
+
+TEST(ProblemErrors, UnknownFieldAndEmptyObjectListAreSchema) {
+  TempDir dir;
+  const Error unknown = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0, "roll": 0})")));
+  EXPECT_EQ(unknown.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(unknown.reason(), "'roll'")) << unknown.reason();
+  EXPECT_EQ(problemError(dir, problemText("[]")).kind(), ErrorKind::Schema);
+}
+
+TEST(ProblemErrors, DuplicateNamesAreSchema) {
+  TempDir dir;
+  std::string objects = twoObjects();
+  objects.replace(objects.find("\"b\""), 3, "\"a\"");
+  const Error e = problemError(dir, problemText(objects));
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.reason(), "objects[1].name")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "duplicate")) << e.reason();
+}
+
+TEST(ProblemErrors, InfiniteNumberIsNonFinite) {
+  TempDir dir;
+  EXPECT_EQ(problemError(dir, problemText(twoObjects(R"({"x": 1e400, "y": 0.0})"))).kind(),
+            ErrorKind::NonFinite);
+}
+
+TEST(ProblemErrors, AbsurdlyLargeNumberIsSchema) {
+  TempDir dir;
+  const Error e = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 1e30})")));
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.reason(), "objects[0].start.y")) << e.reason();
+}
+
+TEST(ProblemErrors, UnknownObjectTypeIsUnknownName) {
+  TempDir dir;
+  std::string objects = twoObjects();
+  objects.replace(objects.rfind("cylinder"), 8, "cup");
+  const Error e = problemError(dir, problemText(objects));
+  EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
+  EXPECT_TRUE(contains(e.reason(), "objects[1].type")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "'cup'")) << e.reason();
+}
+
+TEST(ProblemErrors, PoseOffEverySurfaceIsOffSurface) {
+  TempDir dir;
+  // Beyond the table, with z inferred and with z given; above the table.
+  for (const std::string& start : {std::string(R"({"x": 1.5, "y": 0.0})"),
+                                   std::string(R"({"x": 1.5, "y": 0.0, "z": 0.8})"),
+                                   std::string(R"({"x": 0.6, "y": 0.0, "z": 0.9})"),
+                                   std::string(R"({"x": 0.505, "y": 0.0})")}) {
+    const Error e = problemError(dir, problemText(twoObjects(start)));
+    EXPECT_EQ(e.kind(), ErrorKind::OffSurface) << start;
+    EXPECT_TRUE(contains(e.reason(), "objects[0].start")) << e.reason();
+  }
+}
+
+TEST(ProblemErrors, StartObjectsOverlappingIsOverlap) {
+  TempDir dir;
+  const Error e = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.7, "y": 0.3})",
+                                                           R"({"x": 0.6, "y": 0.05})")));
+  EXPECT_EQ(e.kind(), ErrorKind::Overlap);
+  EXPECT_TRUE(contains(e.reason(), "objects[0].start and objects[1].start")) << e.reason();
+}
+
+TEST(ProblemErrors, GoalObjectsOverlappingIsOverlap) {
+  TempDir dir;
+  const Error e = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.6, "y": 0.38})")));
+  EXPECT_EQ(e.kind(), ErrorKind::Overlap);
+  EXPECT_TRUE(contains(e.reason(), "objects[0].goal and objects[1].goal")) << e.reason();
+}
+
+TEST(ProblemErrors, ObjectTouchingAStaticObstacleIsOverlap) {
+  TempDir dir;
+  // The bowl stands at (0.84, 0.55) on the table.
+  const Error e = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.84, "y": 0.55})")));
+  EXPECT_EQ(e.kind(), ErrorKind::Overlap);
+  EXPECT_TRUE(contains(e.reason(), "objects[0].goal")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "'bowl'")) << e.reason();
+}
+
+TEST(ProblemErrors, StackedSurfacesNeedZ) {
+  TempDir dir;
+  const std::string beer = kData + "/scenes/beer.json";
+  const std::string ambiguous =
+      R"([{"name": "b", "type": "beer", "start": {"x": 0.65, "y": 0.25}, "goal": {"x": 0.6, "y": -0.1}}])";
+  const Error e = problemError(dir, problemText(ambiguous, beer));
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.reason(), "objects[0].start")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "give z")) << e.reason();
+  const std::string given =
+      R"([{"name": "b", "type": "beer", "start": {"x": 0.65, "y": 0.25, "z": 1.0}, "goal": {"x": 0.6, "y": -0.1}}])";
+  const Problem p = Problem::load(dir.write("ok.json", problemText(given, beer)));
+  EXPECT_NEAR(p.objects[0].goal.translation().z(), 0.75, 1e-12);
+}
+
+TEST(ProblemErrors, UnreachablePoseIsUnreachableNamingTheObject) {
+  TempDir dir;
+  const Problem p = Problem::load(dir.write("p.json", problemText(twoObjects())));
+  EXPECT_NO_THROW(p.checkReachable([](TypeId, const Eigen::Isometry3d&) { return true; }));
+  const Error e = errorOf([&] {
+    p.checkReachable([](TypeId, const Eigen::Isometry3d& X_WO) { return X_WO.translation().y() < 0.35; });
+  });
+  EXPECT_EQ(e.kind(), ErrorKind::Unreachable);
+  EXPECT_EQ(e.source(), dir.file("p.json"));
+  EXPECT_TRUE(contains(e.reason(), "objects[1].goal")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "'b'")) << e.reason();
+}
