@@ -1,0 +1,96 @@
+#include <gtest/gtest.h>
+
+#include "../primitives/fake_scenes.hpp"
+#include "rearrange/planners/plan_postprocess.hpp"
+
+using namespace rearrange;
+using namespace rearrange::testing;
+
+namespace {
+
+// Ten free poses on a line; every path is free unless the table says otherwise.
+FakeScene open() {
+  FakeScene s;
+  for (int i = 0; i < 10; ++i) s.space.addPose(i, 0.0);
+  s.space.setRule([](ObjectId, PoseId, PoseId) { return std::vector<FakeSpace::Path>{{{}, 1.0}}; });
+  s.instance.objectTypes = {0, 0};
+  s.instance.start = Arrangement({0, 1});
+  return s;
+}
+
+Move moveOf(FakeSpace& space, ObjectId o, PoseId from, PoseId to) {
+  MoveQuery q;
+  q.object = o;
+  q.from = from;
+  q.to = to;
+  MoveResult r = space.feasibleMove(q, Termination::never());
+  EXPECT_TRUE(r.found);
+  return r.move;
+}
+
+Plan planOf(std::vector<Move> moves) {
+  Plan p;
+  p.moves = std::move(moves);
+  return p;
+}
+
+}  // namespace
+
+TEST(PlanPostprocess, BringsLaterMovesForwardAndMerges) {
+  FakeScene s = open();
+  s.instance.goal = Arrangement({7, 6});
+  const Plan in = planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6),
+                          moveOf(s.space, A, 5, 7)});
+  SearchCounters c;
+  const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
+  ASSERT_EQ(out.moves.size(), 2u);
+  EXPECT_EQ(out.moves[0].object, A);
+  EXPECT_EQ(out.moves[0].from, 0);
+  EXPECT_EQ(out.moves[0].to, 7);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, out));
+  EXPECT_EQ(c.queries, 1u);
+}
+
+TEST(PlanPostprocess, KeepsOrderWhenAMoveInBetweenConflicts) {
+  FakeScene s = open();
+  // B's path crosses pose 7, where A would be if its second move came first.
+  s.space.addPath(B, 1, 6, {7});
+  s.instance.goal = Arrangement({7, 6});
+  const Plan in = planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6),
+                          moveOf(s.space, A, 5, 7)});
+  SearchCounters c;
+  const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
+  ASSERT_EQ(out.moves.size(), 3u);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, out));
+}
+
+TEST(PlanPostprocess, KeepsBothMovesWhenNoDirectMoveExists) {
+  FakeScene s = open();
+  s.space.addPath(A, 0, 7, {1});  // the direct path crosses B
+  s.instance.goal = Arrangement({7, 1});
+  const Plan in = planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, A, 5, 7)});
+  SearchCounters c;
+  const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
+  ASSERT_EQ(out.moves.size(), 2u);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, out));
+}
+
+TEST(PlanPostprocess, DropsMovesThatReturnAnObject) {
+  FakeScene s = open();
+  s.instance.goal = Arrangement({0, 4});
+  const Plan in = planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 4),
+                          moveOf(s.space, A, 5, 0)});
+  SearchCounters c;
+  const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
+  ASSERT_EQ(out.moves.size(), 1u);
+  EXPECT_EQ(out.moves[0].object, B);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, out));
+  EXPECT_EQ(c.queries, 0u);
+}
+
+TEST(PlanPostprocess, RejectsAPlanThatDoesNotStartHere) {
+  FakeScene s = open();
+  const Plan in = planOf({moveOf(s.space, A, 3, 5)});
+  SearchCounters c;
+  EXPECT_THROW(postProcessPlan(s.space, s.instance.start, in, c), Error);
+}
