@@ -1,0 +1,262 @@
+// Single-segment searches against brute force over simple paths on random labeled graphs.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "random_labeled_graph.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/mcr/path_search.hpp"
+
+using namespace rearrange;
+using rearrange::testing::compareCost;
+using rearrange::testing::PathCost;
+using rearrange::testing::TableLabelSource;
+
+namespace {
+
+constexpr int kPoses = 10;
+
+struct RandomCase {
+  roadmap::LabeledGraph graph{2};
+  TableLabelSource source;
+  mcr::PathQuery query;
+  std::set<PoseId> hard, soft;
+};
+
+void makeCase(RandomCase& c, std::uint64_t seed) {
+  Rng rng(seed);
+  const int n = 6 + static_cast<int>(rng.index(4));
+  rearrange::testing::randomRoadmap(c.graph, n, 0.45, rng);
+  c.graph.finalize();
+  for (EdgeId e = 0; e < static_cast<EdgeId>(c.graph.edgeCount()); ++e)
+    rearrange::testing::randomLabels(c.source, e, c.query.mode, kPoses, 0.15, rng);
+  c.query.start = 0;
+  c.query.goal = n - 1;
+  for (PoseId p = 0; p < kPoses; ++p) {
+    const double u = rng.uniform01();
+    if (u < 0.1) {
+      c.query.hard.push_back(p);
+      c.hard.insert(p);
+    } else if (u < 0.8) {
+      c.query.soft.push_back(p);
+      c.soft.insert(p);
+    }
+  }
+}
+
+/// The path is a walk of the graph from start to goal, and its labels and length are right.
+void expectConsistent(const RandomCase& c, const mcr::PathResult& r, bool withSoft) {
+  ASSERT_EQ(r.vertices.front(), c.query.start);
+  ASSERT_EQ(r.vertices.back(), c.query.goal);
+  ASSERT_EQ(r.edges.size() + 1, r.vertices.size());
+  std::set<PoseId> labels;
+  double length = 0.0;
+  for (std::size_t i = 0; i < r.edges.size(); ++i) {
+    ASSERT_EQ(c.graph.findEdge(r.vertices[i], r.vertices[i + 1]), r.edges[i]);
+    bool blocked = false;
+    for (PoseId p : c.source.get(r.edges[i], c.query.mode, blocked)) {
+      EXPECT_EQ(c.hard.count(p), 0u) << "the path touches hard pose " << p;
+      if (c.soft.count(p)) labels.insert(p);
+    }
+    EXPECT_FALSE(blocked);
+    length += c.graph.edgeCost(r.edges[i]);
+  }
+  EXPECT_NEAR(length, r.length, 1e-9);
+  if (withSoft) {
+    EXPECT_EQ(std::vector<PoseId>(labels.begin(), labels.end()), r.labels);
+  }
+}
+
+}  // namespace
+
+TEST(PathSearch, ExactAndGreedyAgainstBruteForce) {
+  mcr::LayeredSearch search;  // one engine for every query: buffers are reused
+  int cases = 0, reachable = 0, greedyOptimal = 0;
+  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+    RandomCase c;
+    makeCase(c, seed);
+    const std::vector<PathCost> paths = rearrange::testing::simplePaths(
+        c.graph, c.source, c.query.start, c.query.goal, c.query.mode, c.hard, c.soft);
+    const mcr::PathResult exact = mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Exact);
+    const mcr::PathResult greedy = mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Greedy);
+    ++cases;
+    ASSERT_EQ(exact.found, !paths.empty()) << "seed " << seed;
+    ASSERT_EQ(greedy.found, !paths.empty()) << "seed " << seed;
+    if (paths.empty()) continue;
+    ++reachable;
+    const PathCost best = *std::min_element(paths.begin(), paths.end(), [](const PathCost& a, const PathCost& b) {
+      return compareCost(a.labels.size(), a.length, b.labels.size(), b.length) < 0;
+    });
+    EXPECT_EQ(compareCost(exact.labels.size(), exact.length, best.labels.size(), best.length), 0)
+        << "seed " << seed << ": exact " << exact.labels.size() << "/" << exact.length << ", brute force "
+        << best.labels.size() << "/" << best.length;
+    EXPECT_GE(compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length), 0)
+        << "seed " << seed;
+    greedyOptimal += compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length) == 0;
+    expectConsistent(c, exact, true);
+    expectConsistent(c, greedy, true);
+    EXPECT_EQ(exact.counters.queries, 1u);
+    EXPECT_GT(exact.counters.nodesExpanded, 0u);
+  }
+  EXPECT_GT(reachable, cases / 2);
+  std::printf("[ greedy MCR ] optimal on %d of %d random path queries (%.1f %%)\n", greedyOptimal, reachable,
+              100.0 * greedyOptimal / reachable);
+}
+
+TEST(PathSearch, FeasibleIsShortestPathAvoidingHardPoses) {
+  mcr::LayeredSearch search;
+  for (std::uint64_t seed = 1000; seed < 1300; ++seed) {
+    RandomCase c;
+    makeCase(c, seed);
+    const std::vector<PathCost> paths = rearrange::testing::simplePaths(
+        c.graph, c.source, c.query.start, c.query.goal, c.query.mode, c.hard, {});
+    const mcr::PathResult r = mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Feasible);
+    ASSERT_EQ(r.found, !paths.empty()) << "seed " << seed;
+    if (paths.empty()) continue;
+    double shortest = paths.front().length;
+    for (const PathCost& p : paths) shortest = std::min(shortest, p.length);
+    EXPECT_NEAR(r.length, shortest, 1e-9) << "seed " << seed;
+    EXPECT_TRUE(r.labels.empty());
+    expectConsistent(c, r, false);
+  }
+}
+
+TEST(PathSearch, BlockedEdgesAreNeverUsed) {
+  // A square 0-1-3 / 0-2-3 with the short way blocked.
+  roadmap::LabeledGraph graph(2);
+  graph.addVertex(Eigen::Vector2d(0, 0));
+  graph.addVertex(Eigen::Vector2d(1, 0.1));
+  graph.addVertex(Eigen::Vector2d(1, -2));
+  graph.addVertex(Eigen::Vector2d(2, 0));
+  const EdgeId e01 = graph.addEdge(0, 1);
+  graph.addEdge(1, 3);
+  graph.addEdge(0, 2);
+  graph.addEdge(2, 3);
+  graph.finalize();
+  TableLabelSource source;
+  mcr::LayeredSearch search;
+  mcr::PathQuery q;
+  q.start = 0;
+  q.goal = 3;
+  EXPECT_EQ(mcr::findPath(search, graph, source, q, mcr::Strategy::Feasible).vertices,
+            (std::vector<VertexId>{0, 1, 3}));
+  source.block(e01, q.mode);
+  EXPECT_EQ(mcr::findPath(search, graph, source, q, mcr::Strategy::Feasible).vertices,
+            (std::vector<VertexId>{0, 2, 3}));
+  // Blocking is per mode: a transfer mode still has the edge.
+  q.mode = roadmap::LabelMode::transfer(0, 0);
+  EXPECT_EQ(mcr::findPath(search, graph, source, q, mcr::Strategy::Feasible).vertices,
+            (std::vector<VertexId>{0, 1, 3}));
+}
+
+TEST(PathSearch, TradesLengthForFewerLabelsAndExactBeatsGreedy) {
+  // Two ways from 0 to 5. Greedy keeps at vertex 3 the shorter arrival (via 1, labels {a}) over
+  // the longer one (via 2, labels {b}); the last edge is labelled {b}, so greedy ends with {a, b}
+  // while exact keeps both arrivals and finds {b}.
+  roadmap::LabeledGraph graph(2);
+  graph.addVertex(Eigen::Vector2d(0, 0));   // 0
+  graph.addVertex(Eigen::Vector2d(1, 0));   // 1
+  graph.addVertex(Eigen::Vector2d(1, 1));   // 2
+  graph.addVertex(Eigen::Vector2d(2, 0));   // 3
+  graph.addVertex(Eigen::Vector2d(3, 0));   // 5's neighbour
+  const EdgeId a = graph.addEdge(0, 1);
+  graph.addEdge(1, 3);
+  const EdgeId b = graph.addEdge(0, 2);
+  graph.addEdge(2, 3);
+  const EdgeId last = graph.addEdge(3, 4);
+  graph.finalize();
+  TableLabelSource source;
+  const roadmap::LabelMode transit;
+  source.set(a, transit, {7});
+  source.set(b, transit, {8});
+  source.set(last, transit, {8});
+  mcr::LayeredSearch search;
+  mcr::PathQuery q;
+  q.start = 0;
+  q.goal = 4;
+  q.soft = {7, 8};
+  const mcr::PathResult greedy = mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);
+  const mcr::PathResult exact = mcr::findPath(search, graph, source, q, mcr::Strategy::Exact);
+  EXPECT_EQ(greedy.labels, (std::vector<PoseId>{7, 8}));
+  EXPECT_EQ(exact.labels, (std::vector<PoseId>{8}));
+  EXPECT_EQ(exact.vertices, (std::vector<VertexId>{0, 2, 3, 4}));
+  EXPECT_GT(exact.length, greedy.length);
+  // A hard pose the soft-optimal path needs forces the other way.
+  q.hard = {8};
+  q.soft = {7};
+  const mcr::PathResult hard = mcr::findPath(search, graph, source, q, mcr::Strategy::Exact);
+  EXPECT_FALSE(hard.found);  // the last edge carries 8
+}
+
+TEST(PathSearch, StopsWhenTerminationSaysSo) {
+  // A 40 x 40 grid with random labels: far more than kTerminationInterval expansions.
+  roadmap::LabeledGraph graph(2);
+  const int n = 40;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) graph.addVertex(Eigen::Vector2d(i, j));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      if (i + 1 < n) graph.addEdge(i * n + j, (i + 1) * n + j);
+      if (j + 1 < n) graph.addEdge(i * n + j, i * n + j + 1);
+    }
+  graph.finalize();
+  TableLabelSource source;
+  Rng rng(3);
+  for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); ++e)
+    rearrange::testing::randomLabels(source, e, roadmap::LabelMode::transit(), 30, 0.05, rng);
+  mcr::PathQuery q;
+  q.start = 0;
+  q.goal = n * n - 1;
+  for (PoseId p = 0; p < 30; ++p) q.soft.push_back(p);
+  mcr::LayeredSearch search;
+  const mcr::PathResult stopped =
+      mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy, Termination::afterWork(0));
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_FALSE(stopped.found);
+  EXPECT_EQ(stopped.counters.nodesExpanded, mcr::LayeredSearch::kTerminationInterval);
+  const mcr::PathResult full = mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);
+  EXPECT_TRUE(full.found);
+  EXPECT_FALSE(full.stopped);
+  EXPECT_GT(full.counters.nodesExpanded, mcr::LayeredSearch::kTerminationInterval);
+}
+
+TEST(PathSearch, ReusedBuffersGiveTheSameAnswers) {
+  RandomCase a, b;
+  makeCase(a, 11);
+  makeCase(b, 12);
+  mcr::LayeredSearch shared, fresh;
+  const mcr::PathResult a1 = mcr::findPath(shared, a.graph, a.source, a.query, mcr::Strategy::Exact);
+  mcr::findPath(shared, b.graph, b.source, b.query, mcr::Strategy::Greedy);
+  const mcr::PathResult a2 = mcr::findPath(shared, a.graph, a.source, a.query, mcr::Strategy::Exact);
+  const mcr::PathResult a3 = mcr::findPath(fresh, a.graph, a.source, a.query, mcr::Strategy::Exact);
+  EXPECT_EQ(a1.vertices, a2.vertices);
+  EXPECT_EQ(a1.vertices, a3.vertices);
+  EXPECT_EQ(a1.labels, a3.labels);
+}
+
+TEST(PathSearch, RejectsBadQueries) {
+  roadmap::LabeledGraph graph(2);
+  graph.addVertex(Eigen::Vector2d(0, 0));
+  graph.addVertex(Eigen::Vector2d(1, 0));
+  graph.addEdge(0, 1);
+  TableLabelSource source;
+  mcr::LayeredSearch search;
+  mcr::PathQuery q;
+  q.start = 0;
+  q.goal = 1;
+  try {
+    mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);
+    FAIL() << "an unfinalized graph was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+  }
+  graph.finalize();
+  q.goal = 2;
+  try {
+    mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);
+    FAIL() << "a goal out of range was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+  }
+}
