@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// Plan files: a Plan as JSON, with a header naming the problem it solves, written atomically and
+/// read back with validation.
+///
+/// @par Plan file format (JSON)
+/// @code{.json}
+/// {
+///   "format": "rearrange-plan", "version": 1,
+///   "problem": {"file": "grid_tabletop_4.json",       // the problem file's name
+///               "fingerprint": "3f2a9c0d81b7e644"},   // Problem::fingerprint()
+///   "moves": [
+///     {"object": 0, "object_name": "c0", "grasp": 3,
+///      "from": {"pose": 17, "x": 0.6, "y": 0.1, "z": 0.8, "yaw": 0.0},
+///      "to":   {"pose": 212, "x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.0},
+///      "transit_in":  [[q1, ..., qn], ...],   // home -> q(from, grasp), arm empty (rad)
+///      "transfer":    [[...], ...],           // q(from, grasp) -> q(to, grasp), holding the object
+///      "transit_out": [[...], ...]}           // q(to, grasp) -> home
+///   ]
+/// }
+/// @endcode
+/// Pose ids refer to the pose pool of the problem's scene (generated, then the problem's poses
+/// added by Problem::toInstance()); the transforms recorded beside them let checkPlanMatches()
+/// detect a pool that differs. Every waypoint of a plan has the same dimension.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "rearrange/core/plan.hpp"
+#include "rearrange/world/pose_pool.hpp"
+#include "rearrange/world/problem.hpp"
+
+namespace rearrange::world {
+
+/// A plan file as read.
+struct PlanFile {
+  /// What a move's JSON records besides the Move itself.
+  struct MoveRecord {
+    std::string objectName;
+    Eigen::Isometry3d X_WFrom = Eigen::Isometry3d::Identity();  ///< X_WO at pose `from`
+    Eigen::Isometry3d X_WTo = Eigen::Isometry3d::Identity();    ///< X_WO at pose `to`
+  };
+
+  std::string source;             ///< the file it was read from
+  std::string problemFile;        ///< the header's problem file name
+  std::string problemFingerprint; ///< the header's Problem::fingerprint()
+  Plan plan;
+  std::vector<MoveRecord> records;  ///< one per move of `plan`
+};
+
+/// Writes `plan`, which solves `problem` with pose ids of `pool`, atomically to `path`.
+/// @throws Error(InvalidArgument, "plan", ...) for a move whose object, pose or grasp id is out of range
+///         or whose waypoints differ in dimension; Error(Io, path, ...) when writing fails.
+void writePlan(const std::string& path, const Plan& plan, const Problem& problem,
+               const PosePool& pool);
+
+/// Reads and validates a plan file.
+/// @throws Error(Io) when unreadable, Error(Parse) for malformed JSON, Error(Schema) or
+///         Error(NonFinite) for a missing, wrong-typed or bad field, the message naming the file
+///         and the JSON path (e.g. "moves[3].transfer[2]").
+PlanFile readPlan(const std::string& path);
+
+/// Checks that a plan read from file belongs to `problem` and `pool`: same fingerprint, object
+/// indices and names of the problem, pose ids of the pool with the recorded transforms (within
+/// 1e-6) and of the moved object's type.
+/// @throws Error(Mismatch, file.source, ...) naming the first move that does not match.
+void checkPlanMatches(const PlanFile& file, const Problem& problem, const PosePool& pool);
+
+}  // namespace rearrange::world
