@@ -1,0 +1,236 @@
+// LabeledGraph (CSR adjacency, special vertices, grasp lookup) and CachedLabelSource (lazy,
+// cached, incremental labels).
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/rng.hpp"
+#include "rearrange/roadmap/label_source.hpp"
+#include "rearrange/roadmap/labeled_graph.hpp"
+
+using namespace rearrange;
+using namespace rearrange::roadmap;
+
+namespace {
+
+Eigen::Vector3d point(double x, double y, double z) { return Eigen::Vector3d(x, y, z); }
+
+template <typename F>
+void expectError(ErrorKind kind, F&& f) {
+  try {
+    f();
+    ADD_FAILURE() << "no Error thrown";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), kind) << e.what();
+  }
+}
+
+}  // namespace
+
+TEST(LabeledGraph, AdjacencyListsBothDirectionsOfEveryEdgeWithOneId) {
+  Rng rng(5);
+  LabeledGraph graph(3);
+  const int n = 30;
+  for (int i = 0; i < n; ++i) graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
+  std::set<std::pair<VertexId, VertexId>> pairs;
+  for (int k = 0; k < 120; ++k) {
+    const auto a = static_cast<VertexId>(rng.index(n)), b = static_cast<VertexId>(rng.index(n));
+    if (a == b) continue;
+    const EdgeId e = graph.addEdge(a, b);
+    EXPECT_EQ(graph.addEdge(b, a), e);  // one id per pair
+    pairs.insert({std::min(a, b), std::max(a, b)});
+  }
+  EXPECT_EQ(graph.edgeCount(), pairs.size());
+  EXPECT_FALSE(graph.finalized());
+  graph.finalize();
+  ASSERT_TRUE(graph.finalized());
+  std::size_t entries = 0;
+  for (VertexId v = 0; v < n; ++v) {
+    EdgeId previous = kInvalidId;
+    for (const Neighbor& nb : graph.neighbors(v)) {
+      ++entries;
+      EXPECT_GT(nb.edge, previous);  // increasing edge ids
+      previous = nb.edge;
+      const VertexId s = graph.edgeSource(nb.edge), t = graph.edgeTarget(nb.edge);
+      EXPECT_TRUE((s == v && t == nb.vertex) || (t == v && s == nb.vertex));
+      EXPECT_EQ(graph.findEdge(v, nb.vertex), nb.edge);
+      EXPECT_NEAR(graph.edgeCost(nb.edge), (graph.configuration(v) - graph.configuration(nb.vertex)).norm(), 1e-12);
+      // The reverse entry exists with the same edge id.
+      bool reverse = false;
+      for (const Neighbor& back : graph.neighbors(nb.vertex)) reverse |= back.vertex == v && back.edge == nb.edge;
+      EXPECT_TRUE(reverse);
+    }
+  }
+  EXPECT_EQ(entries, 2 * pairs.size());
+  EXPECT_EQ(graph.findEdge(0, 0), kInvalidId);
+}
+
+TEST(LabeledGraph, ConfigurationsAreStoredContiguously) {
+  LabeledGraph graph(3);
+  graph.addVertex(point(1, 2, 3));
+  graph.addVertex(point(4, 5, 6));
+  EXPECT_EQ(graph.configurationData(1), graph.configurationData(0) + 3);
+  EXPECT_EQ(graph.configuration(1), point(4, 5, 6));
+  EXPECT_DOUBLE_EQ(graph.distance(0, 1), std::sqrt(27.0));
+}
+
+TEST(LabeledGraph, HomeAndGraspVertices) {
+  LabeledGraph graph(2);
+  const VertexId a = graph.addVertex(Eigen::Vector2d(0, 0));
+  const VertexId home = graph.setHome(Eigen::Vector2d(-1, 0));
+  graph.addEdge(home, a);
+  EXPECT_EQ(graph.home(), home);
+  EXPECT_EQ(graph.kind(home), VertexKind::Home);
+  // Grasps added out of order are listed in grasp order.
+  const GraspVertices g2 = graph.addGrasp(7, 2, Eigen::Vector2d(1, 1), Eigen::Vector2d(1, 0.5));
+  const GraspVertices g0 = graph.addGrasp(7, 0, Eigen::Vector2d(2, 1), Eigen::Vector2d(2, 0.5));
+  graph.addEdge(g2.preGrasp, a);
+  graph.addEdge(g0.preGrasp, a);
+  graph.finalize();
+  const Span<GraspVertices> grasps = graph.graspsAt(7);
+  ASSERT_EQ(grasps.size(), 2u);
+  EXPECT_EQ(grasps[0].grasp, 0);
+  EXPECT_EQ(grasps[1].grasp, 2);
+  EXPECT_EQ(graph.graspVertex(7, 2), g2.vertex);
+  EXPECT_EQ(graph.graspVertex(7, 1), kInvalidId);
+  EXPECT_EQ(graph.graspVertex(3, 0), kInvalidId);
+  EXPECT_TRUE(graph.graspsAt(3).empty());
+  EXPECT_TRUE(graph.graspsAt(-1).empty());
+  EXPECT_EQ(graph.kind(g2.vertex), VertexKind::Grasp);
+  EXPECT_EQ(graph.kind(g2.preGrasp), VertexKind::PreGrasp);
+  EXPECT_EQ(graph.vertexPose(g2.vertex), 7);
+  EXPECT_EQ(graph.vertexGrasp(g2.preGrasp), 2);
+  EXPECT_EQ(graph.vertexPose(a), kInvalidId);
+  // The approach edge is the grasp vertex's only edge.
+  ASSERT_EQ(graph.neighbors(g2.vertex).size(), 1u);
+  EXPECT_EQ(graph.neighbors(g2.vertex)[0].edge, g2.approach);
+  EXPECT_EQ(graph.neighbors(g2.vertex)[0].vertex, g2.preGrasp);
+  EXPECT_DOUBLE_EQ(graph.edgeCost(g2.approach), 0.5);
+}
+
+TEST(LabeledGraph, PosesAddedAfterConstructionJoinOnRefinalize) {
+  LabeledGraph graph(2);
+  const VertexId a = graph.addVertex(Eigen::Vector2d(0, 0));
+  const VertexId b = graph.addVertex(Eigen::Vector2d(1, 0));
+  const EdgeId ab = graph.addEdge(a, b);
+  graph.finalize();
+  const GraspVertices g = graph.addGrasp(0, 0, Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 1));
+  graph.addEdge(g.preGrasp, b);
+  EXPECT_FALSE(graph.finalized());
+  graph.finalize();
+  EXPECT_EQ(graph.neighbors(b).size(), 2u);
+  EXPECT_EQ(graph.findEdge(a, b), ab);  // old ids are kept
+  EXPECT_EQ(graph.graspVertex(0, 0), g.vertex);
+}
+
+TEST(LabeledGraph, RejectsBadInput) {
+  expectError(ErrorKind::InvalidArgument, [] { LabeledGraph(0); });
+  LabeledGraph graph(2);
+  const VertexId a = graph.addVertex(Eigen::Vector2d(0, 0));
+  expectError(ErrorKind::InvalidArgument, [&] { graph.addVertex(point(0, 0, 0)); });
+  expectError(ErrorKind::NonFinite, [&] { graph.addVertex(Eigen::Vector2d(std::nan(""), 0)); });
+  expectError(ErrorKind::InvalidArgument, [&] { graph.addEdge(a, a); });
+  expectError(ErrorKind::InvalidArgument, [&] { graph.addEdge(a, 5); });
+  graph.setHome(Eigen::Vector2d(1, 1));
+  expectError(ErrorKind::InvalidArgument, [&] { graph.setHome(Eigen::Vector2d(2, 2)); });
+  graph.addGrasp(0, 0, Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 1));
+  expectError(ErrorKind::InvalidArgument,
+              [&] { graph.addGrasp(0, 0, Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 1)); });
+  expectError(ErrorKind::InvalidArgument,
+              [&] { graph.addGrasp(-1, 0, Eigen::Vector2d(1, 2), Eigen::Vector2d(1, 1)); });
+}
+
+namespace {
+
+/// Labels of a 1-D "world": edge e of a graph on the line is labelled by the poses whose point
+/// lies within the edge's span (transit), widened by `held` on both sides in transfer mode, and
+/// blocked in transfer with grasp 1.
+class IntervalLabels : public CachedLabelSource {
+ public:
+  IntervalLabels(const LabeledGraph& graph, std::vector<double> poses)
+      : CachedLabelSource(1, 2), graph_(graph), poses_(std::move(poses)) {}
+  void addPose(double x) { poses_.push_back(x); }
+  int computeCalls = 0;
+
+ protected:
+  std::size_t labeledEdgeCount() const override { return graph_.edgeCount(); }
+  std::size_t labeledPoseCount() const override { return poses_.size(); }
+  bool motionBlocked(EdgeId, const LabelMode& mode) override {
+    return mode.kind == MotionKind::Transfer && mode.grasp == 1;
+  }
+  void computeLabels(EdgeId edge, const LabelMode& mode, PoseId first, PoseId end,
+                     std::vector<PoseId>& labels) override {
+    ++computeCalls;
+    const double a = graph_.configuration(graph_.edgeSource(edge))[0];
+    const double b = graph_.configuration(graph_.edgeTarget(edge))[0];
+    const double widen = mode.kind == MotionKind::Transfer ? 0.5 : 0.0;
+    for (PoseId p = first; p < end; ++p)
+      if (poses_[p] >= std::min(a, b) - widen && poses_[p] <= std::max(a, b) + widen) labels.push_back(p);
+  }
+
+ private:
+  const LabeledGraph& graph_;
+  std::vector<double> poses_;
+};
+
+std::vector<PoseId> toVector(Span<PoseId> s) { return std::vector<PoseId>(s.begin(), s.end()); }
+
+}  // namespace
+
+TEST(CachedLabelSource, ComputesOnceCachesAndExtendsToNewPoses) {
+  LabeledGraph graph(1);
+  for (double x : {0.0, 1.0, 2.0}) graph.addVertex(Eigen::VectorXd::Constant(1, x));
+  const EdgeId e01 = graph.addEdge(0, 1);
+  const EdgeId e12 = graph.addEdge(1, 2);
+  graph.finalize();
+  IntervalLabels source(graph, {0.5, 1.7, 1.2, -0.3});
+  const LabelMode transit = LabelMode::transit();
+  const LabelMode transfer = LabelMode::transfer(0, 0);
+
+  EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0}));
+  EXPECT_EQ(toVector(source.labels(e12, transit).poses), (std::vector<PoseId>{1, 2}));
+  EXPECT_EQ(toVector(source.labels(e01, transfer).poses), (std::vector<PoseId>{0, 2, 3}));
+  EXPECT_EQ(source.labelsComputed(), 3u);
+  const Span<PoseId> first = source.labels(e12, transit).poses;
+  EXPECT_EQ(source.labelsComputed(), 3u);  // served from the cache
+  EXPECT_EQ(source.computeCalls, 3);
+
+  const EdgeLabels blocked = source.labels(e01, LabelMode::transfer(0, 1));
+  EXPECT_TRUE(blocked.blocked);
+  EXPECT_TRUE(blocked.poses.empty());
+  EXPECT_EQ(source.computeCalls, 3);  // a blocked motion needs no labels
+  EXPECT_EQ(source.labelsComputed(), 4u);
+
+  // A pose appended later is labelled on next use, and only it is computed.
+  source.addPose(0.8);
+  EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0, 4}));
+  EXPECT_EQ(toVector(source.labels(e12, transit).poses), (std::vector<PoseId>{1, 2}));
+  EXPECT_EQ(source.labelsComputed(), 6u);
+  // Spans handed out earlier stay valid.
+  EXPECT_EQ(toVector(first), (std::vector<PoseId>{1, 2}));
+
+  // Edges added later are labelled too.
+  graph.addVertex(Eigen::VectorXd::Constant(1, 3.0));
+  const EdgeId e23 = graph.addEdge(2, 3);
+  graph.finalize();
+  EXPECT_TRUE(source.labels(e23, transit).poses.empty());
+
+  source.clearCache();
+  EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0, 4}));
+  EXPECT_EQ(source.labelsComputed(), 8u);
+}
+
+TEST(CachedLabelSource, RejectsUnknownEdgesAndModes) {
+  LabeledGraph graph(1);
+  graph.addVertex(Eigen::VectorXd::Constant(1, 0.0));
+  graph.addVertex(Eigen::VectorXd::Constant(1, 1.0));
+  const EdgeId e = graph.addEdge(0, 1);
+  graph.finalize();
+  IntervalLabels source(graph, {0.5});
+  expectError(ErrorKind::InvalidArgument, [&] { source.labels(e + 1, LabelMode::transit()); });
+  expectError(ErrorKind::InvalidArgument, [&] { source.labels(-1, LabelMode::transit()); });
+  expectError(ErrorKind::InvalidArgument, [&] { source.labels(e, LabelMode::transfer(1, 0)); });
+  expectError(ErrorKind::InvalidArgument, [&] { source.labels(e, LabelMode::transfer(0, 2)); });
+}
