@@ -3,7 +3,9 @@
      gripper on the left arm. Kinematics of the Yaskawa standard model (as published for
      ROS-Industrial); collision geometry is primitive shapes enclosing the published collision
      meshes. A capsule is written as a cylinder plus a sphere of the same radius on each end
-     face; rearrange reads that triple as one capsule. Lengths in metres, angles in radians. -->
+     face; rearrange reads that triple as one capsule. The shoulder housing (link_1_s) is the
+     capsule's cylinder alone: its flat ends keep it clear of the elbow link at q = 0 and of the
+     other shoulder inside the torso. Lengths in metres, angles in radians. -->
 <robot name="motoman_sda10f">
   <link name="base_link"/>
   <link name="torso_base_link">
@@ -33,17 +35,9 @@
   </joint>
   <!-- left arm -->
   <link name="arm_left_link_1_s">
-    <collision name="arm_left_link_1_s_capsule_body">
+    <collision name="arm_left_link_1_s_cylinder">
       <origin xyz="0 -0.018 0.0805" rpy="0 0 0"/>
       <geometry><cylinder radius="0.104" length="0.181"/></geometry>
-    </collision>
-    <collision name="arm_left_link_1_s_capsule_end0">
-      <origin xyz="0 -0.018 -0.01"/>
-      <geometry><sphere radius="0.104"/></geometry>
-    </collision>
-    <collision name="arm_left_link_1_s_capsule_end1">
-      <origin xyz="0 -0.018 0.171"/>
-      <geometry><sphere radius="0.104"/></geometry>
     </collision>
   </link>
   <joint name="arm_left_joint_1_s" type="revolute">
@@ -179,17 +173,9 @@
   </joint>
   <!-- right arm (right: the left one mirrored in y) -->
   <link name="arm_right_link_1_s">
-    <collision name="arm_right_link_1_s_capsule_body">
+    <collision name="arm_right_link_1_s_cylinder">
       <origin xyz="0 -0.018 0.0805" rpy="0 0 0"/>
       <geometry><cylinder radius="0.104" length="0.181"/></geometry>
-    </collision>
-    <collision name="arm_right_link_1_s_capsule_end0">
-      <origin xyz="0 -0.018 -0.01"/>
-      <geometry><sphere radius="0.104"/></geometry>
-    </collision>
-    <collision name="arm_right_link_1_s_capsule_end1">
-      <origin xyz="0 -0.018 0.171"/>
-      <geometry><sphere radius="0.104"/></geometry>
     </collision>
   </link>
   <joint name="arm_right_joint_1_s" type="revolute">

@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// Collision checking of a planning group (one arm) with FCL: self-collision with an
+/// allowed-collision matrix, the arm against static obstacles (AABB-tree broad phase, then FCL),
+/// the arm against objects at poses, an object held in the gripper, and a batch query giving the
+/// placements of a PlacementSet that collide with the arm at one configuration (the roadmap's edge
+/// labels). Robot links outside the group (torso, pedestal, the other arm) are obstacles through
+/// the self-collision test; static obstacles are only tested against the links the group moves
+/// (and the held object).
+///
+/// Frames: W is the robot's root frame, in which obstacles and placements are given; G is the
+/// group's tip frame (the TCP). Lengths in metres, angles in radians.
+///
+/// Threads: every query is const and safe to call from several threads at once on one checker
+/// (scratch space is per thread; the checker's data is immutable). Copies share their data.
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "rearrange/collision/allowed_collisions.hpp"
+#include "rearrange/collision/placement_set.hpp"
+#include "rearrange/collision/prepared_shape.hpp"
+#include "rearrange/core/rng.hpp"
+#include "rearrange/robot/planning_group.hpp"
+
+namespace rearrange::collision {
+
+using robot::GroupConfiguration;
+
+class CollisionChecker {
+ public:
+  /// @param group the planning group; its fixed configuration places the other links.
+  /// @param obstacles static obstacles in W (named, for messages).
+  /// @param allowed link pairs whose contact is ignored; pairs of adjacent links (joined by a joint,
+  ///        looking through links without geometry) are always added.
+  /// @throws Error(UnknownName, link) for a pair naming a link the robot does not have;
+  ///         Error(InvalidArgument, obstacle name) for a bad obstacle shape.
+  CollisionChecker(std::shared_ptr<const robot::PlanningGroup> group,
+                   std::vector<geometry::PlacedShape> obstacles = {},
+                   const AllowedCollisions& allowed = AllowedCollisions());
+
+  const robot::PlanningGroup& group() const;
+  const std::shared_ptr<const robot::PlanningGroup>& groupPtr() const;
+  const std::vector<geometry::PlacedShape>& obstacles() const;
+  /// The allowed pairs in use (the given ones plus the adjacent ones).
+  const AllowedCollisions& allowedCollisions() const;
+  /// Links rigidly attached to the tip (joined to it by fixed joints only): the gripper. A held
+  /// object may touch them.
+  const std::vector<int>& gripperLinks() const;
+
+  /// True when q is within the joint limits and free of self-collision, of the static obstacles,
+  /// and (if `held`) of contact between the held object and anything but the gripper.
+  /// Movable objects are not considered (see collidesWithObject(), collidingPlacements()).
+  bool isValid(const GroupConfiguration& q, const HeldObject* held = nullptr) const;
+  /// Self-collision of the group's links with each other and with the robot's other links.
+  bool inSelfCollision(const GroupConfiguration& q) const;
+  /// The colliding link pairs that are not allowed, by name (for diagnostics).
+  std::vector<AllowedCollisions::Pair> selfCollisions(const GroupConfiguration& q) const;
+  /// The group's links (and the held object) against the static obstacles; the held object also
+  /// against the robot's non-gripper links.
+  bool collidesWithObstacles(const GroupConfiguration& q, const HeldObject* held = nullptr) const;
+  /// The group's links (gripper included) and the held object against `object` placed at X_WO.
+  bool collidesWithObject(const GroupConfiguration& q, const PreparedShape& object, const Eigen::Isometry3d& X_WO,
+                          const HeldObject* held = nullptr) const;
+  /// Sets `hits` to the indices, ascending, of the placements of `placements` that collide with
+  /// the group's links or the held object at q. AABBs prefilter, FCL decides. `hits` keeps its
+  /// capacity, so a reused vector makes the call allocation-free.
+  void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements, std::vector<int>& hits,
+                           const HeldObject* held = nullptr) const;
+
+  /// World AABBs at q of each link of armAabbLinks() (the union of its shapes), followed by the
+  /// held object's if `held`. `aabbs` is resized.
+  void armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs, const HeldObject* held = nullptr) const;
+  /// The moving links with collision geometry, in the order armAabbs() reports them.
+  const std::vector<int>& armAabbLinks() const;
+
+  struct Impl;  ///< internal
+
+ private:
+  friend AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group,
+                                                    int samples, Rng& rng);
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// An allowed-collision matrix computed as MoveIt's setup assistant does: the adjacent pairs,
+/// plus every pair (at least one link moved by the group) that collided in none, or in all, of
+/// `samples` configurations drawn uniformly within the limits. Pairs of links both outside the
+/// group never change and are never tested. Deterministic for a given rng state.
+AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group, int samples,
+                                           Rng& rng);
+
+}  // namespace rearrange::collision

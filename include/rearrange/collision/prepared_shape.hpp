@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// A shape with its FCL geometry built once, for repeated collision queries (an object type held
+/// or placed many times). Cheap to copy (shared, immutable). FCL itself stays in src/collision.
+
+#include <Eigen/Geometry>
+#include <memory>
+
+#include "rearrange/geometry/shape.hpp"
+
+namespace fcl {
+template <typename S>
+class CollisionGeometry;
+}  // namespace fcl
+
+namespace rearrange::collision {
+
+class PreparedShape {
+ public:
+  /// @throws Error(InvalidArgument, "shape", ...) for a bad shape (see geometry::checkShape()).
+  explicit PreparedShape(geometry::Shape shape);
+
+  const geometry::Shape& shape() const { return shape_; }
+  /// A world AABB of the shape placed at X_WS: exact for primitives; for a mesh, the AABB of its
+  /// local bounding box (conservative, without touching the vertices).
+  geometry::Aabb worldAabb(const Eigen::Isometry3d& X_WS) const;
+  /// The FCL geometry (internal use by the collision layer).
+  const fcl::CollisionGeometry<double>* fcl() const { return fcl_.get(); }
+
+ private:
+  geometry::Shape shape_;
+  std::shared_ptr<const fcl::CollisionGeometry<double>> fcl_;
+  geometry::Shape localBox_;                                 ///< meshes: their local AABB as a box
+  Eigen::Isometry3d X_SB_ = Eigen::Isometry3d::Identity();  ///< meshes: that box's centre
+};
+
+/// An object held in the gripper: its shape and X_GO, the object frame O in the planning group's
+/// tip frame G (for a grasp X_OG, X_GO = X_OG^-1). It moves rigidly with the tip; its contact with
+/// the links rigidly attached to the tip (the gripper) is allowed.
+struct HeldObject {
+  PreparedShape shape;
+  Eigen::Isometry3d X_GO = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace rearrange::collision

@@ -1,0 +1,321 @@
+#include "rearrange/collision/collision_checker.hpp"
+
+#include <fcl/narrowphase/collision.h>
+
+#include <algorithm>
+#include <map>
+
+#include "aabb_tree.hpp"
+#include "placement_set_impl.hpp"
+#include "rearrange/core/error.hpp"
+
+namespace rearrange::collision {
+
+namespace {
+
+bool narrowPhase(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const PreparedShape& b,
+                 const Eigen::Isometry3d& X_WB) {
+  static const fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  return fcl::collide(a.fcl(), X_WA, b.fcl(), X_WB, request, result) > 0;
+}
+
+}  // namespace
+
+/// One collision shape of a robot link.
+struct RobotShape {
+  int link = -1;
+  int slot = -1;  ///< index into PlanningGroup::movingLinks(); -1 for a static link
+  PreparedShape shape;
+  Eigen::Isometry3d X_LS;                                  ///< shape in its link frame
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  ///< static shapes: world pose
+  geometry::Aabb aabb;                                     ///< static shapes: world AABB
+  bool gripper = false;                                    ///< rigidly attached to the tip
+  int aabbEntry = -1;                                      ///< moving shapes: index in armAabbLinks
+};
+
+struct CollisionChecker::Impl {
+  std::shared_ptr<const robot::PlanningGroup> group;
+  std::vector<geometry::PlacedShape> obstacles;
+  std::vector<PreparedShape> obstacleShapes;
+  std::vector<geometry::Aabb> obstacleAabbs;
+  AabbTree obstacleTree;
+  AllowedCollisions allowed;
+  /// Robot shapes, the moving ones first (indices [0, movingCount)).
+  std::vector<RobotShape> shapes;
+  int movingCount = 0;
+  /// Pairs of shapes tested for self-collision, grouped by link pair.
+  std::vector<std::pair<int, int>> selfPairs;
+  /// Shapes a held object is tested against (every non-gripper shape).
+  std::vector<int> heldTargets;
+  std::vector<int> gripperLinks;
+  std::vector<int> aabbLinks;
+  int tipSlot = -1;
+};
+
+namespace {
+
+/// Per-thread scratch space of one query.
+struct Scratch {
+  std::vector<Eigen::Isometry3d> linkPoses;
+  std::vector<Eigen::Isometry3d> shapePoses;  ///< moving shapes
+  std::vector<geometry::Aabb> shapeAabbs;     ///< moving shapes
+  Eigen::Isometry3d heldPose;
+  geometry::Aabb heldAabb;
+  std::vector<char> marks;
+};
+
+using Impl = CollisionChecker::Impl;
+
+/// Poses and AABBs of the moving shapes (and the held object) at q.
+Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* held) {
+  if (q.size() != impl.group->dof())
+    throw Error(ErrorKind::InvalidArgument, "q",
+                "has " + std::to_string(q.size()) + " values, the planning group has " +
+                    std::to_string(impl.group->dof()));
+  thread_local Scratch scratch;
+  scratch.linkPoses.resize(impl.group->movingLinks().size());
+  scratch.shapePoses.resize(impl.movingCount);
+  scratch.shapeAabbs.resize(impl.movingCount);
+  impl.group->movingLinkPoses(q.data(), scratch.linkPoses.data());
+  for (int i = 0; i < impl.movingCount; ++i) {
+    const RobotShape& s = impl.shapes[i];
+    scratch.shapePoses[i] = scratch.linkPoses[s.slot] * s.X_LS;
+    scratch.shapeAabbs[i] = s.shape.worldAabb(scratch.shapePoses[i]);
+  }
+  if (held) {
+    scratch.heldPose = scratch.linkPoses[impl.tipSlot] * held->X_GO;
+    scratch.heldAabb = held->shape.worldAabb(scratch.heldPose);
+  }
+  return scratch;
+}
+
+const Eigen::Isometry3d& poseOf(const Impl& impl, const Scratch& s, int shape) {
+  return shape < impl.movingCount ? s.shapePoses[shape] : impl.shapes[shape].X_WS;
+}
+const geometry::Aabb& aabbOf(const Impl& impl, const Scratch& s, int shape) {
+  return shape < impl.movingCount ? s.shapeAabbs[shape] : impl.shapes[shape].aabb;
+}
+
+/// Self-collision; with `pairs`, every colliding link pair is appended, else stops at the first.
+bool selfCollide(const Impl& impl, const Scratch& s, std::vector<std::pair<int, int>>* pairs) {
+  bool any = false;
+  for (const auto& [a, b] : impl.selfPairs) {
+    if (pairs && !pairs->empty() && pairs->back() == std::make_pair(impl.shapes[a].link, impl.shapes[b].link))
+      continue;  // this link pair is already reported
+    if (!aabbOf(impl, s, a).overlaps(aabbOf(impl, s, b))) continue;
+    if (!narrowPhase(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape, poseOf(impl, s, b))) continue;
+    if (!pairs) return true;
+    any = true;
+    pairs->emplace_back(impl.shapes[a].link, impl.shapes[b].link);
+  }
+  return any;
+}
+
+bool hitsObstacle(const Impl& impl, const PreparedShape& shape, const Eigen::Isometry3d& X_WS,
+                  const geometry::Aabb& aabb) {
+  return impl.obstacleTree.query(aabb, [&](int o) {
+    return narrowPhase(shape, X_WS, impl.obstacleShapes[o], impl.obstacles[o].X_FS);
+  });
+}
+
+bool obstaclesCollide(const Impl& impl, const Scratch& s, const HeldObject* held) {
+  for (int i = 0; i < impl.movingCount; ++i)
+    if (hitsObstacle(impl, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i])) return true;
+  if (!held) return false;
+  if (hitsObstacle(impl, held->shape, s.heldPose, s.heldAabb)) return true;
+  for (int t : impl.heldTargets)
+    if (s.heldAabb.overlaps(aabbOf(impl, s, t)) &&
+        narrowPhase(held->shape, s.heldPose, impl.shapes[t].shape, poseOf(impl, s, t)))
+      return true;
+  return false;
+}
+
+/// Links joined to `tip` through fixed joints only.
+std::vector<int> rigidWithTip(const robot::RobotModel& model, int tip) {
+  int root = tip;
+  while (model.link(root).parentJoint >= 0 && !model.joint(model.link(root).parentJoint).movable())
+    root = model.joint(model.link(root).parentJoint).parentLink;
+  std::vector<int> links{root};
+  for (std::size_t k = 0; k < links.size(); ++k)
+    for (int j : model.link(links[k]).childJoints)
+      if (!model.joint(j).movable()) links.push_back(model.joint(j).childLink);
+  std::sort(links.begin(), links.end());
+  return links;
+}
+
+/// The nearest ancestor of `link` with collision geometry, or -1.
+int geometricParent(const robot::RobotModel& model, int link) {
+  for (int j = model.link(link).parentJoint; j >= 0; j = model.link(model.joint(j).parentLink).parentJoint) {
+    const int parent = model.joint(j).parentLink;
+    if (!model.link(parent).collision.empty()) return parent;
+  }
+  return -1;
+}
+
+}  // namespace
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> group,
+                                   std::vector<geometry::PlacedShape> obstacles, const AllowedCollisions& allowed) {
+  auto impl = std::make_shared<Impl>();
+  impl->group = std::move(group);
+  const robot::PlanningGroup& g = *impl->group;
+  const robot::RobotModel& model = g.model();
+
+  impl->obstacles = std::move(obstacles);
+  for (const geometry::PlacedShape& o : impl->obstacles) {
+    geometry::checkShape(o.shape, o.name.empty() ? "obstacle" : o.name);
+    impl->obstacleShapes.emplace_back(o.shape);
+    impl->obstacleAabbs.push_back(impl->obstacleShapes.back().worldAabb(o.X_FS));
+  }
+  impl->obstacleTree = AabbTree(impl->obstacleAabbs);
+
+  for (const auto& [a, b] : allowed.pairs()) {
+    model.linkIndex(a);
+    model.linkIndex(b);
+  }
+  impl->allowed = allowed;
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    if (model.links()[l].collision.empty()) continue;
+    const int parent = geometricParent(model, static_cast<int>(l));
+    if (parent >= 0) impl->allowed.allow(model.links()[l].name, model.link(parent).name);
+  }
+
+  std::vector<int> slotOf(model.links().size(), -1);
+  for (std::size_t i = 0; i < g.movingLinks().size(); ++i) slotOf[g.movingLinks()[i]] = static_cast<int>(i);
+  impl->tipSlot = slotOf[g.tipLink()];
+  impl->gripperLinks = rigidWithTip(model, g.tipLink());
+  if (impl->tipSlot < 0) throw Error(ErrorKind::Robot, model.link(g.tipLink()).name, "the tip link does not move");
+
+  // Moving shapes first, then static ones, each group in link order.
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t l = 0; l < model.links().size(); ++l) {
+      const bool moving = slotOf[l] >= 0;
+      if (moving != (pass == 0)) continue;
+      const robot::Link& link = model.links()[l];
+      if (moving && !link.collision.empty()) {
+        impl->aabbLinks.push_back(static_cast<int>(l));
+      }
+      for (const geometry::PlacedShape& placed : link.collision) {
+        RobotShape s{static_cast<int>(l), slotOf[l], PreparedShape(placed.shape), placed.X_FS,
+                     Eigen::Isometry3d::Identity(), geometry::Aabb(), false, -1};
+        s.gripper = std::binary_search(impl->gripperLinks.begin(), impl->gripperLinks.end(), static_cast<int>(l));
+        if (moving) {
+          s.aabbEntry = static_cast<int>(impl->aabbLinks.size()) - 1;
+        } else {
+          s.X_WS = g.fixedLinkPoses()[l] * placed.X_FS;
+          s.aabb = s.shape.worldAabb(s.X_WS);
+        }
+        impl->shapes.push_back(std::move(s));
+      }
+      if (pass == 0) impl->movingCount = static_cast<int>(impl->shapes.size());
+    }
+
+  for (int a = 0; a < static_cast<int>(impl->shapes.size()); ++a) {
+    if (!impl->shapes[a].gripper) impl->heldTargets.push_back(a);
+    for (int b = a + 1; b < static_cast<int>(impl->shapes.size()); ++b) {
+      const RobotShape &sa = impl->shapes[a], &sb = impl->shapes[b];
+      if (sa.link == sb.link || (sa.slot < 0 && sb.slot < 0)) continue;
+      if (impl->allowed.allowed(model.link(sa.link).name, model.link(sb.link).name)) continue;
+      impl->selfPairs.emplace_back(a, b);
+    }
+  }
+  // Group the shape pairs of one link pair together, so selfCollisions() reports it once.
+  std::stable_sort(impl->selfPairs.begin(), impl->selfPairs.end(), [&](const auto& x, const auto& y) {
+    return std::make_pair(impl->shapes[x.first].link, impl->shapes[x.second].link) <
+           std::make_pair(impl->shapes[y.first].link, impl->shapes[y.second].link);
+  });
+  impl_ = std::move(impl);
+}
+
+const robot::PlanningGroup& CollisionChecker::group() const { return *impl_->group; }
+const std::shared_ptr<const robot::PlanningGroup>& CollisionChecker::groupPtr() const { return impl_->group; }
+const std::vector<geometry::PlacedShape>& CollisionChecker::obstacles() const { return impl_->obstacles; }
+const AllowedCollisions& CollisionChecker::allowedCollisions() const { return impl_->allowed; }
+const std::vector<int>& CollisionChecker::gripperLinks() const { return impl_->gripperLinks; }
+const std::vector<int>& CollisionChecker::armAabbLinks() const { return impl_->aabbLinks; }
+
+bool CollisionChecker::isValid(const GroupConfiguration& q, const HeldObject* held) const {
+  if (!impl_->group->withinLimits(q)) return false;
+  const Scratch& s = place(*impl_, q, held);
+  return !selfCollide(*impl_, s, nullptr) && !obstaclesCollide(*impl_, s, held);
+}
+
+bool CollisionChecker::inSelfCollision(const GroupConfiguration& q) const {
+  return selfCollide(*impl_, place(*impl_, q, nullptr), nullptr);
+}
+
+std::vector<AllowedCollisions::Pair> CollisionChecker::selfCollisions(const GroupConfiguration& q) const {
+  std::vector<std::pair<int, int>> pairs;
+  selfCollide(*impl_, place(*impl_, q, nullptr), &pairs);
+  const robot::RobotModel& model = impl_->group->model();
+  std::vector<AllowedCollisions::Pair> named;
+  for (const auto& [a, b] : pairs) named.emplace_back(model.link(a).name, model.link(b).name);
+  return named;
+}
+
+bool CollisionChecker::collidesWithObstacles(const GroupConfiguration& q, const HeldObject* held) const {
+  return obstaclesCollide(*impl_, place(*impl_, q, held), held);
+}
+
+bool CollisionChecker::collidesWithObject(const GroupConfiguration& q, const PreparedShape& object,
+                                          const Eigen::Isometry3d& X_WO, const HeldObject* held) const {
+  const Scratch& s = place(*impl_, q, held);
+  const geometry::Aabb box = object.worldAabb(X_WO);
+  for (int i = 0; i < impl_->movingCount; ++i)
+    if (s.shapeAabbs[i].overlaps(box) && narrowPhase(impl_->shapes[i].shape, s.shapePoses[i], object, X_WO))
+      return true;
+  return held && s.heldAabb.overlaps(box) && narrowPhase(held->shape, s.heldPose, object, X_WO);
+}
+
+void CollisionChecker::collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
+                                           std::vector<int>& hits, const HeldObject* held) const {
+  hits.clear();
+  Scratch& s = place(*impl_, q, held);
+  const PlacementSet::Impl& set = *placements.impl_;
+  s.marks.resize(std::max(s.marks.size(), set.placements.size()), 0);
+  auto test = [&](const PreparedShape& shape, const Eigen::Isometry3d& X_WS, const geometry::Aabb& box) {
+    set.tree.query(box, [&](int p) {
+      if (!s.marks[p] && narrowPhase(shape, X_WS, set.placements[p].shape, set.placements[p].X_WO)) {
+        s.marks[p] = 1;
+        hits.push_back(p);
+      }
+      return false;
+    });
+  };
+  for (int i = 0; i < impl_->movingCount; ++i) test(impl_->shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i]);
+  if (held) test(held->shape, s.heldPose, s.heldAabb);
+  for (int p : hits) s.marks[p] = 0;
+  std::sort(hits.begin(), hits.end());
+}
+
+void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs,
+                                const HeldObject* held) const {
+  const Scratch& s = place(*impl_, q, held);
+  aabbs.assign(impl_->aabbLinks.size() + (held ? 1 : 0), geometry::Aabb());
+  for (int i = 0; i < impl_->movingCount; ++i) aabbs[impl_->shapes[i].aabbEntry].extend(s.shapeAabbs[i]);
+  if (held) aabbs.back() = s.heldAabb;
+}
+
+AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group, int samples,
+                                           Rng& rng) {
+  if (samples < 1) throw Error(ErrorKind::InvalidArgument, "samples", "need at least one sample");
+  const CollisionChecker adjacentOnly(group);
+  const Impl& impl = *adjacentOnly.impl_;
+  const robot::RobotModel& model = group->model();
+  // How many samples each tested link pair collided in.
+  std::map<std::pair<int, int>, int> counts;
+  for (const auto& [a, b] : impl.selfPairs) counts[{impl.shapes[a].link, impl.shapes[b].link}] = 0;
+  std::vector<std::pair<int, int>> colliding;
+  for (int i = 0; i < samples; ++i) {
+    colliding.clear();
+    selfCollide(impl, place(impl, group->sample(rng), nullptr), &colliding);
+    for (const auto& pair : colliding) ++counts[pair];
+  }
+  AllowedCollisions allowed = adjacentOnly.allowedCollisions();
+  for (const auto& [pair, count] : counts)
+    if (count == 0 || count == samples) allowed.allow(model.link(pair.first).name, model.link(pair.second).name);
+  return allowed;
+}
+
+}  // namespace rearrange::collision
