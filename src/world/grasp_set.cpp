@@ -23,8 +23,8 @@ Eigen::Isometry3d frameFromZx(const Eigen::Vector3d& z, const Eigen::Vector3d& x
 }  // namespace
 
 Eigen::Isometry3d GraspSet::sideGrasp(double theta, double height) {
-  return frameFromZx(-Eigen::Vector3d(std::cos(theta), std::sin(theta), 0.0), Eigen::Vector3d::UnitZ(),
-                     Eigen::Vector3d(0.0, 0.0, height));
+  return frameFromZx(-Eigen::Vector3d(std::cos(theta), std::sin(theta), 0.0),
+                     Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.0, 0.0, height));
 }
 
 Eigen::Isometry3d GraspSet::topGrasp(double phi, double tcpHeight) {

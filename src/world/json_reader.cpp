@@ -135,7 +135,8 @@ JsonReader::JsonReader(const nlohmann::json& value, std::string source, std::str
     : value_(&value), source_(std::move(source)), path_(std::move(path)) {}
 
 void JsonReader::fail(ErrorKind kind, const std::string& reason) const {
-  throw Error(kind, source_, (path_.empty() ? std::string("document root") : path_) + ": " + reason);
+  throw Error(kind, source_,
+              (path_.empty() ? std::string("document root") : path_) + ": " + reason);
 }
 
 std::string JsonReader::describe() const {
@@ -187,8 +188,9 @@ double JsonReader::number() const {
   const double v = value_->get<double>();
   if (!std::isfinite(v)) fail(ErrorKind::NonFinite, "the number must be finite");
   if (std::abs(v) > kMaxMagnitude)
-    fail(ErrorKind::Schema, "the number " + formatNumber(v) + " is absurdly large (|value| must be <= " +
-                                formatNumber(kMaxMagnitude) + ")");
+    fail(ErrorKind::Schema,
+         "the number " + formatNumber(v) +
+             " is absurdly large (|value| must be <= " + formatNumber(kMaxMagnitude) + ")");
   return v;
 }
 
@@ -260,7 +262,8 @@ Eigen::VectorXd JsonReader::numbers(std::size_t size) const {
     fail(ErrorKind::Schema, "expected an array of " + std::to_string(size) + " numbers, got " +
                                 std::to_string(items.size()) + " elements");
   Eigen::VectorXd v(static_cast<Eigen::Index>(items.size()));
-  for (std::size_t i = 0; i < items.size(); ++i) v[static_cast<Eigen::Index>(i)] = items[i].number();
+  for (std::size_t i = 0; i < items.size(); ++i)
+    v[static_cast<Eigen::Index>(i)] = items[i].number();
   return v;
 }
 

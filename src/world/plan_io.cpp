@@ -50,9 +50,9 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
   const nlohmann::json header = {
       {"file", std::filesystem::path(problem.source).filename().string()},
       {"fingerprint", problem.fingerprint()}};
-  std::string text = "{\n  \"format\": \"" + std::string(kFormat) + "\",\n  \"version\": " +
-                     std::to_string(kVersion) + ",\n  \"problem\": " + header.dump() +
-                     ",\n  \"moves\": [";
+  std::string text = "{\n  \"format\": \"" + std::string(kFormat) +
+                     "\",\n  \"version\": " + std::to_string(kVersion) +
+                     ",\n  \"problem\": " + header.dump() + ",\n  \"moves\": [";
   Eigen::Index dimension = -1;
   for (std::size_t i = 0; i < plan.moves.size(); ++i) {
     const Move& m = plan.moves[i];
@@ -108,8 +108,8 @@ PlanFile readPlan(const std::string& path) {
 
   Eigen::Index dimension = -1;
   for (const JsonReader& item : root.field("moves").elements()) {
-    item.allowOnly({"object", "object_name", "grasp", "from", "to", "transit_in", "transfer",
-                    "transit_out"});
+    item.allowOnly(
+        {"object", "object_name", "grasp", "from", "to", "transit_in", "transfer", "transit_out"});
     Move move;
     PlanFile::MoveRecord record;
     move.object = static_cast<ObjectId>(item.field("object").integer(0, INT32_MAX));
@@ -151,8 +151,8 @@ void checkPlanMatches(const PlanFile& file, const Problem& problem, const PosePo
     for (int end = 0; end < 2; ++end) {
       const PoseId id = end == 0 ? m.from : m.to;
       const Eigen::Isometry3d& recorded = end == 0 ? r.X_WFrom : r.X_WTo;
-      const std::string what = movePath(i) + "." + (end == 0 ? "from" : "to") + ": pose " +
-                               std::to_string(id);
+      const std::string what =
+          movePath(i) + "." + (end == 0 ? "from" : "to") + ": pose " + std::to_string(id);
       if (static_cast<std::size_t>(id) >= pool.size())
         mismatch(what + " is not in the pose pool (" + std::to_string(pool.size()) + " poses)");
       if (pool.type(id) != o.type)

@@ -12,9 +12,7 @@ namespace rearrange::world {
 namespace {
 
 /// Angle difference wrapped to [-π, π].
-double angleDifference(double a, double b) {
-  return std::remainder(a - b, 2.0 * EIGEN_PI);
-}
+double angleDifference(double a, double b) { return std::remainder(a - b, 2.0 * EIGEN_PI); }
 
 std::string describePlacement(const Scene& scene, TypeId type, const Eigen::Isometry3d& X_WO) {
   return "a '" + scene.types[static_cast<std::size_t>(type)].name + "' at " +
@@ -140,8 +138,8 @@ PoseId PosePool::addPose(TypeId type, const Eigen::Isometry3d& X_WO) {
     throw Error(ErrorKind::InvalidArgument, "pose",
                 "object type id " + std::to_string(type) + " is out of range");
   const Eigen::Matrix3d& R = X_WO.linear();
-  if (!X_WO.matrix().allFinite() || std::abs(R(2, 2) - 1.0) > 1e-9 ||
-      !R.isUnitary(1e-9) || R.determinant() < 0.0)
+  if (!X_WO.matrix().allFinite() || std::abs(R(2, 2) - 1.0) > 1e-9 || !R.isUnitary(1e-9) ||
+      R.determinant() < 0.0)
     throw Error(ErrorKind::InvalidArgument, "pose",
                 describePlacement(*scene_, type, X_WO) +
                     " is not a placement (finite, rotated about the vertical only)");

@@ -28,8 +28,8 @@ Eigen::Isometry3d readPlacement(const JsonReader& r, const Scene& scene, TypeId 
   const std::vector<int> under = scene.regionsUnder(type, xy);
   if (under.empty())
     r.fail(ErrorKind::OffSurface, "no support surface lies under (" + formatNumber(xy.x()) + ", " +
-                                      formatNumber(xy.y()) + ") for a '" +
-                                      scene.type(type).name + "'");
+                                      formatNumber(xy.y()) + ") for a '" + scene.type(type).name +
+                                      "'");
   const SupportRegion& first = scene.regions[static_cast<std::size_t>(under.front())];
   for (int i : under) {
     const SupportRegion& other = scene.regions[static_cast<std::size_t>(i)];
@@ -182,8 +182,8 @@ Instance Problem::toInstance(PosePool& pool) const {
       try {
         (end == 0 ? start : goal).push_back(pool.addPose(o.type, end == 0 ? o.start : o.goal));
       } catch (const Error& e) {
-        throw Error(e.kind(), file, objectPath(i) + "." + kEnds[end] + " ('" + o.name + "'): " +
-                                        e.reason());
+        throw Error(e.kind(), file,
+                    objectPath(i) + "." + kEnds[end] + " ('" + o.name + "'): " + e.reason());
       }
     }
   }
@@ -198,10 +198,8 @@ void Problem::save(const std::string& path) const {
                 "the problem's scene was not loaded from a file, so the problem cannot name it");
   const fs::path directory = fs::absolute(fs::path(path)).lexically_normal().parent_path();
   nlohmann::json document;
-  document["scene"] = fs::absolute(scene->source)
-                          .lexically_normal()
-                          .lexically_relative(directory)
-                          .generic_string();
+  document["scene"] =
+      fs::absolute(scene->source).lexically_normal().lexically_relative(directory).generic_string();
   nlohmann::json list = nlohmann::json::array();
   for (const ProblemObject& o : objects) {
     nlohmann::json item;

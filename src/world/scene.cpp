@@ -72,7 +72,8 @@ StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirector
     shape.allowOnly({"type", "size"});
     const JsonReader size = shape.field("size");
     const Eigen::Vector3d extents = size.numbers(3);
-    if (!(extents.array() > 0.0).all()) size.fail(ErrorKind::Schema, "every extent must be positive");
+    if (!(extents.array() > 0.0).all())
+      size.fail(ErrorKind::Schema, "every extent must be positive");
     obstacle.shape = geometry::Shape::box(extents);
   } else if (kind == "cylinder") {
     shape.allowOnly({"type", "radius", "length"});
@@ -81,8 +82,8 @@ StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirector
   } else if (kind == "mesh") {
     obstacle.shape = geometry::Shape::fromMesh(readMesh(shape, baseDirectory, obstacle.meshFile));
   } else {
-    shape.field("type").fail(ErrorKind::Schema,
-                             "unknown shape type '" + kind + "' (expected 'box', 'cylinder' or 'mesh')");
+    shape.field("type").fail(ErrorKind::Schema, "unknown shape type '" + kind +
+                                                    "' (expected 'box', 'cylinder' or 'mesh')");
   }
   obstacle.X_WS = readPose(item.field("pose"));
   return obstacle;
@@ -95,7 +96,8 @@ SupportRegion readRegion(const JsonReader& item) {
   region.center = item.field("center").numbers(2);
   const JsonReader size = item.field("size");
   region.size = size.numbers(2);
-  if (!(region.size.array() > 0.0).all()) size.fail(ErrorKind::Schema, "both extents must be positive");
+  if (!(region.size.array() > 0.0).all())
+    size.fail(ErrorKind::Schema, "both extents must be positive");
   if (auto yaw = item.optionalField("yaw")) region.yaw = yaw->number();
   region.z = item.field("z").number();
   if (auto top = item.optionalField("top_grasps")) region.topGraspsAllowed = top->boolean();
@@ -104,7 +106,8 @@ SupportRegion readRegion(const JsonReader& item) {
     if (2.0 * region.margin >= region.size.minCoeff())
       margin->fail(ErrorKind::Schema, "a margin of " + formatNumber(region.margin) +
                                           " leaves no room in a region of size " +
-                                          formatNumber(region.size.x()) + " x " + formatNumber(region.size.y()));
+                                          formatNumber(region.size.x()) + " x " +
+                                          formatNumber(region.size.y()));
   }
   return region;
 }
@@ -120,7 +123,8 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
       p.sideHeight = height->positiveNumber();
       if (p.sideHeight > type.height)
         height->fail(ErrorKind::Schema, "the grasp height " + formatNumber(p.sideHeight) +
-                                            " is above the object's height " + formatNumber(type.height));
+                                            " is above the object's height " +
+                                            formatNumber(type.height));
     }
     if (auto range = side->optionalField("yaw_range")) {
       const Eigen::Vector2d r = range->numbers(2);
@@ -133,12 +137,14 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
   if (auto top = grasps.optionalField("top")) {
     top->allowOnly({"count", "depth"});
     p.topCount = 4;
-    if (auto count = top->optionalField("count")) p.topCount = static_cast<int>(count->integer(0, 360));
+    if (auto count = top->optionalField("count"))
+      p.topCount = static_cast<int>(count->integer(0, 360));
     const JsonReader depth = top->field("depth");
     p.topDepth = depth.positiveNumber();
     if (p.topDepth > type.height)
       depth.fail(ErrorKind::Schema, "the depth " + formatNumber(p.topDepth) +
-                                        " is more than the object's height " + formatNumber(type.height));
+                                        " is more than the object's height " +
+                                        formatNumber(type.height));
   }
   if (auto d = grasps.optionalField("pre_grasp_distance")) p.preGraspDistance = d->positiveNumber();
   if (p.sideCount + p.topCount == 0) grasps.fail(ErrorKind::Schema, "the object type has no grasp");
@@ -204,7 +210,8 @@ RobotFiles readRobot(const JsonReader& robot, const fs::path& baseDirectory) {
 PosePoolParams readPosePool(const JsonReader& pool) {
   pool.allowOnly({"grid_spacing", "random_samples", "seed"});
   PosePoolParams params;
-  if (auto spacing = pool.optionalField("grid_spacing")) params.gridSpacing = spacing->number(0.005, 10.0);
+  if (auto spacing = pool.optionalField("grid_spacing"))
+    params.gridSpacing = spacing->number(0.005, 10.0);
   if (auto samples = pool.optionalField("random_samples"))
     params.randomSamples = static_cast<int>(samples->integer(0, 100000));
   if (auto seed = pool.optionalField("seed")) params.seed = seed->unsignedInteger();
@@ -238,7 +245,9 @@ double placementYaw(const Eigen::Isometry3d& X_WO) {
   return std::atan2(X_WO.linear()(1, 0), X_WO.linear()(0, 0));
 }
 
-Eigen::Isometry3d SupportRegion::X_WR() const { return makePlacement(center.x(), center.y(), z, yaw); }
+Eigen::Isometry3d SupportRegion::X_WR() const {
+  return makePlacement(center.x(), center.y(), z, yaw);
+}
 
 Eigen::Vector2d SupportRegion::toRegion(const Eigen::Vector2d& xy_W) const {
   return Eigen::Rotation2Dd(-yaw) * (xy_W - center);
@@ -268,7 +277,8 @@ ObjectType ObjectType::cylinder(std::string name, double radius, double height) 
 Scene Scene::load(const std::string& path) {
   const nlohmann::json document = readJsonFile(path);
   const JsonReader root(document, path);
-  root.allowOnly({"name", "robot", "static_obstacles", "support_regions", "object_types", "pose_pool"});
+  root.allowOnly(
+      {"name", "robot", "static_obstacles", "support_regions", "object_types", "pose_pool"});
   const fs::path baseDirectory = fs::path(path).parent_path();
 
   Scene scene;
@@ -276,8 +286,9 @@ Scene Scene::load(const std::string& path) {
   scene.name = root.has("name") ? root.field("name").string() : fs::path(path).stem().string();
   scene.robot = readRobot(root.field("robot"), baseDirectory);
   if (auto obstacles = root.optionalField("static_obstacles"))
-    scene.obstacles = readNamedList<StaticObstacle>(
-        *obstacles, false, [&](const JsonReader& item) { return readObstacle(item, baseDirectory); });
+    scene.obstacles = readNamedList<StaticObstacle>(*obstacles, false, [&](const JsonReader& item) {
+      return readObstacle(item, baseDirectory);
+    });
   scene.regions = readNamedList<SupportRegion>(root.field("support_regions"), true, readRegion);
   scene.types = readNamedList<ObjectType>(
       root.field("object_types"), true,

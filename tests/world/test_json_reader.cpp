@@ -54,8 +54,8 @@ TEST(ParseJson, OverflowingNumberIsNonFiniteWithItsLocation) {
 }
 
 TEST(ParseJson, DuplicateKeyIsParseErrorNamingItsPath) {
-  const Error e =
-      errorOf([] { parseJson(R"({"objects": [{"name": "a"}, {"name": "b", "name": "c"}]})", "f"); });
+  const Error e = errorOf(
+      [] { parseJson(R"({"objects": [{"name": "a"}, {"name": "b", "name": "c"}]})", "f"); });
   EXPECT_EQ(e.kind(), ErrorKind::Parse);
   EXPECT_TRUE(contains(e.reason(), "'name'")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "objects[1]")) << e.reason();
@@ -96,9 +96,9 @@ TEST(JsonReader, MissingAndUnknownFieldsAreSchemaErrors) {
 }
 
 TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
-  const nlohmann::json doc =
-      parseJson(R"({"b": true, "big": 1e300, "neg": -2, "frac": 2.5, "ok": 0.25, "seed": 18446744073709551615})",
-                "n.json");
+  const nlohmann::json doc = parseJson(
+      R"({"b": true, "big": 1e300, "neg": -2, "frac": 2.5, "ok": 0.25, "seed": 18446744073709551615})",
+      "n.json");
   const JsonReader root(doc, "n.json");
   EXPECT_EQ(errorOf([&] { root.field("b").number(); }).kind(), ErrorKind::Schema);
   EXPECT_EQ(errorOf([&] { root.field("big").number(); }).kind(), ErrorKind::Schema);
@@ -115,7 +115,8 @@ TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
 
 TEST(JsonReader, NonFiniteValuesBuiltInCodeAreRejected) {
   const nlohmann::json doc = {{"x", std::numeric_limits<double>::quiet_NaN()}};
-  EXPECT_EQ(errorOf([&] { JsonReader(doc, "c").field("x").number(); }).kind(), ErrorKind::NonFinite);
+  EXPECT_EQ(errorOf([&] { JsonReader(doc, "c").field("x").number(); }).kind(),
+            ErrorKind::NonFinite);
 }
 
 TEST(JsonReader, NumberArraysHaveTheExpectedSize) {

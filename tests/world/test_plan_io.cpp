@@ -52,7 +52,7 @@ struct Fixture {
 
   Fixture()
       : problem(Problem::load(dir.write("grid_2.json", R"({"scene": ")" + kData +
-                                                        R"(/scenes/tabletop.json", "objects": [
+                                                           R"(/scenes/tabletop.json", "objects": [
           {"name": "a", "type": "cylinder", "start": {"x": 0.61, "y": 0.0}, "goal": {"x": 0.7, "y": 0.3}},
           {"name": "b", "type": "cylinder", "start": {"x": 0.6, "y": 0.2}, "goal": {"x": 0.6, "y": 0.4, "yaw": 1.0}}]})"))),
         pool(PosePool::generate(problem.scene)),
@@ -104,7 +104,8 @@ TEST(PlanIo, RoundTripsExactly) {
     EXPECT_EQ(b.transitIn, a.transitIn);  // bit-exact doubles
     EXPECT_EQ(b.transfer, a.transfer);
     EXPECT_EQ(b.transitOut, a.transitOut);
-    EXPECT_EQ(read.records[i].objectName, f.problem.objects[static_cast<std::size_t>(a.object)].name);
+    EXPECT_EQ(read.records[i].objectName,
+              f.problem.objects[static_cast<std::size_t>(a.object)].name);
     EXPECT_TRUE(read.records[i].X_WFrom.isApprox(f.pool.X_WO(a.from), 1e-12));
     EXPECT_TRUE(read.records[i].X_WTo.isApprox(f.pool.X_WO(a.to), 1e-12));
   }
@@ -165,7 +166,8 @@ TEST(PlanIo, SchemaErrorsNameTheMove) {
       {"moves[1]", [](nlohmann::json& j) { j["moves"][1].erase("grasp"); }},
       {"moves[2].from.pose", [](nlohmann::json& j) { j["moves"][2]["from"]["pose"] = "17"; }},
       {"moves[0].transfer[3]", [](nlohmann::json& j) { j["moves"][0]["transfer"][3].erase(0); }},
-      {"moves[2].transit_in[0]", [](nlohmann::json& j) { j["moves"][2]["transit_in"][0] = {1, 2, 3, 4, 5, 6}; }},
+      {"moves[2].transit_in[0]",
+       [](nlohmann::json& j) { j["moves"][2]["transit_in"][0] = {1, 2, 3, 4, 5, 6}; }},
       {"moves[1].object", [](nlohmann::json& j) { j["moves"][1]["object"] = -1; }},
       {"moves[0].to.yaw", [](nlohmann::json& j) { j["moves"][0]["to"]["yaw"] = true; }},
       {"moves[1]", [](nlohmann::json& j) { j["moves"][1]["speed"] = 1; }},

@@ -74,7 +74,8 @@ TEST(PosePool, TabletopPosesAreInsideTheRegionAndClearOfObstacles) {
     // Independently of Scene::obstacleHit: the cylinder, lifted off the table, touches nothing.
     const Eigen::Isometry3d X_WS = Eigen::Translation3d(0, 0, 1e-3) * e.X_WO * cyl.X_OS;
     for (const StaticObstacle& o : scene->obstacles)
-      EXPECT_FALSE(geometry::shapesCollide(cyl.shape, X_WS, o.shape, o.X_WS)) << id << " " << o.name;
+      EXPECT_FALSE(geometry::shapesCollide(cyl.shape, X_WS, o.shape, o.X_WS))
+          << id << " " << o.name;
     // The AABB bounds the cylinder.
     EXPECT_NEAR(e.aabb.min.z(), region.z, 1e-9);
     EXPECT_NEAR(e.aabb.max.z(), region.z + cyl.height, 1e-9);
@@ -104,7 +105,8 @@ TEST(PosePool, NeighbourListsOfSeveralTypesAndHeights) {
   const PosePool pool = PosePool::generate(loadScene("beer", 10));
   const Scene& scene = pool.scene();
   std::vector<int> perRegion(scene.regions.size(), 0);
-  for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id) ++perRegion[static_cast<std::size_t>(pool.region(id))];
+  for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
+    ++perRegion[static_cast<std::size_t>(pool.region(id))];
   for (int n : perRegion) EXPECT_GT(n, 0);
   EXPECT_EQ(pool.posesOfType(0).size() + pool.posesOfType(1).size(), pool.size());
   expectNeighbourListsMatchBruteForce(pool);
@@ -149,7 +151,8 @@ TEST(PosePool, AddPoseReusesMatchesAndLinksOverlaps) {
   EXPECT_EQ(pool.findPose(0, existing), 5);
   EXPECT_EQ(pool.size(), before);
   // A different yaw, or a shifted position, is a new pose.
-  const PoseId turned = pool.addPose(0, makePlacement(p.x(), p.y(), p.z(), placementYaw(existing) + 0.5));
+  const PoseId turned =
+      pool.addPose(0, makePlacement(p.x(), p.y(), p.z(), placementYaw(existing) + 0.5));
   EXPECT_EQ(turned, static_cast<PoseId>(before));
   const PoseId shifted = pool.addPose(0, makePlacement(p.x() + 0.013, p.y() + 0.007, p.z()));
   EXPECT_EQ(shifted, static_cast<PoseId>(before + 1));
@@ -165,14 +168,18 @@ TEST(PosePool, AddPoseRejectsBadPlacements) {
   const Scene& scene = pool.scene();
   const double z = scene.regions[0].z;
   EXPECT_EQ(kindOf([&] { pool.addPose(0, makePlacement(2.0, 0.0, z)); }), ErrorKind::OffSurface);
-  EXPECT_EQ(kindOf([&] { pool.addPose(0, makePlacement(0.7, 0.2, z + 0.05)); }), ErrorKind::OffSurface);
+  EXPECT_EQ(kindOf([&] { pool.addPose(0, makePlacement(0.7, 0.2, z + 0.05)); }),
+            ErrorKind::OffSurface);
   const Eigen::Vector3d bowl = scene.obstacles[1].X_WS.translation();
-  EXPECT_EQ(kindOf([&] { pool.addPose(0, makePlacement(bowl.x(), bowl.y(), z)); }), ErrorKind::Overlap);
+  EXPECT_EQ(kindOf([&] { pool.addPose(0, makePlacement(bowl.x(), bowl.y(), z)); }),
+            ErrorKind::Overlap);
   Eigen::Isometry3d tilted = makePlacement(0.7, 0.2, z);
   tilted.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
   EXPECT_EQ(kindOf([&] { pool.addPose(0, tilted); }), ErrorKind::InvalidArgument);
-  EXPECT_EQ(kindOf([&] { pool.addPose(3, makePlacement(0.7, 0.2, z)); }), ErrorKind::InvalidArgument);
-  EXPECT_EQ(kindOf([&] { pool.entry(static_cast<PoseId>(pool.size())); }), ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { pool.addPose(3, makePlacement(0.7, 0.2, z)); }),
+            ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { pool.entry(static_cast<PoseId>(pool.size())); }),
+            ErrorKind::InvalidArgument);
 }
 
 TEST(PosePool, GridIsCentredAndSpaced) {
@@ -203,4 +210,24 @@ TEST(PosePool, RefusesAGridTooFine) {
   scene.posePool.gridSpacing = 1e-4;
   EXPECT_EQ(kindOf([&] { PosePool::generate(std::make_shared<const Scene>(scene)); }),
             ErrorKind::InvalidArgument);
+}
+
+TEST(PosePool, DataScenesKeepPlacementsWithinReachOfTheLeftArm) {
+  // The left shoulder is at (0.10, 0.265, 1.20) in the base frame; shoulder to TCP is about 1 m.
+  // Every side-grasp point of every pool pose stays 0.45-0.95 m from it, in front of the robot.
+  const Eigen::Vector3d shoulder(0.10, 0.265, 1.20);
+  for (const char* name : {"tabletop", "shelf", "beer"}) {
+    SCOPED_TRACE(name);
+    const PosePool pool = PosePool::generate(loadScene(name));
+    ASSERT_GT(pool.size(), 0u);
+    for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id) {
+      const ObjectType& type = pool.scene().type(pool.type(id));
+      const Eigen::Vector3d grasp =
+          pool.X_WO(id).translation() + Eigen::Vector3d(0, 0, type.grasps.sideHeight);
+      const double d = (grasp - shoulder).norm();
+      EXPECT_GE(d, 0.45) << id;
+      EXPECT_LE(d, 0.95) << id;
+      EXPECT_GT(grasp.x(), 0.4) << id;
+    }
+  }
 }

@@ -41,7 +41,8 @@ std::string twoObjects(const std::string& aStart = R"({"x": 0.6, "y": 0.0})",
                        const std::string& bStart = R"({"x": 0.6, "y": 0.2})",
                        const std::string& bGoal = R"({"x": 0.6, "y": 0.4})") {
   return R"([{"name": "a", "type": "cylinder", "start": )" + aStart + R"(, "goal": )" + aGoal +
-         R"(}, {"name": "b", "type": "cylinder", "start": )" + bStart + R"(, "goal": )" + bGoal + "}]";
+         R"(}, {"name": "b", "type": "cylinder", "start": )" + bStart + R"(, "goal": )" + bGoal +
+         "}]";
 }
 
 /// Loads `text` as a problem file in `dir`; returns the Error, checking that it names the file.
@@ -56,9 +57,9 @@ Error problemError(const TempDir& dir, const std::string& text) {
 
 TEST(Problem, LoadsWithDefaultHeightAndYaw) {
   TempDir dir;
-  const Problem p = Problem::load(
-      dir.write("p.json", problemText(twoObjects(R"({"x": 0.6, "y": 0.0})",
-                                                 R"({"x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.5})"))));
+  const Problem p = Problem::load(dir.write(
+      "p.json", problemText(twoObjects(R"({"x": 0.6, "y": 0.0})",
+                                       R"({"x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.5})"))));
   ASSERT_EQ(p.objects.size(), 2u);
   EXPECT_EQ(p.scene->name, "tabletop");
   EXPECT_EQ(p.objects[0].name, "a");
@@ -118,7 +119,8 @@ TEST(Problem, ToInstanceAddsProblemPosesToThePool) {
   EXPECT_EQ(instance.start[0], instance.goal[1]);
   EXPECT_EQ(instance.goal[0], instance.start[1]);
   for (ObjectId o = 0; o < 2; ++o) {
-    EXPECT_TRUE(pool.X_WO(instance.start[o]).isApprox(p.objects[static_cast<std::size_t>(o)].start));
+    EXPECT_TRUE(
+        pool.X_WO(instance.start[o]).isApprox(p.objects[static_cast<std::size_t>(o)].start));
     EXPECT_EQ(pool.type(instance.start[o]), p.objects[static_cast<std::size_t>(o)].type);
   }
   // (0.6, 0.2) is on the scene's 0.05 grid; (0.61, 0.01) is not and was added.
@@ -156,7 +158,8 @@ TEST(Problem, ValidatesProblemsBuiltInCode) {
 TEST(ProblemErrors, MissingProblemOrSceneFileIsIo) {
   TempDir dir;
   EXPECT_EQ(errorOf([&] { Problem::load(dir.file("none.json")); }).kind(), ErrorKind::Io);
-  const std::string path = dir.write("p.json", problemText(twoObjects(), dir.file("nosuchscene.json")));
+  const std::string path =
+      dir.write("p.json", problemText(twoObjects(), dir.file("nosuchscene.json")));
   const Error e = errorOf([&] { Problem::load(path); });
   EXPECT_EQ(e.kind(), ErrorKind::Io);
   EXPECT_EQ(e.source(), dir.file("nosuchscene.json"));
@@ -188,7 +191,8 @@ TEST(ProblemErrors, StringWhereANumberBelongsIsSchema) {
 
 TEST(ProblemErrors, UnknownFieldAndEmptyObjectListAreSchema) {
   TempDir dir;
-  const Error unknown = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0, "roll": 0})")));
+  const Error unknown =
+      problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0, "roll": 0})")));
   EXPECT_EQ(unknown.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(unknown.reason(), "'roll'")) << unknown.reason();
   EXPECT_EQ(problemError(dir, problemText("[]")).kind(), ErrorKind::Schema);
@@ -230,10 +234,10 @@ TEST(ProblemErrors, UnknownObjectTypeIsUnknownName) {
 TEST(ProblemErrors, PoseOffEverySurfaceIsOffSurface) {
   TempDir dir;
   // Beyond the table, with z inferred and with z given; above the table.
-  for (const std::string& start : {std::string(R"({"x": 1.5, "y": 0.0})"),
-                                   std::string(R"({"x": 1.5, "y": 0.0, "z": 0.8})"),
-                                   std::string(R"({"x": 0.6, "y": 0.0, "z": 0.9})"),
-                                   std::string(R"({"x": 0.505, "y": 0.0})")}) {
+  for (const std::string& start :
+       {std::string(R"({"x": 1.5, "y": 0.0})"), std::string(R"({"x": 1.5, "y": 0.0, "z": 0.8})"),
+        std::string(R"({"x": 0.6, "y": 0.0, "z": 0.9})"),
+        std::string(R"({"x": 0.505, "y": 0.0})")}) {
     const Error e = problemError(dir, problemText(twoObjects(start)));
     EXPECT_EQ(e.kind(), ErrorKind::OffSurface) << start;
     EXPECT_TRUE(contains(e.reason(), "objects[0].start")) << e.reason();
@@ -242,15 +246,17 @@ TEST(ProblemErrors, PoseOffEverySurfaceIsOffSurface) {
 
 TEST(ProblemErrors, StartObjectsOverlappingIsOverlap) {
   TempDir dir;
-  const Error e = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.7, "y": 0.3})",
-                                                           R"({"x": 0.6, "y": 0.05})")));
+  const Error e =
+      problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.7, "y": 0.3})",
+                                               R"({"x": 0.6, "y": 0.05})")));
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_TRUE(contains(e.reason(), "objects[0].start and objects[1].start")) << e.reason();
 }
 
 TEST(ProblemErrors, GoalObjectsOverlappingIsOverlap) {
   TempDir dir;
-  const Error e = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.6, "y": 0.38})")));
+  const Error e = problemError(
+      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.6, "y": 0.38})")));
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_TRUE(contains(e.reason(), "objects[0].goal and objects[1].goal")) << e.reason();
 }
@@ -258,7 +264,8 @@ TEST(ProblemErrors, GoalObjectsOverlappingIsOverlap) {
 TEST(ProblemErrors, ObjectTouchingAStaticObstacleIsOverlap) {
   TempDir dir;
   // The bowl stands at (0.84, 0.55) on the table.
-  const Error e = problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.84, "y": 0.55})")));
+  const Error e = problemError(
+      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.84, "y": 0.55})")));
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_TRUE(contains(e.reason(), "objects[0].goal")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "'bowl'")) << e.reason();
@@ -284,7 +291,8 @@ TEST(ProblemErrors, UnreachablePoseIsUnreachableNamingTheObject) {
   const Problem p = Problem::load(dir.write("p.json", problemText(twoObjects())));
   EXPECT_NO_THROW(p.checkReachable([](TypeId, const Eigen::Isometry3d&) { return true; }));
   const Error e = errorOf([&] {
-    p.checkReachable([](TypeId, const Eigen::Isometry3d& X_WO) { return X_WO.translation().y() < 0.35; });
+    p.checkReachable(
+        [](TypeId, const Eigen::Isometry3d& X_WO) { return X_WO.translation().y() < 0.35; });
   });
   EXPECT_EQ(e.kind(), ErrorKind::Unreachable);
   EXPECT_EQ(e.source(), dir.file("p.json"));

@@ -141,7 +141,8 @@ TEST(Scene, ShelfHoldsTwelveObjectsThreeDeepWithTheBackOnesOccluded) {
     EXPECT_EQ(scene.supportRegionOf(cyl, grid[i]), 0) << i;
     EXPECT_TRUE(bin.holdsDisc(grid[i].translation().head<2>(), 0.03, bin.margin)) << i;
     EXPECT_EQ(scene.obstacleHit(cyl, grid[i]), -1) << i;
-    for (std::size_t j = 0; j < i; ++j) EXPECT_FALSE(scene.objectsOverlap(cyl, grid[i], cyl, grid[j]));
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_FALSE(scene.objectsOverlap(cyl, grid[i], cyl, grid[j]));
   }
   // From the open front (-x), the straight line to a back object passes through the front one.
   for (int col = 0; col < 4; ++col) {
@@ -154,8 +155,8 @@ TEST(Scene, ShelfHoldsTwelveObjectsThreeDeepWithTheBackOnesOccluded) {
   for (const StaticObstacle& o : scene.obstacles) {
     const geometry::Aabb box = geometry::computeAabb(o.shape, o.X_WS);
     const Eigen::Vector3d c = grid[5].translation();
-    if (box.min.x() <= c.x() && c.x() <= box.max.x() && box.min.y() <= c.y() && c.y() <= box.max.y() &&
-        box.min.z() > c.z())
+    if (box.min.x() <= c.x() && c.x() <= box.max.x() && box.min.y() <= c.y() &&
+        c.y() <= box.max.y() && box.min.z() > c.z())
       lowestAbove = std::min(lowestAbove, box.min.z());
   }
   EXPECT_LT(lowestAbove - (bin.z + 0.20), 0.135);
@@ -183,7 +184,8 @@ TEST(Scene, SupportObstacleAndOverlapQueries) {
   const SupportRegion& top = scene.regions[0];
   const Eigen::Isometry3d onTable = makePlacement(top.center.x(), top.center.y(), top.z);
   EXPECT_EQ(scene.supportRegionOf(cyl, onTable), 0);
-  EXPECT_EQ(scene.supportRegionOf(cyl, makePlacement(top.center.x(), top.center.y(), top.z + 0.01)), -1);
+  EXPECT_EQ(scene.supportRegionOf(cyl, makePlacement(top.center.x(), top.center.y(), top.z + 0.01)),
+            -1);
   EXPECT_EQ(scene.supportRegionOf(cyl, makePlacement(2.0, 0.0, top.z)), -1);
   // Resting on the table is not a collision with it; sinking into it is.
   EXPECT_EQ(scene.obstacleHit(cyl, onTable), -1);
@@ -238,7 +240,8 @@ TEST(SceneErrors, MalformedJsonIsParse) {
 
 TEST(SceneErrors, MissingFieldIsSchemaWithPath) {
   TempDir dir;
-  const Error e = sceneError(dir, sceneText(R"([{"name": "c", "shape": {"type": "cylinder", "radius": 0.03}}])", kRegion));
+  const Error e = sceneError(
+      dir, sceneText(R"([{"name": "c", "shape": {"type": "cylinder", "radius": 0.03}}])", kRegion));
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.reason(), "object_types[0].shape")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "'height'")) << e.reason();
@@ -247,37 +250,47 @@ TEST(SceneErrors, MissingFieldIsSchemaWithPath) {
 TEST(SceneErrors, WrongTypeIsSchemaWithPath) {
   TempDir dir;
   const Error e = sceneError(
-      dir, sceneText(kCylinder, R"([{"name": "t", "center": [0.7, "0.2"], "size": [0.4, 0.6], "z": 0.8}])"));
+      dir, sceneText(kCylinder,
+                     R"([{"name": "t", "center": [0.7, "0.2"], "size": [0.4, 0.6], "z": 0.8}])"));
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.reason(), "support_regions[0].center[1]")) << e.reason();
 }
 
 TEST(SceneErrors, OutOfRangeValuesAreSchema) {
   TempDir dir;
-  const std::string negative = R"([{"name": "c", "shape": {"type": "cylinder", "radius": -0.03, "height": 0.2}}])";
-  EXPECT_TRUE(contains(sceneError(dir, sceneText(negative, kRegion)).reason(), "object_types[0].shape.radius"));
+  const std::string negative =
+      R"([{"name": "c", "shape": {"type": "cylinder", "radius": -0.03, "height": 0.2}}])";
+  EXPECT_TRUE(contains(sceneError(dir, sceneText(negative, kRegion)).reason(),
+                       "object_types[0].shape.radius"));
   const std::string tooHigh =
       R"([{"name": "c", "shape": {"type": "cylinder", "radius": 0.03, "height": 0.2}, "grasps": {"side": {"height": 0.3}}}])";
-  EXPECT_TRUE(contains(sceneError(dir, sceneText(tooHigh, kRegion)).reason(), "grasps.side.height"));
+  EXPECT_TRUE(
+      contains(sceneError(dir, sceneText(tooHigh, kRegion)).reason(), "grasps.side.height"));
   const std::string noGrasp =
       R"([{"name": "c", "shape": {"type": "cylinder", "radius": 0.03, "height": 0.2}, "grasps": {"side": {"count": 0}}}])";
   EXPECT_EQ(sceneError(dir, sceneText(noGrasp, kRegion)).kind(), ErrorKind::Schema);
-  const std::string wideMargin = R"([{"name": "t", "center": [0, 0], "size": [0.4, 0.2], "z": 0.8, "margin": 0.1}])";
-  EXPECT_TRUE(contains(sceneError(dir, sceneText(kCylinder, wideMargin)).reason(), "support_regions[0].margin"));
+  const std::string wideMargin =
+      R"([{"name": "t", "center": [0, 0], "size": [0.4, 0.2], "z": 0.8, "margin": 0.1}])";
+  EXPECT_TRUE(contains(sceneError(dir, sceneText(kCylinder, wideMargin)).reason(),
+                       "support_regions[0].margin"));
   EXPECT_EQ(sceneError(dir, sceneText(kCylinder, "[]")).kind(), ErrorKind::Schema);
   const Error absurd = sceneError(
-      dir, sceneText(kCylinder, R"([{"name": "t", "center": [1e30, 0], "size": [0.4, 0.6], "z": 0.8}])"));
+      dir, sceneText(kCylinder,
+                     R"([{"name": "t", "center": [1e30, 0], "size": [0.4, 0.6], "z": 0.8}])"));
   EXPECT_EQ(absurd.kind(), ErrorKind::Schema);
 }
 
 TEST(SceneErrors, UnknownFieldAndShapeTypeAreSchema) {
   TempDir dir;
-  const Error field = sceneError(dir, sceneText(kCylinder, kRegion, R"(, "pose_pool": {"grid_spacin": 0.1})"));
+  const Error field =
+      sceneError(dir, sceneText(kCylinder, kRegion, R"(, "pose_pool": {"grid_spacin": 0.1})"));
   EXPECT_EQ(field.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(field.reason(), "'grid_spacin'")) << field.reason();
   const Error shape = sceneError(
-      dir, sceneText(kCylinder, kRegion,
-                     R"(, "static_obstacles": [{"name": "o", "shape": {"type": "cone"}, "pose": {"xyz": [0, 0, 0]}}])"));
+      dir,
+      sceneText(
+          kCylinder, kRegion,
+          R"(, "static_obstacles": [{"name": "o", "shape": {"type": "cone"}, "pose": {"xyz": [0, 0, 0]}}])"));
   EXPECT_EQ(shape.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(shape.reason(), "static_obstacles[0].shape.type")) << shape.reason();
 }
@@ -295,15 +308,18 @@ TEST(SceneErrors, DuplicateNamesAreSchema) {
 TEST(SceneErrors, OverflowingNumberIsNonFinite) {
   TempDir dir;
   const Error e = sceneError(
-      dir, sceneText(kCylinder, R"([{"name": "t", "center": [0.7, 0.2], "size": [0.4, 0.6], "z": 1e400}])"));
+      dir, sceneText(kCylinder,
+                     R"([{"name": "t", "center": [0.7, 0.2], "size": [0.4, 0.6], "z": 1e400}])"));
   EXPECT_EQ(e.kind(), ErrorKind::NonFinite);
 }
 
 TEST(SceneErrors, MissingMeshIsMissingMeshWithPath) {
   TempDir dir;
   const Error e = sceneError(
-      dir, sceneText(kCylinder, kRegion,
-                     R"(, "static_obstacles": [{"name": "o", "shape": {"type": "mesh", "file": "none.obj"}, "pose": {"xyz": [0, 0, 0]}}])"));
+      dir,
+      sceneText(
+          kCylinder, kRegion,
+          R"(, "static_obstacles": [{"name": "o", "shape": {"type": "mesh", "file": "none.obj"}, "pose": {"xyz": [0, 0, 0]}}])"));
   EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
   EXPECT_TRUE(contains(e.reason(), "static_obstacles[0].shape.file")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), dir.file("none.obj"))) << e.reason();
@@ -313,8 +329,9 @@ TEST(SceneErrors, MeshOutsideItsPlacementCylinderIsSchema) {
   TempDir dir;
   const std::string can = kData + "/meshes/beer_can.obj";
   // In millimetres by mistake: 1000 times too large.
-  const std::string types = R"([{"name": "beer", "shape": {"type": "mesh", "file": ")" + can +
-                            R"(", "scale": 1000}, "placement": {"radius": 0.033, "height": 0.12}}])";
+  const std::string types =
+      R"([{"name": "beer", "shape": {"type": "mesh", "file": ")" + can +
+      R"(", "scale": 1000}, "placement": {"radius": 0.033, "height": 0.12}}])";
   const Error e = sceneError(dir, sceneText(types, kRegion));
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.reason(), "placement cylinder")) << e.reason();
@@ -329,9 +346,11 @@ TEST(SceneErrors, MeshOutsideItsPlacementCylinderIsSchema) {
 
 TEST(SceneErrors, HomeAndPosePoolAreRead) {
   TempDir dir;
-  const std::string text = R"({"robot": {"urdf": "/abs/r.urdf", "planning": "p.json", "home": [0.1, -0.2]},
-      "support_regions": )" + kRegion + R"(, "object_types": )" + kCylinder +
-                           R"(, "pose_pool": {"grid_spacing": 0.07, "random_samples": 12, "seed": 99}})";
+  const std::string text =
+      R"({"robot": {"urdf": "/abs/r.urdf", "planning": "p.json", "home": [0.1, -0.2]},
+      "support_regions": )" +
+      kRegion + R"(, "object_types": )" + kCylinder +
+      R"(, "pose_pool": {"grid_spacing": 0.07, "random_samples": 12, "seed": 99}})";
   const Scene scene = Scene::load(dir.write("s.json", text));
   EXPECT_EQ(scene.robot.urdf, "/abs/r.urdf");
   ASSERT_TRUE(scene.robot.home.has_value());

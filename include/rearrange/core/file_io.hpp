@@ -33,8 +33,7 @@ inline std::string readTextFile(const std::string& path) {
     throw Error(ErrorKind::Io, path, "cannot read the file: it is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw Error(ErrorKind::Io, path,
-                std::string("cannot open the file: ") + std::strerror(errno));
+    throw Error(ErrorKind::Io, path, std::string("cannot open the file: ") + std::strerror(errno));
   std::ostringstream contents;
   contents << in.rdbuf();
   if (in.bad()) throw Error(ErrorKind::Io, path, "reading the file failed");

@@ -14,7 +14,7 @@
 ///      "from": {"pose": 17, "x": 0.6, "y": 0.1, "z": 0.8, "yaw": 0.0},
 ///      "to":   {"pose": 212, "x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.0},
 ///      "transit_in":  [[q1, ..., qn], ...],   // home -> q(from, grasp), arm empty (rad)
-///      "transfer":    [[...], ...],           // q(from, grasp) -> q(to, grasp), holding the object
+///      "transfer":    [[...], ...],           // q(from, grasp) -> q(to, grasp), object held
 ///      "transit_out": [[...], ...]}           // q(to, grasp) -> home
 ///   ]
 /// }
@@ -42,16 +42,16 @@ struct PlanFile {
     Eigen::Isometry3d X_WTo = Eigen::Isometry3d::Identity();    ///< X_WO at pose `to`
   };
 
-  std::string source;             ///< the file it was read from
-  std::string problemFile;        ///< the header's problem file name
-  std::string problemFingerprint; ///< the header's Problem::fingerprint()
+  std::string source;              ///< the file it was read from
+  std::string problemFile;         ///< the header's problem file name
+  std::string problemFingerprint;  ///< the header's Problem::fingerprint()
   Plan plan;
   std::vector<MoveRecord> records;  ///< one per move of `plan`
 };
 
 /// Writes `plan`, which solves `problem` with pose ids of `pool`, atomically to `path`.
-/// @throws Error(InvalidArgument, "plan", ...) for a move whose object, pose or grasp id is out of range
-///         or whose waypoints differ in dimension; Error(Io, path, ...) when writing fails.
+/// @throws Error(InvalidArgument, "plan", ...) for a move whose object, pose or grasp id is out of
+///         range or whose waypoints differ in dimension; Error(Io, path, ...) when writing fails.
 void writePlan(const std::string& path, const Plan& plan, const Problem& problem,
                const PosePool& pool);
 

@@ -33,8 +33,8 @@ namespace rearrange::world {
 struct PoseEntry {
   TypeId type = kInvalidId;
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();  ///< object frame O in the world
-  int region = -1;        ///< index of the support region in Scene::regions
-  geometry::Aabb aabb;    ///< world AABB of the object's collision shape at X_WO
+  int region = -1;      ///< index of the support region in Scene::regions
+  geometry::Aabb aabb;  ///< world AABB of the object's collision shape at X_WO
 };
 
 class PosePool {

@@ -17,36 +17,36 @@
 ///   "robot": {
 ///     "urdf": "../robots/sda10f.urdf",          // paths relative to the scene file
 ///     "planning": "../robots/sda10f_left_arm.json",
-///     "home": [0, 0, 0, 0, 0, 0, 0]             // optional: overrides the planning file's home (rad)
+///     "home": [0, 0, 0, 0, 0, 0, 0]             // optional: replaces the planning file's home
 ///   },
 ///   "static_obstacles": [                       // optional
 ///     {"name": "table", "shape": {"type": "box", "size": [0.6, 1.0, 0.8]},
-///      "pose": {"xyz": [0.75, 0.25, 0.4], "rpy": [0, 0, 0]}},       // rpy optional (URDF order)
+///      "pose": {"xyz": [0.75, 0.25, 0.4], "rpy": [0, 0, 0]}},  // rpy optional (URDF order)
 ///     {"name": "post", "shape": {"type": "cylinder", "radius": 0.02, "length": 0.3},
 ///      "pose": {"xyz": [0.5, 0.0, 0.95]}},
 ///     {"name": "bowl", "shape": {"type": "mesh", "file": "../meshes/bowl.obj", "scale": 1.0},
-///      "pose": {"xyz": [0.8, 0.5, 0.8]}}                            // scale: number or [sx, sy, sz]
+///      "pose": {"xyz": [0.8, 0.5, 0.8]}}        // scale: a number or [sx, sy, sz]
 ///   ],
 ///   "support_regions": [                        // at least one
 ///     {"name": "table_top",
 ///      "center": [0.7, 0.25],                   // world x, y of the rectangle's centre
 ///      "size": [0.4, 0.8],                      // full extents along the rectangle's own x, y
-///      "yaw": 0.0,                              // optional (default 0): rectangle's x axis vs world x
+///      "yaw": 0.0,                              // optional (0): its x axis against world x
 ///      "z": 0.80,                               // surface height
-///      "top_grasps": true,                      // optional (default true): overhand grasps allowed here
-///      "margin": 0.01}                          // optional (default 0): pool poses keep this from the edges
+///      "top_grasps": true,                      // optional (true): overhand grasps allowed
+///      "margin": 0.01}                          // optional (0): pool poses keep off the edges
 ///   ],
 ///   "object_types": [                           // at least one
 ///     {"name": "cylinder",
 ///      "shape": {"type": "cylinder", "radius": 0.03, "height": 0.20},
-///      "grasps": {
-///        "side": {"count": 8, "height": 0.10,   // optional block; count >= 1, height in (0, h]
+///      "grasps": {                              // optional
+///        "side": {"count": 8, "height": 0.10,   // optional (default 8 at h/2); height in (0, h]
 ///                 "yaw_range": [0, 6.283185307179586]},  // optional, default the full circle
 ///        "top": {"count": 4, "depth": 0.03},    // optional block; omitted = no top grasps
 ///        "pre_grasp_distance": 0.08}},          // optional (default 0.08)
 ///     {"name": "beer",
 ///      "shape": {"type": "mesh", "file": "../meshes/beer_can.obj", "scale": 1.0},
-///      "placement": {"radius": 0.033, "height": 0.12},  // required for meshes, refused for cylinders
+///      "placement": {"radius": 0.033, "height": 0.12},  // meshes only (required for them)
 ///      "grasps": {"side": {"count": 8, "height": 0.08}}}
 ///   ],
 ///   "pose_pool": {"grid_spacing": 0.05, "random_samples": 50, "seed": 1}  // optional
@@ -111,19 +111,19 @@ struct SupportRegion {
 
 /// Parameters of an object type's grasp set (see GraspSet for the transforms).
 struct GraspParams {
-  int sideCount = 8;            ///< side grasps at evenly spaced yaw angles (0: none)
-  double sideHeight = 0.0;      ///< grasp height hg above the object's bottom (m)
-  double sideYawMin = 0.0;      ///< first side-grasp angle (rad)
+  int sideCount = 8;                 ///< side grasps at evenly spaced yaw angles (0: none)
+  double sideHeight = 0.0;           ///< grasp height hg above the object's bottom (m)
+  double sideYawMin = 0.0;           ///< first side-grasp angle (rad)
   double sideYawMax = 2 * EIGEN_PI;  ///< angles are yawMin + i (yawMax - yawMin) / count, i < count
-  int topCount = 0;             ///< top grasps at evenly spaced yaw angles in [0, π) (0: none)
-  double topDepth = 0.0;        ///< TCP depth below the object's top for top grasps (m)
+  int topCount = 0;                ///< top grasps at evenly spaced yaw angles in [0, π) (0: none)
+  double topDepth = 0.0;           ///< TCP depth below the object's top for top grasps (m)
   double preGraspDistance = 0.08;  ///< pre-grasp retreat along -z of the gripper (m)
 };
 
 /// A kind of movable object.
 struct ObjectType {
   std::string name;
-  geometry::Shape shape;  ///< collision shape, in its frame S
+  geometry::Shape shape;                                   ///< collision shape, in its frame S
   Eigen::Isometry3d X_OS = Eigen::Isometry3d::Identity();  ///< S in the object frame O
   double radius = 0.0;  ///< placement cylinder radius (m): footprint and overlap
   double height = 0.0;  ///< placement cylinder height (m)
