@@ -82,6 +82,7 @@ TEST(Scene, DataScenesLoad) {
     const Scene scene = Scene::load(kData + "/scenes/" + name + ".json");
     EXPECT_EQ(scene.name, name);
     EXPECT_TRUE(std::filesystem::exists(scene.robot.urdf)) << scene.robot.urdf;
+    EXPECT_TRUE(std::filesystem::exists(scene.robot.planning)) << scene.robot.planning;
     EXPECT_FALSE(scene.regions.empty());
     EXPECT_NE(scene.findType("cylinder"), kInvalidId);
     const ObjectType& cyl = scene.type(scene.findType("cylinder"));

@@ -16,7 +16,7 @@
 ///   "name": "tabletop",                         // optional
 ///   "robot": {
 ///     "urdf": "../robots/sda10f.urdf",          // paths relative to the scene file
-///     "planning": "../robots/sda10f_left_arm.json",
+///     "planning": "../robots/sda10f.planning.json",
 ///     "home": [0, 0, 0, 0, 0, 0, 0]             // optional: replaces the planning file's home
 ///   },
 ///   "static_obstacles": [                       // optional
