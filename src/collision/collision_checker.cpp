@@ -62,17 +62,23 @@ struct Scratch {
   std::vector<geometry::Aabb> shapeAabbs;     ///< moving shapes
   Eigen::Isometry3d heldPose;
   geometry::Aabb heldAabb;
+  Eigen::Isometry3d heldLiftedPose;  ///< for the static obstacles only
+  geometry::Aabb heldLiftedAabb;
   std::vector<char> marks;
 };
 
 using Impl = CollisionChecker::Impl;
 
-/// Poses and AABBs of the moving shapes (and the held object) at q.
-Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* held) {
+void checkSize(const Impl& impl, const GroupConfiguration& q) {
   if (q.size() != impl.group->dof())
     throw Error(ErrorKind::InvalidArgument, "q",
                 "has " + std::to_string(q.size()) + " values, the planning group has " +
                     std::to_string(impl.group->dof()));
+}
+
+/// Poses and AABBs of the moving shapes (and the held object) at q.
+Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* held) {
+  checkSize(impl, q);
   thread_local Scratch scratch;
   scratch.linkPoses.resize(impl.group->movingLinks().size());
   scratch.shapePoses.resize(impl.movingCount);
@@ -86,6 +92,11 @@ Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* 
   if (held) {
     scratch.heldPose = scratch.linkPoses[impl.tipSlot] * held->X_GO;
     scratch.heldAabb = held->shape.worldAabb(scratch.heldPose);
+    scratch.heldLiftedPose = scratch.heldPose;
+    scratch.heldLiftedPose.translation().z() += kHeldObjectLift;
+    scratch.heldLiftedAabb = scratch.heldAabb;
+    scratch.heldLiftedAabb.min.z() += kHeldObjectLift;
+    scratch.heldLiftedAabb.max.z() += kHeldObjectLift;
   }
   return scratch;
 }
@@ -123,7 +134,7 @@ bool obstaclesCollide(const Impl& impl, const Scratch& s, const HeldObject* held
   for (int i = 0; i < impl.movingCount; ++i)
     if (hitsObstacle(impl, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i])) return true;
   if (!held) return false;
-  if (hitsObstacle(impl, held->shape, s.heldPose, s.heldAabb)) return true;
+  if (hitsObstacle(impl, held->shape, s.heldLiftedPose, s.heldLiftedAabb)) return true;
   for (int t : impl.heldTargets)
     if (s.heldAabb.overlaps(aabbOf(impl, s, t)) &&
         narrowPhase(held->shape, s.heldPose, impl.shapes[t].shape, poseOf(impl, s, t)))
@@ -236,6 +247,7 @@ const std::vector<int>& CollisionChecker::gripperLinks() const { return impl_->g
 const std::vector<int>& CollisionChecker::armAabbLinks() const { return impl_->aabbLinks; }
 
 bool CollisionChecker::isValid(const GroupConfiguration& q, const HeldObject* held) const {
+  checkSize(*impl_, q);
   if (!impl_->group->withinLimits(q)) return false;
   const Scratch& s = place(*impl_, q, held);
   return !selfCollide(*impl_, s, nullptr) && !obstaclesCollide(*impl_, s, held);

@@ -29,6 +29,11 @@ namespace rearrange::collision {
 
 using robot::GroupConfiguration;
 
+/// A held object is tested against the static obstacles lifted by this much (m) along world +z,
+/// so that at a pick or place configuration the surface it stands on does not count as a
+/// collision (the world layer tests resting objects the same way, with the same 1 mm).
+inline constexpr double kHeldObjectLift = 1e-3;
+
 class CollisionChecker {
  public:
   /// @param group the planning group; its fixed configuration places the other links.
@@ -58,8 +63,8 @@ class CollisionChecker {
   bool inSelfCollision(const GroupConfiguration& q) const;
   /// The colliding link pairs that are not allowed, by name (for diagnostics).
   std::vector<AllowedCollisions::Pair> selfCollisions(const GroupConfiguration& q) const;
-  /// The group's links (and the held object) against the static obstacles; the held object also
-  /// against the robot's non-gripper links.
+  /// The group's links (and the held object, lifted by kHeldObjectLift) against the static
+  /// obstacles; the held object also against the robot's non-gripper links.
   bool collidesWithObstacles(const GroupConfiguration& q, const HeldObject* held = nullptr) const;
   /// The group's links (gripper included) and the held object against `object` placed at X_WO.
   bool collidesWithObject(const GroupConfiguration& q, const PreparedShape& object, const Eigen::Isometry3d& X_WO,
