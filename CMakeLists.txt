@@ -110,7 +110,8 @@ endif()
 # Installation: headers, libraries, the CLI, data, and a CMake package exporting rearrange::rearrange.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/rearrange DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange/data)
+install(PROGRAMS scripts/plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange/scripts)
 install(TARGETS ${REARRANGE_LAYER_TARGETS} rearrange EXPORT rearrangeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

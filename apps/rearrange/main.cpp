@@ -1,6 +1,7 @@
 // rearrange: the command-line tool. Subcommands live in cmd_*.cpp and register themselves.
 
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
@@ -10,6 +11,13 @@ namespace rearrange::cli {
 
 std::string dataDir() {
   if (const char* env = std::getenv("REARRANGE_DATA_DIR")) return env;
+  // An installed binary finds its data beside it: <prefix>/bin/rearrange, <prefix>/share/rearrange/data.
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "rearrange" / "data";
+    if (std::filesystem::is_directory(installed / "scenes", ec)) return installed.string();
+  }
   return REARRANGE_DATA_DIR;
 }
 

@@ -11,5 +11,5 @@ cmake -S "$source_dir/tests/install/consumer" -B "$work/build" -DCMAKE_PREFIX_PA
   -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer"
-test -f "$work/prefix/share/rearrange/robots/sda10f.urdf" || { echo "data not installed"; exit 1; }
+test -f "$work/prefix/share/rearrange/data/robots/sda10f.urdf" || { echo "data not installed"; exit 1; }
 echo "consumer built and ran against the installed package"

@@ -1,0 +1,336 @@
+// `rearrange bench`: the paper's benchmark protocol over environments, object counts and methods,
+// with progress on stderr, a summary on stdout and reports (CSV, JSON, summary, OMPL logs, plots)
+// in the output folder. `--jobs J` runs J shard processes and merges them; `bench merge` combines
+// shard folders made by hand (`--shard I/N` on several machines).
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "command.hpp"
+#include "rearrange/bench/environments.hpp"
+#include "rearrange/bench/method_registry.hpp"
+#include "rearrange/bench/reporters.hpp"
+#include "rearrange/bench/runner.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using bench::RunRecord;
+
+struct BenchOptions {
+  bool quick = false;
+  std::string envs;
+  std::string objects;
+  std::string methods = "all";
+  int runs = 15;
+  double timeLimit = 10.0;
+  std::uint64_t workLimit = 0;
+  std::uint64_t seed = 1;
+  int jobs = 0;  // 0: 2 for --quick, else 1
+  std::string shard;
+  std::string out;
+  std::string emitProblems;
+  std::string cacheDir;
+  int vertices = 0;
+  bool noPlots = false;
+  std::vector<std::string> mergeDirs;
+  std::string mergeOut;
+};
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<int> parseObjectCounts(const std::string& text) {
+  std::vector<int> out;
+  for (const std::string& item : splitList(text)) {
+    try {
+      std::size_t used = 0;
+      const int k = std::stoi(item, &used);
+      if (used != item.size()) throw std::invalid_argument(item);
+      out.push_back(k);
+    } catch (const std::exception&) {
+      throw Error(ErrorKind::InvalidArgument, "--objects", "'" + item + "' is not an integer");
+    }
+  }
+  return out;
+}
+
+std::pair<int, int> parseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(text);
+    const int i = std::stoi(text.substr(0, slash)), n = std::stoi(text.substr(slash + 1));
+    if (n < 1 || i < 0 || i >= n) throw std::invalid_argument(text);
+    return {i, n};
+  } catch (const std::exception&) {
+    throw Error(ErrorKind::InvalidArgument, "--shard", "'" + text + "' is not I/N with 0 <= I < N");
+  }
+}
+
+std::string localTime() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  std::ostringstream s;
+  s << std::put_time(&tm, "%Y-%m-%d %H:%M:%S");
+  return s.str();
+}
+
+std::string hostName() {
+  char name[256] = {0};
+  return gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("unknown");
+}
+
+// Orders records as a single process enumerates them: environment, k, run, method.
+void sortRecords(std::vector<RunRecord>& records) {
+  const auto& envs = bench::environmentNames();
+  const auto& methods = bench::methodNames();
+  auto position = [](const std::vector<std::string>& list, const std::string& s) {
+    return std::find(list.begin(), list.end(), s) - list.begin();
+  };
+  std::stable_sort(records.begin(), records.end(), [&](const RunRecord& a, const RunRecord& b) {
+    return std::make_tuple(position(envs, a.env), a.objects, a.run, position(methods, a.method)) <
+           std::make_tuple(position(envs, b.env), b.objects, b.run, position(methods, b.method));
+  });
+}
+
+std::vector<RunRecord> readRuns(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "runs.json").string();
+  return bench::runsFromJson(readTextFile(path), path);
+}
+
+void plot(const std::string& dir) {
+  const fs::path script = fs::path(dataDir()).parent_path() / "scripts" / "plot_bench.py";
+  if (!fs::exists(script)) {
+    std::cerr << "note: " << script.string() << " not found; no plots\n";
+    return;
+  }
+  // Debian's interpreter has Debian's matplotlib; a python3 earlier on PATH may not.
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + script.string() + "' '" + dir + "' >&2";
+  if (std::system(command.c_str()) != 0) std::cerr << "note: plotting failed (is python3-matplotlib installed?)\n";
+}
+
+// Writes the reports, prints the summary, and returns the exit code (3 if any plan was invalid).
+int finish(const std::string& dir, std::vector<RunRecord> records, bench::BenchmarkInfo info, bool plots) {
+  sortRecords(records);
+  bench::writeReports(dir, records, info);
+  if (plots) plot(dir);
+  bench::printSummaryTable(std::cout, records);
+  int invalid = 0;
+  for (const RunRecord& r : records)
+    if (r.invalidPlan()) {
+      ++invalid;
+      std::cerr << "INVALID PLAN: " << r.env << " k=" << r.objects << " run " << r.run << " "
+                << r.method << ": " << r.invalidReason << "\n";
+    }
+  std::cout << "reports written to " << dir << "\n";
+  if (invalid) {
+    std::cerr << invalid << " returned plan(s) failed validation\n";
+    return 3;
+  }
+  return 0;
+}
+
+// Runs `jobs` copies of this command, each on one shard, and waits for them.
+int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::string& out) {
+  std::vector<pid_t> children;
+  for (int i = 0; i < jobs; ++i) {
+    std::vector<std::string> args = baseArgs;
+    args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
+                             (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
+    const pid_t pid = fork();
+    if (pid < 0) throw Error(ErrorKind::Io, "--jobs", "cannot start a shard process");
+    if (pid == 0) {
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      if (!freopen("/dev/null", "w", stdout)) _exit(4);
+      execv("/proc/self/exe", argv.data());
+      _exit(4);
+    }
+    children.push_back(pid);
+  }
+  int worst = 0;
+  for (pid_t pid : children) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 4;
+    worst = std::max(worst, code);
+  }
+  return worst;
+}
+
+int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<std::string> envs = splitList(o.envs);
+  BenchOptions opt = o;
+  if (o.quick) {
+    if (envs.empty()) envs = {"tabletop", "shelf", "beer"};
+    opt.runs = 2;
+    opt.timeLimit = 4.0;
+    if (opt.out.empty()) opt.out = "bench-quick";
+  }
+  if (opt.jobs == 0) opt.jobs = o.quick ? 2 : 1;
+  if (envs.empty()) envs = {"tabletop", "shelf", "beer"};
+  if (opt.out.empty() && opt.emitProblems.empty())
+    throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
+  const std::vector<std::string> methods = bench::parseMethodList(opt.methods);
+  const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
+
+  bench::EnvironmentOptions envOptions;
+  envOptions.dataDir = dataDir();
+  envOptions.cacheDir = opt.cacheDir;
+  envOptions.roadmapVertices = opt.vertices;
+
+  bench::BenchmarkInfo info;
+  for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
+  info.host = hostName();
+  info.startedAt = localTime();
+  info.seed = opt.seed;
+  info.timeLimit = opt.timeLimit;
+  info.runsPerCell = opt.runs;
+
+  // Build (or load) every environment first: the precomputation is timed on its own, and shard
+  // processes then find the roadmap in the cache.
+  std::vector<std::unique_ptr<bench::Environment>> built;
+  std::vector<bench::BenchmarkRequest> requests;
+  for (const std::string& name : envs) {
+    bench::BenchmarkRequest request;
+    request.objectCounts = opt.objects.empty() ? bench::defaultObjectCounts(name) : parseObjectCounts(opt.objects);
+    if (o.quick && opt.objects.empty() && name != "beer") request.objectCounts = {2, 4};
+    request.methods = methods;
+    request.runs = opt.runs;
+    request.timeLimit = opt.timeLimit;
+    request.workLimit = opt.workLimit;
+    request.seed = opt.seed;
+    request.shardIndex = shard.first;
+    request.shardCount = shard.second;
+    std::cerr << "[" << name << "] preparing environment...\n";
+    built.push_back(bench::makeEnvironment(name, envOptions));
+    info.precomputeSeconds.emplace_back(name, built.back()->precomputeSeconds());
+    std::cerr << "[" << name << "] ready in " << std::fixed << std::setprecision(2)
+              << built.back()->precomputeSeconds() << " s\n";
+    requests.push_back(request);
+  }
+
+  if (!opt.emitProblems.empty()) {
+    for (std::size_t i = 0; i < built.size(); ++i) bench::emitProblems(*built[i], requests[i], opt.emitProblems);
+    std::cerr << "problem files written to " << opt.emitProblems << "\n";
+    if (opt.out.empty()) return 0;
+  }
+
+  if (opt.jobs > 1 && opt.shard.empty()) {
+    built.clear();  // the shard processes load their own copies from the cache
+    std::vector<std::string> childArgs;
+    for (std::size_t i = 0; i < argv.size(); ++i) {
+      if (argv[i] == "--jobs" || argv[i] == "--out" || argv[i] == "--emit-problems") {
+        ++i;
+        continue;
+      }
+      if (argv[i].rfind("--jobs=", 0) == 0 || argv[i].rfind("--out=", 0) == 0 ||
+          argv[i].rfind("--emit-problems=", 0) == 0)
+        continue;
+      childArgs.push_back(argv[i]);
+    }
+    const int code = runShards(childArgs, opt.jobs, opt.out);
+    if (code == 2 || code == 4) throw Error(ErrorKind::InvalidArgument, "--jobs", "a shard process failed (exit " + std::to_string(code) + ")");
+    std::vector<RunRecord> records;
+    for (int i = 0; i < opt.jobs; ++i) {
+      auto part = readRuns((fs::path(opt.out) / "shards" / std::to_string(i)).string());
+      records.insert(records.end(), part.begin(), part.end());
+    }
+    info.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return finish(opt.out, std::move(records), info, !opt.noPlots);
+  }
+
+  std::vector<RunRecord> records;
+  for (std::size_t i = 0; i < built.size(); ++i) {
+    const std::string name = built[i]->name();
+    const std::string prefix = opt.shard.empty() ? "[" + name + "] " : "[" + name + " shard " + opt.shard + "] ";
+    auto part = bench::runBenchmark(*built[i], requests[i], [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
+      const double eta = p.done ? p.elapsedSeconds / p.done * (p.total - p.done) : 0.0;
+      std::cerr << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
+                << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "
+                << eta << " s  (k=" << r.objects << " " << r.method << ": "
+                << (r.solved ? "solved" : r.status) << " in " << std::setprecision(3) << r.seconds << " s)\n";
+      if (r.invalidPlan()) std::cerr << prefix << "INVALID PLAN: " << r.invalidReason << "\n";
+    });
+    records.insert(records.end(), part.begin(), part.end());
+  }
+  info.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return finish(opt.out, std::move(records), info, !opt.noPlots);
+}
+
+int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
+  std::vector<RunRecord> records;
+  for (const std::string& dir : o.mergeDirs) {
+    auto part = readRuns(dir);
+    records.insert(records.end(), part.begin(), part.end());
+  }
+  bench::BenchmarkInfo info;
+  for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
+  info.host = hostName();
+  info.startedAt = localTime();
+  return finish(o.mergeOut, std::move(records), info, true);
+}
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  auto options = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand("bench", "Run the paper's benchmarks (grid@tabletop, grid@shelf, beer) with the seven methods");
+  cmd->add_flag("--quick", options->quick, "A small suite of every method and environment (minutes)");
+  cmd->add_option("--env", options->envs, "Environments, comma-separated: tabletop, shelf, beer, planar");
+  cmd->add_option("--objects", options->objects, "Object counts k, comma-separated (default: the paper's)");
+  cmd->add_option("--methods", options->methods, "Methods, comma-separated, or 'all'")->capture_default_str();
+  cmd->add_option("--runs", options->runs, "Runs (instances) per k")->capture_default_str();
+  cmd->add_option("--time-limit", options->timeLimit, "Seconds per run")->capture_default_str();
+  cmd->add_option("--work-limit", options->workLimit, "Work units per run (0 = none); with it runs are deterministic");
+  cmd->add_option("--seed", options->seed, "Seed of instances and methods")->capture_default_str();
+  cmd->add_option("--jobs", options->jobs, "Parallel shard processes (default 1; 2 with --quick)")->check(CLI::Range(1, 64));
+  cmd->add_option("--shard", options->shard, "Run only shard I of N (I/N)");
+  cmd->add_option("--out", options->out, "Output folder");
+  cmd->add_option("--emit-problems", options->emitProblems, "Write every instance as a problem file into this folder");
+  cmd->add_option("--cache-dir", options->cacheDir, "Roadmap cache folder");
+  cmd->add_option("--vertices", options->vertices, "Roadmap vertices (0 = environment default)");
+  cmd->add_flag("--no-plots", options->noPlots, "Do not draw PNG plots");
+  cmd->require_subcommand(0, 1);
+  CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output folders into one report");
+  merge->add_option("dirs", options->mergeDirs, "Shard output folders")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("--out", options->mergeOut, "Output folder")->required();
+  return [options, merge, cmd]() {
+    std::vector<std::string> args = {"rearrange", "bench"};
+    for (const CLI::Option* opt : cmd->get_options()) {
+      if (opt->count() == 0 || opt->get_name() == "--help") continue;
+      const std::string flag = opt->get_name();
+      if (opt->get_type_size() == 0) {
+        args.push_back(flag);
+        continue;
+      }
+      for (const std::string& value : opt->results()) args.insert(args.end(), {flag, value});
+    }
+    if (merge->parsed()) return runMerge(*options, args);
+    return runBench(*options, args);
+  };
+});
+
+}  // namespace
+}  // namespace rearrange::cli

@@ -1,0 +1,26 @@
+#include "rearrange/bench/environments.hpp"
+
+#include "rearrange/bench/planar_environment.hpp"
+#include "rearrange/core/error.hpp"
+
+namespace rearrange::bench {
+
+const std::vector<std::string>& environmentNames() {
+  static const std::vector<std::string> names = {"tabletop", "shelf", "beer", "planar"};
+  return names;
+}
+
+std::vector<int> defaultObjectCounts(const std::string& name) {
+  if (name == "tabletop" || name == "planar") return {2, 4, 6, 8, 10, 12, 14, 16};
+  if (name == "shelf") return {2, 4, 6, 8, 10, 12};
+  if (name == "beer") return {6};
+  throw Error(ErrorKind::UnknownName, "--env", "'" + name + "' is not an environment; choose tabletop, shelf, beer or planar");
+}
+
+std::unique_ptr<Environment> makeEnvironment(const std::string& name, const EnvironmentOptions& options) {
+  defaultObjectCounts(name);  // rejects unknown names with the list of valid ones
+  if (name == "planar") return std::make_unique<PlanarEnvironment>();
+  throw Error(ErrorKind::UnknownName, "--env", "the arm environment '" + name + "' is not available in this build");
+}
+
+}  // namespace rearrange::bench
