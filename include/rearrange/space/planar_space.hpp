@@ -41,6 +41,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -127,7 +128,8 @@ class PlanarSpace final : public ManipulationSpace {
   /// @throws Error as the constructor does for a bad pose.
   PoseId addPose(const PlanarPose& pose);
 
-  /// True iff `pose` would be reachable if added (valid, and some grasp joins home's component).
+  /// True iff `pose` is (or would be, if added) reachable: valid, and some pre-grasp reached from
+  /// home along the roadmap around the pose's own disc.
   bool reachable(const PlanarPose& pose) const;
 
   /// The first violation of `plan` replayed from instance.start, or nullopt if it is valid and
@@ -161,11 +163,18 @@ class PlanarSpace final : public ManipulationSpace {
   /// Roadmap (or home) vertices a gripper at q joins with a clear segment, nearest first.
   std::vector<VertexId> connectableVertices(const Eigen::Vector2d& q) const;
   bool gripperClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  /// True iff a disc of radius r at `centre` collides with the motion a -> b in `mode` (the one
+  /// label test).
+  bool motionHitsDisc(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const roadmap::LabelMode& mode,
+                      const Eigen::Vector2d& centre, double r) const;
+  bool motionHitsPose(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const roadmap::LabelMode& mode,
+                      PoseId pose) const;
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> graspAndPreGrasp(const PlanarPose& pose, GraspId grasp) const;
+  void updateReachable(PoseId pose);
   Eigen::Vector2d graspOffset(TypeId type, GraspId grasp) const;
 
   PlanarScene scene_;
   roadmap::LabeledGraph graph_;
-  std::vector<int> component_;  ///< connected component of each roadmap or home vertex
   std::vector<std::vector<PoseId>> reachable_;
   std::unique_ptr<Labels> labels_;
   mcr::LayeredSearch search_;
@@ -178,12 +187,13 @@ class PlanarSpace final : public ManipulationSpace {
 PlanarProblem planarCorridorSwap();
 
 /// k objects of one type at random valid starts and random valid goals in an empty 1 m square,
-/// with a grid of buffer poses; every start and goal is reachable.
+/// with a grid of buffer poses. Every start and goal is reachable, and each object's move from
+/// its start to its goal exists when the other objects are out of the way.
 /// @throws Error(InvalidArgument) if k < 1 or the objects do not fit.
 PlanarProblem planarOpenField(int objects, std::uint64_t seed);
 
 /// k objects of two types among static obstacles in a 1 m square, packed more tightly, with a
-/// grid of buffer poses; every start and goal is reachable.
+/// grid of buffer poses; starts and goals as in planarOpenField().
 /// @throws Error(InvalidArgument) if k < 1 or the objects do not fit.
 PlanarProblem planarClutteredField(int objects, std::uint64_t seed);
 
