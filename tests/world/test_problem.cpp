@@ -275,13 +275,13 @@ TEST(ProblemErrors, StackedSurfacesNeedZ) {
   TempDir dir;
   const std::string beer = kData + "/scenes/beer.json";
   const std::string ambiguous =
-      R"([{"name": "b", "type": "beer", "start": {"x": 0.65, "y": 0.25}, "goal": {"x": 0.6, "y": -0.1}}])";
+      R"([{"name": "b", "type": "beer", "start": {"x": 0.68, "y": 0.2}, "goal": {"x": 0.6, "y": 0.84}}])";
   const Error e = problemError(dir, problemText(ambiguous, beer));
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.reason(), "objects[0].start")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "give z")) << e.reason();
   const std::string given =
-      R"([{"name": "b", "type": "beer", "start": {"x": 0.65, "y": 0.25, "z": 1.0}, "goal": {"x": 0.6, "y": -0.1}}])";
+      R"([{"name": "b", "type": "beer", "start": {"x": 0.68, "y": 0.2, "z": 0.87}, "goal": {"x": 0.6, "y": 0.84}}])";
   const Problem p = Problem::load(dir.write("ok.json", problemText(given, beer)));
   EXPECT_NEAR(p.objects[0].goal.translation().z(), 0.75, 1e-12);
 }
