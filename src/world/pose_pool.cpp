@@ -1,7 +1,11 @@
 #include "rearrange/world/pose_pool.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
@@ -53,7 +57,8 @@ void PosePool::forEachNear(const Eigen::Vector2d& xy, Visit visit) const {
     }
 }
 
-PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableFn& reachable) {
+PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableFn& reachable,
+                            unsigned threads) {
   PosePool pool(std::move(scene));
   const Scene& s = *pool.scene_;
   const PosePoolParams& params = s.posePool;
@@ -67,15 +72,15 @@ PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableF
     std::int64_t nx = 0, ny = 0;
   };
   std::vector<Layout> layouts;
-  double candidates = 0.0;
+  double candidateCount = 0.0;
   for (const SupportRegion& region : s.regions)
     for (const ObjectType& type : s.types) {
       Layout l;
       l.usable = region.size.array() - 2.0 * (region.margin + type.radius);
       if ((l.usable.array() >= 0.0).all()) {
         const Eigen::Vector2d n = (l.usable / params.gridSpacing).array().floor() + 1.0;
-        candidates += n.x() * n.y() + params.randomSamples;
-        if (candidates > static_cast<double>(kMaxCandidates))
+        candidateCount += n.x() * n.y() + params.randomSamples;
+        if (candidateCount > static_cast<double>(kMaxCandidates))
           throw Error(ErrorKind::InvalidArgument, "pose_pool",
                       "a grid spacing of " + std::to_string(params.gridSpacing) +
                           " m would make more than " + std::to_string(kMaxCandidates) +
@@ -86,6 +91,13 @@ PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableF
       layouts.push_back(l);
     }
 
+  // Candidates in a fixed order: regions, then types, then the grid, then the random draws.
+  struct Candidate {
+    TypeId type;
+    Eigen::Isometry3d X_WO;
+    int region;
+  };
+  std::vector<Candidate> candidates;
   Rng master(params.seed);
   std::size_t layout = 0;
   for (std::size_t r = 0; r < s.regions.size(); ++r) {
@@ -95,26 +107,54 @@ PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableF
       // One stream per (region, type), drawn even when unused, so streams do not shift.
       Rng rng(master.fork());
       if (l.nx == 0) continue;
-      const auto type = static_cast<TypeId>(t);
-      const auto consider = [&](const Eigen::Vector2d& xy_R, double yaw) {
+      const auto add = [&](const Eigen::Vector2d& xy_R, double yaw) {
         const Eigen::Vector2d xy_W = region.toWorld(xy_R);
-        const Eigen::Isometry3d X_WO = makePlacement(xy_W.x(), xy_W.y(), region.z, yaw);
-        if (pool.findPose(type, X_WO) != kInvalidId) return;
-        if (s.obstacleHit(type, X_WO) >= 0) return;
-        if (reachable && !reachable(type, X_WO)) return;
-        pool.append(type, X_WO, static_cast<int>(r));
+        candidates.push_back(Candidate{static_cast<TypeId>(t),
+                                       makePlacement(xy_W.x(), xy_W.y(), region.z, yaw),
+                                       static_cast<int>(r)});
       };
       const Eigen::Vector2d first =
           -0.5 * Eigen::Vector2d((l.nx - 1) * params.gridSpacing, (l.ny - 1) * params.gridSpacing);
       for (std::int64_t ix = 0; ix < l.nx; ++ix)
         for (std::int64_t iy = 0; iy < l.ny; ++iy)
-          consider(first + params.gridSpacing * Eigen::Vector2d(ix, iy), region.yaw);
+          add(first + params.gridSpacing * Eigen::Vector2d(ix, iy), region.yaw);
       for (int k = 0; k < params.randomSamples; ++k) {
         const double x = rng.uniform(-0.5 * l.usable.x(), 0.5 * l.usable.x());
         const double y = rng.uniform(-0.5 * l.usable.y(), 0.5 * l.usable.y());
-        consider(Eigen::Vector2d(x, y), rng.uniform(-EIGEN_PI, EIGEN_PI));
+        add(Eigen::Vector2d(x, y), rng.uniform(-EIGEN_PI, EIGEN_PI));
       }
     }
+  }
+
+  // The static-obstacle and reachability tests, spread over the threads; the results do not
+  // depend on the order in which they are computed.
+  std::vector<char> keep(candidates.size(), 0);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex errorMutex;
+  const auto work = [&] {
+    try {
+      for (std::size_t i; !failed && (i = next.fetch_add(1)) < candidates.size();) {
+        const Candidate& c = candidates[i];
+        keep[i] = s.obstacleHit(c.type, c.X_WO) < 0 && (!reachable || reachable(c.type, c.X_WO));
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(errorMutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (unsigned k = 1; k < std::max(1u, threads); ++k) helpers.emplace_back(work);
+  work();
+  for (std::thread& h : helpers) h.join();
+  if (error) std::rethrow_exception(error);
+
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    if (keep[i] && pool.findPose(c.type, c.X_WO) == kInvalidId)
+      pool.append(c.type, c.X_WO, c.region);
   }
   return pool;
 }

@@ -231,3 +231,27 @@ TEST(PosePool, DataScenesKeepPlacementsWithinReachOfTheLeftArm) {
     }
   }
 }
+
+TEST(PosePool, ThreadsGiveTheSamePool) {
+  const auto scene = loadScene("beer", 20);
+  const auto reachable = [](TypeId type, const Eigen::Isometry3d& X_WO) {
+    return type == 1 || X_WO.translation().y() > 0.3;
+  };
+  const PosePool one = PosePool::generate(scene, reachable, 1);
+  const PosePool two = PosePool::generate(scene, reachable, 2);
+  ASSERT_EQ(one.size(), two.size());
+  for (PoseId id = 0; id < static_cast<PoseId>(one.size()); ++id) {
+    EXPECT_EQ(one.type(id), two.type(id));
+    EXPECT_TRUE(one.X_WO(id).isApprox(two.X_WO(id), 0.0)) << id;
+    EXPECT_EQ(one.overlapping(id), two.overlapping(id));
+  }
+}
+
+TEST(PosePool, ReachabilityErrorsPropagateFromEveryThread) {
+  const auto scene = loadScene("shelf", 0);
+  const auto throwing = [](TypeId, const Eigen::Isometry3d&) -> bool {
+    throw Error(ErrorKind::Robot, "ik", "broken");
+  };
+  for (unsigned threads : {1u, 2u})
+    EXPECT_EQ(kindOf([&] { PosePool::generate(scene, throwing, threads); }), ErrorKind::Robot);
+}

@@ -55,8 +55,13 @@ class PosePool {
   /// The pool of `scene` per scene->posePool: grid and random poses on every region for every
   /// type, each inside the region with its margin, clear of static obstacles and, if `reachable`
   /// is set, accepted by it. Random draws come from an Rng seeded with the pool seed.
-  /// @throws Error(InvalidArgument) for a grid spacing that would make more than kMaxCandidates.
-  static PosePool generate(std::shared_ptr<const Scene> scene, const ReachableFn& reachable = {});
+  /// The obstacle and reachability tests run on `threads` threads (the calling one included):
+  /// with threads > 1, `reachable` is called concurrently and must be safe for that. The pool
+  /// does not depend on `threads` as long as `reachable` depends only on its arguments.
+  /// @throws Error(InvalidArgument) for a grid spacing that would make more than kMaxCandidates;
+  ///         whatever `reachable` throws.
+  static PosePool generate(std::shared_ptr<const Scene> scene, const ReachableFn& reachable = {},
+                           unsigned threads = 1);
 
   /// The id of the pose of `type` at X_WO: an existing pose matching within the tolerances, or a
   /// new one. Problem poses not in the pool are added this way.
