@@ -226,7 +226,10 @@ std::int64_t JsonReader::integer(std::int64_t min, std::int64_t max) const {
   } else if (value_->is_number_integer()) {
     v = value_->get<std::int64_t>();
   } else {
-    fail(ErrorKind::Schema, "expected an integer, got " + formatNumber(value_->get<double>()));
+    const double d = value_->get<double>();
+    fail(ErrorKind::Schema,
+         "expected an integer, got " + formatNumber(d) +
+             (d == std::floor(d) ? " written with a decimal point or exponent" : ""));
   }
   if (v < min || v > max)
     fail(ErrorKind::Schema, std::to_string(v) + " is out of range [" + std::to_string(min) + ", " +

@@ -59,7 +59,13 @@ Problem Problem::load(const std::string& path) {
   problem.source = path;
   fs::path scenePath(root.field("scene").string());
   if (scenePath.is_relative()) scenePath = fs::path(path).parent_path() / scenePath;
-  problem.scene = std::make_shared<const Scene>(Scene::load(scenePath.lexically_normal().string()));
+  const std::string sceneFile = scenePath.lexically_normal().string();
+  try {
+    problem.scene = std::make_shared<const Scene>(Scene::load(sceneFile));
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Io || e.source() != sceneFile) throw;
+    throw Error(ErrorKind::Io, sceneFile, e.reason() + " (the scene of problem " + path + ")");
+  }
   const Scene& scene = *problem.scene;
 
   const JsonReader objects = root.field("objects");
@@ -106,8 +112,15 @@ void Problem::validate() const {
       const Eigen::Isometry3d& X_WO = end == 0 ? o.start : o.goal;
       const std::string what = objectPath(i) + "." + kEnds[end] + ": '" + o.name + "' at " +
                                formatPosition(X_WO.translation());
-      if (scene->supportRegionOf(o.type, X_WO) < 0)
-        fail(ErrorKind::OffSurface, what + " rests on no support surface");
+      if (scene->supportRegionOf(o.type, X_WO) < 0) {
+        std::string hint;
+        for (int r : scene->regionsUnder(o.type, X_WO.translation().head<2>()))
+          hint += std::string(hint.empty() ? " (surfaces under it: " : ", ") + "'" +
+                  scene->regions[static_cast<std::size_t>(r)].name + "' at z " +
+                  formatNumber(scene->regions[static_cast<std::size_t>(r)].z);
+        fail(ErrorKind::OffSurface, what + " rests on no support surface" +
+                                        (hint.empty() ? " (none lies under it)" : hint + ")"));
+      }
       if (const int hit = scene->obstacleHit(o.type, X_WO); hit >= 0)
         fail(ErrorKind::Overlap, what + " touches static obstacle '" +
                                      scene->obstacles[static_cast<std::size_t>(hit)].name + "'");

@@ -63,6 +63,7 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/core/error.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/geometry/shape.hpp"
 
