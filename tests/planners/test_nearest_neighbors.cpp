@@ -41,7 +41,8 @@ TEST(NearestNeighbors, MatchesBruteForceAndBreaksTiesByInsertion) {
     stored.push_back(a);
   }
   for (int q = 0; q < 30; ++q) {
-    const Arrangement query({static_cast<PoseId>(rng.index(16)), static_cast<PoseId>(rng.index(16))});
+    const Arrangement query(
+        {static_cast<PoseId>(rng.index(16)), static_cast<PoseId>(rng.index(16))});
     std::size_t best = 0;
     for (std::size_t i = 1; i < stored.size(); ++i)
       if (dist(query, stored[i]) < dist(query, stored[best])) best = i;

@@ -39,8 +39,8 @@ Plan planOf(std::vector<Move> moves) {
 TEST(PlanPostprocess, BringsLaterMovesForwardAndMerges) {
   FakeScene s = open();
   s.instance.goal = Arrangement({7, 6});
-  const Plan in = planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6),
-                          moveOf(s.space, A, 5, 7)});
+  const Plan in =
+      planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
   SearchCounters c;
   const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
   ASSERT_EQ(out.moves.size(), 2u);
@@ -56,8 +56,8 @@ TEST(PlanPostprocess, KeepsOrderWhenAMoveInBetweenConflicts) {
   // B's path crosses pose 7, where A would be if its second move came first.
   s.space.addPath(B, 1, 6, {7});
   s.instance.goal = Arrangement({7, 6});
-  const Plan in = planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6),
-                          moveOf(s.space, A, 5, 7)});
+  const Plan in =
+      planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
   SearchCounters c;
   const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
   ASSERT_EQ(out.moves.size(), 3u);
@@ -78,8 +78,8 @@ TEST(PlanPostprocess, KeepsBothMovesWhenNoDirectMoveExists) {
 TEST(PlanPostprocess, DropsMovesThatReturnAnObject) {
   FakeScene s = open();
   s.instance.goal = Arrangement({0, 4});
-  const Plan in = planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 4),
-                          moveOf(s.space, A, 5, 0)});
+  const Plan in =
+      planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 4), moveOf(s.space, A, 5, 0)});
   SearchCounters c;
   const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
   ASSERT_EQ(out.moves.size(), 1u);

@@ -70,9 +70,9 @@ inline FakeScene fig3Decouplable() {
 /// shortest solution is A to a buffer, B to the other, A to 1, B to 0.
 inline FakeScene corridorSwap() {
   FakeScene s;
-  s.space.addPose(0.0, 0.0);  // corridor entrance
-  s.space.addPose(1.0, 0.0);  // corridor end
-  s.space.addPose(-1.0, 1.0);  // buffer
+  s.space.addPose(0.0, 0.0);    // corridor entrance
+  s.space.addPose(1.0, 0.0);    // corridor end
+  s.space.addPose(-1.0, 1.0);   // buffer
   s.space.addPose(-1.0, -1.0);  // buffer
   s.space.setRule([](ObjectId, PoseId a, PoseId b) {
     const auto depth = [](PoseId p) { return p <= 1 ? p + 1 : 0; };

@@ -50,9 +50,7 @@ class FakeSpace : public ManipulationSpace {
 
   std::size_t poseCount() const override { return positions_.size(); }
   TypeId poseType(PoseId pose) const override { return types_.at(pose); }
-  const std::vector<PoseId>& reachablePoses(TypeId type) const override {
-    return byType_.at(type);
-  }
+  const std::vector<PoseId>& reachablePoses(TypeId type) const override { return byType_.at(type); }
   bool posesOverlap(PoseId a, PoseId b) const override {
     return a == b || overlaps_.count({std::min(a, b), std::max(a, b)}) > 0;
   }

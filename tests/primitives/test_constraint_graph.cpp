@@ -21,8 +21,7 @@ TEST(ConstraintGraph, EdgeDirectionFollowsDefinitionOne) {
   const Arrangement start({10, 11, 12}), goal({20, 21, 22});
   // Π[0] crosses the start of 1: 1 must move first, edge 0 -> 1.
   // Π[2] crosses the goal of 0: 2 must move before 0 arrives, edge 0 -> 2.
-  const ConstraintGraph g =
-      ConstraintGraph::fromLabels({0, 1, 2}, {{11}, {}, {20}}, start, goal);
+  const ConstraintGraph g = ConstraintGraph::fromLabels({0, 1, 2}, {{11}, {}, {20}}, start, goal);
   EXPECT_TRUE(g.hasEdge(0, 1));
   EXPECT_TRUE(g.hasEdge(0, 2));
   EXPECT_FALSE(g.hasEdge(1, 0));
@@ -96,9 +95,9 @@ TEST(ConstraintGraph, RejectsBadInput) {
   ConstraintGraph g({0, 2});
   EXPECT_THROW(g.addEdge(0, 1), Error);
   EXPECT_THROW(g.addEdge(2, 2), Error);
-  EXPECT_THROW(ConstraintGraph::fromLabels({0, 2}, {{}}, Arrangement({1, 2, 3}),
-                                           Arrangement({4, 5, 6})),
-               Error);
+  EXPECT_THROW(
+      ConstraintGraph::fromLabels({0, 2}, {{}}, Arrangement({1, 2, 3}), Arrangement({4, 5, 6})),
+      Error);
   try {
     g.addEdge(0, 5);
     FAIL();

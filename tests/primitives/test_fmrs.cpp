@@ -11,7 +11,8 @@ TEST(FMRS, AgreesWithMrsOnFig2WithoutSearch) {
   FakeScene s = fig2();
   FMRS fmrs(s.space);
   MRS mrs(s.space);
-  const ExtendResult f = fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
+  const ExtendResult f =
+      fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
   const ExtendResult m = mrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
   ASSERT_TRUE(f.complete);
   ASSERT_TRUE(m.complete);
@@ -44,7 +45,8 @@ TEST(FMRS, PartialMovesDAndReportsTheCycle) {
 TEST(FMRS, CompleteModeReturnsNothingOnAnUnresolvedCycle) {
   FakeScene s = fig3Cycle();
   FMRS fmrs(s.space);
-  const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
+  const ExtendResult r =
+      fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
   EXPECT_FALSE(r.complete);
   EXPECT_FALSE(r.interrupted);
   EXPECT_TRUE(r.moves.empty());
@@ -54,7 +56,8 @@ TEST(FMRS, CompleteModeReturnsNothingOnAnUnresolvedCycle) {
 TEST(FMRS, DecouplesACycleOnceItsDependencyHasMoved) {
   FakeScene s = fig3Decouplable();
   FMRS fmrs(s.space);
-  const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
+  const ExtendResult r =
+      fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
   ASSERT_TRUE(r.complete);
   // D first (B's path crosses its start); then, with D placed, A takes its longer path and the
   // cycle breaks into A before C before B.
@@ -107,9 +110,11 @@ TEST(FMRS, StopsWhenTold) {
 TEST(FMRS, McrModeIsAnOptionGreedyByDefault) {
   FakeScene s = fig2();
   FMRS greedy(s.space);
-  EXPECT_TRUE(greedy.extend(s.instance.start, s.instance.goal, false, Termination::never()).complete);
+  EXPECT_TRUE(
+      greedy.extend(s.instance.start, s.instance.goal, false, Termination::never()).complete);
   EXPECT_EQ(s.space.lastMcrMode(), McrMode::Greedy);
   FMRS exact(s.space, FmrsOptions{McrMode::Exact});
-  EXPECT_TRUE(exact.extend(s.instance.start, s.instance.goal, false, Termination::never()).complete);
+  EXPECT_TRUE(
+      exact.extend(s.instance.start, s.instance.goal, false, Termination::never()).complete);
   EXPECT_EQ(s.space.lastMcrMode(), McrMode::Exact);
 }

@@ -21,7 +21,8 @@ PlanarProblem monotoneOpenField(int k) {
     PlanarProblem p = planarOpenField(k, seed);
     PlanarSpace space(p.scene);
     MRS mrs(space);
-    if (mrs.extend(p.instance.start, p.instance.goal, false, Termination::afterWork(20000)).complete)
+    if (mrs.extend(p.instance.start, p.instance.goal, false, Termination::afterWork(20000))
+            .complete)
       return p;
   }
 }
@@ -37,7 +38,8 @@ TEST(PlanarPrimitives, MrsProvesTheCorridorSwapNonMonotone) {
   EXPECT_FALSE(r.interrupted);
   EXPECT_TRUE(r.moves.empty());
   FMRS fmrs(space);
-  EXPECT_FALSE(fmrs.extend(p.instance.start, p.instance.goal, false, Termination::never()).complete);
+  EXPECT_FALSE(
+      fmrs.extend(p.instance.start, p.instance.goal, false, Termination::never()).complete);
 }
 
 TEST(PlanarPrimitives, MrsAndFmrsAgreeOnMonotoneOpenFields) {
@@ -46,7 +48,8 @@ TEST(PlanarPrimitives, MrsAndFmrsAgreeOnMonotoneOpenFields) {
     PlanarSpace space(p.scene);
     MRS mrs(space);
     FMRS fmrs(space);
-    const ExtendResult m = mrs.extend(p.instance.start, p.instance.goal, false, Termination::never());
+    const ExtendResult m =
+        mrs.extend(p.instance.start, p.instance.goal, false, Termination::never());
     ASSERT_TRUE(m.complete);
     EXPECT_EQ(space.checkPlan(p.instance, planOf(m)), std::nullopt);
     EXPECT_EQ(m.moves.size(), p.instance.start.differingObjects(p.instance.goal).size());

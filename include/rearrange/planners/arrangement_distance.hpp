@@ -17,8 +17,8 @@ inline double arrangementDistance(const ManipulationSpace& space, const Arrangem
                                   const Arrangement& b) {
   if (a.size() != b.size())
     throw Error(ErrorKind::InvalidArgument, "arrangementDistance",
-                "arrangements of " + std::to_string(a.size()) + " and " +
-                    std::to_string(b.size()) + " objects");
+                "arrangements of " + std::to_string(a.size()) + " and " + std::to_string(b.size()) +
+                    " objects");
   double sum = 0.0;
   for (ObjectId o = 0; o < static_cast<ObjectId>(a.size()); ++o)
     if (a[o] != b[o]) sum += space.poseDistance(a[o], b[o]);

@@ -111,7 +111,8 @@ class ArrangementPRM : public TaskPlanner {
 
   static NearestNeighbors::Distance distance(const ManipulationSpace& space) {
     const ManipulationSpace* s = &space;
-    return [s](const Arrangement& a, const Arrangement& b) { return arrangementDistance(*s, a, b); };
+    return
+        [s](const Arrangement& a, const Arrangement& b) { return arrangementDistance(*s, a, b); };
   }
 
   // Adds `a` as a node and tries to connect it to its nearest nodes; returns its node.

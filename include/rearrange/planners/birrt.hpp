@@ -89,10 +89,10 @@ class BiRRT : public TaskPlanner {
       if (graph_.connected(start, goal)) break;
       const Arrangement towards = graph_.arrangement(reached);
       const NodeId nearGoal = goalTree_.nearest.nearest(towards);
-      extendTree(nearGoal,
-                 timedExtend(primitive_, graph_.arrangement(nearGoal), towards, true, termination,
-                             data_),
-                 goalTree_);
+      extendTree(
+          nearGoal,
+          timedExtend(primitive_, graph_.arrangement(nearGoal), towards, true, termination, data_),
+          goalTree_);
     }
     return finish(instance, start, goal);
   }

@@ -36,8 +36,8 @@ inline std::optional<PlannerStatus> checkEndpoints(const ManipulationSpace& spac
 /// primitive.extend(from, to, partial, termination), adding one call, its wall time and its
 /// counters to `data`.
 inline ExtendResult timedExtend(Primitive& primitive, const Arrangement& from,
-                                const Arrangement& to, bool partial,
-                                const Termination& termination, PlannerData& data) {
+                                const Arrangement& to, bool partial, const Termination& termination,
+                                PlannerData& data) {
   const auto begin = std::chrono::steady_clock::now();
   ExtendResult r = primitive.extend(from, to, partial, termination);
   data.primitiveSeconds +=

@@ -16,10 +16,10 @@
 /// Primitive for an Incremental Sampling-Based Planner", ICRA 2016: Definition 1, Alg. 2
 /// lines 3-9, Alg. 4 lines 1-9.
 
+#include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
-#include <algorithm>
 #include <iterator>
 #include <optional>
 #include <string>

@@ -154,7 +154,8 @@ class FMRS : public Primitive {
     }
     if (allFound && components.size() == objects.size()) {
       for (const std::vector<ObjectId>& c : components) {
-        const std::size_t i = std::find(objects.begin(), objects.end(), c.front()) - objects.begin();
+        const std::size_t i =
+            std::find(objects.begin(), objects.end(), c.front()) - objects.begin();
         requireFeasibleIn(space_, paths[i].move, run.current, "FMRS (acyclic constraint graph)");
         apply(run, std::move(paths[i].move));
       }
@@ -178,8 +179,7 @@ class FMRS : public Primitive {
   // True iff the target of `o` overlaps none of the objects that stay put.
   bool targetClear(const Run& run, ObjectId o, const std::vector<bool>& moving) const {
     for (ObjectId other = 0; other < static_cast<ObjectId>(run.current.size()); ++other)
-      if (!moving[other] && space_.posesOverlap(run.target[o], run.current[other]))
-        return false;
+      if (!moving[other] && space_.posesOverlap(run.target[o], run.current[other])) return false;
     return true;
   }
 
