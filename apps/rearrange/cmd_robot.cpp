@@ -1,0 +1,208 @@
+// `rearrange robot FILE`: inspects a robot. FILE is a URDF or a planning description (.json).
+// Prints the links (with their collision shapes), the joints (type, limits, velocity) and the
+// planning chain; `--fk LINK` prints only `LINK x y z qx qy qz qw`, the link's pose in the root
+// frame (metres, unit quaternion with qw >= 0) at the configuration given by --q (other joints at
+// 0, or for a planning file at its fixed values and home). `--compute-acm N` (planning file only)
+// prints the allowed-collision pairs sampled from N configurations, as the file's
+// "allowed_collisions" array.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "command.hpp"
+#include "rearrange/collision/collision_checker.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/robot/robot_setup.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+struct RobotOptions {
+  std::string file;
+  std::vector<std::string> packagePaths;
+  std::string q;
+  std::string fk;
+  std::string tip;
+  int acmSamples = 0;
+  std::uint64_t seed = 1;
+};
+
+bool isPlanningFile(const std::string& path) {
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+}
+
+/// "name=value,name=value" into joint values.
+std::map<std::string, double> parseJointValues(const std::string& text) {
+  std::map<std::string, double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) continue;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error(ErrorKind::InvalidArgument, "--q", "expected name=value, got '" + item + "'");
+    const std::string name = item.substr(0, eq), number = item.substr(eq + 1);
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(number, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != number.size())
+      throw Error(ErrorKind::InvalidArgument, "--q", "joint '" + name + "': '" + number + "' is not a number");
+    values[name] = value;
+  }
+  return values;
+}
+
+std::string shapeName(const geometry::Shape& shape) {
+  char text[128];
+  switch (shape.kind) {
+    case geometry::ShapeKind::Box:
+      std::snprintf(text, sizeof text, "box %.4g x %.4g x %.4g", shape.size.x(), shape.size.y(), shape.size.z());
+      break;
+    case geometry::ShapeKind::Cylinder:
+      std::snprintf(text, sizeof text, "cylinder r %.4g l %.4g", shape.radius, shape.length);
+      break;
+    case geometry::ShapeKind::Sphere:
+      std::snprintf(text, sizeof text, "sphere r %.4g", shape.radius);
+      break;
+    case geometry::ShapeKind::Capsule:
+      std::snprintf(text, sizeof text, "capsule r %.4g l %.4g", shape.radius, shape.length);
+      break;
+    case geometry::ShapeKind::Mesh:
+      std::snprintf(text, sizeof text, "mesh %zu triangles", shape.mesh->triangles.size());
+      break;
+  }
+  return text;
+}
+
+/// The default tip of the chain shown for a URDF: the leaf link with the most movable joints above
+/// it; among those the first, in link order, without collision geometry (a tool frame), else the
+/// first.
+int defaultTip(const robot::RobotModel& model) {
+  std::vector<int> movable(model.links().size(), 0);
+  int best = 0;
+  auto better = [&](int l, int than) {
+    if (movable[l] != movable[than]) return movable[l] > movable[than];
+    return model.link(l).collision.empty() && !model.link(than).collision.empty();
+  };
+  for (std::size_t l = 1; l < model.links().size(); ++l) {
+    const robot::Joint& joint = model.joint(model.link(static_cast<int>(l)).parentJoint);
+    movable[l] = movable[joint.parentLink] + (joint.variable >= 0 ? 1 : 0);
+    if (model.link(static_cast<int>(l)).childJoints.empty() && better(static_cast<int>(l), best))
+      best = static_cast<int>(l);
+  }
+  return best;
+}
+
+void printModel(const robot::RobotModel& model) {
+  std::cout << "robot " << model.name() << " (" << model.source() << "): " << model.links().size() << " links, "
+            << model.joints().size() << " joints, " << model.variableCount() << " joint variables\n";
+  std::cout << "links:\n";
+  for (const robot::Link& link : model.links()) {
+    std::cout << "  " << link.name;
+    for (std::size_t s = 0; s < link.collision.size(); ++s)
+      std::cout << (s == 0 ? "  [" : ", ") << shapeName(link.collision[s].shape)
+                << (s + 1 == link.collision.size() ? "]" : "");
+    std::cout << "\n";
+  }
+  std::cout << "joints:\n";
+  for (const robot::Joint& joint : model.joints()) {
+    std::cout << "  " << joint.name << "  " << robot::toString(joint.type) << "  " << model.link(joint.parentLink).name
+              << " -> " << model.link(joint.childLink).name;
+    if (joint.movable()) {
+      const char* unit = joint.type == robot::JointType::Prismatic ? "m" : "rad";
+      std::cout << "  limits [" << joint.lower << ", " << joint.upper << "] " << unit << "  velocity " << joint.velocity
+                << " " << unit << "/s";
+      if (joint.mimicJoint >= 0) std::cout << "  mimics " << model.joint(joint.mimicJoint).name;
+    }
+    std::cout << "\n";
+  }
+}
+
+void printChain(const robot::PlanningGroup& group) {
+  const robot::RobotModel& model = group.model();
+  std::cout << "planning chain " << model.link(group.baseLink()).name << " -> " << model.link(group.tipLink()).name
+            << ": " << group.dof() << " joints\n";
+  for (int i = 0; i < group.dof(); ++i)
+    std::cout << "  " << group.jointNames()[i] << "  [" << group.lower()[i] << ", " << group.upper()[i] << "]\n";
+}
+
+int runRobot(const RobotOptions& options) {
+  const bool planning = isPlanningFile(options.file);
+  std::shared_ptr<const robot::RobotModel> model;
+  robot::RobotSetup setup;
+  if (planning) {
+    setup = robot::RobotSetup::load(options.file, options.packagePaths);
+    model = setup.model;
+  } else {
+    model = std::make_shared<const robot::RobotModel>(robot::RobotModel::loadUrdf(options.file, options.packagePaths));
+  }
+  if (options.acmSamples > 0) {
+    if (!planning)
+      throw Error(ErrorKind::InvalidArgument, "--compute-acm", "needs a planning description (.json), not a URDF");
+    Rng rng(options.seed);
+    const auto pairs = collision::computeAllowedCollisions(setup.group, options.acmSamples, rng).pairs();
+    std::cout << "[\n";
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      std::cout << "    [\"" << pairs[i].first << "\", \"" << pairs[i].second << "\"]"
+                << (i + 1 < pairs.size() ? ",\n" : "\n");
+    std::cout << "]\n";
+    return 0;
+  }
+
+  std::map<std::string, double> values;
+  if (planning) {
+    const Eigen::VectorXd full = setup.group->fullConfiguration(setup.home);
+    for (int v = 0; v < model->variableCount(); ++v) values[model->joint(model->variableJoints()[v]).name] = full[v];
+  }
+  for (const auto& [name, value] : parseJointValues(options.q)) values[name] = value;
+  const Eigen::VectorXd q = model->configuration(values);
+
+  if (!options.fk.empty()) {
+    const int link = model->linkIndex(options.fk);
+    const Eigen::Isometry3d X_WL = model->forwardKinematics(q)[link];
+    Eigen::Quaterniond rotation(X_WL.linear());
+    if (rotation.w() < 0) rotation.coeffs() *= -1.0;
+    const Eigen::Vector3d p = X_WL.translation();
+    // Values that print as zero print without a sign.
+    auto clean = [](double v) { return std::abs(v) < 5e-10 ? 0.0 : v; };
+    std::printf("%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", options.fk.c_str(), clean(p.x()), clean(p.y()), clean(p.z()),
+                clean(rotation.x()), clean(rotation.y()), clean(rotation.z()), clean(rotation.w()));
+    return 0;
+  }
+
+  printModel(*model);
+  if (planning) {
+    printChain(*setup.group);
+    std::cout << "home:";
+    for (int i = 0; i < setup.group->dof(); ++i) std::cout << " " << setup.home[i];
+    std::cout << "\nallowed collision pairs: " << setup.allowedCollisions.size() << "\n";
+  } else {
+    const std::string tip = options.tip.empty() ? model->link(defaultTip(*model)).name : options.tip;
+    printChain(robot::PlanningGroup(model, model->link(0).name, tip, {}, q));
+  }
+  return 0;
+}
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  auto options = std::make_shared<RobotOptions>();
+  CLI::App* sub = app.add_subcommand("robot", "Inspect a robot: links, joints, planning chain, forward kinematics");
+  sub->add_option("file", options->file, "URDF file, or a planning description (.json)")->required();
+  sub->add_option("--package-path", options->packagePaths, "directory searched for package:// meshes (repeatable)");
+  sub->add_option("--q", options->q, "joint values, name=value,name=value (rad or m)");
+  sub->add_option("--fk", options->fk, "print only the pose of this link: LINK x y z qx qy qz qw");
+  sub->add_option("--tip", options->tip, "tip link of the planning chain shown for a URDF (default: the deepest leaf)");
+  sub->add_option("--compute-acm", options->acmSamples,
+                  "print the allowed-collision pairs sampled from this many configurations (planning file)");
+  sub->add_option("--seed", options->seed, "seed of --compute-acm");
+  return [options] { return runRobot(*options); };
+});
+
+}  // namespace
+}  // namespace rearrange::cli
