@@ -1,0 +1,88 @@
+// Tests of the `rearrange robot` subcommand (apps/rearrange/cmd_robot.cpp), run as a process.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "rearrange/robot/robot_model.hpp"
+
+namespace rearrange::robot {
+namespace {
+
+struct Run {
+  int exitCode = -1;
+  std::string out;  ///< stdout and stderr
+};
+
+Run run(const std::string& arguments) {
+  EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI)) << "build the rearrange_cli target first: " << REARRANGE_CLI;
+  const std::string command = std::string(REARRANGE_CLI) + " robot " + arguments + " 2>&1";
+  Run result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer;
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+const std::string kUrdf = std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.urdf";
+
+TEST(CmdRobot, FkPrintsOneLineWithTheLinkPose) {
+  const Run r = run(kUrdf + " --q arm_left_joint_2_l=0.5,torso_joint_b1=-0.2 --fk arm_left_tcp");
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  std::istringstream in(r.out);
+  std::string name;
+  double v[7];
+  in >> name;
+  for (double& x : v) in >> x;
+  ASSERT_TRUE(in) << r.out;
+  EXPECT_EQ(name, "arm_left_tcp");
+  std::string rest;
+  in >> rest;
+  EXPECT_TRUE(rest.empty()) << "more than one line: " << r.out;
+
+  const RobotModel model = RobotModel::loadUrdf(kUrdf);
+  const Eigen::Isometry3d X =
+      model.forwardKinematics(model.configuration({{"arm_left_joint_2_l", 0.5}, {"torso_joint_b1", -0.2}}))
+          [model.linkIndex("arm_left_tcp")];
+  EXPECT_NEAR((X.translation() - Eigen::Vector3d(v[0], v[1], v[2])).norm(), 0.0, 1e-8);
+  const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+  EXPECT_NEAR(q.norm(), 1.0, 1e-8);
+  EXPECT_GE(v[6], 0.0);
+  EXPECT_NEAR(Eigen::AngleAxisd(q.toRotationMatrix() * X.linear().transpose()).angle(), 0.0, 1e-7);
+}
+
+TEST(CmdRobot, ListsLinksJointsAndTheChain) {
+  const Run r = run(kUrdf);
+  ASSERT_EQ(r.exitCode, 0) << r.out;
+  EXPECT_NE(r.out.find("arm_left_joint_4_u  revolute"), std::string::npos);
+  EXPECT_NE(r.out.find("[-2.35619, 2.35619]"), std::string::npos);
+  EXPECT_NE(r.out.find("planning chain base_link -> arm_left_tcp"), std::string::npos);
+  const Run planning = run(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
+  ASSERT_EQ(planning.exitCode, 0) << planning.out;
+  EXPECT_NE(planning.out.find("planning chain base_link -> arm_left_tcp: 7 joints"), std::string::npos);
+}
+
+TEST(CmdRobot, BadInputExitsTwoNamingTheCulprit) {
+  Run r = run("/no/such/robot.urdf");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.out.find("/no/such/robot.urdf"), std::string::npos);
+  r = run(kUrdf + " --fk no_such_link");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.out.find("no_such_link"), std::string::npos);
+  r = run(kUrdf + " --q no_such_joint=1 --fk base_link");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.out.find("no_such_joint"), std::string::npos);
+  r = run(kUrdf + " --q arm_left_joint_1_s --fk base_link");
+  EXPECT_EQ(r.exitCode, 2);
+}
+
+}  // namespace
+}  // namespace rearrange::robot
