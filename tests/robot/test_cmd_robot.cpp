@@ -13,15 +13,15 @@
 namespace rearrange::robot {
 namespace {
 
-struct Run {
+struct CliRun {
   int exitCode = -1;
   std::string out;  ///< stdout and stderr
 };
 
-Run run(const std::string& arguments) {
+CliRun run(const std::string& arguments) {
   EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI)) << "build the rearrange_cli target first: " << REARRANGE_CLI;
   const std::string command = std::string(REARRANGE_CLI) + " robot " + arguments + " 2>&1";
-  Run result;
+  CliRun result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buffer;
@@ -35,7 +35,7 @@ Run run(const std::string& arguments) {
 const std::string kUrdf = std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.urdf";
 
 TEST(CmdRobot, FkPrintsOneLineWithTheLinkPose) {
-  const Run r = run(kUrdf + " --q arm_left_joint_2_l=0.5,torso_joint_b1=-0.2 --fk arm_left_tcp");
+  const CliRun r = run(kUrdf + " --q arm_left_joint_2_l=0.5,torso_joint_b1=-0.2 --fk arm_left_tcp");
   ASSERT_EQ(r.exitCode, 0) << r.out;
   std::istringstream in(r.out);
   std::string name;
@@ -60,18 +60,18 @@ TEST(CmdRobot, FkPrintsOneLineWithTheLinkPose) {
 }
 
 TEST(CmdRobot, ListsLinksJointsAndTheChain) {
-  const Run r = run(kUrdf);
+  const CliRun r = run(kUrdf);
   ASSERT_EQ(r.exitCode, 0) << r.out;
   EXPECT_NE(r.out.find("arm_left_joint_4_u  revolute"), std::string::npos);
   EXPECT_NE(r.out.find("[-2.35619, 2.35619]"), std::string::npos);
   EXPECT_NE(r.out.find("planning chain base_link -> arm_left_tcp"), std::string::npos);
-  const Run planning = run(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
+  const CliRun planning = run(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
   ASSERT_EQ(planning.exitCode, 0) << planning.out;
   EXPECT_NE(planning.out.find("planning chain base_link -> arm_left_tcp: 7 joints"), std::string::npos);
 }
 
 TEST(CmdRobot, BadInputExitsTwoNamingTheCulprit) {
-  Run r = run("/no/such/robot.urdf");
+  CliRun r = run("/no/such/robot.urdf");
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.out.find("/no/such/robot.urdf"), std::string::npos);
   r = run(kUrdf + " --fk no_such_link");
