@@ -1,11 +1,14 @@
-// mRS against fmRS as standalone monotone solvers on PlanarSpace open fields of growing k.
-// For each k the instances are the open fields of seeds 1..6 that mRS solves within 5000 queries
-// (so both primitives face monotone instances); one benchmark iteration solves all of them.
+// mRS (plain, and skipping visited sets of moved objects) against fmRS as standalone monotone
+// solvers on PlanarSpace fields of growing k: arguments k and the field (0: planarOpenField,
+// 1: planarClutteredField). For each the instances are the fields of seeds 1..6 that mRS solves
+// within 5000 queries (so every primitive faces monotone instances); one benchmark iteration
+// solves all of them.
 // Counters per instance: solved (fraction reaching the goal), queries and nodes expanded. Each
 // space's label cache is warmed by one call of each primitive before timing.
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <vector>
@@ -23,13 +26,13 @@ struct Case {
   std::unique_ptr<PlanarSpace> space;
 };
 
-const std::vector<Case>& monotoneOpenFields(int k) {
-  static std::map<int, std::vector<Case>> cache;
-  auto it = cache.find(k);
+const std::vector<Case>& monotoneFields(int k, bool cluttered) {
+  static std::map<std::pair<int, bool>, std::vector<Case>> cache;
+  auto it = cache.find({k, cluttered});
   if (it != cache.end()) return it->second;
-  std::vector<Case>& cases = cache[k];
+  std::vector<Case>& cases = cache[{k, cluttered}];
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    PlanarProblem p = planarOpenField(k, seed);
+    PlanarProblem p = cluttered ? planarClutteredField(k, seed) : planarOpenField(k, seed);
     auto space = std::make_unique<PlanarSpace>(p.scene);
     MRS mrs(*space);
     FMRS fmrs(*space);
@@ -41,11 +44,12 @@ const std::vector<Case>& monotoneOpenFields(int k) {
   return cases;
 }
 
-template <typename P>
-void run(benchmark::State& state) {
-  const std::vector<Case>& cases = monotoneOpenFields(static_cast<int>(state.range(0)));
+template <typename P, typename... Options>
+void run(benchmark::State& state, Options... options) {
+  const std::vector<Case>& cases =
+      monotoneFields(static_cast<int>(state.range(0)), state.range(1) != 0);
   std::vector<P> primitives;
-  for (const Case& c : cases) primitives.emplace_back(*c.space);
+  for (const Case& c : cases) primitives.emplace_back(*c.space, options...);
   double solved = 0, queries = 0, nodes = 0;
   for (auto _ : state) {
     solved = queries = nodes = 0;
@@ -58,7 +62,7 @@ void run(benchmark::State& state) {
       benchmark::DoNotOptimize(r.moves.data());
     }
   }
-  const double n = static_cast<double>(cases.size());
+  const double n = std::max<double>(1.0, static_cast<double>(cases.size()));
   state.counters["instances"] = n;
   state.counters["solved"] = solved / n;
   state.counters["queries"] = queries / n;
@@ -66,11 +70,13 @@ void run(benchmark::State& state) {
 }
 
 void BM_Mrs(benchmark::State& state) { run<MRS>(state); }
+void BM_MrsSkipVisited(benchmark::State& state) { run<MRS>(state, MrsOptions{true}); }
 void BM_Fmrs(benchmark::State& state) { run<FMRS>(state); }
 
 }  // namespace
 
-BENCHMARK(BM_Mrs)->DenseRange(2, 8, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Fmrs)->DenseRange(2, 8, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Mrs)->ArgsProduct({{2, 4, 6, 8}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MrsSkipVisited)->ArgsProduct({{2, 4, 6, 8}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fmrs)->ArgsProduct({{2, 4, 6, 8}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "fake_scenes.hpp"
+#include "rearrange/core/rng.hpp"
 #include "rearrange/primitives/mrs.hpp"
 
 using namespace rearrange;
@@ -77,4 +78,52 @@ TEST(MRS, StopsWhenToldAndSaysSo) {
   EXPECT_TRUE(r.interrupted);
   EXPECT_TRUE(r.moves.empty());
   EXPECT_EQ(t.work(), 3u);
+}
+
+TEST(MRS, SkippingVisitedStatesGivesTheSameMovesWithFewerQueries) {
+  // Random tables: each of six objects has one or two paths crossing random start and goal
+  // poses of the others.
+  Rng rng(17);
+  std::uint64_t plainQueries = 0, skipQueries = 0;
+  int solved = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    FakeScene s;
+    const int k = 6;
+    for (int i = 0; i < 2 * k; ++i) s.space.addPose(i, 0.0);
+    std::vector<PoseId> start, goal;
+    for (ObjectId o = 0; o < k; ++o) {
+      start.push_back(o);
+      goal.push_back(o + k);
+      s.instance.objectTypes.push_back(0);
+    }
+    s.instance.start = Arrangement(start);
+    s.instance.goal = Arrangement(goal);
+    for (ObjectId o = 0; o < k; ++o) {
+      const int paths = 1 + static_cast<int>(rng.index(2));
+      for (int p = 0; p < paths; ++p) {
+        std::vector<PoseId> labels;
+        for (PoseId q = 0; q < 2 * k; ++q)
+          if (q != start[o] && q != goal[o] && rng.bernoulli(0.12)) labels.push_back(q);
+        s.space.addPath(o, start[o], goal[o], labels, 1.0 + p);
+      }
+    }
+    MRS plain(s.space);
+    MRS skip(s.space, MrsOptions{true});
+    for (bool partial : {false, true}) {
+      const ExtendResult a =
+          plain.extend(s.instance.start, s.instance.goal, partial, Termination::never());
+      const ExtendResult b =
+          skip.extend(s.instance.start, s.instance.goal, partial, Termination::never());
+      EXPECT_EQ(a.complete, b.complete);
+      EXPECT_EQ(objectsOf(a.moves), objectsOf(b.moves));
+      EXPECT_EQ(a.reached, b.reached);
+      EXPECT_LE(b.counters.queries, a.counters.queries);
+      plainQueries += a.counters.queries;
+      skipQueries += b.counters.queries;
+      solved += a.complete ? 1 : 0;
+    }
+  }
+  EXPECT_GT(solved, 0);
+  EXPECT_LT(solved, 80);
+  EXPECT_LT(skipQueries, plainQueries);
 }

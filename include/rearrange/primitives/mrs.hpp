@@ -11,6 +11,12 @@
 /// search is complete for monotone instances (given complete queries). Partial mode returns the
 /// deepest move sequence found. One unit of work is counted per search node (one query).
 ///
+/// Option `skipVisitedStates`: in a monotone search the arrangement after a branch depends only
+/// on the set of objects moved, so a set already explored (and failed) through another order can
+/// be skipped. The moves returned are the same as without it (complete and partial), with
+/// O(2^k k) instead of O(k! k) queries in the worst case. Off by default, as in the reference
+/// algorithm.
+///
 /// @par External documentation
 /// A. Krontiris, K. E. Bekris, "Efficiently Solving General Rearrangement Tasks: A Fast Extension
 /// Primitive for an Incremental Sampling-Based Planner", ICRA 2016: Alg. 1 (mRS) and Sec. III-D
@@ -19,6 +25,7 @@
 
 #include <algorithm>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "rearrange/primitives/move_check.hpp"
@@ -26,10 +33,15 @@
 
 namespace rearrange {
 
+struct MrsOptions {
+  bool skipVisitedStates = false;  ///< skip sets of moved objects already explored
+};
+
 class MRS : public Primitive {
  public:
   /// The space must outlive this primitive.
-  explicit MRS(ManipulationSpace& space) : space_(space) {}
+  explicit MRS(ManipulationSpace& space, MrsOptions options = {})
+      : space_(space), options_(options) {}
 
   std::string name() const override { return "mrs"; }
 
@@ -38,7 +50,7 @@ class MRS : public Primitive {
   ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
                       const Termination& termination) override {
     requireSameSize(from, to, "MRS::extend");
-    Search s{to, termination, from, from.differingObjects(to), {}, {}, {}, false};
+    Search s{to, termination, from, from.differingObjects(to), {}, {}, {}, false, {}};
     const bool solved = search(s);
     ExtendResult out;
     out.counters = s.counters;
@@ -64,6 +76,7 @@ class MRS : public Primitive {
     std::vector<Move> deepest;        ///< longest sequence seen
     SearchCounters counters;
     bool interrupted;
+    std::unordered_set<std::vector<bool>> visited;  ///< remaining-object sets explored
   };
 
   // Alg. 1 for every choice of the next object; true once all remaining objects are placed.
@@ -71,6 +84,11 @@ class MRS : public Primitive {
     if (s.remaining.empty()) return true;
     const std::vector<ObjectId> candidates = s.remaining;
     for (ObjectId o : candidates) {
+      std::vector<bool> next;
+      if (options_.skipVisitedStates) {
+        next = stateAfter(s, o);
+        if (s.visited.count(next)) continue;
+      }
       if (s.termination.shouldStop()) {
         s.interrupted = true;
         return false;
@@ -78,6 +96,7 @@ class MRS : public Primitive {
       s.termination.count();
       MoveResult r = feasibleMoveIn(space_, s.current, o, s.to[o], s.termination, s.counters);
       if (!r.found) continue;
+      if (options_.skipVisitedStates) s.visited.insert(std::move(next));
       const PoseId before = s.current[o];
       s.current[o] = s.to[o];
       s.remaining.erase(std::find(s.remaining.begin(), s.remaining.end(), o));
@@ -92,7 +111,15 @@ class MRS : public Primitive {
     return false;
   }
 
+  // Membership of each object among the remaining ones once `o` is placed.
+  static std::vector<bool> stateAfter(const Search& s, ObjectId o) {
+    std::vector<bool> key(s.current.size(), false);
+    for (ObjectId r : s.remaining) key[r] = r != o;
+    return key;
+  }
+
   ManipulationSpace& space_;
+  MrsOptions options_;
 };
 
 }  // namespace rearrange
