@@ -61,11 +61,11 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
   }
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     if (m.joints()[j].mimicJoint >= 0) groupOf[j] = groupOf[m.joints()[j].mimicJoint];
-  auto valueOf = [&](int j, int& group, double& multiplier, double& offset) {
+  auto motionOf = [&](int j) {
     const Joint& joint = m.joint(j);
-    group = groupOf[j];
-    multiplier = joint.mimicJoint >= 0 ? joint.mimicMultiplier : 1.0;
-    offset = joint.mimicJoint >= 0 ? joint.mimicOffset : 0.0;
+    if (groupOf[j] < 0) return Motion();
+    return joint.mimicJoint >= 0 ? Motion(joint, groupOf[j], joint.mimicMultiplier, joint.mimicOffset)
+                                 : Motion(joint, groupOf[j], 1.0, 0.0);
   };
 
   fixedPoses_ = m.forwardKinematics(fixed_);
@@ -79,13 +79,9 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     Step step;
     step.parentSlot = slot[joint.parentLink];
     step.X_PJ = parentMoves ? joint.X_PJ : fixedPoses_[joint.parentLink] * joint.X_PJ;
-    step.axis = joint.axis;
-    valueOf(static_cast<int>(j), step.groupIndex, step.multiplier, step.offset);
-    step.type = joint.type;
-    if (step.groupIndex < 0) {
+    step.motion = motionOf(static_cast<int>(j));
+    if (step.motion.type == JointType::Fixed)
       step.X_PJ = step.X_PJ * joint.motion(m.jointValue(static_cast<int>(j), fixed_));
-      step.type = JointType::Fixed;
-    }
     slot[joint.childLink] = static_cast<int>(movingLinks_.size());
     movingLinks_.push_back(joint.childLink);
     steps_.push_back(step);
@@ -108,24 +104,37 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     } else {
       chain_.back().C = pending * joint.X_PJ;
     }
-    ChainStep step;
-    step.axis = joint.axis;
-    step.type = joint.type;
-    valueOf(j, step.groupIndex, step.multiplier, step.offset);
-    step.C = Eigen::Isometry3d::Identity();
-    chain_.push_back(step);
+    chain_.push_back({motionOf(j), Eigen::Isometry3d::Identity()});
     pending = Eigen::Isometry3d::Identity();
   }
   chain_.back().C = pending;
 }
 
-Eigen::Isometry3d PlanningGroup::motion(JointType type, const Eigen::Vector3d& axis, double value) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (type == JointType::Revolute || type == JointType::Continuous)
-    X.linear() = Eigen::AngleAxisd(value, axis).toRotationMatrix();
-  else if (type == JointType::Prismatic)
-    X.translation() = value * axis;
-  return X;
+PlanningGroup::Motion::Motion(const Joint& joint, int group, double mult, double off)
+    : type(joint.type), axis(joint.axis), groupIndex(group), multiplier(mult), offset(off) {
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(std::abs(axis[i]) - 1.0) < 1e-15) {
+      axisIndex = i;
+      axisSign = axis[i] > 0 ? 1.0 : -1.0;
+    }
+}
+
+void PlanningGroup::Motion::apply(const double* q, Eigen::Isometry3d& X) const {
+  const double value = multiplier * q[groupIndex] + offset;
+  if (type == JointType::Prismatic) {
+    X.translation() += X.linear() * (value * axis);
+    return;
+  }
+  if (axisIndex < 0) {
+    X.linear() = X.linear() * Eigen::AngleAxisd(value, axis).toRotationMatrix();
+    return;
+  }
+  // A rotation about a coordinate axis mixes the other two columns of X's rotation.
+  const double c = std::cos(value), s = axisSign * std::sin(value);
+  const int a = (axisIndex + 1) % 3, b = (axisIndex + 2) % 3;
+  const Eigen::Vector3d ca = X.linear().col(a), cb = X.linear().col(b);
+  X.linear().col(a) = c * ca + s * cb;
+  X.linear().col(b) = c * cb - s * ca;
 }
 
 bool PlanningGroup::withinLimits(const GroupConfiguration& q, double tolerance) const {
@@ -160,8 +169,10 @@ GroupConfiguration PlanningGroup::groupConfiguration(const Eigen::VectorXd& full
 
 Eigen::Isometry3d PlanningGroup::tipPose(const double* q) const {
   Eigen::Isometry3d X = chainStart_;
-  for (const ChainStep& s : chain_)
-    X = X * motion(s.type, s.axis, s.multiplier * q[s.groupIndex] + s.offset) * s.C;
+  for (const ChainStep& s : chain_) {
+    s.motion.apply(q, X);
+    X = X * s.C;
+  }
   return X;
 }
 
@@ -178,14 +189,16 @@ void PlanningGroup::tipPoseAndJacobian(const double* q, Eigen::Isometry3d& X_WT,
   // axis for a prismatic joint); shifting to the tip origin p adds w x p at the end.
   Eigen::Isometry3d X = chainStart_;
   for (const ChainStep& s : chain_) {
-    const Eigen::Vector3d w = X.linear() * s.axis;
-    if (s.type == JointType::Prismatic) {
-      J.col(s.groupIndex).head<3>() += s.multiplier * w;
+    const Motion& m = s.motion;
+    const Eigen::Vector3d w = X.linear() * m.axis;
+    if (m.type == JointType::Prismatic) {
+      J.col(m.groupIndex).head<3>() += m.multiplier * w;
     } else {
-      J.col(s.groupIndex).head<3>() -= s.multiplier * w.cross(X.translation());
-      J.col(s.groupIndex).tail<3>() += s.multiplier * w;
+      J.col(m.groupIndex).head<3>() -= m.multiplier * w.cross(X.translation());
+      J.col(m.groupIndex).tail<3>() += m.multiplier * w;
     }
-    X = X * motion(s.type, s.axis, s.multiplier * q[s.groupIndex] + s.offset) * s.C;
+    m.apply(q, X);
+    X = X * s.C;
   }
   X_WT = X;
   const Eigen::Vector3d p = X.translation();
@@ -196,10 +209,8 @@ void PlanningGroup::movingLinkPoses(const double* q, Eigen::Isometry3d* X_WL) co
   for (std::size_t i = 0; i < steps_.size(); ++i) {
     const Step& s = steps_[i];
     // A static parent's pose is already folded into X_PJ.
-    const Eigen::Isometry3d X_WJ = s.parentSlot >= 0 ? X_WL[s.parentSlot] * s.X_PJ : s.X_PJ;
-    X_WL[i] = s.type == JointType::Fixed
-                  ? X_WJ
-                  : X_WJ * motion(s.type, s.axis, s.multiplier * q[s.groupIndex] + s.offset);
+    X_WL[i] = s.parentSlot >= 0 ? X_WL[s.parentSlot] * s.X_PJ : s.X_PJ;
+    if (s.motion.type != JointType::Fixed) s.motion.apply(q, X_WL[i]);
   }
 }
 

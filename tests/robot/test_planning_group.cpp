@@ -108,6 +108,42 @@ TEST(PlanningGroup, LimitsSamplingAndFullConfigurations) {
   EXPECT_THROW(group.fullConfiguration(GroupConfiguration::Zero(3)), Error);
 }
 
+TEST(PlanningGroup, MatchesTheModelForGeneralAxesPrismaticAndMimicJoints) {
+  const std::string urdf = R"(<robot name="r">
+    <link name="a"/><link name="b"/><link name="c"/><link name="d"/><link name="e"/><link name="side"/>
+    <joint name="tilt" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0.1 0 0.2" rpy="0.3 0.2 0.1"/>
+      <axis xyz="1 2 3"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+    <joint name="slide" type="prismatic"><parent link="b"/><child link="c"/><origin xyz="0 0.3 0"/>
+      <axis xyz="0 1 1"/><limit lower="-0.5" upper="0.5" effort="1" velocity="1"/></joint>
+    <joint name="spin" type="continuous"><parent link="c"/><child link="d"/><axis xyz="0 -1 0"/></joint>
+    <joint name="follow" type="revolute"><parent link="d"/><child link="e"/><origin xyz="0.2 0 0"/>
+      <axis xyz="1 0 0"/><mimic joint="tilt" multiplier="0.5" offset="0.1"/>
+      <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+    <joint name="branch" type="revolute"><parent link="c"/><child link="side"/><origin xyz="0 0 0.1"/>
+      <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  </robot>)";
+  const auto model = std::make_shared<const RobotModel>(RobotModel::parseUrdf(urdf, "test", "."));
+  const PlanningGroup group(model, "a", "e", {"spin", "tilt", "slide"}, model->configuration({{"branch", 0.7}}));
+  EXPECT_DOUBLE_EQ(group.upper()[0], M_PI);  // continuous joints sample in [-pi, pi]
+  Rng rng(21);
+  std::vector<Eigen::Isometry3d> moving(group.movingLinks().size());
+  for (int trial = 0; trial < 100; ++trial) {
+    const GroupConfiguration q = group.sample(rng);
+    const auto X_WL = model->forwardKinematics(group.fullConfiguration(q));
+    EXPECT_TRUE(group.tipPose(q).isApprox(X_WL[group.tipLink()], 1e-12));
+    group.movingLinkPoses(q.data(), moving.data());
+    for (std::size_t i = 0; i < moving.size(); ++i) EXPECT_TRUE(moving[i].isApprox(X_WL[group.movingLinks()[i]], 1e-12));
+    Eigen::Isometry3d X;
+    Jacobian J;
+    group.tipPoseAndJacobian(q.data(), X, J);
+    for (int i = 0; i < group.dof(); ++i) {
+      GroupConfiguration qh = q;
+      qh[i] += 1e-7;
+      EXPECT_LT(((group.tipPose(qh).translation() - X.translation()) / 1e-7 - J.col(i).head<3>()).norm(), 1e-5);
+    }
+  }
+}
+
 TEST(PlanningGroup, RejectsBrokenChains) {
   const auto model = sda10f();
   const Eigen::VectorXd zero = model->configuration();

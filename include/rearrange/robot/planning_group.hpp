@@ -86,25 +86,31 @@ class PlanningGroup {
   void movingLinkPoses(const double* q, Eigen::Isometry3d* X_WL) const;
 
  private:
-  /// One joint of the moving subtree: X_child = X_parent * X_PJ * motion(value).
-  struct Step {
-    int parentSlot;            ///< index into the moving-link output; -1: parent is static
-    Eigen::Isometry3d X_PJ;    ///< for a static parent: X_WP * X_PJ
-    Eigen::Vector3d axis;
-    JointType type;
-    int groupIndex;            ///< -1: value fixed (then folded into X_PJ, type Fixed)
-    double multiplier, offset; ///< value = multiplier * q[groupIndex] + offset
+  /// A joint's motion as a function of the group configuration.
+  struct Motion {
+    JointType type = JointType::Fixed;  ///< Fixed: the value is folded into the fixed transforms
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    int axisIndex = -1;     ///< 0, 1, 2 when axis is +-x, +-y, +-z (fast path), else -1
+    double axisSign = 1.0;  ///< the sign of that coordinate axis
+    int groupIndex = -1;
+    double multiplier = 1.0, offset = 0.0;  ///< value = multiplier * q[groupIndex] + offset
+
+    Motion() = default;
+    Motion(const Joint& joint, int groupIndex, double multiplier, double offset);
+    /// X <- X * motion(value(q)), in place.
+    void apply(const double* q, Eigen::Isometry3d& X) const;
   };
-  /// The chain to the tip as X_WT = X_first * prod_i (motion_i(q) * C_i).
+  /// One joint of the moving subtree: X_child = X_parent * X_PJ * motion.
+  struct Step {
+    int parentSlot;          ///< index into the moving-link output; -1: parent is static
+    Eigen::Isometry3d X_PJ;  ///< for a static parent: X_WP * X_PJ
+    Motion motion;
+  };
+  /// The chain to the tip as X_WT = X_first * prod_i (motion_i * C_i).
   struct ChainStep {
-    Eigen::Vector3d axis;
-    JointType type;
-    int groupIndex;
-    double multiplier, offset;
+    Motion motion;
     Eigen::Isometry3d C;  ///< fixed transform from this joint's child frame to the next joint frame
   };
-
-  static Eigen::Isometry3d motion(JointType type, const Eigen::Vector3d& axis, double value);
 
   std::shared_ptr<const RobotModel> model_;
   int baseLink_ = 0, tipLink_ = 0;
