@@ -106,6 +106,36 @@ class CachedLabelSource : public LabelSource {
     blockFill_ = blockSize_ = 0;
   }
 
+  /// What the cache holds for (edge, mode), computing nothing: the labels of poses [0, covered),
+  /// with `covered` set to -1 (and nothing returned) if the pair was never computed.
+  /// @throws Error(InvalidArgument) for a mode out of range.
+  EdgeLabels cached(EdgeId edge, const LabelMode& mode, PoseId& covered) const {
+    const std::vector<Entry>& table = tables_[modeIndex(mode)];
+    covered = -1;
+    if (edge < 0 || static_cast<std::size_t>(edge) >= table.size()) return {};
+    const Entry& entry = table[edge];
+    covered = entry.covered;
+    return EdgeLabels{entry.blocked, Span<PoseId>(entry.data, entry.size)};
+  }
+
+  /// Stores labels computed elsewhere (on other threads, or read from a disk cache) for
+  /// (edge, mode): `labels` are the poses among [0, covered) that collide, ascending (ignored if
+  /// `blocked`). Replaces what was cached; not counted by labelsComputed(). Poses from `covered`
+  /// on are labelled on the next request.
+  /// @throws Error(InvalidArgument) for an edge or mode out of range or a negative `covered`.
+  void preload(EdgeId edge, const LabelMode& mode, bool blocked, const std::vector<PoseId>& labels, PoseId covered) {
+    if (edge < 0 || static_cast<std::size_t>(edge) >= labeledEdgeCount() || covered < 0)
+      throw Error(ErrorKind::InvalidArgument, "CachedLabelSource::preload",
+                  "edge " + std::to_string(edge) + " or coverage " + std::to_string(covered) + " out of range");
+    std::vector<Entry>& table = tables_[modeIndex(mode)];
+    if (static_cast<std::size_t>(edge) >= table.size()) table.resize(labeledEdgeCount());
+    Entry& entry = table[edge];
+    entry = Entry{};
+    entry.blocked = blocked;
+    entry.covered = covered;
+    if (!blocked && !labels.empty()) store(entry, labels);
+  }
+
  protected:
   /// Edges 0..labeledEdgeCount()-1 may be asked for.
   virtual std::size_t labeledEdgeCount() const = 0;

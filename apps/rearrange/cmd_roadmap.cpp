@@ -1,0 +1,87 @@
+// `rearrange roadmap SCENE.json`: builds the arm environment of a scene (pose pool, grasp IK,
+// C-space roadmap), or loads it from the disk cache, printing progress on stderr and, as the last
+// line of stdout, one JSON object: vertices, edges, grasp_nodes, poses, reachable_poses, seconds,
+// from_cache, cache_file and the label entries loaded and precomputed. `--precompute-labels` also
+// computes every edge's transit labels (`--transfer-labels`: and transfer labels) and saves them.
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "rearrange/space/arm_environment.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+struct RoadmapCommandOptions {
+  std::string scene;
+  std::string cacheDir;
+  bool noCache = false;
+  int vertices = roadmap::ArmRoadmapOptions().vertices;
+  int neighbors = roadmap::ArmRoadmapOptions().neighbors;
+  std::uint64_t seed = roadmap::ArmRoadmapOptions().seed;
+  int threads = roadmap::ArmRoadmapOptions().threads;
+  bool precomputeLabels = false;
+  bool transferLabels = false;
+};
+
+int run(const RoadmapCommandOptions& o) {
+  ArmEnvironmentOptions options;
+  options.useCache = !o.noCache;
+  options.cacheDirectory = o.cacheDir;
+  options.roadmap.vertices = o.vertices;
+  options.roadmap.neighbors = o.neighbors;
+  options.roadmap.seed = o.seed;
+  options.roadmap.threads = o.threads;
+  options.precomputeTransitLabels = o.precomputeLabels || o.transferLabels;
+  options.precomputeTransferLabels = o.transferLabels;
+  options.log = [](const std::string& line) { std::cerr << line << std::endl; };
+  const std::unique_ptr<ArmSpace> space = loadArmSpace(o.scene, options);
+
+  const roadmap::LabeledGraph& graph = space->graph();
+  std::size_t graspNodes = 0, roadmapNodes = 0;
+  for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v) {
+    if (graph.kind(v) == roadmap::VertexKind::Grasp) ++graspNodes;
+    if (graph.kind(v) == roadmap::VertexKind::Roadmap) ++roadmapNodes;
+  }
+  std::size_t reachable = 0;
+  for (TypeId t = 0; t < static_cast<TypeId>(space->scene().types.size()); ++t)
+    reachable += space->reachablePoses(t).size();
+  const ArmSpaceInfo& info = space->info();
+  const nlohmann::json out = {
+      {"scene", o.scene},
+      {"vertices", graph.vertexCount()},
+      {"edges", graph.edgeCount()},
+      {"roadmap_vertices", roadmapNodes},
+      {"grasp_nodes", graspNodes},
+      {"poses", space->poseCount()},
+      {"reachable_poses", reachable},
+      {"seconds", info.seconds},
+      {"from_cache", info.fromCache},
+      {"cache_file", info.cacheFile},
+      {"labels_loaded", info.labelsLoaded},
+      {"labels_precomputed", info.labelsPrecomputed},
+  };
+  std::cout << out.dump() << std::endl;
+  return 0;
+}
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  auto options = std::make_shared<RoadmapCommandOptions>();
+  CLI::App* sub = app.add_subcommand("roadmap", "Build (or load from the cache) the arm roadmap of a scene");
+  sub->add_option("scene", options->scene, "Scene file (JSON)")->required();
+  sub->add_option("--cache-dir", options->cacheDir, "Cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+  sub->add_flag("--no-cache", options->noCache, "Neither read nor write the cache");
+  sub->add_option("--vertices", options->vertices, "Roadmap samples")->check(CLI::PositiveNumber);
+  sub->add_option("--neighbors", options->neighbors, "Nearest vertices each vertex tries to join")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--seed", options->seed, "Seed of every random choice");
+  sub->add_option("--threads", options->threads, "Worker threads")->check(CLI::PositiveNumber);
+  sub->add_flag("--precompute-labels", options->precomputeLabels, "Compute and cache every edge's transit labels");
+  sub->add_flag("--transfer-labels", options->transferLabels,
+                "With --precompute-labels: transfer labels of every (type, grasp) too");
+  return [options] { return run(*options); };
+});
+
+}  // namespace
+}  // namespace rearrange::cli

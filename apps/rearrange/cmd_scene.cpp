@@ -1,0 +1,118 @@
+// `rearrange scene SCENE.json`: loads and validates a scene, prints its static obstacles, support
+// regions, object types and grasps, solves the grasp IK of every pose-pool candidate, and prints
+// as the last line of stdout one JSON object: poses (pool candidates), reachable (candidates some
+// grasp reaches), grasps_per_pose (mean grasp configurations of a reachable pose), seconds.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/roadmap/arm_setup.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+struct SceneCommandOptions {
+  std::string scene;
+  std::uint64_t seed = roadmap::ArmRoadmapOptions().seed;
+  int threads = roadmap::ArmRoadmapOptions().threads;
+};
+
+std::string describe(const geometry::Shape& s) {
+  char text[160];
+  switch (s.kind) {
+    case geometry::ShapeKind::Box:
+      std::snprintf(text, sizeof text, "box %.3f x %.3f x %.3f", s.size.x(), s.size.y(), s.size.z());
+      break;
+    case geometry::ShapeKind::Cylinder:
+      std::snprintf(text, sizeof text, "cylinder r %.3f h %.3f", s.radius, s.length);
+      break;
+    case geometry::ShapeKind::Sphere:
+      std::snprintf(text, sizeof text, "sphere r %.3f", s.radius);
+      break;
+    case geometry::ShapeKind::Capsule:
+      std::snprintf(text, sizeof text, "capsule r %.3f l %.3f", s.radius, s.length);
+      break;
+    case geometry::ShapeKind::Mesh:
+      std::snprintf(text, sizeof text, "mesh %s (%zu triangles)", s.mesh ? s.mesh->source.c_str() : "?",
+                    s.mesh ? s.mesh->triangles.size() : std::size_t{0});
+      break;
+  }
+  return text;
+}
+
+std::string xyz(const Eigen::Vector3d& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
+  return text;
+}
+
+int run(const SceneCommandOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::shared_ptr<const roadmap::ArmSetup> setup = roadmap::ArmSetup::load(o.scene);
+  const world::Scene& scene = setup->scene();
+  std::cout << "scene " << (scene.name.empty() ? o.scene : scene.name) << "\n";
+  std::cout << "robot " << setup->model().source() << " (planning " << setup->planningFile() << ", "
+            << setup->group().dof() << " joints)\n";
+  std::cout << "static obstacles: " << scene.obstacles.size() << "\n";
+  for (const world::StaticObstacle& ob : scene.obstacles)
+    std::cout << "  " << ob.name << ": " << describe(ob.shape) << " at " << xyz(ob.X_WS.translation()) << "\n";
+  std::cout << "support regions: " << scene.regions.size() << "\n";
+  for (const world::SupportRegion& r : scene.regions) {
+    char text[200];
+    std::snprintf(text, sizeof text, "  %s: centre (%.3f, %.3f) size %.3f x %.3f yaw %.3f z %.3f margin %.3f%s",
+                  r.name.c_str(), r.center.x(), r.center.y(), r.size.x(), r.size.y(), r.yaw, r.z, r.margin,
+                  r.topGraspsAllowed ? "" : " (no top grasps)");
+    std::cout << text << "\n";
+  }
+  std::cout << "object types: " << scene.types.size() << "\n";
+  for (std::size_t t = 0; t < scene.types.size(); ++t) {
+    const world::ObjectType& type = scene.types[t];
+    const world::GraspSet& grasps = setup->graspSet(static_cast<TypeId>(t));
+    char text[160];
+    std::snprintf(text, sizeof text, "  %s: %s, placement r %.3f h %.3f, %zu grasps, pre-grasp %.3f m", type.name.c_str(),
+                  describe(type.shape).c_str(), type.radius, type.height, grasps.size(), grasps.preGraspDistance());
+    std::cout << text << "\n";
+    for (std::size_t g = 0; g < grasps.size(); ++g) {
+      const world::Grasp& grasp = grasps.grasp(static_cast<GraspId>(g));
+      std::snprintf(text, sizeof text, "    grasp %zu: %s at %.3f rad, TCP %s in the object frame", g,
+                    grasp.kind == world::GraspKind::Side ? "side" : "top", grasp.angle,
+                    xyz(grasp.X_OG.translation()).c_str());
+      std::cout << text << "\n";
+    }
+  }
+
+  roadmap::ArmRoadmapOptions options;
+  options.seed = o.seed;
+  options.threads = o.threads;
+  const std::unique_ptr<roadmap::ArmRoadmap> pool = roadmap::buildArmPosePool(
+      *setup, options, [](const std::string& line) { std::cerr << line << std::endl; });
+  std::size_t grasps = 0;
+  for (const auto& perPose : pool->grasps) grasps += perPose.size();
+  const std::size_t reachable = pool->pool.size();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const nlohmann::json out = {
+      {"scene", o.scene},
+      {"poses", pool->stats.candidatePoses},
+      {"reachable", reachable},
+      {"grasps_per_pose", reachable > 0 ? static_cast<double>(grasps) / static_cast<double>(reachable) : 0.0},
+      {"seconds", seconds},
+  };
+  std::cout << out.dump() << std::endl;
+  return 0;
+}
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  auto options = std::make_shared<SceneCommandOptions>();
+  CLI::App* sub = app.add_subcommand("scene", "Print a scene and the reachability of its pose pool");
+  sub->add_option("scene", options->scene, "Scene file (JSON)")->required();
+  sub->add_option("--seed", options->seed, "Seed of the grasp IK");
+  sub->add_option("--threads", options->threads, "Worker threads")->check(CLI::PositiveNumber);
+  return [options] { return run(*options); };
+});
+
+}  // namespace
+}  // namespace rearrange::cli

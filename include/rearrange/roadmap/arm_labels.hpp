@@ -1,0 +1,99 @@
+#pragma once
+/// @file
+/// ArmLabels: the arm's edge labels (DESIGN.md, "Labels"), a CachedLabelSource computed lazily per
+/// (edge, mode) for every pool pose at once.
+///
+/// For an edge qa -> qb and a mode (transit: the empty arm; transfer: the arm holding an object of
+/// type t in grasp g, attached at X_GO = X_OG^-1, ArmSetup::heldObject()):
+///   - blocked (transfer only) iff the motion is invalid with the held object: it hits a static
+///     obstacle or the robot at a checked state (ArmSetup::motionValid()). The approach edges of
+///     the (pose, grasp) pairs of type t and grasp g are never blocked: the object rests on its
+///     support there, and the roadmap build checked them holding it (arm_roadmap.hpp);
+///   - labels: the poses whose resting object (inflated by the margin, ArmSetup::restingShape())
+///     collides with the arm or the held object at a checked state.
+/// One interpolation pass at ArmSetup::motionSteps() gives the arm's (and held object's) AABB at
+/// every state and their union, the swept AABB of the edge; a uniform grid over the poses' AABBs
+/// picks the candidate poses the swept AABB overlaps, and only the states whose AABB overlaps a
+/// candidate go to the CollisionChecker's batch query (AABB tree, then FCL narrow phase). Most
+/// edges are far from every pose and cost the interpolation pass alone.
+///
+/// Poses added to the pool later (problem poses) are labelled incrementally on the next request;
+/// edges added to the graph later are labelled on first request.
+///
+/// Threads: the label source itself is not thread-safe (one per thread of searches), but
+/// motionLabels() is const and precompute() runs it on several threads, then stores the results.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "rearrange/core/ids.hpp"
+#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/roadmap/label_source.hpp"
+#include "rearrange/roadmap/labeled_graph.hpp"
+#include "rearrange/world/pose_pool.hpp"
+
+namespace rearrange::roadmap {
+
+/// One cached (edge, mode) entry, for the disk cache.
+struct LabelRecord {
+  EdgeId edge = kInvalidId;
+  LabelMode mode;
+  bool blocked = false;
+  std::vector<PoseId> poses;
+};
+
+class ArmLabels final : public CachedLabelSource {
+ public:
+  /// Labels of the edges of `graph` against the poses of `pool`. The setup, graph and pool must
+  /// outlive this; the graph and pool may grow.
+  ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph, const world::PosePool& pool);
+  ~ArmLabels() override;
+
+  /// The poses in [firstPose, endPose), ascending, whose resting object collides with the
+  /// straight joint-space motion qa -> qb in `mode`, computed geometrically (no cache).
+  /// Thread-safe while the pool does not grow.
+  /// @throws Error(InvalidArgument) for a configuration of the wrong size, a mode of an unknown
+  ///         type or grasp, or a pose range outside the pool.
+  std::vector<PoseId> motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, const LabelMode& mode,
+                                   PoseId firstPose, PoseId endPose) const;
+  /// True iff `edge` is blocked in `mode` (see the file comment); computed, not cached.
+  /// Thread-safe.
+  bool edgeBlocked(EdgeId edge, const LabelMode& mode) const;
+
+  /// Computes, on `threads` threads, the labels of every edge not cached yet in transit mode and,
+  /// if `transfer`, in every transfer mode (type, grasp) of the setup. Returns the number of
+  /// (edge, mode) pairs computed.
+  std::size_t precompute(bool transfer, int threads, const ProgressLog& log = nullptr);
+
+  /// The cached entries of edges [0, edgeLimit) that cover poses [0, poseLimit), restricted to
+  /// those poses: what the disk cache keeps of a run (the environment's own edges and poses).
+  std::vector<LabelRecord> records(std::size_t edgeLimit, PoseId poseLimit) const;
+  /// Stores records read from the disk cache; each covers poses [0, covered).
+  /// @throws Error(InvalidArgument) for a record of an edge or mode out of range.
+  void load(const std::vector<LabelRecord>& records, PoseId covered);
+
+  /// Every label mode: transit, then transfer of each type in each of its grasps.
+  std::vector<LabelMode> modes() const;
+
+ protected:
+  std::size_t labeledEdgeCount() const override { return graph_.edgeCount(); }
+  std::size_t labeledPoseCount() const override { return pool_.size(); }
+  bool motionBlocked(EdgeId edge, const LabelMode& mode) override;
+  void computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
+                     std::vector<PoseId>& labels) override;
+
+ private:
+  struct Index;
+  /// The pose index, rebuilt when the pool has grown.
+  const Index& index() const;
+
+  std::shared_ptr<const ArmSetup> setup_;
+  const LabeledGraph& graph_;
+  const world::PosePool& pool_;
+  mutable std::shared_ptr<const Index> index_;
+};
+
+}  // namespace rearrange::roadmap

@@ -1,0 +1,122 @@
+#pragma once
+/// @file
+/// The arm's environment data (DESIGN.md, performance model, "once per environment"): the pose
+/// pool with the grasp configurations of every reachable pose, and the C-space roadmap of the
+/// planning group with home, grasp and pre-grasp vertices, in a roadmap::LabeledGraph.
+///
+/// Pose pool: world::PosePool::generate() with a reachability test. A pose is reachable iff some
+/// grasp allowed on its support region has
+///   - a grasp configuration q(pose, g): IK of X_WG = X_WO X_OG, seeded with q_home (so the
+///     solution nearest home is preferred), valid for the planning checker and clear of the
+///     object itself (inflated by the margin: the open gripper has clearance around it);
+///   - a pre-grasp configuration: IK of X_WP = Translation(0, 0, approachLift) X_WO X_OP (the
+///     grasp set's retreat, raised a little so that the held object leaves its support as it
+///     retreats), seeded with q(pose, g), within kMaxApproachJump of it (the same IK branch),
+///     valid;
+///   - a straight joint-space approach motion between the two that is valid and clear of the
+///     object at every checked state (ArmSetup::motionSteps()), and valid holding the object
+///     against the exact obstacles at kApproachRefinement times as many states.
+/// The (pose, grasp) -> (q_grasp, q_pregrasp) table is kept. IK draws from an Rng seeded by the
+/// roadmap seed, the placement and the grasp, so results do not depend on the order or the
+/// threads in which poses are solved.
+///
+/// Roadmap: `vertices` valid configurations (limits, self-collision, inflated static obstacles;
+/// movable objects ignored), a fraction drawn uniformly within the joint limits and the rest
+/// (graspBias) around pre-grasp configurations, where the arm must reach into clutter. The home
+/// vertex, and the grasp and pre-grasp vertices of every (pose, grasp) of the table, are added;
+/// every roadmap, home and pre-grasp vertex is joined to its `neighbors` nearest such vertices
+/// (OMPL's GNAT nearest-neighbour structure, Euclidean joint-space distance) by the motions that
+/// are valid. Grasp vertices have their approach edge only. Sample validity, IK and edge checks
+/// run on `threads` threads; the graph is the same for a seed whatever the thread count.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rearrange/core/ids.hpp"
+#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/roadmap/labeled_graph.hpp"
+#include "rearrange/world/pose_pool.hpp"
+
+namespace rearrange::roadmap {
+
+/// Receives one line of progress (the CLI prints them on stderr).
+using ProgressLog = std::function<void(const std::string&)>;
+
+struct ArmRoadmapOptions {
+  int vertices = 3000;       ///< roadmap samples, besides home, grasp and pre-grasp vertices
+  int neighbors = 10;        ///< nearest vertices each roadmap, home and pre-grasp vertex tries to join
+  double graspBias = 0.5;    ///< fraction of samples drawn around pre-grasp configurations
+  double biasSigma = 0.25;   ///< standard deviation of those, per joint (rad)
+  int ikAttempts = 40;       ///< IK starts per grasp configuration
+  double approachLift = 0.01;  ///< the pre-grasp TCP's height above the grasp set's retreat (m)
+  std::uint64_t seed = 1;    ///< every random choice of the build
+  int threads = 2;           ///< worker threads (does not change the result)
+};
+
+/// Largest joint-space distance between a grasp configuration and its pre-grasp (rad).
+inline constexpr double kMaxApproachJump = 0.6;
+/// The approach holding the object is checked at this many times the planner's states.
+inline constexpr int kApproachRefinement = 4;
+
+/// The configurations of one (pose, grasp).
+struct GraspConfiguration {
+  GraspId grasp = kInvalidId;
+  Eigen::VectorXd q;         ///< q(pose, grasp): the TCP at X_WO X_OG (rad)
+  Eigen::VectorXd preGrasp;  ///< the TCP at X_WO X_OP (rad)
+};
+
+/// The grasp configurations of an object of `type` resting at X_WO on support region `region`,
+/// one per grasp allowed there that passes the tests of the file comment, by increasing grasp.
+/// @throws Error(InvalidArgument) for an unknown type or region.
+std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, TypeId type,
+                                                         const Eigen::Isometry3d& X_WO, int region,
+                                                         const ArmRoadmapOptions& options);
+
+/// Build statistics (seconds are wall time).
+struct ArmRoadmapStats {
+  std::size_t candidatePoses = 0;  ///< pool candidates tested for reachability
+  std::size_t roadmapVertices = 0; ///< sampled roadmap vertices
+  std::size_t sampleAttempts = 0;  ///< samples drawn to get them
+  double poolSeconds = 0.0;        ///< pose pool and grasp IK
+  double roadmapSeconds = 0.0;     ///< samples and edges
+};
+
+/// The pool, its grasp configurations and the roadmap graph.
+struct ArmRoadmap {
+  ArmRoadmap(std::shared_ptr<const world::Scene> scene, int dimension) : pool(std::move(scene)), graph(dimension) {}
+
+  world::PosePool pool;
+  /// Per pool pose, its grasp configurations (empty for a pose no grasp reaches).
+  std::vector<std::vector<GraspConfiguration>> grasps;
+  LabeledGraph graph;
+  ArmRoadmapStats stats;
+};
+
+/// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph
+/// is empty.
+/// @throws as buildArmRoadmap().
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup, const ArmRoadmapOptions& options,
+                                             const ProgressLog& log = nullptr);
+
+/// Builds the pool, the grasp table and the finalized roadmap graph.
+/// @throws Error(InvalidArgument, "options") for non-positive vertices, neighbors or ikAttempts,
+///         or a bias outside [0, 1]; Error as world::PosePool::generate() does.
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoadmapOptions& options,
+                                            const ProgressLog& log = nullptr);
+
+/// Adds the pose of `type` at X_WO (a problem pose not in the pool) to `roadmap`: the pool entry,
+/// its grasp configurations and grasp vertices, each pre-grasp joined to its `neighbors` nearest
+/// roadmap, home and pre-grasp vertices by valid motions; the graph is finalized again. Returns
+/// the existing id if the pool has the pose already.
+/// @throws Error(Unreachable, "pose") if no grasp reaches it (the pool is left unchanged), and
+///         the errors of world::PosePool::addPose() (off every surface, touching an obstacle).
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadmapOptions& options,
+                      TypeId type, const Eigen::Isometry3d& X_WO);
+
+}  // namespace rearrange::roadmap

@@ -1,0 +1,124 @@
+#pragma once
+/// @file
+/// ArmSetup: the fixed part of an arm environment, read from a scene file. The scene (static
+/// obstacles, support regions, object types), the robot (URDF model, planning group, home
+/// configuration, allowed collisions, from the scene's planning file), two collision checkers
+/// and the grasp set of every object type.
+///
+/// Planning is conservative (DESIGN.md, performance model: the cached data must be trustworthy
+/// for the validator's finer replay). Every motion is checked at discrete states whose spacing
+/// bounds how far any point of the robot (and of a held object) moves between two checked
+/// states: at most `resolution` metres (motionSteps()). The planning checker tests against static
+/// obstacles inflated by `margin` >= resolution / 2, and labels test against resting objects
+/// inflated by `margin`, so a collision between two checked states is always seen at one of them.
+/// The exact checker has the obstacles as the scene gives them (for replays and validation).
+///
+/// A held object (transfer) is the object's own shape attached at X_GO = X_OG^-1; the checker
+/// tests it against static obstacles lifted by collision::kHeldObjectLift, and against the
+/// inflated obstacles like the arm. At a grasp or place configuration it rests on its support
+/// surface, which the inflated support touches: the approach edges are therefore checked while
+/// the roadmap is built, holding the object against the exact obstacles (arm_roadmap.hpp), and
+/// not again in transfer labels (arm_labels.hpp).
+///
+/// Frames: W is the robot's root frame (the scene's world frame), O an object frame (origin at the
+/// centre of its bottom face), G the gripper's TCP frame (the planning group's tip).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rearrange/collision/collision_checker.hpp"
+#include "rearrange/collision/placement_set.hpp"
+#include "rearrange/collision/prepared_shape.hpp"
+#include "rearrange/core/ids.hpp"
+#include "rearrange/robot/planning_group.hpp"
+#include "rearrange/robot/robot_model.hpp"
+#include "rearrange/world/grasp_set.hpp"
+#include "rearrange/world/scene.hpp"
+
+namespace rearrange::roadmap {
+
+/// How conservatively motions are checked.
+struct ArmSetupOptions {
+  /// Inflation of static obstacles and resting objects for planning (m).
+  double margin = 0.004;
+  /// Largest displacement of any robot or held-object point between two checked states (m);
+  /// must be in (0, 2 * margin].
+  double resolution = 0.008;
+};
+
+class ArmSetup {
+ public:
+  /// Loads the scene at `scenePath`, its planning file (robot::RobotSetup) and URDF, and prepares
+  /// the checkers and grasp sets. The scene's home override, if any, replaces the planning file's.
+  /// @throws Error as world::Scene::load() and robot::RobotSetup::load() do;
+  ///         Error(InvalidArgument, "options") for a margin or resolution out of range;
+  ///         Error(Schema, scene) for a home of the wrong size or outside the joint limits;
+  ///         Error(Overlap, scene) if the home configuration is in collision.
+  static std::shared_ptr<const ArmSetup> load(const std::string& scenePath,
+                                              const ArmSetupOptions& options = {});
+
+  const ArmSetupOptions& options() const { return options_; }
+  const world::Scene& scene() const { return *scene_; }
+  const std::shared_ptr<const world::Scene>& scenePtr() const { return scene_; }
+  const robot::RobotModel& model() const { return *model_; }
+  const robot::PlanningGroup& group() const { return *group_; }
+  const std::shared_ptr<const robot::PlanningGroup>& groupPtr() const { return group_; }
+  /// The planning description file the robot came from.
+  const std::string& planningFile() const { return planningFile_; }
+  /// q_home, in group joint order (rad).
+  const Eigen::VectorXd& home() const { return home_; }
+  /// The checker with the scene's obstacles as given (validation, replays).
+  const collision::CollisionChecker& exactChecker() const { return *exact_; }
+  /// The checker with obstacles inflated by margin (the roadmap and every planned motion).
+  const collision::CollisionChecker& planningChecker() const { return *planning_; }
+  /// The grasp set of `type`.
+  /// @throws Error(InvalidArgument) for an unknown type.
+  const world::GraspSet& graspSet(TypeId type) const;
+  std::size_t typeCount() const { return graspSets_.size(); }
+  /// The largest grasp set size over the types (transfer label modes per type).
+  std::size_t maxGraspCount() const;
+
+  /// The resting object of `type` as labels test it: its placement cylinder inflated by margin,
+  /// in the object frame O (a PlacementSet placement at X_WO).
+  const collision::PreparedShape& restingShape(TypeId type) const;
+  /// The object of `type` held in grasp `grasp` (see the file comment).
+  /// @throws Error(InvalidArgument) for an unknown type or grasp.
+  const collision::HeldObject& heldObject(TypeId type, GraspId grasp) const;
+
+  /// Number of straight segments the planner checks the joint-space motion qa -> qb in, so that
+  /// no point of the robot or of a held object moves more than resolution between two checked
+  /// states: ceil(sum_i R_i |qb_i - qa_i| / resolution), at least 1, where R_i bounds the distance
+  /// of any such point from joint i's axis (jointReach()).
+  int motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa, const Eigen::Ref<const Eigen::VectorXd>& qb) const;
+  /// R_i of motionSteps(), per group joint (m).
+  const Eigen::VectorXd& jointReach() const { return reach_; }
+
+  /// True iff every checked state of qa -> qb (motionSteps() segments, ends included) is valid
+  /// for the planning checker (limits, self-collision, inflated obstacles, `held` if given).
+  /// States are checked by bisection order, so a collision is usually found early.
+  bool motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                   const collision::HeldObject* held = nullptr) const;
+
+ private:
+  ArmSetup() = default;
+  void computeReach();
+
+  ArmSetupOptions options_;
+  std::shared_ptr<const world::Scene> scene_;
+  std::shared_ptr<const robot::RobotModel> model_;
+  std::shared_ptr<const robot::PlanningGroup> group_;
+  std::string planningFile_;
+  Eigen::VectorXd home_;
+  std::optional<collision::CollisionChecker> exact_;
+  std::optional<collision::CollisionChecker> planning_;
+  std::vector<world::GraspSet> graspSets_;
+  std::vector<collision::PreparedShape> resting_;
+  std::vector<std::vector<collision::HeldObject>> held_;
+  Eigen::VectorXd reach_;
+};
+
+}  // namespace rearrange::roadmap

@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// RoadmapCache: the arm environment on disk (DESIGN.md, performance model). Two files per
+/// environment in a cache directory, both named by the environment key:
+///   <key>.roadmap  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
+///   <key>.labels   edge labels computed so far (ArmLabels records), saved on request.
+/// The key hashes the contents of the scene file, the planning file, the URDF and every mesh
+/// they use, the ArmSetupOptions, every ArmRoadmapOptions field that changes the result (not
+/// `threads`) and the file format version: any change gives another key, hence a rebuild.
+///
+/// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP" or "RRARMLBL"), format
+/// version (u32), reserved (u32), key (u64), payload length (u64), payload checksum (FNV-1a 64,
+/// u64) and a checksum of the header's first 40 bytes (u64); numbers in the machine's byte order
+/// (little-endian on the supported platforms). A file whose magic, version, key, length or
+/// checksums do not match, or whose payload does not decode into an environment of this scene,
+/// is reported through the log and ignored (the caller rebuilds): it is never trusted. Files are
+/// written to a temporary name and renamed, so concurrent runs never read half a file.
+///
+/// The pose pool is not stored as such: loading regenerates it from the scene, keeping exactly
+/// the cached poses, and checks that it matches the file pose by pose.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "rearrange/roadmap/arm_labels.hpp"
+#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/roadmap/arm_setup.hpp"
+
+namespace rearrange::roadmap {
+
+class RoadmapCache {
+ public:
+  /// Version of both file formats (and of the algorithms that fill them).
+  static constexpr std::uint32_t kFormatVersion = 1;
+
+  /// A cache of the environment `key` in `directory` (created on the first save).
+  /// `log` receives the reports of rejected files (the CLI prints them on stderr).
+  RoadmapCache(std::string directory, std::uint64_t key, ProgressLog log = nullptr);
+
+  /// $XDG_CACHE_HOME/rearrange, else $HOME/.cache/rearrange, else ./.rearrange-cache.
+  static std::string defaultDirectory();
+  /// The environment key of `setup` built with `options` (see the file comment).
+  /// @throws Error(Io) if one of the files cannot be read.
+  static std::uint64_t environmentKey(const ArmSetup& setup, const ArmRoadmapOptions& options);
+
+  const std::string& directory() const { return directory_; }
+  std::uint64_t key() const { return key_; }
+  std::string roadmapPath() const;
+  std::string labelsPath() const;
+
+  /// The cached roadmap of `setup`, or null if there is none or it is rejected (reported).
+  std::unique_ptr<ArmRoadmap> loadRoadmap(const ArmSetup& setup) const;
+  /// Writes `roadmap` (atomically).
+  /// @throws Error(Io) if the directory cannot be created or the file cannot be written.
+  void saveRoadmap(const ArmRoadmap& roadmap) const;
+
+  /// Loads the cached labels into `labels`, whose roadmap has `edges` edges and `poses` pool poses
+  /// of its own (before any problem pose was added). Returns the number of records loaded; 0 if
+  /// there is no file or it is rejected (reported).
+  std::size_t loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses) const;
+  /// Writes the labels `labels` has cached for the roadmap's own `edges` and `poses`.
+  /// Returns the number of records written.
+  /// @throws Error(Io) if the directory cannot be created or the file cannot be written.
+  std::size_t saveLabels(const ArmLabels& labels, std::size_t edges, PoseId poses) const;
+
+ private:
+  /// The payload of the file at `path` if its header is valid for `magic`, else empty (reported).
+  bool readPayload(const std::string& path, const char* magic, std::string& payload) const;
+  void writeFile(const std::string& path, const char* magic, const std::string& payload) const;
+  void report(const std::string& line) const;
+
+  std::string directory_;
+  std::uint64_t key_;
+  ProgressLog log_;
+};
+
+}  // namespace rearrange::roadmap

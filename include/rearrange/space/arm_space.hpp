@@ -1,0 +1,151 @@
+#pragma once
+/// @file
+/// ArmSpace: the ManipulationSpace of the 7-DOF arm (DESIGN.md), on the arm roadmap.
+///
+/// Move queries are mcr::findMove on the roadmap's LabeledGraph with labels from
+/// roadmap::ArmLabels (lazy, cached per edge and mode): transit-in from home to q(from, g), a
+/// transfer layer per grasp g both poses have, transit-out from q(to, g) to home; the grasp is
+/// part of the search. Moves carry the joint-space waypoints of their three segments: the
+/// configurations of the graph vertices along the path (rad, group joint order), consecutive
+/// waypoints joined by straight joint-space motions.
+///
+/// Geometry of the answers (roadmap/arm_setup.hpp): roadmap edges are valid motions of the empty
+/// arm against the static obstacles inflated by the planning margin, checked at states at most
+/// resolution() apart in the workspace; labels test the same states against the resting objects
+/// inflated by the margin. So a move whose labels miss a pose is clear of an object at that pose
+/// at every intermediate state, not only at the checked ones.
+///
+/// Pose-level geometry is the pool's: posesOverlap() is world::PosePool::overlap() (placement
+/// cylinders), poseDistance() the planar distance of the two placements (m). reachablePoses()
+/// are the poses with a grasp vertex in the roadmap component of home.
+///
+/// Not thread-safe (the label cache and the search buffers are members): one ArmSpace per thread.
+///
+/// Errors: queries throw Error(InvalidArgument) for pose ids out of range or a move from a pose
+/// to itself, Error(Mismatch) for from and to of different types; moveLabels() throws
+/// Error(InvalidArgument) for waypoints of the wrong size or a grasp out of range.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rearrange/core/instance.hpp"
+#include "rearrange/mcr/layered_search.hpp"
+#include "rearrange/roadmap/arm_labels.hpp"
+#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/roadmap/roadmap_cache.hpp"
+#include "rearrange/space/manipulation_space.hpp"
+#include "rearrange/world/problem.hpp"
+
+namespace rearrange {
+
+/// How an ArmSpace was obtained.
+struct ArmSpaceInfo {
+  bool fromCache = false;         ///< the roadmap was loaded from the disk cache
+  double seconds = 0.0;           ///< wall time to build or load it (and precompute labels)
+  std::string cacheFile;          ///< the roadmap cache file (empty without a cache)
+  std::size_t labelsLoaded = 0;   ///< (edge, mode) label entries read from the cache
+  std::size_t labelsPrecomputed = 0;  ///< (edge, mode) label entries precomputed
+};
+
+class ArmSpace final : public ManipulationSpace {
+ public:
+  /// A space over `roadmap`, built (or loaded) for `setup` with `options`. `cache`, if given, is
+  /// where saveLabels() writes.
+  /// @throws Error(InvalidArgument) if roadmap is null or its graph has no home vertex.
+  ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup, std::unique_ptr<roadmap::ArmRoadmap> roadmap,
+           roadmap::ArmRoadmapOptions options, std::optional<roadmap::RoadmapCache> cache = std::nullopt);
+  ~ArmSpace() override;
+  ArmSpace(const ArmSpace&) = delete;
+  ArmSpace& operator=(const ArmSpace&) = delete;
+
+  // ManipulationSpace
+  std::size_t poseCount() const override;
+  TypeId poseType(PoseId pose) const override;
+  const std::vector<PoseId>& reachablePoses(TypeId type) const override;
+  bool posesOverlap(PoseId a, PoseId b) const override;
+  double poseDistance(PoseId a, PoseId b) const override;
+  Eigen::Vector2d posePosition(PoseId pose) const override;
+  MoveResult feasibleMove(const MoveQuery& query, const Termination& termination) override;
+  MoveResult mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) override;
+  /// Computed geometrically from the move's waypoints (not from the label cache): every straight
+  /// segment between consecutive waypoints is checked as an edge would be, transit segments with
+  /// the empty arm, the transfer segment holding the object of move.from's type in move.grasp.
+  std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) override;
+
+  /// The id of the pose of `type` at X_WO, adding it (with its grasp vertices, joined to the
+  /// roadmap) if the pool does not have it. Cached labels are extended to it on their next use.
+  /// @throws as roadmap::addRoadmapPose() (Unreachable, OffSurface, Overlap, InvalidArgument).
+  PoseId addPose(TypeId type, const Eigen::Isometry3d& X_WO);
+  /// The instance of `problem` in pose ids of this space, adding its poses as addPose() does.
+  /// @throws Error(Mismatch) for a problem of another scene (different object types), and the
+  ///         errors of addPose() (naming the problem file) for a pose that cannot be added;
+  ///         Error(Unreachable) also for a pose whose grasps are not joined to home.
+  Instance instance(const world::Problem& problem);
+
+  /// The fixed part of the environment: scene, robot, checkers, grasp sets, margins.
+  const roadmap::ArmSetup& setup() const { return *setup_; }
+  const std::shared_ptr<const roadmap::ArmSetup>& setupPtr() const { return setup_; }
+  const robot::RobotModel& robotModel() const { return setup_->model(); }
+  const robot::PlanningGroup& planningGroup() const { return setup_->group(); }
+  /// The collision checker with the scene's obstacles as given (for validation and replays).
+  const collision::CollisionChecker& collisionChecker() const { return setup_->exactChecker(); }
+  const world::Scene& scene() const { return setup_->scene(); }
+  const world::PosePool& posePool() const { return roadmap_->pool; }
+  const world::GraspSet& graspSet(TypeId type) const { return setup_->graspSet(type); }
+  /// q_home (rad).
+  const Eigen::VectorXd& home() const { return setup_->home(); }
+  /// The planner's interpolation resolution: no robot or held-object point moves more than this
+  /// (m) between two states it checks (ArmSetup::motionSteps()). A replay that checks more states
+  /// per segment than motionSteps() checks finer than the planner did.
+  double resolution() const { return setup_->options().resolution; }
+  /// Number of straight pieces the planner checks the motion qa -> qb in.
+  int motionSteps(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const { return setup_->motionSteps(qa, qb); }
+  /// q(pose, grasp) and its pre-grasp, or null if the pair has no grasp configuration.
+  const roadmap::GraspConfiguration* graspConfiguration(PoseId pose, GraspId grasp) const;
+
+  const roadmap::ArmRoadmap& roadmap() const { return *roadmap_; }
+  const roadmap::LabeledGraph& graph() const { return roadmap_->graph; }
+  roadmap::ArmLabels& labels() { return *labels_; }
+  const roadmap::ArmRoadmapOptions& roadmapOptions() const { return options_; }
+  /// Edges and poses the roadmap had before any problem pose was added (what the cache covers).
+  std::size_t baseEdgeCount() const { return baseEdges_; }
+  PoseId basePoseCount() const { return basePoses_; }
+
+  const ArmSpaceInfo& info() const { return info_; }
+  ArmSpaceInfo& info() { return info_; }
+
+  /// Computes the labels of every edge in transit mode and, if `transfer`, in every transfer mode,
+  /// on the roadmap options' threads. Returns the number of (edge, mode) entries computed.
+  std::size_t precomputeLabels(bool transfer, const roadmap::ProgressLog& log = nullptr);
+  /// Writes the labels computed so far (for the roadmap's own edges and poses) to the cache.
+  /// Returns the number of entries written; 0 without a cache.
+  /// @throws Error(Io) if the cache file cannot be written.
+  std::size_t saveLabels() const;
+  /// Loads the labels saved in the cache. Returns the number of entries loaded.
+  std::size_t loadLabels();
+
+ private:
+  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy, const Termination& termination);
+  void checkPose(PoseId pose, const char* where) const;
+  /// Recomputes reachable_ (poses with a grasp vertex in home's component).
+  void updateReachable();
+
+  std::shared_ptr<const roadmap::ArmSetup> setup_;
+  std::unique_ptr<roadmap::ArmRoadmap> roadmap_;
+  roadmap::ArmRoadmapOptions options_;
+  std::optional<roadmap::RoadmapCache> cache_;
+  std::unique_ptr<roadmap::ArmLabels> labels_;
+  mcr::LayeredSearch search_;
+  std::vector<std::vector<PoseId>> reachable_;
+  std::vector<char> poseReachable_;
+  std::size_t baseEdges_ = 0;
+  PoseId basePoses_ = 0;
+  ArmSpaceInfo info_;
+};
+
+}  // namespace rearrange

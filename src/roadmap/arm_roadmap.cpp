@@ -1,0 +1,278 @@
+#include "rearrange/roadmap/arm_roadmap.hpp"
+
+#include <ompl/datastructures/NearestNeighborsGNAT.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include "fnv_hash.hpp"
+#include "parallel.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/rng.hpp"
+#include "rearrange/collision/collision_free_ik.hpp"
+
+namespace rearrange::roadmap {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void say(const ProgressLog& log, const std::string& line) {
+  if (log) log(line);
+}
+
+void checkOptions(const ArmRoadmapOptions& o) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw Error(ErrorKind::InvalidArgument, "options", what);
+  };
+  require(o.vertices >= 1, "the roadmap needs at least one vertex, got " + std::to_string(o.vertices));
+  require(o.neighbors >= 1, "neighbors must be >= 1, got " + std::to_string(o.neighbors));
+  require(o.ikAttempts >= 1, "ikAttempts must be >= 1, got " + std::to_string(o.ikAttempts));
+  require(o.graspBias >= 0.0 && o.graspBias <= 1.0, "graspBias must be in [0, 1]");
+  require(o.approachLift >= 0.0 && std::isfinite(o.approachLift), "approachLift must be >= 0");
+  require(o.biasSigma > 0.0 && std::isfinite(o.biasSigma), "biasSigma must be > 0");
+}
+
+/// True iff the approach qPre -> qGrasp is a valid motion, clear of the object at X_WO at every
+/// checked state, and valid holding the object in `grasp` against the exact obstacles at
+/// kApproachRefinement times as many states (the object slides off its support there).
+bool approachClear(const ArmSetup& setup, const Eigen::VectorXd& qPre, const Eigen::VectorXd& qGrasp,
+                   TypeId type, GraspId grasp, const Eigen::Isometry3d& X_WO) {
+  if (!setup.motionValid(qPre, qGrasp)) return false;
+  const collision::PreparedShape& object = setup.restingShape(type);
+  const collision::HeldObject& held = setup.heldObject(type, grasp);
+  const int n = setup.motionSteps(qPre, qGrasp);
+  for (int k = 0; k <= n; ++k)
+    if (setup.planningChecker().collidesWithObject(qPre + (qGrasp - qPre) * (static_cast<double>(k) / n), object,
+                                                   X_WO))
+      return false;
+  const int fine = kApproachRefinement * n;
+  for (int k = 0; k <= fine; ++k)
+    if (setup.exactChecker().collidesWithObstacles(qPre + (qGrasp - qPre) * (static_cast<double>(k) / fine), &held))
+      return false;
+  return true;
+}
+
+/// Adds the pairs of `pairs` whose motion is valid (checked on `threads` threads) as edges, in
+/// increasing (smaller id, larger id) order, so the edge ids do not depend on the threads.
+void connect(LabeledGraph& graph, const ArmSetup& setup, std::vector<std::pair<VertexId, VertexId>> pairs,
+             int threads) {
+  for (auto& p : pairs)
+    if (p.first > p.second) std::swap(p.first, p.second);
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  std::vector<char> valid(pairs.size(), 0);
+  parallelFor(pairs.size(), threads, [&](std::size_t i) {
+    const Eigen::VectorXd a = graph.configuration(pairs[i].first);
+    const Eigen::VectorXd b = graph.configuration(pairs[i].second);
+    valid[i] = setup.motionValid(a, b);
+  });
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    if (valid[i]) graph.addEdge(pairs[i].first, pairs[i].second);
+}
+
+bool joinable(VertexKind kind) { return kind != VertexKind::Grasp; }
+
+}  // namespace
+
+std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, TypeId type,
+                                                         const Eigen::Isometry3d& X_WO, int region,
+                                                         const ArmRoadmapOptions& options) {
+  const world::Scene& scene = setup.scene();
+  if (region < 0 || static_cast<std::size_t>(region) >= scene.regions.size())
+    throw Error(ErrorKind::InvalidArgument, "region", "support region " + std::to_string(region) + " out of range");
+  const world::GraspSet& set = setup.graspSet(type);
+  const collision::CollisionChecker& checker = setup.planningChecker();
+  const collision::PreparedShape& own = setup.restingShape(type);
+  const Eigen::Vector3d p = X_WO.translation();
+
+  robot::IkOptions graspIk;
+  graspIk.maxAttempts = options.ikAttempts;
+  robot::IkOptions preIk;
+  preIk.maxAttempts = std::min(options.ikAttempts, 5);
+
+  std::vector<GraspConfiguration> out;
+  for (GraspId g : set.allowedOn(scene.regions[static_cast<std::size_t>(region)])) {
+    const world::Grasp& grasp = set.grasp(g);
+    Rng rng(Fnv1a()
+                .u64(options.seed)
+                .u64(static_cast<std::uint64_t>(type))
+                .f64(p.x())
+                .f64(p.y())
+                .f64(p.z())
+                .f64(world::placementYaw(X_WO))
+                .u64(static_cast<std::uint64_t>(g))
+                .value());
+    const auto clearOfObject = [&](const robot::GroupConfiguration& q) {
+      return !checker.collidesWithObject(q, own, X_WO);
+    };
+    const std::vector<robot::GroupConfiguration> grasps =
+        collision::collisionFreeIk(checker, X_WO * grasp.X_OG, rng, graspIk, {setup.home()}, nullptr, clearOfObject);
+    if (grasps.empty()) continue;
+    const Eigen::VectorXd& q = grasps.front();
+    const auto sameBranch = [&](const robot::GroupConfiguration& qp) { return (qp - q).norm() <= kMaxApproachJump; };
+    const Eigen::Isometry3d X_WP = Eigen::Translation3d(0.0, 0.0, options.approachLift) * X_WO * grasp.X_OP;
+    const std::vector<robot::GroupConfiguration> pre =
+        collision::collisionFreeIk(checker, X_WP, rng, preIk, {q}, nullptr, sameBranch);
+    if (pre.empty() || !approachClear(setup, pre.front(), q, type, g, X_WO)) continue;
+    out.push_back(GraspConfiguration{g, q, pre.front()});
+  }
+  return out;
+}
+
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup, const ArmRoadmapOptions& options,
+                                             const ProgressLog& log) {
+  checkOptions(options);
+  const auto start = std::chrono::steady_clock::now();
+  auto roadmap = std::make_unique<ArmRoadmap>(setup.scenePtr(), setup.group().dof());
+
+  // Pose pool: the candidates first, their grasp IK on every thread, then the pool keeping the
+  // reachable ones (generate() visits candidates in the same order both times).
+  const world::PosePool candidates = world::PosePool::generate(setup.scenePtr());
+  say(log, "pose pool: solving grasp IK for " + std::to_string(candidates.size()) + " candidate poses");
+  std::vector<std::vector<GraspConfiguration>> solved(candidates.size());
+  parallelFor(candidates.size(), options.threads, [&](std::size_t i) {
+    const auto id = static_cast<PoseId>(i);
+    solved[i] = solveGraspConfigurations(setup, candidates.type(id), candidates.X_WO(id), candidates.region(id),
+                                         options);
+  });
+  roadmap->pool = world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
+    const PoseId id = candidates.findPose(type, X_WO);
+    return id != kInvalidId && !solved[static_cast<std::size_t>(id)].empty();
+  });
+  const world::PosePool& pool = roadmap->pool;
+  std::size_t graspCount = 0;
+  for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id) {
+    roadmap->grasps.push_back(solved[static_cast<std::size_t>(candidates.findPose(pool.type(id), pool.X_WO(id)))]);
+    graspCount += roadmap->grasps.back().size();
+  }
+  roadmap->stats.candidatePoses = candidates.size();
+  roadmap->stats.poolSeconds = secondsSince(start);
+  say(log, "pose pool: " + std::to_string(pool.size()) + " reachable poses of " +
+               std::to_string(candidates.size()) + ", " + std::to_string(graspCount) + " grasp configurations (" +
+               std::to_string(roadmap->stats.poolSeconds) + " s)");
+  return roadmap;
+}
+
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoadmapOptions& options,
+                                            const ProgressLog& log) {
+  std::unique_ptr<ArmRoadmap> roadmap = buildArmPosePool(setup, options, log);
+  const robot::PlanningGroup& group = setup.group();
+  const world::PosePool& pool = roadmap->pool;
+
+  // Samples: uniform, or around a pre-grasp configuration; validity checked in parallel batches
+  // drawn serially, so the accepted sequence depends only on the seed.
+  const auto roadmapStart = std::chrono::steady_clock::now();
+  std::vector<const GraspConfiguration*> biasTargets;
+  for (const auto& perPose : roadmap->grasps)
+    for (const GraspConfiguration& g : perPose) biasTargets.push_back(&g);
+  Rng rng(Fnv1a().u64(options.seed).str("roadmap samples").value());
+  const auto wanted = static_cast<std::size_t>(options.vertices);
+  const std::size_t maxAttempts = 200 * wanted;
+  std::vector<Eigen::VectorXd> samples;
+  std::vector<Eigen::VectorXd> batch;
+  std::vector<char> valid;
+  std::size_t attempts = 0;
+  while (samples.size() < wanted && attempts < maxAttempts) {
+    batch.clear();
+    const std::size_t size = std::min<std::size_t>(512, maxAttempts - attempts);
+    for (std::size_t i = 0; i < size; ++i) {
+      if (!biasTargets.empty() && rng.bernoulli(options.graspBias)) {
+        Eigen::VectorXd q = biasTargets[rng.index(biasTargets.size())]->preGrasp;
+        for (int j = 0; j < q.size(); ++j) q[j] += options.biasSigma * rng.normal();
+        batch.push_back(group.clamp(q));
+      } else {
+        batch.push_back(group.sample(rng));
+      }
+    }
+    valid.assign(batch.size(), 0);
+    parallelFor(batch.size(), options.threads,
+                [&](std::size_t i) { valid[i] = setup.planningChecker().isValid(batch[i]); });
+    for (std::size_t i = 0; i < batch.size() && samples.size() < wanted; ++i) {
+      ++attempts;
+      if (valid[i]) samples.push_back(batch[i]);
+    }
+  }
+  roadmap->stats.roadmapVertices = samples.size();
+  roadmap->stats.sampleAttempts = attempts;
+  say(log, "roadmap: " + std::to_string(samples.size()) + " valid samples of " + std::to_string(attempts) + " drawn");
+
+  LabeledGraph& graph = roadmap->graph;
+  for (const Eigen::VectorXd& q : samples) graph.addVertex(q);
+  const VertexId home = graph.setHome(setup.home());
+  for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
+    for (const GraspConfiguration& g : roadmap->grasps[static_cast<std::size_t>(id)])
+      graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
+
+  // k nearest among the roadmap, home and pre-grasp vertices.
+  std::vector<VertexId> nodes;
+  for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
+    if (joinable(graph.kind(v))) nodes.push_back(v);
+  ompl::NearestNeighborsGNAT<VertexId> nn;
+  nn.setDistanceFunction([&graph](const VertexId& a, const VertexId& b) { return graph.distance(a, b); });
+  nn.add(nodes);
+  std::vector<std::pair<VertexId, VertexId>> pairs;
+  std::vector<VertexId> near;
+  for (VertexId v : nodes) {
+    const std::size_t k = static_cast<std::size_t>(options.neighbors) * (v == home ? 3 : 1);
+    nn.nearestK(v, k + 1, near);
+    for (VertexId u : near)
+      if (u != v) pairs.emplace_back(v, u);
+  }
+  say(log, "roadmap: checking " + std::to_string(pairs.size()) + " candidate edges");
+  connect(graph, setup, std::move(pairs), options.threads);
+  graph.finalize();
+  roadmap->stats.roadmapSeconds = secondsSince(roadmapStart);
+  say(log, "roadmap: " + std::to_string(graph.vertexCount()) + " vertices, " + std::to_string(graph.edgeCount()) +
+               " edges (" + std::to_string(roadmap->stats.roadmapSeconds) + " s)");
+  return roadmap;
+}
+
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadmapOptions& options, TypeId type,
+                      const Eigen::Isometry3d& X_WO) {
+  world::PosePool& pool = roadmap.pool;
+  if (const PoseId existing = pool.findPose(type, X_WO); existing != kInvalidId) return existing;
+  const world::Scene& scene = setup.scene();
+  const Eigen::Vector3d p = X_WO.translation();
+  const Eigen::Isometry3d placement = world::makePlacement(p.x(), p.y(), p.z(), world::placementYaw(X_WO));
+  const int region = scene.supportRegionOf(type, placement);
+  std::vector<GraspConfiguration> configs;
+  if (region >= 0 && scene.obstacleHit(type, placement) < 0 && placement.isApprox(X_WO, 1e-9)) {
+    configs = solveGraspConfigurations(setup, type, placement, region, options);
+    if (configs.empty())
+      throw Error(ErrorKind::Unreachable, "pose",
+                  "no grasp of object type '" + setup.scene().type(type).name + "' at (" + std::to_string(p.x()) +
+                      ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) +
+                      ") has a collision-free IK solution with a clear approach");
+  }
+  const PoseId id = pool.addPose(type, X_WO);  // raises the pool's errors for a bad placement
+  roadmap.grasps.resize(pool.size());
+  if (configs.empty()) {
+    configs = solveGraspConfigurations(setup, type, pool.X_WO(id), pool.region(id), options);
+    if (configs.empty())
+      throw Error(ErrorKind::Unreachable, "pose", "pose " + std::to_string(id) + " has no reachable grasp");
+  }
+  roadmap.grasps[static_cast<std::size_t>(id)] = configs;
+
+  LabeledGraph& graph = roadmap.graph;
+  std::vector<std::pair<VertexId, VertexId>> pairs;
+  std::vector<std::pair<double, VertexId>> near;
+  for (const GraspConfiguration& g : configs) {
+    const GraspVertices added = graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
+    near.clear();
+    for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
+      if (v != added.preGrasp && joinable(graph.kind(v))) near.emplace_back(graph.distance(v, added.preGrasp), v);
+    const std::size_t k = std::min(near.size(), static_cast<std::size_t>(options.neighbors));
+    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+    for (std::size_t i = 0; i < k; ++i) pairs.emplace_back(added.preGrasp, near[i].second);
+  }
+  connect(graph, setup, std::move(pairs), options.threads);
+  graph.finalize();
+  return id;
+}
+
+}  // namespace rearrange::roadmap

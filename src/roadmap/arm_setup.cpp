@@ -1,0 +1,200 @@
+#include "rearrange/roadmap/arm_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/robot/robot_setup.hpp"
+
+namespace rearrange::roadmap {
+
+namespace {
+
+/// `shape` grown by `margin` on every side. A mesh is replaced by its inflated bounding box
+/// (meshes cannot be offset; the box encloses the mesh).
+geometry::PlacedShape inflate(const geometry::PlacedShape& placed, double margin) {
+  geometry::PlacedShape out = placed;
+  geometry::Shape& s = out.shape;
+  switch (s.kind) {
+    case geometry::ShapeKind::Box:
+      s.size.array() += 2.0 * margin;
+      break;
+    case geometry::ShapeKind::Cylinder:
+      s.radius += margin;
+      s.length += 2.0 * margin;
+      break;
+    case geometry::ShapeKind::Sphere:
+    case geometry::ShapeKind::Capsule:
+      s.radius += margin;
+      break;
+    case geometry::ShapeKind::Mesh: {
+      const geometry::Aabb box = geometry::computeAabb(s, Eigen::Isometry3d::Identity());
+      out.shape = geometry::Shape::box(box.max - box.min + Eigen::Vector3d::Constant(2.0 * margin));
+      out.X_FS = placed.X_FS * Eigen::Translation3d(0.5 * (box.min + box.max));
+      break;
+    }
+  }
+  return out;
+}
+
+/// Distance from a frame's origin to the farthest point of `shapes` placed in it (bound).
+double extent(const std::vector<geometry::PlacedShape>& shapes) {
+  double r = 0.0;
+  for (const geometry::PlacedShape& s : shapes) {
+    const geometry::Aabb box = geometry::computeAabb(s.shape, s.X_FS);
+    if (box.empty()) continue;
+    r = std::max(r, box.min.cwiseAbs().cwiseMax(box.max.cwiseAbs()).norm());
+  }
+  return r;
+}
+
+}  // namespace
+
+std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath, const ArmSetupOptions& options) {
+  if (!(options.margin > 0.0) || !std::isfinite(options.margin))
+    throw Error(ErrorKind::InvalidArgument, "options", "the planning margin must be > 0 m");
+  if (!(options.resolution > 0.0) || options.resolution > 2.0 * options.margin + 1e-12)
+    throw Error(ErrorKind::InvalidArgument, "options",
+                "the motion resolution must be in (0, 2 * margin] = (0, " +
+                    std::to_string(2.0 * options.margin) + "] m");
+
+  std::shared_ptr<ArmSetup> setup(new ArmSetup());
+  setup->options_ = options;
+  setup->scene_ = std::make_shared<const world::Scene>(world::Scene::load(scenePath));
+  const world::Scene& scene = *setup->scene_;
+  const robot::RobotSetup robotSetup = robot::RobotSetup::load(scene.robot.planning);
+  setup->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
+  setup->model_ = robotSetup.model;
+  setup->group_ = robotSetup.group;
+  const robot::PlanningGroup& group = *setup->group_;
+
+  setup->home_ = scene.robot.home ? *scene.robot.home : robotSetup.home;
+  if (setup->home_.size() != group.dof())
+    throw Error(ErrorKind::Schema, scene.source,
+                "robot.home has " + std::to_string(setup->home_.size()) + " values, the planning group has " +
+                    std::to_string(group.dof()) + " joints");
+  if (!group.withinLimits(setup->home_))
+    throw Error(ErrorKind::Schema, scene.source, "the home configuration is outside the joint limits");
+
+  std::vector<geometry::PlacedShape> exact, inflated;
+  for (const world::StaticObstacle& o : scene.obstacles) {
+    geometry::PlacedShape placed{o.shape, o.X_WS, o.name};
+    inflated.push_back(inflate(placed, options.margin));
+    exact.push_back(std::move(placed));
+  }
+  const collision::AllowedCollisions allowed(robotSetup.allowedCollisions);
+  setup->exact_.emplace(setup->group_, exact, allowed);
+  setup->planning_.emplace(setup->group_, inflated, allowed);
+  if (!setup->planning_->isValid(setup->home_)) {
+    std::ostringstream why;
+    for (const auto& [a, b] : setup->planning_->selfCollisions(setup->home_)) why << " " << a << "/" << b;
+    throw Error(ErrorKind::Overlap, scene.source,
+                "the home configuration collides with the robot or a static obstacle (within the " +
+                    std::to_string(options.margin) + " m planning margin)" +
+                    (why.str().empty() ? std::string() : ":" + why.str()));
+  }
+
+  for (std::size_t t = 0; t < scene.types.size(); ++t) {
+    const world::ObjectType& type = scene.types[t];
+    setup->graspSets_.emplace_back(type);
+    setup->resting_.emplace_back(
+        geometry::Shape::cylinder(type.radius + options.margin, type.height + 2.0 * options.margin));
+    const collision::PreparedShape shape(type.shape);
+    std::vector<collision::HeldObject> held;
+    for (const world::Grasp& g : setup->graspSets_.back().grasps())
+      held.push_back(collision::HeldObject{shape, g.X_OG.inverse() * type.X_OS});
+    setup->held_.push_back(std::move(held));
+  }
+  setup->computeReach();
+  return setup;
+}
+
+void ArmSetup::computeReach() {
+  const robot::PlanningGroup& group = *group_;
+  const robot::RobotModel& model = *model_;
+  // The held object's farthest point from the tip frame, over every type and grasp.
+  double heldExtent = 0.0;
+  for (const std::vector<collision::HeldObject>& perType : held_)
+    for (const collision::HeldObject& h : perType)
+      heldExtent = std::max(heldExtent, extent({geometry::PlacedShape{h.shape.shape(), h.X_GO, ""}}));
+
+  reach_ = Eigen::VectorXd::Zero(group.dof());
+  for (int i = 0; i < group.dof(); ++i) {
+    const robot::Joint& joint = model.joint(group.jointIndices()[static_cast<std::size_t>(i)]);
+    for (int link : group.movingLinks()) {
+      // Walk up from `link` to joint i, adding the rigid offsets of the joints passed.
+      double distance = 0.0;
+      bool below = false;
+      for (int l = link; l >= 0;) {
+        const int j = model.link(l).parentJoint;
+        if (j < 0) break;
+        if (j == group.jointIndices()[static_cast<std::size_t>(i)]) {
+          below = true;
+          break;
+        }
+        const robot::Joint& passed = model.joint(j);
+        distance += passed.X_PJ.translation().norm();
+        if (passed.type == robot::JointType::Prismatic)
+          distance += std::max(std::abs(passed.lower), std::abs(passed.upper));
+        l = passed.parentLink;
+      }
+      if (!below) continue;
+      double r = extent(model.link(link).collision);
+      if (link == group.tipLink()) r = std::max(r, heldExtent);
+      reach_[i] = std::max(reach_[i], distance + r);
+    }
+    if (joint.type == robot::JointType::Prismatic) reach_[i] = std::max(reach_[i], 1.0);
+  }
+}
+
+const world::GraspSet& ArmSetup::graspSet(TypeId type) const {
+  if (type < 0 || static_cast<std::size_t>(type) >= graspSets_.size())
+    throw Error(ErrorKind::InvalidArgument, "type", "object type id " + std::to_string(type) + " is out of range");
+  return graspSets_[static_cast<std::size_t>(type)];
+}
+
+std::size_t ArmSetup::maxGraspCount() const {
+  std::size_t n = 1;
+  for (const world::GraspSet& g : graspSets_) n = std::max(n, g.size());
+  return n;
+}
+
+const collision::PreparedShape& ArmSetup::restingShape(TypeId type) const {
+  graspSet(type);
+  return resting_[static_cast<std::size_t>(type)];
+}
+
+const collision::HeldObject& ArmSetup::heldObject(TypeId type, GraspId grasp) const {
+  const world::GraspSet& set = graspSet(type);
+  if (grasp < 0 || static_cast<std::size_t>(grasp) >= set.size())
+    throw Error(ErrorKind::InvalidArgument, "grasp",
+                "grasp " + std::to_string(grasp) + " out of range for object type " + std::to_string(type));
+  return held_[static_cast<std::size_t>(type)][static_cast<std::size_t>(grasp)];
+}
+
+
+int ArmSetup::motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa,
+                          const Eigen::Ref<const Eigen::VectorXd>& qb) const {
+  const double sweep = (qb - qa).cwiseAbs().dot(reach_);
+  return std::max(1, static_cast<int>(std::ceil(sweep / options_.resolution - 1e-9)));
+}
+
+bool ArmSetup::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                           const collision::HeldObject* held) const {
+  const collision::CollisionChecker& checker = *planning_;
+  if (!checker.isValid(qa, held) || !checker.isValid(qb, held)) return false;
+  const int n = motionSteps(qa, qb);
+  int step = 1;
+  while (2 * step < n) step *= 2;
+  Eigen::VectorXd q(qa.size());
+  // Each k in (0, n) is an odd multiple of exactly one power of two: coarse states first.
+  for (; step >= 1; step /= 2)
+    for (int k = step; k < n; k += 2 * step) {
+      q = qa + (qb - qa) * (static_cast<double>(k) / n);
+      if (!checker.isValid(q, held)) return false;
+    }
+  return true;
+}
+
+}  // namespace rearrange::roadmap

@@ -1,0 +1,424 @@
+#include "rearrange/roadmap/roadmap_cache.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <set>
+#include <sstream>
+#include <type_traits>
+
+#include "fnv_hash.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
+
+namespace rearrange::roadmap {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::size_t kHeaderSize = 48;
+constexpr char kRoadmapMagic[] = "RRARMMAP";
+constexpr char kLabelsMagic[] = "RRARMLBL";
+
+/// A file that does not decode (truncated payload, ids out of range, ...).
+struct Corrupt {
+  std::string why;
+};
+
+class Writer {
+ public:
+  template <typename T>
+  void put(T v) {
+    static_assert(std::is_trivially_copyable<T>::value, "plain values only");
+    out_.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void vector(const Eigen::VectorXd& v) {
+    for (int i = 0; i < v.size(); ++i) put<double>(v[i]);
+  }
+  const std::string& bytes() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& in) : in_(in) {}
+  template <typename T>
+  T get() {
+    if (in_.size() - pos_ < sizeof(T)) throw Corrupt{"the payload ends early"};
+    T v;
+    std::memcpy(&v, in_.data() + pos_, sizeof v);
+    pos_ += sizeof v;
+    return v;
+  }
+  /// A count of items of at least `itemSize` bytes each, checked against the bytes left.
+  std::uint64_t count(std::size_t itemSize) {
+    const auto n = get<std::uint64_t>();
+    if (n > (in_.size() - pos_) / std::max<std::size_t>(itemSize, 1)) throw Corrupt{"a count exceeds the payload"};
+    return n;
+  }
+  Eigen::VectorXd vector(int size) {
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i) v[i] = get<double>();
+    if (!v.allFinite()) throw Corrupt{"a configuration is not finite"};
+    return v;
+  }
+  bool done() const { return pos_ == in_.size(); }
+
+ private:
+  const std::string& in_;
+  std::size_t pos_ = 0;
+};
+
+std::string hex(std::uint64_t v) {
+  std::ostringstream s;
+  s << std::hex << std::setw(16) << std::setfill('0') << v;
+  return s.str();
+}
+
+/// The graph of vertices (kinds, poses, grasps, configurations) and edges read from the cache,
+/// rebuilt with the LabeledGraph API in an order that gives every vertex and edge its cached id:
+/// edges in id order, each preceded by the vertices it needs; a grasp vertex and its pre-grasp
+/// are added together with their approach edge (LabeledGraph::addGrasp()).
+struct GraphRecord {
+  int dimension = 0;
+  std::vector<VertexKind> kinds;
+  std::vector<PoseId> poses;
+  std::vector<GraspId> grasps;
+  std::vector<Eigen::VectorXd> configurations;
+  std::vector<std::pair<VertexId, VertexId>> edges;
+
+  void replay(LabeledGraph& graph) const {
+    const auto vertexCount = static_cast<VertexId>(kinds.size());
+    VertexId next = 0;
+    auto addUpTo = [&](VertexId last) {
+      for (; next <= last; ++next) {
+        switch (kinds[next]) {
+          case VertexKind::Roadmap: graph.addVertex(configurations[next]); break;
+          case VertexKind::Home: graph.setHome(configurations[next]); break;
+          default: throw Corrupt{"a grasp vertex is used before its approach edge"};
+        }
+      }
+    };
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      const auto [a, b] = edges[e];
+      if (a < 0 || b < 0 || a >= vertexCount || b >= vertexCount || a == b) throw Corrupt{"an edge is out of range"};
+      const bool approach = kinds[b] == VertexKind::Grasp && a == b + 1 && kinds[a] == VertexKind::PreGrasp &&
+                            b >= next && poses[a] == poses[b] && grasps[a] == grasps[b];
+      if (approach) {
+        addUpTo(b - 1);
+        const GraspVertices g = graph.addGrasp(poses[b], grasps[b], configurations[b], configurations[a]);
+        next = a + 1;
+        if (g.vertex != b || g.approach != static_cast<EdgeId>(e)) throw Corrupt{"an approach edge is out of order"};
+      } else {
+        addUpTo(std::max(a, b));
+        if (graph.addEdge(a, b) != static_cast<EdgeId>(e)) throw Corrupt{"an edge is repeated"};
+      }
+    }
+    addUpTo(vertexCount - 1);
+    graph.finalize();
+  }
+};
+
+/// One pose of the payload: type, position, yaw and support region.
+struct PoseRecord {
+  TypeId type = kInvalidId;
+  double x = 0.0, y = 0.0, z = 0.0, yaw = 0.0;
+  std::int32_t region = -1;
+
+  static constexpr std::size_t kBytes = 2 * sizeof(std::int32_t) + 4 * sizeof(double);
+  void write(Writer& w) const {
+    w.put(type);
+    for (double v : {x, y, z, yaw}) w.put(v);
+    w.put(region);
+  }
+  static PoseRecord read(Reader& r) {
+    PoseRecord p;
+    p.type = r.get<TypeId>();
+    p.x = r.get<double>();
+    p.y = r.get<double>();
+    p.z = r.get<double>();
+    p.yaw = r.get<double>();
+    p.region = r.get<std::int32_t>();
+    return p;
+  }
+};
+
+}  // namespace
+
+RoadmapCache::RoadmapCache(std::string directory, std::uint64_t key, ProgressLog log)
+    : directory_(std::move(directory)), key_(key), log_(std::move(log)) {}
+
+std::string RoadmapCache::defaultDirectory() {
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return (fs::path(xdg) / "rearrange").string();
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return (fs::path(home) / ".cache" / "rearrange").string();
+  return ".rearrange-cache";
+}
+
+std::uint64_t RoadmapCache::environmentKey(const ArmSetup& setup, const ArmRoadmapOptions& options) {
+  Fnv1a h;
+  h.str("rearrange arm environment").u64(kFormatVersion);
+  // Files by content, in a fixed order; each mesh once.
+  std::set<std::string> meshes;
+  for (const world::StaticObstacle& o : setup.scene().obstacles)
+    if (!o.meshFile.empty()) meshes.insert(o.meshFile);
+  for (const world::ObjectType& t : setup.scene().types)
+    if (!t.meshFile.empty()) meshes.insert(t.meshFile);
+  for (const robot::Link& link : setup.model().links())
+    for (const geometry::PlacedShape& s : link.collision)
+      if (s.shape.mesh && !s.shape.mesh->source.empty()) meshes.insert(s.shape.mesh->source);
+  h.str(readTextFile(setup.scene().source));
+  h.str(readTextFile(setup.planningFile()));
+  h.str(readTextFile(setup.model().source()));
+  for (const std::string& m : meshes) h.str(readTextFile(m));
+  // Parameters.
+  h.f64(setup.options().margin).f64(setup.options().resolution);
+  h.u64(static_cast<std::uint64_t>(options.vertices)).u64(static_cast<std::uint64_t>(options.neighbors));
+  h.f64(options.graspBias).f64(options.biasSigma).u64(static_cast<std::uint64_t>(options.ikAttempts));
+  h.u64(options.seed).f64(options.approachLift).f64(kMaxApproachJump).u64(kApproachRefinement);
+  return h.value();
+}
+
+std::string RoadmapCache::roadmapPath() const { return (fs::path(directory_) / (hex(key_) + ".roadmap")).string(); }
+std::string RoadmapCache::labelsPath() const { return (fs::path(directory_) / (hex(key_) + ".labels")).string(); }
+
+void RoadmapCache::report(const std::string& line) const {
+  if (log_) log_(line);
+}
+
+bool RoadmapCache::readPayload(const std::string& path, const char* magic, std::string& payload) const {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return false;
+  std::string bytes;
+  try {
+    bytes = readTextFile(path);
+  } catch (const Error& e) {
+    report(std::string("cache: cannot read ") + e.what() + "; rebuilding");
+    return false;
+  }
+  auto reject = [&](const std::string& why) {
+    report("cache: rejecting " + path + " (" + why + "); rebuilding");
+    return false;
+  };
+  if (bytes.size() < kHeaderSize) return reject("shorter than its header");
+  if (std::memcmp(bytes.data(), magic, 8) != 0) return reject("not a cache file of this kind");
+  std::uint32_t version;
+  std::uint64_t key, length, checksum, headerChecksum;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&key, bytes.data() + 16, 8);
+  std::memcpy(&length, bytes.data() + 24, 8);
+  std::memcpy(&checksum, bytes.data() + 32, 8);
+  std::memcpy(&headerChecksum, bytes.data() + 40, 8);
+  if (Fnv1a().bytes(bytes.data(), 40).value() != headerChecksum) return reject("header checksum mismatch");
+  if (version != kFormatVersion) return reject("format version " + std::to_string(version));
+  if (key != key_) return reject("written for another environment key");
+  if (length != bytes.size() - kHeaderSize) return reject("truncated or padded payload");
+  if (Fnv1a().bytes(bytes.data() + kHeaderSize, length).value() != checksum) return reject("payload checksum mismatch");
+  payload = bytes.substr(kHeaderSize);
+  return true;
+}
+
+void RoadmapCache::writeFile(const std::string& path, const char* magic, const std::string& payload) const {
+  std::error_code ec;
+  fs::create_directories(directory_, ec);
+  if (ec) throw Error(ErrorKind::Io, directory_, "cannot create the cache directory: " + ec.message());
+  std::string header(kHeaderSize, '\0');
+  std::memcpy(header.data(), magic, 8);
+  const std::uint32_t version = kFormatVersion;
+  const std::uint64_t length = payload.size();
+  const std::uint64_t checksum = Fnv1a().bytes(payload.data(), payload.size()).value();
+  std::memcpy(header.data() + 8, &version, 4);
+  std::memcpy(header.data() + 16, &key_, 8);
+  std::memcpy(header.data() + 24, &length, 8);
+  std::memcpy(header.data() + 32, &checksum, 8);
+  const std::uint64_t headerChecksum = Fnv1a().bytes(header.data(), 40).value();
+  std::memcpy(header.data() + 40, &headerChecksum, 8);
+  writeFileAtomically(path, header + payload);
+}
+
+void RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
+  Writer w;
+  const world::PosePool& pool = roadmap.pool;
+  const LabeledGraph& graph = roadmap.graph;
+  w.put<std::uint64_t>(pool.size());
+  for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
+    const Eigen::Vector3d t = pool.X_WO(p).translation();
+    PoseRecord{pool.type(p), t.x(), t.y(), t.z(), world::placementYaw(pool.X_WO(p)), pool.region(p)}.write(w);
+  }
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(graph.dimension()));
+  for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
+    const auto& configs = roadmap.grasps[static_cast<std::size_t>(p)];
+    w.put<std::uint64_t>(configs.size());
+    for (const GraspConfiguration& g : configs) {
+      w.put<GraspId>(g.grasp);
+      w.vector(g.q);
+      w.vector(g.preGrasp);
+    }
+  }
+  w.put<std::uint64_t>(graph.vertexCount());
+  for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v) {
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(graph.kind(v)));
+    w.put<PoseId>(graph.vertexPose(v));
+    w.put<GraspId>(graph.vertexGrasp(v));
+    w.vector(graph.configuration(v));
+  }
+  w.put<std::uint64_t>(graph.edgeCount());
+  for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); ++e) {
+    w.put<VertexId>(graph.edgeSource(e));
+    w.put<VertexId>(graph.edgeTarget(e));
+  }
+  const ArmRoadmapStats& s = roadmap.stats;
+  w.put<std::uint64_t>(s.candidatePoses);
+  w.put<std::uint64_t>(s.roadmapVertices);
+  w.put<std::uint64_t>(s.sampleAttempts);
+  w.put<double>(s.poolSeconds);
+  w.put<double>(s.roadmapSeconds);
+  writeFile(roadmapPath(), kRoadmapMagic, w.bytes());
+}
+
+std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) const {
+  std::string payload;
+  if (!readPayload(roadmapPath(), kRoadmapMagic, payload)) return nullptr;
+  try {
+    Reader r(payload);
+    const int dof = setup.group().dof();
+    auto roadmap = std::make_unique<ArmRoadmap>(setup.scenePtr(), dof);
+    const world::Scene& scene = setup.scene();
+
+    // The pool: regenerated from the scene, keeping the cached poses.
+    const std::uint64_t poseCount = r.count(PoseRecord::kBytes);
+    std::vector<PoseRecord> poses(poseCount);
+    world::PosePool cached(setup.scenePtr());
+    for (PoseRecord& p : poses) {
+      p = PoseRecord::read(r);
+      if (p.type < 0 || static_cast<std::size_t>(p.type) >= scene.types.size()) throw Corrupt{"a pose type is out of range"};
+      cached.addPose(p.type, world::makePlacement(p.x, p.y, p.z, p.yaw));
+    }
+    roadmap->pool = world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
+      return cached.findPose(type, X_WO) != kInvalidId;
+    });
+    const world::PosePool& pool = roadmap->pool;
+    if (pool.size() != poseCount) throw Corrupt{"the scene's pose pool no longer matches"};
+    for (PoseId p = 0; p < static_cast<PoseId>(poseCount); ++p) {
+      const PoseRecord& want = poses[static_cast<std::size_t>(p)];
+      const Eigen::Vector3d t = pool.X_WO(p).translation();
+      if (pool.type(p) != want.type || pool.region(p) != want.region ||
+          (t - Eigen::Vector3d(want.x, want.y, want.z)).norm() > 1e-9 ||
+          std::abs(std::remainder(world::placementYaw(pool.X_WO(p)) - want.yaw, 2 * EIGEN_PI)) > 1e-9)
+        throw Corrupt{"pose " + std::to_string(p) + " differs from the scene's pose pool"};
+    }
+
+    if (r.get<std::uint32_t>() != static_cast<std::uint32_t>(dof)) throw Corrupt{"configurations of another size"};
+    roadmap->grasps.resize(poseCount);
+    for (auto& configs : roadmap->grasps) {
+      configs.resize(r.count(sizeof(GraspId) + 2 * sizeof(double) * dof));
+      for (GraspConfiguration& g : configs) {
+        g.grasp = r.get<GraspId>();
+        g.q = r.vector(dof);
+        g.preGrasp = r.vector(dof);
+      }
+    }
+
+    GraphRecord graph;
+    graph.dimension = dof;
+    const std::uint64_t vertexCount = r.count(1 + 2 * sizeof(std::int32_t) + sizeof(double) * dof);
+    for (std::uint64_t v = 0; v < vertexCount; ++v) {
+      const auto kind = r.get<std::uint8_t>();
+      if (kind > static_cast<std::uint8_t>(VertexKind::Grasp)) throw Corrupt{"an unknown vertex kind"};
+      graph.kinds.push_back(static_cast<VertexKind>(kind));
+      graph.poses.push_back(r.get<PoseId>());
+      graph.grasps.push_back(r.get<GraspId>());
+      graph.configurations.push_back(r.vector(dof));
+      if (graph.kinds.back() >= VertexKind::PreGrasp &&
+          (graph.poses.back() < 0 || static_cast<std::uint64_t>(graph.poses.back()) >= poseCount))
+        throw Corrupt{"a grasp vertex of an unknown pose"};
+    }
+    const std::uint64_t edgeCount = r.count(2 * sizeof(VertexId));
+    for (std::uint64_t e = 0; e < edgeCount; ++e) {
+      const auto a = r.get<VertexId>();
+      graph.edges.emplace_back(a, r.get<VertexId>());
+    }
+    graph.replay(roadmap->graph);
+
+    ArmRoadmapStats& s = roadmap->stats;
+    s.candidatePoses = r.get<std::uint64_t>();
+    s.roadmapVertices = r.get<std::uint64_t>();
+    s.sampleAttempts = r.get<std::uint64_t>();
+    s.poolSeconds = r.get<double>();
+    s.roadmapSeconds = r.get<double>();
+    if (!r.done()) throw Corrupt{"trailing bytes"};
+    return roadmap;
+  } catch (const Corrupt& c) {
+    report("cache: rejecting " + roadmapPath() + " (" + c.why + "); rebuilding");
+  } catch (const Error& e) {
+    report("cache: rejecting " + roadmapPath() + " (" + e.what() + "); rebuilding");
+  }
+  return nullptr;
+}
+
+std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges, PoseId poses) const {
+  const std::vector<LabelRecord> records = labels.records(edges, poses);
+  Writer w;
+  w.put<std::uint64_t>(edges);
+  w.put<PoseId>(poses);
+  w.put<std::uint64_t>(records.size());
+  for (const LabelRecord& rec : records) {
+    w.put<EdgeId>(rec.edge);
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(rec.mode.kind));
+    w.put<TypeId>(rec.mode.heldType);
+    w.put<GraspId>(rec.mode.grasp);
+    w.put<std::uint8_t>(rec.blocked ? 1 : 0);
+    w.put<std::uint64_t>(rec.poses.size());
+    for (PoseId p : rec.poses) w.put<PoseId>(p);
+  }
+  writeFile(labelsPath(), kLabelsMagic, w.bytes());
+  return records.size();
+}
+
+std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses) const {
+  std::string payload;
+  if (!readPayload(labelsPath(), kLabelsMagic, payload)) return 0;
+  try {
+    Reader r(payload);
+    if (r.get<std::uint64_t>() != edges || r.get<PoseId>() != poses)
+      throw Corrupt{"labels of a roadmap of another size"};
+    constexpr std::size_t kRecordSize = 3 * sizeof(std::int32_t) + 2 + sizeof(std::uint64_t);
+    const std::vector<LabelMode> modes = labels.modes();
+    std::vector<LabelRecord> records(r.count(kRecordSize));
+    for (LabelRecord& rec : records) {
+      rec.edge = r.get<EdgeId>();
+      const auto kind = r.get<std::uint8_t>();
+      const auto type = r.get<TypeId>();
+      const auto grasp = r.get<GraspId>();
+      rec.mode = kind == 0 ? LabelMode::transit() : LabelMode::transfer(type, grasp);
+      if (kind > 1 || rec.edge < 0 || static_cast<std::size_t>(rec.edge) >= edges ||
+          std::find(modes.begin(), modes.end(), rec.mode) == modes.end())
+        throw Corrupt{"a record is out of range"};
+      rec.blocked = r.get<std::uint8_t>() != 0;
+      rec.poses.resize(r.count(sizeof(PoseId)));
+      PoseId previous = -1;
+      for (PoseId& p : rec.poses) {
+        p = r.get<PoseId>();
+        if (p <= previous || p >= poses) throw Corrupt{"labels out of range or out of order"};
+        previous = p;
+      }
+    }
+    if (!r.done()) throw Corrupt{"trailing bytes"};
+    labels.load(records, poses);
+    return records.size();
+  } catch (const Corrupt& c) {
+    report("cache: rejecting " + labelsPath() + " (" + c.why + "); labels will be recomputed");
+  } catch (const Error& e) {
+    report("cache: rejecting " + labelsPath() + " (" + e.what() + "); labels will be recomputed");
+  }
+  return 0;
+}
+
+}  // namespace rearrange::roadmap

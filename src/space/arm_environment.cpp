@@ -1,0 +1,57 @@
+#include "rearrange/space/arm_environment.hpp"
+
+#include <chrono>
+#include <iostream>
+#include <optional>
+
+#include "rearrange/roadmap/roadmap_cache.hpp"
+
+namespace rearrange {
+
+std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath, const ArmEnvironmentOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const roadmap::ProgressLog log = options.log;
+  const roadmap::ProgressLog report =
+      log ? log : roadmap::ProgressLog([](const std::string& line) { std::cerr << line << "\n"; });
+  auto say = [&](const std::string& line) {
+    if (log) log(line);
+  };
+
+  std::shared_ptr<const roadmap::ArmSetup> setup = roadmap::ArmSetup::load(scenePath, options.setup);
+  std::optional<roadmap::RoadmapCache> cache;
+  std::unique_ptr<roadmap::ArmRoadmap> built;
+  bool fromCache = false;
+  if (options.useCache) {
+    const std::string directory =
+        options.cacheDirectory.empty() ? roadmap::RoadmapCache::defaultDirectory() : options.cacheDirectory;
+    cache.emplace(directory, roadmap::RoadmapCache::environmentKey(*setup, options.roadmap), report);
+    built = cache->loadRoadmap(*setup);
+    fromCache = built != nullptr;
+    if (fromCache) say("cache: loaded " + cache->roadmapPath());
+  }
+  if (!built) {
+    built = roadmap::buildArmRoadmap(*setup, options.roadmap, log);
+    if (cache) {
+      cache->saveRoadmap(*built);
+      say("cache: saved " + cache->roadmapPath());
+    }
+  }
+
+  auto space = std::make_unique<ArmSpace>(setup, std::move(built), options.roadmap, cache);
+  ArmSpaceInfo& info = space->info();
+  info.fromCache = fromCache;
+  info.cacheFile = cache ? cache->roadmapPath() : std::string();
+  info.labelsLoaded = space->loadLabels();
+  if (info.labelsLoaded > 0) say("cache: loaded " + std::to_string(info.labelsLoaded) + " label entries");
+  if (options.precomputeTransitLabels || options.precomputeTransferLabels) {
+    info.labelsPrecomputed = space->precomputeLabels(options.precomputeTransferLabels, log);
+    if (info.labelsPrecomputed > 0 && cache) {
+      const std::size_t saved = space->saveLabels();
+      say("cache: saved " + std::to_string(saved) + " label entries to " + cache->labelsPath());
+    }
+  }
+  info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return space;
+}
+
+}  // namespace rearrange

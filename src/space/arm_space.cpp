@@ -1,0 +1,222 @@
+#include "rearrange/space/arm_space.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <utility>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/mcr/move_search.hpp"
+
+namespace rearrange {
+
+ArmSpace::ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup, std::unique_ptr<roadmap::ArmRoadmap> roadmap,
+                   roadmap::ArmRoadmapOptions options, std::optional<roadmap::RoadmapCache> cache)
+    : setup_(std::move(setup)), roadmap_(std::move(roadmap)), options_(options), cache_(std::move(cache)) {
+  if (!setup_ || !roadmap_)
+    throw Error(ErrorKind::InvalidArgument, "ArmSpace", "needs a setup and a roadmap");
+  if (roadmap_->graph.home() == kInvalidId)
+    throw Error(ErrorKind::InvalidArgument, "ArmSpace", "the roadmap has no home vertex");
+  if (!roadmap_->graph.finalized()) roadmap_->graph.finalize();
+  labels_ = std::make_unique<roadmap::ArmLabels>(setup_, roadmap_->graph, roadmap_->pool);
+  baseEdges_ = roadmap_->graph.edgeCount();
+  basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
+  updateReachable();
+}
+
+ArmSpace::~ArmSpace() = default;
+
+void ArmSpace::updateReachable() {
+  const roadmap::LabeledGraph& graph = roadmap_->graph;
+  std::vector<char> seen(graph.vertexCount(), 0);
+  std::deque<VertexId> open{graph.home()};
+  seen[static_cast<std::size_t>(graph.home())] = 1;
+  while (!open.empty()) {
+    const VertexId v = open.front();
+    open.pop_front();
+    for (const roadmap::Neighbor& n : graph.neighbors(v))
+      if (!seen[static_cast<std::size_t>(n.vertex)]) {
+        seen[static_cast<std::size_t>(n.vertex)] = 1;
+        // Grasp vertices are ends: a path never goes on through one.
+        if (graph.kind(n.vertex) != roadmap::VertexKind::Grasp) open.push_back(n.vertex);
+      }
+  }
+  const world::PosePool& pool = roadmap_->pool;
+  reachable_.assign(setup_->typeCount(), {});
+  poseReachable_.assign(pool.size(), 0);
+  for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
+    for (const roadmap::GraspVertices& g : graph.graspsAt(p))
+      if (seen[static_cast<std::size_t>(g.vertex)]) poseReachable_[static_cast<std::size_t>(p)] = 1;
+    if (poseReachable_[static_cast<std::size_t>(p)]) reachable_[static_cast<std::size_t>(pool.type(p))].push_back(p);
+  }
+}
+
+void ArmSpace::checkPose(PoseId pose, const char* where) const {
+  if (pose < 0 || static_cast<std::size_t>(pose) >= poseCount())
+    throw Error(ErrorKind::InvalidArgument, where,
+                "pose " + std::to_string(pose) + " out of range [0, " + std::to_string(poseCount()) + ")");
+}
+
+std::size_t ArmSpace::poseCount() const { return roadmap_->pool.size(); }
+
+TypeId ArmSpace::poseType(PoseId pose) const {
+  checkPose(pose, "ArmSpace::poseType");
+  return roadmap_->pool.type(pose);
+}
+
+const std::vector<PoseId>& ArmSpace::reachablePoses(TypeId type) const {
+  setup_->graspSet(type);  // validates the type
+  return reachable_[static_cast<std::size_t>(type)];
+}
+
+bool ArmSpace::posesOverlap(PoseId a, PoseId b) const {
+  checkPose(a, "ArmSpace::posesOverlap");
+  checkPose(b, "ArmSpace::posesOverlap");
+  return roadmap_->pool.overlap(a, b);
+}
+
+double ArmSpace::poseDistance(PoseId a, PoseId b) const { return (posePosition(a) - posePosition(b)).norm(); }
+
+Eigen::Vector2d ArmSpace::posePosition(PoseId pose) const {
+  checkPose(pose, "ArmSpace::posePosition");
+  return roadmap_->pool.X_WO(pose).translation().head<2>();
+}
+
+const roadmap::GraspConfiguration* ArmSpace::graspConfiguration(PoseId pose, GraspId grasp) const {
+  checkPose(pose, "ArmSpace::graspConfiguration");
+  for (const roadmap::GraspConfiguration& g : roadmap_->grasps[static_cast<std::size_t>(pose)])
+    if (g.grasp == grasp) return &g;
+  return nullptr;
+}
+
+MoveResult ArmSpace::feasibleMove(const MoveQuery& query, const Termination& termination) {
+  return runQuery(query, mcr::Strategy::Feasible, termination);
+}
+
+MoveResult ArmSpace::mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) {
+  return runQuery(query, mode == McrMode::Exact ? mcr::Strategy::Exact : mcr::Strategy::Greedy, termination);
+}
+
+MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy, const Termination& termination) {
+  const char* where = "ArmSpace move query";
+  checkPose(query.from, where);
+  checkPose(query.to, where);
+  for (PoseId p : query.hard) checkPose(p, where);
+  for (PoseId p : query.soft) checkPose(p, where);
+  const world::PosePool& pool = roadmap_->pool;
+  const TypeId type = pool.type(query.from);
+  if (pool.type(query.to) != type)
+    throw Error(ErrorKind::Mismatch, where,
+                "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) + ", pose " +
+                    std::to_string(query.to) + " of type " + std::to_string(pool.type(query.to)));
+  mcr::MoveSearchQuery q;
+  q.from = query.from;
+  q.to = query.to;
+  q.heldType = type;
+  q.hard = query.hard;
+  q.soft = query.soft;
+  const mcr::MoveSearchResult r = mcr::findMove(search_, roadmap_->graph, *labels_, q, strategy, termination);
+  MoveResult out;
+  out.found = r.found;
+  out.counters = r.counters;
+  if (!r.found) return out;
+  out.labels = r.labels;
+  out.length = r.length;
+  out.move.object = query.object;
+  out.move.from = query.from;
+  out.move.to = query.to;
+  out.move.grasp = r.grasp;
+  auto waypoints = [&](const std::vector<VertexId>& vertices, JointPath& path) {
+    path.reserve(vertices.size());
+    for (VertexId v : vertices) path.emplace_back(roadmap_->graph.configuration(v));
+  };
+  waypoints(r.transitIn, out.move.transitIn);
+  waypoints(r.transfer, out.move.transfer);
+  waypoints(r.transitOut, out.move.transitOut);
+  return out;
+}
+
+std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {
+  const char* where = "ArmSpace::moveLabels";
+  checkPose(move.from, where);
+  for (PoseId p : poses) checkPose(p, where);
+  const TypeId type = roadmap_->pool.type(move.from);
+  if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= setup_->graspSet(type).size())
+    throw Error(ErrorKind::InvalidArgument, where, "grasp " + std::to_string(move.grasp) + " out of range");
+  const auto end = static_cast<PoseId>(poseCount());
+  std::vector<char> hit(poseCount(), 0);
+  auto motion = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const roadmap::LabelMode& mode) {
+    for (PoseId p : labels_->motionLabels(a, b, mode, 0, end)) hit[static_cast<std::size_t>(p)] = 1;
+  };
+  auto sweep = [&](const JointPath& path, const roadmap::LabelMode& mode) {
+    if (path.size() == 1) motion(path[0], path[0], mode);
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) motion(path[i], path[i + 1], mode);
+  };
+  sweep(move.transitIn, roadmap::LabelMode::transit());
+  sweep(move.transfer, roadmap::LabelMode::transfer(type, move.grasp));
+  sweep(move.transitOut, roadmap::LabelMode::transit());
+  std::vector<PoseId> out;
+  for (PoseId p : poses)
+    if (hit[static_cast<std::size_t>(p)]) out.push_back(p);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+PoseId ArmSpace::addPose(TypeId type, const Eigen::Isometry3d& X_WO) {
+  const std::size_t before = poseCount();
+  const PoseId id = roadmap::addRoadmapPose(*roadmap_, *setup_, options_, type, X_WO);
+  if (poseCount() != before) updateReachable();
+  return id;
+}
+
+Instance ArmSpace::instance(const world::Problem& problem) {
+  const std::string source = problem.source.empty() ? "problem" : problem.source;
+  const world::Scene& mine = scene();
+  if (!problem.scene || problem.scene->types.size() != mine.types.size())
+    throw Error(ErrorKind::Mismatch, source, "the problem's scene has other object types than this environment");
+  for (std::size_t t = 0; t < mine.types.size(); ++t)
+    if (problem.scene->types[t].name != mine.types[t].name)
+      throw Error(ErrorKind::Mismatch, source,
+                  "object type " + std::to_string(t) + " is '" + problem.scene->types[t].name + "' in the problem, '" +
+                      mine.types[t].name + "' here");
+  Instance out;
+  std::vector<PoseId> start, goal;
+  for (std::size_t i = 0; i < problem.objects.size(); ++i) {
+    const world::ProblemObject& o = problem.objects[i];
+    const std::string what = "objects[" + std::to_string(i) + "] ('" + o.name + "')";
+    auto add = [&](const Eigen::Isometry3d& X_WO, const char* which) {
+      PoseId id;
+      try {
+        id = addPose(o.type, X_WO);
+      } catch (const Error& e) {
+        throw Error(e.kind(), source, what + " " + which + ": " + e.reason());
+      }
+      if (!poseReachable_[static_cast<std::size_t>(id)])
+        throw Error(ErrorKind::Unreachable, source,
+                    what + " " + which + ": no grasp of this pose is joined to the roadmap's home");
+      return id;
+    };
+    out.objectTypes.push_back(o.type);
+    start.push_back(add(o.start, "start"));
+    goal.push_back(add(o.goal, "goal"));
+  }
+  out.start = Arrangement(std::move(start));
+  out.goal = Arrangement(std::move(goal));
+  return out;
+}
+
+std::size_t ArmSpace::precomputeLabels(bool transfer, const roadmap::ProgressLog& log) {
+  return labels_->precompute(transfer, options_.threads, log);
+}
+
+std::size_t ArmSpace::saveLabels() const {
+  if (!cache_) return 0;
+  return cache_->saveLabels(*labels_, baseEdges_, basePoses_);
+}
+
+std::size_t ArmSpace::loadLabels() {
+  if (!cache_) return 0;
+  return cache_->loadLabels(*labels_, baseEdges_, basePoses_);
+}
+
+}  // namespace rearrange
