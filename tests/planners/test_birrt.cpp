@@ -72,7 +72,7 @@ TEST(BiRRT, SameSeedAndWorkCapGiveTheSamePlan) {
 
 TEST(BiRRT, TimesOutOnAnUnsolvableInstance) {
   FakeScene s = corridorSwap();
-  s.space.setRule([](ObjectId, PoseId a, PoseId b) {
+  s.space.setRule([](ObjectId, PoseId, PoseId) {
     // Nothing may move at all.
     return std::vector<FakeSpace::Path>{{{0, 1, 2, 3}, 1.0}};
   });
