@@ -48,6 +48,7 @@ class ArrangementGraph {
   std::size_t edgeCount() const { return edges_.size(); }
 
   /// Adds an edge whose `moves` take node `from` to node `to` (ignored if from == to).
+  /// @throws std::out_of_range if either is not a node.
   void addEdge(NodeId from, NodeId to, std::vector<Move> moves) {
     if (from == to) return;
     adjacent_.at(from).push_back(edges_.size());
