@@ -260,3 +260,40 @@ TEST(PathSearch, RejectsBadQueries) {
     EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
   }
 }
+
+TEST(PathSearch, AQueryThatThrowsLeavesNoStateBehind) {
+  // A label source that fails on one edge; the hard and soft poses of the failed query must not
+  // leak into the next one.
+  class Failing : public TableLabelSource {
+   public:
+    roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode) override {
+      if (edge == failOn) throw Error(ErrorKind::InvalidArgument, "test", "unknown edge");
+      return TableLabelSource::labels(edge, mode);
+    }
+    EdgeId failOn = kInvalidId;
+  };
+  roadmap::LabeledGraph graph(2);
+  graph.addVertex(Eigen::Vector2d(0, 0));
+  graph.addVertex(Eigen::Vector2d(1, 0));
+  graph.addVertex(Eigen::Vector2d(2, 0));
+  const EdgeId first = graph.addEdge(0, 1);
+  const EdgeId second = graph.addEdge(1, 2);
+  graph.finalize();
+  Failing source;
+  source.set(first, roadmap::LabelMode::transit(), {3});
+  source.set(second, roadmap::LabelMode::transit(), {4});
+  mcr::LayeredSearch search;
+  mcr::PathQuery q;
+  q.start = 0;
+  q.goal = 2;
+  q.hard = {4};
+  q.soft = {3};
+  source.failOn = second;
+  EXPECT_THROW(mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy), Error);
+  source.failOn = kInvalidId;
+  q.hard.clear();
+  q.soft.clear();
+  const mcr::PathResult r = mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);
+  EXPECT_TRUE(r.found);  // 4 is no longer hard
+  EXPECT_TRUE(r.labels.empty());  // 3 is no longer soft
+}

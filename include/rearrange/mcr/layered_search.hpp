@@ -24,8 +24,9 @@
 /// lower bounds, admissible and consistent because edge costs are Euclidean lengths.
 /// labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
 ///
-/// Buffers (per-state arrays, label records, label-set words, the heap) are members reused by
-/// every query: keep one LayeredSearch per thread and pass it to the queries. The termination
+/// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
+/// stay in cache. Buffers (per-state arrays, label records and chunks, label-set words, the
+/// heap) are members reused by every query: keep one LayeredSearch per thread and pass it to the queries. The termination
 /// condition is checked every kTerminationInterval expansions.
 
 #include <algorithm>
@@ -105,13 +106,11 @@ class LayeredSearch {
   ///         later layer or repeats a state.
   LayeredResult search(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
                        const LayeredQuery& query, Strategy strategy, const Termination& termination) {
-    setup(graph, query, strategy);
-    LayeredResult result;
     const std::uint64_t labelsBefore = source.labelsComputed();
+    LayeredResult result;
+    pass(graph, source, query, strategy, termination, result);
     result.counters.queries = 1;
-    run(graph, source, query, strategy, termination, result);
     result.counters.labelsComputed = source.labelsComputed() - labelsBefore;
-    resetPoseMaps(query);
     return result;
   }
 
@@ -122,7 +121,7 @@ class LayeredSearch {
 
   struct StateInfo {
     std::uint32_t stamp = 0;
-    std::int32_t label = -1;  ///< Greedy: best label; Exact: head of the state's label list
+    std::int32_t slot = -1;  ///< Greedy: the best label; Exact: first chunk of the state's labels
     std::int32_t exit = kNoExit;
     bool closed = false;
     bool hasHeuristic = false;
@@ -133,10 +132,23 @@ class LayeredSearch {
     std::int32_t parent;
     std::int32_t set;    ///< index of the label set (words set * words_ ..)
     std::int32_t count;  ///< |set|
-    std::int32_t next;   ///< Exact: next label of the same state
     EdgeId edge;
     double g;
     bool dead;
+  };
+  /// Exact: a state's labels live in chunks of contiguous records (cache-friendly dominance
+  /// scans); the record repeats what the scan compares, with the first word of the label set.
+  struct Record {
+    std::int32_t label;  ///< -1 once dominated
+    std::int32_t count;
+    double g;
+    std::uint64_t word0;
+  };
+  static constexpr int kChunkRecords = 8;
+  struct Chunk {
+    Record records[kChunkRecords];
+    std::int32_t next;
+    std::int32_t size;
   };
   struct HeapEntry {
     std::int32_t count;
@@ -235,8 +247,22 @@ class LayeredSearch {
     edgeSet_.assign(words_, 0);
 
     labels_.clear();
+    chunks_.clear();
     sets_.assign(words_, 0);  // set 0: the empty set
     heap_.clear();
+  }
+
+  /// The search; the pose maps are cleared afterwards whatever happens.
+  void pass(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source, const LayeredQuery& query,
+            Strategy strategy, const Termination& termination, LayeredResult& result) {
+    setup(graph, query, strategy);
+    try {
+      run(graph, source, query, strategy, termination, result);
+    } catch (...) {
+      resetPoseMaps(query);
+      throw;
+    }
+    resetPoseMaps(query);
   }
 
   void resetPoseMaps(const LayeredQuery& query) {
@@ -324,23 +350,29 @@ class LayeredSearch {
   void relax(std::int32_t state, std::int32_t parent, EdgeId edge, std::int32_t set, std::int32_t count,
              double g, double h, bool exact) {
     StateInfo& info = touch(state);
+    const std::uint64_t* cand = set >= 0 ? setWords(set) : edgeSet_.data();
+    const std::uint64_t cand0 = words_ > 0 ? cand[0] : 0;
     if (!exact) {
-      if (info.label >= 0) {
-        Label& best = labels_[info.label];
+      if (info.slot >= 0) {
+        Label& best = labels_[info.slot];
         if (best.count < count || (best.count == count && best.g <= g)) return;
         best.dead = true;
       }
     } else {
-      const std::uint64_t* cand = set >= 0 ? setWords(set) : edgeSet_.data();
-      std::int32_t* link = &info.label;
-      while (*link >= 0) {
-        Label& other = labels_[*link];
-        if (other.count <= count && other.g <= g && subset(setWords(other.set), cand)) return;
-        if (count <= other.count && g <= other.g && subset(cand, setWords(other.set))) {
-          other.dead = true;
-          *link = other.next;
-        } else {
-          link = &other.next;
+      for (std::int32_t c = info.slot; c >= 0; c = chunks_[c].next) {
+        Chunk& chunk = chunks_[c];
+        for (int i = 0; i < chunk.size; ++i) {
+          Record& other = chunk.records[i];
+          if (other.label < 0) continue;
+          // word0 decides the subset test when the sets have one word.
+          if (other.count <= count && other.g <= g && !(other.word0 & ~cand0) &&
+              (words_ <= 1 || subset(setWords(labels_[other.label].set), cand)))
+            return;
+          if (count <= other.count && g <= other.g && !(cand0 & ~other.word0) &&
+              (words_ <= 1 || subset(cand, setWords(labels_[other.label].set)))) {
+            labels_[other.label].dead = true;
+            other.label = -1;
+          }
         }
       }
     }
@@ -349,8 +381,17 @@ class LayeredSearch {
       sets_.insert(sets_.end(), edgeSet_.begin(), edgeSet_.end());
     }
     const auto id = static_cast<std::int32_t>(labels_.size());
-    labels_.push_back(Label{state, parent, set, count, exact ? info.label : -1, edge, g, false});
-    info.label = id;
+    labels_.push_back(Label{state, parent, set, count, edge, g, false});
+    if (!exact) {
+      info.slot = id;
+    } else {
+      if (info.slot < 0 || chunks_[info.slot].size == kChunkRecords) {
+        chunks_.push_back(Chunk{{}, info.slot, 0});
+        info.slot = static_cast<std::int32_t>(chunks_.size() - 1);
+      }
+      Chunk& chunk = chunks_[info.slot];
+      chunk.records[chunk.size++] = Record{id, count, g, cand0};
+    }
     heap_.push_back(HeapEntry{count, g + h, id});
     std::push_heap(heap_.begin(), heap_.end(), HeapGreater());
   }
@@ -416,6 +457,7 @@ class LayeredSearch {
   std::size_t words_ = 0;
   std::vector<std::uint64_t> edgeSet_;
   std::vector<Label> labels_;
+  std::vector<Chunk> chunks_;
   std::vector<std::uint64_t> sets_;
   std::vector<HeapEntry> heap_;
 };

@@ -1,0 +1,83 @@
+// Greedy against exact MCR move queries on PlanarSpace scenes with 12 and 16 objects.
+// The queries are fmRS's (Alg. 2, line 2): for every object, its move from αI to αF with
+// soft = αI and αF of all other objects, no hard poses. One iteration runs the queries of every
+// object of the scene. The label cache is warmed before timing, so the time is the search
+// alone (the performance model's "graph search over cached data"). Counters, per query: nodes
+// expanded, |labels| found, and (exact only) how often greedy's answer was as good.
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "rearrange/space/planar_space.hpp"
+
+using namespace rearrange;
+
+namespace {
+
+struct Scene {
+  std::unique_ptr<PlanarSpace> space;
+  std::vector<MoveQuery> queries;
+  std::vector<std::size_t> greedyLabels;  ///< |labels| of the greedy answer per query
+};
+
+/// scene 0: open field, 1: cluttered field; seed 1.
+Scene& scene(int kind, int k) {
+  static std::map<std::pair<int, int>, Scene> cache;
+  auto it = cache.find({kind, k});
+  if (it != cache.end()) return it->second;
+  Scene& s = cache[{kind, k}];
+  const PlanarProblem p = kind == 0 ? planarOpenField(k, 1) : planarClutteredField(k, 1);
+  s.space = std::make_unique<PlanarSpace>(p.scene);
+  const Instance& in = p.instance;
+  for (ObjectId o = 0; o < static_cast<ObjectId>(in.objectCount()); ++o) {
+    MoveQuery q{o, in.start[o], in.goal[o], {}, {}};
+    for (ObjectId j = 0; j < static_cast<ObjectId>(in.objectCount()); ++j)
+      if (j != o) q.soft.insert(q.soft.end(), {in.start[j], in.goal[j]});
+    s.queries.push_back(q);
+    // Warms the label cache for both strategies.
+    s.greedyLabels.push_back(s.space->mcrMove(q, McrMode::Greedy, Termination::never()).labels.size());
+    s.space->mcrMove(q, McrMode::Exact, Termination::never());
+  }
+  return s;
+}
+
+void mcrQueries(benchmark::State& state, McrMode mode) {
+  Scene& s = scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  double nodes = 0, labels = 0, greedyOptimal = 0;
+  for (auto _ : state) {
+    nodes = labels = greedyOptimal = 0;
+    for (std::size_t i = 0; i < s.queries.size(); ++i) {
+      const MoveResult r = s.space->mcrMove(s.queries[i], mode, Termination::never());
+      nodes += static_cast<double>(r.counters.nodesExpanded);
+      labels += static_cast<double>(r.labels.size());
+      greedyOptimal += r.labels.size() == s.greedyLabels[i] ? 1 : 0;
+      benchmark::DoNotOptimize(r.move.transfer.data());
+    }
+  }
+  const double n = static_cast<double>(s.queries.size());
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * s.queries.size()));
+  state.counters["nodes/query"] = nodes / n;
+  state.counters["labels/query"] = labels / n;
+  if (mode == McrMode::Exact) state.counters["greedy=exact"] = greedyOptimal / n;
+  state.SetLabel(state.range(0) == 0 ? "open" : "cluttered");
+}
+
+void BM_GreedyMcr(benchmark::State& state) { mcrQueries(state, McrMode::Greedy); }
+void BM_ExactMcr(benchmark::State& state) { mcrQueries(state, McrMode::Exact); }
+
+void sceneArgs(benchmark::internal::Benchmark* b) {
+  for (int kind : {0, 1})
+    for (int k : {12, 16}) b->Args({kind, k});
+  b->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+
+BENCHMARK(BM_GreedyMcr)->Apply(sceneArgs);
+BENCHMARK(BM_ExactMcr)->Apply(sceneArgs);
+
+BENCHMARK_MAIN();
