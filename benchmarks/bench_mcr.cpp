@@ -39,7 +39,8 @@ Scene& scene(int kind, int k) {
       if (j != o) q.soft.insert(q.soft.end(), {in.start[j], in.goal[j]});
     s.queries.push_back(q);
     // Warms the label cache for both strategies.
-    s.greedyLabels.push_back(s.space->mcrMove(q, McrMode::Greedy, Termination::never()).labels.size());
+    s.greedyLabels.push_back(
+        s.space->mcrMove(q, McrMode::Greedy, Termination::never()).labels.size());
     s.space->mcrMove(q, McrMode::Exact, Termination::never());
   }
   return s;

@@ -38,8 +38,10 @@ bool segmentMeetsRect(const Vec2& a, const Vec2& b, const PlanarRect& r) {
       if (q[i] < 0.0) return false;
     } else {
       const double t = q[i] / p[i];
-      if (p[i] < 0.0) t0 = std::max(t0, t);
-      else t1 = std::min(t1, t);
+      if (p[i] < 0.0)
+        t0 = std::max(t0, t);
+      else
+        t1 = std::min(t1, t);
       if (t0 > t1) return false;
     }
   }
@@ -51,7 +53,8 @@ bool segmentMeetsRect(const Vec2& a, const Vec2& b, const PlanarRect& r) {
 double segmentRectDistance(const Vec2& a, const Vec2& b, const PlanarRect& r) {
   if (segmentMeetsRect(a, b, r)) return 0.0;
   double d = std::min(pointRectDistance(a, r), pointRectDistance(b, r));
-  for (const Vec2& c : {Vec2(r.xmin, r.ymin), Vec2(r.xmax, r.ymin), Vec2(r.xmin, r.ymax), Vec2(r.xmax, r.ymax)})
+  for (const Vec2& c :
+       {Vec2(r.xmin, r.ymin), Vec2(r.xmax, r.ymin), Vec2(r.xmin, r.ymax), Vec2(r.xmax, r.ymax)})
     d = std::min(d, pointSegmentDistance(c, a, b));
   return d;
 }
@@ -92,7 +95,8 @@ std::string describe(const Vec2& v) {
 class PlanarSpace::Labels final : public roadmap::CachedLabelSource {
  public:
   explicit Labels(const PlanarSpace& space)
-      : CachedLabelSource(space.scene_.typeRadii.size(), static_cast<std::size_t>(space.scene_.options.grasps)),
+      : CachedLabelSource(space.scene_.typeRadii.size(),
+                          static_cast<std::size_t>(space.scene_.options.grasps)),
         space_(space) {}
 
  protected:
@@ -138,12 +142,14 @@ PlanarSpace::PlanarSpace(PlanarScene scene) : scene_(std::move(scene)), graph_(2
   require(std::isfinite(b.xmin + b.xmax + b.ymin + b.ymax) && b.xmin < b.xmax && b.ymin < b.ymax,
           "bounds must be a non-empty rectangle");
   for (const PlanarRect& r : scene_.obstacles)
-    require(std::isfinite(r.xmin + r.xmax + r.ymin + r.ymax) && r.xmin <= r.xmax && r.ymin <= r.ymax,
-            "obstacles must be rectangles with xmin <= xmax and ymin <= ymax");
+    require(
+        std::isfinite(r.xmin + r.xmax + r.ymin + r.ymax) && r.xmin <= r.xmax && r.ymin <= r.ymax,
+        "obstacles must be rectangles with xmin <= xmax and ymin <= ymax");
   if (!scene_.home.allFinite()) throw Error(ErrorKind::NonFinite, src, "home has NaN coordinates");
   if (!sweptClear(scene_.home, scene_.home, o.gripperRadius, scene_))
-    throw Error(ErrorKind::Overlap, src, "the gripper at home " + describe(scene_.home) +
-                                             " leaves the world or touches an obstacle");
+    throw Error(ErrorKind::Overlap, src,
+                "the gripper at home " + describe(scene_.home) +
+                    " leaves the world or touches an obstacle");
   for (std::size_t i = 0; i < scene_.poses.size(); ++i)
     checkPose(scene_.poses[i], "PlanarSpace pose " + std::to_string(i));
 
@@ -165,23 +171,28 @@ void PlanarSpace::checkPose(const PlanarPose& pose, const std::string& source) c
   const Vec2 c = poseCentre(pose);
   const double r = radius(pose.type);
   if (!discInside(c, r, scene_.bounds))
-    throw Error(ErrorKind::OffSurface, source, "disc at " + describe(c) + " is not inside the world");
+    throw Error(ErrorKind::OffSurface, source,
+                "disc at " + describe(c) + " is not inside the world");
   for (const PlanarRect& rect : scene_.obstacles)
     if (pointRectDistance(c, rect) < r)
-      throw Error(ErrorKind::Overlap, source, "disc at " + describe(c) + " touches a static obstacle");
+      throw Error(ErrorKind::Overlap, source,
+                  "disc at " + describe(c) + " touches a static obstacle");
   if ((c - scene_.home).norm() < r + scene_.options.gripperRadius)
-    throw Error(ErrorKind::Overlap, source, "disc at " + describe(c) + " touches the gripper at home");
+    throw Error(ErrorKind::Overlap, source,
+                "disc at " + describe(c) + " touches the gripper at home");
 }
 
 void PlanarSpace::checkPoseId(PoseId pose, const char* where) const {
   if (pose < 0 || static_cast<std::size_t>(pose) >= poseCount())
-    throw Error(ErrorKind::InvalidArgument, where,
-                "pose " + std::to_string(pose) + " out of range [0, " + std::to_string(poseCount()) + ")");
+    throw Error(
+        ErrorKind::InvalidArgument, where,
+        "pose " + std::to_string(pose) + " out of range [0, " + std::to_string(poseCount()) + ")");
 }
 
 double PlanarSpace::radius(TypeId type) const {
   if (type < 0 || static_cast<std::size_t>(type) >= scene_.typeRadii.size())
-    throw Error(ErrorKind::UnknownName, "PlanarSpace", "unknown object type " + std::to_string(type));
+    throw Error(ErrorKind::UnknownName, "PlanarSpace",
+                "unknown object type " + std::to_string(type));
   return scene_.typeRadii[type];
 }
 
@@ -200,15 +211,16 @@ bool PlanarSpace::gripperClear(const Vec2& a, const Vec2& b) const {
   return sweptClear(a, b, scene_.options.gripperRadius, scene_);
 }
 
-bool PlanarSpace::motionHitsDisc(const Vec2& a, const Vec2& b, const roadmap::LabelMode& mode, const Vec2& centre,
-                                 double r) const {
+bool PlanarSpace::motionHitsDisc(const Vec2& a, const Vec2& b, const roadmap::LabelMode& mode,
+                                 const Vec2& centre, double r) const {
   if (pointSegmentDistance(centre, a, b) < r + scene_.options.gripperRadius) return true;
   if (mode.kind == roadmap::MotionKind::Transit) return false;
   const Vec2 offset = graspOffset(mode.heldType, mode.grasp);
   return pointSegmentDistance(centre, a - offset, b - offset) < r + scene_.typeRadii[mode.heldType];
 }
 
-bool PlanarSpace::motionHitsPose(const Vec2& a, const Vec2& b, const roadmap::LabelMode& mode, PoseId p) const {
+bool PlanarSpace::motionHitsPose(const Vec2& a, const Vec2& b, const roadmap::LabelMode& mode,
+                                 PoseId p) const {
   const PlanarPose& pose = scene_.poses[p];
   return motionHitsDisc(a, b, mode, poseCentre(pose), scene_.typeRadii[pose.type]);
 }
@@ -221,7 +233,9 @@ void PlanarSpace::buildRoadmap() {
     const int nx = static_cast<int>(std::floor((b.xmax - b.xmin) / o.gridSpacing + 1e-9)) + 1;
     const int ny = static_cast<int>(std::floor((b.ymax - b.ymin) / o.gridSpacing + 1e-9)) + 1;
     std::vector<VertexId> id(static_cast<std::size_t>(nx) * ny, kInvalidId);
-    auto at = [&](int i, int j) { return Vec2(b.xmin + i * o.gridSpacing, b.ymin + j * o.gridSpacing); };
+    auto at = [&](int i, int j) {
+      return Vec2(b.xmin + i * o.gridSpacing, b.ymin + j * o.gridSpacing);
+    };
     for (int i = 0; i < nx; ++i)
       for (int j = 0; j < ny; ++j)
         if (gripperClear(at(i, j), at(i, j))) id[i * ny + j] = graph_.addVertex(at(i, j));
@@ -238,7 +252,8 @@ void PlanarSpace::buildRoadmap() {
   } else {
     Rng rng(o.seed);
     const long maxTries = 100L * o.randomSamples;
-    for (long t = 0; t < maxTries && static_cast<int>(graph_.vertexCount()) < o.randomSamples; ++t) {
+    for (long t = 0; t < maxTries && static_cast<int>(graph_.vertexCount()) < o.randomSamples;
+         ++t) {
       const Vec2 q(rng.uniform(b.xmin + rg, b.xmax - rg), rng.uniform(b.ymin + rg, b.ymax - rg));
       if (gripperClear(q, q)) graph_.addVertex(q);
     }
@@ -248,11 +263,13 @@ void PlanarSpace::buildRoadmap() {
       near.clear();
       for (VertexId u = 0; u < n; ++u)
         if (u != v) near.emplace_back(graph_.distance(u, v), u);
-      const std::size_t k = std::min<std::size_t>(near.size(), static_cast<std::size_t>(o.neighbors));
+      const std::size_t k =
+          std::min<std::size_t>(near.size(), static_cast<std::size_t>(o.neighbors));
       std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
       const Vec2 q = toVec2(graph_.configuration(v));
       for (std::size_t i = 0; i < k; ++i)
-        if (gripperClear(q, toVec2(graph_.configuration(near[i].second)))) graph_.addEdge(v, near[i].second);
+        if (gripperClear(q, toVec2(graph_.configuration(near[i].second))))
+          graph_.addEdge(v, near[i].second);
     }
   }
   const std::vector<VertexId> homeNeighbors = connectableVertices(scene_.home);
@@ -288,7 +305,8 @@ void PlanarSpace::addGraspVertices(PoseId pose) {
   }
 }
 
-std::pair<Eigen::Vector2d, Eigen::Vector2d> PlanarSpace::graspAndPreGrasp(const PlanarPose& pose, GraspId grasp) const {
+std::pair<Eigen::Vector2d, Eigen::Vector2d> PlanarSpace::graspAndPreGrasp(const PlanarPose& pose,
+                                                                          GraspId grasp) const {
   const Vec2 qGrasp = poseCentre(pose) + graspOffset(pose.type, grasp);
   return {qGrasp, qGrasp + scene_.options.retreat * direction(grasp, scene_.options.grasps)};
 }
@@ -320,7 +338,9 @@ bool PlanarSpace::reachable(const PlanarPose& pose) const {
     const Vec2 qv = toVec2(graph_.configuration(v));
     for (const roadmap::Neighbor& nb : graph_.neighbors(v)) {
       const roadmap::VertexKind kind = graph_.kind(nb.vertex);
-      if (seen[nb.vertex] || (kind != roadmap::VertexKind::Roadmap && kind != roadmap::VertexKind::Home)) continue;
+      if (seen[nb.vertex] ||
+          (kind != roadmap::VertexKind::Roadmap && kind != roadmap::VertexKind::Home))
+        continue;
       if (motionHitsDisc(qv, toVec2(graph_.configuration(nb.vertex)), transit, centre, r)) continue;
       seen[nb.vertex] = 1;
       queue.push_back(nb.vertex);
@@ -378,11 +398,14 @@ MoveResult PlanarSpace::feasibleMove(const MoveQuery& query, const Termination& 
   return runQuery(query, mcr::Strategy::Feasible, termination);
 }
 
-MoveResult PlanarSpace::mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) {
-  return runQuery(query, mode == McrMode::Exact ? mcr::Strategy::Exact : mcr::Strategy::Greedy, termination);
+MoveResult PlanarSpace::mcrMove(const MoveQuery& query, McrMode mode,
+                                const Termination& termination) {
+  return runQuery(query, mode == McrMode::Exact ? mcr::Strategy::Exact : mcr::Strategy::Greedy,
+                  termination);
 }
 
-MoveResult PlanarSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy, const Termination& termination) {
+MoveResult PlanarSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
+                                 const Termination& termination) {
   const char* where = "PlanarSpace move query";
   checkPoseId(query.from, where);
   checkPoseId(query.to, where);
@@ -391,15 +414,17 @@ MoveResult PlanarSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
   const TypeId type = scene_.poses[query.from].type;
   if (scene_.poses[query.to].type != type)
     throw Error(ErrorKind::Mismatch, where,
-                "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) + ", pose " +
-                    std::to_string(query.to) + " of type " + std::to_string(scene_.poses[query.to].type));
+                "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
+                    ", pose " + std::to_string(query.to) + " of type " +
+                    std::to_string(scene_.poses[query.to].type));
   mcr::MoveSearchQuery q;
   q.from = query.from;
   q.to = query.to;
   q.heldType = type;
   q.hard = query.hard;
   q.soft = query.soft;
-  const mcr::MoveSearchResult r = mcr::findMove(search_, graph_, *labels_, q, strategy, termination);
+  const mcr::MoveSearchResult r =
+      mcr::findMove(search_, graph_, *labels_, q, strategy, termination);
   MoveResult out;
   out.found = r.found;
   out.counters = r.counters;
@@ -426,7 +451,8 @@ std::vector<PoseId> PlanarSpace::moveLabels(const Move& move, const std::vector<
   for (PoseId p : poses) checkPoseId(p, where);
   const TypeId type = scene_.poses[move.from].type;
   if (move.grasp < 0 || move.grasp >= scene_.options.grasps)
-    throw Error(ErrorKind::InvalidArgument, where, "grasp " + std::to_string(move.grasp) + " out of range");
+    throw Error(ErrorKind::InvalidArgument, where,
+                "grasp " + std::to_string(move.grasp) + " out of range");
   const roadmap::LabelMode transfer = roadmap::LabelMode::transfer(type, move.grasp);
   auto hits = [&](const JointPath& path, const roadmap::LabelMode& mode, PoseId p) {
     for (std::size_t i = 0; i < path.size(); ++i) {
@@ -440,8 +466,8 @@ std::vector<PoseId> PlanarSpace::moveLabels(const Move& move, const std::vector<
   };
   std::vector<PoseId> out;
   for (PoseId p : poses)
-    if (hits(move.transitIn, roadmap::LabelMode::transit(), p) || hits(move.transfer, transfer, p) ||
-        hits(move.transitOut, roadmap::LabelMode::transit(), p))
+    if (hits(move.transitIn, roadmap::LabelMode::transit(), p) ||
+        hits(move.transfer, transfer, p) || hits(move.transitOut, roadmap::LabelMode::transit(), p))
       out.push_back(p);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -455,29 +481,36 @@ bool PlanarSpace::validArrangement(const Arrangement& arrangement) const {
   return true;
 }
 
-std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance, const Plan& plan) const {
+std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance,
+                                                  const Plan& plan) const {
   const std::size_t k = instance.objectCount();
   if (instance.start.size() != k || instance.goal.size() != k)
     return "instance: start and goal must have one pose per object";
   for (ObjectId o = 0; o < static_cast<ObjectId>(k); ++o)
     for (PoseId p : {instance.start[o], instance.goal[o]}) {
       if (p < 0 || static_cast<std::size_t>(p) >= poseCount())
-        return "instance: object " + std::to_string(o) + " at pose " + std::to_string(p) + " out of range";
+        return "instance: object " + std::to_string(o) + " at pose " + std::to_string(p) +
+               " out of range";
       if (scene_.poses[p].type != instance.objectTypes[o])
-        return "instance: object " + std::to_string(o) + " at pose " + std::to_string(p) + " of another type";
+        return "instance: object " + std::to_string(o) + " at pose " + std::to_string(p) +
+               " of another type";
     }
-  if (!validArrangement(instance.start)) return "instance: objects overlap in the start arrangement";
+  if (!validArrangement(instance.start))
+    return "instance: objects overlap in the start arrangement";
 
   const double rg = scene_.options.gripperRadius;
-  const double step = std::min(rg, *std::min_element(scene_.typeRadii.begin(), scene_.typeRadii.end())) / 4.0;
+  const double step =
+      std::min(rg, *std::min_element(scene_.typeRadii.begin(), scene_.typeRadii.end())) / 4.0;
   constexpr double tol = 1e-9;
   constexpr double joinTol = 1e-6;
   Arrangement current = instance.start;
 
   // The first violation of a disc of radius r at c against the world, obstacles and the
   // resting objects (all but `except`).
-  auto discViolation = [&](const Vec2& c, double r, ObjectId except, const char* what) -> std::optional<std::string> {
-    if (!discInside(c, r - tol, scene_.bounds)) return std::string(what) + " at " + describe(c) + " leaves the world";
+  auto discViolation = [&](const Vec2& c, double r, ObjectId except,
+                           const char* what) -> std::optional<std::string> {
+    if (!discInside(c, r - tol, scene_.bounds))
+      return std::string(what) + " at " + describe(c) + " leaves the world";
     for (std::size_t i = 0; i < scene_.obstacles.size(); ++i)
       if (pointRectDistance(c, scene_.obstacles[i]) < r - tol)
         return std::string(what) + " at " + describe(c) + " hits obstacle " + std::to_string(i);
@@ -485,8 +518,8 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance, cons
       if (o == except) continue;
       const PlanarPose& p = scene_.poses[current[o]];
       if ((c - poseCentre(p)).norm() < r + scene_.typeRadii[p.type] - tol)
-        return std::string(what) + " at " + describe(c) + " hits object " + std::to_string(o) + " at pose " +
-               std::to_string(current[o]);
+        return std::string(what) + " at " + describe(c) + " hits object " + std::to_string(o) +
+               " at pose " + std::to_string(current[o]);
     }
     return std::nullopt;
   };
@@ -497,8 +530,8 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance, cons
     if (move.object < 0 || static_cast<std::size_t>(move.object) >= k)
       return at + "object " + std::to_string(move.object) + " out of range";
     if (current[move.object] != move.from)
-      return at + "object " + std::to_string(move.object) + " is at pose " + std::to_string(current[move.object]) +
-             ", not at " + std::to_string(move.from);
+      return at + "object " + std::to_string(move.object) + " is at pose " +
+             std::to_string(current[move.object]) + ", not at " + std::to_string(move.from);
     if (move.to < 0 || static_cast<std::size_t>(move.to) >= poseCount())
       return at + "target pose " + std::to_string(move.to) + " out of range";
     const TypeId type = instance.objectTypes[move.object];
@@ -525,7 +558,8 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance, cons
       for (const Eigen::VectorXd& q : path)
         if (q.size() != 2 || !q.allFinite()) return where + "waypoints must be finite 2-vectors";
       if ((toVec2(path.front()) - s.start).norm() > joinTol)
-        return where + "starts at " + describe(toVec2(path.front())) + ", not at " + describe(s.start);
+        return where + "starts at " + describe(toVec2(path.front())) + ", not at " +
+               describe(s.start);
       if ((toVec2(path.back()) - s.end).norm() > joinTol)
         return where + "ends at " + describe(toVec2(path.back())) + ", not at " + describe(s.end);
       const ObjectId except = s.holding ? move.object : kInvalidId;
@@ -537,7 +571,8 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance, cons
           const Vec2 c = a + (b - a) * (static_cast<double>(j) / samples);
           if (auto v = discViolation(c, rg, except, "the gripper")) return where + *v;
           if (s.holding)
-            if (auto v = discViolation(c - offset, radius(type), except, "the held object")) return where + *v;
+            if (auto v = discViolation(c - offset, radius(type), except, "the held object"))
+              return where + *v;
         }
       }
       if (s.holding) current[move.object] = move.to;
@@ -545,8 +580,8 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance, cons
   }
   for (ObjectId o = 0; o < static_cast<ObjectId>(k); ++o)
     if (current[o] != instance.goal[o])
-      return "object " + std::to_string(o) + " ends at pose " + std::to_string(current[o]) + ", its goal is " +
-             std::to_string(instance.goal[o]);
+      return "object " + std::to_string(o) + " ends at pose " + std::to_string(current[o]) +
+             ", its goal is " + std::to_string(instance.goal[o]);
   return std::nullopt;
 }
 
@@ -580,14 +615,17 @@ namespace {
 
 /// A valid, reachable position for an object of `type` at least `spacing` plus the radii away
 /// from every pose of `placed`; nullopt after `attempts` failed draws.
-std::optional<PlanarPose> drawPose(const PlanarSpace& space, TypeId type, const std::vector<PlanarPose>& placed,
-                                   double spacing, int attempts, Rng& rng) {
+std::optional<PlanarPose> drawPose(const PlanarSpace& space, TypeId type,
+                                   const std::vector<PlanarPose>& placed, double spacing,
+                                   int attempts, Rng& rng) {
   const PlanarRect& b = space.scene().bounds;
   const double r = space.radius(type);
   for (int attempt = 0; attempt < attempts; ++attempt) {
-    const PlanarPose p{type, rng.uniform(b.xmin + r, b.xmax - r), rng.uniform(b.ymin + r, b.ymax - r)};
+    const PlanarPose p{type, rng.uniform(b.xmin + r, b.xmax - r),
+                       rng.uniform(b.ymin + r, b.ymax - r)};
     bool apart = true;
-    for (const PlanarPose& q : placed) apart &= std::hypot(p.x - q.x, p.y - q.y) >= r + space.radius(q.type) + spacing;
+    for (const PlanarPose& q : placed)
+      apart &= std::hypot(p.x - q.x, p.y - q.y) >= r + space.radius(q.type) + spacing;
     if (apart && space.reachable(p)) return p;
   }
   return std::nullopt;
@@ -596,10 +634,11 @@ std::optional<PlanarPose> drawPose(const PlanarSpace& space, TypeId type, const 
 /// k objects of `types` (cycled) at random starts and goals: starts pairwise apart, goals
 /// pairwise apart, and each object's move from start to goal possible when the others are out
 /// of the way. Buffers every bufferStep for each type.
-PlanarProblem randomField(PlanarScene scene, int objects, const std::vector<TypeId>& types, double spacing,
-                          double bufferStep, std::uint64_t seed) {
+PlanarProblem randomField(PlanarScene scene, int objects, const std::vector<TypeId>& types,
+                          double spacing, double bufferStep, std::uint64_t seed) {
   if (objects < 1)
-    throw Error(ErrorKind::InvalidArgument, "planar scene", "objects must be >= 1, got " + std::to_string(objects));
+    throw Error(ErrorKind::InvalidArgument, "planar scene",
+                "objects must be >= 1, got " + std::to_string(objects));
   Rng rng(seed);
   PlanarSpace probe(scene);
   std::vector<PlanarPose> starts, goals;
@@ -618,7 +657,8 @@ PlanarProblem randomField(PlanarScene scene, int objects, const std::vector<Type
       }
     }
     if (!placed)
-      throw Error(ErrorKind::InvalidArgument, "planar scene", std::to_string(objects) + " objects do not fit");
+      throw Error(ErrorKind::InvalidArgument, "planar scene",
+                  std::to_string(objects) + " objects do not fit");
   }
   PlanarProblem problem;
   std::vector<PoseId> start, goal;
@@ -657,7 +697,9 @@ PlanarProblem planarOpenField(int objects, std::uint64_t seed) {
 PlanarProblem planarClutteredField(int objects, std::uint64_t seed) {
   PlanarScene scene;
   scene.bounds = {0.0, 0.0, 1.0, 1.0};
-  scene.obstacles = {{0.30, 0.30, 0.40, 0.55}, {0.60, 0.60, 0.75, 0.70}, {0.55, 0.12, 0.70, 0.22},
+  scene.obstacles = {{0.30, 0.30, 0.40, 0.55},
+                     {0.60, 0.60, 0.75, 0.70},
+                     {0.55, 0.12, 0.70, 0.22},
                      {0.12, 0.70, 0.22, 0.85}};
   scene.typeRadii = {0.04, 0.055};
   scene.home = Vec2(0.04, 0.04);

@@ -50,8 +50,8 @@ class TableLabelSource : public roadmap::LabelSource {
 };
 
 /// Random labels (each of `poses` with probability p) for `edge` in `mode`.
-inline void randomLabels(TableLabelSource& source, EdgeId edge, const roadmap::LabelMode& mode, int poses,
-                         double p, Rng& rng) {
+inline void randomLabels(TableLabelSource& source, EdgeId edge, const roadmap::LabelMode& mode,
+                         int poses, double p, Rng& rng) {
   std::vector<PoseId> labels;
   for (PoseId q = 0; q < poses; ++q)
     if (rng.bernoulli(p)) labels.push_back(q);
@@ -74,9 +74,11 @@ struct PathCost {
 
 /// Every simple path from s to t whose inner vertices are not grasp vertices and whose edges in
 /// `mode` are not blocked and hit no pose of `hard`; each with its labels ∩ soft and length.
-inline std::vector<PathCost> simplePaths(const roadmap::LabeledGraph& graph, const TableLabelSource& source,
-                                         VertexId s, VertexId t, const roadmap::LabelMode& mode,
-                                         const std::set<PoseId>& hard, const std::set<PoseId>& soft) {
+inline std::vector<PathCost> simplePaths(const roadmap::LabeledGraph& graph,
+                                         const TableLabelSource& source, VertexId s, VertexId t,
+                                         const roadmap::LabelMode& mode,
+                                         const std::set<PoseId>& hard,
+                                         const std::set<PoseId>& soft) {
   std::vector<PathCost> out;
   std::vector<bool> onPath(graph.vertexCount(), false);
   PathCost current;

@@ -45,7 +45,8 @@ void makeCase(MoveCase& c, std::uint64_t seed) {
   for (PoseId pose : {kFrom, kTo, PoseId{2}})
     for (GraspId g = 0; g < kGrasps; ++g) {
       if (!rng.bernoulli(0.7)) continue;
-      const roadmap::GraspVertices added = c.graph.addGrasp(pose, g, randomPoint(rng), randomPoint(rng));
+      const roadmap::GraspVertices added =
+          c.graph.addGrasp(pose, g, randomPoint(rng), randomPoint(rng));
       joinRandomly(added.preGrasp);
       if (rng.bernoulli(0.3)) c.graph.addEdge(added.vertex, static_cast<VertexId>(rng.index(n)));
     }
@@ -54,8 +55,10 @@ void makeCase(MoveCase& c, std::uint64_t seed) {
     rearrange::testing::randomLabels(c.source, e, roadmap::LabelMode::transit(), kPoses, 0.15, rng);
     for (GraspId g = 0; g < kGrasps; ++g) {
       const roadmap::LabelMode transfer = roadmap::LabelMode::transfer(kType, g);
-      if (rng.bernoulli(0.05)) c.source.block(e, transfer);
-      else rearrange::testing::randomLabels(c.source, e, transfer, kPoses, 0.15, rng);
+      if (rng.bernoulli(0.05))
+        c.source.block(e, transfer);
+      else
+        rearrange::testing::randomLabels(c.source, e, transfer, kPoses, 0.15, rng);
     }
   }
   c.query.from = kFrom;
@@ -81,9 +84,10 @@ std::vector<PathCost> pareto(const std::vector<PathCost>& paths) {
     bool dominated = false;
     for (std::size_t j = 0; j < paths.size() && !dominated; ++j) {
       if (i == j) continue;
-      const bool subset = std::includes(paths[i].labels.begin(), paths[i].labels.end(), paths[j].labels.begin(),
-                                        paths[j].labels.end());
-      const bool strictly = paths[j].labels != paths[i].labels || paths[j].length < paths[i].length || j < i;
+      const bool subset = std::includes(paths[i].labels.begin(), paths[i].labels.end(),
+                                        paths[j].labels.begin(), paths[j].labels.end());
+      const bool strictly =
+          paths[j].labels != paths[i].labels || paths[j].length < paths[i].length || j < i;
       dominated = subset && paths[j].length <= paths[i].length && strictly;
     }
     if (!dominated) out.push_back(paths[i]);
@@ -108,12 +112,13 @@ Brute bruteForce(const MoveCase& c, bool feasible) {
   for (const roadmap::GraspVertices& g : c.graph.graspsAt(kFrom)) {
     const VertexId at = c.graph.graspVertex(kTo, g.grasp);
     if (at == kInvalidId) continue;
-    const auto in = pareto(rearrange::testing::simplePaths(c.graph, c.source, home, g.vertex,
-                                                           roadmap::LabelMode::transit(), hardIn, soft));
+    const auto in = pareto(rearrange::testing::simplePaths(
+        c.graph, c.source, home, g.vertex, roadmap::LabelMode::transit(), hardIn, soft));
     const auto transfer = pareto(rearrange::testing::simplePaths(
-        c.graph, c.source, g.vertex, at, roadmap::LabelMode::transfer(kType, g.grasp), hardTransfer, soft));
-    const auto out = pareto(rearrange::testing::simplePaths(c.graph, c.source, at, home,
-                                                            roadmap::LabelMode::transit(), hardOut, soft));
+        c.graph, c.source, g.vertex, at, roadmap::LabelMode::transfer(kType, g.grasp), hardTransfer,
+        soft));
+    const auto out = pareto(rearrange::testing::simplePaths(
+        c.graph, c.source, at, home, roadmap::LabelMode::transit(), hardOut, soft));
     for (const PathCost& a : in)
       for (const PathCost& b : transfer)
         for (const PathCost& d : out) {
@@ -121,7 +126,8 @@ Brute bruteForce(const MoveCase& c, bool feasible) {
           all.insert(b.labels.begin(), b.labels.end());
           all.insert(d.labels.begin(), d.labels.end());
           const double length = a.length + b.length + d.length;
-          if (!best.found || compareCost(all.size(), length, best.count, best.length) < 0) best = {true, all.size(), length};
+          if (!best.found || compareCost(all.size(), length, best.count, best.length) < 0)
+            best = {true, all.size(), length};
         }
   }
   return best;
@@ -132,7 +138,8 @@ Brute bruteForce(const MoveCase& c, bool feasible) {
 void expectConsistent(const MoveCase& c, const mcr::MoveSearchResult& r, bool feasible) {
   const VertexId home = c.graph.home();
   ASSERT_NE(r.grasp, kInvalidId);
-  const VertexId atFrom = c.graph.graspVertex(kFrom, r.grasp), atTo = c.graph.graspVertex(kTo, r.grasp);
+  const VertexId atFrom = c.graph.graspVertex(kFrom, r.grasp),
+                 atTo = c.graph.graspVertex(kTo, r.grasp);
   ASSERT_EQ(r.transitIn.front(), home);
   ASSERT_EQ(r.transitIn.back(), atFrom);
   ASSERT_EQ(r.transfer.front(), atFrom);
@@ -141,8 +148,8 @@ void expectConsistent(const MoveCase& c, const mcr::MoveSearchResult& r, bool fe
   ASSERT_EQ(r.transitOut.back(), home);
   std::set<PoseId> labels;
   double length = 0.0;
-  auto walk = [&](const std::vector<VertexId>& path, const roadmap::LabelMode& mode, PoseId extraHard,
-                  PoseId notHard) {
+  auto walk = [&](const std::vector<VertexId>& path, const roadmap::LabelMode& mode,
+                  PoseId extraHard, PoseId notHard) {
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       if (i > 0) {
         EXPECT_NE(c.graph.kind(path[i]), roadmap::VertexKind::Grasp) << "passes a grasp vertex";
@@ -180,16 +187,18 @@ TEST(MoveSearch, ExactGreedyAndFeasibleAgainstBruteForce) {
     const Brute feasibleBest = bruteForce(c, true);
     const auto exact = mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Exact);
     const auto greedy = mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Greedy);
-    const auto feasible = mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Feasible);
+    const auto feasible =
+        mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Feasible);
     ASSERT_EQ(exact.found, mcrBest.found) << "seed " << seed;
     ASSERT_EQ(greedy.found, mcrBest.found) << "seed " << seed;
     ASSERT_EQ(feasible.found, feasibleBest.found) << "seed " << seed;
     if (!mcrBest.found) continue;
     ++found;
     EXPECT_EQ(compareCost(exact.labels.size(), exact.length, mcrBest.count, mcrBest.length), 0)
-        << "seed " << seed << ": exact " << exact.labels.size() << "/" << exact.length << ", brute force "
-        << mcrBest.count << "/" << mcrBest.length;
-    const int g = compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length);
+        << "seed " << seed << ": exact " << exact.labels.size() << "/" << exact.length
+        << ", brute force " << mcrBest.count << "/" << mcrBest.length;
+    const int g =
+        compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length);
     EXPECT_GE(g, 0) << "seed " << seed;
     greedyOptimal += g == 0;
     EXPECT_NEAR(feasible.length, feasibleBest.length, 1e-9) << "seed " << seed;
@@ -199,8 +208,8 @@ TEST(MoveSearch, ExactGreedyAndFeasibleAgainstBruteForce) {
     expectConsistent(c, feasible, true);
   }
   EXPECT_GT(found, 100);
-  std::printf("[ greedy MCR ] optimal on %d of %d random move queries (%.1f %%)\n", greedyOptimal, found,
-              100.0 * greedyOptimal / found);
+  std::printf("[ greedy MCR ] optimal on %d of %d random move queries (%.1f %%)\n", greedyOptimal,
+              found, 100.0 * greedyOptimal / found);
 }
 
 TEST(MoveSearch, ChoosesTheGraspThatMinimisesTheUnionOfLabels) {
@@ -222,7 +231,8 @@ TEST(MoveSearch, ChoosesTheGraspThatMinimisesTheUnionOfLabels) {
   graph.finalize();
   TableLabelSource source;
   for (GraspId g : {0, 1})
-    for (EdgeId e : {homeF0, homeF1, homeT0, homeT1}) source.block(e, roadmap::LabelMode::transfer(kType, g));
+    for (EdgeId e : {homeF0, homeF1, homeT0, homeT1})
+      source.block(e, roadmap::LabelMode::transfer(kType, g));
   const roadmap::LabelMode transit = roadmap::LabelMode::transit();
   source.set(across0, roadmap::LabelMode::transfer(kType, 0), {5});
   source.set(homeF1, transit, {5});
@@ -257,8 +267,10 @@ TEST(MoveSearch, OwnPosesAreHardForTransitsOnly) {
   // edges, the object at `to` transit-out; on the transfer edge `from` is carried, not hard.
   roadmap::LabeledGraph graph(1);
   const VertexId home = graph.setHome(Eigen::VectorXd::Constant(1, 0.0));
-  const auto f = graph.addGrasp(kFrom, 0, Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 0.9));
-  const auto t = graph.addGrasp(kTo, 0, Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, -0.9));
+  const auto f = graph.addGrasp(kFrom, 0, Eigen::VectorXd::Constant(1, 1.0),
+                                Eigen::VectorXd::Constant(1, 0.9));
+  const auto t = graph.addGrasp(kTo, 0, Eigen::VectorXd::Constant(1, -1.0),
+                                Eigen::VectorXd::Constant(1, -0.9));
   const EdgeId in = graph.addEdge(home, f.preGrasp);
   const EdgeId out = graph.addEdge(home, t.preGrasp);
   const EdgeId across = graph.addEdge(f.preGrasp, t.preGrasp);

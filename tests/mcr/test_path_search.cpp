@@ -78,30 +78,35 @@ TEST(PathSearch, ExactAndGreedyAgainstBruteForce) {
     makeCase(c, seed);
     const std::vector<PathCost> paths = rearrange::testing::simplePaths(
         c.graph, c.source, c.query.start, c.query.goal, c.query.mode, c.hard, c.soft);
-    const mcr::PathResult exact = mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Exact);
-    const mcr::PathResult greedy = mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Greedy);
+    const mcr::PathResult exact =
+        mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Exact);
+    const mcr::PathResult greedy =
+        mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Greedy);
     ++cases;
     ASSERT_EQ(exact.found, !paths.empty()) << "seed " << seed;
     ASSERT_EQ(greedy.found, !paths.empty()) << "seed " << seed;
     if (paths.empty()) continue;
     ++reachable;
-    const PathCost best = *std::min_element(paths.begin(), paths.end(), [](const PathCost& a, const PathCost& b) {
-      return compareCost(a.labels.size(), a.length, b.labels.size(), b.length) < 0;
-    });
+    const PathCost best =
+        *std::min_element(paths.begin(), paths.end(), [](const PathCost& a, const PathCost& b) {
+          return compareCost(a.labels.size(), a.length, b.labels.size(), b.length) < 0;
+        });
     EXPECT_EQ(compareCost(exact.labels.size(), exact.length, best.labels.size(), best.length), 0)
-        << "seed " << seed << ": exact " << exact.labels.size() << "/" << exact.length << ", brute force "
-        << best.labels.size() << "/" << best.length;
-    EXPECT_GE(compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length), 0)
+        << "seed " << seed << ": exact " << exact.labels.size() << "/" << exact.length
+        << ", brute force " << best.labels.size() << "/" << best.length;
+    EXPECT_GE(compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length),
+              0)
         << "seed " << seed;
-    greedyOptimal += compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length) == 0;
+    greedyOptimal +=
+        compareCost(greedy.labels.size(), greedy.length, exact.labels.size(), exact.length) == 0;
     expectConsistent(c, exact, true);
     expectConsistent(c, greedy, true);
     EXPECT_EQ(exact.counters.queries, 1u);
     EXPECT_GT(exact.counters.nodesExpanded, 0u);
   }
   EXPECT_GT(reachable, cases / 2);
-  std::printf("[ greedy MCR ] optimal on %d of %d random path queries (%.1f %%)\n", greedyOptimal, reachable,
-              100.0 * greedyOptimal / reachable);
+  std::printf("[ greedy MCR ] optimal on %d of %d random path queries (%.1f %%)\n", greedyOptimal,
+              reachable, 100.0 * greedyOptimal / reachable);
 }
 
 TEST(PathSearch, FeasibleIsShortestPathAvoidingHardPoses) {
@@ -111,7 +116,8 @@ TEST(PathSearch, FeasibleIsShortestPathAvoidingHardPoses) {
     makeCase(c, seed);
     const std::vector<PathCost> paths = rearrange::testing::simplePaths(
         c.graph, c.source, c.query.start, c.query.goal, c.query.mode, c.hard, {});
-    const mcr::PathResult r = mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Feasible);
+    const mcr::PathResult r =
+        mcr::findPath(search, c.graph, c.source, c.query, mcr::Strategy::Feasible);
     ASSERT_EQ(r.found, !paths.empty()) << "seed " << seed;
     if (paths.empty()) continue;
     double shortest = paths.front().length;
@@ -155,11 +161,11 @@ TEST(PathSearch, TradesLengthForFewerLabelsAndExactBeatsGreedy) {
   // the longer one (via 2, labels {b}); the last edge is labelled {b}, so greedy ends with {a, b}
   // while exact keeps both arrivals and finds {b}.
   roadmap::LabeledGraph graph(2);
-  graph.addVertex(Eigen::Vector2d(0, 0));   // 0
-  graph.addVertex(Eigen::Vector2d(1, 0));   // 1
-  graph.addVertex(Eigen::Vector2d(1, 1));   // 2
-  graph.addVertex(Eigen::Vector2d(2, 0));   // 3
-  graph.addVertex(Eigen::Vector2d(3, 0));   // 5's neighbour
+  graph.addVertex(Eigen::Vector2d(0, 0));  // 0
+  graph.addVertex(Eigen::Vector2d(1, 0));  // 1
+  graph.addVertex(Eigen::Vector2d(1, 1));  // 2
+  graph.addVertex(Eigen::Vector2d(2, 0));  // 3
+  graph.addVertex(Eigen::Vector2d(3, 0));  // 5's neighbour
   const EdgeId a = graph.addEdge(0, 1);
   graph.addEdge(1, 3);
   const EdgeId b = graph.addEdge(0, 2);
@@ -226,9 +232,11 @@ TEST(PathSearch, ReusedBuffersGiveTheSameAnswers) {
   makeCase(a, 11);
   makeCase(b, 12);
   mcr::LayeredSearch shared, fresh;
-  const mcr::PathResult a1 = mcr::findPath(shared, a.graph, a.source, a.query, mcr::Strategy::Exact);
+  const mcr::PathResult a1 =
+      mcr::findPath(shared, a.graph, a.source, a.query, mcr::Strategy::Exact);
   mcr::findPath(shared, b.graph, b.source, b.query, mcr::Strategy::Greedy);
-  const mcr::PathResult a2 = mcr::findPath(shared, a.graph, a.source, a.query, mcr::Strategy::Exact);
+  const mcr::PathResult a2 =
+      mcr::findPath(shared, a.graph, a.source, a.query, mcr::Strategy::Exact);
   const mcr::PathResult a3 = mcr::findPath(fresh, a.graph, a.source, a.query, mcr::Strategy::Exact);
   EXPECT_EQ(a1.vertices, a2.vertices);
   EXPECT_EQ(a1.vertices, a3.vertices);
@@ -294,6 +302,6 @@ TEST(PathSearch, AQueryThatThrowsLeavesNoStateBehind) {
   q.hard.clear();
   q.soft.clear();
   const mcr::PathResult r = mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);
-  EXPECT_TRUE(r.found);  // 4 is no longer hard
+  EXPECT_TRUE(r.found);           // 4 is no longer hard
   EXPECT_TRUE(r.labels.empty());  // 3 is no longer soft
 }

@@ -33,7 +33,8 @@ TEST(LabeledGraph, AdjacencyListsBothDirectionsOfEveryEdgeWithOneId) {
   Rng rng(5);
   LabeledGraph graph(3);
   const int n = 30;
-  for (int i = 0; i < n; ++i) graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
+  for (int i = 0; i < n; ++i)
+    graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
   std::set<std::pair<VertexId, VertexId>> pairs;
   for (int k = 0; k < 120; ++k) {
     const auto a = static_cast<VertexId>(rng.index(n)), b = static_cast<VertexId>(rng.index(n));
@@ -56,10 +57,12 @@ TEST(LabeledGraph, AdjacencyListsBothDirectionsOfEveryEdgeWithOneId) {
       const VertexId s = graph.edgeSource(nb.edge), t = graph.edgeTarget(nb.edge);
       EXPECT_TRUE((s == v && t == nb.vertex) || (t == v && s == nb.vertex));
       EXPECT_EQ(graph.findEdge(v, nb.vertex), nb.edge);
-      EXPECT_NEAR(graph.edgeCost(nb.edge), (graph.configuration(v) - graph.configuration(nb.vertex)).norm(), 1e-12);
+      EXPECT_NEAR(graph.edgeCost(nb.edge),
+                  (graph.configuration(v) - graph.configuration(nb.vertex)).norm(), 1e-12);
       // The reverse entry exists with the same edge id.
       bool reverse = false;
-      for (const Neighbor& back : graph.neighbors(nb.vertex)) reverse |= back.vertex == v && back.edge == nb.edge;
+      for (const Neighbor& back : graph.neighbors(nb.vertex))
+        reverse |= back.vertex == v && back.edge == nb.edge;
       EXPECT_TRUE(reverse);
     }
   }
@@ -167,7 +170,8 @@ class IntervalLabels : public CachedLabelSource {
     const double b = graph_.configuration(graph_.edgeTarget(edge))[0];
     const double widen = mode.kind == MotionKind::Transfer ? 0.5 : 0.0;
     for (PoseId p = first; p < end; ++p)
-      if (poses_[p] >= std::min(a, b) - widen && poses_[p] <= std::max(a, b) + widen) labels.push_back(p);
+      if (poses_[p] >= std::min(a, b) - widen && poses_[p] <= std::max(a, b) + widen)
+        labels.push_back(p);
   }
 
  private:

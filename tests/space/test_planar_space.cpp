@@ -38,7 +38,8 @@ std::vector<PoseId> othersOf(const Arrangement& arrangement, ObjectId o) {
 }
 
 /// Minimum distance from c to segment ab by dense sampling (independent of the space's code).
-double sampledDistance(const Eigen::Vector2d& c, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+double sampledDistance(const Eigen::Vector2d& c, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
   double best = INFINITY;
   for (int i = 0; i <= 2000; ++i) best = std::min(best, (a + (b - a) * (i / 2000.0) - c).norm());
   return best;
@@ -53,8 +54,8 @@ TEST(PlanarSpace, GraspConfigurationsAndVertices) {
   const double offset = s.typeRadii[0] + s.options.gripperRadius + s.options.clearance;
   for (GraspId g = 0; g < s.options.grasps; ++g) {
     const double angle = 2 * M_PI * g / s.options.grasps;
-    const Eigen::Vector2d expected =
-        Eigen::Vector2d(s.poses[3].x, s.poses[3].y) + offset * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d expected = Eigen::Vector2d(s.poses[3].x, s.poses[3].y) +
+                                     offset * Eigen::Vector2d(std::cos(angle), std::sin(angle));
     EXPECT_NEAR((space.graspConfiguration(3, g) - expected).norm(), 0.0, 1e-12);
   }
   // In the corridor the deep object is reachable only from the open end (grasp 2, angle π); the
@@ -63,7 +64,9 @@ TEST(PlanarSpace, GraspConfigurationsAndVertices) {
   EXPECT_EQ(graspsOf(space, 1), (std::vector<GraspId>{0, 2}));
   EXPECT_EQ(graspsOf(space, 5).size(), 4u);  // a buffer in the open
   const VertexId gv = space.graph().graspVertex(0, 2);
-  EXPECT_NEAR((Eigen::Vector2d(space.graph().configuration(gv)) - space.graspConfiguration(0, 2)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(
+      (Eigen::Vector2d(space.graph().configuration(gv)) - space.graspConfiguration(0, 2)).norm(),
+      0.0, 1e-12);
   const roadmap::GraspVertices g = space.graph().graspsAt(0)[0];
   EXPECT_NEAR(space.graph().edgeCost(g.approach), s.options.retreat, 1e-12);
   EXPECT_EQ(space.graph().kind(space.graph().home()), roadmap::VertexKind::Home);
@@ -81,14 +84,15 @@ TEST(PlanarSpace, LabelsMatchDenseSampling) {
     const auto e = static_cast<EdgeId>(rng.index(graph.edgeCount()));
     const TypeId held = static_cast<TypeId>(rng.index(2));
     const GraspId grasp = static_cast<GraspId>(rng.index(s.options.grasps));
-    const roadmap::LabelMode mode =
-        rng.bernoulli(0.5) ? roadmap::LabelMode::transit() : roadmap::LabelMode::transfer(held, grasp);
+    const roadmap::LabelMode mode = rng.bernoulli(0.5) ? roadmap::LabelMode::transit()
+                                                       : roadmap::LabelMode::transfer(held, grasp);
     const roadmap::EdgeLabels labels = space.labelSource().labels(e, mode);
     const Eigen::Vector2d a = graph.configuration(graph.edgeSource(e));
     const Eigen::Vector2d b = graph.configuration(graph.edgeTarget(e));
     const double angle = 2 * M_PI * grasp / s.options.grasps;
-    const Eigen::Vector2d heldOffset = (space.radius(held) + s.options.gripperRadius + s.options.clearance) *
-                                       Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d heldOffset =
+        (space.radius(held) + s.options.gripperRadius + s.options.clearance) *
+        Eigen::Vector2d(std::cos(angle), std::sin(angle));
     if (labels.blocked) {
       ++blocked;
       EXPECT_EQ(mode.kind, roadmap::MotionKind::Transfer);
@@ -100,10 +104,12 @@ TEST(PlanarSpace, LabelsMatchDenseSampling) {
       const double r = space.radius(space.poseType(p));
       double margin = sampledDistance(c, a, b) - (r + s.options.gripperRadius);
       if (mode.kind == roadmap::MotionKind::Transfer)
-        margin = std::min(margin, sampledDistance(c, a - heldOffset, b - heldOffset) - (r + space.radius(held)));
+        margin = std::min(
+            margin, sampledDistance(c, a - heldOffset, b - heldOffset) - (r + space.radius(held)));
       if (std::abs(margin) < 1e-3) continue;  // too close to call by sampling
       ++checked;
-      EXPECT_EQ(got.count(p) > 0, margin < 0) << "edge " << e << " pose " << p << " margin " << margin;
+      EXPECT_EQ(got.count(p) > 0, margin < 0)
+          << "edge " << e << " pose " << p << " margin " << margin;
       labelled += margin < 0;
     }
   }
@@ -142,7 +148,8 @@ TEST(PlanarSpace, CorridorIsNotMonotoneAndFourMovesSolveIt) {
   const std::pair<ObjectId, PoseId> steps[] = {{1, bufferA}, {0, bufferB}, {1, deep}, {0, mouth}};
   for (const auto& [object, to] : steps) {
     const MoveResult r =
-        space.feasibleMove(MoveQuery{object, current[object], to, othersOf(current, object), {}}, Termination::never());
+        space.feasibleMove(MoveQuery{object, current[object], to, othersOf(current, object), {}},
+                           Termination::never());
     ASSERT_TRUE(r.found) << "object " << object << " to " << to;
     EXPECT_EQ(r.move.object, object);
     plan.moves.push_back(r.move);
@@ -156,13 +163,15 @@ TEST(PlanarSpace, CorridorIsNotMonotoneAndFourMovesSolveIt) {
   Plan bad = plan;
   std::swap(bad.moves[0], bad.moves[1]);
   ASSERT_TRUE(space.checkPlan(inst, bad).has_value());
-  EXPECT_NE(space.checkPlan(inst, bad)->find("hits object 1"), std::string::npos) << *space.checkPlan(inst, bad);
+  EXPECT_NE(space.checkPlan(inst, bad)->find("hits object 1"), std::string::npos)
+      << *space.checkPlan(inst, bad);
 }
 
 TEST(PlanarSpace, MovesPassTheIndependentCheckAndLabelsAgreeWithGeometry) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     for (bool cluttered : {false, true}) {
-      const PlanarProblem problem = cluttered ? planarClutteredField(12, seed) : planarOpenField(12, seed);
+      const PlanarProblem problem =
+          cluttered ? planarClutteredField(12, seed) : planarOpenField(12, seed);
       PlanarSpace space(problem.scene);
       const Instance& inst = problem.instance;
       int feasible = 0;
@@ -173,7 +182,8 @@ TEST(PlanarSpace, MovesPassTheIndependentCheckAndLabelsAgreeWithGeometry) {
           if (j != o) q.soft.insert(q.soft.end(), {inst.start[j], inst.goal[j]});
         const MoveResult exact = space.mcrMove(q, McrMode::Exact, Termination::never());
         const MoveResult greedy = space.mcrMove(q, McrMode::Greedy, Termination::never());
-        ASSERT_TRUE(exact.found) << "object " << o << " seed " << seed << " cluttered " << cluttered;
+        ASSERT_TRUE(exact.found) << "object " << o << " seed " << seed << " cluttered "
+                                 << cluttered;
         ASSERT_TRUE(greedy.found);
         EXPECT_LE(exact.labels.size(), greedy.labels.size());
         EXPECT_EQ(space.moveLabels(exact.move, q.soft), exact.labels);
@@ -181,9 +191,9 @@ TEST(PlanarSpace, MovesPassTheIndependentCheckAndLabelsAgreeWithGeometry) {
         EXPECT_GT(exact.counters.nodesExpanded, 0u);
         // Feasible query against the others' start poses; when found, the single move is a
         // valid plan by the independent check.
-        const MoveResult r =
-            space.feasibleMove(MoveQuery{o, inst.start[o], inst.goal[o], othersOf(inst.start, o), {}},
-                               Termination::never());
+        const MoveResult r = space.feasibleMove(
+            MoveQuery{o, inst.start[o], inst.goal[o], othersOf(inst.start, o), {}},
+            Termination::never());
         if (!r.found) continue;
         Instance one = inst;
         one.goal = inst.start;
@@ -226,8 +236,10 @@ TEST(PlanarSpace, CheckPlanReportsViolations) {
   notJoined.moves[0].transfer.front() += Eigen::Vector2d(0.01, 0);
   EXPECT_NE(space.checkPlan(inst, notJoined)->find("transfer"), std::string::npos);
   Plan detour = plan;
-  detour.moves[0].transitIn.insert(detour.moves[0].transitIn.begin() + 1, Eigen::Vector2d(1.5, 0.3));  // in a wall
-  EXPECT_NE(space.checkPlan(inst, detour)->find("obstacle"), std::string::npos) << *space.checkPlan(inst, detour);
+  detour.moves[0].transitIn.insert(detour.moves[0].transitIn.begin() + 1,
+                                   Eigen::Vector2d(1.5, 0.3));  // in a wall
+  EXPECT_NE(space.checkPlan(inst, detour)->find("obstacle"), std::string::npos)
+      << *space.checkPlan(inst, detour);
   EXPECT_NE(space.checkPlan(inst, Plan{})->find("goal"), std::string::npos);
   Instance overlapping = inst;
   overlapping.start = Arrangement{0, 0};
@@ -238,7 +250,8 @@ TEST(PlanarSpace, AddedPosesGetGraspsAndLabels) {
   const PlanarProblem problem = planarOpenField(4, 7);
   PlanarSpace space(problem.scene);
   const Instance& inst = problem.instance;
-  const MoveResult before = space.feasibleMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {}}, Termination::never());
+  const MoveResult before =
+      space.feasibleMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {}}, Termination::never());
   ASSERT_TRUE(before.found);
   // A new pose right on the transfer path.
   const Eigen::VectorXd mid = before.move.transfer[before.move.transfer.size() / 2];
@@ -252,17 +265,18 @@ TEST(PlanarSpace, AddedPosesGetGraspsAndLabels) {
   EXPECT_EQ(space.reachablePoses(0).back(), added);
   EXPECT_EQ(space.moveLabels(before.move, {added}), (std::vector<PoseId>{added}));
   // Queries now see it: as soft it is reported (or avoided), as hard it is avoided.
-  const MoveResult mcr =
-      space.mcrMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {added}}, McrMode::Exact, Termination::never());
+  const MoveResult mcr = space.mcrMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {added}},
+                                       McrMode::Exact, Termination::never());
   ASSERT_TRUE(mcr.found);
   EXPECT_EQ(space.moveLabels(mcr.move, {added}), mcr.labels);
-  const MoveResult avoid =
-      space.feasibleMove(MoveQuery{0, inst.start[0], inst.goal[0], {added}, {}}, Termination::never());
+  const MoveResult avoid = space.feasibleMove(
+      MoveQuery{0, inst.start[0], inst.goal[0], {added}, {}}, Termination::never());
   ASSERT_TRUE(avoid.found);
   EXPECT_TRUE(space.moveLabels(avoid.move, {added}).empty());
   EXPECT_GT(avoid.length, before.length);
   // And moves to the new pose work.
-  EXPECT_TRUE(space.feasibleMove(MoveQuery{0, inst.start[0], added, {}, {}}, Termination::never()).found);
+  EXPECT_TRUE(
+      space.feasibleMove(MoveQuery{0, inst.start[0], added, {}, {}}, Termination::never()).found);
 }
 
 TEST(PlanarSpace, PoseGeometry) {
@@ -273,7 +287,8 @@ TEST(PlanarSpace, PoseGeometry) {
     for (PoseId b = a + 1; b < static_cast<PoseId>(space.poseCount()); ++b) {
       const double d = space.poseDistance(a, b);
       EXPECT_NEAR(d, (space.posePosition(a) - space.posePosition(b)).norm(), 1e-12);
-      EXPECT_EQ(space.posesOverlap(a, b), d < space.radius(space.poseType(a)) + space.radius(space.poseType(b)));
+      EXPECT_EQ(space.posesOverlap(a, b),
+                d < space.radius(space.poseType(a)) + space.radius(space.poseType(b)));
       EXPECT_EQ(space.posesOverlap(a, b), space.posesOverlap(b, a));
     }
   }
@@ -283,10 +298,12 @@ TEST(PlanarSpace, PoseGeometry) {
 
 TEST(PlanarSpace, ScenesAreValidAndDeterministic) {
   for (int k : {1, 6, 16}) {
-    const PlanarProblem a = planarOpenField(k, 5), b = planarOpenField(k, 5), c = planarOpenField(k, 6);
+    const PlanarProblem a = planarOpenField(k, 5), b = planarOpenField(k, 5),
+                        c = planarOpenField(k, 6);
     EXPECT_EQ(a.instance.start, b.instance.start);
     ASSERT_EQ(a.scene.poses.size(), b.scene.poses.size());
-    for (std::size_t i = 0; i < a.scene.poses.size(); ++i) EXPECT_EQ(a.scene.poses[i].x, b.scene.poses[i].x);
+    for (std::size_t i = 0; i < a.scene.poses.size(); ++i)
+      EXPECT_EQ(a.scene.poses[i].x, b.scene.poses[i].x);
     EXPECT_NE(a.scene.poses[0].x, c.scene.poses[0].x);
     const PlanarSpace space(a.scene);
     EXPECT_EQ(a.instance.objectCount(), static_cast<std::size_t>(k));
@@ -335,23 +352,41 @@ TEST(PlanarSpace, RejectsBadInput) {
     };
   };
   expectError(ErrorKind::InvalidArgument, build([](PlanarScene& s) { s.options.grasps = 0; }));
-  expectError(ErrorKind::InvalidArgument, build([](PlanarScene& s) { s.options.gripperRadius = -1; }));
+  expectError(ErrorKind::InvalidArgument,
+              build([](PlanarScene& s) { s.options.gripperRadius = -1; }));
   expectError(ErrorKind::InvalidArgument, build([](PlanarScene& s) { s.typeRadii.clear(); }));
-  expectError(ErrorKind::UnknownName, build([](PlanarScene& s) { s.poses.push_back({3, 0.5, 0.5}); }));
-  expectError(ErrorKind::NonFinite, build([](PlanarScene& s) { s.poses.push_back({0, std::nan(""), 0.5}); }));
-  expectError(ErrorKind::OffSurface, build([](PlanarScene& s) { s.poses.push_back({0, 1.99, 0.5}); }));
+  expectError(ErrorKind::UnknownName, build([](PlanarScene& s) {
+                s.poses.push_back({3, 0.5, 0.5});
+              }));
+  expectError(ErrorKind::NonFinite, build([](PlanarScene& s) {
+                s.poses.push_back({0, std::nan(""), 0.5});
+              }));
+  expectError(ErrorKind::OffSurface, build([](PlanarScene& s) {
+                s.poses.push_back({0, 1.99, 0.5});
+              }));
   expectError(ErrorKind::Overlap, build([](PlanarScene& s) { s.poses.push_back({0, 1.5, 0.3}); }));
-  expectError(ErrorKind::Overlap, build([](PlanarScene& s) { s.poses.push_back({0, 0.12, 0.5}); }));  // home
-  expectError(ErrorKind::Overlap, build([](PlanarScene& s) { s.home = Eigen::Vector2d(1.5, 0.2); }));
+  expectError(ErrorKind::Overlap, build([](PlanarScene& s) {
+                s.poses.push_back({0, 0.12, 0.5});
+              }));  // home
+  expectError(ErrorKind::Overlap,
+              build([](PlanarScene& s) { s.home = Eigen::Vector2d(1.5, 0.2); }));
 
   PlanarSpace space(base);
-  expectError(ErrorKind::InvalidArgument, [&] { space.feasibleMove(MoveQuery{0, 0, 0, {}, {}}, Termination::never()); });
-  expectError(ErrorKind::InvalidArgument, [&] { space.feasibleMove(MoveQuery{0, 0, 99, {}, {}}, Termination::never()); });
-  expectError(ErrorKind::InvalidArgument, [&] { space.feasibleMove(MoveQuery{0, 0, 2, {-4}, {}}, Termination::never()); });
+  expectError(ErrorKind::InvalidArgument, [&] {
+    space.feasibleMove(MoveQuery{0, 0, 0, {}, {}}, Termination::never());
+  });
+  expectError(ErrorKind::InvalidArgument, [&] {
+    space.feasibleMove(MoveQuery{0, 0, 99, {}, {}}, Termination::never());
+  });
+  expectError(ErrorKind::InvalidArgument, [&] {
+    space.feasibleMove(MoveQuery{0, 0, 2, {-4}, {}}, Termination::never());
+  });
   expectError(ErrorKind::OffSurface, [&] { space.addPose({0, 1.99, 0.5}); });
   expectError(ErrorKind::InvalidArgument, [&] { space.poseType(-1); });
   PlanarSpace twoTypes(planarClutteredField(2, 1).scene);  // objects of types 0 and 1
-  expectError(ErrorKind::Mismatch, [&] { twoTypes.feasibleMove(MoveQuery{0, 0, 1, {}, {}}, Termination::never()); });
+  expectError(ErrorKind::Mismatch, [&] {
+    twoTypes.feasibleMove(MoveQuery{0, 0, 1, {}, {}}, Termination::never());
+  });
   EXPECT_FALSE(space.reachable({0, 1.5, 0.3}));
   EXPECT_FALSE(space.reachable({0, 1.99, 0.5}));
 }

@@ -26,8 +26,8 @@
 ///
 /// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
 /// stay in cache. Buffers (per-state arrays, label records and chunks, label-set words, the
-/// heap) are members reused by every query: keep one LayeredSearch per thread and pass it to the queries. The termination
-/// condition is checked every kTerminationInterval expansions.
+/// heap) are members reused by every query: keep one LayeredSearch per thread and pass it to the
+/// queries. The termination condition is checked every kTerminationInterval expansions.
 
 #include <algorithm>
 #include <cmath>
@@ -52,7 +52,8 @@ enum class Strategy : std::uint8_t { Feasible, Greedy, Exact };
 /// One layer of the search: the label mode of its edges and which hard poses apply to it.
 struct SearchLayer {
   roadmap::LabelMode mode;
-  int hardClass = 0;  ///< 0..7: a HardPose applies to this layer iff bit hardClass of its classes is set
+  int hardClass =
+      0;  ///< 0..7: a HardPose applies to this layer iff bit hardClass of its classes is set
 };
 
 /// A zero-cost switch from (layer, vertex) to (toLayer, vertex); toLayer > layer.
@@ -89,11 +90,11 @@ struct PathStep {
 
 struct LayeredResult {
   bool found = false;
-  bool stopped = false;          ///< the termination condition ended the search
-  std::vector<PathStep> steps;   ///< start to goal; a transition repeats the vertex
-  std::vector<PoseId> labels;    ///< labels ∩ P of the path, sorted ascending
-  double length = 0.0;           ///< sum of edge costs
-  SearchCounters counters;       ///< queries = 1, states expanded, labels computed meanwhile
+  bool stopped = false;         ///< the termination condition ended the search
+  std::vector<PathStep> steps;  ///< start to goal; a transition repeats the vertex
+  std::vector<PoseId> labels;   ///< labels ∩ P of the path, sorted ascending
+  double length = 0.0;          ///< sum of edge costs
+  SearchCounters counters;      ///< queries = 1, states expanded, labels computed meanwhile
 };
 
 class LayeredSearch {
@@ -105,7 +106,8 @@ class LayeredSearch {
   ///         layer, vertex or hard class is out of range, or a transition does not go to a
   ///         later layer or repeats a state.
   LayeredResult search(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
-                       const LayeredQuery& query, Strategy strategy, const Termination& termination) {
+                       const LayeredQuery& query, Strategy strategy,
+                       const Termination& termination) {
     const std::uint64_t labelsBefore = source.labelsComputed();
     LayeredResult result;
     pass(graph, source, query, strategy, termination, result);
@@ -188,7 +190,8 @@ class LayeredSearch {
                     "hard class " + std::to_string(layer.hardClass) + " out of range [0, 7]");
 
     vertexCount_ = vertexCount;
-    const std::size_t stateCount = static_cast<std::size_t>(layerCount) * static_cast<std::size_t>(vertexCount);
+    const std::size_t stateCount =
+        static_cast<std::size_t>(layerCount) * static_cast<std::size_t>(vertexCount);
     if (states_.size() < stateCount) states_.resize(stateCount);
     if (++stamp_ == 0) {
       for (StateInfo& s : states_) s.stamp = 0;
@@ -214,7 +217,8 @@ class LayeredSearch {
     // Heuristic: per layer, its segment ends with a lower bound of the cost from there to the
     // goal. Transitions go to later layers, so layers are done from the last one back.
     exitBegin_.assign(static_cast<std::size_t>(layerCount) + 1, 0);
-    for (const LayerTransition& t : query.transitions) ++exitBegin_[static_cast<std::size_t>(t.layer) + 1];
+    for (const LayerTransition& t : query.transitions)
+      ++exitBegin_[static_cast<std::size_t>(t.layer) + 1];
     ++exitBegin_[static_cast<std::size_t>(query.goalLayer) + 1];
     for (int l = 0; l < layerCount; ++l) exitBegin_[l + 1] += exitBegin_[l];
     exits_.resize(exitBegin_.back());
@@ -253,8 +257,9 @@ class LayeredSearch {
   }
 
   /// The search; the pose maps are cleared afterwards whatever happens.
-  void pass(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source, const LayeredQuery& query,
-            Strategy strategy, const Termination& termination, LayeredResult& result) {
+  void pass(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+            const LayeredQuery& query, Strategy strategy, const Termination& termination,
+            LayeredResult& result) {
     setup(graph, query, strategy);
     try {
       run(graph, source, query, strategy, termination, result);
@@ -271,8 +276,9 @@ class LayeredSearch {
     for (PoseId p : softPoses_) softIndex_[p] = -1;
   }
 
-  void run(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source, const LayeredQuery& query,
-           Strategy strategy, const Termination& termination, LayeredResult& result) {
+  void run(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+           const LayeredQuery& query, Strategy strategy, const Termination& termination,
+           LayeredResult& result) {
     const bool exact = strategy == Strategy::Exact;
     relax(stateOf(query.startLayer, query.start), -1, kInvalidId, 0, 0, 0.0,
           heuristic(graph, query.startLayer, query.start), exact);
@@ -309,7 +315,8 @@ class LayeredSearch {
       for (const roadmap::Neighbor& n : graph.neighbors(v)) {
         const std::int32_t child = stateOf(layer, n.vertex);
         StateInfo& childInfo = touch(child);
-        if (childInfo.exit == kNoExit && graph.kind(n.vertex) == roadmap::VertexKind::Grasp) continue;
+        if (childInfo.exit == kNoExit && graph.kind(n.vertex) == roadmap::VertexKind::Grasp)
+          continue;
         if (!exact && childInfo.closed) continue;
         const double h = heuristic(graph, layer, n.vertex);
         if (h == kInf) continue;
@@ -347,8 +354,8 @@ class LayeredSearch {
   }
 
   /// Offers a label (set index, or -1 for the set in edgeSet_) at `state`.
-  void relax(std::int32_t state, std::int32_t parent, EdgeId edge, std::int32_t set, std::int32_t count,
-             double g, double h, bool exact) {
+  void relax(std::int32_t state, std::int32_t parent, EdgeId edge, std::int32_t set,
+             std::int32_t count, double g, double h, bool exact) {
     StateInfo& info = touch(state);
     const std::uint64_t* cand = set >= 0 ? setWords(set) : edgeSet_.data();
     const std::uint64_t cand0 = words_ > 0 ? cand[0] : 0;
@@ -403,7 +410,8 @@ class LayeredSearch {
     for (std::int32_t l = id; l >= 0; l = labels_[l].parent) {
       const Label& label = labels_[l];
       result.steps.push_back(PathStep{static_cast<int>(label.state / vertexCount_),
-                                      static_cast<VertexId>(label.state % vertexCount_), label.edge});
+                                      static_cast<VertexId>(label.state % vertexCount_),
+                                      label.edge});
     }
     std::reverse(result.steps.begin(), result.steps.end());
     const std::uint64_t* words = setWords(goal.set);

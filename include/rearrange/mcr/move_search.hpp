@@ -58,7 +58,8 @@ inline constexpr int kTransitOutClass = 2;
 ///         LayeredSearch::search does.
 inline MoveSearchResult findMove(LayeredSearch& search, const roadmap::LabeledGraph& graph,
                                  roadmap::LabelSource& source, const MoveSearchQuery& query,
-                                 Strategy strategy, const Termination& termination = Termination::never()) {
+                                 Strategy strategy,
+                                 const Termination& termination = Termination::never()) {
   if (graph.home() == kInvalidId)
     throw Error(ErrorKind::InvalidArgument, "findMove", "the graph has no home vertex");
   if (query.from == query.to)

@@ -25,7 +25,7 @@ struct PathQuery {
 
 struct PathResult {
   bool found = false;
-  bool stopped = false;           ///< the termination condition ended the search
+  bool stopped = false;            ///< the termination condition ended the search
   std::vector<VertexId> vertices;  ///< start to goal
   std::vector<EdgeId> edges;       ///< edges[i] joins vertices[i] and vertices[i + 1]
   std::vector<PoseId> labels;      ///< labels ∩ soft, sorted ascending (empty for Feasible)

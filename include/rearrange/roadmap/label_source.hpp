@@ -68,7 +68,8 @@ class CachedLabelSource : public LabelSource {
   CachedLabelSource(std::size_t typeCount, std::size_t graspCount)
       : typeCount_(typeCount), graspCount_(graspCount), tables_(1 + typeCount * graspCount) {
     if (typeCount == 0 || graspCount == 0)
-      throw Error(ErrorKind::InvalidArgument, "CachedLabelSource", "needs at least one type and one grasp");
+      throw Error(ErrorKind::InvalidArgument, "CachedLabelSource",
+                  "needs at least one type and one grasp");
   }
 
   EdgeLabels labels(EdgeId edge, const LabelMode& mode) final {
@@ -123,10 +124,12 @@ class CachedLabelSource : public LabelSource {
   /// `blocked`). Replaces what was cached; not counted by labelsComputed(). Poses from `covered`
   /// on are labelled on the next request.
   /// @throws Error(InvalidArgument) for an edge or mode out of range or a negative `covered`.
-  void preload(EdgeId edge, const LabelMode& mode, bool blocked, const std::vector<PoseId>& labels, PoseId covered) {
+  void preload(EdgeId edge, const LabelMode& mode, bool blocked, const std::vector<PoseId>& labels,
+               PoseId covered) {
     if (edge < 0 || static_cast<std::size_t>(edge) >= labeledEdgeCount() || covered < 0)
       throw Error(ErrorKind::InvalidArgument, "CachedLabelSource::preload",
-                  "edge " + std::to_string(edge) + " or coverage " + std::to_string(covered) + " out of range");
+                  "edge " + std::to_string(edge) + " or coverage " + std::to_string(covered) +
+                      " out of range");
     std::vector<Entry>& table = tables_[modeIndex(mode)];
     if (static_cast<std::size_t>(edge) >= table.size()) table.resize(labeledEdgeCount());
     Entry& entry = table[edge];
@@ -159,12 +162,13 @@ class CachedLabelSource : public LabelSource {
 
   std::size_t modeIndex(const LabelMode& mode) const {
     if (mode.kind == MotionKind::Transit) return 0;
-    if (mode.heldType < 0 || static_cast<std::size_t>(mode.heldType) >= typeCount_ || mode.grasp < 0 ||
-        static_cast<std::size_t>(mode.grasp) >= graspCount_)
+    if (mode.heldType < 0 || static_cast<std::size_t>(mode.heldType) >= typeCount_ ||
+        mode.grasp < 0 || static_cast<std::size_t>(mode.grasp) >= graspCount_)
       throw Error(ErrorKind::InvalidArgument, "CachedLabelSource::labels",
                   "transfer mode (type " + std::to_string(mode.heldType) + ", grasp " +
                       std::to_string(mode.grasp) + ") out of range");
-    return 1 + static_cast<std::size_t>(mode.heldType) * graspCount_ + static_cast<std::size_t>(mode.grasp);
+    return 1 + static_cast<std::size_t>(mode.heldType) * graspCount_ +
+           static_cast<std::size_t>(mode.grasp);
   }
 
   /// Copies `labels` into block storage that never moves, so spans stay valid.

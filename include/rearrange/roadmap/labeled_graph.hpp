@@ -79,7 +79,8 @@ class LabeledGraph {
   /// @throws Error(InvalidArgument) if a home vertex exists already or q has the wrong size.
   VertexId setHome(const Eigen::Ref<const Eigen::VectorXd>& q) {
     if (home_ != kInvalidId)
-      throw Error(ErrorKind::InvalidArgument, "LabeledGraph::setHome", "the home vertex exists already");
+      throw Error(ErrorKind::InvalidArgument, "LabeledGraph::setHome",
+                  "the home vertex exists already");
     home_ = push(q, VertexKind::Home, kInvalidId, kInvalidId);
     return home_;
   }
@@ -92,8 +93,8 @@ class LabeledGraph {
   /// @throws Error(InvalidArgument) if pose or grasp is negative, the pair has vertices already,
   ///         or a configuration has the wrong size; Error(NonFinite) on NaN/inf.
   GraspVertices addGrasp(PoseId pose, GraspId grasp,
-                                const Eigen::Ref<const Eigen::VectorXd>& qGrasp,
-                                const Eigen::Ref<const Eigen::VectorXd>& qPreGrasp) {
+                         const Eigen::Ref<const Eigen::VectorXd>& qGrasp,
+                         const Eigen::Ref<const Eigen::VectorXd>& qPreGrasp) {
     if (pose < 0 || grasp < 0)
       throw Error(ErrorKind::InvalidArgument, "LabeledGraph::addGrasp",
                   "negative pose or grasp id (" + std::to_string(pose) + ", " +
@@ -103,8 +104,9 @@ class LabeledGraph {
     std::size_t at = 0;
     while (at < list.size() && list[at].grasp < grasp) ++at;
     if (at < list.size() && list[at].grasp == grasp)
-      throw Error(ErrorKind::InvalidArgument, "LabeledGraph::addGrasp",
-                  "pose " + std::to_string(pose) + " has grasp " + std::to_string(grasp) + " already");
+      throw Error(
+          ErrorKind::InvalidArgument, "LabeledGraph::addGrasp",
+          "pose " + std::to_string(pose) + " has grasp " + std::to_string(grasp) + " already");
     GraspVertices g;
     g.grasp = grasp;
     g.vertex = push(qGrasp, VertexKind::Grasp, pose, grasp);
@@ -173,7 +175,8 @@ class LabeledGraph {
   }
   /// Pointer to the dimension() coordinates of v.
   const double* configurationData(VertexId v) const {
-    return configurations_.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(dimension_);
+    return configurations_.data() +
+           static_cast<std::size_t>(v) * static_cast<std::size_t>(dimension_);
   }
 
   /// Euclidean distance between the configurations of a and b.
@@ -205,13 +208,15 @@ class LabeledGraph {
   }
 
  private:
-  VertexId push(const Eigen::Ref<const Eigen::VectorXd>& q, VertexKind kind, PoseId pose, GraspId grasp) {
+  VertexId push(const Eigen::Ref<const Eigen::VectorXd>& q, VertexKind kind, PoseId pose,
+                GraspId grasp) {
     if (q.size() != dimension_)
       throw Error(ErrorKind::InvalidArgument, "LabeledGraph",
                   "configuration of size " + std::to_string(q.size()) + ", expected " +
                       std::to_string(dimension_));
     if (!q.allFinite())
-      throw Error(ErrorKind::NonFinite, "LabeledGraph", "configuration with NaN or infinite coordinates");
+      throw Error(ErrorKind::NonFinite, "LabeledGraph",
+                  "configuration with NaN or infinite coordinates");
     configurations_.insert(configurations_.end(), q.data(), q.data() + dimension_);
     kinds_.push_back(kind);
     vertexPose_.push_back(pose);

@@ -41,8 +41,8 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <utility>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/core/instance.hpp"
@@ -155,7 +155,8 @@ class PlanarSpace final : public ManipulationSpace {
  private:
   class Labels;
 
-  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy, const Termination& termination);
+  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy,
+                      const Termination& termination);
   void checkPose(const PlanarPose& pose, const std::string& source) const;
   void checkPoseId(PoseId pose, const char* where) const;
   void buildRoadmap();
@@ -165,11 +166,13 @@ class PlanarSpace final : public ManipulationSpace {
   bool gripperClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   /// True iff a disc of radius r at `centre` collides with the motion a -> b in `mode` (the one
   /// label test).
-  bool motionHitsDisc(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const roadmap::LabelMode& mode,
-                      const Eigen::Vector2d& centre, double r) const;
-  bool motionHitsPose(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const roadmap::LabelMode& mode,
-                      PoseId pose) const;
-  std::pair<Eigen::Vector2d, Eigen::Vector2d> graspAndPreGrasp(const PlanarPose& pose, GraspId grasp) const;
+  bool motionHitsDisc(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                      const roadmap::LabelMode& mode, const Eigen::Vector2d& centre,
+                      double r) const;
+  bool motionHitsPose(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                      const roadmap::LabelMode& mode, PoseId pose) const;
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> graspAndPreGrasp(const PlanarPose& pose,
+                                                               GraspId grasp) const;
   void updateReachable(PoseId pose);
   Eigen::Vector2d graspOffset(TypeId type, GraspId grasp) const;
 
