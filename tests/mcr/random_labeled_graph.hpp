@@ -32,7 +32,7 @@ class TableLabelSource : public roadmap::LabelSource {
     blocked_.insert(key(edge, mode));
     table_[key(edge, mode)].clear();
   }
-  /// The labels as a set, or nullopt-like `blocked` flag.
+  /// The labels as a set; `blocked` tells whether the motion is blocked.
   std::set<PoseId> get(EdgeId edge, const roadmap::LabelMode& mode, bool& blocked) const {
     blocked = blocked_.count(key(edge, mode)) > 0;
     const auto it = table_.find(key(edge, mode));

@@ -70,7 +70,7 @@ TEST(PlanarSpace, GraspConfigurationsAndVertices) {
   const roadmap::GraspVertices g = space.graph().graspsAt(0)[0];
   EXPECT_NEAR(space.graph().edgeCost(g.approach), s.options.retreat, 1e-12);
   EXPECT_EQ(space.graph().kind(space.graph().home()), roadmap::VertexKind::Home);
-  for (TypeId t = 0; t < 1; ++t) EXPECT_EQ(space.reachablePoses(t).size(), space.poseCount());
+  EXPECT_EQ(space.reachablePoses(0).size(), space.poseCount());  // every corridor pose
 }
 
 TEST(PlanarSpace, LabelsMatchDenseSampling) {
