@@ -23,7 +23,8 @@ struct ArmLabels::Index {
   Index(const ArmSetup& setup, const world::PosePool& pool) : count(static_cast<PoseId>(pool.size())) {
     std::vector<collision::PlacementSet::Placement> placements;
     placements.reserve(pool.size());
-    for (PoseId p = 0; p < count; ++p) placements.push_back({setup.restingShape(pool.type(p)), pool.X_WO(p)});
+    for (PoseId p = 0; p < count; ++p)
+      placements.push_back({setup.restingShape(pool.type(p)), setup.restingShapePose(pool.type(p), pool.X_WO(p))});
     set = collision::PlacementSet(std::move(placements));
     if (count == 0) return;
     geometry::Aabb all;

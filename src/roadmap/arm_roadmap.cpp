@@ -44,11 +44,12 @@ bool approachClear(const ArmSetup& setup, const Eigen::VectorXd& qPre, const Eig
                    TypeId type, GraspId grasp, const Eigen::Isometry3d& X_WO) {
   if (!setup.motionValid(qPre, qGrasp)) return false;
   const collision::PreparedShape& object = setup.restingShape(type);
+  const Eigen::Isometry3d X_WS = setup.restingShapePose(type, X_WO);
   const collision::HeldObject& held = setup.heldObject(type, grasp);
   const int n = setup.motionSteps(qPre, qGrasp);
   for (int k = 0; k <= n; ++k)
     if (setup.planningChecker().collidesWithObject(qPre + (qGrasp - qPre) * (static_cast<double>(k) / n), object,
-                                                   X_WO))
+                                                   X_WS))
       return false;
   const int fine = kApproachRefinement * n;
   for (int k = 0; k <= fine; ++k)
@@ -88,6 +89,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
   const world::GraspSet& set = setup.graspSet(type);
   const collision::CollisionChecker& checker = setup.planningChecker();
   const collision::PreparedShape& own = setup.restingShape(type);
+  const Eigen::Isometry3d X_WS = setup.restingShapePose(type, X_WO);
   const Eigen::Vector3d p = X_WO.translation();
 
   robot::IkOptions graspIk;
@@ -108,7 +110,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
                 .u64(static_cast<std::uint64_t>(g))
                 .value());
     const auto clearOfObject = [&](const robot::GroupConfiguration& q) {
-      return !checker.collidesWithObject(q, own, X_WO);
+      return !checker.collidesWithObject(q, own, X_WS);
     };
     const std::vector<robot::GroupConfiguration> grasps =
         collision::collisionFreeIk(checker, X_WO * grasp.X_OG, rng, graspIk, {setup.home()}, nullptr, clearOfObject);

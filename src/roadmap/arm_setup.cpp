@@ -165,6 +165,10 @@ const collision::PreparedShape& ArmSetup::restingShape(TypeId type) const {
   return resting_[static_cast<std::size_t>(type)];
 }
 
+Eigen::Isometry3d ArmSetup::restingShapePose(TypeId type, const Eigen::Isometry3d& X_WO) const {
+  return X_WO * Eigen::Translation3d(0.0, 0.0, 0.5 * scene_->type(type).height);
+}
+
 const collision::HeldObject& ArmSetup::heldObject(TypeId type, GraspId grasp) const {
   const world::GraspSet& set = graspSet(type);
   if (grasp < 0 || static_cast<std::size_t>(grasp) >= set.size())

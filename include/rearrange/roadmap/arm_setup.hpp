@@ -82,9 +82,13 @@ class ArmSetup {
   /// The largest grasp set size over the types (transfer label modes per type).
   std::size_t maxGraspCount() const;
 
-  /// The resting object of `type` as labels test it: its placement cylinder inflated by margin,
-  /// in the object frame O (a PlacementSet placement at X_WO).
+  /// The resting object of `type` as labels test it: its placement cylinder inflated by margin
+  /// (its frame S centred on the cylinder, restingShapePose()).
+  /// @throws Error(InvalidArgument) for an unknown type.
   const collision::PreparedShape& restingShape(TypeId type) const;
+  /// X_WS of restingShape(type) for an object of `type` resting at X_WO.
+  /// @throws Error(InvalidArgument) for an unknown type.
+  Eigen::Isometry3d restingShapePose(TypeId type, const Eigen::Isometry3d& X_WO) const;
   /// The object of `type` held in grasp `grasp` (see the file comment).
   /// @throws Error(InvalidArgument) for an unknown type or grasp.
   const collision::HeldObject& heldObject(TypeId type, GraspId grasp) const;

@@ -1,0 +1,227 @@
+// Tests of RoadmapCache (roadmap/roadmap_cache.hpp): a second build with the same key loads the
+// same environment; corrupt, truncated, foreign and mismatched files are reported and rejected;
+// labels are saved and loaded; the key follows the files and the options.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "arm_test_scene.hpp"
+#include "rearrange/core/file_io.hpp"
+#include "rearrange/roadmap/arm_labels.hpp"
+#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/roadmap/roadmap_cache.hpp"
+
+namespace rearrange::roadmap {
+namespace {
+
+ArmRoadmapOptions smallOptions() {
+  ArmRoadmapOptions o;
+  o.vertices = 120;
+  o.neighbors = 6;
+  return o;
+}
+
+struct Env {
+  testing::ArmTestDir dir;
+  std::shared_ptr<const ArmSetup> setup;
+  std::unique_ptr<ArmRoadmap> built;
+
+  Env() {
+    setup = ArmSetup::load(dir.scene("shelf", 0.1, 2));
+    built = buildArmRoadmap(*setup, smallOptions());
+  }
+  static Env& get() {
+    static Env env;
+    return env;
+  }
+};
+
+/// A cache in a fresh directory of its own, with the log collected.
+struct Cache {
+  testing::ArmTestDir dir;
+  std::vector<std::string> log;
+  RoadmapCache cache;
+
+  explicit Cache(const Env& env)
+      : cache(dir.file("cache"), RoadmapCache::environmentKey(*env.setup, smallOptions()),
+              [this](const std::string& line) { log.push_back(line); }) {}
+  bool reported(const std::string& what) const {
+    for (const std::string& line : log)
+      if (line.find(what) != std::string::npos) return true;
+    return false;
+  }
+};
+
+void expectEqual(const ArmRoadmap& a, const ArmRoadmap& b) {
+  ASSERT_EQ(a.pool.size(), b.pool.size());
+  for (PoseId p = 0; p < static_cast<PoseId>(a.pool.size()); ++p) {
+    EXPECT_EQ(a.pool.type(p), b.pool.type(p));
+    EXPECT_TRUE(a.pool.X_WO(p).isApprox(b.pool.X_WO(p), 1e-12)) << p;
+    EXPECT_EQ(a.pool.region(p), b.pool.region(p));
+    ASSERT_EQ(a.grasps[p].size(), b.grasps[p].size());
+    for (std::size_t g = 0; g < a.grasps[p].size(); ++g) {
+      EXPECT_EQ(a.grasps[p][g].grasp, b.grasps[p][g].grasp);
+      EXPECT_EQ(a.grasps[p][g].q, b.grasps[p][g].q);
+      EXPECT_EQ(a.grasps[p][g].preGrasp, b.grasps[p][g].preGrasp);
+    }
+  }
+  const LabeledGraph& x = a.graph;
+  const LabeledGraph& y = b.graph;
+  ASSERT_EQ(x.vertexCount(), y.vertexCount());
+  ASSERT_EQ(x.edgeCount(), y.edgeCount());
+  EXPECT_EQ(x.home(), y.home());
+  EXPECT_TRUE(y.finalized());
+  for (VertexId v = 0; v < static_cast<VertexId>(x.vertexCount()); ++v) {
+    EXPECT_EQ(x.kind(v), y.kind(v));
+    EXPECT_EQ(x.vertexPose(v), y.vertexPose(v));
+    EXPECT_EQ(x.vertexGrasp(v), y.vertexGrasp(v));
+    EXPECT_EQ(x.configuration(v), y.configuration(v));
+    ASSERT_EQ(x.neighbors(v).size(), y.neighbors(v).size());
+  }
+  for (EdgeId e = 0; e < static_cast<EdgeId>(x.edgeCount()); ++e) {
+    EXPECT_EQ(x.edgeSource(e), y.edgeSource(e));
+    EXPECT_EQ(x.edgeTarget(e), y.edgeTarget(e));
+  }
+  for (PoseId p = 0; p < static_cast<PoseId>(a.pool.size()); ++p) {
+    ASSERT_EQ(x.graspsAt(p).size(), y.graspsAt(p).size());
+    for (std::size_t i = 0; i < x.graspsAt(p).size(); ++i) EXPECT_EQ(x.graspsAt(p)[i].approach, y.graspsAt(p)[i].approach);
+  }
+}
+
+void corrupt(const std::string& path, std::size_t offset) {
+  std::string bytes = readTextFile(path);
+  ASSERT_LT(offset, bytes.size());
+  bytes[offset] = static_cast<char>(bytes[offset] ^ 0x5A);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+TEST(RoadmapCache, SecondBuildWithTheSameKeyLoadsAnEqualEnvironment) {
+  const Env& env = Env::get();
+  Cache c(env);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr) << "nothing cached yet";
+  EXPECT_TRUE(c.log.empty()) << "a missing file is not an error";
+  c.cache.saveRoadmap(*env.built);
+  EXPECT_TRUE(std::filesystem::exists(c.cache.roadmapPath()));
+  const std::unique_ptr<ArmRoadmap> loaded = c.cache.loadRoadmap(*env.setup);
+  ASSERT_NE(loaded, nullptr);
+  EXPECT_TRUE(c.log.empty());
+  expectEqual(*env.built, *loaded);
+  // No temporary file is left beside it.
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(c.cache.directory())) files += entry.is_regular_file();
+  EXPECT_EQ(files, 1u);
+}
+
+TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
+  const Env& env = Env::get();
+  Cache c(env);
+  c.cache.saveRoadmap(*env.built);
+  const std::string path = c.cache.roadmapPath();
+  const std::string good = readTextFile(path);
+
+  corrupt(path, good.size() / 2);  // payload byte
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_TRUE(c.reported("payload checksum"));
+
+  writeFileAtomically(path, good);
+  corrupt(path, 20);  // a key byte: the header checksum catches it
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_TRUE(c.reported("header checksum"));
+
+  writeFileAtomically(path, good.substr(0, good.size() - 100));
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_TRUE(c.reported("truncated"));
+
+  writeFileAtomically(path, good.substr(0, 20));
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_TRUE(c.reported("shorter than its header"));
+
+  writeFileAtomically(path, "not a cache file at all, but long enough to hold a header......");
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_TRUE(c.reported("not a cache file"));
+
+  // A valid file of another environment renamed into place: its key does not match.
+  RoadmapCache other(c.dir.file("cache"), c.cache.key() + 1);
+  other.saveRoadmap(*env.built);
+  std::filesystem::rename(other.roadmapPath(), path);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_TRUE(c.reported("another environment key"));
+
+  // Rebuilt and saved again, it loads.
+  c.cache.saveRoadmap(*env.built);
+  const std::unique_ptr<ArmRoadmap> loaded = c.cache.loadRoadmap(*env.setup);
+  ASSERT_NE(loaded, nullptr);
+  expectEqual(*env.built, *loaded);
+}
+
+TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
+  const Env& env = Env::get();
+  Cache c(env);
+  const LabeledGraph& graph = env.built->graph;
+  const auto poses = static_cast<PoseId>(env.built->pool.size());
+  ArmLabels labels(env.setup, graph, env.built->pool);
+  EXPECT_EQ(c.cache.loadLabels(labels, graph.edgeCount(), poses), 0u);
+  for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3) labels.labels(e, LabelMode::transit());
+  labels.labels(0, LabelMode::transfer(0, 3));
+  const std::size_t saved = c.cache.saveLabels(labels, graph.edgeCount(), poses);
+  EXPECT_EQ(saved, (graph.edgeCount() + 2) / 3 + 1);
+
+  ArmLabels fresh(env.setup, graph, env.built->pool);
+  EXPECT_EQ(c.cache.loadLabels(fresh, graph.edgeCount(), poses), saved);
+  for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3) {
+    const EdgeLabels a = labels.labels(e, LabelMode::transit());
+    const EdgeLabels b = fresh.labels(e, LabelMode::transit());
+    EXPECT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()), std::vector<PoseId>(b.poses.begin(), b.poses.end()));
+  }
+  EXPECT_EQ(fresh.labelsComputed(), 0u);
+
+  // Labels of a roadmap of another size, or a damaged file, are not loaded.
+  ArmLabels again(env.setup, graph, env.built->pool);
+  EXPECT_EQ(c.cache.loadLabels(again, graph.edgeCount() - 1, poses), 0u);
+  EXPECT_TRUE(c.reported("another size"));
+  corrupt(c.cache.labelsPath(), readTextFile(c.cache.labelsPath()).size() - 3);
+  EXPECT_EQ(c.cache.loadLabels(again, graph.edgeCount(), poses), 0u);
+  EXPECT_TRUE(c.reported("payload checksum"));
+}
+
+TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {
+  const Env& env = Env::get();
+  const std::uint64_t key = RoadmapCache::environmentKey(*env.setup, smallOptions());
+  EXPECT_EQ(RoadmapCache::environmentKey(*env.setup, smallOptions()), key);
+  ArmRoadmapOptions o = smallOptions();
+  o.threads = 1;
+  EXPECT_EQ(RoadmapCache::environmentKey(*env.setup, o), key);
+  o.vertices += 1;
+  EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
+  o = smallOptions();
+  o.seed = 9;
+  EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
+  o = smallOptions();
+  o.approachLift = 0.02;
+  EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
+  ArmSetupOptions margins;
+  margins.margin = 0.005;
+  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(env.dir.file("shelf.json"), margins), smallOptions()), key);
+  // The scene file's contents (here: one more random pose) change the key.
+  testing::ArmTestDir other;
+  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 3)), smallOptions()), key);
+  EXPECT_EQ(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 2)), smallOptions()), key);
+}
+
+TEST(RoadmapCache, DefaultDirectoryFollowsXdgCacheHome) {
+  const char* saved = std::getenv("XDG_CACHE_HOME");
+  const std::string before = saved ? saved : "";
+  ::setenv("XDG_CACHE_HOME", "/tmp/xdg-test", 1);
+  EXPECT_EQ(RoadmapCache::defaultDirectory(), "/tmp/xdg-test/rearrange");
+  ::unsetenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  if (home) {
+    EXPECT_EQ(RoadmapCache::defaultDirectory(), std::string(home) + "/.cache/rearrange");
+  }
+  if (saved) ::setenv("XDG_CACHE_HOME", before.c_str(), 1);
+}
+
+}  // namespace
+}  // namespace rearrange::roadmap

@@ -1,0 +1,202 @@
+// Tests of ArmLabels (roadmap/arm_labels.hpp): lazily computed edge labels equal a brute-force
+// check of every pool pose at every checked state, in transit and transfer; transfer blocking;
+// precomputation on two threads; poses added later; records for the disk cache.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "arm_test_scene.hpp"
+#include "rearrange/roadmap/arm_labels.hpp"
+#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/roadmap/arm_setup.hpp"
+
+namespace rearrange::roadmap {
+namespace {
+
+struct Shelf {
+  testing::ArmTestDir dir;
+  std::shared_ptr<const ArmSetup> setup;
+  std::unique_ptr<ArmRoadmap> roadmap;
+
+  Shelf() {
+    setup = ArmSetup::load(dir.scene("shelf", 0.08, 4));
+    ArmRoadmapOptions o;
+    o.vertices = 150;
+    o.neighbors = 6;
+    roadmap = buildArmRoadmap(*setup, o);
+  }
+  static Shelf& get() {
+    static Shelf shelf;
+    return shelf;
+  }
+};
+
+struct Expected {
+  bool blocked = false;
+  std::vector<PoseId> poses;
+};
+
+/// Every pose against every checked state of the edge, with no prefilter.
+Expected bruteForce(const ArmSetup& setup, const LabeledGraph& graph, const world::PosePool& pool, EdgeId e,
+                    const LabelMode& mode) {
+  const Eigen::VectorXd a = graph.configuration(graph.edgeSource(e));
+  const Eigen::VectorXd b = graph.configuration(graph.edgeTarget(e));
+  const collision::HeldObject* held =
+      mode.kind == MotionKind::Transfer ? &setup.heldObject(mode.heldType, mode.grasp) : nullptr;
+  Expected out;
+  const int n = setup.motionSteps(a, b);
+  bool approach = false;
+  for (const VertexId v : {graph.edgeSource(e), graph.edgeTarget(e)})
+    approach |= graph.kind(v) == VertexKind::Grasp && held && graph.vertexGrasp(v) == mode.grasp &&
+                pool.type(graph.vertexPose(v)) == mode.heldType;
+  if (held && !approach)
+    for (int k = 0; k <= n && !out.blocked; ++k)
+      out.blocked = !setup.planningChecker().isValid(a + (b - a) * (static_cast<double>(k) / n), held);
+  if (out.blocked) return out;
+  for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p)
+    for (int k = 0; k <= n; ++k)
+      if (setup.planningChecker().collidesWithObject(a + (b - a) * (static_cast<double>(k) / n),
+                                                     setup.restingShape(pool.type(p)),
+                                                     setup.restingShapePose(pool.type(p), pool.X_WO(p)), held)) {
+        out.poses.push_back(p);
+        break;
+      }
+  return out;
+}
+
+std::vector<PoseId> toVector(const EdgeLabels& labels) { return {labels.poses.begin(), labels.poses.end()}; }
+
+/// Edges near the poses (those at pre-grasp and grasp vertices) and a spread of the others.
+std::vector<EdgeId> sampleEdges(const LabeledGraph& graph) {
+  std::vector<EdgeId> edges;
+  for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); ++e) {
+    const bool nearPoses = graph.kind(graph.edgeSource(e)) >= VertexKind::PreGrasp ||
+                           graph.kind(graph.edgeTarget(e)) >= VertexKind::PreGrasp;
+    if ((nearPoses && e % 3 == 0) || e % 97 == 0) edges.push_back(e);
+  }
+  return edges;
+}
+
+TEST(ArmLabels, LazyTransitLabelsEqualBruteForceOverEveryPose) {
+  const Shelf& s = Shelf::get();
+  ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
+  std::size_t nonEmpty = 0, checked = 0;
+  for (EdgeId e : sampleEdges(s.roadmap->graph)) {
+    const Expected want = bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, LabelMode::transit());
+    const EdgeLabels got = labels.labels(e, LabelMode::transit());
+    EXPECT_FALSE(got.blocked);
+    EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
+    nonEmpty += !want.poses.empty();
+    ++checked;
+  }
+  EXPECT_GT(checked, 30u);
+  EXPECT_GT(nonEmpty, 5u) << "the sample must include edges that hit poses";
+  EXPECT_EQ(labels.labelsComputed(), checked);
+}
+
+TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
+  const Shelf& s = Shelf::get();
+  ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
+  // The grasp most poses have (the shelf's front approach).
+  std::vector<int> count(s.setup->graspSet(0).size(), 0);
+  for (const auto& configs : s.roadmap->grasps)
+    for (const GraspConfiguration& g : configs) ++count[static_cast<std::size_t>(g.grasp)];
+  const auto grasp = static_cast<GraspId>(std::max_element(count.begin(), count.end()) - count.begin());
+  const LabelMode mode = LabelMode::transfer(0, grasp);
+  std::size_t blocked = 0, nonEmpty = 0, approaches = 0;
+  for (EdgeId e : sampleEdges(s.roadmap->graph)) {
+    const Expected want = bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, mode);
+    const EdgeLabels got = labels.labels(e, mode);
+    EXPECT_EQ(got.blocked, want.blocked) << "edge " << e;
+    EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
+    blocked += want.blocked;
+    nonEmpty += !want.poses.empty();
+  }
+  // The approach edges of poses in this grasp are never blocked, and label their own pose (the
+  // held object sits on it).
+  for (PoseId p = 0; p < static_cast<PoseId>(s.roadmap->pool.size()); ++p)
+    for (const GraspVertices& g : s.roadmap->graph.graspsAt(p)) {
+      if (g.grasp != grasp) continue;
+      const EdgeLabels got = labels.labels(g.approach, mode);
+      EXPECT_FALSE(got.blocked);
+      EXPECT_TRUE(std::binary_search(got.poses.begin(), got.poses.end(), p));
+      ++approaches;
+    }
+  EXPECT_GT(approaches, 5u);
+  EXPECT_GT(nonEmpty, 5u);
+  EXPECT_GT(blocked, 0u) << "some roadmap edges carry the object through the shelf";
+}
+
+TEST(ArmLabels, PrecomputedOnTwoThreadsEqualsLazyAndIsNotCountedAsComputed) {
+  const Shelf& s = Shelf::get();
+  ArmLabels lazy(s.setup, s.roadmap->graph, s.roadmap->pool);
+  ArmLabels pre(s.setup, s.roadmap->graph, s.roadmap->pool);
+  const std::size_t modes = pre.modes().size();
+  EXPECT_EQ(modes, 1 + s.setup->graspSet(0).size());
+  EXPECT_EQ(pre.precompute(true, 2), modes * s.roadmap->graph.edgeCount());
+  EXPECT_EQ(pre.labelsComputed(), 0u);
+  EXPECT_EQ(pre.precompute(true, 2), 0u) << "nothing left to compute";
+  for (const LabelMode& mode : {LabelMode::transit(), LabelMode::transfer(0, 3)})
+    for (EdgeId e = 0; e < static_cast<EdgeId>(s.roadmap->graph.edgeCount()); e += 5) {
+      const EdgeLabels a = lazy.labels(e, mode);
+      const EdgeLabels b = pre.labels(e, mode);
+      EXPECT_EQ(a.blocked, b.blocked) << e;
+      EXPECT_EQ(toVector(a), toVector(b)) << e;
+    }
+  EXPECT_EQ(pre.labelsComputed(), 0u);
+}
+
+TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
+  const Shelf& s = Shelf::get();
+  ArmRoadmap roadmap = *s.roadmap;
+  ArmLabels labels(s.setup, roadmap.graph, roadmap.pool);
+  // Edges with labels, computed before the pool grows.
+  std::vector<EdgeId> edges;
+  for (EdgeId e = 0; e < static_cast<EdgeId>(roadmap.graph.edgeCount()) && edges.size() < 20; ++e)
+    if (!labels.labels(e, LabelMode::transit()).poses.empty()) edges.push_back(e);
+  ASSERT_FALSE(edges.empty());
+  // A new pose 5 mm from a labelled one collides with (nearly) the same motions.
+  const PoseId old = labels.labels(edges[0], LabelMode::transit()).poses[0];
+  const Eigen::Isometry3d X_WO = Eigen::Translation3d(0.005, 0.0, 0.0) * roadmap.pool.X_WO(old);
+  const PoseId added = addRoadmapPose(roadmap, *s.setup, ArmRoadmapOptions(), 0, X_WO);
+  ASSERT_EQ(added, static_cast<PoseId>(s.roadmap->pool.size()));
+  bool sawNew = false;
+  for (EdgeId e : edges) {
+    const Expected want = bruteForce(*s.setup, roadmap.graph, roadmap.pool, e, LabelMode::transit());
+    const std::vector<PoseId> got = toVector(labels.labels(e, LabelMode::transit()));
+    EXPECT_EQ(got, want.poses) << "edge " << e;
+    sawNew |= std::binary_search(got.begin(), got.end(), added);
+  }
+  EXPECT_TRUE(sawNew);
+  // The new pose's own edges are labelled on request too.
+  const GraspVertices& g = roadmap.graph.graspsAt(added)[0];
+  for (const Neighbor& n : roadmap.graph.neighbors(g.preGrasp))
+    EXPECT_EQ(toVector(labels.labels(n.edge, LabelMode::transit())),
+              bruteForce(*s.setup, roadmap.graph, roadmap.pool, n.edge, LabelMode::transit()).poses);
+}
+
+TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
+  const Shelf& s = Shelf::get();
+  ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
+  const auto poses = static_cast<PoseId>(s.roadmap->pool.size());
+  for (EdgeId e = 0; e < 60; ++e) {
+    labels.labels(e, LabelMode::transit());
+    labels.labels(e, LabelMode::transfer(0, 4));
+  }
+  const std::vector<LabelRecord> records = labels.records(s.roadmap->graph.edgeCount(), poses);
+  EXPECT_EQ(records.size(), 120u);
+  ArmLabels fresh(s.setup, s.roadmap->graph, s.roadmap->pool);
+  fresh.load(records, poses);
+  for (const LabelRecord& r : records) {
+    const EdgeLabels got = fresh.labels(r.edge, r.mode);
+    EXPECT_EQ(got.blocked, r.blocked);
+    EXPECT_EQ(toVector(got), r.poses);
+  }
+  EXPECT_EQ(fresh.labelsComputed(), 0u) << "served from the loaded records";
+  // Records covering fewer poses than asked are left out (blocked ones cover every pose).
+  for (const LabelRecord& r : labels.records(s.roadmap->graph.edgeCount(), poses + 1)) EXPECT_TRUE(r.blocked);
+}
+
+}  // namespace
+}  // namespace rearrange::roadmap
