@@ -257,11 +257,14 @@ TEST(CollisionChecker, ArmAabbsBoundEveryLinkShapeAndTheHeldObject) {
       geometry::Aabb expected;
       for (const geometry::PlacedShape& s : model.link(l).collision)
         expected.extend(geometry::computeAabb(s.shape, X_WL[l] * s.X_FS));
-      EXPECT_TRUE(expected.min.isApprox(boxes[k].min, 1e-9) && expected.max.isApprox(boxes[k].max, 1e-9))
-          << model.link(l).name;
+      // Absolute tolerance: a cylinder's extent goes as sqrt(1 - a_i^2) for an axis a near a world
+      // axis, so rounding in the link pose shows up around 1e-9 m.
+      EXPECT_LT((expected.min - boxes[k].min).cwiseAbs().maxCoeff(), 1e-7) << model.link(l).name;
+      EXPECT_LT((expected.max - boxes[k].max).cwiseAbs().maxCoeff(), 1e-7) << model.link(l).name;
     }
     const geometry::Aabb heldBox = geometry::computeAabb(kCan, X_WL[group.tipLink()] * held.X_GO);
-    EXPECT_TRUE(heldBox.min.isApprox(boxes.back().min, 1e-9));
+    EXPECT_LT((heldBox.min - boxes.back().min).cwiseAbs().maxCoeff(), 1e-7);
+    EXPECT_LT((heldBox.max - boxes.back().max).cwiseAbs().maxCoeff(), 1e-7);
   }
   // Links with geometry only: the TCP and tool0 frames have none.
   for (int l : c.armAabbLinks()) EXPECT_FALSE(model.link(l).collision.empty());
