@@ -9,6 +9,11 @@
 
 namespace rearrange::roadmap {
 
+namespace {
+/// Steps between the coarse states of the swept-AABB pass.
+constexpr int kCoarseStride = 8;
+}  // namespace
+
 /// The pool's resting objects prepared for queries: a PlacementSet for the batch narrow phase and
 /// a uniform (x, y) grid over their AABBs for the swept-AABB candidates.
 struct ArmLabels::Index {
@@ -101,41 +106,56 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
   std::vector<PoseId> out;
   if (firstPose == endPose) return out;
 
+  // Coarse states every kCoarseStride steps; the states between two coarse ones lie in their
+  // AABBs inflated by half the interval times the largest displacement of a step.
   const collision::CollisionChecker& checker = setup_->planningChecker();
-  thread_local std::vector<geometry::Aabb> linkBoxes, stateBoxes;
+  thread_local std::vector<geometry::Aabb> linkBoxes, coarseBoxes;
   thread_local std::vector<PoseId> candidates;
   thread_local std::vector<int> hits;
-  thread_local std::vector<char> marked;
+  thread_local std::vector<char> skip;
   const int n = setup_->motionSteps(qa, qb);
-  stateBoxes.assign(static_cast<std::size_t>(n) + 1, geometry::Aabb());
-  geometry::Aabb swept;
+  const double step = (qb - qa).cwiseAbs().dot(setup_->jointReach()) / n;
+  const int intervals = (n + kCoarseStride - 1) / kCoarseStride;
+  auto coarseState = [&](int j) { return std::min(j * kCoarseStride, n); };
   Eigen::VectorXd q(dof);
-  for (int k = 0; k <= n; ++k) {
+  auto stateBox = [&](int k) {
     q = qa + (qb - qa) * (static_cast<double>(k) / n);
     checker.armAabbs(q, linkBoxes, held);
-    for (const geometry::Aabb& b : linkBoxes) stateBoxes[static_cast<std::size_t>(k)].extend(b);
-    swept.extend(stateBoxes[static_cast<std::size_t>(k)]);
-  }
-  idx.query(swept, firstPose, endPose, candidates);
-  if (candidates.empty()) return out;
+    geometry::Aabb box;
+    for (const geometry::Aabb& b : linkBoxes) box.extend(b);
+    return box;
+  };
+  coarseBoxes.resize(static_cast<std::size_t>(intervals) + 1);
+  for (int j = 0; j <= intervals; ++j) coarseBoxes[static_cast<std::size_t>(j)] = stateBox(coarseState(j));
 
-  marked.assign(static_cast<std::size_t>(endPose - firstPose), 0);
-  for (int k = 0; k <= n; ++k) {
-    const geometry::Aabb& box = stateBoxes[static_cast<std::size_t>(k)];
-    bool near = false;
+  skip.assign(static_cast<std::size_t>(idx.count), 1);  // 0: a candidate not found yet
+  for (int j = 0; j < intervals; ++j) {
+    const int k0 = coarseState(j), k1 = coarseState(j + 1);
+    geometry::Aabb swept = coarseBoxes[static_cast<std::size_t>(j)];
+    swept.extend(coarseBoxes[static_cast<std::size_t>(j) + 1]);
+    idx.query(swept.inflated(0.5 * (k1 - k0) * step), firstPose, endPose, candidates);
+    bool any = false;
     for (PoseId p : candidates)
-      if (!marked[static_cast<std::size_t>(p - firstPose)] && idx.set.aabb(static_cast<std::size_t>(p)).overlaps(box)) {
-        near = true;
-        break;
+      if (std::find(out.begin(), out.end(), p) == out.end()) {
+        skip[static_cast<std::size_t>(p)] = 0;
+        any = true;
       }
-    if (!near) continue;
-    q = qa + (qb - qa) * (static_cast<double>(k) / n);
-    checker.collidingPlacements(q, idx.set, hits, held);
-    for (int p : hits)
-      if (p >= firstPose && p < endPose) marked[static_cast<std::size_t>(p - firstPose)] = 1;
+    if (!any) continue;
+    for (int k = k0; k <= k1; ++k) {
+      const geometry::Aabb box = stateBox(k);
+      bool near = false;
+      for (PoseId p : candidates)
+        near |= !skip[static_cast<std::size_t>(p)] && idx.set.aabb(static_cast<std::size_t>(p)).overlaps(box);
+      if (!near) continue;
+      checker.collidingPlacements(q, idx.set, hits, held, &skip);
+      for (int p : hits) {
+        skip[static_cast<std::size_t>(p)] = 1;
+        out.push_back(p);
+      }
+    }
+    for (PoseId p : candidates) skip[static_cast<std::size_t>(p)] = 1;
   }
-  for (PoseId p : candidates)
-    if (marked[static_cast<std::size_t>(p - firstPose)]) out.push_back(p);
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -148,7 +168,7 @@ bool ArmLabels::edgeBlocked(EdgeId edge, const LabelMode& mode) const {
       return false;  // the approach of a pose of this type in this grasp: checked at build time
   const Eigen::VectorXd qa = graph_.configuration(a);
   const Eigen::VectorXd qb = graph_.configuration(b);
-  return !setup_->motionValid(qa, qb, &setup_->heldObject(mode.heldType, mode.grasp));
+  return !setup_->heldMotionClear(qa, qb, setup_->heldObject(mode.heldType, mode.grasp));
 }
 
 bool ArmLabels::motionBlocked(EdgeId edge, const LabelMode& mode) { return edgeBlocked(edge, mode); }
@@ -164,37 +184,49 @@ void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPo
 std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log) {
   const auto poses = static_cast<PoseId>(pool_.size());
   index();  // built here, before the threads read it
-  std::vector<LabelMode> todo = transfer ? modes() : std::vector<LabelMode>{LabelMode::transit()};
+  // Transfer modes of the (type, grasp) pairs some pose has: no search uses the others.
+  std::vector<LabelMode> todo{LabelMode::transit()};
+  if (transfer)
+    for (const LabelMode& mode : modes()) {
+      if (mode.kind != MotionKind::Transfer) continue;
+      bool used = false;
+      for (PoseId p = 0; p < poses && !used; ++p)
+        if (pool_.type(p) == mode.heldType) used = graph_.graspVertex(p, mode.grasp) != kInvalidId;
+      if (used) todo.push_back(mode);
+    }
   std::size_t done = 0;
-  std::vector<EdgeId> edges;
-  struct Result {
-    bool blocked = false;
+  struct Work {
+    EdgeId edge;
+    PoseId covered;  ///< poses cached already (-1: none)
+    bool blocked;
     std::vector<PoseId> poses;
   };
-  std::vector<Result> results;
+  std::vector<Work> work;
   for (const LabelMode& mode : todo) {
-    edges.clear();
+    work.clear();
     for (EdgeId e = 0; e < static_cast<EdgeId>(graph_.edgeCount()); ++e) {
       PoseId covered;
-      const bool blocked = cached(e, mode, covered).blocked;
-      if (covered < poses && !(covered >= 0 && blocked)) edges.push_back(e);
+      const EdgeLabels cachedLabels = cached(e, mode, covered);
+      if (covered >= 0 && (cachedLabels.blocked || covered >= poses)) continue;
+      work.push_back(Work{e, covered, covered >= 0 && cachedLabels.blocked,
+                          std::vector<PoseId>(cachedLabels.poses.begin(), cachedLabels.poses.end())});
     }
-    results.assign(edges.size(), Result());
-    parallelFor(edges.size(), threads, [&](std::size_t i) {
-      results[i].blocked = edgeBlocked(edges[i], mode);
-      if (results[i].blocked) return;
-      const Eigen::VectorXd qa = graph_.configuration(graph_.edgeSource(edges[i]));
-      const Eigen::VectorXd qb = graph_.configuration(graph_.edgeTarget(edges[i]));
-      results[i].poses = motionLabels(qa, qb, mode, 0, poses);
+    parallelFor(work.size(), threads, [&](std::size_t i) {
+      Work& w = work[i];
+      if (w.covered < 0) w.blocked = edgeBlocked(w.edge, mode);
+      if (w.blocked) return;
+      const Eigen::VectorXd qa = graph_.configuration(graph_.edgeSource(w.edge));
+      const Eigen::VectorXd qb = graph_.configuration(graph_.edgeTarget(w.edge));
+      const std::vector<PoseId> more = motionLabels(qa, qb, mode, std::max<PoseId>(w.covered, 0), poses);
+      w.poses.insert(w.poses.end(), more.begin(), more.end());
     });
-    for (std::size_t i = 0; i < edges.size(); ++i)
-      preload(edges[i], mode, results[i].blocked, results[i].poses, poses);
-    done += edges.size();
-    if (log && !edges.empty())
+    for (const Work& w : work) preload(w.edge, mode, w.blocked, w.poses, poses);
+    done += work.size();
+    if (log && !work.empty())
       log(mode.kind == MotionKind::Transit
-              ? "labels: transit labels of " + std::to_string(edges.size()) + " edges"
+              ? "labels: transit labels of " + std::to_string(work.size()) + " edges"
               : "labels: transfer labels (type " + std::to_string(mode.heldType) + ", grasp " +
-                    std::to_string(mode.grasp) + ") of " + std::to_string(edges.size()) + " edges");
+                    std::to_string(mode.grasp) + ") of " + std::to_string(work.size()) + " edges");
   }
   return done;
 }

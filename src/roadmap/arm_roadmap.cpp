@@ -35,6 +35,9 @@ void checkOptions(const ArmRoadmapOptions& o) {
   require(o.graspBias >= 0.0 && o.graspBias <= 1.0, "graspBias must be in [0, 1]");
   require(o.approachLift >= 0.0 && std::isfinite(o.approachLift), "approachLift must be >= 0");
   require(o.biasSigma > 0.0 && std::isfinite(o.biasSigma), "biasSigma must be > 0");
+  require(o.retreatSteps >= 0, "retreatSteps must be >= 0");
+  require(o.retreatStep > 0.0 && std::isfinite(o.retreatStep) && o.retreatLift >= 0.0 && std::isfinite(o.retreatLift),
+          "retreatStep must be > 0 and retreatLift >= 0");
 }
 
 /// True iff the approach qPre -> qGrasp is a valid motion, clear of the object at X_WO at every
@@ -203,8 +206,40 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
   roadmap->stats.sampleAttempts = attempts;
   say(log, "roadmap: " + std::to_string(samples.size()) + " valid samples of " + std::to_string(attempts) + " drawn");
 
+  // Retreat vertices: from each pre-grasp further back along the approach axis and up, the way
+  // out of clutter holding the object upright.
+  std::vector<std::pair<PoseId, const GraspConfiguration*>> configs;
+  for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
+    for (const GraspConfiguration& g : roadmap->grasps[static_cast<std::size_t>(id)]) configs.emplace_back(id, &g);
+  std::vector<std::vector<Eigen::VectorXd>> retreats(configs.size());
+  parallelFor(configs.size(), options.threads, [&](std::size_t i) {
+    const auto [id, config] = configs[i];
+    const world::Grasp& grasp = setup.graspSet(pool.type(id)).grasp(config->grasp);
+    Rng ikRng(Fnv1a().u64(options.seed).str("retreat").u64(static_cast<std::uint64_t>(id)).u64(
+        static_cast<std::uint64_t>(config->grasp)).value());
+    robot::IkOptions ik;
+    ik.maxAttempts = 3;
+    Eigen::VectorXd previous = config->preGrasp;
+    for (int k = 1; k <= options.retreatSteps; ++k) {
+      const Eigen::Isometry3d X_WT = Eigen::Translation3d(0.0, 0.0, options.approachLift + k * options.retreatLift) *
+                                     pool.X_WO(id) * grasp.X_OP * Eigen::Translation3d(0.0, 0.0, -k * options.retreatStep);
+      const auto near = [&](const robot::GroupConfiguration& q) { return (q - previous).norm() <= kMaxApproachJump; };
+      const std::vector<robot::GroupConfiguration> q =
+          collision::collisionFreeIk(setup.planningChecker(), X_WT, ikRng, ik, {previous}, nullptr, near);
+      if (q.empty() || !setup.motionValid(previous, q.front())) break;
+      retreats[i].push_back(q.front());
+      previous = q.front();
+    }
+  });
+  std::size_t retreatCount = 0;
+  for (const auto& chain : retreats) retreatCount += chain.size();
+  roadmap->stats.retreatVertices = retreatCount;
+  say(log, "roadmap: " + std::to_string(retreatCount) + " retreat vertices");
+
   LabeledGraph& graph = roadmap->graph;
   for (const Eigen::VectorXd& q : samples) graph.addVertex(q);
+  for (const auto& chain : retreats)
+    for (const Eigen::VectorXd& q : chain) graph.addVertex(q);
   const VertexId home = graph.setHome(setup.home());
   for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
     for (const GraspConfiguration& g : roadmap->grasps[static_cast<std::size_t>(id)])

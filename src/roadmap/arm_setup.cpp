@@ -184,21 +184,34 @@ int ArmSetup::motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa,
   return std::max(1, static_cast<int>(std::ceil(sweep / options_.resolution - 1e-9)));
 }
 
-bool ArmSetup::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                           const collision::HeldObject* held) const {
-  const collision::CollisionChecker& checker = *planning_;
-  if (!checker.isValid(qa, held) || !checker.isValid(qb, held)) return false;
-  const int n = motionSteps(qa, qb);
+namespace {
+
+/// True iff `ok` holds at every state of qa -> qb split into n pieces: the ends, then the
+/// midpoints coarse to fine (each k in (0, n) is an odd multiple of exactly one power of two).
+template <typename Ok>
+bool everyState(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, int n, const Ok& ok) {
+  if (!ok(qa) || !ok(qb)) return false;
   int step = 1;
   while (2 * step < n) step *= 2;
   Eigen::VectorXd q(qa.size());
-  // Each k in (0, n) is an odd multiple of exactly one power of two: coarse states first.
   for (; step >= 1; step /= 2)
     for (int k = step; k < n; k += 2 * step) {
       q = qa + (qb - qa) * (static_cast<double>(k) / n);
-      if (!checker.isValid(q, held)) return false;
+      if (!ok(q)) return false;
     }
   return true;
+}
+
+}  // namespace
+
+bool ArmSetup::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
+  return everyState(qa, qb, motionSteps(qa, qb), [&](const Eigen::VectorXd& q) { return planning_->isValid(q); });
+}
+
+bool ArmSetup::heldMotionClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                               const collision::HeldObject& held) const {
+  return everyState(qa, qb, motionSteps(qa, qb),
+                    [&](const Eigen::VectorXd& q) { return !planning_->collidesWithObstacles(q, &held); });
 }
 
 }  // namespace rearrange::roadmap

@@ -183,6 +183,7 @@ std::uint64_t RoadmapCache::environmentKey(const ArmSetup& setup, const ArmRoadm
   h.u64(static_cast<std::uint64_t>(options.vertices)).u64(static_cast<std::uint64_t>(options.neighbors));
   h.f64(options.graspBias).f64(options.biasSigma).u64(static_cast<std::uint64_t>(options.ikAttempts));
   h.u64(options.seed).f64(options.approachLift).f64(kMaxApproachJump).u64(kApproachRefinement);
+  h.u64(static_cast<std::uint64_t>(options.retreatSteps)).f64(options.retreatStep).f64(options.retreatLift);
   return h.value();
 }
 
@@ -277,6 +278,7 @@ void RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   const ArmRoadmapStats& s = roadmap.stats;
   w.put<std::uint64_t>(s.candidatePoses);
   w.put<std::uint64_t>(s.roadmapVertices);
+  w.put<std::uint64_t>(s.retreatVertices);
   w.put<std::uint64_t>(s.sampleAttempts);
   w.put<double>(s.poolSeconds);
   w.put<double>(s.roadmapSeconds);
@@ -350,6 +352,7 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) con
     ArmRoadmapStats& s = roadmap->stats;
     s.candidatePoses = r.get<std::uint64_t>();
     s.roadmapVertices = r.get<std::uint64_t>();
+    s.retreatVertices = r.get<std::uint64_t>();
     s.sampleAttempts = r.get<std::uint64_t>();
     s.poolSeconds = r.get<double>();
     s.roadmapSeconds = r.get<double>();

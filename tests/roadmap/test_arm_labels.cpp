@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 
 #include "arm_test_scene.hpp"
 #include "rearrange/roadmap/arm_labels.hpp"
@@ -132,12 +133,15 @@ TEST(ArmLabels, PrecomputedOnTwoThreadsEqualsLazyAndIsNotCountedAsComputed) {
   const Shelf& s = Shelf::get();
   ArmLabels lazy(s.setup, s.roadmap->graph, s.roadmap->pool);
   ArmLabels pre(s.setup, s.roadmap->graph, s.roadmap->pool);
-  const std::size_t modes = pre.modes().size();
-  EXPECT_EQ(modes, 1 + s.setup->graspSet(0).size());
-  EXPECT_EQ(pre.precompute(true, 2), modes * s.roadmap->graph.edgeCount());
+  EXPECT_EQ(pre.modes().size(), 1 + s.setup->graspSet(0).size());
+  std::set<GraspId> used;
+  for (const auto& configs : s.roadmap->grasps)
+    for (const GraspConfiguration& g : configs) used.insert(g.grasp);
+  EXPECT_LT(used.size(), s.setup->graspSet(0).size()) << "no pose is grasped from the back";
+  EXPECT_EQ(pre.precompute(true, 2), (1 + used.size()) * s.roadmap->graph.edgeCount());
   EXPECT_EQ(pre.labelsComputed(), 0u);
   EXPECT_EQ(pre.precompute(true, 2), 0u) << "nothing left to compute";
-  for (const LabelMode& mode : {LabelMode::transit(), LabelMode::transfer(0, 3)})
+  for (const LabelMode& mode : {LabelMode::transit(), LabelMode::transfer(0, *used.begin())})
     for (EdgeId e = 0; e < static_cast<EdgeId>(s.roadmap->graph.edgeCount()); e += 5) {
       const EdgeLabels a = lazy.labels(e, mode);
       const EdgeLabels b = pre.labels(e, mode);

@@ -94,7 +94,8 @@ TEST(ArmRoadmap, GraphHasHomeAndEveryEdgeIsCollisionFreeWhenCheckedFinely) {
   std::size_t roadmapVertices = 0;
   for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
     roadmapVertices += graph.kind(v) == VertexKind::Roadmap;
-  EXPECT_EQ(roadmapVertices, 250u);
+  EXPECT_EQ(roadmapVertices, 250u + s.roadmap->stats.retreatVertices);
+  EXPECT_GT(s.roadmap->stats.retreatVertices, 0u);
   ASSERT_GT(graph.edgeCount(), graph.vertexCount());
   // Every 7th edge, at four times the planner's states, against the exact scene.
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 7) {

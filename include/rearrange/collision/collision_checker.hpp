@@ -71,9 +71,11 @@ class CollisionChecker {
                           const HeldObject* held = nullptr) const;
   /// Sets `hits` to the indices, ascending, of the placements of `placements` that collide with
   /// the group's links or the held object at q. AABBs prefilter, FCL decides. `hits` keeps its
-  /// capacity, so a reused vector makes the call allocation-free.
+  /// capacity, so a reused vector makes the call allocation-free. Placements i with a non-zero
+  /// (*skip)[i] are not tested (e.g. those already found at earlier states of a motion); `skip`,
+  /// if given, has one entry per placement.
   void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements, std::vector<int>& hits,
-                           const HeldObject* held = nullptr) const;
+                           const HeldObject* held = nullptr, const std::vector<char>* skip = nullptr) const;
 
   /// World AABBs at q of each link of armAabbLinks() (the union of its shapes), followed by the
   /// held object's if `held`. `aabbs` is resized.

@@ -63,9 +63,10 @@ class ArmLabels final : public CachedLabelSource {
   /// Thread-safe.
   bool edgeBlocked(EdgeId edge, const LabelMode& mode) const;
 
-  /// Computes, on `threads` threads, the labels of every edge not cached yet in transit mode and,
-  /// if `transfer`, in every transfer mode (type, grasp) of the setup. Returns the number of
-  /// (edge, mode) pairs computed.
+  /// Computes, on `threads` threads, the labels of every edge not cached yet (or not for every
+  /// pool pose: then for the poses missing) in transit mode and, if `transfer`, in the transfer
+  /// mode of every (type, grasp) that some pool pose has grasp vertices for. Returns the number
+  /// of (edge, mode) pairs computed.
   std::size_t precompute(bool transfer, int threads, const ProgressLog& log = nullptr);
 
   /// The cached entries of edges [0, edgeLimit) that cover poses [0, poseLimit), restricted to

@@ -22,8 +22,12 @@
 ///
 /// Roadmap: `vertices` valid configurations (limits, self-collision, inflated static obstacles;
 /// movable objects ignored), a fraction drawn uniformly within the joint limits and the rest
-/// (graspBias) around pre-grasp configurations, where the arm must reach into clutter. The home
-/// vertex, and the grasp and pre-grasp vertices of every (pose, grasp) of the table, are added;
+/// (graspBias) around pre-grasp configurations, where the arm must reach into clutter. Behind
+/// every pre-grasp, up to retreatSteps retreat vertices continue the approach line backwards
+/// (retreatStep further each, retreatLift higher; IK seeded with the previous one, each joined to
+/// it by a valid motion): the way out of a shelf holding an object upright, which uniform samples
+/// almost never hit. The home vertex, and the grasp and pre-grasp vertices of every
+/// (pose, grasp) of the table, are added;
 /// every roadmap, home and pre-grasp vertex is joined to its `neighbors` nearest such vertices
 /// (OMPL's GNAT nearest-neighbour structure, Euclidean joint-space distance) by the motions that
 /// are valid. Grasp vertices have their approach edge only. Sample validity, IK and edge checks
@@ -55,6 +59,9 @@ struct ArmRoadmapOptions {
   double biasSigma = 0.25;   ///< standard deviation of those, per joint (rad)
   int ikAttempts = 40;       ///< IK starts per grasp configuration
   double approachLift = 0.01;  ///< the pre-grasp TCP's height above the grasp set's retreat (m)
+  int retreatSteps = 3;        ///< retreat vertices behind each pre-grasp
+  double retreatStep = 0.1;    ///< each one this much further back along the approach axis (m)
+  double retreatLift = 0.015;  ///< and this much higher (m)
   std::uint64_t seed = 1;    ///< every random choice of the build
   int threads = 2;           ///< worker threads (does not change the result)
 };
@@ -82,6 +89,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
 struct ArmRoadmapStats {
   std::size_t candidatePoses = 0;  ///< pool candidates tested for reachability
   std::size_t roadmapVertices = 0; ///< sampled roadmap vertices
+  std::size_t retreatVertices = 0; ///< retreat vertices behind the pre-grasps
   std::size_t sampleAttempts = 0;  ///< samples drawn to get them
   double poolSeconds = 0.0;        ///< pose pool and grasp IK
   double roadmapSeconds = 0.0;     ///< samples and edges

@@ -102,10 +102,13 @@ class ArmSetup {
   const Eigen::VectorXd& jointReach() const { return reach_; }
 
   /// True iff every checked state of qa -> qb (motionSteps() segments, ends included) is valid
-  /// for the planning checker (limits, self-collision, inflated obstacles, `held` if given).
-  /// States are checked by bisection order, so a collision is usually found early.
-  bool motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                   const collision::HeldObject* held = nullptr) const;
+  /// for the planning checker (limits, self-collision, inflated obstacles). States are checked in
+  /// bisection order, so a collision is usually found early.
+  bool motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const;
+  /// True iff at every checked state of qa -> qb the arm and `held` are clear of the inflated
+  /// obstacles and `held` of the robot's non-gripper links (self-collision and limits are not
+  /// tested: for a roadmap edge they hold already). Bisection order.
+  bool heldMotionClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, const collision::HeldObject& held) const;
 
  private:
   ArmSetup() = default;

@@ -1,0 +1,254 @@
+// Tests of ArmSpace and loadArmSpace (space/arm_space.hpp, space/arm_environment.hpp) on the
+// shelf with 12 objects on the 3 x 4 grid: the MCR move of a back object is labelled with the
+// objects in front of it; with those removed, a feasible move exists and a dense replay with the
+// exact collision checker finds it collision-free; moveLabels() agrees with the search.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "../roadmap/arm_test_scene.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/space/arm_environment.hpp"
+
+namespace rearrange {
+namespace {
+
+ErrorKind kindOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.kind();
+  }
+  ADD_FAILURE() << "no Error thrown";
+  return ErrorKind::Io;
+}
+
+/// The shelf with 12 objects on the grid (3 deep, 4 wide, 0.095 m apart, centred in the bin).
+struct ShelfGrid {
+  testing::ArmTestDir dir;
+  std::unique_ptr<ArmSpace> space;
+  std::vector<PoseId> grid;  ///< rows from the open front (0..3) to the back (8..11)
+
+  ShelfGrid() {
+    ArmEnvironmentOptions options;
+    options.useCache = false;
+    options.precomputeTransferLabels = true;
+    options.roadmap.vertices = 400;
+    options.roadmap.neighbors = 10;
+    space = loadArmSpace(dir.scene("shelf", 0.08, 10), options);
+    const world::SupportRegion& bin = space->scene().regions[0];
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 4; ++col) {
+        const Eigen::Vector2d xy = bin.toWorld(Eigen::Vector2d((row - 1) * 0.095, (col - 1.5) * 0.095));
+        grid.push_back(space->addPose(0, world::makePlacement(xy.x(), xy.y(), bin.z)));
+      }
+    space->precomputeLabels(true);  // the grid poses too
+  }
+  static ShelfGrid& get() {
+    static ShelfGrid s;
+    return s;
+  }
+
+  /// The query moving object `o` from its grid pose to `to`, with the other objects' poses soft.
+  MoveQuery query(ObjectId o, PoseId to) const {
+    MoveQuery q;
+    q.object = o;
+    q.from = grid[static_cast<std::size_t>(o)];
+    q.to = to;
+    for (ObjectId other = 0; other < 12; ++other)
+      if (other != o) q.soft.push_back(grid[static_cast<std::size_t>(other)]);
+    return q;
+  }
+
+  /// A reachable pose beside the grid (clear of it along y) that object `o` has an MCR move to.
+  PoseId freePose(ObjectId o) const {
+    const double centre = space->scene().regions[0].center.y();
+    for (PoseId p : space->reachablePoses(0)) {
+      if (std::abs(space->posePosition(p).y() - centre) < 1.5 * 0.095 + 0.06) continue;
+      if (space->mcrMove(query(o, p), McrMode::Greedy, Termination::never()).found) return p;
+    }
+    return kInvalidId;
+  }
+};
+
+/// Where `move`, replayed at 8 times the planner's states per segment with the exact checker,
+/// first collides (self, static obstacles, the resting objects at `resting`, the moved object at
+/// its pose in transit and held in transfer), or nullopt. Also checks that the segments join at
+/// home and at the grasp configurations, which forward kinematics puts at X_WO X_OG.
+std::optional<std::string> denseViolation(const ArmSpace& space, const Move& move, const std::vector<PoseId>& resting) {
+  const collision::CollisionChecker& checker = space.collisionChecker();
+  const world::PosePool& pool = space.posePool();
+  const TypeId type = pool.type(move.from);
+  const world::ObjectType& objectType = space.scene().type(type);
+  const collision::PreparedShape shape(objectType.shape);
+  const world::Grasp& grasp = space.graspSet(type).grasp(move.grasp);
+  const collision::HeldObject held{shape, grasp.X_OG.inverse() * objectType.X_OS};
+
+  if (move.transitIn.empty() || move.transfer.empty() || move.transitOut.empty()) return "an empty segment";
+  if (!move.transitIn.front().isApprox(space.home()) || !move.transitOut.back().isApprox(space.home()))
+    return "the move does not start and end at home";
+  if (move.transitIn.back() != move.transfer.front() || move.transfer.back() != move.transitOut.front())
+    return "the segments do not join";
+  for (const auto& [q, pose] : {std::pair<Eigen::VectorXd, PoseId>{move.transfer.front(), move.from},
+                                std::pair<Eigen::VectorXd, PoseId>{move.transfer.back(), move.to}}) {
+    const Eigen::Isometry3d X_WG = pool.X_WO(pose) * grasp.X_OG;
+    if ((space.planningGroup().tipPose(q).translation() - X_WG.translation()).norm() > 1e-5)
+      return "a grasp configuration is not at X_WO X_OG";
+  }
+
+  auto replay = [&](const JointPath& path, const collision::HeldObject* h, std::vector<PoseId> objects,
+                    const std::string& name) -> std::optional<std::string> {
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const int n = 8 * space.motionSteps(path[i], path[i + 1]);
+      for (int k = 0; k <= n; ++k) {
+        const Eigen::VectorXd q = path[i] + (path[i + 1] - path[i]) * (static_cast<double>(k) / n);
+        std::ostringstream at;
+        at << name << " waypoint " << i << " step " << k << "/" << n;
+        if (!checker.isValid(q, h)) return at.str() + ": self-collision or static obstacle";
+        for (PoseId p : objects)
+          if (checker.collidesWithObject(q, shape, pool.X_WO(p) * objectType.X_OS, h))
+            return at.str() + ": hits the object at pose " + std::to_string(p);
+      }
+    }
+    return std::nullopt;
+  };
+  std::vector<PoseId> atFrom = resting, atTo = resting;
+  atFrom.push_back(move.from);
+  atTo.push_back(move.to);
+  if (auto v = replay(move.transitIn, nullptr, atFrom, "transit in")) return v;
+  if (auto v = replay(move.transfer, &held, resting, "transfer")) return v;
+  return replay(move.transitOut, nullptr, atTo, "transit out");
+}
+
+TEST(ArmSpace, BackObjectMcrMoveIsLabelledWithTheObjectsInFrontOfIt) {
+  ShelfGrid& s = ShelfGrid::get();
+  ArmSpace& space = *s.space;
+  for (ObjectId back : {9, 10}) {
+    SCOPED_TRACE("back object " + std::to_string(back));
+    const PoseId target = s.freePose(back);
+    ASSERT_NE(target, kInvalidId);
+    const MoveQuery q = s.query(back, target);
+    const MoveResult r = space.mcrMove(q, McrMode::Greedy, Termination::never());
+    ASSERT_TRUE(r.found);
+    ASSERT_FALSE(r.labels.empty()) << "the back object is boxed in";
+    const bool frontHit = std::any_of(r.labels.begin(), r.labels.end(), [&](PoseId p) {
+      return std::find(s.grid.begin(), s.grid.begin() + 4, p) != s.grid.begin() + 4;
+    });
+    EXPECT_TRUE(frontHit) << "a front object must be in the way";
+    for (PoseId p : r.labels) EXPECT_NE(std::find(q.soft.begin(), q.soft.end(), p), q.soft.end());
+    EXPECT_GT(r.length, 0.0);
+    EXPECT_GT(r.counters.nodesExpanded, 0u);
+    // The labels are the geometric labels of the returned motion, forwards and backwards.
+    EXPECT_EQ(space.moveLabels(r.move, q.soft), r.labels);
+    EXPECT_EQ(space.moveLabels(space.reverse(r.move), q.soft), r.labels);
+    // Exact MCR removes no more objects than greedy.
+    const MoveResult exact = space.mcrMove(q, McrMode::Exact, Termination::never());
+    ASSERT_TRUE(exact.found);
+    EXPECT_LE(exact.labels.size(), r.labels.size());
+  }
+}
+
+TEST(ArmSpace, FeasibleMoveWithTheBlockersRemovedIsCollisionFreeOnADenseReplay) {
+  ShelfGrid& s = ShelfGrid::get();
+  ArmSpace& space = *s.space;
+  for (ObjectId back : {9, 10}) {
+    SCOPED_TRACE("back object " + std::to_string(back));
+    const PoseId target = s.freePose(back);
+    ASSERT_NE(target, kInvalidId);
+    const MoveQuery q = s.query(back, target);
+    const MoveResult mcr = space.mcrMove(q, McrMode::Greedy, Termination::never());
+    ASSERT_TRUE(mcr.found);
+
+    // Everything in place: no feasible move.
+    MoveQuery blocked = q;
+    blocked.hard = q.soft;
+    EXPECT_FALSE(space.feasibleMove(blocked, Termination::never()).found);
+
+    // The labelled objects taken away, the others are hard obstacles.
+    MoveQuery feasible = q;
+    feasible.soft.clear();
+    for (PoseId p : q.soft)
+      if (!std::binary_search(mcr.labels.begin(), mcr.labels.end(), p)) feasible.hard.push_back(p);
+    const MoveResult r = space.feasibleMove(feasible, Termination::never());
+    ASSERT_TRUE(r.found);
+    EXPECT_TRUE(r.labels.empty());
+    EXPECT_EQ(r.move.object, back);
+    EXPECT_EQ(r.move.from, q.from);
+    EXPECT_EQ(r.move.to, target);
+    EXPECT_TRUE(space.moveLabels(r.move, feasible.hard).empty());
+    const std::optional<std::string> violation = denseViolation(space, r.move, feasible.hard);
+    EXPECT_FALSE(violation) << *violation;
+  }
+}
+
+TEST(ArmSpace, PoseGeometryComesFromThePool) {
+  ShelfGrid& s = ShelfGrid::get();
+  const ArmSpace& space = *s.space;
+  const world::PosePool& pool = space.posePool();
+  EXPECT_EQ(space.poseCount(), pool.size());
+  EXPECT_TRUE(space.posesOverlap(s.grid[0], s.grid[0]));
+  EXPECT_FALSE(space.posesOverlap(s.grid[0], s.grid[1]));
+  EXPECT_NEAR(space.poseDistance(s.grid[0], s.grid[1]), 0.095, 1e-9);
+  EXPECT_NEAR(space.poseDistance(s.grid[0], s.grid[4]), 0.095, 1e-9);
+  EXPECT_TRUE(space.posePosition(s.grid[5]).isApprox(pool.X_WO(s.grid[5]).translation().head<2>()));
+  EXPECT_EQ(space.poseType(s.grid[3]), 0);
+  const std::vector<PoseId>& reachable = space.reachablePoses(0);
+  for (PoseId p : s.grid) EXPECT_NE(std::find(reachable.begin(), reachable.end(), p), reachable.end());
+  EXPECT_TRUE(std::is_sorted(reachable.begin(), reachable.end()));
+  for (PoseId p : reachable) {
+    ASSERT_FALSE(space.graph().graspsAt(p).empty());
+    EXPECT_NE(space.graspConfiguration(p, space.graph().graspsAt(p)[0].grasp), nullptr);
+  }
+  EXPECT_DOUBLE_EQ(space.resolution(), space.setup().options().resolution);
+  EXPECT_EQ(space.home().size(), 7);
+  EXPECT_EQ(space.robotModel().name(), "motoman_sda10f");
+}
+
+TEST(ArmSpace, BadQueriesAndPosesRaiseErrors) {
+  ShelfGrid& s = ShelfGrid::get();
+  ArmSpace& space = *s.space;
+  MoveQuery q;
+  q.from = s.grid[0];
+  q.to = s.grid[0];
+  EXPECT_EQ(kindOf([&] { space.feasibleMove(q, Termination::never()); }), ErrorKind::InvalidArgument);
+  q.to = static_cast<PoseId>(space.poseCount());
+  EXPECT_EQ(kindOf([&] { space.mcrMove(q, McrMode::Greedy, Termination::never()); }), ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { space.poseType(-1); }), ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { space.reachablePoses(5); }), ErrorKind::InvalidArgument);
+  Move bad;
+  bad.from = s.grid[0];
+  bad.grasp = 99;
+  EXPECT_EQ(kindOf([&] { space.moveLabels(bad, {}); }), ErrorKind::InvalidArgument);
+  bad.grasp = 3;
+  bad.transitIn = {Eigen::VectorXd::Zero(3)};
+  EXPECT_EQ(kindOf([&] { space.moveLabels(bad, {}); }), ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.575, 0.80)); }), ErrorKind::Unreachable);
+  EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.30, 0.95)); }), ErrorKind::OffSurface);
+  EXPECT_EQ(kindOf([&] { loadArmSpace(s.dir.file("missing.json")); }), ErrorKind::Io);
+}
+
+TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {
+  ShelfGrid& s = ShelfGrid::get();
+  ArmSpace& space = *s.space;
+  world::Problem problem;
+  problem.scene = space.setup().scenePtr();
+  problem.objects.push_back({"a", 0, world::makePlacement(0.62, 0.20, 0.80), world::makePlacement(0.70, 0.40, 0.80)});
+  problem.objects.push_back({"b", 0, space.posePool().X_WO(s.grid[5]), world::makePlacement(0.62, 0.30, 0.80)});
+  const Instance instance = space.instance(problem);
+  ASSERT_EQ(instance.objectCount(), 2u);
+  EXPECT_EQ(instance.start[1], s.grid[5]) << "a pose of the pool is found, not added again";
+  for (ObjectId o = 0; o < 2; ++o)
+    for (PoseId p : {instance.start[o], instance.goal[o]}) {
+      const auto& reachable = space.reachablePoses(0);
+      EXPECT_NE(std::find(reachable.begin(), reachable.end(), p), reachable.end());
+    }
+  problem.objects[0].goal = world::makePlacement(0.71, 0.575, 0.80);
+  EXPECT_EQ(kindOf([&] { space.instance(problem); }), ErrorKind::Unreachable);
+}
+
+}  // namespace
+}  // namespace rearrange
