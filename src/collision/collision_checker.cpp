@@ -1,7 +1,5 @@
 #include "rearrange/collision/collision_checker.hpp"
 
-#include <fcl/narrowphase/collision.h>
-
 #include <algorithm>
 #include <map>
 
@@ -10,61 +8,6 @@
 #include "rearrange/core/error.hpp"
 
 namespace rearrange::collision {
-
-namespace {
-
-/// Squared distance between segments p0-p1 and q0-q1 (Ericson, Real-Time Collision Detection,
-/// 5.1.9), degenerate segments included.
-double segmentDistanceSquared(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
-                              const Eigen::Vector3d& q1) {
-  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  const double eps = 1e-18;
-  double s = 0.0, t = 0.0;
-  if (a <= eps && e <= eps) return r.squaredNorm();
-  if (a <= eps) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= eps) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > eps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return (p0 + s * d1 - (q0 + t * d2)).squaredNorm();
-}
-
-/// Whether capsules ca (placed at X_WA) and cb (at X_WB) intersect.
-bool capsulesMeet(const PreparedShape::Capsule& ca, const Eigen::Isometry3d& X_WA, const PreparedShape::Capsule& cb,
-                  const Eigen::Isometry3d& X_WB) {
-  const double reach = ca.radius + cb.radius;
-  return segmentDistanceSquared(X_WA * ca.a, X_WA * ca.b, X_WB * cb.a, X_WB * cb.b) <= reach * reach;
-}
-
-/// Exact collision test: the shapes' outer capsules apart means free, their inner capsules meeting
-/// means collision (for spheres and capsules one of the two always decides); FCL decides the rest.
-bool narrowPhase(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const PreparedShape& b,
-                 const Eigen::Isometry3d& X_WB) {
-  if (a.outerCapsule().radius >= 0.0 && b.outerCapsule().radius >= 0.0) {
-    if (!capsulesMeet(a.outerCapsule(), X_WA, b.outerCapsule(), X_WB)) return false;
-    if (capsulesMeet(a.innerCapsule(), X_WA, b.innerCapsule(), X_WB)) return true;
-  }
-  static const fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  return fcl::collide(a.fcl(), X_WA, b.fcl(), X_WB, request, result) > 0;
-}
-
-}  // namespace
 
 /// One collision shape of a robot link.
 struct RobotShape {
@@ -159,7 +102,7 @@ bool selfCollide(const Impl& impl, const Scratch& s, std::vector<std::pair<int, 
     if (pairs && !pairs->empty() && pairs->back() == std::make_pair(impl.shapes[a].link, impl.shapes[b].link))
       continue;  // this link pair is already reported
     if (!aabbOf(impl, s, a).overlaps(aabbOf(impl, s, b))) continue;
-    if (!narrowPhase(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape, poseOf(impl, s, b))) continue;
+    if (!collide(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape, poseOf(impl, s, b))) continue;
     if (!pairs) return true;
     any = true;
     pairs->emplace_back(impl.shapes[a].link, impl.shapes[b].link);
@@ -170,7 +113,7 @@ bool selfCollide(const Impl& impl, const Scratch& s, std::vector<std::pair<int, 
 bool hitsObstacle(const Impl& impl, const PreparedShape& shape, const Eigen::Isometry3d& X_WS,
                   const geometry::Aabb& aabb) {
   return impl.obstacleTree.query(aabb, [&](int o) {
-    return narrowPhase(shape, X_WS, impl.obstacleShapes[o], impl.obstacles[o].X_FS);
+    return collide(shape, X_WS, impl.obstacleShapes[o], impl.obstacles[o].X_FS);
   });
 }
 
@@ -181,7 +124,7 @@ bool obstaclesCollide(const Impl& impl, const Scratch& s, const HeldObject* held
   if (hitsObstacle(impl, held->shape, s.heldLiftedPose, s.heldLiftedAabb)) return true;
   for (int t : impl.heldTargets)
     if (s.heldAabb.overlaps(aabbOf(impl, s, t)) &&
-        narrowPhase(held->shape, s.heldPose, impl.shapes[t].shape, poseOf(impl, s, t)))
+        collide(held->shape, s.heldPose, impl.shapes[t].shape, poseOf(impl, s, t)))
       return true;
   return false;
 }
@@ -319,9 +262,9 @@ bool CollisionChecker::collidesWithObject(const GroupConfiguration& q, const Pre
   const Scratch& s = place(*impl_, q, held);
   const geometry::Aabb box = object.worldAabb(X_WO);
   for (int i = 0; i < impl_->movingCount; ++i)
-    if (s.shapeAabbs[i].overlaps(box) && narrowPhase(impl_->shapes[i].shape, s.shapePoses[i], object, X_WO))
+    if (s.shapeAabbs[i].overlaps(box) && collide(impl_->shapes[i].shape, s.shapePoses[i], object, X_WO))
       return true;
-  return held && s.heldAabb.overlaps(box) && narrowPhase(held->shape, s.heldPose, object, X_WO);
+  return held && s.heldAabb.overlaps(box) && collide(held->shape, s.heldPose, object, X_WO);
 }
 
 void CollisionChecker::collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
@@ -334,7 +277,7 @@ void CollisionChecker::collidingPlacements(const GroupConfiguration& q, const Pl
   auto test = [&](const PreparedShape& shape, const Eigen::Isometry3d& X_WS, const geometry::Aabb& box) {
     set.tree.query(box, [&](int p) {
       if (!s.marks[p] && !(skip && (*skip)[p]) &&
-          narrowPhase(shape, X_WS, set.placements[p].shape, set.placements[p].X_WO)) {
+          collide(shape, X_WS, set.placements[p].shape, set.placements[p].X_WO)) {
         s.marks[p] = 1;
         hits.push_back(p);
       }

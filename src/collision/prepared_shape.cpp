@@ -1,16 +1,117 @@
 #include "rearrange/collision/prepared_shape.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include <fcl/narrowphase/collision.h>
+
 #include "rearrange/geometry/fcl_conversion.hpp"
 
 namespace rearrange::collision {
 
+namespace {
+
+/// The capsule with a segment of `length` centred on the origin along axis `axis`.
+PreparedShape::Capsule alongAxis(int axis, double length, double radius) {
+  PreparedShape::Capsule c;
+  c.a[axis] = -0.5 * length;
+  c.b[axis] = 0.5 * length;
+  c.radius = radius;
+  return c;
+}
+
+}  // namespace
+
 PreparedShape::PreparedShape(geometry::Shape shape)
     : shape_(std::move(shape)), fcl_(geometry::toFclGeometry(shape_)) {
-  if (shape_.kind == geometry::ShapeKind::Mesh) {
-    const geometry::Aabb local = geometry::computeAabb(shape_, Eigen::Isometry3d::Identity());
-    localBox_ = geometry::Shape::box(local.max - local.min);
-    X_SB_.translation() = 0.5 * (local.min + local.max);
+  switch (shape_.kind) {
+    case geometry::ShapeKind::Sphere:
+      outer_ = inner_ = alongAxis(2, 0.0, shape_.radius);
+      break;
+    case geometry::ShapeKind::Capsule:
+      outer_ = inner_ = alongAxis(2, shape_.length, shape_.radius);
+      break;
+    case geometry::ShapeKind::Cylinder: {
+      // Outside: the axis swept by the radius. Inside: the axis shortened by the radius at each
+      // end (a sphere at the centre when the cylinder is flatter than it is wide).
+      outer_ = alongAxis(2, shape_.length, shape_.radius);
+      const double r = std::min(shape_.radius, 0.5 * shape_.length);
+      inner_ = alongAxis(2, shape_.length - 2.0 * r, r);
+      break;
+    }
+    case geometry::ShapeKind::Box: {
+      // Along the longest side: outside, the half diagonal of the cross-section; inside, half the
+      // smallest side.
+      int axis = 0;
+      shape_.size.maxCoeff(&axis);
+      const double u = shape_.size[(axis + 1) % 3], v = shape_.size[(axis + 2) % 3];
+      outer_ = alongAxis(axis, shape_.size[axis], 0.5 * std::hypot(u, v));
+      const double r = 0.5 * std::min(u, v);
+      inner_ = alongAxis(axis, shape_.size[axis] - 2.0 * r, r);
+      break;
+    }
+    case geometry::ShapeKind::Mesh: {
+      const geometry::Aabb local = geometry::computeAabb(shape_, Eigen::Isometry3d::Identity());
+      localBox_ = geometry::Shape::box(local.max - local.min);
+      X_SB_.translation() = 0.5 * (local.min + local.max);
+      break;
+    }
   }
+}
+
+namespace {
+
+/// Squared distance between segments p0-p1 and q0-q1 (Ericson, Real-Time Collision Detection,
+/// 5.1.9), degenerate segments included.
+double segmentDistanceSquared(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                              const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  const double eps = 1e-18;
+  double s = 0.0, t = 0.0;
+  if (a <= eps && e <= eps) return r.squaredNorm();
+  if (a <= eps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= eps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > eps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p0 + s * d1 - (q0 + t * d2)).squaredNorm();
+}
+
+/// Whether capsules ca (placed at X_WA) and cb (at X_WB) intersect.
+bool capsulesMeet(const PreparedShape::Capsule& ca, const Eigen::Isometry3d& X_WA, const PreparedShape::Capsule& cb,
+                  const Eigen::Isometry3d& X_WB) {
+  const double reach = ca.radius + cb.radius;
+  return segmentDistanceSquared(X_WA * ca.a, X_WA * ca.b, X_WB * cb.a, X_WB * cb.b) <= reach * reach;
+}
+
+}  // namespace
+
+// The shapes' outer capsules apart means free, their inner capsules meeting means collision (for
+// spheres and capsules one of the two always decides); FCL decides the rest.
+bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const PreparedShape& b,
+             const Eigen::Isometry3d& X_WB) {
+  if (a.outerCapsule().radius >= 0.0 && b.outerCapsule().radius >= 0.0) {
+    if (!capsulesMeet(a.outerCapsule(), X_WA, b.outerCapsule(), X_WB)) return false;
+    if (capsulesMeet(a.innerCapsule(), X_WA, b.innerCapsule(), X_WB)) return true;
+  }
+  static const fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  return fcl::collide(a.fcl(), X_WA, b.fcl(), X_WB, request, result) > 0;
 }
 
 geometry::Aabb PreparedShape::worldAabb(const Eigen::Isometry3d& X_WS) const {

@@ -27,12 +27,32 @@ class PreparedShape {
   /// The FCL geometry (internal use by the collision layer).
   const fcl::CollisionGeometry<double>* fcl() const { return fcl_.get(); }
 
+  /// A capsule (segment a-b and radius, in the shape frame) for exact quick tests; radius < 0 when
+  /// there is none.
+  struct Capsule {
+    Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+    double radius = -1.0;
+  };
+  /// A capsule containing the shape (none for meshes): shapes whose outer capsules do not meet
+  /// cannot collide.
+  const Capsule& outerCapsule() const { return outer_; }
+  /// A capsule contained in the shape (none for meshes): shapes whose inner capsules meet collide.
+  /// For spheres and capsules both are the shape itself, so their tests need no FCL call.
+  const Capsule& innerCapsule() const { return inner_; }
+
  private:
   geometry::Shape shape_;
   std::shared_ptr<const fcl::CollisionGeometry<double>> fcl_;
   geometry::Shape localBox_;                                 ///< meshes: their local AABB as a box
   Eigen::Isometry3d X_SB_ = Eigen::Isometry3d::Identity();  ///< meshes: that box's centre
+  Capsule outer_, inner_;
 };
+
+/// Exact collision test of shape a at X_WA and shape b at X_WB (touching counts within FCL's
+/// tolerance; meshes are surfaces, as in geometry::shapesCollide()). Quick capsule tests decide
+/// most pairs of primitives without FCL. Thread-safe.
+bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const PreparedShape& b,
+             const Eigen::Isometry3d& X_WB);
 
 /// An object held in the gripper: its shape and X_GO, the object frame O in the planning group's
 /// tip frame G (for a grasp X_OG, X_GO = X_OG^-1). It moves rigidly with the tip; its contact with
