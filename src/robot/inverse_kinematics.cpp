@@ -24,38 +24,42 @@ bool converged(const Vector6& e, const IkOptions& options) {
   return e.head<3>().norm() <= options.positionTolerance && e.tail<3>().norm() <= options.orientationTolerance;
 }
 
-/// One Levenberg-Marquardt descent from q (modified in place). True when it converged.
+/// One Levenberg-Marquardt descent from q (modified in place). True when it converged. A start
+/// whose cost has not halved within kStallIterations is given up (stuck at a limit or in a local
+/// minimum): a fresh random start is cheaper than crawling on.
 bool descend(const PlanningGroup& group, const Eigen::Isometry3d& X_WT, const IkOptions& options,
              GroupConfiguration& q, int& iterations) {
+  constexpr int kStallIterations = 10;
   Eigen::Isometry3d X;
   Jacobian J;
   group.tipPoseAndJacobian(q.data(), X, J);
   Vector6 e = twistError(X_WT, X);
-  double cost = e.squaredNorm();
-  double lambda = 1e-2;
+  double cost = e.squaredNorm(), mark = cost;
+  double lambda = 1e-3;
+  int sinceHalved = 0;
   GroupConfiguration trial(q.size());
   for (int it = 0; it < options.maxIterations; ++it) {
-    ++iterations;
     if (converged(e, options)) return true;
+    if (++sinceHalved > kStallIterations) return false;
+    ++iterations;
     // dq = J^T (J J^T + lambda I)^-1 e: a 6 x 6 solve whatever the number of joints.
     Matrix6 A = J * J.transpose();
     A.diagonal().array() += lambda;
-    trial = q + J.transpose() * A.ldlt().solve(e);
-    trial = group.clamp(trial);
-    const Eigen::Isometry3d X_trial = group.tipPose(trial.data());
-    const Vector6 e_trial = twistError(X_WT, X_trial);
+    trial = group.clamp(q + J.transpose() * A.ldlt().solve(e));
+    const Vector6 e_trial = twistError(X_WT, group.tipPose(trial.data()));
     const double trialCost = e_trial.squaredNorm();
     if (trialCost < cost) {
       q = trial;
       group.tipPoseAndJacobian(q.data(), X, J);
       e = e_trial;
-      // Stalled at a limit or a local minimum: give up this start.
-      if (cost - trialCost < 1e-14 * cost && !converged(e, options)) return false;
       cost = trialCost;
-      lambda = std::max(lambda * 0.3, 1e-9);
+      lambda = std::max(lambda * 0.2, 1e-12);
+      if (cost < 0.5 * mark) {
+        mark = cost;
+        sinceHalved = 0;
+      }
     } else {
       lambda *= 5.0;
-      if (lambda > 1e4) return false;
     }
   }
   return converged(e, options);
@@ -85,6 +89,7 @@ std::vector<GroupConfiguration> solveIk(const PlanningGroup& group, const Eigen:
   IkStats& s = stats ? *stats : local;
   s = IkStats();
   std::vector<GroupConfiguration> solutions;
+  if (!group.mayReach(X_WT.translation())) return solutions;
   GroupConfiguration q(group.dof());
   for (int attempt = 0; attempt < options.maxAttempts &&
                         static_cast<int>(solutions.size()) < options.maxSolutions;

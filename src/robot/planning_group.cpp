@@ -108,6 +108,20 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     pending = Eigen::Isometry3d::Identity();
   }
   chain_.back().C = pending;
+  // Rotations keep lengths: the tip is at most the sum of the fixed offsets (and prismatic
+  // travels) away from the first joint's origin.
+  for (const ChainStep& step : chain_) {
+    reach_ += step.C.translation().norm();
+    if (step.motion.type == JointType::Prismatic) {
+      const int i = step.motion.groupIndex;
+      reach_ += std::abs(step.motion.multiplier) * std::max(std::abs(lower_[i]), std::abs(upper_[i])) +
+                std::abs(step.motion.offset);
+    }
+  }
+}
+
+bool PlanningGroup::mayReach(const Eigen::Vector3d& p_W) const {
+  return (p_W - chainStart_.translation()).norm() <= reach_ * (1.0 + 1e-12) + 1e-12;
 }
 
 PlanningGroup::Motion::Motion(const Joint& joint, int group, double mult, double off)

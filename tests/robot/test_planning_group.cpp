@@ -69,6 +69,23 @@ TEST(PlanningGroup, MovingLinksAreTheArmAndGripper) {
   EXPECT_FALSE(moving.count("arm_right_link_1_s"));
 }
 
+TEST(PlanningGroup, ReachBoundHoldsEveryTipPositionAndRejectsFarOnes) {
+  const PlanningGroup group = leftArm();
+  Rng rng(17);
+  double farthest = 0.0;
+  const Eigen::Vector3d shoulder = group.model().forwardKinematics(group.fixedConfiguration())
+                                       [group.model().linkIndex("arm_left_link_1_s")].translation();
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d p = group.tipPose(group.sample(rng)).translation();
+    EXPECT_TRUE(group.mayReach(p));
+    farthest = std::max(farthest, (p - shoulder).norm());
+  }
+  // Shoulder to TCP: 0.36 + 0.36 + 0.155 + 0.135 m at most.
+  EXPECT_LE(farthest, 1.01 + 1e-9);
+  EXPECT_TRUE(group.mayReach(shoulder + Eigen::Vector3d(0, 1.0, 0)));
+  EXPECT_FALSE(group.mayReach(shoulder + Eigen::Vector3d(0, 1.02, 0)));
+}
+
 TEST(PlanningGroup, JacobianMatchesFiniteDifferences) {
   const PlanningGroup group = leftArm();
   Rng rng(9);

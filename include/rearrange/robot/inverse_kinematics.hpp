@@ -18,8 +18,8 @@ namespace rearrange::robot {
 
 struct IkOptions {
   int maxSolutions = 1;               ///< stop once this many distinct solutions are found
-  int maxAttempts = 200;              ///< starts in all: the seeds first, then random ones
-  int maxIterations = 150;            ///< iterations per start
+  int maxAttempts = 100;              ///< starts in all: the seeds first, then random ones
+  int maxIterations = 100;            ///< iterations per start (a stalled start stops earlier)
   double positionTolerance = 1e-6;    ///< m
   double orientationTolerance = 1e-6; ///< rad
   /// Two solutions are distinct when their joint-space Euclidean distance exceeds this (rad).
@@ -38,7 +38,8 @@ struct IkStats {
 /// X_WT within the tolerances, in the order found (solutions from earlier seeds first). Starts from
 /// each of `seeds` (clamped into the limits), then from configurations drawn from `rng`. A solution
 /// is kept only if `accept` (when given) returns true for it, e.g. a collision check. Empty when
-/// none is found within options.maxAttempts starts. Deterministic for a given rng state.
+/// none is found within options.maxAttempts starts, or at once when the target is out of the
+/// chain's reach (PlanningGroup::mayReach()). Deterministic for a given rng state.
 /// @throws Error(InvalidArgument, ...) for a non-finite target, a seed of the wrong size or
 ///         non-positive tolerances.
 std::vector<GroupConfiguration> solveIk(

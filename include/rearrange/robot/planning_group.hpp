@@ -75,6 +75,10 @@ class PlanningGroup {
   /// X_WT and its Jacobian J (resized to 6 x dof() on first use, then not reallocated).
   void tipPoseAndJacobian(const double* q, Eigen::Isometry3d& X_WT, Jacobian& J) const;
 
+  /// False when no configuration within the limits can put the tip origin at p_W: it is farther
+  /// from the first group joint's origin than the chain's length (a bound, not an exact test).
+  bool mayReach(const Eigen::Vector3d& p_W) const;
+
   /// Links whose pose depends on the group's joints (the subtrees below them), in link order.
   const std::vector<int>& movingLinks() const { return movingLinks_; }
   /// Every other link: they do not move when the group does.
@@ -122,6 +126,7 @@ class PlanningGroup {
   std::vector<Step> steps_;
   Eigen::Isometry3d chainStart_ = Eigen::Isometry3d::Identity();
   std::vector<ChainStep> chain_;
+  double reach_ = 0.0;  ///< bound on the tip's distance from chainStart_'s origin
 };
 
 }  // namespace rearrange::robot
