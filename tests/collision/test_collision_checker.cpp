@@ -215,6 +215,14 @@ TEST(CollisionChecker, BatchPlacementsMatchOneByOneChecks) {
       if (c.collidesWithObject(q, can, poses[i], h)) expected.push_back(static_cast<int>(i));
     EXPECT_EQ(hits, expected) << "trial " << trial;
     configurationsWithHits += !hits.empty();
+    // Skipped placements are left out, the others still found.
+    std::vector<char> skip(poses.size(), 0);
+    std::vector<int> unskipped;
+    for (std::size_t i = 0; i < poses.size(); ++i) skip[i] = rng.bernoulli(0.5);
+    for (int i : expected)
+      if (!skip[i]) unskipped.push_back(i);
+    c.collidingPlacements(q, set, hits, h, &skip);
+    EXPECT_EQ(hits, unskipped) << "trial " << trial;
   }
   EXPECT_GT(configurationsWithHits, 20);  // the test sees real collisions
 }
