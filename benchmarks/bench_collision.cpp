@@ -12,11 +12,13 @@ namespace {
 using namespace rearrange;
 
 const robot::RobotSetup& setup() {
-  static const robot::RobotSetup s = robot::RobotSetup::load(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
+  static const robot::RobotSetup s =
+      robot::RobotSetup::load(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
   return s;
 }
 
-geometry::PlacedShape box(const std::string& name, double x0, double x1, double y0, double y1, double z0, double z1) {
+geometry::PlacedShape box(const std::string& name, double x0, double x1, double y0, double y1,
+                          double z0, double z1) {
   geometry::PlacedShape p;
   p.name = name;
   p.shape = geometry::Shape::box(Eigen::Vector3d(x1 - x0, y1 - y0, z1 - z0));
@@ -29,16 +31,18 @@ geometry::PlacedShape box(const std::string& name, double x0, double x1, double 
 /// side boards), on a stand, beside a table (top at z 0.75).
 std::vector<geometry::PlacedShape> shelfScene() {
   const double t = 0.02;
-  return {box("bin_bottom", 0.70, 0.90, 0.20, 0.60, 0.80 - t, 0.80), box("bin_top", 0.70, 0.90, 0.20, 0.60, 1.20, 1.20 + t),
+  return {box("bin_bottom", 0.70, 0.90, 0.20, 0.60, 0.80 - t, 0.80),
+          box("bin_top", 0.70, 0.90, 0.20, 0.60, 1.20, 1.20 + t),
           box("bin_back", 0.90, 0.90 + t, 0.20, 0.60, 0.80 - t, 1.20 + t),
           box("bin_left", 0.70, 0.90 + t, 0.60, 0.60 + t, 0.80 - t, 1.20 + t),
           box("bin_right", 0.70, 0.90 + t, 0.20 - t, 0.20, 0.80 - t, 1.20 + t),
-          box("stand", 0.70, 0.92, 0.18, 0.62, 0.0, 0.78), box("table", 0.45, 1.05, -0.45, 0.15, 0.0, 0.75)};
+          box("stand", 0.70, 0.92, 0.18, 0.62, 0.0, 0.78),
+          box("table", 0.45, 1.05, -0.45, 0.15, 0.0, 0.75)};
 }
 
 const collision::CollisionChecker& checker() {
-  static const collision::CollisionChecker c(setup().group, shelfScene(),
-                                             collision::AllowedCollisions(setup().allowedCollisions));
+  static const collision::CollisionChecker c(
+      setup().group, shelfScene(), collision::AllowedCollisions(setup().allowedCollisions));
   return c;
 }
 
@@ -141,7 +145,8 @@ void BM_CollidingPlacementsHolding(benchmark::State& state) {
   const collision::PlacementSet set = placements();
   const auto qs = nearPlacements(set);
   Eigen::Isometry3d X_GO = Eigen::Isometry3d::Identity();
-  X_GO.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();  // upright in G
+  X_GO.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();  // upright in G
   const collision::HeldObject held{collision::PreparedShape(kCan), X_GO};
   std::vector<int> hits;
   std::size_t i = 0, total = 0;

@@ -11,7 +11,8 @@ namespace {
 using namespace rearrange;
 
 const robot::RobotSetup& setup() {
-  static const robot::RobotSetup s = robot::RobotSetup::load(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
+  static const robot::RobotSetup s =
+      robot::RobotSetup::load(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
   return s;
 }
 
@@ -62,7 +63,8 @@ void BM_SolveIk(benchmark::State& state) {
   for (const auto& q : qs) targets.push_back(setup().group->tipPose(q));
   Rng rng(5);
   std::size_t i = 0, solved = 0;
-  for (auto _ : state) solved += !robot::solveIk(*setup().group, targets[i++ % targets.size()], rng).empty();
+  for (auto _ : state)
+    solved += !robot::solveIk(*setup().group, targets[i++ % targets.size()], rng).empty();
   state.SetItemsProcessed(state.iterations());
   state.counters["success"] = static_cast<double>(solved) / static_cast<double>(state.iterations());
 }

@@ -53,7 +53,8 @@ std::map<std::string, double> parseJointValues(const std::string& text) {
       used = 0;
     }
     if (used == 0 || used != number.size())
-      throw Error(ErrorKind::InvalidArgument, "--q", "joint '" + name + "': '" + number + "' is not a number");
+      throw Error(ErrorKind::InvalidArgument, "--q",
+                  "joint '" + name + "': '" + number + "' is not a number");
     values[name] = value;
   }
   return values;
@@ -63,7 +64,8 @@ std::string shapeName(const geometry::Shape& shape) {
   char text[128];
   switch (shape.kind) {
     case geometry::ShapeKind::Box:
-      std::snprintf(text, sizeof text, "box %.4g x %.4g x %.4g", shape.size.x(), shape.size.y(), shape.size.z());
+      std::snprintf(text, sizeof text, "box %.4g x %.4g x %.4g", shape.size.x(), shape.size.y(),
+                    shape.size.z());
       break;
     case geometry::ShapeKind::Cylinder:
       std::snprintf(text, sizeof text, "cylinder r %.4g l %.4g", shape.radius, shape.length);
@@ -101,8 +103,9 @@ int defaultTip(const robot::RobotModel& model) {
 }
 
 void printModel(const robot::RobotModel& model) {
-  std::cout << "robot " << model.name() << " (" << model.source() << "): " << model.links().size() << " links, "
-            << model.joints().size() << " joints, " << model.variableCount() << " joint variables\n";
+  std::cout << "robot " << model.name() << " (" << model.source() << "): " << model.links().size()
+            << " links, " << model.joints().size() << " joints, " << model.variableCount()
+            << " joint variables\n";
   std::cout << "links:\n";
   for (const robot::Link& link : model.links()) {
     std::cout << "  " << link.name;
@@ -113,12 +116,12 @@ void printModel(const robot::RobotModel& model) {
   }
   std::cout << "joints:\n";
   for (const robot::Joint& joint : model.joints()) {
-    std::cout << "  " << joint.name << "  " << robot::toString(joint.type) << "  " << model.link(joint.parentLink).name
-              << " -> " << model.link(joint.childLink).name;
+    std::cout << "  " << joint.name << "  " << robot::toString(joint.type) << "  "
+              << model.link(joint.parentLink).name << " -> " << model.link(joint.childLink).name;
     if (joint.movable()) {
       const char* unit = joint.type == robot::JointType::Prismatic ? "m" : "rad";
-      std::cout << "  limits [" << joint.lower << ", " << joint.upper << "] " << unit << "  velocity " << joint.velocity
-                << " " << unit << "/s";
+      std::cout << "  limits [" << joint.lower << ", " << joint.upper << "] " << unit
+                << "  velocity " << joint.velocity << " " << unit << "/s";
       if (joint.mimicJoint >= 0) std::cout << "  mimics " << model.joint(joint.mimicJoint).name;
     }
     std::cout << "\n";
@@ -127,10 +130,11 @@ void printModel(const robot::RobotModel& model) {
 
 void printChain(const robot::PlanningGroup& group) {
   const robot::RobotModel& model = group.model();
-  std::cout << "planning chain " << model.link(group.baseLink()).name << " -> " << model.link(group.tipLink()).name
-            << ": " << group.dof() << " joints\n";
+  std::cout << "planning chain " << model.link(group.baseLink()).name << " -> "
+            << model.link(group.tipLink()).name << ": " << group.dof() << " joints\n";
   for (int i = 0; i < group.dof(); ++i)
-    std::cout << "  " << group.jointNames()[i] << "  [" << group.lower()[i] << ", " << group.upper()[i] << "]\n";
+    std::cout << "  " << group.jointNames()[i] << "  [" << group.lower()[i] << ", "
+              << group.upper()[i] << "]\n";
 }
 
 int runRobot(const RobotOptions& options) {
@@ -141,13 +145,16 @@ int runRobot(const RobotOptions& options) {
     setup = robot::RobotSetup::load(options.file, options.packagePaths);
     model = setup.model;
   } else {
-    model = std::make_shared<const robot::RobotModel>(robot::RobotModel::loadUrdf(options.file, options.packagePaths));
+    model = std::make_shared<const robot::RobotModel>(
+        robot::RobotModel::loadUrdf(options.file, options.packagePaths));
   }
   if (options.acmSamples > 0) {
     if (!planning)
-      throw Error(ErrorKind::InvalidArgument, "--compute-acm", "needs a planning description (.json), not a URDF");
+      throw Error(ErrorKind::InvalidArgument, "--compute-acm",
+                  "needs a planning description (.json), not a URDF");
     Rng rng(options.seed);
-    const auto pairs = collision::computeAllowedCollisions(setup.group, options.acmSamples, rng).pairs();
+    const auto pairs =
+        collision::computeAllowedCollisions(setup.group, options.acmSamples, rng).pairs();
     std::cout << "[\n";
     for (std::size_t i = 0; i < pairs.size(); ++i)
       std::cout << "    [\"" << pairs[i].first << "\", \"" << pairs[i].second << "\"]"
@@ -159,7 +166,8 @@ int runRobot(const RobotOptions& options) {
   std::map<std::string, double> values;
   if (planning) {
     const Eigen::VectorXd full = setup.group->fullConfiguration(setup.home);
-    for (int v = 0; v < model->variableCount(); ++v) values[model->joint(model->variableJoints()[v]).name] = full[v];
+    for (int v = 0; v < model->variableCount(); ++v)
+      values[model->joint(model->variableJoints()[v]).name] = full[v];
   }
   for (const auto& [name, value] : parseJointValues(options.q)) values[name] = value;
   const Eigen::VectorXd q = model->configuration(values);
@@ -172,8 +180,9 @@ int runRobot(const RobotOptions& options) {
     const Eigen::Vector3d p = X_WL.translation();
     // Values that print as zero print without a sign.
     auto clean = [](double v) { return std::abs(v) < 5e-10 ? 0.0 : v; };
-    std::printf("%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", options.fk.c_str(), clean(p.x()), clean(p.y()), clean(p.z()),
-                clean(rotation.x()), clean(rotation.y()), clean(rotation.z()), clean(rotation.w()));
+    std::printf("%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", options.fk.c_str(), clean(p.x()),
+                clean(p.y()), clean(p.z()), clean(rotation.x()), clean(rotation.y()),
+                clean(rotation.z()), clean(rotation.w()));
     return 0;
   }
 
@@ -184,7 +193,8 @@ int runRobot(const RobotOptions& options) {
     for (int i = 0; i < setup.group->dof(); ++i) std::cout << " " << setup.home[i];
     std::cout << "\nallowed collision pairs: " << setup.allowedCollisions.size() << "\n";
   } else {
-    const std::string tip = options.tip.empty() ? model->link(defaultTip(*model)).name : options.tip;
+    const std::string tip =
+        options.tip.empty() ? model->link(defaultTip(*model)).name : options.tip;
     printChain(robot::PlanningGroup(model, model->link(0).name, tip, {}, q));
   }
   return 0;
@@ -192,14 +202,19 @@ int runRobot(const RobotOptions& options) {
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   auto options = std::make_shared<RobotOptions>();
-  CLI::App* sub = app.add_subcommand("robot", "Inspect a robot: links, joints, planning chain, forward kinematics");
-  sub->add_option("file", options->file, "URDF file, or a planning description (.json)")->required();
-  sub->add_option("--package-path", options->packagePaths, "directory searched for package:// meshes (repeatable)");
+  CLI::App* sub = app.add_subcommand(
+      "robot", "Inspect a robot: links, joints, planning chain, forward kinematics");
+  sub->add_option("file", options->file, "URDF file, or a planning description (.json)")
+      ->required();
+  sub->add_option("--package-path", options->packagePaths,
+                  "directory searched for package:// meshes (repeatable)");
   sub->add_option("--q", options->q, "joint values, name=value,name=value (rad or m)");
   sub->add_option("--fk", options->fk, "print only the pose of this link: LINK x y z qx qy qz qw");
-  sub->add_option("--tip", options->tip, "tip link of the planning chain shown for a URDF (default: the deepest leaf)");
-  sub->add_option("--compute-acm", options->acmSamples,
-                  "print the allowed-collision pairs sampled from this many configurations (planning file)");
+  sub->add_option("--tip", options->tip,
+                  "tip link of the planning chain shown for a URDF (default: the deepest leaf)");
+  sub->add_option(
+      "--compute-acm", options->acmSamples,
+      "print the allowed-collision pairs sampled from this many configurations (planning file)");
   sub->add_option("--seed", options->seed, "seed of --compute-acm");
   return [options] { return runRobot(*options); };
 });

@@ -69,9 +69,11 @@ class AabbTree {
     int axis = 0;
     (centres.max - centres.min).maxCoeff(&axis);
     const int mid = (begin + end) / 2;
-    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end, [&](int a, int b) {
-      return boxes_[a].min[axis] + boxes_[a].max[axis] < boxes_[b].min[axis] + boxes_[b].max[axis];
-    });
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                     [&](int a, int b) {
+                       return boxes_[a].min[axis] + boxes_[a].max[axis] <
+                              boxes_[b].min[axis] + boxes_[b].max[axis];
+                     });
     const int left = build(begin, mid);
     const int right = build(mid, end);
     nodes_[index].left = left;

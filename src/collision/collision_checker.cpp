@@ -9,6 +9,8 @@
 
 namespace rearrange::collision {
 
+namespace {
+
 /// One collision shape of a robot link.
 struct RobotShape {
   int link = -1;
@@ -20,6 +22,8 @@ struct RobotShape {
   bool gripper = false;                                    ///< rigidly attached to the tip
   int aabbEntry = -1;                                      ///< moving shapes: index in armAabbLinks
 };
+
+}  // namespace
 
 struct CollisionChecker::Impl {
   std::shared_ptr<const robot::PlanningGroup> group;
@@ -99,10 +103,13 @@ const geometry::Aabb& aabbOf(const Impl& impl, const Scratch& s, int shape) {
 bool selfCollide(const Impl& impl, const Scratch& s, std::vector<std::pair<int, int>>* pairs) {
   bool any = false;
   for (const auto& [a, b] : impl.selfPairs) {
-    if (pairs && !pairs->empty() && pairs->back() == std::make_pair(impl.shapes[a].link, impl.shapes[b].link))
+    if (pairs && !pairs->empty() &&
+        pairs->back() == std::make_pair(impl.shapes[a].link, impl.shapes[b].link))
       continue;  // this link pair is already reported
     if (!aabbOf(impl, s, a).overlaps(aabbOf(impl, s, b))) continue;
-    if (!collide(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape, poseOf(impl, s, b))) continue;
+    if (!collide(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape,
+                 poseOf(impl, s, b)))
+      continue;
     if (!pairs) return true;
     any = true;
     pairs->emplace_back(impl.shapes[a].link, impl.shapes[b].link);
@@ -144,7 +151,8 @@ std::vector<int> rigidWithTip(const robot::RobotModel& model, int tip) {
 
 /// The nearest ancestor of `link` with collision geometry, or -1.
 int geometricParent(const robot::RobotModel& model, int link) {
-  for (int j = model.link(link).parentJoint; j >= 0; j = model.link(model.joint(j).parentLink).parentJoint) {
+  for (int j = model.link(link).parentJoint; j >= 0;
+       j = model.link(model.joint(j).parentLink).parentJoint) {
     const int parent = model.joint(j).parentLink;
     if (!model.link(parent).collision.empty()) return parent;
   }
@@ -154,7 +162,8 @@ int geometricParent(const robot::RobotModel& model, int link) {
 }  // namespace
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> group,
-                                   std::vector<geometry::PlacedShape> obstacles, const AllowedCollisions& allowed) {
+                                   std::vector<geometry::PlacedShape> obstacles,
+                                   const AllowedCollisions& allowed) {
   auto impl = std::make_shared<Impl>();
   impl->group = std::move(group);
   const robot::PlanningGroup& g = *impl->group;
@@ -180,10 +189,12 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> g
   }
 
   std::vector<int> slotOf(model.links().size(), -1);
-  for (std::size_t i = 0; i < g.movingLinks().size(); ++i) slotOf[g.movingLinks()[i]] = static_cast<int>(i);
+  for (std::size_t i = 0; i < g.movingLinks().size(); ++i)
+    slotOf[g.movingLinks()[i]] = static_cast<int>(i);
   impl->tipSlot = slotOf[g.tipLink()];
   impl->gripperLinks = rigidWithTip(model, g.tipLink());
-  if (impl->tipSlot < 0) throw Error(ErrorKind::Robot, model.link(g.tipLink()).name, "the tip link does not move");
+  if (impl->tipSlot < 0)
+    throw Error(ErrorKind::Robot, model.link(g.tipLink()).name, "the tip link does not move");
 
   // Moving shapes first, then static ones, each group in link order.
   for (int pass = 0; pass < 2; ++pass)
@@ -195,9 +206,16 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> g
         impl->aabbLinks.push_back(static_cast<int>(l));
       }
       for (const geometry::PlacedShape& placed : link.collision) {
-        RobotShape s{static_cast<int>(l), slotOf[l], PreparedShape(placed.shape), placed.X_FS,
-                     Eigen::Isometry3d::Identity(), geometry::Aabb(), false, -1};
-        s.gripper = std::binary_search(impl->gripperLinks.begin(), impl->gripperLinks.end(), static_cast<int>(l));
+        RobotShape s{static_cast<int>(l),
+                     slotOf[l],
+                     PreparedShape(placed.shape),
+                     placed.X_FS,
+                     Eigen::Isometry3d::Identity(),
+                     geometry::Aabb(),
+                     false,
+                     -1};
+        s.gripper = std::binary_search(impl->gripperLinks.begin(), impl->gripperLinks.end(),
+                                       static_cast<int>(l));
         if (moving) {
           s.aabbEntry = static_cast<int>(impl->aabbLinks.size()) - 1;
         } else {
@@ -219,16 +237,21 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> g
     }
   }
   // Group the shape pairs of one link pair together, so selfCollisions() reports it once.
-  std::stable_sort(impl->selfPairs.begin(), impl->selfPairs.end(), [&](const auto& x, const auto& y) {
-    return std::make_pair(impl->shapes[x.first].link, impl->shapes[x.second].link) <
-           std::make_pair(impl->shapes[y.first].link, impl->shapes[y.second].link);
-  });
+  std::stable_sort(
+      impl->selfPairs.begin(), impl->selfPairs.end(), [&](const auto& x, const auto& y) {
+        return std::make_pair(impl->shapes[x.first].link, impl->shapes[x.second].link) <
+               std::make_pair(impl->shapes[y.first].link, impl->shapes[y.second].link);
+      });
   impl_ = std::move(impl);
 }
 
 const robot::PlanningGroup& CollisionChecker::group() const { return *impl_->group; }
-const std::shared_ptr<const robot::PlanningGroup>& CollisionChecker::groupPtr() const { return impl_->group; }
-const std::vector<geometry::PlacedShape>& CollisionChecker::obstacles() const { return impl_->obstacles; }
+const std::shared_ptr<const robot::PlanningGroup>& CollisionChecker::groupPtr() const {
+  return impl_->group;
+}
+const std::vector<geometry::PlacedShape>& CollisionChecker::obstacles() const {
+  return impl_->obstacles;
+}
 const AllowedCollisions& CollisionChecker::allowedCollisions() const { return impl_->allowed; }
 const std::vector<int>& CollisionChecker::gripperLinks() const { return impl_->gripperLinks; }
 const std::vector<int>& CollisionChecker::armAabbLinks() const { return impl_->aabbLinks; }
@@ -244,7 +267,8 @@ bool CollisionChecker::inSelfCollision(const GroupConfiguration& q) const {
   return selfCollide(*impl_, place(*impl_, q, nullptr), nullptr);
 }
 
-std::vector<AllowedCollisions::Pair> CollisionChecker::selfCollisions(const GroupConfiguration& q) const {
+std::vector<AllowedCollisions::Pair> CollisionChecker::selfCollisions(
+    const GroupConfiguration& q) const {
   std::vector<std::pair<int, int>> pairs;
   selfCollide(*impl_, place(*impl_, q, nullptr), &pairs);
   const robot::RobotModel& model = impl_->group->model();
@@ -253,28 +277,33 @@ std::vector<AllowedCollisions::Pair> CollisionChecker::selfCollisions(const Grou
   return named;
 }
 
-bool CollisionChecker::collidesWithObstacles(const GroupConfiguration& q, const HeldObject* held) const {
+bool CollisionChecker::collidesWithObstacles(const GroupConfiguration& q,
+                                             const HeldObject* held) const {
   return obstaclesCollide(*impl_, place(*impl_, q, held), held);
 }
 
 bool CollisionChecker::collidesWithObject(const GroupConfiguration& q, const PreparedShape& object,
-                                          const Eigen::Isometry3d& X_WO, const HeldObject* held) const {
+                                          const Eigen::Isometry3d& X_WO,
+                                          const HeldObject* held) const {
   const Scratch& s = place(*impl_, q, held);
   const geometry::Aabb box = object.worldAabb(X_WO);
   for (int i = 0; i < impl_->movingCount; ++i)
-    if (s.shapeAabbs[i].overlaps(box) && collide(impl_->shapes[i].shape, s.shapePoses[i], object, X_WO))
+    if (s.shapeAabbs[i].overlaps(box) &&
+        collide(impl_->shapes[i].shape, s.shapePoses[i], object, X_WO))
       return true;
   return held && s.heldAabb.overlaps(box) && collide(held->shape, s.heldPose, object, X_WO);
 }
 
-void CollisionChecker::collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
-                                           std::vector<int>& hits, const HeldObject* held,
+void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
+                                           const PlacementSet& placements, std::vector<int>& hits,
+                                           const HeldObject* held,
                                            const std::vector<char>* skip) const {
   hits.clear();
   Scratch& s = place(*impl_, q, held);
   const PlacementSet::Impl& set = *placements.impl_;
   s.marks.resize(std::max(s.marks.size(), set.placements.size()), 0);
-  auto test = [&](const PreparedShape& shape, const Eigen::Isometry3d& X_WS, const geometry::Aabb& box) {
+  auto test = [&](const PreparedShape& shape, const Eigen::Isometry3d& X_WS,
+                  const geometry::Aabb& box) {
     set.tree.query(box, [&](int p) {
       if (!s.marks[p] && !(skip && (*skip)[p]) &&
           collide(shape, X_WS, set.placements[p].shape, set.placements[p].X_WO)) {
@@ -284,7 +313,8 @@ void CollisionChecker::collidingPlacements(const GroupConfiguration& q, const Pl
       return false;
     });
   };
-  for (int i = 0; i < impl_->movingCount; ++i) test(impl_->shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i]);
+  for (int i = 0; i < impl_->movingCount; ++i)
+    test(impl_->shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i]);
   if (held) test(held->shape, s.heldPose, s.heldAabb);
   for (int p : hits) s.marks[p] = 0;
   std::sort(hits.begin(), hits.end());
@@ -294,12 +324,13 @@ void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometr
                                 const HeldObject* held) const {
   const Scratch& s = place(*impl_, q, held);
   aabbs.assign(impl_->aabbLinks.size() + (held ? 1 : 0), geometry::Aabb());
-  for (int i = 0; i < impl_->movingCount; ++i) aabbs[impl_->shapes[i].aabbEntry].extend(s.shapeAabbs[i]);
+  for (int i = 0; i < impl_->movingCount; ++i)
+    aabbs[impl_->shapes[i].aabbEntry].extend(s.shapeAabbs[i]);
   if (held) aabbs.back() = s.heldAabb;
 }
 
-AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group, int samples,
-                                           Rng& rng) {
+AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group,
+                                           int samples, Rng& rng) {
   if (samples < 1) throw Error(ErrorKind::InvalidArgument, "samples", "need at least one sample");
   const CollisionChecker adjacentOnly(group);
   const Impl& impl = *adjacentOnly.impl_;
@@ -315,7 +346,8 @@ AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::Pl
   }
   AllowedCollisions allowed = adjacentOnly.allowedCollisions();
   for (const auto& [pair, count] : counts)
-    if (count == 0 || count == samples) allowed.allow(model.link(pair.first).name, model.link(pair.second).name);
+    if (count == 0 || count == samples)
+      allowed.allow(model.link(pair.first).name, model.link(pair.second).name);
   return allowed;
 }
 

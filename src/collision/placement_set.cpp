@@ -29,7 +29,9 @@ PlacementSet::PlacementSet(const PreparedShape& shape, const std::vector<Eigen::
     : PlacementSet(samePlacements(shape, X_WO)) {}
 
 std::size_t PlacementSet::size() const { return impl_->placements.size(); }
-const PlacementSet::Placement& PlacementSet::placement(std::size_t i) const { return impl_->placements.at(i); }
+const PlacementSet::Placement& PlacementSet::placement(std::size_t i) const {
+  return impl_->placements.at(i);
+}
 const geometry::Aabb& PlacementSet::aabb(std::size_t i) const { return impl_->aabbs.at(i); }
 
 }  // namespace rearrange::collision

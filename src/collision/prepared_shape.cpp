@@ -63,8 +63,8 @@ namespace {
 
 /// Squared distance between segments p0-p1 and q0-q1 (Ericson, Real-Time Collision Detection,
 /// 5.1.9), degenerate segments included.
-double segmentDistanceSquared(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
-                              const Eigen::Vector3d& q1) {
+double segmentDistanceSquared(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                              const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
   const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   const double eps = 1e-18;
@@ -93,10 +93,11 @@ double segmentDistanceSquared(const Eigen::Vector3d& p0, const Eigen::Vector3d& 
 }
 
 /// Whether capsules ca (placed at X_WA) and cb (at X_WB) intersect.
-bool capsulesMeet(const PreparedShape::Capsule& ca, const Eigen::Isometry3d& X_WA, const PreparedShape::Capsule& cb,
-                  const Eigen::Isometry3d& X_WB) {
+bool capsulesMeet(const PreparedShape::Capsule& ca, const Eigen::Isometry3d& X_WA,
+                  const PreparedShape::Capsule& cb, const Eigen::Isometry3d& X_WB) {
   const double reach = ca.radius + cb.radius;
-  return segmentDistanceSquared(X_WA * ca.a, X_WA * ca.b, X_WB * cb.a, X_WB * cb.b) <= reach * reach;
+  return segmentDistanceSquared(X_WA * ca.a, X_WA * ca.b, X_WB * cb.a, X_WB * cb.b) <=
+         reach * reach;
 }
 
 }  // namespace
@@ -115,7 +116,8 @@ bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const Prepar
 }
 
 geometry::Aabb PreparedShape::worldAabb(const Eigen::Isometry3d& X_WS) const {
-  if (shape_.kind == geometry::ShapeKind::Mesh) return geometry::computeAabb(localBox_, X_WS * X_SB_);
+  if (shape_.kind == geometry::ShapeKind::Mesh)
+    return geometry::computeAabb(localBox_, X_WS * X_SB_);
   return geometry::computeAabb(shape_, X_WS);
 }
 

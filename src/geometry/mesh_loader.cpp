@@ -1,8 +1,8 @@
 #include "rearrange/geometry/mesh_loader.hpp"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -32,10 +32,12 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
                                  offset + static_cast<int>(face.mIndices[2]));
     }
   }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) appendNode(scene, *node.mChildren[c], X, scale, out);
+  for (unsigned c = 0; c < node.mNumChildren; ++c)
+    appendNode(scene, *node.mChildren[c], X, scale, out);
 }
 
-std::shared_ptr<const TriangleMesh> readMesh(const std::string& path, const Eigen::Vector3d& scale) {
+std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
+                                             const Eigen::Vector3d& scale) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw Error(ErrorKind::MissingMesh, path, "no such mesh file");
@@ -49,13 +51,15 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path, const Eige
   auto mesh = std::make_shared<TriangleMesh>();
   mesh->source = path;
   appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, *mesh);
-  if (mesh->triangles.empty()) throw Error(ErrorKind::MissingMesh, path, "the file holds no triangle");
+  if (mesh->triangles.empty())
+    throw Error(ErrorKind::MissingMesh, path, "the file holds no triangle");
   return mesh;
 }
 
 }  // namespace
 
-std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path, const Eigen::Vector3d& scale) {
+std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path,
+                                             const Eigen::Vector3d& scale) {
   if (!scale.allFinite() || (scale.array() == 0.0).any())
     throw Error(ErrorKind::InvalidArgument, "scale",
                 "mesh scale must be finite and non-zero (mesh '" + path + "')");
@@ -64,7 +68,9 @@ std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path, const Eige
   const std::string key = ec ? path : canonical.string();
 
   static std::mutex mutex;
-  static std::map<std::tuple<std::string, double, double, double>, std::shared_ptr<const TriangleMesh>> cache;
+  static std::map<std::tuple<std::string, double, double, double>,
+                  std::shared_ptr<const TriangleMesh>>
+      cache;
   const auto cacheKey = std::make_tuple(key, scale.x(), scale.y(), scale.z());
   {
     std::lock_guard<std::mutex> lock(mutex);

@@ -65,7 +65,8 @@ void checkShape(const Shape& shape, const std::string& source) {
     case ShapeKind::Box:
       for (int i = 0; i < 3; ++i)
         if (!positiveFinite(shape.size[i])) {
-          why << "box extent " << "xyz"[i] << " = " << shape.size[i] << " must be positive and finite";
+          why << "box extent "
+              << "xyz"[i] << " = " << shape.size[i] << " must be positive and finite";
           badShape(source, why.str());
         }
       return;

@@ -21,7 +21,8 @@ Vector6 twistError(const Eigen::Isometry3d& X_target, const Eigen::Isometry3d& X
 }
 
 bool converged(const Vector6& e, const IkOptions& options) {
-  return e.head<3>().norm() <= options.positionTolerance && e.tail<3>().norm() <= options.orientationTolerance;
+  return e.head<3>().norm() <= options.positionTolerance &&
+         e.tail<3>().norm() <= options.orientationTolerance;
 }
 
 /// One Levenberg-Marquardt descent from q (modified in place). True when it converged. A start
@@ -74,11 +75,12 @@ PoseError poseError(const Eigen::Isometry3d& X_WA, const Eigen::Isometry3d& X_WB
   return error;
 }
 
-std::vector<GroupConfiguration> solveIk(const PlanningGroup& group, const Eigen::Isometry3d& X_WT, Rng& rng,
-                                        const IkOptions& options, const std::vector<GroupConfiguration>& seeds,
-                                        const std::function<bool(const GroupConfiguration&)>& accept,
-                                        IkStats* stats) {
-  if (!X_WT.matrix().allFinite()) throw Error(ErrorKind::InvalidArgument, "X_WT", "IK target pose is not finite");
+std::vector<GroupConfiguration> solveIk(
+    const PlanningGroup& group, const Eigen::Isometry3d& X_WT, Rng& rng, const IkOptions& options,
+    const std::vector<GroupConfiguration>& seeds,
+    const std::function<bool(const GroupConfiguration&)>& accept, IkStats* stats) {
+  if (!X_WT.matrix().allFinite())
+    throw Error(ErrorKind::InvalidArgument, "X_WT", "IK target pose is not finite");
   if (!(options.positionTolerance > 0) || !(options.orientationTolerance > 0))
     throw Error(ErrorKind::InvalidArgument, "IkOptions", "IK tolerances must be positive");
   for (const GroupConfiguration& seed : seeds)
@@ -91,8 +93,8 @@ std::vector<GroupConfiguration> solveIk(const PlanningGroup& group, const Eigen:
   std::vector<GroupConfiguration> solutions;
   if (!group.mayReach(X_WT.translation())) return solutions;
   GroupConfiguration q(group.dof());
-  for (int attempt = 0; attempt < options.maxAttempts &&
-                        static_cast<int>(solutions.size()) < options.maxSolutions;
+  for (int attempt = 0;
+       attempt < options.maxAttempts && static_cast<int>(solutions.size()) < options.maxSolutions;
        ++attempt) {
     ++s.attempts;
     q = attempt < static_cast<int>(seeds.size()) ? group.clamp(seeds[attempt]) : group.sample(rng);

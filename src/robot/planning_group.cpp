@@ -14,8 +14,8 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
   const RobotModel& m = *model_;
   if (fixed_.size() != m.variableCount())
     throw Error(ErrorKind::InvalidArgument, "fixedConfiguration",
-                "has " + std::to_string(fixed_.size()) + " values, robot '" + m.source() + "' has " +
-                    std::to_string(m.variableCount()) + " joint variables");
+                "has " + std::to_string(fixed_.size()) + " values, robot '" + m.source() +
+                    "' has " + std::to_string(m.variableCount()) + " joint variables");
   baseLink_ = m.linkIndex(baseLink);
   tipLink_ = m.linkIndex(tipLink);
   const std::vector<int> chainJoints = m.chain(baseLink_, tipLink_);
@@ -30,15 +30,17 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
         throw Error(ErrorKind::Robot, name,
                     "joint is not on the chain from '" + baseLink + "' to '" + tipLink + "'");
       if (m.joint(j).variable < 0)
-        throw Error(ErrorKind::Robot, name,
-                    m.joint(j).movable() ? "a mimic joint cannot be a group joint" : "joint is fixed");
+        throw Error(
+            ErrorKind::Robot, name,
+            m.joint(j).movable() ? "a mimic joint cannot be a group joint" : "joint is fixed");
       if (std::find(jointIndices_.begin(), jointIndices_.end(), j) != jointIndices_.end())
         throw Error(ErrorKind::Robot, name, "joint is listed twice in the planning group");
       jointIndices_.push_back(j);
     }
   }
   if (jointIndices_.empty())
-    throw Error(ErrorKind::Robot, tipLink, "no movable joint between '" + baseLink + "' and this link");
+    throw Error(ErrorKind::Robot, tipLink,
+                "no movable joint between '" + baseLink + "' and this link");
 
   const int n = dof();
   lower_.resize(n);
@@ -64,8 +66,9 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
   auto motionOf = [&](int j) {
     const Joint& joint = m.joint(j);
     if (groupOf[j] < 0) return Motion();
-    return joint.mimicJoint >= 0 ? Motion(joint, groupOf[j], joint.mimicMultiplier, joint.mimicOffset)
-                                 : Motion(joint, groupOf[j], 1.0, 0.0);
+    return joint.mimicJoint >= 0
+               ? Motion(joint, groupOf[j], joint.mimicMultiplier, joint.mimicOffset)
+               : Motion(joint, groupOf[j], 1.0, 0.0);
   };
 
   fixedPoses_ = m.forwardKinematics(fixed_);
@@ -114,8 +117,9 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     reach_ += step.C.translation().norm();
     if (step.motion.type == JointType::Prismatic) {
       const int i = step.motion.groupIndex;
-      reach_ += std::abs(step.motion.multiplier) * std::max(std::abs(lower_[i]), std::abs(upper_[i])) +
-                std::abs(step.motion.offset);
+      reach_ +=
+          std::abs(step.motion.multiplier) * std::max(std::abs(lower_[i]), std::abs(upper_[i])) +
+          std::abs(step.motion.offset);
     }
   }
 }
@@ -169,7 +173,8 @@ GroupConfiguration PlanningGroup::sample(Rng& rng) const {
 Eigen::VectorXd PlanningGroup::fullConfiguration(const GroupConfiguration& q) const {
   if (q.size() != dof())
     throw Error(ErrorKind::InvalidArgument, "q",
-                "has " + std::to_string(q.size()) + " values, the planning group has " + std::to_string(dof()));
+                "has " + std::to_string(q.size()) + " values, the planning group has " +
+                    std::to_string(dof()));
   Eigen::VectorXd full = fixed_;
   for (int i = 0; i < dof(); ++i) full[model_->joint(jointIndices_[i]).variable] = q[i];
   return full;
@@ -193,11 +198,13 @@ Eigen::Isometry3d PlanningGroup::tipPose(const double* q) const {
 Eigen::Isometry3d PlanningGroup::tipPose(const GroupConfiguration& q) const {
   if (q.size() != dof())
     throw Error(ErrorKind::InvalidArgument, "q",
-                "has " + std::to_string(q.size()) + " values, the planning group has " + std::to_string(dof()));
+                "has " + std::to_string(q.size()) + " values, the planning group has " +
+                    std::to_string(dof()));
   return tipPose(q.data());
 }
 
-void PlanningGroup::tipPoseAndJacobian(const double* q, Eigen::Isometry3d& X_WT, Jacobian& J) const {
+void PlanningGroup::tipPoseAndJacobian(const double* q, Eigen::Isometry3d& X_WT,
+                                       Jacobian& J) const {
   J.setZero(6, dof());
   // Columns accumulate the angular part w and the linear part about W's origin (-w x o, or the
   // axis for a prismatic joint); shifting to the tip origin p adds w x p at the end.

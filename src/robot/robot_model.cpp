@@ -20,10 +20,14 @@ namespace fs = std::filesystem;
 
 const char* toString(JointType type) {
   switch (type) {
-    case JointType::Revolute: return "revolute";
-    case JointType::Continuous: return "continuous";
-    case JointType::Prismatic: return "prismatic";
-    case JointType::Fixed: return "fixed";
+    case JointType::Revolute:
+      return "revolute";
+    case JointType::Continuous:
+      return "continuous";
+    case JointType::Prismatic:
+      return "prismatic";
+    case JointType::Fixed:
+      return "fixed";
   }
   return "unknown";
 }
@@ -76,9 +80,10 @@ urdf::ModelInterfaceSharedPtr parseQuietly(const std::string& xml, std::string& 
 
 Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                   .normalized()
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+          .normalized()
+          .toRotationMatrix();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
@@ -107,7 +112,8 @@ std::string resolveMeshPath(const std::string& filename, const std::string& base
     for (const std::string& dir : packageDirs) searched += (searched.empty() ? "" : ", ") + dir;
     throw Error(ErrorKind::MissingMesh, filename,
                 "package '" + package + "' not found in the package search directories (" +
-                    (searched.empty() ? std::string("none given; add --package-path") : searched) + ")");
+                    (searched.empty() ? std::string("none given; add --package-path") : searched) +
+                    ")");
   }
   std::string path = startsWith(filename, "file://") ? filename.substr(7) : filename;
   if (fs::path(path).is_relative()) path = (fs::path(baseDirectory) / path).string();
@@ -150,7 +156,8 @@ void mergeCapsules(std::vector<geometry::PlacedShape>& shapes) {
     int found[2] = {-1, -1};
     for (std::size_t s = 0; s < shapes.size(); ++s) {
       const geometry::PlacedShape& sph = shapes[s];
-      if (sph.shape.kind != ShapeKind::Sphere || std::abs(sph.shape.radius - cyl.shape.radius) > tol)
+      if (sph.shape.kind != ShapeKind::Sphere ||
+          std::abs(sph.shape.radius - cyl.shape.radius) > tol)
         continue;
       for (int e = 0; e < 2; ++e)
         if (found[e] < 0 && (sph.X_FS.translation() - ends[e]).norm() < tol) {
@@ -173,7 +180,8 @@ void mergeCapsules(std::vector<geometry::PlacedShape>& shapes) {
 class UrdfReader {
  public:
   static RobotModel read(const urdf::ModelInterface& urdf, const std::string& source,
-                         const std::string& baseDirectory, const std::vector<std::string>& packageDirs) {
+                         const std::string& baseDirectory,
+                         const std::vector<std::string>& packageDirs) {
     RobotModel model;
     model.name_ = urdf.getName();
     model.source_ = source;
@@ -204,8 +212,9 @@ class UrdfReader {
         model.links_[index].childJoints.push_back(j);
         const urdf::LinkConstSharedPtr child = urdf.getLink(uj->child_link_name);
         if (!child)
-          throw Error(ErrorKind::Robot, source,
-                      "joint '" + uj->name + "' names an unknown child link '" + uj->child_link_name + "'");
+          throw Error(
+              ErrorKind::Robot, source,
+              "joint '" + uj->name + "' names an unknown child link '" + uj->child_link_name + "'");
         visit(*child, j);
       }
     };
@@ -218,7 +227,8 @@ class UrdfReader {
       if (uj->mimic) {
         const auto master = model.jointByName_.find(uj->mimic->joint_name);
         if (master == model.jointByName_.end() || !model.joints_[master->second].movable() ||
-            model.joints_[master->second].mimicJoint >= 0 || master->second == model.jointByName_[joint.name])
+            model.joints_[master->second].mimicJoint >= 0 ||
+            master->second == model.jointByName_[joint.name])
           throw Error(ErrorKind::Robot, source,
                       "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +
                           "', which is not a movable, non-mimic joint");
@@ -234,16 +244,25 @@ class UrdfReader {
   }
 
  private:
-  static int addJoint(RobotModel& model, const urdf::Joint& uj, int parentLink, const std::string& source) {
+  static int addJoint(RobotModel& model, const urdf::Joint& uj, int parentLink,
+                      const std::string& source) {
     Joint joint;
     joint.name = uj.name;
     joint.parentLink = parentLink;
     joint.X_PJ = toIsometry(uj.parent_to_joint_origin_transform);
     switch (uj.type) {
-      case urdf::Joint::REVOLUTE: joint.type = JointType::Revolute; break;
-      case urdf::Joint::CONTINUOUS: joint.type = JointType::Continuous; break;
-      case urdf::Joint::PRISMATIC: joint.type = JointType::Prismatic; break;
-      case urdf::Joint::FIXED: joint.type = JointType::Fixed; break;
+      case urdf::Joint::REVOLUTE:
+        joint.type = JointType::Revolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        joint.type = JointType::Continuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        joint.type = JointType::Prismatic;
+        break;
+      case urdf::Joint::FIXED:
+        joint.type = JointType::Fixed;
+        break;
       case urdf::Joint::FLOATING:
       case urdf::Joint::PLANAR:
         throw Error(ErrorKind::Robot, source,
@@ -277,10 +296,12 @@ class UrdfReader {
   }
 };
 
-RobotModel RobotModel::loadUrdf(const std::string& path, const std::vector<std::string>& packageDirs) {
+RobotModel RobotModel::loadUrdf(const std::string& path,
+                                const std::vector<std::string>& packageDirs) {
   std::ifstream in(path);
   std::error_code ec;
-  if (!in || fs::is_directory(path, ec)) throw Error(ErrorKind::Io, path, "cannot read the URDF file");
+  if (!in || fs::is_directory(path, ec))
+    throw Error(ErrorKind::Io, path, "cannot read the URDF file");
   std::stringstream text;
   text << in.rdbuf();
   const fs::path dir = fs::absolute(path, ec).parent_path();
@@ -310,13 +331,15 @@ int RobotModel::findJoint(const std::string& name) const {
 
 int RobotModel::linkIndex(const std::string& name) const {
   const int index = findLink(name);
-  if (index < 0) throw Error(ErrorKind::UnknownName, name, "no such link in robot '" + source_ + "'");
+  if (index < 0)
+    throw Error(ErrorKind::UnknownName, name, "no such link in robot '" + source_ + "'");
   return index;
 }
 
 int RobotModel::jointIndex(const std::string& name) const {
   const int index = findJoint(name);
-  if (index < 0) throw Error(ErrorKind::UnknownName, name, "no such joint in robot '" + source_ + "'");
+  if (index < 0)
+    throw Error(ErrorKind::UnknownName, name, "no such joint in robot '" + source_ + "'");
   return index;
 }
 
@@ -328,7 +351,8 @@ Eigen::VectorXd RobotModel::configuration(const std::map<std::string, double>& v
       throw Error(ErrorKind::InvalidArgument, name,
                   std::string("joint is ") + (joint.movable() ? "a mimic joint" : "fixed") +
                       " and takes no value");
-    if (!std::isfinite(value)) throw Error(ErrorKind::InvalidArgument, name, "joint value is not finite");
+    if (!std::isfinite(value))
+      throw Error(ErrorKind::InvalidArgument, name, "joint value is not finite");
     q[joint.variable] = value;
   }
   return q;
@@ -337,19 +361,21 @@ Eigen::VectorXd RobotModel::configuration(const std::map<std::string, double>& v
 double RobotModel::jointValue(int joint, const Eigen::VectorXd& q) const {
   const Joint& j = joints_[joint];
   if (j.variable >= 0) return q[j.variable];
-  if (j.mimicJoint >= 0) return j.mimicMultiplier * q[joints_[j.mimicJoint].variable] + j.mimicOffset;
+  if (j.mimicJoint >= 0)
+    return j.mimicMultiplier * q[joints_[j.mimicJoint].variable] + j.mimicOffset;
   return 0.0;
 }
 
 std::vector<Eigen::Isometry3d> RobotModel::forwardKinematics(const Eigen::VectorXd& q) const {
   if (q.size() != variableCount())
     throw Error(ErrorKind::InvalidArgument, "q",
-                "joint vector has " + std::to_string(q.size()) + " values, robot '" + name_ + "' has " +
-                    std::to_string(variableCount()));
+                "joint vector has " + std::to_string(q.size()) + " values, robot '" + name_ +
+                    "' has " + std::to_string(variableCount()));
   std::vector<Eigen::Isometry3d> X_WL(links_.size(), Eigen::Isometry3d::Identity());
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     const Joint& joint = joints_[j];
-    X_WL[joint.childLink] = X_WL[joint.parentLink] * joint.X_PJ * joint.motion(jointValue(static_cast<int>(j), q));
+    X_WL[joint.childLink] =
+        X_WL[joint.parentLink] * joint.X_PJ * joint.motion(jointValue(static_cast<int>(j), q));
   }
   return X_WL;
 }
@@ -360,8 +386,9 @@ std::vector<int> RobotModel::chain(int base, int tip) const {
   while (link != base) {
     const int j = links_.at(link).parentJoint;
     if (j < 0)
-      throw Error(ErrorKind::Robot, links_.at(tip).name,
-                  "link is not below link '" + links_.at(base).name + "' in robot '" + source_ + "'");
+      throw Error(
+          ErrorKind::Robot, links_.at(tip).name,
+          "link is not below link '" + links_.at(base).name + "' in robot '" + source_ + "'");
     joints.push_back(j);
     link = joints_[j].parentLink;
   }

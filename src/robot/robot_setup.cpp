@@ -21,7 +21,8 @@ class Fields {
   const json& member(const json& object, const std::string& key, const std::string& where) const {
     if (!object.is_object()) fail(where + " must be an object");
     const auto it = object.find(key);
-    if (it == object.end()) fail("missing field '" + (where.empty() ? key : where + "." + key) + "'");
+    if (it == object.end())
+      fail("missing field '" + (where.empty() ? key : where + "." + key) + "'");
     return *it;
   }
   std::string string(const json& value, const std::string& what) const {
@@ -43,10 +44,13 @@ class Fields {
   std::map<std::string, double> numbers(const json& value, const std::string& what) const {
     if (!value.is_object()) fail(what + " must be an object of joint values");
     std::map<std::string, double> out;
-    for (auto it = value.begin(); it != value.end(); ++it) out[it.key()] = number(it.value(), what + "." + it.key());
+    for (auto it = value.begin(); it != value.end(); ++it)
+      out[it.key()] = number(it.value(), what + "." + it.key());
     return out;
   }
-  [[noreturn]] void fail(const std::string& reason) const { throw Error(ErrorKind::Schema, source_, reason); }
+  [[noreturn]] void fail(const std::string& reason) const {
+    throw Error(ErrorKind::Schema, source_, reason);
+  }
 
  private:
   std::string source_;
@@ -72,7 +76,8 @@ RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::stri
   setup.source = path;
   std::vector<std::string> packages;
   if (root.is_object() && root.contains("package_paths"))
-    for (const std::string& p : f.strings(root["package_paths"], "package_paths")) packages.push_back(resolve(p));
+    for (const std::string& p : f.strings(root["package_paths"], "package_paths"))
+      packages.push_back(resolve(p));
   packages.insert(packages.end(), packageDirs.begin(), packageDirs.end());
   auto model = std::make_shared<const RobotModel>(
       RobotModel::loadUrdf(resolve(f.string(f.member(root, "urdf", ""), "urdf")), packages));
@@ -81,11 +86,13 @@ RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::stri
   const json& group = f.member(root, "group", "");
   const std::string base = f.string(f.member(group, "base_link", "group"), "group.base_link");
   const std::string tip = f.string(f.member(group, "tip_link", "group"), "group.tip_link");
-  const std::vector<std::string> joints = f.strings(f.member(group, "joints", "group"), "group.joints");
+  const std::vector<std::string> joints =
+      f.strings(f.member(group, "joints", "group"), "group.joints");
   if (joints.empty()) f.fail("group.joints is empty");
   std::map<std::string, double> fixed;
   if (root.contains("fixed_joints")) fixed = f.numbers(root["fixed_joints"], "fixed_joints");
-  setup.group = std::make_shared<const PlanningGroup>(model, base, tip, joints, model->configuration(fixed));
+  setup.group =
+      std::make_shared<const PlanningGroup>(model, base, tip, joints, model->configuration(fixed));
 
   const std::map<std::string, double> home = f.numbers(f.member(root, "home", ""), "home");
   setup.home.resize(setup.group->dof());

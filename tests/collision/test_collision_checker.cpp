@@ -25,7 +25,8 @@ Eigen::Isometry3d translation(double x, double y, double z) {
   return X;
 }
 
-geometry::PlacedShape box(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& centre) {
+geometry::PlacedShape box(const std::string& name, const Eigen::Vector3d& size,
+                          const Eigen::Vector3d& centre) {
   geometry::PlacedShape p;
   p.shape = geometry::Shape::box(size);
   p.X_FS = translation(centre.x(), centre.y(), centre.z());
@@ -39,7 +40,8 @@ std::vector<geometry::PlacedShape> table() {
 }
 
 CollisionChecker checker(std::vector<geometry::PlacedShape> obstacles = {}) {
-  return CollisionChecker(setup().group, std::move(obstacles), AllowedCollisions(setup().allowedCollisions));
+  return CollisionChecker(setup().group, std::move(obstacles),
+                          AllowedCollisions(setup().allowedCollisions));
 }
 
 GroupConfiguration config(std::initializer_list<double> values) {
@@ -88,8 +90,11 @@ TEST(CollisionChecker, AllowedCollisionsHoldTheAdjacentPairs) {
   const CollisionChecker bare(setup().group);
   EXPECT_TRUE(bare.allowedCollisions().allowed("arm_left_link_3_e", "arm_left_link_4_u"));
   EXPECT_FALSE(bare.allowedCollisions().allowed("arm_left_link_3_e", "torso_link_b1"));
-  EXPECT_THROW(CollisionChecker(setup().group, {}, AllowedCollisions({AllowedCollisions::Pair("arm_left_link_3_e", "no_such_link")})),
-               Error);
+  EXPECT_THROW(
+      CollisionChecker(
+          setup().group, {},
+          AllowedCollisions({AllowedCollisions::Pair("arm_left_link_3_e", "no_such_link")})),
+      Error);
 }
 
 TEST(CollisionChecker, ForearmFoldedIntoTheTorsoIsSelfCollision) {
@@ -152,7 +157,8 @@ TEST(CollisionChecker, OpenGripperClearsTheObjectItGraspsButNotAShiftedOne) {
     shifted.translation() += 0.02 * y_G;
     EXPECT_TRUE(c.collidesWithObject(q, can, shifted));
     // A can wider than the open gripper collides where it stands.
-    EXPECT_TRUE(c.collidesWithObject(q, PreparedShape(geometry::Shape::cylinder(0.046, 0.12)), X_WS));
+    EXPECT_TRUE(
+        c.collidesWithObject(q, PreparedShape(geometry::Shape::cylinder(0.046, 0.12)), X_WS));
   }
 }
 
@@ -162,7 +168,8 @@ TEST(CollisionChecker, HeldObjectMayTouchTheGripperButNotObstacles) {
   ASSERT_FALSE(scene.grasps.empty());
   const GroupConfiguration& q = scene.grasps[0];
   // A held can wide enough to press into both pads: that contact is allowed.
-  HeldObject held{PreparedShape(geometry::Shape::cylinder(0.046, 0.12)), scene.X_OG.inverse() * translation(0, 0, 0.06)};
+  HeldObject held{PreparedShape(geometry::Shape::cylinder(0.046, 0.12)),
+                  scene.X_OG.inverse() * translation(0, 0, 0.06)};
   EXPECT_TRUE(c.isValid(q, &held));
   // The can as grasped stands on the table: resting on it is no collision, even 0.5 mm deep (IK
   // and placement round-off), but 2 mm deep is.
@@ -174,7 +181,8 @@ TEST(CollisionChecker, HeldObjectMayTouchTheGripperButNotObstacles) {
   const HeldObject deep{canShape(), X_GO * translation(0, 0, -0.002)};
   EXPECT_TRUE(c.collidesWithObstacles(q, &deep));
   // A held object reaching down into the table collides; without it the arm is free.
-  HeldObject tall{PreparedShape(geometry::Shape::cylinder(0.03, 0.3)), scene.X_OG.inverse() * translation(0, 0, 0.0)};
+  HeldObject tall{PreparedShape(geometry::Shape::cylinder(0.03, 0.3)),
+                  scene.X_OG.inverse() * translation(0, 0, 0.0)};
   EXPECT_TRUE(c.collidesWithObstacles(q, &tall));
   EXPECT_FALSE(c.isValid(q, &tall));
   EXPECT_FALSE(c.collidesWithObstacles(q));
@@ -329,7 +337,8 @@ TEST(PreparedShape, MeshAabbIsConservative) {
   Rng rng(2);
   for (int i = 0; i < 20; ++i) {
     Eigen::Isometry3d X = translation(rng.uniform(-1, 1), 0, 0);
-    X.linear() = Eigen::AngleAxisd(rng.uniform(0, 6), Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    X.linear() = Eigen::AngleAxisd(rng.uniform(0, 6), Eigen::Vector3d(1, 2, 3).normalized())
+                     .toRotationMatrix();
     const geometry::Aabb exact = geometry::computeAabb(shape.shape(), X), box = shape.worldAabb(X);
     EXPECT_TRUE((box.min.array() <= exact.min.array() + 1e-12).all());
     EXPECT_TRUE((box.max.array() >= exact.max.array() - 1e-12).all());

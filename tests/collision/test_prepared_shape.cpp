@@ -15,16 +15,22 @@ Eigen::Isometry3d randomPose(Rng& rng, double spread) {
   Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = q.normalized().toRotationMatrix();
-  X.translation() = Eigen::Vector3d(rng.uniform(-spread, spread), rng.uniform(-spread, spread), rng.uniform(-spread, spread));
+  X.translation() = Eigen::Vector3d(rng.uniform(-spread, spread), rng.uniform(-spread, spread),
+                                    rng.uniform(-spread, spread));
   return X;
 }
 
 geometry::Shape randomPrimitive(Rng& rng) {
   switch (rng.index(4)) {
-    case 0: return geometry::Shape::box({rng.uniform(0.01, 0.3), rng.uniform(0.01, 0.3), rng.uniform(0.01, 0.3)});
-    case 1: return geometry::Shape::cylinder(rng.uniform(0.01, 0.15), rng.uniform(0.01, 0.4));
-    case 2: return geometry::Shape::sphere(rng.uniform(0.01, 0.15));
-    default: return geometry::Shape::capsule(rng.uniform(0.01, 0.15), rng.uniform(0.0, 0.4));
+    case 0:
+      return geometry::Shape::box(
+          {rng.uniform(0.01, 0.3), rng.uniform(0.01, 0.3), rng.uniform(0.01, 0.3)});
+    case 1:
+      return geometry::Shape::cylinder(rng.uniform(0.01, 0.15), rng.uniform(0.01, 0.4));
+    case 2:
+      return geometry::Shape::sphere(rng.uniform(0.01, 0.15));
+    default:
+      return geometry::Shape::capsule(rng.uniform(0.01, 0.15), rng.uniform(0.0, 0.4));
   }
 }
 
@@ -56,11 +62,13 @@ TEST(Collide, CapsulesBoundTheirShapes) {
     // A tiny sphere just outside the outer capsule, off its segment's middle, misses the shape;
     // one at the inner capsule's surface hits it.
     const Eigen::Vector3d mid = 0.5 * (outer.a + outer.b);
-    Eigen::Vector3d side = (outer.b - outer.a).norm() > 1e-9 ? (outer.b - outer.a).unitOrthogonal() : Eigen::Vector3d::UnitX();
+    Eigen::Vector3d side = (outer.b - outer.a).norm() > 1e-9 ? (outer.b - outer.a).unitOrthogonal()
+                                                             : Eigen::Vector3d::UnitX();
     Eigen::Isometry3d X = I;
     X.translation() = mid + (outer.radius + 1e-3) * side;
     EXPECT_FALSE(geometry::shapesCollide(shape.shape(), I, geometry::Shape::sphere(5e-4), X));
-    side = (inner.b - inner.a).norm() > 1e-9 ? (inner.b - inner.a).unitOrthogonal() : Eigen::Vector3d::UnitX();
+    side = (inner.b - inner.a).norm() > 1e-9 ? (inner.b - inner.a).unitOrthogonal()
+                                             : Eigen::Vector3d::UnitX();
     X.translation() = 0.5 * (inner.a + inner.b) + (inner.radius - 1e-4) * side;
     EXPECT_TRUE(geometry::shapesCollide(shape.shape(), I, geometry::Shape::sphere(5e-5), X));
   }
@@ -70,7 +78,8 @@ TEST(Collide, MeshesGoToFcl) {
   auto mesh = std::make_shared<geometry::TriangleMesh>();
   mesh->vertices = {{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0, 0.1, 0}};
   mesh->triangles = {{0, 1, 2}};
-  const PreparedShape triangle(geometry::Shape::fromMesh(mesh)), ball(geometry::Shape::sphere(0.02));
+  const PreparedShape triangle(geometry::Shape::fromMesh(mesh)),
+      ball(geometry::Shape::sphere(0.02));
   EXPECT_LT(triangle.outerCapsule().radius, 0.0);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation().z() = 0.015;

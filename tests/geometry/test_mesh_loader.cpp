@@ -50,9 +50,10 @@ TEST_F(MeshFiles, LoadsAnObjTriangulatedAndScaled) {
 }
 
 TEST_F(MeshFiles, LoadsAnAsciiStl) {
-  const std::string path = write("tri.stl",
-                                 "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                                 "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
+  const std::string path =
+      write("tri.stl",
+            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+            "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
   const auto mesh = loadMesh(path);
   EXPECT_EQ(mesh->triangles.size(), 1u);
   EXPECT_EQ(mesh->vertices.size(), 3u);

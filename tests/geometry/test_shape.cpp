@@ -28,8 +28,8 @@ std::vector<Eigen::Vector3d> surfacePoints(const Shape& shape) {
   switch (shape.kind) {
     case ShapeKind::Box:
       for (int i = 0; i < 8; ++i)
-        points.push_back(0.5 * shape.size.cwiseProduct(
-                                   Eigen::Vector3d(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1)));
+        points.push_back(0.5 * shape.size.cwiseProduct(Eigen::Vector3d(
+                                   i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1)));
       break;
     case ShapeKind::Cylinder:
       for (int i = 0; i < n; ++i) {

@@ -18,7 +18,8 @@ Eigen::Isometry3d at(double x, double y, double z) {
 
 std::shared_ptr<const TriangleMesh> unitCube() {
   auto mesh = std::make_shared<TriangleMesh>();
-  for (int i = 0; i < 8; ++i) mesh->vertices.emplace_back(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
+  for (int i = 0; i < 8; ++i)
+    mesh->vertices.emplace_back(i & 1 ? 0.5 : -0.5, i & 2 ? 0.5 : -0.5, i & 4 ? 0.5 : -0.5);
   mesh->triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
                      {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   return mesh;
@@ -71,7 +72,8 @@ TEST(FclConversion, ConvertsEachMeshOnceAndPrimitivesWithTheirDimensions) {
   const auto box = std::dynamic_pointer_cast<fcl::Boxd>(toFclGeometry(Shape::box({1, 2, 3})));
   ASSERT_TRUE(box);
   EXPECT_TRUE(box->side.isApprox(Eigen::Vector3d(1, 2, 3)));
-  const auto capsule = std::dynamic_pointer_cast<fcl::Capsuled>(toFclGeometry(Shape::capsule(0.1, 0.4)));
+  const auto capsule =
+      std::dynamic_pointer_cast<fcl::Capsuled>(toFclGeometry(Shape::capsule(0.1, 0.4)));
   ASSERT_TRUE(capsule);
   EXPECT_DOUBLE_EQ(capsule->lz, 0.4);
 }

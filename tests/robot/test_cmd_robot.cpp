@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "rearrange/robot/robot_model.hpp"
 
@@ -19,14 +19,16 @@ struct CliRun {
 };
 
 CliRun run(const std::string& arguments) {
-  EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI)) << "build the rearrange_cli target first: " << REARRANGE_CLI;
+  EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI))
+      << "build the rearrange_cli target first: " << REARRANGE_CLI;
   const std::string command = std::string(REARRANGE_CLI) + " robot " + arguments + " 2>&1";
   CliRun result;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buffer;
   std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.out.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
@@ -49,9 +51,8 @@ TEST(CmdRobot, FkPrintsOneLineWithTheLinkPose) {
   EXPECT_TRUE(rest.empty()) << "more than one line: " << r.out;
 
   const RobotModel model = RobotModel::loadUrdf(kUrdf);
-  const Eigen::Isometry3d X =
-      model.forwardKinematics(model.configuration({{"arm_left_joint_2_l", 0.5}, {"torso_joint_b1", -0.2}}))
-          [model.linkIndex("arm_left_tcp")];
+  const Eigen::Isometry3d X = model.forwardKinematics(model.configuration(
+      {{"arm_left_joint_2_l", 0.5}, {"torso_joint_b1", -0.2}}))[model.linkIndex("arm_left_tcp")];
   EXPECT_NEAR((X.translation() - Eigen::Vector3d(v[0], v[1], v[2])).norm(), 0.0, 1e-8);
   const Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
   EXPECT_NEAR(q.norm(), 1.0, 1e-8);
@@ -67,7 +68,8 @@ TEST(CmdRobot, ListsLinksJointsAndTheChain) {
   EXPECT_NE(r.out.find("planning chain base_link -> arm_left_tcp"), std::string::npos);
   const CliRun planning = run(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
   ASSERT_EQ(planning.exitCode, 0) << planning.out;
-  EXPECT_NE(planning.out.find("planning chain base_link -> arm_left_tcp: 7 joints"), std::string::npos);
+  EXPECT_NE(planning.out.find("planning chain base_link -> arm_left_tcp: 7 joints"),
+            std::string::npos);
 }
 
 TEST(CmdRobot, BadInputExitsTwoNamingTheCulprit) {

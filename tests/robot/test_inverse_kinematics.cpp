@@ -9,12 +9,13 @@ namespace rearrange::robot {
 namespace {
 
 PlanningGroup leftArm() {
-  const auto model =
-      std::make_shared<const RobotModel>(RobotModel::loadUrdf(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.urdf"));
-  return PlanningGroup(model, "base_link", "arm_left_tcp",
-                       {"arm_left_joint_1_s", "arm_left_joint_2_l", "arm_left_joint_3_e", "arm_left_joint_4_u",
-                        "arm_left_joint_5_r", "arm_left_joint_6_b", "arm_left_joint_7_t"},
-                       model->configuration());
+  const auto model = std::make_shared<const RobotModel>(
+      RobotModel::loadUrdf(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.urdf"));
+  return PlanningGroup(
+      model, "base_link", "arm_left_tcp",
+      {"arm_left_joint_1_s", "arm_left_joint_2_l", "arm_left_joint_3_e", "arm_left_joint_4_u",
+       "arm_left_joint_5_r", "arm_left_joint_6_b", "arm_left_joint_7_t"},
+      model->configuration());
 }
 
 TEST(InverseKinematics, SolvesRandomReachablePosesAccurately) {
@@ -47,7 +48,8 @@ TEST(InverseKinematics, ReturnsDistinctSolutions) {
   ASSERT_EQ(solutions.size(), 5u);
   for (std::size_t a = 0; a < solutions.size(); ++a) {
     EXPECT_LE(poseError(group.tipPose(solutions[a]), X_WT).position, 1e-5);
-    for (std::size_t b = a + 1; b < solutions.size(); ++b) EXPECT_GT((solutions[a] - solutions[b]).norm(), 0.3);
+    for (std::size_t b = a + 1; b < solutions.size(); ++b)
+      EXPECT_GT((solutions[a] - solutions[b]).norm(), 0.3);
   }
 }
 

@@ -11,21 +11,21 @@
 namespace rearrange::robot {
 namespace {
 
-const std::vector<std::string> kLeftArm = {"arm_left_joint_1_s", "arm_left_joint_2_l", "arm_left_joint_3_e",
-                                           "arm_left_joint_4_u", "arm_left_joint_5_r", "arm_left_joint_6_b",
-                                           "arm_left_joint_7_t"};
+const std::vector<std::string> kLeftArm = {
+    "arm_left_joint_1_s", "arm_left_joint_2_l", "arm_left_joint_3_e", "arm_left_joint_4_u",
+    "arm_left_joint_5_r", "arm_left_joint_6_b", "arm_left_joint_7_t"};
 
 std::shared_ptr<const RobotModel> sda10f() {
-  static const auto model =
-      std::make_shared<const RobotModel>(RobotModel::loadUrdf(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.urdf"));
+  static const auto model = std::make_shared<const RobotModel>(
+      RobotModel::loadUrdf(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.urdf"));
   return model;
 }
 
 /// The left arm with the torso turned and the right arm bent, so fixed values matter.
 PlanningGroup leftArm() {
   const auto model = sda10f();
-  const Eigen::VectorXd fixed =
-      model->configuration({{"torso_joint_b1", 0.4}, {"arm_right_joint_2_l", 0.8}, {"arm_left_joint_4_u", 0.3}});
+  const Eigen::VectorXd fixed = model->configuration(
+      {{"torso_joint_b1", 0.4}, {"arm_right_joint_2_l", 0.8}, {"arm_left_joint_4_u", 0.3}});
   return PlanningGroup(model, "base_link", "arm_left_tcp", kLeftArm, fixed);
 }
 
@@ -53,8 +53,10 @@ TEST(PlanningGroup, FastKinematicsMatchesTheModelForRandomConfigurations) {
     EXPECT_TRUE(group.tipPose(q).isApprox(X_WL[group.tipLink()], 1e-12));
     group.movingLinkPoses(q.data(), moving.data());
     for (std::size_t i = 0; i < moving.size(); ++i)
-      EXPECT_TRUE(moving[i].isApprox(X_WL[group.movingLinks()[i]], 1e-12)) << model.link(group.movingLinks()[i]).name;
-    for (int l : group.staticLinks()) EXPECT_TRUE(group.fixedLinkPoses()[l].isApprox(X_WL[l], 1e-12));
+      EXPECT_TRUE(moving[i].isApprox(X_WL[group.movingLinks()[i]], 1e-12))
+          << model.link(group.movingLinks()[i]).name;
+    for (int l : group.staticLinks())
+      EXPECT_TRUE(group.fixedLinkPoses()[l].isApprox(X_WL[l], 1e-12));
   }
 }
 
@@ -73,8 +75,11 @@ TEST(PlanningGroup, ReachBoundHoldsEveryTipPositionAndRejectsFarOnes) {
   const PlanningGroup group = leftArm();
   Rng rng(17);
   double farthest = 0.0;
-  const Eigen::Vector3d shoulder = group.model().forwardKinematics(group.fixedConfiguration())
-                                       [group.model().linkIndex("arm_left_link_1_s")].translation();
+  const Eigen::Vector3d shoulder =
+      group.model()
+          .forwardKinematics(
+              group.fixedConfiguration())[group.model().linkIndex("arm_left_link_1_s")]
+          .translation();
   for (int i = 0; i < 2000; ++i) {
     const Eigen::Vector3d p = group.tipPose(group.sample(rng)).translation();
     EXPECT_TRUE(group.mayReach(p));
@@ -120,7 +125,8 @@ TEST(PlanningGroup, LimitsSamplingAndFullConfigurations) {
   EXPECT_DOUBLE_EQ(group.clamp(q)[1], 1.91986);
   EXPECT_FALSE(group.withinLimits(GroupConfiguration::Zero(6)));
   const Eigen::VectorXd full = group.fullConfiguration(group.clamp(q));
-  EXPECT_DOUBLE_EQ(full[group.model().joint(group.model().jointIndex("torso_joint_b1")).variable], 0.4);
+  EXPECT_DOUBLE_EQ(full[group.model().joint(group.model().jointIndex("torso_joint_b1")).variable],
+                   0.4);
   EXPECT_TRUE(group.groupConfiguration(full).isApprox(group.clamp(q)));
   EXPECT_THROW(group.fullConfiguration(GroupConfiguration::Zero(3)), Error);
 }
@@ -140,7 +146,8 @@ TEST(PlanningGroup, MatchesTheModelForGeneralAxesPrismaticAndMimicJoints) {
       <axis xyz="0 0 1"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
   </robot>)";
   const auto model = std::make_shared<const RobotModel>(RobotModel::parseUrdf(urdf, "test", "."));
-  const PlanningGroup group(model, "a", "e", {"spin", "tilt", "slide"}, model->configuration({{"branch", 0.7}}));
+  const PlanningGroup group(model, "a", "e", {"spin", "tilt", "slide"},
+                            model->configuration({{"branch", 0.7}}));
   EXPECT_DOUBLE_EQ(group.upper()[0], M_PI);  // continuous joints sample in [-pi, pi]
   Rng rng(21);
   std::vector<Eigen::Isometry3d> moving(group.movingLinks().size());
@@ -149,14 +156,17 @@ TEST(PlanningGroup, MatchesTheModelForGeneralAxesPrismaticAndMimicJoints) {
     const auto X_WL = model->forwardKinematics(group.fullConfiguration(q));
     EXPECT_TRUE(group.tipPose(q).isApprox(X_WL[group.tipLink()], 1e-12));
     group.movingLinkPoses(q.data(), moving.data());
-    for (std::size_t i = 0; i < moving.size(); ++i) EXPECT_TRUE(moving[i].isApprox(X_WL[group.movingLinks()[i]], 1e-12));
+    for (std::size_t i = 0; i < moving.size(); ++i)
+      EXPECT_TRUE(moving[i].isApprox(X_WL[group.movingLinks()[i]], 1e-12));
     Eigen::Isometry3d X;
     Jacobian J;
     group.tipPoseAndJacobian(q.data(), X, J);
     for (int i = 0; i < group.dof(); ++i) {
       GroupConfiguration qh = q;
       qh[i] += 1e-7;
-      EXPECT_LT(((group.tipPose(qh).translation() - X.translation()) / 1e-7 - J.col(i).head<3>()).norm(), 1e-5);
+      EXPECT_LT(
+          ((group.tipPose(qh).translation() - X.translation()) / 1e-7 - J.col(i).head<3>()).norm(),
+          1e-5);
     }
   }
 }
@@ -164,7 +174,8 @@ TEST(PlanningGroup, MatchesTheModelForGeneralAxesPrismaticAndMimicJoints) {
 TEST(PlanningGroup, RejectsBrokenChains) {
   const auto model = sda10f();
   const Eigen::VectorXd zero = model->configuration();
-  auto kindOf = [&](const std::string& base, const std::string& tip, const std::vector<std::string>& joints) {
+  auto kindOf = [&](const std::string& base, const std::string& tip,
+                    const std::vector<std::string>& joints) {
     try {
       PlanningGroup(model, base, tip, joints, zero);
     } catch (const Error& e) {
@@ -177,8 +188,10 @@ TEST(PlanningGroup, RejectsBrokenChains) {
   EXPECT_EQ(kindOf("arm_right_link_1_s", "arm_left_tcp", kLeftArm), ErrorKind::Robot);
   EXPECT_EQ(kindOf("base_link", "arm_left_tcp", {"arm_right_joint_1_s"}), ErrorKind::Robot);
   EXPECT_EQ(kindOf("base_link", "arm_left_tcp", {"arm_left_joint_tool0"}), ErrorKind::Robot);
-  EXPECT_EQ(kindOf("base_link", "arm_left_tcp", {"arm_left_joint_1_s", "arm_left_joint_1_s"}), ErrorKind::Robot);
-  EXPECT_THROW(PlanningGroup(model, "base_link", "arm_left_tcp", kLeftArm, Eigen::VectorXd::Zero(2)), Error);
+  EXPECT_EQ(kindOf("base_link", "arm_left_tcp", {"arm_left_joint_1_s", "arm_left_joint_1_s"}),
+            ErrorKind::Robot);
+  EXPECT_THROW(
+      PlanningGroup(model, "base_link", "arm_left_tcp", kLeftArm, Eigen::VectorXd::Zero(2)), Error);
 }
 
 }  // namespace

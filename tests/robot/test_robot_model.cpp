@@ -34,8 +34,9 @@ TEST(Sda10f, AtZeroBothArmsPointSidewaysAsRobotMdSays) {
   const struct {
     const char* link;
     double y;
-  } expected[] = {{"link_1_s", 0.265}, {"link_2_l", 0.265}, {"link_3_e", 0.625}, {"link_4_u", 0.625},
-                  {"link_5_r", 0.985}, {"link_6_b", 0.985}, {"link_7_t", 1.140}, {"link_tool0", 1.140}};
+  } expected[] = {{"link_1_s", 0.265}, {"link_2_l", 0.265},  {"link_3_e", 0.625},
+                  {"link_4_u", 0.625}, {"link_5_r", 0.985},  {"link_6_b", 0.985},
+                  {"link_7_t", 1.140}, {"link_tool0", 1.140}};
   for (const char* side : {"left", "right"}) {
     const double sign = std::string(side) == "left" ? 1.0 : -1.0;
     for (const auto& e : expected) {
@@ -46,7 +47,8 @@ TEST(Sda10f, AtZeroBothArmsPointSidewaysAsRobotMdSays) {
       EXPECT_NEAR(p.z(), 1.200, 1e-6) << name;
     }
     // tool0 z points outward along the arm.
-    const Eigen::Isometry3d& X_WF = X_WL[model.linkIndex(std::string("arm_") + side + "_link_tool0")];
+    const Eigen::Isometry3d& X_WF =
+        X_WL[model.linkIndex(std::string("arm_") + side + "_link_tool0")];
     EXPECT_NEAR(X_WF.linear().col(2).y(), sign, 1e-9) << side;
   }
   // The TCP sits 0.135 m along tool0 +z.
@@ -56,7 +58,8 @@ TEST(Sda10f, AtZeroBothArmsPointSidewaysAsRobotMdSays) {
 TEST(Sda10f, RightArmMirrorsTheLeftForEqualJointValues) {
   const RobotModel& model = sda10f();
   Rng rng(3);
-  const char* joints[] = {"joint_1_s", "joint_2_l", "joint_3_e", "joint_4_u", "joint_5_r", "joint_6_b", "joint_7_t"};
+  const char* joints[] = {"joint_1_s", "joint_2_l", "joint_3_e", "joint_4_u",
+                          "joint_5_r", "joint_6_b", "joint_7_t"};
   for (int trial = 0; trial < 50; ++trial) {
     std::map<std::string, double> values;
     for (const char* j : joints) {
@@ -81,15 +84,16 @@ struct TableJoint {
   double roll, yaw;
   double axisSign;  // axis is (0, 0, axisSign)
 };
-const TableJoint kLeftArm[7] = {
-    {{0.100, 0.265, 0}, M_PI / 2, 0, -1}, {{0, 0, 0}, -M_PI / 2, 0, -1}, {{0, 0.360, 0}, M_PI / 2, 0, -1},
-    {{0, 0, 0}, -M_PI / 2, 0, +1},        {{0, 0.360, 0}, M_PI / 2, 0, +1}, {{0, 0, 0}, -M_PI / 2, 0, +1},
-    {{0, 0.155, 0}, -M_PI / 2, 0, -1}};
+const TableJoint kLeftArm[7] = {{{0.100, 0.265, 0}, M_PI / 2, 0, -1}, {{0, 0, 0}, -M_PI / 2, 0, -1},
+                                {{0, 0.360, 0}, M_PI / 2, 0, -1},     {{0, 0, 0}, -M_PI / 2, 0, +1},
+                                {{0, 0.360, 0}, M_PI / 2, 0, +1},     {{0, 0, 0}, -M_PI / 2, 0, +1},
+                                {{0, 0.155, 0}, -M_PI / 2, 0, -1}};
 
 Eigen::Isometry3d origin(const double xyz[3], double roll, double yaw) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
-  X.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+  X.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                    .toRotationMatrix();
   return X;
 }
@@ -97,10 +101,12 @@ Eigen::Isometry3d origin(const double xyz[3], double roll, double yaw) {
 TEST(Sda10f, ForwardKinematicsMatchesTheJointTableProduct) {
   const RobotModel& model = sda10f();
   Rng rng(11);
-  const char* links[] = {"arm_left_link_1_s", "arm_left_link_2_l", "arm_left_link_3_e", "arm_left_link_4_u",
-                         "arm_left_link_5_r", "arm_left_link_6_b", "arm_left_link_7_t"};
-  const char* joints[] = {"arm_left_joint_1_s", "arm_left_joint_2_l", "arm_left_joint_3_e", "arm_left_joint_4_u",
-                          "arm_left_joint_5_r", "arm_left_joint_6_b", "arm_left_joint_7_t"};
+  const char* links[] = {"arm_left_link_1_s", "arm_left_link_2_l", "arm_left_link_3_e",
+                         "arm_left_link_4_u", "arm_left_link_5_r", "arm_left_link_6_b",
+                         "arm_left_link_7_t"};
+  const char* joints[] = {"arm_left_joint_1_s", "arm_left_joint_2_l", "arm_left_joint_3_e",
+                          "arm_left_joint_4_u", "arm_left_joint_5_r", "arm_left_joint_6_b",
+                          "arm_left_joint_7_t"};
   for (int trial = 0; trial < 200; ++trial) {
     const double torso = rng.uniform(-2.9, 2.9);
     std::map<std::string, double> values{{"torso_joint_b1", torso}};
@@ -119,7 +125,8 @@ TEST(Sda10f, ForwardKinematicsMatchesTheJointTableProduct) {
     X = X * origin(zero, 0, M_PI);
     EXPECT_TRUE(X.isApprox(X_WL[model.linkIndex("arm_left_link_tool0")], 1e-9));
     X = X * origin(tcp, 0, 0);
-    EXPECT_LT((X.matrix() - X_WL[model.linkIndex("arm_left_tcp")].matrix()).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((X.matrix() - X_WL[model.linkIndex("arm_left_tcp")].matrix()).cwiseAbs().maxCoeff(),
+              1e-9);
   }
 }
 
@@ -173,7 +180,8 @@ class UrdfFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("rearrange_urdf_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("rearrange_urdf_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -183,7 +191,9 @@ class UrdfFiles : public ::testing::Test {
     std::ofstream(path) << text;
     return path.string();
   }
-  static std::string robot(const std::string& body) { return "<robot name=\"r\">" + body + "</robot>"; }
+  static std::string robot(const std::string& body) {
+    return "<robot name=\"r\">" + body + "</robot>";
+  }
   ErrorKind kindOf(const std::string& path, const std::vector<std::string>& packages = {}) {
     try {
       RobotModel::loadUrdf(path, packages);
@@ -205,12 +215,15 @@ TEST_F(UrdfFiles, ResolvesRelativeAndPackageMeshPaths) {
   write("meshes/tri.obj", kTriangleObj);
   write("pkgs/my_robot/meshes/tri.obj", kTriangleObj);
   const std::string path = write(
-      "r.urdf", robot("<link name=\"a\"><collision><geometry><mesh filename=\"meshes/tri.obj\" scale=\"2 2 2\"/>"
+      "r.urdf", robot("<link name=\"a\"><collision><geometry><mesh filename=\"meshes/tri.obj\" "
+                      "scale=\"2 2 2\"/>"
                       "</geometry></collision></link>"
-                      "<link name=\"b\"><collision><geometry><mesh filename=\"package://my_robot/meshes/tri.obj\"/>"
+                      "<link name=\"b\"><collision><geometry><mesh "
+                      "filename=\"package://my_robot/meshes/tri.obj\"/>"
                       "</geometry></collision></link>"
                       "<joint name=\"j\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/>"
-                      "<axis xyz=\"0 0 2\"/><limit lower=\"0\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/></joint>"));
+                      "<axis xyz=\"0 0 2\"/><limit lower=\"0\" upper=\"0.5\" effort=\"1\" "
+                      "velocity=\"1\"/></joint>"));
   const RobotModel model = RobotModel::loadUrdf(path, {(dir_ / "pkgs").string()});
   const auto& a = model.link(model.linkIndex("a")).collision.at(0).shape;
   ASSERT_EQ(a.kind, geometry::ShapeKind::Mesh);
@@ -229,12 +242,13 @@ TEST_F(UrdfFiles, ResolvesRelativeAndPackageMeshPaths) {
 
 TEST_F(UrdfFiles, MimicAndContinuousJoints) {
   const std::string path = write(
-      "r.urdf", robot("<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>"
-                      "<joint name=\"spin\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
-                      "<axis xyz=\"0 0 1\"/></joint>"
-                      "<joint name=\"follow\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/>"
-                      "<origin xyz=\"1 0 0\"/><axis xyz=\"0 0 1\"/><mimic joint=\"spin\" multiplier=\"-1\"/>"
-                      "<limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>"));
+      "r.urdf",
+      robot("<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>"
+            "<joint name=\"spin\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
+            "<axis xyz=\"0 0 1\"/></joint>"
+            "<joint name=\"follow\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/>"
+            "<origin xyz=\"1 0 0\"/><axis xyz=\"0 0 1\"/><mimic joint=\"spin\" multiplier=\"-1\"/>"
+            "<limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>"));
   const RobotModel model = RobotModel::loadUrdf(path);
   EXPECT_EQ(model.variableCount(), 1);
   EXPECT_TRUE(std::isinf(model.joint(model.jointIndex("spin")).upper));
@@ -254,14 +268,16 @@ TEST_F(UrdfFiles, BadFilesRaiseTheRightKindNamingTheFile) {
   EXPECT_EQ(kindOf(xml), ErrorKind::Parse);
   EXPECT_EQ(lastSource_, xml);
 
-  const std::string dangling = write(
-      "dangling.urdf", robot("<link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/>"
-                             "<child link=\"nowhere\"/></joint>"));
+  const std::string dangling =
+      write("dangling.urdf",
+            robot("<link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/>"
+                  "<child link=\"nowhere\"/></joint>"));
   EXPECT_EQ(kindOf(dangling), ErrorKind::Parse);
 
-  const std::string floating = write(
-      "floating.urdf", robot("<link name=\"a\"/><link name=\"b\"/><joint name=\"free\" type=\"floating\">"
-                             "<parent link=\"a\"/><child link=\"b\"/></joint>"));
+  const std::string floating =
+      write("floating.urdf",
+            robot("<link name=\"a\"/><link name=\"b\"/><joint name=\"free\" type=\"floating\">"
+                  "<parent link=\"a\"/><child link=\"b\"/></joint>"));
   EXPECT_EQ(kindOf(floating), ErrorKind::Robot);
   EXPECT_NE(lastMessage_.find("free"), std::string::npos);
   EXPECT_NE(lastMessage_.find("floating"), std::string::npos);
@@ -271,9 +287,10 @@ TEST_F(UrdfFiles, BadFilesRaiseTheRightKindNamingTheFile) {
                            "<parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/></joint>"));
   EXPECT_EQ(kindOf(planar), ErrorKind::Robot);
 
-  const std::string noMesh = write(
-      "no_mesh.urdf", robot("<link name=\"a\"><collision><geometry><mesh filename=\"gone.stl\"/></geometry>"
-                            "</collision></link>"));
+  const std::string noMesh =
+      write("no_mesh.urdf",
+            robot("<link name=\"a\"><collision><geometry><mesh filename=\"gone.stl\"/></geometry>"
+                  "</collision></link>"));
   EXPECT_EQ(kindOf(noMesh), ErrorKind::MissingMesh);
   EXPECT_EQ(lastSource_, (dir_ / "gone.stl").string());
 }

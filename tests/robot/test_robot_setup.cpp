@@ -26,7 +26,9 @@ TEST(RobotSetup, LoadsTheSda10fPlanningDescription) {
   EXPECT_EQ(setup.group->jointNames().back(), "arm_left_joint_7_t");
   EXPECT_TRUE(setup.group->withinLimits(setup.home));
   const Eigen::VectorXd& fixed = setup.group->fixedConfiguration();
-  auto value = [&](const std::string& joint) { return fixed[setup.model->joint(setup.model->jointIndex(joint)).variable]; };
+  auto value = [&](const std::string& joint) {
+    return fixed[setup.model->joint(setup.model->jointIndex(joint)).variable];
+  };
   EXPECT_DOUBLE_EQ(value("torso_joint_b1"), 0.0);
   EXPECT_DOUBLE_EQ(value("arm_right_joint_2_l"), -1.2);
   EXPECT_FALSE(setup.allowedCollisions.empty());
@@ -55,7 +57,8 @@ class PlanningFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("rearrange_planning_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("rearrange_planning_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -63,7 +66,8 @@ class PlanningFiles : public ::testing::Test {
   /// A valid description with `replace` substituted for `find`.
   std::string write(const std::string& find = "", const std::string& replace = "") {
     std::string text = R"({
-      "urdf": ")" + std::string(REARRANGE_DATA_DIR) + R"(/robots/sda10f.urdf",
+      "urdf": ")" + std::string(REARRANGE_DATA_DIR) +
+                       R"(/robots/sda10f.urdf",
       "group": {"base_link": "base_link", "tip_link": "arm_left_tcp",
                 "joints": ["arm_left_joint_1_s", "arm_left_joint_2_l"]},
       "fixed_joints": {"torso_joint_b1": 0.5},
@@ -105,14 +109,19 @@ TEST_F(PlanningFiles, BadFilesRaiseTheRightKind) {
   EXPECT_EQ(kindOf(write("\"urdf\":", "\"urdf\" ")), ErrorKind::Parse);
   EXPECT_EQ(kindOf(write("\"home\":", "\"homes\":")), ErrorKind::Schema);
   EXPECT_NE(message_.find("home"), std::string::npos);
-  EXPECT_EQ(kindOf(write("\"arm_left_joint_2_l\": 0.2", "\"arm_left_joint_2_l\": \"up\"")), ErrorKind::Schema);
+  EXPECT_EQ(kindOf(write("\"arm_left_joint_2_l\": 0.2", "\"arm_left_joint_2_l\": \"up\"")),
+            ErrorKind::Schema);
   EXPECT_EQ(kindOf(write(", \"arm_left_joint_2_l\": 0.2", "")), ErrorKind::Schema);
   EXPECT_NE(message_.find("arm_left_joint_2_l"), std::string::npos);
-  EXPECT_EQ(kindOf(write("\"arm_left_joint_2_l\": 0.2", "\"arm_left_joint_2_l\": 2.5")), ErrorKind::Schema);
-  EXPECT_EQ(kindOf(write("\"torso_joint_b1\": 0.5", "\"torso_joint_b9\": 0.5")), ErrorKind::UnknownName);
-  EXPECT_EQ(kindOf(write("\"tip_link\": \"arm_left_tcp\"", "\"tip_link\": \"arm_right_link_tool0\"")),
-            ErrorKind::Robot);
-  EXPECT_EQ(kindOf(write("[\"arm_left_link_1_s\", \"torso_link_b1\"]", "[\"arm_left_link_1_s\"]")), ErrorKind::Schema);
+  EXPECT_EQ(kindOf(write("\"arm_left_joint_2_l\": 0.2", "\"arm_left_joint_2_l\": 2.5")),
+            ErrorKind::Schema);
+  EXPECT_EQ(kindOf(write("\"torso_joint_b1\": 0.5", "\"torso_joint_b9\": 0.5")),
+            ErrorKind::UnknownName);
+  EXPECT_EQ(
+      kindOf(write("\"tip_link\": \"arm_left_tcp\"", "\"tip_link\": \"arm_right_link_tool0\"")),
+      ErrorKind::Robot);
+  EXPECT_EQ(kindOf(write("[\"arm_left_link_1_s\", \"torso_link_b1\"]", "[\"arm_left_link_1_s\"]")),
+            ErrorKind::Schema);
   EXPECT_EQ(kindOf(write("sda10f.urdf", "missing.urdf")), ErrorKind::Io);
 }
 

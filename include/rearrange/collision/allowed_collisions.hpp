@@ -24,14 +24,20 @@ class AllowedCollisions {
   /// Allows contact between links a and b (in either order).
   void allow(const std::string& a, const std::string& b) { pairs_.insert(ordered(a, b)); }
   /// Adds every pair of `other`.
-  void merge(const AllowedCollisions& other) { pairs_.insert(other.pairs_.begin(), other.pairs_.end()); }
-  bool allowed(const std::string& a, const std::string& b) const { return pairs_.count(ordered(a, b)) > 0; }
+  void merge(const AllowedCollisions& other) {
+    pairs_.insert(other.pairs_.begin(), other.pairs_.end());
+  }
+  bool allowed(const std::string& a, const std::string& b) const {
+    return pairs_.count(ordered(a, b)) > 0;
+  }
   std::size_t size() const { return pairs_.size(); }
   /// The pairs, each with its names in lexicographic order, sorted.
   std::vector<Pair> pairs() const { return {pairs_.begin(), pairs_.end()}; }
 
  private:
-  static Pair ordered(const std::string& a, const std::string& b) { return a < b ? Pair(a, b) : Pair(b, a); }
+  static Pair ordered(const std::string& a, const std::string& b) {
+    return a < b ? Pair(a, b) : Pair(b, a);
+  }
   std::set<Pair> pairs_;
 };
 

@@ -38,7 +38,8 @@ class CollisionChecker {
  public:
   /// @param group the planning group; its fixed configuration places the other links.
   /// @param obstacles static obstacles in W (named, for messages).
-  /// @param allowed link pairs whose contact is ignored; pairs of adjacent links (joined by a joint,
+  /// @param allowed link pairs whose contact is ignored; pairs of adjacent links (joined by a
+  /// joint,
   ///        looking through links without geometry) are always added.
   /// @throws Error(UnknownName, link) for a pair naming a link the robot does not have;
   ///         Error(InvalidArgument, obstacle name) for a bad obstacle shape.
@@ -67,27 +68,29 @@ class CollisionChecker {
   /// obstacles; the held object also against the robot's non-gripper links.
   bool collidesWithObstacles(const GroupConfiguration& q, const HeldObject* held = nullptr) const;
   /// The group's links (gripper included) and the held object against `object` placed at X_WO.
-  bool collidesWithObject(const GroupConfiguration& q, const PreparedShape& object, const Eigen::Isometry3d& X_WO,
-                          const HeldObject* held = nullptr) const;
+  bool collidesWithObject(const GroupConfiguration& q, const PreparedShape& object,
+                          const Eigen::Isometry3d& X_WO, const HeldObject* held = nullptr) const;
   /// Sets `hits` to the indices, ascending, of the placements of `placements` that collide with
   /// the group's links or the held object at q. AABBs prefilter, FCL decides. `hits` keeps its
   /// capacity, so a reused vector makes the call allocation-free. Placements i with a non-zero
   /// (*skip)[i] are not tested (e.g. those already found at earlier states of a motion); `skip`,
   /// if given, has one entry per placement.
-  void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements, std::vector<int>& hits,
-                           const HeldObject* held = nullptr, const std::vector<char>* skip = nullptr) const;
+  void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
+                           std::vector<int>& hits, const HeldObject* held = nullptr,
+                           const std::vector<char>* skip = nullptr) const;
 
   /// World AABBs at q of each link of armAabbLinks() (the union of its shapes), followed by the
   /// held object's if `held`. `aabbs` is resized.
-  void armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs, const HeldObject* held = nullptr) const;
+  void armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs,
+                const HeldObject* held = nullptr) const;
   /// The moving links with collision geometry, in the order armAabbs() reports them.
   const std::vector<int>& armAabbLinks() const;
 
   struct Impl;  ///< internal
 
  private:
-  friend AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group,
-                                                    int samples, Rng& rng);
+  friend AllowedCollisions computeAllowedCollisions(
+      const std::shared_ptr<const robot::PlanningGroup>& group, int samples, Rng& rng);
   std::shared_ptr<const Impl> impl_;
 };
 
@@ -95,7 +98,7 @@ class CollisionChecker {
 /// plus every pair (at least one link moved by the group) that collided in none, or in all, of
 /// `samples` configurations drawn uniformly within the limits. Pairs of links both outside the
 /// group never change and are never tested. Deterministic for a given rng state.
-AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group, int samples,
-                                           Rng& rng);
+AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group,
+                                           int samples, Rng& rng);
 
 }  // namespace rearrange::collision

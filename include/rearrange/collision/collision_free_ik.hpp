@@ -19,8 +19,9 @@ namespace rearrange::collision {
 /// options.maxAttempts starts. Deterministic for a given rng state.
 /// @throws as robot::solveIk().
 std::vector<GroupConfiguration> collisionFreeIk(
-    const CollisionChecker& checker, const Eigen::Isometry3d& X_WG, Rng& rng, const robot::IkOptions& options = {},
-    const std::vector<GroupConfiguration>& seeds = {}, const HeldObject* held = nullptr,
+    const CollisionChecker& checker, const Eigen::Isometry3d& X_WG, Rng& rng,
+    const robot::IkOptions& options = {}, const std::vector<GroupConfiguration>& seeds = {},
+    const HeldObject* held = nullptr,
     const std::function<bool(const GroupConfiguration&)>& accept = nullptr);
 
 }  // namespace rearrange::collision

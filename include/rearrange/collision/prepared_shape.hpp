@@ -43,7 +43,7 @@ class PreparedShape {
  private:
   geometry::Shape shape_;
   std::shared_ptr<const fcl::CollisionGeometry<double>> fcl_;
-  geometry::Shape localBox_;                                 ///< meshes: their local AABB as a box
+  geometry::Shape localBox_;                                ///< meshes: their local AABB as a box
   Eigen::Isometry3d X_SB_ = Eigen::Isometry3d::Identity();  ///< meshes: that box's centre
   Capsule outer_, inner_;
 };

@@ -18,7 +18,7 @@ namespace rearrange::geometry {
 /// @throws Error(ErrorKind::MissingMesh, path, reason) when the file does not exist, cannot be
 ///         parsed, or holds no triangle; Error(ErrorKind::InvalidArgument, "scale", ...) for a
 ///         zero or non-finite scale.
-std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path,
-                                             const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+std::shared_ptr<const TriangleMesh> loadMesh(
+    const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
 }  // namespace rearrange::geometry

@@ -29,8 +29,8 @@ struct Shape {
   ShapeKind kind = ShapeKind::Box;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< Box: full extents along x, y, z
   double radius = 0.0;                             ///< Cylinder, Sphere, Capsule
-  double length = 0.0;                             ///< Cylinder, Capsule: length along z (capsule: of its segment)
-  std::shared_ptr<const TriangleMesh> mesh;        ///< Mesh
+  double length = 0.0;  ///< Cylinder, Capsule: length along z (capsule: of its segment)
+  std::shared_ptr<const TriangleMesh> mesh;  ///< Mesh
 
   static Shape box(const Eigen::Vector3d& size) {
     Shape s;

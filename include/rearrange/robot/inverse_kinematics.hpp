@@ -17,21 +17,21 @@
 namespace rearrange::robot {
 
 struct IkOptions {
-  int maxSolutions = 1;               ///< stop once this many distinct solutions are found
-  int maxAttempts = 100;              ///< starts in all: the seeds first, then random ones
-  int maxIterations = 100;            ///< iterations per start (a stalled start stops earlier)
-  double positionTolerance = 1e-6;    ///< m
-  double orientationTolerance = 1e-6; ///< rad
+  int maxSolutions = 1;                ///< stop once this many distinct solutions are found
+  int maxAttempts = 100;               ///< starts in all: the seeds first, then random ones
+  int maxIterations = 100;             ///< iterations per start (a stalled start stops earlier)
+  double positionTolerance = 1e-6;     ///< m
+  double orientationTolerance = 1e-6;  ///< rad
   /// Two solutions are distinct when their joint-space Euclidean distance exceeds this (rad).
   double distinctDistance = 0.1;
 };
 
 /// Why solveIk() stopped and how much it worked.
 struct IkStats {
-  int attempts = 0;     ///< starts tried
-  int iterations = 0;   ///< LM iterations over all starts
-  int converged = 0;    ///< starts that reached the tolerances
-  int rejected = 0;     ///< converged solutions refused by `accept` or not distinct
+  int attempts = 0;    ///< starts tried
+  int iterations = 0;  ///< LM iterations over all starts
+  int converged = 0;   ///< starts that reached the tolerances
+  int rejected = 0;    ///< converged solutions refused by `accept` or not distinct
 };
 
 /// Up to options.maxSolutions distinct configurations within the group's limits whose tip pose is
@@ -43,9 +43,10 @@ struct IkStats {
 /// @throws Error(InvalidArgument, ...) for a non-finite target, a seed of the wrong size or
 ///         non-positive tolerances.
 std::vector<GroupConfiguration> solveIk(
-    const PlanningGroup& group, const Eigen::Isometry3d& X_WT, Rng& rng, const IkOptions& options = {},
-    const std::vector<GroupConfiguration>& seeds = {},
-    const std::function<bool(const GroupConfiguration&)>& accept = nullptr, IkStats* stats = nullptr);
+    const PlanningGroup& group, const Eigen::Isometry3d& X_WT, Rng& rng,
+    const IkOptions& options = {}, const std::vector<GroupConfiguration>& seeds = {},
+    const std::function<bool(const GroupConfiguration&)>& accept = nullptr,
+    IkStats* stats = nullptr);
 
 /// Position (m) and rotation angle (rad) between two poses.
 struct PoseError {

@@ -29,12 +29,12 @@ const char* toString(JointType type);
 struct Joint {
   std::string name;
   JointType type = JointType::Fixed;
-  int parentLink = -1;                                   ///< index into RobotModel::links()
-  int childLink = -1;                                    ///< index into RobotModel::links()
+  int parentLink = -1;                                     ///< index into RobotModel::links()
+  int childLink = -1;                                      ///< index into RobotModel::links()
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< joint frame in the parent link
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();       ///< unit axis, in the joint frame
-  double lower = 0.0;     ///< rad or m; -inf for continuous joints
-  double upper = 0.0;     ///< rad or m; +inf for continuous joints
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();         ///< unit axis, in the joint frame
+  double lower = 0.0;                                      ///< rad or m; -inf for continuous joints
+  double upper = 0.0;                                      ///< rad or m; +inf for continuous joints
   double velocity = 0.0;  ///< velocity limit, rad/s or m/s (0 if the URDF gives none)
   /// Index of this joint's value in the full joint vector; -1 for fixed and mimic joints.
   int variable = -1;
@@ -70,7 +70,8 @@ class RobotModel {
   ///         URDF (the parser's reason is in the message); Error(Robot, path) for a floating or
   ///         planar joint or a bad mimic; Error(MissingMesh, mesh path) for a mesh that cannot be
   ///         found or loaded; Error(InvalidArgument, "<link> collision") for a bad shape dimension.
-  static RobotModel loadUrdf(const std::string& path, const std::vector<std::string>& packageDirs = {});
+  static RobotModel loadUrdf(const std::string& path,
+                             const std::vector<std::string>& packageDirs = {});
 
   /// As loadUrdf() for URDF text; `source` names it in messages and relative mesh paths are
   /// resolved against `baseDirectory`.

@@ -27,10 +27,10 @@
 namespace rearrange::robot {
 
 struct RobotSetup {
-  std::string source;                        ///< the planning description file
+  std::string source;  ///< the planning description file
   std::shared_ptr<const RobotModel> model;
   std::shared_ptr<const PlanningGroup> group;
-  GroupConfiguration home;                   ///< in group joint order
+  GroupConfiguration home;  ///< in group joint order
   std::vector<std::pair<std::string, std::string>> allowedCollisions;
 
   /// Reads the planning description at `path`, then its URDF (package:// meshes searched in the
