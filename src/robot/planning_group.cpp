@@ -16,8 +16,16 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     throw Error(ErrorKind::InvalidArgument, "fixedConfiguration",
                 "has " + std::to_string(fixed_.size()) + " values, robot '" + m.source() +
                     "' has " + std::to_string(m.variableCount()) + " joint variables");
-  baseLink_ = m.linkIndex(baseLink);
-  tipLink_ = m.linkIndex(tipLink);
+  auto link = [&](const std::string& name, const char* role) {
+    const int index = m.findLink(name);
+    if (index < 0)
+      throw Error(ErrorKind::Robot, name,
+                  std::string("the planning group's ") + role + " link is not a link of robot '" +
+                      m.source() + "'");
+    return index;
+  };
+  baseLink_ = link(baseLink, "base");
+  tipLink_ = link(tipLink, "tip");
   const std::vector<int> chainJoints = m.chain(baseLink_, tipLink_);
 
   if (jointNames.empty()) {
@@ -25,7 +33,10 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
       if (m.joint(j).variable >= 0) jointIndices_.push_back(j);
   } else {
     for (const std::string& name : jointNames) {
-      const int j = m.jointIndex(name);
+      const int j = m.findJoint(name);
+      if (j < 0)
+        throw Error(ErrorKind::Robot, name,
+                    "the planning group names a joint robot '" + m.source() + "' does not have");
       if (std::find(chainJoints.begin(), chainJoints.end(), j) == chainJoints.end())
         throw Error(ErrorKind::Robot, name,
                     "joint is not on the chain from '" + baseLink + "' to '" + tipLink + "'");

@@ -184,7 +184,9 @@ TEST(PlanningGroup, RejectsBrokenChains) {
     ADD_FAILURE() << base << " -> " << tip << " accepted";
     return ErrorKind::InvalidArgument;
   };
-  EXPECT_EQ(kindOf("base_link", "no_such_tip", kLeftArm), ErrorKind::UnknownName);
+  EXPECT_EQ(kindOf("base_link", "no_such_tip", kLeftArm), ErrorKind::Robot);
+  EXPECT_EQ(kindOf("no_such_base", "arm_left_tcp", kLeftArm), ErrorKind::Robot);
+  EXPECT_EQ(kindOf("base_link", "arm_left_tcp", {"arm_left_joint_9"}), ErrorKind::Robot);
   EXPECT_EQ(kindOf("arm_right_link_1_s", "arm_left_tcp", kLeftArm), ErrorKind::Robot);
   EXPECT_EQ(kindOf("base_link", "arm_left_tcp", {"arm_right_joint_1_s"}), ErrorKind::Robot);
   EXPECT_EQ(kindOf("base_link", "arm_left_tcp", {"arm_left_joint_tool0"}), ErrorKind::Robot);

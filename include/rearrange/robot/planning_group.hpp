@@ -34,10 +34,10 @@ class PlanningGroup {
   ///        the chain. Empty: every such joint of the chain, from base to tip.
   /// @param fixedConfiguration full joint vector (RobotModel::configuration()) giving the values
   ///        of every joint outside the group.
-  /// @throws Error(UnknownName, name) for an unknown link or joint; Error(Robot, name) for a tip
-  ///         not below the base, a joint not on the chain, a fixed, mimic or repeated joint, or a
-  ///         continuous or prismatic joint without finite limits (none are sampled);
-  ///         Error(InvalidArgument, "fixedConfiguration") for a vector of the wrong size.
+  /// @throws Error(Robot, name) for a broken chain: an unknown base or tip link, a tip not below
+  ///         the base, an unknown joint, a joint not on the chain, a fixed, mimic or repeated
+  ///         joint, or no movable joint at all; Error(InvalidArgument, "fixedConfiguration") for a
+  ///         vector of the wrong size.
   PlanningGroup(std::shared_ptr<const RobotModel> model, const std::string& baseLink,
                 const std::string& tipLink, const std::vector<std::string>& jointNames,
                 const Eigen::VectorXd& fixedConfiguration);

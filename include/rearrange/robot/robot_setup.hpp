@@ -38,8 +38,9 @@ struct RobotSetup {
   /// @throws Error(Io, path) for an unreadable file; Error(Parse, path) for malformed JSON;
   ///         Error(Schema, path) for a missing or mistyped field, a home joint missing, or a home
   ///         outside the joint limits; Error(NonFinite, path) for a NaN or infinite value;
-  ///         Error(UnknownName, name) for an unknown joint or link; the URDF's own errors
-  ///         (RobotModel::loadUrdf) and the planning group's (PlanningGroup).
+  ///         Error(UnknownName, name) for an unknown joint in fixed_joints or link in
+  ///         allowed_collisions; Error(Robot, name) for a broken planning chain (PlanningGroup);
+  ///         the URDF's own errors (RobotModel::loadUrdf).
   static RobotSetup load(const std::string& path, const std::vector<std::string>& packageDirs = {});
 };
 
