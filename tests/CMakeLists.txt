@@ -20,6 +20,11 @@ foreach(source IN LISTS REARRANGE_TEST_SOURCES)
     REARRANGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     REARRANGE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     REARRANGE_CLI="$<TARGET_FILE:rearrange_cli>")
+  # Tests that run the CLI need it built first.
+  file(READ ${source} _text)
+  if(_text MATCHES "REARRANGE_CLI")
+    add_dependencies(${target} rearrange_cli)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
 
