@@ -45,18 +45,22 @@ void labelsOfOneEdge(benchmark::State& state, const roadmap::LabelMode& mode) {
       ++blocked;
       continue;
     }
-    const std::vector<PoseId> found = space.labels().motionLabels(graph.configuration(graph.edgeSource(e)),
-                                                                  graph.configuration(graph.edgeTarget(e)), mode, 0,
-                                                                  poses);
+    const std::vector<PoseId> found =
+        space.labels().motionLabels(graph.configuration(graph.edgeSource(e)),
+                                    graph.configuration(graph.edgeTarget(e)), mode, 0, poses);
     labels += found.size();
     benchmark::DoNotOptimize(found.data());
   }
   state.counters["poses"] = static_cast<double>(poses);
-  state.counters["labels_per_edge"] = static_cast<double>(labels) / static_cast<double>(state.iterations());
-  state.counters["blocked_fraction"] = static_cast<double>(blocked) / static_cast<double>(state.iterations());
+  state.counters["labels_per_edge"] =
+      static_cast<double>(labels) / static_cast<double>(state.iterations());
+  state.counters["blocked_fraction"] =
+      static_cast<double>(blocked) / static_cast<double>(state.iterations());
 }
 
-void BM_TransitLabelsOfOneEdge(benchmark::State& state) { labelsOfOneEdge(state, roadmap::LabelMode::transit()); }
+void BM_TransitLabelsOfOneEdge(benchmark::State& state) {
+  labelsOfOneEdge(state, roadmap::LabelMode::transit());
+}
 BENCHMARK(BM_TransitLabelsOfOneEdge)->Unit(benchmark::kMicrosecond);
 
 void BM_TransferLabelsOfOneEdge(benchmark::State& state) {
@@ -78,7 +82,8 @@ const TwelveObjects& twelve() {
     for (int row = 0; row < 3; ++row)
       for (int col = 0; col < 4; ++col) {
         auto at = [&](int r) {
-          const Eigen::Vector2d xy = bin.toWorld(Eigen::Vector2d((r - 1) * 0.095, (col - 1.5) * 0.095));
+          const Eigen::Vector2d xy =
+              bin.toWorld(Eigen::Vector2d((r - 1) * 0.095, (col - 1.5) * 0.095));
           return space.addPose(0, world::makePlacement(xy.x(), xy.y(), bin.z));
         };
         o.start.push_back(at(row));
@@ -128,8 +133,9 @@ BENCHMARK(BM_McrMoveShelf12Warm)->Unit(benchmark::kMillisecond);
 
 void BM_CacheLoad(benchmark::State& state) {
   ArmSpace& space = shelf();
-  const roadmap::RoadmapCache cache(roadmap::RoadmapCache::defaultDirectory(),
-                                    roadmap::RoadmapCache::environmentKey(space.setup(), space.roadmapOptions()));
+  const roadmap::RoadmapCache cache(
+      roadmap::RoadmapCache::defaultDirectory(),
+      roadmap::RoadmapCache::environmentKey(space.setup(), space.roadmapOptions()));
   std::size_t vertices = 0;
   for (auto _ : state) {
     const std::unique_ptr<roadmap::ArmRoadmap> loaded = cache.loadRoadmap(space.setup());

@@ -68,16 +68,19 @@ int run(const RoadmapCommandOptions& o) {
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   auto options = std::make_shared<RoadmapCommandOptions>();
-  CLI::App* sub = app.add_subcommand("roadmap", "Build (or load from the cache) the arm roadmap of a scene");
+  CLI::App* sub =
+      app.add_subcommand("roadmap", "Build (or load from the cache) the arm roadmap of a scene");
   sub->add_option("scene", options->scene, "Scene file (JSON)")->required();
-  sub->add_option("--cache-dir", options->cacheDir, "Cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+  sub->add_option("--cache-dir", options->cacheDir,
+                  "Cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
   sub->add_flag("--no-cache", options->noCache, "Neither read nor write the cache");
   sub->add_option("--vertices", options->vertices, "Roadmap samples")->check(CLI::PositiveNumber);
   sub->add_option("--neighbors", options->neighbors, "Nearest vertices each vertex tries to join")
       ->check(CLI::PositiveNumber);
   sub->add_option("--seed", options->seed, "Seed of every random choice");
   sub->add_option("--threads", options->threads, "Worker threads")->check(CLI::PositiveNumber);
-  sub->add_flag("--precompute-labels", options->precomputeLabels, "Compute and cache every edge's transit labels");
+  sub->add_flag("--precompute-labels", options->precomputeLabels,
+                "Compute and cache every edge's transit labels");
   sub->add_flag("--transfer-labels", options->transferLabels,
                 "With --precompute-labels: transfer labels of every (type, grasp) too");
   return [options] { return run(*options); };

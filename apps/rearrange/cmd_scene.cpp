@@ -25,7 +25,8 @@ std::string describe(const geometry::Shape& s) {
   char text[160];
   switch (s.kind) {
     case geometry::ShapeKind::Box:
-      std::snprintf(text, sizeof text, "box %.3f x %.3f x %.3f", s.size.x(), s.size.y(), s.size.z());
+      std::snprintf(text, sizeof text, "box %.3f x %.3f x %.3f", s.size.x(), s.size.y(),
+                    s.size.z());
       break;
     case geometry::ShapeKind::Cylinder:
       std::snprintf(text, sizeof text, "cylinder r %.3f h %.3f", s.radius, s.length);
@@ -37,7 +38,8 @@ std::string describe(const geometry::Shape& s) {
       std::snprintf(text, sizeof text, "capsule r %.3f l %.3f", s.radius, s.length);
       break;
     case geometry::ShapeKind::Mesh:
-      std::snprintf(text, sizeof text, "mesh %s (%zu triangles)", s.mesh ? s.mesh->source.c_str() : "?",
+      std::snprintf(text, sizeof text, "mesh %s (%zu triangles)",
+                    s.mesh ? s.mesh->source.c_str() : "?",
                     s.mesh ? s.mesh->triangles.size() : std::size_t{0});
       break;
   }
@@ -59,13 +61,15 @@ int run(const SceneCommandOptions& o) {
             << setup->group().dof() << " joints)\n";
   std::cout << "static obstacles: " << scene.obstacles.size() << "\n";
   for (const world::StaticObstacle& ob : scene.obstacles)
-    std::cout << "  " << ob.name << ": " << describe(ob.shape) << " at " << xyz(ob.X_WS.translation()) << "\n";
+    std::cout << "  " << ob.name << ": " << describe(ob.shape) << " at "
+              << xyz(ob.X_WS.translation()) << "\n";
   std::cout << "support regions: " << scene.regions.size() << "\n";
   for (const world::SupportRegion& r : scene.regions) {
     char text[200];
-    std::snprintf(text, sizeof text, "  %s: centre (%.3f, %.3f) size %.3f x %.3f yaw %.3f z %.3f margin %.3f%s",
-                  r.name.c_str(), r.center.x(), r.center.y(), r.size.x(), r.size.y(), r.yaw, r.z, r.margin,
-                  r.topGraspsAllowed ? "" : " (no top grasps)");
+    std::snprintf(text, sizeof text,
+                  "  %s: centre (%.3f, %.3f) size %.3f x %.3f yaw %.3f z %.3f margin %.3f%s",
+                  r.name.c_str(), r.center.x(), r.center.y(), r.size.x(), r.size.y(), r.yaw, r.z,
+                  r.margin, r.topGraspsAllowed ? "" : " (no top grasps)");
     std::cout << text << "\n";
   }
   std::cout << "object types: " << scene.types.size() << "\n";
@@ -73,13 +77,15 @@ int run(const SceneCommandOptions& o) {
     const world::ObjectType& type = scene.types[t];
     const world::GraspSet& grasps = setup->graspSet(static_cast<TypeId>(t));
     char text[160];
-    std::snprintf(text, sizeof text, "  %s: %s, placement r %.3f h %.3f, %zu grasps, pre-grasp %.3f m", type.name.c_str(),
-                  describe(type.shape).c_str(), type.radius, type.height, grasps.size(), grasps.preGraspDistance());
+    std::snprintf(text, sizeof text,
+                  "  %s: %s, placement r %.3f h %.3f, %zu grasps, pre-grasp %.3f m",
+                  type.name.c_str(), describe(type.shape).c_str(), type.radius, type.height,
+                  grasps.size(), grasps.preGraspDistance());
     std::cout << text << "\n";
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       const world::Grasp& grasp = grasps.grasp(static_cast<GraspId>(g));
-      std::snprintf(text, sizeof text, "    grasp %zu: %s at %.3f rad, TCP %s in the object frame", g,
-                    grasp.kind == world::GraspKind::Side ? "side" : "top", grasp.angle,
+      std::snprintf(text, sizeof text, "    grasp %zu: %s at %.3f rad, TCP %s in the object frame",
+                    g, grasp.kind == world::GraspKind::Side ? "side" : "top", grasp.angle,
                     xyz(grasp.X_OG.translation()).c_str());
       std::cout << text << "\n";
     }
@@ -93,12 +99,14 @@ int run(const SceneCommandOptions& o) {
   std::size_t grasps = 0;
   for (const auto& perPose : pool->grasps) grasps += perPose.size();
   const std::size_t reachable = pool->pool.size();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::json out = {
       {"scene", o.scene},
       {"poses", pool->stats.candidatePoses},
       {"reachable", reachable},
-      {"grasps_per_pose", reachable > 0 ? static_cast<double>(grasps) / static_cast<double>(reachable) : 0.0},
+      {"grasps_per_pose",
+       reachable > 0 ? static_cast<double>(grasps) / static_cast<double>(reachable) : 0.0},
       {"seconds", seconds},
   };
   std::cout << out.dump() << std::endl;
@@ -107,7 +115,8 @@ int run(const SceneCommandOptions& o) {
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   auto options = std::make_shared<SceneCommandOptions>();
-  CLI::App* sub = app.add_subcommand("scene", "Print a scene and the reachability of its pose pool");
+  CLI::App* sub =
+      app.add_subcommand("scene", "Print a scene and the reachability of its pose pool");
   sub->add_option("scene", options->scene, "Scene file (JSON)")->required();
   sub->add_option("--seed", options->seed, "Seed of the grasp IK");
   sub->add_option("--threads", options->threads, "Worker threads")->check(CLI::PositiveNumber);

@@ -25,11 +25,13 @@ struct ArmLabels::Index {
   int nx = 0, ny = 0;
   std::vector<std::vector<PoseId>> cells;
 
-  Index(const ArmSetup& setup, const world::PosePool& pool) : count(static_cast<PoseId>(pool.size())) {
+  Index(const ArmSetup& setup, const world::PosePool& pool)
+      : count(static_cast<PoseId>(pool.size())) {
     std::vector<collision::PlacementSet::Placement> placements;
     placements.reserve(pool.size());
     for (PoseId p = 0; p < count; ++p)
-      placements.push_back({setup.restingShape(pool.type(p)), setup.restingShapePose(pool.type(p), pool.X_WO(p))});
+      placements.push_back(
+          {setup.restingShape(pool.type(p)), setup.restingShapePose(pool.type(p), pool.X_WO(p))});
     set = collision::PlacementSet(std::move(placements));
     if (count == 0) return;
     geometry::Aabb all;
@@ -66,14 +68,19 @@ struct ArmLabels::Index {
     for (int x = x0; x <= x1; ++x)
       for (int y = y0; y <= y1; ++y)
         for (PoseId p : cells[static_cast<std::size_t>(x) * ny + y])
-          if (p >= first && p < end && set.aabb(static_cast<std::size_t>(p)).overlaps(box)) out.push_back(p);
+          if (p >= first && p < end && set.aabb(static_cast<std::size_t>(p)).overlaps(box))
+            out.push_back(p);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
 };
 
-ArmLabels::ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph, const world::PosePool& pool)
-    : CachedLabelSource(setup->typeCount(), setup->maxGraspCount()), setup_(std::move(setup)), graph_(graph), pool_(pool) {}
+ArmLabels::ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph,
+                     const world::PosePool& pool)
+    : CachedLabelSource(setup->typeCount(), setup->maxGraspCount()),
+      setup_(std::move(setup)),
+      graph_(graph),
+      pool_(pool) {}
 
 ArmLabels::~ArmLabels() = default;
 
@@ -92,7 +99,8 @@ std::vector<LabelMode> ArmLabels::modes() const {
 }
 
 std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                                            const LabelMode& mode, PoseId firstPose, PoseId endPose) const {
+                                            const LabelMode& mode, PoseId firstPose,
+                                            PoseId endPose) const {
   const int dof = setup_->group().dof();
   if (qa.size() != dof || qb.size() != dof)
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
@@ -100,7 +108,8 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
   const Index& idx = index();
   if (firstPose < 0 || firstPose > endPose || endPose > idx.count)
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
-                "pose range [" + std::to_string(firstPose) + ", " + std::to_string(endPose) + ") outside the pool");
+                "pose range [" + std::to_string(firstPose) + ", " + std::to_string(endPose) +
+                    ") outside the pool");
   const collision::HeldObject* held =
       mode.kind == MotionKind::Transfer ? &setup_->heldObject(mode.heldType, mode.grasp) : nullptr;
   std::vector<PoseId> out;
@@ -126,7 +135,8 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
     return box;
   };
   coarseBoxes.resize(static_cast<std::size_t>(intervals) + 1);
-  for (int j = 0; j <= intervals; ++j) coarseBoxes[static_cast<std::size_t>(j)] = stateBox(coarseState(j));
+  for (int j = 0; j <= intervals; ++j)
+    coarseBoxes[static_cast<std::size_t>(j)] = stateBox(coarseState(j));
 
   skip.assign(static_cast<std::size_t>(idx.count), 1);  // 0: a candidate not found yet
   for (int j = 0; j < intervals; ++j) {
@@ -145,7 +155,8 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
       const geometry::Aabb box = stateBox(k);
       bool near = false;
       for (PoseId p : candidates)
-        near |= !skip[static_cast<std::size_t>(p)] && idx.set.aabb(static_cast<std::size_t>(p)).overlaps(box);
+        near |= !skip[static_cast<std::size_t>(p)] &&
+                idx.set.aabb(static_cast<std::size_t>(p)).overlaps(box);
       if (!near) continue;
       checker.collidingPlacements(q, idx.set, hits, held, &skip);
       for (int p : hits) {
@@ -171,7 +182,9 @@ bool ArmLabels::edgeBlocked(EdgeId edge, const LabelMode& mode) const {
   return !setup_->heldMotionClear(qa, qb, setup_->heldObject(mode.heldType, mode.grasp));
 }
 
-bool ArmLabels::motionBlocked(EdgeId edge, const LabelMode& mode) { return edgeBlocked(edge, mode); }
+bool ArmLabels::motionBlocked(EdgeId edge, const LabelMode& mode) {
+  return edgeBlocked(edge, mode);
+}
 
 void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
                               std::vector<PoseId>& labels) {
@@ -208,8 +221,9 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
       PoseId covered;
       const EdgeLabels cachedLabels = cached(e, mode, covered);
       if (covered >= 0 && (cachedLabels.blocked || covered >= poses)) continue;
-      work.push_back(Work{e, covered, covered >= 0 && cachedLabels.blocked,
-                          std::vector<PoseId>(cachedLabels.poses.begin(), cachedLabels.poses.end())});
+      work.push_back(
+          Work{e, covered, covered >= 0 && cachedLabels.blocked,
+               std::vector<PoseId>(cachedLabels.poses.begin(), cachedLabels.poses.end())});
     }
     parallelFor(work.size(), threads, [&](std::size_t i) {
       Work& w = work[i];
@@ -217,7 +231,8 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
       if (w.blocked) return;
       const Eigen::VectorXd qa = graph_.configuration(graph_.edgeSource(w.edge));
       const Eigen::VectorXd qb = graph_.configuration(graph_.edgeTarget(w.edge));
-      const std::vector<PoseId> more = motionLabels(qa, qb, mode, std::max<PoseId>(w.covered, 0), poses);
+      const std::vector<PoseId> more =
+          motionLabels(qa, qb, mode, std::max<PoseId>(w.covered, 0), poses);
       w.poses.insert(w.poses.end(), more.begin(), more.end());
     });
     for (const Work& w : work) preload(w.edge, mode, w.blocked, w.poses, poses);

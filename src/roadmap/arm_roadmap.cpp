@@ -9,9 +9,9 @@
 
 #include "fnv_hash.hpp"
 #include "parallel.hpp"
+#include "rearrange/collision/collision_free_ik.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
-#include "rearrange/collision/collision_free_ik.hpp"
 
 namespace rearrange::roadmap {
 
@@ -29,42 +29,46 @@ void checkOptions(const ArmRoadmapOptions& o) {
   auto require = [](bool ok, const std::string& what) {
     if (!ok) throw Error(ErrorKind::InvalidArgument, "options", what);
   };
-  require(o.vertices >= 1, "the roadmap needs at least one vertex, got " + std::to_string(o.vertices));
+  require(o.vertices >= 1,
+          "the roadmap needs at least one vertex, got " + std::to_string(o.vertices));
   require(o.neighbors >= 1, "neighbors must be >= 1, got " + std::to_string(o.neighbors));
   require(o.ikAttempts >= 1, "ikAttempts must be >= 1, got " + std::to_string(o.ikAttempts));
   require(o.graspBias >= 0.0 && o.graspBias <= 1.0, "graspBias must be in [0, 1]");
   require(o.approachLift >= 0.0 && std::isfinite(o.approachLift), "approachLift must be >= 0");
   require(o.biasSigma > 0.0 && std::isfinite(o.biasSigma), "biasSigma must be > 0");
   require(o.retreatSteps >= 0, "retreatSteps must be >= 0");
-  require(o.retreatStep > 0.0 && std::isfinite(o.retreatStep) && o.retreatLift >= 0.0 && std::isfinite(o.retreatLift),
+  require(o.retreatStep > 0.0 && std::isfinite(o.retreatStep) && o.retreatLift >= 0.0 &&
+              std::isfinite(o.retreatLift),
           "retreatStep must be > 0 and retreatLift >= 0");
 }
 
 /// True iff the approach qPre -> qGrasp is a valid motion, clear of the object at X_WO at every
 /// checked state, and valid holding the object in `grasp` against the exact obstacles at
 /// kApproachRefinement times as many states (the object slides off its support there).
-bool approachClear(const ArmSetup& setup, const Eigen::VectorXd& qPre, const Eigen::VectorXd& qGrasp,
-                   TypeId type, GraspId grasp, const Eigen::Isometry3d& X_WO) {
+bool approachClear(const ArmSetup& setup, const Eigen::VectorXd& qPre,
+                   const Eigen::VectorXd& qGrasp, TypeId type, GraspId grasp,
+                   const Eigen::Isometry3d& X_WO) {
   if (!setup.motionValid(qPre, qGrasp)) return false;
   const collision::PreparedShape& object = setup.restingShape(type);
   const Eigen::Isometry3d X_WS = setup.restingShapePose(type, X_WO);
   const collision::HeldObject& held = setup.heldObject(type, grasp);
   const int n = setup.motionSteps(qPre, qGrasp);
   for (int k = 0; k <= n; ++k)
-    if (setup.planningChecker().collidesWithObject(qPre + (qGrasp - qPre) * (static_cast<double>(k) / n), object,
-                                                   X_WS))
+    if (setup.planningChecker().collidesWithObject(
+            qPre + (qGrasp - qPre) * (static_cast<double>(k) / n), object, X_WS))
       return false;
   const int fine = kApproachRefinement * n;
   for (int k = 0; k <= fine; ++k)
-    if (setup.exactChecker().collidesWithObstacles(qPre + (qGrasp - qPre) * (static_cast<double>(k) / fine), &held))
+    if (setup.exactChecker().collidesWithObstacles(
+            qPre + (qGrasp - qPre) * (static_cast<double>(k) / fine), &held))
       return false;
   return true;
 }
 
 /// Adds the pairs of `pairs` whose motion is valid (checked on `threads` threads) as edges, in
 /// increasing (smaller id, larger id) order, so the edge ids do not depend on the threads.
-void connect(LabeledGraph& graph, const ArmSetup& setup, std::vector<std::pair<VertexId, VertexId>> pairs,
-             int threads) {
+void connect(LabeledGraph& graph, const ArmSetup& setup,
+             std::vector<std::pair<VertexId, VertexId>> pairs, int threads) {
   for (auto& p : pairs)
     if (p.first > p.second) std::swap(p.first, p.second);
   std::sort(pairs.begin(), pairs.end());
@@ -88,7 +92,8 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
                                                          const ArmRoadmapOptions& options) {
   const world::Scene& scene = setup.scene();
   if (region < 0 || static_cast<std::size_t>(region) >= scene.regions.size())
-    throw Error(ErrorKind::InvalidArgument, "region", "support region " + std::to_string(region) + " out of range");
+    throw Error(ErrorKind::InvalidArgument, "region",
+                "support region " + std::to_string(region) + " out of range");
   const world::GraspSet& set = setup.graspSet(type);
   const collision::CollisionChecker& checker = setup.planningChecker();
   const collision::PreparedShape& own = setup.restingShape(type);
@@ -98,7 +103,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
   robot::IkOptions graspIk;
   graspIk.maxAttempts = options.ikAttempts;
   robot::IkOptions preIk;
-  preIk.maxAttempts = std::min(options.ikAttempts, 5);
+  preIk.maxAttempts = 1;  // the seed only: a start elsewhere would not be on the grasp's branch
 
   std::vector<GraspConfiguration> out;
   for (GraspId g : set.allowedOn(scene.regions[static_cast<std::size_t>(region)])) {
@@ -112,24 +117,33 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
                 .f64(world::placementYaw(X_WO))
                 .u64(static_cast<std::uint64_t>(g))
                 .value());
-    const auto clearOfObject = [&](const robot::GroupConfiguration& q) {
-      return !checker.collidesWithObject(q, own, X_WS);
+    // A grasp configuration is accepted only with its pre-grasp and approach, so that the IK
+    // search goes on past grasp solutions whose pre-grasp fails (another IK branch).
+    const Eigen::Isometry3d X_WP =
+        Eigen::Translation3d(0.0, 0.0, options.approachLift) * X_WO * grasp.X_OP;
+    Eigen::VectorXd preGrasp;
+    const auto withApproach = [&](const robot::GroupConfiguration& q) {
+      if (checker.collidesWithObject(q, own, X_WS)) return false;
+      const auto sameBranch = [&](const robot::GroupConfiguration& qp) {
+        return (qp - q).norm() <= kMaxApproachJump;
+      };
+      const std::vector<robot::GroupConfiguration> pre =
+          collision::collisionFreeIk(checker, X_WP, rng, preIk, {q}, nullptr, sameBranch);
+      if (pre.empty() || !approachClear(setup, pre.front(), q, type, g, X_WO)) return false;
+      preGrasp = pre.front();
+      return true;
     };
-    const std::vector<robot::GroupConfiguration> grasps =
-        collision::collisionFreeIk(checker, X_WO * grasp.X_OG, rng, graspIk, {setup.home()}, nullptr, clearOfObject);
+    const std::vector<robot::GroupConfiguration> grasps = collision::collisionFreeIk(
+        checker, X_WO * grasp.X_OG, rng, graspIk, {setup.home()}, nullptr, withApproach);
     if (grasps.empty()) continue;
     const Eigen::VectorXd& q = grasps.front();
-    const auto sameBranch = [&](const robot::GroupConfiguration& qp) { return (qp - q).norm() <= kMaxApproachJump; };
-    const Eigen::Isometry3d X_WP = Eigen::Translation3d(0.0, 0.0, options.approachLift) * X_WO * grasp.X_OP;
-    const std::vector<robot::GroupConfiguration> pre =
-        collision::collisionFreeIk(checker, X_WP, rng, preIk, {q}, nullptr, sameBranch);
-    if (pre.empty() || !approachClear(setup, pre.front(), q, type, g, X_WO)) continue;
-    out.push_back(GraspConfiguration{g, q, pre.front()});
+    out.push_back(GraspConfiguration{g, q, preGrasp});
   }
   return out;
 }
 
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup, const ArmRoadmapOptions& options,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup,
+                                             const ArmRoadmapOptions& options,
                                              const ProgressLog& log) {
   checkOptions(options);
   const auto start = std::chrono::steady_clock::now();
@@ -138,28 +152,31 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup, const ArmRoa
   // Pose pool: the candidates first, their grasp IK on every thread, then the pool keeping the
   // reachable ones (generate() visits candidates in the same order both times).
   const world::PosePool candidates = world::PosePool::generate(setup.scenePtr());
-  say(log, "pose pool: solving grasp IK for " + std::to_string(candidates.size()) + " candidate poses");
+  say(log,
+      "pose pool: solving grasp IK for " + std::to_string(candidates.size()) + " candidate poses");
   std::vector<std::vector<GraspConfiguration>> solved(candidates.size());
   parallelFor(candidates.size(), options.threads, [&](std::size_t i) {
     const auto id = static_cast<PoseId>(i);
-    solved[i] = solveGraspConfigurations(setup, candidates.type(id), candidates.X_WO(id), candidates.region(id),
-                                         options);
+    solved[i] = solveGraspConfigurations(setup, candidates.type(id), candidates.X_WO(id),
+                                         candidates.region(id), options);
   });
-  roadmap->pool = world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
-    const PoseId id = candidates.findPose(type, X_WO);
-    return id != kInvalidId && !solved[static_cast<std::size_t>(id)].empty();
-  });
+  roadmap->pool =
+      world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
+        const PoseId id = candidates.findPose(type, X_WO);
+        return id != kInvalidId && !solved[static_cast<std::size_t>(id)].empty();
+      });
   const world::PosePool& pool = roadmap->pool;
   std::size_t graspCount = 0;
   for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id) {
-    roadmap->grasps.push_back(solved[static_cast<std::size_t>(candidates.findPose(pool.type(id), pool.X_WO(id)))]);
+    roadmap->grasps.push_back(
+        solved[static_cast<std::size_t>(candidates.findPose(pool.type(id), pool.X_WO(id)))]);
     graspCount += roadmap->grasps.back().size();
   }
   roadmap->stats.candidatePoses = candidates.size();
   roadmap->stats.poolSeconds = secondsSince(start);
   say(log, "pose pool: " + std::to_string(pool.size()) + " reachable poses of " +
-               std::to_string(candidates.size()) + ", " + std::to_string(graspCount) + " grasp configurations (" +
-               std::to_string(roadmap->stats.poolSeconds) + " s)");
+               std::to_string(candidates.size()) + ", " + std::to_string(graspCount) +
+               " grasp configurations (" + std::to_string(roadmap->stats.poolSeconds) + " s)");
   return roadmap;
 }
 
@@ -204,28 +221,37 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
   }
   roadmap->stats.roadmapVertices = samples.size();
   roadmap->stats.sampleAttempts = attempts;
-  say(log, "roadmap: " + std::to_string(samples.size()) + " valid samples of " + std::to_string(attempts) + " drawn");
+  say(log, "roadmap: " + std::to_string(samples.size()) + " valid samples of " +
+               std::to_string(attempts) + " drawn");
 
   // Retreat vertices: from each pre-grasp further back along the approach axis and up, the way
   // out of clutter holding the object upright.
   std::vector<std::pair<PoseId, const GraspConfiguration*>> configs;
   for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
-    for (const GraspConfiguration& g : roadmap->grasps[static_cast<std::size_t>(id)]) configs.emplace_back(id, &g);
+    for (const GraspConfiguration& g : roadmap->grasps[static_cast<std::size_t>(id)])
+      configs.emplace_back(id, &g);
   std::vector<std::vector<Eigen::VectorXd>> retreats(configs.size());
   parallelFor(configs.size(), options.threads, [&](std::size_t i) {
     const auto [id, config] = configs[i];
     const world::Grasp& grasp = setup.graspSet(pool.type(id)).grasp(config->grasp);
-    Rng ikRng(Fnv1a().u64(options.seed).str("retreat").u64(static_cast<std::uint64_t>(id)).u64(
-        static_cast<std::uint64_t>(config->grasp)).value());
+    Rng ikRng(Fnv1a()
+                  .u64(options.seed)
+                  .str("retreat")
+                  .u64(static_cast<std::uint64_t>(id))
+                  .u64(static_cast<std::uint64_t>(config->grasp))
+                  .value());
     robot::IkOptions ik;
-    ik.maxAttempts = 3;
+    ik.maxAttempts = 1;  // the seed only: the chain stays on the pre-grasp's IK branch
     Eigen::VectorXd previous = config->preGrasp;
     for (int k = 1; k <= options.retreatSteps; ++k) {
-      const Eigen::Isometry3d X_WT = Eigen::Translation3d(0.0, 0.0, options.approachLift + k * options.retreatLift) *
-                                     pool.X_WO(id) * grasp.X_OP * Eigen::Translation3d(0.0, 0.0, -k * options.retreatStep);
-      const auto near = [&](const robot::GroupConfiguration& q) { return (q - previous).norm() <= kMaxApproachJump; };
-      const std::vector<robot::GroupConfiguration> q =
-          collision::collisionFreeIk(setup.planningChecker(), X_WT, ikRng, ik, {previous}, nullptr, near);
+      const Eigen::Isometry3d X_WT =
+          Eigen::Translation3d(0.0, 0.0, options.approachLift + k * options.retreatLift) *
+          pool.X_WO(id) * grasp.X_OP * Eigen::Translation3d(0.0, 0.0, -k * options.retreatStep);
+      const auto near = [&](const robot::GroupConfiguration& q) {
+        return (q - previous).norm() <= kMaxApproachJump;
+      };
+      const std::vector<robot::GroupConfiguration> q = collision::collisionFreeIk(
+          setup.planningChecker(), X_WT, ikRng, ik, {previous}, nullptr, near);
       if (q.empty() || !setup.motionValid(previous, q.front())) break;
       retreats[i].push_back(q.front());
       previous = q.front();
@@ -250,7 +276,8 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
   for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
     if (joinable(graph.kind(v))) nodes.push_back(v);
   ompl::NearestNeighborsGNAT<VertexId> nn;
-  nn.setDistanceFunction([&graph](const VertexId& a, const VertexId& b) { return graph.distance(a, b); });
+  nn.setDistanceFunction(
+      [&graph](const VertexId& a, const VertexId& b) { return graph.distance(a, b); });
   nn.add(nodes);
   std::vector<std::pair<VertexId, VertexId>> pairs;
   std::vector<VertexId> near;
@@ -264,26 +291,29 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
   connect(graph, setup, std::move(pairs), options.threads);
   graph.finalize();
   roadmap->stats.roadmapSeconds = secondsSince(roadmapStart);
-  say(log, "roadmap: " + std::to_string(graph.vertexCount()) + " vertices, " + std::to_string(graph.edgeCount()) +
-               " edges (" + std::to_string(roadmap->stats.roadmapSeconds) + " s)");
+  say(log, "roadmap: " + std::to_string(graph.vertexCount()) + " vertices, " +
+               std::to_string(graph.edgeCount()) + " edges (" +
+               std::to_string(roadmap->stats.roadmapSeconds) + " s)");
   return roadmap;
 }
 
-PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadmapOptions& options, TypeId type,
-                      const Eigen::Isometry3d& X_WO) {
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadmapOptions& options,
+                      TypeId type, const Eigen::Isometry3d& X_WO) {
   world::PosePool& pool = roadmap.pool;
   if (const PoseId existing = pool.findPose(type, X_WO); existing != kInvalidId) return existing;
   const world::Scene& scene = setup.scene();
   const Eigen::Vector3d p = X_WO.translation();
-  const Eigen::Isometry3d placement = world::makePlacement(p.x(), p.y(), p.z(), world::placementYaw(X_WO));
+  const Eigen::Isometry3d placement =
+      world::makePlacement(p.x(), p.y(), p.z(), world::placementYaw(X_WO));
   const int region = scene.supportRegionOf(type, placement);
   std::vector<GraspConfiguration> configs;
   if (region >= 0 && scene.obstacleHit(type, placement) < 0 && placement.isApprox(X_WO, 1e-9)) {
     configs = solveGraspConfigurations(setup, type, placement, region, options);
     if (configs.empty())
       throw Error(ErrorKind::Unreachable, "pose",
-                  "no grasp of object type '" + setup.scene().type(type).name + "' at (" + std::to_string(p.x()) +
-                      ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) +
+                  "no grasp of object type '" + setup.scene().type(type).name + "' at (" +
+                      std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+                      std::to_string(p.z()) +
                       ") has a collision-free IK solution with a clear approach");
   }
   const PoseId id = pool.addPose(type, X_WO);  // raises the pool's errors for a bad placement
@@ -291,7 +321,8 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadm
   if (configs.empty()) {
     configs = solveGraspConfigurations(setup, type, pool.X_WO(id), pool.region(id), options);
     if (configs.empty())
-      throw Error(ErrorKind::Unreachable, "pose", "pose " + std::to_string(id) + " has no reachable grasp");
+      throw Error(ErrorKind::Unreachable, "pose",
+                  "pose " + std::to_string(id) + " has no reachable grasp");
   }
   roadmap.grasps[static_cast<std::size_t>(id)] = configs;
 
@@ -302,7 +333,8 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadm
     const GraspVertices added = graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
     near.clear();
     for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
-      if (v != added.preGrasp && joinable(graph.kind(v))) near.emplace_back(graph.distance(v, added.preGrasp), v);
+      if (v != added.preGrasp && joinable(graph.kind(v)))
+        near.emplace_back(graph.distance(v, added.preGrasp), v);
     const std::size_t k = std::min(near.size(), static_cast<std::size_t>(options.neighbors));
     std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
     for (std::size_t i = 0; i < k; ++i) pairs.emplace_back(added.preGrasp, near[i].second);

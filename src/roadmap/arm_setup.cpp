@@ -51,7 +51,8 @@ double extent(const std::vector<geometry::PlacedShape>& shapes) {
 
 }  // namespace
 
-std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath, const ArmSetupOptions& options) {
+std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath,
+                                               const ArmSetupOptions& options) {
   if (!(options.margin > 0.0) || !std::isfinite(options.margin))
     throw Error(ErrorKind::InvalidArgument, "options", "the planning margin must be > 0 m");
   if (!(options.resolution > 0.0) || options.resolution > 2.0 * options.margin + 1e-12)
@@ -72,10 +73,11 @@ std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath, con
   setup->home_ = scene.robot.home ? *scene.robot.home : robotSetup.home;
   if (setup->home_.size() != group.dof())
     throw Error(ErrorKind::Schema, scene.source,
-                "robot.home has " + std::to_string(setup->home_.size()) + " values, the planning group has " +
-                    std::to_string(group.dof()) + " joints");
+                "robot.home has " + std::to_string(setup->home_.size()) +
+                    " values, the planning group has " + std::to_string(group.dof()) + " joints");
   if (!group.withinLimits(setup->home_))
-    throw Error(ErrorKind::Schema, scene.source, "the home configuration is outside the joint limits");
+    throw Error(ErrorKind::Schema, scene.source,
+                "the home configuration is outside the joint limits");
 
   std::vector<geometry::PlacedShape> exact, inflated;
   for (const world::StaticObstacle& o : scene.obstacles) {
@@ -88,7 +90,8 @@ std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath, con
   setup->planning_.emplace(setup->group_, inflated, allowed);
   if (!setup->planning_->isValid(setup->home_)) {
     std::ostringstream why;
-    for (const auto& [a, b] : setup->planning_->selfCollisions(setup->home_)) why << " " << a << "/" << b;
+    for (const auto& [a, b] : setup->planning_->selfCollisions(setup->home_))
+      why << " " << a << "/" << b;
     throw Error(ErrorKind::Overlap, scene.source,
                 "the home configuration collides with the robot or a static obstacle (within the " +
                     std::to_string(options.margin) + " m planning margin)" +
@@ -98,8 +101,8 @@ std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath, con
   for (std::size_t t = 0; t < scene.types.size(); ++t) {
     const world::ObjectType& type = scene.types[t];
     setup->graspSets_.emplace_back(type);
-    setup->resting_.emplace_back(
-        geometry::Shape::cylinder(type.radius + options.margin, type.height + 2.0 * options.margin));
+    setup->resting_.emplace_back(geometry::Shape::cylinder(type.radius + options.margin,
+                                                           type.height + 2.0 * options.margin));
     const collision::PreparedShape shape(type.shape);
     std::vector<collision::HeldObject> held;
     for (const world::Grasp& g : setup->graspSets_.back().grasps())
@@ -117,7 +120,8 @@ void ArmSetup::computeReach() {
   double heldExtent = 0.0;
   for (const std::vector<collision::HeldObject>& perType : held_)
     for (const collision::HeldObject& h : perType)
-      heldExtent = std::max(heldExtent, extent({geometry::PlacedShape{h.shape.shape(), h.X_GO, ""}}));
+      heldExtent =
+          std::max(heldExtent, extent({geometry::PlacedShape{h.shape.shape(), h.X_GO, ""}}));
 
   reach_ = Eigen::VectorXd::Zero(group.dof());
   for (int i = 0; i < group.dof(); ++i) {
@@ -150,7 +154,8 @@ void ArmSetup::computeReach() {
 
 const world::GraspSet& ArmSetup::graspSet(TypeId type) const {
   if (type < 0 || static_cast<std::size_t>(type) >= graspSets_.size())
-    throw Error(ErrorKind::InvalidArgument, "type", "object type id " + std::to_string(type) + " is out of range");
+    throw Error(ErrorKind::InvalidArgument, "type",
+                "object type id " + std::to_string(type) + " is out of range");
   return graspSets_[static_cast<std::size_t>(type)];
 }
 
@@ -172,11 +177,11 @@ Eigen::Isometry3d ArmSetup::restingShapePose(TypeId type, const Eigen::Isometry3
 const collision::HeldObject& ArmSetup::heldObject(TypeId type, GraspId grasp) const {
   const world::GraspSet& set = graspSet(type);
   if (grasp < 0 || static_cast<std::size_t>(grasp) >= set.size())
-    throw Error(ErrorKind::InvalidArgument, "grasp",
-                "grasp " + std::to_string(grasp) + " out of range for object type " + std::to_string(type));
+    throw Error(
+        ErrorKind::InvalidArgument, "grasp",
+        "grasp " + std::to_string(grasp) + " out of range for object type " + std::to_string(type));
   return held_[static_cast<std::size_t>(type)][static_cast<std::size_t>(grasp)];
 }
-
 
 int ArmSetup::motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa,
                           const Eigen::Ref<const Eigen::VectorXd>& qb) const {
@@ -205,13 +210,15 @@ bool everyState(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, int n, con
 }  // namespace
 
 bool ArmSetup::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
-  return everyState(qa, qb, motionSteps(qa, qb), [&](const Eigen::VectorXd& q) { return planning_->isValid(q); });
+  return everyState(qa, qb, motionSteps(qa, qb),
+                    [&](const Eigen::VectorXd& q) { return planning_->isValid(q); });
 }
 
 bool ArmSetup::heldMotionClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
                                const collision::HeldObject& held) const {
-  return everyState(qa, qb, motionSteps(qa, qb),
-                    [&](const Eigen::VectorXd& q) { return !planning_->collidesWithObstacles(q, &held); });
+  return everyState(qa, qb, motionSteps(qa, qb), [&](const Eigen::VectorXd& q) {
+    return !planning_->collidesWithObstacles(q, &held);
+  });
 }
 
 }  // namespace rearrange::roadmap

@@ -18,7 +18,8 @@ namespace rearrange::roadmap {
 /// The first exception thrown by fn is rethrown once every thread has stopped.
 template <typename Fn>
 void parallelFor(std::size_t n, int threads, const Fn& fn) {
-  const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(threads, 1)));
+  const std::size_t workers =
+      std::min<std::size_t>(n, static_cast<std::size_t>(std::max(threads, 1)));
   if (workers <= 1) {
     for (std::size_t i = 0; i < n; ++i) fn(i);
     return;

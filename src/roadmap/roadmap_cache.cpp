@@ -60,7 +60,8 @@ class Reader {
   /// A count of items of at least `itemSize` bytes each, checked against the bytes left.
   std::uint64_t count(std::size_t itemSize) {
     const auto n = get<std::uint64_t>();
-    if (n > (in_.size() - pos_) / std::max<std::size_t>(itemSize, 1)) throw Corrupt{"a count exceeds the payload"};
+    if (n > (in_.size() - pos_) / std::max<std::size_t>(itemSize, 1))
+      throw Corrupt{"a count exceeds the payload"};
     return n;
   }
   Eigen::VectorXd vector(int size) {
@@ -100,22 +101,31 @@ struct GraphRecord {
     auto addUpTo = [&](VertexId last) {
       for (; next <= last; ++next) {
         switch (kinds[next]) {
-          case VertexKind::Roadmap: graph.addVertex(configurations[next]); break;
-          case VertexKind::Home: graph.setHome(configurations[next]); break;
-          default: throw Corrupt{"a grasp vertex is used before its approach edge"};
+          case VertexKind::Roadmap:
+            graph.addVertex(configurations[next]);
+            break;
+          case VertexKind::Home:
+            graph.setHome(configurations[next]);
+            break;
+          default:
+            throw Corrupt{"a grasp vertex is used before its approach edge"};
         }
       }
     };
     for (std::size_t e = 0; e < edges.size(); ++e) {
       const auto [a, b] = edges[e];
-      if (a < 0 || b < 0 || a >= vertexCount || b >= vertexCount || a == b) throw Corrupt{"an edge is out of range"};
-      const bool approach = kinds[b] == VertexKind::Grasp && a == b + 1 && kinds[a] == VertexKind::PreGrasp &&
-                            b >= next && poses[a] == poses[b] && grasps[a] == grasps[b];
+      if (a < 0 || b < 0 || a >= vertexCount || b >= vertexCount || a == b)
+        throw Corrupt{"an edge is out of range"};
+      const bool approach = kinds[b] == VertexKind::Grasp && a == b + 1 &&
+                            kinds[a] == VertexKind::PreGrasp && b >= next && poses[a] == poses[b] &&
+                            grasps[a] == grasps[b];
       if (approach) {
         addUpTo(b - 1);
-        const GraspVertices g = graph.addGrasp(poses[b], grasps[b], configurations[b], configurations[a]);
+        const GraspVertices g =
+            graph.addGrasp(poses[b], grasps[b], configurations[b], configurations[a]);
         next = a + 1;
-        if (g.vertex != b || g.approach != static_cast<EdgeId>(e)) throw Corrupt{"an approach edge is out of order"};
+        if (g.vertex != b || g.approach != static_cast<EdgeId>(e))
+          throw Corrupt{"an approach edge is out of order"};
       } else {
         addUpTo(std::max(a, b));
         if (graph.addEdge(a, b) != static_cast<EdgeId>(e)) throw Corrupt{"an edge is repeated"};
@@ -156,13 +166,15 @@ RoadmapCache::RoadmapCache(std::string directory, std::uint64_t key, ProgressLog
     : directory_(std::move(directory)), key_(key), log_(std::move(log)) {}
 
 std::string RoadmapCache::defaultDirectory() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return (fs::path(xdg) / "rearrange").string();
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return (fs::path(xdg) / "rearrange").string();
   if (const char* home = std::getenv("HOME"); home && *home)
     return (fs::path(home) / ".cache" / "rearrange").string();
   return ".rearrange-cache";
 }
 
-std::uint64_t RoadmapCache::environmentKey(const ArmSetup& setup, const ArmRoadmapOptions& options) {
+std::uint64_t RoadmapCache::environmentKey(const ArmSetup& setup,
+                                           const ArmRoadmapOptions& options) {
   Fnv1a h;
   h.str("rearrange arm environment").u64(kFormatVersion);
   // Files by content, in a fixed order; each mesh once.
@@ -180,21 +192,31 @@ std::uint64_t RoadmapCache::environmentKey(const ArmSetup& setup, const ArmRoadm
   for (const std::string& m : meshes) h.str(readTextFile(m));
   // Parameters.
   h.f64(setup.options().margin).f64(setup.options().resolution);
-  h.u64(static_cast<std::uint64_t>(options.vertices)).u64(static_cast<std::uint64_t>(options.neighbors));
-  h.f64(options.graspBias).f64(options.biasSigma).u64(static_cast<std::uint64_t>(options.ikAttempts));
+  h.u64(static_cast<std::uint64_t>(options.vertices))
+      .u64(static_cast<std::uint64_t>(options.neighbors));
+  h.f64(options.graspBias)
+      .f64(options.biasSigma)
+      .u64(static_cast<std::uint64_t>(options.ikAttempts));
   h.u64(options.seed).f64(options.approachLift).f64(kMaxApproachJump).u64(kApproachRefinement);
-  h.u64(static_cast<std::uint64_t>(options.retreatSteps)).f64(options.retreatStep).f64(options.retreatLift);
+  h.u64(static_cast<std::uint64_t>(options.retreatSteps))
+      .f64(options.retreatStep)
+      .f64(options.retreatLift);
   return h.value();
 }
 
-std::string RoadmapCache::roadmapPath() const { return (fs::path(directory_) / (hex(key_) + ".roadmap")).string(); }
-std::string RoadmapCache::labelsPath() const { return (fs::path(directory_) / (hex(key_) + ".labels")).string(); }
+std::string RoadmapCache::roadmapPath() const {
+  return (fs::path(directory_) / (hex(key_) + ".roadmap")).string();
+}
+std::string RoadmapCache::labelsPath() const {
+  return (fs::path(directory_) / (hex(key_) + ".labels")).string();
+}
 
 void RoadmapCache::report(const std::string& line) const {
   if (log_) log_(line);
 }
 
-bool RoadmapCache::readPayload(const std::string& path, const char* magic, std::string& payload) const {
+bool RoadmapCache::readPayload(const std::string& path, const char* magic,
+                               std::string& payload) const {
   std::error_code ec;
   if (!fs::exists(path, ec)) return false;
   std::string bytes;
@@ -217,19 +239,23 @@ bool RoadmapCache::readPayload(const std::string& path, const char* magic, std::
   std::memcpy(&length, bytes.data() + 24, 8);
   std::memcpy(&checksum, bytes.data() + 32, 8);
   std::memcpy(&headerChecksum, bytes.data() + 40, 8);
-  if (Fnv1a().bytes(bytes.data(), 40).value() != headerChecksum) return reject("header checksum mismatch");
+  if (Fnv1a().bytes(bytes.data(), 40).value() != headerChecksum)
+    return reject("header checksum mismatch");
   if (version != kFormatVersion) return reject("format version " + std::to_string(version));
   if (key != key_) return reject("written for another environment key");
   if (length != bytes.size() - kHeaderSize) return reject("truncated or padded payload");
-  if (Fnv1a().bytes(bytes.data() + kHeaderSize, length).value() != checksum) return reject("payload checksum mismatch");
+  if (Fnv1a().bytes(bytes.data() + kHeaderSize, length).value() != checksum)
+    return reject("payload checksum mismatch");
   payload = bytes.substr(kHeaderSize);
   return true;
 }
 
-void RoadmapCache::writeFile(const std::string& path, const char* magic, const std::string& payload) const {
+void RoadmapCache::writeFile(const std::string& path, const char* magic,
+                             const std::string& payload) const {
   std::error_code ec;
   fs::create_directories(directory_, ec);
-  if (ec) throw Error(ErrorKind::Io, directory_, "cannot create the cache directory: " + ec.message());
+  if (ec)
+    throw Error(ErrorKind::Io, directory_, "cannot create the cache directory: " + ec.message());
   std::string header(kHeaderSize, '\0');
   std::memcpy(header.data(), magic, 8);
   const std::uint32_t version = kFormatVersion;
@@ -251,7 +277,8 @@ void RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   w.put<std::uint64_t>(pool.size());
   for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
     const Eigen::Vector3d t = pool.X_WO(p).translation();
-    PoseRecord{pool.type(p), t.x(), t.y(), t.z(), world::placementYaw(pool.X_WO(p)), pool.region(p)}.write(w);
+    PoseRecord{pool.type(p), t.x(), t.y(), t.z(), world::placementYaw(pool.X_WO(p)), pool.region(p)}
+        .write(w);
   }
   w.put<std::uint32_t>(static_cast<std::uint32_t>(graph.dimension()));
   for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
@@ -300,12 +327,14 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) con
     world::PosePool cached(setup.scenePtr());
     for (PoseRecord& p : poses) {
       p = PoseRecord::read(r);
-      if (p.type < 0 || static_cast<std::size_t>(p.type) >= scene.types.size()) throw Corrupt{"a pose type is out of range"};
+      if (p.type < 0 || static_cast<std::size_t>(p.type) >= scene.types.size())
+        throw Corrupt{"a pose type is out of range"};
       cached.addPose(p.type, world::makePlacement(p.x, p.y, p.z, p.yaw));
     }
-    roadmap->pool = world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
-      return cached.findPose(type, X_WO) != kInvalidId;
-    });
+    roadmap->pool = world::PosePool::generate(setup.scenePtr(),
+                                              [&](TypeId type, const Eigen::Isometry3d& X_WO) {
+                                                return cached.findPose(type, X_WO) != kInvalidId;
+                                              });
     const world::PosePool& pool = roadmap->pool;
     if (pool.size() != poseCount) throw Corrupt{"the scene's pose pool no longer matches"};
     for (PoseId p = 0; p < static_cast<PoseId>(poseCount); ++p) {
@@ -313,11 +342,13 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) con
       const Eigen::Vector3d t = pool.X_WO(p).translation();
       if (pool.type(p) != want.type || pool.region(p) != want.region ||
           (t - Eigen::Vector3d(want.x, want.y, want.z)).norm() > 1e-9 ||
-          std::abs(std::remainder(world::placementYaw(pool.X_WO(p)) - want.yaw, 2 * EIGEN_PI)) > 1e-9)
+          std::abs(std::remainder(world::placementYaw(pool.X_WO(p)) - want.yaw, 2 * EIGEN_PI)) >
+              1e-9)
         throw Corrupt{"pose " + std::to_string(p) + " differs from the scene's pose pool"};
     }
 
-    if (r.get<std::uint32_t>() != static_cast<std::uint32_t>(dof)) throw Corrupt{"configurations of another size"};
+    if (r.get<std::uint32_t>() != static_cast<std::uint32_t>(dof))
+      throw Corrupt{"configurations of another size"};
     roadmap->grasps.resize(poseCount);
     for (auto& configs : roadmap->grasps) {
       configs.resize(r.count(sizeof(GraspId) + 2 * sizeof(double) * dof));
@@ -333,7 +364,8 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) con
     const std::uint64_t vertexCount = r.count(1 + 2 * sizeof(std::int32_t) + sizeof(double) * dof);
     for (std::uint64_t v = 0; v < vertexCount; ++v) {
       const auto kind = r.get<std::uint8_t>();
-      if (kind > static_cast<std::uint8_t>(VertexKind::Grasp)) throw Corrupt{"an unknown vertex kind"};
+      if (kind > static_cast<std::uint8_t>(VertexKind::Grasp))
+        throw Corrupt{"an unknown vertex kind"};
       graph.kinds.push_back(static_cast<VertexKind>(kind));
       graph.poses.push_back(r.get<PoseId>());
       graph.grasps.push_back(r.get<GraspId>());
@@ -366,7 +398,8 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) con
   return nullptr;
 }
 
-std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges, PoseId poses) const {
+std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges,
+                                     PoseId poses) const {
   const std::vector<LabelRecord> records = labels.records(edges, poses);
   Writer w;
   w.put<std::uint64_t>(edges);

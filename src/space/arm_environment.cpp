@@ -8,7 +8,8 @@
 
 namespace rearrange {
 
-std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath, const ArmEnvironmentOptions& options) {
+std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
+                                       const ArmEnvironmentOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const roadmap::ProgressLog log = options.log;
   const roadmap::ProgressLog report =
@@ -17,14 +18,17 @@ std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath, const ArmEn
     if (log) log(line);
   };
 
-  std::shared_ptr<const roadmap::ArmSetup> setup = roadmap::ArmSetup::load(scenePath, options.setup);
+  std::shared_ptr<const roadmap::ArmSetup> setup =
+      roadmap::ArmSetup::load(scenePath, options.setup);
   std::optional<roadmap::RoadmapCache> cache;
   std::unique_ptr<roadmap::ArmRoadmap> built;
   bool fromCache = false;
   if (options.useCache) {
-    const std::string directory =
-        options.cacheDirectory.empty() ? roadmap::RoadmapCache::defaultDirectory() : options.cacheDirectory;
-    cache.emplace(directory, roadmap::RoadmapCache::environmentKey(*setup, options.roadmap), report);
+    const std::string directory = options.cacheDirectory.empty()
+                                      ? roadmap::RoadmapCache::defaultDirectory()
+                                      : options.cacheDirectory;
+    cache.emplace(directory, roadmap::RoadmapCache::environmentKey(*setup, options.roadmap),
+                  report);
     built = cache->loadRoadmap(*setup);
     fromCache = built != nullptr;
     if (fromCache) say("cache: loaded " + cache->roadmapPath());
@@ -42,7 +46,8 @@ std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath, const ArmEn
   info.fromCache = fromCache;
   info.cacheFile = cache ? cache->roadmapPath() : std::string();
   info.labelsLoaded = space->loadLabels();
-  if (info.labelsLoaded > 0) say("cache: loaded " + std::to_string(info.labelsLoaded) + " label entries");
+  if (info.labelsLoaded > 0)
+    say("cache: loaded " + std::to_string(info.labelsLoaded) + " label entries");
   if (options.precomputeTransitLabels || options.precomputeTransferLabels) {
     info.labelsPrecomputed = space->precomputeLabels(options.precomputeTransferLabels, log);
     if (info.labelsPrecomputed > 0 && cache) {

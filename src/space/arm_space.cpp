@@ -9,9 +9,13 @@
 
 namespace rearrange {
 
-ArmSpace::ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup, std::unique_ptr<roadmap::ArmRoadmap> roadmap,
-                   roadmap::ArmRoadmapOptions options, std::optional<roadmap::RoadmapCache> cache)
-    : setup_(std::move(setup)), roadmap_(std::move(roadmap)), options_(options), cache_(std::move(cache)) {
+ArmSpace::ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup,
+                   std::unique_ptr<roadmap::ArmRoadmap> roadmap, roadmap::ArmRoadmapOptions options,
+                   std::optional<roadmap::RoadmapCache> cache)
+    : setup_(std::move(setup)),
+      roadmap_(std::move(roadmap)),
+      options_(options),
+      cache_(std::move(cache)) {
   if (!setup_ || !roadmap_)
     throw Error(ErrorKind::InvalidArgument, "ArmSpace", "needs a setup and a roadmap");
   if (roadmap_->graph.home() == kInvalidId)
@@ -46,14 +50,16 @@ void ArmSpace::updateReachable() {
   for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
     for (const roadmap::GraspVertices& g : graph.graspsAt(p))
       if (seen[static_cast<std::size_t>(g.vertex)]) poseReachable_[static_cast<std::size_t>(p)] = 1;
-    if (poseReachable_[static_cast<std::size_t>(p)]) reachable_[static_cast<std::size_t>(pool.type(p))].push_back(p);
+    if (poseReachable_[static_cast<std::size_t>(p)])
+      reachable_[static_cast<std::size_t>(pool.type(p))].push_back(p);
   }
 }
 
 void ArmSpace::checkPose(PoseId pose, const char* where) const {
   if (pose < 0 || static_cast<std::size_t>(pose) >= poseCount())
-    throw Error(ErrorKind::InvalidArgument, where,
-                "pose " + std::to_string(pose) + " out of range [0, " + std::to_string(poseCount()) + ")");
+    throw Error(
+        ErrorKind::InvalidArgument, where,
+        "pose " + std::to_string(pose) + " out of range [0, " + std::to_string(poseCount()) + ")");
 }
 
 std::size_t ArmSpace::poseCount() const { return roadmap_->pool.size(); }
@@ -74,7 +80,9 @@ bool ArmSpace::posesOverlap(PoseId a, PoseId b) const {
   return roadmap_->pool.overlap(a, b);
 }
 
-double ArmSpace::poseDistance(PoseId a, PoseId b) const { return (posePosition(a) - posePosition(b)).norm(); }
+double ArmSpace::poseDistance(PoseId a, PoseId b) const {
+  return (posePosition(a) - posePosition(b)).norm();
+}
 
 Eigen::Vector2d ArmSpace::posePosition(PoseId pose) const {
   checkPose(pose, "ArmSpace::posePosition");
@@ -93,10 +101,12 @@ MoveResult ArmSpace::feasibleMove(const MoveQuery& query, const Termination& ter
 }
 
 MoveResult ArmSpace::mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) {
-  return runQuery(query, mode == McrMode::Exact ? mcr::Strategy::Exact : mcr::Strategy::Greedy, termination);
+  return runQuery(query, mode == McrMode::Exact ? mcr::Strategy::Exact : mcr::Strategy::Greedy,
+                  termination);
 }
 
-MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy, const Termination& termination) {
+MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
+                              const Termination& termination) {
   const char* where = "ArmSpace move query";
   checkPose(query.from, where);
   checkPose(query.to, where);
@@ -106,15 +116,17 @@ MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy, co
   const TypeId type = pool.type(query.from);
   if (pool.type(query.to) != type)
     throw Error(ErrorKind::Mismatch, where,
-                "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) + ", pose " +
-                    std::to_string(query.to) + " of type " + std::to_string(pool.type(query.to)));
+                "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
+                    ", pose " + std::to_string(query.to) + " of type " +
+                    std::to_string(pool.type(query.to)));
   mcr::MoveSearchQuery q;
   q.from = query.from;
   q.to = query.to;
   q.heldType = type;
   q.hard = query.hard;
   q.soft = query.soft;
-  const mcr::MoveSearchResult r = mcr::findMove(search_, roadmap_->graph, *labels_, q, strategy, termination);
+  const mcr::MoveSearchResult r =
+      mcr::findMove(search_, roadmap_->graph, *labels_, q, strategy, termination);
   MoveResult out;
   out.found = r.found;
   out.counters = r.counters;
@@ -141,10 +153,12 @@ std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<Pos
   for (PoseId p : poses) checkPose(p, where);
   const TypeId type = roadmap_->pool.type(move.from);
   if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= setup_->graspSet(type).size())
-    throw Error(ErrorKind::InvalidArgument, where, "grasp " + std::to_string(move.grasp) + " out of range");
+    throw Error(ErrorKind::InvalidArgument, where,
+                "grasp " + std::to_string(move.grasp) + " out of range");
   const auto end = static_cast<PoseId>(poseCount());
   std::vector<char> hit(poseCount(), 0);
-  auto motion = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, const roadmap::LabelMode& mode) {
+  auto motion = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                    const roadmap::LabelMode& mode) {
     for (PoseId p : labels_->motionLabels(a, b, mode, 0, end)) hit[static_cast<std::size_t>(p)] = 1;
   };
   auto sweep = [&](const JointPath& path, const roadmap::LabelMode& mode) {
@@ -173,12 +187,13 @@ Instance ArmSpace::instance(const world::Problem& problem) {
   const std::string source = problem.source.empty() ? "problem" : problem.source;
   const world::Scene& mine = scene();
   if (!problem.scene || problem.scene->types.size() != mine.types.size())
-    throw Error(ErrorKind::Mismatch, source, "the problem's scene has other object types than this environment");
+    throw Error(ErrorKind::Mismatch, source,
+                "the problem's scene has other object types than this environment");
   for (std::size_t t = 0; t < mine.types.size(); ++t)
     if (problem.scene->types[t].name != mine.types[t].name)
       throw Error(ErrorKind::Mismatch, source,
-                  "object type " + std::to_string(t) + " is '" + problem.scene->types[t].name + "' in the problem, '" +
-                      mine.types[t].name + "' here");
+                  "object type " + std::to_string(t) + " is '" + problem.scene->types[t].name +
+                      "' in the problem, '" + mine.types[t].name + "' here");
   Instance out;
   std::vector<PoseId> start, goal;
   for (std::size_t i = 0; i < problem.objects.size(); ++i) {

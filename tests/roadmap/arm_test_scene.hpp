@@ -19,10 +19,12 @@ class ArmTestDir {
  public:
   ArmTestDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string name = info ? std::string(info->test_suite_name()) + "_" + info->name() : "suite";
+    const std::string name =
+        info ? std::string(info->test_suite_name()) + "_" + info->name() : "suite";
     static int counter = 0;
     path_ = std::filesystem::temp_directory_path() /
-            ("rearrange_arm_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+            ("rearrange_arm_" + name + "_" + std::to_string(::getpid()) + "_" +
+             std::to_string(counter++));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -39,14 +41,16 @@ class ArmTestDir {
   /// Copies data/scenes/<name>.json here with its robot and mesh paths absolute and, if
   /// gridSpacing > 0, its pose pool replaced by a grid of that spacing plus `randomSamples`
   /// random poses. Returns the copy's path.
-  std::string scene(const std::string& name, double gridSpacing = 0.0, int randomSamples = 0) const {
+  std::string scene(const std::string& name, double gridSpacing = 0.0,
+                    int randomSamples = 0) const {
     const std::string data = REARRANGE_DATA_DIR;
     std::string text = readTextFile(data + "/scenes/" + name + ".json");
     text = std::regex_replace(text, std::regex("\"\\.\\./"), "\"" + data + "/");
     if (gridSpacing > 0.0)
       text = std::regex_replace(text, std::regex("\"pose_pool\": \\{[^}]*\\}"),
                                 "\"pose_pool\": {\"grid_spacing\": " + std::to_string(gridSpacing) +
-                                    ", \"random_samples\": " + std::to_string(randomSamples) + ", \"seed\": 1}");
+                                    ", \"random_samples\": " + std::to_string(randomSamples) +
+                                    ", \"seed\": 1}");
     const std::string path = file(name + ".json");
     std::ofstream(path, std::ios::binary) << text;
     return path;

@@ -86,7 +86,8 @@ void expectEqual(const ArmRoadmap& a, const ArmRoadmap& b) {
   }
   for (PoseId p = 0; p < static_cast<PoseId>(a.pool.size()); ++p) {
     ASSERT_EQ(x.graspsAt(p).size(), y.graspsAt(p).size());
-    for (std::size_t i = 0; i < x.graspsAt(p).size(); ++i) EXPECT_EQ(x.graspsAt(p)[i].approach, y.graspsAt(p)[i].approach);
+    for (std::size_t i = 0; i < x.graspsAt(p).size(); ++i)
+      EXPECT_EQ(x.graspsAt(p)[i].approach, y.graspsAt(p)[i].approach);
   }
 }
 
@@ -110,7 +111,8 @@ TEST(RoadmapCache, SecondBuildWithTheSameKeyLoadsAnEqualEnvironment) {
   expectEqual(*env.built, *loaded);
   // No temporary file is left beside it.
   std::size_t files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(c.cache.directory())) files += entry.is_regular_file();
+  for (const auto& entry : std::filesystem::directory_iterator(c.cache.directory()))
+    files += entry.is_regular_file();
   EXPECT_EQ(files, 1u);
 }
 
@@ -163,7 +165,8 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   const auto poses = static_cast<PoseId>(env.built->pool.size());
   ArmLabels labels(env.setup, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(labels, graph.edgeCount(), poses), 0u);
-  for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3) labels.labels(e, LabelMode::transit());
+  for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3)
+    labels.labels(e, LabelMode::transit());
   labels.labels(0, LabelMode::transfer(0, 3));
   const std::size_t saved = c.cache.saveLabels(labels, graph.edgeCount(), poses);
   EXPECT_EQ(saved, (graph.edgeCount() + 2) / 3 + 1);
@@ -173,7 +176,8 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3) {
     const EdgeLabels a = labels.labels(e, LabelMode::transit());
     const EdgeLabels b = fresh.labels(e, LabelMode::transit());
-    EXPECT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()), std::vector<PoseId>(b.poses.begin(), b.poses.end()));
+    EXPECT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
+              std::vector<PoseId>(b.poses.begin(), b.poses.end()));
   }
   EXPECT_EQ(fresh.labelsComputed(), 0u);
 
@@ -203,11 +207,17 @@ TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {
   EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
   ArmSetupOptions margins;
   margins.margin = 0.005;
-  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(env.dir.file("shelf.json"), margins), smallOptions()), key);
+  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(env.dir.file("shelf.json"), margins),
+                                         smallOptions()),
+            key);
   // The scene file's contents (here: one more random pose) change the key.
   testing::ArmTestDir other;
-  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 3)), smallOptions()), key);
-  EXPECT_EQ(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 2)), smallOptions()), key);
+  EXPECT_NE(
+      RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 3)), smallOptions()),
+      key);
+  EXPECT_EQ(
+      RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 2)), smallOptions()),
+      key);
 }
 
 TEST(RoadmapCache, DefaultDirectoryFollowsXdgCacheHome) {

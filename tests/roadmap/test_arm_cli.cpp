@@ -1,5 +1,6 @@
-// Tests of the `rearrange roadmap` and `rearrange scene` subcommands (apps/rearrange/cmd_roadmap.cpp,
-// apps/rearrange/cmd_scene.cpp), run as processes on a small shelf.
+// Tests of the `rearrange roadmap` and `rearrange scene` subcommands
+// (apps/rearrange/cmd_roadmap.cpp, apps/rearrange/cmd_scene.cpp), run as processes on a small
+// shelf.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -22,7 +23,8 @@ struct CliRun {
 };
 
 CliRun run(const std::string& arguments, const testing::ArmTestDir& dir) {
-  EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI)) << "build the rearrange_cli target first: " << REARRANGE_CLI;
+  EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI))
+      << "build the rearrange_cli target first: " << REARRANGE_CLI;
   const std::string errFile = dir.file("stderr.txt");
   const std::string command = std::string(REARRANGE_CLI) + " " + arguments + " 2>" + errFile;
   CliRun result;
@@ -30,7 +32,8 @@ CliRun run(const std::string& arguments, const testing::ArmTestDir& dir) {
   if (!pipe) return result;
   std::array<char, 4096> buffer;
   std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.out.append(buffer.data(), n);
   const int status = pclose(pipe);
   result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.err = readTextFile(errFile);
@@ -49,7 +52,8 @@ nlohmann::json lastLine(const std::string& out) {
 TEST(CmdRoadmap, SecondRunLoadsTheCachedRoadmap) {
   testing::ArmTestDir dir;
   const std::string scene = dir.scene("shelf", 0.1, 2);
-  const std::string args = "roadmap " + scene + " --cache-dir " + dir.file("cache") + " --vertices 150 --seed 3";
+  const std::string args =
+      "roadmap " + scene + " --cache-dir " + dir.file("cache") + " --vertices 150 --seed 3";
   const CliRun first = run(args, dir);
   ASSERT_EQ(first.exitCode, 0) << first.err;
   EXPECT_NE(first.err.find("roadmap:"), std::string::npos) << "progress goes to stderr";
@@ -64,11 +68,13 @@ TEST(CmdRoadmap, SecondRunLoadsTheCachedRoadmap) {
   ASSERT_EQ(second.exitCode, 0) << second.err;
   const nlohmann::json b = lastLine(second.out);
   EXPECT_TRUE(b.at("from_cache").get<bool>());
-  for (const char* key : {"vertices", "edges", "grasp_nodes", "poses", "reachable_poses"}) EXPECT_EQ(a.at(key), b.at(key)) << key;
+  for (const char* key : {"vertices", "edges", "grasp_nodes", "poses", "reachable_poses"})
+    EXPECT_EQ(a.at(key), b.at(key)) << key;
   EXPECT_LT(b.at("seconds").get<double>(), a.at("seconds").get<double>());
 
   // Another seed is another environment.
-  const CliRun reseeded = run("roadmap " + scene + " --cache-dir " + dir.file("cache") + " --vertices 150 --seed 4", dir);
+  const CliRun reseeded = run(
+      "roadmap " + scene + " --cache-dir " + dir.file("cache") + " --vertices 150 --seed 4", dir);
   ASSERT_EQ(reseeded.exitCode, 0) << reseeded.err;
   EXPECT_FALSE(lastLine(reseeded.out).at("from_cache").get<bool>());
 
@@ -86,7 +92,8 @@ TEST(CmdRoadmap, SecondRunLoadsTheCachedRoadmap) {
 
 TEST(CmdRoadmap, PrecomputedLabelsAreSavedAndLoaded) {
   testing::ArmTestDir dir;
-  const std::string args = "roadmap " + dir.scene("shelf", 0.1, 2) + " --cache-dir " + dir.file("cache") + " --vertices 100";
+  const std::string args = "roadmap " + dir.scene("shelf", 0.1, 2) + " --cache-dir " +
+                           dir.file("cache") + " --vertices 100";
   const CliRun first = run(args + " --precompute-labels", dir);
   ASSERT_EQ(first.exitCode, 0) << first.err;
   const nlohmann::json a = lastLine(first.out);

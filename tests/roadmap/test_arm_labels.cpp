@@ -39,8 +39,8 @@ struct Expected {
 };
 
 /// Every pose against every checked state of the edge, with no prefilter.
-Expected bruteForce(const ArmSetup& setup, const LabeledGraph& graph, const world::PosePool& pool, EdgeId e,
-                    const LabelMode& mode) {
+Expected bruteForce(const ArmSetup& setup, const LabeledGraph& graph, const world::PosePool& pool,
+                    EdgeId e, const LabelMode& mode) {
   const Eigen::VectorXd a = graph.configuration(graph.edgeSource(e));
   const Eigen::VectorXd b = graph.configuration(graph.edgeTarget(e));
   const collision::HeldObject* held =
@@ -53,20 +53,23 @@ Expected bruteForce(const ArmSetup& setup, const LabeledGraph& graph, const worl
                 pool.type(graph.vertexPose(v)) == mode.heldType;
   if (held && !approach)
     for (int k = 0; k <= n && !out.blocked; ++k)
-      out.blocked = !setup.planningChecker().isValid(a + (b - a) * (static_cast<double>(k) / n), held);
+      out.blocked =
+          !setup.planningChecker().isValid(a + (b - a) * (static_cast<double>(k) / n), held);
   if (out.blocked) return out;
   for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p)
     for (int k = 0; k <= n; ++k)
-      if (setup.planningChecker().collidesWithObject(a + (b - a) * (static_cast<double>(k) / n),
-                                                     setup.restingShape(pool.type(p)),
-                                                     setup.restingShapePose(pool.type(p), pool.X_WO(p)), held)) {
+      if (setup.planningChecker().collidesWithObject(
+              a + (b - a) * (static_cast<double>(k) / n), setup.restingShape(pool.type(p)),
+              setup.restingShapePose(pool.type(p), pool.X_WO(p)), held)) {
         out.poses.push_back(p);
         break;
       }
   return out;
 }
 
-std::vector<PoseId> toVector(const EdgeLabels& labels) { return {labels.poses.begin(), labels.poses.end()}; }
+std::vector<PoseId> toVector(const EdgeLabels& labels) {
+  return {labels.poses.begin(), labels.poses.end()};
+}
 
 /// Edges near the poses (those at pre-grasp and grasp vertices) and a spread of the others.
 std::vector<EdgeId> sampleEdges(const LabeledGraph& graph) {
@@ -84,7 +87,8 @@ TEST(ArmLabels, LazyTransitLabelsEqualBruteForceOverEveryPose) {
   ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
   std::size_t nonEmpty = 0, checked = 0;
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
-    const Expected want = bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, LabelMode::transit());
+    const Expected want =
+        bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, LabelMode::transit());
     const EdgeLabels got = labels.labels(e, LabelMode::transit());
     EXPECT_FALSE(got.blocked);
     EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
@@ -103,7 +107,8 @@ TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
   std::vector<int> count(s.setup->graspSet(0).size(), 0);
   for (const auto& configs : s.roadmap->grasps)
     for (const GraspConfiguration& g : configs) ++count[static_cast<std::size_t>(g.grasp)];
-  const auto grasp = static_cast<GraspId>(std::max_element(count.begin(), count.end()) - count.begin());
+  const auto grasp =
+      static_cast<GraspId>(std::max_element(count.begin(), count.end()) - count.begin());
   const LabelMode mode = LabelMode::transfer(0, grasp);
   std::size_t blocked = 0, nonEmpty = 0, approaches = 0;
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
@@ -167,7 +172,8 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   ASSERT_EQ(added, static_cast<PoseId>(s.roadmap->pool.size()));
   bool sawNew = false;
   for (EdgeId e : edges) {
-    const Expected want = bruteForce(*s.setup, roadmap.graph, roadmap.pool, e, LabelMode::transit());
+    const Expected want =
+        bruteForce(*s.setup, roadmap.graph, roadmap.pool, e, LabelMode::transit());
     const std::vector<PoseId> got = toVector(labels.labels(e, LabelMode::transit()));
     EXPECT_EQ(got, want.poses) << "edge " << e;
     sawNew |= std::binary_search(got.begin(), got.end(), added);
@@ -176,8 +182,9 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   // The new pose's own edges are labelled on request too.
   const GraspVertices& g = roadmap.graph.graspsAt(added)[0];
   for (const Neighbor& n : roadmap.graph.neighbors(g.preGrasp))
-    EXPECT_EQ(toVector(labels.labels(n.edge, LabelMode::transit())),
-              bruteForce(*s.setup, roadmap.graph, roadmap.pool, n.edge, LabelMode::transit()).poses);
+    EXPECT_EQ(
+        toVector(labels.labels(n.edge, LabelMode::transit())),
+        bruteForce(*s.setup, roadmap.graph, roadmap.pool, n.edge, LabelMode::transit()).poses);
 }
 
 TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
@@ -199,7 +206,8 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
   }
   EXPECT_EQ(fresh.labelsComputed(), 0u) << "served from the loaded records";
   // Records covering fewer poses than asked are left out (blocked ones cover every pose).
-  for (const LabelRecord& r : labels.records(s.roadmap->graph.edgeCount(), poses + 1)) EXPECT_TRUE(r.blocked);
+  for (const LabelRecord& r : labels.records(s.roadmap->graph.edgeCount(), poses + 1))
+    EXPECT_TRUE(r.blocked);
 }
 
 }  // namespace

@@ -64,8 +64,10 @@ TEST(ArmRoadmap, PoolPosesHaveGraspAndPreGraspConfigurationsOnTheSameBranch) {
       const Eigen::Isometry3d X_WG = pool.X_WO(p) * grasp.X_OG;
       EXPECT_LT((setup.group().tipPose(g.q).translation() - X_WG.translation()).norm(), 1e-5);
       EXPECT_TRUE(setup.group().tipPose(g.q).linear().isApprox(X_WG.linear(), 1e-5));
-      const Eigen::Isometry3d X_WP = Eigen::Translation3d(0, 0, options.approachLift) * pool.X_WO(p) * grasp.X_OP;
-      EXPECT_LT((setup.group().tipPose(g.preGrasp).translation() - X_WP.translation()).norm(), 1e-5);
+      const Eigen::Isometry3d X_WP =
+          Eigen::Translation3d(0, 0, options.approachLift) * pool.X_WO(p) * grasp.X_OP;
+      EXPECT_LT((setup.group().tipPose(g.preGrasp).translation() - X_WP.translation()).norm(),
+                1e-5);
       EXPECT_LE((g.q - g.preGrasp).norm(), kMaxApproachJump);
       EXPECT_TRUE(setup.planningChecker().isValid(g.q));
       EXPECT_TRUE(setup.motionValid(g.preGrasp, g.q));
@@ -103,7 +105,8 @@ TEST(ArmRoadmap, GraphHasHomeAndEveryEdgeIsCollisionFreeWhenCheckedFinely) {
     const Eigen::VectorXd b = graph.configuration(graph.edgeTarget(e));
     const int n = 4 * setup.motionSteps(a, b);
     for (int k = 0; k <= n; ++k)
-      ASSERT_TRUE(setup.exactChecker().isValid(a + (b - a) * (static_cast<double>(k) / n))) << "edge " << e;
+      ASSERT_TRUE(setup.exactChecker().isValid(a + (b - a) * (static_cast<double>(k) / n)))
+          << "edge " << e;
   }
 }
 
@@ -170,15 +173,21 @@ TEST(ArmRoadmap, ProblemPosesAreAddedOnDemandWithTheirGraspVertices) {
   EXPECT_EQ(roadmap.pool.size(), poses + 1);
   ASSERT_FALSE(roadmap.grasps[static_cast<std::size_t>(id)].empty());
   EXPECT_TRUE(roadmap.graph.finalized());
-  EXPECT_EQ(roadmap.graph.vertexCount(), vertices + 2 * roadmap.grasps[static_cast<std::size_t>(id)].size());
+  EXPECT_EQ(roadmap.graph.vertexCount(),
+            vertices + 2 * roadmap.grasps[static_cast<std::size_t>(id)].size());
   for (const GraspVertices& g : roadmap.graph.graspsAt(id))
     EXPECT_GT(roadmap.graph.neighbors(g.preGrasp).size(), 1u) << "pre-grasp joined to the roadmap";
   // The same placement again is the same pose.
   EXPECT_EQ(addRoadmapPose(roadmap, *s.setup, options, 0, X_WO), id);
   // Against the left wall no grasp fits: unreachable, and the pool is unchanged.
-  EXPECT_EQ(kindOf([&] { addRoadmapPose(roadmap, *s.setup, options, 0, world::makePlacement(0.70, 0.575, 0.80)); }),
+  EXPECT_EQ(kindOf([&] {
+              addRoadmapPose(roadmap, *s.setup, options, 0,
+                             world::makePlacement(0.70, 0.575, 0.80));
+            }),
             ErrorKind::Unreachable);
-  EXPECT_EQ(kindOf([&] { addRoadmapPose(roadmap, *s.setup, options, 0, world::makePlacement(0.30, 0.30, 0.80)); }),
+  EXPECT_EQ(kindOf([&] {
+              addRoadmapPose(roadmap, *s.setup, options, 0, world::makePlacement(0.30, 0.30, 0.80));
+            }),
             ErrorKind::OffSurface);
   EXPECT_EQ(roadmap.pool.size(), poses + 1);
 }
@@ -193,7 +202,8 @@ TEST(ArmRoadmap, BadOptionsAreRejected) {
   EXPECT_EQ(kindOf([&] { buildArmRoadmap(*s.setup, o); }), ErrorKind::InvalidArgument);
   ArmSetupOptions setupOptions;
   setupOptions.resolution = 3.0 * setupOptions.margin;
-  EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("shelf.json"), setupOptions); }), ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("shelf.json"), setupOptions); }),
+            ErrorKind::InvalidArgument);
   EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("missing.json")); }), ErrorKind::Io);
 }
 

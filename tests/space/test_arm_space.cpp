@@ -43,7 +43,8 @@ struct ShelfGrid {
     const world::SupportRegion& bin = space->scene().regions[0];
     for (int row = 0; row < 3; ++row)
       for (int col = 0; col < 4; ++col) {
-        const Eigen::Vector2d xy = bin.toWorld(Eigen::Vector2d((row - 1) * 0.095, (col - 1.5) * 0.095));
+        const Eigen::Vector2d xy =
+            bin.toWorld(Eigen::Vector2d((row - 1) * 0.095, (col - 1.5) * 0.095));
         grid.push_back(space->addPose(0, world::makePlacement(xy.x(), xy.y(), bin.z)));
       }
     space->precomputeLabels(true);  // the grid poses too
@@ -79,7 +80,8 @@ struct ShelfGrid {
 /// first collides (self, static obstacles, the resting objects at `resting`, the moved object at
 /// its pose in transit and held in transfer), or nullopt. Also checks that the segments join at
 /// home and at the grasp configurations, which forward kinematics puts at X_WO X_OG.
-std::optional<std::string> denseViolation(const ArmSpace& space, const Move& move, const std::vector<PoseId>& resting) {
+std::optional<std::string> denseViolation(const ArmSpace& space, const Move& move,
+                                          const std::vector<PoseId>& resting) {
   const collision::CollisionChecker& checker = space.collisionChecker();
   const world::PosePool& pool = space.posePool();
   const TypeId type = pool.type(move.from);
@@ -88,19 +90,24 @@ std::optional<std::string> denseViolation(const ArmSpace& space, const Move& mov
   const world::Grasp& grasp = space.graspSet(type).grasp(move.grasp);
   const collision::HeldObject held{shape, grasp.X_OG.inverse() * objectType.X_OS};
 
-  if (move.transitIn.empty() || move.transfer.empty() || move.transitOut.empty()) return "an empty segment";
-  if (!move.transitIn.front().isApprox(space.home()) || !move.transitOut.back().isApprox(space.home()))
+  if (move.transitIn.empty() || move.transfer.empty() || move.transitOut.empty())
+    return "an empty segment";
+  if (!move.transitIn.front().isApprox(space.home()) ||
+      !move.transitOut.back().isApprox(space.home()))
     return "the move does not start and end at home";
-  if (move.transitIn.back() != move.transfer.front() || move.transfer.back() != move.transitOut.front())
+  if (move.transitIn.back() != move.transfer.front() ||
+      move.transfer.back() != move.transitOut.front())
     return "the segments do not join";
-  for (const auto& [q, pose] : {std::pair<Eigen::VectorXd, PoseId>{move.transfer.front(), move.from},
-                                std::pair<Eigen::VectorXd, PoseId>{move.transfer.back(), move.to}}) {
+  for (const auto& [q, pose] :
+       {std::pair<Eigen::VectorXd, PoseId>{move.transfer.front(), move.from},
+        std::pair<Eigen::VectorXd, PoseId>{move.transfer.back(), move.to}}) {
     const Eigen::Isometry3d X_WG = pool.X_WO(pose) * grasp.X_OG;
     if ((space.planningGroup().tipPose(q).translation() - X_WG.translation()).norm() > 1e-5)
       return "a grasp configuration is not at X_WO X_OG";
   }
 
-  auto replay = [&](const JointPath& path, const collision::HeldObject* h, std::vector<PoseId> objects,
+  auto replay = [&](const JointPath& path, const collision::HeldObject* h,
+                    std::vector<PoseId> objects,
                     const std::string& name) -> std::optional<std::string> {
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
       const int n = 8 * space.motionSteps(path[i], path[i + 1]);
@@ -197,7 +204,8 @@ TEST(ArmSpace, PoseGeometryComesFromThePool) {
   EXPECT_TRUE(space.posePosition(s.grid[5]).isApprox(pool.X_WO(s.grid[5]).translation().head<2>()));
   EXPECT_EQ(space.poseType(s.grid[3]), 0);
   const std::vector<PoseId>& reachable = space.reachablePoses(0);
-  for (PoseId p : s.grid) EXPECT_NE(std::find(reachable.begin(), reachable.end(), p), reachable.end());
+  for (PoseId p : s.grid)
+    EXPECT_NE(std::find(reachable.begin(), reachable.end(), p), reachable.end());
   EXPECT_TRUE(std::is_sorted(reachable.begin(), reachable.end()));
   for (PoseId p : reachable) {
     ASSERT_FALSE(space.graph().graspsAt(p).empty());
@@ -214,9 +222,11 @@ TEST(ArmSpace, BadQueriesAndPosesRaiseErrors) {
   MoveQuery q;
   q.from = s.grid[0];
   q.to = s.grid[0];
-  EXPECT_EQ(kindOf([&] { space.feasibleMove(q, Termination::never()); }), ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { space.feasibleMove(q, Termination::never()); }),
+            ErrorKind::InvalidArgument);
   q.to = static_cast<PoseId>(space.poseCount());
-  EXPECT_EQ(kindOf([&] { space.mcrMove(q, McrMode::Greedy, Termination::never()); }), ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { space.mcrMove(q, McrMode::Greedy, Termination::never()); }),
+            ErrorKind::InvalidArgument);
   EXPECT_EQ(kindOf([&] { space.poseType(-1); }), ErrorKind::InvalidArgument);
   EXPECT_EQ(kindOf([&] { space.reachablePoses(5); }), ErrorKind::InvalidArgument);
   Move bad;
@@ -226,8 +236,10 @@ TEST(ArmSpace, BadQueriesAndPosesRaiseErrors) {
   bad.grasp = 3;
   bad.transitIn = {Eigen::VectorXd::Zero(3)};
   EXPECT_EQ(kindOf([&] { space.moveLabels(bad, {}); }), ErrorKind::InvalidArgument);
-  EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.575, 0.80)); }), ErrorKind::Unreachable);
-  EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.30, 0.95)); }), ErrorKind::OffSurface);
+  EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.575, 0.80)); }),
+            ErrorKind::Unreachable);
+  EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.30, 0.95)); }),
+            ErrorKind::OffSurface);
   EXPECT_EQ(kindOf([&] { loadArmSpace(s.dir.file("missing.json")); }), ErrorKind::Io);
 }
 
@@ -236,8 +248,10 @@ TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {
   ArmSpace& space = *s.space;
   world::Problem problem;
   problem.scene = space.setup().scenePtr();
-  problem.objects.push_back({"a", 0, world::makePlacement(0.62, 0.20, 0.80), world::makePlacement(0.70, 0.40, 0.80)});
-  problem.objects.push_back({"b", 0, space.posePool().X_WO(s.grid[5]), world::makePlacement(0.62, 0.30, 0.80)});
+  problem.objects.push_back(
+      {"a", 0, world::makePlacement(0.62, 0.20, 0.80), world::makePlacement(0.70, 0.40, 0.80)});
+  problem.objects.push_back(
+      {"b", 0, space.posePool().X_WO(s.grid[5]), world::makePlacement(0.62, 0.30, 0.80)});
   const Instance instance = space.instance(problem);
   ASSERT_EQ(instance.objectCount(), 2u);
   EXPECT_EQ(instance.start[1], s.grid[5]) << "a pose of the pool is found, not added again";

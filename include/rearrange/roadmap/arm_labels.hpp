@@ -49,7 +49,8 @@ class ArmLabels final : public CachedLabelSource {
  public:
   /// Labels of the edges of `graph` against the poses of `pool`. The setup, graph and pool must
   /// outlive this; the graph and pool may grow.
-  ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph, const world::PosePool& pool);
+  ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph,
+            const world::PosePool& pool);
   ~ArmLabels() override;
 
   /// The poses in [firstPose, endPose), ascending, whose resting object collides with the
@@ -57,8 +58,8 @@ class ArmLabels final : public CachedLabelSource {
   /// Thread-safe while the pool does not grow.
   /// @throws Error(InvalidArgument) for a configuration of the wrong size, a mode of an unknown
   ///         type or grasp, or a pose range outside the pool.
-  std::vector<PoseId> motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, const LabelMode& mode,
-                                   PoseId firstPose, PoseId endPose) const;
+  std::vector<PoseId> motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                                   const LabelMode& mode, PoseId firstPose, PoseId endPose) const;
   /// True iff `edge` is blocked in `mode` (see the file comment); computed, not cached.
   /// Thread-safe.
   bool edgeBlocked(EdgeId edge, const LabelMode& mode) const;

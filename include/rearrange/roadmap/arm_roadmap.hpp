@@ -53,17 +53,17 @@ namespace rearrange::roadmap {
 using ProgressLog = std::function<void(const std::string&)>;
 
 struct ArmRoadmapOptions {
-  int vertices = 3000;       ///< roadmap samples, besides home, grasp and pre-grasp vertices
-  int neighbors = 10;        ///< nearest vertices each roadmap, home and pre-grasp vertex tries to join
-  double graspBias = 0.5;    ///< fraction of samples drawn around pre-grasp configurations
-  double biasSigma = 0.25;   ///< standard deviation of those, per joint (rad)
-  int ikAttempts = 40;       ///< IK starts per grasp configuration
+  int vertices = 3000;  ///< roadmap samples, besides home, grasp and pre-grasp vertices
+  int neighbors = 10;   ///< nearest vertices each roadmap, home and pre-grasp vertex tries to join
+  double graspBias = 0.5;      ///< fraction of samples drawn around pre-grasp configurations
+  double biasSigma = 0.25;     ///< standard deviation of those, per joint (rad)
+  int ikAttempts = 100;        ///< IK starts per grasp configuration
   double approachLift = 0.01;  ///< the pre-grasp TCP's height above the grasp set's retreat (m)
   int retreatSteps = 3;        ///< retreat vertices behind each pre-grasp
   double retreatStep = 0.1;    ///< each one this much further back along the approach axis (m)
   double retreatLift = 0.015;  ///< and this much higher (m)
-  std::uint64_t seed = 1;    ///< every random choice of the build
-  int threads = 2;           ///< worker threads (does not change the result)
+  std::uint64_t seed = 1;      ///< every random choice of the build
+  int threads = 2;             ///< worker threads (does not change the result)
 };
 
 /// Largest joint-space distance between a grasp configuration and its pre-grasp (rad).
@@ -87,17 +87,18 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
 
 /// Build statistics (seconds are wall time).
 struct ArmRoadmapStats {
-  std::size_t candidatePoses = 0;  ///< pool candidates tested for reachability
-  std::size_t roadmapVertices = 0; ///< sampled roadmap vertices
-  std::size_t retreatVertices = 0; ///< retreat vertices behind the pre-grasps
-  std::size_t sampleAttempts = 0;  ///< samples drawn to get them
-  double poolSeconds = 0.0;        ///< pose pool and grasp IK
-  double roadmapSeconds = 0.0;     ///< samples and edges
+  std::size_t candidatePoses = 0;   ///< pool candidates tested for reachability
+  std::size_t roadmapVertices = 0;  ///< sampled roadmap vertices
+  std::size_t retreatVertices = 0;  ///< retreat vertices behind the pre-grasps
+  std::size_t sampleAttempts = 0;   ///< samples drawn to get them
+  double poolSeconds = 0.0;         ///< pose pool and grasp IK
+  double roadmapSeconds = 0.0;      ///< samples and edges
 };
 
 /// The pool, its grasp configurations and the roadmap graph.
 struct ArmRoadmap {
-  ArmRoadmap(std::shared_ptr<const world::Scene> scene, int dimension) : pool(std::move(scene)), graph(dimension) {}
+  ArmRoadmap(std::shared_ptr<const world::Scene> scene, int dimension)
+      : pool(std::move(scene)), graph(dimension) {}
 
   world::PosePool pool;
   /// Per pool pose, its grasp configurations (empty for a pose no grasp reaches).
@@ -109,7 +110,8 @@ struct ArmRoadmap {
 /// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph
 /// is empty.
 /// @throws as buildArmRoadmap().
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup, const ArmRoadmapOptions& options,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup,
+                                             const ArmRoadmapOptions& options,
                                              const ProgressLog& log = nullptr);
 
 /// Builds the pool, the grasp table and the finalized roadmap graph.

@@ -97,7 +97,8 @@ class ArmSetup {
   /// no point of the robot or of a held object moves more than resolution between two checked
   /// states: ceil(sum_i R_i |qb_i - qa_i| / resolution), at least 1, where R_i bounds the distance
   /// of any such point from joint i's axis (jointReach()).
-  int motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa, const Eigen::Ref<const Eigen::VectorXd>& qb) const;
+  int motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa,
+                  const Eigen::Ref<const Eigen::VectorXd>& qb) const;
   /// R_i of motionSteps(), per group joint (m).
   const Eigen::VectorXd& jointReach() const { return reach_; }
 
@@ -108,7 +109,8 @@ class ArmSetup {
   /// True iff at every checked state of qa -> qb the arm and `held` are clear of the inflated
   /// obstacles and `held` of the robot's non-gripper links (self-collision and limits are not
   /// tested: for a roadmap edge they hold already). Bisection order.
-  bool heldMotionClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, const collision::HeldObject& held) const;
+  bool heldMotionClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                       const collision::HeldObject& held) const;
 
  private:
   ArmSetup() = default;

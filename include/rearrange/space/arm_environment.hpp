@@ -36,6 +36,7 @@ struct ArmEnvironmentOptions {
 /// roadmap came from the cache and how long building or loading took.
 /// @throws Error as roadmap::ArmSetup::load() and roadmap::buildArmRoadmap() do, and
 ///         Error(Io) if the cache directory cannot be written.
-std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath, const ArmEnvironmentOptions& options = {});
+std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
+                                       const ArmEnvironmentOptions& options = {});
 
 }  // namespace rearrange

@@ -45,10 +45,10 @@ namespace rearrange {
 
 /// How an ArmSpace was obtained.
 struct ArmSpaceInfo {
-  bool fromCache = false;         ///< the roadmap was loaded from the disk cache
-  double seconds = 0.0;           ///< wall time to build or load it (and precompute labels)
-  std::string cacheFile;          ///< the roadmap cache file (empty without a cache)
-  std::size_t labelsLoaded = 0;   ///< (edge, mode) label entries read from the cache
+  bool fromCache = false;             ///< the roadmap was loaded from the disk cache
+  double seconds = 0.0;               ///< wall time to build or load it (and precompute labels)
+  std::string cacheFile;              ///< the roadmap cache file (empty without a cache)
+  std::size_t labelsLoaded = 0;       ///< (edge, mode) label entries read from the cache
   std::size_t labelsPrecomputed = 0;  ///< (edge, mode) label entries precomputed
 };
 
@@ -57,8 +57,9 @@ class ArmSpace final : public ManipulationSpace {
   /// A space over `roadmap`, built (or loaded) for `setup` with `options`. `cache`, if given, is
   /// where saveLabels() writes.
   /// @throws Error(InvalidArgument) if roadmap is null or its graph has no home vertex.
-  ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup, std::unique_ptr<roadmap::ArmRoadmap> roadmap,
-           roadmap::ArmRoadmapOptions options, std::optional<roadmap::RoadmapCache> cache = std::nullopt);
+  ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup,
+           std::unique_ptr<roadmap::ArmRoadmap> roadmap, roadmap::ArmRoadmapOptions options,
+           std::optional<roadmap::RoadmapCache> cache = std::nullopt);
   ~ArmSpace() override;
   ArmSpace(const ArmSpace&) = delete;
   ArmSpace& operator=(const ArmSpace&) = delete;
@@ -104,7 +105,9 @@ class ArmSpace final : public ManipulationSpace {
   /// per segment than motionSteps() checks finer than the planner did.
   double resolution() const { return setup_->options().resolution; }
   /// Number of straight pieces the planner checks the motion qa -> qb in.
-  int motionSteps(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const { return setup_->motionSteps(qa, qb); }
+  int motionSteps(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
+    return setup_->motionSteps(qa, qb);
+  }
   /// q(pose, grasp) and its pre-grasp, or null if the pair has no grasp configuration.
   const roadmap::GraspConfiguration* graspConfiguration(PoseId pose, GraspId grasp) const;
 
@@ -130,7 +133,8 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t loadLabels();
 
  private:
-  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy, const Termination& termination);
+  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy,
+                      const Termination& termination);
   void checkPose(PoseId pose, const char* where) const;
   /// Recomputes reachable_ (poses with a grasp vertex in home's component).
   void updateReachable();
