@@ -37,7 +37,7 @@ struct ShelfGrid {
     ArmEnvironmentOptions options;
     options.useCache = false;
     options.precomputeTransferLabels = true;
-    options.roadmap.vertices = 400;
+    options.roadmap.vertices = 300;
     options.roadmap.neighbors = 10;
     space = loadArmSpace(dir.scene("shelf", 0.08, 10), options);
     const world::SupportRegion& bin = space->scene().regions[0];
