@@ -1,5 +1,6 @@
 #include "rearrange/bench/environments.hpp"
 
+#include "rearrange/bench/arm_environment.hpp"
 #include "rearrange/bench/planar_environment.hpp"
 #include "rearrange/core/error.hpp"
 
@@ -20,7 +21,7 @@ std::vector<int> defaultObjectCounts(const std::string& name) {
 std::unique_ptr<Environment> makeEnvironment(const std::string& name, const EnvironmentOptions& options) {
   defaultObjectCounts(name);  // rejects unknown names with the list of valid ones
   if (name == "planar") return std::make_unique<PlanarEnvironment>();
-  throw Error(ErrorKind::UnknownName, "--env", "the arm environment '" + name + "' is not available in this build");
+  return std::make_unique<ArmEnvironment>(name, options);
 }
 
 }  // namespace rearrange::bench

@@ -1,0 +1,75 @@
+#pragma once
+/// @file
+/// The arm benchmark environments of BENCHMARKS.md on ArmSpace: grid@tabletop, grid@shelf and
+/// beer, each on its scene data/scenes/<name>.json, built or loaded from the disk cache by
+/// loadArmSpace() (space/arm_environment.hpp).
+///
+/// Instances (deterministic in (k, seed); the same for every method):
+///   - tabletop: k random starts among the reachable table poses, at least 0.14 m apart; goals
+///     the first k cells of a 4 x 4 grid (0.09 m pitch), back row (far from the robot) first;
+///   - shelf: k random starts among the reachable bin poses, at least 0.10 m apart; goals the
+///     first k cells of a 3 x 4 grid (0.10 m pitch) in the bin, back row first, so the
+///     back-to-front order reaches every goal with side grasps from the open front;
+///   - beer: 6 objects (the "beer" can and 5 cylinders) random among the reachable bin poses, at
+///     least 0.10 m apart; goal: the beer at the middle of the table, every other object back at
+///     its start (non-monotone whenever something blocks the beer).
+/// The goal poses are added to the pool when the environment is made; an unreachable goal is an
+/// Error (the scene no longer fits its benchmark).
+///
+/// Plans are checked by validate::PlanValidator with the scene's exact obstacles, independently
+/// of the space; writeProblem() writes a world problem file that `rearrange solve` accepts.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rearrange/bench/environment.hpp"
+#include "rearrange/bench/environments.hpp"
+#include "rearrange/bench/instance_generator.hpp"
+#include "rearrange/space/arm_space.hpp"
+#include "rearrange/validate/plan_validator.hpp"
+
+namespace rearrange::bench {
+
+class ArmEnvironment final : public Environment {
+ public:
+  /// Builds (or loads) the environment `name` ("tabletop", "shelf" or "beer") from
+  /// options.dataDir/scenes/<name>.json, with options.roadmapVertices samples (0: the roadmap's
+  /// default), options.seed and options.cacheDir; progress on stderr unless options.quiet.
+  /// @throws Error(UnknownName, "--env") for another name; the errors of loadArmSpace();
+  ///         Error(Unreachable, scene file) if a goal pose of the benchmark is not reachable.
+  ArmEnvironment(const std::string& name, const EnvironmentOptions& options);
+
+  std::string name() const override { return name_; }
+  ManipulationSpace& space() override { return *space_; }
+  int maxObjects() const override;
+  /// @throws Error(InvalidArgument, "objects") for k out of [1, maxObjects()] (beer: k = 6
+  ///         only) or when no starts could be drawn.
+  Instance makeInstance(int k, std::uint64_t seed) override;
+  std::optional<std::string> validate(const Instance& instance, const Plan& plan) override;
+  /// @throws Error(Io, path) when the file cannot be written.
+  void writeProblem(const Instance& instance, const std::string& path) override;
+  double precomputeSeconds() const override { return precomputeSeconds_; }
+
+  ArmSpace& armSpace() { return *space_; }
+  const validate::PlanValidator& validator() const { return *validator_; }
+  /// The goal poses in the order instances take them (tabletop, shelf), or the beer's goal.
+  const std::vector<PoseId>& goalPoses() const { return goals_; }
+  /// The names objects get in problem files: "c0", "c1", ... ("beer" for the beer).
+  std::vector<std::string> objectNames(const Instance& instance) const;
+
+ private:
+  std::string name_;
+  std::unique_ptr<ArmSpace> space_;
+  std::optional<validate::PlanValidator> validator_;
+  std::vector<PoseId> goals_;
+  StartSampling starts_;      ///< cylinder starts
+  StartSampling beerStarts_;  ///< beer starts (beer only)
+  TypeId cylinder_ = kInvalidId;
+  TypeId beer_ = kInvalidId;
+  double precomputeSeconds_ = 0.0;
+};
+
+}  // namespace rearrange::bench
