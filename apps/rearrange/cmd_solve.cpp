@@ -1,0 +1,129 @@
+// `rearrange solve PROBLEM.json --method M`: loads the problem and its scene, builds (or loads from
+// the disk cache) the arm environment of the scene, adds the problem's poses, runs the method,
+// replays the plan with the PlanValidator and, if it is solved and valid, writes it (atomically)
+// to --out. Progress goes to stderr; the last line of stdout is one JSON object (solved, valid,
+// method, status, moves, seconds, ...). Exit codes: 0 solved and valid, 1 not solved, 2 bad input,
+// 3 a plan the validator rejected (nothing is written then).
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "rearrange/bench/method_registry.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/space/arm_environment.hpp"
+#include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/plan_io.hpp"
+#include "rearrange/world/problem.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+struct SolveOptions {
+  std::string problem;
+  std::string method;
+  std::uint64_t seed = 1;
+  double timeLimit = 60.0;
+  std::uint64_t workLimit = 0;
+  std::string out;
+  std::string cacheDir;
+  int vertices = roadmap::ArmRoadmapOptions().vertices;
+};
+
+int run(const SolveOptions& o) {
+  // The method is checked before the environment is built (which may take minutes).
+  std::string names;
+  bool known = false;
+  for (const std::string& name : bench::methodNames()) {
+    known |= name == o.method;
+    names += (names.empty() ? "" : ", ") + name;
+  }
+  if (!known)
+    throw Error(ErrorKind::UnknownName, "--method",
+                "'" + o.method + "' is not a method; choose " + names);
+  if (!(o.timeLimit >= 0.0))
+    throw Error(ErrorKind::InvalidArgument, "--time-limit", "must be >= 0 seconds (0: no limit)");
+
+  const world::Problem problem = world::Problem::load(o.problem);
+  ArmEnvironmentOptions environment;
+  environment.cacheDirectory = o.cacheDir;
+  environment.roadmap.vertices = o.vertices;
+  environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
+  std::cerr << "environment: " << problem.scene->source << std::endl;
+  const std::unique_ptr<ArmSpace> space = loadArmSpace(problem.scene->source, environment);
+  const Instance instance = space->instance(problem);
+
+  std::unique_ptr<TaskPlanner> planner = bench::makeMethod(o.method, *space, o.seed);
+  Termination termination = Termination::never();
+  if (o.timeLimit > 0.0) termination = termination.withTimeLimit(o.timeLimit);
+  if (o.workLimit > 0) termination = termination.withWorkLimit(o.workLimit);
+  std::cerr << "solving " << problem.objects.size() << " objects with " << o.method << std::endl;
+  const auto start = std::chrono::steady_clock::now();
+  const PlannerStatus status = planner->solve(instance, termination);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool solved = status == PlannerStatus::ExactSolution;
+
+  nlohmann::json out = {{"problem", o.problem},
+                        {"method", o.method},
+                        {"seed", o.seed},
+                        {"solved", solved},
+                        {"status", toString(status)},
+                        {"moves", solved ? planner->plan().moves.size() : 0},
+                        {"seconds", seconds},
+                        {"precompute_seconds", space->info().seconds},
+                        {"from_cache", space->info().fromCache},
+                        {"valid", nullptr},
+                        {"plan", nullptr}};
+  int code = 1;
+  if (solved) {
+    std::vector<std::string> names;
+    for (const world::ProblemObject& object : problem.objects) names.push_back(object.name);
+    const validate::PlanValidator validator(space->setup().scenePtr(), space->collisionChecker(),
+                                            space->home());
+    const validate::ValidationReport report =
+        validator.validate(instance, planner->plan(), space->posePool(), names);
+    out["valid"] = report.valid();
+    out["states_checked"] = report.statesChecked;
+    if (report.valid()) {
+      code = 0;
+      if (!o.out.empty()) {
+        world::writePlan(o.out, planner->plan(), problem, space->posePool());
+        out["plan"] = o.out;
+      }
+    } else {
+      code = 3;
+      out["violation"] = report.violation->message();
+      std::cerr << "invalid plan: " << report.violation->message() << std::endl;
+    }
+  }
+  std::cout << out.dump() << std::endl;
+  return code;
+}
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  auto options = std::make_shared<SolveOptions>();
+  CLI::App* sub = app.add_subcommand("solve",
+                                     "Solve a problem file with one method; validate the plan and "
+                                     "write it (exit 0 solved, 1 not, 3 invalid)");
+  sub->add_option("problem", options->problem, "Problem file (JSON)")->required();
+  sub->add_option("--method", options->method,
+                  "mrs, fmrs, prm-mrs, prm-fmrs, birrt-pp, birrt-mrs or birrt-fmrs")
+      ->required();
+  sub->add_option("--seed", options->seed, "Seed of the method's random choices");
+  sub->add_option("--time-limit", options->timeLimit, "Seconds the method may run (0: no limit)");
+  sub->add_option("--work-limit", options->workLimit,
+                  "Work units the method may count (0: no limit; deterministic)");
+  sub->add_option("--out", options->out, "Plan file to write if solved and valid");
+  sub->add_option(
+      "--cache-dir", options->cacheDir,
+      "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+  sub->add_option("--vertices", options->vertices, "Roadmap samples of the environment")
+      ->check(CLI::PositiveNumber);
+  return [options] { return run(*options); };
+});
+
+}  // namespace
+}  // namespace rearrange::cli
