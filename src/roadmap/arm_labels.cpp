@@ -99,8 +99,8 @@ std::vector<LabelMode> ArmLabels::modes() const {
 }
 
 std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                                            const LabelMode& mode, PoseId firstPose,
-                                            PoseId endPose) const {
+                                            const LabelMode& mode, PoseId firstPose, PoseId endPose,
+                                            geometry::Aabb* swept) const {
   const int dof = setup_->group().dof();
   if (qa.size() != dof || qb.size() != dof)
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
@@ -113,7 +113,8 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
   const collision::HeldObject* held =
       mode.kind == MotionKind::Transfer ? &setup_->heldObject(mode.heldType, mode.grasp) : nullptr;
   std::vector<PoseId> out;
-  if (firstPose == endPose) return out;
+  if (swept) *swept = geometry::Aabb();
+  if (firstPose == endPose && !swept) return out;
 
   // Coarse states every kCoarseStride steps; the states between two coarse ones lie in their
   // AABBs inflated by half the interval times the largest displacement of a step.
@@ -141,9 +142,11 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
   skip.assign(static_cast<std::size_t>(idx.count), 1);  // 0: a candidate not found yet
   for (int j = 0; j < intervals; ++j) {
     const int k0 = coarseState(j), k1 = coarseState(j + 1);
-    geometry::Aabb swept = coarseBoxes[static_cast<std::size_t>(j)];
-    swept.extend(coarseBoxes[static_cast<std::size_t>(j) + 1]);
-    idx.query(swept.inflated(0.5 * (k1 - k0) * step), firstPose, endPose, candidates);
+    geometry::Aabb interval = coarseBoxes[static_cast<std::size_t>(j)];
+    interval.extend(coarseBoxes[static_cast<std::size_t>(j) + 1]);
+    interval = interval.inflated(0.5 * (k1 - k0) * step);
+    if (swept) swept->extend(interval);
+    idx.query(interval, firstPose, endPose, candidates);
     bool any = false;
     for (PoseId p : candidates)
       if (std::find(out.begin(), out.end(), p) == out.end()) {
@@ -151,13 +154,10 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
         any = true;
       }
     if (!any) continue;
+    // Every state of the interval goes to the batch query, which tests only the candidates
+    // not found yet (the skip mask) after its own AABB prefilter.
     for (int k = k0; k <= k1; ++k) {
-      const geometry::Aabb box = stateBox(k);
-      bool near = false;
-      for (PoseId p : candidates)
-        near |= !skip[static_cast<std::size_t>(p)] &&
-                idx.set.aabb(static_cast<std::size_t>(p)).overlaps(box);
-      if (!near) continue;
+      q = qa + (qb - qa) * (static_cast<double>(k) / n);
       checker.collidingPlacements(q, idx.set, hits, held, &skip);
       for (int p : hits) {
         skip[static_cast<std::size_t>(p)] = 1;
@@ -186,11 +186,32 @@ bool ArmLabels::motionBlocked(EdgeId edge, const LabelMode& mode) {
   return edgeBlocked(edge, mode);
 }
 
+std::size_t ArmLabels::modeSlot(const LabelMode& mode) const {
+  return mode.kind == MotionKind::Transit
+             ? 0
+             : 1 + static_cast<std::size_t>(mode.heldType) * setup_->maxGraspCount() +
+                   static_cast<std::size_t>(mode.grasp);
+}
+
+geometry::Aabb& ArmLabels::sweptRegion(EdgeId edge, const LabelMode& mode) {
+  const std::size_t m = modeSlot(mode);
+  if (swept_.size() <= m) swept_.resize(m + 1);
+  std::vector<geometry::Aabb>& perEdge = swept_[m];
+  if (perEdge.size() < graph_.edgeCount()) perEdge.resize(graph_.edgeCount());
+  return perEdge[static_cast<std::size_t>(edge)];
+}
+
 void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
                               std::vector<PoseId>& labels) {
+  geometry::Aabb& region = sweptRegion(edge, mode);
+  if (!region.empty()) {  // labelling poses added since: only those the motion may reach
+    thread_local std::vector<PoseId> near;
+    index().query(region, firstPose, endPose, near);
+    if (near.empty()) return;
+  }
   const Eigen::VectorXd qa = graph_.configuration(graph_.edgeSource(edge));
   const Eigen::VectorXd qb = graph_.configuration(graph_.edgeTarget(edge));
-  const std::vector<PoseId> found = motionLabels(qa, qb, mode, firstPose, endPose);
+  const std::vector<PoseId> found = motionLabels(qa, qb, mode, firstPose, endPose, &region);
   labels.insert(labels.end(), found.begin(), found.end());
 }
 
@@ -213,6 +234,7 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
     PoseId covered;  ///< poses cached already (-1: none)
     bool blocked;
     std::vector<PoseId> poses;
+    geometry::Aabb swept;
   };
   std::vector<Work> work;
   for (const LabelMode& mode : todo) {
@@ -221,21 +243,29 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
       PoseId covered;
       const EdgeLabels cachedLabels = cached(e, mode, covered);
       if (covered >= 0 && (cachedLabels.blocked || covered >= poses)) continue;
-      work.push_back(
-          Work{e, covered, covered >= 0 && cachedLabels.blocked,
-               std::vector<PoseId>(cachedLabels.poses.begin(), cachedLabels.poses.end())});
+      work.push_back(Work{e, covered, covered >= 0 && cachedLabels.blocked,
+                          std::vector<PoseId>(cachedLabels.poses.begin(), cachedLabels.poses.end()),
+                          sweptRegion(e, mode)});
     }
     parallelFor(work.size(), threads, [&](std::size_t i) {
       Work& w = work[i];
       if (w.covered < 0) w.blocked = edgeBlocked(w.edge, mode);
       if (w.blocked) return;
+      const PoseId first = std::max<PoseId>(w.covered, 0);
+      if (!w.swept.empty()) {  // poses added since: only those the motion may reach
+        std::vector<PoseId> near;
+        index_->query(w.swept, first, poses, near);
+        if (near.empty()) return;
+      }
       const Eigen::VectorXd qa = graph_.configuration(graph_.edgeSource(w.edge));
       const Eigen::VectorXd qb = graph_.configuration(graph_.edgeTarget(w.edge));
-      const std::vector<PoseId> more =
-          motionLabels(qa, qb, mode, std::max<PoseId>(w.covered, 0), poses);
+      const std::vector<PoseId> more = motionLabels(qa, qb, mode, first, poses, &w.swept);
       w.poses.insert(w.poses.end(), more.begin(), more.end());
     });
-    for (const Work& w : work) preload(w.edge, mode, w.blocked, w.poses, poses);
+    for (const Work& w : work) {
+      preload(w.edge, mode, w.blocked, w.poses, poses);
+      sweptRegion(w.edge, mode) = w.swept;
+    }
     done += work.size();
     if (log && !work.empty())
       log(mode.kind == MotionKind::Transit
@@ -260,13 +290,19 @@ std::vector<LabelRecord> ArmLabels::records(std::size_t edgeLimit, PoseId poseLi
       r.blocked = labels.blocked;
       for (PoseId p : labels.poses)
         if (p < poseLimit) r.poses.push_back(p);
+      const std::size_t m = modeSlot(mode);
+      if (m < swept_.size() && static_cast<std::size_t>(e) < swept_[m].size())
+        r.swept = swept_[m][static_cast<std::size_t>(e)];
       out.push_back(std::move(r));
     }
   return out;
 }
 
 void ArmLabels::load(const std::vector<LabelRecord>& records, PoseId covered) {
-  for (const LabelRecord& r : records) preload(r.edge, r.mode, r.blocked, r.poses, covered);
+  for (const LabelRecord& r : records) {
+    preload(r.edge, r.mode, r.blocked, r.poses, covered);
+    sweptRegion(r.edge, r.mode) = r.swept;
+  }
 }
 
 }  // namespace rearrange::roadmap

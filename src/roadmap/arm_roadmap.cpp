@@ -85,6 +85,26 @@ void connect(LabeledGraph& graph, const ArmSetup& setup,
 
 bool joinable(VertexKind kind) { return kind != VertexKind::Grasp; }
 
+/// Appends to `pairs` the pre-grasp of each grasp of `pose` paired with the pre-grasps of the
+/// same grasp at the `k` poses of its type nearest to it in the plane: sliding an object between
+/// neighbouring places without changing the grasp.
+void sameGraspPairs(const LabeledGraph& graph, const world::PosePool& pool, PoseId pose, int k,
+                    std::vector<std::pair<VertexId, VertexId>>& pairs) {
+  const Eigen::Vector2d at = pool.X_WO(pose).translation().head<2>();
+  for (const GraspVertices& g : graph.graspsAt(pose)) {
+    std::vector<std::pair<double, VertexId>> near;
+    for (PoseId other : pool.posesOfType(pool.type(pose))) {
+      if (other == pose) continue;
+      for (const GraspVertices& h : graph.graspsAt(other))
+        if (h.grasp == g.grasp)
+          near.emplace_back((pool.X_WO(other).translation().head<2>() - at).norm(), h.preGrasp);
+    }
+    const std::size_t n = std::min(near.size(), static_cast<std::size_t>(k));
+    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(n), near.end());
+    for (std::size_t i = 0; i < n; ++i) pairs.emplace_back(g.preGrasp, near[i].second);
+  }
+}
+
 }  // namespace
 
 std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, TypeId type,
@@ -287,6 +307,8 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
     for (VertexId u : near)
       if (u != v) pairs.emplace_back(v, u);
   }
+  for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
+    sameGraspPairs(graph, pool, id, options.neighbors, pairs);
   say(log, "roadmap: checking " + std::to_string(pairs.size()) + " candidate edges");
   connect(graph, setup, std::move(pairs), options.threads);
   graph.finalize();
@@ -339,6 +361,7 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadm
     std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
     for (std::size_t i = 0; i < k; ++i) pairs.emplace_back(added.preGrasp, near[i].second);
   }
+  sameGraspPairs(graph, pool, id, options.neighbors, pairs);
   connect(graph, setup, std::move(pairs), options.threads);
   graph.finalize();
   return id;

@@ -411,6 +411,8 @@ std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges,
     w.put<TypeId>(rec.mode.heldType);
     w.put<GraspId>(rec.mode.grasp);
     w.put<std::uint8_t>(rec.blocked ? 1 : 0);
+    for (int i = 0; i < 3; ++i) w.put<double>(rec.swept.min[i]);
+    for (int i = 0; i < 3; ++i) w.put<double>(rec.swept.max[i]);
     w.put<std::uint64_t>(rec.poses.size());
     for (PoseId p : rec.poses) w.put<PoseId>(p);
   }
@@ -425,7 +427,8 @@ std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseI
     Reader r(payload);
     if (r.get<std::uint64_t>() != edges || r.get<PoseId>() != poses)
       throw Corrupt{"labels of a roadmap of another size"};
-    constexpr std::size_t kRecordSize = 3 * sizeof(std::int32_t) + 2 + sizeof(std::uint64_t);
+    constexpr std::size_t kRecordSize =
+        3 * sizeof(std::int32_t) + 2 + 6 * sizeof(double) + sizeof(std::uint64_t);
     const std::vector<LabelMode> modes = labels.modes();
     std::vector<LabelRecord> records(r.count(kRecordSize));
     for (LabelRecord& rec : records) {
@@ -438,6 +441,10 @@ std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseI
           std::find(modes.begin(), modes.end(), rec.mode) == modes.end())
         throw Corrupt{"a record is out of range"};
       rec.blocked = r.get<std::uint8_t>() != 0;
+      for (int i = 0; i < 3; ++i) rec.swept.min[i] = r.get<double>();
+      for (int i = 0; i < 3; ++i) rec.swept.max[i] = r.get<double>();
+      if (rec.swept.min.array().isNaN().any() || rec.swept.max.array().isNaN().any())
+        throw Corrupt{"a swept region is not a number"};
       rec.poses.resize(r.count(sizeof(PoseId)));
       PoseId previous = -1;
       for (PoseId& p : rec.poses) {

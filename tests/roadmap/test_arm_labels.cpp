@@ -205,6 +205,14 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
     EXPECT_EQ(toVector(got), r.poses);
   }
   EXPECT_EQ(fresh.labelsComputed(), 0u) << "served from the loaded records";
+  // Their swept regions come along (labelling poses added later relies on them).
+  const std::vector<LabelRecord> again = fresh.records(s.roadmap->graph.edgeCount(), poses);
+  ASSERT_EQ(again.size(), records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(again[i].swept.min, records[i].swept.min);
+    EXPECT_EQ(again[i].swept.max, records[i].swept.max);
+    EXPECT_EQ(records[i].swept.empty(), records[i].blocked);
+  }
   // Records covering fewer poses than asked are left out (blocked ones cover every pose).
   for (const LabelRecord& r : labels.records(s.roadmap->graph.edgeCount(), poses + 1))
     EXPECT_TRUE(r.blocked);

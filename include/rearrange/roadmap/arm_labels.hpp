@@ -18,7 +18,9 @@
 /// edges are far from every pose and cost the interpolation pass alone.
 ///
 /// Poses added to the pool later (problem poses) are labelled incrementally on the next request;
-/// edges added to the graph later are labelled on first request.
+/// edges added to the graph later are labelled on first request. The region an edge sweeps (the
+/// union of its inflated interval AABBs) is kept per (edge, mode), so labelling new poses costs
+/// nothing for the edges whose region they are outside of (most of them).
 ///
 /// Threads: the label source itself is not thread-safe (one per thread of searches), but
 /// motionLabels() is const and precompute() runs it on several threads, then stores the results.
@@ -43,6 +45,7 @@ struct LabelRecord {
   LabelMode mode;
   bool blocked = false;
   std::vector<PoseId> poses;
+  geometry::Aabb swept;  ///< the region the motion sweeps (empty if blocked or unknown)
 };
 
 class ArmLabels final : public CachedLabelSource {
@@ -54,12 +57,15 @@ class ArmLabels final : public CachedLabelSource {
   ~ArmLabels() override;
 
   /// The poses in [firstPose, endPose), ascending, whose resting object collides with the
-  /// straight joint-space motion qa -> qb in `mode`, computed geometrically (no cache).
-  /// Thread-safe while the pool does not grow.
+  /// straight joint-space motion qa -> qb in `mode`, computed geometrically (no cache). If
+  /// `swept` is given it is set to a box holding every point of the arm (and held object) along
+  /// the motion: a pose whose resting object's AABB misses it is not a label. Thread-safe while
+  /// the pool does not grow.
   /// @throws Error(InvalidArgument) for a configuration of the wrong size, a mode of an unknown
   ///         type or grasp, or a pose range outside the pool.
   std::vector<PoseId> motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                                   const LabelMode& mode, PoseId firstPose, PoseId endPose) const;
+                                   const LabelMode& mode, PoseId firstPose, PoseId endPose,
+                                   geometry::Aabb* swept = nullptr) const;
   /// True iff `edge` is blocked in `mode` (see the file comment); computed, not cached.
   /// Thread-safe.
   bool edgeBlocked(EdgeId edge, const LabelMode& mode) const;
@@ -91,11 +97,17 @@ class ArmLabels final : public CachedLabelSource {
   struct Index;
   /// The pose index, rebuilt when the pool has grown.
   const Index& index() const;
+  /// Index of a mode in swept_.
+  std::size_t modeSlot(const LabelMode& mode) const;
+  /// The swept region kept for (edge, mode) (empty: not known yet).
+  geometry::Aabb& sweptRegion(EdgeId edge, const LabelMode& mode);
 
   std::shared_ptr<const ArmSetup> setup_;
   const LabeledGraph& graph_;
   const world::PosePool& pool_;
   mutable std::shared_ptr<const Index> index_;
+  /// Per mode (transit, then type x grasp), per edge: the swept region.
+  std::vector<std::vector<geometry::Aabb>> swept_;
 };
 
 }  // namespace rearrange::roadmap

@@ -29,9 +29,11 @@
 /// almost never hit. The home vertex, and the grasp and pre-grasp vertices of every
 /// (pose, grasp) of the table, are added;
 /// every roadmap, home and pre-grasp vertex is joined to its `neighbors` nearest such vertices
-/// (OMPL's GNAT nearest-neighbour structure, Euclidean joint-space distance) by the motions that
-/// are valid. Grasp vertices have their approach edge only. Sample validity, IK and edge checks
-/// run on `threads` threads; the graph is the same for a seed whatever the thread count.
+/// (OMPL's GNAT nearest-neighbour structure, Euclidean joint-space distance), and every pre-grasp
+/// to the pre-grasps of the same grasp at the `neighbors` poses of its type nearest in the plane
+/// (the object slid between neighbouring places), by the motions that are valid. Grasp vertices
+/// have their approach edge only. Sample validity, IK and edge checks run on `threads` threads; the
+/// graph is the same for a seed whatever the thread count.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
