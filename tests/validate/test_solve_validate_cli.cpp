@@ -216,6 +216,17 @@ TEST(SolveValidateCli, BadInputExitsTwoNamingTheFile) {
   r = run("solve " + broken + " --method fmrs --cache-dir " + cacheDir());
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_TRUE(contains(r.err, broken)) << r.err;
+  // A pose no grasp reaches: the back right corner of the shelf bin, against the wall.
+  const std::string unreachable = (scratch() / "unreachable_problem.json").string();
+  std::ofstream(unreachable)
+      << "{\"scene\": \"" << kData << "/scenes/shelf.json\", \"objects\": [{\"name\": "
+      << "\"lost\", \"type\": \"cylinder\", \"start\": {\"x\": 0.835, \"y\": 0.025}, "
+      << "\"goal\": {\"x\": 0.71, \"y\": 0.30}}]}";
+  r = run("solve " + unreachable + " --method fmrs --cache-dir " + cacheDir() + " --vertices " +
+          kRoadmapVertices);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_TRUE(contains(r.err, unreachable) && contains(r.err, "('lost') start")) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
   // A malformed plan file.
   const std::string badPlan = (scratch() / "bad.plan.json").string();
   std::ofstream(badPlan)
