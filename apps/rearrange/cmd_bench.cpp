@@ -316,17 +316,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output folders into one report");
   merge->add_option("dirs", options->mergeDirs, "Shard output folders")->required()->check(CLI::ExistingDirectory);
   merge->add_option("--out", options->mergeOut, "Output folder")->required();
-  return [options, merge, cmd]() {
-    std::vector<std::string> args = {"rearrange", "bench"};
-    for (const CLI::Option* opt : cmd->get_options()) {
-      if (opt->count() == 0 || opt->get_name() == "--help") continue;
-      const std::string flag = opt->get_name();
-      if (opt->get_type_size() == 0) {
-        args.push_back(flag);
-        continue;
-      }
-      for (const std::string& value : opt->results()) args.insert(args.end(), {flag, value});
-    }
+  return [options, merge]() {
+    const std::vector<std::string>& args = commandLine();
     if (merge->parsed()) return runMerge(*options, args);
     return runBench(*options, args);
   };

@@ -24,6 +24,9 @@ struct CommandRegistrar {
   explicit CommandRegistrar(CommandSetup setup) { CommandRegistry::commands().push_back(std::move(setup)); }
 };
 
+/// The command line as given to main() (argv[0] first).
+std::vector<std::string>& commandLine();
+
 /// The data directory (robots, scenes, problems): $REARRANGE_DATA_DIR, else the source tree's.
 std::string dataDir();
 

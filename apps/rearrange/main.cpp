@@ -9,6 +9,11 @@
 
 namespace rearrange::cli {
 
+std::vector<std::string>& commandLine() {
+  static std::vector<std::string> args;
+  return args;
+}
+
 std::string dataDir() {
   if (const char* env = std::getenv("REARRANGE_DATA_DIR")) return env;
   // An installed binary finds its data beside it: <prefix>/bin/rearrange, <prefix>/share/rearrange/data.
@@ -26,6 +31,7 @@ std::string dataDir() {
 int main(int argc, char** argv) {
   CLI::App app{"rearrange: multi-object rearrangement planning for a robot arm (mRS, fmRS, Bi-RRT, PRM)"};
   app.require_subcommand(1);
+  rearrange::cli::commandLine().assign(argv, argv + argc);
   std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
   for (const auto& setup : rearrange::cli::CommandRegistry::commands()) {
     const std::size_t before = app.get_subcommands({}).size();
