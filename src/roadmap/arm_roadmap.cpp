@@ -105,6 +105,51 @@ void sameGraspPairs(const LabeledGraph& graph, const world::PosePool& pool, Pose
   }
 }
 
+/// The retreat vertices behind the pre-grasp of `config` (pose `id` of `type` at X_WO): up to
+/// options.retreatSteps configurations, each retreatStep further back along the approach axis and
+/// retreatLift higher than the previous one, on its IK branch and joined to it by a valid motion.
+std::vector<Eigen::VectorXd> retreatChain(const ArmSetup& setup, const ArmRoadmapOptions& options,
+                                          PoseId id, TypeId type, const Eigen::Isometry3d& X_WO,
+                                          const GraspConfiguration& config) {
+  const world::Grasp& grasp = setup.graspSet(type).grasp(config.grasp);
+  Rng ikRng(Fnv1a()
+                .u64(options.seed)
+                .str("retreat")
+                .u64(static_cast<std::uint64_t>(id))
+                .u64(static_cast<std::uint64_t>(config.grasp))
+                .value());
+  robot::IkOptions ik;
+  ik.maxAttempts = 1;  // the seed only: the chain stays on the pre-grasp's IK branch
+  std::vector<Eigen::VectorXd> chain;
+  Eigen::VectorXd previous = config.preGrasp;
+  for (int k = 1; k <= options.retreatSteps; ++k) {
+    const Eigen::Isometry3d X_WT =
+        Eigen::Translation3d(0.0, 0.0, options.approachLift + k * options.retreatLift) * X_WO *
+        grasp.X_OP * Eigen::Translation3d(0.0, 0.0, -k * options.retreatStep);
+    const auto near = [&](const robot::GroupConfiguration& q) {
+      return (q - previous).norm() <= kMaxApproachJump;
+    };
+    const std::vector<robot::GroupConfiguration> q = collision::collisionFreeIk(
+        setup.planningChecker(), X_WT, ikRng, ik, {previous}, nullptr, near);
+    if (q.empty() || !setup.motionValid(previous, q.front())) break;
+    chain.push_back(q.front());
+    previous = q.front();
+  }
+  return chain;
+}
+
+/// Appends to `pairs` vertex v paired with its k nearest roadmap, home and pre-grasp vertices
+/// (brute force; for the few vertices added with a pose).
+void nearestPairs(const LabeledGraph& graph, VertexId v, int k,
+                  std::vector<std::pair<VertexId, VertexId>>& pairs) {
+  std::vector<std::pair<double, VertexId>> near;
+  for (VertexId u = 0; u < static_cast<VertexId>(graph.vertexCount()); ++u)
+    if (u != v && joinable(graph.kind(u))) near.emplace_back(graph.distance(u, v), u);
+  const std::size_t n = std::min(near.size(), static_cast<std::size_t>(k));
+  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(n), near.end());
+  for (std::size_t i = 0; i < n; ++i) pairs.emplace_back(v, near[i].second);
+}
+
 }  // namespace
 
 std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, TypeId type,
@@ -253,29 +298,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
   std::vector<std::vector<Eigen::VectorXd>> retreats(configs.size());
   parallelFor(configs.size(), options.threads, [&](std::size_t i) {
     const auto [id, config] = configs[i];
-    const world::Grasp& grasp = setup.graspSet(pool.type(id)).grasp(config->grasp);
-    Rng ikRng(Fnv1a()
-                  .u64(options.seed)
-                  .str("retreat")
-                  .u64(static_cast<std::uint64_t>(id))
-                  .u64(static_cast<std::uint64_t>(config->grasp))
-                  .value());
-    robot::IkOptions ik;
-    ik.maxAttempts = 1;  // the seed only: the chain stays on the pre-grasp's IK branch
-    Eigen::VectorXd previous = config->preGrasp;
-    for (int k = 1; k <= options.retreatSteps; ++k) {
-      const Eigen::Isometry3d X_WT =
-          Eigen::Translation3d(0.0, 0.0, options.approachLift + k * options.retreatLift) *
-          pool.X_WO(id) * grasp.X_OP * Eigen::Translation3d(0.0, 0.0, -k * options.retreatStep);
-      const auto near = [&](const robot::GroupConfiguration& q) {
-        return (q - previous).norm() <= kMaxApproachJump;
-      };
-      const std::vector<robot::GroupConfiguration> q = collision::collisionFreeIk(
-          setup.planningChecker(), X_WT, ikRng, ik, {previous}, nullptr, near);
-      if (q.empty() || !setup.motionValid(previous, q.front())) break;
-      retreats[i].push_back(q.front());
-      previous = q.front();
-    }
+    retreats[i] = retreatChain(setup, options, id, pool.type(id), pool.X_WO(id), *config);
   });
   std::size_t retreatCount = 0;
   for (const auto& chain : retreats) retreatCount += chain.size();
@@ -348,18 +371,20 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadm
   }
   roadmap.grasps[static_cast<std::size_t>(id)] = configs;
 
+  // The grasp vertices, and retreat vertices as the build makes them, each joined to its nearest
+  // vertices; a retreat chain's own links are valid motions already.
   LabeledGraph& graph = roadmap.graph;
   std::vector<std::pair<VertexId, VertexId>> pairs;
-  std::vector<std::pair<double, VertexId>> near;
   for (const GraspConfiguration& g : configs) {
     const GraspVertices added = graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
-    near.clear();
-    for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
-      if (v != added.preGrasp && joinable(graph.kind(v)))
-        near.emplace_back(graph.distance(v, added.preGrasp), v);
-    const std::size_t k = std::min(near.size(), static_cast<std::size_t>(options.neighbors));
-    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
-    for (std::size_t i = 0; i < k; ++i) pairs.emplace_back(added.preGrasp, near[i].second);
+    nearestPairs(graph, added.preGrasp, options.neighbors, pairs);
+    VertexId previous = added.preGrasp;
+    for (const Eigen::VectorXd& q : retreatChain(setup, options, id, type, pool.X_WO(id), g)) {
+      const VertexId v = graph.addVertex(q);
+      graph.addEdge(previous, v);
+      nearestPairs(graph, v, options.neighbors, pairs);
+      previous = v;
+    }
   }
   sameGraspPairs(graph, pool, id, options.neighbors, pairs);
   connect(graph, setup, std::move(pairs), options.threads);

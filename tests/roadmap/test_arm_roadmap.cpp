@@ -173,8 +173,15 @@ TEST(ArmRoadmap, ProblemPosesAreAddedOnDemandWithTheirGraspVertices) {
   EXPECT_EQ(roadmap.pool.size(), poses + 1);
   ASSERT_FALSE(roadmap.grasps[static_cast<std::size_t>(id)].empty());
   EXPECT_TRUE(roadmap.graph.finalized());
-  EXPECT_EQ(roadmap.graph.vertexCount(),
-            vertices + 2 * roadmap.grasps[static_cast<std::size_t>(id)].size());
+  // Grasp and pre-grasp vertices, and retreat vertices (ordinary roadmap vertices) behind them.
+  const std::size_t configs = roadmap.grasps[static_cast<std::size_t>(id)].size();
+  EXPECT_EQ(roadmap.graph.graspsAt(id).size(), configs);
+  EXPECT_GT(roadmap.graph.vertexCount(), vertices + 2 * configs);
+  for (VertexId v = static_cast<VertexId>(vertices);
+       v < static_cast<VertexId>(roadmap.graph.vertexCount()); ++v)
+    if (roadmap.graph.kind(v) == VertexKind::Roadmap) {
+      EXPECT_GE(roadmap.graph.neighbors(v).size(), 2u);
+    }
   for (const GraspVertices& g : roadmap.graph.graspsAt(id))
     EXPECT_GT(roadmap.graph.neighbors(g.preGrasp).size(), 1u) << "pre-grasp joined to the roadmap";
   // The same placement again is the same pose.

@@ -123,9 +123,10 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
                                             const ProgressLog& log = nullptr);
 
 /// Adds the pose of `type` at X_WO (a problem pose not in the pool) to `roadmap`: the pool entry,
-/// its grasp configurations and grasp vertices, each pre-grasp joined to its `neighbors` nearest
-/// roadmap, home and pre-grasp vertices by valid motions; the graph is finalized again. Returns
-/// the existing id if the pool has the pose already.
+/// its grasp configurations, grasp vertices and retreat vertices, each pre-grasp and retreat
+/// vertex joined to its `neighbors` nearest roadmap, home and pre-grasp vertices and each
+/// pre-grasp to the same grasp's pre-grasps at neighbouring poses, by valid motions; the graph is
+/// finalized again. Returns the existing id if the pool has the pose already.
 /// @throws Error(Unreachable, "pose") if no grasp reaches it (the pool is left unchanged), and
 ///         the errors of world::PosePool::addPose() (off every surface, touching an obstacle).
 PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadmapOptions& options,
