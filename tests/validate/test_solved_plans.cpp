@@ -69,6 +69,15 @@ TEST(SolvedPlans, PlansOfTheMonotoneAndTaskPlannersAreValid) {
   }
 }
 
+TEST(SolvedPlans, TheDefaultStepChecksFinerThanThePlanner) {
+  // Between two states the validator checks, no point of the arm or of a held object moves more
+  // than sum_i R_i * maxJointStep (R_i: joint i's reach, ArmSetup::jointReach()); the planner
+  // checks states `resolution` apart. The default must be well below.
+  const Solved& s = solved("grid_shelf_4", "birrt-fmrs");
+  const double bound = s.setup->jointReach().sum() * ValidatorOptions().maxJointStep;
+  EXPECT_LT(bound, 0.75 * s.setup->options().resolution) << bound << " m";
+}
+
 TEST(SolvedPlans, TheSwapMovesAnObjectThroughABufferPose) {
   // Non-monotone: some object is moved twice (to a buffer pose, then to its goal).
   const Solved& s = solved("shelf_nonmonotone_swap", "birrt-fmrs");
