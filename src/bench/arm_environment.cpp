@@ -65,10 +65,6 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
   environment.cacheDirectory = options.cacheDir;
   if (options.roadmapVertices > 0) environment.roadmap.vertices = options.roadmapVertices;
   environment.roadmap.seed = options.seed;
-  // Per-run solving should be graph search over cached data (DESIGN.md, performance model):
-  // every label is computed once per environment, on both cores, and kept in the cache.
-  environment.precomputeTransitLabels = true;
-  environment.precomputeTransferLabels = true;
   if (!options.quiet)
     environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
   const std::string scenePath = options.dataDir + "/scenes/" + name + ".json";
