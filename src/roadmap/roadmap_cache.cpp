@@ -204,6 +204,19 @@ std::uint64_t RoadmapCache::environmentKey(const ArmSetup& setup,
   return h.value();
 }
 
+std::uint64_t RoadmapCache::labelsKey(std::uint64_t key, const world::PosePool& pool,
+                                      PoseId poses) {
+  if (static_cast<std::size_t>(poses) >= pool.size()) return key;
+  Fnv1a h;
+  h.u64(key).str("added poses");
+  for (PoseId p = poses; p < static_cast<PoseId>(pool.size()); ++p) {
+    const Eigen::Vector3d t = pool.X_WO(p).translation();
+    h.u64(static_cast<std::uint64_t>(pool.type(p))).f64(t.x()).f64(t.y()).f64(t.z());
+    h.f64(world::placementYaw(pool.X_WO(p)));
+  }
+  return h.value();
+}
+
 std::string RoadmapCache::roadmapPath() const {
   return (fs::path(directory_) / (hex(key_) + ".roadmap")).string();
 }

@@ -41,7 +41,13 @@ std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
     }
   }
 
-  auto space = std::make_unique<ArmSpace>(setup, std::move(built), options.roadmap, cache);
+  const auto builtPoses = static_cast<PoseId>(built->pool.size());
+  auto space = std::make_unique<ArmSpace>(setup, std::move(built), options.roadmap);
+  for (const auto& [type, X_WO] : options.poses) space->addPose(type, X_WO);
+  if (cache)
+    space->setLabelCache(roadmap::RoadmapCache(
+        cache->directory(),
+        roadmap::RoadmapCache::labelsKey(cache->key(), space->posePool(), builtPoses), report));
   ArmSpaceInfo& info = space->info();
   info.fromCache = fromCache;
   info.cacheFile = cache ? cache->roadmapPath() : std::string();
@@ -52,7 +58,7 @@ std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
     info.labelsPrecomputed = space->precomputeLabels(options.precomputeTransferLabels, log);
     if (info.labelsPrecomputed > 0 && cache) {
       const std::size_t saved = space->saveLabels();
-      say("cache: saved " + std::to_string(saved) + " label entries to " + cache->labelsPath());
+      say("cache: saved " + std::to_string(saved) + " label entries");
     }
   }
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -224,6 +224,12 @@ std::size_t ArmSpace::precomputeLabels(bool transfer, const roadmap::ProgressLog
   return labels_->precompute(transfer, options_.threads, log);
 }
 
+void ArmSpace::setLabelCache(std::optional<roadmap::RoadmapCache> cache) {
+  cache_ = std::move(cache);
+  baseEdges_ = roadmap_->graph.edgeCount();
+  basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
+}
+
 std::size_t ArmSpace::saveLabels() const {
   if (!cache_) return 0;
   return cache_->saveLabels(*labels_, baseEdges_, basePoses_);

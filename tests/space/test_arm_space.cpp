@@ -39,15 +39,25 @@ struct ShelfGrid {
     options.precomputeTransferLabels = true;
     options.roadmap.vertices = 300;
     options.roadmap.neighbors = 10;
+    options.poses = gridPoses();
     space = loadArmSpace(dir.scene("shelf", 0.08, 10), options);
-    const world::SupportRegion& bin = space->scene().regions[0];
+    for (const auto& [type, X_WO] : options.poses)
+      grid.push_back(space->posePool().findPose(type, X_WO));
+  }
+
+  /// The grid (in the data scene's bin: the test scene has the same).
+  static std::vector<std::pair<TypeId, Eigen::Isometry3d>> gridPoses() {
+    const world::Scene scene =
+        world::Scene::load(std::string(REARRANGE_DATA_DIR) + "/scenes/shelf.json");
+    const world::SupportRegion& bin = scene.regions[0];
+    std::vector<std::pair<TypeId, Eigen::Isometry3d>> poses;
     for (int row = 0; row < 3; ++row)
       for (int col = 0; col < 4; ++col) {
         const Eigen::Vector2d xy =
             bin.toWorld(Eigen::Vector2d((row - 1) * 0.095, (col - 1.5) * 0.095));
-        grid.push_back(space->addPose(0, world::makePlacement(xy.x(), xy.y(), bin.z)));
+        poses.emplace_back(0, world::makePlacement(xy.x(), xy.y(), bin.z));
       }
-    space->precomputeLabels(true);  // the grid poses too
+    return poses;
   }
   static ShelfGrid& get() {
     static ShelfGrid s;
@@ -241,6 +251,38 @@ TEST(ArmSpace, BadQueriesAndPosesRaiseErrors) {
   EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.30, 0.95)); }),
             ErrorKind::OffSurface);
   EXPECT_EQ(kindOf([&] { loadArmSpace(s.dir.file("missing.json")); }), ErrorKind::Io);
+}
+
+TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
+  testing::ArmTestDir dir;
+  ArmEnvironmentOptions options;
+  options.cacheDirectory = dir.file("cache");
+  options.roadmap.vertices = 120;
+  options.precomputeTransitLabels = true;
+  options.poses = ShelfGrid::gridPoses();
+  const std::string scene = dir.scene("shelf", 0.1, 2);
+  const std::unique_ptr<ArmSpace> first = loadArmSpace(scene, options);
+  EXPECT_FALSE(first->info().fromCache);
+  EXPECT_EQ(first->info().labelsPrecomputed, first->graph().edgeCount());
+  EXPECT_EQ(first->basePoseCount(), static_cast<PoseId>(first->poseCount()))
+      << "the grid is cached too";
+
+  options.precomputeTransitLabels = false;
+  const std::unique_ptr<ArmSpace> second = loadArmSpace(scene, options);
+  EXPECT_TRUE(second->info().fromCache);
+  EXPECT_EQ(second->info().labelsLoaded, first->graph().edgeCount());
+  ASSERT_EQ(second->graph().edgeCount(), first->graph().edgeCount());
+  for (EdgeId e = 0; e < static_cast<EdgeId>(first->graph().edgeCount()); e += 3) {
+    const roadmap::EdgeLabels a = first->labels().labels(e, roadmap::LabelMode::transit());
+    const roadmap::EdgeLabels b = second->labels().labels(e, roadmap::LabelMode::transit());
+    EXPECT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
+              std::vector<PoseId>(b.poses.begin(), b.poses.end()));
+  }
+  EXPECT_EQ(second->labels().labelsComputed(), 0u);
+
+  // Other extra poses: the labels file of the grid does not apply.
+  options.poses.pop_back();
+  EXPECT_EQ(loadArmSpace(scene, options)->info().labelsLoaded, 0u);
 }
 
 TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {

@@ -44,6 +44,11 @@ class RoadmapCache {
   /// @throws Error(Io) if one of the files cannot be read.
   static std::uint64_t environmentKey(const ArmSetup& setup, const ArmRoadmapOptions& options);
 
+  /// The key of labels for an environment whose pool has poses beyond its own first `poses`
+  /// (poses added to it, such as a benchmark's goals): `key` combined with their types and
+  /// placements in order; `key` itself when there are none.
+  static std::uint64_t labelsKey(std::uint64_t key, const world::PosePool& pool, PoseId poses);
+
   const std::string& directory() const { return directory_; }
   std::uint64_t key() const { return key_; }
   std::string roadmapPath() const;

@@ -55,7 +55,7 @@ struct ArmSpaceInfo {
 class ArmSpace final : public ManipulationSpace {
  public:
   /// A space over `roadmap`, built (or loaded) for `setup` with `options`. `cache`, if given, is
-  /// where saveLabels() writes.
+  /// where saveLabels() and loadLabels() read and write (see setLabelCache()).
   /// @throws Error(InvalidArgument) if roadmap is null or its graph has no home vertex.
   ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup,
            std::unique_ptr<roadmap::ArmRoadmap> roadmap, roadmap::ArmRoadmapOptions options,
@@ -115,9 +115,14 @@ class ArmSpace final : public ManipulationSpace {
   const roadmap::LabeledGraph& graph() const { return roadmap_->graph; }
   roadmap::ArmLabels& labels() { return *labels_; }
   const roadmap::ArmRoadmapOptions& roadmapOptions() const { return options_; }
-  /// Edges and poses the roadmap had before any problem pose was added (what the cache covers).
+  /// The edges and poses the label cache covers: those the space had when it was made or at the
+  /// last setLabelCache() (problem poses added later are not cached).
   std::size_t baseEdgeCount() const { return baseEdges_; }
   PoseId basePoseCount() const { return basePoses_; }
+  /// Makes `cache` the label cache, covering the edges and poses the space has now (poses added
+  /// to the environment, e.g. a benchmark's goals, then belong to it; the cache's key must say
+  /// so: roadmap::RoadmapCache::labelsKey()).
+  void setLabelCache(std::optional<roadmap::RoadmapCache> cache);
 
   const ArmSpaceInfo& info() const { return info_; }
   ArmSpaceInfo& info() { return info_; }
@@ -125,7 +130,7 @@ class ArmSpace final : public ManipulationSpace {
   /// Computes the labels of every edge in transit mode and, if `transfer`, in every transfer mode,
   /// on the roadmap options' threads. Returns the number of (edge, mode) entries computed.
   std::size_t precomputeLabels(bool transfer, const roadmap::ProgressLog& log = nullptr);
-  /// Writes the labels computed so far (for the roadmap's own edges and poses) to the cache.
+  /// Writes the labels computed so far (for the edges and poses the label cache covers) to it.
   /// Returns the number of entries written; 0 without a cache.
   /// @throws Error(Io) if the cache file cannot be written.
   std::size_t saveLabels() const;
