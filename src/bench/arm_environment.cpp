@@ -68,48 +68,58 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
   if (!options.quiet)
     environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
   const std::string scenePath = options.dataDir + "/scenes/" + name + ".json";
-  space_ = loadArmSpace(scenePath, environment);
-  validator_.emplace(space_->setup().scenePtr(), space_->collisionChecker(), space_->home());
 
-  const world::Scene& scene = space_->scene();
+  // The benchmark's goal placements, added to the environment as it is made (their labels then
+  // belong to its label cache).
+  const world::Scene scene = world::Scene::load(scenePath);
   cylinder_ = typeNamed(scene, "cylinder");
-  // A goal pose of the benchmark, added to the pool; it must be reachable.
-  const auto addGoal = [&](TypeId type, const world::SupportRegion& region, double x, double y) {
-    const Eigen::Isometry3d X_WO = world::makePlacement(x, y, region.z);
-    PoseId id = kInvalidId;
-    try {
-      id = space_->addPose(type, X_WO);
-    } catch (const Error& e) {
-      throw Error(ErrorKind::Unreachable, scene.source,
-                  "the goal (" + std::to_string(x) + ", " + std::to_string(y) + ") of the " + name +
-                      " benchmark cannot be used: " + e.reason());
-    }
-    if (!contains(space_->reachablePoses(type), id))
-      throw Error(ErrorKind::Unreachable, scene.source,
-                  "the goal (" + std::to_string(x) + ", " + std::to_string(y) + ") of the " + name +
-                      " benchmark has no grasp joined to the roadmap's home");
-    goals_.push_back(id);
-  };
-
   if (name == "beer") {
     beer_ = typeNamed(scene, "beer");
     const world::SupportRegion& table = scene.regions[regionNamed(scene, kBeerGoalRegion)];
-    addGoal(beer_, table, table.center.x(), table.center.y());
-    // Starts in the bins (every region but the table).
-    const int tableIndex = regionNamed(scene, kBeerGoalRegion);
-    for (PoseId p : space_->reachablePoses(cylinder_))
-      if (space_->posePool().region(p) != tableIndex) starts_.candidates.push_back(p);
-    for (PoseId p : space_->reachablePoses(beer_))
-      if (space_->posePool().region(p) != tableIndex) beerStarts_.candidates.push_back(p);
-    starts_.minSpacing = beerStarts_.minSpacing = kShelfSpacing;
+    environment.poses.emplace_back(
+        beer_, world::makePlacement(table.center.x(), table.center.y(), table.z));
   } else {
     const GoalGrid& grid = name == "tabletop" ? kTabletopGrid : kShelfGrid;
     const world::SupportRegion& region = scene.regions[regionNamed(scene, grid.region)];
     for (int r = 0; r < grid.rows; ++r)
       for (int c = 0; c < grid.columns; ++c)
-        addGoal(cylinder_, region, grid.backX - r * grid.pitch, grid.firstY + c * grid.pitch);
-    starts_.candidates = space_->reachablePoses(cylinder_);
-    starts_.minSpacing = name == "tabletop" ? kTableSpacing : kShelfSpacing;
+        environment.poses.emplace_back(
+            cylinder_, world::makePlacement(grid.backX - r * grid.pitch,
+                                            grid.firstY + c * grid.pitch, region.z));
+  }
+  try {
+    space_ = loadArmSpace(scenePath, environment);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Unreachable && e.kind() != ErrorKind::OffSurface &&
+        e.kind() != ErrorKind::Overlap)
+      throw;
+    throw Error(e.kind(), scenePath,
+                "a goal of the " + name + " benchmark cannot be used: " + e.what());
+  }
+  validator_.emplace(space_->setup().scenePtr(), space_->collisionChecker(), space_->home());
+  for (const auto& [type, X_WO] : environment.poses) {
+    const PoseId id = space_->posePool().findPose(type, X_WO);
+    if (id == kInvalidId || !contains(space_->reachablePoses(type), id))
+      throw Error(ErrorKind::Unreachable, scenePath,
+                  "the goal (" + std::to_string(X_WO.translation().x()) + ", " +
+                      std::to_string(X_WO.translation().y()) + ") of the " + name +
+                      " benchmark has no grasp joined to the roadmap's home");
+    goals_.push_back(id);
+  }
+
+  // Start candidates: every reachable pose (beer: in the bins, not on the table).
+  const int table = name == "beer" ? regionNamed(scene, kBeerGoalRegion) : -1;
+  const auto candidates = [&](TypeId type) {
+    std::vector<PoseId> out;
+    for (PoseId p : space_->reachablePoses(type))
+      if (space_->posePool().region(p) != table) out.push_back(p);
+    return out;
+  };
+  starts_.candidates = candidates(cylinder_);
+  starts_.minSpacing = name == "tabletop" ? kTableSpacing : kShelfSpacing;
+  if (name == "beer") {
+    beerStarts_.candidates = candidates(beer_);
+    beerStarts_.minSpacing = kShelfSpacing;
   }
   precomputeSeconds_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
