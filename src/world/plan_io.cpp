@@ -90,8 +90,10 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
   writeFileAtomically(path, text);
 }
 
-PlanFile readPlan(const std::string& path) {
-  const nlohmann::json document = readJsonFile(path);
+PlanFile readPlan(const std::string& path) { return parsePlan(readTextFile(path), path); }
+
+PlanFile parsePlan(const std::string& text, const std::string& path) {
+  const nlohmann::json document = parseJson(text, path);
   const JsonReader root(document, path);
   root.allowOnly({"format", "version", "problem", "moves"});
   const JsonReader format = root.field("format");

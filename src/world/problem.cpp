@@ -51,8 +51,10 @@ double canonical(double v) {
 
 }  // namespace
 
-Problem Problem::load(const std::string& path) {
-  const nlohmann::json document = readJsonFile(path);
+Problem Problem::load(const std::string& path) { return parse(readTextFile(path), path); }
+
+Problem Problem::parse(const std::string& text, const std::string& path) {
+  const nlohmann::json document = parseJson(text, path);
   const JsonReader root(document, path);
   root.allowOnly({"scene", "objects"});
   Problem problem;

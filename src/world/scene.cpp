@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 #include "rearrange/world/json_reader.hpp"
@@ -274,8 +275,10 @@ ObjectType ObjectType::cylinder(std::string name, double radius, double height) 
   return type;
 }
 
-Scene Scene::load(const std::string& path) {
-  const nlohmann::json document = readJsonFile(path);
+Scene Scene::load(const std::string& path) { return parse(readTextFile(path), path); }
+
+Scene Scene::parse(const std::string& text, const std::string& path) {
+  const nlohmann::json document = parseJson(text, path);
   const JsonReader root(document, path);
   root.allowOnly(
       {"name", "robot", "static_obstacles", "support_regions", "object_types", "pose_pool"});

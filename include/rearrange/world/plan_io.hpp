@@ -61,6 +61,11 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
 ///         and the JSON path (e.g. "moves[3].transfer[2]").
 PlanFile readPlan(const std::string& path);
 
+/// As readPlan() for `text`, the JSON contents of the file `source` (named in messages; the file
+/// itself is not read).
+/// @throws Error as readPlan(), except Io.
+PlanFile parsePlan(const std::string& text, const std::string& source);
+
 /// Checks that a plan read from file belongs to `problem` and `pool`: same fingerprint, object
 /// indices and names of the problem, pose ids of the pool with the recorded transforms (within
 /// 1e-6) and of the moved object's type.

@@ -55,6 +55,10 @@ struct Problem {
   /// Loads a problem file and its scene, and validates it (see the file comment).
   /// @throws Error as listed in the file comment.
   static Problem load(const std::string& path);
+  /// As load() for `text`, the JSON contents of the file `source`: `source` names the file in
+  /// messages and the scene is resolved against its directory (the file itself is not read).
+  /// @throws Error as load(), except Io for the problem file itself.
+  static Problem parse(const std::string& text, const std::string& source);
 
   /// Writes the problem atomically to `path`, its scene referenced relative to `path`.
   /// @throws Error(Io, path, ...) when the file cannot be written; Error(InvalidArgument) if

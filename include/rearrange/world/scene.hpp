@@ -165,6 +165,10 @@ struct Scene {
   ///         Schema (a missing, unknown, wrong-typed or out-of-range field, named by its JSON
   ///         path), NonFinite, MissingMesh (a mesh that cannot be loaded).
   static Scene load(const std::string& path);
+  /// As load() for `text`, the JSON contents of the file `source`: `source` names the file in
+  /// messages and relative paths are resolved against its directory (the file itself is not read).
+  /// @throws Error as load(), except Io for the scene file itself.
+  static Scene parse(const std::string& text, const std::string& source);
 
   /// The id of the object type called `name`, or kInvalidId.
   TypeId findType(const std::string& name) const;
