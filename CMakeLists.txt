@@ -11,11 +11,21 @@ endif()
 option(REARRANGE_BUILD_TESTS "Build the test suite" ON)
 option(REARRANGE_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(REARRANGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(REARRANGE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments every layer)" OFF)
 
 include(GNUInstallDirs)
 
 if(REARRANGE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(REARRANGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "REARRANGE_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer plus ASan and UBSan in every layer; the fuzz targets link the driver.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -105,6 +115,9 @@ if(REARRANGE_BUILD_TESTS)
 endif()
 if(REARRANGE_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(REARRANGE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installation: headers, libraries, the CLI, data, and a CMake package exporting rearrange::rearrange.
