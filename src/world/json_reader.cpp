@@ -1,5 +1,7 @@
 #include "rearrange/world/json_reader.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -110,12 +112,22 @@ nlohmann::json parseJson(const std::string& text, const std::string& source) {
     return nlohmann::json::parse(text, DuplicateKeyCheck(source));
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the 1-based position of the last character read.
+    const std::size_t last = e.byte > 0 ? std::min<std::size_t>(e.byte - 1, text.size()) : 0;
+    // JSON has no NaN or infinity, but tools that print them write them anyway: say what it is.
+    std::size_t begin = last, end = last;
+    while (begin > 0 && std::isalpha(static_cast<unsigned char>(text[begin - 1]))) --begin;
+    while (end < text.size() && std::isalpha(static_cast<unsigned char>(text[end]))) ++end;
+    std::string word = text.substr(begin, end - begin);
+    for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (word == "nan" || word == "inf" || word == "infinity")
+      throw Error(ErrorKind::NonFinite, source,
+                  location(text, begin) + ": " + text.substr(begin, end - begin) +
+                      " is not a number (every number must be finite)");
     const std::string what = e.what();
     const std::size_t column = what.find("column ");
     const std::size_t colon = column == std::string::npos ? column : what.find(": ", column);
     const std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
-    throw Error(ErrorKind::Parse, source,
-                location(text, e.byte > 0 ? e.byte - 1 : 0) + ": " + detail);
+    throw Error(ErrorKind::Parse, source, location(text, last) + ": " + detail);
   } catch (const nlohmann::json::out_of_range& e) {
     // Number overflow ("number overflow parsing '1e400'"): locate the literal for the message.
     const std::string what = e.what();

@@ -53,6 +53,17 @@ TEST(ParseJson, OverflowingNumberIsNonFiniteWithItsLocation) {
   EXPECT_TRUE(contains(e.reason(), "1e400")) << e.reason();
 }
 
+TEST(ParseJson, NanAndInfinityLiteralsAreNonFiniteWithTheirLocation) {
+  for (const std::string literal : {"NaN", "nan", "Infinity", "-Infinity", "inf"}) {
+    const Error e = errorOf([&] { parseJson("{\"a\": 1,\n \"b\": " + literal + "}", "f.json"); });
+    EXPECT_EQ(e.kind(), ErrorKind::NonFinite) << literal << ": " << e.reason();
+    EXPECT_TRUE(contains(e.reason(), "finite")) << e.reason();
+    EXPECT_TRUE(contains(e.reason(), "line 2")) << e.reason();
+  }
+  // Other bad words stay syntax errors.
+  EXPECT_EQ(errorOf([] { parseJson("{\"a\": nope}", "f.json"); }).kind(), ErrorKind::Parse);
+}
+
 TEST(ParseJson, DuplicateKeyIsParseErrorNamingItsPath) {
   const Error e = errorOf(
       [] { parseJson(R"({"objects": [{"name": "a"}, {"name": "b", "name": "c"}]})", "f"); });
