@@ -5,13 +5,12 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <mutex>
-#include <sstream>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
 
 namespace rearrange::robot {
@@ -298,14 +297,10 @@ class UrdfReader {
 
 RobotModel RobotModel::loadUrdf(const std::string& path,
                                 const std::vector<std::string>& packageDirs) {
-  std::ifstream in(path);
+  const std::string text = readTextFile(path);
   std::error_code ec;
-  if (!in || fs::is_directory(path, ec))
-    throw Error(ErrorKind::Io, path, "cannot read the URDF file");
-  std::stringstream text;
-  text << in.rdbuf();
   const fs::path dir = fs::absolute(path, ec).parent_path();
-  return parseUrdf(text.str(), path, dir.string(), packageDirs);
+  return parseUrdf(text, path, dir.string(), packageDirs);
 }
 
 RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source,
