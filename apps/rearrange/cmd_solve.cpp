@@ -6,6 +6,7 @@
 // 3 a plan the validator rejected (nothing is written then).
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,8 @@
 
 namespace rearrange::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct SolveOptions {
   std::string problem;
@@ -45,6 +48,13 @@ int run(const SolveOptions& o) {
                 "'" + o.method + "' is not a method; choose " + names);
   if (!(o.timeLimit >= 0.0))
     throw Error(ErrorKind::InvalidArgument, "--time-limit", "must be >= 0 seconds (0: no limit)");
+  if (!o.out.empty()) {
+    // A plan that could not be written would be found out only after the solve.
+    const fs::path directory = fs::path(o.out).parent_path();
+    if (!directory.empty() && !fs::is_directory(directory))
+      throw Error(ErrorKind::Io, o.out,
+                  "cannot write the plan: directory '" + directory.string() + "' does not exist");
+  }
 
   const world::Problem problem = world::Problem::load(o.problem);
   ArmEnvironmentOptions environment;

@@ -2,43 +2,24 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
-#include <filesystem>
 #include <sstream>
 
+#include "../cli/cli_run.hpp"
 #include "rearrange/robot/robot_model.hpp"
 
 namespace rearrange::robot {
 namespace {
 
-struct CliRun {
-  int exitCode = -1;
-  std::string out;  ///< stdout and stderr
-};
+using testing::CliRun;
 
-CliRun run(const std::string& arguments) {
-  EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI))
-      << "build the rearrange_cli target first: " << REARRANGE_CLI;
-  const std::string command = std::string(REARRANGE_CLI) + " robot " + arguments + " 2>&1";
-  CliRun result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    result.out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+/// `rearrange robot ARGUMENTS`.
+CliRun run(const std::string& arguments) { return testing::runCli("robot " + arguments); }
 
 const std::string kUrdf = std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.urdf";
 
 TEST(CmdRobot, FkPrintsOneLineWithTheLinkPose) {
   const CliRun r = run(kUrdf + " --q arm_left_joint_2_l=0.5,torso_joint_b1=-0.2 --fk arm_left_tcp");
-  ASSERT_EQ(r.exitCode, 0) << r.out;
+  ASSERT_EQ(r.exitCode, 0) << r.err;
   std::istringstream in(r.out);
   std::string name;
   double v[7];
@@ -62,12 +43,12 @@ TEST(CmdRobot, FkPrintsOneLineWithTheLinkPose) {
 
 TEST(CmdRobot, ListsLinksJointsAndTheChain) {
   const CliRun r = run(kUrdf);
-  ASSERT_EQ(r.exitCode, 0) << r.out;
+  ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("arm_left_joint_4_u  revolute"), std::string::npos);
   EXPECT_NE(r.out.find("[-2.35619, 2.35619]"), std::string::npos);
   EXPECT_NE(r.out.find("planning chain base_link -> arm_left_tcp"), std::string::npos);
   const CliRun planning = run(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
-  ASSERT_EQ(planning.exitCode, 0) << planning.out;
+  ASSERT_EQ(planning.exitCode, 0) << planning.err;
   EXPECT_NE(planning.out.find("planning chain base_link -> arm_left_tcp: 7 joints"),
             std::string::npos);
 }
@@ -75,13 +56,13 @@ TEST(CmdRobot, ListsLinksJointsAndTheChain) {
 TEST(CmdRobot, BadInputExitsTwoNamingTheCulprit) {
   CliRun r = run("/no/such/robot.urdf");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.out.find("/no/such/robot.urdf"), std::string::npos);
+  EXPECT_NE(r.err.find("/no/such/robot.urdf"), std::string::npos);
   r = run(kUrdf + " --fk no_such_link");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.out.find("no_such_link"), std::string::npos);
+  EXPECT_NE(r.err.find("no_such_link"), std::string::npos);
   r = run(kUrdf + " --q no_such_joint=1 --fk base_link");
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.out.find("no_such_joint"), std::string::npos);
+  EXPECT_NE(r.err.find("no_such_joint"), std::string::npos);
   r = run(kUrdf + " --q arm_left_joint_1_s --fk base_link");
   EXPECT_EQ(r.exitCode, 2);
 }
