@@ -227,6 +227,46 @@ TEST(PathSearch, StopsWhenTerminationSaysSo) {
   EXPECT_GT(full.counters.nodesExpanded, mcr::LayeredSearch::kTerminationInterval);
 }
 
+/// A table that counts each edge's first request as a label computation, as a caching source
+/// does (where that first request is the costly part of a search).
+class FirstUseCountingSource : public TableLabelSource {
+ public:
+  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode) override {
+    computed_ += seen_.insert(edge).second ? 1 : 0;
+    return TableLabelSource::labels(edge, mode);
+  }
+  std::uint64_t labelsComputed() const override { return computed_; }
+
+ private:
+  std::set<EdgeId> seen_;
+  std::uint64_t computed_ = 0;
+};
+
+TEST(PathSearch, ChecksTerminationAfterEveryLabelComputed) {
+  // A path of 600 vertices: each expansion computes one edge's labels.
+  roadmap::LabeledGraph graph(2);
+  const int n = 600;
+  for (int i = 0; i < n; ++i) graph.addVertex(Eigen::Vector2d(i, 0));
+  for (int i = 0; i + 1 < n; ++i) graph.addEdge(i, i + 1);
+  graph.finalize();
+  FirstUseCountingSource source;
+  mcr::PathQuery q;
+  q.start = 0;
+  q.goal = n - 1;
+  mcr::LayeredSearch search;
+  const mcr::PathResult stopped =
+      mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy, Termination::afterWork(0));
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_EQ(stopped.counters.labelsComputed, 1u);
+  EXPECT_EQ(stopped.counters.nodesExpanded, 1u);
+  EXPECT_TRUE(mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy).found);
+  // Labels served from the cache leave the check to every kTerminationInterval expansions.
+  const mcr::PathResult cached =
+      mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy, Termination::afterWork(0));
+  EXPECT_TRUE(cached.stopped);
+  EXPECT_EQ(cached.counters.nodesExpanded, mcr::LayeredSearch::kTerminationInterval);
+}
+
 TEST(PathSearch, ReusedBuffersGiveTheSameAnswers) {
   RandomCase a, b;
   makeCase(a, 11);

@@ -27,7 +27,8 @@
 /// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
 /// stay in cache. Buffers (per-state arrays, label records and chunks, label-set words, the
 /// heap) are members reused by every query: keep one LayeredSearch per thread and pass it to the
-/// queries. The termination condition is checked every kTerminationInterval expansions.
+/// queries. The termination condition is checked every kTerminationInterval expansions and after
+/// every edge label computed (a label source computes each on first use, at a far higher cost).
 
 #include <algorithm>
 #include <cmath>
@@ -283,6 +284,7 @@ class LayeredSearch {
     relax(stateOf(query.startLayer, query.start), -1, kInvalidId, 0, 0, 0.0,
           heuristic(graph, query.startLayer, query.start), exact);
     std::uint64_t expanded = 0;
+    std::uint64_t labelsSeen = source.labelsComputed();
     while (!heap_.empty()) {
       std::pop_heap(heap_.begin(), heap_.end(), HeapGreater());
       const std::int32_t id = heap_.back().label;
@@ -321,6 +323,16 @@ class LayeredSearch {
         const double h = heuristic(graph, layer, n.vertex);
         if (h == kInf) continue;
         const roadmap::EdgeLabels edgeLabels = source.labels(n.edge, mode);
+        // An edge's first labels cost far more than many expansions (collision checks along
+        // it), so the limit is checked after each one as well.
+        if (source.labelsComputed() != labelsSeen) {
+          labelsSeen = source.labelsComputed();
+          if (termination.shouldStop()) {
+            result.stopped = true;
+            result.counters.nodesExpanded = expanded;
+            return;
+          }
+        }
         if (edgeLabels.blocked) continue;
         bool forbidden = false, soft = false;
         for (PoseId p : edgeLabels.poses) {
