@@ -92,7 +92,8 @@ rearrange_layer_deps(core PUBLIC Eigen3::Eigen Threads::Threads)
 rearrange_layer_deps(geometry PRIVATE fcl assimp::assimp)
 rearrange_layer_deps(collision PRIVATE fcl)
 rearrange_layer_deps(world PUBLIC nlohmann_json::nlohmann_json)
-rearrange_layer_deps(robot PRIVATE ${urdfdom_LIBRARIES} PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS})
+# tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses.
+rearrange_layer_deps(robot PRIVATE ${urdfdom_LIBRARIES} tinyxml PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS})
 rearrange_layer_deps(roadmap PRIVATE ${OMPL_LIBRARIES} PRIVATE_INCLUDES ${OMPL_INCLUDE_DIRS})
 rearrange_layer_deps(primitives PUBLIC Boost::graph)
 

@@ -53,8 +53,6 @@ struct Scratch {
   std::vector<geometry::Aabb> shapeAabbs;     ///< moving shapes
   Eigen::Isometry3d heldPose;
   geometry::Aabb heldAabb;
-  Eigen::Isometry3d heldLiftedPose;  ///< for the static obstacles only
-  geometry::Aabb heldLiftedAabb;
   std::vector<char> marks;
 };
 
@@ -83,11 +81,6 @@ Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* 
   if (held) {
     scratch.heldPose = scratch.linkPoses[impl.tipSlot] * held->X_GO;
     scratch.heldAabb = held->shape.worldAabb(scratch.heldPose);
-    scratch.heldLiftedPose = scratch.heldPose;
-    scratch.heldLiftedPose.translation().z() += kHeldObjectLift;
-    scratch.heldLiftedAabb = scratch.heldAabb;
-    scratch.heldLiftedAabb.min.z() += kHeldObjectLift;
-    scratch.heldLiftedAabb.max.z() += kHeldObjectLift;
   }
   return scratch;
 }
@@ -124,16 +117,27 @@ bool hitsObstacle(const Impl& impl, const PreparedShape& shape, const Eigen::Iso
   });
 }
 
+/// The held object at X_WO (AABB `box`) against the static obstacles (lifted by kHeldObjectLift)
+/// and the robot's non-gripper links at the placed state `s`.
+bool heldCollides(const Impl& impl, const Scratch& s, const HeldObject& held,
+                  const Eigen::Isometry3d& X_WO, const geometry::Aabb& box) {
+  Eigen::Isometry3d lifted = X_WO;
+  lifted.translation().z() += kHeldObjectLift;
+  geometry::Aabb liftedBox = box;
+  liftedBox.min.z() += kHeldObjectLift;
+  liftedBox.max.z() += kHeldObjectLift;
+  if (hitsObstacle(impl, held.shape, lifted, liftedBox)) return true;
+  for (int t : impl.heldTargets)
+    if (box.overlaps(aabbOf(impl, s, t)) &&
+        collide(held.shape, X_WO, impl.shapes[t].shape, poseOf(impl, s, t)))
+      return true;
+  return false;
+}
+
 bool obstaclesCollide(const Impl& impl, const Scratch& s, const HeldObject* held) {
   for (int i = 0; i < impl.movingCount; ++i)
     if (hitsObstacle(impl, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i])) return true;
-  if (!held) return false;
-  if (hitsObstacle(impl, held->shape, s.heldLiftedPose, s.heldLiftedAabb)) return true;
-  for (int t : impl.heldTargets)
-    if (s.heldAabb.overlaps(aabbOf(impl, s, t)) &&
-        collide(held->shape, s.heldPose, impl.shapes[t].shape, poseOf(impl, s, t)))
-      return true;
-  return false;
+  return held && heldCollides(impl, s, *held, s.heldPose, s.heldAabb);
 }
 
 /// Links joined to `tip` through fixed joints only.
@@ -294,30 +298,97 @@ bool CollisionChecker::collidesWithObject(const GroupConfiguration& q, const Pre
   return held && s.heldAabb.overlaps(box) && collide(held->shape, s.heldPose, object, X_WO);
 }
 
+namespace {
+
+/// Appends to `hits` the placements not marked, nor skipped, that `shape` at X_WS (AABB `box`)
+/// collides with, and marks them.
+void appendHits(const PlacementSet::Impl& set, const PreparedShape& shape,
+                const Eigen::Isometry3d& X_WS, const geometry::Aabb& box,
+                const std::vector<char>* skip, std::vector<char>& marks, std::vector<int>& hits) {
+  set.tree.query(box, [&](int p) {
+    if (!marks[p] && !(skip && (*skip)[p]) &&
+        collide(shape, X_WS, set.placements[p].shape, set.placements[p].X_WO)) {
+      marks[p] = 1;
+      hits.push_back(p);
+    }
+    return false;
+  });
+}
+
+/// The hits of the group's links at the placed state `s` (and of `held` if given), ascending.
+void bodyHits(const Impl& impl, const Scratch& s, const PlacementSet::Impl& set,
+              const HeldObject* held, const Eigen::Isometry3d& heldPose,
+              const geometry::Aabb& heldAabb, bool links, const std::vector<char>* skip,
+              std::vector<char>& marks, std::vector<int>& hits) {
+  hits.clear();
+  if (links)
+    for (int i = 0; i < impl.movingCount; ++i)
+      appendHits(set, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i], skip, marks, hits);
+  if (held) appendHits(set, held->shape, heldPose, heldAabb, skip, marks, hits);
+  for (int p : hits) marks[p] = 0;
+  std::sort(hits.begin(), hits.end());
+}
+
+}  // namespace
+
 void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
                                            const PlacementSet& placements, std::vector<int>& hits,
                                            const HeldObject* held,
                                            const std::vector<char>* skip) const {
-  hits.clear();
   Scratch& s = place(*impl_, q, held);
   const PlacementSet::Impl& set = *placements.impl_;
   s.marks.resize(std::max(s.marks.size(), set.placements.size()), 0);
-  auto test = [&](const PreparedShape& shape, const Eigen::Isometry3d& X_WS,
-                  const geometry::Aabb& box) {
-    set.tree.query(box, [&](int p) {
-      if (!s.marks[p] && !(skip && (*skip)[p]) &&
-          collide(shape, X_WS, set.placements[p].shape, set.placements[p].X_WO)) {
-        s.marks[p] = 1;
-        hits.push_back(p);
-      }
-      return false;
-    });
-  };
-  for (int i = 0; i < impl_->movingCount; ++i)
-    test(impl_->shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i]);
-  if (held) test(held->shape, s.heldPose, s.heldAabb);
-  for (int p : hits) s.marks[p] = 0;
-  std::sort(hits.begin(), hits.end());
+  bodyHits(*impl_, s, set, held, s.heldPose, s.heldAabb, true, skip, s.marks, hits);
+}
+
+void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
+                                           const PlacementSet& placements,
+                                           const std::vector<const HeldObject*>& bodies,
+                                           const std::vector<const std::vector<char>*>& skips,
+                                           std::vector<std::vector<int>>& hits) const {
+  if (skips.size() != bodies.size())
+    throw Error(ErrorKind::InvalidArgument, "CollisionChecker::collidingPlacements",
+                "one skip mask per body is needed");
+  Scratch& s = place(*impl_, q, nullptr);
+  const PlacementSet::Impl& set = *placements.impl_;
+  s.marks.resize(std::max(s.marks.size(), set.placements.size()), 0);
+  hits.resize(bodies.size());
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const HeldObject* held = bodies[b];
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    geometry::Aabb box;
+    if (held) {
+      pose = s.linkPoses[impl_->tipSlot] * held->X_GO;
+      box = held->shape.worldAabb(pose);
+    }
+    bodyHits(*impl_, s, set, held, pose, box, held == nullptr, skips[b], s.marks, hits[b]);
+  }
+}
+
+void CollisionChecker::heldObjectsCollide(const GroupConfiguration& q,
+                                          const std::vector<const HeldObject*>& held,
+                                          std::vector<char>& collides) const {
+  const Scratch& s = place(*impl_, q, nullptr);
+  collides.assign(held.size(), 0);
+  for (std::size_t h = 0; h < held.size(); ++h) {
+    if (!held[h]) continue;
+    const Eigen::Isometry3d X_WO = s.linkPoses[impl_->tipSlot] * held[h]->X_GO;
+    collides[h] = heldCollides(*impl_, s, *held[h], X_WO, held[h]->shape.worldAabb(X_WO));
+  }
+}
+
+void CollisionChecker::bodyAabbs(const GroupConfiguration& q,
+                                 const std::vector<const HeldObject*>& bodies,
+                                 std::vector<geometry::Aabb>& aabbs) const {
+  const Scratch& s = place(*impl_, q, nullptr);
+  aabbs.assign(bodies.size(), geometry::Aabb());
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    if (const HeldObject* held = bodies[b]) {
+      aabbs[b] = held->shape.worldAabb(s.linkPoses[impl_->tipSlot] * held->X_GO);
+      continue;
+    }
+    for (int i = 0; i < impl_->movingCount; ++i) aabbs[b].extend(s.shapeAabbs[i]);
+  }
 }
 
 void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs,

@@ -1,6 +1,7 @@
 #include "rearrange/roadmap/arm_labels.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <string>
 
@@ -101,6 +102,17 @@ std::vector<LabelMode> ArmLabels::modes() const {
 std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
                                             const LabelMode& mode, PoseId firstPose, PoseId endPose,
                                             geometry::Aabb* swept) const {
+  std::vector<std::vector<PoseId>> labels;
+  std::vector<geometry::Aabb> regions;
+  motionLabels(qa, qb, {mode}, firstPose, endPose, labels, swept ? &regions : nullptr);
+  if (swept) *swept = regions[0];
+  return std::move(labels[0]);
+}
+
+void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                             const std::vector<LabelMode>& modes, PoseId firstPose, PoseId endPose,
+                             std::vector<std::vector<PoseId>>& labels,
+                             std::vector<geometry::Aabb>* swept) const {
   const int dof = setup_->group().dof();
   if (qa.size() != dof || qb.size() != dof)
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
@@ -110,76 +122,143 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
                 "pose range [" + std::to_string(firstPose) + ", " + std::to_string(endPose) +
                     ") outside the pool");
-  const collision::HeldObject* held =
-      mode.kind == MotionKind::Transfer ? &setup_->heldObject(mode.heldType, mode.grasp) : nullptr;
-  std::vector<PoseId> out;
-  if (swept) *swept = geometry::Aabb();
-  if (firstPose == endPose && !swept) return out;
+  // Body 0 is the arm; each transfer mode adds its held object alone. A mode's labels are the
+  // arm's hits and its held object's: the arm's links move the same whatever they hold.
+  thread_local std::vector<const collision::HeldObject*> bodies;
+  thread_local std::vector<int> bodyOfMode;
+  bodies.assign(1, nullptr);
+  bodyOfMode.clear();
+  for (const LabelMode& mode : modes) {
+    if (mode.kind == MotionKind::Transit) {
+      bodyOfMode.push_back(0);
+      continue;
+    }
+    bodyOfMode.push_back(static_cast<int>(bodies.size()));
+    bodies.push_back(&setup_->heldObject(mode.heldType, mode.grasp));
+  }
+  const std::size_t bodyCount = bodies.size();
+  labels.assign(modes.size(), {});
+  if (swept) swept->assign(modes.size(), geometry::Aabb());
+  if (firstPose == endPose && !swept) return;
 
   // Coarse states every kCoarseStride steps; the states between two coarse ones lie in their
-  // AABBs inflated by half the interval times the largest displacement of a step.
+  // AABBs inflated by half the interval times the largest displacement of a step (the reach
+  // covers every held object).
   const collision::CollisionChecker& checker = setup_->planningChecker();
-  thread_local std::vector<geometry::Aabb> linkBoxes, coarseBoxes;
-  thread_local std::vector<PoseId> candidates;
-  thread_local std::vector<int> hits;
-  thread_local std::vector<char> skip;
+  thread_local std::vector<geometry::Aabb> coarseBoxes, stateBoxes;  // per coarse state, per body
+  thread_local std::vector<std::vector<char>> skip, found;            // per body, per pose
+  thread_local std::vector<const collision::HeldObject*> active;
+  thread_local std::vector<const std::vector<char>*> activeSkips;
+  thread_local std::vector<std::size_t> activeBody;
+  thread_local std::vector<std::vector<int>> hits;
+  thread_local std::vector<std::vector<PoseId>> candidates, bodyLabels;
+  thread_local std::vector<geometry::Aabb> bodySwept;
   const int n = setup_->motionSteps(qa, qb);
   const double step = (qb - qa).cwiseAbs().dot(setup_->jointReach()) / n;
   const int intervals = (n + kCoarseStride - 1) / kCoarseStride;
   auto coarseState = [&](int j) { return std::min(j * kCoarseStride, n); };
   Eigen::VectorXd q(dof);
-  auto stateBox = [&](int k) {
-    q = qa + (qb - qa) * (static_cast<double>(k) / n);
-    checker.armAabbs(q, linkBoxes, held);
-    geometry::Aabb box;
-    for (const geometry::Aabb& b : linkBoxes) box.extend(b);
-    return box;
-  };
-  coarseBoxes.resize(static_cast<std::size_t>(intervals) + 1);
-  for (int j = 0; j <= intervals; ++j)
-    coarseBoxes[static_cast<std::size_t>(j)] = stateBox(coarseState(j));
-
-  skip.assign(static_cast<std::size_t>(idx.count), 1);  // 0: a candidate not found yet
+  coarseBoxes.resize((static_cast<std::size_t>(intervals) + 1) * bodyCount);
+  for (int j = 0; j <= intervals; ++j) {
+    q = qa + (qb - qa) * (static_cast<double>(coarseState(j)) / n);
+    checker.bodyAabbs(q, bodies, stateBoxes);
+    std::copy(stateBoxes.begin(), stateBoxes.end(),
+              coarseBoxes.begin() + static_cast<std::ptrdiff_t>(j * bodyCount));
+  }
+  const auto poseCount = static_cast<std::size_t>(idx.count);
+  skip.resize(bodyCount);
+  found.resize(bodyCount);
+  candidates.resize(bodyCount);
+  bodyLabels.resize(bodyCount);
+  bodySwept.assign(bodyCount, geometry::Aabb());
+  for (std::size_t b = 0; b < bodyCount; ++b) {
+    skip[b].assign(poseCount, 1);  // 0: a candidate of the interval not found yet
+    found[b].assign(poseCount, 0);
+    bodyLabels[b].clear();
+  }
   for (int j = 0; j < intervals; ++j) {
     const int k0 = coarseState(j), k1 = coarseState(j + 1);
-    geometry::Aabb interval = coarseBoxes[static_cast<std::size_t>(j)];
-    interval.extend(coarseBoxes[static_cast<std::size_t>(j) + 1]);
-    interval = interval.inflated(0.5 * (k1 - k0) * step);
-    if (swept) swept->extend(interval);
-    idx.query(interval, firstPose, endPose, candidates);
-    bool any = false;
-    for (PoseId p : candidates)
-      if (std::find(out.begin(), out.end(), p) == out.end()) {
-        skip[static_cast<std::size_t>(p)] = 0;
+    active.clear();
+    activeSkips.clear();
+    activeBody.clear();
+    for (std::size_t b = 0; b < bodyCount; ++b) {
+      geometry::Aabb interval = coarseBoxes[static_cast<std::size_t>(j) * bodyCount + b];
+      interval.extend(coarseBoxes[(static_cast<std::size_t>(j) + 1) * bodyCount + b]);
+      interval = interval.inflated(0.5 * (k1 - k0) * step);
+      bodySwept[b].extend(interval);
+      idx.query(interval, firstPose, endPose, candidates[b]);
+      bool any = false;
+      for (PoseId p : candidates[b]) {
+        const auto i = static_cast<std::size_t>(p);
+        // A held object need not test what the arm has hit: the mode has that label already.
+        if (found[b][i] || (b > 0 && found[0][i])) continue;
+        skip[b][i] = 0;
         any = true;
       }
-    if (!any) continue;
+      if (!any) continue;
+      active.push_back(bodies[b]);
+      activeSkips.push_back(&skip[b]);
+      activeBody.push_back(b);
+    }
+    if (active.empty()) continue;
     // Every state of the interval goes to the batch query, which tests only the candidates
-    // not found yet (the skip mask) after its own AABB prefilter.
+    // not found yet (the skip masks) after its own AABB prefilter.
     for (int k = k0; k <= k1; ++k) {
       q = qa + (qb - qa) * (static_cast<double>(k) / n);
-      checker.collidingPlacements(q, idx.set, hits, held, &skip);
-      for (int p : hits) {
-        skip[static_cast<std::size_t>(p)] = 1;
-        out.push_back(p);
+      checker.collidingPlacements(q, idx.set, active, activeSkips, hits);
+      for (std::size_t a = 0; a < active.size(); ++a) {
+        const std::size_t b = activeBody[a];
+        for (int p : hits[a]) {
+          skip[b][static_cast<std::size_t>(p)] = 1;
+          found[b][static_cast<std::size_t>(p)] = 1;
+          bodyLabels[b].push_back(p);
+        }
       }
     }
-    for (PoseId p : candidates) skip[static_cast<std::size_t>(p)] = 1;
+    for (std::size_t b : activeBody)
+      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p)] = 1;
   }
-  std::sort(out.begin(), out.end());
-  return out;
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const auto b = static_cast<std::size_t>(bodyOfMode[m]);
+    std::vector<PoseId>& out = labels[m];
+    out = bodyLabels[0];
+    if (b > 0) out.insert(out.end(), bodyLabels[b].begin(), bodyLabels[b].end());
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    if (swept) {
+      (*swept)[m] = bodySwept[0];
+      (*swept)[m].extend(bodySwept[b]);
+    }
+  }
+}
+
+void ArmLabels::blockedModes(EdgeId edge, const std::vector<LabelMode>& modes,
+                             std::vector<char>& blocked) const {
+  blocked.assign(modes.size(), 0);
+  const VertexId a = graph_.edgeSource(edge), b = graph_.edgeTarget(edge);
+  std::vector<const collision::HeldObject*> held;
+  std::vector<std::size_t> modeOfHeld;
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const LabelMode& mode = modes[m];
+    if (mode.kind == MotionKind::Transit) continue;  // every graph edge is a valid arm motion
+    bool approach = false;  // of a pose of this type in this grasp: checked at build time
+    for (const VertexId v : {a, b})
+      approach |= graph_.kind(v) == VertexKind::Grasp && graph_.vertexGrasp(v) == mode.grasp &&
+                  pool_.type(graph_.vertexPose(v)) == mode.heldType;
+    if (approach) continue;
+    held.push_back(&setup_->heldObject(mode.heldType, mode.grasp));
+    modeOfHeld.push_back(m);
+  }
+  if (held.empty()) return;
+  std::vector<char> clear;
+  setup_->heldMotionsClear(graph_.configuration(a), graph_.configuration(b), held, clear);
+  for (std::size_t h = 0; h < held.size(); ++h) blocked[modeOfHeld[h]] = !clear[h];
 }
 
 bool ArmLabels::edgeBlocked(EdgeId edge, const LabelMode& mode) const {
-  if (mode.kind == MotionKind::Transit) return false;  // every graph edge is a valid arm motion
-  const VertexId a = graph_.edgeSource(edge), b = graph_.edgeTarget(edge);
-  for (const VertexId v : {a, b})
-    if (graph_.kind(v) == VertexKind::Grasp && graph_.vertexGrasp(v) == mode.grasp &&
-        pool_.type(graph_.vertexPose(v)) == mode.heldType)
-      return false;  // the approach of a pose of this type in this grasp: checked at build time
-  const Eigen::VectorXd qa = graph_.configuration(a);
-  const Eigen::VectorXd qb = graph_.configuration(b);
-  return !setup_->heldMotionClear(qa, qb, setup_->heldObject(mode.heldType, mode.grasp));
+  std::vector<char> blocked;
+  blockedModes(edge, {mode}, blocked);
+  return blocked[0];
 }
 
 bool ArmLabels::motionBlocked(EdgeId edge, const LabelMode& mode) {
@@ -201,77 +280,133 @@ geometry::Aabb& ArmLabels::sweptRegion(EdgeId edge, const LabelMode& mode) {
   return perEdge[static_cast<std::size_t>(edge)];
 }
 
-void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
-                              std::vector<PoseId>& labels) {
-  geometry::Aabb& region = sweptRegion(edge, mode);
-  if (!region.empty()) {  // labelling poses added since: only those the motion may reach
-    thread_local std::vector<PoseId> near;
-    index().query(region, firstPose, endPose, near);
-    if (near.empty()) return;
+const std::vector<LabelMode>& ArmLabels::usedModes() const {
+  const std::pair<std::size_t, std::size_t> shape{pool_.size(), graph_.vertexCount()};
+  if (usedModesFor_ == shape && !usedModes_.empty()) return usedModes_;
+  usedModesFor_ = shape;
+  usedModes_.assign(1, LabelMode::transit());
+  const auto poses = static_cast<PoseId>(pool_.size());
+  for (const LabelMode& mode : modes()) {
+    if (mode.kind != MotionKind::Transfer) continue;
+    bool used = false;
+    for (PoseId p = 0; p < poses && !used; ++p)
+      if (pool_.type(p) == mode.heldType) used = graph_.graspVertex(p, mode.grasp) != kInvalidId;
+    if (used) usedModes_.push_back(mode);
   }
+  return usedModes_;
+}
+
+void ArmLabels::labelEdge(EdgeId edge, std::vector<ModeWork>& work, PoseId endPose) const {
   const Eigen::VectorXd qa = graph_.configuration(graph_.edgeSource(edge));
   const Eigen::VectorXd qb = graph_.configuration(graph_.edgeTarget(edge));
-  const std::vector<PoseId> found = motionLabels(qa, qb, mode, firstPose, endPose, &region);
-  labels.insert(labels.end(), found.begin(), found.end());
+  thread_local std::vector<PoseId> near;
+  // Modes labelled from the same first pose share one pass (usually all of them).
+  std::vector<std::size_t> group;
+  std::vector<LabelMode> groupModes;
+  std::vector<std::vector<PoseId>> found;
+  std::vector<geometry::Aabb> regions;
+  std::vector<char> done(work.size(), 0);
+  // Whether the edge is blocked, in every mode not known yet at once.
+  std::vector<LabelMode> unknown;
+  std::vector<char> blocked;
+  for (const ModeWork& w : work)
+    if (w.covered < 0) unknown.push_back(w.mode);
+  blockedModes(edge, unknown, blocked);
+  for (std::size_t i = 0, u = 0; i < work.size(); ++i)
+    if (work[i].covered < 0) work[i].blocked = blocked[u++];
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    ModeWork& w = work[i];
+    const PoseId first = std::max<PoseId>(w.covered, 0);
+    if (w.blocked || first >= endPose) done[i] = 1;
+    if (!done[i] && !w.swept.empty()) {  // poses added since: only those the motion may reach
+      index().query(w.swept, first, endPose, near);
+      if (near.empty()) done[i] = 1;
+    }
+  }
+  for (std::size_t i = 0; i < work.size(); ++i) {
+    if (done[i]) continue;
+    const PoseId first = std::max<PoseId>(work[i].covered, 0);
+    group.clear();
+    groupModes.clear();
+    for (std::size_t j = i; j < work.size(); ++j)
+      if (!done[j] && std::max<PoseId>(work[j].covered, 0) == first) {
+        group.push_back(j);
+        groupModes.push_back(work[j].mode);
+        done[j] = 1;
+      }
+    motionLabels(qa, qb, groupModes, first, endPose, found, &regions);
+    for (std::size_t g = 0; g < group.size(); ++g) {
+      ModeWork& w = work[group[g]];
+      w.poses.insert(w.poses.end(), found[g].begin(), found[g].end());
+      w.swept = regions[g];
+    }
+  }
+}
+
+std::vector<ArmLabels::ModeWork> ArmLabels::pendingModes(EdgeId edge,
+                                                         const std::vector<LabelMode>& modes,
+                                                         PoseId endPose) {
+  std::vector<ModeWork> work;
+  for (const LabelMode& mode : modes) {
+    PoseId covered;
+    const EdgeLabels labels = cached(edge, mode, covered);
+    if (covered >= 0 && (labels.blocked || covered >= endPose)) continue;
+    work.push_back(ModeWork{mode, covered, covered >= 0 && labels.blocked,
+                            std::vector<PoseId>(labels.poses.begin(), labels.poses.end()),
+                            sweptRegion(edge, mode)});
+  }
+  return work;
+}
+
+void ArmLabels::store(EdgeId edge, const std::vector<ModeWork>& work, PoseId endPose) {
+  for (const ModeWork& w : work) {
+    preload(edge, w.mode, w.blocked, w.poses, endPose);
+    sweptRegion(edge, w.mode) = w.swept;
+  }
+}
+
+void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
+                              std::vector<PoseId>& labels) {
+  // The requested mode, and with it every other used mode of the edge not labelled yet: one
+  // pass computes them all for little more than the arm's labels alone.
+  std::vector<ModeWork> work{
+      ModeWork{mode, firstPose, false, {}, sweptRegion(edge, mode)}};
+  for (ModeWork& other : pendingModes(edge, usedModes(), endPose))
+    if (other.mode != mode) work.push_back(std::move(other));
+  labelEdge(edge, work, endPose);
+  labels.insert(labels.end(), work[0].poses.begin(), work[0].poses.end());
+  sweptRegion(edge, mode) = work[0].swept;
+  work.erase(work.begin());
+  store(edge, work, endPose);
 }
 
 std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log) {
   const auto poses = static_cast<PoseId>(pool_.size());
   index();  // built here, before the threads read it
-  // Transfer modes of the (type, grasp) pairs some pose has: no search uses the others.
-  std::vector<LabelMode> todo{LabelMode::transit()};
-  if (transfer)
-    for (const LabelMode& mode : modes()) {
-      if (mode.kind != MotionKind::Transfer) continue;
-      bool used = false;
-      for (PoseId p = 0; p < poses && !used; ++p)
-        if (pool_.type(p) == mode.heldType) used = graph_.graspVertex(p, mode.grasp) != kInvalidId;
-      if (used) todo.push_back(mode);
-    }
+  const std::vector<LabelMode> todo =
+      transfer ? usedModes() : std::vector<LabelMode>{LabelMode::transit()};
+  const auto edges = static_cast<EdgeId>(graph_.edgeCount());
+  const auto started = std::chrono::steady_clock::now();
   std::size_t done = 0;
-  struct Work {
-    EdgeId edge;
-    PoseId covered;  ///< poses cached already (-1: none)
-    bool blocked;
-    std::vector<PoseId> poses;
-    geometry::Aabb swept;
-  };
-  std::vector<Work> work;
-  for (const LabelMode& mode : todo) {
+  // In chunks, to report progress on the long runs.
+  constexpr EdgeId kChunk = 4096;
+  std::vector<std::vector<ModeWork>> work;
+  for (EdgeId begin = 0; begin < edges; begin += kChunk) {
+    const EdgeId end = std::min<EdgeId>(edges, begin + kChunk);
     work.clear();
-    for (EdgeId e = 0; e < static_cast<EdgeId>(graph_.edgeCount()); ++e) {
-      PoseId covered;
-      const EdgeLabels cachedLabels = cached(e, mode, covered);
-      if (covered >= 0 && (cachedLabels.blocked || covered >= poses)) continue;
-      work.push_back(Work{e, covered, covered >= 0 && cachedLabels.blocked,
-                          std::vector<PoseId>(cachedLabels.poses.begin(), cachedLabels.poses.end()),
-                          sweptRegion(e, mode)});
+    for (EdgeId e = begin; e < end; ++e) work.push_back(pendingModes(e, todo, poses));
+    parallelFor(work.size(), threads,
+                [&](std::size_t i) { labelEdge(begin + static_cast<EdgeId>(i), work[i], poses); });
+    for (std::size_t i = 0; i < work.size(); ++i) {
+      store(begin + static_cast<EdgeId>(i), work[i], poses);
+      done += work[i].size();
     }
-    parallelFor(work.size(), threads, [&](std::size_t i) {
-      Work& w = work[i];
-      if (w.covered < 0) w.blocked = edgeBlocked(w.edge, mode);
-      if (w.blocked) return;
-      const PoseId first = std::max<PoseId>(w.covered, 0);
-      if (!w.swept.empty()) {  // poses added since: only those the motion may reach
-        std::vector<PoseId> near;
-        index_->query(w.swept, first, poses, near);
-        if (near.empty()) return;
-      }
-      const Eigen::VectorXd qa = graph_.configuration(graph_.edgeSource(w.edge));
-      const Eigen::VectorXd qb = graph_.configuration(graph_.edgeTarget(w.edge));
-      const std::vector<PoseId> more = motionLabels(qa, qb, mode, first, poses, &w.swept);
-      w.poses.insert(w.poses.end(), more.begin(), more.end());
-    });
-    for (const Work& w : work) {
-      preload(w.edge, mode, w.blocked, w.poses, poses);
-      sweptRegion(w.edge, mode) = w.swept;
-    }
-    done += work.size();
-    if (log && !work.empty())
-      log(mode.kind == MotionKind::Transit
-              ? "labels: transit labels of " + std::to_string(work.size()) + " edges"
-              : "labels: transfer labels (type " + std::to_string(mode.heldType) + ", grasp " +
-                    std::to_string(mode.grasp) + ") of " + std::to_string(work.size()) + " edges");
+    if (log)
+      log("labels: " + std::to_string(end) + " of " + std::to_string(edges) + " edges in " +
+          std::to_string(todo.size()) + " modes (" +
+          std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+                             .count()) +
+          " s)");
   }
   return done;
 }

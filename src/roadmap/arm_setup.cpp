@@ -214,10 +214,22 @@ bool ArmSetup::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb)
                     [&](const Eigen::VectorXd& q) { return planning_->isValid(q); });
 }
 
-bool ArmSetup::heldMotionClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                               const collision::HeldObject& held) const {
-  return everyState(qa, qb, motionSteps(qa, qb), [&](const Eigen::VectorXd& q) {
-    return !planning_->collidesWithObstacles(q, &held);
+void ArmSetup::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                                const std::vector<const collision::HeldObject*>& held,
+                                std::vector<char>& clear) const {
+  clear.assign(held.size(), 1);
+  std::vector<const collision::HeldObject*> open = held;  // null once found blocked
+  std::vector<char> collides;
+  std::size_t left = held.size();
+  everyState(qa, qb, motionSteps(qa, qb), [&](const Eigen::VectorXd& q) {
+    planning_->heldObjectsCollide(q, open, collides);
+    for (std::size_t h = 0; h < held.size(); ++h)
+      if (collides[h]) {
+        clear[h] = 0;
+        open[h] = nullptr;
+        --left;
+      }
+    return left > 0;  // false stops the walk: every held object is blocked
   });
 }
 

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <limits>
 #include <mutex>
 
@@ -60,6 +59,64 @@ class MessageCollector : public console_bridge::OutputHandler {
   }
   std::string messages;
 };
+
+/// Rejects a joint graph that is not a tree before urdfdom builds it: a link that is the child of
+/// two joints, or joints that form a loop. urdfdom accepts a loop below the root (and a model
+/// walked from the root would then never end), and the shared pointers of a loop are never freed,
+/// whether or not urdfdom then fails. XML that does not parse is left to urdfdom to report.
+void checkJointTree(const std::string& xml, const std::string& source) {
+  TiXmlDocument document;
+  document.Parse(xml.c_str());
+  const TiXmlElement* robot = document.Error() ? nullptr : document.FirstChildElement("robot");
+  if (!robot) return;
+  const auto attribute = [](const TiXmlElement* joint, const char* element) -> const char* {
+    const TiXmlElement* e = joint->FirstChildElement(element);
+    return e ? e->Attribute("link") : nullptr;
+  };
+  struct Parent {
+    std::string joint;
+    std::string link;
+  };
+  std::map<std::string, Parent> parentOf;  // child link -> its parent joint and link
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
+       joint = joint->NextSiblingElement("joint")) {
+    const char* name = joint->Attribute("name");
+    const char* parent = attribute(joint, "parent");
+    const char* child = attribute(joint, "child");
+    if (!name || !parent || !child) continue;  // urdfdom reports it
+    const auto [it, fresh] = parentOf.emplace(child, Parent{name, parent});
+    if (!fresh)
+      throw Error(ErrorKind::Robot, source,
+                  "link '" + std::string(child) + "' is the child of joints '" + it->second.joint +
+                      "' and '" + name + "' (a URDF is a tree: one parent joint per link)");
+  }
+  // With one parent per link, a loop is a walk up the parents that comes back to a link of the
+  // same walk. Each walk stops at a link an earlier walk went through, so every link is passed
+  // once.
+  std::map<std::string, std::size_t> walkOf;  // link -> the walk that went through it
+  std::size_t walk = 0;
+  for (const auto& entry : parentOf) {
+    ++walk;
+    std::string link = entry.first;
+    while (walkOf.emplace(link, walk).second) {
+      const auto up = parentOf.find(link);
+      if (up == parentOf.end()) break;
+      link = up->second.link;
+      const auto seen = walkOf.find(link);
+      if (seen != walkOf.end() && seen->second == walk)
+        throw Error(ErrorKind::Robot, source,
+                    "joint '" + up->second.joint + "' closes a kinematic loop through link '" +
+                        link + "' (a URDF is a tree)");
+    }
+  }
+}
+
+/// Empties every link's list of child links, so that the model is freed link by link instead of
+/// by a recursion as deep as the tree.
+void releaseLinks(urdf::ModelInterface& model) {
+  for (auto& entry : model.links_)
+    if (entry.second) entry.second->child_links.clear();
+}
 
 urdf::ModelInterfaceSharedPtr parseQuietly(const std::string& xml, std::string& messages) {
   static std::mutex mutex;  // console_bridge's handler is process-wide
@@ -187,9 +244,26 @@ class UrdfReader {
     const urdf::LinkConstSharedPtr root = urdf.getRoot();
     if (!root) throw Error(ErrorKind::Parse, source, "the URDF has no root link");
 
-    // Depth-first from the root: parents before children.
-    std::function<void(const urdf::Link&, int)> visit = [&](const urdf::Link& ul, int parentJoint) {
+    // Depth-first from the root, parents before children, with a stack of its own (a chain of
+    // links may be longer than the call stack is deep). Each link's child joints are numbered as
+    // their child links are reached, so joints are in the order of their child links.
+    struct Pending {
+      const urdf::Link* link;
+      const urdf::Joint* parentJoint;
+      int parentLink;
+    };
+    std::vector<Pending> stack{{root.get(), nullptr, -1}};
+    while (!stack.empty()) {
+      const Pending next = stack.back();
+      stack.pop_back();
+      const urdf::Link& ul = *next.link;
       const int index = static_cast<int>(model.links_.size());
+      int parentJoint = -1;
+      if (next.parentJoint) {
+        parentJoint = addJoint(model, *next.parentJoint, next.parentLink, source);
+        model.links_[static_cast<std::size_t>(next.parentLink)].childJoints.push_back(parentJoint);
+        model.joints_[static_cast<std::size_t>(parentJoint)].childLink = index;
+      }
       Link link;
       link.name = ul.name;
       link.parentJoint = parentJoint;
@@ -205,19 +279,15 @@ class UrdfReader {
       mergeCapsules(link.collision);
       model.links_.push_back(std::move(link));
       model.linkByName_[ul.name] = index;
-      if (parentJoint >= 0) model.joints_[parentJoint].childLink = index;
-      for (const urdf::JointSharedPtr& uj : ul.child_joints) {
-        const int j = addJoint(model, *uj, index, source);
-        model.links_[index].childJoints.push_back(j);
-        const urdf::LinkConstSharedPtr child = urdf.getLink(uj->child_link_name);
+      for (auto uj = ul.child_joints.rbegin(); uj != ul.child_joints.rend(); ++uj) {
+        const urdf::LinkConstSharedPtr child = urdf.getLink((*uj)->child_link_name);
         if (!child)
-          throw Error(
-              ErrorKind::Robot, source,
-              "joint '" + uj->name + "' names an unknown child link '" + uj->child_link_name + "'");
-        visit(*child, j);
+          throw Error(ErrorKind::Robot, source,
+                      "joint '" + (*uj)->name + "' names an unknown child link '" +
+                          (*uj)->child_link_name + "'");
+        stack.push_back(Pending{child.get(), uj->get(), index});
       }
-    };
-    visit(*root, -1);
+    }
 
     // Joints were numbered in visiting order, which is also the order of their child links.
     for (Joint& joint : model.joints_) {
@@ -306,11 +376,16 @@ RobotModel RobotModel::loadUrdf(const std::string& path,
 RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source,
                                  const std::string& baseDirectory,
                                  const std::vector<std::string>& packageDirs) {
+  checkJointTree(xml, source);
   std::string messages;
   const urdf::ModelInterfaceSharedPtr urdf = parseQuietly(xml, messages);
   if (!urdf)
     throw Error(ErrorKind::Parse, source,
                 "malformed URDF" + (messages.empty() ? std::string() : ": " + messages));
+  struct Release {
+    urdf::ModelInterface& model;
+    ~Release() { releaseLinks(model); }
+  } release{*urdf};
   return UrdfReader::read(*urdf, source, baseDirectory, packageDirs);
 }
 

@@ -235,6 +235,54 @@ TEST(CollisionChecker, BatchPlacementsMatchOneByOneChecks) {
   EXPECT_GT(configurationsWithHits, 20);  // the test sees real collisions
 }
 
+TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
+  const CollisionChecker c = checker(table());
+  const PreparedShape can = canShape();
+  const std::vector<Eigen::Isometry3d> poses = canGrid();
+  const PlacementSet set(can, poses);
+  const HeldObject side{can, sideGrasp(M_PI, 0.06).inverse() * translation(0, 0, 0.06)};
+  const HeldObject top{can, translation(0, 0, 0.12)};
+  const std::vector<const HeldObject*> bodies{nullptr, &side, &top};
+  std::vector<char> skip(poses.size(), 0);
+  Rng rng(11);
+  std::vector<std::vector<int>> hits;
+  std::vector<int> alone;
+  std::vector<geometry::Aabb> boxes, linkBoxes;
+  int heldOnlyHits = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const GroupConfiguration q = setup().group->sample(rng);
+    for (char& k : skip) k = rng.bernoulli(0.2);
+    c.collidingPlacements(q, set, bodies, {&skip, &skip, nullptr}, hits);
+    ASSERT_EQ(hits.size(), 3u);
+    c.collidingPlacements(q, set, alone, nullptr, &skip);
+    EXPECT_EQ(hits[0], alone) << "trial " << trial;
+    // Arm and held object together: the union of the two bodies' hits.
+    for (std::size_t b = 1; b < 3; ++b) {
+      c.collidingPlacements(q, set, alone, bodies[b], b == 1 ? &skip : nullptr);
+      std::vector<int> both = b == 1 ? hits[0] : std::vector<int>{};
+      if (b == 2) c.collidingPlacements(q, set, both, nullptr);
+      both.insert(both.end(), hits[b].begin(), hits[b].end());
+      std::sort(both.begin(), both.end());
+      both.erase(std::unique(both.begin(), both.end()), both.end());
+      EXPECT_EQ(both, alone) << "trial " << trial << " body " << b;
+      for (int p : hits[b])
+        heldOnlyHits += !std::binary_search(hits[0].begin(), hits[0].end(), p);
+    }
+    c.bodyAabbs(q, bodies, boxes);
+    ASSERT_EQ(boxes.size(), 3u);
+    c.armAabbs(q, linkBoxes, &top);
+    geometry::Aabb arm;
+    for (std::size_t k = 0; k + 1 < linkBoxes.size(); ++k) arm.extend(linkBoxes[k]);
+    EXPECT_EQ(boxes[0].min, arm.min);
+    EXPECT_EQ(boxes[0].max, arm.max);
+    EXPECT_EQ(boxes[2].min, linkBoxes.back().min);
+    EXPECT_EQ(boxes[2].max, linkBoxes.back().max);
+  }
+  EXPECT_GT(heldOnlyHits, 10);  // held objects hit placements the arm misses
+  EXPECT_THROW(c.collidingPlacements(setup().group->sample(rng), set, bodies, {nullptr}, hits),
+               Error);
+}
+
 TEST(CollisionChecker, CollidesWithObjectAgreesWithThePlainShapeTest) {
   const CollisionChecker c = checker();
   const robot::PlanningGroup& group = *setup().group;

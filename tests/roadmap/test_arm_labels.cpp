@@ -196,7 +196,8 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
     labels.labels(e, LabelMode::transfer(0, 4));
   }
   const std::vector<LabelRecord> records = labels.records(s.roadmap->graph.edgeCount(), poses);
-  EXPECT_EQ(records.size(), 120u);
+  // Labelling an edge labels it in every used mode at once.
+  EXPECT_EQ(records.size(), 60u * labels.usedModes().size());
   ArmLabels fresh(s.setup, s.roadmap->graph, s.roadmap->pool);
   fresh.load(records, poses);
   for (const LabelRecord& r : records) {

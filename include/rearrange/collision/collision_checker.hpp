@@ -78,6 +78,24 @@ class CollisionChecker {
   void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
                            std::vector<int>& hits, const HeldObject* held = nullptr,
                            const std::vector<char>* skip = nullptr) const;
+  /// collidingPlacements() for several bodies at one configuration, with one forward kinematics:
+  /// body i is the group's links if bodies[i] is null, else the held object bodies[i] alone.
+  /// hits[i] is set to the placements body i collides with, ascending, not testing those p with a
+  /// non-zero (*skips[i])[p] (skips[i] null: none skipped). `skips` has one entry per body;
+  /// `hits` is resized and its vectors keep their capacity.
+  void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
+                           const std::vector<const HeldObject*>& bodies,
+                           const std::vector<const std::vector<char>*>& skips,
+                           std::vector<std::vector<int>>& hits) const;
+  /// collidesWithObstacles() for several held objects at one configuration, with one forward
+  /// kinematics, testing the held objects only (not the group's links): collides[i] is set for
+  /// held[i] hitting a static obstacle or a non-gripper robot link (a null entry: 0).
+  void heldObjectsCollide(const GroupConfiguration& q, const std::vector<const HeldObject*>& held,
+                          std::vector<char>& collides) const;
+  /// The world AABB at q of each body of `bodies` (as in collidingPlacements(): the union of the
+  /// group's links for a null entry, else that held object). `aabbs` is resized.
+  void bodyAabbs(const GroupConfiguration& q, const std::vector<const HeldObject*>& bodies,
+                 std::vector<geometry::Aabb>& aabbs) const;
 
   /// World AABBs at q of each link of armAabbLinks() (the union of its shapes), followed by the
   /// held object's if `held`. `aabbs` is resized.

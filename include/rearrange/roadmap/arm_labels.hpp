@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "rearrange/core/ids.hpp"
@@ -66,9 +67,20 @@ class ArmLabels final : public CachedLabelSource {
   std::vector<PoseId> motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
                                    const LabelMode& mode, PoseId firstPose, PoseId endPose,
                                    geometry::Aabb* swept = nullptr) const;
+  /// motionLabels() in several modes at once, with one forward kinematics per state for all:
+  /// labels[i] (and (*swept)[i]) for modes[i]. A transfer mode costs the arm's pass once plus
+  /// its held object's, so labelling all modes of an edge costs little more than one.
+  void motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                    const std::vector<LabelMode>& modes, PoseId firstPose, PoseId endPose,
+                    std::vector<std::vector<PoseId>>& labels,
+                    std::vector<geometry::Aabb>* swept = nullptr) const;
   /// True iff `edge` is blocked in `mode` (see the file comment); computed, not cached.
   /// Thread-safe.
   bool edgeBlocked(EdgeId edge, const LabelMode& mode) const;
+  /// edgeBlocked() in several modes at once (one forward kinematics per state for all):
+  /// blocked[i] for modes[i].
+  void blockedModes(EdgeId edge, const std::vector<LabelMode>& modes,
+                    std::vector<char>& blocked) const;
 
   /// Computes, on `threads` threads, the labels of every edge not cached yet (or not for every
   /// pool pose: then for the poses missing) in transit mode and, if `transfer`, in the transfer
@@ -85,6 +97,9 @@ class ArmLabels final : public CachedLabelSource {
 
   /// Every label mode: transit, then transfer of each type in each of its grasps.
   std::vector<LabelMode> modes() const;
+  /// Transit and the transfer modes of the (type, grasp) pairs some pool pose has grasp
+  /// vertices for: the modes a search can ask for.
+  const std::vector<LabelMode>& usedModes() const;
 
  protected:
   std::size_t labeledEdgeCount() const override { return graph_.edgeCount(); }
@@ -95,6 +110,22 @@ class ArmLabels final : public CachedLabelSource {
 
  private:
   struct Index;
+  /// The labelling of one (edge, mode): what the cache held (`covered` -1: nothing), then the
+  /// result.
+  struct ModeWork {
+    LabelMode mode;
+    PoseId covered = -1;
+    bool blocked = false;
+    std::vector<PoseId> poses;
+    geometry::Aabb swept;
+  };
+  /// The modes of `modes` whose labels of `edge` do not cover poses [0, endPose) yet.
+  std::vector<ModeWork> pendingModes(EdgeId edge, const std::vector<LabelMode>& modes,
+                                     PoseId endPose);
+  /// Labels `edge` in the modes of `work` up to endPose, sharing passes. Thread-safe.
+  void labelEdge(EdgeId edge, std::vector<ModeWork>& work, PoseId endPose) const;
+  /// Stores the results of labelEdge() in the cache.
+  void store(EdgeId edge, const std::vector<ModeWork>& work, PoseId endPose);
   /// The pose index, rebuilt when the pool has grown.
   const Index& index() const;
   /// Index of a mode in swept_.
@@ -108,6 +139,8 @@ class ArmLabels final : public CachedLabelSource {
   mutable std::shared_ptr<const Index> index_;
   /// Per mode (transit, then type x grasp), per edge: the swept region.
   std::vector<std::vector<geometry::Aabb>> swept_;
+  mutable std::vector<LabelMode> usedModes_;
+  mutable std::pair<std::size_t, std::size_t> usedModesFor_{0, 0};  ///< (poses, vertices)
 };
 
 }  // namespace rearrange::roadmap

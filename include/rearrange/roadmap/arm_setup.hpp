@@ -106,11 +106,14 @@ class ArmSetup {
   /// for the planning checker (limits, self-collision, inflated obstacles). States are checked in
   /// bisection order, so a collision is usually found early.
   bool motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const;
-  /// True iff at every checked state of qa -> qb the arm and `held` are clear of the inflated
-  /// obstacles and `held` of the robot's non-gripper links (self-collision and limits are not
-  /// tested: for a roadmap edge they hold already). Bisection order.
-  bool heldMotionClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                       const collision::HeldObject& held) const;
+  /// For each held object of `held`, whether at every checked state of qa -> qb (motionSteps()
+  /// segments, ends included) it is clear of the inflated obstacles and of the robot's
+  /// non-gripper links: clear[i] for held[i]. One forward kinematics per state serves them all;
+  /// bisection order, stopping once every one is blocked. The group's links are not tested (for
+  /// a roadmap edge their motion is valid already).
+  void heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                        const std::vector<const collision::HeldObject*>& held,
+                        std::vector<char>& clear) const;
 
  private:
   ArmSetup() = default;
