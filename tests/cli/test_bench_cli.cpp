@@ -1,0 +1,87 @@
+// `rearrange bench` run as a process: every method stops within max(5 %, 100 ms) of its time limit
+// and runs.json records each run's overrun; shard processes (`--jobs 2`) give the same per-run
+// results as one process when runs are capped by work, not time.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <tuple>
+
+#include "../roadmap/arm_test_scene.hpp"
+#include "cli_run.hpp"
+#include "rearrange/bench/method_registry.hpp"
+#include "rearrange/core/file_io.hpp"
+
+namespace rearrange::testing {
+namespace {
+
+/// The records of a finished bench run's runs.json.
+nlohmann::json runsOf(const std::string& outDir) {
+  return nlohmann::json::parse(readTextFile(outDir + "/runs.json")).at("runs");
+}
+
+/// `rearrange bench ARGUMENTS --out OUT` on the shared cache, expected to succeed.
+nlohmann::json bench(const std::string& arguments, const std::string& out) {
+  const CliRun r = runCli("bench " + arguments + " --cache-dir " + sharedCliCacheDir() +
+                          " --no-plots --out " + out);
+  EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
+  return r.exitCode == 0 ? runsOf(out) : nlohmann::json::array();
+}
+
+TEST(BenchCli, EveryMethodStopsNearItsTimeLimitAndTheOverrunIsRecorded) {
+  ArmTestDir dir;
+  const double limit = 1.0;
+  const double tolerance = std::max(0.05 * limit, 0.1);
+  const nlohmann::json runs =
+      bench("--env shelf --objects 4 --runs 1 --time-limit 1 --vertices 300 --methods all",
+            dir.file("out"));
+  std::set<std::string> methods;
+  int stoppedByTheLimit = 0;
+  double maxOverrun = 0.0;
+  for (const nlohmann::json& run : runs) {
+    const std::string method = run.at("method");
+    methods.insert(method);
+    const double seconds = run.at("seconds"), overrun = run.at("overrun");
+    EXPECT_EQ(run.at("time_limit").get<double>(), limit) << method;
+    EXPECT_NEAR(overrun, std::max(0.0, seconds - limit), 1e-6) << method;
+    EXPECT_LE(seconds, limit + tolerance) << method << " ran " << seconds << " s";
+    stoppedByTheLimit += run.at("status") == "timeout";
+    maxOverrun = std::max(maxOverrun, overrun);
+  }
+  const auto& all = bench::methodNames();
+  EXPECT_EQ(methods, std::set<std::string>(all.begin(), all.end()));
+  EXPECT_GE(stoppedByTheLimit, 1) << "no run met the limit, so none tested it";
+  RecordProperty("max_overrun_seconds", std::to_string(maxOverrun));
+}
+
+/// Per run (env, k, run, method): solved, moves, plan digest.
+std::map<std::tuple<std::string, int, int, std::string>, std::tuple<bool, int, std::string>>
+resultsOf(const nlohmann::json& runs) {
+  std::map<std::tuple<std::string, int, int, std::string>, std::tuple<bool, int, std::string>> out;
+  for (const nlohmann::json& r : runs)
+    out[{r.at("env"), r.at("objects"), r.at("run"), r.at("method")}] = {
+        r.at("solved"), r.at("moves"), r.at("plan_digest")};
+  return out;
+}
+
+TEST(BenchCli, TwoJobsGiveTheSameRunsAsOneUnderAWorkLimit) {
+  // The planar space only: arm runs compute their edge labels lazily, so even a k = 2 tabletop
+  // run capped by work takes about a minute on two cores.
+  ArmTestDir dir;
+  const std::string arguments =
+      "--env planar --objects 4,8,12 --runs 2 --methods all --work-limit 200 --time-limit 0";
+  const auto one = resultsOf(bench(arguments + " --jobs 1", dir.file("jobs1")));
+  const auto two = resultsOf(bench(arguments + " --jobs 2", dir.file("jobs2")));
+  EXPECT_EQ(one.size(), 3u * 2u * bench::methodNames().size());
+  EXPECT_EQ(one, two);
+  int solved = 0;
+  for (const auto& [run, result] : one) solved += std::get<0>(result);
+  EXPECT_GE(solved, 1) << "nothing solved: the digests compare empty plans only";
+}
+
+}  // namespace
+}  // namespace rearrange::testing
