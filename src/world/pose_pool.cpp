@@ -23,8 +23,14 @@ std::string describePlacement(const Scene& scene, TypeId type, const Eigen::Isom
          formatPosition(X_WO.translation());
 }
 
+/// The grid cell of coordinate `v`. Clamped to ±1e15 cells, so that an absurdly small cell (a
+/// scene's object radius of 1e-300 m) or a non-finite coordinate cannot overflow the integer;
+/// the clamped positions share the end cells, which only makes those cells' lists longer.
 std::int64_t cellIndex(double v, double cellSize) {
-  return static_cast<std::int64_t>(std::floor(v / cellSize));
+  constexpr double kMaxCell = 1e15;
+  const double cell = std::floor(v / cellSize);
+  if (!(std::abs(cell) <= kMaxCell)) return static_cast<std::int64_t>(cell < 0.0 ? -kMaxCell : kMaxCell);
+  return static_cast<std::int64_t>(cell);
 }
 
 }  // namespace

@@ -182,6 +182,23 @@ TEST(PosePool, AddPoseRejectsBadPlacements) {
             ErrorKind::InvalidArgument);
 }
 
+// An object radius of 1e-300 m made the spatial-hash cell index overflow its integer (undefined
+// behaviour; the scene is in the fuzz corpus, tests/fuzz/corpus/scene/). Cells are clamped now.
+TEST(PosePool, AbsurdlySmallRadiusDoesNotOverflowTheCellIndex) {
+  const auto scene = std::make_shared<const Scene>(Scene::load(
+      std::string(REARRANGE_TEST_DIR) + "/fuzz/corpus/scene/ub_tiny_radius_cell_overflow.json"));
+  PosePool pool(scene);
+  const double z = scene->regions[0].z;
+  const PoseId a = pool.addPose(0, makePlacement(0.5, 0.0, z));
+  const PoseId b = pool.addPose(0, makePlacement(0.55, 0.05, z, 1.0));
+  EXPECT_NE(a, b);
+  EXPECT_EQ(pool.addPose(0, makePlacement(0.5, 0.0, z)), a);
+  EXPECT_EQ(pool.findPose(0, makePlacement(0.55, 0.05, z, 1.0)), b);
+  EXPECT_EQ(pool.findPose(0, makePlacement(0.45, 0.0, z)), kInvalidId);
+  EXPECT_FALSE(pool.overlap(a, b));
+  EXPECT_EQ(kindOf([&] { pool.addPose(0, makePlacement(1e5, 0.0, z)); }), ErrorKind::OffSurface);
+}
+
 TEST(PosePool, GridIsCentredAndSpaced) {
   Scene scene;
   scene.types.push_back(ObjectType::cylinder("c", 0.03, 0.2));
