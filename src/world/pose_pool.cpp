@@ -29,7 +29,8 @@ std::string describePlacement(const Scene& scene, TypeId type, const Eigen::Isom
 std::int64_t cellIndex(double v, double cellSize) {
   constexpr double kMaxCell = 1e15;
   const double cell = std::floor(v / cellSize);
-  if (!(std::abs(cell) <= kMaxCell)) return static_cast<std::int64_t>(cell < 0.0 ? -kMaxCell : kMaxCell);
+  if (!(std::abs(cell) <= kMaxCell))
+    return static_cast<std::int64_t>(cell < 0.0 ? -kMaxCell : kMaxCell);
   return static_cast<std::int64_t>(cell);
 }
 

@@ -24,8 +24,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t t = 0; t < scene->types.size(); ++t) {
       const auto type = static_cast<rearrange::TypeId>(t);
       for (const auto& region : scene->regions)
-        for (const Eigen::Vector2d& corner : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, 0.5),
-                                              Eigen::Vector2d(-0.5, 0.5)}) {
+        for (const Eigen::Vector2d& corner :
+             {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(-0.5, 0.5)}) {
           const Eigen::Vector2d xy = region.toWorld(corner.cwiseProduct(region.size));
           const Eigen::Isometry3d X_WO =
               rearrange::world::makePlacement(xy.x(), xy.y(), region.z, region.yaw);

@@ -16,8 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const rearrange::robot::RobotModel model = rearrange::robot::RobotModel::parseUrdf(
         text, "fuzz_input.urdf", REARRANGE_DATA_DIR "/robots", {REARRANGE_DATA_DIR});
     model.forwardKinematics(model.configuration());
-    for (int link = 0; link < static_cast<int>(model.links().size()); ++link)
-      model.chain(0, link);
+    for (int link = 0; link < static_cast<int>(model.links().size()); ++link) model.chain(0, link);
   } catch (const rearrange::Error&) {
   }
   return 0;
