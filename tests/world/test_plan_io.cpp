@@ -148,6 +148,19 @@ TEST(PlanIo, WriterRejectsMovesOutsideTheProblem) {
   EXPECT_FALSE(std::filesystem::exists(f.dir.file("p.json")));
 }
 
+TEST(PlanIo, ParsePlanReadsTextAsTheFileItNames) {
+  Fixture f;
+  const std::string path = f.dir.file("plan.json");
+  writePlan(path, f.plan, f.problem, f.pool);
+  const PlanFile read = parsePlan(readTextFile(path), "elsewhere.json");
+  EXPECT_EQ(read.source, "elsewhere.json");
+  EXPECT_EQ(read.plan.moves.size(), f.plan.moves.size());
+  EXPECT_NO_THROW(checkPlanMatches(read, f.problem, f.pool));
+  const Error e = errorOf([&] { parsePlan("[", "elsewhere.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_EQ(e.source(), "elsewhere.json");
+}
+
 TEST(PlanIo, MalformedFileIsParse) {
   Fixture f;
   const std::string path = f.dir.write("plan.json", R"({"format": "rearrange-plan", "moves": [)");

@@ -82,6 +82,19 @@ TEST(Problem, SceneIsRelativeToTheProblemFile) {
   EXPECT_NEAR(p.objects[0].start.translation().z(), 0.5, 1e-12);
 }
 
+TEST(Problem, ParseReadsTextAsTheFileItNames) {
+  const std::string text = R"({"scene": "../scenes/tabletop.json", "objects": [{"name": "o",
+      "type": "cylinder", "start": {"x": 0.6, "y": 0.0}, "goal": {"x": 0.7, "y": 0.1}}]})";
+  const std::string source = kData + "/problems/not_a_file.json";
+  const Problem p = Problem::parse(text, source);
+  EXPECT_EQ(p.source, source);
+  EXPECT_EQ(p.scene->source, kTabletop);
+  ASSERT_EQ(p.objects.size(), 1u);
+  const Error e = errorOf([&] { Problem::parse("{\"scene\": 1}", source); });
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_EQ(e.source(), source);
+}
+
 TEST(Problem, SaveRoundTripsAndKeepsTheFingerprint) {
   TempDir dir;
   const Problem p = Problem::load(dir.write("p.json", problemText(twoObjects())));

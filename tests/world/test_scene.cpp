@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 #include "temp_dir.hpp"
 
@@ -74,6 +75,21 @@ TEST(Scene, LoadsAMinimalSceneWithDefaults) {
   EXPECT_EQ(scene.regions[0].margin, 0.0);
   EXPECT_EQ(scene.findType("cyl"), 0);
   EXPECT_EQ(scene.findType("cup"), kInvalidId);
+}
+
+TEST(Scene, ParseReadsTextAsTheFileItNames) {
+  const std::string path = kData + "/scenes/tabletop.json";
+  const std::string source = kData + "/scenes/copy.json";
+  const Scene parsed = Scene::parse(readTextFile(path), source);
+  const Scene loaded = Scene::load(path);
+  EXPECT_EQ(parsed.source, source);
+  EXPECT_EQ(parsed.name, loaded.name);
+  EXPECT_EQ(parsed.robot.urdf, loaded.robot.urdf);
+  ASSERT_EQ(parsed.obstacles.size(), loaded.obstacles.size());
+  EXPECT_EQ(parsed.obstacles[1].meshFile, loaded.obstacles[1].meshFile);
+  const Error e = errorOf([&] { Scene::parse("", source); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_EQ(e.source(), source);
 }
 
 TEST(Scene, DataScenesLoad) {
