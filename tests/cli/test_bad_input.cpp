@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -64,10 +65,10 @@ class BadInput : public ::testing::Test {
     return write(name, scene.dump(1));
   }
 
-  /// The run failed with `code`, named every one of `parts` on stderr, printed no result and
+  /// The run exited 2 (bad input), named every one of `parts` on stderr, printed no result and
   /// wrote nothing.
-  void expectRejected(const CliRun& r, const std::vector<std::string>& parts, int code = 2) const {
-    EXPECT_EQ(r.exitCode, code) << r.out << r.err;
+  void expectRejected(const CliRun& r, const std::vector<std::string>& parts) const {
+    EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
     for (const std::string& part : parts)
       EXPECT_NE(r.err.find(part), std::string::npos) << "stderr does not name '" << part << "':\n"
                                                      << r.err;
@@ -170,6 +171,11 @@ TEST_F(BadInput, OverlappingStartObjects) {
   const std::string path =
       problem("overlap.json", {tabletopObject("c0", 0.6, 0.1), tabletopObject("c1", 0.62, 0.1)});
   expectRejected(solve(path), {path, "objects[0].start and objects[1].start", "overlap"});
+  // Standing in the bowl on the table.
+  nlohmann::json inTheBowl = tabletopObject("c0", 0.84, 0.55);
+  inTheBowl["goal"] = {{"x", 0.65}, {"y", 0.2}};
+  const std::string inBowl = problem("in_bowl.json", {inTheBowl});
+  expectRejected(solve(inBowl), {inBowl, "objects[0].start", "touches static obstacle 'bowl'"});
 }
 
 TEST_F(BadInput, GoalOffEverySurface) {

@@ -68,19 +68,32 @@ resultsOf(const nlohmann::json& runs) {
   return out;
 }
 
-TEST(BenchCli, TwoJobsGiveTheSameRunsAsOneUnderAWorkLimit) {
-  // The planar space only: arm runs compute their edge labels lazily, so even a k = 2 tabletop
-  // run capped by work takes about a minute on two cores.
-  ArmTestDir dir;
-  const std::string arguments =
-      "--env planar --objects 4,8,12 --runs 2 --methods all --work-limit 200 --time-limit 0";
-  const auto one = resultsOf(bench(arguments + " --jobs 1", dir.file("jobs1")));
-  const auto two = resultsOf(bench(arguments + " --jobs 2", dir.file("jobs2")));
-  EXPECT_EQ(one.size(), 3u * 2u * bench::methodNames().size());
-  EXPECT_EQ(one, two);
+/// Runs `bench ARGUMENTS` with one and with two jobs; returns the number of solved runs.
+int expectSameResultsWithTwoJobs(const std::string& arguments, const ArmTestDir& dir,
+                                 const std::string& name, std::size_t runs) {
+  const auto one = resultsOf(bench(arguments + " --jobs 1", dir.file(name + "_jobs1")));
+  const auto two = resultsOf(bench(arguments + " --jobs 2", dir.file(name + "_jobs2")));
+  EXPECT_EQ(one.size(), runs) << name;
+  EXPECT_EQ(one, two) << name;
   int solved = 0;
   for (const auto& [run, result] : one) solved += std::get<0>(result);
-  EXPECT_GE(solved, 1) << "nothing solved: the digests compare empty plans only";
+  return solved;
+}
+
+TEST(BenchCli, TwoJobsGiveTheSameRunsAsOneUnderAWorkLimit) {
+  ArmTestDir dir;
+  const std::size_t methods = bench::methodNames().size();
+  const int planarSolved = expectSameResultsWithTwoJobs(
+      "--env planar --objects 4,8,12 --runs 2 --methods all --work-limit 200 --time-limit 0", dir,
+      "planar", 3 * 2 * methods);
+  // An arm environment too: shard processes load it from the cache and compute their own labels.
+  const int armSolved = expectSameResultsWithTwoJobs(
+      "--env tabletop --objects 2 --runs 2 --methods mrs,fmrs,birrt-fmrs --work-limit 100 "
+      "--time-limit 0 --vertices 300",
+      dir, "tabletop", 2 * 3);
+  // Unsolved runs have no plan digest: the comparison needs some solved ones.
+  EXPECT_GE(planarSolved, 1);
+  EXPECT_GE(armSolved, 1);
 }
 
 }  // namespace
