@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages rearrange needs (idempotent), then configures and builds Release.
+# clang, libclang-rt-dev (libFuzzer) and llvm (llvm-symbolizer) serve the fuzz stage of
+# scripts/test.sh.
 # Usage: scripts/setup.sh [build-dir]   (default: build)
+#        scripts/setup.sh --packages-only  (install the packages, build nothing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${1:-build}"
@@ -10,6 +13,7 @@ PACKAGES=(
   libompl-dev libboost-graph-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib ompl-demos
+  clang libclang-rt-dev llvm
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -20,5 +24,6 @@ if [ "${#missing[@]}" -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+[ "$BUILD_DIR" = "--packages-only" ] && exit 0
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)"
