@@ -54,6 +54,19 @@ PreparedShape::PreparedShape(geometry::Shape shape)
       const geometry::Aabb local = geometry::computeAabb(shape_, Eigen::Isometry3d::Identity());
       localBox_ = geometry::Shape::box(local.max - local.min);
       X_SB_.translation() = 0.5 * (local.min + local.max);
+      // Outside: the local box's longest centre line, with the farthest vertex's distance from
+      // it as radius (tight for a can). No inside capsule: FCL meshes are surfaces.
+      int axis = 0;
+      (local.max - local.min).maxCoeff(&axis);
+      outer_.a = outer_.b = X_SB_.translation();
+      outer_.a[axis] = local.min[axis];
+      outer_.b[axis] = local.max[axis];
+      outer_.radius = 0.0;
+      for (const Eigen::Vector3d& v : shape_.mesh->vertices) {
+        Eigen::Vector3d offset = v - outer_.a;
+        offset[axis] = 0.0;  // the segment spans the box along `axis`
+        outer_.radius = std::max(outer_.radius, offset.norm());
+      }
       break;
     }
   }
@@ -108,7 +121,9 @@ bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const Prepar
              const Eigen::Isometry3d& X_WB) {
   if (a.outerCapsule().radius >= 0.0 && b.outerCapsule().radius >= 0.0) {
     if (!capsulesMeet(a.outerCapsule(), X_WA, b.outerCapsule(), X_WB)) return false;
-    if (capsulesMeet(a.innerCapsule(), X_WA, b.innerCapsule(), X_WB)) return true;
+    if (a.innerCapsule().radius >= 0.0 && b.innerCapsule().radius >= 0.0 &&
+        capsulesMeet(a.innerCapsule(), X_WA, b.innerCapsule(), X_WB))
+      return true;
   }
   static const fcl::CollisionRequestd request;
   fcl::CollisionResultd result;

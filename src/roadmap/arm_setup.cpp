@@ -103,10 +103,14 @@ std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath,
     setup->graspSets_.emplace_back(type);
     setup->resting_.emplace_back(geometry::Shape::cylinder(type.radius + options.margin,
                                                            type.height + 2.0 * options.margin));
-    const collision::PreparedShape shape(type.shape);
+    // The arm carries each object as its placement cylinder, which bounds a mesh (the scene
+    // checks it): conservative, and its tests are primitive ones, far faster than FCL's mesh
+    // tests. The validator replays plans with the exact shape.
+    const collision::PreparedShape shape(geometry::Shape::cylinder(type.radius, type.height));
+    const Eigen::Isometry3d X_OC(Eigen::Translation3d(0.0, 0.0, 0.5 * type.height));
     std::vector<collision::HeldObject> held;
     for (const world::Grasp& g : setup->graspSets_.back().grasps())
-      held.push_back(collision::HeldObject{shape, g.X_OG.inverse() * type.X_OS});
+      held.push_back(collision::HeldObject{shape, g.X_OG.inverse() * X_OC});
     setup->held_.push_back(std::move(held));
   }
   setup->computeReach();

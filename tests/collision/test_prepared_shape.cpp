@@ -3,9 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "rearrange/collision/prepared_shape.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
+#include "rearrange/geometry/mesh_loader.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 
 namespace rearrange::collision {
@@ -80,12 +85,40 @@ TEST(Collide, MeshesGoToFcl) {
   mesh->triangles = {{0, 1, 2}};
   const PreparedShape triangle(geometry::Shape::fromMesh(mesh)),
       ball(geometry::Shape::sphere(0.02));
-  EXPECT_LT(triangle.outerCapsule().radius, 0.0);
+  EXPECT_LT(triangle.innerCapsule().radius, 0.0) << "a surface holds no capsule";
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation().z() = 0.015;
   EXPECT_TRUE(collide(triangle, Eigen::Isometry3d::Identity(), ball, X));
   X.translation().z() = 0.025;
   EXPECT_FALSE(collide(triangle, Eigen::Isometry3d::Identity(), ball, X));
+}
+
+TEST(Collide, MeshOuterCapsuleHoldsEveryVertexAndAgreesWithFcl) {
+  const geometry::Shape can = geometry::Shape::fromMesh(
+      geometry::loadMesh(std::string(REARRANGE_DATA_DIR) + "/meshes/beer_can.obj"));
+  const PreparedShape prepared(can);
+  const PreparedShape::Capsule& outer = prepared.outerCapsule();
+  ASSERT_GE(outer.radius, 0.0);
+  for (const Eigen::Vector3d& v : can.mesh->vertices) {
+    const Eigen::Vector3d d = outer.b - outer.a;
+    const double t = std::clamp((v - outer.a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    EXPECT_LE((v - (outer.a + t * d)).norm(), outer.radius + 1e-12);
+  }
+  // Tight for a can: no wider than its local box's half diagonal across the axis.
+  const geometry::Aabb box = geometry::computeAabb(can, Eigen::Isometry3d::Identity());
+  EXPECT_LE(outer.radius, 0.5 * std::hypot(box.max.x() - box.min.x(), box.max.y() - box.min.y()));
+  Rng rng(33);
+  int collisions = 0;
+  const int n = 3000;
+  for (int i = 0; i < n; ++i) {
+    const geometry::Shape other = randomPrimitive(rng);
+    const Eigen::Isometry3d X_WA = randomPose(rng, 0.15), X_WB = randomPose(rng, 0.15);
+    const bool expected = geometry::shapesCollide(can, X_WA, other, X_WB);
+    ASSERT_EQ(collide(prepared, X_WA, PreparedShape(other), X_WB), expected) << "pair " << i;
+    collisions += expected;
+  }
+  EXPECT_GT(collisions, n / 10);
+  EXPECT_LT(collisions, 9 * n / 10);
 }
 
 }  // namespace

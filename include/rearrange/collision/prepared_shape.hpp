@@ -33,8 +33,7 @@ class PreparedShape {
     Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
     double radius = -1.0;
   };
-  /// A capsule containing the shape (none for meshes): shapes whose outer capsules do not meet
-  /// cannot collide.
+  /// A capsule containing the shape: shapes whose outer capsules do not meet cannot collide.
   const Capsule& outerCapsule() const { return outer_; }
   /// A capsule contained in the shape (none for meshes): shapes whose inner capsules meet collide.
   /// For spheres and capsules both are the shape itself, so their tests need no FCL call.

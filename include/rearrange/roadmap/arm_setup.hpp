@@ -13,7 +13,9 @@
 /// inflated by `margin`, so a collision between two checked states is always seen at one of them.
 /// The exact checker has the obstacles as the scene gives them (for replays and validation).
 ///
-/// A held object (transfer) is the object's own shape attached at X_GO = X_OG^-1; the checker
+/// A held object (transfer) is the object's placement cylinder (for a mesh object, a bound of
+/// its mesh the scene checks on load; primitive tests are far faster than FCL's mesh ones)
+/// attached at X_GO = X_OG^-1; the checker
 /// tests it against static obstacles lifted by collision::kHeldObjectLift, and against the
 /// inflated obstacles like the arm. At a grasp or place configuration it rests on its support
 /// surface, which the inflated support touches: the approach edges are therefore checked while
