@@ -65,6 +65,10 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
   environment.cacheDirectory = options.cacheDir;
   if (options.roadmapVertices > 0) environment.roadmap.vertices = options.roadmapVertices;
   environment.roadmap.seed = options.seed;
+  // Every label up front (and in the cache): the runs then do no geometric checks at all, as in
+  // the paper, and their times do not depend on which run first touched an edge.
+  environment.precomputeTransitLabels = true;
+  environment.precomputeTransferLabels = true;
   if (!options.quiet)
     environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
   const std::string scenePath = options.dataDir + "/scenes/" + name + ".json";
