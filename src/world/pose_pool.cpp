@@ -128,7 +128,7 @@ PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableF
       for (int k = 0; k < params.randomSamples; ++k) {
         const double x = rng.uniform(-0.5 * l.usable.x(), 0.5 * l.usable.x());
         const double y = rng.uniform(-0.5 * l.usable.y(), 0.5 * l.usable.y());
-        add(Eigen::Vector2d(x, y), rng.uniform(-EIGEN_PI, EIGEN_PI));
+        add(Eigen::Vector2d(x, y), region.yaw);
       }
     }
   }
