@@ -60,6 +60,10 @@ int run(const SolveOptions& o) {
   ArmEnvironmentOptions environment;
   environment.cacheDirectory = o.cacheDir;
   environment.roadmap.vertices = o.vertices;
+  // Every label of the scene's roadmap once (then from the cache); the problem's own poses are
+  // labelled incrementally, only on the edges that pass near them.
+  environment.precomputeTransitLabels = true;
+  environment.precomputeTransferLabels = true;
   environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
   std::cerr << "environment: " << problem.scene->source << std::endl;
   const std::unique_ptr<ArmSpace> space = loadArmSpace(problem.scene->source, environment);
