@@ -22,9 +22,10 @@ struct GoalGrid {
   int columns;
 };
 
-// 0.09 m between centres leaves 3 cm between cylinders of radius 3 cm: room for the open fingers
-// of a top grasp (8.6 cm apart), none for the arm to pass between two objects.
-constexpr GoalGrid kTabletopGrid{"table_top", 0.81, 0.07, 0.09, 4, 4};
+// 0.11 m between centres leaves 5 cm between cylinders of radius 3 cm: room for the open
+// fingers (8.6 cm apart) of a grasp beside a placed neighbour, none for the arm to pass between
+// two objects. At 0.09 m a goal beside a placed one could not be reached at all.
+constexpr GoalGrid kTabletopGrid{"table_top", 0.84, 0.02, 0.11, 4, 4};
 // Side grasps only: each row is reached from the open front before the rows in front of it fill.
 constexpr GoalGrid kShelfGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
 // The beer's goal: the middle of the table beside the shelf.
