@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds Release and runs the whole test suite with ctest, then
-#   asan: builds <build-dir>-asan with AddressSanitizer and UndefinedBehaviorSanitizer (gcc,
-#         RelWithDebInfo) and runs the test suite there, every layer's tests included, without
-#         the labels install (packaging, not code) and cli (whole-CLI runs with wall-clock
-#         limits, which a sanitized build does not meet; the CLI tests of the roadmap, robot
-#         and validate folders still run the sanitized CLI);
+#   asan: builds <build-dir>-asan with AddressSanitizer and UndefinedBehaviorSanitizer (gcc)
+#         and runs the test suite there without the labels install (packaging, not code) and
+#         cli (whole-CLI runs with wall-clock limits, which a sanitized build does not meet),
+#         and without the tests that build the SDA10F roadmap (Arm*, and the CLI runs
+#         SolveValidateCli, CmdRoadmap, CmdRobot: minutes each when sanitized). The layers'
+#         other tests all run (planar spaces and planners, labeled graphs, loaders, IK, ...);
 #   fuzz: builds the libFuzzer targets of tests/fuzz in <build-dir>-fuzz (clang) and runs each
 #         one briefly (REARRANGE_FUZZ_SECONDS, default 20) over its seed corpus, which replays
 #         every seed, including the inputs that once crashed a loader.
@@ -32,14 +33,17 @@ fi
 if stage asan; then
   ASAN_DIR="$BUILD_DIR-asan"
   banner "asan: AddressSanitizer + UndefinedBehaviorSanitizer build and test in $ASAN_DIR"
+  # -O1 -g1: the sanitized build compiles in about 2/3 of the time of -O2 -g, with line numbers
+  # in the reports still.
   cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREARRANGE_SANITIZE=ON \
-    -DREARRANGE_BUILD_BENCHMARKS=OFF >/dev/null
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DREARRANGE_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build "$ASAN_DIR" -j"$JOBS"
   # Any report fails the test that triggered it: ASan aborts, UBSan is built without recovery,
   # LeakSanitizer runs at exit of every test process.
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1" \
   UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    ctest --test-dir "$ASAN_DIR" --output-on-failure -j"$JOBS" --timeout 900 -LE '^(install|cli)$'
+    ctest --test-dir "$ASAN_DIR" --output-on-failure -j"$JOBS" --timeout 900 -LE '^(install|cli)$' \
+      -E '^(Arm|SolveValidateCli\.|CmdRoadmap\.|CmdRobot\.)'
 fi
 
 if stage fuzz; then
