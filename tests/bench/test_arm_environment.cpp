@@ -64,14 +64,14 @@ TEST(ArmEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
   EXPECT_EQ(env.name(), "tabletop");
   EXPECT_EQ(env.maxObjects(), 16);
   EXPECT_GT(env.precomputeSeconds(), 0.0);
-  // The goal grid: 4 x 4 at 0.09 m, back row (largest x) first.
+  // The goal grid: 4 x 4 at 0.11 m, back row (largest x) first.
   const std::vector<PoseId>& grid = env.goalPoses();
   ASSERT_EQ(grid.size(), 16u);
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) {
       const Eigen::Vector2d d = xy(env, grid[4 * r + c]) - xy(env, grid[0]);
-      EXPECT_NEAR(d.x(), -0.09 * r, 1e-6);
-      EXPECT_NEAR(d.y(), 0.09 * c, 1e-6);
+      EXPECT_NEAR(d.x(), -0.11 * r, 1e-6);
+      EXPECT_NEAR(d.y(), 0.11 * c, 1e-6);
     }
   for (int k : {2, 8, 13}) {
     const Instance instance = env.makeInstance(k, 11);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <fstream>
 
@@ -169,7 +171,11 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
     labels.labels(e, LabelMode::transit());
   labels.labels(0, LabelMode::transfer(0, 3));
   const std::size_t saved = c.cache.saveLabels(labels, graph.edgeCount(), poses);
-  EXPECT_EQ(saved, (graph.edgeCount() + 2) / 3 + 1);
+  // Each labelled edge in every used mode (one pass labels them all), plus (0, 3) if unused.
+  const std::vector<LabelMode>& used = labels.usedModes();
+  const bool modeUsed =
+      std::find(used.begin(), used.end(), LabelMode::transfer(0, 3)) != used.end();
+  EXPECT_EQ(saved, (graph.edgeCount() + 2) / 3 * used.size() + (modeUsed ? 0 : 1));
 
   ArmLabels fresh(env.setup, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(fresh, graph.edgeCount(), poses), saved);

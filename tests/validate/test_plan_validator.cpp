@@ -26,7 +26,7 @@ using collision::PreparedShape;
 using world::PlanFile;
 using world::ProblemObject;
 
-constexpr GraspId kGrasp = 8;  // the first top grasp (the 8 side grasps come first)
+constexpr GraspId kGrasp = 10;  // the first top grasp (the 10 side grasps come first)
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
@@ -275,13 +275,16 @@ TEST(PlanValidator, RejectsAGraspConfigurationThatDoesNotMatchItsPose) {
   EXPECT_EQ(v.segment, Segment::Transfer);
   EXPECT_EQ(v.waypoint, 0);
   EXPECT_TRUE(contains(v.reason, "pick configuration puts the TCP")) << v.message();
-  EXPECT_TRUE(contains(v.reason, "0.0500 rad away from grasp 8 of object 'b'")) << v.message();
+  EXPECT_TRUE(
+      contains(v.reason, "0.0500 rad away from grasp " + std::to_string(kGrasp) + " of object 'b'"))
+      << v.message();
   // Another grasp id than the configuration was solved for.
   p = f.plan;
   p.moves[2].grasp = kGrasp + 1;
   v = violationOf(f.validate(p));
   EXPECT_EQ(v.move, 2);
-  EXPECT_TRUE(contains(v.reason, "grasp 9 of object 'a'")) << v.message();
+  EXPECT_TRUE(contains(v.reason, "grasp " + std::to_string(kGrasp + 1) + " of object 'a'"))
+      << v.message();
 }
 
 TEST(PlanValidator, RejectsAJointLimitViolation) {
@@ -359,7 +362,8 @@ TEST(PlanValidator, RejectsATopGraspOnARegionWithoutOverhandGrasps) {
   const PlanValidator strict(std::make_shared<const world::Scene>(scene), *f.checker, f.robot.home);
   const Violation v = violationOf(strict.validate(f.objects, f.plan, f.ends));
   EXPECT_EQ(v.move, 0);
-  EXPECT_TRUE(contains(v.reason, "grasp 8 of object 'a' is not allowed on 'table_top'"))
+  EXPECT_TRUE(contains(
+      v.reason, "grasp " + std::to_string(kGrasp) + " of object 'a' is not allowed on 'table_top'"))
       << v.message();
 }
 

@@ -105,7 +105,7 @@ TEST(SolvedPlans, ATransferWaypointPushedIntoTheTableIsCaught) {
   const Solved& s = solved("grid_tabletop_4", "mrs");
   world::PlanFile f = s.file;
   // The middle transfer waypoint of move 1 with the shoulder lowered by 0.6 rad: the arm swings
-  // down into the table (or the held object into something) on the way there.
+  // down into the table, itself or an object on the way there.
   JointPath& transfer = f.plan.moves[1].transfer;
   ASSERT_GE(transfer.size(), 3u);
   transfer[transfer.size() / 2][1] += 0.6;
@@ -113,7 +113,10 @@ TEST(SolvedPlans, ATransferWaypointPushedIntoTheTableIsCaught) {
   EXPECT_EQ(v.move, 1) << v.message();
   EXPECT_EQ(v.segment, Segment::Transfer) << v.message();
   EXPECT_GE(v.step, 0) << v.message();
-  EXPECT_NE(v.reason.find("collides"), std::string::npos) << v.message();
+  // A collision (with the table, an object or the robot itself), not some other violation.
+  EXPECT_TRUE(v.reason.find("collides") != std::string::npos ||
+              v.reason.find("collision") != std::string::npos)
+      << v.message();
 }
 
 TEST(SolvedPlans, AnotherGraspIdThanTheConfigurationsIsCaught) {

@@ -250,7 +250,7 @@ TEST(ProblemErrors, PoseOffEverySurfaceIsOffSurface) {
   for (const std::string& start :
        {std::string(R"({"x": 1.5, "y": 0.0})"), std::string(R"({"x": 1.5, "y": 0.0, "z": 0.8})"),
         std::string(R"({"x": 0.6, "y": 0.0, "z": 0.9})"),
-        std::string(R"({"x": 0.505, "y": 0.0})")}) {
+        std::string(R"({"x": 0.455, "y": 0.0})")}) {
     const Error e = problemError(dir, problemText(twoObjects(start)));
     EXPECT_EQ(e.kind(), ErrorKind::OffSurface) << start;
     EXPECT_TRUE(contains(e.reason(), "objects[0].start")) << e.reason();
