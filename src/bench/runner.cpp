@@ -107,6 +107,10 @@ std::vector<RunRecord> runBenchmark(
         rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         rec.overrun = request.timeLimit > 0 ? std::max(0.0, rec.seconds - request.timeLimit) : 0.0;
         rec.status = toString(status);
+        // A run stopped by its work cap is not a timeout: say which limit ended it.
+        if (status == PlannerStatus::Timeout && request.workLimit > 0 &&
+            termination.work() >= request.workLimit)
+          rec.status = "work limit";
         const PlannerData data = planner->data();
         rec.iterations = data.iterations;
         rec.startTreeSize = data.startTreeSize;

@@ -6,6 +6,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/mcr/move_search.hpp"
+#include "rearrange/space/roadmap_move.hpp"
 
 namespace rearrange {
 
@@ -119,32 +120,7 @@ MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
-  mcr::MoveSearchQuery q;
-  q.from = query.from;
-  q.to = query.to;
-  q.heldType = type;
-  q.hard = query.hard;
-  q.soft = query.soft;
-  const mcr::MoveSearchResult r =
-      mcr::findMove(search_, roadmap_->graph, *labels_, q, strategy, termination);
-  MoveResult out;
-  out.found = r.found;
-  out.counters = r.counters;
-  if (!r.found) return out;
-  out.labels = r.labels;
-  out.length = r.length;
-  out.move.object = query.object;
-  out.move.from = query.from;
-  out.move.to = query.to;
-  out.move.grasp = r.grasp;
-  auto waypoints = [&](const std::vector<VertexId>& vertices, JointPath& path) {
-    path.reserve(vertices.size());
-    for (VertexId v : vertices) path.emplace_back(roadmap_->graph.configuration(v));
-  };
-  waypoints(r.transitIn, out.move.transitIn);
-  waypoints(r.transfer, out.move.transfer);
-  waypoints(r.transitOut, out.move.transitOut);
-  return out;
+  return searchRoadmapMove(search_, roadmap_->graph, *labels_, query, type, strategy, termination);
 }
 
 std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {
@@ -198,17 +174,19 @@ Instance ArmSpace::instance(const world::Problem& problem) {
   std::vector<PoseId> start, goal;
   for (std::size_t i = 0; i < problem.objects.size(); ++i) {
     const world::ProblemObject& o = problem.objects[i];
-    const std::string what = "objects[" + std::to_string(i) + "] ('" + o.name + "')";
+    // Named as the world layer names problem fields: objects[i].start ('name').
     auto add = [&](const Eigen::Isometry3d& X_WO, const char* which) {
+      const std::string what =
+          "objects[" + std::to_string(i) + "]." + which + " ('" + o.name + "')";
       PoseId id;
       try {
         id = addPose(o.type, X_WO);
       } catch (const Error& e) {
-        throw Error(e.kind(), source, what + " " + which + ": " + e.reason());
+        throw Error(e.kind(), source, what + ": " + e.reason());
       }
       if (!poseReachable_[static_cast<std::size_t>(id)])
         throw Error(ErrorKind::Unreachable, source,
-                    what + " " + which + ": no grasp of this pose is joined to the roadmap's home");
+                    what + ": no grasp of this pose is joined to the roadmap's home");
       return id;
     };
     out.objectTypes.push_back(o.type);

@@ -8,6 +8,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/mcr/move_search.hpp"
+#include "rearrange/space/roadmap_move.hpp"
 
 namespace rearrange {
 namespace {
@@ -417,32 +418,7 @@ MoveResult PlanarSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(scene_.poses[query.to].type));
-  mcr::MoveSearchQuery q;
-  q.from = query.from;
-  q.to = query.to;
-  q.heldType = type;
-  q.hard = query.hard;
-  q.soft = query.soft;
-  const mcr::MoveSearchResult r =
-      mcr::findMove(search_, graph_, *labels_, q, strategy, termination);
-  MoveResult out;
-  out.found = r.found;
-  out.counters = r.counters;
-  if (!r.found) return out;
-  out.labels = r.labels;
-  out.length = r.length;
-  out.move.object = query.object;
-  out.move.from = query.from;
-  out.move.to = query.to;
-  out.move.grasp = r.grasp;
-  auto waypoints = [&](const std::vector<VertexId>& vertices, JointPath& path) {
-    path.reserve(vertices.size());
-    for (VertexId v : vertices) path.emplace_back(graph_.configuration(v));
-  };
-  waypoints(r.transitIn, out.move.transitIn);
-  waypoints(r.transfer, out.move.transfer);
-  waypoints(r.transitOut, out.move.transitOut);
-  return out;
+  return searchRoadmapMove(search_, graph_, *labels_, query, type, strategy, termination);
 }
 
 std::vector<PoseId> PlanarSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {

@@ -197,7 +197,7 @@ TEST_F(BadInput, UnreachablePose) {
                                  {"goal", {{"x", 0.71}, {"y", 0.30}}}};
   const std::string path = problem("unreachable.json", {object}, kData + "/scenes/shelf.json");
   expectRejected(solve(path),
-                 {path, "objects[0] ('lost') start", "no grasp", "collision-free IK solution"});
+                 {path, "objects[0].start ('lost')", "no grasp", "collision-free IK solution"});
 }
 
 TEST_F(BadInput, MissingMesh) {
