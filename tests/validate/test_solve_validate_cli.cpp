@@ -3,7 +3,8 @@
 // data/problems: exit codes, the JSON line, the plan file written only on success, validate
 // accepting it and rejecting a corrupted copy (bad input: tests/cli/test_bad_input.cpp). Problems
 // whose file name contains "nonmonotone" must not be solved by mRS (complete for monotone
-// instances) and must be by BiRRT(fmRS).
+// instances) and must be by the Bi-RRT with each primitive and by PRM(fmRS): in the shelf swap
+// the back object must leave past the front one, which has to move away and come back.
 //
 // The arm environments are built with a small roadmap and cached in a directory under the system
 // temporary folder, shared by runs (the cache is keyed by the files' contents).
@@ -129,7 +130,7 @@ TEST(SolveValidateCli, ExamplesAreSolvedAndTheirPlansValidate) {
     for (const std::string& method : methods) expectSolvedAndValid(name, method);
 }
 
-TEST(SolveValidateCli, NonmonotoneExamplesDefeatMrsAndAreSolvedByBirrtFmrs) {
+TEST(SolveValidateCli, NonmonotoneExamplesDefeatMrsAndAreSolvedByTheTaskPlanners) {
   for (const std::string& name : exampleProblems()) {
     if (!contains(name, "nonmonotone")) continue;
     const Solved& s = solve(problemPath(name), "mrs");
@@ -140,7 +141,14 @@ TEST(SolveValidateCli, NonmonotoneExamplesDefeatMrsAndAreSolvedByBirrtFmrs) {
     EXPECT_TRUE(j.contains("valid") && j["valid"].is_null()) << s.run.out;
     EXPECT_NE(j.value("status", ""), "exact solution");
     EXPECT_FALSE(fs::exists(s.plan)) << "a plan was written for an unsolved problem";
-    expectSolvedAndValid(name, "birrt-fmrs");
+    std::ifstream problem(problemPath(name));
+    const std::size_t objects = nlohmann::json::parse(problem).at("objects").size();
+    for (const char* method : {"birrt-pp", "birrt-mrs", "birrt-fmrs", "prm-fmrs"}) {
+      expectSolvedAndValid(name, method);
+      // Some object moves twice: no plan with one move per object exists.
+      const nlohmann::json j = lastJsonLine(solve(problemPath(name), method).run.out);
+      EXPECT_GT(j.value("moves", 0), static_cast<int>(objects)) << name << " " << method;
+    }
   }
 }
 
