@@ -2,29 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "error_of.hpp"
 #include "temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;
 
-namespace {
-
-/// The Error `f` throws (fails the test if none).
-Error errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return Error(ErrorKind::InvalidArgument, "", "");
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-}  // namespace
+using rearrange::testing::contains;
+using rearrange::testing::errorOf;
 
 TEST(ParseJson, SyntaxErrorNamesFileLineAndColumn) {
   const Error e = errorOf([] { parseJson("{\n  \"a\": 1,\n  \"b\": x\n}", "f.json"); });

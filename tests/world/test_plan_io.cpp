@@ -8,29 +8,19 @@
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/world/json_reader.hpp"
+
+#include "error_of.hpp"
 #include "temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;
 using rearrange::testing::TempDir;
+using rearrange::testing::contains;
+using rearrange::testing::errorOf;
 
 namespace {
 
 const std::string kData = REARRANGE_DATA_DIR;
-
-Error errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return Error(ErrorKind::InvalidArgument, "", "");
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 JointPath randomPath(Rng& rng, int waypoints) {
   JointPath path;

@@ -5,30 +5,20 @@
 #include <functional>
 
 #include "rearrange/core/error.hpp"
+
+#include "error_of.hpp"
 #include "temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;
 using rearrange::testing::TempDir;
+using rearrange::testing::contains;
+using rearrange::testing::errorOf;
 
 namespace {
 
 const std::string kData = REARRANGE_DATA_DIR;
 const std::string kTabletop = kData + "/scenes/tabletop.json";
-
-Error errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return Error(ErrorKind::InvalidArgument, "", "");
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 /// A problem on `scene` with the given objects array.
 std::string problemText(const std::string& objects, const std::string& scene = kTabletop) {
