@@ -52,14 +52,19 @@ TEST(PlanarBenchmark, EveryMethodRunsEveryInstanceAndEverySolutionIsValid) {
   for (const RunRecord& r : records) {
     EXPECT_FALSE(r.invalidPlan()) << r.method << " k=" << r.objects << ": " << r.invalidReason;
     EXPECT_EQ(r.solved, r.status == "exact solution") << r.method << " " << r.status;
-    if (r.solved) EXPECT_GE(r.moves, 1);
-    if (r.solved) EXPECT_FALSE(r.planDigest.empty());
+    if (r.solved) {
+      EXPECT_GE(r.moves, 1);
+      EXPECT_FALSE(r.planDigest.empty());
+    }
     solved += r.solved;
   }
   EXPECT_GT(solved, 14);  // the 2-object instances at least
   // The same instance for every method: the k = 2 instances are solved by all of them.
-  for (const RunRecord& r : records)
-    if (r.objects == 2) EXPECT_TRUE(r.solved) << r.method << " run " << r.run;
+  for (const RunRecord& r : records) {
+    if (r.objects == 2) {
+      EXPECT_TRUE(r.solved) << r.method << " run " << r.run;
+    }
+  }
 }
 
 TEST(PlanarBenchmark, ShardsCoverEachRunOnceAndWorkCappedRunsRepeat) {
