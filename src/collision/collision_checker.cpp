@@ -46,13 +46,18 @@ struct CollisionChecker::Impl {
 
 namespace {
 
+/// A held object where the tip puts it: its pose X_WO and world AABB.
+struct HeldPlacement {
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  geometry::Aabb aabb;
+};
+
 /// Per-thread scratch space of one query.
 struct Scratch {
   std::vector<Eigen::Isometry3d> linkPoses;
   std::vector<Eigen::Isometry3d> shapePoses;  ///< moving shapes
   std::vector<geometry::Aabb> shapeAabbs;     ///< moving shapes
-  Eigen::Isometry3d heldPose;
-  geometry::Aabb heldAabb;
+  HeldPlacement held;                         ///< the held object given to place()
   std::vector<char> marks;
 };
 
@@ -63,6 +68,14 @@ void checkSize(const Impl& impl, const GroupConfiguration& q) {
     throw Error(ErrorKind::InvalidArgument, "q",
                 "has " + std::to_string(q.size()) + " values, the planning group has " +
                     std::to_string(impl.group->dof()));
+}
+
+/// `held` carried by the tip at the placed state `s`.
+HeldPlacement placeHeld(const Impl& impl, const Scratch& s, const HeldObject& held) {
+  HeldPlacement out;
+  out.X_WO = s.linkPoses[impl.tipSlot] * held.X_GO;
+  out.aabb = held.shape.worldAabb(out.X_WO);
+  return out;
 }
 
 /// Poses and AABBs of the moving shapes (and the held object) at q.
@@ -78,10 +91,7 @@ Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* 
     scratch.shapePoses[i] = scratch.linkPoses[s.slot] * s.X_LS;
     scratch.shapeAabbs[i] = s.shape.worldAabb(scratch.shapePoses[i]);
   }
-  if (held) {
-    scratch.heldPose = scratch.linkPoses[impl.tipSlot] * held->X_GO;
-    scratch.heldAabb = held->shape.worldAabb(scratch.heldPose);
-  }
+  if (held) scratch.held = placeHeld(impl, scratch, *held);
   return scratch;
 }
 
@@ -117,19 +127,19 @@ bool hitsObstacle(const Impl& impl, const PreparedShape& shape, const Eigen::Iso
   });
 }
 
-/// The held object at X_WO (AABB `box`) against the static obstacles (lifted by kHeldObjectLift)
-/// and the robot's non-gripper links at the placed state `s`.
+/// The held object placed at `at` against the static obstacles (lifted by kHeldObjectLift) and
+/// the robot's non-gripper links at the placed state `s`.
 bool heldCollides(const Impl& impl, const Scratch& s, const HeldObject& held,
-                  const Eigen::Isometry3d& X_WO, const geometry::Aabb& box) {
-  Eigen::Isometry3d lifted = X_WO;
+                  const HeldPlacement& at) {
+  Eigen::Isometry3d lifted = at.X_WO;
   lifted.translation().z() += kHeldObjectLift;
-  geometry::Aabb liftedBox = box;
+  geometry::Aabb liftedBox = at.aabb;
   liftedBox.min.z() += kHeldObjectLift;
   liftedBox.max.z() += kHeldObjectLift;
   if (hitsObstacle(impl, held.shape, lifted, liftedBox)) return true;
   for (int t : impl.heldTargets)
-    if (box.overlaps(aabbOf(impl, s, t)) &&
-        collide(held.shape, X_WO, impl.shapes[t].shape, poseOf(impl, s, t)))
+    if (at.aabb.overlaps(aabbOf(impl, s, t)) &&
+        collide(held.shape, at.X_WO, impl.shapes[t].shape, poseOf(impl, s, t)))
       return true;
   return false;
 }
@@ -137,7 +147,7 @@ bool heldCollides(const Impl& impl, const Scratch& s, const HeldObject& held,
 bool obstaclesCollide(const Impl& impl, const Scratch& s, const HeldObject* held) {
   for (int i = 0; i < impl.movingCount; ++i)
     if (hitsObstacle(impl, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i])) return true;
-  return held && heldCollides(impl, s, *held, s.heldPose, s.heldAabb);
+  return held && heldCollides(impl, s, *held, s.held);
 }
 
 /// Links joined to `tip` through fixed joints only.
@@ -295,7 +305,7 @@ bool CollisionChecker::collidesWithObject(const GroupConfiguration& q, const Pre
     if (s.shapeAabbs[i].overlaps(box) &&
         collide(impl_->shapes[i].shape, s.shapePoses[i], object, X_WO))
       return true;
-  return held && s.heldAabb.overlaps(box) && collide(held->shape, s.heldPose, object, X_WO);
+  return held && s.held.aabb.overlaps(box) && collide(held->shape, s.held.X_WO, object, X_WO);
 }
 
 namespace {
@@ -317,14 +327,13 @@ void appendHits(const PlacementSet::Impl& set, const PreparedShape& shape,
 
 /// The hits of the group's links at the placed state `s` (and of `held` if given), ascending.
 void bodyHits(const Impl& impl, const Scratch& s, const PlacementSet::Impl& set,
-              const HeldObject* held, const Eigen::Isometry3d& heldPose,
-              const geometry::Aabb& heldAabb, bool links, const std::vector<char>* skip,
-              std::vector<char>& marks, std::vector<int>& hits) {
+              const HeldObject* held, const HeldPlacement& heldAt, bool links,
+              const std::vector<char>* skip, std::vector<char>& marks, std::vector<int>& hits) {
   hits.clear();
   if (links)
     for (int i = 0; i < impl.movingCount; ++i)
       appendHits(set, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i], skip, marks, hits);
-  if (held) appendHits(set, held->shape, heldPose, heldAabb, skip, marks, hits);
+  if (held) appendHits(set, held->shape, heldAt.X_WO, heldAt.aabb, skip, marks, hits);
   for (int p : hits) marks[p] = 0;
   std::sort(hits.begin(), hits.end());
 }
@@ -338,7 +347,7 @@ void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
   Scratch& s = place(*impl_, q, held);
   const PlacementSet::Impl& set = *placements.impl_;
   s.marks.resize(std::max(s.marks.size(), set.placements.size()), 0);
-  bodyHits(*impl_, s, set, held, s.heldPose, s.heldAabb, true, skip, s.marks, hits);
+  bodyHits(*impl_, s, set, held, s.held, true, skip, s.marks, hits);
 }
 
 void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
@@ -355,13 +364,8 @@ void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
   hits.resize(bodies.size());
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const HeldObject* held = bodies[b];
-    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    geometry::Aabb box;
-    if (held) {
-      pose = s.linkPoses[impl_->tipSlot] * held->X_GO;
-      box = held->shape.worldAabb(pose);
-    }
-    bodyHits(*impl_, s, set, held, pose, box, held == nullptr, skips[b], s.marks, hits[b]);
+    const HeldPlacement at = held ? placeHeld(*impl_, s, *held) : HeldPlacement();
+    bodyHits(*impl_, s, set, held, at, held == nullptr, skips[b], s.marks, hits[b]);
   }
 }
 
@@ -371,9 +375,7 @@ void CollisionChecker::heldObjectsCollide(const GroupConfiguration& q,
   const Scratch& s = place(*impl_, q, nullptr);
   collides.assign(held.size(), 0);
   for (std::size_t h = 0; h < held.size(); ++h) {
-    if (!held[h]) continue;
-    const Eigen::Isometry3d X_WO = s.linkPoses[impl_->tipSlot] * held[h]->X_GO;
-    collides[h] = heldCollides(*impl_, s, *held[h], X_WO, held[h]->shape.worldAabb(X_WO));
+    if (held[h]) collides[h] = heldCollides(*impl_, s, *held[h], placeHeld(*impl_, s, *held[h]));
   }
 }
 
@@ -384,7 +386,7 @@ void CollisionChecker::bodyAabbs(const GroupConfiguration& q,
   aabbs.assign(bodies.size(), geometry::Aabb());
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     if (const HeldObject* held = bodies[b]) {
-      aabbs[b] = held->shape.worldAabb(s.linkPoses[impl_->tipSlot] * held->X_GO);
+      aabbs[b] = placeHeld(*impl_, s, *held).aabb;
       continue;
     }
     for (int i = 0; i < impl_->movingCount; ++i) aabbs[b].extend(s.shapeAabbs[i]);
@@ -397,7 +399,7 @@ void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometr
   aabbs.assign(impl_->aabbLinks.size() + (held ? 1 : 0), geometry::Aabb());
   for (int i = 0; i < impl_->movingCount; ++i)
     aabbs[impl_->shapes[i].aabbEntry].extend(s.shapeAabbs[i]);
-  if (held) aabbs.back() = s.heldAabb;
+  if (held) aabbs.back() = s.held.aabb;
 }
 
 AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group,
