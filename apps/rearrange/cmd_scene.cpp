@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
@@ -96,8 +98,45 @@ int run(const SceneCommandOptions& o) {
   options.threads = o.threads;
   const std::unique_ptr<roadmap::ArmRoadmap> pool = roadmap::buildArmPosePool(
       *setup, options, [](const std::string& line) { std::cerr << line << std::endl; });
-  std::size_t grasps = 0;
+  std::size_t grasps = 0, topReachable = 0;
   for (const auto& perPose : pool->grasps) grasps += perPose.size();
+  // Per region a map of its poses, back (largest x) row first: which grasps reach each one. Top
+  // grasps pass over the neighbours; side grasps sweep the arm through them, so where only side
+  // grasps reach, a cluttered surface is hard.
+  for (std::size_t r = 0; r < scene.regions.size(); ++r) {
+    // Cells of the pool's grid spacing (its random poses fall into them too).
+    const double cellSize = scene.posePool.gridSpacing;
+    std::map<long, std::map<long, char>> cells;  // -x, y in cells
+    for (PoseId p = 0; p < static_cast<PoseId>(pool->pool.size()); ++p) {
+      if (pool->pool.region(p) != static_cast<int>(r)) continue;
+      bool top = false;
+      for (const roadmap::GraspConfiguration& g : pool->grasps[p])
+        top |= setup->graspSet(pool->pool.type(p)).grasp(g.grasp).kind == world::GraspKind::Top;
+      topReachable += top ? 1 : 0;
+      const Eigen::Vector3d xyzW = pool->pool.X_WO(p).translation();
+      char& cell = cells[-std::lround(xyzW.x() / cellSize)][std::lround(xyzW.y() / cellSize)];
+      cell = std::max(cell, top ? 'T' : 's');
+    }
+    std::cout << "reachability of " << scene.regions[r].name
+              << " (T: a top grasp reaches, s: side grasps only; back row first, y growing "
+                 "to the right):\n";
+    long minY = std::numeric_limits<long>::max(), maxY = std::numeric_limits<long>::min();
+    for (const auto& [minusX, row] : cells) {
+      minY = std::min(minY, row.begin()->first);
+      maxY = std::max(maxY, row.rbegin()->first);
+    }
+    for (const auto& [minusX, row] : cells) {
+      char text[64];
+      std::snprintf(text, sizeof text, "  x %6.3f  ", -minusX * cellSize);
+      std::string line(static_cast<std::size_t>(maxY - minY + 1), ' ');
+      for (const auto& [y, cell] : row) line[static_cast<std::size_t>(y - minY)] = cell;
+      std::cout << text << line << "\n";
+    }
+    char text[64];
+    std::snprintf(text, sizeof text, "  columns from y %.3f every %.3f m\n", minY * cellSize,
+                  cellSize);
+    std::cout << text;
+  }
   const std::size_t reachable = pool->pool.size();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -105,6 +144,7 @@ int run(const SceneCommandOptions& o) {
       {"scene", o.scene},
       {"poses", pool->stats.candidatePoses},
       {"reachable", reachable},
+      {"top_reachable", topReachable},
       {"grasps_per_pose",
        reachable > 0 ? static_cast<double>(grasps) / static_cast<double>(reachable) : 0.0},
       {"seconds", seconds},

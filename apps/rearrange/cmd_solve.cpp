@@ -12,12 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "problem_environment.hpp"
 #include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/space/arm_environment.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
-#include "rearrange/world/problem.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -56,18 +55,10 @@ int run(const SolveOptions& o) {
                   "cannot write the plan: directory '" + directory.string() + "' does not exist");
   }
 
-  const world::Problem problem = world::Problem::load(o.problem);
-  ArmEnvironmentOptions environment;
-  environment.cacheDirectory = o.cacheDir;
-  environment.roadmap.vertices = o.vertices;
-  // Every label of the scene's roadmap once (then from the cache); the problem's own poses are
-  // labelled incrementally, only on the edges that pass near them.
-  environment.precomputeTransitLabels = true;
-  environment.precomputeTransferLabels = true;
-  environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
-  std::cerr << "environment: " << problem.scene->source << std::endl;
-  const std::unique_ptr<ArmSpace> space = loadArmSpace(problem.scene->source, environment);
-  const Instance instance = space->instance(problem);
+  const ProblemEnvironment env = loadProblemEnvironment(o.problem, o.cacheDir, o.vertices);
+  const world::Problem& problem = env.problem;
+  const std::unique_ptr<ArmSpace>& space = env.space;
+  const Instance& instance = env.instance;
 
   std::unique_ptr<TaskPlanner> planner = bench::makeMethod(o.method, *space, o.seed);
   Termination termination = Termination::never();

@@ -25,13 +25,16 @@ struct GoalGrid {
 // 0.11 m between centres leaves 5 cm between cylinders of radius 3 cm: room for the open
 // fingers (8.6 cm apart) of a grasp beside a placed neighbour, none for the arm to pass between
 // two objects. At 0.09 m a goal beside a placed one could not be reached at all.
-constexpr GoalGrid kTabletopGrid{"table_top", 0.84, 0.02, 0.11, 4, 4};
+constexpr GoalGrid kTabletopGrid{"table_top", 0.715, 0.17, 0.11, 4, 4};
 // Side grasps only: each row is reached from the open front before the rows in front of it fill.
 constexpr GoalGrid kShelfGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
 // The beer's goal: the middle of the table beside the shelf.
 constexpr const char* kBeerGoalRegion = "table_top";
 
-constexpr double kTableSpacing = 0.14;  // minimum distance between starts (BENCHMARKS.md)
+// Minimum distance between starts. The authors' 0.14 m (BENCHMARKS.md) was for cups of radius
+// 2 cm; 0.11 m leaves our 3 cm cylinders the goal grid's 5 cm gaps (room for open top-grasp
+// fingers) and lets 16 starts fit on the part of the table that top grasps reach.
+constexpr double kTableSpacing = 0.11;
 constexpr double kShelfSpacing = 0.10;
 constexpr int kBeerObjects = 6;
 

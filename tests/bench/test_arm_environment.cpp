@@ -76,7 +76,7 @@ TEST(ArmEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
   for (int k : {2, 8, 13}) {
     const Instance instance = env.makeInstance(k, 11);
     ASSERT_EQ(instance.objectCount(), static_cast<std::size_t>(k));
-    expectValidStarts(env, instance, 0.14);
+    expectValidStarts(env, instance, 0.11);
     for (int i = 0; i < k; ++i) EXPECT_EQ(instance.goal[i], grid[static_cast<std::size_t>(i)]);
     const Instance again = env.makeInstance(k, 11);
     EXPECT_EQ(again.start, instance.start);

@@ -172,7 +172,7 @@ TEST_F(BadInput, OverlappingStartObjects) {
       problem("overlap.json", {tabletopObject("c0", 0.6, 0.1), tabletopObject("c1", 0.62, 0.1)});
   expectRejected(solve(path), {path, "objects[0].start and objects[1].start", "overlap"});
   // Standing in the bowl on the table.
-  nlohmann::json inTheBowl = tabletopObject("c0", 0.84, 0.55);
+  nlohmann::json inTheBowl = tabletopObject("c0", 0.70, 0.68);
   inTheBowl["goal"] = {{"x", 0.65}, {"y", 0.2}};
   const std::string inBowl = problem("in_bowl.json", {inTheBowl});
   expectRejected(solve(inBowl), {inBowl, "objects[0].start", "touches static obstacle 'bowl'"});

@@ -88,6 +88,21 @@ TEST(PlanPostprocess, DropsMovesThatReturnAnObject) {
   EXPECT_EQ(c.queries, 0u);
 }
 
+TEST(PlanPostprocess, StopsWithTheTerminationAndKeepsAnExecutablePlan) {
+  FakeScene s = open();
+  s.instance.goal = Arrangement({7, 6});
+  const Plan in =
+      planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
+  SearchCounters c;
+  Termination spent = Termination::afterWork(1);
+  spent.count();
+  ASSERT_TRUE(spent.shouldStop());
+  const Plan out = postProcessPlan(s.space, s.instance.start, in, c, spent);
+  ASSERT_EQ(out.moves.size(), 3u);  // unchanged: the merge of A's moves is not tried
+  EXPECT_TRUE(s.space.checkPlan(s.instance, out));
+  EXPECT_EQ(c.queries, 0u);
+}
+
 TEST(PlanPostprocess, RejectsAPlanThatDoesNotStartHere) {
   FakeScene s = open();
   const Plan in = planOf({moveOf(s.space, A, 3, 5)});

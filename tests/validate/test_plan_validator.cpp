@@ -60,7 +60,7 @@ struct Fixture {
     // in the way of another's slide.
     const Eigen::Isometry3d A0 = place(0.56, 0.25), A1 = place(0.69, 0.25), A2 = place(0.60, 0.36);
     const Eigen::Isometry3d B0 = place(0.72, 0.45), B1 = place(0.60, 0.50);
-    const Eigen::Isometry3d C0 = place(0.80, 0.30);
+    const Eigen::Isometry3d C0 = place(0.72, 0.37);
     objects = {{"a", 0, A0, A2}, {"b", 0, B0, B1}, {"c", 0, C0, C0}};
     addMove(0, A0, A1);
     addMove(1, B0, B1);
@@ -241,11 +241,11 @@ TEST(PlanValidator, RejectsADroppedMove) {
 TEST(PlanValidator, RejectsAWrongFinalArrangement) {
   const Fixture& f = fixture();
   std::vector<ProblemObject> objects = f.objects;
-  objects[2].goal = world::makePlacement(0.80, 0.35, 0.80);  // 'c' is never moved there
+  objects[2].goal = world::makePlacement(0.66, 0.40, 0.80);  // 'c' is never moved there
   const Violation v = violationOf(f.validate(f.plan, f.ends, objects));
   EXPECT_EQ(v.move, -1);
   EXPECT_TRUE(contains(
-      v.reason, "object 'c' is at (0.800, 0.300, 0.800) yaw 0.000, its goal is (0.800, 0.350"))
+      v.reason, "object 'c' is at (0.720, 0.370, 0.800) yaw 0.000, its goal is (0.660, 0.400"))
       << v.message();
 }
 
@@ -346,11 +346,11 @@ TEST(PlanValidator, RejectsAHeldObjectThroughARestingOne) {
 TEST(PlanValidator, RejectsAPlaceOverlappingAnotherObject) {
   const Fixture& f = fixture();
   std::vector<PlanFile::MoveRecord> e = f.ends;
-  e[0].X_WTo = world::makePlacement(0.76, 0.30, 0.80);  // 4 cm from 'c' (radii 3 cm)
+  e[0].X_WTo = world::makePlacement(0.72, 0.33, 0.80);  // 4 cm from 'c' (radii 3 cm)
   const Violation v = violationOf(f.validate(f.plan, e, f.objects));
   EXPECT_EQ(v.move, 0);
   EXPECT_TRUE(contains(v.reason,
-                       "object 'a' placed at (0.760, 0.300, 0.800) yaw 0.000 overlaps object 'c'"))
+                       "object 'a' placed at (0.720, 0.330, 0.800) yaw 0.000 overlaps object 'c'"))
       << v.message();
 }
 

@@ -91,24 +91,22 @@ TEST(SolvedPlans, DroppingTheFirstMoveIsCaught) {
   world::PlanFile f = s.file;
   f.plan.moves.erase(f.plan.moves.begin());
   f.records.erase(f.records.begin());
-  // Every later move picks its object at its start, so the replay ends with the first move's
-  // object away from its goal, unless a later move runs into it first.
+  // Every later move picks its object at its start, so the first move's object stays at its
+  // start: the replay ends with it away from its goal, or a later move runs into it or is placed
+  // onto it. Either way the violation names it.
   const Violation v = violationOf(s.validate(f));
-  EXPECT_TRUE(v.move == -1 || v.segment != Segment::None) << v.message();
-  if (v.move == -1) {
-    EXPECT_NE(v.reason.find("object '" + s.file.records[0].objectName + "'"), std::string::npos)
-        << v.message();
-  }
+  EXPECT_NE(v.message().find("object '" + s.file.records[0].objectName + "'"), std::string::npos)
+      << v.message();
 }
 
 TEST(SolvedPlans, ATransferWaypointPushedIntoTheTableIsCaught) {
   const Solved& s = solved("grid_tabletop_4", "mrs");
   world::PlanFile f = s.file;
-  // The middle transfer waypoint of move 1 with the shoulder lowered by 0.6 rad: the arm swings
+  // The middle transfer waypoint of move 1 with the shoulder pitched by -0.6 rad: the arm swings
   // down into the table, itself or an object on the way there.
   JointPath& transfer = f.plan.moves[1].transfer;
   ASSERT_GE(transfer.size(), 3u);
-  transfer[transfer.size() / 2][1] += 0.6;
+  transfer[transfer.size() / 2][1] -= 0.6;
   const Violation v = violationOf(s.validate(f));
   EXPECT_EQ(v.move, 1) << v.message();
   EXPECT_EQ(v.segment, Segment::Transfer) << v.message();

@@ -231,7 +231,7 @@ TEST(PosePool, RefusesAGridTooFine) {
 
 TEST(PosePool, DataScenesKeepPlacementsWithinReachOfTheLeftArm) {
   // The left shoulder is at (0.10, 0.265, 1.20) in the base frame; shoulder to TCP is about 1 m.
-  // Every side-grasp point of every pool pose stays 0.45-0.95 m from it, in front of the robot.
+  // Every side-grasp point of every pool pose stays 0.40-0.95 m from it, in front of the robot.
   const Eigen::Vector3d shoulder(0.10, 0.265, 1.20);
   for (const char* name : {"tabletop", "shelf", "beer"}) {
     SCOPED_TRACE(name);
@@ -242,9 +242,9 @@ TEST(PosePool, DataScenesKeepPlacementsWithinReachOfTheLeftArm) {
       const Eigen::Vector3d grasp =
           pool.X_WO(id).translation() + Eigen::Vector3d(0, 0, type.grasps.sideHeight);
       const double d = (grasp - shoulder).norm();
-      EXPECT_GE(d, 0.45) << id;
+      EXPECT_GE(d, 0.40) << id;
       EXPECT_LE(d, 0.95) << id;
-      EXPECT_GT(grasp.x(), 0.4) << id;
+      EXPECT_GT(grasp.x(), 0.35) << id;
     }
   }
 }

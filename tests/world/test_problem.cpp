@@ -240,7 +240,7 @@ TEST(ProblemErrors, PoseOffEverySurfaceIsOffSurface) {
   for (const std::string& start :
        {std::string(R"({"x": 1.5, "y": 0.0})"), std::string(R"({"x": 1.5, "y": 0.0, "z": 0.8})"),
         std::string(R"({"x": 0.6, "y": 0.0, "z": 0.9})"),
-        std::string(R"({"x": 0.455, "y": 0.0})")}) {
+        std::string(R"({"x": 0.80, "y": 0.0})")}) {
     const Error e = problemError(dir, problemText(twoObjects(start)));
     EXPECT_EQ(e.kind(), ErrorKind::OffSurface) << start;
     EXPECT_TRUE(contains(e.reason(), "objects[0].start")) << e.reason();
@@ -266,9 +266,9 @@ TEST(ProblemErrors, GoalObjectsOverlappingIsOverlap) {
 
 TEST(ProblemErrors, ObjectTouchingAStaticObstacleIsOverlap) {
   TempDir dir;
-  // The bowl stands at (0.84, 0.55) on the table.
+  // The bowl stands at (0.70, 0.68) on the table.
   const Error e = problemError(
-      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.84, "y": 0.55})")));
+      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.70, "y": 0.68})")));
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_TRUE(contains(e.reason(), "objects[0].goal")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "'bowl'")) << e.reason();

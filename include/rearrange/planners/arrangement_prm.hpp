@@ -84,7 +84,7 @@ class ArrangementPRM : public TaskPlanner {
     plan_.moves = graph_.shortestMoves(start, goal);
     if (options_.postProcess) {
       SearchCounters counters;
-      plan_ = postProcessPlan(space_, instance.start, plan_, counters);
+      plan_ = postProcessPlan(space_, instance.start, plan_, counters, termination);
       data_.queries += counters.queries;
       data_.nodesExpanded += counters.nodesExpanded;
     }

@@ -70,7 +70,7 @@ class BiRRT : public TaskPlanner {
     Rng rng(seed_);
     const NodeId start = add(instance.start, startTree_);
     const NodeId goal = add(instance.goal, goalTree_);
-    if (start == goal) return finish(instance, start, goal);
+    if (start == goal) return finish(instance, start, goal, termination);
 
     const ExtendResult first =
         timedExtend(primitive_, instance.start, instance.goal, true, termination, data_);
@@ -94,7 +94,7 @@ class BiRRT : public TaskPlanner {
           timedExtend(primitive_, graph_.arrangement(nearGoal), towards, true, termination, data_),
           goalTree_);
     }
-    return finish(instance, start, goal);
+    return finish(instance, start, goal, termination);
   }
 
   void clear() override {
@@ -147,11 +147,12 @@ class BiRRT : public TaskPlanner {
     return to;
   }
 
-  PlannerStatus finish(const Instance& instance, NodeId start, NodeId goal) {
+  PlannerStatus finish(const Instance& instance, NodeId start, NodeId goal,
+                       const Termination& termination) {
     plan_.moves = graph_.shortestMoves(start, goal);
     if (options_.postProcess) {
       SearchCounters counters;
-      plan_ = postProcessPlan(space_, instance.start, plan_, counters);
+      plan_ = postProcessPlan(space_, instance.start, plan_, counters, termination);
       data_.queries += counters.queries;
       data_.nodesExpanded += counters.nodesExpanded;
     }

@@ -13,6 +13,8 @@
 /// objects, so the result is executable from the same start and reaches the same arrangement.
 /// This is the post-processing of the paper's authors for every method but mRS (whose plans
 /// move each object once already), without their final re-planning of each segment.
+/// The plan is executable after every change, so when the termination condition says stop the
+/// plan shortened so far is returned: a planner's solution stays within its time limit.
 
 #include <algorithm>
 #include <string>
@@ -21,15 +23,18 @@
 #include "rearrange/core/counters.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/plan.hpp"
+#include "rearrange/core/termination.hpp"
 #include "rearrange/primitives/move_check.hpp"
 
 namespace rearrange {
 
-/// The shortened plan; merge queries are added to `counters`.
+/// The shortened plan; merge queries are added to `counters`. Stops early (see the file comment)
+/// when `termination` says so.
 /// @throws Error (InvalidArgument) if `plan` is not executable from `start`.
 /// @throws std::logic_error if the space returns an infeasible move.
 inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, const Plan& plan,
-                            SearchCounters& counters) {
+                            SearchCounters& counters,
+                            const Termination& termination = Termination::never()) {
   std::vector<Move> moves = plan.moves;
   {
     Arrangement a = start;
@@ -58,6 +63,7 @@ inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, 
     changed = false;
     Arrangement a = start;  // before moves[i]
     for (std::size_t i = 0; i < moves.size();) {
+      if (termination.shouldStop()) return Plan{std::move(moves)};
       if (moves[i].from == moves[i].to) {
         moves.erase(moves.begin() + i);
         changed = true;
@@ -79,7 +85,7 @@ inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, 
           continue;
         }
         MoveResult merged =
-            feasibleMoveIn(space, a, o, moves[i + 1].to, Termination::never(), counters);
+            feasibleMoveIn(space, a, o, moves[i + 1].to, termination, counters);
         if (merged.found) {
           moves[i] = std::move(merged.move);
           moves.erase(moves.begin() + i + 1);
@@ -91,9 +97,7 @@ inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, 
       ++i;
     }
   }
-  Plan out;
-  out.moves = std::move(moves);
-  return out;
+  return Plan{std::move(moves)};
 }
 
 }  // namespace rearrange

@@ -1,0 +1,118 @@
+// `rearrange explain PROBLEM.json`: why a monotone solver does or does not solve a problem. For
+// every object it answers, on the problem's environment: can the object go from its start to its
+// goal at all (no other object present), and which other objects' start and goal poses its
+// minimum-constraint-removal move touches (fmRS's query, Alg. 2). Then the constraint graph of
+// those moves and its strongly connected components in execution order: a component of two or
+// more objects is a cycle no monotone order breaks. The last line of stdout is one JSON object.
+// Exit codes: 0 the graph is acyclic and every object has a move, 1 not, 2 bad input.
+
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "problem_environment.hpp"
+#include "rearrange/primitives/constraint_graph.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+struct ExplainOptions {
+  std::string problem;
+  std::string cacheDir;
+  int vertices = roadmap::ArmRoadmapOptions().vertices;
+};
+
+int run(const ExplainOptions& o) {
+  const ProblemEnvironment env = loadProblemEnvironment(o.problem, o.cacheDir, o.vertices);
+  const Instance& instance = env.instance;
+  const std::vector<ObjectId> objects = instance.start.differingObjects(instance.goal);
+  const auto name = [&](ObjectId object) { return env.problem.objects[object].name; };
+
+  std::vector<std::vector<PoseId>> labels(objects.size());
+  nlohmann::json report = nlohmann::json::array();
+  bool allFound = true;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const ObjectId object = objects[i];
+    MoveQuery query;
+    query.object = object;
+    query.from = instance.start[object];
+    query.to = instance.goal[object];
+    for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other) {
+      if (other == object) continue;
+      query.soft.push_back(instance.start[other]);
+      if (instance.goal[other] != instance.start[other]) query.soft.push_back(instance.goal[other]);
+    }
+    const MoveResult mcr = env.space->mcrMove(query, McrMode::Greedy, Termination::never());
+    bool alone = mcr.found;
+    if (!alone) {
+      MoveQuery empty = query;
+      empty.soft.clear();
+      alone = env.space->feasibleMove(empty, Termination::never()).found;
+    }
+    allFound = allFound && mcr.found;
+    nlohmann::json touches = nlohmann::json::array();
+    if (mcr.found) {
+      labels[i] = mcr.labels;
+      for (PoseId pose : mcr.labels)
+        for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other) {
+          if (other == object) continue;
+          if (instance.start[other] == pose) touches.push_back(name(other) + "@start");
+          if (instance.goal[other] == pose) touches.push_back(name(other) + "@goal");
+        }
+    }
+    std::cout << name(object) << ": "
+              << (!alone       ? "no move from start to goal even alone"
+                  : mcr.found ? "move touches " + (touches.empty() ? std::string("nothing")
+                                                                    : touches.dump())
+                              : "no move")
+              << '\n';
+    report.push_back({{"object", name(object)},
+                      {"move_alone", alone},
+                      {"mcr_found", mcr.found},
+                      {"touches", touches},
+                      {"grasp", mcr.found ? mcr.move.grasp : -1},
+                      {"nodes_expanded", mcr.counters.nodesExpanded}});
+  }
+
+  const ConstraintGraph graph =
+      ConstraintGraph::fromLabels(objects, labels, instance.start, instance.goal);
+  nlohmann::json cycles = nlohmann::json::array();
+  for (const std::vector<ObjectId>& component : graph.components()) {
+    if (component.size() < 2) continue;
+    nlohmann::json names = nlohmann::json::array();
+    for (ObjectId object : component) names.push_back(name(object));
+    std::cout << "cycle: " << names.dump() << '\n';
+    cycles.push_back(names);
+  }
+  const bool monotone = allFound && cycles.empty();
+  std::cout << (monotone ? "the constraint graph is acyclic: fmRS solves this in one pass"
+                         : "fmRS cannot order these moves in one pass")
+            << '\n';
+  std::cout << nlohmann::json{{"problem", o.problem},
+                              {"objects", report},
+                              {"cycles", cycles},
+                              {"edges", graph.edges().size()},
+                              {"acyclic", monotone}}
+                   .dump()
+            << std::endl;
+  return monotone ? 0 : 1;
+}
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  auto options = std::make_shared<ExplainOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "explain",
+      "Per object: its move from start to goal and the objects it touches; the constraint "
+      "graph's cycles (exit 0 acyclic, 1 not)");
+  sub->add_option("problem", options->problem, "Problem file (JSON)")->required();
+  sub->add_option(
+      "--cache-dir", options->cacheDir,
+      "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+  sub->add_option("--vertices", options->vertices, "Roadmap samples of the environment")
+      ->check(CLI::PositiveNumber);
+  return [options] { return run(*options); };
+});
+
+}  // namespace
+}  // namespace rearrange::cli
