@@ -22,7 +22,7 @@ foreach(source IN LISTS REARRANGE_TEST_SOURCES)
     REARRANGE_CLI="$<TARGET_FILE:rearrange_cli>")
   # Tests that run the CLI need it built first.
   file(READ ${source} _text)
-  if(_text MATCHES "REARRANGE_CLI")
+  if(_text MATCHES "REARRANGE_CLI|cli_run\\.hpp")
     add_dependencies(${target} rearrange_cli)
   endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <set>
+#include <vector>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
@@ -126,6 +129,73 @@ TEST(LabeledGraph, PosesAddedAfterConstructionJoinOnRefinalize) {
   EXPECT_EQ(graph.neighbors(b).size(), 2u);
   EXPECT_EQ(graph.findEdge(a, b), ab);  // old ids are kept
   EXPECT_EQ(graph.graspVertex(0, 0), g.vertex);
+}
+
+namespace {
+
+/// Shortest-path lengths from `source` by Bellman-Ford over the edge list (independent of the
+/// graph's own Dijkstra).
+std::vector<double> bellmanFord(const LabeledGraph& graph, VertexId source) {
+  std::vector<double> d(graph.vertexCount(), std::numeric_limits<double>::infinity());
+  d[static_cast<std::size_t>(source)] = 0.0;
+  for (std::size_t round = 0; round < graph.vertexCount(); ++round)
+    for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); ++e) {
+      const auto a = static_cast<std::size_t>(graph.edgeSource(e));
+      const auto b = static_cast<std::size_t>(graph.edgeTarget(e));
+      d[b] = std::min(d[b], d[a] + graph.edgeCost(e));
+      d[a] = std::min(d[a], d[b] + graph.edgeCost(e));
+    }
+  return d;
+}
+
+}  // namespace
+
+TEST(LabeledGraph, DistanceLowerBoundIsBetweenEuclideanAndShortestPath) {
+  Rng rng(9);
+  LabeledGraph graph(3);
+  const VertexId home = graph.setHome(point(0.5, 0.5, 0.5));
+  const int n = 60;
+  for (int i = 0; i < n; ++i)
+    graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
+  for (int k = 0; k < 150; ++k) {
+    const auto a = static_cast<VertexId>(rng.index(n + 1)), b = static_cast<VertexId>(rng.index(n + 1));
+    if (a != b) graph.addEdge(a, b);
+  }
+  const VertexId island = graph.addVertex(point(2.0, 2.0, 2.0));
+  const VertexId islandMate = graph.addVertex(point(2.0, 2.5, 2.0));
+  graph.addEdge(island, islandMate);
+  graph.finalize();
+
+  const std::vector<double> fromHome = bellmanFord(graph, home);
+  bool tighter = false;  // the landmarks beat the Euclidean bound somewhere
+  for (VertexId a = 0; a < static_cast<VertexId>(graph.vertexCount()); ++a) {
+    const std::vector<double> d = bellmanFord(graph, a);
+    for (VertexId b = 0; b < static_cast<VertexId>(graph.vertexCount()); ++b) {
+      const double bound = graph.distanceLowerBound(a, b);
+      if (d[static_cast<std::size_t>(b)] == std::numeric_limits<double>::infinity()) {
+        EXPECT_EQ(bound, std::numeric_limits<double>::infinity()) << a << " " << b;
+        continue;
+      }
+      EXPECT_LE(bound, d[static_cast<std::size_t>(b)] + 1e-9) << a << " " << b;
+      EXPECT_GE(bound, graph.distance(a, b) - 1e-12) << a << " " << b;
+      tighter |= bound > graph.distance(a, b) + 1e-9;
+    }
+  }
+  EXPECT_TRUE(tighter);
+  // Home is a landmark: from it the bound is the shortest-path length itself.
+  for (VertexId b = 0; b < static_cast<VertexId>(n + 1); ++b) {
+    if (fromHome[static_cast<std::size_t>(b)] < std::numeric_limits<double>::infinity()) {
+      EXPECT_NEAR(graph.distanceLowerBound(home, b), fromHome[static_cast<std::size_t>(b)], 1e-9);
+    }
+  }
+  EXPECT_NEAR(graph.distanceLowerBound(island, islandMate), 0.5, 1e-12);
+
+  // A new edge after refinalizing is a shortcut the bound must respect.
+  const VertexId far = static_cast<VertexId>(
+      std::max_element(fromHome.begin(), fromHome.begin() + n + 1) - fromHome.begin());
+  graph.addEdge(home, far);
+  graph.finalize();
+  EXPECT_LE(graph.distanceLowerBound(home, far), graph.distance(home, far) + 1e-12);
 }
 
 TEST(LabeledGraph, RejectsBadInput) {

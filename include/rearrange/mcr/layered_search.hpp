@@ -20,8 +20,9 @@
 ///   g dominates (S', g') iff S ⊆ S' and g <= g'. The first goal popped minimises |labels ∩ P|,
 ///   then length.
 /// The open list is ordered lexicographically by (|labels ∩ P|, length + heuristic); the
-/// heuristic is the Euclidean distance to the nearest segment end plus the remaining layers'
-/// lower bounds, admissible and consistent because edge costs are Euclidean lengths.
+/// heuristic is the graph's distance lower bound (Euclidean and landmark,
+/// LabeledGraph::distanceLowerBound) to the nearest segment end plus the remaining layers'
+/// lower bounds, admissible and consistent.
 /// labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
 ///
 /// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
@@ -438,7 +439,7 @@ class LayeredSearch {
     if (!info.hasHeuristic) {
       double best = kInf;
       for (std::size_t e = exitBegin_[layer]; e < exitBegin_[layer + 1]; ++e)
-        best = std::min(best, graph.distance(v, exits_[e].vertex) + exits_[e].value);
+        best = std::min(best, graph.distanceLowerBound(v, exits_[e].vertex) + exits_[e].value);
       info.heuristic = best;
       info.hasHeuristic = true;
     }

@@ -18,12 +18,25 @@
 /// The graph knows nothing about objects or collisions: edge labels come from a
 /// roadmap::LabelSource. Building: addVertex / setHome / addGrasp / addEdge, then finalize()
 /// (O(V + E)), which the searches require. Any mutation makes the graph un-finalized.
+///
+/// distanceLowerBound() is the searches' heuristic: the larger of the Euclidean distance and the
+/// landmark (ALT) bound |d(L, a) - d(L, b)| over kLandmarks landmark vertices L, d the
+/// shortest-path distance in this graph. Every path a search may take uses edges of this graph,
+/// so both are lower bounds of its cost, and both are consistent. Landmarks are home and then,
+/// one by one, the vertex farthest (by d) from those chosen; their distances are computed on the
+/// first call after finalize() (a few Dijkstra runs), thread-safely.
 
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <queue>
 #include <string>
+#include <utility>
 #include <unordered_map>
 #include <vector>
 
@@ -57,6 +70,9 @@ struct Neighbor {
 
 class LabeledGraph {
  public:
+  /// Landmarks of distanceLowerBound().
+  static constexpr int kLandmarks = 8;
+
   /// An empty graph of configurations of `dimension` coordinates.
   /// @throws Error(InvalidArgument) if dimension < 1.
   explicit LabeledGraph(int dimension) : dimension_(dimension) {
@@ -153,6 +169,7 @@ class LabeledGraph {
       adjacency_[fill[b]++] = Neighbor{a, static_cast<EdgeId>(e)};
     }
     finalized_ = true;
+    landmarks_ = std::make_shared<Landmarks>();
   }
 
   /// True iff finalize() ran after the last mutation.
@@ -188,6 +205,22 @@ class LabeledGraph {
     return std::sqrt(s);
   }
 
+  /// A lower bound of the length of every path from a to b in this graph (see the file comment);
+  /// infinite if there is none. Requires finalized().
+  double distanceLowerBound(VertexId a, VertexId b) const {
+    const Landmarks& l = landmarks();
+    double bound = distance(a, b);
+    const std::size_t n = vertexCount();
+    for (std::size_t at = 0; at < l.distances.size(); at += n) {
+      const double da = l.distances[at + static_cast<std::size_t>(a)];
+      const double db = l.distances[at + static_cast<std::size_t>(b)];
+      if (da == kUnreached && db == kUnreached) continue;
+      if (da == kUnreached || db == kUnreached) return kUnreached;  // different components
+      bound = std::max(bound, std::abs(da - db));
+    }
+    return bound;
+  }
+
   VertexId edgeSource(EdgeId e) const { return edgeEnds_[2 * static_cast<std::size_t>(e)]; }
   VertexId edgeTarget(EdgeId e) const { return edgeEnds_[2 * static_cast<std::size_t>(e) + 1]; }
   /// Length of edge e (configuration-space units).
@@ -208,6 +241,63 @@ class LabeledGraph {
   }
 
  private:
+  static constexpr double kUnreached = std::numeric_limits<double>::infinity();
+
+  struct Landmarks {
+    std::once_flag once;
+    std::vector<double> distances;  ///< landmark-major, vertexCount() per landmark
+  };
+
+  const Landmarks& landmarks() const {
+    Landmarks& l = *landmarks_;
+    std::call_once(l.once, [&] { l.distances = landmarkDistances(); });
+    return l;
+  }
+
+  std::vector<double> landmarkDistances() const {
+    const std::size_t n = vertexCount();
+    std::vector<double> out;
+    if (n == 0) return out;
+    std::vector<double> nearest(n, kUnreached);  // distance to the nearest chosen landmark
+    VertexId next = home_ != kInvalidId ? home_ : 0;
+    for (int i = 0; i < kLandmarks; ++i) {
+      const std::vector<double> d = shortestDistances(next);
+      out.insert(out.end(), d.begin(), d.end());
+      double farthest = 0.0;
+      for (std::size_t v = 0; v < n; ++v) {
+        nearest[v] = std::min(nearest[v], d[v]);
+        if (nearest[v] != kUnreached && nearest[v] > farthest) {
+          farthest = nearest[v];
+          next = static_cast<VertexId>(v);
+        }
+      }
+      if (farthest == 0.0) break;  // every vertex reached is a landmark already
+    }
+    return out;
+  }
+
+  /// Dijkstra from `source` over the adjacency.
+  std::vector<double> shortestDistances(VertexId source) const {
+    std::vector<double> d(vertexCount(), kUnreached);
+    using Entry = std::pair<double, VertexId>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    d[static_cast<std::size_t>(source)] = 0.0;
+    open.emplace(0.0, source);
+    while (!open.empty()) {
+      const auto [g, v] = open.top();
+      open.pop();
+      if (g > d[static_cast<std::size_t>(v)]) continue;
+      for (const Neighbor& n : neighbors(v)) {
+        const double c = g + edgeCost_[static_cast<std::size_t>(n.edge)];
+        if (c < d[static_cast<std::size_t>(n.vertex)]) {
+          d[static_cast<std::size_t>(n.vertex)] = c;
+          open.emplace(c, n.vertex);
+        }
+      }
+    }
+    return d;
+  }
+
   VertexId push(const Eigen::Ref<const Eigen::VectorXd>& q, VertexKind kind, PoseId pose,
                 GraspId grasp) {
     if (q.size() != dimension_)
@@ -252,6 +342,7 @@ class LabeledGraph {
   std::vector<std::size_t> offsets_;
   std::vector<Neighbor> adjacency_;
   bool finalized_ = true;
+  std::shared_ptr<Landmarks> landmarks_ = std::make_shared<Landmarks>();
 
   std::vector<std::vector<GraspVertices>> graspsByPose_;
 };
