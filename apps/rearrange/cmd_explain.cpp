@@ -51,6 +51,11 @@ int run(const ExplainOptions& o) {
       alone = env.space->feasibleMove(empty, Termination::never()).found;
     }
     allFound = allFound && mcr.found;
+    // A move keeps its grasp: it needs one joined to the roadmap at both ends.
+    const auto graspKinds = [&](PoseId pose) {
+      return nlohmann::json{{"top", env.space->graspCount(pose, world::GraspKind::Top)},
+                            {"side", env.space->graspCount(pose, world::GraspKind::Side)}};
+    };
     nlohmann::json touches = nlohmann::json::array();
     if (mcr.found) {
       labels[i] = mcr.labels;
@@ -72,6 +77,8 @@ int run(const ExplainOptions& o) {
                       {"mcr_found", mcr.found},
                       {"touches", touches},
                       {"grasp", mcr.found ? mcr.move.grasp : -1},
+                      {"grasps_at_start", graspKinds(query.from)},
+                      {"grasps_at_goal", graspKinds(query.to)},
                       {"nodes_expanded", mcr.counters.nodesExpanded}});
   }
 

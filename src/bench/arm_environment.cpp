@@ -24,17 +24,18 @@ struct GoalGrid {
 
 // 0.11 m between centres leaves 5 cm between cylinders of radius 3 cm: room for the open
 // fingers (8.6 cm apart) of a grasp beside a placed neighbour, none for the arm to pass between
-// two objects. At 0.09 m a goal beside a placed one could not be reached at all.
-constexpr GoalGrid kTabletopGrid{"table_top", 0.715, 0.17, 0.11, 4, 4};
+// two objects. Every cell has top grasps (`rearrange scene` maps where they reach; rows nearer
+// than x = 0.40 lose them in front of the shoulder).
+constexpr GoalGrid kTabletopGrid{"table_top", 0.73, 0.225, 0.11, 4, 4};
 // Side grasps only: each row is reached from the open front before the rows in front of it fill.
 constexpr GoalGrid kShelfGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
 // The beer's goal: the middle of the table beside the shelf.
 constexpr const char* kBeerGoalRegion = "table_top";
 
 // Minimum distance between starts. The authors' 0.14 m (BENCHMARKS.md) was for cups of radius
-// 2 cm; 0.11 m leaves our 3 cm cylinders the goal grid's 5 cm gaps (room for open top-grasp
-// fingers) and lets 16 starts fit on the part of the table that top grasps reach.
-constexpr double kTableSpacing = 0.11;
+// 2 cm; 0.10 m leaves our 3 cm cylinders 4 cm gaps, room for open top-grasp fingers (4.9 cm
+// from the axis), and lets 16 starts fit on the part of the table that top grasps reach.
+constexpr double kTableSpacing = 0.10;
 constexpr double kShelfSpacing = 0.10;
 constexpr int kBeerObjects = 6;
 
@@ -115,12 +116,17 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
     goals_.push_back(id);
   }
 
-  // Start candidates: every reachable pose (beer: in the bins, not on the table).
+  // Start candidates: every reachable pose (beer: in the bins, not on the table). On the
+  // tabletop only poses a top grasp reaches: from the few others (the table's far corners) only
+  // side grasps reach, which carry the arm through most of the table (`rearrange explain`:
+  // 10-13 of the other 27 start and goal poses at k = 14), unlike the paper's tabletop.
   const int table = name == "beer" ? regionNamed(scene, kBeerGoalRegion) : -1;
   const auto candidates = [&](TypeId type) {
     std::vector<PoseId> out;
     for (PoseId p : space_->reachablePoses(type))
-      if (space_->posePool().region(p) != table) out.push_back(p);
+      if (space_->posePool().region(p) != table &&
+          (name != "tabletop" || space_->graspCount(p, world::GraspKind::Top) > 0))
+        out.push_back(p);
     return out;
   };
   starts_.candidates = candidates(cylinder_);

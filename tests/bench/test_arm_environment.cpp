@@ -73,11 +73,15 @@ TEST(ArmEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
       EXPECT_NEAR(d.x(), -0.11 * r, 1e-6);
       EXPECT_NEAR(d.y(), 0.11 * c, 1e-6);
     }
-  for (int k : {2, 8, 13}) {
+  for (int k : {2, 8, 13, 16}) {
     const Instance instance = env.makeInstance(k, 11);
     ASSERT_EQ(instance.objectCount(), static_cast<std::size_t>(k));
-    expectValidStarts(env, instance, 0.11);
-    for (int i = 0; i < k; ++i) EXPECT_EQ(instance.goal[i], grid[static_cast<std::size_t>(i)]);
+    expectValidStarts(env, instance, 0.10);
+    for (int i = 0; i < k; ++i) {
+      EXPECT_EQ(instance.goal[i], grid[static_cast<std::size_t>(i)]);
+      // Tabletop starts are where a top grasp reaches.
+      EXPECT_GT(env.armSpace().graspCount(instance.start[i], world::GraspKind::Top), 0) << i;
+    }
     const Instance again = env.makeInstance(k, 11);
     EXPECT_EQ(again.start, instance.start);
     EXPECT_NE(env.makeInstance(k, 12).start, instance.start);

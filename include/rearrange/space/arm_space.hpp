@@ -110,6 +110,16 @@ class ArmSpace final : public ManipulationSpace {
   }
   /// q(pose, grasp) and its pre-grasp, or null if the pair has no grasp configuration.
   const roadmap::GraspConfiguration* graspConfiguration(PoseId pose, GraspId grasp) const;
+  /// How many grasps of `kind` are joined to the roadmap at `pose` (a move keeps its grasp, so
+  /// it needs one at both ends; top grasps pass over the neighbours, side grasps sweep the arm
+  /// through them).
+  int graspCount(PoseId pose, world::GraspKind kind) const {
+    const world::GraspSet& grasps = setup_->graspSet(poseType(pose));
+    int count = 0;
+    for (const roadmap::GraspVertices& g : graph().graspsAt(pose))
+      count += grasps.grasp(g.grasp).kind == kind ? 1 : 0;
+    return count;
+  }
 
   const roadmap::ArmRoadmap& roadmap() const { return *roadmap_; }
   const roadmap::LabeledGraph& graph() const { return roadmap_->graph; }
