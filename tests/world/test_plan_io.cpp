@@ -43,7 +43,7 @@ struct Fixture {
   Fixture()
       : problem(Problem::load(dir.write("grid_2.json", R"({"scene": ")" + kData +
                                                            R"(/scenes/tabletop.json", "objects": [
-          {"name": "a", "type": "cylinder", "start": {"x": 0.61, "y": 0.0}, "goal": {"x": 0.7, "y": 0.3}},
+          {"name": "a", "type": "cylinder", "start": {"x": 0.61, "y": 0.1}, "goal": {"x": 0.7, "y": 0.3}},
           {"name": "b", "type": "cylinder", "start": {"x": 0.6, "y": 0.2}, "goal": {"x": 0.6, "y": 0.4, "yaw": 1.0}}]})"))),
         pool(PosePool::generate(problem.scene)),
         instance(problem.toInstance(pool)) {

@@ -26,7 +26,7 @@ std::string problemText(const std::string& objects, const std::string& scene = k
 }
 
 /// Two cylinders on the tabletop; `a` and `b` replace the start/goal of the objects.
-std::string twoObjects(const std::string& aStart = R"({"x": 0.6, "y": 0.0})",
+std::string twoObjects(const std::string& aStart = R"({"x": 0.6, "y": 0.1})",
                        const std::string& aGoal = R"({"x": 0.7, "y": 0.3})",
                        const std::string& bStart = R"({"x": 0.6, "y": 0.2})",
                        const std::string& bGoal = R"({"x": 0.6, "y": 0.4})") {
@@ -48,13 +48,13 @@ Error problemError(const TempDir& dir, const std::string& text) {
 TEST(Problem, LoadsWithDefaultHeightAndYaw) {
   TempDir dir;
   const Problem p = Problem::load(dir.write(
-      "p.json", problemText(twoObjects(R"({"x": 0.6, "y": 0.0})",
+      "p.json", problemText(twoObjects(R"({"x": 0.6, "y": 0.1})",
                                        R"({"x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.5})"))));
   ASSERT_EQ(p.objects.size(), 2u);
   EXPECT_EQ(p.scene->name, "tabletop");
   EXPECT_EQ(p.objects[0].name, "a");
   EXPECT_EQ(p.objects[0].type, p.scene->findType("cylinder"));
-  EXPECT_TRUE(p.objects[0].start.translation().isApprox(Eigen::Vector3d(0.6, 0.0, 0.8)));
+  EXPECT_TRUE(p.objects[0].start.translation().isApprox(Eigen::Vector3d(0.6, 0.1, 0.8)));
   EXPECT_NEAR(placementYaw(p.objects[0].start), 0.0, 1e-12);
   EXPECT_NEAR(placementYaw(p.objects[0].goal), 0.5, 1e-12);
 }
@@ -74,7 +74,7 @@ TEST(Problem, SceneIsRelativeToTheProblemFile) {
 
 TEST(Problem, ParseReadsTextAsTheFileItNames) {
   const std::string text = R"({"scene": "../scenes/tabletop.json", "objects": [{"name": "o",
-      "type": "cylinder", "start": {"x": 0.6, "y": 0.0}, "goal": {"x": 0.7, "y": 0.1}}]})";
+      "type": "cylinder", "start": {"x": 0.6, "y": 0.1}, "goal": {"x": 0.7, "y": 0.1}}]})";
   const std::string source = kData + "/problems/not_a_file.json";
   const Problem p = Problem::parse(text, source);
   EXPECT_EQ(p.source, source);
@@ -111,8 +111,8 @@ TEST(Problem, SaveRoundTripsAndKeepsTheFingerprint) {
 TEST(Problem, ToInstanceAddsProblemPosesToThePool) {
   TempDir dir;
   const Problem p = Problem::load(dir.write(
-      "p.json", problemText(twoObjects(R"({"x": 0.61, "y": 0.01})", R"({"x": 0.6, "y": 0.2})",
-                                       R"({"x": 0.6, "y": 0.2})", R"({"x": 0.61, "y": 0.01})"))));
+      "p.json", problemText(twoObjects(R"({"x": 0.61, "y": 0.11})", R"({"x": 0.625, "y": 0.2})",
+                                       R"({"x": 0.625, "y": 0.2})", R"({"x": 0.61, "y": 0.11})"))));
   PosePool pool = PosePool::generate(p.scene);
   const std::size_t before = pool.size();
   const Instance instance = p.toInstance(pool);
@@ -126,7 +126,7 @@ TEST(Problem, ToInstanceAddsProblemPosesToThePool) {
         pool.X_WO(instance.start[o]).isApprox(p.objects[static_cast<std::size_t>(o)].start));
     EXPECT_EQ(pool.type(instance.start[o]), p.objects[static_cast<std::size_t>(o)].type);
   }
-  // (0.6, 0.2) is on the scene's 0.05 grid; (0.61, 0.01) is not and was added.
+  // (0.625, 0.2) is on the scene's 0.05 grid; (0.61, 0.11) is not and was added.
   EXPECT_LT(instance.start[1], static_cast<PoseId>(before));
   EXPECT_EQ(pool.size(), before + 1);
   // Converting again adds nothing and gives the same ids.
@@ -148,9 +148,9 @@ TEST(Problem, ToInstanceRefusesAPoolOfAnotherScene) {
 TEST(Problem, ValidatesProblemsBuiltInCode) {
   Problem p;
   p.scene = std::make_shared<const Scene>(Scene::load(kTabletop));
-  p.objects.push_back({"a", 0, makePlacement(0.6, 0.0, 0.8), makePlacement(0.7, 0.0, 0.8)});
+  p.objects.push_back({"a", 0, makePlacement(0.6, 0.1, 0.8), makePlacement(0.7, 0.1, 0.8)});
   EXPECT_NO_THROW(p.validate());
-  p.objects.push_back({"b", 0, makePlacement(0.62, 0.0, 0.8), makePlacement(0.6, 0.3, 0.8)});
+  p.objects.push_back({"b", 0, makePlacement(0.62, 0.1, 0.8), makePlacement(0.6, 0.3, 0.8)});
   const Error e = errorOf([&] { p.validate(); });
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_EQ(e.source(), "problem");
@@ -179,7 +179,7 @@ TEST(ProblemErrors, MalformedJsonIsParse) {
 TEST(ProblemErrors, MissingFieldIsSchemaWithPath) {
   TempDir dir;
   const Error e = problemError(
-      dir, problemText(R"([{"name": "a", "type": "cylinder", "start": {"x": 0.6, "y": 0.0}}])"));
+      dir, problemText(R"([{"name": "a", "type": "cylinder", "start": {"x": 0.6, "y": 0.1}}])"));
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.reason(), "objects[0]")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "'goal'")) << e.reason();
@@ -187,7 +187,7 @@ TEST(ProblemErrors, MissingFieldIsSchemaWithPath) {
 
 TEST(ProblemErrors, StringWhereANumberBelongsIsSchema) {
   TempDir dir;
-  const Error e = problemError(dir, problemText(twoObjects(R"({"x": "0.6", "y": 0.0})")));
+  const Error e = problemError(dir, problemText(twoObjects(R"({"x": "0.6", "y": 0.1})")));
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.reason(), "objects[0].start.x")) << e.reason();
 }
@@ -195,7 +195,7 @@ TEST(ProblemErrors, StringWhereANumberBelongsIsSchema) {
 TEST(ProblemErrors, UnknownFieldAndEmptyObjectListAreSchema) {
   TempDir dir;
   const Error unknown =
-      problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0, "roll": 0})")));
+      problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.1, "roll": 0})")));
   EXPECT_EQ(unknown.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(unknown.reason(), "'roll'")) << unknown.reason();
   EXPECT_EQ(problemError(dir, problemText("[]")).kind(), ErrorKind::Schema);
@@ -213,7 +213,7 @@ TEST(ProblemErrors, DuplicateNamesAreSchema) {
 
 TEST(ProblemErrors, InfiniteNumberIsNonFinite) {
   TempDir dir;
-  EXPECT_EQ(problemError(dir, problemText(twoObjects(R"({"x": 1e400, "y": 0.0})"))).kind(),
+  EXPECT_EQ(problemError(dir, problemText(twoObjects(R"({"x": 1e400, "y": 0.1})"))).kind(),
             ErrorKind::NonFinite);
 }
 
@@ -250,8 +250,8 @@ TEST(ProblemErrors, PoseOffEverySurfaceIsOffSurface) {
 TEST(ProblemErrors, StartObjectsOverlappingIsOverlap) {
   TempDir dir;
   const Error e =
-      problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.7, "y": 0.3})",
-                                               R"({"x": 0.6, "y": 0.05})")));
+      problemError(dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.1})", R"({"x": 0.7, "y": 0.3})",
+                                               R"({"x": 0.6, "y": 0.15})")));
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_TRUE(contains(e.reason(), "objects[0].start and objects[1].start")) << e.reason();
 }
@@ -259,7 +259,7 @@ TEST(ProblemErrors, StartObjectsOverlappingIsOverlap) {
 TEST(ProblemErrors, GoalObjectsOverlappingIsOverlap) {
   TempDir dir;
   const Error e = problemError(
-      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.6, "y": 0.38})")));
+      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.1})", R"({"x": 0.6, "y": 0.38})")));
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_TRUE(contains(e.reason(), "objects[0].goal and objects[1].goal")) << e.reason();
 }
@@ -268,7 +268,7 @@ TEST(ProblemErrors, ObjectTouchingAStaticObstacleIsOverlap) {
   TempDir dir;
   // The bowl stands at (0.70, 0.68) on the table.
   const Error e = problemError(
-      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.0})", R"({"x": 0.70, "y": 0.68})")));
+      dir, problemText(twoObjects(R"({"x": 0.6, "y": 0.1})", R"({"x": 0.70, "y": 0.68})")));
   EXPECT_EQ(e.kind(), ErrorKind::Overlap);
   EXPECT_TRUE(contains(e.reason(), "objects[0].goal")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "'bowl'")) << e.reason();

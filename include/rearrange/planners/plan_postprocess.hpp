@@ -48,11 +48,12 @@ inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, 
 
   // True iff moves[j] (the next move of moves[i]'s object) can run right after moves[i], with
   // `after` the arrangement after moves[i].
+  // Each check replays a motion geometrically, so a long plan stops here too when told to.
   const auto canBringForward = [&](std::size_t i, std::size_t j, Arrangement after) {
     if (!isFeasibleIn(space, moves[j], after)) return false;
     after[moves[j].object] = moves[j].to;
     for (std::size_t k = i + 1; k < j; ++k) {
-      if (!isFeasibleIn(space, moves[k], after)) return false;
+      if (termination.shouldStop() || !isFeasibleIn(space, moves[k], after)) return false;
       after[moves[k].object] = moves[k].to;
     }
     return true;

@@ -82,13 +82,19 @@ inline MoveResult feasibleMoveIn(ManipulationSpace& space, const Arrangement& ar
   return result;
 }
 
-/// Executes `moves` from `start`, checking each with requireFeasibleIn; returns the arrangement
-/// reached.
-/// @throws std::logic_error at the first move that is not feasible where it is executed.
-inline Arrangement replayMoves(ManipulationSpace& space, Arrangement start,
+/// Executes `moves` from `start` and returns the arrangement reached, checking the bookkeeping
+/// of each move: its object is at its `from`, and its `to` overlaps no other object. The motions
+/// are not checked again here (each came from a query that checked it, and the plan validator
+/// replays the whole plan geometrically); this check runs inside the planners' time limit.
+/// @throws std::logic_error naming `who` at the first move that breaks it.
+inline Arrangement replayMoves(const ManipulationSpace& space, Arrangement start,
                                const std::vector<Move>& moves, const char* who) {
-  for (const Move& m : moves) {
-    requireFeasibleIn(space, m, start, who);
+  for (std::size_t i = 0; i < moves.size(); ++i) {
+    const Move& m = moves[i];
+    if (m.object < 0 || static_cast<std::size_t>(m.object) >= start.size() ||
+        start[m.object] != m.from || !poseFreeFor(space, start, m.object, m.to))
+      throw std::logic_error(std::string(who) + ": move " + std::to_string(i) +
+                             " does not start where its object is or lands on another object");
     start[m.object] = m.to;
   }
   return start;
