@@ -17,14 +17,8 @@
 namespace rearrange::cli {
 namespace {
 
-struct ExplainOptions {
-  std::string problem;
-  std::string cacheDir;
-  int vertices = roadmap::ArmRoadmapOptions().vertices;
-};
-
-int run(const ExplainOptions& o) {
-  const ProblemEnvironment env = loadProblemEnvironment(o.problem, o.cacheDir, o.vertices);
+int run(const ProblemArguments& o) {
+  const ProblemEnvironment env = loadProblemEnvironment(o);
   const Instance& instance = env.instance;
   const std::vector<ObjectId> objects = instance.start.differingObjects(instance.goal);
   const auto name = [&](ObjectId object) { return env.problem.objects[object].name; };
@@ -107,17 +101,12 @@ int run(const ExplainOptions& o) {
 }
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
-  auto options = std::make_shared<ExplainOptions>();
+  auto options = std::make_shared<ProblemArguments>();
   CLI::App* sub = app.add_subcommand(
       "explain",
       "Per object: its move from start to goal and the objects it touches; the constraint "
       "graph's cycles (exit 0 acyclic, 1 not)");
-  sub->add_option("problem", options->problem, "Problem file (JSON)")->required();
-  sub->add_option(
-      "--cache-dir", options->cacheDir,
-      "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
-  sub->add_option("--vertices", options->vertices, "Roadmap samples of the environment")
-      ->check(CLI::PositiveNumber);
+  options->addTo(*sub);
   return [options] { return run(*options); };
 });
 

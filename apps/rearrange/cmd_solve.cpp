@@ -24,14 +24,12 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SolveOptions {
-  std::string problem;
+  ProblemArguments input;
   std::string method;
   std::uint64_t seed = 1;
   double timeLimit = 60.0;
   std::uint64_t workLimit = 0;
   std::string out;
-  std::string cacheDir;
-  int vertices = roadmap::ArmRoadmapOptions().vertices;
 };
 
 int run(const SolveOptions& o) {
@@ -55,7 +53,7 @@ int run(const SolveOptions& o) {
                   "cannot write the plan: directory '" + directory.string() + "' does not exist");
   }
 
-  const ProblemEnvironment env = loadProblemEnvironment(o.problem, o.cacheDir, o.vertices);
+  const ProblemEnvironment env = loadProblemEnvironment(o.input);
   const world::Problem& problem = env.problem;
   const std::unique_ptr<ArmSpace>& space = env.space;
   const Instance& instance = env.instance;
@@ -71,7 +69,7 @@ int run(const SolveOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool solved = status == PlannerStatus::ExactSolution;
 
-  nlohmann::json out = {{"problem", o.problem},
+  nlohmann::json out = {{"problem", o.input.problem},
                         {"method", o.method},
                         {"seed", o.seed},
                         {"solved", solved},
@@ -113,7 +111,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand("solve",
                                      "Solve a problem file with one method; validate the plan and "
                                      "write it (exit 0 solved, 1 not, 3 invalid)");
-  sub->add_option("problem", options->problem, "Problem file (JSON)")->required();
+  options->input.addTo(*sub);
   sub->add_option("--method", options->method,
                   "mrs, fmrs, prm-mrs, prm-fmrs, birrt-pp, birrt-mrs or birrt-fmrs")
       ->required();
@@ -122,11 +120,6 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--work-limit", options->workLimit,
                   "Work units the method may count (0: no limit; deterministic)");
   sub->add_option("--out", options->out, "Plan file to write if solved and valid");
-  sub->add_option(
-      "--cache-dir", options->cacheDir,
-      "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
-  sub->add_option("--vertices", options->vertices, "Roadmap samples of the environment")
-      ->check(CLI::PositiveNumber);
   return [options] { return run(*options); };
 });
 

@@ -3,6 +3,7 @@
 // label of the scene's roadmap precomputed once) and its instance in pose ids: what `solve` and
 // `explain` both start from. Progress goes to stderr.
 
+#include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -12,6 +13,23 @@
 
 namespace rearrange::cli {
 
+/// The command-line arguments that choose a problem and its environment.
+struct ProblemArguments {
+  std::string problem;
+  std::string cacheDir;
+  int vertices = roadmap::ArmRoadmapOptions().vertices;
+
+  /// Adds the positional problem file, --cache-dir and --vertices to `command`.
+  void addTo(CLI::App& command) {
+    command.add_option("problem", problem, "Problem file (JSON)")->required();
+    command.add_option(
+        "--cache-dir", cacheDir,
+        "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+    command.add_option("--vertices", vertices, "Roadmap samples of the environment")
+        ->check(CLI::PositiveNumber);
+  }
+};
+
 struct ProblemEnvironment {
   world::Problem problem;
   std::unique_ptr<ArmSpace> space;
@@ -19,13 +37,11 @@ struct ProblemEnvironment {
 };
 
 /// @throws Error as world::Problem::load(), loadArmSpace() and ArmSpace::instance() do.
-inline ProblemEnvironment loadProblemEnvironment(const std::string& problemPath,
-                                                 const std::string& cacheDirectory,
-                                                 int vertices) {
-  ProblemEnvironment env{world::Problem::load(problemPath), nullptr, {}};
+inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& arguments) {
+  ProblemEnvironment env{world::Problem::load(arguments.problem), nullptr, {}};
   ArmEnvironmentOptions options;
-  options.cacheDirectory = cacheDirectory;
-  options.roadmap.vertices = vertices;
+  options.cacheDirectory = arguments.cacheDir;
+  options.roadmap.vertices = arguments.vertices;
   // The problem's own poses are labelled incrementally, only on the edges that pass near them.
   options.precomputeTransitLabels = true;
   options.precomputeTransferLabels = true;

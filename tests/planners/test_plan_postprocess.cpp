@@ -34,13 +34,17 @@ Plan planOf(std::vector<Move> moves) {
   return p;
 }
 
+/// A to 5, B to its goal 6, A on to its goal 7 (the goal is set in `s`).
+Plan aBThenA(FakeScene& s) {
+  s.instance.goal = Arrangement({7, 6});
+  return planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
+}
+
 }  // namespace
 
 TEST(PlanPostprocess, BringsLaterMovesForwardAndMerges) {
   FakeScene s = open();
-  s.instance.goal = Arrangement({7, 6});
-  const Plan in =
-      planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
+  const Plan in = aBThenA(s);
   SearchCounters c;
   const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
   ASSERT_EQ(out.moves.size(), 2u);
@@ -55,9 +59,7 @@ TEST(PlanPostprocess, KeepsOrderWhenAMoveInBetweenConflicts) {
   FakeScene s = open();
   // B's path crosses pose 7, where A would be if its second move came first.
   s.space.addPath(B, 1, 6, {7});
-  s.instance.goal = Arrangement({7, 6});
-  const Plan in =
-      planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
+  const Plan in = aBThenA(s);
   SearchCounters c;
   const Plan out = postProcessPlan(s.space, s.instance.start, in, c);
   ASSERT_EQ(out.moves.size(), 3u);
@@ -90,9 +92,7 @@ TEST(PlanPostprocess, DropsMovesThatReturnAnObject) {
 
 TEST(PlanPostprocess, StopsWithTheTerminationAndKeepsAnExecutablePlan) {
   FakeScene s = open();
-  s.instance.goal = Arrangement({7, 6});
-  const Plan in =
-      planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
+  const Plan in = aBThenA(s);
   SearchCounters c;
   Termination spent = Termination::afterWork(1);
   spent.count();
