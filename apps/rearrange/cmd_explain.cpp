@@ -1,10 +1,12 @@
 // `rearrange explain PROBLEM.json`: why a monotone solver does or does not solve a problem. For
-// every object it answers, on the problem's environment: can the object go from its start to its
-// goal at all (no other object present), and which other objects' start and goal poses its
-// minimum-constraint-removal move touches (fmRS's query, Alg. 2). Then the constraint graph of
-// those moves and its strongly connected components in execution order: a component of two or
-// more objects is a cycle no monotone order breaks. The last line of stdout is one JSON object.
-// Exit codes: 0 the graph is acyclic and every object has a move, 1 not, 2 bad input.
+// every object that must move it answers, on the problem's environment, with fmRS's query of
+// Alg. 2: its minimum-constraint-removal move from start to goal, the objects that stay put being
+// obstacles, and which other moving objects' start and goal poses that move touches; if there is
+// none, whether the object could move with no other object present. Then the constraint graph of
+// those moves and its strongly connected components: a component of two or more objects is a
+// cycle no monotone order breaks. The last line of stdout is one JSON object; its "acyclic" is
+// true iff every object has a move and the graph has no cycle (fmRS then solves the problem in
+// one pass). Exit codes: 0 acyclic, 1 not, 2 bad input.
 
 #include <iostream>
 #include <memory>
@@ -32,15 +34,24 @@ int run(const ProblemArguments& o) {
     query.object = object;
     query.from = instance.start[object];
     query.to = instance.goal[object];
+    std::string blockedBy;  // an object that stays put on the goal
     for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other) {
       if (other == object) continue;
-      query.soft.push_back(instance.start[other]);
-      if (instance.goal[other] != instance.start[other]) query.soft.push_back(instance.goal[other]);
+      if (instance.goal[other] == instance.start[other]) {
+        query.hard.push_back(instance.start[other]);
+        if (env.space->posesOverlap(query.to, instance.start[other])) blockedBy = name(other);
+      } else {
+        query.soft.push_back(instance.start[other]);
+        query.soft.push_back(instance.goal[other]);
+      }
     }
-    const MoveResult mcr = env.space->mcrMove(query, McrMode::Greedy, Termination::never());
+    const MoveResult mcr = blockedBy.empty()
+                               ? env.space->mcrMove(query, McrMode::Greedy, Termination::never())
+                               : MoveResult{};
     bool alone = mcr.found;
     if (!alone) {
       MoveQuery empty = query;
+      empty.hard.clear();
       empty.soft.clear();
       alone = env.space->feasibleMove(empty, Termination::never()).found;
     }
@@ -61,14 +72,17 @@ int run(const ProblemArguments& o) {
         }
     }
     std::cout << name(object) << ": "
-              << (!alone       ? "no move from start to goal even alone"
-                  : mcr.found ? "move touches " + (touches.empty() ? std::string("nothing")
-                                                                    : touches.dump())
-                              : "no move")
+              << (!alone             ? "no move from start to goal even alone"
+                  : !blockedBy.empty() ? "its goal is occupied by '" + blockedBy + "', which stays"
+                  : mcr.found          ? "move touches " + (touches.empty() ? std::string("nothing")
+                                                                            : touches.dump())
+                                       : "no move past the objects that stay put")
               << '\n';
     report.push_back({{"object", name(object)},
                       {"move_alone", alone},
                       {"mcr_found", mcr.found},
+                      {"goal_occupied_by",
+                       blockedBy.empty() ? nlohmann::json() : nlohmann::json(blockedBy)},
                       {"touches", touches},
                       {"grasp", mcr.found ? mcr.move.grasp : -1},
                       {"grasps_at_start", graspKinds(query.from)},

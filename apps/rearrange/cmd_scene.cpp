@@ -1,7 +1,9 @@
 // `rearrange scene SCENE.json`: loads and validates a scene, prints its static obstacles, support
-// regions, object types and grasps, solves the grasp IK of every pose-pool candidate, and prints
-// as the last line of stdout one JSON object: poses (pool candidates), reachable (candidates some
-// grasp reaches), grasps_per_pose (mean grasp configurations of a reachable pose), seconds.
+// regions, object types and grasps, solves the grasp IK of every pose-pool candidate, prints per
+// region a map of where top grasps reach and where only side grasps do, and prints as the last
+// line of stdout one JSON object: poses (pool candidates), reachable (candidates some grasp
+// reaches), top_reachable (those a top grasp reaches), grasps_per_pose (mean grasp
+// configurations of a reachable pose), seconds.
 
 #include <chrono>
 #include <cstdio>
@@ -115,8 +117,13 @@ int run(const SceneCommandOptions& o) {
       topReachable += top ? 1 : 0;
       const Eigen::Vector3d xyzW = pool->pool.X_WO(p).translation();
       char& cell = cells[-std::lround(xyzW.x() / cellSize)][std::lround(xyzW.y() / cellSize)];
-      cell = std::max(cell, top ? 'T' : 's');
+      if (top) {
+        cell = 'T';
+      } else if (cell == 0) {
+        cell = 's';
+      }
     }
+    if (cells.empty()) continue;
     std::cout << "reachability of " << scene.regions[r].name
               << " (T: a top grasp reaches, s: side grasps only; back row first, y growing "
                  "to the right):\n";

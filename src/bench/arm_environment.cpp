@@ -24,8 +24,8 @@ struct GoalGrid {
 
 // 0.11 m between centres leaves 5 cm between cylinders of radius 3 cm: room for the open
 // fingers (8.6 cm apart) of a grasp beside a placed neighbour, none for the arm to pass between
-// two objects. Every cell has top grasps (`rearrange scene` maps where they reach; rows nearer
-// than x = 0.40 lose them in front of the shoulder).
+// two objects. The cells are where top grasps reach (probed with `rearrange explain`; `rearrange
+// scene` maps it): rows nearer than x = 0.40 lose them in front of the shoulder.
 constexpr GoalGrid kTabletopGrid{"table_top", 0.73, 0.225, 0.11, 4, 4};
 // Side grasps only: each row is reached from the open front before the rows in front of it fill.
 constexpr GoalGrid kShelfGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
@@ -105,6 +105,9 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
     throw Error(e.kind(), scenePath,
                 "a goal of the " + name + " benchmark cannot be used: " + e.what());
   }
+  // The search heuristic's landmark distances belong to the environment's build, not to
+  // whichever run queries first.
+  space_->graph().prepareDistanceBounds();
   validator_.emplace(space_->setup().scenePtr(), space_->collisionChecker(), space_->home());
   for (const auto& [type, X_WO] : environment.poses) {
     const PoseId id = space_->posePool().findPose(type, X_WO);

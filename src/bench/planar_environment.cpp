@@ -34,6 +34,7 @@ PlanarEnvironment::PlanarEnvironment() {
   scene.poses = goals;
   scene.poses.insert(scene.poses.end(), lattice.begin(), lattice.end());
   space_ = std::make_unique<PlanarSpace>(scene);
+  space_->graph().prepareDistanceBounds();  // part of the build, not of the first run
   for (PoseId p = 0; p < static_cast<PoseId>(goals.size()); ++p) goalGrid_.push_back(p);
   for (PoseId p : space_->reachablePoses(0))
     if (p >= static_cast<PoseId>(goals.size())) starts_.candidates.push_back(p);

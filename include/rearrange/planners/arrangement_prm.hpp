@@ -64,7 +64,8 @@ class ArrangementPRM : public TaskPlanner {
 
   /// @throws Error (Mismatch) if start or goal does not have one pose per object; Error
   /// (InvalidArgument) for bad sampler options.
-  /// @throws std::logic_error if a primitive returns moves that are not feasible.
+  /// @throws std::logic_error if the plan's moves do not chain from start to goal (a primitive's
+  /// bookkeeping bug; the motions themselves are for the plan validator to check).
   PlannerStatus solve(const Instance& instance, const Termination& termination) override {
     clear();
     if (const auto bad = checkEndpoints(space_, instance)) return *bad;

@@ -37,12 +37,16 @@ inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, 
                             const Termination& termination = Termination::never()) {
   std::vector<Move> moves = plan.moves;
   {
+    // Bookkeeping only: the plan's motions come from queries that checked them, and every
+    // change below is checked geometrically.
     Arrangement a = start;
     for (std::size_t i = 0; i < moves.size(); ++i) {
-      if (!isFeasibleIn(space, moves[i], a))
+      const Move& m = moves[i];
+      if (!moveFitsArrangement(space, m, a))
         throw Error(ErrorKind::InvalidArgument, "plan",
-                    "move " + std::to_string(i) + " is not feasible from the given start");
-      a[moves[i].object] = moves[i].to;
+                    "move " + std::to_string(i) + " does not start where its object is or lands "
+                    "on another object");
+      a[m.object] = m.to;
     }
   }
 

@@ -35,12 +35,19 @@ inline bool poseFreeFor(const ManipulationSpace& space, const Arrangement& arran
   return true;
 }
 
+/// True iff `move`'s object is at its `from` in `arrangement` and its `to` overlaps no other
+/// object there: the bookkeeping part of feasibility, without the motions.
+inline bool moveFitsArrangement(const ManipulationSpace& space, const Move& move,
+                                const Arrangement& arrangement) {
+  return move.object >= 0 && static_cast<std::size_t>(move.object) < arrangement.size() &&
+         arrangement[move.object] == move.from &&
+         poseFreeFor(space, arrangement, move.object, move.to);
+}
+
 /// True iff `move` is feasible in `arrangement` (see the file comment).
 inline bool isFeasibleIn(ManipulationSpace& space, const Move& move,
                          const Arrangement& arrangement) {
-  if (move.object < 0 || move.object >= static_cast<ObjectId>(arrangement.size())) return false;
-  if (arrangement[move.object] != move.from) return false;
-  if (!poseFreeFor(space, arrangement, move.object, move.to)) return false;
+  if (!moveFitsArrangement(space, move, arrangement)) return false;
   return space.moveLabels(move, otherPoses(arrangement, move.object)).empty();
 }
 
@@ -91,8 +98,7 @@ inline Arrangement replayMoves(const ManipulationSpace& space, Arrangement start
                                const std::vector<Move>& moves, const char* who) {
   for (std::size_t i = 0; i < moves.size(); ++i) {
     const Move& m = moves[i];
-    if (m.object < 0 || static_cast<std::size_t>(m.object) >= start.size() ||
-        start[m.object] != m.from || !poseFreeFor(space, start, m.object, m.to))
+    if (!moveFitsArrangement(space, m, start))
       throw std::logic_error(std::string(who) + ": move " + std::to_string(i) +
                              " does not start where its object is or lands on another object");
     start[m.object] = m.to;

@@ -23,8 +23,9 @@
 /// landmark (ALT) bound |d(L, a) - d(L, b)| over kLandmarks landmark vertices L, d the
 /// shortest-path distance in this graph. Every path a search may take uses edges of this graph,
 /// so both are lower bounds of its cost, and both are consistent. Landmarks are home and then,
-/// one by one, the vertex farthest (by d) from those chosen; their distances are computed on the
-/// first call after finalize() (a few Dijkstra runs), thread-safely.
+/// one by one, the vertex farthest (by d) from those chosen; their distances are computed by
+/// prepareDistanceBounds() or else on the first call after finalize() (a few Dijkstra runs),
+/// thread-safely.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -206,20 +207,25 @@ class LabeledGraph {
   }
 
   /// A lower bound of the length of every path from a to b in this graph (see the file comment);
-  /// infinite if there is none. Requires finalized().
+  /// infinite if there is none.
+  /// @throws Error(InvalidArgument) if the graph is not finalized.
   double distanceLowerBound(VertexId a, VertexId b) const {
     const Landmarks& l = landmarks();
     double bound = distance(a, b);
-    const std::size_t n = vertexCount();
-    for (std::size_t at = 0; at < l.distances.size(); at += n) {
-      const double da = l.distances[at + static_cast<std::size_t>(a)];
-      const double db = l.distances[at + static_cast<std::size_t>(b)];
-      if (da == kUnreached && db == kUnreached) continue;
-      if (da == kUnreached || db == kUnreached) return kUnreached;  // different components
-      bound = std::max(bound, std::abs(da - db));
+    const double* da = l.distances.data() + static_cast<std::size_t>(a) * l.count;
+    const double* db = l.distances.data() + static_cast<std::size_t>(b) * l.count;
+    for (std::size_t i = 0; i < l.count; ++i) {
+      if (da[i] == kUnreached && db[i] == kUnreached) continue;
+      if (da[i] == kUnreached || db[i] == kUnreached) return kUnreached;  // different components
+      bound = std::max(bound, std::abs(da[i] - db[i]));
     }
     return bound;
   }
+
+  /// Computes the landmark distances of distanceLowerBound() now (else its first call does), so
+  /// that an environment's build, not its first query, pays for them.
+  /// @throws Error(InvalidArgument) if the graph is not finalized.
+  void prepareDistanceBounds() const { landmarks(); }
 
   VertexId edgeSource(EdgeId e) const { return edgeEnds_[2 * static_cast<std::size_t>(e)]; }
   VertexId edgeTarget(EdgeId e) const { return edgeEnds_[2 * static_cast<std::size_t>(e) + 1]; }
@@ -245,24 +251,28 @@ class LabeledGraph {
 
   struct Landmarks {
     std::once_flag once;
-    std::vector<double> distances;  ///< landmark-major, vertexCount() per landmark
+    std::size_t count = 0;          ///< landmarks chosen
+    std::vector<double> distances;  ///< vertex-major: count per vertex, one cache line
   };
 
   const Landmarks& landmarks() const {
+    if (!finalized_ || !landmarks_)
+      throw Error(ErrorKind::InvalidArgument, "LabeledGraph::distanceLowerBound",
+                  "the graph is not finalized");
     Landmarks& l = *landmarks_;
-    std::call_once(l.once, [&] { l.distances = landmarkDistances(); });
+    std::call_once(l.once, [&] { chooseLandmarks(l); });
     return l;
   }
 
-  std::vector<double> landmarkDistances() const {
+  void chooseLandmarks(Landmarks& l) const {
     const std::size_t n = vertexCount();
-    std::vector<double> out;
-    if (n == 0) return out;
+    if (n == 0) return;
+    std::vector<std::vector<double>> perLandmark;
     std::vector<double> nearest(n, kUnreached);  // distance to the nearest chosen landmark
     VertexId next = home_ != kInvalidId ? home_ : 0;
     for (int i = 0; i < kLandmarks; ++i) {
-      const std::vector<double> d = shortestDistances(next);
-      out.insert(out.end(), d.begin(), d.end());
+      perLandmark.push_back(shortestDistances(next));
+      const std::vector<double>& d = perLandmark.back();
       double farthest = 0.0;
       for (std::size_t v = 0; v < n; ++v) {
         nearest[v] = std::min(nearest[v], d[v]);
@@ -273,7 +283,10 @@ class LabeledGraph {
       }
       if (farthest == 0.0) break;  // every vertex reached is a landmark already
     }
-    return out;
+    l.count = perLandmark.size();
+    l.distances.resize(n * l.count);
+    for (std::size_t v = 0; v < n; ++v)
+      for (std::size_t i = 0; i < l.count; ++i) l.distances[v * l.count + i] = perLandmark[i][v];
   }
 
   /// Dijkstra from `source` over the adjacency.
