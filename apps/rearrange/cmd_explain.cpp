@@ -15,6 +15,7 @@
 #include "command.hpp"
 #include "problem_environment.hpp"
 #include "rearrange/primitives/constraint_graph.hpp"
+#include "rearrange/primitives/fmrs.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -25,26 +26,22 @@ int run(const ProblemArguments& o) {
   const std::vector<ObjectId> objects = instance.start.differingObjects(instance.goal);
   const auto name = [&](ObjectId object) { return env.problem.objects[object].name; };
 
+  // A move keeps its grasp: it needs one joined to the roadmap at both ends.
+  const auto graspKinds = [&](PoseId pose) {
+    return nlohmann::json{{"top", env.space->graspCount(pose, world::GraspKind::Top)},
+                          {"side", env.space->graspCount(pose, world::GraspKind::Side)}};
+  };
   std::vector<std::vector<PoseId>> labels(objects.size());
   nlohmann::json report = nlohmann::json::array();
   bool allFound = true;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const ObjectId object = objects[i];
-    MoveQuery query;
-    query.object = object;
-    query.from = instance.start[object];
-    query.to = instance.goal[object];
-    std::string blockedBy;  // an object that stays put on the goal
-    for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other) {
-      if (other == object) continue;
-      if (instance.goal[other] == instance.start[other]) {
-        query.hard.push_back(instance.start[other]);
-        if (env.space->posesOverlap(query.to, instance.start[other])) blockedBy = name(other);
-      } else {
-        query.soft.push_back(instance.start[other]);
-        query.soft.push_back(instance.goal[other]);
-      }
-    }
+    const MoveQuery query = FMRS::mcrQuery(object, objects, instance.start, instance.goal);
+    std::string blockedBy;  // an object that stays put on the goal (fmRS's target check)
+    for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other)
+      if (other != object && instance.goal[other] == instance.start[other] &&
+          env.space->posesOverlap(query.to, instance.start[other]))
+        blockedBy = name(other);
     const MoveResult mcr = blockedBy.empty()
                                ? env.space->mcrMove(query, McrMode::Greedy, Termination::never())
                                : MoveResult{};
@@ -56,11 +53,6 @@ int run(const ProblemArguments& o) {
       alone = env.space->feasibleMove(empty, Termination::never()).found;
     }
     allFound = allFound && mcr.found;
-    // A move keeps its grasp: it needs one joined to the roadmap at both ends.
-    const auto graspKinds = [&](PoseId pose) {
-      return nlohmann::json{{"top", env.space->graspCount(pose, world::GraspKind::Top)},
-                            {"side", env.space->graspCount(pose, world::GraspKind::Side)}};
-    };
     nlohmann::json touches = nlohmann::json::array();
     if (mcr.found) {
       labels[i] = mcr.labels;

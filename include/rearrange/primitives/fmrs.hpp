@@ -81,6 +81,26 @@ class FMRS : public Primitive {
   /// The report of the last extend call.
   const FmrsReport& lastReport() const { return report_; }
 
+  /// Alg. 2's MCR query for `object` among the moving `objects` (ascending): from its current
+  /// pose to its target, the objects not in `objects` (they stay put) hard, the current and
+  /// target poses of the other moving objects soft.
+  static MoveQuery mcrQuery(ObjectId object, const std::vector<ObjectId>& objects,
+                            const Arrangement& current, const Arrangement& target) {
+    const std::vector<bool> moving = membership(objects, current.size());
+    MoveQuery query;
+    query.object = object;
+    query.from = current[object];
+    query.to = target[object];
+    for (ObjectId o = 0; o < static_cast<ObjectId>(current.size()); ++o)
+      if (!moving[o]) query.hard.push_back(current[o]);
+    for (ObjectId other : objects) {
+      if (other == object) continue;
+      query.soft.push_back(current[other]);
+      query.soft.push_back(target[other]);
+    }
+    return query;
+  }
+
  private:
   struct Run {
     const Arrangement& target;
@@ -110,9 +130,6 @@ class FMRS : public Primitive {
   void solve(Run& run, const std::vector<ObjectId>& objects, bool top) {
     if (objects.empty()) return;
     const std::vector<bool> moving = membership(objects, run.current.size());
-    std::vector<PoseId> fixedPoses;
-    for (ObjectId o = 0; o < static_cast<ObjectId>(run.current.size()); ++o)
-      if (!moving[o]) fixedPoses.push_back(run.current[o]);
 
     // Alg. 2 lines 1-2: one MCR move per object.
     std::vector<MoveResult> paths(objects.size());
@@ -125,17 +142,8 @@ class FMRS : public Primitive {
         allFound = false;
         continue;
       }
-      MoveQuery query;
-      query.object = o;
-      query.from = run.current[o];
-      query.to = run.target[o];
-      query.hard = fixedPoses;
-      for (ObjectId other : objects) {
-        if (other == o) continue;
-        query.soft.push_back(run.current[other]);
-        query.soft.push_back(run.target[other]);
-      }
-      paths[i] = space_.mcrMove(query, options_.mcrMode, run.termination);
+      paths[i] = space_.mcrMove(mcrQuery(o, objects, run.current, run.target),
+                                options_.mcrMode, run.termination);
       countQuery(run.counters, paths[i]);
       allFound = allFound && paths[i].found;
       if (paths[i].found) labels[i] = paths[i].labels;
