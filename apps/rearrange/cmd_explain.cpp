@@ -64,22 +64,23 @@ int run(const ProblemArguments& o) {
         }
     }
     std::cout << name(object) << ": "
-              << (!alone             ? "no move from start to goal even alone"
+              << (!alone               ? "no move from start to goal even alone"
                   : !blockedBy.empty() ? "its goal is occupied by '" + blockedBy + "', which stays"
-                  : mcr.found          ? "move touches " + (touches.empty() ? std::string("nothing")
-                                                                            : touches.dump())
-                                       : "no move past the objects that stay put")
+                  : mcr.found          ? "move touches " +
+                                    (touches.empty() ? std::string("nothing") : touches.dump())
+                              : "no move past the objects that stay put")
               << '\n';
-    report.push_back({{"object", name(object)},
-                      {"move_alone", alone},
-                      {"mcr_found", mcr.found},
-                      {"goal_occupied_by",
-                       blockedBy.empty() ? nlohmann::json() : nlohmann::json(blockedBy)},
-                      {"touches", touches},
-                      {"grasp", mcr.found ? mcr.move.grasp : -1},
-                      {"grasps_at_start", graspKinds(query.from)},
-                      {"grasps_at_goal", graspKinds(query.to)},
-                      {"nodes_expanded", mcr.counters.nodesExpanded}});
+    report.push_back(
+        {{"object", name(object)},
+         {"move_alone", alone},
+         {"mcr_found", mcr.found},
+         {"goal_occupied_by", blockedBy.empty() ? nlohmann::json() : nlohmann::json(blockedBy)},
+         {"touches", touches},
+         {"grasp", mcr.found ? mcr.move.grasp : -1},
+         {"place_grasp", mcr.found ? mcr.move.placeGrasp : -1},
+         {"grasps_at_start", graspKinds(query.from)},
+         {"grasps_at_goal", graspKinds(query.to)},
+         {"nodes_expanded", mcr.counters.nodesExpanded}});
   }
 
   const ConstraintGraph graph =

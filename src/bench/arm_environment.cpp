@@ -27,8 +27,13 @@ struct GoalGrid {
 // two objects. The cells are where top grasps reach (probed with `rearrange explain`; `rearrange
 // scene` maps it): rows nearer than x = 0.40 lose them in front of the shoulder.
 constexpr GoalGrid kTabletopGrid{"table_top", 0.73, 0.225, 0.11, 4, 4};
-// Side grasps only: each row is reached from the open front before the rows in front of it fill.
-constexpr GoalGrid kShelfGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
+// The wide, shallow shelf: two rows of six across the bin, side grasps from the open front. The
+// lateral pitch, 0.13 m, is the wrist's radius (0.07 m) plus a cup's (0.02 m) plus 0.04 m: the
+// wrist passes beside a placed neighbour. The back row fills first.
+constexpr GoalGrid kShelfGrid{"bin", 0.72, -0.025, 0.13, 2, 6};
+// The deep bin: three rows of four, each reached from the open front before the rows in front
+// of it fill.
+constexpr GoalGrid kShelfDeepGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
 // The beer's goal: the middle of the table beside the shelf.
 constexpr const char* kBeerGoalRegion = "table_top";
 
@@ -62,9 +67,10 @@ bool contains(const std::vector<PoseId>& poses, PoseId pose) {
 
 ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions& options)
     : name_(name) {
-  if (name != "tabletop" && name != "shelf" && name != "beer")
-    throw Error(ErrorKind::UnknownName, "--env",
-                "'" + name + "' is not an arm environment; choose tabletop, shelf or beer");
+  if (name != "tabletop" && name != "shelf" && name != "shelf-deep" && name != "beer")
+    throw Error(
+        ErrorKind::UnknownName, "--env",
+        "'" + name + "' is not an arm environment; choose tabletop, shelf, shelf-deep or beer");
   const auto start = std::chrono::steady_clock::now();
   ArmEnvironmentOptions environment;
   environment.cacheDirectory = options.cacheDir;
@@ -88,7 +94,9 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
     environment.poses.emplace_back(
         beer_, world::makePlacement(table.center.x(), table.center.y(), table.z));
   } else {
-    const GoalGrid& grid = name == "tabletop" ? kTabletopGrid : kShelfGrid;
+    const GoalGrid& grid = name == "tabletop" ? kTabletopGrid
+                           : name == "shelf"  ? kShelfGrid
+                                              : kShelfDeepGrid;
     const world::SupportRegion& region = scene.regions[regionNamed(scene, grid.region)];
     for (int r = 0; r < grid.rows; ++r)
       for (int c = 0; c < grid.columns; ++c)

@@ -7,18 +7,22 @@
 namespace rearrange::bench {
 
 const std::vector<std::string>& environmentNames() {
-  static const std::vector<std::string> names = {"tabletop", "shelf", "beer", "planar"};
+  static const std::vector<std::string> names = {"tabletop", "shelf", "shelf-deep", "beer",
+                                                 "planar"};
   return names;
 }
 
 std::vector<int> defaultObjectCounts(const std::string& name) {
   if (name == "tabletop" || name == "planar") return {2, 4, 6, 8, 10, 12, 14, 16};
-  if (name == "shelf") return {2, 4, 6, 8, 10, 12};
+  if (name == "shelf" || name == "shelf-deep") return {2, 4, 6, 8, 10, 12};
   if (name == "beer") return {6};
-  throw Error(ErrorKind::UnknownName, "--env", "'" + name + "' is not an environment; choose tabletop, shelf, beer or planar");
+  throw Error(
+      ErrorKind::UnknownName, "--env",
+      "'" + name + "' is not an environment; choose tabletop, shelf, shelf-deep, beer or planar");
 }
 
-std::unique_ptr<Environment> makeEnvironment(const std::string& name, const EnvironmentOptions& options) {
+std::unique_ptr<Environment> makeEnvironment(const std::string& name,
+                                             const EnvironmentOptions& options) {
   defaultObjectCounts(name);  // rejects unknown names with the list of valid ones
   if (name == "planar") return std::make_unique<PlanarEnvironment>();
   return std::make_unique<ArmEnvironment>(name, options);

@@ -93,9 +93,13 @@ const ArmLabels::Index& ArmLabels::index() const {
 
 std::vector<LabelMode> ArmLabels::modes() const {
   std::vector<LabelMode> out{LabelMode::transit()};
-  for (std::size_t t = 0; t < setup_->typeCount(); ++t)
-    for (std::size_t g = 0; g < setup_->graspSet(static_cast<TypeId>(t)).size(); ++g)
-      out.push_back(LabelMode::transfer(static_cast<TypeId>(t), static_cast<GraspId>(g)));
+  for (std::size_t t = 0; t < setup_->typeCount(); ++t) {
+    // One mode per grasp class: the grasps of a class hold the object in the same space.
+    const std::vector<GraspId>& classes = setup_->graspSet(static_cast<TypeId>(t)).graspClasses();
+    for (std::size_t g = 0; g < classes.size(); ++g)
+      if (classes[g] == static_cast<GraspId>(g))
+        out.push_back(LabelMode::transfer(static_cast<TypeId>(t), static_cast<GraspId>(g)));
+  }
   return out;
 }
 
@@ -146,7 +150,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   // covers every held object).
   const collision::CollisionChecker& checker = setup_->planningChecker();
   thread_local std::vector<geometry::Aabb> coarseBoxes, stateBoxes;  // per coarse state, per body
-  thread_local std::vector<std::vector<char>> skip, found;            // per body, per pose
+  thread_local std::vector<std::vector<char>> skip, found;           // per body, per pose
   thread_local std::vector<const collision::HeldObject*> active;
   thread_local std::vector<const std::vector<char>*> activeSkips;
   thread_local std::vector<std::size_t> activeBody;
@@ -241,10 +245,11 @@ void ArmLabels::blockedModes(EdgeId edge, const std::vector<LabelMode>& modes,
   for (std::size_t m = 0; m < modes.size(); ++m) {
     const LabelMode& mode = modes[m];
     if (mode.kind == MotionKind::Transit) continue;  // every graph edge is a valid arm motion
-    bool approach = false;  // of a pose of this type in this grasp: checked at build time
+    bool approach = false;  // of a pose of this type in a grasp of this class: checked at build
     for (const VertexId v : {a, b})
-      approach |= graph_.kind(v) == VertexKind::Grasp && graph_.vertexGrasp(v) == mode.grasp &&
-                  pool_.type(graph_.vertexPose(v)) == mode.heldType;
+      approach |= graph_.kind(v) == VertexKind::Grasp &&
+                  pool_.type(graph_.vertexPose(v)) == mode.heldType &&
+                  setup_->graspSet(mode.heldType).graspClass(graph_.vertexGrasp(v)) == mode.grasp;
     if (approach) continue;
     held.push_back(&setup_->heldObject(mode.heldType, mode.grasp));
     modeOfHeld.push_back(m);
@@ -288,9 +293,12 @@ const std::vector<LabelMode>& ArmLabels::usedModes() const {
   const auto poses = static_cast<PoseId>(pool_.size());
   for (const LabelMode& mode : modes()) {
     if (mode.kind != MotionKind::Transfer) continue;
+    const world::GraspSet& grasps = setup_->graspSet(mode.heldType);
     bool used = false;
     for (PoseId p = 0; p < poses && !used; ++p)
-      if (pool_.type(p) == mode.heldType) used = graph_.graspVertex(p, mode.grasp) != kInvalidId;
+      if (pool_.type(p) == mode.heldType)
+        for (const GraspVertices& g : graph_.graspsAt(p))
+          used |= grasps.graspClass(g.grasp) == mode.grasp;
     if (used) usedModes_.push_back(mode);
   }
   return usedModes_;
@@ -369,8 +377,7 @@ void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPo
                               std::vector<PoseId>& labels) {
   // The requested mode, and with it every other used mode of the edge not labelled yet: one
   // pass computes them all for little more than the arm's labels alone.
-  std::vector<ModeWork> work{
-      ModeWork{mode, firstPose, false, {}, sweptRegion(edge, mode)}};
+  std::vector<ModeWork> work{ModeWork{mode, firstPose, false, {}, sweptRegion(edge, mode)}};
   for (ModeWork& other : pendingModes(edge, usedModes(), endPose))
     if (other.mode != mode) work.push_back(std::move(other));
   labelEdge(edge, work, endPose);
@@ -404,8 +411,8 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
     if (log)
       log("labels: " + std::to_string(end) + " of " + std::to_string(edges) + " edges in " +
           std::to_string(todo.size()) + " modes (" +
-          std::to_string(std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
-                             .count()) +
+          std::to_string(
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count()) +
           " s)");
   }
   return done;

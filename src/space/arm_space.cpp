@@ -120,7 +120,8 @@ MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
-  return searchRoadmapMove(search_, roadmap_->graph, *labels_, query, type, strategy, termination);
+  return searchRoadmapMove(search_, roadmap_->graph, *labels_, query, type,
+                           setup_->graspSet(type).graspClasses(), strategy, termination);
 }
 
 std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {

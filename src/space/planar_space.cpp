@@ -418,7 +418,8 @@ MoveResult PlanarSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(scene_.poses[query.to].type));
-  return searchRoadmapMove(search_, graph_, *labels_, query, type, strategy, termination);
+  // A disc gripper at a grasp offset: every grasp holds the object in its own place.
+  return searchRoadmapMove(search_, graph_, *labels_, query, type, {}, strategy, termination);
 }
 
 std::vector<PoseId> PlanarSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {
@@ -514,6 +515,9 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance,
     if (scene_.poses[move.to].type != type) return at + "target pose of another type";
     if (move.grasp < 0 || move.grasp >= scene_.options.grasps)
       return at + "grasp " + std::to_string(move.grasp) + " out of range";
+    if (move.placeGrasp != move.grasp)
+      return at + "placed with grasp " + std::to_string(move.placeGrasp) + ", picked with " +
+             std::to_string(move.grasp) + " (planar grasps hold the object in different places)";
     const Vec2 offset = graspOffset(type, move.grasp);
     const Vec2 qFrom = poseCentre(scene_.poses[move.from]) + offset;
     const Vec2 qTo = poseCentre(scene_.poses[move.to]) + offset;

@@ -4,13 +4,15 @@ namespace rearrange {
 
 MoveResult searchRoadmapMove(mcr::LayeredSearch& search, const roadmap::LabeledGraph& graph,
                              roadmap::LabelSource& labels, const MoveQuery& query, TypeId heldType,
-                             mcr::Strategy strategy, const Termination& termination) {
+                             const std::vector<GraspId>& graspClass, mcr::Strategy strategy,
+                             const Termination& termination) {
   mcr::MoveSearchQuery q;
   q.from = query.from;
   q.to = query.to;
   q.heldType = heldType;
   q.hard = query.hard;
   q.soft = query.soft;
+  q.graspClass = graspClass;
   const mcr::MoveSearchResult r = mcr::findMove(search, graph, labels, q, strategy, termination);
   MoveResult out;
   out.found = r.found;
@@ -22,6 +24,7 @@ MoveResult searchRoadmapMove(mcr::LayeredSearch& search, const roadmap::LabeledG
   out.move.from = query.from;
   out.move.to = query.to;
   out.move.grasp = r.grasp;
+  out.move.placeGrasp = r.placeGrasp;
   auto waypoints = [&](const std::vector<VertexId>& vertices, JointPath& path) {
     path.reserve(vertices.size());
     for (VertexId v : vertices) path.emplace_back(graph.configuration(v));

@@ -35,8 +35,10 @@ std::string describe(const Eigen::Isometry3d& X_WO) {
 }
 
 /// True iff two placements are the same pose by the pose pool's match tolerances.
-bool samePlacement(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+/// Equal within the pool's tolerances; the yaw of an axisymmetric object does not matter.
+bool samePlacement(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, bool axisymmetric) {
   if ((a.translation() - b.translation()).norm() > PosePool::kPositionMatchTolerance) return false;
+  if (axisymmetric) return true;
   const double dyaw = std::remainder(world::placementYaw(a) - world::placementYaw(b), 2.0 * M_PI);
   return std::abs(dyaw) <= PosePool::kYawMatchTolerance;
 }
@@ -121,7 +123,7 @@ class PlanValidator::Replay {
     }
     if (!checkGoal) return std::nullopt;
     for (std::size_t o = 0; o < objects_.size(); ++o)
-      if (!samePlacement(current_[o], objects_[o].goal))
+      if (!samePlacement(current_[o], objects_[o].goal, typeOf(o).axisymmetric))
         return violation(-1, Segment::None, -1, -1,
                          "object '" + objects_[o].name + "' is at " + describe(current_[o]) +
                              ", its goal is " + describe(objects_[o].goal));
@@ -146,28 +148,35 @@ class PlanValidator::Replay {
     const world::Scene& scene = *v_.scene_;
 
     // The object must be where the move picks it up.
-    if (!samePlacement(current_[o], ends.X_WFrom))
+    if (!samePlacement(current_[o], ends.X_WFrom, type.axisymmetric))
       return bad("object '" + name + "' rests at " + describe(current_[o]) +
                  ", but the move picks it up at " + describe(ends.X_WFrom));
 
     // The grasp, and the place.
     const world::GraspSet& grasps = v_.graspSets_[objects_[o].type];
-    if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= grasps.size())
-      return bad("grasp " + std::to_string(move.grasp) + " is not a grasp of type '" + type.name +
-                 "' (it has " + std::to_string(grasps.size()) + ")");
+    for (GraspId g : {move.grasp, move.placeGrasp})
+      if (g < 0 || static_cast<std::size_t>(g) >= grasps.size())
+        return bad("grasp " + std::to_string(g) + " is not a grasp of type '" + type.name +
+                   "' (it has " + std::to_string(grasps.size()) + ")");
+    // A regrasp holds the object in the same space only within a class of a symmetric type.
+    if (grasps.graspClass(move.grasp) != grasps.graspClass(move.placeGrasp))
+      return bad("object '" + name + "' is picked with grasp " + std::to_string(move.grasp) +
+                 " and placed with grasp " + std::to_string(move.placeGrasp) +
+                 (type.axisymmetric ? ", of another grasp class"
+                                    : "; type '" + type.name + "' is not axisymmetric"));
     const int fromRegion = scene.supportRegionOf(objects_[o].type, ends.X_WFrom);
     const int toRegion = scene.supportRegionOf(objects_[o].type, ends.X_WTo);
     if (toRegion < 0)
       return bad("object '" + name + "' is placed at " + describe(ends.X_WTo) +
                  ", on no support surface");
-    for (int region : {fromRegion, toRegion}) {
+    for (const auto& [region, g] :
+         {std::pair{fromRegion, move.grasp}, {toRegion, move.placeGrasp}}) {
       if (region < 0)
         continue;  // the start rests on a surface (the problem is validated); a place too
       const std::vector<GraspId> allowed = grasps.allowedOn(scene.regions[region]);
-      if (!std::binary_search(allowed.begin(), allowed.end(), move.grasp))
-        return bad("grasp " + std::to_string(move.grasp) + " of object '" + name +
-                   "' is not allowed on '" + scene.regions[region].name +
-                   "' (no overhand grasps there)");
+      if (!std::binary_search(allowed.begin(), allowed.end(), g))
+        return bad("grasp " + std::to_string(g) + " of object '" + name + "' is not allowed on '" +
+                   scene.regions[region].name + "' (no overhand grasps there)");
     }
     const int hit = scene.obstacleHit(objects_[o].type, ends.X_WTo);
     if (hit >= 0)
@@ -196,11 +205,12 @@ class PlanValidator::Replay {
                              move.transitOut.back(), v_.home_, "ends", "home"))
       return gap;
     const world::Grasp& grasp = grasps.grasp(move.grasp);
+    const world::Grasp& placeGrasp = grasps.grasp(move.placeGrasp);
     if (auto wrong = checkGrasp(m, 0, move.transfer.front(), ends.X_WFrom * grasp.X_OG, name,
                                 move.grasp, "pick"))
       return wrong;
     if (auto wrong = checkGrasp(m, static_cast<int>(move.transfer.size()) - 1, move.transfer.back(),
-                                ends.X_WTo * grasp.X_OG, name, move.grasp, "place"))
+                                ends.X_WTo * placeGrasp.X_OG, name, move.placeGrasp, "place"))
       return wrong;
 
     // Every interpolated state of the three segments.
@@ -211,7 +221,8 @@ class PlanValidator::Replay {
     if (auto hitTransfer =
             checkStates(m, Segment::Transfer, move.transfer, &held, name, restingSet(move.object)))
       return hitTransfer;
-    current_[o] = ends.X_WTo;
+    // Held in `grasp`, the object lands turned about its axis by a regrasp.
+    current_[o] = ends.X_WTo * placeGrasp.X_OG * grasp.X_OG.inverse();
     return checkStates(m, Segment::TransitOut, move.transitOut, nullptr, "",
                        restingSet(kInvalidId));
   }

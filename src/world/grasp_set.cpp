@@ -58,6 +58,16 @@ GraspSet::GraspSet(const ObjectType& type) : preGraspDistance_(type.grasps.preGr
     const double phi = i * EIGEN_PI / p.topCount;
     add(GraspKind::Top, phi, topGrasp(phi, type.height - p.topDepth));
   }
+  for (std::size_t i = 0; i < grasps_.size(); ++i) {
+    // Side grasps come first, then top ones: a class starts at its kind's first grasp.
+    const auto first = grasps_[i].kind == GraspKind::Side ? 0 : p.sideCount;
+    classes_.push_back(type.axisymmetric ? static_cast<GraspId>(first) : static_cast<GraspId>(i));
+  }
+}
+
+GraspId GraspSet::graspClass(GraspId id) const {
+  grasp(id);  // range check
+  return classes_[static_cast<std::size_t>(id)];
 }
 
 const Grasp& GraspSet::grasp(GraspId id) const {

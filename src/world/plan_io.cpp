@@ -58,7 +58,7 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
     const Move& m = plan.moves[i];
     if (m.object < 0 || static_cast<std::size_t>(m.object) >= problem.objects.size())
       bad(i, "object " + std::to_string(m.object) + " is not an object of the problem");
-    if (m.grasp < 0) bad(i, "the move has no grasp");
+    if (m.grasp < 0 || m.placeGrasp < 0) bad(i, "the move has no grasp at one of its ends");
     for (PoseId p : {m.from, m.to})
       if (p < 0 || static_cast<std::size_t>(p) >= pool.size())
         bad(i, "pose " + std::to_string(p) + " is not in the pose pool");
@@ -66,6 +66,7 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
         {"object", m.object},
         {"object_name", problem.objects[static_cast<std::size_t>(m.object)].name},
         {"grasp", m.grasp},
+        {"place_grasp", m.placeGrasp},
         {"from", placementJson(m.from, pool.X_WO(m.from))},
         {"to", placementJson(m.to, pool.X_WO(m.to))}};
     std::string move = fields.dump();
@@ -110,13 +111,16 @@ PlanFile parsePlan(const std::string& text, const std::string& path) {
 
   Eigen::Index dimension = -1;
   for (const JsonReader& item : root.field("moves").elements()) {
-    item.allowOnly(
-        {"object", "object_name", "grasp", "from", "to", "transit_in", "transfer", "transit_out"});
+    item.allowOnly({"object", "object_name", "grasp", "place_grasp", "from", "to", "transit_in",
+                    "transfer", "transit_out"});
     Move move;
     PlanFile::MoveRecord record;
     move.object = static_cast<ObjectId>(item.field("object").integer(0, INT32_MAX));
     record.objectName = item.field("object_name").string();
     move.grasp = static_cast<GraspId>(item.field("grasp").integer(0, INT32_MAX));
+    move.placeGrasp = move.grasp;  // a plan without regrasps may omit it
+    if (item.has("place_grasp"))
+      move.placeGrasp = static_cast<GraspId>(item.field("place_grasp").integer(0, INT32_MAX));
     move.from = readPlacement(item.field("from"), record.X_WFrom);
     move.to = readPlacement(item.field("to"), record.X_WTo);
     for (int s = 0; s < 3; ++s) {

@@ -152,7 +152,7 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
 }
 
 ObjectType readType(const JsonReader& item, const fs::path& baseDirectory) {
-  item.allowOnly({"name", "shape", "placement", "grasps"});
+  item.allowOnly({"name", "shape", "placement", "symmetry", "grasps"});
   const std::string name = item.field("name").string();
   const JsonReader shape = item.field("shape");
   const std::string kind = shape.field("type").string();
@@ -191,6 +191,15 @@ ObjectType readType(const JsonReader& item, const fs::path& baseDirectory) {
   } else {
     shape.field("type").fail(ErrorKind::Schema,
                              "unknown shape type '" + kind + "' (expected 'cylinder' or 'mesh')");
+  }
+  // A cylinder is symmetric about its axis; a mesh only if the scene says so.
+  type.axisymmetric = kind == "cylinder";
+  if (auto symmetry = item.optionalField("symmetry")) {
+    const std::string value = symmetry->string();
+    if (value != "axial" && value != "none")
+      symmetry->fail(ErrorKind::Schema,
+                     "unknown symmetry '" + value + "' (expected 'axial' or 'none')");
+    type.axisymmetric = value == "axial";
   }
   if (auto grasps = item.optionalField("grasps")) readGrasps(*grasps, type);
   return type;
@@ -272,6 +281,7 @@ ObjectType ObjectType::cylinder(std::string name, double radius, double height) 
   type.radius = radius;
   type.height = height;
   type.grasps.sideHeight = 0.5 * height;
+  type.axisymmetric = true;
   return type;
 }
 

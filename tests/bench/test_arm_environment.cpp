@@ -90,8 +90,24 @@ TEST(ArmEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
   EXPECT_THROW(env.makeInstance(17, 1), Error);
 }
 
-TEST(ArmEnvironment, ShelfInstancesFillTheBinAtTenCentimetres) {
+TEST(ArmEnvironment, ShelfGoalsAreTwoRowsOfSixAcrossTheWideBin) {
   ArmEnvironment& env = environment("shelf");
+  EXPECT_EQ(env.maxObjects(), 12);
+  for (int k : {4, 12}) {
+    const Instance instance = env.makeInstance(k, 3);
+    expectValidStarts(env, instance, 0.10);
+    // Back row first: the first six goals share the largest x, 0.13 m apart across the bin.
+    for (int i = 1; i < std::min(k, 6); ++i) {
+      EXPECT_NEAR(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x(), 1e-9);
+      EXPECT_NEAR(xy(env, instance.goal[i]).y() - xy(env, instance.goal[i - 1]).y(), 0.13, 1e-9);
+    }
+    for (int i = 6; i < k; ++i)
+      EXPECT_LT(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x() - 0.1);
+  }
+}
+
+TEST(ArmEnvironment, DeepShelfInstancesFillTheBinThreeDeep) {
+  ArmEnvironment& env = environment("shelf-deep");
   EXPECT_EQ(env.maxObjects(), 12);
   for (int k : {4, 12}) {
     const Instance instance = env.makeInstance(k, 3);
@@ -157,7 +173,7 @@ TEST(ArmEnvironment, ValidateReplaysPlansIndependently) {
   m.object = 0;
   m.from = instance.goal[0];
   m.to = instance.goal[0];
-  m.grasp = 0;
+  m.grasp = m.placeGrasp = 0;
   plan.moves.push_back(m);
   const std::optional<std::string> moved = env.validate(instance, plan);
   ASSERT_TRUE(moved.has_value());

@@ -195,7 +195,7 @@ TEST_F(BadInput, UnreachablePose) {
                                  {"type", "cylinder"},
                                  {"start", {{"x", 0.835}, {"y", 0.025}}},
                                  {"goal", {{"x", 0.71}, {"y", 0.30}}}};
-  const std::string path = problem("unreachable.json", {object}, kData + "/scenes/shelf.json");
+  const std::string path = problem("unreachable.json", {object}, kData + "/scenes/shelf-deep.json");
   expectRejected(solve(path),
                  {path, "objects[0].start ('lost')", "no grasp", "collision-free IK solution"});
 }

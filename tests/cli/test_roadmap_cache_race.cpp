@@ -20,7 +20,7 @@ TEST(RoadmapCacheRace, TwoProcessesBuildingOneCacheAtOnceBothSucceed) {
   ArmTestDir dir;
   const std::string cache = dir.file("cache");
   const std::string args =
-      "roadmap " + dir.scene("shelf", 0.1, 2) + " --vertices 200 --cache-dir " + cache;
+      "roadmap " + dir.scene("shelf-deep", 0.1, 2) + " --vertices 200 --cache-dir " + cache;
   CliProcess first(args), second(args);
   const CliRun a = first.wait(), b = second.wait();
   for (const CliRun* r : {&a, &b}) {

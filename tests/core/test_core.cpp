@@ -64,12 +64,15 @@ TEST(Move, ReversedSwapsAndReversesSegments) {
   m.from = 1;
   m.to = 2;
   m.grasp = 3;
+  m.placeGrasp = 5;
   m.transitIn = {Eigen::VectorXd::Constant(1, 0.0), Eigen::VectorXd::Constant(1, 1.0)};
   m.transfer = {Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, 2.0)};
   m.transitOut = {Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Constant(1, 0.0)};
   const Move r = m.reversed();
   EXPECT_EQ(r.from, 2);
   EXPECT_EQ(r.to, 1);
+  EXPECT_EQ(r.grasp, 5);  // picked where it was placed, with the grasp it was placed with
+  EXPECT_EQ(r.placeGrasp, 3);
   EXPECT_DOUBLE_EQ(r.transitIn.back()[0], 2.0);
   EXPECT_DOUBLE_EQ(r.transfer.front()[0], 2.0);
   EXPECT_DOUBLE_EQ(r.transfer.back()[0], 1.0);

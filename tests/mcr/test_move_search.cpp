@@ -1,5 +1,5 @@
-// The whole-move search (transit-in, transfer per grasp, transit-out) against brute force over
-// (grasp, three simple paths) on random small labeled graphs.
+// The whole-move search (transit-in, transfer per grasp or grasp class, transit-out) against brute
+// force over (grasp at each end, three simple paths) on random small labeled graphs.
 
 #include <gtest/gtest.h>
 
@@ -31,7 +31,12 @@ struct MoveCase {
 
 Eigen::Vector2d randomPoint(Rng& rng) { return Eigen::Vector2d(rng.uniform01(), rng.uniform01()); }
 
-void makeCase(MoveCase& c, std::uint64_t seed) {
+/// The class of grasp g in `c` (each grasp its own without classes).
+GraspId classOf(const MoveCase& c, GraspId g) {
+  return c.query.graspClass.empty() ? g : c.query.graspClass[static_cast<std::size_t>(g)];
+}
+
+void makeCase(MoveCase& c, std::uint64_t seed, std::vector<GraspId> classes = {}) {
   Rng rng(seed);
   const int n = 5 + static_cast<int>(rng.index(3));
   rearrange::testing::randomRoadmap(c.graph, n, 0.5, rng);
@@ -64,6 +69,7 @@ void makeCase(MoveCase& c, std::uint64_t seed) {
   c.query.from = kFrom;
   c.query.to = kTo;
   c.query.heldType = kType;
+  c.query.graspClass = std::move(classes);
   for (PoseId p = 0; p < kPoses; ++p) {
     const double hardChance = p == kFrom ? 0.3 : p == kTo ? 0.05 : 0.15;
     if (rng.bernoulli(hardChance)) {
@@ -109,27 +115,28 @@ Brute bruteForce(const MoveCase& c, bool feasible) {
   hardOut.insert(kTo);
   const VertexId home = c.graph.home();
   Brute best;
-  for (const roadmap::GraspVertices& g : c.graph.graspsAt(kFrom)) {
-    const VertexId at = c.graph.graspVertex(kTo, g.grasp);
-    if (at == kInvalidId) continue;
-    const auto in = pareto(rearrange::testing::simplePaths(
-        c.graph, c.source, home, g.vertex, roadmap::LabelMode::transit(), hardIn, soft));
-    const auto transfer = pareto(rearrange::testing::simplePaths(
-        c.graph, c.source, g.vertex, at, roadmap::LabelMode::transfer(kType, g.grasp), hardTransfer,
-        soft));
-    const auto out = pareto(rearrange::testing::simplePaths(
-        c.graph, c.source, at, home, roadmap::LabelMode::transit(), hardOut, soft));
-    for (const PathCost& a : in)
-      for (const PathCost& b : transfer)
-        for (const PathCost& d : out) {
-          std::set<PoseId> all = a.labels;
-          all.insert(b.labels.begin(), b.labels.end());
-          all.insert(d.labels.begin(), d.labels.end());
-          const double length = a.length + b.length + d.length;
-          if (!best.found || compareCost(all.size(), length, best.count, best.length) < 0)
-            best = {true, all.size(), length};
-        }
-  }
+  for (const roadmap::GraspVertices& g : c.graph.graspsAt(kFrom))
+    for (const roadmap::GraspVertices& h : c.graph.graspsAt(kTo)) {
+      if (classOf(c, h.grasp) != classOf(c, g.grasp)) continue;
+      const VertexId at = h.vertex;
+      const auto in = pareto(rearrange::testing::simplePaths(
+          c.graph, c.source, home, g.vertex, roadmap::LabelMode::transit(), hardIn, soft));
+      const auto transfer = pareto(rearrange::testing::simplePaths(
+          c.graph, c.source, g.vertex, at, roadmap::LabelMode::transfer(kType, classOf(c, g.grasp)),
+          hardTransfer, soft));
+      const auto out = pareto(rearrange::testing::simplePaths(
+          c.graph, c.source, at, home, roadmap::LabelMode::transit(), hardOut, soft));
+      for (const PathCost& a : in)
+        for (const PathCost& b : transfer)
+          for (const PathCost& d : out) {
+            std::set<PoseId> all = a.labels;
+            all.insert(b.labels.begin(), b.labels.end());
+            all.insert(d.labels.begin(), d.labels.end());
+            const double length = a.length + b.length + d.length;
+            if (!best.found || compareCost(all.size(), length, best.count, best.length) < 0)
+              best = {true, all.size(), length};
+          }
+    }
   return best;
 }
 
@@ -138,8 +145,9 @@ Brute bruteForce(const MoveCase& c, bool feasible) {
 void expectConsistent(const MoveCase& c, const mcr::MoveSearchResult& r, bool feasible) {
   const VertexId home = c.graph.home();
   ASSERT_NE(r.grasp, kInvalidId);
+  ASSERT_EQ(classOf(c, r.placeGrasp), classOf(c, r.grasp));
   const VertexId atFrom = c.graph.graspVertex(kFrom, r.grasp),
-                 atTo = c.graph.graspVertex(kTo, r.grasp);
+                 atTo = c.graph.graspVertex(kTo, r.placeGrasp);
   ASSERT_EQ(r.transitIn.front(), home);
   ASSERT_EQ(r.transitIn.back(), atFrom);
   ASSERT_EQ(r.transfer.front(), atFrom);
@@ -167,7 +175,7 @@ void expectConsistent(const MoveCase& c, const mcr::MoveSearchResult& r, bool fe
     }
   };
   walk(r.transitIn, roadmap::LabelMode::transit(), kFrom, kInvalidId);
-  walk(r.transfer, roadmap::LabelMode::transfer(kType, r.grasp), kInvalidId, kFrom);
+  walk(r.transfer, roadmap::LabelMode::transfer(kType, classOf(c, r.grasp)), kInvalidId, kFrom);
   walk(r.transitOut, roadmap::LabelMode::transit(), kTo, kInvalidId);
   EXPECT_NEAR(length, r.length, 1e-9);
   if (!feasible) {
@@ -177,12 +185,19 @@ void expectConsistent(const MoveCase& c, const mcr::MoveSearchResult& r, bool fe
 
 }  // namespace
 
-TEST(MoveSearch, ExactGreedyAndFeasibleAgainstBruteForce) {
+class MoveSearchBruteForce : public ::testing::TestWithParam<std::vector<GraspId>> {};
+
+// Without grasp classes (a move keeps its grasp) and with grasps 0 and 1 of one class (a move
+// may pick with one and place with the other, labelled in the class's mode).
+INSTANTIATE_TEST_SUITE_P(GraspClasses, MoveSearchBruteForce,
+                         ::testing::Values(std::vector<GraspId>{}, std::vector<GraspId>{0, 0, 2}));
+
+TEST_P(MoveSearchBruteForce, ExactGreedyAndFeasible) {
   mcr::LayeredSearch search;
-  int found = 0, greedyOptimal = 0;
+  int found = 0, greedyOptimal = 0, regrasped = 0;
   for (std::uint64_t seed = 1; seed <= 400; ++seed) {
     MoveCase c;
-    makeCase(c, seed);
+    makeCase(c, seed, GetParam());
     const Brute mcrBest = bruteForce(c, false);
     const Brute feasibleBest = bruteForce(c, true);
     const auto exact = mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Exact);
@@ -206,8 +221,14 @@ TEST(MoveSearch, ExactGreedyAndFeasibleAgainstBruteForce) {
     expectConsistent(c, exact, false);
     expectConsistent(c, greedy, false);
     expectConsistent(c, feasible, true);
+    regrasped += exact.grasp != exact.placeGrasp;
   }
   EXPECT_GT(found, 100);
+  if (GetParam().empty()) {
+    EXPECT_EQ(regrasped, 0);
+  } else {
+    EXPECT_GT(regrasped, 10);  // the classes matter: some optimal moves change grasp
+  }
   std::printf("[ greedy MCR ] optimal on %d of %d random move queries (%.1f %%)\n", greedyOptimal,
               found, 100.0 * greedyOptimal / found);
 }
@@ -321,4 +342,40 @@ TEST(MoveSearch, RejectsBadQueries) {
   const auto r = mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy);  // no grasps
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.counters.queries, 1u);
+}
+
+TEST(MoveSearch, RegraspsWithinAGraspClassOnly) {
+  // `from` has only grasp 0, `to` only grasp 1: no move keeps its grasp. With grasps 0 and 1 in
+  // one class the move picks with 0, places with 1, and its transfer reads the class's labels.
+  roadmap::LabeledGraph graph(1);
+  auto at = [](double x) { return Eigen::VectorXd::Constant(1, x); };
+  const VertexId home = graph.setHome(at(0.0));
+  const auto f = graph.addGrasp(kFrom, 0, at(1.0), at(0.9));
+  const auto t = graph.addGrasp(kTo, 1, at(-1.0), at(-0.9));
+  const EdgeId homeF = graph.addEdge(home, f.preGrasp);
+  const EdgeId homeT = graph.addEdge(home, t.preGrasp);
+  const EdgeId across = graph.addEdge(f.preGrasp, t.preGrasp);
+  graph.finalize();
+  TableLabelSource source;
+  for (EdgeId e : {homeF, homeT}) source.block(e, roadmap::LabelMode::transfer(kType, 0));
+  source.set(across, roadmap::LabelMode::transfer(kType, 0), {3});
+  source.block(across, roadmap::LabelMode::transfer(kType, 1));  // not the class's mode: unused
+  mcr::LayeredSearch search;
+  mcr::MoveSearchQuery q;
+  q.from = kFrom;
+  q.to = kTo;
+  q.heldType = kType;
+  q.soft = {3};
+  EXPECT_FALSE(mcr::findMove(search, graph, source, q, mcr::Strategy::Exact).found);
+  q.graspClass = {0, 0};
+  const auto r = mcr::findMove(search, graph, source, q, mcr::Strategy::Exact);
+  ASSERT_TRUE(r.found);
+  EXPECT_EQ(r.grasp, 0);
+  EXPECT_EQ(r.placeGrasp, 1);
+  EXPECT_EQ(r.labels, (std::vector<PoseId>{3}));
+  EXPECT_EQ(r.transfer, (std::vector<VertexId>{f.vertex, f.preGrasp, t.preGrasp, t.vertex}));
+  q.graspClass = {0, 1};  // two classes: no regrasp
+  EXPECT_FALSE(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy).found);
+  q.graspClass = {0};  // grasp 1 has no class
+  EXPECT_THROW(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy), Error);
 }

@@ -133,7 +133,7 @@ class FakeSpace : public ManipulationSpace {
       out.move.object = q.object;
       out.move.from = q.from;
       out.move.to = q.to;
-      out.move.grasp = static_cast<GraspId>(i);
+      out.move.grasp = out.move.placeGrasp = static_cast<GraspId>(i);
       out.move.transfer = {positions_[q.from], positions_[q.to]};
     }
     out.counters.queries = 1;

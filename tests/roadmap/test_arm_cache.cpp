@@ -31,7 +31,7 @@ struct Env {
   std::unique_ptr<ArmRoadmap> built;
 
   Env() {
-    setup = ArmSetup::load(dir.scene("shelf", 0.1, 2));
+    setup = ArmSetup::load(dir.scene("shelf-deep", 0.1, 2));
     built = buildArmRoadmap(*setup, smallOptions());
   }
   static Env& get() {
@@ -213,17 +213,17 @@ TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {
   EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
   ArmSetupOptions margins;
   margins.margin = 0.005;
-  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(env.dir.file("shelf.json"), margins),
+  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(env.dir.file("shelf-deep.json"), margins),
                                          smallOptions()),
             key);
   // The scene file's contents (here: one more random pose) change the key.
   testing::ArmTestDir other;
-  EXPECT_NE(
-      RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 3)), smallOptions()),
-      key);
-  EXPECT_EQ(
-      RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf", 0.1, 2)), smallOptions()),
-      key);
+  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf-deep", 0.1, 3)),
+                                         smallOptions()),
+            key);
+  EXPECT_EQ(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf-deep", 0.1, 2)),
+                                         smallOptions()),
+            key);
 }
 
 TEST(RoadmapCache, DefaultDirectoryFollowsXdgCacheHome) {

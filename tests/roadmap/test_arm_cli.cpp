@@ -18,7 +18,7 @@ using testing::runCli;
 
 TEST(CmdRoadmap, SecondRunLoadsTheCachedRoadmap) {
   testing::ArmTestDir dir;
-  const std::string scene = dir.scene("shelf", 0.1, 2);
+  const std::string scene = dir.scene("shelf-deep", 0.1, 2);
   const std::string args =
       "roadmap " + scene + " --cache-dir " + dir.file("cache") + " --vertices 150 --seed 3";
   const CliRun first = runCli(args);
@@ -59,7 +59,7 @@ TEST(CmdRoadmap, SecondRunLoadsTheCachedRoadmap) {
 
 TEST(CmdRoadmap, PrecomputedLabelsAreSavedAndLoaded) {
   testing::ArmTestDir dir;
-  const std::string args = "roadmap " + dir.scene("shelf", 0.1, 2) + " --cache-dir " +
+  const std::string args = "roadmap " + dir.scene("shelf-deep", 0.1, 2) + " --cache-dir " +
                            dir.file("cache") + " --vertices 100";
   const CliRun first = runCli(args + " --precompute-labels");
   ASSERT_EQ(first.exitCode, 0) << first.err;
@@ -72,7 +72,7 @@ TEST(CmdRoadmap, PrecomputedLabelsAreSavedAndLoaded) {
 
 TEST(CmdScene, PrintsTheSceneAndThePoolReachability) {
   testing::ArmTestDir dir;
-  const CliRun r = runCli("scene " + dir.scene("shelf", 0.1, 2));
+  const CliRun r = runCli("scene " + dir.scene("shelf-deep", 0.1, 2));
   ASSERT_EQ(r.exitCode, 0) << r.err;
   for (const char* text : {"shelf_base", "bin", "cylinder", "grasp 0: side"})
     EXPECT_NE(r.out.find(text), std::string::npos) << text;
@@ -93,7 +93,7 @@ TEST(CmdRoadmap, BadFilesExitWithCode2) {
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
   EXPECT_EQ(runCli("scene " + broken).exitCode, 2);
-  EXPECT_EQ(runCli("roadmap " + dir.scene("shelf", 0.1, 2) + " --vertices 0").exitCode, 2);
+  EXPECT_EQ(runCli("roadmap " + dir.scene("shelf-deep", 0.1, 2) + " --vertices 0").exitCode, 2);
 }
 
 }  // namespace

@@ -21,7 +21,7 @@ struct Shelf {
   std::unique_ptr<ArmRoadmap> roadmap;
 
   Shelf() {
-    setup = ArmSetup::load(dir.scene("shelf", 0.08, 4));
+    setup = ArmSetup::load(dir.scene("shelf-deep", 0.08, 4));
     ArmRoadmapOptions o;
     o.vertices = 150;
     o.neighbors = 6;

@@ -38,7 +38,7 @@ struct Shelf {
   std::unique_ptr<ArmRoadmap> roadmap;
 
   Shelf() {
-    setup = ArmSetup::load(dir.scene("shelf", 0.08, 4));
+    setup = ArmSetup::load(dir.scene("shelf-deep", 0.08, 4));
     roadmap = buildArmRoadmap(*setup, smallOptions());
   }
   static Shelf& get() {
@@ -209,7 +209,7 @@ TEST(ArmRoadmap, BadOptionsAreRejected) {
   EXPECT_EQ(kindOf([&] { buildArmRoadmap(*s.setup, o); }), ErrorKind::InvalidArgument);
   ArmSetupOptions setupOptions;
   setupOptions.resolution = 3.0 * setupOptions.margin;
-  EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("shelf.json"), setupOptions); }),
+  EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("shelf-deep.json"), setupOptions); }),
             ErrorKind::InvalidArgument);
   EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("missing.json")); }), ErrorKind::Io);
 }

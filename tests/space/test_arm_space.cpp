@@ -40,7 +40,7 @@ struct ShelfGrid {
     options.roadmap.vertices = 300;
     options.roadmap.neighbors = 10;
     options.poses = gridPoses();
-    space = loadArmSpace(dir.scene("shelf", 0.08, 10), options);
+    space = loadArmSpace(dir.scene("shelf-deep", 0.08, 10), options);
     for (const auto& [type, X_WO] : options.poses)
       grid.push_back(space->posePool().findPose(type, X_WO));
   }
@@ -48,7 +48,7 @@ struct ShelfGrid {
   /// The grid (in the data scene's bin: the test scene has the same).
   static std::vector<std::pair<TypeId, Eigen::Isometry3d>> gridPoses() {
     const world::Scene scene =
-        world::Scene::load(std::string(REARRANGE_DATA_DIR) + "/scenes/shelf.json");
+        world::Scene::load(std::string(REARRANGE_DATA_DIR) + "/scenes/shelf-deep.json");
     const world::SupportRegion& bin = scene.regions[0];
     std::vector<std::pair<TypeId, Eigen::Isometry3d>> poses;
     for (int row = 0; row < 3; ++row)
@@ -260,7 +260,7 @@ TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
   options.roadmap.vertices = 120;
   options.precomputeTransitLabels = true;
   options.poses = ShelfGrid::gridPoses();
-  const std::string scene = dir.scene("shelf", 0.1, 2);
+  const std::string scene = dir.scene("shelf-deep", 0.1, 2);
   const std::unique_ptr<ArmSpace> first = loadArmSpace(scene, options);
   EXPECT_FALSE(first->info().fromCache);
   EXPECT_EQ(first->info().labelsPrecomputed, first->graph().edgeCount());

@@ -122,7 +122,7 @@ struct Fixture {
     const JointPath out = straightLine(placed, down.back(), preTo);
     Move m;
     m.object = object;
-    m.grasp = kGrasp;
+    m.grasp = m.placeGrasp = kGrasp;
     m.transitIn = concat({robot.home, in.front()}, in);
     m.transfer = concat(concat(up, across), down);
     m.transitOut = concat(out, {out.back(), robot.home});
@@ -285,6 +285,33 @@ TEST(PlanValidator, RejectsAGraspConfigurationThatDoesNotMatchItsPose) {
   EXPECT_EQ(v.move, 2);
   EXPECT_TRUE(contains(v.reason, "grasp " + std::to_string(kGrasp + 1) + " of object 'a'"))
       << v.message();
+}
+
+TEST(PlanValidator, AcceptsARegraspWithinAGraspClassOfAnAxisymmetricType) {
+  const Fixture& f = fixture();
+  // Top grasp 11 is grasp 10 turned by pi/4 about the object's axis, so the first move's motion
+  // places 'a' with grasp 11 at A1 turned back by pi/4: the same cylinder at the same place.
+  const world::Grasp& g11 = f.grasps->grasp(kGrasp + 1);
+  const Eigen::Isometry3d turn = f.grasp().X_OG * g11.X_OG.inverse();
+  Plan p = f.plan;
+  std::vector<PlanFile::MoveRecord> ends = f.ends;
+  p.moves[0].placeGrasp = kGrasp + 1;
+  ends[0].X_WTo = ends[0].X_WTo * turn;
+  const ValidationReport report = f.validate(p, ends, f.objects);
+  EXPECT_TRUE(report.valid()) << report.violation->message();
+  EXPECT_EQ(report.movesChecked, 3u);
+
+  // Not for a type without symmetry, nor across grasp classes.
+  auto scene = std::make_shared<world::Scene>(*f.scene);
+  scene->types[0].axisymmetric = false;
+  const PlanValidator asymmetric(scene, *f.checker, f.robot.home);
+  Violation v = violationOf(asymmetric.validate(f.objects, p, ends));
+  EXPECT_EQ(v.move, 0);
+  EXPECT_TRUE(contains(v.reason, "placed with grasp 11; type 'cylinder' is not axisymmetric"))
+      << v.message();
+  p.moves[0].placeGrasp = 0;  // a side grasp
+  v = violationOf(f.validate(p, ends, f.objects));
+  EXPECT_TRUE(contains(v.reason, "placed with grasp 0, of another grasp class")) << v.message();
 }
 
 TEST(PlanValidator, RejectsAJointLimitViolation) {

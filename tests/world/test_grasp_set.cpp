@@ -135,3 +135,24 @@ TEST(GraspSet, BadParametersAndIdsThrow) {
   }
   EXPECT_THROW(set.grasp(-1), Error);
 }
+
+TEST(GraspSet, AnAxisymmetricTypeHasOneClassPerGraspKind) {
+  ObjectType t = cylinderWithTopGrasps();
+  ASSERT_TRUE(t.axisymmetric);
+  const GraspSet set(t);
+  for (GraspId g = 0; g < 8; ++g) EXPECT_EQ(set.graspClass(g), 0);
+  for (GraspId g = 8; g < 12; ++g) EXPECT_EQ(set.graspClass(g), 8);
+  // Grasps of one class differ by a rotation about the object's axis: the object held in grasp
+  // a and placed with grasp b lands turned about z, at the same place.
+  for (const auto& [a, b] : {std::pair<GraspId, GraspId>{1, 6}, {9, 11}}) {
+    const Eigen::Isometry3d turn = set.grasp(b).X_OG * set.grasp(a).X_OG.inverse();
+    EXPECT_TRUE(turn.translation().isZero(1e-12));
+    EXPECT_TRUE(turn.linear().col(2).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+  }
+  EXPECT_THROW(set.graspClass(12), Error);
+
+  t.axisymmetric = false;  // e.g. a mesh the scene does not declare symmetric
+  const GraspSet own(t);
+  for (GraspId g = 0; g < 12; ++g) EXPECT_EQ(own.graspClass(g), g);
+  EXPECT_EQ(own.graspClasses().size(), 12u);
+}

@@ -14,9 +14,9 @@
 
 using namespace rearrange;
 using namespace rearrange::world;
-using rearrange::testing::TempDir;
 using rearrange::testing::contains;
 using rearrange::testing::errorOf;
+using rearrange::testing::TempDir;
 
 namespace {
 
@@ -54,6 +54,7 @@ struct Fixture {
       m.from = o == 1 && !plan.moves.empty() ? 17 : instance.start[o];
       m.to = o == 1 && !plan.moves.empty() ? instance.goal[o] : 17;
       m.grasp = static_cast<GraspId>(rng.index(12));
+      m.placeGrasp = static_cast<GraspId>(rng.index(12));
       m.transitIn = randomPath(rng, 3);
       m.transfer = randomPath(rng, 5);
       m.transitOut = randomPath(rng, 2);
@@ -91,6 +92,7 @@ TEST(PlanIo, RoundTripsExactly) {
     EXPECT_EQ(b.from, a.from);
     EXPECT_EQ(b.to, a.to);
     EXPECT_EQ(b.grasp, a.grasp);
+    EXPECT_EQ(b.placeGrasp, a.placeGrasp);
     EXPECT_EQ(b.transitIn, a.transitIn);  // bit-exact doubles
     EXPECT_EQ(b.transfer, a.transfer);
     EXPECT_EQ(b.transitOut, a.transitOut);

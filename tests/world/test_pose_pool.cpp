@@ -113,9 +113,9 @@ TEST(PosePool, NeighbourListsOfSeveralTypesAndHeights) {
 }
 
 TEST(PosePool, GenerationIsDeterministicPerSeed) {
-  const PosePool a = PosePool::generate(loadScene("shelf", 40, 7));
-  const PosePool b = PosePool::generate(loadScene("shelf", 40, 7));
-  const PosePool c = PosePool::generate(loadScene("shelf", 40, 8));
+  const PosePool a = PosePool::generate(loadScene("shelf-deep", 40, 7));
+  const PosePool b = PosePool::generate(loadScene("shelf-deep", 40, 7));
+  const PosePool c = PosePool::generate(loadScene("shelf-deep", 40, 8));
   ASSERT_EQ(a.size(), b.size());
   for (PoseId id = 0; id < static_cast<PoseId>(a.size()); ++id)
     EXPECT_TRUE(a.X_WO(id).isApprox(b.X_WO(id), 0.0)) << id;
@@ -233,7 +233,7 @@ TEST(PosePool, DataScenesKeepPlacementsWithinReachOfTheLeftArm) {
   // The left shoulder is at (0.10, 0.265, 1.20) in the base frame; shoulder to TCP is about 1 m.
   // Every side-grasp point of every pool pose stays 0.40-0.95 m from it, in front of the robot.
   const Eigen::Vector3d shoulder(0.10, 0.265, 1.20);
-  for (const char* name : {"tabletop", "shelf", "beer"}) {
+  for (const char* name : {"tabletop", "shelf", "shelf-deep", "beer"}) {
     SCOPED_TRACE(name);
     const PosePool pool = PosePool::generate(loadScene(name));
     ASSERT_GT(pool.size(), 0u);
@@ -265,7 +265,7 @@ TEST(PosePool, ThreadsGiveTheSamePool) {
 }
 
 TEST(PosePool, ReachabilityErrorsPropagateFromEveryThread) {
-  const auto scene = loadScene("shelf", 0);
+  const auto scene = loadScene("shelf-deep", 0);
   const auto throwing = [](TypeId, const Eigen::Isometry3d&) -> bool {
     throw Error(ErrorKind::Robot, "ik", "broken");
   };

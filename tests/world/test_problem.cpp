@@ -11,9 +11,9 @@
 
 using namespace rearrange;
 using namespace rearrange::world;
-using rearrange::testing::TempDir;
 using rearrange::testing::contains;
 using rearrange::testing::errorOf;
+using rearrange::testing::TempDir;
 
 namespace {
 
@@ -138,7 +138,7 @@ TEST(Problem, ToInstanceAddsProblemPosesToThePool) {
 TEST(Problem, ToInstanceRefusesAPoolOfAnotherScene) {
   TempDir dir;
   const Problem p = Problem::load(dir.write("p.json", problemText(twoObjects())));
-  PosePool shelfPool(std::make_shared<const Scene>(Scene::load(kData + "/scenes/shelf.json")));
+  PosePool shelfPool(std::make_shared<const Scene>(Scene::load(kData + "/scenes/shelf-deep.json")));
   EXPECT_EQ(errorOf([&] { p.toInstance(shelfPool); }).kind(), ErrorKind::Mismatch);
   // A pool of the same scene file loaded separately is accepted.
   PosePool samePool(std::make_shared<const Scene>(Scene::load(kTabletop)));

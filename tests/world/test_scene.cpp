@@ -8,15 +8,16 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
+#include "rearrange/world/grasp_set.hpp"
 
 #include "error_of.hpp"
 #include "temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;
-using rearrange::testing::TempDir;
 using rearrange::testing::contains;
 using rearrange::testing::errorOf;
+using rearrange::testing::TempDir;
 
 namespace {
 
@@ -83,7 +84,7 @@ TEST(Scene, ParseReadsTextAsTheFileItNames) {
 }
 
 TEST(Scene, DataScenesLoad) {
-  for (const char* name : {"tabletop", "shelf", "beer"}) {
+  for (const char* name : {"tabletop", "shelf", "shelf-deep", "beer"}) {
     SCOPED_TRACE(name);
     const Scene scene = Scene::load(kData + "/scenes/" + name + ".json");
     EXPECT_EQ(scene.name, name);
@@ -92,6 +93,15 @@ TEST(Scene, DataScenesLoad) {
     EXPECT_FALSE(scene.regions.empty());
     EXPECT_NE(scene.findType("cylinder"), kInvalidId);
     const ObjectType& cyl = scene.type(scene.findType("cylinder"));
+    EXPECT_TRUE(cyl.axisymmetric);
+    if (std::string(name) == "shelf") {  // the paper's cups and its five frontal side grasps
+      EXPECT_EQ(cyl.radius, 0.02);
+      EXPECT_EQ(cyl.height, 0.14);
+      EXPECT_EQ(cyl.grasps.sideCount, 5);
+      EXPECT_EQ(cyl.grasps.topCount, 0);
+      EXPECT_NEAR(GraspSet(cyl).grasp(2).angle, EIGEN_PI, 1e-6);  // the frontal approach
+      continue;
+    }
     EXPECT_EQ(cyl.radius, 0.03);
     EXPECT_EQ(cyl.height, 0.20);
     EXPECT_GE(cyl.grasps.sideCount, 8);
@@ -119,6 +129,7 @@ TEST(Scene, BeerIsAMeshInsideItsPlacementCylinder) {
   EXPECT_EQ(t.shape.kind, geometry::ShapeKind::Mesh);
   EXPECT_EQ(t.radius, 0.033);
   EXPECT_EQ(t.height, 0.12);
+  EXPECT_TRUE(t.axisymmetric);  // declared: a can
   const geometry::Aabb box = scene.objectAabb(beer, makePlacement(0.6, -0.1, 0.75));
   EXPECT_NEAR(box.min.z(), 0.75, 1e-6);
   EXPECT_NEAR(box.max.z(), 0.87, 1e-6);
@@ -131,7 +142,7 @@ TEST(Scene, BeerIsAMeshInsideItsPlacementCylinder) {
 }
 
 TEST(Scene, ShelfHoldsTwelveObjectsThreeDeepWithTheBackOnesOccluded) {
-  const Scene scene = Scene::load(kData + "/scenes/shelf.json");
+  const Scene scene = Scene::load(kData + "/scenes/shelf-deep.json");
   const TypeId cyl = scene.findType("cylinder");
   ASSERT_EQ(scene.regions.size(), 1u);
   const SupportRegion& bin = scene.regions[0];
@@ -300,6 +311,31 @@ TEST(SceneErrors, UnknownFieldAndShapeTypeAreSchema) {
           R"(, "static_obstacles": [{"name": "o", "shape": {"type": "cone"}, "pose": {"xyz": [0, 0, 0]}}])"));
   EXPECT_EQ(shape.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(shape.reason(), "static_obstacles[0].shape.type")) << shape.reason();
+}
+
+TEST(Scene, SymmetryDefaultsToAxialForCylindersAndCanBeDeclared) {
+  TempDir dir;
+  const auto load = [&](const std::string& types) {
+    return Scene::load(dir.write("scene.json", sceneText(types, kRegion)));
+  };
+  EXPECT_TRUE(load(kCylinder).types[0].axisymmetric);
+  EXPECT_FALSE(
+      load(R"([{"name": "cyl", "shape": {"type": "cylinder", "radius": 0.03, "height": 0.2},
+                "symmetry": "none"}])")
+          .types[0]
+          .axisymmetric);
+  const std::string can =
+      R"([{"name": "can", "shape": {"type": "mesh", "file": ")" + kData +
+      R"(/meshes/beer_can.obj"}, "placement": {"radius": 0.033, "height": 0.12})";
+  EXPECT_FALSE(load(can + "}]").types[0].axisymmetric);  // a mesh only when declared
+  EXPECT_TRUE(load(can + R"(, "symmetry": "axial"}])").types[0].axisymmetric);
+  const Error bad =
+      sceneError(dir, sceneText(R"([{"name": "cyl", "shape": {"type": "cylinder", "radius": 0.03,
+                          "height": 0.2}, "symmetry": "radial"}])",
+                                kRegion));
+  EXPECT_EQ(bad.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(bad.reason(), "object_types[0].symmetry")) << bad.reason();
+  EXPECT_TRUE(contains(bad.reason(), "'radial'")) << bad.reason();
 }
 
 TEST(SceneErrors, DuplicateNamesAreSchema) {

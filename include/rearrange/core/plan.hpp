@@ -1,10 +1,11 @@
 #pragma once
 /// @file
 /// A plan is a sequence of moves. A move transfers one object from one pose to another:
-/// transit home -> q(from, grasp) with the arm empty, transfer q(from, grasp) -> q(to, grasp)
-/// holding the object, transit q(to, grasp) -> home. Every move starts and ends at home, so moves
-/// compose in any order. Waypoints are joint-space configurations of the planning group (for the
-/// planar test space, the gripper's (x, y)).
+/// transit home -> q(from, grasp) with the arm empty, transfer q(from, grasp) -> q(to, placeGrasp)
+/// holding the object in `grasp`, transit q(to, placeGrasp) -> home. placeGrasp differs from
+/// grasp only for an axisymmetric object regrasped within a grasp class (world::GraspSet). Every
+/// move starts and ends at home, so moves compose in any order. Waypoints are joint-space
+/// configurations of the planning group (for the planar test space, the gripper's (x, y)).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -22,19 +23,21 @@ struct Move {
   ObjectId object = kInvalidId;
   PoseId from = kInvalidId;
   PoseId to = kInvalidId;
-  GraspId grasp = kInvalidId;
-  JointPath transitIn;   ///< home -> q(from, grasp), arm empty
-  JointPath transfer;    ///< q(from, grasp) -> q(to, grasp), holding `object`
-  JointPath transitOut;  ///< q(to, grasp) -> home, arm empty
+  GraspId grasp = kInvalidId;       ///< the grasp at `from`, holding the object in transfer
+  GraspId placeGrasp = kInvalidId;  ///< the grasp at `to`
+  JointPath transitIn;              ///< home -> q(from, grasp), arm empty
+  JointPath transfer;               ///< q(from, grasp) -> q(to, placeGrasp), holding `object`
+  JointPath transitOut;             ///< q(to, placeGrasp) -> home, arm empty
 
-  /// The same move backwards: from and to swapped, segments reversed and swapped. Valid whenever
-  /// this move is (the motions are the same, run backwards).
+  /// The same move backwards: from and to (and their grasps) swapped, segments reversed and
+  /// swapped. Valid whenever this move is (the motions are the same, run backwards).
   Move reversed() const {
     Move r;
     r.object = object;
     r.from = to;
     r.to = from;
-    r.grasp = grasp;
+    r.grasp = placeGrasp;
+    r.placeGrasp = grasp;
     r.transitIn.assign(transitOut.rbegin(), transitOut.rend());
     r.transfer.assign(transfer.rbegin(), transfer.rend());
     r.transitOut.assign(transitIn.rbegin(), transitIn.rend());
@@ -46,7 +49,9 @@ struct Move {
 struct Plan {
   std::vector<Move> moves;
 
-  void append(const std::vector<Move>& more) { moves.insert(moves.end(), more.begin(), more.end()); }
+  void append(const std::vector<Move>& more) {
+    moves.insert(moves.end(), more.begin(), more.end());
+  }
 };
 
 }  // namespace rearrange

@@ -2,17 +2,21 @@
 /// @file
 /// The whole-move search of DESIGN.md ("MCR query"): one search over the layered graph
 ///   transit-in  (home -> q(from, g), arm empty),
-///   transfer g  (q(from, g) -> q(to, g), holding an object of heldType in grasp g; one layer per
-///                grasp that both poses have),
-///   transit-out (q(to, g) -> home, arm empty),
+///   transfer c  (q(from, g) -> q(to, g'), holding an object of heldType in grasp g; one layer per
+///                grasp class c that both poses have, g and g' of class c),
+///   transit-out (q(to, g') -> home, arm empty),
 /// so the grasp is part of the search state and the union of the three segments' labels is
 /// minimised jointly (Strategy::Greedy / Exact), or the shortest move avoiding the hard poses is
 /// found (Strategy::Feasible, the feasible query). The moved object's own pose `from` is a hard
 /// obstacle for transit-in and `to` for transit-out; during transfer `from` is not an obstacle
 /// (the object is carried from there), even if it is listed in `hard`. Paths never pass through
-/// grasp vertices of other poses. Both the arm and the planar space answer move queries with
-/// this function; they supply only the graph and the labels.
+/// grasp vertices of other poses. A grasp class is one grasp (g' = g) unless the query names
+/// classes: grasps of an axisymmetric object that differ by a rotation about its axis hold it in
+/// the same space, so one transfer layer, labelled in the class's mode, starts at every grasp
+/// vertex of `from` of the class and ends at every one of `to` (a regrasp). Both the arm and the
+/// planar space answer move queries with this function; they supply only the graph and the labels.
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -34,15 +38,19 @@ struct MoveSearchQuery {
   TypeId heldType = kInvalidId;  ///< type of the moved object (selects transfer labels)
   std::vector<PoseId> hard;      ///< poses the move must not touch (other objects' current poses)
   std::vector<PoseId> soft;      ///< P, whose hits are minimised (ignored by Strategy::Feasible)
+  /// The class of each grasp of heldType, by grasp id (world::GraspSet::graspClasses()); empty:
+  /// every grasp is its own class (no regrasp).
+  std::vector<GraspId> graspClass;
 };
 
 struct MoveSearchResult {
   bool found = false;
-  bool stopped = false;  ///< the termination condition ended the search
-  GraspId grasp = kInvalidId;
+  bool stopped = false;              ///< the termination condition ended the search
+  GraspId grasp = kInvalidId;        ///< the grasp at `from`, which holds the object
+  GraspId placeGrasp = kInvalidId;   ///< the grasp at `to` (of grasp's class)
   std::vector<VertexId> transitIn;   ///< home ... grasp vertex of (from, grasp)
-  std::vector<VertexId> transfer;    ///< grasp vertex of (from, grasp) ... of (to, grasp)
-  std::vector<VertexId> transitOut;  ///< grasp vertex of (to, grasp) ... home
+  std::vector<VertexId> transfer;    ///< grasp vertex of (from, grasp) ... of (to, placeGrasp)
+  std::vector<VertexId> transitOut;  ///< grasp vertex of (to, placeGrasp) ... home
   std::vector<PoseId> labels;        ///< labels ∩ soft of the whole move, sorted ascending
   double length = 0.0;               ///< total length of the three segments
   SearchCounters counters;
@@ -68,24 +76,46 @@ inline MoveSearchResult findMove(LayeredSearch& search, const roadmap::LabeledGr
   MoveSearchResult out;
   out.counters.queries = 1;
 
-  // The grasps both poses have, each with its grasp vertices at from and to.
-  std::vector<std::pair<GraspId, std::pair<VertexId, VertexId>>> grasps;
-  for (const roadmap::GraspVertices& g : graph.graspsAt(query.from)) {
-    const VertexId at = graph.graspVertex(query.to, g.grasp);
-    if (at != kInvalidId) grasps.push_back({g.grasp, {g.vertex, at}});
+  // The grasp classes both poses have, each a transfer layer entered at every grasp vertex of
+  // `from` of the class and left at every one of `to`.
+  const auto classOf = [&](GraspId g) {
+    if (query.graspClass.empty()) return g;
+    if (g < 0 || static_cast<std::size_t>(g) >= query.graspClass.size())
+      throw Error(ErrorKind::InvalidArgument, "findMove",
+                  "grasp " + std::to_string(g) + " has no class (the query names " +
+                      std::to_string(query.graspClass.size()) + ")");
+    return query.graspClass[static_cast<std::size_t>(g)];
+  };
+  const roadmap::Span<roadmap::GraspVertices> atFrom = graph.graspsAt(query.from);
+  const roadmap::Span<roadmap::GraspVertices> atTo = graph.graspsAt(query.to);
+  std::vector<GraspId> classes;  // one per transfer layer
+  for (const roadmap::GraspVertices& g : atFrom) {
+    const GraspId c = classOf(g.grasp);
+    if (std::find(classes.begin(), classes.end(), c) != classes.end()) continue;
+    for (const roadmap::GraspVertices& h : atTo)
+      if (classOf(h.grasp) == c) {
+        classes.push_back(c);
+        break;
+      }
   }
-  if (grasps.empty()) return out;
+  if (classes.empty()) return out;
 
-  const int outLayer = static_cast<int>(grasps.size()) + 1;
+  const int outLayer = static_cast<int>(classes.size()) + 1;
+  const auto layerOf = [&](GraspId g) {
+    const auto at = std::find(classes.begin(), classes.end(), classOf(g));
+    return at == classes.end() ? -1 : static_cast<int>(at - classes.begin()) + 1;
+  };
   LayeredQuery layered;
   layered.layers.push_back(SearchLayer{roadmap::LabelMode::transit(), kTransitInClass});
-  for (std::size_t i = 0; i < grasps.size(); ++i) {
-    const int layer = static_cast<int>(i) + 1;
+  for (GraspId c : classes)
     layered.layers.push_back(
-        SearchLayer{roadmap::LabelMode::transfer(query.heldType, grasps[i].first), kTransferClass});
-    layered.transitions.push_back(LayerTransition{0, grasps[i].second.first, layer});
-    layered.transitions.push_back(LayerTransition{layer, grasps[i].second.second, outLayer});
-  }
+        SearchLayer{roadmap::LabelMode::transfer(query.heldType, c), kTransferClass});
+  for (const roadmap::GraspVertices& g : atFrom)
+    if (const int layer = layerOf(g.grasp); layer > 0)
+      layered.transitions.push_back(LayerTransition{0, g.vertex, layer});
+  for (const roadmap::GraspVertices& h : atTo)
+    if (const int layer = layerOf(h.grasp); layer > 0)
+      layered.transitions.push_back(LayerTransition{layer, h.vertex, outLayer});
   layered.layers.push_back(SearchLayer{roadmap::LabelMode::transit(), kTransitOutClass});
   layered.startLayer = 0;
   layered.start = graph.home();
@@ -114,9 +144,12 @@ inline MoveSearchResult findMove(LayeredSearch& search, const roadmap::LabeledGr
     } else if (s.layer == outLayer) {
       out.transitOut.push_back(s.vertex);
     } else {
-      out.grasp = grasps[static_cast<std::size_t>(s.layer) - 1].first;
       out.transfer.push_back(s.vertex);
     }
+  }
+  if (out.found) {
+    out.grasp = graph.vertexGrasp(out.transfer.front());
+    out.placeGrasp = graph.vertexGrasp(out.transfer.back());
   }
   return out;
 }

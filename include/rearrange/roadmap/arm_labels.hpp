@@ -95,9 +95,10 @@ class ArmLabels final : public CachedLabelSource {
   /// @throws Error(InvalidArgument) for a record of an edge or mode out of range.
   void load(const std::vector<LabelRecord>& records, PoseId covered);
 
-  /// Every label mode: transit, then transfer of each type in each of its grasps.
+  /// Every label mode: transit, then transfer of each type in each of its grasp classes (named by
+  /// their first grasp, world::GraspSet::graspClass(); one per grasp for a type without symmetry).
   std::vector<LabelMode> modes() const;
-  /// Transit and the transfer modes of the (type, grasp) pairs some pool pose has grasp
+  /// Transit and the transfer modes of the (type, grasp class) pairs some pool pose has grasp
   /// vertices for: the modes a search can ask for.
   const std::vector<LabelMode>& usedModes() const;
 

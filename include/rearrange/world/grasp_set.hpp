@@ -18,6 +18,13 @@
 /// - Pre-grasp: the TCP retreated by d = GraspParams::preGraspDistance along -z_G from the grasp,
 ///   X_OP = X_OG * Translation(0, 0, -d); it is joined to the grasp by a straight approach motion.
 ///
+/// Grasp classes: grasps of an axisymmetric type (ObjectType::axisymmetric) that differ only by a
+/// rotation about the object's axis hold it in the same space: all its side grasps (one height),
+/// and all its top grasps. A move may pick such an object with one grasp of a class and place it
+/// with another; the placed object is then turned about its axis, which its symmetry makes
+/// irrelevant. A type without symmetry has one class per grasp. graspClass() names a class by its
+/// first grasp.
+///
 /// Grasp ids: the side grasps first (0 .. sideCount-1, by increasing θ), then the top grasps.
 /// The ids of a type do not depend on where it rests; a support region that forbids overhand
 /// grasps only filters the top ones out (allowedOn()).
@@ -57,6 +64,11 @@ class GraspSet {
   /// @throws Error(InvalidArgument) for an id out of range.
   const Grasp& grasp(GraspId id) const;
   const std::vector<Grasp>& grasps() const { return grasps_; }
+  /// The class of grasp `id`: the smallest grasp id of its class (see the file comment).
+  /// @throws Error(InvalidArgument) for an id out of range.
+  GraspId graspClass(GraspId id) const;
+  /// graspClass() of every grasp, by grasp id.
+  const std::vector<GraspId>& graspClasses() const { return classes_; }
   /// The pre-grasp retreat distance (m).
   double preGraspDistance() const { return preGraspDistance_; }
 
@@ -66,6 +78,7 @@ class GraspSet {
 
  private:
   std::vector<Grasp> grasps_;
+  std::vector<GraspId> classes_;
   double preGraspDistance_ = 0.0;
 };
 

@@ -11,11 +11,13 @@
 ///               "fingerprint": "3f2a9c0d81b7e644"},   // Problem::fingerprint()
 ///   "moves": [
 ///     {"object": 0, "object_name": "c0", "grasp": 3,
+///      "place_grasp": 5,                      // optional (default: grasp); differs only for a
+///                                             // regrasp of an axisymmetric object
 ///      "from": {"pose": 17, "x": 0.6, "y": 0.1, "z": 0.8, "yaw": 0.0},
 ///      "to":   {"pose": 212, "x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.0},
 ///      "transit_in":  [[q1, ..., qn], ...],   // home -> q(from, grasp), arm empty (rad)
-///      "transfer":    [[...], ...],           // q(from, grasp) -> q(to, grasp), object held
-///      "transit_out": [[...], ...]}           // q(to, grasp) -> home
+///      "transfer":    [[...], ...],           // q(from, grasp) -> q(to, place_grasp), held
+///      "transit_out": [[...], ...]}           // q(to, place_grasp) -> home
 ///   ]
 /// }
 /// @endcode

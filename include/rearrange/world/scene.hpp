@@ -47,6 +47,8 @@
 ///     {"name": "beer",
 ///      "shape": {"type": "mesh", "file": "../meshes/beer_can.obj", "scale": 1.0},
 ///      "placement": {"radius": 0.033, "height": 0.12},  // meshes only (required for them)
+///      "symmetry": "axial",                     // optional: "axial" or "none" (default: axial
+///                                               // for cylinders, none for meshes)
 ///      "grasps": {"side": {"count": 8, "height": 0.08}}}
 ///   ],
 ///   "pose_pool": {"grid_spacing": 0.05, "random_samples": 50, "seed": 1}  // optional
@@ -130,8 +132,12 @@ struct ObjectType {
   double height = 0.0;  ///< placement cylinder height (m)
   GraspParams grasps;
   std::string meshFile;  ///< resolved path of a mesh type's file (empty for cylinders)
+  /// The shape is symmetric about O's z axis, so grasps that differ only by a rotation about it
+  /// hold the object in the same space (GraspSet::graspClass): a move may regrasp it.
+  bool axisymmetric = false;
 
-  /// An upright cylinder type: shape = placement cylinder, side grasps at half height.
+  /// An upright cylinder type: shape = placement cylinder, side grasps at half height,
+  /// axisymmetric.
   static ObjectType cylinder(std::string name, double radius, double height);
 };
 
