@@ -564,12 +564,16 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance,
 // ---------------------------------------------------------------------------------------------
 // Test scenes.
 
-PlanarProblem planarCorridorSwap() {
+PlanarProblem planarCorridorCycle(int objects) {
+  if (objects < 2)
+    throw Error(ErrorKind::InvalidArgument, "planar scene",
+                "a corridor cycle needs >= 2 objects, got " + std::to_string(objects));
   PlanarProblem problem;
   PlanarScene& s = problem.scene;
-  s.bounds = {0.0, 0.0, 2.0, 1.0};
-  // A corridor 0.12 m wide along y = 0.5 from x = 1.2 to the world's end at x = 2.
-  s.obstacles = {{1.2, 0.0, 2.0, 0.44}, {1.2, 0.56, 2.0, 1.0}};
+  // A corridor 0.12 m wide along y = 0.5 from x = 1.2 to the world's end, 0.3 m per slot.
+  const double end = 1.4 + 0.3 * objects;
+  s.bounds = {0.0, 0.0, end, 1.0};
+  s.obstacles = {{1.2, 0.0, end, 0.44}, {1.2, 0.56, end, 1.0}};
   s.typeRadii = {0.05};
   s.options.gripperRadius = 0.04;
   s.options.clearance = 0.01;
@@ -577,15 +581,22 @@ PlanarProblem planarCorridorSwap() {
   s.options.grasps = 4;
   s.options.gridSpacing = 0.05;
   s.home = Vec2(0.1, 0.5);
-  s.poses.push_back({0, 1.85, 0.5});  // 0: deep end
-  s.poses.push_back({0, 1.55, 0.5});  // 1: mouth
+  for (int slot = 0; slot < objects; ++slot)
+    s.poses.push_back({0, end - 0.15 - 0.3 * slot, 0.5});  // slot 0 deepest, the last the mouth
   for (double x : {0.3, 0.5, 0.7, 0.9})
     for (double y : {0.2, 0.4, 0.6, 0.8}) s.poses.push_back({0, x, y});
-  problem.instance.objectTypes = {0, 0};
-  problem.instance.start = Arrangement{0, 1};
-  problem.instance.goal = Arrangement{1, 0};
+  std::vector<PoseId> start, goal;
+  for (int o = 0; o < objects; ++o) {
+    start.push_back(o);
+    goal.push_back((o + 1) % objects);
+  }
+  problem.instance.objectTypes.assign(objects, 0);
+  problem.instance.start = Arrangement(start);
+  problem.instance.goal = Arrangement(goal);
   return problem;
 }
+
+PlanarProblem planarCorridorSwap() { return planarCorridorCycle(2); }
 
 namespace {
 

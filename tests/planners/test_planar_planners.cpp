@@ -81,6 +81,22 @@ TEST(PlanarPlanners, BiRRTWithEveryPrimitiveAndPrmFmrsSolveNonMonotoneInstances)
   }
 }
 
+TEST(PlanarPlanners, BiRRTWithFmrsSolvesCorridorCyclesThatStandaloneFmrsFails) {
+  for (int k : {2, 3}) {
+    const PlanarProblem p = planarCorridorCycle(k);
+    PlanarSpace space(p.scene);
+    FMRS fmrs(space);
+    Direct direct(space, fmrs);
+    EXPECT_EQ(direct.solve(p.instance, Termination::never()), PlannerStatus::Failure) << k;
+    BiRRT planner(space, fmrs, 5);
+    ASSERT_EQ(planner.solve(p.instance, Termination::afterWork(20000)),
+              PlannerStatus::ExactSolution)
+        << "k=" << k;
+    EXPECT_EQ(space.checkPlan(p.instance, planner.plan()), std::nullopt) << "k=" << k;
+    EXPECT_GT(planner.plan().moves.size(), static_cast<std::size_t>(k)) << "k=" << k;
+  }
+}
+
 TEST(PlanarPlanners, SameSeedAndWorkCapGiveTheIdenticalPlan) {
   // Bi-RRT with pick-and-place on a cluttered non-monotone field needs many random samples.
   const PlanarProblem p = nonMonotone().back();

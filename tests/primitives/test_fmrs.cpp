@@ -75,13 +75,84 @@ TEST(FMRS, DecouplesACycleOnceItsDependencyHasMoved) {
   EXPECT_EQ(objectsOf(m.moves), objectsOf(r.moves));
 }
 
-TEST(FMRS, FailsOnTheCorridorSwap) {
+TEST(FMRS, StandaloneFailsOnTheCorridorSwapAndPartialSolvesIt) {
   FakeScene s = corridorSwap();
   FMRS fmrs(s.space);
-  const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, true, Termination::never());
-  EXPECT_FALSE(r.complete);
-  EXPECT_TRUE(r.moves.empty());
+  const ExtendResult standalone =
+      fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
+  EXPECT_FALSE(standalone.complete);
+  EXPECT_TRUE(standalone.moves.empty());
   EXPECT_EQ(fmrs.lastReport().coupledComponents.size(), 1u);
+  EXPECT_TRUE(fmrs.lastReport().parked.empty());
+
+  // One cycle of both objects: the progress rule parks A (the first of equals), which leaves B's
+  // path free of A, then B; from the buffers the graph is acyclic.
+  const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, true, Termination::never());
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.reached, s.instance.goal);
+  ASSERT_EQ(r.moves.size(), 4u);
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({A, B, A, B}));
+  EXPECT_EQ(r.moves[0].to, 2);
+  EXPECT_EQ(r.moves[1].to, 3);
+  EXPECT_EQ(fmrs.lastReport().parked, std::vector<ObjectId>({A, B}));
+  Plan plan;
+  plan.append(r.moves);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, plan));
+  // 2 MCR queries, a parking move, 2 MCR queries, a parking move, 2 MCR queries.
+  EXPECT_EQ(r.counters.queries, 8u);
+}
+
+/// A and B coupled: A's path is free, B's path crosses A's start and A's goal. Pose 4 is a
+/// buffer beside A's start that B's path also crosses, pose 5 a free buffer further away.
+FakeScene coupledPairWithBuffers() {
+  FakeScene s;
+  s.space.addPose(0.0, 0.0);  // 0: sA
+  s.space.addPose(0.0, 1.0);  // 1: sB
+  s.space.addPose(1.0, 0.0);  // 2: gA
+  s.space.addPose(1.0, 1.0);  // 3: gB
+  s.space.addPose(0.5, 0.0);  // 4: near buffer, on B's path
+  s.space.addPose(3.0, 0.0);  // 5: far buffer
+  s.space.addPath(A, 0, 2, {});
+  s.space.addPath(B, 1, 3, {0, 2, 4});
+  for (PoseId buffer : {4, 5}) {
+    s.space.addPath(A, 0, buffer, {});
+    s.space.addPath(A, buffer, 2, {});
+    s.space.addPath(B, 1, buffer, {});
+  }
+  s.instance.objectTypes = {0, 0};
+  s.instance.start = Arrangement({0, 1});
+  s.instance.goal = Arrangement({2, 3});
+  return s;
+}
+
+TEST(FMRS, PartialParksTheObjectOnTheMostPathsWhereNoOtherPathGoes) {
+  FakeScene s = coupledPairWithBuffers();
+  FMRS fmrs(s.space);
+  EXPECT_TRUE(
+      fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never()).moves.empty());
+  const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, true, Termination::never());
+  ASSERT_TRUE(r.complete);
+  // A's start is on B's path and B's on no path, so A is parked, at the far buffer: B's path
+  // crosses the near one. B's move to its goal was tried first and was blocked by A.
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({A, B, A}));
+  EXPECT_EQ(r.moves[0].to, 5);
+  EXPECT_EQ(fmrs.lastReport().parked, std::vector<ObjectId>({A}));
+  Plan plan;
+  plan.append(r.moves);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, plan));
+  EXPECT_EQ(r.counters.queries, 6u);
+}
+
+TEST(FMRS, PartialProgressStopsWhenTold) {
+  FakeScene s = corridorSwap();
+  FMRS fmrs(s.space);
+  const Termination t = Termination::afterWork(4);
+  const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, true, t);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_EQ(t.work(), 4u);
+  // Two MCR queries, A's parking move, then one MCR query of the next round.
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({A}));
+  EXPECT_EQ(r.reached, Arrangement({2, 1}));
 }
 
 TEST(FMRS, ObjectsAtTargetAreObstaclesNotMoved) {

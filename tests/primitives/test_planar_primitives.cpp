@@ -42,6 +42,43 @@ TEST(PlanarPrimitives, MrsProvesTheCorridorSwapNonMonotone) {
       fmrs.extend(p.instance.start, p.instance.goal, false, Termination::never()).complete);
 }
 
+TEST(PlanarPrimitives, PartialFmrsMakesProgressOnOneCycleWhereStandaloneFails) {
+  for (int k : {2, 3}) {
+    const PlanarProblem p = planarCorridorCycle(k);
+    PlanarSpace space(p.scene);
+    FMRS fmrs(space);
+    const ExtendResult standalone =
+        fmrs.extend(p.instance.start, p.instance.goal, false, Termination::never());
+    EXPECT_FALSE(standalone.complete) << "k=" << k;
+    EXPECT_FALSE(standalone.interrupted) << "k=" << k;
+    EXPECT_TRUE(standalone.moves.empty()) << "k=" << k;
+    // The whole problem is one coupled component, where Alg. 4 alone moves nothing.
+    ASSERT_EQ(fmrs.lastReport().coupledComponents.size(), 1u) << "k=" << k;
+    EXPECT_EQ(fmrs.lastReport().coupledComponents[0].size(), static_cast<std::size_t>(k));
+
+    // Partial calls from where the last one stopped: each moves something, and they finish.
+    Plan plan;
+    Arrangement at = p.instance.start;
+    for (int call = 0; call < k && at != p.instance.goal; ++call) {
+      const ExtendResult r = fmrs.extend(at, p.instance.goal, true, Termination::never());
+      ASSERT_FALSE(r.moves.empty()) << "k=" << k << " call " << call;
+      // Every target is occupied at the start: the first move parks an object.
+      if (call == 0) {
+        EXPECT_FALSE(fmrs.lastReport().parked.empty()) << "k=" << k;
+      }
+      EXPECT_EQ(r.complete, r.reached == p.instance.goal);
+      Instance part{p.instance.objectTypes, at, r.reached};
+      EXPECT_EQ(space.checkPlan(part, planOf(r)), std::nullopt) << "k=" << k << " call " << call;
+      plan.append(r.moves);
+      at = r.reached;
+    }
+    EXPECT_EQ(at, p.instance.goal) << "k=" << k;
+    EXPECT_EQ(space.checkPlan(p.instance, plan), std::nullopt) << "k=" << k;
+    // Non-monotone: every object leaves the corridor before the deep end is filled.
+    EXPECT_GE(plan.moves.size(), static_cast<std::size_t>(2 * k)) << "k=" << k;
+  }
+}
+
 TEST(PlanarPrimitives, MrsAndFmrsAgreeOnMonotoneOpenFields) {
   for (int k : {3, 5}) {
     const PlanarProblem p = monotoneOpenField(k);

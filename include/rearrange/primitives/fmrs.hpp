@@ -13,8 +13,28 @@
 /// all others; a coupled component is solved recursively by Alg. 2 and 4 on its objects alone,
 /// every other object held where it currently is (fewer constraints than before, so other MCR
 /// paths and a different graph may result). A component that is the whole problem of its call
-/// cannot be decoupled further and is left where it is. The result is complete iff every object
-/// reaches its target (standalone fmRS); partial mode returns the moves made either way.
+/// cannot be decoupled further: standalone fmRS (partial false) leaves it where it is, as the
+/// paper does, so it fails on a cycle. The result is complete iff every object reaches its target.
+///
+/// @par Progress rule (partial mode only; not in the paper)
+/// The paper's partial fmRS also does nothing on such a component, so a Bi-RRT extension whose
+/// whole problem is one cycle adds no node and the trees stall (on the shelf most extensions
+/// did). In partial mode that component is therefore broken up, using the MCR paths Π of its
+/// call (they are current: nothing in the call has moved):
+///  1. every object whose target lies on no other object's Π and whose feasible move to its
+///     target exists (against the current poses of all others) moves there, repeated while one
+///     does;
+///  2. else one object is parked: the candidates are the objects not parked before in this
+///     call of extend, those whose current pose lies on the most other Π first (leaving removes
+///     those constraint-graph edges), then by id; the first that has a feasible move to one of
+///     the `parkingPoses` poses nearest it (then by id) among the reachable poses of its type
+///     that overlap no current or target pose of any object and that no other Π touches, moves
+///     there;
+///  3. else as 1. for the objects whose target does lie on another Π (a placement that may block
+///     others, better than no progress).
+/// If anything moved, Alg. 2 and 4 (and this rule) continue on the component's objects not yet
+/// at their target. Every object is parked at most once per extend and a placed object stays,
+/// so this ends; every choice is deterministic.
 /// One unit of work is counted per query (MCR or feasible). The MCR mode (greedy or exact) is an
 /// option, greedy by default.
 ///
@@ -26,6 +46,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/primitives/constraint_graph.hpp"
@@ -36,6 +57,8 @@ namespace rearrange {
 
 struct FmrsOptions {
   McrMode mcrMode = McrMode::Greedy;  ///< how the MCR queries of Alg. 2 treat label sets
+  /// Partial mode's progress rule: the free poses tried (nearest first) for parking an object.
+  std::size_t parkingPoses = 8;
 };
 
 /// What the last FMRS::extend found besides its moves.
@@ -45,6 +68,8 @@ struct FmrsReport {
   std::vector<std::vector<ObjectId>> coupledComponents;
   /// Objects not at their target in the reached arrangement, ascending.
   std::vector<ObjectId> notPlaced;
+  /// Objects the progress rule (partial mode) parked at an intermediate pose, in move order.
+  std::vector<ObjectId> parked;
 };
 
 class FMRS : public Primitive {
@@ -61,7 +86,7 @@ class FMRS : public Primitive {
   ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
                       const Termination& termination) override {
     requireSameSize(from, to, "FMRS::extend");
-    Run run{to, termination, from, {}, {}, false};
+    Run run{to, termination, partial, from, {}, {}, std::vector<bool>(from.size(), false), false};
     report_ = FmrsReport{};
     solve(run, from.differingObjects(to), true);
     ExtendResult out;
@@ -105,9 +130,11 @@ class FMRS : public Primitive {
   struct Run {
     const Arrangement& target;
     const Termination& termination;
+    bool partial;
     Arrangement current;
     std::vector<Move> moves;
     SearchCounters counters;
+    std::vector<bool> parked;  ///< objects the progress rule has parked, by id
     bool interrupted;
   };
 
@@ -142,8 +169,8 @@ class FMRS : public Primitive {
         allFound = false;
         continue;
       }
-      paths[i] = space_.mcrMove(mcrQuery(o, objects, run.current, run.target),
-                                options_.mcrMode, run.termination);
+      paths[i] = space_.mcrMove(mcrQuery(o, objects, run.current, run.target), options_.mcrMode,
+                                run.termination);
       countQuery(run.counters, paths[i]);
       allFound = allFound && paths[i].found;
       if (paths[i].found) labels[i] = paths[i].labels;
@@ -180,8 +207,114 @@ class FMRS : public Primitive {
       } else if (c.size() < objects.size()) {
         solve(run, c, false);
         if (run.interrupted) return;
+      } else if (run.partial) {
+        makeProgress(run, objects, paths);
       }
     }
+  }
+
+  // The progress rule (file comment) on `objects`, one coupled component whose MCR paths are
+  // `paths`; then Alg. 2 and 4 again on those of them not at their target.
+  void makeProgress(Run& run, const std::vector<ObjectId>& objects,
+                    const std::vector<MoveResult>& paths) {
+    const std::size_t before = run.moves.size();
+    place(run, objects, paths, false);
+    if (run.moves.size() == before && !run.interrupted) park(run, objects, paths);
+    if (run.moves.size() == before && !run.interrupted) place(run, objects, paths, true);
+    if (run.moves.size() == before || run.interrupted) return;
+    std::vector<ObjectId> remaining;
+    for (ObjectId o : objects)
+      if (run.current[o] != run.target[o]) remaining.push_back(o);
+    solve(run, remaining, false);
+  }
+
+  // Steps 1 and 3: feasible moves to the target of the objects whose target lies (`onPaths`) or
+  // does not lie on another object's MCR path, repeated while one moves.
+  void place(Run& run, const std::vector<ObjectId>& objects, const std::vector<MoveResult>& paths,
+             bool onPaths) {
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (std::size_t i = 0; i < objects.size(); ++i) {
+        const ObjectId o = objects[i];
+        if (run.current[o] == run.target[o] || onOtherPath(run.target[o], i, paths) != onPaths)
+          continue;
+        if (!startQuery(run)) return;
+        MoveResult r =
+            feasibleMoveIn(space_, run.current, o, run.target[o], run.termination, run.counters);
+        if (r.found) {
+          apply(run, std::move(r.move));
+          moved = true;
+        }
+      }
+    }
+  }
+
+  // Step 2: parks one object (see the file comment); does nothing if none can be.
+  void park(Run& run, const std::vector<ObjectId>& objects, const std::vector<MoveResult>& paths) {
+    std::vector<std::size_t> blocked(objects.size(), 0);  // other paths over each current pose
+    std::vector<std::size_t> candidates;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      for (std::size_t j = 0; j < objects.size(); ++j)
+        blocked[i] += j != i && onPath(run.current[objects[i]], paths[j]);
+      if (!run.parked[objects[i]]) candidates.push_back(i);
+    }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [&](std::size_t a, std::size_t b) { return blocked[a] > blocked[b]; });
+    for (std::size_t i : candidates) {
+      const ObjectId o = objects[i];
+      for (PoseId pose : parkingPoses(run, i, objects, paths)) {
+        if (!startQuery(run)) return;
+        MoveResult r = feasibleMoveIn(space_, run.current, o, pose, run.termination, run.counters);
+        if (!r.found) continue;
+        apply(run, std::move(r.move));
+        run.parked[o] = true;
+        report_.parked.push_back(o);
+        return;
+      }
+    }
+  }
+
+  // The free poses for parking objects[i], nearest first (then by id), at most
+  // options_.parkingPoses: reachable poses of its type that overlap no current or target pose of
+  // any object and that no other object's MCR path touches.
+  std::vector<PoseId> parkingPoses(const Run& run, std::size_t i,
+                                   const std::vector<ObjectId>& objects,
+                                   const std::vector<MoveResult>& paths) {
+    const PoseId at = run.current[objects[i]];
+    std::vector<PoseId> free;
+    for (PoseId p : space_.reachablePoses(space_.poseType(at))) {
+      bool clear = true;
+      for (std::size_t o = 0; o < run.current.size() && clear; ++o)
+        clear = !space_.posesOverlap(p, run.current[o]) && !space_.posesOverlap(p, run.target[o]);
+      if (clear) free.push_back(p);
+    }
+    for (std::size_t j = 0; j < objects.size() && !free.empty(); ++j) {
+      if (j == i || !paths[j].found) continue;
+      const std::vector<PoseId> touched = space_.moveLabels(paths[j].move, free);
+      free.erase(std::remove_if(free.begin(), free.end(),
+                                [&](PoseId p) {
+                                  return std::binary_search(touched.begin(), touched.end(), p);
+                                }),
+                 free.end());
+    }
+    std::sort(free.begin(), free.end(), [&](PoseId a, PoseId b) {
+      return std::make_pair(space_.poseDistance(at, a), a) <
+             std::make_pair(space_.poseDistance(at, b), b);
+    });
+    if (free.size() > options_.parkingPoses) free.resize(options_.parkingPoses);
+    return free;
+  }
+
+  // True iff `pose` is a label of the MCR path of some object other than objects[i].
+  static bool onOtherPath(PoseId pose, std::size_t i, const std::vector<MoveResult>& paths) {
+    for (std::size_t j = 0; j < paths.size(); ++j)
+      if (j != i && onPath(pose, paths[j])) return true;
+    return false;
+  }
+
+  // True iff `pose` is a label of `path` (labels are sorted).
+  static bool onPath(PoseId pose, const MoveResult& path) {
+    return path.found && std::binary_search(path.labels.begin(), path.labels.end(), pose);
   }
 
   // True iff the target of `o` overlaps none of the objects that stay put.

@@ -27,7 +27,9 @@
 /// densely and checked against the world, the obstacles and the resting discs.
 ///
 /// Test scenes: planarCorridorSwap() (two objects in a dead-end corridor that must trade
-/// places: no monotone solution exists), planarOpenField(k, seed), planarClutteredField(k, seed).
+/// places: no monotone solution exists), planarCorridorCycle(k) (k objects in such a corridor
+/// that must each move one slot outwards, the one at the mouth to the deep end),
+/// planarOpenField(k, seed), planarClutteredField(k, seed).
 /// Each returns a PlanarProblem: the scene to build the space from and the instance on it.
 ///
 /// Errors: the constructor and addPose() throw Error(InvalidArgument) for bad options,
@@ -188,6 +190,14 @@ class PlanarSpace final : public ManipulationSpace {
 /// exists (each object's goal is occupied by the other, and the one at the mouth blocks every
 /// motion to the deep end); four moves through the buffers solve it.
 PlanarProblem planarCorridorSwap();
+
+/// k objects of one type in the slots of a dead-end corridor (0.3 m apart, slot 0 the deepest,
+/// slot k-1 at the mouth; object i starts in slot i) that must rotate: object i to slot i+1, the
+/// one at the mouth to slot 0; buffer poses in the open area as in planarCorridorSwap(), which is
+/// the case k = 2. The constraint graph of any paths is one cycle of all k objects, and no
+/// monotone solution exists: every object must leave the corridor before the deep end is filled.
+/// @throws Error(InvalidArgument) if k < 2.
+PlanarProblem planarCorridorCycle(int objects);
 
 /// k objects of one type at random valid starts and random valid goals in an empty 1 m square,
 /// with a grid of buffer poses. Every start and goal is reachable, and each object's move from
