@@ -127,11 +127,13 @@ void plot(const std::string& dir) {
   // Debian's interpreter has Debian's matplotlib; a python3 earlier on PATH may not.
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string command = python + " '" + script.string() + "' '" + dir + "' >&2";
-  if (std::system(command.c_str()) != 0) std::cerr << "note: plotting failed (is python3-matplotlib installed?)\n";
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "note: plotting failed (is python3-matplotlib installed?)\n";
 }
 
 // Writes the reports, prints the summary, and returns the exit code (3 if any plan was invalid).
-int finish(const std::string& dir, std::vector<RunRecord> records, bench::BenchmarkInfo info, bool plots) {
+int finish(const std::string& dir, std::vector<RunRecord> records, bench::BenchmarkInfo info,
+           bool plots) {
   sortRecords(records);
   bench::writeReports(dir, records, info);
   if (plots) plot(dir);
@@ -156,8 +158,9 @@ int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::str
   std::vector<pid_t> children;
   for (int i = 0; i < jobs; ++i) {
     std::vector<std::string> args = baseArgs;
-    args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
-                             (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
+    args.insert(args.end(),
+                {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
+                 (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
     const pid_t pid = fork();
     if (pid < 0) throw Error(ErrorKind::Io, "--jobs", "cannot start a shard process");
     if (pid == 0) {
@@ -216,7 +219,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
     bench::BenchmarkRequest request;
-    request.objectCounts = opt.objects.empty() ? bench::defaultObjectCounts(name) : parseObjectCounts(opt.objects);
+    request.objectCounts =
+        opt.objects.empty() ? bench::defaultObjectCounts(name) : parseObjectCounts(opt.objects);
     if (o.quick && opt.objects.empty() && name != "beer") request.objectCounts = {2, 4};
     request.methods = methods;
     request.runs = opt.runs;
@@ -234,7 +238,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   }
 
   if (!opt.emitProblems.empty()) {
-    for (std::size_t i = 0; i < built.size(); ++i) bench::emitProblems(*built[i], requests[i], opt.emitProblems);
+    for (std::size_t i = 0; i < built.size(); ++i)
+      bench::emitProblems(*built[i], requests[i], opt.emitProblems);
     std::cerr << "problem files written to " << opt.emitProblems << "\n";
     if (opt.out.empty()) return 0;
   }
@@ -253,31 +258,38 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
       childArgs.push_back(argv[i]);
     }
     const int code = runShards(childArgs, opt.jobs, opt.out);
-    if (code == 2 || code == 4) throw Error(ErrorKind::InvalidArgument, "--jobs", "a shard process failed (exit " + std::to_string(code) + ")");
+    if (code == 2 || code == 4)
+      throw Error(ErrorKind::InvalidArgument, "--jobs",
+                  "a shard process failed (exit " + std::to_string(code) + ")");
     std::vector<RunRecord> records;
     for (int i = 0; i < opt.jobs; ++i) {
       auto part = readRuns((fs::path(opt.out) / "shards" / std::to_string(i)).string());
       records.insert(records.end(), part.begin(), part.end());
     }
-    info.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    info.totalSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return finish(opt.out, std::move(records), info, !opt.noPlots);
   }
 
   std::vector<RunRecord> records;
   for (std::size_t i = 0; i < built.size(); ++i) {
     const std::string name = built[i]->name();
-    const std::string prefix = opt.shard.empty() ? "[" + name + "] " : "[" + name + " shard " + opt.shard + "] ";
-    auto part = bench::runBenchmark(*built[i], requests[i], [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
-      const double eta = p.done ? p.elapsedSeconds / p.done * (p.total - p.done) : 0.0;
-      std::cerr << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
-                << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "
-                << eta << " s  (k=" << r.objects << " " << r.method << ": "
-                << (r.solved ? "solved" : r.status) << " in " << std::setprecision(3) << r.seconds << " s)\n";
-      if (r.invalidPlan()) std::cerr << prefix << "INVALID PLAN: " << r.invalidReason << "\n";
-    });
+    const std::string prefix =
+        opt.shard.empty() ? "[" + name + "] " : "[" + name + " shard " + opt.shard + "] ";
+    auto part = bench::runBenchmark(
+        *built[i], requests[i], [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
+          const double eta = p.done ? p.elapsedSeconds / p.done * (p.total - p.done) : 0.0;
+          std::cerr << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
+                    << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "
+                    << eta << " s  (k=" << r.objects << " " << r.method << ": "
+                    << (r.solved ? "solved" : r.status) << " in " << std::setprecision(3)
+                    << r.seconds << " s)\n";
+          if (r.invalidPlan()) std::cerr << prefix << "INVALID PLAN: " << r.invalidReason << "\n";
+        });
     records.insert(records.end(), part.begin(), part.end());
   }
-  info.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  info.totalSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return finish(opt.out, std::move(records), info, !opt.noPlots);
 }
 
@@ -296,25 +308,36 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   auto options = std::make_shared<BenchOptions>();
-  CLI::App* cmd = app.add_subcommand("bench", "Run the paper's benchmarks (grid@tabletop, grid@shelf, beer) with the seven methods");
-  cmd->add_flag("--quick", options->quick, "A small suite of every method and environment (minutes)");
-  cmd->add_option("--env", options->envs, "Environments, comma-separated: tabletop, shelf, beer, planar");
-  cmd->add_option("--objects", options->objects, "Object counts k, comma-separated (default: the paper's)");
-  cmd->add_option("--methods", options->methods, "Methods, comma-separated, or 'all'")->capture_default_str();
+  CLI::App* cmd = app.add_subcommand(
+      "bench",
+      "Run the paper's benchmarks (grid@tabletop, grid@shelf, beer) with the seven methods");
+  cmd->add_flag("--quick", options->quick,
+                "A small suite of every method and environment (minutes)");
+  cmd->add_option("--env", options->envs,
+                  "Environments, comma-separated: tabletop, shelf, beer, planar");
+  cmd->add_option("--objects", options->objects,
+                  "Object counts k, comma-separated (default: the paper's)");
+  cmd->add_option("--methods", options->methods, "Methods, comma-separated, or 'all'")
+      ->capture_default_str();
   cmd->add_option("--runs", options->runs, "Runs (instances) per k")->capture_default_str();
   cmd->add_option("--time-limit", options->timeLimit, "Seconds per run")->capture_default_str();
-  cmd->add_option("--work-limit", options->workLimit, "Work units per run (0 = none); with it runs are deterministic");
+  cmd->add_option("--work-limit", options->workLimit,
+                  "Work units per run (0 = none); with it runs are deterministic");
   cmd->add_option("--seed", options->seed, "Seed of instances and methods")->capture_default_str();
-  cmd->add_option("--jobs", options->jobs, "Parallel shard processes (default 1; 2 with --quick)")->check(CLI::Range(1, 64));
+  cmd->add_option("--jobs", options->jobs, "Parallel shard processes (default 1; 2 with --quick)")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--shard", options->shard, "Run only shard I of N (I/N)");
   cmd->add_option("--out", options->out, "Output folder");
-  cmd->add_option("--emit-problems", options->emitProblems, "Write every instance as a problem file into this folder");
+  cmd->add_option("--emit-problems", options->emitProblems,
+                  "Write every instance as a problem file into this folder");
   cmd->add_option("--cache-dir", options->cacheDir, "Roadmap cache folder");
   cmd->add_option("--vertices", options->vertices, "Roadmap vertices (0 = environment default)");
   cmd->add_flag("--no-plots", options->noPlots, "Do not draw PNG plots");
   cmd->require_subcommand(0, 1);
   CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output folders into one report");
-  merge->add_option("dirs", options->mergeDirs, "Shard output folders")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("dirs", options->mergeDirs, "Shard output folders")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   merge->add_option("--out", options->mergeOut, "Output folder")->required();
   return [options, merge]() {
     const std::vector<std::string>& args = commandLine();

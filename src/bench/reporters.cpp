@@ -61,13 +61,17 @@ const std::vector<Column>& columns() {
       {"time_limit", "REAL", [](const RunRecord& r) { return fixed(r.timeLimit, 3); }},
       {"overrun", "REAL", [](const RunRecord& r) { return fixed(r.overrun, 6); }},
       {"moves", "INTEGER", [](const RunRecord& r) { return std::to_string(r.moves); }},
-      {"primitive_calls", "INTEGER", [](const RunRecord& r) { return std::to_string(r.primitiveCalls); }},
+      {"primitive_calls", "INTEGER",
+       [](const RunRecord& r) { return std::to_string(r.primitiveCalls); }},
       {"primitive_time", "REAL", [](const RunRecord& r) { return fixed(r.primitiveSeconds, 6); }},
       {"iterations", "INTEGER", [](const RunRecord& r) { return std::to_string(r.iterations); }},
-      {"start_tree_size", "INTEGER", [](const RunRecord& r) { return std::to_string(r.startTreeSize); }},
-      {"goal_tree_size", "INTEGER", [](const RunRecord& r) { return std::to_string(r.goalTreeSize); }},
+      {"start_tree_size", "INTEGER",
+       [](const RunRecord& r) { return std::to_string(r.startTreeSize); }},
+      {"goal_tree_size", "INTEGER",
+       [](const RunRecord& r) { return std::to_string(r.goalTreeSize); }},
       {"queries", "INTEGER", [](const RunRecord& r) { return std::to_string(r.queries); }},
-      {"nodes_expanded", "INTEGER", [](const RunRecord& r) { return std::to_string(r.nodesExpanded); }},
+      {"nodes_expanded", "INTEGER",
+       [](const RunRecord& r) { return std::to_string(r.nodesExpanded); }},
       {"plan_digest", "STRING", [](const RunRecord& r) { return r.planDigest; }},
       {"invalid_reason", "STRING", [](const RunRecord& r) { return r.invalidReason; }},
   };
@@ -133,7 +137,8 @@ std::string runsToCsv(const std::vector<RunRecord>& records) {
   for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i].name;
   out << "\n";
   for (const auto& r : records) {
-    for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << csvField(cols[i].text(r));
+    for (std::size_t i = 0; i < cols.size(); ++i)
+      out << (i ? "," : "") << csvField(cols[i].text(r));
     out << "\n";
   }
   return out.str();
@@ -220,7 +225,8 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
       << fixed(info.totalSeconds, 1) << " s.\n\n";
   if (!info.precomputeSeconds.empty()) {
     out << "Environment precomputation (roadmap, grasps, labels), excluded from run times:\n\n";
-    for (const auto& [env, s] : info.precomputeSeconds) out << "- " << env << ": " << fixed(s, 2) << " s\n";
+    for (const auto& [env, s] : info.precomputeSeconds)
+      out << "- " << env << ": " << fixed(s, 2) << " s\n";
     out << "\n";
   }
   int invalid = 0;
@@ -231,7 +237,8 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
     if (c.env != env) {
       env = c.env;
       out << "\n## " << env << "\n\n"
-          << "| method | k | runs | success | mean time (s) | median time (s) | mean moves | max overrun (s) |\n"
+          << "| method | k | runs | success | mean time (s) | median time (s) | mean moves | max "
+             "overrun (s) |\n"
           << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
     }
     out << "| " << c.method << " | " << c.objects << " | " << c.runs << " | "
@@ -251,7 +258,8 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
   std::size_t maxRuns = 0;
   for (const auto& m : methods)
     maxRuns = std::max<std::size_t>(
-        maxRuns, std::count_if(mine.begin(), mine.end(), [&](const RunRecord& r) { return r.method == m; }));
+        maxRuns,
+        std::count_if(mine.begin(), mine.end(), [&](const RunRecord& r) { return r.method == m; }));
 
   std::ostringstream out;
   out << "rearrange version 0.1.0\n";
@@ -296,8 +304,9 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
 
 void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records) {
   out << std::left << std::setw(10) << "env" << std::setw(12) << "method" << std::right
-      << std::setw(4) << "k" << std::setw(6) << "runs" << std::setw(9) << "success"
-      << std::setw(11) << "mean s" << std::setw(11) << "median s" << std::setw(8) << "moves" << "\n";
+      << std::setw(4) << "k" << std::setw(6) << "runs" << std::setw(9) << "success" << std::setw(11)
+      << "mean s" << std::setw(11) << "median s" << std::setw(8) << "moves"
+      << "\n";
   for (const CellSummary& c : summarize(records)) {
     out << std::left << std::setw(10) << c.env << std::setw(12) << c.method << std::right
         << std::setw(4) << c.objects << std::setw(6) << c.runs << std::setw(8)

@@ -24,7 +24,8 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 
 void checkRequest(const Environment& env, const BenchmarkRequest& r) {
   if (r.methods.empty()) throw Error(ErrorKind::InvalidArgument, "--methods", "no methods given");
-  if (r.objectCounts.empty()) throw Error(ErrorKind::InvalidArgument, "--objects", "no object counts given");
+  if (r.objectCounts.empty())
+    throw Error(ErrorKind::InvalidArgument, "--objects", "no object counts given");
   for (int k : r.objectCounts)
     if (k < 1 || k > env.maxObjects())
       throw Error(ErrorKind::InvalidArgument, "--objects",
@@ -33,14 +34,16 @@ void checkRequest(const Environment& env, const BenchmarkRequest& r) {
   if (r.runs < 1) throw Error(ErrorKind::InvalidArgument, "--runs", "must be at least 1");
   if (r.shardCount < 1 || r.shardIndex < 0 || r.shardIndex >= r.shardCount)
     throw Error(ErrorKind::InvalidArgument, "--shard",
-                std::to_string(r.shardIndex) + "/" + std::to_string(r.shardCount) + " is not I/N with 0 <= I < N");
+                std::to_string(r.shardIndex) + "/" + std::to_string(r.shardCount) +
+                    " is not I/N with 0 <= I < N");
 }
 
 // Identifies a plan by its moves and waypoints; equal digests across runs mean identical plans.
 std::string planDigest(const Plan& plan) {
   std::uint64_t h = 0x9E3779B97F4A7C15ull;
   for (const Move& m : plan.moves) {
-    for (std::int32_t v : {m.object, m.from, m.to, m.grasp}) h = mix(h, static_cast<std::uint32_t>(v));
+    for (std::int32_t v : {m.object, m.from, m.to, m.grasp})
+      h = mix(h, static_cast<std::uint32_t>(v));
     for (const JointPath* segment : {&m.transitIn, &m.transfer, &m.transitOut})
       for (const Eigen::VectorXd& q : *segment)
         for (Eigen::Index i = 0; i < q.size(); ++i) {
@@ -64,9 +67,11 @@ std::uint64_t instanceSeed(std::uint64_t seed, const std::string& env, int k, in
 }
 
 std::size_t shardRunCount(const BenchmarkRequest& r) {
-  const std::size_t total = r.objectCounts.size() * static_cast<std::size_t>(r.runs) * r.methods.size();
+  const std::size_t total =
+      r.objectCounts.size() * static_cast<std::size_t>(r.runs) * r.methods.size();
   std::size_t n = 0;
-  for (std::size_t i = 0; i < total; ++i) n += (i % r.shardCount == static_cast<std::size_t>(r.shardIndex));
+  for (std::size_t i = 0; i < total; ++i)
+    n += (i % r.shardCount == static_cast<std::size_t>(r.shardIndex));
   return n;
 }
 
@@ -147,9 +152,10 @@ void emitProblems(Environment& env, const BenchmarkRequest& request, const std::
   for (int k : request.objectCounts)
     for (int run = 0; run < request.runs; ++run) {
       const Instance instance = env.makeInstance(k, instanceSeed(request.seed, env.name(), k, run));
-      env.writeProblem(instance, (std::filesystem::path(dir) /
-                                  (env.name() + "_k" + std::to_string(k) + "_run" +
-                                   std::to_string(run) + ".json")).string());
+      env.writeProblem(
+          instance, (std::filesystem::path(dir) / (env.name() + "_k" + std::to_string(k) + "_run" +
+                                                   std::to_string(run) + ".json"))
+                        .string());
     }
 }
 

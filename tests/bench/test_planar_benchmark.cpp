@@ -102,8 +102,7 @@ TEST(PlanarBenchmark, RunsRoundTripThroughJsonAndCsvHasOneRowEach) {
     EXPECT_EQ(back[i].planDigest, records[i].planDigest);
   }
   const std::string csv = runsToCsv(records);
-  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
-            records.size() + 1);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), records.size() + 1);
 }
 
 }  // namespace

@@ -18,13 +18,13 @@ namespace rearrange::bench {
 
 /// Facts about the benchmark as a whole, written into logs and summaries.
 struct BenchmarkInfo {
-  std::string command;         ///< the command line that produced the results
-  std::string host;            ///< machine name
-  std::string startedAt;       ///< local date and time, "YYYY-MM-DD HH:MM:SS"
+  std::string command;    ///< the command line that produced the results
+  std::string host;       ///< machine name
+  std::string startedAt;  ///< local date and time, "YYYY-MM-DD HH:MM:SS"
   std::uint64_t seed = 0;
-  double timeLimit = 0.0;      ///< seconds per run
+  double timeLimit = 0.0;  ///< seconds per run
   int runsPerCell = 0;
-  double totalSeconds = 0.0;   ///< wall time of the whole benchmark
+  double totalSeconds = 0.0;  ///< wall time of the whole benchmark
   std::vector<std::pair<std::string, double>> precomputeSeconds;  ///< per environment
 };
 

@@ -10,19 +10,19 @@
 namespace rearrange::bench {
 
 struct RunRecord {
-  std::string env;           ///< "tabletop", "shelf", "beer"
-  int objects = 0;           ///< k
-  std::string method;        ///< registry name, e.g. "birrt-fmrs"
-  int run = 0;               ///< index of the instance within its (env, k) cell
-  std::uint64_t seed = 0;    ///< seed of the instance and of the method
-  bool solved = false;       ///< the method returned a plan AND the validator accepted it
-  bool valid = false;        ///< the validator accepted the plan (false if there was none)
-  std::string status;        ///< planner status ("exact solution", "timeout", ...)
-  std::string invalidReason; ///< the validator's first violation, for returned plans it rejected
-  double seconds = 0.0;      ///< wall time of solve(), precomputation excluded
-  double timeLimit = 0.0;    ///< the limit the run was given (0 = none)
-  double overrun = 0.0;      ///< max(0, seconds - timeLimit)
-  int moves = 0;             ///< object moves in the (post-processed) plan
+  std::string env;            ///< "tabletop", "shelf", "beer"
+  int objects = 0;            ///< k
+  std::string method;         ///< registry name, e.g. "birrt-fmrs"
+  int run = 0;                ///< index of the instance within its (env, k) cell
+  std::uint64_t seed = 0;     ///< seed of the instance and of the method
+  bool solved = false;        ///< the method returned a plan AND the validator accepted it
+  bool valid = false;         ///< the validator accepted the plan (false if there was none)
+  std::string status;         ///< planner status ("exact solution", "timeout", ...)
+  std::string invalidReason;  ///< the validator's first violation, for returned plans it rejected
+  double seconds = 0.0;       ///< wall time of solve(), precomputation excluded
+  double timeLimit = 0.0;     ///< the limit the run was given (0 = none)
+  double overrun = 0.0;       ///< max(0, seconds - timeLimit)
+  int moves = 0;              ///< object moves in the (post-processed) plan
   std::uint64_t primitiveCalls = 0;
   double primitiveSeconds = 0.0;
   std::uint64_t iterations = 0;
@@ -30,7 +30,7 @@ struct RunRecord {
   std::uint64_t goalTreeSize = 0;
   std::uint64_t queries = 0;
   std::uint64_t nodesExpanded = 0;
-  std::string planDigest;    ///< hash of the plan's moves (object, from, to, grasp), "" if none
+  std::string planDigest;  ///< hash of the plan's moves (object, from, to, grasp), "" if none
 
   /// True when a plan was returned but the validator rejected it: reported loudly.
   bool invalidPlan() const { return status == "exact solution" && !valid; }
