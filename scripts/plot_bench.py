@@ -3,9 +3,9 @@
 
 Usage: plot_bench.py DIR   (reads DIR/runs.csv, writes DIR/<env>_{success,time,moves}.png)
 
-Per environment and method against the number of objects k: success ratio, mean time over all
-runs (failures counted at the time they stopped, the paper's convention), and mean object moves
-over solved runs.
+Per environment and method (and MCR mode) against the number of objects k: success ratio, mean
+time over all runs (failures counted at the time they stopped, the paper's convention), and mean
+object moves over solved runs.
 """
 import csv
 import os
@@ -34,8 +34,10 @@ def main():
     methods = OrderedDict()
     envs = OrderedDict()
     for r in rows:
-        cells[(r["env"], r["method"], int(r["objects"]))].append(r)
-        methods[r["method"]] = None
+        # As the summary tables name a method: " [exact]" when its MCR queries were exact.
+        method = r["method"] + (" [exact]" if r.get("mcr") == "exact" else "")
+        cells[(r["env"], method, int(r["objects"]))].append(r)
+        methods[method] = None
         envs[r["env"]] = None
     for env in envs:
         series = {}

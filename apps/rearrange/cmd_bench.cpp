@@ -35,6 +35,7 @@ struct BenchOptions {
   std::string envs;
   std::string objects;
   std::string methods = "all";
+  std::string mcr = "greedy";
   int runs = 15;
   double timeLimit = 10.0;
   std::uint64_t workLimit = 0;
@@ -198,6 +199,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (opt.out.empty() && opt.emitProblems.empty())
     throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
   const std::vector<std::string> methods = bench::parseMethodList(opt.methods);
+  bench::MethodOptions methodOptions;
+  methodOptions.mcrMode = bench::parseMcrMode(opt.mcr);
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
 
   bench::EnvironmentOptions envOptions;
@@ -212,6 +215,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   info.seed = opt.seed;
   info.timeLimit = opt.timeLimit;
   info.runsPerCell = opt.runs;
+  info.mcr = bench::mcrModeName(methodOptions.mcrMode);
+  std::cerr << "MCR queries (fmrs, prm-fmrs, birrt-fmrs): " << info.mcr << "\n";
 
   // Build (or load) every environment first: the precomputation is timed on its own, and shard
   // processes then find the roadmap in the cache.
@@ -223,6 +228,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
         opt.objects.empty() ? bench::defaultObjectCounts(name) : parseObjectCounts(opt.objects);
     if (o.quick && opt.objects.empty() && name != "beer") request.objectCounts = {2, 4};
     request.methods = methods;
+    request.methodOptions = methodOptions;
     request.runs = opt.runs;
     request.timeLimit = opt.timeLimit;
     request.workLimit = opt.workLimit;
@@ -318,6 +324,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--objects", options->objects,
                   "Object counts k, comma-separated (default: the paper's)");
   cmd->add_option("--methods", options->methods, "Methods, comma-separated, or 'all'")
+      ->capture_default_str();
+  cmd->add_option("--mcr", options->mcr,
+                  "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
       ->capture_default_str();
   cmd->add_option("--runs", options->runs, "Runs (instances) per k")->capture_default_str();
   cmd->add_option("--time-limit", options->timeLimit, "Seconds per run")->capture_default_str();

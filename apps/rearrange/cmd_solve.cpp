@@ -2,8 +2,8 @@
 // the disk cache) the arm environment of the scene, adds the problem's poses, runs the method,
 // replays the plan with the PlanValidator and, if it is solved and valid, writes it (atomically)
 // to --out. Progress goes to stderr; the last line of stdout is one JSON object (solved, valid,
-// method, status, moves, seconds, ...). Exit codes: 0 solved and valid, 1 not solved, 2 bad input,
-// 3 a plan the validator rejected (nothing is written then).
+// method, mcr, status, moves, seconds, ...). Exit codes: 0 solved and valid, 1 not solved, 2 bad
+// input, 3 a plan the validator rejected (nothing is written then).
 
 #include <chrono>
 #include <filesystem>
@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 struct SolveOptions {
   ProblemArguments input;
   std::string method;
+  std::string mcr = "greedy";
   std::uint64_t seed = 1;
   double timeLimit = 60.0;
   std::uint64_t workLimit = 0;
@@ -43,6 +44,9 @@ int run(const SolveOptions& o) {
   if (!known)
     throw Error(ErrorKind::UnknownName, "--method",
                 "'" + o.method + "' is not a method; choose " + names);
+  bench::MethodOptions methodOptions;
+  methodOptions.mcrMode = bench::parseMcrMode(o.mcr);
+  const bool usesMcr = bench::usesMcr(o.method);
   if (!(o.timeLimit >= 0.0))
     throw Error(ErrorKind::InvalidArgument, "--time-limit", "must be >= 0 seconds (0: no limit)");
   if (!o.out.empty()) {
@@ -58,11 +62,12 @@ int run(const SolveOptions& o) {
   const std::unique_ptr<ArmSpace>& space = env.space;
   const Instance& instance = env.instance;
 
-  std::unique_ptr<TaskPlanner> planner = bench::makeMethod(o.method, *space, o.seed);
+  std::unique_ptr<TaskPlanner> planner = bench::makeMethod(o.method, *space, o.seed, methodOptions);
   Termination termination = Termination::never();
   if (o.timeLimit > 0.0) termination = termination.withTimeLimit(o.timeLimit);
   if (o.workLimit > 0) termination = termination.withWorkLimit(o.workLimit);
-  std::cerr << "solving " << problem.objects.size() << " objects with " << o.method << std::endl;
+  std::cerr << "solving " << problem.objects.size() << " objects with " << o.method
+            << (usesMcr ? " (MCR " + o.mcr + ")" : "") << std::endl;
   const auto start = std::chrono::steady_clock::now();
   const PlannerStatus status = planner->solve(instance, termination);
   const double seconds =
@@ -71,6 +76,7 @@ int run(const SolveOptions& o) {
 
   nlohmann::json out = {{"problem", o.input.problem},
                         {"method", o.method},
+                        {"mcr", usesMcr ? nlohmann::json(o.mcr) : nlohmann::json(nullptr)},
                         {"seed", o.seed},
                         {"solved", solved},
                         {"status", toString(status)},
@@ -115,6 +121,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--method", options->method,
                   "mrs, fmrs, prm-mrs, prm-fmrs, birrt-pp, birrt-mrs or birrt-fmrs")
       ->required();
+  sub->add_option("--mcr", options->mcr,
+                  "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
+      ->capture_default_str();
   sub->add_option("--seed", options->seed, "Seed of the method's random choices");
   sub->add_option("--time-limit", options->timeLimit, "Seconds the method may run (0: no limit)");
   sub->add_option("--work-limit", options->workLimit,

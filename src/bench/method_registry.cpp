@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <sstream>
+#include <utility>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/planners/arrangement_prm.hpp"
@@ -34,10 +35,21 @@ class ComposedPlanner final : public TaskPlanner {
   std::unique_ptr<TaskPlanner> planner_;
 };
 
-std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSpace& space) {
+std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSpace& space,
+                                         const MethodOptions& options) {
   if (name == "pp") return std::make_unique<PickPlace>(space);
   if (name == "mrs") return std::make_unique<MRS>(space);
-  return std::make_unique<FMRS>(space);
+  FmrsOptions fmrs;
+  fmrs.mcrMode = options.mcrMode;
+  return std::make_unique<FMRS>(space, fmrs);
+}
+
+// The (planner, primitive) of a method name: "birrt-fmrs" is ("birrt", "fmrs"), "mrs" is
+// ("direct", "mrs").
+std::pair<std::string, std::string> partsOf(const std::string& name) {
+  const auto dash = name.find('-');
+  if (dash == std::string::npos) return {"direct", name};
+  return {name.substr(0, dash), name.substr(dash + 1)};
 }
 
 bool isMethod(const std::string& name);
@@ -54,6 +66,12 @@ bool isMethod(const std::string& name) {
   return false;
 }
 
+void requireMethod(const std::string& name) {
+  if (!isMethod(name))
+    throw Error(ErrorKind::UnknownName, "method",
+                "'" + name + "' is not a method; choose one of: " + joinedNames());
+}
+
 }  // namespace
 
 const std::vector<std::string>& methodNames() {
@@ -62,16 +80,28 @@ const std::vector<std::string>& methodNames() {
   return names;
 }
 
+bool usesMcr(const std::string& name) {
+  requireMethod(name);
+  return partsOf(name).second == "fmrs";
+}
+
+std::string mcrModeName(McrMode mode) { return mode == McrMode::Exact ? "exact" : "greedy"; }
+
+McrMode parseMcrMode(const std::string& name) {
+  for (McrMode mode : {McrMode::Greedy, McrMode::Exact})
+    if (name == mcrModeName(mode)) return mode;
+  throw Error(ErrorKind::InvalidArgument, "--mcr",
+              "'" + name + "' is not an MCR mode; choose greedy or exact");
+}
+
 std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpace& space,
-                                        std::uint64_t seed) {
-  const auto dash = name.find('-');
-  const std::string planner = dash == std::string::npos ? "direct" : name.substr(0, dash);
-  const std::string primitive = dash == std::string::npos ? name : name.substr(dash + 1);
-  if (!isMethod(name))
-    throw Error(ErrorKind::UnknownName, "method",
-                "'" + name + "' is not a method; choose one of: " + joinedNames());
+                                        std::uint64_t seed, const MethodOptions& options) {
+  requireMethod(name);
+  const std::pair<std::string, std::string> parts = partsOf(name);
+  const std::string& planner = parts.first;
+  std::unique_ptr<Primitive> primitive = makePrimitive(parts.second, space, options);
   return std::make_unique<ComposedPlanner>(
-      makePrimitive(primitive, space), [&](Primitive& p) -> std::unique_ptr<TaskPlanner> {
+      std::move(primitive), [&](Primitive& p) -> std::unique_ptr<TaskPlanner> {
         if (planner == "prm") return std::make_unique<ArrangementPRM>(space, p, seed);
         if (planner == "birrt") return std::make_unique<BiRRT>(space, p, seed);
         return std::make_unique<Direct>(space, p);

@@ -11,7 +11,9 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <utility>
 
+#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 
@@ -40,6 +42,21 @@ std::vector<std::string> orderedUnique(const std::vector<RunRecord>& records,
   return out;
 }
 
+// A method and its MCR mode: what a summary cell and an OMPL planner block are of.
+using Configuration = std::pair<std::string, std::string>;
+
+std::vector<Configuration> configurations(const std::vector<RunRecord>& records) {
+  std::vector<Configuration> out;
+  for (const auto& r : records)
+    if (std::find(out.begin(), out.end(), Configuration(r.method, r.mcr)) == out.end())
+      out.emplace_back(r.method, r.mcr);
+  return out;
+}
+
+bool isOf(const RunRecord& r, const Configuration& c) {
+  return r.method == c.first && r.mcr == c.second;
+}
+
 // Every per-run column, in one place, so CSV, JSON and the OMPL log agree.
 struct Column {
   const char* name;
@@ -52,6 +69,7 @@ const std::vector<Column>& columns() {
       {"env", "STRING", [](const RunRecord& r) { return r.env; }},
       {"objects", "INTEGER", [](const RunRecord& r) { return std::to_string(r.objects); }},
       {"method", "STRING", [](const RunRecord& r) { return r.method; }},
+      {"mcr", "STRING", [](const RunRecord& r) { return r.mcr; }},
       {"run", "INTEGER", [](const RunRecord& r) { return std::to_string(r.run); }},
       {"seed", "INTEGER", [](const RunRecord& r) { return std::to_string(r.seed); }},
       {"solved", "BOOLEAN", [](const RunRecord& r) { return std::string(r.solved ? "1" : "0"); }},
@@ -97,19 +115,20 @@ std::string omplField(std::string s) {
 std::vector<CellSummary> summarize(const std::vector<RunRecord>& records) {
   std::vector<CellSummary> cells;
   for (const std::string& env : orderedUnique(records, &RunRecord::env)) {
-    for (const std::string& method : orderedUnique(records, &RunRecord::method)) {
+    for (const Configuration& config : configurations(records)) {
       std::set<int> ks;
       for (const auto& r : records)
-        if (r.env == env && r.method == method) ks.insert(r.objects);
+        if (r.env == env && isOf(r, config)) ks.insert(r.objects);
       for (int k : ks) {
         CellSummary c;
         c.env = env;
-        c.method = method;
+        c.method = config.first;
+        c.mcr = config.second;
         c.objects = k;
         std::vector<double> times;
         double movesSum = 0.0;
         for (const auto& r : records) {
-          if (r.env != env || r.method != method || r.objects != k) continue;
+          if (r.env != env || !isOf(r, config) || r.objects != k) continue;
           ++c.runs;
           times.push_back(r.seconds);
           c.maxOverrun = std::max(c.maxOverrun, r.overrun);
@@ -150,6 +169,7 @@ std::string runsToJson(const std::vector<RunRecord>& records) {
     rows.push_back({{"env", r.env},
                     {"objects", r.objects},
                     {"method", r.method},
+                    {"mcr", r.mcr},
                     {"run", r.run},
                     {"seed", r.seed},
                     {"solved", r.solved},
@@ -189,6 +209,9 @@ std::vector<RunRecord> runsFromJson(const std::string& text, const std::string& 
       r.env = row.at("env").get<std::string>();
       r.objects = row.at("objects").get<int>();
       r.method = row.at("method").get<std::string>();
+      // Files from before the option existed: every MCR query was greedy.
+      r.mcr = row.contains("mcr") ? row.at("mcr").get<std::string>()
+                                  : (usesMcr(r.method) ? mcrModeName(McrMode::Greedy) : "");
       r.run = row.at("run").get<int>();
       r.seed = row.at("seed").get<std::uint64_t>();
       r.solved = row.at("solved").get<bool>();
@@ -221,8 +244,9 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
   out << "# Benchmark summary\n\n";
   if (!info.command.empty()) out << "Command: `" << info.command << "`\n\n";
   out << "Machine: " << info.host << "; started " << info.startedAt << "; seed " << info.seed
-      << "; time limit " << fixed(info.timeLimit, 1) << " s per run; total wall time "
-      << fixed(info.totalSeconds, 1) << " s.\n\n";
+      << "; time limit " << fixed(info.timeLimit, 1) << " s per run";
+  if (!info.mcr.empty()) out << "; MCR " << info.mcr;
+  out << "; total wall time " << fixed(info.totalSeconds, 1) << " s.\n\n";
   if (!info.precomputeSeconds.empty()) {
     out << "Environment precomputation (roadmap, grasps, labels), excluded from run times:\n\n";
     for (const auto& [env, s] : info.precomputeSeconds)
@@ -241,7 +265,7 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
              "overrun (s) |\n"
           << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
     }
-    out << "| " << c.method << " | " << c.objects << " | " << c.runs << " | "
+    out << "| " << c.label() << " | " << c.objects << " | " << c.runs << " | "
         << fixed(100.0 * c.successRatio, 0) << " % | " << fixed(c.meanSeconds, 3) << " | "
         << fixed(c.medianSeconds, 3) << " | " << (c.solved ? fixed(c.meanMoves, 1) : "-") << " | "
         << fixed(c.maxOverrun, 3) << " |\n";
@@ -254,12 +278,17 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
   std::vector<RunRecord> mine;
   for (const auto& r : records)
     if (r.env == env) mine.push_back(r);
-  const std::vector<std::string> methods = orderedUnique(mine, &RunRecord::method);
+  const std::vector<Configuration> planners = configurations(mine);
   std::size_t maxRuns = 0;
-  for (const auto& m : methods)
+  for (const auto& p : planners)
     maxRuns = std::max<std::size_t>(
         maxRuns,
-        std::count_if(mine.begin(), mine.end(), [&](const RunRecord& r) { return r.method == m; }));
+        std::count_if(mine.begin(), mine.end(), [&](const RunRecord& r) { return isOf(r, p); }));
+  // Columns that identify the experiment or the planner rather than the run.
+  const auto perRun = [](const Column& c) {
+    const std::string name = c.name;
+    return name != "env" && name != "method" && name != "mcr";
+  };
 
   std::ostringstream out;
   out << "rearrange version 0.1.0\n";
@@ -275,26 +304,28 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
   out << maxRuns << " runs per planner\n";
   out << fixed(info.totalSeconds, 3) << " seconds spent to collect the data\n";
   out << "0 enum types\n";
-  out << methods.size() << " planners\n";
+  out << planners.size() << " planners\n";
   const auto& cols = columns();
-  for (const auto& method : methods) {
-    out << method << "\n";
-    out << "0 common properties\n";
-    std::size_t perRun = 0;
+  for (const auto& planner : planners) {
+    out << planner.first << "\n";
+    // The MCR mode is a setting of the planner: ompl_benchmark_statistics keeps one planner
+    // configuration per (name, settings).
+    if (planner.second.empty()) {
+      out << "0 common properties\n";
+    } else {
+      out << "1 common properties\n";
+      out << "mcr STRING = " << planner.second << "\n";
+    }
+    out << std::count_if(cols.begin(), cols.end(), perRun) << " properties for each run\n";
     for (const auto& c : cols)
-      if (std::string(c.name) != "env" && std::string(c.name) != "method") ++perRun;
-    out << perRun << " properties for each run\n";
-    for (const auto& c : cols)
-      if (std::string(c.name) != "env" && std::string(c.name) != "method")
-        out << c.name << " " << c.omplType << "\n";
+      if (perRun(c)) out << c.name << " " << c.omplType << "\n";
     std::vector<const RunRecord*> runs;
     for (const auto& r : mine)
-      if (r.method == method) runs.push_back(&r);
+      if (isOf(r, planner)) runs.push_back(&r);
     out << runs.size() << " runs\n";
     for (const RunRecord* r : runs) {
       for (const auto& c : cols)
-        if (std::string(c.name) != "env" && std::string(c.name) != "method")
-          out << omplField(c.text(*r)) << "; ";
+        if (perRun(c)) out << omplField(c.text(*r)) << "; ";
       out << "\n";
     }
     out << ".\n";
@@ -303,12 +334,16 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
 }
 
 void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records) {
-  out << std::left << std::setw(10) << "env" << std::setw(12) << "method" << std::right
+  const std::vector<CellSummary> cells = summarize(records);
+  int width = 12;
+  for (const CellSummary& c : cells)
+    width = std::max(width, static_cast<int>(c.label().size()) + 1);
+  out << std::left << std::setw(10) << "env" << std::setw(width) << "method" << std::right
       << std::setw(4) << "k" << std::setw(6) << "runs" << std::setw(9) << "success" << std::setw(11)
       << "mean s" << std::setw(11) << "median s" << std::setw(8) << "moves"
       << "\n";
-  for (const CellSummary& c : summarize(records)) {
-    out << std::left << std::setw(10) << c.env << std::setw(12) << c.method << std::right
+  for (const CellSummary& c : cells) {
+    out << std::left << std::setw(10) << c.env << std::setw(width) << c.label() << std::right
         << std::setw(4) << c.objects << std::setw(6) << c.runs << std::setw(8)
         << fixed(100.0 * c.successRatio, 0) << "%" << std::setw(11) << fixed(c.meanSeconds, 3)
         << std::setw(11) << fixed(c.medianSeconds, 3) << std::setw(8)

@@ -99,11 +99,12 @@ std::vector<RunRecord> runBenchmark(
         rec.env = env.name();
         rec.objects = k;
         rec.method = method;
+        rec.mcr = usesMcr(method) ? mcrModeName(request.methodOptions.mcrMode) : "";
         rec.run = run;
         rec.seed = seed;
         rec.timeLimit = std::max(0.0, request.timeLimit);
 
-        auto planner = makeMethod(method, env.space(), seed);
+        auto planner = makeMethod(method, env.space(), seed, request.methodOptions);
         Termination termination = Termination::never();
         if (request.timeLimit > 0) termination = termination.withTimeLimit(request.timeLimit);
         if (request.workLimit > 0) termination = termination.withWorkLimit(request.workLimit);

@@ -105,5 +105,55 @@ TEST(PlanarBenchmark, RunsRoundTripThroughJsonAndCsvHasOneRowEach) {
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), records.size() + 1);
 }
 
+TEST(PlanarBenchmark, TheMcrModeIsRecordedInEveryReportAndExactGivesValidPlans) {
+  const auto env = planar();
+  BenchmarkRequest r = request();
+  r.methods = {"mrs", "fmrs", "birrt-fmrs"};
+  r.methodOptions.mcrMode = McrMode::Exact;
+  const std::vector<RunRecord> records = runBenchmark(*env, r);
+  ASSERT_EQ(records.size(), 2u * 3u * 2u);
+  int solved = 0;
+  for (const RunRecord& rec : records) {
+    EXPECT_EQ(rec.mcr, rec.method == "mrs" ? "" : "exact") << rec.method;
+    EXPECT_FALSE(rec.invalidPlan())
+        << rec.method << " k=" << rec.objects << ": " << rec.invalidReason;
+    solved += rec.solved && rec.method != "mrs";
+  }
+  EXPECT_GE(solved, 4);  // the k = 2 instances at least
+
+  const std::vector<RunRecord> back = runsFromJson(runsToJson(records), "runs.json");
+  ASSERT_EQ(back.size(), records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) EXPECT_EQ(back[i].mcr, records[i].mcr);
+  const std::string csv = runsToCsv(records);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')).find("env,objects,method,mcr,run,"), 0u) << csv;
+  EXPECT_NE(csv.find(",birrt-fmrs,exact,"), std::string::npos);
+  EXPECT_NE(csv.find(",mrs,,"), std::string::npos);
+  // In the OMPL log the mode is a setting of the planners that use it, not a run property.
+  const std::string log = omplLog("planar", records, BenchmarkInfo{});
+  EXPECT_NE(log.find("\nfmrs\n1 common properties\nmcr STRING = exact\n"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("\nmrs\n0 common properties\n"), std::string::npos) << log;
+  EXPECT_EQ(log.find("mcr STRING\n"), std::string::npos) << log;
+  // Greedy and exact runs of one method are separate cells and planners.
+  std::vector<RunRecord> both = records;
+  for (RunRecord& rec : runBenchmark(*env, request()))
+    if (rec.method == "fmrs") both.push_back(rec);
+  int fmrsCells = 0;
+  for (const CellSummary& c : summarize(both)) fmrsCells += c.method == "fmrs";
+  EXPECT_EQ(fmrsCells, 4);  // k = 2 and 6, greedy and exact
+  EXPECT_NE(summaryMarkdown(both, BenchmarkInfo{}).find("| fmrs [exact] | 2 |"), std::string::npos);
+}
+
+TEST(PlanarBenchmark, RunsFromBeforeTheMcrColumnWereGreedy) {
+  const std::string old = R"({"runs": [{"env": "planar", "objects": 2, "method": "fmrs",
+      "run": 0, "seed": 1, "solved": true, "valid": true, "status": "exact solution",
+      "invalid_reason": "", "seconds": 0.1, "time_limit": 1, "overrun": 0, "moves": 2,
+      "primitive_calls": 1, "primitive_seconds": 0.1, "iterations": 0, "start_tree_size": 0,
+      "goal_tree_size": 0, "queries": 2, "nodes_expanded": 9, "plan_digest": "ab"}]})";
+  std::vector<RunRecord> runs = runsFromJson(old, "old.json");
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].mcr, "greedy");
+}
+
 }  // namespace
 }  // namespace rearrange::bench

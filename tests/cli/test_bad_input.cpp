@@ -150,6 +150,15 @@ TEST_F(BadInput, UnknownMethod) {
                  {"--method", "'astar'", "birrt-fmrs"});
 }
 
+TEST_F(BadInput, UnknownMcrMode) {
+  // Refused before the environment is built.
+  expectRejected(runCli("solve " + kData +
+                        "/problems/grid_tabletop_4.json --method fmrs --mcr "
+                        "fastest --out " +
+                        outDir() + "/plan.json"),
+                 {"--mcr", "'fastest'", "greedy or exact"});
+}
+
 TEST_F(BadInput, NonFinitePoses) {
   // JSON has no NaN; a file that writes one anyway is named with the field's line.
   const std::string nan = write(

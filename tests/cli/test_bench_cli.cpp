@@ -1,10 +1,12 @@
 // `rearrange bench` run as a process: every method stops within max(5 %, 100 ms) of its time limit
 // and runs.json records each run's overrun; shard processes (`--jobs 2`) give the same per-run
-// results as one process when runs are capped by work, not time.
+// results as one process when runs are capped by work, not time; `--mcr exact` is recorded in
+// every report and kept by `bench merge`, and a bad mode is refused.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -94,6 +96,49 @@ TEST(BenchCli, TwoJobsGiveTheSameRunsAsOneUnderAWorkLimit) {
   // Unsolved runs have no plan digest: the comparison needs some solved ones.
   EXPECT_GE(planarSolved, 1);
   EXPECT_GE(armSolved, 1);
+}
+
+TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
+  ArmTestDir dir;
+  const std::string out = dir.file("exact");
+  const CliRun r = runCli(
+      "bench --env planar --objects 2,4 --runs 2 --methods mrs,fmrs,birrt-fmrs --mcr exact "
+      "--work-limit 300 --time-limit 0 --no-plots --out " +
+      out);
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;  // 3 if a plan failed validation
+  EXPECT_NE(r.err.find("MCR queries (fmrs, prm-fmrs, birrt-fmrs): exact"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("birrt-fmrs [exact]"), std::string::npos) << r.out;
+  int solved = 0;
+  for (const nlohmann::json& run : runsOf(out)) {
+    EXPECT_EQ(run.at("mcr"), run.at("method") == "mrs" ? "" : "exact") << run;
+    solved += run.at("solved").get<bool>() && run.at("method") != "mrs";
+  }
+  EXPECT_GE(solved, 2);
+  const std::string csv = readTextFile(out + "/runs.csv");
+  EXPECT_EQ(csv.rfind("env,objects,method,mcr,", 0), 0u) << csv;
+  EXPECT_NE(csv.find(",birrt-fmrs,exact,"), std::string::npos) << csv;
+  const std::string log = readTextFile(out + "/planar.log");
+  EXPECT_NE(log.find("\nbirrt-fmrs\n1 common properties\nmcr STRING = exact\n"), std::string::npos)
+      << log;
+  EXPECT_NE(readTextFile(out + "/summary.md").find("; MCR exact;"), std::string::npos);
+
+  const std::string merged = dir.file("merged");
+  const CliRun m = runCli("bench merge " + out + " --out " + merged);
+  ASSERT_EQ(m.exitCode, 0) << m.out << m.err;
+  EXPECT_EQ(readTextFile(merged + "/runs.csv"), csv);
+  for (const nlohmann::json& run : runsOf(merged))
+    EXPECT_EQ(run.at("mcr"), run.at("method") == "mrs" ? "" : "exact") << run;
+}
+
+TEST(BenchCli, AnUnknownMcrModeExits2NamingTheOption) {
+  ArmTestDir dir;
+  const CliRun r =
+      runCli("bench --env planar --objects 2 --runs 1 --mcr optimal --out " + dir.file("out"));
+  EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("--mcr"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'optimal'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }
 
 }  // namespace

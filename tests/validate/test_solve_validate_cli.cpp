@@ -1,10 +1,11 @@
 // Tests of the `rearrange solve` and `rearrange validate` subcommands
 // (apps/rearrange/cmd_solve.cpp, cmd_validate.cpp), run as processes on the example problems of
 // data/problems: exit codes, the JSON line, the plan file written only on success, validate
-// accepting it and rejecting a corrupted copy (bad input: tests/cli/test_bad_input.cpp). Problems
-// whose file name contains "nonmonotone" must not be solved by mRS (complete for monotone
-// instances) and must be by the Bi-RRT with each primitive and by PRM(fmRS): in the shelf swap
-// the back object must leave past the front one, which has to move away and come back.
+// accepting it and rejecting a corrupted copy (bad input: tests/cli/test_bad_input.cpp), and
+// `--mcr exact` reported in the JSON line. Problems whose file name contains "nonmonotone" must
+// not be solved by mRS (complete for monotone instances) and must be by the Bi-RRT with each
+// primitive and by PRM(fmRS): in the shelf swap the back object must leave past the front one,
+// which has to move away and come back.
 //
 // The arm environments are built with a small roadmap and cached in a directory under the system
 // temporary folder, shared by runs (the cache is keyed by the files' contents).
@@ -150,6 +151,24 @@ TEST(SolveValidateCli, NonmonotoneExamplesDefeatMrsAndAreSolvedByTheTaskPlanners
       EXPECT_GT(j.value("moves", 0), static_cast<int>(objects)) << name << " " << method;
     }
   }
+}
+
+TEST(SolveValidateCli, ExactMcrIsAcceptedAndReported) {
+  const std::string problem = problemPath("grid_tabletop_4");
+  const std::string plan = (scratch() / "grid_tabletop_4.fmrs-exact.plan.json").string();
+  const CliRun r = runCli("solve " + problem + " --method fmrs --mcr exact --seed 1 " +
+                          "--time-limit 120 --cache-dir " + cacheDir() + " --vertices " +
+                          kRoadmapVertices + " --out " + plan);
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  EXPECT_NE(r.err.find("with fmrs (MCR exact)"), std::string::npos) << r.err;
+  const nlohmann::json j = lastJsonLine(r.out);
+  EXPECT_EQ(j.value("mcr", ""), "exact") << r.out;
+  EXPECT_EQ(j.value("valid", false), true) << r.out;
+  EXPECT_EQ(runCli("validate " + problem + " " + plan).exitCode, 0);
+  // The default is greedy; a method without MCR queries reports none.
+  EXPECT_EQ(lastJsonLine(solve(problem, "fmrs").run.out).value("mcr", ""), "greedy");
+  const nlohmann::json mrs = lastJsonLine(solve(problem, "mrs").run.out);
+  EXPECT_TRUE(mrs.contains("mcr") && mrs["mcr"].is_null()) << mrs;
 }
 
 TEST(SolveValidateCli, ValidateRejectsACorruptedPlan) {

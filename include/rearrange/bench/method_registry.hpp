@@ -4,6 +4,7 @@
 ///   mrs, fmrs                      a monotone primitive alone (Direct)
 ///   prm-mrs, prm-fmrs              the arrangement PRM connecting with the complete primitive
 ///   birrt-pp, birrt-mrs, birrt-fmrs  Bi-RRT (Alg. 3) extending with the partial primitive
+/// The methods built on fmRS take the MCR mode (greedy or exact) as an option.
 
 #include <cstdint>
 #include <memory>
@@ -15,13 +16,30 @@
 
 namespace rearrange::bench {
 
+/// Options every method takes (a method ignores those it has no use for).
+struct MethodOptions {
+  /// How the MCR queries of fmRS (fmrs, prm-fmrs, birrt-fmrs) treat label sets; the other
+  /// methods make feasible queries only.
+  McrMode mcrMode = McrMode::Greedy;
+};
+
 /// The method names, in the paper's order.
 const std::vector<std::string>& methodNames();
+
+/// True iff the method makes MCR queries (its primitive is fmRS), so MethodOptions::mcrMode
+/// changes what it does.
+/// @throws Error (UnknownName, "method") naming the valid methods.
+bool usesMcr(const std::string& name);
+
+/// "greedy" or "exact".
+std::string mcrModeName(McrMode mode);
+/// The mode named "greedy" or "exact". @throws Error (InvalidArgument, "--mcr") naming both.
+McrMode parseMcrMode(const std::string& name);
 
 /// A new planner for `name` in `space`, its random choices drawn from `seed`.
 /// @throws Error (UnknownName, "method") naming the valid methods.
 std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpace& space,
-                                        std::uint64_t seed);
+                                        std::uint64_t seed, const MethodOptions& options = {});
 
 /// Parses a comma-separated method list ("all" = every method). @throws Error (UnknownName).
 std::vector<std::string> parseMethodList(const std::string& list);

@@ -5,7 +5,8 @@
 ///  - summary.md: per cell success ratio, mean time (failures at their stopping time), median
 ///    time, mean moves over solved runs.
 ///  - <env>.log: an OMPL benchmark log that `ompl_benchmark_statistics` loads into its SQLite
-///    database (planners = methods; k is the run property `objects`).
+///    database (planners = methods, with the MCR mode as the planner property `mcr` of those that
+///    make MCR queries; k is the run property `objects`).
 ///  - a plain-text table for the terminal.
 
 #include <iosfwd>
@@ -23,6 +24,7 @@ struct BenchmarkInfo {
   std::string startedAt;  ///< local date and time, "YYYY-MM-DD HH:MM:SS"
   std::uint64_t seed = 0;
   double timeLimit = 0.0;  ///< seconds per run
+  std::string mcr;         ///< MCR mode given to the methods ("" if not one: bench merge)
   int runsPerCell = 0;
   double totalSeconds = 0.0;  ///< wall time of the whole benchmark
   std::vector<std::pair<std::string, double>> precomputeSeconds;  ///< per environment

@@ -13,6 +13,7 @@ struct RunRecord {
   std::string env;            ///< "tabletop", "shelf", "beer"
   int objects = 0;            ///< k
   std::string method;         ///< registry name, e.g. "birrt-fmrs"
+  std::string mcr;            ///< "greedy" or "exact" if the method uses MCR (usesMcr), else ""
   int run = 0;                ///< index of the instance within its (env, k) cell
   std::uint64_t seed = 0;     ///< seed of the instance and of the method
   bool solved = false;        ///< the method returned a plan AND the validator accepted it
@@ -36,10 +37,11 @@ struct RunRecord {
   bool invalidPlan() const { return status == "exact solution" && !valid; }
 };
 
-/// One aggregated (env, method, k) cell, per BENCHMARKS.md's protocol.
+/// One aggregated (env, method, MCR mode, k) cell, per BENCHMARKS.md's protocol.
 struct CellSummary {
   std::string env;
   std::string method;
+  std::string mcr;  ///< as RunRecord::mcr
   int objects = 0;
   int runs = 0;
   int solved = 0;
@@ -48,9 +50,14 @@ struct CellSummary {
   double medianSeconds = 0.0;  ///< over all runs
   double meanMoves = 0.0;      ///< over solved runs (NaN if none)
   double maxOverrun = 0.0;
+
+  /// The method as tables and plots name it: with " [exact]" when its MCR queries were exact
+  /// (greedy is the default and adds nothing).
+  std::string label() const { return mcr == "exact" ? method + " [exact]" : method; }
 };
 
-/// Groups records by (env, method, k), in first-seen order of env and method, ascending k.
+/// Groups records by (env, method, mcr, k), in first-seen order of env and of (method, mcr),
+/// ascending k.
 std::vector<CellSummary> summarize(const std::vector<RunRecord>& records);
 
 }  // namespace rearrange::bench

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rearrange/bench/environment.hpp"
+#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/bench/run_record.hpp"
 
 namespace rearrange::bench {
@@ -18,6 +19,7 @@ namespace rearrange::bench {
 struct BenchmarkRequest {
   std::vector<int> objectCounts;     ///< k values
   std::vector<std::string> methods;  ///< registry names
+  MethodOptions methodOptions;       ///< given to every method (the MCR mode)
   int runs = 15;                     ///< instances per (k)
   double timeLimit = 10.0;           ///< seconds per run (<= 0: none)
   std::uint64_t workLimit = 0;       ///< work units per run (0: none); makes runs deterministic

@@ -1,0 +1,56 @@
+// The method registry (bench/method_registry.hpp): every method is built by name, the MCR mode
+// reaches exactly the methods that make MCR queries (usesMcr), and bad names are refused.
+
+#include <gtest/gtest.h>
+
+#include "../primitives/fake_scenes.hpp"
+#include "rearrange/bench/method_registry.hpp"
+#include "rearrange/core/error.hpp"
+
+namespace rearrange::bench {
+namespace {
+
+using testing::FakeScene;
+
+TEST(MethodRegistry, TheMcrModeReachesEveryMethodThatMakesMcrQueries) {
+  for (McrMode mode : {McrMode::Greedy, McrMode::Exact}) {
+    for (const std::string& method : methodNames()) {
+      FakeScene s = testing::fig2();
+      MethodOptions options;
+      options.mcrMode = mode;
+      const auto planner = makeMethod(method, s.space, 1, options);
+      EXPECT_EQ(planner->name(), method);
+      planner->solve(s.instance, Termination::afterWork(200));
+      if (usesMcr(method)) {
+        EXPECT_GT(s.space.mcrCalls(), 0u) << method;
+        EXPECT_EQ(s.space.lastMcrMode(), mode) << method;
+      } else {
+        EXPECT_EQ(s.space.mcrCalls(), 0u) << method;
+      }
+    }
+  }
+}
+
+TEST(MethodRegistry, McrModesByName) {
+  EXPECT_TRUE(usesMcr("fmrs"));
+  EXPECT_TRUE(usesMcr("prm-fmrs"));
+  EXPECT_TRUE(usesMcr("birrt-fmrs"));
+  EXPECT_FALSE(usesMcr("birrt-mrs"));
+  EXPECT_FALSE(usesMcr("birrt-pp"));
+  for (McrMode mode : {McrMode::Greedy, McrMode::Exact})
+    EXPECT_EQ(parseMcrMode(mcrModeName(mode)), mode);
+  EXPECT_EQ(mcrModeName(McrMode::Greedy), "greedy");
+  EXPECT_EQ(mcrModeName(McrMode::Exact), "exact");
+  try {
+    parseMcrMode("Exact");
+    ADD_FAILURE() << "a wrong MCR mode was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("--mcr"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("greedy or exact"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(usesMcr("astar"), Error);
+}
+
+}  // namespace
+}  // namespace rearrange::bench
