@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
 
 namespace rearrange::geometry {
 
@@ -38,9 +39,11 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
 
 std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
                                              const Eigen::Vector3d& scale) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw Error(ErrorKind::MissingMesh, path, "no such mesh file");
+  try {
+    checkInputFile(path);  // assimp opens the file itself: a FIFO must not reach it
+  } catch (const Error& e) {
+    throw Error(ErrorKind::MissingMesh, path, e.reason());
+  }
   Assimp::Importer importer;
   // Keep vertices where they are (no pre-transform): node transforms are applied by appendNode.
   const aiScene* scene = importer.ReadFile(

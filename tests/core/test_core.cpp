@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <unordered_set>
 
 #include "rearrange/core/arrangement.hpp"
@@ -80,4 +82,24 @@ TEST(Error, CarriesSourceKindAndReason) {
   const Error e(ErrorKind::Schema, "scene.json", "field 'objects' is missing");
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_STREQ(e.what(), "scene.json: field 'objects' is missing");
+}
+
+TEST(Termination, AHugeOrInfiniteTimeLimitIsNoLimitNotAnOverflow) {
+  // Before: 1e10 s overflowed the nanosecond clock and the deadline lay in the past.
+  for (double seconds : {1e10, 1e300, std::numeric_limits<double>::infinity()}) {
+    const Termination t = Termination::never().withTimeLimit(seconds);
+    EXPECT_FALSE(t.shouldStop()) << seconds;
+    EXPECT_FALSE(t.hasDeadline()) << seconds;
+  }
+  EXPECT_TRUE(Termination::never().withTimeLimit(1e6).hasDeadline());
+  EXPECT_TRUE(Termination::never().withTimeLimit(-1.0).shouldStop());
+  EXPECT_THROW(Termination::never().withTimeLimit(std::nan("")), Error);
+}
+
+TEST(Printable, EscapesControlCharactersAndKeepsUtf8) {
+  EXPECT_EQ(printable("c0\nerror: forged\x1b[31m\r\t\x7f"),
+            "c0\\nerror: forged\\x1b[31m\\r\\t\\x7f");
+  EXPECT_EQ(printable("caf\xc3\xa9 \xc2\x9b"), "caf\xc3\xa9 \\u009b");
+  const Error e(ErrorKind::Schema, "a\nb.json", "name 'x\x1b]0;title\x07'");
+  EXPECT_EQ(std::string(e.what()), "a\\nb.json: name 'x\\x1b]0;title\\x07'");
 }

@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include "rearrange/core/error.hpp"
@@ -85,4 +89,117 @@ TEST(WriteFileAtomically, DirectoryTargetIsIoAndKeepsIt) {
   std::filesystem::create_directory(dir.file("sub"));
   EXPECT_EQ(kindOf([&] { writeFileAtomically(dir.file("sub"), "x"); }), ErrorKind::Io);
   EXPECT_TRUE(std::filesystem::is_directory(dir.file("sub")));
+}
+
+namespace {
+
+/// The reason of the Error `f` raises ("" and a failure if none).
+std::string reasonOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Io) << e.what();
+    return e.reason();
+  }
+  ADD_FAILURE() << "no Error thrown";
+  return "";
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(ReadTextFile, RefusesAFifoWithoutWaitingForAWriter) {
+  TempDir dir;
+  const std::string fifo = dir.file("scene.json");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // Opened for reading, a FIFO without a writer would block forever.
+  EXPECT_TRUE(contains(reasonOf([&] { readTextFile(fifo); }), "FIFO")) << fifo;
+  EXPECT_TRUE(contains(reasonOf([&] { checkInputFile(fifo); }), "FIFO"));
+}
+
+TEST(ReadTextFile, RefusesDevicesAndFilesAboveTheSizeBound) {
+  EXPECT_TRUE(contains(reasonOf([] { readTextFile("/dev/zero"); }), "character device"));
+  TempDir dir;
+  const std::string big = dir.file("big.json");
+  std::ofstream(big).close();
+  std::filesystem::resize_file(big, kMaxInputFileBytes + 1);  // sparse: no disk used
+  EXPECT_TRUE(contains(reasonOf([&] { readTextFile(big); }), "64 MiB"));
+  std::filesystem::resize_file(big, 10);
+  EXPECT_EQ(readTextFile(big).size(), 10u);
+}
+
+TEST(ReadTextFile, NamesSymlinkLoopsAndParentsThatAreFiles) {
+  TempDir dir;
+  std::filesystem::create_symlink(dir.file("b"), dir.file("a"));
+  std::filesystem::create_symlink(dir.file("a"), dir.file("b"));
+  EXPECT_TRUE(contains(reasonOf([&] { readTextFile(dir.file("a")); }), "loop"));
+  const std::string file = dir.write("plain.json", "{}");
+  const std::string reason = reasonOf([&] { readTextFile(file + "/scene.json"); });
+  EXPECT_TRUE(contains(reason, "'" + file + "' is a file, not a directory")) << reason;
+}
+
+TEST(WriteFileAtomically, NeverReplacesADeviceOrAFifo) {
+  // Before: the rename replaced /dev/null (as root) or any FIFO with a regular file.
+  EXPECT_TRUE(contains(reasonOf([] { checkOutputFile("/dev/null"); }), "character device"));
+  TempDir dir;
+  const std::string fifo = dir.file("plan.json");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_TRUE(contains(reasonOf([&] { writeFileAtomically(fifo, "x"); }), "FIFO"));
+  struct stat st {};
+  ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    files += !entry.path().empty();
+  EXPECT_EQ(files, 1) << "a temporary file was left";
+}
+
+TEST(WriteFileAtomically, WritesThroughASymlinkToARegularFile) {
+  TempDir dir;
+  const std::string real = dir.write("real.json", "old");
+  std::filesystem::create_symlink(real, dir.file("link.json"));
+  writeFileAtomically(dir.file("link.json"), "new");
+  EXPECT_TRUE(std::filesystem::is_symlink(dir.file("link.json")));
+  EXPECT_EQ(readTextFile(real), "new");
+}
+
+TEST(CheckOutput, NamesWhatIsWrongBeforeAnythingIsWritten) {
+  TempDir dir;
+  const std::string file = dir.write("file", "x");
+  EXPECT_TRUE(contains(reasonOf([&] { checkOutputFile(file + "/plan.json"); }), "is a file"));
+  EXPECT_TRUE(
+      contains(reasonOf([&] { checkOutputFile(dir.file("none/plan.json")); }), "does not exist"));
+  EXPECT_TRUE(contains(reasonOf([&] { checkOutputFile(dir.path().string()); }), "directory"));
+  EXPECT_TRUE(contains(reasonOf([&] { checkOutputDirectory(file + "/out/deeper"); }),
+                       "'" + file + "' is a file, not a directory"));
+  EXPECT_TRUE(contains(reasonOf([&] { checkOutputDirectory(file); }), "not a directory"));
+  checkOutputDirectory(dir.file("new/deeper"));  // creatable
+  checkOutputFile(dir.file("plan.json"));
+  if (::geteuid() != 0) {  // root writes anywhere
+    std::filesystem::create_directory(dir.file("locked"));
+    std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_read |
+                                                         std::filesystem::perms::owner_exec);
+    EXPECT_TRUE(
+        contains(reasonOf([&] { checkOutputFile(dir.file("locked/plan.json")); }), "not writable"));
+    EXPECT_TRUE(
+        contains(reasonOf([&] { checkOutputDirectory(dir.file("locked/out")); }), "not writable"));
+    std::filesystem::permissions(dir.file("locked"), std::filesystem::perms::owner_all);
+  }
+}
+
+TEST(RemoveStaleTemporaries, RemovesOnlyOldTemporaryFiles) {
+  TempDir dir;
+  const std::string old = dir.write(".x.roadmap.tmp-999999-0", "partial");
+  const std::string fresh = dir.write(".x.roadmap.tmp-999998-1", "partial");
+  const std::string other = dir.write("x.roadmap", "kept");
+  const auto hourAgo = std::filesystem::file_time_type::clock::now() - std::chrono::hours(1);
+  std::filesystem::last_write_time(old, hourAgo);
+  std::filesystem::last_write_time(other, hourAgo);
+  EXPECT_EQ(removeStaleTemporaries(dir.path().string()), 1u);
+  EXPECT_FALSE(std::filesystem::exists(old));
+  EXPECT_TRUE(std::filesystem::exists(fresh));
+  EXPECT_TRUE(std::filesystem::exists(other));
 }

@@ -43,11 +43,42 @@ inline const char* toString(ErrorKind kind) {
   return "error";
 }
 
+/// `text` safe to print on a terminal: control characters (C0, DEL and C1, which move the
+/// cursor, start escape sequences or break lines) are written as escapes ("\n", "\t", "\r",
+/// "\x1b", "\u0085"), so text from an input file (an object name, a path) can neither forge a
+/// line of output nor drive the terminal. Other bytes, UTF-8 included, are kept.
+inline std::string printable(const std::string& text) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c < 0x20 || c == 0x7f) {
+      out += {'\\', 'x', digits[c >> 4], digits[c & 15]};
+    } else if (c == 0xc2 && i + 1 < text.size() &&
+               static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
+               static_cast<unsigned char>(text[i + 1]) <= 0x9f) {
+      const auto d = static_cast<unsigned char>(text[++i]);
+      out += {'\\', 'u', '0', '0', digits[d >> 4], digits[d & 15]};
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
 /// Bad input. what() reads "<source>: <reason>"; source is a file path or an argument name.
+/// what() is printable(): text of the input it quotes cannot drive the terminal.
 class Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, std::string source, std::string reason)
-      : std::runtime_error(source.empty() ? reason : source + ": " + reason),
+      : std::runtime_error(printable(source.empty() ? reason : source + ": " + reason)),
         kind_(kind),
         source_(std::move(source)),
         reason_(std::move(reason)) {}

@@ -1,19 +1,30 @@
 #pragma once
 /// @file
-/// Reading and writing whole text files. Output files are written atomically: the contents go to
-/// a temporary file in the same directory, which is flushed to disk and then renamed over the
-/// target, so a reader sees either the old file or the complete new one, never a half-written
-/// one (DESIGN.md, "Bad input").
+/// The one way files cross the library's boundary (DESIGN.md, "Bad input").
+///
+/// Input: every file the library reads (scene, problem, plan, planning description, URDF, mesh,
+/// cache file, benchmark runs) must be a regular file of at most kMaxInputFileBytes (64 MiB);
+/// FIFOs, devices, sockets and directories are refused without being opened for reading, so a
+/// named pipe or /dev/zero neither hangs nor eats memory. Messages say what is wrong: a missing
+/// file, a symbolic-link loop, a path component that is a file, a special file, a size.
+///
+/// Output: files are written atomically: the contents go to a temporary file in the same
+/// directory, which is flushed to disk and then renamed over the target, so a reader sees either
+/// the old file or the complete new one, never a half-written one. Only a regular file (or a
+/// new path) is replaced: an existing device, FIFO or socket is refused, never clobbered.
+/// checkOutputFile() and checkOutputDirectory() run the same checks up front, so commands refuse
+/// a bad output path before the expensive work.
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -21,42 +32,233 @@
 
 namespace rearrange {
 
-/// The whole contents of the file at `path` (bytes as stored; no newline conversion).
-/// @throws Error(ErrorKind::Io, path, reason) when the file does not exist, is a directory, or
-///         cannot be read.
-inline std::string readTextFile(const std::string& path) {
+/// Largest input file read (bytes): 64 MiB, far above any scene, problem, plan, URDF or mesh.
+constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
+
+namespace file_io_detail {
+
+/// "a FIFO (named pipe)", "a character device", ... for a non-regular file mode.
+inline std::string kindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// The first proper ancestor of `path` that exists and is not a directory, or "".
+inline std::string fileAncestor(const std::filesystem::path& path) {
   std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
-    throw Error(ErrorKind::Io, path, "cannot open the file: it does not exist");
-  if (std::filesystem::is_directory(status))
-    throw Error(ErrorKind::Io, path, "cannot read the file: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error(ErrorKind::Io, path, std::string("cannot open the file: ") + std::strerror(errno));
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) throw Error(ErrorKind::Io, path, "reading the file failed");
-  return contents.str();
+  std::filesystem::path prefix;
+  for (auto it = path.begin(); it != path.end(); ++it) {
+    if (std::next(it) == path.end()) break;
+    prefix /= *it;
+    const auto s = std::filesystem::status(prefix, ec);
+    if (!ec && std::filesystem::exists(s) && !std::filesystem::is_directory(s))
+      return prefix.string();
+  }
+  return "";
+}
+
+/// Why `path` cannot be reached, for the errno of a failed stat() or open().
+inline std::string reachError(const std::string& path, int error) {
+  switch (error) {
+    case ENOENT:
+      return "it does not exist";
+    case ELOOP:
+      return "a symbolic link loop (too many levels of symbolic links)";
+    case ENOTDIR: {
+      const std::string file = fileAncestor(path);
+      return file.empty() ? std::string("a component of the path is not a directory")
+                          : "'" + file + "' is a file, not a directory";
+    }
+    case ENAMETOOLONG:
+      return "the path is too long";
+    default:
+      return std::strerror(error);
+  }
+}
+
+/// Opens `path` for reading after checking it is a regular file of at most the size bound.
+inline int openInput(const std::string& path, std::uintmax_t& size) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw Error(ErrorKind::Io, path, "cannot open the file: " + reachError(path, errno));
+  const auto refuse = [&](const struct stat& s) {
+    if (S_ISDIR(s.st_mode))
+      throw Error(ErrorKind::Io, path, "cannot read the file: it is a directory");
+    if (!S_ISREG(s.st_mode))
+      throw Error(ErrorKind::Io, path,
+                  "cannot read the file: it is " + kindOf(s.st_mode) +
+                      "; input files must be regular files");
+    if (static_cast<std::uintmax_t>(s.st_size) > kMaxInputFileBytes)
+      throw Error(ErrorKind::Io, path,
+                  "cannot read the file: it has " + std::to_string(s.st_size) +
+                      " bytes, more than the 64 MiB input files may have");
+  };
+  refuse(st);
+  // O_NONBLOCK: should the path be swapped for a FIFO after the check, open() does not wait.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw Error(ErrorKind::Io, path, "cannot open the file: " + reachError(path, errno));
+  if (::fstat(fd, &st) != 0) {
+    ::close(fd);
+    throw Error(ErrorKind::Io, path, std::string("cannot read the file: ") + std::strerror(errno));
+  }
+  try {
+    refuse(st);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  size = static_cast<std::uintmax_t>(st.st_size);
+  return fd;
+}
+
+}  // namespace file_io_detail
+
+/// Checks that `path` can be read as an input file (see the file comment), without reading it:
+/// for readers that open files themselves (assimp).
+/// @throws Error(ErrorKind::Io, path, reason) as readTextFile() does.
+inline void checkInputFile(const std::string& path) {
+  std::uintmax_t size = 0;
+  ::close(file_io_detail::openInput(path, size));
+}
+
+/// The whole contents of the file at `path` (bytes as stored; no newline conversion).
+/// @throws Error(ErrorKind::Io, path, reason) when the file does not exist (or a symbolic link
+///         loops, or a component of the path is a file), is a directory or another non-regular
+///         file, is larger than kMaxInputFileBytes, or cannot be read.
+inline std::string readTextFile(const std::string& path) {
+  std::uintmax_t size = 0;
+  const int fd = file_io_detail::openInput(path, size);
+  std::string contents;
+  contents.reserve(static_cast<std::size_t>(size));
+  char buffer[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw Error(ErrorKind::Io, path,
+                  std::string("reading the file failed: ") + std::strerror(error));
+    }
+    if (n == 0) break;
+    contents.append(buffer, static_cast<std::size_t>(n));
+    if (contents.size() > kMaxInputFileBytes) {  // it grew while being read
+      ::close(fd);
+      throw Error(ErrorKind::Io, path,
+                  "cannot read the file: it grew beyond the 64 MiB input files may have");
+    }
+  }
+  ::close(fd);
+  return contents;
+}
+
+/// Checks that a file can be written at `path` by writeFileAtomically(): the path names a file
+/// (not a directory), its directory exists and is writable, and an existing file there is a
+/// regular file (a symbolic link to one counts as it). Commands call it before solving.
+/// @throws Error(ErrorKind::Io, path, reason) naming what is wrong.
+inline void checkOutputFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  if (path.empty() || target.filename().empty() || target.filename() == "." ||
+      target.filename() == "..")
+    throw Error(ErrorKind::Io, path, "cannot write the file: the path names no file");
+  const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  struct stat st {};
+  if (::stat(directory.c_str(), &st) != 0) {
+    const int error = errno;
+    throw Error(ErrorKind::Io, path,
+                "cannot write the file: directory '" + directory.string() + "': " +
+                    (error == ENOENT ? std::string("does not exist")
+                                     : file_io_detail::reachError(directory.string(), error)));
+  }
+  if (!S_ISDIR(st.st_mode))
+    throw Error(ErrorKind::Io, path,
+                "cannot write the file: '" + directory.string() + "' is a file, not a directory");
+  if (::access(directory.c_str(), W_OK | X_OK) != 0)
+    throw Error(ErrorKind::Io, path,
+                "cannot write the file: directory '" + directory.string() + "' is not writable");
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode))
+      throw Error(ErrorKind::Io, path, "cannot write the file: it is a directory");
+    if (!S_ISREG(st.st_mode))
+      throw Error(ErrorKind::Io, path,
+                  "cannot write the file: it is " + file_io_detail::kindOf(st.st_mode) +
+                      ", which is never replaced (give the path of a regular file)");
+  } else if (errno == ELOOP) {
+    throw Error(ErrorKind::Io, path,
+                "cannot write the file: " + file_io_detail::reachError(path, errno));
+  }
+}
+
+/// Checks that `directory` is, or can be created as, a writable directory (every missing
+/// component is created by the writer): no component is a file and the deepest existing one is
+/// a writable directory.
+/// @throws Error(ErrorKind::Io, directory, reason) naming what is wrong.
+inline void checkOutputDirectory(const std::string& directory) {
+  namespace fs = std::filesystem;
+  if (directory.empty()) throw Error(ErrorKind::Io, directory, "the directory path is empty");
+  fs::path existing = fs::path(directory);
+  struct stat st {};
+  while (::stat(existing.c_str(), &st) != 0) {
+    const int error = errno;
+    if (error != ENOENT)
+      throw Error(ErrorKind::Io, directory,
+                  "cannot use the directory: " + file_io_detail::reachError(directory, error));
+    existing = existing.has_parent_path() && existing.parent_path() != existing
+                   ? existing.parent_path()
+                   : fs::path(".");
+  }
+  if (!S_ISDIR(st.st_mode))
+    throw Error(
+        ErrorKind::Io, directory,
+        "cannot use the directory: '" + existing.string() + "' is " +
+            (S_ISREG(st.st_mode) ? std::string("a file") : file_io_detail::kindOf(st.st_mode)) +
+            ", not a directory");
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    throw Error(ErrorKind::Io, directory,
+                "cannot use the directory: '" + existing.string() + "' is not writable");
+}
+
+/// Removes the temporary files that writeFileAtomically() left in `directory` because their
+/// writer was killed before renaming them: every ".<name>.tmp-<pid>-<n>" older than `maxAge`
+/// (a live writer holds its temporary file for the seconds it takes to write it). Best effort:
+/// errors are ignored. Returns the number of files removed.
+inline std::size_t removeStaleTemporaries(const std::string& directory,
+                                          std::chrono::seconds maxAge = std::chrono::minutes(10)) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::size_t removed = 0;
+  const auto now = fs::file_time_type::clock::now();
+  for (fs::directory_iterator it(directory, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const std::size_t tag = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || tag == std::string::npos ||
+        name.find_first_not_of("0123456789-", tag + 5) != std::string::npos ||
+        !it->is_regular_file(ec))
+      continue;
+    const auto written = fs::last_write_time(it->path(), ec);
+    if (!ec && now - written > maxAge && fs::remove(it->path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 /// Replaces (or creates) the file at `path` with `contents`, atomically: the bytes are written to
-/// a uniquely named temporary file beside it, synced to disk, and renamed to `path`. On failure
-/// the temporary file is removed and `path` is left as it was.
-/// @throws Error(ErrorKind::Io, path, reason) when the directory does not exist or is not
-///         writable, or writing fails (e.g. the disk is full).
+/// a uniquely named temporary file beside it (".<name>.tmp-<pid>-<n>"), synced to disk, and
+/// renamed to `path`; a symbolic link to a regular file is written through (the file it names is
+/// replaced). On failure the temporary file is removed and `path` is left as it was.
+/// @throws Error(ErrorKind::Io, path, reason) for the reasons of checkOutputFile() and when
+///         writing fails (e.g. the disk is full).
 inline void writeFileAtomically(const std::string& path, const std::string& contents) {
   namespace fs = std::filesystem;
-  const fs::path target(path);
-  if (target.filename().empty())
-    throw Error(ErrorKind::Io, path, "cannot write the file: the path names no file");
-  const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  checkOutputFile(path);
   std::error_code ec;
-  if (!fs::is_directory(directory, ec))
-    throw Error(ErrorKind::Io, path,
-                "cannot write the file: directory '" + directory.string() + "' does not exist");
-  if (fs::is_directory(target, ec))
-    throw Error(ErrorKind::Io, path, "cannot write the file: it is a directory");
+  fs::path target(path);
+  if (fs::is_symlink(target, ec) && fs::exists(target, ec)) target = fs::canonical(target, ec);
+  const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
 
   static std::atomic<unsigned> counter{0};
   const fs::path temporary =
@@ -87,6 +289,12 @@ inline void writeFileAtomically(const std::string& path, const std::string& cont
     fail("syncing the file to disk failed");
   }
   if (::close(fd) != 0) fail("closing the file failed");
+  // A special file put at the target since the check is still not replaced.
+  struct stat st {};
+  if (::lstat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
+    errno = EEXIST;
+    fail("it became " + file_io_detail::kindOf(st.st_mode) + " while being written");
+  }
   if (::rename(temporary.c_str(), target.c_str()) != 0) fail("renaming the temporary file failed");
 }
 

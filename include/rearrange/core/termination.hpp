@@ -6,11 +6,15 @@
 /// against the planner's cap. Work units are: one task-planner iteration, one primitive search
 /// node (an mRS recursion or an fmRS MCR query). With only a work cap, runs are deterministic.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
+
+#include "rearrange/core/error.hpp"
 
 namespace rearrange {
 
@@ -26,10 +30,20 @@ class Termination {
   static Termination afterWork(std::uint64_t units) { return Termination().withWorkLimit(units); }
 
   /// This condition with a deadline `seconds` from now added (the earlier deadline wins).
+  /// A limit beyond what the clock can represent (1e10 s, infinity) adds no deadline; a
+  /// negative one is a deadline already passed. The duration is converted in floating point
+  /// and compared before any integer conversion, so no limit overflows.
+  /// @throws Error(InvalidArgument) for NaN.
   Termination withTimeLimit(double seconds) const {
+    if (std::isnan(seconds))
+      throw Error(ErrorKind::InvalidArgument, "time limit", "NaN is not a number of seconds");
+    const auto now = Clock::now();
+    const double room = std::chrono::duration<double>(Clock::time_point::max() - now).count();
+    // Half the room: the double rounding of `room` cannot then reach the clock's maximum.
+    if (seconds >= 0.5 * room) return *this;
     Termination t = *this;
-    const auto d = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>(seconds));
+    const auto d = now + std::chrono::duration_cast<Clock::duration>(
+                             std::chrono::duration<double>(std::max(seconds, 0.0)));
     if (!t.state_->hasDeadline || d < t.state_->deadline) {
       t.state_ = std::make_shared<State>(*state_);
       t.state_->hasDeadline = true;
