@@ -47,7 +47,8 @@ const JointPath& segmentPath(const Move& move, Segment s) {
                                   : move.transitOut;
 }
 
-Violation violation(int move, Segment segment, int waypoint, int step, std::string reason) {
+Violation violation(int move, Segment segment, int waypoint, std::int64_t step,
+                    std::string reason) {
   Violation v;
   v.move = move;
   v.segment = segment;
@@ -285,16 +286,21 @@ class PlanValidator::Replay {
   std::optional<Violation> checkStates(
       int m, Segment s, const JointPath& path, const HeldObject* held, const std::string& heldName,
       const std::pair<PlacementSet, std::vector<std::size_t>>& resting) {
-    int step = 0;
+    std::int64_t step = 0;
     GroupConfiguration q;
     for (std::size_t w = 0; w < path.size(); ++w) {
       const bool last = w + 1 == path.size();
       const Eigen::VectorXd delta =
           last ? Eigen::VectorXd::Zero(path[w].size()) : Eigen::VectorXd(path[w + 1] - path[w]);
-      const int n = last ? 1
-                         : std::max(1, static_cast<int>(std::ceil(delta.cwiseAbs().maxCoeff() /
-                                                                  v_.options_.maxJointStep)));
-      for (int j = 0; j < n; ++j, ++step) {
+      // The count in floating point first: waypoints within the joint limits and a step of at
+      // least kMinJointStep keep it far below 2^53, and nothing is converted that could overflow.
+      const double states =
+          last ? 1.0 : std::ceil(delta.cwiseAbs().maxCoeff() / v_.options_.maxJointStep);
+      if (!(states < 9e15))
+        return violation(m, s, static_cast<int>(w), step,
+                         "the segment to the next waypoint is too long to interpolate");
+      const auto n = std::max<std::int64_t>(1, static_cast<std::int64_t>(states));
+      for (std::int64_t j = 0; j < n; ++j, ++step) {
         // Clamping only removes rounding: states between waypoints within the limits are within
         // them.
         q = group_.clamp(path[w] + delta * (static_cast<double>(j) / n));
@@ -393,9 +399,12 @@ PlanValidator::PlanValidator(std::shared_ptr<const world::Scene> scene,
     throw Error(ErrorKind::InvalidArgument, "home",
                 "the home configuration must have " + std::to_string(group.dof()) +
                     " finite values within the joint limits");
-  if (!(options_.maxJointStep > 0.0) || !std::isfinite(options_.maxJointStep))
+  if (!(options_.maxJointStep >= ValidatorOptions::kMinJointStep &&
+        options_.maxJointStep <= ValidatorOptions::kMaxJointStep))
     throw Error(ErrorKind::InvalidArgument, "maxJointStep",
-                "the largest joint step must be > 0 rad");
+                "the largest joint step must be in [" +
+                    std::to_string(ValidatorOptions::kMinJointStep) + ", " +
+                    std::to_string(ValidatorOptions::kMaxJointStep) + "] rad");
   for (double t : {options_.joinTolerance, options_.graspPositionTolerance,
                    options_.graspOrientationTolerance})
     if (!(t >= 0.0)) throw Error(ErrorKind::InvalidArgument, "options", "tolerances must be >= 0");

@@ -449,8 +449,11 @@ TEST(PlanValidator, PlanFilesReplayAgainstTheirProblemAndMismatchesAreErrors) {
 TEST(PlanValidator, RejectsBadOptionsAndHome) {
   const Fixture& f = fixture();
   ValidatorOptions options;
-  options.maxJointStep = 0.0;
-  EXPECT_THROW(PlanValidator(f.scene, *f.checker, f.robot.home, options), Error);
+  for (double step : {0.0, 1e-12, ValidatorOptions::kMinJointStep / 2,
+                      ValidatorOptions::kMaxJointStep * 2, std::nan("")}) {
+    options.maxJointStep = step;
+    EXPECT_THROW(PlanValidator(f.scene, *f.checker, f.robot.home, options), Error) << step;
+  }
   EXPECT_THROW(PlanValidator(f.scene, *f.checker, Eigen::VectorXd::Zero(3)), Error);
   EXPECT_THROW(PlanValidator(nullptr, *f.checker, f.robot.home), Error);
 }

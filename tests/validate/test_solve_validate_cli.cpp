@@ -173,4 +173,27 @@ TEST(SolveValidateCli, ValidateRejectsACorruptedPlan) {
   EXPECT_FALSE(j.value("violation", "").empty());
 }
 
+TEST(SolveValidateCli, AFinerStepStillFindsACollisionBetweenWaypoints) {
+  // The last move's transfer cut to its two ends: the straight line between them carries the
+  // object through the table, between the waypoints (both free).
+  nlohmann::json plan = nlohmann::json::parse(std::ifstream(
+      std::string(REARRANGE_TEST_DIR) + "/validate/data/grid_tabletop_4.fmrs.plan.json"));
+  nlohmann::json& transfer = plan["moves"].back()["transfer"];
+  transfer = nlohmann::json::array({transfer.front(), transfer.back()});
+  const std::string cut = (scratch() / "cut.plan.json").string();
+  std::ofstream(cut) << plan.dump(1);
+  const std::string problem = problemPath("grid_tabletop_4");
+  for (const std::string step : {"", " --max-joint-step 0.0001", " --max-joint-step 1e-5"}) {
+    const CliRun v = runCli("validate " + problem + " " + cut + step);
+    EXPECT_EQ(v.exitCode, 1) << step << v.out << v.err;
+    EXPECT_TRUE(contains(v.out, "transfer step")) << step << v.out;
+    EXPECT_TRUE(contains(v.out, "static obstacle 'table'")) << step << v.out;
+  }
+  // Before: 1e-12 overflowed the step count, only the waypoints were checked: "valid".
+  const CliRun tooFine = runCli("validate " + problem + " " + cut + " --max-joint-step 1e-12");
+  EXPECT_EQ(tooFine.exitCode, 2) << tooFine.out << tooFine.err;
+  EXPECT_TRUE(contains(tooFine.err, "--max-joint-step")) << tooFine.err;
+  EXPECT_TRUE(tooFine.out.empty()) << tooFine.out;
+}
+
 }  // namespace

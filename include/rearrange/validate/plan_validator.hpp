@@ -38,6 +38,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,6 +67,11 @@ struct ValidatorOptions {
   /// no point of the SDA10F arm (a held object included) more than about 1.5 mm per joint, several
   /// times finer than the roadmap's 8 mm workspace resolution.
   double maxJointStep = 0.001;
+  /// The range maxJointStep may take (rad). Below 1e-5 a replay would check millions of states
+  /// per segment for no gain; above 0.01 it would check less finely than the planner moved
+  /// (a validator must never be made to check less than the plan needs).
+  static constexpr double kMinJointStep = 1e-5;
+  static constexpr double kMaxJointStep = 0.01;
   /// Segments join, and start or end at home, when every joint differs by at most this (rad).
   double joinTolerance = 1e-6;
   /// Grasp configurations: largest TCP position error (m) and rotation error (rad) against
@@ -79,7 +85,7 @@ struct Violation {
   int move = -1;                    ///< index of the move; -1 after the last move (the goal)
   Segment segment = Segment::None;  ///< the segment, or None for a check of the whole move
   int waypoint = -1;                ///< the waypoint (or, with a step, the one before it), or -1
-  int step = -1;                    ///< index of the checked state along the segment, or -1
+  std::int64_t step = -1;           ///< index of the checked state along the segment, or -1
   std::string reason;               ///< what is wrong, naming objects, obstacles or links
 
   /// E.g. "move 3 transfer step 41: held object 'b' collides with static obstacle 'shelf_top'",
@@ -104,8 +110,8 @@ class PlanValidator {
   ///        as given (not inflated), with the robot's allowed-collision list.
   /// @param home q_home in the group's joint order (rad).
   /// @throws Error(InvalidArgument, ...) for a null scene, a home of the wrong size or outside the
-  ///         joint limits, a non-positive maxJointStep or a negative tolerance; the errors of
-  ///         world::GraspSet for a type with a bad grasp set.
+  ///         joint limits, a maxJointStep outside [kMinJointStep, kMaxJointStep] or a negative
+  ///         tolerance; the errors of world::GraspSet for a type with a bad grasp set.
   PlanValidator(std::shared_ptr<const world::Scene> scene, collision::CollisionChecker checker,
                 Eigen::VectorXd home, ValidatorOptions options = {});
 
