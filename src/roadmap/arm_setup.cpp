@@ -64,7 +64,17 @@ std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath,
   setup->options_ = options;
   setup->scene_ = std::make_shared<const world::Scene>(world::Scene::load(scenePath));
   const world::Scene& scene = *setup->scene_;
-  const robot::RobotSetup robotSetup = robot::RobotSetup::load(scene.robot.planning);
+  // The scene's robot.urdf is the URDF (the planning file's own "urdf" is for the file alone);
+  // an error in either robot file names the scene that refers to it.
+  const robot::RobotSetup robotSetup = [&] {
+    try {
+      return robot::RobotSetup::load(scene.robot.planning, {}, scene.robot.urdf);
+    } catch (const Error& e) {
+      throw Error(e.kind(), scene.source,
+                  "its robot (urdf '" + scene.robot.urdf + "', planning '" + scene.robot.planning +
+                      "'): " + e.what());
+    }
+  }();
   setup->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
   setup->model_ = robotSetup.model;
   setup->group_ = robotSetup.group;

@@ -58,7 +58,8 @@ class Fields {
 
 }  // namespace
 
-RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::string>& packageDirs) {
+RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::string>& packageDirs,
+                            const std::string& urdf) {
   const std::string text = readTextFile(path);
   json root;
   try {
@@ -79,8 +80,8 @@ RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::stri
     for (const std::string& p : f.strings(root["package_paths"], "package_paths"))
       packages.push_back(resolve(p));
   packages.insert(packages.end(), packageDirs.begin(), packageDirs.end());
-  auto model = std::make_shared<const RobotModel>(
-      RobotModel::loadUrdf(resolve(f.string(f.member(root, "urdf", ""), "urdf")), packages));
+  auto model = std::make_shared<const RobotModel>(RobotModel::loadUrdf(
+      urdf.empty() ? resolve(f.string(f.member(root, "urdf", ""), "urdf")) : urdf, packages));
   setup.model = model;
 
   const json& group = f.member(root, "group", "");

@@ -6,7 +6,7 @@
 ///
 /// File format (paths relative to the file):
 ///   {
-///     "urdf": "sda10f.urdf",
+///     "urdf": "sda10f.urdf",                         // unless the caller gives the URDF
 ///     "package_paths": ["..."],                       // optional, for package:// meshes
 ///     "group": {"base_link": "base_link", "tip_link": "arm_left_tcp",
 ///               "joints": ["arm_left_joint_1_s", ...]},
@@ -34,14 +34,17 @@ struct RobotSetup {
   std::vector<std::pair<std::string, std::string>> allowedCollisions;
 
   /// Reads the planning description at `path`, then its URDF (package:// meshes searched in the
-  /// file's package_paths, then in `packageDirs`).
+  /// file's package_paths, then in `packageDirs`). A non-empty `urdf` is the URDF to load
+  /// instead of the file's "urdf" (which it then need not have): a scene names its robot's URDF,
+  /// and that is the one the planners use.
   /// @throws Error(Io, path) for an unreadable file; Error(Parse, path) for malformed JSON;
   ///         Error(Schema, path) for a missing or mistyped field, a home joint missing, or a home
   ///         outside the joint limits; Error(NonFinite, path) for a NaN or infinite value;
   ///         Error(UnknownName, name) for an unknown joint in fixed_joints or link in
   ///         allowed_collisions; Error(Robot, name) for a broken planning chain (PlanningGroup);
   ///         the URDF's own errors (RobotModel::loadUrdf).
-  static RobotSetup load(const std::string& path, const std::vector<std::string>& packageDirs = {});
+  static RobotSetup load(const std::string& path, const std::vector<std::string>& packageDirs = {},
+                         const std::string& urdf = "");
 };
 
 }  // namespace rearrange::robot
