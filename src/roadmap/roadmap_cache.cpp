@@ -1,6 +1,7 @@
 #include "rearrange/roadmap/roadmap_cache.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -263,12 +264,22 @@ bool RoadmapCache::readPayload(const std::string& path, const char* magic,
   return true;
 }
 
-void RoadmapCache::writeFile(const std::string& path, const char* magic,
+bool RoadmapCache::writeFile(const std::string& path, const char* magic,
                              const std::string& payload) const {
+  // The cache is an optimisation: a directory that cannot be created or written, or a full
+  // disk, costs the next run a rebuild, not this run its result. One warning per process.
+  static std::atomic<bool> warned{false};
+  const auto skip = [&](const std::string& why) {
+    if (!warned.exchange(true))
+      report("warning: cache: cannot write " + path + " (" + why +
+             "); going on without saving the environment");
+    return false;
+  };
   std::error_code ec;
   fs::create_directories(directory_, ec);
-  if (ec)
-    throw Error(ErrorKind::Io, directory_, "cannot create the cache directory: " + ec.message());
+  if (ec) return skip("cannot create the cache directory: " + ec.message());
+  // Writers killed before their rename leave temporary files: reclaimed here, on the next write.
+  removeStaleTemporaries(directory_);
   std::string header(kHeaderSize, '\0');
   std::memcpy(header.data(), magic, 8);
   const std::uint32_t version = kFormatVersion;
@@ -280,10 +291,15 @@ void RoadmapCache::writeFile(const std::string& path, const char* magic,
   std::memcpy(header.data() + 32, &checksum, 8);
   const std::uint64_t headerChecksum = Fnv1a().bytes(header.data(), 40).value();
   std::memcpy(header.data() + 40, &headerChecksum, 8);
-  writeFileAtomically(path, header + payload);
+  try {
+    writeFileAtomically(path, header + payload);
+  } catch (const Error& e) {
+    return skip(e.reason());
+  }
+  return true;
 }
 
-void RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
+bool RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   Writer w;
   const world::PosePool& pool = roadmap.pool;
   const LabeledGraph& graph = roadmap.graph;
@@ -322,7 +338,7 @@ void RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   w.put<std::uint64_t>(s.sampleAttempts);
   w.put<double>(s.poolSeconds);
   w.put<double>(s.roadmapSeconds);
-  writeFile(roadmapPath(), kRoadmapMagic, w.bytes());
+  return writeFile(roadmapPath(), kRoadmapMagic, w.bytes());
 }
 
 std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) const {
@@ -429,8 +445,7 @@ std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges,
     w.put<std::uint64_t>(rec.poses.size());
     for (PoseId p : rec.poses) w.put<PoseId>(p);
   }
-  writeFile(labelsPath(), kLabelsMagic, w.bytes());
-  return records.size();
+  return writeFile(labelsPath(), kLabelsMagic, w.bytes()) ? records.size() : 0;
 }
 
 std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses) const {

@@ -35,10 +35,7 @@ std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
   }
   if (!built) {
     built = roadmap::buildArmRoadmap(*setup, options.roadmap, log);
-    if (cache) {
-      cache->saveRoadmap(*built);
-      say("cache: saved " + cache->roadmapPath());
-    }
+    if (cache && cache->saveRoadmap(*built)) say("cache: saved " + cache->roadmapPath());
   }
 
   const auto builtPoses = static_cast<PoseId>(built->pool.size());
@@ -57,8 +54,8 @@ std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
   if (options.precomputeTransitLabels || options.precomputeTransferLabels) {
     info.labelsPrecomputed = space->precomputeLabels(options.precomputeTransferLabels, log);
     if (info.labelsPrecomputed > 0 && cache) {
-      const std::size_t saved = space->saveLabels();
-      say("cache: saved " + std::to_string(saved) + " label entries");
+      if (const std::size_t saved = space->saveLabels())
+        say("cache: saved " + std::to_string(saved) + " label entries");
     }
   }
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

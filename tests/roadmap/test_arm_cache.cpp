@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -116,6 +117,36 @@ TEST(RoadmapCache, SecondBuildWithTheSameKeyLoadsAnEqualEnvironment) {
   for (const auto& entry : std::filesystem::directory_iterator(c.cache.directory()))
     files += entry.is_regular_file();
   EXPECT_EQ(files, 1u);
+}
+
+TEST(RoadmapCache, AnUnwritableDirectoryIsWarnedOnceAndSkipped) {
+  // Before: the save threw, and the run lost the environment it had built.
+  const Env& env = Env::get();
+  testing::ArmTestDir dir;
+  std::ofstream(dir.file("file")) << "x";
+  std::vector<std::string> log;
+  const RoadmapCache cache(dir.file("file") + "/cache",
+                           RoadmapCache::environmentKey(*env.setup, smallOptions()),
+                           [&](const std::string& line) { log.push_back(line); });
+  EXPECT_FALSE(cache.saveRoadmap(*env.built));
+  EXPECT_FALSE(cache.saveRoadmap(*env.built));
+  ASSERT_EQ(log.size(), 1u) << "one warning per process";
+  EXPECT_NE(log[0].find("warning: cache: cannot write"), std::string::npos) << log[0];
+}
+
+TEST(RoadmapCache, ASaveReclaimsTemporaryFilesOfKilledWriters) {
+  const Env& env = Env::get();
+  Cache c(env);
+  std::filesystem::create_directories(c.cache.directory());
+  const std::string left = c.cache.directory() + "/." +
+                           std::filesystem::path(c.cache.roadmapPath()).filename().string() +
+                           ".tmp-4242-0";
+  std::ofstream(left) << "half a roadmap";
+  std::filesystem::last_write_time(
+      left, std::filesystem::file_time_type::clock::now() - std::chrono::hours(2));
+  EXPECT_TRUE(c.cache.saveRoadmap(*env.built));
+  EXPECT_FALSE(std::filesystem::exists(left));
+  EXPECT_TRUE(std::filesystem::exists(c.cache.roadmapPath()));
 }
 
 TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {

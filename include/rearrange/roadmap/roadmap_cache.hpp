@@ -16,6 +16,12 @@
 /// is reported through the log and ignored (the caller rebuilds): it is never trusted. Files are
 /// written to a temporary name and renamed, so concurrent runs never read half a file.
 ///
+/// The cache is an optimisation: when a file cannot be written (the directory cannot be created,
+/// is not writable, the disk is full) the save is skipped with one warning per process through
+/// the log, and the caller goes on with what it built. Temporary files of writers killed before
+/// their rename are removed by the next save into the directory once they are ten minutes old
+/// (removeStaleTemporaries() of core/file_io.hpp).
+///
 /// The pose pool is not stored as such: loading regenerates it from the scene, keeping exactly
 /// the cached poses, and checks that it matches the file pose by pose.
 
@@ -56,23 +62,24 @@ class RoadmapCache {
 
   /// The cached roadmap of `setup`, or null if there is none or it is rejected (reported).
   std::unique_ptr<ArmRoadmap> loadRoadmap(const ArmSetup& setup) const;
-  /// Writes `roadmap` (atomically).
-  /// @throws Error(Io) if the directory cannot be created or the file cannot be written.
-  void saveRoadmap(const ArmRoadmap& roadmap) const;
+  /// Writes `roadmap` (atomically). Returns false (warned once through the log) if the directory
+  /// cannot be created or the file cannot be written.
+  bool saveRoadmap(const ArmRoadmap& roadmap) const;
 
   /// Loads the cached labels into `labels`, whose roadmap has `edges` edges and `poses` pool poses
   /// of its own (before any problem pose was added). Returns the number of records loaded; 0 if
   /// there is no file or it is rejected (reported).
   std::size_t loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses) const;
   /// Writes the labels `labels` has cached for the roadmap's own `edges` and `poses`.
-  /// Returns the number of records written.
-  /// @throws Error(Io) if the directory cannot be created or the file cannot be written.
+  /// Returns the number of records written: 0 (warned once through the log) if the directory
+  /// cannot be created or the file cannot be written.
   std::size_t saveLabels(const ArmLabels& labels, std::size_t edges, PoseId poses) const;
 
  private:
   /// The payload of the file at `path` if its header is valid for `magic`, else empty (reported).
   bool readPayload(const std::string& path, const char* magic, std::string& payload) const;
-  void writeFile(const std::string& path, const char* magic, const std::string& payload) const;
+  /// False (warned once per process) if the file cannot be written.
+  bool writeFile(const std::string& path, const char* magic, const std::string& payload) const;
   void report(const std::string& line) const;
 
   std::string directory_;

@@ -41,8 +41,8 @@ struct ArmEnvironmentOptions {
 
 /// The ArmSpace of the scene at `scenePath` (see the file comment). Its info() tells whether the
 /// roadmap came from the cache and how long building or loading took.
-/// @throws Error as roadmap::ArmSetup::load() and roadmap::buildArmRoadmap() do, and
-///         Error(Io) if the cache directory cannot be written.
+/// A cache directory that cannot be written is warned about once and otherwise ignored.
+/// @throws Error as roadmap::ArmSetup::load() and roadmap::buildArmRoadmap() do.
 std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
                                        const ArmEnvironmentOptions& options = {});
 

@@ -142,8 +142,8 @@ class ArmSpace final : public ManipulationSpace {
   /// on the roadmap options' threads. Returns the number of (edge, mode) entries computed.
   std::size_t precomputeLabels(bool transfer, const roadmap::ProgressLog& log = nullptr);
   /// Writes the labels computed so far (for the edges and poses the label cache covers) to it.
-  /// Returns the number of entries written; 0 without a cache.
-  /// @throws Error(Io) if the cache file cannot be written.
+  /// Returns the number of entries written; 0 without a cache or when the cache file cannot be
+  /// written (warned once: the cache is an optimisation).
   std::size_t saveLabels() const;
   /// Loads the labels saved in the cache. Returns the number of entries loaded.
   std::size_t loadLabels();
