@@ -3,7 +3,6 @@
 // in the output folder. `--jobs J` runs J shard processes and merges them; `bench merge` combines
 // shard folders made by hand (`--shard I/N` on several machines).
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +16,8 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "numeric_options.hpp"
+#include "process.hpp"
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/method_registry.hpp"
 #include "rearrange/bench/reporters.hpp"
@@ -48,6 +49,7 @@ struct BenchOptions {
   bool noPlots = false;
   std::vector<std::string> mergeDirs;
   std::string mergeOut;
+  bool allowMixed = false;
 };
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -61,29 +63,27 @@ std::vector<std::string> splitList(const std::string& text) {
 
 std::vector<int> parseObjectCounts(const std::string& text) {
   std::vector<int> out;
-  for (const std::string& item : splitList(text)) {
-    try {
-      std::size_t used = 0;
-      const int k = std::stoi(item, &used);
-      if (used != item.size()) throw std::invalid_argument(item);
-      out.push_back(k);
-    } catch (const std::exception&) {
-      throw Error(ErrorKind::InvalidArgument, "--objects", "'" + item + "' is not an integer");
-    }
-  }
+  for (const std::string& item : splitList(text))
+    out.push_back(parseInteger("--objects", item, 1, 100000));
   return out;
 }
 
 std::pair<int, int> parseShard(const std::string& text) {
   const auto slash = text.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument(text);
-    const int i = std::stoi(text.substr(0, slash)), n = std::stoi(text.substr(slash + 1));
-    if (n < 1 || i < 0 || i >= n) throw std::invalid_argument(text);
-    return {i, n};
-  } catch (const std::exception&) {
+  if (slash == std::string::npos)
     throw Error(ErrorKind::InvalidArgument, "--shard", "'" + text + "' is not I/N with 0 <= I < N");
-  }
+  const int n = parseInteger("--shard", text.substr(slash + 1), 1, 1000000);
+  const int i = parseInteger("--shard", text.substr(0, slash), 0, n - 1);
+  return {i, n};
+}
+
+// The output folder can be made and every report in it written (a FIFO or a device where a report
+// goes is refused now, not after the benchmark).
+void checkReportFolder(const std::string& dir, const std::vector<std::string>& envs) {
+  checkOutputDirectory(dir);
+  if (!fs::is_directory(dir)) return;
+  for (const std::string& file : bench::reportFiles(envs))
+    checkOutputFile((fs::path(dir) / file).string());
 }
 
 std::string localTime() {
@@ -113,7 +113,7 @@ void sortRecords(std::vector<RunRecord>& records) {
   });
 }
 
-std::vector<RunRecord> readRuns(const std::string& dir) {
+bench::BenchmarkRuns readRuns(const std::string& dir) {
   const std::string path = (fs::path(dir) / "runs.json").string();
   return bench::runsFromJson(readTextFile(path), path);
 }
@@ -124,10 +124,17 @@ void plot(const std::string& dir) {
     std::cerr << "note: " << script.string() << " not found; no plots\n";
     return;
   }
-  // Debian's interpreter has Debian's matplotlib; a python3 earlier on PATH may not.
+  // Debian's interpreter has Debian's matplotlib; a python3 earlier on PATH may not. The folder
+  // is an argument of its own (absolute: it cannot pass for an option), never shell text.
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + script.string() + "' '" + dir + "' >&2";
-  if (std::system(command.c_str()) != 0) std::cerr << "note: plotting failed (is python3-matplotlib installed?)\n";
+  int code = 127;
+  try {
+    code = waitForProcess(
+        startProcess({python, script.string(), fs::absolute(dir).string()}, ChildStdout::ToStderr));
+  } catch (const Error& e) {
+    std::cerr << "note: " << e.what() << "\n";
+  }
+  if (code != 0) std::cerr << "note: plotting failed (is python3-matplotlib installed?)\n";
 }
 
 // Writes the reports, prints the summary, and returns the exit code (3 if any plan was invalid).
@@ -152,30 +159,22 @@ int finish(const std::string& dir, std::vector<RunRecord> records, bench::Benchm
 }
 
 // Runs `jobs` copies of this command, each on one shard, and waits for them.
+// A shard killed by a signal counts as exit code 4 (an internal failure).
 int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::string& out) {
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
   std::vector<pid_t> children;
   for (int i = 0; i < jobs; ++i) {
     std::vector<std::string> args = baseArgs;
-    args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
-                             (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
-    const pid_t pid = fork();
-    if (pid < 0) throw Error(ErrorKind::Io, "--jobs", "cannot start a shard process");
-    if (pid == 0) {
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      if (!freopen("/dev/null", "w", stdout)) _exit(4);
-      execv("/proc/self/exe", argv.data());
-      _exit(4);
-    }
-    children.push_back(pid);
+    args.front() = self;
+    args.insert(args.end(),
+                {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
+                 (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
+    children.push_back(startProcess(args, ChildStdout::Discard));
   }
   int worst = 0;
   for (pid_t pid : children) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 4;
-    worst = std::max(worst, code);
+    const int code = waitForProcess(pid);
+    worst = std::max(worst, code > 4 ? 4 : code);
   }
   return worst;
 }
@@ -192,10 +191,30 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   }
   if (opt.jobs == 0) opt.jobs = o.quick ? 2 : 1;
   if (envs.empty()) envs = {"tabletop", "shelf", "beer"};
+
+  // Every argument is checked before the first environment is built (which takes minutes).
   if (opt.out.empty() && opt.emitProblems.empty())
     throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
+  if (!opt.out.empty()) checkReportFolder(opt.out, envs);
+  if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
   const std::vector<std::string> methods = bench::parseMethodList(opt.methods);
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
+  std::vector<bench::BenchmarkRequest> requests;
+  for (const std::string& name : envs) {
+    bench::BenchmarkRequest request;
+    request.objectCounts =
+        opt.objects.empty() ? bench::defaultObjectCounts(name) : parseObjectCounts(opt.objects);
+    if (o.quick && opt.objects.empty() && name != "beer") request.objectCounts = {2, 4};
+    request.methods = methods;
+    request.runs = opt.runs;
+    request.timeLimit = opt.timeLimit;
+    request.workLimit = opt.workLimit;
+    request.seed = opt.seed;
+    request.shardIndex = shard.first;
+    request.shardCount = shard.second;
+    bench::checkRequest(request);
+    requests.push_back(request);
+  }
 
   bench::EnvironmentOptions envOptions;
   envOptions.dataDir = dataDir();
@@ -206,31 +225,23 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
   info.host = hostName();
   info.startedAt = localTime();
-  info.seed = opt.seed;
-  info.timeLimit = opt.timeLimit;
-  info.runsPerCell = opt.runs;
+  bench::BenchmarkProtocol protocol;
+  protocol.seed = opt.seed;
+  protocol.timeLimit = opt.timeLimit;
+  protocol.workLimit = opt.workLimit;
+  protocol.runsPerCell = opt.runs;
+  protocol.roadmapVertices = opt.vertices;
+  info.protocols = {protocol};
 
   // Build (or load) every environment first: the precomputation is timed on its own, and shard
   // processes then find the roadmap in the cache.
   std::vector<std::unique_ptr<bench::Environment>> built;
-  std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
-    bench::BenchmarkRequest request;
-    request.objectCounts = opt.objects.empty() ? bench::defaultObjectCounts(name) : parseObjectCounts(opt.objects);
-    if (o.quick && opt.objects.empty() && name != "beer") request.objectCounts = {2, 4};
-    request.methods = methods;
-    request.runs = opt.runs;
-    request.timeLimit = opt.timeLimit;
-    request.workLimit = opt.workLimit;
-    request.seed = opt.seed;
-    request.shardIndex = shard.first;
-    request.shardCount = shard.second;
     std::cerr << "[" << name << "] preparing environment...\n";
     built.push_back(bench::makeEnvironment(name, envOptions));
     info.precomputeSeconds.emplace_back(name, built.back()->precomputeSeconds());
     std::cerr << "[" << name << "] ready in " << std::fixed << std::setprecision(2)
               << built.back()->precomputeSeconds() << " s\n";
-    requests.push_back(request);
   }
 
   if (!opt.emitProblems.empty()) {
@@ -256,7 +267,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     if (code == 2 || code == 4) throw Error(ErrorKind::InvalidArgument, "--jobs", "a shard process failed (exit " + std::to_string(code) + ")");
     std::vector<RunRecord> records;
     for (int i = 0; i < opt.jobs; ++i) {
-      auto part = readRuns((fs::path(opt.out) / "shards" / std::to_string(i)).string());
+      auto part = readRuns((fs::path(opt.out) / "shards" / std::to_string(i)).string()).records;
       records.insert(records.end(), part.begin(), part.end());
     }
     info.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -266,56 +277,104 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   std::vector<RunRecord> records;
   for (std::size_t i = 0; i < built.size(); ++i) {
     const std::string name = built[i]->name();
-    const std::string prefix = opt.shard.empty() ? "[" + name + "] " : "[" + name + " shard " + opt.shard + "] ";
-    auto part = bench::runBenchmark(*built[i], requests[i], [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
-      const double eta = p.done ? p.elapsedSeconds / p.done * (p.total - p.done) : 0.0;
-      std::cerr << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
-                << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "
-                << eta << " s  (k=" << r.objects << " " << r.method << ": "
-                << (r.solved ? "solved" : r.status) << " in " << std::setprecision(3) << r.seconds << " s)\n";
-      if (r.invalidPlan()) std::cerr << prefix << "INVALID PLAN: " << r.invalidReason << "\n";
-    });
+    const std::string prefix =
+        opt.shard.empty() ? "[" + name + "] " : "[" + name + " shard " + opt.shard + "] ";
+    auto part = bench::runBenchmark(
+        *built[i], requests[i], [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
+          const double eta = p.done ? p.elapsedSeconds / p.done * (p.total - p.done) : 0.0;
+          std::cerr << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
+                    << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "
+                    << eta << " s  (k=" << r.objects << " " << r.method << ": "
+                    << (r.solved ? "solved" : r.status) << " in " << std::setprecision(3)
+                    << r.seconds << " s)\n";
+          if (r.invalidPlan())
+            std::cerr << prefix << "INVALID PLAN: " << printable(r.invalidReason) << "\n";
+        });
     records.insert(records.end(), part.begin(), part.end());
   }
   info.totalSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return finish(opt.out, std::move(records), info, !opt.noPlots);
 }
 
+// Merges the runs of several output folders. A run (environment, k, method, run index and
+// instance seed) found twice would be counted twice: an error. Runs made under different
+// protocols (or whose folder does not record its protocol) are refused unless --allow-mixed;
+// the summary then lists every protocol merged.
 int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
+  checkReportFolder(o.mergeOut, bench::environmentNames());
   std::vector<RunRecord> records;
+  std::vector<bench::BenchmarkProtocol> protocols;
+  std::map<std::tuple<std::string, int, std::string, int, std::uint64_t>, std::string> seen;
   for (const std::string& dir : o.mergeDirs) {
-    auto part = readRuns(dir);
-    records.insert(records.end(), part.begin(), part.end());
+    bench::BenchmarkRuns part = readRuns(dir);
+    if (part.protocols.empty() && !o.allowMixed)
+      throw Error(ErrorKind::Mismatch, (fs::path(dir) / "runs.json").string(),
+                  "records no protocol (made by an older version); merging it needs --allow-mixed");
+    for (const bench::BenchmarkProtocol& p : part.protocols) {
+      if (std::find(protocols.begin(), protocols.end(), p) != protocols.end()) continue;
+      if (!protocols.empty() && !o.allowMixed)
+        throw Error(ErrorKind::Mismatch, dir,
+                    "its runs were made with another protocol (" + p.describe() +
+                        ") than those of '" + o.mergeDirs.front() + "' (" +
+                        protocols.front().describe() +
+                        "); merge them with --allow-mixed to mix them anyway");
+      protocols.push_back(p);
+    }
+    for (const RunRecord& r : part.records) {
+      const auto [it, added] =
+          seen.emplace(std::make_tuple(r.env, r.objects, r.method, r.run, r.seed), dir);
+      if (!added)
+        throw Error(ErrorKind::Mismatch, dir,
+                    "holds run " + std::to_string(r.run) + " of " + r.env +
+                        " k=" + std::to_string(r.objects) + " " + r.method + ", which '" +
+                        it->second + "' holds too (a run merged twice would count twice)");
+    }
+    records.insert(records.end(), part.records.begin(), part.records.end());
   }
   bench::BenchmarkInfo info;
   for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
   info.host = hostName();
   info.startedAt = localTime();
+  info.protocols = protocols;
+  if (protocols.size() > 1)
+    std::cerr << "warning: merged runs of " << protocols.size()
+              << " different protocols (--allow-mixed)\n";
   return finish(o.mergeOut, std::move(records), info, true);
 }
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   auto options = std::make_shared<BenchOptions>();
-  CLI::App* cmd = app.add_subcommand("bench", "Run the paper's benchmarks (grid@tabletop, grid@shelf, beer) with the seven methods");
-  cmd->add_flag("--quick", options->quick, "A small suite of every method and environment (minutes)");
-  cmd->add_option("--env", options->envs, "Environments, comma-separated: tabletop, shelf, beer, planar");
-  cmd->add_option("--objects", options->objects, "Object counts k, comma-separated (default: the paper's)");
-  cmd->add_option("--methods", options->methods, "Methods, comma-separated, or 'all'")->capture_default_str();
-  cmd->add_option("--runs", options->runs, "Runs (instances) per k")->capture_default_str();
-  cmd->add_option("--time-limit", options->timeLimit, "Seconds per run")->capture_default_str();
-  cmd->add_option("--work-limit", options->workLimit, "Work units per run (0 = none); with it runs are deterministic");
-  cmd->add_option("--seed", options->seed, "Seed of instances and methods")->capture_default_str();
-  cmd->add_option("--jobs", options->jobs, "Parallel shard processes (default 1; 2 with --quick)")->check(CLI::Range(1, 64));
+  CLI::App* cmd = app.add_subcommand(
+      "bench",
+      "Run the paper's benchmarks (grid@tabletop, grid@shelf, beer) with the seven methods");
+  cmd->add_flag("--quick", options->quick,
+                "A small suite of every method and environment (minutes)");
+  cmd->add_option("--env", options->envs,
+                  "Environments, comma-separated: tabletop, shelf, beer, planar");
+  cmd->add_option("--objects", options->objects,
+                  "Object counts k, comma-separated (default: the paper's)");
+  cmd->add_option("--methods", options->methods, "Methods, comma-separated, or 'all'")
+      ->capture_default_str();
+  addInteger(*cmd, "--runs", options->runs, "Runs (instances) per k", 1, 1000000);
+  addSeconds(*cmd, "--time-limit", options->timeLimit, "Seconds per run (0 or inf: no limit)");
+  addInteger(*cmd, "--work-limit", options->workLimit,
+             "Work units per run (0 = none); with it runs are deterministic");
+  addInteger(*cmd, "--seed", options->seed, "Seed of instances and methods");
+  addInteger(*cmd, "--jobs", options->jobs, "Parallel shard processes (default 1; 2 with --quick)",
+             1, 64);
   cmd->add_option("--shard", options->shard, "Run only shard I of N (I/N)");
   cmd->add_option("--out", options->out, "Output folder");
   cmd->add_option("--emit-problems", options->emitProblems, "Write every instance as a problem file into this folder");
   cmd->add_option("--cache-dir", options->cacheDir, "Roadmap cache folder");
-  cmd->add_option("--vertices", options->vertices, "Roadmap vertices (0 = environment default)");
+  addInteger(*cmd, "--vertices", options->vertices, "Roadmap vertices (0 = environment default)", 0,
+             kMaxRoadmapVertices);
   cmd->add_flag("--no-plots", options->noPlots, "Do not draw PNG plots");
   cmd->require_subcommand(0, 1);
   CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output folders into one report");
   merge->add_option("dirs", options->mergeDirs, "Shard output folders")->required()->check(CLI::ExistingDirectory);
   merge->add_option("--out", options->mergeOut, "Output folder")->required();
+  merge->add_flag("--allow-mixed", options->allowMixed,
+                  "Merge runs made with different protocols (seed, limits, version)");
   return [options, merge]() {
     const std::vector<std::string>& args = commandLine();
     if (merge->parsed()) return runMerge(*options, args);

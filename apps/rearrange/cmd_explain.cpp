@@ -25,6 +25,7 @@ int run(const ProblemArguments& o) {
   const Instance& instance = env.instance;
   const std::vector<ObjectId> objects = instance.start.differingObjects(instance.goal);
   const auto name = [&](ObjectId object) { return env.problem.objects[object].name; };
+  const auto shown = [&](ObjectId object) { return printable(name(object)); };
 
   // A move keeps its grasp: it needs one joined to the roadmap at both ends.
   const auto graspKinds = [&](PoseId pose) {
@@ -37,12 +38,12 @@ int run(const ProblemArguments& o) {
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const ObjectId object = objects[i];
     const MoveQuery query = FMRS::mcrQuery(object, objects, instance.start, instance.goal);
-    std::string blockedBy;  // an object that stays put on the goal (fmRS's target check)
+    ObjectId blocker = -1;  // an object that stays put on the goal (fmRS's target check)
     for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other)
       if (other != object && instance.goal[other] == instance.start[other] &&
           env.space->posesOverlap(query.to, instance.start[other]))
-        blockedBy = name(other);
-    const MoveResult mcr = blockedBy.empty()
+        blocker = other;
+    const MoveResult mcr = blocker < 0
                                ? env.space->mcrMove(query, McrMode::Greedy, Termination::never())
                                : MoveResult{};
     bool alone = mcr.found;
@@ -63,23 +64,23 @@ int run(const ProblemArguments& o) {
           if (instance.goal[other] == pose) touches.push_back(name(other) + "@goal");
         }
     }
-    std::cout << name(object) << ": "
-              << (!alone             ? "no move from start to goal even alone"
-                  : !blockedBy.empty() ? "its goal is occupied by '" + blockedBy + "', which stays"
-                  : mcr.found          ? "move touches " + (touches.empty() ? std::string("nothing")
-                                                                            : touches.dump())
-                                       : "no move past the objects that stay put")
+    std::cout << shown(object) << ": "
+              << (!alone         ? "no move from start to goal even alone"
+                  : blocker >= 0 ? "its goal is occupied by '" + shown(blocker) + "', which stays"
+                  : mcr.found    ? "move touches " +
+                                    (touches.empty() ? std::string("nothing") : touches.dump())
+                              : "no move past the objects that stay put")
               << '\n';
-    report.push_back({{"object", name(object)},
-                      {"move_alone", alone},
-                      {"mcr_found", mcr.found},
-                      {"goal_occupied_by",
-                       blockedBy.empty() ? nlohmann::json() : nlohmann::json(blockedBy)},
-                      {"touches", touches},
-                      {"grasp", mcr.found ? mcr.move.grasp : -1},
-                      {"grasps_at_start", graspKinds(query.from)},
-                      {"grasps_at_goal", graspKinds(query.to)},
-                      {"nodes_expanded", mcr.counters.nodesExpanded}});
+    report.push_back(
+        {{"object", name(object)},
+         {"move_alone", alone},
+         {"mcr_found", mcr.found},
+         {"goal_occupied_by", blocker < 0 ? nlohmann::json() : nlohmann::json(name(blocker))},
+         {"touches", touches},
+         {"grasp", mcr.found ? mcr.move.grasp : -1},
+         {"grasps_at_start", graspKinds(query.from)},
+         {"grasps_at_goal", graspKinds(query.to)},
+         {"nodes_expanded", mcr.counters.nodesExpanded}});
   }
 
   const ConstraintGraph graph =

@@ -8,6 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "numeric_options.hpp"
+#include "rearrange/core/file_io.hpp"
+#include "rearrange/roadmap/roadmap_cache.hpp"
 #include "rearrange/space/arm_environment.hpp"
 
 namespace rearrange::cli {
@@ -26,6 +29,10 @@ struct RoadmapCommandOptions {
 };
 
 int run(const RoadmapCommandOptions& o) {
+  // The cache is what this command makes: a directory it cannot write is refused up front.
+  if (!o.noCache)
+    checkOutputDirectory(o.cacheDir.empty() ? roadmap::RoadmapCache::defaultDirectory()
+                                            : o.cacheDir);
   ArmEnvironmentOptions options;
   options.useCache = !o.noCache;
   options.cacheDirectory = o.cacheDir;
@@ -35,7 +42,7 @@ int run(const RoadmapCommandOptions& o) {
   options.roadmap.threads = o.threads;
   options.precomputeTransitLabels = o.precomputeLabels || o.transferLabels;
   options.precomputeTransferLabels = o.transferLabels;
-  options.log = [](const std::string& line) { std::cerr << line << std::endl; };
+  options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
   const std::unique_ptr<ArmSpace> space = loadArmSpace(o.scene, options);
 
   const roadmap::LabeledGraph& graph = space->graph();
@@ -74,11 +81,11 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--cache-dir", options->cacheDir,
                   "Cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
   sub->add_flag("--no-cache", options->noCache, "Neither read nor write the cache");
-  sub->add_option("--vertices", options->vertices, "Roadmap samples")->check(CLI::PositiveNumber);
-  sub->add_option("--neighbors", options->neighbors, "Nearest vertices each vertex tries to join")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--seed", options->seed, "Seed of every random choice");
-  sub->add_option("--threads", options->threads, "Worker threads")->check(CLI::PositiveNumber);
+  addInteger(*sub, "--vertices", options->vertices, "Roadmap samples", 1, kMaxRoadmapVertices);
+  addInteger(*sub, "--neighbors", options->neighbors, "Nearest vertices each vertex tries to join",
+             1, 1000);
+  addInteger(*sub, "--seed", options->seed, "Seed of every random choice");
+  addInteger(*sub, "--threads", options->threads, "Worker threads", 1, 1024);
   sub->add_flag("--precompute-labels", options->precomputeLabels,
                 "Compute and cache every edge's transit labels");
   sub->add_flag("--transfer-labels", options->transferLabels,

@@ -10,9 +10,11 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "command.hpp"
+#include "numeric_options.hpp"
 #include "rearrange/collision/collision_checker.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/robot/robot_setup.hpp"
@@ -103,12 +105,12 @@ int defaultTip(const robot::RobotModel& model) {
 }
 
 void printModel(const robot::RobotModel& model) {
-  std::cout << "robot " << model.name() << " (" << model.source() << "): " << model.links().size()
-            << " links, " << model.joints().size() << " joints, " << model.variableCount()
-            << " joint variables\n";
+  std::cout << "robot " << printable(model.name()) << " (" << printable(model.source())
+            << "): " << model.links().size() << " links, " << model.joints().size() << " joints, "
+            << model.variableCount() << " joint variables\n";
   std::cout << "links:\n";
   for (const robot::Link& link : model.links()) {
-    std::cout << "  " << link.name;
+    std::cout << "  " << printable(link.name);
     for (std::size_t s = 0; s < link.collision.size(); ++s)
       std::cout << (s == 0 ? "  [" : ", ") << shapeName(link.collision[s].shape)
                 << (s + 1 == link.collision.size() ? "]" : "");
@@ -116,13 +118,15 @@ void printModel(const robot::RobotModel& model) {
   }
   std::cout << "joints:\n";
   for (const robot::Joint& joint : model.joints()) {
-    std::cout << "  " << joint.name << "  " << robot::toString(joint.type) << "  "
-              << model.link(joint.parentLink).name << " -> " << model.link(joint.childLink).name;
+    std::cout << "  " << printable(joint.name) << "  " << robot::toString(joint.type) << "  "
+              << printable(model.link(joint.parentLink).name) << " -> "
+              << printable(model.link(joint.childLink).name);
     if (joint.movable()) {
       const char* unit = joint.type == robot::JointType::Prismatic ? "m" : "rad";
       std::cout << "  limits [" << joint.lower << ", " << joint.upper << "] " << unit
                 << "  velocity " << joint.velocity << " " << unit << "/s";
-      if (joint.mimicJoint >= 0) std::cout << "  mimics " << model.joint(joint.mimicJoint).name;
+      if (joint.mimicJoint >= 0)
+        std::cout << "  mimics " << printable(model.joint(joint.mimicJoint).name);
     }
     std::cout << "\n";
   }
@@ -130,10 +134,10 @@ void printModel(const robot::RobotModel& model) {
 
 void printChain(const robot::PlanningGroup& group) {
   const robot::RobotModel& model = group.model();
-  std::cout << "planning chain " << model.link(group.baseLink()).name << " -> "
-            << model.link(group.tipLink()).name << ": " << group.dof() << " joints\n";
+  std::cout << "planning chain " << printable(model.link(group.baseLink()).name) << " -> "
+            << printable(model.link(group.tipLink()).name) << ": " << group.dof() << " joints\n";
   for (int i = 0; i < group.dof(); ++i)
-    std::cout << "  " << group.jointNames()[i] << "  [" << group.lower()[i] << ", "
+    std::cout << "  " << printable(group.jointNames()[i]) << "  [" << group.lower()[i] << ", "
               << group.upper()[i] << "]\n";
 }
 
@@ -157,7 +161,7 @@ int runRobot(const RobotOptions& options) {
         collision::computeAllowedCollisions(setup.group, options.acmSamples, rng).pairs();
     std::cout << "[\n";
     for (std::size_t i = 0; i < pairs.size(); ++i)
-      std::cout << "    [\"" << pairs[i].first << "\", \"" << pairs[i].second << "\"]"
+      std::cout << "    " << nlohmann::json::array({pairs[i].first, pairs[i].second}).dump()
                 << (i + 1 < pairs.size() ? ",\n" : "\n");
     std::cout << "]\n";
     return 0;
@@ -212,10 +216,11 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--fk", options->fk, "print only the pose of this link: LINK x y z qx qy qz qw");
   sub->add_option("--tip", options->tip,
                   "tip link of the planning chain shown for a URDF (default: the deepest leaf)");
-  sub->add_option(
-      "--compute-acm", options->acmSamples,
-      "print the allowed-collision pairs sampled from this many configurations (planning file)");
-  sub->add_option("--seed", options->seed, "seed of --compute-acm");
+  addInteger(
+      *sub, "--compute-acm", options->acmSamples,
+      "print the allowed-collision pairs sampled from this many configurations (planning file)", 0,
+      100000000);
+  addInteger(*sub, "--seed", options->seed, "seed of --compute-acm");
   return [options] { return runRobot(*options); };
 });
 

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "numeric_options.hpp"
+#include "rearrange/core/error.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
 #include "rearrange/roadmap/arm_setup.hpp"
 
@@ -43,7 +45,7 @@ std::string describe(const geometry::Shape& s) {
       break;
     case geometry::ShapeKind::Mesh:
       std::snprintf(text, sizeof text, "mesh %s (%zu triangles)",
-                    s.mesh ? s.mesh->source.c_str() : "?",
+                    s.mesh ? printable(s.mesh->source).c_str() : "?",
                     s.mesh ? s.mesh->triangles.size() : std::size_t{0});
       break;
   }
@@ -60,20 +62,20 @@ int run(const SceneCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::shared_ptr<const roadmap::ArmSetup> setup = roadmap::ArmSetup::load(o.scene);
   const world::Scene& scene = setup->scene();
-  std::cout << "scene " << (scene.name.empty() ? o.scene : scene.name) << "\n";
-  std::cout << "robot " << setup->model().source() << " (planning " << setup->planningFile() << ", "
-            << setup->group().dof() << " joints)\n";
+  std::cout << "scene " << printable(scene.name.empty() ? o.scene : scene.name) << "\n";
+  std::cout << "robot " << printable(setup->model().source()) << " (planning "
+            << printable(setup->planningFile()) << ", " << setup->group().dof() << " joints)\n";
   std::cout << "static obstacles: " << scene.obstacles.size() << "\n";
   for (const world::StaticObstacle& ob : scene.obstacles)
-    std::cout << "  " << ob.name << ": " << describe(ob.shape) << " at "
+    std::cout << "  " << printable(ob.name) << ": " << describe(ob.shape) << " at "
               << xyz(ob.X_WS.translation()) << "\n";
   std::cout << "support regions: " << scene.regions.size() << "\n";
   for (const world::SupportRegion& r : scene.regions) {
     char text[200];
     std::snprintf(text, sizeof text,
                   "  %s: centre (%.3f, %.3f) size %.3f x %.3f yaw %.3f z %.3f margin %.3f%s",
-                  r.name.c_str(), r.center.x(), r.center.y(), r.size.x(), r.size.y(), r.yaw, r.z,
-                  r.margin, r.topGraspsAllowed ? "" : " (no top grasps)");
+                  printable(r.name).c_str(), r.center.x(), r.center.y(), r.size.x(), r.size.y(),
+                  r.yaw, r.z, r.margin, r.topGraspsAllowed ? "" : " (no top grasps)");
     std::cout << text << "\n";
   }
   std::cout << "object types: " << scene.types.size() << "\n";
@@ -83,8 +85,8 @@ int run(const SceneCommandOptions& o) {
     char text[160];
     std::snprintf(text, sizeof text,
                   "  %s: %s, placement r %.3f h %.3f, %zu grasps, pre-grasp %.3f m",
-                  type.name.c_str(), describe(type.shape).c_str(), type.radius, type.height,
-                  grasps.size(), grasps.preGraspDistance());
+                  printable(type.name).c_str(), describe(type.shape).c_str(), type.radius,
+                  type.height, grasps.size(), grasps.preGraspDistance());
     std::cout << text << "\n";
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       const world::Grasp& grasp = grasps.grasp(static_cast<GraspId>(g));
@@ -99,7 +101,7 @@ int run(const SceneCommandOptions& o) {
   options.seed = o.seed;
   options.threads = o.threads;
   const std::unique_ptr<roadmap::ArmRoadmap> pool = roadmap::buildArmPosePool(
-      *setup, options, [](const std::string& line) { std::cerr << line << std::endl; });
+      *setup, options, [](const std::string& line) { std::cerr << printable(line) << std::endl; });
   std::size_t grasps = 0, topReachable = 0;
   for (const auto& perPose : pool->grasps) grasps += perPose.size();
   // Per region a map of its poses, back (largest x) row first: which grasps reach each one. Top
@@ -124,7 +126,7 @@ int run(const SceneCommandOptions& o) {
       }
     }
     if (cells.empty()) continue;
-    std::cout << "reachability of " << scene.regions[r].name
+    std::cout << "reachability of " << printable(scene.regions[r].name)
               << " (T: a top grasp reaches, s: side grasps only; back row first, y growing "
                  "to the right):\n";
     long minY = std::numeric_limits<long>::max(), maxY = std::numeric_limits<long>::min();
@@ -165,8 +167,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   CLI::App* sub =
       app.add_subcommand("scene", "Print a scene and the reachability of its pose pool");
   sub->add_option("scene", options->scene, "Scene file (JSON)")->required();
-  sub->add_option("--seed", options->seed, "Seed of the grasp IK");
-  sub->add_option("--threads", options->threads, "Worker threads")->check(CLI::PositiveNumber);
+  addInteger(*sub, "--seed", options->seed, "Seed of the grasp IK");
+  addInteger(*sub, "--threads", options->threads, "Worker threads", 1, 1024);
   return [options] { return run(*options); };
 });
 

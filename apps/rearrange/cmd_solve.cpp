@@ -12,9 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "numeric_options.hpp"
 #include "problem_environment.hpp"
 #include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
 
@@ -43,15 +45,8 @@ int run(const SolveOptions& o) {
   if (!known)
     throw Error(ErrorKind::UnknownName, "--method",
                 "'" + o.method + "' is not a method; choose " + names);
-  if (!(o.timeLimit >= 0.0))
-    throw Error(ErrorKind::InvalidArgument, "--time-limit", "must be >= 0 seconds (0: no limit)");
-  if (!o.out.empty()) {
-    // A plan that could not be written would be found out only after the solve.
-    const fs::path directory = fs::path(o.out).parent_path();
-    if (!directory.empty() && !fs::is_directory(directory))
-      throw Error(ErrorKind::Io, o.out,
-                  "cannot write the plan: directory '" + directory.string() + "' does not exist");
-  }
+  // A plan that could not be written would be found out only after the solve.
+  if (!o.out.empty()) checkOutputFile(o.out);
 
   const ProblemEnvironment env = loadProblemEnvironment(o.input);
   const world::Problem& problem = env.problem;
@@ -99,7 +94,7 @@ int run(const SolveOptions& o) {
     } else {
       code = 3;
       out["violation"] = report.violation->message();
-      std::cerr << "invalid plan: " << report.violation->message() << std::endl;
+      std::cerr << "invalid plan: " << printable(report.violation->message()) << std::endl;
     }
   }
   std::cout << out.dump() << std::endl;
@@ -115,10 +110,11 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--method", options->method,
                   "mrs, fmrs, prm-mrs, prm-fmrs, birrt-pp, birrt-mrs or birrt-fmrs")
       ->required();
-  sub->add_option("--seed", options->seed, "Seed of the method's random choices");
-  sub->add_option("--time-limit", options->timeLimit, "Seconds the method may run (0: no limit)");
-  sub->add_option("--work-limit", options->workLimit,
-                  "Work units the method may count (0: no limit; deterministic)");
+  addInteger(*sub, "--seed", options->seed, "Seed of the method's random choices");
+  addSeconds(*sub, "--time-limit", options->timeLimit,
+             "Seconds the method may run (0 or inf: no limit)");
+  addInteger(*sub, "--work-limit", options->workLimit,
+             "Work units the method may count (0: no limit; deterministic)");
   sub->add_option("--out", options->out, "Plan file to write if solved and valid");
   return [options] { return run(*options); };
 });

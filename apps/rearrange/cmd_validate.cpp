@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "numeric_options.hpp"
 #include "rearrange/roadmap/arm_setup.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
@@ -47,7 +48,7 @@ int run(const ValidateOptions& o) {
     std::cout << "valid" << std::endl;
   } else {
     const validate::Violation& v = *report.violation;
-    std::cout << "invalid: " << v.message() << std::endl;
+    std::cout << "invalid: " << printable(v.message()) << std::endl;
     out["violation"] = v.message();
     out["move"] = v.move;
     out["segment"] = validate::toString(v.segment);
@@ -65,9 +66,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("problem", options->problem, "Problem file (JSON)")->required();
   sub->add_option("plan", options->plan, "Plan file (JSON), as `rearrange solve --out` writes it")
       ->required();
-  sub->add_option("--max-joint-step", options->maxJointStep,
-                  "Largest change of any joint between two checked states (rad)")
-      ->check(CLI::PositiveNumber);
+  addReal(*sub, "--max-joint-step", options->maxJointStep,
+          "Largest change of any joint between two checked states (rad)",
+          validate::ValidatorOptions::kMinJointStep, validate::ValidatorOptions::kMaxJointStep);
   return [options] { return run(*options); };
 });
 

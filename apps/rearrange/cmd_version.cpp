@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "rearrange/core/version.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -9,7 +10,7 @@ namespace {
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   app.add_subcommand("version", "Print the version");
   return [] {
-    std::cout << "rearrange 0.1.0\n";
+    std::cout << "rearrange " << kVersion << "\n";
     return 0;
   };
 });

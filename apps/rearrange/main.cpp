@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <streambuf>
+#include <string>
 
 #include "command.hpp"
 #include "rearrange/core/error.hpp"
@@ -26,10 +28,51 @@ std::string dataDir() {
   return REARRANGE_DATA_DIR;
 }
 
+namespace {
+
+/// Passes what a stream prints on to `target`, writing control characters other than newline and
+/// tab (escape, carriage return, backspace, DEL, ...) as escapes (printable()): nothing a command
+/// prints, text of its input files included, can drive the terminal. Where text from input may
+/// hold a newline, the commands pass it through printable() themselves.
+class PrintableStreambuf : public std::streambuf {
+ public:
+  explicit PrintableStreambuf(std::streambuf* target) : target_(target) {}
+  std::streambuf* target() const { return target_; }
+
+ protected:
+  int overflow(int c) override {
+    if (c == traits_type::eof()) return traits_type::not_eof(c);
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte == '\n' || byte == '\t' || (byte >= 0x20 && byte != 0x7f))
+      return target_->sputc(static_cast<char>(c));
+    const std::string escaped = printable(std::string(1, static_cast<char>(byte)));
+    target_->sputn(escaped.data(), static_cast<std::streamsize>(escaped.size()));
+    return c;
+  }
+  int sync() override { return target_->pubsync(); }
+
+ private:
+  std::streambuf* target_;
+};
+
+}  // namespace
+
 }  // namespace rearrange::cli
 
 int main(int argc, char** argv) {
-  CLI::App app{"rearrange: multi-object rearrangement planning for a robot arm (mRS, fmRS, Bi-RRT, PRM)"};
+  rearrange::cli::PrintableStreambuf out(std::cout.rdbuf()), err(std::cerr.rdbuf());
+  std::cout.rdbuf(&out);
+  std::cerr.rdbuf(&err);
+  struct Restore {  // the streams outlive main(): give them their buffers back
+    std::streambuf *out, *err;
+    ~Restore() {
+      std::cout.flush();
+      std::cout.rdbuf(out);
+      std::cerr.rdbuf(err);
+    }
+  } restore{out.target(), err.target()};
+  CLI::App app{
+      "rearrange: multi-object rearrangement planning for a robot arm (mRS, fmRS, Bi-RRT, PRM)"};
   app.require_subcommand(1);
   rearrange::cli::commandLine().assign(argv, argv + argc);
   std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
@@ -39,6 +82,8 @@ int main(int argc, char** argv) {
     auto subs = app.get_subcommands({});
     if (subs.size() > before) runners.emplace_back(subs.back(), std::move(run));
   }
+  // Messages echo arguments and file contents: printable() keeps their control characters from
+  // reaching the terminal (rearrange::Error's what() is printable already).
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -46,7 +91,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    std::cerr << rearrange::printable(e.what()) << "\nRun with --help for more information.\n";
+    return 2;
+  } catch (const rearrange::Error& e) {  // a numeric option (numeric_options.hpp)
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
   try {
@@ -56,7 +104,7 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\n";
+    std::cerr << "internal error: " << rearrange::printable(e.what()) << "\n";
     return 4;
   }
   return 2;

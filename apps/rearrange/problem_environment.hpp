@@ -8,6 +8,8 @@
 #include <memory>
 #include <string>
 
+#include "numeric_options.hpp"
+#include "rearrange/core/error.hpp"
 #include "rearrange/space/arm_environment.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -25,8 +27,8 @@ struct ProblemArguments {
     command.add_option(
         "--cache-dir", cacheDir,
         "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
-    command.add_option("--vertices", vertices, "Roadmap samples of the environment")
-        ->check(CLI::PositiveNumber);
+    addInteger(command, "--vertices", vertices, "Roadmap samples of the environment", 1,
+               kMaxRoadmapVertices);
   }
 };
 
@@ -45,8 +47,8 @@ inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& argumen
   // The problem's own poses are labelled incrementally, only on the edges that pass near them.
   options.precomputeTransitLabels = true;
   options.precomputeTransferLabels = true;
-  options.log = [](const std::string& line) { std::cerr << line << std::endl; };
-  std::cerr << "environment: " << env.problem.scene->source << std::endl;
+  options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
+  std::cerr << "environment: " << printable(env.problem.scene->source) << std::endl;
   env.space = loadArmSpace(env.problem.scene->source, options);
   env.instance = env.space->instance(env.problem);
   return env;

@@ -11,6 +11,7 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
@@ -139,7 +140,35 @@ std::string runsToCsv(const std::vector<RunRecord>& records) {
   return out.str();
 }
 
-std::string runsToJson(const std::vector<RunRecord>& records) {
+bool BenchmarkProtocol::operator==(const BenchmarkProtocol& o) const {
+  return std::tie(version, seed, timeLimit, workLimit, runsPerCell, roadmapVertices) ==
+         std::tie(o.version, o.seed, o.timeLimit, o.workLimit, o.runsPerCell, o.roadmapVertices);
+}
+
+std::string BenchmarkProtocol::describe() const {
+  std::ostringstream out;
+  out << "rearrange " << version << ", seed " << seed << ", "
+      << (timeLimit > 0.0 ? "time limit " + fixed(timeLimit, 1) + " s per run"
+                          : std::string("no time limit"))
+      << ", "
+      << (workLimit > 0 ? "work limit " + std::to_string(workLimit) + " units per run"
+                        : std::string("no work limit"))
+      << ", " << runsPerCell << " runs per cell, "
+      << (roadmapVertices > 0 ? std::to_string(roadmapVertices) + " roadmap vertices"
+                              : std::string("default roadmap"));
+  return out.str();
+}
+
+std::string runsToJson(const std::vector<RunRecord>& records,
+                       const std::vector<BenchmarkProtocol>& protocols) {
+  nlohmann::json described = nlohmann::json::array();
+  for (const BenchmarkProtocol& p : protocols)
+    described.push_back({{"version", p.version},
+                         {"seed", p.seed},
+                         {"time_limit", p.timeLimit},
+                         {"work_limit", p.workLimit},
+                         {"runs_per_cell", p.runsPerCell},
+                         {"roadmap_vertices", p.roadmapVertices}});
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : records) {
     rows.push_back({{"env", r.env},
@@ -164,10 +193,10 @@ std::string runsToJson(const std::vector<RunRecord>& records) {
                     {"nodes_expanded", r.nodesExpanded},
                     {"plan_digest", r.planDigest}});
   }
-  return nlohmann::json{{"runs", rows}}.dump(1) + "\n";
+  return nlohmann::json{{"protocols", described}, {"runs", rows}}.dump(1) + "\n";
 }
 
-std::vector<RunRecord> runsFromJson(const std::string& text, const std::string& source) {
+BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
@@ -176,7 +205,23 @@ std::vector<RunRecord> runsFromJson(const std::string& text, const std::string& 
   }
   if (!doc.is_object() || !doc.contains("runs") || !doc["runs"].is_array())
     throw Error(ErrorKind::Schema, source, "expected an object with a \"runs\" array");
-  std::vector<RunRecord> out;
+  BenchmarkRuns out;
+  if (doc.contains("protocols")) {
+    try {
+      for (const auto& p : doc.at("protocols")) {
+        BenchmarkProtocol protocol;
+        protocol.version = p.at("version").get<std::string>();
+        protocol.seed = p.at("seed").get<std::uint64_t>();
+        protocol.timeLimit = p.at("time_limit").get<double>();
+        protocol.workLimit = p.at("work_limit").get<std::uint64_t>();
+        protocol.runsPerCell = p.at("runs_per_cell").get<int>();
+        protocol.roadmapVertices = p.at("roadmap_vertices").get<int>();
+        out.protocols.push_back(protocol);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(ErrorKind::Schema, source, std::string("protocols: ") + e.what());
+    }
+  }
   std::size_t index = 0;
   for (const auto& row : doc["runs"]) {
     try {
@@ -202,7 +247,7 @@ std::vector<RunRecord> runsFromJson(const std::string& text, const std::string& 
       r.queries = row.at("queries").get<std::uint64_t>();
       r.nodesExpanded = row.at("nodes_expanded").get<std::uint64_t>();
       r.planDigest = row.at("plan_digest").get<std::string>();
-      out.push_back(std::move(r));
+      out.records.push_back(std::move(r));
     } catch (const nlohmann::json::exception& e) {
       throw Error(ErrorKind::Schema, source, "runs[" + std::to_string(index) + "]: " + e.what());
     }
@@ -215,9 +260,18 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
   std::ostringstream out;
   out << "# Benchmark summary\n\n";
   if (!info.command.empty()) out << "Command: `" << info.command << "`\n\n";
-  out << "Machine: " << info.host << "; started " << info.startedAt << "; seed " << info.seed
-      << "; time limit " << fixed(info.timeLimit, 1) << " s per run; total wall time "
+  out << "Machine: " << info.host << "; started " << info.startedAt << "; total wall time "
       << fixed(info.totalSeconds, 1) << " s.\n\n";
+  if (info.protocols.size() == 1) {
+    out << "Protocol: " << info.protocols.front().describe() << ".\n\n";
+  } else if (info.protocols.empty()) {
+    out << "Protocol: unknown (merged from results that do not record theirs).\n\n";
+  } else {
+    out << "Protocols: MIXED (merged with --allow-mixed); these runs are not comparable as one "
+           "benchmark:\n\n";
+    for (const BenchmarkProtocol& p : info.protocols) out << "- " << p.describe() << "\n";
+    out << "\n";
+  }
   if (!info.precomputeSeconds.empty()) {
     out << "Environment precomputation (roadmap, grasps, labels), excluded from run times:\n\n";
     for (const auto& [env, s] : info.precomputeSeconds) out << "- " << env << ": " << fixed(s, 2) << " s\n";
@@ -254,15 +308,17 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
         maxRuns, std::count_if(mine.begin(), mine.end(), [&](const RunRecord& r) { return r.method == m; }));
 
   std::ostringstream out;
-  out << "rearrange version 0.1.0\n";
+  const BenchmarkProtocol protocol =
+      info.protocols.empty() ? BenchmarkProtocol() : info.protocols.front();
+  out << "rearrange version " << kVersion << "\n";
   out << "Experiment rearrange_" << env << "\n";
   out << "1 experiment properties\n";
   out << "environment STRING = " << env << "\n";
   out << "Running on " << (info.host.empty() ? "unknown" : info.host) << "\n";
   out << "Starting at " << info.startedAt << "\n";
   out << "<<<|\n" << omplField(info.command) << "\n|>>>\n";
-  out << info.seed << " is the random seed\n";
-  out << fixed(info.timeLimit, 3) << " seconds per run\n";
+  out << protocol.seed << " is the random seed\n";
+  out << fixed(protocol.timeLimit, 3) << " seconds per run\n";
   out << "0 MB per run\n";
   out << maxRuns << " runs per planner\n";
   out << fixed(info.totalSeconds, 3) << " seconds spent to collect the data\n";
@@ -313,11 +369,19 @@ void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(ErrorKind::Io, dir, "cannot create directory: " + ec.message());
   const std::filesystem::path base(dir);
-  writeFileAtomically((base / "runs.csv").string(), runsToCsv(records));
-  writeFileAtomically((base / "runs.json").string(), runsToJson(records));
-  writeFileAtomically((base / "summary.md").string(), summaryMarkdown(records, info));
-  for (const std::string& env : orderedUnique(records, &RunRecord::env))
-    writeFileAtomically((base / (env + ".log")).string(), omplLog(env, records, info));
+  const std::vector<std::string> envs = orderedUnique(records, &RunRecord::env);
+  const std::vector<std::string> files = reportFiles(envs);
+  writeFileAtomically((base / files[0]).string(), runsToCsv(records));
+  writeFileAtomically((base / files[1]).string(), runsToJson(records, info.protocols));
+  writeFileAtomically((base / files[2]).string(), summaryMarkdown(records, info));
+  for (std::size_t i = 0; i < envs.size(); ++i)
+    writeFileAtomically((base / files[3 + i]).string(), omplLog(envs[i], records, info));
+}
+
+std::vector<std::string> reportFiles(const std::vector<std::string>& envs) {
+  std::vector<std::string> files = {"runs.csv", "runs.json", "summary.md"};
+  for (const std::string& env : envs) files.push_back(env + ".log");
+  return files;
 }
 
 }  // namespace rearrange::bench

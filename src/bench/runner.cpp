@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -23,17 +24,12 @@ std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
 }
 
 void checkRequest(const Environment& env, const BenchmarkRequest& r) {
-  if (r.methods.empty()) throw Error(ErrorKind::InvalidArgument, "--methods", "no methods given");
-  if (r.objectCounts.empty()) throw Error(ErrorKind::InvalidArgument, "--objects", "no object counts given");
+  bench::checkRequest(r);
   for (int k : r.objectCounts)
-    if (k < 1 || k > env.maxObjects())
+    if (k > env.maxObjects())
       throw Error(ErrorKind::InvalidArgument, "--objects",
                   "k = " + std::to_string(k) + " is out of range for " + env.name() + " (1.." +
                       std::to_string(env.maxObjects()) + ")");
-  if (r.runs < 1) throw Error(ErrorKind::InvalidArgument, "--runs", "must be at least 1");
-  if (r.shardCount < 1 || r.shardIndex < 0 || r.shardIndex >= r.shardCount)
-    throw Error(ErrorKind::InvalidArgument, "--shard",
-                std::to_string(r.shardIndex) + "/" + std::to_string(r.shardCount) + " is not I/N with 0 <= I < N");
 }
 
 // Identifies a plan by its moves and waypoints; equal digests across runs mean identical plans.
@@ -55,6 +51,23 @@ std::string planDigest(const Plan& plan) {
 }
 
 }  // namespace
+
+void checkRequest(const BenchmarkRequest& r) {
+  if (r.methods.empty()) throw Error(ErrorKind::InvalidArgument, "--methods", "no methods given");
+  if (r.objectCounts.empty())
+    throw Error(ErrorKind::InvalidArgument, "--objects", "no object counts given");
+  for (int k : r.objectCounts)
+    if (k < 1)
+      throw Error(ErrorKind::InvalidArgument, "--objects",
+                  "k = " + std::to_string(k) + " is out of range (at least 1 object)");
+  if (r.runs < 1) throw Error(ErrorKind::InvalidArgument, "--runs", "must be at least 1");
+  if (std::isnan(r.timeLimit) || r.timeLimit < 0.0)
+    throw Error(ErrorKind::InvalidArgument, "--time-limit", "must be >= 0 seconds (0: no limit)");
+  if (r.shardCount < 1 || r.shardIndex < 0 || r.shardIndex >= r.shardCount)
+    throw Error(ErrorKind::InvalidArgument, "--shard",
+                std::to_string(r.shardIndex) + "/" + std::to_string(r.shardCount) +
+                    " is not I/N with 0 <= I < N");
+}
 
 std::uint64_t instanceSeed(std::uint64_t seed, const std::string& env, int k, int run) {
   std::uint64_t h = mix(0x5EEDull, seed);

@@ -94,7 +94,7 @@ TEST(PlanarBenchmark, ShardsCoverEachRunOnceAndWorkCappedRunsRepeat) {
 TEST(PlanarBenchmark, RunsRoundTripThroughJsonAndCsvHasOneRowEach) {
   const auto env = planar();
   const std::vector<RunRecord> records = runBenchmark(*env, request());
-  const std::vector<RunRecord> back = runsFromJson(runsToJson(records), "runs.json");
+  const std::vector<RunRecord> back = runsFromJson(runsToJson(records, {}), "runs.json").records;
   ASSERT_EQ(back.size(), records.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
     EXPECT_EQ(back[i].method, records[i].method);

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace rearrange::testing {
 
@@ -29,13 +30,29 @@ struct CliRun {
   std::string err;    ///< stderr
 };
 
-/// `rearrange ARGUMENTS` (split by the shell), started at construction; wait() collects it.
+/// `rearrange ARGUMENTS`, started at construction; wait() collects it.
 class CliProcess {
  public:
-  explicit CliProcess(const std::string& arguments) {
+  /// ARGUMENTS as one string split by the shell (test-written text only: it is shell syntax).
+  explicit CliProcess(const std::string& arguments)
+      : CliProcess(
+            std::vector<std::string>{"/bin/sh", "-c", std::string(REARRANGE_CLI) + " " + arguments},
+            true) {}
+  /// ARGUMENTS as an argument vector, passed to the CLI as they are (no shell).
+  explicit CliProcess(const std::vector<std::string>& arguments)
+      : CliProcess(withCli(arguments), true) {}
+
+ private:
+  static std::vector<std::string> withCli(std::vector<std::string> arguments) {
+    arguments.insert(arguments.begin(), REARRANGE_CLI);
+    return arguments;
+  }
+  CliProcess(const std::vector<std::string>& argv, bool) {
     EXPECT_TRUE(std::filesystem::exists(REARRANGE_CLI))
         << "build the rearrange_cli target first: " << REARRANGE_CLI;
-    const std::string command = std::string(REARRANGE_CLI) + " " + arguments;
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
     outFile_ = temporaryFile();
     errFile_ = temporaryFile();
     pid_ = ::fork();
@@ -43,11 +60,13 @@ class CliProcess {
       if (!std::freopen(outFile_.c_str(), "w", stdout) ||
           !std::freopen(errFile_.c_str(), "w", stderr))
         ::_exit(127);
-      ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      ::execv(args[0], args.data());
       ::_exit(127);
     }
-    EXPECT_GT(pid_, 0) << "cannot start " << command;
+    EXPECT_GT(pid_, 0) << "cannot start " << argv.back();
   }
+
+ public:
   ~CliProcess() {
     if (pid_ > 0) wait();
   }
@@ -91,6 +110,10 @@ class CliProcess {
 
 /// Runs `rearrange ARGUMENTS` to its end.
 inline CliRun runCli(const std::string& arguments) { return CliProcess(arguments).wait(); }
+/// Runs `rearrange` with exactly these arguments (no shell) to its end.
+inline CliRun runCli(const std::vector<std::string>& arguments) {
+  return CliProcess(arguments).wait();
+}
 
 /// The last non-empty line of `out` as JSON; an empty object if it is not JSON.
 inline nlohmann::json lastJsonLine(const std::string& out) {

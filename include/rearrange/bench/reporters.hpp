@@ -8,30 +8,56 @@
 ///    database (planners = methods; k is the run property `objects`).
 ///  - a plain-text table for the terminal.
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "rearrange/bench/run_record.hpp"
+#include "rearrange/core/version.hpp"
 
 namespace rearrange::bench {
 
+/// What makes two benchmarks' runs comparable: `bench merge` refuses to mix runs made under
+/// different protocols unless told to (--allow-mixed), and the summary states them.
+struct BenchmarkProtocol {
+  std::string version = kVersion;  ///< rearrange version that made the runs
+  std::uint64_t seed = 0;          ///< the user's seed (instances and methods derive from it)
+  double timeLimit = 0.0;          ///< seconds per run (0: none)
+  std::uint64_t workLimit = 0;     ///< work units per run (0: none)
+  int runsPerCell = 0;             ///< instances per (env, k)
+  int roadmapVertices = 0;         ///< arm roadmap samples (0: the environment's default)
+
+  bool operator==(const BenchmarkProtocol& o) const;
+  bool operator!=(const BenchmarkProtocol& o) const { return !(*this == o); }
+  /// "rearrange 0.1.0, seed 1, time limit 10 s per run, no work limit, 15 runs per cell, ...".
+  std::string describe() const;
+};
+
 /// Facts about the benchmark as a whole, written into logs and summaries.
 struct BenchmarkInfo {
-  std::string command;         ///< the command line that produced the results
-  std::string host;            ///< machine name
-  std::string startedAt;       ///< local date and time, "YYYY-MM-DD HH:MM:SS"
-  std::uint64_t seed = 0;
-  double timeLimit = 0.0;      ///< seconds per run
-  int runsPerCell = 0;
-  double totalSeconds = 0.0;   ///< wall time of the whole benchmark
+  std::string command;    ///< the command line that produced the results
+  std::string host;       ///< machine name
+  std::string startedAt;  ///< local date and time, "YYYY-MM-DD HH:MM:SS"
+  /// The protocol of the runs: one, or several for a merge made with --allow-mixed (empty: a
+  /// merge of results that did not record theirs).
+  std::vector<BenchmarkProtocol> protocols;
+  double totalSeconds = 0.0;  ///< wall time of the whole benchmark
   std::vector<std::pair<std::string, double>> precomputeSeconds;  ///< per environment
 };
 
+/// The runs of a runs.json file with the protocols it records (empty for files written before
+/// runs.json recorded them).
+struct BenchmarkRuns {
+  std::vector<BenchmarkProtocol> protocols;
+  std::vector<RunRecord> records;
+};
+
 std::string runsToCsv(const std::vector<RunRecord>& records);
-std::string runsToJson(const std::vector<RunRecord>& records);
+std::string runsToJson(const std::vector<RunRecord>& records,
+                       const std::vector<BenchmarkProtocol>& protocols);
 /// Parses what runsToJson wrote (for `bench merge`); throws Error(Parse/Schema, source, ...).
-std::vector<RunRecord> runsFromJson(const std::string& text, const std::string& source);
+BenchmarkRuns runsFromJson(const std::string& text, const std::string& source);
 std::string summaryMarkdown(const std::vector<RunRecord>& records, const BenchmarkInfo& info);
 /// The OMPL benchmark log of one environment's runs.
 std::string omplLog(const std::string& env, const std::vector<RunRecord>& records,
@@ -39,8 +65,11 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
 /// A fixed-width table of the cell summaries, for stdout.
 void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records);
 
-/// Writes runs.csv, runs.json, summary.md and one <env>.log per environment into `dir`
-/// (created if missing).
+/// The files writeReports() writes for these environments: runs.csv, runs.json, summary.md and
+/// one <env>.log per environment (the CLI checks them before the benchmark runs).
+std::vector<std::string> reportFiles(const std::vector<std::string>& envs);
+
+/// Writes reportFiles() into `dir` (created if missing).
 void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
                   const BenchmarkInfo& info);
 

@@ -19,7 +19,7 @@ struct BenchmarkRequest {
   std::vector<int> objectCounts;     ///< k values
   std::vector<std::string> methods;  ///< registry names
   int runs = 15;                     ///< instances per (k)
-  double timeLimit = 10.0;           ///< seconds per run (<= 0: none)
+  double timeLimit = 10.0;           ///< seconds per run (0: none; >= 0)
   std::uint64_t workLimit = 0;       ///< work units per run (0: none); makes runs deterministic
   std::uint64_t seed = 1;
   int shardIndex = 0;
@@ -32,6 +32,11 @@ struct BenchmarkProgress {
   std::size_t solved = 0;
   double elapsedSeconds = 0.0;
 };
+
+/// Checks what a request can be checked for without its environment (every k >= 1, runs >= 1,
+/// a time limit >= 0, methods given, a valid shard): the CLI calls it before building anything.
+/// @throws Error(InvalidArgument) naming the option at fault.
+void checkRequest(const BenchmarkRequest& request);
 
 /// The seed of instance `run` with k objects in `env`, derived from the user's seed.
 std::uint64_t instanceSeed(std::uint64_t seed, const std::string& env, int k, int run);

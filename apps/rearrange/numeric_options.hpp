@@ -1,0 +1,127 @@
+#pragma once
+// The one parser of the CLI's numeric options. Every number on the command line either means
+// what it says or the command exits 2 naming the option: the whole text must be the number
+// (no "10s", no empty value), an integer must be in its range (an unsigned option refuses
+// "-1" instead of wrapping it to 2^64 - 1), a real must be finite and in its range, and a time
+// limit is >= 0 seconds where 0, "inf" and anything too large for the clock mean no limit.
+// The add*() functions parse while CLI11 reads the command line; the Error they raise exits 2
+// before the command starts.
+
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <type_traits>
+
+#include "rearrange/core/error.hpp"
+
+namespace rearrange::cli {
+
+/// Most roadmap vertices an option may ask for (far beyond any benchmark's 3000; more would not
+/// fit a workstation's memory with the labels).
+constexpr int kMaxRoadmapVertices = 1000000;
+
+/// `text` as an integer of type T in [min, max].
+/// @throws Error(InvalidArgument, name) otherwise.
+template <typename T>
+T parseInteger(const std::string& name, const std::string& text, T min, T max) {
+  static_assert(std::is_integral<T>::value, "integers only");
+  T value{};
+  const char* begin = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(begin, end, value);
+  const auto range = [&] {
+    return " (an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "])";
+  };
+  const bool negative = std::is_unsigned<T>::value && begin != end && *begin == '-' &&
+                        text.find_first_not_of("0123456789", 1) == std::string::npos &&
+                        text.size() > 1;
+  if (!negative && (begin == end || stop != end ||
+                    (error != std::errc() && error != std::errc::result_out_of_range)))
+    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is not an integer" + range());
+  if (negative || error == std::errc::result_out_of_range || value < min || value > max)
+    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range());
+  return value;
+}
+
+/// `text` as a number (infinity included), the whole text used; NaN if it is not one (or NaN).
+inline double toReal(const std::string& text) {
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return std::nan("");
+  char* stop = nullptr;
+  const double value = std::strtod(text.c_str(), &stop);
+  return stop == text.c_str() + text.size() ? value : std::nan("");
+}
+
+/// `text` as a finite real in [min, max].
+/// @throws Error(InvalidArgument, name) otherwise.
+inline double parseReal(const std::string& name, const std::string& text, double min, double max) {
+  const double value = toReal(text);
+  std::ostringstream range;
+  range << " (a number in [" << min << ", " << max << "])";
+  if (std::isnan(value))
+    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is not a number" + range.str());
+  if (!(value >= min && value <= max))
+    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range.str());
+  return value;
+}
+
+/// `text` as a time limit in seconds: >= 0; 0 and infinity (or any limit too large for the
+/// clock, which Termination treats as none) mean no limit. NaN and negative values are refused.
+/// @throws Error(InvalidArgument, name) otherwise.
+inline double parseSeconds(const std::string& name, const std::string& text) {
+  const double seconds = toReal(text);
+  if (std::isnan(seconds))
+    throw Error(ErrorKind::InvalidArgument, name,
+                "'" + text + "' is not a number of seconds (>= 0; 0 or inf: no limit)");
+  if (seconds < 0.0)
+    throw Error(ErrorKind::InvalidArgument, name,
+                "'" + text + "' is negative (seconds >= 0; 0 or inf: no limit)");
+  return std::isinf(seconds) ? 0.0 : seconds;
+}
+
+/// Adds `name`, an integer option of type T in [min, max], storing into `target`.
+template <typename T>
+CLI::Option* addInteger(CLI::App& app, const std::string& name, T& target, const std::string& help,
+                        T min = std::numeric_limits<T>::min(),
+                        T max = std::numeric_limits<T>::max()) {
+  return app
+      .add_option_function<std::string>(
+          name,
+          [&target, name, min, max](const std::string& text) {
+            target = parseInteger<T>(name, text, min, max);
+          },
+          help)
+      ->default_str(std::to_string(target));
+}
+
+/// Adds `name`, a finite real option in [min, max], storing into `target`.
+inline CLI::Option* addReal(CLI::App& app, const std::string& name, double& target,
+                            const std::string& help, double min, double max) {
+  std::ostringstream shown;
+  shown << target;
+  return app
+      .add_option_function<std::string>(
+          name,
+          [&target, name, min, max](const std::string& text) {
+            target = parseReal(name, text, min, max);
+          },
+          help)
+      ->default_str(shown.str());
+}
+
+/// Adds `name`, a time limit in seconds (see parseSeconds()), storing into `target`.
+inline CLI::Option* addSeconds(CLI::App& app, const std::string& name, double& target,
+                               const std::string& help) {
+  std::ostringstream shown;
+  shown << target;
+  return app
+      .add_option_function<std::string>(
+          name, [&target, name](const std::string& text) { target = parseSeconds(name, text); },
+          help)
+      ->default_str(shown.str());
+}
+
+}  // namespace rearrange::cli

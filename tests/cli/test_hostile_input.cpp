@@ -1,0 +1,319 @@
+// The hostile-input table (docs/hostile-inputs.md): each row runs the `rearrange` binary with an
+// argument vector (no shell) on an input a hostile or careless user could give, and checks the
+// exit code, that stderr names the option or file at fault and the problem, that no result line
+// is printed, that no file appeared in the scratch directory (the roadmap cache included: every
+// row fails before the expensive part) and that no raw control character reached the terminal.
+// Beside the table: the shell-injection, time-limit, cache and `bench merge` cases, which need a
+// run to succeed.
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../roadmap/arm_test_scene.hpp"
+#include "cli_run.hpp"
+#include "rearrange/bench/reporters.hpp"
+#include "rearrange/core/file_io.hpp"
+
+namespace rearrange::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = REARRANGE_DATA_DIR;
+const std::string kProblem = kData + "/problems/grid_tabletop_4.json";
+
+/// One row: a hostile input and what the CLI must answer.
+struct HostileCase {
+  std::string what;                    ///< the class of input (docs/hostile-inputs.md)
+  std::vector<std::string> args;       ///< "{dir}" stands for the scratch directory
+  std::vector<std::string> stderrHas;  ///< parts stderr must contain ("{dir}" as above)
+};
+
+/// Every path in `dir`, recursively.
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) out.insert(entry.path().string());
+  return out;
+}
+
+std::string expand(std::string text, const std::string& dir) {
+  for (std::size_t at; (at = text.find("{dir}")) != std::string::npos;) text.replace(at, 5, dir);
+  return text;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+/// Control characters other than newline and tab (what the terminal would act on).
+bool hasRawControl(const std::string& text) {
+  for (unsigned char c : text)
+    if ((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f) return true;
+  return false;
+}
+
+class HostileInput : public ::testing::Test {
+ protected:
+  HostileInput() {
+    const std::string d = dir_.path().string();
+    EXPECT_EQ(::mkfifo((d + "/fifo.json").c_str(), 0600), 0);
+    EXPECT_EQ(::mkfifo((d + "/fifo.obj").c_str(), 0600), 0);
+    std::ofstream(d + "/file") << "x";
+    fs::create_symlink(d + "/loop2.json", d + "/loop.json");
+    fs::create_symlink(d + "/loop.json", d + "/loop2.json");
+    std::ofstream(d + "/big.json").close();
+    fs::resize_file(d + "/big.json", kMaxInputFileBytes + 1);
+    editScene("no_urdf_scene.json",
+              [&](nlohmann::json& s) { s["robot"]["urdf"] = d + "/missing.urdf"; });
+    editScene("fifo_mesh_scene.json", [&](nlohmann::json& s) {
+      s["static_obstacles"][1]["shape"]["file"] = d + "/fifo.obj";
+    });
+    nlohmann::json forged = {{"scene", kData + "/scenes/tabletop.json"}};
+    forged["objects"] = {{{"name", "c0"},
+                          {"type", "teapot\n\x1b[2Jerror: forged line\x07"},
+                          {"start", {{"x", 0.6}, {"y", 0.1}}},
+                          {"goal", {{"x", 0.65}, {"y", 0.2}}}}};
+    std::ofstream(d + "/forged.json") << forged.dump(1);
+  }
+
+  void editScene(const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json scene = nlohmann::json::parse(readTextFile(dir_.scene("tabletop")));
+    edit(scene);
+    std::ofstream(dir_.file(name)) << scene.dump(1);
+  }
+
+  /// Runs `row` and checks it was refused with exit 2, said why, printed no result, wrote
+  /// nothing and escaped every control character.
+  void expectRefused(const HostileCase& row) {
+    const std::string d = dir_.path().string();
+    std::vector<std::string> args;
+    for (const std::string& a : row.args) args.push_back(expand(a, d));
+    const std::set<std::string> before = listing(dir_.path());
+    const CliRun r = runCli(args);
+    SCOPED_TRACE(row.what + ": rearrange " + ::testing::PrintToString(args));
+    EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+    for (const std::string& part : row.stderrHas)
+      EXPECT_TRUE(contains(r.err, expand(part, d))) << "stderr lacks '" << expand(part, d) << "':\n"
+                                                    << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(hasRawControl(r.err)) << r.err;
+    EXPECT_EQ(listing(dir_.path()), before) << "a file appeared";
+  }
+
+  ArmTestDir dir_;
+};
+
+/// `command` with the `defaults` options (option, value) that `extra` does not give, then `extra`.
+std::vector<std::string> withDefaults(
+    std::vector<std::string> command,
+    const std::vector<std::pair<std::string, std::string>>& defaults,
+    const std::vector<std::string>& extra) {
+  for (const auto& [option, value] : defaults)
+    if (std::find(extra.begin(), extra.end(), option) == extra.end())
+      command.insert(command.end(), {option, value});
+  command.insert(command.end(), extra.begin(), extra.end());
+  return command;
+}
+
+/// solve on the 4-object tabletop example, with the cache in the scratch directory (so a row
+/// that built the environment would leave it behind).
+std::vector<std::string> solve(const std::vector<std::string>& extra,
+                               const std::string& problem = kProblem) {
+  return withDefaults({"solve", problem},
+                      {{"--method", "fmrs"}, {"--vertices", "300"}, {"--cache-dir", "{dir}/cache"}},
+                      extra);
+}
+std::vector<std::string> bench(const std::vector<std::string>& extra) {
+  return withDefaults({"bench", "--no-plots"},
+                      {{"--env", "tabletop"},
+                       {"--objects", "2"},
+                       {"--runs", "1"},
+                       {"--vertices", "300"},
+                       {"--cache-dir", "{dir}/cache"},
+                       {"--out", "{dir}/out"}},
+                      extra);
+}
+std::vector<std::string> validate(const std::vector<std::string>& extra) {
+  return withDefaults(
+      {"validate", kProblem,
+       std::string(REARRANGE_TEST_DIR) + "/validate/data/grid_tabletop_4.fmrs.plan.json"},
+      {}, extra);
+}
+
+const std::vector<HostileCase>& table() {
+  static const std::vector<HostileCase> rows = {
+      // Numbers on the command line: mean what they say or exit 2 naming the option.
+      {"negative time limit", solve({"--time-limit", "-1"}), {"--time-limit", "negative"}},
+      {"NaN time limit", solve({"--time-limit", "nan"}), {"--time-limit", "not a number"}},
+      {"time limit with a unit", solve({"--time-limit", "10s"}), {"--time-limit", "'10s'"}},
+      {"negative seed", solve({"--seed", "-1"}), {"--seed", "'-1' is out of range"}},
+      {"seed beyond 64 bits",
+       solve({"--seed", "18446744073709551616"}),
+       {"--seed", "out of range"}},
+      {"negative work limit", solve({"--work-limit", "-5"}), {"--work-limit", "out of range"}},
+      {"zero vertices", solve({"--vertices", "0"}), {"--vertices", "out of range"}},
+      {"bench negative time limit", bench({"--time-limit", "-1"}), {"--time-limit", "negative"}},
+      {"bench NaN time limit", bench({"--time-limit", "nan"}), {"--time-limit", "not a number"}},
+      {"bench negative seed", bench({"--seed", "-1"}), {"--seed", "out of range"}},
+      {"bench zero runs", bench({"--runs", "0"}), {"--runs", "out of range"}},
+      {"bench zero jobs", bench({"--jobs", "0"}), {"--jobs", "out of range"}},
+      {"bench fractional vertices", bench({"--vertices", "1.5"}), {"--vertices", "not an integer"}},
+      {"bench shard out of range", bench({"--shard", "2/2"}), {"--shard", "out of range"}},
+      {"roadmap negative seed",
+       {"roadmap", kData + "/scenes/tabletop.json", "--seed", "-1", "--cache-dir", "{dir}/cache"},
+       {"--seed", "out of range"}},
+      {"roadmap zero threads",
+       {"roadmap", kData + "/scenes/tabletop.json", "--threads", "0", "--cache-dir", "{dir}/cache"},
+       {"--threads", "out of range"}},
+      {"validate step far too fine",
+       validate({"--max-joint-step", "1e-12"}),
+       {"--max-joint-step", "out of range"}},
+      {"validate step coarser than the planner",
+       validate({"--max-joint-step", "1"}),
+       {"--max-joint-step", "out of range"}},
+      {"validate NaN step",
+       validate({"--max-joint-step", "nan"}),
+       {"--max-joint-step", "not a number"}},
+      // Cheap arguments are checked before any environment is built (no cache appears).
+      {"bench zero objects", bench({"--objects", "0"}), {"--objects", "'0' is out of range"}},
+      {"bench objects not a number",
+       bench({"--objects", "2,x"}),
+       {"--objects", "'x' is not an integer"}},
+      {"bench unknown method", bench({"--methods", "astar"}), {"--methods", "astar"}},
+      // Output paths: refused before solving; special files are never replaced.
+      {"plan to a character device",
+       solve({"--out", "/dev/null"}),
+       {"/dev/null", "character device"}},
+      {"plan to a FIFO", solve({"--out", "{dir}/fifo.json"}), {"{dir}/fifo.json", "FIFO"}},
+      {"plan below a file", solve({"--out", "{dir}/file/plan.json"}), {"'{dir}/file' is a file"}},
+      {"plan to a directory", solve({"--out", "{dir}"}), {"it is a directory"}},
+      {"bench output is a file", bench({"--out", "{dir}/file"}), {"{dir}/file", "not a directory"}},
+      {"bench output below a file", bench({"--out", "{dir}/file/out"}), {"'{dir}/file' is a file"}},
+      {"roadmap cache is a file",
+       {"roadmap", kData + "/scenes/tabletop.json", "--cache-dir", "{dir}/file"},
+       {"{dir}/file", "not a directory"}},
+      // Special input files: refused at once, never read.
+      {"scene is a FIFO", {"scene", "{dir}/fifo.json"}, {"{dir}/fifo.json", "FIFO"}},
+      {"problem is a FIFO", solve({}, "{dir}/fifo.json"), {"{dir}/fifo.json", "FIFO"}},
+      {"plan is a FIFO", {"validate", kProblem, "{dir}/fifo.json"}, {"{dir}/fifo.json", "FIFO"}},
+      {"scene is a device", {"scene", "/dev/zero"}, {"/dev/zero", "character device"}},
+      {"scene is a symlink loop", {"scene", "{dir}/loop.json"}, {"{dir}/loop.json", "loop"}},
+      {"scene below a file", {"scene", "{dir}/file/scene.json"}, {"'{dir}/file' is a file"}},
+      {"scene above the size bound", {"scene", "{dir}/big.json"}, {"{dir}/big.json", "64 MiB"}},
+      {"mesh is a FIFO",
+       {"scene", "{dir}/fifo_mesh_scene.json"},
+       {"{dir}/fifo_mesh_scene.json", "static_obstacles[1].shape.file", "FIFO"}},
+      // The scene's robot.urdf is the URDF: a missing one names the scene and the file.
+      {"scene names a missing URDF",
+       {"scene", "{dir}/no_urdf_scene.json"},
+       {"{dir}/no_urdf_scene.json", "{dir}/missing.urdf", "does not exist"}},
+      {"solve on a scene naming a missing URDF",
+       solve({}, "{dir}/no_urdf_problem.json"),
+       {"{dir}/no_urdf_scene.json", "{dir}/missing.urdf"}},
+      // Control characters from input files are escaped in messages.
+      {"object type with a newline and escapes",
+       solve({}, "{dir}/forged.json"),
+       {"teapot\\n\\x1b[2Jerror: forged line\\x07"}},
+  };
+  return rows;
+}
+
+TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
+  nlohmann::json problem = nlohmann::json::parse(readTextFile(kProblem));
+  problem["scene"] = dir_.file("no_urdf_scene.json");
+  std::ofstream(dir_.file("no_urdf_problem.json")) << problem.dump(1);
+  for (const HostileCase& row : table()) expectRefused(row);
+}
+
+TEST_F(HostileInput, NoForgedLineReachesTheTerminal) {
+  const CliRun r = runCli(solve({}, dir_.file("forged.json")));
+  EXPECT_EQ(r.exitCode, 2);
+  std::istringstream lines(r.err);
+  int errorLines = 0;
+  for (std::string line; std::getline(lines, line);) errorLines += line.rfind("error:", 0) == 0;
+  EXPECT_EQ(errorLines, 1) << r.err;
+}
+
+TEST_F(HostileInput, NoArgumentReachesAShell) {
+  // Before: the plotting step ran `python3 'script' '<out>'` through std::system.
+  const std::string out = dir_.file("o'; touch " + dir_.file("PWNED") + "; echo '");
+  const CliRun r = runCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1", "--methods",
+                           "fmrs", "--work-limit", "1000", "--out", out});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.file("PWNED"))) << "the output folder's name ran as a command";
+  EXPECT_TRUE(fs::exists(out + "/runs.json"));
+}
+
+TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
+  // Before: 1e10 s overflowed the deadline, and every run timed out at once.
+  for (const std::string limit : {"1e10", "inf"}) {
+    const std::string out = dir_.file("limit_" + limit);
+    const CliRun r =
+        runCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1", "--methods", "fmrs",
+                "--time-limit", limit, "--no-plots", "--out", out});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json runs = nlohmann::json::parse(readTextFile(out + "/runs.json"));
+    EXPECT_TRUE(runs.at("runs").at(0).at("solved").get<bool>()) << limit << ": " << runs.dump();
+  }
+}
+
+TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
+  bench::RunRecord run;
+  run.env = "planar";
+  run.objects = 2;
+  run.method = "fmrs";
+  run.seed = 7;
+  run.status = "exact solution";
+  run.solved = run.valid = true;
+  bench::BenchmarkProtocol protocol;
+  protocol.seed = 1;
+  protocol.timeLimit = 10;
+  protocol.runsPerCell = 1;
+  const auto folder = [&](const std::string& name, const bench::RunRecord& r,
+                          const bench::BenchmarkProtocol& p) {
+    fs::create_directories(dir_.file(name));
+    std::ofstream(dir_.file(name) + "/runs.json") << bench::runsToJson({r}, {p});
+    return dir_.file(name);
+  };
+  const std::string a = folder("a", run, protocol);
+  const std::string twin = folder("twin", run, protocol);
+  bench::RunRecord other = run;
+  other.run = 1;
+  bench::BenchmarkProtocol longer = protocol;
+  longer.timeLimit = 60;
+  const std::string mixed = folder("mixed", other, longer);
+  const std::string same = folder("same", other, protocol);
+
+  CliRun r = runCli({"bench", "merge", a, twin, "--out", dir_.file("m1")});
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "holds run 0 of planar k=2 fmrs")) << r.err;
+  r = runCli({"bench", "merge", a, mixed, "--out", dir_.file("m2")});
+  EXPECT_EQ(r.exitCode, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--allow-mixed")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.file("m2")));
+  r = runCli({"bench", "merge", a, mixed, "--allow-mixed", "--out", dir_.file("m3")});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::string summary = readTextFile(dir_.file("m3") + "/summary.md");
+  EXPECT_TRUE(contains(summary, "MIXED")) << summary;
+  EXPECT_TRUE(contains(summary, "time limit 60.0 s per run")) << summary;
+  r = runCli({"bench", "merge", a, same, "--out", dir_.file("m4")});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(
+      contains(readTextFile(dir_.file("m4") + "/summary.md"), "Protocol: " + protocol.describe()));
+  const nlohmann::json merged = nlohmann::json::parse(readTextFile(dir_.file("m4") + "/runs.json"));
+  EXPECT_EQ(merged.at("runs").size(), 2u);
+}
+
+}  // namespace
+}  // namespace rearrange::testing
