@@ -245,11 +245,13 @@ void ArmLabels::blockedModes(EdgeId edge, const std::vector<LabelMode>& modes,
   for (std::size_t m = 0; m < modes.size(); ++m) {
     const LabelMode& mode = modes[m];
     if (mode.kind == MotionKind::Transit) continue;  // every graph edge is a valid arm motion
-    bool approach = false;  // of a pose of this type in a grasp of this class: checked at build
+    // An approach of a pose of this type in a grasp of this grasp's class: checked at build.
+    const world::GraspSet& grasps = setup_->graspSet(mode.heldType);
+    bool approach = false;
     for (const VertexId v : {a, b})
       approach |= graph_.kind(v) == VertexKind::Grasp &&
                   pool_.type(graph_.vertexPose(v)) == mode.heldType &&
-                  setup_->graspSet(mode.heldType).graspClass(graph_.vertexGrasp(v)) == mode.grasp;
+                  grasps.graspClass(graph_.vertexGrasp(v)) == grasps.graspClass(mode.grasp);
     if (approach) continue;
     held.push_back(&setup_->heldObject(mode.heldType, mode.grasp));
     modeOfHeld.push_back(m);

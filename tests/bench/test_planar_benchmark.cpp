@@ -94,7 +94,7 @@ TEST(PlanarBenchmark, ShardsCoverEachRunOnceAndWorkCappedRunsRepeat) {
 TEST(PlanarBenchmark, RunsRoundTripThroughJsonAndCsvHasOneRowEach) {
   const auto env = planar();
   const std::vector<RunRecord> records = runBenchmark(*env, request());
-  const std::vector<RunRecord> back = runsFromJson(runsToJson(records), "runs.json");
+  const std::vector<RunRecord> back = runsFromJson(runsToJson(records, {}), "runs.json").records;
   ASSERT_EQ(back.size(), records.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
     EXPECT_EQ(back[i].method, records[i].method);
@@ -121,7 +121,7 @@ TEST(PlanarBenchmark, TheMcrModeIsRecordedInEveryReportAndExactGivesValidPlans) 
   }
   EXPECT_GE(solved, 4);  // the k = 2 instances at least
 
-  const std::vector<RunRecord> back = runsFromJson(runsToJson(records), "runs.json");
+  const std::vector<RunRecord> back = runsFromJson(runsToJson(records, {}), "runs.json").records;
   ASSERT_EQ(back.size(), records.size());
   for (std::size_t i = 0; i < records.size(); ++i) EXPECT_EQ(back[i].mcr, records[i].mcr);
   const std::string csv = runsToCsv(records);
@@ -150,7 +150,7 @@ TEST(PlanarBenchmark, RunsFromBeforeTheMcrColumnWereGreedy) {
       "invalid_reason": "", "seconds": 0.1, "time_limit": 1, "overrun": 0, "moves": 2,
       "primitive_calls": 1, "primitive_seconds": 0.1, "iterations": 0, "start_tree_size": 0,
       "goal_tree_size": 0, "queries": 2, "nodes_expanded": 9, "plan_digest": "ab"}]})";
-  std::vector<RunRecord> runs = runsFromJson(old, "old.json");
+  std::vector<RunRecord> runs = runsFromJson(old, "old.json").records;
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].mcr, "greedy");
 }

@@ -39,7 +39,7 @@ TEST(BenchCli, EveryMethodStopsNearItsTimeLimitAndTheOverrunIsRecorded) {
   const double limit = 1.0;
   const double tolerance = std::max(0.05 * limit, 0.1);
   const nlohmann::json runs =
-      bench("--env shelf --objects 4 --runs 1 --time-limit 1 --vertices 300 --methods all",
+      bench("--env shelf-deep --objects 4 --runs 1 --time-limit 1 --vertices 300 --methods all",
             dir.file("out"));
   std::set<std::string> methods;
   int stoppedByTheLimit = 0;
@@ -121,7 +121,7 @@ TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
   const std::string log = readTextFile(out + "/planar.log");
   EXPECT_NE(log.find("\nbirrt-fmrs\n1 common properties\nmcr STRING = exact\n"), std::string::npos)
       << log;
-  EXPECT_NE(readTextFile(out + "/summary.md").find("; MCR exact;"), std::string::npos);
+  EXPECT_NE(readTextFile(out + "/summary.md").find("| birrt-fmrs [exact] |"), std::string::npos);
 
   const std::string merged = dir.file("merged");
   const CliRun m = runCli("bench merge " + out + " --out " + merged);

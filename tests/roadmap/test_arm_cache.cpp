@@ -6,6 +6,7 @@
 
 #include <algorithm>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -118,6 +119,36 @@ TEST(RoadmapCache, SecondBuildWithTheSameKeyLoadsAnEqualEnvironment) {
   EXPECT_EQ(files, 1u);
 }
 
+TEST(RoadmapCache, AnUnwritableDirectoryIsWarnedOnceAndSkipped) {
+  // Before: the save threw, and the run lost the environment it had built.
+  const Env& env = Env::get();
+  testing::ArmTestDir dir;
+  std::ofstream(dir.file("file")) << "x";
+  std::vector<std::string> log;
+  const RoadmapCache cache(dir.file("file") + "/cache",
+                           RoadmapCache::environmentKey(*env.setup, smallOptions()),
+                           [&](const std::string& line) { log.push_back(line); });
+  EXPECT_FALSE(cache.saveRoadmap(*env.built));
+  EXPECT_FALSE(cache.saveRoadmap(*env.built));
+  ASSERT_EQ(log.size(), 1u) << "one warning per process";
+  EXPECT_NE(log[0].find("warning: cache: cannot write"), std::string::npos) << log[0];
+}
+
+TEST(RoadmapCache, ASaveReclaimsTemporaryFilesOfKilledWriters) {
+  const Env& env = Env::get();
+  Cache c(env);
+  std::filesystem::create_directories(c.cache.directory());
+  const std::string left = c.cache.directory() + "/." +
+                           std::filesystem::path(c.cache.roadmapPath()).filename().string() +
+                           ".tmp-4242-0";
+  std::ofstream(left) << "half a roadmap";
+  std::filesystem::last_write_time(
+      left, std::filesystem::file_time_type::clock::now() - std::chrono::hours(2));
+  EXPECT_TRUE(c.cache.saveRoadmap(*env.built));
+  EXPECT_FALSE(std::filesystem::exists(left));
+  EXPECT_TRUE(std::filesystem::exists(c.cache.roadmapPath()));
+}
+
 TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
   const Env& env = Env::get();
   Cache c(env);
@@ -169,12 +200,13 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   EXPECT_EQ(c.cache.loadLabels(labels, graph.edgeCount(), poses), 0u);
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3)
     labels.labels(e, LabelMode::transit());
-  labels.labels(0, LabelMode::transfer(0, 3));
+  labels.labels(0, LabelMode::transfer(0, 10));
   const std::size_t saved = c.cache.saveLabels(labels, graph.edgeCount(), poses);
-  // Each labelled edge in every used mode (one pass labels them all), plus (0, 3) if unused.
+  // Each labelled edge in every used mode (one pass labels them all), plus the top-grasp class
+  // (0, 10) if unused.
   const std::vector<LabelMode>& used = labels.usedModes();
   const bool modeUsed =
-      std::find(used.begin(), used.end(), LabelMode::transfer(0, 3)) != used.end();
+      std::find(used.begin(), used.end(), LabelMode::transfer(0, 10)) != used.end();
   EXPECT_EQ(saved, (graph.edgeCount() + 2) / 3 * used.size() + (modeUsed ? 0 : 1));
 
   ArmLabels fresh(env.setup, graph, env.built->pool);

@@ -47,10 +47,13 @@ Expected bruteForce(const ArmSetup& setup, const LabeledGraph& graph, const worl
       mode.kind == MotionKind::Transfer ? &setup.heldObject(mode.heldType, mode.grasp) : nullptr;
   Expected out;
   const int n = setup.motionSteps(a, b);
+  // An approach edge in a grasp of the held grasp's class rests the object where it stands.
   bool approach = false;
   for (const VertexId v : {graph.edgeSource(e), graph.edgeTarget(e)})
-    approach |= graph.kind(v) == VertexKind::Grasp && held && graph.vertexGrasp(v) == mode.grasp &&
-                pool.type(graph.vertexPose(v)) == mode.heldType;
+    approach |= graph.kind(v) == VertexKind::Grasp && held &&
+                pool.type(graph.vertexPose(v)) == mode.heldType &&
+                setup.graspSet(mode.heldType).graspClass(graph.vertexGrasp(v)) ==
+                    setup.graspSet(mode.heldType).graspClass(mode.grasp);
   if (held && !approach)
     for (int k = 0; k <= n && !out.blocked; ++k)
       out.blocked =
@@ -138,11 +141,13 @@ TEST(ArmLabels, PrecomputedOnTwoThreadsEqualsLazyAndIsNotCountedAsComputed) {
   const Shelf& s = Shelf::get();
   ArmLabels lazy(s.setup, s.roadmap->graph, s.roadmap->pool);
   ArmLabels pre(s.setup, s.roadmap->graph, s.roadmap->pool);
-  EXPECT_EQ(pre.modes().size(), 1 + s.setup->graspSet(0).size());
-  std::set<GraspId> used;
+  // One transfer mode per grasp class: the cylinder's side grasps, and its top grasps.
+  const world::GraspSet& grasps = s.setup->graspSet(0);
+  EXPECT_EQ(pre.modes().size(), 3u);
+  std::set<GraspId> used;  // classes
   for (const auto& configs : s.roadmap->grasps)
-    for (const GraspConfiguration& g : configs) used.insert(g.grasp);
-  EXPECT_LT(used.size(), s.setup->graspSet(0).size()) << "no pose is grasped from the back";
+    for (const GraspConfiguration& g : configs) used.insert(grasps.graspClass(g.grasp));
+  EXPECT_EQ(used, std::set<GraspId>{0}) << "no overhand grasp in the shelf";
   EXPECT_EQ(pre.precompute(true, 2), (1 + used.size()) * s.roadmap->graph.edgeCount());
   EXPECT_EQ(pre.labelsComputed(), 0u);
   EXPECT_EQ(pre.precompute(true, 2), 0u) << "nothing left to compute";

@@ -58,7 +58,7 @@ TEST(SolvedPlans, PlansOfTheMonotoneAndTaskPlannersAreValid) {
   for (const auto& [problem, method] :
        std::vector<std::pair<std::string, std::string>>{{"grid_tabletop_4", "mrs"},
                                                         {"grid_tabletop_4", "fmrs"},
-                                                        {"grid_shelf_4", "birrt-fmrs"},
+                                                        {"grid_shelf_deep_4", "birrt-fmrs"},
                                                         {"shelf_nonmonotone_swap", "birrt-fmrs"}}) {
     const Solved& s = solved(problem, method);
     const ValidationReport report = s.validate(s.file);
@@ -73,7 +73,7 @@ TEST(SolvedPlans, TheDefaultStepChecksFinerThanThePlanner) {
   // Between two states the validator checks, no point of the arm or of a held object moves more
   // than sum_i R_i * maxJointStep (R_i: joint i's reach, ArmSetup::jointReach()); the planner
   // checks states `resolution` apart. The default must be well below.
-  const Solved& s = solved("grid_shelf_4", "birrt-fmrs");
+  const Solved& s = solved("grid_shelf_deep_4", "birrt-fmrs");
   const double bound = s.setup->jointReach().sum() * ValidatorOptions().maxJointStep;
   EXPECT_LT(bound, 0.75 * s.setup->options().resolution) << bound << " m";
 }
@@ -118,7 +118,7 @@ TEST(SolvedPlans, ATransferWaypointPushedIntoTheTableIsCaught) {
 }
 
 TEST(SolvedPlans, AnotherGraspIdThanTheConfigurationsIsCaught) {
-  const Solved& s = solved("grid_shelf_4", "birrt-fmrs");
+  const Solved& s = solved("grid_shelf_deep_4", "birrt-fmrs");
   world::PlanFile f = s.file;
   Move& m = f.plan.moves[2];
   m.grasp = (m.grasp + 4) % 8;  // the side grasp opposite the one solved for
@@ -131,7 +131,7 @@ TEST(SolvedPlans, AnotherGraspIdThanTheConfigurationsIsCaught) {
 
 TEST(SolvedPlans, APlanReplayedAgainstAnotherProblemIsAMismatch) {
   const Solved& tabletop = solved("grid_tabletop_4", "mrs");
-  const Solved& shelf = solved("grid_shelf_4", "birrt-fmrs");
+  const Solved& shelf = solved("grid_shelf_deep_4", "birrt-fmrs");
   try {
     shelf.validator->validate(shelf.problem, tabletop.file);
     ADD_FAILURE() << "no error";
