@@ -5,7 +5,8 @@
 // `--mcr exact` reported in the JSON line. Problems whose file name contains "nonmonotone" must
 // not be solved by mRS (complete for monotone instances) and must be by the Bi-RRT with each
 // primitive and by PRM(fmRS): in the shelf swap the back object must leave past the front one,
-// which has to move away and come back.
+// which has to move away and come back. On the wide shelf the symmetric cups are regrasped, and
+// the same plan is refused for cups declared without symmetry.
 //
 // The arm environments are built with a small roadmap and cached in a directory under the system
 // temporary folder, shared by runs (the cache is keyed by the files' contents).
@@ -17,11 +18,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "../cli/cli_run.hpp"
+#include "rearrange/core/file_io.hpp"
 
 namespace {
 
@@ -110,6 +113,7 @@ void expectSolvedAndValid(const std::string& name, const std::string& method) {
 const std::map<std::string, std::vector<std::string>> kSolvedBy = {
     {"grid_tabletop_4", {"mrs", "fmrs"}},
     {"grid_shelf_deep_4", {"birrt-fmrs"}},
+    {"grid_shelf_8", {"birrt-fmrs"}},
 };
 
 TEST(SolveValidateCli, ThereAreTabletopShelfAndNonmonotoneExamples) {
@@ -119,7 +123,8 @@ TEST(SolveValidateCli, ThereAreTabletopShelfAndNonmonotoneExamples) {
                        [&](const std::string& n) { return contains(n, part); });
   };
   EXPECT_TRUE(any("tabletop_4"));
-  EXPECT_TRUE(any("shelf_4"));
+  EXPECT_TRUE(any("shelf_deep_4"));
+  EXPECT_TRUE(any("shelf_8"));
   EXPECT_TRUE(any("nonmonotone"));
   for (const std::string& name : names)
     EXPECT_TRUE(contains(name, "nonmonotone") || kSolvedBy.count(name))
@@ -129,6 +134,30 @@ TEST(SolveValidateCli, ThereAreTabletopShelfAndNonmonotoneExamples) {
 TEST(SolveValidateCli, ExamplesAreSolvedAndTheirPlansValidate) {
   for (const auto& [name, methods] : kSolvedBy)
     for (const std::string& method : methods) expectSolvedAndValid(name, method);
+}
+
+TEST(SolveValidateCli, TheWideShelfIsSolvedByRegraspingItsSymmetricCups) {
+  expectSolvedAndValid("grid_shelf_8", "birrt-fmrs");
+  const Solved& s = solve(problemPath("grid_shelf_8"), "birrt-fmrs");
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(s.plan));
+  int regrasps = 0;
+  for (const nlohmann::json& move : plan.at("moves"))
+    regrasps += move.at("grasp") != move.at("place_grasp");
+  EXPECT_GE(regrasps, 1) << "no move changed grasp: the test shows nothing";
+  // The same plan, with the cups declared without symmetry: the regrasps are refused.
+  std::string scene = rearrange::readTextFile(kData + "/scenes/shelf.json");
+  scene = std::regex_replace(scene, std::regex("\"\\.\\./"), "\"" + kData + "/");
+  scene = std::regex_replace(scene, std::regex("\"name\": \"cylinder\","),
+                             "\"name\": \"cylinder\", \"symmetry\": \"none\",");
+  fs::create_directories(scratch() / "scenes");
+  fs::create_directories(scratch() / "problems");
+  std::ofstream(scratch() / "scenes" / "shelf.json") << scene;
+  fs::copy_file(problemPath("grid_shelf_8"), scratch() / "problems" / "grid_shelf_8.json",
+                fs::copy_options::overwrite_existing);
+  const CliRun v =
+      runCli("validate " + (scratch() / "problems" / "grid_shelf_8.json").string() + " " + s.plan);
+  EXPECT_EQ(v.exitCode, 1) << v.out << v.err;
+  EXPECT_TRUE(contains(v.out, "type 'cylinder' is not axisymmetric")) << v.out;
 }
 
 TEST(SolveValidateCli, NonmonotoneExamplesDefeatMrsAndAreSolvedByTheTaskPlanners) {
