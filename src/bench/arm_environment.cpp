@@ -11,8 +11,8 @@
 namespace rearrange::bench {
 namespace {
 
-/// A goal grid on a support region: `rows` rows at x = backX, backX - pitch, ... (the back row,
-/// farthest from the robot, first) of `columns` cells at y = firstY, firstY + pitch, ...
+/// A goal grid on a support region: `rows` rows at x = backX, backX - rowPitch, ... (the back
+/// row, farthest from the robot, first) of `columns` cells at y = firstY, firstY + pitch, ...
 struct GoalGrid {
   const char* region;
   double backX;
@@ -20,6 +20,7 @@ struct GoalGrid {
   double pitch;
   int rows;
   int columns;
+  double rowPitch = pitch;
 };
 
 // 0.11 m between centres leaves 5 cm between cylinders of radius 3 cm: room for the open
@@ -28,9 +29,9 @@ struct GoalGrid {
 // scene` maps it): rows nearer than x = 0.40 lose them in front of the shoulder.
 constexpr GoalGrid kTabletopGrid{"table_top", 0.73, 0.225, 0.11, 4, 4};
 // The wide, shallow shelf: two rows of six across the bin, side grasps from the open front. The
-// lateral pitch, 0.13 m, is the wrist's radius (0.07 m) plus a cup's (0.02 m) plus 0.04 m: the
-// wrist passes beside a placed neighbour. The back row fills first.
-constexpr GoalGrid kShelfGrid{"bin", 0.72, -0.025, 0.13, 2, 6};
+// lateral pitch, 0.15 m, is the wrist's radius (0.07 m) plus a cup's (0.02 m) plus 0.06 m: the
+// wrist passes beside a placed neighbour. The back row fills first; the rows are 0.12 m apart.
+constexpr GoalGrid kShelfGrid{"bin", 0.72, -0.075, 0.15, 2, 6, 0.12};
 // The deep bin: three rows of four, each reached from the open front before the rows in front
 // of it fill.
 constexpr GoalGrid kShelfDeepGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
@@ -101,7 +102,7 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
     for (int r = 0; r < grid.rows; ++r)
       for (int c = 0; c < grid.columns; ++c)
         environment.poses.emplace_back(
-            cylinder_, world::makePlacement(grid.backX - r * grid.pitch,
+            cylinder_, world::makePlacement(grid.backX - r * grid.rowPitch,
                                             grid.firstY + c * grid.pitch, region.z));
   }
   try {

@@ -96,10 +96,10 @@ TEST(ArmEnvironment, ShelfGoalsAreTwoRowsOfSixAcrossTheWideBin) {
   for (int k : {4, 12}) {
     const Instance instance = env.makeInstance(k, 3);
     expectValidStarts(env, instance, 0.10);
-    // Back row first: the first six goals share the largest x, 0.13 m apart across the bin.
+    // Back row first: the first six goals share the largest x, 0.15 m apart across the bin.
     for (int i = 1; i < std::min(k, 6); ++i) {
       EXPECT_NEAR(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x(), 1e-9);
-      EXPECT_NEAR(xy(env, instance.goal[i]).y() - xy(env, instance.goal[i - 1]).y(), 0.13, 1e-9);
+      EXPECT_NEAR(xy(env, instance.goal[i]).y() - xy(env, instance.goal[i - 1]).y(), 0.15, 1e-9);
     }
     for (int i = 6; i < k; ++i)
       EXPECT_LT(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x() - 0.1);
