@@ -163,7 +163,8 @@ int finish(const std::string& dir, std::vector<RunRecord> records, bench::Benchm
 // Runs `jobs` copies of this command, each on one shard, and waits for them.
 // A shard killed by a signal counts as exit code 4 (an internal failure).
 int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::string& out) {
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  // This very executable, even if its file was replaced (rebuilt) since it started.
+  const std::string self = "/proc/self/exe";
   std::vector<pid_t> children;
   for (int i = 0; i < jobs; ++i) {
     std::vector<std::string> args = baseArgs;

@@ -144,7 +144,12 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
   starts_.candidates = candidates(cylinder_);
   starts_.minSpacing = name == "tabletop" ? kTableSpacing : kShelfSpacing;
   if (name == "beer") {
-    beerStarts_.candidates = candidates(beer_);
+    // Only starts from which the beer, alone in the scene, has a move to the table: from the
+    // others (bin corners whose few reachable grasps lead nowhere) no method can solve the
+    // instance, and the benchmark would measure the pose pool, not the planners.
+    for (PoseId p : candidates(beer_))
+      if (space_->feasibleMove(MoveQuery{0, p, goals_[0], {}, {}}, Termination::never()).found)
+        beerStarts_.candidates.push_back(p);
     beerStarts_.minSpacing = kShelfSpacing;
   }
   precomputeSeconds_ =

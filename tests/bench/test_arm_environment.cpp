@@ -138,6 +138,14 @@ TEST(ArmEnvironment, BeerGoesToTheTableAndEverythingElseBackInPlace) {
   }
   EXPECT_EQ(env.objectNames(instance).front(), "beer");
   EXPECT_THROW(env.makeInstance(4, 5), Error);
+  // Every beer start has a move to the table with the other objects out of the way.
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Instance i = env.makeInstance(6, seed);
+    EXPECT_TRUE(env.space()
+                    .feasibleMove(MoveQuery{0, i.start[0], i.goal[0], {}, {}}, Termination::never())
+                    .found)
+        << "seed " << seed;
+  }
 }
 
 TEST(ArmEnvironment, ProblemFilesLoadBackToTheSameInstance) {
