@@ -43,7 +43,7 @@ list(FILTER OMPL_LIBRARIES INCLUDE REGEX "libompl")
 
 set(REARRANGE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
-# One library per layer of DESIGN.md, each linking the layer before it. Layers without
+# One library per layer of docs/architecture.md, each linking the layer before it. Layers without
 # sources are header-only INTERFACE libraries.
 set(REARRANGE_LAYERS core geometry world robot collision roadmap mcr space primitives planners validate bench)
 set(_previous "")

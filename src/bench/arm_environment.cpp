@@ -38,7 +38,7 @@ constexpr GoalGrid kShelfDeepGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
 // The beer's goal: the middle of the table beside the shelf.
 constexpr const char* kBeerGoalRegion = "table_top";
 
-// Minimum distance between starts. The authors' 0.14 m (BENCHMARKS.md) was for cups of radius
+// Minimum distance between starts. The authors' 0.14 m (docs/benchmarks.md) was for cups of radius
 // 2 cm; 0.10 m leaves our 3 cm cylinders 4 cm gaps, room for open top-grasp fingers (4.9 cm
 // from the axis), and lets 16 starts fit on the part of the table that top grasps reach.
 constexpr double kTableSpacing = 0.10;

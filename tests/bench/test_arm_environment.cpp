@@ -1,6 +1,7 @@
-// Tests of the arm benchmark environments (bench/arm_environment.hpp): instances per BENCHMARKS.md
-// (reachable, non-overlapping starts at the minimum spacing; goals on the grid; beer back in
-// place), determinism, problem files that load back to the same instance, and the plan check.
+// Tests of the arm benchmark environments (bench/arm_environment.hpp): instances per
+// docs/benchmarks.md (reachable, non-overlapping starts at the minimum spacing; goals on the grid;
+// beer back in place), determinism, problem files that load back to the same instance, and the plan
+// check.
 //
 // The environments are built with a small roadmap and cached in a directory under the system
 // temporary folder, shared by runs (the cache is keyed by the files' contents).

@@ -1,7 +1,7 @@
-// The bad-input matrix of the CLI (DESIGN.md, "Bad input"): each broken file or option given to
-// `rearrange solve`, `validate`, `scene`, `roadmap` or `robot` exits 2 with a message on stderr
-// naming the file (or option) at fault and the problem, prints no result line, and leaves no file
-// in the output directory. Inputs are written into a scratch directory by each test.
+// The bad-input matrix of the CLI (docs/architecture.md, "Bad input"): each broken file or option
+// given to `rearrange solve`, `validate`, `scene`, `roadmap` or `robot` exits 2 with a message on
+// stderr naming the file (or option) at fault and the problem, prints no result line, and leaves no
+// file in the output directory. Inputs are written into a scratch directory by each test.
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Tests of RobotModel (robot/robot_model.hpp): the SDA10F URDF's kinematics against ROBOT.md,
+// Tests of RobotModel (robot/robot_model.hpp): the SDA10F URDF's kinematics against docs/robot.md,
 // URDF features (mesh paths, capsules, mimic joints) and errors on bad input.
 
 #include <gtest/gtest.h>
@@ -78,7 +78,7 @@ TEST(Sda10f, RightArmMirrorsTheLeftForEqualJointValues) {
   }
 }
 
-/// The left arm's joint table of ROBOT.md, multiplied out directly.
+/// The left arm's joint table of docs/robot.md, multiplied out directly.
 struct TableJoint {
   double xyz[3];
   double roll, yaw;

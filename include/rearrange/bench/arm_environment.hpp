@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The arm benchmark environments of BENCHMARKS.md on ArmSpace: grid@tabletop, grid@shelf and
+/// The arm benchmark environments of docs/benchmarks.md on ArmSpace: grid@tabletop, grid@shelf and
 /// beer, each on its scene data/scenes/<name>.json, built or loaded from the disk cache by
 /// loadArmSpace() (space/arm_environment.hpp).
 ///

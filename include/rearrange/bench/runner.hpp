@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Runs the benchmark protocol of BENCHMARKS.md in one environment: for every k and run index an
-/// instance drawn from the seed, solved by every requested method (each sees the same instance),
+/// Runs the benchmark protocol of docs/benchmarks.md in one environment: for every k and run index
+/// an instance drawn from the seed, solved by every requested method (each sees the same instance),
 /// every returned plan checked by the environment's validator. A shard (I of N) takes every N-th
 /// run of the enumeration, so shards together cover each run exactly once.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The one way files cross the library's boundary (DESIGN.md, "Bad input").
+/// The one way files cross the library's boundary (docs/architecture.md, "Bad input").
 ///
 /// Input: every file the library reads (scene, problem, plan, planning description, URDF, mesh,
 /// cache file, benchmark runs) must be a regular file of at most kMaxInputFileBytes (64 MiB);

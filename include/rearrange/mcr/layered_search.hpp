@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// LayeredSearch: the one best-first search behind every move query (DESIGN.md, "MCR query"),
-/// on a roadmap::LabeledGraph whose edge labels come from a roadmap::LabelSource.
+/// LayeredSearch: the one best-first search behind every move query (docs/architecture.md, "MCR
+/// query"), on a roadmap::LabeledGraph whose edge labels come from a roadmap::LabelSource.
 ///
 /// The search runs over layered states (layer, vertex). Each layer is a copy of the graph with
 /// its own label mode (transit, or transfer of a type in a grasp) and its own class of hard

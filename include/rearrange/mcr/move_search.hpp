@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The whole-move search of DESIGN.md ("MCR query"): one search over the layered graph
+/// The whole-move search of docs/architecture.md ("MCR query"): one search over the layered graph
 ///   transit-in  (home -> q(from, g), arm empty),
 ///   transfer c  (q(from, g) -> q(to, g'), holding an object of heldType in grasp g; one layer per
 ///                grasp class c that both poses have, g and g' of class c),

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// ArmLabels: the arm's edge labels (DESIGN.md, "Labels"), a CachedLabelSource computed lazily per
-/// (edge, mode) for every pool pose at once.
+/// ArmLabels: the arm's edge labels (docs/architecture.md, "Labels"), a CachedLabelSource computed
+/// lazily per (edge, mode) for every pool pose at once.
 ///
 /// For an edge qa -> qb and a mode (transit: the empty arm; transfer: the arm holding an object of
 /// type t in grasp g, attached at X_GO = X_OG^-1, ArmSetup::heldObject()):

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// The arm's environment data (DESIGN.md, performance model, "once per environment"): the pose
-/// pool with the grasp configurations of every reachable pose, and the C-space roadmap of the
-/// planning group with home, grasp and pre-grasp vertices, in a roadmap::LabeledGraph.
+/// The arm's environment data (docs/architecture.md, "Performance model and caching": once per
+/// environment): the pose pool with the grasp configurations of every reachable pose, and the
+/// C-space roadmap of the planning group with home, grasp and pre-grasp vertices, in a
+/// roadmap::LabeledGraph.
 ///
 /// Pose pool: world::PosePool::generate() with a reachability test. A pose is reachable iff some
 /// grasp allowed on its support region has

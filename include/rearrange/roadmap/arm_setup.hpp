@@ -5,13 +5,13 @@
 /// configuration, allowed collisions, from the scene's planning file), two collision checkers
 /// and the grasp set of every object type.
 ///
-/// Planning is conservative (DESIGN.md, performance model: the cached data must be trustworthy
-/// for the validator's finer replay). Every motion is checked at discrete states whose spacing
-/// bounds how far any point of the robot (and of a held object) moves between two checked
-/// states: at most `resolution` metres (motionSteps()). The planning checker tests against static
-/// obstacles inflated by `margin` >= resolution / 2, and labels test against resting objects
-/// inflated by `margin`, so a collision between two checked states is always seen at one of them.
-/// The exact checker has the obstacles as the scene gives them (for replays and validation).
+/// Planning is conservative (docs/architecture.md, "Performance model and caching": the cached data
+/// must be trustworthy for the validator's finer replay). Every motion is checked at discrete
+/// states whose spacing bounds how far any point of the robot (and of a held object) moves between
+/// two checked states: at most `resolution` metres (motionSteps()). The planning checker tests
+/// against static obstacles inflated by `margin` >= resolution / 2, and labels test against resting
+/// objects inflated by `margin`, so a collision between two checked states is always seen at one of
+/// them. The exact checker has the obstacles as the scene gives them (for replays and validation).
 ///
 /// A held object (transfer) is the object's placement cylinder (for a mesh object, a bound of
 /// its mesh the scene checks on load; primitive tests are far faster than FCL's mesh ones)

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Edge labels (DESIGN.md, "Labels"): for an edge of a LabeledGraph and a motion mode, the pool
-/// poses whose object, placed there, collides with the motion along the edge. Transit mode is
-/// the empty arm (gripper); transfer mode is the arm holding an object of a type in a grasp, so
+/// Edge labels (docs/architecture.md, "Labels"): for an edge of a LabeledGraph and a motion mode,
+/// the pool poses whose object, placed there, collides with the motion along the edge. Transit mode
+/// is the empty arm (gripper); transfer mode is the arm holding an object of a type in a grasp, so
 /// the held object sweeps along too. An edge may also be blocked outright in a mode, whatever
 /// the objects (the held object would hit a static obstacle).
 ///

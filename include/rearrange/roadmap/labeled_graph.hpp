@@ -8,7 +8,7 @@
 /// metres for the planar gripper); that is what makes the searches' distance heuristic
 /// admissible.
 ///
-/// Special vertices (DESIGN.md): one home vertex; for every (pose, grasp) with a grasp
+/// Special vertices (docs/architecture.md): one home vertex; for every (pose, grasp) with a grasp
 /// configuration, a grasp vertex q(pose, grasp) and a pre-grasp vertex retreated from it, joined
 /// by the approach edge. The builder joins the pre-grasp vertex to the roadmap with ordinary
 /// edges; the grasp vertex has the approach edge only. Grasp vertices of a pose may be added
@@ -37,8 +37,8 @@
 #include <mutex>
 #include <queue>
 #include <string>
-#include <utility>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "rearrange/core/error.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// RoadmapCache: the arm environment on disk (DESIGN.md, performance model). Two files per
-/// environment in a cache directory, both named by the environment key:
+/// RoadmapCache: the arm environment on disk (docs/architecture.md, "Performance model and
+/// caching"). Two files per environment in a cache directory, both named by the environment key:
 ///   <key>.roadmap  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
 ///   <key>.labels   edge labels computed so far (ArmLabels records), saved on request.
 /// The key hashes the contents of the scene file, the planning file, the URDF and every mesh

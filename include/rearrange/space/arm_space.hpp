@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// ArmSpace: the ManipulationSpace of the 7-DOF arm (DESIGN.md), on the arm roadmap.
+/// ArmSpace: the ManipulationSpace of the 7-DOF arm (docs/architecture.md), on the arm roadmap.
 ///
 /// Move queries are mcr::findMove on the roadmap's LabeledGraph with labels from
 /// roadmap::ArmLabels (lazy, cached per edge and mode): transit-in from home to q(from, g), a

@@ -5,10 +5,10 @@
 /// geometry (overlap, distance). ArmSpace implements it on the arm roadmap; PlanarSpace on a disc
 /// gripper in the plane, for fast exact tests.
 ///
-/// Contract of a move (DESIGN.md): transit home -> q(from, g) with the arm empty, transfer
-/// q(from, g) -> q(to, g) holding the object in grasp g, transit q(to, g) -> home. The moved
-/// object's own pose is a hard obstacle for its transits; during transfer it is carried. The grasp
-/// is part of the search, so the labels of the three segments are minimised jointly.
+/// Contract of a move (docs/architecture.md): transit home -> q(from, g) with the arm empty,
+/// transfer q(from, g) -> q(to, g) holding the object in grasp g, transit q(to, g) -> home. The
+/// moved object's own pose is a hard obstacle for its transits; during transfer it is carried. The
+/// grasp is part of the search, so the labels of the three segments are minimised jointly.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -66,7 +66,8 @@ class ManipulationSpace {
   /// The shortest move whose labels against `query.hard` are empty; found == false if none.
   virtual MoveResult feasibleMove(const MoveQuery& query, const Termination& termination) = 0;
   /// The move minimising |labels ∩ query.soft|, then length, never touching query.hard.
-  virtual MoveResult mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) = 0;
+  virtual MoveResult mcrMove(const MoveQuery& query, McrMode mode,
+                             const Termination& termination) = 0;
   /// The poses among `poses` that collide with the move (sorted ascending).
   virtual std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) = 0;
 

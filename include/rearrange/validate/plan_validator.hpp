@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// PlanValidator: an independent replay of a plan (DESIGN.md). It uses nothing of any planner's
-/// state: only the robot (the planning group inside a CollisionChecker with the scene's static
-/// obstacles as given, not inflated), the home configuration, and the scene (object types and
-/// their grasp sets, support regions). Objects are given by type and placements X_WO, so a plan
+/// PlanValidator: an independent replay of a plan (docs/architecture.md). It uses nothing of any
+/// planner's state: only the robot (the planning group inside a CollisionChecker with the scene's
+/// static obstacles as given, not inflated), the home configuration, and the scene (object types
+/// and their grasp sets, support regions). Objects are given by type and placements X_WO, so a plan
 /// file and its problem file suffice; an in-memory Plan's pose ids resolve through the world
 /// PosePool (world data).
 ///

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// PosePool: the finite set of candidate placements of an environment (DESIGN.md). Each entry is
-/// an object type, a placement X_WO (z on a support surface, yaw only) and the support region it
-/// rests on. PoseIds index the pool; they are deterministic for a given scene, seed and sequence
-/// of addPose() calls.
+/// PosePool: the finite set of candidate placements of an environment (docs/architecture.md). Each
+/// entry is an object type, a placement X_WO (z on a support surface, yaw only) and the support
+/// region it rests on. PoseIds index the pool; they are deterministic for a given scene, seed and
+/// sequence of addPose() calls.
 ///
 /// generate() lays, on every support region and for every object type, a dense grid (spacing
 /// PosePoolParams::gridSpacing, centred in the region, at the region's yaw) followed by

@@ -18,13 +18,13 @@
 /// When z is omitted, the support region under (x, y) gives it; if regions at different heights
 /// lie under the point (stacked shelf bins) z must be given.
 ///
-/// Load-time validation (DESIGN.md, "Bad input"), each raising Error with the file and, in the
-/// reason, the JSON path of the culprit: Io, Parse (malformed JSON), Schema (missing, unknown or
-/// wrong-typed field, absurd number, duplicate object name, ambiguous z), NonFinite, UnknownName
-/// (object type), OffSurface (a pose on no support surface), Overlap (start objects overlapping
-/// each other, goal objects overlapping each other, an object touching a static obstacle).
-/// Errors in the scene file are raised as Scene::load() raises them. Reachability needs the
-/// robot: checkReachable() takes the test from a higher layer and raises Unreachable.
+/// Load-time validation (docs/architecture.md, "Bad input"), each raising Error with the file and,
+/// in the reason, the JSON path of the culprit: Io, Parse (malformed JSON), Schema (missing,
+/// unknown or wrong-typed field, absurd number, duplicate object name, ambiguous z), NonFinite,
+/// UnknownName (object type), OffSurface (a pose on no support surface), Overlap (start objects
+/// overlapping each other, goal objects overlapping each other, an object touching a static
+/// obstacle). Errors in the scene file are raised as Scene::load() raises them. Reachability needs
+/// the robot: checkReachable() takes the test from a higher layer and raises Unreachable.
 
 #include <Eigen/Geometry>
 #include <functional>
