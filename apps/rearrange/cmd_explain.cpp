@@ -27,7 +27,7 @@ int run(const ProblemArguments& o) {
   const auto name = [&](ObjectId object) { return env.problem.objects[object].name; };
   const auto shown = [&](ObjectId object) { return printable(name(object)); };
 
-  // A move keeps its grasp: it needs one joined to the roadmap at both ends.
+  // A move needs a grasp of one class joined to the roadmap at both ends.
   const auto graspKinds = [&](PoseId pose) {
     return nlohmann::json{{"top", env.space->graspCount(pose, world::GraspKind::Top)},
                           {"side", env.space->graspCount(pose, world::GraspKind::Side)}};

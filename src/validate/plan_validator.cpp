@@ -34,8 +34,8 @@ std::string describe(const Eigen::Isometry3d& X_WO) {
          fixed(world::placementYaw(X_WO));
 }
 
-/// True iff two placements are the same pose by the pose pool's match tolerances.
-/// Equal within the pool's tolerances; the yaw of an axisymmetric object does not matter.
+/// True iff two placements are the same pose by the pose pool's match tolerances; the yaw of an
+/// axisymmetric object does not matter.
 bool samePlacement(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, bool axisymmetric) {
   if ((a.translation() - b.translation()).norm() > PosePool::kPositionMatchTolerance) return false;
   if (axisymmetric) return true;

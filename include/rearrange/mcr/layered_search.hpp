@@ -4,7 +4,7 @@
 /// query"), on a roadmap::LabeledGraph whose edge labels come from a roadmap::LabelSource.
 ///
 /// The search runs over layered states (layer, vertex). Each layer is a copy of the graph with
-/// its own label mode (transit, or transfer of a type in a grasp) and its own class of hard
+/// its own label mode (transit, or transfer of a type in a grasp class) and its own class of hard
 /// poses; a transition moves a path from (layer, v) to (toLayer, v) at no cost, and a state with
 /// an outgoing transition ends its layer's segment there (the path does not go on within that
 /// layer). Grasp vertices are entered only as a transition or the goal, so paths never pass

@@ -111,9 +111,9 @@ class ArmSpace final : public ManipulationSpace {
   /// q(pose, grasp) and its pre-grasp, or null if the pair has no grasp configuration.
   const roadmap::GraspConfiguration* graspConfiguration(PoseId pose, GraspId grasp) const;
   /// How many grasps of `kind` have grasp vertices at `pose` (IK solved with a clear approach;
-  /// reachablePoses() further requires one of them to be connected to home). A move keeps its
-  /// grasp, so it needs one at both ends; top grasps pass over the neighbours, side grasps sweep
-  /// the arm through them.
+  /// reachablePoses() further requires one of them to be connected to home). A move needs a grasp
+  /// of one class at both ends (the same grasp, for a type without symmetry); top grasps pass
+  /// over the neighbours, side grasps sweep the arm through them.
   int graspCount(PoseId pose, world::GraspKind kind) const {
     const world::GraspSet& grasps = setup_->graspSet(poseType(pose));
     int count = 0;

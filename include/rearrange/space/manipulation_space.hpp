@@ -6,7 +6,8 @@
 /// gripper in the plane, for fast exact tests.
 ///
 /// Contract of a move (docs/architecture.md): transit home -> q(from, g) with the arm empty,
-/// transfer q(from, g) -> q(to, g) holding the object in grasp g, transit q(to, g) -> home. The
+/// transfer q(from, g) -> q(to, g') holding the object in grasp g, transit q(to, g') -> home, where
+/// g' = g unless the object is axisymmetric and g' is of g's grasp class (a regrasp). The
 /// moved object's own pose is a hard obstacle for its transits; during transfer it is carried. The
 /// grasp is part of the search, so the labels of the three segments are minimised jointly.
 

@@ -9,8 +9,8 @@
 /// PosePoolParams::gridSpacing, centred in the region, at the region's yaw) followed by
 /// PosePoolParams::randomSamples seeded random draws (uniform position, the region's yaw too:
 /// objects stand upright with grasps spread around them, so a pose's yaw only renumbers which
-/// grasp faces the robot, and a move keeps its grasp; poses of different yaws would share few
-/// reachable grasps and could not be moved between), keeping the
+/// grasp faces the robot; for a type without symmetry a move keeps its grasp, and poses of
+/// different yaws would share few reachable grasps and could not be moved between), keeping the
 /// placements whose footprint lies in the region shrunk by its margin, that touch no static
 /// obstacle and, when a reachability test is given, that it accepts. addPose() adds the poses a
 /// problem names.
