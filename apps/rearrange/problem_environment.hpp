@@ -4,6 +4,7 @@
 // `explain` both start from. Progress goes to stderr.
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -44,13 +45,21 @@ inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& argumen
   ArmEnvironmentOptions options;
   options.cacheDirectory = arguments.cacheDir;
   options.roadmap.vertices = arguments.vertices;
-  // The problem's own poses are labelled incrementally, only on the edges that pass near them.
   options.precomputeTransitLabels = true;
   options.precomputeTransferLabels = true;
   options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
   std::cerr << "environment: " << printable(env.problem.scene->source) << std::endl;
   env.space = loadArmSpace(env.problem.scene->source, options);
   env.instance = env.space->instance(env.problem);
+  // The problem's own poses are labelled once, before planning (loaded when a run of a problem
+  // with the same poses saved them), and timed with the environment.
+  const auto started = std::chrono::steady_clock::now();
+  const ArmSpace::AddedLabels added = env.space->labelAddedPoses(options.log);
+  if (added.loaded > 0 || added.computed > 0)
+    std::cerr << "problem poses: " << added.loaded << " label entries loaded, " << added.computed
+              << " computed" << std::endl;
+  env.space->info().seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return env;
 }
 

@@ -1,6 +1,7 @@
 #include "rearrange/collision/collision_checker.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 
 #include "aabb_tree.hpp"
@@ -42,6 +43,14 @@ struct CollisionChecker::Impl {
   std::vector<int> gripperLinks;
   std::vector<int> aabbLinks;
   int tipSlot = -1;
+  /// Tells the checkers apart in the per-thread placed state (a freed Impl's address may be
+  /// reused, its id is not).
+  std::uint64_t id = nextId();
+
+  static std::uint64_t nextId() {
+    static std::atomic<std::uint64_t> next{1};
+    return next++;
+  }
 };
 
 namespace {
@@ -59,6 +68,10 @@ struct Scratch {
   std::vector<geometry::Aabb> shapeAabbs;     ///< moving shapes
   HeldPlacement held;                         ///< the held object given to place()
   std::vector<char> marks;
+  /// The checker (Impl::id) and configuration the link and shape poses are for: asking twice for
+  /// one state (its boxes, then its narrow phase) costs one forward kinematics.
+  std::uint64_t placedFor = 0;
+  std::vector<double> placedAt;
 };
 
 using Impl = CollisionChecker::Impl;
@@ -82,14 +95,20 @@ HeldPlacement placeHeld(const Impl& impl, const Scratch& s, const HeldObject& he
 Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* held) {
   checkSize(impl, q);
   thread_local Scratch scratch;
-  scratch.linkPoses.resize(impl.group->movingLinks().size());
-  scratch.shapePoses.resize(impl.movingCount);
-  scratch.shapeAabbs.resize(impl.movingCount);
-  impl.group->movingLinkPoses(q.data(), scratch.linkPoses.data());
-  for (int i = 0; i < impl.movingCount; ++i) {
-    const RobotShape& s = impl.shapes[i];
-    scratch.shapePoses[i] = scratch.linkPoses[s.slot] * s.X_LS;
-    scratch.shapeAabbs[i] = s.shape.worldAabb(scratch.shapePoses[i]);
+  if (scratch.placedFor != impl.id ||
+      !std::equal(scratch.placedAt.begin(), scratch.placedAt.end(), q.data(),
+                  q.data() + q.size())) {
+    scratch.linkPoses.resize(impl.group->movingLinks().size());
+    scratch.shapePoses.resize(impl.movingCount);
+    scratch.shapeAabbs.resize(impl.movingCount);
+    impl.group->movingLinkPoses(q.data(), scratch.linkPoses.data());
+    for (int i = 0; i < impl.movingCount; ++i) {
+      const RobotShape& s = impl.shapes[i];
+      scratch.shapePoses[i] = scratch.linkPoses[s.slot] * s.X_LS;
+      scratch.shapeAabbs[i] = s.shape.worldAabb(scratch.shapePoses[i]);
+    }
+    scratch.placedFor = impl.id;
+    scratch.placedAt.assign(q.data(), q.data() + q.size());
   }
   if (held) scratch.held = placeHeld(impl, scratch, *held);
   return scratch;
@@ -383,13 +402,17 @@ void CollisionChecker::bodyAabbs(const GroupConfiguration& q,
                                  const std::vector<const HeldObject*>& bodies,
                                  std::vector<geometry::Aabb>& aabbs) const {
   const Scratch& s = place(*impl_, q, nullptr);
-  aabbs.assign(bodies.size(), geometry::Aabb());
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    if (const HeldObject* held = bodies[b]) {
-      aabbs[b] = placeHeld(*impl_, s, *held).aabb;
+  const std::size_t links = impl_->aabbLinks.size();
+  aabbs.clear();
+  for (const HeldObject* held : bodies) {
+    if (held) {
+      aabbs.push_back(placeHeld(*impl_, s, *held).aabb);
       continue;
     }
-    for (int i = 0; i < impl_->movingCount; ++i) aabbs[b].extend(s.shapeAabbs[i]);
+    const std::size_t first = aabbs.size();
+    aabbs.resize(first + links);
+    for (int i = 0; i < impl_->movingCount; ++i)
+      aabbs[first + static_cast<std::size_t>(impl_->shapes[i].aabbEntry)].extend(s.shapeAabbs[i]);
   }
 }
 

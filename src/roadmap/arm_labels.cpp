@@ -15,39 +15,45 @@ namespace {
 constexpr int kCoarseStride = 8;
 }  // namespace
 
-/// The pool's resting objects prepared for queries: a PlacementSet for the batch narrow phase and
-/// a uniform (x, y) grid over their AABBs for the swept-AABB candidates.
+/// The resting objects of pool poses [first, count) prepared for queries: a PlacementSet (entry
+/// p - first for pose p) for the batch narrow phase and a uniform (x, y) grid over their AABBs for
+/// the swept-AABB candidates. Labelling poses added to the pool uses an index of those alone, so
+/// the batch queries do not walk the whole pool only to skip it.
 struct ArmLabels::Index {
   static constexpr double kCell = 0.1;  ///< grid cell size (m)
+  static constexpr PoseId kScanPoses = 64;  ///< up to this many poses, query() scans them all
 
+  PoseId first = 0;
   PoseId count = 0;
   collision::PlacementSet set;
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   int nx = 0, ny = 0;
   std::vector<std::vector<PoseId>> cells;
 
-  Index(const ArmSetup& setup, const world::PosePool& pool)
-      : count(static_cast<PoseId>(pool.size())) {
+  Index(const ArmSetup& setup, const world::PosePool& pool, PoseId firstPose)
+      : first(firstPose), count(static_cast<PoseId>(pool.size())) {
     std::vector<collision::PlacementSet::Placement> placements;
-    placements.reserve(pool.size());
-    for (PoseId p = 0; p < count; ++p)
+    placements.reserve(pool.size() - static_cast<std::size_t>(first));
+    for (PoseId p = first; p < count; ++p)
       placements.push_back(
           {setup.restingShape(pool.type(p)), setup.restingShapePose(pool.type(p), pool.X_WO(p))});
     set = collision::PlacementSet(std::move(placements));
-    if (count == 0) return;
+    if (count == first) return;
     geometry::Aabb all;
-    for (PoseId p = 0; p < count; ++p) all.extend(set.aabb(static_cast<std::size_t>(p)));
+    for (PoseId p = first; p < count; ++p) all.extend(aabb(p));
     origin = all.min.head<2>();
     nx = std::max(1, static_cast<int>(std::ceil((all.max.x() - origin.x()) / kCell)));
     ny = std::max(1, static_cast<int>(std::ceil((all.max.y() - origin.y()) / kCell)));
     cells.resize(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
-    for (PoseId p = 0; p < count; ++p) {
+    for (PoseId p = first; p < count; ++p) {
       int x0, x1, y0, y1;
-      range(set.aabb(static_cast<std::size_t>(p)), x0, x1, y0, y1);
+      range(aabb(p), x0, x1, y0, y1);
       for (int x = x0; x <= x1; ++x)
         for (int y = y0; y <= y1; ++y) cells[static_cast<std::size_t>(x) * ny + y].push_back(p);
     }
   }
+
+  const geometry::Aabb& aabb(PoseId p) const { return set.aabb(static_cast<std::size_t>(p - first)); }
 
   /// The cells a box covers, clamped to the grid.
   void range(const geometry::Aabb& box, int& x0, int& x1, int& y0, int& y1) const {
@@ -60,16 +66,21 @@ struct ArmLabels::Index {
     y1 = cell(box.max.y(), origin.y(), ny);
   }
 
-  /// Appends the poses in [first, end) whose AABB overlaps `box`, ascending and unique.
-  void query(const geometry::Aabb& box, PoseId first, PoseId end, std::vector<PoseId>& out) const {
+  /// Appends the poses in [lo, hi) whose AABB overlaps `box`, ascending and unique.
+  void query(const geometry::Aabb& box, PoseId lo, PoseId hi, std::vector<PoseId>& out) const {
     out.clear();
-    if (count == 0 || box.empty()) return;
+    if (count == first || box.empty()) return;
+    if (count - first <= kScanPoses) {  // a few added poses: a scan beats the grid
+      for (PoseId p = std::max(lo, first); p < hi; ++p)
+        if (aabb(p).overlaps(box)) out.push_back(p);
+      return;
+    }
     int x0, x1, y0, y1;
     range(box, x0, x1, y0, y1);
     for (int x = x0; x <= x1; ++x)
       for (int y = y0; y <= y1; ++y)
         for (PoseId p : cells[static_cast<std::size_t>(x) * ny + y])
-          if (p >= first && p < end && set.aabb(static_cast<std::size_t>(p)).overlaps(box))
+          if (p >= lo && p < hi && aabb(p).overlaps(box))
             out.push_back(p);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
@@ -85,10 +96,12 @@ ArmLabels::ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& 
 
 ArmLabels::~ArmLabels() = default;
 
-const ArmLabels::Index& ArmLabels::index() const {
-  if (!index_ || index_->count != static_cast<PoseId>(pool_.size()))
-    index_ = std::make_shared<const Index>(*setup_, pool_);
-  return *index_;
+std::shared_ptr<const ArmLabels::Index> ArmLabels::index(PoseId first) const {
+  const std::lock_guard<std::mutex> lock(indexMutex_);
+  std::shared_ptr<const Index>& slot = first == 0 ? index_ : addedIndex_;
+  if (!slot || slot->first != first || slot->count != static_cast<PoseId>(pool_.size()))
+    slot = std::make_shared<const Index>(*setup_, pool_, first);
+  return slot;
 }
 
 std::vector<LabelMode> ArmLabels::modes() const {
@@ -121,11 +134,12 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   if (qa.size() != dof || qb.size() != dof)
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
                 "configurations must have " + std::to_string(dof) + " values");
-  const Index& idx = index();
-  if (firstPose < 0 || firstPose > endPose || endPose > idx.count)
+  if (firstPose < 0 || firstPose > endPose || endPose > static_cast<PoseId>(pool_.size()))
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
                 "pose range [" + std::to_string(firstPose) + ", " + std::to_string(endPose) +
                     ") outside the pool");
+  const std::shared_ptr<const Index> indexHeld = index(firstPose);
+  const Index& idx = *indexHeld;
   // Body 0 is the arm; each transfer mode adds its held object alone. A mode's labels are the
   // arm's hits and its held object's: the arm's links move the same whatever they hold.
   thread_local std::vector<const collision::HeldObject*> bodies;
@@ -145,82 +159,135 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   if (swept) swept->assign(modes.size(), geometry::Aabb());
   if (firstPose == endPose && !swept) return;
 
-  // Coarse states every kCoarseStride steps; the states between two coarse ones lie in their
-  // AABBs inflated by half the interval times the largest displacement of a step (the reach
-  // covers every held object).
+  // Each state's pieces: one box per link of the arm (armAabbLinks()), then one per held object.
+  // Coarse states every kCoarseStride steps are evaluated first; the states between two
+  // evaluated ones lie in the union of their pieces' boxes inflated by half the interval times
+  // the largest displacement of a step (the reach covers every held object), so an interval
+  // whose inflated pieces miss every candidate pose is skipped and any other is halved, down to
+  // the states whose own pieces overlap a candidate: only those go to the narrow phase.
   const collision::CollisionChecker& checker = setup_->planningChecker();
-  thread_local std::vector<geometry::Aabb> coarseBoxes, stateBoxes;  // per coarse state, per body
-  thread_local std::vector<std::vector<char>> skip, found;           // per body, per pose
+  const std::size_t links = checker.armAabbLinks().size();
+  const std::size_t pieces = links + bodyCount - 1;
+  auto bodyOfPiece = [&](std::size_t piece) { return piece < links ? 0 : piece - links + 1; };
+  thread_local std::vector<geometry::Aabb> stateBoxes;            // per state, per piece
+  thread_local std::vector<std::vector<char>> skip, found;         // per body, per pose
   thread_local std::vector<const collision::HeldObject*> active;
   thread_local std::vector<const std::vector<char>*> activeSkips;
   thread_local std::vector<std::size_t> activeBody;
   thread_local std::vector<std::vector<int>> hits;
   thread_local std::vector<std::vector<PoseId>> candidates, bodyLabels;
-  thread_local std::vector<geometry::Aabb> bodySwept;
+  thread_local std::vector<PoseId> near;
+  thread_local std::vector<geometry::Aabb> bodySwept, boxes;
+  thread_local std::vector<std::pair<int, int>> pending;
   const int n = setup_->motionSteps(qa, qb);
   const double step = (qb - qa).cwiseAbs().dot(setup_->jointReach()) / n;
-  const int intervals = (n + kCoarseStride - 1) / kCoarseStride;
-  auto coarseState = [&](int j) { return std::min(j * kCoarseStride, n); };
   Eigen::VectorXd q(dof);
-  coarseBoxes.resize((static_cast<std::size_t>(intervals) + 1) * bodyCount);
-  for (int j = 0; j <= intervals; ++j) {
-    q = qa + (qb - qa) * (static_cast<double>(coarseState(j)) / n);
-    checker.bodyAabbs(q, bodies, stateBoxes);
-    std::copy(stateBoxes.begin(), stateBoxes.end(),
-              coarseBoxes.begin() + static_cast<std::ptrdiff_t>(j * bodyCount));
-  }
-  const auto poseCount = static_cast<std::size_t>(idx.count);
+  auto stateAt = [&](int k) -> const Eigen::VectorXd& {
+    q = qa + (qb - qa) * (static_cast<double>(k) / n);
+    return q;
+  };
+  stateBoxes.resize((static_cast<std::size_t>(n) + 1) * pieces);
+  auto piecesAt = [&](int k) {
+    return stateBoxes.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * pieces);
+  };
+  auto evaluate = [&](int k) {
+    checker.bodyAabbs(stateAt(k), bodies, boxes);
+    std::copy(boxes.begin(), boxes.end(), piecesAt(k));
+  };
+  const auto poseCount = static_cast<std::size_t>(idx.count - idx.first);  // marks: p - idx.first
   skip.resize(bodyCount);
   found.resize(bodyCount);
   candidates.resize(bodyCount);
   bodyLabels.resize(bodyCount);
   bodySwept.assign(bodyCount, geometry::Aabb());
   for (std::size_t b = 0; b < bodyCount; ++b) {
-    skip[b].assign(poseCount, 1);  // 0: a candidate of the interval not found yet
+    skip[b].assign(poseCount, 1);  // 0: a candidate of the state not found yet
     found[b].assign(poseCount, 0);
     bodyLabels[b].clear();
   }
-  for (int j = 0; j < intervals; ++j) {
-    const int k0 = coarseState(j), k1 = coarseState(j + 1);
+  // Collects, per body, the poses not found yet whose AABB overlaps one of its pieces' boxes
+  // (inflated by `inflate`) over the states k0 and k1; true if there is one. The index is asked
+  // once per body, for the union of its pieces; each pose it returns is then tested per piece.
+  thread_local std::vector<geometry::Aabb> pieceBoxes;
+  auto collect = [&](int k0, int k1, double inflate) {
+    bool any = false;
+    pieceBoxes.resize(pieces);
+    for (std::size_t piece = 0; piece < pieces; ++piece) {
+      geometry::Aabb& box = pieceBoxes[piece];
+      box = piecesAt(k0)[static_cast<std::ptrdiff_t>(piece)];
+      box.extend(piecesAt(k1)[static_cast<std::ptrdiff_t>(piece)]);
+      if (inflate > 0.0) box = box.inflated(inflate);
+    }
+    for (std::size_t b = 0; b < bodyCount; ++b) {
+      candidates[b].clear();
+      const std::size_t begin = b == 0 ? 0 : links + b - 1, end = b == 0 ? links : begin + 1;
+      geometry::Aabb all;
+      for (std::size_t piece = begin; piece < end; ++piece) all.extend(pieceBoxes[piece]);
+      idx.query(all, firstPose, endPose, near);
+      for (PoseId p : near) {
+        const auto i = static_cast<std::size_t>(p - idx.first);
+        // A held object need not test what the arm has hit: the mode has that label already.
+        if (found[b][i] || (b > 0 && found[0][i])) continue;
+        const geometry::Aabb& poseBox = idx.aabb(p);
+        bool overlaps = false;
+        for (std::size_t piece = begin; piece < end && !overlaps; ++piece)
+          overlaps = pieceBoxes[piece].overlaps(poseBox);
+        if (!overlaps) continue;
+        candidates[b].push_back(p);
+        any = true;
+      }
+    }
+    return any;
+  };
+  // The narrow phase at state k (just evaluated) for the candidates collect(k, k, 0) leaves.
+  auto check = [&](int k) {
+    if (!collect(k, k, 0.0)) return;
     active.clear();
     activeSkips.clear();
     activeBody.clear();
     for (std::size_t b = 0; b < bodyCount; ++b) {
-      geometry::Aabb interval = coarseBoxes[static_cast<std::size_t>(j) * bodyCount + b];
-      interval.extend(coarseBoxes[(static_cast<std::size_t>(j) + 1) * bodyCount + b]);
-      interval = interval.inflated(0.5 * (k1 - k0) * step);
-      bodySwept[b].extend(interval);
-      idx.query(interval, firstPose, endPose, candidates[b]);
-      bool any = false;
-      for (PoseId p : candidates[b]) {
-        const auto i = static_cast<std::size_t>(p);
-        // A held object need not test what the arm has hit: the mode has that label already.
-        if (found[b][i] || (b > 0 && found[0][i])) continue;
-        skip[b][i] = 0;
-        any = true;
-      }
-      if (!any) continue;
+      if (candidates[b].empty()) continue;
+      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p - idx.first)] = 0;
       active.push_back(bodies[b]);
       activeSkips.push_back(&skip[b]);
       activeBody.push_back(b);
     }
-    if (active.empty()) continue;
-    // Every state of the interval goes to the batch query, which tests only the candidates
-    // not found yet (the skip masks) after its own AABB prefilter.
-    for (int k = k0; k <= k1; ++k) {
-      q = qa + (qb - qa) * (static_cast<double>(k) / n);
-      checker.collidingPlacements(q, idx.set, active, activeSkips, hits);
-      for (std::size_t a = 0; a < active.size(); ++a) {
-        const std::size_t b = activeBody[a];
-        for (int p : hits[a]) {
-          skip[b][static_cast<std::size_t>(p)] = 1;
-          found[b][static_cast<std::size_t>(p)] = 1;
-          bodyLabels[b].push_back(p);
-        }
+    checker.collidingPlacements(stateAt(k), idx.set, active, activeSkips, hits);
+    for (std::size_t a = 0; a < active.size(); ++a) {
+      const std::size_t b = activeBody[a];
+      for (int i : hits[a]) {
+        found[b][static_cast<std::size_t>(i)] = 1;
+        bodyLabels[b].push_back(idx.first + i);
       }
+      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p - idx.first)] = 1;
     }
-    for (std::size_t b : activeBody)
-      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p)] = 1;
+  };
+  // Each state is checked right after its boxes are computed, while its forward kinematics is
+  // the checker's current one.
+  const bool labelling = firstPose < endPose;
+  evaluate(0);
+  if (labelling) check(0);
+  for (int k0 = 0; k0 < n; k0 += kCoarseStride) {
+    const int k1 = std::min(k0 + kCoarseStride, n);
+    evaluate(k1);
+    if (labelling) check(k1);
+    for (std::size_t piece = 0; piece < pieces; ++piece) {
+      geometry::Aabb box = piecesAt(k0)[static_cast<std::ptrdiff_t>(piece)];
+      box.extend(piecesAt(k1)[static_cast<std::ptrdiff_t>(piece)]);
+      bodySwept[bodyOfPiece(piece)].extend(box.inflated(0.5 * (k1 - k0) * step));
+    }
+    if (!labelling) continue;
+    pending.assign(1, {k0, k1});
+    while (!pending.empty()) {
+      const auto [lo, hi] = pending.back();
+      pending.pop_back();
+      if (hi - lo < 2 || !collect(lo, hi, 0.5 * (hi - lo) * step)) continue;
+      const int mid = (lo + hi) / 2;
+      evaluate(mid);
+      check(mid);
+      pending.push_back({mid, hi});
+      pending.push_back({lo, mid});
+    }
   }
   for (std::size_t m = 0; m < modes.size(); ++m) {
     const auto b = static_cast<std::size_t>(bodyOfMode[m]);
@@ -329,7 +396,7 @@ void ArmLabels::labelEdge(EdgeId edge, std::vector<ModeWork>& work, PoseId endPo
     const PoseId first = std::max<PoseId>(w.covered, 0);
     if (w.blocked || first >= endPose) done[i] = 1;
     if (!done[i] && !w.swept.empty()) {  // poses added since: only those the motion may reach
-      index().query(w.swept, first, endPose, near);
+      index(first)->query(w.swept, first, endPose, near);
       if (near.empty()) done[i] = 1;
     }
   }
@@ -391,7 +458,7 @@ void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPo
 
 std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log) {
   const auto poses = static_cast<PoseId>(pool_.size());
-  index();  // built here, before the threads read it
+  index(0);  // built here, before the threads read it
   const std::vector<LabelMode> todo =
       transfer ? usedModes() : std::vector<LabelMode>{LabelMode::transit()};
   const auto edges = static_cast<EdgeId>(graph_.edgeCount());
@@ -420,26 +487,37 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
   return done;
 }
 
-std::vector<LabelRecord> ArmLabels::records(std::size_t edgeLimit, PoseId poseLimit) const {
+std::vector<LabelRecord> ArmLabels::records(std::size_t edgeBegin, std::size_t edgeEnd,
+                                            PoseId poseBegin, PoseId poseEnd) const {
   std::vector<LabelRecord> out;
-  const auto edges = static_cast<EdgeId>(std::min(edgeLimit, graph_.edgeCount()));
+  const auto end = static_cast<EdgeId>(std::min(edgeEnd, graph_.edgeCount()));
   for (const LabelMode& mode : modes())
-    for (EdgeId e = 0; e < edges; ++e) {
+    for (auto e = static_cast<EdgeId>(edgeBegin); e < end; ++e) {
       PoseId covered;
       const EdgeLabels labels = cached(e, mode, covered);
-      if (covered < 0 || (covered < poseLimit && !labels.blocked)) continue;
+      if (covered < 0 || (covered < poseEnd && !labels.blocked)) continue;
       LabelRecord r;
       r.edge = e;
       r.mode = mode;
       r.blocked = labels.blocked;
       for (PoseId p : labels.poses)
-        if (p < poseLimit) r.poses.push_back(p);
+        if (p >= poseBegin && p < poseEnd) r.poses.push_back(p);
+      if (poseBegin > 0 && r.poses.empty()) continue;
       const std::size_t m = modeSlot(mode);
       if (m < swept_.size() && static_cast<std::size_t>(e) < swept_[m].size())
         r.swept = swept_[m][static_cast<std::size_t>(e)];
       out.push_back(std::move(r));
     }
   return out;
+}
+
+bool ArmLabels::covers(const LabelMode& mode, std::size_t edgeEnd, PoseId poses) const {
+  for (EdgeId e = 0; static_cast<std::size_t>(e) < edgeEnd; ++e) {
+    PoseId covered;
+    const EdgeLabels labels = cached(e, mode, covered);
+    if (covered < 0 || (covered < poses && !labels.blocked)) return false;
+  }
+  return true;
 }
 
 void ArmLabels::load(const std::vector<LabelRecord>& records, PoseId covered) {

@@ -25,6 +25,7 @@ namespace fs = std::filesystem;
 constexpr std::size_t kHeaderSize = 48;
 constexpr char kRoadmapMagic[] = "RRARMMAP";
 constexpr char kLabelsMagic[] = "RRARMLBL";
+constexpr char kAddedMagic[] = "RRARMADD";
 
 /// A file that does not decode (truncated payload, ids out of range, ...).
 struct Corrupt {
@@ -427,12 +428,9 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) con
   return nullptr;
 }
 
-std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges,
-                                     PoseId poses) const {
-  const std::vector<LabelRecord> records = labels.records(edges, poses);
-  Writer w;
-  w.put<std::uint64_t>(edges);
-  w.put<PoseId>(poses);
+namespace {
+
+void putRecords(Writer& w, const std::vector<LabelRecord>& records) {
   w.put<std::uint64_t>(records.size());
   for (const LabelRecord& rec : records) {
     w.put<EdgeId>(rec.edge);
@@ -445,6 +443,56 @@ std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges,
     w.put<std::uint64_t>(rec.poses.size());
     for (PoseId p : rec.poses) w.put<PoseId>(p);
   }
+}
+
+LabelMode getMode(Reader& r, const std::vector<LabelMode>& modes) {
+  const auto kind = r.get<std::uint8_t>();
+  const auto type = r.get<TypeId>();
+  const auto grasp = r.get<GraspId>();
+  const LabelMode mode = kind == 0 ? LabelMode::transit() : LabelMode::transfer(type, grasp);
+  if (kind > 1 || std::find(modes.begin(), modes.end(), mode) == modes.end())
+    throw Corrupt{"an unknown label mode"};
+  return mode;
+}
+
+/// Records of edges [edgeBegin, edgeEnd) in `modes` with labels among poses [poseBegin, poseEnd).
+std::vector<LabelRecord> getRecords(Reader& r, const std::vector<LabelMode>& modes,
+                                    std::size_t edgeBegin, std::size_t edgeEnd, PoseId poseBegin,
+                                    PoseId poseEnd) {
+  constexpr std::size_t kRecordSize =
+      3 * sizeof(std::int32_t) + 2 + 6 * sizeof(double) + sizeof(std::uint64_t);
+  std::vector<LabelRecord> records(r.count(kRecordSize));
+  for (LabelRecord& rec : records) {
+    rec.edge = r.get<EdgeId>();
+    rec.mode = getMode(r, modes);
+    if (rec.edge < 0 || static_cast<std::size_t>(rec.edge) < edgeBegin ||
+        static_cast<std::size_t>(rec.edge) >= edgeEnd)
+      throw Corrupt{"a record is out of range"};
+    rec.blocked = r.get<std::uint8_t>() != 0;
+    for (int i = 0; i < 3; ++i) rec.swept.min[i] = r.get<double>();
+    for (int i = 0; i < 3; ++i) rec.swept.max[i] = r.get<double>();
+    if (rec.swept.min.array().isNaN().any() || rec.swept.max.array().isNaN().any())
+      throw Corrupt{"a swept region is not a number"};
+    rec.poses.resize(r.count(sizeof(PoseId)));
+    PoseId previous = poseBegin - 1;
+    for (PoseId& p : rec.poses) {
+      p = r.get<PoseId>();
+      if (p <= previous || p >= poseEnd) throw Corrupt{"labels out of range or out of order"};
+      previous = p;
+    }
+  }
+  return records;
+}
+
+}  // namespace
+
+std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges,
+                                     PoseId poses) const {
+  const std::vector<LabelRecord> records = labels.records(0, edges, 0, poses);
+  Writer w;
+  w.put<std::uint64_t>(edges);
+  w.put<PoseId>(poses);
+  putRecords(w, records);
   return writeFile(labelsPath(), kLabelsMagic, w.bytes()) ? records.size() : 0;
 }
 
@@ -455,32 +503,7 @@ std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseI
     Reader r(payload);
     if (r.get<std::uint64_t>() != edges || r.get<PoseId>() != poses)
       throw Corrupt{"labels of a roadmap of another size"};
-    constexpr std::size_t kRecordSize =
-        3 * sizeof(std::int32_t) + 2 + 6 * sizeof(double) + sizeof(std::uint64_t);
-    const std::vector<LabelMode> modes = labels.modes();
-    std::vector<LabelRecord> records(r.count(kRecordSize));
-    for (LabelRecord& rec : records) {
-      rec.edge = r.get<EdgeId>();
-      const auto kind = r.get<std::uint8_t>();
-      const auto type = r.get<TypeId>();
-      const auto grasp = r.get<GraspId>();
-      rec.mode = kind == 0 ? LabelMode::transit() : LabelMode::transfer(type, grasp);
-      if (kind > 1 || rec.edge < 0 || static_cast<std::size_t>(rec.edge) >= edges ||
-          std::find(modes.begin(), modes.end(), rec.mode) == modes.end())
-        throw Corrupt{"a record is out of range"};
-      rec.blocked = r.get<std::uint8_t>() != 0;
-      for (int i = 0; i < 3; ++i) rec.swept.min[i] = r.get<double>();
-      for (int i = 0; i < 3; ++i) rec.swept.max[i] = r.get<double>();
-      if (rec.swept.min.array().isNaN().any() || rec.swept.max.array().isNaN().any())
-        throw Corrupt{"a swept region is not a number"};
-      rec.poses.resize(r.count(sizeof(PoseId)));
-      PoseId previous = -1;
-      for (PoseId& p : rec.poses) {
-        p = r.get<PoseId>();
-        if (p <= previous || p >= poses) throw Corrupt{"labels out of range or out of order"};
-        previous = p;
-      }
-    }
+    const std::vector<LabelRecord> records = getRecords(r, labels.modes(), 0, edges, 0, poses);
     if (!r.done()) throw Corrupt{"trailing bytes"};
     labels.load(records, poses);
     return records.size();
@@ -488,6 +511,77 @@ std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseI
     report("cache: rejecting " + labelsPath() + " (" + c.why + "); labels will be recomputed");
   } catch (const Error& e) {
     report("cache: rejecting " + labelsPath() + " (" + e.what() + "); labels will be recomputed");
+  }
+  return 0;
+}
+
+std::string RoadmapCache::addedLabelsPath() const {
+  return (fs::path(directory_) / (hex(key_) + ".added")).string();
+}
+
+std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t baseEdges,
+                                          PoseId basePoses, std::size_t edges,
+                                          PoseId poses) const {
+  // Only the modes in which every base edge covers the added poses can be extended on load.
+  std::vector<LabelMode> complete;
+  for (const LabelMode& mode : labels.modes())
+    if (labels.covers(mode, baseEdges, poses)) complete.push_back(mode);
+  std::vector<LabelRecord> added;
+  for (LabelRecord& rec : labels.records(0, baseEdges, basePoses, poses))
+    if (std::find(complete.begin(), complete.end(), rec.mode) != complete.end())
+      added.push_back(std::move(rec));
+  const std::vector<LabelRecord> brought = labels.records(baseEdges, edges, 0, poses);
+  Writer w;
+  w.put<std::uint64_t>(baseEdges);
+  w.put<PoseId>(basePoses);
+  w.put<std::uint64_t>(edges);
+  w.put<PoseId>(poses);
+  w.put<std::uint64_t>(complete.size());
+  for (const LabelMode& mode : complete) {
+    w.put<std::uint8_t>(static_cast<std::uint8_t>(mode.kind));
+    w.put<TypeId>(mode.heldType);
+    w.put<GraspId>(mode.grasp);
+  }
+  putRecords(w, added);
+  putRecords(w, brought);
+  return writeFile(addedLabelsPath(), kAddedMagic, w.bytes()) ? added.size() + brought.size() : 0;
+}
+
+std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdges,
+                                          PoseId basePoses, std::size_t edges,
+                                          PoseId poses) const {
+  std::string payload;
+  if (!readPayload(addedLabelsPath(), kAddedMagic, payload)) return 0;
+  try {
+    Reader r(payload);
+    if (r.get<std::uint64_t>() != baseEdges || r.get<PoseId>() != basePoses ||
+        r.get<std::uint64_t>() != edges || r.get<PoseId>() != poses)
+      throw Corrupt{"labels of a roadmap of another size"};
+    const std::vector<LabelMode> modes = labels.modes();
+    std::vector<LabelMode> complete(r.count(1 + 2 * sizeof(std::int32_t)));
+    for (LabelMode& mode : complete) mode = getMode(r, modes);
+    const std::vector<LabelRecord> added =
+        getRecords(r, complete, 0, baseEdges, basePoses, poses);
+    const std::vector<LabelRecord> brought = getRecords(r, modes, baseEdges, edges, 0, poses);
+    if (!r.done()) throw Corrupt{"trailing bytes"};
+    // Every base edge of a complete mode covers the added poses: with the listed labels, or none.
+    std::size_t extended = 0;
+    std::vector<std::vector<PoseId>> more(baseEdges);
+    for (const LabelMode& mode : complete) {
+      for (std::vector<PoseId>& m : more) m.clear();
+      for (const LabelRecord& rec : added)
+        if (rec.mode == mode) more[static_cast<std::size_t>(rec.edge)] = rec.poses;
+      for (std::size_t e = 0; e < baseEdges; ++e)
+        extended += labels.extend(static_cast<EdgeId>(e), mode, basePoses, more[e], poses) ? 1 : 0;
+    }
+    labels.load(brought, poses);
+    return extended + brought.size();
+  } catch (const Corrupt& c) {
+    report("cache: rejecting " + addedLabelsPath() + " (" + c.why +
+           "); labels will be recomputed");
+  } catch (const Error& e) {
+    report("cache: rejecting " + addedLabelsPath() + " (" + e.what() +
+           "); labels will be recomputed");
   }
   return 0;
 }

@@ -219,4 +219,20 @@ std::size_t ArmSpace::loadLabels() {
   return cache_->loadLabels(*labels_, baseEdges_, basePoses_);
 }
 
+ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const roadmap::ProgressLog& log) {
+  AddedLabels out;
+  const std::size_t edges = roadmap_->graph.edgeCount();
+  const auto poses = static_cast<PoseId>(roadmap_->pool.size());
+  if (poses == basePoses_ && edges == baseEdges_) return out;
+  std::optional<roadmap::RoadmapCache> added;
+  if (cache_) {
+    added.emplace(cache_->directory(),
+                  roadmap::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_), log);
+    out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
+  }
+  out.computed = labels_->precompute(true, options_.threads);
+  if (added && out.computed > 0) added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
+  return out;
+}
+
 }  // namespace rearrange

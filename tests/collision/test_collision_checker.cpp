@@ -268,15 +268,20 @@ TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
       for (int p : hits[b])
         heldOnlyHits += !std::binary_search(hits[0].begin(), hits[0].end(), p);
     }
+    // bodyAabbs(): the arm's link boxes, then each held object's.
     c.bodyAabbs(q, bodies, boxes);
-    ASSERT_EQ(boxes.size(), 3u);
-    c.armAabbs(q, linkBoxes, &top);
-    geometry::Aabb arm;
-    for (std::size_t k = 0; k + 1 < linkBoxes.size(); ++k) arm.extend(linkBoxes[k]);
-    EXPECT_EQ(boxes[0].min, arm.min);
-    EXPECT_EQ(boxes[0].max, arm.max);
-    EXPECT_EQ(boxes[2].min, linkBoxes.back().min);
-    EXPECT_EQ(boxes[2].max, linkBoxes.back().max);
+    const std::size_t links = c.armAabbLinks().size();
+    ASSERT_EQ(boxes.size(), links + 2);
+    for (std::size_t b = 1; b < 3; ++b) {
+      c.armAabbs(q, linkBoxes, bodies[b]);
+      ASSERT_EQ(linkBoxes.size(), links + 1);
+      for (std::size_t k = 0; k < links; ++k) {
+        EXPECT_EQ(boxes[k].min, linkBoxes[k].min);
+        EXPECT_EQ(boxes[k].max, linkBoxes[k].max);
+      }
+      EXPECT_EQ(boxes[links + b - 1].min, linkBoxes.back().min);
+      EXPECT_EQ(boxes[links + b - 1].max, linkBoxes.back().max);
+    }
   }
   EXPECT_GT(heldOnlyHits, 10);  // held objects hit placements the arm misses
   EXPECT_THROW(c.collidingPlacements(setup().group->sample(rng), set, bodies, {nullptr}, hits),

@@ -200,7 +200,7 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
     labels.labels(e, LabelMode::transit());
     labels.labels(e, LabelMode::transfer(0, 4));
   }
-  const std::vector<LabelRecord> records = labels.records(s.roadmap->graph.edgeCount(), poses);
+  const std::vector<LabelRecord> records = labels.records(0, s.roadmap->graph.edgeCount(), 0, poses);
   // Labelling an edge labels it in every used mode at once.
   EXPECT_EQ(records.size(), 60u * labels.usedModes().size());
   ArmLabels fresh(s.setup, s.roadmap->graph, s.roadmap->pool);
@@ -212,7 +212,7 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
   }
   EXPECT_EQ(fresh.labelsComputed(), 0u) << "served from the loaded records";
   // Their swept regions come along (labelling poses added later relies on them).
-  const std::vector<LabelRecord> again = fresh.records(s.roadmap->graph.edgeCount(), poses);
+  const std::vector<LabelRecord> again = fresh.records(0, s.roadmap->graph.edgeCount(), 0, poses);
   ASSERT_EQ(again.size(), records.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
     EXPECT_EQ(again[i].swept.min, records[i].swept.min);
@@ -220,7 +220,7 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
     EXPECT_EQ(records[i].swept.empty(), records[i].blocked);
   }
   // Records covering fewer poses than asked are left out (blocked ones cover every pose).
-  for (const LabelRecord& r : labels.records(s.roadmap->graph.edgeCount(), poses + 1))
+  for (const LabelRecord& r : labels.records(0, s.roadmap->graph.edgeCount(), 0, poses + 1))
     EXPECT_TRUE(r.blocked);
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <sstream>
 
@@ -283,6 +284,58 @@ TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
   // Other extra poses: the labels file of the grid does not apply.
   options.poses.pop_back();
   EXPECT_EQ(loadArmSpace(scene, options)->info().labelsLoaded, 0u);
+}
+
+TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
+  testing::ArmTestDir dir;
+  ArmEnvironmentOptions options;
+  options.cacheDirectory = dir.file("cache");
+  options.roadmap.vertices = 120;
+  options.precomputeTransferLabels = true;
+  const std::string scene = dir.scene("shelf-deep", 0.1, 2);
+  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
+  world::Problem problem;
+  problem.objects.push_back({"a", 0, grid[1].second, grid[6].second});
+  problem.objects.push_back({"b", 0, grid[9].second, grid[4].second});
+  auto solveSetup = [&]() {
+    std::unique_ptr<ArmSpace> space = loadArmSpace(scene, options);
+    problem.scene = space->setup().scenePtr();
+    space->instance(problem);
+    return space;
+  };
+  const std::unique_ptr<ArmSpace> first = solveSetup();
+  ASSERT_GT(first->poseCount(), static_cast<std::size_t>(first->basePoseCount()));
+  const ArmSpace::AddedLabels computed = first->labelAddedPoses();
+  EXPECT_EQ(computed.loaded, 0u);
+  EXPECT_GT(computed.computed, 0u);
+
+  const std::unique_ptr<ArmSpace> second = solveSetup();
+  const ArmSpace::AddedLabels loaded = second->labelAddedPoses();
+  EXPECT_GT(loaded.loaded, 0u);
+  EXPECT_EQ(loaded.computed, 0u) << "every entry came from the cache";
+  ASSERT_EQ(second->graph().edgeCount(), first->graph().edgeCount());
+  std::size_t addedHits = 0;
+  for (const roadmap::LabelMode& mode : first->labels().usedModes())
+    for (EdgeId e = 0; e < static_cast<EdgeId>(first->graph().edgeCount()); ++e) {
+      const roadmap::EdgeLabels a = first->labels().labels(e, mode);
+      const roadmap::EdgeLabels b = second->labels().labels(e, mode);
+      ASSERT_EQ(a.blocked, b.blocked) << "edge " << e;
+      const std::vector<PoseId> got(b.poses.begin(), b.poses.end());
+      ASSERT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()), got) << "edge " << e;
+      addedHits += static_cast<std::size_t>(
+          std::count_if(got.begin(), got.end(), [&](PoseId p) { return p >= first->basePoseCount(); }));
+    }
+  EXPECT_GT(addedHits, 0u) << "the added poses are labels of some edges";
+  EXPECT_EQ(second->labels().labelsComputed(), 0u);
+  EXPECT_EQ(first->labels().labelsComputed(), 0u) << "labelAddedPoses() labelled everything";
+
+  // A damaged file is rejected and the labels computed again.
+  std::vector<std::string> added;
+  for (const auto& f : std::filesystem::directory_iterator(dir.file("cache")))
+    if (f.path().extension() == ".added") added.push_back(f.path().string());
+  ASSERT_EQ(added.size(), 1u);
+  std::filesystem::resize_file(added[0], std::filesystem::file_size(added[0]) - 9);
+  EXPECT_GT(solveSetup()->labelAddedPoses().computed, 0u);
 }
 
 TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {

@@ -92,8 +92,9 @@ class CollisionChecker {
   /// held[i] hitting a static obstacle or a non-gripper robot link (a null entry: 0).
   void heldObjectsCollide(const GroupConfiguration& q, const std::vector<const HeldObject*>& held,
                           std::vector<char>& collides) const;
-  /// The world AABB at q of each body of `bodies` (as in collidingPlacements(): the union of the
-  /// group's links for a null entry, else that held object). `aabbs` is resized.
+  /// The world AABBs at q of the bodies of `bodies` (as in collidingPlacements()), one after
+  /// another: a null entry (the group's links) gives one box per link of armAabbLinks(), a held
+  /// object one box. `aabbs` is resized.
   void bodyAabbs(const GroupConfiguration& q, const std::vector<const HeldObject*>& bodies,
                  std::vector<geometry::Aabb>& aabbs) const;
 

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -88,9 +89,16 @@ class ArmLabels final : public CachedLabelSource {
   /// of (edge, mode) pairs computed.
   std::size_t precompute(bool transfer, int threads, const ProgressLog& log = nullptr);
 
-  /// The cached entries of edges [0, edgeLimit) that cover poses [0, poseLimit), restricted to
-  /// those poses: what the disk cache keeps of a run (the environment's own edges and poses).
-  std::vector<LabelRecord> records(std::size_t edgeLimit, PoseId poseLimit) const;
+  /// The cached entries of edges [edgeBegin, edgeEnd) that cover poses [0, poseEnd), restricted
+  /// to poses [poseBegin, poseEnd): what the disk cache keeps of a run. With poseBegin = 0, every
+  /// such entry (the environment's own edges and poses); with poseBegin > 0, only the entries
+  /// with labels among those poses (the labels of poses added to the environment, a blocked
+  /// entry needing none).
+  std::vector<LabelRecord> records(std::size_t edgeBegin, std::size_t edgeEnd, PoseId poseBegin,
+                                   PoseId poseEnd) const;
+  /// True iff every edge of [0, edgeEnd) is cached in `mode` covering poses [0, poses) or
+  /// blocked.
+  bool covers(const LabelMode& mode, std::size_t edgeEnd, PoseId poses) const;
   /// Stores records read from the disk cache; each covers poses [0, covered).
   /// @throws Error(InvalidArgument) for a record of an edge or mode out of range.
   void load(const std::vector<LabelRecord>& records, PoseId covered);
@@ -127,8 +135,10 @@ class ArmLabels final : public CachedLabelSource {
   void labelEdge(EdgeId edge, std::vector<ModeWork>& work, PoseId endPose) const;
   /// Stores the results of labelEdge() in the cache.
   void store(EdgeId edge, const std::vector<ModeWork>& work, PoseId endPose);
-  /// The pose index, rebuilt when the pool has grown.
-  const Index& index() const;
+  /// The index of poses [first, pool size): the whole pool's for first = 0, else one of the
+  /// poses added since `first` (one such index is kept); rebuilt when the pool has grown.
+  /// Thread-safe.
+  std::shared_ptr<const Index> index(PoseId first) const;
   /// Index of a mode in swept_.
   std::size_t modeSlot(const LabelMode& mode) const;
   /// The swept region kept for (edge, mode) (empty: not known yet).
@@ -137,7 +147,8 @@ class ArmLabels final : public CachedLabelSource {
   std::shared_ptr<const ArmSetup> setup_;
   const LabeledGraph& graph_;
   const world::PosePool& pool_;
-  mutable std::shared_ptr<const Index> index_;
+  mutable std::mutex indexMutex_;
+  mutable std::shared_ptr<const Index> index_, addedIndex_;
   /// Per mode (transit, then type x grasp), per edge: the swept region.
   std::vector<std::vector<geometry::Aabb>> swept_;
   mutable std::vector<LabelMode> usedModes_;

@@ -139,6 +139,25 @@ class CachedLabelSource : public LabelSource {
     if (!blocked && !labels.empty()) store(entry, labels);
   }
 
+  /// Extends what the cache holds for (edge, mode) from poses [0, from) to [0, covered) with
+  /// `more`, the poses among [from, covered) that collide, ascending: labels of added poses
+  /// computed elsewhere. Returns false, changing nothing, unless the pair is cached covering
+  /// exactly [0, from) (or is blocked, which stays so). Not counted by labelsComputed().
+  bool extend(EdgeId edge, const LabelMode& mode, PoseId from, const std::vector<PoseId>& more,
+              PoseId covered) {
+    std::vector<Entry>& table = tables_[modeIndex(mode)];
+    if (edge < 0 || static_cast<std::size_t>(edge) >= table.size()) return false;
+    Entry& entry = table[edge];
+    if (entry.covered < 0 || (!entry.blocked && entry.covered != from) || covered < from)
+      return false;
+    entry.covered = std::max(entry.covered, covered);
+    if (entry.blocked || more.empty()) return true;
+    scratch_.assign(entry.data, entry.data + entry.size);
+    scratch_.insert(scratch_.end(), more.begin(), more.end());
+    store(entry, scratch_);
+    return true;
+  }
+
  protected:
   /// Edges 0..labeledEdgeCount()-1 may be asked for.
   virtual std::size_t labeledEdgeCount() const = 0;

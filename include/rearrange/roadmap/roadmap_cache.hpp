@@ -4,11 +4,13 @@
 /// caching"). Two files per environment in a cache directory, both named by the environment key:
 ///   <key>.roadmap  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
 ///   <key>.labels   edge labels computed so far (ArmLabels records), saved on request.
+/// and, for poses added to an environment (a problem's own), <key>.added under the key of the
+/// environment and those poses (labelsKey()): their labels alone.
 /// The key hashes the contents of the scene file, the planning file, the URDF and every mesh
 /// they use, the ArmSetupOptions, every ArmRoadmapOptions field that changes the result (not
 /// `threads`) and the file format version: any change gives another key, hence a rebuild.
 ///
-/// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP" or "RRARMLBL"), format
+/// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP", "RRARMLBL" or "RRARMADD"), format
 /// version (u32), reserved (u32), key (u64), payload length (u64), payload checksum (FNV-1a 64,
 /// u64) and a checksum of the header's first 40 bytes (u64); numbers in the machine's byte order
 /// (little-endian on the supported platforms). A file whose magic, version, key, length or
@@ -74,6 +76,22 @@ class RoadmapCache {
   /// Returns the number of records written: 0 (warned once through the log) if the directory
   /// cannot be created or the file cannot be written.
   std::size_t saveLabels(const ArmLabels& labels, std::size_t edges, PoseId poses) const;
+
+  /// The file of labels of poses added to an environment (a problem's own poses), in a cache
+  /// keyed by them (labelsKey()): <key>.added.
+  std::string addedLabelsPath() const;
+  /// Writes the labels of the poses [basePoses, poses) added to an environment of `baseEdges`
+  /// edges and `basePoses` poses, which now has `edges` edges: for the base edges only the added
+  /// poses' labels (in the modes where every base edge covers them), for the edges they brought
+  /// everything (a 4-object tabletop problem: 5 MB, the environment's own file 23 MB).
+  /// Returns the number of records written: 0 (warned once) if the file cannot be written.
+  std::size_t saveAddedLabels(const ArmLabels& labels, std::size_t baseEdges, PoseId basePoses,
+                              std::size_t edges, PoseId poses) const;
+  /// Loads what saveAddedLabels() wrote into `labels`, whose base entries cover [0, basePoses)
+  /// (the environment's own labels, loaded first). Returns the number of (edge, mode) entries
+  /// extended or loaded; 0 if there is no file or it is rejected (reported).
+  std::size_t loadAddedLabels(ArmLabels& labels, std::size_t baseEdges, PoseId basePoses,
+                              std::size_t edges, PoseId poses) const;
 
  private:
   /// The payload of the file at `path` if its header is valid for `magic`, else empty (reported).
