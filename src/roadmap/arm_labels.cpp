@@ -160,16 +160,16 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   if (firstPose == endPose && !swept) return;
 
   // Each state's pieces: one box per link of the arm (armAabbLinks()), then one per held object.
-  // Coarse states every kCoarseStride steps are evaluated first; the states between two
-  // evaluated ones lie in the union of their pieces' boxes inflated by half the interval times
-  // the largest displacement of a step (the reach covers every held object), so an interval
-  // whose inflated pieces miss every candidate pose is skipped and any other is halved, down to
-  // the states whose own pieces overlap a candidate: only those go to the narrow phase.
+  // The states between two coarse ones (kCoarseStride steps apart) lie in the union of their
+  // pieces' boxes inflated by half the interval times the largest displacement of a step (the
+  // reach covers every held object); an interval's candidates are the poses one of those boxes
+  // overlaps (per link: the whole arm's box would take in most of a table), and only intervals
+  // with candidates have their states go to the narrow phase.
   const collision::CollisionChecker& checker = setup_->planningChecker();
   const std::size_t links = checker.armAabbLinks().size();
   const std::size_t pieces = links + bodyCount - 1;
   auto bodyOfPiece = [&](std::size_t piece) { return piece < links ? 0 : piece - links + 1; };
-  thread_local std::vector<geometry::Aabb> stateBoxes;            // per state, per piece
+  thread_local std::vector<geometry::Aabb> fromBoxes, toBoxes;    // per piece, at k0 and k1
   thread_local std::vector<std::vector<char>> skip, found;         // per body, per pose
   thread_local std::vector<const collision::HeldObject*> active;
   thread_local std::vector<const std::vector<char>*> activeSkips;
@@ -177,22 +177,13 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   thread_local std::vector<std::vector<int>> hits;
   thread_local std::vector<std::vector<PoseId>> candidates, bodyLabels;
   thread_local std::vector<PoseId> near;
-  thread_local std::vector<geometry::Aabb> bodySwept, boxes;
-  thread_local std::vector<std::pair<int, int>> pending;
+  thread_local std::vector<geometry::Aabb> bodySwept;
   const int n = setup_->motionSteps(qa, qb);
   const double step = (qb - qa).cwiseAbs().dot(setup_->jointReach()) / n;
   Eigen::VectorXd q(dof);
   auto stateAt = [&](int k) -> const Eigen::VectorXd& {
     q = qa + (qb - qa) * (static_cast<double>(k) / n);
     return q;
-  };
-  stateBoxes.resize((static_cast<std::size_t>(n) + 1) * pieces);
-  auto piecesAt = [&](int k) {
-    return stateBoxes.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(k) * pieces);
-  };
-  auto evaluate = [&](int k) {
-    checker.bodyAabbs(stateAt(k), bodies, boxes);
-    std::copy(boxes.begin(), boxes.end(), piecesAt(k));
   };
   const auto poseCount = static_cast<std::size_t>(idx.count - idx.first);  // marks: p - idx.first
   skip.resize(bodyCount);
@@ -205,19 +196,12 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     found[b].assign(poseCount, 0);
     bodyLabels[b].clear();
   }
-  // Collects, per body, the poses not found yet whose AABB overlaps one of its pieces' boxes
-  // (inflated by `inflate`) over the states k0 and k1; true if there is one. The index is asked
-  // once per body, for the union of its pieces; each pose it returns is then tested per piece.
+  // Collects, per body, the poses not found yet whose AABB overlaps one of its pieces' interval
+  // boxes; true if there is one. The index is asked once per body, for the union of its pieces;
+  // each pose it returns is then tested per piece.
   thread_local std::vector<geometry::Aabb> pieceBoxes;
-  auto collect = [&](int k0, int k1, double inflate) {
+  auto collect = [&]() {
     bool any = false;
-    pieceBoxes.resize(pieces);
-    for (std::size_t piece = 0; piece < pieces; ++piece) {
-      geometry::Aabb& box = pieceBoxes[piece];
-      box = piecesAt(k0)[static_cast<std::ptrdiff_t>(piece)];
-      box.extend(piecesAt(k1)[static_cast<std::ptrdiff_t>(piece)]);
-      if (inflate > 0.0) box = box.inflated(inflate);
-    }
     for (std::size_t b = 0; b < bodyCount; ++b) {
       candidates[b].clear();
       const std::size_t begin = b == 0 ? 0 : links + b - 1, end = b == 0 ? links : begin + 1;
@@ -239,9 +223,9 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     }
     return any;
   };
-  // The narrow phase at state k (just evaluated) for the candidates collect(k, k, 0) leaves.
-  auto check = [&](int k) {
-    if (!collect(k, k, 0.0)) return;
+  // The narrow phase at the states [lo, hi] for the candidates collect() left (found ones are
+  // skipped from then on). A state shared by two intervals reuses its forward kinematics.
+  auto check = [&](int lo, int hi) {
     active.clear();
     activeSkips.clear();
     activeBody.clear();
@@ -252,42 +236,35 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
       activeSkips.push_back(&skip[b]);
       activeBody.push_back(b);
     }
-    checker.collidingPlacements(stateAt(k), idx.set, active, activeSkips, hits);
-    for (std::size_t a = 0; a < active.size(); ++a) {
-      const std::size_t b = activeBody[a];
-      for (int i : hits[a]) {
-        found[b][static_cast<std::size_t>(i)] = 1;
-        bodyLabels[b].push_back(idx.first + i);
+    for (int k = lo; k <= hi; ++k) {
+      checker.collidingPlacements(stateAt(k), idx.set, active, activeSkips, hits);
+      for (std::size_t a = 0; a < active.size(); ++a) {
+        const std::size_t b = activeBody[a];
+        for (int i : hits[a]) {
+          skip[b][static_cast<std::size_t>(i)] = 1;
+          found[b][static_cast<std::size_t>(i)] = 1;
+          bodyLabels[b].push_back(idx.first + i);
+        }
       }
-      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p - idx.first)] = 1;
     }
+    for (std::size_t b : activeBody)
+      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p - idx.first)] = 1;
   };
-  // Each state is checked right after its boxes are computed, while its forward kinematics is
-  // the checker's current one.
   const bool labelling = firstPose < endPose;
-  evaluate(0);
-  if (labelling) check(0);
+  checker.bodyAabbs(stateAt(0), bodies, toBoxes);
+  pieceBoxes.resize(pieces);
   for (int k0 = 0; k0 < n; k0 += kCoarseStride) {
     const int k1 = std::min(k0 + kCoarseStride, n);
-    evaluate(k1);
-    if (labelling) check(k1);
+    std::swap(fromBoxes, toBoxes);
+    checker.bodyAabbs(stateAt(k1), bodies, toBoxes);
     for (std::size_t piece = 0; piece < pieces; ++piece) {
-      geometry::Aabb box = piecesAt(k0)[static_cast<std::ptrdiff_t>(piece)];
-      box.extend(piecesAt(k1)[static_cast<std::ptrdiff_t>(piece)]);
-      bodySwept[bodyOfPiece(piece)].extend(box.inflated(0.5 * (k1 - k0) * step));
+      geometry::Aabb& box = pieceBoxes[piece];
+      box = fromBoxes[piece];
+      box.extend(toBoxes[piece]);
+      box = box.inflated(0.5 * (k1 - k0) * step);
+      bodySwept[bodyOfPiece(piece)].extend(box);
     }
-    if (!labelling) continue;
-    pending.assign(1, {k0, k1});
-    while (!pending.empty()) {
-      const auto [lo, hi] = pending.back();
-      pending.pop_back();
-      if (hi - lo < 2 || !collect(lo, hi, 0.5 * (hi - lo) * step)) continue;
-      const int mid = (lo + hi) / 2;
-      evaluate(mid);
-      check(mid);
-      pending.push_back({mid, hi});
-      pending.push_back({lo, mid});
-    }
+    if (labelling && collect()) check(k0, k1);
   }
   for (std::size_t m = 0; m < modes.size(); ++m) {
     const auto b = static_cast<std::size_t>(bodyOfMode[m]);
