@@ -1,4 +1,6 @@
-// Greedy against exact MCR move queries on PlanarSpace scenes with 12 and 16 objects.
+// Greedy against exact MCR move queries on PlanarSpace scenes with 12 and 16 objects, and on
+// the arm's tabletop environment with 16 objects (BM_ArmMcr: five instances, the environment
+// loaded from the roadmap cache or built there first, which takes minutes once).
 // The queries are fmRS's (Alg. 2, line 2): for every object, its move from αI to αF with
 // soft = αI and αF of all other objects, no hard poses. One iteration runs the queries of every
 // object of the scene. The label cache is warmed before timing, so the time is the search
@@ -12,11 +14,24 @@
 #include <utility>
 #include <vector>
 
+#include "rearrange/bench/arm_environment.hpp"
 #include "rearrange/space/planar_space.hpp"
 
 using namespace rearrange;
 
 namespace {
+
+/// fmRS's queries of every object of `in` (see the file comment).
+std::vector<MoveQuery> fmrsQueries(const Instance& in) {
+  std::vector<MoveQuery> queries;
+  for (ObjectId o = 0; o < static_cast<ObjectId>(in.objectCount()); ++o) {
+    MoveQuery q{o, in.start[o], in.goal[o], {}, {}};
+    for (ObjectId j = 0; j < static_cast<ObjectId>(in.objectCount()); ++j)
+      if (j != o) q.soft.insert(q.soft.end(), {in.start[j], in.goal[j]});
+    queries.push_back(q);
+  }
+  return queries;
+}
 
 struct Scene {
   std::unique_ptr<PlanarSpace> space;
@@ -32,12 +47,8 @@ Scene& scene(int kind, int k) {
   Scene& s = cache[{kind, k}];
   const PlanarProblem p = kind == 0 ? planarOpenField(k, 1) : planarClutteredField(k, 1);
   s.space = std::make_unique<PlanarSpace>(p.scene);
-  const Instance& in = p.instance;
-  for (ObjectId o = 0; o < static_cast<ObjectId>(in.objectCount()); ++o) {
-    MoveQuery q{o, in.start[o], in.goal[o], {}, {}};
-    for (ObjectId j = 0; j < static_cast<ObjectId>(in.objectCount()); ++j)
-      if (j != o) q.soft.insert(q.soft.end(), {in.start[j], in.goal[j]});
-    s.queries.push_back(q);
+  s.queries = fmrsQueries(p.instance);
+  for (const MoveQuery& q : s.queries) {
     // Warms the label cache for both strategies.
     s.greedyLabels.push_back(
         s.space->mcrMove(q, McrMode::Greedy, Termination::never()).labels.size());
@@ -67,6 +78,48 @@ void mcrQueries(benchmark::State& state, McrMode mode) {
   state.SetLabel(state.range(0) == 0 ? "open" : "cluttered");
 }
 
+struct ArmScene {
+  std::unique_ptr<bench::ArmEnvironment> environment;
+  std::vector<MoveQuery> queries;
+};
+
+ArmScene& armScene() {
+  static ArmScene s = [] {
+    ArmScene scene;
+    bench::EnvironmentOptions options;
+    options.dataDir = REARRANGE_DATA_DIR;
+    options.quiet = true;
+    scene.environment = std::make_unique<bench::ArmEnvironment>("tabletop", options);
+    for (std::uint64_t seed = 1; seed <= 5; ++seed)
+      for (const MoveQuery& q : fmrsQueries(scene.environment->makeInstance(16, seed)))
+        scene.queries.push_back(q);
+    return scene;
+  }();
+  return s;
+}
+
+/// Whole-move MCR queries on the arm: queries/s (items) and expanded states/s.
+void armMcrQueries(benchmark::State& state, McrMode mode) {
+  ArmScene& s = armScene();
+  ManipulationSpace& space = s.environment->space();
+  double nodes = 0;
+  for (auto _ : state) {
+    nodes = 0;
+    for (const MoveQuery& q : s.queries) {
+      const MoveResult r = space.mcrMove(q, mode, Termination::never());
+      nodes += static_cast<double>(r.counters.nodesExpanded);
+      benchmark::DoNotOptimize(r.move.transfer.data());
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * s.queries.size()));
+  state.counters["nodes/query"] = nodes / static_cast<double>(s.queries.size());
+  state.counters["states/s"] = benchmark::Counter(nodes * static_cast<double>(state.iterations()),
+                                                  benchmark::Counter::kIsRate);
+}
+
+void BM_ArmGreedyMcr(benchmark::State& state) { armMcrQueries(state, McrMode::Greedy); }
+void BM_ArmExactMcr(benchmark::State& state) { armMcrQueries(state, McrMode::Exact); }
+
 void BM_GreedyMcr(benchmark::State& state) { mcrQueries(state, McrMode::Greedy); }
 void BM_ExactMcr(benchmark::State& state) { mcrQueries(state, McrMode::Exact); }
 
@@ -80,5 +133,7 @@ void sceneArgs(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_GreedyMcr)->Apply(sceneArgs);
 BENCHMARK(BM_ExactMcr)->Apply(sceneArgs);
+BENCHMARK(BM_ArmGreedyMcr)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmExactMcr)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
