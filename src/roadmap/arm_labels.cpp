@@ -433,7 +433,8 @@ void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPo
   store(edge, work, endPose);
 }
 
-std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log) {
+std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log,
+                                  std::size_t computeFrom) {
   const auto poses = static_cast<PoseId>(pool_.size());
   index(0);  // built here, before the threads read it
   const std::vector<LabelMode> todo =
@@ -447,7 +448,15 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
   for (EdgeId begin = 0; begin < edges; begin += kChunk) {
     const EdgeId end = std::min<EdgeId>(edges, begin + kChunk);
     work.clear();
-    for (EdgeId e = begin; e < end; ++e) work.push_back(pendingModes(e, todo, poses));
+    for (EdgeId e = begin; e < end; ++e) {
+      work.push_back(pendingModes(e, todo, poses));
+      if (static_cast<std::size_t>(e) < computeFrom) {
+        std::vector<ModeWork>& pending = work.back();
+        pending.erase(std::remove_if(pending.begin(), pending.end(),
+                                     [](const ModeWork& w) { return w.covered < 0; }),
+                      pending.end());
+      }
+    }
     parallelFor(work.size(), threads,
                 [&](std::size_t i) { labelEdge(begin + static_cast<EdgeId>(i), work[i], poses); });
     for (std::size_t i = 0; i < work.size(); ++i) {

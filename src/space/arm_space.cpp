@@ -230,7 +230,10 @@ ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const roadmap::ProgressLog& log)
                   roadmap::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_), log);
     out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   }
-  out.computed = labels_->precompute(true, options_.threads);
+  // The base edges' cached labels are extended to the added poses; the edges the added poses
+  // brought are labelled whole (the searches around those poses use them). Base edges never
+  // labelled stay lazy, as the environment is.
+  out.computed = labels_->precompute(true, options_.threads, nullptr, baseEdges_);
   if (added && out.computed > 0) added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   return out;
 }

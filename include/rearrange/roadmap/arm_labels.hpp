@@ -85,9 +85,11 @@ class ArmLabels final : public CachedLabelSource {
 
   /// Computes, on `threads` threads, the labels of every edge not cached yet (or not for every
   /// pool pose: then for the poses missing) in transit mode and, if `transfer`, in the transfer
-  /// mode of every (type, grasp) that some pool pose has grasp vertices for. Returns the number
-  /// of (edge, mode) pairs computed.
-  std::size_t precompute(bool transfer, int threads, const ProgressLog& log = nullptr);
+  /// mode of every (type, grasp) that some pool pose has grasp vertices for. Edges before
+  /// `computeFrom` are only extended where cached (to poses added since), not computed anew.
+  /// Returns the number of (edge, mode) pairs computed.
+  std::size_t precompute(bool transfer, int threads, const ProgressLog& log = nullptr,
+                         std::size_t computeFrom = 0);
 
   /// The cached entries of edges [edgeBegin, edgeEnd) that cover poses [0, poseEnd), restricted
   /// to poses [poseBegin, poseEnd): what the disk cache keeps of a run. With poseBegin = 0, every

@@ -148,7 +148,8 @@ class ArmSpace final : public ManipulationSpace {
   /// Loads the labels saved in the cache. Returns the number of entries loaded.
   std::size_t loadLabels();
   /// Labels the poses added since the label cache was set (a problem's own poses, addPose())
-  /// and the edges their grasp vertices brought, in every mode a search can ask for, once:
+  /// on every edge already labelled, and the edges their grasp vertices brought, in every mode a
+  /// search can ask for, once:
   /// loaded from the cache where a run with the same added poses saved them
   /// (roadmap::RoadmapCache::saveAddedLabels(), keyed by the environment and those poses), else
   /// computed on the roadmap options' threads (edges whose swept region misses every added pose
