@@ -157,20 +157,23 @@ TEST(PathSearch, BlockedEdgesAreNeverUsed) {
 }
 
 TEST(PathSearch, TradesLengthForFewerLabelsAndExactBeatsGreedy) {
-  // Two ways from 0 to 5. Greedy keeps at vertex 3 the shorter arrival (via 1, labels {a}) over
+  // Two ways from 0 to 4. Greedy keeps at vertex 3 the shorter arrival (via 1, labels {a}) over
   // the longer one (via 2, labels {b}); the last edge is labelled {b}, so greedy ends with {a, b}
-  // while exact keeps both arrivals and finds {b}.
+  // while exact keeps both arrivals and finds {b}. (The goal has a second edge, to 5, so no
+  // path is known to take the last edge: see ForcedEdgesRaiseTheCountBound.)
   roadmap::LabeledGraph graph(2);
   graph.addVertex(Eigen::Vector2d(0, 0));  // 0
   graph.addVertex(Eigen::Vector2d(1, 0));  // 1
   graph.addVertex(Eigen::Vector2d(1, 1));  // 2
   graph.addVertex(Eigen::Vector2d(2, 0));  // 3
-  graph.addVertex(Eigen::Vector2d(3, 0));  // 5's neighbour
+  graph.addVertex(Eigen::Vector2d(3, 0));  // 4
+  graph.addVertex(Eigen::Vector2d(4, 0));  // 5
   const EdgeId a = graph.addEdge(0, 1);
   graph.addEdge(1, 3);
   const EdgeId b = graph.addEdge(0, 2);
   graph.addEdge(2, 3);
   const EdgeId last = graph.addEdge(3, 4);
+  graph.addEdge(4, 5);
   graph.finalize();
   TableLabelSource source;
   const roadmap::LabelMode transit;
@@ -193,6 +196,68 @@ TEST(PathSearch, TradesLengthForFewerLabelsAndExactBeatsGreedy) {
   q.soft = {7};
   const mcr::PathResult hard = mcr::findPath(search, graph, source, q, mcr::Strategy::Exact);
   EXPECT_FALSE(hard.found);  // the last edge carries 8
+}
+
+TEST(PathSearch, ForcedEdgesRaiseTheCountBound) {
+  // A 10 x 10 grid with no labels, and the goal hanging off the start's corner by its one edge,
+  // labelled {7}. Every way to the goal takes that edge, so every state's count bound is 1:
+  // the search goes to the goal by distance instead of expanding the whole grid at count 0
+  // first. And greedy, which without the bound would prefer the shorter way at vertex 3 in the
+  // two-way graph, sees the goal edge's label ahead.
+  roadmap::LabeledGraph graph(2);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x) graph.addVertex(Eigen::Vector2d(x, y));
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x) {
+      if (x + 1 < 10) graph.addEdge(10 * y + x, 10 * y + x + 1);
+      if (y + 1 < 10) graph.addEdge(10 * y + x, 10 * (y + 1) + x);
+    }
+  const VertexId goal = graph.addVertex(Eigen::Vector2d(-1, 0));
+  const EdgeId last = graph.addEdge(0, goal);
+  graph.finalize();
+  TableLabelSource source;
+  source.set(last, roadmap::LabelMode::transit(), {7});
+  mcr::LayeredSearch search;
+  mcr::PathQuery q;
+  q.start = 11;
+  q.goal = goal;
+  q.soft = {7};
+  for (mcr::Strategy strategy : {mcr::Strategy::Greedy, mcr::Strategy::Exact}) {
+    const mcr::PathResult r = mcr::findPath(search, graph, source, q, strategy);
+    ASSERT_TRUE(r.found);
+    EXPECT_EQ(r.labels, (std::vector<PoseId>{7}));
+    EXPECT_LT(r.counters.nodesExpanded, 10u) << "the grid was flooded at count 0";
+  }
+  // A hard pose on the forced edge: no way at all, found without a search.
+  q.hard = {7};
+  q.soft = {};
+  const mcr::PathResult none = mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);
+  EXPECT_FALSE(none.found);
+  EXPECT_EQ(none.counters.nodesExpanded, 0u);
+
+  // The two-way graph of TradesLengthForFewerLabels with the goal's only edge labelled {8}.
+  roadmap::LabeledGraph twoWays(2);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0),
+                                   Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 0),
+                                   Eigen::Vector2d(3, 0)})
+    twoWays.addVertex(p);
+  const EdgeId a = twoWays.addEdge(0, 1);
+  twoWays.addEdge(1, 3);
+  const EdgeId b = twoWays.addEdge(0, 2);
+  twoWays.addEdge(2, 3);
+  const EdgeId toGoal = twoWays.addEdge(3, 4);
+  twoWays.finalize();
+  TableLabelSource labels;
+  labels.set(a, roadmap::LabelMode::transit(), {7});
+  labels.set(b, roadmap::LabelMode::transit(), {8});
+  labels.set(toGoal, roadmap::LabelMode::transit(), {8});
+  mcr::PathQuery two;
+  two.start = 0;
+  two.goal = 4;
+  two.soft = {7, 8};
+  const mcr::PathResult greedy = mcr::findPath(search, twoWays, labels, two, mcr::Strategy::Greedy);
+  EXPECT_EQ(greedy.labels, (std::vector<PoseId>{8}));
+  EXPECT_EQ(greedy.vertices, (std::vector<VertexId>{0, 2, 3, 4}));
 }
 
 TEST(PathSearch, StopsWhenTerminationSaysSo) {
@@ -243,11 +308,12 @@ class FirstUseCountingSource : public TableLabelSource {
 };
 
 TEST(PathSearch, ChecksTerminationAfterEveryLabelComputed) {
-  // A path of 600 vertices: each expansion computes one edge's labels.
+  // A path of 600 vertices: each expansion computes one edge's labels. (The goal has a spur, so
+  // its edge is not forced: forced edges are labelled before the search starts.)
   roadmap::LabeledGraph graph(2);
   const int n = 600;
-  for (int i = 0; i < n; ++i) graph.addVertex(Eigen::Vector2d(i, 0));
-  for (int i = 0; i + 1 < n; ++i) graph.addEdge(i, i + 1);
+  for (int i = 0; i <= n; ++i) graph.addVertex(Eigen::Vector2d(i, 0));
+  for (int i = 0; i < n; ++i) graph.addEdge(i, i + 1);
   graph.finalize();
   FirstUseCountingSource source;
   mcr::PathQuery q;

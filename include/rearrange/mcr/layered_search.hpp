@@ -19,10 +19,17 @@
 /// - Exact: each state keeps every non-dominated (labels ∩ P, length): a label set S with length
 ///   g dominates (S', g') iff S ⊆ S' and g <= g'. The first goal popped minimises |labels ∩ P|,
 ///   then length.
-/// The open list is ordered lexicographically by (|labels ∩ P|, length + heuristic); the
-/// heuristic is the graph's distance lower bound (Euclidean and landmark,
-/// LabeledGraph::distanceLowerBound) to the nearest segment end plus the remaining layers'
-/// lower bounds, admissible and consistent.
+/// The open list is ordered lexicographically by (a lower bound of the final |labels ∩ P|,
+/// length + heuristic). The count bound is the label's count raised by the edges every way on
+/// from its layer must take: an end vertex of a segment with a single edge (a grasp vertex and
+/// its approach) is reached, and the next segment left, over that edge, so a completion through
+/// that end holds its labels. Per layer, the union of those forced labels along each sequence of
+/// segment ends to the goal is a set D; the bound of labels S is min over D of |S ∪ D|, never
+/// above the count of any completion. Without it every state of a layer reachable with fewer
+/// labels than the answer is expanded first (an empty arm's whole transit layer, typically). The
+/// distance heuristic is the graph's distance lower bound (Euclidean and landmark,
+/// LabeledGraph::distanceLowerBound) to the nearest segment end plus the remaining layers' lower
+/// bounds, admissible and consistent.
 /// labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
 ///
 /// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
@@ -155,7 +162,7 @@ class LayeredSearch {
     std::int32_t size;
   };
   struct HeapEntry {
-    std::int32_t count;
+    std::int32_t count;  ///< the lower bound of the final count
     double f;
     std::int32_t label;
   };
@@ -282,6 +289,7 @@ class LayeredSearch {
            const LayeredQuery& query, Strategy strategy, const Termination& termination,
            LayeredResult& result) {
     const bool exact = strategy == Strategy::Exact;
+    if (!forcedSets(graph, source, query)) return;  // no segment end can be reached
     relax(stateOf(query.startLayer, query.start), -1, kInvalidId, 0, 0, 0.0,
           heuristic(graph, query.startLayer, query.start), exact);
     std::uint64_t expanded = 0;
@@ -366,6 +374,98 @@ class LayeredSearch {
     result.counters.nodesExpanded = expanded;
   }
 
+  /// Adds to `set` the soft labels of the edge a path must take in `layer` to arrive at `v`
+  /// (`arriving`) or to leave it: v's only edge, unless v has several or the path may be at v in
+  /// the layer without it (v is an entry of the layer, for arriving, or an end of its segment,
+  /// for leaving). False if that edge is blocked or hits a hard pose of the layer.
+  bool forcedEdge(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+                  const LayeredQuery& query, int layer, VertexId v, bool arriving,
+                  std::vector<std::uint64_t>& set) {
+    const roadmap::Span<roadmap::Neighbor> adjacent = graph.neighbors(v);
+    if (adjacent.size() != 1) return true;
+    if (arriving ? isEntry(query, layer, v) : states_[stateOf(layer, v)].exit != kNoExit)
+      return true;
+    const roadmap::EdgeLabels labels = source.labels(adjacent[0].edge, query.layers[layer].mode);
+    if (labels.blocked) return false;
+    const auto classBit = static_cast<std::uint8_t>(1u << query.layers[layer].hardClass);
+    for (PoseId p : labels.poses) {
+      if (static_cast<std::size_t>(p) >= hardMask_.size()) continue;
+      if (hardMask_[p] & classBit) return false;
+      if (const std::int32_t bit = softIndex_[p]; bit >= 0)
+        set[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+    }
+    return true;
+  }
+
+  /// True iff a path may be in `layer` at v without an edge of that layer: the start, or the
+  /// end of a transition into the layer.
+  static bool isEntry(const LayeredQuery& query, int layer, VertexId v) {
+    if (layer == query.startLayer && v == query.start) return true;
+    for (const LayerTransition& t : query.transitions)
+      if (t.toLayer == layer && t.vertex == v) return true;
+    return false;
+  }
+
+  /// Fills forced_ (see the file comment): per layer, the label sets D of the ways to the goal,
+  /// none a superset of another. False if no layer of the start can reach the goal.
+  bool forcedSets(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+                  const LayeredQuery& query) {
+    const int layerCount = static_cast<int>(query.layers.size());
+    forced_.assign(static_cast<std::size_t>(layerCount), {});
+    std::vector<std::uint64_t> through(words_);
+    auto add = [&](std::vector<std::vector<std::uint64_t>>& sets,
+                   const std::vector<std::uint64_t>& d) {
+      auto subset = [&](const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b) {
+        for (std::size_t w = 0; w < words_; ++w)
+          if (a[w] & ~b[w]) return false;
+        return true;
+      };
+      for (const auto& other : sets)
+        if (subset(other, d)) return;
+      sets.erase(std::remove_if(sets.begin(), sets.end(),
+                                [&](const std::vector<std::uint64_t>& other) {
+                                  return subset(d, other);
+                                }),
+                 sets.end());
+      sets.push_back(d);
+    };
+    // Transitions go to later layers: from the last layer back.
+    for (int l = layerCount - 1; l >= 0; --l) {
+      std::vector<std::vector<std::uint64_t>>& sets = forced_[static_cast<std::size_t>(l)];
+      if (l == query.goalLayer) {
+        std::fill(through.begin(), through.end(), 0);
+        if (forcedEdge(graph, source, query, l, query.goal, true, through)) add(sets, through);
+      }
+      for (const LayerTransition& t : query.transitions) {
+        if (t.layer != l) continue;
+        std::fill(through.begin(), through.end(), 0);
+        // The edge into t.vertex in this layer, and the one out of it in the next.
+        if (!forcedEdge(graph, source, query, l, t.vertex, true, through) ||
+            !forcedEdge(graph, source, query, t.toLayer, t.vertex, false, through))
+          continue;
+        for (const std::vector<std::uint64_t>& next : forced_[static_cast<std::size_t>(t.toLayer)]) {
+          std::vector<std::uint64_t> d = through;
+          for (std::size_t w = 0; w < words_; ++w) d[w] |= next[w];
+          add(sets, d);
+        }
+      }
+    }
+    return !forced_[static_cast<std::size_t>(query.startLayer)].empty();
+  }
+
+  /// The lower bound of the final count of labels `set` in `layer` (see the file comment).
+  std::int32_t countBound(int layer, const std::uint64_t* set, std::int32_t count) const {
+    const auto& sets = forced_[static_cast<std::size_t>(layer)];
+    std::int32_t best = std::numeric_limits<std::int32_t>::max();
+    if (words_ == 0) return sets.empty() ? best : count;
+    for (const std::vector<std::uint64_t>& d : sets) {
+      std::int32_t c = 0;
+      for (std::size_t w = 0; w < words_; ++w) c += popcount(set[w] | d[w]);
+      best = std::min(best, c);
+    }
+    return best;
+  }
+
   /// Offers a label (set index, or -1 for the set in edgeSet_) at `state`.
   void relax(std::int32_t state, std::int32_t parent, EdgeId edge, std::int32_t set,
              std::int32_t count, double g, double h, bool exact) {
@@ -412,7 +512,10 @@ class LayeredSearch {
       Chunk& chunk = chunks_[info.slot];
       chunk.records[chunk.size++] = Record{id, count, g, cand0};
     }
-    heap_.push_back(HeapEntry{count, g + h, id});
+    // A layer with no way to the goal has no sets: its states are not queued.
+    const std::int32_t bound = countBound(static_cast<int>(state / vertexCount_), cand, count);
+    if (bound == std::numeric_limits<std::int32_t>::max()) return;
+    heap_.push_back(HeapEntry{bound, g + h, id});
     std::push_heap(heap_.begin(), heap_.end(), HeapGreater());
   }
 
@@ -481,6 +584,8 @@ class LayeredSearch {
   std::vector<Chunk> chunks_;
   std::vector<std::uint64_t> sets_;
   std::vector<HeapEntry> heap_;
+  /// Per layer, the forced label sets D of its ways to the goal (words_ words each).
+  std::vector<std::vector<std::vector<std::uint64_t>>> forced_;
 };
 
 }  // namespace rearrange::mcr
