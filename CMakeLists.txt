@@ -45,7 +45,7 @@ set(REARRANGE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
 # One library per layer of docs/architecture.md, each linking the layer before it. Layers without
 # sources are header-only INTERFACE libraries.
-set(REARRANGE_LAYERS core geometry world robot collision roadmap mcr space primitives planners validate bench)
+set(REARRANGE_LAYERS core geometry world robot collision roadmap mcr space primitives planners validate trajectory viz bench)
 set(_previous "")
 set(REARRANGE_LAYER_TARGETS "")
 foreach(layer IN LISTS REARRANGE_LAYERS)
@@ -96,6 +96,33 @@ rearrange_layer_deps(world PUBLIC nlohmann_json::nlohmann_json)
 rearrange_layer_deps(robot PRIVATE ${urdfdom_LIBRARIES} tinyxml PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS})
 rearrange_layer_deps(roadmap PRIVATE ${OMPL_LIBRARIES} PRIVATE_INCLUDES ${OMPL_INCLUDE_DIRS})
 rearrange_layer_deps(primitives PUBLIC Boost::graph)
+
+# The viewer's page assets (three.js vendored in third_party/three, the page's own script and
+# style in src/viz/page) become a generated header of string literals: pages need no data files.
+set(_viz_page ${PROJECT_SOURCE_DIR}/src/viz/page)
+set(_viz_assets
+  kThreeJs=${PROJECT_SOURCE_DIR}/third_party/three/three.min.js
+  kOrbitControlsJs=${PROJECT_SOURCE_DIR}/third_party/three/OrbitControls.js
+  kThreeLicense=${PROJECT_SOURCE_DIR}/third_party/three/LICENSE
+  kViewerCss=${_viz_page}/viewer.css
+  kViewerHtml=${_viz_page}/viewer_body.html
+  kViewerErrorJs=${_viz_page}/viewer_error.js
+  kViewerJs=${_viz_page}/viewer.js)
+set(_viz_files "")
+foreach(_pair IN LISTS _viz_assets)
+  string(REGEX REPLACE "^[^=]*=" "" _file "${_pair}")
+  list(APPEND _viz_files ${_file})
+endforeach()
+string(REPLACE ";" "," _viz_assets_arg "${_viz_assets}")
+set(_viz_header ${PROJECT_BINARY_DIR}/generated/rearrange_viz_assets.hpp)
+add_custom_command(OUTPUT ${_viz_header}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/generated
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${_viz_header} -DASSETS=${_viz_assets_arg}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake ${_viz_files}
+  COMMENT "Embedding the viewer page assets" VERBATIM)
+target_sources(rearrange_viz PRIVATE ${_viz_header})
+target_include_directories(rearrange_viz PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 add_library(rearrange INTERFACE)
 target_link_libraries(rearrange INTERFACE rearrange_bench)

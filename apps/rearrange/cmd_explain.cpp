@@ -13,17 +13,14 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "problem_environment.hpp"
-#include "rearrange/primitives/constraint_graph.hpp"
-#include "rearrange/primitives/fmrs.hpp"
+#include "explanation.hpp"
 
 namespace rearrange::cli {
 namespace {
 
 int run(const ProblemArguments& o) {
   const ProblemEnvironment env = loadProblemEnvironment(o);
-  const Instance& instance = env.instance;
-  const std::vector<ObjectId> objects = instance.start.differingObjects(instance.goal);
+  const Explanation explanation = explainProblem(env);
   const auto name = [&](ObjectId object) { return env.problem.objects[object].name; };
   const auto shown = [&](ObjectId object) { return printable(name(object)); };
 
@@ -32,76 +29,41 @@ int run(const ProblemArguments& o) {
     return nlohmann::json{{"top", env.space->graspCount(pose, world::GraspKind::Top)},
                           {"side", env.space->graspCount(pose, world::GraspKind::Side)}};
   };
-  std::vector<std::vector<PoseId>> labels(objects.size());
   nlohmann::json report = nlohmann::json::array();
-  bool allFound = true;
-  for (std::size_t i = 0; i < objects.size(); ++i) {
-    const ObjectId object = objects[i];
-    const MoveQuery query = FMRS::mcrQuery(object, objects, instance.start, instance.goal);
-    ObjectId blocker = -1;  // an object that stays put on the goal (fmRS's target check)
-    for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other)
-      if (other != object && instance.goal[other] == instance.start[other] &&
-          env.space->posesOverlap(query.to, instance.start[other]))
-        blocker = other;
-    const MoveResult mcr = blocker < 0
-                               ? env.space->mcrMove(query, McrMode::Greedy, Termination::never())
-                               : MoveResult{};
-    bool alone = mcr.found;
-    if (!alone) {
-      MoveQuery empty = query;
-      empty.hard.clear();
-      empty.soft.clear();
-      alone = env.space->feasibleMove(empty, Termination::never()).found;
-    }
-    allFound = allFound && mcr.found;
+  for (const ObjectExplanation& e : explanation.perObject) {
     nlohmann::json touches = nlohmann::json::array();
-    if (mcr.found) {
-      labels[i] = mcr.labels;
-      for (PoseId pose : mcr.labels)
-        for (ObjectId other = 0; other < static_cast<ObjectId>(instance.objectCount()); ++other) {
-          if (other == object) continue;
-          if (instance.start[other] == pose) touches.push_back(name(other) + "@start");
-          if (instance.goal[other] == pose) touches.push_back(name(other) + "@goal");
-        }
-    }
-    std::cout << shown(object) << ": "
-              << (!alone         ? "no move from start to goal even alone"
-                  : blocker >= 0 ? "its goal is occupied by '" + shown(blocker) + "', which stays"
-                  : mcr.found    ? "move touches " +
-                                    (touches.empty() ? std::string("nothing") : touches.dump())
-                              : "no move past the objects that stay put")
+    for (const TouchedPose& t : e.touches)
+      touches.push_back(name(t.object) + (t.goal ? "@goal" : "@start"));
+    std::cout << shown(e.object) << ": " << explanationLine(e, shown)
               << '\n';
     report.push_back(
-        {{"object", name(object)},
-         {"move_alone", alone},
-         {"mcr_found", mcr.found},
-         {"goal_occupied_by", blocker < 0 ? nlohmann::json() : nlohmann::json(name(blocker))},
+        {{"object", name(e.object)},
+         {"move_alone", e.alone},
+         {"mcr_found", e.mcr.found},
+         {"goal_occupied_by", e.blocker < 0 ? nlohmann::json() : nlohmann::json(name(e.blocker))},
          {"touches", touches},
-         {"grasp", mcr.found ? mcr.move.grasp : -1},
-         {"place_grasp", mcr.found ? mcr.move.placeGrasp : -1},
-         {"grasps_at_start", graspKinds(query.from)},
-         {"grasps_at_goal", graspKinds(query.to)},
-         {"nodes_expanded", mcr.counters.nodesExpanded}});
+         {"grasp", e.mcr.found ? e.mcr.move.grasp : -1},
+         {"place_grasp", e.mcr.found ? e.mcr.move.placeGrasp : -1},
+         {"grasps_at_start", graspKinds(e.query.from)},
+         {"grasps_at_goal", graspKinds(e.query.to)},
+         {"nodes_expanded", e.mcr.counters.nodesExpanded}});
   }
 
-  const ConstraintGraph graph =
-      ConstraintGraph::fromLabels(objects, labels, instance.start, instance.goal);
   nlohmann::json cycles = nlohmann::json::array();
-  for (const std::vector<ObjectId>& component : graph.components()) {
-    if (component.size() < 2) continue;
+  for (const std::vector<ObjectId>& component : explanation.cycles) {
     nlohmann::json names = nlohmann::json::array();
     for (ObjectId object : component) names.push_back(name(object));
     std::cout << "cycle: " << names.dump() << '\n';
     cycles.push_back(names);
   }
-  const bool monotone = allFound && cycles.empty();
+  const bool monotone = explanation.monotone();
   std::cout << (monotone ? "the constraint graph is acyclic: fmRS solves this in one pass"
                          : "fmRS cannot order these moves in one pass")
             << '\n';
   std::cout << nlohmann::json{{"problem", o.problem},
                               {"objects", report},
                               {"cycles", cycles},
-                              {"edges", graph.edges().size()},
+                              {"edges", explanation.edges},
                               {"acyclic", monotone}}
                    .dump()
             << std::endl;

@@ -9,6 +9,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 #include "rearrange/robot/inverse_kinematics.hpp"
+#include "rearrange/validate/object_motion.hpp"
 
 namespace rearrange::validate {
 
@@ -207,23 +208,24 @@ class PlanValidator::Replay {
       return gap;
     const world::Grasp& grasp = grasps.grasp(move.grasp);
     const world::Grasp& placeGrasp = grasps.grasp(move.placeGrasp);
-    if (auto wrong = checkGrasp(m, 0, move.transfer.front(), ends.X_WFrom * grasp.X_OG, name,
+    if (auto wrong = checkGrasp(m, 0, move.transfer.front(), graspTcpPose(ends.X_WFrom, grasp), name,
                                 move.grasp, "pick"))
       return wrong;
     if (auto wrong = checkGrasp(m, static_cast<int>(move.transfer.size()) - 1, move.transfer.back(),
-                                ends.X_WTo * placeGrasp.X_OG, name, move.placeGrasp, "place"))
+                                graspTcpPose(ends.X_WTo, placeGrasp), name, move.placeGrasp,
+                                "place"))
       return wrong;
 
     // Every interpolated state of the three segments.
     if (auto hitIn =
             checkStates(m, Segment::TransitIn, move.transitIn, nullptr, "", restingSet(kInvalidId)))
       return hitIn;
-    const HeldObject held{v_.shapes_[objects_[o].type], grasp.X_OG.inverse() * type.X_OS};
+    const HeldObject held{v_.shapes_[objects_[o].type], gripperToObject(grasp) * type.X_OS};
     if (auto hitTransfer =
             checkStates(m, Segment::Transfer, move.transfer, &held, name, restingSet(move.object)))
       return hitTransfer;
     // Held in `grasp`, the object lands turned about its axis by a regrasp.
-    current_[o] = ends.X_WTo * placeGrasp.X_OG * grasp.X_OG.inverse();
+    current_[o] = placedObjectPose(ends.X_WTo, grasp, placeGrasp);
     return checkStates(m, Segment::TransitOut, move.transitOut, nullptr, "",
                        restingSet(kInvalidId));
   }

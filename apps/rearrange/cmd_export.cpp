@@ -1,0 +1,92 @@
+// `rearrange export PROBLEM.json PLAN.json --format trajectory|csv --out FILE`: a plan as a timed
+// joint trajectory of the whole robot (trajectory/joint_trajectory.hpp): every URDF joint by name,
+// time_from_start from the URDF velocity limits, attach and detach events with the grasp
+// transform. The plan is replayed by the PlanValidator first; an invalid plan is not exported.
+// The last line of stdout is one JSON object. Exit codes: 0 written, 1 the plan is invalid
+// (nothing written), 2 bad input.
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "numeric_options.hpp"
+#include "rearrange/core/file_io.hpp"
+#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/trajectory/joint_trajectory.hpp"
+#include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/plan_io.hpp"
+#include "rearrange/world/problem.hpp"
+
+namespace rearrange::cli {
+namespace {
+
+struct ExportOptions {
+  std::string problem;
+  std::string plan;
+  std::string format = "trajectory";
+  std::string out;
+  double velocityScale = 1.0;
+};
+
+int run(const ExportOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  checkOutputFile(o.out);
+  const world::Problem problem = world::Problem::load(o.problem);
+  const world::PlanFile file = world::readPlan(o.plan);
+  const std::shared_ptr<const roadmap::ArmSetup> setup =
+      roadmap::ArmSetup::load(problem.scene->source);
+  const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home());
+  const validate::ValidationReport report = validator.validate(problem, file);
+  if (!report.valid()) {
+    std::cerr << "error: " << printable(o.plan)
+              << " is not a valid plan, nothing exported: " << printable(report.violation->message())
+              << std::endl;
+    std::cout << nlohmann::json{{"plan", o.plan}, {"valid", false},
+                                {"violation", report.violation->message()}}
+                     .dump()
+              << std::endl;
+    return 1;
+  }
+  trajectory::TrajectoryOptions options;
+  options.velocityScale = o.velocityScale;
+  const trajectory::JointTrajectory t = trajectory::makeTrajectory(*setup, problem, file, options);
+  writeFileAtomically(o.out, o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "wrote " << printable(o.out) << ": " << t.points.size() << " points, "
+            << t.jointNames.size() << " joints, " << t.duration() << " s\n";
+  std::cout << nlohmann::json{{"out", o.out},
+                              {"format", o.format},
+                              {"valid", true},
+                              {"moves", file.plan.moves.size()},
+                              {"points", t.points.size()},
+                              {"joints", t.jointNames.size()},
+                              {"events", t.events.size()},
+                              {"duration", t.duration()},
+                              {"seconds", seconds}}
+                   .dump()
+            << std::endl;
+  return 0;
+}
+
+const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
+  auto options = std::make_shared<ExportOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "export",
+      "Write a valid plan as a timed joint trajectory of every robot joint (JSON close to ROS "
+      "trajectory_msgs/JointTrajectory, or CSV)");
+  sub->add_option("problem", options->problem, "Problem file (JSON)")->required();
+  sub->add_option("plan", options->plan, "Plan file (JSON), as `rearrange solve --out` writes it")
+      ->required();
+  sub->add_option("--format", options->format, "trajectory (JSON) or csv")
+      ->check(CLI::IsMember({"trajectory", "csv"}));
+  sub->add_option("--out", options->out, "Output file")->required();
+  addReal(*sub, "--velocity-scale", options->velocityScale,
+          "Fraction of the URDF velocity limits to use, in (0, 1]", 1e-3, 1.0);
+  return [options] { return run(*options); };
+});
+
+}  // namespace
+}  // namespace rearrange::cli
