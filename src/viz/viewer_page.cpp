@@ -55,19 +55,22 @@ std::optional<Eigen::Vector2d> Camera::project(const Eigen::Vector3d& p_W, doubl
   return Eigen::Vector2d((ndcX + 1.0) * 0.5 * width, (1.0 - ndcY) * 0.5 * height);
 }
 
-Camera Camera::framing(const geometry::Aabb& box) {
+Camera Camera::framing(const geometry::Aabb& work, const geometry::Aabb& all) {
   Camera c;
-  c.target = 0.5 * (box.min + box.max);
-  const double radius = std::max(0.3, 0.5 * (box.max - box.min).norm());
-  const Eigen::Vector3d direction = Eigen::Vector3d(0.45, -1.0, 0.55).normalized();
-  c.position = c.target + direction * (radius / std::tan(c.fovDegrees * M_PI / 360.0));
+  c.target = 0.5 * (work.min + work.max);
+  // From the front right, above: the robot (at the origin, facing +x) and the surfaces it works
+  // on are both in view, and a bin open towards the robot is seen through its side wall only.
+  const Eigen::Vector3d direction = Eigen::Vector3d(0.65, -0.67, 0.34).normalized();
+  const double radius = 0.5 * (all.max - all.min).norm();
+  c.position =
+      c.target + direction * std::max(1.2, 1.1 * radius / std::tan(c.fovDegrees * M_PI / 360.0));
   return c;
 }
 
 std::string objectColour(std::size_t i) {
   static const char* const kPalette[] = {"#e6194b", "#3cb44b", "#4363d8", "#f58231",
                                          "#911eb4", "#1fb5c9", "#e632d2", "#9bc523",
-                                         "#c2185b", "#469990", "#ffb000", "#7b3f00",
+                                         "#c2185b", "#00897b", "#ffb000", "#7b3f00",
                                          "#0d47a1", "#00a86b", "#8e24aa", "#ff5252"};
   constexpr std::size_t kCount = sizeof kPalette / sizeof kPalette[0];
   return kPalette[i % kCount];
@@ -131,13 +134,10 @@ nlohmann::json viewerData(const ViewerInput& in) {
     }
 
   // The scene.
-  geometry::Aabb box;
-  box.extend(Eigen::Vector3d(0.0, 0.0, 1.3));  // the robot's shoulders
+  geometry::Aabb box;  // the support regions
   nlohmann::json obstacles = nlohmann::json::array();
-  for (const world::StaticObstacle& o : scene.obstacles) {
+  for (const world::StaticObstacle& o : scene.obstacles)
     obstacles.push_back({{"name", o.name}, {"shape", shapeJson(o.shape)}, {"pose", poseJson(o.X_WS)}});
-    box.extend(geometry::computeAabb(o.shape, o.X_WS));
-  }
   data["obstacles"] = obstacles;
   nlohmann::json regions = nlohmann::json::array();
   for (const world::SupportRegion& r : scene.regions) {
@@ -181,7 +181,11 @@ nlohmann::json viewerData(const ViewerInput& in) {
     }
   data["objects"] = objects;
   data["camera"] = [&] {
-    const Camera c = Camera::framing(box);
+    geometry::Aabb all = box;  // and the robot's shoulders and gripper at home
+    for (double y : {-0.265, 0.265}) all.extend(Eigen::Vector3d(0.1, y, 1.2));
+    all.extend(group.tipPose(setup.home()).translation());
+    if (box.empty()) box = all;
+    const Camera c = Camera::framing(box, all);
     return nlohmann::json{{"position", vec(c.position)},
                           {"target", vec(c.target)},
                           {"up", vec(c.up)},

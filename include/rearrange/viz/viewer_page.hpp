@@ -73,9 +73,9 @@ struct Camera {
   std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_W, double width,
                                          double height) const;
 
-  /// A camera looking at `box` from the front right, above (the robot at the origin faces +x),
-  /// at a distance that fits the box in a 16:9 view.
-  static Camera framing(const geometry::Aabb& box);
+  /// A camera looking at the centre of `work` (the support regions) from the front right, above
+  /// (the robot at the origin faces +x), far enough to have all of `all` in view.
+  static Camera framing(const geometry::Aabb& work, const geometry::Aabb& all);
 };
 
 /// A candidate pose of the pool (scene mode).

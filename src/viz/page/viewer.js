@@ -4,8 +4,8 @@
   'use strict';
 
   var SEGMENTS = ['at home', 'transit in', 'transfer', 'transit out'];
-  var ROBOT_COLOUR = 0x9aa3ad, GRIPPER_COLOUR = 0x5d6670, OBSTACLE_COLOUR = 0xc9b48f;
-  var REGION_COLOUR = 0x7fa7c9, REACHABLE_COLOUR = 0x2e9e44, UNREACHABLE_COLOUR = 0x8a8f96;
+  var ROBOT_COLOUR = 0x9aa3ad, GRIPPER_COLOUR = 0x5d6670, OBSTACLE_COLOUR = 0xb4b4b4;
+  var REGION_COLOUR = 0x7fa7c9, REACHABLE_COLOUR = 0x2e9e44, UNREACHABLE_COLOUR = 0xd64541;
   var TOUCH_COLOUR = 0xffd400;
 
   function fail(message) { throw new Error(message); }
@@ -85,19 +85,19 @@
   function hexOf(n) { return '#' + ('000000' + n.toString(16)).slice(-6); }
 
   // A polyline as a curve, for a tube along an explained move's TCP path.
-  function PolylineCurve(points) {
-    THREE.Curve.call(this);
-    this.points = points;
+  class PolylineCurve extends THREE.Curve {
+    constructor(points) {
+      super();
+      this.points = points;
+    }
+    getPoint(t, target) {
+      var out = target || new THREE.Vector3();
+      var n = this.points.length - 1;
+      var x = Math.min(Math.max(t, 0), 1) * n;
+      var i = Math.min(Math.floor(x), n - 1);
+      return out.copy(this.points[i]).lerp(this.points[i + 1], x - i);
+    }
   }
-  PolylineCurve.prototype = Object.create(THREE.Curve.prototype);
-  PolylineCurve.prototype.constructor = PolylineCurve;
-  PolylineCurve.prototype.getPoint = function (t, target) {
-    var out = target || new THREE.Vector3();
-    var n = this.points.length - 1;
-    var x = Math.min(Math.max(t, 0), 1) * n;
-    var i = Math.min(Math.floor(x), n - 1);
-    return out.copy(this.points[i]).lerp(this.points[i + 1], x - i);
-  };
 
   function main() {
     if (!window.THREE) fail('three.js did not load');
@@ -148,9 +148,9 @@
 
     // Static obstacles, translucent so that what they hide stays visible, and support regions.
     var obstacleMaterial = new THREE.MeshLambertMaterial({color: OBSTACLE_COLOUR, transparent: true,
-                                                          opacity: 0.28, depthWrite: false});
+                                                          opacity: 0.25, depthWrite: false});
     data.obstacles.forEach(function (o) {
-      scene.add(shapeObject(o.shape, o.pose, obstacleMaterial, 0x8a7752));
+      scene.add(shapeObject(o.shape, o.pose, obstacleMaterial, 0x6c6c6c));
     });
     var regionMaterial = new THREE.MeshBasicMaterial({color: REGION_COLOUR, transparent: true,
                                                       opacity: 0.35, depthWrite: false,
@@ -171,7 +171,7 @@
       var radius = Math.max(0.006, 0.35 * data.types[poses[0].type].radius);
       var disc = new THREE.CircleGeometry(radius, 16);
       var material = new THREE.MeshBasicMaterial({color: reachable ? REACHABLE_COLOUR : UNREACHABLE_COLOUR,
-                                                  transparent: !reachable, opacity: reachable ? 1 : 0.6});
+                                                  });
       var mesh = new THREE.InstancedMesh(disc, material, poses.length);
       var m = new THREE.Matrix4();
       poses.forEach(function (p, i) {
@@ -360,19 +360,21 @@
     if (data.mode === 'plan' && fragment.frame === undefined) setPlaying(true);
   }
 
-  // Reads the canvas around a pixel (CSS pixels from the top left) and the share of pixels that
-  // differ from the background, into <pre id="probe"> as JSON.
+  // Reads the canvas around each pixel of `text` ("x,y" or "x,y;x,y;...", CSS pixels from the
+  // top left), and the share of pixels that differ from the background, into <pre id="probe">.
   function probe(renderer, text, pixelRatio) {
-    var xy = text.split(',').map(Number);
     var gl = renderer.getContext();
     var w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
-    var radius = 4;
-    var cx = Math.round(xy[0] * pixelRatio), cy = Math.round(xy[1] * pixelRatio);
-    var size = 2 * radius + 1;
-    var patch = new Uint8Array(4 * size * size);
-    gl.readPixels(cx - radius, h - 1 - cy - radius, size, size, gl.RGBA, gl.UNSIGNED_BYTE, patch);
-    var pixels = [];
-    for (var i = 0; i < size * size; ++i) pixels.push([patch[4 * i], patch[4 * i + 1], patch[4 * i + 2]]);
+    var radius = 4, size = 2 * radius + 1;
+    var points = text.split(';').map(function (pair) {
+      var xy = pair.split(',').map(Number);
+      var cx = Math.round(xy[0] * pixelRatio), cy = Math.round(xy[1] * pixelRatio);
+      var patch = new Uint8Array(4 * size * size);
+      gl.readPixels(cx - radius, h - 1 - cy - radius, size, size, gl.RGBA, gl.UNSIGNED_BYTE, patch);
+      var pixels = [];
+      for (var i = 0; i < size * size; ++i) pixels.push([patch[4 * i], patch[4 * i + 1], patch[4 * i + 2]]);
+      return {x: xy[0], y: xy[1], pixels: pixels};
+    });
     var all = new Uint8Array(4 * w * h);
     gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, all);
     var differ = 0, samples = 0;
@@ -380,9 +382,8 @@
       ++samples;
       if (Math.abs(all[4 * p] - 0xee) + Math.abs(all[4 * p + 1] - 0xf1) + Math.abs(all[4 * p + 2] - 0xf5) > 24) ++differ;
     }
-    var out = document.getElementById('probe');
-    out.textContent = JSON.stringify({x: xy[0], y: xy[1], width: w / pixelRatio, height: h / pixelRatio,
-                                      pixels: pixels, non_background: differ / samples});
+    document.getElementById('probe').textContent = JSON.stringify(
+        {width: w / pixelRatio, height: h / pixelRatio, points: points, non_background: differ / samples});
   }
 
   try {
