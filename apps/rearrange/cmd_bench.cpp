@@ -18,12 +18,16 @@
 #include "command.hpp"
 #include "numeric_options.hpp"
 #include "process.hpp"
+#include "rearrange/bench/arm_environment.hpp"
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/method_registry.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/bench/runner.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/trajectory/joint_trajectory.hpp"
+#include "rearrange/viz/viewer_page.hpp"
+#include "rearrange/world/plan_io.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -48,6 +52,7 @@ struct BenchOptions {
   std::string cacheDir;
   int vertices = 0;
   bool noPlots = false;
+  bool view = false;
   std::vector<std::string> mergeDirs;
   std::string mergeOut;
   bool allowMixed = false;
@@ -182,6 +187,51 @@ int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::str
   return worst;
 }
 
+// --view: the first solved run of each (environment, k) cell this process runs keeps its
+// problem, plan and viewer page in DIR/views/<env>_k<k>.{problem.json,plan.json,html}. Only the
+// arm environments have a robot to draw.
+void writeCellView(bench::Environment& env, const RunRecord& record, const Instance& instance,
+                   const Plan& plan, const std::string& dir) {
+  auto* arm = dynamic_cast<bench::ArmEnvironment*>(&env);
+  if (!arm) return;
+  const std::string stem =
+      (fs::path(dir) / "views" / (record.env + "_k" + std::to_string(record.objects))).string();
+  if (fs::exists(stem + ".html")) return;
+  fs::create_directories(fs::path(dir) / "views");
+  arm->writeProblem(instance, stem + ".problem.json");
+  const world::Problem problem = world::Problem::load(stem + ".problem.json");
+  world::writePlan(stem + ".plan.json", plan, problem, arm->armSpace().posePool());
+  const world::PlanFile file = world::readPlan(stem + ".plan.json");
+  const trajectory::JointTrajectory timed =
+      trajectory::makeTrajectory(arm->armSpace().setup(), problem, file);
+  viz::ViewerInput input;
+  input.title = record.env + " k=" + std::to_string(record.objects) + " run " +
+                std::to_string(record.run) + " " + record.method;
+  input.setup = &arm->armSpace().setup();
+  input.problem = &problem;
+  input.trajectory = &timed;
+  writeFileAtomically(stem + ".html", viz::viewerPage(viz::viewerData(input)));
+}
+
+// Gathers the shards' views into DIR/views: per cell, the files of the first shard that has its
+// page.
+void gatherViews(const std::string& dir, int shards) {
+  const fs::path out = fs::path(dir) / "views";
+  for (int i = 0; i < shards; ++i) {
+    const fs::path views = fs::path(dir) / "shards" / std::to_string(i) / "views";
+    if (!fs::is_directory(views)) continue;
+    fs::create_directories(out);
+    for (const auto& entry : fs::directory_iterator(views)) {
+      if (entry.path().extension() != ".html") continue;
+      const std::string stem = entry.path().stem().string();
+      if (fs::exists(out / (stem + ".html"))) continue;
+      for (const char* suffix : {".problem.json", ".plan.json", ".html"})
+        fs::copy_file(views / (stem + suffix), out / (stem + suffix),
+                      fs::copy_options::overwrite_existing);
+    }
+  }
+}
+
 int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   const auto started = std::chrono::steady_clock::now();
   std::vector<std::string> envs = splitList(o.envs);
@@ -199,6 +249,9 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (opt.out.empty() && opt.emitProblems.empty())
     throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
   if (!opt.out.empty()) checkReportFolder(opt.out, envs);
+  if (opt.view && opt.out.empty())
+    throw Error(ErrorKind::InvalidArgument, "--view", "needs an output folder (--out)");
+  if (opt.view) checkOutputDirectory((fs::path(opt.out) / "views").string());
   if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
   const std::vector<std::string> methods = bench::parseMethodList(opt.methods);
   bench::MethodOptions methodOptions;
@@ -273,6 +326,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
       childArgs.push_back(argv[i]);
     }
     const int code = runShards(childArgs, opt.jobs, opt.out);
+    if (opt.view) gatherViews(opt.out, opt.jobs);
     if (code == 2 || code == 4)
       throw Error(ErrorKind::InvalidArgument, "--jobs",
                   "a shard process failed (exit " + std::to_string(code) + ")");
@@ -301,6 +355,9 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
                     << r.seconds << " s)\n";
           if (r.invalidPlan())
             std::cerr << prefix << "INVALID PLAN: " << printable(r.invalidReason) << "\n";
+        },
+        [&](const RunRecord& r, const Instance& instance, const Plan& plan) {
+          if (opt.view && !opt.out.empty()) writeCellView(*built[i], r, instance, plan, opt.out);
         });
     records.insert(records.end(), part.begin(), part.end());
   }
@@ -386,6 +443,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   addInteger(*cmd, "--vertices", options->vertices, "Roadmap vertices (0 = environment default)", 0,
              kMaxRoadmapVertices);
   cmd->add_flag("--no-plots", options->noPlots, "Do not draw PNG plots");
+  cmd->add_flag("--view", options->view,
+                "Keep the first solved run of every (environment, k) cell: its problem, plan and "
+                "viewer page in OUT/views/");
   cmd->require_subcommand(0, 1);
   CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output folders into one report");
   merge->add_option("dirs", options->mergeDirs, "Shard output folders")

@@ -88,7 +88,8 @@ std::size_t shardRunCount(const BenchmarkRequest& r) {
 
 std::vector<RunRecord> runBenchmark(
     Environment& env, const BenchmarkRequest& request,
-    const std::function<void(const RunRecord&, const BenchmarkProgress&)>& onRun) {
+    const std::function<void(const RunRecord&, const BenchmarkProgress&)>& onRun,
+    const PlanCallback& onPlan) {
   checkRequest(env, request);
   const auto start = std::chrono::steady_clock::now();
   BenchmarkProgress progress;
@@ -144,6 +145,7 @@ std::vector<RunRecord> runBenchmark(
           rec.moves = static_cast<int>(planner->plan().moves.size());
           rec.planDigest = planDigest(planner->plan());
         }
+        if (rec.solved && onPlan) onPlan(rec, instance, planner->plan());
         records.push_back(rec);
         ++progress.done;
         progress.solved += rec.solved ? 1 : 0;

@@ -46,11 +46,16 @@ std::uint64_t instanceSeed(std::uint64_t seed, const std::string& env, int k, in
 /// Number of runs this shard of the request performs.
 std::size_t shardRunCount(const BenchmarkRequest& request);
 
-/// Runs this shard of the request; `onRun` is called after every run (for progress output).
+/// Called for every plan the validator accepted, with its record and instance (to keep plans).
+using PlanCallback = std::function<void(const RunRecord&, const Instance&, const Plan&)>;
+
+/// Runs this shard of the request; `onRun` is called after every run (for progress output),
+/// `onPlan` after every run that solved its instance, before `onRun`.
 /// @throws Error (InvalidArgument) for a bad request (k out of range, no methods, bad shard).
 std::vector<RunRecord> runBenchmark(
     Environment& env, const BenchmarkRequest& request,
-    const std::function<void(const RunRecord&, const BenchmarkProgress&)>& onRun = {});
+    const std::function<void(const RunRecord&, const BenchmarkProgress&)>& onRun = {},
+    const PlanCallback& onPlan = {});
 
 /// Writes the instances of the request (every k and run, ignoring shards) as problem files
 /// `<dir>/<env>_k<k>_run<r>.json`.
