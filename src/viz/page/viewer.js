@@ -246,9 +246,15 @@
       var li = document.createElement('li');
       li.appendChild(swatch(o.colour));
       li.appendChild(swatch(o.colour, 'ghost'));
-      li.appendChild(document.createTextNode(o.name + ' (solid: now, faint: goal)'));
+      li.appendChild(document.createTextNode(o.name));
       items.appendChild(li);
     });
+    if (data.objects.length) {
+      var note = document.createElement('li');
+      note.className = 'note';
+      note.textContent = 'solid: where an object is; faint: its goal';
+      items.appendChild(note);
+    }
     legendItem(items, swatch(hexOf(ROBOT_COLOUR)), 'robot (collision shapes)');
     if (data.obstacles.length) legendItem(items, swatch(hexOf(OBSTACLE_COLOUR)), 'static obstacles');
     if (data.regions.length) legendItem(items, swatch(hexOf(REGION_COLOUR)), 'support regions');
