@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages rearrange needs (idempotent), then configures and builds Release.
 # clang, libclang-rt-dev (libFuzzer) and llvm (llvm-symbolizer) serve the fuzz stage of
-# scripts/test.sh.
+# scripts/test.sh; chromium-headless-shell (and a font for its screenshots) the browser tests of
+# `rearrange view` pages (tests/cli/test_view_browser.cpp).
 # Usage: scripts/setup.sh [build-dir]   (default: build)
 #        scripts/setup.sh --packages-only  (install the packages, build nothing)
 set -euo pipefail
@@ -14,6 +15,7 @@ PACKAGES=(
   libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib ompl-demos
   clang libclang-rt-dev llvm
+  chromium-headless-shell fonts-dejavu-core
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
