@@ -108,7 +108,10 @@ nlohmann::json viewerData(const ViewerInput& in) {
   const robot::RobotModel& model = setup.model();
   const robot::PlanningGroup& group = setup.group();
   nlohmann::json data = {{"format", "rearrange-view"}, {"version", 1}, {"title", in.title}};
-  data["mode"] = !in.problem ? "scene" : !in.trajectory ? "problem" : "plan";
+  // A plan of no move (the start is the goal) has nothing to animate: shown as its problem.
+  const trajectory::JointTrajectory* t =
+      in.trajectory && !in.trajectory->points.empty() ? in.trajectory : nullptr;
+  data["mode"] = !in.problem ? "scene" : !t ? "problem" : "plan";
 
   // The robot: every link with collision shapes.
   std::vector<int> drawn;
@@ -201,11 +204,8 @@ nlohmann::json viewerData(const ViewerInput& in) {
     return a;
   };
   arrangements.push_back(arrangement());
-  const trajectory::JointTrajectory* t = in.trajectory;
   std::vector<const world::Grasp*> heldGrasp;  // per move
   if (t) {
-    if (t->points.empty())
-      throw Error(ErrorKind::InvalidArgument, "trajectory", "the trajectory has no point");
     if (static_cast<int>(t->jointNames.size()) != model.variableCount())
       throw Error(ErrorKind::Mismatch, "trajectory",
                   "it has " + std::to_string(t->jointNames.size()) + " joints, the robot " +

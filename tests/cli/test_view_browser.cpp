@@ -228,14 +228,15 @@ std::string* ViewBrowser::chromium_ = nullptr;
 std::string* ViewBrowser::dir_ = nullptr;
 nlohmann::json* ViewBrowser::data_ = nullptr;
 
-TEST_F(ViewBrowser, FrameZeroShowsAnObjectAtItsStart) {
-  const std::size_t o = data_->at("moves")[0].at("object");
-  expectObjectsDrawn(0, {o}, {pose(data_->at("objects")[o].at("start"))}, "plan_frame_0.png");
-}
+// One test for the plan page (each browser run takes seconds: one suite set-up serves all four).
+TEST_F(ViewBrowser, PlanPageAtTheStartInATransferAndAtTheEnd) {
+  // Frame 0: the first move's object at its start.
+  const std::size_t moved = data_->at("moves")[0].at("object");
+  expectObjectsDrawn(0, {moved}, {pose(data_->at("objects")[moved].at("start"))},
+                     "plan_frame_0.png");
 
-TEST_F(ViewBrowser, MidTransferTheHeldObjectFollowsTheGripper) {
+  // The middle frame of the first move's transfer: the held object follows the gripper.
   const nlohmann::json& frames = data_->at("frames");
-  // The middle frame of the first move's transfer.
   std::size_t first = 0, last = 0;
   bool any = false;
   for (std::size_t f = 0; f < frames.at("count").get<std::size_t>(); ++f)
@@ -248,21 +249,25 @@ TEST_F(ViewBrowser, MidTransferTheHeldObjectFollowsTheGripper) {
   const std::size_t mid = (first + last) / 2;
   const std::size_t o = frames.at("held")[mid];
   const Eigen::Isometry3d held = pose(frames.at("held_poses"), 7 * mid);
-  // Held, it is away from its start and its goal: the page draws it where the gripper is.
+  // Held, it is away from its start and its goal: its colour can be there only if the page draws
+  // it where the gripper is.
   EXPECT_GT((held.translation() - pose(data_->at("objects")[o].at("start")).translation()).norm(), 0.02);
   EXPECT_GT((held.translation() - pose(data_->at("objects")[o].at("goal")).translation()).norm(), 0.02);
   expectObjectsDrawn(mid, {o}, {held}, "plan_mid_transfer.png");
-}
 
-TEST_F(ViewBrowser, TheLastFrameShowsEveryObjectAtItsGoal) {
-  const std::size_t end = data_->at("frames").at("count").get<std::size_t>() - 1;
+  // The last frame: every object at its goal, in its own colour.
+  const std::size_t end = frames.at("count").get<std::size_t>() - 1;
   std::vector<std::size_t> objects;
   std::vector<Eigen::Isometry3d> goals;
-  for (std::size_t o = 0; o < data_->at("objects").size(); ++o) {
-    objects.push_back(o);
-    goals.push_back(pose(data_->at("objects")[o].at("goal")));
+  for (std::size_t i = 0; i < data_->at("objects").size(); ++i) {
+    objects.push_back(i);
+    goals.push_back(pose(data_->at("objects")[i].at("goal")));
   }
   expectObjectsDrawn(end, objects, goals, "plan_end.png");
+
+  // A frame the plan does not have makes the page fail visibly: a script error would be seen.
+  const auto [title, probe] = open(file("plan.html"), "frame=99999999");
+  EXPECT_EQ(title.rfind("rearrange view: error:", 0), 0u) << title;
 }
 
 TEST_F(ViewBrowser, SceneAndExplainPagesDrawWithoutAScriptError) {
@@ -293,12 +298,6 @@ TEST_F(ViewBrowser, SceneAndExplainPagesDrawWithoutAScriptError) {
     ASSERT_TRUE(probe.is_object()) << page;
     EXPECT_GT(probe.at("non_background").get<double>(), 0.05) << page;
   }
-}
-
-TEST_F(ViewBrowser, AScriptErrorIsReported) {
-  // A frame the plan does not have makes the page fail visibly: the tests would see an error.
-  const auto [title, probe] = open(file("plan.html"), "frame=99999999");
-  EXPECT_EQ(title.rfind("rearrange view: error:", 0), 0u) << title;
 }
 
 }  // namespace

@@ -193,6 +193,9 @@
                                                          depthWrite: false});
       var ghost = new THREE.Group();
       ghost.add(shapeObject(type.shape, type.shape_pose, ghostMaterial, colour));
+      // A little smaller than the object: an object standing on another's goal hides the ghost
+      // and shows in its own colour.
+      ghost.scale.setScalar(0.96);
       setPose(ghost, o.goal);
       scene.add(ghost);
       setPose(holder, o.start);
