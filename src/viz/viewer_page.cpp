@@ -183,17 +183,6 @@ nlohmann::json viewerData(const ViewerInput& in) {
       current.push_back(o.start);
     }
   data["objects"] = objects;
-  data["camera"] = [&] {
-    geometry::Aabb all = box;  // and the robot's shoulders and gripper at home
-    for (double y : {-0.265, 0.265}) all.extend(Eigen::Vector3d(0.1, y, 1.2));
-    all.extend(group.tipPose(setup.home()).translation());
-    if (box.empty()) box = all;
-    const Camera c = Camera::framing(box, all);
-    return nlohmann::json{{"position", vec(c.position)},
-                          {"target", vec(c.target)},
-                          {"up", vec(c.up)},
-                          {"fov", c.fovDegrees}};
-  }();
 
   // Arrangements before each move, and the moves' times.
   nlohmann::json arrangements = nlohmann::json::array();
@@ -296,6 +285,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
 
   // The explanation: each MCR move's TCP path and the poses it touches.
   nlohmann::json explained = nlohmann::json::array();
+  std::vector<Eigen::Vector3d> pathPoints;
   for (const ExplainedObject& e : in.explanation) {
     nlohmann::json path = nlohmann::json::array();
     if (e.found) {
@@ -308,6 +298,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
                 last ? Eigen::VectorXd(*last + (q - *last) * (static_cast<double>(k) / n)) : q;
             const Eigen::Vector3d p = group.tipPose(qk).translation();
             for (int c = 0; c < 3; ++c) path.push_back(rounded(p[c], 1e4));
+            pathPoints.push_back(p);
             if (!last) break;
           }
           last = &q;
@@ -329,6 +320,18 @@ nlohmann::json viewerData(const ViewerInput& in) {
   nlohmann::json cycles = nlohmann::json::array();
   for (const std::vector<ObjectId>& c : in.cycles) cycles.push_back(c);
   data["explain"] = {{"objects", explained}, {"cycles", cycles}};
+  data["camera"] = [&] {
+    geometry::Aabb all = box;  // and the robot's shoulders and gripper at home
+    for (double y : {-0.265, 0.265}) all.extend(Eigen::Vector3d(0.1, y, 1.2));
+    all.extend(group.tipPose(setup.home()).translation());
+    for (const Eigen::Vector3d& p : pathPoints) all.extend(p);  // the explained TCP paths
+    if (box.empty()) box = all;
+    const Camera c = Camera::framing(box, all);
+    return nlohmann::json{{"position", vec(c.position)},
+                          {"target", vec(c.target)},
+                          {"up", vec(c.up)},
+                          {"fov", c.fovDegrees}};
+  }();
   return data;
 }
 
