@@ -5,8 +5,9 @@
 //   - a problem file: the objects at their starts and their goals as ghosts; with a plan file,
 //     the plan animated; with --explain, each object's MCR move (as `rearrange explain` finds
 //     it) drawn as its TCP path, and the start and goal poses it touches ringed.
-// The plan is drawn as it is, valid or not (`rearrange validate` checks it). The last line of
-// stdout is one JSON object. Exit codes: 0 written, 2 bad input.
+// The plan is replayed by the PlanValidator and drawn as it is, valid or not: an invalid plan's
+// page names its first violation. The last line of stdout is one JSON object. Exit codes:
+// 0 written, 2 bad input.
 
 #include <chrono>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/roadmap/arm_setup.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
+#include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/viz/viewer_page.hpp"
 #include "rearrange/world/plan_io.hpp"
 
@@ -67,6 +69,7 @@ int run(const ViewOptions& o) {
   std::shared_ptr<const roadmap::ArmSetup> setup;     // problem and plan modes
   std::optional<world::Problem> problem;
   std::optional<trajectory::JointTrajectory> timed;
+  std::string violation;  // the plan's first violation, if any
   if (!problemMode) {
     ArmEnvironmentOptions options;
     options.cacheDirectory = o.input.cacheDir;
@@ -115,9 +118,18 @@ int run(const ViewOptions& o) {
       options.velocityScale = o.velocityScale;
       timed.emplace(trajectory::makeTrajectory(*setup, *problem, file, options));
       view.trajectory = &*timed;
+      const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(),
+                                              setup->home());
+      const validate::ValidationReport report = validator.validate(*problem, file);
+      if (!report.valid()) {
+        violation = report.violation->message();
+        std::cerr << "note: the plan is not valid (" << printable(violation)
+                  << "); the page shows it as it is\n";
+      }
     }
   }
-  const nlohmann::json data = viz::viewerData(view);
+  nlohmann::json data = viz::viewerData(view);
+  if (!violation.empty()) data["violation"] = violation;
   const std::string page = viz::viewerPage(data);
   writeFileAtomically(o.out, page);
   const double seconds =
@@ -128,6 +140,7 @@ int run(const ViewOptions& o) {
   std::cout << nlohmann::json{{"out", o.out},
                               {"mode", data.at("mode")},
                               {"explain", o.explain},
+                              {"valid", o.plan.empty() ? nlohmann::json() : nlohmann::json(violation.empty())},
                               {"frames", data.at("frames").at("count")},
                               {"duration", data.at("frames").at("duration")},
                               {"bytes", page.size()},

@@ -43,6 +43,30 @@ TEST_F(ViewCli, AProblemPageShowsTheObjectsAtTheirStartsAndGoals) {
   EXPECT_NE(data.at("objects")[0].at("colour"), data.at("objects")[1].at("colour"));
 }
 
+TEST_F(ViewCli, AnInvalidPlanIsDrawnAndItsPageNamesTheViolation) {
+  const CliRun solve = runCli("solve " + kProblem + " --method birrt-fmrs --seed 1 --time-limit 60" +
+                              " --vertices 300 --cache-dir " + sharedCliCacheDir() + " --out " +
+                              file("swap.plan.json"));
+  ASSERT_EQ(solve.exitCode, 0) << solve.out << solve.err;
+  const CliRun good = runCli("view " + kProblem + " " + file("swap.plan.json") + " --out " + file("good.html"));
+  ASSERT_EQ(good.exitCode, 0) << good.out << good.err;
+  EXPECT_TRUE(lastJsonLine(good.out).at("valid").get<bool>());
+  EXPECT_FALSE(viz::pageData(readTextFile(file("good.html"))).contains("violation"));
+
+  nlohmann::json plan = nlohmann::json::parse(readTextFile(file("swap.plan.json")));
+  auto& transfer = plan["moves"][0]["transfer"];
+  for (auto& q : transfer[transfer.size() / 2]) q = q.get<double>() + 3.0;  // out of the limits
+  std::ofstream(file("bad.plan.json")) << plan.dump();
+  const CliRun bad = runCli("view " + kProblem + " " + file("bad.plan.json") + " --out " + file("bad.html"));
+  ASSERT_EQ(bad.exitCode, 0) << bad.out << bad.err;
+  EXPECT_FALSE(lastJsonLine(bad.out).at("valid").get<bool>());
+  EXPECT_NE(bad.err.find("not valid"), std::string::npos) << bad.err;
+  const nlohmann::json data = viz::pageData(readTextFile(file("bad.html")));
+  EXPECT_NE(data.at("violation").get<std::string>().find("move 0 transfer"), std::string::npos)
+      << data.at("violation");
+  EXPECT_EQ(data.at("mode"), "plan");
+}
+
 TEST_F(ViewCli, AMissingFileIsBadInputAndNothingIsWritten) {
   const CliRun r = runCli("view " + kData + "/problems/no_such_problem.json --out " + file("x.html"));
   EXPECT_EQ(r.exitCode, 2) << r.out << r.err;

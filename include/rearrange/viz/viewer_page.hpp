@@ -29,7 +29,8 @@
 ///  "arrangements": [[pose per object], ...],   // before each move, then after the last
 ///  "explain": {"objects": [{"object": 0, "found": true, "tcp_path": [x, y, z, ...],
 ///              "touches": [{"object": 1, "goal": false, "pose": [...]}], "text": "..."}],
-///              "cycles": [[0, 1]]}}
+///              "cycles": [[0, 1]]},
+///  "violation": "move 3 transfer step 41: ..."}   // optional: the page then says the plan is invalid
 /// @endcode
 /// A shape is {"type": "box", "size": [..]}, {"type": "cylinder" | "capsule", "radius", "length"}
 /// (axis along z, centred), {"type": "sphere", "radius"} or {"type": "mesh", "vertices": [x, y,

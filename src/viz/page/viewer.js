@@ -244,6 +244,12 @@
                     plan: 'plan: ' + data.moves.length + ' moves, ' + frames.duration.toFixed(1) + ' s at the velocity limits'};
     document.getElementById('mode').textContent = modeText[data.mode] +
         (data.explain.objects.length ? '; MCR moves of the explanation' : '');
+    if (data.violation) {
+      var invalid = document.createElement('div');
+      invalid.className = 'invalid';
+      invalid.textContent = 'INVALID PLAN: ' + data.violation;
+      document.getElementById('mode').appendChild(invalid);
+    }
     var items = document.getElementById('legend-items');
     data.objects.forEach(function (o) {
       var li = document.createElement('li');
