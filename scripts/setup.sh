@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages rearrange needs (idempotent), then configures and builds Release.
-# clang, libclang-rt-dev (libFuzzer) and llvm (llvm-symbolizer) serve the fuzz stage of
-# scripts/test.sh.
+# doxygen serves the docs.doxygen test; clang, libclang-rt-dev (libFuzzer) and llvm
+# (llvm-symbolizer) serve the fuzz stage of scripts/test.sh.
 # Usage: scripts/setup.sh [build-dir]   (default: build)
 #        scripts/setup.sh --packages-only  (install the packages, build nothing)
 set -euo pipefail
@@ -12,7 +12,7 @@ PACKAGES=(
   libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev liburdfdom-headers-dev
   libompl-dev libboost-graph-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3-matplotlib ompl-demos
+  python3-matplotlib ompl-demos doxygen
   clang libclang-rt-dev llvm
 )
 missing=()

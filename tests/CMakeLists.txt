@@ -32,3 +32,8 @@ endforeach()
 add_test(NAME install.consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
+
+# The public headers document every class (Doxyfile, warnings as errors); skipped without doxygen.
+add_test(NAME docs.doxygen
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doxygen.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/doxygen)
+set_tests_properties(docs.doxygen PROPERTIES LABELS docs SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The arm benchmark environments of docs/benchmarks.md on ArmSpace: grid@tabletop, grid@shelf and
-/// beer, each on its scene data/scenes/<name>.json, built or loaded from the disk cache by
+/// The arm benchmark environments of docs/benchmarks.md on ArmSpace: `grid@tabletop`, `grid@shelf`
+/// and beer, each on its scene `data/scenes/<name>.json`, built or loaded from the disk cache by
 /// loadArmSpace() (space/arm_environment.hpp).
 ///
 /// Instances (deterministic in (k, seed); the same for every method):
@@ -33,10 +33,12 @@
 
 namespace rearrange::bench {
 
+/// @brief A benchmark environment of the arm (tabletop, shelf, beer): its ArmSpace, its instance
+/// generator and a PlanValidator.
 class ArmEnvironment final : public Environment {
  public:
   /// Builds (or loads) the environment `name` ("tabletop", "shelf" or "beer") from
-  /// options.dataDir/scenes/<name>.json, with options.roadmapVertices samples (0: the roadmap's
+  /// `options.dataDir/scenes/<name>.json`, with options.roadmapVertices samples (0: the roadmap's
   /// default), options.seed and options.cacheDir; progress on stderr unless options.quiet.
   /// @throws Error(UnknownName, "--env") for another name; the errors of loadArmSpace();
   ///         Error(Unreachable, scene file) if a goal pose of the benchmark is not reachable.

@@ -14,6 +14,8 @@
 
 namespace rearrange::bench {
 
+/// @brief A benchmark environment: a manipulation space, the instances drawn in it and a validator
+/// of plans.
 class Environment {
  public:
   virtual ~Environment() = default;

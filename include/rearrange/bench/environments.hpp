@@ -11,6 +11,7 @@
 
 namespace rearrange::bench {
 
+/// Options of the named environments: data and cache folders, roadmap size and seed, quiet.
 struct EnvironmentOptions {
   std::string dataDir;   ///< folder holding scenes/ and robots/
   std::string cacheDir;  ///< roadmap cache folder ("" = the default cache folder)

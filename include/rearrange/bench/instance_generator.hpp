@@ -2,7 +2,7 @@
 /// @file
 /// Draws benchmark instances the way the paper's benchmarks do: a random initial arrangement
 /// (valid, every object reachable, a minimum spacing between starts) and a given final one
-/// (the grid of grid@tabletop and grid@shelf, or a goal rule such as the beer challenge's).
+/// (the grid of `grid@tabletop` and `grid@shelf`, or a goal rule such as the beer challenge's).
 
 #include <cstdint>
 #include <vector>
@@ -13,6 +13,7 @@
 
 namespace rearrange::bench {
 
+/// How random start arrangements are drawn: candidate poses, minimum spacing, attempts.
 struct StartSampling {
   std::vector<PoseId> candidates;  ///< poses the starts are drawn from (reachable, one type)
   double minSpacing = 0.0;         ///< metres between any two starts (poseDistance)

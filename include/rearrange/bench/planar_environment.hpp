@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The planar benchmark environment: grid@tabletop's protocol (random starts, a grid of goals)
+/// The planar benchmark environment: `grid@tabletop`'s protocol (random starts, a grid of goals)
 /// with a disc gripper in a 1 m square, on PlanarSpace. Exact labels and a fast, independent plan
 /// check make it the environment for testing the benchmark pipeline and for comparing methods
 /// at many more objects than the arm allows.
@@ -13,6 +13,7 @@
 
 namespace rearrange::bench {
 
+/// @brief A benchmark environment of the planar disc gripper, for fast pipeline tests and large k.
 class PlanarEnvironment final : public Environment {
  public:
   /// Builds the space (a 0.05 m grid roadmap, a pool of grid poses, the goal grid).

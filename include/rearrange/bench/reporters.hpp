@@ -4,7 +4,7 @@
 ///  - runs.csv / runs.json: one row per run (every RunRecord field).
 ///  - summary.md: per cell success ratio, mean time (failures at their stopping time), median
 ///    time, mean moves over solved runs.
-///  - <env>.log: an OMPL benchmark log that `ompl_benchmark_statistics` loads into its SQLite
+///  - `<env>.log`: an OMPL benchmark log that `ompl_benchmark_statistics` loads into its SQLite
 ///    database (planners = methods, with the MCR mode as the planner property `mcr` of those that
 ///    make MCR queries; k is the run property `objects`).
 ///  - a plain-text table for the terminal.
@@ -67,7 +67,7 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
 void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records);
 
 /// The files writeReports() writes for these environments: runs.csv, runs.json, summary.md and
-/// one <env>.log per environment (the CLI checks them before the benchmark runs).
+/// one `<env>.log` per environment (the CLI checks them before the benchmark runs).
 std::vector<std::string> reportFiles(const std::vector<std::string>& envs);
 
 /// Writes reportFiles() into `dir` (created if missing).

@@ -9,6 +9,7 @@
 
 namespace rearrange::bench {
 
+/// One benchmark run: environment, k, method, seed, outcome, times, counters and plan quality.
 struct RunRecord {
   std::string env;            ///< "tabletop", "shelf", "beer"
   int objects = 0;            ///< k

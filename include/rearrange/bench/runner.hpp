@@ -16,6 +16,7 @@
 
 namespace rearrange::bench {
 
+/// What runBenchmark() runs: object counts, methods, runs, limits, seed and shard.
 struct BenchmarkRequest {
   std::vector<int> objectCounts;     ///< k values
   std::vector<std::string> methods;  ///< registry names
@@ -28,6 +29,7 @@ struct BenchmarkRequest {
   int shardCount = 1;
 };
 
+/// One finished run, reported to the progress callback of runBenchmark().
 struct BenchmarkProgress {
   std::size_t done = 0;
   std::size_t total = 0;

@@ -12,6 +12,8 @@
 
 namespace rearrange::collision {
 
+/// @brief The allowed-collision matrix: unordered pairs of robot links whose contact is never
+/// reported.
 class AllowedCollisions {
  public:
   using Pair = std::pair<std::string, std::string>;

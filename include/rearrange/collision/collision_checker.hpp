@@ -34,6 +34,8 @@ using robot::GroupConfiguration;
 /// collision (the world layer tests resting objects the same way, with the same 1 mm).
 inline constexpr double kHeldObjectLift = 1e-3;
 
+/// @brief Collision queries of the planning group: self-collision, the static scene, objects at
+/// poses and a held object, and batch labels over placement sets.
 class CollisionChecker {
  public:
   /// @param group the planning group; its fixed configuration places the other links.

@@ -13,6 +13,8 @@ namespace rearrange::collision {
 
 class CollisionChecker;
 
+/// @brief A fixed list of object placements prepared once (FCL shapes, AABB tree) for batch
+/// collision queries.
 class PlacementSet {
  public:
   /// One placement: a shape at X_WO (object frame O in the world frame W).

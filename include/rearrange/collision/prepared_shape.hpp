@@ -15,6 +15,7 @@ class CollisionGeometry;
 
 namespace rearrange::collision {
 
+/// @brief A shape with its FCL geometry built once, for repeated collision queries.
 class PreparedShape {
  public:
   /// @throws Error(InvalidArgument, "shape", ...) for a bad shape (see geometry::checkShape()).

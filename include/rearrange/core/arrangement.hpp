@@ -11,6 +11,8 @@
 
 namespace rearrange {
 
+/// @brief One PoseId per object: a placement of every object. Equal iff the id vectors are equal;
+/// hashable.
 class Arrangement {
  public:
   Arrangement() = default;

@@ -7,6 +7,7 @@
 
 namespace rearrange {
 
+/// Work counters of a search: queries issued, states expanded, labels computed.
 struct SearchCounters {
   std::uint64_t queries = 0;         ///< move queries (feasible or MCR) issued to the space
   std::uint64_t nodesExpanded = 0;   ///< graph-search states expanded

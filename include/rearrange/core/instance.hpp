@@ -10,6 +10,7 @@
 
 namespace rearrange {
 
+/// A rearrangement instance in pose ids: object types, start arrangement αI, goal arrangement αF.
 struct Instance {
   std::vector<TypeId> objectTypes;  ///< type of each object; pose ids of an object have its type
   Arrangement start;                ///< αI

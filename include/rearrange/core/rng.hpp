@@ -11,6 +11,8 @@
 
 namespace rearrange {
 
+/// @brief The seeded random number generator every sampler takes: the same seed gives the same
+/// draws.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 1) : engine_(seed) {}

@@ -18,6 +18,8 @@
 
 namespace rearrange {
 
+/// @brief When to stop: a wall-clock deadline, a cap on counted work, or both; passed by value into
+/// every solve and extend call.
 class Termination {
  public:
   using Clock = std::chrono::steady_clock;

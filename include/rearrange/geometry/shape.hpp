@@ -25,6 +25,7 @@ struct TriangleMesh {
 
 enum class ShapeKind { Box, Cylinder, Sphere, Capsule, Mesh };
 
+/// A collision shape in its own frame: box, cylinder, sphere, capsule or triangle mesh (metres).
 struct Shape {
   ShapeKind kind = ShapeKind::Box;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< Box: full extents along x, y, z
@@ -109,6 +110,7 @@ Aabb computeAabb(const Shape& shape, const Eigen::Isometry3d& X_FS);
 /// Checks that `shape` is usable: finite, positive box extents, radius and cylinder length
 /// (a capsule's segment length may be 0, a sphere's length is ignored), a Mesh with a mesh
 /// holding at least one triangle whose vertex indices are in range.
+/// @param shape the shape to check.
 /// @param source names the shape in the message (a file, link or object name).
 /// @throws Error(ErrorKind::InvalidArgument, source, reason) naming the bad dimension.
 void checkShape(const Shape& shape, const std::string& source = "shape");

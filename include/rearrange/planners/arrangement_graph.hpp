@@ -21,6 +21,8 @@
 
 namespace rearrange {
 
+/// @brief A graph of arrangements (each stored once) joined by the moves between them, with a parent
+/// per node: the trees of BiRRT and the roadmap of ArrangementPRM.
 class ArrangementGraph {
  public:
   using NodeId = std::size_t;

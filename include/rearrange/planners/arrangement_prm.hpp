@@ -38,12 +38,15 @@
 
 namespace rearrange {
 
+/// Parameters of ArrangementPRM.
 struct ArrangementPRMOptions {
   std::size_t neighbors = 5;  ///< k: connection attempts per new node
   ArrangementSamplerOptions sampler;
   bool postProcess = true;  ///< shorten the plan with postProcessPlan
 };
 
+/// @brief PRM over arrangements: samples arrangements and joins each to its nearest ones with the
+/// complete primitive until the start and the goal share a component.
 class ArrangementPRM : public TaskPlanner {
  public:
   /// The space and the primitive must outlive the planner. Every solve draws from an Rng seeded

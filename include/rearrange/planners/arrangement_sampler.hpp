@@ -40,12 +40,15 @@ inline bool validArrangement(const ManipulationSpace& space, const std::vector<T
   return true;
 }
 
+/// Parameters of ArrangementSampler.
 struct ArrangementSamplerOptions {
   double endpointBias = 0.1;  ///< probability that a draw is a start or goal pose
   int drawsPerObject = 50;    ///< draws for one object before the arrangement restarts
   int restarts = 20;          ///< arrangements begun before sample() gives up
 };
 
+/// @brief Draws valid arrangements from the pose pool, one object at a time, biased towards the
+/// objects' start and goal poses.
 class ArrangementSampler {
  public:
   /// Samples arrangements for the objects of `instance` (its start and goal give the biased

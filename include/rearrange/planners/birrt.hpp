@@ -40,11 +40,14 @@
 
 namespace rearrange {
 
+/// Parameters of BiRRT.
 struct BiRRTOptions {
   ArrangementSamplerOptions sampler;
   bool postProcess = true;  ///< shorten the plan with postProcessPlan
 };
 
+/// @brief Bi-RRT over arrangements (the paper's Alg. 3), extending both trees with a partial
+/// primitive (mRS, fmRS or pick-and-place).
 class BiRRT : public TaskPlanner {
  public:
   /// The space and the primitive must outlive the planner. Every solve draws from an Rng seeded

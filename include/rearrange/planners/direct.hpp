@@ -21,6 +21,8 @@
 
 namespace rearrange {
 
+/// @brief A primitive alone as a task planner: one complete call from the start to the goal
+/// arrangement (methods `mrs`, `fmrs`).
 class Direct : public TaskPlanner {
  public:
   /// The space and the primitive must outlive the planner.

@@ -16,6 +16,7 @@
 
 namespace rearrange {
 
+/// @brief Linear-scan k-nearest-neighbour queries over arrangements under a given distance.
 class NearestNeighbors {
  public:
   using Distance = std::function<double(const Arrangement&, const Arrangement&)>;

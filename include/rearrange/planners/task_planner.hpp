@@ -13,6 +13,7 @@
 
 namespace rearrange {
 
+/// How a solve ended (OMPL's PlannerStatus).
 enum class PlannerStatus {
   ExactSolution,  ///< plan() takes αI to αF
   Timeout,        ///< the termination condition stopped the search
@@ -43,6 +44,8 @@ struct PlannerData {
   std::uint64_t nodesExpanded = 0;   ///< graph-search states expanded by those queries
 };
 
+/// @brief The interface of every task planner: solve(termination) from the start to the goal
+/// arrangement, with statistics as data.
 class TaskPlanner {
  public:
   virtual ~TaskPlanner() = default;

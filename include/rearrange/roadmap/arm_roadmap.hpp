@@ -55,6 +55,8 @@ namespace rearrange::roadmap {
 /// Receives one line of progress (the CLI prints them on stderr).
 using ProgressLog = std::function<void(const std::string&)>;
 
+/// Parameters of the arm roadmap: samples, neighbours, sampling bias, grasp IK, retreats, seed,
+/// threads.
 struct ArmRoadmapOptions {
   int vertices = 3000;  ///< roadmap samples, besides home, grasp and pre-grasp vertices
   int neighbors = 10;   ///< nearest vertices each roadmap, home and pre-grasp vertex tries to join

@@ -52,6 +52,8 @@ struct ArmSetupOptions {
   double resolution = 0.008;
 };
 
+/// @brief The fixed part of an arm environment read from a scene file: scene, robot, collision
+/// checkers and grasp sets.
 class ArmSetup {
  public:
   /// Loads the scene at `scenePath`, its planning file (robot::RobotSetup) and URDF, and prepares

@@ -50,6 +50,8 @@ struct EdgeLabels {
   Span<PoseId> poses;    ///< colliding poses, sorted ascending; valid while the source lives
 };
 
+/// @brief The edge labels the searches read: for an edge and a motion mode, the pool poses whose
+/// object collides with the motion.
 class LabelSource {
  public:
   virtual ~LabelSource() = default;

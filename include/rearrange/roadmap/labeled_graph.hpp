@@ -69,6 +69,8 @@ struct Neighbor {
   EdgeId edge = kInvalidId;
 };
 
+/// @brief A roadmap the MCR searches run on: configurations as vertices, edges with lengths in
+/// compressed sparse rows, and landmark distance bounds for A*.
 class LabeledGraph {
  public:
   /// Landmarks of distanceLowerBound().

@@ -2,8 +2,8 @@
 /// @file
 /// RoadmapCache: the arm environment on disk (docs/architecture.md, "Performance model and
 /// caching"). Two files per environment in a cache directory, both named by the environment key:
-///   <key>.roadmap  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
-///   <key>.labels   edge labels computed so far (ArmLabels records), saved on request.
+///   `<key>.roadmap`  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
+///   `<key>.labels`   edge labels computed so far (ArmLabels records), saved on request.
 /// The key hashes the contents of the scene file, the planning file, the URDF and every mesh
 /// they use, the ArmSetupOptions, every ArmRoadmapOptions field that changes the result (not
 /// `threads`) and the file format version: any change gives another key, hence a rebuild.
@@ -35,6 +35,8 @@
 
 namespace rearrange::roadmap {
 
+/// @brief The arm environment on disk: the `.roadmap` and `.labels` files of one environment key,
+/// checked on read, written atomically.
 class RoadmapCache {
  public:
   /// Version of both file formats (and of the algorithms that fill them).

@@ -7,6 +7,7 @@
 
 namespace rearrange::roadmap {
 
+/// @brief A read-only view of contiguous elements (C++17 has no std::span).
 template <typename T>
 class Span {
  public:

@@ -16,6 +16,7 @@
 
 namespace rearrange::robot {
 
+/// Parameters of solveIk(): solutions wanted, starts, iterations, tolerances.
 struct IkOptions {
   int maxSolutions = 1;                ///< stop once this many distinct solutions are found
   int maxAttempts = 100;               ///< starts in all: the seeds first, then random ones

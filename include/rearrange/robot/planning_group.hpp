@@ -26,6 +26,8 @@ using GroupConfiguration = Eigen::VectorXd;
 /// rows 3-5 the angular velocity, both in W.
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
+/// @brief A planning group: the movable joints on the chain from a base link to a tip link, every
+/// other joint held fixed; limits, tip pose, Jacobian and link poses without allocation.
 class PlanningGroup {
  public:
   /// @param model the robot (shared, immutable).

@@ -26,6 +26,7 @@ enum class JointType { Revolute, Continuous, Prismatic, Fixed };
 /// "revolute", "continuous", "prismatic" or "fixed" (the URDF names).
 const char* toString(JointType type);
 
+/// A joint of the URDF: type, parent and child links, axis, limits, mimic.
 struct Joint {
   std::string name;
   JointType type = JointType::Fixed;
@@ -48,6 +49,7 @@ struct Joint {
   Eigen::Isometry3d motion(double value) const;
 };
 
+/// A link of the URDF: name, collision shapes, parent and child joints.
 struct Link {
   std::string name;
   int parentJoint = -1;          ///< -1 for the root

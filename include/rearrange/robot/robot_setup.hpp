@@ -26,6 +26,8 @@
 
 namespace rearrange::robot {
 
+/// The robot as the planners use it: model, planning group, home and allowed-collision pairs, read
+/// from a planning description.
 struct RobotSetup {
   std::string source;  ///< the planning description file
   std::shared_ptr<const RobotModel> model;

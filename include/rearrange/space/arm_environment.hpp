@@ -21,6 +21,8 @@
 
 namespace rearrange {
 
+/// What loadArmSpace() builds: setup, roadmap and cache options, the extra poses to add, whether to
+/// precompute every label.
 struct ArmEnvironmentOptions {
   roadmap::ArmSetupOptions setup;
   roadmap::ArmRoadmapOptions roadmap;

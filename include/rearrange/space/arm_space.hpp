@@ -52,6 +52,8 @@ struct ArmSpaceInfo {
   std::size_t labelsPrecomputed = 0;  ///< (edge, mode) label entries precomputed
 };
 
+/// @brief The ManipulationSpace of the arm: moves are searched on the cached arm roadmap with its
+/// edge labels (docs/architecture.md, "Labels" and "MCR query").
 class ArmSpace final : public ManipulationSpace {
  public:
   /// A space over `roadmap`, built (or loaded) for `setup` with `options`. `cache`, if given, is

@@ -47,6 +47,8 @@ struct MoveResult {
   SearchCounters counters;
 };
 
+/// @brief The one interface the primitives and planners call: feasible and MCR move queries, labels
+/// and pose geometry. ArmSpace and PlanarSpace implement it.
 class ManipulationSpace {
  public:
   virtual ~ManipulationSpace() = default;

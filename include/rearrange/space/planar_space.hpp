@@ -77,6 +77,7 @@ enum class PlanarRoadmap {
   Random,  ///< randomSamples uniform samples, each joined to its `neighbors` nearest
 };
 
+/// Parameters of PlanarSpace: its roadmap and label resolution.
 struct PlanarSpaceOptions {
   double gripperRadius = 0.03;  ///< rg, metres
   double clearance = 0.01;      ///< gap between gripper and object at a grasp, metres
@@ -105,6 +106,8 @@ struct PlanarProblem {
   Instance instance;
 };
 
+/// @brief A disc gripper moving in the plane among disc objects, with exact labels: a fast
+/// ManipulationSpace for tests of the primitives and planners.
 class PlanarSpace final : public ManipulationSpace {
  public:
   /// Builds the roadmap, the grasp vertices of every pool pose, and an empty label cache.

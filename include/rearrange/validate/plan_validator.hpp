@@ -62,6 +62,7 @@ enum class Segment { None, TransitIn, Transfer, TransitOut };
 /// "transit_in", "transfer", "transit_out" (the plan file's names), or "" for None.
 const char* toString(Segment segment);
 
+/// Parameters of PlanValidator: the interpolation step and the join and grasp tolerances.
 struct ValidatorOptions {
   /// Largest change of any joint between two consecutive checked states (rad). The default moves
   /// no point of the SDA10F arm (a held object included) more than about 1.5 mm per joint, several
@@ -102,6 +103,8 @@ struct ValidationReport {
   bool valid() const { return !violation; }
 };
 
+/// @brief Replays a plan from the start arrangement without any planner state and reports the first
+/// violation (docs/architecture.md, "PlanValidator").
 class PlanValidator {
  public:
   /// @param scene the scene of the problems to validate (object types, support regions; its
@@ -109,6 +112,7 @@ class PlanValidator {
   /// @param checker collision checking of the planning group against the scene's static obstacles
   ///        as given (not inflated), with the robot's allowed-collision list.
   /// @param home q_home in the group's joint order (rad).
+  /// @param options interpolation step and tolerances of the replay.
   /// @throws Error(InvalidArgument, ...) for a null scene, a home of the wrong size or outside the
   ///         joint limits, a maxJointStep outside [kMinJointStep, kMaxJointStep] or a negative
   ///         tolerance; the errors of world::GraspSet for a type with a bad grasp set.

@@ -47,6 +47,8 @@ struct Grasp {
   Eigen::Isometry3d X_OP = Eigen::Isometry3d::Identity();  ///< TCP at the pre-grasp, in O
 };
 
+/// @brief The finite grasp set of an object type: side and top grasps with their pre-grasps and
+/// grasp classes.
 class GraspSet {
  public:
   /// The grasps of `type` per its GraspParams.

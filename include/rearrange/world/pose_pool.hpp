@@ -40,6 +40,7 @@ struct PoseEntry {
   geometry::Aabb aabb;  ///< world AABB of the object's collision shape at X_WO
 };
 
+/// @brief The finite set of candidate object placements of an environment, indexed by PoseId.
 class PosePool {
  public:
   /// Decides whether an object of a type at X_WO can be grasped (a higher layer's IK test).

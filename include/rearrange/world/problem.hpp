@@ -47,6 +47,7 @@ struct ProblemObject {
   Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();   ///< X_WO at the goal
 };
 
+/// A problem file: the scene, the objects with their start and goal poses.
 struct Problem {
   std::string source;  ///< the problem file (empty for a problem built in code)
   std::shared_ptr<const Scene> scene;
