@@ -57,6 +57,9 @@ foreach(layer IN LISTS REARRANGE_LAYERS)
     target_include_directories(${_target} PUBLIC
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    # Internal headers (src/<layer>/*.hpp, e.g. the FCL conversion and the JSON reader) are not
+    # installed; sources include them as "<layer>/<name>.hpp".
+    target_include_directories(${_target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_compile_options(${_target} PRIVATE ${REARRANGE_WARNINGS})
     set(_scope PUBLIC)
   else()

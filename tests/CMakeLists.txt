@@ -16,6 +16,8 @@ foreach(source IN LISTS REARRANGE_TEST_SOURCES)
   endif()
   target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main)
   target_compile_options(${target} PRIVATE ${REARRANGE_WARNINGS})
+  # Tests of internal headers (src/<layer>/*.hpp) include them as "<layer>/<name>.hpp".
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     REARRANGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     REARRANGE_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -5,7 +5,7 @@
 
 #include <fcl/narrowphase/collision.h>
 
-#include "rearrange/geometry/fcl_conversion.hpp"
+#include "geometry/fcl_conversion.hpp"
 
 namespace rearrange::collision {
 

@@ -1,4 +1,4 @@
-#include "rearrange/geometry/fcl_conversion.hpp"
+#include "geometry/fcl_conversion.hpp"
 
 #include <map>
 #include <mutex>

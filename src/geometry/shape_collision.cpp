@@ -3,7 +3,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
-#include "rearrange/geometry/fcl_conversion.hpp"
+#include "geometry/fcl_conversion.hpp"
 
 namespace rearrange::geometry {
 

@@ -4,7 +4,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "rearrange/world/json_reader.hpp"
+#include "world/json_reader.hpp"
 #include "text.hpp"
 
 namespace rearrange::world {

@@ -9,7 +9,7 @@
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
-#include "rearrange/world/json_reader.hpp"
+#include "world/json_reader.hpp"
 #include "text.hpp"
 
 namespace rearrange::world {

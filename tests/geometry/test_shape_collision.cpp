@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "rearrange/core/error.hpp"
-#include "rearrange/geometry/fcl_conversion.hpp"
+#include "geometry/fcl_conversion.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 
 namespace rearrange::geometry {

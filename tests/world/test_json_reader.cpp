@@ -1,4 +1,4 @@
-#include "rearrange/world/json_reader.hpp"
+#include "world/json_reader.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/core/rng.hpp"
-#include "rearrange/world/json_reader.hpp"
+#include "world/json_reader.hpp"
 
 #include "error_of.hpp"
 #include "temp_dir.hpp"

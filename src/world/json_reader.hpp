@@ -5,7 +5,8 @@
 /// JsonReader reads typed fields and names the JSON path of a bad one ("objects[2].start.x") in
 /// the Error it raises. The scene, problem and plan readers are written with it.
 ///
-/// This header includes nlohmann/json.hpp; the scene, problem and plan headers do not.
+/// Internal header (src/, not installed): it includes nlohmann/json.hpp, which the public scene,
+/// problem and plan headers do not. The world and robot layers' sources include it.
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -2,8 +2,8 @@
 /// @file
 /// Conversion of geometry::Shape to FCL collision geometry.
 ///
-/// Internal header: it includes FCL, so only sources under src/ include it (the geometry and
-/// collision layers); public headers never do. FCL's Transform3d is Eigen::Isometry3d, so poses
+/// Internal header (src/, not installed): it includes FCL, so only sources under src/ include it
+/// (the geometry and collision layers); public headers never do. FCL's Transform3d is Eigen::Isometry3d, so poses
 /// pass through unchanged.
 
 #include <fcl/geometry/bvh/BVH_model.h>
