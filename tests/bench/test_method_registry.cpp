@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "../primitives/fake_scenes.hpp"
 #include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
+#include "support/fake_scenes.hpp"
 
 namespace rearrange::bench {
 namespace {

@@ -13,10 +13,10 @@
 #include <string>
 #include <tuple>
 
-#include "../roadmap/arm_test_scene.hpp"
-#include "cli_run.hpp"
 #include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "support/arm_test_scene.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::testing {
 namespace {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "cli_run.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::testing {
 namespace {

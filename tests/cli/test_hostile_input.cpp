@@ -20,10 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "../roadmap/arm_test_scene.hpp"
-#include "cli_run.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "support/arm_test_scene.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::testing {
 namespace {

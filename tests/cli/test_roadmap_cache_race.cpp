@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "../roadmap/arm_test_scene.hpp"
-#include "cli_run.hpp"
+#include "support/arm_test_scene.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::testing {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <map>
 
-#include "../primitives/fake_scenes.hpp"
 #include "rearrange/planners/arrangement_sampler.hpp"
+#include "support/fake_scenes.hpp"
 
 using namespace rearrange;
 using namespace rearrange::testing;

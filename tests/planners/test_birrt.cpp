@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
-#include "../primitives/fake_scenes.hpp"
 #include "rearrange/planners/birrt.hpp"
 #include "rearrange/primitives/fmrs.hpp"
 #include "rearrange/primitives/mrs.hpp"
 #include "rearrange/primitives/pick_place.hpp"
+#include "support/fake_scenes.hpp"
 
 using namespace rearrange;
 using namespace rearrange::testing;

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "../primitives/fake_scenes.hpp"
 #include "rearrange/planners/direct.hpp"
 #include "rearrange/primitives/fmrs.hpp"
 #include "rearrange/primitives/mrs.hpp"
+#include "support/fake_scenes.hpp"
 
 using namespace rearrange;
 using namespace rearrange::testing;

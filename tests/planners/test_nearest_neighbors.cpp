@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "../primitives/fake_scenes.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/planners/arrangement_distance.hpp"
 #include "rearrange/planners/nearest_neighbors.hpp"
+#include "support/fake_scenes.hpp"
 
 using namespace rearrange;
 using namespace rearrange::testing;

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "../primitives/fake_scenes.hpp"
 #include "rearrange/planners/plan_postprocess.hpp"
+#include "support/fake_scenes.hpp"
 
 using namespace rearrange;
 using namespace rearrange::testing;

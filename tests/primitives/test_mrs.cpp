@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "fake_scenes.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/primitives/mrs.hpp"
+#include "support/fake_scenes.hpp"
 
 using namespace rearrange;
 using namespace rearrange::testing;

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "fake_scenes.hpp"
 #include "rearrange/primitives/pick_place.hpp"
+#include "support/fake_scenes.hpp"
 
 using namespace rearrange;
 using namespace rearrange::testing;

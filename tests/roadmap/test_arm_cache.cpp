@@ -10,11 +10,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "arm_test_scene.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/roadmap/arm_labels.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
 #include "rearrange/roadmap/roadmap_cache.hpp"
+#include "support/arm_test_scene.hpp"
 
 namespace rearrange::roadmap {
 namespace {

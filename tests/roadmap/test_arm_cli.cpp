@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../cli/cli_run.hpp"
-#include "arm_test_scene.hpp"
+#include "support/arm_test_scene.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::roadmap {
 namespace {

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <set>
 
-#include "arm_test_scene.hpp"
 #include "rearrange/roadmap/arm_labels.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
 #include "rearrange/roadmap/arm_setup.hpp"
+#include "support/arm_test_scene.hpp"
 
 namespace rearrange::roadmap {
 namespace {

@@ -4,24 +4,17 @@
 
 #include <gtest/gtest.h>
 
-#include "arm_test_scene.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
 #include "rearrange/roadmap/arm_setup.hpp"
+#include "support/arm_test_scene.hpp"
+#include "support/error_of.hpp"
 
 namespace rearrange::roadmap {
 namespace {
 
-ErrorKind kindOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return ErrorKind::Io;
-}
+using rearrange::testing::kindOf;
 
 ArmRoadmapOptions smallOptions(int threads = 2) {
   ArmRoadmapOptions o;

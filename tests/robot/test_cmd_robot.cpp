@@ -4,8 +4,8 @@
 
 #include <sstream>
 
-#include "../cli/cli_run.hpp"
 #include "rearrange/robot/robot_model.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::robot {
 namespace {

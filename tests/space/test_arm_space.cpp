@@ -10,22 +10,15 @@
 #include <optional>
 #include <sstream>
 
-#include "../roadmap/arm_test_scene.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/space/arm_environment.hpp"
+#include "support/arm_test_scene.hpp"
+#include "support/error_of.hpp"
 
 namespace rearrange {
 namespace {
 
-ErrorKind kindOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return ErrorKind::Io;
-}
+using rearrange::testing::kindOf;
 
 /// The shelf with 12 objects on the grid (3 deep, 4 wide, 0.095 m apart, centred in the bin).
 struct ShelfGrid {

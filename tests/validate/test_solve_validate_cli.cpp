@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "../cli/cli_run.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "support/cli_run.hpp"
 
 namespace {
 

@@ -9,7 +9,8 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "temp_dir.hpp"
+#include "support/error_of.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace rearrange;
 using rearrange::testing::TempDir;
@@ -17,15 +18,7 @@ using namespace std::string_literals;
 
 namespace {
 
-ErrorKind kindOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return ErrorKind::InvalidArgument;
-}
+using rearrange::testing::kindOf;
 
 }  // namespace
 

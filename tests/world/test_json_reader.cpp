@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "error_of.hpp"
-#include "temp_dir.hpp"
+#include "support/error_of.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;

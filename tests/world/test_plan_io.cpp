@@ -9,8 +9,8 @@
 #include "rearrange/core/rng.hpp"
 #include "world/json_reader.hpp"
 
-#include "error_of.hpp"
-#include "temp_dir.hpp"
+#include "support/error_of.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;

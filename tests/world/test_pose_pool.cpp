@@ -6,6 +6,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
+#include "support/error_of.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;
@@ -22,15 +23,7 @@ std::shared_ptr<const Scene> loadScene(const std::string& name, int randomSample
   return std::make_shared<const Scene>(std::move(scene));
 }
 
-ErrorKind kindOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return ErrorKind::InvalidArgument;
-}
+using rearrange::testing::kindOf;
 
 /// Overlap of two poses computed from scratch: distance of the axes against the radii, with the
 /// height intervals intersecting.

@@ -6,8 +6,8 @@
 
 #include "rearrange/core/error.hpp"
 
-#include "error_of.hpp"
-#include "temp_dir.hpp"
+#include "support/error_of.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;

@@ -10,8 +10,8 @@
 #include "rearrange/geometry/shape_collision.hpp"
 #include "rearrange/world/grasp_set.hpp"
 
-#include "error_of.hpp"
-#include "temp_dir.hpp"
+#include "support/error_of.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;

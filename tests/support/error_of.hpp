@@ -1,5 +1,5 @@
 #pragma once
-// Checking thrown errors in the world layer's tests.
+// Checking thrown errors in the tests of every layer.
 
 #include <gtest/gtest.h>
 
@@ -20,6 +20,9 @@ inline Error errorOf(const std::function<void()>& f) {
   ADD_FAILURE() << "no Error thrown";
   return Error(ErrorKind::InvalidArgument, "", "");
 }
+
+/// The kind of the Error `f` throws (fails the test if none).
+inline ErrorKind kindOf(const std::function<void()>& f) { return errorOf(f).kind(); }
 
 inline bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

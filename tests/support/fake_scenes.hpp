@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "fake_space.hpp"
+#include "support/fake_space.hpp"
 
 namespace rearrange::testing {
 
