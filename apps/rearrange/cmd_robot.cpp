@@ -1,10 +1,16 @@
-// `rearrange robot FILE`: inspects a robot. FILE is a URDF or a planning description (.json).
+// `rearrange robot FILE`: inspects a robot. FILE is a URDF or a planning description (.json, or
+// an SRDF, .srdf).
 // Prints the links (with their collision shapes), the joints (type, limits, velocity) and the
 // planning chain; `--fk LINK` prints only `LINK x y z qx qy qz qw`, the link's pose in the root
 // frame (metres, unit quaternion with qw >= 0) at the configuration given by --q (other joints at
 // 0, or for a planning file at its fixed values and home). `--compute-acm N` (planning file only)
 // prints the allowed-collision pairs sampled from N configurations, as the file's
-// "allowed_collisions" array.
+// "allowed_collisions" array. `--write-srdf OUT` writes the robot as an SRDF (robot/srdf.hpp):
+// for a planning file its group, home, fixed joints and allowed pairs; for a URDF the chain to
+// --tip with home and fixed values from --q. Each pair carries its reason: with --compute-acm N
+// the pairs are sampled and the reasons are "Adjacent", "Never" or "Always"; else a planning
+// file's pairs keep the reason their file gives, "Adjacent" for links joined by a joint, "User"
+// otherwise (a URDF alone then gets the adjacent pairs only).
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +23,9 @@
 #include "numeric_options.hpp"
 #include "rearrange/collision/collision_checker.hpp"
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/robot/robot_setup.hpp"
+#include "rearrange/robot/srdf.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -30,10 +38,12 @@ struct RobotOptions {
   std::string tip;
   int acmSamples = 0;
   std::uint64_t seed = 1;
+  std::string writeSrdf;
 };
 
 bool isPlanningFile(const std::string& path) {
-  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+  return (path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0) ||
+         robot::isSrdfPath(path);
 }
 
 /// "name=value,name=value" into joint values.
@@ -141,8 +151,56 @@ void printChain(const robot::PlanningGroup& group) {
               << group.upper()[i] << "]\n";
 }
 
+/// --write-srdf: the setup (for a URDF, the chain to --tip at the --q configuration) as an SRDF.
+int writeSrdf(const RobotOptions& options, robot::RobotSetup setup,
+              const std::shared_ptr<const robot::RobotModel>& model, bool planning) {
+  if (!planning) {
+    const Eigen::VectorXd q = model->configuration(parseJointValues(options.q));
+    const std::string tip =
+        options.tip.empty() ? model->link(defaultTip(*model)).name : options.tip;
+    setup.model = model;
+    setup.groupName = "arm";
+    setup.group = std::make_shared<const robot::PlanningGroup>(model, model->link(0).name, tip,
+                                                               std::vector<std::string>{}, q);
+    setup.home = setup.group->groupConfiguration(q);
+    if (!setup.group->withinLimits(setup.home))
+      throw Error(ErrorKind::InvalidArgument, "--q",
+                  "the home configuration (the --q values, other joints 0) is outside the joint "
+                  "limits of the chain to '" +
+                      tip + "'");
+  }
+  std::vector<robot::DisabledCollision> disabled;
+  if (options.acmSamples > 0) {
+    Rng rng(options.seed);
+    std::map<collision::AllowedCollisions::Pair, std::string> reasons;
+    for (const auto& [a, b] :
+         collision::computeAllowedCollisions(setup.group, options.acmSamples, rng, &reasons)
+             .pairs())
+      disabled.push_back({a, b, reasons[{a, b}]});
+  } else {
+    const collision::AllowedCollisions adjacent =
+        collision::CollisionChecker(setup.group).allowedCollisions();
+    if (planning) {
+      for (std::size_t i = 0; i < setup.allowedCollisions.size(); ++i) {
+        const auto& [a, b] = setup.allowedCollisions[i];
+        std::string reason = setup.allowedCollisionReasons[i];
+        if (reason.empty()) reason = adjacent.allowed(a, b) ? "Adjacent" : "User";
+        disabled.push_back({a, b, reason});
+      }
+    } else {
+      for (const auto& [a, b] : adjacent.pairs()) disabled.push_back({a, b, "Adjacent"});
+    }
+  }
+  writeFileAtomically(options.writeSrdf, robot::toSrdf(setup, disabled));
+  std::cout << "wrote " << printable(options.writeSrdf) << ": group " << printable(setup.groupName)
+            << " (" << setup.group->dof() << " joints), home, " << disabled.size()
+            << " disabled collision pairs\n";
+  return 0;
+}
+
 int runRobot(const RobotOptions& options) {
   const bool planning = isPlanningFile(options.file);
+  if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;
   if (planning) {
@@ -152,10 +210,12 @@ int runRobot(const RobotOptions& options) {
     model = std::make_shared<const robot::RobotModel>(
         robot::RobotModel::loadUrdf(options.file, options.packagePaths));
   }
+  if (!options.writeSrdf.empty()) return writeSrdf(options, setup, model, planning);
   if (options.acmSamples > 0) {
     if (!planning)
       throw Error(ErrorKind::InvalidArgument, "--compute-acm",
-                  "needs a planning description (.json), not a URDF");
+                  "needs a planning description (.json or .srdf), not a URDF (or use it with "
+                  "--write-srdf)");
     Rng rng(options.seed);
     const auto pairs =
         collision::computeAllowedCollisions(setup.group, options.acmSamples, rng).pairs();
@@ -208,7 +268,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   auto options = std::make_shared<RobotOptions>();
   CLI::App* sub = app.add_subcommand(
       "robot", "Inspect a robot: links, joints, planning chain, forward kinematics");
-  sub->add_option("file", options->file, "URDF file, or a planning description (.json)")
+  sub->add_option("file", options->file,
+                  "URDF file, or a planning description (.json, or an SRDF: .srdf)")
       ->required();
   sub->add_option("--package-path", options->packagePaths,
                   "directory searched for package:// meshes (repeatable)");
@@ -221,6 +282,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
       "print the allowed-collision pairs sampled from this many configurations (planning file)", 0,
       100000000);
   addInteger(*sub, "--seed", options->seed, "seed of --compute-acm");
+  sub->add_option("--write-srdf", options->writeSrdf,
+                  "write the robot as an SRDF: group, home, fixed joints, allowed pairs with their "
+                  "reason (with --compute-acm N: sampled)");
   return [options] { return runRobot(*options); };
 });
 

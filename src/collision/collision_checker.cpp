@@ -402,8 +402,9 @@ void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometr
   if (held) aabbs.back() = s.held.aabb;
 }
 
-AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group,
-                                           int samples, Rng& rng) {
+AllowedCollisions computeAllowedCollisions(
+    const std::shared_ptr<const robot::PlanningGroup>& group, int samples, Rng& rng,
+    std::map<AllowedCollisions::Pair, std::string>* reasons) {
   if (samples < 1) throw Error(ErrorKind::InvalidArgument, "samples", "need at least one sample");
   const CollisionChecker adjacentOnly(group);
   const Impl& impl = *adjacentOnly.impl_;
@@ -418,9 +419,16 @@ AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::Pl
     for (const auto& pair : colliding) ++counts[pair];
   }
   AllowedCollisions allowed = adjacentOnly.allowedCollisions();
-  for (const auto& [pair, count] : counts)
-    if (count == 0 || count == samples)
-      allowed.allow(model.link(pair.first).name, model.link(pair.second).name);
+  if (reasons)
+    for (const AllowedCollisions::Pair& pair : allowed.pairs()) (*reasons)[pair] = "Adjacent";
+  for (const auto& [pair, count] : counts) {
+    if (count != 0 && count != samples) continue;
+    const std::string &a = model.link(pair.first).name, &b = model.link(pair.second).name;
+    if (reasons && !allowed.allowed(a, b))
+      (*reasons)[a < b ? AllowedCollisions::Pair(a, b) : AllowedCollisions::Pair(b, a)] =
+          count == 0 ? "Never" : "Always";
+    allowed.allow(a, b);
+  }
   return allowed;
 }
 

@@ -4,8 +4,11 @@
 
 #include <sstream>
 
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/robot/robot_model.hpp"
+#include "rearrange/robot/robot_setup.hpp"
 #include "support/cli_run.hpp"
+#include "support/temp_dir.hpp"
 
 namespace rearrange::robot {
 namespace {
@@ -65,6 +68,41 @@ TEST(CmdRobot, BadInputExitsTwoNamingTheCulprit) {
   EXPECT_NE(r.err.find("no_such_joint"), std::string::npos);
   r = run(kUrdf + " --q arm_left_joint_1_s --fk base_link");
   EXPECT_EQ(r.exitCode, 2);
+}
+
+TEST(CmdRobot, WriteSrdfWritesTheGroupHomeAndPairsWithReasons) {
+  const rearrange::testing::TempDir dir;
+  const std::string planning = std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json";
+  const std::string out = dir.file("sda10f.srdf");
+  CliRun r = run(planning + " --write-srdf " + out);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("group arm_left (7 joints)"), std::string::npos) << r.out;
+  const RobotSetup json = RobotSetup::load(planning), srdf = RobotSetup::load(out, {}, kUrdf);
+  EXPECT_EQ(srdf.group->jointNames(), json.group->jointNames());
+  EXPECT_EQ(srdf.home, json.home);
+  EXPECT_EQ(srdf.allowedCollisions.size(), json.allowedCollisions.size());
+  // Without --compute-acm the file's pairs keep their reason: joined by a joint, else listed.
+  const std::string text = readTextFile(out);
+  EXPECT_NE(text.find("link1=\"arm_left_link_1_s\" link2=\"torso_link_b1\" reason=\"Adjacent\""),
+            std::string::npos);
+  EXPECT_NE(text.find("reason=\"User\""), std::string::npos);
+
+  // A URDF alone: the chain to the tip, home from --q, the adjacent pairs.
+  r = run(kUrdf + " --q arm_left_joint_4_u=0.5 --write-srdf " + dir.file("urdf.srdf"));
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const RobotSetup fromUrdf = RobotSetup::load(dir.file("urdf.srdf"), {}, kUrdf);
+  EXPECT_EQ(fromUrdf.model->link(fromUrdf.group->tipLink()).name, "arm_left_tcp");
+  EXPECT_FALSE(fromUrdf.allowedCollisions.empty());
+  for (const std::string& reason : fromUrdf.allowedCollisionReasons) EXPECT_EQ(reason, "Adjacent");
+}
+
+TEST(CmdRobot, AMalformedSrdfExitsTwoNamingTheFile) {
+  const rearrange::testing::TempDir dir;
+  const std::string bad = dir.write("bad.srdf", "<robot name=\"r\"><group name=\"g\">");
+  const CliRun r = run(bad);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("bad.srdf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("malformed XML"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -125,5 +125,19 @@ TEST_F(PlanningFiles, BadFilesRaiseTheRightKind) {
   EXPECT_EQ(kindOf(write("sda10f.urdf", "missing.urdf")), ErrorKind::Io);
 }
 
+TEST_F(PlanningFiles, UnknownKeysAreSchemaErrorsNamingTheKey) {
+  // A typo would otherwise load no pairs, and fail later as "home configuration collides".
+  EXPECT_EQ(kindOf(write("\"allowed_collisions\":", "\"alowed_collisions\":")), ErrorKind::Schema);
+  EXPECT_NE(message_.find("unknown field 'alowed_collisions'"), std::string::npos) << message_;
+  EXPECT_NE(message_.find("planning.json"), std::string::npos) << message_;
+  EXPECT_EQ(kindOf(write("\"tip_link\":", "\"tip\":")), ErrorKind::Schema);
+  EXPECT_NE(message_.find("unknown field 'tip'"), std::string::npos) << message_;
+  EXPECT_NE(message_.find("group"), std::string::npos) << message_;
+  // The notes the shipped file carries are known keys.
+  const RobotSetup setup = RobotSetup::load(write(
+      "\"urdf\":", "\"description\": \"notes\", \"allowed_collisions_source\": \"x\", \"urdf\":"));
+  EXPECT_EQ(setup.allowedCollisions.size(), 1u);
+}
+
 }  // namespace
 }  // namespace rearrange::robot

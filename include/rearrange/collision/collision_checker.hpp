@@ -14,6 +14,7 @@
 /// Threads: every query is const and safe to call from several threads at once on one checker
 /// (scratch space is per thread; the checker's data is immutable). Copies share their data.
 
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -110,7 +111,8 @@ class CollisionChecker {
 
  private:
   friend AllowedCollisions computeAllowedCollisions(
-      const std::shared_ptr<const robot::PlanningGroup>& group, int samples, Rng& rng);
+      const std::shared_ptr<const robot::PlanningGroup>& group, int samples, Rng& rng,
+      std::map<AllowedCollisions::Pair, std::string>* reasons);
   std::shared_ptr<const Impl> impl_;
 };
 
@@ -118,7 +120,13 @@ class CollisionChecker {
 /// plus every pair (at least one link moved by the group) that collided in none, or in all, of
 /// `samples` configurations drawn uniformly within the limits. Pairs of links both outside the
 /// group never change and are never tested. Deterministic for a given rng state.
-AllowedCollisions computeAllowedCollisions(const std::shared_ptr<const robot::PlanningGroup>& group,
-                                           int samples, Rng& rng);
+/// @param group the planning group whose links are tested.
+/// @param samples configurations drawn (>= 1).
+/// @param rng the draws' generator.
+/// @param reasons if not null, receives why each pair is allowed (keys as in
+///        AllowedCollisions::pairs()), in MoveIt's words: "Adjacent", "Never" or "Always".
+AllowedCollisions computeAllowedCollisions(
+    const std::shared_ptr<const robot::PlanningGroup>& group, int samples, Rng& rng,
+    std::map<AllowedCollisions::Pair, std::string>* reasons = nullptr);
 
 }  // namespace rearrange::collision

@@ -1,20 +1,24 @@
 #pragma once
 /// @file
-/// The robot as the planners use it, read from a planning description file (JSON, e.g.
-/// data/robots/sda10f.planning.json): the URDF, the planning group (base link, tip link, joints),
-/// the fixed values of every other joint, the home configuration and the allowed-collision pairs.
+/// The robot as the planners use it, read from a planning description file: the URDF, the
+/// planning group (base link, tip link, joints), the fixed values of every other joint, the home
+/// configuration and the allowed-collision pairs. Two formats, chosen by the file's extension:
+/// `.srdf` is MoveIt's SRDF (robot/srdf.hpp), anything else the JSON below.
 ///
-/// File format (paths relative to the file):
+/// JSON format (paths relative to the file):
 ///   {
+///     "description": "...",                          // optional, free text
 ///     "urdf": "sda10f.urdf",                         // unless the caller gives the URDF
 ///     "package_paths": ["..."],                       // optional, for package:// meshes
-///     "group": {"base_link": "base_link", "tip_link": "arm_left_tcp",
+///     "group": {"name": "arm_left",                  // name optional
+///               "base_link": "base_link", "tip_link": "arm_left_tcp",
 ///               "joints": ["arm_left_joint_1_s", ...]},
 ///     "fixed_joints": {"torso_joint_b1": 0.0, ...},   // joints not listed are 0
 ///     "home": {"arm_left_joint_1_s": 0.5, ...},       // every group joint, rad or m
-///     "allowed_collisions": [["link_a", "link_b"], ...]  // optional
+///     "allowed_collisions": [["link_a", "link_b"], ...],  // optional
+///     "allowed_collisions_source": "..."              // optional, how the pairs were computed
 ///   }
-/// Unknown keys are ignored (e.g. notes on how the allowed pairs were computed).
+/// Any other key is an error (a typo such as "alowed_collisions" would otherwise load no pairs).
 
 #include <memory>
 #include <string>
@@ -29,22 +33,27 @@ namespace rearrange::robot {
 /// The robot as the planners use it: model, planning group, home and allowed-collision pairs, read
 /// from a planning description.
 struct RobotSetup {
-  std::string source;  ///< the planning description file
+  std::string source;     ///< the planning description file
+  std::string groupName;  ///< the planning group's name ("arm" when the file names none)
   std::shared_ptr<const RobotModel> model;
   std::shared_ptr<const PlanningGroup> group;
   GroupConfiguration home;  ///< in group joint order
   std::vector<std::pair<std::string, std::string>> allowedCollisions;
+  /// Why each pair of allowedCollisions is allowed, in the same order: an SRDF's `reason`
+  /// ("Adjacent", "Never", ...), "" when the file gives none (JSON).
+  std::vector<std::string> allowedCollisionReasons;
 
-  /// Reads the planning description at `path`, then its URDF (package:// meshes searched in the
-  /// file's package_paths, then in `packageDirs`). A non-empty `urdf` is the URDF to load
-  /// instead of the file's "urdf" (which it then need not have): a scene names its robot's URDF,
-  /// and that is the one the planners use.
-  /// @throws Error(Io, path) for an unreadable file; Error(Parse, path) for malformed JSON;
-  ///         Error(Schema, path) for a missing or mistyped field, a home joint missing, or a home
-  ///         outside the joint limits; Error(NonFinite, path) for a NaN or infinite value;
-  ///         Error(UnknownName, name) for an unknown joint in fixed_joints or link in
-  ///         allowed_collisions; Error(Robot, name) for a broken planning chain (PlanningGroup);
-  ///         the URDF's own errors (RobotModel::loadUrdf).
+  /// Reads the planning description at `path` (SRDF if it ends in `.srdf`, else JSON), then its
+  /// URDF (package:// meshes searched in the file's package_paths, then in `packageDirs`). A
+  /// non-empty `urdf` is the URDF to load instead of the file's "urdf" (which it then need not
+  /// have; an SRDF's URDF is otherwise the `.urdf` file of the same stem beside it): a scene names
+  /// its robot's URDF, and that is the one the planners use.
+  /// @throws Error(Io, path) for an unreadable file; Error(Parse, path) for malformed JSON or
+  ///         XML; Error(Schema, path) for a missing, mistyped or unknown field or element, a home
+  ///         joint missing, or a home outside the joint limits; Error(NonFinite, path) for a NaN
+  ///         or infinite value; Error(UnknownName, name) for an unknown joint in the fixed joints
+  ///         or link in the allowed collisions; Error(Robot, name) for a broken planning chain
+  ///         (PlanningGroup); the URDF's own errors (RobotModel::loadUrdf).
   static RobotSetup load(const std::string& path, const std::vector<std::string>& packageDirs = {},
                          const std::string& urdf = "");
 };
