@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "rearrange/space/planar_space.hpp"
+#include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
 

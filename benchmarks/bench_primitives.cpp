@@ -15,7 +15,7 @@
 
 #include "rearrange/primitives/fmrs.hpp"
 #include "rearrange/primitives/mrs.hpp"
-#include "rearrange/space/planar_space.hpp"
+#include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
 

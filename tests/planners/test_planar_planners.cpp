@@ -9,7 +9,7 @@
 #include "rearrange/primitives/move_check.hpp"
 #include "rearrange/primitives/mrs.hpp"
 #include "rearrange/primitives/pick_place.hpp"
-#include "rearrange/space/planar_space.hpp"
+#include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
 

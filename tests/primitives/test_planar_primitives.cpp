@@ -3,7 +3,7 @@
 #include "rearrange/primitives/fmrs.hpp"
 #include "rearrange/primitives/mrs.hpp"
 #include "rearrange/primitives/pick_place.hpp"
-#include "rearrange/space/planar_space.hpp"
+#include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
 

@@ -7,7 +7,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
-#include "rearrange/space/planar_space.hpp"
+#include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
 
