@@ -19,11 +19,11 @@
 #include "numeric_options.hpp"
 #include "process.hpp"
 #include "rearrange/bench/environments.hpp"
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/bench/runner.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -104,7 +104,7 @@ std::string hostName() {
 // Orders records as a single process enumerates them: environment, k, run, method.
 void sortRecords(std::vector<RunRecord>& records) {
   const auto& envs = bench::environmentNames();
-  const auto& methods = bench::methodNames();
+  const auto& methods = rearrange::methodNames();
   auto position = [](const std::vector<std::string>& list, const std::string& s) {
     return std::find(list.begin(), list.end(), s) - list.begin();
   };
@@ -200,9 +200,9 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
   if (!opt.out.empty()) checkReportFolder(opt.out, envs);
   if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
-  const std::vector<std::string> methods = bench::parseMethodList(opt.methods);
-  bench::MethodOptions methodOptions;
-  methodOptions.mcrMode = bench::parseMcrMode(opt.mcr);
+  const std::vector<std::string> methods = rearrange::parseMethodList(opt.methods);
+  rearrange::MethodOptions methodOptions;
+  methodOptions.mcrMode = rearrange::parseMcrMode(opt.mcr);
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
@@ -239,7 +239,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   protocol.roadmapVertices = opt.vertices;
   info.protocols = {protocol};
   std::cerr << "MCR queries (fmrs, prm-fmrs, birrt-fmrs): "
-            << bench::mcrModeName(methodOptions.mcrMode) << "\n";
+            << rearrange::mcrModeName(methodOptions.mcrMode) << "\n";
 
   // Build (or load) every environment first: the precomputation is timed on its own, and shard
   // processes then find the roadmap in the cache.

@@ -14,9 +14,9 @@
 #include "command.hpp"
 #include "numeric_options.hpp"
 #include "problem_environment.hpp"
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/planners/method_factory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
 
@@ -37,18 +37,12 @@ struct SolveOptions {
 
 int run(const SolveOptions& o) {
   // The method is checked before the environment is built (which may take minutes).
-  std::string names;
-  bool known = false;
-  for (const std::string& name : bench::methodNames()) {
-    known |= name == o.method;
-    names += (names.empty() ? "" : ", ") + name;
-  }
-  if (!known)
+  if (!isMethod(o.method))
     throw Error(ErrorKind::UnknownName, "--method",
-                "'" + o.method + "' is not a method; choose " + names);
-  bench::MethodOptions methodOptions;
-  methodOptions.mcrMode = bench::parseMcrMode(o.mcr);
-  const bool usesMcr = bench::usesMcr(o.method);
+                "'" + o.method + "' is not a method; choose " + joined(methodNames()));
+  rearrange::MethodOptions methodOptions;
+  methodOptions.mcrMode = rearrange::parseMcrMode(o.mcr);
+  const bool usesMcr = rearrange::usesMcr(o.method);
   // A plan that could not be written would be found out only after the solve.
   if (!o.out.empty()) checkOutputFile(o.out);
 
@@ -57,7 +51,8 @@ int run(const SolveOptions& o) {
   const std::unique_ptr<ArmSpace>& space = env.space;
   const Instance& instance = env.instance;
 
-  std::unique_ptr<TaskPlanner> planner = bench::makeMethod(o.method, *space, o.seed, methodOptions);
+  std::unique_ptr<TaskPlanner> planner =
+      rearrange::makeMethod(o.method, *space, o.seed, methodOptions);
   Termination termination = Termination::never();
   if (o.timeLimit > 0.0) termination = termination.withTimeLimit(o.timeLimit);
   if (o.workLimit > 0) termination = termination.withWorkLimit(o.workLimit);

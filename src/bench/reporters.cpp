@@ -14,7 +14,7 @@
 #include <tuple>
 #include <utility>
 
-#include "rearrange/bench/method_registry.hpp"
+#include "rearrange/planners/method_factory.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 

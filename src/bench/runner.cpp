@@ -7,8 +7,8 @@
 #include <cstring>
 #include <filesystem>
 
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 namespace rearrange::bench {
 namespace {

@@ -13,8 +13,8 @@
 #include <string>
 #include <tuple>
 
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/planners/method_factory.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/cli_run.hpp"
 
@@ -54,7 +54,7 @@ TEST(BenchCli, EveryMethodStopsNearItsTimeLimitAndTheOverrunIsRecorded) {
     stoppedByTheLimit += run.at("status") == "timeout";
     maxOverrun = std::max(maxOverrun, overrun);
   }
-  const auto& all = bench::methodNames();
+  const auto& all = rearrange::methodNames();
   EXPECT_EQ(methods, std::set<std::string>(all.begin(), all.end()));
   EXPECT_GE(stoppedByTheLimit, 1) << "no run met the limit, so none tested it";
   RecordProperty("max_overrun_seconds", std::to_string(maxOverrun));
@@ -84,7 +84,7 @@ int expectSameResultsWithTwoJobs(const std::string& arguments, const ArmTestDir&
 
 TEST(BenchCli, TwoJobsGiveTheSameRunsAsOneUnderAWorkLimit) {
   ArmTestDir dir;
-  const std::size_t methods = bench::methodNames().size();
+  const std::size_t methods = rearrange::methodNames().size();
   const int planarSolved = expectSameResultsWithTwoJobs(
       "--env planar --objects 4,8,12 --runs 2 --methods all --work-limit 200 --time-limit 0", dir,
       "planar", 3 * 2 * methods);

@@ -13,7 +13,7 @@ namespace rearrange::bench {
 struct RunRecord {
   std::string env;            ///< "tabletop", "shelf", "beer"
   int objects = 0;            ///< k
-  std::string method;         ///< registry name, e.g. "birrt-fmrs"
+  std::string method;         ///< method name, e.g. "birrt-fmrs"
   std::string mcr;            ///< "greedy" or "exact" if the method uses MCR (usesMcr), else ""
   int run = 0;                ///< index of the instance within its (env, k) cell
   std::uint64_t seed = 0;     ///< seed of the instance and of the method

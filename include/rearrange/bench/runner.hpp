@@ -11,15 +11,15 @@
 #include <vector>
 
 #include "rearrange/bench/environment.hpp"
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/bench/run_record.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 namespace rearrange::bench {
 
 /// What runBenchmark() runs: object counts, methods, runs, limits, seed and shard.
 struct BenchmarkRequest {
   std::vector<int> objectCounts;     ///< k values
-  std::vector<std::string> methods;  ///< registry names
+  std::vector<std::string> methods;  ///< method names (planners/method_factory.hpp)
   MethodOptions methodOptions;       ///< given to every method (the MCR mode)
   int runs = 15;                     ///< instances per (k)
   double timeLimit = 10.0;           ///< seconds per run (0: none; >= 0)

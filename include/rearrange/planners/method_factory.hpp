@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// The seven methods of the paper's benchmark, by name:
+/// The method factory: the seven task-planning methods of the paper, built by name for any
+/// ManipulationSpace (the CLI's `solve` and the benchmark runner both use it):
 ///   mrs, fmrs                      a monotone primitive alone (Direct)
 ///   prm-mrs, prm-fmrs              the arrangement PRM connecting with the complete primitive
 ///   birrt-pp, birrt-mrs, birrt-fmrs  Bi-RRT (Alg. 3) extending with the partial primitive
@@ -14,7 +15,7 @@
 #include "rearrange/planners/task_planner.hpp"
 #include "rearrange/space/manipulation_space.hpp"
 
-namespace rearrange::bench {
+namespace rearrange {
 
 /// Options every method takes (a method ignores those it has no use for).
 struct MethodOptions {
@@ -25,6 +26,9 @@ struct MethodOptions {
 
 /// The method names, in the paper's order.
 const std::vector<std::string>& methodNames();
+
+/// True iff `name` is one of methodNames().
+bool isMethod(const std::string& name);
 
 /// True iff the method makes MCR queries (its primitive is fmRS), so MethodOptions::mcrMode
 /// changes what it does.
@@ -44,4 +48,4 @@ std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpa
 /// Parses a comma-separated method list ("all" = every method). @throws Error (UnknownName).
 std::vector<std::string> parseMethodList(const std::string& list);
 
-}  // namespace rearrange::bench
+}  // namespace rearrange

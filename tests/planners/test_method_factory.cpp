@@ -1,18 +1,18 @@
-// The method registry (bench/method_registry.hpp): every method is built by name, the MCR mode
+// The method factory (planners/method_factory.hpp): every method is built by name, the MCR mode
 // reaches exactly the methods that make MCR queries (usesMcr), and bad names are refused.
 
 #include <gtest/gtest.h>
 
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
+#include "rearrange/planners/method_factory.hpp"
 #include "support/fake_scenes.hpp"
 
-namespace rearrange::bench {
+namespace rearrange {
 namespace {
 
 using testing::FakeScene;
 
-TEST(MethodRegistry, TheMcrModeReachesEveryMethodThatMakesMcrQueries) {
+TEST(MethodFactory, TheMcrModeReachesEveryMethodThatMakesMcrQueries) {
   for (McrMode mode : {McrMode::Greedy, McrMode::Exact}) {
     for (const std::string& method : methodNames()) {
       FakeScene s = testing::fig2();
@@ -31,7 +31,7 @@ TEST(MethodRegistry, TheMcrModeReachesEveryMethodThatMakesMcrQueries) {
   }
 }
 
-TEST(MethodRegistry, McrModesByName) {
+TEST(MethodFactory, McrModesByName) {
   EXPECT_TRUE(usesMcr("fmrs"));
   EXPECT_TRUE(usesMcr("prm-fmrs"));
   EXPECT_TRUE(usesMcr("birrt-fmrs"));
@@ -52,5 +52,15 @@ TEST(MethodRegistry, McrModesByName) {
   EXPECT_THROW(usesMcr("astar"), Error);
 }
 
+TEST(MethodFactory, KnowsItsMethodsByName) {
+  for (const std::string& method : methodNames()) EXPECT_TRUE(isMethod(method)) << method;
+  EXPECT_EQ(methodNames().size(), 7u);
+  EXPECT_FALSE(isMethod("astar"));
+  EXPECT_FALSE(isMethod("birrt"));
+  EXPECT_FALSE(isMethod(""));
+  FakeScene s = testing::fig2();
+  EXPECT_THROW(makeMethod("astar", s.space, 1), Error);
+}
+
 }  // namespace
-}  // namespace rearrange::bench
+}  // namespace rearrange

@@ -1,4 +1,4 @@
-#include "rearrange/bench/method_registry.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 #include <functional>
 #include <sstream>
@@ -12,7 +12,7 @@
 #include "rearrange/primitives/mrs.hpp"
 #include "rearrange/primitives/pick_place.hpp"
 
-namespace rearrange::bench {
+namespace rearrange {
 namespace {
 
 // A task planner together with the primitive it calls, so that one object owns both.
@@ -52,18 +52,10 @@ std::pair<std::string, std::string> partsOf(const std::string& name) {
   return {name.substr(0, dash), name.substr(dash + 1)};
 }
 
-bool isMethod(const std::string& name);
-
 std::string joinedNames() {
   std::ostringstream s;
   for (const auto& n : methodNames()) s << (s.tellp() ? ", " : "") << n;
   return s.str();
-}
-
-bool isMethod(const std::string& name) {
-  for (const auto& n : methodNames())
-    if (n == name) return true;
-  return false;
 }
 
 void requireMethod(const std::string& name) {
@@ -78,6 +70,12 @@ const std::vector<std::string>& methodNames() {
   static const std::vector<std::string> names = {"mrs",      "fmrs",      "prm-mrs",   "prm-fmrs",
                                                  "birrt-pp", "birrt-mrs", "birrt-fmrs"};
   return names;
+}
+
+bool isMethod(const std::string& name) {
+  for (const auto& n : methodNames())
+    if (n == name) return true;
+  return false;
 }
 
 bool usesMcr(const std::string& name) {
@@ -124,4 +122,4 @@ std::vector<std::string> parseMethodList(const std::string& list) {
   return out;
 }
 
-}  // namespace rearrange::bench
+}  // namespace rearrange
