@@ -43,6 +43,21 @@ list(FILTER OMPL_LIBRARIES INCLUDE REGEX "libompl")
 
 set(REARRANGE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
+# One version: project(VERSION) above, plus the git commit when configured from a checkout, in
+# the generated public header rearrange/core/version.hpp.
+set(REARRANGE_GIT_COMMIT "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
+  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short HEAD
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" RESULT_VARIABLE _git_result
+    OUTPUT_VARIABLE _git_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_git_result EQUAL 0 AND _git_commit)
+    set(REARRANGE_GIT_COMMIT "${_git_commit}")
+  endif()
+endif()
+set(REARRANGE_GENERATED_INCLUDE "${PROJECT_BINARY_DIR}/include")
+configure_file(cmake/version.hpp.in "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp" @ONLY)
+
 # One library per layer of docs/architecture.md, each linking the layer before it. Layers without
 # sources are header-only INTERFACE libraries.
 set(REARRANGE_LAYERS core geometry world robot collision roadmap mcr space primitives planners validate bench)
@@ -56,6 +71,7 @@ foreach(layer IN LISTS REARRANGE_LAYERS)
     set_target_properties(${_target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_include_directories(${_target} PUBLIC
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<BUILD_INTERFACE:${REARRANGE_GENERATED_INCLUDE}>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     # Internal headers (src/<layer>/*.hpp, e.g. the FCL conversion and the JSON reader) are not
     # installed; sources include them as "<layer>/<name>.hpp".
@@ -66,6 +82,7 @@ foreach(layer IN LISTS REARRANGE_LAYERS)
     add_library(${_target} INTERFACE)
     target_include_directories(${_target} INTERFACE
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<BUILD_INTERFACE:${REARRANGE_GENERATED_INCLUDE}>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     set(_scope INTERFACE)
   endif()
@@ -127,6 +144,8 @@ endif()
 # Installation: headers, libraries, the CLI, data, and a CMake package exporting rearrange::rearrange.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/rearrange DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp"
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rearrange/core)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange/data)
 install(PROGRAMS scripts/plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange/scripts)
 install(TARGETS ${REARRANGE_LAYER_TARGETS} rearrange EXPORT rearrangeTargets

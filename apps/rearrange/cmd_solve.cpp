@@ -108,9 +108,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
                                      "Solve a problem file with one method; validate the plan and "
                                      "write it (exit 0 solved, 1 not, 3 invalid)");
   options->input.addTo(*sub);
-  sub->add_option("--method", options->method,
-                  "mrs, fmrs, prm-mrs, prm-fmrs, birrt-pp, birrt-mrs or birrt-fmrs")
-      ->required();
+  sub->add_option("--method", options->method, "The method: " + joined(methodNames()))->required();
   sub->add_option("--mcr", options->mcr,
                   "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
       ->capture_default_str();

@@ -1,16 +1,15 @@
-// `rearrange version`: prints the library version.
+// `rearrange version` (as `rearrange --version`): prints the version and the git commit.
 #include <iostream>
 
 #include "command.hpp"
-#include "rearrange/core/version.hpp"
 
 namespace rearrange::cli {
 namespace {
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
-  app.add_subcommand("version", "Print the version");
+  app.add_subcommand("version", "Print the version and git commit (as --version)");
   return [] {
-    std::cout << "rearrange " << kVersion << "\n";
+    std::cout << versionText() << "\n";
     return 0;
   };
 });

@@ -1,13 +1,21 @@
 #pragma once
 // Subcommands register themselves here; main() parses and runs the chosen one.
-// Exit codes: 0 success, 1 not solved / invalid plan (per subcommand), 2 bad input, 3 as documented.
+// Exit codes (docs/cli.md): 0 success, 1 not solved / invalid plan, 2 bad input or usage,
+// 3 a returned plan the validator rejected, 4 an internal error.
 
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "rearrange/core/version.hpp"
+
 namespace rearrange::cli {
+
+/// "rearrange 0.1.0 (git 8c14883)": `rearrange --version` and `rearrange version`.
+inline std::string versionText() {
+  return std::string("rearrange ") + kVersion + " (git " + kGitCommit + ")";
+}
 
 /// Adds a subcommand to `app` and returns the function that runs it (its exit code).
 using CommandSetup = std::function<std::function<int()>(CLI::App& app)>;

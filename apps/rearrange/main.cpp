@@ -1,5 +1,6 @@
 // rearrange: the command-line tool. Subcommands live in cmd_*.cpp and register themselves.
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -74,6 +75,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "rearrange: multi-object rearrangement planning for a robot arm (mRS, fmRS, Bi-RRT, PRM)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", rearrange::cli::versionText());
+  // --help shows every option's default.
+  app.option_defaults()->always_capture_default();
   rearrange::cli::commandLine().assign(argv, argv + argc);
   std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
   for (const auto& setup : rearrange::cli::CommandRegistry::commands()) {
@@ -82,10 +86,23 @@ int main(int argc, char** argv) {
     auto subs = app.get_subcommands({});
     if (subs.size() > before) runners.emplace_back(subs.back(), std::move(run));
   }
+  // A first argument that is neither an option nor a subcommand: name it and list them.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::cerr << "error: '" << rearrange::printable(argv[1])
+                << "' is not a subcommand; the subcommands are: " << rearrange::cli::joined(names)
+                << "\nRun with --help for more information.\n";
+      return 2;
+    }
+  }
   // Messages echo arguments and file contents: printable() keeps their control characters from
   // reaching the terminal (rearrange::Error's what() is printable already).
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

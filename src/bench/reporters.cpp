@@ -171,7 +171,7 @@ bool BenchmarkProtocol::operator==(const BenchmarkProtocol& o) const {
 
 std::string BenchmarkProtocol::describe() const {
   std::ostringstream out;
-  out << "rearrange " << version << ", seed " << seed << ", "
+  out << "rearrange " << version << " (git " << commit << "), seed " << seed << ", "
       << (timeLimit > 0.0 ? "time limit " + fixed(timeLimit, 1) + " s per run"
                           : std::string("no time limit"))
       << ", "
@@ -188,6 +188,7 @@ std::string runsToJson(const std::vector<RunRecord>& records,
   nlohmann::json described = nlohmann::json::array();
   for (const BenchmarkProtocol& p : protocols)
     described.push_back({{"version", p.version},
+                         {"git_commit", p.commit},
                          {"seed", p.seed},
                          {"time_limit", p.timeLimit},
                          {"work_limit", p.workLimit},
@@ -236,6 +237,8 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       for (const auto& p : doc.at("protocols")) {
         BenchmarkProtocol protocol;
         protocol.version = p.at("version").get<std::string>();
+        protocol.commit = p.contains("git_commit") ? p.at("git_commit").get<std::string>()
+                                                   : std::string("unknown");
         protocol.seed = p.at("seed").get<std::uint64_t>();
         protocol.timeLimit = p.at("time_limit").get<double>();
         protocol.workLimit = p.at("work_limit").get<std::uint64_t>();
@@ -346,7 +349,10 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
   std::ostringstream out;
   const BenchmarkProtocol protocol =
       info.protocols.empty() ? BenchmarkProtocol() : info.protocols.front();
-  out << "rearrange version " << kVersion << "\n";
+  // The version is one token (the statistics script keeps the line's last): 0.1.0+<commit>.
+  out << "rearrange version " << kVersion
+      << (std::string(kGitCommit) == "unknown" ? std::string() : std::string("+") + kGitCommit)
+      << "\n";
   out << "Experiment rearrange_" << env << "\n";
   out << "1 experiment properties\n";
   out << "environment STRING = " << env << "\n";

@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/version.hpp"
 #include "rearrange/planners/method_factory.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/cli_run.hpp"
@@ -121,6 +122,17 @@ TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
   const std::string log = readTextFile(out + "/planar.log");
   EXPECT_NE(log.find("\nbirrt-fmrs\n1 common properties\nmcr STRING = exact\n"), std::string::npos)
       << log;
+  // The version and the commit of the build that made the runs are recorded.
+  const std::string commit = kGitCommit;
+  EXPECT_EQ(log.rfind(std::string("rearrange version ") + kVersion +
+                          (commit == "unknown" ? "" : "+" + commit) + "\n",
+                      0),
+            0u)
+      << log;
+  const nlohmann::json protocol =
+      nlohmann::json::parse(readTextFile(out + "/runs.json")).at("protocols").at(0);
+  EXPECT_EQ(protocol.at("version"), kVersion);
+  EXPECT_EQ(protocol.at("git_commit"), commit);
   EXPECT_NE(readTextFile(out + "/summary.md").find("| birrt-fmrs [exact] |"), std::string::npos);
 
   const std::string merged = dir.file("merged");

@@ -23,6 +23,9 @@ namespace rearrange::bench {
 /// different protocols unless told to (--allow-mixed), and the summary states them.
 struct BenchmarkProtocol {
   std::string version = kVersion;  ///< rearrange version that made the runs
+  /// git commit of the build that made the runs ("unknown": none, or a file from before it was
+  /// recorded). Recorded, not compared: runs of one version merge across commits.
+  std::string commit = kGitCommit;
   std::uint64_t seed = 0;          ///< the user's seed (instances and methods derive from it)
   double timeLimit = 0.0;          ///< seconds per run (0: none)
   std::uint64_t workLimit = 0;     ///< work units per run (0: none)
@@ -31,7 +34,8 @@ struct BenchmarkProtocol {
 
   bool operator==(const BenchmarkProtocol& o) const;
   bool operator!=(const BenchmarkProtocol& o) const { return !(*this == o); }
-  /// "rearrange 0.1.0, seed 1, time limit 10 s per run, no work limit, 15 runs per cell, ...".
+  /// "rearrange 0.1.0 (git 8c14883), seed 1, time limit 10 s per run, no work limit, 15 runs per
+  /// cell, ...".
   std::string describe() const;
 };
 
