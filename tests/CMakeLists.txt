@@ -39,3 +39,13 @@ set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
 add_test(NAME docs.doxygen
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doxygen.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/doxygen)
 set_tests_properties(docs.doxygen PROPERTIES LABELS docs SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The OMPL logs of a small planar benchmark load into Planner Arena's SQLite database (one
+# experiment per (environment, k)); skipped without ompl_benchmark_statistics (ompl-demos).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME bench.ompl_statistics
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/ompl_statistics_test.py
+            $<TARGET_FILE:rearrange_cli>)
+  set_tests_properties(bench.ompl_statistics PROPERTIES LABELS "bench;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

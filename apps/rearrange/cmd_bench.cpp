@@ -80,10 +80,11 @@ std::pair<int, int> parseShard(const std::string& text) {
 
 // The output folder can be made and every report in it written (a FIFO or a device where a report
 // goes is refused now, not after the benchmark).
-void checkReportFolder(const std::string& dir, const std::vector<std::string>& envs) {
+void checkReportFolder(const std::string& dir,
+                       const std::vector<std::pair<std::string, int>>& cells) {
   checkOutputDirectory(dir);
   if (!fs::is_directory(dir)) return;
-  for (const std::string& file : bench::reportFiles(envs))
+  for (const std::string& file : bench::reportFiles(cells))
     checkOutputFile((fs::path(dir) / file).string());
 }
 
@@ -198,7 +199,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   // Every argument is checked before the first environment is built (which takes minutes).
   if (opt.out.empty() && opt.emitProblems.empty())
     throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
-  if (!opt.out.empty()) checkReportFolder(opt.out, envs);
+  if (!opt.out.empty()) checkReportFolder(opt.out, {});
   if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
   const std::vector<std::string> methods = rearrange::parseMethodList(opt.methods);
   rearrange::MethodOptions methodOptions;
@@ -220,6 +221,12 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     request.shardCount = shard.second;
     bench::checkRequest(request);
     requests.push_back(request);
+  }
+  if (!opt.out.empty()) {
+    std::vector<std::pair<std::string, int>> cells;
+    for (std::size_t i = 0; i < envs.size(); ++i)
+      for (int k : requests[i].objectCounts) cells.emplace_back(envs[i], k);
+    checkReportFolder(opt.out, cells);
   }
 
   bench::EnvironmentOptions envOptions;
@@ -314,7 +321,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
 // protocols (or whose folder does not record its protocol) are refused unless --allow-mixed;
 // the summary then lists every protocol merged.
 int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
-  checkReportFolder(o.mergeOut, bench::environmentNames());
+  // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
+  checkReportFolder(o.mergeOut, {});
   std::vector<RunRecord> records;
   std::vector<bench::BenchmarkProtocol> protocols;
   std::map<std::tuple<std::string, int, std::string, int, std::uint64_t>, std::string> seen;
@@ -344,6 +352,9 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
     }
     records.insert(records.end(), part.records.begin(), part.records.end());
   }
+  std::vector<std::pair<std::string, int>> cells;
+  for (const RunRecord& r : records) cells.emplace_back(r.env, r.objects);
+  checkReportFolder(o.mergeOut, cells);
   bench::BenchmarkInfo info;
   for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
   info.host = hostName();

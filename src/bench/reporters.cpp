@@ -14,9 +14,9 @@
 #include <tuple>
 #include <utility>
 
-#include "rearrange/planners/method_factory.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 namespace rearrange::bench {
 namespace {
@@ -329,11 +329,11 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
   return out.str();
 }
 
-std::string omplLog(const std::string& env, const std::vector<RunRecord>& records,
+std::string omplLog(const std::string& env, int objects, const std::vector<RunRecord>& records,
                     const BenchmarkInfo& info) {
   std::vector<RunRecord> mine;
   for (const auto& r : records)
-    if (r.env == env) mine.push_back(r);
+    if (r.env == env && r.objects == objects) mine.push_back(r);
   const std::vector<Configuration> planners = configurations(mine);
   std::size_t maxRuns = 0;
   for (const auto& p : planners)
@@ -343,7 +343,7 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
   // Columns that identify the experiment or the planner rather than the run.
   const auto perRun = [](const Column& c) {
     const std::string name = c.name;
-    return name != "env" && name != "method" && name != "mcr";
+    return name != "env" && name != "objects" && name != "method" && name != "mcr";
   };
 
   std::ostringstream out;
@@ -353,9 +353,11 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
   out << "rearrange version " << kVersion
       << (std::string(kGitCommit) == "unknown" ? std::string() : std::string("+") + kGitCommit)
       << "\n";
-  out << "Experiment rearrange_" << env << "\n";
-  out << "1 experiment properties\n";
+  // One experiment per (environment, k): Planner Arena compares the planners of one experiment.
+  out << "Experiment rearrange_" << env << "_k" << objects << "\n";
+  out << "2 experiment properties\n";
   out << "environment STRING = " << env << "\n";
+  out << "objects INTEGER = " << objects << "\n";
   out << "Running on " << (info.host.empty() ? "unknown" : info.host) << "\n";
   out << "Starting at " << info.startedAt << "\n";
   out << "<<<|\n" << omplField(info.command) << "\n|>>>\n";
@@ -418,18 +420,26 @@ void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(ErrorKind::Io, dir, "cannot create directory: " + ec.message());
   const std::filesystem::path base(dir);
-  const std::vector<std::string> envs = orderedUnique(records, &RunRecord::env);
-  const std::vector<std::string> files = reportFiles(envs);
+  std::vector<std::pair<std::string, int>> cells;
+  for (const RunRecord& r : records)
+    if (std::find(cells.begin(), cells.end(), std::make_pair(r.env, r.objects)) == cells.end())
+      cells.emplace_back(r.env, r.objects);
+  const std::vector<std::string> files = reportFiles(cells);
   writeFileAtomically((base / files[0]).string(), runsToCsv(records));
   writeFileAtomically((base / files[1]).string(), runsToJson(records, info.protocols));
   writeFileAtomically((base / files[2]).string(), summaryMarkdown(records, info));
-  for (std::size_t i = 0; i < envs.size(); ++i)
-    writeFileAtomically((base / files[3 + i]).string(), omplLog(envs[i], records, info));
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    writeFileAtomically((base / files[3 + i]).string(),
+                        omplLog(cells[i].first, cells[i].second, records, info));
 }
 
-std::vector<std::string> reportFiles(const std::vector<std::string>& envs) {
+std::string omplLogName(const std::string& env, int objects) {
+  return env + "-k" + std::to_string(objects) + ".log";
+}
+
+std::vector<std::string> reportFiles(const std::vector<std::pair<std::string, int>>& cells) {
   std::vector<std::string> files = {"runs.csv", "runs.json", "summary.md"};
-  for (const std::string& env : envs) files.push_back(env + ".log");
+  for (const auto& [env, objects] : cells) files.push_back(omplLogName(env, objects));
   return files;
 }
 

@@ -129,7 +129,9 @@ TEST(PlanarBenchmark, TheMcrModeIsRecordedInEveryReportAndExactGivesValidPlans) 
   EXPECT_NE(csv.find(",birrt-fmrs,exact,"), std::string::npos);
   EXPECT_NE(csv.find(",mrs,,"), std::string::npos);
   // In the OMPL log the mode is a setting of the planners that use it, not a run property.
-  const std::string log = omplLog("planar", records, BenchmarkInfo{});
+  const std::string log = omplLog("planar", 2, records, BenchmarkInfo{});
+  EXPECT_NE(log.find("\nobjects INTEGER = 2\n"), std::string::npos) << log;
+  EXPECT_EQ(log.find("\nobjects INTEGER\n"), std::string::npos) << "k is not a run property";
   EXPECT_NE(log.find("\nfmrs\n1 common properties\nmcr STRING = exact\n"), std::string::npos)
       << log;
   EXPECT_NE(log.find("\nmrs\n0 common properties\n"), std::string::npos) << log;

@@ -119,9 +119,17 @@ TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
   const std::string csv = readTextFile(out + "/runs.csv");
   EXPECT_EQ(csv.rfind("env,objects,method,mcr,", 0), 0u) << csv;
   EXPECT_NE(csv.find(",birrt-fmrs,exact,"), std::string::npos) << csv;
-  const std::string log = readTextFile(out + "/planar.log");
+  // One OMPL log, one experiment, per (environment, k).
+  const std::string log = readTextFile(out + "/planar-k2.log");
   EXPECT_NE(log.find("\nbirrt-fmrs\n1 common properties\nmcr STRING = exact\n"), std::string::npos)
       << log;
+  EXPECT_NE(log.find("\nExperiment rearrange_planar_k2\n2 experiment properties\n"
+                     "environment STRING = planar\nobjects INTEGER = 2\n"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("\n2 runs\n"), std::string::npos) << log;
+  EXPECT_NE(readTextFile(out + "/planar-k4.log").find("Experiment rearrange_planar_k4\n"),
+            std::string::npos);
   // The version and the commit of the build that made the runs are recorded.
   const std::string commit = kGitCommit;
   EXPECT_EQ(log.rfind(std::string("rearrange version ") + kVersion +

@@ -4,14 +4,17 @@
 ///  - runs.csv / runs.json: one row per run (every RunRecord field).
 ///  - summary.md: per cell success ratio, mean time (failures at their stopping time), median
 ///    time, mean moves over solved runs.
-///  - `<env>.log`: an OMPL benchmark log that `ompl_benchmark_statistics` loads into its SQLite
-///    database (planners = methods, with the MCR mode as the planner property `mcr` of those that
-///    make MCR queries; k is the run property `objects`).
+///  - `<env>-k<k>.log`: one OMPL benchmark log per (environment, k), each one experiment
+///    (`rearrange_<env>_k<k>`, with the experiment properties `environment` and `objects`), so
+///    Planner Arena compares the methods on like instances; `ompl_benchmark_statistics` loads
+///    them into its SQLite database (planners = methods, with the MCR mode as the planner
+///    property `mcr` of those that make MCR queries).
 ///  - a plain-text table for the terminal.
 
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/bench/run_record.hpp"
@@ -64,15 +67,18 @@ std::string runsToJson(const std::vector<RunRecord>& records,
 /// Parses what runsToJson wrote (for `bench merge`); throws Error(Parse/Schema, source, ...).
 BenchmarkRuns runsFromJson(const std::string& text, const std::string& source);
 std::string summaryMarkdown(const std::vector<RunRecord>& records, const BenchmarkInfo& info);
-/// The OMPL benchmark log of one environment's runs.
-std::string omplLog(const std::string& env, const std::vector<RunRecord>& records,
+/// The OMPL benchmark log of the runs of environment `env` with `objects` objects: one
+/// experiment.
+std::string omplLog(const std::string& env, int objects, const std::vector<RunRecord>& records,
                     const BenchmarkInfo& info);
+/// "<env>-k<objects>.log", the file of omplLog(env, objects, ...).
+std::string omplLogName(const std::string& env, int objects);
 /// A fixed-width table of the cell summaries, for stdout.
 void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records);
 
-/// The files writeReports() writes for these environments: runs.csv, runs.json, summary.md and
-/// one `<env>.log` per environment (the CLI checks them before the benchmark runs).
-std::vector<std::string> reportFiles(const std::vector<std::string>& envs);
+/// The files writeReports() writes for runs of these (environment, k) cells: runs.csv, runs.json,
+/// summary.md and one omplLogName() per cell (the CLI checks them before the benchmark runs).
+std::vector<std::string> reportFiles(const std::vector<std::pair<std::string, int>>& cells);
 
 /// Writes reportFiles() into `dir` (created if missing).
 void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
