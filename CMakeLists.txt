@@ -38,8 +38,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.71 REQUIRED COMPONENTS graph)
 find_package(Threads REQUIRED)
 
-# Debian's OMPL config appends Boost and ODE libraries it may not ship; link libompl alone.
-list(FILTER OMPL_LIBRARIES INCLUDE REGEX "libompl")
+include(cmake/rearrangeImportedTargets.cmake)
 
 set(REARRANGE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
@@ -113,8 +112,8 @@ rearrange_layer_deps(geometry PRIVATE fcl assimp::assimp)
 rearrange_layer_deps(collision PRIVATE fcl)
 rearrange_layer_deps(world PUBLIC nlohmann_json::nlohmann_json)
 # tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses.
-rearrange_layer_deps(robot PRIVATE ${urdfdom_LIBRARIES} tinyxml PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS})
-rearrange_layer_deps(roadmap PRIVATE ${OMPL_LIBRARIES} PRIVATE_INCLUDES ${OMPL_INCLUDE_DIRS})
+rearrange_layer_deps(robot PRIVATE urdfdom::urdfdom_model rearrange_deps::tinyxml)
+rearrange_layer_deps(roadmap PRIVATE rearrange_deps::ompl)
 rearrange_layer_deps(primitives PUBLIC Boost::graph)
 
 add_library(rearrange INTERFACE)
@@ -157,7 +156,9 @@ install(EXPORT rearrangeTargets NAMESPACE rearrange:: DESTINATION ${CMAKE_INSTAL
 configure_package_config_file(cmake/rearrangeConfig.cmake.in
   ${PROJECT_BINARY_DIR}/rearrangeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rearrange)
+# 0.x: a minor release may change the API, so a consumer asking for 0.1 accepts 0.1.y only.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/rearrangeConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
+  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/rearrangeConfig.cmake ${PROJECT_BINARY_DIR}/rearrangeConfigVersion.cmake
+  cmake/rearrangeImportedTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rearrange)

@@ -32,7 +32,8 @@ endforeach()
 
 # The installed package works for a downstream project (find_package(rearrange)).
 add_test(NAME install.consumer
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
 
 # The public headers document every class (Doxyfile, warnings as errors); skipped without doxygen.
