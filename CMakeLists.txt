@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(REARRANGE_BUILD_TESTS "Build the test suite" ON)
+option(REARRANGE_SKIP_ARM_TESTS
+  "Leave out the test executables all of whose tests build the SDA10F roadmap or run the whole CLI (the sanitized stage of scripts/test.sh runs none of them)" OFF)
 option(REARRANGE_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(REARRANGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(REARRANGE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments every layer)" OFF)

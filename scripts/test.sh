@@ -35,8 +35,11 @@ if stage asan; then
   banner "asan: AddressSanitizer + UndefinedBehaviorSanitizer build and test in $ASAN_DIR"
   # -O1 -g1: the sanitized build compiles in about 2/3 of the time of -O2 -g, with line numbers
   # in the reports still.
+  # REARRANGE_SKIP_ARM_TESTS: the test executables whose tests are all excluded below are not
+  # built (tests/CMakeLists.txt lists them).
   cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREARRANGE_SANITIZE=ON \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DREARRANGE_BUILD_BENCHMARKS=OFF >/dev/null
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DREARRANGE_BUILD_BENCHMARKS=OFF \
+    -DREARRANGE_SKIP_ARM_TESTS=ON >/dev/null
   cmake --build "$ASAN_DIR" -j"$JOBS"
   # Any report fails the test that triggered it: ASan aborts, UBSan is built without recovery,
   # LeakSanitizer runs at exit of every test process.

@@ -3,11 +3,21 @@ include(GoogleTest)
 # Every tests/<layer>/test_*.cpp is its own executable, linked to its layer's library, so a
 # module's tests build without the layers after it.
 file(GLOB_RECURSE REARRANGE_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
+# The executables every test of which builds the SDA10F roadmap (Arm*, SolveValidateCli, CmdRobot)
+# or runs the whole CLI under wall-clock limits (label cli): minutes each when sanitized, so the
+# sanitized stage of scripts/test.sh excludes their tests and, with REARRANGE_SKIP_ARM_TESTS,
+# does not build them either. Keep in step with the -E/-LE filters there.
+set(REARRANGE_ARM_TEST_TARGETS
+  bench_test_arm_environment roadmap_test_arm_labels roadmap_test_arm_roadmap robot_test_cmd_robot
+  space_test_arm_space validate_test_solve_validate_cli)
 foreach(source IN LISTS REARRANGE_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   get_filename_component(dir ${source} DIRECTORY)
   get_filename_component(layer ${dir} NAME)
   set(target ${layer}_${name})
+  if(REARRANGE_SKIP_ARM_TESTS AND (layer STREQUAL "cli" OR target IN_LIST REARRANGE_ARM_TEST_TARGETS))
+    continue()
+  endif()
   add_executable(${target} ${source})
   if(layer IN_LIST REARRANGE_LAYERS)
     target_link_libraries(${target} PRIVATE rearrange_${layer})
