@@ -10,7 +10,7 @@
 #include <iostream>
 
 #include "rearrange/roadmap/roadmap_cache.hpp"
-#include "rearrange/space/arm_environment.hpp"
+#include "rearrange/space/arm_space.hpp"
 
 namespace rearrange {
 namespace {
@@ -19,9 +19,9 @@ const std::string kScene = std::string(REARRANGE_DATA_DIR) + "/scenes/shelf.json
 
 ArmSpace& shelf() {
   static const std::unique_ptr<ArmSpace> space = [] {
-    ArmEnvironmentOptions options;
+    ArmSpaceOptions options;
     options.log = [](const std::string& line) { std::cerr << line << "\n"; };
-    return loadArmSpace(kScene, options);
+    return ArmSpace::load(kScene, options);
   }();
   return *space;
 }

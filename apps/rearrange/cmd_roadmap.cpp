@@ -11,7 +11,7 @@
 #include "numeric_options.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/roadmap/roadmap_cache.hpp"
-#include "rearrange/space/arm_environment.hpp"
+#include "rearrange/space/arm_space.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -33,7 +33,7 @@ int run(const RoadmapCommandOptions& o) {
   if (!o.noCache)
     checkOutputDirectory(o.cacheDir.empty() ? roadmap::RoadmapCache::defaultDirectory()
                                             : o.cacheDir);
-  ArmEnvironmentOptions options;
+  ArmSpaceOptions options;
   options.useCache = !o.noCache;
   options.cacheDirectory = o.cacheDir;
   options.roadmap.vertices = o.vertices;
@@ -43,7 +43,7 @@ int run(const RoadmapCommandOptions& o) {
   options.precomputeTransitLabels = o.precomputeLabels || o.transferLabels;
   options.precomputeTransferLabels = o.transferLabels;
   options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
-  const std::unique_ptr<ArmSpace> space = loadArmSpace(o.scene, options);
+  const std::unique_ptr<ArmSpace> space = ArmSpace::load(o.scene, options);
 
   const roadmap::LabeledGraph& graph = space->graph();
   std::size_t graspNodes = 0, roadmapNodes = 0;

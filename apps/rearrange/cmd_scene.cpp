@@ -14,9 +14,9 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -60,7 +60,7 @@ std::string xyz(const Eigen::Vector3d& p) {
 
 int run(const SceneCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const std::shared_ptr<const roadmap::ArmSetup> setup = roadmap::ArmSetup::load(o.scene);
+  const std::shared_ptr<const collision::ArmWorld> setup = collision::ArmWorld::load(o.scene);
   const world::Scene& scene = setup->scene();
   std::cout << "scene " << printable(scene.name.empty() ? o.scene : scene.name) << "\n";
   std::cout << "robot " << printable(setup->model().source()) << " (planning "

@@ -10,7 +10,7 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
@@ -28,8 +28,8 @@ int run(const ValidateOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
-  const std::shared_ptr<const roadmap::ArmSetup> setup =
-      roadmap::ArmSetup::load(problem.scene->source);
+  const std::shared_ptr<const collision::ArmWorld> setup =
+      collision::ArmWorld::load(problem.scene->source);
   validate::ValidatorOptions options;
   options.maxJointStep = o.maxJointStep;
   const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home(),

@@ -10,7 +10,7 @@
 
 #include "numeric_options.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/space/arm_environment.hpp"
+#include "rearrange/space/arm_space.hpp"
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::cli {
@@ -38,10 +38,10 @@ struct ProblemEnvironment {
   Instance instance;
 };
 
-/// @throws Error as world::Problem::load(), loadArmSpace() and ArmSpace::instance() do.
+/// @throws Error as world::Problem::load(), ArmSpace::load() and ArmSpace::instance() do.
 inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& arguments) {
   ProblemEnvironment env{world::Problem::load(arguments.problem), nullptr, {}};
-  ArmEnvironmentOptions options;
+  ArmSpaceOptions options;
   options.cacheDirectory = arguments.cacheDir;
   options.roadmap.vertices = arguments.vertices;
   // The problem's own poses are labelled incrementally, only on the edges that pass near them.
@@ -49,7 +49,7 @@ inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& argumen
   options.precomputeTransferLabels = true;
   options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
   std::cerr << "environment: " << printable(env.problem.scene->source) << std::endl;
-  env.space = loadArmSpace(env.problem.scene->source, options);
+  env.space = ArmSpace::load(env.problem.scene->source, options);
   env.instance = env.space->instance(env.problem);
   return env;
 }

@@ -1,7 +1,7 @@
 #include "rearrange/bench/environments.hpp"
 
-#include "rearrange/bench/arm_environment.hpp"
-#include "rearrange/bench/planar_environment.hpp"
+#include "rearrange/bench/arm_benchmark_environment.hpp"
+#include "rearrange/bench/planar_benchmark_environment.hpp"
 #include "rearrange/core/error.hpp"
 
 namespace rearrange::bench {
@@ -24,8 +24,8 @@ std::vector<int> defaultObjectCounts(const std::string& name) {
 std::unique_ptr<Environment> makeEnvironment(const std::string& name,
                                              const EnvironmentOptions& options) {
   defaultObjectCounts(name);  // rejects unknown names with the list of valid ones
-  if (name == "planar") return std::make_unique<PlanarEnvironment>();
-  return std::make_unique<ArmEnvironment>(name, options);
+  if (name == "planar") return std::make_unique<PlanarBenchmarkEnvironment>();
+  return std::make_unique<ArmBenchmarkEnvironment>(name, options);
 }
 
 }  // namespace rearrange::bench

@@ -26,7 +26,7 @@ struct ArmLabels::Index {
   int nx = 0, ny = 0;
   std::vector<std::vector<PoseId>> cells;
 
-  Index(const ArmSetup& setup, const world::PosePool& pool)
+  Index(const collision::ArmWorld& setup, const world::PosePool& pool)
       : count(static_cast<PoseId>(pool.size())) {
     std::vector<collision::PlacementSet::Placement> placements;
     placements.reserve(pool.size());
@@ -76,7 +76,7 @@ struct ArmLabels::Index {
   }
 };
 
-ArmLabels::ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph,
+ArmLabels::ArmLabels(std::shared_ptr<const collision::ArmWorld> setup, const LabeledGraph& graph,
                      const world::PosePool& pool)
     : CachedLabelSource(setup->typeCount(), setup->maxGraspCount()),
       setup_(std::move(setup)),

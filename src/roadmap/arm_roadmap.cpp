@@ -45,7 +45,7 @@ void checkOptions(const ArmRoadmapOptions& o) {
 /// True iff the approach qPre -> qGrasp is a valid motion, clear of the object at X_WO at every
 /// checked state, and valid holding the object in `grasp` against the exact obstacles at
 /// kApproachRefinement times as many states (the object slides off its support there).
-bool approachClear(const ArmSetup& setup, const Eigen::VectorXd& qPre,
+bool approachClear(const collision::ArmWorld& setup, const Eigen::VectorXd& qPre,
                    const Eigen::VectorXd& qGrasp, TypeId type, GraspId grasp,
                    const Eigen::Isometry3d& X_WO) {
   if (!setup.motionValid(qPre, qGrasp)) return false;
@@ -67,7 +67,7 @@ bool approachClear(const ArmSetup& setup, const Eigen::VectorXd& qPre,
 
 /// Adds the pairs of `pairs` whose motion is valid (checked on `threads` threads) as edges, in
 /// increasing (smaller id, larger id) order, so the edge ids do not depend on the threads.
-void connect(LabeledGraph& graph, const ArmSetup& setup,
+void connect(LabeledGraph& graph, const collision::ArmWorld& setup,
              std::vector<std::pair<VertexId, VertexId>> pairs, int threads) {
   for (auto& p : pairs)
     if (p.first > p.second) std::swap(p.first, p.second);
@@ -108,8 +108,9 @@ void sameGraspPairs(const LabeledGraph& graph, const world::PosePool& pool, Pose
 /// The retreat vertices behind the pre-grasp of `config` (pose `id` of `type` at X_WO): up to
 /// options.retreatSteps configurations, each retreatStep further back along the approach axis and
 /// retreatLift higher than the previous one, on its IK branch and joined to it by a valid motion.
-std::vector<Eigen::VectorXd> retreatChain(const ArmSetup& setup, const ArmRoadmapOptions& options,
-                                          PoseId id, TypeId type, const Eigen::Isometry3d& X_WO,
+std::vector<Eigen::VectorXd> retreatChain(const collision::ArmWorld& setup,
+                                          const ArmRoadmapOptions& options, PoseId id, TypeId type,
+                                          const Eigen::Isometry3d& X_WO,
                                           const GraspConfiguration& config) {
   const world::Grasp& grasp = setup.graspSet(type).grasp(config.grasp);
   Rng ikRng(Fnv1a()
@@ -152,8 +153,9 @@ void nearestPairs(const LabeledGraph& graph, VertexId v, int k,
 
 }  // namespace
 
-std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, TypeId type,
-                                                         const Eigen::Isometry3d& X_WO, int region,
+std::vector<GraspConfiguration> solveGraspConfigurations(const collision::ArmWorld& setup,
+                                                         TypeId type, const Eigen::Isometry3d& X_WO,
+                                                         int region,
                                                          const ArmRoadmapOptions& options) {
   const world::Scene& scene = setup.scene();
   if (region < 0 || static_cast<std::size_t>(region) >= scene.regions.size())
@@ -207,7 +209,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, 
   return out;
 }
 
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
                                              const ArmRoadmapOptions& options,
                                              const ProgressLog& log) {
   checkOptions(options);
@@ -245,7 +247,8 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup,
   return roadmap;
 }
 
-std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoadmapOptions& options,
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
+                                            const ArmRoadmapOptions& options,
                                             const ProgressLog& log) {
   std::unique_ptr<ArmRoadmap> roadmap = buildArmPosePool(setup, options, log);
   const robot::PlanningGroup& group = setup.group();
@@ -342,8 +345,9 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
   return roadmap;
 }
 
-PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadmapOptions& options,
-                      TypeId type, const Eigen::Isometry3d& X_WO) {
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
+                      const ArmRoadmapOptions& options, TypeId type,
+                      const Eigen::Isometry3d& X_WO) {
   world::PosePool& pool = roadmap.pool;
   if (const PoseId existing = pool.findPose(type, X_WO); existing != kInvalidId) return existing;
   const world::Scene& scene = setup.scene();

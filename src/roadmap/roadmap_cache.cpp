@@ -174,7 +174,7 @@ std::string RoadmapCache::defaultDirectory() {
   return ".rearrange-cache";
 }
 
-std::uint64_t RoadmapCache::environmentKey(const ArmSetup& setup,
+std::uint64_t RoadmapCache::environmentKey(const collision::ArmWorld& setup,
                                            const ArmRoadmapOptions& options) {
   Fnv1a h;
   h.str("rearrange arm environment").u64(kFormatVersion);
@@ -341,7 +341,7 @@ bool RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   return writeFile(roadmapPath(), kRoadmapMagic, w.bytes());
 }
 
-std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const ArmSetup& setup) const {
+std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const collision::ArmWorld& setup) const {
   std::string payload;
   if (!readPayload(roadmapPath(), kRoadmapMagic, payload)) return nullptr;
   try {

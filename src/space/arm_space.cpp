@@ -10,7 +10,7 @@
 
 namespace rearrange {
 
-ArmSpace::ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup,
+ArmSpace::ArmSpace(std::shared_ptr<const collision::ArmWorld> setup,
                    std::unique_ptr<roadmap::ArmRoadmap> roadmap, roadmap::ArmRoadmapOptions options,
                    std::optional<roadmap::RoadmapCache> cache)
     : setup_(std::move(setup)),

@@ -28,11 +28,11 @@ ArmRoadmapOptions smallOptions() {
 
 struct Env {
   testing::ArmTestDir dir;
-  std::shared_ptr<const ArmSetup> setup;
+  std::shared_ptr<const collision::ArmWorld> setup;
   std::unique_ptr<ArmRoadmap> built;
 
   Env() {
-    setup = ArmSetup::load(dir.scene("shelf-deep", 0.1, 2));
+    setup = collision::ArmWorld::load(dir.scene("shelf-deep", 0.1, 2));
     built = buildArmRoadmap(*setup, smallOptions());
   }
   static Env& get() {
@@ -243,18 +243,19 @@ TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {
   o = smallOptions();
   o.approachLift = 0.02;
   EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
-  ArmSetupOptions margins;
+  collision::ArmWorldOptions margins;
   margins.margin = 0.005;
-  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(env.dir.file("shelf-deep.json"), margins),
-                                         smallOptions()),
-            key);
+  EXPECT_NE(
+      RoadmapCache::environmentKey(
+          *collision::ArmWorld::load(env.dir.file("shelf-deep.json"), margins), smallOptions()),
+      key);
   // The scene file's contents (here: one more random pose) change the key.
   testing::ArmTestDir other;
-  EXPECT_NE(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf-deep", 0.1, 3)),
-                                         smallOptions()),
+  EXPECT_NE(RoadmapCache::environmentKey(
+                *collision::ArmWorld::load(other.scene("shelf-deep", 0.1, 3)), smallOptions()),
             key);
-  EXPECT_EQ(RoadmapCache::environmentKey(*ArmSetup::load(other.scene("shelf-deep", 0.1, 2)),
-                                         smallOptions()),
+  EXPECT_EQ(RoadmapCache::environmentKey(
+                *collision::ArmWorld::load(other.scene("shelf-deep", 0.1, 2)), smallOptions()),
             key);
 }
 

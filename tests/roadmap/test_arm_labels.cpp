@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <set>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/roadmap/arm_labels.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 #include "support/arm_test_scene.hpp"
 
 namespace rearrange::roadmap {
@@ -17,11 +17,11 @@ namespace {
 
 struct Shelf {
   testing::ArmTestDir dir;
-  std::shared_ptr<const ArmSetup> setup;
+  std::shared_ptr<const collision::ArmWorld> setup;
   std::unique_ptr<ArmRoadmap> roadmap;
 
   Shelf() {
-    setup = ArmSetup::load(dir.scene("shelf-deep", 0.08, 4));
+    setup = collision::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
     ArmRoadmapOptions o;
     o.vertices = 150;
     o.neighbors = 6;
@@ -39,8 +39,8 @@ struct Expected {
 };
 
 /// Every pose against every checked state of the edge, with no prefilter.
-Expected bruteForce(const ArmSetup& setup, const LabeledGraph& graph, const world::PosePool& pool,
-                    EdgeId e, const LabelMode& mode) {
+Expected bruteForce(const collision::ArmWorld& setup, const LabeledGraph& graph,
+                    const world::PosePool& pool, EdgeId e, const LabelMode& mode) {
   const Eigen::VectorXd a = graph.configuration(graph.edgeSource(e));
   const Eigen::VectorXd b = graph.configuration(graph.edgeTarget(e));
   const collision::HeldObject* held =

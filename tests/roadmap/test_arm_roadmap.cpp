@@ -1,13 +1,13 @@
-// Tests of the arm setup and roadmap (roadmap/arm_setup.hpp, roadmap/arm_roadmap.hpp) on a small
+// Tests of the arm setup and roadmap (collision/arm_world.hpp, roadmap/arm_roadmap.hpp) on a small
 // shelf: grasp configurations, edge validity against the exact scene, the motion-step bound,
 // determinism across thread counts, poses added on demand, option errors.
 
 #include <gtest/gtest.h>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/error_of.hpp"
 
@@ -27,11 +27,11 @@ ArmRoadmapOptions smallOptions(int threads = 2) {
 /// One small shelf environment shared by the tests of this file.
 struct Shelf {
   testing::ArmTestDir dir;
-  std::shared_ptr<const ArmSetup> setup;
+  std::shared_ptr<const collision::ArmWorld> setup;
   std::unique_ptr<ArmRoadmap> roadmap;
 
   Shelf() {
-    setup = ArmSetup::load(dir.scene("shelf-deep", 0.08, 4));
+    setup = collision::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
     roadmap = buildArmRoadmap(*setup, smallOptions());
   }
   static Shelf& get() {
@@ -43,7 +43,7 @@ struct Shelf {
 TEST(ArmRoadmap, PoolPosesHaveGraspAndPreGraspConfigurationsOnTheSameBranch) {
   const Shelf& s = Shelf::get();
   const world::PosePool& pool = s.roadmap->pool;
-  const ArmSetup& setup = *s.setup;
+  const collision::ArmWorld& setup = *s.setup;
   ASSERT_GT(pool.size(), 10u);
   ASSERT_EQ(s.roadmap->grasps.size(), pool.size());
   const ArmRoadmapOptions options = smallOptions();
@@ -81,7 +81,7 @@ TEST(ArmRoadmap, PoolPosesHaveGraspAndPreGraspConfigurationsOnTheSameBranch) {
 TEST(ArmRoadmap, GraphHasHomeAndEveryEdgeIsCollisionFreeWhenCheckedFinely) {
   const Shelf& s = Shelf::get();
   const LabeledGraph& graph = s.roadmap->graph;
-  const ArmSetup& setup = *s.setup;
+  const collision::ArmWorld& setup = *s.setup;
   ASSERT_TRUE(graph.finalized());
   ASSERT_NE(graph.home(), kInvalidId);
   EXPECT_TRUE(graph.configuration(graph.home()).isApprox(setup.home()));
@@ -104,7 +104,7 @@ TEST(ArmRoadmap, GraphHasHomeAndEveryEdgeIsCollisionFreeWhenCheckedFinely) {
 }
 
 TEST(ArmRoadmap, MotionStepsBoundTheWorkspaceDisplacementByTheResolution) {
-  const ArmSetup& setup = *Shelf::get().setup;
+  const collision::ArmWorld& setup = *Shelf::get().setup;
   const robot::PlanningGroup& group = setup.group();
   Rng rng(3);
   std::vector<Eigen::Isometry3d> poses(group.movingLinks().size()), previous(poses.size());
@@ -200,11 +200,11 @@ TEST(ArmRoadmap, BadOptionsAreRejected) {
   o = smallOptions();
   o.graspBias = 1.5;
   EXPECT_EQ(kindOf([&] { buildArmRoadmap(*s.setup, o); }), ErrorKind::InvalidArgument);
-  ArmSetupOptions setupOptions;
+  collision::ArmWorldOptions setupOptions;
   setupOptions.resolution = 3.0 * setupOptions.margin;
-  EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("shelf-deep.json"), setupOptions); }),
+  EXPECT_EQ(kindOf([&] { collision::ArmWorld::load(s.dir.file("shelf-deep.json"), setupOptions); }),
             ErrorKind::InvalidArgument);
-  EXPECT_EQ(kindOf([&] { ArmSetup::load(s.dir.file("missing.json")); }), ErrorKind::Io);
+  EXPECT_EQ(kindOf([&] { collision::ArmWorld::load(s.dir.file("missing.json")); }), ErrorKind::Io);
 }
 
 }  // namespace

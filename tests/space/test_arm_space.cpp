@@ -1,4 +1,4 @@
-// Tests of ArmSpace and loadArmSpace (space/arm_space.hpp, space/arm_environment.hpp) on the
+// Tests of ArmSpace and ArmSpace::load (space/arm_space.hpp) on the
 // shelf with 12 objects on the 3 x 4 grid: the MCR move of a back object is labelled with the
 // objects in front of it; with those removed, a feasible move exists and a dense replay with the
 // exact collision checker finds it collision-free; moveLabels() agrees with the search.
@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "rearrange/core/error.hpp"
-#include "rearrange/space/arm_environment.hpp"
+#include "rearrange/space/arm_space.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/error_of.hpp"
 
@@ -27,13 +27,13 @@ struct ShelfGrid {
   std::vector<PoseId> grid;  ///< rows from the open front (0..3) to the back (8..11)
 
   ShelfGrid() {
-    ArmEnvironmentOptions options;
+    ArmSpaceOptions options;
     options.useCache = false;
     options.precomputeTransferLabels = true;
     options.roadmap.vertices = 300;
     options.roadmap.neighbors = 10;
     options.poses = gridPoses();
-    space = loadArmSpace(dir.scene("shelf-deep", 0.08, 10), options);
+    space = ArmSpace::load(dir.scene("shelf-deep", 0.08, 10), options);
     for (const auto& [type, X_WO] : options.poses)
       grid.push_back(space->posePool().findPose(type, X_WO));
   }
@@ -243,25 +243,25 @@ TEST(ArmSpace, BadQueriesAndPosesRaiseErrors) {
             ErrorKind::Unreachable);
   EXPECT_EQ(kindOf([&] { space.addPose(0, world::makePlacement(0.71, 0.30, 0.95)); }),
             ErrorKind::OffSurface);
-  EXPECT_EQ(kindOf([&] { loadArmSpace(s.dir.file("missing.json")); }), ErrorKind::Io);
+  EXPECT_EQ(kindOf([&] { ArmSpace::load(s.dir.file("missing.json")); }), ErrorKind::Io);
 }
 
 TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
   testing::ArmTestDir dir;
-  ArmEnvironmentOptions options;
+  ArmSpaceOptions options;
   options.cacheDirectory = dir.file("cache");
   options.roadmap.vertices = 120;
   options.precomputeTransitLabels = true;
   options.poses = ShelfGrid::gridPoses();
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
-  const std::unique_ptr<ArmSpace> first = loadArmSpace(scene, options);
+  const std::unique_ptr<ArmSpace> first = ArmSpace::load(scene, options);
   EXPECT_FALSE(first->info().fromCache);
   EXPECT_EQ(first->info().labelsPrecomputed, first->graph().edgeCount());
   EXPECT_EQ(first->basePoseCount(), static_cast<PoseId>(first->poseCount()))
       << "the grid is cached too";
 
   options.precomputeTransitLabels = false;
-  const std::unique_ptr<ArmSpace> second = loadArmSpace(scene, options);
+  const std::unique_ptr<ArmSpace> second = ArmSpace::load(scene, options);
   EXPECT_TRUE(second->info().fromCache);
   EXPECT_EQ(second->info().labelsLoaded, first->graph().edgeCount());
   ASSERT_EQ(second->graph().edgeCount(), first->graph().edgeCount());
@@ -275,7 +275,7 @@ TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
 
   // Other extra poses: the labels file of the grid does not apply.
   options.poses.pop_back();
-  EXPECT_EQ(loadArmSpace(scene, options)->info().labelsLoaded, 0u);
+  EXPECT_EQ(ArmSpace::load(scene, options)->info().labelsLoaded, 0u);
 }
 
 TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {

@@ -1,7 +1,7 @@
 // The PlanValidator on plans the planners made: plan files written by `rearrange solve` (mRS and
 // fmRS on the 4-object tabletop example, BiRRT(fmRS) on the 4-object shelf and the non-monotone
 // shelf swap) are replayed against their problem files with the validator built from the scene
-// alone (roadmap::ArmSetup: robot, exact checker, home), and corrupted copies are rejected where
+// alone (collision::ArmWorld: robot, exact checker, home), and corrupted copies are rejected where
 // the corruption is.
 //
 // The plans in tests/validate/data were made with
@@ -13,8 +13,8 @@
 
 #include <string>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
@@ -25,7 +25,7 @@ namespace {
 struct Solved {
   world::Problem problem;
   world::PlanFile file;
-  std::shared_ptr<const roadmap::ArmSetup> setup;
+  std::shared_ptr<const collision::ArmWorld> setup;
   std::optional<PlanValidator> validator;
 
   Solved(const std::string& problemName, const std::string& method)
@@ -33,7 +33,7 @@ struct Solved {
                                      ".json")),
         file(world::readPlan(std::string(REARRANGE_TEST_DIR) + "/validate/data/" + problemName +
                              "." + method + ".plan.json")),
-        setup(roadmap::ArmSetup::load(problem.scene->source)) {
+        setup(collision::ArmWorld::load(problem.scene->source)) {
     validator.emplace(setup->scenePtr(), setup->exactChecker(), setup->home());
   }
 
@@ -71,7 +71,7 @@ TEST(SolvedPlans, PlansOfTheMonotoneAndTaskPlannersAreValid) {
 
 TEST(SolvedPlans, TheDefaultStepChecksFinerThanThePlanner) {
   // Between two states the validator checks, no point of the arm or of a held object moves more
-  // than sum_i R_i * maxJointStep (R_i: joint i's reach, ArmSetup::jointReach()); the planner
+  // than sum_i R_i * maxJointStep (R_i: joint i's reach, ArmWorld::jointReach()); the planner
   // checks states `resolution` apart. The default must be well below.
   const Solved& s = solved("grid_shelf_deep_4", "birrt-fmrs");
   const double bound = s.setup->jointReach().sum() * ValidatorOptions().maxJointStep;

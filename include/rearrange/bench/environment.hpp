@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// A benchmark environment: a manipulation space, the instances the benchmark draws in it, and an
-/// independent validator of plans. ArmEnvironment (tabletop, shelf, beer) and PlanarEnvironment
-/// (a disc gripper, for fast tests of the whole pipeline) implement it.
+/// independent validator of plans. ArmBenchmarkEnvironment (tabletop, shelf, beer) and
+/// PlanarBenchmarkEnvironment (a disc gripper, for fast tests of the whole pipeline) implement it.
 
 #include <cstdint>
 #include <optional>

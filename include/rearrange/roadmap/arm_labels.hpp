@@ -4,14 +4,14 @@
 /// lazily per (edge, mode) for every pool pose at once.
 ///
 /// For an edge qa -> qb and a mode (transit: the empty arm; transfer: the arm holding an object of
-/// type t in grasp g, attached at X_GO = X_OG^-1, ArmSetup::heldObject()):
+/// type t in grasp g, attached at X_GO = X_OG^-1, ArmWorld::heldObject()):
 ///   - blocked (transfer only) iff the motion is invalid with the held object: it hits a static
-///     obstacle or the robot at a checked state (ArmSetup::motionValid()). The approach edges of
+///     obstacle or the robot at a checked state (ArmWorld::motionValid()). The approach edges of
 ///     the (pose, grasp) pairs of type t and grasp g are never blocked: the object rests on its
 ///     support there, and the roadmap build checked them holding it (arm_roadmap.hpp);
-///   - labels: the poses whose resting object (inflated by the margin, ArmSetup::restingShape())
+///   - labels: the poses whose resting object (inflated by the margin, ArmWorld::restingShape())
 ///     collides with the arm or the held object at a checked state.
-/// One interpolation pass at ArmSetup::motionSteps() gives the arm's (and held object's) AABB at
+/// One interpolation pass at ArmWorld::motionSteps() gives the arm's (and held object's) AABB at
 /// every state and their union, the swept AABB of the edge; a uniform grid over the poses' AABBs
 /// picks the candidate poses the swept AABB overlaps, and only the states whose AABB overlaps a
 /// candidate go to the CollisionChecker's batch query (AABB tree, then FCL narrow phase). Most
@@ -31,9 +31,9 @@
 #include <utility>
 #include <vector>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 #include "rearrange/roadmap/label_source.hpp"
 #include "rearrange/roadmap/labeled_graph.hpp"
 #include "rearrange/world/pose_pool.hpp"
@@ -53,7 +53,7 @@ class ArmLabels final : public CachedLabelSource {
  public:
   /// Labels of the edges of `graph` against the poses of `pool`. The setup, graph and pool must
   /// outlive this; the graph and pool may grow.
-  ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph,
+  ArmLabels(std::shared_ptr<const collision::ArmWorld> setup, const LabeledGraph& graph,
             const world::PosePool& pool);
   ~ArmLabels() override;
 
@@ -134,7 +134,7 @@ class ArmLabels final : public CachedLabelSource {
   /// The swept region kept for (edge, mode) (empty: not known yet).
   geometry::Aabb& sweptRegion(EdgeId edge, const LabelMode& mode);
 
-  std::shared_ptr<const ArmSetup> setup_;
+  std::shared_ptr<const collision::ArmWorld> setup_;
   const LabeledGraph& graph_;
   const world::PosePool& pool_;
   mutable std::shared_ptr<const Index> index_;

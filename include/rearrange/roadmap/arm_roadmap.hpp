@@ -15,8 +15,8 @@
 ///     retreats), seeded with q(pose, g), within kMaxApproachJump of it (the same IK branch),
 ///     valid;
 ///   - a straight joint-space approach motion between the two that is valid and clear of the
-///     object at every checked state (ArmSetup::motionSteps()), and valid holding the object
-///     against the exact obstacles at kApproachRefinement times as many states.
+///     object at every checked state (collision::ArmWorld::motionSteps()), and valid holding the
+///     object against the exact obstacles at kApproachRefinement times as many states.
 /// The (pose, grasp) -> (q_grasp, q_pregrasp) table is kept. IK draws from an Rng seeded by the
 /// roadmap seed, the placement and the grasp, so results do not depend on the order or the
 /// threads in which poses are solved.
@@ -45,8 +45,8 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/ids.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 #include "rearrange/roadmap/labeled_graph.hpp"
 #include "rearrange/world/pose_pool.hpp"
 
@@ -86,8 +86,9 @@ struct GraspConfiguration {
 /// The grasp configurations of an object of `type` resting at X_WO on support region `region`,
 /// one per grasp allowed there that passes the tests of the file comment, by increasing grasp.
 /// @throws Error(InvalidArgument) for an unknown type or region.
-std::vector<GraspConfiguration> solveGraspConfigurations(const ArmSetup& setup, TypeId type,
-                                                         const Eigen::Isometry3d& X_WO, int region,
+std::vector<GraspConfiguration> solveGraspConfigurations(const collision::ArmWorld& setup,
+                                                         TypeId type, const Eigen::Isometry3d& X_WO,
+                                                         int region,
                                                          const ArmRoadmapOptions& options);
 
 /// Build statistics (seconds are wall time).
@@ -115,14 +116,15 @@ struct ArmRoadmap {
 /// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph
 /// is empty.
 /// @throws as buildArmRoadmap().
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const ArmSetup& setup,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
                                              const ArmRoadmapOptions& options,
                                              const ProgressLog& log = nullptr);
 
 /// Builds the pool, the grasp table and the finalized roadmap graph.
 /// @throws Error(InvalidArgument, "options") for non-positive vertices, neighbors or ikAttempts,
 ///         or a bias outside [0, 1]; Error as world::PosePool::generate() does.
-std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoadmapOptions& options,
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
+                                            const ArmRoadmapOptions& options,
                                             const ProgressLog& log = nullptr);
 
 /// Adds the pose of `type` at X_WO (a problem pose not in the pool) to `roadmap`: the pool entry,
@@ -132,7 +134,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const ArmSetup& setup, const ArmRoad
 /// finalized again. Returns the existing id if the pool has the pose already.
 /// @throws Error(Unreachable, "pose") if no grasp reaches it (the pool is left unchanged), and
 ///         the errors of world::PosePool::addPose() (off every surface, touching an obstacle).
-PoseId addRoadmapPose(ArmRoadmap& roadmap, const ArmSetup& setup, const ArmRoadmapOptions& options,
-                      TypeId type, const Eigen::Isometry3d& X_WO);
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
+                      const ArmRoadmapOptions& options, TypeId type, const Eigen::Isometry3d& X_WO);
 
 }  // namespace rearrange::roadmap

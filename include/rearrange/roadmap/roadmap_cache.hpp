@@ -5,8 +5,8 @@
 ///   `<key>.roadmap`  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
 ///   `<key>.labels`   edge labels computed so far (ArmLabels records), saved on request.
 /// The key hashes the contents of the scene file, the planning file, the URDF and every mesh
-/// they use, the ArmSetupOptions, every ArmRoadmapOptions field that changes the result (not
-/// `threads`) and the file format version: any change gives another key, hence a rebuild.
+/// they use, the collision::ArmWorldOptions, every ArmRoadmapOptions field that changes the result
+/// (not `threads`) and the file format version: any change gives another key, hence a rebuild.
 ///
 /// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP" or "RRARMLBL"), format
 /// version (u32), reserved (u32), key (u64), payload length (u64), payload checksum (FNV-1a 64,
@@ -29,9 +29,9 @@
 #include <memory>
 #include <string>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/roadmap/arm_labels.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 
 namespace rearrange::roadmap {
 
@@ -50,7 +50,8 @@ class RoadmapCache {
   static std::string defaultDirectory();
   /// The environment key of `setup` built with `options` (see the file comment).
   /// @throws Error(Io) if one of the files cannot be read.
-  static std::uint64_t environmentKey(const ArmSetup& setup, const ArmRoadmapOptions& options);
+  static std::uint64_t environmentKey(const collision::ArmWorld& setup,
+                                      const ArmRoadmapOptions& options);
 
   /// The key of labels for an environment whose pool has poses beyond its own first `poses`
   /// (poses added to it, such as a benchmark's goals): `key` combined with their types and
@@ -63,7 +64,7 @@ class RoadmapCache {
   std::string labelsPath() const;
 
   /// The cached roadmap of `setup`, or null if there is none or it is rejected (reported).
-  std::unique_ptr<ArmRoadmap> loadRoadmap(const ArmSetup& setup) const;
+  std::unique_ptr<ArmRoadmap> loadRoadmap(const collision::ArmWorld& setup) const;
   /// Writes `roadmap` (atomically). Returns false (warned once through the log) if the directory
   /// cannot be created or the file cannot be written.
   bool saveRoadmap(const ArmRoadmap& roadmap) const;

@@ -9,7 +9,7 @@
 /// configurations of the graph vertices along the path (rad, group joint order), consecutive
 /// waypoints joined by straight joint-space motions.
 ///
-/// Geometry of the answers (roadmap/arm_setup.hpp): roadmap edges are valid motions of the empty
+/// Geometry of the answers (collision/arm_world.hpp): roadmap edges are valid motions of the empty
 /// arm against the static obstacles inflated by the planning margin, checked at states at most
 /// resolution() apart in the workspace; labels test the same states against the resting objects
 /// inflated by the margin. So a move whose labels miss a pose is clear of an object at that pose
@@ -18,6 +18,14 @@
 /// Pose-level geometry is the pool's: posesOverlap() is world::PosePool::overlap() (placement
 /// cylinders), poseDistance() the planar distance of the two placements (m). reachablePoses()
 /// are the poses with a grasp vertex in the roadmap component of home.
+///
+/// ArmSpace::load() turns a scene file into a ready space: the arm's world (scene, robot,
+/// checkers, grasp sets: collision::ArmWorld), then the roadmap (pose pool, grasp IK, C-space
+/// roadmap) loaded from the disk cache or built and saved there, then the extra poses of the
+/// options, then the labels saved in the cache, and optionally every edge's labels precomputed and
+/// saved back. The cache (roadmap/roadmap_cache.hpp) is keyed by the scene, robot and mesh files'
+/// contents and every option that changes the result; a missing, corrupt or mismatched file is
+/// reported through the log (on stderr when no log is given) and the environment is rebuilt.
 ///
 /// Not thread-safe (the label cache and the search buffers are members): one ArmSpace per thread.
 ///
@@ -30,13 +38,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/instance.hpp"
 #include "rearrange/mcr/layered_search.hpp"
 #include "rearrange/roadmap/arm_labels.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 #include "rearrange/roadmap/roadmap_cache.hpp"
 #include "rearrange/space/manipulation_space.hpp"
 #include "rearrange/world/problem.hpp"
@@ -52,14 +61,42 @@ struct ArmSpaceInfo {
   std::size_t labelsPrecomputed = 0;  ///< (edge, mode) label entries precomputed
 };
 
+/// What ArmSpace::load() builds: world, roadmap and cache options, the extra poses to add, whether
+/// to precompute every label.
+struct ArmSpaceOptions {
+  collision::ArmWorldOptions world;
+  roadmap::ArmRoadmapOptions roadmap;
+  bool useCache = true;
+  /// Cache directory; empty: roadmap::RoadmapCache::defaultDirectory().
+  std::string cacheDirectory;
+  /// Precompute the transit labels of every edge (and save them to the cache).
+  bool precomputeTransitLabels = false;
+  /// Precompute the transfer labels of every edge in every (type, grasp) too.
+  bool precomputeTransferLabels = false;
+  /// Poses added to the pool right after the roadmap, before labels are loaded or precomputed
+  /// (a benchmark's goals): their labels are part of the environment's label cache, in a file
+  /// keyed by them too. Each must be reachable (ArmSpace::addPose()).
+  std::vector<std::pair<TypeId, Eigen::Isometry3d>> poses;
+  /// Progress lines (building, loading, cache reports); null: cache reports go to stderr only.
+  roadmap::ProgressLog log;
+};
+
 /// @brief The ManipulationSpace of the arm: moves are searched on the cached arm roadmap with its
 /// edge labels (docs/architecture.md, "Labels" and "MCR query").
 class ArmSpace final : public ManipulationSpace {
  public:
+  /// The ArmSpace of the scene at `scenePath` (see the file comment), as Scene::load gives a
+  /// scene. Its info() tells whether the roadmap came from the cache and how long building or
+  /// loading took. A cache directory that cannot be written is warned about once and otherwise
+  /// ignored.
+  /// @throws Error as collision::ArmWorld::load() and roadmap::buildArmRoadmap() do.
+  static std::unique_ptr<ArmSpace> load(const std::string& scenePath,
+                                        const ArmSpaceOptions& options = {});
+
   /// A space over `roadmap`, built (or loaded) for `setup` with `options`. `cache`, if given, is
   /// where saveLabels() and loadLabels() read and write (see setLabelCache()).
   /// @throws Error(InvalidArgument) if roadmap is null or its graph has no home vertex.
-  ArmSpace(std::shared_ptr<const roadmap::ArmSetup> setup,
+  ArmSpace(std::shared_ptr<const collision::ArmWorld> setup,
            std::unique_ptr<roadmap::ArmRoadmap> roadmap, roadmap::ArmRoadmapOptions options,
            std::optional<roadmap::RoadmapCache> cache = std::nullopt);
   ~ArmSpace() override;
@@ -91,8 +128,8 @@ class ArmSpace final : public ManipulationSpace {
   Instance instance(const world::Problem& problem);
 
   /// The fixed part of the environment: scene, robot, checkers, grasp sets, margins.
-  const roadmap::ArmSetup& setup() const { return *setup_; }
-  const std::shared_ptr<const roadmap::ArmSetup>& setupPtr() const { return setup_; }
+  const collision::ArmWorld& setup() const { return *setup_; }
+  const std::shared_ptr<const collision::ArmWorld>& setupPtr() const { return setup_; }
   const robot::RobotModel& robotModel() const { return setup_->model(); }
   const robot::PlanningGroup& planningGroup() const { return setup_->group(); }
   /// The collision checker with the scene's obstacles as given (for validation and replays).
@@ -103,7 +140,7 @@ class ArmSpace final : public ManipulationSpace {
   /// q_home (rad).
   const Eigen::VectorXd& home() const { return setup_->home(); }
   /// The planner's interpolation resolution: no robot or held-object point moves more than this
-  /// (m) between two states it checks (ArmSetup::motionSteps()). A replay that checks more states
+  /// (m) between two states it checks (ArmWorld::motionSteps()). A replay that checks more states
   /// per segment than motionSteps() checks finer than the planner did.
   double resolution() const { return setup_->options().resolution; }
   /// Number of straight pieces the planner checks the motion qa -> qb in.
@@ -157,7 +194,7 @@ class ArmSpace final : public ManipulationSpace {
   /// Recomputes reachable_ (poses with a grasp vertex in home's component).
   void updateReachable();
 
-  std::shared_ptr<const roadmap::ArmSetup> setup_;
+  std::shared_ptr<const collision::ArmWorld> setup_;
   std::unique_ptr<roadmap::ArmRoadmap> roadmap_;
   roadmap::ArmRoadmapOptions options_;
   std::optional<roadmap::RoadmapCache> cache_;

@@ -14,10 +14,10 @@
 namespace rearrange::bench {
 
 /// @brief A benchmark environment of the planar disc gripper, for fast pipeline tests and large k.
-class PlanarEnvironment final : public Environment {
+class PlanarBenchmarkEnvironment final : public Environment {
  public:
   /// Builds the space (a 0.05 m grid roadmap, a pool of grid poses, the goal grid).
-  PlanarEnvironment();
+  PlanarBenchmarkEnvironment();
 
   std::string name() const override { return "planar"; }
   ManipulationSpace& space() override { return *space_; }

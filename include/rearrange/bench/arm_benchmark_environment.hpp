@@ -2,7 +2,7 @@
 /// @file
 /// The arm benchmark environments of docs/benchmarks.md on ArmSpace: `grid@tabletop`, `grid@shelf`
 /// and beer, each on its scene `data/scenes/<name>.json`, built or loaded from the disk cache by
-/// loadArmSpace() (space/arm_environment.hpp).
+/// ArmSpace::load() (space/arm_space.hpp).
 ///
 /// Instances (deterministic in (k, seed); the same for every method):
 ///   - tabletop: k random starts among the reachable table poses, at least 0.14 m apart; goals
@@ -35,14 +35,14 @@ namespace rearrange::bench {
 
 /// @brief A benchmark environment of the arm (tabletop, shelf, beer): its ArmSpace, its instance
 /// generator and a PlanValidator.
-class ArmEnvironment final : public Environment {
+class ArmBenchmarkEnvironment final : public Environment {
  public:
   /// Builds (or loads) the environment `name` ("tabletop", "shelf" or "beer") from
   /// `options.dataDir/scenes/<name>.json`, with options.roadmapVertices samples (0: the roadmap's
   /// default), options.seed and options.cacheDir; progress on stderr unless options.quiet.
-  /// @throws Error(UnknownName, "--env") for another name; the errors of loadArmSpace();
+  /// @throws Error(UnknownName, "--env") for another name; the errors of ArmSpace::load();
   ///         Error(Unreachable, scene file) if a goal pose of the benchmark is not reachable.
-  ArmEnvironment(const std::string& name, const EnvironmentOptions& options);
+  ArmBenchmarkEnvironment(const std::string& name, const EnvironmentOptions& options);
 
   std::string name() const override { return name_; }
   ManipulationSpace& space() override { return *space_; }

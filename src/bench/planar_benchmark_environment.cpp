@@ -1,4 +1,4 @@
-#include "rearrange/bench/planar_environment.hpp"
+#include "rearrange/bench/planar_benchmark_environment.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -15,7 +15,7 @@ constexpr int kGoalColumns = 4;
 
 }  // namespace
 
-PlanarEnvironment::PlanarEnvironment() {
+PlanarBenchmarkEnvironment::PlanarBenchmarkEnvironment() {
   const auto t0 = std::chrono::steady_clock::now();
   PlanarScene scene;
   scene.bounds = {0.0, 0.0, 1.0, 1.0};
@@ -42,11 +42,11 @@ PlanarEnvironment::PlanarEnvironment() {
   precomputeSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Instance PlanarEnvironment::makeInstance(int k, std::uint64_t seed) {
+Instance PlanarBenchmarkEnvironment::makeInstance(int k, std::uint64_t seed) {
   return gridInstance(*space_, 0, goalGrid_, starts_, k, seed);
 }
 
-void PlanarEnvironment::writeProblem(const Instance&, const std::string& path) {
+void PlanarBenchmarkEnvironment::writeProblem(const Instance&, const std::string& path) {
   throw Error(ErrorKind::InvalidArgument, path,
               "the planar environment has no problem-file format; --emit-problems needs an arm environment");
 }

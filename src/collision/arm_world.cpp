@@ -1,4 +1,4 @@
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::collision {
 
 namespace {
 
@@ -51,8 +51,8 @@ double extent(const std::vector<geometry::PlacedShape>& shapes) {
 
 }  // namespace
 
-std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath,
-                                               const ArmSetupOptions& options) {
+std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
+                                               const ArmWorldOptions& options) {
   if (!(options.margin > 0.0) || !std::isfinite(options.margin))
     throw Error(ErrorKind::InvalidArgument, "options", "the planning margin must be > 0 m");
   if (!(options.resolution > 0.0) || options.resolution > 2.0 * options.margin + 1e-12)
@@ -60,7 +60,7 @@ std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath,
                 "the motion resolution must be in (0, 2 * margin] = (0, " +
                     std::to_string(2.0 * options.margin) + "] m");
 
-  std::shared_ptr<ArmSetup> setup(new ArmSetup());
+  std::shared_ptr<ArmWorld> setup(new ArmWorld());
   setup->options_ = options;
   setup->scene_ = std::make_shared<const world::Scene>(world::Scene::load(scenePath));
   const world::Scene& scene = *setup->scene_;
@@ -127,7 +127,7 @@ std::shared_ptr<const ArmSetup> ArmSetup::load(const std::string& scenePath,
   return setup;
 }
 
-void ArmSetup::computeReach() {
+void ArmWorld::computeReach() {
   const robot::PlanningGroup& group = *group_;
   const robot::RobotModel& model = *model_;
   // The held object's farthest point from the tip frame, over every type and grasp.
@@ -166,29 +166,29 @@ void ArmSetup::computeReach() {
   }
 }
 
-const world::GraspSet& ArmSetup::graspSet(TypeId type) const {
+const world::GraspSet& ArmWorld::graspSet(TypeId type) const {
   if (type < 0 || static_cast<std::size_t>(type) >= graspSets_.size())
     throw Error(ErrorKind::InvalidArgument, "type",
                 "object type id " + std::to_string(type) + " is out of range");
   return graspSets_[static_cast<std::size_t>(type)];
 }
 
-std::size_t ArmSetup::maxGraspCount() const {
+std::size_t ArmWorld::maxGraspCount() const {
   std::size_t n = 1;
   for (const world::GraspSet& g : graspSets_) n = std::max(n, g.size());
   return n;
 }
 
-const collision::PreparedShape& ArmSetup::restingShape(TypeId type) const {
+const collision::PreparedShape& ArmWorld::restingShape(TypeId type) const {
   graspSet(type);
   return resting_[static_cast<std::size_t>(type)];
 }
 
-Eigen::Isometry3d ArmSetup::restingShapePose(TypeId type, const Eigen::Isometry3d& X_WO) const {
+Eigen::Isometry3d ArmWorld::restingShapePose(TypeId type, const Eigen::Isometry3d& X_WO) const {
   return X_WO * Eigen::Translation3d(0.0, 0.0, 0.5 * scene_->type(type).height);
 }
 
-const collision::HeldObject& ArmSetup::heldObject(TypeId type, GraspId grasp) const {
+const collision::HeldObject& ArmWorld::heldObject(TypeId type, GraspId grasp) const {
   const world::GraspSet& set = graspSet(type);
   if (grasp < 0 || static_cast<std::size_t>(grasp) >= set.size())
     throw Error(
@@ -197,7 +197,7 @@ const collision::HeldObject& ArmSetup::heldObject(TypeId type, GraspId grasp) co
   return held_[static_cast<std::size_t>(type)][static_cast<std::size_t>(grasp)];
 }
 
-int ArmSetup::motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa,
+int ArmWorld::motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa,
                           const Eigen::Ref<const Eigen::VectorXd>& qb) const {
   const double sweep = (qb - qa).cwiseAbs().dot(reach_);
   return std::max(1, static_cast<int>(std::ceil(sweep / options_.resolution - 1e-9)));
@@ -223,12 +223,12 @@ bool everyState(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, int n, con
 
 }  // namespace
 
-bool ArmSetup::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
+bool ArmWorld::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
   return everyState(qa, qb, motionSteps(qa, qb),
                     [&](const Eigen::VectorXd& q) { return planning_->isValid(q); });
 }
 
-void ArmSetup::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
                                 const std::vector<const collision::HeldObject*>& held,
                                 std::vector<char>& clear) const {
   clear.assign(held.size(), 1);
@@ -247,4 +247,4 @@ void ArmSetup::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
   });
 }
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::collision

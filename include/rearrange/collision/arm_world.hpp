@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// ArmSetup: the fixed part of an arm environment, read from a scene file. The scene (static
-/// obstacles, support regions, object types), the robot (URDF model, planning group, home
-/// configuration, allowed collisions, from the scene's planning file), two collision checkers
-/// and the grasp set of every object type.
+/// ArmWorld: the arm's world, the fixed part of an arm environment read from a scene file. The
+/// scene (static obstacles, support regions, object types), the robot (URDF model, planning group,
+/// home configuration, allowed collisions, from the scene's planning file), two collision checkers
+/// and the grasp set of every object type: what the roadmap, the labels, the arm space and the
+/// validator all check against. ArmSpace::load (space/arm_space.hpp) builds a space on it.
 ///
 /// Planning is conservative (docs/architecture.md, "Performance model and caching": the cached data
 /// must be trustworthy for the validator's finer replay). Every motion is checked at discrete
@@ -19,8 +20,8 @@
 /// tests it against static obstacles lifted by collision::kHeldObjectLift, and against the
 /// inflated obstacles like the arm. At a grasp or place configuration it rests on its support
 /// surface, which the inflated support touches: the approach edges are therefore checked while
-/// the roadmap is built, holding the object against the exact obstacles (arm_roadmap.hpp), and
-/// not again in transfer labels (arm_labels.hpp).
+/// the roadmap is built, holding the object against the exact obstacles (roadmap/arm_roadmap.hpp),
+/// and not again in transfer labels (roadmap/arm_labels.hpp).
 ///
 /// Frames: W is the robot's root frame (the scene's world frame), O an object frame (origin at the
 /// centre of its bottom face), G the gripper's TCP frame (the planning group's tip).
@@ -41,10 +42,10 @@
 #include "rearrange/world/grasp_set.hpp"
 #include "rearrange/world/scene.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::collision {
 
 /// How conservatively motions are checked.
-struct ArmSetupOptions {
+struct ArmWorldOptions {
   /// Inflation of static obstacles and resting objects for planning (m).
   double margin = 0.004;
   /// Largest displacement of any robot or held-object point between two checked states (m);
@@ -54,7 +55,7 @@ struct ArmSetupOptions {
 
 /// @brief The fixed part of an arm environment read from a scene file: scene, robot, collision
 /// checkers and grasp sets.
-class ArmSetup {
+class ArmWorld {
  public:
   /// Loads the scene at `scenePath`, its planning file (robot::RobotSetup) and URDF, and prepares
   /// the checkers and grasp sets. The scene's home override, if any, replaces the planning file's.
@@ -62,10 +63,10 @@ class ArmSetup {
   ///         Error(InvalidArgument, "options") for a margin or resolution out of range;
   ///         Error(Schema, scene) for a home of the wrong size or outside the joint limits;
   ///         Error(Overlap, scene) if the home configuration is in collision.
-  static std::shared_ptr<const ArmSetup> load(const std::string& scenePath,
-                                              const ArmSetupOptions& options = {});
+  static std::shared_ptr<const ArmWorld> load(const std::string& scenePath,
+                                              const ArmWorldOptions& options = {});
 
-  const ArmSetupOptions& options() const { return options_; }
+  const ArmWorldOptions& options() const { return options_; }
   const world::Scene& scene() const { return *scene_; }
   const std::shared_ptr<const world::Scene>& scenePtr() const { return scene_; }
   const robot::RobotModel& model() const { return *model_; }
@@ -120,10 +121,10 @@ class ArmSetup {
                         std::vector<char>& clear) const;
 
  private:
-  ArmSetup() = default;
+  ArmWorld() = default;
   void computeReach();
 
-  ArmSetupOptions options_;
+  ArmWorldOptions options_;
   std::shared_ptr<const world::Scene> scene_;
   std::shared_ptr<const robot::RobotModel> model_;
   std::shared_ptr<const robot::PlanningGroup> group_;
@@ -137,4 +138,4 @@ class ArmSetup {
   Eigen::VectorXd reach_;
 };
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::collision

@@ -1,4 +1,4 @@
-// Tests of the arm benchmark environments (bench/arm_environment.hpp): instances per
+// Tests of the arm benchmark environments (bench/arm_benchmark_environment.hpp): instances per
 // docs/benchmarks.md (reachable, non-overlapping starts at the minimum spacing; goals on the grid;
 // beer back in place), determinism, problem files that load back to the same instance, and the plan
 // check.
@@ -6,7 +6,7 @@
 // The environments are built with a small roadmap and cached in a directory under the system
 // temporary folder, shared by runs (the cache is keyed by the files' contents).
 
-#include "rearrange/bench/arm_environment.hpp"
+#include "rearrange/bench/arm_benchmark_environment.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -33,19 +33,19 @@ EnvironmentOptions options() {
   return o;
 }
 
-ArmEnvironment& environment(const std::string& name) {
-  static std::map<std::string, std::unique_ptr<ArmEnvironment>> built;
+ArmBenchmarkEnvironment& environment(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<ArmBenchmarkEnvironment>> built;
   auto& env = built[name];
-  if (!env) env = std::make_unique<ArmEnvironment>(name, options());
+  if (!env) env = std::make_unique<ArmBenchmarkEnvironment>(name, options());
   return *env;
 }
 
-Eigen::Vector2d xy(ArmEnvironment& env, PoseId p) {
+Eigen::Vector2d xy(ArmBenchmarkEnvironment& env, PoseId p) {
   return env.armSpace().posePool().X_WO(p).translation().head<2>();
 }
 
 /// Starts pairwise apart by `spacing` and not overlapping, every start reachable.
-void expectValidStarts(ArmEnvironment& env, const Instance& instance, double spacing) {
+void expectValidStarts(ArmBenchmarkEnvironment& env, const Instance& instance, double spacing) {
   const std::size_t k = instance.objectCount();
   for (std::size_t i = 0; i < k; ++i) {
     const PoseId a = instance.start[static_cast<ObjectId>(i)];
@@ -60,8 +60,8 @@ void expectValidStarts(ArmEnvironment& env, const Instance& instance, double spa
   }
 }
 
-TEST(ArmEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
-  ArmEnvironment& env = environment("tabletop");
+TEST(ArmBenchmarkEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
+  ArmBenchmarkEnvironment& env = environment("tabletop");
   EXPECT_EQ(env.name(), "tabletop");
   EXPECT_EQ(env.maxObjects(), 16);
   EXPECT_GT(env.precomputeSeconds(), 0.0);
@@ -91,8 +91,8 @@ TEST(ArmEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
   EXPECT_THROW(env.makeInstance(17, 1), Error);
 }
 
-TEST(ArmEnvironment, ShelfGoalsAreTwoRowsOfSixAcrossTheWideBin) {
-  ArmEnvironment& env = environment("shelf");
+TEST(ArmBenchmarkEnvironment, ShelfGoalsAreTwoRowsOfSixAcrossTheWideBin) {
+  ArmBenchmarkEnvironment& env = environment("shelf");
   EXPECT_EQ(env.maxObjects(), 12);
   for (int k : {4, 12}) {
     const Instance instance = env.makeInstance(k, 3);
@@ -107,8 +107,8 @@ TEST(ArmEnvironment, ShelfGoalsAreTwoRowsOfSixAcrossTheWideBin) {
   }
 }
 
-TEST(ArmEnvironment, DeepShelfInstancesFillTheBinThreeDeep) {
-  ArmEnvironment& env = environment("shelf-deep");
+TEST(ArmBenchmarkEnvironment, DeepShelfInstancesFillTheBinThreeDeep) {
+  ArmBenchmarkEnvironment& env = environment("shelf-deep");
   EXPECT_EQ(env.maxObjects(), 12);
   for (int k : {4, 12}) {
     const Instance instance = env.makeInstance(k, 3);
@@ -119,8 +119,8 @@ TEST(ArmEnvironment, DeepShelfInstancesFillTheBinThreeDeep) {
   }
 }
 
-TEST(ArmEnvironment, BeerGoesToTheTableAndEverythingElseBackInPlace) {
-  ArmEnvironment& env = environment("beer");
+TEST(ArmBenchmarkEnvironment, BeerGoesToTheTableAndEverythingElseBackInPlace) {
+  ArmBenchmarkEnvironment& env = environment("beer");
   EXPECT_EQ(env.maxObjects(), 6);
   const world::Scene& scene = env.armSpace().scene();
   const TypeId beer = scene.findType("beer");
@@ -149,12 +149,12 @@ TEST(ArmEnvironment, BeerGoesToTheTableAndEverythingElseBackInPlace) {
   }
 }
 
-TEST(ArmEnvironment, ProblemFilesLoadBackToTheSameInstance) {
+TEST(ArmBenchmarkEnvironment, ProblemFilesLoadBackToTheSameInstance) {
   const fs::path dir =
       fs::temp_directory_path() / ("rearrange_arm_environment_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   for (const std::string name : {"tabletop", "beer"}) {
-    ArmEnvironment& env = environment(name);
+    ArmBenchmarkEnvironment& env = environment(name);
     const Instance instance = env.makeInstance(name == "beer" ? 6 : 4, 7);
     const std::string path = (dir / (name + ".json")).string();
     env.writeProblem(instance, path);
@@ -169,8 +169,8 @@ TEST(ArmEnvironment, ProblemFilesLoadBackToTheSameInstance) {
   fs::remove_all(dir);
 }
 
-TEST(ArmEnvironment, ValidateReplaysPlansIndependently) {
-  ArmEnvironment& env = environment("tabletop");
+TEST(ArmBenchmarkEnvironment, ValidateReplaysPlansIndependently) {
+  ArmBenchmarkEnvironment& env = environment("tabletop");
   const Instance instance = env.makeInstance(3, 2);
   // No moves: the objects are not at their goals (unless a start happens to be one).
   const std::optional<std::string> violation = env.validate(instance, Plan());
@@ -189,10 +189,10 @@ TEST(ArmEnvironment, ValidateReplaysPlansIndependently) {
   EXPECT_NE(moved->find("move 0: object 'c0' rests at"), std::string::npos) << *moved;
 }
 
-TEST(ArmEnvironment, MakeEnvironmentBuildsArmEnvironmentsByName) {
+TEST(ArmBenchmarkEnvironment, MakeEnvironmentBuildsArmEnvironmentsByName) {
   EXPECT_EQ(makeEnvironment("shelf", options())->name(), "shelf");
   try {
-    ArmEnvironment("planar", options());
+    ArmBenchmarkEnvironment("planar", options());
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::UnknownName);

@@ -1,11 +1,11 @@
-#include "rearrange/bench/arm_environment.hpp"
+#include "rearrange/bench/arm_benchmark_environment.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <iostream>
 
 #include "rearrange/core/error.hpp"
-#include "rearrange/space/arm_environment.hpp"
+#include "rearrange/space/arm_space.hpp"
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::bench {
@@ -66,14 +66,15 @@ bool contains(const std::vector<PoseId>& poses, PoseId pose) {
 
 }  // namespace
 
-ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions& options)
+ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
+                                                 const EnvironmentOptions& options)
     : name_(name) {
   if (name != "tabletop" && name != "shelf" && name != "shelf-deep" && name != "beer")
     throw Error(
         ErrorKind::UnknownName, "--env",
         "'" + name + "' is not an arm environment; choose tabletop, shelf, shelf-deep or beer");
   const auto start = std::chrono::steady_clock::now();
-  ArmEnvironmentOptions environment;
+  ArmSpaceOptions environment;
   environment.cacheDirectory = options.cacheDir;
   if (options.roadmapVertices > 0) environment.roadmap.vertices = options.roadmapVertices;
   environment.roadmap.seed = options.seed;
@@ -106,7 +107,7 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
                                             grid.firstY + c * grid.pitch, region.z));
   }
   try {
-    space_ = loadArmSpace(scenePath, environment);
+    space_ = ArmSpace::load(scenePath, environment);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::Unreachable && e.kind() != ErrorKind::OffSurface &&
         e.kind() != ErrorKind::Overlap)
@@ -156,11 +157,11 @@ ArmEnvironment::ArmEnvironment(const std::string& name, const EnvironmentOptions
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-int ArmEnvironment::maxObjects() const {
+int ArmBenchmarkEnvironment::maxObjects() const {
   return name_ == "beer" ? kBeerObjects : static_cast<int>(goals_.size());
 }
 
-Instance ArmEnvironment::makeInstance(int k, std::uint64_t seed) {
+Instance ArmBenchmarkEnvironment::makeInstance(int k, std::uint64_t seed) {
   if (name_ != "beer") return gridInstance(*space_, cylinder_, goals_, starts_, k, seed);
   if (k != kBeerObjects)
     throw Error(ErrorKind::InvalidArgument, "objects",
@@ -188,7 +189,7 @@ Instance ArmEnvironment::makeInstance(int k, std::uint64_t seed) {
   return instance;
 }
 
-std::vector<std::string> ArmEnvironment::objectNames(const Instance& instance) const {
+std::vector<std::string> ArmBenchmarkEnvironment::objectNames(const Instance& instance) const {
   std::vector<std::string> names;
   for (std::size_t i = 0; i < instance.objectCount(); ++i)
     names.push_back(instance.objectTypes[i] == beer_ ? std::string("beer")
@@ -196,14 +197,15 @@ std::vector<std::string> ArmEnvironment::objectNames(const Instance& instance) c
   return names;
 }
 
-std::optional<std::string> ArmEnvironment::validate(const Instance& instance, const Plan& plan) {
+std::optional<std::string> ArmBenchmarkEnvironment::validate(const Instance& instance,
+                                                             const Plan& plan) {
   const validate::ValidationReport report =
       validator_->validate(instance, plan, space_->posePool(), objectNames(instance));
   if (report.valid()) return std::nullopt;
   return report.violation->message();
 }
 
-void ArmEnvironment::writeProblem(const Instance& instance, const std::string& path) {
+void ArmBenchmarkEnvironment::writeProblem(const Instance& instance, const std::string& path) {
   world::Problem problem;
   problem.scene = space_->setup().scenePtr();
   const std::vector<std::string> names = objectNames(instance);

@@ -1,4 +1,7 @@
-#include "rearrange/space/arm_environment.hpp"
+// ArmSpace::load (space/arm_space.hpp): a scene file to a ready ArmSpace through the roadmap
+// cache.
+
+#include "rearrange/space/arm_space.hpp"
 
 #include <chrono>
 #include <iostream>
@@ -8,8 +11,8 @@
 
 namespace rearrange {
 
-std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
-                                       const ArmEnvironmentOptions& options) {
+std::unique_ptr<ArmSpace> ArmSpace::load(const std::string& scenePath,
+                                         const ArmSpaceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const roadmap::ProgressLog log = options.log;
   const roadmap::ProgressLog report =
@@ -18,8 +21,8 @@ std::unique_ptr<ArmSpace> loadArmSpace(const std::string& scenePath,
     if (log) log(line);
   };
 
-  std::shared_ptr<const roadmap::ArmSetup> setup =
-      roadmap::ArmSetup::load(scenePath, options.setup);
+  std::shared_ptr<const collision::ArmWorld> setup =
+      collision::ArmWorld::load(scenePath, options.world);
   std::optional<roadmap::RoadmapCache> cache;
   std::unique_ptr<roadmap::ArmRoadmap> built;
   bool fromCache = false;
