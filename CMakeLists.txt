@@ -9,6 +9,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(REARRANGE_BUILD_TESTS "Build the test suite" ON)
+option(REARRANGE_SKIP_ARM_TESTS
+  "Leave out the test executables all of whose tests build the SDA10F roadmap or run the whole CLI (the sanitized stage of scripts/test.sh runs none of them)" OFF)
 option(REARRANGE_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
 option(REARRANGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(REARRANGE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments every layer)" OFF)
@@ -38,10 +40,24 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.71 REQUIRED COMPONENTS graph)
 find_package(Threads REQUIRED)
 
-# Debian's OMPL config appends Boost and ODE libraries it may not ship; link libompl alone.
-list(FILTER OMPL_LIBRARIES INCLUDE REGEX "libompl")
+include(cmake/rearrangeImportedTargets.cmake)
 
 set(REARRANGE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+
+# One version: project(VERSION) above, plus the git commit when configured from a checkout, in
+# the generated public header rearrange/core/version.hpp.
+set(REARRANGE_GIT_COMMIT "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
+  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short HEAD
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" RESULT_VARIABLE _git_result
+    OUTPUT_VARIABLE _git_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_git_result EQUAL 0 AND _git_commit)
+    set(REARRANGE_GIT_COMMIT "${_git_commit}")
+  endif()
+endif()
+set(REARRANGE_GENERATED_INCLUDE "${PROJECT_BINARY_DIR}/include")
+configure_file(cmake/version.hpp.in "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp" @ONLY)
 
 # One library per layer of docs/architecture.md, each linking the layer before it. Layers without
 # sources are header-only INTERFACE libraries.
@@ -56,13 +72,18 @@ foreach(layer IN LISTS REARRANGE_LAYERS)
     set_target_properties(${_target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_include_directories(${_target} PUBLIC
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<BUILD_INTERFACE:${REARRANGE_GENERATED_INCLUDE}>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    # Internal headers (src/<layer>/*.hpp, e.g. the FCL conversion and the JSON reader) are not
+    # installed; sources include them as "<layer>/<name>.hpp".
+    target_include_directories(${_target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_compile_options(${_target} PRIVATE ${REARRANGE_WARNINGS})
     set(_scope PUBLIC)
   else()
     add_library(${_target} INTERFACE)
     target_include_directories(${_target} INTERFACE
       $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<BUILD_INTERFACE:${REARRANGE_GENERATED_INCLUDE}>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     set(_scope INTERFACE)
   endif()
@@ -93,8 +114,8 @@ rearrange_layer_deps(geometry PRIVATE fcl assimp::assimp)
 rearrange_layer_deps(collision PRIVATE fcl)
 rearrange_layer_deps(world PUBLIC nlohmann_json::nlohmann_json)
 # tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses.
-rearrange_layer_deps(robot PRIVATE ${urdfdom_LIBRARIES} tinyxml PRIVATE_INCLUDES ${urdfdom_INCLUDE_DIRS})
-rearrange_layer_deps(roadmap PRIVATE ${OMPL_LIBRARIES} PRIVATE_INCLUDES ${OMPL_INCLUDE_DIRS})
+rearrange_layer_deps(robot PRIVATE urdfdom::urdfdom_model rearrange_deps::tinyxml)
+rearrange_layer_deps(roadmap PRIVATE rearrange_deps::ompl)
 rearrange_layer_deps(primitives PUBLIC Boost::graph)
 
 # The viewer's page assets (three.js vendored in third_party/three, the page's own script and
@@ -151,6 +172,8 @@ endif()
 # Installation: headers, libraries, the CLI, data, and a CMake package exporting rearrange::rearrange.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/rearrange DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp"
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/rearrange/core)
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange/data)
 install(PROGRAMS scripts/plot_bench.py DESTINATION ${CMAKE_INSTALL_DATADIR}/rearrange/scripts)
 install(TARGETS ${REARRANGE_LAYER_TARGETS} rearrange EXPORT rearrangeTargets
@@ -162,7 +185,9 @@ install(EXPORT rearrangeTargets NAMESPACE rearrange:: DESTINATION ${CMAKE_INSTAL
 configure_package_config_file(cmake/rearrangeConfig.cmake.in
   ${PROJECT_BINARY_DIR}/rearrangeConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rearrange)
+# 0.x: a minor release may change the API, so a consumer asking for 0.1 accepts 0.1.y only.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/rearrangeConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
+  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/rearrangeConfig.cmake ${PROJECT_BINARY_DIR}/rearrangeConfigVersion.cmake
+  cmake/rearrangeImportedTargets.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rearrange)

@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "rearrange/bench/arm_environment.hpp"
-#include "rearrange/space/planar_space.hpp"
+#include "rearrange/bench/arm_benchmark_environment.hpp"
+#include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
 
@@ -79,7 +79,7 @@ void mcrQueries(benchmark::State& state, McrMode mode) {
 }
 
 struct ArmScene {
-  std::unique_ptr<bench::ArmEnvironment> environment;
+  std::unique_ptr<bench::ArmBenchmarkEnvironment> environment;
   std::vector<MoveQuery> queries;
 };
 
@@ -89,7 +89,7 @@ ArmScene& armScene() {
     bench::EnvironmentOptions options;
     options.dataDir = REARRANGE_DATA_DIR;
     options.quiet = true;
-    scene.environment = std::make_unique<bench::ArmEnvironment>("tabletop", options);
+    scene.environment = std::make_unique<bench::ArmBenchmarkEnvironment>("tabletop", options);
     for (std::uint64_t seed = 1; seed <= 5; ++seed)
       for (const MoveQuery& q : fmrsQueries(scene.environment->makeInstance(16, seed)))
         scene.queries.push_back(q);

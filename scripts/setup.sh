@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages rearrange needs (idempotent), then configures and builds Release.
-# clang, libclang-rt-dev (libFuzzer) and llvm (llvm-symbolizer) serve the fuzz stage of
-# scripts/test.sh; chromium-headless-shell (and a font for its screenshots) the browser tests of
-# `rearrange view` pages (tests/cli/test_view_browser.cpp).
+# doxygen serves the docs.doxygen test; clang, libclang-rt-dev (libFuzzer) and llvm
+# (llvm-symbolizer) serve the fuzz stage of scripts/test.sh; chromium-headless-shell (and a font
+# for its screenshots) the browser tests of `rearrange view` pages (tests/cli/test_view_browser.cpp).
 # Usage: scripts/setup.sh [build-dir]   (default: build)
 #        scripts/setup.sh --packages-only  (install the packages, build nothing)
 set -euo pipefail
@@ -13,7 +13,7 @@ PACKAGES=(
   libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev liburdfdom-headers-dev
   libompl-dev libboost-graph-dev libboost-filesystem-dev libboost-system-dev libboost-serialization-dev
   libassimp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-  python3-matplotlib ompl-demos
+  python3-matplotlib ompl-demos doxygen
   clang libclang-rt-dev llvm
   chromium-headless-shell fonts-dejavu-core
 )

@@ -18,13 +18,13 @@
 #include "command.hpp"
 #include "numeric_options.hpp"
 #include "process.hpp"
-#include "rearrange/bench/arm_environment.hpp"
+#include "rearrange/bench/arm_benchmark_environment.hpp"
 #include "rearrange/bench/environments.hpp"
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/bench/runner.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/planners/method_factory.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/viz/viewer_page.hpp"
 #include "rearrange/world/plan_io.hpp"
@@ -85,10 +85,11 @@ std::pair<int, int> parseShard(const std::string& text) {
 
 // The output folder can be made and every report in it written (a FIFO or a device where a report
 // goes is refused now, not after the benchmark).
-void checkReportFolder(const std::string& dir, const std::vector<std::string>& envs) {
+void checkReportFolder(const std::string& dir,
+                       const std::vector<std::pair<std::string, int>>& cells) {
   checkOutputDirectory(dir);
   if (!fs::is_directory(dir)) return;
-  for (const std::string& file : bench::reportFiles(envs))
+  for (const std::string& file : bench::reportFiles(cells))
     checkOutputFile((fs::path(dir) / file).string());
 }
 
@@ -109,7 +110,7 @@ std::string hostName() {
 // Orders records as a single process enumerates them: environment, k, run, method.
 void sortRecords(std::vector<RunRecord>& records) {
   const auto& envs = bench::environmentNames();
-  const auto& methods = bench::methodNames();
+  const auto& methods = rearrange::methodNames();
   auto position = [](const std::vector<std::string>& list, const std::string& s) {
     return std::find(list.begin(), list.end(), s) - list.begin();
   };
@@ -192,7 +193,7 @@ int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::str
 // arm environments have a robot to draw.
 void writeCellView(bench::Environment& env, const RunRecord& record, const Instance& instance,
                    const Plan& plan, const std::string& dir) {
-  auto* arm = dynamic_cast<bench::ArmEnvironment*>(&env);
+  auto* arm = dynamic_cast<bench::ArmBenchmarkEnvironment*>(&env);
   if (!arm) return;
   const std::string stem =
       (fs::path(dir) / "views" / (record.env + "_k" + std::to_string(record.objects))).string();
@@ -248,14 +249,14 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   // Every argument is checked before the first environment is built (which takes minutes).
   if (opt.out.empty() && opt.emitProblems.empty())
     throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
-  if (!opt.out.empty()) checkReportFolder(opt.out, envs);
+  if (!opt.out.empty()) checkReportFolder(opt.out, {});
   if (opt.view && opt.out.empty())
     throw Error(ErrorKind::InvalidArgument, "--view", "needs an output folder (--out)");
   if (opt.view) checkOutputDirectory((fs::path(opt.out) / "views").string());
   if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
-  const std::vector<std::string> methods = bench::parseMethodList(opt.methods);
-  bench::MethodOptions methodOptions;
-  methodOptions.mcrMode = bench::parseMcrMode(opt.mcr);
+  const std::vector<std::string> methods = rearrange::parseMethodList(opt.methods);
+  rearrange::MethodOptions methodOptions;
+  methodOptions.mcrMode = rearrange::parseMcrMode(opt.mcr);
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
@@ -273,6 +274,12 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     request.shardCount = shard.second;
     bench::checkRequest(request);
     requests.push_back(request);
+  }
+  if (!opt.out.empty()) {
+    std::vector<std::pair<std::string, int>> cells;
+    for (std::size_t i = 0; i < envs.size(); ++i)
+      for (int k : requests[i].objectCounts) cells.emplace_back(envs[i], k);
+    checkReportFolder(opt.out, cells);
   }
 
   bench::EnvironmentOptions envOptions;
@@ -292,7 +299,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   protocol.roadmapVertices = opt.vertices;
   info.protocols = {protocol};
   std::cerr << "MCR queries (fmrs, prm-fmrs, birrt-fmrs): "
-            << bench::mcrModeName(methodOptions.mcrMode) << "\n";
+            << rearrange::mcrModeName(methodOptions.mcrMode) << "\n";
 
   // Build (or load) every environment first: the precomputation is timed on its own, and shard
   // processes then find the roadmap in the cache.
@@ -371,7 +378,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
 // protocols (or whose folder does not record its protocol) are refused unless --allow-mixed;
 // the summary then lists every protocol merged.
 int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
-  checkReportFolder(o.mergeOut, bench::environmentNames());
+  // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
+  checkReportFolder(o.mergeOut, {});
   std::vector<RunRecord> records;
   std::vector<bench::BenchmarkProtocol> protocols;
   std::map<std::tuple<std::string, int, std::string, int, std::uint64_t>, std::string> seen;
@@ -401,6 +409,9 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
     }
     records.insert(records.end(), part.records.begin(), part.records.end());
   }
+  std::vector<std::pair<std::string, int>> cells;
+  for (const RunRecord& r : records) cells.emplace_back(r.env, r.objects);
+  checkReportFolder(o.mergeOut, cells);
   bench::BenchmarkInfo info;
   for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
   info.host = hostName();
@@ -420,10 +431,11 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_flag("--quick", options->quick,
                 "A small suite of every method and environment (minutes)");
   cmd->add_option("--env", options->envs,
-                  "Environments, comma-separated: tabletop, shelf, shelf-deep, beer, planar");
+                  "Environments, comma-separated: " + joined(bench::environmentNames()));
   cmd->add_option("--objects", options->objects,
                   "Object counts k, comma-separated (default: the paper's)");
-  cmd->add_option("--methods", options->methods, "Methods, comma-separated, or 'all'")
+  cmd->add_option("--methods", options->methods,
+                  "Methods, comma-separated, or 'all': " + joined(methodNames()))
       ->capture_default_str();
   cmd->add_option("--mcr", options->mcr,
                   "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")

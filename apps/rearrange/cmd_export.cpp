@@ -13,7 +13,7 @@
 #include "command.hpp"
 #include "numeric_options.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
@@ -35,8 +35,8 @@ int run(const ExportOptions& o) {
   checkOutputFile(o.out);
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
-  const std::shared_ptr<const roadmap::ArmSetup> setup =
-      roadmap::ArmSetup::load(problem.scene->source);
+  const std::shared_ptr<const collision::ArmWorld> setup =
+      collision::ArmWorld::load(problem.scene->source);
   const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home());
   const validate::ValidationReport report = validator.validate(problem, file);
   if (!report.valid()) {

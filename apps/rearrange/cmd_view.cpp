@@ -20,7 +20,7 @@
 #include "numeric_options.hpp"
 #include "problem_environment.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/viz/viewer_page.hpp"
@@ -66,17 +66,17 @@ int run(const ViewOptions& o) {
   view.fps = o.fps;
   std::unique_ptr<ArmSpace> space;                    // scene mode
   std::optional<ProblemEnvironment> environment;      // --explain
-  std::shared_ptr<const roadmap::ArmSetup> setup;     // problem and plan modes
+  std::shared_ptr<const collision::ArmWorld> setup;     // problem and plan modes
   std::optional<world::Problem> problem;
   std::optional<trajectory::JointTrajectory> timed;
   std::string violation;  // the plan's first violation, if any
   if (!problemMode) {
-    ArmEnvironmentOptions options;
+    ArmSpaceOptions options;
     options.cacheDirectory = o.input.cacheDir;
     options.roadmap.vertices = o.input.vertices;
     options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
-    space = loadArmSpace(input, options);
-    const roadmap::ArmSetup& s = space->setup();
+    space = ArmSpace::load(input, options);
+    const collision::ArmWorld& s = space->setup();
     view.setup = &s;
     // Every candidate of the pool, reachable or not: the pool without its reachability test.
     const world::PosePool candidates = world::PosePool::generate(s.scenePtr());
@@ -109,7 +109,7 @@ int run(const ViewOptions& o) {
     view.cycles = explanation.cycles;
   } else {
     problem.emplace(world::Problem::load(input));
-    setup = roadmap::ArmSetup::load(problem->scene->source);
+    setup = collision::ArmWorld::load(problem->scene->source);
     view.setup = setup.get();
     view.problem = &*problem;
     if (!o.plan.empty()) {

@@ -1,13 +1,21 @@
 #pragma once
 // Subcommands register themselves here; main() parses and runs the chosen one.
-// Exit codes: 0 success, 1 not solved / invalid plan (per subcommand), 2 bad input, 3 as documented.
+// Exit codes (docs/cli.md): 0 success, 1 not solved / invalid plan, 2 bad input or usage,
+// 3 a returned plan the validator rejected, 4 an internal error.
 
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "rearrange/core/version.hpp"
+
 namespace rearrange::cli {
+
+/// "rearrange 0.1.0 (git 8c14883)": `rearrange --version` and `rearrange version`.
+inline std::string versionText() {
+  return std::string("rearrange ") + kVersion + " (git " + kGitCommit + ")";
+}
 
 /// Adds a subcommand to `app` and returns the function that runs it (its exit code).
 using CommandSetup = std::function<std::function<int()>(CLI::App& app)>;
@@ -26,6 +34,13 @@ struct CommandRegistrar {
 
 /// The command line as given to main() (argv[0] first).
 std::vector<std::string>& commandLine();
+
+/// `names` separated by ", " (the choices of an option, in help and error messages).
+inline std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
+  return out;
+}
 
 /// The data directory (robots, scenes, problems): $REARRANGE_DATA_DIR, else the source tree's.
 std::string dataDir();

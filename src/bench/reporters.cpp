@@ -14,9 +14,9 @@
 #include <tuple>
 #include <utility>
 
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 namespace rearrange::bench {
 namespace {
@@ -171,7 +171,7 @@ bool BenchmarkProtocol::operator==(const BenchmarkProtocol& o) const {
 
 std::string BenchmarkProtocol::describe() const {
   std::ostringstream out;
-  out << "rearrange " << version << ", seed " << seed << ", "
+  out << "rearrange " << version << " (git " << commit << "), seed " << seed << ", "
       << (timeLimit > 0.0 ? "time limit " + fixed(timeLimit, 1) + " s per run"
                           : std::string("no time limit"))
       << ", "
@@ -188,6 +188,7 @@ std::string runsToJson(const std::vector<RunRecord>& records,
   nlohmann::json described = nlohmann::json::array();
   for (const BenchmarkProtocol& p : protocols)
     described.push_back({{"version", p.version},
+                         {"git_commit", p.commit},
                          {"seed", p.seed},
                          {"time_limit", p.timeLimit},
                          {"work_limit", p.workLimit},
@@ -236,6 +237,8 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       for (const auto& p : doc.at("protocols")) {
         BenchmarkProtocol protocol;
         protocol.version = p.at("version").get<std::string>();
+        protocol.commit = p.contains("git_commit") ? p.at("git_commit").get<std::string>()
+                                                   : std::string("unknown");
         protocol.seed = p.at("seed").get<std::uint64_t>();
         protocol.timeLimit = p.at("time_limit").get<double>();
         protocol.workLimit = p.at("work_limit").get<std::uint64_t>();
@@ -326,11 +329,11 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
   return out.str();
 }
 
-std::string omplLog(const std::string& env, const std::vector<RunRecord>& records,
+std::string omplLog(const std::string& env, int objects, const std::vector<RunRecord>& records,
                     const BenchmarkInfo& info) {
   std::vector<RunRecord> mine;
   for (const auto& r : records)
-    if (r.env == env) mine.push_back(r);
+    if (r.env == env && r.objects == objects) mine.push_back(r);
   const std::vector<Configuration> planners = configurations(mine);
   std::size_t maxRuns = 0;
   for (const auto& p : planners)
@@ -340,16 +343,21 @@ std::string omplLog(const std::string& env, const std::vector<RunRecord>& record
   // Columns that identify the experiment or the planner rather than the run.
   const auto perRun = [](const Column& c) {
     const std::string name = c.name;
-    return name != "env" && name != "method" && name != "mcr";
+    return name != "env" && name != "objects" && name != "method" && name != "mcr";
   };
 
   std::ostringstream out;
   const BenchmarkProtocol protocol =
       info.protocols.empty() ? BenchmarkProtocol() : info.protocols.front();
-  out << "rearrange version " << kVersion << "\n";
-  out << "Experiment rearrange_" << env << "\n";
-  out << "1 experiment properties\n";
+  // The version is one token (the statistics script keeps the line's last): 0.1.0+<commit>.
+  out << "rearrange version " << kVersion
+      << (std::string(kGitCommit) == "unknown" ? std::string() : std::string("+") + kGitCommit)
+      << "\n";
+  // One experiment per (environment, k): Planner Arena compares the planners of one experiment.
+  out << "Experiment rearrange_" << env << "_k" << objects << "\n";
+  out << "2 experiment properties\n";
   out << "environment STRING = " << env << "\n";
+  out << "objects INTEGER = " << objects << "\n";
   out << "Running on " << (info.host.empty() ? "unknown" : info.host) << "\n";
   out << "Starting at " << info.startedAt << "\n";
   out << "<<<|\n" << omplField(info.command) << "\n|>>>\n";
@@ -412,18 +420,26 @@ void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(ErrorKind::Io, dir, "cannot create directory: " + ec.message());
   const std::filesystem::path base(dir);
-  const std::vector<std::string> envs = orderedUnique(records, &RunRecord::env);
-  const std::vector<std::string> files = reportFiles(envs);
+  std::vector<std::pair<std::string, int>> cells;
+  for (const RunRecord& r : records)
+    if (std::find(cells.begin(), cells.end(), std::make_pair(r.env, r.objects)) == cells.end())
+      cells.emplace_back(r.env, r.objects);
+  const std::vector<std::string> files = reportFiles(cells);
   writeFileAtomically((base / files[0]).string(), runsToCsv(records));
   writeFileAtomically((base / files[1]).string(), runsToJson(records, info.protocols));
   writeFileAtomically((base / files[2]).string(), summaryMarkdown(records, info));
-  for (std::size_t i = 0; i < envs.size(); ++i)
-    writeFileAtomically((base / files[3 + i]).string(), omplLog(envs[i], records, info));
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    writeFileAtomically((base / files[3 + i]).string(),
+                        omplLog(cells[i].first, cells[i].second, records, info));
 }
 
-std::vector<std::string> reportFiles(const std::vector<std::string>& envs) {
+std::string omplLogName(const std::string& env, int objects) {
+  return env + "-k" + std::to_string(objects) + ".log";
+}
+
+std::vector<std::string> reportFiles(const std::vector<std::pair<std::string, int>>& cells) {
   std::vector<std::string> files = {"runs.csv", "runs.json", "summary.md"};
-  for (const std::string& env : envs) files.push_back(env + ".log");
+  for (const auto& [env, objects] : cells) files.push_back(omplLogName(env, objects));
   return files;
 }
 

@@ -30,7 +30,7 @@ struct ArmLabels::Index {
   int nx = 0, ny = 0;
   std::vector<std::vector<PoseId>> cells;
 
-  Index(const ArmSetup& setup, const world::PosePool& pool, PoseId firstPose)
+  Index(const collision::ArmWorld& setup, const world::PosePool& pool, PoseId firstPose)
       : first(firstPose), count(static_cast<PoseId>(pool.size())) {
     std::vector<collision::PlacementSet::Placement> placements;
     placements.reserve(pool.size() - static_cast<std::size_t>(first));
@@ -87,7 +87,7 @@ struct ArmLabels::Index {
   }
 };
 
-ArmLabels::ArmLabels(std::shared_ptr<const ArmSetup> setup, const LabeledGraph& graph,
+ArmLabels::ArmLabels(std::shared_ptr<const collision::ArmWorld> setup, const LabeledGraph& graph,
                      const world::PosePool& pool)
     : CachedLabelSource(setup->typeCount(), setup->maxGraspCount()),
       setup_(std::move(setup)),

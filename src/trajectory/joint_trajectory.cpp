@@ -55,7 +55,7 @@ double edgeDuration(const robot::PlanningGroup& group, const Eigen::VectorXd& qa
   return duration;
 }
 
-JointTrajectory makeTrajectory(const roadmap::ArmSetup& setup, const world::Problem& problem,
+JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options) {
   if (!(options.velocityScale > 0.0 && options.velocityScale <= 1.0))
     throw Error(ErrorKind::InvalidArgument, "velocity scale",

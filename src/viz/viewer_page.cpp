@@ -103,7 +103,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
   if (!in.setup) throw Error(ErrorKind::InvalidArgument, "viewer", "no robot setup");
   if (in.trajectory && !in.problem)
     throw Error(ErrorKind::InvalidArgument, "viewer", "a trajectory needs its problem");
-  const roadmap::ArmSetup& setup = *in.setup;
+  const collision::ArmWorld& setup = *in.setup;
   const world::Scene& scene = setup.scene();
   const robot::RobotModel& model = setup.model();
   const robot::PlanningGroup& group = setup.group();

@@ -13,10 +13,11 @@
 #include <string>
 #include <tuple>
 
-#include "../roadmap/arm_test_scene.hpp"
-#include "cli_run.hpp"
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/version.hpp"
+#include "rearrange/planners/method_factory.hpp"
+#include "support/arm_test_scene.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::testing {
 namespace {
@@ -54,7 +55,7 @@ TEST(BenchCli, EveryMethodStopsNearItsTimeLimitAndTheOverrunIsRecorded) {
     stoppedByTheLimit += run.at("status") == "timeout";
     maxOverrun = std::max(maxOverrun, overrun);
   }
-  const auto& all = bench::methodNames();
+  const auto& all = rearrange::methodNames();
   EXPECT_EQ(methods, std::set<std::string>(all.begin(), all.end()));
   EXPECT_GE(stoppedByTheLimit, 1) << "no run met the limit, so none tested it";
   RecordProperty("max_overrun_seconds", std::to_string(maxOverrun));
@@ -84,7 +85,7 @@ int expectSameResultsWithTwoJobs(const std::string& arguments, const ArmTestDir&
 
 TEST(BenchCli, TwoJobsGiveTheSameRunsAsOneUnderAWorkLimit) {
   ArmTestDir dir;
-  const std::size_t methods = bench::methodNames().size();
+  const std::size_t methods = rearrange::methodNames().size();
   const int planarSolved = expectSameResultsWithTwoJobs(
       "--env planar --objects 4,8,12 --runs 2 --methods all --work-limit 200 --time-limit 0", dir,
       "planar", 3 * 2 * methods);
@@ -118,9 +119,28 @@ TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
   const std::string csv = readTextFile(out + "/runs.csv");
   EXPECT_EQ(csv.rfind("env,objects,method,mcr,", 0), 0u) << csv;
   EXPECT_NE(csv.find(",birrt-fmrs,exact,"), std::string::npos) << csv;
-  const std::string log = readTextFile(out + "/planar.log");
+  // One OMPL log, one experiment, per (environment, k).
+  const std::string log = readTextFile(out + "/planar-k2.log");
   EXPECT_NE(log.find("\nbirrt-fmrs\n1 common properties\nmcr STRING = exact\n"), std::string::npos)
       << log;
+  EXPECT_NE(log.find("\nExperiment rearrange_planar_k2\n2 experiment properties\n"
+                     "environment STRING = planar\nobjects INTEGER = 2\n"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("\n2 runs\n"), std::string::npos) << log;
+  EXPECT_NE(readTextFile(out + "/planar-k4.log").find("Experiment rearrange_planar_k4\n"),
+            std::string::npos);
+  // The version and the commit of the build that made the runs are recorded.
+  const std::string commit = kGitCommit;
+  EXPECT_EQ(log.rfind(std::string("rearrange version ") + kVersion +
+                          (commit == "unknown" ? "" : "+" + commit) + "\n",
+                      0),
+            0u)
+      << log;
+  const nlohmann::json protocol =
+      nlohmann::json::parse(readTextFile(out + "/runs.json")).at("protocols").at(0);
+  EXPECT_EQ(protocol.at("version"), kVersion);
+  EXPECT_EQ(protocol.at("git_commit"), commit);
   EXPECT_NE(readTextFile(out + "/summary.md").find("| birrt-fmrs [exact] |"), std::string::npos);
 
   const std::string merged = dir.file("merged");

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "cli_run.hpp"
+#include "support/cli_run.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/viz/viewer_page.hpp"
 

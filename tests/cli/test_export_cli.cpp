@@ -12,9 +12,9 @@
 #include <sstream>
 #include <string>
 
-#include "cli_run.hpp"
+#include "support/cli_run.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
@@ -67,7 +67,7 @@ bool ExportCli::solved_ = false;
 TEST_F(ExportCli, TheTrajectoryReadBackIsAValidPlan) {
   const trajectory::JointTrajectory t = exported("swap.trajectory.json");
   const world::Problem problem = world::Problem::load(kProblem);
-  const auto setup = roadmap::ArmSetup::load(problem.scene->source);
+  const auto setup = collision::ArmWorld::load(problem.scene->source);
   const world::PlanFile original = world::readPlan(plan());
   const world::PlanFile back = trajectory::toPlanFile(t, setup->group());
   ASSERT_EQ(back.plan.moves.size(), original.plan.moves.size());
@@ -99,7 +99,7 @@ TEST_F(ExportCli, TheTrajectoryReadBackIsAValidPlan) {
 TEST_F(ExportCli, EveryJointIsNamedAndNoneExceedsItsVelocityLimit) {
   const trajectory::JointTrajectory t = exported("limits.trajectory.json");
   const world::Problem problem = world::Problem::load(kProblem);
-  const auto setup = roadmap::ArmSetup::load(problem.scene->source);
+  const auto setup = collision::ArmWorld::load(problem.scene->source);
   const robot::RobotModel& model = setup->model();
   std::set<std::string> named(t.jointNames.begin(), t.jointNames.end());
   named.insert(t.fixedJoints.begin(), t.fixedJoints.end());

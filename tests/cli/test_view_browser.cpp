@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "cli_run.hpp"
+#include "support/cli_run.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/viz/viewer_page.hpp"
 

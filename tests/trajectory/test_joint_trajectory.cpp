@@ -10,7 +10,7 @@
 #include <string>
 
 #include "rearrange/core/error.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 
 namespace rearrange::trajectory {
@@ -18,8 +18,8 @@ namespace {
 
 const std::string kData = REARRANGE_DATA_DIR;
 
-const roadmap::ArmSetup& setup() {
-  static const auto s = roadmap::ArmSetup::load(kData + "/scenes/shelf.json");
+const collision::ArmWorld& setup() {
+  static const auto s = collision::ArmWorld::load(kData + "/scenes/shelf.json");
   return *s;
 }
 

@@ -7,10 +7,10 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/core/rng.hpp"
-#include "rearrange/world/json_reader.hpp"
+#include "world/json_reader.hpp"
 
-#include "error_of.hpp"
-#include "temp_dir.hpp"
+#include "support/error_of.hpp"
+#include "support/temp_dir.hpp"
 
 using namespace rearrange;
 using namespace rearrange::world;

@@ -11,14 +11,15 @@
 #include <vector>
 
 #include "rearrange/bench/environment.hpp"
-#include "rearrange/bench/method_registry.hpp"
 #include "rearrange/bench/run_record.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 namespace rearrange::bench {
 
+/// What runBenchmark() runs: object counts, methods, runs, limits, seed and shard.
 struct BenchmarkRequest {
   std::vector<int> objectCounts;     ///< k values
-  std::vector<std::string> methods;  ///< registry names
+  std::vector<std::string> methods;  ///< method names (planners/method_factory.hpp)
   MethodOptions methodOptions;       ///< given to every method (the MCR mode)
   int runs = 15;                     ///< instances per (k)
   double timeLimit = 10.0;           ///< seconds per run (0: none; >= 0)
@@ -28,6 +29,7 @@ struct BenchmarkRequest {
   int shardCount = 1;
 };
 
+/// One finished run, reported to the progress callback of runBenchmark().
 struct BenchmarkProgress {
   std::size_t done = 0;
   std::size_t total = 0;

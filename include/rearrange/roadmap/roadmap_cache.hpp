@@ -2,13 +2,13 @@
 /// @file
 /// RoadmapCache: the arm environment on disk (docs/architecture.md, "Performance model and
 /// caching"). Two files per environment in a cache directory, both named by the environment key:
-///   <key>.roadmap  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
-///   <key>.labels   edge labels computed so far (ArmLabels records), saved on request.
-/// and, for poses added to an environment (a problem's own), <key>.added under the key of the
+///   `<key>.roadmap`  the pose pool, the grasp configurations and the roadmap graph (ArmRoadmap);
+///   `<key>.labels`   edge labels computed so far (ArmLabels records), saved on request;
+/// and, for poses added to an environment (a problem's own), `<key>.added` under the key of the
 /// environment and those poses (labelsKey()): their labels alone.
 /// The key hashes the contents of the scene file, the planning file, the URDF and every mesh
-/// they use, the ArmSetupOptions, every ArmRoadmapOptions field that changes the result (not
-/// `threads`) and the file format version: any change gives another key, hence a rebuild.
+/// they use, the collision::ArmWorldOptions, every ArmRoadmapOptions field that changes the result
+/// (not `threads`) and the file format version: any change gives another key, hence a rebuild.
 ///
 /// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP", "RRARMLBL" or "RRARMADD"), format
 /// version (u32), reserved (u32), key (u64), payload length (u64), payload checksum (FNV-1a 64,
@@ -31,12 +31,14 @@
 #include <memory>
 #include <string>
 
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/roadmap/arm_labels.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
 
 namespace rearrange::roadmap {
 
+/// @brief The arm environment on disk: the `.roadmap` and `.labels` files of one environment key,
+/// checked on read, written atomically.
 class RoadmapCache {
  public:
   /// Version of both file formats (and of the algorithms that fill them).
@@ -50,7 +52,8 @@ class RoadmapCache {
   static std::string defaultDirectory();
   /// The environment key of `setup` built with `options` (see the file comment).
   /// @throws Error(Io) if one of the files cannot be read.
-  static std::uint64_t environmentKey(const ArmSetup& setup, const ArmRoadmapOptions& options);
+  static std::uint64_t environmentKey(const collision::ArmWorld& setup,
+                                      const ArmRoadmapOptions& options);
 
   /// The key of labels for an environment whose pool has poses beyond its own first `poses`
   /// (poses added to it, such as a benchmark's goals): `key` combined with their types and
@@ -63,7 +66,7 @@ class RoadmapCache {
   std::string labelsPath() const;
 
   /// The cached roadmap of `setup`, or null if there is none or it is rejected (reported).
-  std::unique_ptr<ArmRoadmap> loadRoadmap(const ArmSetup& setup) const;
+  std::unique_ptr<ArmRoadmap> loadRoadmap(const collision::ArmWorld& setup) const;
   /// Writes `roadmap` (atomically). Returns false (warned once through the log) if the directory
   /// cannot be created or the file cannot be written.
   bool saveRoadmap(const ArmRoadmap& roadmap) const;
@@ -78,7 +81,7 @@ class RoadmapCache {
   std::size_t saveLabels(const ArmLabels& labels, std::size_t edges, PoseId poses) const;
 
   /// The file of labels of poses added to an environment (a problem's own poses), in a cache
-  /// keyed by them (labelsKey()): <key>.added.
+  /// keyed by them (labelsKey()): `<key>.added`.
   std::string addedLabelsPath() const;
   /// Writes the labels of the poses [basePoses, poses) added to an environment of `baseEdges`
   /// edges and `basePoses` poses, which now has `edges` edges: for the base edges only the added

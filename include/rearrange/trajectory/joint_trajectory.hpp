@@ -54,13 +54,14 @@
 #include <vector>
 
 #include "rearrange/core/ids.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::trajectory {
 
+/// How makeTrajectory() times a plan.
 struct TrajectoryOptions {
   /// Fraction of the URDF velocity limits the trajectory uses, in (0, 1].
   double velocityScale = 1.0;
@@ -119,7 +120,7 @@ double edgeDuration(const robot::PlanningGroup& group, const Eigen::VectorXd& qa
 ///         Error(Mismatch, file.source, ...) for a plan of another problem, a move whose object
 ///         is not in the problem or whose grasp is not of its type, or waypoints of another
 ///         dimension than the group's.
-JointTrajectory makeTrajectory(const roadmap::ArmSetup& setup, const world::Problem& problem,
+JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options = {});
 
 /// The group configuration (robot::PlanningGroup joint order) of `point`.

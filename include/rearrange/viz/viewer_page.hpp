@@ -56,7 +56,7 @@
 #include "rearrange/core/ids.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/geometry/shape.hpp"
-#include "rearrange/roadmap/arm_setup.hpp"
+#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -91,6 +91,7 @@ struct ExplainedObject {
   ObjectId object = kInvalidId;
   bool found = false;
   Move move;  ///< the MCR move when found
+  /// A start or goal pose of another object that the move touches.
   struct Touch {
     ObjectId object = kInvalidId;  ///< the other object
     bool goal = false;             ///< its goal pose (else its start)
@@ -103,7 +104,7 @@ struct ExplainedObject {
 /// mode: both.
 struct ViewerInput {
   std::string title;
-  const roadmap::ArmSetup* setup = nullptr;
+  const collision::ArmWorld* setup = nullptr;
   const world::Problem* problem = nullptr;
   const trajectory::JointTrajectory* trajectory = nullptr;
   std::vector<PoolPose> pool;
