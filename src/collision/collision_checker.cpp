@@ -95,9 +95,8 @@ HeldPlacement placeHeld(const Impl& impl, const Scratch& s, const HeldObject& he
 Scratch& place(const Impl& impl, const GroupConfiguration& q, const HeldObject* held) {
   checkSize(impl, q);
   thread_local Scratch scratch;
-  if (scratch.placedFor != impl.id ||
-      !std::equal(scratch.placedAt.begin(), scratch.placedAt.end(), q.data(),
-                  q.data() + q.size())) {
+  if (scratch.placedFor != impl.id || !std::equal(scratch.placedAt.begin(), scratch.placedAt.end(),
+                                                  q.data(), q.data() + q.size())) {
     scratch.linkPoses.resize(impl.group->movingLinks().size());
     scratch.shapePoses.resize(impl.movingCount);
     scratch.shapeAabbs.resize(impl.movingCount);

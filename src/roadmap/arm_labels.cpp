@@ -20,7 +20,7 @@ constexpr int kCoarseStride = 8;
 /// the swept-AABB candidates. Labelling poses added to the pool uses an index of those alone, so
 /// the batch queries do not walk the whole pool only to skip it.
 struct ArmLabels::Index {
-  static constexpr double kCell = 0.1;  ///< grid cell size (m)
+  static constexpr double kCell = 0.1;      ///< grid cell size (m)
   static constexpr PoseId kScanPoses = 64;  ///< up to this many poses, query() scans them all
 
   PoseId first = 0;
@@ -53,7 +53,9 @@ struct ArmLabels::Index {
     }
   }
 
-  const geometry::Aabb& aabb(PoseId p) const { return set.aabb(static_cast<std::size_t>(p - first)); }
+  const geometry::Aabb& aabb(PoseId p) const {
+    return set.aabb(static_cast<std::size_t>(p - first));
+  }
 
   /// The cells a box covers, clamped to the grid.
   void range(const geometry::Aabb& box, int& x0, int& x1, int& y0, int& y1) const {
@@ -80,8 +82,7 @@ struct ArmLabels::Index {
     for (int x = x0; x <= x1; ++x)
       for (int y = y0; y <= y1; ++y)
         for (PoseId p : cells[static_cast<std::size_t>(x) * ny + y])
-          if (p >= lo && p < hi && aabb(p).overlaps(box))
-            out.push_back(p);
+          if (p >= lo && p < hi && aabb(p).overlaps(box)) out.push_back(p);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
@@ -169,8 +170,8 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   const std::size_t links = checker.armAabbLinks().size();
   const std::size_t pieces = links + bodyCount - 1;
   auto bodyOfPiece = [&](std::size_t piece) { return piece < links ? 0 : piece - links + 1; };
-  thread_local std::vector<geometry::Aabb> fromBoxes, toBoxes;    // per piece, at k0 and k1
-  thread_local std::vector<std::vector<char>> skip, found;         // per body, per pose
+  thread_local std::vector<geometry::Aabb> fromBoxes, toBoxes;  // per piece, at k0 and k1
+  thread_local std::vector<std::vector<char>> skip, found;      // per body, per pose
   thread_local std::vector<const collision::HeldObject*> active;
   thread_local std::vector<const std::vector<char>*> activeSkips;
   thread_local std::vector<std::size_t> activeBody;

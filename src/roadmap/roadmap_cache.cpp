@@ -520,8 +520,7 @@ std::string RoadmapCache::addedLabelsPath() const {
 }
 
 std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t baseEdges,
-                                          PoseId basePoses, std::size_t edges,
-                                          PoseId poses) const {
+                                          PoseId basePoses, std::size_t edges, PoseId poses) const {
   // Only the modes in which every base edge covers the added poses can be extended on load.
   std::vector<LabelMode> complete;
   for (const LabelMode& mode : labels.modes())
@@ -548,8 +547,7 @@ std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t b
 }
 
 std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdges,
-                                          PoseId basePoses, std::size_t edges,
-                                          PoseId poses) const {
+                                          PoseId basePoses, std::size_t edges, PoseId poses) const {
   std::string payload;
   if (!readPayload(addedLabelsPath(), kAddedMagic, payload)) return 0;
   try {
@@ -560,8 +558,7 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
     const std::vector<LabelMode> modes = labels.modes();
     std::vector<LabelMode> complete(r.count(1 + 2 * sizeof(std::int32_t)));
     for (LabelMode& mode : complete) mode = getMode(r, modes);
-    const std::vector<LabelRecord> added =
-        getRecords(r, complete, 0, baseEdges, basePoses, poses);
+    const std::vector<LabelRecord> added = getRecords(r, complete, 0, baseEdges, basePoses, poses);
     const std::vector<LabelRecord> brought = getRecords(r, modes, baseEdges, edges, 0, poses);
     if (!r.done()) throw Corrupt{"trailing bytes"};
     // Every base edge of a complete mode covers the added poses: with the listed labels, or none.
@@ -577,8 +574,7 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
     labels.load(brought, poses);
     return extended + brought.size();
   } catch (const Corrupt& c) {
-    report("cache: rejecting " + addedLabelsPath() + " (" + c.why +
-           "); labels will be recomputed");
+    report("cache: rejecting " + addedLabelsPath() + " (" + c.why + "); labels will be recomputed");
   } catch (const Error& e) {
     report("cache: rejecting " + addedLabelsPath() + " (" + e.what() +
            "); labels will be recomputed");

@@ -234,7 +234,8 @@ ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const roadmap::ProgressLog& log)
   // brought are labelled whole (the searches around those poses use them). Base edges never
   // labelled stay lazy, as the environment is.
   out.computed = labels_->precompute(true, options_.threads, nullptr, baseEdges_);
-  if (added && out.computed > 0) added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
+  if (added && out.computed > 0)
+    added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   return out;
 }
 

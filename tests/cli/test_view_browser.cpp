@@ -20,9 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "support/cli_run.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/viz/viewer_page.hpp"
+#include "support/cli_run.hpp"
+#include "support/page_data.hpp"
 
 namespace rearrange::testing {
 namespace {
@@ -90,8 +91,9 @@ Hsv hsv(double r, double g, double b) {
 
 /// True iff a pixel has the hue of colour "#rrggbb" (lighting changes brightness, not hue).
 bool sameColour(const nlohmann::json& pixel, const std::string& hex) {
-  const Hsv want = hsv(std::stoi(hex.substr(1, 2), nullptr, 16), std::stoi(hex.substr(3, 2), nullptr, 16),
-                       std::stoi(hex.substr(5, 2), nullptr, 16));
+  const Hsv want =
+      hsv(std::stoi(hex.substr(1, 2), nullptr, 16), std::stoi(hex.substr(3, 2), nullptr, 16),
+          std::stoi(hex.substr(5, 2), nullptr, 16));
   const Hsv got = hsv(pixel[0], pixel[1], pixel[2]);
   const double dh = std::abs(std::remainder(got.h - want.h, 360.0));
   return dh < 20 && got.s > 0.35 && got.v > 0.15;
@@ -102,15 +104,17 @@ class ViewBrowser : public ::testing::Test {
   static void SetUpTestSuite() {
     chromium_ = new std::string(findChromium());
     dir_ = new std::string(
-        (fs::temp_directory_path() / ("rearrange_view_test_" + std::to_string(::getpid()))).string());
+        (fs::temp_directory_path() / ("rearrange_view_test_" + std::to_string(::getpid())))
+            .string());
     fs::create_directories(*dir_);
     if (chromium_->empty()) return;
     const std::string common = " --vertices 300 --cache-dir " + sharedCliCacheDir();
-    const CliRun solve = runCli("solve " + kProblem + " --method birrt-fmrs --seed 1 --time-limit 60" +
-                                common + " --out " + file("swap.plan.json"));
+    const CliRun solve =
+        runCli("solve " + kProblem + " --method birrt-fmrs --seed 1 --time-limit 60" + common +
+               " --out " + file("swap.plan.json"));
     ASSERT_EQ(solve.exitCode, 0) << solve.out << solve.err;
-    const CliRun plan = runCli("view " + kProblem + " " + file("swap.plan.json") + " --out " +
-                               file("plan.html"));
+    const CliRun plan =
+        runCli("view " + kProblem + " " + file("swap.plan.json") + " --out " + file("plan.html"));
     ASSERT_EQ(plan.exitCode, 0) << plan.out << plan.err;
     data_ = new nlohmann::json(viz::pageData(readTextFile(file("plan.html"))));
   }
@@ -123,8 +127,9 @@ class ViewBrowser : public ::testing::Test {
   }
   void SetUp() override {
     if (chromium_->empty())
-      GTEST_SKIP() << "no headless Chromium (install chromium-headless-shell, see scripts/setup.sh, "
-                      "or set REARRANGE_CHROMIUM)";
+      GTEST_SKIP()
+          << "no headless Chromium (install chromium-headless-shell, see scripts/setup.sh, "
+             "or set REARRANGE_CHROMIUM)";
     ASSERT_NE(data_, nullptr);
   }
 
@@ -144,7 +149,8 @@ class ViewBrowser : public ::testing::Test {
                                                      const std::string& fragment,
                                                      const std::string& screenshot = "") {
     const char* keep = std::getenv("REARRANGE_SCREENSHOT_DIR");
-    const std::string shot = screenshot.empty() ? "" : (keep ? std::string(keep) : *dir_) + "/" + screenshot;
+    const std::string shot =
+        screenshot.empty() ? "" : (keep ? std::string(keep) : *dir_) + "/" + screenshot;
     const std::string dom =
         capture("cd " + *dir_ + " && " +
                 browser((shot.empty() ? "" : "--screenshot=" + shot + " ") + "--dump-dom",
@@ -166,7 +172,8 @@ class ViewBrowser : public ::testing::Test {
   /// Pixels of probe point `i` with the hue of `colour`.
   static int matching(const nlohmann::json& probe, std::size_t i, const std::string& colour) {
     int n = 0;
-    for (const nlohmann::json& pixel : probe.at("points")[i].at("pixels")) n += sameColour(pixel, colour);
+    for (const nlohmann::json& pixel : probe.at("points")[i].at("pixels"))
+      n += sameColour(pixel, colour);
     return n;
   }
 
@@ -184,15 +191,6 @@ class ViewBrowser : public ::testing::Test {
     const auto p = c.project(X_WO * Eigen::Vector3d(0, 0, 0.5 * h), kWidth, kHeight);
     EXPECT_TRUE(p);
     return p ? *p : Eigen::Vector2d(-1, -1);
-  }
-
-  static Eigen::Isometry3d pose(const nlohmann::json& flat, std::size_t offset = 0) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = Eigen::Vector3d(flat[offset], flat[offset + 1], flat[offset + 2]);
-    X.linear() = Eigen::Quaterniond(flat[offset + 6].get<double>(), flat[offset + 3].get<double>(),
-                                    flat[offset + 4].get<double>(), flat[offset + 5].get<double>())
-                     .toRotationMatrix();
-    return X;
   }
 
   /// Opens the plan page at `frame` probing objects[i] at poses[i], and the background corner
@@ -232,7 +230,7 @@ nlohmann::json* ViewBrowser::data_ = nullptr;
 TEST_F(ViewBrowser, PlanPageAtTheStartInATransferAndAtTheEnd) {
   // Frame 0: the first move's object at its start.
   const std::size_t moved = data_->at("moves")[0].at("object");
-  expectObjectsDrawn(0, {moved}, {pose(data_->at("objects")[moved].at("start"))},
+  expectObjectsDrawn(0, {moved}, {poseAt(data_->at("objects")[moved].at("start"))},
                      "plan_frame_0.png");
 
   // The middle frame of the first move's transfer: the held object follows the gripper.
@@ -248,11 +246,13 @@ TEST_F(ViewBrowser, PlanPageAtTheStartInATransferAndAtTheEnd) {
   ASSERT_TRUE(any) << "no frame holds an object";
   const std::size_t mid = (first + last) / 2;
   const std::size_t o = frames.at("held")[mid];
-  const Eigen::Isometry3d held = pose(frames.at("held_poses"), 7 * mid);
+  const Eigen::Isometry3d held = poseAt(frames.at("held_poses"), 7 * mid);
   // Held, it is away from its start and its goal: its colour can be there only if the page draws
   // it where the gripper is.
-  EXPECT_GT((held.translation() - pose(data_->at("objects")[o].at("start")).translation()).norm(), 0.02);
-  EXPECT_GT((held.translation() - pose(data_->at("objects")[o].at("goal")).translation()).norm(), 0.02);
+  EXPECT_GT((held.translation() - poseAt(data_->at("objects")[o].at("start")).translation()).norm(),
+            0.02);
+  EXPECT_GT((held.translation() - poseAt(data_->at("objects")[o].at("goal")).translation()).norm(),
+            0.02);
   expectObjectsDrawn(mid, {o}, {held}, "plan_mid_transfer.png");
 
   // The last frame: every object at its goal, in its own colour.
@@ -261,7 +261,7 @@ TEST_F(ViewBrowser, PlanPageAtTheStartInATransferAndAtTheEnd) {
   std::vector<Eigen::Isometry3d> goals;
   for (std::size_t i = 0; i < data_->at("objects").size(); ++i) {
     objects.push_back(i);
-    goals.push_back(pose(data_->at("objects")[i].at("goal")));
+    goals.push_back(poseAt(data_->at("objects")[i].at("goal")));
   }
   expectObjectsDrawn(end, objects, goals, "plan_end.png");
 
@@ -272,7 +272,8 @@ TEST_F(ViewBrowser, PlanPageAtTheStartInATransferAndAtTheEnd) {
 
 TEST_F(ViewBrowser, SceneAndExplainPagesDrawWithoutAScriptError) {
   const std::string common = " --vertices 300 --cache-dir " + sharedCliCacheDir();
-  const CliRun scene = runCli("view " + kData + "/scenes/shelf.json --out " + file("scene.html") + common);
+  const CliRun scene =
+      runCli("view " + kData + "/scenes/shelf.json --out " + file("scene.html") + common);
   ASSERT_EQ(scene.exitCode, 0) << scene.out << scene.err;
   const nlohmann::json sceneData = viz::pageData(readTextFile(file("scene.html")));
   EXPECT_EQ(sceneData.at("mode"), "scene");

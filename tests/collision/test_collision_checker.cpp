@@ -265,8 +265,7 @@ TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
       std::sort(both.begin(), both.end());
       both.erase(std::unique(both.begin(), both.end()), both.end());
       EXPECT_EQ(both, alone) << "trial " << trial << " body " << b;
-      for (int p : hits[b])
-        heldOnlyHits += !std::binary_search(hits[0].begin(), hits[0].end(), p);
+      for (int p : hits[b]) heldOnlyHits += !std::binary_search(hits[0].begin(), hits[0].end(), p);
     }
     // bodyAabbs(): the arm's link boxes, then each held object's.
     c.bodyAabbs(q, bodies, boxes);

@@ -237,9 +237,9 @@ TEST(PathSearch, ForcedEdgesRaiseTheCountBound) {
 
   // The two-way graph of TradesLengthForFewerLabels with the goal's only edge labelled {8}.
   roadmap::LabeledGraph twoWays(2);
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0),
-                                   Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 0),
-                                   Eigen::Vector2d(3, 0)})
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(2, 0),
+        Eigen::Vector2d(3, 0)})
     twoWays.addVertex(p);
   const EdgeId a = twoWays.addEdge(0, 1);
   twoWays.addEdge(1, 3);

@@ -315,8 +315,8 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
       ASSERT_EQ(a.blocked, b.blocked) << "edge " << e;
       const std::vector<PoseId> got(b.poses.begin(), b.poses.end());
       ASSERT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()), got) << "edge " << e;
-      addedHits += static_cast<std::size_t>(
-          std::count_if(got.begin(), got.end(), [&](PoseId p) { return p >= first->basePoseCount(); }));
+      addedHits += static_cast<std::size_t>(std::count_if(
+          got.begin(), got.end(), [&](PoseId p) { return p >= first->basePoseCount(); }));
     }
   EXPECT_GT(addedHits, 0u) << "the added poses are labels of some edges";
   EXPECT_EQ(second->labels().labelsComputed(), 0u);

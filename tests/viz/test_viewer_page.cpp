@@ -8,20 +8,12 @@
 
 #include "rearrange/collision/arm_world.hpp"
 #include "rearrange/viz/viewer_page.hpp"
+#include "support/page_data.hpp"
 
 namespace rearrange::viz {
 namespace {
 
 const std::string kData = REARRANGE_DATA_DIR;
-
-Eigen::Isometry3d poseAt(const nlohmann::json& flat, std::size_t offset) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(flat[offset], flat[offset + 1], flat[offset + 2]);
-  X.linear() = Eigen::Quaterniond(flat[offset + 6].get<double>(), flat[offset + 3].get<double>(),
-                                  flat[offset + 4].get<double>(), flat[offset + 5].get<double>())
-                   .toRotationMatrix();
-  return X;
-}
 
 TEST(Camera, ProjectsLikeAThreeJsPerspectiveCamera) {
   Camera c;
@@ -78,14 +70,16 @@ TEST(ObjectColour, DistinctAndSaturated) {
   for (std::size_t i = 0; i < 16; ++i) {
     for (std::size_t j = 0; j < i; ++j) EXPECT_NE(objectColour(i), objectColour(j));
     const std::string c = objectColour(i);
-    const int r = std::stoi(c.substr(1, 2), nullptr, 16), g = std::stoi(c.substr(3, 2), nullptr, 16),
+    const int r = std::stoi(c.substr(1, 2), nullptr, 16),
+              g = std::stoi(c.substr(3, 2), nullptr, 16),
               b = std::stoi(c.substr(5, 2), nullptr, 16);
     EXPECT_GT(std::max({r, g, b}) - std::min({r, g, b}), 90) << c;  // not grey
   }
 }
 
 TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
-  const world::Problem problem = world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
+  const world::Problem problem =
+      world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
   const auto setup = collision::ArmWorld::load(problem.scene->source);
   ViewerInput input;
   input.title = "swap";
@@ -104,7 +98,7 @@ TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
   for (std::size_t i = 0; i < links.size(); ++i) {
     if (links[i].at("name") != tip) continue;
     found = true;
-    const Eigen::Isometry3d X = poseAt(data.at("static_link_poses"), 7 * i);
+    const Eigen::Isometry3d X = rearrange::testing::poseAt(data.at("static_link_poses"), 7 * i);
     EXPECT_TRUE(X.isApprox(setup->group().tipPose(setup->home()), 1e-4));
   }
   // The tip has no collision shape of its own; its fingers do, and move with the group.
@@ -126,7 +120,8 @@ TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
 }
 
 TEST(ViewerData, NamesThatLookLikeMarkupStayInsideTheDataScript) {
-  const world::Problem problem = world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
+  const world::Problem problem =
+      world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
   const auto setup = collision::ArmWorld::load(problem.scene->source);
   ViewerInput input;
   input.title = "</script><script>alert(1)</script>";

@@ -422,11 +422,10 @@ class LayeredSearch {
       };
       for (const auto& other : sets)
         if (subset(other, d)) return;
-      sets.erase(std::remove_if(sets.begin(), sets.end(),
-                                [&](const std::vector<std::uint64_t>& other) {
-                                  return subset(d, other);
-                                }),
-                 sets.end());
+      sets.erase(
+          std::remove_if(sets.begin(), sets.end(),
+                         [&](const std::vector<std::uint64_t>& other) { return subset(d, other); }),
+          sets.end());
       sets.push_back(d);
     };
     // Transitions go to later layers: from the last layer back.
@@ -443,7 +442,8 @@ class LayeredSearch {
         if (!forcedEdge(graph, source, query, l, t.vertex, true, through) ||
             !forcedEdge(graph, source, query, t.toLayer, t.vertex, false, through))
           continue;
-        for (const std::vector<std::uint64_t>& next : forced_[static_cast<std::size_t>(t.toLayer)]) {
+        for (const std::vector<std::uint64_t>& next :
+             forced_[static_cast<std::size_t>(t.toLayer)]) {
           std::vector<std::uint64_t> d = through;
           for (std::size_t w = 0; w < words_; ++w) d[w] |= next[w];
           add(sets, d);
