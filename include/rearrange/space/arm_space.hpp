@@ -186,18 +186,17 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t saveLabels() const;
   /// Loads the labels saved in the cache. Returns the number of entries loaded.
   std::size_t loadLabels();
-  /// Labels the poses added since the label cache was set (a problem's own poses, addPose())
-  /// on every edge already labelled, and the edges their grasp vertices brought, in every mode a
-  /// search can ask for, once:
-  /// loaded from the cache where a run with the same added poses saved them
-  /// (roadmap::RoadmapCache::saveAddedLabels(), keyed by the environment and those poses), else
-  /// computed on the roadmap options' threads (edges whose swept region misses every added pose
-  /// cost nothing) and saved there. Without it, the searches label them edge by edge, every run.
-  /// Returns the number of (edge, mode) entries loaded and computed.
+  /// What labelAddedPoses() did: (edge, mode) entries loaded from the cache and computed.
   struct AddedLabels {
     std::size_t loaded = 0;
     std::size_t computed = 0;
   };
+  /// Labels the poses added since the label cache was set (a problem's own poses, addPose()) on
+  /// every edge already labelled, and the edges their grasp vertices brought, in every mode a
+  /// search can ask for, once: loaded from the cache where a run with the same added poses saved
+  /// them (roadmap::RoadmapCache::saveAddedLabels(), keyed by the environment and those poses),
+  /// else computed on the roadmap options' threads and saved there. Without it, the searches
+  /// label them edge by edge, every run.
   AddedLabels labelAddedPoses(const roadmap::ProgressLog& log = nullptr);
 
  private:
