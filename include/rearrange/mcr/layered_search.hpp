@@ -407,7 +407,7 @@ class LayeredSearch {
   }
 
   /// Fills forced_ (see the file comment): per layer, the label sets D of the ways to the goal,
-  /// none a superset of another. False if no layer of the start can reach the goal.
+  /// none a superset of another. False if the start's layer has no way to the goal open.
   bool forcedSets(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
                   const LayeredQuery& query) {
     const int layerCount = static_cast<int>(query.layers.size());
