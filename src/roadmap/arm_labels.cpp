@@ -437,7 +437,7 @@ void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPo
 std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log,
                                   std::size_t computeFrom) {
   const auto poses = static_cast<PoseId>(pool_.size());
-  index(0);  // built here, before the threads read it
+  index(0);  // built here, so the threads do not wait on its lock while one of them builds it
   const std::vector<LabelMode> todo =
       transfer ? usedModes() : std::vector<LabelMode>{LabelMode::transit()};
   const auto edges = static_cast<EdgeId>(graph_.edgeCount());

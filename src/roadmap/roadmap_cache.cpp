@@ -230,6 +230,11 @@ void RoadmapCache::report(const std::string& line) const {
   if (log_) log_(line);
 }
 
+void RoadmapCache::reject(const std::string& path, const std::string& why,
+                          const char* instead) const {
+  report("cache: rejecting " + path + " (" + why + "); " + instead);
+}
+
 bool RoadmapCache::readPayload(const std::string& path, const char* magic,
                                std::string& payload) const {
   std::error_code ec;
@@ -241,12 +246,12 @@ bool RoadmapCache::readPayload(const std::string& path, const char* magic,
     report(std::string("cache: cannot read ") + e.what() + "; rebuilding");
     return false;
   }
-  auto reject = [&](const std::string& why) {
-    report("cache: rejecting " + path + " (" + why + "); rebuilding");
+  auto rejected = [&](const std::string& why) {
+    reject(path, why, "rebuilding");
     return false;
   };
-  if (bytes.size() < kHeaderSize) return reject("shorter than its header");
-  if (std::memcmp(bytes.data(), magic, 8) != 0) return reject("not a cache file of this kind");
+  if (bytes.size() < kHeaderSize) return rejected("shorter than its header");
+  if (std::memcmp(bytes.data(), magic, 8) != 0) return rejected("not a cache file of this kind");
   std::uint32_t version;
   std::uint64_t key, length, checksum, headerChecksum;
   std::memcpy(&version, bytes.data() + 8, 4);
@@ -255,12 +260,12 @@ bool RoadmapCache::readPayload(const std::string& path, const char* magic,
   std::memcpy(&checksum, bytes.data() + 32, 8);
   std::memcpy(&headerChecksum, bytes.data() + 40, 8);
   if (Fnv1a().bytes(bytes.data(), 40).value() != headerChecksum)
-    return reject("header checksum mismatch");
-  if (version != kFormatVersion) return reject("format version " + std::to_string(version));
-  if (key != key_) return reject("written for another environment key");
-  if (length != bytes.size() - kHeaderSize) return reject("truncated or padded payload");
+    return rejected("header checksum mismatch");
+  if (version != kFormatVersion) return rejected("format version " + std::to_string(version));
+  if (key != key_) return rejected("written for another environment key");
+  if (length != bytes.size() - kHeaderSize) return rejected("truncated or padded payload");
   if (Fnv1a().bytes(bytes.data() + kHeaderSize, length).value() != checksum)
-    return reject("payload checksum mismatch");
+    return rejected("payload checksum mismatch");
   payload = bytes.substr(kHeaderSize);
   return true;
 }
@@ -421,22 +426,26 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const collision::ArmWorld&
     if (!r.done()) throw Corrupt{"trailing bytes"};
     return roadmap;
   } catch (const Corrupt& c) {
-    report("cache: rejecting " + roadmapPath() + " (" + c.why + "); rebuilding");
+    reject(roadmapPath(), c.why, "rebuilding");
   } catch (const Error& e) {
-    report("cache: rejecting " + roadmapPath() + " (" + e.what() + "); rebuilding");
+    reject(roadmapPath(), e.what(), "rebuilding");
   }
   return nullptr;
 }
 
 namespace {
 
+void putMode(Writer& w, const LabelMode& mode) {
+  w.put<std::uint8_t>(static_cast<std::uint8_t>(mode.kind));
+  w.put<TypeId>(mode.heldType);
+  w.put<GraspId>(mode.grasp);
+}
+
 void putRecords(Writer& w, const std::vector<LabelRecord>& records) {
   w.put<std::uint64_t>(records.size());
   for (const LabelRecord& rec : records) {
     w.put<EdgeId>(rec.edge);
-    w.put<std::uint8_t>(static_cast<std::uint8_t>(rec.mode.kind));
-    w.put<TypeId>(rec.mode.heldType);
-    w.put<GraspId>(rec.mode.grasp);
+    putMode(w, rec.mode);
     w.put<std::uint8_t>(rec.blocked ? 1 : 0);
     for (int i = 0; i < 3; ++i) w.put<double>(rec.swept.min[i]);
     for (int i = 0; i < 3; ++i) w.put<double>(rec.swept.max[i]);
@@ -508,9 +517,9 @@ std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseI
     labels.load(records, poses);
     return records.size();
   } catch (const Corrupt& c) {
-    report("cache: rejecting " + labelsPath() + " (" + c.why + "); labels will be recomputed");
+    reject(labelsPath(), c.why, "labels will be recomputed");
   } catch (const Error& e) {
-    report("cache: rejecting " + labelsPath() + " (" + e.what() + "); labels will be recomputed");
+    reject(labelsPath(), e.what(), "labels will be recomputed");
   }
   return 0;
 }
@@ -536,11 +545,7 @@ std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t b
   w.put<std::uint64_t>(edges);
   w.put<PoseId>(poses);
   w.put<std::uint64_t>(complete.size());
-  for (const LabelMode& mode : complete) {
-    w.put<std::uint8_t>(static_cast<std::uint8_t>(mode.kind));
-    w.put<TypeId>(mode.heldType);
-    w.put<GraspId>(mode.grasp);
-  }
+  for (const LabelMode& mode : complete) putMode(w, mode);
   putRecords(w, added);
   putRecords(w, brought);
   return writeFile(addedLabelsPath(), kAddedMagic, w.bytes()) ? added.size() + brought.size() : 0;
@@ -574,10 +579,9 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
     labels.load(brought, poses);
     return extended + brought.size();
   } catch (const Corrupt& c) {
-    report("cache: rejecting " + addedLabelsPath() + " (" + c.why + "); labels will be recomputed");
+    reject(addedLabelsPath(), c.why, "labels will be recomputed");
   } catch (const Error& e) {
-    report("cache: rejecting " + addedLabelsPath() + " (" + e.what() +
-           "); labels will be recomputed");
+    reject(addedLabelsPath(), e.what(), "labels will be recomputed");
   }
   return 0;
 }

@@ -415,17 +415,13 @@ class LayeredSearch {
     std::vector<std::uint64_t> through(words_);
     auto add = [&](std::vector<std::vector<std::uint64_t>>& sets,
                    const std::vector<std::uint64_t>& d) {
-      auto subset = [&](const std::vector<std::uint64_t>& a, const std::vector<std::uint64_t>& b) {
-        for (std::size_t w = 0; w < words_; ++w)
-          if (a[w] & ~b[w]) return false;
-        return true;
-      };
       for (const auto& other : sets)
-        if (subset(other, d)) return;
-      sets.erase(
-          std::remove_if(sets.begin(), sets.end(),
-                         [&](const std::vector<std::uint64_t>& other) { return subset(d, other); }),
-          sets.end());
+        if (subset(other.data(), d.data())) return;
+      sets.erase(std::remove_if(sets.begin(), sets.end(),
+                                [&](const std::vector<std::uint64_t>& other) {
+                                  return subset(d.data(), other.data());
+                                }),
+                 sets.end());
       sets.push_back(d);
     };
     // Transitions go to later layers: from the last layer back.

@@ -102,6 +102,8 @@ class RoadmapCache {
   /// False (warned once per process) if the file cannot be written.
   bool writeFile(const std::string& path, const char* magic, const std::string& payload) const;
   void report(const std::string& line) const;
+  /// Reports a cache file that does not decode, and what happens instead.
+  void reject(const std::string& path, const std::string& why, const char* instead) const;
 
   std::string directory_;
   std::uint64_t key_;
