@@ -51,19 +51,21 @@ Scene& scene(int kind, int k) {
   for (const MoveQuery& q : s.queries) {
     // Warms the label cache for both strategies.
     s.greedyLabels.push_back(
-        s.space->mcrMove(q, McrMode::Greedy, Termination::never()).labels.size());
-    s.space->mcrMove(q, McrMode::Exact, Termination::never());
+        s.space->findMove(q.with(mcr::Strategy::Greedy), Termination::never()).labels.size());
+    s.space->findMove(q.with(mcr::Strategy::Exact), Termination::never());
   }
   return s;
 }
 
-void mcrQueries(benchmark::State& state, McrMode mode) {
+void mcrQueries(benchmark::State& state, mcr::Strategy strategy) {
   Scene& s = scene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  std::vector<MoveQuery> queries;
+  for (const MoveQuery& q : s.queries) queries.push_back(q.with(strategy));
   double nodes = 0, labels = 0, greedyOptimal = 0;
   for (auto _ : state) {
     nodes = labels = greedyOptimal = 0;
-    for (std::size_t i = 0; i < s.queries.size(); ++i) {
-      const MoveResult r = s.space->mcrMove(s.queries[i], mode, Termination::never());
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      const MoveResult r = s.space->findMove(queries[i], Termination::never());
       nodes += static_cast<double>(r.counters.nodesExpanded);
       labels += static_cast<double>(r.labels.size());
       greedyOptimal += r.labels.size() == s.greedyLabels[i] ? 1 : 0;
@@ -74,7 +76,7 @@ void mcrQueries(benchmark::State& state, McrMode mode) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * s.queries.size()));
   state.counters["nodes/query"] = nodes / n;
   state.counters["labels/query"] = labels / n;
-  if (mode == McrMode::Exact) state.counters["greedy=exact"] = greedyOptimal / n;
+  if (strategy == mcr::Strategy::Exact) state.counters["greedy=exact"] = greedyOptimal / n;
   state.SetLabel(state.range(0) == 0 ? "open" : "cluttered");
 }
 
@@ -99,14 +101,16 @@ ArmScene& armScene() {
 }
 
 /// Whole-move MCR queries on the arm: queries/s (items) and expanded states/s.
-void armMcrQueries(benchmark::State& state, McrMode mode) {
+void armMcrQueries(benchmark::State& state, mcr::Strategy strategy) {
   ArmScene& s = armScene();
+  std::vector<MoveQuery> queries;
+  for (const MoveQuery& q : s.queries) queries.push_back(q.with(strategy));
   ManipulationSpace& space = s.environment->space();
   double nodes = 0;
   for (auto _ : state) {
     nodes = 0;
-    for (const MoveQuery& q : s.queries) {
-      const MoveResult r = space.mcrMove(q, mode, Termination::never());
+    for (const MoveQuery& q : queries) {
+      const MoveResult r = space.findMove(q, Termination::never());
       nodes += static_cast<double>(r.counters.nodesExpanded);
       benchmark::DoNotOptimize(r.move.transfer.data());
     }
@@ -117,11 +121,11 @@ void armMcrQueries(benchmark::State& state, McrMode mode) {
                                                   benchmark::Counter::kIsRate);
 }
 
-void BM_ArmGreedyMcr(benchmark::State& state) { armMcrQueries(state, McrMode::Greedy); }
-void BM_ArmExactMcr(benchmark::State& state) { armMcrQueries(state, McrMode::Exact); }
+void BM_ArmGreedyMcr(benchmark::State& state) { armMcrQueries(state, mcr::Strategy::Greedy); }
+void BM_ArmExactMcr(benchmark::State& state) { armMcrQueries(state, mcr::Strategy::Exact); }
 
-void BM_GreedyMcr(benchmark::State& state) { mcrQueries(state, McrMode::Greedy); }
-void BM_ExactMcr(benchmark::State& state) { mcrQueries(state, McrMode::Exact); }
+void BM_GreedyMcr(benchmark::State& state) { mcrQueries(state, mcr::Strategy::Greedy); }
+void BM_ExactMcr(benchmark::State& state) { mcrQueries(state, mcr::Strategy::Exact); }
 
 void sceneArgs(benchmark::internal::Benchmark* b) {
   for (int kind : {0, 1})

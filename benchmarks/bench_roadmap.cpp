@@ -113,7 +113,7 @@ void mcrQuery(benchmark::State& state, bool cold) {
       space.labels().clearCache();
       state.ResumeTiming();
     }
-    const MoveResult r = space.mcrMove(q, McrMode::Greedy, Termination::never());
+    const MoveResult r = space.findMove(q.with(mcr::Strategy::Greedy), Termination::never());
     if (!r.found) state.SkipWithError("no move found");
     labels += r.labels.size();
     expanded += r.counters.nodesExpanded;

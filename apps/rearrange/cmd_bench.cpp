@@ -256,7 +256,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
   const std::vector<std::string> methods = rearrange::parseMethodList(opt.methods);
   rearrange::MethodOptions methodOptions;
-  methodOptions.mcrMode = rearrange::parseMcrMode(opt.mcr);
+  methodOptions.mcr = rearrange::parseMcrStrategy(opt.mcr);
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
@@ -299,7 +299,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   protocol.roadmapVertices = opt.vertices;
   info.protocols = {protocol};
   std::cerr << "MCR queries (fmrs, prm-fmrs, birrt-fmrs): "
-            << rearrange::mcrModeName(methodOptions.mcrMode) << "\n";
+            << rearrange::mcr::strategyName(methodOptions.mcr) << "\n";
 
   // Build (or load) every environment first: the precomputation is timed on its own, and shard
   // processes then find the roadmap in the cache.
@@ -353,7 +353,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     const std::string prefix =
         opt.shard.empty() ? "[" + name + "] " : "[" + name + " shard " + opt.shard + "] ";
     auto part = bench::runBenchmark(
-        *built[i], requests[i], [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
+        *built[i], requests[i],
+        [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
           const double eta = p.done ? p.elapsedSeconds / p.done * (p.total - p.done) : 0.0;
           std::cerr << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
                     << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "

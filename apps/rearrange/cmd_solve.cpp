@@ -41,7 +41,7 @@ int run(const SolveOptions& o) {
     throw Error(ErrorKind::UnknownName, "--method",
                 "'" + o.method + "' is not a method; choose " + joined(methodNames()));
   rearrange::MethodOptions methodOptions;
-  methodOptions.mcrMode = rearrange::parseMcrMode(o.mcr);
+  methodOptions.mcr = rearrange::parseMcrStrategy(o.mcr);
   const bool usesMcr = rearrange::usesMcr(o.method);
   // A plan that could not be written would be found out only after the solve.
   if (!o.out.empty()) checkOutputFile(o.out);

@@ -24,19 +24,19 @@ struct TouchedPose {
 
 struct ObjectExplanation {
   ObjectId object = kInvalidId;
-  MoveQuery query;             ///< fmRS's MCR query for it
-  ObjectId blocker = -1;       ///< an object that stays put on its goal, or -1
-  bool alone = false;          ///< it has a move from start to goal with no other object present
-  MoveResult mcr;              ///< its MCR move (found false if none, or if a blocker stays)
+  MoveQuery query;        ///< fmRS's MCR query for it
+  ObjectId blocker = -1;  ///< an object that stays put on its goal, or -1
+  bool alone = false;     ///< it has a move from start to goal with no other object present
+  MoveResult mcr;         ///< its MCR move (found false if none, or if a blocker stays)
   std::vector<TouchedPose> touches;
 };
 
 struct Explanation {
   std::vector<ObjectId> objects;  ///< the objects that must move
   std::vector<ObjectExplanation> perObject;
-  std::size_t edges = 0;                       ///< edges of the constraint graph
-  std::vector<std::vector<ObjectId>> cycles;   ///< its components of two or more objects
-  bool allFound = true;                        ///< every object has an MCR move
+  std::size_t edges = 0;                      ///< edges of the constraint graph
+  std::vector<std::vector<ObjectId>> cycles;  ///< its components of two or more objects
+  bool allFound = true;                       ///< every object has an MCR move
   bool monotone() const { return allFound && cycles.empty(); }
 };
 
@@ -48,7 +48,8 @@ std::string explanationLine(const ObjectExplanation& e, const NameOf& name) {
   if (!e.mcr.found) return "no move past the objects that stay put";
   if (e.touches.empty()) return "move touches nothing";
   nlohmann::json list = nlohmann::json::array();
-  for (const TouchedPose& t : e.touches) list.push_back(name(t.object) + (t.goal ? "@goal" : "@start"));
+  for (const TouchedPose& t : e.touches)
+    list.push_back(name(t.object) + (t.goal ? "@goal" : "@start"));
   return "move touches " + list.dump();
 }
 
@@ -67,13 +68,14 @@ inline Explanation explainProblem(const ProblemEnvironment& env) {
       if (other != e.object && instance.goal[other] == instance.start[other] &&
           env.space->posesOverlap(e.query.to, instance.start[other]))
         e.blocker = other;
-    if (e.blocker < 0) e.mcr = env.space->mcrMove(e.query, McrMode::Greedy, Termination::never());
+    if (e.blocker < 0) e.mcr = env.space->findMove(e.query, Termination::never());
     e.alone = e.mcr.found;
     if (!e.alone) {
       MoveQuery empty = e.query;
       empty.hard.clear();
       empty.soft.clear();
-      e.alone = env.space->feasibleMove(empty, Termination::never()).found;
+      empty.strategy = mcr::Strategy::Feasible;
+      e.alone = env.space->findMove(empty, Termination::never()).found;
     }
     out.allFound = out.allFound && e.mcr.found;
     if (e.mcr.found) {

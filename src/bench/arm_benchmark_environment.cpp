@@ -149,7 +149,7 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
     // others (bin corners whose few reachable grasps lead nowhere) no method can solve the
     // instance, and the benchmark would measure the pose pool, not the planners.
     for (PoseId p : candidates(beer_))
-      if (space_->feasibleMove(MoveQuery{0, p, goals_[0], {}, {}}, Termination::never()).found)
+      if (space_->findMove(MoveQuery{0, p, goals_[0], {}, {}}, Termination::never()).found)
         beerStarts_.candidates.push_back(p);
     beerStarts_.minSpacing = kShelfSpacing;
   }

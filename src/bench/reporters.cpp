@@ -43,7 +43,7 @@ std::vector<std::string> orderedUnique(const std::vector<RunRecord>& records,
   return out;
 }
 
-// A method and its MCR mode: what a summary cell and an OMPL planner block are of.
+// A method and its MCR strategy: what a summary cell and an OMPL planner block are of.
 using Configuration = std::pair<std::string, std::string>;
 
 std::vector<Configuration> configurations(const std::vector<RunRecord>& records) {
@@ -258,8 +258,9 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       r.objects = row.at("objects").get<int>();
       r.method = row.at("method").get<std::string>();
       // Files from before the option existed: every MCR query was greedy.
-      r.mcr = row.contains("mcr") ? row.at("mcr").get<std::string>()
-                                  : (usesMcr(r.method) ? mcrModeName(McrMode::Greedy) : "");
+      r.mcr = row.contains("mcr")
+                  ? row.at("mcr").get<std::string>()
+                  : (usesMcr(r.method) ? mcr::strategyName(mcr::Strategy::Greedy) : "");
       r.run = row.at("run").get<int>();
       r.seed = row.at("seed").get<std::uint64_t>();
       r.solved = row.at("solved").get<bool>();
@@ -371,7 +372,7 @@ std::string omplLog(const std::string& env, int objects, const std::vector<RunRe
   const auto& cols = columns();
   for (const auto& planner : planners) {
     out << planner.first << "\n";
-    // The MCR mode is a setting of the planner: ompl_benchmark_statistics keeps one planner
+    // The MCR strategy is a setting of the planner: ompl_benchmark_statistics keeps one planner
     // configuration per (name, settings).
     if (planner.second.empty()) {
       out << "0 common properties\n";

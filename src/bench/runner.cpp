@@ -111,7 +111,7 @@ std::vector<RunRecord> runBenchmark(
         rec.env = env.name();
         rec.objects = k;
         rec.method = method;
-        rec.mcr = usesMcr(method) ? mcrModeName(request.methodOptions.mcrMode) : "";
+        rec.mcr = usesMcr(method) ? mcr::strategyName(request.methodOptions.mcr) : "";
         rec.run = run;
         rec.seed = seed;
         rec.timeLimit = std::max(0.0, request.timeLimit);

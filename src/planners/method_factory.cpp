@@ -40,7 +40,7 @@ std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSp
   if (name == "pp") return std::make_unique<PickPlace>(space);
   if (name == "mrs") return std::make_unique<MRS>(space);
   FmrsOptions fmrs;
-  fmrs.mcrMode = options.mcrMode;
+  fmrs.mcr = options.mcr;
   return std::make_unique<FMRS>(space, fmrs);
 }
 
@@ -83,13 +83,11 @@ bool usesMcr(const std::string& name) {
   return partsOf(name).second == "fmrs";
 }
 
-std::string mcrModeName(McrMode mode) { return mode == McrMode::Exact ? "exact" : "greedy"; }
-
-McrMode parseMcrMode(const std::string& name) {
-  for (McrMode mode : {McrMode::Greedy, McrMode::Exact})
-    if (name == mcrModeName(mode)) return mode;
+mcr::Strategy parseMcrStrategy(const std::string& name) {
+  for (mcr::Strategy strategy : {mcr::Strategy::Greedy, mcr::Strategy::Exact})
+    if (name == mcr::strategyName(strategy)) return strategy;
   throw Error(ErrorKind::InvalidArgument, "--mcr",
-              "'" + name + "' is not an MCR mode; choose greedy or exact");
+              "'" + name + "' is not an MCR strategy; choose greedy or exact");
 }
 
 std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpace& space,

@@ -6,7 +6,6 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/mcr/move_search.hpp"
-#include "rearrange/space/roadmap_move.hpp"
 
 namespace rearrange {
 
@@ -97,17 +96,7 @@ const roadmap::GraspConfiguration* ArmSpace::graspConfiguration(PoseId pose, Gra
   return nullptr;
 }
 
-MoveResult ArmSpace::feasibleMove(const MoveQuery& query, const Termination& termination) {
-  return runQuery(query, mcr::Strategy::Feasible, termination);
-}
-
-MoveResult ArmSpace::mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) {
-  return runQuery(query, mode == McrMode::Exact ? mcr::Strategy::Exact : mcr::Strategy::Greedy,
-                  termination);
-}
-
-MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
-                              const Termination& termination) {
+MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termination) {
   const char* where = "ArmSpace move query";
   checkPose(query.from, where);
   checkPose(query.to, where);
@@ -120,8 +109,8 @@ MoveResult ArmSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
-  return searchRoadmapMove(search_, roadmap_->graph, *labels_, query, type,
-                           setup_->graspSet(type).graspClasses(), strategy, termination);
+  return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
+                       setup_->graspSet(type).graspClasses(), termination);
 }
 
 std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {
@@ -129,28 +118,62 @@ std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<Pos
   checkPose(move.from, where);
   for (PoseId p : poses) checkPose(p, where);
   const TypeId type = roadmap_->pool.type(move.from);
-  if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= setup_->graspSet(type).size())
+  const world::GraspSet& grasps = setup_->graspSet(type);
+  if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= grasps.size())
     throw Error(ErrorKind::InvalidArgument, where,
                 "grasp " + std::to_string(move.grasp) + " out of range");
   const auto end = static_cast<PoseId>(poseCount());
   std::vector<char> hit(poseCount(), 0);
+  const roadmap::LabeledGraph& graph = roadmap_->graph;
+  // `edgeMode` labels the roadmap's edges; `held` is the motion as the move holds the object
+  // (the same set of poses: the grasps of a class hold it in the same space).
   auto motion = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                    const roadmap::LabelMode& mode) {
-    for (PoseId p : labels_->motionLabels(a, b, mode, 0, end)) hit[static_cast<std::size_t>(p)] = 1;
+                    const roadmap::LabelMode& edgeMode, const roadmap::LabelMode& held) {
+    const VertexId va = vertexAt(a), vb = vertexAt(b);
+    const EdgeId edge = va == kInvalidId || vb == kInvalidId ? kInvalidId : graph.findEdge(va, vb);
+    if (edge != kInvalidId) {
+      const roadmap::EdgeLabels labels = labels_->labels(edge, edgeMode);
+      if (!labels.blocked) {
+        for (PoseId p : labels.poses) hit[static_cast<std::size_t>(p)] = 1;
+        return;
+      }
+    }
+    for (PoseId p : labels_->motionLabels(a, b, held, 0, end)) hit[static_cast<std::size_t>(p)] = 1;
   };
-  auto sweep = [&](const JointPath& path, const roadmap::LabelMode& mode) {
-    if (path.size() == 1) motion(path[0], path[0], mode);
-    for (std::size_t i = 0; i + 1 < path.size(); ++i) motion(path[i], path[i + 1], mode);
+  auto sweep = [&](const JointPath& path, const roadmap::LabelMode& edgeMode,
+                   const roadmap::LabelMode& held) {
+    if (path.size() == 1) motion(path[0], path[0], edgeMode, held);
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) motion(path[i], path[i + 1], edgeMode, held);
   };
-  sweep(move.transitIn, roadmap::LabelMode::transit());
-  sweep(move.transfer, roadmap::LabelMode::transfer(type, move.grasp));
-  sweep(move.transitOut, roadmap::LabelMode::transit());
+  const roadmap::LabelMode transit = roadmap::LabelMode::transit();
+  sweep(move.transitIn, transit, transit);
+  sweep(move.transfer, roadmap::LabelMode::transfer(type, grasps.graspClass(move.grasp)),
+        roadmap::LabelMode::transfer(type, move.grasp));
+  sweep(move.transitOut, transit, transit);
   std::vector<PoseId> out;
   for (PoseId p : poses)
     if (hit[static_cast<std::size_t>(p)]) out.push_back(p);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
+}
+
+VertexId ArmSpace::vertexAt(const Eigen::VectorXd& q) {
+  const roadmap::LabeledGraph& graph = roadmap_->graph;
+  auto hashOf = [](const Eigen::Ref<const Eigen::VectorXd>& c) {
+    std::size_t h = static_cast<std::size_t>(c.size());
+    for (Eigen::Index i = 0; i < c.size(); ++i)
+      h ^= std::hash<double>{}(c[i]) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    return h;
+  };
+  for (; indexedVertices_ < graph.vertexCount(); ++indexedVertices_) {
+    const auto v = static_cast<VertexId>(indexedVertices_);
+    vertexByConfiguration_.emplace(hashOf(graph.configuration(v)), v);
+  }
+  const auto [first, last] = vertexByConfiguration_.equal_range(hashOf(q));
+  for (auto it = first; it != last; ++it)
+    if (graph.configuration(it->second) == q) return it->second;
+  return kInvalidId;
 }
 
 PoseId ArmSpace::addPose(TypeId type, const Eigen::Isometry3d& X_WO) {

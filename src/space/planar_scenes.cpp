@@ -87,7 +87,7 @@ PlanarProblem randomField(PlanarScene scene, int objects, const std::vector<Type
       const std::optional<PlanarPose> goal = drawPose(probe, type, goals, spacing, 2000, rng);
       if (!start || !goal) break;
       const PoseId from = probe.addPose(*start), to = probe.addPose(*goal);
-      placed = probe.feasibleMove(MoveQuery{o, from, to, {}, {}}, Termination::never()).found;
+      placed = probe.findMove(MoveQuery{o, from, to, {}, {}}, Termination::never()).found;
       if (placed) {
         starts.push_back(*start);
         goals.push_back(*goal);

@@ -12,7 +12,6 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/mcr/move_search.hpp"
-#include "rearrange/space/roadmap_move.hpp"
 
 namespace rearrange {
 
@@ -322,18 +321,7 @@ Eigen::Vector2d PlanarSpace::posePosition(PoseId pose) const {
 
 roadmap::LabelSource& PlanarSpace::labelSource() { return *labels_; }
 
-MoveResult PlanarSpace::feasibleMove(const MoveQuery& query, const Termination& termination) {
-  return runQuery(query, mcr::Strategy::Feasible, termination);
-}
-
-MoveResult PlanarSpace::mcrMove(const MoveQuery& query, McrMode mode,
-                                const Termination& termination) {
-  return runQuery(query, mode == McrMode::Exact ? mcr::Strategy::Exact : mcr::Strategy::Greedy,
-                  termination);
-}
-
-MoveResult PlanarSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
-                                 const Termination& termination) {
+MoveResult PlanarSpace::findMove(const MoveQuery& query, const Termination& termination) {
   const char* where = "PlanarSpace move query";
   checkPoseId(query.from, where);
   checkPoseId(query.to, where);
@@ -346,7 +334,7 @@ MoveResult PlanarSpace::runQuery(const MoveQuery& query, mcr::Strategy strategy,
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(scene_.poses[query.to].type));
   // A disc gripper at a grasp offset: every grasp holds the object in its own place.
-  return searchRoadmapMove(search_, graph_, *labels_, query, type, {}, strategy, termination);
+  return mcr::findMove(search_, graph_, *labels_, query, type, {}, termination);
 }
 
 std::vector<PoseId> PlanarSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {

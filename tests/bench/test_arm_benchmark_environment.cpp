@@ -143,7 +143,7 @@ TEST(ArmBenchmarkEnvironment, BeerGoesToTheTableAndEverythingElseBackInPlace) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const Instance i = env.makeInstance(6, seed);
     EXPECT_TRUE(env.space()
-                    .feasibleMove(MoveQuery{0, i.start[0], i.goal[0], {}, {}}, Termination::never())
+                    .findMove(MoveQuery{0, i.start[0], i.goal[0], {}, {}}, Termination::never())
                     .found)
         << "seed " << seed;
   }

@@ -105,11 +105,11 @@ TEST(PlanarBenchmark, RunsRoundTripThroughJsonAndCsvHasOneRowEach) {
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), records.size() + 1);
 }
 
-TEST(PlanarBenchmark, TheMcrModeIsRecordedInEveryReportAndExactGivesValidPlans) {
+TEST(PlanarBenchmark, TheMcrStrategyIsRecordedInEveryReportAndExactGivesValidPlans) {
   const auto env = planar();
   BenchmarkRequest r = request();
   r.methods = {"mrs", "fmrs", "birrt-fmrs"};
-  r.methodOptions.mcrMode = McrMode::Exact;
+  r.methodOptions.mcr = mcr::Strategy::Exact;
   const std::vector<RunRecord> records = runBenchmark(*env, r);
   ASSERT_EQ(records.size(), 2u * 3u * 2u);
   int solved = 0;

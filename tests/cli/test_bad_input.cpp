@@ -150,7 +150,7 @@ TEST_F(BadInput, UnknownMethod) {
                  {"--method", "'astar'", "birrt-fmrs"});
 }
 
-TEST_F(BadInput, UnknownMcrMode) {
+TEST_F(BadInput, UnknownMcrStrategy) {
   // Refused before the environment is built.
   expectRejected(runCli("solve " + kData +
                         "/problems/grid_tabletop_4.json --method fmrs --mcr "

@@ -151,7 +151,7 @@ TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
     EXPECT_EQ(run.at("mcr"), run.at("method") == "mrs" ? "" : "exact") << run;
 }
 
-TEST(BenchCli, AnUnknownMcrModeExits2NamingTheOption) {
+TEST(BenchCli, AnUnknownMcrStrategyExits2NamingTheOption) {
   ArmTestDir dir;
   const CliRun r =
       runCli("bench --env planar --objects 2 --runs 1 --mcr optimal --out " + dir.file("out"));

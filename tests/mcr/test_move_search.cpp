@@ -25,7 +25,8 @@ constexpr PoseId kTo = 1;
 struct MoveCase {
   roadmap::LabeledGraph graph{2};
   TableLabelSource source;
-  mcr::MoveSearchQuery query;
+  mcr::MoveQuery query;
+  std::vector<GraspId> classes;  ///< findMove()'s grasp classes (empty: each grasp its own)
   std::set<PoseId> hard, soft;
 };
 
@@ -33,7 +34,20 @@ Eigen::Vector2d randomPoint(Rng& rng) { return Eigen::Vector2d(rng.uniform01(), 
 
 /// The class of grasp g in `c` (each grasp its own without classes).
 GraspId classOf(const MoveCase& c, GraspId g) {
-  return c.query.graspClass.empty() ? g : c.query.graspClass[static_cast<std::size_t>(g)];
+  return c.classes.empty() ? g : c.classes[static_cast<std::size_t>(g)];
+}
+
+/// The vertices whose configurations are the waypoints of `path` (the search returns waypoints).
+std::vector<VertexId> verticesOf(const roadmap::LabeledGraph& graph, const JointPath& path) {
+  std::vector<VertexId> out;
+  for (const Eigen::VectorXd& q : path) {
+    VertexId at = kInvalidId;
+    for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()) && at == kInvalidId; ++v)
+      if (graph.configuration(v) == q) at = v;
+    EXPECT_NE(at, kInvalidId) << "a waypoint that is no vertex";
+    out.push_back(at);
+  }
+  return out;
 }
 
 void makeCase(MoveCase& c, std::uint64_t seed, std::vector<GraspId> classes = {}) {
@@ -68,8 +82,7 @@ void makeCase(MoveCase& c, std::uint64_t seed, std::vector<GraspId> classes = {}
   }
   c.query.from = kFrom;
   c.query.to = kTo;
-  c.query.heldType = kType;
-  c.query.graspClass = std::move(classes);
+  c.classes = std::move(classes);
   for (PoseId p = 0; p < kPoses; ++p) {
     const double hardChance = p == kFrom ? 0.3 : p == kTo ? 0.05 : 0.15;
     if (rng.bernoulli(hardChance)) {
@@ -142,18 +155,25 @@ Brute bruteForce(const MoveCase& c, bool feasible) {
 
 /// The result is a real move: segments join at the right vertices over graph edges, avoid the
 /// hard poses of each segment, and its labels and length are those of its edges.
-void expectConsistent(const MoveCase& c, const mcr::MoveSearchResult& r, bool feasible) {
+void expectConsistent(const MoveCase& c, const mcr::MoveResult& r, bool feasible) {
   const VertexId home = c.graph.home();
-  ASSERT_NE(r.grasp, kInvalidId);
-  ASSERT_EQ(classOf(c, r.placeGrasp), classOf(c, r.grasp));
-  const VertexId atFrom = c.graph.graspVertex(kFrom, r.grasp),
-                 atTo = c.graph.graspVertex(kTo, r.placeGrasp);
-  ASSERT_EQ(r.transitIn.front(), home);
-  ASSERT_EQ(r.transitIn.back(), atFrom);
-  ASSERT_EQ(r.transfer.front(), atFrom);
-  ASSERT_EQ(r.transfer.back(), atTo);
-  ASSERT_EQ(r.transitOut.front(), atTo);
-  ASSERT_EQ(r.transitOut.back(), home);
+  const Move& m = r.move;
+  EXPECT_EQ(m.object, c.query.object);
+  EXPECT_EQ(m.from, kFrom);
+  EXPECT_EQ(m.to, kTo);
+  ASSERT_NE(m.grasp, kInvalidId);
+  ASSERT_EQ(classOf(c, m.placeGrasp), classOf(c, m.grasp));
+  const VertexId atFrom = c.graph.graspVertex(kFrom, m.grasp),
+                 atTo = c.graph.graspVertex(kTo, m.placeGrasp);
+  const std::vector<VertexId> transitIn = verticesOf(c.graph, m.transitIn),
+                              transfer = verticesOf(c.graph, m.transfer),
+                              transitOut = verticesOf(c.graph, m.transitOut);
+  ASSERT_EQ(transitIn.front(), home);
+  ASSERT_EQ(transitIn.back(), atFrom);
+  ASSERT_EQ(transfer.front(), atFrom);
+  ASSERT_EQ(transfer.back(), atTo);
+  ASSERT_EQ(transitOut.front(), atTo);
+  ASSERT_EQ(transitOut.back(), home);
   std::set<PoseId> labels;
   double length = 0.0;
   auto walk = [&](const std::vector<VertexId>& path, const roadmap::LabelMode& mode,
@@ -174,9 +194,9 @@ void expectConsistent(const MoveCase& c, const mcr::MoveSearchResult& r, bool fe
       length += c.graph.edgeCost(e);
     }
   };
-  walk(r.transitIn, roadmap::LabelMode::transit(), kFrom, kInvalidId);
-  walk(r.transfer, roadmap::LabelMode::transfer(kType, classOf(c, r.grasp)), kInvalidId, kFrom);
-  walk(r.transitOut, roadmap::LabelMode::transit(), kTo, kInvalidId);
+  walk(transitIn, roadmap::LabelMode::transit(), kFrom, kInvalidId);
+  walk(transfer, roadmap::LabelMode::transfer(kType, classOf(c, m.grasp)), kInvalidId, kFrom);
+  walk(transitOut, roadmap::LabelMode::transit(), kTo, kInvalidId);
   EXPECT_NEAR(length, r.length, 1e-9);
   if (!feasible) {
     EXPECT_EQ(std::vector<PoseId>(labels.begin(), labels.end()), r.labels);
@@ -200,10 +220,12 @@ TEST_P(MoveSearchBruteForce, ExactGreedyAndFeasible) {
     makeCase(c, seed, GetParam());
     const Brute mcrBest = bruteForce(c, false);
     const Brute feasibleBest = bruteForce(c, true);
-    const auto exact = mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Exact);
-    const auto greedy = mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Greedy);
-    const auto feasible =
-        mcr::findMove(search, c.graph, c.source, c.query, mcr::Strategy::Feasible);
+    auto find = [&](mcr::Strategy strategy) {
+      return mcr::findMove(search, c.graph, c.source, c.query.with(strategy), kType, c.classes);
+    };
+    const auto exact = find(mcr::Strategy::Exact);
+    const auto greedy = find(mcr::Strategy::Greedy);
+    const auto feasible = find(mcr::Strategy::Feasible);
     ASSERT_EQ(exact.found, mcrBest.found) << "seed " << seed;
     ASSERT_EQ(greedy.found, mcrBest.found) << "seed " << seed;
     ASSERT_EQ(feasible.found, feasibleBest.found) << "seed " << seed;
@@ -221,7 +243,7 @@ TEST_P(MoveSearchBruteForce, ExactGreedyAndFeasible) {
     expectConsistent(c, exact, false);
     expectConsistent(c, greedy, false);
     expectConsistent(c, feasible, true);
-    regrasped += exact.grasp != exact.placeGrasp;
+    regrasped += exact.move.grasp != exact.move.placeGrasp;
   }
   EXPECT_GT(found, 100);
   if (GetParam().empty()) {
@@ -259,27 +281,32 @@ TEST(MoveSearch, ChoosesTheGraspThatMinimisesTheUnionOfLabels) {
   source.set(homeF1, transit, {5});
   source.set(across1, transit, {5});  // every way to grasp 1 at `from` hits 5
   mcr::LayeredSearch search;
-  mcr::MoveSearchQuery q;
+  mcr::MoveQuery q;
+  std::vector<GraspId> classes;  // each grasp its own class unless set
+  auto find = [&](mcr::Strategy strategy) {
+    return mcr::findMove(search, graph, source, q.with(strategy), kType, classes);
+  };
   q.from = kFrom;
   q.to = kTo;
-  q.heldType = kType;
   q.soft = {4, 5};
   // Both grasps cost {5} (grasp 0 in transfer, grasp 1 in transit-in); grasp 0 is shorter.
-  auto r = mcr::findMove(search, graph, source, q, mcr::Strategy::Exact);
+  auto r = find(mcr::Strategy::Exact);
   ASSERT_TRUE(r.found);
-  EXPECT_EQ(r.grasp, 0);
+  EXPECT_EQ(r.move.grasp, 0);
   EXPECT_EQ(r.labels, (std::vector<PoseId>{5}));
   EXPECT_NEAR(r.length, 4.0, 1e-12);
   // Every way home from grasp 0 at `to` now hits 4: grasp 0 costs {4, 5}, grasp 1 still {5}.
   source.set(homeT0, transit, {4});
   source.set(across0, transit, {4});
   for (mcr::Strategy s : {mcr::Strategy::Exact, mcr::Strategy::Greedy}) {
-    r = mcr::findMove(search, graph, source, q, s);
+    r = find(s);
     ASSERT_TRUE(r.found);
-    EXPECT_EQ(r.grasp, 1);
+    EXPECT_EQ(r.move.grasp, 1);
     EXPECT_EQ(r.labels, (std::vector<PoseId>{5}));
-    EXPECT_EQ(r.transitIn, (std::vector<VertexId>{home, f1.preGrasp, f1.vertex}));
-    EXPECT_EQ(r.transitOut, (std::vector<VertexId>{t1.vertex, t1.preGrasp, home}));
+    EXPECT_EQ(verticesOf(graph, r.move.transitIn),
+              (std::vector<VertexId>{home, f1.preGrasp, f1.vertex}));
+    EXPECT_EQ(verticesOf(graph, r.move.transitOut),
+              (std::vector<VertexId>{t1.vertex, t1.preGrasp, home}));
   }
 }
 
@@ -303,23 +330,26 @@ TEST(MoveSearch, OwnPosesAreHardForTransitsOnly) {
   source.block(out, transfer);
   source.set(across, roadmap::LabelMode::transit(), {kFrom, kTo});  // closes the way round
   mcr::LayeredSearch search;
-  mcr::MoveSearchQuery q;
+  mcr::MoveQuery q;
+  std::vector<GraspId> classes;  // each grasp its own class unless set
+  auto find = [&](mcr::Strategy strategy) {
+    return mcr::findMove(search, graph, source, q.with(strategy), kType, classes);
+  };
   q.from = kFrom;
   q.to = kTo;
-  q.heldType = kType;
   q.hard = {kFrom};  // listed, but carried during transfer
   q.soft = {kFrom, kTo};
-  auto r = mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy);
+  auto r = find(mcr::Strategy::Greedy);
   ASSERT_TRUE(r.found);
   EXPECT_EQ(r.labels, (std::vector<PoseId>{kFrom, kTo}));
   source.set(in, roadmap::LabelMode::transit(), {kFrom});
-  EXPECT_FALSE(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy).found);
+  EXPECT_FALSE(find(mcr::Strategy::Greedy).found);
   source.set(in, roadmap::LabelMode::transit(), {});
   source.set(out, roadmap::LabelMode::transit(), {kTo});
-  EXPECT_FALSE(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy).found);
+  EXPECT_FALSE(find(mcr::Strategy::Greedy).found);
   source.set(out, roadmap::LabelMode::transit(), {kFrom});  // from is empty after the move
   q.hard.clear();
-  r = mcr::findMove(search, graph, source, q, mcr::Strategy::Feasible);
+  r = find(mcr::Strategy::Feasible);
   EXPECT_TRUE(r.found);
 }
 
@@ -329,17 +359,20 @@ TEST(MoveSearch, RejectsBadQueries) {
   graph.finalize();
   TableLabelSource source;
   mcr::LayeredSearch search;
-  mcr::MoveSearchQuery q;
+  mcr::MoveQuery q;
+  std::vector<GraspId> classes;  // each grasp its own class unless set
+  auto find = [&](mcr::Strategy strategy) {
+    return mcr::findMove(search, graph, source, q.with(strategy), kType, classes);
+  };
   q.from = 0;
   q.to = 1;
-  q.heldType = 0;
-  EXPECT_THROW(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy), Error);  // no home
+  EXPECT_THROW(find(mcr::Strategy::Greedy), Error);  // no home
   graph.setHome(Eigen::VectorXd::Constant(1, 1.0));
   graph.finalize();
   q.to = 0;
-  EXPECT_THROW(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy), Error);  // to itself
+  EXPECT_THROW(find(mcr::Strategy::Greedy), Error);  // to itself
   q.to = 1;
-  const auto r = mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy);  // no grasps
+  const auto r = find(mcr::Strategy::Greedy);  // no grasps
   EXPECT_FALSE(r.found);
   EXPECT_EQ(r.counters.queries, 1u);
 }
@@ -361,21 +394,25 @@ TEST(MoveSearch, RegraspsWithinAGraspClassOnly) {
   source.set(across, roadmap::LabelMode::transfer(kType, 0), {3});
   source.block(across, roadmap::LabelMode::transfer(kType, 1));  // not the class's mode: unused
   mcr::LayeredSearch search;
-  mcr::MoveSearchQuery q;
+  mcr::MoveQuery q;
+  std::vector<GraspId> classes;  // each grasp its own class unless set
+  auto find = [&](mcr::Strategy strategy) {
+    return mcr::findMove(search, graph, source, q.with(strategy), kType, classes);
+  };
   q.from = kFrom;
   q.to = kTo;
-  q.heldType = kType;
   q.soft = {3};
-  EXPECT_FALSE(mcr::findMove(search, graph, source, q, mcr::Strategy::Exact).found);
-  q.graspClass = {0, 0};
-  const auto r = mcr::findMove(search, graph, source, q, mcr::Strategy::Exact);
+  EXPECT_FALSE(find(mcr::Strategy::Exact).found);
+  classes = {0, 0};
+  const auto r = find(mcr::Strategy::Exact);
   ASSERT_TRUE(r.found);
-  EXPECT_EQ(r.grasp, 0);
-  EXPECT_EQ(r.placeGrasp, 1);
+  EXPECT_EQ(r.move.grasp, 0);
+  EXPECT_EQ(r.move.placeGrasp, 1);
   EXPECT_EQ(r.labels, (std::vector<PoseId>{3}));
-  EXPECT_EQ(r.transfer, (std::vector<VertexId>{f.vertex, f.preGrasp, t.preGrasp, t.vertex}));
-  q.graspClass = {0, 1};  // two classes: no regrasp
-  EXPECT_FALSE(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy).found);
-  q.graspClass = {0};  // grasp 1 has no class
-  EXPECT_THROW(mcr::findMove(search, graph, source, q, mcr::Strategy::Greedy), Error);
+  EXPECT_EQ(verticesOf(graph, r.move.transfer),
+            (std::vector<VertexId>{f.vertex, f.preGrasp, t.preGrasp, t.vertex}));
+  classes = {0, 1};  // two classes: no regrasp
+  EXPECT_FALSE(find(mcr::Strategy::Greedy).found);
+  classes = {0};  // grasp 1 has no class
+  EXPECT_THROW(find(mcr::Strategy::Greedy), Error);
 }

@@ -1,4 +1,4 @@
-// The method factory (planners/method_factory.hpp): every method is built by name, the MCR mode
+// The method factory (planners/method_factory.hpp): every method is built by name, the MCR strategy
 // reaches exactly the methods that make MCR queries (usesMcr), and bad names are refused.
 
 #include <gtest/gtest.h>
@@ -12,18 +12,18 @@ namespace {
 
 using testing::FakeScene;
 
-TEST(MethodFactory, TheMcrModeReachesEveryMethodThatMakesMcrQueries) {
-  for (McrMode mode : {McrMode::Greedy, McrMode::Exact}) {
+TEST(MethodFactory, TheMcrStrategyReachesEveryMethodThatMakesMcrQueries) {
+  for (mcr::Strategy mode : {mcr::Strategy::Greedy, mcr::Strategy::Exact}) {
     for (const std::string& method : methodNames()) {
       FakeScene s = testing::fig2();
       MethodOptions options;
-      options.mcrMode = mode;
+      options.mcr = mode;
       const auto planner = makeMethod(method, s.space, 1, options);
       EXPECT_EQ(planner->name(), method);
       planner->solve(s.instance, Termination::afterWork(200));
       if (usesMcr(method)) {
         EXPECT_GT(s.space.mcrCalls(), 0u) << method;
-        EXPECT_EQ(s.space.lastMcrMode(), mode) << method;
+        EXPECT_EQ(s.space.lastMcrStrategy(), mode) << method;
       } else {
         EXPECT_EQ(s.space.mcrCalls(), 0u) << method;
       }
@@ -31,23 +31,25 @@ TEST(MethodFactory, TheMcrModeReachesEveryMethodThatMakesMcrQueries) {
   }
 }
 
-TEST(MethodFactory, McrModesByName) {
+TEST(MethodFactory, McrStrategiesByName) {
   EXPECT_TRUE(usesMcr("fmrs"));
   EXPECT_TRUE(usesMcr("prm-fmrs"));
   EXPECT_TRUE(usesMcr("birrt-fmrs"));
   EXPECT_FALSE(usesMcr("birrt-mrs"));
   EXPECT_FALSE(usesMcr("birrt-pp"));
-  for (McrMode mode : {McrMode::Greedy, McrMode::Exact})
-    EXPECT_EQ(parseMcrMode(mcrModeName(mode)), mode);
-  EXPECT_EQ(mcrModeName(McrMode::Greedy), "greedy");
-  EXPECT_EQ(mcrModeName(McrMode::Exact), "exact");
-  try {
-    parseMcrMode("Exact");
-    ADD_FAILURE() << "a wrong MCR mode was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
-    EXPECT_NE(std::string(e.what()).find("--mcr"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("greedy or exact"), std::string::npos) << e.what();
+  for (mcr::Strategy mode : {mcr::Strategy::Greedy, mcr::Strategy::Exact})
+    EXPECT_EQ(parseMcrStrategy(mcr::strategyName(mode)), mode);
+  EXPECT_STREQ(mcr::strategyName(mcr::Strategy::Greedy), "greedy");
+  EXPECT_STREQ(mcr::strategyName(mcr::Strategy::Exact), "exact");
+  for (const char* name : {"Exact", "feasible"}) {
+    try {
+      parseMcrStrategy(name);
+      ADD_FAILURE() << "a wrong MCR strategy was accepted: " << name;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+      EXPECT_NE(std::string(e.what()).find("--mcr"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("greedy or exact"), std::string::npos) << e.what();
+    }
   }
   EXPECT_THROW(usesMcr("astar"), Error);
 }

@@ -23,7 +23,7 @@ Move moveOf(FakeSpace& space, ObjectId o, PoseId from, PoseId to) {
   q.object = o;
   q.from = from;
   q.to = to;
-  MoveResult r = space.feasibleMove(q, Termination::never());
+  MoveResult r = space.findMove(q, Termination::never());
   EXPECT_TRUE(r.found);
   return r.move;
 }

@@ -178,14 +178,25 @@ TEST(FMRS, StopsWhenTold) {
   EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({D}));
 }
 
-TEST(FMRS, McrModeIsAnOptionGreedyByDefault) {
+TEST(FMRS, TheMcrStrategyIsAnOptionGreedyByDefault) {
   FakeScene s = fig2();
   FMRS greedy(s.space);
+  const std::vector<MoveQuery> queries{
+      FMRS::mcrQuery(0, {0, 1}, s.instance.start, s.instance.goal),
+      FMRS::mcrQuery(0, {0, 1}, s.instance.start, s.instance.goal, mcr::Strategy::Exact)};
+  EXPECT_EQ(queries[0].strategy, mcr::Strategy::Greedy);
+  EXPECT_EQ(queries[1].strategy, mcr::Strategy::Exact);
+  std::size_t before = s.space.mcrCalls();
   EXPECT_TRUE(
       greedy.extend(s.instance.start, s.instance.goal, false, Termination::never()).complete);
-  EXPECT_EQ(s.space.lastMcrMode(), McrMode::Greedy);
-  FMRS exact(s.space, FmrsOptions{McrMode::Exact});
+  EXPECT_GT(s.space.mcrCalls(), before);
+  EXPECT_EQ(s.space.lastMcrStrategy(), mcr::Strategy::Greedy);
+  FmrsOptions options;
+  options.mcr = mcr::Strategy::Exact;
+  FMRS exact(s.space, options);
+  before = s.space.mcrCalls();
   EXPECT_TRUE(
       exact.extend(s.instance.start, s.instance.goal, false, Termination::never()).complete);
-  EXPECT_EQ(s.space.lastMcrMode(), McrMode::Exact);
+  EXPECT_GT(s.space.mcrCalls(), before);
+  EXPECT_EQ(s.space.lastMcrStrategy(), mcr::Strategy::Exact);
 }

@@ -1,12 +1,14 @@
 // Tests of ArmSpace and ArmSpace::load (space/arm_space.hpp) on the
 // shelf with 12 objects on the 3 x 4 grid: the MCR move of a back object is labelled with the
 // objects in front of it; with those removed, a feasible move exists and a dense replay with the
-// exact collision checker finds it collision-free; moveLabels() agrees with the search.
+// exact collision checker finds it collision-free; moveLabels() agrees with the search, from the
+// cached edge labels and geometrically.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -74,7 +76,8 @@ struct ShelfGrid {
     const double centre = space->scene().regions[0].center.y();
     for (PoseId p : space->reachablePoses(0)) {
       if (std::abs(space->posePosition(p).y() - centre) < 1.5 * 0.095 + 0.06) continue;
-      if (space->mcrMove(query(o, p), McrMode::Greedy, Termination::never()).found) return p;
+      if (space->findMove(query(o, p).with(mcr::Strategy::Greedy), Termination::never()).found)
+        return p;
     }
     return kInvalidId;
   }
@@ -143,7 +146,7 @@ TEST(ArmSpace, BackObjectMcrMoveIsLabelledWithTheObjectsInFrontOfIt) {
     const PoseId target = s.freePose(back);
     ASSERT_NE(target, kInvalidId);
     const MoveQuery q = s.query(back, target);
-    const MoveResult r = space.mcrMove(q, McrMode::Greedy, Termination::never());
+    const MoveResult r = space.findMove(q.with(mcr::Strategy::Greedy), Termination::never());
     ASSERT_TRUE(r.found);
     ASSERT_FALSE(r.labels.empty()) << "the back object is boxed in";
     const bool frontHit = std::any_of(r.labels.begin(), r.labels.end(), [&](PoseId p) {
@@ -153,11 +156,19 @@ TEST(ArmSpace, BackObjectMcrMoveIsLabelledWithTheObjectsInFrontOfIt) {
     for (PoseId p : r.labels) EXPECT_NE(std::find(q.soft.begin(), q.soft.end(), p), q.soft.end());
     EXPECT_GT(r.length, 0.0);
     EXPECT_GT(r.counters.nodesExpanded, 0u);
-    // The labels are the geometric labels of the returned motion, forwards and backwards.
+    // The labels of the returned motion, forwards and backwards: read from the edges the
+    // search labelled (nothing computed again), and the same when its waypoints are nudged off
+    // the roadmap's vertices, so that every segment is checked geometrically.
+    const std::uint64_t computed = space.labels().labelsComputed();
     EXPECT_EQ(space.moveLabels(r.move, q.soft), r.labels);
     EXPECT_EQ(space.moveLabels(space.reverse(r.move), q.soft), r.labels);
+    EXPECT_EQ(space.labels().labelsComputed(), computed);
+    Move nudged = r.move;
+    for (JointPath* path : {&nudged.transitIn, &nudged.transfer, &nudged.transitOut})
+      for (Eigen::VectorXd& waypoint : *path) waypoint.array() += 1e-12;
+    EXPECT_EQ(space.moveLabels(nudged, q.soft), r.labels);
     // Exact MCR removes no more objects than greedy.
-    const MoveResult exact = space.mcrMove(q, McrMode::Exact, Termination::never());
+    const MoveResult exact = space.findMove(q.with(mcr::Strategy::Exact), Termination::never());
     ASSERT_TRUE(exact.found);
     EXPECT_LE(exact.labels.size(), r.labels.size());
   }
@@ -171,20 +182,20 @@ TEST(ArmSpace, FeasibleMoveWithTheBlockersRemovedIsCollisionFreeOnADenseReplay) 
     const PoseId target = s.freePose(back);
     ASSERT_NE(target, kInvalidId);
     const MoveQuery q = s.query(back, target);
-    const MoveResult mcr = space.mcrMove(q, McrMode::Greedy, Termination::never());
+    const MoveResult mcr = space.findMove(q.with(mcr::Strategy::Greedy), Termination::never());
     ASSERT_TRUE(mcr.found);
 
     // Everything in place: no feasible move.
     MoveQuery blocked = q;
     blocked.hard = q.soft;
-    EXPECT_FALSE(space.feasibleMove(blocked, Termination::never()).found);
+    EXPECT_FALSE(space.findMove(blocked, Termination::never()).found);
 
     // The labelled objects taken away, the others are hard obstacles.
     MoveQuery feasible = q;
     feasible.soft.clear();
     for (PoseId p : q.soft)
       if (!std::binary_search(mcr.labels.begin(), mcr.labels.end(), p)) feasible.hard.push_back(p);
-    const MoveResult r = space.feasibleMove(feasible, Termination::never());
+    const MoveResult r = space.findMove(feasible, Termination::never());
     ASSERT_TRUE(r.found);
     EXPECT_TRUE(r.labels.empty());
     EXPECT_EQ(r.move.object, back);
@@ -226,10 +237,9 @@ TEST(ArmSpace, BadQueriesAndPosesRaiseErrors) {
   MoveQuery q;
   q.from = s.grid[0];
   q.to = s.grid[0];
-  EXPECT_EQ(kindOf([&] { space.feasibleMove(q, Termination::never()); }),
-            ErrorKind::InvalidArgument);
+  EXPECT_EQ(kindOf([&] { space.findMove(q, Termination::never()); }), ErrorKind::InvalidArgument);
   q.to = static_cast<PoseId>(space.poseCount());
-  EXPECT_EQ(kindOf([&] { space.mcrMove(q, McrMode::Greedy, Termination::never()); }),
+  EXPECT_EQ(kindOf([&] { space.findMove(q.with(mcr::Strategy::Greedy), Termination::never()); }),
             ErrorKind::InvalidArgument);
   EXPECT_EQ(kindOf([&] { space.poseType(-1); }), ErrorKind::InvalidArgument);
   EXPECT_EQ(kindOf([&] { space.reachablePoses(5); }), ErrorKind::InvalidArgument);

@@ -126,17 +126,17 @@ TEST(PlanarSpace, CorridorIsNotMonotoneAndFourMovesSolveIt) {
   // Neither object can go first to its goal (the other sits there), and the deep one cannot
   // leave at all while the mouth is occupied.
   MoveQuery q{0, deep, mouth, {mouth}, {}};
-  EXPECT_FALSE(space.feasibleMove(q, Termination::never()).found);
+  EXPECT_FALSE(space.findMove(q, Termination::never()).found);
   q = MoveQuery{1, mouth, deep, {deep}, {}};
-  EXPECT_FALSE(space.feasibleMove(q, Termination::never()).found);
+  EXPECT_FALSE(space.findMove(q, Termination::never()).found);
   const PoseId bufferA = 2, bufferB = 7;
   q = MoveQuery{0, deep, bufferA, {mouth}, {}};
-  EXPECT_FALSE(space.feasibleMove(q, Termination::never()).found);
+  EXPECT_FALSE(space.findMove(q, Termination::never()).found);
   // MCR: the deep object's move to a buffer must remove the mouth object, and says so.
   q.hard.clear();
   q.soft = {mouth};
-  for (McrMode mode : {McrMode::Greedy, McrMode::Exact}) {
-    const MoveResult r = space.mcrMove(q, mode, Termination::never());
+  for (mcr::Strategy mode : {mcr::Strategy::Greedy, mcr::Strategy::Exact}) {
+    const MoveResult r = space.findMove(q.with(mode), Termination::never());
     ASSERT_TRUE(r.found);
     EXPECT_EQ(r.labels, (std::vector<PoseId>{mouth}));
     EXPECT_EQ(space.moveLabels(r.move, {mouth}), r.labels);
@@ -148,8 +148,8 @@ TEST(PlanarSpace, CorridorIsNotMonotoneAndFourMovesSolveIt) {
   const std::pair<ObjectId, PoseId> steps[] = {{1, bufferA}, {0, bufferB}, {1, deep}, {0, mouth}};
   for (const auto& [object, to] : steps) {
     const MoveResult r =
-        space.feasibleMove(MoveQuery{object, current[object], to, othersOf(current, object), {}},
-                           Termination::never());
+        space.findMove(MoveQuery{object, current[object], to, othersOf(current, object), {}},
+                       Termination::never());
     ASSERT_TRUE(r.found) << "object " << object << " to " << to;
     EXPECT_EQ(r.move.object, object);
     plan.moves.push_back(r.move);
@@ -180,8 +180,9 @@ TEST(PlanarSpace, MovesPassTheIndependentCheckAndLabelsAgreeWithGeometry) {
         MoveQuery q{o, inst.start[o], inst.goal[o], {}, {}};
         for (ObjectId j = 0; j < static_cast<ObjectId>(inst.objectCount()); ++j)
           if (j != o) q.soft.insert(q.soft.end(), {inst.start[j], inst.goal[j]});
-        const MoveResult exact = space.mcrMove(q, McrMode::Exact, Termination::never());
-        const MoveResult greedy = space.mcrMove(q, McrMode::Greedy, Termination::never());
+        const MoveResult exact = space.findMove(q.with(mcr::Strategy::Exact), Termination::never());
+        const MoveResult greedy =
+            space.findMove(q.with(mcr::Strategy::Greedy), Termination::never());
         ASSERT_TRUE(exact.found) << "object " << o << " seed " << seed << " cluttered "
                                  << cluttered;
         ASSERT_TRUE(greedy.found);
@@ -191,9 +192,9 @@ TEST(PlanarSpace, MovesPassTheIndependentCheckAndLabelsAgreeWithGeometry) {
         EXPECT_GT(exact.counters.nodesExpanded, 0u);
         // Feasible query against the others' start poses; when found, the single move is a
         // valid plan by the independent check.
-        const MoveResult r = space.feasibleMove(
-            MoveQuery{o, inst.start[o], inst.goal[o], othersOf(inst.start, o), {}},
-            Termination::never());
+        const MoveResult r =
+            space.findMove(MoveQuery{o, inst.start[o], inst.goal[o], othersOf(inst.start, o), {}},
+                           Termination::never());
         if (!r.found) continue;
         Instance one = inst;
         one.goal = inst.start;
@@ -223,7 +224,7 @@ TEST(PlanarSpace, CheckPlanReportsViolations) {
   Instance inst = problem.instance;
   inst.goal = Arrangement{inst.start[0], 4};
   const MoveResult r =
-      space.feasibleMove(MoveQuery{1, inst.start[1], 4, {inst.start[0]}, {}}, Termination::never());
+      space.findMove(MoveQuery{1, inst.start[1], 4, {inst.start[0]}, {}}, Termination::never());
   ASSERT_TRUE(r.found);
   Plan plan;
   plan.moves.push_back(r.move);
@@ -251,7 +252,7 @@ TEST(PlanarSpace, AddedPosesGetGraspsAndLabels) {
   PlanarSpace space(problem.scene);
   const Instance& inst = problem.instance;
   const MoveResult before =
-      space.feasibleMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {}}, Termination::never());
+      space.findMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {}}, Termination::never());
   ASSERT_TRUE(before.found);
   // A new pose right on the transfer path.
   const Eigen::VectorXd mid = before.move.transfer[before.move.transfer.size() / 2];
@@ -265,18 +266,19 @@ TEST(PlanarSpace, AddedPosesGetGraspsAndLabels) {
   EXPECT_EQ(space.reachablePoses(0).back(), added);
   EXPECT_EQ(space.moveLabels(before.move, {added}), (std::vector<PoseId>{added}));
   // Queries now see it: as soft it is reported (or avoided), as hard it is avoided.
-  const MoveResult mcr = space.mcrMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {added}},
-                                       McrMode::Exact, Termination::never());
+  const MoveResult mcr =
+      space.findMove(MoveQuery{0, inst.start[0], inst.goal[0], {}, {added}, mcr::Strategy::Exact},
+                     Termination::never());
   ASSERT_TRUE(mcr.found);
   EXPECT_EQ(space.moveLabels(mcr.move, {added}), mcr.labels);
-  const MoveResult avoid = space.feasibleMove(
-      MoveQuery{0, inst.start[0], inst.goal[0], {added}, {}}, Termination::never());
+  const MoveResult avoid =
+      space.findMove(MoveQuery{0, inst.start[0], inst.goal[0], {added}, {}}, Termination::never());
   ASSERT_TRUE(avoid.found);
   EXPECT_TRUE(space.moveLabels(avoid.move, {added}).empty());
   EXPECT_GT(avoid.length, before.length);
   // And moves to the new pose work.
   EXPECT_TRUE(
-      space.feasibleMove(MoveQuery{0, inst.start[0], added, {}, {}}, Termination::never()).found);
+      space.findMove(MoveQuery{0, inst.start[0], added, {}, {}}, Termination::never()).found);
 }
 
 TEST(PlanarSpace, PoseGeometry) {
@@ -337,7 +339,7 @@ TEST(PlanarSpace, RandomRoadmapIsSeeded) {
   EXPECT_EQ(a.graph().configuration(5), b.graph().configuration(5));
   EXPECT_NE(a.graph().configuration(5), c.graph().configuration(5));
   // Poses 0 and 3 are the first object's start and goal.
-  const MoveResult r = a.feasibleMove(MoveQuery{0, 0, 3, {}, {}}, Termination::never());
+  const MoveResult r = a.findMove(MoveQuery{0, 0, 3, {}, {}}, Termination::never());
   ASSERT_TRUE(r.found);
   EXPECT_EQ(a.graph().kind(a.graph().home()), roadmap::VertexKind::Home);
 }
@@ -373,19 +375,19 @@ TEST(PlanarSpace, RejectsBadInput) {
 
   PlanarSpace space(base);
   expectError(ErrorKind::InvalidArgument, [&] {
-    space.feasibleMove(MoveQuery{0, 0, 0, {}, {}}, Termination::never());
+    space.findMove(MoveQuery{0, 0, 0, {}, {}}, Termination::never());
   });
   expectError(ErrorKind::InvalidArgument, [&] {
-    space.feasibleMove(MoveQuery{0, 0, 99, {}, {}}, Termination::never());
+    space.findMove(MoveQuery{0, 0, 99, {}, {}}, Termination::never());
   });
   expectError(ErrorKind::InvalidArgument, [&] {
-    space.feasibleMove(MoveQuery{0, 0, 2, {-4}, {}}, Termination::never());
+    space.findMove(MoveQuery{0, 0, 2, {-4}, {}}, Termination::never());
   });
   expectError(ErrorKind::OffSurface, [&] { space.addPose({0, 1.99, 0.5}); });
   expectError(ErrorKind::InvalidArgument, [&] { space.poseType(-1); });
   PlanarSpace twoTypes(planarClutteredField(2, 1).scene);  // objects of types 0 and 1
   expectError(ErrorKind::Mismatch, [&] {
-    twoTypes.feasibleMove(MoveQuery{0, 0, 1, {}, {}}, Termination::never());
+    twoTypes.findMove(MoveQuery{0, 0, 1, {}, {}}, Termination::never());
   });
   EXPECT_FALSE(space.reachable({0, 1.5, 0.3}));
   EXPECT_FALSE(space.reachable({0, 1.99, 0.5}));

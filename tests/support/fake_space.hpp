@@ -46,7 +46,8 @@ class FakeSpace : public ManipulationSpace {
 
   std::size_t feasibleCalls() const { return feasibleCalls_; }
   std::size_t mcrCalls() const { return mcrCalls_; }
-  McrMode lastMcrMode() const { return lastMcrMode_; }
+  /// The strategy of the last MCR (not feasible) query.
+  mcr::Strategy lastMcrStrategy() const { return lastMcrStrategy_; }
 
   std::size_t poseCount() const override { return positions_.size(); }
   TypeId poseType(PoseId pose) const override { return types_.at(pose); }
@@ -59,13 +60,13 @@ class FakeSpace : public ManipulationSpace {
   }
   Eigen::Vector2d posePosition(PoseId pose) const override { return positions_.at(pose); }
 
-  MoveResult feasibleMove(const MoveQuery& q, const Termination&) override {
-    ++feasibleCalls_;
-    return best(q, {}, [](std::size_t, double) { return 0; });
-  }
-  MoveResult mcrMove(const MoveQuery& q, McrMode mode, const Termination&) override {
+  MoveResult findMove(const MoveQuery& q, const Termination&) override {
+    if (q.strategy == mcr::Strategy::Feasible) {
+      ++feasibleCalls_;
+      return best(q, {}, [](std::size_t, double) { return 0; });
+    }
     ++mcrCalls_;
-    lastMcrMode_ = mode;
+    lastMcrStrategy_ = q.strategy;
     return best(q, q.soft, [](std::size_t hits, double) { return hits; });
   }
   std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) override {
@@ -149,7 +150,7 @@ class FakeSpace : public ManipulationSpace {
   Rule rule_;
   std::size_t feasibleCalls_ = 0;
   std::size_t mcrCalls_ = 0;
-  McrMode lastMcrMode_ = McrMode::Greedy;
+  mcr::Strategy lastMcrStrategy_ = mcr::Strategy::Feasible;
 };
 
 }  // namespace rearrange::testing

@@ -7,7 +7,7 @@
 ///  - `<env>-k<k>.log`: one OMPL benchmark log per (environment, k), each one experiment
 ///    (`rearrange_<env>_k<k>`, with the experiment properties `environment` and `objects`), so
 ///    Planner Arena compares the methods on like instances; `ompl_benchmark_statistics` loads
-///    them into its SQLite database (planners = methods, with the MCR mode as the planner
+///    them into its SQLite database (planners = methods, with the MCR strategy as the planner
 ///    property `mcr` of those that make MCR queries).
 ///  - a plain-text table for the terminal.
 
@@ -29,11 +29,11 @@ struct BenchmarkProtocol {
   /// git commit of the build that made the runs ("unknown": none, or a file from before it was
   /// recorded). Recorded, not compared: runs of one version merge across commits.
   std::string commit = kGitCommit;
-  std::uint64_t seed = 0;          ///< the user's seed (instances and methods derive from it)
-  double timeLimit = 0.0;          ///< seconds per run (0: none)
-  std::uint64_t workLimit = 0;     ///< work units per run (0: none)
-  int runsPerCell = 0;             ///< instances per (env, k)
-  int roadmapVertices = 0;         ///< arm roadmap samples (0: the environment's default)
+  std::uint64_t seed = 0;       ///< the user's seed (instances and methods derive from it)
+  double timeLimit = 0.0;       ///< seconds per run (0: none)
+  std::uint64_t workLimit = 0;  ///< work units per run (0: none)
+  int runsPerCell = 0;          ///< instances per (env, k)
+  int roadmapVertices = 0;      ///< arm roadmap samples (0: the environment's default)
 
   bool operator==(const BenchmarkProtocol& o) const;
   bool operator!=(const BenchmarkProtocol& o) const { return !(*this == o); }

@@ -38,7 +38,7 @@ struct RunRecord {
   bool invalidPlan() const { return status == "exact solution" && !valid; }
 };
 
-/// One aggregated (env, method, MCR mode, k) cell, per docs/benchmarks.md's protocol.
+/// One aggregated (env, method, MCR strategy, k) cell, per docs/benchmarks.md's protocol.
 struct CellSummary {
   std::string env;
   std::string method;

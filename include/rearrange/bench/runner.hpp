@@ -20,7 +20,7 @@ namespace rearrange::bench {
 struct BenchmarkRequest {
   std::vector<int> objectCounts;     ///< k values
   std::vector<std::string> methods;  ///< method names (planners/method_factory.hpp)
-  MethodOptions methodOptions;       ///< given to every method (the MCR mode)
+  MethodOptions methodOptions;       ///< given to every method (the MCR strategy)
   int runs = 15;                     ///< instances per (k)
   double timeLimit = 10.0;           ///< seconds per run (0: none; >= 0)
   std::uint64_t workLimit = 0;       ///< work units per run (0: none); makes runs deterministic

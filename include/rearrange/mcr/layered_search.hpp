@@ -58,6 +58,19 @@ namespace rearrange::mcr {
 /// What a search minimises (see the file comment).
 enum class Strategy : std::uint8_t { Feasible, Greedy, Exact };
 
+/// "feasible", "greedy" or "exact".
+inline const char* strategyName(Strategy strategy) {
+  switch (strategy) {
+    case Strategy::Feasible:
+      return "feasible";
+    case Strategy::Greedy:
+      return "greedy";
+    case Strategy::Exact:
+      return "exact";
+  }
+  return "?";
+}
+
 /// One layer of the search: the label mode of its edges and which hard poses apply to it.
 struct SearchLayer {
   roadmap::LabelMode mode;

@@ -25,6 +25,7 @@
 #include "rearrange/core/counters.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/ids.hpp"
+#include "rearrange/core/plan.hpp"
 #include "rearrange/core/termination.hpp"
 #include "rearrange/mcr/layered_search.hpp"
 #include "rearrange/roadmap/label_source.hpp"
@@ -32,27 +33,36 @@
 
 namespace rearrange::mcr {
 
-struct MoveSearchQuery {
+/// A move of `object` from pose `from` to pose `to`: the one request every layer passes on, from
+/// the primitives through ManipulationSpace to findMove().
+struct MoveQuery {
+  ObjectId object = kInvalidId;
   PoseId from = kInvalidId;
   PoseId to = kInvalidId;
-  TypeId heldType = kInvalidId;  ///< type of the moved object (selects transfer labels)
-  std::vector<PoseId> hard;      ///< poses the move must not touch (other objects' current poses)
-  std::vector<PoseId> soft;      ///< P, whose hits are minimised (ignored by Strategy::Feasible)
-  /// The class of each grasp of heldType, by grasp id (world::GraspSet::graspClasses()); empty:
-  /// every grasp is its own class (no regrasp).
-  std::vector<GraspId> graspClass;
+  /// Poses whose objects the move must not touch (the current poses of the other objects).
+  std::vector<PoseId> hard;
+  /// Poses whose collisions an MCR query counts and minimises (αI and αF of the others).
+  /// Ignored by Strategy::Feasible.
+  std::vector<PoseId> soft;
+  /// Feasible: the shortest move avoiding `hard`; Greedy or Exact: the move minimising
+  /// |labels ∩ soft|, then length, avoiding `hard`.
+  Strategy strategy = Strategy::Feasible;
+
+  /// This query with `s` as its strategy.
+  MoveQuery with(Strategy s) const {
+    MoveQuery q = *this;
+    q.strategy = s;
+    return q;
+  }
 };
 
-struct MoveSearchResult {
+/// The answer to a MoveQuery.
+struct MoveResult {
   bool found = false;
-  bool stopped = false;              ///< the termination condition ended the search
-  GraspId grasp = kInvalidId;        ///< the grasp at `from`, which holds the object
-  GraspId placeGrasp = kInvalidId;   ///< the grasp at `to` (of grasp's class)
-  std::vector<VertexId> transitIn;   ///< home ... grasp vertex of (from, grasp)
-  std::vector<VertexId> transfer;    ///< grasp vertex of (from, grasp) ... of (to, placeGrasp)
-  std::vector<VertexId> transitOut;  ///< grasp vertex of (to, placeGrasp) ... home
-  std::vector<PoseId> labels;        ///< labels ∩ soft of the whole move, sorted ascending
-  double length = 0.0;               ///< total length of the three segments
+  bool stopped = false;        ///< the termination condition ended the search
+  Move move;                   ///< object, from, to, both grasps and the waypoints, when found
+  std::vector<PoseId> labels;  ///< soft poses the move collides with, sorted ascending
+  double length = 0.0;         ///< total length of the three segments in configuration space
   SearchCounters counters;
 };
 
@@ -61,30 +71,33 @@ inline constexpr int kTransitInClass = 0;
 inline constexpr int kTransferClass = 1;
 inline constexpr int kTransitOutClass = 2;
 
-/// Searches the move of an object of query.heldType from query.from to query.to.
+/// Searches the move of `query` for an object of `heldType` (which selects the transfer labels)
+/// whose grasps fall in the classes `graspClass` (world::GraspSet::graspClasses(), by grasp id;
+/// empty: every grasp is its own class, no regrasp), and returns it with the configurations of
+/// its path's vertices as waypoints. The caller has checked the query's poses.
 /// @throws Error(InvalidArgument) if the graph has no home vertex or from == to, and as
 ///         LayeredSearch::search does.
-inline MoveSearchResult findMove(LayeredSearch& search, const roadmap::LabeledGraph& graph,
-                                 roadmap::LabelSource& source, const MoveSearchQuery& query,
-                                 Strategy strategy,
-                                 const Termination& termination = Termination::never()) {
+inline MoveResult findMove(LayeredSearch& search, const roadmap::LabeledGraph& graph,
+                           roadmap::LabelSource& source, const MoveQuery& query, TypeId heldType,
+                           const std::vector<GraspId>& graspClass,
+                           const Termination& termination = Termination::never()) {
   if (graph.home() == kInvalidId)
     throw Error(ErrorKind::InvalidArgument, "findMove", "the graph has no home vertex");
   if (query.from == query.to)
     throw Error(ErrorKind::InvalidArgument, "findMove",
                 "a move from pose " + std::to_string(query.from) + " to itself");
-  MoveSearchResult out;
+  MoveResult out;
   out.counters.queries = 1;
 
   // The grasp classes both poses have, each a transfer layer entered at every grasp vertex of
   // `from` of the class and left at every one of `to`.
   const auto classOf = [&](GraspId g) {
-    if (query.graspClass.empty()) return g;
-    if (g < 0 || static_cast<std::size_t>(g) >= query.graspClass.size())
+    if (graspClass.empty()) return g;
+    if (g < 0 || static_cast<std::size_t>(g) >= graspClass.size())
       throw Error(ErrorKind::InvalidArgument, "findMove",
-                  "grasp " + std::to_string(g) + " has no class (the query names " +
-                      std::to_string(query.graspClass.size()) + ")");
-    return query.graspClass[static_cast<std::size_t>(g)];
+                  "grasp " + std::to_string(g) + " has no class (" +
+                      std::to_string(graspClass.size()) + " are named)");
+    return graspClass[static_cast<std::size_t>(g)];
   };
   const roadmap::Span<roadmap::GraspVertices> atFrom = graph.graspsAt(query.from);
   const roadmap::Span<roadmap::GraspVertices> atTo = graph.graspsAt(query.to);
@@ -109,7 +122,7 @@ inline MoveSearchResult findMove(LayeredSearch& search, const roadmap::LabeledGr
   layered.layers.push_back(SearchLayer{roadmap::LabelMode::transit(), kTransitInClass});
   for (GraspId c : classes)
     layered.layers.push_back(
-        SearchLayer{roadmap::LabelMode::transfer(query.heldType, c), kTransferClass});
+        SearchLayer{roadmap::LabelMode::transfer(heldType, c), kTransferClass});
   for (const roadmap::GraspVertices& g : atFrom)
     if (const int layer = layerOf(g.grasp); layer > 0)
       layered.transitions.push_back(LayerTransition{0, g.vertex, layer});
@@ -132,25 +145,32 @@ inline MoveSearchResult findMove(LayeredSearch& search, const roadmap::LabeledGr
   layered.hard.push_back(HardPose{query.to, 1u << kTransitOutClass});
   layered.soft = query.soft;
 
-  LayeredResult r = search.search(graph, source, layered, strategy, termination);
+  LayeredResult r = search.search(graph, source, layered, query.strategy, termination);
   out.found = r.found;
   out.stopped = r.stopped;
+  out.counters = r.counters;
+  if (!r.found) return out;
   out.labels = std::move(r.labels);
   out.length = r.length;
-  out.counters = r.counters;
+  Move& move = out.move;
+  move.object = query.object;
+  move.from = query.from;
+  move.to = query.to;
+  VertexId pick = kInvalidId, place = kInvalidId;  // the transfer's ends
   for (const PathStep& s : r.steps) {
+    JointPath* segment = &move.transfer;
     if (s.layer == 0) {
-      out.transitIn.push_back(s.vertex);
+      segment = &move.transitIn;
     } else if (s.layer == outLayer) {
-      out.transitOut.push_back(s.vertex);
+      segment = &move.transitOut;
     } else {
-      out.transfer.push_back(s.vertex);
+      if (pick == kInvalidId) pick = s.vertex;
+      place = s.vertex;
     }
+    segment->emplace_back(graph.configuration(s.vertex));
   }
-  if (out.found) {
-    out.grasp = graph.vertexGrasp(out.transfer.front());
-    out.placeGrasp = graph.vertexGrasp(out.transfer.back());
-  }
+  move.grasp = graph.vertexGrasp(pick);
+  move.placeGrasp = graph.vertexGrasp(place);
   return out;
 }
 

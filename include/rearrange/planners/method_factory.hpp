@@ -5,7 +5,7 @@
 ///   mrs, fmrs                      a monotone primitive alone (Direct)
 ///   prm-mrs, prm-fmrs              the arrangement PRM connecting with the complete primitive
 ///   birrt-pp, birrt-mrs, birrt-fmrs  Bi-RRT (Alg. 3) extending with the partial primitive
-/// The methods built on fmRS take the MCR mode (greedy or exact) as an option.
+/// The methods built on fmRS take the MCR strategy (greedy or exact) as an option.
 
 #include <cstdint>
 #include <memory>
@@ -21,7 +21,7 @@ namespace rearrange {
 struct MethodOptions {
   /// How the MCR queries of fmRS (fmrs, prm-fmrs, birrt-fmrs) treat label sets; the other
   /// methods make feasible queries only.
-  McrMode mcrMode = McrMode::Greedy;
+  mcr::Strategy mcr = mcr::Strategy::Greedy;  ///< Greedy or Exact
 };
 
 /// The method names, in the paper's order.
@@ -30,15 +30,14 @@ const std::vector<std::string>& methodNames();
 /// True iff `name` is one of methodNames().
 bool isMethod(const std::string& name);
 
-/// True iff the method makes MCR queries (its primitive is fmRS), so MethodOptions::mcrMode
+/// True iff the method makes MCR queries (its primitive is fmRS), so MethodOptions::mcr
 /// changes what it does.
 /// @throws Error (UnknownName, "method") naming the valid methods.
 bool usesMcr(const std::string& name);
 
-/// "greedy" or "exact".
-std::string mcrModeName(McrMode mode);
-/// The mode named "greedy" or "exact". @throws Error (InvalidArgument, "--mcr") naming both.
-McrMode parseMcrMode(const std::string& name);
+/// The MCR strategy named "greedy" or "exact" (mcr::strategyName()).
+/// @throws Error (InvalidArgument, "--mcr") naming both.
+mcr::Strategy parseMcrStrategy(const std::string& name);
 
 /// A new planner for `name` in `space`, its random choices drawn from `seed`.
 /// @throws Error (UnknownName, "method") naming the valid methods.

@@ -35,8 +35,8 @@
 /// If anything moved, Alg. 2 and 4 (and this rule) continue on the component's objects not yet
 /// at their target. Every object is parked at most once per extend and a placed object stays,
 /// so this ends; every choice is deterministic.
-/// One unit of work is counted per query (MCR or feasible). The MCR mode (greedy or exact) is an
-/// option, greedy by default.
+/// One unit of work is counted per query (MCR or feasible). The MCR strategy (greedy or exact) is
+/// an option, greedy by default.
 ///
 /// @par External documentation
 /// A. Krontiris, K. E. Bekris, "Efficiently Solving General Rearrangement Tasks: A Fast Extension
@@ -56,7 +56,8 @@
 namespace rearrange {
 
 struct FmrsOptions {
-  McrMode mcrMode = McrMode::Greedy;  ///< how the MCR queries of Alg. 2 treat label sets
+  /// How the MCR queries of Alg. 2 treat label sets: Greedy or Exact (mcr::Strategy).
+  mcr::Strategy mcr = mcr::Strategy::Greedy;
   /// Partial mode's progress rule: the free poses tried (nearest first) for parking an object.
   std::size_t parkingPoses = 8;
 };
@@ -108,11 +109,13 @@ class FMRS : public Primitive {
 
   /// Alg. 2's MCR query for `object` among the moving `objects` (ascending): from its current
   /// pose to its target, the objects not in `objects` (they stay put) hard, the current and
-  /// target poses of the other moving objects soft.
+  /// target poses of the other moving objects soft; searched with `strategy`.
   static MoveQuery mcrQuery(ObjectId object, const std::vector<ObjectId>& objects,
-                            const Arrangement& current, const Arrangement& target) {
+                            const Arrangement& current, const Arrangement& target,
+                            mcr::Strategy strategy = mcr::Strategy::Greedy) {
     const std::vector<bool> moving = membership(objects, current.size());
     MoveQuery query;
+    query.strategy = strategy;
     query.object = object;
     query.from = current[object];
     query.to = target[object];
@@ -169,8 +172,8 @@ class FMRS : public Primitive {
         allFound = false;
         continue;
       }
-      paths[i] = space_.mcrMove(mcrQuery(o, objects, run.current, run.target), options_.mcrMode,
-                                run.termination);
+      paths[i] = space_.findMove(mcrQuery(o, objects, run.current, run.target, options_.mcr),
+                                 run.termination);
       countQuery(run.counters, paths[i]);
       allFound = allFound && paths[i].found;
       if (paths[i].found) labels[i] = paths[i].labels;

@@ -83,9 +83,9 @@ inline MoveResult feasibleMoveIn(ManipulationSpace& space, const Arrangement& ar
   query.from = arrangement[object];
   query.to = to;
   query.hard = otherPoses(arrangement, object);
-  MoveResult result = space.feasibleMove(query, termination);
+  MoveResult result = space.findMove(query, termination);
   countQuery(counters, result);
-  if (result.found) requireFeasibleIn(space, result.move, arrangement, "feasibleMove");
+  if (result.found) requireFeasibleIn(space, result.move, arrangement, "findMove");
   return result;
 }
 

@@ -38,6 +38,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -110,11 +111,13 @@ class ArmSpace final : public ManipulationSpace {
   bool posesOverlap(PoseId a, PoseId b) const override;
   double poseDistance(PoseId a, PoseId b) const override;
   Eigen::Vector2d posePosition(PoseId pose) const override;
-  MoveResult feasibleMove(const MoveQuery& query, const Termination& termination) override;
-  MoveResult mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) override;
-  /// Computed geometrically from the move's waypoints (not from the label cache): every straight
-  /// segment between consecutive waypoints is checked as an edge would be, transit segments with
-  /// the empty arm, the transfer segment holding the object of move.from's type in move.grasp.
+  MoveResult findMove(const MoveQuery& query, const Termination& termination) override;
+  /// Every straight segment between consecutive waypoints is checked as an edge would be, transit
+  /// segments with the empty arm, the transfer segment holding the object of move.from's type in
+  /// move.grasp. A segment joining two roadmap vertices along an edge that is not blocked in its
+  /// mode (every segment of a move this space found) reads that edge's labels, computing them
+  /// once if they are not cached yet; any other segment (a shortcut, a move read from a file) is
+  /// checked geometrically.
   std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) override;
 
   /// The id of the pose of `type` at X_WO, adding it (with its grasp vertices, joined to the
@@ -200,11 +203,11 @@ class ArmSpace final : public ManipulationSpace {
   AddedLabels labelAddedPoses(const roadmap::ProgressLog& log = nullptr);
 
  private:
-  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy,
-                      const Termination& termination);
   void checkPose(PoseId pose, const char* where) const;
   /// Recomputes reachable_ (poses with a grasp vertex in home's component).
   void updateReachable();
+  /// The roadmap vertex whose configuration is exactly `q`, kInvalidId if none.
+  VertexId vertexAt(const Eigen::VectorXd& q);
 
   std::shared_ptr<const collision::ArmWorld> setup_;
   std::unique_ptr<roadmap::ArmRoadmap> roadmap_;
@@ -214,6 +217,9 @@ class ArmSpace final : public ManipulationSpace {
   mcr::LayeredSearch search_;
   std::vector<std::vector<PoseId>> reachable_;
   std::vector<char> poseReachable_;
+  /// The roadmap's vertices by a hash of their configuration, for the first indexedVertices_.
+  std::unordered_multimap<std::size_t, VertexId> vertexByConfiguration_;
+  std::size_t indexedVertices_ = 0;
   std::size_t baseEdges_ = 0;
   PoseId basePoses_ = 0;
   ArmSpaceInfo info_;

@@ -19,33 +19,14 @@
 #include "rearrange/core/ids.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/core/termination.hpp"
+#include "rearrange/mcr/move_search.hpp"
 
 namespace rearrange {
 
-/// How an MCR query treats label sets: greedy keeps the best (|labels|, length) per search state;
-/// exact keeps every non-dominated label set (optimal, slower).
-enum class McrMode { Greedy, Exact };
-
-/// A move of `object` from pose `from` to pose `to`.
-struct MoveQuery {
-  ObjectId object = kInvalidId;
-  PoseId from = kInvalidId;
-  PoseId to = kInvalidId;
-  /// Poses whose objects the move must not touch (the current poses of the other objects).
-  std::vector<PoseId> hard;
-  /// Poses whose collisions an MCR query counts and minimises (αI and αF of the others).
-  /// Ignored by feasible queries.
-  std::vector<PoseId> soft;
-};
-
-/// The answer to a MoveQuery.
-struct MoveResult {
-  bool found = false;
-  Move move;                   ///< the motion (object, from, to, grasp, waypoints) when found
-  std::vector<PoseId> labels;  ///< soft poses the move collides with, sorted ascending
-  double length = 0.0;         ///< path length in configuration space
-  SearchCounters counters;
-};
+// The move request and answer are the search's own (mcr/move_search.hpp): one pair travels from
+// the primitives to the search.
+using mcr::MoveQuery;
+using mcr::MoveResult;
 
 /// @brief The one interface the primitives and planners call: feasible and MCR move queries, labels
 /// and pose geometry. ArmSpace and PlanarSpace implement it.
@@ -66,11 +47,10 @@ class ManipulationSpace {
   /// Planar position of a pose (for nearest-neighbour structures).
   virtual Eigen::Vector2d posePosition(PoseId pose) const = 0;
 
-  /// The shortest move whose labels against `query.hard` are empty; found == false if none.
-  virtual MoveResult feasibleMove(const MoveQuery& query, const Termination& termination) = 0;
-  /// The move minimising |labels ∩ query.soft|, then length, never touching query.hard.
-  virtual MoveResult mcrMove(const MoveQuery& query, McrMode mode,
-                             const Termination& termination) = 0;
+  /// The move `query` asks for (MoveQuery::strategy): with Strategy::Feasible the shortest move
+  /// whose labels against `query.hard` are empty, else the move minimising
+  /// |labels ∩ query.soft|, then length, never touching query.hard; found == false if none.
+  virtual MoveResult findMove(const MoveQuery& query, const Termination& termination) = 0;
   /// The poses among `poses` that collide with the move (sorted ascending).
   virtual std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) = 0;
 

@@ -114,8 +114,7 @@ class PlanarSpace final : public ManipulationSpace {
   bool posesOverlap(PoseId a, PoseId b) const override;
   double poseDistance(PoseId a, PoseId b) const override;
   Eigen::Vector2d posePosition(PoseId pose) const override;
-  MoveResult feasibleMove(const MoveQuery& query, const Termination& termination) override;
-  MoveResult mcrMove(const MoveQuery& query, McrMode mode, const Termination& termination) override;
+  MoveResult findMove(const MoveQuery& query, const Termination& termination) override;
   std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) override;
 
   /// Appends a pose to the pool (with its grasp vertices joined to the roadmap) and returns its
@@ -150,8 +149,6 @@ class PlanarSpace final : public ManipulationSpace {
  private:
   class Labels;
 
-  MoveResult runQuery(const MoveQuery& query, mcr::Strategy strategy,
-                      const Termination& termination);
   void checkPose(const PlanarPose& pose, const std::string& source) const;
   void checkPoseId(PoseId pose, const char* where) const;
   void buildRoadmap();
