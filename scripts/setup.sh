@@ -3,6 +3,7 @@
 # doxygen serves the docs.doxygen test; clang, libclang-rt-dev (libFuzzer) and llvm
 # (llvm-symbolizer) serve the fuzz stage of scripts/test.sh; chromium-headless-shell (and a font
 # for its screenshots) the browser tests of `rearrange view` pages (tests/cli/test_view_browser.cpp).
+# parallel (GNU parallel) runs the shards of a sweep in the bench.shard_parallel test.
 # Usage: scripts/setup.sh [build-dir]   (default: build)
 #        scripts/setup.sh --packages-only  (install the packages, build nothing)
 set -euo pipefail
@@ -16,6 +17,7 @@ PACKAGES=(
   python3-matplotlib ompl-demos doxygen
   clang libclang-rt-dev llvm
   chromium-headless-shell fonts-dejavu-core
+  parallel
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

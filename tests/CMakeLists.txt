@@ -59,4 +59,15 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/ompl_statistics_test.py
             $<TARGET_FILE:rearrange_cli>)
   set_tests_properties(bench.ompl_statistics PROPERTIES LABELS "bench;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # scripts/plot_bench.py draws PNG and PDF figures of a synthetic runs.csv, and its Wilson
+  # intervals are right; skipped without matplotlib (python3-matplotlib).
+  add_test(NAME bench.plots
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/plot_bench_test.py)
+  set_tests_properties(bench.plots PROPERTIES LABELS "bench;cli" SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
+
+# Shards of a sweep run by GNU parallel and merged hold the runs of the unsharded sweep; skipped
+# without parallel.
+add_test(NAME bench.shard_parallel
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/shard_parallel_test.sh $<TARGET_FILE:rearrange_cli>)
+set_tests_properties(bench.shard_parallel PROPERTIES LABELS "bench;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)

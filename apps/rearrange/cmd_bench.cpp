@@ -455,7 +455,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--cache-dir", options->cacheDir, "Roadmap cache folder");
   addInteger(*cmd, "--vertices", options->vertices, "Roadmap vertices (0 = environment default)", 0,
              kMaxRoadmapVertices);
-  cmd->add_flag("--no-plots", options->noPlots, "Do not draw PNG plots");
+  cmd->add_flag("--no-plots", options->noPlots, "Do not draw the plots (PNG and PDF)");
   cmd->add_flag("--view", options->view,
                 "Keep the first solved run of every (environment, k) cell: its problem, plan and "
                 "viewer page in OUT/views/");

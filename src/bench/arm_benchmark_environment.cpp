@@ -35,15 +35,46 @@ constexpr GoalGrid kShelfGrid{"bin", 0.72, -0.075, 0.15, 2, 6, 0.12};
 // The deep bin: three rows of four, each reached from the open front before the rows in front
 // of it fill.
 constexpr GoalGrid kShelfDeepGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
+// The large tabletop: the authors' cups (radius 0.02 m) on a 4 x 8 grid, 0.085 m across and
+// 0.08 m deep, inside the part of the table top grasps reach (`rearrange scene`: x 0.40-0.65 m
+// over y 0.05-0.70 m).
+constexpr GoalGrid kTabletopLargeGrid{"table_top", 0.65, 0.10, 0.085, 4, 8, 0.08};
 // The beer's goal: the middle of the table beside the shelf.
 constexpr const char* kBeerGoalRegion = "table_top";
-
-// Minimum distance between starts. The authors' 0.14 m (docs/benchmarks.md) was for cups of radius
-// 2 cm; 0.10 m leaves our 3 cm cylinders 4 cm gaps, room for open top-grasp fingers (4.9 cm
-// from the axis), and lets 16 starts fit on the part of the table that top grasps reach.
-constexpr double kTableSpacing = 0.10;
-constexpr double kShelfSpacing = 0.10;
 constexpr int kBeerObjects = 6;
+
+/// What makes one arm benchmark besides its scene: its goals (a grid; none for the beer, whose
+/// goal is kBeerGoalRegion's centre), the minimum distance between starts, and whether a start
+/// needs a top grasp.
+struct BenchmarkLayout {
+  const char* name;
+  const GoalGrid* grid;
+  double startSpacing;
+  bool topGraspStarts;
+};
+// Start spacing: the authors' 0.14 m (docs/benchmarks.md) was for cups of radius 2 cm; 0.10 m
+// leaves our 3 cm cylinders 4 cm gaps, room for open top-grasp fingers (4.9 cm from the axis),
+// and lets 16 starts fit on the part of the table that top grasps reach; 0.07 m does the same
+// for 32 of the 2 cm cups. On the tabletops only poses a top grasp reaches start: from the few
+// others (the table's far corners) only side grasps reach, which carry the arm through most of
+// the table (`rearrange explain`: 10-13 of the other 27 start and goal poses at k = 14), unlike
+// the paper's tabletop.
+constexpr BenchmarkLayout kLayouts[] = {
+    {"tabletop", &kTabletopGrid, 0.10, true}, {"tabletop-large", &kTabletopLargeGrid, 0.07, true},
+    {"shelf", &kShelfGrid, 0.10, false},      {"shelf-deep", &kShelfDeepGrid, 0.10, false},
+    {"beer", nullptr, 0.10, false},
+};
+
+/// The layout of the arm benchmark `name`. @throws Error(UnknownName, "--env") naming them all.
+const BenchmarkLayout& layoutNamed(const std::string& name) {
+  std::string names;
+  for (const BenchmarkLayout& layout : kLayouts) {
+    if (name == layout.name) return layout;
+    names += names.empty() ? layout.name : std::string(", ") + layout.name;
+  }
+  throw Error(ErrorKind::UnknownName, "--env",
+              "'" + name + "' is not an arm environment; choose " + names);
+}
 
 int regionNamed(const world::Scene& scene, const std::string& name) {
   for (std::size_t r = 0; r < scene.regions.size(); ++r)
@@ -69,10 +100,7 @@ bool contains(const std::vector<PoseId>& poses, PoseId pose) {
 ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
                                                  const EnvironmentOptions& options)
     : name_(name) {
-  if (name != "tabletop" && name != "shelf" && name != "shelf-deep" && name != "beer")
-    throw Error(
-        ErrorKind::UnknownName, "--env",
-        "'" + name + "' is not an arm environment; choose tabletop, shelf, shelf-deep or beer");
+  const BenchmarkLayout& layout = layoutNamed(name);
   const auto start = std::chrono::steady_clock::now();
   ArmSpaceOptions environment;
   environment.cacheDirectory = options.cacheDir;
@@ -90,15 +118,13 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
   // belong to its label cache).
   const world::Scene scene = world::Scene::load(scenePath);
   cylinder_ = typeNamed(scene, "cylinder");
-  if (name == "beer") {
+  if (!layout.grid) {
     beer_ = typeNamed(scene, "beer");
     const world::SupportRegion& table = scene.regions[regionNamed(scene, kBeerGoalRegion)];
     environment.poses.emplace_back(
         beer_, world::makePlacement(table.center.x(), table.center.y(), table.z));
   } else {
-    const GoalGrid& grid = name == "tabletop" ? kTabletopGrid
-                           : name == "shelf"  ? kShelfGrid
-                                              : kShelfDeepGrid;
+    const GoalGrid& grid = *layout.grid;
     const world::SupportRegion& region = scene.regions[regionNamed(scene, grid.region)];
     for (int r = 0; r < grid.rows; ++r)
       for (int c = 0; c < grid.columns; ++c)
@@ -129,40 +155,38 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
     goals_.push_back(id);
   }
 
-  // Start candidates: every reachable pose (beer: in the bins, not on the table). On the
-  // tabletop only poses a top grasp reaches: from the few others (the table's far corners) only
-  // side grasps reach, which carry the arm through most of the table (`rearrange explain`:
-  // 10-13 of the other 27 start and goal poses at k = 14), unlike the paper's tabletop.
-  const int table = name == "beer" ? regionNamed(scene, kBeerGoalRegion) : -1;
+  // Start candidates: every reachable pose (beer: in the bins, not on the table; tabletops: with
+  // a top grasp).
+  const int table = beer_ != kInvalidId ? regionNamed(scene, kBeerGoalRegion) : -1;
   const auto candidates = [&](TypeId type) {
     std::vector<PoseId> out;
     for (PoseId p : space_->reachablePoses(type))
       if (space_->posePool().region(p) != table &&
-          (name != "tabletop" || space_->graspCount(p, world::GraspKind::Top) > 0))
+          (!layout.topGraspStarts || space_->graspCount(p, world::GraspKind::Top) > 0))
         out.push_back(p);
     return out;
   };
   starts_.candidates = candidates(cylinder_);
-  starts_.minSpacing = name == "tabletop" ? kTableSpacing : kShelfSpacing;
-  if (name == "beer") {
+  starts_.minSpacing = layout.startSpacing;
+  if (beer_ != kInvalidId) {
     // Only starts from which the beer, alone in the scene, has a move to the table: from the
     // others (bin corners whose few reachable grasps lead nowhere) no method can solve the
     // instance, and the benchmark would measure the pose pool, not the planners.
     for (PoseId p : candidates(beer_))
       if (space_->findMove(MoveQuery{0, p, goals_[0], {}, {}}, Termination::never()).found)
         beerStarts_.candidates.push_back(p);
-    beerStarts_.minSpacing = kShelfSpacing;
+    beerStarts_.minSpacing = layout.startSpacing;
   }
   precomputeSeconds_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 int ArmBenchmarkEnvironment::maxObjects() const {
-  return name_ == "beer" ? kBeerObjects : static_cast<int>(goals_.size());
+  return beer_ != kInvalidId ? kBeerObjects : static_cast<int>(goals_.size());
 }
 
 Instance ArmBenchmarkEnvironment::makeInstance(int k, std::uint64_t seed) {
-  if (name_ != "beer") return gridInstance(*space_, cylinder_, goals_, starts_, k, seed);
+  if (beer_ == kInvalidId) return gridInstance(*space_, cylinder_, goals_, starts_, k, seed);
   if (k != kBeerObjects)
     throw Error(ErrorKind::InvalidArgument, "objects",
                 "the beer benchmark has " + std::to_string(kBeerObjects) + " objects, not " +

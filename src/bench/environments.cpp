@@ -7,18 +7,21 @@
 namespace rearrange::bench {
 
 const std::vector<std::string>& environmentNames() {
-  static const std::vector<std::string> names = {"tabletop", "shelf", "shelf-deep", "beer",
-                                                 "planar"};
+  static const std::vector<std::string> names = {"tabletop",   "tabletop-large", "shelf",
+                                                 "shelf-deep", "beer",           "planar"};
   return names;
 }
 
 std::vector<int> defaultObjectCounts(const std::string& name) {
   if (name == "tabletop" || name == "planar") return {2, 4, 6, 8, 10, 12, 14, 16};
+  if (name == "tabletop-large") return {16, 20, 24, 28, 32};
   if (name == "shelf" || name == "shelf-deep") return {2, 4, 6, 8, 10, 12};
   if (name == "beer") return {6};
   throw Error(
       ErrorKind::UnknownName, "--env",
-      "'" + name + "' is not an environment; choose tabletop, shelf, shelf-deep, beer or planar");
+      "'" + name +
+          "' is not an environment; choose tabletop, tabletop-large, shelf, shelf-deep, beer or "
+          "planar");
 }
 
 std::unique_ptr<Environment> makeEnvironment(const std::string& name,

@@ -399,15 +399,17 @@ std::string omplLog(const std::string& env, int objects, const std::vector<RunRe
 
 void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records) {
   const std::vector<CellSummary> cells = summarize(records);
-  int width = 12;
-  for (const CellSummary& c : cells)
+  int width = 12, envWidth = 10;  // the longest entry and a space
+  for (const CellSummary& c : cells) {
     width = std::max(width, static_cast<int>(c.label().size()) + 1);
-  out << std::left << std::setw(10) << "env" << std::setw(width) << "method" << std::right
+    envWidth = std::max(envWidth, static_cast<int>(c.env.size()) + 1);
+  }
+  out << std::left << std::setw(envWidth) << "env" << std::setw(width) << "method" << std::right
       << std::setw(4) << "k" << std::setw(6) << "runs" << std::setw(9) << "success" << std::setw(11)
       << "mean s" << std::setw(11) << "median s" << std::setw(8) << "moves"
       << "\n";
   for (const CellSummary& c : cells) {
-    out << std::left << std::setw(10) << c.env << std::setw(width) << c.label() << std::right
+    out << std::left << std::setw(envWidth) << c.env << std::setw(width) << c.label() << std::right
         << std::setw(4) << c.objects << std::setw(6) << c.runs << std::setw(8)
         << fixed(100.0 * c.successRatio, 0) << "%" << std::setw(11) << fixed(c.meanSeconds, 3)
         << std::setw(11) << fixed(c.medianSeconds, 3) << std::setw(8)

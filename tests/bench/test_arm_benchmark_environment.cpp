@@ -1,7 +1,7 @@
 // Tests of the arm benchmark environments (bench/arm_benchmark_environment.hpp): instances per
-// docs/benchmarks.md (reachable, non-overlapping starts at the minimum spacing; goals on the grid;
-// beer back in place), determinism, problem files that load back to the same instance, and the plan
-// check.
+// docs/benchmarks.md (reachable, non-overlapping starts at the minimum spacing; goals on the grid,
+// 32 of them on the large tabletop; beer back in place), determinism, problem files that load
+// back to the same instance, and the plan check.
 //
 // The environments are built with a small roadmap and cached in a directory under the system
 // temporary folder, shared by runs (the cache is keyed by the files' contents).
@@ -89,6 +89,25 @@ TEST(ArmBenchmarkEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoal
   }
   EXPECT_THROW(env.makeInstance(0, 1), Error);
   EXPECT_THROW(env.makeInstance(17, 1), Error);
+}
+
+TEST(ArmBenchmarkEnvironment, TheLargeTabletopHoldsThirtyTwoCupsOnAFourByEightGrid) {
+  ArmBenchmarkEnvironment& env = environment("tabletop-large");
+  EXPECT_EQ(env.maxObjects(), 32);
+  const std::vector<PoseId>& grid = env.goalPoses();
+  ASSERT_EQ(grid.size(), 32u);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector2d d = xy(env, grid[8 * r + c]) - xy(env, grid[0]);
+      EXPECT_NEAR(d.x(), -0.08 * r, 1e-6);
+      EXPECT_NEAR(d.y(), 0.085 * c, 1e-6);
+    }
+  const Instance instance = env.makeInstance(32, 5);
+  ASSERT_EQ(instance.objectCount(), 32u);
+  expectValidStarts(env, instance, 0.07);
+  for (int i = 0; i < 32; ++i)
+    EXPECT_GT(env.armSpace().graspCount(instance.start[i], world::GraspKind::Top), 0) << i;
+  EXPECT_EQ(defaultObjectCounts("tabletop-large"), (std::vector<int>{16, 20, 24, 28, 32}));
 }
 
 TEST(ArmBenchmarkEnvironment, ShelfGoalsAreTwoRowsOfSixAcrossTheWideBin) {
@@ -196,6 +215,9 @@ TEST(ArmBenchmarkEnvironment, MakeEnvironmentBuildsArmEnvironmentsByName) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
+    EXPECT_NE(std::string(e.what()).find("tabletop, tabletop-large, shelf, shelf-deep, beer"),
+              std::string::npos)
+        << e.what();
   }
 }
 

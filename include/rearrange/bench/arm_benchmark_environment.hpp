@@ -1,15 +1,18 @@
 #pragma once
 /// @file
-/// The arm benchmark environments of docs/benchmarks.md on ArmSpace: `grid@tabletop`, `grid@shelf`
-/// and beer, each on its scene `data/scenes/<name>.json`, built or loaded from the disk cache by
-/// ArmSpace::load() (space/arm_space.hpp).
+/// The arm benchmark environments of docs/benchmarks.md on ArmSpace: `grid@tabletop`, its larger
+/// variant, `grid@shelf`, our deep shelf, and beer, each on its scene `data/scenes/<name>.json`,
+/// built or loaded from the disk cache by ArmSpace::load() (space/arm_space.hpp).
 ///
 /// Instances (deterministic in (k, seed); the same for every method):
-///   - tabletop: k random starts among the reachable table poses, at least 0.14 m apart; goals
-///     the first k cells of a 4 x 4 grid (0.09 m pitch), back row (far from the robot) first;
-///   - shelf: k random starts among the reachable bin poses, at least 0.10 m apart; goals the
-///     first k cells of a 3 x 4 grid (0.10 m pitch) in the bin, back row first, so the
-///     back-to-front order reaches every goal with side grasps from the open front;
+///   - tabletop, tabletop-large: k random starts among the table poses a top grasp reaches, at
+///     least 0.10 m (tabletop-large: 0.07 m) apart; goals the first k cells of a 4 x 4 grid at
+///     0.11 m (tabletop-large: 4 x 8, 0.085 m across, 0.08 m deep), back row (far from the
+///     robot) first;
+///   - shelf, shelf-deep: k random starts among the reachable bin poses, at least 0.10 m apart;
+///     goals the first k cells of the bin's grid (shelf: 2 x 6 at 0.15 m across, 0.12 m deep;
+///     shelf-deep: 3 x 4 at 0.10 m), back row first, so the back-to-front order reaches every
+///     goal with side grasps from the open front;
 ///   - beer: 6 objects (the "beer" can and 5 cylinders) random among the reachable bin poses, at
 ///     least 0.10 m apart; goal: the beer at the middle of the table, every other object back at
 ///     its start (non-monotone whenever something blocks the beer).
@@ -33,11 +36,11 @@
 
 namespace rearrange::bench {
 
-/// @brief A benchmark environment of the arm (tabletop, shelf, beer): its ArmSpace, its instance
-/// generator and a PlanValidator.
+/// @brief A benchmark environment of the arm (tabletop, tabletop-large, shelf, shelf-deep, beer):
+/// its ArmSpace, its instance generator and a PlanValidator.
 class ArmBenchmarkEnvironment final : public Environment {
  public:
-  /// Builds (or loads) the environment `name` ("tabletop", "shelf" or "beer") from
+  /// Builds (or loads) the environment `name` (one of the file comment's) from
   /// `options.dataDir/scenes/<name>.json`, with options.roadmapVertices samples (0: the roadmap's
   /// default), options.seed and options.cacheDir; progress on stderr unless options.quiet.
   /// @throws Error(UnknownName, "--env") for another name; the errors of ArmSpace::load();
@@ -57,7 +60,7 @@ class ArmBenchmarkEnvironment final : public Environment {
 
   ArmSpace& armSpace() { return *space_; }
   const validate::PlanValidator& validator() const { return *validator_; }
-  /// The goal poses in the order instances take them (tabletop, shelf), or the beer's goal.
+  /// The goal poses in the order instances take them (the grids), or the beer's goal.
   const std::vector<PoseId>& goalPoses() const { return goals_; }
   /// The names objects get in problem files: "c0", "c1", ... ("beer" for the beer).
   std::vector<std::string> objectNames(const Instance& instance) const;

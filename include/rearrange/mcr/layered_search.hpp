@@ -91,6 +91,8 @@ struct HardPose {
   std::uint8_t classes = 0xFF;
 };
 
+/// @brief One search over a layered graph: the layers (label mode, hard class), the transitions
+/// between them, start and goal states, and the hard and soft poses.
 struct LayeredQuery {
   std::vector<SearchLayer> layers;
   std::vector<LayerTransition> transitions;
@@ -110,6 +112,7 @@ struct PathStep {
   EdgeId edge = kInvalidId;
 };
 
+/// @brief The answer of LayeredSearch::search: the path's states and its labels ∩ P.
 struct LayeredResult {
   bool found = false;
   bool stopped = false;         ///< the termination condition ended the search
@@ -119,6 +122,9 @@ struct LayeredResult {
   SearchCounters counters;      ///< queries = 1, states expanded, labels computed meanwhile
 };
 
+/// @brief A* over (layer, vertex) states with hard poses, minimising the labels ∩ P greedily or
+/// exactly or finding the shortest feasible path (Strategy). Keeps its buffers between queries,
+/// so one instance serves every query of a thread; not thread-safe.
 class LayeredSearch {
  public:
   static constexpr std::uint64_t kTerminationInterval = 256;

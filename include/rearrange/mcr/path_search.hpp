@@ -15,6 +15,7 @@
 
 namespace rearrange::mcr {
 
+/// @brief A single-segment query: a path from `start` to `goal` in one label mode.
 struct PathQuery {
   VertexId start = kInvalidId;
   VertexId goal = kInvalidId;
@@ -23,6 +24,7 @@ struct PathQuery {
   std::vector<PoseId> soft;  ///< P, whose hits are minimised (ignored by Strategy::Feasible)
 };
 
+/// @brief The answer to a PathQuery: the path's vertices and edges, its labels ∩ P and length.
 struct PathResult {
   bool found = false;
   bool stopped = false;            ///< the termination condition ended the search

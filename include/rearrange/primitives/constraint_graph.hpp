@@ -32,6 +32,10 @@
 
 namespace rearrange {
 
+/// @brief The ordering constraints between objects whose transfer paths are fixed (the paper's
+/// Definition 1): an edge oi -> oj means oj must move before oi. Built from the MCR paths of one
+/// fmRS call; its strongly connected components are the coupled objects and the topological
+/// order of their condensation is the execution order (see the file comment).
 class ConstraintGraph {
  public:
   /// A graph with the given objects as nodes and no edges.

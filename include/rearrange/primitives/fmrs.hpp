@@ -55,6 +55,7 @@
 
 namespace rearrange {
 
+/// @brief Settings of FMRS: the MCR strategy of its queries and the progress rule's budget.
 struct FmrsOptions {
   /// How the MCR queries of Alg. 2 treat label sets: Greedy or Exact (mcr::Strategy).
   mcr::Strategy mcr = mcr::Strategy::Greedy;
@@ -73,6 +74,11 @@ struct FmrsReport {
   std::vector<ObjectId> parked;
 };
 
+/// @brief The fast monotone rearrangement solver (Alg. 2 and 4): one MCR query per object not at
+/// its target, the constraint graph of their paths, and its components executed in topological
+/// order, coupled ones by recursion; in partial mode a single coupled component still makes
+/// progress (the file comment). Standalone, a call with every object in one cycle fails, as the
+/// paper defines it.
 class FMRS : public Primitive {
  public:
   /// The space must outlive this primitive.

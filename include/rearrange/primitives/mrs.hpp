@@ -33,10 +33,13 @@
 
 namespace rearrange {
 
+/// @brief Settings of MRS (see the file comment for `skipVisitedStates`).
 struct MrsOptions {
   bool skipVisitedStates = false;  ///< skip sets of moved objects already explored
 };
 
+/// @brief The monotone rearrangement solver (Alg. 1): a backtracking search over the orders in
+/// which the objects move straight to their targets, each with a feasible query.
 class MRS : public Primitive {
  public:
   /// The space must outlive this primitive.

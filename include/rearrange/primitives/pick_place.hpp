@@ -21,6 +21,8 @@
 
 namespace rearrange {
 
+/// @brief The single pick-and-place primitive: one feasible move of one object to its target
+/// (see the file comment for complete and partial mode).
 class PickPlace : public Primitive {
  public:
   /// The space must outlive this primitive.

@@ -26,6 +26,9 @@ struct ExtendResult {
   SearchCounters counters;
 };
 
+/// @brief A local rearrangement planner between two arrangements, the extend step of the task
+/// planners: extend() returns the moves it found from `from` towards `to` (all the way, or none,
+/// in complete mode; as far as it gets in partial mode) within the termination condition.
 class Primitive {
  public:
   virtual ~Primitive() = default;

@@ -50,6 +50,8 @@ struct LabelRecord {
   geometry::Aabb swept;  ///< the region the motion sweeps (empty if blocked or unknown)
 };
 
+/// @brief The arm's edge labels: for each (edge, mode) the pool poses whose resting object the
+/// motion hits, computed lazily or in bulk (precompute()) and cached (see the file comment).
 class ArmLabels final : public CachedLabelSource {
  public:
   /// Labels of the edges of `graph` against the poses of `pool`. The setup, graph and pool must
