@@ -63,6 +63,8 @@ TEST(FMRS, DecouplesACycleOnceItsDependencyHasMoved) {
   // cycle breaks into A before C before B.
   EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({D, A, C, B}));
   EXPECT_EQ(r.moves[1].grasp, 1);  // A's second path
+  // D moved along its MCR path (nothing had moved before it): no feasible query at all.
+  EXPECT_EQ(s.space.feasibleCalls(), 0u);
   ASSERT_EQ(fmrs.lastReport().coupledComponents.size(), 1u);
   EXPECT_EQ(fmrs.lastReport().coupledComponents[0], std::vector<ObjectId>({A, B, C}));
   Plan plan;
@@ -174,7 +176,7 @@ TEST(FMRS, StopsWhenTold) {
   EXPECT_TRUE(r.interrupted);
   EXPECT_FALSE(r.complete);
   EXPECT_EQ(t.work(), 5u);
-  // Four MCR queries, then D's feasible move; the recursion was cut.
+  // Four MCR queries, D along its MCR path, then the recursion's first MCR query; then cut.
   EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({D}));
 }
 

@@ -9,12 +9,13 @@
 /// graph of these paths (ConstraintGraph, Definition 1) gives the order: if it is acyclic the MCR
 /// moves are executed in topological order, with no search.
 /// Otherwise Alg. 4 decouples: the strongly connected components are visited in the topological
-/// order of the condensation; a single object gets a feasible query against the current poses of
-/// all others; a coupled component is solved recursively by Alg. 2 and 4 on its objects alone,
-/// every other object held where it currently is (fewer constraints than before, so other MCR
-/// paths and a different graph may result). A component that is the whole problem of its call
-/// cannot be decoupled further: standalone fmRS (partial false) leaves it where it is, as the
-/// paper does, so it fails on a cycle. The result is complete iff every object reaches its target.
+/// order of the condensation; a single object moves along its MCR path if the moves before left
+/// that free, else it gets a feasible query against the current poses of all others; a coupled
+/// component is solved recursively by Alg. 2 and 4 on its objects alone, every other object held
+/// where it currently is (fewer constraints than before, so other MCR paths and a different graph
+/// may result). A component that is the whole problem of its call cannot be decoupled further:
+/// standalone fmRS (partial false) leaves it where it is, as the paper does, so it fails on a
+/// cycle. The result is complete iff every object reaches its target.
 ///
 /// @par Progress rule (partial mode only; not in the paper)
 /// The paper's partial fmRS also does nothing on such a component, so a Bi-RRT extension whose
@@ -196,10 +197,13 @@ class FMRS : public Primitive {
         report_.coupledComponents.push_back(std::move(c));
       }
     }
+    auto indexOf = [&](ObjectId o) {
+      return static_cast<std::size_t>(std::find(objects.begin(), objects.end(), o) -
+                                      objects.begin());
+    };
     if (allFound && components.size() == objects.size()) {
       for (const std::vector<ObjectId>& c : components) {
-        const std::size_t i =
-            std::find(objects.begin(), objects.end(), c.front()) - objects.begin();
+        const std::size_t i = indexOf(c.front());
         requireFeasibleIn(space_, paths[i].move, run.current, "FMRS (acyclic constraint graph)");
         apply(run, std::move(paths[i].move));
       }
@@ -209,6 +213,13 @@ class FMRS : public Primitive {
     // Alg. 4: components in topological order of the condensation.
     for (const std::vector<ObjectId>& c : components) {
       if (c.size() == 1) {
+        // Its MCR path, if what moved before left it free (checked on the cached labels),
+        // saves the feasible query.
+        MoveResult& path = paths[indexOf(c.front())];
+        if (path.found && isFeasibleIn(space_, path.move, run.current)) {
+          apply(run, std::move(path.move));
+          continue;
+        }
         if (!startQuery(run)) return;
         MoveResult r = feasibleMoveIn(space_, run.current, c.front(), run.target[c.front()],
                                       run.termination, run.counters);
