@@ -55,6 +55,20 @@ if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
   if(_git_result EQUAL 0 AND _git_commit)
     set(REARRANGE_GIT_COMMIT "${_git_commit}")
   endif()
+  # A commit or checkout changes HEAD or the branch file it names: the next build configures
+  # again, so the commit recorded is the one built, not the one first configured.
+  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --symbolic-full-name HEAD
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE _git_ref
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  foreach(_git_name HEAD ${_git_ref})
+    execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --git-path "${_git_name}"
+      WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE _git_file
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    get_filename_component(_git_file "${_git_file}" ABSOLUTE BASE_DIR "${PROJECT_SOURCE_DIR}")
+    if(EXISTS "${_git_file}")
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_git_file}")
+    endif()
+  endforeach()
 endif()
 set(REARRANGE_GENERATED_INCLUDE "${PROJECT_BINARY_DIR}/include")
 configure_file(cmake/version.hpp.in "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp" @ONLY)
