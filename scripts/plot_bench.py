@@ -3,7 +3,7 @@
 
 Usage: plot_bench.py DIR   (reads DIR/runs.csv, writes DIR/<env>_{success,time,moves}.{png,pdf})
 
-Per environment and method (and MCR mode) against the number of objects k:
+Per environment and method (and MCR strategy) against the number of objects k:
   success  the success ratio with its 95 % Wilson score interval;
   time     the median time of the solved runs (a cell without one is left out), with the time
            limit as a dashed line (the largest one if cells differ; none for inf or 0);

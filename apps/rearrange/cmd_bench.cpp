@@ -432,11 +432,11 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_flag("--quick", options->quick,
                 "A small suite of every method and environment (minutes)");
   cmd->add_option("--env", options->envs,
-                  "Environments, comma-separated: " + joined(bench::environmentNames()));
+                  "Environments, comma-separated: " + joinedNames(bench::environmentNames()));
   cmd->add_option("--objects", options->objects,
                   "Object counts k, comma-separated (default: the paper's)");
   cmd->add_option("--methods", options->methods,
-                  "Methods, comma-separated, or 'all': " + joined(methodNames()))
+                  "Methods, comma-separated, or 'all': " + joinedNames(methodNames()))
       ->capture_default_str();
   cmd->add_option("--mcr", options->mcr,
                   "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")

@@ -39,7 +39,7 @@ int run(const SolveOptions& o) {
   // The method is checked before the environment is built (which may take minutes).
   if (!isMethod(o.method))
     throw Error(ErrorKind::UnknownName, "--method",
-                "'" + o.method + "' is not a method; choose " + joined(methodNames()));
+                "'" + o.method + "' is not a method; choose " + joinedNames(methodNames()));
   rearrange::MethodOptions methodOptions;
   methodOptions.mcr = rearrange::parseMcrStrategy(o.mcr);
   const bool usesMcr = rearrange::usesMcr(o.method);
@@ -108,7 +108,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
                                      "Solve a problem file with one method; validate the plan and "
                                      "write it (exit 0 solved, 1 not, 3 invalid)");
   options->input.addTo(*sub);
-  sub->add_option("--method", options->method, "The method: " + joined(methodNames()))->required();
+  sub->add_option("--method", options->method, "The method: " + joinedNames(methodNames()))
+      ->required();
   sub->add_option("--mcr", options->mcr,
                   "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
       ->capture_default_str();

@@ -29,18 +29,13 @@ struct CommandRegistry {
 
 /// Static registration: `static const CommandRegistrar reg(setupFunction);` in each cmd_*.cpp.
 struct CommandRegistrar {
-  explicit CommandRegistrar(CommandSetup setup) { CommandRegistry::commands().push_back(std::move(setup)); }
+  explicit CommandRegistrar(CommandSetup setup) {
+    CommandRegistry::commands().push_back(std::move(setup));
+  }
 };
 
 /// The command line as given to main() (argv[0] first).
 std::vector<std::string>& commandLine();
-
-/// `names` separated by ", " (the choices of an option, in help and error messages).
-inline std::string joined(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
 
 /// The data directory (robots, scenes, problems): $REARRANGE_DATA_DIR, else the source tree's.
 std::string dataDir();

@@ -19,7 +19,8 @@ std::vector<std::string>& commandLine() {
 
 std::string dataDir() {
   if (const char* env = std::getenv("REARRANGE_DATA_DIR")) return env;
-  // An installed binary finds its data beside it: <prefix>/bin/rearrange, <prefix>/share/rearrange/data.
+  // An installed binary finds its data beside it: <prefix>/bin/rearrange,
+  // <prefix>/share/rearrange/data.
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
     if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
       std::cerr << "error: '" << rearrange::printable(argv[1])
-                << "' is not a subcommand; the subcommands are: " << rearrange::cli::joined(names)
+                << "' is not a subcommand; the subcommands are: " << rearrange::joinedNames(names)
                 << "\nRun with --help for more information.\n";
       return 2;
     }

@@ -67,13 +67,13 @@ constexpr BenchmarkLayout kLayouts[] = {
 
 /// The layout of the arm benchmark `name`. @throws Error(UnknownName, "--env") naming them all.
 const BenchmarkLayout& layoutNamed(const std::string& name) {
-  std::string names;
+  std::vector<std::string> names;
   for (const BenchmarkLayout& layout : kLayouts) {
     if (name == layout.name) return layout;
-    names += names.empty() ? layout.name : std::string(", ") + layout.name;
+    names.emplace_back(layout.name);
   }
   throw Error(ErrorKind::UnknownName, "--env",
-              "'" + name + "' is not an arm environment; choose " + names);
+              "'" + name + "' is not an arm environment; choose " + joinedNames(names));
 }
 
 int regionNamed(const world::Scene& scene, const std::string& name) {

@@ -17,11 +17,8 @@ std::vector<int> defaultObjectCounts(const std::string& name) {
   if (name == "tabletop-large") return {16, 20, 24, 28, 32};
   if (name == "shelf" || name == "shelf-deep") return {2, 4, 6, 8, 10, 12};
   if (name == "beer") return {6};
-  throw Error(
-      ErrorKind::UnknownName, "--env",
-      "'" + name +
-          "' is not an environment; choose tabletop, tabletop-large, shelf, shelf-deep, beer or "
-          "planar");
+  throw Error(ErrorKind::UnknownName, "--env",
+              "'" + name + "' is not an environment; choose " + joinedNames(environmentNames()));
 }
 
 std::unique_ptr<Environment> makeEnvironment(const std::string& name,

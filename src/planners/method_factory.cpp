@@ -1,7 +1,6 @@
 #include "rearrange/planners/method_factory.hpp"
 
 #include <functional>
-#include <sstream>
 #include <utility>
 
 #include "rearrange/core/error.hpp"
@@ -52,16 +51,10 @@ std::pair<std::string, std::string> partsOf(const std::string& name) {
   return {name.substr(0, dash), name.substr(dash + 1)};
 }
 
-std::string joinedNames() {
-  std::ostringstream s;
-  for (const auto& n : methodNames()) s << (s.tellp() ? ", " : "") << n;
-  return s.str();
-}
-
 void requireMethod(const std::string& name) {
   if (!isMethod(name))
     throw Error(ErrorKind::UnknownName, "method",
-                "'" + name + "' is not a method; choose one of: " + joinedNames());
+                "'" + name + "' is not a method; choose one of: " + joinedNames(methodNames()));
 }
 
 }  // namespace
@@ -112,8 +105,9 @@ std::vector<std::string> parseMethodList(const std::string& list) {
   while (std::getline(in, item, ',')) {
     if (item.empty()) continue;
     if (!isMethod(item))
-      throw Error(ErrorKind::UnknownName, "--methods",
-                  "'" + item + "' is not a method; choose from: all, " + joinedNames());
+      throw Error(
+          ErrorKind::UnknownName, "--methods",
+          "'" + item + "' is not a method; choose from: all, " + joinedNames(methodNames()));
     out.push_back(item);
   }
   if (out.empty()) throw Error(ErrorKind::InvalidArgument, "--methods", "no methods given");

@@ -126,10 +126,10 @@ std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<Pos
   std::vector<char> hit(poseCount(), 0);
   const roadmap::LabeledGraph& graph = roadmap_->graph;
   // `edgeMode` labels the roadmap's edges; `held` is the motion as the move holds the object
-  // (the same set of poses: the grasps of a class hold it in the same space).
-  auto motion = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+  // (the same set of poses: the grasps of a class hold it in the same space). Each waypoint's
+  // vertex is looked up once, for both segments it ends.
+  auto motion = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b, VertexId va, VertexId vb,
                     const roadmap::LabelMode& edgeMode, const roadmap::LabelMode& held) {
-    const VertexId va = vertexAt(a), vb = vertexAt(b);
     const EdgeId edge = va == kInvalidId || vb == kInvalidId ? kInvalidId : graph.findEdge(va, vb);
     if (edge != kInvalidId) {
       const roadmap::EdgeLabels labels = labels_->labels(edge, edgeMode);
@@ -142,8 +142,14 @@ std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<Pos
   };
   auto sweep = [&](const JointPath& path, const roadmap::LabelMode& edgeMode,
                    const roadmap::LabelMode& held) {
-    if (path.size() == 1) motion(path[0], path[0], edgeMode, held);
-    for (std::size_t i = 0; i + 1 < path.size(); ++i) motion(path[i], path[i + 1], edgeMode, held);
+    if (path.empty()) return;
+    VertexId from = vertexAt(path[0]);
+    if (path.size() == 1) motion(path[0], path[0], from, from, edgeMode, held);
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const VertexId to = vertexAt(path[i + 1]);
+      motion(path[i], path[i + 1], from, to, edgeMode, held);
+      from = to;
+    }
   };
   const roadmap::LabelMode transit = roadmap::LabelMode::transit();
   sweep(move.transitIn, transit, transit);

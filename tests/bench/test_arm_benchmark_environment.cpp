@@ -60,29 +60,40 @@ void expectValidStarts(ArmBenchmarkEnvironment& env, const Instance& instance, d
   }
 }
 
+/// The goal poses are a grid of `rows` x `columns`, `rowPitch` apart in x from the back row
+/// (largest x) forwards and `pitch` apart in y, in that order.
+void expectGoalGrid(ArmBenchmarkEnvironment& env, int rows, int columns, double rowPitch,
+                    double pitch) {
+  const std::vector<PoseId>& grid = env.goalPoses();
+  ASSERT_EQ(grid.size(), static_cast<std::size_t>(rows * columns));
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) {
+      const Eigen::Vector2d d = xy(env, grid[columns * r + c]) - xy(env, grid[0]);
+      EXPECT_NEAR(d.x(), -rowPitch * r, 1e-6);
+      EXPECT_NEAR(d.y(), pitch * c, 1e-6);
+    }
+}
+
+/// Every start of `instance` is where a top grasp reaches (the tabletops' rule).
+void expectTopGraspStarts(ArmBenchmarkEnvironment& env, const Instance& instance) {
+  for (ObjectId i = 0; i < static_cast<ObjectId>(instance.objectCount()); ++i)
+    EXPECT_GT(env.armSpace().graspCount(instance.start[i], world::GraspKind::Top), 0) << i;
+}
+
 TEST(ArmBenchmarkEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoals) {
   ArmBenchmarkEnvironment& env = environment("tabletop");
   EXPECT_EQ(env.name(), "tabletop");
   EXPECT_EQ(env.maxObjects(), 16);
   EXPECT_GT(env.precomputeSeconds(), 0.0);
   // The goal grid: 4 x 4 at 0.11 m, back row (largest x) first.
+  expectGoalGrid(env, 4, 4, 0.11, 0.11);
   const std::vector<PoseId>& grid = env.goalPoses();
-  ASSERT_EQ(grid.size(), 16u);
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) {
-      const Eigen::Vector2d d = xy(env, grid[4 * r + c]) - xy(env, grid[0]);
-      EXPECT_NEAR(d.x(), -0.11 * r, 1e-6);
-      EXPECT_NEAR(d.y(), 0.11 * c, 1e-6);
-    }
   for (int k : {2, 8, 13, 16}) {
     const Instance instance = env.makeInstance(k, 11);
     ASSERT_EQ(instance.objectCount(), static_cast<std::size_t>(k));
     expectValidStarts(env, instance, 0.10);
-    for (int i = 0; i < k; ++i) {
-      EXPECT_EQ(instance.goal[i], grid[static_cast<std::size_t>(i)]);
-      // Tabletop starts are where a top grasp reaches.
-      EXPECT_GT(env.armSpace().graspCount(instance.start[i], world::GraspKind::Top), 0) << i;
-    }
+    expectTopGraspStarts(env, instance);
+    for (int i = 0; i < k; ++i) EXPECT_EQ(instance.goal[i], grid[static_cast<std::size_t>(i)]);
     const Instance again = env.makeInstance(k, 11);
     EXPECT_EQ(again.start, instance.start);
     EXPECT_NE(env.makeInstance(k, 12).start, instance.start);
@@ -94,19 +105,11 @@ TEST(ArmBenchmarkEnvironment, TabletopInstancesHaveRandomSpacedStartsAndGridGoal
 TEST(ArmBenchmarkEnvironment, TheLargeTabletopHoldsThirtyTwoCupsOnAFourByEightGrid) {
   ArmBenchmarkEnvironment& env = environment("tabletop-large");
   EXPECT_EQ(env.maxObjects(), 32);
-  const std::vector<PoseId>& grid = env.goalPoses();
-  ASSERT_EQ(grid.size(), 32u);
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector2d d = xy(env, grid[8 * r + c]) - xy(env, grid[0]);
-      EXPECT_NEAR(d.x(), -0.08 * r, 1e-6);
-      EXPECT_NEAR(d.y(), 0.085 * c, 1e-6);
-    }
+  expectGoalGrid(env, 4, 8, 0.08, 0.085);
   const Instance instance = env.makeInstance(32, 5);
   ASSERT_EQ(instance.objectCount(), 32u);
   expectValidStarts(env, instance, 0.07);
-  for (int i = 0; i < 32; ++i)
-    EXPECT_GT(env.armSpace().graspCount(instance.start[i], world::GraspKind::Top), 0) << i;
+  expectTopGraspStarts(env, instance);
   EXPECT_EQ(defaultObjectCounts("tabletop-large"), (std::vector<int>{16, 20, 24, 28, 32}));
 }
 

@@ -5,42 +5,62 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rearrange {
 
 /// What kind of bad input an Error reports; tests assert on it instead of on message text.
 enum class ErrorKind {
-  Io,                 ///< a file is missing, unreadable or cannot be written
-  Parse,              ///< malformed JSON, XML or URDF syntax
-  Schema,             ///< a required field is missing or has the wrong type or range
-  NonFinite,          ///< a NaN or infinite number
-  UnknownName,        ///< a reference to an object type, method, link, joint, ... that does not exist
-  OffSurface,         ///< a pose that rests on no support surface
-  Unreachable,        ///< a pose no grasp reaches with a collision-free IK solution
-  Overlap,            ///< objects that overlap each other or a static obstacle
-  MissingMesh,        ///< a mesh file that cannot be found or loaded
-  Robot,              ///< a robot model that is structurally wrong (broken chain, bad joint)
-  Mismatch,           ///< two inputs that do not belong together (a plan for another problem)
-  InvalidArgument,    ///< a bad value passed through the API or the command line
+  Io,               ///< a file is missing, unreadable or cannot be written
+  Parse,            ///< malformed JSON, XML or URDF syntax
+  Schema,           ///< a required field is missing or has the wrong type or range
+  NonFinite,        ///< a NaN or infinite number
+  UnknownName,      ///< a reference to an object type, method, link, joint, ... that does not exist
+  OffSurface,       ///< a pose that rests on no support surface
+  Unreachable,      ///< a pose no grasp reaches with a collision-free IK solution
+  Overlap,          ///< objects that overlap each other or a static obstacle
+  MissingMesh,      ///< a mesh file that cannot be found or loaded
+  Robot,            ///< a robot model that is structurally wrong (broken chain, bad joint)
+  Mismatch,         ///< two inputs that do not belong together (a plan for another problem)
+  InvalidArgument,  ///< a bad value passed through the API or the command line
 };
 
 /// Name of an ErrorKind, e.g. "unknown name".
 inline const char* toString(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::Io: return "i/o error";
-    case ErrorKind::Parse: return "parse error";
-    case ErrorKind::Schema: return "schema error";
-    case ErrorKind::NonFinite: return "non-finite number";
-    case ErrorKind::UnknownName: return "unknown name";
-    case ErrorKind::OffSurface: return "pose off every support surface";
-    case ErrorKind::Unreachable: return "unreachable pose";
-    case ErrorKind::Overlap: return "overlap";
-    case ErrorKind::MissingMesh: return "missing mesh";
-    case ErrorKind::Robot: return "robot model error";
-    case ErrorKind::Mismatch: return "mismatch";
-    case ErrorKind::InvalidArgument: return "invalid argument";
+    case ErrorKind::Io:
+      return "i/o error";
+    case ErrorKind::Parse:
+      return "parse error";
+    case ErrorKind::Schema:
+      return "schema error";
+    case ErrorKind::NonFinite:
+      return "non-finite number";
+    case ErrorKind::UnknownName:
+      return "unknown name";
+    case ErrorKind::OffSurface:
+      return "pose off every support surface";
+    case ErrorKind::Unreachable:
+      return "unreachable pose";
+    case ErrorKind::Overlap:
+      return "overlap";
+    case ErrorKind::MissingMesh:
+      return "missing mesh";
+    case ErrorKind::Robot:
+      return "robot model error";
+    case ErrorKind::Mismatch:
+      return "mismatch";
+    case ErrorKind::InvalidArgument:
+      return "invalid argument";
   }
   return "error";
+}
+
+/// `names` separated by ", ": the choices an error message or a help text lists.
+inline std::string joinedNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name;
+  return out;
 }
 
 /// `text` safe to print on a terminal: control characters (C0, DEL and C1, which move the
