@@ -120,7 +120,7 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
     const Eigen::Isometry3d X_OC(Eigen::Translation3d(0.0, 0.0, 0.5 * type.height));
     std::vector<collision::HeldObject> held;
     for (const world::Grasp& g : setup->graspSets_.back().grasps())
-      held.push_back(collision::HeldObject{shape, g.X_OG.inverse() * X_OC});
+      held.push_back(setup->planning_->hold(shape, g.X_OG.inverse() * X_OC));
     setup->held_.push_back(std::move(held));
   }
   setup->computeReach();
@@ -232,19 +232,54 @@ void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
                                 const std::vector<const collision::HeldObject*>& held,
                                 std::vector<char>& clear) const {
   clear.assign(held.size(), 1);
-  std::vector<const collision::HeldObject*> open = held;  // null once found blocked
+  const int n = motionSteps(qa, qb);
+  const double step = (qb - qa).cwiseAbs().dot(reach_) / n;
+  const std::size_t links = planning_->armAabbLinks().size();
+  // Body 0 gives the links' boxes, body 1 + h held[h]'s (CollisionChecker::bodyAabbs()).
+  std::vector<const collision::HeldObject*> bodies{nullptr};
+  bodies.insert(bodies.end(), held.begin(), held.end());
+  thread_local std::vector<geometry::Aabb> fromBoxes, toBoxes, linkRegions;
+  std::vector<const collision::HeldObject*> near;
+  std::vector<std::size_t> nearHeld;
   std::vector<char> collides;
+  Eigen::VectorXd q(qa.size());
+  auto stateAt = [&](int k) -> const Eigen::VectorXd& {
+    q = qa + (qb - qa) * (static_cast<double>(k) / n);
+    return q;
+  };
   std::size_t left = held.size();
-  everyState(qa, qb, motionSteps(qa, qb), [&](const Eigen::VectorXd& q) {
-    planning_->heldObjectsCollide(q, open, collides);
+  planning_->bodyAabbs(stateAt(0), bodies, toBoxes);
+  for (int k0 = 0; k0 < n && left > 0; k0 += kIntervalSteps) {
+    const int k1 = std::min(k0 + kIntervalSteps, n);
+    std::swap(fromBoxes, toBoxes);
+    planning_->bodyAabbs(stateAt(k1), bodies, toBoxes);
+    const double grow = 0.5 * (k1 - k0) * step;
+    auto region = [&](std::size_t box) {
+      geometry::Aabb r = fromBoxes[box];
+      r.extend(toBoxes[box]);
+      return r.inflated(grow);
+    };
+    linkRegions.resize(links);
+    for (std::size_t l = 0; l < links; ++l) linkRegions[l] = region(l);
+    near.clear();
+    nearHeld.clear();
     for (std::size_t h = 0; h < held.size(); ++h)
-      if (collides[h]) {
-        clear[h] = 0;
-        open[h] = nullptr;
-        --left;
+      if (clear[h] && planning_->heldRegionMayCollide(*held[h], region(links + h), linkRegions)) {
+        near.push_back(held[h]);
+        nearHeld.push_back(h);
       }
-    return left > 0;  // false stops the walk: every held object is blocked
-  });
+    std::size_t open = near.size();
+    for (int k = k0; k <= k1 && open > 0; ++k) {
+      planning_->heldObjectsCollide(stateAt(k), near, collides);
+      for (std::size_t i = 0; i < near.size(); ++i)
+        if (collides[i]) {
+          clear[nearHeld[i]] = 0;
+          near[i] = nullptr;
+          --open;
+          --left;
+        }
+    }
+  }
 }
 
 }  // namespace rearrange::collision

@@ -43,6 +43,10 @@ struct CollisionChecker::Impl {
   std::vector<int> gripperLinks;
   std::vector<int> aabbLinks;
   int tipSlot = -1;
+  /// The gripper's last joint (-1 if it does not turn on a moving link) and the tip in that
+  /// joint's frame at angle 0: what hold() needs for the held object's turn about its axis.
+  int wristJoint = -1;
+  Eigen::Isometry3d X_JT = Eigen::Isometry3d::Identity();
   /// Tells the checkers apart in the per-thread placed state (a freed Impl's address may be
   /// reused, its id is not).
   std::uint64_t id = nextId();
@@ -155,7 +159,7 @@ bool heldCollides(const Impl& impl, const Scratch& s, const HeldObject& held,
   liftedBox.min.z() += kHeldObjectLift;
   liftedBox.max.z() += kHeldObjectLift;
   if (hitsObstacle(impl, held.shape, lifted, liftedBox)) return true;
-  for (int t : impl.heldTargets)
+  for (int t : held.targets ? *held.targets : impl.heldTargets)
     if (at.aabb.overlaps(aabbOf(impl, s, t)) &&
         collide(held.shape, at.X_WO, impl.shapes[t].shape, poseOf(impl, s, t)))
       return true;
@@ -168,11 +172,22 @@ bool obstaclesCollide(const Impl& impl, const Scratch& s, const HeldObject* held
   return held && heldCollides(impl, s, *held, s.held);
 }
 
-/// Links joined to `tip` through fixed joints only.
-std::vector<int> rigidWithTip(const robot::RobotModel& model, int tip) {
+/// The first of `tip`'s ancestors (itself included) joined to it through fixed joints only, and
+/// X_RT, the tip in that root's frame.
+int rigidRoot(const robot::RobotModel& model, int tip, Eigen::Isometry3d& X_RT) {
+  X_RT.setIdentity();
   int root = tip;
-  while (model.link(root).parentJoint >= 0 && !model.joint(model.link(root).parentJoint).movable())
-    root = model.joint(model.link(root).parentJoint).parentLink;
+  while (model.link(root).parentJoint >= 0 &&
+         !model.joint(model.link(root).parentJoint).movable()) {
+    const robot::Joint& fixed = model.joint(model.link(root).parentJoint);
+    X_RT = fixed.X_PJ * fixed.motion(0.0) * X_RT;
+    root = fixed.parentLink;
+  }
+  return root;
+}
+
+/// The links joined to `root` through fixed joints only, ascending.
+std::vector<int> rigidWith(const robot::RobotModel& model, int root) {
   std::vector<int> links{root};
   for (std::size_t k = 0; k < links.size(); ++k)
     for (int j : model.link(links[k]).childJoints)
@@ -224,7 +239,16 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> g
   for (std::size_t i = 0; i < g.movingLinks().size(); ++i)
     slotOf[g.movingLinks()[i]] = static_cast<int>(i);
   impl->tipSlot = slotOf[g.tipLink()];
-  impl->gripperLinks = rigidWithTip(model, g.tipLink());
+  Eigen::Isometry3d X_RT;
+  const int gripperRoot = rigidRoot(model, g.tipLink(), X_RT);
+  impl->gripperLinks = rigidWith(model, gripperRoot);
+  if (const int joint = model.link(gripperRoot).parentJoint;
+      joint >= 0 && slotOf[model.joint(joint).parentLink] >= 0 &&
+      (model.joint(joint).type == robot::JointType::Revolute ||
+       model.joint(joint).type == robot::JointType::Continuous)) {
+    impl->wristJoint = joint;
+    impl->X_JT = X_RT;  // at angle 0 the joint frame is the root's
+  }
   if (impl->tipSlot < 0)
     throw Error(ErrorKind::Robot, model.link(g.tipLink()).name, "the tip link does not move");
 
@@ -345,13 +369,12 @@ void appendHits(const PlacementSet::Impl& set, const PreparedShape& shape,
 
 /// The hits of the group's links at the placed state `s` (and of `held` if given), ascending.
 void bodyHits(const Impl& impl, const Scratch& s, const PlacementSet::Impl& set,
-              const HeldObject* held, const HeldPlacement& heldAt, bool links,
-              const std::vector<char>* skip, std::vector<char>& marks, std::vector<int>& hits) {
+              const HeldObject* held, const std::vector<char>* skip, std::vector<char>& marks,
+              std::vector<int>& hits) {
   hits.clear();
-  if (links)
-    for (int i = 0; i < impl.movingCount; ++i)
-      appendHits(set, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i], skip, marks, hits);
-  if (held) appendHits(set, held->shape, heldAt.X_WO, heldAt.aabb, skip, marks, hits);
+  for (int i = 0; i < impl.movingCount; ++i)
+    appendHits(set, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i], skip, marks, hits);
+  if (held) appendHits(set, held->shape, s.held.X_WO, s.held.aabb, skip, marks, hits);
   for (int p : hits) marks[p] = 0;
   std::sort(hits.begin(), hits.end());
 }
@@ -365,25 +388,37 @@ void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
   Scratch& s = place(*impl_, q, held);
   const PlacementSet::Impl& set = *placements.impl_;
   s.marks.resize(std::max(s.marks.size(), set.placements.size()), 0);
-  bodyHits(*impl_, s, set, held, s.held, true, skip, s.marks, hits);
+  bodyHits(*impl_, s, set, held, skip, s.marks, hits);
 }
 
 void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
                                            const PlacementSet& placements,
                                            const std::vector<const HeldObject*>& bodies,
-                                           const std::vector<const std::vector<char>*>& skips,
+                                           const std::vector<const std::vector<int>*>& candidates,
                                            std::vector<std::vector<int>>& hits) const {
-  if (skips.size() != bodies.size())
+  if (candidates.size() != bodies.size())
     throw Error(ErrorKind::InvalidArgument, "CollisionChecker::collidingPlacements",
-                "one skip mask per body is needed");
-  Scratch& s = place(*impl_, q, nullptr);
+                "one candidate list per body is needed");
+  const Scratch& s = place(*impl_, q, nullptr);
   const PlacementSet::Impl& set = *placements.impl_;
-  s.marks.resize(std::max(s.marks.size(), set.placements.size()), 0);
   hits.resize(bodies.size());
   for (std::size_t b = 0; b < bodies.size(); ++b) {
+    hits[b].clear();
     const HeldObject* held = bodies[b];
     const HeldPlacement at = held ? placeHeld(*impl_, s, *held) : HeldPlacement();
-    bodyHits(*impl_, s, set, held, at, held == nullptr, skips[b], s.marks, hits[b]);
+    for (const int p : *candidates[b]) {
+      const PlacementSet::Placement& placement = set.placements.at(static_cast<std::size_t>(p));
+      const geometry::Aabb& box = set.aabbs[static_cast<std::size_t>(p)];
+      bool hit = false;
+      if (held) {
+        hit = at.aabb.overlaps(box) && collide(held->shape, at.X_WO, placement.shape, placement.X_WO);
+      } else {
+        for (int i = 0; i < impl_->movingCount && !hit; ++i)
+          hit = s.shapeAabbs[i].overlaps(box) &&
+                collide(impl_->shapes[i].shape, s.shapePoses[i], placement.shape, placement.X_WO);
+      }
+      if (hit) hits[b].push_back(p);
+    }
   }
 }
 
@@ -395,6 +430,65 @@ void CollisionChecker::heldObjectsCollide(const GroupConfiguration& q,
   for (std::size_t h = 0; h < held.size(); ++h) {
     if (held[h]) collides[h] = heldCollides(*impl_, s, *held[h], placeHeld(*impl_, s, *held[h]));
   }
+}
+
+HeldObject CollisionChecker::hold(const PreparedShape& shape, const Eigen::Isometry3d& X_GO) const {
+  const Impl& impl = *impl_;
+  HeldObject held{shape, X_GO, nullptr};
+  if (impl.wristJoint < 0) return held;
+  const robot::Joint& joint = impl.group->model().joint(impl.wristJoint);
+  // Turning about the joint's axis u (through the joint frame's origin), the held object's outer
+  // capsule stays within the cylinder about u that holds its turn: radius its farthest end's
+  // distance from u plus its radius, along u its ends' span grown by its radius.
+  const PreparedShape::Capsule& outer = shape.outerCapsule();
+  if (outer.radius < 0.0) return held;
+  const Eigen::Isometry3d X_JO = impl.X_JT * X_GO;
+  const Eigen::Vector3d u = joint.axis.normalized();
+  const Eigen::Vector3d ends[2] = {X_JO * outer.a, X_JO * outer.b};
+  double radius = 0.0, low = ends[0].dot(u), high = low;
+  for (const Eigen::Vector3d& p : ends) {
+    radius = std::max(radius, (p - p.dot(u) * u).norm());
+    low = std::min(low, p.dot(u));
+    high = std::max(high, p.dot(u));
+  }
+  radius += outer.radius;
+  low -= outer.radius;
+  high += outer.radius;
+  const PreparedShape turn(geometry::Shape::cylinder(radius, high - low));
+  Eigen::Isometry3d X_JC = Eigen::Isometry3d::Identity();
+  X_JC.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), u).toRotationMatrix();
+  X_JC.translation() = 0.5 * (low + high) * u;
+  const Eigen::Isometry3d X_LC = joint.X_PJ * X_JC;  // in the parent link's frame
+  auto targets = std::make_shared<std::vector<int>>();
+  for (int t : impl.heldTargets) {
+    const RobotShape& target = impl.shapes[static_cast<std::size_t>(t)];
+    if (target.link == joint.parentLink && !collide(turn, X_LC, target.shape, target.X_LS))
+      continue;
+    targets->push_back(t);
+  }
+  held.targets = std::move(targets);
+  return held;
+}
+
+bool CollisionChecker::heldRegionMayCollide(const HeldObject& held,
+                                            const geometry::Aabb& heldRegion,
+                                            const std::vector<geometry::Aabb>& linkRegions) const {
+  const Impl& impl = *impl_;
+  if (linkRegions.size() != impl.aabbLinks.size())
+    throw Error(ErrorKind::InvalidArgument, "CollisionChecker::heldRegionMayCollide",
+                "one region per link of armAabbLinks() is needed");
+  geometry::Aabb lifted = heldRegion;
+  lifted.min.z() += kHeldObjectLift;
+  lifted.max.z() += kHeldObjectLift;
+  if (impl.obstacleTree.query(lifted, [](int) { return true; })) return true;
+  for (int t : held.targets ? *held.targets : impl.heldTargets) {
+    const RobotShape& shape = impl.shapes[static_cast<std::size_t>(t)];
+    const geometry::Aabb& region = t < impl.movingCount
+                                       ? linkRegions[static_cast<std::size_t>(shape.aabbEntry)]
+                                       : shape.aabb;
+    if (heldRegion.overlaps(region)) return true;
+  }
+  return false;
 }
 
 void CollisionChecker::bodyAabbs(const GroupConfiguration& q,

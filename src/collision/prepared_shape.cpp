@@ -27,11 +27,14 @@ PreparedShape::PreparedShape(geometry::Shape shape)
   switch (shape_.kind) {
     case geometry::ShapeKind::Sphere:
       outer_ = inner_ = alongAxis(2, 0.0, shape_.radius);
+      box_.half.setConstant(shape_.radius);
       break;
     case geometry::ShapeKind::Capsule:
       outer_ = inner_ = alongAxis(2, shape_.length, shape_.radius);
+      box_.half = Eigen::Vector3d(shape_.radius, shape_.radius, 0.5 * shape_.length + shape_.radius);
       break;
     case geometry::ShapeKind::Cylinder: {
+      box_.half = Eigen::Vector3d(shape_.radius, shape_.radius, 0.5 * shape_.length);
       // Outside: the axis swept by the radius. Inside: the axis shortened by the radius at each
       // end (a sphere at the centre when the cylinder is flatter than it is wide).
       outer_ = alongAxis(2, shape_.length, shape_.radius);
@@ -40,6 +43,7 @@ PreparedShape::PreparedShape(geometry::Shape shape)
       break;
     }
     case geometry::ShapeKind::Box: {
+      box_.half = 0.5 * shape_.size;
       // Along the longest side: outside, the half diagonal of the cross-section; inside, half the
       // smallest side.
       int axis = 0;
@@ -54,6 +58,8 @@ PreparedShape::PreparedShape(geometry::Shape shape)
       const geometry::Aabb local = geometry::computeAabb(shape_, Eigen::Isometry3d::Identity());
       localBox_ = geometry::Shape::box(local.max - local.min);
       X_SB_.translation() = 0.5 * (local.min + local.max);
+      box_.X_SB = X_SB_;
+      box_.half = 0.5 * (local.max - local.min);
       // Outside: the local box's longest centre line, with the farthest vertex's distance from
       // it as radius (tight for a can). No inside capsule: FCL meshes are surfaces.
       int axis = 0;
@@ -113,10 +119,36 @@ bool capsulesMeet(const PreparedShape::Capsule& ca, const Eigen::Isometry3d& X_W
          reach * reach;
 }
 
+/// Whether a separating axis parts oriented boxes a (of a shape placed at X_WA) and b (at X_WB):
+/// the 15 axes of Ericson, Real-Time Collision Detection, 4.4.1. The small term added to the
+/// rotation's magnitudes keeps near-parallel edges from reporting a false separation.
+bool boxesApart(const PreparedShape::OrientedBox& a, const Eigen::Isometry3d& X_WA,
+                const PreparedShape::OrientedBox& b, const Eigen::Isometry3d& X_WB) {
+  const Eigen::Isometry3d A = X_WA * a.X_SB, B = X_WB * b.X_SB;
+  const Eigen::Matrix3d R = A.linear().transpose() * B.linear();
+  const Eigen::Vector3d t = A.linear().transpose() * (B.translation() - A.translation());
+  const Eigen::Matrix3d absR = R.cwiseAbs().array() + 1e-9;
+  const Eigen::Vector3d &ea = a.half, &eb = b.half;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(t[i]) > ea[i] + eb.dot(absR.row(i).transpose())) return true;
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(t.dot(R.col(j))) > ea.dot(absR.col(j)) + eb[j]) return true;
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = ea[i1] * absR(i2, j) + ea[i2] * absR(i1, j);
+      const double rb = eb[j1] * absR(i, j2) + eb[j2] * absR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
-// The shapes' outer capsules apart means free, their inner capsules meeting means collision (for
-// spheres and capsules one of the two always decides); FCL decides the rest.
+// The shapes' outer capsules or outer boxes apart means free, their inner capsules meeting means
+// collision (for spheres and capsules the capsules always decide); FCL decides the rest.
 bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const PreparedShape& b,
              const Eigen::Isometry3d& X_WB) {
   if (a.outerCapsule().radius >= 0.0 && b.outerCapsule().radius >= 0.0) {
@@ -125,6 +157,7 @@ bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const Prepar
         capsulesMeet(a.innerCapsule(), X_WA, b.innerCapsule(), X_WB))
       return true;
   }
+  if (boxesApart(a.outerBox(), X_WA, b.outerBox(), X_WB)) return false;
   static const fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
   return fcl::collide(a.fcl(), X_WA, b.fcl(), X_WB, request, result) > 0;

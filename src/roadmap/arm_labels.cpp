@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "parallel.hpp"
@@ -10,15 +11,10 @@
 
 namespace rearrange::roadmap {
 
-namespace {
-/// Steps between the coarse states of the swept-AABB pass.
-constexpr int kCoarseStride = 8;
-}  // namespace
-
 /// The resting objects of pool poses [first, count) prepared for queries: a PlacementSet (entry
 /// p - first for pose p) for the batch narrow phase and a uniform (x, y) grid over their AABBs for
 /// the swept-AABB candidates. Labelling poses added to the pool uses an index of those alone, so
-/// the batch queries do not walk the whole pool only to skip it.
+/// its candidate queries do not walk the whole pool only to leave it out.
 struct ArmLabels::Index {
   static constexpr double kCell = 0.1;      ///< grid cell size (m)
   static constexpr PoseId kScanPoses = 64;  ///< up to this many poses, query() scans them all
@@ -68,7 +64,9 @@ struct ArmLabels::Index {
     y1 = cell(box.max.y(), origin.y(), ny);
   }
 
-  /// Appends the poses in [lo, hi) whose AABB overlaps `box`, ascending and unique.
+  /// Sets `out` to the poses in [lo, hi) whose AABB overlaps `box`, each once, in no particular
+  /// order (the grid's cells repeat a pose; a per-thread stamp per pose drops the repeats, which
+  /// costs less than sorting them out).
   void query(const geometry::Aabb& box, PoseId lo, PoseId hi, std::vector<PoseId>& out) const {
     out.clear();
     if (count == first || box.empty()) return;
@@ -77,14 +75,23 @@ struct ArmLabels::Index {
         if (aabb(p).overlaps(box)) out.push_back(p);
       return;
     }
+    thread_local std::vector<std::uint32_t> stamps;
+    thread_local std::uint32_t stamp = 0;
+    if (stamps.size() < static_cast<std::size_t>(count - first)) stamps.resize(count - first, 0);
+    if (++stamp == 0) {  // wrapped: forget every old stamp
+      std::fill(stamps.begin(), stamps.end(), 0);
+      stamp = 1;
+    }
     int x0, x1, y0, y1;
     range(box, x0, x1, y0, y1);
     for (int x = x0; x <= x1; ++x)
       for (int y = y0; y <= y1; ++y)
-        for (PoseId p : cells[static_cast<std::size_t>(x) * ny + y])
+        for (PoseId p : cells[static_cast<std::size_t>(x) * ny + y]) {
+          std::uint32_t& seen = stamps[static_cast<std::size_t>(p - first)];
+          if (seen == stamp) continue;
+          seen = stamp;
           if (p >= lo && p < hi && aabb(p).overlaps(box)) out.push_back(p);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+        }
   }
 };
 
@@ -161,22 +168,25 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   if (firstPose == endPose && !swept) return;
 
   // Each state's pieces: one box per link of the arm (armAabbLinks()), then one per held object.
-  // The states between two coarse ones (kCoarseStride steps apart) lie in the union of their
-  // pieces' boxes inflated by half the interval times the largest displacement of a step (the
+  // The states of an interval (ArmWorld::kIntervalSteps) lie in the union of their pieces' boxes
+  // at its ends inflated by half the interval times the largest displacement of a step (the
   // reach covers every held object); an interval's candidates are the poses one of those boxes
   // overlaps (per link: the whole arm's box would take in most of a table), and only intervals
   // with candidates have their states go to the narrow phase.
   const collision::CollisionChecker& checker = setup_->planningChecker();
+  constexpr int kIntervalSteps = collision::ArmWorld::kIntervalSteps;
   const std::size_t links = checker.armAabbLinks().size();
   const std::size_t pieces = links + bodyCount - 1;
   auto bodyOfPiece = [&](std::size_t piece) { return piece < links ? 0 : piece - links + 1; };
   thread_local std::vector<geometry::Aabb> fromBoxes, toBoxes;  // per piece, at k0 and k1
-  thread_local std::vector<std::vector<char>> skip, found;      // per body, per pose
+  thread_local std::vector<std::vector<char>> found;            // per body, per pose
   thread_local std::vector<const collision::HeldObject*> active;
-  thread_local std::vector<const std::vector<char>*> activeSkips;
+  thread_local std::vector<const std::vector<int>*> activeCandidates;
   thread_local std::vector<std::size_t> activeBody;
   thread_local std::vector<std::vector<int>> hits;
-  thread_local std::vector<std::vector<PoseId>> candidates, bodyLabels;
+  // Per body: the placements (pose - idx.first) an interval may reach, not found yet.
+  thread_local std::vector<std::vector<int>> candidates;
+  thread_local std::vector<std::vector<PoseId>> bodyLabels;
   thread_local std::vector<PoseId> near;
   thread_local std::vector<geometry::Aabb> bodySwept;
   const int n = setup_->motionSteps(qa, qb);
@@ -187,13 +197,11 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     return q;
   };
   const auto poseCount = static_cast<std::size_t>(idx.count - idx.first);  // marks: p - idx.first
-  skip.resize(bodyCount);
   found.resize(bodyCount);
   candidates.resize(bodyCount);
   bodyLabels.resize(bodyCount);
   bodySwept.assign(bodyCount, geometry::Aabb());
   for (std::size_t b = 0; b < bodyCount; ++b) {
-    skip[b].assign(poseCount, 1);  // 0: a candidate of the state not found yet
     found[b].assign(poseCount, 0);
     bodyLabels[b].clear();
   }
@@ -218,44 +226,47 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
         for (std::size_t piece = begin; piece < end && !overlaps; ++piece)
           overlaps = pieceBoxes[piece].overlaps(poseBox);
         if (!overlaps) continue;
-        candidates[b].push_back(p);
+        candidates[b].push_back(static_cast<int>(i));
         any = true;
       }
     }
     return any;
   };
-  // The narrow phase at the states [lo, hi] for the candidates collect() left (found ones are
-  // skipped from then on). A state shared by two intervals reuses its forward kinematics.
+  // The narrow phase at the states [lo, hi] for the candidates collect() left; a candidate found
+  // is not tested again. A state shared by two intervals reuses its forward kinematics.
   auto check = [&](int lo, int hi) {
     active.clear();
-    activeSkips.clear();
+    activeCandidates.clear();
     activeBody.clear();
     for (std::size_t b = 0; b < bodyCount; ++b) {
       if (candidates[b].empty()) continue;
-      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p - idx.first)] = 0;
       active.push_back(bodies[b]);
-      activeSkips.push_back(&skip[b]);
+      activeCandidates.push_back(&candidates[b]);
       activeBody.push_back(b);
     }
-    for (int k = lo; k <= hi; ++k) {
-      checker.collidingPlacements(stateAt(k), idx.set, active, activeSkips, hits);
+    std::size_t left = active.size();
+    for (int k = lo; k <= hi && left > 0; ++k) {
+      checker.collidingPlacements(stateAt(k), idx.set, active, activeCandidates, hits);
       for (std::size_t a = 0; a < active.size(); ++a) {
+        if (hits[a].empty()) continue;
         const std::size_t b = activeBody[a];
         for (int i : hits[a]) {
-          skip[b][static_cast<std::size_t>(i)] = 1;
           found[b][static_cast<std::size_t>(i)] = 1;
           bodyLabels[b].push_back(idx.first + i);
         }
+        std::vector<int>& open = candidates[b];
+        open.erase(std::remove_if(open.begin(), open.end(),
+                                  [&](int i) { return found[b][static_cast<std::size_t>(i)]; }),
+                   open.end());
+        left -= open.empty();
       }
     }
-    for (std::size_t b : activeBody)
-      for (PoseId p : candidates[b]) skip[b][static_cast<std::size_t>(p - idx.first)] = 1;
   };
   const bool labelling = firstPose < endPose;
   checker.bodyAabbs(stateAt(0), bodies, toBoxes);
   pieceBoxes.resize(pieces);
-  for (int k0 = 0; k0 < n; k0 += kCoarseStride) {
-    const int k1 = std::min(k0 + kCoarseStride, n);
+  for (int k0 = 0; k0 < n; k0 += kIntervalSteps) {
+    const int k1 = std::min(k0 + kIntervalSteps, n);
     std::swap(fromBoxes, toBoxes);
     checker.bodyAabbs(stateAt(k1), bodies, toBoxes);
     for (std::size_t piece = 0; piece < pieces; ++piece) {

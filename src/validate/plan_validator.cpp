@@ -220,7 +220,9 @@ class PlanValidator::Replay {
     if (auto hitIn =
             checkStates(m, Segment::TransitIn, move.transitIn, nullptr, "", restingSet(kInvalidId)))
       return hitIn;
-    const HeldObject held{v_.shapes_[objects_[o].type], gripperToObject(grasp) * type.X_OS};
+    // Tested against every non-gripper shape: the validator leaves nothing out on a bound.
+    const HeldObject held{v_.shapes_[objects_[o].type], gripperToObject(grasp) * type.X_OS,
+                          nullptr};
     if (auto hitTransfer =
             checkStates(m, Segment::Transfer, move.transfer, &held, name, restingSet(move.object)))
       return hitTransfer;

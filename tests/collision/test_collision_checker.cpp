@@ -196,6 +196,59 @@ TEST(CollisionChecker, HeldObjectMayTouchTheGripperButNotObstacles) {
   EXPECT_TRUE(noScene.isValid(setup().home, &inFront));
 }
 
+TEST(CollisionChecker, HoldLeavesOutOnlyWhatTheHeldObjectCannotReach) {
+  const CollisionChecker c = checker(table());
+  // A can in a side grasp stays clear of the link the gripper turns on whatever the joint angle;
+  // a rod along the approach axis, reaching back past the flange, does not.
+  const HeldObject can =
+      c.hold(canShape(), sideGrasp(M_PI, 0.06).inverse() * translation(0, 0, 0.06));
+  const HeldObject rod = c.hold(PreparedShape(geometry::Shape::cylinder(0.03, 0.7)),
+                                Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(can.targets && rod.targets);
+  EXPECT_LT(can.targets->size(), rod.targets->size());
+  // Left out or not, the answers are those of testing every shape, hits included.
+  Rng rng(12);
+  int hits = 0;
+  std::vector<char> prepared, full;
+  for (const HeldObject* held : {&can, &rod}) {
+    HeldObject everyShape = *held;
+    everyShape.targets = nullptr;
+    for (int trial = 0; trial < 3000; ++trial) {
+      const GroupConfiguration q = setup().group->sample(rng);
+      c.heldObjectsCollide(q, {held}, prepared);
+      c.heldObjectsCollide(q, {&everyShape}, full);
+      ASSERT_EQ(prepared, full) << "trial " << trial;
+      hits += full[0];
+    }
+  }
+  EXPECT_GT(hits, 100);
+}
+
+TEST(CollisionChecker, AHeldRegionClearOfEverythingMeansNoHeldCollision) {
+  const CollisionChecker c = checker(table());
+  const HeldObject can =
+      c.hold(canShape(), sideGrasp(M_PI, 0.06).inverse() * translation(0, 0, 0.06));
+  Rng rng(13);
+  std::vector<geometry::Aabb> boxes;
+  std::vector<char> collides;
+  int clear = 0, collisions = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const GroupConfiguration q = setup().group->sample(rng);
+    c.bodyAabbs(q, {nullptr, &can}, boxes);
+    const geometry::Aabb heldBox = boxes.back();
+    boxes.pop_back();
+    c.heldObjectsCollide(q, {&can}, collides);
+    if (!c.heldRegionMayCollide(can, heldBox, boxes)) {
+      EXPECT_FALSE(collides[0]) << "trial " << trial;
+      ++clear;
+    }
+    collisions += collides[0];
+  }
+  EXPECT_GT(clear, 300);
+  EXPECT_GT(collisions, 100);
+  EXPECT_THROW(c.heldRegionMayCollide(can, geometry::Aabb(), {}), Error);
+}
+
 /// A grid of cans on the table, as a pose pool would hold them.
 std::vector<Eigen::Isometry3d> canGrid() {
   std::vector<Eigen::Isometry3d> poses;
@@ -244,6 +297,9 @@ TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
   const HeldObject top{can, translation(0, 0, 0.12)};
   const std::vector<const HeldObject*> bodies{nullptr, &side, &top};
   std::vector<char> skip(poses.size(), 0);
+  // The batch tests the candidates it is given: those not skipped, or every placement.
+  std::vector<int> unskipped, every;
+  for (std::size_t i = 0; i < poses.size(); ++i) every.push_back(static_cast<int>(i));
   Rng rng(11);
   std::vector<std::vector<int>> hits;
   std::vector<int> alone;
@@ -251,8 +307,12 @@ TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
   int heldOnlyHits = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const GroupConfiguration q = setup().group->sample(rng);
-    for (char& k : skip) k = rng.bernoulli(0.2);
-    c.collidingPlacements(q, set, bodies, {&skip, &skip, nullptr}, hits);
+    unskipped.clear();
+    for (std::size_t i = 0; i < skip.size(); ++i) {
+      skip[i] = rng.bernoulli(0.2);
+      if (!skip[i]) unskipped.push_back(static_cast<int>(i));
+    }
+    c.collidingPlacements(q, set, bodies, {&unskipped, &unskipped, &every}, hits);
     ASSERT_EQ(hits.size(), 3u);
     c.collidingPlacements(q, set, alone, nullptr, &skip);
     EXPECT_EQ(hits[0], alone) << "trial " << trial;

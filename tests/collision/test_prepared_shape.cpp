@@ -79,6 +79,19 @@ TEST(Collide, CapsulesBoundTheirShapes) {
   }
 }
 
+TEST(Collide, OuterBoxesAreTheShapesOwnBoundingBoxes) {
+  Rng rng(34);
+  for (int i = 0; i < 200; ++i) {
+    const PreparedShape shape(randomPrimitive(rng));
+    // In the shape frame a primitive's bounding box is its outer box, centred, exactly.
+    const geometry::Aabb local = geometry::computeAabb(shape.shape(), Eigen::Isometry3d::Identity());
+    const PreparedShape::OrientedBox& box = shape.outerBox();
+    EXPECT_TRUE(box.X_SB.isApprox(Eigen::Isometry3d::Identity()));
+    EXPECT_TRUE(box.half.isApprox(0.5 * (local.max - local.min), 1e-12)) << "shape " << i;
+    EXPECT_TRUE((0.5 * (local.max + local.min)).isZero(1e-12));
+  }
+}
+
 TEST(Collide, MeshesGoToFcl) {
   auto mesh = std::make_shared<geometry::TriangleMesh>();
   mesh->vertices = {{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0, 0.1, 0}};

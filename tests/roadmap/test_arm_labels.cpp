@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 #include <set>
 
 #include "rearrange/collision/arm_world.hpp"
@@ -43,8 +44,13 @@ Expected bruteForce(const collision::ArmWorld& setup, const LabeledGraph& graph,
                     const world::PosePool& pool, EdgeId e, const LabelMode& mode) {
   const Eigen::VectorXd a = graph.configuration(graph.edgeSource(e));
   const Eigen::VectorXd b = graph.configuration(graph.edgeTarget(e));
-  const collision::HeldObject* held =
-      mode.kind == MotionKind::Transfer ? &setup.heldObject(mode.heldType, mode.grasp) : nullptr;
+  // Tested against every robot shape: the brute force trusts no bound of hold().
+  std::optional<collision::HeldObject> full;
+  if (mode.kind == MotionKind::Transfer) {
+    full = setup.heldObject(mode.heldType, mode.grasp);
+    full->targets = nullptr;
+  }
+  const collision::HeldObject* held = full ? &*full : nullptr;
   Expected out;
   const int n = setup.motionSteps(a, b);
   // An approach edge in a grasp of the held grasp's class rests the object where it stands.

@@ -106,6 +106,11 @@ class ArmWorld {
                   const Eigen::Ref<const Eigen::VectorXd>& qb) const;
   /// R_i of motionSteps(), per group joint (m).
   const Eigen::VectorXd& jointReach() const { return reach_; }
+  /// Motions are culled in intervals of this many checked steps: over an interval every point
+  /// stays in the union of its boxes at both ends grown by half the interval's largest
+  /// displacement, and only the intervals where that region meets something have their states
+  /// checked (heldMotionsClear(), the labels).
+  static constexpr int kIntervalSteps = 8;
 
   /// True iff every checked state of qa -> qb (motionSteps() segments, ends included) is valid
   /// for the planning checker (limits, self-collision, inflated obstacles). States are checked in
@@ -114,8 +119,9 @@ class ArmWorld {
   /// For each held object of `held`, whether at every checked state of qa -> qb (motionSteps()
   /// segments, ends included) it is clear of the inflated obstacles and of the robot's
   /// non-gripper links: clear[i] for held[i]. One forward kinematics per state serves them all;
-  /// bisection order, stopping once every one is blocked. The group's links are not tested (for
-  /// a roadmap edge their motion is valid already).
+  /// only the intervals (kIntervalSteps) where a held object's region meets one of those have
+  /// their states checked, stopping once every one is blocked. The group's links are not tested
+  /// (for a roadmap edge their motion is valid already).
   void heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
                         const std::vector<const collision::HeldObject*>& held,
                         std::vector<char>& clear) const;

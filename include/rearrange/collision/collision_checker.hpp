@@ -81,20 +81,33 @@ class CollisionChecker {
   void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
                            std::vector<int>& hits, const HeldObject* held = nullptr,
                            const std::vector<char>* skip = nullptr) const;
-  /// collidingPlacements() for several bodies at one configuration, with one forward kinematics:
-  /// body i is the group's links if bodies[i] is null, else the held object bodies[i] alone.
-  /// hits[i] is set to the placements body i collides with, ascending, not testing those p with a
-  /// non-zero (*skips[i])[p] (skips[i] null: none skipped). `skips` has one entry per body;
-  /// `hits` is resized and its vectors keep their capacity.
+  /// collidingPlacements() for several bodies at one configuration, with one forward kinematics,
+  /// testing only given placements: body i is the group's links if bodies[i] is null, else the
+  /// held object bodies[i] alone, and hits[i] is set to the entries of *candidates[i] (placement
+  /// indices, no repeats) body i collides with, in their order there. A motion's labelling knows
+  /// the few placements its bodies may reach, so walking them beats the set's AABB tree.
+  /// `candidates` has one entry per body; `hits` is resized and its vectors keep their capacity.
   void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
                            const std::vector<const HeldObject*>& bodies,
-                           const std::vector<const std::vector<char>*>& skips,
+                           const std::vector<const std::vector<int>*>& candidates,
                            std::vector<std::vector<int>>& hits) const;
   /// collidesWithObstacles() for several held objects at one configuration, with one forward
   /// kinematics, testing the held objects only (not the group's links): collides[i] is set for
   /// held[i] hitting a static obstacle or a non-gripper robot link (a null entry: 0).
   void heldObjectsCollide(const GroupConfiguration& q, const std::vector<const HeldObject*>& held,
                           std::vector<char>& collides) const;
+  /// `shape` held by the tip at X_GO, prepared for this checker's tests: the shapes of the link
+  /// the gripper turns on (the parent of the gripper's last joint) that the held object cannot
+  /// reach at any angle of that joint (its turn about the joint's axis, bounded by a cylinder,
+  /// misses them) are left out of its targets. An object held too close keeps every target.
+  HeldObject hold(const PreparedShape& shape, const Eigen::Isometry3d& X_GO) const;
+  /// Whether `held`, whose region (a box holding it at some states) is `heldRegion`, may touch at
+  /// those states what heldObjectsCollide() tests it against: a static obstacle (lifted by
+  /// kHeldObjectLift), a static robot shape among its targets, or a moving one whose link's region
+  /// at those states is linkRegions[i] (one box per link of armAabbLinks(), as bodyAabbs() gives
+  /// them). False means it touches none of them at any of those states.
+  bool heldRegionMayCollide(const HeldObject& held, const geometry::Aabb& heldRegion,
+                            const std::vector<geometry::Aabb>& linkRegions) const;
   /// The world AABBs at q of the bodies of `bodies` (as in collidingPlacements()), one after
   /// another: a null entry (the group's links) gives one box per link of armAabbLinks(), a held
   /// object one box. `aabbs` is resized.

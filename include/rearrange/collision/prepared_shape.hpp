@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <vector>
 
 #include "rearrange/geometry/shape.hpp"
 
@@ -39,6 +40,14 @@ class PreparedShape {
   /// A capsule contained in the shape (none for meshes): shapes whose inner capsules meet collide.
   /// For spheres and capsules both are the shape itself, so their tests need no FCL call.
   const Capsule& innerCapsule() const { return inner_; }
+  /// An oriented box containing the shape: its centre and axes in the shape frame (X_SB) and its
+  /// half extents. Shapes whose outer boxes are apart cannot collide; for a cylinder it is tighter
+  /// than the outer capsule at the ends, the capsule tighter at the rim.
+  struct OrientedBox {
+    Eigen::Isometry3d X_SB = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+  };
+  const OrientedBox& outerBox() const { return box_; }
 
  private:
   geometry::Shape shape_;
@@ -46,11 +55,13 @@ class PreparedShape {
   geometry::Shape localBox_;                                ///< meshes: their local AABB as a box
   Eigen::Isometry3d X_SB_ = Eigen::Isometry3d::Identity();  ///< meshes: that box's centre
   Capsule outer_, inner_;
+  OrientedBox box_;
 };
 
 /// Exact collision test of shape a at X_WA and shape b at X_WB (touching counts within FCL's
 /// tolerance; meshes are surfaces, as in geometry::shapesCollide()). Quick capsule tests decide
-/// most pairs of primitives without FCL. Thread-safe.
+/// most pairs of primitives without FCL, a separating-axis test of the outer boxes most of the
+/// rest. Thread-safe.
 bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const PreparedShape& b,
              const Eigen::Isometry3d& X_WB);
 
@@ -60,6 +71,10 @@ bool collide(const PreparedShape& a, const Eigen::Isometry3d& X_WA, const Prepar
 struct HeldObject {
   PreparedShape shape;
   Eigen::Isometry3d X_GO = Eigen::Isometry3d::Identity();
+  /// The robot shapes it is tested against, as the CollisionChecker that made it with hold()
+  /// numbers them (every checker of one planning group numbers them alike): the non-gripper
+  /// shapes it may touch. Null: every non-gripper shape.
+  std::shared_ptr<const std::vector<int>> targets = nullptr;
 };
 
 }  // namespace rearrange::collision

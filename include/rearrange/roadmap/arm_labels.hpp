@@ -14,8 +14,8 @@
 /// One interpolation pass at ArmWorld::motionSteps() gives the arm's (and held object's) AABB at
 /// every state and their union, the swept AABB of the edge; a uniform grid over the poses' AABBs
 /// picks the candidate poses the swept AABB overlaps, and only the states whose AABB overlaps a
-/// candidate go to the CollisionChecker's batch query (AABB tree, then FCL narrow phase). Most
-/// edges are far from every pose and cost the interpolation pass alone.
+/// candidate go to the CollisionChecker's batch query for those candidates alone (AABBs, then the
+/// narrow phase). Most edges are far from every pose and cost the interpolation pass alone.
 ///
 /// Poses added to the pool later (problem poses) are labelled incrementally on the next request;
 /// edges added to the graph later are labelled on first request. The region an edge sweeps (the
