@@ -205,27 +205,53 @@ int ArmWorld::motionSteps(const Eigen::Ref<const Eigen::VectorXd>& qa,
 
 namespace {
 
-/// True iff `ok` holds at every state of qa -> qb split into n pieces: the ends, then the
-/// midpoints coarse to fine (each k in (0, n) is an odd multiple of exactly one power of two).
-template <typename Ok>
-bool everyState(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, int n, const Ok& ok) {
-  if (!ok(qa) || !ok(qb)) return false;
+/// Calls visit(k) for every k in [0, n]: the ends, then the midpoints coarse to fine (each k in
+/// (0, n) is an odd multiple of exactly one power of two), so a collision is usually met early.
+/// Stops, returning false, at the first visit that does.
+template <typename Visit>
+bool inBisectionOrder(int n, const Visit& visit) {
+  if (!visit(0) || (n > 0 && !visit(n))) return false;
   int step = 1;
   while (2 * step < n) step *= 2;
-  Eigen::VectorXd q(qa.size());
   for (; step >= 1; step /= 2)
-    for (int k = step; k < n; k += 2 * step) {
-      q = qa + (qb - qa) * (static_cast<double>(k) / n);
-      if (!ok(q)) return false;
-    }
+    for (int k = step; k < n; k += 2 * step)
+      if (!visit(k)) return false;
   return true;
 }
 
 }  // namespace
 
 bool ArmWorld::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
-  return everyState(qa, qb, motionSteps(qa, qb),
-                    [&](const Eigen::VectorXd& q) { return planning_->isValid(q); });
+  const collision::CollisionChecker& checker = *planning_;
+  if (!checker.isValid(qa) || !checker.isValid(qb)) return false;
+  const int n = motionSteps(qa, qb);
+  const double step = (qb - qa).cwiseAbs().dot(reach_) / n;
+  thread_local std::vector<geometry::Aabb> from, to, regions;
+  thread_local collision::CollisionChecker::Contacts contacts;
+  Eigen::VectorXd q(qa.size());
+  auto stateAt = [&](int k) -> const Eigen::VectorXd& {
+    q = qa + (qb - qa) * (static_cast<double>(k) / n);
+    return q;
+  };
+  // Interval m holds the states (k0, k1]; its ends bound its regions, and only what they show
+  // may touch is tested there. The limits hold between two valid ends.
+  const int intervals = (n + kIntervalSteps - 1) / kIntervalSteps;
+  return inBisectionOrder(intervals - 1, [&](int m) {
+    const int k0 = m * kIntervalSteps, k1 = std::min(k0 + kIntervalSteps, n);
+    checker.movingShapeAabbs(stateAt(k0), from);
+    checker.movingShapeAabbs(stateAt(k1), to);
+    regions.resize(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      regions[i] = from[i];
+      regions[i].extend(to[i]);
+      regions[i] = regions[i].inflated(0.5 * (k1 - k0) * step);
+    }
+    checker.possibleContacts(regions, contacts);
+    if (contacts.empty()) return true;
+    for (int k = k0 + 1; k <= k1; ++k)
+      if (!checker.isValidAmong(stateAt(k), contacts)) return false;
+    return true;
+  });
 }
 
 void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,

@@ -509,6 +509,51 @@ void CollisionChecker::bodyAabbs(const GroupConfiguration& q,
   }
 }
 
+std::size_t CollisionChecker::movingShapeCount() const {
+  return static_cast<std::size_t>(impl_->movingCount);
+}
+
+void CollisionChecker::movingShapeAabbs(const GroupConfiguration& q,
+                                        std::vector<geometry::Aabb>& aabbs) const {
+  const Scratch& s = place(*impl_, q, nullptr);
+  aabbs.assign(s.shapeAabbs.begin(), s.shapeAabbs.end());
+}
+
+void CollisionChecker::possibleContacts(const std::vector<geometry::Aabb>& regions,
+                                        Contacts& contacts) const {
+  const Impl& impl = *impl_;
+  if (regions.size() != static_cast<std::size_t>(impl.movingCount))
+    throw Error(ErrorKind::InvalidArgument, "CollisionChecker::possibleContacts",
+                "one region per moving shape is needed");
+  auto regionOf = [&](int shape) -> const geometry::Aabb& {
+    return shape < impl.movingCount ? regions[static_cast<std::size_t>(shape)]
+                                    : impl.shapes[static_cast<std::size_t>(shape)].aabb;
+  };
+  contacts.selfPairs.clear();
+  contacts.obstacleShapes.clear();
+  for (std::size_t p = 0; p < impl.selfPairs.size(); ++p) {
+    const auto& [a, b] = impl.selfPairs[p];
+    if (regionOf(a).overlaps(regionOf(b))) contacts.selfPairs.push_back(static_cast<int>(p));
+  }
+  for (int i = 0; i < impl.movingCount; ++i)
+    if (impl.obstacleTree.query(regions[static_cast<std::size_t>(i)], [](int) { return true; }))
+      contacts.obstacleShapes.push_back(i);
+}
+
+bool CollisionChecker::isValidAmong(const GroupConfiguration& q, const Contacts& contacts) const {
+  const Impl& impl = *impl_;
+  const Scratch& s = place(impl, q, nullptr);
+  for (const int p : contacts.selfPairs) {
+    const auto& [a, b] = impl.selfPairs[static_cast<std::size_t>(p)];
+    if (aabbOf(impl, s, a).overlaps(aabbOf(impl, s, b)) &&
+        collide(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape, poseOf(impl, s, b)))
+      return false;
+  }
+  for (const int i : contacts.obstacleShapes)
+    if (hitsObstacle(impl, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i])) return false;
+  return true;
+}
+
 void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs,
                                 const HeldObject* held) const {
   const Scratch& s = place(*impl_, q, held);

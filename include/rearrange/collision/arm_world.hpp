@@ -113,8 +113,9 @@ class ArmWorld {
   static constexpr int kIntervalSteps = 8;
 
   /// True iff every checked state of qa -> qb (motionSteps() segments, ends included) is valid
-  /// for the planning checker (limits, self-collision, inflated obstacles). States are checked in
-  /// bisection order, so a collision is usually found early.
+  /// for the planning checker (limits, self-collision, inflated obstacles). The intervals
+  /// (kIntervalSteps) are visited in bisection order, so a collision is usually found early, and
+  /// in each only the shape pairs and obstacles its regions bring together are tested.
   bool motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const;
   /// For each held object of `held`, whether at every checked state of qa -> qb (motionSteps()
   /// segments, ends included) it is clear of the inflated obstacles and of the robot's

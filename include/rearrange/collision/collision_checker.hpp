@@ -114,6 +114,25 @@ class CollisionChecker {
   void bodyAabbs(const GroupConfiguration& q, const std::vector<const HeldObject*>& bodies,
                  std::vector<geometry::Aabb>& aabbs) const;
 
+  /// What a motion may touch over some of its states, for isValidAmong(): the self-collision
+  /// pairs and the moving shapes against static obstacles that are worth testing there.
+  struct Contacts {
+    std::vector<int> selfPairs;       ///< indices of the checker's self-collision pairs
+    std::vector<int> obstacleShapes;  ///< moving shapes to test against the obstacles
+    bool empty() const { return selfPairs.empty() && obstacleShapes.empty(); }
+  };
+  /// The number of moving robot shapes, as movingShapeAabbs() reports them.
+  std::size_t movingShapeCount() const;
+  /// The world AABB of each moving robot shape at q. `aabbs` is resized.
+  void movingShapeAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs) const;
+  /// Sets `contacts` to what may touch while moving shape i stays in regions[i] (a box holding it
+  /// at some states): the self pairs whose regions overlap (a static shape's region is its box)
+  /// and the shapes whose region meets an obstacle's box. Nothing else can collide there.
+  void possibleContacts(const std::vector<geometry::Aabb>& regions, Contacts& contacts) const;
+  /// isValid() at q (without the held object and the joint limits, which a motion between valid
+  /// ends keeps) testing only `contacts`, from possibleContacts() over regions that hold q.
+  bool isValidAmong(const GroupConfiguration& q, const Contacts& contacts) const;
+
   /// World AABBs at q of each link of armAabbLinks() (the union of its shapes), followed by the
   /// held object's if `held`. `aabbs` is resized.
   void armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs,
