@@ -241,11 +241,8 @@ bool ArmWorld::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb)
     checker.movingShapeAabbs(stateAt(k0), from);
     checker.movingShapeAabbs(stateAt(k1), to);
     regions.resize(from.size());
-    for (std::size_t i = 0; i < from.size(); ++i) {
-      regions[i] = from[i];
-      regions[i].extend(to[i]);
-      regions[i] = regions[i].inflated(0.5 * (k1 - k0) * step);
-    }
+    for (std::size_t i = 0; i < from.size(); ++i)
+      regions[i] = intervalRegion(from[i], to[i], k1 - k0, step);
     checker.possibleContacts(regions, contacts);
     if (contacts.empty()) return true;
     for (int k = k0 + 1; k <= k1; ++k)
@@ -279,11 +276,8 @@ void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
     const int k1 = std::min(k0 + kIntervalSteps, n);
     std::swap(fromBoxes, toBoxes);
     planning_->bodyAabbs(stateAt(k1), bodies, toBoxes);
-    const double grow = 0.5 * (k1 - k0) * step;
     auto region = [&](std::size_t box) {
-      geometry::Aabb r = fromBoxes[box];
-      r.extend(toBoxes[box]);
-      return r.inflated(grow);
+      return intervalRegion(fromBoxes[box], toBoxes[box], k1 - k0, step);
     };
     linkRegions.resize(links);
     for (std::size_t l = 0; l < links; ++l) linkRegions[l] = region(l);
@@ -294,8 +288,9 @@ void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
         near.push_back(held[h]);
         nearHeld.push_back(h);
       }
+    // State k0 was checked with the interval before, or that interval's region held it clear.
     std::size_t open = near.size();
-    for (int k = k0; k <= k1 && open > 0; ++k) {
+    for (int k = k0 == 0 ? 0 : k0 + 1; k <= k1 && open > 0; ++k) {
       planning_->heldObjectsCollide(stateAt(k), near, collides);
       for (std::size_t i = 0; i < near.size(); ++i)
         if (collides[i]) {

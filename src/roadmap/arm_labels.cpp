@@ -271,9 +271,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     checker.bodyAabbs(stateAt(k1), bodies, toBoxes);
     for (std::size_t piece = 0; piece < pieces; ++piece) {
       geometry::Aabb& box = pieceBoxes[piece];
-      box = fromBoxes[piece];
-      box.extend(toBoxes[piece]);
-      box = box.inflated(0.5 * (k1 - k0) * step);
+      box = collision::ArmWorld::intervalRegion(fromBoxes[piece], toBoxes[piece], k1 - k0, step);
       bodySwept[bodyOfPiece(piece)].extend(box);
     }
     if (labelling && collect()) check(k0, k1);

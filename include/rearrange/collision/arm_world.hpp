@@ -37,6 +37,7 @@
 #include "rearrange/collision/placement_set.hpp"
 #include "rearrange/collision/prepared_shape.hpp"
 #include "rearrange/core/ids.hpp"
+#include "rearrange/geometry/shape.hpp"
 #include "rearrange/robot/planning_group.hpp"
 #include "rearrange/robot/robot_model.hpp"
 #include "rearrange/world/grasp_set.hpp"
@@ -111,6 +112,15 @@ class ArmWorld {
   /// displacement, and only the intervals where that region meets something have their states
   /// checked (heldMotionsClear(), the labels).
   static constexpr int kIntervalSteps = 8;
+  /// The region over an interval of `steps` checked steps, each moving no point more than
+  /// `step`, of what the boxes `atStart` and `atEnd` hold at the interval's ends: their union
+  /// grown by half the interval's largest displacement.
+  static geometry::Aabb intervalRegion(const geometry::Aabb& atStart, const geometry::Aabb& atEnd,
+                                       int steps, double step) {
+    geometry::Aabb region = atStart;
+    region.extend(atEnd);
+    return region.inflated(0.5 * steps * step);
+  }
 
   /// True iff every checked state of qa -> qb (motionSteps() segments, ends included) is valid
   /// for the planning checker (limits, self-collision, inflated obstacles). The intervals
