@@ -124,6 +124,13 @@ const geometry::Aabb& aabbOf(const Impl& impl, const Scratch& s, int shape) {
   return shape < impl.movingCount ? s.shapeAabbs[shape] : impl.shapes[shape].aabb;
 }
 
+/// Whether robot shapes a and b collide at the placed state `s`.
+bool pairCollides(const Impl& impl, const Scratch& s, int a, int b) {
+  return aabbOf(impl, s, a).overlaps(aabbOf(impl, s, b)) &&
+         collide(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape,
+                 poseOf(impl, s, b));
+}
+
 /// Self-collision; with `pairs`, every colliding link pair is appended, else stops at the first.
 bool selfCollide(const Impl& impl, const Scratch& s, std::vector<std::pair<int, int>>* pairs) {
   bool any = false;
@@ -131,10 +138,7 @@ bool selfCollide(const Impl& impl, const Scratch& s, std::vector<std::pair<int, 
     if (pairs && !pairs->empty() &&
         pairs->back() == std::make_pair(impl.shapes[a].link, impl.shapes[b].link))
       continue;  // this link pair is already reported
-    if (!aabbOf(impl, s, a).overlaps(aabbOf(impl, s, b))) continue;
-    if (!collide(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape,
-                 poseOf(impl, s, b)))
-      continue;
+    if (!pairCollides(impl, s, a, b)) continue;
     if (!pairs) return true;
     any = true;
     pairs->emplace_back(impl.shapes[a].link, impl.shapes[b].link);
@@ -149,17 +153,26 @@ bool hitsObstacle(const Impl& impl, const PreparedShape& shape, const Eigen::Iso
   });
 }
 
+/// `box` raised by kHeldObjectLift: where a held object is tested against the static obstacles.
+geometry::Aabb lifted(geometry::Aabb box) {
+  box.min.z() += kHeldObjectLift;
+  box.max.z() += kHeldObjectLift;
+  return box;
+}
+
+/// The robot shapes `held` is tested against (HeldObject::targets).
+const std::vector<int>& targetsOf(const Impl& impl, const HeldObject& held) {
+  return held.targets ? *held.targets : impl.heldTargets;
+}
+
 /// The held object placed at `at` against the static obstacles (lifted by kHeldObjectLift) and
 /// the robot's non-gripper links at the placed state `s`.
 bool heldCollides(const Impl& impl, const Scratch& s, const HeldObject& held,
                   const HeldPlacement& at) {
-  Eigen::Isometry3d lifted = at.X_WO;
-  lifted.translation().z() += kHeldObjectLift;
-  geometry::Aabb liftedBox = at.aabb;
-  liftedBox.min.z() += kHeldObjectLift;
-  liftedBox.max.z() += kHeldObjectLift;
-  if (hitsObstacle(impl, held.shape, lifted, liftedBox)) return true;
-  for (int t : held.targets ? *held.targets : impl.heldTargets)
+  Eigen::Isometry3d raised = at.X_WO;
+  raised.translation().z() += kHeldObjectLift;
+  if (hitsObstacle(impl, held.shape, raised, lifted(at.aabb))) return true;
+  for (int t : targetsOf(impl, held))
     if (at.aabb.overlaps(aabbOf(impl, s, t)) &&
         collide(held.shape, at.X_WO, impl.shapes[t].shape, poseOf(impl, s, t)))
       return true;
@@ -477,11 +490,8 @@ bool CollisionChecker::heldRegionMayCollide(const HeldObject& held,
   if (linkRegions.size() != impl.aabbLinks.size())
     throw Error(ErrorKind::InvalidArgument, "CollisionChecker::heldRegionMayCollide",
                 "one region per link of armAabbLinks() is needed");
-  geometry::Aabb lifted = heldRegion;
-  lifted.min.z() += kHeldObjectLift;
-  lifted.max.z() += kHeldObjectLift;
-  if (impl.obstacleTree.query(lifted, [](int) { return true; })) return true;
-  for (int t : held.targets ? *held.targets : impl.heldTargets) {
+  if (impl.obstacleTree.query(lifted(heldRegion), [](int) { return true; })) return true;
+  for (int t : targetsOf(impl, held)) {
     const RobotShape& shape = impl.shapes[static_cast<std::size_t>(t)];
     const geometry::Aabb& region = t < impl.movingCount
                                        ? linkRegions[static_cast<std::size_t>(shape.aabbEntry)]
@@ -507,10 +517,6 @@ void CollisionChecker::bodyAabbs(const GroupConfiguration& q,
     for (int i = 0; i < impl_->movingCount; ++i)
       aabbs[first + static_cast<std::size_t>(impl_->shapes[i].aabbEntry)].extend(s.shapeAabbs[i]);
   }
-}
-
-std::size_t CollisionChecker::movingShapeCount() const {
-  return static_cast<std::size_t>(impl_->movingCount);
 }
 
 void CollisionChecker::movingShapeAabbs(const GroupConfiguration& q,
@@ -545,9 +551,7 @@ bool CollisionChecker::isValidAmong(const GroupConfiguration& q, const Contacts&
   const Scratch& s = place(impl, q, nullptr);
   for (const int p : contacts.selfPairs) {
     const auto& [a, b] = impl.selfPairs[static_cast<std::size_t>(p)];
-    if (aabbOf(impl, s, a).overlaps(aabbOf(impl, s, b)) &&
-        collide(impl.shapes[a].shape, poseOf(impl, s, a), impl.shapes[b].shape, poseOf(impl, s, b)))
-      return false;
+    if (pairCollides(impl, s, a, b)) return false;
   }
   for (const int i : contacts.obstacleShapes)
     if (hitsObstacle(impl, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i])) return false;

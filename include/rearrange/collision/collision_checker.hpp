@@ -121,8 +121,6 @@ class CollisionChecker {
     std::vector<int> obstacleShapes;  ///< moving shapes to test against the obstacles
     bool empty() const { return selfPairs.empty() && obstacleShapes.empty(); }
   };
-  /// The number of moving robot shapes, as movingShapeAabbs() reports them.
-  std::size_t movingShapeCount() const;
   /// The world AABB of each moving robot shape at q. `aabbs` is resized.
   void movingShapeAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs) const;
   /// Sets `contacts` to what may touch while moving shape i stays in regions[i] (a box holding it
