@@ -8,7 +8,7 @@ file(GLOB_RECURSE REARRANGE_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOUR
 # sanitized stage of scripts/test.sh excludes their tests and, with REARRANGE_SKIP_ARM_TESTS,
 # does not build them either. Keep in step with the -E/-LE filters there.
 set(REARRANGE_ARM_TEST_TARGETS
-  bench_test_arm_benchmark_environment roadmap_test_arm_labels roadmap_test_arm_roadmap robot_test_cmd_robot
+  bench_test_arm_benchmark_environment bench_test_arm_move_queries roadmap_test_arm_labels roadmap_test_arm_roadmap robot_test_cmd_robot
   space_test_arm_space validate_test_solve_validate_cli)
 foreach(source IN LISTS REARRANGE_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)

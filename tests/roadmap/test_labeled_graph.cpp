@@ -1,5 +1,5 @@
 // LabeledGraph (CSR adjacency, special vertices, grasp lookup) and CachedLabelSource (lazy,
-// cached, incremental labels).
+// cached, incremental labels, and their adjacency-ordered view).
 
 #include <gtest/gtest.h>
 
@@ -294,6 +294,81 @@ TEST(CachedLabelSource, ComputesOnceCachesAndExtendsToNewPoses) {
   source.clearCache();
   EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0, 4}));
   EXPECT_EQ(source.labelsComputed(), 8u);
+}
+
+/// Every slot of `view` holds what labels() gives for its edge in `mode`.
+void expectViewMatches(const LabeledGraph& graph, IntervalLabels& source,
+                       const AdjacentLabels& view, const LabelMode& mode) {
+  ASSERT_EQ(view.slotCount(), 2 * graph.edgeCount());
+  for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v) {
+    const Span<Neighbor> neighbors = graph.neighbors(v);
+    for (std::size_t i = 0; i < neighbors.size(); ++i) {
+      const EdgeLabels viewed = view.at(graph.adjacencyBegin(v) + i);
+      const EdgeLabels direct = source.labels(neighbors[i].edge, mode);
+      EXPECT_EQ(viewed.blocked, direct.blocked) << "vertex " << v << " slot " << i;
+      EXPECT_EQ(toVector(viewed.poses), toVector(direct.poses)) << "vertex " << v << " slot " << i;
+    }
+  }
+}
+
+TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
+  LabeledGraph graph(1);
+  for (double x : {0.0, 1.0, 2.0, 3.0}) graph.addVertex(Eigen::VectorXd::Constant(1, x));
+  graph.addEdge(0, 1);
+  graph.addEdge(1, 2);
+  graph.addEdge(2, 3);
+  graph.addEdge(0, 2);
+  graph.finalize();
+  IntervalLabels source(graph, {0.5, 1.7, 1.2, -0.3});
+  const LabelMode transit = LabelMode::transit();
+  const LabelMode blockedMode = LabelMode::transfer(0, 1);
+
+  // Nothing labelled yet: no view, and asking computes nothing.
+  EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
+  EXPECT_EQ(source.labelsComputed(), 0u);
+  for (EdgeId e = 0; e < 3; ++e) source.labels(e, transit);
+  EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);  // edge 3 is not labelled
+  source.labels(3, transit);
+  const AdjacentLabels* view = source.adjacentLabels(graph, transit);
+  ASSERT_NE(view, nullptr);
+  EXPECT_EQ(source.adjacentLabels(graph, transit), view);  // kept while nothing changes
+  expectViewMatches(graph, source, *view, transit);
+  EXPECT_EQ(source.adjacentLabels(graph, LabelMode::transfer(0, 0)), nullptr);  // another mode
+
+  // Blocked edges count as labelled.
+  for (EdgeId e = 0; e < 4; ++e) source.labels(e, blockedMode);
+  const AdjacentLabels* blocked = source.adjacentLabels(graph, blockedMode);
+  ASSERT_NE(blocked, nullptr);
+  expectViewMatches(graph, source, *blocked, blockedMode);
+
+  // A pose added to the pool: no view until every edge covers it, then one with its labels.
+  source.addPose(0.8);
+  EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
+  for (EdgeId e = 0; e < 4; ++e) source.labels(e, transit);
+  view = source.adjacentLabels(graph, transit);
+  ASSERT_NE(view, nullptr);
+  expectViewMatches(graph, source, *view, transit);
+
+  // Labels stored from elsewhere replace what the view shows.
+  source.preload(1, transit, false, {0, 3}, 5);
+  view = source.adjacentLabels(graph, transit);
+  ASSERT_NE(view, nullptr);
+  expectViewMatches(graph, source, *view, transit);
+  EXPECT_EQ(toVector(source.labels(1, transit).poses), (std::vector<PoseId>{0, 3}));
+
+  // An edge added to the graph has no labels yet; a graph not finalized has no adjacency.
+  graph.addVertex(Eigen::VectorXd::Constant(1, 4.0));
+  graph.addEdge(3, 4);
+  EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
+  graph.finalize();
+  EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
+  source.labels(4, transit);
+  view = source.adjacentLabels(graph, transit);
+  ASSERT_NE(view, nullptr);
+  expectViewMatches(graph, source, *view, transit);
+
+  source.clearCache();
+  EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
 }
 
 TEST(CachedLabelSource, RejectsUnknownEdgesAndModes) {

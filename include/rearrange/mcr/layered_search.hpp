@@ -197,7 +197,8 @@ class LayeredSearch {
     double value;  ///< lower bound on the cost from this exit to the goal
   };
 
-  void setup(const roadmap::LabeledGraph& graph, const LayeredQuery& query, Strategy strategy) {
+  void setup(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+             const LayeredQuery& query, Strategy strategy) {
     const char* where = "LayeredSearch";
     if (!graph.finalized())
       throw Error(ErrorKind::InvalidArgument, where, "the graph is not finalized");
@@ -278,6 +279,11 @@ class LayeredSearch {
     words_ = (softPoses_.size() + 63) / 64;
     edgeSet_.assign(words_, 0);
 
+    // Layers whose mode is labelled throughout read their labels in adjacency order.
+    layerLabels_.clear();
+    for (const SearchLayer& layer : query.layers)
+      layerLabels_.push_back(source.adjacentLabels(graph, layer.mode));
+
     labels_.clear();
     chunks_.clear();
     sets_.assign(words_, 0);  // set 0: the empty set
@@ -288,7 +294,7 @@ class LayeredSearch {
   void pass(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
             const LayeredQuery& query, Strategy strategy, const Termination& termination,
             LayeredResult& result) {
-    setup(graph, query, strategy);
+    setup(graph, source, query, strategy);
     try {
       run(graph, source, query, strategy, termination, result);
     } catch (...) {
@@ -342,7 +348,11 @@ class LayeredSearch {
       }
       const roadmap::LabelMode& mode = query.layers[layer].mode;
       const auto classBit = static_cast<std::uint8_t>(1u << query.layers[layer].hardClass);
-      for (const roadmap::Neighbor& n : graph.neighbors(v)) {
+      const roadmap::AdjacentLabels* adjacent = layerLabels_[static_cast<std::size_t>(layer)];
+      const roadmap::Span<roadmap::Neighbor> neighbors = graph.neighbors(v);
+      const std::size_t firstSlot = graph.adjacencyBegin(v);
+      for (std::size_t i = 0; i < neighbors.size(); ++i) {
+        const roadmap::Neighbor& n = neighbors[i];
         const std::int32_t child = stateOf(layer, n.vertex);
         StateInfo& childInfo = touch(child);
         if (childInfo.exit == kNoExit && graph.kind(n.vertex) == roadmap::VertexKind::Grasp)
@@ -350,15 +360,20 @@ class LayeredSearch {
         if (!exact && childInfo.closed) continue;
         const double h = heuristic(graph, layer, n.vertex);
         if (h == kInf) continue;
-        const roadmap::EdgeLabels edgeLabels = source.labels(n.edge, mode);
-        // An edge's first labels cost far more than many expansions (collision checks along
-        // it), so the limit is checked after each one as well.
-        if (source.labelsComputed() != labelsSeen) {
-          labelsSeen = source.labelsComputed();
-          if (termination.shouldStop()) {
-            result.stopped = true;
-            result.counters.nodesExpanded = expanded;
-            return;
+        roadmap::EdgeLabels edgeLabels;
+        if (adjacent) {
+          edgeLabels = adjacent->at(firstSlot + i);
+        } else {
+          edgeLabels = source.labels(n.edge, mode);
+          // An edge's first labels cost far more than many expansions (collision checks along
+          // it), so the limit is checked after each one as well.
+          if (source.labelsComputed() != labelsSeen) {
+            labelsSeen = source.labelsComputed();
+            if (termination.shouldStop()) {
+              result.stopped = true;
+              result.counters.nodesExpanded = expanded;
+              return;
+            }
           }
         }
         if (edgeLabels.blocked) continue;
@@ -599,6 +614,8 @@ class LayeredSearch {
   std::vector<Chunk> chunks_;
   std::vector<std::uint64_t> sets_;
   std::vector<HeapEntry> heap_;
+  /// Per layer of the query, its labels in adjacency order, or nullptr: read from the source.
+  std::vector<const roadmap::AdjacentLabels*> layerLabels_;
   /// Per layer, the forced label sets D of its ways to the goal (words_ words each).
   std::vector<std::vector<std::vector<std::uint64_t>>> forced_;
 };

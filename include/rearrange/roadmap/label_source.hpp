@@ -11,6 +11,13 @@
 /// once, and kept; poses appended to the pool later are labelled incrementally on the next
 /// request. Implementations (the planar space's exact geometry, the arm's FCL checks) supply
 /// only the three computations.
+///
+/// AdjacentLabels is what a search reads instead once every edge of a mode is labelled for every
+/// pose (after the precomputation, or a disk cache load): the mode's labels copied into the
+/// graph's adjacency order, so the labels of a vertex's edges lie side by side in memory. The
+/// searches are memory-bound and a vertex's edges have scattered ids; reading them per edge
+/// costs a cache miss for the entry and another for its poses (docs/architecture.md, "MCR
+/// query").
 
 #include <algorithm>
 #include <cstddef>
@@ -21,6 +28,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/ids.hpp"
+#include "rearrange/roadmap/labeled_graph.hpp"
 #include "rearrange/roadmap/span.hpp"
 
 namespace rearrange::roadmap {
@@ -50,6 +58,43 @@ struct EdgeLabels {
   Span<PoseId> poses;    ///< colliding poses, sorted ascending; valid while the source lives
 };
 
+/// @brief The labels of every edge of a graph in one mode, in the graph's adjacency order: slot
+/// LabeledGraph::adjacencyBegin(v) + i holds the labels of v's i-th edge.
+class AdjacentLabels {
+ public:
+  /// The labels of the edge in adjacency slot `slot`.
+  EdgeLabels at(std::size_t slot) const {
+    const Slot& s = slots_[slot];
+    return EdgeLabels{s.blocked != 0, Span<PoseId>(poses_.data() + s.begin, s.size)};
+  }
+  std::size_t slotCount() const { return slots_.size(); }
+
+  /// Lays out `labelsOf(edge)` (an EdgeLabels) for every slot of `graph`.
+  template <typename LabelsOf>
+  static std::unique_ptr<AdjacentLabels> build(const LabeledGraph& graph, LabelsOf&& labelsOf) {
+    auto out = std::make_unique<AdjacentLabels>();
+    out->slots_.reserve(graph.adjacencySlots());
+    for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
+      for (const Neighbor& n : graph.neighbors(v)) {
+        const EdgeLabels labels = labelsOf(n.edge);
+        out->slots_.push_back(Slot{static_cast<std::uint32_t>(out->poses_.size()),
+                                   static_cast<std::uint32_t>(labels.poses.size()),
+                                   labels.blocked ? 1u : 0u});
+        out->poses_.insert(out->poses_.end(), labels.poses.begin(), labels.poses.end());
+      }
+    return out;
+  }
+
+ private:
+  struct Slot {
+    std::uint32_t begin;
+    std::uint32_t size : 31;
+    std::uint32_t blocked : 1;
+  };
+  std::vector<Slot> slots_;
+  std::vector<PoseId> poses_;
+};
+
 /// @brief The edge labels the searches read: for an edge and a motion mode, the pool poses whose
 /// object collides with the motion.
 class LabelSource {
@@ -58,6 +103,14 @@ class LabelSource {
   /// The labels of `edge` in `mode`.
   /// @throws Error(InvalidArgument) for an edge or mode the source does not know.
   virtual EdgeLabels labels(EdgeId edge, const LabelMode& mode) = 0;
+  /// The labels of every edge of `graph` (the graph this source labels) in `mode`, laid out in
+  /// its adjacency order, if every one is known without computing anything; nullptr otherwise.
+  /// The same answers as labels(); valid until the source next changes in `mode`.
+  virtual const AdjacentLabels* adjacentLabels(const LabeledGraph& graph, const LabelMode& mode) {
+    (void)graph;
+    (void)mode;
+    return nullptr;
+  }
   /// Number of (edge, mode) label computations done so far (not served from a cache).
   virtual std::uint64_t labelsComputed() const = 0;
 };
@@ -68,7 +121,10 @@ class CachedLabelSource : public LabelSource {
  public:
   /// @throws Error(InvalidArgument) if typeCount or graspCount is zero.
   CachedLabelSource(std::size_t typeCount, std::size_t graspCount)
-      : typeCount_(typeCount), graspCount_(graspCount), tables_(1 + typeCount * graspCount) {
+      : typeCount_(typeCount),
+        graspCount_(graspCount),
+        tables_(1 + typeCount * graspCount),
+        views_(tables_.size()) {
     if (typeCount == 0 || graspCount == 0)
       throw Error(ErrorKind::InvalidArgument, "CachedLabelSource",
                   "needs at least one type and one grasp");
@@ -87,11 +143,15 @@ class CachedLabelSource : public LabelSource {
     if (entry.covered < 0) {
       counted = true;
       ++computed_;
+      changed(mode);
       entry.blocked = motionBlocked(edge, mode);
       entry.covered = 0;
     }
     if (entry.covered < poses && !entry.blocked) {
-      if (!counted) ++computed_;
+      if (!counted) {
+        ++computed_;
+        changed(mode);
+      }
       scratch_.assign(entry.data, entry.data + entry.size);
       computeLabels(edge, mode, entry.covered, poses, scratch_);
       if (scratch_.size() != entry.size) store(entry, scratch_);
@@ -102,8 +162,29 @@ class CachedLabelSource : public LabelSource {
 
   std::uint64_t labelsComputed() const final { return computed_; }
 
+  /// Built on the first call after the mode's last change; a mode with an edge still to label
+  /// is looked at again only after it changed.
+  const AdjacentLabels* adjacentLabels(const LabeledGraph& graph, const LabelMode& mode) final {
+    View& view = views_[modeIndex(mode)];
+    const auto poses = static_cast<PoseId>(labeledPoseCount());
+    const std::size_t edges = labeledEdgeCount();
+    if (!graph.finalized() || graph.edgeCount() != edges) return nullptr;
+    if (view.looked && view.graph == &graph && view.poses == poses && view.edges == edges)
+      return view.labels.get();
+    view = View{true, &graph, poses, edges, nullptr};
+    const std::vector<Entry>& table = tables_[modeIndex(mode)];
+    if (table.size() < edges) return nullptr;
+    for (std::size_t e = 0; e < edges; ++e)
+      if (table[e].covered < 0 || (!table[e].blocked && table[e].covered < poses)) return nullptr;
+    view.labels = AdjacentLabels::build(graph, [&](EdgeId e) {
+      return EdgeLabels{table[e].blocked, Span<PoseId>(table[e].data, table[e].size)};
+    });
+    return view.labels.get();
+  }
+
   /// Forgets every cached label (e.g. after the geometry changed).
   void clearCache() {
+    for (View& v : views_) v = View{};
     for (std::vector<Entry>& t : tables_) t.clear();
     blocks_.clear();
     blockFill_ = blockSize_ = 0;
@@ -134,6 +215,7 @@ class CachedLabelSource : public LabelSource {
                       " out of range");
     std::vector<Entry>& table = tables_[modeIndex(mode)];
     if (static_cast<std::size_t>(edge) >= table.size()) table.resize(labeledEdgeCount());
+    changed(mode);
     Entry& entry = table[edge];
     entry = Entry{};
     entry.blocked = blocked;
@@ -152,6 +234,7 @@ class CachedLabelSource : public LabelSource {
     Entry& entry = table[edge];
     if (entry.covered < 0 || (!entry.blocked && entry.covered != from) || covered < from)
       return false;
+    changed(mode);
     entry.covered = std::max(entry.covered, covered);
     if (entry.blocked || more.empty()) return true;
     scratch_.assign(entry.data, entry.data + entry.size);
@@ -192,6 +275,19 @@ class CachedLabelSource : public LabelSource {
            static_cast<std::size_t>(mode.grasp);
   }
 
+  /// What adjacentLabels() built (or found incomplete) for a mode, and for which graph, pose
+  /// count and edge count.
+  struct View {
+    bool looked = false;
+    const LabeledGraph* graph = nullptr;
+    PoseId poses = 0;
+    std::size_t edges = 0;
+    std::unique_ptr<AdjacentLabels> labels;
+  };
+
+  /// The mode's cached labels change: its adjacency view is out of date.
+  void changed(const LabelMode& mode) { views_[modeIndex(mode)] = View{}; }
+
   /// Copies `labels` into block storage that never moves, so spans stay valid.
   void store(Entry& entry, const std::vector<PoseId>& labels) {
     if (blockFill_ + labels.size() > blockSize_) {
@@ -211,6 +307,7 @@ class CachedLabelSource : public LabelSource {
   std::size_t typeCount_;
   std::size_t graspCount_;
   std::vector<std::vector<Entry>> tables_;  ///< per mode, per edge
+  std::vector<View> views_;                 ///< per mode
   std::vector<std::unique_ptr<PoseId[]>> blocks_;
   std::size_t blockFill_ = 0;
   std::size_t blockSize_ = 0;

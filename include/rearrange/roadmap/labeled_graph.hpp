@@ -183,6 +183,12 @@ class LabeledGraph {
     return Span<Neighbor>(adjacency_.data() + offsets_[v], offsets_[v + 1] - offsets_[v]);
   }
 
+  /// The index in the adjacency array of v's first Neighbor: v's i-th neighbour is slot
+  /// adjacencyBegin(v) + i of the adjacencySlots() slots. Requires finalized().
+  std::size_t adjacencyBegin(VertexId v) const { return offsets_[v]; }
+  /// Number of adjacency slots, 2 * edgeCount() once finalized.
+  std::size_t adjacencySlots() const { return adjacency_.size(); }
+
   VertexKind kind(VertexId v) const { return kinds_[v]; }
   /// The pose of a grasp or pre-grasp vertex, kInvalidId for others.
   PoseId vertexPose(VertexId v) const { return vertexPose_[v]; }

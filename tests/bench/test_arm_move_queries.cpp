@@ -1,0 +1,144 @@
+// 200 whole-move MCR queries on the tabletop (small roadmap, benchmark instances with 8 and 16
+// objects: each object not at its goal from its start to its goal, the others' starts and goals soft, as fmRS
+// asks them), answered greedily and exactly, and 200 feasible ones (the others' starts hard, as
+// mRS asks them). Each is answered twice: by ArmSpace, whose searches read the labels in the
+// graph's adjacency order (roadmap::AdjacentLabels), and by the same search reading every edge's
+// labels from the label source one by one. The answers (found, labels, length, grasps and
+// waypoints) must be the same.
+//
+// The environment is built with a small roadmap and cached under the system temporary folder,
+// like the other arm benchmark environment tests.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rearrange/bench/arm_benchmark_environment.hpp"
+#include "rearrange/mcr/move_search.hpp"
+#include "rearrange/roadmap/label_source.hpp"
+
+namespace rearrange::bench {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The labels of another source, read edge by edge: no adjacency view.
+class EdgeByEdgeLabels final : public roadmap::LabelSource {
+ public:
+  explicit EdgeByEdgeLabels(roadmap::LabelSource& source) : source_(source) {}
+  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode) override {
+    return source_.labels(edge, mode);
+  }
+  std::uint64_t labelsComputed() const override { return source_.labelsComputed(); }
+
+ private:
+  roadmap::LabelSource& source_;
+};
+
+ArmBenchmarkEnvironment& tabletop() {
+  static std::unique_ptr<ArmBenchmarkEnvironment> env = [] {
+    EnvironmentOptions o;
+    o.dataDir = REARRANGE_DATA_DIR;
+    o.cacheDir = (fs::temp_directory_path() / "rearrange_cli_test_cache").string();
+    o.roadmapVertices = 300;
+    o.quiet = true;
+    return std::make_unique<ArmBenchmarkEnvironment>("tabletop", o);
+  }();
+  return *env;
+}
+
+/// fmRS's queries of instances with 8 and 16 objects (seeds 1, 2, ...), objects already at
+/// their goal left out, until there are 200.
+std::vector<MoveQuery> mcrQueries(ArmBenchmarkEnvironment& env) {
+  std::vector<MoveQuery> queries;
+  for (std::uint64_t seed = 1; queries.size() < 200; ++seed)
+    for (int k : {8, 16}) {
+      const Instance in = env.makeInstance(k, seed);
+      for (ObjectId o = 0; o < static_cast<ObjectId>(in.objectCount()); ++o) {
+        if (in.start[o] == in.goal[o] || queries.size() == 200) continue;
+        MoveQuery q;
+        q.object = o;
+        q.from = in.start[o];
+        q.to = in.goal[o];
+        for (ObjectId j = 0; j < static_cast<ObjectId>(in.objectCount()); ++j)
+          if (j != o) q.soft.insert(q.soft.end(), {in.start[j], in.goal[j]});
+        queries.push_back(q);
+      }
+    }
+  return queries;
+}
+
+/// The same query's feasible form: the other objects' starts hard.
+MoveQuery feasibleForm(const MoveQuery& q) {
+  MoveQuery f;
+  f.object = q.object;
+  f.from = q.from;
+  f.to = q.to;
+  for (std::size_t i = 0; i < q.soft.size(); i += 2) f.hard.push_back(q.soft[i]);
+  f.strategy = mcr::Strategy::Feasible;
+  return f;
+}
+
+void expectSameAnswer(const MoveResult& a, const MoveResult& b, const std::string& what) {
+  ASSERT_EQ(a.found, b.found) << what;
+  EXPECT_EQ(a.counters.nodesExpanded, b.counters.nodesExpanded) << what;
+  if (!a.found) return;
+  EXPECT_EQ(a.labels, b.labels) << what;
+  EXPECT_EQ(a.length, b.length) << what;
+  EXPECT_EQ(a.move.grasp, b.move.grasp) << what;
+  EXPECT_EQ(a.move.placeGrasp, b.move.placeGrasp) << what;
+  for (const auto& [x, y] : {std::pair<const JointPath*, const JointPath*>{&a.move.transitIn,
+                                                                          &b.move.transitIn},
+                             {&a.move.transfer, &b.move.transfer},
+                             {&a.move.transitOut, &b.move.transitOut}}) {
+    ASSERT_EQ(x->size(), y->size()) << what;
+    for (std::size_t i = 0; i < x->size(); ++i) EXPECT_EQ((*x)[i], (*y)[i]) << what;
+  }
+}
+
+TEST(ArmMoveQueries, AdjacencyOrderedLabelsGiveTheAnswersOfEdgeByEdgeLabels) {
+  ArmBenchmarkEnvironment& env = tabletop();
+  ArmSpace& space = env.armSpace();
+  const std::vector<MoveQuery> queries = mcrQueries(env);
+  ASSERT_EQ(queries.size(), 200u);
+
+  // The environment is precomputed, so its searches read the adjacency view.
+  ASSERT_NE(space.labels().adjacentLabels(space.graph(), roadmap::LabelMode::transit()), nullptr);
+
+  EdgeByEdgeLabels edgeByEdge(space.labels());
+  mcr::LayeredSearch search;
+  int found = 0, withLabels = 0, greedyAboveExact = 0;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const TypeId type = space.posePool().type(queries[i].from);
+    const std::vector<GraspId>& classes = space.graspSet(type).graspClasses();
+    MoveResult exact;
+    for (const MoveQuery& q : {queries[i].with(mcr::Strategy::Greedy),
+                               queries[i].with(mcr::Strategy::Exact), feasibleForm(queries[i])}) {
+      const std::string what =
+          "query " + std::to_string(i) + " " + mcr::strategyName(q.strategy);
+      const MoveResult viewed = space.findMove(q, Termination::never());
+      const MoveResult direct =
+          mcr::findMove(search, space.graph(), edgeByEdge, q, type, classes);
+      expectSameAnswer(viewed, direct, what);
+      if (q.strategy == mcr::Strategy::Greedy) {
+        found += viewed.found;
+        withLabels += !viewed.labels.empty();
+        exact = space.findMove(queries[i].with(mcr::Strategy::Exact), Termination::never());
+        ASSERT_EQ(exact.found, viewed.found) << what;
+        EXPECT_LE(exact.labels.size(), viewed.labels.size()) << what;
+        greedyAboveExact += exact.labels.size() < viewed.labels.size();
+      }
+    }
+  }
+  // The queries are not trivial: most have a move, many of them through other objects.
+  EXPECT_GE(found, 150) << "of 200";
+  EXPECT_GE(withLabels, 100) << "of " << found;
+  RecordProperty("found", found);
+  RecordProperty("withLabels", withLabels);
+  RecordProperty("greedyAboveExact", greedyAboveExact);
+}
+
+}  // namespace
+}  // namespace rearrange::bench
