@@ -407,7 +407,7 @@ void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
 void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
                                            const PlacementSet& placements,
                                            const std::vector<const HeldObject*>& bodies,
-                                           const std::vector<const std::vector<int>*>& candidates,
+                                           const std::vector<const std::vector<PlacementCandidate>*>& candidates,
                                            std::vector<std::vector<int>>& hits) const {
   if (candidates.size() != bodies.size())
     throw Error(ErrorKind::InvalidArgument, "CollisionChecker::collidingPlacements",
@@ -419,16 +419,20 @@ void CollisionChecker::collidingPlacements(const GroupConfiguration& q,
     hits[b].clear();
     const HeldObject* held = bodies[b];
     const HeldPlacement at = held ? placeHeld(*impl_, s, *held) : HeldPlacement();
-    for (const int p : *candidates[b]) {
+    for (const PlacementCandidate& candidate : *candidates[b]) {
+      const int p = candidate.placement;
       const PlacementSet::Placement& placement = set.placements.at(static_cast<std::size_t>(p));
       const geometry::Aabb& box = set.aabbs[static_cast<std::size_t>(p)];
       bool hit = false;
       if (held) {
         hit = at.aabb.overlaps(box) && collide(held->shape, at.X_WO, placement.shape, placement.X_WO);
       } else {
-        for (int i = 0; i < impl_->movingCount && !hit; ++i)
+        for (int i = 0; i < impl_->movingCount && !hit; ++i) {
+          const int link = impl_->shapes[i].aabbEntry;
+          if (link < 32 && !(candidate.links >> link & 1u)) continue;
           hit = s.shapeAabbs[i].overlaps(box) &&
                 collide(impl_->shapes[i].shape, s.shapePoses[i], placement.shape, placement.X_WO);
+        }
       }
       if (hit) hits[b].push_back(p);
     }

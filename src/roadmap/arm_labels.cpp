@@ -181,11 +181,12 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   thread_local std::vector<geometry::Aabb> fromBoxes, toBoxes;  // per piece, at k0 and k1
   thread_local std::vector<std::vector<char>> found;            // per body, per pose
   thread_local std::vector<const collision::HeldObject*> active;
-  thread_local std::vector<const std::vector<int>*> activeCandidates;
+  thread_local std::vector<const std::vector<collision::PlacementCandidate>*> activeCandidates;
   thread_local std::vector<std::size_t> activeBody;
   thread_local std::vector<std::vector<int>> hits;
-  // Per body: the placements (pose - idx.first) an interval may reach, not found yet.
-  thread_local std::vector<std::vector<int>> candidates;
+  // Per body: the placements (pose - idx.first) an interval may reach, not found yet, and for
+  // the arm the links whose boxes reach each.
+  thread_local std::vector<std::vector<collision::PlacementCandidate>> candidates;
   thread_local std::vector<std::vector<PoseId>> bodyLabels;
   thread_local std::vector<PoseId> near;
   thread_local std::vector<geometry::Aabb> bodySwept;
@@ -206,8 +207,10 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     bodyLabels[b].clear();
   }
   // Collects, per body, the poses not found yet whose AABB overlaps one of its pieces' interval
-  // boxes; true if there is one. The index is asked once per body, for the union of its pieces;
-  // each pose it returns is then tested per piece.
+  // boxes, with the pieces that do (the narrow phase tests a pose against those links' shapes
+  // alone); true if there is one. The index is asked once per body, for the union of its
+  // pieces (asked per piece, it walks the cells the links share again and again); each pose it
+  // returns is then tested per piece.
   thread_local std::vector<geometry::Aabb> pieceBoxes;
   auto collect = [&]() {
     bool any = false;
@@ -223,10 +226,14 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
         if (found[b][i] || (b > 0 && found[0][i])) continue;
         const geometry::Aabb& poseBox = idx.aabb(p);
         bool overlaps = false;
-        for (std::size_t piece = begin; piece < end && !overlaps; ++piece)
-          overlaps = pieceBoxes[piece].overlaps(poseBox);
+        std::uint32_t reaching = 0;  // bit i: piece begin + i (the checker tests links 32.. always)
+        for (std::size_t piece = begin; piece < end; ++piece)
+          if (pieceBoxes[piece].overlaps(poseBox)) {
+            overlaps = true;
+            if (piece - begin < 32) reaching |= std::uint32_t{1} << (piece - begin);
+          }
         if (!overlaps) continue;
-        candidates[b].push_back(static_cast<int>(i));
+        candidates[b].push_back(collision::PlacementCandidate{static_cast<int>(i), reaching});
         any = true;
       }
     }
@@ -254,9 +261,11 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
           found[b][static_cast<std::size_t>(i)] = 1;
           bodyLabels[b].push_back(idx.first + i);
         }
-        std::vector<int>& open = candidates[b];
+        std::vector<collision::PlacementCandidate>& open = candidates[b];
         open.erase(std::remove_if(open.begin(), open.end(),
-                                  [&](int i) { return found[b][static_cast<std::size_t>(i)]; }),
+                                  [&](const collision::PlacementCandidate& c) {
+                                    return found[b][static_cast<std::size_t>(c.placement)];
+                                  }),
                    open.end());
         left -= open.empty();
       }

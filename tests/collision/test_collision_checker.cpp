@@ -297,25 +297,41 @@ TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
   const HeldObject top{can, translation(0, 0, 0.12)};
   const std::vector<const HeldObject*> bodies{nullptr, &side, &top};
   std::vector<char> skip(poses.size(), 0);
-  // The batch tests the candidates it is given: those not skipped, or every placement.
-  std::vector<int> unskipped, every;
-  for (std::size_t i = 0; i < poses.size(); ++i) every.push_back(static_cast<int>(i));
+  // The batch tests the candidates it is given: those not skipped, or every placement; the arm
+  // against every link, against the links whose boxes reach the placement, or against none.
+  std::vector<PlacementCandidate> unskipped, every, reached, unlinked;
+  for (std::size_t i = 0; i < poses.size(); ++i) every.push_back({static_cast<int>(i)});
   Rng rng(11);
   std::vector<std::vector<int>> hits;
   std::vector<int> alone;
   std::vector<geometry::Aabb> boxes, linkBoxes;
-  int heldOnlyHits = 0;
+  int heldOnlyHits = 0, armHits = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const GroupConfiguration q = setup().group->sample(rng);
     unskipped.clear();
     for (std::size_t i = 0; i < skip.size(); ++i) {
       skip[i] = rng.bernoulli(0.2);
-      if (!skip[i]) unskipped.push_back(static_cast<int>(i));
+      if (!skip[i]) unskipped.push_back({static_cast<int>(i)});
     }
+    c.bodyAabbs(q, {nullptr}, linkBoxes);
+    reached.clear();
+    unlinked.clear();
+    for (const PlacementCandidate& u : unskipped) {
+      std::uint32_t links = 0;
+      for (std::size_t k = 0; k < linkBoxes.size(); ++k)
+        if (linkBoxes[k].overlaps(set.aabb(static_cast<std::size_t>(u.placement)))) links |= 1u << k;
+      reached.push_back({u.placement, links});
+      unlinked.push_back({u.placement, 0});
+    }
+    c.collidingPlacements(q, set, {nullptr, nullptr}, {&reached, &unlinked}, hits);
+    const std::vector<int> reachedHits = hits[0];
+    EXPECT_TRUE(hits[1].empty()) << "trial " << trial;
     c.collidingPlacements(q, set, bodies, {&unskipped, &unskipped, &every}, hits);
     ASSERT_EQ(hits.size(), 3u);
     c.collidingPlacements(q, set, alone, nullptr, &skip);
     EXPECT_EQ(hits[0], alone) << "trial " << trial;
+    EXPECT_EQ(reachedHits, alone) << "trial " << trial;
+    armHits += static_cast<int>(alone.size());
     // Arm and held object together: the union of the two bodies' hits.
     for (std::size_t b = 1; b < 3; ++b) {
       c.collidingPlacements(q, set, alone, bodies[b], b == 1 ? &skip : nullptr);
@@ -343,6 +359,7 @@ TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
     }
   }
   EXPECT_GT(heldOnlyHits, 10);  // held objects hit placements the arm misses
+  EXPECT_GT(armHits, 10);
   EXPECT_THROW(c.collidingPlacements(setup().group->sample(rng), set, bodies, {nullptr}, hits),
                Error);
 }

@@ -15,6 +15,7 @@
 /// (scratch space is per thread; the checker's data is immutable). Copies share their data.
 
 #include <map>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -34,6 +35,14 @@ using robot::GroupConfiguration;
 /// so that at a pick or place configuration the surface it stands on does not count as a
 /// collision (the world layer tests resting objects the same way, with the same 1 mm).
 inline constexpr double kHeldObjectLift = 1e-3;
+
+/// A placement for CollisionChecker::collidingPlacements() to test, with the links to test it
+/// against: bit i stands for link i of CollisionChecker::armAabbLinks() (a link from the 33rd on
+/// is always tested).
+struct PlacementCandidate {
+  int placement = -1;
+  std::uint32_t links = ~std::uint32_t{0};
+};
 
 /// @brief Collision queries of the planning group: self-collision, the static scene, objects at
 /// poses and a held object, and batch labels over placement sets.
@@ -83,13 +92,15 @@ class CollisionChecker {
                            const std::vector<char>* skip = nullptr) const;
   /// collidingPlacements() for several bodies at one configuration, with one forward kinematics,
   /// testing only given placements: body i is the group's links if bodies[i] is null, else the
-  /// held object bodies[i] alone, and hits[i] is set to the entries of *candidates[i] (placement
-  /// indices, no repeats) body i collides with, in their order there. A motion's labelling knows
-  /// the few placements its bodies may reach, so walking them beats the set's AABB tree.
-  /// `candidates` has one entry per body; `hits` is resized and its vectors keep their capacity.
+  /// held object bodies[i] alone, and hits[i] is set to the placements of *candidates[i] (no
+  /// repeats) body i collides with, in their order there. For the group's links a candidate
+  /// names the links to test it against (PlacementCandidate::links); a held object ignores that.
+  /// A motion's labelling knows the few placements its bodies may reach, and which of its links
+  /// may reach each, so walking them beats the set's AABB tree. `candidates` has one entry per
+  /// body; `hits` is resized and its vectors keep their capacity.
   void collidingPlacements(const GroupConfiguration& q, const PlacementSet& placements,
                            const std::vector<const HeldObject*>& bodies,
-                           const std::vector<const std::vector<int>*>& candidates,
+                           const std::vector<const std::vector<PlacementCandidate>*>& candidates,
                            std::vector<std::vector<int>>& hits) const;
   /// collidesWithObstacles() for several held objects at one configuration, with one forward
   /// kinematics, testing the held objects only (not the group's links): collides[i] is set for
