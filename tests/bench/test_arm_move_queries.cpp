@@ -104,8 +104,15 @@ TEST(ArmMoveQueries, AdjacencyOrderedLabelsGiveTheAnswersOfEdgeByEdgeLabels) {
   const std::vector<MoveQuery> queries = mcrQueries(env);
   ASSERT_EQ(queries.size(), 200u);
 
-  // The environment is precomputed, so its searches read the adjacency view.
-  ASSERT_NE(space.labels().adjacentLabels(space.graph(), roadmap::LabelMode::transit()), nullptr);
+  // The environment is precomputed, so its searches read the adjacency view in every mode, and
+  // nothing is labelled during the queries (both ways read the same labels).
+  const auto everyModeViewed = [&] {
+    for (const roadmap::LabelMode& mode : space.labels().usedModes())
+      if (!space.labels().adjacentLabels(space.graph(), mode)) return false;
+    return true;
+  };
+  ASSERT_TRUE(everyModeViewed());
+  const std::uint64_t computedBefore = space.labels().labelsComputed();
 
   EdgeByEdgeLabels edgeByEdge(space.labels());
   mcr::LayeredSearch search;
@@ -114,24 +121,26 @@ TEST(ArmMoveQueries, AdjacencyOrderedLabelsGiveTheAnswersOfEdgeByEdgeLabels) {
     const TypeId type = space.posePool().type(queries[i].from);
     const std::vector<GraspId>& classes = space.graspSet(type).graspClasses();
     MoveResult exact;
-    for (const MoveQuery& q : {queries[i].with(mcr::Strategy::Greedy),
-                               queries[i].with(mcr::Strategy::Exact), feasibleForm(queries[i])}) {
+    for (const MoveQuery& q : {queries[i].with(mcr::Strategy::Exact),
+                               queries[i].with(mcr::Strategy::Greedy), feasibleForm(queries[i])}) {
       const std::string what =
           "query " + std::to_string(i) + " " + mcr::strategyName(q.strategy);
       const MoveResult viewed = space.findMove(q, Termination::never());
       const MoveResult direct =
           mcr::findMove(search, space.graph(), edgeByEdge, q, type, classes);
       expectSameAnswer(viewed, direct, what);
+      if (q.strategy == mcr::Strategy::Exact) exact = viewed;
       if (q.strategy == mcr::Strategy::Greedy) {
         found += viewed.found;
         withLabels += !viewed.labels.empty();
-        exact = space.findMove(queries[i].with(mcr::Strategy::Exact), Termination::never());
         ASSERT_EQ(exact.found, viewed.found) << what;
         EXPECT_LE(exact.labels.size(), viewed.labels.size()) << what;
         greedyAboveExact += exact.labels.size() < viewed.labels.size();
       }
     }
   }
+  EXPECT_EQ(space.labels().labelsComputed(), computedBefore);
+  EXPECT_TRUE(everyModeViewed());
   // The queries are not trivial: most have a move, many of them through other objects.
   EXPECT_GE(found, 150) << "of 200";
   EXPECT_GE(withLabels, 100) << "of " << found;

@@ -328,6 +328,10 @@ TEST(CollisionChecker, SeveralBodiesAtOnceSplitTheArmAndHeldObjectHits) {
     EXPECT_TRUE(hits[1].empty()) << "trial " << trial;
     c.collidingPlacements(q, set, bodies, {&unskipped, &unskipped, &every}, hits);
     ASSERT_EQ(hits.size(), 3u);
+    // A held object ignores the links a candidate names.
+    std::vector<std::vector<int>> heldHits;
+    c.collidingPlacements(q, set, {&side}, {&unlinked}, heldHits);
+    EXPECT_EQ(heldHits[0], hits[1]) << "trial " << trial;
     c.collidingPlacements(q, set, alone, nullptr, &skip);
     EXPECT_EQ(hits[0], alone) << "trial " << trial;
     EXPECT_EQ(reachedHits, alone) << "trial " << trial;

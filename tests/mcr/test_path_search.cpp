@@ -384,7 +384,13 @@ TEST(PathSearch, AQueryThatThrowsLeavesNoStateBehind) {
       if (edge == failOn) throw Error(ErrorKind::InvalidArgument, "test", "unknown edge");
       return TableLabelSource::labels(edge, mode);
     }
+    const roadmap::AdjacentLabels* adjacentLabels(const roadmap::LabeledGraph&,
+                                                  const roadmap::LabelMode&) override {
+      if (failViews) throw Error(ErrorKind::InvalidArgument, "test", "unknown mode");
+      return nullptr;
+    }
     EdgeId failOn = kInvalidId;
+    bool failViews = false;
   };
   roadmap::LabeledGraph graph(2);
   graph.addVertex(Eigen::Vector2d(0, 0));
@@ -405,6 +411,10 @@ TEST(PathSearch, AQueryThatThrowsLeavesNoStateBehind) {
   source.failOn = second;
   EXPECT_THROW(mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy), Error);
   source.failOn = kInvalidId;
+  // The source failing as the search asks for its layers' views (before the pose maps are set).
+  source.failViews = true;
+  EXPECT_THROW(mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy), Error);
+  source.failViews = false;
   q.hard.clear();
   q.soft.clear();
   const mcr::PathResult r = mcr::findPath(search, graph, source, q, mcr::Strategy::Greedy);

@@ -296,15 +296,18 @@ TEST(CachedLabelSource, ComputesOnceCachesAndExtendsToNewPoses) {
   EXPECT_EQ(source.labelsComputed(), 8u);
 }
 
-/// Every slot of `view` holds what labels() gives for its edge in `mode`.
-void expectViewMatches(const LabeledGraph& graph, IntervalLabels& source,
+/// Every slot of `view` holds what the cache holds for its edge in `mode` (read without
+/// computing, which would drop the view).
+void expectViewMatches(const LabeledGraph& graph, const IntervalLabels& source,
                        const AdjacentLabels& view, const LabelMode& mode) {
   ASSERT_EQ(view.slotCount(), 2 * graph.edgeCount());
   for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v) {
     const Span<Neighbor> neighbors = graph.neighbors(v);
     for (std::size_t i = 0; i < neighbors.size(); ++i) {
       const EdgeLabels viewed = view.at(graph.adjacencyBegin(v) + i);
-      const EdgeLabels direct = source.labels(neighbors[i].edge, mode);
+      PoseId covered = -1;
+      const EdgeLabels direct = source.cached(neighbors[i].edge, mode, covered);
+      EXPECT_GE(covered, 0) << "vertex " << v << " slot " << i;
       EXPECT_EQ(viewed.blocked, direct.blocked) << "vertex " << v << " slot " << i;
       EXPECT_EQ(toVector(viewed.poses), toVector(direct.poses)) << "vertex " << v << " slot " << i;
     }
@@ -341,9 +344,13 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   ASSERT_NE(blocked, nullptr);
   expectViewMatches(graph, source, *blocked, blockedMode);
 
-  // A pose added to the pool: no view until every edge covers it, then one with its labels.
+  // A pose added to the pool: no view until every edge covers it, then one with its labels. A
+  // blocked mode needs no labels for it.
   source.addPose(0.8);
   EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
+  const std::uint64_t computed = source.labelsComputed();
+  ASSERT_NE(source.adjacentLabels(graph, blockedMode), nullptr);
+  EXPECT_EQ(source.labelsComputed(), computed);
   for (EdgeId e = 0; e < 4; ++e) source.labels(e, transit);
   view = source.adjacentLabels(graph, transit);
   ASSERT_NE(view, nullptr);
@@ -355,6 +362,18 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   ASSERT_NE(view, nullptr);
   expectViewMatches(graph, source, *view, transit);
   EXPECT_EQ(toVector(source.labels(1, transit).poses), (std::vector<PoseId>{0, 3}));
+
+  // Labels of poses added later, extended from elsewhere: no view until every edge has them.
+  source.addPose(2.5);
+  EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
+  for (EdgeId e = 0; e < 4; ++e)
+    ASSERT_TRUE(source.extend(e, transit, 5, e == 2 ? std::vector<PoseId>{5} : std::vector<PoseId>{},
+                              6));
+  view = source.adjacentLabels(graph, transit);
+  ASSERT_NE(view, nullptr);
+  expectViewMatches(graph, source, *view, transit);
+  // Vertex 2's edges are 1, 2 and 3 in that order; edge 2 (2 -- 3) has the added pose.
+  EXPECT_EQ(toVector(view->at(graph.adjacencyBegin(2) + 1).poses), (std::vector<PoseId>{5}));
 
   // An edge added to the graph has no labels yet; a graph not finalized has no adjacency.
   graph.addVertex(Eigen::VectorXd::Constant(1, 4.0));

@@ -218,6 +218,12 @@ class LayeredSearch {
         throw Error(ErrorKind::InvalidArgument, where,
                     "hard class " + std::to_string(layer.hardClass) + " out of range [0, 7]");
 
+    // Layers whose mode is labelled throughout read their labels in adjacency order. Asked
+    // before the pose maps are filled: the source may throw (an unknown mode).
+    layerLabels_.clear();
+    for (const SearchLayer& layer : query.layers)
+      layerLabels_.push_back(source.adjacentLabels(graph, layer.mode));
+
     vertexCount_ = vertexCount;
     const std::size_t stateCount =
         static_cast<std::size_t>(layerCount) * static_cast<std::size_t>(vertexCount);
@@ -279,18 +285,13 @@ class LayeredSearch {
     words_ = (softPoses_.size() + 63) / 64;
     edgeSet_.assign(words_, 0);
 
-    // Layers whose mode is labelled throughout read their labels in adjacency order.
-    layerLabels_.clear();
-    for (const SearchLayer& layer : query.layers)
-      layerLabels_.push_back(source.adjacentLabels(graph, layer.mode));
-
     labels_.clear();
     chunks_.clear();
     sets_.assign(words_, 0);  // set 0: the empty set
     heap_.clear();
   }
 
-  /// The search; the pose maps are cleared afterwards whatever happens.
+  /// The search; the pose maps and layer views are cleared afterwards whatever happens.
   void pass(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
             const LayeredQuery& query, Strategy strategy, const Termination& termination,
             LayeredResult& result) {
@@ -305,6 +306,7 @@ class LayeredSearch {
   }
 
   void resetPoseMaps(const LayeredQuery& query) {
+    layerLabels_.clear();  // valid only while the query runs
     for (const HardPose& h : query.hard)
       if (h.pose >= 0) hardMask_[h.pose] = 0;
     for (PoseId p : softPoses_) softIndex_[p] = -1;

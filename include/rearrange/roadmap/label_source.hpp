@@ -105,7 +105,8 @@ class LabelSource {
   virtual EdgeLabels labels(EdgeId edge, const LabelMode& mode) = 0;
   /// The labels of every edge of `graph` (the graph this source labels) in `mode`, laid out in
   /// its adjacency order, if every one is known without computing anything; nullptr otherwise.
-  /// The same answers as labels(); valid until the source next changes in `mode`.
+  /// The same answers as labels(); valid until the source next changes in `mode` or a later
+  /// call finds the pool or the graph grown (a search takes it for one query).
   virtual const AdjacentLabels* adjacentLabels(const LabeledGraph& graph, const LabelMode& mode) {
     (void)graph;
     (void)mode;
