@@ -39,6 +39,13 @@ class Writer {
     static_assert(std::is_trivially_copyable<T>::value, "plain values only");
     out_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
+  /// The values of `values` one after another, as put() of each would write them.
+  template <typename T>
+  void putAll(const std::vector<T>& values) {
+    static_assert(std::is_trivially_copyable<T>::value, "plain values only");
+    out_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  }
+  void reserve(std::size_t bytes) { out_.reserve(bytes); }
   void vector(const Eigen::VectorXd& v) {
     for (int i = 0; i < v.size(); ++i) put<double>(v[i]);
   }
@@ -442,6 +449,9 @@ void putMode(Writer& w, const LabelMode& mode) {
 }
 
 void putRecords(Writer& w, const std::vector<LabelRecord>& records) {
+  std::size_t bytes = sizeof(std::uint64_t);
+  for (const LabelRecord& rec : records) bytes += 96 + rec.poses.size() * sizeof(PoseId);
+  w.reserve(bytes);
   w.put<std::uint64_t>(records.size());
   for (const LabelRecord& rec : records) {
     w.put<EdgeId>(rec.edge);
@@ -450,7 +460,7 @@ void putRecords(Writer& w, const std::vector<LabelRecord>& records) {
     for (int i = 0; i < 3; ++i) w.put<double>(rec.swept.min[i]);
     for (int i = 0; i < 3; ++i) w.put<double>(rec.swept.max[i]);
     w.put<std::uint64_t>(rec.poses.size());
-    for (PoseId p : rec.poses) w.put<PoseId>(p);
+    w.putAll(rec.poses);
   }
 }
 
