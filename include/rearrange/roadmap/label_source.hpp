@@ -164,7 +164,8 @@ class CachedLabelSource : public LabelSource {
   std::uint64_t labelsComputed() const final { return computed_; }
 
   /// Built on the first call after the mode's last change; a mode with an edge still to label
-  /// is looked at again only after it changed.
+  /// is looked at again only after it changed (while a mode is labelled lazily, a query's first
+  /// call scans its table up to the first edge not labelled: cheap next to labelling one).
   const AdjacentLabels* adjacentLabels(const LabeledGraph& graph, const LabelMode& mode) final {
     View& view = views_[modeIndex(mode)];
     const auto poses = static_cast<PoseId>(labeledPoseCount());
