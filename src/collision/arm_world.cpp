@@ -224,29 +224,24 @@ bool inBisectionOrder(int n, const Visit& visit) {
 bool ArmWorld::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
   const collision::CollisionChecker& checker = *planning_;
   if (!checker.isValid(qa) || !checker.isValid(qb)) return false;
-  const int n = motionSteps(qa, qb);
-  const double step = (qb - qa).cwiseAbs().dot(reach_) / n;
+  MotionStates states(*this, qa, qb);
+  const int n = states.steps();
   thread_local std::vector<geometry::Aabb> from, to, regions;
   thread_local collision::CollisionChecker::Contacts contacts;
-  Eigen::VectorXd q(qa.size());
-  auto stateAt = [&](int k) -> const Eigen::VectorXd& {
-    q = qa + (qb - qa) * (static_cast<double>(k) / n);
-    return q;
-  };
   // Interval m holds the states (k0, k1]; its ends bound its regions, and only what they show
   // may touch is tested there. The limits hold between two valid ends.
   const int intervals = (n + kIntervalSteps - 1) / kIntervalSteps;
   return inBisectionOrder(intervals - 1, [&](int m) {
     const int k0 = m * kIntervalSteps, k1 = std::min(k0 + kIntervalSteps, n);
-    checker.movingShapeAabbs(stateAt(k0), from);
-    checker.movingShapeAabbs(stateAt(k1), to);
+    checker.movingShapeAabbs(states.at(k0), from);
+    checker.movingShapeAabbs(states.at(k1), to);
     regions.resize(from.size());
     for (std::size_t i = 0; i < from.size(); ++i)
-      regions[i] = intervalRegion(from[i], to[i], k1 - k0, step);
+      regions[i] = intervalRegion(from[i], to[i], k1 - k0, states.stepReach());
     checker.possibleContacts(regions, contacts);
     if (contacts.empty()) return true;
     for (int k = k0 + 1; k <= k1; ++k)
-      if (!checker.isValidAmong(stateAt(k), contacts)) return false;
+      if (!checker.isValidAmong(states.at(k), contacts)) return false;
     return true;
   });
 }
@@ -255,8 +250,8 @@ void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
                                 const std::vector<const collision::HeldObject*>& held,
                                 std::vector<char>& clear) const {
   clear.assign(held.size(), 1);
-  const int n = motionSteps(qa, qb);
-  const double step = (qb - qa).cwiseAbs().dot(reach_) / n;
+  MotionStates states(*this, qa, qb);
+  const int n = states.steps();
   const std::size_t links = planning_->armAabbLinks().size();
   // Body 0 gives the links' boxes, body 1 + h held[h]'s (CollisionChecker::bodyAabbs()).
   std::vector<const collision::HeldObject*> bodies{nullptr};
@@ -265,19 +260,14 @@ void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
   std::vector<const collision::HeldObject*> near;
   std::vector<std::size_t> nearHeld;
   std::vector<char> collides;
-  Eigen::VectorXd q(qa.size());
-  auto stateAt = [&](int k) -> const Eigen::VectorXd& {
-    q = qa + (qb - qa) * (static_cast<double>(k) / n);
-    return q;
-  };
   std::size_t left = held.size();
-  planning_->bodyAabbs(stateAt(0), bodies, toBoxes);
+  planning_->bodyAabbs(states.at(0), bodies, toBoxes);
   for (int k0 = 0; k0 < n && left > 0; k0 += kIntervalSteps) {
     const int k1 = std::min(k0 + kIntervalSteps, n);
     std::swap(fromBoxes, toBoxes);
-    planning_->bodyAabbs(stateAt(k1), bodies, toBoxes);
+    planning_->bodyAabbs(states.at(k1), bodies, toBoxes);
     auto region = [&](std::size_t box) {
-      return intervalRegion(fromBoxes[box], toBoxes[box], k1 - k0, step);
+      return intervalRegion(fromBoxes[box], toBoxes[box], k1 - k0, states.stepReach());
     };
     linkRegions.resize(links);
     for (std::size_t l = 0; l < links; ++l) linkRegions[l] = region(l);
@@ -291,7 +281,7 @@ void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
     // State k0 was checked with the interval before, or that interval's region held it clear.
     std::size_t open = near.size();
     for (int k = k0 == 0 ? 0 : k0 + 1; k <= k1 && open > 0; ++k) {
-      planning_->heldObjectsCollide(stateAt(k), near, collides);
+      planning_->heldObjectsCollide(states.at(k), near, collides);
       for (std::size_t i = 0; i < near.size(); ++i)
         if (collides[i]) {
           clear[nearHeld[i]] = 0;

@@ -190,13 +190,8 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   thread_local std::vector<std::vector<PoseId>> bodyLabels;
   thread_local std::vector<PoseId> near;
   thread_local std::vector<geometry::Aabb> bodySwept;
-  const int n = setup_->motionSteps(qa, qb);
-  const double step = (qb - qa).cwiseAbs().dot(setup_->jointReach()) / n;
-  Eigen::VectorXd q(dof);
-  auto stateAt = [&](int k) -> const Eigen::VectorXd& {
-    q = qa + (qb - qa) * (static_cast<double>(k) / n);
-    return q;
-  };
+  collision::ArmWorld::MotionStates states(*setup_, qa, qb);
+  const int n = states.steps();
   const auto poseCount = static_cast<std::size_t>(idx.count - idx.first);  // marks: p - idx.first
   found.resize(bodyCount);
   candidates.resize(bodyCount);
@@ -253,7 +248,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     }
     std::size_t left = active.size();
     for (int k = lo; k <= hi && left > 0; ++k) {
-      checker.collidingPlacements(stateAt(k), idx.set, active, activeCandidates, hits);
+      checker.collidingPlacements(states.at(k), idx.set, active, activeCandidates, hits);
       for (std::size_t a = 0; a < active.size(); ++a) {
         if (hits[a].empty()) continue;
         const std::size_t b = activeBody[a];
@@ -272,15 +267,15 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     }
   };
   const bool labelling = firstPose < endPose;
-  checker.bodyAabbs(stateAt(0), bodies, toBoxes);
+  checker.bodyAabbs(states.at(0), bodies, toBoxes);
   pieceBoxes.resize(pieces);
   for (int k0 = 0; k0 < n; k0 += kIntervalSteps) {
     const int k1 = std::min(k0 + kIntervalSteps, n);
     std::swap(fromBoxes, toBoxes);
-    checker.bodyAabbs(stateAt(k1), bodies, toBoxes);
+    checker.bodyAabbs(states.at(k1), bodies, toBoxes);
     for (std::size_t piece = 0; piece < pieces; ++piece) {
       geometry::Aabb& box = pieceBoxes[piece];
-      box = collision::ArmWorld::intervalRegion(fromBoxes[piece], toBoxes[piece], k1 - k0, step);
+      box = collision::ArmWorld::intervalRegion(fromBoxes[piece], toBoxes[piece], k1 - k0, states.stepReach());
       bodySwept[bodyOfPiece(piece)].extend(box);
     }
     if (labelling && collect()) check(k0, k1);

@@ -122,6 +122,33 @@ class ArmWorld {
     return region.inflated(0.5 * steps * step);
   }
 
+  /// The checked states of the straight joint-space motion qa -> qb: steps() = motionSteps()
+  /// segments, state k at k / steps() of the way (at(k), ends included), and stepReach(), the
+  /// most any point of the arm or a held object moves in one step (jointReach()), which the
+  /// interval regions grow by. at() fills one buffer: its reference holds until the next call.
+  class MotionStates {
+   public:
+    MotionStates(const ArmWorld& world, const Eigen::VectorXd& qa, const Eigen::VectorXd& qb)
+        : qa_(qa),
+          qb_(qb),
+          q_(qa.size()),
+          steps_(world.motionSteps(qa, qb)),
+          stepReach_((qb - qa).cwiseAbs().dot(world.jointReach()) / steps_) {}
+    int steps() const { return steps_; }
+    double stepReach() const { return stepReach_; }
+    const Eigen::VectorXd& at(int k) {
+      q_ = qa_ + (qb_ - qa_) * (static_cast<double>(k) / steps_);
+      return q_;
+    }
+
+   private:
+    const Eigen::VectorXd& qa_;
+    const Eigen::VectorXd& qb_;
+    Eigen::VectorXd q_;
+    int steps_;
+    double stepReach_;
+  };
+
   /// True iff every checked state of qa -> qb (motionSteps() segments, ends included) is valid
   /// for the planning checker (limits, self-collision, inflated obstacles). The intervals
   /// (kIntervalSteps) are visited in bisection order, so a collision is usually found early, and

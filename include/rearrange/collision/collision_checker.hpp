@@ -14,8 +14,8 @@
 /// Threads: every query is const and safe to call from several threads at once on one checker
 /// (scratch space is per thread; the checker's data is immutable). Copies share their data.
 
-#include <map>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
