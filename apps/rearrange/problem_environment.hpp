@@ -1,7 +1,7 @@
 #pragma once
 // A problem file with its scene's arm environment (built or loaded from the disk cache, every
-// label of the scene's roadmap precomputed once) and its instance in pose ids: what `solve` and
-// `explain` both start from. Progress goes to stderr.
+// label of the scene's roadmap and of the problem's own poses computed once) and its instance in
+// pose ids: what `solve` and `explain` both start from. Progress goes to stderr.
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -45,19 +45,21 @@ inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& argumen
   ArmSpaceOptions options;
   options.cacheDirectory = arguments.cacheDir;
   options.roadmap.vertices = arguments.vertices;
-  options.precomputeTransitLabels = true;
-  options.precomputeTransferLabels = true;
   options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
   std::cerr << "environment: " << printable(env.problem.scene->source) << std::endl;
   env.space = ArmSpace::load(env.problem.scene->source, options);
   env.instance = env.space->instance(env.problem);
-  // The problem's own poses are labelled once, before planning (loaded when a run of a problem
-  // with the same poses saved them), and timed with the environment.
+  // Every label is computed before planning, timed with the environment: on a new scene the
+  // environment's and the problem's own poses in one pass; else the problem's poses alone
+  // (loaded when a run of a problem with the same poses saved them).
   const auto started = std::chrono::steady_clock::now();
-  const ArmSpace::AddedLabels added = env.space->labelAddedPoses(options.log);
+  const ArmSpace::AddedLabels added = env.space->labelEnvironmentAndAddedPoses(options.log);
+  if (added.environmentSaved > 0)
+    std::cerr << "cache: saved " << added.environmentSaved << " label entries" << std::endl;
   if (added.loaded > 0 || added.computed > 0)
-    std::cerr << "problem poses: " << added.loaded << " label entries loaded, " << added.computed
+    std::cerr << "labels: " << added.loaded << " entries loaded, " << added.computed
               << " computed" << std::endl;
+  env.space->info().labelsPrecomputed += added.computed;
   env.space->info().seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return env;

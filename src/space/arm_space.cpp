@@ -249,20 +249,36 @@ std::size_t ArmSpace::loadLabels() {
 }
 
 ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const roadmap::ProgressLog& log) {
+  return labelPoses(log, false);
+}
+
+ArmSpace::AddedLabels ArmSpace::labelEnvironmentAndAddedPoses(const roadmap::ProgressLog& log) {
+  return labelPoses(log, true);
+}
+
+ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, bool environment) {
   AddedLabels out;
   const std::size_t edges = roadmap_->graph.edgeCount();
   const auto poses = static_cast<PoseId>(roadmap_->pool.size());
-  if (poses == basePoses_ && edges == baseEdges_) return out;
+  const bool addedAny = poses != basePoses_ || edges != baseEdges_;
+  bool environmentCached = true;
+  if (environment)
+    for (const roadmap::LabelMode& mode : labels_->usedModes())
+      environmentCached = environmentCached && labels_->covers(mode, baseEdges_, basePoses_);
+  if (!addedAny && environmentCached) return out;
   std::optional<roadmap::RoadmapCache> added;
-  if (cache_) {
+  if (cache_ && addedAny) {
     added.emplace(cache_->directory(),
                   roadmap::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_), log);
     out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   }
   // The base edges' cached labels are extended to the added poses; the edges the added poses
   // brought are labelled whole (the searches around those poses use them). Base edges never
-  // labelled stay lazy, as the environment is.
-  out.computed = labels_->precompute(true, options_.threads, nullptr, baseEdges_);
+  // labelled stay lazy, as the environment is, unless the environment is labelled too: then
+  // each edge is walked once for the environment's poses and the added ones together.
+  out.computed = labels_->precompute(true, options_.threads, environment ? log : nullptr,
+                                     environment ? 0 : baseEdges_);
+  if (!environmentCached) out.environmentSaved = saveLabels();
   if (added && out.computed > 0)
     added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   return out;

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <sstream>
 
@@ -339,6 +341,74 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
   ASSERT_EQ(added.size(), 1u);
   std::filesystem::resize_file(added[0], std::filesystem::file_size(added[0]) - 9);
   EXPECT_GT(solveSetup()->labelAddedPoses().computed, 0u);
+}
+
+std::string fileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
+  testing::ArmTestDir dir;
+  const std::string scene = dir.scene("shelf-deep", 0.1, 2);
+  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
+  world::Problem problem;
+  problem.objects.push_back({"a", 0, grid[1].second, grid[6].second});
+  problem.objects.push_back({"b", 0, grid[9].second, grid[4].second});
+  // Two passes (the environment precomputed on load, then the problem's poses) in one cache
+  // directory, one pass in another.
+  auto setup = [&](const std::string& cache, bool precompute) {
+    ArmSpaceOptions options;
+    options.cacheDirectory = dir.file(cache);
+    options.roadmap.vertices = 120;
+    options.precomputeTransferLabels = precompute;
+    std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
+    problem.scene = space->setup().scenePtr();
+    space->instance(problem);
+    return space;
+  };
+  const std::unique_ptr<ArmSpace> twoPass = setup("two", true);
+  const ArmSpace::AddedLabels second = twoPass->labelAddedPoses();
+  EXPECT_EQ(second.environmentSaved, 0u);
+  EXPECT_GT(second.computed, 0u);
+
+  const std::unique_ptr<ArmSpace> onePass = setup("one", false);
+  ASSERT_GT(onePass->poseCount(), static_cast<std::size_t>(onePass->basePoseCount()));
+  EXPECT_EQ(onePass->info().labelsLoaded, 0u);
+  const ArmSpace::AddedLabels one = onePass->labelEnvironmentAndAddedPoses();
+  const std::size_t modes = onePass->labels().usedModes().size();
+  EXPECT_EQ(one.computed, onePass->graph().edgeCount() * modes) << "every edge in every mode";
+  EXPECT_EQ(one.environmentSaved, onePass->baseEdgeCount() * modes);
+  EXPECT_EQ(onePass->labels().labelsComputed(), 0u);
+  ASSERT_EQ(onePass->graph().edgeCount(), twoPass->graph().edgeCount());
+  for (const roadmap::LabelMode& mode : twoPass->labels().usedModes())
+    for (EdgeId e = 0; e < static_cast<EdgeId>(twoPass->graph().edgeCount()); ++e) {
+      const roadmap::EdgeLabels a = twoPass->labels().labels(e, mode);
+      const roadmap::EdgeLabels b = onePass->labels().labels(e, mode);
+      ASSERT_EQ(a.blocked, b.blocked) << "edge " << e;
+      ASSERT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
+                std::vector<PoseId>(b.poses.begin(), b.poses.end()))
+          << "edge " << e;
+    }
+  EXPECT_EQ(onePass->labels().labelsComputed(), 0u);
+
+  // The files one pass wrote are the two passes' files: the next solve loads both, computes
+  // nothing and saves nothing.
+  for (const char* extension : {".labels", ".added"}) {
+    std::vector<std::string> files[2];
+    for (int i = 0; i < 2; ++i)
+      for (const auto& f : std::filesystem::directory_iterator(dir.file(i == 0 ? "two" : "one")))
+        if (f.path().extension() == extension) files[i].push_back(f.path().string());
+    ASSERT_EQ(files[0].size(), 1u) << extension;
+    ASSERT_EQ(files[1].size(), 1u) << extension;
+    EXPECT_EQ(fileBytes(files[0][0]), fileBytes(files[1][0])) << extension;
+  }
+  const std::unique_ptr<ArmSpace> next = setup("one", false);
+  EXPECT_GT(next->info().labelsLoaded, 0u);
+  const ArmSpace::AddedLabels again = next->labelEnvironmentAndAddedPoses();
+  EXPECT_GT(again.loaded, 0u);
+  EXPECT_EQ(again.computed, 0u);
+  EXPECT_EQ(again.environmentSaved, 0u);
 }
 
 TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {

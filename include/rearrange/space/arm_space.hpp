@@ -189,10 +189,12 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t saveLabels() const;
   /// Loads the labels saved in the cache. Returns the number of entries loaded.
   std::size_t loadLabels();
-  /// What labelAddedPoses() did: (edge, mode) entries loaded from the cache and computed.
+  /// What labelAddedPoses() or labelEnvironmentAndAddedPoses() did: (edge, mode) entries loaded
+  /// from the cache, computed, and written to the environment's labels file.
   struct AddedLabels {
     std::size_t loaded = 0;
     std::size_t computed = 0;
+    std::size_t environmentSaved = 0;
   };
   /// Labels the poses added since the label cache was set (a problem's own poses, addPose()) on
   /// every edge already labelled, and the edges their grasp vertices brought, in every mode a
@@ -201,9 +203,17 @@ class ArmSpace final : public ManipulationSpace {
   /// else computed on the roadmap options' threads and saved there. Without it, the searches
   /// label them edge by edge, every run.
   AddedLabels labelAddedPoses(const roadmap::ProgressLog& log = nullptr);
+  /// As labelAddedPoses(), and every label of the environment (the edges and poses the label
+  /// cache covers, every mode a search can ask for) not cached yet, computed in the same pass
+  /// (on a new scene, each edge is walked once for the environment's poses and the added ones
+  /// together) and saved to the label cache: what `rearrange solve` runs instead of load()'s
+  /// precomputation, after adding the problem's poses. Progress lines go to `log`.
+  AddedLabels labelEnvironmentAndAddedPoses(const roadmap::ProgressLog& log = nullptr);
 
  private:
   void checkPose(PoseId pose, const char* where) const;
+  /// labelAddedPoses() (`environment` false) or labelEnvironmentAndAddedPoses().
+  AddedLabels labelPoses(const roadmap::ProgressLog& log, bool environment);
   /// Recomputes reachable_ (poses with a grasp vertex in home's component).
   void updateReachable();
   /// The roadmap vertex whose configuration is exactly `q`, kInvalidId if none.
