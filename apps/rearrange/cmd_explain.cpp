@@ -21,6 +21,7 @@ namespace {
 int run(const ProblemArguments& o) {
   const ProblemEnvironment env = loadProblemEnvironment(o);
   const Explanation explanation = explainProblem(env);
+  keepComputedLabels(env);
   const auto name = [&](ObjectId object) { return env.problem.objects[object].name; };
   const auto shown = [&](ObjectId object) { return printable(name(object)); };
 

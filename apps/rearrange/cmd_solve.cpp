@@ -2,8 +2,9 @@
 // the disk cache) the arm environment of the scene, adds the problem's poses, runs the method,
 // replays the plan with the PlanValidator and, if it is solved and valid, writes it (atomically)
 // to --out. Progress goes to stderr; the last line of stdout is one JSON object (solved, valid,
-// method, mcr, status, moves, seconds, ...). Exit codes: 0 solved and valid, 1 not solved, 2 bad
-// input, 3 a plan the validator rejected (nothing is written then).
+// method, mcr, status, moves, seconds, labels_computed: the (edge, mode) labels the searches
+// computed, kept in the cache afterwards, ...). Exit codes: 0 solved and valid, 1 not solved,
+// 2 bad input, 3 a plan the validator rejected (nothing is written then).
 
 #include <chrono>
 #include <filesystem>
@@ -63,6 +64,7 @@ int run(const SolveOptions& o) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool solved = status == PlannerStatus::ExactSolution;
+  keepComputedLabels(env);
 
   nlohmann::json out = {{"problem", o.input.problem},
                         {"method", o.method},
@@ -74,6 +76,7 @@ int run(const SolveOptions& o) {
                         {"seconds", seconds},
                         {"precompute_seconds", space->info().seconds},
                         {"from_cache", space->info().fromCache},
+                        {"labels_computed", space->labels().labelsComputed()},
                         {"valid", nullptr},
                         {"plan", nullptr}};
   int code = 1;

@@ -96,6 +96,7 @@ int run(const ViewOptions& o) {
     view.setup = &environment->space->setup();
     view.problem = &environment->problem;
     const Explanation explanation = explainProblem(*environment);
+    keepComputedLabels(*environment);
     const auto name = [&](ObjectId object) { return environment->problem.objects[object].name; };
     for (const ObjectExplanation& e : explanation.perObject) {
       viz::ExplainedObject shown;

@@ -1,7 +1,8 @@
 #pragma once
-// A problem file with its scene's arm environment (built or loaded from the disk cache, every
-// label of the scene's roadmap and of the problem's own poses computed once) and its instance in
-// pose ids: what `solve` and `explain` both start from. Progress goes to stderr.
+// A problem file with its scene's arm environment (built or loaded from the disk cache, with
+// its labels: cached, computed up front, or computed by the searches and then kept) and its
+// instance in pose ids: what `solve`, `explain` and `view --explain` start from. Progress goes
+// to stderr.
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -16,13 +17,18 @@
 
 namespace rearrange::cli {
 
+/// The searches of a solve label lazily up to 1 / kLazyLabelShare of the roadmap's (edge, mode)
+/// pairs, then everything else at once (ArmSpace::setLazyLabelLimit()).
+inline constexpr std::size_t kLazyLabelShare = 10;
+
 /// The command-line arguments that choose a problem and its environment.
 struct ProblemArguments {
   std::string problem;
   std::string cacheDir;
   int vertices = roadmap::ArmRoadmapOptions().vertices;
+  bool precompute = false;
 
-  /// Adds the positional problem file, --cache-dir and --vertices to `command`.
+  /// Adds the positional problem file, --cache-dir, --vertices and --precompute to `command`.
   void addTo(CLI::App& command) {
     command.add_option("problem", problem, "Problem file (JSON)")->required();
     command.add_option(
@@ -30,6 +36,10 @@ struct ProblemArguments {
         "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
     addInteger(command, "--vertices", vertices, "Roadmap samples of the environment", 1,
                kMaxRoadmapVertices);
+    command.add_flag("--precompute", precompute,
+                     "Label every roadmap edge before planning where the scene's labels are not "
+                     "cached (by default the searches label what they reach, and the cache "
+                     "keeps it)");
   }
 };
 
@@ -49,20 +59,44 @@ inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& argumen
   std::cerr << "environment: " << printable(env.problem.scene->source) << std::endl;
   env.space = ArmSpace::load(env.problem.scene->source, options);
   env.instance = env.space->instance(env.problem);
-  // Every label is computed before planning, timed with the environment: on a new scene the
-  // environment's and the problem's own poses in one pass; else the problem's poses alone
-  // (loaded when a run of a problem with the same poses saved them).
+  // Where the environment's labels are all cached, the problem's own poses are labelled before
+  // planning (or loaded, when a run of a problem with the same poses saved them); on a new
+  // scene the searches label what they reach, unless everything is asked for first: then the
+  // environment's poses and the problem's are labelled in one pass. Both are timed with the
+  // environment.
   const auto started = std::chrono::steady_clock::now();
-  const ArmSpace::AddedLabels added = env.space->labelEnvironmentAndAddedPoses(options.log);
+  ArmSpace& space = *env.space;
+  const bool lazy = !arguments.precompute && !space.environmentLabelled();
+  const ArmSpace::AddedLabels added =
+      arguments.precompute ? space.labelEnvironmentAndAddedPoses(options.log)
+      : lazy               ? space.loadAddedPoseLabels(options.log)
+                           : space.labelAddedPoses(options.log);
   if (added.environmentSaved > 0)
     std::cerr << "cache: saved " << added.environmentSaved << " label entries" << std::endl;
   if (added.loaded > 0 || added.computed > 0)
     std::cerr << "labels: " << added.loaded << " entries loaded, " << added.computed
               << " computed" << std::endl;
-  env.space->info().labelsPrecomputed += added.computed;
-  env.space->info().seconds +=
+  // A method that reaches much of the roadmap labels the rest in parallel instead (measured on
+  // the tabletop: the Bi-RRT over pick-and-place reaches 30 % of the pairs, the monotone
+  // methods and their task planners 5 %).
+  if (lazy)
+    space.setLazyLabelLimit(space.graph().edgeCount() * space.labels().usedModes().size() /
+                            kLazyLabelShare);
+  if (lazy)
+    std::cerr << "labels: the searches label the edges they reach that are not cached "
+                 "(--precompute: every edge first)"
+              << std::endl;
+  space.info().labelsPrecomputed += added.computed;
+  space.info().seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return env;
+}
+
+/// Keeps in the cache what the searches labelled (nothing to do if they labelled nothing).
+inline void keepComputedLabels(const ProblemEnvironment& env) {
+  if (env.space->labels().labelsComputed() == 0) return;
+  if (const std::size_t saved = env.space->saveComputedLabels())
+    std::cerr << "cache: saved " << saved << " label entries" << std::endl;
 }
 
 }  // namespace rearrange::cli

@@ -503,7 +503,6 @@ std::vector<LabelRecord> ArmLabels::records(std::size_t edgeBegin, std::size_t e
       // The labels are ascending: the poses in [poseBegin, poseEnd) are one run of them.
       const PoseId* from = std::lower_bound(labels.poses.begin(), labels.poses.end(), poseBegin);
       r.poses.assign(from, std::lower_bound(from, labels.poses.end(), poseEnd));
-      if (poseBegin > 0 && r.poses.empty()) continue;
       const std::size_t m = modeSlot(mode);
       if (m < swept_.size() && static_cast<std::size_t>(e) < swept_[m].size())
         r.swept = swept_[m][static_cast<std::size_t>(e)];

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 constexpr std::size_t kHeaderSize = 48;
 constexpr char kRoadmapMagic[] = "RRARMMAP";
 constexpr char kLabelsMagic[] = "RRARMLBL";
-constexpr char kAddedMagic[] = "RRARMADD";
+constexpr char kAddedMagic[] = "RRARMAD2";  ///< 2: with the modes labelled in part
 
 /// A file that does not decode (truncated payload, ids out of range, ...).
 struct Corrupt {
@@ -540,14 +540,19 @@ std::string RoadmapCache::addedLabelsPath() const {
 
 std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t baseEdges,
                                           PoseId basePoses, std::size_t edges, PoseId poses) const {
-  // Only the modes in which every base edge covers the added poses can be extended on load.
+  // A mode in which every base edge covers the added poses lists only the edges with labels
+  // among them (the others have none); a mode the searches labelled in part lists every base
+  // edge that covers them, with labels or not.
   std::vector<LabelMode> complete;
   for (const LabelMode& mode : labels.modes())
     if (labels.covers(mode, baseEdges, poses)) complete.push_back(mode);
-  std::vector<LabelRecord> added;
-  for (LabelRecord& rec : labels.records(0, baseEdges, basePoses, poses))
-    if (std::find(complete.begin(), complete.end(), rec.mode) != complete.end())
+  std::vector<LabelRecord> added, partial;
+  for (LabelRecord& rec : labels.records(0, baseEdges, basePoses, poses)) {
+    if (std::find(complete.begin(), complete.end(), rec.mode) == complete.end())
+      partial.push_back(std::move(rec));
+    else if (!rec.poses.empty())
       added.push_back(std::move(rec));
+  }
   const std::vector<LabelRecord> brought = labels.records(baseEdges, edges, 0, poses);
   Writer w;
   w.put<std::uint64_t>(baseEdges);
@@ -558,7 +563,10 @@ std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t b
   for (const LabelMode& mode : complete) putMode(w, mode);
   putRecords(w, added);
   putRecords(w, brought);
-  return writeFile(addedLabelsPath(), kAddedMagic, w.bytes()) ? added.size() + brought.size() : 0;
+  putRecords(w, partial);
+  return writeFile(addedLabelsPath(), kAddedMagic, w.bytes())
+             ? added.size() + brought.size() + partial.size()
+             : 0;
 }
 
 std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdges,
@@ -575,7 +583,11 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
     for (LabelMode& mode : complete) mode = getMode(r, modes);
     const std::vector<LabelRecord> added = getRecords(r, complete, 0, baseEdges, basePoses, poses);
     const std::vector<LabelRecord> brought = getRecords(r, modes, baseEdges, edges, 0, poses);
+    const std::vector<LabelRecord> partial = getRecords(r, modes, 0, baseEdges, basePoses, poses);
     if (!r.done()) throw Corrupt{"trailing bytes"};
+    for (const LabelRecord& rec : partial)
+      if (std::find(complete.begin(), complete.end(), rec.mode) != complete.end())
+        throw Corrupt{"a record of a mode listed whole among those labelled in part"};
     // Every base edge of a complete mode covers the added poses: with the listed labels, or none.
     std::size_t extended = 0;
     std::vector<std::vector<PoseId>> more(baseEdges);
@@ -586,6 +598,8 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
       for (std::size_t e = 0; e < baseEdges; ++e)
         extended += labels.extend(static_cast<EdgeId>(e), mode, basePoses, more[e], poses) ? 1 : 0;
     }
+    for (const LabelRecord& rec : partial)
+      extended += labels.extend(rec.edge, rec.mode, basePoses, rec.poses, poses) ? 1 : 0;
     labels.load(brought, poses);
     return extended + brought.size();
   } catch (const Corrupt& c) {

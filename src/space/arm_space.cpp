@@ -109,6 +109,10 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
+  if (lazyLabelLimit_ > 0 && labels_->labelsComputed() >= lazyLabelLimit_) {
+    lazyLabelLimit_ = 0;
+    labels_->precompute(true, options_.threads);
+  }
   return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
                        setup_->graspSet(type).graspClasses(), termination);
 }
@@ -248,40 +252,63 @@ std::size_t ArmSpace::loadLabels() {
   return cache_->loadLabels(*labels_, baseEdges_, basePoses_);
 }
 
+bool ArmSpace::environmentLabelled() const {
+  for (const roadmap::LabelMode& mode : labels_->usedModes())
+    if (!labels_->covers(mode, baseEdges_, basePoses_)) return false;
+  return true;
+}
+
 ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const roadmap::ProgressLog& log) {
-  return labelPoses(log, false);
+  return labelPoses(log, LabelPass::AddedPoses);
 }
 
 ArmSpace::AddedLabels ArmSpace::labelEnvironmentAndAddedPoses(const roadmap::ProgressLog& log) {
-  return labelPoses(log, true);
+  return labelPoses(log, LabelPass::Everything);
 }
 
-ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, bool environment) {
+ArmSpace::AddedLabels ArmSpace::loadAddedPoseLabels(const roadmap::ProgressLog& log) {
+  return labelPoses(log, LabelPass::None);
+}
+
+std::optional<roadmap::RoadmapCache> ArmSpace::addedPoseCache(
+    const roadmap::ProgressLog& log) const {
+  if (!cache_ || (roadmap_->pool.size() == static_cast<std::size_t>(basePoses_) &&
+                  roadmap_->graph.edgeCount() == baseEdges_))
+    return std::nullopt;
+  return roadmap::RoadmapCache(
+      cache_->directory(),
+      roadmap::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_), log);
+}
+
+ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, LabelPass pass) {
   AddedLabels out;
   const std::size_t edges = roadmap_->graph.edgeCount();
   const auto poses = static_cast<PoseId>(roadmap_->pool.size());
   const bool addedAny = poses != basePoses_ || edges != baseEdges_;
-  bool environmentCached = true;
-  if (environment)
-    for (const roadmap::LabelMode& mode : labels_->usedModes())
-      environmentCached = environmentCached && labels_->covers(mode, baseEdges_, basePoses_);
+  const bool environmentCached = pass != LabelPass::Everything || environmentLabelled();
   if (!addedAny && environmentCached) return out;
-  std::optional<roadmap::RoadmapCache> added;
-  if (cache_ && addedAny) {
-    added.emplace(cache_->directory(),
-                  roadmap::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_), log);
-    out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
-  }
+  const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log);
+  if (added) out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
+  if (pass == LabelPass::None) return out;
   // The base edges' cached labels are extended to the added poses; the edges the added poses
   // brought are labelled whole (the searches around those poses use them). Base edges never
   // labelled stay lazy, as the environment is, unless the environment is labelled too: then
   // each edge is walked once for the environment's poses and the added ones together.
-  out.computed = labels_->precompute(true, options_.threads, environment ? log : nullptr,
-                                     environment ? 0 : baseEdges_);
+  const bool everything = pass == LabelPass::Everything;
+  out.computed = labels_->precompute(true, options_.threads, everything ? log : nullptr,
+                                     everything ? 0 : baseEdges_);
   if (!environmentCached) out.environmentSaved = saveLabels();
   if (added && out.computed > 0)
     added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   return out;
+}
+
+std::size_t ArmSpace::saveComputedLabels(const roadmap::ProgressLog& log) const {
+  const std::size_t saved = saveLabels();
+  if (const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log))
+    added->saveAddedLabels(*labels_, baseEdges_, basePoses_, roadmap_->graph.edgeCount(),
+                           static_cast<PoseId>(roadmap_->pool.size()));
+  return saved;
 }
 
 }  // namespace rearrange

@@ -411,6 +411,68 @@ TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
   EXPECT_EQ(again.environmentSaved, 0u);
 }
 
+TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
+  testing::ArmTestDir dir;
+  const std::string scene = dir.scene("shelf-deep", 0.1, 2);
+  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
+  world::Problem problem;
+  problem.objects.push_back({"a", 0, grid[1].second, grid[6].second});
+  problem.objects.push_back({"b", 0, grid[9].second, grid[4].second});
+  Instance instance;
+  auto setup = [&](const std::string& cache) {
+    ArmSpaceOptions options;
+    options.cacheDirectory = dir.file(cache);
+    options.roadmap.vertices = 120;
+    std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
+    problem.scene = space->setup().scenePtr();
+    instance = space->instance(problem);
+    return space;
+  };
+  // Object a to its goal, b's poses soft.
+  auto query = [&]() {
+    MoveQuery q;
+    q.object = 0;
+    q.from = instance.start[0];
+    q.to = instance.goal[0];
+    q.soft = {instance.start[1], instance.goal[1]};
+    q.strategy = mcr::Strategy::Greedy;
+    return q;
+  };
+
+  const std::unique_ptr<ArmSpace> first = setup("lazy");
+  EXPECT_EQ(first->loadAddedPoseLabels().computed, 0u);
+  EXPECT_FALSE(first->environmentLabelled());
+  const MoveResult firstMove = first->findMove(query(), Termination::never());
+  ASSERT_TRUE(firstMove.found);
+  const std::uint64_t computed = first->labels().labelsComputed();
+  EXPECT_GT(computed, 0u);
+  EXPECT_FALSE(first->environmentLabelled()) << "the query labelled every edge";
+  const std::size_t saved = first->saveComputedLabels();
+  EXPECT_GT(saved, 0u);
+
+  // The next run loads what the first computed, the added poses' labels on the base edges too,
+  // and its query computes nothing.
+  const std::unique_ptr<ArmSpace> second = setup("lazy");
+  EXPECT_EQ(second->info().labelsLoaded, saved);
+  EXPECT_GT(second->loadAddedPoseLabels().loaded, 0u);
+  const MoveResult again = second->findMove(query(), Termination::never());
+  EXPECT_EQ(second->labels().labelsComputed(), 0u);
+  EXPECT_EQ(again.found, firstMove.found);
+  EXPECT_EQ(again.labels, firstMove.labels);
+  EXPECT_DOUBLE_EQ(again.length, firstMove.length);
+
+  // With a bound of one lazily computed label, the query after the first labels everything.
+  const std::unique_ptr<ArmSpace> bounded = setup("bounded");
+  bounded->setLazyLabelLimit(1);
+  EXPECT_EQ(bounded->findMove(query(), Termination::never()).labels, firstMove.labels);
+  EXPECT_FALSE(bounded->environmentLabelled());
+  const MoveResult afterBound = bounded->findMove(query(), Termination::never());
+  EXPECT_TRUE(bounded->environmentLabelled());
+  EXPECT_EQ(bounded->labels().labelsComputed(), computed) << "labelled in bulk, not lazily";
+  EXPECT_EQ(afterBound.labels, firstMove.labels);
+  EXPECT_DOUBLE_EQ(afterBound.length, firstMove.length);
+}
+
 TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {
   ShelfGrid& s = ShelfGrid::get();
   ArmSpace& space = *s.space;

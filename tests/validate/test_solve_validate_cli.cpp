@@ -182,6 +182,47 @@ TEST(SolveValidateCli, NonmonotoneExamplesDefeatMrsAndAreSolvedByTheTaskPlanners
   }
 }
 
+TEST(SolveValidateCli, ANewSceneIsLabelledAsTheSearchesReachItAndTheCacheKeepsIt) {
+  // Fresh cache directories: one solved lazily twice, one with --precompute.
+  const std::string lazyCache = (scratch() / "lazy-cache").string();
+  const std::string eagerCache = (scratch() / "eager-cache").string();
+  auto solveIn = [&](const std::string& cache, const std::string& plan, const std::string& extra) {
+    return runCli("solve " + problemPath("grid_tabletop_4") + " --method fmrs --seed 1 " +
+                  "--time-limit 120 --cache-dir " + cache + " --vertices " + kRoadmapVertices +
+                  " --out " + (scratch() / plan).string() + extra);
+  };
+  auto labelsFileSize = [](const std::string& cache) {
+    std::uintmax_t size = 0;
+    for (const auto& f : fs::directory_iterator(cache))
+      if (f.path().extension() == ".labels") size = fs::file_size(f.path());
+    return size;
+  };
+  const CliRun first = solveIn(lazyCache, "lazy1.plan.json", "");
+  ASSERT_EQ(first.exitCode, 0) << first.out << first.err;
+  const nlohmann::json j1 = lastJsonLine(first.out);
+  EXPECT_TRUE(j1.value("valid", false));
+  EXPECT_GT(j1.value("labels_computed", 0), 0) << "the searches labelled what they reached";
+  EXPECT_TRUE(contains(first.err, "the searches label the edges they reach")) << first.err;
+  const std::uintmax_t lazySize = labelsFileSize(lazyCache);
+  EXPECT_GT(lazySize, 0u) << "the cache keeps what the searches labelled";
+
+  const CliRun second = solveIn(lazyCache, "lazy2.plan.json", "");
+  ASSERT_EQ(second.exitCode, 0) << second.out << second.err;
+  const nlohmann::json j2 = lastJsonLine(second.out);
+  EXPECT_TRUE(j2.value("from_cache", false));
+  EXPECT_EQ(j2.value("labels_computed", -1), 0) << "every label it needed was kept";
+
+  const CliRun eager = solveIn(eagerCache, "eager.plan.json", " --precompute");
+  ASSERT_EQ(eager.exitCode, 0) << eager.out << eager.err;
+  EXPECT_EQ(lastJsonLine(eager.out).value("labels_computed", -1), 0);
+  EXPECT_GT(labelsFileSize(eagerCache), lazySize) << "--precompute labels every edge";
+
+  // Labels computed early or late are the same labels: the same plan three times.
+  const std::string plan = rearrange::readTextFile((scratch() / "lazy1.plan.json").string());
+  EXPECT_EQ(rearrange::readTextFile((scratch() / "lazy2.plan.json").string()), plan);
+  EXPECT_EQ(rearrange::readTextFile((scratch() / "eager.plan.json").string()), plan);
+}
+
 TEST(SolveValidateCli, ExactMcrIsAcceptedAndReported) {
   const std::string problem = problemPath("grid_tabletop_4");
   const std::string plan = (scratch() / "grid_tabletop_4.fmrs-exact.plan.json").string();

@@ -93,11 +93,10 @@ class ArmLabels final : public CachedLabelSource {
   std::size_t precompute(bool transfer, int threads, const ProgressLog& log = nullptr,
                          std::size_t computeFrom = 0);
 
-  /// The cached entries of edges [edgeBegin, edgeEnd) that cover poses [0, poseEnd), restricted
-  /// to poses [poseBegin, poseEnd): what the disk cache keeps of a run. With poseBegin = 0, every
-  /// such entry (the environment's own edges and poses); with poseBegin > 0, only the entries
-  /// with labels among those poses (the labels of poses added to the environment, a blocked
-  /// entry needing none).
+  /// The cached entries of edges [edgeBegin, edgeEnd) that cover poses [0, poseEnd) (or are
+  /// blocked), restricted to poses [poseBegin, poseEnd): what the disk cache keeps of a run (the
+  /// environment's own edges and poses with poseBegin = 0, the labels of poses added to it with
+  /// poseBegin > 0).
   std::vector<LabelRecord> records(std::size_t edgeBegin, std::size_t edgeEnd, PoseId poseBegin,
                                    PoseId poseEnd) const;
   /// True iff every edge of [0, edgeEnd) is cached in `mode` covering poses [0, poses) or

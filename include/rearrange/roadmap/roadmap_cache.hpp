@@ -85,8 +85,9 @@ class RoadmapCache {
   std::string addedLabelsPath() const;
   /// Writes the labels of the poses [basePoses, poses) added to an environment of `baseEdges`
   /// edges and `basePoses` poses, which now has `edges` edges: for the base edges only the added
-  /// poses' labels (in the modes where every base edge covers them), for the edges they brought
-  /// everything (a 4-object tabletop problem: 5 MB, the environment's own file 23 MB).
+  /// poses' labels (every base edge's in a mode where all cover them, else those of the base
+  /// edges the searches labelled), for the edges they brought everything (a 4-object tabletop
+  /// problem: 5 MB, the environment's own file 23 MB).
   /// Returns the number of records written: 0 (warned once) if the file cannot be written.
   std::size_t saveAddedLabels(const ArmLabels& labels, std::size_t baseEdges, PoseId basePoses,
                               std::size_t edges, PoseId poses) const;

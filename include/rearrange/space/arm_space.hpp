@@ -189,8 +189,12 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t saveLabels() const;
   /// Loads the labels saved in the cache. Returns the number of entries loaded.
   std::size_t loadLabels();
-  /// What labelAddedPoses() or labelEnvironmentAndAddedPoses() did: (edge, mode) entries loaded
-  /// from the cache, computed, and written to the environment's labels file.
+  /// True iff the environment's labels (the edges and poses the label cache covers) are known
+  /// in every mode a search can ask for: loaded from the cache or computed.
+  bool environmentLabelled() const;
+  /// What labelAddedPoses(), labelEnvironmentAndAddedPoses() or loadAddedPoseLabels() did:
+  /// (edge, mode) entries loaded from the cache, computed, and written to the environment's
+  /// labels file.
   struct AddedLabels {
     std::size_t loaded = 0;
     std::size_t computed = 0;
@@ -206,14 +210,33 @@ class ArmSpace final : public ManipulationSpace {
   /// As labelAddedPoses(), and every label of the environment (the edges and poses the label
   /// cache covers, every mode a search can ask for) not cached yet, computed in the same pass
   /// (on a new scene, each edge is walked once for the environment's poses and the added ones
-  /// together) and saved to the label cache: what `rearrange solve` runs instead of load()'s
-  /// precomputation, after adding the problem's poses. Progress lines go to `log`.
+  /// together) and saved to the label cache. Progress lines go to `log`.
   AddedLabels labelEnvironmentAndAddedPoses(const roadmap::ProgressLog& log = nullptr);
+  /// Loads what an earlier run saved of the added poses' labels and computes nothing: the
+  /// searches label what they reach (every mode of an edge at once), and
+  /// saveComputedLabels() keeps it.
+  AddedLabels loadAddedPoseLabels(const roadmap::ProgressLog& log = nullptr);
+  /// Writes every label known now to the label cache: the environment's labels file (the base
+  /// edges and poses) and, with poses or edges added, their file. For labels the searches
+  /// computed lazily. Returns the entries written to the environment's file; 0 without a cache.
+  std::size_t saveComputedLabels(const roadmap::ProgressLog& log = nullptr) const;
+  /// Bounds the lazy labelling: once the searches have computed `pairs` (edge, mode) labels
+  /// (ArmLabels::labelsComputed()), the next findMove() first labels every edge in every mode
+  /// not labelled yet, in one pass on the roadmap options' threads, so a method that reaches
+  /// most of the roadmap pays the parallel pass rather than edge after edge. 0 (the default):
+  /// no bound.
+  void setLazyLabelLimit(std::size_t pairs) { lazyLabelLimit_ = pairs; }
 
  private:
   void checkPose(PoseId pose, const char* where) const;
-  /// labelAddedPoses() (`environment` false) or labelEnvironmentAndAddedPoses().
-  AddedLabels labelPoses(const roadmap::ProgressLog& log, bool environment);
+  /// What labelPoses() computes before the searches start.
+  enum class LabelPass { None, AddedPoses, Everything };
+  /// labelAddedPoses() (AddedPoses), labelEnvironmentAndAddedPoses() (Everything) or
+  /// loadAddedPoseLabels() (None).
+  AddedLabels labelPoses(const roadmap::ProgressLog& log, LabelPass pass);
+  /// The cache of the added poses' labels (keyed by the environment and those poses), if the
+  /// space has a label cache and poses or edges were added since it was set.
+  std::optional<roadmap::RoadmapCache> addedPoseCache(const roadmap::ProgressLog& log) const;
   /// Recomputes reachable_ (poses with a grasp vertex in home's component).
   void updateReachable();
   /// The roadmap vertex whose configuration is exactly `q`, kInvalidId if none.
@@ -232,6 +255,7 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t indexedVertices_ = 0;
   std::size_t baseEdges_ = 0;
   PoseId basePoses_ = 0;
+  std::size_t lazyLabelLimit_ = 0;
   ArmSpaceInfo info_;
 };
 
