@@ -2,8 +2,8 @@
 // the disk cache) the arm environment of the scene, adds the problem's poses, runs the method,
 // replays the plan with the PlanValidator and, if it is solved and valid, writes it (atomically)
 // to --out. Progress goes to stderr; the last line of stdout is one JSON object (solved, valid,
-// method, mcr, status, moves, seconds, labels_computed: the (edge, mode) labels the searches
-// computed, kept in the cache afterwards, ...). Exit codes: 0 solved and valid, 1 not solved,
+// method, mcr, status, moves, seconds, labels_computed: the labels the searches computed on
+// request, about one per edge reached, kept in the cache afterwards, ...). Exit codes: 0 solved and valid, 1 not solved,
 // 2 bad input, 3 a plan the validator rejected (nothing is written then).
 
 #include <chrono>

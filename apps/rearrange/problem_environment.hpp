@@ -5,6 +5,7 @@
 // to stderr.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -17,9 +18,9 @@
 
 namespace rearrange::cli {
 
-/// The searches of a solve label lazily up to 1 / kLazyLabelShare of the roadmap's (edge, mode)
-/// pairs, then everything else at once (ArmSpace::setLazyLabelLimit()).
-inline constexpr std::size_t kLazyLabelShare = 10;
+/// The searches of a solve label lazily up to about 1 / kLazyLabelShare of the roadmap's edges,
+/// then everything else at once (ArmSpace::setLazyLabelLimit()).
+inline constexpr std::size_t kLazyLabelShare = 3;
 
 /// The command-line arguments that choose a problem and its environment.
 struct ProblemArguments {
@@ -77,16 +78,15 @@ inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& argumen
     std::cerr << "labels: " << added.loaded << " entries loaded, " << added.computed
               << " computed" << std::endl;
   // A method that reaches much of the roadmap labels the rest in parallel instead (measured on
-  // the tabletop: the Bi-RRT over pick-and-place reaches 30 % of the pairs, the monotone
-  // methods and their task planners 5 %).
-  if (lazy)
-    space.setLazyLabelLimit(space.graph().edgeCount() * space.labels().usedModes().size() /
-                            kLazyLabelShare);
-  if (lazy)
+  // the tabletop: the Bi-RRT over pick-and-place reaches 89 % of the edges, the monotone
+  // methods and their task planners 16 %).
+  if (lazy) {
+    space.setLazyLabelLimit(std::max<std::size_t>(1, space.graph().edgeCount() / kLazyLabelShare),
+                            options.log);
     std::cerr << "labels: the searches label the edges they reach that are not cached "
                  "(--precompute: every edge first)"
               << std::endl;
-  space.info().labelsPrecomputed += added.computed;
+  }
   space.info().seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return env;
@@ -95,7 +95,10 @@ inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& argumen
 /// Keeps in the cache what the searches labelled (nothing to do if they labelled nothing).
 inline void keepComputedLabels(const ProblemEnvironment& env) {
   if (env.space->labels().labelsComputed() == 0) return;
-  if (const std::size_t saved = env.space->saveComputedLabels())
+  const roadmap::ProgressLog log = [](const std::string& line) {
+    std::cerr << printable(line) << std::endl;
+  };
+  if (const std::size_t saved = env.space->saveComputedLabels(log))
     std::cerr << "cache: saved " << saved << " label entries" << std::endl;
 }
 

@@ -520,8 +520,11 @@ bool ArmLabels::covers(const LabelMode& mode, std::size_t edgeEnd, PoseId poses)
   return true;
 }
 
-void ArmLabels::load(const std::vector<LabelRecord>& records, PoseId covered) {
+void ArmLabels::load(const std::vector<LabelRecord>& records, PoseId covered, bool missingOnly) {
   for (const LabelRecord& r : records) {
+    PoseId have = -1;
+    if (missingOnly) cached(r.edge, r.mode, have);
+    if (have >= 0) continue;
     preload(r.edge, r.mode, r.blocked, r.poses, covered);
     sweptRegion(r.edge, r.mode) = r.swept;
   }

@@ -515,7 +515,8 @@ std::size_t RoadmapCache::saveLabels(const ArmLabels& labels, std::size_t edges,
   return writeFile(labelsPath(), kLabelsMagic, w.bytes()) ? records.size() : 0;
 }
 
-std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses) const {
+std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses,
+                                     Merge merge) const {
   std::string payload;
   if (!readPayload(labelsPath(), kLabelsMagic, payload)) return 0;
   try {
@@ -524,7 +525,7 @@ std::size_t RoadmapCache::loadLabels(ArmLabels& labels, std::size_t edges, PoseI
       throw Corrupt{"labels of a roadmap of another size"};
     const std::vector<LabelRecord> records = getRecords(r, labels.modes(), 0, edges, 0, poses);
     if (!r.done()) throw Corrupt{"trailing bytes"};
-    labels.load(records, poses);
+    labels.load(records, poses, merge == Merge::MissingOnly);
     return records.size();
   } catch (const Corrupt& c) {
     reject(labelsPath(), c.why, "labels will be recomputed");
@@ -570,7 +571,8 @@ std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t b
 }
 
 std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdges,
-                                          PoseId basePoses, std::size_t edges, PoseId poses) const {
+                                          PoseId basePoses, std::size_t edges, PoseId poses,
+                                          Merge merge) const {
   std::string payload;
   if (!readPayload(addedLabelsPath(), kAddedMagic, payload)) return 0;
   try {
@@ -600,7 +602,7 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
     }
     for (const LabelRecord& rec : partial)
       extended += labels.extend(rec.edge, rec.mode, basePoses, rec.poses, poses) ? 1 : 0;
-    labels.load(brought, poses);
+    labels.load(brought, poses, merge == Merge::MissingOnly);
     return extended + brought.size();
   } catch (const Corrupt& c) {
     reject(addedLabelsPath(), c.why, "labels will be recomputed");

@@ -24,6 +24,7 @@ ArmSpace::ArmSpace(std::shared_ptr<const collision::ArmWorld> setup,
   labels_ = std::make_unique<roadmap::ArmLabels>(setup_, roadmap_->graph, roadmap_->pool);
   baseEdges_ = roadmap_->graph.edgeCount();
   basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
+  baseModes_ = labels_->usedModes();
   updateReachable();
 }
 
@@ -111,7 +112,7 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                     std::to_string(pool.type(query.to)));
   if (lazyLabelLimit_ > 0 && labels_->labelsComputed() >= lazyLabelLimit_) {
     lazyLabelLimit_ = 0;
-    labels_->precompute(true, options_.threads);
+    labels_->precompute(true, options_.threads, lazyLabelLog_);
   }
   return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
                        setup_->graspSet(type).graspClasses(), termination);
@@ -240,6 +241,7 @@ void ArmSpace::setLabelCache(std::optional<roadmap::RoadmapCache> cache) {
   cache_ = std::move(cache);
   baseEdges_ = roadmap_->graph.edgeCount();
   basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
+  baseModes_ = labels_->usedModes();
 }
 
 std::size_t ArmSpace::saveLabels() const {
@@ -253,7 +255,7 @@ std::size_t ArmSpace::loadLabels() {
 }
 
 bool ArmSpace::environmentLabelled() const {
-  for (const roadmap::LabelMode& mode : labels_->usedModes())
+  for (const roadmap::LabelMode& mode : baseModes_)
     if (!labels_->covers(mode, baseEdges_, basePoses_)) return false;
   return true;
 }
@@ -285,8 +287,9 @@ ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, Labe
   const std::size_t edges = roadmap_->graph.edgeCount();
   const auto poses = static_cast<PoseId>(roadmap_->pool.size());
   const bool addedAny = poses != basePoses_ || edges != baseEdges_;
-  const bool environmentCached = pass != LabelPass::Everything || environmentLabelled();
-  if (!addedAny && environmentCached) return out;
+  // Whether the environment's labels are all known, as far as this pass is concerned.
+  const bool environmentDone = pass != LabelPass::Everything || environmentLabelled();
+  if (!addedAny && environmentDone) return out;
   const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log);
   if (added) out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   if (pass == LabelPass::None) return out;
@@ -297,17 +300,24 @@ ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, Labe
   const bool everything = pass == LabelPass::Everything;
   out.computed = labels_->precompute(true, options_.threads, everything ? log : nullptr,
                                      everything ? 0 : baseEdges_);
-  if (!environmentCached) out.environmentSaved = saveLabels();
+  if (!environmentDone) out.environmentSaved = saveLabels();
   if (added && out.computed > 0)
     added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   return out;
 }
 
-std::size_t ArmSpace::saveComputedLabels(const roadmap::ProgressLog& log) const {
+std::size_t ArmSpace::saveComputedLabels(const roadmap::ProgressLog& log) {
+  if (!cache_) return 0;
+  // Another solve of this scene may have saved labels since this one loaded the files: written
+  // whole, they keep those only if they are read back first.
+  constexpr auto merge = roadmap::RoadmapCache::Merge::MissingOnly;
+  const std::size_t edges = roadmap_->graph.edgeCount();
+  const auto poses = static_cast<PoseId>(roadmap_->pool.size());
+  const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log);
+  cache_->loadLabels(*labels_, baseEdges_, basePoses_, merge);
+  if (added) added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses, merge);
   const std::size_t saved = saveLabels();
-  if (const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log))
-    added->saveAddedLabels(*labels_, baseEdges_, basePoses_, roadmap_->graph.edgeCount(),
-                           static_cast<PoseId>(roadmap_->pool.size()));
+  if (added) added->saveAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   return saved;
 }
 

@@ -368,9 +368,7 @@ TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
     return space;
   };
   const std::unique_ptr<ArmSpace> twoPass = setup("two", true);
-  const ArmSpace::AddedLabels second = twoPass->labelAddedPoses();
-  EXPECT_EQ(second.environmentSaved, 0u);
-  EXPECT_GT(second.computed, 0u);
+  EXPECT_GT(twoPass->labelAddedPoses().computed, 0u);
 
   const std::unique_ptr<ArmSpace> onePass = setup("one", false);
   ASSERT_GT(onePass->poseCount(), static_cast<std::size_t>(onePass->basePoseCount()));
@@ -411,6 +409,27 @@ TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
   EXPECT_EQ(again.environmentSaved, 0u);
 }
 
+/// For every (edge, mode) `from` has cached for every pose, `to` has the same cached.
+void expectCachedIn(ArmSpace& from, ArmSpace& to, const char* what) {
+  ASSERT_EQ(from.graph().edgeCount(), to.graph().edgeCount());
+  const auto poses = static_cast<PoseId>(from.poseCount());
+  std::size_t compared = 0;
+  for (const roadmap::LabelMode& mode : from.labels().usedModes())
+    for (EdgeId e = 0; e < static_cast<EdgeId>(from.graph().edgeCount()); ++e) {
+      PoseId covered = -1, toCovered = -1;
+      const roadmap::EdgeLabels a = from.labels().cached(e, mode, covered);
+      if (covered < poses && !(covered >= 0 && a.blocked)) continue;
+      const roadmap::EdgeLabels b = to.labels().cached(e, mode, toCovered);
+      ASSERT_TRUE(toCovered >= poses || (toCovered >= 0 && b.blocked)) << what << ": edge " << e;
+      ASSERT_EQ(a.blocked, b.blocked) << what << ": edge " << e;
+      ASSERT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
+                std::vector<PoseId>(b.poses.begin(), b.poses.end()))
+          << what << ": edge " << e;
+      ++compared;
+    }
+  EXPECT_GT(compared, 0u) << what;
+}
+
 TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   testing::ArmTestDir dir;
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
@@ -426,23 +445,23 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
     std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
     problem.scene = space->setup().scenePtr();
     instance = space->instance(problem);
+    space->loadAddedPoseLabels();
     return space;
   };
-  // Object a to its goal, b's poses soft.
-  auto query = [&]() {
+  // Object o to its goal, the other's poses soft.
+  auto query = [&](ObjectId o) {
     MoveQuery q;
-    q.object = 0;
-    q.from = instance.start[0];
-    q.to = instance.goal[0];
-    q.soft = {instance.start[1], instance.goal[1]};
+    q.object = o;
+    q.from = instance.start[o];
+    q.to = instance.goal[o];
+    q.soft = {instance.start[1 - o], instance.goal[1 - o]};
     q.strategy = mcr::Strategy::Greedy;
     return q;
   };
 
   const std::unique_ptr<ArmSpace> first = setup("lazy");
-  EXPECT_EQ(first->loadAddedPoseLabels().computed, 0u);
   EXPECT_FALSE(first->environmentLabelled());
-  const MoveResult firstMove = first->findMove(query(), Termination::never());
+  const MoveResult firstMove = first->findMove(query(0), Termination::never());
   ASSERT_TRUE(firstMove.found);
   const std::uint64_t computed = first->labels().labelsComputed();
   EXPECT_GT(computed, 0u);
@@ -454,19 +473,29 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   // and its query computes nothing.
   const std::unique_ptr<ArmSpace> second = setup("lazy");
   EXPECT_EQ(second->info().labelsLoaded, saved);
-  EXPECT_GT(second->loadAddedPoseLabels().loaded, 0u);
-  const MoveResult again = second->findMove(query(), Termination::never());
+  expectCachedIn(*first, *second, "reloaded");
+  const MoveResult again = second->findMove(query(0), Termination::never());
   EXPECT_EQ(second->labels().labelsComputed(), 0u);
-  EXPECT_EQ(again.found, firstMove.found);
   EXPECT_EQ(again.labels, firstMove.labels);
   EXPECT_DOUBLE_EQ(again.length, firstMove.length);
+
+  // Two runs that loaded the same file and labelled different edges: the file keeps both.
+  const std::unique_ptr<ArmSpace> one = setup("merged");
+  const std::unique_ptr<ArmSpace> other = setup("merged");
+  ASSERT_TRUE(one->findMove(query(0), Termination::never()).found);
+  ASSERT_TRUE(other->findMove(query(1), Termination::never()).found);
+  one->saveComputedLabels();
+  other->saveComputedLabels();
+  const std::unique_ptr<ArmSpace> both = setup("merged");
+  expectCachedIn(*one, *both, "the first run's labels");
+  expectCachedIn(*other, *both, "the second run's labels");
 
   // With a bound of one lazily computed label, the query after the first labels everything.
   const std::unique_ptr<ArmSpace> bounded = setup("bounded");
   bounded->setLazyLabelLimit(1);
-  EXPECT_EQ(bounded->findMove(query(), Termination::never()).labels, firstMove.labels);
+  EXPECT_EQ(bounded->findMove(query(0), Termination::never()).labels, firstMove.labels);
   EXPECT_FALSE(bounded->environmentLabelled());
-  const MoveResult afterBound = bounded->findMove(query(), Termination::never());
+  const MoveResult afterBound = bounded->findMove(query(0), Termination::never());
   EXPECT_TRUE(bounded->environmentLabelled());
   EXPECT_EQ(bounded->labels().labelsComputed(), computed) << "labelled in bulk, not lazily";
   EXPECT_EQ(afterBound.labels, firstMove.labels);

@@ -212,7 +212,13 @@ TEST(SolveValidateCli, ANewSceneIsLabelledAsTheSearchesReachItAndTheCacheKeepsIt
   EXPECT_TRUE(j2.value("from_cache", false));
   EXPECT_EQ(j2.value("labels_computed", -1), 0) << "every label it needed was kept";
 
+  // The same roadmap, not built again: only the labels differ.
+  fs::create_directories(eagerCache);
+  for (const auto& f : fs::directory_iterator(lazyCache))
+    if (f.path().extension() == ".roadmap")
+      fs::copy_file(f.path(), fs::path(eagerCache) / f.path().filename());
   const CliRun eager = solveIn(eagerCache, "eager.plan.json", " --precompute");
+  EXPECT_TRUE(lastJsonLine(eager.out).value("from_cache", false)) << eager.err;
   ASSERT_EQ(eager.exitCode, 0) << eager.out << eager.err;
   EXPECT_EQ(lastJsonLine(eager.out).value("labels_computed", -1), 0);
   EXPECT_GT(labelsFileSize(eagerCache), lazySize) << "--precompute labels every edge";

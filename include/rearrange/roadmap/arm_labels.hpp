@@ -102,9 +102,10 @@ class ArmLabels final : public CachedLabelSource {
   /// True iff every edge of [0, edgeEnd) is cached in `mode` covering poses [0, poses) or
   /// blocked.
   bool covers(const LabelMode& mode, std::size_t edgeEnd, PoseId poses) const;
-  /// Stores records read from the disk cache; each covers poses [0, covered).
+  /// Stores records read from the disk cache; each covers poses [0, covered). With
+  /// `missingOnly`, a record of an (edge, mode) cached already is left out.
   /// @throws Error(InvalidArgument) for a record of an edge or mode out of range.
-  void load(const std::vector<LabelRecord>& records, PoseId covered);
+  void load(const std::vector<LabelRecord>& records, PoseId covered, bool missingOnly = false);
 
   /// Every label mode: transit, then transfer of each type in each of its grasp classes (named by
   /// their first grasp, world::GraspSet::graspClass(); one per grasp for a type without symmetry).

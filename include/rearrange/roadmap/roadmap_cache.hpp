@@ -71,10 +71,14 @@ class RoadmapCache {
   /// cannot be created or the file cannot be written.
   bool saveRoadmap(const ArmRoadmap& roadmap) const;
 
+  /// What loadLabels() does with an (edge, mode) `labels` has cached already.
+  enum class Merge { Replace, MissingOnly };
   /// Loads the cached labels into `labels`, whose roadmap has `edges` edges and `poses` pool poses
-  /// of its own (before any problem pose was added). Returns the number of records loaded; 0 if
-  /// there is no file or it is rejected (reported).
-  std::size_t loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses) const;
+  /// of its own (before any problem pose was added), replacing what it holds or (MissingOnly)
+  /// adding only the entries it lacks. Returns the number of records loaded; 0 if there is no
+  /// file or it is rejected (reported).
+  std::size_t loadLabels(ArmLabels& labels, std::size_t edges, PoseId poses,
+                         Merge merge = Merge::Replace) const;
   /// Writes the labels `labels` has cached for the roadmap's own `edges` and `poses`.
   /// Returns the number of records written: 0 (warned once through the log) if the directory
   /// cannot be created or the file cannot be written.
@@ -92,10 +96,11 @@ class RoadmapCache {
   std::size_t saveAddedLabels(const ArmLabels& labels, std::size_t baseEdges, PoseId basePoses,
                               std::size_t edges, PoseId poses) const;
   /// Loads what saveAddedLabels() wrote into `labels`, whose base entries cover [0, basePoses)
-  /// (the environment's own labels, loaded first). Returns the number of (edge, mode) entries
-  /// extended or loaded; 0 if there is no file or it is rejected (reported).
+  /// (the environment's own labels, loaded first); an entry covering more than those is left as
+  /// it is, and with MissingOnly so is any cached edge the poses brought. Returns the number of
+  /// (edge, mode) entries extended or loaded; 0 if there is no file or it is rejected (reported).
   std::size_t loadAddedLabels(ArmLabels& labels, std::size_t baseEdges, PoseId basePoses,
-                              std::size_t edges, PoseId poses) const;
+                              std::size_t edges, PoseId poses, Merge merge = Merge::Replace) const;
 
  private:
   /// The payload of the file at `path` if its header is valid for `magic`, else empty (reported).

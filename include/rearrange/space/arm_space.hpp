@@ -190,7 +190,8 @@ class ArmSpace final : public ManipulationSpace {
   /// Loads the labels saved in the cache. Returns the number of entries loaded.
   std::size_t loadLabels();
   /// True iff the environment's labels (the edges and poses the label cache covers) are known
-  /// in every mode a search can ask for: loaded from the cache or computed.
+  /// in every mode its own poses use: loaded from the cache or computed. (A mode only added
+  /// poses use, a grasp class the environment's poses lack, is left to labelAddedPoses().)
   bool environmentLabelled() const;
   /// What labelAddedPoses(), labelEnvironmentAndAddedPoses() or loadAddedPoseLabels() did:
   /// (edge, mode) entries loaded from the cache, computed, and written to the environment's
@@ -205,27 +206,35 @@ class ArmSpace final : public ManipulationSpace {
   /// search can ask for, once: loaded from the cache where a run with the same added poses saved
   /// them (roadmap::RoadmapCache::saveAddedLabels(), keyed by the environment and those poses),
   /// else computed on the roadmap options' threads and saved there. Without it, the searches
-  /// label them edge by edge, every run.
+  /// label them edge by edge (and saveComputedLabels() keeps what they labelled).
   AddedLabels labelAddedPoses(const roadmap::ProgressLog& log = nullptr);
   /// As labelAddedPoses(), and every label of the environment (the edges and poses the label
   /// cache covers, every mode a search can ask for) not cached yet, computed in the same pass
   /// (on a new scene, each edge is walked once for the environment's poses and the added ones
-  /// together) and saved to the label cache. Progress lines go to `log`.
+  /// together) and saved to the label cache: the files two passes would write, unless the added
+  /// poses bring a mode the environment's poses lack (its base edges are labelled too then).
+  /// Progress lines go to `log`.
   AddedLabels labelEnvironmentAndAddedPoses(const roadmap::ProgressLog& log = nullptr);
   /// Loads what an earlier run saved of the added poses' labels and computes nothing: the
   /// searches label what they reach (every mode of an edge at once), and
   /// saveComputedLabels() keeps it.
   AddedLabels loadAddedPoseLabels(const roadmap::ProgressLog& log = nullptr);
-  /// Writes every label known now to the label cache: the environment's labels file (the base
-  /// edges and poses) and, with poses or edges added, their file. For labels the searches
-  /// computed lazily. Returns the entries written to the environment's file; 0 without a cache.
-  std::size_t saveComputedLabels(const roadmap::ProgressLog& log = nullptr) const;
-  /// Bounds the lazy labelling: once the searches have computed `pairs` (edge, mode) labels
-  /// (ArmLabels::labelsComputed()), the next findMove() first labels every edge in every mode
-  /// not labelled yet, in one pass on the roadmap options' threads, so a method that reaches
-  /// most of the roadmap pays the parallel pass rather than edge after edge. 0 (the default):
-  /// no bound.
-  void setLazyLabelLimit(std::size_t pairs) { lazyLabelLimit_ = pairs; }
+  /// Writes every label known now to the label cache, for labels the searches computed
+  /// lazily: the environment's labels file (the base edges and poses; entries another process
+  /// saved there since this one loaded it are kept) and, with poses or edges added, their file.
+  /// Returns the entries written to the environment's file; 0 without a cache.
+  std::size_t saveComputedLabels(const roadmap::ProgressLog& log = nullptr);
+  /// Bounds the lazy labelling: once the searches have computed `computed` labels
+  /// (ArmLabels::labelsComputed(), about one per edge: a label computed on request labels the
+  /// edge's other modes along, uncounted), the next findMove() first labels every edge in every
+  /// mode not labelled yet, in one pass on the roadmap options' threads (progress to `log`), so
+  /// a method that reaches most of the roadmap pays the parallel pass rather than edge after
+  /// edge. The pass is not cut short by the query's termination condition. 0 (the default): no
+  /// bound.
+  void setLazyLabelLimit(std::size_t computed, roadmap::ProgressLog log = nullptr) {
+    lazyLabelLimit_ = computed;
+    lazyLabelLog_ = std::move(log);
+  }
 
  private:
   void checkPose(PoseId pose, const char* where) const;
@@ -256,6 +265,10 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t baseEdges_ = 0;
   PoseId basePoses_ = 0;
   std::size_t lazyLabelLimit_ = 0;
+  roadmap::ProgressLog lazyLabelLog_;
+  /// The modes the environment's own poses use (ArmLabels::usedModes() when the label cache
+  /// was set).
+  std::vector<roadmap::LabelMode> baseModes_;
   ArmSpaceInfo info_;
 };
 
