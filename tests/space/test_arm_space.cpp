@@ -291,6 +291,15 @@ TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
   EXPECT_EQ(ArmSpace::load(scene, options)->info().labelsLoaded, 0u);
 }
 
+/// Two objects, each from a grid pose to another (its scene is set by the caller).
+world::Problem twoObjectsOnTheGrid() {
+  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
+  world::Problem problem;
+  problem.objects.push_back({"a", 0, grid[1].second, grid[6].second});
+  problem.objects.push_back({"b", 0, grid[9].second, grid[4].second});
+  return problem;
+}
+
 TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
   testing::ArmTestDir dir;
   ArmSpaceOptions options;
@@ -298,10 +307,7 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
   options.roadmap.vertices = 120;
   options.precomputeTransferLabels = true;
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
-  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
-  world::Problem problem;
-  problem.objects.push_back({"a", 0, grid[1].second, grid[6].second});
-  problem.objects.push_back({"b", 0, grid[9].second, grid[4].second});
+  world::Problem problem = twoObjectsOnTheGrid();
   auto solveSetup = [&]() {
     std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
     problem.scene = space->setup().scenePtr();
@@ -351,10 +357,7 @@ std::string fileBytes(const std::string& path) {
 TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
   testing::ArmTestDir dir;
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
-  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
-  world::Problem problem;
-  problem.objects.push_back({"a", 0, grid[1].second, grid[6].second});
-  problem.objects.push_back({"b", 0, grid[9].second, grid[4].second});
+  world::Problem problem = twoObjectsOnTheGrid();
   // Two passes (the environment precomputed on load, then the problem's poses) in one cache
   // directory, one pass in another.
   auto setup = [&](const std::string& cache, bool precompute) {
@@ -433,10 +436,7 @@ void expectCachedIn(ArmSpace& from, ArmSpace& to, const char* what) {
 TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   testing::ArmTestDir dir;
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
-  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
-  world::Problem problem;
-  problem.objects.push_back({"a", 0, grid[1].second, grid[6].second});
-  problem.objects.push_back({"b", 0, grid[9].second, grid[4].second});
+  world::Problem problem = twoObjectsOnTheGrid();
   Instance instance;
   auto setup = [&](const std::string& cache) {
     ArmSpaceOptions options;
