@@ -448,7 +448,7 @@ void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPo
 }
 
 std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log,
-                                  std::size_t computeFrom) {
+                                  std::size_t computeFrom, const Termination& termination) {
   const auto poses = static_cast<PoseId>(pool_.size());
   index(0);  // built here, so the threads do not wait on its lock while one of them builds it
   const std::vector<LabelMode> todo =
@@ -459,7 +459,7 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
   // In chunks, to report progress on the long runs.
   constexpr EdgeId kChunk = 4096;
   std::vector<std::vector<ModeWork>> work;
-  for (EdgeId begin = 0; begin < edges; begin += kChunk) {
+  for (EdgeId begin = 0; begin < edges && !termination.shouldStop(); begin += kChunk) {
     const EdgeId end = std::min<EdgeId>(edges, begin + kChunk);
     work.clear();
     for (EdgeId e = begin; e < end; ++e) {

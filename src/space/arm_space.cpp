@@ -112,7 +112,7 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                     std::to_string(pool.type(query.to)));
   if (lazyLabelLimit_ > 0 && labels_->labelsComputed() >= lazyLabelLimit_) {
     lazyLabelLimit_ = 0;
-    labels_->precompute(true, options_.threads, lazyLabelLog_);
+    labels_->precompute(true, options_.threads, lazyLabelLog_, 0, termination);
   }
   return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
                        setup_->graspSet(type).graspClasses(), termination);

@@ -500,6 +500,13 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   EXPECT_EQ(bounded->labels().labelsComputed(), computed) << "labelled in bulk, not lazily";
   EXPECT_EQ(afterBound.labels, firstMove.labels);
   EXPECT_DOUBLE_EQ(afterBound.length, firstMove.length);
+
+  // A query told to stop ends the bulk pass too: the rest stays to be labelled on request.
+  const std::unique_ptr<ArmSpace> cut = setup("cut");
+  cut->setLazyLabelLimit(1);
+  ASSERT_TRUE(cut->findMove(query(0), Termination::never()).found);
+  cut->findMove(query(0), Termination::afterWork(0));
+  EXPECT_FALSE(cut->environmentLabelled());
 }
 
 TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {

@@ -34,6 +34,7 @@
 
 #include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/ids.hpp"
+#include "rearrange/core/termination.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
 #include "rearrange/roadmap/label_source.hpp"
 #include "rearrange/roadmap/labeled_graph.hpp"
@@ -89,9 +90,11 @@ class ArmLabels final : public CachedLabelSource {
   /// pool pose: then for the poses missing) in transit mode and, if `transfer`, in the transfer
   /// mode of every (type, grasp) that some pool pose has grasp vertices for. Edges before
   /// `computeFrom` are only extended where cached (to poses added since), not computed anew.
-  /// Returns the number of (edge, mode) pairs computed.
+  /// A `termination` that says stop, asked between chunks of edges, ends the pass early (what it
+  /// left is labelled on request). Returns the number of (edge, mode) pairs computed.
   std::size_t precompute(bool transfer, int threads, const ProgressLog& log = nullptr,
-                         std::size_t computeFrom = 0);
+                         std::size_t computeFrom = 0,
+                         const Termination& termination = Termination::never());
 
   /// The cached entries of edges [edgeBegin, edgeEnd) that cover poses [0, poseEnd) (or are
   /// blocked), restricted to poses [poseBegin, poseEnd): what the disk cache keeps of a run (the

@@ -229,8 +229,8 @@ class ArmSpace final : public ManipulationSpace {
   /// edge's other modes along, uncounted), the next findMove() first labels every edge in every
   /// mode not labelled yet, in one pass on the roadmap options' threads (progress to `log`), so
   /// a method that reaches most of the roadmap pays the parallel pass rather than edge after
-  /// edge. The pass is not cut short by the query's termination condition. 0 (the default): no
-  /// bound.
+  /// edge. The query's termination condition can end the pass early (the rest is then labelled
+  /// on request). 0 (the default): no bound.
   void setLazyLabelLimit(std::size_t computed, roadmap::ProgressLog log = nullptr) {
     lazyLabelLimit_ = computed;
     lazyLabelLog_ = std::move(log);
