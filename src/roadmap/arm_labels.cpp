@@ -447,6 +447,13 @@ void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPo
   store(edge, work, endPose);
 }
 
+void ArmLabels::beforeComputing() {
+  if (lazyLimit_ == 0 || labelsComputed() < lazyLimit_) return;
+  lazyLimit_ = 0;
+  precompute(true, lazyThreads_, lazyLog_, 0,
+             lazyTermination_ ? *lazyTermination_ : Termination::never());
+}
+
 std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log,
                                   std::size_t computeFrom, const Termination& termination) {
   const auto poses = static_cast<PoseId>(pool_.size());

@@ -110,10 +110,12 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
-  if (lazyLabelLimit_ > 0 && labels_->labelsComputed() >= lazyLabelLimit_) {
-    lazyLabelLimit_ = 0;
-    labels_->precompute(true, options_.threads, lazyLabelLog_, 0, termination);
-  }
+  // The bound on labelling on request (setLazyLabelLimit()) obeys this query's termination.
+  struct Scope {
+    roadmap::ArmLabels& labels;
+    ~Scope() { labels.setLazyTermination(nullptr); }
+  } scope{*labels_};
+  labels_->setLazyTermination(&termination);
   return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
                        setup_->graspSet(type).graspClasses(), termination);
 }

@@ -490,22 +490,23 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   expectCachedIn(*one, *both, "the first run's labels");
   expectCachedIn(*other, *both, "the second run's labels");
 
-  // With a bound of one lazily computed label, the query after the first labels everything.
+  // With a bound of one label computed on request, the query's second request brings every
+  // other label in one pass.
   const std::unique_ptr<ArmSpace> bounded = setup("bounded");
   bounded->setLazyLabelLimit(1);
-  EXPECT_EQ(bounded->findMove(query(0), Termination::never()).labels, firstMove.labels);
-  EXPECT_FALSE(bounded->environmentLabelled());
-  const MoveResult afterBound = bounded->findMove(query(0), Termination::never());
+  const MoveResult boundedMove = bounded->findMove(query(0), Termination::never());
   EXPECT_TRUE(bounded->environmentLabelled());
-  EXPECT_EQ(bounded->labels().labelsComputed(), computed) << "labelled in bulk, not lazily";
-  EXPECT_EQ(afterBound.labels, firstMove.labels);
-  EXPECT_DOUBLE_EQ(afterBound.length, firstMove.length);
+  EXPECT_EQ(bounded->labels().labelsComputed(), 1u) << "the rest was labelled in bulk";
+  EXPECT_EQ(boundedMove.labels, firstMove.labels);
+  EXPECT_DOUBLE_EQ(boundedMove.length, firstMove.length);
 
-  // A query told to stop ends the bulk pass too: the rest stays to be labelled on request.
+  // A query told to stop ends that pass too: the rest stays to be labelled on request.
   const std::unique_ptr<ArmSpace> cut = setup("cut");
-  cut->setLazyLabelLimit(1);
   ASSERT_TRUE(cut->findMove(query(0), Termination::never()).found);
-  cut->findMove(query(0), Termination::afterWork(0));
+  const std::uint64_t before = cut->labels().labelsComputed();
+  cut->setLazyLabelLimit(1);
+  cut->findMove(query(1), Termination::afterWork(0));
+  EXPECT_GT(cut->labels().labelsComputed(), before) << "the query asked for a label";
   EXPECT_FALSE(cut->environmentLabelled());
 }
 

@@ -117,12 +117,29 @@ class ArmLabels final : public CachedLabelSource {
   /// vertices for: the modes a search can ask for.
   const std::vector<LabelMode>& usedModes() const;
 
+  /// Bounds the labelling on request: once `computed` labels were computed so
+  /// (labelsComputed(), about one per edge: a label computed on request labels the edge's
+  /// other modes along, uncounted), the next request labels every edge in every used mode not
+  /// labelled yet, in one precompute() on `threads` threads (progress to `log`), so a search
+  /// that reaches most of the roadmap pays the parallel pass rather than edge after edge. The
+  /// pass stops early when `*termination` (if set) says so; the rest is then labelled on
+  /// request. 0 (the default): no bound. The termination is the caller's, read during the
+  /// queries it runs (ArmSpace::findMove() sets it for each query).
+  void setLazyLimit(std::size_t computed, int threads, ProgressLog log = nullptr) {
+    lazyLimit_ = computed;
+    lazyThreads_ = threads;
+    lazyLog_ = std::move(log);
+  }
+  /// The termination the bulk pass of setLazyLimit() obeys (null: none); not owned.
+  void setLazyTermination(const Termination* termination) { lazyTermination_ = termination; }
+
  protected:
   std::size_t labeledEdgeCount() const override { return graph_.edgeCount(); }
   std::size_t labeledPoseCount() const override { return pool_.size(); }
   bool motionBlocked(EdgeId edge, const LabelMode& mode) override;
   void computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
                      std::vector<PoseId>& labels) override;
+  void beforeComputing() override;
 
  private:
   struct Index;
@@ -160,6 +177,10 @@ class ArmLabels final : public CachedLabelSource {
   std::vector<std::vector<geometry::Aabb>> swept_;
   mutable std::vector<LabelMode> usedModes_;
   mutable std::pair<std::size_t, std::size_t> usedModesFor_{0, 0};  ///< (poses, vertices)
+  std::size_t lazyLimit_ = 0;
+  int lazyThreads_ = 1;
+  ProgressLog lazyLog_;
+  const Termination* lazyTermination_ = nullptr;
 };
 
 }  // namespace rearrange::roadmap

@@ -136,10 +136,14 @@ class CachedLabelSource : public LabelSource {
       throw Error(ErrorKind::InvalidArgument, "CachedLabelSource::labels",
                   "edge " + std::to_string(edge) + " out of range [0, " +
                       std::to_string(labeledEdgeCount()) + ")");
-    std::vector<Entry>& table = tables_[modeIndex(mode)];
+    const std::size_t m = modeIndex(mode);
+    const auto poses = static_cast<PoseId>(labeledPoseCount());
+    if (static_cast<std::size_t>(edge) >= tables_[m].size() || tables_[m][edge].covered < 0 ||
+        (!tables_[m][edge].blocked && tables_[m][edge].covered < poses))
+      beforeComputing();  // may label much more; references into the tables are taken after
+    std::vector<Entry>& table = tables_[m];
     if (static_cast<std::size_t>(edge) >= table.size()) table.resize(labeledEdgeCount());
     Entry& entry = table[edge];
-    const auto poses = static_cast<PoseId>(labeledPoseCount());
     bool counted = false;
     if (entry.covered < 0) {
       counted = true;
@@ -257,6 +261,10 @@ class CachedLabelSource : public LabelSource {
   /// firstPose already.
   virtual void computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
                              std::vector<PoseId>& labels) = 0;
+  /// Called by labels() before it computes anything: an implementation may store labels in bulk
+  /// here (preload()), e.g. every edge at once once many were asked for one by one. Labels it
+  /// stores in a mode with an adjacency view drop that view, as any change does.
+  virtual void beforeComputing() {}
 
  private:
   struct Entry {

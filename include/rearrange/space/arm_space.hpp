@@ -224,16 +224,14 @@ class ArmSpace final : public ManipulationSpace {
   /// saved there since this one loaded it are kept) and, with poses or edges added, their file.
   /// Returns the entries written to the environment's file; 0 without a cache.
   std::size_t saveComputedLabels(const roadmap::ProgressLog& log = nullptr);
-  /// Bounds the lazy labelling: once the searches have computed `computed` labels
-  /// (ArmLabels::labelsComputed(), about one per edge: a label computed on request labels the
-  /// edge's other modes along, uncounted), the next findMove() first labels every edge in every
-  /// mode not labelled yet, in one pass on the roadmap options' threads (progress to `log`), so
-  /// a method that reaches most of the roadmap pays the parallel pass rather than edge after
-  /// edge. The query's termination condition can end the pass early (the rest is then labelled
-  /// on request). 0 (the default): no bound.
+  /// Bounds the labelling on request (roadmap::ArmLabels::setLazyLimit(), on the roadmap
+  /// options' threads): once the searches have computed `computed` labels, about one per edge,
+  /// the next label a search asks for comes with every other edge in every mode, in one
+  /// parallel pass that this query's termination condition can end early (the rest is then
+  /// labelled on request), so a method that reaches most of the roadmap pays the parallel pass
+  /// rather than edge after edge. 0 (the default): no bound.
   void setLazyLabelLimit(std::size_t computed, roadmap::ProgressLog log = nullptr) {
-    lazyLabelLimit_ = computed;
-    lazyLabelLog_ = std::move(log);
+    labels_->setLazyLimit(computed, options_.threads, std::move(log));
   }
 
  private:
@@ -264,8 +262,6 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t indexedVertices_ = 0;
   std::size_t baseEdges_ = 0;
   PoseId basePoses_ = 0;
-  std::size_t lazyLabelLimit_ = 0;
-  roadmap::ProgressLog lazyLabelLog_;
   /// The modes the environment's own poses use (ArmLabels::usedModes() when the label cache
   /// was set).
   std::vector<roadmap::LabelMode> baseModes_;
