@@ -251,6 +251,18 @@ class IntervalLabels : public CachedLabelSource {
 
 std::vector<PoseId> toVector(Span<PoseId> s) { return std::vector<PoseId>(s.begin(), s.end()); }
 
+/// Three vertices at x = 0, 1, 2 on a line, joined by the edges e01 and e12; finalized.
+struct LineOfThree {
+  LabeledGraph graph{1};
+  EdgeId e01 = kInvalidId, e12 = kInvalidId;
+  LineOfThree() {
+    for (double x : {0.0, 1.0, 2.0}) graph.addVertex(Eigen::VectorXd::Constant(1, x));
+    e01 = graph.addEdge(0, 1);
+    e12 = graph.addEdge(1, 2);
+    graph.finalize();
+  }
+};
+
 /// IntervalLabels whose hook, when told to, stores every edge's transit labels in bulk.
 class BulkLabels : public IntervalLabels {
  public:
@@ -275,38 +287,32 @@ class BulkLabels : public IntervalLabels {
 }  // namespace
 
 TEST(CachedLabelSource, AskedBeforeComputingOnlyAndWhatTheHookStoresIsNotComputedAgain) {
-  LabeledGraph graph(1);
-  for (double x : {0.0, 1.0, 2.0}) graph.addVertex(Eigen::VectorXd::Constant(1, x));
-  const EdgeId e01 = graph.addEdge(0, 1);
-  const EdgeId e12 = graph.addEdge(1, 2);
-  graph.finalize();
-  BulkLabels source(graph, {0.5, 1.7, 1.2, -0.3});
+  const LineOfThree line;
+  BulkLabels source(line.graph, {0.5, 1.7, 1.2, -0.3});
   const LabelMode transit = LabelMode::transit();
 
-  EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0}));
+  EXPECT_EQ(toVector(source.labels(line.e01, transit).poses), (std::vector<PoseId>{0}));
   EXPECT_EQ(source.hookCalls, 1);
-  source.labels(e01, transit);
+  source.labels(line.e01, transit);
   EXPECT_EQ(source.hookCalls, 1) << "nothing to compute, no call";
 
   // The hook labels every edge; the request it came before is then served from the cache.
   source.bulkNext = true;
-  EXPECT_EQ(toVector(source.labels(e12, transit).poses), (std::vector<PoseId>{1, 2}));
+  EXPECT_EQ(toVector(source.labels(line.e12, transit).poses), (std::vector<PoseId>{1, 2}));
   EXPECT_EQ(source.hookCalls, 2);
   EXPECT_EQ(source.labelsComputed(), 1u);
 
   // Another mode is still computed on request.
-  EXPECT_EQ(toVector(source.labels(e12, LabelMode::transfer(0, 0)).poses),
+  EXPECT_EQ(toVector(source.labels(line.e12, LabelMode::transfer(0, 0)).poses),
             (std::vector<PoseId>{0, 1, 2}));
   EXPECT_EQ(source.hookCalls, 3);
   EXPECT_EQ(source.labelsComputed(), 2u);
 }
 
 TEST(CachedLabelSource, ComputesOnceCachesAndExtendsToNewPoses) {
-  LabeledGraph graph(1);
-  for (double x : {0.0, 1.0, 2.0}) graph.addVertex(Eigen::VectorXd::Constant(1, x));
-  const EdgeId e01 = graph.addEdge(0, 1);
-  const EdgeId e12 = graph.addEdge(1, 2);
-  graph.finalize();
+  LineOfThree line;
+  LabeledGraph& graph = line.graph;
+  const EdgeId e01 = line.e01, e12 = line.e12;
   IntervalLabels source(graph, {0.5, 1.7, 1.2, -0.3});
   const LabelMode transit = LabelMode::transit();
   const LabelMode transfer = LabelMode::transfer(0, 0);
