@@ -3,8 +3,9 @@
 // replays the plan with the PlanValidator and, if it is solved and valid, writes it (atomically)
 // to --out. Progress goes to stderr; the last line of stdout is one JSON object (solved, valid,
 // method, mcr, status, moves, seconds, labels_computed: the labels the searches computed on
-// request, about one per edge reached, kept in the cache afterwards, ...). Exit codes: 0 solved and valid, 1 not solved,
-// 2 bad input, 3 a plan the validator rejected (nothing is written then).
+// request, about one per edge reached, kept in the cache afterwards, ...). Exit codes: 0 solved
+// and valid, 1 not solved, 2 bad input, 3 a plan the validator rejected (nothing is written
+// then).
 
 #include <chrono>
 #include <filesystem>

@@ -275,7 +275,8 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     checker.bodyAabbs(states.at(k1), bodies, toBoxes);
     for (std::size_t piece = 0; piece < pieces; ++piece) {
       geometry::Aabb& box = pieceBoxes[piece];
-      box = collision::ArmWorld::intervalRegion(fromBoxes[piece], toBoxes[piece], k1 - k0, states.stepReach());
+      box = collision::ArmWorld::intervalRegion(fromBoxes[piece], toBoxes[piece], k1 - k0,
+                                                states.stepReach());
       bodySwept[bodyOfPiece(piece)].extend(box);
     }
     if (labelling && collect()) check(k0, k1);

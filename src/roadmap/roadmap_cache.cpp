@@ -448,9 +448,14 @@ void putMode(Writer& w, const LabelMode& mode) {
   w.put<GraspId>(mode.grasp);
 }
 
+/// The bytes of a label record before its poses: edge, mode (kind, type, grasp), blocked flag,
+/// swept region, pose count.
+constexpr std::size_t kRecordSize =
+    3 * sizeof(std::int32_t) + 2 + 6 * sizeof(double) + sizeof(std::uint64_t);
+
 void putRecords(Writer& w, const std::vector<LabelRecord>& records) {
   std::size_t bytes = sizeof(std::uint64_t);
-  for (const LabelRecord& rec : records) bytes += 96 + rec.poses.size() * sizeof(PoseId);
+  for (const LabelRecord& rec : records) bytes += kRecordSize + rec.poses.size() * sizeof(PoseId);
   w.reserve(bytes);
   w.put<std::uint64_t>(records.size());
   for (const LabelRecord& rec : records) {
@@ -478,8 +483,6 @@ LabelMode getMode(Reader& r, const std::vector<LabelMode>& modes) {
 std::vector<LabelRecord> getRecords(Reader& r, const std::vector<LabelMode>& modes,
                                     std::size_t edgeBegin, std::size_t edgeEnd, PoseId poseBegin,
                                     PoseId poseEnd) {
-  constexpr std::size_t kRecordSize =
-      3 * sizeof(std::int32_t) + 2 + 6 * sizeof(double) + sizeof(std::uint64_t);
   std::vector<LabelRecord> records(r.count(kRecordSize));
   for (LabelRecord& rec : records) {
     rec.edge = r.get<EdgeId>();

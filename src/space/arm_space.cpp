@@ -274,11 +274,14 @@ ArmSpace::AddedLabels ArmSpace::loadAddedPoseLabels(const roadmap::ProgressLog& 
   return labelPoses(log, LabelPass::None);
 }
 
+bool ArmSpace::posesAdded() const {
+  return roadmap_->pool.size() != static_cast<std::size_t>(basePoses_) ||
+         roadmap_->graph.edgeCount() != baseEdges_;
+}
+
 std::optional<roadmap::RoadmapCache> ArmSpace::addedPoseCache(
     const roadmap::ProgressLog& log) const {
-  if (!cache_ || (roadmap_->pool.size() == static_cast<std::size_t>(basePoses_) &&
-                  roadmap_->graph.edgeCount() == baseEdges_))
-    return std::nullopt;
+  if (!cache_ || !posesAdded()) return std::nullopt;
   return roadmap::RoadmapCache(
       cache_->directory(),
       roadmap::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_), log);
@@ -288,10 +291,9 @@ ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, Labe
   AddedLabels out;
   const std::size_t edges = roadmap_->graph.edgeCount();
   const auto poses = static_cast<PoseId>(roadmap_->pool.size());
-  const bool addedAny = poses != basePoses_ || edges != baseEdges_;
   // Whether the environment's labels are all known, as far as this pass is concerned.
   const bool environmentDone = pass != LabelPass::Everything || environmentLabelled();
-  if (!addedAny && environmentDone) return out;
+  if (!posesAdded() && environmentDone) return out;
   const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log);
   if (added) out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   if (pass == LabelPass::None) return out;

@@ -421,8 +421,8 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   source.addPose(2.5);
   EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
   for (EdgeId e = 0; e < 4; ++e)
-    ASSERT_TRUE(source.extend(e, transit, 5, e == 2 ? std::vector<PoseId>{5} : std::vector<PoseId>{},
-                              6));
+    ASSERT_TRUE(source.extend(e, transit, 5,
+                              e == 2 ? std::vector<PoseId>{5} : std::vector<PoseId>{}, 6));
   view = source.adjacentLabels(graph, transit);
   ASSERT_NE(view, nullptr);
   expectViewMatches(graph, source, *view, transit);

@@ -138,9 +138,12 @@ class CachedLabelSource : public LabelSource {
                       std::to_string(labeledEdgeCount()) + ")");
     const std::size_t m = modeIndex(mode);
     const auto poses = static_cast<PoseId>(labeledPoseCount());
-    if (static_cast<std::size_t>(edge) >= tables_[m].size() || tables_[m][edge].covered < 0 ||
-        (!tables_[m][edge].blocked && tables_[m][edge].covered < poses))
-      beforeComputing();  // may label much more; references into the tables are taken after
+    if (static_cast<std::size_t>(edge) < tables_[m].size()) {
+      const Entry& known = tables_[m][edge];
+      if (known.covered >= 0 && (known.blocked || known.covered >= poses))
+        return EdgeLabels{known.blocked, Span<PoseId>(known.data, known.size)};
+    }
+    beforeComputing();  // may label much more; references into the tables are taken after
     std::vector<Entry>& table = tables_[m];
     if (static_cast<std::size_t>(edge) >= table.size()) table.resize(labeledEdgeCount());
     Entry& entry = table[edge];

@@ -241,8 +241,10 @@ class ArmSpace final : public ManipulationSpace {
   /// labelAddedPoses() (AddedPoses), labelEnvironmentAndAddedPoses() (Everything) or
   /// loadAddedPoseLabels() (None).
   AddedLabels labelPoses(const roadmap::ProgressLog& log, LabelPass pass);
+  /// True iff poses or edges were added since the label cache was set.
+  bool posesAdded() const;
   /// The cache of the added poses' labels (keyed by the environment and those poses), if the
-  /// space has a label cache and poses or edges were added since it was set.
+  /// space has a label cache and posesAdded().
   std::optional<roadmap::RoadmapCache> addedPoseCache(const roadmap::ProgressLog& log) const;
   /// Recomputes reachable_ (poses with a grasp vertex in home's component).
   void updateReachable();
