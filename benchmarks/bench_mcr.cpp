@@ -1,6 +1,8 @@
 // Greedy against exact MCR move queries on PlanarSpace scenes with 12 and 16 objects, and on
-// the arm's tabletop environment with 16 objects (BM_ArmMcr: five instances, the environment
-// loaded from the roadmap cache or built there first, which takes minutes once).
+// the arm's tabletop environment with 16 objects (BM_Arm*: five instances, the environment
+// loaded from the roadmap cache or built there first, which takes minutes once; greedy, exact
+// and the queries' feasible form, argument 1 with the search's pose distance bounds, 0 with
+// landmark bounds alone).
 // The queries are fmRS's (Alg. 2, line 2): for every object, its move from αI to αF with
 // soft = αI and αF of all other objects, no hard poses. One iteration runs the queries of every
 // object of the scene. The label cache is warmed before timing, so the time is the search
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include "rearrange/bench/arm_benchmark_environment.hpp"
+#include "rearrange/mcr/move_search.hpp"
 #include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
@@ -100,17 +103,31 @@ ArmScene& armScene() {
   return s;
 }
 
-/// Whole-move MCR queries on the arm: queries/s (items) and expanded states/s.
-void armMcrQueries(benchmark::State& state, mcr::Strategy strategy) {
+/// The query's feasible form, as mRS asks it: the other objects' starts hard.
+MoveQuery feasibleForm(const MoveQuery& q) {
+  MoveQuery f{q.object, q.from, q.to, {}, {}};
+  for (std::size_t i = 0; i < q.soft.size(); i += 2) f.hard.push_back(q.soft[i]);
+  return f;
+}
+
+/// Whole-move queries on the arm, `strategy` (Feasible: their feasible form), by one
+/// LayeredSearch with or without the pose distance bounds: queries/s (items) and expanded
+/// states/s.
+void armMoveQueries(benchmark::State& state, mcr::Strategy strategy, bool poseBounds) {
   ArmScene& s = armScene();
   std::vector<MoveQuery> queries;
-  for (const MoveQuery& q : s.queries) queries.push_back(q.with(strategy));
-  ManipulationSpace& space = s.environment->space();
+  for (const MoveQuery& q : s.queries)
+    queries.push_back(strategy == mcr::Strategy::Feasible ? feasibleForm(q) : q.with(strategy));
+  ArmSpace& space = s.environment->armSpace();
+  mcr::LayeredSearch search;
+  search.setPoseDistanceBounds(poseBounds);
   double nodes = 0;
   for (auto _ : state) {
     nodes = 0;
     for (const MoveQuery& q : queries) {
-      const MoveResult r = space.findMove(q, Termination::never());
+      const TypeId type = space.posePool().type(q.from);
+      const MoveResult r = mcr::findMove(search, space.graph(), space.labels(), q, type,
+                                         space.graspSet(type).graspClasses());
       nodes += static_cast<double>(r.counters.nodesExpanded);
       benchmark::DoNotOptimize(r.move.transfer.data());
     }
@@ -119,10 +136,18 @@ void armMcrQueries(benchmark::State& state, mcr::Strategy strategy) {
   state.counters["nodes/query"] = nodes / static_cast<double>(s.queries.size());
   state.counters["states/s"] = benchmark::Counter(nodes * static_cast<double>(state.iterations()),
                                                   benchmark::Counter::kIsRate);
+  state.SetLabel(poseBounds ? "pose bounds" : "landmarks only");
 }
 
-void BM_ArmGreedyMcr(benchmark::State& state) { armMcrQueries(state, mcr::Strategy::Greedy); }
-void BM_ArmExactMcr(benchmark::State& state) { armMcrQueries(state, mcr::Strategy::Exact); }
+void BM_ArmGreedyMcr(benchmark::State& state) {
+  armMoveQueries(state, mcr::Strategy::Greedy, state.range(0) != 0);
+}
+void BM_ArmExactMcr(benchmark::State& state) {
+  armMoveQueries(state, mcr::Strategy::Exact, state.range(0) != 0);
+}
+void BM_ArmFeasible(benchmark::State& state) {
+  armMoveQueries(state, mcr::Strategy::Feasible, state.range(0) != 0);
+}
 
 void BM_GreedyMcr(benchmark::State& state) { mcrQueries(state, mcr::Strategy::Greedy); }
 void BM_ExactMcr(benchmark::State& state) { mcrQueries(state, mcr::Strategy::Exact); }
@@ -137,7 +162,8 @@ void sceneArgs(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_GreedyMcr)->Apply(sceneArgs);
 BENCHMARK(BM_ExactMcr)->Apply(sceneArgs);
-BENCHMARK(BM_ArmGreedyMcr)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ArmExactMcr)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmGreedyMcr)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmExactMcr)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmFeasible)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

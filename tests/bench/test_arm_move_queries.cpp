@@ -149,5 +149,36 @@ TEST(ArmMoveQueries, AdjacencyOrderedLabelsGiveTheAnswersOfEdgeByEdgeLabels) {
   RecordProperty("greedyAboveExact", greedyAboveExact);
 }
 
+// The pose distance bounds change the order in which states are expanded, not what an exact or
+// feasible answer costs: the same labels and length, with fewer states expanded in all.
+TEST(ArmMoveQueries, PoseDistanceBoundsKeepExactAndFeasibleAnswersAndExpandFewerStates) {
+  ArmBenchmarkEnvironment& env = tabletop();
+  ArmSpace& space = env.armSpace();
+  const std::vector<MoveQuery> queries = mcrQueries(env);
+  mcr::LayeredSearch withPoses, landmarksOnly;
+  landmarksOnly.setPoseDistanceBounds(false);
+  std::uint64_t expandedWith = 0, expandedWithout = 0;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    const TypeId type = space.posePool().type(queries[i].from);
+    const std::vector<GraspId>& classes = space.graspSet(type).graspClasses();
+    for (const MoveQuery& q : {queries[i].with(mcr::Strategy::Exact), feasibleForm(queries[i])}) {
+      const std::string what =
+          "query " + std::to_string(i) + " " + mcr::strategyName(q.strategy);
+      const MoveResult a = mcr::findMove(withPoses, space.graph(), space.labels(), q, type, classes);
+      const MoveResult b =
+          mcr::findMove(landmarksOnly, space.graph(), space.labels(), q, type, classes);
+      ASSERT_EQ(a.found, b.found) << what;
+      expandedWith += a.counters.nodesExpanded;
+      expandedWithout += b.counters.nodesExpanded;
+      if (!a.found) continue;
+      EXPECT_EQ(a.labels.size(), b.labels.size()) << what;
+      EXPECT_NEAR(a.length, b.length, 1e-9 * b.length) << what;
+    }
+  }
+  EXPECT_LT(expandedWith, expandedWithout);
+  RecordProperty("expandedWithPoseBounds", static_cast<int>(expandedWith));
+  RecordProperty("expandedLandmarksOnly", static_cast<int>(expandedWithout));
+}
+
 }  // namespace
 }  // namespace rearrange::bench

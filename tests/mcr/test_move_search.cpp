@@ -215,7 +215,10 @@ INSTANTIATE_TEST_SUITE_P(GraspClasses, MoveSearchBruteForce,
 TEST_P(MoveSearchBruteForce, ExactGreedyAndFeasible) {
   mcr::LayeredSearch search;
   int found = 0, greedyOptimal = 0, regrasped = 0;
-  for (std::uint64_t seed = 1; seed <= 400; ++seed) {
+  // Every query with the pose distance bounds and with landmark bounds alone.
+  for (std::uint64_t run = 0; run < 800; ++run) {
+    const std::uint64_t seed = run / 2 + 1;
+    search.setPoseDistanceBounds(run % 2 == 0);
     MoveCase c;
     makeCase(c, seed, GetParam());
     const Brute mcrBest = bruteForce(c, false);
@@ -245,11 +248,11 @@ TEST_P(MoveSearchBruteForce, ExactGreedyAndFeasible) {
     expectConsistent(c, feasible, true);
     regrasped += exact.move.grasp != exact.move.placeGrasp;
   }
-  EXPECT_GT(found, 100);
+  EXPECT_GT(found, 200);
   if (GetParam().empty()) {
     EXPECT_EQ(regrasped, 0);
   } else {
-    EXPECT_GT(regrasped, 10);  // the classes matter: some optimal moves change grasp
+    EXPECT_GT(regrasped, 20);  // the classes matter: some optimal moves change grasp
   }
   std::printf("[ greedy MCR ] optimal on %d of %d random move queries (%.1f %%)\n", greedyOptimal,
               found, 100.0 * greedyOptimal / found);

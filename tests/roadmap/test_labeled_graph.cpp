@@ -198,6 +198,54 @@ TEST(LabeledGraph, DistanceLowerBoundIsBetweenEuclideanAndShortestPath) {
   EXPECT_LE(graph.distanceLowerBound(home, far), graph.distance(home, far) + 1e-12);
 }
 
+TEST(LabeledGraph, DistancesToAPoseAreTheShortestPathsToItsNearestGraspVertex) {
+  Rng rng(11);
+  LabeledGraph graph(3);
+  graph.setHome(point(0.5, 0.5, 0.5));
+  const int n = 50;
+  for (int i = 0; i < n; ++i)
+    graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
+  for (int k = 0; k < 120; ++k) {
+    const auto a = static_cast<VertexId>(rng.index(n + 1)), b = static_cast<VertexId>(rng.index(n + 1));
+    if (a != b) graph.addEdge(a, b);
+  }
+  // Pose 0 with three grasps, pose 2 with one; pose 1 has none.
+  auto joinedGrasp = [&](PoseId pose, GraspId grasp) {
+    const Eigen::Vector3d at = point(rng.uniform01(), rng.uniform01(), rng.uniform01());
+    const GraspVertices g = graph.addGrasp(pose, grasp, at, at + point(0, 0, 0.05));
+    graph.addEdge(g.preGrasp, static_cast<VertexId>(rng.index(n + 1)));
+    return g.vertex;
+  };
+  const std::vector<VertexId> pose0 = {joinedGrasp(0, 0), joinedGrasp(0, 1), joinedGrasp(0, 2)};
+  joinedGrasp(2, 0);
+  graph.finalize();
+
+  auto expectShortest = [&] {
+    std::vector<double> nearest(graph.vertexCount(), std::numeric_limits<double>::infinity());
+    for (VertexId g : pose0) {
+      const std::vector<double> d = bellmanFord(graph, g);
+      for (std::size_t v = 0; v < d.size(); ++v) nearest[v] = std::min(nearest[v], d[v]);
+    }
+    const std::vector<double>* field = graph.distancesToPose(0);
+    ASSERT_NE(field, nullptr);
+    ASSERT_EQ(field->size(), graph.vertexCount());
+    for (std::size_t v = 0; v < nearest.size(); ++v) EXPECT_NEAR((*field)[v], nearest[v], 1e-12) << v;
+  };
+  expectShortest();
+  EXPECT_EQ(graph.distancesToPose(0), graph.distancesToPose(0));  // computed once
+  EXPECT_EQ(graph.distancesToPose(1), nullptr);
+  EXPECT_EQ(graph.distancesToPose(7), nullptr);
+  ASSERT_NE(graph.distancesToPose(2), nullptr);
+  EXPECT_EQ((*graph.distancesToPose(2))[static_cast<std::size_t>(graph.graspVertex(2, 0))], 0.0);
+
+  // A shortcut added and refinalized: the distances are those of the new graph.
+  graph.addEdge(graph.home(), graph.graspsAt(0)[1].preGrasp);
+  graph.finalize();
+  expectShortest();
+  graph.addVertex(point(0, 0, 0));
+  expectError(ErrorKind::InvalidArgument, [&] { graph.distancesToPose(0); });
+}
+
 TEST(LabeledGraph, RejectsBadInput) {
   expectError(ErrorKind::InvalidArgument, [] { LabeledGraph(0); });
   LabeledGraph graph(2);

@@ -29,7 +29,12 @@
 /// labels than the answer is expanded first (an empty arm's whole transit layer, typically). The
 /// distance heuristic is the graph's distance lower bound (Euclidean and landmark,
 /// LabeledGraph::distanceLowerBound) to the nearest segment end plus the remaining layers' lower
-/// bounds, admissible and consistent.
+/// bounds; where a layer's ends are all grasp vertices of one pose, it is at least the graph's
+/// exact distance to that pose (LabeledGraph::distancesToPose) plus the least of those bounds at
+/// the ends. Both are admissible and consistent, so is their maximum. The pose bound is what
+/// keeps a transit to an object from expanding a shell of states around home: a landmark bound
+/// towards a vertex that is not a landmark barely tells the states at one distance from home
+/// apart.
 /// labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
 ///
 /// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
@@ -128,6 +133,12 @@ struct LayeredResult {
 class LayeredSearch {
  public:
   static constexpr std::uint64_t kTerminationInterval = 256;
+
+  /// Whether the distance heuristic also uses the graph's per-pose distances
+  /// (LabeledGraph::distancesToPose; on by default). Both ways are admissible and consistent,
+  /// so Feasible and Exact answers keep their length and labels; off, the search is the one
+  /// with landmark bounds alone (for comparisons).
+  void setPoseDistanceBounds(bool on) { poseDistanceBounds_ = on; }
 
   /// Runs `query` on `graph` with labels from `source`.
   /// @throws Error(InvalidArgument) if the graph is not finalized, the query has no layer, a
@@ -259,10 +270,14 @@ class LayeredSearch {
     exits_.resize(exitBegin_.back());
     exitFill_.assign(exitBegin_.begin(), exitBegin_.end() - 1);
     exits_[exitFill_[query.goalLayer]++] = Exit{query.goal, 0.0};
-    for (int l = layerCount - 1; l >= 0; --l)
+    layerField_.assign(static_cast<std::size_t>(layerCount), nullptr);
+    layerFieldValue_.assign(static_cast<std::size_t>(layerCount), 0.0);
+    for (int l = layerCount - 1; l >= 0; --l) {
       for (const LayerTransition& t : query.transitions)
         if (t.layer == l)
           exits_[exitFill_[l]++] = Exit{t.vertex, heuristic(graph, t.toLayer, t.vertex)};
+      if (poseDistanceBounds_) poseField(graph, l);
+    }
 
     // Pose maps.
     PoseId maxPose = -1;
@@ -568,6 +583,24 @@ class LayeredSearch {
     std::sort(result.labels.begin(), result.labels.end());
   }
 
+  /// If every segment end of `layer` is a grasp vertex of one pose (a move's transit to its
+  /// object, its transfer to the goal), the pose's distances and the least cost on from those
+  /// ends become the layer's second bound (see the file comment).
+  void poseField(const roadmap::LabeledGraph& graph, int layer) {
+    const std::size_t begin = exitBegin_[layer], end = exitBegin_[layer + 1];
+    if (begin == end || graph.kind(exits_[begin].vertex) != roadmap::VertexKind::Grasp) return;
+    const PoseId pose = graph.vertexPose(exits_[begin].vertex);
+    double least = kInf;
+    for (std::size_t e = begin; e < end; ++e) {
+      if (graph.kind(exits_[e].vertex) != roadmap::VertexKind::Grasp ||
+          graph.vertexPose(exits_[e].vertex) != pose)
+        return;
+      least = std::min(least, exits_[e].value);
+    }
+    layerField_[static_cast<std::size_t>(layer)] = graph.distancesToPose(pose);
+    layerFieldValue_[static_cast<std::size_t>(layer)] = least;
+  }
+
   /// Lower bound on the cost from (layer, v) to the goal; infinite if the layer has no end.
   double heuristic(const roadmap::LabeledGraph& graph, int layer, VertexId v) {
     StateInfo& info = touch(stateOf(layer, v));
@@ -575,6 +608,9 @@ class LayeredSearch {
       double best = kInf;
       for (std::size_t e = exitBegin_[layer]; e < exitBegin_[layer + 1]; ++e)
         best = std::min(best, graph.distanceLowerBound(v, exits_[e].vertex) + exits_[e].value);
+      if (const std::vector<double>* field = layerField_[static_cast<std::size_t>(layer)])
+        best = std::max(best, (*field)[static_cast<std::size_t>(v)] +
+                                  layerFieldValue_[static_cast<std::size_t>(layer)]);
       info.heuristic = best;
       info.hasHeuristic = true;
     }
@@ -607,6 +643,11 @@ class LayeredSearch {
   std::vector<StateInfo> states_;
   std::vector<Exit> exits_;
   std::vector<std::size_t> exitBegin_, exitFill_;
+  bool poseDistanceBounds_ = true;
+  /// Per layer, the distances to the pose of its segment ends, or nullptr (poseField()), and
+  /// the least cost on from those ends.
+  std::vector<const std::vector<double>*> layerField_;
+  std::vector<double> layerFieldValue_;
   std::vector<std::uint8_t> hardMask_;
   std::vector<std::int32_t> softIndex_;
   std::vector<PoseId> softPoses_;

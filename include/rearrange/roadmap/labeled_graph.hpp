@@ -26,6 +26,13 @@
 /// one by one, the vertex farthest (by d) from those chosen; their distances are computed by
 /// prepareDistanceBounds() or else on the first call after finalize() (a few Dijkstra runs),
 /// thread-safely.
+///
+/// An ALT bound towards an arbitrary vertex is weak (every vertex as far from home as another
+/// gets about the same bound), and the searches' most frequent target is a pose's grasp
+/// vertices: a move's transit to its object and its transfer to the goal. So the graph also
+/// keeps, per pose, the exact shortest-path distance from every vertex to the nearest grasp
+/// vertex of the pose (distancesToPose(), one Dijkstra run from those vertices, computed on the
+/// first request for the pose after finalize() or by prepareDistanceBounds(), thread-safely).
 
 #include <Eigen/Core>
 #include <cmath>
@@ -173,6 +180,8 @@ class LabeledGraph {
     }
     finalized_ = true;
     landmarks_ = std::make_shared<Landmarks>();
+    poseDistances_ = std::make_shared<PoseDistances>();
+    poseDistances_->byPose.resize(graspsByPose_.size());
   }
 
   /// True iff finalize() ran after the last mutation.
@@ -230,10 +239,37 @@ class LabeledGraph {
     return bound;
   }
 
-  /// Computes the landmark distances of distanceLowerBound() now (else its first call does), so
-  /// that an environment's build, not its first query, pays for them.
+  /// The shortest-path distance in this graph from every vertex to the nearest grasp vertex of
+  /// `pose` (infinite where none is reached), by vertex; nullptr if the pose has no grasp vertex.
+  /// Computed on the first request for the pose (see the file comment); valid until the next
+  /// finalize().
   /// @throws Error(InvalidArgument) if the graph is not finalized.
-  void prepareDistanceBounds() const { landmarks(); }
+  const std::vector<double>* distancesToPose(PoseId pose) const {
+    PoseDistances& fields = poseDistances();
+    if (graspsAt(pose).empty()) return nullptr;
+    const auto at = static_cast<std::size_t>(pose);
+    {
+      const std::lock_guard<std::mutex> lock(fields.mutex);
+      if (fields.byPose[at]) return fields.byPose[at].get();
+    }
+    // Computed without the lock: another thread may want another pose meanwhile; if two
+    // compute the same pose, the first stored is kept (they are equal).
+    std::vector<VertexId> sources;
+    for (const GraspVertices& g : graspsAt(pose)) sources.push_back(g.vertex);
+    auto field = std::make_unique<const std::vector<double>>(shortestDistances(sources));
+    const std::lock_guard<std::mutex> lock(fields.mutex);
+    if (!fields.byPose[at]) fields.byPose[at] = std::move(field);
+    return fields.byPose[at].get();
+  }
+
+  /// Computes the landmark distances of distanceLowerBound() and every pose's
+  /// distancesToPose() now (else their first calls do), so that an environment's build, not its
+  /// first queries, pays for them.
+  /// @throws Error(InvalidArgument) if the graph is not finalized.
+  void prepareDistanceBounds() const {
+    landmarks();
+    for (PoseId p = 0; p < static_cast<PoseId>(graspsByPose_.size()); ++p) distancesToPose(p);
+  }
 
   VertexId edgeSource(EdgeId e) const { return edgeEnds_[2 * static_cast<std::size_t>(e)]; }
   VertexId edgeTarget(EdgeId e) const { return edgeEnds_[2 * static_cast<std::size_t>(e) + 1]; }
@@ -263,6 +299,18 @@ class LabeledGraph {
     std::vector<double> distances;  ///< vertex-major: count per vertex, one cache line
   };
 
+  struct PoseDistances {
+    std::mutex mutex;
+    std::vector<std::unique_ptr<const std::vector<double>>> byPose;  ///< null: not computed yet
+  };
+
+  PoseDistances& poseDistances() const {
+    if (!finalized_ || !poseDistances_)
+      throw Error(ErrorKind::InvalidArgument, "LabeledGraph::distancesToPose",
+                  "the graph is not finalized");
+    return *poseDistances_;
+  }
+
   const Landmarks& landmarks() const {
     if (!finalized_ || !landmarks_)
       throw Error(ErrorKind::InvalidArgument, "LabeledGraph::distanceLowerBound",
@@ -279,7 +327,7 @@ class LabeledGraph {
     std::vector<double> nearest(n, kUnreached);  // distance to the nearest chosen landmark
     VertexId next = home_ != kInvalidId ? home_ : 0;
     for (int i = 0; i < kLandmarks; ++i) {
-      perLandmark.push_back(shortestDistances(next));
+      perLandmark.push_back(shortestDistances({next}));
       const std::vector<double>& d = perLandmark.back();
       double farthest = 0.0;
       for (std::size_t v = 0; v < n; ++v) {
@@ -297,13 +345,15 @@ class LabeledGraph {
       for (std::size_t i = 0; i < l.count; ++i) l.distances[v * l.count + i] = perLandmark[i][v];
   }
 
-  /// Dijkstra from `source` over the adjacency.
-  std::vector<double> shortestDistances(VertexId source) const {
+  /// Dijkstra from `sources` (each at distance 0) over the adjacency.
+  std::vector<double> shortestDistances(const std::vector<VertexId>& sources) const {
     std::vector<double> d(vertexCount(), kUnreached);
     using Entry = std::pair<double, VertexId>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-    d[static_cast<std::size_t>(source)] = 0.0;
-    open.emplace(0.0, source);
+    for (VertexId source : sources) {
+      d[static_cast<std::size_t>(source)] = 0.0;
+      open.emplace(0.0, source);
+    }
     while (!open.empty()) {
       const auto [g, v] = open.top();
       open.pop();
@@ -364,6 +414,7 @@ class LabeledGraph {
   std::vector<Neighbor> adjacency_;
   bool finalized_ = true;
   std::shared_ptr<Landmarks> landmarks_ = std::make_shared<Landmarks>();
+  std::shared_ptr<PoseDistances> poseDistances_ = std::make_shared<PoseDistances>();
 
   std::vector<std::vector<GraspVertices>> graspsByPose_;
 };
