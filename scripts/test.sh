@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds Release and runs the whole test suite with ctest, then
-#   asan: builds <build-dir>-asan with AddressSanitizer and UndefinedBehaviorSanitizer (gcc)
+#   asan: builds <build-dir>-asan with AddressSanitizer and UndefinedBehaviorSanitizer (clang)
 #         and runs the test suite there without the labels install (packaging, not code) and
 #         cli (whole-CLI runs with wall-clock limits, which a sanitized build does not meet),
 #         and without the tests that build the SDA10F roadmap (Arm*, and the CLI runs
@@ -34,10 +34,12 @@ if stage asan; then
   ASAN_DIR="$BUILD_DIR-asan"
   banner "asan: AddressSanitizer + UndefinedBehaviorSanitizer build and test in $ASAN_DIR"
   # -O1 -g1: the sanitized build compiles in about 2/3 of the time of -O2 -g, with line numbers
-  # in the reports still.
+  # in the reports still. clang: g++ takes 1.5x as long to compile a test with both sanitizers
+  # (19.6 s against 13.4 s for tests/mcr/test_move_search.cpp), most of it UBSan's.
   # REARRANGE_SKIP_ARM_TESTS: the test executables whose tests are all excluded below are not
   # built (tests/CMakeLists.txt lists them).
   cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREARRANGE_SANITIZE=ON \
+    -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DREARRANGE_BUILD_BENCHMARKS=OFF \
     -DREARRANGE_SKIP_ARM_TESTS=ON >/dev/null
   cmake --build "$ASAN_DIR" -j"$JOBS"
