@@ -173,6 +173,14 @@ TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
   EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
   EXPECT_TRUE(c.reported("shorter than its header"));
 
+  // The magic's last byte changed: this kind's older format, as RRARMADD is to the .added
+  // files' RRARMAD2.
+  std::string older = good;
+  older[7] = '1';
+  writeFileAtomically(path, older);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_TRUE(c.reported("older format"));
+
   writeFileAtomically(path, "not a cache file at all, but long enough to hold a header......");
   EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
   EXPECT_TRUE(c.reported("not a cache file"));

@@ -148,19 +148,27 @@ std::vector<double> bellmanFord(const LabeledGraph& graph, VertexId source) {
   return d;
 }
 
+/// Home at the centre of the unit cube (vertex 0), n vertices at random points of it, and
+/// `pairs` random pairs of those n + 1 joined (a pair of one vertex skipped); not finalized.
+LabeledGraph randomGraph(Rng& rng, int n, int pairs) {
+  LabeledGraph graph(3);
+  graph.setHome(point(0.5, 0.5, 0.5));
+  for (int i = 0; i < n; ++i)
+    graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
+  for (int k = 0; k < pairs; ++k) {
+    const auto a = static_cast<VertexId>(rng.index(n + 1)), b = static_cast<VertexId>(rng.index(n + 1));
+    if (a != b) graph.addEdge(a, b);
+  }
+  return graph;
+}
+
 }  // namespace
 
 TEST(LabeledGraph, DistanceLowerBoundIsBetweenEuclideanAndShortestPath) {
   Rng rng(9);
-  LabeledGraph graph(3);
-  const VertexId home = graph.setHome(point(0.5, 0.5, 0.5));
   const int n = 60;
-  for (int i = 0; i < n; ++i)
-    graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
-  for (int k = 0; k < 150; ++k) {
-    const auto a = static_cast<VertexId>(rng.index(n + 1)), b = static_cast<VertexId>(rng.index(n + 1));
-    if (a != b) graph.addEdge(a, b);
-  }
+  LabeledGraph graph = randomGraph(rng, n, 150);
+  const VertexId home = graph.home();
   const VertexId island = graph.addVertex(point(2.0, 2.0, 2.0));
   const VertexId islandMate = graph.addVertex(point(2.0, 2.5, 2.0));
   graph.addEdge(island, islandMate);
@@ -200,15 +208,8 @@ TEST(LabeledGraph, DistanceLowerBoundIsBetweenEuclideanAndShortestPath) {
 
 TEST(LabeledGraph, DistancesToAPoseAreTheShortestPathsToItsNearestGraspVertex) {
   Rng rng(11);
-  LabeledGraph graph(3);
-  graph.setHome(point(0.5, 0.5, 0.5));
   const int n = 50;
-  for (int i = 0; i < n; ++i)
-    graph.addVertex(point(rng.uniform01(), rng.uniform01(), rng.uniform01()));
-  for (int k = 0; k < 120; ++k) {
-    const auto a = static_cast<VertexId>(rng.index(n + 1)), b = static_cast<VertexId>(rng.index(n + 1));
-    if (a != b) graph.addEdge(a, b);
-  }
+  LabeledGraph graph = randomGraph(rng, n, 120);
   // Pose 0 with three grasps, pose 2 with one; pose 1 has none.
   auto joinedGrasp = [&](PoseId pose, GraspId grasp) {
     const Eigen::Vector3d at = point(rng.uniform01(), rng.uniform01(), rng.uniform01());

@@ -10,7 +10,7 @@
 /// they use, the collision::ArmWorldOptions, every ArmRoadmapOptions field that changes the result
 /// (not `threads`) and the file format version: any change gives another key, hence a rebuild.
 ///
-/// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP", "RRARMLBL" or "RRARMADD"),
+/// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP", "RRARMLBL" or "RRARMAD2"),
 /// format version (u32), reserved (u32), key (u64), payload length (u64), payload checksum (FNV-1a
 /// 64, u64) and a checksum of the header's first 40 bytes (u64); numbers in the machine's byte
 /// order (little-endian on the supported platforms). A file whose magic, version, key, length or
