@@ -18,6 +18,7 @@
 
 #include "rearrange/bench/arm_benchmark_environment.hpp"
 #include "rearrange/mcr/move_search.hpp"
+#include "rearrange/primitives/move_check.hpp"
 #include "rearrange/space/planar_scenes.hpp"
 
 using namespace rearrange;
@@ -86,6 +87,7 @@ void mcrQueries(benchmark::State& state, mcr::Strategy strategy) {
 struct ArmScene {
   std::unique_ptr<bench::ArmBenchmarkEnvironment> environment;
   std::vector<MoveQuery> queries;
+  std::vector<MoveQuery> feasible;  ///< queries[i] as mRS asks it, the others' starts hard
 };
 
 ArmScene& armScene() {
@@ -95,19 +97,16 @@ ArmScene& armScene() {
     options.dataDir = REARRANGE_DATA_DIR;
     options.quiet = true;
     scene.environment = std::make_unique<bench::ArmBenchmarkEnvironment>("tabletop", options);
-    for (std::uint64_t seed = 1; seed <= 5; ++seed)
-      for (const MoveQuery& q : fmrsQueries(scene.environment->makeInstance(16, seed)))
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const Instance in = scene.environment->makeInstance(16, seed);
+      for (const MoveQuery& q : fmrsQueries(in)) {
         scene.queries.push_back(q);
+        scene.feasible.push_back(feasibleQuery(in.start, q.object, q.to));
+      }
+    }
     return scene;
   }();
   return s;
-}
-
-/// The query's feasible form, as mRS asks it: the other objects' starts hard.
-MoveQuery feasibleForm(const MoveQuery& q) {
-  MoveQuery f{q.object, q.from, q.to, {}, {}};
-  for (std::size_t i = 0; i < q.soft.size(); i += 2) f.hard.push_back(q.soft[i]);
-  return f;
 }
 
 /// Whole-move queries on the arm, `strategy` (Feasible: their feasible form), by one
@@ -115,9 +114,9 @@ MoveQuery feasibleForm(const MoveQuery& q) {
 /// states/s.
 void armMoveQueries(benchmark::State& state, mcr::Strategy strategy, bool poseBounds) {
   ArmScene& s = armScene();
-  std::vector<MoveQuery> queries;
-  for (const MoveQuery& q : s.queries)
-    queries.push_back(strategy == mcr::Strategy::Feasible ? feasibleForm(q) : q.with(strategy));
+  std::vector<MoveQuery> queries = s.feasible;
+  if (strategy != mcr::Strategy::Feasible)
+    for (std::size_t i = 0; i < queries.size(); ++i) queries[i] = s.queries[i].with(strategy);
   ArmSpace& space = s.environment->armSpace();
   mcr::LayeredSearch search;
   search.setPoseDistanceBounds(poseBounds);

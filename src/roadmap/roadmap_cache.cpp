@@ -258,10 +258,10 @@ bool RoadmapCache::readPayload(const std::string& path, const char* magic,
     return false;
   };
   if (bytes.size() < kHeaderSize) return rejected("shorter than its header");
-  // A magic that differs in its last byte alone is this kind's older format (RRARMADD before
-  // RRARMAD2).
+  // A magic that differs in its last byte alone is another format of this kind (RRARMADD
+  // before RRARMAD2), written by an older binary or a newer one.
   if (std::memcmp(bytes.data(), magic, 7) == 0 && bytes[7] != magic[7])
-    return rejected("written in an older format of this kind");
+    return rejected("written in another format of this kind");
   if (std::memcmp(bytes.data(), magic, 8) != 0) return rejected("not a cache file of this kind");
   std::uint32_t version;
   std::uint64_t key, length, checksum, headerChecksum;

@@ -17,6 +17,7 @@
 
 #include "rearrange/bench/arm_benchmark_environment.hpp"
 #include "rearrange/mcr/move_search.hpp"
+#include "rearrange/primitives/move_check.hpp"
 #include "rearrange/roadmap/label_source.hpp"
 
 namespace rearrange::bench {
@@ -50,35 +51,29 @@ ArmBenchmarkEnvironment& tabletop() {
 }
 
 /// fmRS's queries of instances with 8 and 16 objects (seeds 1, 2, ...), objects already at
-/// their goal left out, until there are 200.
-std::vector<MoveQuery> mcrQueries(ArmBenchmarkEnvironment& env) {
-  std::vector<MoveQuery> queries;
-  for (std::uint64_t seed = 1; queries.size() < 200; ++seed)
+/// their goal left out, until there are 200, and each one's feasible form (the other objects'
+/// starts hard, as mRS asks it).
+struct ArmQueries {
+  std::vector<MoveQuery> mcr, feasible;
+};
+ArmQueries armQueries(ArmBenchmarkEnvironment& env) {
+  ArmQueries queries;
+  for (std::uint64_t seed = 1; queries.mcr.size() < 200; ++seed)
     for (int k : {8, 16}) {
       const Instance in = env.makeInstance(k, seed);
       for (ObjectId o = 0; o < static_cast<ObjectId>(in.objectCount()); ++o) {
-        if (in.start[o] == in.goal[o] || queries.size() == 200) continue;
+        if (in.start[o] == in.goal[o] || queries.mcr.size() == 200) continue;
         MoveQuery q;
         q.object = o;
         q.from = in.start[o];
         q.to = in.goal[o];
         for (ObjectId j = 0; j < static_cast<ObjectId>(in.objectCount()); ++j)
           if (j != o) q.soft.insert(q.soft.end(), {in.start[j], in.goal[j]});
-        queries.push_back(q);
+        queries.mcr.push_back(q);
+        queries.feasible.push_back(feasibleQuery(in.start, o, in.goal[o]));
       }
     }
   return queries;
-}
-
-/// The same query's feasible form: the other objects' starts hard.
-MoveQuery feasibleForm(const MoveQuery& q) {
-  MoveQuery f;
-  f.object = q.object;
-  f.from = q.from;
-  f.to = q.to;
-  for (std::size_t i = 0; i < q.soft.size(); i += 2) f.hard.push_back(q.soft[i]);
-  f.strategy = mcr::Strategy::Feasible;
-  return f;
 }
 
 void expectSameAnswer(const MoveResult& a, const MoveResult& b, const std::string& what) {
@@ -101,7 +96,8 @@ void expectSameAnswer(const MoveResult& a, const MoveResult& b, const std::strin
 TEST(ArmMoveQueries, AdjacencyOrderedLabelsGiveTheAnswersOfEdgeByEdgeLabels) {
   ArmBenchmarkEnvironment& env = tabletop();
   ArmSpace& space = env.armSpace();
-  const std::vector<MoveQuery> queries = mcrQueries(env);
+  const ArmQueries all = armQueries(env);
+  const std::vector<MoveQuery>& queries = all.mcr;
   ASSERT_EQ(queries.size(), 200u);
 
   // The environment is precomputed, so its searches read the adjacency view in every mode, and
@@ -122,7 +118,7 @@ TEST(ArmMoveQueries, AdjacencyOrderedLabelsGiveTheAnswersOfEdgeByEdgeLabels) {
     const std::vector<GraspId>& classes = space.graspSet(type).graspClasses();
     MoveResult exact;
     for (const MoveQuery& q : {queries[i].with(mcr::Strategy::Exact),
-                               queries[i].with(mcr::Strategy::Greedy), feasibleForm(queries[i])}) {
+                               queries[i].with(mcr::Strategy::Greedy), all.feasible[i]}) {
       const std::string what =
           "query " + std::to_string(i) + " " + mcr::strategyName(q.strategy);
       const MoveResult viewed = space.findMove(q, Termination::never());
@@ -154,14 +150,15 @@ TEST(ArmMoveQueries, AdjacencyOrderedLabelsGiveTheAnswersOfEdgeByEdgeLabels) {
 TEST(ArmMoveQueries, PoseDistanceBoundsKeepExactAndFeasibleAnswersAndExpandFewerStates) {
   ArmBenchmarkEnvironment& env = tabletop();
   ArmSpace& space = env.armSpace();
-  const std::vector<MoveQuery> queries = mcrQueries(env);
+  const ArmQueries all = armQueries(env);
+  const std::vector<MoveQuery>& queries = all.mcr;
   mcr::LayeredSearch withPoses, landmarksOnly;
   landmarksOnly.setPoseDistanceBounds(false);
   std::uint64_t expandedWith = 0, expandedWithout = 0;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const TypeId type = space.posePool().type(queries[i].from);
     const std::vector<GraspId>& classes = space.graspSet(type).graspClasses();
-    for (const MoveQuery& q : {queries[i].with(mcr::Strategy::Exact), feasibleForm(queries[i])}) {
+    for (const MoveQuery& q : {queries[i].with(mcr::Strategy::Exact), all.feasible[i]}) {
       const std::string what =
           "query " + std::to_string(i) + " " + mcr::strategyName(q.strategy);
       const MoveResult a = mcr::findMove(withPoses, space.graph(), space.labels(), q, type, classes);

@@ -173,13 +173,13 @@ TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
   EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
   EXPECT_TRUE(c.reported("shorter than its header"));
 
-  // The magic's last byte changed: this kind's older format, as RRARMADD is to the .added
+  // The magic's last byte changed: another format of this kind, as RRARMADD is to the .added
   // files' RRARMAD2.
-  std::string older = good;
-  older[7] = '1';
-  writeFileAtomically(path, older);
+  std::string otherFormat = good;
+  otherFormat[7] = '1';
+  writeFileAtomically(path, otherFormat);
   EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
-  EXPECT_TRUE(c.reported("older format"));
+  EXPECT_TRUE(c.reported("another format of this kind"));
 
   writeFileAtomically(path, "not a cache file at all, but long enough to hold a header......");
   EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);

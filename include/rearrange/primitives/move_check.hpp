@@ -69,6 +69,17 @@ inline void countQuery(SearchCounters& counters, const MoveResult& result) {
   counters.labelsComputed += result.counters.labelsComputed;
 }
 
+/// The feasible query of `object`'s move from its pose in `arrangement` to `to`: the current
+/// poses of all other objects hard (mRS's query; feasibleMoveIn() asks it).
+inline MoveQuery feasibleQuery(const Arrangement& arrangement, ObjectId object, PoseId to) {
+  MoveQuery query;
+  query.object = object;
+  query.from = arrangement[object];
+  query.to = to;
+  query.hard = otherPoses(arrangement, object);
+  return query;
+}
+
 /// The shortest feasible move of `object` from its pose in `arrangement` to `to`, with the current
 /// poses of all other objects as hard obstacles; found == false if `to` is occupied or no such
 /// move exists. Counts the query on `counters` (not on `termination`: callers count their own
@@ -78,12 +89,7 @@ inline MoveResult feasibleMoveIn(ManipulationSpace& space, const Arrangement& ar
                                  ObjectId object, PoseId to, const Termination& termination,
                                  SearchCounters& counters) {
   if (!poseFreeFor(space, arrangement, object, to)) return MoveResult{};
-  MoveQuery query;
-  query.object = object;
-  query.from = arrangement[object];
-  query.to = to;
-  query.hard = otherPoses(arrangement, object);
-  MoveResult result = space.findMove(query, termination);
+  MoveResult result = space.findMove(feasibleQuery(arrangement, object, to), termination);
   countQuery(counters, result);
   if (result.found) requireFeasibleIn(space, result.move, arrangement, "findMove");
   return result;
