@@ -6,7 +6,9 @@
 // those moves and its strongly connected components: a component of two or more objects is a
 // cycle no monotone order breaks. The last line of stdout is one JSON object; its "acyclic" is
 // true iff every object has a move and the graph has no cycle (fmRS then solves the problem in
-// one pass). Exit codes: 0 acyclic, 1 not, 2 bad input.
+// one pass); "moves_reference" is the objects to move plus a minimum feedback vertex set of the
+// graph ("buffered"), the fewest moves of a plan made of these moves
+// (primitives/move_reference.hpp). Exit codes: 0 acyclic, 1 not, 2 bad input.
 
 #include <iostream>
 #include <memory>
@@ -57,6 +59,13 @@ int run(const ProblemArguments& o) {
     std::cout << "cycle: " << names.dump() << '\n';
     cycles.push_back(names);
   }
+  const MoveReference& reference = explanation.reference;
+  nlohmann::json buffered = nlohmann::json::array();
+  for (ObjectId object : reference.buffered.objects) buffered.push_back(name(object));
+  std::cout << "moves reference: " << reference.moves() << " (" << reference.displaced
+            << " objects to move, " << (reference.buffered.exact ? "" : "at least ")
+            << reference.buffered.lowerBound << " of them to a buffer first"
+            << (buffered.empty() ? "" : ", e.g. " + printable(buffered.dump())) << ")\n";
   const bool monotone = explanation.monotone();
   std::cout << (monotone ? "the constraint graph is acyclic: fmRS solves this in one pass"
                          : "fmRS cannot order these moves in one pass")
@@ -65,6 +74,9 @@ int run(const ProblemArguments& o) {
                               {"objects", report},
                               {"cycles", cycles},
                               {"edges", explanation.edges},
+                              {"moves_reference", reference.moves()},
+                              {"moves_reference_exact", reference.buffered.exact},
+                              {"buffered", buffered},
                               {"acyclic", monotone}}
                    .dump()
             << std::endl;

@@ -2,7 +2,8 @@
 // the disk cache) the arm environment of the scene, adds the problem's poses, runs the method,
 // replays the plan with the PlanValidator and, if it is solved and valid, writes it (atomically)
 // to --out. Progress goes to stderr; the last line of stdout is one JSON object (solved, valid,
-// method, mcr, status, moves, seconds, labels_computed: the labels the searches computed on
+// method, mcr, status, moves, seconds, first_moves and first_seconds (the first solution, before
+// --improve shortened it), labels_computed: the labels the searches computed on
 // request, about one per edge reached, kept in the cache afterwards, ...). Exit codes: 0 solved
 // and valid, 1 not solved, 2 bad input, 3 a plan the validator rejected (nothing is written
 // then).
@@ -34,6 +35,7 @@ struct SolveOptions {
   std::uint64_t seed = 1;
   double timeLimit = 60.0;
   std::uint64_t workLimit = 0;
+  double improveSeconds = kDefaultImproveSeconds;
   std::string out;
 };
 
@@ -44,6 +46,7 @@ int run(const SolveOptions& o) {
                 "'" + o.method + "' is not a method; choose " + joinedNames(methodNames()));
   rearrange::MethodOptions methodOptions;
   methodOptions.mcr = rearrange::parseMcrStrategy(o.mcr);
+  methodOptions.improve.seconds = o.improveSeconds;
   const bool usesMcr = rearrange::usesMcr(o.method);
   // A plan that could not be written would be found out only after the solve.
   if (!o.out.empty()) checkOutputFile(o.out);
@@ -75,6 +78,8 @@ int run(const SolveOptions& o) {
                         {"status", toString(status)},
                         {"moves", solved ? planner->plan().moves.size() : 0},
                         {"seconds", seconds},
+                        {"first_moves", planner->data().firstSolutionMoves},
+                        {"first_seconds", planner->data().firstSolutionSeconds},
                         {"precompute_seconds", space->info().seconds},
                         {"from_cache", space->info().fromCache},
                         {"labels_computed", space->labels().labelsComputed()},
@@ -122,6 +127,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
              "Seconds the method may run (0 or inf: no limit)");
   addInteger(*sub, "--work-limit", options->workLimit,
              "Work units the method may count (0: no limit; deterministic)");
+  addImproveOption(*sub, options->improveSeconds);
   sub->add_option("--out", options->out, "Plan file to write if solved and valid");
   return [options] { return run(*options); };
 });

@@ -2,7 +2,8 @@
 // Why a monotone solver does or does not solve a problem: per object that must move, fmRS's
 // query of Alg. 2 (its minimum-constraint-removal move from start to goal, the objects that stay
 // put being obstacles) and which other moving objects' start and goal poses that move touches;
-// then the constraint graph of those moves and its cycles. `rearrange explain` prints it,
+// then the constraint graph of those moves, its cycles and the move count they imply
+// (primitives/move_reference.hpp). `rearrange explain` prints it,
 // `rearrange view --explain` draws it.
 
 #include <nlohmann/json.hpp>
@@ -10,8 +11,8 @@
 #include <vector>
 
 #include "problem_environment.hpp"
-#include "rearrange/primitives/constraint_graph.hpp"
 #include "rearrange/primitives/fmrs.hpp"
+#include "rearrange/primitives/move_reference.hpp"
 
 namespace rearrange::cli {
 
@@ -37,6 +38,7 @@ struct Explanation {
   std::size_t edges = 0;                      ///< edges of the constraint graph
   std::vector<std::vector<ObjectId>> cycles;  ///< its components of two or more objects
   bool allFound = true;                       ///< every object has an MCR move
+  MoveReference reference;                    ///< the move count these moves imply
   bool monotone() const { return allFound && cycles.empty(); }
 };
 
@@ -55,20 +57,16 @@ std::string explanationLine(const ObjectExplanation& e, const NameOf& name) {
 
 inline Explanation explainProblem(const ProblemEnvironment& env) {
   const Instance& instance = env.instance;
+  const StartConstraints constraints = startConstraints(*env.space, instance);
   Explanation out;
-  out.objects = instance.start.differingObjects(instance.goal);
-  std::vector<std::vector<PoseId>> labels(out.objects.size());
+  out.objects = constraints.objects;
   const auto count = static_cast<ObjectId>(instance.objectCount());
   for (std::size_t i = 0; i < out.objects.size(); ++i) {
     ObjectExplanation e;
     e.object = out.objects[i];
     e.query = FMRS::mcrQuery(e.object, out.objects, instance.start, instance.goal);
-    // An object that stays put on the goal (fmRS's target check).
-    for (ObjectId other = 0; other < count; ++other)
-      if (other != e.object && instance.goal[other] == instance.start[other] &&
-          env.space->posesOverlap(e.query.to, instance.start[other]))
-        e.blocker = other;
-    if (e.blocker < 0) e.mcr = env.space->findMove(e.query, Termination::never());
+    e.blocker = constraints.blockers[i];
+    e.mcr = constraints.moves[i];
     e.alone = e.mcr.found;
     if (!e.alone) {
       MoveQuery empty = e.query;
@@ -77,23 +75,20 @@ inline Explanation explainProblem(const ProblemEnvironment& env) {
       empty.strategy = mcr::Strategy::Feasible;
       e.alone = env.space->findMove(empty, Termination::never()).found;
     }
-    out.allFound = out.allFound && e.mcr.found;
-    if (e.mcr.found) {
-      labels[i] = e.mcr.labels;
+    if (e.mcr.found)
       for (PoseId pose : e.mcr.labels)
         for (ObjectId other = 0; other < count; ++other) {
           if (other == e.object) continue;
           if (instance.start[other] == pose) e.touches.push_back({other, false, pose});
           if (instance.goal[other] == pose) e.touches.push_back({other, true, pose});
         }
-    }
     out.perObject.push_back(std::move(e));
   }
-  const ConstraintGraph graph =
-      ConstraintGraph::fromLabels(out.objects, labels, instance.start, instance.goal);
-  out.edges = graph.edges().size();
-  for (const std::vector<ObjectId>& component : graph.components())
+  out.allFound = constraints.allFound();
+  out.edges = constraints.graph.edges().size();
+  for (const std::vector<ObjectId>& component : constraints.graph.components())
     if (component.size() >= 2) out.cycles.push_back(component);
+  out.reference = moveReference(constraints);
   return out;
 }
 

@@ -124,4 +124,17 @@ inline CLI::Option* addSeconds(CLI::App& app, const std::string& name, double& t
       ->default_str(shown.str());
 }
 
+/// The improvement budget `solve` and `bench` give a first solution by default: on the shelf at
+/// 12 objects the arrangement shortcuts converge in about this time (benchmarks/RESULTS.md).
+constexpr double kDefaultImproveSeconds = 5.0;
+
+/// `--improve SEC`: the time the method may spend improving its first solution
+/// (planners/plan_improvement.hpp), within its time limit.
+inline CLI::Option* addImproveOption(CLI::App& app, double& target) {
+  return addSeconds(app, "--improve", target,
+                    "Seconds to shorten the first solution (fewer object moves, shorter arm "
+                    "motions) within the time limit; 0: keep the first solution, inf: until "
+                    "nothing shortens it");
+}
+
 }  // namespace rearrange::cli

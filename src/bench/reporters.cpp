@@ -80,6 +80,13 @@ const std::vector<Column>& columns() {
       {"time_limit", "REAL", [](const RunRecord& r) { return fixed(r.timeLimit, 3); }},
       {"overrun", "REAL", [](const RunRecord& r) { return fixed(r.overrun, 6); }},
       {"moves", "INTEGER", [](const RunRecord& r) { return std::to_string(r.moves); }},
+      {"first_time", "REAL", [](const RunRecord& r) { return fixed(r.firstSeconds, 6); }},
+      {"first_moves", "INTEGER", [](const RunRecord& r) { return std::to_string(r.firstMoves); }},
+      {"moves_reference", "INTEGER",
+       [](const RunRecord& r) { return std::to_string(r.movesReference); }},
+      {"moves_reference_exact", "BOOLEAN",
+       [](const RunRecord& r) { return std::string(r.movesReferenceExact ? "1" : "0"); }},
+      {"duration", "REAL", [](const RunRecord& r) { return fixed(r.duration, 3); }},
       {"primitive_calls", "INTEGER",
        [](const RunRecord& r) { return std::to_string(r.primitiveCalls); }},
       {"primitive_time", "REAL", [](const RunRecord& r) { return fixed(r.primitiveSeconds, 6); }},
@@ -127,7 +134,7 @@ std::vector<CellSummary> summarize(const std::vector<RunRecord>& records) {
         c.mcr = config.second;
         c.objects = k;
         std::vector<double> times;
-        double movesSum = 0.0;
+        double movesSum = 0.0, firstMovesSum = 0.0, referenceSum = 0.0, durationSum = 0.0;
         for (const auto& r : records) {
           if (r.env != env || !isOf(r, config) || r.objects != k) continue;
           ++c.runs;
@@ -136,6 +143,9 @@ std::vector<CellSummary> summarize(const std::vector<RunRecord>& records) {
           if (r.solved) {
             ++c.solved;
             movesSum += r.moves;
+            firstMovesSum += r.firstMoves;
+            referenceSum += r.movesReference;
+            durationSum += r.duration;
           }
         }
         c.successRatio = static_cast<double>(c.solved) / c.runs;
@@ -143,7 +153,13 @@ std::vector<CellSummary> summarize(const std::vector<RunRecord>& records) {
         for (double t : times) sum += t;
         c.meanSeconds = sum / c.runs;
         c.medianSeconds = median(times);
-        c.meanMoves = c.solved ? movesSum / c.solved : std::numeric_limits<double>::quiet_NaN();
+        const auto mean = [&](double sum) {
+          return c.solved ? sum / c.solved : std::numeric_limits<double>::quiet_NaN();
+        };
+        c.meanMoves = mean(movesSum);
+        c.meanFirstMoves = mean(firstMovesSum);
+        c.meanReference = mean(referenceSum);
+        c.meanDuration = mean(durationSum);
         cells.push_back(c);
       }
     }
@@ -165,8 +181,9 @@ std::string runsToCsv(const std::vector<RunRecord>& records) {
 }
 
 bool BenchmarkProtocol::operator==(const BenchmarkProtocol& o) const {
-  return std::tie(version, seed, timeLimit, workLimit, runsPerCell, roadmapVertices) ==
-         std::tie(o.version, o.seed, o.timeLimit, o.workLimit, o.runsPerCell, o.roadmapVertices);
+  return std::tie(version, seed, timeLimit, workLimit, runsPerCell, roadmapVertices,
+                  improveSeconds) == std::tie(o.version, o.seed, o.timeLimit, o.workLimit,
+                                              o.runsPerCell, o.roadmapVertices, o.improveSeconds);
 }
 
 std::string BenchmarkProtocol::describe() const {
@@ -179,7 +196,10 @@ std::string BenchmarkProtocol::describe() const {
                         : std::string("no work limit"))
       << ", " << runsPerCell << " runs per cell, "
       << (roadmapVertices > 0 ? std::to_string(roadmapVertices) + " roadmap vertices"
-                              : std::string("default roadmap"));
+                              : std::string("default roadmap"))
+      << ", "
+      << (improveSeconds > 0.0 ? "improvement up to " + fixed(improveSeconds, 1) + " s"
+                               : std::string("no improvement"));
   return out.str();
 }
 
@@ -193,7 +213,8 @@ std::string runsToJson(const std::vector<RunRecord>& records,
                          {"time_limit", p.timeLimit},
                          {"work_limit", p.workLimit},
                          {"runs_per_cell", p.runsPerCell},
-                         {"roadmap_vertices", p.roadmapVertices}});
+                         {"roadmap_vertices", p.roadmapVertices},
+                         {"improve_seconds", p.improveSeconds}});
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : records) {
     rows.push_back({{"env", r.env},
@@ -210,6 +231,11 @@ std::string runsToJson(const std::vector<RunRecord>& records,
                     {"time_limit", r.timeLimit},
                     {"overrun", r.overrun},
                     {"moves", r.moves},
+                    {"first_seconds", r.firstSeconds},
+                    {"first_moves", r.firstMoves},
+                    {"moves_reference", r.movesReference},
+                    {"moves_reference_exact", r.movesReferenceExact},
+                    {"duration", r.duration},
                     {"primitive_calls", r.primitiveCalls},
                     {"primitive_seconds", r.primitiveSeconds},
                     {"iterations", r.iterations},
@@ -244,6 +270,8 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
         protocol.workLimit = p.at("work_limit").get<std::uint64_t>();
         protocol.runsPerCell = p.at("runs_per_cell").get<int>();
         protocol.roadmapVertices = p.at("roadmap_vertices").get<int>();
+        // Files from before plan improvement: the first solution was the plan.
+        protocol.improveSeconds = p.value("improve_seconds", 0.0);
         out.protocols.push_back(protocol);
       }
     } catch (const nlohmann::json::exception& e) {
@@ -271,6 +299,12 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       r.timeLimit = row.at("time_limit").get<double>();
       r.overrun = row.at("overrun").get<double>();
       r.moves = row.at("moves").get<int>();
+      // Files from before plan improvement: the first solution was the plan, nothing timed.
+      r.firstSeconds = row.value("first_seconds", r.seconds);
+      r.firstMoves = row.value("first_moves", r.moves);
+      r.movesReference = row.value("moves_reference", 0);
+      r.movesReferenceExact = row.value("moves_reference_exact", true);
+      r.duration = row.value("duration", 0.0);
       r.primitiveCalls = row.at("primitive_calls").get<std::uint64_t>();
       r.primitiveSeconds = row.at("primitive_seconds").get<double>();
       r.iterations = row.at("iterations").get<std::uint64_t>();
@@ -318,13 +352,17 @@ std::string summaryMarkdown(const std::vector<RunRecord>& records, const Benchma
     if (c.env != env) {
       env = c.env;
       out << "\n## " << env << "\n\n"
-          << "| method | k | runs | success | mean time (s) | median time (s) | mean moves | max "
-             "overrun (s) |\n"
-          << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+          << "| method | k | runs | success | mean time (s) | median time (s) | mean moves | "
+             "first moves | reference | moves / reference | motion (s) | max overrun (s) |\n"
+          << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     }
     out << "| " << c.label() << " | " << c.objects << " | " << c.runs << " | "
         << fixed(100.0 * c.successRatio, 0) << " % | " << fixed(c.meanSeconds, 3) << " | "
         << fixed(c.medianSeconds, 3) << " | " << (c.solved ? fixed(c.meanMoves, 1) : "-") << " | "
+        << (c.solved ? fixed(c.meanFirstMoves, 1) : "-") << " | "
+        << (c.solved ? fixed(c.meanReference, 1) : "-") << " | "
+        << (c.solved && c.meanReference > 0 ? fixed(c.meanMoves / c.meanReference, 2) : "-")
+        << " | " << (c.solved ? fixed(c.meanDuration, 1) : "-") << " | "
         << fixed(c.maxOverrun, 3) << " |\n";
   }
   return out.str();
@@ -406,14 +444,18 @@ void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records)
   }
   out << std::left << std::setw(envWidth) << "env" << std::setw(width) << "method" << std::right
       << std::setw(4) << "k" << std::setw(6) << "runs" << std::setw(9) << "success" << std::setw(11)
-      << "mean s" << std::setw(11) << "median s" << std::setw(8) << "moves"
+      << "mean s" << std::setw(11) << "median s" << std::setw(8) << "moves" << std::setw(8)
+      << "first" << std::setw(6) << "ref" << std::setw(10) << "motion s"
       << "\n";
   for (const CellSummary& c : cells) {
     out << std::left << std::setw(envWidth) << c.env << std::setw(width) << c.label() << std::right
         << std::setw(4) << c.objects << std::setw(6) << c.runs << std::setw(8)
         << fixed(100.0 * c.successRatio, 0) << "%" << std::setw(11) << fixed(c.meanSeconds, 3)
         << std::setw(11) << fixed(c.medianSeconds, 3) << std::setw(8)
-        << (c.solved ? fixed(c.meanMoves, 1) : "-") << "\n";
+        << (c.solved ? fixed(c.meanMoves, 1) : "-") << std::setw(8)
+        << (c.solved ? fixed(c.meanFirstMoves, 1) : "-") << std::setw(6)
+        << (c.solved ? fixed(c.meanReference, 1) : "-") << std::setw(10)
+        << (c.solved ? fixed(c.meanDuration, 1) : "-") << "\n";
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/planners/method_factory.hpp"
+#include "rearrange/primitives/move_reference.hpp"
 
 namespace rearrange::bench {
 namespace {
@@ -101,10 +102,13 @@ std::vector<RunRecord> runBenchmark(
       const std::uint64_t seed = instanceSeed(request.seed, env.name(), k, run);
       bool haveInstance = false;
       Instance instance;
+      MoveReference reference;
       for (const std::string& method : request.methods) {
         if (index++ % request.shardCount != static_cast<std::size_t>(request.shardIndex)) continue;
         if (!haveInstance) {
           instance = env.makeInstance(k, seed);
+          reference = moveReference(
+              startConstraints(env.space(), instance, request.methodOptions.mcr));
           haveInstance = true;
         }
         RunRecord rec;
@@ -137,12 +141,16 @@ std::vector<RunRecord> runBenchmark(
         rec.primitiveSeconds = data.primitiveSeconds;
         rec.queries = data.queries;
         rec.nodesExpanded = data.nodesExpanded;
+        rec.firstSeconds = data.firstSolutionSeconds;
+        rec.movesReference = static_cast<int>(reference.moves());
+        rec.movesReferenceExact = reference.buffered.exact;
         if (status == PlannerStatus::ExactSolution) {
           const auto violation = env.validate(instance, planner->plan());
           rec.valid = !violation;
           rec.invalidReason = violation.value_or("");
           rec.solved = rec.valid;
           rec.moves = static_cast<int>(planner->plan().moves.size());
+          rec.firstMoves = static_cast<int>(data.firstSolutionMoves);
           rec.planDigest = planDigest(planner->plan());
         }
         if (rec.solved && onPlan) onPlan(rec, instance, planner->plan());

@@ -1,12 +1,15 @@
 #include "rearrange/planners/method_factory.hpp"
 
+#include <chrono>
 #include <functional>
+#include <stdexcept>
 #include <utility>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/planners/arrangement_prm.hpp"
 #include "rearrange/planners/birrt.hpp"
 #include "rearrange/planners/direct.hpp"
+#include "rearrange/primitives/move_check.hpp"
 #include "rearrange/primitives/fmrs.hpp"
 #include "rearrange/primitives/mrs.hpp"
 #include "rearrange/primitives/pick_place.hpp"
@@ -14,24 +17,62 @@
 namespace rearrange {
 namespace {
 
-// A task planner together with the primitive it calls, so that one object owns both.
+// A task planner together with the primitive it calls, so that one object owns both; it
+// improves the planner's first solution (MethodOptions::improve) with an fmRS of its own.
 class ComposedPlanner final : public TaskPlanner {
  public:
-  ComposedPlanner(std::unique_ptr<Primitive> primitive,
-                  const std::function<std::unique_ptr<TaskPlanner>(Primitive&)>& makePlanner)
-      : primitive_(std::move(primitive)), planner_(makePlanner(*primitive_)) {}
+  ComposedPlanner(ManipulationSpace& space, std::unique_ptr<Primitive> primitive,
+                  const std::function<std::unique_ptr<TaskPlanner>(Primitive&)>& makePlanner,
+                  std::uint64_t seed, const MethodOptions& options)
+      : space_(space),
+        primitive_(std::move(primitive)),
+        planner_(makePlanner(*primitive_)),
+        shortcut_(space, FmrsOptions{options.mcr}),
+        seed_(seed),
+        improve_(options.improve) {}
 
   std::string name() const override { return planner_->name(); }
   PlannerStatus solve(const Instance& instance, const Termination& termination) override {
-    return planner_->solve(instance, termination);
+    const auto begin = std::chrono::steady_clock::now();
+    const PlannerStatus status = planner_->solve(instance, termination);
+    const auto first = std::chrono::steady_clock::now();
+    plan_ = planner_->plan();
+    data_ = planner_->data();
+    data_.firstSolutionSeconds = std::chrono::duration<double>(first - begin).count();
+    data_.firstSolutionMoves = plan_.moves.size();
+    if (status != PlannerStatus::ExactSolution) return status;
+    // A seed of its own, so that improving does not change what the planner draws.
+    Rng rng(seed_ ^ 0x1A9B0F3C5D7E2B61ull);
+    ImproveReport report;
+    plan_ = improvePlan(space_, shortcut_, instance.start, plan_, rng, improve_, termination,
+                        report);
+    if (replayMoves(space_, instance.start, plan_.moves, "plan improvement") != instance.goal)
+      throw std::logic_error("plan improvement: the plan does not reach the goal");
+    data_.improveSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - first).count();
+    data_.queries += report.counters.queries;
+    data_.nodesExpanded += report.counters.nodesExpanded;
+    data_.shortcutsTaken = report.shortcutsTaken;
+    data_.waypointsRemoved = report.waypointsRemoved;
+    return status;
   }
-  void clear() override { planner_->clear(); }
-  const Plan& plan() const override { return planner_->plan(); }
-  PlannerData data() const override { return planner_->data(); }
+  void clear() override {
+    planner_->clear();
+    plan_ = Plan{};
+    data_ = PlannerData{};
+  }
+  const Plan& plan() const override { return plan_; }
+  PlannerData data() const override { return data_; }
 
  private:
+  ManipulationSpace& space_;
   std::unique_ptr<Primitive> primitive_;
   std::unique_ptr<TaskPlanner> planner_;
+  FMRS shortcut_;
+  std::uint64_t seed_;
+  ImproveOptions improve_;
+  Plan plan_;
+  PlannerData data_;
 };
 
 std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSpace& space,
@@ -90,11 +131,13 @@ std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpa
   const std::string& planner = parts.first;
   std::unique_ptr<Primitive> primitive = makePrimitive(parts.second, space, options);
   return std::make_unique<ComposedPlanner>(
-      std::move(primitive), [&](Primitive& p) -> std::unique_ptr<TaskPlanner> {
+      space, std::move(primitive),
+      [&](Primitive& p) -> std::unique_ptr<TaskPlanner> {
         if (planner == "prm") return std::make_unique<ArrangementPRM>(space, p, seed);
         if (planner == "birrt") return std::make_unique<BiRRT>(space, p, seed);
         return std::make_unique<Direct>(space, p);
-      });
+      },
+      seed, options);
 }
 
 std::vector<std::string> parseMethodList(const std::string& list) {

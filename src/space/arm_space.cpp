@@ -171,6 +171,36 @@ std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<Pos
   return out;
 }
 
+bool ArmSpace::motionClear(const Move& move, bool holding, const Eigen::VectorXd& qa,
+                           const Eigen::VectorXd& qb, const std::vector<PoseId>& poses) {
+  const char* where = "ArmSpace::motionClear";
+  checkPose(move.from, where);
+  for (PoseId p : poses) checkPose(p, where);
+  const auto dof = static_cast<Eigen::Index>(setup_->home().size());
+  if (qa.size() != dof || qb.size() != dof)
+    throw Error(ErrorKind::InvalidArgument, where,
+                "configurations of " + std::to_string(qa.size()) + " and " +
+                    std::to_string(qb.size()) + " values for " + std::to_string(dof) + " joints");
+  if (!setup_->motionValid(qa, qb)) return false;
+  const TypeId type = roadmap_->pool.type(move.from);
+  roadmap::LabelMode mode = roadmap::LabelMode::transit();
+  if (holding) {
+    if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= setup_->graspSet(type).size())
+      throw Error(ErrorKind::InvalidArgument, where,
+                  "grasp " + std::to_string(move.grasp) + " out of range");
+    std::vector<char> clear;
+    setup_->heldMotionsClear(qa, qb, {&setup_->heldObject(type, move.grasp)}, clear);
+    if (!clear.front()) return false;
+    mode = roadmap::LabelMode::transfer(type, move.grasp);
+  }
+  if (poses.empty()) return true;
+  const auto [lowest, highest] = std::minmax_element(poses.begin(), poses.end());
+  const std::vector<PoseId> hit = labels_->motionLabels(qa, qb, mode, *lowest, *highest + 1);
+  for (PoseId p : poses)
+    if (std::binary_search(hit.begin(), hit.end(), p)) return false;
+  return true;
+}
+
 VertexId ArmSpace::vertexAt(const Eigen::VectorXd& q) {
   const roadmap::LabeledGraph& graph = roadmap_->graph;
   auto hashOf = [](const Eigen::Ref<const Eigen::VectorXd>& c) {

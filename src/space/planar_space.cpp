@@ -366,6 +366,30 @@ std::vector<PoseId> PlanarSpace::moveLabels(const Move& move, const std::vector<
   return out;
 }
 
+bool PlanarSpace::motionClear(const Move& move, bool holding, const Eigen::VectorXd& qa,
+                              const Eigen::VectorXd& qb, const std::vector<PoseId>& poses) {
+  const char* where = "PlanarSpace::motionClear";
+  checkPoseId(move.from, where);
+  for (PoseId p : poses) checkPoseId(p, where);
+  if (qa.size() != 2 || qb.size() != 2)
+    throw Error(ErrorKind::InvalidArgument, where, "waypoints must be 2-vectors");
+  const TypeId type = scene_.poses[move.from].type;
+  if (move.grasp < 0 || move.grasp >= scene_.options.grasps)
+    throw Error(ErrorKind::InvalidArgument, where,
+                "grasp " + std::to_string(move.grasp) + " out of range");
+  const Vec2 a = toVec2(qa), b = toVec2(qb);
+  if (!gripperClear(a, b)) return false;
+  const roadmap::LabelMode mode =
+      holding ? roadmap::LabelMode::transfer(type, move.grasp) : roadmap::LabelMode::transit();
+  if (holding) {
+    const Vec2 offset = graspOffset(type, move.grasp);
+    if (!sweptClear(a - offset, b - offset, radius(type), scene_)) return false;
+  }
+  for (PoseId p : poses)
+    if (motionHitsPose(a, b, mode, p)) return false;
+  return true;
+}
+
 bool PlanarSpace::validArrangement(const Arrangement& arrangement) const {
   for (ObjectId i = 0; i < static_cast<ObjectId>(arrangement.size()); ++i)
     for (ObjectId j = i + 1; j < static_cast<ObjectId>(arrangement.size()); ++j)

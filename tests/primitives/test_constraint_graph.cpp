@@ -111,3 +111,103 @@ TEST(ConstraintGraph, EmptyGraphHasEmptyOrder) {
   ASSERT_TRUE(g.executionOrder().has_value());
   EXPECT_TRUE(g.executionOrder()->empty());
 }
+
+namespace {
+
+// The smallest feedback vertex set size by trying every subset of the objects.
+std::size_t bruteForceFeedbackSize(const ConstraintGraph& g) {
+  const std::vector<ObjectId>& objects = g.objects();
+  std::size_t best = objects.size();
+  for (std::uint32_t removed = 0; removed < (1u << objects.size()); ++removed) {
+    const auto size = static_cast<std::size_t>(__builtin_popcount(removed));
+    if (size >= best) continue;
+    std::vector<ObjectId> kept;
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      if (!(removed >> i & 1)) kept.push_back(objects[i]);
+    ConstraintGraph rest(kept);
+    for (const auto& [u, v] : g.edges())
+      if (std::find(kept.begin(), kept.end(), u) != kept.end() &&
+          std::find(kept.begin(), kept.end(), v) != kept.end())
+        rest.addEdge(u, v);
+    if (rest.isAcyclic()) best = size;
+  }
+  return best;
+}
+
+// `g` without the objects of `removed`.
+ConstraintGraph without(const ConstraintGraph& g, const std::vector<ObjectId>& removed) {
+  std::vector<ObjectId> kept;
+  for (ObjectId o : g.objects())
+    if (std::find(removed.begin(), removed.end(), o) == removed.end()) kept.push_back(o);
+  ConstraintGraph rest(kept);
+  for (const auto& [u, v] : g.edges())
+    if (std::find(kept.begin(), kept.end(), u) != kept.end() &&
+        std::find(kept.begin(), kept.end(), v) != kept.end())
+      rest.addEdge(u, v);
+  return rest;
+}
+
+}  // namespace
+
+TEST(ConstraintGraph, FeedbackVertexSetOfKnownGraphs) {
+  ConstraintGraph acyclic({0, 1, 2});
+  acyclic.addEdge(0, 1);
+  acyclic.addEdge(1, 2);
+  EXPECT_TRUE(acyclic.minimumFeedbackVertexSet().objects.empty());
+
+  // Two disjoint 2-cycles and a 3-cycle sharing object 4 with one of them: {1 or 0} and {4}.
+  ConstraintGraph g({0, 1, 2, 3, 4, 5, 6});
+  g.addEdge(0, 1);
+  g.addEdge(1, 0);
+  g.addEdge(2, 4);
+  g.addEdge(4, 2);
+  g.addEdge(4, 5);
+  g.addEdge(5, 6);
+  g.addEdge(6, 4);
+  const FeedbackVertexSet fvs = g.minimumFeedbackVertexSet();
+  EXPECT_TRUE(fvs.exact);
+  ASSERT_EQ(fvs.objects.size(), 2u);
+  EXPECT_EQ(fvs.lowerBound, 2u);
+  EXPECT_EQ(fvs.objects.back(), 4);
+  EXPECT_TRUE(without(g, fvs.objects).isAcyclic());
+
+  // Every pair of 5 objects constrained both ways: all but one must go.
+  ConstraintGraph complete({0, 1, 2, 3, 4});
+  for (ObjectId u = 0; u < 5; ++u)
+    for (ObjectId v = 0; v < 5; ++v)
+      if (u != v) complete.addEdge(u, v);
+  EXPECT_EQ(complete.minimumFeedbackVertexSet().objects.size(), 4u);
+}
+
+TEST(ConstraintGraph, FeedbackVertexSetIsMinimumOnRandomGraphs) {
+  Rng rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = static_cast<int>(rng.integer(2, 10));
+    std::vector<ObjectId> objects;
+    for (ObjectId o = 0; o < n; ++o) objects.push_back(o);
+    ConstraintGraph g(objects);
+    const double density = rng.uniform(0.1, 0.6);
+    for (ObjectId u = 0; u < n; ++u)
+      for (ObjectId v = 0; v < n; ++v)
+        if (u != v && rng.uniform01() < density) g.addEdge(u, v);
+    const FeedbackVertexSet fvs = g.minimumFeedbackVertexSet();
+    ASSERT_TRUE(fvs.exact);
+    EXPECT_EQ(fvs.objects.size(), bruteForceFeedbackSize(g)) << "trial " << trial;
+    EXPECT_TRUE(without(g, fvs.objects).isAcyclic()) << "trial " << trial;
+  }
+}
+
+TEST(ConstraintGraph, FeedbackVertexSetPastItsBudgetIsAFeedbackSetWithALowerBound) {
+  // A 12-object complete digraph needs 11; with 100 checks only sizes 1 and 2 are tried.
+  std::vector<ObjectId> objects;
+  for (ObjectId o = 0; o < 12; ++o) objects.push_back(o);
+  ConstraintGraph g(objects);
+  for (ObjectId u = 0; u < 12; ++u)
+    for (ObjectId v = 0; v < 12; ++v)
+      if (u != v) g.addEdge(u, v);
+  const FeedbackVertexSet fvs = g.minimumFeedbackVertexSet(100);
+  EXPECT_FALSE(fvs.exact);
+  EXPECT_GE(fvs.lowerBound, 2u);
+  EXPECT_LE(fvs.lowerBound, 11u);
+  EXPECT_TRUE(without(g, fvs.objects).isAcyclic());
+}

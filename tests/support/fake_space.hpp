@@ -74,6 +74,11 @@ class FakeSpace : public ManipulationSpace {
     if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= ps.size()) return poses;
     return intersect(ps[move.grasp].labels, poses);
   }
+  /// The table has no motions between waypoints: none is known clear.
+  bool motionClear(const Move&, bool, const Eigen::VectorXd&, const Eigen::VectorXd&,
+                   const std::vector<PoseId>&) override {
+    return false;
+  }
 
   /// Independent replay: every move starts where its object is, ends on a pose no other object
   /// overlaps, and its path's labels miss every other object; the end is instance.goal.

@@ -34,6 +34,7 @@ struct BenchmarkProtocol {
   std::uint64_t workLimit = 0;  ///< work units per run (0: none)
   int runsPerCell = 0;          ///< instances per (env, k)
   int roadmapVertices = 0;      ///< arm roadmap samples (0: the environment's default)
+  double improveSeconds = 0.0;  ///< plan improvement budget per run (0: none)
 
   bool operator==(const BenchmarkProtocol& o) const;
   bool operator!=(const BenchmarkProtocol& o) const { return !(*this == o); }

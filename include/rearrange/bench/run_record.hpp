@@ -21,10 +21,20 @@ struct RunRecord {
   bool valid = false;         ///< the validator accepted the plan (false if there was none)
   std::string status;         ///< planner status ("exact solution", "timeout", ...)
   std::string invalidReason;  ///< the validator's first violation, for returned plans it rejected
-  double seconds = 0.0;       ///< wall time of solve(), precomputation excluded
+  double seconds = 0.0;       ///< wall time of solve() to the final plan, precomputation excluded
+  /// Wall time to the first solution (the paper's measure); equals `seconds` without improvement.
+  double firstSeconds = 0.0;
   double timeLimit = 0.0;     ///< the limit the run was given (0 = none)
   double overrun = 0.0;       ///< max(0, seconds - timeLimit)
-  int moves = 0;              ///< object moves in the (post-processed) plan
+  int moves = 0;              ///< object moves in the final plan
+  int firstMoves = 0;         ///< object moves of the first solution (before improvement)
+  /// The move count the start's constraints imply (primitives/move_reference.hpp): objects not at
+  /// their goal plus a minimum feedback vertex set of fmRS's first constraint graph.
+  int movesReference = 0;
+  bool movesReferenceExact = true;  ///< the feedback vertex set is a minimum one
+  /// Seconds of arm motion of the final plan, timed within the velocity and acceleration limits
+  /// (0 without a plan, or in an environment without a robot to time).
+  double duration = 0.0;
   std::uint64_t primitiveCalls = 0;
   double primitiveSeconds = 0.0;
   std::uint64_t iterations = 0;
@@ -50,6 +60,9 @@ struct CellSummary {
   double meanSeconds = 0.0;    ///< over all runs, failures counted at the time they stopped
   double medianSeconds = 0.0;  ///< over all runs
   double meanMoves = 0.0;      ///< over solved runs (NaN if none)
+  double meanFirstMoves = 0.0; ///< of the first solutions, over solved runs (NaN if none)
+  double meanReference = 0.0;  ///< RunRecord::movesReference over solved runs (NaN if none)
+  double meanDuration = 0.0;   ///< RunRecord::duration over solved runs (NaN if none)
   double maxOverrun = 0.0;
 
   /// The method as tables and plots name it: with " [exact]" when its MCR queries were exact

@@ -5,13 +5,15 @@
 ///   mrs, fmrs                      a monotone primitive alone (Direct)
 ///   prm-mrs, prm-fmrs              the arrangement PRM connecting with the complete primitive
 ///   birrt-pp, birrt-mrs, birrt-fmrs  Bi-RRT (Alg. 3) extending with the partial primitive
-/// The methods built on fmRS take the MCR strategy (greedy or exact) as an option.
+/// The methods built on fmRS take the MCR strategy (greedy or exact) as an option. Every method
+/// may improve its first solution (MethodOptions::improve).
 
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "rearrange/planners/plan_improvement.hpp"
 #include "rearrange/planners/task_planner.hpp"
 #include "rearrange/space/manipulation_space.hpp"
 
@@ -22,6 +24,10 @@ struct MethodOptions {
   /// How the MCR queries of fmRS (fmrs, prm-fmrs, birrt-fmrs) treat label sets; the other
   /// methods make feasible queries only.
   mcr::Strategy mcr = mcr::Strategy::Greedy;  ///< Greedy or Exact
+  /// After a first solution, its improvement (planners/plan_improvement.hpp) within
+  /// improve.seconds (0: the first solution is the plan), its arrangement shortcuts made by
+  /// fmRS with the strategy above. Within the solve's own termination too.
+  ImproveOptions improve;
 };
 
 /// The method names, in the paper's order.

@@ -42,6 +42,13 @@ struct PlannerData {
   double primitiveSeconds = 0.0;     ///< wall time spent inside primitive calls
   std::uint64_t queries = 0;         ///< move queries issued by the primitives
   std::uint64_t nodesExpanded = 0;   ///< graph-search states expanded by those queries
+  /// The first solution, before plan improvement (planners/plan_improvement.hpp): the wall time
+  /// solve() took to find it and its moves; equal to the final plan's without improvement.
+  double firstSolutionSeconds = 0.0;
+  std::uint64_t firstSolutionMoves = 0;
+  double improveSeconds = 0.0;          ///< wall time of the improvement
+  std::uint64_t shortcutsTaken = 0;     ///< arrangement shortcuts that shortened the plan
+  std::uint64_t waypointsRemoved = 0;   ///< by motion shortcuts
 };
 
 /// @brief The interface of every task planner: solve(termination) from the start to the goal

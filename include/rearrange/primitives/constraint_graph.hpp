@@ -15,11 +15,21 @@
 /// A. Krontiris, K. E. Bekris, "Efficiently Solving General Rearrangement Tasks: A Fast Extension
 /// Primitive for an Incremental Sampling-Based Planner", ICRA 2016: Definition 1, Alg. 2
 /// lines 3-9, Alg. 4 lines 1-9.
+///
+/// @par Minimum feedback vertex set
+/// The fewest objects whose removal leaves the graph acyclic: the objects that must go to a
+/// buffer before the rest can move in one order, if every object keeps its path. Found per
+/// strongly connected component by trying its subsets in increasing size (a component of n
+/// objects whose minimum set has r members costs at most sum_{i<=r} C(n, i) acyclicity checks),
+/// so it is exact for the components the benchmarks produce (all 16-object cycles measured took
+/// milliseconds); past a budget of subset checks the set is found greedily and only a lower bound
+/// is exact. NP-hard in general (Karp 1972).
 
 #include <algorithm>
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/strong_components.hpp>
 #include <boost/graph/topological_sort.hpp>
+#include <cstdint>
 #include <iterator>
 #include <optional>
 #include <string>
@@ -31,6 +41,14 @@
 #include "rearrange/core/ids.hpp"
 
 namespace rearrange {
+
+/// A feedback vertex set of a ConstraintGraph (ConstraintGraph::minimumFeedbackVertexSet()).
+struct FeedbackVertexSet {
+  std::vector<ObjectId> objects;  ///< ascending; removing them leaves the graph acyclic
+  /// No feedback vertex set has fewer members; equals objects.size() when `exact`.
+  std::size_t lowerBound = 0;
+  bool exact = true;  ///< `objects` is a minimum one
+};
 
 /// @brief The ordering constraints between objects whose transfer paths are fixed (the paper's
 /// Definition 1): an edge oi -> oj means oj must move before oi. Built from the MCR paths of one
@@ -129,6 +147,57 @@ class ConstraintGraph {
   /// True iff the graph has no cycle.
   bool isAcyclic() const { return executionOrder().has_value(); }
 
+  /// A minimum feedback vertex set (see the file comment), exact unless a component needs more
+  /// than `maxChecks` subset checks or has more than 63 objects.
+  FeedbackVertexSet minimumFeedbackVertexSet(std::uint64_t maxChecks = 1u << 22) const {
+    FeedbackVertexSet out;
+    for (const std::vector<ObjectId>& component : components()) {
+      if (component.size() < 2) continue;
+      const std::size_t n = component.size();
+      if (n > 63) {
+        out.exact = false;
+        out.lowerBound += 1;
+        appendGreedyFeedbackSet(component, out.objects);
+        continue;
+      }
+      std::vector<std::uint64_t> successors(n, 0);  // within the component, by position
+      for (const auto& [a, b] : edges_) {
+        const std::size_t i = positionIn(component, objects_[a]);
+        const std::size_t j = positionIn(component, objects_[b]);
+        if (i < n && j < n) successors[i] |= std::uint64_t{1} << j;
+      }
+      const std::uint64_t all = (std::uint64_t{1} << n) - 1;
+      std::uint64_t checks = 0;
+      std::optional<std::uint64_t> found;
+      std::size_t size = 1;
+      for (; size < n && !found && checks < maxChecks; ++size) {
+        // Gosper's hack: every n-bit mask with `size` bits set, in increasing order.
+        for (std::uint64_t m = (std::uint64_t{1} << size) - 1; m <= all && checks < maxChecks;) {
+          ++checks;
+          if (acyclicWithin(successors, all & ~m)) {
+            found = m;
+            break;
+          }
+          const std::uint64_t c = m & (~m + 1), r = m + c;
+          if (r == 0) break;
+          m = (((r ^ m) >> 2) / c) | r;
+        }
+      }
+      if (found) {
+        out.lowerBound += size - 1;
+        for (std::size_t i = 0; i < n; ++i)
+          if (*found >> i & 1) out.objects.push_back(component[i]);
+      } else {
+        out.exact = false;
+        out.lowerBound += size - 1;  // every smaller subset was checked and failed
+        appendGreedyFeedbackSet(component, out.objects);
+      }
+    }
+    std::sort(out.objects.begin(), out.objects.end());
+    if (out.exact) out.lowerBound = out.objects.size();
+    return out;
+  }
+
   /// Alg. 2 line 11: an order of all objects in which v precedes u for every edge u -> v, or
   /// nullopt if the graph has a cycle.
   std::optional<std::vector<ObjectId>> executionOrder() const {
@@ -146,6 +215,65 @@ class ConstraintGraph {
       throw Error(ErrorKind::InvalidArgument, "edge",
                   "object " + std::to_string(o) + " is not a node of the constraint graph");
     return node_[o];
+  }
+
+  static std::size_t positionIn(const std::vector<ObjectId>& objects, ObjectId o) {
+    return static_cast<std::size_t>(std::find(objects.begin(), objects.end(), o) -
+                                    objects.begin());
+  }
+
+  // True iff the nodes of `mask` (positions into `successors`) induce no cycle: peels nodes
+  // without a successor in what is left until none is left (Kahn's algorithm on bit masks).
+  static bool acyclicWithin(const std::vector<std::uint64_t>& successors, std::uint64_t mask) {
+    for (bool peeled = true; mask && peeled;) {
+      peeled = false;
+      for (std::uint64_t rest = mask; rest; rest &= rest - 1) {
+        const int i = __builtin_ctzll(rest);
+        if ((successors[static_cast<std::size_t>(i)] & mask) == 0) {
+          mask &= ~(std::uint64_t{1} << i);
+          peeled = true;
+        }
+      }
+    }
+    return mask == 0;
+  }
+
+  // Removes from `component` (one strongly connected component), one at a time, the object
+  // with the most in- times out-edges among those still on a cycle, until none is; appends them.
+  void appendGreedyFeedbackSet(const std::vector<ObjectId>& component,
+                               std::vector<ObjectId>& out) const {
+    ConstraintGraph rest(component);
+    for (const auto& [a, b] : edges_)
+      if (positionIn(component, objects_[a]) < component.size() &&
+          positionIn(component, objects_[b]) < component.size())
+        rest.addEdge(objects_[a], objects_[b]);
+    while (true) {
+      std::vector<ObjectId> cyclic;
+      for (const std::vector<ObjectId>& c : rest.components())
+        if (c.size() > 1) cyclic.insert(cyclic.end(), c.begin(), c.end());
+      if (cyclic.empty()) return;
+      ObjectId best = cyclic.front();
+      std::size_t bestScore = 0;
+      for (ObjectId o : cyclic) {
+        std::size_t in = 0, outgoing = 0;
+        for (const auto& [u, v] : rest.edges()) {
+          in += v == o && positionIn(cyclic, u) < cyclic.size();
+          outgoing += u == o && positionIn(cyclic, v) < cyclic.size();
+        }
+        if (in * outgoing > bestScore) {
+          bestScore = in * outgoing;
+          best = o;
+        }
+      }
+      out.push_back(best);
+      std::vector<ObjectId> kept;
+      for (ObjectId o : rest.objects())
+        if (o != best) kept.push_back(o);
+      ConstraintGraph next(kept);
+      for (const auto& [u, v] : rest.edges())
+        if (u != best && v != best) next.addEdge(u, v);
+      rest = std::move(next);
+    }
   }
 
   std::vector<ObjectId> objects_;

@@ -26,8 +26,10 @@
 ///     target exists (against the current poses of all others) moves there, repeated while one
 ///     does;
 ///  2. else one object is parked: the candidates are the objects not parked before in this
-///     call of extend, those whose current pose lies on the most other Π first (leaving removes
-///     those constraint-graph edges), then by id; the first that has a feasible move to one of
+///     call of extend, those of a minimum feedback vertex set of the component's constraint
+///     graph first (parking them all leaves the rest in one order:
+///     ConstraintGraph::minimumFeedbackVertexSet()), then those whose current pose lies on the
+///     most other Π (leaving removes those constraint-graph edges), then by id; the first that has a feasible move to one of
 ///     the `parkingPoses` poses nearest it (then by id) among the reachable poses of its type
 ///     that overlap no current or target pose of any object and that no other Π touches, moves
 ///     there;
@@ -46,6 +48,7 @@
 /// Applications", WAFR 2012.
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -286,14 +289,25 @@ class FMRS : public Primitive {
       if (paths[j].found) touched[j] = space_.moveLabels(paths[j].move, clear);
 
     std::vector<std::size_t> blocked(objects.size(), 0);  // other paths over each current pose
+    std::vector<std::vector<PoseId>> labels(objects.size());
     std::vector<std::size_t> candidates;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       for (std::size_t j = 0; j < objects.size(); ++j)
         blocked[i] += j != i && onPath(run.current[objects[i]], paths[j]);
+      if (paths[i].found) labels[i] = paths[i].labels;
       if (!run.parked[objects[i]]) candidates.push_back(i);
     }
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [&](std::size_t a, std::size_t b) { return blocked[a] > blocked[b]; });
+    // The objects whose parking leaves the rest in one order: a minimum feedback vertex set.
+    const std::vector<ObjectId> breakers =
+        ConstraintGraph::fromLabels(objects, labels, run.current, run.target)
+            .minimumFeedbackVertexSet(kFeedbackChecks)
+            .objects;
+    const auto breaks = [&](std::size_t i) {
+      return std::binary_search(breakers.begin(), breakers.end(), objects[i]);
+    };
+    std::stable_sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) {
+      return std::make_pair(breaks(a), blocked[a]) > std::make_pair(breaks(b), blocked[b]);
+    });
     for (std::size_t i : candidates) {
       const ObjectId o = objects[i];
       for (PoseId pose : parkingPoses(run.current[o], i, clear, touched)) {
@@ -359,6 +373,10 @@ class FMRS : public Primitive {
     for (ObjectId o : objects) in[o] = true;
     return in;
   }
+
+  // Subset checks of the feedback vertex set of a parking choice: exact for the cycles of up to
+  // about 20 objects that parking meets, a bound on its cost beyond.
+  static constexpr std::uint64_t kFeedbackChecks = 1u << 16;
 
   ManipulationSpace& space_;
   FmrsOptions options_;

@@ -119,6 +119,8 @@ class ArmSpace final : public ManipulationSpace {
   /// once if they are not cached yet; any other segment (a shortcut, a move read from a file) is
   /// checked geometrically.
   std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) override;
+  bool motionClear(const Move& move, bool holding, const Eigen::VectorXd& qa,
+                   const Eigen::VectorXd& qb, const std::vector<PoseId>& poses) override;
 
   /// The id of the pose of `type` at X_WO, adding it (with its grasp vertices, joined to the
   /// roadmap) if the pool does not have it. Cached labels are extended to it on their next use.

@@ -53,6 +53,13 @@ class ManipulationSpace {
   virtual MoveResult findMove(const MoveQuery& query, const Termination& termination) = 0;
   /// The poses among `poses` that collide with the move (sorted ascending).
   virtual std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) = 0;
+  /// True iff the straight motion qa -> qb is a valid motion of `move`'s arm (the arm holding
+  /// move.object in move.grasp if `holding`, else empty): within the joint limits, free of
+  /// self-collision and of the static obstacles, and clear of an object resting at each of
+  /// `poses`, with the same margins as the answers of findMove(). Used to shorten a move's
+  /// segments (planners/plan_improvement.hpp).
+  virtual bool motionClear(const Move& move, bool holding, const Eigen::VectorXd& qa,
+                           const Eigen::VectorXd& qb, const std::vector<PoseId>& poses) = 0;
 
   /// The reverse of a move is a valid move (from and to swapped, segments reversed).
   Move reverse(const Move& move) const { return move.reversed(); }

@@ -116,6 +116,8 @@ class PlanarSpace final : public ManipulationSpace {
   Eigen::Vector2d posePosition(PoseId pose) const override;
   MoveResult findMove(const MoveQuery& query, const Termination& termination) override;
   std::vector<PoseId> moveLabels(const Move& move, const std::vector<PoseId>& poses) override;
+  bool motionClear(const Move& move, bool holding, const Eigen::VectorXd& qa,
+                   const Eigen::VectorXd& qb, const std::vector<PoseId>& poses) override;
 
   /// Appends a pose to the pool (with its grasp vertices joined to the roadmap) and returns its
   /// id. Cached labels are extended to it on their next use.

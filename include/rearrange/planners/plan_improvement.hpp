@@ -1,0 +1,185 @@
+#pragma once
+/// @file
+/// Plan improvement: after a first solution, fewer object moves and shorter arm motions for the
+/// same rearrangement, within a time budget.
+///
+/// @par Short description
+/// 1. Arrangement shortcuts. A plan of m moves passes the arrangements α_0 = αI, ..., α_m = αF.
+///    Any pair i < j whose arrangements differ in fewer objects than j - i may be joined by
+///    fewer moves: a complete-mode call of the shortcut primitive (fmRS) from α_i to α_j moves
+///    each differing object once, so when it succeeds moves i..j-1 are replaced by those
+///    |diff(α_i, α_j)|. Pairs are tried by the most moves they could save (ties: fewer
+///    differing objects, then earlier i); a pair of arrangements is never tried twice; after a
+///    success the pairs are recomputed on the new plan. When no pair is left, postProcessPlan()
+///    (bring an object's moves together, merge and drop them) runs, and if it changed the plan
+///    the pairs are tried again. This is the shortcutting of sampling-based motion planners
+///    applied to the path through arrangement space.
+/// 2. Motion shortcuts. In each segment of each move, random pairs of waypoints are joined by a
+///    straight joint-space motion when ManipulationSpace::motionClear() says it is valid with the
+///    objects where they are during that move (the moved object's own pose too in the transits),
+///    and the waypoints between are dropped (OMPL's PathSimplifier::reduceVertices). The first
+///    and last edge of a transfer and the approach edge of each transit (the straight motions
+///    between grasp and pre-grasp) are kept.
+/// Every change keeps the plan executable from the same start to the same goal, so the plan
+/// improved so far is returned whenever the termination condition says stop. The first phase
+/// stops at `arrangementShare` of the budget so the second always gets time.
+///
+/// @par External documentation
+/// R. Geraerts, M. H. Overmars, "Creating High-quality Paths for Motion Planning", IJRR 2007
+/// (shortcutting); I. A. Sucan, M. Moll, L. E. Kavraki, "The Open Motion Planning Library",
+/// IEEE RAM 2012 (PathSimplifier).
+
+#include <algorithm>
+#include <cstdint>
+#include <set>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "rearrange/core/counters.hpp"
+#include "rearrange/core/plan.hpp"
+#include "rearrange/core/rng.hpp"
+#include "rearrange/core/termination.hpp"
+#include "rearrange/planners/plan_postprocess.hpp"
+#include "rearrange/primitives/move_check.hpp"
+#include "rearrange/primitives/primitive.hpp"
+
+namespace rearrange {
+
+/// Settings of improvePlan().
+struct ImproveOptions {
+  double seconds = 0.0;  ///< the time budget (0: no improvement)
+  /// Share of the budget after which the arrangement shortcuts stop, in [0, 1].
+  double arrangementShare = 0.7;
+  /// Motion shortcuts: a segment stops after this many failed attempts in a row per waypoint.
+  double motionAttemptsPerWaypoint = 1.0;
+};
+
+/// What improvePlan() did.
+struct ImproveReport {
+  std::uint64_t shortcutsTried = 0;  ///< arrangement pairs given to the shortcut primitive
+  std::uint64_t shortcutsTaken = 0;  ///< of those, the ones that shortened the plan
+  std::uint64_t motionChecks = 0;    ///< straight motions checked for motion shortcuts
+  std::uint64_t waypointsRemoved = 0;
+  SearchCounters counters;  ///< the queries of the shortcut primitive and of postProcessPlan
+};
+
+/// The arrangements a plan passes: α_0 = start, α_i after moves[i - 1].
+inline std::vector<Arrangement> planArrangements(const Arrangement& start,
+                                                 const std::vector<Move>& moves) {
+  std::vector<Arrangement> out{start};
+  out.reserve(moves.size() + 1);
+  for (const Move& m : moves) {
+    out.push_back(out.back());
+    out.back()[m.object] = m.to;
+  }
+  return out;
+}
+
+/// Phase 1 of the file comment on `moves` (executable from `start`): the arrangement
+/// shortcuts and postProcessPlan(), until none applies or `termination` says stop.
+inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
+                                 const Arrangement& start, std::vector<Move>& moves,
+                                 const Termination& termination, ImproveReport& report) {
+  std::set<std::pair<std::vector<PoseId>, std::vector<PoseId>>> tried;
+  const auto key = [](const Arrangement& a) {
+    std::vector<PoseId> ids;
+    for (ObjectId o = 0; o < static_cast<ObjectId>(a.size()); ++o) ids.push_back(a[o]);
+    return ids;
+  };
+  while (!termination.shouldStop()) {
+    const std::vector<Arrangement> at = planArrangements(start, moves);
+    // (moves saved, differing objects, i, j), best first.
+    std::vector<std::tuple<std::size_t, std::size_t, std::size_t, std::size_t>> pairs;
+    for (std::size_t i = 0; i < at.size(); ++i)
+      for (std::size_t j = i + 2; j < at.size(); ++j) {
+        const std::size_t differing = at[i].differingObjects(at[j]).size();
+        if (differing < j - i && !tried.count({key(at[i]), key(at[j])}))
+          pairs.emplace_back(j - i - differing, differing, i, j);
+      }
+    std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
+      return std::make_tuple(std::get<0>(b), std::get<1>(a), std::get<2>(a)) <
+             std::make_tuple(std::get<0>(a), std::get<1>(b), std::get<2>(b));
+    });
+    bool shortened = false;
+    for (const auto& [saved, differing, i, j] : pairs) {
+      if (termination.shouldStop()) return;
+      tried.insert({key(at[i]), key(at[j])});
+      ++report.shortcutsTried;
+      ExtendResult r = shortcut.extend(at[i], at[j], false, termination);
+      report.counters += r.counters;
+      if (!r.complete || r.moves.size() >= j - i) continue;
+      moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(i),
+                  moves.begin() + static_cast<std::ptrdiff_t>(j));
+      moves.insert(moves.begin() + static_cast<std::ptrdiff_t>(i), r.moves.begin(),
+                   r.moves.end());
+      ++report.shortcutsTaken;
+      shortened = true;
+      break;
+    }
+    if (shortened) continue;
+    const std::size_t before = moves.size();
+    moves = postProcessPlan(space, start, Plan{moves}, report.counters, termination).moves;
+    if (moves.size() == before) return;
+  }
+}
+
+/// Phase 2 of the file comment on `moves` (executable from `start`), drawing from `rng`.
+inline void shortcutMotions(ManipulationSpace& space, const Arrangement& start,
+                            std::vector<Move>& moves, Rng& rng, const ImproveOptions& options,
+                            const Termination& termination, ImproveReport& report) {
+  Arrangement at = start;
+  for (Move& move : moves) {
+    std::vector<PoseId> others = otherPoses(at, move.object);
+    // Waypoints lo..hi of a segment may be joined: a segment's approach edges are kept.
+    const auto shorten = [&](JointPath& path, bool holding, std::size_t lo, std::size_t hi,
+                             const std::vector<PoseId>& poses) {
+      const double patience = options.motionAttemptsPerWaypoint * static_cast<double>(path.size());
+      for (double failures = 0; failures < patience && hi >= lo + 2;) {
+        if (termination.shouldStop()) return;
+        std::size_t i = lo + rng.index(hi - lo + 1), j = lo + rng.index(hi - lo + 1);
+        if (i > j) std::swap(i, j);
+        if (j < i + 2) continue;
+        ++report.motionChecks;
+        if (!space.motionClear(move, holding, path[i], path[j], poses)) {
+          failures += 1;
+          continue;
+        }
+        path.erase(path.begin() + static_cast<std::ptrdiff_t>(i + 1),
+                   path.begin() + static_cast<std::ptrdiff_t>(j));
+        report.waypointsRemoved += j - i - 1;
+        hi -= j - i - 1;
+        failures = 0;
+      }
+    };
+    std::vector<PoseId> withOwn = others;
+    withOwn.push_back(move.from);
+    if (move.transitIn.size() >= 3)
+      shorten(move.transitIn, false, 0, move.transitIn.size() - 2, withOwn);
+    if (move.transfer.size() >= 4)
+      shorten(move.transfer, true, 1, move.transfer.size() - 2, others);
+    withOwn.back() = move.to;
+    if (move.transitOut.size() >= 3)
+      shorten(move.transitOut, false, 1, move.transitOut.size() - 1, withOwn);
+    at[move.object] = move.to;
+  }
+}
+
+/// `plan` (executable from `start`) improved as the file comment says within
+/// `termination` and options.seconds, the arrangement shortcuts made by `shortcut` (a
+/// primitive whose complete mode moves each differing object once: fmRS), the motion
+/// shortcuts drawing from `rng`. What was done is added to `report`.
+/// @throws Error (InvalidArgument) if `plan` is not executable from `start`.
+inline Plan improvePlan(ManipulationSpace& space, Primitive& shortcut, const Arrangement& start,
+                        const Plan& plan, Rng& rng, const ImproveOptions& options,
+                        const Termination& termination, ImproveReport& report) {
+  std::vector<Move> moves = plan.moves;
+  if (options.seconds <= 0.0 || moves.empty()) return Plan{std::move(moves)};
+  const Termination budget = termination.withTimeLimit(options.seconds);
+  shortcutArrangements(space, shortcut, start, moves,
+                       budget.withTimeLimit(options.arrangementShare * options.seconds), report);
+  shortcutMotions(space, start, moves, rng, options, budget, report);
+  return Plan{std::move(moves)};
+}
+
+}  // namespace rearrange

@@ -1,0 +1,156 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "rearrange/planners/birrt.hpp"
+#include "rearrange/planners/method_factory.hpp"
+#include "rearrange/planners/plan_improvement.hpp"
+#include "rearrange/primitives/fmrs.hpp"
+#include "rearrange/primitives/move_reference.hpp"
+#include "rearrange/primitives/pick_place.hpp"
+#include "rearrange/space/planar_scenes.hpp"
+#include "rearrange/space/planar_space.hpp"
+
+using namespace rearrange;
+
+namespace {
+
+constexpr double kUntilConverged = std::numeric_limits<double>::infinity();
+
+// A long plan of `p`: Bi-RRT with pick-and-place, whose random buffers move objects often.
+Plan longPlan(PlanarSpace& space, const PlanarProblem& p, std::uint64_t seed) {
+  PickPlace pp(space);
+  BiRRTOptions options;
+  options.postProcess = false;
+  BiRRT birrt(space, pp, seed, options);
+  EXPECT_EQ(birrt.solve(p.instance, Termination::afterSeconds(60)), PlannerStatus::ExactSolution);
+  return birrt.plan();
+}
+
+Plan improved(PlanarSpace& space, const PlanarProblem& p, const Plan& plan, std::uint64_t seed,
+              ImproveReport& report) {
+  FMRS fmrs(space);
+  Rng rng(seed);
+  ImproveOptions options;
+  options.seconds = kUntilConverged;
+  return improvePlan(space, fmrs, p.instance.start, plan, rng, options, Termination::never(),
+                     report);
+}
+
+double pathLength(const Plan& plan) {
+  double length = 0.0;
+  for (const Move& m : plan.moves)
+    for (const JointPath* path : {&m.transitIn, &m.transfer, &m.transitOut})
+      for (std::size_t i = 0; i + 1 < path->size(); ++i)
+        length += ((*path)[i + 1] - (*path)[i]).norm();
+  return length;
+}
+
+}  // namespace
+
+// Trading two objects in a dead-end corridor takes four moves (each object out and in again);
+// random pick-and-place plans take more, and their improvement must reach the four.
+TEST(PlanImprovement, ReachesTheFourMovesOfTheCorridorSwap) {
+  const PlanarProblem p = planarCorridorSwap();
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    PlanarSpace space(p.scene);
+    const Plan first = longPlan(space, p, seed);
+    ImproveReport report;
+    const Plan out = improved(space, p, first, seed, report);
+    EXPECT_EQ(out.moves.size(), 4u) << "seed " << seed << ", first solution "
+                                    << first.moves.size() << " moves";
+    EXPECT_EQ(space.checkPlan(p.instance, out), std::nullopt) << "seed " << seed;
+  }
+}
+
+// Rotating k objects in a dead-end corridor takes 2k moves: every object must leave it before
+// the one at the mouth reaches the deep end, and come back.
+TEST(PlanImprovement, ReachesTheTwoKMovesOfTheCorridorCycle) {
+  for (int k : {3, 4}) {
+    const PlanarProblem p = planarCorridorCycle(k);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      PlanarSpace space(p.scene);
+      const Plan first = longPlan(space, p, seed);
+      ImproveReport report;
+      const Plan out = improved(space, p, first, seed, report);
+      EXPECT_EQ(out.moves.size(), static_cast<std::size_t>(2 * k))
+          << "k " << k << " seed " << seed << ", first solution " << first.moves.size();
+      EXPECT_EQ(space.checkPlan(p.instance, out), std::nullopt) << "k " << k << " seed " << seed;
+    }
+  }
+}
+
+// The motion shortcuts drop waypoints, shorten the gripper's path and keep the plan valid.
+TEST(PlanImprovement, MotionShortcutsShortenPathsAndKeepThePlanValid) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const PlanarProblem p = planarClutteredField(5, seed);
+    PlanarSpace space(p.scene);
+    FMRS fmrs(space);
+    BiRRT birrt(space, fmrs, seed);
+    ASSERT_EQ(birrt.solve(p.instance, Termination::afterSeconds(60)),
+              PlannerStatus::ExactSolution);
+    ImproveReport report;
+    const Plan out = improved(space, p, birrt.plan(), seed, report);
+    EXPECT_GT(report.waypointsRemoved, 0u) << "seed " << seed;
+    EXPECT_LE(out.moves.size(), birrt.plan().moves.size());
+    EXPECT_LT(pathLength(out), pathLength(birrt.plan())) << "seed " << seed;
+    EXPECT_EQ(space.checkPlan(p.instance, out), std::nullopt) << "seed " << seed;
+    for (const Move& m : out.moves) {
+      // The approach edges stay: every segment still ends where it did.
+      ASSERT_GE(m.transitIn.size(), 2u);
+      EXPECT_EQ(m.transitIn.back(), space.graspConfiguration(m.from, m.grasp));
+    }
+  }
+}
+
+// The improvement stops when told to and still returns a valid plan.
+TEST(PlanImprovement, AStoppedImprovementReturnsAValidPlan) {
+  const PlanarProblem p = planarCorridorCycle(4);
+  PlanarSpace space(p.scene);
+  const Plan first = longPlan(space, p, 2);
+  FMRS fmrs(space);
+  Rng rng(2);
+  ImproveOptions options;
+  options.seconds = kUntilConverged;
+  ImproveReport report;
+  const Plan out = improvePlan(space, fmrs, p.instance.start, first, rng, options,
+                               Termination::afterWork(0), report);
+  EXPECT_EQ(out.moves.size(), first.moves.size());
+  EXPECT_EQ(report.shortcutsTried, 0u);
+  EXPECT_EQ(space.checkPlan(p.instance, out), std::nullopt);
+}
+
+// Every method built by the factory improves its first solution when asked, and reports both.
+TEST(PlanImprovement, MethodsReportTheFirstSolutionBesideTheImprovedOne) {
+  const PlanarProblem p = planarCorridorCycle(3);
+  PlanarSpace space(p.scene);
+  MethodOptions options;
+  options.improve.seconds = kUntilConverged;
+  const std::unique_ptr<TaskPlanner> planner = makeMethod("birrt-pp", space, 3, options);
+  ASSERT_EQ(planner->solve(p.instance, Termination::afterSeconds(60)),
+            PlannerStatus::ExactSolution);
+  const PlannerData data = planner->data();
+  EXPECT_GE(data.firstSolutionMoves, planner->plan().moves.size());
+  EXPECT_EQ(planner->plan().moves.size(), 6u);
+  EXPECT_GT(data.firstSolutionSeconds, 0.0);
+  EXPECT_GE(data.improveSeconds, 0.0);
+  EXPECT_EQ(space.checkPlan(p.instance, planner->plan()), std::nullopt);
+}
+
+// The reference of the corridor cycle: all k objects move, and the constraint graph of their
+// first MCR moves is one cycle that one buffered object breaks.
+TEST(PlanImprovement, MoveReferenceOfTheCorridorCycle) {
+  for (int k : {2, 3, 5}) {
+    const PlanarProblem p = planarCorridorCycle(k);
+    PlanarSpace space(p.scene);
+    const StartConstraints constraints = startConstraints(space, p.instance);
+    ASSERT_TRUE(constraints.allFound());
+    const MoveReference reference = moveReference(constraints);
+    EXPECT_EQ(reference.displaced, static_cast<std::size_t>(k));
+    EXPECT_TRUE(reference.buffered.exact);
+    EXPECT_GE(reference.buffered.objects.size(), 1u);
+    EXPECT_LE(reference.moves(), static_cast<std::size_t>(2 * k));
+  }
+}
