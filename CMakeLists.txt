@@ -37,6 +37,7 @@ find_package(assimp REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(ompl REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 find_package(Boost 1.71 REQUIRED COMPONENTS graph)
 find_package(Threads REQUIRED)
 
@@ -112,7 +113,7 @@ foreach(layer IN LISTS REARRANGE_LAYERS)
 endforeach()
 
 # Third-party dependencies of each layer. PRIVATE ones stay out of the public headers (FCL and
-# assimp behind geometry's sources, urdfdom behind robot's, OMPL behind roadmap's).
+# assimp behind geometry's sources, urdfdom and yaml-cpp behind robot's, OMPL behind roadmap's).
 function(rearrange_layer_deps layer)
   cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE;PRIVATE_INCLUDES" ${ARGN})
   get_target_property(_type rearrange_${layer} TYPE)
@@ -127,8 +128,9 @@ rearrange_layer_deps(core PUBLIC Eigen3::Eigen Threads::Threads)
 rearrange_layer_deps(geometry PRIVATE fcl assimp::assimp)
 rearrange_layer_deps(collision PRIVATE fcl)
 rearrange_layer_deps(world PUBLIC nlohmann_json::nlohmann_json)
-# tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses.
-rearrange_layer_deps(robot PRIVATE urdfdom::urdfdom_model rearrange_deps::tinyxml)
+# tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses; yaml-cpp
+# reads MoveIt's joint_limits.yaml.
+rearrange_layer_deps(robot PRIVATE urdfdom::urdfdom_model rearrange_deps::tinyxml yaml-cpp)
 rearrange_layer_deps(roadmap PRIVATE rearrange_deps::ompl)
 rearrange_layer_deps(primitives PUBLIC Boost::graph)
 

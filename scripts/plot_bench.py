@@ -15,6 +15,7 @@ has the same marker, hollow, on another line style. Titles give the runs per cel
 import csv
 import math
 import os
+import re
 import statistics
 import sys
 import zlib
@@ -225,6 +226,10 @@ def main():
         return 2
     runs = defaultdict(list)
     for r in rows:
+        # Figures are named after the environment: a name from the file is a label, never a path.
+        if not re.fullmatch(r"[A-Za-z0-9_-]+", r["env"]):
+            sys.stderr.write(f"{path}: env {r['env']!r} is not an environment name\n")
+            return 2
         # As the summary tables name a method: " [exact]" when its MCR queries were exact.
         method = r["method"] + (EXACT_SUFFIX if r.get("mcr") == "exact" else "")
         runs[(r["env"], method, int(r["objects"]))].append(r)

@@ -18,6 +18,7 @@ PACKAGES=(
   clang libclang-rt-dev llvm
   chromium-headless-shell fonts-dejavu-core
   parallel
+  libyaml-cpp-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

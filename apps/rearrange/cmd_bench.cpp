@@ -41,6 +41,7 @@ struct BenchOptions {
   std::string objects;
   std::string methods = "all";
   std::string mcr = "greedy";
+  double improveSeconds = kDefaultImproveSeconds;
   int runs = 15;
   double timeLimit = 10.0;
   std::uint64_t workLimit = 0;
@@ -84,13 +85,16 @@ std::pair<int, int> parseShard(const std::string& text) {
 }
 
 // The output folder can be made and every report in it written (a FIFO or a device where a report
-// goes is refused now, not after the benchmark).
+// goes, or a name too long, is refused now, not after the benchmark). A folder still to be made
+// holds no file yet, but its reports' names are checked all the same.
 void checkReportFolder(const std::string& dir,
                        const std::vector<std::pair<std::string, int>>& cells) {
   checkOutputDirectory(dir);
-  if (!fs::is_directory(dir)) return;
-  for (const std::string& file : bench::reportFiles(cells))
-    checkOutputFile((fs::path(dir) / file).string());
+  const bool exists = fs::is_directory(dir);
+  for (const std::string& file : bench::reportFiles(cells)) {
+    const std::string path = (fs::path(dir) / file).string();
+    exists ? checkOutputFile(path) : checkOutputName(path);
+  }
 }
 
 std::string localTime() {
@@ -120,9 +124,32 @@ void sortRecords(std::vector<RunRecord>& records) {
   });
 }
 
+// The runs of DIR/runs.json. Report and plot files are named after a run's environment, so
+// every name a run holds must be one this program knows: a name from a file is a label, never a
+// path ("../x" or "/x" would write outside --out).
 bench::BenchmarkRuns readRuns(const std::string& dir) {
   const std::string path = (fs::path(dir) / "runs.json").string();
-  return bench::runsFromJson(readTextFile(path), path);
+  bench::BenchmarkRuns runs = bench::runsFromJson(readTextFile(path), path);
+  const std::vector<std::string>& envs = bench::environmentNames();
+  for (std::size_t i = 0; i < runs.records.size(); ++i) {
+    const RunRecord& r = runs.records[i];
+    const std::string at = "runs[" + std::to_string(i) + "].";
+    if (std::find(envs.begin(), envs.end(), r.env) == envs.end())
+      throw Error(ErrorKind::UnknownName, path,
+                  at + "env: '" + r.env + "' is not an environment; choose " + joinedNames(envs));
+    if (!rearrange::isMethod(r.method))
+      throw Error(ErrorKind::UnknownName, path,
+                  at + "method: '" + r.method + "' is not a method; choose " +
+                      joinedNames(rearrange::methodNames()));
+    const bool strategy = r.mcr == mcr::strategyName(mcr::Strategy::Greedy) ||
+                          r.mcr == mcr::strategyName(mcr::Strategy::Exact);
+    if (rearrange::usesMcr(r.method) ? !strategy : !r.mcr.empty())
+      throw Error(ErrorKind::Schema, path,
+                  at + "mcr: '" + r.mcr + "' is not " +
+                      (rearrange::usesMcr(r.method) ? "greedy or exact" : "empty") + " for " +
+                      r.method);
+  }
+  return runs;
 }
 
 void plot(const std::string& dir) {
@@ -178,7 +205,7 @@ int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::str
     args.insert(args.end(),
                 {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
                  (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
-    children.push_back(startProcess(args, ChildStdout::Discard));
+    children.push_back(startProcess(args, ChildStdout::Discard, Tie::ToParent));
   }
   int worst = 0;
   for (pid_t pid : children) {
@@ -254,9 +281,14 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     throw Error(ErrorKind::InvalidArgument, "--view", "needs an output folder (--out)");
   if (opt.view) checkOutputDirectory((fs::path(opt.out) / "views").string());
   if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
+  // Planar instances have no scene, hence no problem file (PlanarBenchmarkEnvironment).
+  if (!opt.emitProblems.empty() && std::find(envs.begin(), envs.end(), "planar") != envs.end())
+    throw Error(ErrorKind::InvalidArgument, "--emit-problems",
+                "the planar environment has no problem-file format; choose arm environments");
   const std::vector<std::string> methods = rearrange::parseMethodList(opt.methods);
   rearrange::MethodOptions methodOptions;
   methodOptions.mcr = rearrange::parseMcrStrategy(opt.mcr);
+  methodOptions.improve.seconds = opt.improveSeconds;
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
@@ -273,6 +305,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     request.shardIndex = shard.first;
     request.shardCount = shard.second;
     bench::checkRequest(request);
+    bench::checkObjectCounts(name, request.objectCounts);
     requests.push_back(request);
   }
   if (!opt.out.empty()) {
@@ -297,6 +330,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   protocol.workLimit = opt.workLimit;
   protocol.runsPerCell = opt.runs;
   protocol.roadmapVertices = opt.vertices;
+  protocol.improveSeconds = opt.improveSeconds;
   info.protocols = {protocol};
   std::cerr << "MCR queries (fmrs, prm-fmrs, birrt-fmrs): "
             << rearrange::mcr::strategyName(methodOptions.mcr) << "\n";
@@ -441,6 +475,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--mcr", options->mcr,
                   "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
       ->capture_default_str();
+  addImproveOption(*cmd, options->improveSeconds);
   addInteger(*cmd, "--runs", options->runs, "Runs (instances) per k", 1, 1000000);
   addSeconds(*cmd, "--time-limit", options->timeLimit, "Seconds per run (0 or inf: no limit)");
   addInteger(*cmd, "--work-limit", options->workLimit,

@@ -1,6 +1,7 @@
 // `rearrange export PROBLEM.json PLAN.json --format trajectory|csv --out FILE`: a plan as a timed
 // joint trajectory of the whole robot (trajectory/joint_trajectory.hpp): every URDF joint by name,
-// time_from_start from the URDF velocity limits, attach and detach events with the grasp
+// positions, velocities and accelerations timed time-optimally within the velocity and
+// acceleration limits (robot/joint_limits.hpp), attach and detach events with the grasp
 // transform. The plan is replayed by the PlanValidator first; an invalid plan is not exported.
 // The last line of stdout is one JSON object. Exit codes: 0 written, 1 the plan is invalid
 // (nothing written), 2 bad input.
@@ -28,6 +29,7 @@ struct ExportOptions {
   std::string format = "trajectory";
   std::string out;
   double velocityScale = 1.0;
+  double accelerationScale = 1.0;
 };
 
 int run(const ExportOptions& o) {
@@ -51,6 +53,7 @@ int run(const ExportOptions& o) {
   }
   trajectory::TrajectoryOptions options;
   options.velocityScale = o.velocityScale;
+  options.accelerationScale = o.accelerationScale;
   const trajectory::JointTrajectory t = trajectory::makeTrajectory(*setup, problem, file, options);
   writeFileAtomically(o.out, o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t));
   const double seconds =
@@ -84,7 +87,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
       ->check(CLI::IsMember({"trajectory", "csv"}));
   sub->add_option("--out", options->out, "Output file")->required();
   addReal(*sub, "--velocity-scale", options->velocityScale,
-          "Fraction of the URDF velocity limits to use, in (0, 1]", 1e-3, 1.0);
+          "Fraction of the velocity limits to use, in (0, 1]", 1e-3, 1.0);
+  addReal(*sub, "--acceleration-scale", options->accelerationScale,
+          "Fraction of the acceleration limits to use, in (0, 1]", 1e-3, 1.0);
   return [options] { return run(*options); };
 });
 

@@ -3,7 +3,7 @@
 // replays the plan with the PlanValidator and, if it is solved and valid, writes it (atomically)
 // to --out. Progress goes to stderr; the last line of stdout is one JSON object (solved, valid,
 // method, mcr, status, moves, seconds, first_moves and first_seconds (the first solution, before
-// --improve shortened it), labels_computed: the labels the searches computed on
+// --improve shortened it), duration (seconds of arm motion as `export` times it), labels_computed: the labels the searches computed on
 // request, about one per edge reached, kept in the cache afterwards, ...). Exit codes: 0 solved
 // and valid, 1 not solved, 2 bad input, 3 a plan the validator rejected (nothing is written
 // then).
@@ -20,6 +20,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
+#include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
 
@@ -95,6 +96,8 @@ int run(const SolveOptions& o) {
         validator.validate(instance, planner->plan(), space->posePool(), names);
     out["valid"] = report.valid();
     out["states_checked"] = report.statesChecked;
+    out["duration"] = trajectory::planDuration(planner->plan(),
+                                               trajectory::timingLimits(space->setup()));
     if (report.valid()) {
       code = 0;
       if (!o.out.empty()) {

@@ -36,6 +36,7 @@ struct ViewOptions {
   bool explain = false;
   double fps = viz::ViewerInput().fps;
   double velocityScale = 1.0;
+  double accelerationScale = 1.0;
 };
 
 /// True iff the JSON file at `path` is a problem (it has "objects"); a scene otherwise. A file
@@ -117,6 +118,7 @@ int run(const ViewOptions& o) {
       const world::PlanFile file = world::readPlan(o.plan);
       trajectory::TrajectoryOptions options;
       options.velocityScale = o.velocityScale;
+      options.accelerationScale = o.accelerationScale;
       timed.emplace(trajectory::makeTrajectory(*setup, *problem, file, options));
       view.trajectory = &*timed;
       const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(),
@@ -170,8 +172,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
              kMaxRoadmapVertices);
   addReal(*sub, "--fps", options->fps, "Animation frames per second of plan time", 1.0, 120.0);
   addReal(*sub, "--velocity-scale", options->velocityScale,
-          "Fraction of the URDF velocity limits the animation's timing uses, in (0, 1]", 1e-3,
-          1.0);
+          "Fraction of the velocity limits the animation's timing uses, in (0, 1]", 1e-3, 1.0);
+  addReal(*sub, "--acceleration-scale", options->accelerationScale,
+          "Fraction of the acceleration limits the animation's timing uses, in (0, 1]", 1e-3, 1.0);
   return [options] { return run(*options); };
 });
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "command.hpp"
+#include "process.hpp"
 #include "rearrange/core/error.hpp"
 
 namespace rearrange::cli {
@@ -62,6 +63,7 @@ class PrintableStreambuf : public std::streambuf {
 }  // namespace rearrange::cli
 
 int main(int argc, char** argv) {
+  rearrange::cli::dieWithParent();
   rearrange::cli::PrintableStreambuf out(std::cout.rdbuf()), err(std::cerr.rdbuf());
   std::cout.rdbuf(&out);
   std::cerr.rdbuf(&err);

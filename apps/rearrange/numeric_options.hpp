@@ -124,9 +124,10 @@ inline CLI::Option* addSeconds(CLI::App& app, const std::string& name, double& t
       ->default_str(shown.str());
 }
 
-/// The improvement budget `solve` and `bench` give a first solution by default: on the shelf at
-/// 12 objects the arrangement shortcuts converge in about this time (benchmarks/RESULTS.md).
-constexpr double kDefaultImproveSeconds = 5.0;
+/// The improvement budget `solve` and `bench` give a first solution by default (always within the
+/// time limit): on the shelf at 12 objects the arrangement shortcuts converged in 2.5 to 25 s
+/// (benchmarks/RESULTS.md), on smaller problems in well under a second.
+constexpr double kDefaultImproveSeconds = 30.0;
 
 /// `--improve SEC`: the time the method may spend improving its first solution
 /// (planners/plan_improvement.hpp), within its time limit.

@@ -1,15 +1,19 @@
 #pragma once
 // Starting child processes. Every process the CLI starts goes through startProcess(): the
 // program and its arguments are an argument vector handed to posix_spawn, never a command line,
-// so no user-supplied string (an output folder, a file name) ever reaches a shell.
+// so no user-supplied string (an output folder, a file name) ever reaches a shell. A child
+// started tied to its parent (the `bench --jobs` shards) dies with it, however the parent ends.
 
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <fcntl.h>
 
 #include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -23,13 +27,37 @@ namespace rearrange::cli {
 /// Where a child's standard output goes.
 enum class ChildStdout { Inherit, ToStderr, Discard };
 
+/// Whether a child (this CLI) is to die with the process that started it.
+enum class Tie { None, ToParent };
+
+/// The environment variable that tells a tied child its parent's pid (dieWithParent()).
+constexpr const char* kParentVariable = "REARRANGE_PARENT_PID";
+
+/// Called first by the CLI: in a child started with Tie::ToParent, asks the kernel for SIGTERM
+/// when the parent ends (PR_SET_PDEATHSIG: a parent killed by SIGKILL included), and ends at
+/// once if the parent ended before the request was made.
+inline void dieWithParent() {
+  const char* parent = std::getenv(kParentVariable);
+  if (!parent) return;
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (std::to_string(::getppid()) != parent) std::raise(SIGTERM);
+}
+
 /// Starts `argv[0]` (an absolute path, or a name searched in PATH) with the arguments `argv`
-/// and returns its process id.
+/// and returns its process id. Only a Tie::ToParent child is told this process's pid.
 /// @throws Error(Io, argv[0]) if it cannot be started.
-inline pid_t startProcess(const std::vector<std::string>& argv, ChildStdout out) {
+inline pid_t startProcess(const std::vector<std::string>& argv, ChildStdout out,
+                          Tie tie = Tie::None) {
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const std::string name = std::string(kParentVariable) + "=";
+  std::string parent = name + std::to_string(::getpid());
+  std::vector<char*> env;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, name.c_str(), name.size()) != 0) env.push_back(*e);
+  if (tie == Tie::ToParent) env.push_back(parent.data());
+  env.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (out == ChildStdout::ToStderr) posix_spawn_file_actions_adddup2(&actions, 2, 1);
@@ -37,8 +65,8 @@ inline pid_t startProcess(const std::vector<std::string>& argv, ChildStdout out)
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   pid_t pid = -1;
   const int error = argv[0].find('/') == std::string::npos
-                        ? posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ)
-                        : posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+                        ? posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), env.data())
+                        : posix_spawn(&pid, args[0], &actions, nullptr, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0)
     throw Error(ErrorKind::Io, argv[0],

@@ -145,6 +145,7 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
   // whichever run queries first.
   space_->graph().prepareDistanceBounds();
   validator_.emplace(space_->setup().scenePtr(), space_->collisionChecker(), space_->home());
+  timing_ = trajectory::timingLimits(space_->setup());
   for (const auto& [type, X_WO] : environment.poses) {
     const PoseId id = space_->posePool().findPose(type, X_WO);
     if (id == kInvalidId || !contains(space_->reachablePoses(type), id))
@@ -181,8 +182,10 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-int ArmBenchmarkEnvironment::maxObjects() const {
-  return beer_ != kInvalidId ? kBeerObjects : static_cast<int>(goals_.size());
+std::pair<int, int> ArmBenchmarkEnvironment::objectCounts(const std::string& name) {
+  const BenchmarkLayout& layout = layoutNamed(name);
+  if (!layout.grid) return {kBeerObjects, kBeerObjects};
+  return {1, layout.grid->rows * layout.grid->columns};
 }
 
 Instance ArmBenchmarkEnvironment::makeInstance(int k, std::uint64_t seed) {
@@ -219,6 +222,10 @@ std::vector<std::string> ArmBenchmarkEnvironment::objectNames(const Instance& in
     names.push_back(instance.objectTypes[i] == beer_ ? std::string("beer")
                                                      : "c" + std::to_string(i));
   return names;
+}
+
+double ArmBenchmarkEnvironment::planDuration(const Plan& plan) const {
+  return trajectory::planDuration(plan, timing_);
 }
 
 std::optional<std::string> ArmBenchmarkEnvironment::validate(const Instance& instance,

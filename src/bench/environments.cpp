@@ -21,6 +21,20 @@ std::vector<int> defaultObjectCounts(const std::string& name) {
               "'" + name + "' is not an environment; choose " + joinedNames(environmentNames()));
 }
 
+void checkObjectCounts(const std::string& name, const std::vector<int>& counts) {
+  defaultObjectCounts(name);  // rejects unknown names with the list of valid ones
+  const auto [least, most] = name == "planar"
+                                 ? std::make_pair(1, PlanarBenchmarkEnvironment::kGoals)
+                                 : ArmBenchmarkEnvironment::objectCounts(name);
+  for (int k : counts)
+    if (k < least || k > most)
+      throw Error(ErrorKind::InvalidArgument, "--objects",
+                  "k = " + std::to_string(k) + " is out of range for " + name + " (" +
+                      (least == most ? std::to_string(least) + " objects only"
+                                     : std::to_string(least) + ".." + std::to_string(most)) +
+                      ")");
+}
+
 std::unique_ptr<Environment> makeEnvironment(const std::string& name,
                                              const EnvironmentOptions& options) {
   defaultObjectCounts(name);  // rejects unknown names with the list of valid ones

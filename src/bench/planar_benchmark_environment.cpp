@@ -12,6 +12,7 @@ constexpr double kObjectRadius = 0.035;
 constexpr double kGoalSpacing = 0.10;  // centre to centre: 3 cm gaps, the gripper (6 cm) cannot pass
 constexpr int kGoalRows = 4;
 constexpr int kGoalColumns = 4;
+static_assert(kGoalRows * kGoalColumns == PlanarBenchmarkEnvironment::kGoals);
 
 }  // namespace
 

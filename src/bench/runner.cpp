@@ -151,6 +151,7 @@ std::vector<RunRecord> runBenchmark(
           rec.solved = rec.valid;
           rec.moves = static_cast<int>(planner->plan().moves.size());
           rec.firstMoves = static_cast<int>(data.firstSolutionMoves);
+          rec.duration = env.planDuration(planner->plan());
           rec.planDigest = planDigest(planner->plan());
         }
         if (rec.solved && onPlan) onPlan(rec, instance, planner->plan());

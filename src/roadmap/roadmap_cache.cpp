@@ -1,5 +1,8 @@
 #include "rearrange/roadmap/roadmap_cache.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -8,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -242,13 +246,36 @@ void RoadmapCache::reject(const std::string& path, const std::string& why,
   report("cache: rejecting " + path + " (" + why + "); " + instead);
 }
 
+bool RoadmapCache::trusted() const {
+  struct stat st {};
+  // A directory that does not exist yet is made by the first save, for this user alone.
+  if (::stat(directory_.c_str(), &st) != 0) return true;
+  std::string why;
+  if (st.st_uid != ::geteuid()) {
+    why = "it is owned by another user (uid " + std::to_string(st.st_uid) + ")";
+  } else if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
+    std::ostringstream mode;
+    mode << std::oct << std::setw(4) << std::setfill('0') << (st.st_mode & 07777);
+    why = "others can write into it (mode " + mode.str() + "; chmod go-w to use it)";
+  } else {
+    return true;
+  }
+  static std::mutex mutex;
+  static std::set<std::string> warned;  // once per directory and process
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (warned.insert(directory_).second)
+    report("warning: cache: not using " + directory_ + ": " + why +
+           "; environments are built afresh and not saved");
+  return false;
+}
+
 bool RoadmapCache::readPayload(const std::string& path, const char* magic,
                                std::string& payload) const {
   std::error_code ec;
-  if (!fs::exists(path, ec)) return false;
+  if (!trusted() || !fs::exists(fs::symlink_status(path, ec))) return false;
   std::string bytes;
   try {
-    bytes = readTextFile(path);
+    bytes = readTextFile(path, Links::NoFollow);
   } catch (const Error& e) {
     report(std::string("cache: cannot read ") + e.what() + "; rebuilding");
     return false;
@@ -293,8 +320,9 @@ bool RoadmapCache::writeFile(const std::string& path, const char* magic,
     return false;
   };
   std::error_code ec;
-  fs::create_directories(directory_, ec);
+  if (fs::create_directories(directory_, ec)) fs::permissions(directory_, fs::perms::owner_all, ec);
   if (ec) return skip("cannot create the cache directory: " + ec.message());
+  if (!trusted()) return false;
   // Writers killed before their rename leave temporary files: reclaimed here, on the next write.
   removeStaleTemporaries(directory_);
   std::string header(kHeaderSize, '\0');
@@ -309,7 +337,7 @@ bool RoadmapCache::writeFile(const std::string& path, const char* magic,
   const std::uint64_t headerChecksum = Fnv1a().bytes(header.data(), 40).value();
   std::memcpy(header.data() + 40, &headerChecksum, 8);
   try {
-    writeFileAtomically(path, header + payload);
+    writeFileAtomically(path, header + payload, Links::NoFollow);
   } catch (const Error& e) {
     return skip(e.reason());
   }

@@ -21,6 +21,8 @@ struct PlanningDescription {
   std::vector<std::string> joints;  ///< empty: every movable joint of the chain
   std::map<std::string, double> fixedJoints;
   std::map<std::string, double> home;
+  /// Acceleration limits by joint name (JSON only; robot/joint_limits.hpp), each > 0.
+  std::map<std::string, double> accelerationLimits;
   /// Allowed-collision pairs (link, link, reason; the reason may be "").
   struct Pair {
     std::string link1, link2, reason;

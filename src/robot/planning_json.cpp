@@ -26,7 +26,7 @@ PlanningDescription readPlanningJson(const std::string& path) {
   const nlohmann::json document = world::readJsonFile(path);
   const world::JsonReader root(document, path);
   root.allowOnly({"description", "urdf", "package_paths", "group", "fixed_joints", "home",
-                  "allowed_collisions", "allowed_collisions_source"});
+                  "acceleration_limits", "allowed_collisions", "allowed_collisions_source"});
   const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
   auto resolve = [&](const std::string& p) {
     return std::filesystem::path(p).is_relative() ? (dir / p).lexically_normal().string() : p;
@@ -50,6 +50,12 @@ PlanningDescription readPlanningJson(const std::string& path) {
 
   if (const auto fixed = root.optionalField("fixed_joints")) d.fixedJoints = jointValues(*fixed);
   d.home = jointValues(root.field("home"));
+  if (const auto limits = root.optionalField("acceleration_limits")) {
+    if (!limits->json().is_object())
+      limits->fail(ErrorKind::Schema, "expected an object of joint accelerations (name: rad/s^2)");
+    for (auto it = limits->json().begin(); it != limits->json().end(); ++it)
+      d.accelerationLimits[it.key()] = limits->field(it.key()).positiveNumber();
+  }
 
   if (const auto pairs = root.optionalField("allowed_collisions")) {
     for (const world::JsonReader& pair : pairs->elements()) {

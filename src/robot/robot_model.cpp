@@ -11,6 +11,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
+#include "xml_bounds.hpp"
 
 namespace rearrange::robot {
 
@@ -376,6 +377,7 @@ RobotModel RobotModel::loadUrdf(const std::string& path,
 RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& source,
                                  const std::string& baseDirectory,
                                  const std::vector<std::string>& packageDirs) {
+  checkXmlBounds(xml, source);
   checkJointTree(xml, source);
   std::string messages;
   const urdf::ModelInterfaceSharedPtr urdf = parseQuietly(xml, messages);

@@ -13,6 +13,7 @@
 #include "planning_description.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "xml_bounds.hpp"
 
 namespace rearrange::robot {
 
@@ -102,6 +103,7 @@ std::string escaped(const std::string& text) {
 
 PlanningDescription readSrdf(const std::string& path) {
   const std::string text = readTextFile(path);
+  checkXmlBounds(text, path);
   const SrdfReader r(path);
   TiXmlDocument document;
   document.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);

@@ -1,8 +1,10 @@
 #include "rearrange/trajectory/joint_trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -43,62 +45,215 @@ Segment segmentNamed(const std::string& name) {
 
 const char* segmentName(Segment s) { return s == Segment::None ? "start" : validate::toString(s); }
 
+std::vector<double> values(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
 }  // namespace
 
-double edgeDuration(const robot::PlanningGroup& group, const Eigen::VectorXd& qa,
-                    const Eigen::VectorXd& qb, double velocityScale) {
-  double duration = 0.0;
-  for (int i = 0; i < group.dof(); ++i) {
-    const double limit = group.velocity()[i] * velocityScale;
-    if (limit > 0.0) duration = std::max(duration, std::abs(qb[i] - qa[i]) / limit);
+RestToRest::RestToRest(double distance, double maxSpeed, double maxAcceleration)
+    : distance_(distance), acceleration_(maxAcceleration) {
+  if (!(distance >= 0.0 && std::isfinite(distance) && maxSpeed > 0.0 && maxAcceleration > 0.0 &&
+        std::isfinite(maxAcceleration)))
+    throw Error(ErrorKind::InvalidArgument, "rest-to-rest profile",
+                "needs a finite distance >= 0, a speed limit > 0 and a finite acceleration limit "
+                "> 0, not " +
+                    std::to_string(distance) + ", " + std::to_string(maxSpeed) + ", " +
+                    std::to_string(maxAcceleration));
+  if (distance * maxAcceleration < maxSpeed * maxSpeed) {  // a triangle: no cruise
+    peak_ = std::sqrt(distance * maxAcceleration);
+  } else {
+    peak_ = maxSpeed;
+    // The max() keeps rounding from making a cruise of zero length negative.
+    cruiseTime_ = std::max(0.0, distance / maxSpeed - maxSpeed / maxAcceleration);
   }
+  accelerationTime_ = peak_ / maxAcceleration;
+}
+
+RestToRest::State RestToRest::at(double t) const {
+  const double end = duration();
+  if (!(t < end)) return {distance_, 0.0, 0.0};
+  if (t < accelerationTime_) return {0.5 * acceleration_ * t * t, acceleration_ * t, acceleration_};
+  if (t < decelerationStart())
+    return {0.5 * peak_ * accelerationTime_ + peak_ * (t - accelerationTime_), peak_, 0.0};
+  const double left = end - t;  // measured from the end, so that the end is reached exactly
+  return {distance_ - 0.5 * acceleration_ * left * left, acceleration_ * left, -acceleration_};
+}
+
+double RestToRest::timeAt(double s) const {
+  s = std::clamp(s, 0.0, distance_);
+  const double ramp = 0.5 * peak_ * accelerationTime_;  // the distance of each ramp
+  if (s <= ramp) return std::sqrt(2.0 * s / acceleration_);
+  if (s <= distance_ - ramp) return accelerationTime_ + (s - ramp) / peak_;
+  return duration() - std::sqrt(2.0 * (distance_ - s) / acceleration_);
+}
+
+TimingLimits timingLimits(const robot::PlanningGroup& group, const robot::JointLimits& limits,
+                          const TrajectoryOptions& options) {
+  for (const auto& [name, scale] :
+       {std::pair<const char*, double>{"velocity scale", options.velocityScale},
+        {"acceleration scale", options.accelerationScale}})
+    if (!(scale > 0.0 && scale <= 1.0))
+      throw Error(ErrorKind::InvalidArgument, name,
+                  "must be in (0, 1], not " + std::to_string(scale));
+  TimingLimits scaled;
+  scaled.velocity.resize(group.dof());
+  scaled.acceleration.resize(group.dof());
+  for (int i = 0; i < group.dof(); ++i) {
+    const int j = group.jointIndices()[i];
+    scaled.velocity[i] = limits.velocity[j] * options.velocityScale;
+    scaled.acceleration[i] = limits.acceleration[j] * options.accelerationScale;
+  }
+  return scaled;
+}
+
+TimingLimits timingLimits(const collision::ArmWorld& world, const TrajectoryOptions& options) {
+  return timingLimits(world.group(), robot::JointLimits::load(world.model(), world.planningFile()),
+                      options);
+}
+
+namespace {
+
+/// A waypoint this close (rad, Euclidean) to the previous point is the same point.
+constexpr double kSamePoint = 1e-9;
+/// Points closer in time (s) are one: times are written in whole nanoseconds.
+constexpr double kMinPointGap = 1e-8;
+
+/// One straight edge of the plan's path.
+struct Edge {
+  const Eigen::VectorXd* from = nullptr;
+  const Eigen::VectorXd* to = nullptr;
+  int move = 0;
+  Segment segment = Segment::None;
+  double length = 0.0;  ///< Euclidean, in joint space
+  double start = 0.0;   ///< where it starts along its piece
+  Eigen::VectorXd direction() const { return (*to - *from) / length; }
+  double end() const { return start + length; }
+};
+
+/// Consecutive collinear edges, run from rest to rest.
+struct Piece {
+  std::vector<Edge> edges;
+  RestToRest profile;
+};
+
+/// The plan's path cut into pieces (see the file comment), timed.
+struct TimedPath {
+  const Eigen::VectorXd* start = nullptr;  ///< the first waypoint; null for an empty plan
+  std::vector<Piece> pieces;
+  /// Per move, how many pieces come before its attach and before its detach.
+  std::vector<std::array<std::size_t, 2>> events;
+};
+
+/// The fastest motion along `edges` (length `length`) within `limits`.
+RestToRest fastest(const std::vector<Edge>& edges, double length, const TimingLimits& limits) {
+  double speed = std::numeric_limits<double>::infinity();
+  double acceleration = std::numeric_limits<double>::infinity();
+  for (const Edge& e : edges) {
+    const Eigen::VectorXd u = e.direction().cwiseAbs();
+    for (int i = 0; i < u.size(); ++i) {
+      if (!(u[i] > 0.0)) continue;
+      if (limits.velocity[i] > 0.0) speed = std::min(speed, limits.velocity[i] / u[i]);
+      acceleration = std::min(acceleration, limits.acceleration[i] / u[i]);
+    }
+  }
+  return RestToRest(length, speed, acceleration);
+}
+
+/// `source` names the plan in messages.
+TimedPath timedPath(const Plan& plan, const TimingLimits& limits, const std::string& source) {
+  const Eigen::Index dof = limits.velocity.size();
+  if (limits.acceleration.size() != dof || !(limits.acceleration.array() > 0.0).all())
+    throw Error(ErrorKind::InvalidArgument, "timing limits",
+                "needs as many acceleration limits as velocity limits, each > 0");
+  TimedPath path;
+  path.events.resize(plan.moves.size());
+  std::vector<Edge> open;  // the piece being built
+  const auto close = [&] {
+    if (open.empty()) return;
+    const RestToRest profile = fastest(open, open.back().end(), limits);
+    path.pieces.push_back({std::move(open), profile});
+    open.clear();
+  };
+  const Eigen::VectorXd* last = nullptr;
+  for (std::size_t m = 0; m < plan.moves.size(); ++m) {
+    const Move& move = plan.moves[m];
+    for (const auto& [segment, waypoints] :
+         {std::pair<Segment, const JointPath*>{Segment::TransitIn, &move.transitIn},
+          {Segment::Transfer, &move.transfer},
+          {Segment::TransitOut, &move.transitOut}}) {
+      for (const Eigen::VectorXd& q : *waypoints) {
+        if (q.size() != dof)
+          throw Error(ErrorKind::Mismatch, source,
+                      "move " + std::to_string(m) + " has a waypoint of " +
+                          std::to_string(q.size()) + " values for " + std::to_string(dof) +
+                          " joints");
+        if (!last) {
+          path.start = last = &q;
+          continue;
+        }
+        Edge edge{last, &q, static_cast<int>(m), segment, (q - *last).norm(), 0.0};
+        // An edge too short to give two distinct times, alone, adds nothing to the path.
+        if (!(edge.length > kSamePoint) ||
+            fastest({edge}, edge.length, limits).duration() < kMinPointGap)
+          continue;
+        if (!open.empty() &&
+            (edge.direction() - open.back().direction()).norm() > kCollinearTolerance)
+          close();
+        edge.start = open.empty() ? 0.0 : open.back().end();
+        open.push_back(edge);
+        last = &q;
+      }
+      // The gripper acts at rest.
+      if (segment == Segment::TransitOut) continue;
+      close();
+      path.events[m][segment == Segment::TransitIn ? 0 : 1] = path.pieces.size();
+    }
+  }
+  close();
+  return path;
+}
+
+}  // namespace
+
+double planDuration(const Plan& plan, const TimingLimits& limits) {
+  double duration = 0.0;
+  for (const Piece& piece : timedPath(plan, limits, "plan").pieces)
+    duration += piece.profile.duration();
   return duration;
 }
 
 JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options) {
-  if (!(options.velocityScale > 0.0 && options.velocityScale <= 1.0))
-    throw Error(ErrorKind::InvalidArgument, "velocity scale",
-                "must be in (0, 1], not " + std::to_string(options.velocityScale));
+  const robot::RobotModel& model = setup.model();
+  const robot::PlanningGroup& group = setup.group();
+  const robot::JointLimits jointLimits = robot::JointLimits::load(model, setup.planningFile());
+  const TimingLimits limits = timingLimits(group, jointLimits, options);
   if (file.problemFingerprint != problem.fingerprint())
     throw Error(ErrorKind::Mismatch, file.source,
                 "the plan is for another problem (fingerprint " + file.problemFingerprint +
                     ", the problem's is " + problem.fingerprint() + ")");
-  const robot::RobotModel& model = setup.model();
-  const robot::PlanningGroup& group = setup.group();
   JointTrajectory t;
   t.problemFile = file.problemFile;
   t.problemFingerprint = file.problemFingerprint;
   t.frameId = model.link(0).name;
   t.tcpLink = model.link(group.tipLink()).name;
   t.velocityScale = options.velocityScale;
+  t.accelerationScale = options.accelerationScale;
   std::vector<bool> variable(model.joints().size(), false);
   t.velocityLimits.resize(model.variableCount());
+  t.accelerationLimits.resize(model.variableCount());
   for (int v = 0; v < model.variableCount(); ++v) {
     const int j = model.variableJoints()[v];
     variable[j] = true;
     t.jointNames.push_back(model.joint(j).name);
-    t.velocityLimits[v] = model.joint(j).velocity;
+    t.velocityLimits[v] = jointLimits.velocity[j];
+    t.accelerationLimits[v] = jointLimits.acceleration[j];
   }
   for (std::size_t j = 0; j < model.joints().size(); ++j)
     if (!variable[j]) t.fixedJoints.push_back(model.joints()[j].name);
 
-  const auto addPoint = [&](const Eigen::VectorXd& q, int move, Segment segment) {
-    const Eigen::VectorXd full = group.fullConfiguration(q);
-    if (t.points.empty()) {
-      t.points.push_back({full, 0.0, move, Segment::None});
-      return;
-    }
-    const Eigen::VectorXd previous = group.groupConfiguration(t.points.back().positions);
-    const double dt = edgeDuration(group, previous, q, options.velocityScale);
-    // The same configuration (within a few nanoseconds of motion): written once, so times
-    // written in whole nanoseconds still increase.
-    if (!(dt > 2e-9)) return;
-    t.points.push_back({full, t.points.back().time + dt, move, segment});
-  };
+  std::vector<GraspEvent> events;  // attach and detach of every move, in order
   for (std::size_t m = 0; m < file.plan.moves.size(); ++m) {
     const Move& move = file.plan.moves[m];
-    const int mi = static_cast<int>(m);
     if (move.object < 0 || static_cast<std::size_t>(move.object) >= problem.objects.size())
       throw Error(ErrorKind::Mismatch, file.source,
                   "move " + std::to_string(m) + " moves object " + std::to_string(move.object) +
@@ -107,37 +262,108 @@ JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Pr
     for (GraspId g : {move.grasp, move.placeGrasp})
       if (g < 0 || static_cast<std::size_t>(g) >= grasps.size())
         throw Error(ErrorKind::Mismatch, file.source,
-                    "move " + std::to_string(m) + " has grasp " + std::to_string(g) + ", its type has " +
-                        std::to_string(grasps.size()));
-    for (const JointPath* path : {&move.transitIn, &move.transfer, &move.transitOut})
-      for (const Eigen::VectorXd& q : *path)
-        if (q.size() != group.dof())
-          throw Error(ErrorKind::Mismatch, file.source,
-                      "move " + std::to_string(m) + " has a waypoint of " +
-                          std::to_string(q.size()) + " values, the planning group has " +
-                          std::to_string(group.dof()));
+                    "move " + std::to_string(m) + " has grasp " + std::to_string(g) +
+                        ", its type has " + std::to_string(grasps.size()));
     const world::Grasp& grasp = grasps.grasp(move.grasp);
     const world::Grasp& placeGrasp = grasps.grasp(move.placeGrasp);
     const world::PlanFile::MoveRecord& ends = file.records[m];
-    const auto event = [&](EventKind kind, const Eigen::Isometry3d& X_WO) {
+    for (EventKind kind : {EventKind::Attach, EventKind::Detach}) {
       GraspEvent e;
       e.kind = kind;
-      e.move = mi;
-      e.point = static_cast<int>(t.points.size()) - 1;
-      e.time = t.points.back().time;
+      e.move = static_cast<int>(m);
       e.object = move.object;
       e.objectName = problem.objects[move.object].name;
       e.grasp = move.grasp;
       e.placeGrasp = move.placeGrasp;
       e.X_GO = validate::gripperToObject(grasp);
-      e.X_WO = X_WO;
+      e.X_WO = kind == EventKind::Attach
+                   ? ends.X_WFrom
+                   : validate::placedObjectPose(ends.X_WTo, grasp, placeGrasp);
+      events.push_back(e);
+    }
+  }
+
+  const TimedPath path = timedPath(file.plan, limits, file.source);
+  if (!path.start) return t;
+  // Velocities or accelerations of the group's joints as those of every joint (the others rest).
+  const auto full = [&](const Eigen::VectorXd& values) {
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(model.variableCount());
+    for (int i = 0; i < group.dof(); ++i)
+      out[model.joint(group.jointIndices()[i]).variable] = values[i];
+    return out;
+  };
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.variableCount());
+  t.points.push_back({group.fullConfiguration(*path.start), zero, zero, 0.0, 0, Segment::None});
+  std::size_t nextEvent = 0;
+  const auto addEvents = [&](std::size_t piecesBefore) {
+    for (;
+         nextEvent < events.size() &&
+         path.events[events[nextEvent].move][events[nextEvent].kind == EventKind::Attach ? 0 : 1] ==
+             piecesBefore;
+         ++nextEvent) {
+      GraspEvent& e = events[nextEvent];
+      e.point = static_cast<int>(t.points.size()) - 1;
+      e.time = t.points.back().time;
       t.events.push_back(e);
+    }
+  };
+  addEvents(0);
+  for (std::size_t p = 0; p < path.pieces.size(); ++p) {
+    const Piece& piece = path.pieces[p];
+    const RestToRest& profile = piece.profile;
+    const double start = t.points.back().time;
+    t.points.back().accelerations =
+        full(profile.at(0.0).acceleration * piece.edges.front().direction());
+    // The times points must be at: waypoints (edge ends, by index), then the phase switches (-1).
+    std::vector<std::pair<double, int>> knots;
+    for (std::size_t e = 0; e + 1 < piece.edges.size(); ++e)
+      knots.emplace_back(profile.timeAt(piece.edges[e].end()), static_cast<int>(e));
+    for (double switchTime : {profile.accelerationEnd(), profile.decelerationStart()})
+      knots.emplace_back(switchTime, -1);
+    std::sort(knots.begin(), knots.end());
+    knots.emplace_back(profile.duration(), static_cast<int>(piece.edges.size()) - 1);
+    std::size_t edge = 0;  // the edge the last point is on
+    const auto addPoint = [&](double time, int endOf) {
+      const RestToRest::State state = profile.at(time);
+      if (endOf < 0)
+        while (edge + 1 < piece.edges.size() && state.position > piece.edges[edge].end()) ++edge;
+      else
+        edge = static_cast<std::size_t>(endOf);
+      const Edge& arriving = piece.edges[edge];
+      Eigen::VectorXd q = *arriving.to;
+      if (endOf < 0) {
+        const double f = std::clamp((state.position - arriving.start) / arriving.length, 0.0, 1.0);
+        q = *arriving.from + f * (*arriving.to - *arriving.from);
+      }
+      // At a waypoint the motion leaves along the next edge.
+      const Edge& leaving =
+          endOf >= 0 && edge + 1 < piece.edges.size() ? piece.edges[edge + 1] : arriving;
+      const Eigen::VectorXd u = leaving.direction();
+      t.points.push_back({group.fullConfiguration(q), full(state.speed * u),
+                          full(state.acceleration * u), start + time, arriving.move,
+                          arriving.segment});
+      if (endOf >= 0 && edge + 1 < piece.edges.size()) ++edge;
     };
-    for (const Eigen::VectorXd& q : move.transitIn) addPoint(q, mi, Segment::TransitIn);
-    event(EventKind::Attach, ends.X_WFrom);
-    for (const Eigen::VectorXd& q : move.transfer) addPoint(q, mi, Segment::Transfer);
-    event(EventKind::Detach, validate::placedObjectPose(ends.X_WTo, grasp, placeGrasp));
-    for (const Eigen::VectorXd& q : move.transitOut) addPoint(q, mi, Segment::TransitOut);
+    double previous = 0.0;  // the time of the piece's last point so far
+    for (const auto& [time, endOf] : knots) {
+      const double gap = time - previous;
+      const int intervals = static_cast<int>(std::ceil(gap / kMaxPointInterval - 1e-9));
+      for (int k = 1; k < intervals; ++k) addPoint(previous + gap * k / intervals, -1);
+      if (gap < kMinPointGap) {
+        // Too close to the last point to be another: the knot takes its place, so that the
+        // point leaves with the motion after the knot. The piece's start stays (the piece lasts
+        // at least kMinPointGap, so its end is never that close to it) and only leaves so.
+        if (previous == 0.0) {
+          t.points.back().accelerations =
+              full(profile.at(time).acceleration * piece.edges.front().direction());
+          continue;
+        }
+        t.points.pop_back();
+      }
+      addPoint(time, endOf);
+      previous = time;
+    }
+    addEvents(p + 1);
   }
   return t;
 }
@@ -166,8 +392,9 @@ std::string toJson(const JointTrajectory& t) {
       ++sec;
       nanosec -= 1000000000LL;
     }
-    points.push_back({{"positions", std::vector<double>(p.positions.data(),
-                                                        p.positions.data() + p.positions.size())},
+    points.push_back({{"positions", values(p.positions)},
+                      {"velocities", values(p.velocities)},
+                      {"accelerations", values(p.accelerations)},
                       {"time_from_start", {{"sec", sec}, {"nanosec", nanosec}}},
                       {"move", p.move},
                       {"segment", segmentName(p.segment)}});
@@ -187,15 +414,16 @@ std::string toJson(const JointTrajectory& t) {
                       {"object_pose", transformJson(e.X_WO)}});
   const nlohmann::json out = {
       {"format", "rearrange-trajectory"},
-      {"version", 1},
+      {"version", 2},
       {"problem", {{"file", t.problemFile}, {"fingerprint", t.problemFingerprint}}},
       {"header", {{"frame_id", t.frameId}}},
       {"joint_names", t.jointNames},
       {"fixed_joints", t.fixedJoints},
-      {"velocity_limits", std::vector<double>(t.velocityLimits.data(),
-                                              t.velocityLimits.data() + t.velocityLimits.size())},
+      {"velocity_limits", values(t.velocityLimits)},
+      {"acceleration_limits", values(t.accelerationLimits)},
       {"velocity_scale", t.velocityScale},
-      {"time_parameterization", "constant velocity per edge, slowest joint at its limit"},
+      {"acceleration_scale", t.accelerationScale},
+      {"time_parameterization", kTimeParameterization},
       {"tcp_link", t.tcpLink},
       {"points", points},
       {"events", events}};
@@ -205,7 +433,8 @@ std::string toJson(const JointTrajectory& t) {
 std::string toCsv(const JointTrajectory& t) {
   std::ostringstream out;
   out << "time_from_start,move,segment,held_object";
-  for (const std::string& name : t.jointNames) out << ',' << name;
+  for (const char* suffix : {"", "_velocity", "_acceleration"})
+    for (const std::string& name : t.jointNames) out << ',' << name << suffix;
   out << '\n';
   std::size_t e = 0;
   std::string held;
@@ -214,10 +443,14 @@ std::string toCsv(const JointTrajectory& t) {
     const TrajectoryPoint& p = t.points[i];
     std::snprintf(number, sizeof number, "%.9f", p.time);
     out << number << ',' << p.move << ',' << segmentName(p.segment) << ',' << held;
-    for (int k = 0; k < p.positions.size(); ++k) {
-      std::snprintf(number, sizeof number, "%.9g", p.positions[k]);
-      out << ',' << number;
-    }
+    for (const Eigen::VectorXd* v : {&p.positions, &p.velocities, &p.accelerations})
+      for (std::size_t k = 0; k < t.jointNames.size(); ++k) {
+        out << ',';
+        // A version 1 file has neither velocities nor accelerations: their cells stay empty.
+        if (k >= static_cast<std::size_t>(v->size())) continue;
+        std::snprintf(number, sizeof number, "%.9g", (*v)[k]);
+        out << number;
+      }
     out << '\n';
     // Events at this point change what the next edge carries.
     for (; e < t.events.size() && t.events[e].point == static_cast<int>(i); ++e)
@@ -235,37 +468,51 @@ JointTrajectory parseTrajectory(const std::string& text, const std::string& sour
   }
   JointTrajectory t;
   try {
-    if (j.at("format") != "rearrange-trajectory" || j.at("version") != 1)
-      throw Error(ErrorKind::Schema, source, "not a rearrange-trajectory file of version 1");
+    const int version =
+        j.at("format") == "rearrange-trajectory" && j.at("version").is_number_integer()
+            ? j.at("version").get<int>()
+            : 0;
+    if (version != 1 && version != 2)
+      throw Error(ErrorKind::Schema, source, "not a rearrange-trajectory file of version 1 or 2");
+    const bool timed = version >= 2;  // with velocities, accelerations and their limits
     t.problemFile = j.at("problem").at("file").get<std::string>();
     t.problemFingerprint = j.at("problem").at("fingerprint").get<std::string>();
     t.frameId = j.at("header").at("frame_id").get<std::string>();
     t.tcpLink = j.at("tcp_link").get<std::string>();
     t.jointNames = j.at("joint_names").get<std::vector<std::string>>();
     t.fixedJoints = j.at("fixed_joints").get<std::vector<std::string>>();
-    const auto limits = j.at("velocity_limits").get<std::vector<double>>();
-    t.velocityLimits = Eigen::Map<const Eigen::VectorXd>(limits.data(), limits.size());
-    t.velocityScale = j.at("velocity_scale").get<double>();
     const std::size_t n = t.jointNames.size();
-    if (limits.size() != n)
-      throw Error(ErrorKind::Schema, source, "velocity_limits has " + std::to_string(limits.size()) +
-                                                 " values for " + std::to_string(n) + " joints");
+    // Per-joint values: `field` of `object`, `name` in messages.
+    const auto perJoint = [&](const nlohmann::json& object, const char* field,
+                              const std::string& name) -> Eigen::VectorXd {
+      const auto v = object.at(field).get<std::vector<double>>();
+      if (v.size() != n)
+        throw Error(ErrorKind::Schema, source,
+                    name + " has " + std::to_string(v.size()) + " values for " + std::to_string(n) +
+                        " joints");
+      return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
+    };
+    t.velocityLimits = perJoint(j, "velocity_limits", "velocity_limits");
+    t.velocityScale = j.at("velocity_scale").get<double>();
+    if (timed) {
+      t.accelerationLimits = perJoint(j, "acceleration_limits", "acceleration_limits");
+      t.accelerationScale = j.at("acceleration_scale").get<double>();
+    }
     for (std::size_t i = 0; i < j.at("points").size(); ++i) {
       const nlohmann::json& p = j.at("points")[i];
-      const auto positions = p.at("positions").get<std::vector<double>>();
-      if (positions.size() != n)
-        throw Error(ErrorKind::Schema, source,
-                    "points[" + std::to_string(i) + "] has " + std::to_string(positions.size()) +
-                        " positions for " + std::to_string(n) + " joints");
+      const std::string at = "points[" + std::to_string(i) + "]";
       TrajectoryPoint point;
-      point.positions = Eigen::Map<const Eigen::VectorXd>(positions.data(), positions.size());
+      point.positions = perJoint(p, "positions", at + ".positions");
+      if (timed) {
+        point.velocities = perJoint(p, "velocities", at + ".velocities");
+        point.accelerations = perJoint(p, "accelerations", at + ".accelerations");
+      }
       point.time = static_cast<double>(p.at("time_from_start").at("sec").get<long long>()) +
                    1e-9 * static_cast<double>(p.at("time_from_start").at("nanosec").get<long long>());
       point.move = p.at("move").get<int>();
       point.segment = segmentNamed(p.at("segment").get<std::string>());
       if (!t.points.empty() && !(point.time > t.points.back().time))
-        throw Error(ErrorKind::Schema, source,
-                    "points[" + std::to_string(i) + "]: time_from_start does not increase");
+        throw Error(ErrorKind::Schema, source, at + ": time_from_start does not increase");
       t.points.push_back(point);
     }
     for (const nlohmann::json& e : j.at("events")) {

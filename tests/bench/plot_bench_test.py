@@ -4,7 +4,8 @@
 Writes a synthetic runs.csv (env "planar" with k = 2, 4, 6 and two methods, fmrs solving nothing
 at k = 6; env "beer" with the single k = 6, drawn as bars), plots it, and checks that each
 environment has its success, time and moves figures as non-empty PNG and PDF files. Checks
-wilson_interval against values worked out by hand, and that the seven methods are told apart.
+wilson_interval against values worked out by hand, that the seven methods are told apart, and
+that an environment name that is a path ("../victim") is refused with nothing written.
 Runs under an interpreter with matplotlib: this one, else Debian's /usr/bin/python3 (the one
 `rearrange bench` plots with); exits 77 (ctest: skipped) when neither has it.
 Usage: plot_bench_test.py
@@ -112,6 +113,21 @@ def main():
                                 text=True)
         assert result.returncode == 2 and "runs.csv" in result.stderr, \
             f"missing runs.csv: exit {result.returncode}, stderr {result.stderr!r}"
+
+        # Figures are named after the environment: one that is a path is refused, not written.
+        forged = os.path.join(out, "forged", "inside")
+        os.makedirs(forged)
+        rows = [dict(r, env="../victim") for r in synthetic_rows()]
+        with open(os.path.join(forged, "runs.csv"), "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=COLUMNS)
+            writer.writeheader()
+            writer.writerows(rows)
+        result = subprocess.run([sys.executable, SCRIPT, forged], stderr=subprocess.PIPE,
+                                text=True)
+        assert result.returncode == 2 and "'../victim'" in result.stderr, \
+            f"env '../victim': exit {result.returncode}, stderr {result.stderr!r}"
+        written = os.listdir(os.path.dirname(forged))
+        assert written == ["inside"], f"env '../victim' wrote {written}"
     print("plot_bench: 12 figures, Wilson intervals and method styles checked")
     return 0
 

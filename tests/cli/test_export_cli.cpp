@@ -1,6 +1,7 @@
 // `rearrange export` run as a process on a plan `rearrange solve` finds for the shelf swap (small
-// roadmap, shared cache): the trajectory names every URDF joint, never exceeds a velocity limit,
-// and read back (trajectory::parseTrajectory, toPlanFile) is a plan the PlanValidator accepts.
+// roadmap, shared cache): the trajectory names every URDF joint, stays within the velocity and
+// acceleration limits at every millisecond, and read back (trajectory::parseTrajectory,
+// toPlanFile) is a plan the PlanValidator accepts.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -96,7 +97,7 @@ TEST_F(ExportCli, TheTrajectoryReadBackIsAValidPlan) {
   EXPECT_FALSE(broken.valid());
 }
 
-TEST_F(ExportCli, EveryJointIsNamedAndNoneExceedsItsVelocityLimit) {
+TEST_F(ExportCli, EveryJointIsNamedAndTheMotionStaysWithinBothLimits) {
   const trajectory::JointTrajectory t = exported("limits.trajectory.json");
   const world::Problem problem = world::Problem::load(kProblem);
   const auto setup = collision::ArmWorld::load(problem.scene->source);
@@ -108,38 +109,71 @@ TEST_F(ExportCli, EveryJointIsNamedAndNoneExceedsItsVelocityLimit) {
   EXPECT_EQ(t.frameId, model.link(0).name);
   ASSERT_GT(t.points.size(), 2u);
   EXPECT_EQ(t.points.front().time, 0.0);
-  int atLimit = 0;
-  for (std::size_t i = 1; i < t.points.size(); ++i) {
-    const double dt = t.points[i].time - t.points[i - 1].time;
+  const std::size_t n = t.jointNames.size();
+  ASSERT_EQ(t.accelerationLimits.size(), static_cast<Eigen::Index>(n));
+  const Eigen::VectorXd vMax = t.velocityLimits * t.velocityScale;
+  const Eigen::VectorXd aMax = t.accelerationLimits * t.accelerationScale;
+  EXPECT_TRUE(t.points.front().velocities.isZero());
+  EXPECT_TRUE(t.points.back().velocities.isZero());
+  EXPECT_TRUE(t.points.back().accelerations.isZero());
+  int accelerating = 0, cruising = 0;
+  for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
+    const trajectory::TrajectoryPoint& p = t.points[i];
+    const trajectory::TrajectoryPoint& next = t.points[i + 1];
+    const double dt = next.time - p.time;
     ASSERT_GT(dt, 0.0) << "point " << i;
-    double fastest = 0.0;  // the largest fraction of a limit on this edge
-    for (std::size_t j = 0; j < t.jointNames.size(); ++j) {
-      const double v = std::abs(t.points[i].positions[j] - t.points[i - 1].positions[j]) / dt;
-      const double limit = t.velocityLimits[j];
-      if (limit > 0.0) {
-        // Times are written in whole nanoseconds: the slack covers that rounding.
-        EXPECT_LE(v, limit * (1.0 + 1e-6 + 1e-9 / dt)) << t.jointNames[j] << " at point " << i;
-        fastest = std::max(fastest, v / limit);
-      } else {
-        EXPECT_EQ(v, 0.0) << t.jointNames[j] << " has no limit but moves";
+    ASSERT_LE(dt, trajectory::kMaxPointInterval + 1e-9) << "point " << i;
+    // Between two points the motion is q + v s + a s^2 / 2: it arrives at the next point
+    // (times are written in whole nanoseconds, hence the slack) ...
+    const Eigen::VectorXd q = p.positions + p.velocities * dt + 0.5 * p.accelerations * dt * dt;
+    EXPECT_LT((q - next.positions).cwiseAbs().maxCoeff(), 1e-7) << "point " << i;
+    // (at a waypoint between collinear edges the direction may turn by kCollinearTolerance)
+    EXPECT_LT((p.velocities + p.accelerations * dt - next.velocities).cwiseAbs().maxCoeff(), 1e-5)
+        << "point " << i;
+    // ... and, sampled every millisecond, stays within both limits.
+    for (double s = 0.0; s < dt; s += 1e-3)
+      for (std::size_t j = 0; j < n; ++j) {
+        const double v = p.velocities[j] + p.accelerations[j] * s;
+        EXPECT_LE(std::abs(v), vMax[j] * (1.0 + 1e-9) + 1e-9)
+            << t.jointNames[j] << " at point " << i;
       }
+    for (std::size_t j = 0; j < n; ++j)
+      EXPECT_LE(std::abs(p.accelerations[j]), aMax[j] * (1.0 + 1e-9))
+          << t.jointNames[j] << " at point " << i;
+    // As fast as the limits allow: accelerating, some joint at its acceleration limit; cruising,
+    // some joint at its velocity limit.
+    const double aShare = (p.accelerations.cwiseAbs().array() / aMax.array()).maxCoeff();
+    const double vShare = (p.velocities.cwiseAbs().array() / vMax.array()).maxCoeff();
+    if (aShare > 0.0) {
+      EXPECT_NEAR(aShare, 1.0, 1e-5) << "point " << i;
+      ++accelerating;
+    } else if (vShare > 0.0) {
+      EXPECT_NEAR(vShare, 1.0, 1e-5) << "point " << i;
+      ++cruising;
     }
-    atLimit += fastest > 1.0 - 1e-6 - 1e-9 / dt ? 1 : 0;
   }
-  // Each edge is as fast as the limits allow: its slowest joint at its limit.
-  EXPECT_EQ(atLimit, static_cast<int>(t.points.size()) - 1);
-  // Attach then detach per move, at the transfer's ends.
+  EXPECT_GT(accelerating, 0);
+  // The duration is the plan's, as the benchmark computes it without a trajectory.
+  const world::PlanFile plan = world::readPlan(this->plan());
+  EXPECT_NEAR(t.duration(), trajectory::planDuration(plan.plan, trajectory::timingLimits(*setup)),
+              2e-9);
+  // Attach then detach per move, at the transfer's ends, at rest.
   ASSERT_EQ(t.events.size() % 2, 0u);
   for (std::size_t e = 0; e < t.events.size(); e += 2) {
     EXPECT_EQ(t.events[e].kind, trajectory::EventKind::Attach);
     EXPECT_EQ(t.events[e + 1].kind, trajectory::EventKind::Detach);
     EXPECT_EQ(t.points[t.events[e].point + 1].segment, validate::Segment::Transfer);
     EXPECT_EQ(t.points[t.events[e + 1].point].segment, validate::Segment::Transfer);
+    for (std::size_t k : {e, e + 1})
+      EXPECT_TRUE(t.points[t.events[k].point].velocities.isZero()) << "event " << k;
   }
 
-  // Half the speed: twice the duration.
-  const trajectory::JointTrajectory slow = exported("slow.trajectory.json", "--velocity-scale 0.5");
-  EXPECT_NEAR(slow.duration(), 2.0 * t.duration(), 1e-6 * t.points.size());
+  // Half the speed and a quarter of the acceleration: the same motion, twice as slow.
+  const trajectory::JointTrajectory slow =
+      exported("slow.trajectory.json", "--velocity-scale 0.5 --acceleration-scale 0.25");
+  EXPECT_EQ(slow.velocityScale, 0.5);
+  EXPECT_EQ(slow.accelerationScale, 0.25);
+  EXPECT_NEAR(slow.duration(), 2.0 * t.duration(), 1e-6);
 }
 
 TEST_F(ExportCli, CsvHasOneLinePerPointAndTheJointNamesAsColumns) {
@@ -151,7 +185,8 @@ TEST_F(ExportCli, CsvHasOneLinePerPointAndTheJointNamesAsColumns) {
   std::string header, line;
   std::getline(in, header);
   std::string expected = "time_from_start,move,segment,held_object";
-  for (const std::string& name : t.jointNames) expected += "," + name;
+  for (const char* suffix : {"", "_velocity", "_acceleration"})
+    for (const std::string& name : t.jointNames) expected += "," + name + suffix;
   EXPECT_EQ(header, expected);
   std::size_t lines = 0, held = 0;
   while (std::getline(in, line)) {

@@ -3,21 +3,28 @@
 // exit code, that stderr names the option or file at fault and the problem, that no result line
 // is printed, that no file appeared in the scratch directory (the roadmap cache included: every
 // row fails before the expensive part) and that no raw control character reached the terminal.
-// Beside the table: the shell-injection, time-limit, cache and `bench merge` cases, which need a
-// run to succeed.
+// Beside the table: the shell-injection, time-limit, `bench merge` and shard cases, which need a
+// run to succeed or files made by the test.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rearrange/bench/reporters.hpp"
@@ -85,6 +92,17 @@ class HostileInput : public ::testing::Test {
                           {"start", {{"x", 0.6}, {"y", 0.1}}},
                           {"goal", {{"x", 0.65}, {"y", 0.2}}}}};
     std::ofstream(d + "/forged.json") << forged.dump(1);
+    // XML the parser would recurse into until the stack overflows, and XML of too many elements.
+    std::string deep;
+    for (int i = 0; i < 50000; ++i) deep += "<a>";
+    for (int i = 0; i < 50000; ++i) deep += "</a>";
+    std::ofstream(d + "/deep.urdf") << "<robot name=\"r\">" << deep << "</robot>\n";
+    std::ofstream(d + "/deep.srdf") << "<robot name=\"r\">" << deep << "</robot>\n";
+    std::string wide;
+    for (int i = 0; i < 1000000; ++i) wide += "<a/>";
+    std::ofstream(d + "/wide.urdf") << "<robot name=\"r\">" << wide << "</robot>\n";
+    editScene("deep_urdf_scene.json",
+              [&](nlohmann::json& s) { s["robot"]["urdf"] = d + "/deep.urdf"; });
   }
 
   void editScene(const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
@@ -111,8 +129,37 @@ class HostileInput : public ::testing::Test {
     EXPECT_EQ(listing(dir_.path()), before) << "a file appeared";
   }
 
+  /// A folder `name` holding a runs.json of `runs` made under `protocol`, as a bench run writes.
+  std::string runsFolder(const std::string& name, const std::vector<bench::RunRecord>& runs,
+                         const bench::BenchmarkProtocol& protocol) {
+    fs::create_directories(dir_.file(name));
+    std::ofstream(dir_.file(name) + "/runs.json") << bench::runsToJson(runs, {protocol});
+    return dir_.file(name);
+  }
+
   ArmTestDir dir_;
 };
+
+/// A solved planar run, as `bench --env planar --objects 2 --methods fmrs` records it.
+bench::RunRecord planarRun() {
+  bench::RunRecord run;
+  run.env = "planar";
+  run.objects = 2;
+  run.method = "fmrs";
+  run.mcr = "greedy";
+  run.seed = 7;
+  run.status = "exact solution";
+  run.solved = run.valid = true;
+  return run;
+}
+
+bench::BenchmarkProtocol someProtocol() {
+  bench::BenchmarkProtocol protocol;
+  protocol.seed = 1;
+  protocol.timeLimit = 10;
+  protocol.runsPerCell = 1;
+  return protocol;
+}
 
 /// `command` with the `defaults` options (option, value) that `extra` does not give, then `extra`.
 std::vector<std::string> withDefaults(
@@ -191,6 +238,15 @@ const std::vector<HostileCase>& table() {
        bench({"--objects", "2,x"}),
        {"--objects", "'x' is not an integer"}},
       {"bench unknown method", bench({"--methods", "astar"}), {"--methods", "astar"}},
+      {"bench an object count the second environment does not take",
+       bench({"--env", "planar,beer", "--objects", "2"}),
+       {"--objects", "k = 2 is out of range for beer (6 objects only)"}},
+      {"bench problems of the planar environment",
+       bench({"--env", "planar", "--emit-problems", "{dir}/problems"}),
+       {"--emit-problems", "planar environment has no problem-file format"}},
+      {"bench more objects than the goal grid has",
+       bench({"--objects", "17"}),
+       {"--objects", "k = 17 is out of range for tabletop (1..16)"}},
       // Output paths: refused before solving; special files are never replaced.
       {"plan to a character device",
        solve({"--out", "/dev/null"}),
@@ -198,6 +254,9 @@ const std::vector<HostileCase>& table() {
       {"plan to a FIFO", solve({"--out", "{dir}/fifo.json"}), {"{dir}/fifo.json", "FIFO"}},
       {"plan below a file", solve({"--out", "{dir}/file/plan.json"}), {"'{dir}/file' is a file"}},
       {"plan to a directory", solve({"--out", "{dir}"}), {"it is a directory"}},
+      {"plan whose temporary file's name is too long",
+       solve({"--out", "{dir}/" + std::string(245, 'x') + ".json"}),
+       {"its name is too long", "255 bytes a file name may have"}},
       {"bench output is a file", bench({"--out", "{dir}/file"}), {"{dir}/file", "not a directory"}},
       {"bench output below a file", bench({"--out", "{dir}/file/out"}), {"'{dir}/file' is a file"}},
       {"roadmap cache is a file",
@@ -221,6 +280,19 @@ const std::vector<HostileCase>& table() {
       {"solve on a scene naming a missing URDF",
        solve({}, "{dir}/no_urdf_problem.json"),
        {"{dir}/no_urdf_scene.json", "{dir}/missing.urdf"}},
+      // Robot files: the XML's depth and size are bounded before it is parsed.
+      {"URDF nested 50 000 deep",
+       {"robot", "{dir}/deep.urdf"},
+       {"{dir}/deep.urdf", "nested more than 100 deep", "line 1"}},
+      {"SRDF nested 50 000 deep",
+       {"robot", "{dir}/deep.srdf"},
+       {"{dir}/deep.srdf", "nested more than 100 deep"}},
+      {"URDF of 1 000 001 elements",
+       {"robot", "{dir}/wide.urdf"},
+       {"{dir}/wide.urdf", "more than 1000000 XML elements", "line 1"}},
+      {"scene naming a URDF nested 50 000 deep",
+       {"scene", "{dir}/deep_urdf_scene.json"},
+       {"{dir}/deep_urdf_scene.json", "{dir}/deep.urdf", "nested more than 100 deep"}},
       // Control characters from input files are escaped in messages.
       {"object type with a newline and escapes",
        solve({}, "{dir}/forged.json"),
@@ -269,31 +341,16 @@ TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
 }
 
 TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
-  bench::RunRecord run;
-  run.env = "planar";
-  run.objects = 2;
-  run.method = "fmrs";
-  run.seed = 7;
-  run.status = "exact solution";
-  run.solved = run.valid = true;
-  bench::BenchmarkProtocol protocol;
-  protocol.seed = 1;
-  protocol.timeLimit = 10;
-  protocol.runsPerCell = 1;
-  const auto folder = [&](const std::string& name, const bench::RunRecord& r,
-                          const bench::BenchmarkProtocol& p) {
-    fs::create_directories(dir_.file(name));
-    std::ofstream(dir_.file(name) + "/runs.json") << bench::runsToJson({r}, {p});
-    return dir_.file(name);
-  };
-  const std::string a = folder("a", run, protocol);
-  const std::string twin = folder("twin", run, protocol);
+  const bench::RunRecord run = planarRun();
+  const bench::BenchmarkProtocol protocol = someProtocol();
+  const std::string a = runsFolder("a", {run}, protocol);
+  const std::string twin = runsFolder("twin", {run}, protocol);
   bench::RunRecord other = run;
   other.run = 1;
   bench::BenchmarkProtocol longer = protocol;
   longer.timeLimit = 60;
-  const std::string mixed = folder("mixed", other, longer);
-  const std::string same = folder("same", other, protocol);
+  const std::string mixed = runsFolder("mixed", {other}, longer);
+  const std::string same = runsFolder("same", {other}, protocol);
 
   CliRun r = runCli({"bench", "merge", a, twin, "--out", dir_.file("m1")});
   EXPECT_EQ(r.exitCode, 2) << r.err;
@@ -313,6 +370,91 @@ TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
       contains(readTextFile(dir_.file("m4") + "/summary.md"), "Protocol: " + protocol.describe()));
   const nlohmann::json merged = nlohmann::json::parse(readTextFile(dir_.file("m4") + "/runs.json"));
   EXPECT_EQ(merged.at("runs").size(), 2u);
+}
+
+TEST_F(HostileInput, NamesFromARunsFileNeverBecomePaths) {
+  // Before: `bench merge` named the OMPL logs (and plots) after each run's env, so an env of
+  // "<dir>/victim" replaced <dir>/victim-k2.log by rename, and "../victim" wrote beside --out.
+  std::ofstream(dir_.file("victim-k2.log")) << "precious";
+  const std::vector<std::pair<std::string, std::string>> forged = {
+      {"env", dir_.file("victim")}, {"env", "../victim"}, {"method", "../fmrs"}, {"mcr", "../x"}};
+  for (std::size_t i = 0; i < forged.size(); ++i) {
+    bench::RunRecord run = planarRun();
+    const auto& [field, value] = forged[i];
+    (field == "env" ? run.env : field == "method" ? run.method : run.mcr) = value;
+    const std::string folder = runsFolder("forged" + std::to_string(i), {run}, someProtocol());
+    expectRefused({"a name from runs.json as a path",
+                   {"bench", "merge", folder, "--out", "{dir}/merged"},
+                   {folder + "/runs.json", "runs[0]." + field + ": '" + value + "'"}});
+  }
+  EXPECT_EQ(readTextFile(dir_.file("victim-k2.log")), "precious");
+}
+
+TEST_F(HostileInput, BenchMergeIntoAMissingFolderChecksEveryReportFirst) {
+  // Before: with --out missing, the reports' paths went unchecked; runs.csv, runs.json and
+  // summary.md were written, then the temporary file of the longer OMPL log had too long a path:
+  // half a report. The length is where summary.md's temporary fits and the log's does not (the
+  // temporary name holds the writer's pid, which has about as many digits as this one's).
+  bench::RunRecord run = planarRun();
+  run.env = "tabletop-large";
+  run.objects = 16;
+  const std::string folder = runsFolder("large", {run}, someProtocol());
+  const std::size_t length = 4066 - std::to_string(::getpid()).size();
+  std::string out = dir_.path().string();
+  while (out.size() + 201 < length) out += "/" + std::string(200, 'd');
+  out += "/" + std::string(length - out.size() - 1, 'm');
+  expectRefused({"bench merge into a missing folder of too long a path",
+                 {"bench", "merge", folder, "--out", out},
+                 {"tabletop-large-k16.log", "the path is too long"}});
+}
+
+/// The children of process `pid` (Linux: /proc/<pid>/task/<pid>/children).
+std::vector<pid_t> childrenOf(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> out;
+  for (pid_t child; in >> child;) out.push_back(child);
+  return out;
+}
+
+/// True while `pid` runs (a zombie, ended but not yet reaped, does not).
+bool running(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
+TEST_F(HostileInput, BenchShardsDieWithTheirParent) {
+  // Before: `bench --jobs 2` killed (here by SIGKILL, which it cannot handle) left its shard
+  // processes running to the end of their runs.
+  const std::vector<std::string> argv = {REARRANGE_CLI, "bench",      "--env",         "planar",
+                                         "--objects",   "16",         "--runs",        "100000",
+                                         "--methods",   "birrt-fmrs", "--jobs",        "2",
+                                         "--no-plots",  "--out",      dir_.file("out")};
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t parent = -1;
+  ASSERT_EQ(posix_spawn(&parent, args[0], &actions, nullptr, args.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  std::vector<pid_t> shards;
+  for (int i = 0; i < 200 && shards.size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    shards = childrenOf(parent);
+  }
+  ::kill(parent, SIGKILL);
+  int status = 0;
+  ::waitpid(parent, &status, 0);
+  ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+  for (pid_t shard : shards) {
+    for (int i = 0; i < 100 && running(shard); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_FALSE(running(shard)) << "shard " << shard << " outlived its parent";
+    if (running(shard)) ::kill(shard, SIGKILL);
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // labels are saved and loaded; the key follows the files and the options.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 
@@ -234,6 +235,70 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   corrupt(c.cache.labelsPath(), readTextFile(c.cache.labelsPath()).size() - 3);
   EXPECT_EQ(c.cache.loadLabels(again, graph.edgeCount(), poses), 0u);
   EXPECT_TRUE(c.reported("payload checksum"));
+}
+
+TEST(RoadmapCache, ALinkInPlaceOfACacheFileIsReportedAndReplacedNotWrittenThrough) {
+  // Before: a .labels link to another file was reported as "not a cache file", then written
+  // through: the file it named was replaced by binary labels.
+  const Env& env = Env::get();
+  Cache c(env);
+  const LabeledGraph& graph = env.built->graph;
+  const auto poses = static_cast<PoseId>(env.built->pool.size());
+  ArmLabels labels(env.setup, graph, env.built->pool);
+  labels.labels(0, LabelMode::transit());
+  std::filesystem::create_directories(c.cache.directory());
+  const std::string victim = c.dir.file("victim");
+  std::ofstream(victim) << "precious";
+  std::filesystem::create_symlink(victim, c.cache.labelsPath());
+  EXPECT_EQ(c.cache.loadLabels(labels, graph.edgeCount(), poses), 0u);
+  EXPECT_TRUE(c.reported("symbolic link"));
+  EXPECT_GT(c.cache.saveLabels(labels, graph.edgeCount(), poses), 0u);
+  EXPECT_FALSE(std::filesystem::is_symlink(c.cache.labelsPath()));
+  EXPECT_EQ(readTextFile(victim), "precious");
+  ArmLabels fresh(env.setup, graph, env.built->pool);
+  EXPECT_GT(c.cache.loadLabels(fresh, graph.edgeCount(), poses), 0u);
+}
+
+TEST(RoadmapCache, ADirectoryOthersCanWriteOrOwnIsWarnedAboutAndNotUsed) {
+  // Before: any directory was used, and a file planted in it that passed the checksums trusted.
+  namespace fs = std::filesystem;
+  const Env& env = Env::get();
+  Cache c(env);
+  ASSERT_TRUE(c.cache.saveRoadmap(*env.built));
+  EXPECT_EQ(fs::status(c.cache.directory()).permissions() &
+                (fs::perms::group_all | fs::perms::others_all),
+            fs::perms::none)
+      << "made for its user alone";
+  const std::string saved = readTextFile(c.cache.roadmapPath());
+  fs::permissions(c.cache.directory(), fs::perms::group_write, fs::perm_options::add);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_FALSE(c.cache.saveRoadmap(*env.built));
+  EXPECT_EQ(std::count_if(c.log.begin(), c.log.end(),
+                          [](const std::string& line) {
+                            return line.find("warning: cache: not using") != std::string::npos &&
+                                   line.find("others can write into it (mode 0720") !=
+                                       std::string::npos;
+                          }),
+            1)
+      << "one warning";
+  fs::permissions(c.cache.directory(), fs::perms::group_write, fs::perm_options::remove);
+  EXPECT_NE(c.cache.loadRoadmap(*env.setup), nullptr);
+
+  // Owned by another user: as root, a directory given away; else one root owns.
+  std::string foreign = "/";
+  if (::geteuid() == 0) {
+    foreign = c.dir.file("foreign");
+    fs::create_directories(foreign);
+    ASSERT_EQ(::chown(foreign.c_str(), 65534, 65534), 0);
+  }
+  std::vector<std::string> log;
+  const RoadmapCache other(foreign, c.cache.key(),
+                           [&](const std::string& line) { log.push_back(line); });
+  EXPECT_FALSE(other.saveRoadmap(*env.built));
+  EXPECT_EQ(other.loadRoadmap(*env.setup), nullptr);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_NE(log[0].find("owned by another user"), std::string::npos) << log[0];
+  EXPECT_FALSE(fs::exists(other.roadmapPath()));
 }
 
 TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {

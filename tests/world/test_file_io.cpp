@@ -159,6 +159,25 @@ TEST(WriteFileAtomically, WritesThroughASymlinkToARegularFile) {
   EXPECT_EQ(readTextFile(real), "new");
 }
 
+TEST(WriteFileAtomically, WithNoFollowALinkIsNeitherReadNorWrittenThrough) {
+  // Before: a link in the cache was read (then rejected as "not a cache file") and written
+  // through, replacing the file it named.
+  TempDir dir;
+  const std::string victim = dir.write("victim", "precious");
+  for (const std::string& target : {victim, dir.file("missing"), std::string("/dev/null")}) {
+    const std::string link = dir.file("cache.labels");
+    std::filesystem::remove(link);
+    std::filesystem::create_symlink(target, link);
+    EXPECT_TRUE(contains(reasonOf([&] { readTextFile(link, Links::NoFollow); }), "symbolic link"))
+        << target;
+    writeFileAtomically(link, "labels", Links::NoFollow);
+    EXPECT_FALSE(std::filesystem::is_symlink(link)) << target;
+    EXPECT_EQ(readTextFile(link, Links::NoFollow), "labels");
+  }
+  EXPECT_EQ(readTextFile(victim), "precious");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("missing")));
+}
+
 TEST(CheckOutput, NamesWhatIsWrongBeforeAnythingIsWritten) {
   TempDir dir;
   const std::string file = dir.write("file", "x");

@@ -26,12 +26,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/bench/environment.hpp"
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/instance_generator.hpp"
 #include "rearrange/space/arm_space.hpp"
+#include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 
 namespace rearrange::bench {
@@ -47,13 +49,19 @@ class ArmBenchmarkEnvironment final : public Environment {
   ///         Error(Unreachable, scene file) if a goal pose of the benchmark is not reachable.
   ArmBenchmarkEnvironment(const std::string& name, const EnvironmentOptions& options);
 
+  /// The object counts [least, most] the environment `name` takes, known before it is built:
+  /// 1 to the cells of its goal grid; the beer's 6 alone.
+  /// @throws Error(UnknownName, "--env") for another name.
+  static std::pair<int, int> objectCounts(const std::string& name);
+
   std::string name() const override { return name_; }
   ManipulationSpace& space() override { return *space_; }
-  int maxObjects() const override;
+  int maxObjects() const override { return objectCounts(name_).second; }
   /// @throws Error(InvalidArgument, "objects") for k out of [1, maxObjects()] (beer: k = 6
   ///         only) or when no starts could be drawn.
   Instance makeInstance(int k, std::uint64_t seed) override;
   std::optional<std::string> validate(const Instance& instance, const Plan& plan) override;
+  double planDuration(const Plan& plan) const override;
   /// @throws Error(Io, path) when the file cannot be written.
   void writeProblem(const Instance& instance, const std::string& path) override;
   double precomputeSeconds() const override { return precomputeSeconds_; }
@@ -69,6 +77,7 @@ class ArmBenchmarkEnvironment final : public Environment {
   std::string name_;
   std::unique_ptr<ArmSpace> space_;
   std::optional<validate::PlanValidator> validator_;
+  trajectory::TimingLimits timing_;  ///< the robot's limits, resolved as export resolves them
   std::vector<PoseId> goals_;
   StartSampling starts_;      ///< cylinder starts
   StartSampling beerStarts_;  ///< beer starts (beer only)

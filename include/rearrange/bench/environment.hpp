@@ -32,6 +32,9 @@ class Environment {
   /// nullopt if `plan` takes instance.start to instance.goal validly, else the first violation.
   /// Uses nothing of the planners' state.
   virtual std::optional<std::string> validate(const Instance& instance, const Plan& plan) = 0;
+  /// Seconds of robot motion of `plan`, timed as `rearrange export` times it (within the
+  /// velocity and acceleration limits); 0 for an environment without a robot.
+  virtual double planDuration(const Plan& plan) const = 0;
   /// Writes `instance` as a problem file that `rearrange solve` accepts (atomically).
   virtual void writeProblem(const Instance& instance, const std::string& path) = 0;
   /// Wall time spent building (or loading) the environment: roadmap, grasps, labels.

@@ -27,6 +27,12 @@ const std::vector<std::string>& environmentNames();
 /// beer 6, planar 2..16).
 std::vector<int> defaultObjectCounts(const std::string& name);
 
+/// Checks, before the environment `name` is built, that it takes each object count of `counts`
+/// (ArmBenchmarkEnvironment::objectCounts(), PlanarBenchmarkEnvironment::kGoals).
+/// @throws Error(UnknownName, "--env") for an unknown name; Error(InvalidArgument, "--objects")
+///         naming the first k it does not take and the range it does.
+void checkObjectCounts(const std::string& name, const std::vector<int>& counts);
+
 /// Builds (or loads from the cache) the environment `name`.
 /// @throws Error (UnknownName) for an unknown name, and whatever loading the scene throws.
 std::unique_ptr<Environment> makeEnvironment(const std::string& name, const EnvironmentOptions& options);

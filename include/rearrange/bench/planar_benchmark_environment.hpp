@@ -19,13 +19,18 @@ class PlanarBenchmarkEnvironment final : public Environment {
   /// Builds the space (a 0.05 m grid roadmap, a pool of grid poses, the goal grid).
   PlanarBenchmarkEnvironment();
 
+  /// The cells of the goal grid: the most objects an instance has.
+  static constexpr int kGoals = 16;
+
   std::string name() const override { return "planar"; }
   ManipulationSpace& space() override { return *space_; }
-  int maxObjects() const override { return static_cast<int>(goalGrid_.size()); }
+  int maxObjects() const override { return kGoals; }
   Instance makeInstance(int k, std::uint64_t seed) override;
   std::optional<std::string> validate(const Instance& instance, const Plan& plan) override {
     return space_->checkPlan(instance, plan);
   }
+  /// A disc gripper has no joint limits to time it by.
+  double planDuration(const Plan&) const override { return 0.0; }
   /// @throws Error (InvalidArgument): planar instances have no problem-file format.
   void writeProblem(const Instance& instance, const std::string& path) override;
   double precomputeSeconds() const override { return precomputeSeconds_; }

@@ -14,8 +14,14 @@
 /// new path) is replaced: an existing device, FIFO or socket is refused, never clobbered.
 /// checkOutputFile() and checkOutputDirectory() run the same checks up front, so commands refuse
 /// a bad output path before the expensive work.
+///
+/// A symbolic link at the path itself is followed (Links::Follow): a user's link to their own
+/// file is theirs to make. In a directory the program fills (the roadmap cache) a link was put
+/// there by someone else: with Links::NoFollow reading refuses it (O_NOFOLLOW) and writing
+/// replaces the link itself, never the file it names.
 
 #include <fcntl.h>
+#include <limits.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -25,6 +31,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <system_error>
 
@@ -34,6 +41,9 @@ namespace rearrange {
 
 /// Largest input file read (bytes): 64 MiB, far above any scene, problem, plan, URDF or mesh.
 constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
+
+/// Whether a symbolic link at the path itself is followed (see the file comment).
+enum class Links { Follow, NoFollow };
 
 namespace file_io_detail {
 
@@ -80,12 +90,17 @@ inline std::string reachError(const std::string& path, int error) {
   }
 }
 
+constexpr const char* kLinkNotFollowed =
+    "cannot read the file: it is a symbolic link, which is not followed here";
+
 /// Opens `path` for reading after checking it is a regular file of at most the size bound.
-inline int openInput(const std::string& path, std::uintmax_t& size) {
+inline int openInput(const std::string& path, std::uintmax_t& size, Links links) {
+  const bool follow = links == Links::Follow;
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)
+  if ((follow ? ::stat(path.c_str(), &st) : ::lstat(path.c_str(), &st)) != 0)
     throw Error(ErrorKind::Io, path, "cannot open the file: " + reachError(path, errno));
   const auto refuse = [&](const struct stat& s) {
+    if (S_ISLNK(s.st_mode)) throw Error(ErrorKind::Io, path, kLinkNotFollowed);
     if (S_ISDIR(s.st_mode))
       throw Error(ErrorKind::Io, path, "cannot read the file: it is a directory");
     if (!S_ISREG(s.st_mode))
@@ -99,7 +114,10 @@ inline int openInput(const std::string& path, std::uintmax_t& size) {
   };
   refuse(st);
   // O_NONBLOCK: should the path be swapped for a FIFO after the check, open() does not wait.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  // O_NOFOLLOW: nor is a link put there since.
+  const int fd =
+      ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | (follow ? 0 : O_NOFOLLOW));
+  if (fd < 0 && !follow && errno == ELOOP) throw Error(ErrorKind::Io, path, kLinkNotFollowed);
   if (fd < 0) throw Error(ErrorKind::Io, path, "cannot open the file: " + reachError(path, errno));
   if (::fstat(fd, &st) != 0) {
     ::close(fd);
@@ -115,6 +133,11 @@ inline int openInput(const std::string& path, std::uintmax_t& size) {
   return fd;
 }
 
+/// The name of writeFileAtomically()'s `n`-th temporary file for the file named `name`.
+inline std::string temporaryName(const std::string& name, unsigned n) {
+  return "." + name + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(n);
+}
+
 }  // namespace file_io_detail
 
 /// Checks that `path` can be read as an input file (see the file comment), without reading it:
@@ -122,16 +145,17 @@ inline int openInput(const std::string& path, std::uintmax_t& size) {
 /// @throws Error(ErrorKind::Io, path, reason) as readTextFile() does.
 inline void checkInputFile(const std::string& path) {
   std::uintmax_t size = 0;
-  ::close(file_io_detail::openInput(path, size));
+  ::close(file_io_detail::openInput(path, size, Links::Follow));
 }
 
 /// The whole contents of the file at `path` (bytes as stored; no newline conversion).
 /// @throws Error(ErrorKind::Io, path, reason) when the file does not exist (or a symbolic link
 ///         loops, or a component of the path is a file), is a directory or another non-regular
-///         file, is larger than kMaxInputFileBytes, or cannot be read.
-inline std::string readTextFile(const std::string& path) {
+///         file, is larger than kMaxInputFileBytes, or cannot be read; with Links::NoFollow
+///         also when it is a symbolic link.
+inline std::string readTextFile(const std::string& path, Links links = Links::Follow) {
   std::uintmax_t size = 0;
-  const int fd = file_io_detail::openInput(path, size);
+  const int fd = file_io_detail::openInput(path, size, links);
   std::string contents;
   contents.reserve(static_cast<std::size_t>(size));
   char buffer[65536];
@@ -156,16 +180,40 @@ inline std::string readTextFile(const std::string& path) {
   return contents;
 }
 
-/// Checks that a file can be written at `path` by writeFileAtomically(): the path names a file
-/// (not a directory), its directory exists and is writable, and an existing file there is a
-/// regular file (a symbolic link to one counts as it). Commands call it before solving.
+/// The checks of checkOutputFile() that hold whether or not the file's directory exists yet: the
+/// path names a file, and neither its name nor that of the temporary file writeFileAtomically()
+/// puts beside it is longer than a file name may be (NAME_MAX), nor the path than a path may be
+/// (PATH_MAX); so a long name is refused before the work, not when its temporary is created.
 /// @throws Error(ErrorKind::Io, path, reason) naming what is wrong.
-inline void checkOutputFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
+inline void checkOutputName(const std::string& path) {
+  const std::filesystem::path target(path);
   if (path.empty() || target.filename().empty() || target.filename() == "." ||
       target.filename() == "..")
     throw Error(ErrorKind::Io, path, "cannot write the file: the path names no file");
+  const std::string longest = file_io_detail::temporaryName(target.filename().string(),
+                                                            std::numeric_limits<unsigned>::max());
+  const std::size_t added = longest.size() - target.filename().string().size();
+  if (longest.size() > NAME_MAX)
+    throw Error(ErrorKind::Io, path,
+                "cannot write the file: its name is too long (the name of its temporary file, " +
+                    std::to_string(added) + " bytes longer, would exceed the " +
+                    std::to_string(NAME_MAX) + " bytes a file name may have)");
+  if (path.size() + added >= PATH_MAX)
+    throw Error(ErrorKind::Io, path,
+                "cannot write the file: the path is too long (the path of its temporary file, " +
+                    std::to_string(added) + " bytes longer, would exceed the " +
+                    std::to_string(PATH_MAX - 1) + " bytes a path may have)");
+}
+
+/// Checks that a file can be written at `path` by writeFileAtomically(): the path names a file
+/// (not a directory), its directory exists and is writable, and an existing file there is a
+/// regular file (a symbolic link to one counts as it; with Links::NoFollow any symbolic link
+/// does, being what is replaced). Commands call it before solving.
+/// @throws Error(ErrorKind::Io, path, reason) naming what is wrong.
+inline void checkOutputFile(const std::string& path, Links links = Links::Follow) {
+  namespace fs = std::filesystem;
+  checkOutputName(path);
+  const fs::path target(path);
   const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   struct stat st {};
   if (::stat(directory.c_str(), &st) != 0) {
@@ -181,10 +229,10 @@ inline void checkOutputFile(const std::string& path) {
   if (::access(directory.c_str(), W_OK | X_OK) != 0)
     throw Error(ErrorKind::Io, path,
                 "cannot write the file: directory '" + directory.string() + "' is not writable");
-  if (::stat(path.c_str(), &st) == 0) {
+  if ((links == Links::Follow ? ::stat(path.c_str(), &st) : ::lstat(path.c_str(), &st)) == 0) {
     if (S_ISDIR(st.st_mode))
       throw Error(ErrorKind::Io, path, "cannot write the file: it is a directory");
-    if (!S_ISREG(st.st_mode))
+    if (!S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode))
       throw Error(ErrorKind::Io, path,
                   "cannot write the file: it is " + file_io_detail::kindOf(st.st_mode) +
                       ", which is never replaced (give the path of a regular file)");
@@ -249,21 +297,23 @@ inline std::size_t removeStaleTemporaries(const std::string& directory,
 /// Replaces (or creates) the file at `path` with `contents`, atomically: the bytes are written to
 /// a uniquely named temporary file beside it (".<name>.tmp-<pid>-<n>"), synced to disk, and
 /// renamed to `path`; a symbolic link to a regular file is written through (the file it names is
-/// replaced). On failure the temporary file is removed and `path` is left as it was.
+/// replaced), with Links::NoFollow the link itself is replaced. On failure the temporary file is
+/// removed and `path` is left as it was.
 /// @throws Error(ErrorKind::Io, path, reason) for the reasons of checkOutputFile() and when
 ///         writing fails (e.g. the disk is full).
-inline void writeFileAtomically(const std::string& path, const std::string& contents) {
+inline void writeFileAtomically(const std::string& path, const std::string& contents,
+                                Links links = Links::Follow) {
   namespace fs = std::filesystem;
-  checkOutputFile(path);
+  checkOutputFile(path, links);
   std::error_code ec;
   fs::path target(path);
-  if (fs::is_symlink(target, ec) && fs::exists(target, ec)) target = fs::canonical(target, ec);
+  if (links == Links::Follow && fs::is_symlink(target, ec) && fs::exists(target, ec))
+    target = fs::canonical(target, ec);
   const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
 
   static std::atomic<unsigned> counter{0};
   const fs::path temporary =
-      directory / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                   std::to_string(counter.fetch_add(1)));
+      directory / file_io_detail::temporaryName(target.filename().string(), counter.fetch_add(1));
   const auto fail = [&](const std::string& what) {
     const std::string reason = what + ": " + std::strerror(errno);
     fs::remove(temporary, ec);

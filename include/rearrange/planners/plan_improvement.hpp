@@ -6,11 +6,14 @@
 /// @par Short description
 /// 1. Arrangement shortcuts. A plan of m moves passes the arrangements α_0 = αI, ..., α_m = αF.
 ///    Any pair i < j whose arrangements differ in fewer objects than j - i may be joined by
-///    fewer moves: a complete-mode call of the shortcut primitive (fmRS) from α_i to α_j moves
-///    each differing object once, so when it succeeds moves i..j-1 are replaced by those
-///    |diff(α_i, α_j)|. Pairs are tried by the most moves they could save (ties: fewer
-///    differing objects, then earlier i); a pair of arrangements is never tried twice; after a
-///    success the pairs are recomputed on the new plan. When no pair is left, postProcessPlan()
+///    fewer moves: a partial-mode call of the shortcut primitive (fmRS) from α_i to α_j, which
+///    orders the differing objects by their constraint graph and parks objects where a cycle
+///    leaves no order (fmrs.hpp); when it reaches α_j in fewer than j - i moves, those replace
+///    moves i..j-1. (The complete mode, which parks nothing, joined almost no pair of the
+///    shelf's plans: every long span is one cycle there.) Pairs are tried by the most moves
+///    they could save, |diff(α_i, α_j)| being the fewest a join can take (ties: fewer differing
+///    objects, then earlier i); a pair of arrangements is never tried twice; after a success
+///    the pairs are recomputed on the new plan. When no pair is left, postProcessPlan()
 ///    (bring an object's moves together, merge and drop them) runs, and if it changed the plan
 ///    the pairs are tried again. This is the shortcutting of sampling-based motion planners
 ///    applied to the path through arrangement space.
@@ -106,9 +109,9 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
       if (termination.shouldStop()) return;
       tried.insert({key(at[i]), key(at[j])});
       ++report.shortcutsTried;
-      ExtendResult r = shortcut.extend(at[i], at[j], false, termination);
+      ExtendResult r = shortcut.extend(at[i], at[j], true, termination);
       report.counters += r.counters;
-      if (!r.complete || r.moves.size() >= j - i) continue;
+      if (r.reached != at[j] || r.moves.size() >= j - i) continue;
       moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(i),
                   moves.begin() + static_cast<std::ptrdiff_t>(j));
       moves.insert(moves.begin() + static_cast<std::ptrdiff_t>(i), r.moves.begin(),
@@ -166,8 +169,8 @@ inline void shortcutMotions(ManipulationSpace& space, const Arrangement& start,
 }
 
 /// `plan` (executable from `start`) improved as the file comment says within
-/// `termination` and options.seconds, the arrangement shortcuts made by `shortcut` (a
-/// primitive whose complete mode moves each differing object once: fmRS), the motion
+/// `termination` and options.seconds, the arrangement shortcuts made by `shortcut` (fmRS in
+/// partial mode), the motion
 /// shortcuts drawing from `rng`. What was done is added to `report`.
 /// @throws Error (InvalidArgument) if `plan` is not executable from `start`.
 inline Plan improvePlan(ManipulationSpace& space, Primitive& shortcut, const Arrangement& start,

@@ -18,6 +18,13 @@
 /// is reported through the log and ignored (the caller rebuilds): it is never trusted. Files are
 /// written to a temporary name and renamed, so concurrent runs never read half a file.
 ///
+/// The checks guard against damage, not forgery: a file that passes them is used as it is. So a
+/// cache directory owned by another user, or that others (group or world) can write into, is
+/// not used at all (one warning per directory; ssh's rule for ~/.ssh), and the directory is made
+/// for its user alone (mode 0700). A symbolic link in place of a cache file is neither read nor
+/// written through: it is reported like a damaged file and replaced, not its target
+/// (Links::NoFollow of core/file_io.hpp).
+///
 /// The cache is an optimisation: when a file cannot be written (the directory cannot be created,
 /// is not writable, the disk is full) the save is skipped with one warning per process through
 /// the log, and the caller goes on with what it built. Temporary files of writers killed before
@@ -105,6 +112,9 @@ class RoadmapCache {
  private:
   /// The payload of the file at `path` if its header is valid for `magic`, else empty (reported).
   bool readPayload(const std::string& path, const char* magic, std::string& payload) const;
+  /// False (warned once per directory and process) if the directory is owned by another user or
+  /// writable by others; true if it is this user's alone or does not exist yet.
+  bool trusted() const;
   /// False (warned once per process) if the file cannot be written.
   bool writeFile(const std::string& path, const char* magic, const std::string& payload) const;
   void report(const std::string& line) const;

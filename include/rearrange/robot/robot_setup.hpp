@@ -15,10 +15,13 @@
 ///               "joints": ["arm_left_joint_1_s", ...]},
 ///     "fixed_joints": {"torso_joint_b1": 0.0, ...},   // joints not listed are 0
 ///     "home": {"arm_left_joint_1_s": 0.5, ...},       // every group joint, rad or m
+///     "acceleration_limits": {"arm_left_joint_1_s": 3.0, ...},  // optional, rad/s^2 or m/s^2
 ///     "allowed_collisions": [["link_a", "link_b"], ...],  // optional
 ///     "allowed_collisions_source": "..."              // optional, how the pairs were computed
 ///   }
 /// Any other key is an error (a typo such as "alowed_collisions" would otherwise load no pairs).
+/// `acceleration_limits` are read by robot::JointLimits::load() (robot/joint_limits.hpp), for
+/// timing, where no joint_limits.yaml gives them; RobotSetup::load() checks only that each is > 0.
 
 #include <memory>
 #include <string>

@@ -25,7 +25,8 @@
 /// written by toSrdf(), not as MoveIt reads it. Joints in no "home" state are held at 0.
 /// group_state elements of other names are read and ignored (MoveIt files name several), as are
 /// virtual_joint, end_effector, passive_joint and link_sphere_approximation; any other element
-/// (e.g. enable_collisions, a subgroup) is an Error(Schema) naming it.
+/// (e.g. enable_collisions, a subgroup) is an Error(Schema) naming it. XML nested more than 100
+/// deep or of more than 1 000 000 elements is an Error(Parse), found before the XML is parsed.
 ///
 /// The SRDF names no URDF: RobotSetup::load takes the caller's, else the `.urdf` file with the
 /// SRDF's stem beside it (sda10f.srdf -> sda10f.urdf).

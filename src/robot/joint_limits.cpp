@@ -1,0 +1,170 @@
+// Joint velocity and acceleration limits (robot/joint_limits.hpp): MoveIt's joint_limits.yaml read
+// with yaml-cpp, which stays behind this file.
+
+#include "rearrange/robot/joint_limits.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "planning_description.hpp"
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
+#include "rearrange/robot/srdf.hpp"
+
+namespace rearrange::robot {
+
+namespace {
+
+/// A limit of one joint of the YAML file, where its has_*_limits flag is true.
+struct YamlLimit {
+  bool has = false;
+  double value = 0.0;
+};
+struct YamlJoint {
+  YamlLimit velocity, acceleration;
+};
+
+/// Reads the joint_limits.yaml at `path`; errors name the file and the line.
+class JointLimitsYaml {
+ public:
+  JointLimitsYaml(const RobotModel& model, std::string path)
+      : model_(model), path_(std::move(path)) {}
+
+  std::vector<std::pair<int, YamlJoint>> read() const {
+    // Const, so that looking up a missing key does not add it.
+    const YAML::Node root = [&] {
+      try {
+        return YAML::Load(readTextFile(path_));
+      } catch (const YAML::Exception& e) {
+        throw Error(ErrorKind::Parse, path_, at(e.mark) + e.msg);
+      }
+    }();
+    if (!root.IsMap() || !root["joint_limits"])
+      fail(root, "expected a map with a 'joint_limits' map of joint names (MoveIt's format)");
+    std::vector<std::pair<int, YamlJoint>> joints;
+    for (const auto& entry : root) {
+      const std::string key = scalar(entry.first);
+      if (key == "default_velocity_scaling_factor" || key == "default_acceleration_scaling_factor")
+        continue;
+      if (key != "joint_limits")
+        fail(entry.first, "unknown key '" + key +
+                              "' (known: joint_limits, default_velocity_scaling_factor, "
+                              "default_acceleration_scaling_factor)");
+      if (!entry.second.IsMap()) fail(entry.second, "joint_limits: expected a map of joint names");
+      for (const auto& joint : entry.second) {
+        const std::string name = scalar(joint.first);
+        const int index = model_.findJoint(name);
+        if (index < 0)
+          throw Error(ErrorKind::UnknownName, path_,
+                      at(joint.first.Mark()) + "joint_limits: '" + name +
+                          "' is not a joint of the robot (" + model_.source() + ")");
+        joints.emplace_back(index, readJoint(name, joint.second));
+      }
+    }
+    return joints;
+  }
+
+ private:
+  static std::string at(const YAML::Mark& mark) {
+    return mark.is_null() ? "" : "line " + std::to_string(mark.line + 1) + ": ";
+  }
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& reason,
+                         ErrorKind kind = ErrorKind::Schema) const {
+    throw Error(kind, path_, at(node.Mark()) + reason);
+  }
+  std::string scalar(const YAML::Node& node) const {
+    if (!node.IsScalar()) fail(node, "expected a name");
+    return node.Scalar();
+  }
+
+  YamlJoint readJoint(const std::string& name, const YAML::Node& node) const {
+    const std::string where = "joint_limits." + name;
+    if (!node.IsMap()) fail(node, where + ": expected a map of limits");
+    static const std::set<std::string> unused = {
+        "has_position_limits", "min_position", "max_position",    "has_jerk_limits", "max_jerk",
+        "has_effort_limits",   "max_effort",   "angle_wraparound"};
+    for (const auto& entry : node) {
+      const std::string key = scalar(entry.first);
+      if (key != "has_velocity_limits" && key != "max_velocity" &&
+          key != "has_acceleration_limits" && key != "max_acceleration" && !unused.count(key))
+        fail(entry.first, where + ": unknown key '" + key + "'");
+    }
+    YamlJoint joint;
+    joint.velocity = limit(node, where, "has_velocity_limits", "max_velocity");
+    joint.acceleration = limit(node, where, "has_acceleration_limits", "max_acceleration");
+    return joint;
+  }
+
+  /// The limit `value` of a joint's map, read only when its flag `has` is true, as MoveIt does.
+  YamlLimit limit(const YAML::Node& joint, const std::string& where, const char* has,
+                  const char* value) const {
+    YamlLimit limit;
+    if (const YAML::Node flag = joint[has]) {
+      if (!YAML::convert<bool>::decode(flag, limit.has))
+        fail(flag, where + "." + has + ": expected true or false");
+    }
+    if (!limit.has) return limit;
+    const YAML::Node number = joint[value];
+    if (!number) fail(joint, where + ": " + has + " is true but there is no " + value);
+    if (!number.IsScalar() || !YAML::convert<double>::decode(number, limit.value))
+      fail(number, where + "." + value + ": expected a number");
+    if (!std::isfinite(limit.value))
+      fail(number, where + "." + value + ": not finite", ErrorKind::NonFinite);
+    if (!(limit.value > 0.0)) fail(number, where + "." + value + ": must be positive");
+    return limit;
+  }
+
+  const RobotModel& model_;
+  std::string path_;
+};
+
+}  // namespace
+
+std::string jointLimitsYamlPath(const std::string& planningFile) {
+  return (std::filesystem::absolute(planningFile).parent_path() / "joint_limits.yaml")
+      .lexically_normal()
+      .string();
+}
+
+JointLimits JointLimits::load(const RobotModel& model, const std::string& planningFile) {
+  const std::size_t n = model.joints().size();
+  JointLimits limits;
+  limits.velocity = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  limits.acceleration = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!model.joints()[j].movable()) continue;
+    limits.velocity[j] = model.joints()[j].velocity;
+    limits.acceleration[j] = kDefaultAcceleration;
+  }
+  // Lowest precedence first, so each source overrides the one before.
+  if (!isSrdfPath(planningFile))
+    for (const auto& [name, value] : readPlanningJson(planningFile).accelerationLimits) {
+      const int j = model.findJoint(name);
+      if (j < 0)
+        throw Error(ErrorKind::UnknownName, planningFile,
+                    "acceleration_limits: '" + name + "' is not a joint of the robot (" +
+                        model.source() + ")");
+      if (model.joint(j).movable()) limits.acceleration[j] = value;
+    }
+  const std::string yaml = jointLimitsYamlPath(planningFile);
+  if (!std::filesystem::exists(yaml)) return limits;
+  limits.yamlFile = yaml;
+  for (const auto& [j, joint] : JointLimitsYaml(model, yaml).read()) {
+    if (!model.joint(j).movable()) continue;
+    if (joint.velocity.has)
+      limits.velocity[j] = limits.velocity[j] > 0.0
+                               ? std::min(limits.velocity[j], joint.velocity.value)
+                               : joint.velocity.value;
+    if (joint.acceleration.has) limits.acceleration[j] = joint.acceleration.value;
+  }
+  return limits;
+}
+
+}  // namespace rearrange::robot

@@ -1,0 +1,157 @@
+// Tests of JointLimits::load (robot/joint_limits.hpp): which source each joint's limits come from
+// (joint_limits.yaml, the planning JSON file, the default) and the errors on bad YAML.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
+#include "rearrange/robot/joint_limits.hpp"
+#include "support/error_of.hpp"
+#include "support/temp_dir.hpp"
+
+namespace rearrange::robot {
+namespace {
+
+using testing::contains;
+using testing::errorOf;
+
+const std::string kRobots = std::string(REARRANGE_DATA_DIR) + "/robots";
+
+const RobotModel& model() {
+  static const RobotModel m = RobotModel::loadUrdf(kRobots + "/sda10f.urdf");
+  return m;
+}
+
+double velocity(const JointLimits& l, const char* joint) {
+  return l.velocity[model().jointIndex(joint)];
+}
+double acceleration(const JointLimits& l, const char* joint) {
+  return l.acceleration[model().jointIndex(joint)];
+}
+
+/// The shipped planning file in a scratch directory (its URDF by absolute path), with
+/// `acceleration_limits` when given.
+std::string planningFile(const testing::TempDir& dir,
+                         const nlohmann::json& accelerations = nullptr) {
+  nlohmann::json planning = nlohmann::json::parse(readTextFile(kRobots + "/sda10f.planning.json"));
+  planning["urdf"] = kRobots + "/sda10f.urdf";
+  if (!accelerations.is_null()) planning["acceleration_limits"] = accelerations;
+  return dir.write("sda10f.planning.json", planning.dump());
+}
+
+TEST(JointLimits, WithoutOtherSourcesTheUrdfVelocitiesAndTheDefaultAcceleration) {
+  const testing::TempDir dir;
+  const JointLimits limits = JointLimits::load(model(), planningFile(dir));
+  EXPECT_EQ(limits.yamlFile, "");
+  ASSERT_EQ(limits.velocity.size(), static_cast<Eigen::Index>(model().joints().size()));
+  for (std::size_t j = 0; j < model().joints().size(); ++j) {
+    const Joint& joint = model().joints()[j];
+    EXPECT_EQ(limits.velocity[j], joint.movable() ? joint.velocity : 0.0) << joint.name;
+    EXPECT_EQ(limits.acceleration[j], joint.movable() ? kDefaultAcceleration : 0.0) << joint.name;
+  }
+  EXPECT_EQ(jointLimitsYamlPath(dir.file("sda10f.planning.json")), dir.file("joint_limits.yaml"));
+}
+
+TEST(JointLimits, TheYamlComesFirstThenThePlanningFileThenTheDefault) {
+  const testing::TempDir dir;
+  const std::string planning = planningFile(
+      dir, {{"arm_left_joint_1_s", 1.5}, {"arm_left_joint_2_l", 2.5}, {"arm_left_joint_3_e", 3.5}});
+  EXPECT_EQ(acceleration(JointLimits::load(model(), planning), "arm_left_joint_1_s"), 1.5);
+  dir.write("joint_limits.yaml", R"(# as MoveIt's setup assistant writes it
+default_velocity_scaling_factor: 0.1
+default_acceleration_scaling_factor: 0.1
+joint_limits:
+  arm_left_joint_1_s:
+    has_velocity_limits: true
+    max_velocity: 1.0
+    has_acceleration_limits: true
+    max_acceleration: 5.0
+  arm_left_joint_2_l:
+    has_velocity_limits: true
+    max_velocity: 10.0
+    has_acceleration_limits: false
+    max_acceleration: 0
+  arm_left_joint_4_u:
+    has_position_limits: false
+    has_velocity_limits: false
+    max_velocity: 0.5
+    has_acceleration_limits: true
+    max_acceleration: 7
+)");
+  const JointLimits limits = JointLimits::load(model(), planning);
+  EXPECT_EQ(limits.yamlFile, dir.file("joint_limits.yaml"));
+  // joint 1: the YAML's acceleration over the planning file's, its lower velocity over the URDF's.
+  EXPECT_EQ(acceleration(limits, "arm_left_joint_1_s"), 5.0);
+  EXPECT_EQ(velocity(limits, "arm_left_joint_1_s"), 1.0);
+  // joint 2: no acceleration in the YAML, so the planning file's; a higher velocity is not used.
+  EXPECT_EQ(acceleration(limits, "arm_left_joint_2_l"), 2.5);
+  EXPECT_EQ(velocity(limits, "arm_left_joint_2_l"), 2.96706);
+  // joint 3: not in the YAML.
+  EXPECT_EQ(acceleration(limits, "arm_left_joint_3_e"), 3.5);
+  // joint 4: the YAML's acceleration; its velocity without has_velocity_limits is not used.
+  EXPECT_EQ(acceleration(limits, "arm_left_joint_4_u"), 7.0);
+  EXPECT_EQ(velocity(limits, "arm_left_joint_4_u"), 2.96706);
+  // joint 5: in neither.
+  EXPECT_EQ(acceleration(limits, "arm_left_joint_5_r"), kDefaultAcceleration);
+
+  // Beside an SRDF (which has no acceleration limits of its own) the same YAML applies.
+  const JointLimits srdf = JointLimits::load(model(), dir.file("sda10f.srdf"));
+  EXPECT_EQ(acceleration(srdf, "arm_left_joint_1_s"), 5.0);
+  EXPECT_EQ(acceleration(srdf, "arm_left_joint_2_l"), kDefaultAcceleration);
+}
+
+TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
+  const testing::TempDir dir;
+  const std::string planning = planningFile(dir);
+  const std::string yaml = dir.file("joint_limits.yaml");
+  const auto rejected = [&](const std::string& text, ErrorKind kind, const std::string& words) {
+    dir.write("joint_limits.yaml", text);
+    const Error e = errorOf([&] { JointLimits::load(model(), planning); });
+    EXPECT_EQ(e.kind(), kind) << e.what();
+    EXPECT_TRUE(contains(e.what(), yaml)) << e.what();
+    EXPECT_TRUE(contains(e.what(), words)) << e.what();
+  };
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true\n", ErrorKind::Parse,
+           "line ");
+  rejected("joint_limits: [1, 2]\n", ErrorKind::Schema, "expected a map of joint names");
+  rejected("limits: {}\n", ErrorKind::Schema, "'joint_limits'");
+  rejected("", ErrorKind::Schema, "'joint_limits'");
+  rejected("joint_limits:\n  no_such_joint: {has_acceleration_limits: true, max_acceleration: 2}\n",
+           ErrorKind::UnknownName, "line 2: joint_limits: 'no_such_joint'");
+  rejected(
+      "joint_limits:\n  arm_left_joint_1_s:\n    has_acceleration_limits: true\n"
+      "    max_acceleration: fast\n",
+      ErrorKind::Schema, "line 4: joint_limits.arm_left_joint_1_s.max_acceleration");
+  rejected(
+      "joint_limits:\n  arm_left_joint_1_s:\n    has_acceleration_limits: true\n"
+      "    max_acceleration: -2\n",
+      ErrorKind::Schema, "must be positive");
+  rejected(
+      "joint_limits:\n  arm_left_joint_1_s:\n    has_acceleration_limits: true\n"
+      "    max_acceleration: .inf\n",
+      ErrorKind::NonFinite, "not finite");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_acceleration_limits: true}\n",
+           ErrorKind::Schema, "there is no max_acceleration");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: maybe, max_velocity: 1}\n",
+           ErrorKind::Schema, "has_velocity_limits: expected true or false");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {max_acceleraton: 1}\n", ErrorKind::Schema,
+           "unknown key 'max_acceleraton'");
+}
+
+TEST(JointLimits, ThePlanningFilesAccelerationsAreChecked) {
+  const testing::TempDir dir;
+  const Error unknown = errorOf([&] {
+    JointLimits::load(model(), planningFile(dir, {{"elbow", 2.0}}));
+  });
+  EXPECT_EQ(unknown.kind(), ErrorKind::UnknownName);
+  EXPECT_TRUE(contains(unknown.what(), "'elbow'")) << unknown.what();
+  EXPECT_EQ(errorOf([&] {
+              JointLimits::load(model(), planningFile(dir, {{"arm_left_joint_1_s", 0.0}}));
+            }).kind(),
+            ErrorKind::Schema);
+}
+
+}  // namespace
+}  // namespace rearrange::robot
