@@ -114,26 +114,6 @@ TEST(ConstraintGraph, EmptyGraphHasEmptyOrder) {
 
 namespace {
 
-// The smallest feedback vertex set size by trying every subset of the objects.
-std::size_t bruteForceFeedbackSize(const ConstraintGraph& g) {
-  const std::vector<ObjectId>& objects = g.objects();
-  std::size_t best = objects.size();
-  for (std::uint32_t removed = 0; removed < (1u << objects.size()); ++removed) {
-    const auto size = static_cast<std::size_t>(__builtin_popcount(removed));
-    if (size >= best) continue;
-    std::vector<ObjectId> kept;
-    for (std::size_t i = 0; i < objects.size(); ++i)
-      if (!(removed >> i & 1)) kept.push_back(objects[i]);
-    ConstraintGraph rest(kept);
-    for (const auto& [u, v] : g.edges())
-      if (std::find(kept.begin(), kept.end(), u) != kept.end() &&
-          std::find(kept.begin(), kept.end(), v) != kept.end())
-        rest.addEdge(u, v);
-    if (rest.isAcyclic()) best = size;
-  }
-  return best;
-}
-
 // `g` without the objects of `removed`.
 ConstraintGraph without(const ConstraintGraph& g, const std::vector<ObjectId>& removed) {
   std::vector<ObjectId> kept;
@@ -145,6 +125,19 @@ ConstraintGraph without(const ConstraintGraph& g, const std::vector<ObjectId>& r
         std::find(kept.begin(), kept.end(), v) != kept.end())
       rest.addEdge(u, v);
   return rest;
+}
+
+// The smallest feedback vertex set size by trying every subset of the objects.
+std::size_t bruteForceFeedbackSize(const ConstraintGraph& g) {
+  const std::vector<ObjectId>& objects = g.objects();
+  std::size_t best = objects.size();
+  for (std::uint32_t mask = 0; mask < (1u << objects.size()); ++mask) {
+    std::vector<ObjectId> removed;
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      if (mask >> i & 1) removed.push_back(objects[i]);
+    if (removed.size() < best && without(g, removed).isAcyclic()) best = removed.size();
+  }
+  return best;
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ struct ImproveOptions {
   /// Share of the budget after which the arrangement shortcuts stop, in [0, 1].
   double arrangementShare = 0.7;
   /// Motion shortcuts: a segment stops after this many failed attempts in a row per waypoint.
-  double motionAttemptsPerWaypoint = 1.0;
+  double motionAttemptsPerWaypoint = 4.0;
 };
 
 /// What improvePlan() did.
