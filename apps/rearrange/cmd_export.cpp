@@ -3,9 +3,13 @@
 // positions, velocities and accelerations timed time-optimally within the velocity and
 // acceleration limits (robot/joint_limits.hpp), attach and detach events with the grasp
 // transform. The plan is replayed by the PlanValidator first; an invalid plan is not exported.
-// The last line of stdout is one JSON object. Exit codes: 0 written, 1 the plan is invalid
+// Corners are blended (--blend-deviation), which leaves the validated edges, so the trajectory is
+// replayed too (read back as a plan, trajectory::toPlanFile()); a move whose blends make it
+// invalid is timed again without them. The last line of stdout is one JSON object. Exit codes: 0
+// written, 1 the plan (or, which should never happen, its trajectory without blends) is invalid
 // (nothing written), 2 bad input.
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -30,6 +34,7 @@ struct ExportOptions {
   std::string out;
   double velocityScale = 1.0;
   double accelerationScale = 1.0;
+  double blendDeviation = trajectory::kDefaultBlendDeviation;
 };
 
 int run(const ExportOptions& o) {
@@ -54,7 +59,38 @@ int run(const ExportOptions& o) {
   trajectory::TrajectoryOptions options;
   options.velocityScale = o.velocityScale;
   options.accelerationScale = o.accelerationScale;
-  const trajectory::JointTrajectory t = trajectory::makeTrajectory(*setup, problem, file, options);
+  options.blendDeviation = o.blendDeviation;
+  trajectory::JointTrajectory t;
+  validate::ValidationReport written;
+  std::vector<std::string> blendViolations;  // why moves were timed without blends
+  for (;;) {
+    t = trajectory::makeTrajectory(*setup, problem, file, options);
+    written = validator.validate(problem, trajectory::toPlanFile(t, setup->group()));
+    if (written.valid()) break;
+    // Only a move's blends leave the validated path: the move is timed again without them.
+    // Anything else (a move already without blends, the goal) is not the blends' doing.
+    const int move = written.violation->move;
+    const std::vector<int>& unblended = options.unblendedMoves;
+    if (options.blendDeviation == 0.0 || move < 0 ||
+        std::find(unblended.begin(), unblended.end(), move) != unblended.end())
+      break;
+    blendViolations.push_back(written.violation->message());
+    std::cerr << "note: move " << move << " with blends of " << options.blendDeviation
+              << " rad is not valid (" << printable(blendViolations.back())
+              << "); exporting it without blends, at rest at every corner" << std::endl;
+    options.unblendedMoves.push_back(move);
+  }
+  if (!written.valid()) {
+    std::cerr << "error: the trajectory of " << printable(o.plan)
+              << " is not valid, nothing exported: " << printable(written.violation->message())
+              << std::endl;
+    std::cout << nlohmann::json{{"plan", o.plan},
+                                {"valid", false},
+                                {"violation", written.violation->message()}}
+                     .dump()
+              << std::endl;
+    return 1;
+  }
   writeFileAtomically(o.out, o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -68,6 +104,9 @@ int run(const ExportOptions& o) {
                               {"joints", t.jointNames.size()},
                               {"events", t.events.size()},
                               {"duration", t.duration()},
+                              {"blend_deviation", t.blendDeviation},
+                              {"unblended_moves", t.unblendedMoves},
+                              {"blend_violations", blendViolations},
                               {"seconds", seconds}}
                    .dump()
             << std::endl;
@@ -90,6 +129,10 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
           "Fraction of the velocity limits to use, in (0, 1]", 1e-3, 1.0);
   addReal(*sub, "--acceleration-scale", options->accelerationScale,
           "Fraction of the acceleration limits to use, in (0, 1]", 1e-3, 1.0);
+  addReal(*sub, "--blend-deviation", options->blendDeviation,
+          "How far (rad, joint space) the motion may pass from a corner of the plan's path, "
+          "so that the arm need not stop there; 0 stops at every corner",
+          0.0, 1.0);
   return [options] { return run(*options); };
 });
 

@@ -1,7 +1,8 @@
 // `rearrange export` run as a process on a plan `rearrange solve` finds for the shelf swap (small
 // roadmap, shared cache): the trajectory names every URDF joint, stays within the velocity and
-// acceleration limits at every millisecond, and read back (trajectory::parseTrajectory,
-// toPlanFile) is a plan the PlanValidator accepts.
+// acceleration limits at every millisecond, blends corners, and read back
+// (trajectory::parseTrajectory, toPlanFile) is a plan the PlanValidator accepts, also where
+// blends too large to be clear make export time a move without them.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -52,11 +53,23 @@ class ExportCli : public ::testing::Test {
   static std::string plan() { return *dir_ + "/swap.plan.json"; }
   static std::string file(const std::string& name) { return *dir_ + "/" + name; }
 
-  static trajectory::JointTrajectory exported(const std::string& name, const std::string& extra = "") {
+  static trajectory::JointTrajectory exported(const std::string& name,
+                                              const std::string& extra = "",
+                                              CliRun* run = nullptr) {
     const CliRun r =
         runCli("export " + kProblem + " " + plan() + " --out " + file(name) + " " + extra);
     EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
+    if (run) *run = r;
     return trajectory::parseTrajectory(readTextFile(file(name)), file(name));
+  }
+
+  /// The PlanValidator's verdict on `t` read back as a plan.
+  static validate::ValidationReport replayed(const trajectory::JointTrajectory& t) {
+    const world::Problem problem = world::Problem::load(kProblem);
+    const auto setup = collision::ArmWorld::load(problem.scene->source);
+    const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(),
+                                            setup->home());
+    return validator.validate(problem, trajectory::toPlanFile(t, setup->group()));
   }
 
   static std::string* dir_;
@@ -116,19 +129,23 @@ TEST_F(ExportCli, EveryJointIsNamedAndTheMotionStaysWithinBothLimits) {
   EXPECT_TRUE(t.points.front().velocities.isZero());
   EXPECT_TRUE(t.points.back().velocities.isZero());
   EXPECT_TRUE(t.points.back().accelerations.isZero());
-  int accelerating = 0, cruising = 0;
+  int accelerating = 0, cruising = 0, blending = 0;
   for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
     const trajectory::TrajectoryPoint& p = t.points[i];
     const trajectory::TrajectoryPoint& next = t.points[i + 1];
     const double dt = next.time - p.time;
     ASSERT_GT(dt, 0.0) << "point " << i;
     ASSERT_LE(dt, trajectory::kMaxPointInterval + 1e-9) << "point " << i;
-    // Between two points the motion is q + v s + a s^2 / 2: it arrives at the next point
-    // (times are written in whole nanoseconds, hence the slack) ...
+    // Between two points the motion is q + v s + a s^2 / 2: it arrives at the next point, on an
+    // arc within kBlendTolerance (times are written in whole nanoseconds, hence the slack) ...
     const Eigen::VectorXd q = p.positions + p.velocities * dt + 0.5 * p.accelerations * dt * dt;
-    EXPECT_LT((q - next.positions).cwiseAbs().maxCoeff(), 1e-7) << "point " << i;
-    // (at a waypoint between collinear edges the direction may turn by kCollinearTolerance)
-    EXPECT_LT((p.velocities + p.accelerations * dt - next.velocities).cwiseAbs().maxCoeff(), 1e-5)
+    EXPECT_LT((q - next.positions).cwiseAbs().maxCoeff(), trajectory::kBlendTolerance + 1e-7)
+        << "point " << i;
+    // (at a waypoint between collinear edges the direction may turn by kCollinearTolerance, and
+    // on an arc of phi between points the parabola's velocity by phi^2 / 2 of its size)
+    const double turn = 0.5 * trajectory::kBlendStepAngle * trajectory::kBlendStepAngle;
+    EXPECT_LT((p.velocities + p.accelerations * dt - next.velocities).cwiseAbs().maxCoeff(),
+              turn * p.velocities.norm() + 1e-5)
         << "point " << i;
     // ... and, sampled every millisecond, stays within both limits.
     for (double s = 0.0; s < dt; s += 1e-3)
@@ -140,11 +157,15 @@ TEST_F(ExportCli, EveryJointIsNamedAndTheMotionStaysWithinBothLimits) {
     for (std::size_t j = 0; j < n; ++j)
       EXPECT_LE(std::abs(p.accelerations[j]), aMax[j] * (1.0 + 1e-9))
           << t.jointNames[j] << " at point " << i;
-    // As fast as the limits allow: accelerating, some joint at its acceleration limit; cruising,
-    // some joint at its velocity limit.
+    // As fast as the limits allow on a straight part: accelerating, some joint at its
+    // acceleration limit; cruising, some joint at its velocity limit. On an arc (the
+    // acceleration across the motion) the speed is constant, within both limits.
     const double aShare = (p.accelerations.cwiseAbs().array() / aMax.array()).maxCoeff();
     const double vShare = (p.velocities.cwiseAbs().array() / vMax.array()).maxCoeff();
-    if (aShare > 0.0) {
+    const double along = std::abs(p.velocities.dot(p.accelerations));
+    if (aShare > 0.0 && along < 1e-9 * p.velocities.norm() * p.accelerations.norm()) {
+      ++blending;
+    } else if (aShare > 0.0) {
       EXPECT_NEAR(aShare, 1.0, 1e-5) << "point " << i;
       ++accelerating;
     } else if (vShare > 0.0) {
@@ -153,10 +174,14 @@ TEST_F(ExportCli, EveryJointIsNamedAndTheMotionStaysWithinBothLimits) {
     }
   }
   EXPECT_GT(accelerating, 0);
-  // The duration is the plan's, as the benchmark computes it without a trajectory.
+  EXPECT_GT(blending, 0);
+  // The duration is the plan's, as the benchmark computes it without a trajectory (the default
+  // blends are clear on this plan).
+  EXPECT_EQ(t.blendDeviation, trajectory::kDefaultBlendDeviation);
+  ASSERT_TRUE(t.unblendedMoves.empty());
   const world::PlanFile plan = world::readPlan(this->plan());
-  EXPECT_NEAR(t.duration(), trajectory::planDuration(plan.plan, trajectory::timingLimits(*setup)),
-              2e-9);
+  const trajectory::TimingLimits limits = trajectory::timingLimits(*setup);
+  EXPECT_NEAR(t.duration(), trajectory::planDuration(plan.plan, limits), 2e-9);
   // Attach then detach per move, at the transfer's ends, at rest.
   ASSERT_EQ(t.events.size() % 2, 0u);
   for (std::size_t e = 0; e < t.events.size(); e += 2) {
@@ -174,6 +199,32 @@ TEST_F(ExportCli, EveryJointIsNamedAndTheMotionStaysWithinBothLimits) {
   EXPECT_EQ(slow.velocityScale, 0.5);
   EXPECT_EQ(slow.accelerationScale, 0.25);
   EXPECT_NEAR(slow.duration(), 2.0 * t.duration(), 1e-6);
+
+  // Without blends: at rest at every corner, slower, and the benchmark's time without blends.
+  const trajectory::JointTrajectory stops =
+      exported("stops.trajectory.json", "--blend-deviation 0");
+  EXPECT_EQ(stops.blendDeviation, 0.0);
+  EXPECT_NEAR(stops.duration(), trajectory::planDuration(plan.plan, limits, 0.0), 2e-9);
+  EXPECT_GT(stops.duration(), t.duration());
+  for (const trajectory::TrajectoryPoint& p : stops.points) {
+    const double size = p.velocities.norm() * p.accelerations.norm();
+    EXPECT_NEAR(std::abs(p.velocities.dot(p.accelerations)), size, 1e-9 * size) << "an arc";
+  }
+}
+
+TEST_F(ExportCli, AMoveWhoseBlendsCollideIsExportedWithoutThem) {
+  // Blends over half of every piece cut the shelf's corners: some move collides.
+  CliRun r;
+  const trajectory::JointTrajectory t = exported("wide.trajectory.json", "--blend-deviation 1", &r);
+  const std::string out = r.out.substr(0, r.out.find_last_not_of('\n') + 1);
+  const nlohmann::json line = nlohmann::json::parse(out.substr(out.rfind('\n') + 1));
+  ASSERT_FALSE(t.unblendedMoves.empty()) << r.out;
+  EXPECT_EQ(line["unblended_moves"].get<std::vector<int>>(), t.unblendedMoves);
+  EXPECT_EQ(line["blend_violations"].size(), t.unblendedMoves.size());
+  EXPECT_NE(r.err.find("exporting it without blends"), std::string::npos) << r.err;
+  EXPECT_EQ(t.blendDeviation, 1.0);
+  const validate::ValidationReport report = replayed(t);
+  EXPECT_TRUE(report.valid()) << report.violation->message();
 }
 
 TEST_F(ExportCli, CsvHasOneLinePerPointAndTheJointNamesAsColumns) {

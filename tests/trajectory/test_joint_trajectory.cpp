@@ -1,7 +1,8 @@
-// The trajectory layer without a planner: the rest-to-rest profile, the timing of a plan's pieces,
-// the limits and their scales, the file format written and read back, and the refusals of the
-// reader. (The round trip of a solved plan through the PlanValidator, and the limits at dense
-// sampling, are tests/cli/test_export_cli.cpp.)
+// The trajectory layer without a planner: the speed profile, the corner blends, the timing of a
+// plan's pieces and blends (sampled every millisecond against both limits), the limits and their
+// scales, the file format written and read back, and the refusals of the reader. (The round trip
+// of a solved plan through the PlanValidator, and the limits at dense sampling of an exported
+// plan, are tests/cli/test_export_cli.cpp.)
 
 #include <gtest/gtest.h>
 
@@ -25,10 +26,10 @@ const collision::ArmWorld& setup() {
   return *s;
 }
 
-TEST(RestToRest, TrapezoidAndTriangleTakeTheirKnownTimes) {
+TEST(Trapezoid, FromTrapezoidTrapezoidAndTriangleTakeTheirKnownTimes) {
   // Long enough to cruise: 1 s to reach 2 rad/s at 2 rad/s^2 (1 rad), 1 s of cruise (2 rad),
   // 1 s to stop (1 rad).
-  const RestToRest trapezoid(4.0, 2.0, 2.0);
+  const Trapezoid trapezoid(4.0, 2.0, 2.0);
   EXPECT_DOUBLE_EQ(trapezoid.duration(), 3.0);
   EXPECT_DOUBLE_EQ(trapezoid.peakSpeed(), 2.0);
   EXPECT_DOUBLE_EQ(trapezoid.accelerationEnd(), 1.0);
@@ -51,7 +52,7 @@ TEST(RestToRest, TrapezoidAndTriangleTakeTheirKnownTimes) {
     EXPECT_NEAR(trapezoid.at(trapezoid.timeAt(s)).position, s, 1e-12) << s;
 
   // Too short to reach the speed limit: 2 sqrt(d / a), peak sqrt(d a).
-  const RestToRest triangle(1.0, 2.0, 4.0);
+  const Trapezoid triangle(1.0, 2.0, 4.0);
   EXPECT_DOUBLE_EQ(triangle.duration(), 1.0);
   EXPECT_DOUBLE_EQ(triangle.peakSpeed(), 2.0);
   EXPECT_DOUBLE_EQ(triangle.accelerationEnd(), 0.5);
@@ -60,27 +61,127 @@ TEST(RestToRest, TrapezoidAndTriangleTakeTheirKnownTimes) {
   EXPECT_DOUBLE_EQ(triangle.at(0.5).acceleration, -4.0);  // the peak: braking from there on
   EXPECT_DOUBLE_EQ(triangle.at(0.75).speed, 1.0);
   // Exactly on the boundary both shapes agree: the speed limit reached at half-way.
-  EXPECT_DOUBLE_EQ(RestToRest(1.0, 1.0, 1.0).duration(), 2.0);
-  EXPECT_EQ(RestToRest(1.0, 1.0, 1.0).at(1.0).acceleration, -1.0);
+  EXPECT_DOUBLE_EQ(Trapezoid(1.0, 1.0, 1.0).duration(), 2.0);
+  EXPECT_EQ(Trapezoid(1.0, 1.0, 1.0).at(1.0).acceleration, -1.0);
   // No speed limit: always a triangle.
-  EXPECT_DOUBLE_EQ(RestToRest(9.0, std::numeric_limits<double>::infinity(), 1.0).duration(), 6.0);
-  EXPECT_EQ(RestToRest(0.0, 1.0, 1.0).duration(), 0.0);
+  EXPECT_DOUBLE_EQ(Trapezoid(9.0, std::numeric_limits<double>::infinity(), 1.0).duration(), 6.0);
+  EXPECT_EQ(Trapezoid(0.0, 1.0, 1.0).duration(), 0.0);
 
-  EXPECT_THROW(RestToRest(-1.0, 1.0, 1.0), Error);
-  EXPECT_THROW(RestToRest(1.0, 0.0, 1.0), Error);
-  EXPECT_THROW(RestToRest(1.0, 1.0, std::numeric_limits<double>::infinity()), Error);
+  EXPECT_THROW(Trapezoid(-1.0, 1.0, 1.0), Error);
+  EXPECT_THROW(Trapezoid(1.0, 0.0, 1.0), Error);
+  EXPECT_THROW(Trapezoid(1.0, 1.0, std::numeric_limits<double>::infinity()), Error);
+}
+
+TEST(Trapezoid, EntryAndExitSpeedsTakeTheirKnownTimes) {
+  // From 1 to 2 rad/s at 2 rad/s^2 (0.5 s, 0.75 rad), then 0.5 rad to stop (1 s, 1 rad) and
+  // the 2.25 rad left at 2 rad/s.
+  const Trapezoid t(4.0, 2.0, 2.0, 1.0, 0.0);
+  EXPECT_DOUBLE_EQ(t.accelerationEnd(), 0.5);
+  EXPECT_DOUBLE_EQ(t.duration(), 0.5 + 1.125 + 1.0);
+  EXPECT_DOUBLE_EQ(t.at(0.0).speed, 1.0);
+  EXPECT_DOUBLE_EQ(t.at(0.25).position, 0.25 + 0.0625);
+  EXPECT_NEAR(t.at(t.duration() - 0.5).speed, 1.0, 1e-12);
+  for (double s : {0.0, 0.3, 0.75, 2.0, 3.5, 4.0})
+    EXPECT_NEAR(t.at(t.timeAt(s)).position, s, 1e-12) << s;
+  // At the speed limit at both ends: a cruise only.
+  const Trapezoid cruise(3.0, 2.0, 1.0, 2.0, 2.0);
+  EXPECT_DOUBLE_EQ(cruise.duration(), 1.5);
+  EXPECT_EQ(cruise.at(0.0).acceleration, 0.0);
+  // Just long enough to brake from 2 to 0 at 1 rad/s^2: a deceleration only.
+  const Trapezoid brake(2.0, 3.0, 1.0, 2.0, 0.0);
+  EXPECT_NEAR(brake.duration(), 2.0, 1e-12);
+  EXPECT_EQ(brake.at(0.0).acceleration, -1.0);
+  // Equal ends below the limit: up and down again (1 -> 2 -> 1 over 3 rad at 1 rad/s^2).
+  EXPECT_NEAR(Trapezoid(3.0, 5.0, 1.0, 1.0, 1.0).peakSpeed(), 2.0, 1e-12);
+  EXPECT_NEAR(Trapezoid(3.0, 5.0, 1.0, 1.0, 1.0).duration(), 2.0, 1e-12);
+  // No distance: the speed cannot change.
+  EXPECT_EQ(Trapezoid(0.0, 2.0, 1.0, 1.5, 1.5).duration(), 0.0);
+  EXPECT_THROW(Trapezoid(1.0, 10.0, 1.0, 0.0, 3.0), Error);  // 3 rad/s needs 4.5 rad
+  EXPECT_THROW(Trapezoid(1.0, 1.0, 1.0, 2.0, 0.0), Error);   // above the speed limit
+}
+
+/// The distance from p to the polyline a -> b -> c.
+double distanceToCorner(const Eigen::VectorXd& p, const Eigen::VectorXd& a,
+                        const Eigen::VectorXd& b, const Eigen::VectorXd& c) {
+  const auto toSegment = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+    const Eigen::VectorXd d = to - from;
+    const double f = std::clamp((p - from).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (from + f * d - p).norm();
+  };
+  return std::min(toSegment(a, b), toSegment(b, c));
+}
+
+TEST(CornerBlend, ARightAngleHasItsKnownRadiusAndTheArcIsTangentToBothPieces) {
+  const double delta = 0.01;
+  const Eigen::VectorXd a = Eigen::Vector3d(0.0, 0.0, 0.0), b = Eigen::Vector3d(1.0, 0.0, 0.0),
+                        c = Eigen::Vector3d(1.0, 1.0, 0.0);
+  const CornerBlend blend = CornerBlend::at(a, b, c, delta);
+  ASSERT_FALSE(blend.empty());
+  EXPECT_NEAR(blend.angle, M_PI / 2.0, 1e-15);
+  // delta = r (sqrt(2) - 1) at a right angle, and the arc starts r before the corner.
+  EXPECT_NEAR(blend.radius, delta * (1.0 + std::sqrt(2.0)), 1e-15);
+  EXPECT_NEAR(blend.length, blend.radius, 1e-15);
+  EXPECT_NEAR((blend.position(M_PI / 4.0) - b).norm(), delta, 1e-15);
+  // Tangent to the first piece where it starts, to the second where it ends.
+  EXPECT_TRUE(blend.position(0.0).isApprox(b - blend.length * Eigen::Vector3d::UnitX(), 1e-14));
+  EXPECT_TRUE(
+      blend.position(blend.angle).isApprox(b + blend.length * Eigen::Vector3d::UnitY(), 1e-14));
+  EXPECT_TRUE(blend.tangent(0.0).isApprox(Eigen::Vector3d::UnitX(), 1e-14));
+  EXPECT_NEAR((blend.tangent(blend.angle) - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-15);
+  EXPECT_TRUE(blend.normal(0.0).isApprox(Eigen::Vector3d::UnitY(), 1e-14));
+  EXPECT_NEAR(blend.arcLength(), blend.radius * M_PI / 2.0, 1e-15);
+
+  // No arc: no deviation, straight on, straight back.
+  EXPECT_TRUE(CornerBlend::at(a, b, c, 0.0).empty());
+  EXPECT_TRUE(CornerBlend::at(a, b, Eigen::Vector3d(2.0, 0.0, 0.0), delta).empty());
+  EXPECT_TRUE(CornerBlend::at(a, b, Eigen::Vector3d(0.5, 0.0, 0.0), delta).empty());
+}
+
+TEST(CornerBlend, ArcsStayWithinTheDeviationAndTurnSmoothly) {
+  // Corners of every angle in 7 dimensions, some blended over half their pieces.
+  std::srand(7);
+  const auto random = [] { return Eigen::VectorXd(Eigen::VectorXd::Random(7)); };
+  int halves = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd a = random(), b = random();
+    const Eigen::VectorXd c = b + (k % 3 == 0 ? 0.05 : 1.0) * random();
+    const double delta = k % 2 == 0 ? 0.02 : 0.3;
+    const CornerBlend blend = CornerBlend::at(a, b, c, delta);
+    ASSERT_FALSE(blend.empty()) << k;
+    EXPECT_LE(blend.length, 0.5 * std::min((b - a).norm(), (c - b).norm()) * (1.0 + 1e-12));
+    halves += blend.length < delta / std::tan(0.25 * blend.angle) * (1.0 - 1e-9);
+    EXPECT_NEAR(blend.x.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(blend.y.norm(), 1.0, 1e-12);
+    EXPECT_NEAR(blend.x.dot(blend.y), 0.0, 1e-12);
+    EXPECT_TRUE(blend.tangent(0.0).isApprox((b - a).normalized(), 1e-12)) << k;
+    EXPECT_TRUE(blend.tangent(blend.angle).isApprox((c - b).normalized(), 1e-9)) << k;
+    EXPECT_TRUE(blend.position(0.0).isApprox(b - blend.length * (b - a).normalized(), 1e-12));
+    EXPECT_TRUE(
+        blend.position(blend.angle).isApprox(b + blend.length * (c - b).normalized(), 1e-9));
+    for (int i = 0; i <= 100; ++i) {
+      const double theta = blend.angle * i / 100.0;
+      EXPECT_LE(distanceToCorner(blend.position(theta), a, b, c), delta * (1.0 + 1e-9)) << k;
+      EXPECT_NEAR((blend.position(theta) - blend.center).norm(), blend.radius, 1e-12);
+      // The tangent is the derivative of the position along the arc.
+      const double h = 1e-6;
+      const Eigen::VectorXd derivative =
+          (blend.position(theta + h) - blend.position(theta - h)) / (2.0 * h * blend.radius);
+      EXPECT_LT((derivative - blend.tangent(theta)).norm(), 1e-6) << k;
+    }
+  }
+  EXPECT_GT(halves, 0);
 }
 
 TimingLimits uniformLimits(int dof, double velocity, double acceleration) {
   return {Eigen::VectorXd::Constant(dof, velocity), Eigen::VectorXd::Constant(dof, acceleration)};
 }
 
-TEST(PlanDuration, EveryPieceRunsRestToRestAndCollinearEdgesAreOnePiece) {
+TEST(PlanDuration, EveryPieceRunsTrapezoidAndCollinearEdgesAreOnePiece) {
   const Eigen::VectorXd home = setup().home();
   const int dof = static_cast<int>(home.size());
   const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
   const TimingLimits limits = uniformLimits(dof, 2.0, 3.0);
-  const auto piece = [](double length) { return RestToRest(length, 2.0, 3.0).duration(); };
+  const auto piece = [](double length) { return Trapezoid(length, 2.0, 3.0).duration(); };
   Plan plan;
   Move move;
   // Transit in: two collinear edges (one piece of 2.0), then the grasp: a stop even though the
@@ -91,16 +192,171 @@ TEST(PlanDuration, EveryPieceRunsRestToRestAndCollinearEdgesAreOnePiece) {
   plan.moves.push_back(move);
   const double diagonal = std::hypot(2.5, 0.3);
   // The diagonal's joint 0 moves 2.5 / diagonal rad per rad of path: it sets both limits.
-  const double back = RestToRest(diagonal, 2.0 * diagonal / 2.5, 3.0 * diagonal / 2.5).duration();
-  EXPECT_NEAR(planDuration(plan, limits), piece(2.0) + piece(0.5) + piece(0.3) + back, 1e-12);
+  const double back = Trapezoid(diagonal, 2.0 * diagonal / 2.5, 3.0 * diagonal / 2.5).duration();
+  EXPECT_NEAR(planDuration(plan, limits, 0.0), piece(2.0) + piece(0.5) + piece(0.3) + back, 1e-12);
+  // Collinear edges take a single trapezoid's time with blends too; the transfer's corner is
+  // blended and takes less.
+  const double blended = planDuration(plan, limits);
+  EXPECT_LT(blended, piece(2.0) + piece(0.5) + piece(0.3) + back - 0.1);
+  plan.moves[0].transfer.pop_back();
+  plan.moves[0].transitOut.front() = plan.moves[0].transfer.back();
+  EXPECT_NEAR(planDuration(plan, limits), piece(2.0) + piece(0.5) + piece(2.5), 1e-12);
   // A corner stops the arm: the same transit in with a bent middle waypoint takes longer.
   plan.moves[0].transitIn[1] = home + 0.5 * e0 + 0.01 * e1;
-  EXPECT_GT(planDuration(plan, limits), piece(2.0) + piece(0.5) + piece(0.3) + back + 0.1);
+  EXPECT_GT(planDuration(plan, limits, 0.0), piece(2.0) + 0.1);
   EXPECT_EQ(planDuration(Plan(), limits), 0.0);
+  EXPECT_THROW(planDuration(plan, limits, -0.1), Error);
 
   plan.moves[0].transfer.push_back(Eigen::VectorXd::Zero(2));
   EXPECT_THROW(planDuration(plan, limits), Error);
   EXPECT_THROW(planDuration(Plan(), uniformLimits(dof, 2.0, 0.0)), Error);
+}
+
+TEST(PlanDuration, ARightAngleIsTakenAtTheArcsSpeed) {
+  const Eigen::VectorXd home = setup().home();
+  const int dof = static_cast<int>(home.size());
+  const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
+  const TimingLimits limits = uniformLimits(dof, 2.0, 3.0);
+  Plan plan;
+  Move move;
+  move.transitIn = {home, home + e0, home + e0 + e1};
+  move.transfer = {move.transitIn.back()};
+  move.transitOut = {move.transitIn.back()};
+  plan.moves.push_back(move);
+  const double delta = 0.02;
+  const CornerBlend blend = CornerBlend::at(home, home + e0, home + e0 + e1, delta);
+  // Joints 0 and 1 span the arc's plane: the acceleration limit sets the speed, sqrt(a r).
+  const double speed = std::sqrt(3.0 * blend.radius);
+  EXPECT_NEAR(blend.maxSpeed(limits), speed, 1e-15);
+  const double straight = Trapezoid(1.0 - blend.length, 2.0, 3.0, 0.0, speed).duration();
+  EXPECT_NEAR(planDuration(plan, limits, delta), 2.0 * straight + blend.arcLength() / speed, 1e-12);
+  // A joint moving on both pieces at the same speed limits the arc by the velocity too.
+  const TimingLimits slow = uniformLimits(dof, 0.1, 3.0);
+  const double stretch = std::hypot(1.0, blend.stepAngle());
+  EXPECT_NEAR(blend.maxSpeed(slow), 0.1 / stretch, 1e-15);
+}
+
+TEST(PlanDuration, BlendsSaveTimeOnAZigZagAndCollinearEdgesStillTakeOneTrapezoid) {
+  const Eigen::VectorXd home = setup().home();
+  const int dof = static_cast<int>(home.size());
+  const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
+  const TimingLimits limits = uniformLimits(dof, 2.0, 3.0);
+  Plan plan;
+  Move move;
+  move.transitIn = {home};
+  for (int k = 1; k <= 8; ++k) move.transitIn.push_back(home + 0.3 * k * e0 + (k % 2) * 0.2 * e1);
+  move.transfer = {move.transitIn.back()};
+  move.transitOut = {move.transitIn.back(), home + 2.4 * e0 + 0.5 * e1, home + 2.4 * e0 + e1};
+  plan.moves.push_back(move);
+  const double restToRest = planDuration(plan, limits, 0.0);
+  double previous = restToRest;
+  for (double delta : {0.005, 0.02, 0.1}) {
+    const double blended = planDuration(plan, limits, delta);
+    EXPECT_LT(blended, previous) << delta;
+    previous = blended;
+  }
+  // The transit out is straight: one trapezoid, however large the deviation.
+  Plan straight;
+  straight.moves.push_back(move);
+  straight.moves[0].transitIn = {home + 2.4 * e0, home + 2.4 * e0 + 0.5 * e1, home + 2.4 * e0 + e1};
+  straight.moves[0].transfer = {straight.moves[0].transitIn.back()};
+  straight.moves[0].transitOut = {straight.moves[0].transitIn.back()};
+  EXPECT_NEAR(planDuration(straight, limits, 0.5), Trapezoid(1.0, 2.0, 3.0).duration(), 1e-12);
+}
+
+/// The plan `plan` of shelf_nonmonotone_swap's first object, as a plan file makeTrajectory()
+/// accepts.
+world::PlanFile planFile(const world::Problem& problem, const Plan& plan) {
+  world::PlanFile file;
+  file.problemFingerprint = problem.fingerprint();
+  file.plan = plan;
+  for (std::size_t m = 0; m < plan.moves.size(); ++m) file.records.push_back({"c", {}, {}});
+  return file;
+}
+
+TEST(MakeTrajectory, SampledEveryMillisecondTheBlendedMotionStaysWithinBothLimits) {
+  const world::Problem problem =
+      world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
+  const Eigen::VectorXd home = setup().home();
+  const int dof = static_cast<int>(home.size());
+  // A zig-zag in the first three joints, corners of every sharpness, and a reversal.
+  Plan plan;
+  Move move;
+  move.object = 0;
+  move.grasp = move.placeGrasp = 0;
+  std::srand(3);
+  move.transitIn = {home};
+  for (int k = 0; k < 12; ++k) {
+    Eigen::VectorXd step = Eigen::VectorXd::Zero(dof);
+    step.head(3) = 0.3 * Eigen::Vector3d::Random();
+    move.transitIn.push_back(move.transitIn.back() + step);
+  }
+  move.transfer = {move.transitIn.back(),
+                   move.transitIn.back() + 0.2 * Eigen::VectorXd::Unit(dof, 1),
+                   move.transitIn.back()};
+  move.transitOut = {move.transitIn.back(), home};
+  plan.moves.push_back(move);
+  const world::PlanFile file = planFile(problem, plan);
+  TrajectoryOptions options, unblended;
+  options.blendDeviation = 0.05;
+  unblended.blendDeviation = 0.0;
+  const JointTrajectory t = makeTrajectory(setup(), problem, file, options);
+  const TimingLimits limits = timingLimits(setup(), options);
+  const robot::PlanningGroup& group = setup().group();
+  EXPECT_NEAR(t.duration(), planDuration(plan, limits, 0.05), 1e-9);
+  EXPECT_LT(t.duration(), makeTrajectory(setup(), problem, file, unblended).duration());
+  // The group's joints in the trajectory's order.
+  std::vector<int> column;
+  for (const std::string& name : group.jointNames())
+    column.push_back(static_cast<int>(std::find(t.jointNames.begin(), t.jointNames.end(), name) -
+                                      t.jointNames.begin()));
+  int blending = 0;
+  for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
+    const TrajectoryPoint& p = t.points[i];
+    const TrajectoryPoint& next = t.points[i + 1];
+    const double dt = next.time - p.time;
+    ASSERT_GT(dt, 0.0);
+    ASSERT_LE(dt, kMaxPointInterval + 1e-12);
+    const Eigen::VectorXd q = p.positions + p.velocities * dt + 0.5 * p.accelerations * dt * dt;
+    EXPECT_LT((q - next.positions).norm(), kBlendTolerance * (1.0 + 1e-6)) << i;
+    // On an arc the acceleration is across the motion.
+    blending +=
+        p.velocities.norm() > 0.0 && std::abs(p.velocities.dot(p.accelerations)) <
+                                         1e-9 * p.velocities.norm() * p.accelerations.norm();
+    for (double s = 0.0; s <= dt; s += 1e-3)
+      for (int j = 0; j < dof; ++j) {
+        const int c = column[j];
+        EXPECT_LE(std::abs(p.velocities[c] + p.accelerations[c] * s),
+                  limits.velocity[j] * (1.0 + 1e-12))
+            << group.jointNames()[j] << " at point " << i;
+      }
+    for (int j = 0; j < dof; ++j)
+      EXPECT_LE(std::abs(p.accelerations[column[j]]), limits.acceleration[j] * (1.0 + 1e-12));
+  }
+  EXPECT_GT(blending, 0);
+  // At rest at every segment's end, which is the plan's waypoint.
+  ASSERT_EQ(t.events.size(), 2u);
+  for (const GraspEvent& e : t.events) EXPECT_TRUE(t.points[e.point].velocities.isZero());
+  EXPECT_TRUE(
+      groupPositions(t, group, t.points[t.events[0].point]).isApprox(move.transfer.front(), 1e-15));
+  EXPECT_TRUE(t.points.back().velocities.isZero());
+  // Every point within the deviation of the plan's path (here: of its waypoints' polyline).
+  for (const TrajectoryPoint& p : t.points) {
+    const Eigen::VectorXd q = groupPositions(t, group, p);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const JointPath* path : {&move.transitIn, &move.transfer, &move.transitOut})
+      for (std::size_t k = 0; k + 1 < path->size(); ++k) {
+        const Eigen::VectorXd d = (*path)[k + 1] - (*path)[k];
+        const double f = std::clamp((q - (*path)[k]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+        nearest = std::min(nearest, ((*path)[k] + f * d - q).norm());
+      }
+    EXPECT_LE(nearest, 0.05 * (1.0 + 1e-9));
+  }
+  // Without blends the same plan comes to rest at every corner.
+  const JointTrajectory stops = makeTrajectory(setup(), problem, file, unblended);
+  std::size_t atRest = 0;
+  for (const TrajectoryPoint& p : stops.points) atRest += p.velocities.isZero();
+  EXPECT_EQ(atRest, 1 + 12 + 2 + 1);  // home, every waypoint of the transit in, transfer, out
 }
 
 TEST(TimingLimits, TheScalesApplyAndMustBeInZeroToOne) {
