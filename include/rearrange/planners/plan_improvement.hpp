@@ -20,9 +20,10 @@
 /// 2. Motion shortcuts. In each segment of each move, random pairs of waypoints are joined by a
 ///    straight joint-space motion when ManipulationSpace::motionClear() says it is valid with the
 ///    objects where they are during that move (the moved object's own pose too in the transits),
-///    and the waypoints between are dropped (OMPL's PathSimplifier::reduceVertices). The first
-///    and last edge of a transfer and the approach edge of each transit (the straight motions
-///    between grasp and pre-grasp) are kept.
+///    and the waypoints between are dropped (OMPL's PathSimplifier::reduceVertices); then random
+///    points inside two edges are joined the same way, replacing the waypoints between
+///    (PathSimplifier::shortcutPath). The first and last edge of a transfer and the approach edge
+///    of each transit (the straight motions between grasp and pre-grasp) are kept.
 /// Every change keeps the plan executable from the same start to the same goal, so the plan
 /// improved so far is returned whenever the termination condition says stop. The first phase
 /// stops at `arrangementShare` of the budget so the second always gets time.
@@ -152,6 +153,30 @@ inline void shortcutMotions(ManipulationSpace& space, const Arrangement& start,
                    path.begin() + static_cast<std::ptrdiff_t>(j));
         report.waypointsRemoved += j - i - 1;
         hi -= j - i - 1;
+        failures = 0;
+      }
+      // Then points inside edges i -> i+1 and j -> j+1 (OMPL's shortcutPath): the corners
+      // between them go even where no two waypoints see each other.
+      for (double failures = 0; failures < patience && hi >= lo + 3;) {
+        if (termination.shouldStop()) return;
+        std::size_t i = lo + rng.index(hi - lo), j = lo + rng.index(hi - lo);
+        if (i > j) std::swap(i, j);
+        if (j < i + 2) {
+          failures += 1;
+          continue;
+        }
+        const Eigen::VectorXd a = path[i] + rng.uniform01() * (path[i + 1] - path[i]);
+        const Eigen::VectorXd b = path[j] + rng.uniform01() * (path[j + 1] - path[j]);
+        ++report.motionChecks;
+        if (!space.motionClear(move, holding, a, b, poses)) {
+          failures += 1;
+          continue;
+        }
+        path.erase(path.begin() + static_cast<std::ptrdiff_t>(i + 1),
+                   path.begin() + static_cast<std::ptrdiff_t>(j + 1));
+        path.insert(path.begin() + static_cast<std::ptrdiff_t>(i + 1), {a, b});
+        report.waypointsRemoved += j - i - 2;
+        hi -= j - i - 2;
         failures = 0;
       }
     };
