@@ -185,7 +185,7 @@ int finish(const std::string& dir, std::vector<RunRecord> records, bench::Benchm
       std::cerr << "INVALID PLAN: " << r.env << " k=" << r.objects << " run " << r.run << " "
                 << r.method << ": " << r.invalidReason << "\n";
     }
-  std::cout << "reports written to " << dir << "\n";
+  std::cout << "reports written to " << printable(dir) << "\n";
   if (invalid) {
     std::cerr << invalid << " returned plan(s) failed validation\n";
     return 3;

@@ -16,6 +16,7 @@
 
 #include "command.hpp"
 #include "explanation.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -56,7 +57,7 @@ int run(const ProblemArguments& o) {
   for (const std::vector<ObjectId>& component : explanation.cycles) {
     nlohmann::json names = nlohmann::json::array();
     for (ObjectId object : component) names.push_back(name(object));
-    std::cout << "cycle: " << names.dump() << '\n';
+    std::cout << "cycle: " << world::jsonText(names) << '\n';
     cycles.push_back(names);
   }
   const MoveReference& reference = explanation.reference;
@@ -65,20 +66,19 @@ int run(const ProblemArguments& o) {
   std::cout << "moves reference: " << reference.moves() << " (" << reference.displaced
             << " objects to move, " << (reference.buffered.exact ? "" : "at least ")
             << reference.buffered.lowerBound << " of them to a buffer first"
-            << (buffered.empty() ? "" : ", e.g. " + printable(buffered.dump())) << ")\n";
+            << (buffered.empty() ? "" : ", e.g. " + printable(world::jsonText(buffered))) << ")\n";
   const bool monotone = explanation.monotone();
   std::cout << (monotone ? "the constraint graph is acyclic: fmRS solves this in one pass"
                          : "fmRS cannot order these moves in one pass")
             << '\n';
-  std::cout << nlohmann::json{{"problem", o.problem},
-                              {"objects", report},
-                              {"cycles", cycles},
-                              {"edges", explanation.edges},
-                              {"moves_reference", reference.moves()},
-                              {"moves_reference_exact", reference.buffered.exact},
-                              {"buffered", buffered},
-                              {"acyclic", monotone}}
-                   .dump()
+  std::cout << world::jsonText(nlohmann::json{{"problem", o.problem},
+                                              {"objects", report},
+                                              {"cycles", cycles},
+                                              {"edges", explanation.edges},
+                                              {"moves_reference", reference.moves()},
+                                              {"moves_reference_exact", reference.buffered.exact},
+                                              {"buffered", buffered},
+                                              {"acyclic", monotone}})
             << std::endl;
   return monotone ? 0 : 1;
 }

@@ -13,10 +13,11 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
-#include "rearrange/core/file_io.hpp"
 #include "rearrange/collision/arm_world.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -45,9 +46,9 @@ int run(const ExportOptions& o) {
     std::cerr << "error: " << printable(o.plan)
               << " is not a valid plan, nothing exported: " << printable(report.violation->message())
               << std::endl;
-    std::cout << nlohmann::json{{"plan", o.plan}, {"valid", false},
-                                {"violation", report.violation->message()}}
-                     .dump()
+    std::cout << world::jsonText(nlohmann::json{{"plan", o.plan},
+                                                {"valid", false},
+                                                {"violation", report.violation->message()}})
               << std::endl;
     return 1;
   }
@@ -60,16 +61,15 @@ int run(const ExportOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "wrote " << printable(o.out) << ": " << t.points.size() << " points, "
             << t.jointNames.size() << " joints, " << t.duration() << " s\n";
-  std::cout << nlohmann::json{{"out", o.out},
-                              {"format", o.format},
-                              {"valid", true},
-                              {"moves", file.plan.moves.size()},
-                              {"points", t.points.size()},
-                              {"joints", t.jointNames.size()},
-                              {"events", t.events.size()},
-                              {"duration", t.duration()},
-                              {"seconds", seconds}}
-                   .dump()
+  std::cout << world::jsonText(nlohmann::json{{"out", o.out},
+                                              {"format", o.format},
+                                              {"valid", true},
+                                              {"moves", file.plan.moves.size()},
+                                              {"points", t.points.size()},
+                                              {"joints", t.jointNames.size()},
+                                              {"events", t.events.size()},
+                                              {"duration", t.duration()},
+                                              {"seconds", seconds}})
             << std::endl;
   return 0;
 }

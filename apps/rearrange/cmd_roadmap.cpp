@@ -12,6 +12,7 @@
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/roadmap/roadmap_cache.hpp"
 #include "rearrange/space/arm_space.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -69,7 +70,7 @@ int run(const RoadmapCommandOptions& o) {
       {"labels_loaded", info.labelsLoaded},
       {"labels_precomputed", info.labelsPrecomputed},
   };
-  std::cout << out.dump() << std::endl;
+  std::cout << world::jsonText(out) << std::endl;
   return 0;
 }
 

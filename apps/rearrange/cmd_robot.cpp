@@ -26,6 +26,7 @@
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 #include "rearrange/robot/srdf.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -221,7 +222,8 @@ int runRobot(const RobotOptions& options) {
         collision::computeAllowedCollisions(setup.group, options.acmSamples, rng).pairs();
     std::cout << "[\n";
     for (std::size_t i = 0; i < pairs.size(); ++i)
-      std::cout << "    " << nlohmann::json::array({pairs[i].first, pairs[i].second}).dump()
+      std::cout << "    "
+                << world::jsonText(nlohmann::json::array({pairs[i].first, pairs[i].second}))
                 << (i + 1 < pairs.size() ? ",\n" : "\n");
     std::cout << "]\n";
     return 0;

@@ -17,6 +17,7 @@
 #include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -158,7 +159,7 @@ int run(const SceneCommandOptions& o) {
        reachable > 0 ? static_cast<double>(grasps) / static_cast<double>(reachable) : 0.0},
       {"seconds", seconds},
   };
-  std::cout << out.dump() << std::endl;
+  std::cout << world::jsonText(out) << std::endl;
   return 0;
 }
 

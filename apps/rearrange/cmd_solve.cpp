@@ -22,6 +22,7 @@
 #include "rearrange/planners/method_factory.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
 
 namespace rearrange::cli {
@@ -110,7 +111,7 @@ int run(const SolveOptions& o) {
       std::cerr << "invalid plan: " << printable(report.violation->message()) << std::endl;
     }
   }
-  std::cout << out.dump() << std::endl;
+  std::cout << world::jsonText(out) << std::endl;
   return code;
 }
 

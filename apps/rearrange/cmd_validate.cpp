@@ -12,6 +12,7 @@
 #include "numeric_options.hpp"
 #include "rearrange/collision/arm_world.hpp"
 #include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -55,7 +56,7 @@ int run(const ValidateOptions& o) {
     out["waypoint"] = v.waypoint;
     out["step"] = v.step;
   }
-  std::cout << out.dump() << std::endl;
+  std::cout << world::jsonText(out) << std::endl;
   return report.valid() ? 0 : 1;
 }
 

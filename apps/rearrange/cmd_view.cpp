@@ -19,11 +19,12 @@
 #include "explanation.hpp"
 #include "numeric_options.hpp"
 #include "problem_environment.hpp"
-#include "rearrange/core/file_io.hpp"
 #include "rearrange/collision/arm_world.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/viz/viewer_page.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
 
 namespace rearrange::cli {
@@ -140,15 +141,15 @@ int run(const ViewOptions& o) {
   std::cout << "wrote " << printable(o.out) << " (" << data.at("mode").get<std::string>() << ", "
             << data.at("frames").at("count").get<std::size_t>() << " frames, " << page.size()
             << " bytes)\n";
-  std::cout << nlohmann::json{{"out", o.out},
-                              {"mode", data.at("mode")},
-                              {"explain", o.explain},
-                              {"valid", o.plan.empty() ? nlohmann::json() : nlohmann::json(violation.empty())},
-                              {"frames", data.at("frames").at("count")},
-                              {"duration", data.at("frames").at("duration")},
-                              {"bytes", page.size()},
-                              {"seconds", seconds}}
-                   .dump()
+  std::cout << world::jsonText(nlohmann::json{
+                   {"out", o.out},
+                   {"mode", data.at("mode")},
+                   {"explain", o.explain},
+                   {"valid", o.plan.empty() ? nlohmann::json() : nlohmann::json(violation.empty())},
+                   {"frames", data.at("frames").at("count")},
+                   {"duration", data.at("frames").at("duration")},
+                   {"bytes", page.size()},
+                   {"seconds", seconds}})
             << std::endl;
   return 0;
 }

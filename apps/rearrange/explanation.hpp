@@ -13,6 +13,7 @@
 #include "problem_environment.hpp"
 #include "rearrange/primitives/fmrs.hpp"
 #include "rearrange/primitives/move_reference.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
 
@@ -52,7 +53,7 @@ std::string explanationLine(const ObjectExplanation& e, const NameOf& name) {
   nlohmann::json list = nlohmann::json::array();
   for (const TouchedPose& t : e.touches)
     list.push_back(name(t.object) + (t.goal ? "@goal" : "@start"));
-  return "move touches " + list.dump();
+  return "move touches " + world::jsonText(list);
 }
 
 inline Explanation explainProblem(const ProblemEnvironment& env) {

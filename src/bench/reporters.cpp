@@ -17,6 +17,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::bench {
 namespace {
@@ -245,7 +246,7 @@ std::string runsToJson(const std::vector<RunRecord>& records,
                     {"nodes_expanded", r.nodesExpanded},
                     {"plan_digest", r.planDigest}});
   }
-  return nlohmann::json{{"protocols", described}, {"runs", rows}}.dump(1) + "\n";
+  return world::jsonText(nlohmann::json{{"protocols", described}, {"runs", rows}}, 1) + "\n";
 }
 
 BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {

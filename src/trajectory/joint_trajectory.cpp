@@ -10,6 +10,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/validate/object_motion.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::trajectory {
 
@@ -427,7 +428,7 @@ std::string toJson(const JointTrajectory& t) {
       {"tcp_link", t.tcpLink},
       {"points", points},
       {"events", events}};
-  return out.dump(1) + "\n";
+  return world::jsonText(out, 1) + "\n";
 }
 
 std::string toCsv(const JointTrajectory& t) {

@@ -5,6 +5,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/validate/object_motion.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "rearrange_viz_assets.hpp"  // generated: kThreeJs, kOrbitControlsJs, kThreeLicense, ...
 
 namespace rearrange::viz {
@@ -337,7 +338,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
 
 std::string viewerPage(const nlohmann::json& data) {
   // JSON inside <script>: '<' only occurs in strings, where \u003c means the same.
-  std::string json = data.dump();
+  std::string json = world::jsonText(data);
   std::string escaped;
   escaped.reserve(json.size() + 64);
   for (char c : json) {

@@ -4,8 +4,9 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "world/json_reader.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "text.hpp"
+#include "world/json_reader.hpp"
 
 namespace rearrange::world {
 
@@ -46,13 +47,13 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
   const auto bad = [](std::size_t i, const std::string& why) {
     throw Error(ErrorKind::InvalidArgument, "plan", movePath(i) + ": " + why);
   };
-  // Written by hand around nlohmann's dump() so that each waypoint takes one line.
+  // Written by hand around jsonText() so that each waypoint takes one line.
   const nlohmann::json header = {
       {"file", std::filesystem::path(problem.source).filename().string()},
       {"fingerprint", problem.fingerprint()}};
   std::string text = "{\n  \"format\": \"" + std::string(kFormat) +
                      "\",\n  \"version\": " + std::to_string(kVersion) +
-                     ",\n  \"problem\": " + header.dump() + ",\n  \"moves\": [";
+                     ",\n  \"problem\": " + jsonText(header) + ",\n  \"moves\": [";
   Eigen::Index dimension = -1;
   for (std::size_t i = 0; i < plan.moves.size(); ++i) {
     const Move& m = plan.moves[i];
@@ -69,7 +70,7 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
         {"place_grasp", m.placeGrasp},
         {"from", placementJson(m.from, pool.X_WO(m.from))},
         {"to", placementJson(m.to, pool.X_WO(m.to))}};
-    std::string move = fields.dump();
+    std::string move = jsonText(fields);
     move.pop_back();  // the closing brace: the segments follow
     for (int s = 0; s < 3; ++s) {
       move += ",\n     \"" + std::string(kSegments[s]) + "\": [";
@@ -81,7 +82,7 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
           bad(i, std::string(kSegments[s]) + ": every waypoint must be finite and of dimension " +
                      std::to_string(dimension));
         move += (w == 0 ? "\n       " : ",\n       ") +
-                nlohmann::json(std::vector<double>(q.data(), q.data() + q.size())).dump();
+                jsonText(nlohmann::json(std::vector<double>(q.data(), q.data() + q.size())));
       }
       move += "]";
     }

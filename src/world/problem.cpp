@@ -8,8 +8,9 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "world/json_reader.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "text.hpp"
+#include "world/json_reader.hpp"
 
 namespace rearrange::world {
 
@@ -228,7 +229,7 @@ void Problem::save(const std::string& path) const {
     list.push_back(std::move(item));
   }
   document["objects"] = std::move(list);
-  writeFileAtomically(path, document.dump(2) + "\n");
+  writeFileAtomically(path, jsonText(document, 2) + "\n");
 }
 
 }  // namespace rearrange::world

@@ -327,6 +327,16 @@ TEST_F(HostileInput, NoArgumentReachesAShell) {
   EXPECT_TRUE(fs::exists(out + "/runs.json"));
 }
 
+TEST_F(HostileInput, ANameOfInvalidUtf8IsPrintedAndRecordedEscaped) {
+  // Before: the plan was validated, then its name (byte 0xff) made the JSON line throw (exit 4).
+  const std::string plan = dir_.file("plan-\xff.json");
+  fs::copy_file(validate({}).back(), plan);
+  const CliRun r = runCli({"validate", kProblem, plan});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::string line = r.out.substr(r.out.rfind('{'));
+  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), dir_.file("plan-\\xff.json")) << line;
+}
+
 TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
   // Before: 1e10 s overflowed the deadline, and every run timed out at once.
   for (const std::string limit : {"1e10", "inf"}) {

@@ -106,3 +106,15 @@ TEST(Printable, EscapesControlCharactersAndKeepsUtf8) {
   const Error e(ErrorKind::Schema, "a\nb.json", "name 'x\x1b]0;title\x07'");
   EXPECT_EQ(std::string(e.what()), "a\\nb.json: name 'x\\x1b]0;title\\x07'");
 }
+
+TEST(Printable, EscapesEveryByteThatIsNotUtf8) {
+  // Before: a lone 0x9b (the 8-bit CSI) reached the terminal raw, and a name of invalid UTF-8
+  // made the JSON line throw after the work.
+  EXPECT_EQ(printable("a\x9b[2J"), "a\\x9b[2J");
+  EXPECT_EQ(utf8Escaped("plan-\xff.json"), "plan-\\xff.json");
+  // Overlong, surrogate, beyond U+10FFFF, truncated: each byte escaped; valid 2-4 byte forms kept.
+  EXPECT_EQ(utf8Escaped("\xc0\xaf \xed\xa0\x80 \xf4\x90\x80\x80 \xe2\x82"),
+            "\\xc0\\xaf \\xed\\xa0\\x80 \\xf4\\x90\\x80\\x80 \\xe2\\x82");
+  EXPECT_EQ(utf8Escaped("\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80\xf4\x8f\xbf\xbf"),
+            "\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80\xf4\x8f\xbf\xbf");
+}

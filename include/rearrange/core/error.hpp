@@ -3,6 +3,7 @@
 /// The one exception type of the library. Bad input (files, options, problems) raises Error with
 /// the file (or argument) at fault and the reason; the CLI prints what() and exits with code 2.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -63,16 +64,61 @@ inline std::string joinedNames(const std::vector<std::string>& names) {
   return out;
 }
 
-/// `text` safe to print on a terminal: control characters (C0, DEL and C1, which move the
-/// cursor, start escape sequences or break lines) are written as escapes ("\n", "\t", "\r",
-/// "\x1b", "\u0085"), so text from an input file (an object name, a path) can neither forge a
-/// line of output nor drive the terminal. Other bytes, UTF-8 included, are kept.
-inline std::string printable(const std::string& text) {
+/// The length of the well-formed UTF-8 sequence (RFC 3629: no overlong form, no surrogate, at
+/// most U+10FFFF) starting at text[i], or 0 if the bytes there are not one.
+inline std::size_t utf8SequenceLength(const std::string& text, std::size_t i) {
+  const auto at = [&](std::size_t k) {
+    return i + k < text.size() ? static_cast<unsigned char>(text[i + k]) : 0u;
+  };
+  const unsigned c = at(0);
+  if (c < 0x80) return 1;
+  const auto tail = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xbf) {
+    return at(k) >= lo && at(k) <= hi;
+  };
+  if (c >= 0xc2 && c <= 0xdf) return tail(1) ? 2 : 0;
+  if (c >= 0xe0 && c <= 0xef) {
+    const bool second = c == 0xe0 ? tail(1, 0xa0) : c == 0xed ? tail(1, 0x80, 0x9f) : tail(1);
+    return second && tail(2) ? 3 : 0;
+  }
+  if (c >= 0xf0 && c <= 0xf4) {
+    const bool second = c == 0xf0 ? tail(1, 0x90) : c == 0xf4 ? tail(1, 0x80, 0x8f) : tail(1);
+    return second && tail(2) && tail(3) ? 4 : 0;
+  }
+  return 0;
+}
+
+/// `text` as valid UTF-8: each byte that is not part of a well-formed sequence is written as
+/// "\xNN", the rest kept. A name from the command line or a file may be any bytes; JSON output and
+/// the terminal need UTF-8 (nlohmann's dump() throws on anything else).
+inline std::string utf8Escaped(const std::string& text) {
   static const char* digits = "0123456789abcdef";
   std::string out;
   out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8SequenceLength(text, i);
+    if (n == 0) {
+      const auto c = static_cast<unsigned char>(text[i++]);
+      out += {'\\', 'x', digits[c >> 4], digits[c & 15]};
+    } else {
+      out.append(text, i, n);
+      i += n;
+    }
+  }
+  return out;
+}
+
+/// `text` safe to print on a terminal: control characters (C0, DEL and C1, which move the
+/// cursor, start escape sequences or break lines) are written as escapes ("\n", "\t", "\r",
+/// "\x1b", "\u0085"), and so is each byte that is not valid UTF-8 (a lone 0x9b is the 8-bit
+/// CSI), so text from an input file (an object name, a path) can neither forge a line of output
+/// nor drive the terminal. Valid UTF-8 is kept.
+inline std::string printable(const std::string& text) {
+  static const char* digits = "0123456789abcdef";
+  const std::string valid = utf8Escaped(text);
+  std::string out;
+  out.reserve(valid.size());
+  for (std::size_t i = 0; i < valid.size(); ++i) {
+    const auto c = static_cast<unsigned char>(valid[i]);
     if (c == '\n') {
       out += "\\n";
     } else if (c == '\t') {
@@ -81,10 +127,9 @@ inline std::string printable(const std::string& text) {
       out += "\\r";
     } else if (c < 0x20 || c == 0x7f) {
       out += {'\\', 'x', digits[c >> 4], digits[c & 15]};
-    } else if (c == 0xc2 && i + 1 < text.size() &&
-               static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
-               static_cast<unsigned char>(text[i + 1]) <= 0x9f) {
-      const auto d = static_cast<unsigned char>(text[++i]);
+    } else if (c == 0xc2 && i + 1 < valid.size() &&
+               static_cast<unsigned char>(valid[i + 1]) <= 0x9f) {
+      const auto d = static_cast<unsigned char>(valid[++i]);
       out += {'\\', 'u', '0', '0', digits[d >> 4], digits[d & 15]};
     } else {
       out += static_cast<char>(c);
