@@ -2,6 +2,7 @@
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <algorithm>
 #include <assimp/Importer.hpp>
 #include <filesystem>
 #include <map>
@@ -45,10 +46,27 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
     throw Error(ErrorKind::MissingMesh, path, e.reason());
   }
   Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  const auto unreadable = [&] {
+    return !scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE);
+  };
+  if (unreadable())
+    throw Error(ErrorKind::MissingMesh, path,
+                std::string("cannot load the mesh: ") + importer.GetErrorString());
+  // Counted on the parsed polygons (an n-gon is n - 2 triangles), before the post-processing
+  // steps that cost the most.
+  std::size_t triangles = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f)
+      triangles += std::max(scene->mMeshes[m]->mFaces[f].mNumIndices, 2u) - 2;
+  if (triangles > kMaxMeshTriangles)
+    throw Error(ErrorKind::MissingMesh, path,
+                "the mesh holds " + std::to_string(triangles) + " triangles, more than the " +
+                    std::to_string(kMaxMeshTriangles) + " a mesh may hold");
   // Keep vertices where they are (no pre-transform): node transforms are applied by appendNode.
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                       aiProcess_SortByPType);
+  if (unreadable())
     throw Error(ErrorKind::MissingMesh, path,
                 std::string("cannot load the mesh: ") + importer.GetErrorString());
   auto mesh = std::make_shared<TriangleMesh>();

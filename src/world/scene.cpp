@@ -39,10 +39,12 @@ Eigen::Isometry3d readPose(const JsonReader& pose) {
   return X;
 }
 
-/// {"type": "mesh", "file": ..., "scale": s or [sx, sy, sz]}; sets `file` to the resolved path.
+/// {"type": "mesh", "file": ..., "scale": s or [sx, sy, sz]}; sets `file` to the resolved path
+/// and adds the mesh's triangles to `sceneTriangles`, which must stay within kMaxSceneTriangles.
 std::shared_ptr<const geometry::TriangleMesh> readMesh(const JsonReader& shape,
                                                        const fs::path& baseDirectory,
-                                                       std::string& file) {
+                                                       std::string& file,
+                                                       std::size_t& sceneTriangles) {
   shape.allowOnly({"type", "file", "scale"});
   const JsonReader fileField = shape.field("file");
   file = resolvePath(baseDirectory, fileField.string());
@@ -56,14 +58,23 @@ std::shared_ptr<const geometry::TriangleMesh> readMesh(const JsonReader& shape,
       scale.setConstant(s->positiveNumber());
     }
   }
+  std::shared_ptr<const geometry::TriangleMesh> mesh;
   try {
-    return geometry::loadMesh(file, scale);
+    mesh = geometry::loadMesh(file, scale);
   } catch (const Error& e) {
     fileField.fail(ErrorKind::MissingMesh, "cannot load mesh '" + file + "': " + e.reason());
   }
+  sceneTriangles += mesh->triangles.size();
+  if (sceneTriangles > kMaxSceneTriangles)
+    fileField.fail(ErrorKind::MissingMesh,
+                   "with mesh '" + file + "' the scene's meshes hold " +
+                       std::to_string(sceneTriangles) + " triangles, more than the " +
+                       std::to_string(kMaxSceneTriangles) + " a scene may hold");
+  return mesh;
 }
 
-StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirectory) {
+StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirectory,
+                            std::size_t& sceneTriangles) {
   item.allowOnly({"name", "shape", "pose"});
   StaticObstacle obstacle;
   obstacle.name = item.field("name").string();
@@ -81,7 +92,8 @@ StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirector
     obstacle.shape = geometry::Shape::cylinder(shape.field("radius").positiveNumber(),
                                                shape.field("length").positiveNumber());
   } else if (kind == "mesh") {
-    obstacle.shape = geometry::Shape::fromMesh(readMesh(shape, baseDirectory, obstacle.meshFile));
+    obstacle.shape = geometry::Shape::fromMesh(
+        readMesh(shape, baseDirectory, obstacle.meshFile, sceneTriangles));
   } else {
     shape.field("type").fail(ErrorKind::Schema, "unknown shape type '" + kind +
                                                     "' (expected 'box', 'cylinder' or 'mesh')");
@@ -151,7 +163,8 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
   if (p.sideCount + p.topCount == 0) grasps.fail(ErrorKind::Schema, "the object type has no grasp");
 }
 
-ObjectType readType(const JsonReader& item, const fs::path& baseDirectory) {
+ObjectType readType(const JsonReader& item, const fs::path& baseDirectory,
+                    std::size_t& sceneTriangles) {
   item.allowOnly({"name", "shape", "placement", "symmetry", "grasps"});
   const std::string name = item.field("name").string();
   const JsonReader shape = item.field("shape");
@@ -167,7 +180,7 @@ ObjectType readType(const JsonReader& item, const fs::path& baseDirectory) {
                 "only mesh shapes take a placement cylinder (a cylinder is its own)");
   } else if (kind == "mesh") {
     std::string file;
-    const auto mesh = readMesh(shape, baseDirectory, file);
+    const auto mesh = readMesh(shape, baseDirectory, file, sceneTriangles);
     const JsonReader placement = item.field("placement");
     placement.allowOnly({"radius", "height"});
     type = ObjectType::cylinder(name, placement.field("radius").positiveNumber(),
@@ -298,14 +311,15 @@ Scene Scene::parse(const std::string& text, const std::string& path) {
   scene.source = path;
   scene.name = root.has("name") ? root.field("name").string() : fs::path(path).stem().string();
   scene.robot = readRobot(root.field("robot"), baseDirectory);
+  std::size_t triangles = 0;
   if (auto obstacles = root.optionalField("static_obstacles"))
     scene.obstacles = readNamedList<StaticObstacle>(*obstacles, false, [&](const JsonReader& item) {
-      return readObstacle(item, baseDirectory);
+      return readObstacle(item, baseDirectory, triangles);
     });
   scene.regions = readNamedList<SupportRegion>(root.field("support_regions"), true, readRegion);
   scene.types = readNamedList<ObjectType>(
       root.field("object_types"), true,
-      [&](const JsonReader& item) { return readType(item, baseDirectory); });
+      [&](const JsonReader& item) { return readType(item, baseDirectory, triangles); });
   if (auto pool = root.optionalField("pose_pool")) scene.posePool = readPosePool(*pool);
   return scene;
 }

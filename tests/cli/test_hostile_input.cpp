@@ -29,6 +29,7 @@
 
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/geometry/mesh_loader.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/cli_run.hpp"
 
@@ -85,6 +86,12 @@ class HostileInput : public ::testing::Test {
               [&](nlohmann::json& s) { s["robot"]["urdf"] = d + "/missing.urdf"; });
     editScene("fifo_mesh_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/fifo.obj";
+    });
+    std::string faces = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
+    for (std::size_t i = 0; i <= geometry::kMaxMeshTriangles; ++i) faces += "f 1 2 3\n";
+    std::ofstream(d + "/huge.obj") << faces;
+    editScene("huge_mesh_scene.json", [&](nlohmann::json& s) {
+      s["static_obstacles"][1]["shape"]["file"] = d + "/huge.obj";
     });
     nlohmann::json forged = {{"scene", kData + "/scenes/tabletop.json"}};
     forged["objects"] = {{{"name", "c0"},
@@ -273,6 +280,10 @@ const std::vector<HostileCase>& table() {
       {"mesh is a FIFO",
        {"scene", "{dir}/fifo_mesh_scene.json"},
        {"{dir}/fifo_mesh_scene.json", "static_obstacles[1].shape.file", "FIFO"}},
+      {"mesh of too many triangles",
+       {"scene", "{dir}/huge_mesh_scene.json"},
+       {"{dir}/huge_mesh_scene.json", "static_obstacles[1].shape.file", "{dir}/huge.obj",
+        "250001 triangles, more than the 250000 a mesh may hold"}},
       // The scene's robot.urdf is the URDF: a missing one names the scene and the file.
       {"scene names a missing URDF",
        {"scene", "{dir}/no_urdf_scene.json"},

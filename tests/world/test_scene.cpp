@@ -7,6 +7,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/geometry/mesh_loader.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 #include "rearrange/world/grasp_set.hpp"
 
@@ -366,6 +367,41 @@ TEST(SceneErrors, MissingMeshIsMissingMeshWithPath) {
   EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
   EXPECT_TRUE(contains(e.reason(), "static_obstacles[0].shape.file")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), dir.file("none.obj"))) << e.reason();
+}
+
+/// An OBJ file of `triangles` faces over three vertices.
+void writeObj(const std::string& path, std::size_t triangles) {
+  std::string text = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
+  for (std::size_t i = 0; i < triangles; ++i) text += "f 1 2 3\n";
+  writeFileAtomically(path, text);
+}
+
+std::string meshObstacles(const std::string& file, int count) {
+  std::string list;
+  for (int i = 0; i < count; ++i)
+    list += std::string(i ? ", " : "") + R"({"name": "o)" + std::to_string(i) +
+            R"(", "shape": {"type": "mesh", "file": ")" + file +
+            R"("}, "pose": {"xyz": [0, 0, 0]}})";
+  return R"(, "static_obstacles": [)" + list + "]";
+}
+
+TEST(SceneErrors, TrianglesAreBoundedPerMeshAndPerScene) {
+  // Before: any mesh within the file-size limit was loaded (4.9 M triangles: 3.5 GB, > 60 s).
+  TempDir dir;
+  writeObj(dir.file("big.obj"), geometry::kMaxMeshTriangles + 1);
+  Error e = sceneError(dir, sceneText(kCylinder, kRegion, meshObstacles("big.obj", 1)));
+  EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
+  EXPECT_TRUE(contains(e.reason(), "static_obstacles[0].shape.file")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), std::to_string(geometry::kMaxMeshTriangles + 1) + " triangles"))
+      << e.reason();
+  // Each mesh within its bound, five references to one together beyond the scene's.
+  writeObj(dir.file("part.obj"), kMaxSceneTriangles / 5 + 1);
+  e = sceneError(dir, sceneText(kCylinder, kRegion, meshObstacles("part.obj", 5)));
+  EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
+  EXPECT_TRUE(contains(e.reason(), "static_obstacles[4].shape.file")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "a scene may hold")) << e.reason();
+  const std::string four = sceneText(kCylinder, kRegion, meshObstacles("part.obj", 4));
+  EXPECT_EQ(Scene::load(dir.write("four.json", four)).obstacles.size(), 4u);
 }
 
 TEST(SceneErrors, MeshOutsideItsPlacementCylinderIsSchema) {

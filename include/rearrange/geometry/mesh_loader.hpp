@@ -3,6 +3,7 @@
 /// Loading triangle meshes from files (STL, OBJ, DAE, PLY and every other format assimp reads).
 /// assimp is used only in src/geometry, so including this header is cheap.
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -10,14 +11,20 @@
 
 namespace rearrange::geometry {
 
+/// The most triangles one mesh file may hold. Loading and the collision structure cost about
+/// 0.7 KB and a few microseconds per triangle (4.9 M triangles, which fit in the 64 MiB file
+/// limit as OBJ, took 3.5 GB and over a minute); collision meshes need far fewer.
+constexpr std::size_t kMaxMeshTriangles = 250'000;
+
 /// Loads every triangle of every mesh of the file at `path` into one TriangleMesh, in the file's
 /// root frame (node transforms applied), each vertex multiplied component-wise by `scale`
 /// (e.g. 0.001 for a file in millimetres). Vertices are in metres once scaled. Polygons are
 /// triangulated, points and lines dropped. Loading the same (path, scale) twice returns the same
 /// shared mesh (a process-wide cache; safe to call from several threads).
 /// @throws Error(ErrorKind::MissingMesh, path, reason) when the file does not exist, cannot be
-///         parsed, or holds no triangle; Error(ErrorKind::InvalidArgument, "scale", ...) for a
-///         zero or non-finite scale.
+///         parsed, holds no triangle or more than kMaxMeshTriangles (counted after parsing,
+///         before triangulation, vertex joining or any copy); Error(ErrorKind::InvalidArgument,
+///         "scale", ...) for a zero or non-finite scale.
 std::shared_ptr<const TriangleMesh> loadMesh(
     const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
