@@ -3,9 +3,12 @@
 // in the output folder. `--jobs J` runs J shard processes and merges them; `bench merge` combines
 // shard folders made by hand (`--shard I/N` on several machines).
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -13,6 +16,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "command.hpp"
@@ -84,17 +88,50 @@ std::pair<int, int> parseShard(const std::string& text) {
   return {i, n};
 }
 
+// Set by SIGINT or SIGTERM (or by a failure after the runs began): no further run starts, and the
+// reports of the finished runs are written. The signal also goes on to the shard processes,
+// which stop the same way; a second signal ends the process at once (SA_RESETHAND).
+std::atomic<bool> stopRequested{false};
+volatile std::sig_atomic_t stopSignal = 0;
+std::array<pid_t, 64> shardPids{};  // --jobs is at most 64
+std::atomic<int> shardCount{0};
+
+extern "C" void onStopSignal(int signal) {
+  stopSignal = signal;
+  stopRequested = true;
+  for (int i = 0; i < shardCount; ++i) ::kill(shardPids[static_cast<std::size_t>(i)], SIGTERM);
+}
+
+void stopOnSignals() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+// The stem of a cell's --view files, DIR/views/<env>_k<k>, and their suffixes.
+std::string viewStem(const std::string& dir, const std::string& env, int k) {
+  return (fs::path(dir) / "views" / (env + "_k" + std::to_string(k))).string();
+}
+constexpr std::array<const char*, 3> kViewSuffixes = {".problem.json", ".plan.json", ".html"};
+
 // The output folder can be made and every report in it written (a FIFO or a device where a report
 // goes, or a name too long, is refused now, not after the benchmark). A folder still to be made
 // holds no file yet, but its reports' names are checked all the same.
 void checkReportFolder(const std::string& dir,
-                       const std::vector<std::pair<std::string, int>>& cells) {
+                       const std::vector<std::pair<std::string, int>>& cells, bool views = false) {
   checkOutputDirectory(dir);
-  const bool exists = fs::is_directory(dir);
-  for (const std::string& file : bench::reportFiles(cells)) {
-    const std::string path = (fs::path(dir) / file).string();
-    exists ? checkOutputFile(path) : checkOutputName(path);
-  }
+  const auto check = [](const std::string& path) {
+    std::error_code ec;
+    fs::is_directory(fs::path(path).parent_path(), ec) ? checkOutputFile(path)
+                                                       : checkOutputName(path);
+  };
+  for (const std::string& file : bench::reportFiles(cells)) check((fs::path(dir) / file).string());
+  if (views)
+    for (const auto& [env, k] : cells)
+      for (const char* suffix : kViewSuffixes) check(viewStem(dir, env, k) + suffix);
 }
 
 std::string localTime() {
@@ -193,6 +230,20 @@ int finish(const std::string& dir, std::vector<RunRecord> records, bench::Benchm
   return 0;
 }
 
+// finish(), then the end of a run stopped early: `late` (a failure after the runs began, exit 2)
+// or the signal that interrupted it (exit 128 + the signal). The finished runs are written
+// either way.
+int finishOrStop(const std::string& dir, std::vector<RunRecord> records,
+                 const bench::BenchmarkInfo& info, bool plots, const std::optional<Error>& late) {
+  const std::size_t finished = records.size();
+  const int code = finish(dir, std::move(records), info, plots);
+  if (late) throw *late;
+  if (stopSignal == 0) return code;
+  std::cerr << "interrupted (signal " << stopSignal << "): the reports hold the " << finished
+            << " runs finished\n";
+  return 128 + stopSignal;
+}
+
 // Runs `jobs` copies of this command, each on one shard, and waits for them.
 // A shard killed by a signal counts as exit code 4 (an internal failure).
 int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::string& out) {
@@ -206,7 +257,11 @@ int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::str
                 {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
                  (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
     children.push_back(startProcess(args, ChildStdout::Discard, Tie::ToParent));
+    shardPids[static_cast<std::size_t>(i)] = children.back();
+    shardCount = i + 1;
   }
+  if (stopRequested)  // a signal that came before the last shard started
+    for (pid_t pid : children) ::kill(pid, SIGTERM);
   int worst = 0;
   for (pid_t pid : children) {
     const int code = waitForProcess(pid);
@@ -222,8 +277,7 @@ void writeCellView(bench::Environment& env, const RunRecord& record, const Insta
                    const Plan& plan, const std::string& dir) {
   auto* arm = dynamic_cast<bench::ArmBenchmarkEnvironment*>(&env);
   if (!arm) return;
-  const std::string stem =
-      (fs::path(dir) / "views" / (record.env + "_k" + std::to_string(record.objects))).string();
+  const std::string stem = viewStem(dir, record.env, record.objects);
   if (fs::exists(stem + ".html")) return;
   fs::create_directories(fs::path(dir) / "views");
   arm->writeProblem(instance, stem + ".problem.json");
@@ -253,7 +307,7 @@ void gatherViews(const std::string& dir, int shards) {
       if (entry.path().extension() != ".html") continue;
       const std::string stem = entry.path().stem().string();
       if (fs::exists(out / (stem + ".html"))) continue;
-      for (const char* suffix : {".problem.json", ".plan.json", ".html"})
+      for (const char* suffix : kViewSuffixes)
         fs::copy_file(views / (stem + suffix), out / (stem + suffix),
                       fs::copy_options::overwrite_existing);
     }
@@ -312,8 +366,11 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     std::vector<std::pair<std::string, int>> cells;
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (int k : requests[i].objectCounts) cells.emplace_back(envs[i], k);
-    checkReportFolder(opt.out, cells);
+    checkReportFolder(opt.out, cells, opt.view);
   }
+  stopOnSignals();
+  for (bench::BenchmarkRequest& request : requests)
+    request.stop = [] { return stopRequested.load(); };
 
   bench::EnvironmentOptions envOptions;
   envOptions.dataDir = dataDir();
@@ -368,20 +425,23 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     }
     const int code = runShards(childArgs, opt.jobs, opt.out);
     if (opt.view) gatherViews(opt.out, opt.jobs);
-    if (code == 2 || code == 4)
+    if (!stopRequested && (code == 2 || code == 4))
       throw Error(ErrorKind::InvalidArgument, "--jobs",
                   "a shard process failed (exit " + std::to_string(code) + ")");
     std::vector<RunRecord> records;
     for (int i = 0; i < opt.jobs; ++i) {
-      auto part = readRuns((fs::path(opt.out) / "shards" / std::to_string(i)).string()).records;
+      const std::string shardDir = (fs::path(opt.out) / "shards" / std::to_string(i)).string();
+      if (stopRequested && !fs::exists(fs::path(shardDir) / "runs.json")) continue;
+      auto part = readRuns(shardDir).records;
       records.insert(records.end(), part.begin(), part.end());
     }
     info.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return finish(opt.out, std::move(records), info, !opt.noPlots);
+    return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, std::nullopt);
   }
 
   std::vector<RunRecord> records;
+  std::optional<Error> late;  // a failure after the runs began: it stops them
   for (std::size_t i = 0; i < built.size(); ++i) {
     const std::string name = built[i]->name();
     const std::string prefix =
@@ -399,13 +459,19 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
             std::cerr << prefix << "INVALID PLAN: " << printable(r.invalidReason) << "\n";
         },
         [&](const RunRecord& r, const Instance& instance, const Plan& plan) {
-          if (opt.view && !opt.out.empty()) writeCellView(*built[i], r, instance, plan, opt.out);
+          if (!opt.view || opt.out.empty()) return;
+          try {
+            writeCellView(*built[i], r, instance, plan, opt.out);
+          } catch (const Error& e) {  // checked up front; the disk can still change or fill up
+            if (!late) late = e;
+            stopRequested = true;
+          }
         });
     records.insert(records.end(), part.begin(), part.end());
   }
   info.totalSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return finish(opt.out, std::move(records), info, !opt.noPlots);
+  return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, late);
 }
 
 // Merges the runs of several output folders. A run (environment, k, method, run index and

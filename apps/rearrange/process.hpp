@@ -33,14 +33,16 @@ enum class Tie { None, ToParent };
 /// The environment variable that tells a tied child its parent's pid (dieWithParent()).
 constexpr const char* kParentVariable = "REARRANGE_PARENT_PID";
 
-/// Called first by the CLI: in a child started with Tie::ToParent, asks the kernel for SIGTERM
+/// Called first by the CLI: in a child started with Tie::ToParent, asks the kernel for SIGKILL
 /// when the parent ends (PR_SET_PDEATHSIG: a parent killed by SIGKILL included), and ends at
-/// once if the parent ended before the request was made.
+/// once if the parent ended before the request was made. SIGKILL, not SIGTERM: a shard stops
+/// gracefully on SIGTERM (after its current run, writing its reports), which only a parent still
+/// there to gather them asks for.
 inline void dieWithParent() {
   const char* parent = std::getenv(kParentVariable);
   if (!parent) return;
-  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (std::to_string(::getppid()) != parent) std::raise(SIGTERM);
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (std::to_string(::getppid()) != parent) std::raise(SIGKILL);
 }
 
 /// Starts `argv[0]` (an absolute path, or a name searched in PATH) with the arguments `argv`

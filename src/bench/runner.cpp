@@ -105,6 +105,7 @@ std::vector<RunRecord> runBenchmark(
       MoveReference reference;
       for (const std::string& method : request.methods) {
         if (index++ % request.shardCount != static_cast<std::size_t>(request.shardIndex)) continue;
+        if (request.stop && request.stop()) return records;
         if (!haveInstance) {
           instance = env.makeInstance(k, seed);
           reference = moveReference(

@@ -429,6 +429,60 @@ TEST_F(HostileInput, BenchMergeIntoAMissingFolderChecksEveryReportFirst) {
                  {"tabletop-large-k16.log", "the path is too long"}});
 }
 
+TEST_F(HostileInput, BenchViewFilesAreCheckedBeforeTheWork) {
+  // Before: only OUT/views was checked; a FIFO where a cell's page goes was found when the first
+  // plan was solved, and the error lost every result.
+  fs::create_directories(dir_.file("out/views"));
+  ASSERT_EQ(::mkfifo(dir_.file("out/views/tabletop_k2.html").c_str(), 0600), 0);
+  expectRefused({"a view file that is a FIFO",
+                 bench({"--view"}),
+                 {"{dir}/out/views/tabletop_k2.html", "FIFO"}});
+}
+
+/// Starts the CLI with `argv` (stderr to /dev/null), sends it `signal` after `seconds`, and
+/// returns its exit code (128 + a signal that killed it).
+int interruptedExitCode(const std::vector<std::string>& argv, double seconds, int signal) {
+  std::vector<std::string> full = {REARRANGE_CLI};
+  full.insert(full.end(), argv.begin(), argv.end());
+  std::vector<char*> args;
+  for (const std::string& a : full) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  ::kill(pid, signal);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST_F(HostileInput, AnInterruptedBenchWritesTheRunsItFinished) {
+  // Before: SIGINT or SIGTERM ended bench at once, and every run it had finished was lost.
+  for (const auto& [jobs, signal] : {std::pair{"1", SIGINT}, std::pair{"2", SIGTERM}}) {
+    const std::string out = dir_.file(std::string("out") + jobs);
+    const int code = interruptedExitCode(
+        {"bench", "--env", "planar", "--objects", "2", "--runs", "1000000", "--methods", "fmrs",
+         "--work-limit", "1000", "--jobs", jobs, "--no-plots", "--out", out},
+        1.5, signal);
+    EXPECT_EQ(code, 128 + signal) << "--jobs " << jobs;
+    ASSERT_TRUE(fs::exists(out + "/runs.json")) << "--jobs " << jobs;
+    const nlohmann::json runs = nlohmann::json::parse(readTextFile(out + "/runs.json")).at("runs");
+    std::set<int> shards;
+    for (const nlohmann::json& run : runs) shards.insert(run.at("run").get<int>() % 2);
+    EXPECT_FALSE(runs.empty()) << "--jobs " << jobs;
+    // With two shards, each shard's runs (even and odd run indices) are in the report.
+    if (std::string(jobs) == "2") {
+      EXPECT_EQ(shards.size(), 2u);
+    }
+    EXPECT_TRUE(fs::exists(out + "/summary.md")) << "--jobs " << jobs;
+  }
+}
+
 /// The children of process `pid` (Linux: /proc/<pid>/task/<pid>/children).
 std::vector<pid_t> childrenOf(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");

@@ -27,6 +27,9 @@ struct BenchmarkRequest {
   std::uint64_t seed = 1;
   int shardIndex = 0;
   int shardCount = 1;
+  /// Asked before each run: true ends the benchmark there, with the runs finished (an
+  /// interrupted run still writes its reports).
+  std::function<bool()> stop;
 };
 
 /// One finished run, reported to the progress callback of runBenchmark().
