@@ -72,6 +72,25 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+// The check of every comma-separated list option (--env, --objects, --methods): no empty item
+// (`--env ''` would silently mean the defaults, `a,,b` is a typo) and no item twice (it would run
+// everything twice).
+CLI::Validator listOfDistinctItems() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::vector<std::string> seen;
+        std::stringstream in(text + ",");  // a trailing comma leaves an empty last item
+        for (std::string item; std::getline(in, item, ',');) {
+          if (item.empty()) return "'" + text + "' has an empty item; give values comma-separated";
+          if (std::find(seen.begin(), seen.end(), item) != seen.end())
+            return "'" + item + "' is given twice";
+          seen.push_back(item);
+        }
+        return "";
+      },
+      "LIST");
+}
+
 std::vector<int> parseObjectCounts(const std::string& text) {
   std::vector<int> out;
   for (const std::string& item : splitList(text))
@@ -532,12 +551,15 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_flag("--quick", options->quick,
                 "A small suite of every method and environment (minutes)");
   cmd->add_option("--env", options->envs,
-                  "Environments, comma-separated: " + joinedNames(bench::environmentNames()));
+                  "Environments, comma-separated: " + joinedNames(bench::environmentNames()))
+      ->check(listOfDistinctItems());
   cmd->add_option("--objects", options->objects,
-                  "Object counts k, comma-separated (default: the paper's)");
+                  "Object counts k, comma-separated (default: the paper's)")
+      ->check(listOfDistinctItems());
   cmd->add_option("--methods", options->methods,
                   "Methods, comma-separated, or 'all': " + joinedNames(methodNames()))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(listOfDistinctItems());
   cmd->add_option("--mcr", options->mcr,
                   "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
       ->capture_default_str();

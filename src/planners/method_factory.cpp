@@ -147,6 +147,9 @@ std::vector<std::string> parseMethodList(const std::string& list) {
   std::string item;
   while (std::getline(in, item, ',')) {
     if (item.empty()) continue;
+    if (item == "all")
+      throw Error(ErrorKind::InvalidArgument, "--methods",
+                  "'all' (every method) stands alone; give it or a list of methods");
     if (!isMethod(item))
       throw Error(
           ErrorKind::UnknownName, "--methods",
