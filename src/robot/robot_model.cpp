@@ -359,6 +359,12 @@ class UrdfReader {
                     "joint '" + uj.name + "' has lower limit above its upper limit");
     }
     if (uj.limits) joint.velocity = uj.limits->velocity;
+    // 0 stands for "no limit" (a joint without <limit>): a limit of 0 or below given in the file
+    // would be taken as none, and timed trajectories would move the joint without bound.
+    if (joint.movable() && uj.limits && !(joint.velocity > 0.0))
+      throw Error(ErrorKind::Robot, source,
+                  "joint '" + uj.name + "' has velocity limit " + std::to_string(joint.velocity) +
+                      "; a <limit> must give a velocity above 0");
     const int index = static_cast<int>(model.joints_.size());
     model.joints_.push_back(std::move(joint));
     model.jointByName_[uj.name] = index;

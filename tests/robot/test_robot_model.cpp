@@ -259,6 +259,27 @@ TEST_F(UrdfFiles, MimicAndContinuousJoints) {
   EXPECT_THROW(model.configuration({{"follow", 0.1}}), Error);
 }
 
+TEST_F(UrdfFiles, AJointVelocityLimitOfZeroOrBelowIsRefusedNamingTheJoint) {
+  // Before: velocity="0" (or below) was read as no limit, and export shortened the trajectory.
+  for (const std::string velocity : {"0", "-1"}) {
+    const std::string path =
+        write("v.urdf", robot("<link name=\"a\"/><link name=\"b\"/>"
+                              "<joint name=\"elbow\" type=\"revolute\"><parent link=\"a\"/>"
+                              "<child link=\"b\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" "
+                              "upper=\"1\" effort=\"1\" velocity=\"" +
+                              velocity + "\"/></joint>"));
+    try {
+      RobotModel::loadUrdf(path);
+      ADD_FAILURE() << "velocity " << velocity << " accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Robot);
+      EXPECT_EQ(e.source(), path);
+      EXPECT_NE(e.reason().find("joint 'elbow' has velocity limit"), std::string::npos)
+          << e.reason();
+    }
+  }
+}
+
 TEST_F(UrdfFiles, BadFilesRaiseTheRightKindNamingTheFile) {
   const std::string missing = (dir_ / "missing.urdf").string();
   EXPECT_EQ(kindOf(missing), ErrorKind::Io);
