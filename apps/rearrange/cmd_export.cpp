@@ -13,6 +13,7 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "output_check.hpp"
 #include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
@@ -36,6 +37,7 @@ struct ExportOptions {
 int run(const ExportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   checkOutputFile(o.out);
+  checkOutputIsNoInput("--out", o.out, {o.problem, o.plan});
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
   const std::shared_ptr<const collision::ArmWorld> setup =

@@ -21,6 +21,7 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "output_check.hpp"
 #include "rearrange/collision/collision_checker.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
@@ -202,6 +203,7 @@ int writeSrdf(const RobotOptions& options, robot::RobotSetup setup,
 int runRobot(const RobotOptions& options) {
   const bool planning = isPlanningFile(options.file);
   if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
+  checkOutputIsNoInput("--write-srdf", options.writeSrdf, {options.file});
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;
   if (planning) {

@@ -16,6 +16,7 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "output_check.hpp"
 #include "problem_environment.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
@@ -52,6 +53,7 @@ int run(const SolveOptions& o) {
   const bool usesMcr = rearrange::usesMcr(o.method);
   // A plan that could not be written would be found out only after the solve.
   if (!o.out.empty()) checkOutputFile(o.out);
+  checkOutputIsNoInput("--out", o.out, {o.input.problem});
 
   const ProblemEnvironment env = loadProblemEnvironment(o.input);
   const world::Problem& problem = env.problem;

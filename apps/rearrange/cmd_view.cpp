@@ -18,6 +18,7 @@
 #include "command.hpp"
 #include "explanation.hpp"
 #include "numeric_options.hpp"
+#include "output_check.hpp"
 #include "problem_environment.hpp"
 #include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/file_io.hpp"
@@ -54,6 +55,7 @@ std::string titleOf(const std::string& path) {
 int run(const ViewOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   checkOutputFile(o.out);
+  checkOutputIsNoInput("--out", o.out, {o.input.problem, o.plan});
   const std::string& input = o.input.problem;
   const bool problemMode = isProblemFile(input);
   if (!problemMode && !o.plan.empty())

@@ -40,6 +40,8 @@ namespace fs = std::filesystem;
 
 const std::string kData = REARRANGE_DATA_DIR;
 const std::string kProblem = kData + "/problems/grid_tabletop_4.json";
+const std::string kPlan =
+    std::string(REARRANGE_TEST_DIR) + "/validate/data/grid_tabletop_4.fmrs.plan.json";
 
 /// One row: a hostile input and what the CLI must answer.
 struct HostileCase {
@@ -78,6 +80,8 @@ class HostileInput : public ::testing::Test {
     EXPECT_EQ(::mkfifo((d + "/fifo.json").c_str(), 0600), 0);
     EXPECT_EQ(::mkfifo((d + "/fifo.obj").c_str(), 0600), 0);
     std::ofstream(d + "/file") << "x";
+    fs::copy_file(kProblem, d + "/p.json");
+    fs::copy_file(kPlan, d + "/plan.json");
     fs::create_symlink(d + "/loop2.json", d + "/loop.json");
     fs::create_symlink(d + "/loop.json", d + "/loop2.json");
     std::ofstream(d + "/big.json").close();
@@ -199,10 +203,7 @@ std::vector<std::string> bench(const std::vector<std::string>& extra) {
                       extra);
 }
 std::vector<std::string> validate(const std::vector<std::string>& extra) {
-  return withDefaults(
-      {"validate", kProblem,
-       std::string(REARRANGE_TEST_DIR) + "/validate/data/grid_tabletop_4.fmrs.plan.json"},
-      {}, extra);
+  return withDefaults({"validate", kProblem, kPlan}, {}, extra);
 }
 
 const std::vector<HostileCase>& table() {
@@ -276,6 +277,13 @@ const std::vector<HostileCase>& table() {
        {"/dev/null", "character device"}},
       {"plan to a FIFO", solve({"--out", "{dir}/fifo.json"}), {"{dir}/fifo.json", "FIFO"}},
       {"plan below a file", solve({"--out", "{dir}/file/plan.json"}), {"'{dir}/file' is a file"}},
+      // An output that is an input of the same command (which it replaced).
+      {"solve onto its problem",
+       solve({"--out", "{dir}/p.json"}, "{dir}/p.json"),
+       {"--out", "'{dir}/p.json' is the input file '{dir}/p.json'"}},
+      {"export onto its plan",
+       {"export", kProblem, "{dir}/plan.json", "--out", "{dir}/plan.json"},
+       {"--out", "is the input file '{dir}/plan.json'"}},
       {"plan to a directory", solve({"--out", "{dir}"}), {"it is a directory"}},
       {"plan whose temporary file's name is too long",
        solve({"--out", "{dir}/" + std::string(245, 'x') + ".json"}),

@@ -178,6 +178,19 @@ TEST(WriteFileAtomically, WithNoFollowALinkIsNeitherReadNorWrittenThrough) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("missing")));
 }
 
+TEST(WriteFileAtomically, ALinkToNothingIsReplacedAndItsTargetNeverMade) {
+  // The rule for a dangling link as an output (--out): the file takes the link's place; the
+  // path the link names is not created, so a link cannot steer output to a new path.
+  TempDir dir;
+  const std::string link = dir.file("plan.json");
+  std::filesystem::create_symlink(dir.file("elsewhere/new.json"), link);
+  std::filesystem::create_directories(dir.file("elsewhere"));
+  writeFileAtomically(link, "plan");
+  EXPECT_FALSE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(readTextFile(link), "plan");
+  EXPECT_FALSE(std::filesystem::exists(dir.file("elsewhere/new.json")));
+}
+
 TEST(CheckOutput, NamesWhatIsWrongBeforeAnythingIsWritten) {
   TempDir dir;
   const std::string file = dir.write("file", "x");
