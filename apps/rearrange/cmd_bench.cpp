@@ -502,7 +502,9 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   checkReportFolder(o.mergeOut, {});
   std::vector<RunRecord> records;
   std::vector<bench::BenchmarkProtocol> protocols;
-  std::map<std::tuple<std::string, int, std::string, int, std::uint64_t>, std::string> seen;
+  // The MCR strategy is part of a run: greedy and exact runs of one method are different runs.
+  std::map<std::tuple<std::string, int, std::string, std::string, int, std::uint64_t>, std::string>
+      seen;
   for (const std::string& dir : o.mergeDirs) {
     bench::BenchmarkRuns part = readRuns(dir);
     if (part.protocols.empty() && !o.allowMixed)
@@ -520,12 +522,13 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
     }
     for (const RunRecord& r : part.records) {
       const auto [it, added] =
-          seen.emplace(std::make_tuple(r.env, r.objects, r.method, r.run, r.seed), dir);
+          seen.emplace(std::make_tuple(r.env, r.objects, r.method, r.mcr, r.run, r.seed), dir);
       if (!added)
         throw Error(ErrorKind::Mismatch, dir,
                     "holds run " + std::to_string(r.run) + " of " + r.env +
-                        " k=" + std::to_string(r.objects) + " " + r.method + ", which '" +
-                        it->second + "' holds too (a run merged twice would count twice)");
+                        " k=" + std::to_string(r.objects) + " " + r.method +
+                        (r.mcr.empty() ? "" : " (MCR " + r.mcr + ")") + ", which '" + it->second +
+                        "' holds too (a run merged twice would count twice)");
     }
     records.insert(records.end(), part.records.begin(), part.records.end());
   }

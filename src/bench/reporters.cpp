@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <iomanip>
@@ -11,6 +12,7 @@
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
 
@@ -249,6 +251,35 @@ std::string runsToJson(const std::vector<RunRecord>& records,
   return world::jsonText(nlohmann::json{{"protocols", described}, {"runs", rows}}, 1) + "\n";
 }
 
+namespace {
+
+// Checked fields of runs.json: nlohmann's get<int>() reads 4294967298 as 2 and 2.7 as 2, and
+// get<std::uint64_t>() reads -1 as 2^64 - 1, so a count must be an integer in its type's range
+// (at least `minimum`) and a time a finite number of seconds >= 0.
+template <typename T>
+T integerField(const nlohmann::json& object, const char* key, T minimum = 0) {
+  const nlohmann::json& value = object.at(key);
+  const auto bad = [&](const std::string& why) {
+    return std::domain_error(std::string(key) + ": " + world::jsonText(value) + " " + why);
+  };
+  if (!value.is_number_integer()) throw bad("is not an integer");
+  const bool negative = !value.is_number_unsigned() && value.get<std::int64_t>() < 0;
+  if (negative || value.get<std::uint64_t>() < static_cast<std::uint64_t>(minimum) ||
+      value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+    throw bad("is out of range");
+  return value.get<T>();
+}
+
+double secondsField(const nlohmann::json& object, const char* key) {
+  const nlohmann::json& value = object.at(key);
+  if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0)
+    throw std::domain_error(std::string(key) + ": " + world::jsonText(value) +
+                            " is not a number of seconds >= 0");
+  return value.get<double>();
+}
+
+}  // namespace
+
 BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
   nlohmann::json doc;
   try {
@@ -266,16 +297,17 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
         protocol.version = p.at("version").get<std::string>();
         protocol.commit = p.contains("git_commit") ? p.at("git_commit").get<std::string>()
                                                    : std::string("unknown");
-        protocol.seed = p.at("seed").get<std::uint64_t>();
-        protocol.timeLimit = p.at("time_limit").get<double>();
-        protocol.workLimit = p.at("work_limit").get<std::uint64_t>();
-        protocol.runsPerCell = p.at("runs_per_cell").get<int>();
-        protocol.roadmapVertices = p.at("roadmap_vertices").get<int>();
+        protocol.seed = integerField<std::uint64_t>(p, "seed");
+        protocol.timeLimit = secondsField(p, "time_limit");
+        protocol.workLimit = integerField<std::uint64_t>(p, "work_limit");
+        protocol.runsPerCell = integerField<int>(p, "runs_per_cell", 1);
+        protocol.roadmapVertices = integerField<int>(p, "roadmap_vertices");
         // Files from before plan improvement: the first solution was the plan.
-        protocol.improveSeconds = p.value("improve_seconds", 0.0);
+        protocol.improveSeconds =
+            p.contains("improve_seconds") ? secondsField(p, "improve_seconds") : 0.0;
         out.protocols.push_back(protocol);
       }
-    } catch (const nlohmann::json::exception& e) {
+    } catch (const std::exception& e) {  // nlohmann's errors and the checks above
       throw Error(ErrorKind::Schema, source, std::string("protocols: ") + e.what());
     }
   }
@@ -284,38 +316,38 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
     try {
       RunRecord r;
       r.env = row.at("env").get<std::string>();
-      r.objects = row.at("objects").get<int>();
+      r.objects = integerField<int>(row, "objects", 1);
       r.method = row.at("method").get<std::string>();
       // Files from before the option existed: every MCR query was greedy.
       r.mcr = row.contains("mcr")
                   ? row.at("mcr").get<std::string>()
                   : (usesMcr(r.method) ? mcr::strategyName(mcr::Strategy::Greedy) : "");
-      r.run = row.at("run").get<int>();
-      r.seed = row.at("seed").get<std::uint64_t>();
+      r.run = integerField<int>(row, "run");
+      r.seed = integerField<std::uint64_t>(row, "seed");
       r.solved = row.at("solved").get<bool>();
       r.valid = row.at("valid").get<bool>();
       r.status = row.at("status").get<std::string>();
       r.invalidReason = row.at("invalid_reason").get<std::string>();
-      r.seconds = row.at("seconds").get<double>();
-      r.timeLimit = row.at("time_limit").get<double>();
-      r.overrun = row.at("overrun").get<double>();
-      r.moves = row.at("moves").get<int>();
+      r.seconds = secondsField(row, "seconds");
+      r.timeLimit = secondsField(row, "time_limit");
+      r.overrun = secondsField(row, "overrun");
+      r.moves = integerField<int>(row, "moves");
       // Files from before plan improvement: the first solution was the plan, nothing timed.
       r.firstSeconds = row.value("first_seconds", r.seconds);
       r.firstMoves = row.value("first_moves", r.moves);
       r.movesReference = row.value("moves_reference", 0);
       r.movesReferenceExact = row.value("moves_reference_exact", true);
       r.duration = row.value("duration", 0.0);
-      r.primitiveCalls = row.at("primitive_calls").get<std::uint64_t>();
-      r.primitiveSeconds = row.at("primitive_seconds").get<double>();
-      r.iterations = row.at("iterations").get<std::uint64_t>();
-      r.startTreeSize = row.at("start_tree_size").get<std::uint64_t>();
-      r.goalTreeSize = row.at("goal_tree_size").get<std::uint64_t>();
-      r.queries = row.at("queries").get<std::uint64_t>();
-      r.nodesExpanded = row.at("nodes_expanded").get<std::uint64_t>();
+      r.primitiveCalls = integerField<std::uint64_t>(row, "primitive_calls");
+      r.primitiveSeconds = secondsField(row, "primitive_seconds");
+      r.iterations = integerField<std::uint64_t>(row, "iterations");
+      r.startTreeSize = integerField<std::uint64_t>(row, "start_tree_size");
+      r.goalTreeSize = integerField<std::uint64_t>(row, "goal_tree_size");
+      r.queries = integerField<std::uint64_t>(row, "queries");
+      r.nodesExpanded = integerField<std::uint64_t>(row, "nodes_expanded");
       r.planDigest = row.at("plan_digest").get<std::string>();
       out.records.push_back(std::move(r));
-    } catch (const nlohmann::json::exception& e) {
+    } catch (const std::exception& e) {  // nlohmann's errors and the checks above
       throw Error(ErrorKind::Schema, source, "runs[" + std::to_string(index) + "]: " + e.what());
     }
     ++index;

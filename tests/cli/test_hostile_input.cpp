@@ -25,6 +25,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "rearrange/bench/reporters.hpp"
@@ -415,6 +416,36 @@ TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
       contains(readTextFile(dir_.file("m4") + "/summary.md"), "Protocol: " + protocol.describe()));
   const nlohmann::json merged = nlohmann::json::parse(readTextFile(dir_.file("m4") + "/runs.json"));
   EXPECT_EQ(merged.at("runs").size(), 2u);
+}
+
+TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
+  // Before: greedy and exact runs of one method were refused as "the same run twice", and
+  // objects 4294967298 was read as 2, 2.7 as 2, a seed of -1 as 2^64 - 1.
+  bench::RunRecord greedy = planarRun();
+  bench::RunRecord exact = greedy;
+  exact.mcr = "exact";
+  const std::string a = runsFolder("greedy", {greedy}, someProtocol());
+  const std::string b = runsFolder("exact", {exact}, someProtocol());
+  const CliRun r = runCli({"bench", "merge", a, b, "--out", dir_.file("merged")});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  const std::vector<std::tuple<std::string, nlohmann::json, std::string>> forged = {
+      {"objects", 4294967298ull, "is out of range"},
+      {"objects", 2.7, "is not an integer"},
+      {"objects", 0, "is out of range"},
+      {"run", -1, "is out of range"},
+      {"seed", -1, "is out of range"},
+      {"seconds", -1.0, "is not a number of seconds"},
+      {"moves", "2", "is not an integer"}};
+  for (std::size_t i = 0; i < forged.size(); ++i) {
+    const auto& [field, value, why] = forged[i];
+    const std::string folder = runsFolder("bad" + std::to_string(i), {greedy}, someProtocol());
+    nlohmann::json runs = nlohmann::json::parse(readTextFile(folder + "/runs.json"));
+    runs["runs"][0][field] = value;
+    std::ofstream(folder + "/runs.json") << runs.dump(1);
+    expectRefused({"a value of runs.json out of its type",
+                   {"bench", "merge", folder, "--out", "{dir}/m"},
+                   {folder + "/runs.json", "runs[0]: " + field + ": " + value.dump() + " " + why}});
+  }
 }
 
 TEST_F(HostileInput, NamesFromARunsFileNeverBecomePaths) {
