@@ -268,6 +268,11 @@ std::string JsonReader::string() const {
   if (!value_->is_string()) fail(ErrorKind::Schema, "expected a string, got " + describe());
   std::string s = value_->get<std::string>();
   if (s.empty()) fail(ErrorKind::Schema, "the string must not be empty");
+  // A file name or a name passed on with a NUL would be cut there by the C interfaces it
+  // reaches ("a.obj\u0000x" opened a.obj).
+  if (s.find('\0') != std::string::npos)
+    fail(ErrorKind::Schema,
+         "the string holds a NUL character (\\u0000), which no name or path may");
   return s;
 }
 

@@ -86,8 +86,8 @@ class JsonReader {
   /// A boolean.
   /// @throws Error(Schema) for another type.
   bool boolean() const;
-  /// A non-empty string.
-  /// @throws Error(Schema) for another type or an empty string.
+  /// A non-empty string without a NUL character.
+  /// @throws Error(Schema) for another type, an empty string or one holding a NUL.
   std::string string() const;
   /// An array of numbers (each checked as number()); `size` > 0 requires exactly that many.
   /// @throws Error(Schema) for another type or a wrong size, and the errors of number().

@@ -135,3 +135,11 @@ TEST(JsonReader, StringsAndBooleans) {
   EXPECT_EQ(errorOf([&] { root.field("n").boolean(); }).kind(), ErrorKind::Schema);
   EXPECT_EQ(errorOf([&] { root.field("n").string(); }).kind(), ErrorKind::Schema);
 }
+
+TEST(JsonReader, AStringHoldingANulIsRefusedWithItsPath) {
+  // Before: "a.obj\u0000x" was read whole, then opened as a.obj (the C interfaces stop at NUL).
+  const nlohmann::json doc = parseJson(R"({"file": "a.obj\u0000x"})", "f.json");
+  const Error e = errorOf([&] { JsonReader(doc, "f.json").field("file").string(); });
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "f.json: file: the string holds a NUL character")) << e.what();
+}
