@@ -3,9 +3,12 @@
 // in the output folder. `--jobs J` runs J shard processes and merges them; `bench merge` combines
 // shard folders made by hand (`--shard I/N` on several machines).
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -13,6 +16,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "command.hpp"
@@ -68,6 +72,25 @@ std::vector<std::string> splitList(const std::string& text) {
   return out;
 }
 
+// The check of every comma-separated list option (--env, --objects, --methods): no empty item
+// (`--env ''` would silently mean the defaults, `a,,b` is a typo) and no item twice (it would run
+// everything twice).
+CLI::Validator listOfDistinctItems() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::vector<std::string> seen;
+        std::stringstream in(text + ",");  // a trailing comma leaves an empty last item
+        for (std::string item; std::getline(in, item, ',');) {
+          if (item.empty()) return "'" + text + "' has an empty item; give values comma-separated";
+          if (std::find(seen.begin(), seen.end(), item) != seen.end())
+            return "'" + item + "' is given twice";
+          seen.push_back(item);
+        }
+        return "";
+      },
+      "LIST");
+}
+
 std::vector<int> parseObjectCounts(const std::string& text) {
   std::vector<int> out;
   for (const std::string& item : splitList(text))
@@ -84,17 +107,50 @@ std::pair<int, int> parseShard(const std::string& text) {
   return {i, n};
 }
 
+// Set by SIGINT or SIGTERM (or by a failure after the runs began): no further run starts, and the
+// reports of the finished runs are written. The signal also goes on to the shard processes,
+// which stop the same way; a second signal ends the process at once (SA_RESETHAND).
+std::atomic<bool> stopRequested{false};
+volatile std::sig_atomic_t stopSignal = 0;
+std::array<pid_t, 64> shardPids{};  // --jobs is at most 64
+std::atomic<int> shardCount{0};
+
+extern "C" void onStopSignal(int signal) {
+  stopSignal = signal;
+  stopRequested = true;
+  for (int i = 0; i < shardCount; ++i) ::kill(shardPids[static_cast<std::size_t>(i)], SIGTERM);
+}
+
+void stopOnSignals() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+// The stem of a cell's --view files, DIR/views/<env>_k<k>, and their suffixes.
+std::string viewStem(const std::string& dir, const std::string& env, int k) {
+  return (fs::path(dir) / "views" / (env + "_k" + std::to_string(k))).string();
+}
+constexpr std::array<const char*, 3> kViewSuffixes = {".problem.json", ".plan.json", ".html"};
+
 // The output folder can be made and every report in it written (a FIFO or a device where a report
 // goes, or a name too long, is refused now, not after the benchmark). A folder still to be made
 // holds no file yet, but its reports' names are checked all the same.
 void checkReportFolder(const std::string& dir,
-                       const std::vector<std::pair<std::string, int>>& cells) {
+                       const std::vector<std::pair<std::string, int>>& cells, bool views = false) {
   checkOutputDirectory(dir);
-  const bool exists = fs::is_directory(dir);
-  for (const std::string& file : bench::reportFiles(cells)) {
-    const std::string path = (fs::path(dir) / file).string();
-    exists ? checkOutputFile(path) : checkOutputName(path);
-  }
+  const auto check = [](const std::string& path) {
+    std::error_code ec;
+    fs::is_directory(fs::path(path).parent_path(), ec) ? checkOutputFile(path)
+                                                       : checkOutputName(path);
+  };
+  for (const std::string& file : bench::reportFiles(cells)) check((fs::path(dir) / file).string());
+  if (views)
+    for (const auto& [env, k] : cells)
+      for (const char* suffix : kViewSuffixes) check(viewStem(dir, env, k) + suffix);
 }
 
 std::string localTime() {
@@ -185,12 +241,26 @@ int finish(const std::string& dir, std::vector<RunRecord> records, bench::Benchm
       std::cerr << "INVALID PLAN: " << r.env << " k=" << r.objects << " run " << r.run << " "
                 << r.method << ": " << r.invalidReason << "\n";
     }
-  std::cout << "reports written to " << dir << "\n";
+  std::cout << "reports written to " << printable(dir) << "\n";
   if (invalid) {
     std::cerr << invalid << " returned plan(s) failed validation\n";
     return 3;
   }
   return 0;
+}
+
+// finish(), then the end of a run stopped early: `late` (a failure after the runs began, exit 2)
+// or the signal that interrupted it (exit 128 + the signal). The finished runs are written
+// either way.
+int finishOrStop(const std::string& dir, std::vector<RunRecord> records,
+                 const bench::BenchmarkInfo& info, bool plots, const std::optional<Error>& late) {
+  const std::size_t finished = records.size();
+  const int code = finish(dir, std::move(records), info, plots);
+  if (late) throw *late;
+  if (stopSignal == 0) return code;
+  std::cerr << "interrupted (signal " << stopSignal << "): the reports hold the " << finished
+            << " runs finished\n";
+  return 128 + stopSignal;
 }
 
 // Runs `jobs` copies of this command, each on one shard, and waits for them.
@@ -206,7 +276,11 @@ int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::str
                 {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
                  (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
     children.push_back(startProcess(args, ChildStdout::Discard, Tie::ToParent));
+    shardPids[static_cast<std::size_t>(i)] = children.back();
+    shardCount = i + 1;
   }
+  if (stopRequested)  // a signal that came before the last shard started
+    for (pid_t pid : children) ::kill(pid, SIGTERM);
   int worst = 0;
   for (pid_t pid : children) {
     const int code = waitForProcess(pid);
@@ -222,8 +296,7 @@ void writeCellView(bench::Environment& env, const RunRecord& record, const Insta
                    const Plan& plan, const std::string& dir) {
   auto* arm = dynamic_cast<bench::ArmBenchmarkEnvironment*>(&env);
   if (!arm) return;
-  const std::string stem =
-      (fs::path(dir) / "views" / (record.env + "_k" + std::to_string(record.objects))).string();
+  const std::string stem = viewStem(dir, record.env, record.objects);
   if (fs::exists(stem + ".html")) return;
   fs::create_directories(fs::path(dir) / "views");
   arm->writeProblem(instance, stem + ".problem.json");
@@ -253,7 +326,7 @@ void gatherViews(const std::string& dir, int shards) {
       if (entry.path().extension() != ".html") continue;
       const std::string stem = entry.path().stem().string();
       if (fs::exists(out / (stem + ".html"))) continue;
-      for (const char* suffix : {".problem.json", ".plan.json", ".html"})
+      for (const char* suffix : kViewSuffixes)
         fs::copy_file(views / (stem + suffix), out / (stem + suffix),
                       fs::copy_options::overwrite_existing);
     }
@@ -312,8 +385,11 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     std::vector<std::pair<std::string, int>> cells;
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (int k : requests[i].objectCounts) cells.emplace_back(envs[i], k);
-    checkReportFolder(opt.out, cells);
+    checkReportFolder(opt.out, cells, opt.view);
   }
+  stopOnSignals();
+  for (bench::BenchmarkRequest& request : requests)
+    request.stop = [] { return stopRequested.load(); };
 
   bench::EnvironmentOptions envOptions;
   envOptions.dataDir = dataDir();
@@ -368,20 +444,23 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     }
     const int code = runShards(childArgs, opt.jobs, opt.out);
     if (opt.view) gatherViews(opt.out, opt.jobs);
-    if (code == 2 || code == 4)
+    if (!stopRequested && (code == 2 || code == 4))
       throw Error(ErrorKind::InvalidArgument, "--jobs",
                   "a shard process failed (exit " + std::to_string(code) + ")");
     std::vector<RunRecord> records;
     for (int i = 0; i < opt.jobs; ++i) {
-      auto part = readRuns((fs::path(opt.out) / "shards" / std::to_string(i)).string()).records;
+      const std::string shardDir = (fs::path(opt.out) / "shards" / std::to_string(i)).string();
+      if (stopRequested && !fs::exists(fs::path(shardDir) / "runs.json")) continue;
+      auto part = readRuns(shardDir).records;
       records.insert(records.end(), part.begin(), part.end());
     }
     info.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return finish(opt.out, std::move(records), info, !opt.noPlots);
+    return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, std::nullopt);
   }
 
   std::vector<RunRecord> records;
+  std::optional<Error> late;  // a failure after the runs began: it stops them
   for (std::size_t i = 0; i < built.size(); ++i) {
     const std::string name = built[i]->name();
     const std::string prefix =
@@ -399,13 +478,19 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
             std::cerr << prefix << "INVALID PLAN: " << printable(r.invalidReason) << "\n";
         },
         [&](const RunRecord& r, const Instance& instance, const Plan& plan) {
-          if (opt.view && !opt.out.empty()) writeCellView(*built[i], r, instance, plan, opt.out);
+          if (!opt.view || opt.out.empty()) return;
+          try {
+            writeCellView(*built[i], r, instance, plan, opt.out);
+          } catch (const Error& e) {  // checked up front; the disk can still change or fill up
+            if (!late) late = e;
+            stopRequested = true;
+          }
         });
     records.insert(records.end(), part.begin(), part.end());
   }
   info.totalSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  return finish(opt.out, std::move(records), info, !opt.noPlots);
+  return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, late);
 }
 
 // Merges the runs of several output folders. A run (environment, k, method, run index and
@@ -417,7 +502,9 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   checkReportFolder(o.mergeOut, {});
   std::vector<RunRecord> records;
   std::vector<bench::BenchmarkProtocol> protocols;
-  std::map<std::tuple<std::string, int, std::string, int, std::uint64_t>, std::string> seen;
+  // The MCR strategy is part of a run: greedy and exact runs of one method are different runs.
+  std::map<std::tuple<std::string, int, std::string, std::string, int, std::uint64_t>, std::string>
+      seen;
   for (const std::string& dir : o.mergeDirs) {
     bench::BenchmarkRuns part = readRuns(dir);
     if (part.protocols.empty() && !o.allowMixed)
@@ -435,12 +522,13 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
     }
     for (const RunRecord& r : part.records) {
       const auto [it, added] =
-          seen.emplace(std::make_tuple(r.env, r.objects, r.method, r.run, r.seed), dir);
+          seen.emplace(std::make_tuple(r.env, r.objects, r.method, r.mcr, r.run, r.seed), dir);
       if (!added)
         throw Error(ErrorKind::Mismatch, dir,
                     "holds run " + std::to_string(r.run) + " of " + r.env +
-                        " k=" + std::to_string(r.objects) + " " + r.method + ", which '" +
-                        it->second + "' holds too (a run merged twice would count twice)");
+                        " k=" + std::to_string(r.objects) + " " + r.method +
+                        (r.mcr.empty() ? "" : " (MCR " + r.mcr + ")") + ", which '" + it->second +
+                        "' holds too (a run merged twice would count twice)");
     }
     records.insert(records.end(), part.records.begin(), part.records.end());
   }
@@ -466,12 +554,15 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_flag("--quick", options->quick,
                 "A small suite of every method and environment (minutes)");
   cmd->add_option("--env", options->envs,
-                  "Environments, comma-separated: " + joinedNames(bench::environmentNames()));
+                  "Environments, comma-separated: " + joinedNames(bench::environmentNames()))
+      ->check(listOfDistinctItems());
   cmd->add_option("--objects", options->objects,
-                  "Object counts k, comma-separated (default: the paper's)");
+                  "Object counts k, comma-separated (default: the paper's)")
+      ->check(listOfDistinctItems());
   cmd->add_option("--methods", options->methods,
                   "Methods, comma-separated, or 'all': " + joinedNames(methodNames()))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(listOfDistinctItems());
   cmd->add_option("--mcr", options->mcr,
                   "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
       ->capture_default_str();

@@ -17,10 +17,12 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
-#include "rearrange/core/file_io.hpp"
+#include "output_check.hpp"
 #include "rearrange/collision/arm_world.hpp"
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -40,6 +42,7 @@ struct ExportOptions {
 int run(const ExportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   checkOutputFile(o.out);
+  checkOutputIsNoInput("--out", o.out, {o.problem, o.plan});
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
   const std::shared_ptr<const collision::ArmWorld> setup =
@@ -50,9 +53,9 @@ int run(const ExportOptions& o) {
     std::cerr << "error: " << printable(o.plan)
               << " is not a valid plan, nothing exported: " << printable(report.violation->message())
               << std::endl;
-    std::cout << nlohmann::json{{"plan", o.plan}, {"valid", false},
-                                {"violation", report.violation->message()}}
-                     .dump()
+    std::cout << world::jsonText(nlohmann::json{{"plan", o.plan},
+                                                {"valid", false},
+                                                {"violation", report.violation->message()}})
               << std::endl;
     return 1;
   }
@@ -84,10 +87,9 @@ int run(const ExportOptions& o) {
     std::cerr << "error: the trajectory of " << printable(o.plan)
               << " is not valid, nothing exported: " << printable(written.violation->message())
               << std::endl;
-    std::cout << nlohmann::json{{"plan", o.plan},
-                                {"valid", false},
-                                {"violation", written.violation->message()}}
-                     .dump()
+    std::cout << world::jsonText(nlohmann::json{{"plan", o.plan},
+                                                {"valid", false},
+                                                {"violation", written.violation->message()}})
               << std::endl;
     return 1;
   }
@@ -96,19 +98,18 @@ int run(const ExportOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "wrote " << printable(o.out) << ": " << t.points.size() << " points, "
             << t.jointNames.size() << " joints, " << t.duration() << " s\n";
-  std::cout << nlohmann::json{{"out", o.out},
-                              {"format", o.format},
-                              {"valid", true},
-                              {"moves", file.plan.moves.size()},
-                              {"points", t.points.size()},
-                              {"joints", t.jointNames.size()},
-                              {"events", t.events.size()},
-                              {"duration", t.duration()},
-                              {"blend_deviation", t.blendDeviation},
-                              {"unblended_moves", t.unblendedMoves},
-                              {"blend_violations", blendViolations},
-                              {"seconds", seconds}}
-                   .dump()
+  std::cout << world::jsonText(nlohmann::json{{"out", o.out},
+                                              {"format", o.format},
+                                              {"valid", true},
+                                              {"moves", file.plan.moves.size()},
+                                              {"points", t.points.size()},
+                                              {"joints", t.jointNames.size()},
+                                              {"events", t.events.size()},
+                                              {"duration", t.duration()},
+                                              {"blend_deviation", t.blendDeviation},
+                                              {"unblended_moves", t.unblendedMoves},
+                                              {"blend_violations", blendViolations},
+                                              {"seconds", seconds}})
             << std::endl;
   return 0;
 }

@@ -21,11 +21,13 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "output_check.hpp"
 #include "rearrange/collision/collision_checker.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 #include "rearrange/robot/srdf.hpp"
+#include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -201,6 +203,7 @@ int writeSrdf(const RobotOptions& options, robot::RobotSetup setup,
 int runRobot(const RobotOptions& options) {
   const bool planning = isPlanningFile(options.file);
   if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
+  checkOutputIsNoInput("--write-srdf", options.writeSrdf, {options.file});
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;
   if (planning) {
@@ -221,7 +224,8 @@ int runRobot(const RobotOptions& options) {
         collision::computeAllowedCollisions(setup.group, options.acmSamples, rng).pairs();
     std::cout << "[\n";
     for (std::size_t i = 0; i < pairs.size(); ++i)
-      std::cout << "    " << nlohmann::json::array({pairs[i].first, pairs[i].second}).dump()
+      std::cout << "    "
+                << world::jsonText(nlohmann::json::array({pairs[i].first, pairs[i].second}))
                 << (i + 1 < pairs.size() ? ",\n" : "\n");
     std::cout << "]\n";
     return 0;

@@ -16,12 +16,14 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "output_check.hpp"
 #include "problem_environment.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
 
 namespace rearrange::cli {
@@ -51,6 +53,7 @@ int run(const SolveOptions& o) {
   const bool usesMcr = rearrange::usesMcr(o.method);
   // A plan that could not be written would be found out only after the solve.
   if (!o.out.empty()) checkOutputFile(o.out);
+  checkOutputIsNoInput("--out", o.out, {o.input.problem});
 
   const ProblemEnvironment env = loadProblemEnvironment(o.input);
   const world::Problem& problem = env.problem;
@@ -110,7 +113,7 @@ int run(const SolveOptions& o) {
       std::cerr << "invalid plan: " << printable(report.violation->message()) << std::endl;
     }
   }
-  std::cout << out.dump() << std::endl;
+  std::cout << world::jsonText(out) << std::endl;
   return code;
 }
 

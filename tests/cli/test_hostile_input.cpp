@@ -25,10 +25,12 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/geometry/mesh_loader.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/cli_run.hpp"
 
@@ -39,6 +41,8 @@ namespace fs = std::filesystem;
 
 const std::string kData = REARRANGE_DATA_DIR;
 const std::string kProblem = kData + "/problems/grid_tabletop_4.json";
+const std::string kPlan =
+    std::string(REARRANGE_TEST_DIR) + "/validate/data/grid_tabletop_4.fmrs.plan.json";
 
 /// One row: a hostile input and what the CLI must answer.
 struct HostileCase {
@@ -77,6 +81,8 @@ class HostileInput : public ::testing::Test {
     EXPECT_EQ(::mkfifo((d + "/fifo.json").c_str(), 0600), 0);
     EXPECT_EQ(::mkfifo((d + "/fifo.obj").c_str(), 0600), 0);
     std::ofstream(d + "/file") << "x";
+    fs::copy_file(kProblem, d + "/p.json");
+    fs::copy_file(kPlan, d + "/plan.json");
     fs::create_symlink(d + "/loop2.json", d + "/loop.json");
     fs::create_symlink(d + "/loop.json", d + "/loop2.json");
     std::ofstream(d + "/big.json").close();
@@ -85,6 +91,12 @@ class HostileInput : public ::testing::Test {
               [&](nlohmann::json& s) { s["robot"]["urdf"] = d + "/missing.urdf"; });
     editScene("fifo_mesh_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/fifo.obj";
+    });
+    std::string faces = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
+    for (std::size_t i = 0; i <= geometry::kMaxMeshTriangles; ++i) faces += "f 1 2 3\n";
+    std::ofstream(d + "/huge.obj") << faces;
+    editScene("huge_mesh_scene.json", [&](nlohmann::json& s) {
+      s["static_obstacles"][1]["shape"]["file"] = d + "/huge.obj";
     });
     nlohmann::json forged = {{"scene", kData + "/scenes/tabletop.json"}};
     forged["objects"] = {{{"name", "c0"},
@@ -192,10 +204,7 @@ std::vector<std::string> bench(const std::vector<std::string>& extra) {
                       extra);
 }
 std::vector<std::string> validate(const std::vector<std::string>& extra) {
-  return withDefaults(
-      {"validate", kProblem,
-       std::string(REARRANGE_TEST_DIR) + "/validate/data/grid_tabletop_4.fmrs.plan.json"},
-      {}, extra);
+  return withDefaults({"validate", kProblem, kPlan}, {}, extra);
 }
 
 const std::vector<HostileCase>& table() {
@@ -244,6 +253,22 @@ const std::vector<HostileCase>& table() {
       {"bench problems of the planar environment",
        bench({"--env", "planar", "--emit-problems", "{dir}/problems"}),
        {"--emit-problems", "planar environment has no problem-file format"}},
+      // List options: an empty list or item, or an item twice (which ran everything twice).
+      {"bench an empty --env", bench({"--env", ""}), {"--env", "has an empty item"}},
+      {"bench an empty --objects", bench({"--objects", ""}), {"--objects", "has an empty item"}},
+      {"bench an empty item", bench({"--objects", "2,,4"}), {"--objects", "has an empty item"}},
+      {"bench an environment twice",
+       bench({"--env", "tabletop,tabletop"}),
+       {"--env", "'tabletop' is given twice"}},
+      {"bench an object count twice",
+       bench({"--objects", "2,2"}),
+       {"--objects", "'2' is given twice"}},
+      {"bench a method twice",
+       bench({"--methods", "fmrs,mrs,fmrs"}),
+       {"--methods", "'fmrs' is given twice"}},
+      {"bench all with other methods",
+       bench({"--methods", "all,mrs"}),
+       {"--methods", "'all' (every method) stands alone"}},
       {"bench more objects than the goal grid has",
        bench({"--objects", "17"}),
        {"--objects", "k = 17 is out of range for tabletop (1..16)"}},
@@ -253,6 +278,13 @@ const std::vector<HostileCase>& table() {
        {"/dev/null", "character device"}},
       {"plan to a FIFO", solve({"--out", "{dir}/fifo.json"}), {"{dir}/fifo.json", "FIFO"}},
       {"plan below a file", solve({"--out", "{dir}/file/plan.json"}), {"'{dir}/file' is a file"}},
+      // An output that is an input of the same command (which it replaced).
+      {"solve onto its problem",
+       solve({"--out", "{dir}/p.json"}, "{dir}/p.json"),
+       {"--out", "'{dir}/p.json' is the input file '{dir}/p.json'"}},
+      {"export onto its plan",
+       {"export", kProblem, "{dir}/plan.json", "--out", "{dir}/plan.json"},
+       {"--out", "is the input file '{dir}/plan.json'"}},
       {"plan to a directory", solve({"--out", "{dir}"}), {"it is a directory"}},
       {"plan whose temporary file's name is too long",
        solve({"--out", "{dir}/" + std::string(245, 'x') + ".json"}),
@@ -273,6 +305,10 @@ const std::vector<HostileCase>& table() {
       {"mesh is a FIFO",
        {"scene", "{dir}/fifo_mesh_scene.json"},
        {"{dir}/fifo_mesh_scene.json", "static_obstacles[1].shape.file", "FIFO"}},
+      {"mesh of too many triangles",
+       {"scene", "{dir}/huge_mesh_scene.json"},
+       {"{dir}/huge_mesh_scene.json", "static_obstacles[1].shape.file", "{dir}/huge.obj",
+        "250001 triangles, more than the 250000 a mesh may hold"}},
       // The scene's robot.urdf is the URDF: a missing one names the scene and the file.
       {"scene names a missing URDF",
        {"scene", "{dir}/no_urdf_scene.json"},
@@ -327,6 +363,16 @@ TEST_F(HostileInput, NoArgumentReachesAShell) {
   EXPECT_TRUE(fs::exists(out + "/runs.json"));
 }
 
+TEST_F(HostileInput, ANameOfInvalidUtf8IsPrintedAndRecordedEscaped) {
+  // Before: the plan was validated, then its name (byte 0xff) made the JSON line throw (exit 4).
+  const std::string plan = dir_.file("plan-\xff.json");
+  fs::copy_file(validate({}).back(), plan);
+  const CliRun r = runCli({"validate", kProblem, plan});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::string line = r.out.substr(r.out.rfind('{'));
+  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), dir_.file("plan-\\xff.json")) << line;
+}
+
 TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
   // Before: 1e10 s overflowed the deadline, and every run timed out at once.
   for (const std::string limit : {"1e10", "inf"}) {
@@ -372,6 +418,36 @@ TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
   EXPECT_EQ(merged.at("runs").size(), 2u);
 }
 
+TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
+  // Before: greedy and exact runs of one method were refused as "the same run twice", and
+  // objects 4294967298 was read as 2, 2.7 as 2, a seed of -1 as 2^64 - 1.
+  bench::RunRecord greedy = planarRun();
+  bench::RunRecord exact = greedy;
+  exact.mcr = "exact";
+  const std::string a = runsFolder("greedy", {greedy}, someProtocol());
+  const std::string b = runsFolder("exact", {exact}, someProtocol());
+  const CliRun r = runCli({"bench", "merge", a, b, "--out", dir_.file("merged")});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  const std::vector<std::tuple<std::string, nlohmann::json, std::string>> forged = {
+      {"objects", 4294967298ull, "is out of range"},
+      {"objects", 2.7, "is not an integer"},
+      {"objects", 0, "is out of range"},
+      {"run", -1, "is out of range"},
+      {"seed", -1, "is out of range"},
+      {"seconds", -1.0, "is not a number of seconds"},
+      {"moves", "2", "is not an integer"}};
+  for (std::size_t i = 0; i < forged.size(); ++i) {
+    const auto& [field, value, why] = forged[i];
+    const std::string folder = runsFolder("bad" + std::to_string(i), {greedy}, someProtocol());
+    nlohmann::json runs = nlohmann::json::parse(readTextFile(folder + "/runs.json"));
+    runs["runs"][0][field] = value;
+    std::ofstream(folder + "/runs.json") << runs.dump(1);
+    expectRefused({"a value of runs.json out of its type",
+                   {"bench", "merge", folder, "--out", "{dir}/m"},
+                   {folder + "/runs.json", "runs[0]: " + field + ": " + value.dump() + " " + why}});
+  }
+}
+
 TEST_F(HostileInput, NamesFromARunsFileNeverBecomePaths) {
   // Before: `bench merge` named the OMPL logs (and plots) after each run's env, so an env of
   // "<dir>/victim" replaced <dir>/victim-k2.log by rename, and "../victim" wrote beside --out.
@@ -406,6 +482,60 @@ TEST_F(HostileInput, BenchMergeIntoAMissingFolderChecksEveryReportFirst) {
   expectRefused({"bench merge into a missing folder of too long a path",
                  {"bench", "merge", folder, "--out", out},
                  {"tabletop-large-k16.log", "the path is too long"}});
+}
+
+TEST_F(HostileInput, BenchViewFilesAreCheckedBeforeTheWork) {
+  // Before: only OUT/views was checked; a FIFO where a cell's page goes was found when the first
+  // plan was solved, and the error lost every result.
+  fs::create_directories(dir_.file("out/views"));
+  ASSERT_EQ(::mkfifo(dir_.file("out/views/tabletop_k2.html").c_str(), 0600), 0);
+  expectRefused({"a view file that is a FIFO",
+                 bench({"--view"}),
+                 {"{dir}/out/views/tabletop_k2.html", "FIFO"}});
+}
+
+/// Starts the CLI with `argv` (stderr to /dev/null), sends it `signal` after `seconds`, and
+/// returns its exit code (128 + a signal that killed it).
+int interruptedExitCode(const std::vector<std::string>& argv, double seconds, int signal) {
+  std::vector<std::string> full = {REARRANGE_CLI};
+  full.insert(full.end(), argv.begin(), argv.end());
+  std::vector<char*> args;
+  for (const std::string& a : full) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  ::kill(pid, signal);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST_F(HostileInput, AnInterruptedBenchWritesTheRunsItFinished) {
+  // Before: SIGINT or SIGTERM ended bench at once, and every run it had finished was lost.
+  for (const auto& [jobs, signal] : {std::pair{"1", SIGINT}, std::pair{"2", SIGTERM}}) {
+    const std::string out = dir_.file(std::string("out") + jobs);
+    const int code = interruptedExitCode(
+        {"bench", "--env", "planar", "--objects", "2", "--runs", "1000000", "--methods", "fmrs",
+         "--work-limit", "1000", "--jobs", jobs, "--no-plots", "--out", out},
+        1.5, signal);
+    EXPECT_EQ(code, 128 + signal) << "--jobs " << jobs;
+    ASSERT_TRUE(fs::exists(out + "/runs.json")) << "--jobs " << jobs;
+    const nlohmann::json runs = nlohmann::json::parse(readTextFile(out + "/runs.json")).at("runs");
+    std::set<int> shards;
+    for (const nlohmann::json& run : runs) shards.insert(run.at("run").get<int>() % 2);
+    EXPECT_FALSE(runs.empty()) << "--jobs " << jobs;
+    // With two shards, each shard's runs (even and odd run indices) are in the report.
+    if (std::string(jobs) == "2") {
+      EXPECT_EQ(shards.size(), 2u);
+    }
+    EXPECT_TRUE(fs::exists(out + "/summary.md")) << "--jobs " << jobs;
+  }
 }
 
 /// The children of process `pid` (Linux: /proc/<pid>/task/<pid>/children).
