@@ -37,9 +37,11 @@
 #include <cstdint>
 #include <set>
 #include <tuple>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
+#include "rearrange/core/arrangement.hpp"
 #include "rearrange/core/counters.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/core/rng.hpp"
@@ -85,20 +87,20 @@ inline std::vector<Arrangement> planArrangements(const Arrangement& start,
 inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
                                  const Arrangement& start, std::vector<Move>& moves,
                                  const Termination& termination, ImproveReport& report) {
-  std::set<std::pair<std::vector<PoseId>, std::vector<PoseId>>> tried;
-  const auto key = [](const Arrangement& a) {
-    std::vector<PoseId> ids;
-    for (ObjectId o = 0; o < static_cast<ObjectId>(a.size()); ++o) ids.push_back(a[o]);
-    return ids;
-  };
+  // Pairs tried, by the ids of their arrangements: each arrangement is hashed once per round,
+  // not once per pair.
+  std::unordered_map<Arrangement, std::size_t, ArrangementHash> ids;
+  std::set<std::pair<std::size_t, std::size_t>> tried;
   while (!termination.shouldStop()) {
     const std::vector<Arrangement> at = planArrangements(start, moves);
+    std::vector<std::size_t> id;
+    for (const Arrangement& a : at) id.push_back(ids.emplace(a, ids.size()).first->second);
     // (moves saved, differing objects, i, j), best first.
     std::vector<std::tuple<std::size_t, std::size_t, std::size_t, std::size_t>> pairs;
     for (std::size_t i = 0; i < at.size(); ++i)
       for (std::size_t j = i + 2; j < at.size(); ++j) {
         const std::size_t differing = at[i].differingObjects(at[j]).size();
-        if (differing < j - i && !tried.count({key(at[i]), key(at[j])}))
+        if (differing < j - i && !tried.count({id[i], id[j]}))
           pairs.emplace_back(j - i - differing, differing, i, j);
       }
     std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) {
@@ -108,7 +110,7 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
     bool shortened = false;
     for (const auto& [saved, differing, i, j] : pairs) {
       if (termination.shouldStop()) return;
-      tried.insert({key(at[i]), key(at[j])});
+      tried.insert({id[i], id[j]});
       ++report.shortcutsTried;
       ExtendResult r = shortcut.extend(at[i], at[j], true, termination);
       report.counters += r.counters;

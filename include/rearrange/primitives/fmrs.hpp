@@ -139,6 +139,17 @@ class FMRS : public Primitive {
     return query;
   }
 
+  /// Definition 1 over the MCR moves `paths` of `objects` (paths[i] for objects[i]; one not
+  /// found constrains nothing), `current` and `target` the arrangements they run between.
+  static ConstraintGraph constraintGraph(const std::vector<ObjectId>& objects,
+                                         const std::vector<MoveResult>& paths,
+                                         const Arrangement& current, const Arrangement& target) {
+    std::vector<std::vector<PoseId>> labels(objects.size());
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      if (paths[i].found) labels[i] = paths[i].labels;
+    return ConstraintGraph::fromLabels(objects, labels, current, target);
+  }
+
  private:
   struct Run {
     const Arrangement& target;
@@ -173,7 +184,6 @@ class FMRS : public Primitive {
 
     // Alg. 2 lines 1-2: one MCR move per object.
     std::vector<MoveResult> paths(objects.size());
-    std::vector<std::vector<PoseId>> labels(objects.size());
     bool allFound = true;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       const ObjectId o = objects[i];
@@ -186,12 +196,10 @@ class FMRS : public Primitive {
                                  run.termination);
       countQuery(run.counters, paths[i]);
       allFound = allFound && paths[i].found;
-      if (paths[i].found) labels[i] = paths[i].labels;
     }
 
     // Alg. 2 lines 3-12: constraint graph; an acyclic one is executed in topological order.
-    const ConstraintGraph graph =
-        ConstraintGraph::fromLabels(objects, labels, run.current, run.target);
+    const ConstraintGraph graph = constraintGraph(objects, paths, run.current, run.target);
     const std::vector<std::vector<ObjectId>> components = graph.components();
     if (top) {
       for (std::vector<ObjectId> c : components) {
@@ -289,17 +297,15 @@ class FMRS : public Primitive {
       if (paths[j].found) touched[j] = space_.moveLabels(paths[j].move, clear);
 
     std::vector<std::size_t> blocked(objects.size(), 0);  // other paths over each current pose
-    std::vector<std::vector<PoseId>> labels(objects.size());
     std::vector<std::size_t> candidates;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       for (std::size_t j = 0; j < objects.size(); ++j)
         blocked[i] += j != i && onPath(run.current[objects[i]], paths[j]);
-      if (paths[i].found) labels[i] = paths[i].labels;
       if (!run.parked[objects[i]]) candidates.push_back(i);
     }
     // The objects whose parking leaves the rest in one order: a minimum feedback vertex set.
     const std::vector<ObjectId> breakers =
-        ConstraintGraph::fromLabels(objects, labels, run.current, run.target)
+        constraintGraph(objects, paths, run.current, run.target)
             .minimumFeedbackVertexSet(kFeedbackChecks)
             .objects;
     const auto breaks = [&](std::size_t i) {

@@ -54,7 +54,6 @@ inline StartConstraints startConstraints(ManipulationSpace& space, const Instanc
   StartConstraints out;
   out.objects = instance.start.differingObjects(instance.goal);
   const auto count = static_cast<ObjectId>(instance.objectCount());
-  std::vector<std::vector<PoseId>> labels(out.objects.size());
   for (std::size_t i = 0; i < out.objects.size(); ++i) {
     const ObjectId object = out.objects[i];
     const MoveQuery query =
@@ -68,9 +67,8 @@ inline StartConstraints startConstraints(ManipulationSpace& space, const Instanc
     out.moves.push_back(blocker < 0 && !termination.shouldStop()
                             ? space.findMove(query, termination)
                             : MoveResult{});
-    if (out.moves.back().found) labels[i] = out.moves.back().labels;
   }
-  out.graph = ConstraintGraph::fromLabels(out.objects, labels, instance.start, instance.goal);
+  out.graph = FMRS::constraintGraph(out.objects, out.moves, instance.start, instance.goal);
   return out;
 }
 
