@@ -408,7 +408,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   protocol.roadmapVertices = opt.vertices;
   protocol.improveSeconds = opt.improveSeconds;
   info.protocols = {protocol};
-  std::cerr << "MCR queries (fmrs, prm-fmrs, birrt-fmrs): "
+  std::cerr << "MCR queries (" << rearrange::joinedNames(rearrange::mcrMethodNames()) << "): "
             << rearrange::mcr::strategyName(methodOptions.mcr) << "\n";
 
   // Build (or load) every environment first: the precomputation is timed on its own, and shard
@@ -550,7 +550,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand(
       "bench",
-      "Run the paper's benchmarks (grid@tabletop, grid@shelf, beer) with the seven methods");
+      "Run the paper's benchmarks (grid@tabletop, grid@shelf, beer) with the paper's seven "
+      "methods and buffer allocation");
   cmd->add_flag("--quick", options->quick,
                 "A small suite of every method and environment (minutes)");
   cmd->add_option("--env", options->envs,
@@ -564,7 +565,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
       ->capture_default_str()
       ->check(listOfDistinctItems());
   cmd->add_option("--mcr", options->mcr,
-                  "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
+                  "MCR queries of " + rearrange::joinedNames(rearrange::mcrMethodNames()) +
+                      " and of every improvement: greedy or exact")
       ->capture_default_str();
   addImproveOption(*cmd, options->improveSeconds);
   addInteger(*cmd, "--runs", options->runs, "Runs (instances) per k", 1, 1000000);

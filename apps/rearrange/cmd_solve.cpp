@@ -126,7 +126,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--method", options->method, "The method: " + joinedNames(methodNames()))
       ->required();
   sub->add_option("--mcr", options->mcr,
-                  "MCR queries of fmrs, prm-fmrs, birrt-fmrs: greedy or exact")
+                  "MCR queries of " + rearrange::joinedNames(rearrange::mcrMethodNames()) +
+                      " and of every improvement: greedy or exact")
       ->capture_default_str();
   addInteger(*sub, "--seed", options->seed, "Seed of the method's random choices");
   addSeconds(*sub, "--time-limit", options->timeLimit,

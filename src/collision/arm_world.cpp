@@ -221,6 +221,15 @@ bool inBisectionOrder(int n, const Visit& visit) {
 
 }  // namespace
 
+bool ArmWorld::exactMotionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                                const collision::HeldObject* held, double maxJointStep) const {
+  const double span = (qb - qa).cwiseAbs().maxCoeff();
+  const int steps = std::max(1, static_cast<int>(std::ceil(span / maxJointStep)));
+  for (int k = 0; k <= steps; ++k)
+    if (!exact_->isValid(qa + (qb - qa) * (static_cast<double>(k) / steps), held)) return false;
+  return true;
+}
+
 bool ArmWorld::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
   const collision::CollisionChecker& checker = *planning_;
   if (!checker.isValid(qa) || !checker.isValid(qb)) return false;

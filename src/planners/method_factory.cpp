@@ -9,8 +9,9 @@
 #include "rearrange/planners/arrangement_prm.hpp"
 #include "rearrange/planners/birrt.hpp"
 #include "rearrange/planners/direct.hpp"
-#include "rearrange/primitives/move_check.hpp"
+#include "rearrange/primitives/buffer_allocation.hpp"
 #include "rearrange/primitives/fmrs.hpp"
+#include "rearrange/primitives/move_check.hpp"
 #include "rearrange/primitives/mrs.hpp"
 #include "rearrange/primitives/pick_place.hpp"
 
@@ -18,7 +19,8 @@ namespace rearrange {
 namespace {
 
 // A task planner together with the primitive it calls, so that one object owns both; it
-// improves the planner's first solution (MethodOptions::improve) with an fmRS of its own.
+// improves the planner's first solution (MethodOptions::improve) with a buffer allocation of its
+// own.
 class ComposedPlanner final : public TaskPlanner {
  public:
   ComposedPlanner(ManipulationSpace& space, std::unique_ptr<Primitive> primitive,
@@ -27,7 +29,7 @@ class ComposedPlanner final : public TaskPlanner {
       : space_(space),
         primitive_(std::move(primitive)),
         planner_(makePlanner(*primitive_)),
-        shortcut_(space, FmrsOptions{options.mcr}),
+        shortcut_(space, BufferAllocationOptions{options.mcr}),
         seed_(seed),
         improve_(options.improve) {}
 
@@ -68,7 +70,7 @@ class ComposedPlanner final : public TaskPlanner {
   ManipulationSpace& space_;
   std::unique_ptr<Primitive> primitive_;
   std::unique_ptr<TaskPlanner> planner_;
-  FMRS shortcut_;
+  BufferAllocation shortcut_;
   std::uint64_t seed_;
   ImproveOptions improve_;
   Plan plan_;
@@ -79,17 +81,24 @@ std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSp
                                          const MethodOptions& options) {
   if (name == "pp") return std::make_unique<PickPlace>(space);
   if (name == "mrs") return std::make_unique<MRS>(space);
+  if (name == "buffer-alloc") {
+    BufferAllocationOptions buffer;
+    buffer.mcr = options.mcr;
+    return std::make_unique<BufferAllocation>(space, buffer);
+  }
   FmrsOptions fmrs;
   fmrs.mcr = options.mcr;
   return std::make_unique<FMRS>(space, fmrs);
 }
 
 // The (planner, primitive) of a method name: "birrt-fmrs" is ("birrt", "fmrs"), "mrs" is
-// ("direct", "mrs").
+// ("direct", "mrs"), "buffer-alloc" ("direct", "buffer-alloc").
 std::pair<std::string, std::string> partsOf(const std::string& name) {
-  const auto dash = name.find('-');
-  if (dash == std::string::npos) return {"direct", name};
-  return {name.substr(0, dash), name.substr(dash + 1)};
+  for (const char* planner : {"prm", "birrt"}) {
+    const std::string prefix = std::string(planner) + "-";
+    if (name.compare(0, prefix.size(), prefix) == 0) return {planner, name.substr(prefix.size())};
+  }
+  return {"direct", name};
 }
 
 void requireMethod(const std::string& name) {
@@ -102,7 +111,8 @@ void requireMethod(const std::string& name) {
 
 const std::vector<std::string>& methodNames() {
   static const std::vector<std::string> names = {"mrs",      "fmrs",      "prm-mrs",   "prm-fmrs",
-                                                 "birrt-pp", "birrt-mrs", "birrt-fmrs"};
+                                                 "birrt-pp", "birrt-mrs", "birrt-fmrs",
+                                                 "buffer-alloc"};
   return names;
 }
 
@@ -114,7 +124,15 @@ bool isMethod(const std::string& name) {
 
 bool usesMcr(const std::string& name) {
   requireMethod(name);
-  return partsOf(name).second == "fmrs";
+  const std::string primitive = partsOf(name).second;
+  return primitive == "fmrs" || primitive == "buffer-alloc";
+}
+
+std::vector<std::string> mcrMethodNames() {
+  std::vector<std::string> out;
+  for (const std::string& name : methodNames())
+    if (usesMcr(name)) out.push_back(name);
+  return out;
 }
 
 mcr::Strategy parseMcrStrategy(const std::string& name) {

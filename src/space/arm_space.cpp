@@ -184,21 +184,25 @@ bool ArmSpace::motionClear(const Move& move, bool holding, const Eigen::VectorXd
   if (!setup_->motionValid(qa, qb)) return false;
   const TypeId type = roadmap_->pool.type(move.from);
   roadmap::LabelMode mode = roadmap::LabelMode::transit();
+  const collision::HeldObject* held = nullptr;
   if (holding) {
     if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= setup_->graspSet(type).size())
       throw Error(ErrorKind::InvalidArgument, where,
                   "grasp " + std::to_string(move.grasp) + " out of range");
+    held = &setup_->heldObject(type, move.grasp);
     std::vector<char> clear;
-    setup_->heldMotionsClear(qa, qb, {&setup_->heldObject(type, move.grasp)}, clear);
+    setup_->heldMotionsClear(qa, qb, {held}, clear);
     if (!clear.front()) return false;
     mode = roadmap::LabelMode::transfer(type, move.grasp);
   }
-  if (poses.empty()) return true;
-  const auto [lowest, highest] = std::minmax_element(poses.begin(), poses.end());
-  const std::vector<PoseId> hit = labels_->motionLabels(qa, qb, mode, *lowest, *highest + 1);
-  for (PoseId p : poses)
-    if (std::binary_search(hit.begin(), hit.end(), p)) return false;
-  return true;
+  if (!poses.empty()) {
+    const auto [lowest, highest] = std::minmax_element(poses.begin(), poses.end());
+    const std::vector<PoseId> hit = labels_->motionLabels(qa, qb, mode, *lowest, *highest + 1);
+    for (PoseId p : poses)
+      if (std::binary_search(hit.begin(), hit.end(), p)) return false;
+  }
+  // Last, as it costs the most: the validator's replay of the links and the held object.
+  return setup_->exactMotionValid(qa, qb, held);
 }
 
 VertexId ArmSpace::vertexAt(const Eigen::VectorXd& q) {

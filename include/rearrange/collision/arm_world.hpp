@@ -154,6 +154,16 @@ class ArmWorld {
   /// (kIntervalSteps) are visited in bisection order, so a collision is usually found early, and
   /// in each only the shape pairs and obstacles its regions bring together are tested.
   bool motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const;
+  /// True iff every state of the straight motion qa -> qb at most `maxJointStep` apart in every
+  /// joint (ends included) is valid for the exact checker with `held` (may be null) attached: the
+  /// plan validator's test, for motions made outside the roadmap, whose planning check does not
+  /// bound how far two moving links approach each other between checked states.
+  bool exactMotionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
+                        const collision::HeldObject* held,
+                        double maxJointStep = kExactJointStep) const;
+  /// The plan validator's default joint step (rad): no point of the SDA10F arm, a held object
+  /// included, moves more than about 1.5 mm between two checked states.
+  static constexpr double kExactJointStep = 0.001;
   /// For each held object of `held`, whether at every checked state of qa -> qb (motionSteps()
   /// segments, ends included) it is clear of the inflated obstacles and of the robot's
   /// non-gripper links: clear[i] for held[i]. One forward kinematics per state serves them all;

@@ -1,12 +1,14 @@
 #pragma once
 /// @file
-/// The method factory: the seven task-planning methods of the paper, built by name for any
-/// ManipulationSpace (the CLI's `solve` and the benchmark runner both use it):
+/// The method factory: the seven task-planning methods of the paper and a buffer-allocation
+/// method, built by name for any ManipulationSpace (the CLI's `solve` and the benchmark runner
+/// both use it):
 ///   mrs, fmrs                      a monotone primitive alone (Direct)
 ///   prm-mrs, prm-fmrs              the arrangement PRM connecting with the complete primitive
 ///   birrt-pp, birrt-mrs, birrt-fmrs  Bi-RRT (Alg. 3) extending with the partial primitive
-/// The methods built on fmRS take the MCR strategy (greedy or exact) as an option. Every method
-/// may improve its first solution (MethodOptions::improve).
+///   buffer-alloc                   BufferAllocation alone (the order first, buffers lazily)
+/// The methods that make MCR queries (fmRS, buffer allocation) take the MCR strategy (greedy or
+/// exact) as an option. Every method may improve its first solution (MethodOptions::improve).
 
 #include <cstdint>
 #include <memory>
@@ -21,12 +23,13 @@ namespace rearrange {
 
 /// Options every method takes (a method ignores those it has no use for).
 struct MethodOptions {
-  /// How the MCR queries of fmRS (fmrs, prm-fmrs, birrt-fmrs) treat label sets; the other
-  /// methods make feasible queries only.
+  /// How the MCR queries of the methods of mcrMethodNames() and of every improvement treat
+  /// label sets; the other methods make feasible queries only.
   mcr::Strategy mcr = mcr::Strategy::Greedy;  ///< Greedy or Exact
   /// After a first solution, its improvement (planners/plan_improvement.hpp) within
   /// improve.seconds (0: the first solution is the plan), its arrangement shortcuts made by
-  /// fmRS with the strategy above. Within the solve's own termination too.
+  /// buffer allocation, else fmRS, with the strategy above. Within the solve's own termination
+  /// too.
   ImproveOptions improve;
 };
 
@@ -36,10 +39,13 @@ const std::vector<std::string>& methodNames();
 /// True iff `name` is one of methodNames().
 bool isMethod(const std::string& name);
 
-/// True iff the method makes MCR queries (its primitive is fmRS), so MethodOptions::mcr
-/// changes what it does.
+/// True iff the method makes MCR queries (its primitive is fmRS or buffer allocation), so
+/// MethodOptions::mcr changes its first solution.
 /// @throws Error (UnknownName, "method") naming the valid methods.
 bool usesMcr(const std::string& name);
+
+/// The methods for which usesMcr() is true, in the order of methodNames().
+std::vector<std::string> mcrMethodNames();
 
 /// The MCR strategy named "greedy" or "exact" (mcr::strategyName()).
 /// @throws Error (InvalidArgument, "--mcr") naming both.

@@ -6,10 +6,10 @@
 /// @par Short description
 /// 1. Arrangement shortcuts. A plan of m moves passes the arrangements α_0 = αI, ..., α_m = αF.
 ///    Any pair i < j whose arrangements differ in fewer objects than j - i may be joined by
-///    fewer moves: a partial-mode call of the shortcut primitive (fmRS) from α_i to α_j, which
-///    orders the differing objects by their constraint graph and parks objects where a cycle
-///    leaves no order (fmrs.hpp); when it reaches α_j in fewer than j - i moves, those replace
-///    moves i..j-1. (The complete mode, which parks nothing, joined almost no pair of the
+///    fewer moves: a partial-mode call of the shortcut primitive from α_i to α_j (the methods use
+///    buffer allocation, which orders the differing objects for the fewest buffers and finds
+///    those lazily: buffer_allocation.hpp); when it reaches α_j in fewer than j - i moves, those
+///    replace moves i..j-1. (The complete mode, which parks nothing, joined almost no pair of the
 ///    shelf's plans: every long span is one cycle there.) Pairs are tried by the most moves
 ///    they could save, |diff(α_i, α_j)| being the fewest a join can take (ties: fewer differing
 ///    objects, then earlier i); a pair of arrangements is never tried twice; after a success
@@ -196,9 +196,8 @@ inline void shortcutMotions(ManipulationSpace& space, const Arrangement& start,
 }
 
 /// `plan` (executable from `start`) improved as the file comment says within
-/// `termination` and options.seconds, the arrangement shortcuts made by `shortcut` (fmRS in
-/// partial mode), the motion
-/// shortcuts drawing from `rng`. What was done is added to `report`.
+/// `termination` and options.seconds, the arrangement shortcuts made by `shortcut` (in partial
+/// mode), the motion shortcuts drawing from `rng`. What was done is added to `report`.
 /// @throws Error (InvalidArgument) if `plan` is not executable from `start`.
 inline Plan improvePlan(ManipulationSpace& space, Primitive& shortcut, const Arrangement& start,
                         const Plan& plan, Rng& rng, const ImproveOptions& options,

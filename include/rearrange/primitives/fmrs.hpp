@@ -53,6 +53,7 @@
 #include <utility>
 #include <vector>
 
+#include "rearrange/primitives/buffer_poses.hpp"
 #include "rearrange/primitives/constraint_graph.hpp"
 #include "rearrange/primitives/move_check.hpp"
 #include "rearrange/primitives/primitive.hpp"
@@ -282,20 +283,7 @@ class FMRS : public Primitive {
 
   // Step 2: parks one object (see the file comment); does nothing if none can be.
   void park(Run& run, const std::vector<ObjectId>& objects, const std::vector<MoveResult>& paths) {
-    // The reachable poses of the objects' types that overlap no current or target pose, and the
-    // ones among them each MCR path touches.
-    std::vector<TypeId> types;
-    for (ObjectId o : objects) types.push_back(space_.poseType(run.current[o]));
-    std::sort(types.begin(), types.end());
-    types.erase(std::unique(types.begin(), types.end()), types.end());
-    std::vector<PoseId> clear;
-    for (TypeId type : types)
-      for (PoseId p : space_.reachablePoses(type))
-        if (!overlapsAny(p, run.current) && !overlapsAny(p, run.target)) clear.push_back(p);
-    std::vector<std::vector<PoseId>> touched(objects.size());
-    for (std::size_t j = 0; j < objects.size() && !clear.empty(); ++j)
-      if (paths[j].found) touched[j] = space_.moveLabels(paths[j].move, clear);
-
+    BufferPoses buffers(space_, objects, run.current, paths);
     std::vector<std::size_t> blocked(objects.size(), 0);  // other paths over each current pose
     std::vector<std::size_t> candidates;
     for (std::size_t i = 0; i < objects.size(); ++i) {
@@ -316,7 +304,15 @@ class FMRS : public Primitive {
     });
     for (std::size_t i : candidates) {
       const ObjectId o = objects[i];
-      for (PoseId pose : parkingPoses(run.current[o], i, clear, touched)) {
+      std::vector<PoseId> othersTouch;
+      for (std::size_t j = 0; j < objects.size(); ++j)
+        if (j != i) othersTouch.insert(othersTouch.end(), buffers.touched(j).begin(),
+                                       buffers.touched(j).end());
+      std::sort(othersTouch.begin(), othersTouch.end());
+      for (PoseId pose : buffers.nearest(run.current[o], run.current, run.target.poses(),
+                                         othersTouch,
+                                         std::vector<bool>(objects.size(), false),
+                                         options_.parkingPoses)) {
         if (!startQuery(run)) return;
         MoveResult r = feasibleMoveIn(space_, run.current, o, pose, run.termination, run.counters);
         if (!r.found) continue;
@@ -326,33 +322,6 @@ class FMRS : public Primitive {
         return;
       }
     }
-  }
-
-  // The poses for parking objects[i], now at `at`: those of `clear` of its type that no other
-  // object's MCR path touches (`touched`, per object), nearest first (then by id), at most
-  // options_.parkingPoses.
-  std::vector<PoseId> parkingPoses(PoseId at, std::size_t i, const std::vector<PoseId>& clear,
-                                   const std::vector<std::vector<PoseId>>& touched) const {
-    std::vector<PoseId> out;
-    for (PoseId p : clear) {
-      bool free = space_.poseType(p) == space_.poseType(at);
-      for (std::size_t j = 0; j < touched.size() && free; ++j)
-        free = j == i || !std::binary_search(touched[j].begin(), touched[j].end(), p);
-      if (free) out.push_back(p);
-    }
-    std::sort(out.begin(), out.end(), [&](PoseId a, PoseId b) {
-      return std::make_pair(space_.poseDistance(at, a), a) <
-             std::make_pair(space_.poseDistance(at, b), b);
-    });
-    if (out.size() > options_.parkingPoses) out.resize(options_.parkingPoses);
-    return out;
-  }
-
-  // True iff an object at `pose` would overlap one at some pose of `arrangement`.
-  bool overlapsAny(PoseId pose, const Arrangement& arrangement) const {
-    for (ObjectId o = 0; o < static_cast<ObjectId>(arrangement.size()); ++o)
-      if (space_.posesOverlap(pose, arrangement[o])) return true;
-    return false;
   }
 
   // True iff `pose` is a label of the MCR path of some object other than objects[i].

@@ -56,8 +56,9 @@ class ManipulationSpace {
   /// True iff the straight motion qa -> qb is a valid motion of `move`'s arm (the arm holding
   /// move.object in move.grasp if `holding`, else empty): within the joint limits, free of
   /// self-collision and of the static obstacles, and clear of an object resting at each of
-  /// `poses`, with the same margins as the answers of findMove(). Used to shorten a move's
-  /// segments (planners/plan_improvement.hpp).
+  /// `poses`, with the same margins as the answers of findMove(), and valid where the plan
+  /// validator will check it (a long straight motion is not a roadmap edge). Used to shorten a
+  /// move's segments (planners/plan_improvement.hpp).
   virtual bool motionClear(const Move& move, bool holding, const Eigen::VectorXd& qa,
                            const Eigen::VectorXd& qb, const std::vector<PoseId>& poses) = 0;
 
