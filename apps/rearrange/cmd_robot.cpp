@@ -48,8 +48,12 @@ bool isPlanningFile(const std::string& path) {
          robot::isSrdfPath(path);
 }
 
-/// "name=value,name=value" into joint values.
-std::map<std::string, double> parseJointValues(const std::string& text) {
+/// "name=value,name=value" into joint values of `model`: each value a number within its joint's
+/// limits (the numeric options' one parser), each joint named once.
+/// @throws Error(InvalidArgument, "--q joint 'NAME'") naming the joint and its limits, or as
+///         RobotModel::jointIndex() for a joint the model does not have.
+std::map<std::string, double> parseJointValues(const robot::RobotModel& model,
+                                               const std::string& text) {
   std::map<std::string, double> values;
   std::stringstream in(text);
   std::string item;
@@ -58,18 +62,12 @@ std::map<std::string, double> parseJointValues(const std::string& text) {
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
       throw Error(ErrorKind::InvalidArgument, "--q", "expected name=value, got '" + item + "'");
-    const std::string name = item.substr(0, eq), number = item.substr(eq + 1);
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(number, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != number.size())
-      throw Error(ErrorKind::InvalidArgument, "--q",
-                  "joint '" + name + "': '" + number + "' is not a number");
-    values[name] = value;
+    const std::string name = item.substr(0, eq);
+    const robot::Joint& joint = model.joint(model.jointIndex(name));
+    const std::string option = "--q joint '" + name + "'";
+    if (values.count(name))
+      throw Error(ErrorKind::InvalidArgument, option, "given twice; a joint takes one value");
+    values[name] = parseReal(option, item.substr(eq + 1), joint.lower, joint.upper);
   }
   return values;
 }
@@ -157,7 +155,7 @@ void printChain(const robot::PlanningGroup& group) {
 int writeSrdf(const RobotOptions& options, robot::RobotSetup setup,
               const std::shared_ptr<const robot::RobotModel>& model, bool planning) {
   if (!planning) {
-    const Eigen::VectorXd q = model->configuration(parseJointValues(options.q));
+    const Eigen::VectorXd q = model->configuration(parseJointValues(*model, options.q));
     const std::string tip =
         options.tip.empty() ? model->link(defaultTip(*model)).name : options.tip;
     setup.model = model;
@@ -231,13 +229,14 @@ int runRobot(const RobotOptions& options) {
     return 0;
   }
 
+  // Every check comes before any output: the joint values, the --fk link, the chain to --tip.
   std::map<std::string, double> values;
   if (planning) {
     const Eigen::VectorXd full = setup.group->fullConfiguration(setup.home);
     for (int v = 0; v < model->variableCount(); ++v)
       values[model->joint(model->variableJoints()[v]).name] = full[v];
   }
-  for (const auto& [name, value] : parseJointValues(options.q)) values[name] = value;
+  for (const auto& [name, value] : parseJointValues(*model, options.q)) values[name] = value;
   const Eigen::VectorXd q = model->configuration(values);
 
   if (!options.fk.empty()) {
@@ -254,16 +253,18 @@ int runRobot(const RobotOptions& options) {
     return 0;
   }
 
+  const robot::PlanningGroup chain =
+      planning
+          ? *setup.group
+          : robot::PlanningGroup(
+                model, model->link(0).name,
+                options.tip.empty() ? model->link(defaultTip(*model)).name : options.tip, {}, q);
   printModel(*model);
+  printChain(chain);
   if (planning) {
-    printChain(*setup.group);
     std::cout << "home:";
     for (int i = 0; i < setup.group->dof(); ++i) std::cout << " " << setup.home[i];
     std::cout << "\nallowed collision pairs: " << setup.allowedCollisions.size() << "\n";
-  } else {
-    const std::string tip =
-        options.tip.empty() ? model->link(defaultTip(*model)).name : options.tip;
-    printChain(robot::PlanningGroup(model, model->link(0).name, tip, {}, q));
   }
   return 0;
 }

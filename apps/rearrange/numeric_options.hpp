@@ -1,13 +1,15 @@
 #pragma once
 // The one parser of the CLI's numeric options. Every number on the command line either means
-// what it says or the command exits 2 naming the option: the whole text must be the number
-// (no "10s", no empty value), an integer must be in its range (an unsigned option refuses
+// what it says or the command exits 2 naming the option: the whole text must be the number in
+// plain decimal notation (no "10s", no empty value, no hex: "0x10" and "0x1p3" are refused by
+// integer and real options alike), an integer must be in its range (an unsigned option refuses
 // "-1" instead of wrapping it to 2^64 - 1), a real must be finite and in its range, and a time
 // limit is >= 0 seconds where 0, "inf" and anything too large for the clock mean no limit.
 // The add*() functions parse while CLI11 reads the command line; the Error they raise exits 2
 // before the command starts.
 
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -47,9 +49,34 @@ T parseInteger(const std::string& name, const std::string& text, T min, T max) {
   return value;
 }
 
-/// `text` as a number (infinity included), the whole text used; NaN if it is not one (or NaN).
+/// True when `text` is a number in plain decimal notation: an optional sign, digits with an
+/// optional fraction, an optional exponent ("12", "-0.5", ".5", "1e-5"). strtod() would also take
+/// hex ("0x1p3"), "inf", "nan" and leading spaces, which integer options refuse.
+inline bool isDecimal(const std::string& text) {
+  std::size_t i = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+    return i - from;
+  };
+  std::size_t mantissa = digits();
+  if (i < text.size() && text[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == text.size();
+}
+
+/// `text` as a number, the whole text in plain decimal notation (isDecimal()); NaN if it is not
+/// one. A decimal beyond the range of double is infinite.
 inline double toReal(const std::string& text) {
-  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return std::nan("");
+  if (!isDecimal(text)) return std::nan("");
   char* stop = nullptr;
   const double value = std::strtod(text.c_str(), &stop);
   return stop == text.c_str() + text.size() ? value : std::nan("");
@@ -60,22 +87,24 @@ inline double toReal(const std::string& text) {
 inline double parseReal(const std::string& name, const std::string& text, double min, double max) {
   const double value = toReal(text);
   std::ostringstream range;
-  range << " (a number in [" << min << ", " << max << "])";
+  range << " (a decimal number in [" << min << ", " << max << "])";
   if (std::isnan(value))
     throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is not a number" + range.str());
-  if (!(value >= min && value <= max))
+  if (!std::isfinite(value) || !(value >= min && value <= max))
     throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range.str());
   return value;
 }
 
-/// `text` as a time limit in seconds: >= 0; 0 and infinity (or any limit too large for the
-/// clock, which Termination treats as none) mean no limit. NaN and negative values are refused.
+/// `text` as a time limit in seconds: a decimal >= 0 or "inf"; 0 and infinity (or any limit too
+/// large for the clock, which Termination treats as none) mean no limit. NaN and negative values
+/// are refused.
 /// @throws Error(InvalidArgument, name) otherwise.
 inline double parseSeconds(const std::string& name, const std::string& text) {
-  const double seconds = toReal(text);
+  const double seconds = text == "inf" ? std::numeric_limits<double>::infinity() : toReal(text);
   if (std::isnan(seconds))
-    throw Error(ErrorKind::InvalidArgument, name,
-                "'" + text + "' is not a number of seconds (>= 0; 0 or inf: no limit)");
+    throw Error(
+        ErrorKind::InvalidArgument, name,
+        "'" + text + "' is not a number of seconds in decimal notation (>= 0; 0 or inf: no limit)");
   if (seconds < 0.0)
     throw Error(ErrorKind::InvalidArgument, name,
                 "'" + text + "' is negative (seconds >= 0; 0 or inf: no limit)");

@@ -241,6 +241,29 @@ const std::vector<HostileCase>& table() {
       {"validate NaN step",
        validate({"--max-joint-step", "nan"}),
        {"--max-joint-step", "not a number"}},
+      // One rule for every numeric option: plain decimal (hex floats were taken by real options
+      // and refused by integer ones).
+      {"hex-float time limit",
+       solve({"--time-limit", "0x1p3"}),
+       {"--time-limit", "'0x1p3' is not a number", "decimal"}},
+      {"hex-float joint step",
+       validate({"--max-joint-step", "0x1p-10"}),
+       {"--max-joint-step", "'0x1p-10' is not a number", "decimal"}},
+      {"hex seed", solve({"--seed", "0x10"}), {"--seed", "'0x10' is not an integer"}},
+      // robot --q: the numeric options' parser, within the joint's limits, each joint once.
+      {"robot --q beyond a joint limit",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", "arm_left_joint_2_l=2"},
+       {"--q joint 'arm_left_joint_2_l'", "'2' is out of range", "[-1.91986, 1.91986]"}},
+      {"robot --q a hex float",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", "arm_left_joint_2_l=0x1p-1"},
+       {"--q joint 'arm_left_joint_2_l'", "'0x1p-1' is not a number"}},
+      {"robot --q a joint twice",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", "torso_joint_b1=0.1,torso_joint_b1=0.2"},
+       {"--q joint 'torso_joint_b1'", "given twice"}},
+      // robot: every check before any output (the model was printed, then the bad tip refused).
+      {"robot with an unknown --tip",
+       {"robot", kData + "/robots/sda10f.urdf", "--tip", "no_such_link"},
+       {"no_such_link"}},
       // Cheap arguments are checked before any environment is built (no cache appears).
       {"bench zero objects", bench({"--objects", "0"}), {"--objects", "'0' is out of range"}},
       {"bench objects not a number",
