@@ -83,8 +83,11 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
                   "Cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
   sub->add_flag("--no-cache", options->noCache, "Neither read nor write the cache");
   addInteger(*sub, "--vertices", options->vertices, "Roadmap samples", 1, kMaxRoadmapVertices);
-  addInteger(*sub, "--neighbors", options->neighbors, "Nearest vertices each vertex tries to join",
-             1, 1000);
+  addInteger(*sub, "--neighbors", options->neighbors,
+             "Nearest vertices each vertex tries to join (at most " +
+                 std::to_string(roadmap::kMaxNeighbors) +
+                 ": the candidate edges grow with it times every pre-grasp and retreat vertex)",
+             1, roadmap::kMaxNeighbors);
   addInteger(*sub, "--seed", options->seed, "Seed of every random choice");
   addInteger(*sub, "--threads", options->threads, "Worker threads", 1, 1024);
   sub->add_flag("--precompute-labels", options->precomputeLabels,

@@ -31,7 +31,9 @@ void checkOptions(const ArmRoadmapOptions& o) {
   };
   require(o.vertices >= 1,
           "the roadmap needs at least one vertex, got " + std::to_string(o.vertices));
-  require(o.neighbors >= 1, "neighbors must be >= 1, got " + std::to_string(o.neighbors));
+  require(o.neighbors >= 1 && o.neighbors <= kMaxNeighbors,
+          "neighbors must be in [1, " + std::to_string(kMaxNeighbors) + "], got " +
+              std::to_string(o.neighbors));
   require(o.ikAttempts >= 1, "ikAttempts must be >= 1, got " + std::to_string(o.ikAttempts));
   require(o.graspBias >= 0.0 && o.graspBias <= 1.0, "graspBias must be in [0, 1]");
   require(o.approachLift >= 0.0 && std::isfinite(o.approachLift), "approachLift must be >= 0");

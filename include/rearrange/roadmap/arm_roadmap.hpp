@@ -55,6 +55,13 @@ namespace rearrange::roadmap {
 /// Receives one line of progress (the CLI prints them on stderr).
 using ProgressLog = std::function<void(const std::string&)>;
 
+/// Most neighbours a vertex may try to join. The candidate edges are about neighbours times the
+/// joinable vertices, which the pre-grasp and retreat vertices dominate whatever `vertices` is
+/// (3300 on the tabletop at 50 samples): 100 neighbours took over a minute there, 1000 ten times
+/// that. 50 is five times the default and above PRM*'s k (e (1 + 1/d) ln n, about 27 at 5000
+/// vertices).
+inline constexpr int kMaxNeighbors = 50;
+
 /// Parameters of the arm roadmap: samples, neighbours, sampling bias, grasp IK, retreats, seed,
 /// threads.
 struct ArmRoadmapOptions {
@@ -122,7 +129,8 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
 
 /// Builds the pool, the grasp table and the finalized roadmap graph.
 /// @throws Error(InvalidArgument, "options") for non-positive vertices, neighbors or ikAttempts,
-///         or a bias outside [0, 1]; Error as world::PosePool::generate() does.
+///         neighbors above kMaxNeighbors, or a bias outside [0, 1]; Error as
+///         world::PosePool::generate() does.
 std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
                                             const ArmRoadmapOptions& options,
                                             const ProgressLog& log = nullptr);
