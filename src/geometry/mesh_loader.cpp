@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <tuple>
 
 #include "rearrange/core/error.hpp"
@@ -74,6 +75,16 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
   appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, *mesh);
   if (mesh->triangles.empty())
     throw Error(ErrorKind::MissingMesh, path, "the file holds no triangle");
+  for (const Eigen::Vector3d& v : mesh->vertices)
+    if (!(v.cwiseAbs().maxCoeff() <= kMaxShapeLength)) {
+      std::ostringstream why;
+      why << "a vertex at (" << v.x() << ", " << v.y() << ", " << v.z()
+          << ") m, scale applied, is out of range: each coordinate must lie within +-"
+          << kMaxShapeLength << " m";
+      // assimp reads coordinates in single precision: a finite 1e300 in the file arrives as inf.
+      if (!v.allFinite()) why << " (a value beyond single precision, 3.4e38, reads as infinite)";
+      throw Error(ErrorKind::MissingMesh, path, why.str());
+    }
   return mesh;
 }
 

@@ -39,6 +39,11 @@ Eigen::Isometry3d readPose(const JsonReader& pose) {
   return X;
 }
 
+/// An extent, radius or length of a shape: in [kMinShapeLength, kMaxShapeLength] metres.
+double readLength(const JsonReader& length) {
+  return length.number(geometry::kMinShapeLength, geometry::kMaxShapeLength);
+}
+
 /// {"type": "mesh", "file": ..., "scale": s or [sx, sy, sz]}; sets `file` to the resolved path
 /// and adds the mesh's triangles to `sceneTriangles`, which must stay within kMaxSceneTriangles.
 std::shared_ptr<const geometry::TriangleMesh> readMesh(const JsonReader& shape,
@@ -83,14 +88,14 @@ StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirector
   if (kind == "box") {
     shape.allowOnly({"type", "size"});
     const JsonReader size = shape.field("size");
-    const Eigen::Vector3d extents = size.numbers(3);
-    if (!(extents.array() > 0.0).all())
-      size.fail(ErrorKind::Schema, "every extent must be positive");
-    obstacle.shape = geometry::Shape::box(extents);
+    size.numbers(3);  // an array of three numbers, each then bounded as a length
+    const std::vector<JsonReader> sides = size.elements();
+    obstacle.shape = geometry::Shape::box(
+        Eigen::Vector3d(readLength(sides[0]), readLength(sides[1]), readLength(sides[2])));
   } else if (kind == "cylinder") {
     shape.allowOnly({"type", "radius", "length"});
-    obstacle.shape = geometry::Shape::cylinder(shape.field("radius").positiveNumber(),
-                                               shape.field("length").positiveNumber());
+    obstacle.shape = geometry::Shape::cylinder(readLength(shape.field("radius")),
+                                               readLength(shape.field("length")));
   } else if (kind == "mesh") {
     obstacle.shape = geometry::Shape::fromMesh(
         readMesh(shape, baseDirectory, obstacle.meshFile, sceneTriangles));
@@ -172,8 +177,8 @@ ObjectType readType(const JsonReader& item, const fs::path& baseDirectory,
   ObjectType type;
   if (kind == "cylinder") {
     shape.allowOnly({"type", "radius", "height"});
-    type = ObjectType::cylinder(name, shape.field("radius").positiveNumber(),
-                                shape.field("height").positiveNumber());
+    type = ObjectType::cylinder(name, readLength(shape.field("radius")),
+                                readLength(shape.field("height")));
     if (item.has("placement"))
       item.field("placement")
           .fail(ErrorKind::Schema,
@@ -183,8 +188,8 @@ ObjectType readType(const JsonReader& item, const fs::path& baseDirectory,
     const auto mesh = readMesh(shape, baseDirectory, file, sceneTriangles);
     const JsonReader placement = item.field("placement");
     placement.allowOnly({"radius", "height"});
-    type = ObjectType::cylinder(name, placement.field("radius").positiveNumber(),
-                                placement.field("height").positiveNumber());
+    type = ObjectType::cylinder(name, readLength(placement.field("radius")),
+                                readLength(placement.field("height")));
     type.shape = geometry::Shape::fromMesh(mesh);
     type.X_OS = Eigen::Isometry3d::Identity();
     type.meshFile = file;

@@ -98,6 +98,12 @@ class HostileInput : public ::testing::Test {
     editScene("huge_mesh_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/huge.obj";
     });
+    std::ofstream(d + "/far.obj") << "v 0 0 0\nv 1e300 0 0\nv 0 0.01 0\nf 1 2 3\n";
+    editScene("far_vertex_scene.json", [&](nlohmann::json& s) {
+      s["static_obstacles"][1]["shape"]["file"] = d + "/far.obj";
+    });
+    editScene("tiny_cylinder_scene.json",
+              [&](nlohmann::json& s) { s["object_types"][0]["shape"]["radius"] = 1e-320; });
     nlohmann::json forged = {{"scene", kData + "/scenes/tabletop.json"}};
     forged["objects"] = {{{"name", "c0"},
                           {"type", "teapot\n\x1b[2Jerror: forged line\x07"},
@@ -336,6 +342,14 @@ const std::vector<HostileCase>& table() {
        {"scene", "{dir}/huge_mesh_scene.json"},
        {"{dir}/huge_mesh_scene.json", "static_obstacles[1].shape.file", "{dir}/huge.obj",
         "250001 triangles, more than the 250000 a mesh may hold"}},
+      {"mesh vertex beyond single precision",
+       {"scene", "{dir}/far_vertex_scene.json"},
+       {"{dir}/far_vertex_scene.json", "static_obstacles[1].shape.file", "{dir}/far.obj",
+        "is out of range", "reads as infinite"}},
+      {"cylinder radius of 1e-320",
+       {"scene", "{dir}/tiny_cylinder_scene.json"},
+       {"{dir}/tiny_cylinder_scene.json", "object_types[0].shape.radius",
+        "is out of range [0.0001, 1000]"}},
       // The scene's robot.urdf is the URDF: a missing one names the scene and the file.
       {"scene names a missing URDF",
        {"scene", "{dir}/no_urdf_scene.json"},

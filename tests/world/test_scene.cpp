@@ -404,6 +404,33 @@ TEST(SceneErrors, TrianglesAreBoundedPerMeshAndPerScene) {
   EXPECT_EQ(Scene::load(dir.write("four.json", four)).obstacles.size(), 4u);
 }
 
+TEST(SceneErrors, ShapeLengthsAndMeshVerticesAreBoundedNamingTheSceneAndPath) {
+  // Before: a radius of 1e-320 (positive) passed, and a derived shape failed later as "shape:
+  // cylinder length 0"; a vertex of 1e300 (infinite once assimp read it as a float) or 1e30 was
+  // called "non-finite", or accepted, by the obstacle's name alone.
+  TempDir dir;
+  const std::string tiny =
+      R"([{"name": "c", "shape": {"type": "cylinder", "radius": 1e-320, "height": 0.2}}])";
+  Error e = sceneError(dir, sceneText(tiny, kRegion));
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.reason(), "object_types[0].shape.radius: ")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "is out of range [0.0001, 1000]")) << e.reason();
+  const std::string post =
+      R"(, "static_obstacles": [{"name": "post", "shape": {"type": "box", "size": [0.1, 0.1, 2000]}, "pose": {"xyz": [0, 0, 0]}}])";
+  e = sceneError(dir, sceneText(kCylinder, kRegion, post));
+  EXPECT_TRUE(contains(e.reason(), "static_obstacles[0].shape.size[2]: 2000 is out of range"))
+      << e.reason();
+  for (const std::string far : {"1e300", "1e30"}) {
+    writeFileAtomically(dir.file("far.obj"), "v 0 0 0\nv " + far + " 0 0\nv 0 0.01 0\nf 1 2 3\n");
+    e = sceneError(dir, sceneText(kCylinder, kRegion, meshObstacles("far.obj", 1)));
+    EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
+    EXPECT_TRUE(contains(e.reason(), "static_obstacles[0].shape.file")) << e.reason();
+    EXPECT_TRUE(contains(e.reason(), "is out of range: each coordinate must lie within +-1000 m"))
+        << e.reason();
+    EXPECT_FALSE(contains(e.reason(), "non-finite")) << e.reason();
+  }
+}
+
 TEST(SceneErrors, MeshOutsideItsPlacementCylinderIsSchema) {
   TempDir dir;
   const std::string can = kData + "/meshes/beer_can.obj";

@@ -23,7 +23,8 @@ constexpr std::size_t kMaxMeshTriangles = 250'000;
 /// shared mesh (a process-wide cache; safe to call from several threads).
 /// @throws Error(ErrorKind::MissingMesh, path, reason) when the file does not exist, cannot be
 ///         parsed, holds no triangle or more than kMaxMeshTriangles (counted after parsing,
-///         before triangulation, vertex joining or any copy); Error(ErrorKind::InvalidArgument,
+///         before triangulation, vertex joining or any copy), or a vertex coordinate beyond
+///         kMaxShapeLength once scaled; Error(ErrorKind::InvalidArgument,
 ///         "scale", ...) for a zero or non-finite scale.
 std::shared_ptr<const TriangleMesh> loadMesh(
     const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());

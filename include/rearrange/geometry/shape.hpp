@@ -16,6 +16,13 @@
 
 namespace rearrange::geometry {
 
+/// The bounds of a length read from a file (m): a scene's extents, radii and lengths lie in
+/// [kMinShapeLength, kMaxShapeLength], and so does each coordinate of a loaded mesh vertex (scale
+/// applied) in absolute value. A positive 1e-320 vanishes in the collision structures' arithmetic;
+/// beyond a kilometre, far from any scene an arm works in, so does the collision tolerance.
+inline constexpr double kMinShapeLength = 1e-4;
+inline constexpr double kMaxShapeLength = 1000.0;
+
 /// A triangle mesh (vertices in metres, in the mesh frame).
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
