@@ -85,6 +85,7 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
       if (!v.allFinite()) why << " (a value beyond single precision, 3.4e38, reads as infinite)";
       throw Error(ErrorKind::MissingMesh, path, why.str());
     }
+  mesh->closed = isClosed(*mesh);
   return mesh;
 }
 

@@ -1,7 +1,10 @@
 #include "rearrange/geometry/shape.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "rearrange/core/error.hpp"
 
@@ -16,6 +19,20 @@ bool positiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
 }
 
 }  // namespace
+
+bool isClosed(const TriangleMesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int i = 0; i < 3; ++i) edges.emplace_back(std::minmax(t[i], t[(i + 1) % 3]));
+  std::sort(edges.begin(), edges.end());
+  // Sorted, each edge must appear as a run of exactly two.
+  for (std::size_t i = 0; i < edges.size(); i += 2)
+    if (i + 1 >= edges.size() || edges[i] != edges[i + 1] ||
+        (i + 2 < edges.size() && edges[i + 2] == edges[i]))
+      return false;
+  return !edges.empty();
+}
 
 Aabb computeAabb(const Shape& shape, const Eigen::Isometry3d& X_FS) {
   const Eigen::Matrix3d& R = X_FS.linear();

@@ -368,7 +368,7 @@ int Scene::obstacleHit(TypeId typeId, const Eigen::Isometry3d& X_WO) const {
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     const StaticObstacle& o = obstacles[i];
     if (box.overlaps(geometry::computeAabb(o.shape, o.X_WS)) &&
-        geometry::shapesCollide(t.shape, X_WS, o.shape, o.X_WS))
+        geometry::solidsCollide(t.shape, X_WS, o.shape, o.X_WS))
       return static_cast<int>(i);
   }
   return -1;

@@ -31,6 +31,7 @@
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
+#include "rearrange/world/problem.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/cli_run.hpp"
 
@@ -533,6 +534,43 @@ TEST_F(HostileInput, BenchViewFilesAreCheckedBeforeTheWork) {
   expectRefused({"a view file that is a FIFO",
                  bench({"--view"}),
                  {"{dir}/out/views/tabletop_k2.html", "FIFO"}});
+}
+
+TEST_F(HostileInput, AnObjectInsideAClosedMeshObstacleIsRefusedAndItsEmptyPlanInvalid) {
+  // Before: the crate's triangles were all the check saw; an object entirely inside it passed
+  // the problem check, and the plan of no move validated.
+  std::string crate;
+  for (int i = 0; i < 8; ++i)
+    crate += "v " + std::to_string(i & 1 ? 0.1 : -0.1) + " " + std::to_string(i & 2 ? 0.1 : -0.1) +
+             " " + std::to_string(i & 4 ? 0.2 : -0.21) + "\n";
+  std::ofstream(dir_.file("crate.obj"))
+      << crate
+      << "f 1 2 4\nf 1 4 3\nf 1 5 6\nf 1 6 2\nf 2 6 8\nf 2 8 4\nf 4 8 7\nf 4 7 3\nf 3 7 5\n"
+         "f 3 5 1\nf 5 7 8\nf 5 8 6\n";
+  editScene("crate_scene.json", [&](nlohmann::json& s) {
+    s["static_obstacles"].push_back(
+        {{"name", "crate"},
+         {"shape", {{"type", "mesh"}, {"file", dir_.file("crate.obj")}}},
+         {"pose", {{"xyz", {0.6, 0.1, 1.0}}}}});
+  });
+  nlohmann::json problem = {{"scene", kData + "/scenes/tabletop.json"}};
+  problem["objects"] = {{{"name", "c0"},
+                         {"type", "cylinder"},
+                         {"start", {{"x", 0.6}, {"y", 0.1}}},
+                         {"goal", {{"x", 0.6}, {"y", 0.1}}}}};
+  // The plan header's fingerprint covers the objects only: taken on the scene without the crate.
+  std::ofstream(dir_.file("free.json")) << problem.dump(1);
+  const std::string fingerprint = world::Problem::load(dir_.file("free.json")).fingerprint();
+  problem["scene"] = dir_.file("crate_scene.json");
+  std::ofstream(dir_.file("inside.json")) << problem.dump(1);
+  nlohmann::json plan = {{"format", "rearrange-plan"},
+                         {"version", 1},
+                         {"problem", {{"file", "inside.json"}, {"fingerprint", fingerprint}}},
+                         {"moves", nlohmann::json::array()}};
+  std::ofstream(dir_.file("empty.plan.json")) << plan.dump(1);
+  expectRefused({"an object inside a closed mesh obstacle",
+                 {"validate", "{dir}/inside.json", "{dir}/empty.plan.json"},
+                 {"{dir}/inside.json", "objects[0].start", "static obstacle 'crate'"}});
 }
 
 /// Starts the CLI with `argv` (stderr to /dev/null), sends it `signal` after `seconds`, and

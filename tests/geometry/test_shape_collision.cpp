@@ -1,4 +1,4 @@
-// Tests of shapesCollide and the FCL conversion (geometry/shape_collision.hpp,
+// Tests of shapesCollide, solidsCollide and the FCL conversion (geometry/shape_collision.hpp,
 // geometry/fcl_conversion.hpp).
 
 #include <gtest/gtest.h>
@@ -57,6 +57,37 @@ TEST(ShapesCollide, MeshesCollideAsSurfaces) {
   EXPECT_TRUE(shapesCollide(cube, at(0, 0, 0), cube, at(0.9, 0.2, 0)));
   EXPECT_FALSE(shapesCollide(cube, at(0, 0, 0), cube, at(1.1, 0, 0)));
   EXPECT_FALSE(shapesCollide(cube, at(0, 0, 0), Shape::sphere(0.1), at(0, 0, 0)));  // inside
+}
+
+TEST(SolidsCollide, AClosedMeshIsASolidAndAnOpenOneASurface) {
+  // Before: a shape entirely inside a closed mesh obstacle did not collide with it (FCL meshes
+  // are surfaces), so an object could rest inside a closed crate.
+  auto closed = std::make_shared<TriangleMesh>(*unitCube());
+  closed->closed = isClosed(*closed);
+  EXPECT_TRUE(closed->closed);
+  const Shape cube = Shape::fromMesh(closed);
+  const Shape ball = Shape::sphere(0.1);
+  EXPECT_FALSE(shapesCollide(cube, at(0, 0, 0), ball, at(0.1, 0.2, -0.1)));
+  EXPECT_TRUE(solidsCollide(cube, at(0, 0, 0), ball, at(0.1, 0.2, -0.1)));
+  EXPECT_TRUE(solidsCollide(ball, at(0.1, 0.2, -0.1), cube, at(0, 0, 0)));  // either order
+  EXPECT_FALSE(solidsCollide(cube, at(0, 0, 0), ball, at(0.7, 0, 0)));
+  EXPECT_TRUE(solidsCollide(cube, at(0, 0, 0), ball, at(0.55, 0, 0)));  // the surfaces meet
+  // A mesh inside the closed mesh: its first vertex decides.
+  auto small = std::make_shared<TriangleMesh>(*unitCube());
+  for (Eigen::Vector3d& v : small->vertices) v *= 0.2;
+  EXPECT_TRUE(solidsCollide(cube, at(0, 0, 0), Shape::fromMesh(small), at(0.2, 0, 0)));
+  // The parity test agrees with the cube at points that are not on its surface.
+  for (double x = -0.95; x < 1.0; x += 0.1)
+    for (double y = -0.95; y < 1.0; y += 0.1)
+      EXPECT_EQ(insideMesh(*closed, Eigen::Vector3d(x, y, 0.3 * x)),
+                std::abs(x) < 0.5 && std::abs(y) < 0.5 && std::abs(0.3 * x) < 0.5)
+          << x << " " << y;
+  // Without its top face the cube is open: a surface only, as FCL sees it.
+  auto open = std::make_shared<TriangleMesh>(*unitCube());
+  open->triangles.erase(open->triangles.begin() + 2, open->triangles.begin() + 4);
+  EXPECT_FALSE(isClosed(*open));
+  open->closed = false;
+  EXPECT_FALSE(solidsCollide(Shape::fromMesh(open), at(0, 0, 0), ball, at(0, 0, 0)));
 }
 
 TEST(ShapesCollide, RejectsBadShapes) {

@@ -274,6 +274,41 @@ TEST(ProblemErrors, ObjectTouchingAStaticObstacleIsOverlap) {
   EXPECT_TRUE(contains(e.reason(), "'bowl'")) << e.reason();
 }
 
+TEST(ProblemErrors, AnObjectInsideAClosedMeshObstacleIsOverlapAnOpenMeshIsASurface) {
+  // Before: an object entirely inside a closed mesh obstacle touched none of its triangles, and
+  // the problem (and an empty plan of it) passed.
+  TempDir dir;
+  // A crate 0.2 x 0.2 x 0.41 m around (0.6, 0.1) on the table, reaching 1 cm into it.
+  std::string crate;
+  for (int i = 0; i < 8; ++i)
+    crate += "v " + std::to_string(i & 1 ? 0.1 : -0.1) + " " + std::to_string(i & 2 ? 0.1 : -0.1) +
+             " " + std::to_string(i & 4 ? 0.2 : -0.21) + "\n";
+  const std::string sides =
+      "f 1 2 4\nf 1 4 3\nf 1 5 6\nf 1 6 2\nf 2 6 8\nf 2 8 4\nf 4 8 7\nf 4 7 3\nf 3 7 5\n"
+      "f 3 5 1\n";
+  dir.write("crate.obj", crate + sides + "f 5 7 8\nf 5 8 6\n");
+  dir.write("open_crate.obj", crate + sides);  // no lid
+  for (const std::string mesh : {"crate.obj", "open_crate.obj"}) {
+    const std::string scene = dir.write("scene_" + mesh + ".json",
+                                        R"({"robot": {"urdf": "r.urdf", "planning": "r.json"},
+            "static_obstacles": [{"name": "crate", "shape": {"type": "mesh", "file": ")" +
+                                            mesh +
+                                            R"("}, "pose": {"xyz": [0.6, 0.1, 1.0]}}],
+            "support_regions": [{"name": "table", "center": [0.575, 0.4], "size": [0.43, 0.78], "z": 0.8}],
+            "object_types": [{"name": "cylinder", "shape": {"type": "cylinder", "radius": 0.03, "height": 0.2}}]})");
+    const std::string objects =
+        R"([{"name": "a", "type": "cylinder", "start": {"x": 0.6, "y": 0.1}, "goal": {"x": 0.6, "y": 0.1}}])";
+    if (mesh == "crate.obj") {
+      const Error e = problemError(dir, problemText(objects, scene));
+      EXPECT_EQ(e.kind(), ErrorKind::Overlap);
+      EXPECT_TRUE(contains(e.reason(), "objects[0].start")) << e.reason();
+      EXPECT_TRUE(contains(e.reason(), "'crate'")) << e.reason();
+    } else {
+      EXPECT_NO_THROW(Problem::load(dir.write("problem.json", problemText(objects, scene))));
+    }
+  }
+}
+
 TEST(ProblemErrors, StackedSurfacesNeedZ) {
   TempDir dir;
   const std::string beer = kData + "/scenes/beer.json";

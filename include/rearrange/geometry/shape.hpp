@@ -28,7 +28,14 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;
   std::string source;  ///< file it was loaded from, for messages
+  /// Watertight (isClosed(), set by loadMesh()): the mesh bounds a solid, which has an inside.
+  /// An open mesh is a surface only.
+  bool closed = false;
 };
+
+/// True when every edge of `mesh` is shared by exactly two of its triangles (an edge is a pair
+/// of vertex indices): a watertight surface, the boundary of a solid.
+bool isClosed(const TriangleMesh& mesh);
 
 enum class ShapeKind { Box, Cylinder, Sphere, Capsule, Mesh };
 

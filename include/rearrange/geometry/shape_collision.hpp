@@ -18,4 +18,16 @@ namespace rearrange::geometry {
 bool shapesCollide(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
                    const Eigen::Isometry3d& X_WB);
 
+/// True when point p_M (in the mesh's frame) lies inside `mesh`, by the parity of the triangles a
+/// ray from it crosses. Meaningful for a closed mesh (TriangleMesh::closed) only; a point on the
+/// surface may count either way.
+bool insideMesh(const TriangleMesh& mesh, const Eigen::Vector3d& p_M);
+
+/// As shapesCollide(), with a closed mesh taken as the solid it bounds: a shape entirely inside
+/// a closed mesh collides with it too (one of its points is tested: a primitive's centre, a
+/// mesh's first vertex). An open mesh stays a surface.
+/// @throws as shapesCollide().
+bool solidsCollide(const Shape& a, const Eigen::Isometry3d& X_WA, const Shape& b,
+                   const Eigen::Isometry3d& X_WB);
+
 }  // namespace rearrange::geometry

@@ -194,8 +194,10 @@ struct Scene {
   /// Indices of the regions whose rectangle holds the footprint of `type` at world (x, y),
   /// whatever their height.
   std::vector<int> regionsUnder(TypeId type, const Eigen::Vector2d& xy_W) const;
-  /// Index of the first static obstacle that an object of `type` resting at X_WO touches
-  /// (tested lifted by kRestingClearance), or -1.
+  /// Index of the first static obstacle that an object of `type` resting at X_WO touches or,
+  /// for an obstacle of a closed mesh, lies inside (geometry::solidsCollide(); an open mesh is a
+  /// surface only), tested lifted by kRestingClearance; or -1. The one test of an object pose
+  /// against the scene: the pose pool, problem files and the plan validator all ask it.
   int obstacleHit(TypeId type, const Eigen::Isometry3d& X_WO) const;
   /// True iff objects of types a and b at X_WA and X_WB overlap: their placement cylinders
   /// (upright) intersect with positive volume; touching is not overlapping.
