@@ -3,6 +3,9 @@
 
 Usage: plot_bench.py DIR   (reads DIR/runs.csv, writes DIR/<env>_{success,time,moves}.{png,pdf})
 
+Each figure is written as the CLI writes its files: to a temporary sibling, then renamed over a
+regular file or a new path; a FIFO, a device or a directory there is refused, never replaced.
+
 Per environment and method (and MCR strategy) against the number of objects k:
   success  the success ratio with its 95 % Wilson score interval;
   time     the median time of the solved runs (a cell without one is left out), with the time
@@ -21,11 +24,15 @@ import sys
 import zlib
 from collections import OrderedDict, defaultdict
 
-import matplotlib
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+except ImportError as missing:
+    sys.stderr.write(f"plot_bench.py: {missing} (install python3-matplotlib)\n")
+    sys.exit(3)
 
 Z_95 = 1.959963984540054  # standard normal quantile of 0.975
 
@@ -44,6 +51,24 @@ EXACT_LINESTYLE = (0, (1, 3))  # loosely dotted: used by no method above
 FALLBACK_COLORS = ["C7", "C8", "C9"]
 FALLBACK_MARKERS = ["*", "h", "<", ">", "p", "d"]
 FALLBACK_LINESTYLES = [(0, (4, 2, 1, 2, 1, 2)), (0, (6, 3)), (0, (2, 2))]
+
+
+def save_figure(fig, path, extension):
+    """Saves fig to path through a temporary sibling renamed over it: a reader never sees half a
+    figure. A symbolic link to a file is written through; a link to nothing is replaced."""
+    target = os.path.realpath(path) if os.path.exists(path) else path
+    if os.path.exists(target) and not os.path.isfile(target):
+        raise OSError(f"{path}: not a regular file (a FIFO, a device or a directory); "
+                      "refusing to replace it")
+    directory, name = os.path.split(target)
+    temporary = os.path.join(directory, f".{name}.tmp-{os.getpid()}-0")
+    try:
+        fig.savefig(temporary, format=extension, dpi=120, bbox_inches="tight")
+        os.replace(temporary, target)
+    except BaseException:
+        if os.path.lexists(temporary):
+            os.unlink(temporary)
+        raise
 
 
 def wilson_interval(successes, n, z=Z_95):
@@ -163,10 +188,12 @@ class EnvironmentPlots:
                 ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0),
                           borderaxespad=0.0)
             fig.tight_layout()
-            for extension in ("png", "pdf"):
-                fig.savefig(os.path.join(out_dir, f"{self.env}_{key}.{extension}"), dpi=120,
-                            bbox_inches="tight")
-            plt.close(fig)
+            try:
+                for extension in ("png", "pdf"):
+                    save_figure(fig, os.path.join(out_dir, f"{self.env}_{key}.{extension}"),
+                                extension)
+            finally:
+                plt.close(fig)
 
     def draw_lines(self, ax, key):
         # Methods often tie (all at success 1, say): a small sideways shift per method keeps each
@@ -236,8 +263,12 @@ def main():
     cells_by_env = OrderedDict()
     for (env, method, k), cell_runs in runs.items():
         cells_by_env.setdefault(env, {})[(method, k)] = Cell(cell_runs)
-    for env, cells in cells_by_env.items():
-        EnvironmentPlots(env, cells).draw_all(out_dir)
+    try:
+        for env, cells in cells_by_env.items():
+            EnvironmentPlots(env, cells).draw_all(out_dir)
+    except OSError as e:
+        sys.stderr.write(f"plot_bench.py: {e}\n")
+        return 2
     return 0
 
 

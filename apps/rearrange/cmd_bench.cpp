@@ -136,11 +136,26 @@ std::string viewStem(const std::string& dir, const std::string& env, int k) {
 }
 constexpr std::array<const char*, 3> kViewSuffixes = {".problem.json", ".plan.json", ".html"};
 
+// The plots scripts/plot_bench.py draws into a folder of runs of `cells`:
+// <env>_{success,time,moves}.{png,pdf} per environment.
+std::vector<std::string> plotFiles(const std::vector<std::pair<std::string, int>>& cells) {
+  std::vector<std::string> files;
+  for (const auto& [env, k] : cells)
+    for (const char* what : {"success", "time", "moves"})
+      for (const char* extension : {"png", "pdf"}) {
+        const std::string file = env + "_" + what + "." + extension;
+        if (std::find(files.begin(), files.end(), file) == files.end()) files.push_back(file);
+      }
+  return files;
+}
+
 // The output folder can be made and every report in it written (a FIFO or a device where a report
-// goes, or a name too long, is refused now, not after the benchmark). A folder still to be made
-// holds no file yet, but its reports' names are checked all the same.
+// goes, or a name too long, is refused now, not after the benchmark), with the view files and the
+// plots when they are asked for. A folder still to be made holds no file yet, but its reports'
+// names are checked all the same.
 void checkReportFolder(const std::string& dir,
-                       const std::vector<std::pair<std::string, int>>& cells, bool views = false) {
+                       const std::vector<std::pair<std::string, int>>& cells, bool views = false,
+                       bool plots = false) {
   checkOutputDirectory(dir);
   const auto check = [](const std::string& path) {
     std::error_code ec;
@@ -151,6 +166,8 @@ void checkReportFolder(const std::string& dir,
   if (views)
     for (const auto& [env, k] : cells)
       for (const char* suffix : kViewSuffixes) check(viewStem(dir, env, k) + suffix);
+  if (plots)
+    for (const std::string& file : plotFiles(cells)) check((fs::path(dir) / file).string());
 }
 
 std::string localTime() {
@@ -224,7 +241,9 @@ void plot(const std::string& dir) {
   } catch (const Error& e) {
     std::cerr << "note: " << e.what() << "\n";
   }
-  if (code != 0) std::cerr << "note: plotting failed (is python3-matplotlib installed?)\n";
+  if (code != 0)
+    std::cerr << "note: plotting failed (" << script.string() << " exited " << code
+              << "); the reports are written, the plots are not\n";
 }
 
 // Writes the reports, prints the summary, and returns the exit code (3 if any plan was invalid).
@@ -385,7 +404,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     std::vector<std::pair<std::string, int>> cells;
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (int k : requests[i].objectCounts) cells.emplace_back(envs[i], k);
-    checkReportFolder(opt.out, cells, opt.view);
+    checkReportFolder(opt.out, cells, opt.view, !opt.noPlots);
   }
   stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
@@ -534,7 +553,7 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   }
   std::vector<std::pair<std::string, int>> cells;
   for (const RunRecord& r : records) cells.emplace_back(r.env, r.objects);
-  checkReportFolder(o.mergeOut, cells);
+  checkReportFolder(o.mergeOut, cells, false, true);
   bench::BenchmarkInfo info;
   for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
   info.host = hostName();

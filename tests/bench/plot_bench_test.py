@@ -5,7 +5,8 @@ Writes a synthetic runs.csv (env "planar" with k = 2, 4, 6 and two methods, fmrs
 at k = 6; env "beer" with the single k = 6, drawn as bars), plots it, and checks that each
 environment has its success, time and moves figures as non-empty PNG and PDF files. Checks
 wilson_interval against values worked out by hand, that the seven methods are told apart, and
-that an environment name that is a path ("../victim") is refused with nothing written.
+that an environment name that is a path ("../victim") is refused with nothing written, and
+that a FIFO where a figure goes is refused (exit 2), left as it was, with no temporary file left.
 Runs under an interpreter with matplotlib: this one, else Debian's /usr/bin/python3 (the one
 `rearrange bench` plots with); exits 77 (ctest: skipped) when neither has it.
 Usage: plot_bench_test.py
@@ -13,6 +14,7 @@ Usage: plot_bench_test.py
 import csv
 import importlib.util
 import os
+import stat
 import subprocess
 import sys
 import tempfile
@@ -128,6 +130,19 @@ def main():
             f"env '../victim': exit {result.returncode}, stderr {result.stderr!r}"
         written = os.listdir(os.path.dirname(forged))
         assert written == ["inside"], f"env '../victim' wrote {written}"
+
+        # Before: savefig opened the FIFO and blocked or failed half-way; figures went straight
+        # to their final names.
+        fifo = os.path.join(out, "planar_time.pdf")
+        os.unlink(fifo)
+        os.mkfifo(fifo)
+        result = subprocess.run([sys.executable, SCRIPT, out], stderr=subprocess.PIPE, text=True,
+                                timeout=60)
+        assert result.returncode == 2 and "planar_time.pdf: not a regular file" in result.stderr, \
+            f"a FIFO figure: exit {result.returncode}, stderr {result.stderr!r}"
+        assert stat.S_ISFIFO(os.lstat(fifo).st_mode), "the FIFO was replaced"
+        temporaries = [name for name in os.listdir(out) if ".tmp-" in name]
+        assert not temporaries, f"temporaries left: {temporaries}"
     print("plot_bench: 12 figures, Wilson intervals and method styles checked")
     return 0
 

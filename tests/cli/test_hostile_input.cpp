@@ -536,6 +536,16 @@ TEST_F(HostileInput, BenchViewFilesAreCheckedBeforeTheWork) {
                  {"{dir}/out/views/tabletop_k2.html", "FIFO"}});
 }
 
+TEST_F(HostileInput, BenchPlotFilesAreCheckedBeforeTheWork) {
+  // Before: the benchmark ran, then the plotting script met the FIFO: "plotting failed (is
+  // python3-matplotlib installed?)", exit 0.
+  fs::create_directories(dir_.file("out"));
+  ASSERT_EQ(::mkfifo(dir_.file("out/tabletop_success.png").c_str(), 0600), 0);
+  std::vector<std::string> args = bench({});
+  args.erase(std::find(args.begin(), args.end(), "--no-plots"));
+  expectRefused({"a plot file that is a FIFO", args, {"{dir}/out/tabletop_success.png", "FIFO"}});
+}
+
 TEST_F(HostileInput, AnObjectInsideAClosedMeshObstacleIsRefusedAndItsEmptyPlanInvalid) {
   // Before: the crate's triangles were all the check saw; an object entirely inside it passed
   // the problem check, and the plan of no move validated.
