@@ -178,8 +178,20 @@ TEST(PosePool, AddPoseRejectsBadPlacements) {
 // An object radius of 1e-300 m made the spatial-hash cell index overflow its integer (undefined
 // behaviour; the scene is in the fuzz corpus, tests/fuzz/corpus/scene/). Cells are clamped now.
 TEST(PosePool, AbsurdlySmallRadiusDoesNotOverflowTheCellIndex) {
-  const auto scene = std::make_shared<const Scene>(Scene::load(
-      std::string(REARRANGE_TEST_DIR) + "/fuzz/corpus/scene/ub_tiny_radius_cell_overflow.json"));
+  // A scene file may no longer give such a radius (below kMinShapeLength: refused with its path);
+  // the pool's cell arithmetic must still hold for one built in code.
+  const std::string file =
+      std::string(REARRANGE_TEST_DIR) + "/fuzz/corpus/scene/ub_tiny_radius_cell_overflow.json";
+  EXPECT_EQ(kindOf([&] { Scene::load(file); }), ErrorKind::Schema);
+  Scene tiny;
+  tiny.types.push_back(ObjectType::cylinder("c", 1e-300, 0.1));
+  SupportRegion r;
+  r.name = "r";
+  r.center = Eigen::Vector2d(0.5, 0.0);
+  r.size = Eigen::Vector2d(0.2, 0.2);
+  r.z = 0.8;
+  tiny.regions.push_back(r);
+  const auto scene = std::make_shared<const Scene>(tiny);
   PosePool pool(scene);
   const double z = scene->regions[0].z;
   const PoseId a = pool.addPose(0, makePlacement(0.5, 0.0, z));
