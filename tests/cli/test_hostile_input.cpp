@@ -31,6 +31,7 @@
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
+#include "rearrange/world/problem.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/cli_run.hpp"
 
@@ -98,6 +99,12 @@ class HostileInput : public ::testing::Test {
     editScene("huge_mesh_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/huge.obj";
     });
+    std::ofstream(d + "/far.obj") << "v 0 0 0\nv 1e300 0 0\nv 0 0.01 0\nf 1 2 3\n";
+    editScene("far_vertex_scene.json", [&](nlohmann::json& s) {
+      s["static_obstacles"][1]["shape"]["file"] = d + "/far.obj";
+    });
+    editScene("tiny_cylinder_scene.json",
+              [&](nlohmann::json& s) { s["object_types"][0]["shape"]["radius"] = 1e-320; });
     nlohmann::json forged = {{"scene", kData + "/scenes/tabletop.json"}};
     forged["objects"] = {{{"name", "c0"},
                           {"type", "teapot\n\x1b[2Jerror: forged line\x07"},
@@ -232,6 +239,10 @@ const std::vector<HostileCase>& table() {
       {"roadmap zero threads",
        {"roadmap", kData + "/scenes/tabletop.json", "--threads", "0", "--cache-dir", "{dir}/cache"},
        {"--threads", "out of range"}},
+      {"roadmap more neighbours than the bound",
+       {"roadmap", kData + "/scenes/tabletop.json", "--vertices", "50", "--neighbors", "1000",
+        "--cache-dir", "{dir}/cache"},
+       {"--neighbors", "'1000' is out of range", "[1, 50]"}},
       {"validate step far too fine",
        validate({"--max-joint-step", "1e-12"}),
        {"--max-joint-step", "out of range"}},
@@ -241,6 +252,29 @@ const std::vector<HostileCase>& table() {
       {"validate NaN step",
        validate({"--max-joint-step", "nan"}),
        {"--max-joint-step", "not a number"}},
+      // One rule for every numeric option: plain decimal (hex floats were taken by real options
+      // and refused by integer ones).
+      {"hex-float time limit",
+       solve({"--time-limit", "0x1p3"}),
+       {"--time-limit", "'0x1p3' is not a number", "decimal"}},
+      {"hex-float joint step",
+       validate({"--max-joint-step", "0x1p-10"}),
+       {"--max-joint-step", "'0x1p-10' is not a number", "decimal"}},
+      {"hex seed", solve({"--seed", "0x10"}), {"--seed", "'0x10' is not an integer"}},
+      // robot --q: the numeric options' parser, within the joint's limits, each joint once.
+      {"robot --q beyond a joint limit",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", "arm_left_joint_2_l=2"},
+       {"--q joint 'arm_left_joint_2_l'", "'2' is out of range", "[-1.91986, 1.91986]"}},
+      {"robot --q a hex float",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", "arm_left_joint_2_l=0x1p-1"},
+       {"--q joint 'arm_left_joint_2_l'", "'0x1p-1' is not a number"}},
+      {"robot --q a joint twice",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", "torso_joint_b1=0.1,torso_joint_b1=0.2"},
+       {"--q joint 'torso_joint_b1'", "given twice"}},
+      // robot: every check before any output (the model was printed, then the bad tip refused).
+      {"robot with an unknown --tip",
+       {"robot", kData + "/robots/sda10f.urdf", "--tip", "no_such_link"},
+       {"no_such_link"}},
       // Cheap arguments are checked before any environment is built (no cache appears).
       {"bench zero objects", bench({"--objects", "0"}), {"--objects", "'0' is out of range"}},
       {"bench objects not a number",
@@ -309,6 +343,14 @@ const std::vector<HostileCase>& table() {
        {"scene", "{dir}/huge_mesh_scene.json"},
        {"{dir}/huge_mesh_scene.json", "static_obstacles[1].shape.file", "{dir}/huge.obj",
         "250001 triangles, more than the 250000 a mesh may hold"}},
+      {"mesh vertex beyond single precision",
+       {"scene", "{dir}/far_vertex_scene.json"},
+       {"{dir}/far_vertex_scene.json", "static_obstacles[1].shape.file", "{dir}/far.obj",
+        "is out of range", "reads as infinite"}},
+      {"cylinder radius of 1e-320",
+       {"scene", "{dir}/tiny_cylinder_scene.json"},
+       {"{dir}/tiny_cylinder_scene.json", "object_types[0].shape.radius",
+        "is out of range [0.0001, 1000]"}},
       // The scene's robot.urdf is the URDF: a missing one names the scene and the file.
       {"scene names a missing URDF",
        {"scene", "{dir}/no_urdf_scene.json"},
@@ -492,6 +534,53 @@ TEST_F(HostileInput, BenchViewFilesAreCheckedBeforeTheWork) {
   expectRefused({"a view file that is a FIFO",
                  bench({"--view"}),
                  {"{dir}/out/views/tabletop_k2.html", "FIFO"}});
+}
+
+TEST_F(HostileInput, BenchPlotFilesAreCheckedBeforeTheWork) {
+  // Before: the benchmark ran, then the plotting script met the FIFO: "plotting failed (is
+  // python3-matplotlib installed?)", exit 0.
+  fs::create_directories(dir_.file("out"));
+  ASSERT_EQ(::mkfifo(dir_.file("out/tabletop_success.png").c_str(), 0600), 0);
+  std::vector<std::string> args = bench({});
+  args.erase(std::find(args.begin(), args.end(), "--no-plots"));
+  expectRefused({"a plot file that is a FIFO", args, {"{dir}/out/tabletop_success.png", "FIFO"}});
+}
+
+TEST_F(HostileInput, AnObjectInsideAClosedMeshObstacleIsRefusedAndItsEmptyPlanInvalid) {
+  // Before: the crate's triangles were all the check saw; an object entirely inside it passed
+  // the problem check, and the plan of no move validated.
+  std::string crate;
+  for (int i = 0; i < 8; ++i)
+    crate += "v " + std::to_string(i & 1 ? 0.1 : -0.1) + " " + std::to_string(i & 2 ? 0.1 : -0.1) +
+             " " + std::to_string(i & 4 ? 0.2 : -0.21) + "\n";
+  std::ofstream(dir_.file("crate.obj"))
+      << crate
+      << "f 1 2 4\nf 1 4 3\nf 1 5 6\nf 1 6 2\nf 2 6 8\nf 2 8 4\nf 4 8 7\nf 4 7 3\nf 3 7 5\n"
+         "f 3 5 1\nf 5 7 8\nf 5 8 6\n";
+  editScene("crate_scene.json", [&](nlohmann::json& s) {
+    s["static_obstacles"].push_back(
+        {{"name", "crate"},
+         {"shape", {{"type", "mesh"}, {"file", dir_.file("crate.obj")}}},
+         {"pose", {{"xyz", {0.6, 0.1, 1.0}}}}});
+  });
+  nlohmann::json problem = {{"scene", kData + "/scenes/tabletop.json"}};
+  problem["objects"] = {{{"name", "c0"},
+                         {"type", "cylinder"},
+                         {"start", {{"x", 0.6}, {"y", 0.1}}},
+                         {"goal", {{"x", 0.6}, {"y", 0.1}}}}};
+  // The plan header's fingerprint covers the objects only: taken on the scene without the crate.
+  std::ofstream(dir_.file("free.json")) << problem.dump(1);
+  const std::string fingerprint = world::Problem::load(dir_.file("free.json")).fingerprint();
+  problem["scene"] = dir_.file("crate_scene.json");
+  std::ofstream(dir_.file("inside.json")) << problem.dump(1);
+  nlohmann::json plan = {{"format", "rearrange-plan"},
+                         {"version", 1},
+                         {"problem", {{"file", "inside.json"}, {"fingerprint", fingerprint}}},
+                         {"moves", nlohmann::json::array()}};
+  std::ofstream(dir_.file("empty.plan.json")) << plan.dump(1);
+  expectRefused({"an object inside a closed mesh obstacle",
+                 {"validate", "{dir}/inside.json", "{dir}/empty.plan.json"},
+                 {"{dir}/inside.json", "objects[0].start", "static obstacle 'crate'"}});
 }
 
 /// Starts the CLI with `argv` (stderr to /dev/null), sends it `signal` after `seconds`, and
