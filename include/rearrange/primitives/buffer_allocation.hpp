@@ -66,7 +66,7 @@ class BufferAllocation : public Primitive {
   ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
                       const Termination& termination) override {
     requireSameSize(from, to, "BufferAllocation::extend");
-    Run run{to, termination, from, {}, {}, false, false};
+    Run run(from, to, termination);
     std::size_t rescues = 0;
     for (std::vector<ObjectId> objects = from.differingObjects(to); !objects.empty();) {
       bool placed = round(run, objects);
@@ -77,44 +77,14 @@ class BufferAllocation : public Primitive {
       objects = run.current.differingObjects(to);
       if (!placed || run.interrupted) break;
     }
-    ExtendResult out;
-    out.counters = run.counters;
-    out.interrupted = run.interrupted;
-    out.complete = run.current == to;
-    if (out.complete || partial) {
-      out.moves = std::move(run.moves);
-      out.reached = run.current;
-    } else {
-      out.reached = from;
-    }
-    return out;
+    return run.result(from, partial);
   }
 
  private:
-  struct Run {
-    const Arrangement& target;
-    const Termination& termination;
-    Arrangement current;
-    std::vector<Move> moves;
-    SearchCounters counters;
-    bool interrupted;
-    bool rescuing;  ///< objects at their targets may be moved away (rescue())
+  struct Run : ExtendRun {
+    using ExtendRun::ExtendRun;
+    bool rescuing = false;  ///< objects at their targets may be moved away (rescue())
   };
-
-  // False (and run.interrupted set) if the termination says stop; else counts one unit of work.
-  static bool startQuery(Run& run) {
-    if (run.termination.shouldStop()) {
-      run.interrupted = true;
-      return false;
-    }
-    run.termination.count();
-    return true;
-  }
-
-  static void apply(Run& run, Move move) {
-    run.current[move.object] = move.to;
-    run.moves.push_back(std::move(move));
-  }
 
   // One round (the file comment) on `objects` (ascending, all away from their targets); true
   // iff it placed at least one of them at its target.
@@ -122,7 +92,7 @@ class BufferAllocation : public Primitive {
     std::vector<MoveResult> paths(objects.size());
     std::vector<PathLabels> labels(objects.size());
     for (std::size_t i = 0; i < objects.size(); ++i) {
-      if (!startQuery(run)) return false;
+      if (!run.startQuery()) return false;
       paths[i] = space_.findMove(
           FMRS::mcrQuery(objects[i], objects, run.current, run.target, options_.mcr),
           run.termination);
@@ -197,17 +167,17 @@ class BufferAllocation : public Primitive {
     if (step.paths[i].found && run.current[o] == step.paths[i].move.from &&
         clearAndMove(run, step, step.paths[i], step.buffers.touched(i)))
       return true;
-    if (run.interrupted || !startQuery(run)) return false;
+    if (run.interrupted || !run.startQuery()) return false;
     MoveResult fresh = space_.findMove(freshQuery(run, o), run.termination);
     countQuery(run.counters, fresh);
     if (fresh.found) fresh.labels = withOccupants(fresh.labels, run.current, o, run.target[o]);
     if (fresh.found && clearAndMove(run, step, fresh, step.buffers.touchedBy(fresh.move)))
       return true;
-    if (run.interrupted || !startQuery(run)) return false;
+    if (run.interrupted || !run.startQuery()) return false;
     MoveResult r =
         feasibleMoveIn(space_, run.current, o, run.target[o], run.termination, run.counters);
     if (!r.found) return false;
-    apply(run, std::move(r.move));
+    run.apply(std::move(r.move));
     return true;
   }
 
@@ -264,7 +234,7 @@ class BufferAllocation : public Primitive {
       if (!park(run, step, q, path.move, pathTouches, 0)) return false;
     }
     if (!isFeasibleIn(space_, path.move, run.current)) return false;
-    apply(run, std::move(path.move));
+    run.apply(std::move(path.move));
     return true;
   }
 
@@ -348,7 +318,7 @@ class BufferAllocation : public Primitive {
       if (targetOnLaterPath && targetOffMover && moveTo(run, object, run.target[object]))
         return true;
       if (attempt == 1 || depth >= 1 || run.current[object] == run.target[object] ||
-          run.interrupted || !startQuery(run))
+          run.interrupted || !run.startQuery())
         return false;
       MoveResult way = space_.findMove(freshQuery(run, object), run.termination);
       countQuery(run.counters, way);
@@ -378,10 +348,10 @@ class BufferAllocation : public Primitive {
 
   // A feasible move of `object` to `pose` in the current arrangement, executed if found.
   bool moveTo(Run& run, ObjectId object, PoseId pose) {
-    if (run.interrupted || !startQuery(run)) return false;
+    if (run.interrupted || !run.startQuery()) return false;
     MoveResult r = feasibleMoveIn(space_, run.current, object, pose, run.termination, run.counters);
     if (!r.found) return false;
-    apply(run, std::move(r.move));
+    run.apply(std::move(r.move));
     return true;
   }
 

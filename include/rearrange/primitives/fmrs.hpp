@@ -98,19 +98,10 @@ class FMRS : public Primitive {
   ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
                       const Termination& termination) override {
     requireSameSize(from, to, "FMRS::extend");
-    Run run{to, termination, partial, from, {}, {}, std::vector<bool>(from.size(), false), false};
+    Run run(from, to, termination, partial);
     report_ = FmrsReport{};
     solve(run, from.differingObjects(to), true);
-    ExtendResult out;
-    out.counters = run.counters;
-    out.interrupted = run.interrupted;
-    out.complete = run.current == to;
-    if (out.complete || partial) {
-      out.moves = std::move(run.moves);
-      out.reached = run.current;
-    } else {
-      out.reached = from;
-    }
+    ExtendResult out = run.result(from, partial);
     report_.notPlaced = out.reached.differingObjects(to);
     return out;
   }
@@ -152,31 +143,13 @@ class FMRS : public Primitive {
   }
 
  private:
-  struct Run {
-    const Arrangement& target;
-    const Termination& termination;
+  struct Run : ExtendRun {
+    Run(const Arrangement& from, const Arrangement& to, const Termination& termination,
+        bool partialMode)
+        : ExtendRun(from, to, termination), partial(partialMode), parked(from.size(), false) {}
     bool partial;
-    Arrangement current;
-    std::vector<Move> moves;
-    SearchCounters counters;
     std::vector<bool> parked;  ///< objects the progress rule has parked, by id
-    bool interrupted;
   };
-
-  // False (and run.interrupted set) if the termination says stop; else counts one unit of work.
-  static bool startQuery(Run& run) {
-    if (run.termination.shouldStop()) {
-      run.interrupted = true;
-      return false;
-    }
-    run.termination.count();
-    return true;
-  }
-
-  static void apply(Run& run, Move move) {
-    run.current[move.object] = move.to;
-    run.moves.push_back(std::move(move));
-  }
 
   // Alg. 2 and Alg. 4 on `objects` (all away from their targets); every other object stays put.
   void solve(Run& run, const std::vector<ObjectId>& objects, bool top) {
@@ -188,7 +161,7 @@ class FMRS : public Primitive {
     bool allFound = true;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       const ObjectId o = objects[i];
-      if (!startQuery(run)) return;
+      if (!run.startQuery()) return;
       if (!targetClear(run, o, moving)) {
         allFound = false;
         continue;
@@ -217,7 +190,7 @@ class FMRS : public Primitive {
       for (const std::vector<ObjectId>& c : components) {
         const std::size_t i = indexOf(c.front());
         requireFeasibleIn(space_, paths[i].move, run.current, "FMRS (acyclic constraint graph)");
-        apply(run, std::move(paths[i].move));
+        run.apply(std::move(paths[i].move));
       }
       return;
     }
@@ -229,13 +202,13 @@ class FMRS : public Primitive {
         // saves the feasible query.
         MoveResult& path = paths[indexOf(c.front())];
         if (path.found && isFeasibleIn(space_, path.move, run.current)) {
-          apply(run, std::move(path.move));
+          run.apply(std::move(path.move));
           continue;
         }
-        if (!startQuery(run)) return;
+        if (!run.startQuery()) return;
         MoveResult r = feasibleMoveIn(space_, run.current, c.front(), run.target[c.front()],
                                       run.termination, run.counters);
-        if (r.found) apply(run, std::move(r.move));
+        if (r.found) run.apply(std::move(r.move));
       } else if (c.size() < objects.size()) {
         solve(run, c, false);
         if (run.interrupted) return;
@@ -270,11 +243,11 @@ class FMRS : public Primitive {
         const ObjectId o = objects[i];
         if (run.current[o] == run.target[o] || onOtherPath(run.target[o], i, paths) != onPaths)
           continue;
-        if (!startQuery(run)) return;
+        if (!run.startQuery()) return;
         MoveResult r =
             feasibleMoveIn(space_, run.current, o, run.target[o], run.termination, run.counters);
         if (r.found) {
-          apply(run, std::move(r.move));
+          run.apply(std::move(r.move));
           moved = true;
         }
       }
@@ -313,10 +286,10 @@ class FMRS : public Primitive {
                                          othersTouch,
                                          std::vector<bool>(objects.size(), false),
                                          options_.parkingPoses)) {
-        if (!startQuery(run)) return;
+        if (!run.startQuery()) return;
         MoveResult r = feasibleMoveIn(space_, run.current, o, pose, run.termination, run.counters);
         if (!r.found) continue;
-        apply(run, std::move(r.move));
+        run.apply(std::move(r.move));
         run.parked[o] = true;
         report_.parked.push_back(o);
         return;

@@ -5,6 +5,7 @@
 /// them through this interface.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/core/arrangement.hpp"
@@ -24,6 +25,54 @@ struct ExtendResult {
   /// proof that no solution of this primitive exists).
   bool interrupted = false;
   SearchCounters counters;
+};
+
+/// The state of one extend call of a primitive that executes its moves as it finds them (FMRS,
+/// BufferAllocation): the arrangement reached, the moves, the work, and whether the termination
+/// condition stopped it.
+struct ExtendRun {
+  ExtendRun(const Arrangement& from, const Arrangement& to, const Termination& termination)
+      : target(to), termination(termination), current(from) {}
+
+  const Arrangement& target;
+  const Termination& termination;
+  Arrangement current;
+  std::vector<Move> moves;
+  SearchCounters counters;
+  bool interrupted = false;
+
+  /// Before each query: false (and `interrupted` set) if the termination says stop, else counts
+  /// one unit of work on it.
+  bool startQuery() {
+    if (termination.shouldStop()) {
+      interrupted = true;
+      return false;
+    }
+    termination.count();
+    return true;
+  }
+
+  /// Executes `move` (feasible in `current`).
+  void apply(Move move) {
+    current[move.object] = move.to;
+    moves.push_back(std::move(move));
+  }
+
+  /// The answer of extend() from `from`: the moves and the arrangement reached if it is complete
+  /// or `partial`, else no moves.
+  ExtendResult result(const Arrangement& from, bool partial) {
+    ExtendResult out;
+    out.counters = counters;
+    out.interrupted = interrupted;
+    out.complete = current == target;
+    if (out.complete || partial) {
+      out.moves = std::move(moves);
+      out.reached = current;
+    } else {
+      out.reached = from;
+    }
+    return out;
+  }
 };
 
 /// @brief A local rearrangement planner between two arrangements, the extend step of the task
