@@ -11,6 +11,8 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
+#include "world/json_reader.hpp"
+#include "world/text.hpp"
 #include "xml_bounds.hpp"
 
 namespace rearrange::robot {
@@ -177,6 +179,35 @@ std::string resolveMeshPath(const std::string& filename, const std::string& base
   return path;
 }
 
+/// Every dimension of a box, sphere or cylinder lies in the range a scene's shapes do
+/// ([kMinShapeLength, kMaxShapeLength] m): urdfdom takes any double, and a radius of 1e300 or
+/// 1e-320 reached the collision checker. A mesh's vertices are bounded by loadMesh().
+void checkDimensions(const geometry::Shape& shape, const std::string& source,
+                     const std::string& link) {
+  const auto check = [&](const std::string& what, double value) {
+    if (!(value >= geometry::kMinShapeLength && value <= geometry::kMaxShapeLength))
+      throw Error(ErrorKind::Robot, source,
+                  "link '" + link + "' collision: " + what + " " + world::formatNumber(value) +
+                      " is out of range [" + world::formatNumber(geometry::kMinShapeLength) +
+                      ", " + world::formatNumber(geometry::kMaxShapeLength) + "] m");
+  };
+  switch (shape.kind) {
+    case geometry::ShapeKind::Box:
+      for (int i = 0; i < 3; ++i) check(std::string("box size ") + "xyz"[i], shape.size[i]);
+      return;
+    case geometry::ShapeKind::Sphere:
+      check("sphere radius", shape.radius);
+      return;
+    case geometry::ShapeKind::Cylinder:
+      check("cylinder radius", shape.radius);
+      check("cylinder length", shape.length);
+      return;
+    case geometry::ShapeKind::Capsule:  // not a URDF geometry
+    case geometry::ShapeKind::Mesh:
+      return;
+  }
+}
+
 geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirectory,
                         const std::vector<std::string>& packageDirs) {
   switch (g.type) {
@@ -272,6 +303,7 @@ class UrdfReader {
         if (!c || !c->geometry) continue;
         geometry::PlacedShape placed;
         placed.shape = toShape(*c->geometry, baseDirectory, packageDirs);
+        checkDimensions(placed.shape, source, ul.name);
         placed.X_FS = toIsometry(c->origin);
         placed.name = ul.name;
         geometry::checkShape(placed.shape, ul.name + " collision");
@@ -354,6 +386,13 @@ class UrdfReader {
     } else if (joint.movable() && uj.limits) {
       joint.lower = uj.limits->lower;
       joint.upper = uj.limits->upper;
+      // Limits as large as 1e308 span an infinite interval: bounded as the JSON files' numbers.
+      for (const double limit : {joint.lower, joint.upper})
+        if (!(std::abs(limit) <= world::JsonReader::kMaxMagnitude))
+          throw Error(ErrorKind::Robot, source,
+                      "joint '" + uj.name + "' has limit " + world::formatNumber(limit) +
+                          "; a limit's magnitude must be at most " +
+                          world::formatNumber(world::JsonReader::kMaxMagnitude));
       if (!(joint.lower <= joint.upper))
         throw Error(ErrorKind::Robot, source,
                     "joint '" + uj.name + "' has lower limit above its upper limit");
@@ -387,13 +426,18 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
   checkJointTree(xml, source);
   std::string messages;
   const urdf::ModelInterfaceSharedPtr urdf = parseQuietly(xml, messages);
-  if (!urdf)
-    throw Error(ErrorKind::Parse, source,
-                "malformed URDF" + (messages.empty() ? std::string() : ": " + messages));
+  const auto malformed = [&] {
+    return Error(ErrorKind::Parse, source,
+                 "malformed URDF" + (messages.empty() ? std::string() : ": " + messages));
+  };
+  if (!urdf) throw malformed();
   struct Release {
     urdf::ModelInterface& model;
     ~Release() { releaseLinks(model); }
   } release{*urdf};
+  // urdfdom reports an element it cannot read (a radius "nan", "inf" or "abc") and drops it: the
+  // link would have no collision shape, so any error it reports refuses the file.
+  if (!messages.empty()) throw malformed();
   return UrdfReader::read(*urdf, source, baseDirectory, packageDirs);
 }
 

@@ -5,6 +5,7 @@
 #include "planning_description.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/robot/srdf.hpp"
+#include "world/text.hpp"
 
 namespace rearrange::robot {
 
@@ -24,6 +25,14 @@ RobotSetup build(const PlanningDescription& d, const std::vector<std::string>& p
       RobotModel::loadUrdf(urdf.empty() ? d.urdf : urdf, packages));
   setup.model = model;
 
+  // As home values are: a fixed joint held outside its limits is a pose the robot cannot take.
+  for (const auto& [name, value] : d.fixedJoints) {
+    const Joint& joint = model->joint(model->jointIndex(name));
+    if (!(value >= joint.lower && value <= joint.upper))
+      fail("fixed joint '" + name + "' = " + world::formatNumber(value) +
+           " is outside its limits [" + world::formatNumber(joint.lower) + ", " +
+           world::formatNumber(joint.upper) + "]");
+  }
   setup.group = std::make_shared<const PlanningGroup>(model, d.baseLink, d.tipLink, d.joints,
                                                       model->configuration(d.fixedJoints));
   const std::vector<std::string>& joints = setup.group->jointNames();

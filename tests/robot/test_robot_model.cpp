@@ -280,6 +280,42 @@ TEST_F(UrdfFiles, AJointVelocityLimitOfZeroOrBelowIsRefusedNamingTheJoint) {
   }
 }
 
+TEST_F(UrdfFiles, ACollisionShapeOfABadSizeIsRefusedNamingTheLinkAndTheValue) {
+  // Before: urdfdom dropped a shape whose size did not parse (the link had no collision shape),
+  // and a radius of 1e300 or 1e-320 was taken.
+  const std::vector<std::pair<std::string, std::string>> shapes = {
+      {"<sphere radius=\"nan\"/>", "radius [nan]"},
+      {"<sphere radius=\"inf\"/>", "radius [inf]"},
+      {"<sphere radius=\"abc\"/>", "radius [abc]"},
+      {"<box size=\"nan 1 1\"/>", "[nan]"},
+      {"<cylinder radius=\"nan\" length=\"1\"/>", "radius [nan]"},
+      {"<sphere radius=\"1e300\"/>", "sphere radius 1e+300 is out of range [0.0001, 1000] m"},
+      {"<sphere radius=\"1e-320\"/>", "sphere radius 9.99989e-321 is out of range"},
+      {"<box size=\"1 2000 1\"/>", "box size y 2000 is out of range"},
+      {"<cylinder radius=\"0.1\" length=\"-1\"/>", "cylinder length -1 is out of range"}};
+  for (const auto& [shape, why] : shapes) {
+    const std::string path = write("s.urdf", robot("<link name=\"forearm\"><collision><geometry>" +
+                                                   shape + "</geometry></collision></link>"));
+    kindOf(path);
+    EXPECT_EQ(lastSource_, path) << shape;
+    EXPECT_NE(lastMessage_.find(why), std::string::npos) << shape << ": " << lastMessage_;
+    EXPECT_NE(lastMessage_.find("forearm"), std::string::npos) << shape << ": " << lastMessage_;
+  }
+}
+
+TEST_F(UrdfFiles, AJointLimitBeyondTheMagnitudeBoundIsRefused) {
+  // Before: limits of -1e308 and 1e308 were taken, an interval of infinite width.
+  const std::string path =
+      write("l.urdf", robot("<link name=\"a\"/><link name=\"b\"/>"
+                            "<joint name=\"elbow\" type=\"revolute\"><parent link=\"a\"/>"
+                            "<child link=\"b\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1e308\" "
+                            "upper=\"1e308\" effort=\"1\" velocity=\"1\"/></joint>"));
+  EXPECT_EQ(kindOf(path), ErrorKind::Robot);
+  EXPECT_EQ(lastSource_, path);
+  EXPECT_NE(lastMessage_.find("joint 'elbow' has limit -1e+308"), std::string::npos)
+      << lastMessage_;
+}
+
 TEST_F(UrdfFiles, BadFilesRaiseTheRightKindNamingTheFile) {
   const std::string missing = (dir_ / "missing.urdf").string();
   EXPECT_EQ(kindOf(missing), ErrorKind::Io);

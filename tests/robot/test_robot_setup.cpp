@@ -125,6 +125,17 @@ TEST_F(PlanningFiles, BadFilesRaiseTheRightKind) {
   EXPECT_EQ(kindOf(write("sda10f.urdf", "missing.urdf")), ErrorKind::Io);
 }
 
+TEST_F(PlanningFiles, AFixedJointValueOutsideItsLimitsIsRefusedNamingTheJoint) {
+  // Before: home values outside the limits were refused, fixed joint values of 100 were taken.
+  const std::string path = write("\"torso_joint_b1\": 0.5", "\"torso_joint_b1\": 100");
+  EXPECT_EQ(kindOf(path), ErrorKind::Schema);
+  EXPECT_NE(message_.find(path), std::string::npos) << message_;
+  EXPECT_NE(message_.find("fixed joint 'torso_joint_b1' = 100 is outside its limits [-2.96706, "
+                          "2.96706]"),
+            std::string::npos)
+      << message_;
+}
+
 TEST_F(PlanningFiles, UnknownKeysAreSchemaErrorsNamingTheKey) {
   // A typo would otherwise load no pairs, and fail later as "home configuration collides".
   EXPECT_EQ(kindOf(write("\"allowed_collisions\":", "\"alowed_collisions\":")), ErrorKind::Schema);
