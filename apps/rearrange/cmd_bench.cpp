@@ -21,6 +21,7 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "output_check.hpp"
 #include "process.hpp"
 #include "rearrange/bench/arm_benchmark_environment.hpp"
 #include "rearrange/bench/environments.hpp"
@@ -517,6 +518,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
 // protocols (or whose folder does not record its protocol) are refused unless --allow-mixed;
 // the summary then lists every protocol merged.
 int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
+  // The reports would replace an input folder's runs.json and summary.md.
+  checkOutputIsNoInput("--out", o.mergeOut, o.mergeDirs);
   // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
   checkReportFolder(o.mergeOut, {});
   std::vector<RunRecord> records;

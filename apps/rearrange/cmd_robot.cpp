@@ -55,10 +55,13 @@ bool isPlanningFile(const std::string& path) {
 std::map<std::string, double> parseJointValues(const robot::RobotModel& model,
                                                const std::string& text) {
   std::map<std::string, double> values;
-  std::stringstream in(text);
+  if (text.empty()) return values;  // no --q
+  std::stringstream in(text + ",");  // a trailing comma leaves an empty last item
   std::string item;
   while (std::getline(in, item, ',')) {
-    if (item.empty()) continue;
+    if (item.empty())
+      throw Error(ErrorKind::InvalidArgument, "--q",
+                  "'" + text + "' has an empty item; give name=value pairs comma-separated");
     const std::size_t eq = item.find('=');
     if (eq == std::string::npos || eq == 0)
       throw Error(ErrorKind::InvalidArgument, "--q", "expected name=value, got '" + item + "'");
@@ -201,7 +204,6 @@ int writeSrdf(const RobotOptions& options, robot::RobotSetup setup,
 int runRobot(const RobotOptions& options) {
   const bool planning = isPlanningFile(options.file);
   if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
-  checkOutputIsNoInput("--write-srdf", options.writeSrdf, {options.file});
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;
   if (planning) {
@@ -211,6 +213,11 @@ int runRobot(const RobotOptions& options) {
     model = std::make_shared<const robot::RobotModel>(
         robot::RobotModel::loadUrdf(options.file, options.packagePaths));
   }
+  // Once the files are read (cheap; the collision matrix comes later): the planning file's URDF
+  // and meshes are inputs too.
+  std::vector<std::string> inputs = robotInputFiles(*model);
+  inputs.push_back(options.file);
+  checkOutputIsNoInput("--write-srdf", options.writeSrdf, inputs);
   if (!options.writeSrdf.empty()) return writeSrdf(options, setup, model, planning);
   if (options.acmSamples > 0) {
     if (!planning)

@@ -54,8 +54,9 @@ int run(const SolveOptions& o) {
   // A plan that could not be written would be found out only after the solve.
   if (!o.out.empty()) checkOutputFile(o.out);
   checkOutputIsNoInput("--out", o.out, {o.input.problem});
-
-  const ProblemEnvironment env = loadProblemEnvironment(o.input);
+  const ProblemEnvironment env = loadProblemEnvironment(o.input, [&](const world::Problem& p) {
+    checkOutputIsNoInput("--out", o.out, sceneInputFiles(*p.scene));
+  });
   const world::Problem& problem = env.problem;
   const std::unique_ptr<ArmSpace>& space = env.space;
   const Instance& instance = env.instance;

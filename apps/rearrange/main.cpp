@@ -58,6 +58,20 @@ class PrintableStreambuf : public std::streambuf {
   std::streambuf* target_;
 };
 
+/// Adds to every option and argument of `app`'s subcommands that takes a value a check refusing
+/// the empty value, which names no file, folder, link or joint: `solve --out ''` wrote nothing
+/// and said nothing, `--cache-dir ''` meant the default, `bench --emit-problems ''` was ignored.
+void refuseEmptyValues(CLI::App& app) {
+  const CLI::Validator nonEmpty(
+      [](std::string& value) { return value.empty() ? std::string("the value is empty") : ""; },
+      "NONEMPTY");
+  for (CLI::App* sub : app.get_subcommands({})) {
+    for (CLI::Option* option : sub->get_options())
+      if (option->get_type_size_max() > 0) option->check(nonEmpty);
+    refuseEmptyValues(*sub);
+  }
+}
+
 }  // namespace
 
 }  // namespace rearrange::cli
@@ -89,6 +103,7 @@ int main(int argc, char** argv) {
     auto subs = app.get_subcommands({});
     if (subs.size() > before) runners.emplace_back(subs.back(), std::move(run));
   }
+  rearrange::cli::refuseEmptyValues(app);
   // A first argument that is neither an option nor a subcommand: name it and list them.
   if (argc > 1 && argv[1][0] != '-') {
     std::vector<std::string> names;

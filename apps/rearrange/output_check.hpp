@@ -1,6 +1,7 @@
 #pragma once
 // The rule that an output never replaces an input of the same command (`solve P --out P`,
-// `export ... --out PLAN`): writeFileAtomically() would put the result in the input's place.
+// `export ... --out PLAN`, `solve P --out` P's scene or robot files, `bench merge D --out D`):
+// writeFileAtomically() would put the result in the input's place.
 
 #include <sys/stat.h>
 
@@ -8,6 +9,8 @@
 #include <vector>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/robot/robot_model.hpp"
+#include "rearrange/world/scene.hpp"
 
 namespace rearrange::cli {
 
@@ -26,6 +29,23 @@ inline void checkOutputIsNoInput(const std::string& option, const std::string& o
                   "'" + output + "' is the input file '" + input +
                       "', which the output would replace; write elsewhere");
   }
+}
+
+/// The files `scene` reads: the scene file, its URDF and planning file, and its mesh files.
+inline std::vector<std::string> sceneInputFiles(const world::Scene& scene) {
+  std::vector<std::string> files = {scene.source, scene.robot.urdf, scene.robot.planning};
+  for (const world::StaticObstacle& obstacle : scene.obstacles) files.push_back(obstacle.meshFile);
+  for (const world::ObjectType& type : scene.types) files.push_back(type.meshFile);
+  return files;
+}
+
+/// The files `model` was read from: its URDF and the meshes of its collision shapes.
+inline std::vector<std::string> robotInputFiles(const robot::RobotModel& model) {
+  std::vector<std::string> files = {model.source()};
+  for (const robot::Link& link : model.links())
+    for (const geometry::PlacedShape& placed : link.collision)
+      if (placed.shape.mesh) files.push_back(placed.shape.mesh->source);
+  return files;
 }
 
 }  // namespace rearrange::cli

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -50,9 +51,13 @@ struct ProblemEnvironment {
   Instance instance;
 };
 
+/// `checkProblem` runs once the problem and its scene are read, before the environment is built.
 /// @throws Error as world::Problem::load(), ArmSpace::load() and ArmSpace::instance() do.
-inline ProblemEnvironment loadProblemEnvironment(const ProblemArguments& arguments) {
+inline ProblemEnvironment loadProblemEnvironment(
+    const ProblemArguments& arguments,
+    const std::function<void(const world::Problem&)>& checkProblem = {}) {
   ProblemEnvironment env{world::Problem::load(arguments.problem), nullptr, {}};
+  if (checkProblem) checkProblem(env.problem);
   ArmSpaceOptions options;
   options.cacheDirectory = arguments.cacheDir;
   options.roadmap.vertices = arguments.vertices;

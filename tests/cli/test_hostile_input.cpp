@@ -120,6 +120,15 @@ class HostileInput : public ::testing::Test {
     std::string wide;
     for (int i = 0; i < 1000000; ++i) wide += "<a/>";
     std::ofstream(d + "/wide.urdf") << "<robot name=\"r\">" << wide << "</robot>\n";
+    std::ofstream(d + "/nan_sphere.urdf")
+        << "<robot name=\"r\"><link name=\"a\"><collision><geometry><sphere radius=\"nan\"/>"
+           "</geometry></collision></link></robot>\n";
+    std::ofstream(d + "/huge_sphere.urdf")
+        << "<robot name=\"r\"><link name=\"a\"><collision><geometry><sphere radius=\"1e300\"/>"
+           "</geometry></collision></link></robot>\n";
+    editScene("own_scene.json", [](nlohmann::json&) {});
+    fs::copy_file(kData + "/robots/sda10f.urdf", d + "/sda10f.urdf");
+    fs::copy_file(kData + "/robots/sda10f.planning.json", d + "/sda10f.planning.json");
     editScene("deep_urdf_scene.json",
               [&](nlohmann::json& s) { s["robot"]["urdf"] = d + "/deep.urdf"; });
   }
@@ -306,6 +315,26 @@ const std::vector<HostileCase>& table() {
       {"bench more objects than the goal grid has",
        bench({"--objects", "17"}),
        {"--objects", "k = 17 is out of range for tabletop (1..16)"}},
+      // An empty value names no file, folder, link or joint (`--out ''` wrote nothing, silently).
+      {"solve to an empty --out", solve({"--out", ""}), {"--out: the value is empty"}},
+      {"solve with an empty --cache-dir",
+       solve({"--cache-dir", ""}),
+       {"--cache-dir: the value is empty"}},
+      {"bench with an empty --emit-problems",
+       bench({"--emit-problems", ""}),
+       {"--emit-problems: the value is empty"}},
+      {"robot with an empty --q",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", ""},
+       {"--q: the value is empty"}},
+      {"robot with an empty --fk",
+       {"robot", kData + "/robots/sda10f.urdf", "--fk", ""},
+       {"--fk: the value is empty"}},
+      {"robot with an empty --tip",
+       {"robot", kData + "/robots/sda10f.urdf", "--tip", ""},
+       {"--tip: the value is empty"}},
+      {"robot --q with a trailing comma",
+       {"robot", kData + "/robots/sda10f.urdf", "--q", "torso_joint_b1=0.1,"},
+       {"--q", "'torso_joint_b1=0.1,' has an empty item"}},
       // Output paths: refused before solving; special files are never replaced.
       {"plan to a character device",
        solve({"--out", "/dev/null"}),
@@ -319,6 +348,12 @@ const std::vector<HostileCase>& table() {
       {"export onto its plan",
        {"export", kProblem, "{dir}/plan.json", "--out", "{dir}/plan.json"},
        {"--out", "is the input file '{dir}/plan.json'"}},
+      {"solve onto the scene its problem names",
+       solve({"--out", "{dir}/own_scene.json"}, "{dir}/own_scene_problem.json"),
+       {"--out", "'{dir}/own_scene.json' is the input file '{dir}/own_scene.json'"}},
+      {"robot --write-srdf onto the planning file's URDF",
+       {"robot", "{dir}/sda10f.planning.json", "--write-srdf", "{dir}/sda10f.urdf"},
+       {"--write-srdf", "is the input file '{dir}/sda10f.urdf'"}},
       {"plan to a directory", solve({"--out", "{dir}"}), {"it is a directory"}},
       {"plan whose temporary file's name is too long",
        solve({"--out", "{dir}/" + std::string(245, 'x') + ".json"}),
@@ -368,6 +403,14 @@ const std::vector<HostileCase>& table() {
       {"URDF of 1 000 001 elements",
        {"robot", "{dir}/wide.urdf"},
        {"{dir}/wide.urdf", "more than 1000000 XML elements", "line 1"}},
+      // A collision shape's size parses as a number within the scene's shape bounds (a shape
+      // that did not parse was dropped, the link left without one).
+      {"URDF sphere of radius nan",
+       {"robot", "{dir}/nan_sphere.urdf"},
+       {"{dir}/nan_sphere.urdf", "radius [nan]", "Link [a]"}},
+      {"URDF sphere of radius 1e300",
+       {"robot", "{dir}/huge_sphere.urdf"},
+       {"{dir}/huge_sphere.urdf", "link 'a' collision: sphere radius 1e+300 is out of range"}},
       {"scene naming a URDF nested 50 000 deep",
        {"scene", "{dir}/deep_urdf_scene.json"},
        {"{dir}/deep_urdf_scene.json", "{dir}/deep.urdf", "nested more than 100 deep"}},
@@ -383,6 +426,8 @@ TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
   nlohmann::json problem = nlohmann::json::parse(readTextFile(kProblem));
   problem["scene"] = dir_.file("no_urdf_scene.json");
   std::ofstream(dir_.file("no_urdf_problem.json")) << problem.dump(1);
+  problem["scene"] = dir_.file("own_scene.json");
+  std::ofstream(dir_.file("own_scene_problem.json")) << problem.dump(1);
   for (const HostileCase& row : table()) expectRefused(row);
 }
 
@@ -458,6 +503,18 @@ TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
       contains(readTextFile(dir_.file("m4") + "/summary.md"), "Protocol: " + protocol.describe()));
   const nlohmann::json merged = nlohmann::json::parse(readTextFile(dir_.file("m4") + "/runs.json"));
   EXPECT_EQ(merged.at("runs").size(), 2u);
+}
+
+TEST_F(HostileInput, BenchMergeNeverWritesIntoAnInputFolder) {
+  // Before: `bench merge A --out A` rewrote A's runs.json and summary.md. The same folder by
+  // another name (a link) is the same input.
+  const std::string a = runsFolder("a", {planarRun()}, someProtocol());
+  fs::create_directory_symlink(a, dir_.file("link"));
+  const std::string runs = readTextFile(a + "/runs.json");
+  expectRefused({"bench merge into its input folder",
+                 {"bench", "merge", a, "--out", "{dir}/link"},
+                 {"--out", "'{dir}/link' is the input file '" + a + "'"}});
+  EXPECT_EQ(readTextFile(a + "/runs.json"), runs);
 }
 
 TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
