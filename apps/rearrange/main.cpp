@@ -62,9 +62,10 @@ class PrintableStreambuf : public std::streambuf {
 /// the empty value, which names no file, folder, link or joint: `solve --out ''` wrote nothing
 /// and said nothing, `--cache-dir ''` meant the default, `bench --emit-problems ''` was ignored.
 void refuseEmptyValues(CLI::App& app) {
+  // No description, so that --help shows each option's type and default as before.
   const CLI::Validator nonEmpty(
       [](std::string& value) { return value.empty() ? std::string("the value is empty") : ""; },
-      "NONEMPTY");
+      "");
   for (CLI::App* sub : app.get_subcommands({})) {
     for (CLI::Option* option : sub->get_options())
       if (option->get_type_size_max() > 0) option->check(nonEmpty);
