@@ -27,13 +27,18 @@ std::string location(const std::string& text, std::size_t offset) {
   return "line " + std::to_string(line) + " column " + std::to_string(column);
 }
 
-/// Tracks the path of the value being parsed, to detect and name duplicate keys.
+/// Tracks the path of the value being parsed, to detect and name duplicate keys, and bounds the
+/// nesting depth (kMaxJsonDepth) before the parser builds anything deeper.
 class DuplicateKeyCheck {
  public:
   explicit DuplicateKeyCheck(const std::string& source) : source_(source) {}
 
-  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+  bool operator()(int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using Event = nlohmann::json::parse_event_t;
+    if (depth > kMaxJsonDepth)
+      throw Error(ErrorKind::Parse, source_,
+                  "objects and arrays nested more than " + std::to_string(kMaxJsonDepth) +
+                      " deep (no file of this project needs more than a few levels)");
     switch (event) {
       case Event::object_start:
         frames_.push_back(Frame{false, 0, {}, {}});

@@ -27,6 +27,10 @@ namespace rearrange::world {
 ///         Error(ErrorKind::NonFinite, source, ...) for a number too large for a double (1e400).
 nlohmann::json parseJson(const std::string& text, const std::string& source);
 
+/// The deepest nesting of objects and arrays parseJson() reads: deeper is a Parse error, found
+/// when the parser reaches that depth, so a file of millions of '[' costs no more than that.
+inline constexpr int kMaxJsonDepth = 256;
+
 /// readTextFile() then parseJson().
 /// @throws Error(ErrorKind::Io, path, ...) when the file cannot be read, and the errors of
 ///         parseJson().

@@ -143,3 +143,15 @@ TEST(JsonReader, AStringHoldingANulIsRefusedWithItsPath) {
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.what(), "f.json: file: the string holds a NUL character")) << e.what();
 }
+
+TEST(JsonReader, NestingBeyondTheDepthBoundIsRefusedBeforeItIsBuilt) {
+  // Before: 30 M nested '[' took 31 s and 5 GB before the schema error.
+  const std::string deep(2'000'000, '[');
+  const Error e = errorOf([&] { parseJson(deep, "deep.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_TRUE(contains(e.what(), "deep.json: objects and arrays nested more than 256 deep"))
+      << e.what();
+  // As deep as the bound is still read.
+  const std::string atBound = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_TRUE(parseJson(atBound, "ok.json").is_array());
+}
