@@ -49,16 +49,17 @@ int run(const ExportOptions& o) {
       collision::ArmWorld::load(problem.scene->source);
   const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home());
   const validate::ValidationReport report = validator.validate(problem, file);
-  if (!report.valid()) {
-    std::cerr << "error: " << printable(o.plan)
-              << " is not a valid plan, nothing exported: " << printable(report.violation->message())
+  // Exit 1, nothing written, saying `what` is wrong and the validator's `violation`.
+  const auto refuse = [&](const std::string& what, const std::string& violation) {
+    std::cerr << "error: " << what << ", nothing exported: " << printable(violation)
               << std::endl;
-    std::cout << world::jsonText(nlohmann::json{{"plan", o.plan},
-                                                {"valid", false},
-                                                {"violation", report.violation->message()}})
+    std::cout << world::jsonText(
+                     nlohmann::json{{"plan", o.plan}, {"valid", false}, {"violation", violation}})
               << std::endl;
     return 1;
-  }
+  };
+  if (!report.valid())
+    return refuse(printable(o.plan) + " is not a valid plan", report.violation->message());
   trajectory::TrajectoryOptions options;
   options.velocityScale = o.velocityScale;
   options.accelerationScale = o.accelerationScale;
@@ -83,16 +84,9 @@ int run(const ExportOptions& o) {
               << "); exporting it without blends, at rest at every corner" << std::endl;
     options.unblendedMoves.push_back(move);
   }
-  if (!written.valid()) {
-    std::cerr << "error: the trajectory of " << printable(o.plan)
-              << " is not valid, nothing exported: " << printable(written.violation->message())
-              << std::endl;
-    std::cout << world::jsonText(nlohmann::json{{"plan", o.plan},
-                                                {"valid", false},
-                                                {"violation", written.violation->message()}})
-              << std::endl;
-    return 1;
-  }
+  if (!written.valid())
+    return refuse("the trajectory of " + printable(o.plan) + " is not valid",
+                  written.violation->message());
   writeFileAtomically(o.out, o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

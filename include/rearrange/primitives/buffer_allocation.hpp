@@ -170,7 +170,6 @@ class BufferAllocation : public Primitive {
     if (run.interrupted || !run.startQuery()) return false;
     MoveResult fresh = space_.findMove(freshQuery(run, o), run.termination);
     countQuery(run.counters, fresh);
-    if (fresh.found) fresh.labels = withOccupants(fresh.labels, run.current, o, run.target[o]);
     if (fresh.found && clearAndMove(run, step, fresh, step.buffers.touchedBy(fresh.move)))
       return true;
     if (run.interrupted || !run.startQuery()) return false;
