@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "fnv_hash.hpp"
@@ -155,14 +156,102 @@ void nearestPairs(const LabeledGraph& graph, VertexId v, int k,
 
 }  // namespace
 
-std::vector<GraspConfiguration> solveGraspConfigurations(const collision::ArmWorld& setup,
-                                                         TypeId type, const Eigen::Isometry3d& X_WO,
-                                                         int region,
-                                                         const ArmRoadmapOptions& options) {
-  const world::Scene& scene = setup.scene();
+namespace {
+
+/// The index of the configuration among `solutions` (not empty) nearest `to`, of those at least
+/// kGraspLimitMargin inside every joint limit if any is: a solution against a limit leaves no
+/// room for the retreat behind it or for a blended corner.
+std::size_t preferredSolution(const robot::PlanningGroup& group,
+                              const std::vector<robot::GroupConfiguration>& solutions,
+                              const Eigen::VectorXd& to) {
+  const auto inside = [&](const Eigen::VectorXd& q) {
+    return ((q - group.lower()).array() >= kGraspLimitMargin).all() &&
+           ((group.upper() - q).array() >= kGraspLimitMargin).all();
+  };
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < solutions.size(); ++i) {
+    const bool in = inside(solutions[i]), bestIn = inside(solutions[best]);
+    if (in != bestIn ? in
+                     : (solutions[i] - to).squaredNorm() < (solutions[best] - to).squaredNorm())
+      best = i;
+  }
+  return best;
+}
+
+void checkRegion(const world::Scene& scene, int region) {
   if (region < 0 || static_cast<std::size_t>(region) >= scene.regions.size())
     throw Error(ErrorKind::InvalidArgument, "region",
                 "support region " + std::to_string(region) + " out of range");
+}
+
+}  // namespace
+
+GraspSeeds GraspSeeds::solve(const collision::ArmWorld& setup, TypeId type, int region,
+                             const ArmRoadmapOptions& options) {
+  const world::Scene& scene = setup.scene();
+  checkRegion(scene, region);
+  const world::SupportRegion& r = scene.regions[static_cast<std::size_t>(region)];
+  const world::GraspSet& set = setup.graspSet(type);
+  const std::vector<GraspId> allowed = set.allowedOn(r);
+  // Cell centres of the grid over the region, from the centre outwards.
+  GraspSeeds out;
+  const auto cells = [](double size) {
+    return std::max(1, static_cast<int>(std::round(size / kGraspSeedSpacing)));
+  };
+  const int nx = cells(r.size.x()), ny = cells(r.size.y());
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      out.points.push_back(r.toWorld({((i + 0.5) / nx - 0.5) * r.size.x(),
+                                      ((j + 0.5) / ny - 0.5) * r.size.y()}));
+  std::stable_sort(out.points.begin(), out.points.end(), [&](const auto& a, const auto& b) {
+    return (a - r.center).squaredNorm() < (b - r.center).squaredNorm();
+  });
+  robot::IkOptions ik;
+  ik.maxAttempts = options.ikAttempts;
+  ik.maxSolutions = kGraspIkSolutions;
+  out.q.resize(out.points.size());
+  for (std::size_t p = 0; p < out.points.size(); ++p) {
+    out.q[p].resize(set.size());
+    const Eigen::Isometry3d X_WO = world::makePlacement(out.points[p].x(), out.points[p].y(), r.z);
+    for (GraspId g : allowed) {
+      std::vector<robot::GroupConfiguration> starts;
+      if (Eigen::VectorXd near = out.nearest(out.points[p], g); near.size())
+        starts.push_back(near);
+      starts.push_back(setup.home());
+      Rng rng(Fnv1a()
+                  .u64(options.seed)
+                  .u64(static_cast<std::uint64_t>(type))
+                  .u64(static_cast<std::uint64_t>(region))
+                  .u64(p)
+                  .u64(static_cast<std::uint64_t>(g))
+                  .value());
+      const std::vector<robot::GroupConfiguration> q = collision::collisionFreeIk(
+          setup.planningChecker(), X_WO * set.grasp(g).X_OG, rng, ik, starts);
+      if (q.empty()) continue;
+      out.q[p][static_cast<std::size_t>(g)] =
+          q[preferredSolution(setup.group(), q, starts.front())];
+    }
+  }
+  return out;
+}
+
+Eigen::VectorXd GraspSeeds::nearest(const Eigen::Vector2d& xy, GraspId g) const {
+  const Eigen::VectorXd* best = nullptr;
+  double distance = std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    if (static_cast<std::size_t>(g) >= q[p].size() || !q[p][static_cast<std::size_t>(g)].size())
+      continue;
+    const double d = (points[p] - xy).squaredNorm();
+    if (d < distance) distance = d, best = &q[p][static_cast<std::size_t>(g)];
+  }
+  return best ? *best : Eigen::VectorXd();
+}
+
+std::vector<GraspConfiguration> solveGraspConfigurations(
+    const collision::ArmWorld& setup, TypeId type, const Eigen::Isometry3d& X_WO, int region,
+    const ArmRoadmapOptions& options, const GraspSeeds& seeds) {
+  const world::Scene& scene = setup.scene();
+  checkRegion(scene, region);
   const world::GraspSet& set = setup.graspSet(type);
   const collision::CollisionChecker& checker = setup.planningChecker();
   const collision::PreparedShape& own = setup.restingShape(type);
@@ -171,6 +260,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const collision::ArmWor
 
   robot::IkOptions graspIk;
   graspIk.maxAttempts = options.ikAttempts;
+  graspIk.maxSolutions = kGraspIkSolutions;
   robot::IkOptions preIk;
   preIk.maxAttempts = 1;  // the seed only: a start elsewhere would not be on the grasp's branch
 
@@ -190,7 +280,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const collision::ArmWor
     // search goes on past grasp solutions whose pre-grasp fails (another IK branch).
     const Eigen::Isometry3d X_WP =
         Eigen::Translation3d(0.0, 0.0, options.approachLift) * X_WO * grasp.X_OP;
-    Eigen::VectorXd preGrasp;
+    std::vector<Eigen::VectorXd> preGrasps;  // of each solution accepted, in order
     const auto withApproach = [&](const robot::GroupConfiguration& q) {
       if (checker.collidesWithObject(q, own, X_WS)) return false;
       const auto sameBranch = [&](const robot::GroupConfiguration& qp) {
@@ -199,14 +289,17 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const collision::ArmWor
       const std::vector<robot::GroupConfiguration> pre =
           collision::collisionFreeIk(checker, X_WP, rng, preIk, {q}, nullptr, sameBranch);
       if (pre.empty() || !approachClear(setup, pre.front(), q, type, g, X_WO)) return false;
-      preGrasp = pre.front();
+      preGrasps.push_back(pre.front());
       return true;
     };
+    std::vector<robot::GroupConfiguration> starts{setup.home()};
+    if (Eigen::VectorXd near = seeds.nearest(p.head<2>(), g); near.size())
+      starts.insert(starts.begin(), near);
     const std::vector<robot::GroupConfiguration> grasps = collision::collisionFreeIk(
-        checker, X_WO * grasp.X_OG, rng, graspIk, {setup.home()}, nullptr, withApproach);
+        checker, X_WO * grasp.X_OG, rng, graspIk, starts, nullptr, withApproach);
     if (grasps.empty()) continue;
-    const Eigen::VectorXd& q = grasps.front();
-    out.push_back(GraspConfiguration{g, q, preGrasp});
+    const std::size_t nearest = preferredSolution(setup.group(), grasps, starts.front());
+    out.push_back(GraspConfiguration{g, grasps[nearest], preGrasps[nearest]});
   }
   return out;
 }
@@ -223,11 +316,20 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
   const world::PosePool candidates = world::PosePool::generate(setup.scenePtr());
   say(log,
       "pose pool: solving grasp IK for " + std::to_string(candidates.size()) + " candidate poses");
+  // The seeds of every (type, region), each solved once.
+  const world::Scene& scene = setup.scene();
+  std::vector<std::vector<GraspSeeds>> seeds(scene.types.size());
+  for (std::size_t t = 0; t < scene.types.size(); ++t)
+    for (std::size_t r = 0; r < scene.regions.size(); ++r)
+      seeds[t].push_back(
+          GraspSeeds::solve(setup, static_cast<TypeId>(t), static_cast<int>(r), options));
   std::vector<std::vector<GraspConfiguration>> solved(candidates.size());
   parallelFor(candidates.size(), options.threads, [&](std::size_t i) {
     const auto id = static_cast<PoseId>(i);
-    solved[i] = solveGraspConfigurations(setup, candidates.type(id), candidates.X_WO(id),
-                                         candidates.region(id), options);
+    solved[i] = solveGraspConfigurations(
+        setup, candidates.type(id), candidates.X_WO(id), candidates.region(id), options,
+        seeds[static_cast<std::size_t>(candidates.type(id))]
+             [static_cast<std::size_t>(candidates.region(id))]);
   });
   roadmap->pool =
       world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
@@ -359,7 +461,8 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
   const int region = scene.supportRegionOf(type, placement);
   std::vector<GraspConfiguration> configs;
   if (region >= 0 && scene.obstacleHit(type, placement) < 0 && placement.isApprox(X_WO, 1e-9)) {
-    configs = solveGraspConfigurations(setup, type, placement, region, options);
+    configs = solveGraspConfigurations(setup, type, placement, region, options,
+                                       GraspSeeds::solve(setup, type, region, options));
     if (configs.empty())
       throw Error(ErrorKind::Unreachable, "pose",
                   "no grasp of object type '" + setup.scene().type(type).name + "' at (" +
@@ -370,7 +473,8 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
   const PoseId id = pool.addPose(type, X_WO);  // raises the pool's errors for a bad placement
   roadmap.grasps.resize(pool.size());
   if (configs.empty()) {
-    configs = solveGraspConfigurations(setup, type, pool.X_WO(id), pool.region(id), options);
+    configs = solveGraspConfigurations(setup, type, pool.X_WO(id), pool.region(id), options,
+                                       GraspSeeds::solve(setup, type, pool.region(id), options));
     if (configs.empty())
       throw Error(ErrorKind::Unreachable, "pose",
                   "pose " + std::to_string(id) + " has no reachable grasp");

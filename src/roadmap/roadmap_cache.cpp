@@ -211,6 +211,7 @@ std::uint64_t RoadmapCache::environmentKey(const collision::ArmWorld& setup,
       .f64(options.biasSigma)
       .u64(static_cast<std::uint64_t>(options.ikAttempts));
   h.u64(options.seed).f64(options.approachLift).f64(kMaxApproachJump).u64(kApproachRefinement);
+  h.f64(kGraspSeedSpacing).u64(static_cast<std::uint64_t>(kGraspIkSolutions)).f64(kGraspLimitMargin);
   h.u64(static_cast<std::uint64_t>(options.retreatSteps))
       .f64(options.retreatStep)
       .f64(options.retreatLift);

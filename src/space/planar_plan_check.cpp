@@ -55,6 +55,7 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance,
     return std::nullopt;
   };
 
+  Vec2 arm = scene_.home;  // where the next transit-in starts (core/plan.hpp)
   for (std::size_t m = 0; m < plan.moves.size(); ++m) {
     const Move& move = plan.moves[m];
     const std::string at = "move " + std::to_string(m) + ": ";
@@ -82,7 +83,9 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance,
       Vec2 start, end;
       bool holding;
     };
-    const Segment segments[3] = {{&move.transitIn, "transit-in", scene_.home, qFrom, false},
+    // Only the last transit-out must end at home.
+    const bool last = m + 1 == plan.moves.size();
+    const Segment segments[3] = {{&move.transitIn, "transit-in", arm, qFrom, false},
                                  {&move.transfer, "transfer", qFrom, qTo, true},
                                  {&move.transitOut, "transit-out", qTo, scene_.home, false}};
     for (const Segment& s : segments) {
@@ -94,7 +97,7 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance,
       if ((toVec2(path.front()) - s.start).norm() > joinTol)
         return where + "starts at " + describe(toVec2(path.front())) + ", not at " +
                describe(s.start);
-      if ((toVec2(path.back()) - s.end).norm() > joinTol)
+      if (!(s.path == &move.transitOut && !last) && (toVec2(path.back()) - s.end).norm() > joinTol)
         return where + "ends at " + describe(toVec2(path.back())) + ", not at " + describe(s.end);
       const ObjectId except = s.holding ? move.object : kInvalidId;
       for (std::size_t i = 0; i < path.size(); ++i) {
@@ -111,6 +114,7 @@ std::optional<std::string> PlanarSpace::checkPlan(const Instance& instance,
       }
       if (s.holding) current[move.object] = move.to;
     }
+    arm = toVec2(move.transitOut.back());
   }
   for (ObjectId o = 0; o < static_cast<ObjectId>(k); ++o)
     if (current[o] != instance.goal[o])

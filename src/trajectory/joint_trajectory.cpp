@@ -203,6 +203,8 @@ struct Edge {
   const Eigen::VectorXd* to = nullptr;
   double length = 0.0;  ///< Euclidean, in joint space
   double start = 0.0;   ///< where it starts along its piece
+  int move = 0;         ///< the plan's move and segment it belongs to
+  Segment segment = Segment::None;
   Eigen::VectorXd direction() const { return (*to - *from) / length; }
   double end() const { return start + length; }
 };
@@ -219,10 +221,8 @@ struct Piece {
   double straight() const { return std::max(0.0, length() - offset - blend.length); }
 };
 
-/// The pieces of one segment, from rest to rest.
+/// The pieces from one rest to the next: a segment, or a transit-out and the next transit-in.
 struct Stretch {
-  int move = 0;
-  Segment segment = Segment::None;
   std::vector<Piece> pieces;
   double duration() const {
     double d = 0.0;
@@ -297,7 +297,7 @@ TimedPath timedPath(const Plan& plan, const TimingLimits& limits, double deviati
                 "must be a finite number of radians >= 0, not " + std::to_string(deviation));
   TimedPath path;
   path.events.resize(plan.moves.size());
-  Stretch stretch;         // the segment being built
+  Stretch stretch;         // the stretch being built
   std::vector<Edge> open;  // its piece being built
   const auto closePiece = [&] {
     if (open.empty()) return;
@@ -314,8 +314,6 @@ TimedPath timedPath(const Plan& plan, const TimingLimits& limits, double deviati
          {std::pair<Segment, const JointPath*>{Segment::TransitIn, &move.transitIn},
           {Segment::Transfer, &move.transfer},
           {Segment::TransitOut, &move.transitOut}}) {
-      stretch.move = static_cast<int>(m);
-      stretch.segment = segment;
       for (const Eigen::VectorXd& q : *waypoints) {
         if (q.size() != dof)
           throw Error(ErrorKind::Mismatch, source,
@@ -326,7 +324,7 @@ TimedPath timedPath(const Plan& plan, const TimingLimits& limits, double deviati
           path.start = last = &q;
           continue;
         }
-        Edge edge{last, &q, (q - *last).norm(), 0.0};
+        Edge edge{last, &q, (q - *last).norm(), 0.0, static_cast<int>(m), segment};
         // An edge too short to give two distinct times, alone, adds nothing to the path. (Twice
         // the gap: a stretch's first half-edge from rest then lasts at least kMinPointGap.)
         if (!(edge.length > kSamePoint)) continue;
@@ -339,11 +337,16 @@ TimedPath timedPath(const Plan& plan, const TimingLimits& limits, double deviati
         open.push_back(edge);
         last = &q;
       }
-      // The arm rests at every segment's end: home, attach, detach.
+      // The arm rests at attach, at detach and at the plan's end; from one move's place to the
+      // next pick it passes home (or the corner of the joined transits) without stopping.
+      if (segment == Segment::TransitOut && m + 1 < plan.moves.size()) continue;
       closePiece();
       if (!stretch.pieces.empty()) {
-        const bool unblended = std::find(unblendedMoves.begin(), unblendedMoves.end(),
-                                         static_cast<int>(m)) != unblendedMoves.end();
+        bool unblended = false;
+        for (const Piece& piece : stretch.pieces)
+          for (const Edge& e : piece.edges)
+            unblended = unblended || std::find(unblendedMoves.begin(), unblendedMoves.end(),
+                                               e.move) != unblendedMoves.end();
         timeStretch(stretch, limits, unblended ? 0.0 : deviation);
         path.stretches.push_back(std::move(stretch));
         stretch.pieces.clear();
@@ -457,10 +460,11 @@ JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Pr
   for (std::size_t k = 0; k < path.stretches.size(); ++k) {
     const Stretch& stretch = path.stretches[k];
     std::size_t rest = t.points.size() - 1;  // the last point at rest: a waypoint, kept exactly
-    // A point; one closer in time than kMinPointGap to the last takes its place, except a point
-    // at rest (where events are), which then only leaves with its motion.
+    // A point arriving along edge `on`; one closer in time than kMinPointGap to the last takes
+    // its place, except a point at rest (where events are), which then only leaves with its
+    // motion.
     const auto add = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                         const Eigen::VectorXd& a, double time) {
+                         const Eigen::VectorXd& a, double time, const Edge& on) {
       if (time - t.points.back().time < kMinPointGap) {
         if (t.points.size() - 1 == rest) {
           t.points.back().accelerations = full(a);
@@ -469,7 +473,7 @@ JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Pr
         t.points.pop_back();
       }
       t.points.push_back(
-          {group.fullConfiguration(q), full(v), full(a), time, stretch.move, stretch.segment});
+          {group.fullConfiguration(q), full(v), full(a), time, on.move, on.segment});
     };
     // The motion leaving the last point is that of the phase starting there.
     const auto leave = [&](const Eigen::VectorXd& v, const Eigen::VectorXd& a) {
@@ -480,7 +484,8 @@ JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Pr
     for (const Piece& piece : stretch.pieces) {
       const Trapezoid& profile = piece.profile;
       std::size_t edge = 0;  // the edge the last point is on
-      // The state at `time` of the straight part; endOf >= 0 at the end of that edge.
+      // The state at `time` of the straight part and the edge it arrives by; endOf >= 0 at the
+      // end of that edge.
       const auto straightPoint = [&](double time, int endOf) {
         const Trapezoid::State state = profile.at(time);
         const double s = piece.offset + state.position;
@@ -488,19 +493,20 @@ JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Pr
           edge = static_cast<std::size_t>(endOf);
         else
           while (edge + 1 < piece.edges.size() && s > piece.edges[edge].end()) ++edge;
-        const Edge& on = piece.edges[edge];
-        Eigen::VectorXd q = *on.to;
+        const Edge* on = &piece.edges[edge];
+        Eigen::VectorXd q = *on->to;
         if (endOf < 0) {
-          const double f = std::clamp((s - on.start) / on.length, 0.0, 1.0);
-          q = *on.from + f * (*on.to - *on.from);
+          const double f = std::clamp((s - on->start) / on->length, 0.0, 1.0);
+          q = *on->from + f * (*on->to - *on->from);
         }
         // At a waypoint the motion leaves along the next edge.
         if (endOf >= 0 && edge + 1 < piece.edges.size()) ++edge;
         const Eigen::VectorXd u = piece.edges[edge].direction();
-        return std::array<Eigen::VectorXd, 3>{q, state.speed * u, state.acceleration * u};
+        return std::tuple<Eigen::VectorXd, Eigen::VectorXd, Eigen::VectorXd, const Edge*>{
+            q, state.speed * u, state.acceleration * u, on};
       };
       {
-        const auto [q, v, a] = straightPoint(0.0, -1);
+        const auto [q, v, a, on] = straightPoint(0.0, -1);
         leave(v, a);
       }
       // The times points must be at: waypoints passed (edge ends, by index), then the phase
@@ -522,11 +528,11 @@ JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Pr
         const int intervals = static_cast<int>(std::ceil(gap / kMaxPointInterval - 1e-9));
         for (int i = 1; i < intervals; ++i) {
           const double at = previous + gap * i / intervals;
-          const auto [q, v, a] = straightPoint(at, -1);
-          add(q, v, a, clock + at);
+          const auto [q, v, a, on] = straightPoint(at, -1);
+          add(q, v, a, clock + at, *on);
         }
-        const auto [q, v, a] = straightPoint(time, endOf);
-        add(q, v, a, clock + time);
+        const auto [q, v, a, on] = straightPoint(time, endOf);
+        add(q, v, a, clock + time, *on);
         previous = time;
       }
       clock += profile.duration();
@@ -544,7 +550,7 @@ JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Pr
       for (int i = 1; i <= steps; ++i) {
         const double theta = b.angle * i / steps;
         add(b.position(theta), speed * b.tangent(theta), centripetal * b.normal(theta),
-            clock + duration * i / steps);
+            clock + duration * i / steps, piece.edges.back());
       }
       clock += duration;
     }

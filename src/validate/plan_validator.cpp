@@ -120,7 +120,11 @@ class PlanValidator::Replay {
   std::optional<Violation> run(const Plan& plan, const std::vector<PlanFile::MoveRecord>& ends,
                                std::size_t count, bool checkGoal) {
     for (std::size_t i = 0; i < count; ++i) {
-      if (auto bad = replayMove(static_cast<int>(i), plan.moves[i], ends[i])) return bad;
+      // A transit-in starts where the arm is: home, or the previous transit-out's end.
+      const Eigen::VectorXd& arm = i == 0 ? v_.home_ : plan.moves[i - 1].transitOut.back();
+      if (auto bad = replayMove(static_cast<int>(i), plan.moves[i], ends[i], arm,
+                                i + 1 == plan.moves.size()))
+        return bad;
       ++report_.movesChecked;
     }
     if (!checkGoal) return std::nullopt;
@@ -137,7 +141,9 @@ class PlanValidator::Replay {
     return v_.scene_->types[objects_[object].type];
   }
 
-  std::optional<Violation> replayMove(int m, const Move& move, const PlanFile::MoveRecord& ends) {
+  /// Move m, the arm at `arm` before it; the `last` move's transit-out must end at home.
+  std::optional<Violation> replayMove(int m, const Move& move, const PlanFile::MoveRecord& ends,
+                                      const Eigen::VectorXd& arm, bool last) {
     const auto bad = [&](std::string reason) {
       return violation(m, Segment::None, -1, -1, std::move(reason));
     };
@@ -194,8 +200,8 @@ class PlanValidator::Replay {
     // Waypoints, joins, grasp configurations.
     for (Segment s : {Segment::TransitIn, Segment::Transfer, Segment::TransitOut})
       if (auto wrong = checkWaypoints(m, s, segmentPath(move, s))) return wrong;
-    if (auto gap =
-            checkJoin(m, Segment::TransitIn, 0, v_.home_, move.transitIn.front(), "starts", "home"))
+    if (auto gap = checkJoin(m, Segment::TransitIn, 0, arm, move.transitIn.front(), "starts",
+                             m == 0 ? "home" : "the end of the previous transit_out"))
       return gap;
     if (auto gap = checkJoin(m, Segment::Transfer, 0, move.transitIn.back(), move.transfer.front(),
                              "starts", "the end of transit_in"))
@@ -203,9 +209,11 @@ class PlanValidator::Replay {
     if (auto gap = checkJoin(m, Segment::TransitOut, 0, move.transfer.back(),
                              move.transitOut.front(), "starts", "the end of the transfer"))
       return gap;
-    if (auto gap = checkJoin(m, Segment::TransitOut, static_cast<int>(move.transitOut.size()) - 1,
-                             move.transitOut.back(), v_.home_, "ends", "home"))
-      return gap;
+    if (last)
+      if (auto gap =
+              checkJoin(m, Segment::TransitOut, static_cast<int>(move.transitOut.size()) - 1,
+                        move.transitOut.back(), v_.home_, "ends", "home"))
+        return gap;
     const world::Grasp& grasp = grasps.grasp(move.grasp);
     const world::Grasp& placeGrasp = grasps.grasp(move.placeGrasp);
     if (auto wrong = checkGrasp(m, 0, move.transfer.front(), graspTcpPose(ends.X_WFrom, grasp), name,

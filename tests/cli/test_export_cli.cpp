@@ -53,19 +53,23 @@ class ExportCli : public ::testing::Test {
   static std::string plan() { return *dir_ + "/swap.plan.json"; }
   static std::string file(const std::string& name) { return *dir_ + "/" + name; }
 
+  /// The export of `planFile` (default: the swap's plan) of `problem` into file(name).
   static trajectory::JointTrajectory exported(const std::string& name,
                                               const std::string& extra = "",
-                                              CliRun* run = nullptr) {
+                                              CliRun* run = nullptr,
+                                              const std::string& problem = kProblem,
+                                              const std::string& planFile = plan()) {
     const CliRun r =
-        runCli("export " + kProblem + " " + plan() + " --out " + file(name) + " " + extra);
+        runCli("export " + problem + " " + planFile + " --out " + file(name) + " " + extra);
     EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
     if (run) *run = r;
     return trajectory::parseTrajectory(readTextFile(file(name)), file(name));
   }
 
-  /// The PlanValidator's verdict on `t` read back as a plan.
-  static validate::ValidationReport replayed(const trajectory::JointTrajectory& t) {
-    const world::Problem problem = world::Problem::load(kProblem);
+  /// The PlanValidator's verdict on `t` read back as a plan of `problemFile`.
+  static validate::ValidationReport replayed(const trajectory::JointTrajectory& t,
+                                             const std::string& problemFile = kProblem) {
+    const world::Problem problem = world::Problem::load(problemFile);
     const auto setup = collision::ArmWorld::load(problem.scene->source);
     const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(),
                                             setup->home());
@@ -213,9 +217,16 @@ TEST_F(ExportCli, EveryJointIsNamedAndTheMotionStaysWithinBothLimits) {
 }
 
 TEST_F(ExportCli, AMoveWhoseBlendsCollideIsExportedWithoutThem) {
-  // Blends over half of every piece cut the shelf's corners: some move collides.
+  // Blends over half of every piece cut the shelf's corners: on the eight cups of the grid some
+  // move collides (the swap's three moves are clear even so).
+  const std::string shelf = kData + "/problems/grid_shelf_8.json";
+  const CliRun solved = runCli("solve " + shelf + " --method birrt-fmrs --seed 1 --vertices 300" +
+                               " --cache-dir " + sharedCliCacheDir() + " --out " +
+                               file("shelf8.plan.json"));
+  ASSERT_EQ(solved.exitCode, 0) << solved.out << solved.err;
   CliRun r;
-  const trajectory::JointTrajectory t = exported("wide.trajectory.json", "--blend-deviation 1", &r);
+  const trajectory::JointTrajectory t = exported("wide.trajectory.json", "--blend-deviation 1", &r,
+                                                 shelf, file("shelf8.plan.json"));
   const std::string out = r.out.substr(0, r.out.find_last_not_of('\n') + 1);
   const nlohmann::json line = nlohmann::json::parse(out.substr(out.rfind('\n') + 1));
   ASSERT_FALSE(t.unblendedMoves.empty()) << r.out;
@@ -223,7 +234,7 @@ TEST_F(ExportCli, AMoveWhoseBlendsCollideIsExportedWithoutThem) {
   EXPECT_EQ(line["blend_violations"].size(), t.unblendedMoves.size());
   EXPECT_NE(r.err.find("exporting it without blends"), std::string::npos) << r.err;
   EXPECT_EQ(t.blendDeviation, 1.0);
-  const validate::ValidationReport report = replayed(t);
+  const validate::ValidationReport report = replayed(t, shelf);
   EXPECT_TRUE(report.valid()) << report.violation->message();
 }
 

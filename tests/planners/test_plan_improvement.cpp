@@ -105,6 +105,39 @@ TEST(PlanImprovement, MotionShortcutsShortenPathsAndKeepThePlanValid) {
   }
 }
 
+// The transit between two moves no longer passes home: it goes from one place to the next pick,
+// each joined transit no longer than the two through home, and the plan stays valid; the last
+// move still ends at home, and a join that breaks the chain is refused by the check.
+TEST(PlanImprovement, TransitsBetweenMovesAreJoinedWithoutTheDetourHome) {
+  const PlanarProblem p = planarClutteredField(5, 2);
+  PlanarSpace space(p.scene);
+  FMRS fmrs(space);
+  BiRRT birrt(space, fmrs, 2);
+  ASSERT_EQ(birrt.solve(p.instance, Termination::afterSeconds(60)), PlannerStatus::ExactSolution);
+  ASSERT_GE(birrt.plan().moves.size(), 2u);
+  ImproveReport report;
+  Rng rng(2);
+  std::vector<Move> moves = birrt.plan().moves;
+  ImproveOptions options;
+  shortcutMotions(space, p.instance.start, moves, rng, options, Termination::never(), report);
+  const Plan through{moves};
+  joinTransits(space, p.instance.start, moves, rng, options, Termination::never(), report);
+  const Plan joined{moves};
+  EXPECT_EQ(space.checkPlan(p.instance, joined), std::nullopt);
+  const Eigen::VectorXd home = space.home();
+  std::size_t skipping = moves.size();  // the first move whose transit-out skips home
+  for (std::size_t m = 0; m + 1 < moves.size(); ++m) {
+    EXPECT_EQ(moves[m].transitOut.back(), moves[m + 1].transitIn.front());
+    if (moves[m].transitOut.back() != home && skipping == moves.size()) skipping = m;
+  }
+  ASSERT_LT(skipping, moves.size()) << "no transit joined";
+  EXPECT_EQ(moves.back().transitOut.back(), home);
+  EXPECT_LT(pathLength(joined), pathLength(through));
+  Plan broken = joined;
+  broken.moves[skipping + 1].transitIn.front() = home;
+  EXPECT_NE(space.checkPlan(p.instance, broken), std::nullopt);
+}
+
 // The improvement stops when told to and still returns a valid plan.
 TEST(PlanImprovement, AStoppedImprovementReturnsAValidPlan) {
   const PlanarProblem p = planarCorridorCycle(4);

@@ -359,6 +359,51 @@ TEST(MakeTrajectory, SampledEveryMillisecondTheBlendedMotionStaysWithinBothLimit
   EXPECT_EQ(atRest, 1 + 12 + 2 + 1);  // home, every waypoint of the transit in, transfer, out
 }
 
+// From one move's place to the next pick the arm does not stop, through home or along a joined
+// transit; it rests at attach, detach and the ends. Read back, the segments join as they did.
+TEST(MakeTrajectory, TheArmPassesBetweenMovesWithoutStopping) {
+  const world::Problem problem =
+      world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
+  const Eigen::VectorXd home = setup().home();
+  const int dof = static_cast<int>(home.size());
+  const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
+  Move first;
+  first.object = 0;
+  first.grasp = first.placeGrasp = 0;
+  first.transitIn = {home, home + 0.4 * e0};
+  first.transfer = {home + 0.4 * e0, home + 0.4 * e0 + 0.3 * e1};
+  first.transitOut = {first.transfer.back(), home + 0.1 * e1};  // joined: not home
+  Move second = first;
+  second.transitIn = {home + 0.1 * e1, home - 0.3 * e0};
+  second.transfer = {home - 0.3 * e0, home - 0.3 * e0 + 0.2 * e1};
+  second.transitOut = {second.transfer.back(), home};
+  Plan plan;
+  plan.moves = {first, second};
+  const world::PlanFile file = planFile(problem, plan);
+  const JointTrajectory t = makeTrajectory(setup(), problem, file, TrajectoryOptions());
+  const robot::PlanningGroup& group = setup().group();
+  // At rest: the start, the four events and the end; nowhere else.
+  std::size_t atRest = 0;
+  for (const TrajectoryPoint& p : t.points) atRest += p.velocities.isZero();
+  EXPECT_EQ(atRest, 1u + 4u + 1u);
+  ASSERT_EQ(t.events.size(), 4u);
+  for (const GraspEvent& e : t.events) EXPECT_TRUE(t.points[e.point].velocities.isZero());
+  // The corner between the moves is blended, so the plan is faster than its moves one by one.
+  Plan one, two;
+  one.moves = {first};
+  one.moves[0].transitOut.back() = home;
+  two.moves = {second};
+  two.moves[0].transitIn.front() = home;
+  const TimingLimits limits = timingLimits(setup(), TrajectoryOptions());
+  EXPECT_LT(t.duration(), planDuration(one, limits) + planDuration(two, limits));
+  // Read back: move 0's transit-out ends where move 1's transit-in starts.
+  const world::PlanFile back = toPlanFile(t, group);
+  ASSERT_EQ(back.plan.moves.size(), 2u);
+  EXPECT_TRUE(back.plan.moves[0].transitOut.back().isApprox(
+      back.plan.moves[1].transitIn.front(), 1e-12));
+  EXPECT_TRUE(back.plan.moves[1].transitOut.back().isApprox(home, 1e-12));
+}
+
 TEST(TimingLimits, TheScalesApplyAndMustBeInZeroToOne) {
   const robot::JointLimits joints =
       robot::JointLimits::load(setup().model(), setup().planningFile());

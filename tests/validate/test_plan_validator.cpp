@@ -355,6 +355,24 @@ TEST(PlanValidator, RejectsAGapBetweenSegments) {
   EXPECT_TRUE(contains(v.reason, "ends") && contains(v.reason, "away from home")) << v.message();
 }
 
+// A transit-out may end, and the next transit-in start, away from home (core/plan.hpp): the
+// arm's way from one place to the next pick is checked as one path; a gap in it is not allowed.
+TEST(PlanValidator, AcceptsTheTransitBetweenMovesAwayFromHomeButNotAGap) {
+  const Fixture& f = fixture();
+  Plan p = f.plan;
+  // Home becomes the first waypoint of move 1's transit-in instead of move 0's last.
+  p.moves[0].transitOut.pop_back();
+  p.moves[1].transitIn.insert(p.moves[1].transitIn.begin(), p.moves[0].transitOut.back());
+  EXPECT_TRUE(f.validate(p).valid()) << f.validate(p).violation->message();
+  p.moves[1].transitIn.front()[0] += 0.001;
+  const Violation v = violationOf(f.validate(p));
+  EXPECT_EQ(v.move, 1);
+  EXPECT_EQ(v.segment, Segment::TransitIn);
+  EXPECT_TRUE(contains(v.reason, "starts 0.001000 rad (joint 'arm_left_joint_1_s') away from the "
+                                 "end of the previous transit_out"))
+      << v.message();
+}
+
 TEST(PlanValidator, RejectsAHeldObjectThroughARestingOne) {
   const Fixture& f = fixture();
   // A fourth object 'd' between A0 and A1, in the way of 'a' slid away from the robot in move 0

@@ -4,8 +4,12 @@
 /// transit home -> q(from, grasp) with the arm empty, transfer q(from, grasp) -> q(to, placeGrasp)
 /// holding the object in `grasp`, transit q(to, placeGrasp) -> home. placeGrasp differs from
 /// grasp only for an axisymmetric object regrasped within a grasp class (world::GraspSet). Every
-/// move starts and ends at home, so moves compose in any order. Waypoints are joint-space
-/// configurations of the planning group (for the planar test space, the gripper's (x, y)).
+/// move a planner finds starts and ends at home, so moves compose in any order. A finished plan
+/// may join the transit between two moves: a transit-out ends where the next move's transit-in
+/// starts, not at home (the arm goes from one place to the next pick; the last phase of
+/// planners/plan_improvement.hpp). Only the first transit-in must start, and the last
+/// transit-out end, at home. Waypoints are joint-space configurations of the planning group (for
+/// the planar test space, the gripper's (x, y)).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -25,9 +29,9 @@ struct Move {
   PoseId to = kInvalidId;
   GraspId grasp = kInvalidId;       ///< the grasp at `from`, holding the object in transfer
   GraspId placeGrasp = kInvalidId;  ///< the grasp at `to`
-  JointPath transitIn;              ///< home -> q(from, grasp), arm empty
-  JointPath transfer;               ///< q(from, grasp) -> q(to, placeGrasp), holding `object`
-  JointPath transitOut;             ///< q(to, placeGrasp) -> home, arm empty
+  JointPath transitIn;   ///< home (or the previous transit-out's end) -> q(from, grasp), arm empty
+  JointPath transfer;    ///< q(from, grasp) -> q(to, placeGrasp), holding `object`
+  JointPath transitOut;  ///< q(to, placeGrasp) -> home (or the next transit-in's start), arm empty
 
   /// The same move backwards: from and to (and their grasps) swapped, segments reversed and
   /// swapped. Valid whenever this move is (the motions are the same, run backwards).

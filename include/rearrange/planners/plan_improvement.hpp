@@ -24,9 +24,15 @@
 ///    points inside two edges are joined the same way, replacing the waypoints between
 ///    (PathSimplifier::shortcutPath). The first and last edge of a transfer and the approach edge
 ///    of each transit (the straight motions between grasp and pre-grasp) are kept.
+/// 3. Transit joins. The transit-out of each move and the transit-in of the next are one path in
+///    the same arrangement with the arm empty, through home; shortened as in phase 2 (the
+///    retreat and approach edges kept), it goes from one place to the next pick without the
+///    detour: the transit-out keeps the retreat edge, the next transit-in starts at its end. The
+///    plan's arm then returns home only at the end (core/plan.hpp), and its moves no longer
+///    compose in any order, which is why this phase is the last.
 /// Every change keeps the plan executable from the same start to the same goal, so the plan
 /// improved so far is returned whenever the termination condition says stop. The first phase
-/// stops at `arrangementShare` of the budget so the second always gets time.
+/// stops at `arrangementShare` of the budget so the others always get time.
 ///
 /// @par External documentation
 /// R. Geraerts, M. H. Overmars, "Creating High-quality Paths for Motion Planning", IJRR 2007
@@ -130,68 +136,98 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
   }
 }
 
+/// Shortens waypoints lo..hi of `path` (a segment of `move`, the arm holding move.object if
+/// `holding`, objects resting at `poses`) as phase 2 of the file comment says, drawing from `rng`.
+inline void shortenPath(ManipulationSpace& space, const Move& move, bool holding, JointPath& path,
+                        std::size_t lo, std::size_t hi, const std::vector<PoseId>& poses,
+                        Rng& rng, const ImproveOptions& options, const Termination& termination,
+                        ImproveReport& report) {
+  const double patience = options.motionAttemptsPerWaypoint * static_cast<double>(path.size());
+  for (double failures = 0; failures < patience && hi >= lo + 2;) {
+    if (termination.shouldStop()) return;
+    std::size_t i = lo + rng.index(hi - lo + 1), j = lo + rng.index(hi - lo + 1);
+    if (i > j) std::swap(i, j);
+    if (j < i + 2) continue;
+    ++report.motionChecks;
+    if (!space.motionClear(move, holding, path[i], path[j], poses)) {
+      failures += 1;
+      continue;
+    }
+    path.erase(path.begin() + static_cast<std::ptrdiff_t>(i + 1),
+               path.begin() + static_cast<std::ptrdiff_t>(j));
+    report.waypointsRemoved += j - i - 1;
+    hi -= j - i - 1;
+    failures = 0;
+  }
+  // Then points inside edges i -> i+1 and j -> j+1 (OMPL's shortcutPath): the corners
+  // between them go even where no two waypoints see each other.
+  for (double failures = 0; failures < patience && hi >= lo + 3;) {
+    if (termination.shouldStop()) return;
+    std::size_t i = lo + rng.index(hi - lo), j = lo + rng.index(hi - lo);
+    if (i > j) std::swap(i, j);
+    if (j < i + 2) {
+      failures += 1;
+      continue;
+    }
+    const Eigen::VectorXd a = path[i] + rng.uniform01() * (path[i + 1] - path[i]);
+    const Eigen::VectorXd b = path[j] + rng.uniform01() * (path[j + 1] - path[j]);
+    ++report.motionChecks;
+    if (!space.motionClear(move, holding, a, b, poses)) {
+      failures += 1;
+      continue;
+    }
+    path.erase(path.begin() + static_cast<std::ptrdiff_t>(i + 1),
+               path.begin() + static_cast<std::ptrdiff_t>(j + 1));
+    path.insert(path.begin() + static_cast<std::ptrdiff_t>(i + 1), {a, b});
+    report.waypointsRemoved += j - i - 2;
+    hi -= j - i - 2;
+    failures = 0;
+  }
+}
+
 /// Phase 2 of the file comment on `moves` (executable from `start`), drawing from `rng`.
 inline void shortcutMotions(ManipulationSpace& space, const Arrangement& start,
                             std::vector<Move>& moves, Rng& rng, const ImproveOptions& options,
                             const Termination& termination, ImproveReport& report) {
   Arrangement at = start;
   for (Move& move : moves) {
-    std::vector<PoseId> others = otherPoses(at, move.object);
-    // Waypoints lo..hi of a segment may be joined: a segment's approach edges are kept.
-    const auto shorten = [&](JointPath& path, bool holding, std::size_t lo, std::size_t hi,
-                             const std::vector<PoseId>& poses) {
-      const double patience = options.motionAttemptsPerWaypoint * static_cast<double>(path.size());
-      for (double failures = 0; failures < patience && hi >= lo + 2;) {
-        if (termination.shouldStop()) return;
-        std::size_t i = lo + rng.index(hi - lo + 1), j = lo + rng.index(hi - lo + 1);
-        if (i > j) std::swap(i, j);
-        if (j < i + 2) continue;
-        ++report.motionChecks;
-        if (!space.motionClear(move, holding, path[i], path[j], poses)) {
-          failures += 1;
-          continue;
-        }
-        path.erase(path.begin() + static_cast<std::ptrdiff_t>(i + 1),
-                   path.begin() + static_cast<std::ptrdiff_t>(j));
-        report.waypointsRemoved += j - i - 1;
-        hi -= j - i - 1;
-        failures = 0;
-      }
-      // Then points inside edges i -> i+1 and j -> j+1 (OMPL's shortcutPath): the corners
-      // between them go even where no two waypoints see each other.
-      for (double failures = 0; failures < patience && hi >= lo + 3;) {
-        if (termination.shouldStop()) return;
-        std::size_t i = lo + rng.index(hi - lo), j = lo + rng.index(hi - lo);
-        if (i > j) std::swap(i, j);
-        if (j < i + 2) {
-          failures += 1;
-          continue;
-        }
-        const Eigen::VectorXd a = path[i] + rng.uniform01() * (path[i + 1] - path[i]);
-        const Eigen::VectorXd b = path[j] + rng.uniform01() * (path[j + 1] - path[j]);
-        ++report.motionChecks;
-        if (!space.motionClear(move, holding, a, b, poses)) {
-          failures += 1;
-          continue;
-        }
-        path.erase(path.begin() + static_cast<std::ptrdiff_t>(i + 1),
-                   path.begin() + static_cast<std::ptrdiff_t>(j + 1));
-        path.insert(path.begin() + static_cast<std::ptrdiff_t>(i + 1), {a, b});
-        report.waypointsRemoved += j - i - 2;
-        hi -= j - i - 2;
-        failures = 0;
-      }
+    std::vector<PoseId> poses = otherPoses(at, move.object);
+    const auto shorten = [&](JointPath& path, bool holding, std::size_t lo, std::size_t hi) {
+      shortenPath(space, move, holding, path, lo, hi, poses, rng, options, termination, report);
     };
-    std::vector<PoseId> withOwn = others;
-    withOwn.push_back(move.from);
-    if (move.transitIn.size() >= 3)
-      shorten(move.transitIn, false, 0, move.transitIn.size() - 2, withOwn);
-    if (move.transfer.size() >= 4)
-      shorten(move.transfer, true, 1, move.transfer.size() - 2, others);
-    withOwn.back() = move.to;
-    if (move.transitOut.size() >= 3)
-      shorten(move.transitOut, false, 1, move.transitOut.size() - 1, withOwn);
+    // A segment's approach edges are kept.
+    poses.push_back(move.from);
+    if (move.transitIn.size() >= 3) shorten(move.transitIn, false, 0, move.transitIn.size() - 2);
+    poses.pop_back();
+    if (move.transfer.size() >= 4) shorten(move.transfer, true, 1, move.transfer.size() - 2);
+    poses.push_back(move.to);
+    if (move.transitOut.size() >= 3) shorten(move.transitOut, false, 1, move.transitOut.size() - 1);
     at[move.object] = move.to;
+  }
+}
+
+/// Phase 3 of the file comment on `moves` (executable from `start`), drawing from `rng`: the
+/// transit between two moves no longer returns home.
+inline void joinTransits(ManipulationSpace& space, const Arrangement& start,
+                         std::vector<Move>& moves, Rng& rng, const ImproveOptions& options,
+                         const Termination& termination, ImproveReport& report) {
+  Arrangement at = start;
+  for (std::size_t m = 0; m + 1 < moves.size(); ++m) {
+    Move& before = moves[m];
+    Move& after = moves[m + 1];
+    at[before.object] = before.to;
+    if (termination.shouldStop()) return;
+    if (before.transitOut.size() < 2 || after.transitIn.size() < 2) continue;
+    // One path in the arrangement between the moves, the arm empty: its first edge (the retreat
+    // from the place) and its last (the approach to the pick) are kept.
+    JointPath path = before.transitOut;
+    path.insert(path.end(), after.transitIn.begin() + 1, after.transitIn.end());
+    const JointPath through = path;
+    shortenPath(space, before, false, path, 1, path.size() - 2, otherPoses(at, kInvalidId), rng,
+                options, termination, report);
+    if (path == through) continue;
+    before.transitOut.assign(path.begin(), path.begin() + 2);
+    after.transitIn.assign(path.begin() + 1, path.end());
   }
 }
 
@@ -208,6 +244,7 @@ inline Plan improvePlan(ManipulationSpace& space, Primitive& shortcut, const Arr
   shortcutArrangements(space, shortcut, start, moves,
                        budget.withTimeLimit(options.arrangementShare * options.seconds), report);
   shortcutMotions(space, start, moves, rng, options, budget, report);
+  joinTransits(space, start, moves, rng, options, budget, report);
   return Plan{std::move(moves)};
 }
 

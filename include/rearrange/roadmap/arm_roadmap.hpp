@@ -7,9 +7,14 @@
 ///
 /// Pose pool: world::PosePool::generate() with a reachability test. A pose is reachable iff some
 /// grasp allowed on its support region has
-///   - a grasp configuration q(pose, g): IK of X_WG = X_WO X_OG, seeded with q_home (so the
-///     solution nearest home is preferred), valid for the planning checker and clear of the
-///     object itself (inflated by the margin: the open gripper has clearance around it);
+///   - a grasp configuration q(pose, g): IK of X_WG = X_WO X_OG, valid for the planning checker
+///     and clear of the object itself (inflated by the margin: the open gripper has clearance
+///     around it), seeded first with the reference configurations of g nearest the pose
+///     (GraspSeeds), then with q_home. The references cover the region on a grid, each solved
+///     from its solved neighbour's: neighbouring poses get solutions on the same IK branch, so
+///     the transfer between two of them is short in joint space. Seeded from home alone, a
+///     redundant arm's solver lands on a different branch from pose to pose (transfers of 3 rad
+///     per joint for 10 cm on the shelf);
 ///   - a pre-grasp configuration: IK of X_WP = Translation(0, 0, approachLift) X_WO X_OP (the
 ///     grasp set's retreat, raised a little so that the held object leaves its support as it
 ///     retreats), seeded with q(pose, g), within kMaxApproachJump of it (the same IK branch),
@@ -90,13 +95,41 @@ struct GraspConfiguration {
   Eigen::VectorXd preGrasp;  ///< the TCP at X_WO X_OP (rad)
 };
 
+/// Spacing of the reference placements of GraspSeeds (m).
+inline constexpr double kGraspSeedSpacing = 0.1;
+/// Distinct IK solutions sought for a grasp configuration (and a reference); the one nearest
+/// the first seed is kept, so that a seed on one branch is not left for another, preferring
+/// those at least kGraspLimitMargin (rad) inside every joint limit.
+inline constexpr int kGraspIkSolutions = 3;
+inline constexpr double kGraspLimitMargin = 0.15;
+
+/// Reference grasp configurations of one object type on one support region: at placements on a
+/// grid of kGraspSeedSpacing over the region (yaw 0), a valid IK solution per grasp allowed
+/// there. Solved from the region's centre outwards, each seeded with the solution of the same
+/// grasp at the nearest placement solved before, then with home, keeping the solution nearest
+/// the first seed (at the centre: nearest home): one IK branch per grasp across the region
+/// wherever the arm allows it. (Seeding each grasp at the centre with the previous grasp's
+/// solution as well put the whole region on one branch, but far from home: on the tabletop the
+/// searches from home then labelled three times as many edges.)
+struct GraspSeeds {
+  std::vector<Eigen::Vector2d> points;          ///< world (x, y) of the placements
+  std::vector<std::vector<Eigen::VectorXd>> q;  ///< [point][grasp]; empty where none was found
+
+  /// Solves the references of `type` on `region`.
+  /// @throws Error(InvalidArgument) for an unknown type or region.
+  static GraspSeeds solve(const collision::ArmWorld& setup, TypeId type, int region,
+                          const ArmRoadmapOptions& options);
+  /// The solution of grasp g at the placement nearest world (x, y) that has one (empty if none).
+  Eigen::VectorXd nearest(const Eigen::Vector2d& xy, GraspId g) const;
+};
+
 /// The grasp configurations of an object of `type` resting at X_WO on support region `region`,
-/// one per grasp allowed there that passes the tests of the file comment, by increasing grasp.
+/// one per grasp allowed there that passes the tests of the file comment, by increasing grasp;
+/// `seeds` the references of (type, region).
 /// @throws Error(InvalidArgument) for an unknown type or region.
-std::vector<GraspConfiguration> solveGraspConfigurations(const collision::ArmWorld& setup,
-                                                         TypeId type, const Eigen::Isometry3d& X_WO,
-                                                         int region,
-                                                         const ArmRoadmapOptions& options);
+std::vector<GraspConfiguration> solveGraspConfigurations(
+    const collision::ArmWorld& setup, TypeId type, const Eigen::Isometry3d& X_WO, int region,
+    const ArmRoadmapOptions& options, const GraspSeeds& seeds);
 
 /// Build statistics (seconds are wall time).
 struct ArmRoadmapStats {

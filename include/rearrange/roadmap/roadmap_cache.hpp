@@ -49,7 +49,7 @@ namespace rearrange::roadmap {
 class RoadmapCache {
  public:
   /// Version of both file formats (and of the algorithms that fill them).
-  static constexpr std::uint32_t kFormatVersion = 4;
+  static constexpr std::uint32_t kFormatVersion = 5;
 
   /// A cache of the environment `key` in `directory` (created on the first save).
   /// `log` receives the reports of rejected files (the CLI prints them on stderr).

@@ -11,8 +11,9 @@
 /// The plan's path is the piecewise-linear joint-space path the PlanValidator replays. The
 /// trajectory follows the path model of Kunz and Stilman, "Time-optimal trajectory generation
 /// for path following with bounded acceleration and velocity" (RSS 2012):
-/// - the path is cut into stretches at every segment end (home, attach, detach): the arm is at
-///   rest there;
+/// - the path is cut into stretches at every attach and detach and at its two ends: the arm is
+///   at rest there (from a place to the next pick, through home or along the joined transits of
+///   core/plan.hpp, it does not stop);
 /// - within a stretch, consecutive edges whose directions differ by less than
 ///   kCollinearTolerance form one straight piece (its interior waypoints are passed exactly,
 ///   except those an arc cuts off);
@@ -152,8 +153,8 @@ inline constexpr double kBlendTolerance = 1e-6;
 inline constexpr char kTimeParameterization[] =
     "straight pieces joined by circular blends passing at most blend_deviation from the corners "
     "(Kunz and Stilman 2012 path), constant speed through each blend and time-optimal trapezoids "
-    "between (not their exact phase-plane integration): at rest at home, attach and detach, and "
-    "at every corner with blend_deviation 0";
+    "between (not their exact phase-plane integration): at rest at the start, attach, detach and "
+    "the end, and at every corner with blend_deviation 0";
 
 /// @brief The time-optimal motion over a distance from an entry speed to an exit speed with
 /// bounded speed and acceleration: accelerate at the limit, cruise at the speed limit,

@@ -13,9 +13,10 @@
 ///   - the place: the object at `to` rests on a support surface, touches no static obstacle and
 ///     overlaps no resting object (placement cylinders, world::Scene::objectsOverlap());
 ///   - every segment has waypoints of the group's dimension, finite and within the joint limits;
-///   - the segments join: transit-in starts at home, its end is the transfer's start, the
-///     transfer's end is transit-out's start, and transit-out ends at home (per joint, within
-///     ValidatorOptions::joinTolerance);
+///   - the segments join: transit-in starts where the arm is (home for the first move, else
+///     where the previous transit-out ended: core/plan.hpp), its end is the transfer's start, the
+///     transfer's end is transit-out's start, and the last move's transit-out ends at home (per
+///     joint, within ValidatorOptions::joinTolerance);
 ///   - forward kinematics of the transfer's first and last waypoints gives the TCP at
 ///     X_WO(from) X_OG(grasp) and X_WO(to) X_OG(grasp) (position and orientation tolerances);
 ///   - every segment, interpolated linearly in joint space so that no joint moves more than

@@ -21,6 +21,8 @@
 ///   ]
 /// }
 /// @endcode
+/// Between two moves the transit-out may end, and the next transit-in start, away from home
+/// (a joined transit, core/plan.hpp).
 /// Pose ids refer to the pose pool of the problem's scene (generated, then the problem's poses
 /// added by Problem::toInstance()); the transforms recorded beside them let checkPlanMatches()
 /// detect a pool that differs. Every waypoint of a plan has the same dimension.
