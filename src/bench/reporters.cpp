@@ -20,6 +20,7 @@
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
 #include "rearrange/world/json_text.hpp"
+#include "world/json_reader.hpp"
 
 namespace rearrange::bench {
 namespace {
@@ -253,12 +254,18 @@ std::string runsToJson(const std::vector<RunRecord>& records,
 
 namespace {
 
+// A member that must be there (nlohmann's at() would say "[json.exception.out_of_range.403]").
+const nlohmann::json& member(const nlohmann::json& object, const char* key) {
+  if (!object.contains(key)) throw std::domain_error(std::string(key) + ": missing");
+  return object.at(key);
+}
+
 // Checked fields of runs.json: nlohmann's get<int>() reads 4294967298 as 2 and 2.7 as 2, and
 // get<std::uint64_t>() reads -1 as 2^64 - 1, so a count must be an integer in its type's range
 // (at least `minimum`) and a time a finite number of seconds >= 0.
 template <typename T>
 T integerField(const nlohmann::json& object, const char* key, T minimum = 0) {
-  const nlohmann::json& value = object.at(key);
+  const nlohmann::json& value = member(object, key);
   const auto bad = [&](const std::string& why) {
     return std::domain_error(std::string(key) + ": " + world::jsonText(value) + " " + why);
   };
@@ -271,22 +278,54 @@ T integerField(const nlohmann::json& object, const char* key, T minimum = 0) {
 }
 
 double secondsField(const nlohmann::json& object, const char* key) {
-  const nlohmann::json& value = object.at(key);
+  const nlohmann::json& value = member(object, key);
   if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0)
     throw std::domain_error(std::string(key) + ": " + world::jsonText(value) +
                             " is not a number of seconds >= 0");
   return value.get<double>();
 }
 
+bool booleanField(const nlohmann::json& object, const char* key) {
+  const nlohmann::json& value = member(object, key);
+  if (!value.is_boolean())
+    throw std::domain_error(std::string(key) + ": " + world::jsonText(value) + " is not a boolean");
+  return value.get<bool>();
+}
+
+// Text of the file that ends up in the reports (summary.md, runs.csv, the OMPL logs) and on the
+// terminal: it may be empty, but never hold a control character or bytes that are not UTF-8 (a
+// runs.json this program wrote never does; a forged one could drive the terminal or break a
+// report's lines).
+std::string textField(const nlohmann::json& object, const char* key) {
+  const nlohmann::json& value = member(object, key);
+  if (!value.is_string())
+    throw std::domain_error(std::string(key) + ": " + world::jsonText(value) + " is not a string");
+  const std::string text = value.get<std::string>();
+  if (printable(text) != text)
+    throw std::domain_error(std::string(key) + ": '" + printable(text) +
+                            "' holds a control character or bytes that are not UTF-8");
+  return text;
+}
+
+// One of `names` (a label the reports print as it is).
+std::string nameField(const nlohmann::json& object, const char* key,
+                      const std::vector<std::string>& names) {
+  const std::string text = textField(object, key);
+  if (std::find(names.begin(), names.end(), text) == names.end())
+    throw std::domain_error(std::string(key) + ": '" + text + "' is not one of " +
+                            [&] {
+                              std::string all;
+                              for (const std::string& n : names)
+                                all += (all.empty() ? "'" : ", '") + n + "'";
+                              return all;
+                            }());
+  return text;
+}
+
 }  // namespace
 
 BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorKind::Parse, source, e.what());
-  }
+  const nlohmann::json doc = world::parseJson(text, source);
   if (!doc.is_object() || !doc.contains("runs") || !doc["runs"].is_array())
     throw Error(ErrorKind::Schema, source, "expected an object with a \"runs\" array");
   BenchmarkRuns out;
@@ -294,9 +333,8 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
     try {
       for (const auto& p : doc.at("protocols")) {
         BenchmarkProtocol protocol;
-        protocol.version = p.at("version").get<std::string>();
-        protocol.commit = p.contains("git_commit") ? p.at("git_commit").get<std::string>()
-                                                   : std::string("unknown");
+        protocol.version = textField(p, "version");
+        protocol.commit = p.contains("git_commit") ? textField(p, "git_commit") : "unknown";
         protocol.seed = integerField<std::uint64_t>(p, "seed");
         protocol.timeLimit = secondsField(p, "time_limit");
         protocol.workLimit = integerField<std::uint64_t>(p, "work_limit");
@@ -315,29 +353,30 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
   for (const auto& row : doc["runs"]) {
     try {
       RunRecord r;
-      r.env = row.at("env").get<std::string>();
+      r.env = textField(row, "env");
       r.objects = integerField<int>(row, "objects", 1);
-      r.method = row.at("method").get<std::string>();
+      r.method = textField(row, "method");
       // Files from before the option existed: every MCR query was greedy.
       r.mcr = row.contains("mcr")
-                  ? row.at("mcr").get<std::string>()
+                  ? textField(row, "mcr")
                   : (usesMcr(r.method) ? mcr::strategyName(mcr::Strategy::Greedy) : "");
       r.run = integerField<int>(row, "run");
       r.seed = integerField<std::uint64_t>(row, "seed");
-      r.solved = row.at("solved").get<bool>();
-      r.valid = row.at("valid").get<bool>();
-      r.status = row.at("status").get<std::string>();
-      r.invalidReason = row.at("invalid_reason").get<std::string>();
+      r.solved = booleanField(row, "solved");
+      r.valid = booleanField(row, "valid");
+      r.status = nameField(row, "status", runStatusNames());
+      r.invalidReason = textField(row, "invalid_reason");
       r.seconds = secondsField(row, "seconds");
       r.timeLimit = secondsField(row, "time_limit");
       r.overrun = secondsField(row, "overrun");
       r.moves = integerField<int>(row, "moves");
       // Files from before plan improvement: the first solution was the plan, nothing timed.
-      r.firstSeconds = row.value("first_seconds", r.seconds);
-      r.firstMoves = row.value("first_moves", r.moves);
-      r.movesReference = row.value("moves_reference", 0);
-      r.movesReferenceExact = row.value("moves_reference_exact", true);
-      r.duration = row.value("duration", 0.0);
+      r.firstSeconds = row.contains("first_seconds") ? secondsField(row, "first_seconds") : r.seconds;
+      r.firstMoves = row.contains("first_moves") ? integerField<int>(row, "first_moves") : r.moves;
+      r.movesReference = row.contains("moves_reference") ? integerField<int>(row, "moves_reference") : 0;
+      r.movesReferenceExact = !row.contains("moves_reference_exact") ||
+                              booleanField(row, "moves_reference_exact");
+      r.duration = row.contains("duration") ? secondsField(row, "duration") : 0.0;
       r.primitiveCalls = integerField<std::uint64_t>(row, "primitive_calls");
       r.primitiveSeconds = secondsField(row, "primitive_seconds");
       r.iterations = integerField<std::uint64_t>(row, "iterations");
@@ -345,7 +384,9 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       r.goalTreeSize = integerField<std::uint64_t>(row, "goal_tree_size");
       r.queries = integerField<std::uint64_t>(row, "queries");
       r.nodesExpanded = integerField<std::uint64_t>(row, "nodes_expanded");
-      r.planDigest = row.at("plan_digest").get<std::string>();
+      r.planDigest = textField(row, "plan_digest");
+      if (r.planDigest.find_first_not_of("0123456789abcdef") != std::string::npos)
+        throw std::domain_error("plan_digest: '" + r.planDigest + "' is not hexadecimal");
       out.records.push_back(std::move(r));
     } catch (const std::exception& e) {  // nlohmann's errors and the checks above
       throw Error(ErrorKind::Schema, source, "runs[" + std::to_string(index) + "]: " + e.what());

@@ -133,7 +133,7 @@ std::vector<RunRecord> runBenchmark(
         // A run stopped by its work cap is not a timeout: say which limit ended it.
         if (status == PlannerStatus::Timeout && request.workLimit > 0 &&
             termination.work() >= request.workLimit)
-          rec.status = "work limit";
+          rec.status = kWorkLimitStatus;
         const PlannerData data = planner->data();
         rec.iterations = data.iterations;
         rec.startTreeSize = data.startTreeSize;

@@ -212,7 +212,8 @@ GraspSeeds GraspSeeds::solve(const collision::ArmWorld& setup, TypeId type, int 
   out.q.resize(out.points.size());
   for (std::size_t p = 0; p < out.points.size(); ++p) {
     out.q[p].resize(set.size());
-    const Eigen::Isometry3d X_WO = world::makePlacement(out.points[p].x(), out.points[p].y(), r.z);
+    const Eigen::Isometry3d X_WO =
+        world::makePlacement(out.points[p].x(), out.points[p].y(), r.z, r.yaw);
     for (GraspId g : allowed) {
       std::vector<robot::GroupConfiguration> starts;
       if (Eigen::VectorXd near = out.nearest(out.points[p], g); near.size())
@@ -233,6 +234,15 @@ GraspSeeds GraspSeeds::solve(const collision::ArmWorld& setup, TypeId type, int 
     }
   }
   return out;
+}
+
+const GraspSeeds& ArmRoadmap::graspSeeds(const collision::ArmWorld& setup, TypeId type,
+                                        int region, const ArmRoadmapOptions& options) {
+  const auto key = std::pair{type, region};
+  auto found = seeds.find(key);
+  if (found == seeds.end())
+    found = seeds.emplace(key, GraspSeeds::solve(setup, type, region, options)).first;
+  return found->second;
 }
 
 Eigen::VectorXd GraspSeeds::nearest(const Eigen::Vector2d& xy, GraspId g) const {
@@ -316,21 +326,25 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
   const world::PosePool candidates = world::PosePool::generate(setup.scenePtr());
   say(log,
       "pose pool: solving grasp IK for " + std::to_string(candidates.size()) + " candidate poses");
-  // The seeds of every (type, region), each solved once.
+  // The references of every (type, region), each solved once.
   const world::Scene& scene = setup.scene();
-  std::vector<std::vector<GraspSeeds>> seeds(scene.types.size());
-  for (std::size_t t = 0; t < scene.types.size(); ++t)
-    for (std::size_t r = 0; r < scene.regions.size(); ++r)
-      seeds[t].push_back(
-          GraspSeeds::solve(setup, static_cast<TypeId>(t), static_cast<int>(r), options));
+  const std::size_t regions = scene.regions.size();
+  std::vector<GraspSeeds> seeds(scene.types.size() * regions);
+  parallelFor(seeds.size(), options.threads, [&](std::size_t i) {
+    seeds[i] = GraspSeeds::solve(setup, static_cast<TypeId>(i / regions),
+                                 static_cast<int>(i % regions), options);
+  });
   std::vector<std::vector<GraspConfiguration>> solved(candidates.size());
   parallelFor(candidates.size(), options.threads, [&](std::size_t i) {
     const auto id = static_cast<PoseId>(i);
     solved[i] = solveGraspConfigurations(
         setup, candidates.type(id), candidates.X_WO(id), candidates.region(id), options,
-        seeds[static_cast<std::size_t>(candidates.type(id))]
-             [static_cast<std::size_t>(candidates.region(id))]);
+        seeds[static_cast<std::size_t>(candidates.type(id)) * regions +
+              static_cast<std::size_t>(candidates.region(id))]);
   });
+  for (std::size_t i = 0; i < seeds.size(); ++i)
+    roadmap->seeds.emplace(std::pair{static_cast<TypeId>(i / regions), static_cast<int>(i % regions)},
+                           std::move(seeds[i]));
   roadmap->pool =
       world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
         const PoseId id = candidates.findPose(type, X_WO);
@@ -462,7 +476,7 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
   std::vector<GraspConfiguration> configs;
   if (region >= 0 && scene.obstacleHit(type, placement) < 0 && placement.isApprox(X_WO, 1e-9)) {
     configs = solveGraspConfigurations(setup, type, placement, region, options,
-                                       GraspSeeds::solve(setup, type, region, options));
+                                       roadmap.graspSeeds(setup, type, region, options));
     if (configs.empty())
       throw Error(ErrorKind::Unreachable, "pose",
                   "no grasp of object type '" + setup.scene().type(type).name + "' at (" +
@@ -474,7 +488,7 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
   roadmap.grasps.resize(pool.size());
   if (configs.empty()) {
     configs = solveGraspConfigurations(setup, type, pool.X_WO(id), pool.region(id), options,
-                                       GraspSeeds::solve(setup, type, pool.region(id), options));
+                                       roadmap.graspSeeds(setup, type, pool.region(id), options));
     if (configs.empty())
       throw Error(ErrorKind::Unreachable, "pose",
                   "pose " + std::to_string(id) + " has no reachable grasp");

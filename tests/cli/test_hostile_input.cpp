@@ -547,6 +547,40 @@ TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
   }
 }
 
+TEST_F(HostileInput, ARunsFileIsReadLikeEveryOtherJsonFile) {
+  // Before: runs.json had its own parser: a duplicate key went unnoticed ("last one wins"), a
+  // missing field said "[json.exception.out_of_range.403] key 'status' not found", and a status
+  // or reason with an escape sequence reached the terminal and summary.md as it was.
+  const std::string good = bench::runsToJson({planarRun()}, {someProtocol()});
+  const auto refused = [&](const std::string& name, std::string text,
+                           std::vector<std::string> expected) {
+    const std::string folder = dir_.file(name);
+    fs::create_directories(folder);
+    std::ofstream(folder + "/runs.json") << text;
+    expected.insert(expected.begin(), folder + "/runs.json");
+    expectRefused({"runs.json: " + name, {"bench", "merge", folder, "--out", "{dir}/m"}, expected});
+  };
+  std::string duplicate = good;
+  duplicate.insert(duplicate.find("\"seed\""), "\"seed\": 7, ");
+  refused("duplicate", duplicate, {"duplicate key 'seed'"});
+  nlohmann::json runs = nlohmann::json::parse(good);
+  runs["runs"][0].erase("status");
+  refused("missing", runs.dump(1), {"runs[0]: status: missing"});
+  runs = nlohmann::json::parse(good);
+  runs["runs"][0]["status"] = "solved\u001b[2J";
+  refused("escape", runs.dump(1), {"runs[0]: status:", "holds a control character"});
+  runs["runs"][0]["status"] = "done";
+  refused("status", runs.dump(1), {"runs[0]: status: 'done' is not one of", "'timeout'"});
+  runs = nlohmann::json::parse(good);
+  runs["runs"][0]["invalid_reason"] = "a\nINVALID PLAN: forged";
+  refused("reason", runs.dump(1), {"runs[0]: invalid_reason: 'a\\nINVALID PLAN: forged'"});
+  runs = nlohmann::json::parse(good);
+  runs["runs"][0]["plan_digest"] = "../x";
+  refused("digest", runs.dump(1), {"runs[0]: plan_digest: '../x' is not hexadecimal"});
+  refused("deep", "{\"runs\": " + std::string(300, '[') + std::string(300, ']') + "}",
+          {"nested more than 256 deep"});
+}
+
 TEST_F(HostileInput, NamesFromARunsFileNeverBecomePaths) {
   // Before: `bench merge` named the OMPL logs (and plots) after each run's env, so an env of
   // "<dir>/victim" replaced <dir>/victim-k2.log by rename, and "../victim" wrote beside --out.

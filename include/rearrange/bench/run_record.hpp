@@ -7,7 +7,22 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/planners/task_planner.hpp"
+
 namespace rearrange::bench {
+
+/// RunRecord::status of a run its work limit stopped (the planner itself reports a timeout).
+inline constexpr char kWorkLimitStatus[] = "work limit";
+
+/// Every RunRecord::status a run may hold: the planner statuses and kWorkLimitStatus.
+inline std::vector<std::string> runStatusNames() {
+  std::vector<std::string> names{kWorkLimitStatus};
+  for (PlannerStatus s : {PlannerStatus::ExactSolution, PlannerStatus::Timeout,
+                          PlannerStatus::Failure, PlannerStatus::InvalidStart,
+                          PlannerStatus::InvalidGoal})
+    names.push_back(toString(s));
+  return names;
+}
 
 /// One benchmark run: environment, k, method, seed, outcome, times, counters and plan quality.
 struct RunRecord {

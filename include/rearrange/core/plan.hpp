@@ -34,7 +34,8 @@ struct Move {
   JointPath transitOut;  ///< q(to, placeGrasp) -> home (or the next transit-in's start), arm empty
 
   /// The same move backwards: from and to (and their grasps) swapped, segments reversed and
-  /// swapped. Valid whenever this move is (the motions are the same, run backwards).
+  /// swapped. Valid whenever this move is and starts and ends at home (the motions are the
+  /// same, run backwards); a joined move's reverse would start where its transit-out ended.
   Move reversed() const {
     Move r;
     r.object = object;

@@ -46,8 +46,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rearrange/collision/arm_world.hpp"
@@ -151,6 +153,13 @@ struct ArmRoadmap {
   std::vector<std::vector<GraspConfiguration>> grasps;
   LabeledGraph graph;
   ArmRoadmapStats stats;
+  /// The grasp references solved so far, by (type, region): all of them after a build, those
+  /// addRoadmapPose() needed after a load from the cache (which does not keep them).
+  std::map<std::pair<TypeId, int>, GraspSeeds> seeds;
+
+  /// The references of (type, region), solved the first time they are asked for.
+  const GraspSeeds& graspSeeds(const collision::ArmWorld& setup, TypeId type, int region,
+                               const ArmRoadmapOptions& options);
 };
 
 /// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph

@@ -132,7 +132,8 @@ class PlanarSpace final : public ManipulationSpace {
   /// ends at instance.goal. Independent of the roadmap and the label cache: every segment is
   /// sampled at a step of min(rg, smallest radius)/4 against the world, the static obstacles,
   /// the resting objects and (in transfer) the held disc; each move must start where its object
-  /// is, segments must join at home and at the grasp configurations.
+  /// is, segments must join at the grasp configurations and each transit-in where the arm is
+  /// (home for the first; core/plan.hpp), and the last transit-out end at home.
   std::optional<std::string> checkPlan(const Instance& instance, const Plan& plan) const;
 
   /// True iff no two objects of `arrangement` overlap (pose ids must be in range).

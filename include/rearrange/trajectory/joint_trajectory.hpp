@@ -131,11 +131,12 @@ struct TrajectoryOptions {
   double velocityScale = 1.0;
   /// Fraction of the acceleration limits the trajectory uses, in (0, 1].
   double accelerationScale = 1.0;
-  /// How far (rad, joint-space Euclidean, >= 0) the path may pass from an interior corner of a
-  /// segment (the file comment); 0 stops the arm at every corner.
+  /// How far (rad, joint-space Euclidean, >= 0) the path may pass from a corner between two
+  /// rests (the file comment); 0 stops the arm at every corner.
   double blendDeviation = kDefaultBlendDeviation;
   /// Moves (by index) timed with no blends, at rest at every corner: `rearrange export`'s
-  /// fallback for a move whose blends collide.
+  /// fallback for a move whose blends collide. The stretch from a place to the next pick is
+  /// one, shared by two moves: it goes without blends if either move is listed.
   std::vector<int> unblendedMoves;
 };
 

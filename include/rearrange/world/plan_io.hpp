@@ -15,13 +15,13 @@
 ///                                             // regrasp of an axisymmetric object
 ///      "from": {"pose": 17, "x": 0.6, "y": 0.1, "z": 0.8, "yaw": 0.0},
 ///      "to":   {"pose": 212, "x": 0.7, "y": 0.3, "z": 0.8, "yaw": 0.0},
-///      "transit_in":  [[q1, ..., qn], ...],   // home -> q(from, grasp), arm empty (rad)
+///      "transit_in":  [[q1, ..., qn], ...],   // home (*) -> q(from, grasp), arm empty (rad)
 ///      "transfer":    [[...], ...],           // q(from, grasp) -> q(to, place_grasp), held
-///      "transit_out": [[...], ...]}           // q(to, place_grasp) -> home
+///      "transit_out": [[...], ...]}           // q(to, place_grasp) -> home (*)
 ///   ]
 /// }
 /// @endcode
-/// Between two moves the transit-out may end, and the next transit-in start, away from home
+/// (*) Between two moves the transit-out may end, and the next transit-in start, away from home
 /// (a joined transit, core/plan.hpp).
 /// Pose ids refer to the pose pool of the problem's scene (generated, then the problem's poses
 /// added by Problem::toInstance()); the transforms recorded beside them let checkPlanMatches()

@@ -241,7 +241,7 @@
     // The legend.
     document.getElementById('title').textContent = data.title;
     var modeText = {scene: 'scene: robot at home, pose pool', problem: 'problem: objects at their starts, goals as ghosts',
-                    plan: 'plan: ' + data.moves.length + ' moves, ' + frames.duration.toFixed(1) + ' s at the velocity limits'};
+                    plan: 'plan: ' + data.moves.length + ' moves, ' + frames.duration.toFixed(1) + ' s within the velocity and acceleration limits'};
     document.getElementById('mode').textContent = modeText[data.mode] +
         (data.explain.objects.length ? '; MCR moves of the explanation' : '');
     if (data.violation) {
