@@ -293,14 +293,21 @@ bool booleanField(const nlohmann::json& object, const char* key) {
 }
 
 // Text of the file that ends up in the reports (summary.md, runs.csv, the OMPL logs) and on the
-// terminal: it may be empty, but never hold a control character or bytes that are not UTF-8 (a
-// runs.json this program wrote never does; a forged one could drive the terminal or break a
-// report's lines).
+// terminal: it may be empty, but never hold a control character or bytes that are not UTF-8, nor
+// be longer than kMaxRunText (a runs.json this program wrote never does; a forged one could drive
+// the terminal, break a report's lines, or give runs.csv a field that Python's csv module, and so
+// the plot script, refuses: its limit is 131 072 characters).
+constexpr std::size_t kMaxRunText = 4096;
+
 std::string textField(const nlohmann::json& object, const char* key) {
   const nlohmann::json& value = member(object, key);
   if (!value.is_string())
     throw std::domain_error(std::string(key) + ": " + world::jsonText(value) + " is not a string");
   const std::string text = value.get<std::string>();
+  if (text.size() > kMaxRunText)
+    throw std::domain_error(std::string(key) + ": a text of " + std::to_string(text.size()) +
+                            " bytes, more than the " + std::to_string(kMaxRunText) +
+                            " a run's text may hold");
   if (printable(text) != text)
     throw std::domain_error(std::string(key) + ": '" + printable(text) +
                             "' holds a control character or bytes that are not UTF-8");

@@ -3,6 +3,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <algorithm>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <filesystem>
 #include <map>
@@ -39,6 +40,32 @@ void appendNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& par
     appendNode(scene, *node.mChildren[c], X, scale, out);
 }
 
+namespace {
+
+/// assimp's file access with the checks of every input (core/file_io.hpp): the files a mesh
+/// names (an OBJ's mtllib, a glTF's buffers) are opened only if they are regular files within the
+/// size bound, so a FIFO among them cannot hang the loader. A file refused is one assimp cannot
+/// open: it goes on without it (an OBJ without its materials) or says so.
+class CheckedIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  bool Exists(const char* file) const override { return readable(file); }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    return readable(file) ? Assimp::DefaultIOSystem::Open(file, mode) : nullptr;
+  }
+
+ private:
+  static bool readable(const char* file) {
+    try {
+      checkInputFile(file);
+      return true;
+    } catch (const Error&) {
+      return false;
+    }
+  }
+};
+
+}  // namespace
+
 std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
                                              const Eigen::Vector3d& scale) {
   try {
@@ -47,6 +74,7 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
     throw Error(ErrorKind::MissingMesh, path, e.reason());
   }
   Assimp::Importer importer;
+  importer.SetIOHandler(new CheckedIOSystem);  // the importer owns it
   const aiScene* scene = importer.ReadFile(path, 0);
   const auto unreadable = [&] {
     return !scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE);

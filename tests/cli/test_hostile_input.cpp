@@ -575,6 +575,9 @@ TEST_F(HostileInput, ARunsFileIsReadLikeEveryOtherJsonFile) {
   runs["runs"][0]["invalid_reason"] = "a\nINVALID PLAN: forged";
   refused("reason", runs.dump(1), {"runs[0]: invalid_reason: 'a\\nINVALID PLAN: forged'"});
   runs = nlohmann::json::parse(good);
+  runs["runs"][0]["invalid_reason"] = std::string(10'000'000, 'x');
+  refused("long", runs.dump(1), {"runs[0]: invalid_reason: a text of 10000000 bytes"});
+  runs = nlohmann::json::parse(good);
   runs["runs"][0]["plan_digest"] = "../x";
   refused("digest", runs.dump(1), {"runs[0]: plan_digest: '../x' is not hexadecimal"});
   refused("deep", "{\"runs\": " + std::string(300, '[') + std::string(300, ']') + "}",

@@ -2,8 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
@@ -47,6 +54,33 @@ TEST_F(MeshFiles, LoadsAnObjTriangulatedAndScaled) {
   EXPECT_TRUE(box.max.isApprox(Eigen::Vector3d(0.5, 1.0, 2.0)));
   for (const Eigen::Vector3i& t : mesh->triangles)
     EXPECT_TRUE((t.array() >= 0).all() && (t.array() < int(mesh->vertices.size())).all());
+}
+
+// A file the mesh names is checked like the mesh: an OBJ whose mtllib is a FIFO loads without its
+// materials instead of blocking on the FIFO. (A helper thread plays the FIFO's writer if the
+// loader ever waits on it, so a regression fails here instead of hanging.)
+TEST_F(MeshFiles, AFileTheMeshNamesIsNeverOpenedIfItIsAFifo) {
+  const std::string fifo = (dir_ / "materials.mtl").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string path = write("cube.obj", std::string("mtllib materials.mtl\n") + kCubeObj);
+  std::atomic<bool> done{false}, waitedOn{false};
+  std::thread writer([&] {
+    while (!done) {
+      const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);  // succeeds iff a reader waits
+      if (fd >= 0) {
+        waitedOn = true;
+        ::close(fd);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  std::shared_ptr<const TriangleMesh> mesh;
+  EXPECT_NO_THROW(mesh = loadMesh(path));
+  done = true;
+  writer.join();
+  EXPECT_FALSE(waitedOn) << "the loader opened the FIFO";
+  ASSERT_TRUE(mesh);
+  EXPECT_EQ(mesh->triangles.size(), 12u);
 }
 
 TEST_F(MeshFiles, LoadsAnAsciiStl) {
