@@ -318,15 +318,11 @@ std::string textField(const nlohmann::json& object, const char* key) {
 std::string nameField(const nlohmann::json& object, const char* key,
                       const std::vector<std::string>& names) {
   const std::string text = textField(object, key);
-  if (std::find(names.begin(), names.end(), text) == names.end())
-    throw std::domain_error(std::string(key) + ": '" + text + "' is not one of " +
-                            [&] {
-                              std::string all;
-                              for (const std::string& n : names)
-                                all += (all.empty() ? "'" : ", '") + n + "'";
-                              return all;
-                            }());
-  return text;
+  if (std::find(names.begin(), names.end(), text) != names.end()) return text;
+  std::vector<std::string> quoted;  // statuses hold spaces ("exact solution")
+  for (const std::string& n : names) quoted.push_back("'" + n + "'");
+  throw std::domain_error(std::string(key) + ": '" + text + "' is not one of " +
+                          joinedNames(quoted));
 }
 
 }  // namespace

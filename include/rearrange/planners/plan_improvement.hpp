@@ -137,14 +137,16 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
 }
 
 /// Shortens waypoints lo..hi of `path` (a segment of `move`, the arm holding move.object if
-/// `holding`, objects resting at `poses`) as phase 2 of the file comment says, drawing from `rng`.
-inline void shortenPath(ManipulationSpace& space, const Move& move, bool holding, JointPath& path,
+/// `holding`, objects resting at `poses`) as phase 2 of the file comment says, drawing from `rng`;
+/// true iff it changed the path.
+inline bool shortenPath(ManipulationSpace& space, const Move& move, bool holding, JointPath& path,
                         std::size_t lo, std::size_t hi, const std::vector<PoseId>& poses,
                         Rng& rng, const ImproveOptions& options, const Termination& termination,
                         ImproveReport& report) {
   const double patience = options.motionAttemptsPerWaypoint * static_cast<double>(path.size());
+  bool changed = false;
   for (double failures = 0; failures < patience && hi >= lo + 2;) {
-    if (termination.shouldStop()) return;
+    if (termination.shouldStop()) return changed;
     std::size_t i = lo + rng.index(hi - lo + 1), j = lo + rng.index(hi - lo + 1);
     if (i > j) std::swap(i, j);
     if (j < i + 2) continue;
@@ -158,11 +160,12 @@ inline void shortenPath(ManipulationSpace& space, const Move& move, bool holding
     report.waypointsRemoved += j - i - 1;
     hi -= j - i - 1;
     failures = 0;
+    changed = true;
   }
   // Then points inside edges i -> i+1 and j -> j+1 (OMPL's shortcutPath): the corners
   // between them go even where no two waypoints see each other.
   for (double failures = 0; failures < patience && hi >= lo + 3;) {
-    if (termination.shouldStop()) return;
+    if (termination.shouldStop()) return changed;
     std::size_t i = lo + rng.index(hi - lo), j = lo + rng.index(hi - lo);
     if (i > j) std::swap(i, j);
     if (j < i + 2) {
@@ -182,7 +185,9 @@ inline void shortenPath(ManipulationSpace& space, const Move& move, bool holding
     report.waypointsRemoved += j - i - 2;
     hi -= j - i - 2;
     failures = 0;
+    changed = true;
   }
+  return changed;
 }
 
 /// Phase 2 of the file comment on `moves` (executable from `start`), drawing from `rng`.
@@ -222,10 +227,9 @@ inline void joinTransits(ManipulationSpace& space, const Arrangement& start,
     // from the place) and its last (the approach to the pick) are kept.
     JointPath path = before.transitOut;
     path.insert(path.end(), after.transitIn.begin() + 1, after.transitIn.end());
-    const JointPath through = path;
-    shortenPath(space, before, false, path, 1, path.size() - 2, otherPoses(at, kInvalidId), rng,
-                options, termination, report);
-    if (path == through) continue;
+    if (!shortenPath(space, before, false, path, 1, path.size() - 2, otherPoses(at, kInvalidId),
+                     rng, options, termination, report))
+      continue;
     before.transitOut.assign(path.begin(), path.begin() + 2);
     after.transitIn.assign(path.begin() + 1, path.end());
   }
