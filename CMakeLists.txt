@@ -74,65 +74,77 @@ endif()
 set(REARRANGE_GENERATED_INCLUDE "${PROJECT_BINARY_DIR}/include")
 configure_file(cmake/version.hpp.in "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp" @ONLY)
 
-# One library per layer of docs/architecture.md, each linking the layer before it. Layers without
-# sources are header-only INTERFACE libraries.
-set(REARRANGE_LAYERS core geometry world robot collision roadmap mcr space primitives planners validate trajectory viz bench)
-set(_previous "")
+# One library per layer of docs/architecture.md, linking the layers its headers and sources
+# include and the third-party libraries it uses, nothing more: the include graph is a tree with an
+# arm branch (geometry, world, robot, collision, arm) and a generic one (roadmap, mcr, space,
+# primitives, planners) that builds without FCL, assimp, urdfdom and OMPL. Layers without
+# sources are header-only INTERFACE libraries. PRIVATE libraries stay out of the public headers
+# (FCL and assimp behind geometry's sources, urdfdom and yaml-cpp behind robot's, OMPL behind
+# the arm's). rearrange_layers.json in the build folder records the declarations;
+# tests/build/check_layers.py holds them against the includes.
+set(REARRANGE_LAYERS "")
 set(REARRANGE_LAYER_TARGETS "")
-foreach(layer IN LISTS REARRANGE_LAYERS)
+set(REARRANGE_LAYER_RECORDS "")
+function(rearrange_layer layer)
+  cmake_parse_arguments(ARG "" "" "LAYERS;PUBLIC;PRIVATE" ${ARGN})
   file(GLOB_RECURSE _sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp")
   set(_target rearrange_${layer})
+  list(TRANSFORM ARG_LAYERS PREPEND rearrange_ OUTPUT_VARIABLE _layer_targets)
   if(_sources)
     add_library(${_target} STATIC ${_sources})
     set_target_properties(${_target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-    target_include_directories(${_target} PUBLIC
-      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-      $<BUILD_INTERFACE:${REARRANGE_GENERATED_INCLUDE}>
-      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    set(_scope PUBLIC)
     # Internal headers (src/<layer>/*.hpp, e.g. the FCL conversion and the JSON reader) are not
     # installed; sources include them as "<layer>/<name>.hpp".
     target_include_directories(${_target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_compile_options(${_target} PRIVATE ${REARRANGE_WARNINGS})
-    set(_scope PUBLIC)
+    target_link_libraries(${_target} PUBLIC ${_layer_targets} ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   else()
+    if(ARG_PRIVATE)
+      message(FATAL_ERROR "layer ${layer}: a header-only layer has no PRIVATE libraries")
+    endif()
     add_library(${_target} INTERFACE)
-    target_include_directories(${_target} INTERFACE
-      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-      $<BUILD_INTERFACE:${REARRANGE_GENERATED_INCLUDE}>
-      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     set(_scope INTERFACE)
+    target_link_libraries(${_target} INTERFACE ${_layer_targets} ${ARG_PUBLIC})
   endif()
+  target_include_directories(${_target} ${_scope}
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${REARRANGE_GENERATED_INCLUDE}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(${_target} ${_scope} cxx_std_17)
-  if(_previous)
-    target_link_libraries(${_target} ${_scope} ${_previous})
-  endif()
   set_target_properties(${_target} PROPERTIES EXPORT_NAME ${layer})
   add_library(rearrange::${layer} ALIAS ${_target})
-  list(APPEND REARRANGE_LAYER_TARGETS ${_target})
-  set(_previous ${_target})
-endforeach()
-
-# Third-party dependencies of each layer. PRIVATE ones stay out of the public headers (FCL and
-# assimp behind geometry's sources, urdfdom and yaml-cpp behind robot's, OMPL behind roadmap's).
-function(rearrange_layer_deps layer)
-  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE;PRIVATE_INCLUDES" ${ARGN})
-  get_target_property(_type rearrange_${layer} TYPE)
-  if(_type STREQUAL "INTERFACE_LIBRARY")
-    target_link_libraries(rearrange_${layer} INTERFACE ${ARG_PUBLIC})
-  else()
-    target_link_libraries(rearrange_${layer} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
-    target_include_directories(rearrange_${layer} PRIVATE ${ARG_PRIVATE_INCLUDES})
-  endif()
+  foreach(_list LAYERS PUBLIC PRIVATE)
+    string(JOIN "\", \"" _json_${_list} ${ARG_${_list}})
+    if(ARG_${_list})
+      set(_json_${_list} "\"${_json_${_list}}\"")
+    endif()
+  endforeach()
+  set(REARRANGE_LAYERS ${REARRANGE_LAYERS} ${layer} PARENT_SCOPE)
+  set(REARRANGE_LAYER_TARGETS ${REARRANGE_LAYER_TARGETS} ${_target} PARENT_SCOPE)
+  set(REARRANGE_LAYER_RECORDS ${REARRANGE_LAYER_RECORDS}
+    "\"${layer}\": {\"layers\": [${_json_LAYERS}], \"public\": [${_json_PUBLIC}], \"private\": [${_json_PRIVATE}]}"
+    PARENT_SCOPE)
 endfunction()
-rearrange_layer_deps(core PUBLIC Eigen3::Eigen Threads::Threads)
-rearrange_layer_deps(geometry PRIVATE fcl assimp::assimp)
-rearrange_layer_deps(collision PRIVATE fcl)
-rearrange_layer_deps(world PUBLIC nlohmann_json::nlohmann_json)
+rearrange_layer(core PUBLIC Eigen3::Eigen Threads::Threads)
+rearrange_layer(geometry LAYERS core PRIVATE fcl assimp::assimp)
+rearrange_layer(world LAYERS geometry PUBLIC nlohmann_json::nlohmann_json)
 # tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses; yaml-cpp
 # reads MoveIt's joint_limits.yaml.
-rearrange_layer_deps(robot PRIVATE urdfdom::urdfdom_model rearrange_deps::tinyxml yaml-cpp)
-rearrange_layer_deps(roadmap PRIVATE rearrange_deps::ompl)
-rearrange_layer_deps(primitives PUBLIC Boost::graph)
+rearrange_layer(robot LAYERS world PRIVATE urdfdom::urdfdom_model rearrange_deps::tinyxml yaml-cpp)
+rearrange_layer(collision LAYERS robot PRIVATE fcl)
+rearrange_layer(roadmap LAYERS core)
+rearrange_layer(mcr LAYERS roadmap)
+rearrange_layer(space LAYERS mcr)
+rearrange_layer(arm LAYERS world collision space PRIVATE rearrange_deps::ompl)
+rearrange_layer(primitives LAYERS space PUBLIC Boost::graph)
+rearrange_layer(planners LAYERS primitives)
+rearrange_layer(validate LAYERS arm)
+rearrange_layer(trajectory LAYERS validate)
+rearrange_layer(viz LAYERS trajectory)
+rearrange_layer(bench LAYERS planners trajectory)
+string(JOIN ",\n  " _records ${REARRANGE_LAYER_RECORDS})
+file(WRITE "${PROJECT_BINARY_DIR}/rearrange_layers.json" "{\n  ${_records}\n}\n")
 
 # The viewer's page assets (three.js vendored in third_party/three, the page's own script and
 # style in src/viz/page) become a generated header of string literals: pages need no data files.
@@ -162,7 +174,8 @@ target_sources(rearrange_viz PRIVATE ${_viz_header})
 target_include_directories(rearrange_viz PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 add_library(rearrange INTERFACE)
-target_link_libraries(rearrange INTERFACE rearrange_bench)
+# The whole library: the layers no other layer links.
+target_link_libraries(rearrange INTERFACE rearrange_bench rearrange_viz)
 add_library(rearrange::rearrange ALIAS rearrange)
 
 # The command-line tool.

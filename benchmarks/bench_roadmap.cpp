@@ -9,8 +9,8 @@
 
 #include <iostream>
 
-#include "rearrange/roadmap/roadmap_cache.hpp"
-#include "rearrange/space/arm_space.hpp"
+#include "rearrange/arm/arm_space.hpp"
+#include "rearrange/arm/roadmap_cache.hpp"
 
 namespace rearrange {
 namespace {
@@ -133,12 +133,12 @@ BENCHMARK(BM_McrMoveShelf12Warm)->Unit(benchmark::kMillisecond);
 
 void BM_CacheLoad(benchmark::State& state) {
   ArmSpace& space = shelf();
-  const roadmap::RoadmapCache cache(
-      roadmap::RoadmapCache::defaultDirectory(),
-      roadmap::RoadmapCache::environmentKey(space.setup(), space.roadmapOptions()));
+  const arm::RoadmapCache cache(
+      arm::RoadmapCache::defaultDirectory(),
+      arm::RoadmapCache::environmentKey(space.setup(), space.roadmapOptions()));
   std::size_t vertices = 0;
   for (auto _ : state) {
-    const std::unique_ptr<roadmap::ArmRoadmap> loaded = cache.loadRoadmap(space.setup());
+    const std::unique_ptr<arm::ArmRoadmap> loaded = cache.loadRoadmap(space.setup());
     if (!loaded) {
       state.SkipWithError("no cached roadmap");
       break;

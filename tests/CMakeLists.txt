@@ -8,8 +8,8 @@ file(GLOB_RECURSE REARRANGE_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOUR
 # sanitized stage of scripts/test.sh excludes their tests and, with REARRANGE_SKIP_ARM_TESTS,
 # does not build them either. Keep in step with the -E/-LE filters there.
 set(REARRANGE_ARM_TEST_TARGETS
-  bench_test_arm_benchmark_environment bench_test_arm_move_queries roadmap_test_arm_labels roadmap_test_arm_roadmap robot_test_cmd_robot
-  space_test_arm_space validate_test_solve_validate_cli)
+  bench_test_arm_benchmark_environment bench_test_arm_move_queries arm_test_arm_labels arm_test_arm_roadmap robot_test_cmd_robot
+  arm_test_arm_space validate_test_solve_validate_cli)
 foreach(source IN LISTS REARRANGE_TEST_SOURCES)
   get_filename_component(name ${source} NAME_WE)
   get_filename_component(dir ${source} DIRECTORY)
@@ -59,6 +59,12 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/ompl_statistics_test.py
             $<TARGET_FILE:rearrange_cli>)
   set_tests_properties(bench.ompl_statistics PROPERTIES LABELS "bench;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # The layer targets link what their files include, and the generic branch builds without the
+  # arm's third-party libraries (tests/build/check_layers.py).
+  add_test(NAME build.layers
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/build/check_layers.py
+            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/rearrange_layers.json)
+  set_tests_properties(build.layers PROPERTIES LABELS build TIMEOUT 60)
   # scripts/plot_bench.py draws PNG and PDF figures of a synthetic runs.csv, and its Wilson
   # intervals are right; skipped without matplotlib (python3-matplotlib).
   add_test(NAME bench.plots

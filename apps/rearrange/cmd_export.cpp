@@ -18,7 +18,7 @@
 #include "command.hpp"
 #include "numeric_options.hpp"
 #include "output_check.hpp"
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
@@ -45,8 +45,7 @@ int run(const ExportOptions& o) {
   checkOutputIsNoInput("--out", o.out, {o.problem, o.plan});
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
-  const std::shared_ptr<const collision::ArmWorld> setup =
-      collision::ArmWorld::load(problem.scene->source);
+  const std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(problem.scene->source);
   const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home());
   const validate::ValidationReport report = validator.validate(problem, file);
   // Exit 1, nothing written, saying `what` is wrong and the validator's `violation`.

@@ -9,9 +9,9 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "rearrange/arm/arm_space.hpp"
+#include "rearrange/arm/roadmap_cache.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "rearrange/roadmap/roadmap_cache.hpp"
-#include "rearrange/space/arm_space.hpp"
 #include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
@@ -21,10 +21,10 @@ struct RoadmapCommandOptions {
   std::string scene;
   std::string cacheDir;
   bool noCache = false;
-  int vertices = roadmap::ArmRoadmapOptions().vertices;
-  int neighbors = roadmap::ArmRoadmapOptions().neighbors;
-  std::uint64_t seed = roadmap::ArmRoadmapOptions().seed;
-  int threads = roadmap::ArmRoadmapOptions().threads;
+  int vertices = arm::ArmRoadmapOptions().vertices;
+  int neighbors = arm::ArmRoadmapOptions().neighbors;
+  std::uint64_t seed = arm::ArmRoadmapOptions().seed;
+  int threads = arm::ArmRoadmapOptions().threads;
   bool precomputeLabels = false;
   bool transferLabels = false;
 };
@@ -32,8 +32,7 @@ struct RoadmapCommandOptions {
 int run(const RoadmapCommandOptions& o) {
   // The cache is what this command makes: a directory it cannot write is refused up front.
   if (!o.noCache)
-    checkOutputDirectory(o.cacheDir.empty() ? roadmap::RoadmapCache::defaultDirectory()
-                                            : o.cacheDir);
+    checkOutputDirectory(o.cacheDir.empty() ? arm::RoadmapCache::defaultDirectory() : o.cacheDir);
   ArmSpaceOptions options;
   options.useCache = !o.noCache;
   options.cacheDirectory = o.cacheDir;
@@ -85,9 +84,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   addInteger(*sub, "--vertices", options->vertices, "Roadmap samples", 1, kMaxRoadmapVertices);
   addInteger(*sub, "--neighbors", options->neighbors,
              "Nearest vertices each vertex tries to join (at most " +
-                 std::to_string(roadmap::kMaxNeighbors) +
+                 std::to_string(arm::kMaxNeighbors) +
                  ": the candidate edges grow with it times every pre-grasp and retreat vertex)",
-             1, roadmap::kMaxNeighbors);
+             1, arm::kMaxNeighbors);
   addInteger(*sub, "--seed", options->seed, "Seed of every random choice");
   addInteger(*sub, "--threads", options->threads, "Worker threads", 1, 1024);
   sub->add_flag("--precompute-labels", options->precomputeLabels,

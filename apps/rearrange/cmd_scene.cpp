@@ -14,9 +14,9 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/roadmap/arm_roadmap.hpp"
 #include "rearrange/world/json_text.hpp"
 
 namespace rearrange::cli {
@@ -24,8 +24,8 @@ namespace {
 
 struct SceneCommandOptions {
   std::string scene;
-  std::uint64_t seed = roadmap::ArmRoadmapOptions().seed;
-  int threads = roadmap::ArmRoadmapOptions().threads;
+  std::uint64_t seed = arm::ArmRoadmapOptions().seed;
+  int threads = arm::ArmRoadmapOptions().threads;
 };
 
 std::string describe(const geometry::Shape& s) {
@@ -61,7 +61,7 @@ std::string xyz(const Eigen::Vector3d& p) {
 
 int run(const SceneCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const std::shared_ptr<const collision::ArmWorld> setup = collision::ArmWorld::load(o.scene);
+  const std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(o.scene);
   const world::Scene& scene = setup->scene();
   std::cout << "scene " << printable(scene.name.empty() ? o.scene : scene.name) << "\n";
   std::cout << "robot " << printable(setup->model().source()) << " (planning "
@@ -98,10 +98,10 @@ int run(const SceneCommandOptions& o) {
     }
   }
 
-  roadmap::ArmRoadmapOptions options;
+  arm::ArmRoadmapOptions options;
   options.seed = o.seed;
   options.threads = o.threads;
-  const std::unique_ptr<roadmap::ArmRoadmap> pool = roadmap::buildArmPosePool(
+  const std::unique_ptr<arm::ArmRoadmap> pool = arm::buildArmPosePool(
       *setup, options, [](const std::string& line) { std::cerr << printable(line) << std::endl; });
   std::size_t grasps = 0, topReachable = 0;
   for (const auto& perPose : pool->grasps) grasps += perPose.size();
@@ -115,7 +115,7 @@ int run(const SceneCommandOptions& o) {
     for (PoseId p = 0; p < static_cast<PoseId>(pool->pool.size()); ++p) {
       if (pool->pool.region(p) != static_cast<int>(r)) continue;
       bool top = false;
-      for (const roadmap::GraspConfiguration& g : pool->grasps[p])
+      for (const arm::GraspConfiguration& g : pool->grasps[p])
         top |= setup->graspSet(pool->pool.type(p)).grasp(g.grasp).kind == world::GraspKind::Top;
       topReachable += top ? 1 : 0;
       const Eigen::Vector3d xyzW = pool->pool.X_WO(p).translation();

@@ -10,7 +10,7 @@
 
 #include "command.hpp"
 #include "numeric_options.hpp"
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
@@ -29,8 +29,7 @@ int run(const ValidateOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
-  const std::shared_ptr<const collision::ArmWorld> setup =
-      collision::ArmWorld::load(problem.scene->source);
+  const std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(problem.scene->source);
   validate::ValidatorOptions options;
   options.maxJointStep = o.maxJointStep;
   const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home(),

@@ -20,7 +20,7 @@
 #include "numeric_options.hpp"
 #include "output_check.hpp"
 #include "problem_environment.hpp"
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
@@ -70,7 +70,7 @@ int run(const ViewOptions& o) {
   view.fps = o.fps;
   std::unique_ptr<ArmSpace> space;                    // scene mode
   std::optional<ProblemEnvironment> environment;      // --explain
-  std::shared_ptr<const collision::ArmWorld> setup;     // problem and plan modes
+  std::shared_ptr<const arm::ArmWorld> setup;         // problem and plan modes
   std::optional<world::Problem> problem;
   std::optional<trajectory::JointTrajectory> timed;
   std::string violation;  // the plan's first violation, if any
@@ -80,7 +80,7 @@ int run(const ViewOptions& o) {
     options.roadmap.vertices = o.input.vertices;
     options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
     space = ArmSpace::load(input, options);
-    const collision::ArmWorld& s = space->setup();
+    const arm::ArmWorld& s = space->setup();
     view.setup = &s;
     // Every candidate of the pool, reachable or not: the pool without its reachability test.
     const world::PosePool candidates = world::PosePool::generate(s.scenePtr());
@@ -114,7 +114,7 @@ int run(const ViewOptions& o) {
     view.cycles = explanation.cycles;
   } else {
     problem.emplace(world::Problem::load(input));
-    setup = collision::ArmWorld::load(problem->scene->source);
+    setup = arm::ArmWorld::load(problem->scene->source);
     view.setup = setup.get();
     view.problem = &*problem;
     if (!o.plan.empty()) {

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "numeric_options.hpp"
+#include "rearrange/arm/arm_space.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/space/arm_space.hpp"
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::cli {
@@ -27,7 +27,7 @@ inline constexpr std::size_t kLazyLabelShare = 3;
 struct ProblemArguments {
   std::string problem;
   std::string cacheDir;
-  int vertices = roadmap::ArmRoadmapOptions().vertices;
+  int vertices = arm::ArmRoadmapOptions().vertices;
   bool precompute = false;
 
   /// Adds the positional problem file, --cache-dir, --vertices and --precompute to `command`.
@@ -100,7 +100,7 @@ inline ProblemEnvironment loadProblemEnvironment(
 /// Keeps in the cache what the searches labelled (nothing to do if they labelled nothing).
 inline void keepComputedLabels(const ProblemEnvironment& env) {
   if (env.space->labels().labelsComputed() == 0) return;
-  const roadmap::ProgressLog log = [](const std::string& line) {
+  const arm::ProgressLog log = [](const std::string& line) {
     std::cerr << printable(line) << std::endl;
   };
   if (const std::size_t saved = env.space->saveComputedLabels(log))

@@ -4,8 +4,8 @@
 #include <chrono>
 #include <iostream>
 
+#include "rearrange/arm/arm_space.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/space/arm_space.hpp"
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::bench {

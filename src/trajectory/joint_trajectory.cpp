@@ -185,7 +185,7 @@ TimingLimits timingLimits(const robot::PlanningGroup& group, const robot::JointL
   return scaled;
 }
 
-TimingLimits timingLimits(const collision::ArmWorld& world, const TrajectoryOptions& options) {
+TimingLimits timingLimits(const arm::ArmWorld& world, const TrajectoryOptions& options) {
   return timingLimits(world.group(), robot::JointLimits::load(world.model(), world.planningFile()),
                       options);
 }
@@ -367,7 +367,7 @@ double planDuration(const Plan& plan, const TimingLimits& limits, double blendDe
   return duration;
 }
 
-JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Problem& problem,
+JointTrajectory makeTrajectory(const arm::ArmWorld& setup, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options) {
   const robot::RobotModel& model = setup.model();
   const robot::PlanningGroup& group = setup.group();

@@ -104,7 +104,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
   if (!in.setup) throw Error(ErrorKind::InvalidArgument, "viewer", "no robot setup");
   if (in.trajectory && !in.problem)
     throw Error(ErrorKind::InvalidArgument, "viewer", "a trajectory needs its problem");
-  const collision::ArmWorld& setup = *in.setup;
+  const arm::ArmWorld& setup = *in.setup;
   const world::Scene& scene = setup.scene();
   const robot::RobotModel& model = setup.model();
   const robot::PlanningGroup& group = setup.group();

@@ -14,13 +14,13 @@
 #include <sstream>
 #include <string>
 
-#include "support/cli_run.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
+#include "support/cli_run.hpp"
 
 namespace rearrange::testing {
 namespace {
@@ -70,7 +70,7 @@ class ExportCli : public ::testing::Test {
   static validate::ValidationReport replayed(const trajectory::JointTrajectory& t,
                                              const std::string& problemFile = kProblem) {
     const world::Problem problem = world::Problem::load(problemFile);
-    const auto setup = collision::ArmWorld::load(problem.scene->source);
+    const auto setup = arm::ArmWorld::load(problem.scene->source);
     const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(),
                                             setup->home());
     return validator.validate(problem, trajectory::toPlanFile(t, setup->group()));
@@ -85,7 +85,7 @@ bool ExportCli::solved_ = false;
 TEST_F(ExportCli, TheTrajectoryReadBackIsAValidPlan) {
   const trajectory::JointTrajectory t = exported("swap.trajectory.json");
   const world::Problem problem = world::Problem::load(kProblem);
-  const auto setup = collision::ArmWorld::load(problem.scene->source);
+  const auto setup = arm::ArmWorld::load(problem.scene->source);
   const world::PlanFile original = world::readPlan(plan());
   const world::PlanFile back = trajectory::toPlanFile(t, setup->group());
   ASSERT_EQ(back.plan.moves.size(), original.plan.moves.size());
@@ -117,7 +117,7 @@ TEST_F(ExportCli, TheTrajectoryReadBackIsAValidPlan) {
 TEST_F(ExportCli, EveryJointIsNamedAndTheMotionStaysWithinBothLimits) {
   const trajectory::JointTrajectory t = exported("limits.trajectory.json");
   const world::Problem problem = world::Problem::load(kProblem);
-  const auto setup = collision::ArmWorld::load(problem.scene->source);
+  const auto setup = arm::ArmWorld::load(problem.scene->source);
   const robot::RobotModel& model = setup->model();
   std::set<std::string> named(t.jointNames.begin(), t.jointNames.end());
   named.insert(t.fixedJoints.begin(), t.fixedJoints.end());

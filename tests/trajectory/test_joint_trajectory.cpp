@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 
 namespace rearrange::trajectory {
@@ -21,8 +21,8 @@ namespace {
 
 const std::string kData = REARRANGE_DATA_DIR;
 
-const collision::ArmWorld& setup() {
-  static const auto s = collision::ArmWorld::load(kData + "/scenes/shelf.json");
+const arm::ArmWorld& setup() {
+  static const auto s = arm::ArmWorld::load(kData + "/scenes/shelf.json");
   return *s;
 }
 

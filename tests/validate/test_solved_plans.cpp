@@ -1,7 +1,7 @@
 // The PlanValidator on plans the planners made: plan files written by `rearrange solve` (mRS and
 // fmRS on the 4-object tabletop example, BiRRT(fmRS) on the 4-object shelf and the non-monotone
 // shelf swap) are replayed against their problem files with the validator built from the scene
-// alone (collision::ArmWorld: robot, exact checker, home), and corrupted copies are rejected where
+// alone (arm::ArmWorld: robot, exact checker, home), and corrupted copies are rejected where
 // the corruption is.
 //
 // The plans in tests/validate/data were made with
@@ -13,7 +13,7 @@
 
 #include <string>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/plan_io.hpp"
@@ -25,7 +25,7 @@ namespace {
 struct Solved {
   world::Problem problem;
   world::PlanFile file;
-  std::shared_ptr<const collision::ArmWorld> setup;
+  std::shared_ptr<const arm::ArmWorld> setup;
   std::optional<PlanValidator> validator;
 
   Solved(const std::string& problemName, const std::string& method)
@@ -33,7 +33,7 @@ struct Solved {
                                      ".json")),
         file(world::readPlan(std::string(REARRANGE_TEST_DIR) + "/validate/data/" + problemName +
                              "." + method + ".plan.json")),
-        setup(collision::ArmWorld::load(problem.scene->source)) {
+        setup(arm::ArmWorld::load(problem.scene->source)) {
     validator.emplace(setup->scenePtr(), setup->exactChecker(), setup->home());
   }
 

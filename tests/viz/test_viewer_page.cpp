@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/viz/viewer_page.hpp"
 #include "support/page_data.hpp"
 
@@ -80,7 +80,7 @@ TEST(ObjectColour, DistinctAndSaturated) {
 TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
   const world::Problem problem =
       world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
-  const auto setup = collision::ArmWorld::load(problem.scene->source);
+  const auto setup = arm::ArmWorld::load(problem.scene->source);
   ViewerInput input;
   input.title = "swap";
   input.setup = setup.get();
@@ -122,7 +122,7 @@ TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
 TEST(ViewerData, NamesThatLookLikeMarkupStayInsideTheDataScript) {
   const world::Problem problem =
       world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
-  const auto setup = collision::ArmWorld::load(problem.scene->source);
+  const auto setup = arm::ArmWorld::load(problem.scene->source);
   ViewerInput input;
   input.title = "</script><script>alert(1)</script>";
   input.setup = setup.get();

@@ -2,7 +2,7 @@
 /// @file
 /// The arm benchmark environments of docs/benchmarks.md on ArmSpace: `grid@tabletop`, its larger
 /// variant, `grid@shelf`, our deep shelf, and beer, each on its scene `data/scenes/<name>.json`,
-/// built or loaded from the disk cache by ArmSpace::load() (space/arm_space.hpp).
+/// built or loaded from the disk cache by ArmSpace::load() (arm/arm_space.hpp).
 ///
 /// Instances (deterministic in (k, seed); the same for every method):
 ///   - tabletop, tabletop-large: k random starts among the table poses a top grasp reaches, at
@@ -29,10 +29,10 @@
 #include <utility>
 #include <vector>
 
+#include "rearrange/arm/arm_space.hpp"
 #include "rearrange/bench/environment.hpp"
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/instance_generator.hpp"
-#include "rearrange/space/arm_space.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/validate/plan_validator.hpp"
 

@@ -110,8 +110,8 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/ids.hpp"
-#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/robot/joint_limits.hpp"
 #include "rearrange/validate/plan_validator.hpp"
@@ -245,7 +245,7 @@ TimingLimits timingLimits(const robot::PlanningGroup& group, const robot::JointL
 /// The limits makeTrajectory() times `world`'s plans with: robot::JointLimits::load() of its
 /// robot and planning file, scaled.
 /// @throws Error as timingLimits() above and robot::JointLimits::load().
-TimingLimits timingLimits(const collision::ArmWorld& world, const TrajectoryOptions& options = {});
+TimingLimits timingLimits(const arm::ArmWorld& world, const TrajectoryOptions& options = {});
 
 /// The duration (s) of the arm motion of `plan` timed as makeTrajectory() does with this blend
 /// deviation (the file comment), without building the trajectory. It does not check the blends
@@ -311,7 +311,7 @@ struct JointTrajectory {
 ///         Error(Mismatch, file.source, ...) for a plan of another problem, a move whose object
 ///         is not in the problem or whose grasp is not of its type, or waypoints of another
 ///         dimension than the group's.
-JointTrajectory makeTrajectory(const collision::ArmWorld& setup, const world::Problem& problem,
+JointTrajectory makeTrajectory(const arm::ArmWorld& setup, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options = {});
 
 /// The group configuration (robot::PlanningGroup joint order) of `point`.

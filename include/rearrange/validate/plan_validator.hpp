@@ -45,7 +45,7 @@
 #include <string>
 #include <vector>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/collision/collision_checker.hpp"
 #include "rearrange/collision/prepared_shape.hpp"
 #include "rearrange/core/instance.hpp"
@@ -69,7 +69,7 @@ struct ValidatorOptions {
   /// Largest change of any joint between two consecutive checked states (rad). The default moves
   /// no point of the SDA10F arm (a held object included) more than about 1.5 mm per joint, several
   /// times finer than the roadmap's 8 mm workspace resolution.
-  double maxJointStep = collision::ArmWorld::kExactJointStep;
+  double maxJointStep = arm::ArmWorld::kExactJointStep;
   /// The range maxJointStep may take (rad). Below 1e-5 a replay would check millions of states
   /// per segment for no gain; above 0.01 it would check less finely than the planner moved
   /// (a validator must never be made to check less than the plan needs).

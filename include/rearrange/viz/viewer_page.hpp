@@ -53,10 +53,10 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/geometry/shape.hpp"
-#include "rearrange/collision/arm_world.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -104,7 +104,7 @@ struct ExplainedObject {
 /// mode: both.
 struct ViewerInput {
   std::string title;
-  const collision::ArmWorld* setup = nullptr;
+  const arm::ArmWorld* setup = nullptr;
   const world::Problem* problem = nullptr;
   const trajectory::JointTrajectory* trajectory = nullptr;
   std::vector<PoolPose> pool;

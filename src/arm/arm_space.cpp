@@ -1,4 +1,4 @@
-#include "rearrange/space/arm_space.hpp"
+#include "rearrange/arm/arm_space.hpp"
 
 #include <algorithm>
 #include <deque>
@@ -9,9 +9,9 @@
 
 namespace rearrange {
 
-ArmSpace::ArmSpace(std::shared_ptr<const collision::ArmWorld> setup,
-                   std::unique_ptr<roadmap::ArmRoadmap> roadmap, roadmap::ArmRoadmapOptions options,
-                   std::optional<roadmap::RoadmapCache> cache)
+ArmSpace::ArmSpace(std::shared_ptr<const arm::ArmWorld> setup,
+                   std::unique_ptr<arm::ArmRoadmap> roadmap, arm::ArmRoadmapOptions options,
+                   std::optional<arm::RoadmapCache> cache)
     : setup_(std::move(setup)),
       roadmap_(std::move(roadmap)),
       options_(options),
@@ -21,7 +21,7 @@ ArmSpace::ArmSpace(std::shared_ptr<const collision::ArmWorld> setup,
   if (roadmap_->graph.home() == kInvalidId)
     throw Error(ErrorKind::InvalidArgument, "ArmSpace", "the roadmap has no home vertex");
   if (!roadmap_->graph.finalized()) roadmap_->graph.finalize();
-  labels_ = std::make_unique<roadmap::ArmLabels>(setup_, roadmap_->graph, roadmap_->pool);
+  labels_ = std::make_unique<arm::ArmLabels>(setup_, roadmap_->graph, roadmap_->pool);
   baseEdges_ = roadmap_->graph.edgeCount();
   basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
   baseModes_ = labels_->usedModes();
@@ -90,9 +90,9 @@ Eigen::Vector2d ArmSpace::posePosition(PoseId pose) const {
   return roadmap_->pool.X_WO(pose).translation().head<2>();
 }
 
-const roadmap::GraspConfiguration* ArmSpace::graspConfiguration(PoseId pose, GraspId grasp) const {
+const arm::GraspConfiguration* ArmSpace::graspConfiguration(PoseId pose, GraspId grasp) const {
   checkPose(pose, "ArmSpace::graspConfiguration");
-  for (const roadmap::GraspConfiguration& g : roadmap_->grasps[static_cast<std::size_t>(pose)])
+  for (const arm::GraspConfiguration& g : roadmap_->grasps[static_cast<std::size_t>(pose)])
     if (g.grasp == grasp) return &g;
   return nullptr;
 }
@@ -112,7 +112,7 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                     std::to_string(pool.type(query.to)));
   // The bound on labelling on request (setLazyLabelLimit()) obeys this query's termination.
   struct Scope {
-    roadmap::ArmLabels& labels;
+    arm::ArmLabels& labels;
     ~Scope() { labels.setLazyTermination(nullptr); }
   } scope{*labels_};
   labels_->setLazyTermination(&termination);
@@ -225,7 +225,7 @@ VertexId ArmSpace::vertexAt(const Eigen::VectorXd& q) {
 
 PoseId ArmSpace::addPose(TypeId type, const Eigen::Isometry3d& X_WO) {
   const std::size_t before = poseCount();
-  const PoseId id = roadmap::addRoadmapPose(*roadmap_, *setup_, options_, type, X_WO);
+  const PoseId id = arm::addRoadmapPose(*roadmap_, *setup_, options_, type, X_WO);
   if (poseCount() != before) updateReachable();
   return id;
 }
@@ -269,11 +269,11 @@ Instance ArmSpace::instance(const world::Problem& problem) {
   return out;
 }
 
-std::size_t ArmSpace::precomputeLabels(bool transfer, const roadmap::ProgressLog& log) {
+std::size_t ArmSpace::precomputeLabels(bool transfer, const arm::ProgressLog& log) {
   return labels_->precompute(transfer, options_.threads, log);
 }
 
-void ArmSpace::setLabelCache(std::optional<roadmap::RoadmapCache> cache) {
+void ArmSpace::setLabelCache(std::optional<arm::RoadmapCache> cache) {
   cache_ = std::move(cache);
   baseEdges_ = roadmap_->graph.edgeCount();
   basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
@@ -296,15 +296,15 @@ bool ArmSpace::environmentLabelled() const {
   return true;
 }
 
-ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const roadmap::ProgressLog& log) {
+ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const arm::ProgressLog& log) {
   return labelPoses(log, LabelPass::AddedPoses);
 }
 
-ArmSpace::AddedLabels ArmSpace::labelEnvironmentAndAddedPoses(const roadmap::ProgressLog& log) {
+ArmSpace::AddedLabels ArmSpace::labelEnvironmentAndAddedPoses(const arm::ProgressLog& log) {
   return labelPoses(log, LabelPass::Everything);
 }
 
-ArmSpace::AddedLabels ArmSpace::loadAddedPoseLabels(const roadmap::ProgressLog& log) {
+ArmSpace::AddedLabels ArmSpace::loadAddedPoseLabels(const arm::ProgressLog& log) {
   return labelPoses(log, LabelPass::None);
 }
 
@@ -313,22 +313,21 @@ bool ArmSpace::posesAdded() const {
          roadmap_->graph.edgeCount() != baseEdges_;
 }
 
-std::optional<roadmap::RoadmapCache> ArmSpace::addedPoseCache(
-    const roadmap::ProgressLog& log) const {
+std::optional<arm::RoadmapCache> ArmSpace::addedPoseCache(const arm::ProgressLog& log) const {
   if (!cache_ || !posesAdded()) return std::nullopt;
-  return roadmap::RoadmapCache(
-      cache_->directory(),
-      roadmap::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_), log);
+  return arm::RoadmapCache(cache_->directory(),
+                           arm::RoadmapCache::labelsKey(cache_->key(), roadmap_->pool, basePoses_),
+                           log);
 }
 
-ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, LabelPass pass) {
+ArmSpace::AddedLabels ArmSpace::labelPoses(const arm::ProgressLog& log, LabelPass pass) {
   AddedLabels out;
   const std::size_t edges = roadmap_->graph.edgeCount();
   const auto poses = static_cast<PoseId>(roadmap_->pool.size());
   // Whether the environment's labels are all known, as far as this pass is concerned.
   const bool environmentDone = pass != LabelPass::Everything || environmentLabelled();
   if (!posesAdded() && environmentDone) return out;
-  const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log);
+  const std::optional<arm::RoadmapCache> added = addedPoseCache(log);
   if (added) out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
   if (pass == LabelPass::None) return out;
   // The base edges' cached labels are extended to the added poses; the edges the added poses
@@ -344,14 +343,14 @@ ArmSpace::AddedLabels ArmSpace::labelPoses(const roadmap::ProgressLog& log, Labe
   return out;
 }
 
-std::size_t ArmSpace::saveComputedLabels(const roadmap::ProgressLog& log) {
+std::size_t ArmSpace::saveComputedLabels(const arm::ProgressLog& log) {
   if (!cache_) return 0;
   // Another solve of this scene may have saved labels since this one loaded the files: written
   // whole, they keep those only if they are read back first.
-  constexpr auto merge = roadmap::RoadmapCache::Merge::MissingOnly;
+  constexpr auto merge = arm::RoadmapCache::Merge::MissingOnly;
   const std::size_t edges = roadmap_->graph.edgeCount();
   const auto poses = static_cast<PoseId>(roadmap_->pool.size());
-  const std::optional<roadmap::RoadmapCache> added = addedPoseCache(log);
+  const std::optional<arm::RoadmapCache> added = addedPoseCache(log);
   cache_->loadLabels(*labels_, baseEdges_, basePoses_, merge);
   if (added) added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses, merge);
   const std::size_t saved = saveLabels();

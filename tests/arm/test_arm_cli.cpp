@@ -9,7 +9,7 @@
 #include "support/arm_test_scene.hpp"
 #include "support/cli_run.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 namespace {
 
 using testing::CliRun;
@@ -97,4 +97,4 @@ TEST(CmdRoadmap, BadFilesExitWithCode2) {
 }
 
 }  // namespace
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

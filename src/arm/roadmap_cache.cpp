@@ -1,4 +1,4 @@
-#include "rearrange/roadmap/roadmap_cache.hpp"
+#include "rearrange/arm/roadmap_cache.hpp"
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -20,7 +20,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 namespace {
 
@@ -102,22 +102,22 @@ std::string hex(std::uint64_t v) {
 /// are added together with their approach edge (LabeledGraph::addGrasp()).
 struct GraphRecord {
   int dimension = 0;
-  std::vector<VertexKind> kinds;
+  std::vector<roadmap::VertexKind> kinds;
   std::vector<PoseId> poses;
   std::vector<GraspId> grasps;
   std::vector<Eigen::VectorXd> configurations;
   std::vector<std::pair<VertexId, VertexId>> edges;
 
-  void replay(LabeledGraph& graph) const {
+  void replay(roadmap::LabeledGraph& graph) const {
     const auto vertexCount = static_cast<VertexId>(kinds.size());
     VertexId next = 0;
     auto addUpTo = [&](VertexId last) {
       for (; next <= last; ++next) {
         switch (kinds[next]) {
-          case VertexKind::Roadmap:
+          case roadmap::VertexKind::Roadmap:
             graph.addVertex(configurations[next]);
             break;
-          case VertexKind::Home:
+          case roadmap::VertexKind::Home:
             graph.setHome(configurations[next]);
             break;
           default:
@@ -129,12 +129,12 @@ struct GraphRecord {
       const auto [a, b] = edges[e];
       if (a < 0 || b < 0 || a >= vertexCount || b >= vertexCount || a == b)
         throw Corrupt{"an edge is out of range"};
-      const bool approach = kinds[b] == VertexKind::Grasp && a == b + 1 &&
-                            kinds[a] == VertexKind::PreGrasp && b >= next && poses[a] == poses[b] &&
-                            grasps[a] == grasps[b];
+      const bool approach = kinds[b] == roadmap::VertexKind::Grasp && a == b + 1 &&
+                            kinds[a] == roadmap::VertexKind::PreGrasp && b >= next &&
+                            poses[a] == poses[b] && grasps[a] == grasps[b];
       if (approach) {
         addUpTo(b - 1);
-        const GraspVertices g =
+        const roadmap::GraspVertices g =
             graph.addGrasp(poses[b], grasps[b], configurations[b], configurations[a]);
         next = a + 1;
         if (g.vertex != b || g.approach != static_cast<EdgeId>(e))
@@ -186,7 +186,7 @@ std::string RoadmapCache::defaultDirectory() {
   return ".rearrange-cache";
 }
 
-std::uint64_t RoadmapCache::environmentKey(const collision::ArmWorld& setup,
+std::uint64_t RoadmapCache::environmentKey(const arm::ArmWorld& setup,
                                            const ArmRoadmapOptions& options) {
   Fnv1a h;
   h.str("rearrange arm environment").u64(kFormatVersion);
@@ -211,7 +211,9 @@ std::uint64_t RoadmapCache::environmentKey(const collision::ArmWorld& setup,
       .f64(options.biasSigma)
       .u64(static_cast<std::uint64_t>(options.ikAttempts));
   h.u64(options.seed).f64(options.approachLift).f64(kMaxApproachJump).u64(kApproachRefinement);
-  h.f64(kGraspSeedSpacing).u64(static_cast<std::uint64_t>(kGraspIkSolutions)).f64(kGraspLimitMargin);
+  h.f64(kGraspSeedSpacing)
+      .u64(static_cast<std::uint64_t>(kGraspIkSolutions))
+      .f64(kGraspLimitMargin);
   h.u64(static_cast<std::uint64_t>(options.retreatSteps))
       .f64(options.retreatStep)
       .f64(options.retreatLift);
@@ -348,7 +350,7 @@ bool RoadmapCache::writeFile(const std::string& path, const char* magic,
 bool RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   Writer w;
   const world::PosePool& pool = roadmap.pool;
-  const LabeledGraph& graph = roadmap.graph;
+  const roadmap::LabeledGraph& graph = roadmap.graph;
   w.put<std::uint64_t>(pool.size());
   for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
     const Eigen::Vector3d t = pool.X_WO(p).translation();
@@ -387,7 +389,7 @@ bool RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   return writeFile(roadmapPath(), kRoadmapMagic, w.bytes());
 }
 
-std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const collision::ArmWorld& setup) const {
+std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const arm::ArmWorld& setup) const {
   std::string payload;
   if (!readPayload(roadmapPath(), kRoadmapMagic, payload)) return nullptr;
   try {
@@ -439,13 +441,13 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const collision::ArmWorld&
     const std::uint64_t vertexCount = r.count(1 + 2 * sizeof(std::int32_t) + sizeof(double) * dof);
     for (std::uint64_t v = 0; v < vertexCount; ++v) {
       const auto kind = r.get<std::uint8_t>();
-      if (kind > static_cast<std::uint8_t>(VertexKind::Grasp))
+      if (kind > static_cast<std::uint8_t>(roadmap::VertexKind::Grasp))
         throw Corrupt{"an unknown vertex kind"};
-      graph.kinds.push_back(static_cast<VertexKind>(kind));
+      graph.kinds.push_back(static_cast<roadmap::VertexKind>(kind));
       graph.poses.push_back(r.get<PoseId>());
       graph.grasps.push_back(r.get<GraspId>());
       graph.configurations.push_back(r.vector(dof));
-      if (graph.kinds.back() >= VertexKind::PreGrasp &&
+      if (graph.kinds.back() >= roadmap::VertexKind::PreGrasp &&
           (graph.poses.back() < 0 || static_cast<std::uint64_t>(graph.poses.back()) >= poseCount))
         throw Corrupt{"a grasp vertex of an unknown pose"};
     }
@@ -475,7 +477,7 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const collision::ArmWorld&
 
 namespace {
 
-void putMode(Writer& w, const LabelMode& mode) {
+void putMode(Writer& w, const roadmap::LabelMode& mode) {
   w.put<std::uint8_t>(static_cast<std::uint8_t>(mode.kind));
   w.put<TypeId>(mode.heldType);
   w.put<GraspId>(mode.grasp);
@@ -502,18 +504,19 @@ void putRecords(Writer& w, const std::vector<LabelRecord>& records) {
   }
 }
 
-LabelMode getMode(Reader& r, const std::vector<LabelMode>& modes) {
+roadmap::LabelMode getMode(Reader& r, const std::vector<roadmap::LabelMode>& modes) {
   const auto kind = r.get<std::uint8_t>();
   const auto type = r.get<TypeId>();
   const auto grasp = r.get<GraspId>();
-  const LabelMode mode = kind == 0 ? LabelMode::transit() : LabelMode::transfer(type, grasp);
+  const roadmap::LabelMode mode =
+      kind == 0 ? roadmap::LabelMode::transit() : roadmap::LabelMode::transfer(type, grasp);
   if (kind > 1 || std::find(modes.begin(), modes.end(), mode) == modes.end())
     throw Corrupt{"an unknown label mode"};
   return mode;
 }
 
 /// Records of edges [edgeBegin, edgeEnd) in `modes` with labels among poses [poseBegin, poseEnd).
-std::vector<LabelRecord> getRecords(Reader& r, const std::vector<LabelMode>& modes,
+std::vector<LabelRecord> getRecords(Reader& r, const std::vector<roadmap::LabelMode>& modes,
                                     std::size_t edgeBegin, std::size_t edgeEnd, PoseId poseBegin,
                                     PoseId poseEnd) {
   std::vector<LabelRecord> records(r.count(kRecordSize));
@@ -580,8 +583,8 @@ std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t b
   // A mode in which every base edge covers the added poses lists only the edges with labels
   // among them (the others have none); a mode the searches labelled in part lists every base
   // edge that covers them, with labels or not.
-  std::vector<LabelMode> complete;
-  for (const LabelMode& mode : labels.modes())
+  std::vector<roadmap::LabelMode> complete;
+  for (const roadmap::LabelMode& mode : labels.modes())
     if (labels.covers(mode, baseEdges, poses)) complete.push_back(mode);
   std::vector<LabelRecord> added, partial;
   for (LabelRecord& rec : labels.records(0, baseEdges, basePoses, poses)) {
@@ -597,7 +600,7 @@ std::size_t RoadmapCache::saveAddedLabels(const ArmLabels& labels, std::size_t b
   w.put<std::uint64_t>(edges);
   w.put<PoseId>(poses);
   w.put<std::uint64_t>(complete.size());
-  for (const LabelMode& mode : complete) putMode(w, mode);
+  for (const roadmap::LabelMode& mode : complete) putMode(w, mode);
   putRecords(w, added);
   putRecords(w, brought);
   putRecords(w, partial);
@@ -616,9 +619,9 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
     if (r.get<std::uint64_t>() != baseEdges || r.get<PoseId>() != basePoses ||
         r.get<std::uint64_t>() != edges || r.get<PoseId>() != poses)
       throw Corrupt{"labels of a roadmap of another size"};
-    const std::vector<LabelMode> modes = labels.modes();
-    std::vector<LabelMode> complete(r.count(1 + 2 * sizeof(std::int32_t)));
-    for (LabelMode& mode : complete) mode = getMode(r, modes);
+    const std::vector<roadmap::LabelMode> modes = labels.modes();
+    std::vector<roadmap::LabelMode> complete(r.count(1 + 2 * sizeof(std::int32_t)));
+    for (roadmap::LabelMode& mode : complete) mode = getMode(r, modes);
     const std::vector<LabelRecord> added = getRecords(r, complete, 0, baseEdges, basePoses, poses);
     const std::vector<LabelRecord> brought = getRecords(r, modes, baseEdges, edges, 0, poses);
     const std::vector<LabelRecord> partial = getRecords(r, modes, 0, baseEdges, basePoses, poses);
@@ -629,7 +632,7 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
     // Every base edge of a complete mode covers the added poses: with the listed labels, or none.
     std::size_t extended = 0;
     std::vector<std::vector<PoseId>> more(baseEdges);
-    for (const LabelMode& mode : complete) {
+    for (const roadmap::LabelMode& mode : complete) {
       for (std::vector<PoseId>& m : more) m.clear();
       for (const LabelRecord& rec : added)
         if (rec.mode == mode) more[static_cast<std::size_t>(rec.edge)] = rec.poses;
@@ -648,4 +651,4 @@ std::size_t RoadmapCache::loadAddedLabels(ArmLabels& labels, std::size_t baseEdg
   return 0;
 }
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

@@ -4,7 +4,7 @@
 /// scene (static obstacles, support regions, object types), the robot (URDF model, planning group,
 /// home configuration, allowed collisions, from the scene's planning file), two collision checkers
 /// and the grasp set of every object type: what the roadmap, the labels, the arm space and the
-/// validator all check against. ArmSpace::load (space/arm_space.hpp) builds a space on it.
+/// validator all check against. ArmSpace::load (arm/arm_space.hpp) builds a space on it.
 ///
 /// Planning is conservative (docs/architecture.md, "Performance model and caching": the cached data
 /// must be trustworthy for the validator's finer replay). Every motion is checked at discrete
@@ -20,8 +20,8 @@
 /// tests it against static obstacles lifted by collision::kHeldObjectLift, and against the
 /// inflated obstacles like the arm. At a grasp or place configuration it rests on its support
 /// surface, which the inflated support touches: the approach edges are therefore checked while
-/// the roadmap is built, holding the object against the exact obstacles (roadmap/arm_roadmap.hpp),
-/// and not again in transfer labels (roadmap/arm_labels.hpp).
+/// the roadmap is built, holding the object against the exact obstacles (arm/arm_roadmap.hpp),
+/// and not again in transfer labels (arm/arm_labels.hpp).
 ///
 /// Frames: W is the robot's root frame (the scene's world frame), O an object frame (origin at the
 /// centre of its bottom face), G the gripper's TCP frame (the planning group's tip).
@@ -43,7 +43,7 @@
 #include "rearrange/world/grasp_set.hpp"
 #include "rearrange/world/scene.hpp"
 
-namespace rearrange::collision {
+namespace rearrange::arm {
 
 /// How conservatively motions are checked.
 struct ArmWorldOptions {
@@ -192,4 +192,4 @@ class ArmWorld {
   Eigen::VectorXd reach_;
 };
 
-}  // namespace rearrange::collision
+}  // namespace rearrange::arm

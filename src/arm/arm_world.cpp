@@ -1,4 +1,4 @@
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 
-namespace rearrange::collision {
+namespace rearrange::arm {
 
 namespace {
 
@@ -302,4 +302,4 @@ void ArmWorld::heldMotionsClear(const Eigen::VectorXd& qa, const Eigen::VectorXd
   }
 }
 
-}  // namespace rearrange::collision
+}  // namespace rearrange::arm

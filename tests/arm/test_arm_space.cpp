@@ -1,4 +1,4 @@
-// Tests of ArmSpace and ArmSpace::load (space/arm_space.hpp) on the
+// Tests of ArmSpace and ArmSpace::load (arm/arm_space.hpp) on the
 // shelf with 12 objects on the 3 x 4 grid: the MCR move of a back object is labelled with the
 // objects in front of it; with those removed, a feasible move exists and a dense replay with the
 // exact collision checker finds it collision-free; moveLabels() agrees with the search, from the
@@ -15,8 +15,8 @@
 #include <optional>
 #include <sstream>
 
+#include "rearrange/arm/arm_space.hpp"
 #include "rearrange/core/error.hpp"
-#include "rearrange/space/arm_space.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/error_of.hpp"
 

@@ -1,43 +1,41 @@
-// ArmSpace::load (space/arm_space.hpp): a scene file to a ready ArmSpace through the roadmap
+// ArmSpace::load (arm/arm_space.hpp): a scene file to a ready ArmSpace through the roadmap
 // cache.
 
-#include "rearrange/space/arm_space.hpp"
+#include "rearrange/arm/arm_space.hpp"
 
 #include <chrono>
 #include <iostream>
 #include <optional>
 
-#include "rearrange/roadmap/roadmap_cache.hpp"
+#include "rearrange/arm/roadmap_cache.hpp"
 
 namespace rearrange {
 
 std::unique_ptr<ArmSpace> ArmSpace::load(const std::string& scenePath,
                                          const ArmSpaceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const roadmap::ProgressLog log = options.log;
-  const roadmap::ProgressLog report =
-      log ? log : roadmap::ProgressLog([](const std::string& line) { std::cerr << line << "\n"; });
+  const arm::ProgressLog log = options.log;
+  const arm::ProgressLog report =
+      log ? log : arm::ProgressLog([](const std::string& line) { std::cerr << line << "\n"; });
   auto say = [&](const std::string& line) {
     if (log) log(line);
   };
 
-  std::shared_ptr<const collision::ArmWorld> setup =
-      collision::ArmWorld::load(scenePath, options.world);
-  std::optional<roadmap::RoadmapCache> cache;
-  std::unique_ptr<roadmap::ArmRoadmap> built;
+  std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(scenePath, options.world);
+  std::optional<arm::RoadmapCache> cache;
+  std::unique_ptr<arm::ArmRoadmap> built;
   bool fromCache = false;
   if (options.useCache) {
     const std::string directory = options.cacheDirectory.empty()
-                                      ? roadmap::RoadmapCache::defaultDirectory()
+                                      ? arm::RoadmapCache::defaultDirectory()
                                       : options.cacheDirectory;
-    cache.emplace(directory, roadmap::RoadmapCache::environmentKey(*setup, options.roadmap),
-                  report);
+    cache.emplace(directory, arm::RoadmapCache::environmentKey(*setup, options.roadmap), report);
     built = cache->loadRoadmap(*setup);
     fromCache = built != nullptr;
     if (fromCache) say("cache: loaded " + cache->roadmapPath());
   }
   if (!built) {
-    built = roadmap::buildArmRoadmap(*setup, options.roadmap, log);
+    built = arm::buildArmRoadmap(*setup, options.roadmap, log);
     if (cache && cache->saveRoadmap(*built)) say("cache: saved " + cache->roadmapPath());
   }
 
@@ -45,9 +43,9 @@ std::unique_ptr<ArmSpace> ArmSpace::load(const std::string& scenePath,
   auto space = std::make_unique<ArmSpace>(setup, std::move(built), options.roadmap);
   for (const auto& [type, X_WO] : options.poses) space->addPose(type, X_WO);
   if (cache)
-    space->setLabelCache(roadmap::RoadmapCache(
+    space->setLabelCache(arm::RoadmapCache(
         cache->directory(),
-        roadmap::RoadmapCache::labelsKey(cache->key(), space->posePool(), builtPoses), report));
+        arm::RoadmapCache::labelsKey(cache->key(), space->posePool(), builtPoses), report));
   ArmSpaceInfo& info = space->info();
   info.fromCache = fromCache;
   info.cacheFile = cache ? cache->roadmapPath() : std::string();

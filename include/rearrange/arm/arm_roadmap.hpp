@@ -20,7 +20,7 @@
 ///     retreats), seeded with q(pose, g), within kMaxApproachJump of it (the same IK branch),
 ///     valid;
 ///   - a straight joint-space approach motion between the two that is valid and clear of the
-///     object at every checked state (collision::ArmWorld::motionSteps()), and valid holding the
+///     object at every checked state (arm::ArmWorld::motionSteps()), and valid holding the
 ///     object against the exact obstacles at kApproachRefinement times as many states.
 /// The (pose, grasp) -> (q_grasp, q_pregrasp) table is kept. IK draws from an Rng seeded by the
 /// roadmap seed, the placement and the grasp, so results do not depend on the order or the
@@ -52,12 +52,12 @@
 #include <utility>
 #include <vector>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/roadmap/labeled_graph.hpp"
 #include "rearrange/world/pose_pool.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 /// Receives one line of progress (the CLI prints them on stderr).
 using ProgressLog = std::function<void(const std::string&)>;
@@ -119,7 +119,7 @@ struct GraspSeeds {
 
   /// Solves the references of `type` on `region`.
   /// @throws Error(InvalidArgument) for an unknown type or region.
-  static GraspSeeds solve(const collision::ArmWorld& setup, TypeId type, int region,
+  static GraspSeeds solve(const arm::ArmWorld& setup, TypeId type, int region,
                           const ArmRoadmapOptions& options);
   /// The solution of grasp g at the placement nearest world (x, y) that has one (empty if none).
   Eigen::VectorXd nearest(const Eigen::Vector2d& xy, GraspId g) const;
@@ -129,9 +129,10 @@ struct GraspSeeds {
 /// one per grasp allowed there that passes the tests of the file comment, by increasing grasp;
 /// `seeds` the references of (type, region).
 /// @throws Error(InvalidArgument) for an unknown type or region.
-std::vector<GraspConfiguration> solveGraspConfigurations(
-    const collision::ArmWorld& setup, TypeId type, const Eigen::Isometry3d& X_WO, int region,
-    const ArmRoadmapOptions& options, const GraspSeeds& seeds);
+std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& setup, TypeId type,
+                                                         const Eigen::Isometry3d& X_WO, int region,
+                                                         const ArmRoadmapOptions& options,
+                                                         const GraspSeeds& seeds);
 
 /// Build statistics (seconds are wall time).
 struct ArmRoadmapStats {
@@ -151,21 +152,21 @@ struct ArmRoadmap {
   world::PosePool pool;
   /// Per pool pose, its grasp configurations (empty for a pose no grasp reaches).
   std::vector<std::vector<GraspConfiguration>> grasps;
-  LabeledGraph graph;
+  roadmap::LabeledGraph graph;
   ArmRoadmapStats stats;
   /// The grasp references solved so far, by (type, region): all of them after a build, those
   /// addRoadmapPose() needed after a load from the cache (which does not keep them).
   std::map<std::pair<TypeId, int>, GraspSeeds> seeds;
 
   /// The references of (type, region), solved the first time they are asked for.
-  const GraspSeeds& graspSeeds(const collision::ArmWorld& setup, TypeId type, int region,
+  const GraspSeeds& graspSeeds(const arm::ArmWorld& setup, TypeId type, int region,
                                const ArmRoadmapOptions& options);
 };
 
 /// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph
 /// is empty.
 /// @throws as buildArmRoadmap().
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& setup,
                                              const ArmRoadmapOptions& options,
                                              const ProgressLog& log = nullptr);
 
@@ -173,7 +174,7 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
 /// @throws Error(InvalidArgument, "options") for non-positive vertices, neighbors or ikAttempts,
 ///         neighbors above kMaxNeighbors, or a bias outside [0, 1]; Error as
 ///         world::PosePool::generate() does.
-std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
                                             const ArmRoadmapOptions& options,
                                             const ProgressLog& log = nullptr);
 
@@ -184,7 +185,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
 /// finalized again. Returns the existing id if the pool has the pose already.
 /// @throws Error(Unreachable, "pose") if no grasp reaches it (the pool is left unchanged), and
 ///         the errors of world::PosePool::addPose() (off every surface, touching an obstacle).
-PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& setup,
                       const ArmRoadmapOptions& options, TypeId type, const Eigen::Isometry3d& X_WO);
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

@@ -1,4 +1,4 @@
-// Tests of RoadmapCache (roadmap/roadmap_cache.hpp): a second build with the same key loads the
+// Tests of RoadmapCache (arm/roadmap_cache.hpp): a second build with the same key loads the
 // same environment; corrupt, truncated, foreign and mismatched files are reported and rejected;
 // labels are saved and loaded; the key follows the files and the options.
 
@@ -11,13 +11,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "rearrange/arm/arm_labels.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
+#include "rearrange/arm/roadmap_cache.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "rearrange/roadmap/arm_labels.hpp"
-#include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/roadmap_cache.hpp"
 #include "support/arm_test_scene.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 namespace {
 
 ArmRoadmapOptions smallOptions() {
@@ -29,11 +29,11 @@ ArmRoadmapOptions smallOptions() {
 
 struct Env {
   testing::ArmTestDir dir;
-  std::shared_ptr<const collision::ArmWorld> setup;
+  std::shared_ptr<const arm::ArmWorld> setup;
   std::unique_ptr<ArmRoadmap> built;
 
   Env() {
-    setup = collision::ArmWorld::load(dir.scene("shelf-deep", 0.1, 2));
+    setup = arm::ArmWorld::load(dir.scene("shelf-deep", 0.1, 2));
     built = buildArmRoadmap(*setup, smallOptions());
   }
   static Env& get() {
@@ -71,8 +71,8 @@ void expectEqual(const ArmRoadmap& a, const ArmRoadmap& b) {
       EXPECT_EQ(a.grasps[p][g].preGrasp, b.grasps[p][g].preGrasp);
     }
   }
-  const LabeledGraph& x = a.graph;
-  const LabeledGraph& y = b.graph;
+  const roadmap::LabeledGraph& x = a.graph;
+  const roadmap::LabeledGraph& y = b.graph;
   ASSERT_EQ(x.vertexCount(), y.vertexCount());
   ASSERT_EQ(x.edgeCount(), y.edgeCount());
   EXPECT_EQ(x.home(), y.home());
@@ -203,26 +203,26 @@ TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
 TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   const Env& env = Env::get();
   Cache c(env);
-  const LabeledGraph& graph = env.built->graph;
+  const roadmap::LabeledGraph& graph = env.built->graph;
   const auto poses = static_cast<PoseId>(env.built->pool.size());
   ArmLabels labels(env.setup, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(labels, graph.edgeCount(), poses), 0u);
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3)
-    labels.labels(e, LabelMode::transit());
-  labels.labels(0, LabelMode::transfer(0, 10));
+    labels.labels(e, roadmap::LabelMode::transit());
+  labels.labels(0, roadmap::LabelMode::transfer(0, 10));
   const std::size_t saved = c.cache.saveLabels(labels, graph.edgeCount(), poses);
   // Each labelled edge in every used mode (one pass labels them all), plus the top-grasp class
   // (0, 10) if unused.
-  const std::vector<LabelMode>& used = labels.usedModes();
+  const std::vector<roadmap::LabelMode>& used = labels.usedModes();
   const bool modeUsed =
-      std::find(used.begin(), used.end(), LabelMode::transfer(0, 10)) != used.end();
+      std::find(used.begin(), used.end(), roadmap::LabelMode::transfer(0, 10)) != used.end();
   EXPECT_EQ(saved, (graph.edgeCount() + 2) / 3 * used.size() + (modeUsed ? 0 : 1));
 
   ArmLabels fresh(env.setup, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(fresh, graph.edgeCount(), poses), saved);
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3) {
-    const EdgeLabels a = labels.labels(e, LabelMode::transit());
-    const EdgeLabels b = fresh.labels(e, LabelMode::transit());
+    const roadmap::EdgeLabels a = labels.labels(e, roadmap::LabelMode::transit());
+    const roadmap::EdgeLabels b = fresh.labels(e, roadmap::LabelMode::transit());
     EXPECT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
               std::vector<PoseId>(b.poses.begin(), b.poses.end()));
   }
@@ -242,10 +242,10 @@ TEST(RoadmapCache, ALinkInPlaceOfACacheFileIsReportedAndReplacedNotWrittenThroug
   // through: the file it named was replaced by binary labels.
   const Env& env = Env::get();
   Cache c(env);
-  const LabeledGraph& graph = env.built->graph;
+  const roadmap::LabeledGraph& graph = env.built->graph;
   const auto poses = static_cast<PoseId>(env.built->pool.size());
   ArmLabels labels(env.setup, graph, env.built->pool);
-  labels.labels(0, LabelMode::transit());
+  labels.labels(0, roadmap::LabelMode::transit());
   std::filesystem::create_directories(c.cache.directory());
   const std::string victim = c.dir.file("victim");
   std::ofstream(victim) << "precious";
@@ -316,19 +316,18 @@ TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {
   o = smallOptions();
   o.approachLift = 0.02;
   EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
-  collision::ArmWorldOptions margins;
+  arm::ArmWorldOptions margins;
   margins.margin = 0.005;
-  EXPECT_NE(
-      RoadmapCache::environmentKey(
-          *collision::ArmWorld::load(env.dir.file("shelf-deep.json"), margins), smallOptions()),
-      key);
+  EXPECT_NE(RoadmapCache::environmentKey(
+                *arm::ArmWorld::load(env.dir.file("shelf-deep.json"), margins), smallOptions()),
+            key);
   // The scene file's contents (here: one more random pose) change the key.
   testing::ArmTestDir other;
-  EXPECT_NE(RoadmapCache::environmentKey(
-                *collision::ArmWorld::load(other.scene("shelf-deep", 0.1, 3)), smallOptions()),
+  EXPECT_NE(RoadmapCache::environmentKey(*arm::ArmWorld::load(other.scene("shelf-deep", 0.1, 3)),
+                                         smallOptions()),
             key);
-  EXPECT_EQ(RoadmapCache::environmentKey(
-                *collision::ArmWorld::load(other.scene("shelf-deep", 0.1, 2)), smallOptions()),
+  EXPECT_EQ(RoadmapCache::environmentKey(*arm::ArmWorld::load(other.scene("shelf-deep", 0.1, 2)),
+                                         smallOptions()),
             key);
 }
 
@@ -346,4 +345,4 @@ TEST(RoadmapCache, DefaultDirectoryFollowsXdgCacheHome) {
 }
 
 }  // namespace
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

@@ -1,4 +1,4 @@
-#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
 
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
 
@@ -14,7 +14,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 namespace {
 
@@ -48,7 +48,7 @@ void checkOptions(const ArmRoadmapOptions& o) {
 /// True iff the approach qPre -> qGrasp is a valid motion, clear of the object at X_WO at every
 /// checked state, and valid holding the object in `grasp` against the exact obstacles at
 /// kApproachRefinement times as many states (the object slides off its support there).
-bool approachClear(const collision::ArmWorld& setup, const Eigen::VectorXd& qPre,
+bool approachClear(const arm::ArmWorld& setup, const Eigen::VectorXd& qPre,
                    const Eigen::VectorXd& qGrasp, TypeId type, GraspId grasp,
                    const Eigen::Isometry3d& X_WO) {
   if (!setup.motionValid(qPre, qGrasp)) return false;
@@ -70,7 +70,7 @@ bool approachClear(const collision::ArmWorld& setup, const Eigen::VectorXd& qPre
 
 /// Adds the pairs of `pairs` whose motion is valid (checked on `threads` threads) as edges, in
 /// increasing (smaller id, larger id) order, so the edge ids do not depend on the threads.
-void connect(LabeledGraph& graph, const collision::ArmWorld& setup,
+void connect(roadmap::LabeledGraph& graph, const arm::ArmWorld& setup,
              std::vector<std::pair<VertexId, VertexId>> pairs, int threads) {
   for (auto& p : pairs)
     if (p.first > p.second) std::swap(p.first, p.second);
@@ -86,19 +86,19 @@ void connect(LabeledGraph& graph, const collision::ArmWorld& setup,
     if (valid[i]) graph.addEdge(pairs[i].first, pairs[i].second);
 }
 
-bool joinable(VertexKind kind) { return kind != VertexKind::Grasp; }
+bool joinable(roadmap::VertexKind kind) { return kind != roadmap::VertexKind::Grasp; }
 
 /// Appends to `pairs` the pre-grasp of each grasp of `pose` paired with the pre-grasps of the
 /// same grasp at the `k` poses of its type nearest to it in the plane: sliding an object between
 /// neighbouring places without changing the grasp.
-void sameGraspPairs(const LabeledGraph& graph, const world::PosePool& pool, PoseId pose, int k,
-                    std::vector<std::pair<VertexId, VertexId>>& pairs) {
+void sameGraspPairs(const roadmap::LabeledGraph& graph, const world::PosePool& pool, PoseId pose,
+                    int k, std::vector<std::pair<VertexId, VertexId>>& pairs) {
   const Eigen::Vector2d at = pool.X_WO(pose).translation().head<2>();
-  for (const GraspVertices& g : graph.graspsAt(pose)) {
+  for (const roadmap::GraspVertices& g : graph.graspsAt(pose)) {
     std::vector<std::pair<double, VertexId>> near;
     for (PoseId other : pool.posesOfType(pool.type(pose))) {
       if (other == pose) continue;
-      for (const GraspVertices& h : graph.graspsAt(other))
+      for (const roadmap::GraspVertices& h : graph.graspsAt(other))
         if (h.grasp == g.grasp)
           near.emplace_back((pool.X_WO(other).translation().head<2>() - at).norm(), h.preGrasp);
     }
@@ -111,7 +111,7 @@ void sameGraspPairs(const LabeledGraph& graph, const world::PosePool& pool, Pose
 /// The retreat vertices behind the pre-grasp of `config` (pose `id` of `type` at X_WO): up to
 /// options.retreatSteps configurations, each retreatStep further back along the approach axis and
 /// retreatLift higher than the previous one, on its IK branch and joined to it by a valid motion.
-std::vector<Eigen::VectorXd> retreatChain(const collision::ArmWorld& setup,
+std::vector<Eigen::VectorXd> retreatChain(const arm::ArmWorld& setup,
                                           const ArmRoadmapOptions& options, PoseId id, TypeId type,
                                           const Eigen::Isometry3d& X_WO,
                                           const GraspConfiguration& config) {
@@ -144,7 +144,7 @@ std::vector<Eigen::VectorXd> retreatChain(const collision::ArmWorld& setup,
 
 /// Appends to `pairs` vertex v paired with its k nearest roadmap, home and pre-grasp vertices
 /// (brute force; for the few vertices added with a pose).
-void nearestPairs(const LabeledGraph& graph, VertexId v, int k,
+void nearestPairs(const roadmap::LabeledGraph& graph, VertexId v, int k,
                   std::vector<std::pair<VertexId, VertexId>>& pairs) {
   std::vector<std::pair<double, VertexId>> near;
   for (VertexId u = 0; u < static_cast<VertexId>(graph.vertexCount()); ++u)
@@ -186,7 +186,7 @@ void checkRegion(const world::Scene& scene, int region) {
 
 }  // namespace
 
-GraspSeeds GraspSeeds::solve(const collision::ArmWorld& setup, TypeId type, int region,
+GraspSeeds GraspSeeds::solve(const arm::ArmWorld& setup, TypeId type, int region,
                              const ArmRoadmapOptions& options) {
   const world::Scene& scene = setup.scene();
   checkRegion(scene, region);
@@ -201,8 +201,8 @@ GraspSeeds GraspSeeds::solve(const collision::ArmWorld& setup, TypeId type, int 
   const int nx = cells(r.size.x()), ny = cells(r.size.y());
   for (int i = 0; i < nx; ++i)
     for (int j = 0; j < ny; ++j)
-      out.points.push_back(r.toWorld({((i + 0.5) / nx - 0.5) * r.size.x(),
-                                      ((j + 0.5) / ny - 0.5) * r.size.y()}));
+      out.points.push_back(
+          r.toWorld({((i + 0.5) / nx - 0.5) * r.size.x(), ((j + 0.5) / ny - 0.5) * r.size.y()}));
   std::stable_sort(out.points.begin(), out.points.end(), [&](const auto& a, const auto& b) {
     return (a - r.center).squaredNorm() < (b - r.center).squaredNorm();
   });
@@ -216,8 +216,7 @@ GraspSeeds GraspSeeds::solve(const collision::ArmWorld& setup, TypeId type, int 
         world::makePlacement(out.points[p].x(), out.points[p].y(), r.z, r.yaw);
     for (GraspId g : allowed) {
       std::vector<robot::GroupConfiguration> starts;
-      if (Eigen::VectorXd near = out.nearest(out.points[p], g); near.size())
-        starts.push_back(near);
+      if (Eigen::VectorXd near = out.nearest(out.points[p], g); near.size()) starts.push_back(near);
       starts.push_back(setup.home());
       Rng rng(Fnv1a()
                   .u64(options.seed)
@@ -236,8 +235,8 @@ GraspSeeds GraspSeeds::solve(const collision::ArmWorld& setup, TypeId type, int 
   return out;
 }
 
-const GraspSeeds& ArmRoadmap::graspSeeds(const collision::ArmWorld& setup, TypeId type,
-                                        int region, const ArmRoadmapOptions& options) {
+const GraspSeeds& ArmRoadmap::graspSeeds(const arm::ArmWorld& setup, TypeId type, int region,
+                                         const ArmRoadmapOptions& options) {
   const auto key = std::pair{type, region};
   auto found = seeds.find(key);
   if (found == seeds.end())
@@ -257,9 +256,10 @@ Eigen::VectorXd GraspSeeds::nearest(const Eigen::Vector2d& xy, GraspId g) const 
   return best ? *best : Eigen::VectorXd();
 }
 
-std::vector<GraspConfiguration> solveGraspConfigurations(
-    const collision::ArmWorld& setup, TypeId type, const Eigen::Isometry3d& X_WO, int region,
-    const ArmRoadmapOptions& options, const GraspSeeds& seeds) {
+std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& setup, TypeId type,
+                                                         const Eigen::Isometry3d& X_WO, int region,
+                                                         const ArmRoadmapOptions& options,
+                                                         const GraspSeeds& seeds) {
   const world::Scene& scene = setup.scene();
   checkRegion(scene, region);
   const world::GraspSet& set = setup.graspSet(type);
@@ -314,7 +314,7 @@ std::vector<GraspConfiguration> solveGraspConfigurations(
   return out;
 }
 
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& setup,
                                              const ArmRoadmapOptions& options,
                                              const ProgressLog& log) {
   checkOptions(options);
@@ -343,8 +343,9 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
               static_cast<std::size_t>(candidates.region(id))]);
   });
   for (std::size_t i = 0; i < seeds.size(); ++i)
-    roadmap->seeds.emplace(std::pair{static_cast<TypeId>(i / regions), static_cast<int>(i % regions)},
-                           std::move(seeds[i]));
+    roadmap->seeds.emplace(
+        std::pair{static_cast<TypeId>(i / regions), static_cast<int>(i % regions)},
+        std::move(seeds[i]));
   roadmap->pool =
       world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
         const PoseId id = candidates.findPose(type, X_WO);
@@ -365,7 +366,7 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const collision::ArmWorld& setup,
   return roadmap;
 }
 
-std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
                                             const ArmRoadmapOptions& options,
                                             const ProgressLog& log) {
   std::unique_ptr<ArmRoadmap> roadmap = buildArmPosePool(setup, options, log);
@@ -426,7 +427,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
   roadmap->stats.retreatVertices = retreatCount;
   say(log, "roadmap: " + std::to_string(retreatCount) + " retreat vertices");
 
-  LabeledGraph& graph = roadmap->graph;
+  roadmap::LabeledGraph& graph = roadmap->graph;
   for (const Eigen::VectorXd& q : samples) graph.addVertex(q);
   for (const auto& chain : retreats)
     for (const Eigen::VectorXd& q : chain) graph.addVertex(q);
@@ -463,7 +464,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const collision::ArmWorld& setup,
   return roadmap;
 }
 
-PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& setup,
                       const ArmRoadmapOptions& options, TypeId type,
                       const Eigen::Isometry3d& X_WO) {
   world::PosePool& pool = roadmap.pool;
@@ -497,10 +498,10 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
 
   // The grasp vertices, and retreat vertices as the build makes them, each joined to its nearest
   // vertices; a retreat chain's own links are valid motions already.
-  LabeledGraph& graph = roadmap.graph;
+  roadmap::LabeledGraph& graph = roadmap.graph;
   std::vector<std::pair<VertexId, VertexId>> pairs;
   for (const GraspConfiguration& g : configs) {
-    const GraspVertices added = graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
+    const roadmap::GraspVertices added = graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
     nearestPairs(graph, added.preGrasp, options.neighbors, pairs);
     VertexId previous = added.preGrasp;
     for (const Eigen::VectorXd& q : retreatChain(setup, options, id, type, pool.X_WO(id), g)) {
@@ -516,4 +517,4 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const collision::ArmWorld& setup,
   return id;
 }
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

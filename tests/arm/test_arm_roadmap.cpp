@@ -1,17 +1,17 @@
-// Tests of the arm setup and roadmap (collision/arm_world.hpp, roadmap/arm_roadmap.hpp) on a small
+// Tests of the arm setup and roadmap (arm/arm_world.hpp, arm/arm_roadmap.hpp) on a small
 // shelf: grasp configurations, edge validity against the exact scene, the motion-step bound,
 // determinism across thread counts, poses added on demand, option errors.
 
 #include <gtest/gtest.h>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
-#include "rearrange/roadmap/arm_roadmap.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/error_of.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 namespace {
 
 using rearrange::testing::kindOf;
@@ -27,11 +27,11 @@ ArmRoadmapOptions smallOptions(int threads = 2) {
 /// One small shelf environment shared by the tests of this file.
 struct Shelf {
   testing::ArmTestDir dir;
-  std::shared_ptr<const collision::ArmWorld> setup;
+  std::shared_ptr<const arm::ArmWorld> setup;
   std::unique_ptr<ArmRoadmap> roadmap;
 
   Shelf() {
-    setup = collision::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
+    setup = arm::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
     roadmap = buildArmRoadmap(*setup, smallOptions());
   }
   static Shelf& get() {
@@ -43,7 +43,7 @@ struct Shelf {
 TEST(ArmRoadmap, PoolPosesHaveGraspAndPreGraspConfigurationsOnTheSameBranch) {
   const Shelf& s = Shelf::get();
   const world::PosePool& pool = s.roadmap->pool;
-  const collision::ArmWorld& setup = *s.setup;
+  const arm::ArmWorld& setup = *s.setup;
   ASSERT_GT(pool.size(), 10u);
   ASSERT_EQ(s.roadmap->grasps.size(), pool.size());
   const ArmRoadmapOptions options = smallOptions();
@@ -69,7 +69,7 @@ TEST(ArmRoadmap, PoolPosesHaveGraspAndPreGraspConfigurationsOnTheSameBranch) {
           g.q, collision::PreparedShape(setup.scene().type(pool.type(p)).shape),
           pool.X_WO(p) * setup.scene().type(pool.type(p)).X_OS));
       // The grasp and pre-grasp vertices exist, joined by the approach edge.
-      const LabeledGraph& graph = s.roadmap->graph;
+      const roadmap::LabeledGraph& graph = s.roadmap->graph;
       const VertexId v = graph.graspVertex(p, g.grasp);
       ASSERT_NE(v, kInvalidId);
       EXPECT_TRUE(graph.configuration(v).isApprox(g.q));
@@ -80,15 +80,15 @@ TEST(ArmRoadmap, PoolPosesHaveGraspAndPreGraspConfigurationsOnTheSameBranch) {
 
 TEST(ArmRoadmap, GraphHasHomeAndEveryEdgeIsCollisionFreeWhenCheckedFinely) {
   const Shelf& s = Shelf::get();
-  const LabeledGraph& graph = s.roadmap->graph;
-  const collision::ArmWorld& setup = *s.setup;
+  const roadmap::LabeledGraph& graph = s.roadmap->graph;
+  const arm::ArmWorld& setup = *s.setup;
   ASSERT_TRUE(graph.finalized());
   ASSERT_NE(graph.home(), kInvalidId);
   EXPECT_TRUE(graph.configuration(graph.home()).isApprox(setup.home()));
   EXPECT_GE(graph.neighbors(graph.home()).size(), 3u);
   std::size_t roadmapVertices = 0;
   for (VertexId v = 0; v < static_cast<VertexId>(graph.vertexCount()); ++v)
-    roadmapVertices += graph.kind(v) == VertexKind::Roadmap;
+    roadmapVertices += graph.kind(v) == roadmap::VertexKind::Roadmap;
   EXPECT_EQ(roadmapVertices, 250u + s.roadmap->stats.retreatVertices);
   EXPECT_GT(s.roadmap->stats.retreatVertices, 0u);
   ASSERT_GT(graph.edgeCount(), graph.vertexCount());
@@ -104,7 +104,7 @@ TEST(ArmRoadmap, GraphHasHomeAndEveryEdgeIsCollisionFreeWhenCheckedFinely) {
 }
 
 TEST(ArmRoadmap, MotionStepsBoundTheWorkspaceDisplacementByTheResolution) {
-  const collision::ArmWorld& setup = *Shelf::get().setup;
+  const arm::ArmWorld& setup = *Shelf::get().setup;
   const robot::PlanningGroup& group = setup.group();
   Rng rng(3);
   std::vector<Eigen::Isometry3d> poses(group.movingLinks().size()), previous(poses.size());
@@ -135,8 +135,8 @@ TEST(ArmRoadmap, MotionStepsBoundTheWorkspaceDisplacementByTheResolution) {
 TEST(ArmRoadmap, SameSeedGivesTheSameGraphWithOneOrTwoThreads) {
   const Shelf& s = Shelf::get();
   const std::unique_ptr<ArmRoadmap> one = buildArmRoadmap(*s.setup, smallOptions(1));
-  const LabeledGraph& a = one->graph;
-  const LabeledGraph& b = s.roadmap->graph;
+  const roadmap::LabeledGraph& a = one->graph;
+  const roadmap::LabeledGraph& b = s.roadmap->graph;
   ASSERT_EQ(a.vertexCount(), b.vertexCount());
   ASSERT_EQ(a.edgeCount(), b.edgeCount());
   for (VertexId v = 0; v < static_cast<VertexId>(a.vertexCount()); ++v) {
@@ -172,10 +172,10 @@ TEST(ArmRoadmap, ProblemPosesAreAddedOnDemandWithTheirGraspVertices) {
   EXPECT_GT(roadmap.graph.vertexCount(), vertices + 2 * configs);
   for (VertexId v = static_cast<VertexId>(vertices);
        v < static_cast<VertexId>(roadmap.graph.vertexCount()); ++v)
-    if (roadmap.graph.kind(v) == VertexKind::Roadmap) {
+    if (roadmap.graph.kind(v) == roadmap::VertexKind::Roadmap) {
       EXPECT_GE(roadmap.graph.neighbors(v).size(), 2u);
     }
-  for (const GraspVertices& g : roadmap.graph.graspsAt(id))
+  for (const roadmap::GraspVertices& g : roadmap.graph.graspsAt(id))
     EXPECT_GT(roadmap.graph.neighbors(g.preGrasp).size(), 1u) << "pre-grasp joined to the roadmap";
   // The same placement again is the same pose.
   EXPECT_EQ(addRoadmapPose(roadmap, *s.setup, options, 0, X_WO), id);
@@ -200,12 +200,12 @@ TEST(ArmRoadmap, BadOptionsAreRejected) {
   o = smallOptions();
   o.graspBias = 1.5;
   EXPECT_EQ(kindOf([&] { buildArmRoadmap(*s.setup, o); }), ErrorKind::InvalidArgument);
-  collision::ArmWorldOptions setupOptions;
+  arm::ArmWorldOptions setupOptions;
   setupOptions.resolution = 3.0 * setupOptions.margin;
-  EXPECT_EQ(kindOf([&] { collision::ArmWorld::load(s.dir.file("shelf-deep.json"), setupOptions); }),
+  EXPECT_EQ(kindOf([&] { arm::ArmWorld::load(s.dir.file("shelf-deep.json"), setupOptions); }),
             ErrorKind::InvalidArgument);
-  EXPECT_EQ(kindOf([&] { collision::ArmWorld::load(s.dir.file("missing.json")); }), ErrorKind::Io);
+  EXPECT_EQ(kindOf([&] { arm::ArmWorld::load(s.dir.file("missing.json")); }), ErrorKind::Io);
 }
 
 }  // namespace
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

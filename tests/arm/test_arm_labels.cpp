@@ -1,4 +1,4 @@
-// Tests of ArmLabels (roadmap/arm_labels.hpp): lazily computed edge labels equal a brute-force
+// Tests of ArmLabels (arm/arm_labels.hpp): lazily computed edge labels equal a brute-force
 // check of every pool pose at every checked state, in transit and transfer; transfer blocking;
 // precomputation on two threads; poses added later; records for the disk cache.
 
@@ -8,21 +8,21 @@
 #include <optional>
 #include <set>
 
-#include "rearrange/collision/arm_world.hpp"
-#include "rearrange/roadmap/arm_labels.hpp"
-#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/arm/arm_labels.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "support/arm_test_scene.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 namespace {
 
 struct Shelf {
   testing::ArmTestDir dir;
-  std::shared_ptr<const collision::ArmWorld> setup;
+  std::shared_ptr<const arm::ArmWorld> setup;
   std::unique_ptr<ArmRoadmap> roadmap;
 
   Shelf() {
-    setup = collision::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
+    setup = arm::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
     ArmRoadmapOptions o;
     o.vertices = 150;
     o.neighbors = 6;
@@ -40,13 +40,13 @@ struct Expected {
 };
 
 /// Every pose against every checked state of the edge, with no prefilter.
-Expected bruteForce(const collision::ArmWorld& setup, const LabeledGraph& graph,
-                    const world::PosePool& pool, EdgeId e, const LabelMode& mode) {
+Expected bruteForce(const arm::ArmWorld& setup, const roadmap::LabeledGraph& graph,
+                    const world::PosePool& pool, EdgeId e, const roadmap::LabelMode& mode) {
   const Eigen::VectorXd a = graph.configuration(graph.edgeSource(e));
   const Eigen::VectorXd b = graph.configuration(graph.edgeTarget(e));
   // Tested against every robot shape: the brute force trusts no bound of hold().
   std::optional<collision::HeldObject> full;
-  if (mode.kind == MotionKind::Transfer) {
+  if (mode.kind == roadmap::MotionKind::Transfer) {
     full = setup.heldObject(mode.heldType, mode.grasp);
     full->targets = nullptr;
   }
@@ -56,7 +56,7 @@ Expected bruteForce(const collision::ArmWorld& setup, const LabeledGraph& graph,
   // An approach edge in a grasp of the held grasp's class rests the object where it stands.
   bool approach = false;
   for (const VertexId v : {graph.edgeSource(e), graph.edgeTarget(e)})
-    approach |= graph.kind(v) == VertexKind::Grasp && held &&
+    approach |= graph.kind(v) == roadmap::VertexKind::Grasp && held &&
                 pool.type(graph.vertexPose(v)) == mode.heldType &&
                 setup.graspSet(mode.heldType).graspClass(graph.vertexGrasp(v)) ==
                     setup.graspSet(mode.heldType).graspClass(mode.grasp);
@@ -76,16 +76,16 @@ Expected bruteForce(const collision::ArmWorld& setup, const LabeledGraph& graph,
   return out;
 }
 
-std::vector<PoseId> toVector(const EdgeLabels& labels) {
+std::vector<PoseId> toVector(const roadmap::EdgeLabels& labels) {
   return {labels.poses.begin(), labels.poses.end()};
 }
 
 /// Edges near the poses (those at pre-grasp and grasp vertices) and a spread of the others.
-std::vector<EdgeId> sampleEdges(const LabeledGraph& graph) {
+std::vector<EdgeId> sampleEdges(const roadmap::LabeledGraph& graph) {
   std::vector<EdgeId> edges;
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); ++e) {
-    const bool nearPoses = graph.kind(graph.edgeSource(e)) >= VertexKind::PreGrasp ||
-                           graph.kind(graph.edgeTarget(e)) >= VertexKind::PreGrasp;
+    const bool nearPoses = graph.kind(graph.edgeSource(e)) >= roadmap::VertexKind::PreGrasp ||
+                           graph.kind(graph.edgeTarget(e)) >= roadmap::VertexKind::PreGrasp;
     if ((nearPoses && e % 3 == 0) || e % 97 == 0) edges.push_back(e);
   }
   return edges;
@@ -97,8 +97,8 @@ TEST(ArmLabels, LazyTransitLabelsEqualBruteForceOverEveryPose) {
   std::size_t nonEmpty = 0, checked = 0;
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
     const Expected want =
-        bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, LabelMode::transit());
-    const EdgeLabels got = labels.labels(e, LabelMode::transit());
+        bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, roadmap::LabelMode::transit());
+    const roadmap::EdgeLabels got = labels.labels(e, roadmap::LabelMode::transit());
     EXPECT_FALSE(got.blocked);
     EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
     nonEmpty += !want.poses.empty();
@@ -118,11 +118,11 @@ TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
     for (const GraspConfiguration& g : configs) ++count[static_cast<std::size_t>(g.grasp)];
   const auto grasp =
       static_cast<GraspId>(std::max_element(count.begin(), count.end()) - count.begin());
-  const LabelMode mode = LabelMode::transfer(0, grasp);
+  const roadmap::LabelMode mode = roadmap::LabelMode::transfer(0, grasp);
   std::size_t blocked = 0, nonEmpty = 0, approaches = 0;
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
     const Expected want = bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, mode);
-    const EdgeLabels got = labels.labels(e, mode);
+    const roadmap::EdgeLabels got = labels.labels(e, mode);
     EXPECT_EQ(got.blocked, want.blocked) << "edge " << e;
     EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
     blocked += want.blocked;
@@ -131,9 +131,9 @@ TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
   // The approach edges of poses in this grasp are never blocked, and label their own pose (the
   // held object sits on it).
   for (PoseId p = 0; p < static_cast<PoseId>(s.roadmap->pool.size()); ++p)
-    for (const GraspVertices& g : s.roadmap->graph.graspsAt(p)) {
+    for (const roadmap::GraspVertices& g : s.roadmap->graph.graspsAt(p)) {
       if (g.grasp != grasp) continue;
-      const EdgeLabels got = labels.labels(g.approach, mode);
+      const roadmap::EdgeLabels got = labels.labels(g.approach, mode);
       EXPECT_FALSE(got.blocked);
       EXPECT_TRUE(std::binary_search(got.poses.begin(), got.poses.end(), p));
       ++approaches;
@@ -157,10 +157,11 @@ TEST(ArmLabels, PrecomputedOnTwoThreadsEqualsLazyAndIsNotCountedAsComputed) {
   EXPECT_EQ(pre.precompute(true, 2), (1 + used.size()) * s.roadmap->graph.edgeCount());
   EXPECT_EQ(pre.labelsComputed(), 0u);
   EXPECT_EQ(pre.precompute(true, 2), 0u) << "nothing left to compute";
-  for (const LabelMode& mode : {LabelMode::transit(), LabelMode::transfer(0, *used.begin())})
+  for (const roadmap::LabelMode& mode :
+       {roadmap::LabelMode::transit(), roadmap::LabelMode::transfer(0, *used.begin())})
     for (EdgeId e = 0; e < static_cast<EdgeId>(s.roadmap->graph.edgeCount()); e += 5) {
-      const EdgeLabels a = lazy.labels(e, mode);
-      const EdgeLabels b = pre.labels(e, mode);
+      const roadmap::EdgeLabels a = lazy.labels(e, mode);
+      const roadmap::EdgeLabels b = pre.labels(e, mode);
       EXPECT_EQ(a.blocked, b.blocked) << e;
       EXPECT_EQ(toVector(a), toVector(b)) << e;
     }
@@ -174,28 +175,29 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   // Edges with labels, computed before the pool grows.
   std::vector<EdgeId> edges;
   for (EdgeId e = 0; e < static_cast<EdgeId>(roadmap.graph.edgeCount()) && edges.size() < 20; ++e)
-    if (!labels.labels(e, LabelMode::transit()).poses.empty()) edges.push_back(e);
+    if (!labels.labels(e, roadmap::LabelMode::transit()).poses.empty()) edges.push_back(e);
   ASSERT_FALSE(edges.empty());
   // A new pose 5 mm from a labelled one collides with (nearly) the same motions.
-  const PoseId old = labels.labels(edges[0], LabelMode::transit()).poses[0];
+  const PoseId old = labels.labels(edges[0], roadmap::LabelMode::transit()).poses[0];
   const Eigen::Isometry3d X_WO = Eigen::Translation3d(0.005, 0.0, 0.0) * roadmap.pool.X_WO(old);
   const PoseId added = addRoadmapPose(roadmap, *s.setup, ArmRoadmapOptions(), 0, X_WO);
   ASSERT_EQ(added, static_cast<PoseId>(s.roadmap->pool.size()));
   bool sawNew = false;
   for (EdgeId e : edges) {
     const Expected want =
-        bruteForce(*s.setup, roadmap.graph, roadmap.pool, e, LabelMode::transit());
-    const std::vector<PoseId> got = toVector(labels.labels(e, LabelMode::transit()));
+        bruteForce(*s.setup, roadmap.graph, roadmap.pool, e, roadmap::LabelMode::transit());
+    const std::vector<PoseId> got = toVector(labels.labels(e, roadmap::LabelMode::transit()));
     EXPECT_EQ(got, want.poses) << "edge " << e;
     sawNew |= std::binary_search(got.begin(), got.end(), added);
   }
   EXPECT_TRUE(sawNew);
   // The new pose's own edges are labelled on request too.
-  const GraspVertices& g = roadmap.graph.graspsAt(added)[0];
-  for (const Neighbor& n : roadmap.graph.neighbors(g.preGrasp))
+  const roadmap::GraspVertices& g = roadmap.graph.graspsAt(added)[0];
+  for (const roadmap::Neighbor& n : roadmap.graph.neighbors(g.preGrasp))
     EXPECT_EQ(
-        toVector(labels.labels(n.edge, LabelMode::transit())),
-        bruteForce(*s.setup, roadmap.graph, roadmap.pool, n.edge, LabelMode::transit()).poses);
+        toVector(labels.labels(n.edge, roadmap::LabelMode::transit())),
+        bruteForce(*s.setup, roadmap.graph, roadmap.pool, n.edge, roadmap::LabelMode::transit())
+            .poses);
 }
 
 TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
@@ -203,16 +205,17 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
   ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
   const auto poses = static_cast<PoseId>(s.roadmap->pool.size());
   for (EdgeId e = 0; e < 60; ++e) {
-    labels.labels(e, LabelMode::transit());
-    labels.labels(e, LabelMode::transfer(0, 4));
+    labels.labels(e, roadmap::LabelMode::transit());
+    labels.labels(e, roadmap::LabelMode::transfer(0, 4));
   }
-  const std::vector<LabelRecord> records = labels.records(0, s.roadmap->graph.edgeCount(), 0, poses);
+  const std::vector<LabelRecord> records =
+      labels.records(0, s.roadmap->graph.edgeCount(), 0, poses);
   // Labelling an edge labels it in every used mode at once.
   EXPECT_EQ(records.size(), 60u * labels.usedModes().size());
   ArmLabels fresh(s.setup, s.roadmap->graph, s.roadmap->pool);
   fresh.load(records, poses);
   for (const LabelRecord& r : records) {
-    const EdgeLabels got = fresh.labels(r.edge, r.mode);
+    const roadmap::EdgeLabels got = fresh.labels(r.edge, r.mode);
     EXPECT_EQ(got.blocked, r.blocked);
     EXPECT_EQ(toVector(got), r.poses);
   }
@@ -231,4 +234,4 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
 }
 
 }  // namespace
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

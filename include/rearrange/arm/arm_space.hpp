@@ -3,13 +3,13 @@
 /// ArmSpace: the ManipulationSpace of the 7-DOF arm (docs/architecture.md), on the arm roadmap.
 ///
 /// Move queries are mcr::findMove on the roadmap's LabeledGraph with labels from
-/// roadmap::ArmLabels (lazy, cached per edge and mode): transit-in from home to q(from, g), a
+/// arm::ArmLabels (lazy, cached per edge and mode): transit-in from home to q(from, g), a
 /// transfer layer per grasp g both poses have, transit-out from q(to, g) to home; the grasp is
 /// part of the search. Moves carry the joint-space waypoints of their three segments: the
 /// configurations of the graph vertices along the path (rad, group joint order), consecutive
 /// waypoints joined by straight joint-space motions.
 ///
-/// Geometry of the answers (collision/arm_world.hpp): roadmap edges are valid motions of the empty
+/// Geometry of the answers (arm/arm_world.hpp): roadmap edges are valid motions of the empty
 /// arm against the static obstacles inflated by the planning margin, checked at states at most
 /// resolution() apart in the workspace; labels test the same states against the resting objects
 /// inflated by the margin. So a move whose labels miss a pose is clear of an object at that pose
@@ -20,10 +20,10 @@
 /// are the poses with a grasp vertex in the roadmap component of home.
 ///
 /// ArmSpace::load() turns a scene file into a ready space: the arm's world (scene, robot,
-/// checkers, grasp sets: collision::ArmWorld), then the roadmap (pose pool, grasp IK, C-space
+/// checkers, grasp sets: arm::ArmWorld), then the roadmap (pose pool, grasp IK, C-space
 /// roadmap) loaded from the disk cache or built and saved there, then the extra poses of the
 /// options, then the labels saved in the cache, and optionally every edge's labels precomputed and
-/// saved back. The cache (roadmap/roadmap_cache.hpp) is keyed by the scene, robot and mesh files'
+/// saved back. The cache (arm/roadmap_cache.hpp) is keyed by the scene, robot and mesh files'
 /// contents and every option that changes the result; a missing, corrupt or mismatched file is
 /// reported through the log (on stderr when no log is given) and the environment is rebuilt.
 ///
@@ -42,12 +42,12 @@
 #include <utility>
 #include <vector>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_labels.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
+#include "rearrange/arm/arm_world.hpp"
+#include "rearrange/arm/roadmap_cache.hpp"
 #include "rearrange/core/instance.hpp"
 #include "rearrange/mcr/layered_search.hpp"
-#include "rearrange/roadmap/arm_labels.hpp"
-#include "rearrange/roadmap/arm_roadmap.hpp"
-#include "rearrange/roadmap/roadmap_cache.hpp"
 #include "rearrange/space/manipulation_space.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -65,10 +65,10 @@ struct ArmSpaceInfo {
 /// What ArmSpace::load() builds: world, roadmap and cache options, the extra poses to add, whether
 /// to precompute every label.
 struct ArmSpaceOptions {
-  collision::ArmWorldOptions world;
-  roadmap::ArmRoadmapOptions roadmap;
+  arm::ArmWorldOptions world;
+  arm::ArmRoadmapOptions roadmap;
   bool useCache = true;
-  /// Cache directory; empty: roadmap::RoadmapCache::defaultDirectory().
+  /// Cache directory; empty: arm::RoadmapCache::defaultDirectory().
   std::string cacheDirectory;
   /// Precompute the transit labels of every edge (and save them to the cache).
   bool precomputeTransitLabels = false;
@@ -79,7 +79,7 @@ struct ArmSpaceOptions {
   /// keyed by them too. Each must be reachable (ArmSpace::addPose()).
   std::vector<std::pair<TypeId, Eigen::Isometry3d>> poses;
   /// Progress lines (building, loading, cache reports); null: cache reports go to stderr only.
-  roadmap::ProgressLog log;
+  arm::ProgressLog log;
 };
 
 /// @brief The ManipulationSpace of the arm: moves are searched on the cached arm roadmap with its
@@ -90,16 +90,15 @@ class ArmSpace final : public ManipulationSpace {
   /// scene. Its info() tells whether the roadmap came from the cache and how long building or
   /// loading took. A cache directory that cannot be written is warned about once and otherwise
   /// ignored.
-  /// @throws Error as collision::ArmWorld::load() and roadmap::buildArmRoadmap() do.
+  /// @throws Error as arm::ArmWorld::load() and arm::buildArmRoadmap() do.
   static std::unique_ptr<ArmSpace> load(const std::string& scenePath,
                                         const ArmSpaceOptions& options = {});
 
   /// A space over `roadmap`, built (or loaded) for `setup` with `options`. `cache`, if given, is
   /// where saveLabels() and loadLabels() read and write (see setLabelCache()).
   /// @throws Error(InvalidArgument) if roadmap is null or its graph has no home vertex.
-  ArmSpace(std::shared_ptr<const collision::ArmWorld> setup,
-           std::unique_ptr<roadmap::ArmRoadmap> roadmap, roadmap::ArmRoadmapOptions options,
-           std::optional<roadmap::RoadmapCache> cache = std::nullopt);
+  ArmSpace(std::shared_ptr<const arm::ArmWorld> setup, std::unique_ptr<arm::ArmRoadmap> roadmap,
+           arm::ArmRoadmapOptions options, std::optional<arm::RoadmapCache> cache = std::nullopt);
   ~ArmSpace() override;
   ArmSpace(const ArmSpace&) = delete;
   ArmSpace& operator=(const ArmSpace&) = delete;
@@ -124,7 +123,7 @@ class ArmSpace final : public ManipulationSpace {
 
   /// The id of the pose of `type` at X_WO, adding it (with its grasp vertices, joined to the
   /// roadmap) if the pool does not have it. Cached labels are extended to it on their next use.
-  /// @throws as roadmap::addRoadmapPose() (Unreachable, OffSurface, Overlap, InvalidArgument).
+  /// @throws as arm::addRoadmapPose() (Unreachable, OffSurface, Overlap, InvalidArgument).
   PoseId addPose(TypeId type, const Eigen::Isometry3d& X_WO);
   /// The instance of `problem` in pose ids of this space, adding its poses as addPose() does.
   /// @throws Error(Mismatch) for a problem of another scene (different object types), and the
@@ -133,8 +132,8 @@ class ArmSpace final : public ManipulationSpace {
   Instance instance(const world::Problem& problem);
 
   /// The fixed part of the environment: scene, robot, checkers, grasp sets, margins.
-  const collision::ArmWorld& setup() const { return *setup_; }
-  const std::shared_ptr<const collision::ArmWorld>& setupPtr() const { return setup_; }
+  const arm::ArmWorld& setup() const { return *setup_; }
+  const std::shared_ptr<const arm::ArmWorld>& setupPtr() const { return setup_; }
   const robot::RobotModel& robotModel() const { return setup_->model(); }
   const robot::PlanningGroup& planningGroup() const { return setup_->group(); }
   /// The collision checker with the scene's obstacles as given (for validation and replays).
@@ -153,7 +152,7 @@ class ArmSpace final : public ManipulationSpace {
     return setup_->motionSteps(qa, qb);
   }
   /// q(pose, grasp) and its pre-grasp, or null if the pair has no grasp configuration.
-  const roadmap::GraspConfiguration* graspConfiguration(PoseId pose, GraspId grasp) const;
+  const arm::GraspConfiguration* graspConfiguration(PoseId pose, GraspId grasp) const;
   /// How many grasps of `kind` have grasp vertices at `pose` (IK solved with a clear approach;
   /// reachablePoses() further requires one of them to be connected to home). A move needs a grasp
   /// of one class at both ends (the same grasp, for a type without symmetry); top grasps pass
@@ -166,25 +165,25 @@ class ArmSpace final : public ManipulationSpace {
     return count;
   }
 
-  const roadmap::ArmRoadmap& roadmap() const { return *roadmap_; }
+  const arm::ArmRoadmap& roadmap() const { return *roadmap_; }
   const roadmap::LabeledGraph& graph() const { return roadmap_->graph; }
-  roadmap::ArmLabels& labels() { return *labels_; }
-  const roadmap::ArmRoadmapOptions& roadmapOptions() const { return options_; }
+  arm::ArmLabels& labels() { return *labels_; }
+  const arm::ArmRoadmapOptions& roadmapOptions() const { return options_; }
   /// The edges and poses the label cache covers: those the space had when it was made or at the
   /// last setLabelCache() (problem poses added later are not cached).
   std::size_t baseEdgeCount() const { return baseEdges_; }
   PoseId basePoseCount() const { return basePoses_; }
   /// Makes `cache` the label cache, covering the edges and poses the space has now (poses added
   /// to the environment, e.g. a benchmark's goals, then belong to it; the cache's key must say
-  /// so: roadmap::RoadmapCache::labelsKey()).
-  void setLabelCache(std::optional<roadmap::RoadmapCache> cache);
+  /// so: arm::RoadmapCache::labelsKey()).
+  void setLabelCache(std::optional<arm::RoadmapCache> cache);
 
   const ArmSpaceInfo& info() const { return info_; }
   ArmSpaceInfo& info() { return info_; }
 
   /// Computes the labels of every edge in transit mode and, if `transfer`, in every transfer mode,
   /// on the roadmap options' threads. Returns the number of (edge, mode) entries computed.
-  std::size_t precomputeLabels(bool transfer, const roadmap::ProgressLog& log = nullptr);
+  std::size_t precomputeLabels(bool transfer, const arm::ProgressLog& log = nullptr);
   /// Writes the labels computed so far (for the edges and poses the label cache covers) to it.
   /// Returns the number of entries written; 0 without a cache or when the cache file cannot be
   /// written (warned once: the cache is an optimisation).
@@ -206,33 +205,33 @@ class ArmSpace final : public ManipulationSpace {
   /// Labels the poses added since the label cache was set (a problem's own poses, addPose()) on
   /// every edge already labelled, and the edges their grasp vertices brought, in every mode a
   /// search can ask for, once: loaded from the cache where a run with the same added poses saved
-  /// them (roadmap::RoadmapCache::saveAddedLabels(), keyed by the environment and those poses),
+  /// them (arm::RoadmapCache::saveAddedLabels(), keyed by the environment and those poses),
   /// else computed on the roadmap options' threads and saved there. Without it, the searches
   /// label them edge by edge (and saveComputedLabels() keeps what they labelled).
-  AddedLabels labelAddedPoses(const roadmap::ProgressLog& log = nullptr);
+  AddedLabels labelAddedPoses(const arm::ProgressLog& log = nullptr);
   /// As labelAddedPoses(), and every label of the environment (the edges and poses the label
   /// cache covers, every mode a search can ask for) not cached yet, computed in the same pass
   /// (on a new scene, each edge is walked once for the environment's poses and the added ones
   /// together) and saved to the label cache: the files two passes would write, unless the added
   /// poses bring a mode the environment's poses lack (its base edges are labelled too then).
   /// Progress lines go to `log`.
-  AddedLabels labelEnvironmentAndAddedPoses(const roadmap::ProgressLog& log = nullptr);
+  AddedLabels labelEnvironmentAndAddedPoses(const arm::ProgressLog& log = nullptr);
   /// Loads what an earlier run saved of the added poses' labels and computes nothing: the
   /// searches label what they reach (every mode of an edge at once), and
   /// saveComputedLabels() keeps it.
-  AddedLabels loadAddedPoseLabels(const roadmap::ProgressLog& log = nullptr);
+  AddedLabels loadAddedPoseLabels(const arm::ProgressLog& log = nullptr);
   /// Writes every label known now to the label cache, for labels the searches computed
   /// lazily: the environment's labels file (the base edges and poses; entries another process
   /// saved there since this one loaded it are kept) and, with poses or edges added, their file.
   /// Returns the entries written to the environment's file; 0 without a cache.
-  std::size_t saveComputedLabels(const roadmap::ProgressLog& log = nullptr);
-  /// Bounds the labelling on request (roadmap::ArmLabels::setLazyLimit(), on the roadmap
+  std::size_t saveComputedLabels(const arm::ProgressLog& log = nullptr);
+  /// Bounds the labelling on request (arm::ArmLabels::setLazyLimit(), on the roadmap
   /// options' threads): once the searches have computed `computed` labels, about one per edge,
   /// the next label a search asks for comes with every other edge in every mode, in one
   /// parallel pass that this query's termination condition can end early (the rest is then
   /// labelled on request), so a method that reaches most of the roadmap pays the parallel pass
   /// rather than edge after edge. 0 (the default): no bound.
-  void setLazyLabelLimit(std::size_t computed, roadmap::ProgressLog log = nullptr) {
+  void setLazyLabelLimit(std::size_t computed, arm::ProgressLog log = nullptr) {
     labels_->setLazyLimit(computed, options_.threads, std::move(log));
   }
 
@@ -242,22 +241,22 @@ class ArmSpace final : public ManipulationSpace {
   enum class LabelPass { None, AddedPoses, Everything };
   /// labelAddedPoses() (AddedPoses), labelEnvironmentAndAddedPoses() (Everything) or
   /// loadAddedPoseLabels() (None).
-  AddedLabels labelPoses(const roadmap::ProgressLog& log, LabelPass pass);
+  AddedLabels labelPoses(const arm::ProgressLog& log, LabelPass pass);
   /// True iff poses or edges were added since the label cache was set.
   bool posesAdded() const;
   /// The cache of the added poses' labels (keyed by the environment and those poses), if the
   /// space has a label cache and posesAdded().
-  std::optional<roadmap::RoadmapCache> addedPoseCache(const roadmap::ProgressLog& log) const;
+  std::optional<arm::RoadmapCache> addedPoseCache(const arm::ProgressLog& log) const;
   /// Recomputes reachable_ (poses with a grasp vertex in home's component).
   void updateReachable();
   /// The roadmap vertex whose configuration is exactly `q`, kInvalidId if none.
   VertexId vertexAt(const Eigen::VectorXd& q);
 
-  std::shared_ptr<const collision::ArmWorld> setup_;
-  std::unique_ptr<roadmap::ArmRoadmap> roadmap_;
-  roadmap::ArmRoadmapOptions options_;
-  std::optional<roadmap::RoadmapCache> cache_;
-  std::unique_ptr<roadmap::ArmLabels> labels_;
+  std::shared_ptr<const arm::ArmWorld> setup_;
+  std::unique_ptr<arm::ArmRoadmap> roadmap_;
+  arm::ArmRoadmapOptions options_;
+  std::optional<arm::RoadmapCache> cache_;
+  std::unique_ptr<arm::ArmLabels> labels_;
   mcr::LayeredSearch search_;
   std::vector<std::vector<PoseId>> reachable_;
   std::vector<char> poseReachable_;

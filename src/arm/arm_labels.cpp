@@ -1,4 +1,4 @@
-#include "rearrange/roadmap/arm_labels.hpp"
+#include "rearrange/arm/arm_labels.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +9,7 @@
 #include "parallel.hpp"
 #include "rearrange/core/error.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 /// The resting objects of pool poses [first, count) prepared for queries: a PlacementSet (entry
 /// p - first for pose p) for the batch narrow phase and a uniform (x, y) grid over their AABBs for
@@ -26,7 +26,7 @@ struct ArmLabels::Index {
   int nx = 0, ny = 0;
   std::vector<std::vector<PoseId>> cells;
 
-  Index(const collision::ArmWorld& setup, const world::PosePool& pool, PoseId firstPose)
+  Index(const arm::ArmWorld& setup, const world::PosePool& pool, PoseId firstPose)
       : first(firstPose), count(static_cast<PoseId>(pool.size())) {
     std::vector<collision::PlacementSet::Placement> placements;
     placements.reserve(pool.size() - static_cast<std::size_t>(first));
@@ -95,9 +95,9 @@ struct ArmLabels::Index {
   }
 };
 
-ArmLabels::ArmLabels(std::shared_ptr<const collision::ArmWorld> setup, const LabeledGraph& graph,
+ArmLabels::ArmLabels(std::shared_ptr<const arm::ArmWorld> setup, const roadmap::LabeledGraph& graph,
                      const world::PosePool& pool)
-    : CachedLabelSource(setup->typeCount(), setup->maxGraspCount()),
+    : roadmap::CachedLabelSource(setup->typeCount(), setup->maxGraspCount()),
       setup_(std::move(setup)),
       graph_(graph),
       pool_(pool) {}
@@ -112,21 +112,22 @@ std::shared_ptr<const ArmLabels::Index> ArmLabels::index(PoseId first) const {
   return slot;
 }
 
-std::vector<LabelMode> ArmLabels::modes() const {
-  std::vector<LabelMode> out{LabelMode::transit()};
+std::vector<roadmap::LabelMode> ArmLabels::modes() const {
+  std::vector<roadmap::LabelMode> out{roadmap::LabelMode::transit()};
   for (std::size_t t = 0; t < setup_->typeCount(); ++t) {
     // One mode per grasp class: the grasps of a class hold the object in the same space.
     const std::vector<GraspId>& classes = setup_->graspSet(static_cast<TypeId>(t)).graspClasses();
     for (std::size_t g = 0; g < classes.size(); ++g)
       if (classes[g] == static_cast<GraspId>(g))
-        out.push_back(LabelMode::transfer(static_cast<TypeId>(t), static_cast<GraspId>(g)));
+        out.push_back(
+            roadmap::LabelMode::transfer(static_cast<TypeId>(t), static_cast<GraspId>(g)));
   }
   return out;
 }
 
 std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                                            const LabelMode& mode, PoseId firstPose, PoseId endPose,
-                                            geometry::Aabb* swept) const {
+                                            const roadmap::LabelMode& mode, PoseId firstPose,
+                                            PoseId endPose, geometry::Aabb* swept) const {
   std::vector<std::vector<PoseId>> labels;
   std::vector<geometry::Aabb> regions;
   motionLabels(qa, qb, {mode}, firstPose, endPose, labels, swept ? &regions : nullptr);
@@ -135,8 +136,8 @@ std::vector<PoseId> ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eig
 }
 
 void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                             const std::vector<LabelMode>& modes, PoseId firstPose, PoseId endPose,
-                             std::vector<std::vector<PoseId>>& labels,
+                             const std::vector<roadmap::LabelMode>& modes, PoseId firstPose,
+                             PoseId endPose, std::vector<std::vector<PoseId>>& labels,
                              std::vector<geometry::Aabb>* swept) const {
   const int dof = setup_->group().dof();
   if (qa.size() != dof || qb.size() != dof)
@@ -154,8 +155,8 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   thread_local std::vector<int> bodyOfMode;
   bodies.assign(1, nullptr);
   bodyOfMode.clear();
-  for (const LabelMode& mode : modes) {
-    if (mode.kind == MotionKind::Transit) {
+  for (const roadmap::LabelMode& mode : modes) {
+    if (mode.kind == roadmap::MotionKind::Transit) {
       bodyOfMode.push_back(0);
       continue;
     }
@@ -174,7 +175,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   // overlaps (per link: the whole arm's box would take in most of a table), and only intervals
   // with candidates have their states go to the narrow phase.
   const collision::CollisionChecker& checker = setup_->planningChecker();
-  constexpr int kIntervalSteps = collision::ArmWorld::kIntervalSteps;
+  constexpr int kIntervalSteps = arm::ArmWorld::kIntervalSteps;
   const std::size_t links = checker.armAabbLinks().size();
   const std::size_t pieces = links + bodyCount - 1;
   auto bodyOfPiece = [&](std::size_t piece) { return piece < links ? 0 : piece - links + 1; };
@@ -190,7 +191,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   thread_local std::vector<std::vector<PoseId>> bodyLabels;
   thread_local std::vector<PoseId> near;
   thread_local std::vector<geometry::Aabb> bodySwept;
-  collision::ArmWorld::MotionStates states(*setup_, qa, qb);
+  arm::ArmWorld::MotionStates states(*setup_, qa, qb);
   const int n = states.steps();
   const auto poseCount = static_cast<std::size_t>(idx.count - idx.first);  // marks: p - idx.first
   found.resize(bodyCount);
@@ -275,8 +276,8 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
     checker.bodyAabbs(states.at(k1), bodies, toBoxes);
     for (std::size_t piece = 0; piece < pieces; ++piece) {
       geometry::Aabb& box = pieceBoxes[piece];
-      box = collision::ArmWorld::intervalRegion(fromBoxes[piece], toBoxes[piece], k1 - k0,
-                                                states.stepReach());
+      box = arm::ArmWorld::intervalRegion(fromBoxes[piece], toBoxes[piece], k1 - k0,
+                                          states.stepReach());
       bodySwept[bodyOfPiece(piece)].extend(box);
     }
     if (labelling && collect()) check(k0, k1);
@@ -295,20 +296,21 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   }
 }
 
-void ArmLabels::blockedModes(EdgeId edge, const std::vector<LabelMode>& modes,
+void ArmLabels::blockedModes(EdgeId edge, const std::vector<roadmap::LabelMode>& modes,
                              std::vector<char>& blocked) const {
   blocked.assign(modes.size(), 0);
   const VertexId a = graph_.edgeSource(edge), b = graph_.edgeTarget(edge);
   std::vector<const collision::HeldObject*> held;
   std::vector<std::size_t> modeOfHeld;
   for (std::size_t m = 0; m < modes.size(); ++m) {
-    const LabelMode& mode = modes[m];
-    if (mode.kind == MotionKind::Transit) continue;  // every graph edge is a valid arm motion
+    const roadmap::LabelMode& mode = modes[m];
+    if (mode.kind == roadmap::MotionKind::Transit)
+      continue;  // every graph edge is a valid arm motion
     // An approach of a pose of this type in a grasp of this grasp's class: checked at build.
     const world::GraspSet& grasps = setup_->graspSet(mode.heldType);
     bool approach = false;
     for (const VertexId v : {a, b})
-      approach |= graph_.kind(v) == VertexKind::Grasp &&
+      approach |= graph_.kind(v) == roadmap::VertexKind::Grasp &&
                   pool_.type(graph_.vertexPose(v)) == mode.heldType &&
                   grasps.graspClass(graph_.vertexGrasp(v)) == grasps.graspClass(mode.grasp);
     if (approach) continue;
@@ -321,24 +323,24 @@ void ArmLabels::blockedModes(EdgeId edge, const std::vector<LabelMode>& modes,
   for (std::size_t h = 0; h < held.size(); ++h) blocked[modeOfHeld[h]] = !clear[h];
 }
 
-bool ArmLabels::edgeBlocked(EdgeId edge, const LabelMode& mode) const {
+bool ArmLabels::edgeBlocked(EdgeId edge, const roadmap::LabelMode& mode) const {
   std::vector<char> blocked;
   blockedModes(edge, {mode}, blocked);
   return blocked[0];
 }
 
-bool ArmLabels::motionBlocked(EdgeId edge, const LabelMode& mode) {
+bool ArmLabels::motionBlocked(EdgeId edge, const roadmap::LabelMode& mode) {
   return edgeBlocked(edge, mode);
 }
 
-std::size_t ArmLabels::modeSlot(const LabelMode& mode) const {
-  return mode.kind == MotionKind::Transit
+std::size_t ArmLabels::modeSlot(const roadmap::LabelMode& mode) const {
+  return mode.kind == roadmap::MotionKind::Transit
              ? 0
              : 1 + static_cast<std::size_t>(mode.heldType) * setup_->maxGraspCount() +
                    static_cast<std::size_t>(mode.grasp);
 }
 
-geometry::Aabb& ArmLabels::sweptRegion(EdgeId edge, const LabelMode& mode) {
+geometry::Aabb& ArmLabels::sweptRegion(EdgeId edge, const roadmap::LabelMode& mode) {
   const std::size_t m = modeSlot(mode);
   if (swept_.size() <= m) swept_.resize(m + 1);
   std::vector<geometry::Aabb>& perEdge = swept_[m];
@@ -346,19 +348,19 @@ geometry::Aabb& ArmLabels::sweptRegion(EdgeId edge, const LabelMode& mode) {
   return perEdge[static_cast<std::size_t>(edge)];
 }
 
-const std::vector<LabelMode>& ArmLabels::usedModes() const {
+const std::vector<roadmap::LabelMode>& ArmLabels::usedModes() const {
   const std::pair<std::size_t, std::size_t> shape{pool_.size(), graph_.vertexCount()};
   if (usedModesFor_ == shape && !usedModes_.empty()) return usedModes_;
   usedModesFor_ = shape;
-  usedModes_.assign(1, LabelMode::transit());
+  usedModes_.assign(1, roadmap::LabelMode::transit());
   const auto poses = static_cast<PoseId>(pool_.size());
-  for (const LabelMode& mode : modes()) {
-    if (mode.kind != MotionKind::Transfer) continue;
+  for (const roadmap::LabelMode& mode : modes()) {
+    if (mode.kind != roadmap::MotionKind::Transfer) continue;
     const world::GraspSet& grasps = setup_->graspSet(mode.heldType);
     bool used = false;
     for (PoseId p = 0; p < poses && !used; ++p)
       if (pool_.type(p) == mode.heldType)
-        for (const GraspVertices& g : graph_.graspsAt(p))
+        for (const roadmap::GraspVertices& g : graph_.graspsAt(p))
           used |= grasps.graspClass(g.grasp) == mode.grasp;
     if (used) usedModes_.push_back(mode);
   }
@@ -371,12 +373,12 @@ void ArmLabels::labelEdge(EdgeId edge, std::vector<ModeWork>& work, PoseId endPo
   thread_local std::vector<PoseId> near;
   // Modes labelled from the same first pose share one pass (usually all of them).
   std::vector<std::size_t> group;
-  std::vector<LabelMode> groupModes;
+  std::vector<roadmap::LabelMode> groupModes;
   std::vector<std::vector<PoseId>> found;
   std::vector<geometry::Aabb> regions;
   std::vector<char> done(work.size(), 0);
   // Whether the edge is blocked, in every mode not known yet at once.
-  std::vector<LabelMode> unknown;
+  std::vector<roadmap::LabelMode> unknown;
   std::vector<char> blocked;
   for (const ModeWork& w : work)
     if (w.covered < 0) unknown.push_back(w.mode);
@@ -412,13 +414,12 @@ void ArmLabels::labelEdge(EdgeId edge, std::vector<ModeWork>& work, PoseId endPo
   }
 }
 
-std::vector<ArmLabels::ModeWork> ArmLabels::pendingModes(EdgeId edge,
-                                                         const std::vector<LabelMode>& modes,
-                                                         PoseId endPose) {
+std::vector<ArmLabels::ModeWork> ArmLabels::pendingModes(
+    EdgeId edge, const std::vector<roadmap::LabelMode>& modes, PoseId endPose) {
   std::vector<ModeWork> work;
-  for (const LabelMode& mode : modes) {
+  for (const roadmap::LabelMode& mode : modes) {
     PoseId covered;
-    const EdgeLabels labels = cached(edge, mode, covered);
+    const roadmap::EdgeLabels labels = cached(edge, mode, covered);
     if (covered >= 0 && (labels.blocked || covered >= endPose)) continue;
     work.push_back(ModeWork{mode, covered, covered >= 0 && labels.blocked,
                             std::vector<PoseId>(labels.poses.begin(), labels.poses.end()),
@@ -434,8 +435,8 @@ void ArmLabels::store(EdgeId edge, const std::vector<ModeWork>& work, PoseId end
   }
 }
 
-void ArmLabels::computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
-                              std::vector<PoseId>& labels) {
+void ArmLabels::computeLabels(EdgeId edge, const roadmap::LabelMode& mode, PoseId firstPose,
+                              PoseId endPose, std::vector<PoseId>& labels) {
   // The requested mode, and with it every other used mode of the edge not labelled yet: one
   // pass computes them all for little more than the arm's labels alone.
   std::vector<ModeWork> work{ModeWork{mode, firstPose, false, {}, sweptRegion(edge, mode)}};
@@ -459,8 +460,8 @@ std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog&
                                   std::size_t computeFrom, const Termination& termination) {
   const auto poses = static_cast<PoseId>(pool_.size());
   index(0);  // built here, so the threads do not wait on its lock while one of them builds it
-  const std::vector<LabelMode> todo =
-      transfer ? usedModes() : std::vector<LabelMode>{LabelMode::transit()};
+  const std::vector<roadmap::LabelMode> todo =
+      transfer ? usedModes() : std::vector<roadmap::LabelMode>{roadmap::LabelMode::transit()};
   const auto edges = static_cast<EdgeId>(graph_.edgeCount());
   const auto started = std::chrono::steady_clock::now();
   std::size_t done = 0;
@@ -499,10 +500,10 @@ std::vector<LabelRecord> ArmLabels::records(std::size_t edgeBegin, std::size_t e
                                             PoseId poseBegin, PoseId poseEnd) const {
   std::vector<LabelRecord> out;
   const auto end = static_cast<EdgeId>(std::min(edgeEnd, graph_.edgeCount()));
-  for (const LabelMode& mode : modes())
+  for (const roadmap::LabelMode& mode : modes())
     for (auto e = static_cast<EdgeId>(edgeBegin); e < end; ++e) {
       PoseId covered;
-      const EdgeLabels labels = cached(e, mode, covered);
+      const roadmap::EdgeLabels labels = cached(e, mode, covered);
       if (covered < 0 || (covered < poseEnd && !labels.blocked)) continue;
       LabelRecord r;
       r.edge = e;
@@ -519,10 +520,10 @@ std::vector<LabelRecord> ArmLabels::records(std::size_t edgeBegin, std::size_t e
   return out;
 }
 
-bool ArmLabels::covers(const LabelMode& mode, std::size_t edgeEnd, PoseId poses) const {
+bool ArmLabels::covers(const roadmap::LabelMode& mode, std::size_t edgeEnd, PoseId poses) const {
   for (EdgeId e = 0; static_cast<std::size_t>(e) < edgeEnd; ++e) {
     PoseId covered;
-    const EdgeLabels labels = cached(e, mode, covered);
+    const roadmap::EdgeLabels labels = cached(e, mode, covered);
     if (covered < 0 || (covered < poses && !labels.blocked)) return false;
   }
   return true;
@@ -538,4 +539,4 @@ void ArmLabels::load(const std::vector<LabelRecord>& records, PoseId covered, bo
   }
 }
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

@@ -32,20 +32,20 @@
 #include <utility>
 #include <vector>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/core/termination.hpp"
-#include "rearrange/roadmap/arm_roadmap.hpp"
 #include "rearrange/roadmap/label_source.hpp"
 #include "rearrange/roadmap/labeled_graph.hpp"
 #include "rearrange/world/pose_pool.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 /// One cached (edge, mode) entry, for the disk cache.
 struct LabelRecord {
   EdgeId edge = kInvalidId;
-  LabelMode mode;
+  roadmap::LabelMode mode;
   bool blocked = false;
   std::vector<PoseId> poses;
   geometry::Aabb swept;  ///< the region the motion sweeps (empty if blocked or unknown)
@@ -53,11 +53,11 @@ struct LabelRecord {
 
 /// @brief The arm's edge labels: for each (edge, mode) the pool poses whose resting object the
 /// motion hits, computed lazily or in bulk (precompute()) and cached (see the file comment).
-class ArmLabels final : public CachedLabelSource {
+class ArmLabels final : public roadmap::CachedLabelSource {
  public:
   /// Labels of the edges of `graph` against the poses of `pool`. The setup, graph and pool must
   /// outlive this; the graph and pool may grow.
-  ArmLabels(std::shared_ptr<const collision::ArmWorld> setup, const LabeledGraph& graph,
+  ArmLabels(std::shared_ptr<const arm::ArmWorld> setup, const roadmap::LabeledGraph& graph,
             const world::PosePool& pool);
   ~ArmLabels() override;
 
@@ -69,21 +69,21 @@ class ArmLabels final : public CachedLabelSource {
   /// @throws Error(InvalidArgument) for a configuration of the wrong size, a mode of an unknown
   ///         type or grasp, or a pose range outside the pool.
   std::vector<PoseId> motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                                   const LabelMode& mode, PoseId firstPose, PoseId endPose,
+                                   const roadmap::LabelMode& mode, PoseId firstPose, PoseId endPose,
                                    geometry::Aabb* swept = nullptr) const;
   /// motionLabels() in several modes at once, with one forward kinematics per state for all:
   /// labels[i] (and (*swept)[i]) for modes[i]. A transfer mode costs the arm's pass once plus
   /// its held object's, so labelling all modes of an edge costs little more than one.
   void motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
-                    const std::vector<LabelMode>& modes, PoseId firstPose, PoseId endPose,
+                    const std::vector<roadmap::LabelMode>& modes, PoseId firstPose, PoseId endPose,
                     std::vector<std::vector<PoseId>>& labels,
                     std::vector<geometry::Aabb>* swept = nullptr) const;
   /// True iff `edge` is blocked in `mode` (see the file comment); computed, not cached.
   /// Thread-safe.
-  bool edgeBlocked(EdgeId edge, const LabelMode& mode) const;
+  bool edgeBlocked(EdgeId edge, const roadmap::LabelMode& mode) const;
   /// edgeBlocked() in several modes at once (one forward kinematics per state for all):
   /// blocked[i] for modes[i].
-  void blockedModes(EdgeId edge, const std::vector<LabelMode>& modes,
+  void blockedModes(EdgeId edge, const std::vector<roadmap::LabelMode>& modes,
                     std::vector<char>& blocked) const;
 
   /// Computes, on `threads` threads, the labels of every edge not cached yet (or not for every
@@ -104,7 +104,7 @@ class ArmLabels final : public CachedLabelSource {
                                    PoseId poseEnd) const;
   /// True iff every edge of [0, edgeEnd) is cached in `mode` covering poses [0, poses) or
   /// blocked.
-  bool covers(const LabelMode& mode, std::size_t edgeEnd, PoseId poses) const;
+  bool covers(const roadmap::LabelMode& mode, std::size_t edgeEnd, PoseId poses) const;
   /// Stores records read from the disk cache; each covers poses [0, covered). With
   /// `missingOnly`, a record of an (edge, mode) cached already is left out.
   /// @throws Error(InvalidArgument) for a record of an edge or mode out of range.
@@ -112,10 +112,10 @@ class ArmLabels final : public CachedLabelSource {
 
   /// Every label mode: transit, then transfer of each type in each of its grasp classes (named by
   /// their first grasp, world::GraspSet::graspClass(); one per grasp for a type without symmetry).
-  std::vector<LabelMode> modes() const;
+  std::vector<roadmap::LabelMode> modes() const;
   /// Transit and the transfer modes of the (type, grasp class) pairs some pool pose has grasp
   /// vertices for: the modes a search can ask for.
-  const std::vector<LabelMode>& usedModes() const;
+  const std::vector<roadmap::LabelMode>& usedModes() const;
 
   /// Bounds the labelling on request: once `computed` labels were computed so
   /// (labelsComputed(), about one per edge: a label computed on request labels the edge's
@@ -136,8 +136,8 @@ class ArmLabels final : public CachedLabelSource {
  protected:
   std::size_t labeledEdgeCount() const override { return graph_.edgeCount(); }
   std::size_t labeledPoseCount() const override { return pool_.size(); }
-  bool motionBlocked(EdgeId edge, const LabelMode& mode) override;
-  void computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
+  bool motionBlocked(EdgeId edge, const roadmap::LabelMode& mode) override;
+  void computeLabels(EdgeId edge, const roadmap::LabelMode& mode, PoseId firstPose, PoseId endPose,
                      std::vector<PoseId>& labels) override;
   void beforeComputing() override;
 
@@ -146,14 +146,14 @@ class ArmLabels final : public CachedLabelSource {
   /// The labelling of one (edge, mode): what the cache held (`covered` -1: nothing), then the
   /// result.
   struct ModeWork {
-    LabelMode mode;
+    roadmap::LabelMode mode;
     PoseId covered = -1;
     bool blocked = false;
     std::vector<PoseId> poses;
     geometry::Aabb swept;
   };
   /// The modes of `modes` whose labels of `edge` do not cover poses [0, endPose) yet.
-  std::vector<ModeWork> pendingModes(EdgeId edge, const std::vector<LabelMode>& modes,
+  std::vector<ModeWork> pendingModes(EdgeId edge, const std::vector<roadmap::LabelMode>& modes,
                                      PoseId endPose);
   /// Labels `edge` in the modes of `work` up to endPose, sharing passes. Thread-safe.
   void labelEdge(EdgeId edge, std::vector<ModeWork>& work, PoseId endPose) const;
@@ -164,18 +164,18 @@ class ArmLabels final : public CachedLabelSource {
   /// Thread-safe.
   std::shared_ptr<const Index> index(PoseId first) const;
   /// Index of a mode in swept_.
-  std::size_t modeSlot(const LabelMode& mode) const;
+  std::size_t modeSlot(const roadmap::LabelMode& mode) const;
   /// The swept region kept for (edge, mode) (empty: not known yet).
-  geometry::Aabb& sweptRegion(EdgeId edge, const LabelMode& mode);
+  geometry::Aabb& sweptRegion(EdgeId edge, const roadmap::LabelMode& mode);
 
-  std::shared_ptr<const collision::ArmWorld> setup_;
-  const LabeledGraph& graph_;
+  std::shared_ptr<const arm::ArmWorld> setup_;
+  const roadmap::LabeledGraph& graph_;
   const world::PosePool& pool_;
   mutable std::mutex indexMutex_;
   mutable std::shared_ptr<const Index> index_, addedIndex_;
   /// Per mode (transit, then type x grasp), per edge: the swept region.
   std::vector<std::vector<geometry::Aabb>> swept_;
-  mutable std::vector<LabelMode> usedModes_;
+  mutable std::vector<roadmap::LabelMode> usedModes_;
   mutable std::pair<std::size_t, std::size_t> usedModesFor_{0, 0};  ///< (poses, vertices)
   std::size_t lazyLimit_ = 0;
   int lazyThreads_ = 1;
@@ -183,4 +183,4 @@ class ArmLabels final : public CachedLabelSource {
   const Termination* lazyTermination_ = nullptr;
 };
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

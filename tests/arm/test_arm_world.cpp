@@ -1,4 +1,4 @@
-// Tests of ArmWorld's motion checks (collision/arm_world.hpp): the interval culling of
+// Tests of ArmWorld's motion checks (arm/arm_world.hpp): the interval culling of
 // motionValid() and heldMotionsClear() gives exactly the answers of testing every checked state
 // against everything.
 
@@ -6,10 +6,10 @@
 
 #include <string>
 
-#include "rearrange/collision/arm_world.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/core/rng.hpp"
 
-namespace rearrange::collision {
+namespace rearrange::arm {
 namespace {
 
 const ArmWorld& tabletop() {
@@ -58,11 +58,11 @@ TEST(ArmWorld, MotionValidEqualsEveryStateCheckedAgainstEverything) {
 TEST(ArmWorld, HeldMotionsClearEqualsEveryStateCheckedAgainstEveryShape) {
   const ArmWorld& world = tabletop();
   // Two grasps of the first type, and the same objects without hold()'s left-out shapes.
-  const HeldObject* held[2] = {&world.heldObject(0, 0),
-                               &world.heldObject(0, static_cast<GraspId>(
-                                                        world.graspSet(0).size() - 1))};
-  HeldObject full[2] = {*held[0], *held[1]};
-  for (HeldObject& h : full) h.targets = nullptr;
+  const collision::HeldObject* held[2] = {
+      &world.heldObject(0, 0),
+      &world.heldObject(0, static_cast<GraspId>(world.graspSet(0).size() - 1))};
+  collision::HeldObject full[2] = {*held[0], *held[1]};
+  for (collision::HeldObject& h : full) h.targets = nullptr;
   int clear = 0, blocked = 0;
   std::vector<char> got, hits;
   for (const Motion& m : motions(world, 600, 22)) {
@@ -84,4 +84,4 @@ TEST(ArmWorld, HeldMotionsClearEqualsEveryStateCheckedAgainstEveryShape) {
 }
 
 }  // namespace
-}  // namespace rearrange::collision
+}  // namespace rearrange::arm

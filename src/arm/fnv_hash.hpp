@@ -7,7 +7,7 @@
 #include <cstring>
 #include <string>
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 class Fnv1a {
  public:
@@ -35,4 +35,4 @@ class Fnv1a {
   std::uint64_t hash_ = 1469598103934665603ull;
 };
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

@@ -7,7 +7,7 @@
 /// and, for poses added to an environment (a problem's own), `<key>.added` under the key of the
 /// environment and those poses (labelsKey()): their labels alone.
 /// The key hashes the contents of the scene file, the planning file, the URDF and every mesh
-/// they use, the collision::ArmWorldOptions, every ArmRoadmapOptions field that changes the result
+/// they use, the arm::ArmWorldOptions, every ArmRoadmapOptions field that changes the result
 /// (not `threads`) and the file format version: any change gives another key, hence a rebuild.
 ///
 /// Each file starts with a 48-byte header: magic (8 bytes, "RRARMMAP", "RRARMLBL" or "RRARMAD2"),
@@ -38,11 +38,11 @@
 #include <memory>
 #include <string>
 
-#include "rearrange/collision/arm_world.hpp"
-#include "rearrange/roadmap/arm_labels.hpp"
-#include "rearrange/roadmap/arm_roadmap.hpp"
+#include "rearrange/arm/arm_labels.hpp"
+#include "rearrange/arm/arm_roadmap.hpp"
+#include "rearrange/arm/arm_world.hpp"
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 /// @brief The arm environment on disk: the `.roadmap` and `.labels` files of one environment key,
 /// checked on read, written atomically.
@@ -59,8 +59,7 @@ class RoadmapCache {
   static std::string defaultDirectory();
   /// The environment key of `setup` built with `options` (see the file comment).
   /// @throws Error(Io) if one of the files cannot be read.
-  static std::uint64_t environmentKey(const collision::ArmWorld& setup,
-                                      const ArmRoadmapOptions& options);
+  static std::uint64_t environmentKey(const arm::ArmWorld& setup, const ArmRoadmapOptions& options);
 
   /// The key of labels for an environment whose pool has poses beyond its own first `poses`
   /// (poses added to it, such as a benchmark's goals): `key` combined with their types and
@@ -73,7 +72,7 @@ class RoadmapCache {
   std::string labelsPath() const;
 
   /// The cached roadmap of `setup`, or null if there is none or it is rejected (reported).
-  std::unique_ptr<ArmRoadmap> loadRoadmap(const collision::ArmWorld& setup) const;
+  std::unique_ptr<ArmRoadmap> loadRoadmap(const arm::ArmWorld& setup) const;
   /// Writes `roadmap` (atomically). Returns false (warned once through the log) if the directory
   /// cannot be created or the file cannot be written.
   bool saveRoadmap(const ArmRoadmap& roadmap) const;
@@ -126,4 +125,4 @@ class RoadmapCache {
   ProgressLog log_;
 };
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-namespace rearrange::roadmap {
+namespace rearrange::arm {
 
 /// Calls fn(i) for every i in [0, n) on up to `threads` threads (the calling thread included).
 /// The first exception thrown by fn is rethrown once every thread has stopped.
@@ -46,4 +46,4 @@ void parallelFor(std::size_t n, int threads, const Fn& fn) {
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace rearrange::roadmap
+}  // namespace rearrange::arm
