@@ -449,11 +449,10 @@ void ArmLabels::computeLabels(EdgeId edge, const roadmap::LabelMode& mode, PoseI
   store(edge, work, endPose);
 }
 
-void ArmLabels::beforeComputing() {
+void ArmLabels::beforeComputing(const Termination& termination) {
   if (lazyLimit_ == 0 || labelsComputed() < lazyLimit_) return;
   lazyLimit_ = 0;
-  precompute(true, lazyThreads_, lazyLog_, 0,
-             lazyTermination_ ? *lazyTermination_ : Termination::never());
+  precompute(true, lazyThreads_, lazyLog_, 0, termination);
 }
 
 std::size_t ArmLabels::precompute(bool transfer, int threads, const ProgressLog& log,

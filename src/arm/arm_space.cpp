@@ -110,12 +110,6 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
-  // The bound on labelling on request (setLazyLabelLimit()) obeys this query's termination.
-  struct Scope {
-    arm::ArmLabels& labels;
-    ~Scope() { labels.setLazyTermination(nullptr); }
-  } scope{*labels_};
-  labels_->setLazyTermination(&termination);
   return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
                        setup_->graspSet(type).graspClasses(), termination);
 }
@@ -139,7 +133,7 @@ std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<Pos
                     const roadmap::LabelMode& edgeMode, const roadmap::LabelMode& held) {
     const EdgeId edge = va == kInvalidId || vb == kInvalidId ? kInvalidId : graph.findEdge(va, vb);
     if (edge != kInvalidId) {
-      const roadmap::EdgeLabels labels = labels_->labels(edge, edgeMode);
+      const roadmap::EdgeLabels labels = labels_->labels(edge, edgeMode, Termination::never());
       if (!labels.blocked) {
         for (PoseId p : labels.poses) hit[static_cast<std::size_t>(p)] = 1;
         return;

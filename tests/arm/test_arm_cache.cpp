@@ -208,8 +208,8 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   ArmLabels labels(env.setup, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(labels, graph.edgeCount(), poses), 0u);
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3)
-    labels.labels(e, roadmap::LabelMode::transit());
-  labels.labels(0, roadmap::LabelMode::transfer(0, 10));
+    labels.labels(e, roadmap::LabelMode::transit(), Termination::never());
+  labels.labels(0, roadmap::LabelMode::transfer(0, 10), Termination::never());
   const std::size_t saved = c.cache.saveLabels(labels, graph.edgeCount(), poses);
   // Each labelled edge in every used mode (one pass labels them all), plus the top-grasp class
   // (0, 10) if unused.
@@ -221,8 +221,10 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   ArmLabels fresh(env.setup, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(fresh, graph.edgeCount(), poses), saved);
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3) {
-    const roadmap::EdgeLabels a = labels.labels(e, roadmap::LabelMode::transit());
-    const roadmap::EdgeLabels b = fresh.labels(e, roadmap::LabelMode::transit());
+    const roadmap::EdgeLabels a =
+        labels.labels(e, roadmap::LabelMode::transit(), Termination::never());
+    const roadmap::EdgeLabels b =
+        fresh.labels(e, roadmap::LabelMode::transit(), Termination::never());
     EXPECT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
               std::vector<PoseId>(b.poses.begin(), b.poses.end()));
   }
@@ -245,7 +247,7 @@ TEST(RoadmapCache, ALinkInPlaceOfACacheFileIsReportedAndReplacedNotWrittenThroug
   const roadmap::LabeledGraph& graph = env.built->graph;
   const auto poses = static_cast<PoseId>(env.built->pool.size());
   ArmLabels labels(env.setup, graph, env.built->pool);
-  labels.labels(0, roadmap::LabelMode::transit());
+  labels.labels(0, roadmap::LabelMode::transit(), Termination::never());
   std::filesystem::create_directories(c.cache.directory());
   const std::string victim = c.dir.file("victim");
   std::ofstream(victim) << "precious";

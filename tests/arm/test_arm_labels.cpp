@@ -98,7 +98,8 @@ TEST(ArmLabels, LazyTransitLabelsEqualBruteForceOverEveryPose) {
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
     const Expected want =
         bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, roadmap::LabelMode::transit());
-    const roadmap::EdgeLabels got = labels.labels(e, roadmap::LabelMode::transit());
+    const roadmap::EdgeLabels got =
+        labels.labels(e, roadmap::LabelMode::transit(), Termination::never());
     EXPECT_FALSE(got.blocked);
     EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
     nonEmpty += !want.poses.empty();
@@ -122,7 +123,7 @@ TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
   std::size_t blocked = 0, nonEmpty = 0, approaches = 0;
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
     const Expected want = bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, mode);
-    const roadmap::EdgeLabels got = labels.labels(e, mode);
+    const roadmap::EdgeLabels got = labels.labels(e, mode, Termination::never());
     EXPECT_EQ(got.blocked, want.blocked) << "edge " << e;
     EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
     blocked += want.blocked;
@@ -133,7 +134,7 @@ TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
   for (PoseId p = 0; p < static_cast<PoseId>(s.roadmap->pool.size()); ++p)
     for (const roadmap::GraspVertices& g : s.roadmap->graph.graspsAt(p)) {
       if (g.grasp != grasp) continue;
-      const roadmap::EdgeLabels got = labels.labels(g.approach, mode);
+      const roadmap::EdgeLabels got = labels.labels(g.approach, mode, Termination::never());
       EXPECT_FALSE(got.blocked);
       EXPECT_TRUE(std::binary_search(got.poses.begin(), got.poses.end(), p));
       ++approaches;
@@ -160,8 +161,8 @@ TEST(ArmLabels, PrecomputedOnTwoThreadsEqualsLazyAndIsNotCountedAsComputed) {
   for (const roadmap::LabelMode& mode :
        {roadmap::LabelMode::transit(), roadmap::LabelMode::transfer(0, *used.begin())})
     for (EdgeId e = 0; e < static_cast<EdgeId>(s.roadmap->graph.edgeCount()); e += 5) {
-      const roadmap::EdgeLabels a = lazy.labels(e, mode);
-      const roadmap::EdgeLabels b = pre.labels(e, mode);
+      const roadmap::EdgeLabels a = lazy.labels(e, mode, Termination::never());
+      const roadmap::EdgeLabels b = pre.labels(e, mode, Termination::never());
       EXPECT_EQ(a.blocked, b.blocked) << e;
       EXPECT_EQ(toVector(a), toVector(b)) << e;
     }
@@ -175,10 +176,12 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   // Edges with labels, computed before the pool grows.
   std::vector<EdgeId> edges;
   for (EdgeId e = 0; e < static_cast<EdgeId>(roadmap.graph.edgeCount()) && edges.size() < 20; ++e)
-    if (!labels.labels(e, roadmap::LabelMode::transit()).poses.empty()) edges.push_back(e);
+    if (!labels.labels(e, roadmap::LabelMode::transit(), Termination::never()).poses.empty())
+      edges.push_back(e);
   ASSERT_FALSE(edges.empty());
   // A new pose 5 mm from a labelled one collides with (nearly) the same motions.
-  const PoseId old = labels.labels(edges[0], roadmap::LabelMode::transit()).poses[0];
+  const PoseId old =
+      labels.labels(edges[0], roadmap::LabelMode::transit(), Termination::never()).poses[0];
   const Eigen::Isometry3d X_WO = Eigen::Translation3d(0.005, 0.0, 0.0) * roadmap.pool.X_WO(old);
   const PoseId added = addRoadmapPose(roadmap, *s.setup, ArmRoadmapOptions(), 0, X_WO);
   ASSERT_EQ(added, static_cast<PoseId>(s.roadmap->pool.size()));
@@ -186,7 +189,8 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   for (EdgeId e : edges) {
     const Expected want =
         bruteForce(*s.setup, roadmap.graph, roadmap.pool, e, roadmap::LabelMode::transit());
-    const std::vector<PoseId> got = toVector(labels.labels(e, roadmap::LabelMode::transit()));
+    const std::vector<PoseId> got =
+        toVector(labels.labels(e, roadmap::LabelMode::transit(), Termination::never()));
     EXPECT_EQ(got, want.poses) << "edge " << e;
     sawNew |= std::binary_search(got.begin(), got.end(), added);
   }
@@ -195,7 +199,7 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   const roadmap::GraspVertices& g = roadmap.graph.graspsAt(added)[0];
   for (const roadmap::Neighbor& n : roadmap.graph.neighbors(g.preGrasp))
     EXPECT_EQ(
-        toVector(labels.labels(n.edge, roadmap::LabelMode::transit())),
+        toVector(labels.labels(n.edge, roadmap::LabelMode::transit(), Termination::never())),
         bruteForce(*s.setup, roadmap.graph, roadmap.pool, n.edge, roadmap::LabelMode::transit())
             .poses);
 }
@@ -205,8 +209,8 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
   ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
   const auto poses = static_cast<PoseId>(s.roadmap->pool.size());
   for (EdgeId e = 0; e < 60; ++e) {
-    labels.labels(e, roadmap::LabelMode::transit());
-    labels.labels(e, roadmap::LabelMode::transfer(0, 4));
+    labels.labels(e, roadmap::LabelMode::transit(), Termination::never());
+    labels.labels(e, roadmap::LabelMode::transfer(0, 4), Termination::never());
   }
   const std::vector<LabelRecord> records =
       labels.records(0, s.roadmap->graph.edgeCount(), 0, poses);
@@ -215,7 +219,7 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
   ArmLabels fresh(s.setup, s.roadmap->graph, s.roadmap->pool);
   fresh.load(records, poses);
   for (const LabelRecord& r : records) {
-    const roadmap::EdgeLabels got = fresh.labels(r.edge, r.mode);
+    const roadmap::EdgeLabels got = fresh.labels(r.edge, r.mode, Termination::never());
     EXPECT_EQ(got.blocked, r.blocked);
     EXPECT_EQ(toVector(got), r.poses);
   }

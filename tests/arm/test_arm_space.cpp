@@ -279,8 +279,10 @@ TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
   EXPECT_EQ(second->info().labelsLoaded, first->graph().edgeCount());
   ASSERT_EQ(second->graph().edgeCount(), first->graph().edgeCount());
   for (EdgeId e = 0; e < static_cast<EdgeId>(first->graph().edgeCount()); e += 3) {
-    const roadmap::EdgeLabels a = first->labels().labels(e, roadmap::LabelMode::transit());
-    const roadmap::EdgeLabels b = second->labels().labels(e, roadmap::LabelMode::transit());
+    const roadmap::EdgeLabels a =
+        first->labels().labels(e, roadmap::LabelMode::transit(), Termination::never());
+    const roadmap::EdgeLabels b =
+        second->labels().labels(e, roadmap::LabelMode::transit(), Termination::never());
     EXPECT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
               std::vector<PoseId>(b.poses.begin(), b.poses.end()));
   }
@@ -328,8 +330,8 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
   std::size_t addedHits = 0;
   for (const roadmap::LabelMode& mode : first->labels().usedModes())
     for (EdgeId e = 0; e < static_cast<EdgeId>(first->graph().edgeCount()); ++e) {
-      const roadmap::EdgeLabels a = first->labels().labels(e, mode);
-      const roadmap::EdgeLabels b = second->labels().labels(e, mode);
+      const roadmap::EdgeLabels a = first->labels().labels(e, mode, Termination::never());
+      const roadmap::EdgeLabels b = second->labels().labels(e, mode, Termination::never());
       ASSERT_EQ(a.blocked, b.blocked) << "edge " << e;
       const std::vector<PoseId> got(b.poses.begin(), b.poses.end());
       ASSERT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()), got) << "edge " << e;
@@ -384,8 +386,8 @@ TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
   ASSERT_EQ(onePass->graph().edgeCount(), twoPass->graph().edgeCount());
   for (const roadmap::LabelMode& mode : twoPass->labels().usedModes())
     for (EdgeId e = 0; e < static_cast<EdgeId>(twoPass->graph().edgeCount()); ++e) {
-      const roadmap::EdgeLabels a = twoPass->labels().labels(e, mode);
-      const roadmap::EdgeLabels b = onePass->labels().labels(e, mode);
+      const roadmap::EdgeLabels a = twoPass->labels().labels(e, mode, Termination::never());
+      const roadmap::EdgeLabels b = onePass->labels().labels(e, mode, Termination::never());
       ASSERT_EQ(a.blocked, b.blocked) << "edge " << e;
       ASSERT_EQ(std::vector<PoseId>(a.poses.begin(), a.poses.end()),
                 std::vector<PoseId>(b.poses.begin(), b.poses.end()))

@@ -29,8 +29,9 @@ namespace fs = std::filesystem;
 class EdgeByEdgeLabels final : public roadmap::LabelSource {
  public:
   explicit EdgeByEdgeLabels(roadmap::LabelSource& source) : source_(source) {}
-  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode) override {
-    return source_.labels(edge, mode);
+  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode,
+                             const Termination& termination) override {
+    return source_.labels(edge, mode, termination);
   }
   std::uint64_t labelsComputed() const override { return source_.labelsComputed(); }
 

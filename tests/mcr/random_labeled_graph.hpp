@@ -16,7 +16,8 @@ namespace rearrange::testing {
 /// Labels stored in a table, (mode, edge) -> sorted poses; unknown entries are empty.
 class TableLabelSource : public roadmap::LabelSource {
  public:
-  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode) override {
+  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode,
+                             const Termination&) override {
     const auto it = table_.find(key(edge, mode));
     if (it == table_.end()) return {};
     return roadmap::EdgeLabels{blocked_.count(key(edge, mode)) > 0,

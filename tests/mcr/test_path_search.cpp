@@ -296,9 +296,10 @@ TEST(PathSearch, StopsWhenTerminationSaysSo) {
 /// does (where that first request is the costly part of a search).
 class FirstUseCountingSource : public TableLabelSource {
  public:
-  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode) override {
+  roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode,
+                             const Termination& termination) override {
     computed_ += seen_.insert(edge).second ? 1 : 0;
-    return TableLabelSource::labels(edge, mode);
+    return TableLabelSource::labels(edge, mode, termination);
   }
   std::uint64_t labelsComputed() const override { return computed_; }
 
@@ -380,9 +381,10 @@ TEST(PathSearch, AQueryThatThrowsLeavesNoStateBehind) {
   // leak into the next one.
   class Failing : public TableLabelSource {
    public:
-    roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode) override {
+    roadmap::EdgeLabels labels(EdgeId edge, const roadmap::LabelMode& mode,
+                               const Termination& termination) override {
       if (edge == failOn) throw Error(ErrorKind::InvalidArgument, "test", "unknown edge");
-      return TableLabelSource::labels(edge, mode);
+      return TableLabelSource::labels(edge, mode, termination);
     }
     const roadmap::AdjacentLabels* adjacentLabels(const roadmap::LabeledGraph&,
                                                   const roadmap::LabelMode&) override {

@@ -320,7 +320,7 @@ class BulkLabels : public IntervalLabels {
   bool bulkNext = false;
 
  protected:
-  void beforeComputing() override {
+  void beforeComputing(const Termination&) override {
     ++hookCalls;
     if (!bulkNext) return;
     bulkNext = false;
@@ -340,20 +340,23 @@ TEST(CachedLabelSource, AskedBeforeComputingOnlyAndWhatTheHookStoresIsNotCompute
   BulkLabels source(line.graph, {0.5, 1.7, 1.2, -0.3});
   const LabelMode transit = LabelMode::transit();
 
-  EXPECT_EQ(toVector(source.labels(line.e01, transit).poses), (std::vector<PoseId>{0}));
+  EXPECT_EQ(toVector(source.labels(line.e01, transit, Termination::never()).poses),
+            (std::vector<PoseId>{0}));
   EXPECT_EQ(source.hookCalls, 1);
-  source.labels(line.e01, transit);
+  source.labels(line.e01, transit, Termination::never());
   EXPECT_EQ(source.hookCalls, 1) << "nothing to compute, no call";
 
   // The hook labels every edge; the request it came before is then served from the cache.
   source.bulkNext = true;
-  EXPECT_EQ(toVector(source.labels(line.e12, transit).poses), (std::vector<PoseId>{1, 2}));
+  EXPECT_EQ(toVector(source.labels(line.e12, transit, Termination::never()).poses),
+            (std::vector<PoseId>{1, 2}));
   EXPECT_EQ(source.hookCalls, 2);
   EXPECT_EQ(source.labelsComputed(), 1u);
 
   // Another mode is still computed on request.
-  EXPECT_EQ(toVector(source.labels(line.e12, LabelMode::transfer(0, 0)).poses),
-            (std::vector<PoseId>{0, 1, 2}));
+  EXPECT_EQ(
+      toVector(source.labels(line.e12, LabelMode::transfer(0, 0), Termination::never()).poses),
+      (std::vector<PoseId>{0, 1, 2}));
   EXPECT_EQ(source.hookCalls, 3);
   EXPECT_EQ(source.labelsComputed(), 2u);
 }
@@ -366,15 +369,18 @@ TEST(CachedLabelSource, ComputesOnceCachesAndExtendsToNewPoses) {
   const LabelMode transit = LabelMode::transit();
   const LabelMode transfer = LabelMode::transfer(0, 0);
 
-  EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0}));
-  EXPECT_EQ(toVector(source.labels(e12, transit).poses), (std::vector<PoseId>{1, 2}));
-  EXPECT_EQ(toVector(source.labels(e01, transfer).poses), (std::vector<PoseId>{0, 2, 3}));
+  EXPECT_EQ(toVector(source.labels(e01, transit, Termination::never()).poses),
+            (std::vector<PoseId>{0}));
+  EXPECT_EQ(toVector(source.labels(e12, transit, Termination::never()).poses),
+            (std::vector<PoseId>{1, 2}));
+  EXPECT_EQ(toVector(source.labels(e01, transfer, Termination::never()).poses),
+            (std::vector<PoseId>{0, 2, 3}));
   EXPECT_EQ(source.labelsComputed(), 3u);
-  const Span<PoseId> first = source.labels(e12, transit).poses;
+  const Span<PoseId> first = source.labels(e12, transit, Termination::never()).poses;
   EXPECT_EQ(source.labelsComputed(), 3u);  // served from the cache
   EXPECT_EQ(source.computeCalls, 3);
 
-  const EdgeLabels blocked = source.labels(e01, LabelMode::transfer(0, 1));
+  const EdgeLabels blocked = source.labels(e01, LabelMode::transfer(0, 1), Termination::never());
   EXPECT_TRUE(blocked.blocked);
   EXPECT_TRUE(blocked.poses.empty());
   EXPECT_EQ(source.computeCalls, 3);  // a blocked motion needs no labels
@@ -382,8 +388,10 @@ TEST(CachedLabelSource, ComputesOnceCachesAndExtendsToNewPoses) {
 
   // A pose appended later is labelled on next use, and only it is computed.
   source.addPose(0.8);
-  EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0, 4}));
-  EXPECT_EQ(toVector(source.labels(e12, transit).poses), (std::vector<PoseId>{1, 2}));
+  EXPECT_EQ(toVector(source.labels(e01, transit, Termination::never()).poses),
+            (std::vector<PoseId>{0, 4}));
+  EXPECT_EQ(toVector(source.labels(e12, transit, Termination::never()).poses),
+            (std::vector<PoseId>{1, 2}));
   EXPECT_EQ(source.labelsComputed(), 6u);
   // Spans handed out earlier stay valid.
   EXPECT_EQ(toVector(first), (std::vector<PoseId>{1, 2}));
@@ -392,10 +400,11 @@ TEST(CachedLabelSource, ComputesOnceCachesAndExtendsToNewPoses) {
   graph.addVertex(Eigen::VectorXd::Constant(1, 3.0));
   const EdgeId e23 = graph.addEdge(2, 3);
   graph.finalize();
-  EXPECT_TRUE(source.labels(e23, transit).poses.empty());
+  EXPECT_TRUE(source.labels(e23, transit, Termination::never()).poses.empty());
 
   source.clearCache();
-  EXPECT_EQ(toVector(source.labels(e01, transit).poses), (std::vector<PoseId>{0, 4}));
+  EXPECT_EQ(toVector(source.labels(e01, transit, Termination::never()).poses),
+            (std::vector<PoseId>{0, 4}));
   EXPECT_EQ(source.labelsComputed(), 8u);
 }
 
@@ -432,9 +441,9 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   // Nothing labelled yet: no view, and asking computes nothing.
   EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
   EXPECT_EQ(source.labelsComputed(), 0u);
-  for (EdgeId e = 0; e < 3; ++e) source.labels(e, transit);
+  for (EdgeId e = 0; e < 3; ++e) source.labels(e, transit, Termination::never());
   EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);  // edge 3 is not labelled
-  source.labels(3, transit);
+  source.labels(3, transit, Termination::never());
   const AdjacentLabels* view = source.adjacentLabels(graph, transit);
   ASSERT_NE(view, nullptr);
   EXPECT_EQ(source.adjacentLabels(graph, transit), view);  // kept while nothing changes
@@ -442,7 +451,7 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   EXPECT_EQ(source.adjacentLabels(graph, LabelMode::transfer(0, 0)), nullptr);  // another mode
 
   // Blocked edges count as labelled.
-  for (EdgeId e = 0; e < 4; ++e) source.labels(e, blockedMode);
+  for (EdgeId e = 0; e < 4; ++e) source.labels(e, blockedMode, Termination::never());
   const AdjacentLabels* blocked = source.adjacentLabels(graph, blockedMode);
   ASSERT_NE(blocked, nullptr);
   expectViewMatches(graph, source, *blocked, blockedMode);
@@ -454,7 +463,7 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   const std::uint64_t computed = source.labelsComputed();
   ASSERT_NE(source.adjacentLabels(graph, blockedMode), nullptr);
   EXPECT_EQ(source.labelsComputed(), computed);
-  for (EdgeId e = 0; e < 4; ++e) source.labels(e, transit);
+  for (EdgeId e = 0; e < 4; ++e) source.labels(e, transit, Termination::never());
   view = source.adjacentLabels(graph, transit);
   ASSERT_NE(view, nullptr);
   expectViewMatches(graph, source, *view, transit);
@@ -464,7 +473,8 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   view = source.adjacentLabels(graph, transit);
   ASSERT_NE(view, nullptr);
   expectViewMatches(graph, source, *view, transit);
-  EXPECT_EQ(toVector(source.labels(1, transit).poses), (std::vector<PoseId>{0, 3}));
+  EXPECT_EQ(toVector(source.labels(1, transit, Termination::never()).poses),
+            (std::vector<PoseId>{0, 3}));
 
   // Labels of poses added later, extended from elsewhere: no view until every edge has them.
   source.addPose(2.5);
@@ -484,7 +494,7 @@ TEST(CachedLabelSource, AdjacentLabelsOnceEveryEdgeOfTheModeIsLabelled) {
   EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
   graph.finalize();
   EXPECT_EQ(source.adjacentLabels(graph, transit), nullptr);
-  source.labels(4, transit);
+  source.labels(4, transit, Termination::never());
   view = source.adjacentLabels(graph, transit);
   ASSERT_NE(view, nullptr);
   expectViewMatches(graph, source, *view, transit);
@@ -500,8 +510,12 @@ TEST(CachedLabelSource, RejectsUnknownEdgesAndModes) {
   const EdgeId e = graph.addEdge(0, 1);
   graph.finalize();
   IntervalLabels source(graph, {0.5});
-  expectError(ErrorKind::InvalidArgument, [&] { source.labels(e + 1, LabelMode::transit()); });
-  expectError(ErrorKind::InvalidArgument, [&] { source.labels(-1, LabelMode::transit()); });
-  expectError(ErrorKind::InvalidArgument, [&] { source.labels(e, LabelMode::transfer(1, 0)); });
-  expectError(ErrorKind::InvalidArgument, [&] { source.labels(e, LabelMode::transfer(0, 2)); });
+  expectError(ErrorKind::InvalidArgument,
+              [&] { source.labels(e + 1, LabelMode::transit(), Termination::never()); });
+  expectError(ErrorKind::InvalidArgument,
+              [&] { source.labels(-1, LabelMode::transit(), Termination::never()); });
+  expectError(ErrorKind::InvalidArgument,
+              [&] { source.labels(e, LabelMode::transfer(1, 0), Termination::never()); });
+  expectError(ErrorKind::InvalidArgument,
+              [&] { source.labels(e, LabelMode::transfer(0, 2), Termination::never()); });
 }

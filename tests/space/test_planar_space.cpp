@@ -86,7 +86,7 @@ TEST(PlanarSpace, LabelsMatchDenseSampling) {
     const GraspId grasp = static_cast<GraspId>(rng.index(s.options.grasps));
     const roadmap::LabelMode mode = rng.bernoulli(0.5) ? roadmap::LabelMode::transit()
                                                        : roadmap::LabelMode::transfer(held, grasp);
-    const roadmap::EdgeLabels labels = space.labelSource().labels(e, mode);
+    const roadmap::EdgeLabels labels = space.labelSource().labels(e, mode, Termination::never());
     const Eigen::Vector2d a = graph.configuration(graph.edgeSource(e));
     const Eigen::Vector2d b = graph.configuration(graph.edgeTarget(e));
     const double angle = 2 * M_PI * grasp / s.options.grasps;

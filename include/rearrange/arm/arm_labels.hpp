@@ -122,16 +122,13 @@ class ArmLabels final : public roadmap::CachedLabelSource {
   /// other modes along, uncounted), the next request labels every edge in every used mode not
   /// labelled yet, in one precompute() on `threads` threads (progress to `log`), so a search
   /// that reaches most of the roadmap pays the parallel pass rather than edge after edge. The
-  /// pass stops early when `*termination` (if set) says so; the rest is then labelled on
-  /// request. 0 (the default): no bound. The termination is the caller's, read during the
-  /// queries it runs (ArmSpace::findMove() sets it for each query).
+  /// pass stops early when the termination of the request that started it says so
+  /// (LabelSource::labels()); the rest is then labelled on request. 0 (the default): no bound.
   void setLazyLimit(std::size_t computed, int threads, ProgressLog log = nullptr) {
     lazyLimit_ = computed;
     lazyThreads_ = threads;
     lazyLog_ = std::move(log);
   }
-  /// The termination the bulk pass of setLazyLimit() obeys (null: none); not owned.
-  void setLazyTermination(const Termination* termination) { lazyTermination_ = termination; }
 
  protected:
   std::size_t labeledEdgeCount() const override { return graph_.edgeCount(); }
@@ -139,7 +136,7 @@ class ArmLabels final : public roadmap::CachedLabelSource {
   bool motionBlocked(EdgeId edge, const roadmap::LabelMode& mode) override;
   void computeLabels(EdgeId edge, const roadmap::LabelMode& mode, PoseId firstPose, PoseId endPose,
                      std::vector<PoseId>& labels) override;
-  void beforeComputing() override;
+  void beforeComputing(const Termination& termination) override;
 
  private:
   struct Index;
@@ -180,7 +177,6 @@ class ArmLabels final : public roadmap::CachedLabelSource {
   std::size_t lazyLimit_ = 0;
   int lazyThreads_ = 1;
   ProgressLog lazyLog_;
-  const Termination* lazyTermination_ = nullptr;
 };
 
 }  // namespace rearrange::arm

@@ -264,7 +264,7 @@ class LayeredSearch {
            const LayeredQuery& query, Strategy strategy, const Termination& termination,
            LayeredResult& result) {
     const bool exact = strategy == Strategy::Exact;
-    if (!forcedSets(graph, source, query)) return;  // no segment end can be reached
+    if (!forcedSets(graph, source, query, termination)) return;  // no segment end can be reached
     relax(stateOf(query.startLayer, query.start), -1, kInvalidId, 0, 0, 0.0,
           heuristic(graph, query.startLayer, query.start), exact);
     std::uint64_t expanded = 0;
@@ -314,7 +314,7 @@ class LayeredSearch {
         if (adjacent) {
           edgeLabels = adjacent->at(firstSlot + i);
         } else {
-          edgeLabels = source.labels(n.edge, mode);
+          edgeLabels = source.labels(n.edge, mode, termination);
           // An edge's first labels cost far more than many expansions (collision checks along
           // it), so the limit is checked after each one as well.
           if (source.labelsComputed() != labelsSeen) {
@@ -364,12 +364,13 @@ class LayeredSearch {
   /// for leaving). False if that edge is blocked or hits a hard pose of the layer.
   bool forcedEdge(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
                   const LayeredQuery& query, int layer, VertexId v, bool arriving,
-                  std::vector<std::uint64_t>& set) {
+                  const Termination& termination, std::vector<std::uint64_t>& set) {
     const roadmap::Span<roadmap::Neighbor> adjacent = graph.neighbors(v);
     if (adjacent.size() != 1) return true;
     if (arriving ? isEntry(query, layer, v) : states_[stateOf(layer, v)].exit != kNoExit)
       return true;
-    const roadmap::EdgeLabels labels = source.labels(adjacent[0].edge, query.layers[layer].mode);
+    const roadmap::EdgeLabels labels =
+        source.labels(adjacent[0].edge, query.layers[layer].mode, termination);
     if (labels.blocked) return false;
     const auto classBit = static_cast<std::uint8_t>(1u << query.layers[layer].hardClass);
     for (PoseId p : labels.poses) {
@@ -393,7 +394,7 @@ class LayeredSearch {
   /// Fills forced_ (see the file comment): per layer, the label sets D of the ways to the goal,
   /// none a superset of another. False if the start's layer has no way to the goal open.
   bool forcedSets(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
-                  const LayeredQuery& query) {
+                  const LayeredQuery& query, const Termination& termination) {
     const int layerCount = static_cast<int>(query.layers.size());
     forced_.assign(static_cast<std::size_t>(layerCount), {});
     std::vector<std::uint64_t> through(words_);
@@ -413,14 +414,15 @@ class LayeredSearch {
       std::vector<std::vector<std::uint64_t>>& sets = forced_[static_cast<std::size_t>(l)];
       if (l == query.goalLayer) {
         std::fill(through.begin(), through.end(), 0);
-        if (forcedEdge(graph, source, query, l, query.goal, true, through)) add(sets, through);
+        if (forcedEdge(graph, source, query, l, query.goal, true, termination, through))
+          add(sets, through);
       }
       for (const LayerTransition& t : query.transitions) {
         if (t.layer != l) continue;
         std::fill(through.begin(), through.end(), 0);
         // The edge into t.vertex in this layer, and the one out of it in the next.
-        if (!forcedEdge(graph, source, query, l, t.vertex, true, through) ||
-            !forcedEdge(graph, source, query, t.toLayer, t.vertex, false, through))
+        if (!forcedEdge(graph, source, query, l, t.vertex, true, termination, through) ||
+            !forcedEdge(graph, source, query, t.toLayer, t.vertex, false, termination, through))
           continue;
         for (const std::vector<std::uint64_t>& next :
              forced_[static_cast<std::size_t>(t.toLayer)]) {

@@ -28,6 +28,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/ids.hpp"
+#include "rearrange/core/termination.hpp"
 #include "rearrange/roadmap/labeled_graph.hpp"
 #include "rearrange/roadmap/span.hpp"
 
@@ -100,9 +101,11 @@ class AdjacentLabels {
 class LabelSource {
  public:
   virtual ~LabelSource() = default;
-  /// The labels of `edge` in `mode`.
+  /// The labels of `edge` in `mode`. `termination` is the asking search's: a source that labels
+  /// more than the edge on such a request (ArmLabels' bulk pass once its lazy bound is reached)
+  /// stops that extra work when it says so.
   /// @throws Error(InvalidArgument) for an edge or mode the source does not know.
-  virtual EdgeLabels labels(EdgeId edge, const LabelMode& mode) = 0;
+  virtual EdgeLabels labels(EdgeId edge, const LabelMode& mode, const Termination& termination) = 0;
   /// The labels of every edge of `graph` (the graph this source labels) in `mode`, laid out in
   /// its adjacency order, if every one is known without computing anything; nullptr otherwise.
   /// The same answers as labels(); valid until the source next changes in `mode` or a later
@@ -131,7 +134,7 @@ class CachedLabelSource : public LabelSource {
                   "needs at least one type and one grasp");
   }
 
-  EdgeLabels labels(EdgeId edge, const LabelMode& mode) final {
+  EdgeLabels labels(EdgeId edge, const LabelMode& mode, const Termination& termination) final {
     if (edge < 0 || static_cast<std::size_t>(edge) >= labeledEdgeCount())
       throw Error(ErrorKind::InvalidArgument, "CachedLabelSource::labels",
                   "edge " + std::to_string(edge) + " out of range [0, " +
@@ -143,7 +146,8 @@ class CachedLabelSource : public LabelSource {
       if (known.covered >= 0 && (known.blocked || known.covered >= poses))
         return EdgeLabels{known.blocked, Span<PoseId>(known.data, known.size)};
     }
-    beforeComputing();  // may label much more; references into the tables are taken after
+    beforeComputing(
+        termination);  // may label much more; references into the tables are taken after
     std::vector<Entry>& table = tables_[m];
     if (static_cast<std::size_t>(edge) >= table.size()) table.resize(labeledEdgeCount());
     Entry& entry = table[edge];
@@ -265,9 +269,10 @@ class CachedLabelSource : public LabelSource {
   virtual void computeLabels(EdgeId edge, const LabelMode& mode, PoseId firstPose, PoseId endPose,
                              std::vector<PoseId>& labels) = 0;
   /// Called by labels() before it computes anything: an implementation may store labels in bulk
-  /// here (preload()), e.g. every edge at once once many were asked for one by one. Labels it
-  /// stores in a mode with an adjacency view drop that view, as any change does.
-  virtual void beforeComputing() {}
+  /// here (preload()), e.g. every edge at once once many were asked for one by one, stopping
+  /// when `termination` (the request's) says so. Labels it stores in a mode with an adjacency
+  /// view drop that view, as any change does.
+  virtual void beforeComputing(const Termination& termination) { (void)termination; }
 
  private:
   struct Entry {
