@@ -135,10 +135,10 @@ void BM_CacheLoad(benchmark::State& state) {
   ArmSpace& space = shelf();
   const arm::RoadmapCache cache(
       arm::RoadmapCache::defaultDirectory(),
-      arm::RoadmapCache::environmentKey(space.setup(), space.roadmapOptions()));
+      arm::RoadmapCache::environmentKey(space.armWorld(), space.roadmapOptions()));
   std::size_t vertices = 0;
   for (auto _ : state) {
-    const std::unique_ptr<arm::ArmRoadmap> loaded = cache.loadRoadmap(space.setup());
+    const std::unique_ptr<arm::ArmRoadmap> loaded = cache.loadRoadmap(space.armWorld());
     if (!loaded) {
       state.SkipWithError("no cached roadmap");
       break;

@@ -324,11 +324,11 @@ void writeCellView(bench::Environment& env, const RunRecord& record, const Insta
   world::writePlan(stem + ".plan.json", plan, problem, arm->armSpace().posePool());
   const world::PlanFile file = world::readPlan(stem + ".plan.json");
   const trajectory::JointTrajectory timed =
-      trajectory::makeTrajectory(arm->armSpace().setup(), problem, file);
+      trajectory::makeTrajectory(arm->armSpace().armWorld(), problem, file);
   viz::ViewerInput input;
   input.title = record.env + " k=" + std::to_string(record.objects) + " run " +
                 std::to_string(record.run) + " " + record.method;
-  input.setup = &arm->armSpace().setup();
+  input.armWorld = &arm->armSpace().armWorld();
   input.problem = &problem;
   input.trajectory = &timed;
   writeFileAtomically(stem + ".html", viz::viewerPage(viz::viewerData(input)));

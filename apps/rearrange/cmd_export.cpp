@@ -45,8 +45,9 @@ int run(const ExportOptions& o) {
   checkOutputIsNoInput("--out", o.out, {o.problem, o.plan});
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
-  const std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(problem.scene->source);
-  const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home());
+  const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(problem.scene->source);
+  const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
+                                          armWorld->home());
   const validate::ValidationReport report = validator.validate(problem, file);
   // Exit 1, nothing written, saying `what` is wrong and the validator's `violation`.
   const auto refuse = [&](const std::string& what, const std::string& violation) {
@@ -67,8 +68,8 @@ int run(const ExportOptions& o) {
   validate::ValidationReport written;
   std::vector<std::string> blendViolations;  // why moves were timed without blends
   for (;;) {
-    t = trajectory::makeTrajectory(*setup, problem, file, options);
-    written = validator.validate(problem, trajectory::toPlanFile(t, setup->group()));
+    t = trajectory::makeTrajectory(*armWorld, problem, file, options);
+    written = validator.validate(problem, trajectory::toPlanFile(t, armWorld->group()));
     if (written.valid()) break;
     // Only a move's blends leave the validated path: the move is timed again without them.
     // Anything else (a move already without blends, the goal) is not the blends' doing.

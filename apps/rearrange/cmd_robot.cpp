@@ -75,29 +75,6 @@ std::map<std::string, double> parseJointValues(const robot::RobotModel& model,
   return values;
 }
 
-std::string shapeName(const geometry::Shape& shape) {
-  char text[128];
-  switch (shape.kind) {
-    case geometry::ShapeKind::Box:
-      std::snprintf(text, sizeof text, "box %.4g x %.4g x %.4g", shape.size.x(), shape.size.y(),
-                    shape.size.z());
-      break;
-    case geometry::ShapeKind::Cylinder:
-      std::snprintf(text, sizeof text, "cylinder r %.4g l %.4g", shape.radius, shape.length);
-      break;
-    case geometry::ShapeKind::Sphere:
-      std::snprintf(text, sizeof text, "sphere r %.4g", shape.radius);
-      break;
-    case geometry::ShapeKind::Capsule:
-      std::snprintf(text, sizeof text, "capsule r %.4g l %.4g", shape.radius, shape.length);
-      break;
-    case geometry::ShapeKind::Mesh:
-      std::snprintf(text, sizeof text, "mesh %zu triangles", shape.mesh->triangles.size());
-      break;
-  }
-  return text;
-}
-
 /// The default tip of the chain shown for a URDF: the leaf link with the most movable joints above
 /// it; among those the first, in link order, without collision geometry (a tool frame), else the
 /// first.
@@ -125,7 +102,8 @@ void printModel(const robot::RobotModel& model) {
   for (const robot::Link& link : model.links()) {
     std::cout << "  " << printable(link.name);
     for (std::size_t s = 0; s < link.collision.size(); ++s)
-      std::cout << (s == 0 ? "  [" : ", ") << shapeName(link.collision[s].shape)
+      std::cout << (s == 0 ? "  [" : ", ")
+                << printable(geometry::shapeText(link.collision[s].shape))
                 << (s + 1 == link.collision.size() ? "]" : "");
     std::cout << "\n";
   }

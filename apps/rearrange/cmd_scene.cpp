@@ -28,31 +28,6 @@ struct SceneCommandOptions {
   int threads = arm::ArmRoadmapOptions().threads;
 };
 
-std::string describe(const geometry::Shape& s) {
-  char text[160];
-  switch (s.kind) {
-    case geometry::ShapeKind::Box:
-      std::snprintf(text, sizeof text, "box %.3f x %.3f x %.3f", s.size.x(), s.size.y(),
-                    s.size.z());
-      break;
-    case geometry::ShapeKind::Cylinder:
-      std::snprintf(text, sizeof text, "cylinder r %.3f h %.3f", s.radius, s.length);
-      break;
-    case geometry::ShapeKind::Sphere:
-      std::snprintf(text, sizeof text, "sphere r %.3f", s.radius);
-      break;
-    case geometry::ShapeKind::Capsule:
-      std::snprintf(text, sizeof text, "capsule r %.3f l %.3f", s.radius, s.length);
-      break;
-    case geometry::ShapeKind::Mesh:
-      std::snprintf(text, sizeof text, "mesh %s (%zu triangles)",
-                    s.mesh ? printable(s.mesh->source).c_str() : "?",
-                    s.mesh ? s.mesh->triangles.size() : std::size_t{0});
-      break;
-  }
-  return text;
-}
-
 std::string xyz(const Eigen::Vector3d& p) {
   char text[96];
   std::snprintf(text, sizeof text, "(%.3f, %.3f, %.3f)", p.x(), p.y(), p.z());
@@ -61,15 +36,16 @@ std::string xyz(const Eigen::Vector3d& p) {
 
 int run(const SceneCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
-  const std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(o.scene);
-  const world::Scene& scene = setup->scene();
+  const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(o.scene);
+  const world::Scene& scene = armWorld->scene();
   std::cout << "scene " << printable(scene.name.empty() ? o.scene : scene.name) << "\n";
-  std::cout << "robot " << printable(setup->model().source()) << " (planning "
-            << printable(setup->planningFile()) << ", " << setup->group().dof() << " joints)\n";
+  std::cout << "robot " << printable(armWorld->model().source()) << " (planning "
+            << printable(armWorld->planningFile()) << ", " << armWorld->group().dof()
+            << " joints)\n";
   std::cout << "static obstacles: " << scene.obstacles.size() << "\n";
   for (const world::StaticObstacle& ob : scene.obstacles)
-    std::cout << "  " << printable(ob.name) << ": " << describe(ob.shape) << " at "
-              << xyz(ob.X_WS.translation()) << "\n";
+    std::cout << "  " << printable(ob.name) << ": " << printable(geometry::shapeText(ob.shape))
+              << " at " << xyz(ob.X_WS.translation()) << "\n";
   std::cout << "support regions: " << scene.regions.size() << "\n";
   for (const world::SupportRegion& r : scene.regions) {
     char text[200];
@@ -82,12 +58,12 @@ int run(const SceneCommandOptions& o) {
   std::cout << "object types: " << scene.types.size() << "\n";
   for (std::size_t t = 0; t < scene.types.size(); ++t) {
     const world::ObjectType& type = scene.types[t];
-    const world::GraspSet& grasps = setup->graspSet(static_cast<TypeId>(t));
+    const world::GraspSet& grasps = armWorld->graspSet(static_cast<TypeId>(t));
     char text[160];
     std::snprintf(text, sizeof text,
                   "  %s: %s, placement r %.3f h %.3f, %zu grasps, pre-grasp %.3f m",
-                  printable(type.name).c_str(), describe(type.shape).c_str(), type.radius,
-                  type.height, grasps.size(), grasps.preGraspDistance());
+                  printable(type.name).c_str(), printable(geometry::shapeText(type.shape)).c_str(),
+                  type.radius, type.height, grasps.size(), grasps.preGraspDistance());
     std::cout << text << "\n";
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       const world::Grasp& grasp = grasps.grasp(static_cast<GraspId>(g));
@@ -102,7 +78,8 @@ int run(const SceneCommandOptions& o) {
   options.seed = o.seed;
   options.threads = o.threads;
   const std::unique_ptr<arm::ArmRoadmap> pool = arm::buildArmPosePool(
-      *setup, options, [](const std::string& line) { std::cerr << printable(line) << std::endl; });
+      *armWorld, options,
+      [](const std::string& line) { std::cerr << printable(line) << std::endl; });
   std::size_t grasps = 0, topReachable = 0;
   for (const auto& perPose : pool->grasps) grasps += perPose.size();
   // Per region a map of its poses, back (largest x) row first: which grasps reach each one. Top
@@ -116,7 +93,7 @@ int run(const SceneCommandOptions& o) {
       if (pool->pool.region(p) != static_cast<int>(r)) continue;
       bool top = false;
       for (const arm::GraspConfiguration& g : pool->grasps[p])
-        top |= setup->graspSet(pool->pool.type(p)).grasp(g.grasp).kind == world::GraspKind::Top;
+        top |= armWorld->graspSet(pool->pool.type(p)).grasp(g.grasp).kind == world::GraspKind::Top;
       topReachable += top ? 1 : 0;
       const Eigen::Vector3d xyzW = pool->pool.X_WO(p).translation();
       char& cell = cells[-std::lround(xyzW.x() / cellSize)][std::lround(xyzW.y() / cellSize)];

@@ -94,14 +94,14 @@ int run(const SolveOptions& o) {
   if (solved) {
     std::vector<std::string> names;
     for (const world::ProblemObject& object : problem.objects) names.push_back(object.name);
-    const validate::PlanValidator validator(space->setup().scenePtr(), space->collisionChecker(),
+    const validate::PlanValidator validator(space->armWorld().scenePtr(), space->collisionChecker(),
                                             space->home());
     const validate::ValidationReport report =
         validator.validate(instance, planner->plan(), space->posePool(), names);
     out["valid"] = report.valid();
     out["states_checked"] = report.statesChecked;
-    out["duration"] = trajectory::planDuration(planner->plan(),
-                                               trajectory::timingLimits(space->setup()));
+    out["duration"] =
+        trajectory::planDuration(planner->plan(), trajectory::timingLimits(space->armWorld()));
     if (report.valid()) {
       code = 0;
       if (!o.out.empty()) {

@@ -29,11 +29,11 @@ int run(const ValidateOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const world::Problem problem = world::Problem::load(o.problem);
   const world::PlanFile file = world::readPlan(o.plan);
-  const std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(problem.scene->source);
+  const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(problem.scene->source);
   validate::ValidatorOptions options;
   options.maxJointStep = o.maxJointStep;
-  const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(), setup->home(),
-                                          options);
+  const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
+                                          armWorld->home(), options);
   const validate::ValidationReport report = validator.validate(problem, file);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

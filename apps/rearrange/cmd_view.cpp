@@ -70,7 +70,7 @@ int run(const ViewOptions& o) {
   view.fps = o.fps;
   std::unique_ptr<ArmSpace> space;                    // scene mode
   std::optional<ProblemEnvironment> environment;      // --explain
-  std::shared_ptr<const arm::ArmWorld> setup;         // problem and plan modes
+  std::shared_ptr<const arm::ArmWorld> armWorld;      // problem and plan modes
   std::optional<world::Problem> problem;
   std::optional<trajectory::JointTrajectory> timed;
   std::string violation;  // the plan's first violation, if any
@@ -80,8 +80,8 @@ int run(const ViewOptions& o) {
     options.roadmap.vertices = o.input.vertices;
     options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
     space = ArmSpace::load(input, options);
-    const arm::ArmWorld& s = space->setup();
-    view.setup = &s;
+    const arm::ArmWorld& s = space->armWorld();
+    view.armWorld = &s;
     // Every candidate of the pool, reachable or not: the pool without its reachability test.
     const world::PosePool candidates = world::PosePool::generate(s.scenePtr());
     std::vector<std::vector<char>> reachable(s.typeCount());
@@ -97,7 +97,7 @@ int run(const ViewOptions& o) {
     view.title += ": " + std::to_string(candidates.size()) + " candidate poses";
   } else if (o.explain) {
     environment.emplace(loadProblemEnvironment(o.input));
-    view.setup = &environment->space->setup();
+    view.armWorld = &environment->space->armWorld();
     view.problem = &environment->problem;
     const Explanation explanation = explainProblem(*environment);
     keepComputedLabels(*environment);
@@ -114,18 +114,18 @@ int run(const ViewOptions& o) {
     view.cycles = explanation.cycles;
   } else {
     problem.emplace(world::Problem::load(input));
-    setup = arm::ArmWorld::load(problem->scene->source);
-    view.setup = setup.get();
+    armWorld = arm::ArmWorld::load(problem->scene->source);
+    view.armWorld = armWorld.get();
     view.problem = &*problem;
     if (!o.plan.empty()) {
       const world::PlanFile file = world::readPlan(o.plan);
       trajectory::TrajectoryOptions options;
       options.velocityScale = o.velocityScale;
       options.accelerationScale = o.accelerationScale;
-      timed.emplace(trajectory::makeTrajectory(*setup, *problem, file, options));
+      timed.emplace(trajectory::makeTrajectory(*armWorld, *problem, file, options));
       view.trajectory = &*timed;
-      const validate::PlanValidator validator(setup->scenePtr(), setup->exactChecker(),
-                                              setup->home());
+      const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
+                                              armWorld->home());
       const validate::ValidationReport report = validator.validate(*problem, file);
       if (!report.valid()) {
         violation = report.violation->message();

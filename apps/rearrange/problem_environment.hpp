@@ -5,8 +5,6 @@
 // to stderr.
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <chrono>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -18,10 +16,6 @@
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::cli {
-
-/// The searches of a solve label lazily up to about 1 / kLazyLabelShare of the roadmap's edges,
-/// then everything else at once (ArmSpace::setLazyLabelLimit()).
-inline constexpr std::size_t kLazyLabelShare = 3;
 
 /// The command-line arguments that choose a problem and its environment.
 struct ProblemArguments {
@@ -67,33 +61,20 @@ inline ProblemEnvironment loadProblemEnvironment(
   env.instance = env.space->instance(env.problem);
   // Where the environment's labels are all cached, the problem's own poses are labelled before
   // planning (or loaded, when a run of a problem with the same poses saved them); on a new
-  // scene the searches label what they reach, unless everything is asked for first: then the
-  // environment's poses and the problem's are labelled in one pass. Both are timed with the
-  // environment.
-  const auto started = std::chrono::steady_clock::now();
-  ArmSpace& space = *env.space;
-  const bool lazy = !arguments.precompute && !space.environmentLabelled();
-  const ArmSpace::AddedLabels added =
-      arguments.precompute ? space.labelEnvironmentAndAddedPoses(options.log)
-      : lazy               ? space.loadAddedPoseLabels(options.log)
-                           : space.labelAddedPoses(options.log);
-  if (added.environmentSaved > 0)
-    std::cerr << "cache: saved " << added.environmentSaved << " label entries" << std::endl;
-  if (added.loaded > 0 || added.computed > 0)
-    std::cerr << "labels: " << added.loaded << " entries loaded, " << added.computed
+  // scene the searches label what they reach, unless everything is asked for first. Both are
+  // timed with the environment.
+  const ArmSpace::PreparedLabels labels = env.space->prepareLabels(
+      arguments.precompute ? ArmSpace::LabelPolicy::Everything : ArmSpace::LabelPolicy::Automatic,
+      options.log);
+  if (labels.environmentSaved > 0)
+    std::cerr << "cache: saved " << labels.environmentSaved << " label entries" << std::endl;
+  if (labels.loaded > 0 || labels.computed > 0)
+    std::cerr << "labels: " << labels.loaded << " entries loaded, " << labels.computed
               << " computed" << std::endl;
-  // A method that reaches much of the roadmap labels the rest in parallel instead (measured on
-  // the tabletop: the Bi-RRT over pick-and-place reaches 89 % of the edges, the monotone
-  // methods and their task planners 16 %).
-  if (lazy) {
-    space.setLazyLabelLimit(std::max<std::size_t>(1, space.graph().edgeCount() / kLazyLabelShare),
-                            options.log);
+  if (labels.policy == ArmSpace::LabelPolicy::OnRequest)
     std::cerr << "labels: the searches label the edges they reach that are not cached "
                  "(--precompute: every edge first)"
               << std::endl;
-  }
-  space.info().seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return env;
 }
 

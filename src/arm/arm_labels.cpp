@@ -26,13 +26,13 @@ struct ArmLabels::Index {
   int nx = 0, ny = 0;
   std::vector<std::vector<PoseId>> cells;
 
-  Index(const arm::ArmWorld& setup, const world::PosePool& pool, PoseId firstPose)
+  Index(const arm::ArmWorld& armWorld, const world::PosePool& pool, PoseId firstPose)
       : first(firstPose), count(static_cast<PoseId>(pool.size())) {
     std::vector<collision::PlacementSet::Placement> placements;
     placements.reserve(pool.size() - static_cast<std::size_t>(first));
     for (PoseId p = first; p < count; ++p)
-      placements.push_back(
-          {setup.restingShape(pool.type(p)), setup.restingShapePose(pool.type(p), pool.X_WO(p))});
+      placements.push_back({armWorld.restingShape(pool.type(p)),
+                            armWorld.restingShapePose(pool.type(p), pool.X_WO(p))});
     set = collision::PlacementSet(std::move(placements));
     if (count == first) return;
     geometry::Aabb all;
@@ -95,10 +95,10 @@ struct ArmLabels::Index {
   }
 };
 
-ArmLabels::ArmLabels(std::shared_ptr<const arm::ArmWorld> setup, const roadmap::LabeledGraph& graph,
-                     const world::PosePool& pool)
-    : roadmap::CachedLabelSource(setup->typeCount(), setup->maxGraspCount()),
-      setup_(std::move(setup)),
+ArmLabels::ArmLabels(std::shared_ptr<const arm::ArmWorld> armWorld,
+                     const roadmap::LabeledGraph& graph, const world::PosePool& pool)
+    : roadmap::CachedLabelSource(armWorld->typeCount(), armWorld->maxGraspCount()),
+      armWorld_(std::move(armWorld)),
       graph_(graph),
       pool_(pool) {}
 
@@ -108,15 +108,16 @@ std::shared_ptr<const ArmLabels::Index> ArmLabels::index(PoseId first) const {
   const std::lock_guard<std::mutex> lock(indexMutex_);
   std::shared_ptr<const Index>& slot = first == 0 ? index_ : addedIndex_;
   if (!slot || slot->first != first || slot->count != static_cast<PoseId>(pool_.size()))
-    slot = std::make_shared<const Index>(*setup_, pool_, first);
+    slot = std::make_shared<const Index>(*armWorld_, pool_, first);
   return slot;
 }
 
 std::vector<roadmap::LabelMode> ArmLabels::modes() const {
   std::vector<roadmap::LabelMode> out{roadmap::LabelMode::transit()};
-  for (std::size_t t = 0; t < setup_->typeCount(); ++t) {
+  for (std::size_t t = 0; t < armWorld_->typeCount(); ++t) {
     // One mode per grasp class: the grasps of a class hold the object in the same space.
-    const std::vector<GraspId>& classes = setup_->graspSet(static_cast<TypeId>(t)).graspClasses();
+    const std::vector<GraspId>& classes =
+        armWorld_->graspSet(static_cast<TypeId>(t)).graspClasses();
     for (std::size_t g = 0; g < classes.size(); ++g)
       if (classes[g] == static_cast<GraspId>(g))
         out.push_back(
@@ -139,7 +140,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
                              const std::vector<roadmap::LabelMode>& modes, PoseId firstPose,
                              PoseId endPose, std::vector<std::vector<PoseId>>& labels,
                              std::vector<geometry::Aabb>* swept) const {
-  const int dof = setup_->group().dof();
+  const int dof = armWorld_->group().dof();
   if (qa.size() != dof || qb.size() != dof)
     throw Error(ErrorKind::InvalidArgument, "ArmLabels::motionLabels",
                 "configurations must have " + std::to_string(dof) + " values");
@@ -161,7 +162,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
       continue;
     }
     bodyOfMode.push_back(static_cast<int>(bodies.size()));
-    bodies.push_back(&setup_->heldObject(mode.heldType, mode.grasp));
+    bodies.push_back(&armWorld_->heldObject(mode.heldType, mode.grasp));
   }
   const std::size_t bodyCount = bodies.size();
   labels.assign(modes.size(), {});
@@ -174,7 +175,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   // reach covers every held object); an interval's candidates are the poses one of those boxes
   // overlaps (per link: the whole arm's box would take in most of a table), and only intervals
   // with candidates have their states go to the narrow phase.
-  const collision::CollisionChecker& checker = setup_->planningChecker();
+  const collision::CollisionChecker& checker = armWorld_->planningChecker();
   constexpr int kIntervalSteps = arm::ArmWorld::kIntervalSteps;
   const std::size_t links = checker.armAabbLinks().size();
   const std::size_t pieces = links + bodyCount - 1;
@@ -191,7 +192,7 @@ void ArmLabels::motionLabels(const Eigen::VectorXd& qa, const Eigen::VectorXd& q
   thread_local std::vector<std::vector<PoseId>> bodyLabels;
   thread_local std::vector<PoseId> near;
   thread_local std::vector<geometry::Aabb> bodySwept;
-  arm::ArmWorld::MotionStates states(*setup_, qa, qb);
+  arm::ArmWorld::MotionStates states(*armWorld_, qa, qb);
   const int n = states.steps();
   const auto poseCount = static_cast<std::size_t>(idx.count - idx.first);  // marks: p - idx.first
   found.resize(bodyCount);
@@ -307,19 +308,19 @@ void ArmLabels::blockedModes(EdgeId edge, const std::vector<roadmap::LabelMode>&
     if (mode.kind == roadmap::MotionKind::Transit)
       continue;  // every graph edge is a valid arm motion
     // An approach of a pose of this type in a grasp of this grasp's class: checked at build.
-    const world::GraspSet& grasps = setup_->graspSet(mode.heldType);
+    const world::GraspSet& grasps = armWorld_->graspSet(mode.heldType);
     bool approach = false;
     for (const VertexId v : {a, b})
       approach |= graph_.kind(v) == roadmap::VertexKind::Grasp &&
                   pool_.type(graph_.vertexPose(v)) == mode.heldType &&
                   grasps.graspClass(graph_.vertexGrasp(v)) == grasps.graspClass(mode.grasp);
     if (approach) continue;
-    held.push_back(&setup_->heldObject(mode.heldType, mode.grasp));
+    held.push_back(&armWorld_->heldObject(mode.heldType, mode.grasp));
     modeOfHeld.push_back(m);
   }
   if (held.empty()) return;
   std::vector<char> clear;
-  setup_->heldMotionsClear(graph_.configuration(a), graph_.configuration(b), held, clear);
+  armWorld_->heldMotionsClear(graph_.configuration(a), graph_.configuration(b), held, clear);
   for (std::size_t h = 0; h < held.size(); ++h) blocked[modeOfHeld[h]] = !clear[h];
 }
 
@@ -336,7 +337,7 @@ bool ArmLabels::motionBlocked(EdgeId edge, const roadmap::LabelMode& mode) {
 std::size_t ArmLabels::modeSlot(const roadmap::LabelMode& mode) const {
   return mode.kind == roadmap::MotionKind::Transit
              ? 0
-             : 1 + static_cast<std::size_t>(mode.heldType) * setup_->maxGraspCount() +
+             : 1 + static_cast<std::size_t>(mode.heldType) * armWorld_->maxGraspCount() +
                    static_cast<std::size_t>(mode.grasp);
 }
 
@@ -356,7 +357,7 @@ const std::vector<roadmap::LabelMode>& ArmLabels::usedModes() const {
   const auto poses = static_cast<PoseId>(pool_.size());
   for (const roadmap::LabelMode& mode : modes()) {
     if (mode.kind != roadmap::MotionKind::Transfer) continue;
-    const world::GraspSet& grasps = setup_->graspSet(mode.heldType);
+    const world::GraspSet& grasps = armWorld_->graspSet(mode.heldType);
     bool used = false;
     for (PoseId p = 0; p < poses && !used; ++p)
       if (pool_.type(p) == mode.heldType)

@@ -8,10 +8,10 @@
 #include <limits>
 #include <utility>
 
-#include "fnv_hash.hpp"
 #include "parallel.hpp"
 #include "rearrange/collision/collision_free_ik.hpp"
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/fnv_hash.hpp"
 #include "rearrange/core/rng.hpp"
 
 namespace rearrange::arm {
@@ -48,21 +48,21 @@ void checkOptions(const ArmRoadmapOptions& o) {
 /// True iff the approach qPre -> qGrasp is a valid motion, clear of the object at X_WO at every
 /// checked state, and valid holding the object in `grasp` against the exact obstacles at
 /// kApproachRefinement times as many states (the object slides off its support there).
-bool approachClear(const arm::ArmWorld& setup, const Eigen::VectorXd& qPre,
+bool approachClear(const arm::ArmWorld& armWorld, const Eigen::VectorXd& qPre,
                    const Eigen::VectorXd& qGrasp, TypeId type, GraspId grasp,
                    const Eigen::Isometry3d& X_WO) {
-  if (!setup.motionValid(qPre, qGrasp)) return false;
-  const collision::PreparedShape& object = setup.restingShape(type);
-  const Eigen::Isometry3d X_WS = setup.restingShapePose(type, X_WO);
-  const collision::HeldObject& held = setup.heldObject(type, grasp);
-  const int n = setup.motionSteps(qPre, qGrasp);
+  if (!armWorld.motionValid(qPre, qGrasp)) return false;
+  const collision::PreparedShape& object = armWorld.restingShape(type);
+  const Eigen::Isometry3d X_WS = armWorld.restingShapePose(type, X_WO);
+  const collision::HeldObject& held = armWorld.heldObject(type, grasp);
+  const int n = armWorld.motionSteps(qPre, qGrasp);
   for (int k = 0; k <= n; ++k)
-    if (setup.planningChecker().collidesWithObject(
+    if (armWorld.planningChecker().collidesWithObject(
             qPre + (qGrasp - qPre) * (static_cast<double>(k) / n), object, X_WS))
       return false;
   const int fine = kApproachRefinement * n;
   for (int k = 0; k <= fine; ++k)
-    if (setup.exactChecker().collidesWithObstacles(
+    if (armWorld.exactChecker().collidesWithObstacles(
             qPre + (qGrasp - qPre) * (static_cast<double>(k) / fine), &held))
       return false;
   return true;
@@ -70,7 +70,7 @@ bool approachClear(const arm::ArmWorld& setup, const Eigen::VectorXd& qPre,
 
 /// Adds the pairs of `pairs` whose motion is valid (checked on `threads` threads) as edges, in
 /// increasing (smaller id, larger id) order, so the edge ids do not depend on the threads.
-void connect(roadmap::LabeledGraph& graph, const arm::ArmWorld& setup,
+void connect(roadmap::LabeledGraph& graph, const arm::ArmWorld& armWorld,
              std::vector<std::pair<VertexId, VertexId>> pairs, int threads) {
   for (auto& p : pairs)
     if (p.first > p.second) std::swap(p.first, p.second);
@@ -80,7 +80,7 @@ void connect(roadmap::LabeledGraph& graph, const arm::ArmWorld& setup,
   parallelFor(pairs.size(), threads, [&](std::size_t i) {
     const Eigen::VectorXd a = graph.configuration(pairs[i].first);
     const Eigen::VectorXd b = graph.configuration(pairs[i].second);
-    valid[i] = setup.motionValid(a, b);
+    valid[i] = armWorld.motionValid(a, b);
   });
   for (std::size_t i = 0; i < pairs.size(); ++i)
     if (valid[i]) graph.addEdge(pairs[i].first, pairs[i].second);
@@ -111,11 +111,11 @@ void sameGraspPairs(const roadmap::LabeledGraph& graph, const world::PosePool& p
 /// The retreat vertices behind the pre-grasp of `config` (pose `id` of `type` at X_WO): up to
 /// options.retreatSteps configurations, each retreatStep further back along the approach axis and
 /// retreatLift higher than the previous one, on its IK branch and joined to it by a valid motion.
-std::vector<Eigen::VectorXd> retreatChain(const arm::ArmWorld& setup,
+std::vector<Eigen::VectorXd> retreatChain(const arm::ArmWorld& armWorld,
                                           const ArmRoadmapOptions& options, PoseId id, TypeId type,
                                           const Eigen::Isometry3d& X_WO,
                                           const GraspConfiguration& config) {
-  const world::Grasp& grasp = setup.graspSet(type).grasp(config.grasp);
+  const world::Grasp& grasp = armWorld.graspSet(type).grasp(config.grasp);
   Rng ikRng(Fnv1a()
                 .u64(options.seed)
                 .str("retreat")
@@ -134,8 +134,8 @@ std::vector<Eigen::VectorXd> retreatChain(const arm::ArmWorld& setup,
       return (q - previous).norm() <= kMaxApproachJump;
     };
     const std::vector<robot::GroupConfiguration> q = collision::collisionFreeIk(
-        setup.planningChecker(), X_WT, ikRng, ik, {previous}, nullptr, near);
-    if (q.empty() || !setup.motionValid(previous, q.front())) break;
+        armWorld.planningChecker(), X_WT, ikRng, ik, {previous}, nullptr, near);
+    if (q.empty() || !armWorld.motionValid(previous, q.front())) break;
     chain.push_back(q.front());
     previous = q.front();
   }
@@ -186,12 +186,12 @@ void checkRegion(const world::Scene& scene, int region) {
 
 }  // namespace
 
-GraspSeeds GraspSeeds::solve(const arm::ArmWorld& setup, TypeId type, int region,
+GraspSeeds GraspSeeds::solve(const arm::ArmWorld& armWorld, TypeId type, int region,
                              const ArmRoadmapOptions& options) {
-  const world::Scene& scene = setup.scene();
+  const world::Scene& scene = armWorld.scene();
   checkRegion(scene, region);
   const world::SupportRegion& r = scene.regions[static_cast<std::size_t>(region)];
-  const world::GraspSet& set = setup.graspSet(type);
+  const world::GraspSet& set = armWorld.graspSet(type);
   const std::vector<GraspId> allowed = set.allowedOn(r);
   // Cell centres of the grid over the region, from the centre outwards.
   GraspSeeds out;
@@ -217,7 +217,7 @@ GraspSeeds GraspSeeds::solve(const arm::ArmWorld& setup, TypeId type, int region
     for (GraspId g : allowed) {
       std::vector<robot::GroupConfiguration> starts;
       if (Eigen::VectorXd near = out.nearest(out.points[p], g); near.size()) starts.push_back(near);
-      starts.push_back(setup.home());
+      starts.push_back(armWorld.home());
       Rng rng(Fnv1a()
                   .u64(options.seed)
                   .u64(static_cast<std::uint64_t>(type))
@@ -226,21 +226,21 @@ GraspSeeds GraspSeeds::solve(const arm::ArmWorld& setup, TypeId type, int region
                   .u64(static_cast<std::uint64_t>(g))
                   .value());
       const std::vector<robot::GroupConfiguration> q = collision::collisionFreeIk(
-          setup.planningChecker(), X_WO * set.grasp(g).X_OG, rng, ik, starts);
+          armWorld.planningChecker(), X_WO * set.grasp(g).X_OG, rng, ik, starts);
       if (q.empty()) continue;
       out.q[p][static_cast<std::size_t>(g)] =
-          q[preferredSolution(setup.group(), q, starts.front())];
+          q[preferredSolution(armWorld.group(), q, starts.front())];
     }
   }
   return out;
 }
 
-const GraspSeeds& ArmRoadmap::graspSeeds(const arm::ArmWorld& setup, TypeId type, int region,
+const GraspSeeds& ArmRoadmap::graspSeeds(const arm::ArmWorld& armWorld, TypeId type, int region,
                                          const ArmRoadmapOptions& options) {
   const auto key = std::pair{type, region};
   auto found = seeds.find(key);
   if (found == seeds.end())
-    found = seeds.emplace(key, GraspSeeds::solve(setup, type, region, options)).first;
+    found = seeds.emplace(key, GraspSeeds::solve(armWorld, type, region, options)).first;
   return found->second;
 }
 
@@ -256,16 +256,16 @@ Eigen::VectorXd GraspSeeds::nearest(const Eigen::Vector2d& xy, GraspId g) const 
   return best ? *best : Eigen::VectorXd();
 }
 
-std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& setup, TypeId type,
+std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& armWorld, TypeId type,
                                                          const Eigen::Isometry3d& X_WO, int region,
                                                          const ArmRoadmapOptions& options,
                                                          const GraspSeeds& seeds) {
-  const world::Scene& scene = setup.scene();
+  const world::Scene& scene = armWorld.scene();
   checkRegion(scene, region);
-  const world::GraspSet& set = setup.graspSet(type);
-  const collision::CollisionChecker& checker = setup.planningChecker();
-  const collision::PreparedShape& own = setup.restingShape(type);
-  const Eigen::Isometry3d X_WS = setup.restingShapePose(type, X_WO);
+  const world::GraspSet& set = armWorld.graspSet(type);
+  const collision::CollisionChecker& checker = armWorld.planningChecker();
+  const collision::PreparedShape& own = armWorld.restingShape(type);
+  const Eigen::Isometry3d X_WS = armWorld.restingShapePose(type, X_WO);
   const Eigen::Vector3d p = X_WO.translation();
 
   robot::IkOptions graspIk;
@@ -298,47 +298,47 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& se
       };
       const std::vector<robot::GroupConfiguration> pre =
           collision::collisionFreeIk(checker, X_WP, rng, preIk, {q}, nullptr, sameBranch);
-      if (pre.empty() || !approachClear(setup, pre.front(), q, type, g, X_WO)) return false;
+      if (pre.empty() || !approachClear(armWorld, pre.front(), q, type, g, X_WO)) return false;
       preGrasps.push_back(pre.front());
       return true;
     };
-    std::vector<robot::GroupConfiguration> starts{setup.home()};
+    std::vector<robot::GroupConfiguration> starts{armWorld.home()};
     if (Eigen::VectorXd near = seeds.nearest(p.head<2>(), g); near.size())
       starts.insert(starts.begin(), near);
     const std::vector<robot::GroupConfiguration> grasps = collision::collisionFreeIk(
         checker, X_WO * grasp.X_OG, rng, graspIk, starts, nullptr, withApproach);
     if (grasps.empty()) continue;
-    const std::size_t nearest = preferredSolution(setup.group(), grasps, starts.front());
+    const std::size_t nearest = preferredSolution(armWorld.group(), grasps, starts.front());
     out.push_back(GraspConfiguration{g, grasps[nearest], preGrasps[nearest]});
   }
   return out;
 }
 
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& armWorld,
                                              const ArmRoadmapOptions& options,
                                              const ProgressLog& log) {
   checkOptions(options);
   const auto start = std::chrono::steady_clock::now();
-  auto roadmap = std::make_unique<ArmRoadmap>(setup.scenePtr(), setup.group().dof());
+  auto roadmap = std::make_unique<ArmRoadmap>(armWorld.scenePtr(), armWorld.group().dof());
 
   // Pose pool: the candidates first, their grasp IK on every thread, then the pool keeping the
   // reachable ones (generate() visits candidates in the same order both times).
-  const world::PosePool candidates = world::PosePool::generate(setup.scenePtr());
+  const world::PosePool candidates = world::PosePool::generate(armWorld.scenePtr());
   say(log,
       "pose pool: solving grasp IK for " + std::to_string(candidates.size()) + " candidate poses");
   // The references of every (type, region), each solved once.
-  const world::Scene& scene = setup.scene();
+  const world::Scene& scene = armWorld.scene();
   const std::size_t regions = scene.regions.size();
   std::vector<GraspSeeds> seeds(scene.types.size() * regions);
   parallelFor(seeds.size(), options.threads, [&](std::size_t i) {
-    seeds[i] = GraspSeeds::solve(setup, static_cast<TypeId>(i / regions),
+    seeds[i] = GraspSeeds::solve(armWorld, static_cast<TypeId>(i / regions),
                                  static_cast<int>(i % regions), options);
   });
   std::vector<std::vector<GraspConfiguration>> solved(candidates.size());
   parallelFor(candidates.size(), options.threads, [&](std::size_t i) {
     const auto id = static_cast<PoseId>(i);
     solved[i] = solveGraspConfigurations(
-        setup, candidates.type(id), candidates.X_WO(id), candidates.region(id), options,
+        armWorld, candidates.type(id), candidates.X_WO(id), candidates.region(id), options,
         seeds[static_cast<std::size_t>(candidates.type(id)) * regions +
               static_cast<std::size_t>(candidates.region(id))]);
   });
@@ -346,8 +346,8 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& setup,
     roadmap->seeds.emplace(
         std::pair{static_cast<TypeId>(i / regions), static_cast<int>(i % regions)},
         std::move(seeds[i]));
-  roadmap->pool =
-      world::PosePool::generate(setup.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
+  roadmap->pool = world::PosePool::generate(
+      armWorld.scenePtr(), [&](TypeId type, const Eigen::Isometry3d& X_WO) {
         const PoseId id = candidates.findPose(type, X_WO);
         return id != kInvalidId && !solved[static_cast<std::size_t>(id)].empty();
       });
@@ -366,11 +366,11 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& setup,
   return roadmap;
 }
 
-std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& armWorld,
                                             const ArmRoadmapOptions& options,
                                             const ProgressLog& log) {
-  std::unique_ptr<ArmRoadmap> roadmap = buildArmPosePool(setup, options, log);
-  const robot::PlanningGroup& group = setup.group();
+  std::unique_ptr<ArmRoadmap> roadmap = buildArmPosePool(armWorld, options, log);
+  const robot::PlanningGroup& group = armWorld.group();
   const world::PosePool& pool = roadmap->pool;
 
   // Samples: uniform, or around a pre-grasp configuration; validity checked in parallel batches
@@ -400,7 +400,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
     }
     valid.assign(batch.size(), 0);
     parallelFor(batch.size(), options.threads,
-                [&](std::size_t i) { valid[i] = setup.planningChecker().isValid(batch[i]); });
+                [&](std::size_t i) { valid[i] = armWorld.planningChecker().isValid(batch[i]); });
     for (std::size_t i = 0; i < batch.size() && samples.size() < wanted; ++i) {
       ++attempts;
       if (valid[i]) samples.push_back(batch[i]);
@@ -420,7 +420,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
   std::vector<std::vector<Eigen::VectorXd>> retreats(configs.size());
   parallelFor(configs.size(), options.threads, [&](std::size_t i) {
     const auto [id, config] = configs[i];
-    retreats[i] = retreatChain(setup, options, id, pool.type(id), pool.X_WO(id), *config);
+    retreats[i] = retreatChain(armWorld, options, id, pool.type(id), pool.X_WO(id), *config);
   });
   std::size_t retreatCount = 0;
   for (const auto& chain : retreats) retreatCount += chain.size();
@@ -431,7 +431,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
   for (const Eigen::VectorXd& q : samples) graph.addVertex(q);
   for (const auto& chain : retreats)
     for (const Eigen::VectorXd& q : chain) graph.addVertex(q);
-  const VertexId home = graph.setHome(setup.home());
+  const VertexId home = graph.setHome(armWorld.home());
   for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
     for (const GraspConfiguration& g : roadmap->grasps[static_cast<std::size_t>(id)])
       graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
@@ -455,7 +455,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
   for (PoseId id = 0; id < static_cast<PoseId>(pool.size()); ++id)
     sameGraspPairs(graph, pool, id, options.neighbors, pairs);
   say(log, "roadmap: checking " + std::to_string(pairs.size()) + " candidate edges");
-  connect(graph, setup, std::move(pairs), options.threads);
+  connect(graph, armWorld, std::move(pairs), options.threads);
   graph.finalize();
   roadmap->stats.roadmapSeconds = secondsSince(roadmapStart);
   say(log, "roadmap: " + std::to_string(graph.vertexCount()) + " vertices, " +
@@ -464,23 +464,23 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
   return roadmap;
 }
 
-PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& setup,
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& armWorld,
                       const ArmRoadmapOptions& options, TypeId type,
                       const Eigen::Isometry3d& X_WO) {
   world::PosePool& pool = roadmap.pool;
   if (const PoseId existing = pool.findPose(type, X_WO); existing != kInvalidId) return existing;
-  const world::Scene& scene = setup.scene();
+  const world::Scene& scene = armWorld.scene();
   const Eigen::Vector3d p = X_WO.translation();
   const Eigen::Isometry3d placement =
       world::makePlacement(p.x(), p.y(), p.z(), world::placementYaw(X_WO));
   const int region = scene.supportRegionOf(type, placement);
   std::vector<GraspConfiguration> configs;
   if (region >= 0 && scene.obstacleHit(type, placement) < 0 && placement.isApprox(X_WO, 1e-9)) {
-    configs = solveGraspConfigurations(setup, type, placement, region, options,
-                                       roadmap.graspSeeds(setup, type, region, options));
+    configs = solveGraspConfigurations(armWorld, type, placement, region, options,
+                                       roadmap.graspSeeds(armWorld, type, region, options));
     if (configs.empty())
       throw Error(ErrorKind::Unreachable, "pose",
-                  "no grasp of object type '" + setup.scene().type(type).name + "' at (" +
+                  "no grasp of object type '" + armWorld.scene().type(type).name + "' at (" +
                       std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
                       std::to_string(p.z()) +
                       ") has a collision-free IK solution with a clear approach");
@@ -488,8 +488,9 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& setup,
   const PoseId id = pool.addPose(type, X_WO);  // raises the pool's errors for a bad placement
   roadmap.grasps.resize(pool.size());
   if (configs.empty()) {
-    configs = solveGraspConfigurations(setup, type, pool.X_WO(id), pool.region(id), options,
-                                       roadmap.graspSeeds(setup, type, pool.region(id), options));
+    configs =
+        solveGraspConfigurations(armWorld, type, pool.X_WO(id), pool.region(id), options,
+                                 roadmap.graspSeeds(armWorld, type, pool.region(id), options));
     if (configs.empty())
       throw Error(ErrorKind::Unreachable, "pose",
                   "pose " + std::to_string(id) + " has no reachable grasp");
@@ -504,7 +505,7 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& setup,
     const roadmap::GraspVertices added = graph.addGrasp(id, g.grasp, g.q, g.preGrasp);
     nearestPairs(graph, added.preGrasp, options.neighbors, pairs);
     VertexId previous = added.preGrasp;
-    for (const Eigen::VectorXd& q : retreatChain(setup, options, id, type, pool.X_WO(id), g)) {
+    for (const Eigen::VectorXd& q : retreatChain(armWorld, options, id, type, pool.X_WO(id), g)) {
       const VertexId v = graph.addVertex(q);
       graph.addEdge(previous, v);
       nearestPairs(graph, v, options.neighbors, pairs);
@@ -512,7 +513,7 @@ PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& setup,
     }
   }
   sameGraspPairs(graph, pool, id, options.neighbors, pairs);
-  connect(graph, setup, std::move(pairs), options.threads);
+  connect(graph, armWorld, std::move(pairs), options.threads);
   graph.finalize();
   return id;
 }

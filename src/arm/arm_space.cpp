@@ -1,6 +1,7 @@
 #include "rearrange/arm/arm_space.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <deque>
 #include <utility>
 
@@ -9,19 +10,19 @@
 
 namespace rearrange {
 
-ArmSpace::ArmSpace(std::shared_ptr<const arm::ArmWorld> setup,
+ArmSpace::ArmSpace(std::shared_ptr<const arm::ArmWorld> armWorld,
                    std::unique_ptr<arm::ArmRoadmap> roadmap, arm::ArmRoadmapOptions options,
                    std::optional<arm::RoadmapCache> cache)
-    : setup_(std::move(setup)),
+    : armWorld_(std::move(armWorld)),
       roadmap_(std::move(roadmap)),
       options_(options),
       cache_(std::move(cache)) {
-  if (!setup_ || !roadmap_)
-    throw Error(ErrorKind::InvalidArgument, "ArmSpace", "needs a setup and a roadmap");
+  if (!armWorld_ || !roadmap_)
+    throw Error(ErrorKind::InvalidArgument, "ArmSpace", "needs a armWorld and a roadmap");
   if (roadmap_->graph.home() == kInvalidId)
     throw Error(ErrorKind::InvalidArgument, "ArmSpace", "the roadmap has no home vertex");
   if (!roadmap_->graph.finalized()) roadmap_->graph.finalize();
-  labels_ = std::make_unique<arm::ArmLabels>(setup_, roadmap_->graph, roadmap_->pool);
+  labels_ = std::make_unique<arm::ArmLabels>(armWorld_, roadmap_->graph, roadmap_->pool);
   baseEdges_ = roadmap_->graph.edgeCount();
   basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
   baseModes_ = labels_->usedModes();
@@ -46,7 +47,7 @@ void ArmSpace::updateReachable() {
       }
   }
   const world::PosePool& pool = roadmap_->pool;
-  reachable_.assign(setup_->typeCount(), {});
+  reachable_.assign(armWorld_->typeCount(), {});
   poseReachable_.assign(pool.size(), 0);
   for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p) {
     for (const roadmap::GraspVertices& g : graph.graspsAt(p))
@@ -71,7 +72,7 @@ TypeId ArmSpace::poseType(PoseId pose) const {
 }
 
 const std::vector<PoseId>& ArmSpace::reachablePoses(TypeId type) const {
-  setup_->graspSet(type);  // validates the type
+  armWorld_->graspSet(type);  // validates the type
   return reachable_[static_cast<std::size_t>(type)];
 }
 
@@ -111,7 +112,7 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
   return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
-                       setup_->graspSet(type).graspClasses(), termination);
+                       armWorld_->graspSet(type).graspClasses(), termination);
 }
 
 std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {
@@ -119,7 +120,7 @@ std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<Pos
   checkPose(move.from, where);
   for (PoseId p : poses) checkPose(p, where);
   const TypeId type = roadmap_->pool.type(move.from);
-  const world::GraspSet& grasps = setup_->graspSet(type);
+  const world::GraspSet& grasps = armWorld_->graspSet(type);
   if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= grasps.size())
     throw Error(ErrorKind::InvalidArgument, where,
                 "grasp " + std::to_string(move.grasp) + " out of range");
@@ -170,22 +171,22 @@ bool ArmSpace::motionClear(const Move& move, bool holding, const Eigen::VectorXd
   const char* where = "ArmSpace::motionClear";
   checkPose(move.from, where);
   for (PoseId p : poses) checkPose(p, where);
-  const auto dof = static_cast<Eigen::Index>(setup_->home().size());
+  const auto dof = static_cast<Eigen::Index>(armWorld_->home().size());
   if (qa.size() != dof || qb.size() != dof)
     throw Error(ErrorKind::InvalidArgument, where,
                 "configurations of " + std::to_string(qa.size()) + " and " +
                     std::to_string(qb.size()) + " values for " + std::to_string(dof) + " joints");
-  if (!setup_->motionValid(qa, qb)) return false;
+  if (!armWorld_->motionValid(qa, qb)) return false;
   const TypeId type = roadmap_->pool.type(move.from);
   roadmap::LabelMode mode = roadmap::LabelMode::transit();
   const collision::HeldObject* held = nullptr;
   if (holding) {
-    if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= setup_->graspSet(type).size())
+    if (move.grasp < 0 || static_cast<std::size_t>(move.grasp) >= armWorld_->graspSet(type).size())
       throw Error(ErrorKind::InvalidArgument, where,
                   "grasp " + std::to_string(move.grasp) + " out of range");
-    held = &setup_->heldObject(type, move.grasp);
+    held = &armWorld_->heldObject(type, move.grasp);
     std::vector<char> clear;
-    setup_->heldMotionsClear(qa, qb, {held}, clear);
+    armWorld_->heldMotionsClear(qa, qb, {held}, clear);
     if (!clear.front()) return false;
     mode = roadmap::LabelMode::transfer(type, move.grasp);
   }
@@ -196,7 +197,7 @@ bool ArmSpace::motionClear(const Move& move, bool holding, const Eigen::VectorXd
       if (std::binary_search(hit.begin(), hit.end(), p)) return false;
   }
   // Last, as it costs the most: the validator's replay of the links and the held object.
-  return setup_->exactMotionValid(qa, qb, held);
+  return armWorld_->exactMotionValid(qa, qb, held);
 }
 
 VertexId ArmSpace::vertexAt(const Eigen::VectorXd& q) {
@@ -219,7 +220,7 @@ VertexId ArmSpace::vertexAt(const Eigen::VectorXd& q) {
 
 PoseId ArmSpace::addPose(TypeId type, const Eigen::Isometry3d& X_WO) {
   const std::size_t before = poseCount();
-  const PoseId id = arm::addRoadmapPose(*roadmap_, *setup_, options_, type, X_WO);
+  const PoseId id = arm::addRoadmapPose(*roadmap_, *armWorld_, options_, type, X_WO);
   if (poseCount() != before) updateReachable();
   return id;
 }
@@ -290,18 +291,6 @@ bool ArmSpace::environmentLabelled() const {
   return true;
 }
 
-ArmSpace::AddedLabels ArmSpace::labelAddedPoses(const arm::ProgressLog& log) {
-  return labelPoses(log, LabelPass::AddedPoses);
-}
-
-ArmSpace::AddedLabels ArmSpace::labelEnvironmentAndAddedPoses(const arm::ProgressLog& log) {
-  return labelPoses(log, LabelPass::Everything);
-}
-
-ArmSpace::AddedLabels ArmSpace::loadAddedPoseLabels(const arm::ProgressLog& log) {
-  return labelPoses(log, LabelPass::None);
-}
-
 bool ArmSpace::posesAdded() const {
   return roadmap_->pool.size() != static_cast<std::size_t>(basePoses_) ||
          roadmap_->graph.edgeCount() != baseEdges_;
@@ -314,21 +303,34 @@ std::optional<arm::RoadmapCache> ArmSpace::addedPoseCache(const arm::ProgressLog
                            log);
 }
 
-ArmSpace::AddedLabels ArmSpace::labelPoses(const arm::ProgressLog& log, LabelPass pass) {
-  AddedLabels out;
+ArmSpace::PreparedLabels ArmSpace::prepareLabels(LabelPolicy policy, const arm::ProgressLog& log) {
+  const auto started = std::chrono::steady_clock::now();
+  if (policy == LabelPolicy::Automatic)
+    policy = environmentLabelled() ? LabelPolicy::AddedPoses : LabelPolicy::OnRequest;
+  const PreparedLabels out = labelPoses(policy, log);
+  if (policy == LabelPolicy::OnRequest)
+    setLazyLabelLimit(std::max<std::size_t>(1, roadmap_->graph.edgeCount() / kLazyLabelShare), log);
+  info_.seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return out;
+}
+
+ArmSpace::PreparedLabels ArmSpace::labelPoses(LabelPolicy policy, const arm::ProgressLog& log) {
+  PreparedLabels out;
+  out.policy = policy;
   const std::size_t edges = roadmap_->graph.edgeCount();
   const auto poses = static_cast<PoseId>(roadmap_->pool.size());
   // Whether the environment's labels are all known, as far as this pass is concerned.
-  const bool environmentDone = pass != LabelPass::Everything || environmentLabelled();
+  const bool environmentDone = policy != LabelPolicy::Everything || environmentLabelled();
   if (!posesAdded() && environmentDone) return out;
   const std::optional<arm::RoadmapCache> added = addedPoseCache(log);
   if (added) out.loaded = added->loadAddedLabels(*labels_, baseEdges_, basePoses_, edges, poses);
-  if (pass == LabelPass::None) return out;
+  if (policy == LabelPolicy::OnRequest) return out;
   // The base edges' cached labels are extended to the added poses; the edges the added poses
   // brought are labelled whole (the searches around those poses use them). Base edges never
   // labelled stay lazy, as the environment is, unless the environment is labelled too: then
   // each edge is walked once for the environment's poses and the added ones together.
-  const bool everything = pass == LabelPass::Everything;
+  const bool everything = policy == LabelPolicy::Everything;
   out.computed = labels_->precompute(true, options_.threads, everything ? log : nullptr,
                                      everything ? 0 : baseEdges_);
   if (!environmentDone) out.environmentSaved = saveLabels();

@@ -21,7 +21,7 @@ std::unique_ptr<ArmSpace> ArmSpace::load(const std::string& scenePath,
     if (log) log(line);
   };
 
-  std::shared_ptr<const arm::ArmWorld> setup = arm::ArmWorld::load(scenePath, options.world);
+  std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(scenePath, options.world);
   std::optional<arm::RoadmapCache> cache;
   std::unique_ptr<arm::ArmRoadmap> built;
   bool fromCache = false;
@@ -29,24 +29,24 @@ std::unique_ptr<ArmSpace> ArmSpace::load(const std::string& scenePath,
     const std::string directory = options.cacheDirectory.empty()
                                       ? arm::RoadmapCache::defaultDirectory()
                                       : options.cacheDirectory;
-    cache.emplace(directory, arm::RoadmapCache::environmentKey(*setup, options.roadmap), report);
-    built = cache->loadRoadmap(*setup);
+    cache.emplace(directory, arm::RoadmapCache::environmentKey(*armWorld, options.roadmap), report);
+    built = cache->loadRoadmap(*armWorld);
     fromCache = built != nullptr;
     if (fromCache) say("cache: loaded " + cache->roadmapPath());
   }
   if (!built) {
-    built = arm::buildArmRoadmap(*setup, options.roadmap, log);
+    built = arm::buildArmRoadmap(*armWorld, options.roadmap, log);
     if (cache && cache->saveRoadmap(*built)) say("cache: saved " + cache->roadmapPath());
   }
 
   const auto builtPoses = static_cast<PoseId>(built->pool.size());
-  auto space = std::make_unique<ArmSpace>(setup, std::move(built), options.roadmap);
+  auto space = std::make_unique<ArmSpace>(armWorld, std::move(built), options.roadmap);
   for (const auto& [type, X_WO] : options.poses) space->addPose(type, X_WO);
   if (cache)
     space->setLabelCache(arm::RoadmapCache(
         cache->directory(),
         arm::RoadmapCache::labelsKey(cache->key(), space->posePool(), builtPoses), report));
-  ArmSpaceInfo& info = space->info();
+  ArmSpaceInfo& info = space->info_;
   info.fromCache = fromCache;
   info.cacheFile = cache ? cache->roadmapPath() : std::string();
   info.labelsLoaded = space->loadLabels();

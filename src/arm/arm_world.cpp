@@ -60,10 +60,10 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
                 "the motion resolution must be in (0, 2 * margin] = (0, " +
                     std::to_string(2.0 * options.margin) + "] m");
 
-  std::shared_ptr<ArmWorld> setup(new ArmWorld());
-  setup->options_ = options;
-  setup->scene_ = std::make_shared<const world::Scene>(world::Scene::load(scenePath));
-  const world::Scene& scene = *setup->scene_;
+  std::shared_ptr<ArmWorld> armWorld(new ArmWorld());
+  armWorld->options_ = options;
+  armWorld->scene_ = std::make_shared<const world::Scene>(world::Scene::load(scenePath));
+  const world::Scene& scene = *armWorld->scene_;
   // The scene's robot.urdf is the URDF (the planning file's own "urdf" is for the file alone);
   // an error in either robot file names the scene that refers to it.
   const robot::RobotSetup robotSetup = [&] {
@@ -75,17 +75,17 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
                       "'): " + e.what());
     }
   }();
-  setup->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
-  setup->model_ = robotSetup.model;
-  setup->group_ = robotSetup.group;
-  const robot::PlanningGroup& group = *setup->group_;
+  armWorld->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
+  armWorld->model_ = robotSetup.model;
+  armWorld->group_ = robotSetup.group;
+  const robot::PlanningGroup& group = *armWorld->group_;
 
-  setup->home_ = scene.robot.home ? *scene.robot.home : robotSetup.home;
-  if (setup->home_.size() != group.dof())
+  armWorld->home_ = scene.robot.home ? *scene.robot.home : robotSetup.home;
+  if (armWorld->home_.size() != group.dof())
     throw Error(ErrorKind::Schema, scene.source,
-                "robot.home has " + std::to_string(setup->home_.size()) +
+                "robot.home has " + std::to_string(armWorld->home_.size()) +
                     " values, the planning group has " + std::to_string(group.dof()) + " joints");
-  if (!group.withinLimits(setup->home_))
+  if (!group.withinLimits(armWorld->home_))
     throw Error(ErrorKind::Schema, scene.source,
                 "the home configuration is outside the joint limits");
 
@@ -96,11 +96,11 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
     exact.push_back(std::move(placed));
   }
   const collision::AllowedCollisions allowed(robotSetup.allowedCollisions);
-  setup->exact_.emplace(setup->group_, exact, allowed);
-  setup->planning_.emplace(setup->group_, inflated, allowed);
-  if (!setup->planning_->isValid(setup->home_)) {
+  armWorld->exact_.emplace(armWorld->group_, exact, allowed);
+  armWorld->planning_.emplace(armWorld->group_, inflated, allowed);
+  if (!armWorld->planning_->isValid(armWorld->home_)) {
     std::ostringstream why;
-    for (const auto& [a, b] : setup->planning_->selfCollisions(setup->home_))
+    for (const auto& [a, b] : armWorld->planning_->selfCollisions(armWorld->home_))
       why << " " << a << "/" << b;
     throw Error(ErrorKind::Overlap, scene.source,
                 "the home configuration collides with the robot or a static obstacle (within the " +
@@ -110,21 +110,21 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
 
   for (std::size_t t = 0; t < scene.types.size(); ++t) {
     const world::ObjectType& type = scene.types[t];
-    setup->graspSets_.emplace_back(type);
-    setup->resting_.emplace_back(geometry::Shape::cylinder(type.radius + options.margin,
-                                                           type.height + 2.0 * options.margin));
+    armWorld->graspSets_.emplace_back(type);
+    armWorld->resting_.emplace_back(geometry::Shape::cylinder(type.radius + options.margin,
+                                                              type.height + 2.0 * options.margin));
     // The arm carries each object as its placement cylinder, which bounds a mesh (the scene
     // checks it): conservative, and its tests are primitive ones, far faster than FCL's mesh
     // tests. The validator replays plans with the exact shape.
     const collision::PreparedShape shape(geometry::Shape::cylinder(type.radius, type.height));
     const Eigen::Isometry3d X_OC(Eigen::Translation3d(0.0, 0.0, 0.5 * type.height));
     std::vector<collision::HeldObject> held;
-    for (const world::Grasp& g : setup->graspSets_.back().grasps())
-      held.push_back(setup->planning_->hold(shape, g.X_OG.inverse() * X_OC));
-    setup->held_.push_back(std::move(held));
+    for (const world::Grasp& g : armWorld->graspSets_.back().grasps())
+      held.push_back(armWorld->planning_->hold(shape, g.X_OG.inverse() * X_OC));
+    armWorld->held_.push_back(std::move(held));
   }
-  setup->computeReach();
-  return setup;
+  armWorld->computeReach();
+  return armWorld;
 }
 
 void ArmWorld::computeReach() {

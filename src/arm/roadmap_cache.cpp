@@ -16,9 +16,9 @@
 #include <sstream>
 #include <type_traits>
 
-#include "fnv_hash.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/fnv_hash.hpp"
 
 namespace rearrange::arm {
 
@@ -186,25 +186,25 @@ std::string RoadmapCache::defaultDirectory() {
   return ".rearrange-cache";
 }
 
-std::uint64_t RoadmapCache::environmentKey(const arm::ArmWorld& setup,
+std::uint64_t RoadmapCache::environmentKey(const arm::ArmWorld& armWorld,
                                            const ArmRoadmapOptions& options) {
   Fnv1a h;
   h.str("rearrange arm environment").u64(kFormatVersion);
   // Files by content, in a fixed order; each mesh once.
   std::set<std::string> meshes;
-  for (const world::StaticObstacle& o : setup.scene().obstacles)
+  for (const world::StaticObstacle& o : armWorld.scene().obstacles)
     if (!o.meshFile.empty()) meshes.insert(o.meshFile);
-  for (const world::ObjectType& t : setup.scene().types)
+  for (const world::ObjectType& t : armWorld.scene().types)
     if (!t.meshFile.empty()) meshes.insert(t.meshFile);
-  for (const robot::Link& link : setup.model().links())
+  for (const robot::Link& link : armWorld.model().links())
     for (const geometry::PlacedShape& s : link.collision)
       if (s.shape.mesh && !s.shape.mesh->source.empty()) meshes.insert(s.shape.mesh->source);
-  h.str(readTextFile(setup.scene().source));
-  h.str(readTextFile(setup.planningFile()));
-  h.str(readTextFile(setup.model().source()));
+  h.str(readTextFile(armWorld.scene().source));
+  h.str(readTextFile(armWorld.planningFile()));
+  h.str(readTextFile(armWorld.model().source()));
   for (const std::string& m : meshes) h.str(readTextFile(m));
   // Parameters.
-  h.f64(setup.options().margin).f64(setup.options().resolution);
+  h.f64(armWorld.options().margin).f64(armWorld.options().resolution);
   h.u64(static_cast<std::uint64_t>(options.vertices))
       .u64(static_cast<std::uint64_t>(options.neighbors));
   h.f64(options.graspBias)
@@ -389,26 +389,26 @@ bool RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
   return writeFile(roadmapPath(), kRoadmapMagic, w.bytes());
 }
 
-std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const arm::ArmWorld& setup) const {
+std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const arm::ArmWorld& armWorld) const {
   std::string payload;
   if (!readPayload(roadmapPath(), kRoadmapMagic, payload)) return nullptr;
   try {
     Reader r(payload);
-    const int dof = setup.group().dof();
-    auto roadmap = std::make_unique<ArmRoadmap>(setup.scenePtr(), dof);
-    const world::Scene& scene = setup.scene();
+    const int dof = armWorld.group().dof();
+    auto roadmap = std::make_unique<ArmRoadmap>(armWorld.scenePtr(), dof);
+    const world::Scene& scene = armWorld.scene();
 
     // The pool: regenerated from the scene, keeping the cached poses.
     const std::uint64_t poseCount = r.count(PoseRecord::kBytes);
     std::vector<PoseRecord> poses(poseCount);
-    world::PosePool cached(setup.scenePtr());
+    world::PosePool cached(armWorld.scenePtr());
     for (PoseRecord& p : poses) {
       p = PoseRecord::read(r);
       if (p.type < 0 || static_cast<std::size_t>(p.type) >= scene.types.size())
         throw Corrupt{"a pose type is out of range"};
       cached.addPose(p.type, world::makePlacement(p.x, p.y, p.z, p.yaw));
     }
-    roadmap->pool = world::PosePool::generate(setup.scenePtr(),
+    roadmap->pool = world::PosePool::generate(armWorld.scenePtr(),
                                               [&](TypeId type, const Eigen::Isometry3d& X_WO) {
                                                 return cached.findPose(type, X_WO) != kInvalidId;
                                               });

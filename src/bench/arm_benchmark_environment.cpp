@@ -144,8 +144,8 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
   // The search heuristic's landmark distances belong to the environment's build, not to
   // whichever run queries first.
   space_->graph().prepareDistanceBounds();
-  validator_.emplace(space_->setup().scenePtr(), space_->collisionChecker(), space_->home());
-  timing_ = trajectory::timingLimits(space_->setup());
+  validator_.emplace(space_->armWorld().scenePtr(), space_->collisionChecker(), space_->home());
+  timing_ = trajectory::timingLimits(space_->armWorld());
   for (const auto& [type, X_WO] : environment.poses) {
     const PoseId id = space_->posePool().findPose(type, X_WO);
     if (id == kInvalidId || !contains(space_->reachablePoses(type), id))
@@ -238,7 +238,7 @@ std::optional<std::string> ArmBenchmarkEnvironment::validate(const Instance& ins
 
 void ArmBenchmarkEnvironment::writeProblem(const Instance& instance, const std::string& path) {
   world::Problem problem;
-  problem.scene = space_->setup().scenePtr();
+  problem.scene = space_->armWorld().scenePtr();
   const std::vector<std::string> names = objectNames(instance);
   const world::PosePool& pool = space_->posePool();
   for (std::size_t i = 0; i < instance.objectCount(); ++i) {

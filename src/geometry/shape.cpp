@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -123,6 +124,30 @@ void checkShape(const Shape& shape, const std::string& source) {
       return;
     }
   }
+}
+
+std::string shapeText(const Shape& shape) {
+  char text[96];
+  switch (shape.kind) {
+    case ShapeKind::Box:
+      std::snprintf(text, sizeof text, "box %.4g x %.4g x %.4g", shape.size.x(), shape.size.y(),
+                    shape.size.z());
+      return text;
+    case ShapeKind::Cylinder:
+      std::snprintf(text, sizeof text, "cylinder r %.4g l %.4g", shape.radius, shape.length);
+      return text;
+    case ShapeKind::Sphere:
+      std::snprintf(text, sizeof text, "sphere r %.4g", shape.radius);
+      return text;
+    case ShapeKind::Capsule:
+      std::snprintf(text, sizeof text, "capsule r %.4g l %.4g", shape.radius, shape.length);
+      return text;
+    case ShapeKind::Mesh:
+      if (!shape.mesh) return "mesh (none)";
+      return "mesh " + shape.mesh->source + " (" + std::to_string(shape.mesh->triangles.size()) +
+             " triangles)";
+  }
+  return "shape";
 }
 
 }  // namespace rearrange::geometry

@@ -77,20 +77,6 @@ class ComposedPlanner final : public TaskPlanner {
   PlannerData data_;
 };
 
-std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSpace& space,
-                                         const MethodOptions& options) {
-  if (name == "pp") return std::make_unique<PickPlace>(space);
-  if (name == "mrs") return std::make_unique<MRS>(space);
-  if (name == "buffer-alloc") {
-    BufferAllocationOptions buffer;
-    buffer.mcr = options.mcr;
-    return std::make_unique<BufferAllocation>(space, buffer);
-  }
-  FmrsOptions fmrs;
-  fmrs.mcr = options.mcr;
-  return std::make_unique<FMRS>(space, fmrs);
-}
-
 // The (planner, primitive) of a method name: "birrt-fmrs" is ("birrt", "fmrs"), "mrs" is
 // ("direct", "mrs"), "buffer-alloc" ("direct", "buffer-alloc").
 std::pair<std::string, std::string> partsOf(const std::string& name) {
@@ -108,6 +94,24 @@ void requireMethod(const std::string& name) {
 }
 
 }  // namespace
+
+std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSpace& space,
+                                         const MethodOptions& options) {
+  if (name == "pp") return std::make_unique<PickPlace>(space);
+  if (name == "mrs") return std::make_unique<MRS>(space);
+  if (name == "buffer-alloc") {
+    BufferAllocationOptions buffer;
+    buffer.mcr = options.mcr;
+    return std::make_unique<BufferAllocation>(space, buffer);
+  }
+  if (name == "fmrs") {
+    FmrsOptions fmrs;
+    fmrs.mcr = options.mcr;
+    return std::make_unique<FMRS>(space, fmrs);
+  }
+  throw Error(ErrorKind::UnknownName, "primitive",
+              "'" + name + "' is not a primitive; choose one of: pp, mrs, fmrs, buffer-alloc");
+}
 
 const std::vector<std::string>& methodNames() {
   static const std::vector<std::string> names = {"mrs",      "fmrs",      "prm-mrs",   "prm-fmrs",

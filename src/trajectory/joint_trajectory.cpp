@@ -367,11 +367,11 @@ double planDuration(const Plan& plan, const TimingLimits& limits, double blendDe
   return duration;
 }
 
-JointTrajectory makeTrajectory(const arm::ArmWorld& setup, const world::Problem& problem,
+JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options) {
-  const robot::RobotModel& model = setup.model();
-  const robot::PlanningGroup& group = setup.group();
-  const robot::JointLimits jointLimits = robot::JointLimits::load(model, setup.planningFile());
+  const robot::RobotModel& model = armWorld.model();
+  const robot::PlanningGroup& group = armWorld.group();
+  const robot::JointLimits jointLimits = robot::JointLimits::load(model, armWorld.planningFile());
   const TimingLimits limits = timingLimits(group, jointLimits, options);
   if (file.problemFingerprint != problem.fingerprint())
     throw Error(ErrorKind::Mismatch, file.source,
@@ -406,7 +406,7 @@ JointTrajectory makeTrajectory(const arm::ArmWorld& setup, const world::Problem&
       throw Error(ErrorKind::Mismatch, file.source,
                   "move " + std::to_string(m) + " moves object " + std::to_string(move.object) +
                       ", the problem has " + std::to_string(problem.objects.size()));
-    const world::GraspSet& grasps = setup.graspSet(problem.objects[move.object].type);
+    const world::GraspSet& grasps = armWorld.graspSet(problem.objects[move.object].type);
     for (GraspId g : {move.grasp, move.placeGrasp})
       if (g < 0 || static_cast<std::size_t>(g) >= grasps.size())
         throw Error(ErrorKind::Mismatch, file.source,

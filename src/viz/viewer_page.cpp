@@ -101,13 +101,13 @@ nlohmann::json shapeJson(const geometry::Shape& s) {
 }
 
 nlohmann::json viewerData(const ViewerInput& in) {
-  if (!in.setup) throw Error(ErrorKind::InvalidArgument, "viewer", "no robot setup");
+  if (!in.armWorld) throw Error(ErrorKind::InvalidArgument, "viewer", "no robot armWorld");
   if (in.trajectory && !in.problem)
     throw Error(ErrorKind::InvalidArgument, "viewer", "a trajectory needs its problem");
-  const arm::ArmWorld& setup = *in.setup;
-  const world::Scene& scene = setup.scene();
-  const robot::RobotModel& model = setup.model();
-  const robot::PlanningGroup& group = setup.group();
+  const arm::ArmWorld& armWorld = *in.armWorld;
+  const world::Scene& scene = armWorld.scene();
+  const robot::RobotModel& model = armWorld.model();
+  const robot::PlanningGroup& group = armWorld.group();
   nlohmann::json data = {{"format", "rearrange-view"}, {"version", 1}, {"title", in.title}};
   // A plan of no move (the start is the goal) has nothing to animate: shown as its problem.
   const trajectory::JointTrajectory* t =
@@ -213,7 +213,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
       if (o < 0 || static_cast<std::size_t>(o) >= current.size())
         throw Error(ErrorKind::Mismatch, "trajectory",
                     "an event names object " + std::to_string(o) + ", not in the problem");
-      heldGrasp.push_back(&setup.graspSet(in.problem->objects[o].type).grasp(attach.grasp));
+      heldGrasp.push_back(&armWorld.graspSet(in.problem->objects[o].type).grasp(attach.grasp));
       current[o] = detach.X_WO;
       arrangements.push_back(arrangement());
       double end = t->duration();
@@ -244,7 +244,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
                  heldPoses = nlohmann::json::array(), staticPoses = nlohmann::json::array();
   std::size_t point = 0;  // the point at or before the frame's time
   for (std::size_t f = 0; f < count; ++f) {
-    Eigen::VectorXd full = group.fullConfiguration(setup.home());
+    Eigen::VectorXd full = group.fullConfiguration(armWorld.home());
     int move = 0, segment = 0, holding = -1, arr = 0;
     double time = 0.0;
     if (t) {
@@ -324,7 +324,7 @@ nlohmann::json viewerData(const ViewerInput& in) {
   data["camera"] = [&] {
     geometry::Aabb all = box;  // and the robot's shoulders and gripper at home
     for (double y : {-0.265, 0.265}) all.extend(Eigen::Vector3d(0.1, y, 1.2));
-    all.extend(group.tipPose(setup.home()).translation());
+    all.extend(group.tipPose(armWorld.home()).translation());
     for (const Eigen::Vector3d& p : pathPoints) all.extend(p);  // the explained TCP paths
     if (box.empty()) box = all;
     const Camera c = Camera::framing(box, all);

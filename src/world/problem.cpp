@@ -8,6 +8,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/fnv_hash.hpp"
 #include "rearrange/world/json_text.hpp"
 #include "text.hpp"
 #include "world/json_reader.hpp"
@@ -168,9 +169,8 @@ std::string Problem::fingerprint() const {
     }
     text += "\n";
   }
-  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
-  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
-  std::snprintf(buffer, sizeof buffer, "%016" PRIx64, hash);
+  std::snprintf(buffer, sizeof buffer, "%016" PRIx64,
+                Fnv1a().bytes(text.data(), text.size()).value());
   return buffer;
 }
 

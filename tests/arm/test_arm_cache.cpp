@@ -29,12 +29,12 @@ ArmRoadmapOptions smallOptions() {
 
 struct Env {
   testing::ArmTestDir dir;
-  std::shared_ptr<const arm::ArmWorld> setup;
+  std::shared_ptr<const arm::ArmWorld> armWorld;
   std::unique_ptr<ArmRoadmap> built;
 
   Env() {
-    setup = arm::ArmWorld::load(dir.scene("shelf-deep", 0.1, 2));
-    built = buildArmRoadmap(*setup, smallOptions());
+    armWorld = arm::ArmWorld::load(dir.scene("shelf-deep", 0.1, 2));
+    built = buildArmRoadmap(*armWorld, smallOptions());
   }
   static Env& get() {
     static Env env;
@@ -49,7 +49,7 @@ struct Cache {
   RoadmapCache cache;
 
   explicit Cache(const Env& env)
-      : cache(dir.file("cache"), RoadmapCache::environmentKey(*env.setup, smallOptions()),
+      : cache(dir.file("cache"), RoadmapCache::environmentKey(*env.armWorld, smallOptions()),
               [this](const std::string& line) { log.push_back(line); }) {}
   bool reported(const std::string& what) const {
     for (const std::string& line : log)
@@ -105,11 +105,11 @@ void corrupt(const std::string& path, std::size_t offset) {
 TEST(RoadmapCache, SecondBuildWithTheSameKeyLoadsAnEqualEnvironment) {
   const Env& env = Env::get();
   Cache c(env);
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr) << "nothing cached yet";
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr) << "nothing cached yet";
   EXPECT_TRUE(c.log.empty()) << "a missing file is not an error";
   c.cache.saveRoadmap(*env.built);
   EXPECT_TRUE(std::filesystem::exists(c.cache.roadmapPath()));
-  const std::unique_ptr<ArmRoadmap> loaded = c.cache.loadRoadmap(*env.setup);
+  const std::unique_ptr<ArmRoadmap> loaded = c.cache.loadRoadmap(*env.armWorld);
   ASSERT_NE(loaded, nullptr);
   EXPECT_TRUE(c.log.empty());
   expectEqual(*env.built, *loaded);
@@ -127,7 +127,7 @@ TEST(RoadmapCache, AnUnwritableDirectoryIsWarnedOnceAndSkipped) {
   std::ofstream(dir.file("file")) << "x";
   std::vector<std::string> log;
   const RoadmapCache cache(dir.file("file") + "/cache",
-                           RoadmapCache::environmentKey(*env.setup, smallOptions()),
+                           RoadmapCache::environmentKey(*env.armWorld, smallOptions()),
                            [&](const std::string& line) { log.push_back(line); });
   EXPECT_FALSE(cache.saveRoadmap(*env.built));
   EXPECT_FALSE(cache.saveRoadmap(*env.built));
@@ -158,20 +158,20 @@ TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
   const std::string good = readTextFile(path);
 
   corrupt(path, good.size() / 2);  // payload byte
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_TRUE(c.reported("payload checksum"));
 
   writeFileAtomically(path, good);
   corrupt(path, 20);  // a key byte: the header checksum catches it
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_TRUE(c.reported("header checksum"));
 
   writeFileAtomically(path, good.substr(0, good.size() - 100));
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_TRUE(c.reported("truncated"));
 
   writeFileAtomically(path, good.substr(0, 20));
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_TRUE(c.reported("shorter than its header"));
 
   // The magic's last byte changed: another format of this kind, as RRARMADD is to the .added
@@ -179,23 +179,23 @@ TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
   std::string otherFormat = good;
   otherFormat[7] = '1';
   writeFileAtomically(path, otherFormat);
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_TRUE(c.reported("another format of this kind"));
 
   writeFileAtomically(path, "not a cache file at all, but long enough to hold a header......");
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_TRUE(c.reported("not a cache file"));
 
   // A valid file of another environment renamed into place: its key does not match.
   RoadmapCache other(c.dir.file("cache"), c.cache.key() + 1);
   other.saveRoadmap(*env.built);
   std::filesystem::rename(other.roadmapPath(), path);
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_TRUE(c.reported("another environment key"));
 
   // Rebuilt and saved again, it loads.
   c.cache.saveRoadmap(*env.built);
-  const std::unique_ptr<ArmRoadmap> loaded = c.cache.loadRoadmap(*env.setup);
+  const std::unique_ptr<ArmRoadmap> loaded = c.cache.loadRoadmap(*env.armWorld);
   ASSERT_NE(loaded, nullptr);
   expectEqual(*env.built, *loaded);
 }
@@ -205,7 +205,7 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   Cache c(env);
   const roadmap::LabeledGraph& graph = env.built->graph;
   const auto poses = static_cast<PoseId>(env.built->pool.size());
-  ArmLabels labels(env.setup, graph, env.built->pool);
+  ArmLabels labels(env.armWorld, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(labels, graph.edgeCount(), poses), 0u);
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3)
     labels.labels(e, roadmap::LabelMode::transit(), Termination::never());
@@ -218,7 +218,7 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
       std::find(used.begin(), used.end(), roadmap::LabelMode::transfer(0, 10)) != used.end();
   EXPECT_EQ(saved, (graph.edgeCount() + 2) / 3 * used.size() + (modeUsed ? 0 : 1));
 
-  ArmLabels fresh(env.setup, graph, env.built->pool);
+  ArmLabels fresh(env.armWorld, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(fresh, graph.edgeCount(), poses), saved);
   for (EdgeId e = 0; e < static_cast<EdgeId>(graph.edgeCount()); e += 3) {
     const roadmap::EdgeLabels a =
@@ -231,7 +231,7 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   EXPECT_EQ(fresh.labelsComputed(), 0u);
 
   // Labels of a roadmap of another size, or a damaged file, are not loaded.
-  ArmLabels again(env.setup, graph, env.built->pool);
+  ArmLabels again(env.armWorld, graph, env.built->pool);
   EXPECT_EQ(c.cache.loadLabels(again, graph.edgeCount() - 1, poses), 0u);
   EXPECT_TRUE(c.reported("another size"));
   corrupt(c.cache.labelsPath(), readTextFile(c.cache.labelsPath()).size() - 3);
@@ -246,7 +246,7 @@ TEST(RoadmapCache, ALinkInPlaceOfACacheFileIsReportedAndReplacedNotWrittenThroug
   Cache c(env);
   const roadmap::LabeledGraph& graph = env.built->graph;
   const auto poses = static_cast<PoseId>(env.built->pool.size());
-  ArmLabels labels(env.setup, graph, env.built->pool);
+  ArmLabels labels(env.armWorld, graph, env.built->pool);
   labels.labels(0, roadmap::LabelMode::transit(), Termination::never());
   std::filesystem::create_directories(c.cache.directory());
   const std::string victim = c.dir.file("victim");
@@ -257,7 +257,7 @@ TEST(RoadmapCache, ALinkInPlaceOfACacheFileIsReportedAndReplacedNotWrittenThroug
   EXPECT_GT(c.cache.saveLabels(labels, graph.edgeCount(), poses), 0u);
   EXPECT_FALSE(std::filesystem::is_symlink(c.cache.labelsPath()));
   EXPECT_EQ(readTextFile(victim), "precious");
-  ArmLabels fresh(env.setup, graph, env.built->pool);
+  ArmLabels fresh(env.armWorld, graph, env.built->pool);
   EXPECT_GT(c.cache.loadLabels(fresh, graph.edgeCount(), poses), 0u);
 }
 
@@ -273,7 +273,7 @@ TEST(RoadmapCache, ADirectoryOthersCanWriteOrOwnIsWarnedAboutAndNotUsed) {
       << "made for its user alone";
   const std::string saved = readTextFile(c.cache.roadmapPath());
   fs::permissions(c.cache.directory(), fs::perms::group_write, fs::perm_options::add);
-  EXPECT_EQ(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
   EXPECT_FALSE(c.cache.saveRoadmap(*env.built));
   EXPECT_EQ(std::count_if(c.log.begin(), c.log.end(),
                           [](const std::string& line) {
@@ -284,7 +284,7 @@ TEST(RoadmapCache, ADirectoryOthersCanWriteOrOwnIsWarnedAboutAndNotUsed) {
             1)
       << "one warning";
   fs::permissions(c.cache.directory(), fs::perms::group_write, fs::perm_options::remove);
-  EXPECT_NE(c.cache.loadRoadmap(*env.setup), nullptr);
+  EXPECT_NE(c.cache.loadRoadmap(*env.armWorld), nullptr);
 
   // Owned by another user: as root, a directory given away; else one root owns.
   std::string foreign = "/";
@@ -297,7 +297,7 @@ TEST(RoadmapCache, ADirectoryOthersCanWriteOrOwnIsWarnedAboutAndNotUsed) {
   const RoadmapCache other(foreign, c.cache.key(),
                            [&](const std::string& line) { log.push_back(line); });
   EXPECT_FALSE(other.saveRoadmap(*env.built));
-  EXPECT_EQ(other.loadRoadmap(*env.setup), nullptr);
+  EXPECT_EQ(other.loadRoadmap(*env.armWorld), nullptr);
   ASSERT_EQ(log.size(), 1u);
   EXPECT_NE(log[0].find("owned by another user"), std::string::npos) << log[0];
   EXPECT_FALSE(fs::exists(other.roadmapPath()));
@@ -305,19 +305,19 @@ TEST(RoadmapCache, ADirectoryOthersCanWriteOrOwnIsWarnedAboutAndNotUsed) {
 
 TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {
   const Env& env = Env::get();
-  const std::uint64_t key = RoadmapCache::environmentKey(*env.setup, smallOptions());
-  EXPECT_EQ(RoadmapCache::environmentKey(*env.setup, smallOptions()), key);
+  const std::uint64_t key = RoadmapCache::environmentKey(*env.armWorld, smallOptions());
+  EXPECT_EQ(RoadmapCache::environmentKey(*env.armWorld, smallOptions()), key);
   ArmRoadmapOptions o = smallOptions();
   o.threads = 1;
-  EXPECT_EQ(RoadmapCache::environmentKey(*env.setup, o), key);
+  EXPECT_EQ(RoadmapCache::environmentKey(*env.armWorld, o), key);
   o.vertices += 1;
-  EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
+  EXPECT_NE(RoadmapCache::environmentKey(*env.armWorld, o), key);
   o = smallOptions();
   o.seed = 9;
-  EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
+  EXPECT_NE(RoadmapCache::environmentKey(*env.armWorld, o), key);
   o = smallOptions();
   o.approachLift = 0.02;
-  EXPECT_NE(RoadmapCache::environmentKey(*env.setup, o), key);
+  EXPECT_NE(RoadmapCache::environmentKey(*env.armWorld, o), key);
   arm::ArmWorldOptions margins;
   margins.margin = 0.005;
   EXPECT_NE(RoadmapCache::environmentKey(

@@ -18,15 +18,15 @@ namespace {
 
 struct Shelf {
   testing::ArmTestDir dir;
-  std::shared_ptr<const arm::ArmWorld> setup;
+  std::shared_ptr<const arm::ArmWorld> armWorld;
   std::unique_ptr<ArmRoadmap> roadmap;
 
   Shelf() {
-    setup = arm::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
+    armWorld = arm::ArmWorld::load(dir.scene("shelf-deep", 0.08, 4));
     ArmRoadmapOptions o;
     o.vertices = 150;
     o.neighbors = 6;
-    roadmap = buildArmRoadmap(*setup, o);
+    roadmap = buildArmRoadmap(*armWorld, o);
   }
   static Shelf& get() {
     static Shelf shelf;
@@ -40,36 +40,36 @@ struct Expected {
 };
 
 /// Every pose against every checked state of the edge, with no prefilter.
-Expected bruteForce(const arm::ArmWorld& setup, const roadmap::LabeledGraph& graph,
+Expected bruteForce(const arm::ArmWorld& armWorld, const roadmap::LabeledGraph& graph,
                     const world::PosePool& pool, EdgeId e, const roadmap::LabelMode& mode) {
   const Eigen::VectorXd a = graph.configuration(graph.edgeSource(e));
   const Eigen::VectorXd b = graph.configuration(graph.edgeTarget(e));
   // Tested against every robot shape: the brute force trusts no bound of hold().
   std::optional<collision::HeldObject> full;
   if (mode.kind == roadmap::MotionKind::Transfer) {
-    full = setup.heldObject(mode.heldType, mode.grasp);
+    full = armWorld.heldObject(mode.heldType, mode.grasp);
     full->targets = nullptr;
   }
   const collision::HeldObject* held = full ? &*full : nullptr;
   Expected out;
-  const int n = setup.motionSteps(a, b);
+  const int n = armWorld.motionSteps(a, b);
   // An approach edge in a grasp of the held grasp's class rests the object where it stands.
   bool approach = false;
   for (const VertexId v : {graph.edgeSource(e), graph.edgeTarget(e)})
     approach |= graph.kind(v) == roadmap::VertexKind::Grasp && held &&
                 pool.type(graph.vertexPose(v)) == mode.heldType &&
-                setup.graspSet(mode.heldType).graspClass(graph.vertexGrasp(v)) ==
-                    setup.graspSet(mode.heldType).graspClass(mode.grasp);
+                armWorld.graspSet(mode.heldType).graspClass(graph.vertexGrasp(v)) ==
+                    armWorld.graspSet(mode.heldType).graspClass(mode.grasp);
   if (held && !approach)
     for (int k = 0; k <= n && !out.blocked; ++k)
       out.blocked =
-          !setup.planningChecker().isValid(a + (b - a) * (static_cast<double>(k) / n), held);
+          !armWorld.planningChecker().isValid(a + (b - a) * (static_cast<double>(k) / n), held);
   if (out.blocked) return out;
   for (PoseId p = 0; p < static_cast<PoseId>(pool.size()); ++p)
     for (int k = 0; k <= n; ++k)
-      if (setup.planningChecker().collidesWithObject(
-              a + (b - a) * (static_cast<double>(k) / n), setup.restingShape(pool.type(p)),
-              setup.restingShapePose(pool.type(p), pool.X_WO(p)), held)) {
+      if (armWorld.planningChecker().collidesWithObject(
+              a + (b - a) * (static_cast<double>(k) / n), armWorld.restingShape(pool.type(p)),
+              armWorld.restingShapePose(pool.type(p), pool.X_WO(p)), held)) {
         out.poses.push_back(p);
         break;
       }
@@ -93,11 +93,11 @@ std::vector<EdgeId> sampleEdges(const roadmap::LabeledGraph& graph) {
 
 TEST(ArmLabels, LazyTransitLabelsEqualBruteForceOverEveryPose) {
   const Shelf& s = Shelf::get();
-  ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
+  ArmLabels labels(s.armWorld, s.roadmap->graph, s.roadmap->pool);
   std::size_t nonEmpty = 0, checked = 0;
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
-    const Expected want =
-        bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, roadmap::LabelMode::transit());
+    const Expected want = bruteForce(*s.armWorld, s.roadmap->graph, s.roadmap->pool, e,
+                                     roadmap::LabelMode::transit());
     const roadmap::EdgeLabels got =
         labels.labels(e, roadmap::LabelMode::transit(), Termination::never());
     EXPECT_FALSE(got.blocked);
@@ -112,9 +112,9 @@ TEST(ArmLabels, LazyTransitLabelsEqualBruteForceOverEveryPose) {
 
 TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
   const Shelf& s = Shelf::get();
-  ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
+  ArmLabels labels(s.armWorld, s.roadmap->graph, s.roadmap->pool);
   // The grasp most poses have (the shelf's front approach).
-  std::vector<int> count(s.setup->graspSet(0).size(), 0);
+  std::vector<int> count(s.armWorld->graspSet(0).size(), 0);
   for (const auto& configs : s.roadmap->grasps)
     for (const GraspConfiguration& g : configs) ++count[static_cast<std::size_t>(g.grasp)];
   const auto grasp =
@@ -122,7 +122,7 @@ TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
   const roadmap::LabelMode mode = roadmap::LabelMode::transfer(0, grasp);
   std::size_t blocked = 0, nonEmpty = 0, approaches = 0;
   for (EdgeId e : sampleEdges(s.roadmap->graph)) {
-    const Expected want = bruteForce(*s.setup, s.roadmap->graph, s.roadmap->pool, e, mode);
+    const Expected want = bruteForce(*s.armWorld, s.roadmap->graph, s.roadmap->pool, e, mode);
     const roadmap::EdgeLabels got = labels.labels(e, mode, Termination::never());
     EXPECT_EQ(got.blocked, want.blocked) << "edge " << e;
     EXPECT_EQ(toVector(got), want.poses) << "edge " << e;
@@ -146,10 +146,10 @@ TEST(ArmLabels, LazyTransferLabelsEqualBruteForceIncludingBlockedEdges) {
 
 TEST(ArmLabels, PrecomputedOnTwoThreadsEqualsLazyAndIsNotCountedAsComputed) {
   const Shelf& s = Shelf::get();
-  ArmLabels lazy(s.setup, s.roadmap->graph, s.roadmap->pool);
-  ArmLabels pre(s.setup, s.roadmap->graph, s.roadmap->pool);
+  ArmLabels lazy(s.armWorld, s.roadmap->graph, s.roadmap->pool);
+  ArmLabels pre(s.armWorld, s.roadmap->graph, s.roadmap->pool);
   // One transfer mode per grasp class: the cylinder's side grasps, and its top grasps.
-  const world::GraspSet& grasps = s.setup->graspSet(0);
+  const world::GraspSet& grasps = s.armWorld->graspSet(0);
   EXPECT_EQ(pre.modes().size(), 3u);
   std::set<GraspId> used;  // classes
   for (const auto& configs : s.roadmap->grasps)
@@ -172,7 +172,7 @@ TEST(ArmLabels, PrecomputedOnTwoThreadsEqualsLazyAndIsNotCountedAsComputed) {
 TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   const Shelf& s = Shelf::get();
   ArmRoadmap roadmap = *s.roadmap;
-  ArmLabels labels(s.setup, roadmap.graph, roadmap.pool);
+  ArmLabels labels(s.armWorld, roadmap.graph, roadmap.pool);
   // Edges with labels, computed before the pool grows.
   std::vector<EdgeId> edges;
   for (EdgeId e = 0; e < static_cast<EdgeId>(roadmap.graph.edgeCount()) && edges.size() < 20; ++e)
@@ -183,12 +183,12 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   const PoseId old =
       labels.labels(edges[0], roadmap::LabelMode::transit(), Termination::never()).poses[0];
   const Eigen::Isometry3d X_WO = Eigen::Translation3d(0.005, 0.0, 0.0) * roadmap.pool.X_WO(old);
-  const PoseId added = addRoadmapPose(roadmap, *s.setup, ArmRoadmapOptions(), 0, X_WO);
+  const PoseId added = addRoadmapPose(roadmap, *s.armWorld, ArmRoadmapOptions(), 0, X_WO);
   ASSERT_EQ(added, static_cast<PoseId>(s.roadmap->pool.size()));
   bool sawNew = false;
   for (EdgeId e : edges) {
     const Expected want =
-        bruteForce(*s.setup, roadmap.graph, roadmap.pool, e, roadmap::LabelMode::transit());
+        bruteForce(*s.armWorld, roadmap.graph, roadmap.pool, e, roadmap::LabelMode::transit());
     const std::vector<PoseId> got =
         toVector(labels.labels(e, roadmap::LabelMode::transit(), Termination::never()));
     EXPECT_EQ(got, want.poses) << "edge " << e;
@@ -200,13 +200,13 @@ TEST(ArmLabels, PosesAddedLaterAreLabelledIncrementally) {
   for (const roadmap::Neighbor& n : roadmap.graph.neighbors(g.preGrasp))
     EXPECT_EQ(
         toVector(labels.labels(n.edge, roadmap::LabelMode::transit(), Termination::never())),
-        bruteForce(*s.setup, roadmap.graph, roadmap.pool, n.edge, roadmap::LabelMode::transit())
+        bruteForce(*s.armWorld, roadmap.graph, roadmap.pool, n.edge, roadmap::LabelMode::transit())
             .poses);
 }
 
 TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
   const Shelf& s = Shelf::get();
-  ArmLabels labels(s.setup, s.roadmap->graph, s.roadmap->pool);
+  ArmLabels labels(s.armWorld, s.roadmap->graph, s.roadmap->pool);
   const auto poses = static_cast<PoseId>(s.roadmap->pool.size());
   for (EdgeId e = 0; e < 60; ++e) {
     labels.labels(e, roadmap::LabelMode::transit(), Termination::never());
@@ -216,7 +216,7 @@ TEST(ArmLabels, RecordsRestrictedToTheBaseRoadmapLoadIntoAFreshSource) {
       labels.records(0, s.roadmap->graph.edgeCount(), 0, poses);
   // Labelling an edge labels it in every used mode at once.
   EXPECT_EQ(records.size(), 60u * labels.usedModes().size());
-  ArmLabels fresh(s.setup, s.roadmap->graph, s.roadmap->pool);
+  ArmLabels fresh(s.armWorld, s.roadmap->graph, s.roadmap->pool);
   fresh.load(records, poses);
   for (const LabelRecord& r : records) {
     const roadmap::EdgeLabels got = fresh.labels(r.edge, r.mode, Termination::never());

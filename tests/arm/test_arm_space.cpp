@@ -19,6 +19,7 @@
 #include "rearrange/core/error.hpp"
 #include "support/arm_test_scene.hpp"
 #include "support/error_of.hpp"
+#include "support/space_conformance.hpp"
 
 namespace rearrange {
 namespace {
@@ -228,7 +229,7 @@ TEST(ArmSpace, PoseGeometryComesFromThePool) {
     ASSERT_FALSE(space.graph().graspsAt(p).empty());
     EXPECT_NE(space.graspConfiguration(p, space.graph().graspsAt(p)[0].grasp), nullptr);
   }
-  EXPECT_DOUBLE_EQ(space.resolution(), space.setup().options().resolution);
+  EXPECT_DOUBLE_EQ(space.resolution(), space.armWorld().options().resolution);
   EXPECT_EQ(space.home().size(), 7);
   EXPECT_EQ(space.robotModel().name(), "motoman_sda10f");
 }
@@ -312,18 +313,18 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
   world::Problem problem = twoObjectsOnTheGrid();
   auto solveSetup = [&]() {
     std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
-    problem.scene = space->setup().scenePtr();
+    problem.scene = space->armWorld().scenePtr();
     space->instance(problem);
     return space;
   };
   const std::unique_ptr<ArmSpace> first = solveSetup();
   ASSERT_GT(first->poseCount(), static_cast<std::size_t>(first->basePoseCount()));
-  const ArmSpace::AddedLabels computed = first->labelAddedPoses();
+  const ArmSpace::PreparedLabels computed = first->prepareLabels(ArmSpace::LabelPolicy::AddedPoses);
   EXPECT_EQ(computed.loaded, 0u);
   EXPECT_GT(computed.computed, 0u);
 
   const std::unique_ptr<ArmSpace> second = solveSetup();
-  const ArmSpace::AddedLabels loaded = second->labelAddedPoses();
+  const ArmSpace::PreparedLabels loaded = second->prepareLabels(ArmSpace::LabelPolicy::AddedPoses);
   EXPECT_GT(loaded.loaded, 0u);
   EXPECT_EQ(loaded.computed, 0u) << "every entry came from the cache";
   ASSERT_EQ(second->graph().edgeCount(), first->graph().edgeCount());
@@ -340,7 +341,8 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
     }
   EXPECT_GT(addedHits, 0u) << "the added poses are labels of some edges";
   EXPECT_EQ(second->labels().labelsComputed(), 0u);
-  EXPECT_EQ(first->labels().labelsComputed(), 0u) << "labelAddedPoses() labelled everything";
+  EXPECT_EQ(first->labels().labelsComputed(), 0u)
+      << "prepareLabels(AddedPoses) labelled everything";
 
   // A damaged file is rejected and the labels computed again.
   std::vector<std::string> added;
@@ -348,7 +350,7 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
     if (f.path().extension() == ".added") added.push_back(f.path().string());
   ASSERT_EQ(added.size(), 1u);
   std::filesystem::resize_file(added[0], std::filesystem::file_size(added[0]) - 9);
-  EXPECT_GT(solveSetup()->labelAddedPoses().computed, 0u);
+  EXPECT_GT(solveSetup()->prepareLabels(ArmSpace::LabelPolicy::AddedPoses).computed, 0u);
 }
 
 std::string fileBytes(const std::string& path) {
@@ -362,23 +364,23 @@ TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
   world::Problem problem = twoObjectsOnTheGrid();
   // Two passes (the environment precomputed on load, then the problem's poses) in one cache
   // directory, one pass in another.
-  auto setup = [&](const std::string& cache, bool precompute) {
+  auto armWorld = [&](const std::string& cache, bool precompute) {
     ArmSpaceOptions options;
     options.cacheDirectory = dir.file(cache);
     options.roadmap.vertices = 120;
     options.precomputeTransferLabels = precompute;
     std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
-    problem.scene = space->setup().scenePtr();
+    problem.scene = space->armWorld().scenePtr();
     space->instance(problem);
     return space;
   };
-  const std::unique_ptr<ArmSpace> twoPass = setup("two", true);
-  EXPECT_GT(twoPass->labelAddedPoses().computed, 0u);
+  const std::unique_ptr<ArmSpace> twoPass = armWorld("two", true);
+  EXPECT_GT(twoPass->prepareLabels(ArmSpace::LabelPolicy::AddedPoses).computed, 0u);
 
-  const std::unique_ptr<ArmSpace> onePass = setup("one", false);
+  const std::unique_ptr<ArmSpace> onePass = armWorld("one", false);
   ASSERT_GT(onePass->poseCount(), static_cast<std::size_t>(onePass->basePoseCount()));
   EXPECT_EQ(onePass->info().labelsLoaded, 0u);
-  const ArmSpace::AddedLabels one = onePass->labelEnvironmentAndAddedPoses();
+  const ArmSpace::PreparedLabels one = onePass->prepareLabels(ArmSpace::LabelPolicy::Everything);
   const std::size_t modes = onePass->labels().usedModes().size();
   EXPECT_EQ(one.computed, onePass->graph().edgeCount() * modes) << "every edge in every mode";
   EXPECT_EQ(one.environmentSaved, onePass->baseEdgeCount() * modes);
@@ -406,9 +408,9 @@ TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
     ASSERT_EQ(files[1].size(), 1u) << extension;
     EXPECT_EQ(fileBytes(files[0][0]), fileBytes(files[1][0])) << extension;
   }
-  const std::unique_ptr<ArmSpace> next = setup("one", false);
+  const std::unique_ptr<ArmSpace> next = armWorld("one", false);
   EXPECT_GT(next->info().labelsLoaded, 0u);
-  const ArmSpace::AddedLabels again = next->labelEnvironmentAndAddedPoses();
+  const ArmSpace::PreparedLabels again = next->prepareLabels(ArmSpace::LabelPolicy::Everything);
   EXPECT_GT(again.loaded, 0u);
   EXPECT_EQ(again.computed, 0u);
   EXPECT_EQ(again.environmentSaved, 0u);
@@ -440,14 +442,16 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
   world::Problem problem = twoObjectsOnTheGrid();
   Instance instance;
-  auto setup = [&](const std::string& cache) {
+  auto armWorld = [&](const std::string& cache) {
     ArmSpaceOptions options;
     options.cacheDirectory = dir.file(cache);
     options.roadmap.vertices = 120;
     std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
-    problem.scene = space->setup().scenePtr();
+    problem.scene = space->armWorld().scenePtr();
     instance = space->instance(problem);
-    space->loadAddedPoseLabels();
+    EXPECT_EQ(space->prepareLabels(ArmSpace::LabelPolicy::Automatic).policy,
+              ArmSpace::LabelPolicy::OnRequest);
+    space->setLazyLabelLimit(0);  // edge by edge: the bound is tested below
     return space;
   };
   // Object o to its goal, the other's poses soft.
@@ -461,7 +465,7 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
     return q;
   };
 
-  const std::unique_ptr<ArmSpace> first = setup("lazy");
+  const std::unique_ptr<ArmSpace> first = armWorld("lazy");
   EXPECT_FALSE(first->environmentLabelled());
   const MoveResult firstMove = first->findMove(query(0), Termination::never());
   ASSERT_TRUE(firstMove.found);
@@ -473,7 +477,7 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
 
   // The next run loads what the first computed, the added poses' labels on the base edges too,
   // and its query computes nothing.
-  const std::unique_ptr<ArmSpace> second = setup("lazy");
+  const std::unique_ptr<ArmSpace> second = armWorld("lazy");
   EXPECT_EQ(second->info().labelsLoaded, saved);
   expectCachedIn(*first, *second, "reloaded");
   const MoveResult again = second->findMove(query(0), Termination::never());
@@ -482,19 +486,19 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   EXPECT_DOUBLE_EQ(again.length, firstMove.length);
 
   // Two runs that loaded the same file and labelled different edges: the file keeps both.
-  const std::unique_ptr<ArmSpace> one = setup("merged");
-  const std::unique_ptr<ArmSpace> other = setup("merged");
+  const std::unique_ptr<ArmSpace> one = armWorld("merged");
+  const std::unique_ptr<ArmSpace> other = armWorld("merged");
   ASSERT_TRUE(one->findMove(query(0), Termination::never()).found);
   ASSERT_TRUE(other->findMove(query(1), Termination::never()).found);
   one->saveComputedLabels();
   other->saveComputedLabels();
-  const std::unique_ptr<ArmSpace> both = setup("merged");
+  const std::unique_ptr<ArmSpace> both = armWorld("merged");
   expectCachedIn(*one, *both, "the first run's labels");
   expectCachedIn(*other, *both, "the second run's labels");
 
   // With a bound of one label computed on request, the query's second request brings every
   // other label in one pass.
-  const std::unique_ptr<ArmSpace> bounded = setup("bounded");
+  const std::unique_ptr<ArmSpace> bounded = armWorld("bounded");
   bounded->setLazyLabelLimit(1);
   const MoveResult boundedMove = bounded->findMove(query(0), Termination::never());
   EXPECT_TRUE(bounded->environmentLabelled());
@@ -503,7 +507,7 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   EXPECT_DOUBLE_EQ(boundedMove.length, firstMove.length);
 
   // A query told to stop ends that pass too: the rest stays to be labelled on request.
-  const std::unique_ptr<ArmSpace> cut = setup("cut");
+  const std::unique_ptr<ArmSpace> cut = armWorld("cut");
   ASSERT_TRUE(cut->findMove(query(0), Termination::never()).found);
   const std::uint64_t before = cut->labels().labelsComputed();
   cut->setLazyLabelLimit(1);
@@ -512,11 +516,23 @@ TEST(ArmSpace, LabelsTheSearchesComputeAreKeptAndABoundLabelsTheRestAtOnce) {
   EXPECT_FALSE(cut->environmentLabelled());
 }
 
+TEST(ArmSpace, MeetsTheManipulationSpaceContract) {
+  ShelfGrid& s = ShelfGrid::get();
+  testing::expectPoseGeometry(*s.space, {0});
+  // Along the open front row, past the back row, the row behind counted.
+  testing::ConformanceQuery c;
+  c.from = s.grid[0];
+  c.to = s.grid[3];
+  c.hard = {s.grid[8], s.grid[10]};
+  c.soft = {s.grid[4], s.grid[5], s.grid[6], s.grid[7]};
+  testing::expectMoveQueries(*s.space, c);
+}
+
 TEST(ArmSpace, InstanceOfAProblemAddsItsPoses) {
   ShelfGrid& s = ShelfGrid::get();
   ArmSpace& space = *s.space;
   world::Problem problem;
-  problem.scene = space.setup().scenePtr();
+  problem.scene = space.armWorld().scenePtr();
   problem.objects.push_back(
       {"a", 0, world::makePlacement(0.62, 0.20, 0.80), world::makePlacement(0.70, 0.40, 0.80)});
   problem.objects.push_back(

@@ -5,6 +5,7 @@
 #include "rearrange/planners/arrangement_prm.hpp"
 #include "rearrange/planners/birrt.hpp"
 #include "rearrange/planners/direct.hpp"
+#include "rearrange/planners/method_factory.hpp"
 #include "rearrange/primitives/fmrs.hpp"
 #include "rearrange/primitives/move_check.hpp"
 #include "rearrange/primitives/mrs.hpp"
@@ -14,12 +15,6 @@
 using namespace rearrange;
 
 namespace {
-
-std::unique_ptr<Primitive> primitive(const std::string& name, ManipulationSpace& space) {
-  if (name == "pp") return std::make_unique<PickPlace>(space);
-  if (name == "mrs") return std::make_unique<MRS>(space);
-  return std::make_unique<FMRS>(space);
-}
 
 // True iff some object can move somewhere from `a` (else no plan can leave or reach `a`).
 bool someMoveFeasible(PlanarSpace& space, const Instance& instance, const Arrangement& a) {
@@ -64,7 +59,7 @@ TEST(PlanarPlanners, BiRRTWithEveryPrimitiveAndPrmFmrsSolveNonMonotoneInstances)
   for (const PlanarProblem& p : problems) {
     PlanarSpace space(p.scene);
     for (const std::string name : {"pp", "mrs", "fmrs"}) {
-      const std::unique_ptr<Primitive> prim = primitive(name, space);
+      const std::unique_ptr<Primitive> prim = makePrimitive(name, space);
       BiRRT planner(space, *prim, 11);
       ASSERT_EQ(planner.solve(p.instance, Termination::afterWork(100000)),
                 PlannerStatus::ExactSolution)

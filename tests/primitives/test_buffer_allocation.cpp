@@ -221,7 +221,7 @@ TEST(BufferAllocation, StopsWhenTold) {
   BufferAllocation primitive(space);
   const ExtendResult r =
       primitive.extend(p.instance.start, p.instance.goal, true, Termination::afterWork(0));
-  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.stopped);
   EXPECT_TRUE(r.moves.empty());
   EXPECT_EQ(r.reached, p.instance.start);
 }

@@ -48,7 +48,7 @@ TEST(FMRS, CompleteModeReturnsNothingOnAnUnresolvedCycle) {
   const ExtendResult r =
       fmrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
   EXPECT_FALSE(r.complete);
-  EXPECT_FALSE(r.interrupted);
+  EXPECT_FALSE(r.stopped);
   EXPECT_TRUE(r.moves.empty());
   EXPECT_EQ(r.reached, s.instance.start);
 }
@@ -150,7 +150,7 @@ TEST(FMRS, PartialProgressStopsWhenTold) {
   FMRS fmrs(s.space);
   const Termination t = Termination::afterWork(4);
   const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, true, t);
-  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.stopped);
   EXPECT_EQ(t.work(), 4u);
   // Two MCR queries, A's parking move, then one MCR query of the next round.
   EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({A}));
@@ -173,7 +173,7 @@ TEST(FMRS, StopsWhenTold) {
   FMRS fmrs(s.space);
   const Termination t = Termination::afterWork(5);
   const ExtendResult r = fmrs.extend(s.instance.start, s.instance.goal, true, t);
-  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.stopped);
   EXPECT_FALSE(r.complete);
   EXPECT_EQ(t.work(), 5u);
   // Four MCR queries, D along its MCR path, then the recursion's first MCR query; then cut.

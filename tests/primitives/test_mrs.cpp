@@ -26,7 +26,7 @@ TEST(MRS, ProvesTheCorridorSwapHasNoMonotoneSolution) {
   MRS mrs(s.space);
   const ExtendResult r = mrs.extend(s.instance.start, s.instance.goal, false, Termination::never());
   EXPECT_FALSE(r.complete);
-  EXPECT_FALSE(r.interrupted);
+  EXPECT_FALSE(r.stopped);
   EXPECT_TRUE(r.moves.empty());
 }
 
@@ -52,7 +52,7 @@ TEST(MRS, PartialKeepsTheDeepestBranchNotTheFirst) {
   to[C] = nowhere;
   const ExtendResult r = mrs.extend(s.instance.start, to, true, Termination::never());
   EXPECT_FALSE(r.complete);
-  EXPECT_FALSE(r.interrupted);
+  EXPECT_FALSE(r.stopped);
   EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({B, A, D}));
   const ExtendResult none = mrs.extend(s.instance.start, to, false, Termination::never());
   EXPECT_TRUE(none.moves.empty());
@@ -75,7 +75,7 @@ TEST(MRS, StopsWhenToldAndSaysSo) {
   const Termination t = Termination::afterWork(3);
   const ExtendResult r = mrs.extend(s.instance.start, s.instance.goal, false, t);
   EXPECT_FALSE(r.complete);
-  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.stopped);
   EXPECT_TRUE(r.moves.empty());
   EXPECT_EQ(t.work(), 3u);
 }

@@ -37,7 +37,7 @@ TEST(PickPlace, CompleteModeFailsOnABlockedMove) {
   const ExtendResult r = pp.extend(s.instance.start, to, false, Termination::never());
   EXPECT_FALSE(r.complete);
   EXPECT_TRUE(r.moves.empty());
-  EXPECT_FALSE(r.interrupted);
+  EXPECT_FALSE(r.stopped);
 }
 
 TEST(PickPlace, PartialModeMovesTheFirstFeasibleObject) {
@@ -76,7 +76,7 @@ TEST(PickPlace, StopsWhenTold) {
   PickPlace pp(s.space);
   const Termination t = Termination::afterWork(2);
   const ExtendResult r = pp.extend(s.instance.start, s.instance.goal, true, t);
-  EXPECT_TRUE(r.interrupted);
+  EXPECT_TRUE(r.stopped);
   EXPECT_TRUE(r.moves.empty());
   EXPECT_EQ(t.work(), 2u);
 }

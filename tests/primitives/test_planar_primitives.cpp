@@ -35,7 +35,7 @@ TEST(PlanarPrimitives, MrsProvesTheCorridorSwapNonMonotone) {
   MRS mrs(space);
   const ExtendResult r = mrs.extend(p.instance.start, p.instance.goal, false, Termination::never());
   EXPECT_FALSE(r.complete);
-  EXPECT_FALSE(r.interrupted);
+  EXPECT_FALSE(r.stopped);
   EXPECT_TRUE(r.moves.empty());
   FMRS fmrs(space);
   EXPECT_FALSE(
@@ -50,7 +50,7 @@ TEST(PlanarPrimitives, PartialFmrsMakesProgressOnOneCycleWhereStandaloneFails) {
     const ExtendResult standalone =
         fmrs.extend(p.instance.start, p.instance.goal, false, Termination::never());
     EXPECT_FALSE(standalone.complete) << "k=" << k;
-    EXPECT_FALSE(standalone.interrupted) << "k=" << k;
+    EXPECT_FALSE(standalone.stopped) << "k=" << k;
     EXPECT_TRUE(standalone.moves.empty()) << "k=" << k;
     // The whole problem is one coupled component, where Alg. 4 alone moves nothing.
     ASSERT_EQ(fmrs.lastReport().coupledComponents.size(), 1u) << "k=" << k;

@@ -21,7 +21,7 @@ namespace {
 
 const std::string kData = REARRANGE_DATA_DIR;
 
-const arm::ArmWorld& setup() {
+const arm::ArmWorld& armWorld() {
   static const auto s = arm::ArmWorld::load(kData + "/scenes/shelf.json");
   return *s;
 }
@@ -177,7 +177,7 @@ TimingLimits uniformLimits(int dof, double velocity, double acceleration) {
 }
 
 TEST(PlanDuration, EveryPieceRunsTrapezoidAndCollinearEdgesAreOnePiece) {
-  const Eigen::VectorXd home = setup().home();
+  const Eigen::VectorXd home = armWorld().home();
   const int dof = static_cast<int>(home.size());
   const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
   const TimingLimits limits = uniformLimits(dof, 2.0, 3.0);
@@ -213,7 +213,7 @@ TEST(PlanDuration, EveryPieceRunsTrapezoidAndCollinearEdgesAreOnePiece) {
 }
 
 TEST(PlanDuration, ARightAngleIsTakenAtTheArcsSpeed) {
-  const Eigen::VectorXd home = setup().home();
+  const Eigen::VectorXd home = armWorld().home();
   const int dof = static_cast<int>(home.size());
   const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
   const TimingLimits limits = uniformLimits(dof, 2.0, 3.0);
@@ -237,7 +237,7 @@ TEST(PlanDuration, ARightAngleIsTakenAtTheArcsSpeed) {
 }
 
 TEST(PlanDuration, BlendsSaveTimeOnAZigZagAndCollinearEdgesStillTakeOneTrapezoid) {
-  const Eigen::VectorXd home = setup().home();
+  const Eigen::VectorXd home = armWorld().home();
   const int dof = static_cast<int>(home.size());
   const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
   const TimingLimits limits = uniformLimits(dof, 2.0, 3.0);
@@ -277,7 +277,7 @@ world::PlanFile planFile(const world::Problem& problem, const Plan& plan) {
 TEST(MakeTrajectory, SampledEveryMillisecondTheBlendedMotionStaysWithinBothLimits) {
   const world::Problem problem =
       world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
-  const Eigen::VectorXd home = setup().home();
+  const Eigen::VectorXd home = armWorld().home();
   const int dof = static_cast<int>(home.size());
   // A zig-zag in the first three joints, corners of every sharpness, and a reversal.
   Plan plan;
@@ -300,11 +300,11 @@ TEST(MakeTrajectory, SampledEveryMillisecondTheBlendedMotionStaysWithinBothLimit
   TrajectoryOptions options, unblended;
   options.blendDeviation = 0.05;
   unblended.blendDeviation = 0.0;
-  const JointTrajectory t = makeTrajectory(setup(), problem, file, options);
-  const TimingLimits limits = timingLimits(setup(), options);
-  const robot::PlanningGroup& group = setup().group();
+  const JointTrajectory t = makeTrajectory(armWorld(), problem, file, options);
+  const TimingLimits limits = timingLimits(armWorld(), options);
+  const robot::PlanningGroup& group = armWorld().group();
   EXPECT_NEAR(t.duration(), planDuration(plan, limits, 0.05), 1e-9);
-  EXPECT_LT(t.duration(), makeTrajectory(setup(), problem, file, unblended).duration());
+  EXPECT_LT(t.duration(), makeTrajectory(armWorld(), problem, file, unblended).duration());
   // The group's joints in the trajectory's order.
   std::vector<int> column;
   for (const std::string& name : group.jointNames())
@@ -353,7 +353,7 @@ TEST(MakeTrajectory, SampledEveryMillisecondTheBlendedMotionStaysWithinBothLimit
     EXPECT_LE(nearest, 0.05 * (1.0 + 1e-9));
   }
   // Without blends the same plan comes to rest at every corner.
-  const JointTrajectory stops = makeTrajectory(setup(), problem, file, unblended);
+  const JointTrajectory stops = makeTrajectory(armWorld(), problem, file, unblended);
   std::size_t atRest = 0;
   for (const TrajectoryPoint& p : stops.points) atRest += p.velocities.isZero();
   EXPECT_EQ(atRest, 1 + 12 + 2 + 1);  // home, every waypoint of the transit in, transfer, out
@@ -364,7 +364,7 @@ TEST(MakeTrajectory, SampledEveryMillisecondTheBlendedMotionStaysWithinBothLimit
 TEST(MakeTrajectory, TheArmPassesBetweenMovesWithoutStopping) {
   const world::Problem problem =
       world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
-  const Eigen::VectorXd home = setup().home();
+  const Eigen::VectorXd home = armWorld().home();
   const int dof = static_cast<int>(home.size());
   const Eigen::VectorXd e0 = Eigen::VectorXd::Unit(dof, 0), e1 = Eigen::VectorXd::Unit(dof, 1);
   Move first;
@@ -380,8 +380,8 @@ TEST(MakeTrajectory, TheArmPassesBetweenMovesWithoutStopping) {
   Plan plan;
   plan.moves = {first, second};
   const world::PlanFile file = planFile(problem, plan);
-  const JointTrajectory t = makeTrajectory(setup(), problem, file, TrajectoryOptions());
-  const robot::PlanningGroup& group = setup().group();
+  const JointTrajectory t = makeTrajectory(armWorld(), problem, file, TrajectoryOptions());
+  const robot::PlanningGroup& group = armWorld().group();
   // At rest: the start, the four events and the end; nowhere else.
   std::size_t atRest = 0;
   for (const TrajectoryPoint& p : t.points) atRest += p.velocities.isZero();
@@ -394,7 +394,7 @@ TEST(MakeTrajectory, TheArmPassesBetweenMovesWithoutStopping) {
   one.moves[0].transitOut.back() = home;
   two.moves = {second};
   two.moves[0].transitIn.front() = home;
-  const TimingLimits limits = timingLimits(setup(), TrajectoryOptions());
+  const TimingLimits limits = timingLimits(armWorld(), TrajectoryOptions());
   EXPECT_LT(t.duration(), planDuration(one, limits) + planDuration(two, limits));
   // Read back: move 0's transit-out ends where move 1's transit-in starts.
   const world::PlanFile back = toPlanFile(t, group);
@@ -406,8 +406,8 @@ TEST(MakeTrajectory, TheArmPassesBetweenMovesWithoutStopping) {
 
 TEST(TimingLimits, TheScalesApplyAndMustBeInZeroToOne) {
   const robot::JointLimits joints =
-      robot::JointLimits::load(setup().model(), setup().planningFile());
-  const robot::PlanningGroup& group = setup().group();
+      robot::JointLimits::load(armWorld().model(), armWorld().planningFile());
+  const robot::PlanningGroup& group = armWorld().group();
   TrajectoryOptions options;
   options.velocityScale = 0.5;
   options.accelerationScale = 0.25;
@@ -415,7 +415,7 @@ TEST(TimingLimits, TheScalesApplyAndMustBeInZeroToOne) {
   ASSERT_EQ(limits.velocity.size(), group.dof());
   EXPECT_DOUBLE_EQ(limits.velocity[0], 0.5 * group.velocity()[0]);
   EXPECT_DOUBLE_EQ(limits.acceleration[0], 0.25 * robot::kDefaultAcceleration);
-  EXPECT_TRUE(timingLimits(setup(), options).velocity.isApprox(limits.velocity));
+  EXPECT_TRUE(timingLimits(armWorld(), options).velocity.isApprox(limits.velocity));
   options.accelerationScale = 0.0;
   EXPECT_THROW(timingLimits(group, joints, options), Error);
   options.accelerationScale = 1.0;
@@ -424,8 +424,8 @@ TEST(TimingLimits, TheScalesApplyAndMustBeInZeroToOne) {
 }
 
 JointTrajectory twoPoints() {
-  const robot::RobotModel& model = setup().model();
-  const robot::PlanningGroup& group = setup().group();
+  const robot::RobotModel& model = armWorld().model();
+  const robot::PlanningGroup& group = armWorld().group();
   JointTrajectory t;
   t.problemFile = "p.json";
   t.problemFingerprint = "0123456789abcdef";
@@ -437,8 +437,8 @@ JointTrajectory twoPoints() {
     t.velocityLimits[v] = model.joint(model.variableJoints()[v]).velocity;
   }
   t.accelerationLimits = Eigen::VectorXd::Constant(model.variableCount(), 3.0);
-  const Eigen::VectorXd home = group.fullConfiguration(setup().home());
-  Eigen::VectorXd q = setup().home();
+  const Eigen::VectorXd home = group.fullConfiguration(armWorld().home());
+  Eigen::VectorXd q = armWorld().home();
   q[1] += 0.3;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.variableCount());
   Eigen::VectorXd a = zero;
@@ -478,7 +478,8 @@ TEST(TrajectoryFile, WrittenAndReadBack) {
   // time_from_start as ROS writes a Duration.
   const nlohmann::json j = nlohmann::json::parse(text);
   EXPECT_EQ(j["points"][1]["time_from_start"], nlohmann::json({{"sec", 1}, {"nanosec", 250000000}}));
-  EXPECT_EQ(groupPositions(back, setup().group(), back.points[1])[1], setup().home()[1] + 0.3);
+  EXPECT_EQ(groupPositions(back, armWorld().group(), back.points[1])[1],
+            armWorld().home()[1] + 0.3);
 }
 
 TEST(TrajectoryFile, TheReaderRefusesWhatItCannotTrust) {
@@ -551,13 +552,13 @@ TEST(MakeTrajectory, RefusesAScaleOutsideZeroToOne) {
   const world::Problem problem = world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
   TrajectoryOptions options;
   options.velocityScale = 1.5;
-  EXPECT_THROW(makeTrajectory(setup(), problem, file, options), Error);
+  EXPECT_THROW(makeTrajectory(armWorld(), problem, file, options), Error);
   options.velocityScale = 1.0;
   options.accelerationScale = 0.0;
-  EXPECT_THROW(makeTrajectory(setup(), problem, file, options), Error);
+  EXPECT_THROW(makeTrajectory(armWorld(), problem, file, options), Error);
   options.accelerationScale = 1.0;
   file.problemFingerprint = "not this problem";
-  EXPECT_THROW(makeTrajectory(setup(), problem, file, options), Error);
+  EXPECT_THROW(makeTrajectory(armWorld(), problem, file, options), Error);
 }
 
 }  // namespace

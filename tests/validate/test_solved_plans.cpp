@@ -25,7 +25,7 @@ namespace {
 struct Solved {
   world::Problem problem;
   world::PlanFile file;
-  std::shared_ptr<const arm::ArmWorld> setup;
+  std::shared_ptr<const arm::ArmWorld> armWorld;
   std::optional<PlanValidator> validator;
 
   Solved(const std::string& problemName, const std::string& method)
@@ -33,8 +33,8 @@ struct Solved {
                                      ".json")),
         file(world::readPlan(std::string(REARRANGE_TEST_DIR) + "/validate/data/" + problemName +
                              "." + method + ".plan.json")),
-        setup(arm::ArmWorld::load(problem.scene->source)) {
-    validator.emplace(setup->scenePtr(), setup->exactChecker(), setup->home());
+        armWorld(arm::ArmWorld::load(problem.scene->source)) {
+    validator.emplace(armWorld->scenePtr(), armWorld->exactChecker(), armWorld->home());
   }
 
   ValidationReport validate(const world::PlanFile& f) const {
@@ -74,8 +74,8 @@ TEST(SolvedPlans, TheDefaultStepChecksFinerThanThePlanner) {
   // than sum_i R_i * maxJointStep (R_i: joint i's reach, ArmWorld::jointReach()); the planner
   // checks states `resolution` apart. The default must be well below.
   const Solved& s = solved("grid_shelf_deep_4", "birrt-fmrs");
-  const double bound = s.setup->jointReach().sum() * ValidatorOptions().maxJointStep;
-  EXPECT_LT(bound, 0.75 * s.setup->options().resolution) << bound << " m";
+  const double bound = s.armWorld->jointReach().sum() * ValidatorOptions().maxJointStep;
+  EXPECT_LT(bound, 0.75 * s.armWorld->options().resolution) << bound << " m";
 }
 
 TEST(SolvedPlans, TheSwapMovesAnObjectThroughABufferPose) {

@@ -80,10 +80,10 @@ TEST(ObjectColour, DistinctAndSaturated) {
 TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
   const world::Problem problem =
       world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
-  const auto setup = arm::ArmWorld::load(problem.scene->source);
+  const auto armWorld = arm::ArmWorld::load(problem.scene->source);
   ViewerInput input;
   input.title = "swap";
-  input.setup = setup.get();
+  input.armWorld = armWorld.get();
   input.problem = &problem;
   const nlohmann::json data = viewerData(input);
   EXPECT_EQ(data.at("mode"), "problem");
@@ -91,15 +91,15 @@ TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
   EXPECT_EQ(data.at("objects").size(), problem.objects.size());
   EXPECT_EQ(data.at("obstacles").size(), problem.scene->obstacles.size());
   // The tip link's pose in frame 0 is the planning group's tip pose at home.
-  const robot::RobotModel& model = setup->model();
-  const std::string tip = model.link(setup->group().tipLink()).name;
+  const robot::RobotModel& model = armWorld->model();
+  const std::string tip = model.link(armWorld->group().tipLink()).name;
   const nlohmann::json& links = data.at("links");
   bool found = false;
   for (std::size_t i = 0; i < links.size(); ++i) {
     if (links[i].at("name") != tip) continue;
     found = true;
     const Eigen::Isometry3d X = rearrange::testing::poseAt(data.at("static_link_poses"), 7 * i);
-    EXPECT_TRUE(X.isApprox(setup->group().tipPose(setup->home()), 1e-4));
+    EXPECT_TRUE(X.isApprox(armWorld->group().tipPose(armWorld->home()), 1e-4));
   }
   // The tip has no collision shape of its own; its fingers do, and move with the group.
   if (!found) {
@@ -122,10 +122,10 @@ TEST(ViewerData, ProblemModeDrawsTheRobotAtHomeByForwardKinematics) {
 TEST(ViewerData, NamesThatLookLikeMarkupStayInsideTheDataScript) {
   const world::Problem problem =
       world::Problem::load(kData + "/problems/shelf_nonmonotone_swap.json");
-  const auto setup = arm::ArmWorld::load(problem.scene->source);
+  const auto armWorld = arm::ArmWorld::load(problem.scene->source);
   ViewerInput input;
   input.title = "</script><script>alert(1)</script>";
-  input.setup = setup.get();
+  input.armWorld = armWorld.get();
   const nlohmann::json data = viewerData(input);
   const std::string page = viewerPage(data);
   EXPECT_EQ(page.find("<script>alert"), std::string::npos);

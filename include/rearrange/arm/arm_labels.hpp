@@ -55,9 +55,9 @@ struct LabelRecord {
 /// motion hits, computed lazily or in bulk (precompute()) and cached (see the file comment).
 class ArmLabels final : public roadmap::CachedLabelSource {
  public:
-  /// Labels of the edges of `graph` against the poses of `pool`. The setup, graph and pool must
+  /// Labels of the edges of `graph` against the poses of `pool`. The arm world, graph and pool must
   /// outlive this; the graph and pool may grow.
-  ArmLabels(std::shared_ptr<const arm::ArmWorld> setup, const roadmap::LabeledGraph& graph,
+  ArmLabels(std::shared_ptr<const arm::ArmWorld> armWorld, const roadmap::LabeledGraph& graph,
             const world::PosePool& pool);
   ~ArmLabels() override;
 
@@ -165,7 +165,7 @@ class ArmLabels final : public roadmap::CachedLabelSource {
   /// The swept region kept for (edge, mode) (empty: not known yet).
   geometry::Aabb& sweptRegion(EdgeId edge, const roadmap::LabelMode& mode);
 
-  std::shared_ptr<const arm::ArmWorld> setup_;
+  std::shared_ptr<const arm::ArmWorld> armWorld_;
   const roadmap::LabeledGraph& graph_;
   const world::PosePool& pool_;
   mutable std::mutex indexMutex_;

@@ -119,7 +119,7 @@ struct GraspSeeds {
 
   /// Solves the references of `type` on `region`.
   /// @throws Error(InvalidArgument) for an unknown type or region.
-  static GraspSeeds solve(const arm::ArmWorld& setup, TypeId type, int region,
+  static GraspSeeds solve(const arm::ArmWorld& armWorld, TypeId type, int region,
                           const ArmRoadmapOptions& options);
   /// The solution of grasp g at the placement nearest world (x, y) that has one (empty if none).
   Eigen::VectorXd nearest(const Eigen::Vector2d& xy, GraspId g) const;
@@ -129,7 +129,7 @@ struct GraspSeeds {
 /// one per grasp allowed there that passes the tests of the file comment, by increasing grasp;
 /// `seeds` the references of (type, region).
 /// @throws Error(InvalidArgument) for an unknown type or region.
-std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& setup, TypeId type,
+std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& armWorld, TypeId type,
                                                          const Eigen::Isometry3d& X_WO, int region,
                                                          const ArmRoadmapOptions& options,
                                                          const GraspSeeds& seeds);
@@ -159,14 +159,14 @@ struct ArmRoadmap {
   std::map<std::pair<TypeId, int>, GraspSeeds> seeds;
 
   /// The references of (type, region), solved the first time they are asked for.
-  const GraspSeeds& graspSeeds(const arm::ArmWorld& setup, TypeId type, int region,
+  const GraspSeeds& graspSeeds(const arm::ArmWorld& armWorld, TypeId type, int region,
                                const ArmRoadmapOptions& options);
 };
 
 /// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph
 /// is empty.
 /// @throws as buildArmRoadmap().
-std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& armWorld,
                                              const ArmRoadmapOptions& options,
                                              const ProgressLog& log = nullptr);
 
@@ -174,7 +174,7 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& setup,
 /// @throws Error(InvalidArgument, "options") for non-positive vertices, neighbors or ikAttempts,
 ///         neighbors above kMaxNeighbors, or a bias outside [0, 1]; Error as
 ///         world::PosePool::generate() does.
-std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
+std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& armWorld,
                                             const ArmRoadmapOptions& options,
                                             const ProgressLog& log = nullptr);
 
@@ -185,7 +185,7 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& setup,
 /// finalized again. Returns the existing id if the pool has the pose already.
 /// @throws Error(Unreachable, "pose") if no grasp reaches it (the pool is left unchanged), and
 ///         the errors of world::PosePool::addPose() (off every surface, touching an obstacle).
-PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& setup,
+PoseId addRoadmapPose(ArmRoadmap& roadmap, const arm::ArmWorld& armWorld,
                       const ArmRoadmapOptions& options, TypeId type, const Eigen::Isometry3d& X_WO);
 
 }  // namespace rearrange::arm

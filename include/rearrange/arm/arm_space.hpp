@@ -94,10 +94,10 @@ class ArmSpace final : public ManipulationSpace {
   static std::unique_ptr<ArmSpace> load(const std::string& scenePath,
                                         const ArmSpaceOptions& options = {});
 
-  /// A space over `roadmap`, built (or loaded) for `setup` with `options`. `cache`, if given, is
+  /// A space over `roadmap`, built (or loaded) for `armWorld` with `options`. `cache`, if given, is
   /// where saveLabels() and loadLabels() read and write (see setLabelCache()).
   /// @throws Error(InvalidArgument) if roadmap is null or its graph has no home vertex.
-  ArmSpace(std::shared_ptr<const arm::ArmWorld> setup, std::unique_ptr<arm::ArmRoadmap> roadmap,
+  ArmSpace(std::shared_ptr<const arm::ArmWorld> armWorld, std::unique_ptr<arm::ArmRoadmap> roadmap,
            arm::ArmRoadmapOptions options, std::optional<arm::RoadmapCache> cache = std::nullopt);
   ~ArmSpace() override;
   ArmSpace(const ArmSpace&) = delete;
@@ -132,24 +132,24 @@ class ArmSpace final : public ManipulationSpace {
   Instance instance(const world::Problem& problem);
 
   /// The fixed part of the environment: scene, robot, checkers, grasp sets, margins.
-  const arm::ArmWorld& setup() const { return *setup_; }
-  const std::shared_ptr<const arm::ArmWorld>& setupPtr() const { return setup_; }
-  const robot::RobotModel& robotModel() const { return setup_->model(); }
-  const robot::PlanningGroup& planningGroup() const { return setup_->group(); }
+  const arm::ArmWorld& armWorld() const { return *armWorld_; }
+  const std::shared_ptr<const arm::ArmWorld>& armWorldPtr() const { return armWorld_; }
+  const robot::RobotModel& robotModel() const { return armWorld_->model(); }
+  const robot::PlanningGroup& planningGroup() const { return armWorld_->group(); }
   /// The collision checker with the scene's obstacles as given (for validation and replays).
-  const collision::CollisionChecker& collisionChecker() const { return setup_->exactChecker(); }
-  const world::Scene& scene() const { return setup_->scene(); }
+  const collision::CollisionChecker& collisionChecker() const { return armWorld_->exactChecker(); }
+  const world::Scene& scene() const { return armWorld_->scene(); }
   const world::PosePool& posePool() const { return roadmap_->pool; }
-  const world::GraspSet& graspSet(TypeId type) const { return setup_->graspSet(type); }
+  const world::GraspSet& graspSet(TypeId type) const { return armWorld_->graspSet(type); }
   /// q_home (rad).
-  const Eigen::VectorXd& home() const { return setup_->home(); }
+  const Eigen::VectorXd& home() const { return armWorld_->home(); }
   /// The planner's interpolation resolution: no robot or held-object point moves more than this
   /// (m) between two states it checks (ArmWorld::motionSteps()). A replay that checks more states
   /// per segment than motionSteps() checks finer than the planner did.
-  double resolution() const { return setup_->options().resolution; }
+  double resolution() const { return armWorld_->options().resolution; }
   /// Number of straight pieces the planner checks the motion qa -> qb in.
   int motionSteps(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb) const {
-    return setup_->motionSteps(qa, qb);
+    return armWorld_->motionSteps(qa, qb);
   }
   /// q(pose, grasp) and its pre-grasp, or null if the pair has no grasp configuration.
   const arm::GraspConfiguration* graspConfiguration(PoseId pose, GraspId grasp) const;
@@ -158,7 +158,7 @@ class ArmSpace final : public ManipulationSpace {
   /// of one class at both ends (the same grasp, for a type without symmetry); top grasps pass
   /// over the neighbours, side grasps sweep the arm through them.
   int graspCount(PoseId pose, world::GraspKind kind) const {
-    const world::GraspSet& grasps = setup_->graspSet(poseType(pose));
+    const world::GraspSet& grasps = armWorld_->graspSet(poseType(pose));
     int count = 0;
     for (const roadmap::GraspVertices& g : graph().graspsAt(pose))
       count += grasps.grasp(g.grasp).kind == kind ? 1 : 0;
@@ -179,7 +179,6 @@ class ArmSpace final : public ManipulationSpace {
   void setLabelCache(std::optional<arm::RoadmapCache> cache);
 
   const ArmSpaceInfo& info() const { return info_; }
-  ArmSpaceInfo& info() { return info_; }
 
   /// Computes the labels of every edge in transit mode and, if `transfer`, in every transfer mode,
   /// on the roadmap options' threads. Returns the number of (edge, mode) entries computed.
@@ -192,34 +191,48 @@ class ArmSpace final : public ManipulationSpace {
   std::size_t loadLabels();
   /// True iff the environment's labels (the edges and poses the label cache covers) are known
   /// in every mode its own poses use: loaded from the cache or computed. (A mode only added
-  /// poses use, a grasp class the environment's poses lack, is left to labelAddedPoses().)
+  /// poses use, a grasp class the environment's poses lack, is left to prepareLabels().)
   bool environmentLabelled() const;
-  /// What labelAddedPoses(), labelEnvironmentAndAddedPoses() or loadAddedPoseLabels() did:
-  /// (edge, mode) entries loaded from the cache, computed, and written to the environment's
-  /// labels file.
-  struct AddedLabels {
+  /// How prepareLabels() readies the labels of the poses added since the label cache was set (a
+  /// problem's own poses, addPose()) and of the environment before the searches start.
+  enum class LabelPolicy {
+    /// Load what an earlier run saved of the added poses' labels and compute nothing: the
+    /// searches label what they reach (every mode of an edge at once), up to about
+    /// 1 / kLazyLabelShare of the edges, then every other edge at once (setLazyLabelLimit());
+    /// saveComputedLabels() keeps it.
+    OnRequest,
+    /// Label the added poses on every edge already labelled, and the edges their grasp vertices
+    /// brought, in every mode a search can ask for: loaded from the cache where a run with the
+    /// same added poses saved them (arm::RoadmapCache::saveAddedLabels(), keyed by the
+    /// environment and those poses), else computed on the roadmap options' threads and saved
+    /// there. Base edges never labelled stay on request.
+    AddedPoses,
+    /// AddedPoses, and every label of the environment (the edges and poses the label cache
+    /// covers, every mode a search can ask for) not cached yet, computed in the same pass (on a
+    /// new scene, each edge is walked once for the environment's poses and the added ones
+    /// together) and saved to the label cache: the files two passes would write, unless the
+    /// added poses bring a mode the environment's poses lack (its base edges are labelled too
+    /// then). Progress lines go to the log.
+    Everything,
+    /// AddedPoses where environmentLabelled(), else OnRequest: a cached environment costs a
+    /// problem its own poses only, a new one no pass over edges no search reaches.
+    Automatic,
+  };
+  /// OnRequest's bound: a share of the roadmap's edges (measured on the tabletop: the Bi-RRT
+  /// over pick-and-place reaches 89 % of the edges, the monotone methods and their task
+  /// planners 16 %).
+  static constexpr std::size_t kLazyLabelShare = 3;
+  /// What prepareLabels() did: the policy applied (never Automatic) and the (edge, mode) entries
+  /// loaded from the cache, computed, and written to the environment's labels file.
+  struct PreparedLabels {
+    LabelPolicy policy = LabelPolicy::OnRequest;
     std::size_t loaded = 0;
     std::size_t computed = 0;
     std::size_t environmentSaved = 0;
   };
-  /// Labels the poses added since the label cache was set (a problem's own poses, addPose()) on
-  /// every edge already labelled, and the edges their grasp vertices brought, in every mode a
-  /// search can ask for, once: loaded from the cache where a run with the same added poses saved
-  /// them (arm::RoadmapCache::saveAddedLabels(), keyed by the environment and those poses),
-  /// else computed on the roadmap options' threads and saved there. Without it, the searches
-  /// label them edge by edge (and saveComputedLabels() keeps what they labelled).
-  AddedLabels labelAddedPoses(const arm::ProgressLog& log = nullptr);
-  /// As labelAddedPoses(), and every label of the environment (the edges and poses the label
-  /// cache covers, every mode a search can ask for) not cached yet, computed in the same pass
-  /// (on a new scene, each edge is walked once for the environment's poses and the added ones
-  /// together) and saved to the label cache: the files two passes would write, unless the added
-  /// poses bring a mode the environment's poses lack (its base edges are labelled too then).
-  /// Progress lines go to `log`.
-  AddedLabels labelEnvironmentAndAddedPoses(const arm::ProgressLog& log = nullptr);
-  /// Loads what an earlier run saved of the added poses' labels and computes nothing: the
-  /// searches label what they reach (every mode of an edge at once), and
-  /// saveComputedLabels() keeps it.
-  AddedLabels loadAddedPoseLabels(const arm::ProgressLog& log = nullptr);
+  /// Readies the labels as `policy` says (progress to `log`); its wall time is added to
+  /// info().seconds, the environment's precomputation.
+  PreparedLabels prepareLabels(LabelPolicy policy, const arm::ProgressLog& log = nullptr);
   /// Writes every label known now to the label cache, for labels the searches computed
   /// lazily: the environment's labels file (the base edges and poses; entries another process
   /// saved there since this one loaded it are kept) and, with poses or edges added, their file.
@@ -237,11 +250,8 @@ class ArmSpace final : public ManipulationSpace {
 
  private:
   void checkPose(PoseId pose, const char* where) const;
-  /// What labelPoses() computes before the searches start.
-  enum class LabelPass { None, AddedPoses, Everything };
-  /// labelAddedPoses() (AddedPoses), labelEnvironmentAndAddedPoses() (Everything) or
-  /// loadAddedPoseLabels() (None).
-  AddedLabels labelPoses(const arm::ProgressLog& log, LabelPass pass);
+  /// The labelling of prepareLabels() for `policy` (not Automatic), without the lazy bound.
+  PreparedLabels labelPoses(LabelPolicy policy, const arm::ProgressLog& log);
   /// True iff poses or edges were added since the label cache was set.
   bool posesAdded() const;
   /// The cache of the added poses' labels (keyed by the environment and those poses), if the
@@ -252,7 +262,7 @@ class ArmSpace final : public ManipulationSpace {
   /// The roadmap vertex whose configuration is exactly `q`, kInvalidId if none.
   VertexId vertexAt(const Eigen::VectorXd& q);
 
-  std::shared_ptr<const arm::ArmWorld> setup_;
+  std::shared_ptr<const arm::ArmWorld> armWorld_;
   std::unique_ptr<arm::ArmRoadmap> roadmap_;
   arm::ArmRoadmapOptions options_;
   std::optional<arm::RoadmapCache> cache_;

@@ -57,9 +57,10 @@ class RoadmapCache {
 
   /// $XDG_CACHE_HOME/rearrange, else $HOME/.cache/rearrange, else ./.rearrange-cache.
   static std::string defaultDirectory();
-  /// The environment key of `setup` built with `options` (see the file comment).
+  /// The environment key of `armWorld` built with `options` (see the file comment).
   /// @throws Error(Io) if one of the files cannot be read.
-  static std::uint64_t environmentKey(const arm::ArmWorld& setup, const ArmRoadmapOptions& options);
+  static std::uint64_t environmentKey(const arm::ArmWorld& armWorld,
+                                      const ArmRoadmapOptions& options);
 
   /// The key of labels for an environment whose pool has poses beyond its own first `poses`
   /// (poses added to it, such as a benchmark's goals): `key` combined with their types and
@@ -71,8 +72,8 @@ class RoadmapCache {
   std::string roadmapPath() const;
   std::string labelsPath() const;
 
-  /// The cached roadmap of `setup`, or null if there is none or it is rejected (reported).
-  std::unique_ptr<ArmRoadmap> loadRoadmap(const arm::ArmWorld& setup) const;
+  /// The cached roadmap of `armWorld`, or null if there is none or it is rejected (reported).
+  std::unique_ptr<ArmRoadmap> loadRoadmap(const arm::ArmWorld& armWorld) const;
   /// Writes `roadmap` (atomically). Returns false (warned once through the log) if the directory
   /// cannot be created or the file cannot be written.
   bool saveRoadmap(const ArmRoadmap& roadmap) const;

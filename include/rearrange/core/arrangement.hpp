@@ -7,6 +7,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "rearrange/core/fnv_hash.hpp"
 #include "rearrange/core/ids.hpp"
 
 namespace rearrange {
@@ -42,9 +43,9 @@ class Arrangement {
 /// Hash for unordered containers of arrangements.
 struct ArrangementHash {
   std::size_t operator()(const Arrangement& a) const {
-    std::size_t h = 1469598103934665603ull;
-    for (PoseId p : a.poses()) h = (h ^ static_cast<std::size_t>(p)) * 1099511628211ull;
-    return h;
+    Fnv1a h;
+    for (PoseId p : a.poses()) h.word(static_cast<std::size_t>(p));
+    return static_cast<std::size_t>(h.value());
   }
 };
 

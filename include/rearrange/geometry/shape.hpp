@@ -129,4 +129,9 @@ Aabb computeAabb(const Shape& shape, const Eigen::Isometry3d& X_FS);
 /// @throws Error(ErrorKind::InvalidArgument, source, reason) naming the bad dimension.
 void checkShape(const Shape& shape, const std::string& source = "shape");
 
+/// One line naming `shape` and its dimensions (m, 4 significant digits), as the CLI prints
+/// shapes: "box 0.1 x 0.2 x 0.3", "cylinder r 0.03 l 0.25", "sphere r 0.05", "capsule r 0.04
+/// l 0.2", "mesh FILE (N triangles)". The mesh's file name is as loaded: escape it to print.
+std::string shapeText(const Shape& shape);
+
 }  // namespace rearrange::geometry

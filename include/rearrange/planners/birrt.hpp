@@ -33,7 +33,6 @@
 #include "rearrange/planners/arrangement_graph.hpp"
 #include "rearrange/planners/arrangement_sampler.hpp"
 #include "rearrange/planners/nearest_neighbors.hpp"
-#include "rearrange/planners/plan_postprocess.hpp"
 #include "rearrange/planners/planner_support.hpp"
 #include "rearrange/planners/task_planner.hpp"
 #include "rearrange/primitives/primitive.hpp"
@@ -153,15 +152,8 @@ class BiRRT : public TaskPlanner {
 
   PlannerStatus finish(const Instance& instance, NodeId start, NodeId goal,
                        const Termination& termination) {
-    plan_.moves = graph_.shortestMoves(start, goal);
-    if (options_.postProcess) {
-      SearchCounters counters;
-      plan_ = postProcessPlan(space_, instance.start, plan_, counters, termination);
-      data_.queries += counters.queries;
-      data_.nodesExpanded += counters.nodesExpanded;
-    }
-    if (replayMoves(space_, instance.start, plan_.moves, "BiRRT") != instance.goal)
-      throw std::logic_error("BiRRT: the plan does not reach the goal");
+    plan_ = finishPlan(space_, instance, graph_.shortestMoves(start, goal), options_.postProcess,
+                       termination, data_, "BiRRT");
     return PlannerStatus::ExactSolution;
   }
 

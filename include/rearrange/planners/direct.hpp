@@ -38,7 +38,7 @@ class Direct : public TaskPlanner {
     data_.iterations = 1;
     const ExtendResult r =
         timedExtend(primitive_, instance.start, instance.goal, false, termination, data_);
-    if (!r.complete) return r.interrupted ? PlannerStatus::Timeout : PlannerStatus::Failure;
+    if (!r.complete) return r.stopped ? PlannerStatus::Timeout : PlannerStatus::Failure;
     if (replayMoves(space_, instance.start, r.moves, "Direct") != instance.goal)
       throw std::logic_error("Direct: the primitive's moves do not reach the goal");
     plan_.moves = r.moves;

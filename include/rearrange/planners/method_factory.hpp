@@ -51,6 +51,12 @@ std::vector<std::string> mcrMethodNames();
 /// @throws Error (InvalidArgument, "--mcr") naming both.
 mcr::Strategy parseMcrStrategy(const std::string& name);
 
+/// A new primitive for `name` in `space`: "pp" (PickPlace), "mrs", "fmrs" or "buffer-alloc",
+/// with options.mcr where it takes one; what the methods run and improve with.
+/// @throws Error (UnknownName, "primitive") naming the valid primitives.
+std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSpace& space,
+                                         const MethodOptions& options = {});
+
 /// A new planner for `name` in `space`, its random choices drawn from `seed`.
 /// @throws Error (UnknownName, "method") naming the valid methods.
 std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpace& space,

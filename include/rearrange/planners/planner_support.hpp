@@ -1,16 +1,21 @@
 #pragma once
 /// @file
-/// What every task planner does alike: checking αI and αF before planning, and calling a
-/// primitive while recording its cost in PlannerData.
+/// What every task planner does alike: checking αI and αF before planning, calling a primitive
+/// while recording its cost in PlannerData, and turning the moves found into the plan.
 
 #include <chrono>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/instance.hpp"
 #include "rearrange/planners/arrangement_sampler.hpp"
+#include "rearrange/planners/plan_postprocess.hpp"
 #include "rearrange/planners/task_planner.hpp"
+#include "rearrange/primitives/move_check.hpp"
 #include "rearrange/primitives/primitive.hpp"
 
 namespace rearrange {
@@ -46,6 +51,24 @@ inline ExtendResult timedExtend(Primitive& primitive, const Arrangement& from,
   data.queries += r.counters.queries;
   data.nodesExpanded += r.counters.nodesExpanded;
   return r;
+}
+
+/// The plan of `moves` (from instance.start to instance.goal, as the planner's arrangement graph
+/// joined them), shortened by postProcessPlan() if `postProcess` (its queries added to `data`).
+/// @throws std::logic_error naming `planner` if the plan does not reach instance.goal (a bug).
+inline Plan finishPlan(ManipulationSpace& space, const Instance& instance, std::vector<Move> moves,
+                       bool postProcess, const Termination& termination, PlannerData& data,
+                       const std::string& planner) {
+  Plan plan{std::move(moves)};
+  if (postProcess) {
+    SearchCounters counters;
+    plan = postProcessPlan(space, instance.start, plan, counters, termination);
+    data.queries += counters.queries;
+    data.nodesExpanded += counters.nodesExpanded;
+  }
+  if (replayMoves(space, instance.start, plan.moves, planner.c_str()) != instance.goal)
+    throw std::logic_error(planner + ": the plan does not reach the goal");
+  return plan;
 }
 
 }  // namespace rearrange

@@ -70,12 +70,12 @@ class BufferAllocation : public Primitive {
     std::size_t rescues = 0;
     for (std::vector<ObjectId> objects = from.differingObjects(to); !objects.empty();) {
       bool placed = round(run, objects);
-      if (!placed && !run.interrupted && rescues < from.size()) {
+      if (!placed && !run.stopped && rescues < from.size()) {
         ++rescues;
         placed = rescue(run, objects);
       }
       objects = run.current.differingObjects(to);
-      if (!placed || run.interrupted) break;
+      if (!placed || run.stopped) break;
     }
     return run.result(from, partial);
   }
@@ -131,7 +131,7 @@ class BufferAllocation : public Primitive {
               std::vector<bool>(objects.size(), false), objects, 0};
     run.rescuing = true;
     bool placed = false;
-    for (std::size_t i = 0; i < objects.size() && !placed && !run.interrupted; ++i) {
+    for (std::size_t i = 0; i < objects.size() && !placed && !run.stopped; ++i) {
       step.next = i;
       placed = place(run, step, objects[i], i);
     }
@@ -167,12 +167,12 @@ class BufferAllocation : public Primitive {
     if (step.paths[i].found && run.current[o] == step.paths[i].move.from &&
         clearAndMove(run, step, step.paths[i], step.buffers.touched(i)))
       return true;
-    if (run.interrupted || !run.startQuery()) return false;
+    if (run.stopped || !run.startQuery()) return false;
     MoveResult fresh = space_.findMove(freshQuery(run, o), run.termination);
     countQuery(run.counters, fresh);
     if (fresh.found && clearAndMove(run, step, fresh, step.buffers.touchedBy(fresh.move)))
       return true;
-    if (run.interrupted || !run.startQuery()) return false;
+    if (run.stopped || !run.startQuery()) return false;
     MoveResult r =
         feasibleMoveIn(space_, run.current, o, run.target[o], run.termination, run.counters);
     if (!r.found) return false;
@@ -316,8 +316,8 @@ class BufferAllocation : public Primitive {
         if (moveTo(run, object, pose)) return true;
       if (targetOnLaterPath && targetOffMover && moveTo(run, object, run.target[object]))
         return true;
-      if (attempt == 1 || depth >= 1 || run.current[object] == run.target[object] ||
-          run.interrupted || !run.startQuery())
+      if (attempt == 1 || depth >= 1 || run.current[object] == run.target[object] || run.stopped ||
+          !run.startQuery())
         return false;
       MoveResult way = space_.findMove(freshQuery(run, object), run.termination);
       countQuery(run.counters, way);
@@ -347,7 +347,7 @@ class BufferAllocation : public Primitive {
 
   // A feasible move of `object` to `pose` in the current arrangement, executed if found.
   bool moveTo(Run& run, ObjectId object, PoseId pose) {
-    if (run.interrupted || !run.startQuery()) return false;
+    if (run.stopped || !run.startQuery()) return false;
     MoveResult r = feasibleMoveIn(space_, run.current, object, pose, run.termination, run.counters);
     if (!r.found) return false;
     run.apply(std::move(r.move));

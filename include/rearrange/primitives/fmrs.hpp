@@ -211,7 +211,7 @@ class FMRS : public Primitive {
         if (r.found) run.apply(std::move(r.move));
       } else if (c.size() < objects.size()) {
         solve(run, c, false);
-        if (run.interrupted) return;
+        if (run.stopped) return;
       } else if (run.partial) {
         makeProgress(run, objects, paths);
       }
@@ -224,9 +224,9 @@ class FMRS : public Primitive {
                     const std::vector<MoveResult>& paths) {
     const std::size_t before = run.moves.size();
     place(run, objects, paths, false);
-    if (run.moves.size() == before && !run.interrupted) park(run, objects, paths);
-    if (run.moves.size() == before && !run.interrupted) place(run, objects, paths, true);
-    if (run.moves.size() == before || run.interrupted) return;
+    if (run.moves.size() == before && !run.stopped) park(run, objects, paths);
+    if (run.moves.size() == before && !run.stopped) place(run, objects, paths, true);
+    if (run.moves.size() == before || run.stopped) return;
     std::vector<ObjectId> remaining;
     for (ObjectId o : objects)
       if (run.current[o] != run.target[o]) remaining.push_back(o);

@@ -57,7 +57,7 @@ class MRS : public Primitive {
     const bool solved = search(s);
     ExtendResult out;
     out.counters = s.counters;
-    out.interrupted = s.interrupted;
+    out.stopped = s.stopped;
     out.complete = solved;
     if (solved) {
       out.moves = std::move(s.sequence);
@@ -78,7 +78,7 @@ class MRS : public Primitive {
     std::vector<Move> sequence;       ///< moves of the current branch
     std::vector<Move> deepest;        ///< longest sequence seen
     SearchCounters counters;
-    bool interrupted;
+    bool stopped;
     std::unordered_set<std::vector<bool>> visited;  ///< remaining-object sets explored
   };
 
@@ -93,7 +93,7 @@ class MRS : public Primitive {
         if (s.visited.count(next)) continue;
       }
       if (s.termination.shouldStop()) {
-        s.interrupted = true;
+        s.stopped = true;
         return false;
       }
       s.termination.count();
@@ -106,7 +106,7 @@ class MRS : public Primitive {
       s.sequence.push_back(std::move(r.move));
       if (s.sequence.size() > s.deepest.size()) s.deepest = s.sequence;
       if (search(s)) return true;
-      if (s.interrupted) return false;
+      if (s.stopped) return false;
       s.sequence.pop_back();
       s.remaining.insert(std::lower_bound(s.remaining.begin(), s.remaining.end(), o), o);
       s.current[o] = before;

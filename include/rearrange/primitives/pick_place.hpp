@@ -45,7 +45,7 @@ class PickPlace : public Primitive {
     if (!partial && differing.size() != 1) return out;
     for (ObjectId o : differing) {
       if (termination.shouldStop()) {
-        out.interrupted = true;
+        out.stopped = true;
         return out;
       }
       termination.count();

@@ -23,7 +23,7 @@ struct ExtendResult {
   bool complete = false;    ///< reached == to
   /// True iff the termination condition cut the search short (so an incomplete result is not a
   /// proof that no solution of this primitive exists).
-  bool interrupted = false;
+  bool stopped = false;
   SearchCounters counters;
 };
 
@@ -39,13 +39,13 @@ struct ExtendRun {
   Arrangement current;
   std::vector<Move> moves;
   SearchCounters counters;
-  bool interrupted = false;
+  bool stopped = false;
 
-  /// Before each query: false (and `interrupted` set) if the termination says stop, else counts
+  /// Before each query: false (and `stopped` set) if the termination says stop, else counts
   /// one unit of work on it.
   bool startQuery() {
     if (termination.shouldStop()) {
-      interrupted = true;
+      stopped = true;
       return false;
     }
     termination.count();
@@ -63,7 +63,7 @@ struct ExtendRun {
   ExtendResult result(const Arrangement& from, bool partial) {
     ExtendResult out;
     out.counters = counters;
-    out.interrupted = interrupted;
+    out.stopped = stopped;
     out.complete = current == target;
     if (out.complete || partial) {
       out.moves = std::move(moves);

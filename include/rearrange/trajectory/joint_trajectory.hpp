@@ -305,13 +305,13 @@ struct JointTrajectory {
   double duration() const { return points.empty() ? 0.0 : points.back().time; }
 };
 
-/// The trajectory of the plan in `file`, which solves `problem` on the robot of `setup`.
+/// The trajectory of the plan in `file`, which solves `problem` on the robot of `armWorld`.
 /// The plan is not validated here (PlanValidator does that).
 /// @throws Error as timingLimits(world, options) and planDuration();
 ///         Error(Mismatch, file.source, ...) for a plan of another problem, a move whose object
 ///         is not in the problem or whose grasp is not of its type, or waypoints of another
 ///         dimension than the group's.
-JointTrajectory makeTrajectory(const arm::ArmWorld& setup, const world::Problem& problem,
+JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options = {});
 
 /// The group configuration (robot::PlanningGroup joint order) of `point`.

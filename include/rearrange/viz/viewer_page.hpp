@@ -104,7 +104,7 @@ struct ExplainedObject {
 /// mode: both.
 struct ViewerInput {
   std::string title;
-  const arm::ArmWorld* setup = nullptr;
+  const arm::ArmWorld* armWorld = nullptr;
   const world::Problem* problem = nullptr;
   const trajectory::JointTrajectory* trajectory = nullptr;
   std::vector<PoolPose> pool;
@@ -121,7 +121,7 @@ std::string objectColour(std::size_t i);
 nlohmann::json shapeJson(const geometry::Shape& shape);
 
 /// The data document of a page (see the file comment).
-/// @throws Error(InvalidArgument, "viewer", ...) without a setup, or with a trajectory but no
+/// @throws Error(InvalidArgument, "viewer", ...) without an arm world, or with a trajectory but no
 ///         problem; Error(Mismatch, "trajectory", ...) for a trajectory of another robot.
 nlohmann::json viewerData(const ViewerInput& input);
 
