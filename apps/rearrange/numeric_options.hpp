@@ -95,19 +95,27 @@ inline double parseReal(const std::string& name, const std::string& text, double
   return value;
 }
 
-/// `text` as a time limit in seconds: a decimal >= 0 or "inf"; 0 and infinity (or any limit too
-/// large for the clock, which Termination treats as none) mean no limit. NaN and negative values
-/// are refused.
+/// `text` as seconds: a decimal >= 0 or "inf" (infinity); NaN and negative values are refused
+/// with `meaning` (what 0 and inf mean for the option) in the message.
 /// @throws Error(InvalidArgument, name) otherwise.
-inline double parseSeconds(const std::string& name, const std::string& text) {
+inline double parseSecondsOrInfinity(const std::string& name, const std::string& text,
+                                     const std::string& meaning) {
   const double seconds = text == "inf" ? std::numeric_limits<double>::infinity() : toReal(text);
   if (std::isnan(seconds))
     throw Error(
         ErrorKind::InvalidArgument, name,
-        "'" + text + "' is not a number of seconds in decimal notation (>= 0; 0 or inf: no limit)");
+        "'" + text + "' is not a number of seconds in decimal notation (>= 0; " + meaning + ")");
   if (seconds < 0.0)
     throw Error(ErrorKind::InvalidArgument, name,
-                "'" + text + "' is negative (seconds >= 0; 0 or inf: no limit)");
+                "'" + text + "' is negative (seconds >= 0; " + meaning + ")");
+  return seconds;
+}
+
+/// `text` as a time limit in seconds: a decimal >= 0 or "inf"; 0 and infinity (or any limit too
+/// large for the clock, which Termination treats as none) mean no limit, returned as 0.
+/// @throws Error(InvalidArgument, name) otherwise.
+inline double parseSeconds(const std::string& name, const std::string& text) {
+  const double seconds = parseSecondsOrInfinity(name, text, "0 or inf: no limit");
   return std::isinf(seconds) ? 0.0 : seconds;
 }
 
@@ -161,10 +169,20 @@ constexpr double kDefaultImproveSeconds = 30.0;
 /// `--improve SEC`: the time the method may spend improving its first solution
 /// (planners/plan_improvement.hpp), within its time limit.
 inline CLI::Option* addImproveOption(CLI::App& app, double& target) {
-  return addSeconds(app, "--improve", target,
-                    "Seconds to shorten the first solution (fewer object moves, shorter arm "
-                    "motions) within the time limit; 0: keep the first solution, inf: until "
-                    "nothing shortens it");
+  std::ostringstream shown;
+  shown << target;
+  return app
+      .add_option_function<std::string>(
+          "--improve",
+          [&target](const std::string& text) {
+            // inf stays infinite here: no deadline, the improvement runs until nothing shortens
+            // the plan (a time limit still ends it).
+            target = parseSecondsOrInfinity("--improve", text,
+                                            "0: keep the first solution, inf: no bound");
+          },
+          "Seconds to shorten the first solution (fewer object moves, shorter arm motions) "
+          "within the time limit; 0: keep the first solution, inf: until nothing shortens it")
+      ->default_str(shown.str());
 }
 
 }  // namespace rearrange::cli

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Internal to src/roadmap: a parallel loop for the precomputations (sample validity, edge
+/// Internal to src/arm: a parallel loop for the precomputations (sample validity, edge
 /// checks, grasp IK, labels). Each index writes only its own result slot, so the outcome does not
 /// depend on how indices are scheduled over the threads: results are deterministic.
 

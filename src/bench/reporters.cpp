@@ -202,8 +202,9 @@ std::string BenchmarkProtocol::describe() const {
       << (roadmapVertices > 0 ? std::to_string(roadmapVertices) + " roadmap vertices"
                               : std::string("default roadmap"))
       << ", "
-      << (improveSeconds > 0.0 ? "improvement up to " + fixed(improveSeconds, 1) + " s"
-                               : std::string("no improvement"));
+      << (std::isinf(improveSeconds) ? std::string("improvement until nothing shortens the plan")
+          : improveSeconds > 0.0     ? "improvement up to " + fixed(improveSeconds, 1) + " s"
+                                     : std::string("no improvement"));
   return out.str();
 }
 
@@ -211,14 +212,17 @@ std::string runsToJson(const std::vector<RunRecord>& records,
                        const std::vector<BenchmarkProtocol>& protocols) {
   nlohmann::json described = nlohmann::json::array();
   for (const BenchmarkProtocol& p : protocols)
-    described.push_back({{"version", p.version},
-                         {"git_commit", p.commit},
-                         {"seed", p.seed},
-                         {"time_limit", p.timeLimit},
-                         {"work_limit", p.workLimit},
-                         {"runs_per_cell", p.runsPerCell},
-                         {"roadmap_vertices", p.roadmapVertices},
-                         {"improve_seconds", p.improveSeconds}});
+    described.push_back(
+        {{"version", p.version},
+         {"git_commit", p.commit},
+         {"seed", p.seed},
+         {"time_limit", p.timeLimit},
+         {"work_limit", p.workLimit},
+         {"runs_per_cell", p.runsPerCell},
+         {"roadmap_vertices", p.roadmapVertices},
+         // JSON has no infinity: an unbounded improvement is "inf".
+         {"improve_seconds", std::isinf(p.improveSeconds) ? nlohmann::json("inf")
+                                                          : nlohmann::json(p.improveSeconds)}});
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& r : records) {
     rows.push_back({{"env", r.env},
@@ -344,8 +348,10 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
         protocol.runsPerCell = integerField<int>(p, "runs_per_cell", 1);
         protocol.roadmapVertices = integerField<int>(p, "roadmap_vertices");
         // Files from before plan improvement: the first solution was the plan.
-        protocol.improveSeconds =
-            p.contains("improve_seconds") ? secondsField(p, "improve_seconds") : 0.0;
+        protocol.improveSeconds = !p.contains("improve_seconds") ? 0.0
+                                  : member(p, "improve_seconds") == "inf"
+                                      ? std::numeric_limits<double>::infinity()
+                                      : secondsField(p, "improve_seconds");
         out.protocols.push_back(protocol);
       }
     } catch (const std::exception& e) {  // nlohmann's errors and the checks above

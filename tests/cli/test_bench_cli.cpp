@@ -151,6 +151,32 @@ TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
     EXPECT_EQ(run.at("mcr"), run.at("method") == "mrs" ? "" : "exact") << run;
 }
 
+TEST(BenchCli, ImproveInfImprovesUntilNothingShortensThePlanAndMergeKeepsIt) {
+  ArmTestDir dir;
+  const std::string out = dir.file("unbounded");
+  // On these planar fields the Bi-RRT over pick-and-place first moves an object more than once.
+  const CliRun r = runCli(
+      "bench --env planar --objects 6 --runs 2 --methods birrt-pp --improve inf --time-limit 0 "
+      "--work-limit 5000 --no-plots --out " +
+      out);
+  ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+  int shortened = 0;
+  for (const nlohmann::json& run : runsOf(out)) {
+    ASSERT_TRUE(run.at("solved").get<bool>()) << run;
+    EXPECT_LE(run.at("moves"), run.at("first_moves")) << run;
+    shortened += run.at("moves") < run.at("first_moves");
+  }
+  EXPECT_GE(shortened, 1) << "inf is no bound, not no improvement";
+  const nlohmann::json protocol =
+      nlohmann::json::parse(readTextFile(out + "/runs.json")).at("protocols").at(0);
+  EXPECT_EQ(protocol.at("improve_seconds"), "inf");
+  const std::string merged = dir.file("merged");
+  const CliRun m = runCli("bench merge " + out + " --out " + merged);
+  ASSERT_EQ(m.exitCode, 0) << m.out << m.err;
+  EXPECT_NE(readTextFile(merged + "/summary.md").find("improvement until nothing shortens"),
+            std::string::npos);
+}
+
 TEST(BenchCli, AnUnknownMcrStrategyExits2NamingTheOption) {
   ArmTestDir dir;
   const CliRun r =
