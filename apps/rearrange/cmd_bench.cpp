@@ -64,50 +64,6 @@ struct BenchOptions {
   bool allowMixed = false;
 };
 
-std::vector<std::string> splitList(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-// The check of every comma-separated list option (--env, --objects, --methods): no empty item
-// (`--env ''` would silently mean the defaults, `a,,b` is a typo) and no item twice (it would run
-// everything twice).
-CLI::Validator listOfDistinctItems() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        std::vector<std::string> seen;
-        std::stringstream in(text + ",");  // a trailing comma leaves an empty last item
-        for (std::string item; std::getline(in, item, ',');) {
-          if (item.empty()) return "'" + text + "' has an empty item; give values comma-separated";
-          if (std::find(seen.begin(), seen.end(), item) != seen.end())
-            return "'" + item + "' is given twice";
-          seen.push_back(item);
-        }
-        return "";
-      },
-      "LIST");
-}
-
-std::vector<int> parseObjectCounts(const std::string& text) {
-  std::vector<int> out;
-  for (const std::string& item : splitList(text))
-    out.push_back(parseInteger("--objects", item, 1, 100000));
-  return out;
-}
-
-std::pair<int, int> parseShard(const std::string& text) {
-  const auto slash = text.find('/');
-  if (slash == std::string::npos)
-    throw Error(ErrorKind::InvalidArgument, "--shard", "'" + text + "' is not I/N with 0 <= I < N");
-  const int n = parseInteger("--shard", text.substr(slash + 1), 1, 1000000);
-  const int i = parseInteger("--shard", text.substr(0, slash), 0, n - 1);
-  return {i, n};
-}
-
 // Set by SIGINT or SIGTERM (or by a failure after the runs began): no further run starts, and the
 // reports of the finished runs are written. The signal also goes on to the shard processes,
 // which stop the same way; a second signal ends the process at once (SA_RESETHAND).

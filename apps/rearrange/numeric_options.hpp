@@ -1,6 +1,6 @@
 #pragma once
-// The one parser of the CLI's numeric options. Every number on the command line either means
-// what it says or the command exits 2 naming the option: the whole text must be the number in
+// The one parser of the CLI's numeric and list options. Every number on the command line either
+// means what it says or the command exits 2 naming the option: the whole text must be the number in
 // plain decimal notation (no "10s", no empty value, no hex: "0x10" and "0x1p3" are refused by
 // integer and real options alike), an integer must be in its range (an unsigned option refuses
 // "-1" instead of wrapping it to 2^64 - 1), a real must be finite and in its range, and a time
@@ -9,6 +9,7 @@
 // before the command starts.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -17,6 +18,8 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "rearrange/core/error.hpp"
 
@@ -183,6 +186,59 @@ inline CLI::Option* addImproveOption(CLI::App& app, double& target) {
           "Seconds to shorten the first solution (fewer object moves, shorter arm motions) "
           "within the time limit; 0: keep the first solution, inf: until nothing shortens it")
       ->default_str(shown.str());
+}
+
+/// The non-empty items of a comma-separated list.
+inline std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+/// The check of every comma-separated list option (--env, --objects, --methods): no empty item
+/// (`--env ''` would silently mean the defaults, `a,,b` is a typo) and no item twice (it would run
+/// everything twice).
+inline CLI::Validator listOfDistinctItems() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::vector<std::string> seen;
+        std::stringstream in(text + ",");  // a trailing comma leaves an empty last item
+        for (std::string item; std::getline(in, item, ',');) {
+          if (item.empty()) return "'" + text + "' has an empty item; give values comma-separated";
+          if (std::find(seen.begin(), seen.end(), item) != seen.end())
+            return "'" + item + "' is given twice";
+          seen.push_back(item);
+        }
+        return "";
+      },
+      "LIST");
+}
+
+/// The object counts of `--objects` (1..100000); a count given twice ("2,02") is refused, as
+/// listOfDistinctItems() refuses a repeated item.
+inline std::vector<int> parseObjectCounts(const std::string& text) {
+  std::vector<int> out;
+  for (const std::string& item : splitList(text)) {
+    const int k = parseInteger("--objects", item, 1, 100000);
+    if (std::find(out.begin(), out.end(), k) != out.end())
+      throw Error(ErrorKind::InvalidArgument, "--objects",
+                  "'" + item + "' is " + std::to_string(k) + ", given already");
+    out.push_back(k);
+  }
+  return out;
+}
+
+/// `--shard I/N`: shard I (0 <= I < N) of N.
+inline std::pair<int, int> parseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos)
+    throw Error(ErrorKind::InvalidArgument, "--shard", "'" + text + "' is not I/N with 0 <= I < N");
+  const int n = parseInteger("--shard", text.substr(slash + 1), 1, 1000000);
+  const int i = parseInteger("--shard", text.substr(0, slash), 0, n - 1);
+  return {i, n};
 }
 
 }  // namespace rearrange::cli

@@ -1,8 +1,7 @@
 #pragma once
 /// @file
 /// LayeredSearch: the one best-first search behind every move query (docs/architecture.md, "MCR
-/// query"), on a roadmap::LabeledGraph whose edge labels come from a roadmap::LabelSource.
-/// Its question and answer (LayeredQuery, LayeredResult) are in mcr/layered_query.hpp.
+/// query"), on a roadmap::LabeledGraph labelled by a roadmap::LabelSource (mcr/layered_query.hpp).
 ///
 /// The search runs over layered states (layer, vertex). Each layer is a copy of the graph with
 /// its own label mode (transit, or transfer of a type in a grasp class) and its own class of hard
@@ -35,8 +34,7 @@
 /// the ends. Both are admissible and consistent, so is their maximum. The pose bound is what
 /// keeps a transit to an object from expanding a shell of states around home: a landmark bound
 /// towards a vertex that is not a landmark barely tells the states at one distance from home
-/// apart.
-/// labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
+/// apart. labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
 ///
 /// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
 /// stay in cache. Buffers (per-state arrays, label records and chunks, label-set words, the
