@@ -14,6 +14,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -137,31 +138,32 @@ CLI::Option* addInteger(CLI::App& app, const std::string& name, T& target, const
       ->default_str(std::to_string(target));
 }
 
-/// Adds `name`, a finite real option in [min, max], storing into `target`.
-inline CLI::Option* addReal(CLI::App& app, const std::string& name, double& target,
-                            const std::string& help, double min, double max) {
+/// Adds `name`, a real option read from its text by `parse`, storing into `target`; the help
+/// shows target's value as the default.
+inline CLI::Option* addParsedReal(CLI::App& app, const std::string& name, double& target,
+                                  const std::string& help,
+                                  std::function<double(const std::string&)> parse) {
   std::ostringstream shown;
   shown << target;
   return app
       .add_option_function<std::string>(
-          name,
-          [&target, name, min, max](const std::string& text) {
-            target = parseReal(name, text, min, max);
-          },
-          help)
+          name, [&target, parse](const std::string& text) { target = parse(text); }, help)
       ->default_str(shown.str());
+}
+
+/// Adds `name`, a finite real option in [min, max], storing into `target`.
+inline CLI::Option* addReal(CLI::App& app, const std::string& name, double& target,
+                            const std::string& help, double min, double max) {
+  return addParsedReal(app, name, target, help, [name, min, max](const std::string& text) {
+    return parseReal(name, text, min, max);
+  });
 }
 
 /// Adds `name`, a time limit in seconds (see parseSeconds()), storing into `target`.
 inline CLI::Option* addSeconds(CLI::App& app, const std::string& name, double& target,
                                const std::string& help) {
-  std::ostringstream shown;
-  shown << target;
-  return app
-      .add_option_function<std::string>(
-          name, [&target, name](const std::string& text) { target = parseSeconds(name, text); },
-          help)
-      ->default_str(shown.str());
+  return addParsedReal(app, name, target, help,
+                       [name](const std::string& text) { return parseSeconds(name, text); });
 }
 
 /// The improvement budget `solve` and `bench` give a first solution by default (always within the
@@ -172,20 +174,16 @@ constexpr double kDefaultImproveSeconds = 30.0;
 /// `--improve SEC`: the time the method may spend improving its first solution
 /// (planners/plan_improvement.hpp), within its time limit.
 inline CLI::Option* addImproveOption(CLI::App& app, double& target) {
-  std::ostringstream shown;
-  shown << target;
-  return app
-      .add_option_function<std::string>(
-          "--improve",
-          [&target](const std::string& text) {
-            // inf stays infinite here: no deadline, the improvement runs until nothing shortens
-            // the plan (a time limit still ends it).
-            target = parseSecondsOrInfinity("--improve", text,
-                                            "0: keep the first solution, inf: no bound");
-          },
-          "Seconds to shorten the first solution (fewer object moves, shorter arm motions) "
-          "within the time limit; 0: keep the first solution, inf: until nothing shortens it")
-      ->default_str(shown.str());
+  // inf stays infinite here: no deadline, the improvement runs until nothing shortens the plan
+  // (a time limit still ends it).
+  return addParsedReal(
+      app, "--improve", target,
+      "Seconds to shorten the first solution (fewer object moves, shorter arm motions) within the "
+      "time limit; 0: keep the first solution, inf: until nothing shortens it",
+      [](const std::string& text) {
+        return parseSecondsOrInfinity("--improve", text,
+                                      "0: keep the first solution, inf: no bound");
+      });
 }
 
 /// The non-empty items of a comma-separated list.
