@@ -42,7 +42,7 @@ int run(const RoadmapCommandOptions& o) {
   options.roadmap.threads = o.threads;
   options.precomputeTransitLabels = o.precomputeLabels || o.transferLabels;
   options.precomputeTransferLabels = o.transferLabels;
-  options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
+  options.log = progressToStderr;
   const std::unique_ptr<ArmSpace> space = ArmSpace::load(o.scene, options);
 
   const roadmap::LabeledGraph& graph = space->graph();

@@ -79,7 +79,7 @@ int run(const SceneCommandOptions& o) {
   options.threads = o.threads;
   const std::unique_ptr<arm::ArmRoadmap> pool = arm::buildArmPosePool(
       *armWorld, options,
-      [](const std::string& line) { std::cerr << printable(line) << std::endl; });
+      progressToStderr);
   std::size_t grasps = 0, topReachable = 0;
   for (const auto& perPose : pool->grasps) grasps += perPose.size();
   // Per region a map of its poses, back (largest x) row first: which grasps reach each one. Top

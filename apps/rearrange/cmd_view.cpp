@@ -78,7 +78,7 @@ int run(const ViewOptions& o) {
     ArmSpaceOptions options;
     options.cacheDirectory = o.input.cacheDir;
     options.roadmap.vertices = o.input.vertices;
-    options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
+    options.log = progressToStderr;
     space = ArmSpace::load(input, options);
     const arm::ArmWorld& s = space->armWorld();
     view.armWorld = &s;

@@ -5,9 +5,11 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 
+#include "rearrange/core/error.hpp"
 #include "rearrange/core/version.hpp"
 
 namespace rearrange::cli {
@@ -39,5 +41,8 @@ std::vector<std::string>& commandLine();
 
 /// The data directory (robots, scenes, problems): $REARRANGE_DATA_DIR, else the source tree's.
 std::string dataDir();
+
+/// The progress log of every command (arm::ProgressLog): each line to stderr, escaped.
+inline void progressToStderr(const std::string& line) { std::cerr << printable(line) << std::endl; }
 
 }  // namespace rearrange::cli

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "command.hpp"
 #include "numeric_options.hpp"
 #include "rearrange/arm/arm_space.hpp"
 #include "rearrange/core/error.hpp"
@@ -55,7 +56,7 @@ inline ProblemEnvironment loadProblemEnvironment(
   ArmSpaceOptions options;
   options.cacheDirectory = arguments.cacheDir;
   options.roadmap.vertices = arguments.vertices;
-  options.log = [](const std::string& line) { std::cerr << printable(line) << std::endl; };
+  options.log = progressToStderr;
   std::cerr << "environment: " << printable(env.problem.scene->source) << std::endl;
   env.space = ArmSpace::load(env.problem.scene->source, options);
   env.instance = env.space->instance(env.problem);
@@ -81,10 +82,7 @@ inline ProblemEnvironment loadProblemEnvironment(
 /// Keeps in the cache what the searches labelled (nothing to do if they labelled nothing).
 inline void keepComputedLabels(const ProblemEnvironment& env) {
   if (env.space->labels().labelsComputed() == 0) return;
-  const arm::ProgressLog log = [](const std::string& line) {
-    std::cerr << printable(line) << std::endl;
-  };
-  if (const std::size_t saved = env.space->saveComputedLabels(log))
+  if (const std::size_t saved = env.space->saveComputedLabels(progressToStderr))
     std::cerr << "cache: saved " << saved << " label entries" << std::endl;
 }
 
