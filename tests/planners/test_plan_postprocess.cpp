@@ -109,3 +109,82 @@ TEST(PlanPostprocess, RejectsAPlanThatDoesNotStartHere) {
   SearchCounters c;
   EXPECT_THROW(postProcessPlan(s.space, s.instance.start, in, c), Error);
 }
+
+// B's every path from its start passes pose 9, A's goal, so A must wait somewhere until B has
+// gone; the plan parks A twice (5, then 6) and B once. One wait for A at a pose no move in
+// between touches, and B's stay at its start instead of its park, leave the three moves needed.
+TEST(ReselectWaits, TwoBuffersBecomeOneAndAStayReplacesAPark) {
+  FakeScene s = open();
+  s.space.setRule([](ObjectId o, PoseId a, PoseId b) {
+    if (o == B && (a == 1 || b == 1)) return std::vector<FakeSpace::Path>{{{9}, 1.0}};
+    return std::vector<FakeSpace::Path>{{{}, 1.0}};
+  });
+  s.instance.goal = Arrangement({9, 0});
+  std::vector<Move> moves = {moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 3),
+                             moveOf(s.space, A, 5, 6), moveOf(s.space, B, 3, 0),
+                             moveOf(s.space, A, 6, 9)};
+  ASSERT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
+  SearchCounters c;
+  EXPECT_TRUE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
+  ASSERT_EQ(moves.size(), 3u);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
+  EXPECT_EQ(moves[0].object, A);
+  EXPECT_NE(moves[0].to, 9);  // A cannot go to its goal before B has left pose 1
+  EXPECT_EQ(moves[1].object, B);
+  EXPECT_EQ(moves[1].from, 1);
+  EXPECT_EQ(moves[1].to, 0);
+  EXPECT_GT(c.queries, 0u);
+  // Nothing more applies: a second call changes nothing.
+  EXPECT_FALSE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
+}
+
+// B's shortest way to A's start passes A's goal 2; a longer one does not. A parked at 3 while B
+// took the short way; going to its goal at once needs B's move planned again the long way.
+TEST(ReselectWaits, PlansAMoveInBetweenAgainAroundTheWait) {
+  FakeScene s = open();
+  s.space.addPath(B, 1, 0, {2}, 1.0);
+  s.space.addPath(B, 1, 0, {}, 3.0);
+  s.instance.goal = Arrangement({2, 0});
+  std::vector<Move> moves = {moveOf(s.space, A, 0, 3), moveOf(s.space, B, 1, 0),
+                             moveOf(s.space, A, 3, 2)};
+  ASSERT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
+  SearchCounters c;
+  EXPECT_TRUE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
+  ASSERT_EQ(moves.size(), 2u);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
+  EXPECT_EQ(moves[0].to, 2);
+  EXPECT_EQ(moves[1].grasp, 1);  // the long way
+}
+
+// With replanning not allowed, the touched wait is not taken and the plan stays as it was.
+TEST(ReselectWaits, KeepsThePlanWhenTheMovesInBetweenMayNotBePlannedAgain) {
+  FakeScene s = open();
+  s.space.addPath(B, 1, 0, {2}, 1.0);
+  s.space.addPath(B, 1, 0, {}, 3.0);
+  s.instance.goal = Arrangement({2, 0});
+  std::vector<Move> moves = {moveOf(s.space, A, 0, 3), moveOf(s.space, B, 1, 0),
+                             moveOf(s.space, A, 3, 2)};
+  SearchCounters c;
+  WaitReselection none;
+  none.replans = 0;
+  EXPECT_FALSE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c, none));
+  EXPECT_EQ(moves.size(), 3u);
+}
+
+// A parks and comes back to its start while B passes: the stay at the start is the one wait,
+// and it is taken only if B's move can be planned around A (here it cannot).
+TEST(ReselectWaits, AnObjectThatReturnsStaysOnlyIfTheMovesInBetweenMissIt) {
+  FakeScene s = open();
+  s.space.addPath(B, 1, 4, {0});
+  s.instance.goal = Arrangement({0, 4});
+  std::vector<Move> moves = {moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 4),
+                             moveOf(s.space, A, 5, 0)};
+  SearchCounters c;
+  EXPECT_FALSE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
+  EXPECT_EQ(moves.size(), 3u);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
+  s.space.addPath(B, 1, 4, {}, 2.0);
+  EXPECT_TRUE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
+  ASSERT_EQ(moves.size(), 1u);
+  EXPECT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
+}

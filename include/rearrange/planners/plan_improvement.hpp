@@ -14,8 +14,9 @@
 ///    they could save, |diff(α_i, α_j)| being the fewest a join can take (ties: fewer differing
 ///    objects, then earlier i); a pair of arrangements is never tried twice; after a success
 ///    the pairs are recomputed on the new plan. When no pair is left, postProcessPlan()
-///    (bring an object's moves together, merge and drop them) runs, and if it changed the plan
-///    the pairs are tried again. This is the shortcutting of sampling-based motion planners
+///    (bring an object's moves together, merge and drop them) and reselectWaits() (where an
+///    object waits, chosen with the whole plan in view) run, and if they shortened the plan the pairs are
+///    tried again. This is the shortcutting of sampling-based motion planners
 ///    applied to the path through arrangement space.
 /// 2. Motion shortcuts. In each segment of each move, random pairs of waypoints are joined by a
 ///    straight joint-space motion when ManipulationSpace::motionClear() says it is valid with the
@@ -76,18 +77,6 @@ struct ImproveReport {
   SearchCounters counters;  ///< the queries of the shortcut primitive and of postProcessPlan
 };
 
-/// The arrangements a plan passes: α_0 = start, α_i after moves[i - 1].
-inline std::vector<Arrangement> planArrangements(const Arrangement& start,
-                                                 const std::vector<Move>& moves) {
-  std::vector<Arrangement> out{start};
-  out.reserve(moves.size() + 1);
-  for (const Move& m : moves) {
-    out.push_back(out.back());
-    out.back()[m.object] = m.to;
-  }
-  return out;
-}
-
 /// Phase 1 of the file comment on `moves` (executable from `start`): the arrangement
 /// shortcuts and postProcessPlan(), until none applies or `termination` says stop.
 inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
@@ -132,6 +121,7 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
     if (shortened) continue;
     const std::size_t before = moves.size();
     moves = postProcessPlan(space, start, Plan{moves}, report.counters, termination).moves;
+    reselectWaits(space, start, moves, termination, report.counters);
     if (moves.size() == before) return;
   }
 }

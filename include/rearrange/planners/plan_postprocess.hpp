@@ -17,9 +17,13 @@
 /// plan shortened so far is returned: a planner's solution stays within its time limit.
 
 #include <algorithm>
+#include <iterator>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
+#include "rearrange/core/arrangement.hpp"
 #include "rearrange/core/counters.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/plan.hpp"
@@ -27,6 +31,18 @@
 #include "rearrange/primitives/move_check.hpp"
 
 namespace rearrange {
+
+/// The arrangements a plan passes: α_0 = start, α_i after moves[i - 1].
+inline std::vector<Arrangement> planArrangements(const Arrangement& start,
+                                                 const std::vector<Move>& moves) {
+  std::vector<Arrangement> out{start};
+  out.reserve(moves.size() + 1);
+  for (const Move& m : moves) {
+    out.push_back(out.back());
+    out.back()[m.object] = m.to;
+  }
+  return out;
+}
 
 /// The shortened plan; merge queries are added to `counters`. Stops early (see the file comment)
 /// when `termination` says so.
@@ -103,6 +119,113 @@ inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, 
     }
   }
   return Plan{std::move(moves)};
+}
+
+/// Settings of reselectWaits().
+struct WaitReselection {
+  std::size_t candidates = 32;  ///< wait poses tried per stretch
+  std::size_t replans = 8;      ///< moves in between that may be planned again around one
+};
+
+/// Fewer moves by choosing where an object waits, with the whole plan in view (a lazy buffer
+/// choice sees only the moves still to come in its own call). For an object's moves a < c in
+/// `moves` (executable from `start`) with at most one move b of it in between, one pose q where
+/// it waits from a to c replaces what it does in between: b goes, and so does a if q is where
+/// the object comes from, or c if q is where it goes next. With b, q is any reachable pose of
+/// its type (two buffers become one); without b, q is a's `from` (it stays until c) or c's `to`
+/// (it goes there at a). q must overlap no other object from a to c; the moves in between that
+/// touch it (ManipulationSpace::moveLabels), at most `settings.replans`, are planned again with
+/// the object at q, and the moves to and from q are new ones, all by feasible queries (the other
+/// objects hard). Candidates are tried by the fewest moves touching them, then the shortest way
+/// from a's `from` through q to c's `to`, at most `settings.candidates`. Repeated until nothing
+/// applies or `termination` says stop; queries are added to `counters`. True iff it changed
+/// `moves`.
+inline bool reselectWaits(ManipulationSpace& space, const Arrangement& start,
+                          std::vector<Move>& moves, const Termination& termination,
+                          SearchCounters& counters, const WaitReselection& settings = {}) {
+  const auto nextOf = [&](std::size_t i) {
+    std::size_t j = i + 1;
+    while (j < moves.size() && moves[j].object != moves[i].object) ++j;
+    return j;
+  };
+  std::vector<Arrangement> at;  // at[t]: before moves[t]
+  // Tries the stretch a..c (b: the move in between, or c), true iff it shortened `moves`.
+  const auto shorten = [&](std::size_t a, std::size_t b, std::size_t c) {
+    const ObjectId o = moves[a].object;
+    const PoseId from = moves[a].from, to = moves[c].to;
+    std::vector<PoseId> waits;  // free from a to c, sorted
+    const auto freeThroughout = [&](PoseId q) {
+      for (std::size_t t = a; t <= c; ++t)
+        if (!poseFreeFor(space, at[t], o, q)) return false;
+      return true;
+    };
+    if (b != c) {
+      for (PoseId q : space.reachablePoses(space.poseType(from)))
+        if (freeThroughout(q)) waits.push_back(q);
+    } else {
+      for (PoseId q : {from, to})
+        if (freeThroughout(q)) waits.push_back(q);
+    }
+    std::sort(waits.begin(), waits.end());
+    waits.erase(std::unique(waits.begin(), waits.end()), waits.end());  // from may equal to
+    std::vector<std::vector<std::size_t>> touching(waits.size());  // moves touching waits[i]
+    for (std::size_t k = a + 1; k < c && !waits.empty(); ++k) {
+      if (termination.shouldStop()) return false;
+      if (k == b) continue;
+      for (PoseId q : space.moveLabels(moves[k], waits))
+        touching[static_cast<std::size_t>(std::lower_bound(waits.begin(), waits.end(), q) -
+                                          waits.begin())]
+            .push_back(k);
+    }
+    std::vector<std::tuple<std::size_t, double, std::size_t>> ranked;  // (touching, way, i)
+    for (std::size_t i = 0; i < waits.size(); ++i)
+      if (touching[i].size() <= settings.replans)
+        ranked.emplace_back(touching[i].size(),
+                            space.poseDistance(from, waits[i]) + space.poseDistance(waits[i], to),
+                            i);
+    std::sort(ranked.begin(), ranked.end());
+    if (ranked.size() > settings.candidates) ranked.resize(settings.candidates);
+    for (const auto& [count, way, i] : ranked) {
+      if (termination.shouldStop()) return false;
+      const PoseId q = waits[i];
+      std::vector<Move> replaced;  // the new moves a, touching[i]..., c (none where dropped)
+      const auto plan = [&](std::size_t k, Arrangement in, PoseId target) {
+        if (k != a) in[o] = q;
+        MoveResult r = feasibleMoveIn(space, in, moves[k].object, target, termination, counters);
+        if (r.found) replaced.push_back(std::move(r.move));
+        return r.found;
+      };
+      bool feasible = q == from || plan(a, at[a], q);
+      for (std::size_t k : touching[i])
+        if (feasible) feasible = plan(k, at[k], moves[k].to);
+      if (feasible && q != to) feasible = plan(c, at[c], to);
+      if (!feasible) continue;
+      // Written from the back, so that the indices before stay put.
+      std::size_t next = replaced.size();
+      if (q != to) moves[c] = std::move(replaced[--next]);
+      else moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(c));
+      for (auto k = touching[i].rbegin(); k != touching[i].rend(); ++k)
+        moves[*k] = std::move(replaced[--next]);
+      if (b != c) moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(b));
+      if (q != from) moves[a] = std::move(replaced[--next]);
+      else moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(a));
+      return true;
+    }
+    return false;
+  };
+  bool changed = false;
+  for (bool again = true; again && !termination.shouldStop();) {
+    again = false;
+    at = planArrangements(start, moves);
+    for (std::size_t a = 0; a < moves.size() && !again; ++a) {
+      const std::size_t b = nextOf(a);
+      if (b >= moves.size()) continue;
+      const std::size_t c = nextOf(b);
+      again = (c < moves.size() && shorten(a, b, c)) || shorten(a, b, b);
+    }
+    changed = changed || again;
+  }
+  return changed;
 }
 
 }  // namespace rearrange
