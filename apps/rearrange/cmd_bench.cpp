@@ -46,6 +46,7 @@ struct BenchOptions {
   std::string objects;
   std::string methods = "all";
   std::string mcr = "greedy";
+  const CLI::Option* mcrOption = nullptr;  ///< to tell a given --mcr from the default
   double improveSeconds = kDefaultImproveSeconds;
   int runs = 15;
   double timeLimit = 10.0;
@@ -167,6 +168,11 @@ bench::BenchmarkRuns readRuns(const std::string& dir) {
     if (std::find(envs.begin(), envs.end(), r.env) == envs.end())
       throw Error(ErrorKind::UnknownName, path,
                   at + "env: '" + r.env + "' is not an environment; choose " + joinedNames(envs));
+    try {
+      bench::checkObjectCounts(r.env, {r.objects});
+    } catch (const Error& e) {
+      throw Error(ErrorKind::Schema, path, at + "objects: " + e.reason());
+    }
     if (!rearrange::isMethod(r.method))
       throw Error(ErrorKind::UnknownName, path,
                   at + "method: '" + r.method + "' is not a method; choose " +
@@ -338,6 +344,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   rearrange::MethodOptions methodOptions;
   methodOptions.mcr = rearrange::parseMcrStrategy(opt.mcr);
   methodOptions.improve.seconds = opt.improveSeconds;
+  checkMcrTakesEffect(*opt.mcrOption, methods, opt.improveSeconds);
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
@@ -542,10 +549,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
                   "Methods, comma-separated, or 'all': " + joinedNames(methodNames()))
       ->capture_default_str()
       ->check(listOfDistinctItems());
-  cmd->add_option("--mcr", options->mcr,
-                  "MCR queries of " + rearrange::joinedNames(rearrange::mcrMethodNames()) +
-                      " and of every improvement: greedy or exact")
-      ->capture_default_str();
+  options->mcrOption = addMcrOption(*cmd, options->mcr);
   addImproveOption(*cmd, options->improveSeconds);
   addInteger(*cmd, "--runs", options->runs, "Runs (instances) per k", 1, 1000000);
   addSeconds(*cmd, "--time-limit", options->timeLimit, "Seconds per run (0 or inf: no limit)");

@@ -35,6 +35,7 @@ struct SolveOptions {
   ProblemArguments input;
   std::string method;
   std::string mcr = "greedy";
+  const CLI::Option* mcrOption = nullptr;  ///< to tell a given --mcr from the default
   std::uint64_t seed = 1;
   double timeLimit = 60.0;
   std::uint64_t workLimit = 0;
@@ -50,6 +51,7 @@ int run(const SolveOptions& o) {
   rearrange::MethodOptions methodOptions;
   methodOptions.mcr = rearrange::parseMcrStrategy(o.mcr);
   methodOptions.improve.seconds = o.improveSeconds;
+  checkMcrTakesEffect(*o.mcrOption, {o.method}, o.improveSeconds);
   const bool usesMcr = rearrange::usesMcr(o.method);
   // A plan that could not be written would be found out only after the solve.
   if (!o.out.empty()) checkOutputFile(o.out);
@@ -126,10 +128,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   options->input.addTo(*sub);
   sub->add_option("--method", options->method, "The method: " + joinedNames(methodNames()))
       ->required();
-  sub->add_option("--mcr", options->mcr,
-                  "MCR queries of " + rearrange::joinedNames(rearrange::mcrMethodNames()) +
-                      " and of every improvement: greedy or exact")
-      ->capture_default_str();
+  options->mcrOption = addMcrOption(*sub, options->mcr);
   addInteger(*sub, "--seed", options->seed, "Seed of the method's random choices");
   addSeconds(*sub, "--time-limit", options->timeLimit,
              "Seconds the method may run (0 or inf: no limit)");

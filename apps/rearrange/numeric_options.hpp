@@ -22,7 +22,9 @@
 #include <utility>
 #include <vector>
 
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
+#include "rearrange/planners/method_factory.hpp"
 
 namespace rearrange::cli {
 
@@ -53,43 +55,10 @@ T parseInteger(const std::string& name, const std::string& text, T min, T max) {
   return value;
 }
 
-/// True when `text` is a number in plain decimal notation: an optional sign, digits with an
-/// optional fraction, an optional exponent ("12", "-0.5", ".5", "1e-5"). strtod() would also take
-/// hex ("0x1p3"), "inf", "nan" and leading spaces, which integer options refuse.
-inline bool isDecimal(const std::string& text) {
-  std::size_t i = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
-  const auto digits = [&] {
-    const std::size_t from = i;
-    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
-    return i - from;
-  };
-  std::size_t mantissa = digits();
-  if (i < text.size() && text[i] == '.') {
-    ++i;
-    mantissa += digits();
-  }
-  if (mantissa == 0) return false;
-  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
-    ++i;
-    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
-    if (digits() == 0) return false;
-  }
-  return i == text.size();
-}
-
-/// `text` as a number, the whole text in plain decimal notation (isDecimal()); NaN if it is not
-/// one. A decimal beyond the range of double is infinite.
-inline double toReal(const std::string& text) {
-  if (!isDecimal(text)) return std::nan("");
-  char* stop = nullptr;
-  const double value = std::strtod(text.c_str(), &stop);
-  return stop == text.c_str() + text.size() ? value : std::nan("");
-}
-
 /// `text` as a finite real in [min, max].
 /// @throws Error(InvalidArgument, name) otherwise.
 inline double parseReal(const std::string& name, const std::string& text, double min, double max) {
-  const double value = toReal(text);
+  const double value = decimalValue(text);
   std::ostringstream range;
   range << " (a decimal number in [" << min << ", " << max << "])";
   if (std::isnan(value))
@@ -104,7 +73,7 @@ inline double parseReal(const std::string& name, const std::string& text, double
 /// @throws Error(InvalidArgument, name) otherwise.
 inline double parseSecondsOrInfinity(const std::string& name, const std::string& text,
                                      const std::string& meaning) {
-  const double seconds = text == "inf" ? std::numeric_limits<double>::infinity() : toReal(text);
+  const double seconds = text == "inf" ? std::numeric_limits<double>::infinity() : decimalValue(text);
   if (std::isnan(seconds))
     throw Error(
         ErrorKind::InvalidArgument, name,
@@ -184,6 +153,29 @@ inline CLI::Option* addImproveOption(CLI::App& app, double& target) {
         return parseSecondsOrInfinity("--improve", text,
                                       "0: keep the first solution, inf: no bound");
       });
+}
+
+/// `--mcr NAME`: the MCR strategy of the methods that make MCR queries and of every improvement.
+inline CLI::Option* addMcrOption(CLI::App& app, std::string& target) {
+  return app
+      .add_option("--mcr", target,
+                  "MCR queries of " + joinedNames(mcrMethodNames()) +
+                      " and of every improvement: greedy or exact")
+      ->capture_default_str();
+}
+
+/// Refuses an `--mcr` given on the command line (`option` counted it) that would change nothing:
+/// none of `methods` makes MCR queries and `improveSeconds` (0) turns off the improvement, whose
+/// arrangement shortcuts make them.
+/// @throws Error (InvalidArgument, "--mcr").
+inline void checkMcrTakesEffect(const CLI::Option& option, const std::vector<std::string>& methods,
+                                double improveSeconds) {
+  if (option.count() == 0 || improveSeconds > 0.0) return;
+  for (const std::string& method : methods)
+    if (usesMcr(method)) return;
+  throw Error(ErrorKind::InvalidArgument, "--mcr",
+              "it changes nothing here: " + joinedNames(methods) +
+                  " make no MCR queries and --improve 0 turns off the improvement, which would");
 }
 
 /// The non-empty items of a comma-separated list.

@@ -184,10 +184,20 @@ void RoadmapCache::reject(const std::string& path, const std::string& why,
 
 bool RoadmapCache::trusted() const {
   struct stat st {};
-  // A directory that does not exist yet is made by the first save, for this user alone.
-  if (::stat(directory_.c_str(), &st) != 0) return true;
   std::string why;
-  if (st.st_uid != ::geteuid()) {
+  if (::stat(directory_.c_str(), &st) != 0) {
+    // A directory that does not exist yet is made by the first save, for this user alone,
+    // unless its path cannot be made (a dangling link, a file on the way): said before the
+    // build rather than when its result is saved.
+    try {
+      checkDirectoryPath(directory_);
+      return true;
+    } catch (const Error& e) {
+      why = e.reason();
+    }
+  } else if (!S_ISDIR(st.st_mode)) {
+    why = "it is not a directory";
+  } else if (st.st_uid != ::geteuid()) {
     why = "it is owned by another user (uid " + std::to_string(st.st_uid) + ")";
   } else if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
     std::ostringstream mode;
@@ -255,10 +265,10 @@ bool RoadmapCache::writeFile(const std::string& path, const char* magic,
              "); going on without saving the environment");
     return false;
   };
+  if (!trusted()) return false;
   std::error_code ec;
   if (fs::create_directories(directory_, ec)) fs::permissions(directory_, fs::perms::owner_all, ec);
   if (ec) return skip("cannot create the cache directory: " + ec.message());
-  if (!trusted()) return false;
   // Writers killed before their rename leave temporary files: reclaimed here, on the next write.
   removeStaleTemporaries(directory_);
   std::string header(kHeaderSize, '\0');

@@ -158,6 +158,13 @@ std::string resolveMeshPath(const std::string& filename, const std::string& base
     const std::size_t slash = rest.find('/');
     const std::string package = rest.substr(0, slash);
     const std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    // A package URI names a file inside its package: ".." would reach any file on the machine.
+    bool leaves = package.empty() || package == "." || package == "..";
+    for (const fs::path& part : fs::path(inside)) leaves = leaves || part == "..";
+    if (leaves)
+      throw Error(ErrorKind::Schema, filename,
+                  "a package URI names a package and a file inside it ('package://NAME/PATH'); "
+                  "'..' or an empty name would leave the package");
     std::error_code ec;
     for (const std::string& dir : packageDirs) {
       const fs::path nested = fs::path(dir) / package / inside;
@@ -302,7 +309,13 @@ class UrdfReader {
       for (const urdf::CollisionSharedPtr& c : ul.collision_array) {
         if (!c || !c->geometry) continue;
         geometry::PlacedShape placed;
-        placed.shape = toShape(*c->geometry, baseDirectory, packageDirs);
+        try {
+          placed.shape = toShape(*c->geometry, baseDirectory, packageDirs);
+        } catch (const Error& e) {
+          // A mesh's error names the mesh; the user needs the URDF and the link that named it.
+          throw Error(e.kind(), source,
+                      "link '" + ul.name + "' collision mesh '" + e.source() + "': " + e.reason());
+        }
         checkDimensions(placed.shape, source, ul.name);
         placed.X_FS = toIsometry(c->origin);
         placed.name = ul.name;

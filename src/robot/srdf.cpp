@@ -4,6 +4,7 @@
 
 #include <tinyxml.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <set>
 
 #include "planning_description.hpp"
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "xml_bounds.hpp"
@@ -41,10 +43,16 @@ class SrdfReader {
   }
   double number(const TiXmlElement* e, const char* name) const {
     const std::string text = attribute(e, name);
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0')
-      fail(e, std::string("attribute '") + name + "' is not a number: '" + text + "'");
+    const double value = decimalValue(text);
+    if (std::isnan(value)) {
+      std::string word = text.substr(text[0] == '+' || text[0] == '-' ? 1 : 0);
+      for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (word == "nan" || word == "inf" || word == "infinity")
+        fail(e, std::string("attribute '") + name + "' is not finite: '" + text + "'",
+             ErrorKind::NonFinite);
+      fail(e, std::string("attribute '") + name + "' is not a number in decimal notation: '" +
+                  text + "'");
+    }
     if (!std::isfinite(value))
       fail(e, std::string("attribute '") + name + "' is not finite: '" + text + "'",
            ErrorKind::NonFinite);

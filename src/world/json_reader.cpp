@@ -113,6 +113,10 @@ std::string typeName(const nlohmann::json& j) {
 nlohmann::json parseJson(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw Error(ErrorKind::Parse, source, "the file is empty (expected a JSON document)");
+  // The parser takes a NUL byte for the end of its input and would ignore what follows.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+    throw Error(ErrorKind::Parse, source,
+                location(text, nul) + ": a NUL byte (a JSON file holds text only)");
   try {
     return nlohmann::json::parse(text, DuplicateKeyCheck(source));
   } catch (const nlohmann::json::parse_error& e) {

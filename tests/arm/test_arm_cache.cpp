@@ -132,7 +132,8 @@ TEST(RoadmapCache, AnUnwritableDirectoryIsWarnedOnceAndSkipped) {
   EXPECT_FALSE(cache.saveRoadmap(*env.built));
   EXPECT_FALSE(cache.saveRoadmap(*env.built));
   ASSERT_EQ(log.size(), 1u) << "one warning per process";
-  EXPECT_NE(log[0].find("warning: cache: cannot write"), std::string::npos) << log[0];
+  EXPECT_NE(log[0].find("warning: cache: not using"), std::string::npos) << log[0];
+  EXPECT_NE(log[0].find("is a file, not a directory"), std::string::npos) << log[0];
 }
 
 TEST(RoadmapCache, ASaveReclaimsTemporaryFilesOfKilledWriters) {
@@ -301,6 +302,29 @@ TEST(RoadmapCache, ADirectoryOthersCanWriteOrOwnIsWarnedAboutAndNotUsed) {
   ASSERT_EQ(log.size(), 1u);
   EXPECT_NE(log[0].find("owned by another user"), std::string::npos) << log[0];
   EXPECT_FALSE(fs::exists(other.roadmapPath()));
+}
+
+// A cache directory that is a link to nothing can never be made: the first load says so
+// (before the build it would precede), and nothing is written through the link.
+TEST(RoadmapCache, ADanglingLinkAsTheDirectoryIsWarnedAboutBeforeTheBuild) {
+  namespace fs = std::filesystem;
+  const Env& env = Env::get();
+  testing::ArmTestDir dir;
+  fs::create_symlink(dir.file("nowhere"), dir.file("dangling"));
+  std::vector<std::string> log;
+  const RoadmapCache cache(dir.file("dangling"),
+                           RoadmapCache::environmentKey(*env.armWorld, smallOptions()),
+                           [&](const std::string& line) { log.push_back(line); });
+  EXPECT_EQ(cache.loadRoadmap(*env.armWorld), nullptr);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_NE(log[0].find("warning: cache: not using " + dir.file("dangling")), std::string::npos)
+      << log[0];
+  EXPECT_NE(log[0].find("is a symbolic link to '" + dir.file("nowhere") + "', which does not exist"),
+            std::string::npos)
+      << log[0];
+  EXPECT_FALSE(cache.saveRoadmap(*env.built));
+  EXPECT_EQ(log.size(), 1u) << "one warning";
+  EXPECT_FALSE(fs::exists(dir.file("nowhere")));
 }
 
 TEST(RoadmapCache, KeyFollowsTheFilesAndEveryOptionButThreads) {

@@ -84,6 +84,8 @@ class HostileInput : public ::testing::Test {
     std::ofstream(d + "/file") << "x";
     fs::copy_file(kProblem, d + "/p.json");
     fs::copy_file(kPlan, d + "/plan.json");
+    std::ofstream(d + "/nul.json", std::ios::binary)
+        << readTextFile(kProblem) << std::string(1, '\0') << "{\"ignored\": true}";
     fs::create_symlink(d + "/loop2.json", d + "/loop.json");
     fs::create_symlink(d + "/loop.json", d + "/loop2.json");
     std::ofstream(d + "/big.json").close();
@@ -366,6 +368,17 @@ const std::vector<HostileCase>& table() {
       {"roadmap cache is a file",
        {"roadmap", kData + "/scenes/tabletop.json", "--cache-dir", "{dir}/file"},
        {"{dir}/file", "not a directory"}},
+      // A NUL byte ended the JSON parser's input: what followed it was never read.
+      {"problem with a NUL byte after the document",
+       solve({}, "{dir}/nul.json"),
+       {"{dir}/nul.json", "a NUL byte"}},
+      // An option that would change nothing is refused rather than silently ignored.
+      {"solve --mcr where nothing makes MCR queries",
+       solve({"--method", "birrt-pp", "--mcr", "exact", "--improve", "0"}),
+       {"--mcr", "it changes nothing here", "birrt-pp"}},
+      {"bench --mcr where nothing makes MCR queries",
+       bench({"--methods", "mrs,birrt-pp", "--mcr", "exact", "--improve", "0"}),
+       {"--mcr", "it changes nothing here", "mrs, birrt-pp"}},
       // Special input files: refused at once, never read.
       {"scene is a FIFO", {"scene", "{dir}/fifo.json"}, {"{dir}/fifo.json", "FIFO"}},
       {"problem is a FIFO", solve({}, "{dir}/fifo.json"), {"{dir}/fifo.json", "FIFO"}},
@@ -548,6 +561,13 @@ TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
                    {"bench", "merge", folder, "--out", "{dir}/m"},
                    {folder + "/runs.json", "runs[0]: " + field + ": " + value.dump() + " " + why}});
   }
+  // A k the environment has no instances of (the planar goal grid holds 16 objects).
+  bench::RunRecord beyond = greedy;
+  beyond.objects = 99;
+  expectRefused({"a run of a k beyond its environment",
+                 {"bench", "merge", runsFolder("beyond", {beyond}, someProtocol()), "--out",
+                  "{dir}/m"},
+                 {"runs[0].objects: k = 99 is out of range for planar"}});
 }
 
 TEST_F(HostileInput, ARunsFileIsReadLikeEveryOtherJsonFile) {

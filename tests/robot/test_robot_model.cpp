@@ -235,9 +235,28 @@ TEST_F(UrdfFiles, ResolvesRelativeAndPackageMeshPaths) {
 
   // The package directory itself may be given too.
   EXPECT_NO_THROW(RobotModel::loadUrdf(path, {(dir_ / "pkgs" / "my_robot").string()}));
-  // Without it the package is reported missing.
+  // Without it the package is reported missing, naming the URDF, the link and the URI.
   EXPECT_EQ(kindOf(path), ErrorKind::MissingMesh);
-  EXPECT_EQ(lastSource_, "package://my_robot/meshes/tri.obj");
+  EXPECT_EQ(lastSource_, path);
+  EXPECT_NE(lastMessage_.find("link 'b' collision mesh 'package://my_robot/meshes/tri.obj'"),
+            std::string::npos)
+      << lastMessage_;
+}
+
+TEST_F(UrdfFiles, APackageUriThatLeavesItsPackageIsRefused) {
+  write("pkgs/my_robot/meshes/tri.obj", kTriangleObj);
+  write("secret.obj", kTriangleObj);
+  for (const std::string uri : {"package://../secret.obj", "package://my_robot/../../secret.obj",
+                                "package:///secret.obj"}) {
+    const std::string path = write(
+        "r.urdf", robot("<link name=\"a\"><collision><geometry><mesh filename=\"" + uri +
+                        "\"/></geometry></collision></link>"));
+    ASSERT_EQ(kindOf(path, {(dir_ / "pkgs").string(), (dir_ / "pkgs" / "my_robot").string()}),
+              ErrorKind::Schema)
+        << uri;
+    EXPECT_EQ(lastSource_, path);
+    EXPECT_NE(lastMessage_.find("would leave the package"), std::string::npos) << lastMessage_;
+  }
 }
 
 TEST_F(UrdfFiles, MimicAndContinuousJoints) {
@@ -349,7 +368,10 @@ TEST_F(UrdfFiles, BadFilesRaiseTheRightKindNamingTheFile) {
             robot("<link name=\"a\"><collision><geometry><mesh filename=\"gone.stl\"/></geometry>"
                   "</collision></link>"));
   EXPECT_EQ(kindOf(noMesh), ErrorKind::MissingMesh);
-  EXPECT_EQ(lastSource_, (dir_ / "gone.stl").string());
+  EXPECT_EQ(lastSource_, noMesh);
+  EXPECT_NE(lastMessage_.find("link 'a' collision mesh '" + (dir_ / "gone.stl").string() + "'"),
+            std::string::npos)
+      << lastMessage_;
 }
 
 }  // namespace

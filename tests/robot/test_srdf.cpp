@@ -139,6 +139,11 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
   e = load(group + R"(<group_state name="home" group="g">)"
                    R"(<joint name="arm_left_joint_1_s" value="nan"/></group_state>)");
   EXPECT_EQ(e.kind(), ErrorKind::NonFinite);
+  // One rule for every number written outside JSON: plain decimal (strtod took hex).
+  e = load(group + R"(<group_state name="home" group="g">)"
+                   R"(<joint name="arm_left_joint_1_s" value="0x1p-1"/></group_state>)");
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "not a number in decimal notation: '0x1p-1'")) << e.what();
   e = load(group + fullHome + R"(<disable_collisions link1="arm_left_link_1_s" link2="no_link"/>)");
   EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
   EXPECT_TRUE(contains(e.what(), "no_link")) << e.what();

@@ -155,3 +155,12 @@ TEST(JsonReader, NestingBeyondTheDepthBoundIsRefusedBeforeItIsBuilt) {
   const std::string atBound = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
   EXPECT_TRUE(parseJson(atBound, "ok.json").is_array());
 }
+
+// The parser stops at a NUL byte as at the end of its input; what follows must not be ignored.
+TEST(ParseJson, ANulByteIsAParseErrorWithItsLocation) {
+  const std::string text = std::string("{\"a\": 1}\n") + '\0' + "{\"b\": 2}";
+  const Error e = errorOf([&] { parseJson(text, "f.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_TRUE(contains(e.reason(), "line 2 column 1")) << e.reason();
+  EXPECT_TRUE(contains(e.reason(), "NUL byte")) << e.reason();
+}

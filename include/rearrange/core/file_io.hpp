@@ -242,11 +242,11 @@ inline void checkOutputFile(const std::string& path, Links links = Links::Follow
   }
 }
 
-/// Checks that `directory` is, or can be created as, a writable directory (every missing
-/// component is created by the writer): no component is a file and the deepest existing one is
-/// a writable directory.
+/// Checks that `directory` is, or can be created as, a directory: no component is a file or a
+/// special file and none is a symbolic link to nothing (which the writer could not create);
+/// returns the deepest existing component.
 /// @throws Error(ErrorKind::Io, directory, reason) naming what is wrong.
-inline void checkOutputDirectory(const std::string& directory) {
+inline std::filesystem::path checkDirectoryPath(const std::string& directory) {
   namespace fs = std::filesystem;
   if (directory.empty()) throw Error(ErrorKind::Io, directory, "the directory path is empty");
   fs::path existing = fs::path(directory);
@@ -256,6 +256,12 @@ inline void checkOutputDirectory(const std::string& directory) {
     if (error != ENOENT)
       throw Error(ErrorKind::Io, directory,
                   "cannot use the directory: " + file_io_detail::reachError(directory, error));
+    std::error_code ec;
+    if (fs::is_symlink(fs::symlink_status(existing, ec)))
+      throw Error(ErrorKind::Io, directory,
+                  "cannot use the directory: '" + existing.string() +
+                      "' is a symbolic link to '" + fs::read_symlink(existing, ec).string() +
+                      "', which does not exist");
     existing = existing.has_parent_path() && existing.parent_path() != existing
                    ? existing.parent_path()
                    : fs::path(".");
@@ -266,6 +272,15 @@ inline void checkOutputDirectory(const std::string& directory) {
         "cannot use the directory: '" + existing.string() + "' is " +
             (S_ISREG(st.st_mode) ? std::string("a file") : file_io_detail::kindOf(st.st_mode)) +
             ", not a directory");
+  return existing;
+}
+
+/// Checks that `directory` is, or can be created as, a writable directory (every missing
+/// component is created by the writer): checkDirectoryPath(), and the deepest existing component
+/// is writable.
+/// @throws Error(ErrorKind::Io, directory, reason) naming what is wrong.
+inline void checkOutputDirectory(const std::string& directory) {
+  const std::filesystem::path existing = checkDirectoryPath(directory);
   if (::access(existing.c_str(), W_OK | X_OK) != 0)
     throw Error(ErrorKind::Io, directory,
                 "cannot use the directory: '" + existing.string() + "' is not writable");

@@ -1,0 +1,46 @@
+#pragma once
+/// @file
+/// Numbers in plain decimal notation: the one rule for every number a user writes outside JSON
+/// (command-line options, SRDF attributes). strtod() alone would also take hex ("0x1p3"),
+/// "inf", "nan" and leading spaces.
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace rearrange {
+
+/// True when `text` is a number in plain decimal notation: an optional sign, digits with an
+/// optional fraction, an optional exponent ("12", "-0.5", ".5", "1e-5").
+inline bool isDecimal(const std::string& text) {
+  std::size_t i = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+    return i - from;
+  };
+  std::size_t mantissa = digits();
+  if (i < text.size() && text[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
+    ++i;
+    if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == text.size();
+}
+
+/// `text` as a number, the whole text in plain decimal notation (isDecimal()); NaN if it is not
+/// one. A decimal beyond the range of double is infinite.
+inline double decimalValue(const std::string& text) {
+  if (!isDecimal(text)) return std::nan("");
+  char* stop = nullptr;
+  const double value = std::strtod(text.c_str(), &stop);
+  return stop == text.c_str() + text.size() ? value : std::nan("");
+}
+
+}  // namespace rearrange
