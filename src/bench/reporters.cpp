@@ -70,7 +70,8 @@ struct Column {
 };
 
 const std::vector<Column>& columns() {
-  static const std::vector<Column> list = {
+  static const std::vector<Column> list = [] {
+    std::vector<Column> out = {
       {"env", "STRING", [](const RunRecord& r) { return r.env; }},
       {"objects", "INTEGER", [](const RunRecord& r) { return std::to_string(r.objects); }},
       {"method", "STRING", [](const RunRecord& r) { return r.method; }},
@@ -91,20 +92,22 @@ const std::vector<Column>& columns() {
       {"moves_reference_exact", "BOOLEAN",
        [](const RunRecord& r) { return std::string(r.movesReferenceExact ? "1" : "0"); }},
       {"duration", "REAL", [](const RunRecord& r) { return fixed(r.duration, 3); }},
-      {"primitive_calls", "INTEGER",
-       [](const RunRecord& r) { return std::to_string(r.primitiveCalls); }},
-      {"primitive_time", "REAL", [](const RunRecord& r) { return fixed(r.primitiveSeconds, 6); }},
-      {"iterations", "INTEGER", [](const RunRecord& r) { return std::to_string(r.iterations); }},
-      {"start_tree_size", "INTEGER",
-       [](const RunRecord& r) { return std::to_string(r.startTreeSize); }},
-      {"goal_tree_size", "INTEGER",
-       [](const RunRecord& r) { return std::to_string(r.goalTreeSize); }},
-      {"queries", "INTEGER", [](const RunRecord& r) { return std::to_string(r.queries); }},
-      {"nodes_expanded", "INTEGER",
-       [](const RunRecord& r) { return std::to_string(r.nodesExpanded); }},
+      {"primitive_time", "REAL",
+       [](const RunRecord& r) { return fixed(r.planner.primitiveSeconds, 6); }},
       {"plan_digest", "STRING", [](const RunRecord& r) { return r.planDigest; }},
       {"invalid_reason", "STRING", [](const RunRecord& r) { return r.invalidReason; }},
-  };
+    };
+    // The planner's counters, after the seconds inside primitive calls.
+    auto at = std::find_if(out.begin(), out.end(), [](const Column& c) {
+                return std::string(c.name) == "primitive_time";
+              }) + 1;
+    for (const PlannerCounter& counter : plannerCounters())
+      at = out.insert(at, Column{counter.name, "INTEGER",
+                                 [value = counter.value](const RunRecord& r) {
+                                   return std::to_string(r.planner.*value);
+                                 }}) + 1;
+    return out;
+  }();
   return list;
 }
 
@@ -244,14 +247,10 @@ std::string runsToJson(const std::vector<RunRecord>& records,
                     {"moves_reference", r.movesReference},
                     {"moves_reference_exact", r.movesReferenceExact},
                     {"duration", r.duration},
-                    {"primitive_calls", r.primitiveCalls},
-                    {"primitive_seconds", r.primitiveSeconds},
-                    {"iterations", r.iterations},
-                    {"start_tree_size", r.startTreeSize},
-                    {"goal_tree_size", r.goalTreeSize},
-                    {"queries", r.queries},
-                    {"nodes_expanded", r.nodesExpanded},
+                    {"primitive_seconds", r.planner.primitiveSeconds},
                     {"plan_digest", r.planDigest}});
+    for (const PlannerCounter& counter : plannerCounters())
+      rows.back()[counter.name] = r.planner.*counter.value;
   }
   return world::jsonText(nlohmann::json{{"protocols", described}, {"runs", rows}}, 1) + "\n";
 }
@@ -386,13 +385,9 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       r.movesReferenceExact = !row.contains("moves_reference_exact") ||
                               booleanField(row, "moves_reference_exact");
       r.duration = row.contains("duration") ? secondsField(row, "duration") : 0.0;
-      r.primitiveCalls = integerField<std::uint64_t>(row, "primitive_calls");
-      r.primitiveSeconds = secondsField(row, "primitive_seconds");
-      r.iterations = integerField<std::uint64_t>(row, "iterations");
-      r.startTreeSize = integerField<std::uint64_t>(row, "start_tree_size");
-      r.goalTreeSize = integerField<std::uint64_t>(row, "goal_tree_size");
-      r.queries = integerField<std::uint64_t>(row, "queries");
-      r.nodesExpanded = integerField<std::uint64_t>(row, "nodes_expanded");
+      r.planner.primitiveSeconds = secondsField(row, "primitive_seconds");
+      for (const PlannerCounter& counter : plannerCounters())
+        r.planner.*counter.value = integerField<std::uint64_t>(row, counter.name);
       r.planDigest = textField(row, "plan_digest");
       if (r.planDigest.find_first_not_of("0123456789abcdef") != std::string::npos)
         throw std::domain_error("plan_digest: '" + r.planDigest + "' is not hexadecimal");

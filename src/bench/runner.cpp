@@ -134,15 +134,8 @@ std::vector<RunRecord> runBenchmark(
         if (status == PlannerStatus::Timeout && request.workLimit > 0 &&
             termination.work() >= request.workLimit)
           rec.status = kWorkLimitStatus;
-        const PlannerData data = planner->data();
-        rec.iterations = data.iterations;
-        rec.startTreeSize = data.startTreeSize;
-        rec.goalTreeSize = data.goalTreeSize;
-        rec.primitiveCalls = data.primitiveCalls;
-        rec.primitiveSeconds = data.primitiveSeconds;
-        rec.queries = data.queries;
-        rec.nodesExpanded = data.nodesExpanded;
-        rec.firstSeconds = data.firstSolutionSeconds;
+        rec.planner = planner->data();
+        rec.firstSeconds = rec.planner.firstSolutionSeconds;
         rec.movesReference = static_cast<int>(reference.moves());
         rec.movesReferenceExact = reference.buffered.exact;
         if (status == PlannerStatus::ExactSolution) {
@@ -151,7 +144,7 @@ std::vector<RunRecord> runBenchmark(
           rec.invalidReason = violation.value_or("");
           rec.solved = rec.valid;
           rec.moves = static_cast<int>(planner->plan().moves.size());
-          rec.firstMoves = static_cast<int>(data.firstSolutionMoves);
+          rec.firstMoves = static_cast<int>(rec.planner.firstSolutionMoves);
           rec.duration = env.planDuration(planner->plan());
           rec.planDigest = planDigest(planner->plan());
         }

@@ -50,13 +50,9 @@ struct RunRecord {
   /// Seconds of arm motion of the final plan, timed within the velocity and acceleration limits
   /// (0 without a plan, or in an environment without a robot to time).
   double duration = 0.0;
-  std::uint64_t primitiveCalls = 0;
-  double primitiveSeconds = 0.0;
-  std::uint64_t iterations = 0;
-  std::uint64_t startTreeSize = 0;
-  std::uint64_t goalTreeSize = 0;
-  std::uint64_t queries = 0;
-  std::uint64_t nodesExpanded = 0;
+  /// The planner's statistics as it reported them (TaskPlanner::data()): its counters
+  /// (plannerCounters()), the seconds inside primitive calls, the first solution's.
+  PlannerData planner;
   std::string planDigest;  ///< hash of the plan's moves (object, from, to, grasp), "" if none
 
   /// True when a plan was returned but the validator rejected it: reported loudly.

@@ -70,14 +70,19 @@ struct PathStep {
   EdgeId edge = kInvalidId;
 };
 
-/// @brief The answer of LayeredSearch::search: the path's states and its labels ∩ P.
-struct LayeredResult {
+/// What every search of the MCR layer answers besides its path (LayeredResult, PathResult,
+/// MoveResult): declared once, so that a search's answer passes up whole.
+struct SearchOutcome {
   bool found = false;
-  bool stopped = false;         ///< the termination condition ended the search
+  bool stopped = false;        ///< the termination condition ended the search
+  std::vector<PoseId> labels;  ///< the soft poses the path collides with, sorted ascending
+  double length = 0.0;         ///< sum of edge costs
+  SearchCounters counters;     ///< queries = 1, states expanded, labels computed meanwhile
+};
+
+/// @brief The answer of LayeredSearch::search: the path's states and its labels ∩ P.
+struct LayeredResult : SearchOutcome {
   std::vector<PathStep> steps;  ///< start to goal; a transition repeats the vertex
-  std::vector<PoseId> labels;   ///< labels ∩ P of the path, sorted ascending
-  double length = 0.0;          ///< sum of edge costs
-  SearchCounters counters;      ///< queries = 1, states expanded, labels computed meanwhile
 };
 
 }  // namespace rearrange::mcr

@@ -57,13 +57,8 @@ struct MoveQuery {
 };
 
 /// The answer to a MoveQuery.
-struct MoveResult {
-  bool found = false;
-  bool stopped = false;        ///< the termination condition ended the search
-  Move move;                   ///< object, from, to, both grasps and the waypoints, when found
-  std::vector<PoseId> labels;  ///< soft poses the move collides with, sorted ascending
-  double length = 0.0;         ///< total length of the three segments in configuration space
-  SearchCounters counters;
+struct MoveResult : SearchOutcome {
+  Move move;  ///< object, from, to, both grasps and the waypoints, when found
 };
 
 /// Hard classes of the three kinds of layer.
@@ -146,12 +141,8 @@ inline MoveResult findMove(LayeredSearch& search, const roadmap::LabeledGraph& g
   layered.soft = query.soft;
 
   LayeredResult r = search.search(graph, source, layered, query.strategy, termination);
-  out.found = r.found;
-  out.stopped = r.stopped;
-  out.counters = r.counters;
+  static_cast<SearchOutcome&>(out) = std::move(static_cast<SearchOutcome&>(r));
   if (!r.found) return out;
-  out.labels = std::move(r.labels);
-  out.length = r.length;
   Move& move = out.move;
   move.object = query.object;
   move.from = query.from;

@@ -25,14 +25,9 @@ struct PathQuery {
 };
 
 /// @brief The answer to a PathQuery: the path's vertices and edges, its labels ∩ P and length.
-struct PathResult {
-  bool found = false;
-  bool stopped = false;            ///< the termination condition ended the search
+struct PathResult : SearchOutcome {
   std::vector<VertexId> vertices;  ///< start to goal
   std::vector<EdgeId> edges;       ///< edges[i] joins vertices[i] and vertices[i + 1]
-  std::vector<PoseId> labels;      ///< labels ∩ soft, sorted ascending (empty for Feasible)
-  double length = 0.0;
-  SearchCounters counters;
 };
 
 /// Searches a path from query.start to query.goal with `strategy`, reusing `search`'s buffers.
@@ -49,11 +44,7 @@ inline PathResult findPath(LayeredSearch& search, const roadmap::LabeledGraph& g
   layered.soft = query.soft;
   LayeredResult r = search.search(graph, source, layered, strategy, termination);
   PathResult out;
-  out.found = r.found;
-  out.stopped = r.stopped;
-  out.labels = std::move(r.labels);
-  out.length = r.length;
-  out.counters = r.counters;
+  static_cast<SearchOutcome&>(out) = std::move(static_cast<SearchOutcome&>(r));
   for (const PathStep& s : r.steps) {
     if (s.edge != kInvalidId) out.edges.push_back(s.edge);
     out.vertices.push_back(s.vertex);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "rearrange/core/instance.hpp"
 #include "rearrange/core/plan.hpp"
@@ -50,6 +51,27 @@ struct PlannerData {
   std::uint64_t shortcutsTaken = 0;     ///< arrangement shortcuts that shortened the plan
   std::uint64_t waypointsRemoved = 0;   ///< by motion shortcuts
 };
+
+/// One counter of PlannerData under the name the benchmark's reports give it (bench/reporters.hpp:
+/// a column of runs.csv and the OMPL log, a field of runs.json). A counter added to PlannerData
+/// and listed here is recorded, written and read back everywhere.
+struct PlannerCounter {
+  const char* name;                      ///< e.g. "nodes_expanded"
+  std::uint64_t PlannerData::*value;     ///< the field it names
+};
+
+/// The counters of PlannerData the benchmark reports, in their column order.
+inline const std::vector<PlannerCounter>& plannerCounters() {
+  static const std::vector<PlannerCounter> counters = {
+      {"primitive_calls", &PlannerData::primitiveCalls},
+      {"iterations", &PlannerData::iterations},
+      {"start_tree_size", &PlannerData::startTreeSize},
+      {"goal_tree_size", &PlannerData::goalTreeSize},
+      {"queries", &PlannerData::queries},
+      {"nodes_expanded", &PlannerData::nodesExpanded},
+  };
+  return counters;
+}
 
 /// @brief The interface of every task planner: solve(termination) from the start to the goal
 /// arrangement, with statistics as data.
