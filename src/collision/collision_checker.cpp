@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <map>
 
 #include "aabb_tree.hpp"
 #include "placement_set_impl.hpp"
@@ -336,6 +335,17 @@ bool CollisionChecker::inSelfCollision(const GroupConfiguration& q) const {
   return selfCollide(*impl_, place(*impl_, q, nullptr), nullptr);
 }
 
+std::vector<AllowedCollisions::Pair> CollisionChecker::testedLinkPairs() const {
+  const robot::RobotModel& model = impl_->group->model();
+  std::vector<AllowedCollisions::Pair> named;
+  for (const auto& [a, b] : impl_->selfPairs) {
+    AllowedCollisions::Pair pair(model.link(impl_->shapes[a].link).name,
+                                 model.link(impl_->shapes[b].link).name);
+    if (named.empty() || named.back() != pair) named.push_back(std::move(pair));
+  }
+  return named;
+}
+
 std::vector<AllowedCollisions::Pair> CollisionChecker::selfCollisions(
     const GroupConfiguration& q) const {
   std::vector<std::pair<int, int>> pairs;
@@ -569,36 +579,6 @@ void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometr
   for (int i = 0; i < impl_->movingCount; ++i)
     aabbs[impl_->shapes[i].aabbEntry].extend(s.shapeAabbs[i]);
   if (held) aabbs.back() = s.held.aabb;
-}
-
-AllowedCollisions computeAllowedCollisions(
-    const std::shared_ptr<const robot::PlanningGroup>& group, int samples, Rng& rng,
-    std::map<AllowedCollisions::Pair, std::string>* reasons) {
-  if (samples < 1) throw Error(ErrorKind::InvalidArgument, "samples", "need at least one sample");
-  const CollisionChecker adjacentOnly(group);
-  const Impl& impl = *adjacentOnly.impl_;
-  const robot::RobotModel& model = group->model();
-  // How many samples each tested link pair collided in.
-  std::map<std::pair<int, int>, int> counts;
-  for (const auto& [a, b] : impl.selfPairs) counts[{impl.shapes[a].link, impl.shapes[b].link}] = 0;
-  std::vector<std::pair<int, int>> colliding;
-  for (int i = 0; i < samples; ++i) {
-    colliding.clear();
-    selfCollide(impl, place(impl, group->sample(rng), nullptr), &colliding);
-    for (const auto& pair : colliding) ++counts[pair];
-  }
-  AllowedCollisions allowed = adjacentOnly.allowedCollisions();
-  if (reasons)
-    for (const AllowedCollisions::Pair& pair : allowed.pairs()) (*reasons)[pair] = "Adjacent";
-  for (const auto& [pair, count] : counts) {
-    if (count != 0 && count != samples) continue;
-    const std::string &a = model.link(pair.first).name, &b = model.link(pair.second).name;
-    if (reasons && !allowed.allowed(a, b))
-      (*reasons)[a < b ? AllowedCollisions::Pair(a, b) : AllowedCollisions::Pair(b, a)] =
-          count == 0 ? "Never" : "Always";
-    allowed.allow(a, b);
-  }
-  return allowed;
 }
 
 }  // namespace rearrange::collision

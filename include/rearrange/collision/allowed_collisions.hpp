@@ -3,7 +3,7 @@
 /// The allowed-collision matrix: pairs of robot links whose contact is never reported (adjacent
 /// links that overlap at their joint by design, and pairs that cannot collide within the joint
 /// limits). Link names are unordered pairs. Computing one from random samples lives in
-/// collision/collision_checker.hpp (computeAllowedCollisions).
+/// collision/collision_checker.hpp (computeAllowedCollisions, in allowed_collisions.cpp).
 
 #include <set>
 #include <string>

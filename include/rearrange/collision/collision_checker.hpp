@@ -74,8 +74,12 @@ class CollisionChecker {
   bool isValid(const GroupConfiguration& q, const HeldObject* held = nullptr) const;
   /// Self-collision of the group's links with each other and with the robot's other links.
   bool inSelfCollision(const GroupConfiguration& q) const;
-  /// The colliding link pairs that are not allowed, by name (for diagnostics).
+  /// The colliding link pairs that are not allowed, by name (for diagnostics), in the order of
+  /// testedLinkPairs().
   std::vector<AllowedCollisions::Pair> selfCollisions(const GroupConfiguration& q) const;
+  /// The link pairs self-collision is tested for (both with shapes, at least one moved by the
+  /// group, not allowed), by name, each once.
+  std::vector<AllowedCollisions::Pair> testedLinkPairs() const;
   /// The group's links (and the held object, lifted by kHeldObjectLift) against the static
   /// obstacles; the held object also against the robot's non-gripper links.
   bool collidesWithObstacles(const GroupConfiguration& q, const HeldObject* held = nullptr) const;
@@ -152,9 +156,6 @@ class CollisionChecker {
   struct Impl;  ///< internal
 
  private:
-  friend AllowedCollisions computeAllowedCollisions(
-      const std::shared_ptr<const robot::PlanningGroup>& group, int samples, Rng& rng,
-      std::map<AllowedCollisions::Pair, std::string>* reasons);
   std::shared_ptr<const Impl> impl_;
 };
 
