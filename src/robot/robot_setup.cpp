@@ -60,7 +60,15 @@ RobotSetup build(const PlanningDescription& d, const std::vector<std::string>& p
 
 RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::string>& packageDirs,
                             const std::string& urdf) {
-  return build(isSrdfPath(path) ? readSrdf(path) : readPlanningJson(path), packageDirs, urdf);
+  const PlanningDescription d = isSrdfPath(path) ? readSrdf(path) : readPlanningJson(path);
+  try {
+    return build(d, packageDirs, urdf);
+  } catch (const Error& e) {
+    // An error of the URDF the description names, or of a name it gives (a link, a joint),
+    // names the description too: the user edits that file.
+    if (e.source() == d.source) throw;
+    throw Error(e.kind(), d.source, e.source() + ": " + e.reason());
+  }
 }
 
 }  // namespace rearrange::robot

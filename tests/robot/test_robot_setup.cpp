@@ -125,6 +125,18 @@ TEST_F(PlanningFiles, BadFilesRaiseTheRightKind) {
   EXPECT_EQ(kindOf(write("sda10f.urdf", "missing.urdf")), ErrorKind::Io);
 }
 
+TEST_F(PlanningFiles, ErrorsOfTheUrdfAndOfNamesItLacksNameThePlanningFile) {
+  // Before: "missing.urdf: cannot open the file" and "nolink: no such link in robot '...'",
+  // without the planning file that named them.
+  std::string path = write("sda10f.urdf", "missing.urdf");
+  EXPECT_EQ(kindOf(path), ErrorKind::Io);
+  EXPECT_NE(message_.find(path + ": "), std::string::npos) << message_;
+  EXPECT_NE(message_.find("missing.urdf: cannot open the file"), std::string::npos) << message_;
+  path = write("[\"arm_left_link_1_s\", \"torso_link_b1\"]", "[\"arm_left_link_1_s\", \"nolink\"]");
+  EXPECT_EQ(kindOf(path), ErrorKind::UnknownName);
+  EXPECT_NE(message_.find(path + ": nolink: no such link"), std::string::npos) << message_;
+}
+
 TEST_F(PlanningFiles, AFixedJointValueOutsideItsLimitsIsRefusedNamingTheJoint) {
   // Before: home values outside the limits were refused, fixed joint values of 100 were taken.
   const std::string path = write("\"torso_joint_b1\": 0.5", "\"torso_joint_b1\": 100");
