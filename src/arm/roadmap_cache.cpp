@@ -265,10 +265,13 @@ bool RoadmapCache::writeFile(const std::string& path, const char* magic,
              "); going on without saving the environment");
     return false;
   };
+  // Checked before creating (a path that can never be made is said once, not as a failed
+  // write) and after (a directory another user made meanwhile is not written into).
   if (!trusted()) return false;
   std::error_code ec;
   if (fs::create_directories(directory_, ec)) fs::permissions(directory_, fs::perms::owner_all, ec);
   if (ec) return skip("cannot create the cache directory: " + ec.message());
+  if (!trusted()) return false;
   // Writers killed before their rename leave temporary files: reclaimed here, on the next write.
   removeStaleTemporaries(directory_);
   std::string header(kHeaderSize, '\0');

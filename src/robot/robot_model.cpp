@@ -158,13 +158,15 @@ std::string resolveMeshPath(const std::string& filename, const std::string& base
     const std::size_t slash = rest.find('/');
     const std::string package = rest.substr(0, slash);
     const std::string inside = slash == std::string::npos ? "" : rest.substr(slash + 1);
-    // A package URI names a file inside its package: ".." would reach any file on the machine.
-    bool leaves = package.empty() || package == "." || package == "..";
+    // A package URI names a file inside its package: "..", or an absolute path (which the join
+    // below would take as it is), would reach any file on the machine.
+    bool leaves = package.empty() || package == "." || package == ".." ||
+                  fs::path(inside).has_root_path();
     for (const fs::path& part : fs::path(inside)) leaves = leaves || part == "..";
     if (leaves)
       throw Error(ErrorKind::Schema, filename,
                   "a package URI names a package and a file inside it ('package://NAME/PATH'); "
-                  "'..' or an empty name would leave the package");
+                  "'..', an absolute path or an empty name would leave the package");
     std::error_code ec;
     for (const std::string& dir : packageDirs) {
       const fs::path nested = fs::path(dir) / package / inside;

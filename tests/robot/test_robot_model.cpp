@@ -246,8 +246,10 @@ TEST_F(UrdfFiles, ResolvesRelativeAndPackageMeshPaths) {
 TEST_F(UrdfFiles, APackageUriThatLeavesItsPackageIsRefused) {
   write("pkgs/my_robot/meshes/tri.obj", kTriangleObj);
   write("secret.obj", kTriangleObj);
-  for (const std::string uri : {"package://../secret.obj", "package://my_robot/../../secret.obj",
-                                "package:///secret.obj"}) {
+  // The last: an absolute path after the package, which the path join would take as it is.
+  for (const std::string& uri : std::vector<std::string>{
+           "package://../secret.obj", "package://my_robot/../../secret.obj",
+           "package:///secret.obj", "package://my_robot/" + (dir_ / "secret.obj").string()}) {
     const std::string path = write(
         "r.urdf", robot("<link name=\"a\"><collision><geometry><mesh filename=\"" + uri +
                         "\"/></geometry></collision></link>"));

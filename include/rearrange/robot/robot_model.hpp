@@ -70,9 +70,11 @@ class RobotModel {
   /// Supported joints: revolute, continuous, prismatic, fixed, and mimic joints of those.
   /// @throws Error(Io, path) when the file cannot be read; Error(Parse, path) for malformed XML or
   ///         URDF (the parser's reason is in the message) and for XML nested more than 100 deep
-  ///         or of more than 1 000 000 elements (checked before parsing); Error(Robot, path) for a floating or
-  ///         planar joint or a bad mimic; Error(MissingMesh, mesh path) for a mesh that cannot be
-  ///         found or loaded; Error(InvalidArgument, "<link> collision") for a bad shape dimension.
+  ///         or of more than 1 000 000 elements (checked before parsing); Error(Robot, path)
+  ///         for a floating or planar joint or a bad mimic; Error(MissingMesh, path) naming the
+  ///         link and the mesh for a mesh that cannot be found or loaded; Error(Schema, path)
+  ///         for a package URI that leaves its package; Error(InvalidArgument,
+  ///         "<link> collision") for a bad shape dimension.
   static RobotModel loadUrdf(const std::string& path,
                              const std::vector<std::string>& packageDirs = {});
 
