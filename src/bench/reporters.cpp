@@ -85,8 +85,10 @@ const std::vector<Column>& columns() {
       {"time_limit", "REAL", [](const RunRecord& r) { return fixed(r.timeLimit, 3); }},
       {"overrun", "REAL", [](const RunRecord& r) { return fixed(r.overrun, 6); }},
       {"moves", "INTEGER", [](const RunRecord& r) { return std::to_string(r.moves); }},
-      {"first_time", "REAL", [](const RunRecord& r) { return fixed(r.firstSeconds, 6); }},
-      {"first_moves", "INTEGER", [](const RunRecord& r) { return std::to_string(r.firstMoves); }},
+      {"first_time", "REAL",
+       [](const RunRecord& r) { return fixed(r.planner.firstSolutionSeconds, 6); }},
+      {"first_moves", "INTEGER",
+       [](const RunRecord& r) { return std::to_string(r.planner.firstSolutionMoves); }},
       {"moves_reference", "INTEGER",
        [](const RunRecord& r) { return std::to_string(r.movesReference); }},
       {"moves_reference_exact", "BOOLEAN",
@@ -94,18 +96,16 @@ const std::vector<Column>& columns() {
       {"duration", "REAL", [](const RunRecord& r) { return fixed(r.duration, 3); }},
       {"primitive_time", "REAL",
        [](const RunRecord& r) { return fixed(r.planner.primitiveSeconds, 6); }},
-      {"plan_digest", "STRING", [](const RunRecord& r) { return r.planDigest; }},
-      {"invalid_reason", "STRING", [](const RunRecord& r) { return r.invalidReason; }},
     };
     // The planner's counters, after the seconds inside primitive calls.
-    auto at = std::find_if(out.begin(), out.end(), [](const Column& c) {
-                return std::string(c.name) == "primitive_time";
-              }) + 1;
     for (const PlannerCounter& counter : plannerCounters())
-      at = out.insert(at, Column{counter.name, "INTEGER",
-                                 [value = counter.value](const RunRecord& r) {
-                                   return std::to_string(r.planner.*value);
-                                 }}) + 1;
+      out.push_back(Column{counter.name, "INTEGER", [value = counter.value](const RunRecord& r) {
+                             return std::to_string(r.planner.*value);
+                           }});
+    out.insert(out.end(), {
+      {"plan_digest", "STRING", [](const RunRecord& r) { return r.planDigest; }},
+      {"invalid_reason", "STRING", [](const RunRecord& r) { return r.invalidReason; }},
+    });
     return out;
   }();
   return list;
@@ -150,7 +150,7 @@ std::vector<CellSummary> summarize(const std::vector<RunRecord>& records) {
           if (r.solved) {
             ++c.solved;
             movesSum += r.moves;
-            firstMovesSum += r.firstMoves;
+            firstMovesSum += static_cast<double>(r.planner.firstSolutionMoves);
             referenceSum += r.movesReference;
             durationSum += r.duration;
           }
@@ -242,8 +242,8 @@ std::string runsToJson(const std::vector<RunRecord>& records,
                     {"time_limit", r.timeLimit},
                     {"overrun", r.overrun},
                     {"moves", r.moves},
-                    {"first_seconds", r.firstSeconds},
-                    {"first_moves", r.firstMoves},
+                    {"first_seconds", r.planner.firstSolutionSeconds},
+                    {"first_moves", r.planner.firstSolutionMoves},
                     {"moves_reference", r.movesReference},
                     {"moves_reference_exact", r.movesReferenceExact},
                     {"duration", r.duration},
@@ -379,8 +379,11 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       r.overrun = secondsField(row, "overrun");
       r.moves = integerField<int>(row, "moves");
       // Files from before plan improvement: the first solution was the plan, nothing timed.
-      r.firstSeconds = row.contains("first_seconds") ? secondsField(row, "first_seconds") : r.seconds;
-      r.firstMoves = row.contains("first_moves") ? integerField<int>(row, "first_moves") : r.moves;
+      r.planner.firstSolutionSeconds =
+          row.contains("first_seconds") ? secondsField(row, "first_seconds") : r.seconds;
+      r.planner.firstSolutionMoves = row.contains("first_moves")
+                                         ? integerField<std::uint64_t>(row, "first_moves")
+                                         : static_cast<std::uint64_t>(r.moves);
       r.movesReference = row.contains("moves_reference") ? integerField<int>(row, "moves_reference") : 0;
       r.movesReferenceExact = !row.contains("moves_reference_exact") ||
                               booleanField(row, "moves_reference_exact");

@@ -135,7 +135,6 @@ std::vector<RunRecord> runBenchmark(
             termination.work() >= request.workLimit)
           rec.status = kWorkLimitStatus;
         rec.planner = planner->data();
-        rec.firstSeconds = rec.planner.firstSolutionSeconds;
         rec.movesReference = static_cast<int>(reference.moves());
         rec.movesReferenceExact = reference.buffered.exact;
         if (status == PlannerStatus::ExactSolution) {
@@ -144,7 +143,6 @@ std::vector<RunRecord> runBenchmark(
           rec.invalidReason = violation.value_or("");
           rec.solved = rec.valid;
           rec.moves = static_cast<int>(planner->plan().moves.size());
-          rec.firstMoves = static_cast<int>(rec.planner.firstSolutionMoves);
           rec.duration = env.planDuration(planner->plan());
           rec.planDigest = planDigest(planner->plan());
         }

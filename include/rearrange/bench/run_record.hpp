@@ -37,12 +37,9 @@ struct RunRecord {
   std::string status;         ///< planner status ("exact solution", "timeout", ...)
   std::string invalidReason;  ///< the validator's first violation, for returned plans it rejected
   double seconds = 0.0;       ///< wall time of solve() to the final plan, precomputation excluded
-  /// Wall time to the first solution (the paper's measure); equals `seconds` without improvement.
-  double firstSeconds = 0.0;
   double timeLimit = 0.0;     ///< the limit the run was given (0 = none)
   double overrun = 0.0;       ///< max(0, seconds - timeLimit)
   int moves = 0;              ///< object moves in the final plan
-  int firstMoves = 0;         ///< object moves of the first solution (before improvement)
   /// The move count the start's constraints imply (primitives/move_reference.hpp): objects not at
   /// their goal plus a minimum feedback vertex set of fmRS's first constraint graph.
   int movesReference = 0;
@@ -51,7 +48,8 @@ struct RunRecord {
   /// (0 without a plan, or in an environment without a robot to time).
   double duration = 0.0;
   /// The planner's statistics as it reported them (TaskPlanner::data()): its counters
-  /// (plannerCounters()), the seconds inside primitive calls, the first solution's.
+  /// (plannerCounters()), the seconds inside primitive calls, and the first solution's wall time
+  /// (the paper's measure; `seconds` without improvement) and moves (0 without a plan).
   PlannerData planner;
   std::string planDigest;  ///< hash of the plan's moves (object, from, to, grasp), "" if none
 
