@@ -183,28 +183,25 @@ void RoadmapCache::reject(const std::string& path, const std::string& why,
 }
 
 bool RoadmapCache::trusted() const {
-  struct stat st {};
   std::string why;
-  if (::stat(directory_.c_str(), &st) != 0) {
-    // A directory that does not exist yet is made by the first save, for this user alone,
-    // unless its path cannot be made (a dangling link, a file on the way): said before the
+  struct stat st {};
+  try {
+    // A path that can never be made (a dangling link, a file on the way) is said before the
     // build rather than when its result is saved.
-    try {
-      checkDirectoryPath(directory_);
+    checkDirectoryPath(directory_);
+    // A directory that does not exist yet is made by the first save, for this user alone.
+    if (::stat(directory_.c_str(), &st) != 0) return true;
+    if (st.st_uid != ::geteuid()) {
+      why = "it is owned by another user (uid " + std::to_string(st.st_uid) + ")";
+    } else if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
+      std::ostringstream mode;
+      mode << std::oct << std::setw(4) << std::setfill('0') << (st.st_mode & 07777);
+      why = "others can write into it (mode " + mode.str() + "; chmod go-w to use it)";
+    } else {
       return true;
-    } catch (const Error& e) {
-      why = e.reason();
     }
-  } else if (!S_ISDIR(st.st_mode)) {
-    why = "it is not a directory";
-  } else if (st.st_uid != ::geteuid()) {
-    why = "it is owned by another user (uid " + std::to_string(st.st_uid) + ")";
-  } else if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
-    std::ostringstream mode;
-    mode << std::oct << std::setw(4) << std::setfill('0') << (st.st_mode & 07777);
-    why = "others can write into it (mode " + mode.str() + "; chmod go-w to use it)";
-  } else {
-    return true;
+  } catch (const Error& e) {
+    why = e.reason();
   }
   static std::mutex mutex;
   static std::set<std::string> warned;  // once per directory and process

@@ -4,7 +4,6 @@
 
 #include <tinyxml.h>
 
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -45,9 +44,7 @@ class SrdfReader {
     const std::string text = attribute(e, name);
     const double value = decimalValue(text);
     if (std::isnan(value)) {
-      std::string word = text.substr(text[0] == '+' || text[0] == '-' ? 1 : 0);
-      for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (word == "nan" || word == "inf" || word == "infinity")
+      if (namesNonFinite(text))
         fail(e, std::string("attribute '") + name + "' is not finite: '" + text + "'",
              ErrorKind::NonFinite);
       fail(e, std::string("attribute '") + name + "' is not a number in decimal notation: '" +

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <set>
 
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "text.hpp"
 
@@ -126,9 +127,7 @@ nlohmann::json parseJson(const std::string& text, const std::string& source) {
     std::size_t begin = last, end = last;
     while (begin > 0 && std::isalpha(static_cast<unsigned char>(text[begin - 1]))) --begin;
     while (end < text.size() && std::isalpha(static_cast<unsigned char>(text[end]))) ++end;
-    std::string word = text.substr(begin, end - begin);
-    for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (word == "nan" || word == "inf" || word == "infinity")
+    if (namesNonFinite(text.substr(begin, end - begin)))
       throw Error(ErrorKind::NonFinite, source,
                   location(text, begin) + ": " + text.substr(begin, end - begin) +
                       " is not a number (every number must be finite)");

@@ -40,6 +40,15 @@ Plan aBThenA(FakeScene& s) {
   return planOf({moveOf(s.space, A, 0, 5), moveOf(s.space, B, 1, 6), moveOf(s.space, A, 5, 7)});
 }
 
+/// B's shortest way to A's start 0 passes A's goal 2, a longer one does not; A parks at 3 while
+/// B takes the short way, then goes to its goal (the goal is set in `s`).
+std::vector<Move> aParksWhileBTakesTheShortWay(FakeScene& s) {
+  s.space.addPath(B, 1, 0, {2}, 1.0);
+  s.space.addPath(B, 1, 0, {}, 3.0);
+  s.instance.goal = Arrangement({2, 0});
+  return {moveOf(s.space, A, 0, 3), moveOf(s.space, B, 1, 0), moveOf(s.space, A, 3, 2)};
+}
+
 }  // namespace
 
 TEST(PlanPostprocess, BringsLaterMovesForwardAndMerges) {
@@ -138,15 +147,10 @@ TEST(ReselectWaits, TwoBuffersBecomeOneAndAStayReplacesAPark) {
   EXPECT_FALSE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
 }
 
-// B's shortest way to A's start passes A's goal 2; a longer one does not. A parked at 3 while B
-// took the short way; going to its goal at once needs B's move planned again the long way.
+// Going to its goal at once needs B's move planned again the long way.
 TEST(ReselectWaits, PlansAMoveInBetweenAgainAroundTheWait) {
   FakeScene s = open();
-  s.space.addPath(B, 1, 0, {2}, 1.0);
-  s.space.addPath(B, 1, 0, {}, 3.0);
-  s.instance.goal = Arrangement({2, 0});
-  std::vector<Move> moves = {moveOf(s.space, A, 0, 3), moveOf(s.space, B, 1, 0),
-                             moveOf(s.space, A, 3, 2)};
+  std::vector<Move> moves = aParksWhileBTakesTheShortWay(s);
   ASSERT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
   SearchCounters c;
   EXPECT_TRUE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
@@ -159,11 +163,7 @@ TEST(ReselectWaits, PlansAMoveInBetweenAgainAroundTheWait) {
 // With replanning not allowed, the touched wait is not taken and the plan stays as it was.
 TEST(ReselectWaits, KeepsThePlanWhenTheMovesInBetweenMayNotBePlannedAgain) {
   FakeScene s = open();
-  s.space.addPath(B, 1, 0, {2}, 1.0);
-  s.space.addPath(B, 1, 0, {}, 3.0);
-  s.instance.goal = Arrangement({2, 0});
-  std::vector<Move> moves = {moveOf(s.space, A, 0, 3), moveOf(s.space, B, 1, 0),
-                             moveOf(s.space, A, 3, 2)};
+  std::vector<Move> moves = aParksWhileBTakesTheShortWay(s);
   SearchCounters c;
   WaitReselection none;
   none.replans = 0;

@@ -43,4 +43,12 @@ inline double decimalValue(const std::string& text) {
   return stop == text.c_str() + text.size() ? value : std::nan("");
 }
 
+/// True when `text` is how tools write a non-finite number: "nan", "inf" or "infinity" in any
+/// case, with an optional sign. Readers say "not finite" for these rather than "not a number".
+inline bool namesNonFinite(const std::string& text) {
+  std::string word = text.substr(!text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0);
+  for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return word == "nan" || word == "inf" || word == "infinity";
+}
+
 }  // namespace rearrange

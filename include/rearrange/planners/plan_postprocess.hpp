@@ -44,6 +44,13 @@ inline std::vector<Arrangement> planArrangements(const Arrangement& start,
   return out;
 }
 
+/// The index of the next move of moves[i]'s object after i, moves.size() if there is none.
+inline std::size_t nextMoveOfObject(const std::vector<Move>& moves, std::size_t i) {
+  std::size_t j = i + 1;
+  while (j < moves.size() && moves[j].object != moves[i].object) ++j;
+  return j;
+}
+
 /// The shortened plan; merge queries are added to `counters`. Stops early (see the file comment)
 /// when `termination` says so.
 /// @throws Error (InvalidArgument) if `plan` is not executable from `start`.
@@ -93,8 +100,7 @@ inline Plan postProcessPlan(ManipulationSpace& space, const Arrangement& start, 
       const ObjectId o = moves[i].object;
       Arrangement after = a;
       after[o] = moves[i].to;
-      std::size_t j = i + 1;
-      while (j < moves.size() && moves[j].object != o) ++j;
+      const std::size_t j = nextMoveOfObject(moves, i);
       if (j < moves.size() && j > i + 1 && canBringForward(i, j, after)) {
         std::rotate(moves.begin() + i + 1, moves.begin() + j, moves.begin() + j + 1);
         changed = true;
@@ -143,11 +149,6 @@ struct WaitReselection {
 inline bool reselectWaits(ManipulationSpace& space, const Arrangement& start,
                           std::vector<Move>& moves, const Termination& termination,
                           SearchCounters& counters, const WaitReselection& settings = {}) {
-  const auto nextOf = [&](std::size_t i) {
-    std::size_t j = i + 1;
-    while (j < moves.size() && moves[j].object != moves[i].object) ++j;
-    return j;
-  };
   std::vector<Arrangement> at;  // at[t]: before moves[t]
   // Tries the stretch a..c (b: the move in between, or c), true iff it shortened `moves`.
   const auto shorten = [&](std::size_t a, std::size_t b, std::size_t c) {
@@ -218,9 +219,9 @@ inline bool reselectWaits(ManipulationSpace& space, const Arrangement& start,
     again = false;
     at = planArrangements(start, moves);
     for (std::size_t a = 0; a < moves.size() && !again; ++a) {
-      const std::size_t b = nextOf(a);
+      const std::size_t b = nextMoveOfObject(moves, a);
       if (b >= moves.size()) continue;
-      const std::size_t c = nextOf(b);
+      const std::size_t c = nextMoveOfObject(moves, b);
       again = (c < moves.size() && shorten(a, b, c)) || shorten(a, b, b);
     }
     changed = changed || again;
