@@ -2,7 +2,7 @@
 // C-space roadmap), or loads it from the disk cache, printing progress on stderr and, as the last
 // line of stdout, one JSON object: vertices, edges, grasp_nodes, poses, reachable_poses, seconds,
 // from_cache, cache_file and the label entries loaded and precomputed. `--precompute-labels` also
-// computes every edge's transit labels (`--transfer-labels`: and transfer labels) and saves them.
+// computes every edge's labels in every mode (ArmSpace::LabelPolicy::Everything) and saves them.
 
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -26,7 +26,6 @@ struct RoadmapCommandOptions {
   std::uint64_t seed = arm::ArmRoadmapOptions().seed;
   int threads = arm::ArmRoadmapOptions().threads;
   bool precomputeLabels = false;
-  bool transferLabels = false;
 };
 
 int run(const RoadmapCommandOptions& o) {
@@ -40,10 +39,16 @@ int run(const RoadmapCommandOptions& o) {
   options.roadmap.neighbors = o.neighbors;
   options.roadmap.seed = o.seed;
   options.roadmap.threads = o.threads;
-  options.precomputeTransitLabels = o.precomputeLabels || o.transferLabels;
-  options.precomputeTransferLabels = o.transferLabels;
   options.log = progressToStderr;
   const std::unique_ptr<ArmSpace> space = ArmSpace::load(o.scene, options);
+  std::size_t labelsComputed = 0;
+  if (o.precomputeLabels) {
+    const ArmSpace::PreparedLabels labels =
+        space->prepareLabels(ArmSpace::LabelPolicy::Everything, options.log);
+    labelsComputed = labels.computed;
+    if (labels.environmentSaved > 0)
+      std::cerr << "cache: saved " << labels.environmentSaved << " label entries" << std::endl;
+  }
 
   const roadmap::LabeledGraph& graph = space->graph();
   std::size_t graspNodes = 0, roadmapNodes = 0;
@@ -67,7 +72,7 @@ int run(const RoadmapCommandOptions& o) {
       {"from_cache", info.fromCache},
       {"cache_file", info.cacheFile},
       {"labels_loaded", info.labelsLoaded},
-      {"labels_precomputed", info.labelsPrecomputed},
+      {"labels_precomputed", labelsComputed},
   };
   std::cout << world::jsonText(out) << std::endl;
   return 0;
@@ -90,9 +95,8 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   addInteger(*sub, "--seed", options->seed, "Seed of every random choice");
   addInteger(*sub, "--threads", options->threads, "Worker threads", 1, 1024);
   sub->add_flag("--precompute-labels", options->precomputeLabels,
-                "Compute and cache every edge's transit labels");
-  sub->add_flag("--transfer-labels", options->transferLabels,
-                "With --precompute-labels: transfer labels of every (type, grasp) too");
+                "Compute and cache every edge's labels in every mode a search can ask for (what "
+                "bench does; solve --precompute does it for a problem)");
   return [options] { return run(*options); };
 });
 

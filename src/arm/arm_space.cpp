@@ -15,17 +15,14 @@ ArmSpace::ArmSpace(std::shared_ptr<const arm::ArmWorld> armWorld,
                    std::optional<arm::RoadmapCache> cache)
     : armWorld_(std::move(armWorld)),
       roadmap_(std::move(roadmap)),
-      options_(options),
-      cache_(std::move(cache)) {
+      options_(options) {
   if (!armWorld_ || !roadmap_)
-    throw Error(ErrorKind::InvalidArgument, "ArmSpace", "needs a armWorld and a roadmap");
+    throw Error(ErrorKind::InvalidArgument, "ArmSpace", "needs an arm world and a roadmap");
   if (roadmap_->graph.home() == kInvalidId)
     throw Error(ErrorKind::InvalidArgument, "ArmSpace", "the roadmap has no home vertex");
   if (!roadmap_->graph.finalized()) roadmap_->graph.finalize();
   labels_ = std::make_unique<arm::ArmLabels>(armWorld_, roadmap_->graph, roadmap_->pool);
-  baseEdges_ = roadmap_->graph.edgeCount();
-  basePoses_ = static_cast<PoseId>(roadmap_->pool.size());
-  baseModes_ = labels_->usedModes();
+  setLabelCache(std::move(cache));
   updateReachable();
 }
 
@@ -262,10 +259,6 @@ Instance ArmSpace::instance(const world::Problem& problem) {
   out.start = Arrangement(std::move(start));
   out.goal = Arrangement(std::move(goal));
   return out;
-}
-
-std::size_t ArmSpace::precomputeLabels(bool transfer, const arm::ProgressLog& log) {
-  return labels_->precompute(transfer, options_.threads, log);
 }
 
 void ArmSpace::setLabelCache(std::optional<arm::RoadmapCache> cache) {

@@ -52,13 +52,6 @@ std::unique_ptr<ArmSpace> ArmSpace::load(const std::string& scenePath,
   info.labelsLoaded = space->loadLabels();
   if (info.labelsLoaded > 0)
     say("cache: loaded " + std::to_string(info.labelsLoaded) + " label entries");
-  if (options.precomputeTransitLabels || options.precomputeTransferLabels) {
-    info.labelsPrecomputed = space->precomputeLabels(options.precomputeTransferLabels, log);
-    if (info.labelsPrecomputed > 0 && cache) {
-      if (const std::size_t saved = space->saveLabels())
-        say("cache: saved " + std::to_string(saved) + " label entries");
-    }
-  }
   info.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return space;
 }

@@ -106,10 +106,6 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
   environment.cacheDirectory = options.cacheDir;
   if (options.roadmapVertices > 0) environment.roadmap.vertices = options.roadmapVertices;
   environment.roadmap.seed = options.seed;
-  // Every label up front (and in the cache): the runs then do no geometric checks at all, as in
-  // the paper, and their times do not depend on which run first touched an edge.
-  environment.precomputeTransitLabels = true;
-  environment.precomputeTransferLabels = true;
   if (!options.quiet)
     environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
   const std::string scenePath = options.dataDir + "/scenes/" + name + ".json";
@@ -141,6 +137,12 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
     throw Error(e.kind(), scenePath,
                 "a goal of the " + name + " benchmark cannot be used: " + e.what());
   }
+  // Every label up front (and in the cache): the runs then do no geometric checks at all, as in
+  // the paper, and their times do not depend on which run first touched an edge.
+  const ArmSpace::PreparedLabels labels =
+      space_->prepareLabels(ArmSpace::LabelPolicy::Everything, environment.log);
+  if (labels.environmentSaved > 0 && environment.log)
+    environment.log("cache: saved " + std::to_string(labels.environmentSaved) + " label entries");
   // The search heuristic's landmark distances belong to the environment's build, not to
   // whichever run queries first.
   space_->graph().prepareDistanceBounds();

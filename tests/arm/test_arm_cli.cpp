@@ -64,10 +64,13 @@ TEST(CmdRoadmap, PrecomputedLabelsAreSavedAndLoaded) {
   const CliRun first = runCli(args + " --precompute-labels");
   ASSERT_EQ(first.exitCode, 0) << first.err;
   const nlohmann::json a = lastJsonLine(first.out);
-  EXPECT_EQ(a.at("labels_precomputed"), a.at("edges"));
+  // Every edge in the transit mode and in each transfer mode.
+  EXPECT_GT(a.at("labels_precomputed").get<std::size_t>(), a.at("edges").get<std::size_t>());
+  EXPECT_EQ(a.at("labels_precomputed").get<std::size_t>() % a.at("edges").get<std::size_t>(), 0u);
   const CliRun second = runCli(args);
   ASSERT_EQ(second.exitCode, 0) << second.err;
-  EXPECT_EQ(lastJsonLine(second.out).at("labels_loaded"), a.at("edges"));
+  EXPECT_EQ(lastJsonLine(second.out).at("labels_loaded"), a.at("labels_precomputed"));
+  EXPECT_EQ(lastJsonLine(second.out).at("labels_precomputed"), 0u);
 }
 
 TEST(CmdScene, PrintsTheSceneAndThePoolReachability) {

@@ -35,11 +35,11 @@ struct ShelfGrid {
   ShelfGrid() {
     ArmSpaceOptions options;
     options.useCache = false;
-    options.precomputeTransferLabels = true;
     options.roadmap.vertices = 300;
     options.roadmap.neighbors = 10;
     options.poses = gridPoses();
     space = ArmSpace::load(dir.scene("shelf-deep", 0.08, 10), options);
+    space->prepareLabels(ArmSpace::LabelPolicy::Everything);
     for (const auto& [type, X_WO] : options.poses)
       grid.push_back(space->posePool().findPose(type, X_WO));
   }
@@ -265,19 +265,22 @@ TEST(ArmSpace, LabelsOfTheEnvironmentsExtraPosesAreCachedWithIt) {
   ArmSpaceOptions options;
   options.cacheDirectory = dir.file("cache");
   options.roadmap.vertices = 120;
-  options.precomputeTransitLabels = true;
   options.poses = ShelfGrid::gridPoses();
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
   const std::unique_ptr<ArmSpace> first = ArmSpace::load(scene, options);
   EXPECT_FALSE(first->info().fromCache);
-  EXPECT_EQ(first->info().labelsPrecomputed, first->graph().edgeCount());
+  const ArmSpace::PreparedLabels prepared =
+      first->prepareLabels(ArmSpace::LabelPolicy::Everything);
+  const std::size_t entries = first->graph().edgeCount() * first->labels().usedModes().size();
+  EXPECT_EQ(prepared.computed, entries);
+  EXPECT_EQ(prepared.environmentSaved, entries);
   EXPECT_EQ(first->basePoseCount(), static_cast<PoseId>(first->poseCount()))
       << "the grid is cached too";
 
-  options.precomputeTransitLabels = false;
   const std::unique_ptr<ArmSpace> second = ArmSpace::load(scene, options);
   EXPECT_TRUE(second->info().fromCache);
-  EXPECT_EQ(second->info().labelsLoaded, first->graph().edgeCount());
+  EXPECT_EQ(second->info().labelsLoaded, entries);
+  EXPECT_TRUE(second->environmentLabelled());
   ASSERT_EQ(second->graph().edgeCount(), first->graph().edgeCount());
   for (EdgeId e = 0; e < static_cast<EdgeId>(first->graph().edgeCount()); e += 3) {
     const roadmap::EdgeLabels a =
@@ -308,11 +311,11 @@ TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
   ArmSpaceOptions options;
   options.cacheDirectory = dir.file("cache");
   options.roadmap.vertices = 120;
-  options.precomputeTransferLabels = true;
   const std::string scene = dir.scene("shelf-deep", 0.1, 2);
   world::Problem problem = twoObjectsOnTheGrid();
   auto solveSetup = [&]() {
     std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
+    space->prepareLabels(ArmSpace::LabelPolicy::Everything);
     problem.scene = space->armWorld().scenePtr();
     space->instance(problem);
     return space;
@@ -368,8 +371,8 @@ TEST(ArmSpace, ANewScenesLabelsAndAProblemsPosesAreLabelledInOnePassAsInTwo) {
     ArmSpaceOptions options;
     options.cacheDirectory = dir.file(cache);
     options.roadmap.vertices = 120;
-    options.precomputeTransferLabels = precompute;
     std::unique_ptr<ArmSpace> space = ArmSpace::load(scene, options);
+    if (precompute) space->prepareLabels(ArmSpace::LabelPolicy::Everything);
     problem.scene = space->armWorld().scenePtr();
     space->instance(problem);
     return space;

@@ -22,8 +22,9 @@
 /// ArmSpace::load() turns a scene file into a ready space: the arm's world (scene, robot,
 /// checkers, grasp sets: arm::ArmWorld), then the roadmap (pose pool, grasp IK, C-space
 /// roadmap) loaded from the disk cache or built and saved there, then the extra poses of the
-/// options, then the labels saved in the cache, and optionally every edge's labels precomputed and
-/// saved back. The cache (arm/roadmap_cache.hpp) is keyed by the scene, robot and mesh files'
+/// options, then the labels saved in the cache. prepareLabels() then readies the labels a policy
+/// asks for before planning (computing and saving them), saveComputedLabels() keeps what the
+/// searches labelled: the label lifecycle is these three calls. The cache (arm/roadmap_cache.hpp) is keyed by the scene, robot and mesh files'
 /// contents and every option that changes the result; a missing, corrupt or mismatched file is
 /// reported through the log (on stderr when no log is given) and the environment is rebuilt.
 ///
@@ -59,22 +60,17 @@ struct ArmSpaceInfo {
   double seconds = 0.0;               ///< wall time to build or load it (and precompute labels)
   std::string cacheFile;              ///< the roadmap cache file (empty without a cache)
   std::size_t labelsLoaded = 0;       ///< (edge, mode) label entries read from the cache
-  std::size_t labelsPrecomputed = 0;  ///< (edge, mode) label entries precomputed
 };
 
-/// What ArmSpace::load() builds: world, roadmap and cache options, the extra poses to add, whether
-/// to precompute every label.
+/// What ArmSpace::load() builds: world, roadmap and cache options, the extra poses to add. Which
+/// labels are computed before planning is ArmSpace::prepareLabels()'s policy.
 struct ArmSpaceOptions {
   arm::ArmWorldOptions world;
   arm::ArmRoadmapOptions roadmap;
   bool useCache = true;
   /// Cache directory; empty: arm::RoadmapCache::defaultDirectory().
   std::string cacheDirectory;
-  /// Precompute the transit labels of every edge (and save them to the cache).
-  bool precomputeTransitLabels = false;
-  /// Precompute the transfer labels of every edge in every (type, grasp) too.
-  bool precomputeTransferLabels = false;
-  /// Poses added to the pool right after the roadmap, before labels are loaded or precomputed
+  /// Poses added to the pool right after the roadmap, before the cached labels are loaded
   /// (a benchmark's goals): their labels are part of the environment's label cache, in a file
   /// keyed by them too. Each must be reachable (ArmSpace::addPose()).
   std::vector<std::pair<TypeId, Eigen::Isometry3d>> poses;
@@ -95,7 +91,7 @@ class ArmSpace final : public ManipulationSpace {
                                         const ArmSpaceOptions& options = {});
 
   /// A space over `roadmap`, built (or loaded) for `armWorld` with `options`. `cache`, if given, is
-  /// where saveLabels() and loadLabels() read and write (see setLabelCache()).
+  /// where the labels are saved and loaded, covering the edges and poses the roadmap has now.
   /// @throws Error(InvalidArgument) if roadmap is null or its graph has no home vertex.
   ArmSpace(std::shared_ptr<const arm::ArmWorld> armWorld, std::unique_ptr<arm::ArmRoadmap> roadmap,
            arm::ArmRoadmapOptions options, std::optional<arm::RoadmapCache> cache = std::nullopt);
@@ -169,26 +165,13 @@ class ArmSpace final : public ManipulationSpace {
   const roadmap::LabeledGraph& graph() const { return roadmap_->graph; }
   arm::ArmLabels& labels() { return *labels_; }
   const arm::ArmRoadmapOptions& roadmapOptions() const { return options_; }
-  /// The edges and poses the label cache covers: those the space had when it was made or at the
-  /// last setLabelCache() (problem poses added later are not cached).
+  /// The edges and poses the label cache covers: those the space had once load() added the
+  /// options' poses (problem poses added later are cached in a file of their own).
   std::size_t baseEdgeCount() const { return baseEdges_; }
   PoseId basePoseCount() const { return basePoses_; }
-  /// Makes `cache` the label cache, covering the edges and poses the space has now (poses added
-  /// to the environment, e.g. a benchmark's goals, then belong to it; the cache's key must say
-  /// so: arm::RoadmapCache::labelsKey()).
-  void setLabelCache(std::optional<arm::RoadmapCache> cache);
 
   const ArmSpaceInfo& info() const { return info_; }
 
-  /// Computes the labels of every edge in transit mode and, if `transfer`, in every transfer mode,
-  /// on the roadmap options' threads. Returns the number of (edge, mode) entries computed.
-  std::size_t precomputeLabels(bool transfer, const arm::ProgressLog& log = nullptr);
-  /// Writes the labels computed so far (for the edges and poses the label cache covers) to it.
-  /// Returns the number of entries written; 0 without a cache or when the cache file cannot be
-  /// written (warned once: the cache is an optimisation).
-  std::size_t saveLabels() const;
-  /// Loads the labels saved in the cache. Returns the number of entries loaded.
-  std::size_t loadLabels();
   /// True iff the environment's labels (the edges and poses the label cache covers) are known
   /// in every mode its own poses use: loaded from the cache or computed. (A mode only added
   /// poses use, a grasp class the environment's poses lack, is left to prepareLabels().)
@@ -249,6 +232,16 @@ class ArmSpace final : public ManipulationSpace {
   }
 
  private:
+  /// Makes `cache` the label cache, covering the edges and poses the space has now (poses added
+  /// to the environment, e.g. a benchmark's goals, then belong to it; the cache's key must say
+  /// so: arm::RoadmapCache::labelsKey()).
+  void setLabelCache(std::optional<arm::RoadmapCache> cache);
+  /// Writes the labels computed so far (for the edges and poses the label cache covers) to it.
+  /// Returns the number of entries written; 0 without a cache or when the cache file cannot be
+  /// written (warned once: the cache is an optimisation).
+  std::size_t saveLabels() const;
+  /// Loads the labels saved in the cache. Returns the number of entries loaded.
+  std::size_t loadLabels();
   void checkPose(PoseId pose, const char* where) const;
   /// The labelling of prepareLabels() for `policy` (not Automatic), without the lazy bound.
   PreparedLabels labelPoses(LabelPolicy policy, const arm::ProgressLog& log);
