@@ -28,47 +28,45 @@ std::string location(const std::string& text, std::size_t offset) {
   return "line " + std::to_string(line) + " column " + std::to_string(column);
 }
 
-/// Tracks the path of the value being parsed, to detect and name duplicate keys, and bounds the
-/// nesting depth (kMaxJsonDepth) before the parser builds anything deeper.
-class DuplicateKeyCheck {
+/// A first, linear pass over the text: names duplicate keys by their path and bounds the nesting
+/// depth (kMaxJsonDepth) before anything is built. (nlohmann's callback parser, which could do
+/// both while building, rescans the enclosing array whenever an object in it closes: quadratic in
+/// the objects of an array.) Syntax errors and number overflows are rethrown as the parser made
+/// them.
+class StructureCheck final : public nlohmann::json::json_sax_t {
  public:
-  explicit DuplicateKeyCheck(const std::string& source) : source_(source) {}
+  explicit StructureCheck(const std::string& source) : source_(source) {}
 
-  bool operator()(int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-    using Event = nlohmann::json::parse_event_t;
-    if (depth > kMaxJsonDepth)
+  bool null() override { return valueDone(); }
+  bool boolean(bool) override { return valueDone(); }
+  bool number_integer(number_integer_t) override { return valueDone(); }
+  bool number_unsigned(number_unsigned_t) override { return valueDone(); }
+  bool number_float(number_float_t, const string_t&) override { return valueDone(); }
+  bool string(string_t&) override { return valueDone(); }
+  bool binary(binary_t&) override { return valueDone(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+
+  bool key(string_t& name) override {
+    Frame& top = frames_.back();
+    top.key = name;
+    if (!top.keys.insert(top.key).second) {
+      std::string path = currentPath();
       throw Error(ErrorKind::Parse, source_,
-                  "objects and arrays nested more than " + std::to_string(kMaxJsonDepth) +
-                      " deep (no file of this project needs more than a few levels)");
-    switch (event) {
-      case Event::object_start:
-        frames_.push_back(Frame{false, 0, {}, {}});
-        break;
-      case Event::array_start:
-        frames_.push_back(Frame{true, 0, {}, {}});
-        break;
-      case Event::key: {
-        Frame& top = frames_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second) {
-          std::string path = currentPath();
-          throw Error(ErrorKind::Parse, source_,
-                      "duplicate key '" + top.key + "'" +
-                          (frames_.size() > 1 ? " in " + path.substr(0, path.rfind('.')) : "") +
-                          " (each key may appear once per object)");
-        }
-        break;
-      }
-      case Event::object_end:
-      case Event::array_end:
-        frames_.pop_back();
-        valueDone();
-        break;
-      case Event::value:
-        valueDone();
-        break;
+                  "duplicate key '" + top.key + "'" +
+                      (frames_.size() > 1 ? " in " + path.substr(0, path.rfind('.')) : "") +
+                      " (each key may appear once per object)");
     }
     return true;
+  }
+
+  bool parse_error(std::size_t, const std::string&,
+                   const nlohmann::detail::exception& error) override {
+    if (const auto* syntax = dynamic_cast<const nlohmann::json::parse_error*>(&error)) throw *syntax;
+    if (const auto* range = dynamic_cast<const nlohmann::json::out_of_range*>(&error)) throw *range;
+    throw Error(ErrorKind::Parse, source_, error.what());
   }
 
  private:
@@ -79,8 +77,23 @@ class DuplicateKeyCheck {
     std::string key;
   };
 
-  void valueDone() {
+  bool open(bool array) {
+    if (frames_.size() >= static_cast<std::size_t>(kMaxJsonDepth))
+      throw Error(ErrorKind::Parse, source_,
+                  "objects and arrays nested more than " + std::to_string(kMaxJsonDepth) +
+                      " deep (no file of this project needs more than a few levels)");
+    frames_.push_back(Frame{array, 0, {}, {}});
+    return true;
+  }
+
+  bool close() {
+    frames_.pop_back();
+    return valueDone();
+  }
+
+  bool valueDone() {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
   }
 
   std::string currentPath() const {
@@ -119,7 +132,9 @@ nlohmann::json parseJson(const std::string& text, const std::string& source) {
     throw Error(ErrorKind::Parse, source,
                 location(text, nul) + ": a NUL byte (a JSON file holds text only)");
   try {
-    return nlohmann::json::parse(text, DuplicateKeyCheck(source));
+    StructureCheck check(source);
+    nlohmann::json::sax_parse(text, &check);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     // e.byte is the 1-based position of the last character read.
     const std::size_t last = e.byte > 0 ? std::min<std::size_t>(e.byte - 1, text.size()) : 0;

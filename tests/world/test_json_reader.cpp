@@ -156,6 +156,21 @@ TEST(JsonReader, NestingBeyondTheDepthBoundIsRefusedBeforeItIsBuilt) {
   EXPECT_TRUE(parseJson(atBound, "ok.json").is_array());
 }
 
+TEST(ParseJson, ADuplicateKeyIsNamedByItsPathAmongManyObjects) {
+  // 200 000 objects in one array: the check runs as a pass of its own, linear in the text
+  // (nlohmann's callback parser rescans the array at every closed object).
+  std::string text = R"({"runs": [)";
+  for (int i = 0; i < 200'000; ++i) text += R"({"k": 1},)";
+  text += R"({"k": 1, "k": 2}]})";
+  const Error e = errorOf([&] { parseJson(text, "many.json"); });
+  EXPECT_EQ(e.kind(), ErrorKind::Parse);
+  EXPECT_TRUE(contains(e.what(), "many.json: duplicate key 'k' in runs[200000]")) << e.what();
+  text.replace(text.rfind(R"("k": 2)"), 6, R"("j": 2)");
+  const nlohmann::json parsed = parseJson(text, "many.json");
+  EXPECT_EQ(parsed.at("runs").size(), 200'001u);
+  EXPECT_EQ(parsed.at("runs").back().at("j"), 2);
+}
+
 // The parser stops at a NUL byte as at the end of its input; what follows must not be ignored.
 TEST(ParseJson, ANulByteIsAParseErrorWithItsLocation) {
   const std::string text = std::string("{\"a\": 1}\n") + '\0' + "{\"b\": 2}";
