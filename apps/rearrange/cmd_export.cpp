@@ -44,6 +44,7 @@ int run(const ExportOptions& o) {
   checkOutputFile(o.out);
   checkOutputIsNoInput("--out", o.out, {o.problem, o.plan});
   const world::Problem problem = world::Problem::load(o.problem);
+  checkOutputIsNoInput("--out", o.out, sceneInputFiles(*problem.scene));
   const world::PlanFile file = world::readPlan(o.plan);
   const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(problem.scene->source);
   const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),

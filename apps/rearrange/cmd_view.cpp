@@ -27,6 +27,7 @@
 #include "rearrange/viz/viewer_page.hpp"
 #include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
+#include "rearrange/world/problem.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -41,13 +42,6 @@ struct ViewOptions {
   double accelerationScale = 1.0;
 };
 
-/// True iff the JSON file at `path` is a problem (it has "objects"); a scene otherwise. A file
-/// that is not JSON is left to the loaders, whose messages say what is wrong.
-bool isProblemFile(const std::string& path) {
-  const nlohmann::json j = nlohmann::json::parse(readTextFile(path), nullptr, false);
-  return j.is_object() && j.contains("objects");
-}
-
 std::string titleOf(const std::string& path) {
   return std::filesystem::path(path).filename().string();
 }
@@ -57,7 +51,11 @@ int run(const ViewOptions& o) {
   checkOutputFile(o.out);
   checkOutputIsNoInput("--out", o.out, {o.input.problem, o.plan});
   const std::string& input = o.input.problem;
-  const bool problemMode = isProblemFile(input);
+  const bool problemMode = world::Problem::isProblemFile(input);
+  // Nor a file the scene reads (its robot files, its meshes): found before the environment.
+  checkOutputIsNoInput("--out", o.out,
+                       sceneInputFiles(problemMode ? *world::Problem::load(input).scene
+                                                   : world::Scene::load(input)));
   if (!problemMode && !o.plan.empty())
     throw Error(ErrorKind::InvalidArgument, o.plan, "a plan needs a problem file, not a scene");
   if (!problemMode && o.explain)

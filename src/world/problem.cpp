@@ -55,6 +55,11 @@ double canonical(double v) {
 
 Problem Problem::load(const std::string& path) { return parse(readTextFile(path), path); }
 
+bool Problem::isProblemFile(const std::string& path) {
+  const nlohmann::json document = readJsonFile(path);
+  return document.is_object() && document.contains("objects");
+}
+
 Problem Problem::parse(const std::string& text, const std::string& path) {
   const nlohmann::json document = parseJson(text, path);
   const JsonReader root(document, path);

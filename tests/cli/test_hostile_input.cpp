@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -133,6 +134,11 @@ class HostileInput : public ::testing::Test {
     fs::copy_file(kData + "/robots/sda10f.planning.json", d + "/sda10f.planning.json");
     editScene("deep_urdf_scene.json",
               [&](nlohmann::json& s) { s["robot"]["urdf"] = d + "/deep.urdf"; });
+    fs::copy_file(kData + "/meshes/bowl.obj", d + "/bowl.obj");
+    editScene("own_files_scene.json", [&](nlohmann::json& s) {
+      s["robot"]["urdf"] = d + "/sda10f.urdf";
+      s["static_obstacles"][1]["shape"]["file"] = d + "/bowl.obj";
+    });
   }
 
   void editScene(const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
@@ -356,6 +362,25 @@ const std::vector<HostileCase>& table() {
       {"solve onto the scene its problem names",
        solve({"--out", "{dir}/own_scene.json"}, "{dir}/own_scene_problem.json"),
        {"--out", "'{dir}/own_scene.json' is the input file '{dir}/own_scene.json'"}},
+      // export and view read the problem's scene too (they replaced it, its URDF, its meshes).
+      {"export onto the scene its problem names",
+       {"export", "{dir}/own_files_problem.json", "{dir}/plan.json", "--out",
+        "{dir}/own_files_scene.json"},
+       {"--out", "'{dir}/own_files_scene.json' is the input file '{dir}/own_files_scene.json'"}},
+      {"export onto the scene's URDF",
+       {"export", "{dir}/own_files_problem.json", "{dir}/plan.json", "--format", "csv", "--out",
+        "{dir}/sda10f.urdf"},
+       {"--out", "is the input file '{dir}/sda10f.urdf'"}},
+      {"view onto a mesh of the problem's scene",
+       {"view", "{dir}/own_files_problem.json", "{dir}/plan.json", "--out", "{dir}/bowl.obj"},
+       {"--out", "is the input file '{dir}/bowl.obj'"}},
+      {"view onto the problem's scene",
+       {"view", "{dir}/own_files_problem.json", "--out", "{dir}/own_files_scene.json"},
+       {"--out", "is the input file '{dir}/own_files_scene.json'"}},
+      {"view of a scene onto its URDF",
+       {"view", "{dir}/own_files_scene.json", "--out", "{dir}/sda10f.urdf", "--cache-dir",
+        "{dir}/cache"},
+       {"--out", "is the input file '{dir}/sda10f.urdf'"}},
       {"robot --write-srdf onto the planning file's URDF",
        {"robot", "{dir}/sda10f.planning.json", "--write-srdf", "{dir}/sda10f.urdf"},
        {"--write-srdf", "is the input file '{dir}/sda10f.urdf'"}},
@@ -444,6 +469,8 @@ TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
   std::ofstream(dir_.file("no_urdf_problem.json")) << problem.dump(1);
   problem["scene"] = dir_.file("own_scene.json");
   std::ofstream(dir_.file("own_scene_problem.json")) << problem.dump(1);
+  problem["scene"] = dir_.file("own_files_scene.json");
+  std::ofstream(dir_.file("own_files_problem.json")) << problem.dump(1);
   for (const HostileCase& row : table()) expectRefused(row);
 }
 
@@ -700,9 +727,9 @@ TEST_F(HostileInput, AnObjectInsideAClosedMeshObstacleIsRefusedAndItsEmptyPlanIn
                  {"{dir}/inside.json", "objects[0].start", "static obstacle 'crate'"}});
 }
 
-/// Starts the CLI with `argv` (stderr to /dev/null), sends it `signal` after `seconds`, and
-/// returns its exit code (128 + a signal that killed it).
-int interruptedExitCode(const std::vector<std::string>& argv, double seconds, int signal) {
+/// Starts the CLI with `argv` (stdout and stderr to /dev/null) in a process group of its own, as
+/// a shell starts a job (its pid is the group's id), and returns its pid.
+pid_t startCli(const std::vector<std::string>& argv) {
   std::vector<std::string> full = {REARRANGE_CLI};
   full.insert(full.end(), argv.begin(), argv.end());
   std::vector<char*> args;
@@ -712,14 +739,48 @@ int interruptedExitCode(const std::vector<std::string>& argv, double seconds, in
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
   pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ), 0);
+  EXPECT_EQ(posix_spawn(&pid, args[0], &actions, &attributes, args.data(), environ), 0);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  ::kill(pid, signal);
+  return pid;
+}
+
+/// Waits for `pid` to end: its exit code, or 128 + the signal that killed it.
+int exitCodeOf(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// Starts the CLI with `argv`, sends it `signal` after `seconds`, and returns its exit code.
+int interruptedExitCode(const std::vector<std::string>& argv, double seconds, int signal) {
+  const pid_t pid = startCli(argv);
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  ::kill(pid, signal);
+  return exitCodeOf(pid);
+}
+
+TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
+  // Before: `view` told a problem from a scene with a parse of no depth bound, which built the
+  // whole document (20 M nested arrays: over a gigabyte) before the bounded reader refused it.
+  const int depth = 20'000'000;
+  std::ofstream(dir_.file("deep.json")) << std::string(depth, '[') << std::string(depth, ']');
+  const std::string deep = dir_.file("deep.json"), page = dir_.file("page.html");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const rlimit memory = {rlim_t{1} << 30, rlim_t{1} << 30};  // 1 GiB
+    ::setrlimit(RLIMIT_AS, &memory);
+    ::execl(REARRANGE_CLI, REARRANGE_CLI, "view", deep.c_str(), "--out", page.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  EXPECT_EQ(exitCodeOf(pid), 2) << "not refused within 1 GiB";
+  EXPECT_FALSE(fs::exists(page));
 }
 
 TEST_F(HostileInput, AnInterruptedBenchWritesTheRunsItFinished) {

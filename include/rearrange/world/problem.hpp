@@ -60,6 +60,10 @@ struct Problem {
   /// messages and the scene is resolved against its directory (the file itself is not read).
   /// @throws Error as load(), except Io for the problem file itself.
   static Problem parse(const std::string& text, const std::string& source);
+  /// True iff the JSON file at `path` is a problem file (its root has "objects"), false for
+  /// another JSON document (a scene). Read within the bounds every JSON file is read within.
+  /// @throws Error(Io) when the file cannot be read, Error(Parse) when it is not such JSON.
+  static bool isProblemFile(const std::string& path);
 
   /// Writes the problem atomically to `path`, its scene referenced relative to `path`.
   /// @throws Error(Io, path, ...) when the file cannot be written; Error(InvalidArgument) if
