@@ -783,6 +783,20 @@ TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
   EXPECT_FALSE(fs::exists(page));
 }
 
+TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
+  // Before: U+009B (the 8-bit CSI, bytes C2 9B) in a file name reached the terminal raw in the
+  // JSON line, which escaped only C0 controls.
+  const std::string csi = "\xc2\x9b";
+  const std::string plan = dir_.file("plan-" + csi + "31mRED.json");
+  fs::copy_file(kPlan, plan);
+  const CliRun r = runCli({"validate", kProblem, plan});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(contains(r.out, csi)) << r.out;
+  const std::string line = r.out.substr(r.out.rfind('{'));
+  EXPECT_TRUE(contains(line, "plan-\\u009b31mRED.json")) << line;
+  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+}
+
 TEST_F(HostileInput, AnInterruptedBenchWritesTheRunsItFinished) {
   // Before: SIGINT or SIGTERM ended bench at once, and every run it had finished was lost.
   for (const auto& [jobs, signal] : {std::pair{"1", SIGINT}, std::pair{"2", SIGTERM}}) {

@@ -107,6 +107,26 @@ inline std::string utf8Escaped(const std::string& text) {
   return out;
 }
 
+/// `utf8` (valid UTF-8) with each C1 control character (U+0080 to U+009F, the bytes C2 80 to
+/// C2 9F; U+009B is the 8-bit CSI, which starts an escape sequence) written as "\u00NN". The
+/// escape is JSON's too, so JSON text stays valid and means the same.
+inline std::string c1Escaped(const std::string& utf8) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  out.reserve(utf8.size());
+  for (std::size_t i = 0; i < utf8.size(); ++i) {
+    const auto c = static_cast<unsigned char>(utf8[i]);
+    const auto next = i + 1 < utf8.size() ? static_cast<unsigned char>(utf8[i + 1]) : 0u;
+    if (c == 0xc2 && next >= 0x80 && next <= 0x9f) {
+      out += {'\\', 'u', '0', '0', digits[next >> 4], digits[next & 15]};
+      ++i;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out;
+}
+
 /// `text` safe to print on a terminal: control characters (C0, DEL and C1, which move the
 /// cursor, start escape sequences or break lines) are written as escapes ("\n", "\t", "\r",
 /// "\x1b", "\u0085"), and so is each byte that is not valid UTF-8 (a lone 0x9b is the 8-bit
@@ -117,8 +137,8 @@ inline std::string printable(const std::string& text) {
   const std::string valid = utf8Escaped(text);
   std::string out;
   out.reserve(valid.size());
-  for (std::size_t i = 0; i < valid.size(); ++i) {
-    const auto c = static_cast<unsigned char>(valid[i]);
+  for (const char byte : valid) {
+    const auto c = static_cast<unsigned char>(byte);
     if (c == '\n') {
       out += "\\n";
     } else if (c == '\t') {
@@ -127,15 +147,11 @@ inline std::string printable(const std::string& text) {
       out += "\\r";
     } else if (c < 0x20 || c == 0x7f) {
       out += {'\\', 'x', digits[c >> 4], digits[c & 15]};
-    } else if (c == 0xc2 && i + 1 < valid.size() &&
-               static_cast<unsigned char>(valid[i + 1]) <= 0x9f) {
-      const auto d = static_cast<unsigned char>(valid[++i]);
-      out += {'\\', 'u', '0', '0', digits[d >> 4], digits[d & 15]};
     } else {
-      out += static_cast<char>(c);
+      out += byte;
     }
   }
-  return out;
+  return c1Escaped(out);
 }
 
 /// Bad input. what() reads "<source>: <reason>"; source is a file path or an argument name.
