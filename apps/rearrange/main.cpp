@@ -78,7 +78,7 @@ void refuseEmptyValues(CLI::App& app) {
 }  // namespace rearrange::cli
 
 int main(int argc, char** argv) {
-  rearrange::cli::dieWithParent();
+  if (!rearrange::cli::tieToParent()) return 2;
   rearrange::cli::PrintableStreambuf out(std::cout.rdbuf()), err(std::cerr.rdbuf());
   std::cout.rdbuf(&out);
   std::cerr.rdbuf(&err);

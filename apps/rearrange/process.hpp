@@ -15,6 +15,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -30,19 +31,27 @@ enum class ChildStdout { Inherit, ToStderr, Discard };
 /// Whether a child (this CLI) is to die with the process that started it.
 enum class Tie { None, ToParent };
 
-/// The environment variable that tells a tied child its parent's pid (dieWithParent()).
+/// The environment variable that tells a tied child its parent's pid (tieToParent()).
 constexpr const char* kParentVariable = "REARRANGE_PARENT_PID";
 
 /// Called first by the CLI: in a child started with Tie::ToParent, asks the kernel for SIGKILL
-/// when the parent ends (PR_SET_PDEATHSIG: a parent killed by SIGKILL included), and ends at
-/// once if the parent ended before the request was made. SIGKILL, not SIGTERM: a shard stops
-/// gracefully on SIGTERM (after its current run, writing its reports), which only a parent still
-/// there to gather them asks for.
-inline void dieWithParent() {
+/// when the parent ends (PR_SET_PDEATHSIG: a parent killed by SIGKILL included). SIGKILL, not
+/// SIGTERM: a shard stops gracefully on SIGTERM (after its current run, writing its reports),
+/// which only a parent still there to gather them asks for. When the variable names another
+/// process than the parent, either the parent ended before the request was made or the variable
+/// was inherited from elsewhere (a copied environment): the command is not run, and says why.
+/// @returns false (the message printed) in that case: the CLI exits 2.
+inline bool tieToParent() {
   const char* parent = std::getenv(kParentVariable);
-  if (!parent) return;
+  if (!parent) return true;
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (std::to_string(::getppid()) != parent) std::raise(SIGKILL);
+  const std::string actual = std::to_string(::getppid());
+  if (actual == parent) return true;
+  std::cerr << "error: " << kParentVariable << "=" << printable(parent)
+            << " names a process that is not this one's parent (" << actual
+            << "): the variable ties a `bench --jobs` shard to the bench that started it, which "
+               "has ended or is not this one's parent; unset it to run the command\n";
+  return false;
 }
 
 /// Starts `argv[0]` (an absolute path, or a name searched in PATH) with the arguments `argv`

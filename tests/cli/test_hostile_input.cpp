@@ -783,6 +783,16 @@ TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
   EXPECT_FALSE(fs::exists(page));
 }
 
+TEST_F(HostileInput, AParentPidThatIsNotTheParentIsRefusedAndSaysSo) {
+  // Before: REARRANGE_PARENT_PID (the tie of a shard to its bench) naming another process than
+  // the parent killed any command at once and silently (SIGKILL).
+  ::setenv("REARRANGE_PARENT_PID", "1", 1);
+  expectRefused({"a parent pid that is not the parent's",
+                 {"version"},
+                 {"REARRANGE_PARENT_PID=1", "not this one's parent", "unset it"}});
+  ::unsetenv("REARRANGE_PARENT_PID");
+}
+
 TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
   // Before: U+009B (the 8-bit CSI, bytes C2 9B) in a file name reached the terminal raw in the
   // JSON line, which escaped only C0 controls.
