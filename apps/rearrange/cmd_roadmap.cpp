@@ -30,9 +30,16 @@ struct RoadmapCommandOptions {
 };
 
 int run(const RoadmapCommandOptions& o) {
-  // The cache is what this command makes: a directory it cannot write is refused up front.
-  if (!o.noCache)
-    checkOutputDirectory(o.cacheDir.empty() ? arm::RoadmapCache::defaultDirectory() : o.cacheDir);
+  // The cache is what this command makes: a directory it cannot write, or would not use (where
+  // other commands warn and go on), is refused up front.
+  if (!o.noCache) {
+    const std::string directory =
+        o.cacheDir.empty() ? arm::RoadmapCache::defaultDirectory() : o.cacheDir;
+    checkOutputDirectory(directory);
+    const std::string why = arm::RoadmapCache::distrust(directory);
+    if (!why.empty())
+      throw Error(ErrorKind::Io, directory, "cannot use the cache directory: " + why);
+  }
   ArmSpaceOptions options;
   options.useCache = !o.noCache;
   options.cacheDirectory = o.cacheDir;

@@ -182,27 +182,30 @@ void RoadmapCache::reject(const std::string& path, const std::string& why,
   report("cache: rejecting " + path + " (" + why + "); " + instead);
 }
 
-bool RoadmapCache::trusted() const {
-  std::string why;
+std::string RoadmapCache::distrust(const std::string& directory) {
   struct stat st {};
   try {
     // A path that can never be made (a dangling link, a file on the way) is said before the
     // build rather than when its result is saved.
-    checkDirectoryPath(directory_);
-    // A directory that does not exist yet is made by the first save, for this user alone.
-    if (::stat(directory_.c_str(), &st) != 0) return true;
-    if (st.st_uid != ::geteuid()) {
-      why = "it is owned by another user (uid " + std::to_string(st.st_uid) + ")";
-    } else if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
-      std::ostringstream mode;
-      mode << std::oct << std::setw(4) << std::setfill('0') << (st.st_mode & 07777);
-      why = "others can write into it (mode " + mode.str() + "; chmod go-w to use it)";
-    } else {
-      return true;
-    }
+    checkDirectoryPath(directory);
   } catch (const Error& e) {
-    why = e.reason();
+    return e.reason();
   }
+  // A directory that does not exist yet is made by the first save, for this user alone.
+  if (::stat(directory.c_str(), &st) != 0) return "";
+  if (st.st_uid != ::geteuid())
+    return "it is owned by another user (uid " + std::to_string(st.st_uid) + ")";
+  if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
+    std::ostringstream mode;
+    mode << std::oct << std::setw(4) << std::setfill('0') << (st.st_mode & 07777);
+    return "others can write into it (mode " + mode.str() + "; chmod go-w to use it)";
+  }
+  return "";
+}
+
+bool RoadmapCache::trusted() const {
+  const std::string why = distrust(directory_);
+  if (why.empty()) return true;
   static std::mutex mutex;
   static std::set<std::string> warned;  // once per directory and process
   const std::lock_guard<std::mutex> lock(mutex);

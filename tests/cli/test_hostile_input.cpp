@@ -783,6 +783,17 @@ TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
   EXPECT_FALSE(fs::exists(page));
 }
 
+TEST_F(HostileInput, RoadmapRefusesACacheDirectoryItWouldNotUse) {
+  // Before: the roadmap was built, a warning said it was not saved, and the command exited 0
+  // naming a cache file it never wrote.
+  fs::create_directories(dir_.file("shared"));
+  fs::permissions(dir_.file("shared"), fs::perms::all);
+  expectRefused({"roadmap into a cache directory others can write",
+                 {"roadmap", kData + "/scenes/tabletop.json", "--vertices", "50", "--cache-dir",
+                  "{dir}/shared"},
+                 {"{dir}/shared: cannot use the cache directory", "others can write into it"}});
+}
+
 TEST_F(HostileInput, AParentPidThatIsNotTheParentIsRefusedAndSaysSo) {
   // Before: REARRANGE_PARENT_PID (the tie of a shard to its bench) naming another process than
   // the parent killed any command at once and silently (SIGKILL).

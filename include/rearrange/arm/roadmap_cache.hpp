@@ -57,6 +57,10 @@ class RoadmapCache {
 
   /// $XDG_CACHE_HOME/rearrange, else $HOME/.cache/rearrange, else ./.rearrange-cache.
   static std::string defaultDirectory();
+  /// Why the cache does not use `directory` (see the file comment): it is owned by another user,
+  /// others can write into it, or its path can never be made; empty if it is this user's alone
+  /// or does not exist yet.
+  static std::string distrust(const std::string& directory);
   /// The environment key of `armWorld` built with `options` (see the file comment).
   /// @throws Error(Io) if one of the files cannot be read.
   static std::uint64_t environmentKey(const arm::ArmWorld& armWorld,
@@ -112,8 +116,7 @@ class RoadmapCache {
  private:
   /// The payload of the file at `path` if its header is valid for `magic`, else empty (reported).
   bool readPayload(const std::string& path, const char* magic, std::string& payload) const;
-  /// False (warned once per directory and process) if the directory is owned by another user or
-  /// writable by others; true if it is this user's alone or does not exist yet.
+  /// False (warned once per directory and process) if distrust() gives a reason.
   bool trusted() const;
   /// False (warned once per process) if the file cannot be written.
   bool writeFile(const std::string& path, const char* magic, const std::string& payload) const;
