@@ -3,8 +3,9 @@
 
 Usage: plot_bench.py DIR   (reads DIR/runs.csv, writes DIR/<env>_{success,time,moves}.{png,pdf})
 
-Each figure is written as the CLI writes its files: to a temporary sibling, then renamed over a
-regular file or a new path; a FIFO, a device or a directory there is refused, never replaced.
+Each figure is written as the CLI writes its reports: to a temporary sibling, then renamed over a
+regular file, a symbolic link (the link itself) or a new path; a FIFO, a device or a directory
+there is refused, never replaced.
 
 Per environment and method (and MCR strategy) against the number of objects k:
   success  the success ratio with its 95 % Wilson score interval;
@@ -55,16 +56,16 @@ FALLBACK_LINESTYLES = [(0, (4, 2, 1, 2, 1, 2)), (0, (6, 3)), (0, (2, 2))]
 
 def save_figure(fig, path, extension):
     """Saves fig to path through a temporary sibling renamed over it: a reader never sees half a
-    figure. A symbolic link to a file is written through; a link to nothing is replaced."""
-    target = os.path.realpath(path) if os.path.exists(path) else path
-    if os.path.exists(target) and not os.path.isfile(target):
+    figure. A symbolic link there is replaced, never written through: the folder was named, not
+    a link someone put in it."""
+    if not os.path.islink(path) and os.path.exists(path) and not os.path.isfile(path):
         raise OSError(f"{path}: not a regular file (a FIFO, a device or a directory); "
                       "refusing to replace it")
-    directory, name = os.path.split(target)
+    directory, name = os.path.split(path)
     temporary = os.path.join(directory, f".{name}.tmp-{os.getpid()}-0")
     try:
         fig.savefig(temporary, format=extension, dpi=120, bbox_inches="tight")
-        os.replace(temporary, target)
+        os.replace(temporary, path)
     except BaseException:
         if os.path.lexists(temporary):
             os.unlink(temporary)

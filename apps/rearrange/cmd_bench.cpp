@@ -3,12 +3,10 @@
 // in the output folder. `--jobs J` runs J shard processes and merges them; `bench merge` combines
 // shard folders made by hand (`--shard I/N` on several machines).
 
-#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -19,6 +17,7 @@
 #include <optional>
 #include <sstream>
 
+#include "bench_shards.hpp"
 #include "command.hpp"
 #include "numeric_options.hpp"
 #include "output_check.hpp"
@@ -65,29 +64,6 @@ struct BenchOptions {
   bool allowMixed = false;
 };
 
-// Set by SIGINT or SIGTERM (or by a failure after the runs began): no further run starts, and the
-// reports of the finished runs are written. The signal also goes on to the shard processes,
-// which stop the same way; a second signal ends the process at once (SA_RESETHAND).
-std::atomic<bool> stopRequested{false};
-volatile std::sig_atomic_t stopSignal = 0;
-std::array<pid_t, 64> shardPids{};  // --jobs is at most 64
-std::atomic<int> shardCount{0};
-
-extern "C" void onStopSignal(int signal) {
-  stopSignal = signal;
-  stopRequested = true;
-  for (int i = 0; i < shardCount; ++i) ::kill(shardPids[static_cast<std::size_t>(i)], SIGTERM);
-}
-
-void stopOnSignals() {
-  struct sigaction action {};
-  action.sa_handler = onStopSignal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESETHAND;
-  ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
-}
-
 // The stem of a cell's --view files, DIR/views/<env>_k<k>, and their suffixes.
 std::string viewStem(const std::string& dir, const std::string& env, int k) {
   return (fs::path(dir) / "views" / (env + "_k" + std::to_string(k))).string();
@@ -107,19 +83,22 @@ std::vector<std::string> plotFiles(const std::vector<std::pair<std::string, int>
   return files;
 }
 
+// A file can be written at `path` (checkOutputFile()); in a folder still to be made, which holds
+// no file yet, its name is checked all the same.
+void checkFileToWrite(const std::string& path, Links links) {
+  std::error_code ec;
+  fs::is_directory(fs::path(path).parent_path(), ec) ? checkOutputFile(path, links)
+                                                     : checkOutputName(path);
+}
+
 // The output folder can be made and every report in it written (a FIFO or a device where a report
 // goes, or a name too long, is refused now, not after the benchmark), with the view files and the
-// plots when they are asked for. A folder still to be made holds no file yet, but its reports'
-// names are checked all the same.
+// plots when they are asked for. A link where a report goes is replaced (Links::NoFollow).
 void checkReportFolder(const std::string& dir,
                        const std::vector<std::pair<std::string, int>>& cells, bool views = false,
                        bool plots = false) {
   checkOutputDirectory(dir);
-  const auto check = [](const std::string& path) {
-    std::error_code ec;
-    fs::is_directory(fs::path(path).parent_path(), ec) ? checkOutputFile(path)
-                                                       : checkOutputName(path);
-  };
+  const auto check = [](const std::string& path) { checkFileToWrite(path, Links::NoFollow); };
   for (const std::string& file : bench::reportFiles(cells)) check((fs::path(dir) / file).string());
   if (views)
     for (const auto& [env, k] : cells)
@@ -245,32 +224,6 @@ int finishOrStop(const std::string& dir, std::vector<RunRecord> records,
   return 128 + stopSignal;
 }
 
-// Runs `jobs` copies of this command, each on one shard, and waits for them.
-// A shard killed by a signal counts as exit code 4 (an internal failure).
-int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::string& out) {
-  // This very executable, even if its file was replaced (rebuilt) since it started.
-  const std::string self = "/proc/self/exe";
-  std::vector<pid_t> children;
-  for (int i = 0; i < jobs; ++i) {
-    std::vector<std::string> args = baseArgs;
-    args.front() = self;
-    args.insert(args.end(),
-                {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
-                 (fs::path(out) / "shards" / std::to_string(i)).string(), "--no-plots"});
-    children.push_back(startProcess(args, ChildStdout::Discard, Tie::ToParent));
-    shardPids[static_cast<std::size_t>(i)] = children.back();
-    shardCount = i + 1;
-  }
-  if (stopRequested)  // a signal that came before the last shard started
-    for (pid_t pid : children) ::kill(pid, SIGTERM);
-  int worst = 0;
-  for (pid_t pid : children) {
-    const int code = waitForProcess(pid);
-    worst = std::max(worst, code > 4 ? 4 : code);
-  }
-  return worst;
-}
-
 // --view: the first solved run of each (environment, k) cell this process runs keeps its
 // problem, plan and viewer page in DIR/views/<env>_k<k>.{problem.json,plan.json,html}. Only the
 // arm environments have a robot to draw.
@@ -280,10 +233,10 @@ void writeCellView(bench::Environment& env, const RunRecord& record, const Insta
   if (!arm) return;
   const std::string stem = viewStem(dir, record.env, record.objects);
   if (fs::exists(stem + ".html")) return;
-  fs::create_directories(fs::path(dir) / "views");
-  arm->writeProblem(instance, stem + ".problem.json");
+  makeFolderInside(fs::path(dir) / "views");
+  arm->problemOf(instance).save(stem + ".problem.json", Links::NoFollow);
   const world::Problem problem = world::Problem::load(stem + ".problem.json");
-  world::writePlan(stem + ".plan.json", plan, problem, arm->armSpace().posePool());
+  world::writePlan(stem + ".plan.json", plan, problem, arm->armSpace().posePool(), Links::NoFollow);
   const world::PlanFile file = world::readPlan(stem + ".plan.json");
   const trajectory::JointTrajectory timed =
       trajectory::makeTrajectory(arm->armSpace().armWorld(), problem, file);
@@ -293,24 +246,26 @@ void writeCellView(bench::Environment& env, const RunRecord& record, const Insta
   input.armWorld = &arm->armSpace().armWorld();
   input.problem = &problem;
   input.trajectory = &timed;
-  writeFileAtomically(stem + ".html", viz::viewerPage(viz::viewerData(input)));
+  writeFileAtomically(stem + ".html", viz::viewerPage(viz::viewerData(input)), Links::NoFollow);
 }
 
 // Gathers the shards' views into DIR/views: per cell, the files of the first shard that has its
-// page.
+// page, copied as every report is written (atomically; a link is neither read nor written
+// through).
 void gatherViews(const std::string& dir, int shards) {
   const fs::path out = fs::path(dir) / "views";
   for (int i = 0; i < shards; ++i) {
-    const fs::path views = fs::path(dir) / "shards" / std::to_string(i) / "views";
-    if (!fs::is_directory(views)) continue;
-    fs::create_directories(out);
+    const fs::path views = fs::path(shardFolder(dir, i)) / "views";
+    if (!fs::is_directory(fs::symlink_status(views))) continue;
+    makeFolderInside(out);
     for (const auto& entry : fs::directory_iterator(views)) {
       if (entry.path().extension() != ".html") continue;
       const std::string stem = entry.path().stem().string();
       if (fs::exists(out / (stem + ".html"))) continue;
       for (const char* suffix : kViewSuffixes)
-        fs::copy_file(views / (stem + suffix), out / (stem + suffix),
-                      fs::copy_options::overwrite_existing);
+        writeFileAtomically((out / (stem + suffix)).string(),
+                            readTextFile((views / (stem + suffix)).string(), Links::NoFollow),
+                            Links::NoFollow);
     }
   }
 }
@@ -369,7 +324,14 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (int k : requests[i].objectCounts) cells.emplace_back(envs[i], k);
     checkReportFolder(opt.out, cells, opt.view, !opt.noPlots);
+    if (opt.jobs > 1 && opt.shard.empty())
+      for (int i = 0; i < opt.jobs; ++i)
+        checkReportFolder(shardFolder(opt.out, i), cells, opt.view);
   }
+  if (!opt.emitProblems.empty())
+    for (std::size_t i = 0; i < envs.size(); ++i)
+      for (const std::string& file : bench::problemFiles(envs[i], requests[i]))
+        checkFileToWrite((fs::path(opt.emitProblems) / file).string(), Links::Follow);
   stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
     request.stop = [] { return stopRequested.load(); };
@@ -432,7 +394,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
                   "a shard process failed (exit " + std::to_string(code) + ")");
     std::vector<RunRecord> records;
     for (int i = 0; i < opt.jobs; ++i) {
-      const std::string shardDir = (fs::path(opt.out) / "shards" / std::to_string(i)).string();
+      const std::string shardDir = shardFolder(opt.out, i);
       if (stopRequested && !fs::exists(fs::path(shardDir) / "runs.json")) continue;
       auto part = readRuns(shardDir).records;
       records.insert(records.end(), part.begin(), part.end());

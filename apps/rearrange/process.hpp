@@ -2,7 +2,8 @@
 // Starting child processes. Every process the CLI starts goes through startProcess(): the
 // program and its arguments are an argument vector handed to posix_spawn, never a command line,
 // so no user-supplied string (an output folder, a file name) ever reaches a shell. A child
-// started tied to its parent (the `bench --jobs` shards) dies with it, however the parent ends.
+// started tied to its parent (the `bench --jobs` shards) dies with it, however the parent ends,
+// and gets signals from it alone.
 
 #include <spawn.h>
 #include <sys/prctl.h>
@@ -74,10 +75,21 @@ inline pid_t startProcess(const std::vector<std::string>& argv, ChildStdout out,
   if (out == ChildStdout::ToStderr) posix_spawn_file_actions_adddup2(&actions, 2, 1);
   if (out == ChildStdout::Discard)
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  // A tied child is signalled by its parent alone, in a process group of its own: a signal to
+  // the parent's group (Ctrl-C, `kill -- -PGID`, a service manager's stop) would otherwise reach
+  // it twice, once from the sender and once passed on by the parent.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  if (tie == Tie::ToParent) {
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
+  }
   pid_t pid = -1;
-  const int error = argv[0].find('/') == std::string::npos
-                        ? posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), env.data())
-                        : posix_spawn(&pid, args[0], &actions, nullptr, args.data(), env.data());
+  const int error =
+      argv[0].find('/') == std::string::npos
+          ? posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), env.data())
+          : posix_spawn(&pid, args[0], &actions, &attributes, args.data(), env.data());
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0)
     throw Error(ErrorKind::Io, argv[0],

@@ -236,7 +236,7 @@ std::optional<std::string> ArmBenchmarkEnvironment::validate(const Instance& ins
   return report.violation->message();
 }
 
-void ArmBenchmarkEnvironment::writeProblem(const Instance& instance, const std::string& path) {
+world::Problem ArmBenchmarkEnvironment::problemOf(const Instance& instance) const {
   world::Problem problem;
   problem.scene = space_->armWorld().scenePtr();
   const std::vector<std::string> names = objectNames(instance);
@@ -247,7 +247,11 @@ void ArmBenchmarkEnvironment::writeProblem(const Instance& instance, const std::
                                pool.X_WO(instance.goal[o])});
   }
   problem.validate();
-  problem.save(path);
+  return problem;
+}
+
+void ArmBenchmarkEnvironment::writeProblem(const Instance& instance, const std::string& path) {
+  problemOf(instance).save(path);
 }
 
 }  // namespace rearrange::bench

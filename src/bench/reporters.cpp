@@ -551,12 +551,15 @@ void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
     if (std::find(cells.begin(), cells.end(), std::make_pair(r.env, r.objects)) == cells.end())
       cells.emplace_back(r.env, r.objects);
   const std::vector<std::string> files = reportFiles(cells);
-  writeFileAtomically((base / files[0]).string(), runsToCsv(records));
-  writeFileAtomically((base / files[1]).string(), runsToJson(records, info.protocols));
-  writeFileAtomically((base / files[2]).string(), summaryMarkdown(records, info));
+  // The user named the folder, not a link someone put in it: a link is replaced, not followed.
+  const auto write = [&](const std::string& file, const std::string& contents) {
+    writeFileAtomically((base / file).string(), contents, Links::NoFollow);
+  };
+  write(files[0], runsToCsv(records));
+  write(files[1], runsToJson(records, info.protocols));
+  write(files[2], summaryMarkdown(records, info));
   for (std::size_t i = 0; i < cells.size(); ++i)
-    writeFileAtomically((base / files[3 + i]).string(),
-                        omplLog(cells[i].first, cells[i].second, records, info));
+    write(files[3 + i], omplLog(cells[i].first, cells[i].second, records, info));
 }
 
 std::string omplLogName(const std::string& env, int objects) {

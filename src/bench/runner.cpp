@@ -108,8 +108,8 @@ std::vector<RunRecord> runBenchmark(
         if (request.stop && request.stop()) return records;
         if (!haveInstance) {
           instance = env.makeInstance(k, seed);
-          reference = moveReference(
-              startConstraints(env.space(), instance, request.methodOptions.mcr));
+          reference =
+              moveReference(startConstraints(env.space(), instance, request.methodOptions.mcr));
           haveInstance = true;
         }
         RunRecord rec;
@@ -159,18 +159,25 @@ std::vector<RunRecord> runBenchmark(
   return records;
 }
 
+std::vector<std::string> problemFiles(const std::string& env, const BenchmarkRequest& request) {
+  std::vector<std::string> files;
+  for (int k : request.objectCounts)
+    for (int run = 0; run < request.runs; ++run)
+      files.push_back(env + "_k" + std::to_string(k) + "_run" + std::to_string(run) + ".json");
+  return files;
+}
+
 void emitProblems(Environment& env, const BenchmarkRequest& request, const std::string& dir) {
   checkRequest(env, request);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(ErrorKind::Io, dir, "cannot create directory: " + ec.message());
+  const std::vector<std::string> files = problemFiles(env.name(), request);
+  std::size_t file = 0;
   for (int k : request.objectCounts)
     for (int run = 0; run < request.runs; ++run) {
       const Instance instance = env.makeInstance(k, instanceSeed(request.seed, env.name(), k, run));
-      env.writeProblem(
-          instance, (std::filesystem::path(dir) / (env.name() + "_k" + std::to_string(k) + "_run" +
-                                                   std::to_string(run) + ".json"))
-                        .string());
+      env.writeProblem(instance, (std::filesystem::path(dir) / files[file++]).string());
     }
 }
 

@@ -43,7 +43,7 @@ PoseId readPlacement(const JsonReader& r, Eigen::Isometry3d& X_WO) {
 }  // namespace
 
 void writePlan(const std::string& path, const Plan& plan, const Problem& problem,
-               const PosePool& pool) {
+               const PosePool& pool, Links links) {
   const auto bad = [](std::size_t i, const std::string& why) {
     throw Error(ErrorKind::InvalidArgument, "plan", movePath(i) + ": " + why);
   };
@@ -89,7 +89,7 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
     text += (i == 0 ? "\n    " : ",\n    ") + move + "}";
   }
   text += "\n  ]\n}\n";
-  writeFileAtomically(path, text);
+  writeFileAtomically(path, text, links);
 }
 
 PlanFile readPlan(const std::string& path) { return parsePlan(readTextFile(path), path); }

@@ -213,7 +213,7 @@ Instance Problem::toInstance(PosePool& pool) const {
   return instance;
 }
 
-void Problem::save(const std::string& path) const {
+void Problem::save(const std::string& path, Links links) const {
   if (!scene || scene->source.empty())
     throw Error(ErrorKind::InvalidArgument, path,
                 "the problem's scene was not loaded from a file, so the problem cannot name it");
@@ -234,7 +234,7 @@ void Problem::save(const std::string& path) const {
     list.push_back(std::move(item));
   }
   document["objects"] = std::move(list);
-  writeFileAtomically(path, jsonText(document, 2) + "\n");
+  writeFileAtomically(path, jsonText(document, 2) + "\n", links);
 }
 
 }  // namespace rearrange::world

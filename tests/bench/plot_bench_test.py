@@ -131,6 +131,18 @@ def main():
         written = os.listdir(os.path.dirname(forged))
         assert written == ["inside"], f"env '../victim' wrote {written}"
 
+        # Before: a symbolic link where a figure goes was written through, replacing its target.
+        victim = os.path.join(out, "victim.txt")
+        with open(victim, "w") as f:
+            f.write("precious")
+        link = os.path.join(out, "planar_moves.png")
+        os.unlink(link)
+        os.symlink(victim, link)
+        subprocess.run([sys.executable, SCRIPT, out], check=True)
+        assert not os.path.islink(link) and os.path.getsize(link) > 0, "the link was kept"
+        with open(victim) as f:
+            assert f.read() == "precious", "the link's target was replaced"
+
         # Before: savefig opened the FIFO and blocked or failed half-way; figures went straight
         # to their final names.
         fifo = os.path.join(out, "planar_time.pdf")

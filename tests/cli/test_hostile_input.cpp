@@ -783,6 +783,24 @@ TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
   EXPECT_FALSE(fs::exists(page));
 }
 
+TEST_F(HostileInput, EmittedProblemFilesAreCheckedBeforeTheWork) {
+  // Before: the environment was built and run 0's problem written, then run 1's path, a
+  // directory, was refused: a late failure, and half the problems written.
+  fs::create_directories(dir_.file("problems/tabletop_k2_run1.json"));
+  expectRefused({"an emitted problem file that is a directory",
+                 bench({"--runs", "2", "--emit-problems", "{dir}/problems"}),
+                 {"{dir}/problems/tabletop_k2_run1.json", "it is a directory"}});
+}
+
+TEST_F(HostileInput, ShardFoldersAreCheckedBeforeTheWork) {
+  // Before: the environment was built, then each shard found that OUT/shards is a file.
+  fs::create_directories(dir_.file("out"));
+  std::ofstream(dir_.file("out/shards")) << "x";
+  expectRefused({"a file where the shard folders go",
+                 bench({"--jobs", "2"}),
+                 {"{dir}/out/shards/0", "'{dir}/out/shards' is a file"}});
+}
+
 TEST_F(HostileInput, RoadmapRefusesACacheDirectoryItWouldNotUse) {
   // Before: the roadmap was built, a warning said it was not saved, and the command exited 0
   // naming a cache file it never wrote.
@@ -816,6 +834,39 @@ TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
   const std::string line = r.out.substr(r.out.rfind('{'));
   EXPECT_TRUE(contains(line, "plan-\\u009b31mRED.json")) << line;
   EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+}
+
+TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
+  // Before: a report (summary.md of `bench merge`, runs.csv of `bench`, a view gathered from a
+  // shard) was renamed over the target of a link put in the --out folder, and the shards wrote
+  // into the folder a link at OUT/shards/0 named.
+  std::ofstream(dir_.file("victim.txt")) << "precious";
+  fs::create_directories(dir_.file("elsewhere"));
+  const auto plant = [&](const std::string& link, const std::string& target) {
+    fs::create_directories(fs::path(dir_.file(link)).parent_path());
+    fs::create_symlink(dir_.file(target), dir_.file(link));
+  };
+  plant("merged/summary.md", "victim.txt");
+  plant("out/runs.csv", "victim.txt");
+  plant("views/views/tabletop_k2.plan.json", "victim.txt");
+  plant("views/shards/0", "elsewhere");
+  const CliRun merge = runCli({"bench", "merge", runsFolder("a", {planarRun()}, someProtocol()),
+                               "--out", dir_.file("merged")});
+  EXPECT_EQ(merge.exitCode, 0) << merge.err;
+  const CliRun planar =
+      runCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1", "--methods", "fmrs",
+              "--work-limit", "1000", "--no-plots", "--out", dir_.file("out")});
+  EXPECT_EQ(planar.exitCode, 0) << planar.err;
+  const CliRun views =
+      runCli({"bench", "--env", "tabletop", "--objects", "2", "--runs", "1", "--methods", "fmrs",
+              "--vertices", "300", "--jobs", "2", "--view", "--no-plots", "--cache-dir",
+              sharedCliCacheDir(), "--out", dir_.file("views")});
+  EXPECT_EQ(views.exitCode, 0) << views.err;
+  EXPECT_EQ(readTextFile(dir_.file("victim.txt")), "precious");
+  EXPECT_TRUE(fs::is_empty(dir_.file("elsewhere")));
+  for (const char* written : {"merged/summary.md", "out/runs.csv",
+                              "views/views/tabletop_k2.plan.json", "views/shards/0/runs.json"})
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir_.file(written)))) << written;
 }
 
 TEST_F(HostileInput, AnInterruptedBenchWritesTheRunsItFinished) {
@@ -856,37 +907,87 @@ bool running(pid_t pid) {
   return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
 }
 
-TEST_F(HostileInput, BenchShardsDieWithTheirParent) {
-  // Before: `bench --jobs 2` killed (here by SIGKILL, which it cannot handle) left its shard
-  // processes running to the end of their runs.
-  const std::vector<std::string> argv = {REARRANGE_CLI, "bench",      "--env",         "planar",
-                                         "--objects",   "16",         "--runs",        "100000",
-                                         "--methods",   "birrt-fmrs", "--jobs",        "2",
-                                         "--no-plots",  "--out",      dir_.file("out")};
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t parent = -1;
-  ASSERT_EQ(posix_spawn(&parent, args[0], &actions, nullptr, args.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+/// The two shards of `bench`, once both have started (fewer if they did not within 10 s).
+std::vector<pid_t> shardsOf(pid_t bench) {
   std::vector<pid_t> shards;
   for (int i = 0; i < 200 && shards.size() < 2; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    shards = childrenOf(parent);
+    shards = childrenOf(bench);
   }
-  ::kill(parent, SIGKILL);
-  int status = 0;
-  ::waitpid(parent, &status, 0);
-  ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+  return shards;
+}
+
+/// Expects every one of `shards` to end within 5 s (their bench has ended); kills any left.
+void expectNoneOutlivesItsBench(const std::vector<pid_t>& shards) {
   for (pid_t shard : shards) {
     for (int i = 0; i < 100 && running(shard); ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     EXPECT_FALSE(running(shard)) << "shard " << shard << " outlived its parent";
     if (running(shard)) ::kill(shard, SIGKILL);
   }
+}
+
+/// `bench --jobs 2` of runs that never end on their own, into `out`.
+std::vector<std::string> endlessBench(const std::string& out) {
+  return {"bench", "--env",        "planar", "--objects", "2", "--runs",     "1000000", "--methods",
+          "fmrs",  "--work-limit", "1000",   "--jobs",    "2", "--no-plots", "--out",   out};
+}
+
+TEST_F(HostileInput, BenchShardsDieWithTheirParent) {
+  // Before: `bench --jobs 2` killed (here by SIGKILL, which it cannot handle) left its shard
+  // processes running to the end of their runs.
+  const pid_t parent =
+      startCli({"bench", "--env", "planar", "--objects", "16", "--runs", "100000", "--methods",
+                "birrt-fmrs", "--jobs", "2", "--no-plots", "--out", dir_.file("out")});
+  const std::vector<pid_t> shards = shardsOf(parent);
+  ::kill(parent, SIGKILL);
+  exitCodeOf(parent);
+  ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+  expectNoneOutlivesItsBench(shards);
+}
+
+TEST_F(HostileInput, AStopSignalToTheWholeProcessGroupStopsEachShardOnce) {
+  // Before: the shards were in the bench's process group, so SIGTERM to the group (a service
+  // manager's stop) reached each twice, from the sender and passed on by the bench; the second
+  // ended a shard before it wrote its runs, which the report then lacked.
+  for (const int signal : {SIGTERM, SIGINT}) {
+    const std::string out = dir_.file("out" + std::to_string(signal));
+    const pid_t bench = startCli(endlessBench(out));
+    const std::vector<pid_t> shards = shardsOf(bench);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+    for (pid_t shard : shards) EXPECT_NE(::getpgid(shard), bench) << "in the bench's group";
+    ::kill(-bench, signal);
+    EXPECT_EQ(exitCodeOf(bench), 128 + signal);
+    expectNoneOutlivesItsBench(shards);
+    ASSERT_TRUE(fs::exists(out + "/runs.json")) << signal;
+    const nlohmann::json runs = nlohmann::json::parse(readTextFile(out + "/runs.json")).at("runs");
+    std::set<int> fromShard;
+    for (const nlohmann::json& run : runs) fromShard.insert(run.at("run").get<int>() % 2);
+    EXPECT_EQ(fromShard.size(), 2u) << "signal " << signal << ": a shard's runs are missing";
+  }
+}
+
+TEST_F(HostileInput, AShardReportOfAnEarlierBenchIsNeverMerged) {
+  // Before: a shard that ended without writing its runs left in its folder the runs.json of an
+  // earlier bench into the same --out, and that was merged as if this bench had made it.
+  bench::RunRecord stale = planarRun();
+  stale.run = 999999;
+  for (const char* shard : {"0", "1"})
+    runsFolder(std::string("out/shards/") + shard, {stale}, someProtocol());
+  const pid_t bench = startCli(endlessBench(dir_.file("out")));
+  const std::vector<pid_t> shards = shardsOf(bench);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+  ::kill(shards[0], SIGKILL);  // it ends without its report
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(bench, SIGTERM);
+  EXPECT_EQ(exitCodeOf(bench), 128 + SIGTERM);
+  const nlohmann::json runs =
+      nlohmann::json::parse(readTextFile(dir_.file("out/runs.json"))).at("runs");
+  EXPECT_FALSE(runs.empty());
+  for (const nlohmann::json& run : runs)
+    EXPECT_NE(run.at("run").get<int>(), stale.run) << "an earlier bench's run was merged";
 }
 
 }  // namespace

@@ -62,6 +62,8 @@ class ArmBenchmarkEnvironment final : public Environment {
   Instance makeInstance(int k, std::uint64_t seed) override;
   std::optional<std::string> validate(const Instance& instance, const Plan& plan) override;
   double planDuration(const Plan& plan) const override;
+  /// `instance` as a world problem of the scene (what writeProblem() writes).
+  world::Problem problemOf(const Instance& instance) const;
   /// @throws Error(Io, path) when the file cannot be written.
   void writeProblem(const Instance& instance, const std::string& path) override;
   double precomputeSeconds() const override { return precomputeSeconds_; }

@@ -62,8 +62,12 @@ std::vector<RunRecord> runBenchmark(
     const std::function<void(const RunRecord&, const BenchmarkProgress&)>& onRun = {},
     const PlanCallback& onPlan = {});
 
-/// Writes the instances of the request (every k and run, ignoring shards) as problem files
-/// `<dir>/<env>_k<k>_run<r>.json`.
+/// The files emitProblems() writes for the environment `env`: `<env>_k<k>_run<r>.json` for every
+/// k and run of the request, in the order written (the CLI checks them before the work).
+std::vector<std::string> problemFiles(const std::string& env, const BenchmarkRequest& request);
+
+/// Writes the instances of the request (every k and run, ignoring shards) as the problemFiles()
+/// in `dir`.
 void emitProblems(Environment& env, const BenchmarkRequest& request, const std::string& dir);
 
 }  // namespace rearrange::bench

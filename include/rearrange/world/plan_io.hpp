@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/world/pose_pool.hpp"
 #include "rearrange/world/problem.hpp"
@@ -53,11 +54,12 @@ struct PlanFile {
   std::vector<MoveRecord> records;  ///< one per move of `plan`
 };
 
-/// Writes `plan`, which solves `problem` with pose ids of `pool`, atomically to `path`.
+/// Writes `plan`, which solves `problem` with pose ids of `pool`, atomically to `path`; `links`
+/// as for writeFileAtomically().
 /// @throws Error(InvalidArgument, "plan", ...) for a move whose object, pose or grasp id is out of
 ///         range or whose waypoints differ in dimension; Error(Io, path, ...) when writing fails.
 void writePlan(const std::string& path, const Plan& plan, const Problem& problem,
-               const PosePool& pool);
+               const PosePool& pool, Links links = Links::Follow);
 
 /// Reads and validates a plan file.
 /// @throws Error(Io) when unreadable, Error(Parse) for malformed JSON, Error(Schema) or

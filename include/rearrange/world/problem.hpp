@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/core/instance.hpp"
 #include "rearrange/world/pose_pool.hpp"
@@ -65,10 +66,11 @@ struct Problem {
   /// @throws Error(Io) when the file cannot be read, Error(Parse) when it is not such JSON.
   static bool isProblemFile(const std::string& path);
 
-  /// Writes the problem atomically to `path`, its scene referenced relative to `path`.
+  /// Writes the problem atomically to `path`, its scene referenced relative to `path`; `links`
+  /// as for writeFileAtomically().
   /// @throws Error(Io, path, ...) when the file cannot be written; Error(InvalidArgument) if
   ///         the scene was not loaded from a file.
-  void save(const std::string& path) const;
+  void save(const std::string& path, Links links = Links::Follow) const;
 
   /// Checks a problem (built in code, or loaded): known types, unique names, every pose on a
   /// support surface and clear of static obstacles, no two start or two goal objects overlapping.

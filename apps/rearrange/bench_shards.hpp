@@ -1,0 +1,103 @@
+#pragma once
+// The shard processes of `bench --jobs J`: their output folders OUT/shards/<i>, starting them and
+// passing a stop on to them. Each shard is this command on one shard (`--shard I/J`), tied to the
+// bench that started it (process.hpp): it dies with it and is signalled by it alone.
+
+#include <signal.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "process.hpp"
+#include "rearrange/core/error.hpp"
+
+namespace rearrange::cli {
+
+namespace fs = std::filesystem;
+
+// Set by SIGINT or SIGTERM (or by a failure after the runs began): no further run starts, and the
+// reports of the finished runs are written. The signal also goes on to the shard processes,
+// which stop the same way; a second signal ends the process at once (SA_RESETHAND).
+inline std::atomic<bool> stopRequested{false};
+inline volatile std::sig_atomic_t stopSignal = 0;
+inline std::array<pid_t, 64> shardPids{};  // --jobs is at most 64
+inline std::array<std::atomic<bool>, 64> shardStopped{};
+inline std::atomic<int> shardCount{0};
+
+// Passes SIGTERM on to shard `i` once: a second one would end it before it writes its reports.
+inline void stopShard(int i) {
+  const auto at = static_cast<std::size_t>(i);
+  if (!shardStopped[at].exchange(true)) ::kill(shardPids[at], SIGTERM);
+}
+
+extern "C" inline void onStopSignal(int signal) {
+  stopSignal = signal;
+  stopRequested = true;
+  for (int i = 0; i < shardCount; ++i) stopShard(i);
+}
+
+inline void stopOnSignals() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
+
+// A folder bench fills inside --out (views, shards, shards/<i>) is made a directory: a symbolic
+// link put there is replaced, not followed (the user named --out, not the link).
+inline void makeFolderInside(const fs::path& folder) {
+  std::error_code ignored, ec;
+  if (fs::is_symlink(fs::symlink_status(folder, ignored))) fs::remove(folder, ignored);
+  fs::create_directories(folder, ec);
+  if (ec)
+    throw Error(ErrorKind::Io, folder.string(), "cannot create the directory: " + ec.message());
+}
+
+// OUT/shards/<i>, the output folder of shard i.
+inline std::string shardFolder(const std::string& out, int i) {
+  return (fs::path(out) / "shards" / std::to_string(i)).string();
+}
+
+// Runs `jobs` copies of this command, each on one shard, and waits for them.
+// A shard killed by a signal counts as exit code 4 (an internal failure).
+inline int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::string& out) {
+  // This very executable, even if its file was replaced (rebuilt) since it started.
+  const std::string self = "/proc/self/exe";
+  makeFolderInside(fs::path(out) / "shards");
+  std::vector<pid_t> children;
+  for (int i = 0; i < jobs; ++i) {
+    makeFolderInside(shardFolder(out, i));
+    // A report an earlier benchmark left there is not this one's: a shard stopped before it
+    // writes its own is merged as none.
+    const std::string runs = (fs::path(shardFolder(out, i)) / "runs.json").string();
+    std::error_code ec;
+    if (!fs::remove(runs, ec) && ec)
+      throw Error(ErrorKind::Io, runs,
+                  "cannot remove the report of an earlier run: " + ec.message());
+    std::vector<std::string> args = baseArgs;
+    args.front() = self;
+    args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",
+                             shardFolder(out, i), "--no-plots"});
+    children.push_back(startProcess(args, ChildStdout::Discard, Tie::ToParent));
+    shardPids[static_cast<std::size_t>(i)] = children.back();
+    shardCount = i + 1;
+  }
+  if (stopRequested)  // a signal that came before the last shard started
+    for (int i = 0; i < jobs; ++i) stopShard(i);
+  int worst = 0;
+  for (pid_t pid : children) {
+    const int code = waitForProcess(pid);
+    worst = std::max(worst, code > 4 ? 4 : code);
+  }
+  return worst;
+}
+
+}  // namespace rearrange::cli
