@@ -2,7 +2,8 @@
 // Starting child processes. Every process the CLI starts goes through startProcess(): the
 // program and its arguments are an argument vector handed to posix_spawn, never a command line,
 // so no user-supplied string (an output folder, a file name) ever reaches a shell. A child
-// started tied to its parent (the `bench --jobs` shards) dies with it, however the parent ends.
+// started tied to its parent (the `bench --jobs` shards) dies with it, however the parent ends,
+// and gets signals from it alone.
 
 #include <spawn.h>
 #include <sys/prctl.h>
@@ -15,6 +16,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -30,19 +32,27 @@ enum class ChildStdout { Inherit, ToStderr, Discard };
 /// Whether a child (this CLI) is to die with the process that started it.
 enum class Tie { None, ToParent };
 
-/// The environment variable that tells a tied child its parent's pid (dieWithParent()).
+/// The environment variable that tells a tied child its parent's pid (tieToParent()).
 constexpr const char* kParentVariable = "REARRANGE_PARENT_PID";
 
 /// Called first by the CLI: in a child started with Tie::ToParent, asks the kernel for SIGKILL
-/// when the parent ends (PR_SET_PDEATHSIG: a parent killed by SIGKILL included), and ends at
-/// once if the parent ended before the request was made. SIGKILL, not SIGTERM: a shard stops
-/// gracefully on SIGTERM (after its current run, writing its reports), which only a parent still
-/// there to gather them asks for.
-inline void dieWithParent() {
+/// when the parent ends (PR_SET_PDEATHSIG: a parent killed by SIGKILL included). SIGKILL, not
+/// SIGTERM: a shard stops gracefully on SIGTERM (after its current run, writing its reports),
+/// which only a parent still there to gather them asks for. When the variable names another
+/// process than the parent, either the parent ended before the request was made or the variable
+/// was inherited from elsewhere (a copied environment): the command is not run, and says why.
+/// @returns false (the message printed) in that case: the CLI exits 2.
+inline bool tieToParent() {
   const char* parent = std::getenv(kParentVariable);
-  if (!parent) return;
+  if (!parent) return true;
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (std::to_string(::getppid()) != parent) std::raise(SIGKILL);
+  const std::string actual = std::to_string(::getppid());
+  if (actual == parent) return true;
+  std::cerr << "error: " << kParentVariable << "=" << printable(parent)
+            << " names a process that is not this one's parent (" << actual
+            << "): the variable ties a `bench --jobs` shard to the bench that started it, which "
+               "has ended or is not this one's parent; unset it to run the command\n";
+  return false;
 }
 
 /// Starts `argv[0]` (an absolute path, or a name searched in PATH) with the arguments `argv`
@@ -65,10 +75,21 @@ inline pid_t startProcess(const std::vector<std::string>& argv, ChildStdout out,
   if (out == ChildStdout::ToStderr) posix_spawn_file_actions_adddup2(&actions, 2, 1);
   if (out == ChildStdout::Discard)
     posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  // A tied child is signalled by its parent alone, in a process group of its own: a signal to
+  // the parent's group (Ctrl-C, `kill -- -PGID`, a service manager's stop) would otherwise reach
+  // it twice, once from the sender and once passed on by the parent.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  if (tie == Tie::ToParent) {
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
+  }
   pid_t pid = -1;
-  const int error = argv[0].find('/') == std::string::npos
-                        ? posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), env.data())
-                        : posix_spawn(&pid, args[0], &actions, nullptr, args.data(), env.data());
+  const int error =
+      argv[0].find('/') == std::string::npos
+          ? posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), env.data())
+          : posix_spawn(&pid, args[0], &actions, &attributes, args.data(), env.data());
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0)
     throw Error(ErrorKind::Io, argv[0],

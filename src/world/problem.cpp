@@ -55,6 +55,11 @@ double canonical(double v) {
 
 Problem Problem::load(const std::string& path) { return parse(readTextFile(path), path); }
 
+bool Problem::isProblemFile(const std::string& path) {
+  const nlohmann::json document = readJsonFile(path);
+  return document.is_object() && document.contains("objects");
+}
+
 Problem Problem::parse(const std::string& text, const std::string& path) {
   const nlohmann::json document = parseJson(text, path);
   const JsonReader root(document, path);
@@ -208,7 +213,7 @@ Instance Problem::toInstance(PosePool& pool) const {
   return instance;
 }
 
-void Problem::save(const std::string& path) const {
+void Problem::save(const std::string& path, Links links) const {
   if (!scene || scene->source.empty())
     throw Error(ErrorKind::InvalidArgument, path,
                 "the problem's scene was not loaded from a file, so the problem cannot name it");
@@ -229,7 +234,7 @@ void Problem::save(const std::string& path) const {
     list.push_back(std::move(item));
   }
   document["objects"] = std::move(list);
-  writeFileAtomically(path, jsonText(document, 2) + "\n");
+  writeFileAtomically(path, jsonText(document, 2) + "\n", links);
 }
 
 }  // namespace rearrange::world

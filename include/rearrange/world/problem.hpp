@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/core/file_io.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/core/instance.hpp"
 #include "rearrange/world/pose_pool.hpp"
@@ -60,11 +61,16 @@ struct Problem {
   /// messages and the scene is resolved against its directory (the file itself is not read).
   /// @throws Error as load(), except Io for the problem file itself.
   static Problem parse(const std::string& text, const std::string& source);
+  /// True iff the JSON file at `path` is a problem file (its root has "objects"), false for
+  /// another JSON document (a scene). Read within the bounds every JSON file is read within.
+  /// @throws Error(Io) when the file cannot be read, Error(Parse) when it is not such JSON.
+  static bool isProblemFile(const std::string& path);
 
-  /// Writes the problem atomically to `path`, its scene referenced relative to `path`.
+  /// Writes the problem atomically to `path`, its scene referenced relative to `path`; `links`
+  /// as for writeFileAtomically().
   /// @throws Error(Io, path, ...) when the file cannot be written; Error(InvalidArgument) if
   ///         the scene was not loaded from a file.
-  void save(const std::string& path) const;
+  void save(const std::string& path, Links links = Links::Follow) const;
 
   /// Checks a problem (built in code, or loaded): known types, unique names, every pose on a
   /// support surface and clear of static obstacles, no two start or two goal objects overlapping.
