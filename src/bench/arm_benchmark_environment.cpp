@@ -35,6 +35,12 @@ constexpr GoalGrid kShelfGrid{"bin", 0.72, -0.075, 0.15, 2, 6, 0.12};
 // The deep bin: three rows of four, each reached from the open front before the rows in front
 // of it fill.
 constexpr GoalGrid kShelfDeepGrid{"bin", 0.81, 0.15, 0.10, 3, 4};
+// The confined shelf: three rows of six, 0.17 m deep and 0.165 m across, from the back row
+// (x = 0.82 m) to the front one (0.48 m, 4 cm inside the open edge). The published area asks
+// 0.18 m and 0.24 m; at 0.24 m only five columns fit its 1.215 m, fifteen goals for the sixteen
+// objects its benchmark runs, and the arm's reach (`rearrange scene`: nothing at y < -0.1 m
+// behind x = 0.78 m) keeps the columns from y = -0.02 m.
+constexpr GoalGrid kShelfConfinedGrid{"bin", 0.82, -0.02, 0.165, 3, 6, 0.17};
 // The large tabletop: the authors' cups (radius 0.02 m) on a 4 x 8 grid, 0.085 m across and
 // 0.08 m deep, inside the part of the table top grasps reach (`rearrange scene`: x 0.40-0.65 m
 // over y 0.05-0.70 m).
@@ -55,14 +61,15 @@ struct BenchmarkLayout {
 // Start spacing: the authors' 0.14 m (docs/benchmarks.md) was for cups of radius 2 cm; 0.10 m
 // leaves our 3 cm cylinders 4 cm gaps, room for open top-grasp fingers (4.9 cm from the axis),
 // and lets 16 starts fit on the part of the table that top grasps reach; 0.07 m does the same
-// for 32 of the 2 cm cups. On the tabletops only poses a top grasp reaches start: from the few
-// others (the table's far corners) only side grasps reach, which carry the arm through most of
-// the table (`rearrange explain`: 10-13 of the other 27 start and goal poses at k = 14), unlike
-// the paper's tabletop.
+// for 32 of the 2 cm cups and, on the confined shelf, leaves the 3 cm cylinders 1 cm apart
+// (its published starts: sampled without overlap). On the tabletops only poses a top grasp
+// reaches start: from the few others (the table's far corners) only side grasps reach, which
+// carry the arm through most of the table (`rearrange explain`: 10-13 of the other 27 start and
+// goal poses at k = 14), unlike the paper's tabletop.
 constexpr BenchmarkLayout kLayouts[] = {
     {"tabletop", &kTabletopGrid, 0.10, true}, {"tabletop-large", &kTabletopLargeGrid, 0.07, true},
     {"shelf", &kShelfGrid, 0.10, false},      {"shelf-deep", &kShelfDeepGrid, 0.10, false},
-    {"beer", nullptr, 0.10, false},
+    {"shelf-confined", &kShelfConfinedGrid, 0.07, false}, {"beer", nullptr, 0.10, false},
 };
 
 /// The layout of the arm benchmark `name`. @throws Error(UnknownName, "--env") naming them all.

@@ -7,8 +7,8 @@
 namespace rearrange::bench {
 
 const std::vector<std::string>& environmentNames() {
-  static const std::vector<std::string> names = {"tabletop",   "tabletop-large", "shelf",
-                                                 "shelf-deep", "beer",           "planar"};
+  static const std::vector<std::string> names = {
+      "tabletop", "tabletop-large", "shelf", "shelf-deep", "shelf-confined", "beer", "planar"};
   return names;
 }
 
@@ -16,6 +16,7 @@ std::vector<int> defaultObjectCounts(const std::string& name) {
   if (name == "tabletop" || name == "planar") return {2, 4, 6, 8, 10, 12, 14, 16};
   if (name == "tabletop-large") return {16, 20, 24, 28, 32};
   if (name == "shelf" || name == "shelf-deep") return {2, 4, 6, 8, 10, 12};
+  if (name == "shelf-confined") return {8, 10, 12, 14, 16};
   if (name == "beer") return {6};
   throw Error(ErrorKind::UnknownName, "--env",
               "'" + name + "' is not an environment; choose " + joinedNames(environmentNames()));

@@ -141,6 +141,22 @@ TEST(ArmBenchmarkEnvironment, DeepShelfInstancesFillTheBinThreeDeep) {
   }
 }
 
+TEST(ArmBenchmarkEnvironment, ConfinedShelfInstancesFillTheAreaThreeDeepFromTheBack) {
+  ArmBenchmarkEnvironment& env = environment("shelf-confined");
+  EXPECT_EQ(env.maxObjects(), 18);
+  for (int k : {8, 16, 18}) {
+    const Instance instance = env.makeInstance(k, 3);
+    expectValidStarts(env, instance, 0.07);
+    // Back row first: six goals 0.165 m apart across the area, the next row 0.17 m in front.
+    for (int i = 1; i < std::min(k, 6); ++i) {
+      EXPECT_NEAR(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x(), 1e-9);
+      EXPECT_NEAR(xy(env, instance.goal[i]).y() - xy(env, instance.goal[i - 1]).y(), 0.165, 1e-9);
+    }
+    for (int i = 6; i < k; ++i)
+      EXPECT_LT(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x() - 0.16);
+  }
+}
+
 TEST(ArmBenchmarkEnvironment, BeerGoesToTheTableAndEverythingElseBackInPlace) {
   ArmBenchmarkEnvironment& env = environment("beer");
   EXPECT_EQ(env.maxObjects(), 6);
@@ -218,7 +234,8 @@ TEST(ArmBenchmarkEnvironment, MakeEnvironmentBuildsArmEnvironmentsByName) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
-    EXPECT_NE(std::string(e.what()).find("tabletop, tabletop-large, shelf, shelf-deep, beer"),
+    EXPECT_NE(std::string(e.what())
+                  .find("tabletop, tabletop-large, shelf, shelf-deep, shelf-confined, beer"),
               std::string::npos)
         << e.what();
   }

@@ -58,7 +58,8 @@ TEST(CliConventions, HelpShowsDefaultsAndChoices) {
       << solve.out;
   const CliRun bench = runCli("bench --help");
   EXPECT_EQ(bench.exitCode, 0) << bench.err;
-  EXPECT_TRUE(has(bench.out, "tabletop, tabletop-large, shelf, shelf-deep, beer, planar"))
+  EXPECT_TRUE(
+      has(bench.out, "tabletop, tabletop-large, shelf, shelf-deep, shelf-confined, beer, planar"))
       << bench.out;
   EXPECT_TRUE(has(bench.out, "--runs TEXT=15")) << bench.out;
 }

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The arm benchmark environments of docs/benchmarks.md on ArmSpace: `grid@tabletop`, its larger
-/// variant, `grid@shelf`, our deep shelf, and beer, each on its scene `data/scenes/<name>.json`,
+/// variant, `grid@shelf`, our deep shelf, the confined shelf of the later literature, and beer,
+/// each on its scene `data/scenes/<name>.json`,
 /// built or loaded from the disk cache by ArmSpace::load() (arm/arm_space.hpp).
 ///
 /// Instances (deterministic in (k, seed); the same for every method):
@@ -13,6 +14,8 @@
 ///     goals the first k cells of the bin's grid (shelf: 2 x 6 at 0.15 m across, 0.12 m deep;
 ///     shelf-deep: 3 x 4 at 0.10 m), back row first, so the back-to-front order reaches every
 ///     goal with side grasps from the open front;
+///   - shelf-confined: k random starts among the reachable area poses, at least 0.07 m apart;
+///     goals the first k cells of a 3 x 6 grid (0.165 m across, 0.17 m deep), back row first;
 ///   - beer: 6 objects (the "beer" can and 5 cylinders) random among the reachable bin poses, at
 ///     least 0.10 m apart; goal: the beer at the middle of the table, every other object back at
 ///     its start (non-monotone whenever something blocks the beer).
@@ -38,7 +41,8 @@
 
 namespace rearrange::bench {
 
-/// @brief A benchmark environment of the arm (tabletop, tabletop-large, shelf, shelf-deep, beer):
+/// @brief A benchmark environment of the arm (tabletop, tabletop-large, shelf, shelf-deep,
+/// shelf-confined, beer):
 /// its ArmSpace, its instance generator and a PlanValidator.
 class ArmBenchmarkEnvironment final : public Environment {
  public:
