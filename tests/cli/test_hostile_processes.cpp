@@ -1,0 +1,296 @@
+// Hostile inputs that involve processes and output folders (docs/hostile-inputs.md): a CLI
+// started and signalled by the test (interrupted runs, shards that must die with their bench and
+// be stopped once), names of the parent process, C1 characters in result lines, links planted in
+// an output folder, and checks that must come before the work.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+#include "rearrange/core/file_io.hpp"
+#include "support/cli_run.hpp"
+#include "support/hostile_input.hpp"
+
+namespace rearrange::testing {
+namespace {
+
+pid_t startCli(const std::vector<std::string>& argv) {
+  std::vector<std::string> full = {REARRANGE_CLI};
+  full.insert(full.end(), argv.begin(), argv.end());
+  std::vector<char*> args;
+  for (const std::string& a : full) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attributes, 0);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, args[0], &actions, &attributes, args.data(), environ), 0);
+  posix_spawnattr_destroy(&attributes);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+/// Waits for `pid` to end: its exit code, or 128 + the signal that killed it.
+int exitCodeOf(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// Starts the CLI with `argv`, sends it `signal` after `seconds`, and returns its exit code.
+int interruptedExitCode(const std::vector<std::string>& argv, double seconds, int signal) {
+  const pid_t pid = startCli(argv);
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  ::kill(pid, signal);
+  return exitCodeOf(pid);
+}
+
+TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
+  // Before: `view` told a problem from a scene with a parse of no depth bound, which built the
+  // whole document (20 M nested arrays: over a gigabyte) before the bounded reader refused it.
+  const int depth = 20'000'000;
+  std::ofstream(dir_.file("deep.json")) << std::string(depth, '[') << std::string(depth, ']');
+  const std::string deep = dir_.file("deep.json"), page = dir_.file("page.html");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const rlimit memory = {rlim_t{1} << 30, rlim_t{1} << 30};  // 1 GiB
+    ::setrlimit(RLIMIT_AS, &memory);
+    ::execl(REARRANGE_CLI, REARRANGE_CLI, "view", deep.c_str(), "--out", page.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  EXPECT_EQ(exitCodeOf(pid), 2) << "not refused within 1 GiB";
+  EXPECT_FALSE(fs::exists(page));
+}
+
+TEST_F(HostileInput, EmittedProblemFilesAreCheckedBeforeTheWork) {
+  // Before: the environment was built and run 0's problem written, then run 1's path, a
+  // directory, was refused: a late failure, and half the problems written.
+  fs::create_directories(dir_.file("problems/tabletop_k2_run1.json"));
+  expectRefused({"an emitted problem file that is a directory",
+                 bench({"--runs", "2", "--emit-problems", "{dir}/problems"}),
+                 {"{dir}/problems/tabletop_k2_run1.json", "it is a directory"}});
+}
+
+TEST_F(HostileInput, ShardFoldersAreCheckedBeforeTheWork) {
+  // Before: the environment was built, then each shard found that OUT/shards is a file.
+  fs::create_directories(dir_.file("out"));
+  std::ofstream(dir_.file("out/shards")) << "x";
+  expectRefused({"a file where the shard folders go",
+                 bench({"--jobs", "2"}),
+                 {"{dir}/out/shards/0", "'{dir}/out/shards' is a file"}});
+}
+
+TEST_F(HostileInput, RoadmapRefusesACacheDirectoryItWouldNotUse) {
+  // Before: the roadmap was built, a warning said it was not saved, and the command exited 0
+  // naming a cache file it never wrote.
+  fs::create_directories(dir_.file("shared"));
+  fs::permissions(dir_.file("shared"), fs::perms::all);
+  expectRefused({"roadmap into a cache directory others can write",
+                 {"roadmap", kData + "/scenes/tabletop.json", "--vertices", "50", "--cache-dir",
+                  "{dir}/shared"},
+                 {"{dir}/shared: cannot use the cache directory", "others can write into it"}});
+}
+
+TEST_F(HostileInput, AParentPidThatIsNotTheParentIsRefusedAndSaysSo) {
+  // Before: REARRANGE_PARENT_PID (the tie of a shard to its bench) naming another process than
+  // the parent killed any command at once and silently (SIGKILL).
+  ::setenv("REARRANGE_PARENT_PID", "1", 1);
+  expectRefused({"a parent pid that is not the parent's",
+                 {"version"},
+                 {"REARRANGE_PARENT_PID=1", "not this one's parent", "unset it"}});
+  ::unsetenv("REARRANGE_PARENT_PID");
+}
+
+TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
+  // Before: U+009B (the 8-bit CSI, bytes C2 9B) in a file name reached the terminal raw in the
+  // JSON line, which escaped only C0 controls.
+  const std::string csi = "\xc2\x9b";
+  const std::string plan = dir_.file("plan-" + csi + "31mRED.json");
+  fs::copy_file(kPlan, plan);
+  const CliRun r = runCli({"validate", kProblem, plan});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(contains(r.out, csi)) << r.out;
+  const std::string line = r.out.substr(r.out.rfind('{'));
+  EXPECT_TRUE(contains(line, "plan-\\u009b31mRED.json")) << line;
+  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+}
+
+TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
+  // Before: a report (summary.md of `bench merge`, runs.csv of `bench`, a view gathered from a
+  // shard) was renamed over the target of a link put in the --out folder, and the shards wrote
+  // into the folder a link at OUT/shards/0 named.
+  std::ofstream(dir_.file("victim.txt")) << "precious";
+  fs::create_directories(dir_.file("elsewhere"));
+  const auto plant = [&](const std::string& link, const std::string& target) {
+    fs::create_directories(fs::path(dir_.file(link)).parent_path());
+    fs::create_symlink(dir_.file(target), dir_.file(link));
+  };
+  plant("merged/summary.md", "victim.txt");
+  plant("out/runs.csv", "victim.txt");
+  plant("views/views/tabletop_k2.plan.json", "victim.txt");
+  plant("views/shards/0", "elsewhere");
+  const CliRun merge = runCli({"bench", "merge", runsFolder("a", {planarRun()}, someProtocol()),
+                               "--out", dir_.file("merged")});
+  EXPECT_EQ(merge.exitCode, 0) << merge.err;
+  const CliRun planar =
+      runCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1", "--methods", "fmrs",
+              "--work-limit", "1000", "--no-plots", "--out", dir_.file("out")});
+  EXPECT_EQ(planar.exitCode, 0) << planar.err;
+  const CliRun views =
+      runCli({"bench", "--env", "tabletop", "--objects", "2", "--runs", "1", "--methods", "fmrs",
+              "--vertices", "300", "--jobs", "2", "--view", "--no-plots", "--cache-dir",
+              sharedCliCacheDir(), "--out", dir_.file("views")});
+  EXPECT_EQ(views.exitCode, 0) << views.err;
+  EXPECT_EQ(readTextFile(dir_.file("victim.txt")), "precious");
+  EXPECT_TRUE(fs::is_empty(dir_.file("elsewhere")));
+  for (const char* written : {"merged/summary.md", "out/runs.csv",
+                              "views/views/tabletop_k2.plan.json", "views/shards/0/runs.json"})
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir_.file(written)))) << written;
+}
+
+TEST_F(HostileInput, AnInterruptedBenchWritesTheRunsItFinished) {
+  // Before: SIGINT or SIGTERM ended bench at once, and every run it had finished was lost.
+  for (const auto& [jobs, signal] : {std::pair{"1", SIGINT}, std::pair{"2", SIGTERM}}) {
+    const std::string out = dir_.file(std::string("out") + jobs);
+    const int code = interruptedExitCode(
+        {"bench", "--env", "planar", "--objects", "2", "--runs", "1000000", "--methods", "fmrs",
+         "--work-limit", "1000", "--jobs", jobs, "--no-plots", "--out", out},
+        1.5, signal);
+    EXPECT_EQ(code, 128 + signal) << "--jobs " << jobs;
+    ASSERT_TRUE(fs::exists(out + "/runs.json")) << "--jobs " << jobs;
+    const nlohmann::json runs = nlohmann::json::parse(readTextFile(out + "/runs.json")).at("runs");
+    std::set<int> shards;
+    for (const nlohmann::json& run : runs) shards.insert(run.at("run").get<int>() % 2);
+    EXPECT_FALSE(runs.empty()) << "--jobs " << jobs;
+    // With two shards, each shard's runs (even and odd run indices) are in the report.
+    if (std::string(jobs) == "2") {
+      EXPECT_EQ(shards.size(), 2u);
+    }
+    EXPECT_TRUE(fs::exists(out + "/summary.md")) << "--jobs " << jobs;
+  }
+}
+
+/// The children of process `pid` (Linux: /proc/<pid>/task/<pid>/children).
+std::vector<pid_t> childrenOf(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> out;
+  for (pid_t child; in >> child;) out.push_back(child);
+  return out;
+}
+
+/// True while `pid` runs (a zombie, ended but not yet reaped, does not).
+bool running(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t close = stat.rfind(')');
+  return close != std::string::npos && close + 2 < stat.size() && stat[close + 2] != 'Z';
+}
+
+/// The two shards of `bench`, once both have started (fewer if they did not within 10 s).
+std::vector<pid_t> shardsOf(pid_t bench) {
+  std::vector<pid_t> shards;
+  for (int i = 0; i < 200 && shards.size() < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    shards = childrenOf(bench);
+  }
+  return shards;
+}
+
+/// Expects every one of `shards` to end within 5 s (their bench has ended); kills any left.
+void expectNoneOutlivesItsBench(const std::vector<pid_t>& shards) {
+  for (pid_t shard : shards) {
+    for (int i = 0; i < 100 && running(shard); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    EXPECT_FALSE(running(shard)) << "shard " << shard << " outlived its parent";
+    if (running(shard)) ::kill(shard, SIGKILL);
+  }
+}
+
+/// `bench --jobs 2` of runs that never end on their own, into `out`.
+std::vector<std::string> endlessBench(const std::string& out) {
+  return {"bench", "--env",        "planar", "--objects", "2", "--runs",     "1000000", "--methods",
+          "fmrs",  "--work-limit", "1000",   "--jobs",    "2", "--no-plots", "--out",   out};
+}
+
+TEST_F(HostileInput, BenchShardsDieWithTheirParent) {
+  // Before: `bench --jobs 2` killed (here by SIGKILL, which it cannot handle) left its shard
+  // processes running to the end of their runs.
+  const pid_t parent =
+      startCli({"bench", "--env", "planar", "--objects", "16", "--runs", "100000", "--methods",
+                "birrt-fmrs", "--jobs", "2", "--no-plots", "--out", dir_.file("out")});
+  const std::vector<pid_t> shards = shardsOf(parent);
+  ::kill(parent, SIGKILL);
+  exitCodeOf(parent);
+  ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+  expectNoneOutlivesItsBench(shards);
+}
+
+TEST_F(HostileInput, AStopSignalToTheWholeProcessGroupStopsEachShardOnce) {
+  // Before: the shards were in the bench's process group, so SIGTERM to the group (a service
+  // manager's stop) reached each twice, from the sender and passed on by the bench; the second
+  // ended a shard before it wrote its runs, which the report then lacked.
+  for (const int signal : {SIGTERM, SIGINT}) {
+    const std::string out = dir_.file("out" + std::to_string(signal));
+    const pid_t bench = startCli(endlessBench(out));
+    const std::vector<pid_t> shards = shardsOf(bench);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+    for (pid_t shard : shards) EXPECT_NE(::getpgid(shard), bench) << "in the bench's group";
+    ::kill(-bench, signal);
+    EXPECT_EQ(exitCodeOf(bench), 128 + signal);
+    expectNoneOutlivesItsBench(shards);
+    ASSERT_TRUE(fs::exists(out + "/runs.json")) << signal;
+    const nlohmann::json runs = nlohmann::json::parse(readTextFile(out + "/runs.json")).at("runs");
+    std::set<int> fromShard;
+    for (const nlohmann::json& run : runs) fromShard.insert(run.at("run").get<int>() % 2);
+    EXPECT_EQ(fromShard.size(), 2u) << "signal " << signal << ": a shard's runs are missing";
+  }
+}
+
+TEST_F(HostileInput, AShardReportOfAnEarlierBenchIsNeverMerged) {
+  // Before: a shard that ended without writing its runs left in its folder the runs.json of an
+  // earlier bench into the same --out, and that was merged as if this bench had made it.
+  bench::RunRecord stale = planarRun();
+  stale.run = 999999;
+  for (const char* shard : {"0", "1"})
+    runsFolder(std::string("out/shards/") + shard, {stale}, someProtocol());
+  const pid_t bench = startCli(endlessBench(dir_.file("out")));
+  const std::vector<pid_t> shards = shardsOf(bench);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+  ::kill(shards[0], SIGKILL);  // it ends without its report
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(bench, SIGTERM);
+  EXPECT_EQ(exitCodeOf(bench), 128 + SIGTERM);
+  const nlohmann::json runs =
+      nlohmann::json::parse(readTextFile(dir_.file("out/runs.json"))).at("runs");
+  EXPECT_FALSE(runs.empty());
+  for (const nlohmann::json& run : runs)
+    EXPECT_NE(run.at("run").get<int>(), stale.run) << "an earlier bench's run was merged";
+}
+
+}  // namespace
+}  // namespace rearrange::testing
