@@ -113,19 +113,29 @@ TEST(ArmBenchmarkEnvironment, TheLargeTabletopHoldsThirtyTwoCupsOnAFourByEightGr
   EXPECT_EQ(defaultObjectCounts("tabletop-large"), (std::vector<int>{16, 20, 24, 28, 32}));
 }
 
+/// The first `columns` goals share the largest x, `pitch` apart in y; the others are more than
+/// `rowGap` in front of them.
+void expectBackRowFirst(ArmBenchmarkEnvironment& env, const Instance& instance, int columns,
+                        double pitch, double rowGap) {
+  const int k = static_cast<int>(instance.objectCount());
+  const Eigen::Vector2d first = xy(env, instance.goal[0]);
+  for (int i = 1; i < std::min(k, columns); ++i) {
+    EXPECT_NEAR(xy(env, instance.goal[i]).x(), first.x(), 1e-9) << "goal " << i;
+    EXPECT_NEAR(xy(env, instance.goal[i]).y() - xy(env, instance.goal[i - 1]).y(), pitch, 1e-9)
+        << "goal " << i;
+  }
+  for (int i = columns; i < k; ++i)
+    EXPECT_LT(xy(env, instance.goal[i]).x(), first.x() - rowGap) << "goal " << i;
+}
+
 TEST(ArmBenchmarkEnvironment, ShelfGoalsAreTwoRowsOfSixAcrossTheWideBin) {
   ArmBenchmarkEnvironment& env = environment("shelf");
   EXPECT_EQ(env.maxObjects(), 12);
   for (int k : {4, 12}) {
     const Instance instance = env.makeInstance(k, 3);
     expectValidStarts(env, instance, 0.10);
-    // Back row first: the first six goals share the largest x, 0.15 m apart across the bin.
-    for (int i = 1; i < std::min(k, 6); ++i) {
-      EXPECT_NEAR(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x(), 1e-9);
-      EXPECT_NEAR(xy(env, instance.goal[i]).y() - xy(env, instance.goal[i - 1]).y(), 0.15, 1e-9);
-    }
-    for (int i = 6; i < k; ++i)
-      EXPECT_LT(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x() - 0.1);
+    // Back row first: six goals 0.15 m apart across the bin, the next row at least 0.1 m in front.
+    expectBackRowFirst(env, instance, 6, 0.15, 0.1);
   }
 }
 
@@ -148,12 +158,7 @@ TEST(ArmBenchmarkEnvironment, ConfinedShelfInstancesFillTheAreaThreeDeepFromTheB
     const Instance instance = env.makeInstance(k, 3);
     expectValidStarts(env, instance, 0.07);
     // Back row first: six goals 0.165 m apart across the area, the next row 0.17 m in front.
-    for (int i = 1; i < std::min(k, 6); ++i) {
-      EXPECT_NEAR(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x(), 1e-9);
-      EXPECT_NEAR(xy(env, instance.goal[i]).y() - xy(env, instance.goal[i - 1]).y(), 0.165, 1e-9);
-    }
-    for (int i = 6; i < k; ++i)
-      EXPECT_LT(xy(env, instance.goal[i]).x(), xy(env, instance.goal[0]).x() - 0.16);
+    expectBackRowFirst(env, instance, 6, 0.165, 0.16);
   }
 }
 
