@@ -41,7 +41,10 @@ enum class MotionKind : std::uint8_t { Transit, Transfer };
 struct LabelMode {
   MotionKind kind = MotionKind::Transit;
   TypeId heldType = kInvalidId;  ///< transfer only: the held object's type
-  GraspId grasp = kInvalidId;    ///< transfer only: the grasp holding it
+  /// Transfer only: the grasp holding it. The grasps of one class (world::GraspSet::graspClass():
+  /// they hold a symmetric object in the same space) share labels, so a space with such classes
+  /// names each mode by the first grasp of its class.
+  GraspId grasp = kInvalidId;
 
   static LabelMode transit() { return LabelMode{}; }
   static LabelMode transfer(TypeId type, GraspId grasp) {
