@@ -22,6 +22,7 @@ import os
 import re
 import statistics
 import sys
+import tempfile
 import zlib
 from collections import OrderedDict, defaultdict
 
@@ -62,9 +63,15 @@ def save_figure(fig, path, extension):
         raise OSError(f"{path}: not a regular file (a FIFO, a device or a directory); "
                       "refusing to replace it")
     directory, name = os.path.split(path)
-    temporary = os.path.join(directory, f".{name}.tmp-{os.getpid()}-0")
+    # A new file of an unpredictable name, made here (O_EXCL): a name known in advance could be
+    # a link planted to have savefig write through it.
+    handle, temporary = tempfile.mkstemp(prefix=f".{name}.tmp-", dir=directory or ".")
+    umask = os.umask(0)
+    os.umask(umask)
+    os.fchmod(handle, 0o666 & ~umask)  # mkstemp makes it 0600; a figure is read by others
     try:
-        fig.savefig(temporary, format=extension, dpi=120, bbox_inches="tight")
+        with os.fdopen(handle, "wb") as out:
+            fig.savefig(out, format=extension, dpi=120, bbox_inches="tight")
         os.replace(temporary, path)
     except BaseException:
         if os.path.lexists(temporary):

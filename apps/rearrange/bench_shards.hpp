@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
 
 // Set by SIGINT or SIGTERM (or by a failure after the runs began): no further run starts, and the
 // reports of the finished runs are written. The signal also goes on to the shard processes,
-// which stop the same way; a second signal ends the process at once (SA_RESETHAND).
+// which stop the same way. A second Ctrl-C (SIGINT) ends the process at once (SA_RESETHAND);
+// SIGTERM never does: `timeout`, job schedulers and service managers send it to the process
+// and again to its group, and the copy must not lose the reports (SIGKILL ends at once).
 inline std::atomic<bool> stopRequested{false};
 inline volatile std::sig_atomic_t stopSignal = 0;
 inline std::array<pid_t, 64> shardPids{};  // --jobs is at most 64
@@ -46,9 +48,9 @@ inline void stopOnSignals() {
   struct sigaction action {};
   action.sa_handler = onStopSignal;
   sigemptyset(&action.sa_mask);
+  ::sigaction(SIGTERM, &action, nullptr);
   action.sa_flags = SA_RESETHAND;
   ::sigaction(SIGINT, &action, nullptr);
-  ::sigaction(SIGTERM, &action, nullptr);
 }
 
 // A folder bench fills inside --out (views, shards, shards/<i>) is made a directory: a symbolic

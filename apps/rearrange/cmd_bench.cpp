@@ -224,6 +224,19 @@ int finishOrStop(const std::string& dir, std::vector<RunRecord> records,
   return 128 + stopSignal;
 }
 
+// Removes the view files of `cells` from DIR/views (each a file or a link; nothing else is there
+// to remove once checkReportFolder() passed).
+void removeViews(const std::string& dir, const std::vector<std::pair<std::string, int>>& cells) {
+  for (const auto& [env, k] : cells)
+    for (const char* suffix : kViewSuffixes) {
+      const std::string path = viewStem(dir, env, k) + suffix;
+      std::error_code ec;
+      if (!fs::remove(path, ec) && ec)
+        throw Error(ErrorKind::Io, path,
+                    "cannot remove the view of an earlier run: " + ec.message());
+    }
+}
+
 // --view: the first solved run of each (environment, k) cell this process runs keeps its
 // problem, plan and viewer page in DIR/views/<env>_k<k>.{problem.json,plan.json,html}. Only the
 // arm environments have a robot to draw.
@@ -327,11 +340,13 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     if (opt.jobs > 1 && opt.shard.empty())
       for (int i = 0; i < opt.jobs; ++i)
         checkReportFolder(shardFolder(opt.out, i), cells, opt.view);
+    // A cell's view is its first solved run in this bench: one an earlier bench left is not.
+    if (opt.view) removeViews(opt.out, cells);
   }
   if (!opt.emitProblems.empty())
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (const std::string& file : bench::problemFiles(envs[i], requests[i]))
-        checkFileToWrite((fs::path(opt.emitProblems) / file).string(), Links::Follow);
+        checkFileToWrite((fs::path(opt.emitProblems) / file).string(), Links::NoFollow);
   stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
     request.stop = [] { return stopRequested.load(); };

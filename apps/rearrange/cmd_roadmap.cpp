@@ -4,6 +4,7 @@
 // from_cache, cache_file and the label entries loaded and precomputed. `--precompute-labels` also
 // computes every edge's labels in every mode (ArmSpace::LabelPolicy::Everything) and saves them.
 
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,8 @@
 
 namespace rearrange::cli {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct RoadmapCommandOptions {
   std::string scene;
@@ -48,6 +51,13 @@ int run(const RoadmapCommandOptions& o) {
   options.roadmap.threads = o.threads;
   options.log = progressToStderr;
   const std::unique_ptr<ArmSpace> space = ArmSpace::load(o.scene, options);
+  // The file's name is the environment's key, known only once the scene is read: something
+  // other than a file in its place (a FIFO, a directory) is found when the save fails.
+  const std::string& cacheFile = space->info().cacheFile;
+  std::error_code ignored;
+  if (!o.noCache && !fs::is_regular_file(fs::symlink_status(cacheFile, ignored)))
+    throw Error(ErrorKind::Io, cacheFile,
+                "the roadmap was built but could not be saved there (see the warning above)");
   std::size_t labelsComputed = 0;
   if (o.precomputeLabels) {
     const ArmSpace::PreparedLabels labels =

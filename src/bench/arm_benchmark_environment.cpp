@@ -260,7 +260,7 @@ world::Problem ArmBenchmarkEnvironment::problemOf(const Instance& instance) cons
 }
 
 void ArmBenchmarkEnvironment::writeProblem(const Instance& instance, const std::string& path) {
-  problemOf(instance).save(path);
+  problemOf(instance).save(path, Links::NoFollow);
 }
 
 }  // namespace rearrange::bench

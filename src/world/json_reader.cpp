@@ -113,6 +113,13 @@ class StructureCheck final : public nlohmann::json::json_sax_t {
   std::vector<Frame> frames_;
 };
 
+/// `text` cut to its first `most` characters, saying how long it was: a parse error quotes the
+/// token it stopped at, which may be a number or a string of millions of characters.
+std::string abbreviated(const std::string& text, std::size_t most = 120) {
+  if (text.size() <= most) return text;
+  return text.substr(0, most) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
 std::string typeName(const nlohmann::json& j) {
   if (j.is_boolean()) return "a boolean";
   if (j.is_number()) return "a number";
@@ -150,16 +157,16 @@ nlohmann::json parseJson(const std::string& text, const std::string& source) {
     const std::size_t column = what.find("column ");
     const std::size_t colon = column == std::string::npos ? column : what.find(": ", column);
     const std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
-    throw Error(ErrorKind::Parse, source, location(text, last) + ": " + detail);
+    throw Error(ErrorKind::Parse, source, location(text, last) + ": " + abbreviated(detail));
   } catch (const nlohmann::json::out_of_range& e) {
     // Number overflow ("number overflow parsing '1e400'"): locate the literal for the message.
     const std::string what = e.what();
     const std::size_t open = what.find('\'');
     const std::size_t close = open == std::string::npos ? open : what.find('\'', open + 1);
-    if (close == std::string::npos) throw Error(ErrorKind::NonFinite, source, what);
+    if (close == std::string::npos) throw Error(ErrorKind::NonFinite, source, abbreviated(what));
     const std::string literal = what.substr(open + 1, close - open - 1);
     throw Error(ErrorKind::NonFinite, source,
-                location(text, text.find(literal)) + ": number " + literal +
+                location(text, text.find(literal)) + ": number " + abbreviated(literal) +
                     " is too large for a double (every number must be finite)");
   }
 }

@@ -143,6 +143,21 @@ def main():
         with open(victim) as f:
             assert f.read() == "precious", "the link's target was replaced"
 
+        # Before: the temporary sibling had a name known in advance (".NAME.tmp-PID-0"), and
+        # savefig wrote through a link planted there for the next process ids.
+        planted = os.path.join(out, "planted.txt")
+        with open(planted, "w") as f:
+            f.write("precious")
+        first = os.getpid()
+        for pid in range(first, first + 2000):
+            os.symlink(planted, os.path.join(out, f".planar_moves.png.tmp-{pid}-0"))
+        subprocess.run([sys.executable, SCRIPT, out], check=True)
+        with open(planted, "rb") as f:
+            assert f.read() == b"precious", "a planted temporary name was written through"
+        assert not os.path.islink(link), "the figure is a link"
+        for pid in range(first, first + 2000):
+            os.unlink(os.path.join(out, f".planar_moves.png.tmp-{pid}-0"))
+
         # Before: savefig opened the FIFO and blocked or failed half-way; figures went straight
         # to their final names.
         fifo = os.path.join(out, "planar_time.pdf")

@@ -114,6 +114,31 @@ TEST_F(HostileInput, RoadmapRefusesACacheDirectoryItWouldNotUse) {
                  {"{dir}/shared: cannot use the cache directory", "others can write into it"}});
 }
 
+TEST_F(HostileInput, RoadmapFailsWhenItsCacheFileCannotBeWritten) {
+  // Before: with a directory where the cache file goes, the roadmap was built, a warning said it
+  // was not saved, and the command exited 0 naming the file.
+  const std::vector<std::string> roadmap = {"roadmap", kData + "/scenes/tabletop.json",
+                                            "--vertices", "50", "--cache-dir"};
+  std::vector<std::string> first = roadmap;
+  first.push_back(dir_.file("first"));
+  const CliRun made = runCli(first);
+  ASSERT_EQ(made.exitCode, 0) << made.err;
+  const std::string name =
+      fs::path(nlohmann::json::parse(made.out.substr(made.out.rfind('{'))).at("cache_file")
+                   .get<std::string>())
+          .filename()
+          .string();
+  fs::create_directories(dir_.file("second/" + name));
+  std::vector<std::string> second = roadmap;
+  second.push_back(dir_.file("second"));
+  const CliRun r = runCli(second);
+  EXPECT_EQ(r.exitCode, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, dir_.file("second/" + name) + ": the roadmap was built but could "
+                                                            "not be saved there"))
+      << r.err;
+  EXPECT_EQ(r.out.find('{'), std::string::npos) << r.out;
+}
+
 TEST_F(HostileInput, AParentPidThatIsNotTheParentIsRefusedAndSaysSo) {
   // Before: REARRANGE_PARENT_PID (the tie of a shard to its bench) naming another process than
   // the parent killed any command at once and silently (SIGKILL).
@@ -138,10 +163,22 @@ TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
   EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
 }
 
+TEST_F(HostileInput, ADelCharacterIsEscapedInTheJsonLine) {
+  // Before: DEL (0x7f) in a file name became "\x7f" on the way to the terminal, an escape JSON
+  // does not have, so the result line no longer parsed.
+  const std::string plan = dir_.file("plan-\x7f.json");
+  fs::copy_file(kPlan, plan);
+  const CliRun r = runCli({"validate", kProblem, plan});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::string line = r.out.substr(r.out.rfind('{'));
+  EXPECT_TRUE(contains(line, "plan-\\u007f.json")) << line;
+  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+}
+
 TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
   // Before: a report (summary.md of `bench merge`, runs.csv of `bench`, a view gathered from a
-  // shard) was renamed over the target of a link put in the --out folder, and the shards wrote
-  // into the folder a link at OUT/shards/0 named.
+  // shard, an emitted problem) was renamed over the target of a link put in the folder bench
+  // fills, and the shards wrote into the folder a link at OUT/shards/0 named.
   std::ofstream(dir_.file("victim.txt")) << "precious";
   fs::create_directories(dir_.file("elsewhere"));
   const auto plant = [&](const std::string& link, const std::string& target) {
@@ -152,6 +189,7 @@ TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
   plant("out/runs.csv", "victim.txt");
   plant("views/views/tabletop_k2.plan.json", "victim.txt");
   plant("views/shards/0", "elsewhere");
+  plant("emit/tabletop_k2_run0.json", "victim.txt");
   const CliRun merge = runCli({"bench", "merge", runsFolder("a", {planarRun()}, someProtocol()),
                                "--out", dir_.file("merged")});
   EXPECT_EQ(merge.exitCode, 0) << merge.err;
@@ -162,13 +200,30 @@ TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
   const CliRun views =
       runCli({"bench", "--env", "tabletop", "--objects", "2", "--runs", "1", "--methods", "fmrs",
               "--vertices", "300", "--jobs", "2", "--view", "--no-plots", "--cache-dir",
-              sharedCliCacheDir(), "--out", dir_.file("views")});
+              sharedCliCacheDir(), "--out", dir_.file("views"), "--emit-problems",
+              dir_.file("emit")});
   EXPECT_EQ(views.exitCode, 0) << views.err;
   EXPECT_EQ(readTextFile(dir_.file("victim.txt")), "precious");
   EXPECT_TRUE(fs::is_empty(dir_.file("elsewhere")));
-  for (const char* written : {"merged/summary.md", "out/runs.csv",
-                              "views/views/tabletop_k2.plan.json", "views/shards/0/runs.json"})
+  for (const char* written :
+       {"merged/summary.md", "out/runs.csv", "views/views/tabletop_k2.plan.json",
+        "views/shards/0/runs.json", "emit/tabletop_k2_run0.json"})
     EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir_.file(written)))) << written;
+}
+
+TEST_F(HostileInput, AViewOfAnEarlierBenchIsNeverKept) {
+  // Before: a cell whose page an earlier bench into the same --out had left kept that page, so
+  // the views showed another seed's instance than the report.
+  std::string problems[2];
+  for (const int seed : {1, 2}) {
+    const CliRun r = runCli({"bench", "--env", "tabletop", "--objects", "2", "--runs", "1",
+                             "--methods", "birrt-fmrs", "--vertices", "300", "--seed",
+                             std::to_string(seed), "--view", "--no-plots", "--cache-dir",
+                             sharedCliCacheDir(), "--out", dir_.file("out")});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    problems[seed - 1] = readTextFile(dir_.file("out/views/tabletop_k2.problem.json"));
+  }
+  EXPECT_NE(problems[0], problems[1]) << "the view of seed 1 was kept for seed 2";
 }
 
 TEST_F(HostileInput, AnInterruptedBenchWritesTheRunsItFinished) {
@@ -267,6 +322,23 @@ TEST_F(HostileInput, AStopSignalToTheWholeProcessGroupStopsEachShardOnce) {
     std::set<int> fromShard;
     for (const nlohmann::json& run : runs) fromShard.insert(run.at("run").get<int>() % 2);
     EXPECT_EQ(fromShard.size(), 2u) << "signal " << signal << ": a shard's runs are missing";
+  }
+}
+
+TEST_F(HostileInput, ASecondSigtermStillWritesTheReport) {
+  // Before: the handler reset itself, so the copy `timeout` sends to the process group moments
+  // after the one to the process ended bench before it wrote anything (with and without shards).
+  for (const bool shards : {false, true}) {
+    std::vector<std::string> argv = endlessBench(dir_.file(shards ? "sharded" : "single"));
+    if (!shards) argv.erase(std::find(argv.begin(), argv.end(), "--jobs"), argv.end() - 3);
+    const pid_t bench = startCli(argv);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ::kill(bench, SIGTERM);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ::kill(bench, SIGTERM);
+    EXPECT_EQ(exitCodeOf(bench), 128 + SIGTERM) << (shards ? "--jobs 2" : "one process");
+    EXPECT_TRUE(fs::exists(dir_.file(shards ? "sharded/runs.json" : "single/runs.json")))
+        << (shards ? "--jobs 2" : "one process") << ": the report is lost";
   }
 }
 

@@ -64,6 +64,26 @@ TEST(WriteFileAtomically, CreatesAndReplacesLeavingNoTemporary) {
   EXPECT_EQ(files, 1);
 }
 
+TEST(WriteFileAtomically, TakenTemporaryNamesAreSkippedNeitherWrittenThroughNorRemoved) {
+  // Before: a file at the next temporary name (".NAME.tmp-PID-N", N counted from 0, known in
+  // advance) made the write fail with "File exists", and the failure removed that file.
+  TempDir dir;
+  const std::string path = dir.file("runs.json");
+  std::ofstream(dir.file("victim")) << "precious";
+  for (unsigned n = 0; n < 200; ++n) {
+    const std::string name =
+        "runs.json.tmp-" + std::to_string(::getpid()) + "-" + std::to_string(n);
+    std::filesystem::create_symlink(dir.file("victim"), dir.file("." + name));
+  }
+  writeFileAtomically(path, "written");
+  EXPECT_EQ(readTextFile(path), "written");
+  EXPECT_EQ(readTextFile(dir.file("victim")), "precious");
+  int links = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    links += std::filesystem::is_symlink(entry.symlink_status()) ? 1 : 0;
+  EXPECT_EQ(links, 200) << "a planted name was removed";
+}
+
 TEST(WriteFileAtomically, MissingDirectoryIsIoAndWritesNothing) {
   TempDir dir;
   const std::string path = dir.file("missing/out.json");

@@ -38,6 +38,17 @@ TEST(ParseJson, OverflowingNumberIsNonFiniteWithItsLocation) {
   EXPECT_TRUE(contains(e.reason(), "1e400")) << e.reason();
 }
 
+TEST(ParseJson, AnErrorQuotesALongTokenInPart) {
+  // Before: the error quoted the whole token, a 12-million-digit number made a 12 MB message.
+  const Error number = errorOf([] { parseJson("[" + std::string(100'000, '9') + "]", "n.json"); });
+  EXPECT_EQ(number.kind(), ErrorKind::NonFinite);
+  EXPECT_LT(std::string(number.what()).size(), 400u) << std::string(number.what()).substr(0, 400);
+  EXPECT_TRUE(contains(number.what(), "(100000 characters)")) << number.what();
+  const Error text = errorOf([] { parseJson("[\"" + std::string(100'000, 'a'), "s.json"); });
+  EXPECT_EQ(text.kind(), ErrorKind::Parse);
+  EXPECT_LT(std::string(text.what()).size(), 400u) << std::string(text.what()).substr(0, 400);
+}
+
 TEST(ParseJson, NanAndInfinityLiteralsAreNonFiniteWithTheirLocation) {
   for (const std::string literal : {"NaN", "nan", "Infinity", "-Infinity", "inf"}) {
     const Error e = errorOf([&] { parseJson("{\"a\": 1,\n \"b\": " + literal + "}", "f.json"); });

@@ -35,7 +35,8 @@ class Environment {
   /// Seconds of robot motion of `plan`, timed as `rearrange export` times it (within the
   /// velocity and acceleration limits); 0 for an environment without a robot.
   virtual double planDuration(const Plan& plan) const = 0;
-  /// Writes `instance` as a problem file that `rearrange solve` accepts (atomically).
+  /// Writes `instance` as a problem file that `rearrange solve` accepts (atomically; a symbolic
+  /// link at `path` is replaced, not followed: the files go into a folder the benchmark fills).
   virtual void writeProblem(const Instance& instance, const std::string& path) = 0;
   /// Wall time spent building (or loading) the environment: roadmap, grasps, labels.
   virtual double precomputeSeconds() const = 0;

@@ -107,17 +107,20 @@ inline std::string utf8Escaped(const std::string& text) {
   return out;
 }
 
-/// `utf8` (valid UTF-8) with each C1 control character (U+0080 to U+009F, the bytes C2 80 to
-/// C2 9F; U+009B is the 8-bit CSI, which starts an escape sequence) written as "\u00NN". The
-/// escape is JSON's too, so JSON text stays valid and means the same.
-inline std::string c1Escaped(const std::string& utf8) {
+/// `utf8` (valid UTF-8) with DEL (U+007F) and each C1 control character (U+0080 to U+009F, the
+/// bytes C2 80 to C2 9F; U+009B is the 8-bit CSI, which starts an escape sequence) written as
+/// "\u00NN": JSON allows them raw, terminals act on them. The escape is JSON's, so JSON text
+/// stays valid and means the same.
+inline std::string delAndC1Escaped(const std::string& utf8) {
   static const char* digits = "0123456789abcdef";
   std::string out;
   out.reserve(utf8.size());
   for (std::size_t i = 0; i < utf8.size(); ++i) {
     const auto c = static_cast<unsigned char>(utf8[i]);
     const auto next = i + 1 < utf8.size() ? static_cast<unsigned char>(utf8[i + 1]) : 0u;
-    if (c == 0xc2 && next >= 0x80 && next <= 0x9f) {
+    if (c == 0x7f) {
+      out += "\\u007f";
+    } else if (c == 0xc2 && next >= 0x80 && next <= 0x9f) {
       out += {'\\', 'u', '0', '0', digits[next >> 4], digits[next & 15]};
       ++i;
     } else {
@@ -151,7 +154,7 @@ inline std::string printable(const std::string& text) {
       out += byte;
     }
   }
-  return c1Escaped(out);
+  return delAndC1Escaped(out);
 }
 
 /// Bad input. what() reads "<source>: <reason>"; source is a file path or an argument name.

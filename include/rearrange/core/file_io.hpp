@@ -25,13 +25,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <string>
 #include <system_error>
 
@@ -310,7 +310,7 @@ inline std::size_t removeStaleTemporaries(const std::string& directory,
 }
 
 /// Replaces (or creates) the file at `path` with `contents`, atomically: the bytes are written to
-/// a uniquely named temporary file beside it (".<name>.tmp-<pid>-<n>"), synced to disk, and
+/// a new temporary file beside it (".<name>.tmp-<pid>-<n>", n random), synced to disk, and
 /// renamed to `path`; a symbolic link to a regular file is written through (the file it names is
 /// replaced), with Links::NoFollow the link itself is replaced. On failure the temporary file is
 /// removed and `path` is left as it was.
@@ -326,17 +326,27 @@ inline void writeFileAtomically(const std::string& path, const std::string& cont
     target = fs::canonical(target, ec);
   const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
 
-  static std::atomic<unsigned> counter{0};
-  const fs::path temporary =
-      directory / file_io_detail::temporaryName(target.filename().string(), counter.fetch_add(1));
+  // The temporary name's number is random: a name known in advance could be taken by someone
+  // else first. A name taken (by them, or left by a writer that was killed) is skipped, never
+  // written through or removed.
+  std::random_device random;
+  constexpr int kNameAttempts = 100;
+  fs::path temporary;
+  int fd = -1;
+  for (int attempt = 0; fd < 0 && attempt < kNameAttempts; ++attempt) {
+    temporary = directory / file_io_detail::temporaryName(target.filename().string(), random());
+    fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  if (fd < 0)
+    throw Error(ErrorKind::Io, path,
+                "cannot create a temporary file in '" + directory.string() +
+                    "': " + std::strerror(errno));
   const auto fail = [&](const std::string& what) {
     const std::string reason = what + ": " + std::strerror(errno);
     fs::remove(temporary, ec);
     throw Error(ErrorKind::Io, path, reason);
   };
-
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) fail("cannot create a temporary file in '" + directory.string() + "'");
   const char* data = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {
