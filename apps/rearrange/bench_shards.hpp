@@ -63,6 +63,13 @@ inline void makeFolderInside(const fs::path& folder) {
     throw Error(ErrorKind::Io, folder.string(), "cannot create the directory: " + ec.message());
 }
 
+// Removes `what`, a file an earlier bench left where this one writes (nothing if none is there).
+inline void removeEarlierOutput(const std::string& what) {
+  std::error_code ec;
+  if (!fs::remove(what, ec) && ec)
+    throw Error(ErrorKind::Io, what, "cannot remove the output of an earlier run: " + ec.message());
+}
+
 // OUT/shards/<i>, the output folder of shard i.
 inline std::string shardFolder(const std::string& out, int i) {
   return (fs::path(out) / "shards" / std::to_string(i)).string();
@@ -79,11 +86,7 @@ inline int runShards(const std::vector<std::string>& baseArgs, int jobs, const s
     makeFolderInside(shardFolder(out, i));
     // A report an earlier benchmark left there is not this one's: a shard stopped before it
     // writes its own is merged as none.
-    const std::string runs = (fs::path(shardFolder(out, i)) / "runs.json").string();
-    std::error_code ec;
-    if (!fs::remove(runs, ec) && ec)
-      throw Error(ErrorKind::Io, runs,
-                  "cannot remove the report of an earlier run: " + ec.message());
+    removeEarlierOutput((fs::path(shardFolder(out, i)) / "runs.json").string());
     std::vector<std::string> args = baseArgs;
     args.front() = self;
     args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(jobs), "--out",

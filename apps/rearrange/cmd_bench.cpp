@@ -228,13 +228,7 @@ int finishOrStop(const std::string& dir, std::vector<RunRecord> records,
 // to remove once checkReportFolder() passed).
 void removeViews(const std::string& dir, const std::vector<std::pair<std::string, int>>& cells) {
   for (const auto& [env, k] : cells)
-    for (const char* suffix : kViewSuffixes) {
-      const std::string path = viewStem(dir, env, k) + suffix;
-      std::error_code ec;
-      if (!fs::remove(path, ec) && ec)
-        throw Error(ErrorKind::Io, path,
-                    "cannot remove the view of an earlier run: " + ec.message());
-    }
+    for (const char* suffix : kViewSuffixes) removeEarlierOutput(viewStem(dir, env, k) + suffix);
 }
 
 // --view: the first solved run of each (environment, k) cell this process runs keeps its

@@ -52,10 +52,11 @@ int run(const ViewOptions& o) {
   checkOutputIsNoInput("--out", o.out, {o.input.problem, o.plan});
   const std::string& input = o.input.problem;
   const bool problemMode = world::Problem::isProblemFile(input);
-  // Nor a file the scene reads (its robot files, its meshes): found before the environment.
-  checkOutputIsNoInput("--out", o.out,
-                       sceneInputFiles(problemMode ? *world::Problem::load(input).scene
-                                                   : world::Scene::load(input)));
+  // Nor a file the scene reads (its robot files, its meshes): checked once the scene is read,
+  // before the environment is built.
+  const auto checkScene = [&](const world::Scene& scene) {
+    checkOutputIsNoInput("--out", o.out, sceneInputFiles(scene));
+  };
   if (!problemMode && !o.plan.empty())
     throw Error(ErrorKind::InvalidArgument, o.plan, "a plan needs a problem file, not a scene");
   if (!problemMode && o.explain)
@@ -73,6 +74,7 @@ int run(const ViewOptions& o) {
   std::optional<trajectory::JointTrajectory> timed;
   std::string violation;  // the plan's first violation, if any
   if (!problemMode) {
+    checkScene(world::Scene::load(input));  // ArmSpace::load() takes the path, not the scene
     ArmSpaceOptions options;
     options.cacheDirectory = o.input.cacheDir;
     options.roadmap.vertices = o.input.vertices;
@@ -94,7 +96,8 @@ int run(const ViewOptions& o) {
     }
     view.title += ": " + std::to_string(candidates.size()) + " candidate poses";
   } else if (o.explain) {
-    environment.emplace(loadProblemEnvironment(o.input));
+    environment.emplace(
+        loadProblemEnvironment(o.input, [&](const world::Problem& p) { checkScene(*p.scene); }));
     view.armWorld = &environment->space->armWorld();
     view.problem = &environment->problem;
     const Explanation explanation = explainProblem(*environment);
@@ -112,6 +115,7 @@ int run(const ViewOptions& o) {
     view.cycles = explanation.cycles;
   } else {
     problem.emplace(world::Problem::load(input));
+    checkScene(*problem->scene);
     armWorld = arm::ArmWorld::load(problem->scene->source);
     view.armWorld = armWorld.get();
     view.problem = &*problem;

@@ -64,8 +64,9 @@ class StructureCheck final : public nlohmann::json::json_sax_t {
 
   bool parse_error(std::size_t, const std::string&,
                    const nlohmann::detail::exception& error) override {
-    if (const auto* syntax = dynamic_cast<const nlohmann::json::parse_error*>(&error)) throw *syntax;
-    if (const auto* range = dynamic_cast<const nlohmann::json::out_of_range*>(&error)) throw *range;
+    using json = nlohmann::json;
+    if (const auto* syntax = dynamic_cast<const json::parse_error*>(&error)) throw *syntax;
+    if (const auto* range = dynamic_cast<const json::out_of_range*>(&error)) throw *range;
     throw Error(ErrorKind::Parse, source_, error.what());
   }
 

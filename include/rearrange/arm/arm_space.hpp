@@ -24,9 +24,10 @@
 /// roadmap) loaded from the disk cache or built and saved there, then the extra poses of the
 /// options, then the labels saved in the cache. prepareLabels() then readies the labels a policy
 /// asks for before planning (computing and saving them), saveComputedLabels() keeps what the
-/// searches labelled: the label lifecycle is these three calls. The cache (arm/roadmap_cache.hpp) is keyed by the scene, robot and mesh files'
-/// contents and every option that changes the result; a missing, corrupt or mismatched file is
-/// reported through the log (on stderr when no log is given) and the environment is rebuilt.
+/// searches labelled: the label lifecycle is these three calls. The cache
+/// (arm/roadmap_cache.hpp) is keyed by the scene, robot and mesh files' contents and every
+/// option that changes the result; a missing, corrupt or mismatched file is reported through
+/// the log (on stderr when no log is given) and the environment is rebuilt.
 ///
 /// Not thread-safe (the label cache and the search buffers are members): one ArmSpace per thread.
 ///
