@@ -116,7 +116,7 @@ std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSp
 const std::vector<std::string>& methodNames() {
   static const std::vector<std::string> names = {"mrs",      "fmrs",      "prm-mrs",   "prm-fmrs",
                                                  "birrt-pp", "birrt-mrs", "birrt-fmrs",
-                                                 "buffer-alloc"};
+                                                 "buffer-alloc", "birrt-buffer-alloc"};
   return names;
 }
 

@@ -56,8 +56,9 @@ TEST(MethodFactory, McrStrategiesByName) {
 
 TEST(MethodFactory, KnowsItsMethodsByName) {
   for (const std::string& method : methodNames()) EXPECT_TRUE(isMethod(method)) << method;
-  EXPECT_EQ(methodNames().size(), 8u);
+  EXPECT_EQ(methodNames().size(), 9u);
   EXPECT_TRUE(usesMcr("buffer-alloc"));
+  EXPECT_TRUE(usesMcr("birrt-buffer-alloc"));
   EXPECT_FALSE(usesMcr("birrt-pp"));
   EXPECT_FALSE(isMethod("astar"));
   EXPECT_FALSE(isMethod("birrt"));

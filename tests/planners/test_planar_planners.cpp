@@ -58,7 +58,7 @@ TEST(PlanarPlanners, BiRRTWithEveryPrimitiveAndPrmFmrsSolveNonMonotoneInstances)
   ASSERT_GE(problems.size(), 2u);
   for (const PlanarProblem& p : problems) {
     PlanarSpace space(p.scene);
-    for (const std::string name : {"pp", "mrs", "fmrs"}) {
+    for (const std::string name : {"pp", "mrs", "fmrs", "buffer-alloc"}) {
       const std::unique_ptr<Primitive> prim = makePrimitive(name, space);
       BiRRT planner(space, *prim, 11);
       ASSERT_EQ(planner.solve(p.instance, Termination::afterWork(100000)),

@@ -1,12 +1,13 @@
 #pragma once
 /// @file
-/// The method factory: the seven task-planning methods of the paper and a buffer-allocation
-/// method, built by name for any ManipulationSpace (the CLI's `solve` and the benchmark runner
-/// both use it):
+/// The method factory: the seven task-planning methods of the paper and buffer allocation, alone
+/// and in Bi-RRT, built by name for any ManipulationSpace (the CLI's `solve` and the benchmark
+/// runner both use it):
 ///   mrs, fmrs                      a monotone primitive alone (Direct)
 ///   prm-mrs, prm-fmrs              the arrangement PRM connecting with the complete primitive
 ///   birrt-pp, birrt-mrs, birrt-fmrs  Bi-RRT (Alg. 3) extending with the partial primitive
 ///   buffer-alloc                   BufferAllocation alone (the order first, buffers lazily)
+///   birrt-buffer-alloc             Bi-RRT extending with partial buffer allocation
 /// The methods that make MCR queries (fmRS, buffer allocation) take the MCR strategy (greedy or
 /// exact) as an option. Every method may improve its first solution (MethodOptions::improve).
 
