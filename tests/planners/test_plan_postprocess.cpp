@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include "rearrange/planners/birrt.hpp"
 #include "rearrange/planners/plan_postprocess.hpp"
+#include "rearrange/primitives/pick_place.hpp"
+#include "rearrange/space/planar_scenes.hpp"
+#include "rearrange/space/planar_space.hpp"
 #include "support/fake_scenes.hpp"
 
 using namespace rearrange;
@@ -187,4 +191,30 @@ TEST(ReselectWaits, AnObjectThatReturnsStaysOnlyIfTheMovesInBetweenMissIt) {
   EXPECT_TRUE(reselectWaits(s.space, s.instance.start, moves, Termination::never(), c));
   ASSERT_EQ(moves.size(), 1u);
   EXPECT_TRUE(s.space.checkPlan(s.instance, planOf(moves)));
+}
+
+// Detours removed: on long pick-and-place plans of cluttered fields, where an object steps
+// aside from a pose and comes back, what made it step aside runs before it got there; the plan
+// stays valid and never grows, and on some field it loses moves.
+TEST(PlanPostProcess, DetoursGoWhenWhatCausedThemRunsEarlier) {
+  std::size_t shortened = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const PlanarProblem p = planarClutteredField(7, seed);
+    PlanarSpace space(p.scene);
+    PickPlace pp(space);
+    BiRRTOptions options;
+    options.postProcess = false;
+    BiRRT birrt(space, pp, seed, options);
+    ASSERT_EQ(birrt.solve(p.instance, Termination::afterSeconds(60)),
+              PlannerStatus::ExactSolution);
+    std::vector<Move> moves = birrt.plan().moves;
+    SearchCounters counters;
+    const bool changed =
+        removeDetours(space, p.instance.start, moves, Termination::never(), counters);
+    EXPECT_EQ(space.checkPlan(p.instance, Plan{moves}), std::nullopt) << "seed " << seed;
+    EXPECT_LE(moves.size(), birrt.plan().moves.size()) << "seed " << seed;
+    EXPECT_EQ(changed, moves.size() < birrt.plan().moves.size()) << "seed " << seed;
+    shortened += changed;
+  }
+  EXPECT_GT(shortened, 0u);
 }

@@ -13,11 +13,13 @@
 ///    shelf's plans: every long span is one cycle there.) Pairs are tried by the most moves
 ///    they could save, |diff(α_i, α_j)| being the fewest a join can take (ties: fewer differing
 ///    objects, then earlier i); a pair of arrangements is never tried twice; after a success
-///    the pairs are recomputed on the new plan. When no pair is left, postProcessPlan()
-///    (bring an object's moves together, merge and drop them) and reselectWaits() (where an
-///    object waits, chosen with the whole plan in view) run, and if they shortened the plan the pairs are
-///    tried again. This is the shortcutting of sampling-based motion planners
-///    applied to the path through arrangement space.
+///    the pairs are recomputed on the new plan. Before the pairs, each time, the local
+///    rewrites run, which cost a few feasible queries where a join is a whole buffer
+///    allocation: postProcessPlan() (bring an object's moves together, merge and drop them),
+///    reselectWaits() (where an object waits, chosen with the whole plan in view) and
+///    removeDetours() (what made an object step aside from a pose and come back, run before it
+///    got there). The phase ends when no pair shortens the plan. This is the shortcutting of
+///    sampling-based motion planners applied to the path through arrangement space.
 /// 2. Motion shortcuts. In each segment of each move, random pairs of waypoints are joined by a
 ///    straight joint-space motion when ManipulationSpace::motionClear() says it is valid with the
 ///    objects where they are during that move (the moved object's own pose too in the transits),
@@ -77,8 +79,8 @@ struct ImproveReport {
   SearchCounters counters;  ///< the queries of the shortcut primitive and of postProcessPlan
 };
 
-/// Phase 1 of the file comment on `moves` (executable from `start`): the arrangement
-/// shortcuts and postProcessPlan(), until none applies or `termination` says stop.
+/// Phase 1 of the file comment on `moves` (executable from `start`): the local rewrites and the
+/// arrangement shortcuts, until none applies or `termination` says stop.
 inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
                                  const Arrangement& start, std::vector<Move>& moves,
                                  const Termination& termination, ImproveReport& report) {
@@ -87,6 +89,9 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
   std::unordered_map<Arrangement, std::size_t, ArrangementHash> ids;
   std::set<std::pair<std::size_t, std::size_t>> tried;
   while (!termination.shouldStop()) {
+    moves = postProcessPlan(space, start, Plan{moves}, report.counters, termination).moves;
+    reselectWaits(space, start, moves, termination, report.counters);
+    removeDetours(space, start, moves, termination, report.counters);
     const std::vector<Arrangement> at = planArrangements(start, moves);
     std::vector<std::size_t> id;
     for (const Arrangement& a : at) id.push_back(ids.emplace(a, ids.size()).first->second);
@@ -118,11 +123,7 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
       shortened = true;
       break;
     }
-    if (shortened) continue;
-    const std::size_t before = moves.size();
-    moves = postProcessPlan(space, start, Plan{moves}, report.counters, termination).moves;
-    reselectWaits(space, start, moves, termination, report.counters);
-    if (moves.size() == before) return;
+    if (!shortened) return;
   }
 }
 

@@ -229,4 +229,78 @@ inline bool reselectWaits(ManipulationSpace& space, const Arrangement& start,
   return changed;
 }
 
+/// Fewer moves by running earlier what made an object step aside. An object o that leaves a
+/// pose g (move i) and comes back to it (move j, its next) makes way for the moves in between
+/// that touch g (ManipulationSpace::moveLabels) or land on it. Those moves, in their order, are
+/// run instead before o reached g (its move a before i), at the latest position p <= a where
+/// the plan stays executable: each of them and each move from p to j is feasible where it now
+/// runs, or else is planned again there by a feasible query (the other objects hard); then o
+/// stays at g and moves i and j go, two moves fewer. At most `latest` positions are tried per
+/// detour. Repeated until no detour goes or `termination` says stop; queries are added to
+/// `counters`. True iff it changed `moves` (executable from `start`).
+inline bool removeDetours(ManipulationSpace& space, const Arrangement& start,
+                          std::vector<Move>& moves, const Termination& termination,
+                          SearchCounters& counters, std::size_t latest = 8) {
+  // moves[from..] rewritten as `order` (indices into moves) from `at`, each feasible there or
+  // planned again; false if one can be neither.
+  const auto replay = [&](Arrangement at, const std::vector<std::size_t>& order,
+                          std::vector<Move>& out) {
+    for (std::size_t k : order) {
+      if (termination.shouldStop()) return false;
+      if (isFeasibleIn(space, moves[k], at)) {
+        out.push_back(moves[k]);
+      } else {
+        if (at[moves[k].object] != moves[k].from) return false;
+        MoveResult again =
+            feasibleMoveIn(space, at, moves[k].object, moves[k].to, termination, counters);
+        if (!again.found) return false;
+        out.push_back(std::move(again.move));
+      }
+      at[out.back().object] = out.back().to;
+    }
+    return true;
+  };
+  // Tries the detour moves[i], moves[j] of one object; true iff it went.
+  const auto remove = [&](const std::vector<Arrangement>& at, std::size_t i, std::size_t j) {
+    const ObjectId o = moves[i].object;
+    const PoseId g = moves[i].from;
+    std::size_t a = i;  // o's move onto g
+    while (a > 0 && moves[a - 1].object != o) --a;
+    if (a == 0) return false;  // at g from the start: nothing to run before
+    --a;
+    std::vector<std::size_t> early, stay;  // the moves in between that need g, and the rest
+    for (std::size_t k = i + 1; k < j; ++k) {
+      const bool needsG = space.posesOverlap(moves[k].to, g) ||
+                          !space.moveLabels(moves[k], {g}).empty();
+      (needsG ? early : stay).push_back(k);
+    }
+    if (early.empty()) return false;
+    for (std::size_t tried = 0, p = a + 1; p-- > 0 && tried < latest; ++tried) {
+      // From p: the early moves, then moves p..i-1, i+1..j-1 but the early ones (o stays at g).
+      std::vector<std::size_t> order = early;
+      for (std::size_t k = p; k < i; ++k) order.push_back(k);
+      order.insert(order.end(), stay.begin(), stay.end());
+      std::vector<Move> rewritten;
+      if (!replay(at[p], order, rewritten)) continue;
+      moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(p),
+                  moves.begin() + static_cast<std::ptrdiff_t>(j + 1));
+      moves.insert(moves.begin() + static_cast<std::ptrdiff_t>(p), rewritten.begin(),
+                   rewritten.end());
+      return true;
+    }
+    return false;
+  };
+  bool changed = false;
+  for (bool again = true; again && !termination.shouldStop();) {
+    again = false;
+    const std::vector<Arrangement> at = planArrangements(start, moves);
+    for (std::size_t i = 0; i < moves.size() && !again; ++i) {
+      const std::size_t j = nextMoveOfObject(moves, i);
+      again = j < moves.size() && moves[j].to == moves[i].from && remove(at, i, j);
+    }
+    changed = changed || again;
+  }
+  return changed;
+}
+
 }  // namespace rearrange
