@@ -12,6 +12,7 @@ option(REARRANGE_BUILD_TESTS "Build the test suite" ON)
 option(REARRANGE_SKIP_ARM_TESTS
   "Leave out the test executables all of whose tests build the SDA10F roadmap or run the whole CLI (the sanitized stage of scripts/test.sh runs none of them)" OFF)
 option(REARRANGE_BUILD_BENCHMARKS "Build the Google Benchmark kernels" ON)
+option(REARRANGE_BUILD_PYTHON "Build the Python module (python/; needs pybind11 and NumPy)" ON)
 option(REARRANGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(REARRANGE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments every layer)" OFF)
 
@@ -186,6 +187,11 @@ set_target_properties(rearrange_cli PROPERTIES OUTPUT_NAME rearrange)
 target_link_libraries(rearrange_cli PRIVATE rearrange CLI11::CLI11)
 target_compile_options(rearrange_cli PRIVATE ${REARRANGE_WARNINGS})
 target_compile_definitions(rearrange_cli PRIVATE REARRANGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# The Python module, on top of the library as the CLI is.
+if(REARRANGE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(REARRANGE_BUILD_TESTS)
   enable_testing()

@@ -9,7 +9,6 @@
 // written, 1 the plan (or, which should never happen, its trajectory without blends) is invalid
 // (nothing written), 2 bad input.
 
-#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -49,45 +48,29 @@ int run(const ExportOptions& o) {
   const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(problem.scene->source);
   const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
                                           armWorld->home());
-  const validate::ValidationReport report = validator.validate(problem, file);
-  // Exit 1, nothing written, saying `what` is wrong and the validator's `violation`.
-  const auto refuse = [&](const std::string& what, const std::string& violation) {
-    std::cerr << "error: " << what << ", nothing exported: " << printable(violation)
-              << std::endl;
-    std::cout << world::jsonText(
-                     nlohmann::json{{"plan", o.plan}, {"valid", false}, {"violation", violation}})
-              << std::endl;
-    return 1;
-  };
-  if (!report.valid())
-    return refuse(printable(o.plan) + " is not a valid plan", report.violation->message());
   trajectory::TrajectoryOptions options;
   options.velocityScale = o.velocityScale;
   options.accelerationScale = o.accelerationScale;
   options.blendDeviation = o.blendDeviation;
-  trajectory::JointTrajectory t;
-  validate::ValidationReport written;
-  std::vector<std::string> blendViolations;  // why moves were timed without blends
-  for (;;) {
-    t = trajectory::makeTrajectory(*armWorld, problem, file, options);
-    written = validator.validate(problem, trajectory::toPlanFile(t, armWorld->group()));
-    if (written.valid()) break;
-    // Only a move's blends leave the validated path: the move is timed again without them.
-    // Anything else (a move already without blends, the goal) is not the blends' doing.
-    const int move = written.violation->move;
-    const std::vector<int>& unblended = options.unblendedMoves;
-    if (options.blendDeviation == 0.0 || move < 0 ||
-        std::find(unblended.begin(), unblended.end(), move) != unblended.end())
-      break;
-    blendViolations.push_back(written.violation->message());
-    std::cerr << "note: move " << move << " with blends of " << options.blendDeviation
-              << " rad is not valid (" << printable(blendViolations.back())
-              << "); exporting it without blends, at rest at every corner" << std::endl;
-    options.unblendedMoves.push_back(move);
+  const trajectory::ValidTrajectory made = trajectory::makeValidTrajectory(
+      *armWorld, validator, problem, file, options, [&](int move, const std::string& violation) {
+        std::cerr << "note: move " << move << " with blends of " << options.blendDeviation
+                  << " rad is not valid (" << printable(violation)
+                  << "); exporting it without blends, at rest at every corner" << std::endl;
+      });
+  if (!made.trajectory) {
+    // Exit 1, nothing written, saying what is wrong and the validator's violation.
+    const std::string what = made.planInvalid
+                                 ? printable(o.plan) + " is not a valid plan"
+                                 : "the trajectory of " + printable(o.plan) + " is not valid";
+    std::cerr << "error: " << what << ", nothing exported: " << printable(made.violation)
+              << std::endl;
+    std::cout << world::jsonText(nlohmann::json{
+                     {"plan", o.plan}, {"valid", false}, {"violation", made.violation}})
+              << std::endl;
+    return 1;
   }
-  if (!written.valid())
-    return refuse("the trajectory of " + printable(o.plan) + " is not valid",
-                  written.violation->message());
+  const trajectory::JointTrajectory& t = *made.trajectory;
   writeFileAtomically(o.out, o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t));
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -103,7 +86,7 @@ int run(const ExportOptions& o) {
                                               {"duration", t.duration()},
                                               {"blend_deviation", t.blendDeviation},
                                               {"unblended_moves", t.unblendedMoves},
-                                              {"blend_violations", blendViolations},
+                                              {"blend_violations", made.blendViolations},
                                               {"seconds", seconds}})
             << std::endl;
   return 0;

@@ -523,4 +523,38 @@ JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Probl
   return t;
 }
 
+ValidTrajectory makeValidTrajectory(
+    const arm::ArmWorld& armWorld, const validate::PlanValidator& validator,
+    const world::Problem& problem, const world::PlanFile& file, TrajectoryOptions options,
+    const std::function<void(int move, const std::string& violation)>& note) {
+  ValidTrajectory out;
+  const validate::ValidationReport report = validator.validate(problem, file);
+  if (!report.valid()) {
+    out.planInvalid = true;
+    out.violation = report.violation->message();
+    return out;
+  }
+  for (;;) {
+    JointTrajectory t = makeTrajectory(armWorld, problem, file, options);
+    const validate::ValidationReport written =
+        validator.validate(problem, toPlanFile(t, armWorld.group()));
+    if (written.valid()) {
+      out.trajectory = std::move(t);
+      return out;
+    }
+    // Only a move's blends leave the validated path: the move is timed again without them.
+    // Anything else (a move already without blends, the goal) is not the blends' doing.
+    const int move = written.violation->move;
+    const std::vector<int>& unblended = options.unblendedMoves;
+    if (options.blendDeviation == 0.0 || move < 0 ||
+        std::find(unblended.begin(), unblended.end(), move) != unblended.end()) {
+      out.violation = written.violation->message();
+      return out;
+    }
+    out.blendViolations.push_back(written.violation->message());
+    if (note) note(move, out.blendViolations.back());
+    options.unblendedMoves.push_back(move);
+  }
+}
+
 }  // namespace rearrange::trajectory

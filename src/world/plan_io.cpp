@@ -42,19 +42,14 @@ PoseId readPlacement(const JsonReader& r, Eigen::Isometry3d& X_WO) {
 
 }  // namespace
 
-void writePlan(const std::string& path, const Plan& plan, const Problem& problem,
-               const PosePool& pool, Links links) {
+PlanFile makePlanFile(const Plan& plan, const Problem& problem, const PosePool& pool) {
   const auto bad = [](std::size_t i, const std::string& why) {
     throw Error(ErrorKind::InvalidArgument, "plan", movePath(i) + ": " + why);
   };
-  // Written by hand around jsonText() so that each waypoint takes one line.
-  const nlohmann::json header = {
-      {"file", std::filesystem::path(problem.source).filename().string()},
-      {"fingerprint", problem.fingerprint()}};
-  std::string text = "{\n  \"format\": \"" + std::string(kFormat) +
-                     "\",\n  \"version\": " + std::to_string(kVersion) +
-                     ",\n  \"problem\": " + jsonText(header) + ",\n  \"moves\": [";
-  Eigen::Index dimension = -1;
+  PlanFile file;
+  file.problemFile = std::filesystem::path(problem.source).filename().string();
+  file.problemFingerprint = problem.fingerprint();
+  file.plan = plan;
   for (std::size_t i = 0; i < plan.moves.size(); ++i) {
     const Move& m = plan.moves[i];
     if (m.object < 0 || static_cast<std::size_t>(m.object) >= problem.objects.size())
@@ -63,13 +58,42 @@ void writePlan(const std::string& path, const Plan& plan, const Problem& problem
     for (PoseId p : {m.from, m.to})
       if (p < 0 || static_cast<std::size_t>(p) >= pool.size())
         bad(i, "pose " + std::to_string(p) + " is not in the pose pool");
-    const nlohmann::json fields = {
-        {"object", m.object},
-        {"object_name", problem.objects[static_cast<std::size_t>(m.object)].name},
-        {"grasp", m.grasp},
-        {"place_grasp", m.placeGrasp},
-        {"from", placementJson(m.from, pool.X_WO(m.from))},
-        {"to", placementJson(m.to, pool.X_WO(m.to))}};
+    file.records.push_back({problem.objects[static_cast<std::size_t>(m.object)].name,
+                            pool.X_WO(m.from), pool.X_WO(m.to)});
+  }
+  return file;
+}
+
+void writePlan(const std::string& path, const Plan& plan, const Problem& problem,
+               const PosePool& pool, Links links) {
+  writePlan(path, makePlanFile(plan, problem, pool), links);
+}
+
+void writePlan(const std::string& path, const PlanFile& file, Links links) {
+  const auto bad = [](std::size_t i, const std::string& why) {
+    throw Error(ErrorKind::InvalidArgument, "plan", movePath(i) + ": " + why);
+  };
+  const Plan& plan = file.plan;
+  if (file.records.size() != plan.moves.size())
+    throw Error(ErrorKind::InvalidArgument, "plan",
+                std::to_string(file.records.size()) + " move records for " +
+                    std::to_string(plan.moves.size()) + " moves");
+  // Written by hand around jsonText() so that each waypoint takes one line.
+  const nlohmann::json header = {{"file", file.problemFile},
+                                 {"fingerprint", file.problemFingerprint}};
+  std::string text = "{\n  \"format\": \"" + std::string(kFormat) +
+                     "\",\n  \"version\": " + std::to_string(kVersion) +
+                     ",\n  \"problem\": " + jsonText(header) + ",\n  \"moves\": [";
+  Eigen::Index dimension = -1;
+  for (std::size_t i = 0; i < plan.moves.size(); ++i) {
+    const Move& m = plan.moves[i];
+    const PlanFile::MoveRecord& record = file.records[i];
+    const nlohmann::json fields = {{"object", m.object},
+                                   {"object_name", record.objectName},
+                                   {"grasp", m.grasp},
+                                   {"place_grasp", m.placeGrasp},
+                                   {"from", placementJson(m.from, record.X_WFrom)},
+                                   {"to", placementJson(m.to, record.X_WTo)}};
     std::string move = jsonText(fields);
     move.pop_back();  // the closing brace: the segments follow
     for (int s = 0; s < 3; ++s) {

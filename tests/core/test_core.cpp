@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 #include <unordered_set>
 
 #include "rearrange/core/arrangement.hpp"
@@ -49,6 +50,17 @@ TEST(Termination, DeadlineExpires) {
   EXPECT_FALSE(Termination::never().shouldStop());
   // The earlier deadline wins when both are set.
   EXPECT_TRUE(Termination::afterSeconds(1000.0).withTimeLimit(0.0).shouldStop());
+}
+
+TEST(Termination, CancellingOneCopyStopsEveryCopy) {
+  const Termination base = Termination::never();
+  const Termination derived = base.withTimeLimit(1000.0).withWorkLimit(1000);
+  EXPECT_FALSE(derived.shouldStop());
+  std::thread([&] { derived.cancel(); }).join();
+  EXPECT_TRUE(base.shouldStop());
+  EXPECT_TRUE(base.cancelled());
+  EXPECT_TRUE(derived.shouldStop());
+  EXPECT_TRUE(base.withTimeLimit(1000.0).shouldStop());  // derived after the cancel: still stops
 }
 
 TEST(Arrangement, EqualityHashAndDifference) {

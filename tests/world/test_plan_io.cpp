@@ -107,6 +107,22 @@ TEST(PlanIo, RoundTripsExactly) {
   EXPECT_TRUE(readPlan(path).plan.moves.empty());
 }
 
+TEST(PlanIo, APlanFileReadAndWrittenBackIsTheSameFile) {
+  Fixture f;
+  const std::string path = f.dir.file("plan.json"), again = f.dir.file("again.json");
+  writePlan(path, f.plan, f.problem, f.pool);
+  writePlan(again, readPlan(path));
+  EXPECT_EQ(readTextFile(again), readTextFile(path));
+  // makePlanFile() is what writePlan() of a plan records.
+  const PlanFile made = makePlanFile(f.plan, f.problem, f.pool);
+  EXPECT_TRUE(made.source.empty());
+  writePlan(again, made);
+  EXPECT_EQ(readTextFile(again), readTextFile(path));
+  PlanFile truncated = made;
+  truncated.records.pop_back();
+  EXPECT_EQ(errorOf([&] { writePlan(again, truncated); }).kind(), ErrorKind::InvalidArgument);
+}
+
 TEST(PlanIo, MismatchedProblemOrPoolIsDetected) {
   Fixture f;
   const std::string path = f.dir.file("plan.json");

@@ -1,9 +1,10 @@
 #pragma once
 /// @file
-/// When a planner or primitive must stop: a wall-clock deadline, a cap on counted work, or both.
-/// Passed by value into every solve/extend call (OMPL's PlannerTerminationCondition, as a value).
-/// Copies share one work counter, so work counted by a primitive inside a task planner counts
-/// against the planner's cap. Work units are: one task-planner iteration, one primitive search
+/// When a planner or primitive must stop: a wall-clock deadline, a cap on counted work, a
+/// cancellation from another thread (Ctrl-C in the Python module), or any of them. Passed by
+/// value into every solve/extend call (OMPL's PlannerTerminationCondition, as a value). Copies
+/// share one work counter and one cancellation, so work counted by a primitive inside a task
+/// planner counts against the planner's cap, and cancelling any copy stops them all. Work units are: one task-planner iteration, one primitive search
 /// node (an mRS recursion or an fmRS MCR query). With only a work cap, runs are deterministic.
 
 #include <algorithm>
@@ -18,8 +19,8 @@
 
 namespace rearrange {
 
-/// @brief When to stop: a wall-clock deadline, a cap on counted work, or both; passed by value into
-/// every solve and extend call.
+/// @brief When to stop: a wall-clock deadline, a cap on counted work, a cancellation, or any of
+/// them; passed by value into every solve and extend call.
 class Termination {
  public:
   using Clock = std::chrono::steady_clock;
@@ -70,9 +71,16 @@ class Termination {
   /// Work counted so far (by every copy).
   std::uint64_t work() const { return state_->work->load(std::memory_order_relaxed); }
 
-  /// True once the deadline has passed or the work cap is reached.
+  /// Makes this condition and every copy of it (those derived by withTimeLimit() and
+  /// withWorkLimit() included) stop from now on. Safe to call from any thread.
+  void cancel() const { state_->cancelled->store(true, std::memory_order_relaxed); }
+
+  /// True once cancel() was called on this condition or a copy.
+  bool cancelled() const { return state_->cancelled->load(std::memory_order_relaxed); }
+
+  /// True once the deadline has passed, the work cap is reached or the condition is cancelled.
   bool shouldStop() const {
-    if (work() >= state_->workLimit) return true;
+    if (cancelled() || work() >= state_->workLimit) return true;
     return state_->hasDeadline && Clock::now() >= state_->deadline;
   }
 
@@ -90,6 +98,7 @@ class Termination {
     Clock::time_point deadline{};
     std::uint64_t workLimit = std::numeric_limits<std::uint64_t>::max();
     std::shared_ptr<std::atomic<std::uint64_t>> work = std::make_shared<std::atomic<std::uint64_t>>(0);
+    std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
   };
   Termination() : state_(std::make_shared<State>()) {}
   std::shared_ptr<State> state_;

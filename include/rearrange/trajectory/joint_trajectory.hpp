@@ -107,6 +107,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -313,6 +315,29 @@ struct JointTrajectory {
 ///         dimension than the group's.
 JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Problem& problem,
                                const world::PlanFile& file, const TrajectoryOptions& options = {});
+
+/// What makeValidTrajectory() made of a plan: its trajectory, or why there is none.
+struct ValidTrajectory {
+  /// Set when the plan and its trajectory (read back with toPlanFile()) are both valid.
+  std::optional<JointTrajectory> trajectory;
+  /// When there is no trajectory: true if the plan itself is invalid, false if the trajectory
+  /// of a valid plan without blends is (which should never happen).
+  bool planInvalid = false;
+  std::string violation;  ///< the first violation when there is no trajectory
+  /// Why moves were timed without blends: each blended move's violation, in the order found.
+  std::vector<std::string> blendViolations;
+};
+
+/// The trajectory `rearrange export` writes: the plan of `file` replayed by `validator` first
+/// (an invalid plan gets none), then timed with `options` and the trajectory replayed too; a move
+/// whose blends make it invalid is timed again without them (TrajectoryOptions::unblendedMoves),
+/// until the trajectory is valid or a violation is not the blends' doing. `note`, if given, is
+/// told of each move timed again (its index and violation).
+/// @throws Error as PlanValidator::validate(problem, file) and makeTrajectory().
+ValidTrajectory makeValidTrajectory(
+    const arm::ArmWorld& armWorld, const validate::PlanValidator& validator,
+    const world::Problem& problem, const world::PlanFile& file, TrajectoryOptions options = {},
+    const std::function<void(int move, const std::string& violation)>& note = {});
 
 /// The group configuration (robot::PlanningGroup joint order) of `point`.
 /// @throws Error(Mismatch, "trajectory", ...) if the trajectory lacks one of the group's joints.

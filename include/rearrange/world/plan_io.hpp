@@ -54,12 +54,26 @@ struct PlanFile {
   std::vector<MoveRecord> records;  ///< one per move of `plan`
 };
 
+/// `plan`, which solves `problem` with pose ids of `pool`, as its plan file records it: the
+/// problem's file name and fingerprint, each move's object name and end placements (`source`
+/// empty: it was not read from a file).
+/// @throws Error(InvalidArgument, "plan", ...) for a move whose object, pose or grasp id is out of
+///         range.
+PlanFile makePlanFile(const Plan& plan, const Problem& problem, const PosePool& pool);
+
 /// Writes `plan`, which solves `problem` with pose ids of `pool`, atomically to `path`; `links`
-/// as for writeFileAtomically().
+/// as for writeFileAtomically(). The same as writing makePlanFile(plan, problem, pool).
 /// @throws Error(InvalidArgument, "plan", ...) for a move whose object, pose or grasp id is out of
 ///         range or whose waypoints differ in dimension; Error(Io, path, ...) when writing fails.
 void writePlan(const std::string& path, const Plan& plan, const Problem& problem,
                const PosePool& pool, Links links = Links::Follow);
+
+/// Writes `file` (read, or made by makePlanFile()) atomically to `path`, with its header and the
+/// placements its records give; `links` as for writeFileAtomically(). A plan file read and
+/// written back is the same plan file.
+/// @throws Error(InvalidArgument, "plan", ...) for records not one per move or waypoints that
+///         differ in dimension or are not finite; Error(Io, path, ...) when writing fails.
+void writePlan(const std::string& path, const PlanFile& file, Links links = Links::Follow);
 
 /// Reads and validates a plan file.
 /// @throws Error(Io) when unreadable, Error(Parse) for malformed JSON, Error(Schema) or
