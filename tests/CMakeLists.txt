@@ -77,3 +77,13 @@ endif()
 add_test(NAME bench.shard_parallel
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/shard_parallel_test.sh $<TARGET_FILE:rearrange_cli>)
 set_tests_properties(bench.shard_parallel PROPERTIES LABELS "bench;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The Python module (python/): its pytest suite, against the module in the build tree. Not in
+# the sanitized stage of scripts/test.sh, which builds no module (a sanitized extension would
+# need the sanitizer runtime preloaded into the interpreter).
+if(REARRANGE_BUILD_PYTHON)
+  add_test(NAME python.pytest
+    COMMAND ${REARRANGE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;REARRANGE_CLI=$<TARGET_FILE:rearrange_cli>")
+endif()

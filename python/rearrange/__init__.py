@@ -48,11 +48,6 @@ __all__ = [
     "export_trajectory", "mcr_methods", "mcr_strategies", "methods", "solve", "validate", "view",
 ]
 
-# The classes say they are rearrange's (help() and reprs), not the native module's.
-for _name in __all__:
-    if isinstance(globals().get(_name), type):
-        globals()[_name].__module__ = __name__
-del _name
 
 
 def benchmark(env: str, methods: Sequence[str] = (), objects: Sequence[int] = (), runs: int = 3,

@@ -403,9 +403,9 @@ py::object view(const ProblemPtr& problem, const std::optional<PlanHandle>& plan
     std::string violation;
     if (plan) {
       if (!plan->file.source.empty()) input.title += " + " + titleOf(plan->file.source);
-      timed.emplace(trajectory::makeTrajectory(*armWorld, p, plan->file,
-                                               trajectoryOptions(velocityScale, accelerationScale,
-                                                                 0.0)));
+      timed.emplace(trajectory::makeTrajectory(
+          *armWorld, p, plan->file,
+          trajectoryOptions(velocityScale, accelerationScale, trajectory::kDefaultBlendDeviation)));
       // The page shows the plan as it is, naming its first violation if it has one.
       const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
                                               armWorld->home());
@@ -478,6 +478,9 @@ void raiseError(const Error& e) {
 PYBIND11_MODULE(_rearrange, m) {
   using namespace rearrange;
   using namespace rearrange::python;
+  // Types and signatures name the package users import (rearrange.Problem), not this module.
+  const py::object nativeName = m.attr("__name__");
+  m.attr("__name__") = "rearrange";
   m.doc() = "Native part of the rearrange package: use `import rearrange`.";
   m.attr("__version__") = kVersion;
   m.attr("git_commit") = kGitCommit;
@@ -807,4 +810,5 @@ solution within the time limit (0: keep it). The first call builds the problem's
   m.def("_benchmark", &benchmark, py::arg("env"), py::arg("methods"), py::arg("objects"),
         py::arg("runs"), py::arg("time_limit"), py::arg("seed"), py::arg("mcr"),
         py::arg("work_limit"), py::arg("improve"), py::arg("data_dir"), py::arg("cache_dir"));
+  m.attr("__name__") = nativeName;
 }
