@@ -4,6 +4,8 @@
 # (llvm-symbolizer) serve the fuzz stage of scripts/test.sh; chromium-headless-shell (and a font
 # for its screenshots) the browser tests of `rearrange view` pages (tests/cli/test_view_browser.cpp).
 # parallel (GNU parallel) runs the shards of a sweep in the bench.shard_parallel test.
+# pybind11-dev and python3-dev build the Python module (python/: the bindings and the
+# interpreter's headers); python3-numpy holds its arrays, python3-pytest runs its tests.
 # Usage: scripts/setup.sh [build-dir]   (default: build)
 #        scripts/setup.sh --packages-only  (install the packages, build nothing)
 set -euo pipefail
@@ -19,6 +21,7 @@ PACKAGES=(
   chromium-headless-shell fonts-dejavu-core
   parallel
   libyaml-cpp-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -5,7 +5,10 @@
 #         cli (whole-CLI runs with wall-clock limits, which a sanitized build does not meet),
 #         and without the tests that build the SDA10F roadmap (Arm*, and the CLI runs
 #         SolveValidateCli, CmdRoadmap, CmdRobot: minutes each when sanitized). The layers'
-#         other tests all run (planar spaces and planners, labeled graphs, loaders, IK, ...);
+#         other tests all run (planar spaces and planners, labeled graphs, loaders, IK, ...).
+#         The Python module is not built there (REARRANGE_BUILD_PYTHON=OFF), so neither is its
+#         test (label python): a sanitized extension loads only with the sanitizer runtime
+#         preloaded into the interpreter;
 #   fuzz: builds the libFuzzer targets of tests/fuzz in <build-dir>-fuzz (clang) and runs each
 #         one briefly (REARRANGE_FUZZ_SECONDS, default 20) over its seed corpus, which replays
 #         every seed, including the inputs that once crashed a loader.
@@ -41,7 +44,7 @@ if stage asan; then
   cmake -S . -B "$ASAN_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DREARRANGE_SANITIZE=ON \
     -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DREARRANGE_BUILD_BENCHMARKS=OFF \
-    -DREARRANGE_SKIP_ARM_TESTS=ON >/dev/null
+    -DREARRANGE_SKIP_ARM_TESTS=ON -DREARRANGE_BUILD_PYTHON=OFF >/dev/null
   cmake --build "$ASAN_DIR" -j"$JOBS"
   # Any report fails the test that triggered it: ASan aborts, UBSan is built without recovery,
   # LeakSanitizer runs at exit of every test process.
@@ -55,7 +58,8 @@ if stage fuzz; then
   FUZZ_DIR="$BUILD_DIR-fuzz"
   banner "fuzz: libFuzzer targets in $FUZZ_DIR, ${FUZZ_SECONDS} s each"
   cmake -S . -B "$FUZZ_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-    -DREARRANGE_FUZZ=ON -DREARRANGE_BUILD_TESTS=OFF -DREARRANGE_BUILD_BENCHMARKS=OFF >/dev/null
+    -DREARRANGE_FUZZ=ON -DREARRANGE_BUILD_TESTS=OFF -DREARRANGE_BUILD_BENCHMARKS=OFF \
+    -DREARRANGE_BUILD_PYTHON=OFF >/dev/null
   cmake --build "$FUZZ_DIR" --target fuzz -j"$JOBS"
   for corpus in tests/fuzz/corpus/*/; do
     name="$(basename "$corpus")"

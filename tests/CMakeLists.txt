@@ -40,10 +40,12 @@ foreach(source IN LISTS REARRANGE_TEST_SOURCES)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
 
-# The installed package works for a downstream project (find_package(rearrange)).
+# The installed package works for a downstream project (find_package(rearrange)), and the
+# installed Python module imports from the prefix.
 add_test(NAME install.consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-          ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+          ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+          "$<$<BOOL:${REARRANGE_BUILD_PYTHON}>:${REARRANGE_PYTHON_EXECUTABLE}>")
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
 
 # The public headers document every class (Doxyfile, warnings as errors); skipped without doxygen.

@@ -3,11 +3,14 @@
 # project against it with find_package(rearrange VERSION). Checks that the exported targets name
 # their dependencies as imported targets (no absolute library path of the build machine), and that
 # the version file has 0.x semantics: VERSION's minor release is accepted, the next one refused.
-# Usage: run_consumer_test.sh BUILD_DIR SOURCE_DIR MAJOR.MINOR
+# With PYTHON (the interpreter of the Python module), the installed package imports from the
+# prefix's site directory and finds its data in the prefix.
+# Usage: run_consumer_test.sh BUILD_DIR SOURCE_DIR MAJOR.MINOR [PYTHON]
 set -euo pipefail
 build_dir="$1"
 source_dir="$2"
 version="$3"
+python="${4:-}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build_dir" --prefix "$work/prefix" >/dev/null
@@ -28,10 +31,26 @@ for internal in geometry/fcl_conversion.hpp world/json_reader.hpp; do
     exit 1
   fi
 done
+if [ -n "$python" ]; then
+  package="$(find "$work/prefix" -path '*-packages/rearrange/__init__.py')"
+  [ -n "$package" ] || { echo "the Python package is not installed in a site directory"; exit 1; }
+  site="$(dirname "$(dirname "$package")")"
+  (cd "$work" && env -u REARRANGE_DATA_DIR PYTHONPATH="$site" "$python" - "$work/prefix" <<'PY'
+import os, sys
+import rearrange
+prefix = os.path.realpath(sys.argv[1])
+assert os.path.realpath(rearrange.__file__).startswith(prefix + os.sep), rearrange.__file__
+data = rearrange.data_dir()
+assert os.path.realpath(data) == os.path.join(prefix, "share", "rearrange", "data"), data
+problem = rearrange.Problem.load(os.path.join(data, "problems", "grid_tabletop_4.json"))
+assert len(problem.objects) == 4 and "birrt-fmrs" in rearrange.methods()
+PY
+  ) || { echo "the installed Python package does not import from $site"; exit 1; }
+fi
 next="${version%%.*}.$(( ${version#*.} + 1 ))"
 if cmake -S "$source_dir/tests/install/consumer" -B "$work/build-next" \
   -DCMAKE_PREFIX_PATH="$work/prefix" -DREARRANGE_VERSION="$next" >/dev/null 2>&1; then
   echo "find_package(rearrange $next) accepted version $version (a 0.x minor release may break the API)"
   exit 1
 fi
-echo "consumer built and ran against the installed package ($version accepted, $next refused)"
+echo "consumer built and ran against the installed package ($version accepted, $next refused)${python:+; the Python package imports from the prefix}"
