@@ -47,6 +47,8 @@ def main():
                   + (f", median {medians[-1]:.3f} s" if solved else ""))
         success.plot(counts, ratios, marker="o", label=method)
         seconds.plot(counts, medians, marker="o", label=method)
+    for axes in (success, seconds):
+        axes.set_xticks(counts)
     success.set(xlabel="objects", ylabel="success ratio", ylim=(-0.05, 1.05),
                 title=f"{args.env}: solved within {args.time_limit:g} s")
     seconds.set(xlabel="objects", ylabel="median seconds (solved runs)",

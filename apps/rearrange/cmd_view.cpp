@@ -71,8 +71,7 @@ int run(const ViewOptions& o) {
   std::optional<ProblemEnvironment> environment;      // --explain
   std::shared_ptr<const arm::ArmWorld> armWorld;      // problem and plan modes
   std::optional<world::Problem> problem;
-  std::optional<trajectory::JointTrajectory> timed;
-  std::string violation;  // the plan's first violation, if any
+  nlohmann::json data;
   if (!problemMode) {
     checkScene(world::Scene::load(input));  // ArmSpace::load() takes the path, not the scene
     ArmSpaceOptions options;
@@ -124,20 +123,17 @@ int run(const ViewOptions& o) {
       trajectory::TrajectoryOptions options;
       options.velocityScale = o.velocityScale;
       options.accelerationScale = o.accelerationScale;
-      timed.emplace(trajectory::makeTrajectory(*armWorld, *problem, file, options));
-      view.trajectory = &*timed;
       const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
                                               armWorld->home());
-      const validate::ValidationReport report = validator.validate(*problem, file);
-      if (!report.valid()) {
-        violation = report.violation->message();
-        std::cerr << "note: the plan is not valid (" << printable(violation)
+      data = viz::planViewerData(view, file, validator, options);
+      if (data.contains("violation"))
+        std::cerr << "note: the plan is not valid ("
+                  << printable(data.at("violation").get<std::string>())
                   << "); the page shows it as it is\n";
-      }
     }
   }
-  nlohmann::json data = viz::viewerData(view);
-  if (!violation.empty()) data["violation"] = violation;
+  if (data.is_null()) data = viz::viewerData(view);
+  const bool valid = !data.contains("violation");
   const std::string page = viz::viewerPage(data);
   writeFileAtomically(o.out, page);
   const double seconds =
@@ -149,7 +145,7 @@ int run(const ViewOptions& o) {
                    {"out", o.out},
                    {"mode", data.at("mode")},
                    {"explain", o.explain},
-                   {"valid", o.plan.empty() ? nlohmann::json() : nlohmann::json(violation.empty())},
+                   {"valid", o.plan.empty() ? nlohmann::json() : nlohmann::json(valid)},
                    {"frames", data.at("frames").at("count")},
                    {"duration", data.at("frames").at("duration")},
                    {"bytes", page.size()},

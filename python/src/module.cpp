@@ -89,8 +89,8 @@ Pose poseFrom(const py::handle& value, const std::string& where) {
     const py::sequence s = value.cast<py::sequence>();
     if (s.size() < 2 || s.size() > 4)
       throw Error(ErrorKind::Schema, where,
-                  "a pose is (x, y), (x, y, z) or (x, y, z, yaw), not " +
-                      std::to_string(s.size()) + " numbers");
+                  "a pose is (x, y), (x, y, z) or (x, y, z, yaw), not " + std::to_string(s.size()) +
+                      " numbers");
     pose.x = s[0].cast<double>();
     pose.y = s[1].cast<double>();
     if (s.size() > 2 && !s[2].is_none()) pose.z = s[2].cast<double>();
@@ -146,9 +146,9 @@ class ProblemHandle {
     auto env = std::make_unique<Environment>();
     env->space = ArmSpace::load(problem_->scene->source, options);
     env->instance = env->space->instance(*problem_);
-    env->space->prepareLabels(options_.precompute ? ArmSpace::LabelPolicy::Everything
-                                                  : ArmSpace::LabelPolicy::Automatic,
-                              options.log);
+    env->space->prepareLabels(
+        options_.precompute ? ArmSpace::LabelPolicy::Everything : ArmSpace::LabelPolicy::Automatic,
+        options.log);
     environment_ = std::move(env);
     armWorld_ = environment_->space->armWorldPtr();
     return *environment_;
@@ -260,9 +260,9 @@ std::optional<double> timeLimitOf(const std::optional<double>& seconds, const ch
   return seconds;
 }
 
-SolveResult solve(const ProblemPtr& handle, const std::string& method, std::optional<double> timeLimit,
-                  std::uint64_t seed, const std::string& mcr, std::uint64_t workLimit,
-                  double improve) {
+SolveResult solve(const ProblemPtr& handle, const std::string& method,
+                  std::optional<double> timeLimit, std::uint64_t seed, const std::string& mcr,
+                  std::uint64_t workLimit, double improve) {
   // Checked before the environment is built, which may take minutes.
   if (!isMethod(method))
     throw Error(ErrorKind::UnknownName, "method",
@@ -315,7 +315,8 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method, std::opti
     if (!report.valid()) result.violation = report.violation->message();
     result.duration =
         trajectory::planDuration(planner->plan(), trajectory::timingLimits(space.armWorld()));
-    result.plan = PlanHandle{world::makePlanFile(planner->plan(), problem, space.posePool()), handle};
+    result.plan =
+        PlanHandle{world::makePlanFile(planner->plan(), problem, space.posePool()), handle};
   });
   return result;
 }
@@ -360,9 +361,8 @@ trajectory::TrajectoryOptions trajectoryOptions(double velocityScale, double acc
   return options;
 }
 
-py::object exportTrajectory(const ProblemPtr& problem, const PlanHandle& plan,
-                            double velocityScale, double accelerationScale,
-                            double blendDeviation) {
+py::object exportTrajectory(const ProblemPtr& problem, const PlanHandle& plan, double velocityScale,
+                            double accelerationScale, double blendDeviation) {
   checkPlanOf(problem, plan);
   std::optional<trajectory::ValidTrajectory> made;
   runWithoutGil([&] {
@@ -375,10 +375,10 @@ py::object exportTrajectory(const ProblemPtr& problem, const PlanHandle& plan,
   });
   if (!made->trajectory) {
     const std::string source = plan.file.source.empty() ? "plan" : plan.file.source;
-    throw Error(ErrorKind::InvalidArgument, source,
-                std::string(made->planInvalid ? "not a valid plan"
-                                              : "its trajectory is not valid") +
-                    ", nothing exported: " + made->violation);
+    throw Error(
+        ErrorKind::InvalidArgument, source,
+        std::string(made->planInvalid ? "not a valid plan" : "its trajectory is not valid") +
+            ", nothing exported: " + made->violation);
   }
   return fromJson(trajectory::toJson(*made->trajectory));
 }
@@ -399,27 +399,23 @@ py::object view(const ProblemPtr& problem, const std::optional<PlanHandle>& plan
     input.fps = fps;
     input.armWorld = armWorld.get();
     input.problem = &p;
-    std::optional<trajectory::JointTrajectory> timed;
-    std::string violation;
+    nlohmann::json data;
     if (plan) {
       if (!plan->file.source.empty()) input.title += " + " + titleOf(plan->file.source);
-      timed.emplace(trajectory::makeTrajectory(
-          *armWorld, p, plan->file,
-          trajectoryOptions(velocityScale, accelerationScale, trajectory::kDefaultBlendDeviation)));
-      // The page shows the plan as it is, naming its first violation if it has one.
       const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
                                               armWorld->home());
-      const validate::ValidationReport report = validator.validate(p, plan->file);
-      if (!report.valid()) violation = report.violation->message();
-      input.trajectory = &*timed;
+      data = viz::planViewerData(
+          input, plan->file, validator,
+          trajectoryOptions(velocityScale, accelerationScale, trajectory::kDefaultBlendDeviation));
+    } else {
+      data = viz::viewerData(input);
     }
-    nlohmann::json data = viz::viewerData(input);
-    if (!violation.empty()) data["violation"] = violation;
     const std::string page = viz::viewerPage(data);
     writeFileAtomically(path, page);
+    const bool valid = !data.contains("violation");
     summary = nlohmann::json{{"out", path},
                              {"mode", data.at("mode")},
-                             {"valid", plan ? nlohmann::json(violation.empty()) : nlohmann::json()},
+                             {"valid", plan ? nlohmann::json(valid) : nlohmann::json()},
                              {"frames", data.at("frames").at("count")},
                              {"duration", data.at("frames").at("duration")},
                              {"bytes", page.size()}}
@@ -490,7 +486,8 @@ PYBIND11_MODULE(_rearrange, m) {
       .value("parse", ErrorKind::Parse, "malformed JSON, XML or URDF syntax")
       .value("schema", ErrorKind::Schema, "a required field is missing or has the wrong type")
       .value("non_finite", ErrorKind::NonFinite, "a NaN or infinite number")
-      .value("unknown_name", ErrorKind::UnknownName, "a name (type, method, ...) that does not exist")
+      .value("unknown_name", ErrorKind::UnknownName,
+             "a name (type, method, ...) that does not exist")
       .value("off_surface", ErrorKind::OffSurface, "a pose that rests on no support surface")
       .value("unreachable", ErrorKind::Unreachable, "a pose no grasp reaches")
       .value("overlap", ErrorKind::Overlap, "objects that overlap each other or an obstacle")
@@ -621,9 +618,9 @@ PYBIND11_MODULE(_rearrange, m) {
           "Loads a problem file and its scene (rearrange.Error naming the file on bad input). "
           "cache_dir: the environment cache (default $XDG_CACHE_HOME/rearrange); vertices: "
           "roadmap samples; precompute: label every roadmap edge before the first solve.")
-      .def_property_readonly("source",
-                             [](const ProblemHandle& p) { return p.problem().source; },
-                             "The problem file (or the name of a problem built in Python).")
+      .def_property_readonly(
+          "source", [](const ProblemHandle& p) { return p.problem().source; },
+          "The problem file (or the name of a problem built in Python).")
       .def_property_readonly(
           "scene", [](const ProblemHandle& p) { return p.problem().scene->source; },
           "The scene file.")
@@ -637,18 +634,16 @@ PYBIND11_MODULE(_rearrange, m) {
             return out;
           },
           "The movable objects with their start and goal poses (z filled in).")
-      .def_property_readonly("fingerprint",
-                             [](const ProblemHandle& p) { return p.problem().fingerprint(); },
-                             "What plan files record to name the problem they solve.")
+      .def_property_readonly(
+          "fingerprint", [](const ProblemHandle& p) { return p.problem().fingerprint(); },
+          "What plan files record to name the problem they solve.")
       .def(
-          "prepare",
-          [](const ProblemPtr& p) {
-            runWithoutGil([&] { p->environment(); });
-          },
+          "prepare", [](const ProblemPtr& p) { runWithoutGil([&] { p->environment(); }); },
           "Builds (or loads from the cache) the arm environment now; solve() does it first "
           "otherwise.")
-      .def("save", [](const ProblemHandle& p, const std::string& path) { p.problem().save(path); },
-           py::arg("path"), "Writes the problem file, its scene referenced relative to it.")
+      .def(
+          "save", [](const ProblemHandle& p, const std::string& path) { p.problem().save(path); },
+          py::arg("path"), "Writes the problem file, its scene referenced relative to it.")
       .def("__repr__", [](const ProblemHandle& p) {
         return "<rearrange.Problem '" + p.problem().source + "', " +
                std::to_string(p.problem().objects.size()) + " objects>";
@@ -684,15 +679,17 @@ PYBIND11_MODULE(_rearrange, m) {
       });
 
   py::class_<MoveView>(m, "Move", "One transfer of one object with the arm motions that do it.")
-      .def_property_readonly("object", [](const MoveView& v) { return v.objectName; },
-                             "the object's name")
+      .def_property_readonly(
+          "object", [](const MoveView& v) { return v.objectName; }, "the object's name")
       .def_property_readonly("object_index", [](const MoveView& v) { return v.move.object; })
       .def_readonly("from_pose", &MoveView::from)
       .def_readonly("to_pose", &MoveView::to)
-      .def_property_readonly("grasp", [](const MoveView& v) { return v.move.grasp; },
-                             "the grasp id at from_pose, holding the object in transfer")
-      .def_property_readonly("place_grasp", [](const MoveView& v) { return v.move.placeGrasp; },
-                             "the grasp id at to_pose (differs only for a regrasp)")
+      .def_property_readonly(
+          "grasp", [](const MoveView& v) { return v.move.grasp; },
+          "the grasp id at from_pose, holding the object in transfer")
+      .def_property_readonly(
+          "place_grasp", [](const MoveView& v) { return v.move.placeGrasp; },
+          "the grasp id at to_pose (differs only for a regrasp)")
       .def_property_readonly(
           "transit_in", [](const MoveView& v) { return waypointArray(v.move.transitIn, v.dof); },
           "(m, dof) float64: the arm empty, to the pick")
@@ -722,25 +719,27 @@ PYBIND11_MODULE(_rearrange, m) {
       .def_static("load", &loadPlan, py::arg("problem"), py::arg("path"),
                   "Reads a plan file of `problem` (rearrange.Error: unreadable or malformed, "
                   "kind mismatch for a plan of another problem).")
+      .def_property_readonly("moves",
+                             [](const PlanHandle& p) {
+                               const Eigen::Index dof = planDimension(p.file.plan);
+                               std::vector<MoveView> out;
+                               for (std::size_t i = 0; i < p.file.plan.moves.size(); ++i) {
+                                 const world::PlanFile::MoveRecord& r = p.file.records[i];
+                                 out.push_back({p.file.plan.moves[i], r.objectName,
+                                                Pose::of(r.X_WFrom), Pose::of(r.X_WTo), dof});
+                               }
+                               return out;
+                             })
       .def_property_readonly(
-          "moves",
-          [](const PlanHandle& p) {
-            const Eigen::Index dof = planDimension(p.file.plan);
-            std::vector<MoveView> out;
-            for (std::size_t i = 0; i < p.file.plan.moves.size(); ++i) {
-              const world::PlanFile::MoveRecord& r = p.file.records[i];
-              out.push_back({p.file.plan.moves[i], r.objectName, Pose::of(r.X_WFrom),
-                             Pose::of(r.X_WTo), dof});
-            }
-            return out;
-          })
-      .def_property_readonly("source", [](const PlanHandle& p) { return p.file.source; },
-                             "the file it was read from ('' for a plan from solve())")
-      .def_property_readonly("dof", [](const PlanHandle& p) { return planDimension(p.file.plan); },
-                             "joints per waypoint (0 for a plan without moves)")
-      .def("save", [](const PlanHandle& p, const std::string& path) {
-             world::writePlan(path, p.file);
-           }, py::arg("path"), "Writes the plan file (atomically), as `rearrange solve --out`.")
+          "source", [](const PlanHandle& p) { return p.file.source; },
+          "the file it was read from ('' for a plan from solve())")
+      .def_property_readonly(
+          "dof", [](const PlanHandle& p) { return planDimension(p.file.plan); },
+          "joints per waypoint (0 for a plan without moves)")
+      .def(
+          "save",
+          [](const PlanHandle& p, const std::string& path) { world::writePlan(path, p.file); },
+          py::arg("path"), "Writes the plan file (atomically), as `rearrange solve --out`.")
       .def("__len__", [](const PlanHandle& p) { return p.file.plan.moves.size(); })
       .def("__repr__", [](const PlanHandle& p) {
         return "<rearrange.Plan " + std::to_string(p.file.plan.moves.size()) + " moves>";
@@ -783,8 +782,8 @@ PYBIND11_MODULE(_rearrange, m) {
   m.def("environments", &bench::environmentNames, "The benchmark environments benchmark() takes.");
 
   m.def("solve", &solve, py::arg("problem"), py::arg("method") = "birrt-fmrs",
-        py::arg("time_limit") = 10.0, py::arg("seed") = 1, py::arg("mcr") = "greedy",
-        py::kw_only(), py::arg("work_limit") = 0, py::arg("improve") = kDefaultImproveSeconds,
+        py::arg("time_limit") = 10.0, py::arg("seed") = 1, py::arg("mcr") = "greedy", py::kw_only(),
+        py::arg("work_limit") = 0, py::arg("improve") = kDefaultImproveSeconds,
         R"(Solves `problem` with one method, as `rearrange solve` does, and validates the plan.
 
 method: one of methods(); time_limit: seconds (None, 0 or inf: no limit); seed: of the
@@ -796,8 +795,8 @@ solution within the time limit (0: keep it). The first call builds the problem's
         py::arg("max_joint_step") = py::none(),
         "Replays `plan` against `problem` with the PlanValidator (no planner state), as "
         "`rearrange validate`; the report's violation is the first one.");
-  m.def("export_trajectory", &exportTrajectory, py::arg("problem"), py::arg("plan"),
-        py::kw_only(), py::arg("velocity_scale") = 1.0, py::arg("acceleration_scale") = 1.0,
+  m.def("export_trajectory", &exportTrajectory, py::arg("problem"), py::arg("plan"), py::kw_only(),
+        py::arg("velocity_scale") = 1.0, py::arg("acceleration_scale") = 1.0,
         py::arg("blend_deviation") = trajectory::kDefaultBlendDeviation,
         "The timed joint trajectory of a valid plan as a dict, the JSON layout `rearrange export "
         "--format trajectory` writes (rearrange.Error for an invalid plan).");

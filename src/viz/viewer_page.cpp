@@ -336,6 +336,21 @@ nlohmann::json viewerData(const ViewerInput& in) {
   return data;
 }
 
+nlohmann::json planViewerData(ViewerInput input, const world::PlanFile& file,
+                              const validate::PlanValidator& validator,
+                              const trajectory::TrajectoryOptions& options) {
+  if (!input.armWorld || !input.problem)
+    throw Error(ErrorKind::InvalidArgument, "viewer",
+                "a plan's page needs its arm world and problem");
+  const trajectory::JointTrajectory timed =
+      trajectory::makeTrajectory(*input.armWorld, *input.problem, file, options);
+  const validate::ValidationReport report = validator.validate(*input.problem, file);
+  input.trajectory = &timed;
+  nlohmann::json data = viewerData(input);
+  if (!report.valid()) data["violation"] = report.violation->message();
+  return data;
+}
+
 std::string viewerPage(const nlohmann::json& data) {
   // JSON inside <script>: '<' only occurs in strings, where \u003c means the same.
   std::string json = world::jsonText(data);

@@ -125,6 +125,15 @@ nlohmann::json shapeJson(const geometry::Shape& shape);
 ///         problem; Error(Mismatch, "trajectory", ...) for a trajectory of another robot.
 nlohmann::json viewerData(const ViewerInput& input);
 
+/// The data document of `input` (its arm world and problem set) with the plan of `file` animated,
+/// as `rearrange view PROBLEM PLAN` draws it: the plan timed with `options` and replayed by
+/// `validator`, drawn as it is; the document of an invalid plan holds its first violation
+/// ("violation"), which the page names.
+/// @throws Error as viewerData(), trajectory::makeTrajectory() and PlanValidator::validate().
+nlohmann::json planViewerData(ViewerInput input, const world::PlanFile& file,
+                              const validate::PlanValidator& validator,
+                              const trajectory::TrajectoryOptions& options);
+
 /// The HTML page drawing `data`: the document, three.js r147 with its MIT licence, OrbitControls
 /// and the viewer script, all inline.
 std::string viewerPage(const nlohmann::json& data);
