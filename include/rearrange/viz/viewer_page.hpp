@@ -58,6 +58,8 @@
 #include "rearrange/core/plan.hpp"
 #include "rearrange/geometry/shape.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
+#include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::viz {
