@@ -123,6 +123,20 @@ struct EnvironmentOptions {
   bool precompute = false;
 };
 
+EnvironmentOptions environmentOptions(const std::optional<std::string>& cacheDir,
+                                      std::optional<int> vertices, bool precompute) {
+  EnvironmentOptions options;
+  options.cacheDir = cacheDir.value_or("");
+  if (vertices) {
+    if (*vertices < 1)
+      throw Error(ErrorKind::InvalidArgument, "vertices",
+                  "a roadmap needs at least 1 sample, not " + std::to_string(*vertices));
+    options.vertices = *vertices;
+  }
+  options.precompute = precompute;
+  return options;
+}
+
 /// rearrange.Problem: a loaded or built problem, with its environment and its robot, each made
 /// on first need.
 class ProblemHandle {
@@ -132,10 +146,9 @@ class ProblemHandle {
         options_(std::move(options)) {}
 
   const world::Problem& problem() const { return *problem_; }
-  const EnvironmentOptions& options() const { return options_; }
 
-  /// The environment, built the first time (not thread-safe with itself: callers hold no GIL,
-  /// so the lazy build is guarded).
+  /// The environment, built the first time. Callers run without the GIL, so two threads may
+  /// ask at once: the build is guarded.
   Environment& environment() {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (environment_) return *environment_;
@@ -152,11 +165,6 @@ class ProblemHandle {
     environment_ = std::move(env);
     armWorld_ = environment_->space->armWorldPtr();
     return *environment_;
-  }
-
-  bool environmentBuilt() {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return environment_ != nullptr;
   }
 
   /// The robot and scene (no roadmap): what validation, export and pages need.
@@ -183,10 +191,11 @@ class ProblemHandle {
 
 using ProblemPtr = std::shared_ptr<ProblemHandle>;
 
-/// rearrange.Plan: a plan file's contents (read or made from a solve) for its problem.
+/// rearrange.Plan: a plan file's contents, read or made from a solve. Functions given a plan and
+/// a problem check that they belong together (the validator and the trajectory check the
+/// problem's fingerprint the plan records).
 struct PlanHandle {
   world::PlanFile file;
-  ProblemPtr problem;
 };
 
 /// rearrange.Move: a move of a plan with what its file records of it.
@@ -285,6 +294,7 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method,
     Environment& env = handle->environment();
     const std::lock_guard<std::mutex> lock(env.mutex);
     ArmSpace& space = *env.space;
+    const std::size_t labelledBefore = space.labels().labelsComputed();
     const std::unique_ptr<TaskPlanner> planner = makeMethod(method, space, seed, options);
     Termination termination = cancellation;  // a Ctrl-C stops it; then the limits
     if (limit) termination = termination.withTimeLimit(*limit);
@@ -297,10 +307,10 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method,
     result.status = toString(status);
     result.firstMoves = planner->data().firstSolutionMoves;
     result.firstSeconds = planner->data().firstSolutionSeconds;
-    result.labelsComputed = space.labels().labelsComputed();
+    result.labelsComputed = space.labels().labelsComputed() - labelledBefore;
     result.precomputeSeconds = space.info().seconds;
     result.fromCache = space.info().fromCache;
-    // What the searches labelled goes to the cache, as after `rearrange solve`.
+    // What this solve's searches labelled goes to the cache, as after `rearrange solve`.
     if (result.labelsComputed > 0) space.saveComputedLabels(progressToStderr);
     if (!result.solved) return;
     const world::Problem& problem = handle->problem();
@@ -315,31 +325,19 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method,
     if (!report.valid()) result.violation = report.violation->message();
     result.duration =
         trajectory::planDuration(planner->plan(), trajectory::timingLimits(space.armWorld()));
-    result.plan =
-        PlanHandle{world::makePlanFile(planner->plan(), problem, space.posePool()), handle};
+    result.plan = PlanHandle{world::makePlanFile(planner->plan(), problem, space.posePool())};
   });
   return result;
 }
 
 PlanHandle loadPlan(const ProblemPtr& problem, const std::string& path) {
-  PlanHandle plan{world::readPlan(path), problem};
+  PlanHandle plan{world::readPlan(path)};
   world::checkPlanMatches(plan.file, problem->problem(), problem->planPool());
   return plan;
 }
 
-/// The plan's problem must be `problem` (the same object, or one with the same fingerprint).
-void checkPlanOf(const ProblemPtr& problem, const PlanHandle& plan) {
-  if (plan.problem == problem) return;
-  const std::string fingerprint = problem->problem().fingerprint();
-  if (plan.file.problemFingerprint != fingerprint)
-    throw Error(ErrorKind::Mismatch, plan.file.source.empty() ? "plan" : plan.file.source,
-                "the plan is for another problem: its fingerprint is " +
-                    plan.file.problemFingerprint + ", the problem's is " + fingerprint);
-}
-
 Report validatePlan(const ProblemPtr& problem, const PlanHandle& plan,
                     std::optional<double> maxJointStep) {
-  checkPlanOf(problem, plan);
   Report report;
   runWithoutGil([&] {
     const std::shared_ptr<const arm::ArmWorld> armWorld = problem->armWorld();
@@ -363,7 +361,6 @@ trajectory::TrajectoryOptions trajectoryOptions(double velocityScale, double acc
 
 py::object exportTrajectory(const ProblemPtr& problem, const PlanHandle& plan, double velocityScale,
                             double accelerationScale, double blendDeviation) {
-  checkPlanOf(problem, plan);
   std::optional<trajectory::ValidTrajectory> made;
   runWithoutGil([&] {
     const std::shared_ptr<const arm::ArmWorld> armWorld = problem->armWorld();
@@ -386,7 +383,6 @@ py::object exportTrajectory(const ProblemPtr& problem, const PlanHandle& plan, d
 py::object view(const ProblemPtr& problem, const std::optional<PlanHandle>& plan,
                 const std::string& path, double fps, double velocityScale,
                 double accelerationScale) {
-  if (plan) checkPlanOf(problem, *plan);
   std::string summary;
   runWithoutGil([&] {
     const std::shared_ptr<const arm::ArmWorld> armWorld = problem->armWorld();
@@ -590,12 +586,9 @@ PYBIND11_MODULE(_rearrange, m) {
              const nlohmann::json document = {
                  {"scene", std::filesystem::absolute(scene).lexically_normal().string()},
                  {"objects", list}};
-             EnvironmentOptions options;
-             options.cacheDir = cacheDir.value_or("");
-             if (vertices) options.vertices = *vertices;
-             options.precompute = precompute;
-             return std::make_shared<ProblemHandle>(world::Problem::parse(document.dump(), name),
-                                                    options);
+             return std::make_shared<ProblemHandle>(
+                 world::Problem::parse(document.dump(), name),
+                 environmentOptions(cacheDir, vertices, precompute));
            }),
            py::arg("scene"), py::arg("objects"), py::kw_only(), py::arg("name") = "problem",
            py::arg("cache_dir") = py::none(), py::arg("vertices") = py::none(),
@@ -607,11 +600,9 @@ PYBIND11_MODULE(_rearrange, m) {
           "load",
           [](const std::string& path, const std::optional<std::string>& cacheDir,
              std::optional<int> vertices, bool precompute) {
-            EnvironmentOptions options;
-            options.cacheDir = cacheDir.value_or("");
-            if (vertices) options.vertices = *vertices;
-            options.precompute = precompute;
-            return std::make_shared<ProblemHandle>(world::Problem::load(path), options);
+            // The options are checked first: a bad one is reported before the files are read.
+            EnvironmentOptions options = environmentOptions(cacheDir, vertices, precompute);
+            return std::make_shared<ProblemHandle>(world::Problem::load(path), std::move(options));
           },
           py::arg("path"), py::kw_only(), py::arg("cache_dir") = py::none(),
           py::arg("vertices") = py::none(), py::arg("precompute") = false,
@@ -761,7 +752,8 @@ PYBIND11_MODULE(_rearrange, m) {
       .def_readonly("duration", &SolveResult::duration,
                     "seconds of arm motion, timed as export_trajectory() does")
       .def_readonly("violation", &SolveResult::violation, "why the plan is invalid, or None")
-      .def_readonly("labels_computed", &SolveResult::labelsComputed)
+      .def_readonly("labels_computed", &SolveResult::labelsComputed,
+                    "edge labels this solve's searches computed (then saved to the cache)")
       .def_readonly("precompute_seconds", &SolveResult::precomputeSeconds)
       .def_readonly("from_cache", &SolveResult::fromCache)
       .def_readonly("plan", &SolveResult::plan, "the plan (None if not solved)")

@@ -156,8 +156,13 @@ def test_a_plan_of_another_problem_is_a_mismatch(solved, tmp_path):
     with pytest.raises(rearrange.Error) as error:
         rearrange.Plan.load(other, path)
     assert error.value.kind == rearrange.ErrorKind.mismatch
-    with pytest.raises(rearrange.Error):
-        rearrange.validate(other, solved.plan)
+    for call in (lambda: rearrange.validate(other, solved.plan),
+                 lambda: rearrange.export_trajectory(other, solved.plan),
+                 lambda: rearrange.view(other, solved.plan, str(tmp_path / "page.html"))):
+        with pytest.raises(rearrange.Error) as error:
+            call()
+        assert error.value.kind == rearrange.ErrorKind.mismatch
+    assert not (tmp_path / "page.html").exists()
 
 
 def test_methods_and_options_are_the_cli_s(tabletop):
@@ -178,6 +183,10 @@ def test_methods_and_options_are_the_cli_s(tabletop):
     assert mcr.value.kind == rearrange.ErrorKind.invalid_argument
     with pytest.raises(rearrange.Error):
         rearrange.solve(tabletop, "fmrs", time_limit=-1)
+    with pytest.raises(rearrange.Error) as vertices:
+        rearrange.Problem.load(GRID_4, vertices=0)
+    assert vertices.value.kind == rearrange.ErrorKind.invalid_argument
+    assert vertices.value.source == "vertices"
     exact = rearrange.solve(tabletop, "fmrs", mcr="exact", improve=0)
     assert exact.solved and exact.valid and exact.mcr == "exact"
     assert rearrange.solve(tabletop, "birrt-pp", improve=0).mcr is None
