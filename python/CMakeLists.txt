@@ -5,16 +5,19 @@
 
 # The interpreter the module is built for and tested with: by default the first python3 that
 # imports NumPy (the tests need it; a python3 earlier on PATH, a pyenv shim say, may lack it).
-set(REARRANGE_PYTHON_EXECUTABLE "" CACHE FILEPATH
+set(_python_doc
   "Python interpreter of the module (default: the first python3 on PATH, then /usr/bin/python3, that imports numpy)")
+set(REARRANGE_PYTHON_EXECUTABLE "" CACHE FILEPATH "${_python_doc}")
 if(NOT REARRANGE_PYTHON_EXECUTABLE)
-  find_program(_python_on_path NAMES python3 NO_CACHE)
+  find_program(_python_found NAMES python3)
+  set(_python_on_path "${_python_found}")
+  unset(_python_found CACHE)  # asked again at the next configure, not remembered
   foreach(_candidate ${_python_on_path} /usr/bin/python3)
     if(EXISTS "${_candidate}")
       execute_process(COMMAND "${_candidate}" -c "import numpy" RESULT_VARIABLE _no_numpy
         OUTPUT_QUIET ERROR_QUIET)
       if(_no_numpy EQUAL 0)
-        set(REARRANGE_PYTHON_EXECUTABLE "${_candidate}" CACHE FILEPATH "" FORCE)
+        set(REARRANGE_PYTHON_EXECUTABLE "${_candidate}" CACHE FILEPATH "${_python_doc}" FORCE)
         break()
       endif()
     endif()
@@ -36,7 +39,8 @@ endif()
 # lib/python3.X/dist-packages).
 execute_process(COMMAND "${REARRANGE_PYTHON_EXECUTABLE}" -c [=[
 import sysconfig
-scheme = sysconfig.get_default_scheme()
+scheme = (sysconfig.get_default_scheme() if hasattr(sysconfig, "get_default_scheme")
+          else sysconfig._get_default_scheme())  # before Python 3.10
 path = sysconfig.get_path("platlib", scheme, vars={"platbase": "/P", "base": "/P"})[len("/P/"):]
 print(path[len("local/"):] if scheme == "posix_local" and path.startswith("local/") else path)
 ]=] OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _site_result)

@@ -87,5 +87,5 @@ if(REARRANGE_BUILD_PYTHON)
   add_test(NAME python.pytest
     COMMAND ${REARRANGE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;REARRANGE_CLI=$<TARGET_FILE:rearrange_cli>")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;REARRANGE_CLI=$<TARGET_FILE:rearrange_cli>;PYTHONDONTWRITEBYTECODE=1")
 endif()
