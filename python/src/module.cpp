@@ -269,13 +269,16 @@ std::optional<double> timeLimitOf(const std::optional<double>& seconds, const ch
   return seconds;
 }
 
-SolveResult solve(const ProblemPtr& handle, const std::string& method,
-                  std::optional<double> timeLimit, std::uint64_t seed, const std::string& mcr,
-                  std::uint64_t workLimit, double improve) {
-  // Checked before the environment is built, which may take minutes.
-  if (!isMethod(method))
-    throw Error(ErrorKind::UnknownName, "method",
-                "'" + method + "' is not a method; choose " + joinedNames(methodNames()));
+/// Refuses a name that is not one of methodNames(), naming them; `argument` is the parameter.
+void checkMethod(const std::string& name, const char* argument) {
+  if (!isMethod(name))
+    throw Error(ErrorKind::UnknownName, argument,
+                "'" + name + "' is not a method; choose " + joinedNames(methodNames()));
+}
+
+/// The options of every method: the MCR strategy named `mcr` and `improve` seconds of plan
+/// improvement (inf: until nothing shortens the plan).
+MethodOptions methodOptions(const std::string& mcr, double improve) {
   MethodOptions options;
   options.mcr = parseMcrStrategy(mcr);
   if (std::isnan(improve) || improve < 0.0)
@@ -283,6 +286,15 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method,
                 "must be >= 0 seconds (0: keep the first solution, inf: until nothing shortens "
                 "it)");
   options.improve.seconds = improve;
+  return options;
+}
+
+SolveResult solve(const ProblemPtr& handle, const std::string& method,
+                  std::optional<double> timeLimit, std::uint64_t seed, const std::string& mcr,
+                  std::uint64_t workLimit, double improve) {
+  // Checked before the environment is built, which may take minutes.
+  checkMethod(method, "method");
+  const MethodOptions options = methodOptions(mcr, improve);
   const std::optional<double> limit = timeLimitOf(timeLimit, "time_limit");
 
   SolveResult result;
@@ -427,12 +439,8 @@ py::object benchmark(const std::string& env, const std::vector<std::string>& met
   bench::BenchmarkRequest request;
   request.objectCounts = objects.empty() ? bench::defaultObjectCounts(env) : objects;
   request.methods = methods.empty() ? methodNames() : methods;
-  for (const std::string& method : request.methods)
-    if (!isMethod(method))
-      throw Error(ErrorKind::UnknownName, "methods",
-                  "'" + method + "' is not a method; choose " + joinedNames(methodNames()));
-  request.methodOptions.mcr = parseMcrStrategy(mcr);
-  request.methodOptions.improve.seconds = improve;
+  for (const std::string& method : request.methods) checkMethod(method, "methods");
+  request.methodOptions = methodOptions(mcr, improve);
   request.runs = runs;
   request.timeLimit = timeLimitOf(timeLimit, "time_limit").value_or(0.0);
   request.workLimit = workLimit;
