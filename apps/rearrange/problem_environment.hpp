@@ -13,6 +13,7 @@
 #include "command.hpp"
 #include "numeric_options.hpp"
 #include "rearrange/arm/arm_space.hpp"
+#include "rearrange/arm/problem_space.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -47,7 +48,8 @@ struct ProblemEnvironment {
 };
 
 /// `checkProblem` runs once the problem and its scene are read, before the environment is built.
-/// @throws Error as world::Problem::load(), ArmSpace::load() and ArmSpace::instance() do.
+/// The environment and its labels are loadProblemSpace()'s (arm/problem_space.hpp).
+/// @throws Error as world::Problem::load() and loadProblemSpace() do.
 inline ProblemEnvironment loadProblemEnvironment(
     const ProblemArguments& arguments,
     const std::function<void(const world::Problem&)>& checkProblem = {}) {
@@ -58,15 +60,12 @@ inline ProblemEnvironment loadProblemEnvironment(
   options.roadmap.vertices = arguments.vertices;
   options.log = progressToStderr;
   std::cerr << "environment: " << printable(env.problem.scene->source) << std::endl;
-  env.space = ArmSpace::load(env.problem.scene->source, options);
-  env.instance = env.space->instance(env.problem);
-  // Where the environment's labels are all cached, the problem's own poses are labelled before
-  // planning (or loaded, when a run of a problem with the same poses saved them); on a new
-  // scene the searches label what they reach, unless everything is asked for first. Both are
-  // timed with the environment.
-  const ArmSpace::PreparedLabels labels = env.space->prepareLabels(
-      arguments.precompute ? ArmSpace::LabelPolicy::Everything : ArmSpace::LabelPolicy::Automatic,
-      options.log);
+  ProblemSpace loaded = loadProblemSpace(
+      env.problem, options,
+      arguments.precompute ? ArmSpace::LabelPolicy::Everything : ArmSpace::LabelPolicy::Automatic);
+  env.space = std::move(loaded.space);
+  env.instance = std::move(loaded.instance);
+  const ArmSpace::PreparedLabels& labels = loaded.labels;
   if (labels.environmentSaved > 0)
     std::cerr << "cache: saved " << labels.environmentSaved << " label entries" << std::endl;
   if (labels.loaded > 0 || labels.computed > 0)

@@ -23,6 +23,7 @@
 #include "interruptible.hpp"
 #include "rearrange/arm/arm_space.hpp"
 #include "rearrange/arm/arm_world.hpp"
+#include "rearrange/arm/problem_space.hpp"
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/bench/runner.hpp"
@@ -156,12 +157,12 @@ class ProblemHandle {
     options.cacheDirectory = options_.cacheDir;
     options.roadmap.vertices = options_.vertices;
     options.log = progressToStderr;
+    ProblemSpace loaded = loadProblemSpace(
+        *problem_, options,
+        options_.precompute ? ArmSpace::LabelPolicy::Everything : ArmSpace::LabelPolicy::Automatic);
     auto env = std::make_unique<Environment>();
-    env->space = ArmSpace::load(problem_->scene->source, options);
-    env->instance = env->space->instance(*problem_);
-    env->space->prepareLabels(
-        options_.precompute ? ArmSpace::LabelPolicy::Everything : ArmSpace::LabelPolicy::Automatic,
-        options.log);
+    env->space = std::move(loaded.space);
+    env->instance = std::move(loaded.instance);
     environment_ = std::move(env);
     armWorld_ = environment_->space->armWorldPtr();
     return *environment_;
