@@ -40,10 +40,12 @@ foreach(source IN LISTS REARRANGE_TEST_SOURCES)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
 
-# The installed package works for a downstream project (find_package(rearrange)).
+# The installed package works for a downstream project (find_package(rearrange)), and the
+# installed Python module imports from the prefix.
 add_test(NAME install.consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/run_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
-          ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+          ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+          "$<$<BOOL:${REARRANGE_BUILD_PYTHON}>:${REARRANGE_PYTHON_EXECUTABLE}>")
 set_tests_properties(install.consumer PROPERTIES LABELS install TIMEOUT 600)
 
 # The public headers document every class (Doxyfile, warnings as errors); skipped without doxygen.
@@ -77,3 +79,13 @@ endif()
 add_test(NAME bench.shard_parallel
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/shard_parallel_test.sh $<TARGET_FILE:rearrange_cli>)
 set_tests_properties(bench.shard_parallel PROPERTIES LABELS "bench;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The Python module (python/): its pytest suite, against the module in the build tree. Not in
+# the sanitized stage of scripts/test.sh, which builds no module (a sanitized extension would
+# need the sanitizer runtime preloaded into the interpreter).
+if(REARRANGE_BUILD_PYTHON)
+  add_test(NAME python.pytest
+    COMMAND ${REARRANGE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;REARRANGE_CLI=$<TARGET_FILE:rearrange_cli>;PYTHONDONTWRITEBYTECODE=1")
+endif()

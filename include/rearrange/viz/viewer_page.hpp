@@ -58,6 +58,8 @@
 #include "rearrange/core/plan.hpp"
 #include "rearrange/geometry/shape.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
+#include "rearrange/validate/plan_validator.hpp"
+#include "rearrange/world/plan_io.hpp"
 #include "rearrange/world/problem.hpp"
 
 namespace rearrange::viz {
@@ -124,6 +126,15 @@ nlohmann::json shapeJson(const geometry::Shape& shape);
 /// @throws Error(InvalidArgument, "viewer", ...) without an arm world, or with a trajectory but no
 ///         problem; Error(Mismatch, "trajectory", ...) for a trajectory of another robot.
 nlohmann::json viewerData(const ViewerInput& input);
+
+/// The data document of `input` (its arm world and problem set) with the plan of `file` animated,
+/// as `rearrange view PROBLEM PLAN` draws it: the plan timed with `options` and replayed by
+/// `validator`, drawn as it is; the document of an invalid plan holds its first violation
+/// ("violation"), which the page names.
+/// @throws Error as viewerData(), trajectory::makeTrajectory() and PlanValidator::validate().
+nlohmann::json planViewerData(ViewerInput input, const world::PlanFile& file,
+                              const validate::PlanValidator& validator,
+                              const trajectory::TrajectoryOptions& options);
 
 /// The HTML page drawing `data`: the document, three.js r147 with its MIT licence, OrbitControls
 /// and the viewer script, all inline.
