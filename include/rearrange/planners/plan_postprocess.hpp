@@ -236,28 +236,35 @@ inline bool reselectWaits(ManipulationSpace& space, const Arrangement& start,
 /// the plan stays executable: each of them and each move from p to j is feasible where it now
 /// runs, or else is planned again there by a feasible query (the other objects hard); then o
 /// stays at g and moves i and j go, two moves fewer. At most `latest` positions are tried per
-/// detour. Repeated until no detour goes or `termination` says stop; queries are added to
+/// detour; if none works, o's move a waits instead until those moves have run (o stays where
+/// it was, checked the same way). Repeated until no detour goes or `termination` says stop; queries are added to
 /// `counters`. True iff it changed `moves` (executable from `start`).
 inline bool removeDetours(ManipulationSpace& space, const Arrangement& start,
                           std::vector<Move>& moves, const Termination& termination,
                           SearchCounters& counters, std::size_t latest = 8) {
-  // moves[from..] rewritten as `order` (indices into moves) from `at`, each feasible there or
-  // planned again; false if one can be neither.
-  const auto replay = [&](Arrangement at, const std::vector<std::size_t>& order,
-                          std::vector<Move>& out) {
+  // Replaces moves[first..last] by the moves `order` (indices into them) run from at[first],
+  // each as it is if feasible there, else planned again; false (nothing changed) if one can be
+  // neither.
+  const auto rewrite = [&](const std::vector<Arrangement>& at, std::size_t first,
+                           std::size_t last, const std::vector<std::size_t>& order) {
+    Arrangement now = at[first];
+    std::vector<Move> out;
     for (std::size_t k : order) {
       if (termination.shouldStop()) return false;
-      if (isFeasibleIn(space, moves[k], at)) {
+      if (isFeasibleIn(space, moves[k], now)) {
         out.push_back(moves[k]);
       } else {
-        if (at[moves[k].object] != moves[k].from) return false;
+        if (now[moves[k].object] != moves[k].from) return false;
         MoveResult again =
-            feasibleMoveIn(space, at, moves[k].object, moves[k].to, termination, counters);
+            feasibleMoveIn(space, now, moves[k].object, moves[k].to, termination, counters);
         if (!again.found) return false;
         out.push_back(std::move(again.move));
       }
-      at[out.back().object] = out.back().to;
+      now[out.back().object] = out.back().to;
     }
+    moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(first),
+                moves.begin() + static_cast<std::ptrdiff_t>(last + 1));
+    moves.insert(moves.begin() + static_cast<std::ptrdiff_t>(first), out.begin(), out.end());
     return true;
   };
   // Tries the detour moves[i], moves[j] of one object; true iff it went.
@@ -275,20 +282,20 @@ inline bool removeDetours(ManipulationSpace& space, const Arrangement& start,
       (needsG ? early : stay).push_back(k);
     }
     if (early.empty()) return false;
+    // From p: the early moves, then moves p..i-1, i+1..j-1 but the early ones (o stays at g).
     for (std::size_t tried = 0, p = a + 1; p-- > 0 && tried < latest; ++tried) {
-      // From p: the early moves, then moves p..i-1, i+1..j-1 but the early ones (o stays at g).
       std::vector<std::size_t> order = early;
       for (std::size_t k = p; k < i; ++k) order.push_back(k);
       order.insert(order.end(), stay.begin(), stay.end());
-      std::vector<Move> rewritten;
-      if (!replay(at[p], order, rewritten)) continue;
-      moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(p),
-                  moves.begin() + static_cast<std::ptrdiff_t>(j + 1));
-      moves.insert(moves.begin() + static_cast<std::ptrdiff_t>(p), rewritten.begin(),
-                   rewritten.end());
-      return true;
+      if (rewrite(at, p, j, order)) return true;
     }
-    return false;
+    // From a: moves a+1..i-1, the early moves, o's move onto g, then the rest.
+    std::vector<std::size_t> order;
+    for (std::size_t k = a + 1; k < i; ++k) order.push_back(k);
+    order.insert(order.end(), early.begin(), early.end());
+    order.push_back(a);
+    order.insert(order.end(), stay.begin(), stay.end());
+    return rewrite(at, a, j, order);
   };
   bool changed = false;
   for (bool again = true; again && !termination.shouldStop();) {
