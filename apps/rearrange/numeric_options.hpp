@@ -135,11 +135,6 @@ inline CLI::Option* addSeconds(CLI::App& app, const std::string& name, double& t
                        [name](const std::string& text) { return parseSeconds(name, text); });
 }
 
-/// The improvement budget `solve` and `bench` give a first solution by default (always within the
-/// time limit): on the shelf at 12 objects the arrangement shortcuts converged in 2.5 to 25 s
-/// (benchmarks/RESULTS.md), on smaller problems in well under a second.
-constexpr double kDefaultImproveSeconds = 30.0;
-
 /// `--improve SEC`: the time the method may spend improving its first solution
 /// (planners/plan_improvement.hpp), within its time limit.
 inline CLI::Option* addImproveOption(CLI::App& app, double& target) {

@@ -44,9 +44,6 @@ namespace py = pybind11;
 namespace rearrange::python {
 namespace {
 
-/// The improvement budget of solve() when none is given: the CLI's default for `solve --improve`.
-constexpr double kDefaultImproveSeconds = 30.0;
-
 void progressToStderr(const std::string& line) { std::cerr << printable(line) << std::endl; }
 
 /// A placement as Python sees it: x, y, z (m) and yaw (rad); z unset in a pose given to a

@@ -61,6 +61,12 @@
 
 namespace rearrange {
 
+/// The improvement budget the CLI (`solve`, `bench`) and the Python module give a first solution
+/// by default (always within the time limit): on the shelf at 12 objects the arrangement
+/// shortcuts converged in 2.5 to 25 s (benchmarks/RESULTS.md), on smaller problems in well
+/// under a second.
+constexpr double kDefaultImproveSeconds = 30.0;
+
 /// Settings of improvePlan().
 struct ImproveOptions {
   double seconds = 0.0;  ///< the time budget (0: no improvement)
