@@ -4,6 +4,8 @@
 // bench that started it (process.hpp): it dies with it and is signalled by it alone.
 
 #include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -21,12 +23,16 @@ namespace rearrange::cli {
 
 namespace fs = std::filesystem;
 
-// Set by SIGINT or SIGTERM (or by a failure after the runs began): no further run starts, and the
-// reports of the finished runs are written. The signal also goes on to the shard processes,
-// which stop the same way. A second Ctrl-C (SIGINT) ends the process at once (SA_RESETHAND);
-// SIGTERM never does: `timeout`, job schedulers and service managers send it to the process
-// and again to its group, and the copy must not lose the reports (SIGKILL ends at once).
+// Set by SIGINT, SIGTERM or SIGHUP (or by a failure after the runs began): no further run starts,
+// and the reports of the finished runs are written. The signal also goes on to the shard
+// processes, which stop the same way. A second Ctrl-C (SIGINT) ends the process at once
+// (SA_RESETHAND); SIGTERM never does: `timeout`, job schedulers and service managers send it to
+// the process and again to its group, and the copy must not lose the reports (SIGKILL ends at
+// once). SIGHUP (the terminal closed) is a stop as SIGTERM is: it ended bench without a report.
+// While the environments are prepared (`preparing`), before any run, there is nothing to write:
+// a stop ends the process at once (the build does not look at the flag, and took minutes).
 inline std::atomic<bool> stopRequested{false};
+inline std::atomic<bool> preparing{false};
 inline volatile std::sig_atomic_t stopSignal = 0;
 inline std::array<pid_t, 64> shardPids{};  // --jobs is at most 64
 inline std::array<std::atomic<bool>, 64> shardStopped{};
@@ -41,14 +47,30 @@ inline void stopShard(int i) {
 extern "C" inline void onStopSignal(int signal) {
   stopSignal = signal;
   stopRequested = true;
+  if (preparing) {  // async-signal-safe: write() and _exit() only
+    const char head[] = "interrupted (signal ";
+    const char tail[] = ") while preparing the environments: no run was made\n";
+    char digits[2] = {static_cast<char>('0' + signal / 10 % 10),
+                      static_cast<char>('0' + signal % 10)};
+    const bool one = signal < 10;
+    ssize_t ignored = ::write(2, head, sizeof head - 1);
+    ignored = ::write(2, digits + (one ? 1 : 0), one ? 1 : 2);
+    ignored = ::write(2, tail, sizeof tail - 1);
+    (void)ignored;
+    ::_exit(128 + signal);
+  }
   for (int i = 0; i < shardCount; ++i) stopShard(i);
 }
 
+// Installs the stop handler; the process is then preparing its environments until
+// `preparing` is cleared.
 inline void stopOnSignals() {
+  preparing = true;
   struct sigaction action {};
   action.sa_handler = onStopSignal;
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGTERM, &action, nullptr);
+  ::sigaction(SIGHUP, &action, nullptr);
   action.sa_flags = SA_RESETHAND;
   ::sigaction(SIGINT, &action, nullptr);
 }
@@ -75,9 +97,10 @@ inline std::string shardFolder(const std::string& out, int i) {
   return (fs::path(out) / "shards" / std::to_string(i)).string();
 }
 
-// Runs `jobs` copies of this command, each on one shard, and waits for them.
-// A shard killed by a signal counts as exit code 4 (an internal failure).
-inline int runShards(const std::vector<std::string>& baseArgs, int jobs, const std::string& out) {
+// Runs `jobs` copies of this command, each on one shard, and waits for them all: the wait status
+// of each (waitForStatus()).
+inline std::vector<int> runShards(const std::vector<std::string>& baseArgs, int jobs,
+                                  const std::string& out) {
   // This very executable, even if its file was replaced (rebuilt) since it started.
   const std::string self = "/proc/self/exe";
   makeFolderInside(fs::path(out) / "shards");
@@ -97,12 +120,18 @@ inline int runShards(const std::vector<std::string>& baseArgs, int jobs, const s
   }
   if (stopRequested)  // a signal that came before the last shard started
     for (int i = 0; i < jobs; ++i) stopShard(i);
-  int worst = 0;
-  for (pid_t pid : children) {
-    const int code = waitForProcess(pid);
-    worst = std::max(worst, code > 4 ? 4 : code);
-  }
-  return worst;
+  std::vector<int> statuses;
+  for (pid_t pid : children) statuses.push_back(waitForStatus(pid));
+  return statuses;
+}
+
+// Whether a shard of wait status `status` ended as it should: it finished (exit 0, or 3 when a
+// plan it returned was invalid), or it stopped, writing its report, on the stop this bench
+// passed on (exit 128 + SIGTERM).
+inline bool shardEndedWell(int status) {
+  if (status < 0 || !WIFEXITED(status)) return false;
+  const int code = WEXITSTATUS(status);
+  return code == 0 || code == 3 || (stopRequested && code == 128 + SIGTERM);
 }
 
 }  // namespace rearrange::cli

@@ -163,6 +163,28 @@ bench::BenchmarkRuns readRuns(const std::string& dir) {
                   at + "mcr: '" + r.mcr + "' is not " +
                       (rearrange::usesMcr(r.method) ? "greedy or exact" : "empty") + " for " +
                       r.method);
+    // A run is the instance its protocol gives its index (bench::instanceSeed()): a run of
+    // another seed passed for another instance, and a run 0 present twice counted twice.
+    if (runs.protocols.empty()) continue;  // an older report: merged with --allow-mixed only
+    const auto madeBy = [&](const bench::BenchmarkProtocol& p) {
+      return r.run < p.runsPerCell && r.seed == bench::instanceSeed(p.seed, r.env, r.objects, r.run);
+    };
+    if (std::none_of(runs.protocols.begin(), runs.protocols.end(), madeBy)) {
+      const bench::BenchmarkProtocol& p = runs.protocols.front();
+      throw Error(ErrorKind::Mismatch, path,
+                  at + "seed: run " + std::to_string(r.run) + " of " + r.env + " k=" +
+                      std::to_string(r.objects) + " has seed " + std::to_string(r.seed) +
+                      (r.run < p.runsPerCell
+                           ? ", not " +
+                                 std::to_string(
+                                     bench::instanceSeed(p.seed, r.env, r.objects, r.run)) +
+                                 ", the instance seed its protocol (seed " +
+                                 std::to_string(p.seed) + ") gives it"
+                           : ", beyond the " + std::to_string(p.runsPerCell) +
+                                 " runs per cell of its protocol") +
+                      (runs.protocols.size() > 1 ? " (nor does any other protocol of the file)"
+                                                 : ""));
+    }
   }
   return runs;
 }
@@ -308,6 +330,12 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   methodOptions.improve.seconds = opt.improveSeconds;
   checkMcrTakesEffect(*opt.mcrOption, methods, opt.improveSeconds);
   const auto shard = opt.shard.empty() ? std::make_pair(0, 1) : parseShard(opt.shard);
+  // A shard is one process: --jobs would be ignored (it ran the shard alone, silently).
+  if (!opt.shard.empty() && o.jobs > 1)
+    throw Error(ErrorKind::InvalidArgument, "--jobs",
+                "a shard (--shard " + opt.shard +
+                    ") runs in one process; --jobs J runs J shards itself (without --shard), or "
+                    "run each --shard I/N as a process of its own");
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
     bench::BenchmarkRequest request;
@@ -375,6 +403,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     std::cerr << "[" << name << "] ready in " << std::fixed << std::setprecision(2)
               << built.back()->precomputeSeconds() << " s\n";
   }
+  preparing = false;  // a stop from here on writes the reports of the runs finished
 
   if (!opt.emitProblems.empty()) {
     for (std::size_t i = 0; i < built.size(); ++i)
@@ -396,21 +425,41 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
         continue;
       childArgs.push_back(argv[i]);
     }
-    const int code = runShards(childArgs, opt.jobs, opt.out);
+    const std::vector<int> statuses = runShards(childArgs, opt.jobs, opt.out);
     if (opt.view) gatherViews(opt.out, opt.jobs);
-    if (!stopRequested && (code == 2 || code == 4))
-      throw Error(ErrorKind::InvalidArgument, "--jobs",
-                  "a shard process failed (exit " + std::to_string(code) + ")");
+    // The runs of every shard that wrote its report are written, whichever ended badly (one
+    // killed by the OOM killer lost the runs of all the others); then each that did is named.
     std::vector<RunRecord> records;
+    std::string failed;
     for (int i = 0; i < opt.jobs; ++i) {
       const std::string shardDir = shardFolder(opt.out, i);
-      if (stopRequested && !fs::exists(fs::path(shardDir) / "runs.json")) continue;
-      auto part = readRuns(shardDir).records;
-      records.insert(records.end(), part.begin(), part.end());
+      const int status = statuses[static_cast<std::size_t>(i)];
+      std::string why = shardEndedWell(status) ? "" : describeStatus(status);
+      if (fs::exists(fs::symlink_status(fs::path(shardDir) / "runs.json"))) {
+        try {
+          auto part = readRuns(shardDir).records;
+          records.insert(records.end(), part.begin(), part.end());
+        } catch (const Error& e) {
+          why += (why.empty() ? "" : "; ") + std::string(e.what());
+        }
+      } else if (why.empty() && !stopRequested) {
+        why = "wrote no report";
+      }
+      if (why.empty()) continue;
+      const bool wrote = fs::exists(fs::symlink_status(fs::path(shardDir) / "runs.json"));
+      failed += (failed.empty() ? "" : "; ") + std::string("shard ") + std::to_string(i) + " (" +
+                shardDir + ") " + why + (wrote ? "" : ", its runs are not in the report");
     }
     info.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, std::nullopt);
+    std::optional<Error> late;
+    if (!failed.empty() && !stopRequested)
+      late = Error(ErrorKind::InvalidArgument, "--jobs",
+                   "a shard process failed: " + failed +
+                       " (the reports hold the runs of the shards that finished)");
+    else if (!failed.empty())
+      std::cerr << "note: " << printable(failed) << "\n";
+    return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, late);
   }
 
   std::vector<RunRecord> records;

@@ -1,7 +1,11 @@
 // rearrange: the command-line tool. Subcommands live in cmd_*.cpp and register themselves.
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <streambuf>
@@ -73,12 +77,30 @@ void refuseEmptyValues(CLI::App& app) {
   }
 }
 
+/// `code`, once standard output is flushed; 2 if it could not be written (a full disk, a closed
+/// stdout): the result line was lost and the command exited 0.
+int withOutputWritten(int code) {
+  errno = 0;
+  std::cout.flush();
+  const bool failed = !std::cout.good() || std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!failed) return code;
+  const int error = errno;
+  std::cerr << "error: writing the standard output failed"
+            << (error ? std::string(": ") + std::strerror(error) : std::string())
+            << "; what the command printed is incomplete\n";
+  return 2;
+}
+
 }  // namespace
 
 }  // namespace rearrange::cli
 
 int main(int argc, char** argv) {
   if (!rearrange::cli::tieToParent()) return 2;
+  // A write to a closed pipe fails (EPIPE) instead of ending the process: `bench ... 2>&1 | head`
+  // ended bench at its next progress line, before any report was written. The failure is found
+  // when the output is flushed (withOutputWritten()).
+  std::signal(SIGPIPE, SIG_IGN);
   rearrange::cli::PrintableStreambuf out(std::cout.rdbuf()), err(std::cerr.rdbuf());
   std::cout.rdbuf(&out);
   std::cerr.rdbuf(&err);
@@ -133,15 +155,19 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
+  int code = 2;
   try {
     for (auto& [sub, run] : runners)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) {
+        code = run();
+        break;
+      }
   } catch (const rearrange::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    code = 2;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << rearrange::printable(e.what()) << "\n";
-    return 4;
+    code = 4;
   }
-  return 2;
+  return rearrange::cli::withOutputWritten(code);
 }

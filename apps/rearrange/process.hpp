@@ -97,12 +97,30 @@ inline pid_t startProcess(const std::vector<std::string>& argv, ChildStdout out,
   return pid;
 }
 
-/// Waits for the process `pid` to end: its exit code, or 128 + the signal that killed it.
-inline int waitForProcess(pid_t pid) {
+/// Waits for the process `pid` to end: its wait status (WIFEXITED, WTERMSIG), or -1 if it
+/// cannot be waited for.
+inline int waitForStatus(pid_t pid) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return 127;
+    if (errno != EINTR) return -1;
+  return status;
+}
+
+/// Waits for the process `pid` to end: its exit code, or 128 + the signal that killed it.
+inline int waitForProcess(pid_t pid) {
+  const int status = waitForStatus(pid);
+  if (status < 0) return 127;
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// How a process of wait status `status` ended: "exited 2", "was killed by signal 9 (Killed)".
+inline std::string describeStatus(int status) {
+  if (status < 0) return "could not be waited for";
+  if (WIFEXITED(status)) return "exited " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status))
+    return "was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
+           ::strsignal(WTERMSIG(status)) + ")";
+  return "ended with status " + std::to_string(status);
 }
 
 }  // namespace rearrange::cli

@@ -191,15 +191,37 @@ std::string RoadmapCache::distrust(const std::string& directory) {
   } catch (const Error& e) {
     return e.reason();
   }
+  const auto octal = [](mode_t mode) {
+    std::ostringstream text;
+    text << std::oct << std::setw(4) << std::setfill('0') << (mode & 07777);
+    return text.str();
+  };
+  // Every folder above it, links resolved, as ssh checks those above ~/.ssh: one that another
+  // user than root owns, or that group or others can write into and is not sticky (as /tmp is),
+  // lets them rename the cache directory away and put one of their own in its place.
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(directory, ec);
+  const fs::path resolved = ec ? fs::path() : fs::weakly_canonical(absolute, ec);
+  if (!ec && !resolved.empty())
+    for (fs::path above = resolved.parent_path();; above = above.parent_path()) {
+      struct stat up {};
+      if (::stat(above.c_str(), &up) == 0) {
+        if (up.st_uid != 0 && up.st_uid != ::geteuid())
+          return "the folder '" + above.string() + "' above it is owned by another user (uid " +
+                 std::to_string(up.st_uid) + ")";
+        if ((up.st_mode & (S_IWGRP | S_IWOTH)) != 0 && (up.st_mode & S_ISVTX) == 0)
+          return "others can write into the folder '" + above.string() +
+                 "' above it, which is not sticky (mode " + octal(up.st_mode) +
+                 "; chmod go-w or +t to use it)";
+      }
+      if (above == above.parent_path()) break;
+    }
   // A directory that does not exist yet is made by the first save, for this user alone.
   if (::stat(directory.c_str(), &st) != 0) return "";
   if (st.st_uid != ::geteuid())
     return "it is owned by another user (uid " + std::to_string(st.st_uid) + ")";
-  if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
-    std::ostringstream mode;
-    mode << std::oct << std::setw(4) << std::setfill('0') << (st.st_mode & 07777);
-    return "others can write into it (mode " + mode.str() + "; chmod go-w to use it)";
-  }
+  if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0)
+    return "others can write into it (mode " + octal(st.st_mode) + "; chmod go-w to use it)";
   return "";
 }
 

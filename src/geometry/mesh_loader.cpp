@@ -3,6 +3,9 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <algorithm>
+#include <cctype>
+#include <utility>
+#include <vector>
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <filesystem>
@@ -13,6 +16,7 @@
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/xml_bounds.hpp"
 
 namespace rearrange::geometry {
 
@@ -66,6 +70,73 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
 
 }  // namespace
 
+/// The formats a mesh may be in, by the file's extension: those whose reader neither recurses
+/// per level of the file nor trusts its indices, or (COLLADA) whose XML is first held to the XML
+/// bounds. assimp picks its reader by the extension, so a file of another format is never parsed.
+/// Its other readers recurse on what a file nests (glTF's JSON, its node tree, DirectX frames,
+/// COLLADA nodes): 200 000 nested arrays in a .gltf crashed the process.
+bool isXmlMeshFormat(const std::string& extension) { return extension == ".dae"; }
+void checkMeshFormat(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (extension != ".obj" && extension != ".stl" && extension != ".ply" &&
+      !isXmlMeshFormat(extension))
+    throw Error(ErrorKind::MissingMesh, path,
+                "cannot load the mesh: " +
+                    (extension.empty() ? std::string("the file name has no extension")
+                                       : "'" + extension + "' files are not read") +
+                    "; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) or COLLADA (.dae) file");
+  if (isXmlMeshFormat(extension)) {
+    try {
+      checkXmlBounds(readTextFile(path), path, "a mesh file");
+    } catch (const Error& e) {
+      throw Error(ErrorKind::MissingMesh, path, e.reason());
+    }
+  }
+}
+
+/// Checks what the reader made before anything reads it by index: every node's meshes exist, the
+/// nodes nest at most kMaxXmlDepth deep (appendNode() recurses on them), and every face names
+/// vertices of its mesh (the PLY reader passed a face of vertex 1000000 of 3 on, and the
+/// post-processing read beyond the vertices: a crash).
+void checkParsedMesh(const aiScene& scene, const std::string& path) {
+  const auto fail = [&](const std::string& why) {
+    throw Error(ErrorKind::MissingMesh, path, "cannot load the mesh: " + why);
+  };
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh* mesh = scene.mMeshes[m];
+    if (!mesh || (mesh->mNumVertices > 0 && !mesh->mVertices) ||
+        (mesh->mNumFaces > 0 && !mesh->mFaces))
+      fail("mesh " + std::to_string(m) + " is incomplete");
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices > 0 && !face.mIndices)
+        fail("face " + std::to_string(f) + " of mesh " + std::to_string(m) + " is incomplete");
+      for (unsigned i = 0; i < face.mNumIndices; ++i)
+        if (face.mIndices[i] >= mesh->mNumVertices)
+          fail("face " + std::to_string(f) + " of mesh " + std::to_string(m) + " names vertex " +
+               std::to_string(face.mIndices[i]) + ", of " + std::to_string(mesh->mNumVertices) +
+               " (the indices count from 0)");
+    }
+  }
+  std::vector<std::pair<const aiNode*, int>> nodes = {{scene.mRootNode, 1}};
+  while (!nodes.empty()) {
+    const auto [node, depth] = nodes.back();
+    nodes.pop_back();
+    if (depth > kMaxXmlDepth)
+      fail("its nodes nest more than " + std::to_string(kMaxXmlDepth) + " deep");
+    for (unsigned m = 0; m < node->mNumMeshes; ++m)
+      if (node->mMeshes[m] >= scene.mNumMeshes)
+        fail("a node names mesh " + std::to_string(node->mMeshes[m]) + ", of " +
+             std::to_string(scene.mNumMeshes));
+    for (unsigned c = 0; c < node->mNumChildren; ++c) {
+      if (!node->mChildren[c]) fail("a node's child is missing");
+      nodes.emplace_back(node->mChildren[c], depth + 1);
+    }
+  }
+}
+
 std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
                                              const Eigen::Vector3d& scale) {
   try {
@@ -73,6 +144,7 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
   } catch (const Error& e) {
     throw Error(ErrorKind::MissingMesh, path, e.reason());
   }
+  checkMeshFormat(path);
   Assimp::Importer importer;
   importer.SetIOHandler(new CheckedIOSystem);  // the importer owns it
   const aiScene* scene = importer.ReadFile(path, 0);
@@ -82,6 +154,7 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
   if (unreadable())
     throw Error(ErrorKind::MissingMesh, path,
                 std::string("cannot load the mesh: ") + importer.GetErrorString());
+  checkParsedMesh(*scene, path);
   // Counted on the parsed polygons (an n-gon is n - 2 triangles), before the post-processing
   // steps that cost the most.
   std::size_t triangles = 0;

@@ -3,6 +3,7 @@
 
 #include "rearrange/robot/joint_limits.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/robot/srdf.hpp"
+#include "world/text.hpp"
 
 namespace rearrange::robot {
 
@@ -42,6 +44,9 @@ class JointLimitsYaml {
     const YAML::Node root = [&] {
       try {
         return YAML::Load(readTextFile(path_));
+      } catch (const YAML::DeepRecursion& e) {  // its message is "bad file"
+        throw Error(ErrorKind::Parse, path_,
+                    at(e.mark) + "the YAML nests too deep (joint_limits.yaml nests 3 levels)");
       } catch (const YAML::Exception& e) {
         throw Error(ErrorKind::Parse, path_, at(e.mark) + e.msg);
       }
@@ -49,6 +54,7 @@ class JointLimitsYaml {
     if (!root.IsMap() || !root["joint_limits"])
       fail(root, "expected a map with a 'joint_limits' map of joint names (MoveIt's format)");
     std::vector<std::pair<int, YamlJoint>> joints;
+    checkUniqueKeys(root, "");
     for (const auto& entry : root) {
       const std::string key = scalar(entry.first);
       if (key == "default_velocity_scaling_factor" || key == "default_acceleration_scaling_factor")
@@ -58,6 +64,7 @@ class JointLimitsYaml {
                               "' (known: joint_limits, default_velocity_scaling_factor, "
                               "default_acceleration_scaling_factor)");
       if (!entry.second.IsMap()) fail(entry.second, "joint_limits: expected a map of joint names");
+      checkUniqueKeys(entry.second, "joint_limits: ");
       for (const auto& joint : entry.second) {
         const std::string name = scalar(joint.first);
         const int index = model_.findJoint(name);
@@ -83,10 +90,19 @@ class JointLimitsYaml {
     if (!node.IsScalar()) fail(node, "expected a name");
     return node.Scalar();
   }
+  /// A key given twice in the map `map` is refused, as in every JSON file: yaml-cpp keeps both,
+  /// and one was used without a word (the first of a joint's two max_velocity values).
+  void checkUniqueKeys(const YAML::Node& map, const std::string& where) const {
+    std::set<std::string> keys;
+    for (const auto& entry : map)
+      if (!keys.insert(scalar(entry.first)).second)
+        fail(entry.first, where + "duplicate key '" + entry.first.Scalar() + "'");
+  }
 
   YamlJoint readJoint(const std::string& name, const YAML::Node& node) const {
     const std::string where = "joint_limits." + name;
     if (!node.IsMap()) fail(node, where + ": expected a map of limits");
+    checkUniqueKeys(node, where + ": ");
     static const std::set<std::string> unused = {
         "has_position_limits", "min_position", "max_position",    "has_jerk_limits", "max_jerk",
         "has_effort_limits",   "max_effort",   "angle_wraparound"};
@@ -118,6 +134,10 @@ class JointLimitsYaml {
     if (!std::isfinite(limit.value))
       fail(number, where + "." + value + ": not finite", ErrorKind::NonFinite);
     if (!(limit.value > 0.0)) fail(number, where + "." + value + ": must be positive");
+    if (!(limit.value >= kMinJointRate && limit.value <= kMaxJointRate))
+      fail(number, where + "." + value + ": " + world::formatNumber(limit.value) +
+                       " is out of range [" + world::formatNumber(kMinJointRate) + ", " +
+                       world::formatNumber(kMaxJointRate) + "]");
     return limit;
   }
 
@@ -154,7 +174,9 @@ JointLimits JointLimits::load(const RobotModel& model, const std::string& planni
       if (model.joint(j).movable()) limits.acceleration[j] = value;
     }
   const std::string yaml = jointLimitsYamlPath(planningFile);
-  if (!std::filesystem::exists(yaml)) return limits;
+  // A link to nothing is read (and refused as missing), not taken for no file.
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(yaml, ec))) return limits;
   limits.yamlFile = yaml;
   for (const auto& [j, joint] : JointLimitsYaml(model, yaml).read()) {
     if (!model.joint(j).movable()) continue;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "planning_description.hpp"
+#include "rearrange/robot/joint_limits.hpp"
 #include "world/json_reader.hpp"
 
 namespace rearrange::robot {
@@ -54,7 +55,8 @@ PlanningDescription readPlanningJson(const std::string& path) {
     if (!limits->json().is_object())
       limits->fail(ErrorKind::Schema, "expected an object of joint accelerations (name: rad/s^2)");
     for (auto it = limits->json().begin(); it != limits->json().end(); ++it)
-      d.accelerationLimits[it.key()] = limits->field(it.key()).positiveNumber();
+      d.accelerationLimits[it.key()] =
+          limits->field(it.key()).number(kMinJointRate, kMaxJointRate);
   }
 
   if (const auto pairs = root.optionalField("allowed_collisions")) {

@@ -11,9 +11,10 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
+#include "rearrange/robot/joint_limits.hpp"
 #include "world/json_reader.hpp"
 #include "world/text.hpp"
-#include "xml_bounds.hpp"
+#include "rearrange/core/xml_bounds.hpp"
 
 namespace rearrange::robot {
 
@@ -419,6 +420,13 @@ class UrdfReader {
       throw Error(ErrorKind::Robot, source,
                   "joint '" + uj.name + "' has velocity limit " + std::to_string(joint.velocity) +
                       "; a <limit> must give a velocity above 0");
+    if (joint.movable() && uj.limits &&
+        !(joint.velocity >= kMinJointRate && joint.velocity <= kMaxJointRate))
+      throw Error(ErrorKind::Robot, source,
+                  "joint '" + uj.name + "' has velocity limit " +
+                      world::formatNumber(joint.velocity) + ", out of range [" +
+                      world::formatNumber(kMinJointRate) + ", " +
+                      world::formatNumber(kMaxJointRate) + "]");
     const int index = static_cast<int>(model.joints_.size());
     model.joints_.push_back(std::move(joint));
     model.jointByName_[uj.name] = index;

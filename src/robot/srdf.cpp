@@ -14,7 +14,7 @@
 #include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
-#include "xml_bounds.hpp"
+#include "rearrange/core/xml_bounds.hpp"
 
 namespace rearrange::robot {
 

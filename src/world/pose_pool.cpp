@@ -89,9 +89,11 @@ PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableF
         candidateCount += n.x() * n.y() + params.randomSamples;
         if (candidateCount > static_cast<double>(kMaxCandidates))
           throw Error(ErrorKind::InvalidArgument, "pose_pool",
-                      "a grid spacing of " + std::to_string(params.gridSpacing) +
-                          " m would make more than " + std::to_string(kMaxCandidates) +
-                          " candidate poses; increase it");
+                      "a grid spacing of " + std::to_string(params.gridSpacing) + " m and " +
+                          std::to_string(params.randomSamples) +
+                          " random samples per region and type would make more than " +
+                          std::to_string(kMaxCandidates) +
+                          " candidate poses; increase the spacing or draw fewer");
         l.nx = static_cast<std::int64_t>(n.x());
         l.ny = static_cast<std::int64_t>(n.y());
       }

@@ -262,6 +262,32 @@ TEST(RoadmapCache, ALinkInPlaceOfACacheFileIsReportedAndReplacedNotWrittenThroug
   EXPECT_GT(c.cache.loadLabels(fresh, graph.edgeCount(), poses), 0u);
 }
 
+TEST(RoadmapCache, AFolderAboveTheDirectoryThatOthersCanWriteMakesItUntrusted) {
+  // Before: only the cache directory itself was checked; in a folder others can write into and
+  // that is not sticky, they could rename it away and put their own in its place (ssh checks
+  // every folder above ~/.ssh the same way).
+  namespace fs = std::filesystem;
+  const testing::TempDir dir;
+  for (const char* folder : {"open", "sticky"}) {
+    fs::create_directories(dir.file(std::string(folder) + "/cache"));
+    fs::permissions(dir.file(std::string(folder) + "/cache"), fs::perms::owner_all);
+  }
+  fs::permissions(dir.file("open"), fs::perms::all);
+  fs::permissions(dir.file("sticky"), fs::perms::all | fs::perms::sticky_bit);
+  for (const char* below : {"open/cache", "open/cache/missing", "open/missing"}) {
+    const std::string why = RoadmapCache::distrust(dir.file(below));
+    EXPECT_NE(why.find("others can write into the folder '" +
+                       fs::weakly_canonical(dir.file("open")).string() +
+                       "' above it, which is not sticky (mode 0777"),
+              std::string::npos)
+        << below << ": " << why;
+  }
+  // A link to the directory is judged where it leads.
+  fs::create_directory_symlink(dir.file("open/cache"), dir.file("link"));
+  EXPECT_NE(RoadmapCache::distrust(dir.file("link")).find("above it"), std::string::npos);
+  EXPECT_EQ(RoadmapCache::distrust(dir.file("sticky/cache")), "") << "a sticky folder, as /tmp";
+}
+
 TEST(RoadmapCache, ADirectoryOthersCanWriteOrOwnIsWarnedAboutAndNotUsed) {
   // Before: any directory was used, and a file planted in it that passed the checksums trusted.
   namespace fs = std::filesystem;

@@ -43,6 +43,9 @@ const std::vector<HostileCase>& table() {
       {"bench zero jobs", bench({"--jobs", "0"}), {"--jobs", "out of range"}},
       {"bench fractional vertices", bench({"--vertices", "1.5"}), {"--vertices", "not an integer"}},
       {"bench shard out of range", bench({"--shard", "2/2"}), {"--shard", "out of range"}},
+      {"bench a shard with --jobs (which it ignored)",
+       bench({"--shard", "0/2", "--jobs", "2"}),
+       {"--jobs", "a shard (--shard 0/2) runs in one process"}},
       {"roadmap negative seed",
        {"roadmap", kData + "/scenes/tabletop.json", "--seed", "-1", "--cache-dir", "{dir}/cache"},
        {"--seed", "out of range"}},
@@ -316,6 +319,7 @@ TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
   const std::string twin = runsFolder("twin", {run}, protocol);
   bench::RunRecord other = run;
   other.run = 1;
+  other = seeded(other);
   bench::BenchmarkProtocol longer = protocol;
   longer.timeLimit = 60;
   const std::string mixed = runsFolder("mixed", {other}, longer);
@@ -453,6 +457,7 @@ TEST_F(HostileInput, BenchMergeIntoAMissingFolderChecksEveryReportFirst) {
   bench::RunRecord run = planarRun();
   run.env = "tabletop-large";
   run.objects = 16;
+  run = seeded(run);
   const std::string folder = runsFolder("large", {run}, someProtocol());
   const std::size_t length = 4066 - std::to_string(::getpid()).size();
   std::string out = dir_.path().string();
@@ -518,6 +523,65 @@ TEST_F(HostileInput, AnObjectInsideAClosedMeshObstacleIsRefusedAndItsEmptyPlanIn
   expectRefused({"an object inside a closed mesh obstacle",
                  {"validate", "{dir}/inside.json", "{dir}/empty.plan.json"},
                  {"{dir}/inside.json", "objects[0].start", "static obstacle 'crate'"}});
+}
+
+TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
+  // Before: assimp read any format it knew, and its readers recurse on what a file nests: a .gltf
+  // of 200 000 nested arrays, a COLLADA file of 50 000 nested nodes and a DirectX file of 50 000
+  // nested frames crashed the process (SIGSEGV), as did a PLY face naming a vertex it lacks
+  // (read beyond the vertices).
+  const std::string d = dir_.path().string();
+  std::ofstream(d + "/deep.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"x\": "
+                                  << std::string(200000, '[') << std::string(200000, ']') << "}";
+  std::string nodes;
+  for (int i = 0; i < 50000; ++i) nodes += "<node>";
+  for (int i = 0; i < 50000; ++i) nodes += "</node>";
+  std::ofstream(d + "/deep.dae")
+      << "<?xml version=\"1.0\"?><COLLADA version=\"1.4.1\"><library_visual_scenes>"
+         "<visual_scene id=\"s\">"
+      << nodes << "</visual_scene></library_visual_scenes></COLLADA>\n";
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n0.01 0 0\n0 0.01 0\n";
+  std::ofstream(d + "/far.ply") << ply << "3 0 1 1000000\n";
+  std::ofstream(d + "/negative.ply") << ply << "3 0 1 -1\n";
+  const std::vector<std::pair<std::string, std::string>> meshes = {
+      {"deep.gltf", "'.gltf' files are not read; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) "
+                    "or COLLADA (.dae) file"},
+      {"deep.dae", "XML elements nested more than 100 deep (line 1); a mesh file may nest at most"},
+      {"far.ply", "face 0 of mesh 0 names vertex 1000000, of 3"},
+      {"negative.ply", "face 0 of mesh 0 names vertex 4294967295, of 3"}};
+  for (const auto& [mesh, why] : meshes) {
+    editScene(mesh + "_scene.json", [&](nlohmann::json& s) {
+      s["static_obstacles"][1]["shape"]["file"] = d + "/" + mesh;
+    });
+    expectRefused({"a mesh " + mesh,
+                   {"scene", "{dir}/" + mesh + "_scene.json"},
+                   {"{dir}/" + mesh + "_scene.json", "static_obstacles[1].shape.file",
+                    "{dir}/" + mesh, why}});
+  }
+}
+
+TEST_F(HostileInput, BenchMergeRefusesARunOfAnotherSeedThanItsProtocolGives) {
+  // Before: a run's seed was part of its key and never checked, so run 0 of a forged seed
+  // beside the real run 0 was counted as a second instance (2 runs of a cell of 1).
+  const std::string real = runsFolder("real", {planarRun()}, someProtocol());
+  bench::RunRecord forged = planarRun();
+  forged.seed = 7;
+  const std::string expected = std::to_string(bench::instanceSeed(1, "planar", 2, 0));
+  expectRefused({"a run of a forged seed",
+                 {"bench", "merge", real, runsFolder("forged", {forged}, someProtocol()), "--out",
+                  "{dir}/m"},
+                 {"{dir}/forged/runs.json",
+                  "runs[0].seed: run 0 of planar k=2 has seed 7, not " + expected +
+                      ", the instance seed its protocol (seed 1) gives it"}});
+  bench::RunRecord beyond = planarRun();
+  beyond.run = 2;
+  expectRefused({"a run beyond the runs per cell",
+                 {"bench", "merge", runsFolder("beyond", {seeded(beyond)}, someProtocol()),
+                  "--out", "{dir}/m"},
+                 {"{dir}/beyond/runs.json", "beyond the 2 runs per cell of its protocol"}});
 }
 
 /// Starts the CLI with `argv` (stdout and stderr to /dev/null) in a process group of its own, as

@@ -31,7 +31,8 @@
 namespace rearrange::testing {
 namespace {
 
-pid_t startCli(const std::vector<std::string>& argv) {
+pid_t startCli(const std::vector<std::string>& argv, const std::string& out = "/dev/null",
+               const std::string& err = "/dev/null") {
   std::vector<std::string> full = {REARRANGE_CLI};
   full.insert(full.end(), argv.begin(), argv.end());
   std::vector<char*> args;
@@ -39,8 +40,8 @@ pid_t startCli(const std::vector<std::string>& argv) {
   args.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
@@ -112,6 +113,20 @@ TEST_F(HostileInput, RoadmapRefusesACacheDirectoryItWouldNotUse) {
                  {"roadmap", kData + "/scenes/tabletop.json", "--vertices", "50", "--cache-dir",
                   "{dir}/shared"},
                  {"{dir}/shared: cannot use the cache directory", "others can write into it"}});
+}
+
+TEST_F(HostileInput, RoadmapRefusesACacheDirectoryBelowAFolderOthersCanWrite) {
+  // Before: only the cache directory was checked, not the folders above it: in one others can
+  // write into (not sticky, as /tmp is), they could put their own directory in its place.
+  fs::create_directories(dir_.file("open/cache"));
+  fs::permissions(dir_.file("open/cache"), fs::perms::owner_all);
+  fs::permissions(dir_.file("open"), fs::perms::all);
+  expectRefused({"roadmap into a cache directory below a folder others can write",
+                 {"roadmap", kData + "/scenes/tabletop.json", "--vertices", "50", "--cache-dir",
+                  "{dir}/open/cache"},
+                 {"{dir}/open/cache: cannot use the cache directory",
+                  "others can write into the folder '" + fs::weakly_canonical(dir_.file("open")).string() +
+                      "' above it, which is not sticky"}});
 }
 
 TEST_F(HostileInput, RoadmapFailsWhenItsCacheFileCannotBeWritten) {
@@ -362,6 +377,95 @@ TEST_F(HostileInput, AShardReportOfAnEarlierBenchIsNeverMerged) {
   EXPECT_FALSE(runs.empty());
   for (const nlohmann::json& run : runs)
     EXPECT_NE(run.at("run").get<int>(), stale.run) << "an earlier bench's run was merged";
+}
+
+TEST_F(HostileInput, AClosedPipeNeverEndsABenchBeforeItsReport) {
+  // Before: with stderr a pipe whose reader had gone (`bench ... 2>&1 | head`), the next progress
+  // line ended bench by SIGPIPE (exit 141), and every finished run was lost.
+  int pipe[2];
+  ASSERT_EQ(::pipe(pipe), 0);
+  ::close(pipe[0]);
+  const std::string out = dir_.file("out");
+  const std::string writeEnd = "/proc/self/fd/" + std::to_string(pipe[1]);
+  const pid_t bench =
+      startCli({"bench", "--env", "planar", "--objects", "2", "--runs", "20", "--methods", "fmrs",
+                "--work-limit", "1000", "--no-plots", "--out", out},
+               "/dev/null", writeEnd);
+  ::close(pipe[1]);
+  EXPECT_EQ(exitCodeOf(bench), 0);
+  ASSERT_TRUE(fs::exists(out + "/runs.json"));
+  EXPECT_EQ(nlohmann::json::parse(readTextFile(out + "/runs.json")).at("runs").size(), 20u);
+}
+
+TEST_F(HostileInput, AResultThatCannotBeWrittenIsAFailure) {
+  // Before: with stdout on a full disk (/dev/full), the result line was lost and the command
+  // exited 0.
+  const std::string err = dir_.file("err.txt");
+  EXPECT_EQ(exitCodeOf(startCli(validate({}), "/dev/full", err)), 2);
+  EXPECT_TRUE(contains(readTextFile(err), "error: writing the standard output failed"))
+      << readTextFile(err);
+}
+
+TEST_F(HostileInput, AHangupStopsABenchAsATermDoes) {
+  // Before: SIGHUP (the terminal closed) ended bench at once, with and without shards, and
+  // every finished run was lost.
+  for (const bool shards : {false, true}) {
+    std::vector<std::string> argv = endlessBench(dir_.file(shards ? "sharded" : "single"));
+    if (!shards) argv.erase(std::find(argv.begin(), argv.end(), "--jobs"), argv.end() - 3);
+    EXPECT_EQ(interruptedExitCode(argv, 1.5, SIGHUP), 128 + SIGHUP);
+    EXPECT_TRUE(fs::exists(dir_.file(shards ? "sharded/runs.json" : "single/runs.json")))
+        << (shards ? "--jobs 2" : "one process") << ": the report is lost";
+  }
+}
+
+TEST_F(HostileInput, AStopWhileTheEnvironmentIsPreparedEndsAtOnce) {
+  // Before: the stop was looked at between runs only, so SIGTERM during the environment's
+  // build (here 20 s and more) was acted on when the build ended, minutes later by default.
+  const std::string err = dir_.file("err.txt");
+  std::vector<std::string> argv;
+  for (const std::string& a : bench({"--methods", "fmrs", "--cache-dir", "{dir}/fresh_cache"}))
+    argv.push_back(expand(a, dir_.path().string()));
+  const pid_t process = startCli(argv, "/dev/null", err);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto stopped = std::chrono::steady_clock::now();
+  ::kill(process, SIGTERM);
+  EXPECT_EQ(exitCodeOf(process), 128 + SIGTERM);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count(), 5.0);
+  EXPECT_TRUE(contains(readTextFile(err),
+                       "interrupted (signal 15) while preparing the environments: no run was made"))
+      << readTextFile(err);
+  EXPECT_FALSE(fs::exists(dir_.file("out/runs.json")));
+}
+
+TEST_F(HostileInput, AShardThatDiesLosesOnlyItsOwnRunsAndIsNamed) {
+  // Before: one shard killed (the OOM killer's SIGKILL) made bench wait for the others, then
+  // throw every run away: "a shard process failed (exit 4)", no report.
+  const std::string out = dir_.file("out"), err = dir_.file("err.txt");
+  const pid_t bench =
+      startCli({"bench", "--env", "planar", "--objects", "2", "--runs", "4000", "--methods", "fmrs",
+                "--work-limit", "1000", "--jobs", "2", "--no-plots", "--out", out},
+               "/dev/null", err);
+  const std::vector<pid_t> shards = shardsOf(bench);
+  ASSERT_EQ(shards.size(), 2u) << "the shards did not start";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Shard 0: the one whose command line names OUT/shards/0.
+  const auto first = std::find_if(shards.begin(), shards.end(), [&](pid_t shard) {
+    std::ifstream in("/proc/" + std::to_string(shard) + "/cmdline");
+    const std::string line((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return line.find(out + "/shards/0") != std::string::npos;
+  });
+  ASSERT_NE(first, shards.end());
+  ::kill(*first, SIGKILL);
+  EXPECT_EQ(exitCodeOf(bench), 2);
+  const std::string message = readTextFile(err);
+  EXPECT_TRUE(contains(message, "a shard process failed: shard 0 (" + out +
+                                    "/shards/0) was killed by signal 9"))
+      << message;
+  EXPECT_TRUE(contains(message, "its runs are not in the report")) << message;
+  ASSERT_TRUE(fs::exists(out + "/runs.json"));
+  const nlohmann::json runs = nlohmann::json::parse(readTextFile(out + "/runs.json")).at("runs");
+  EXPECT_EQ(runs.size(), 2000u) << "shard 1's runs";
+  for (const nlohmann::json& run : runs) EXPECT_EQ(run.at("run").get<int>() % 2, 1);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "rearrange/core/error.hpp"
@@ -138,6 +139,41 @@ TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
            ErrorKind::Schema, "has_velocity_limits: expected true or false");
   rejected("joint_limits:\n  arm_left_joint_1_s: {max_acceleraton: 1}\n", ErrorKind::Schema,
            "unknown key 'max_acceleraton'");
+  // Before: a key given twice was taken without a word (one of the two values used), a rate so
+  // small that a move lasted forever was taken (export wrote infinite times, exit 0), and too
+  // deep a nesting said "bad file".
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true, max_velocity: 0.1}\n"
+           "  arm_left_joint_1_s: {has_velocity_limits: true, max_velocity: 100}\n",
+           ErrorKind::Schema, "line 3: joint_limits: duplicate key 'arm_left_joint_1_s'");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true, max_velocity: 0.1, "
+           "max_velocity: 100}\n",
+           ErrorKind::Schema, "joint_limits.arm_left_joint_1_s: duplicate key 'max_velocity'");
+  rejected("joint_limits: {}\njoint_limits: {}\n", ErrorKind::Schema,
+           "line 2: duplicate key 'joint_limits'");
+  for (const char* tiny : {"4.9e-324", "1e-7", "1e7"})
+    rejected(std::string("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true, "
+                         "max_velocity: ") +
+                 tiny + "}\n",
+             ErrorKind::Schema, "max_velocity: " + std::string(tiny[0] == '4' ? "4.94066e-324"
+                                                            : tiny[2] == '-' ? "1e-07"
+                                                                             : "1e+07") +
+                                    " is out of range [1e-06, 1e+06]");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_acceleration_limits: true, "
+           "max_acceleration: 1e-300}\n",
+           ErrorKind::Schema, "is out of range [1e-06, 1e+06]");
+  rejected("joint_limits: " + std::string(100000, '[') + std::string(100000, ']') + "\n",
+           ErrorKind::Parse, "the YAML nests too deep");
+}
+
+TEST(JointLimits, AJointLimitsFileThatIsALinkToNothingIsAnError) {
+  // Before: a joint_limits.yaml that is a link to nothing was taken for no file, silently.
+  const testing::TempDir dir;
+  const std::string planning = planningFile(dir);
+  std::filesystem::create_symlink(dir.file("gone.yaml"), dir.file("joint_limits.yaml"));
+  const Error e = errorOf([&] { JointLimits::load(model(), planning); });
+  EXPECT_EQ(e.kind(), ErrorKind::Io) << e.what();
+  EXPECT_TRUE(contains(e.what(), "joint_limits.yaml: cannot open the file: it does not exist"))
+      << e.what();
 }
 
 TEST(JointLimits, ThePlanningFilesAccelerationsAreChecked) {
@@ -149,6 +185,10 @@ TEST(JointLimits, ThePlanningFilesAccelerationsAreChecked) {
   EXPECT_TRUE(contains(unknown.what(), "'elbow'")) << unknown.what();
   EXPECT_EQ(errorOf([&] {
               JointLimits::load(model(), planningFile(dir, {{"arm_left_joint_1_s", 0.0}}));
+            }).kind(),
+            ErrorKind::Schema);
+  EXPECT_EQ(errorOf([&] {
+              JointLimits::load(model(), planningFile(dir, {{"arm_left_joint_1_s", 1e-320}}));
             }).kind(),
             ErrorKind::Schema);
 }

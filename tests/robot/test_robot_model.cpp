@@ -281,8 +281,9 @@ TEST_F(UrdfFiles, MimicAndContinuousJoints) {
 }
 
 TEST_F(UrdfFiles, AJointVelocityLimitOfZeroOrBelowIsRefusedNamingTheJoint) {
-  // Before: velocity="0" (or below) was read as no limit, and export shortened the trajectory.
-  for (const std::string velocity : {"0", "-1"}) {
+  // Before: velocity="0" (or below) was read as no limit, and export shortened the trajectory;
+  // a positive 1e-320 timed a move as infinitely long (the limits' range, kMinJointRate).
+  for (const std::string velocity : {"0", "-1", "1e-320", "1e7"}) {
     const std::string path =
         write("v.urdf", robot("<link name=\"a\"/><link name=\"b\"/>"
                               "<joint name=\"elbow\" type=\"revolute\"><parent link=\"a\"/>"

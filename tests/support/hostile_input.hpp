@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "rearrange/bench/reporters.hpp"
+#include "rearrange/bench/runner.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/geometry/mesh_loader.hpp"
 #include "support/arm_test_scene.hpp"
@@ -158,6 +159,13 @@ class HostileInput : public ::testing::Test {
   ArmTestDir dir_;
 };
 
+/// `run` with the instance seed of its environment, k and index under someProtocol() (seed 1), as
+/// `bench` records it (`bench merge` refuses a run of another seed).
+inline bench::RunRecord seeded(bench::RunRecord run) {
+  run.seed = bench::instanceSeed(1, run.env, run.objects, run.run);
+  return run;
+}
+
 /// A solved planar run, as `bench --env planar --objects 2 --methods fmrs` records it.
 inline bench::RunRecord planarRun() {
   bench::RunRecord run;
@@ -165,7 +173,7 @@ inline bench::RunRecord planarRun() {
   run.objects = 2;
   run.method = "fmrs";
   run.mcr = "greedy";
-  run.seed = 7;
+  run.seed = bench::instanceSeed(1, "planar", 2, 0);
   run.status = "exact solution";
   run.solved = run.valid = true;
   return run;
@@ -175,7 +183,7 @@ inline bench::BenchmarkProtocol someProtocol() {
   bench::BenchmarkProtocol protocol;
   protocol.seed = 1;
   protocol.timeLimit = 10;
-  protocol.runsPerCell = 1;
+  protocol.runsPerCell = 2;
   return protocol;
 }
 

@@ -64,6 +64,24 @@ TEST(WriteFileAtomically, CreatesAndReplacesLeavingNoTemporary) {
   EXPECT_EQ(files, 1);
 }
 
+TEST(WriteFileAtomically, AReplacedFileKeepsItsPermissions) {
+  // Before: the file replaced got the temporary's mode (0666 less the umask): a private plan of
+  // mode 0600 became readable by every user.
+  TempDir dir;
+  const std::string path = dir.file("private.json");
+  std::ofstream(path) << "old";
+  ASSERT_EQ(::chmod(path.c_str(), 0600), 0);
+  writeFileAtomically(path, "new");
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0600u);
+  EXPECT_EQ(readTextFile(path), "new");
+  ASSERT_EQ(::chmod(path.c_str(), 0640), 0);
+  writeFileAtomically(path, "newer", Links::NoFollow);
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0640u);
+}
+
 TEST(WriteFileAtomically, TakenTemporaryNamesAreSkippedNeitherWrittenThroughNorRemoved) {
   // Before: a file at the next temporary name (".NAME.tmp-PID-N", N counted from 0, known in
   // advance) made the write fail with "File exists", and the failure removed that file.

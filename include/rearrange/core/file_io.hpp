@@ -312,7 +312,8 @@ inline std::size_t removeStaleTemporaries(const std::string& directory,
 /// Replaces (or creates) the file at `path` with `contents`, atomically: the bytes are written to
 /// a new temporary file beside it (".<name>.tmp-<pid>-<n>", n random), synced to disk, and
 /// renamed to `path`; a symbolic link to a regular file is written through (the file it names is
-/// replaced), with Links::NoFollow the link itself is replaced. On failure the temporary file is
+/// replaced), with Links::NoFollow the link itself is replaced. A regular file replaced keeps its
+/// permission bits (a new file gets 0666 less the umask). On failure the temporary file is
 /// removed and `path` is left as it was.
 /// @throws Error(ErrorKind::Io, path, reason) for the reasons of checkOutputFile() and when
 ///         writing fails (e.g. the disk is full).
@@ -347,6 +348,14 @@ inline void writeFileAtomically(const std::string& path, const std::string& cont
     fs::remove(temporary, ec);
     throw Error(ErrorKind::Io, path, reason);
   };
+  // The file replaced keeps its permissions: a file of mode 0600 became 0644 (the temporary's
+  // 0666 less the umask), readable by every user.
+  struct stat old {};
+  if (::lstat(target.c_str(), &old) == 0 && S_ISREG(old.st_mode) &&
+      ::fchmod(fd, old.st_mode & 07777) != 0) {
+    ::close(fd);
+    fail("setting the permissions of the temporary file failed");
+  }
   const char* data = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {

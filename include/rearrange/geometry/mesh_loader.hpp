@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Loading triangle meshes from files (STL, OBJ, DAE, PLY and every other format assimp reads).
-/// assimp is used only in src/geometry, so including this header is cheap.
+/// Loading triangle meshes from files: OBJ, STL, PLY and COLLADA (.dae), by the file's extension
+/// (assimp's readers of other formats recurse on what a file nests, and a deep one crashed the
+/// process). assimp is used only in src/geometry, so including this header is cheap.
 
 #include <cstddef>
 #include <memory>
@@ -21,9 +22,11 @@ constexpr std::size_t kMaxMeshTriangles = 250'000;
 /// (e.g. 0.001 for a file in millimetres). Vertices are in metres once scaled. Polygons are
 /// triangulated, points and lines dropped. Loading the same (path, scale) twice returns the same
 /// shared mesh (a process-wide cache; safe to call from several threads).
-/// @throws Error(ErrorKind::MissingMesh, path, reason) when the file does not exist, cannot be
-///         parsed, holds no triangle or more than kMaxMeshTriangles (counted after parsing,
-///         before triangulation, vertex joining or any copy), or a vertex coordinate beyond
+/// @throws Error(ErrorKind::MissingMesh, path, reason) when the file does not exist, is of another
+///         format (extension), is a COLLADA file beyond the XML bounds (core/xml_bounds.hpp),
+///         cannot be parsed, names a vertex or mesh it lacks or nests its nodes beyond
+///         kMaxXmlDepth, holds no triangle or more than kMaxMeshTriangles (counted after
+///         parsing, before triangulation, vertex joining or any copy), or a vertex coordinate beyond
 ///         kMaxShapeLength once scaled; Error(ErrorKind::InvalidArgument,
 ///         "scale", ...) for a zero or non-finite scale.
 std::shared_ptr<const TriangleMesh> loadMesh(

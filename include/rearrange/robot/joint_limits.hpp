@@ -48,6 +48,13 @@ namespace rearrange::robot {
 /// the robot's real limits writes them in a joint_limits.yaml.
 inline constexpr double kDefaultAcceleration = 3.0;
 
+/// The range of every velocity limit (rad/s or m/s) and acceleration limit (rad/s^2 or m/s^2) a
+/// file gives (a URDF's `<limit velocity>`, the planning file's `acceleration_limits`,
+/// joint_limits.yaml): within it every timed move lasts a finite time. A positive 4.9e-324 timed
+/// a move as infinitely long, and `export` wrote a trajectory of infinite times, exit 0.
+inline constexpr double kMinJointRate = 1e-6;
+inline constexpr double kMaxJointRate = 1e6;
+
 /// @brief Velocity and acceleration limits of every joint of a robot (see the file comment).
 struct JointLimits {
   /// Per RobotModel::joints() entry (rad/s or m/s); 0 where there is none, and for fixed joints.

@@ -49,8 +49,10 @@ class PosePool {
   /// Two placements of a type closer than this (m) and kYawMatchTolerance (rad) are the same pose.
   static constexpr double kPositionMatchTolerance = 1e-4;
   static constexpr double kYawMatchTolerance = 1e-3;
-  /// generate() refuses parameters that would make more candidates than this.
-  static constexpr std::size_t kMaxCandidates = 2'000'000;
+  /// generate() refuses parameters that would make more candidates than this. Each candidate of
+  /// an arm scene costs a grasp IK (about 60 ms on two threads: 20 000 take about 20 minutes;
+  /// the bundled scenes have at most a few hundred); 2 000 000 asked for more than a day.
+  static constexpr std::size_t kMaxCandidates = 20'000;
 
   /// An empty pool for `scene`.
   /// @throws Error(InvalidArgument) if scene is null or has no object type.

@@ -1,8 +1,10 @@
 #pragma once
-// Bounds on the XML of a robot file (URDF, SRDF), checked before any parser sees the text:
-// TinyXML parses and frees nested elements by recursion, so 50 000 nested elements overflow the
-// stack, and its time grows with the depth. A robot description nests a handful of levels; a
-// million elements is a chain of 140 000 links, and keeps the parser's memory within bounds.
+/// @file
+/// Bounds on the XML of an input file (URDF, SRDF, a COLLADA mesh), checked before any parser sees
+/// the text: TinyXML parses and frees nested elements by recursion, and so does assimp's COLLADA
+/// reader walk its nodes, so 50 000 nested elements overflow the stack, and the time grows with
+/// the depth. A robot description or a mesh nests a handful of levels; a million elements is a
+/// chain of 140 000 links, and keeps the parser's memory within bounds.
 
 #include <algorithm>
 #include <cstddef>
@@ -11,11 +13,11 @@
 
 #include "rearrange/core/error.hpp"
 
-namespace rearrange::robot {
+namespace rearrange {
 
-/// Deepest element nesting a robot file may have.
+/// Deepest element nesting an XML input file may have.
 constexpr int kMaxXmlDepth = 100;
-/// Most elements a robot file may hold.
+/// Most elements an XML input file may hold.
 constexpr std::size_t kMaxXmlElements = 1000000;
 
 /// Checks `xml` against kMaxXmlDepth and kMaxXmlElements in one pass that does not recurse. It
@@ -23,8 +25,10 @@ constexpr std::size_t kMaxXmlElements = 1000000;
 /// declarations and DOCTYPE end where TinyXML ends them; any other '<' not closing an element
 /// opens one (one that does not parse is the parser's to report); quoted attribute values may hold
 /// '>'. Malformed XML is otherwise left to the parser.
+/// `what` names the kind of file in the message ("a robot file", "a mesh file").
 /// @throws Error(ErrorKind::Parse, source, reason) naming the bound and the line that exceeds it.
-inline void checkXmlBounds(const std::string& xml, const std::string& source) {
+inline void checkXmlBounds(const std::string& xml, const std::string& source,
+                           const std::string& what = "a robot file") {
   const std::size_t n = xml.size();
   const auto past = [&](std::size_t from, const char* end) {
     const std::size_t at = xml.find(end, from);
@@ -59,16 +63,16 @@ inline void checkXmlBounds(const std::string& xml, const std::string& source) {
       if (++elements > kMaxXmlElements)
         throw Error(ErrorKind::Parse, source,
                     "more than " + std::to_string(kMaxXmlElements) + " XML elements (line " +
-                        lineOf(i) + "); a robot file may hold at most " +
+                        lineOf(i) + "); " + what + " may hold at most " +
                         std::to_string(kMaxXmlElements));
       if (xml[j - 1] != '/' && ++depth > kMaxXmlDepth)
         throw Error(ErrorKind::Parse, source,
                     "XML elements nested more than " + std::to_string(kMaxXmlDepth) +
-                        " deep (line " + lineOf(i) + "); a robot file may nest at most " +
+                        " deep (line " + lineOf(i) + "); " + what + " may nest at most " +
                         std::to_string(kMaxXmlDepth));
       i = j + 1;
     }
   }
 }
 
-}  // namespace rearrange::robot
+}  // namespace rearrange
