@@ -167,12 +167,14 @@ bench::BenchmarkRuns readRuns(const std::string& dir) {
     // another seed passed for another instance, and a run 0 present twice counted twice.
     if (runs.protocols.empty()) continue;  // an older report: merged with --allow-mixed only
     const auto madeBy = [&](const bench::BenchmarkProtocol& p) {
-      return r.run < p.runsPerCell && r.seed == bench::instanceSeed(p.seed, r.env, r.objects, r.run);
+      return r.run < p.runsPerCell &&
+             r.seed == bench::instanceSeed(p.seed, r.env, r.objects, r.run);
     };
     if (std::none_of(runs.protocols.begin(), runs.protocols.end(), madeBy)) {
       const bench::BenchmarkProtocol& p = runs.protocols.front();
       throw Error(ErrorKind::Mismatch, path,
-                  at + "seed: run " + std::to_string(r.run) + " of " + r.env + " k=" +
+                  at + (r.run < p.runsPerCell ? "seed" : "run") + ": run " +
+                      std::to_string(r.run) + " of " + r.env + " k=" +
                       std::to_string(r.objects) + " has seed " + std::to_string(r.seed) +
                       (r.run < p.runsPerCell
                            ? ", not " +
@@ -435,10 +437,12 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
       const std::string shardDir = shardFolder(opt.out, i);
       const int status = statuses[static_cast<std::size_t>(i)];
       std::string why = shardEndedWell(status) ? "" : describeStatus(status);
+      bool merged = false;
       if (fs::exists(fs::symlink_status(fs::path(shardDir) / "runs.json"))) {
         try {
           auto part = readRuns(shardDir).records;
           records.insert(records.end(), part.begin(), part.end());
+          merged = true;
         } catch (const Error& e) {
           why += (why.empty() ? "" : "; ") + std::string(e.what());
         }
@@ -446,9 +450,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
         why = "wrote no report";
       }
       if (why.empty()) continue;
-      const bool wrote = fs::exists(fs::symlink_status(fs::path(shardDir) / "runs.json"));
       failed += (failed.empty() ? "" : "; ") + std::string("shard ") + std::to_string(i) + " (" +
-                shardDir + ") " + why + (wrote ? "" : ", its runs are not in the report");
+                shardDir + ") " + why + (merged ? "" : ", its runs are not in the report");
     }
     info.totalSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

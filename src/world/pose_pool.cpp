@@ -88,8 +88,9 @@ PosePool PosePool::generate(std::shared_ptr<const Scene> scene, const ReachableF
         const Eigen::Vector2d n = (l.usable / params.gridSpacing).array().floor() + 1.0;
         candidateCount += n.x() * n.y() + params.randomSamples;
         if (candidateCount > static_cast<double>(kMaxCandidates))
-          throw Error(ErrorKind::InvalidArgument, "pose_pool",
-                      "a grid spacing of " + std::to_string(params.gridSpacing) + " m and " +
+          throw Error(ErrorKind::InvalidArgument, s.source.empty() ? "pose_pool" : s.source,
+                      std::string(s.source.empty() ? "" : "pose_pool: ") + "a grid spacing of " +
+                          std::to_string(params.gridSpacing) + " m and " +
                           std::to_string(params.randomSamples) +
                           " random samples per region and type would make more than " +
                           std::to_string(kMaxCandidates) +

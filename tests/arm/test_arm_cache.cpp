@@ -16,6 +16,7 @@
 #include "rearrange/arm/roadmap_cache.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "support/arm_test_scene.hpp"
+#include "support/temp_dir.hpp"
 
 namespace rearrange::arm {
 namespace {

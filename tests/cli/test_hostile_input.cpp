@@ -584,8 +584,5 @@ TEST_F(HostileInput, BenchMergeRefusesARunOfAnotherSeedThanItsProtocolGives) {
                  {"{dir}/beyond/runs.json", "beyond the 2 runs per cell of its protocol"}});
 }
 
-/// Starts the CLI with `argv` (stdout and stderr to /dev/null) in a process group of its own, as
-/// a shell starts a job (its pid is the group's id), and returns its pid.
-
 }  // namespace
 }  // namespace rearrange::testing

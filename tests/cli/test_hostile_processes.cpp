@@ -31,8 +31,11 @@
 namespace rearrange::testing {
 namespace {
 
+/// Starts the CLI with `argv` (stdout to `out` and stderr to `err`, /dev/null by default; stderr
+/// the descriptor `errFd` instead when it is >= 0) in a process group of its own, as a shell
+/// starts a job (its pid is the group's id), and returns its pid.
 pid_t startCli(const std::vector<std::string>& argv, const std::string& out = "/dev/null",
-               const std::string& err = "/dev/null") {
+               const std::string& err = "/dev/null", int errFd = -1) {
   std::vector<std::string> full = {REARRANGE_CLI};
   full.insert(full.end(), argv.begin(), argv.end());
   std::vector<char*> args;
@@ -41,7 +44,10 @@ pid_t startCli(const std::vector<std::string>& argv, const std::string& out = "/
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  if (errFd >= 0)
+    posix_spawn_file_actions_adddup2(&actions, errFd, 2);
+  else
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
@@ -125,7 +131,8 @@ TEST_F(HostileInput, RoadmapRefusesACacheDirectoryBelowAFolderOthersCanWrite) {
                  {"roadmap", kData + "/scenes/tabletop.json", "--vertices", "50", "--cache-dir",
                   "{dir}/open/cache"},
                  {"{dir}/open/cache: cannot use the cache directory",
-                  "others can write into the folder '" + fs::weakly_canonical(dir_.file("open")).string() +
+                  "others can write into the folder '" +
+                      fs::weakly_canonical(dir_.file("open")).string() +
                       "' above it, which is not sticky"}});
 }
 
@@ -386,11 +393,10 @@ TEST_F(HostileInput, AClosedPipeNeverEndsABenchBeforeItsReport) {
   ASSERT_EQ(::pipe(pipe), 0);
   ::close(pipe[0]);
   const std::string out = dir_.file("out");
-  const std::string writeEnd = "/proc/self/fd/" + std::to_string(pipe[1]);
   const pid_t bench =
       startCli({"bench", "--env", "planar", "--objects", "2", "--runs", "20", "--methods", "fmrs",
                 "--work-limit", "1000", "--no-plots", "--out", out},
-               "/dev/null", writeEnd);
+               "/dev/null", "", pipe[1]);
   ::close(pipe[1]);
   EXPECT_EQ(exitCodeOf(bench), 0);
   ASSERT_TRUE(fs::exists(out + "/runs.json"));
