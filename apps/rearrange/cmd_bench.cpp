@@ -475,13 +475,17 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
         *built[i], requests[i],
         [&](const RunRecord& r, const bench::BenchmarkProgress& p) {
           const double eta = p.done ? p.elapsedSeconds / p.done * (p.total - p.done) : 0.0;
-          std::cerr << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
-                    << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "
-                    << eta << " s  (k=" << r.objects << " " << r.method << ": "
-                    << (r.solved ? "solved" : r.status) << " in " << std::setprecision(3)
-                    << r.seconds << " s)\n";
+          // One write per line: the shards of --jobs share stderr, and lines written piece by
+          // piece interleaved.
+          std::ostringstream line;
+          line << prefix << p.done << "/" << p.total << " runs, " << p.solved << " solved, "
+               << std::fixed << std::setprecision(1) << p.elapsedSeconds << " s elapsed, ETA "
+               << eta << " s  (k=" << r.objects << " " << r.method << ": "
+               << (r.solved ? "solved" : r.status) << " in " << std::setprecision(3) << r.seconds
+               << " s)\n";
           if (r.invalidPlan())
-            std::cerr << prefix << "INVALID PLAN: " << printable(r.invalidReason) << "\n";
+            line << prefix << "INVALID PLAN: " << printable(r.invalidReason) << "\n";
+          std::cerr << line.str();
         },
         [&](const RunRecord& r, const Instance& instance, const Plan& plan) {
           if (!opt.view || opt.out.empty()) return;

@@ -56,6 +56,16 @@ class PrintableStreambuf : public std::streambuf {
     target_->sputn(escaped.data(), static_cast<std::streamsize>(escaped.size()));
     return c;
   }
+  // A piece is passed on in one call (one write to an unbuffered stderr), not byte by byte.
+  std::streamsize xsputn(const char* text, std::streamsize count) override {
+    const std::string piece(text, static_cast<std::size_t>(count));
+    bool plain = true;
+    for (unsigned char byte : piece)
+      plain = plain && (byte == '\n' || byte == '\t' || (byte >= 0x20 && byte != 0x7f));
+    if (plain) return target_->sputn(text, count) == count ? count : 0;
+    for (char c : piece) overflow(static_cast<unsigned char>(c));
+    return count;
+  }
   int sync() override { return target_->pubsync(); }
 
  private:
