@@ -107,7 +107,9 @@ TEST(BenchCli, ExactMcrIsAcceptedRecordedAndKeptByMerge) {
       "--work-limit 300 --time-limit 0 --no-plots --out " +
       out);
   ASSERT_EQ(r.exitCode, 0) << r.out << r.err;  // 3 if a plan failed validation
-  EXPECT_NE(r.err.find("MCR queries (fmrs, prm-fmrs, birrt-fmrs, buffer-alloc): exact"), std::string::npos)
+  EXPECT_NE(r.err.find("MCR queries (" + rearrange::joinedNames(rearrange::mcrMethodNames()) +
+                       "): exact"),
+            std::string::npos)
       << r.err;
   EXPECT_NE(r.out.find("birrt-fmrs [exact]"), std::string::npos) << r.out;
   int solved = 0;
