@@ -4,8 +4,9 @@
 /// cancellation from another thread (Ctrl-C in the Python module), or any of them. Passed by
 /// value into every solve/extend call (OMPL's PlannerTerminationCondition, as a value). Copies
 /// share one work counter and one cancellation, so work counted by a primitive inside a task
-/// planner counts against the planner's cap, and cancelling any copy stops them all. Work units are: one task-planner iteration, one primitive search
-/// node (an mRS recursion or an fmRS MCR query). With only a work cap, runs are deterministic.
+/// planner counts against the planner's cap, and cancelling any copy stops them all. Work units
+/// are: one task-planner iteration, one primitive search node (an mRS recursion or an fmRS MCR
+/// query). With only a work cap, runs are deterministic.
 
 #include <algorithm>
 #include <atomic>

@@ -237,8 +237,8 @@ inline bool reselectWaits(ManipulationSpace& space, const Arrangement& start,
 /// runs, or else is planned again there by a feasible query (the other objects hard); then o
 /// stays at g and moves i and j go, two moves fewer. At most `latest` positions are tried per
 /// detour; if none works, o's move a waits instead until those moves have run (o stays where
-/// it was, checked the same way). Repeated until no detour goes or `termination` says stop; queries are added to
-/// `counters`. True iff it changed `moves` (executable from `start`).
+/// it was, checked the same way). Repeated until no detour goes or `termination` says stop;
+/// queries are added to `counters`. True iff it changed `moves` (executable from `start`).
 inline bool removeDetours(ManipulationSpace& space, const Arrangement& start,
                           std::vector<Move>& moves, const Termination& termination,
                           SearchCounters& counters, std::size_t latest = 8) {
