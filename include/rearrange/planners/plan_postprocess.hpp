@@ -51,6 +51,13 @@ inline std::size_t nextMoveOfObject(const std::vector<Move>& moves, std::size_t 
   return j;
 }
 
+/// The index of the last move of moves[i]'s object before i, moves.size() if there is none.
+inline std::size_t previousMoveOfObject(const std::vector<Move>& moves, std::size_t i) {
+  for (std::size_t j = i; j-- > 0;)
+    if (moves[j].object == moves[i].object) return j;
+  return moves.size();
+}
+
 /// The shortened plan; merge queries are added to `counters`. Stops early (see the file comment)
 /// when `termination` says so.
 /// @throws Error (InvalidArgument) if `plan` is not executable from `start`.
@@ -269,12 +276,9 @@ inline bool removeDetours(ManipulationSpace& space, const Arrangement& start,
   };
   // Tries the detour moves[i], moves[j] of one object; true iff it went.
   const auto remove = [&](const std::vector<Arrangement>& at, std::size_t i, std::size_t j) {
-    const ObjectId o = moves[i].object;
     const PoseId g = moves[i].from;
-    std::size_t a = i;  // o's move onto g
-    while (a > 0 && moves[a - 1].object != o) --a;
-    if (a == 0) return false;  // at g from the start: nothing to run before
-    --a;
+    const std::size_t a = previousMoveOfObject(moves, i);  // the object's move onto g
+    if (a == moves.size()) return false;  // at g from the start: nothing to run before
     std::vector<std::size_t> early, stay;  // the moves in between that need g, and the rest
     for (std::size_t k = i + 1; k < j; ++k) {
       const bool needsG = space.posesOverlap(moves[k].to, g) ||
