@@ -8,7 +8,6 @@
 // and valid, 1 not solved, 2 bad input, 3 a plan the validator rejected (nothing is written
 // then).
 
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -18,11 +17,10 @@
 #include "numeric_options.hpp"
 #include "output_check.hpp"
 #include "problem_environment.hpp"
+#include "rearrange/bench/solve_problem.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
-#include "rearrange/trajectory/joint_trajectory.hpp"
-#include "rearrange/validate/plan_validator.hpp"
 #include "rearrange/world/json_text.hpp"
 #include "rearrange/world/plan_io.hpp"
 
@@ -45,9 +43,7 @@ struct SolveOptions {
 
 int run(const SolveOptions& o) {
   // The method is checked before the environment is built (which may take minutes).
-  if (!isMethod(o.method))
-    throw Error(ErrorKind::UnknownName, "--method",
-                "'" + o.method + "' is not a method; choose " + joinedNames(methodNames()));
+  requireMethod(o.method, "--method");
   rearrange::MethodOptions methodOptions;
   methodOptions.mcr = rearrange::parseMcrStrategy(o.mcr);
   methodOptions.improve.seconds = o.improveSeconds;
@@ -60,54 +56,41 @@ int run(const SolveOptions& o) {
     checkOutputIsNoInput("--out", o.out, sceneInputFiles(*p.scene));
   });
   const world::Problem& problem = env.problem;
-  const std::unique_ptr<ArmSpace>& space = env.space;
-  const Instance& instance = env.instance;
+  ArmSpace& space = *env.space;
 
-  std::unique_ptr<TaskPlanner> planner =
-      rearrange::makeMethod(o.method, *space, o.seed, methodOptions);
-  Termination termination = Termination::never();
-  if (o.timeLimit > 0.0) termination = termination.withTimeLimit(o.timeLimit);
-  if (o.workLimit > 0) termination = termination.withWorkLimit(o.workLimit);
   std::cerr << "solving " << problem.objects.size() << " objects with " << o.method
             << (usesMcr ? " (MCR " + o.mcr + ")" : "") << std::endl;
-  const auto start = std::chrono::steady_clock::now();
-  const PlannerStatus status = planner->solve(instance, termination);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const bool solved = status == PlannerStatus::ExactSolution;
+  const bench::ProblemSolution solution =
+      bench::solveProblem(space, problem, env.instance, o.method, o.seed, methodOptions,
+                          Termination::never().withLimits(o.timeLimit, o.workLimit));
+  const MethodRun& run = solution.run;
   keepComputedLabels(env);
 
   nlohmann::json out = {{"problem", o.input.problem},
                         {"method", o.method},
                         {"mcr", usesMcr ? nlohmann::json(o.mcr) : nlohmann::json(nullptr)},
                         {"seed", o.seed},
-                        {"solved", solved},
-                        {"status", toString(status)},
-                        {"moves", solved ? planner->plan().moves.size() : 0},
-                        {"seconds", seconds},
-                        {"first_moves", planner->data().firstSolutionMoves},
-                        {"first_seconds", planner->data().firstSolutionSeconds},
-                        {"precompute_seconds", space->info().seconds},
-                        {"from_cache", space->info().fromCache},
-                        {"labels_computed", space->labels().labelsComputed()},
+                        {"solved", run.solved()},
+                        {"status", toString(run.status)},
+                        {"moves", run.plan.moves.size()},
+                        {"seconds", run.seconds},
+                        {"first_moves", run.data.firstSolutionMoves},
+                        {"first_seconds", run.data.firstSolutionSeconds},
+                        {"precompute_seconds", space.info().seconds},
+                        {"from_cache", space.info().fromCache},
+                        {"labels_computed", space.labels().labelsComputed()},
                         {"valid", nullptr},
                         {"plan", nullptr}};
   int code = 1;
-  if (solved) {
-    std::vector<std::string> names;
-    for (const world::ProblemObject& object : problem.objects) names.push_back(object.name);
-    const validate::PlanValidator validator(space->armWorld().scenePtr(), space->collisionChecker(),
-                                            space->home());
-    const validate::ValidationReport report =
-        validator.validate(instance, planner->plan(), space->posePool(), names);
+  if (solution.validation) {
+    const validate::ValidationReport& report = *solution.validation;
     out["valid"] = report.valid();
     out["states_checked"] = report.statesChecked;
-    out["duration"] =
-        trajectory::planDuration(planner->plan(), trajectory::timingLimits(space->armWorld()));
+    out["duration"] = *solution.duration;
     if (report.valid()) {
       code = 0;
       if (!o.out.empty()) {
-        world::writePlan(o.out, planner->plan(), problem, space->posePool());
+        world::writePlan(o.out, run.plan, problem, space.posePool());
         out["plan"] = o.out;
       }
     } else {

@@ -32,8 +32,7 @@ int run(const ValidateOptions& o) {
   const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(problem.scene->source);
   validate::ValidatorOptions options;
   options.maxJointStep = o.maxJointStep;
-  const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
-                                          armWorld->home(), options);
+  const validate::PlanValidator validator(*armWorld, options);
   const validate::ValidationReport report = validator.validate(problem, file);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

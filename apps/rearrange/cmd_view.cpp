@@ -123,8 +123,7 @@ int run(const ViewOptions& o) {
       trajectory::TrajectoryOptions options;
       options.velocityScale = o.velocityScale;
       options.accelerationScale = o.accelerationScale;
-      const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
-                                              armWorld->home());
+      const validate::PlanValidator validator(*armWorld);
       data = viz::planViewerData(view, file, validator, options);
       if (data.contains("violation"))
         std::cerr << "note: the plan is not valid ("

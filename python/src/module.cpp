@@ -9,7 +9,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -27,6 +26,7 @@
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/bench/runner.hpp"
+#include "rearrange/bench/solve_problem.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/core/termination.hpp"
@@ -267,13 +267,6 @@ std::optional<double> timeLimitOf(const std::optional<double>& seconds, const ch
   return seconds;
 }
 
-/// Refuses a name that is not one of methodNames(), naming them; `argument` is the parameter.
-void checkMethod(const std::string& name, const char* argument) {
-  if (!isMethod(name))
-    throw Error(ErrorKind::UnknownName, argument,
-                "'" + name + "' is not a method; choose " + joinedNames(methodNames()));
-}
-
 /// The options of every method: the MCR strategy named `mcr` and `improve` seconds of plan
 /// improvement (inf: until nothing shortens the plan).
 MethodOptions methodOptions(const std::string& mcr, double improve) {
@@ -291,7 +284,7 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method,
                   std::optional<double> timeLimit, std::uint64_t seed, const std::string& mcr,
                   std::uint64_t workLimit, double improve) {
   // Checked before the environment is built, which may take minutes.
-  checkMethod(method, "method");
+  requireMethod(method, "method");
   const MethodOptions options = methodOptions(mcr, improve);
   const std::optional<double> limit = timeLimitOf(timeLimit, "time_limit");
 
@@ -305,37 +298,28 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method,
     const std::lock_guard<std::mutex> lock(env.mutex);
     ArmSpace& space = *env.space;
     const std::size_t labelledBefore = space.labels().labelsComputed();
-    const std::unique_ptr<TaskPlanner> planner = makeMethod(method, space, seed, options);
-    Termination termination = cancellation;  // a Ctrl-C stops it; then the limits
-    if (limit) termination = termination.withTimeLimit(*limit);
-    if (workLimit > 0) termination = termination.withWorkLimit(workLimit);
-    const auto start = std::chrono::steady_clock::now();
-    const PlannerStatus status = planner->solve(env.instance, termination);
-    result.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.solved = status == PlannerStatus::ExactSolution;
-    result.status = toString(status);
-    result.firstMoves = planner->data().firstSolutionMoves;
-    result.firstSeconds = planner->data().firstSolutionSeconds;
+    // A Ctrl-C stops it (the cancellation), then the limits.
+    const bench::ProblemSolution solution = bench::solveProblem(
+        space, handle->problem(), env.instance, method, seed, options,
+        cancellation.withLimits(limit.value_or(0.0), workLimit));
+    const MethodRun& run = solution.run;
+    result.seconds = run.seconds;
+    result.solved = run.solved();
+    result.status = toString(run.status);
+    result.firstMoves = run.data.firstSolutionMoves;
+    result.firstSeconds = run.data.firstSolutionSeconds;
     result.labelsComputed = space.labels().labelsComputed() - labelledBefore;
     result.precomputeSeconds = space.info().seconds;
     result.fromCache = space.info().fromCache;
     // What this solve's searches labelled goes to the cache, as after `rearrange solve`.
     if (result.labelsComputed > 0) space.saveComputedLabels(progressToStderr);
-    if (!result.solved) return;
-    const world::Problem& problem = handle->problem();
-    result.moves = planner->plan().moves.size();
-    std::vector<std::string> names;
-    for (const world::ProblemObject& object : problem.objects) names.push_back(object.name);
-    const validate::PlanValidator validator(space.armWorld().scenePtr(), space.collisionChecker(),
-                                            space.home());
-    const validate::ValidationReport report =
-        validator.validate(env.instance, planner->plan(), space.posePool(), names);
-    result.valid = report.valid();
-    if (!report.valid()) result.violation = report.violation->message();
-    result.duration =
-        trajectory::planDuration(planner->plan(), trajectory::timingLimits(space.armWorld()));
-    result.plan = PlanHandle{world::makePlanFile(planner->plan(), problem, space.posePool())};
+    if (!solution.validation) return;
+    result.moves = run.plan.moves.size();
+    result.valid = solution.valid();
+    if (!result.valid) result.violation = solution.validation->violation->message();
+    result.duration = solution.duration;
+    result.plan =
+        PlanHandle{world::makePlanFile(run.plan, handle->problem(), space.posePool())};
   });
   return result;
 }
@@ -353,8 +337,7 @@ Report validatePlan(const ProblemPtr& problem, const PlanHandle& plan,
     const std::shared_ptr<const arm::ArmWorld> armWorld = problem->armWorld();
     validate::ValidatorOptions options;
     if (maxJointStep) options.maxJointStep = *maxJointStep;
-    const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
-                                            armWorld->home(), options);
+    const validate::PlanValidator validator(*armWorld, options);
     report = reportOf(validator.validate(problem->problem(), plan.file));
   });
   return report;
@@ -374,8 +357,7 @@ py::object exportTrajectory(const ProblemPtr& problem, const PlanHandle& plan, d
   std::optional<trajectory::ValidTrajectory> made;
   runWithoutGil([&] {
     const std::shared_ptr<const arm::ArmWorld> armWorld = problem->armWorld();
-    const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
-                                            armWorld->home());
+    const validate::PlanValidator validator(*armWorld);
     made = trajectory::makeValidTrajectory(
         *armWorld, validator, problem->problem(), plan.file,
         trajectoryOptions(velocityScale, accelerationScale, blendDeviation));
@@ -408,8 +390,7 @@ py::object view(const ProblemPtr& problem, const std::optional<PlanHandle>& plan
     nlohmann::json data;
     if (plan) {
       if (!plan->file.source.empty()) input.title += " + " + titleOf(plan->file.source);
-      const validate::PlanValidator validator(armWorld->scenePtr(), armWorld->exactChecker(),
-                                              armWorld->home());
+      const validate::PlanValidator validator(*armWorld);
       data = viz::planViewerData(
           input, plan->file, validator,
           trajectoryOptions(velocityScale, accelerationScale, trajectory::kDefaultBlendDeviation));
@@ -437,7 +418,7 @@ py::object benchmark(const std::string& env, const std::vector<std::string>& met
   bench::BenchmarkRequest request;
   request.objectCounts = objects.empty() ? bench::defaultObjectCounts(env) : objects;
   request.methods = methods.empty() ? methodNames() : methods;
-  for (const std::string& method : request.methods) checkMethod(method, "methods");
+  for (const std::string& method : request.methods) requireMethod(method, "methods");
   request.methodOptions = methodOptions(mcr, improve);
   request.runs = runs;
   request.timeLimit = timeLimitOf(timeLimit, "time_limit").value_or(0.0);

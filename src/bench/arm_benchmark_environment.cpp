@@ -153,7 +153,7 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
   // The search heuristic's landmark distances belong to the environment's build, not to
   // whichever run queries first.
   space_->graph().prepareDistanceBounds();
-  validator_.emplace(space_->armWorld().scenePtr(), space_->collisionChecker(), space_->home());
+  validator_.emplace(space_->armWorld());
   timing_ = trajectory::timingLimits(space_->armWorld());
   for (const auto& [type, X_WO] : environment.poses) {
     const PoseId id = space_->posePool().findPose(type, X_WO);

@@ -121,32 +121,30 @@ std::vector<RunRecord> runBenchmark(
         rec.seed = seed;
         rec.timeLimit = std::max(0.0, request.timeLimit);
 
-        auto planner = makeMethod(method, env.space(), seed, request.methodOptions);
-        Termination termination = Termination::never();
-        if (request.timeLimit > 0) termination = termination.withTimeLimit(request.timeLimit);
-        if (request.workLimit > 0) termination = termination.withWorkLimit(request.workLimit);
-        const auto t0 = std::chrono::steady_clock::now();
-        const PlannerStatus status = planner->solve(instance, termination);
-        rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const Termination termination =
+            Termination::never().withLimits(request.timeLimit, request.workLimit);
+        const MethodRun result =
+            runMethod(method, env.space(), instance, seed, request.methodOptions, termination);
+        rec.seconds = result.seconds;
         rec.overrun = request.timeLimit > 0 ? std::max(0.0, rec.seconds - request.timeLimit) : 0.0;
-        rec.status = toString(status);
+        rec.status = toString(result.status);
         // A run stopped by its work cap is not a timeout: say which limit ended it.
-        if (status == PlannerStatus::Timeout && request.workLimit > 0 &&
+        if (result.status == PlannerStatus::Timeout && request.workLimit > 0 &&
             termination.work() >= request.workLimit)
           rec.status = kWorkLimitStatus;
-        rec.planner = planner->data();
+        rec.planner = result.data;
         rec.movesReference = static_cast<int>(reference.moves());
         rec.movesReferenceExact = reference.buffered.exact;
-        if (status == PlannerStatus::ExactSolution) {
-          const auto violation = env.validate(instance, planner->plan());
+        if (result.solved()) {
+          const auto violation = env.validate(instance, result.plan);
           rec.valid = !violation;
           rec.invalidReason = violation.value_or("");
           rec.solved = rec.valid;
-          rec.moves = static_cast<int>(planner->plan().moves.size());
-          rec.duration = env.planDuration(planner->plan());
-          rec.planDigest = planDigest(planner->plan());
+          rec.moves = static_cast<int>(result.plan.moves.size());
+          rec.duration = env.planDuration(result.plan);
+          rec.planDigest = planDigest(result.plan);
         }
-        if (rec.solved && onPlan) onPlan(rec, instance, planner->plan());
+        if (rec.solved && onPlan) onPlan(rec, instance, result.plan);
         records.push_back(rec);
         ++progress.done;
         progress.solved += rec.solved ? 1 : 0;

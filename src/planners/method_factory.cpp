@@ -87,13 +87,13 @@ std::pair<std::string, std::string> partsOf(const std::string& name) {
   return {"direct", name};
 }
 
-void requireMethod(const std::string& name) {
+}  // namespace
+
+void requireMethod(const std::string& name, const std::string& argument) {
   if (!isMethod(name))
-    throw Error(ErrorKind::UnknownName, "method",
+    throw Error(ErrorKind::UnknownName, argument,
                 "'" + name + "' is not a method; choose one of: " + joinedNames(methodNames()));
 }
-
-}  // namespace
 
 std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSpace& space,
                                          const MethodOptions& options) {
@@ -160,6 +160,19 @@ std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpa
         return std::make_unique<Direct>(space, p);
       },
       seed, options);
+}
+
+MethodRun runMethod(const std::string& name, ManipulationSpace& space, const Instance& instance,
+                    std::uint64_t seed, const MethodOptions& options,
+                    const Termination& termination) {
+  const std::unique_ptr<TaskPlanner> planner = makeMethod(name, space, seed, options);
+  MethodRun run;
+  const auto start = std::chrono::steady_clock::now();
+  run.status = planner->solve(instance, termination);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run.data = planner->data();
+  if (run.solved()) run.plan = planner->plan();
+  return run;
 }
 
 std::vector<std::string> parseMethodList(const std::string& list) {

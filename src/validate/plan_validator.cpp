@@ -437,6 +437,9 @@ PlanValidator::PlanValidator(std::shared_ptr<const world::Scene> scene,
   }
 }
 
+PlanValidator::PlanValidator(const arm::ArmWorld& world, ValidatorOptions options)
+    : PlanValidator(world.scenePtr(), world.exactChecker(), world.home(), options) {}
+
 ValidationReport PlanValidator::validate(const std::vector<ProblemObject>& objects,
                                          const Plan& plan,
                                          const std::vector<PlanFile::MoveRecord>& ends) const {

@@ -64,6 +64,15 @@ class Termination {
     return t;
   }
 
+  /// This condition with the limits a user gives (`--time-limit`, `--work-limit`): a deadline
+  /// `seconds` from now if `seconds` > 0, a work cap of `units` if `units` > 0; 0 is no limit.
+  Termination withLimits(double seconds, std::uint64_t units) const {
+    Termination t = *this;
+    if (seconds > 0.0) t = t.withTimeLimit(seconds);
+    if (units > 0) t = t.withWorkLimit(units);
+    return t;
+  }
+
   /// Counts `units` of work.
   void count(std::uint64_t units = 1) const {
     state_->work->fetch_add(units, std::memory_order_relaxed);

@@ -40,6 +40,11 @@ const std::vector<std::string>& methodNames();
 /// True iff `name` is one of methodNames().
 bool isMethod(const std::string& name);
 
+/// Refuses a name that is not one of methodNames(): what a caller checks before minutes of
+/// environment building. `argument` is what the user gave it as ("--method", "method").
+/// @throws Error (UnknownName, argument) naming the valid methods.
+void requireMethod(const std::string& name, const std::string& argument = "method");
+
 /// True iff the method makes MCR queries (its primitive is fmRS or buffer allocation), so
 /// MethodOptions::mcr changes its first solution.
 /// @throws Error (UnknownName, "method") naming the valid methods.
@@ -62,6 +67,24 @@ std::unique_ptr<Primitive> makePrimitive(const std::string& name, ManipulationSp
 /// @throws Error (UnknownName, "method") naming the valid methods.
 std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpace& space,
                                         std::uint64_t seed, const MethodOptions& options = {});
+
+/// One run of a method: how it ended, its wall time, its counters and its plan (empty unless
+/// status is ExactSolution).
+struct MethodRun {
+  PlannerStatus status = PlannerStatus::Timeout;
+  double seconds = 0.0;  ///< wall time of solve(), improvement included
+  PlannerData data;
+  Plan plan;
+  bool solved() const { return status == PlannerStatus::ExactSolution; }
+};
+
+/// Builds the method `name` in `space` (makeMethod()) and solves `instance` within
+/// `termination`, timed: what `rearrange solve`, the benchmark runner and the Python module run.
+/// `termination` is shared, not copied: its work count is the run's afterwards.
+/// @throws Error (UnknownName, "method") naming the valid methods.
+MethodRun runMethod(const std::string& name, ManipulationSpace& space, const Instance& instance,
+                    std::uint64_t seed, const MethodOptions& options,
+                    const Termination& termination);
 
 /// Parses a comma-separated method list ("all" = every method). @throws Error (UnknownName).
 std::vector<std::string> parseMethodList(const std::string& list);

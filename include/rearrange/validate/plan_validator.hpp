@@ -120,6 +120,9 @@ class PlanValidator {
   ///         tolerance; the errors of world::GraspSet for a type with a bad grasp set.
   PlanValidator(std::shared_ptr<const world::Scene> scene, collision::CollisionChecker checker,
                 Eigen::VectorXd home, ValidatorOptions options = {});
+  /// The validator of an arm world: its scene, its exact checker (static obstacles as given) and
+  /// its home; what every command that replays a plan of a scene builds.
+  explicit PlanValidator(const arm::ArmWorld& world, ValidatorOptions options = {});
 
   const world::Scene& scene() const { return *scene_; }
   const collision::CollisionChecker& checker() const { return checker_; }
