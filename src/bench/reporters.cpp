@@ -282,9 +282,11 @@ T integerField(const nlohmann::json& object, const char* key, T minimum = 0) {
 
 double secondsField(const nlohmann::json& object, const char* key) {
   const nlohmann::json& value = member(object, key);
-  if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0)
+  // A bound far beyond any run, so that sums and means over a merge stay finite.
+  constexpr double kMaxSeconds = 1e9;
+  if (!value.is_number() || !(value.get<double>() >= 0.0 && value.get<double>() <= kMaxSeconds))
     throw std::domain_error(std::string(key) + ": " + world::jsonText(value) +
-                            " is not a number of seconds >= 0");
+                            " is not a number of seconds in [0, 1e9]");
   return value.get<double>();
 }
 
@@ -391,6 +393,13 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       r.planner.primitiveSeconds = secondsField(row, "primitive_seconds");
       for (const PlannerCounter& counter : plannerCounters())
         r.planner.*counter.value = integerField<std::uint64_t>(row, counter.name);
+      // What the runner writes: a run is solved exactly when its plan is valid, and only an
+      // exact solution has a plan to be valid.
+      if (r.solved != r.valid)
+        throw std::domain_error(std::string("solved is ") + (r.solved ? "true" : "false") +
+                                " but valid is " + (r.valid ? "true" : "false"));
+      if (r.valid && r.status != toString(PlannerStatus::ExactSolution))
+        throw std::domain_error("valid is true but status is '" + r.status + "'");
       r.planDigest = textField(row, "plan_digest");
       if (r.planDigest.find_first_not_of("0123456789abcdef") != std::string::npos)
         throw std::domain_error("plan_digest: '" + r.planDigest + "' is not hexadecimal");

@@ -9,6 +9,7 @@
 #include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -70,6 +71,30 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
 
 }  // namespace
 
+/// Holds a PLY file's header to the mesh bounds before assimp reads it: its reader allocates the
+/// counts the header declares (`element vertex 4000000000` ran out of memory).
+void checkPlyHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  // The header is text of a few lines, even in a binary file; 1000 lines is far beyond any.
+  for (int lines = 0; lines < 1000 && std::getline(in, line) && line.rfind("end_header", 0) != 0;
+       ++lines) {
+    std::istringstream words(line);
+    std::string keyword, element;
+    double count = 0.0;
+    if (!(words >> keyword >> element >> count) || keyword != "element") continue;
+    const double bound = element == "vertex" ? 3.0 * kMaxMeshTriangles
+                         : element == "face" ? static_cast<double>(kMaxMeshTriangles)
+                                             : -1.0;
+    if (bound >= 0.0 && count > bound)
+      throw Error(ErrorKind::MissingMesh, path,
+                  "cannot load the mesh: its header declares " + line.substr(line.find(element)) +
+                      ", more than the " + std::to_string(static_cast<std::size_t>(bound)) +
+                      " a mesh of at most " + std::to_string(kMaxMeshTriangles) +
+                      " triangles holds");
+  }
+}
+
 /// The formats a mesh may be in, by the file's extension: those whose reader neither recurses
 /// per level of the file nor trusts its indices, or (COLLADA) whose XML is first held to the XML
 /// bounds. assimp picks its reader by the extension, so a file of another format is never parsed.
@@ -87,6 +112,7 @@ void checkMeshFormat(const std::string& path) {
                     (extension.empty() ? std::string("the file name has no extension")
                                        : "'" + extension + "' files are not read") +
                     "; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) or COLLADA (.dae) file");
+  if (extension == ".ply") checkPlyHeader(path);
   if (isXmlMeshFormat(extension)) {
     try {
       checkXmlBounds(readTextFile(path), path, "a mesh file");

@@ -374,6 +374,7 @@ TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
       {"run", -1, "is out of range"},
       {"seed", -1, "is out of range"},
       {"seconds", -1.0, "is not a number of seconds"},
+      {"seconds", 1e308, "is not a number of seconds in [0, 1e9]"},
       {"moves", "2", "is not an integer"}};
   for (std::size_t i = 0; i < forged.size(); ++i) {
     const auto& [field, value, why] = forged[i];
@@ -384,6 +385,21 @@ TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
     expectRefused({"a value of runs.json out of its type",
                    {"bench", "merge", folder, "--out", "{dir}/m"},
                    {folder + "/runs.json", "runs[0]: " + field + ": " + value.dump() + " " + why}});
+  }
+  // Before: a run solved but not valid, or valid with a timeout, was merged and counted.
+  const std::vector<std::pair<nlohmann::json, std::string>> inconsistent = {
+      {{{"valid", false}}, "runs[0]: solved is true but valid is false"},
+      {{{"solved", false}}, "runs[0]: solved is false but valid is true"},
+      {{{"status", "timeout"}}, "runs[0]: valid is true but status is 'timeout'"}};
+  for (std::size_t i = 0; i < inconsistent.size(); ++i) {
+    const std::string folder =
+        runsFolder("inconsistent" + std::to_string(i), {greedy}, someProtocol());
+    nlohmann::json runs = nlohmann::json::parse(readTextFile(folder + "/runs.json"));
+    runs["runs"][0].update(inconsistent[i].first);
+    std::ofstream(folder + "/runs.json") << runs.dump(1);
+    expectRefused({"a run whose solved, valid and status disagree",
+                   {"bench", "merge", folder, "--out", "{dir}/m"},
+                   {folder + "/runs.json", inconsistent[i].second}});
   }
   // A k the environment has no instances of (the planar goal grid holds 16 objects).
   bench::RunRecord beyond = greedy;
@@ -529,7 +545,7 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   // Before: assimp read any format it knew, and its readers recurse on what a file nests: a .gltf
   // of 200 000 nested arrays, a COLLADA file of 50 000 nested nodes and a DirectX file of 50 000
   // nested frames crashed the process (SIGSEGV), as did a PLY face naming a vertex it lacks
-  // (read beyond the vertices).
+  // (read beyond the vertices); a PLY header of 4e9 vertices ran out of memory (std::bad_alloc).
   const std::string d = dir_.path().string();
   std::ofstream(d + "/deep.gltf") << "{\"asset\": {\"version\": \"2.0\"}, \"x\": "
                                   << std::string(200000, '[') << std::string(200000, ']') << "}";
@@ -546,12 +562,17 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       "0 0 0\n0.01 0 0\n0 0.01 0\n";
   std::ofstream(d + "/far.ply") << ply << "3 0 1 1000000\n";
   std::ofstream(d + "/negative.ply") << ply << "3 0 1 -1\n";
+  std::ofstream(d + "/huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex "
+                                  "4000000000\nproperty float x\nproperty float y\nproperty "
+                                  "float z\nend_header\n";
   const std::vector<std::pair<std::string, std::string>> meshes = {
       {"deep.gltf", "'.gltf' files are not read; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) "
                     "or COLLADA (.dae) file"},
       {"deep.dae", "XML elements nested more than 100 deep (line 1); a mesh file may nest at most"},
       {"far.ply", "face 0 of mesh 0 names vertex 1000000, of 3"},
-      {"negative.ply", "face 0 of mesh 0 names vertex 4294967295, of 3"}};
+      {"negative.ply", "face 0 of mesh 0 names vertex 4294967295, of 3"},
+      {"huge.ply", "its header declares vertex 4000000000, more than the 750000 a mesh of at "
+                   "most 250000 triangles holds"}};
   for (const auto& [mesh, why] : meshes) {
     editScene(mesh + "_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/" + mesh;
