@@ -20,6 +20,7 @@
 #include "bench_shards.hpp"
 #include "command.hpp"
 #include "numeric_options.hpp"
+#include "folder_lock.hpp"
 #include "output_check.hpp"
 #include "process.hpp"
 #include "rearrange/bench/arm_benchmark_environment.hpp"
@@ -371,6 +372,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (const std::string& file : bench::problemFiles(envs[i], requests[i]))
         checkFileToWrite((fs::path(opt.emitProblems) / file).string(), Links::NoFollow);
+  std::optional<FolderLock> outLock;
+  if (!opt.out.empty()) outLock.emplace(opt.out);
   stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
     request.stop = [] { return stopRequested.load(); };
@@ -512,6 +515,7 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   checkOutputIsNoInput("--out", o.mergeOut, o.mergeDirs);
   // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
   checkReportFolder(o.mergeOut, {});
+  const FolderLock outLock(o.mergeOut);
   std::vector<RunRecord> records;
   std::vector<bench::BenchmarkProtocol> protocols;
   // The MCR strategy is part of a run: greedy and exact runs of one method are different runs.

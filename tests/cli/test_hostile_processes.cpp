@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -231,6 +232,28 @@ TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
        {"merged/summary.md", "out/runs.csv", "views/views/tabletop_k2.plan.json",
         "views/shards/0/runs.json", "emit/tabletop_k2_run0.json"})
     EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir_.file(written)))) << written;
+}
+
+TEST_F(HostileInput, AnOutputFolderIsWrittenByOneBenchAtATime) {
+  // Before: two benches (or a bench and a merge) with one --out interleaved their reports.
+  const std::string busy = dir_.file("busy");
+  fs::create_directory(busy);
+  const int held = ::open(busy.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  const std::string runs = runsFolder("runs", {planarRun()}, someProtocol());
+  const std::string why = "another rearrange bench is writing into this folder";
+  expectRefused({"a bench into a folder another bench holds",
+                 {"bench", "--env", "planar", "--objects", "2", "--runs", "1", "--methods", "fmrs",
+                  "--work-limit", "1000", "--out", "{dir}/busy"},
+                 {"{dir}/busy", why}});
+  expectRefused({"a merge into a folder another bench holds",
+                 {"bench", "merge", runs, "--out", "{dir}/busy"},
+                 {"{dir}/busy", why}});
+  ::close(held);
+  const CliRun r = runCli({"bench", "merge", runs, "--out", busy});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(busy + "/runs.json"));
 }
 
 TEST_F(HostileInput, AViewOfAnEarlierBenchIsNeverKept) {

@@ -1,0 +1,65 @@
+#pragma once
+// The output folder of a bench held by one process at a time: two benches writing into one
+// folder would interleave their reports (each runs.json naming only its own runs, the summary
+// the last one's). An advisory flock(2) on the folder itself, so nothing is left in it, released
+// by the kernel when the process ends however it ends.
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+#include "rearrange/core/error.hpp"
+
+namespace rearrange::cli {
+
+/// @brief Holds `dir` (made if missing) for this process; a folder it made and left empty (a
+/// bench that failed before writing) is removed again.
+class FolderLock {
+ public:
+  /// @throws Error(Io, dir) when the folder cannot be made or opened; Error(InvalidArgument, dir)
+  ///         when another process holds it.
+  explicit FolderLock(std::string dir) : dir_(std::move(dir)) {
+    std::error_code ec;
+    made_ = std::filesystem::create_directories(dir_, ec);
+    if (ec) throw Error(ErrorKind::Io, dir_, "cannot create the folder: " + ec.message());
+    fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd_ < 0) {
+      const std::string why = std::strerror(errno);
+      release();
+      throw Error(ErrorKind::Io, dir_, "cannot open the folder: " + why);
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const bool busy = errno == EWOULDBLOCK;
+      const std::string why = std::strerror(errno);
+      release();
+      throw Error(busy ? ErrorKind::InvalidArgument : ErrorKind::Io, dir_,
+                  busy ? "another rearrange bench is writing into this folder; wait for it to "
+                         "end or choose another --out"
+                       : "cannot lock the folder: " + why);
+    }
+  }
+  ~FolderLock() { release(); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  void release() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    std::error_code ec;
+    if (made_ && std::filesystem::is_empty(dir_, ec)) std::filesystem::remove(dir_, ec);
+    made_ = false;
+  }
+
+  std::string dir_;
+  int fd_ = -1;
+  bool made_ = false;
+};
+
+}  // namespace rearrange::cli
