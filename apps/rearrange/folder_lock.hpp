@@ -18,16 +18,25 @@
 
 namespace rearrange::cli {
 
-/// @brief Holds `dir` (made if missing) for this process; a folder it made and left empty (a
-/// bench that failed before writing) is removed again.
+/// @brief Holds `dir` (made if missing) for this process; the folders it made and left empty (a
+/// bench that failed before writing) are removed again.
 class FolderLock {
  public:
   /// @throws Error(Io, dir) when the folder cannot be made or opened; Error(InvalidArgument, dir)
   ///         when another process holds it.
   explicit FolderLock(std::string dir) : dir_(std::move(dir)) {
     std::error_code ec;
-    made_ = std::filesystem::create_directories(dir_, ec);
-    if (ec) throw Error(ErrorKind::Io, dir_, "cannot create the folder: " + ec.message());
+    // The outermost folder this lock makes: what a failed bench removes again, parents included.
+    for (std::filesystem::path p = dir_; !p.empty() && !std::filesystem::exists(p, ec);
+         p = p.parent_path()) {
+      topMade_ = p;
+      if (p == p.parent_path()) break;
+    }
+    std::filesystem::create_directories(dir_, ec);
+    if (ec) {
+      release();
+      throw Error(ErrorKind::Io, dir_, "cannot create the folder: " + ec.message());
+    }
     fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
     if (fd_ < 0) {
       const std::string why = std::strerror(errno);
@@ -53,13 +62,17 @@ class FolderLock {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
     std::error_code ec;
-    if (made_ && std::filesystem::is_empty(dir_, ec)) std::filesystem::remove(dir_, ec);
-    made_ = false;
+    if (!topMade_.empty())
+      for (std::filesystem::path p = dir_; std::filesystem::is_empty(p, ec); p = p.parent_path()) {
+        std::filesystem::remove(p, ec);
+        if (ec || p == topMade_) break;
+      }
+    topMade_.clear();
   }
 
   std::string dir_;
   int fd_ = -1;
-  bool made_ = false;
+  std::filesystem::path topMade_;  ///< empty: the folder existed
 };
 
 }  // namespace rearrange::cli
