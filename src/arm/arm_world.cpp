@@ -68,7 +68,7 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
   // an error in either robot file names the scene that refers to it.
   const robot::RobotSetup robotSetup = [&] {
     try {
-      return robot::RobotSetup::load(scene.robot.planning, {}, scene.robot.urdf);
+      return robot::RobotSetup::load(scene.robot);
     } catch (const Error& e) {
       throw Error(e.kind(), scene.source,
                   "its robot (urdf '" + scene.robot.urdf + "', planning '" + scene.robot.planning +

@@ -153,7 +153,8 @@ std::string jointLimitsYamlPath(const std::string& planningFile) {
       .string();
 }
 
-JointLimits JointLimits::load(const RobotModel& model, const std::string& planningFile) {
+JointLimits JointLimits::load(const RobotModel& model, const std::string& planningFile,
+                              const std::string& yamlFile) {
   const std::size_t n = model.joints().size();
   JointLimits limits;
   limits.velocity = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
@@ -173,10 +174,11 @@ JointLimits JointLimits::load(const RobotModel& model, const std::string& planni
                         model.source() + ")");
       if (model.joint(j).movable()) limits.acceleration[j] = value;
     }
-  const std::string yaml = jointLimitsYamlPath(planningFile);
+  const std::string yaml = yamlFile.empty() ? jointLimitsYamlPath(planningFile) : yamlFile;
   // A link to nothing is read (and refused as missing), not taken for no file.
   std::error_code ec;
-  if (!std::filesystem::exists(std::filesystem::symlink_status(yaml, ec))) return limits;
+  if (yamlFile.empty() && !std::filesystem::exists(std::filesystem::symlink_status(yaml, ec)))
+    return limits;
   limits.yamlFile = yaml;
   for (const auto& [j, joint] : JointLimitsYaml(model, yaml).read()) {
     if (!model.joint(j).movable()) continue;

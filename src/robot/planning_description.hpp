@@ -5,10 +5,43 @@
 /// it, so both formats are checked by the same code.
 
 #include <map>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "rearrange/robot/robot_model.hpp"
+#include "rearrange/world/scene.hpp"
+
 namespace rearrange::robot {
+
+/// What an SRDF states beyond the JSON file's fields: groups, named states and end effectors,
+/// which need the URDF to become a planning group, a home and fixed joint values (resolveSrdf()).
+/// Each element keeps its line, for the errors found then.
+struct SrdfContents {
+  struct Group {
+    std::string name;
+    int line = 0;
+    std::vector<std::string> links, joints, subgroups;
+    std::vector<std::pair<std::string, std::string>> chains;  ///< (base_link, tip_link)
+  };
+  struct State {
+    std::string name, group;
+    int line = 0;
+    std::vector<std::pair<std::string, double>> values;  ///< (joint, rad or m), as written
+  };
+  struct EndEffector {
+    std::string name, parentLink, parentGroup;
+    int line = 0;
+  };
+  std::vector<Group> groups;
+  std::vector<State> states;
+  std::vector<EndEffector> endEffectors;
+  std::set<std::string> passiveJoints;
+  /// The virtual joint's child link ("" without one) and its line.
+  std::string virtualJointChild;
+  int virtualJointLine = 0;
+};
 
 /// The contents of a planning description file (JSON or SRDF), names not yet checked against the
 /// URDF.
@@ -28,6 +61,8 @@ struct PlanningDescription {
     std::string link1, link2, reason;
   };
   std::vector<Pair> allowedCollisions;
+  /// Set for an SRDF: the group, joints and home above are then filled by resolveSrdf().
+  std::optional<SrdfContents> srdf;
 };
 
 /// Reads a JSON planning description (robot/robot_setup.hpp has the format).
@@ -39,5 +74,16 @@ PlanningDescription readPlanningJson(const std::string& path);
 /// @throws Error(Io) for an unreadable file, Error(Parse) for malformed XML, Error(Schema) for a
 ///         missing or unsupported element or attribute, Error(NonFinite) for a bad joint value.
 PlanningDescription readSrdf(const std::string& path);
+
+/// Fills `d`'s group name, base and tip links, joints, home and fixed joints from its SRDF
+/// contents, for `model` and the choices of `robot` (group, home state, other groups' states).
+/// `tip` is the planning tip when not empty (the scene's TCP frame); otherwise the end effector's
+/// parent link, else the chain's tip. robot/srdf.hpp has the rules.
+/// @throws Error(Schema, d.source) naming the element's line for a subgroup cycle, an unknown
+///         group or state, a group whose joints are not one chain, a state value for a fixed
+///         joint, two values of one joint; Error(UnknownName, d.source) for a link or joint the
+///         URDF does not have.
+void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::RobotFiles& robot,
+                 const std::string& tip);
 
 }  // namespace rearrange::robot

@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -152,8 +153,116 @@ bool startsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
 }
 
+/// How far below each search directory, and through how many entries in all, a package.xml is
+/// looked for: a workspace's `src/<group>/<package>/package.xml` is 3 levels down, and a home
+/// directory given by mistake must not be walked whole.
+constexpr int kPackageSearchDepth = 6;
+constexpr std::size_t kPackageSearchEntries = 200000;
+
+/// The `<name>` of the package.xml at `path`, "" when it has none or is no package manifest.
+std::string packageName(const fs::path& path) {
+  std::error_code ec;
+  if (fs::file_size(path, ec) > 1000000 || ec) return "";
+  std::string text;
+  try {
+    text = readTextFile(path.string());
+    checkXmlBounds(text, path.string());
+  } catch (const Error&) {
+    return "";  // not a manifest this search can read: it names no package
+  }
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  const TiXmlElement* root = document.Error() ? nullptr : document.RootElement();
+  const TiXmlElement* name = root && root->ValueStr() == "package" ? root->FirstChildElement("name")
+                                                                   : nullptr;
+  if (!name || !name->GetText()) return "";
+  std::string value = name->GetText();
+  value.erase(0, value.find_first_not_of(" \t\r\n"));
+  value.erase(value.find_last_not_of(" \t\r\n") + 1);
+  return value;
+}
+
+}  // namespace
+
+/// package:// URIs resolved as ROS resolves them: by the `<name>` of a package.xml found below a
+/// search directory (the caller's, then those of ROS_PACKAGE_PATH), the first directory first.
+/// Each directory is walked once, on the first package URI.
+class PackageFinder {
+ public:
+  explicit PackageFinder(const std::vector<std::string>& dirs) : dirs_(dirs) {
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH"); env && *env) {
+      std::string list = env;
+      for (std::size_t start = 0; start <= list.size();) {
+        const std::size_t colon = std::min(list.find(':', start), list.size());
+        if (colon > start) dirs_.push_back(list.substr(start, colon - start));
+        start = colon + 1;
+      }
+    }
+  }
+
+  /// The file `inside` of `package`, or an Error naming the package and where it was looked for.
+  std::string resolve(const std::string& uri, const std::string& package,
+                      const std::string& inside) {
+    index();
+    std::error_code ec;
+    if (const auto it = roots_.find(package); it != roots_.end()) {
+      const fs::path file = fs::path(it->second) / inside;
+      if (!fs::exists(file, ec))
+        throw Error(ErrorKind::MissingMesh, uri,
+                    "package '" + package + "' (" + it->second + ") has no file '" + inside + "'");
+      return file.string();
+    }
+    // Without a package.xml: a directory called NAME, or a search directory itself so named.
+    for (const std::string& dir : dirs_) {
+      const fs::path nested = fs::path(dir) / package / inside;
+      if (fs::exists(nested, ec)) return nested.string();
+      const fs::path self = fs::path(dir) / inside;
+      if (fs::path(dir).lexically_normal().filename() == package ||
+          fs::path(dir).lexically_normal().parent_path().filename() == package)
+        if (fs::exists(self, ec)) return self.string();
+    }
+    std::string searched;
+    for (const std::string& dir : dirs_) searched += (searched.empty() ? "" : ", ") + dir;
+    throw Error(ErrorKind::MissingMesh, uri,
+                "package '" + package + "' not found: no package.xml names it below the package " +
+                    "search directories (" +
+                    (searched.empty()
+                         ? std::string("none given; add the scene's robot \"package_paths\", "
+                                       "--package-path or ROS_PACKAGE_PATH")
+                         : searched) +
+                    ")");
+  }
+
+ private:
+  void index() {
+    if (indexed_) return;
+    indexed_ = true;
+    std::size_t entries = 0;
+    for (const std::string& dir : dirs_) {
+      std::error_code ec;
+      fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec);
+      for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        if (++entries > kPackageSearchEntries) return;
+        const fs::path& path = it->path();
+        const bool hidden = path.filename().string().rfind('.', 0) == 0;
+        if (it.depth() >= kPackageSearchDepth || (hidden && it->is_directory(ec)))
+          it.disable_recursion_pending();
+        if (path.filename() == "package.xml" && it->is_regular_file(ec))
+          if (const std::string name = packageName(path); !name.empty())
+            roots_.emplace(name, path.parent_path().string());
+      }
+    }
+  }
+
+  std::vector<std::string> dirs_;
+  std::map<std::string, std::string> roots_;  ///< package name -> its directory
+  bool indexed_ = false;
+};
+
+namespace {
+
 std::string resolveMeshPath(const std::string& filename, const std::string& baseDirectory,
-                            const std::vector<std::string>& packageDirs) {
+                            PackageFinder& packages) {
   if (startsWith(filename, "package://")) {
     const std::string rest = filename.substr(10);
     const std::size_t slash = rest.find('/');
@@ -168,21 +277,7 @@ std::string resolveMeshPath(const std::string& filename, const std::string& base
       throw Error(ErrorKind::Schema, filename,
                   "a package URI names a package and a file inside it ('package://NAME/PATH'); "
                   "'..', an absolute path or an empty name would leave the package");
-    std::error_code ec;
-    for (const std::string& dir : packageDirs) {
-      const fs::path nested = fs::path(dir) / package / inside;
-      if (fs::exists(nested, ec)) return nested.string();
-      const fs::path self = fs::path(dir) / inside;
-      if (fs::path(dir).lexically_normal().filename() == package ||
-          fs::path(dir).lexically_normal().parent_path().filename() == package)
-        if (fs::exists(self, ec)) return self.string();
-    }
-    std::string searched;
-    for (const std::string& dir : packageDirs) searched += (searched.empty() ? "" : ", ") + dir;
-    throw Error(ErrorKind::MissingMesh, filename,
-                "package '" + package + "' not found in the package search directories (" +
-                    (searched.empty() ? std::string("none given; add --package-path") : searched) +
-                    ")");
+    return packages.resolve(filename, package, inside);
   }
   std::string path = startsWith(filename, "file://") ? filename.substr(7) : filename;
   if (fs::path(path).is_relative()) path = (fs::path(baseDirectory) / path).string();
@@ -219,7 +314,7 @@ void checkDimensions(const geometry::Shape& shape, const std::string& source,
 }
 
 geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirectory,
-                        const std::vector<std::string>& packageDirs) {
+                        PackageFinder& packages) {
   switch (g.type) {
     case urdf::Geometry::SPHERE:
       return geometry::Shape::sphere(static_cast<const urdf::Sphere&>(g).radius);
@@ -234,7 +329,7 @@ geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirector
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(g);
       return geometry::Shape::fromMesh(
-          geometry::loadMesh(resolveMeshPath(m.filename, baseDirectory, packageDirs),
+          geometry::loadMesh(resolveMeshPath(m.filename, baseDirectory, packages),
                              Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z)));
     }
   }
@@ -280,6 +375,7 @@ class UrdfReader {
   static RobotModel read(const urdf::ModelInterface& urdf, const std::string& source,
                          const std::string& baseDirectory,
                          const std::vector<std::string>& packageDirs) {
+    PackageFinder packages(packageDirs);
     RobotModel model;
     model.name_ = urdf.getName();
     model.source_ = source;
@@ -313,7 +409,7 @@ class UrdfReader {
         if (!c || !c->geometry) continue;
         geometry::PlacedShape placed;
         try {
-          placed.shape = toShape(*c->geometry, baseDirectory, packageDirs);
+          placed.shape = toShape(*c->geometry, baseDirectory, packages);
         } catch (const Error& e) {
           // A mesh's error names the mesh; the user needs the URDF and the link that named it.
           throw Error(e.kind(), source,
@@ -490,15 +586,32 @@ int RobotModel::jointIndex(const std::string& name) const {
 
 Eigen::VectorXd RobotModel::configuration(const std::map<std::string, double>& values) const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(variableCount());
+  std::vector<bool> given(static_cast<std::size_t>(variableCount()), false);
   for (const auto& [name, value] : values) {
     const Joint& joint = joints_[jointIndex(name)];
-    if (joint.variable < 0)
-      throw Error(ErrorKind::InvalidArgument, name,
-                  std::string("joint is ") + (joint.movable() ? "a mimic joint" : "fixed") +
-                      " and takes no value");
+    if (!joint.movable())
+      throw Error(ErrorKind::InvalidArgument, name, "joint is fixed and takes no value");
     if (!std::isfinite(value))
       throw Error(ErrorKind::InvalidArgument, name, "joint value is not finite");
-    q[joint.variable] = value;
+    if (joint.variable >= 0) {
+      q[joint.variable] = value;
+      given[joint.variable] = true;
+    }
+  }
+  // A mimic joint's value sets its master's, unless the master has one: then they must agree.
+  for (const auto& [name, value] : values) {
+    const Joint& joint = joints_[jointIndex(name)];
+    if (joint.variable >= 0) continue;
+    const Joint& master = joints_[joint.mimicJoint];
+    if (!given[master.variable] && joint.mimicMultiplier != 0.0) {
+      q[master.variable] = (value - joint.mimicOffset) / joint.mimicMultiplier;
+      given[master.variable] = true;
+    }
+    const double follows = jointValue(jointIndex(name), q);
+    if (!(std::abs(follows - value) <= 1e-9))
+      throw Error(ErrorKind::InvalidArgument, name,
+                  "mimic joint's value " + world::formatNumber(value) + " is not the one joint '" +
+                      master.name + "' gives it (" + world::formatNumber(follows) + ")");
   }
   return q;
 }
@@ -523,6 +636,31 @@ std::vector<Eigen::Isometry3d> RobotModel::forwardKinematics(const Eigen::Vector
         X_WL[joint.parentLink] * joint.X_PJ * joint.motion(jointValue(static_cast<int>(j), q));
   }
   return X_WL;
+}
+
+RobotModel RobotModel::withFrame(const std::string& name, const std::string& parent,
+                                 const Eigen::Isometry3d& X_PF) const {
+  const int parentLink = linkIndex(parent);
+  if (findLink(name) >= 0 || findJoint(name) >= 0)
+    throw Error(ErrorKind::Robot, name,
+                "robot '" + source_ + "' already has a link or joint of this name");
+  RobotModel model = *this;
+  const int link = static_cast<int>(model.links_.size());
+  const int joint = static_cast<int>(model.joints_.size());
+  Joint fixed;
+  fixed.name = name;
+  fixed.parentLink = parentLink;
+  fixed.childLink = link;
+  fixed.X_PJ = X_PF;
+  model.joints_.push_back(fixed);
+  model.jointByName_[name] = joint;
+  Link frame;
+  frame.name = name;
+  frame.parentJoint = joint;
+  model.links_.push_back(frame);
+  model.linkByName_[name] = link;
+  model.links_[static_cast<std::size_t>(parentLink)].childJoints.push_back(joint);
+  return model;
 }
 
 std::vector<int> RobotModel::chain(int base, int tip) const {

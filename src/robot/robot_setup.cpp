@@ -12,17 +12,31 @@ namespace rearrange::robot {
 namespace {
 
 /// The robot of a planning description, checked against its URDF.
-RobotSetup build(const PlanningDescription& d, const std::vector<std::string>& packageDirs,
-                 const std::string& urdf) {
+RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
   auto fail = [&](const std::string& reason) { throw Error(ErrorKind::Schema, d.source, reason); };
+  if (!d.srdf && (!robot.group.empty() || !robot.homeState.empty() || !robot.states.empty()))
+    fail("is a JSON planning file: a planning group, home state or states chosen by name need an "
+         "SRDF");
+  std::vector<std::string> packages = d.packagePaths;
+  packages.insert(packages.end(), robot.packagePaths.begin(), robot.packagePaths.end());
+  if (robot.urdf.empty() && d.urdf.empty()) fail("missing field 'urdf' (the robot's URDF file)");
+  RobotModel urdf = RobotModel::loadUrdf(robot.urdf.empty() ? d.urdf : robot.urdf, packages);
+  if (robot.tcp) {
+    try {
+      urdf = urdf.withFrame(robot.tcp->name, robot.tcp->link, robot.tcp->X_LT);
+    } catch (const Error& e) {
+      throw Error(e.kind(), d.source, "the TCP frame '" + robot.tcp->name + "' on link '" +
+                                          robot.tcp->link + "': " + e.source() + ": " + e.reason());
+    }
+  }
+  if (d.srdf)
+    resolveSrdf(d, urdf, robot, robot.tcp ? robot.tcp->name : "");
+  else if (robot.tcp)
+    d.tipLink = robot.tcp->name;
   RobotSetup setup;
   setup.source = d.source;
   setup.groupName = d.groupName;
-  std::vector<std::string> packages = d.packagePaths;
-  packages.insert(packages.end(), packageDirs.begin(), packageDirs.end());
-  if (urdf.empty() && d.urdf.empty()) fail("missing field 'urdf' (the robot's URDF file)");
-  auto model = std::make_shared<const RobotModel>(
-      RobotModel::loadUrdf(urdf.empty() ? d.urdf : urdf, packages));
+  auto model = std::make_shared<const RobotModel>(std::move(urdf));
   setup.model = model;
 
   // As home values are: a fixed joint held outside its limits is a pose the robot cannot take.
@@ -60,9 +74,18 @@ RobotSetup build(const PlanningDescription& d, const std::vector<std::string>& p
 
 RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::string>& packageDirs,
                             const std::string& urdf) {
-  const PlanningDescription d = isSrdfPath(path) ? readSrdf(path) : readPlanningJson(path);
+  world::RobotFiles robot;
+  robot.planning = path;
+  robot.urdf = urdf;
+  robot.packagePaths = packageDirs;
+  return load(robot);
+}
+
+RobotSetup RobotSetup::load(const world::RobotFiles& robot) {
+  PlanningDescription d =
+      isSrdfPath(robot.planning) ? readSrdf(robot.planning) : readPlanningJson(robot.planning);
   try {
-    return build(d, packageDirs, urdf);
+    return build(d, robot);
   } catch (const Error& e) {
     // An error of the URDF the description names, or of a name it gives (a link, a joint),
     // names the description too: the user edits that file.

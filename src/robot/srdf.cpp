@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -58,13 +59,6 @@ class SrdfReader {
 
  private:
   std::string source_;
-};
-
-/// A group as written: its chain (if any) and its joint elements.
-struct Group {
-  const TiXmlElement* element = nullptr;
-  std::string base, tip;
-  std::vector<std::string> joints;
 };
 
 /// The shortest decimal text (up to 17 significant digits) that reads back as `value`.
@@ -124,81 +118,331 @@ PlanningDescription readSrdf(const std::string& path) {
   d.source = path;
   const std::filesystem::path srdf = std::filesystem::absolute(path);
   d.urdf = (srdf.parent_path() / (srdf.stem().string() + ".urdf")).lexically_normal().string();
+  SrdfContents& c = d.srdf.emplace();
 
-  std::vector<Group> groups;
-  std::vector<const TiXmlElement*> homes;
-  static const std::set<std::string> ignored = {"virtual_joint", "end_effector", "passive_joint",
-                                                "link_sphere_approximation"};
+  std::set<std::string> groupNames;
+  std::vector<std::pair<std::string, std::string>> enabled;
+  static const std::set<std::string> ignored = {"link_sphere_approximation", "joint_property"};
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const std::string& name = e->ValueStr();
     if (name == "group") {
-      Group group;
-      group.element = e;
-      r.attribute(e, "name");
-      for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-        if (c->ValueStr() == "chain") {
-          if (!group.base.empty()) r.fail(c, "a group may have one chain");
-          group.base = r.attribute(c, "base_link");
-          group.tip = r.attribute(c, "tip_link");
-        } else if (c->ValueStr() == "joint") {
-          group.joints.push_back(r.attribute(c, "name"));
-        } else {
-          r.fail(c, "is not supported in a group (chain and joint elements are)");
-        }
+      SrdfContents::Group group;
+      group.name = r.attribute(e, "name");
+      group.line = e->Row();
+      if (!groupNames.insert(group.name).second)
+        r.fail(e, "is a second group named '" + group.name + "'");
+      for (const TiXmlElement* m = e->FirstChildElement(); m; m = m->NextSiblingElement()) {
+        const std::string& kind = m->ValueStr();
+        if (kind == "chain")
+          group.chains.emplace_back(r.attribute(m, "base_link"), r.attribute(m, "tip_link"));
+        else if (kind == "joint")
+          group.joints.push_back(r.attribute(m, "name"));
+        else if (kind == "link")
+          group.links.push_back(r.attribute(m, "name"));
+        else if (kind == "group")
+          group.subgroups.push_back(r.attribute(m, "name"));
+        else
+          r.fail(m, "is not supported in a group (link, joint, chain and group elements are)");
       }
-      groups.push_back(group);
+      c.groups.push_back(group);
     } else if (name == "group_state") {
-      if (r.attribute(e, "name") == "home") homes.push_back(e);
+      SrdfContents::State state;
+      state.name = r.attribute(e, "name");
+      state.group = r.attribute(e, "group");
+      state.line = e->Row();
+      for (const TiXmlElement* j = e->FirstChildElement(); j; j = j->NextSiblingElement()) {
+        if (j->ValueStr() != "joint") r.fail(j, "is not supported in a group_state (joint is)");
+        const std::string joint = r.attribute(j, "name");
+        for (const auto& [seen, value] : state.values)
+          if (seen == joint) r.fail(j, "gives joint '" + joint + "' a second value");
+        state.values.emplace_back(joint, r.number(j, "value"));
+      }
+      for (const SrdfContents::State& other : c.states)
+        if (other.name == state.name && other.group == state.group)
+          r.fail(e, "is a second state '" + state.name + "' of group '" + state.group + "'");
+      c.states.push_back(state);
+    } else if (name == "end_effector") {
+      r.attribute(e, "name");
       r.attribute(e, "group");
+      const char* parentGroup = e->Attribute("parent_group");
+      c.endEffectors.push_back(
+          {e->Attribute("name"), r.attribute(e, "parent_link"), parentGroup ? parentGroup : "",
+           e->Row()});
+    } else if (name == "passive_joint") {
+      c.passiveJoints.insert(r.attribute(e, "name"));
+    } else if (name == "virtual_joint") {
+      r.attribute(e, "name");
+      r.attribute(e, "type");
+      r.attribute(e, "parent_frame");
+      if (!c.virtualJointChild.empty()) r.fail(e, "is a second virtual joint");
+      c.virtualJointChild = r.attribute(e, "child_link");
+      c.virtualJointLine = e->Row();
     } else if (name == "disable_collisions") {
       const char* reason = e->Attribute("reason");
       d.allowedCollisions.push_back(
           {r.attribute(e, "link1"), r.attribute(e, "link2"), reason ? reason : ""});
+    } else if (name == "enable_collisions") {
+      enabled.emplace_back(r.attribute(e, "link1"), r.attribute(e, "link2"));
     } else if (!ignored.count(name)) {
       r.fail(e,
-             "is not supported (group, group_state, disable_collisions are read; "
-             "virtual_joint, end_effector, passive_joint, link_sphere_approximation ignored)");
+             "is not supported (group, group_state, end_effector, passive_joint, virtual_joint, "
+             "disable_collisions and enable_collisions are read; link_sphere_approximation and "
+             "joint_property ignored)");
     }
   }
-
-  const Group* planning = nullptr;
-  for (const Group& g : groups) {
-    if (g.base.empty()) continue;
-    if (planning)
-      r.fail(g.element, "is a second group with a chain: the planning group must be the only one");
-    planning = &g;
-  }
-  if (!planning)
-    throw Error(ErrorKind::Schema, path,
-                "no planning group: one <group> must hold a <chain base_link tip_link>");
-  d.groupName = planning->element->Attribute("name");
-  d.baseLink = planning->base;
-  d.tipLink = planning->tip;
-  d.joints = planning->joints;
-
-  bool haveHome = false;
-  std::set<std::string> seenGroups;
-  for (const TiXmlElement* state : homes) {
-    const std::string group = state->Attribute("group");
-    const bool isPlanning = group == d.groupName;
-    bool known = false;
-    for (const Group& g : groups) known = known || g.element->Attribute("name") == group;
-    if (!known) r.fail(state, "names group '" + group + "', which the file does not define");
-    if (!seenGroups.insert(group).second)
-      r.fail(state, "is a second home state of group '" + group + "'");
-    haveHome = haveHome || isPlanning;
-    for (const TiXmlElement* j = state->FirstChildElement(); j; j = j->NextSiblingElement()) {
-      if (j->ValueStr() != "joint") r.fail(j, "is not supported in a group_state (joint is)");
-      const std::string joint = r.attribute(j, "name");
-      std::map<std::string, double>& into = isPlanning ? d.home : d.fixedJoints;
-      if (!into.emplace(joint, r.number(j, "value")).second)
-        r.fail(j, "gives joint '" + joint + "' a second value");
-    }
-  }
-  if (!haveHome)
-    throw Error(ErrorKind::Schema, path,
-                "no home: a <group_state name=\"home\" group=\"" + d.groupName + "\"> is needed");
+  // An enabled pair is checked again, wherever in the file it was disabled.
+  for (const auto& [a, b] : enabled)
+    d.allowedCollisions.erase(
+        std::remove_if(d.allowedCollisions.begin(), d.allowedCollisions.end(),
+                       [&](const PlanningDescription::Pair& p) {
+                         return (p.link1 == a && p.link2 == b) || (p.link1 == b && p.link2 == a);
+                       }),
+        d.allowedCollisions.end());
   return d;
+}
+
+namespace {
+
+/// The SRDF's groups resolved against the URDF: each group's joints, its chains, with lines.
+class SrdfResolver {
+ public:
+  SrdfResolver(const PlanningDescription& d, const RobotModel& model)
+      : d_(d), c_(*d.srdf), model_(model) {}
+
+  [[noreturn]] void fail(int line, const std::string& what, const std::string& reason,
+                         ErrorKind kind = ErrorKind::Schema) const {
+    throw Error(kind, d_.source, "line " + std::to_string(line) + ": " + what + " " + reason);
+  }
+
+  const SrdfContents::Group* find(const std::string& name) const {
+    for (const SrdfContents::Group& g : c_.groups)
+      if (g.name == name) return &g;
+    return nullptr;
+  }
+  std::string groupList() const {
+    std::string names;
+    for (const SrdfContents::Group& g : c_.groups) names += (names.empty() ? "'" : ", '") + g.name + "'";
+    return names.empty() ? "none" : names;
+  }
+
+  int link(const SrdfContents::Group& g, const std::string& name) const {
+    const int index = model_.findLink(name);
+    if (index < 0)
+      fail(g.line, "<group name=\"" + g.name + "\">",
+           "names link '" + name + "', which robot '" + model_.source() + "' does not have",
+           ErrorKind::UnknownName);
+    return index;
+  }
+
+  /// Every joint of group `g` (its joints, the parent joint of each of its links, the joints of
+  /// its chains and those of its subgroups), by joint index; `chains` collects its chains.
+  void collect(const SrdfContents::Group& g, std::set<int>& joints,
+               std::vector<std::pair<int, int>>& chains, std::vector<std::string>& path) const {
+    if (std::find(path.begin(), path.end(), g.name) != path.end()) {
+      std::string cycle;
+      for (const std::string& n : path) cycle += n + " -> ";
+      fail(g.line, "<group name=\"" + g.name + "\">",
+           "is its own subgroup: " + cycle + g.name);
+    }
+    path.push_back(g.name);
+    for (const std::string& name : g.joints) {
+      const int j = model_.findJoint(name);
+      if (j < 0)
+        fail(g.line, "<group name=\"" + g.name + "\">",
+             "names joint '" + name + "', which robot '" + model_.source() + "' does not have",
+             ErrorKind::UnknownName);
+      joints.insert(j);
+    }
+    for (const std::string& name : g.links)
+      if (const int j = model_.link(link(g, name)).parentJoint; j >= 0) joints.insert(j);
+    for (const auto& [base, tip] : g.chains) {
+      const int b = link(g, base), t = link(g, tip);
+      try {
+        for (int j : model_.chain(b, t)) joints.insert(j);
+      } catch (const Error& e) {
+        fail(g.line, "<group name=\"" + g.name + "\">",
+             "has a chain that is not one: " + e.source() + ": " + e.reason());
+      }
+      chains.emplace_back(b, t);
+    }
+    for (const std::string& name : g.subgroups) {
+      const SrdfContents::Group* sub = find(name);
+      if (!sub)
+        fail(g.line, "<group name=\"" + g.name + "\">",
+             "names subgroup '" + name + "', which the file does not define (groups: " +
+                 groupList() + ")");
+      collect(*sub, joints, chains, path);
+    }
+    path.pop_back();
+  }
+
+ private:
+  const PlanningDescription& d_;
+  const SrdfContents& c_;
+  const RobotModel& model_;
+};
+
+}  // namespace
+
+void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::RobotFiles& robot,
+                 const std::string& tip) {
+  const SrdfContents& c = *d.srdf;
+  const SrdfResolver r(d, model);
+  if (!c.virtualJointChild.empty() && model.findLink(c.virtualJointChild) < 0)
+    r.fail(c.virtualJointLine, "<virtual_joint>",
+           "names child link '" + c.virtualJointChild + "', which robot '" + model.source() +
+               "' does not have",
+           ErrorKind::UnknownName);
+
+  // Every group names links and joints of the URDF, and none contains itself.
+  for (const SrdfContents::Group& g : c.groups) {
+    std::set<int> joints;
+    std::vector<std::pair<int, int>> chains;
+    std::vector<std::string> path;
+    r.collect(g, joints, chains, path);
+  }
+
+  // The planning group: the one chosen, else the one group with a chain of its own.
+  const SrdfContents::Group* planning = nullptr;
+  if (!robot.group.empty()) {
+    planning = r.find(robot.group);
+    if (!planning)
+      throw Error(ErrorKind::Schema, d.source,
+                  "has no group '" + robot.group + "' (groups: " + r.groupList() + ")");
+  } else {
+    for (const SrdfContents::Group& g : c.groups) {
+      if (g.chains.empty()) continue;
+      if (planning)
+        r.fail(g.line, "<group name=\"" + g.name + "\">",
+               "is a second group with a chain (the first is '" + planning->name +
+                   "'): name the planning group (the scene's robot \"group\")");
+      planning = &g;
+    }
+    if (!planning)
+      throw Error(ErrorKind::Schema, d.source,
+                  "no planning group: one <group> must hold a <chain base_link tip_link>, or the "
+                  "scene's robot \"group\" name one (groups: " +
+                      r.groupList() + ")");
+  }
+  d.groupName = planning->name;
+
+  std::set<int> joints;
+  std::vector<std::pair<int, int>> chains;
+  std::vector<std::string> path;
+  r.collect(*planning, joints, chains, path);
+  // A chain with joints listed beside it (as toSrdf() writes a group) plans the joints listed.
+  const bool listed = planning->chains.size() == 1 && !planning->joints.empty() &&
+                      planning->links.empty() && planning->subgroups.empty();
+  d.joints.clear();
+  if (listed) {
+    d.joints = planning->joints;
+  } else {
+    for (int j : joints)
+      if (model.joint(j).variable >= 0 && !c.passiveJoints.count(model.joint(j).name))
+        d.joints.push_back(model.joint(j).name);
+  }
+  if (d.joints.empty())
+    r.fail(planning->line, "<group name=\"" + planning->name + "\">",
+           "has no joint to plan (its movable joints are fixed, mimic or passive)");
+
+  // Base and tip: the chain's; for a group of joints or links, from the root to the child link
+  // of its deepest joint, through which every other joint must pass.
+  if (chains.size() == 1) {
+    d.baseLink = model.link(chains[0].first).name;
+    d.tipLink = model.link(chains[0].second).name;
+  } else {
+    const int deepest = model.jointIndex(d.joints.back());
+    const std::vector<int> chain = model.chain(0, model.joint(deepest).childLink);
+    for (const std::string& name : d.joints)
+      if (std::find(chain.begin(), chain.end(), model.jointIndex(name)) == chain.end())
+        r.fail(planning->line, "<group name=\"" + planning->name + "\">",
+               "is not one chain: joint '" + name + "' is not on the way from the root to '" +
+                   model.link(model.joint(deepest).childLink).name + "'");
+    d.baseLink = model.link(0).name;
+    d.tipLink = model.link(model.joint(deepest).childLink).name;
+  }
+  if (!tip.empty()) {
+    d.tipLink = tip;
+  } else {
+    for (const SrdfContents::EndEffector& ee : c.endEffectors)
+      if (ee.parentGroup == planning->name) {
+        if (model.findLink(ee.parentLink) < 0)
+          r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
+                 "names parent link '" + ee.parentLink + "', which robot '" + model.source() +
+                     "' does not have",
+                 ErrorKind::UnknownName);
+        d.tipLink = ee.parentLink;
+        break;
+      }
+  }
+
+  // Home, and the joints other groups' states hold.
+  const std::string homeName = robot.homeState.empty() ? "home" : robot.homeState;
+  auto stateOf = [&](const std::string& group, const std::string& name) {
+    for (const SrdfContents::State& s : c.states)
+      if (s.group == group && s.name == name) return &s;
+    return static_cast<const SrdfContents::State*>(nullptr);
+  };
+  auto statesOf = [&](const std::string& group) {
+    std::string names;
+    for (const SrdfContents::State& s : c.states)
+      if (s.group == group) names += (names.empty() ? "'" : ", '") + s.name + "'";
+    return names.empty() ? std::string("none") : names;
+  };
+  for (const SrdfContents::State& s : c.states)
+    if (!r.find(s.group))
+      r.fail(s.line, "<group_state name=\"" + s.name + "\">",
+             "names group '" + s.group + "', which the file does not define");
+  const SrdfContents::State* home = stateOf(planning->name, homeName);
+  if (!home)
+    throw Error(ErrorKind::Schema, d.source,
+                "no home: group '" + planning->name + "' has no <group_state name=\"" + homeName +
+                    "\"> (its states: " + statesOf(planning->name) + ")");
+  for (const auto& [group, name] : robot.states) {
+    if (!r.find(group))
+      throw Error(ErrorKind::Schema, d.source,
+                  "has no group '" + group + "' for the state '" + name + "' (groups: " +
+                      r.groupList() + ")");
+    if (!stateOf(group, name))
+      throw Error(ErrorKind::Schema, d.source,
+                  "group '" + group + "' has no state '" + name + "' (its states: " +
+                      statesOf(group) + ")");
+  }
+  d.home.clear();
+  d.fixedJoints.clear();
+  // Chosen states after the default ones, so a chosen state's value holds; two chosen states
+  // must agree.
+  std::map<std::string, const SrdfContents::State*> chosenBy;
+  auto hold = [&](const SrdfContents::State& s, bool chosen) {
+    for (const auto& [joint, value] : s.values) {
+      const int j = model.findJoint(joint);
+      if (j < 0)
+        r.fail(s.line, "<group_state name=\"" + s.name + "\">",
+               "names joint '" + joint + "', which robot '" + model.source() + "' does not have",
+               ErrorKind::UnknownName);
+      if (!model.joint(j).movable())
+        r.fail(s.line, "<group_state name=\"" + s.name + "\">",
+               "gives a value to joint '" + joint + "', which is fixed");
+      if (std::find(d.joints.begin(), d.joints.end(), joint) != d.joints.end()) {
+        if (&s == home) d.home[joint] = value;
+        continue;  // another group's state does not move the planning group
+      }
+      if (chosen) {
+        const auto [it, fresh] = chosenBy.emplace(joint, &s);
+        if (!fresh && d.fixedJoints[joint] != value)
+          r.fail(s.line, "<group_state name=\"" + s.name + "\">",
+                 "gives joint '" + joint + "' another value than state '" + it->second->name +
+                     "' of group '" + it->second->group + "' (line " +
+                     std::to_string(it->second->line) + ")");
+      }
+      d.fixedJoints[joint] = value;
+    }
+  };
+  for (const SrdfContents::Group& g : c.groups)
+    if (&g != planning && !robot.states.count(g.name))
+      if (const SrdfContents::State* s = stateOf(g.name, homeName)) hold(*s, false);
+  hold(*home, true);
+  for (const auto& [group, name] : robot.states) hold(*stateOf(group, name), true);
 }
 
 std::string toSrdf(const RobotSetup& setup, const std::vector<DisabledCollision>& disabled) {

@@ -24,9 +24,8 @@ std::string resolvePath(const fs::path& baseDirectory, const std::string& file) 
   return p.lexically_normal().string();
 }
 
-/// {"xyz": [x, y, z], "rpy": [roll, pitch, yaw]}: X = T(xyz) Rz(yaw) Ry(pitch) Rx(roll) (URDF).
-Eigen::Isometry3d readPose(const JsonReader& pose) {
-  pose.allowOnly({"xyz", "rpy"});
+/// The pose of an object's "xyz" and optional "rpy": X = T(xyz) Rz(yaw) Ry(pitch) Rx(roll) (URDF).
+Eigen::Isometry3d poseFields(const JsonReader& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = pose.field("xyz").numbers(3);
   if (auto rpy = pose.optionalField("rpy")) {
@@ -37,6 +36,12 @@ Eigen::Isometry3d readPose(const JsonReader& pose) {
                      .toRotationMatrix();
   }
   return X;
+}
+
+/// {"xyz": [x, y, z], "rpy": [roll, pitch, yaw]}.
+Eigen::Isometry3d readPose(const JsonReader& pose) {
+  pose.allowOnly({"xyz", "rpy"});
+  return poseFields(pose);
 }
 
 /// An extent, radius or length of a shape: in [kMinShapeLength, kMaxShapeLength] metres.
@@ -224,14 +229,46 @@ ObjectType readType(const JsonReader& item, const fs::path& baseDirectory,
 }
 
 RobotFiles readRobot(const JsonReader& robot, const fs::path& baseDirectory) {
-  robot.allowOnly({"urdf", "planning", "home"});
+  robot.allowOnly({"urdf", "planning", "srdf", "home", "group", "states", "tcp", "package_paths",
+                   "joint_limits"});
   RobotFiles files;
   files.urdf = resolvePath(baseDirectory, robot.field("urdf").string());
-  files.planning = resolvePath(baseDirectory, robot.field("planning").string());
+  if (robot.has("planning") == robot.has("srdf"))
+    robot.fail(ErrorKind::Schema,
+               "needs one planning description: 'planning' (JSON or SRDF) or 'srdf'");
+  const JsonReader planning = robot.field(robot.has("srdf") ? "srdf" : "planning");
+  files.planning = resolvePath(baseDirectory, planning.string());
+  if (robot.has("srdf") && !(files.planning.size() >= 5 &&
+                             files.planning.compare(files.planning.size() - 5, 5, ".srdf") == 0))
+    planning.fail(ErrorKind::Schema, "an SRDF's name ends in '.srdf'");
   if (auto home = robot.optionalField("home")) {
-    files.home = home->numbers();
-    if (files.home->size() == 0) home->fail(ErrorKind::Schema, "the home configuration is empty");
+    if (home->json().is_string()) {
+      files.homeState = home->string();
+    } else {
+      files.home = home->numbers();
+      if (files.home->size() == 0) home->fail(ErrorKind::Schema, "the home configuration is empty");
+    }
   }
+  if (auto group = robot.optionalField("group")) files.group = group->string();
+  if (auto states = robot.optionalField("states")) {
+    if (!states->json().is_object())
+      states->fail(ErrorKind::Schema, "expected an object of state names by group");
+    for (auto it = states->json().begin(); it != states->json().end(); ++it)
+      files.states[it.key()] = states->field(it.key()).string();
+  }
+  if (auto tcp = robot.optionalField("tcp")) {
+    tcp->allowOnly({"link", "xyz", "rpy", "name"});
+    TcpFrame frame;
+    frame.link = tcp->field("link").string();
+    if (auto name = tcp->optionalField("name")) frame.name = name->string();
+    frame.X_LT = poseFields(*tcp);
+    files.tcp = frame;
+  }
+  if (auto packages = robot.optionalField("package_paths"))
+    for (const JsonReader& p : packages->elements())
+      files.packagePaths.push_back(resolvePath(baseDirectory, p.string()));
+  if (auto limits = robot.optionalField("joint_limits"))
+    files.jointLimits = resolvePath(baseDirectory, limits->string());
   return files;
 }
 

@@ -9,6 +9,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/robot/robot_model.hpp"
+#include "support/error_of.hpp"
 
 namespace rearrange::robot {
 namespace {
@@ -277,7 +278,15 @@ TEST_F(UrdfFiles, MimicAndContinuousJoints) {
   // c turns back by the same angle: its orientation is the identity.
   EXPECT_TRUE(X_WL[model.linkIndex("c")].linear().isApprox(Eigen::Matrix3d::Identity(), 1e-12));
   EXPECT_NEAR(X_WL[model.linkIndex("c")].translation().y(), std::sin(0.7), 1e-12);
-  EXPECT_THROW(model.configuration({{"follow", 0.1}}), Error);
+  // A mimic joint's value sets its master's; given both, they must agree.
+  const Eigen::VectorXd q = model.configuration({{"follow", 0.1}});
+  EXPECT_DOUBLE_EQ(q[0], -0.1);
+  EXPECT_EQ(model.configuration({{"spin", 0.4}, {"follow", -0.4}}), model.configuration({{"spin", 0.4}}));
+  const Error e = rearrange::testing::errorOf([&] { model.configuration({{"spin", 0.4}, {"follow", 0.4}}); });
+  EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
+  EXPECT_NE(std::string(e.what()).find("is not the one joint 'spin' gives it (-0.4)"),
+            std::string::npos)
+      << e.what();
 }
 
 TEST_F(UrdfFiles, AJointVelocityLimitOfZeroOrBelowIsRefusedNamingTheJoint) {

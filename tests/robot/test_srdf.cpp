@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
@@ -129,9 +130,9 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
   e = load(group);
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.what(), "no home")) << e.what();
-  e = load(group + home + R"(<enable_collisions link1="a" link2="b"/>)");
+  e = load(group + home + R"(<disable_default_collisions link="a"/>)");
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
-  EXPECT_TRUE(contains(e.what(), "<enable_collisions> is not supported")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "<disable_default_collisions> is not supported")) << e.what();
   e = load(group + R"(<group_state name="home" group="g">)"
                    R"(<joint name="arm_left_joint_1_s" value="up"/></group_state>)");
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
@@ -151,6 +152,185 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
   e = load(group + home);
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.what(), "home has no value for group joint 'arm_left_joint_2_l'"))
+      << e.what();
+}
+
+
+/// A three-joint arm with a hand whose right finger mimics the left, as a MoveIt package has it.
+const char* kHandArmUrdf = R"(<?xml version="1.0"?>
+<robot name="hand_arm">
+  <link name="base"/> <link name="l1"/> <link name="l2"/> <link name="flange"/>
+  <link name="hand"><collision><geometry><box size="0.04 0.1 0.04"/></geometry></collision></link>
+  <link name="finger_l"/> <link name="finger_r"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="0 0 0.3"/>
+    <axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="revolute"><parent link="l2"/><child link="flange"/>
+    <origin xyz="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="hand_mount" type="fixed"><parent link="flange"/><child link="hand"/></joint>
+  <joint name="finger_l_joint" type="prismatic"><parent link="hand"/><child link="finger_l"/>
+    <axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="0.1"/></joint>
+  <joint name="finger_r_joint" type="prismatic"><parent link="hand"/><child link="finger_r"/>
+    <axis xyz="0 -1 0"/><mimic joint="finger_l_joint"/>
+    <limit lower="0" upper="0.04" effort="1" velocity="0.1"/></joint>
+</robot>
+)";
+
+/// An SRDF as MoveIt's setup assistant writes one for it: groups of a chain, of links and of
+/// subgroups, several named states, an end effector, a virtual and a passive joint.
+const char* kHandArmSrdf = R"(<?xml version="1.0"?>
+<robot name="hand_arm">
+  <virtual_joint name="world_joint" type="fixed" parent_frame="world" child_link="base"/>
+  <group name="arm"><chain base_link="base" tip_link="l2"/></group>
+  <group name="hand"><link name="hand"/><link name="finger_l"/><link name="finger_r"/></group>
+  <group name="arm_hand"><group name="arm"/><group name="hand"/></group>
+  <group_state name="ready" group="arm">
+    <joint name="j1" value="0.1"/><joint name="j2" value="-0.2"/>
+  </group_state>
+  <group_state name="open" group="hand"><joint name="finger_l_joint" value="0.04"/></group_state>
+  <group_state name="closed" group="hand"><joint name="finger_r_joint" value="0.01"/></group_state>
+  <end_effector name="gripper" parent_link="flange" group="hand" parent_group="arm"/>
+  <passive_joint name="j3"/>
+  <disable_collisions link1="hand" link2="flange" reason="Adjacent"/>
+  <disable_collisions link1="hand" link2="l1" reason="Never"/>
+  <enable_collisions link1="l1" link2="hand"/>
+</robot>
+)";
+
+class MoveItSrdf : public ::testing::Test {
+ protected:
+  world::RobotFiles files(const std::string& srdf) {
+    world::RobotFiles robot;
+    robot.urdf = dir_.write("hand_arm.urdf", kHandArmUrdf);
+    robot.planning = dir_.write("hand_arm.srdf", srdf);
+    return robot;
+  }
+  testing::TempDir dir_;
+};
+
+TEST_F(MoveItSrdf, GroupsStatesEndEffectorAndPassiveJointsAsMoveItWritesThem) {
+  world::RobotFiles robot = files(kHandArmSrdf);
+  robot.homeState = "ready";
+  robot.states = {{"hand", "closed"}};
+  const RobotSetup setup = RobotSetup::load(robot);
+  EXPECT_EQ(setup.groupName, "arm");
+  // The chain ends at l2 and j3 is passive: the group plans j1 and j2, and its tip is the end
+  // effector's parent link.
+  EXPECT_EQ(setup.group->jointNames(), (std::vector<std::string>{"j1", "j2"}));
+  EXPECT_EQ(setup.model->link(setup.group->tipLink()).name, "flange");
+  EXPECT_EQ(setup.home, Eigen::Vector2d(0.1, -0.2));
+  // The closed state names the mimic finger: its master follows.
+  const RobotModel& model = *setup.model;
+  const Eigen::VectorXd& fixed = setup.group->fixedConfiguration();
+  EXPECT_DOUBLE_EQ(fixed[model.joint(model.jointIndex("finger_l_joint")).variable], 0.01);
+  // enable_collisions takes back the pair disabled in either order.
+  ASSERT_EQ(setup.allowedCollisions.size(), 1u);
+  EXPECT_EQ(setup.allowedCollisions[0], std::make_pair(std::string("hand"), std::string("flange")));
+
+  // Without a chosen state, the hand's joints stay at 0; "open" opens them.
+  robot.states = {{"hand", "open"}};
+  const RobotSetup open = RobotSetup::load(robot);
+  EXPECT_DOUBLE_EQ(
+      open.group->fixedConfiguration()[model.joint(model.jointIndex("finger_l_joint")).variable],
+      0.04);
+}
+
+TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
+  std::string srdf = kHandArmSrdf;
+  srdf.replace(srdf.find("<group name=\"arm\">"), 0,
+               R"(<group name="joints"><joint name="j2"/><joint name="j1"/><joint name="j3"/></group>
+  <group_state name="home" group="joints"><joint name="j1" value="0"/><joint name="j2" value="0"/></group_state>
+)");
+  world::RobotFiles robot = files(srdf);
+  robot.group = "joints";
+  const RobotSetup setup = RobotSetup::load(robot);
+  EXPECT_EQ(setup.group->jointNames(), (std::vector<std::string>{"j1", "j2"}));  // j3 passive
+  EXPECT_EQ(setup.model->link(setup.group->baseLink()).name, "base");
+  EXPECT_EQ(setup.model->link(setup.group->tipLink()).name, "l2");
+}
+
+TEST_F(MoveItSrdf, ATcpFrameOnALinkBecomesThePlanningTip) {
+  world::RobotFiles robot = files(kHandArmSrdf);
+  robot.homeState = "ready";
+  world::TcpFrame tcp;
+  tcp.link = "hand";
+  tcp.X_LT = Eigen::Translation3d(0.0, 0.0, 0.1) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ());
+  robot.tcp = tcp;
+  const RobotSetup setup = RobotSetup::load(robot);
+  const RobotModel& model = *setup.model;
+  ASSERT_EQ(model.link(setup.group->tipLink()).name, "tcp");
+  const Eigen::Vector2d q(0.3, 0.4);
+  const Eigen::Isometry3d X_WH =
+      model.forwardKinematics(setup.group->fullConfiguration(q))[model.linkIndex("hand")];
+  EXPECT_TRUE(setup.group->tipPose(q).isApprox(X_WH * tcp.X_LT, 1e-12));
+
+  tcp.link = "no_such_link";
+  robot.tcp = tcp;
+  Error e = errorOf([&] { RobotSetup::load(robot); });
+  EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
+  EXPECT_TRUE(contains(e.what(), "the TCP frame 'tcp' on link 'no_such_link'")) << e.what();
+  tcp.link = "hand";
+  tcp.name = "finger_l";
+  robot.tcp = tcp;
+  e = errorOf([&] { RobotSetup::load(robot); });
+  EXPECT_EQ(e.kind(), ErrorKind::Robot);
+  EXPECT_TRUE(contains(e.what(), "already has a link or joint of this name")) << e.what();
+}
+
+TEST_F(MoveItSrdf, BadChoicesAndGroupsRaiseErrorsWithTheLine) {
+  auto errorFor = [&](const std::string& srdf, const std::function<void(world::RobotFiles&)>& choose) {
+    world::RobotFiles robot = files(srdf);
+    robot.homeState = "ready";
+    choose(robot);
+    return errorOf([&] { RobotSetup::load(robot); });
+  };
+  auto none = [](world::RobotFiles&) {};
+
+  std::string cycle = kHandArmSrdf;
+  cycle.replace(cycle.find("<group name=\"hand\">") + 19, 0, "<group name=\"arm_hand\"/>");
+  Error e = errorFor(cycle, [](world::RobotFiles& r) { r.group = "arm_hand"; });
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  // Found in file order, whichever group is planned.
+  EXPECT_TRUE(contains(e.what(), "line 5: <group name=\"hand\"> is its own subgroup: "
+                                 "hand -> arm_hand -> hand"))
+      << e.what();
+
+  e = errorFor(kHandArmSrdf, [](world::RobotFiles& r) { r.homeState = "up"; });
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "group 'arm' has no <group_state name=\"up\"> (its states: "
+                                 "'ready')"))
+      << e.what();
+  e = errorFor(kHandArmSrdf, [](world::RobotFiles& r) { r.states = {{"hand", "half"}}; });
+  EXPECT_TRUE(contains(e.what(), "group 'hand' has no state 'half' (its states: 'open', "
+                                 "'closed')"))
+      << e.what();
+  e = errorFor(kHandArmSrdf, [](world::RobotFiles& r) { r.states = {{"gripper", "open"}}; });
+  EXPECT_TRUE(contains(e.what(), "has no group 'gripper'")) << e.what();
+  e = errorFor(kHandArmSrdf, [](world::RobotFiles& r) { r.group = "legs"; });
+  EXPECT_TRUE(contains(e.what(), "has no group 'legs' (groups: 'arm', 'hand', 'arm_hand')"))
+      << e.what();
+
+  std::string badLink = kHandArmSrdf;
+  badLink.replace(badLink.find("<link name=\"finger_r\"/>"), 22, "<link name=\"finger_x\"/>");
+  e = errorFor(badLink, none);
+  EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
+  EXPECT_TRUE(contains(e.what(), "line 5: <group name=\"hand\"> names link 'finger_x'"))
+      << e.what();
+
+  std::string twoChains = kHandArmSrdf;
+  twoChains.replace(twoChains.find("<group name=\"hand\">"), 0,
+                    "<group name=\"arm2\"><chain base_link=\"base\" tip_link=\"flange\"/></group>\n");
+  e = errorFor(twoChains, none);
+  EXPECT_TRUE(contains(e.what(), "line 5: <group name=\"arm2\"> is a second group with a chain"))
+      << e.what();
+
+  // Two chosen states that give the mimic pair values that disagree.
+  std::string clash = kHandArmSrdf;
+  clash.replace(clash.find("<joint name=\"j2\" value=\"-0.2\"/>"), 0,
+                "<joint name=\"finger_l_joint\" value=\"0.03\"/>");
+  e = errorFor(clash, [](world::RobotFiles& r) { r.states = {{"hand", "open"}}; });
+  EXPECT_TRUE(contains(e.what(), "gives joint 'finger_l_joint' another value than state 'ready'"))
       << e.what();
 }
 

@@ -465,3 +465,46 @@ TEST(SceneErrors, HomeAndPosePoolAreRead) {
   EXPECT_EQ(scene.posePool.randomSamples, 12);
   EXPECT_EQ(scene.posePool.seed, 99u);
 }
+
+TEST(SceneErrors, AMoveItRobotIsReadWithItsChoices) {
+  TempDir dir;
+  auto scene = [&](const std::string& robot) {
+    return R"({"robot": )" + robot + R"(, "support_regions": )" + kRegion +
+           R"(, "object_types": )" + kCylinder + "}";
+  };
+  const Scene s = Scene::load(dir.write(
+      "s.json",
+      scene(R"({"urdf": "u/r.urdf", "srdf": "c/r.srdf", "group": "arm", "home": "ready",
+                "states": {"hand": "open"}, "package_paths": ["pkgs"], "joint_limits": "c/l.yaml",
+                "tcp": {"link": "flange", "xyz": [0, 0, 0.1], "rpy": [0, 0, 1.5707963267948966]}})")));
+  EXPECT_EQ(s.robot.planning, dir.file("c/r.srdf"));
+  EXPECT_EQ(s.robot.group, "arm");
+  EXPECT_EQ(s.robot.homeState, "ready");
+  EXPECT_FALSE(s.robot.home.has_value());
+  EXPECT_EQ(s.robot.states, (std::map<std::string, std::string>{{"hand", "open"}}));
+  EXPECT_EQ(s.robot.packagePaths, std::vector<std::string>{dir.file("pkgs")});
+  EXPECT_EQ(s.robot.jointLimits, dir.file("c/l.yaml"));
+  ASSERT_TRUE(s.robot.tcp.has_value());
+  EXPECT_EQ(s.robot.tcp->name, "tcp");
+  EXPECT_EQ(s.robot.tcp->link, "flange");
+  EXPECT_TRUE(s.robot.tcp->X_LT.translation().isApprox(Eigen::Vector3d(0, 0, 0.1)));
+  EXPECT_TRUE((s.robot.tcp->X_LT.linear() * Eigen::Vector3d::UnitX())
+                  .isApprox(Eigen::Vector3d::UnitY(), 1e-12));
+
+  struct Row {
+    std::string robot, message;
+  };
+  for (const Row& row : std::vector<Row>{
+           {R"({"urdf": "r.urdf"})", "'planning' (JSON or SRDF) or 'srdf'"},
+           {R"({"urdf": "r.urdf", "planning": "p.json", "srdf": "r.srdf"})", "or 'srdf'"},
+           {R"({"urdf": "r.urdf", "srdf": "r.xml"})", "an SRDF's name ends in '.srdf'"},
+           {R"({"urdf": "r.urdf", "srdf": "r.srdf", "tcp": {"link": "f", "xyz": [0, 0]}})", "xyz"},
+           {R"({"urdf": "r.urdf", "srdf": "r.srdf", "tcp": {"link": "f", "xyz": [0, 0, 0], "frame": "x"}})",
+            "frame"},
+           {R"({"urdf": "r.urdf", "srdf": "r.srdf", "states": ["open"]})", "state names by group"},
+       }) {
+    const Error e = sceneError(dir, scene(row.robot));
+    EXPECT_EQ(e.kind(), ErrorKind::Schema) << row.robot;
+    EXPECT_TRUE(contains(e.what(), row.message)) << row.robot << ": " << e.what();
+  }
+}

@@ -73,7 +73,10 @@ struct JointLimits {
   ///         Error(UnknownName, file) for a joint the URDF does not have, in the YAML or in the
   ///         planning file's `acceleration_limits`; the errors of RobotSetup::load() for a
   ///         malformed planning JSON file. Messages name the file and, for YAML, the line.
-  static JointLimits load(const RobotModel& model, const std::string& planningFile);
+  /// A non-empty `yaml` is the joint_limits.yaml to read instead (a scene's robot
+  /// "joint_limits"), which must then exist.
+  static JointLimits load(const RobotModel& model, const std::string& planningFile,
+                          const std::string& yaml = "");
 };
 
 /// The joint_limits.yaml JointLimits::load() reads for `planningFile` (whether or not it exists):

@@ -65,8 +65,11 @@ struct Link {
 class RobotModel {
  public:
   /// Reads the URDF file at `path`. Mesh file names may be absolute, relative to the URDF's
-  /// directory, `file://...`, or `package://NAME/REST`, found as DIR/NAME/REST, or as DIR/REST
-  /// when DIR itself is named NAME, for the first matching DIR of `packageDirs`.
+  /// directory, `file://...`, or `package://NAME/REST`: REST in the directory of the package.xml
+  /// whose `<name>` is NAME, found below the directories of `packageDirs`, then of the
+  /// environment's ROS_PACKAGE_PATH (colon-separated), the first directory first, at most 6
+  /// levels below each and through 200 000 entries in all, hidden directories skipped; where no
+  /// package.xml names NAME, DIR/NAME/REST, or DIR/REST when DIR itself is named NAME.
   /// Supported joints: revolute, continuous, prismatic, fixed, and mimic joints of those.
   /// @throws Error(Io, path) when the file cannot be read; Error(Parse, path) for malformed XML or
   ///         URDF (the parser's reason is in the message) and for XML nested more than 100 deep
@@ -105,9 +108,12 @@ class RobotModel {
   /// The joint index of each entry of the full joint vector.
   const std::vector<int>& variableJoints() const { return variableJoints_; }
 
-  /// The full joint vector with every joint at 0 except those named in `values`.
+  /// The full joint vector with every joint at 0 except those named in `values`. A mimic joint's
+  /// value sets its master's (value = multiplier * master + offset), unless the master is named
+  /// too: then the two must agree within 1e-9.
   /// @throws Error(UnknownName, joint name) for a name that is not a joint;
-  ///         Error(InvalidArgument, joint name) for a fixed or mimic joint or a non-finite value.
+  ///         Error(InvalidArgument, joint name) for a fixed joint, a non-finite value, or a mimic
+  ///         joint's value its master's does not give.
   Eigen::VectorXd configuration(const std::map<std::string, double>& values = {}) const;
 
   /// The value of joint `joint` for the full joint vector `q` (0 for fixed joints; mimic joints
@@ -118,6 +124,14 @@ class RobotModel {
   /// are not checked against limits.
   /// @throws Error(InvalidArgument, "q") when q.size() != variableCount().
   std::vector<Eigen::Isometry3d> forwardKinematics(const Eigen::VectorXd& q) const;
+
+  /// This model with one more link, `name`, fixed to link `parent` at X_PF by a fixed joint of
+  /// the same name: a frame without collision geometry, such as a tool centre point given beside
+  /// the URDF. Its link comes last, so the order of links and joints holds.
+  /// @throws Error(UnknownName, parent) for a link the model does not have; Error(Robot, name)
+  ///         for a name the model already has as a link or joint.
+  RobotModel withFrame(const std::string& name, const std::string& parent,
+                       const Eigen::Isometry3d& X_PF) const;
 
   /// The joints from link `base` down to link `tip`, in order from base to tip.
   /// @throws Error(Robot, tip link name) when `tip` is not `base` or a descendant of it.

@@ -30,6 +30,7 @@
 
 #include "rearrange/robot/planning_group.hpp"
 #include "rearrange/robot/robot_model.hpp"
+#include "rearrange/world/scene.hpp"
 
 namespace rearrange::robot {
 
@@ -59,6 +60,16 @@ struct RobotSetup {
   ///         (PlanningGroup); the URDF's own errors (RobotModel::loadUrdf).
   static RobotSetup load(const std::string& path, const std::vector<std::string>& packageDirs = {},
                          const std::string& urdf = "");
+
+  /// As load() above for a scene's robot: `robot.planning` read with `robot.urdf` (if not empty)
+  /// and `robot.packagePaths`, its TCP frame added to the URDF's model as the planning tip, and
+  /// an SRDF's group, home state and other groups' states chosen as `robot` says
+  /// (robot/srdf.hpp). `robot.home` and `robot.jointLimits` are the caller's to apply.
+  /// @throws Error as load() above; Error(Schema, planning) for a group or state chosen by name
+  ///         with a JSON planning file, or for an SRDF's choices (resolveSrdf, robot/srdf.hpp);
+  ///         Error(UnknownName, planning) for a TCP on a link the URDF does not have;
+  ///         Error(Robot, planning) for a TCP frame name the URDF already has.
+  static RobotSetup load(const world::RobotFiles& robot);
 };
 
 }  // namespace rearrange::robot

@@ -4,29 +4,52 @@
 /// the JSON planning file (robot/robot_setup.hpp), read by RobotSetup::load for a `.srdf` path,
 /// and written from any RobotSetup by toSrdf() (`rearrange robot FILE --write-srdf OUT`).
 ///
-/// The subset read:
+/// Every element MoveIt's setup assistant writes is read:
 /// @verbatim
 ///   <robot name="...">
-///     <group name="arm_left">              the planning group: the one group with a chain
-///       <chain base_link="base_link" tip_link="arm_left_tcp"/>
-///       <joint name="arm_left_joint_1_s"/> optional: the group's joints, in order, all on
-///       ...                                the chain (none: every movable chain joint)
+///     <virtual_joint name="..." type="fixed" parent_frame="world" child_link="base_link"/>
+///     <group name="arm">                      a group: the union of its members' joints
+///       <chain base_link="..." tip_link="..."/>   the joints from base to tip
+///       <joint name="..."/>                       a joint
+///       <link name="..."/>                        the link's parent joint
+///       <group name="..."/>                       a subgroup's joints (recursively)
 ///     </group>
-///     <group name="..."> <joint name="..."/> ... </group>     other groups: joints held
-///     <group_state name="home" group="arm_left">              the planning group's home
-///       <joint name="..." value="..."/> ...
-///     </group_state>
-///     <group_state name="home" group="...">                   another group's fixed values
-///     <disable_collisions link1="..." link2="..." reason="Adjacent"/> ...
+///     <group_state name="ready" group="arm"> <joint name="..." value="..."/> ... </group_state>
+///     <end_effector name="..." parent_link="..." group="hand" parent_group="arm"/>
+///     <passive_joint name="..."/>
+///     <disable_collisions link1="..." link2="..." reason="Adjacent"/>
+///     <enable_collisions link1="..." link2="..."/>
 ///   </robot>
 /// @endverbatim
-/// A group's `<joint>` elements beside its `<chain>` name the joints that plan (the chain gives the
-/// base and tip links); MoveIt would plan the union of both, so such a file is read here as
-/// written by toSrdf(), not as MoveIt reads it. Joints in no "home" state are held at 0.
-/// group_state elements of other names are read and ignored (MoveIt files name several), as are
-/// virtual_joint, end_effector, passive_joint and link_sphere_approximation; any other element
-/// (e.g. enable_collisions, a subgroup) is an Error(Schema) naming it. XML nested more than 100
-/// deep or of more than 1 000 000 elements is an Error(Parse), found before the XML is parsed.
+/// - **The planning group** is the one the caller names (a scene's robot "group"), else the one
+///   group with a `<chain>` of its own. It plans its movable joints that are not mimic or passive
+///   joints, in chain order. Its base and tip are its chain's (of it or its subgroups) when it
+///   has exactly one; otherwise the URDF's root and the child link of its deepest joint, every
+///   other joint on the way there. One exception keeps the files toSrdf() writes: a group of one
+///   chain and joint elements only plans the joints listed, in their order (MoveIt would plan
+///   the union).
+/// - **The tip** (where grasps are) is, in order: the caller's TCP frame (a scene's robot "tcp");
+///   the parent_link of the end effector whose parent_group is the planning group; the chain's
+///   tip.
+/// - **Home** is the planning group's group_state named as the caller says (a scene's robot
+///   "home": "ready"), "home" by default. Its values for joints outside the group are held too.
+/// - **Other joints** are held at the values of the states the caller chooses for other groups
+///   (a scene's robot "states": {"hand": "open"}), else of each other group's state of the
+///   home's name if it has one, else at 0; a state's values for planning joints are not used.
+///   Two chosen states that give a joint different values are an error. A mimic joint's value
+///   sets its master's (RobotModel::configuration()).
+/// - **Allowed collisions** are the disable_collisions pairs; an enable_collisions pair takes one
+///   back (in either order).
+/// - The **virtual joint** places the robot in the world: W is the URDF's root whatever its type
+///   (the planner moves no base), so only its child link is checked.
+/// - **Ignored**: link_sphere_approximation and joint_property (MoveIt 2's joint weights), and
+///   the end effectors' own groups (a hand is held at its state). Any other element (e.g.
+///   disable_default_collisions) is an Error(Schema) naming it and its line.
+///
+/// Every group is resolved against the URDF, planned or not: an unknown link or joint is an
+/// Error(UnknownName), a subgroup cycle an Error(Schema) naming the line and the cycle. XML nested
+/// more than 100 deep or of more than 1 000 000 elements is an Error(Parse), found before the XML
+/// is parsed.
 ///
 /// The SRDF names no URDF: RobotSetup::load takes the caller's, else the `.urdf` file with the
 /// SRDF's stem beside it (sda10f.srdf -> sda10f.urdf).

@@ -19,6 +19,18 @@
 ///     "planning": "../robots/sda10f.planning.json",
 ///     "home": [0, 0, 0, 0, 0, 0, 0]             // optional: replaces the planning file's home
 ///   },
+///   // or a MoveIt configuration as it comes (robot/srdf.hpp, docs/robots.md):
+///   "robot": {
+///     "urdf": "../robots/arm/urdf/arm.urdf",
+///     "srdf": "../robots/arm/config/arm.srdf",  // instead of "planning" (which may be an SRDF)
+///     "group": "arm",                           // optional: the planning group
+///     "home": "ready",                          // optional: the home's group_state ("home")
+///     "states": {"hand": "open"},               // optional: other groups' states, held fixed
+///     "tcp": {"link": "flange", "xyz": [0, 0, 0.1], "rpy": [0, 0, 0],  // optional: the TCP
+///             "name": "tcp"},                   // frame, added below `link` (name: "tcp")
+///     "package_paths": ["../robots"],           // optional: where package:// URIs are found
+///     "joint_limits": "limits.yaml"             // optional (joint_limits.yaml beside the SRDF)
+///   },
 ///   "static_obstacles": [                       // optional
 ///     {"name": "table", "shape": {"type": "box", "size": [0.6, 1.0, 0.8]},
 ///      "pose": {"xyz": [0.75, 0.25, 0.4], "rpy": [0, 0, 0]}},  // rpy optional (URDF order)
@@ -62,6 +74,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -146,11 +159,26 @@ struct ObjectType {
   static ObjectType cylinder(std::string name, double radius, double height);
 };
 
-/// Robot model files and the optional home override.
+/// A tool centre point given beside the URDF: a frame fixed to `link` at X_LT, which becomes the
+/// planning group's tip (grasps are defined at it).
+struct TcpFrame {
+  std::string name = "tcp";  ///< the frame's link name; the URDF must not have it
+  std::string link;
+  Eigen::Isometry3d X_LT = Eigen::Isometry3d::Identity();
+};
+
+/// The robot's files and the choices among what they define. Paths are resolved (absolute or
+/// relative to the working directory); empty strings and containers mean "as the files say".
 struct RobotFiles {
   std::string urdf;      ///< resolved path of the URDF
-  std::string planning;  ///< resolved path of the planning file (group, home, allowed collisions)
+  std::string planning;  ///< resolved path of the planning file (JSON or SRDF)
   std::optional<Eigen::VectorXd> home;  ///< home configuration override (rad), if given
+  std::string homeState;  ///< the planning group's group_state that is home (SRDF; "home")
+  std::string group;      ///< the SRDF's planning group (""; the one group with a chain)
+  std::map<std::string, std::string> states;  ///< other SRDF groups' states, by group
+  std::optional<TcpFrame> tcp;
+  std::vector<std::string> packagePaths;  ///< searched for package:// URIs, before ROS_PACKAGE_PATH
+  std::string jointLimits;  ///< a joint_limits.yaml ("": the one beside the planning file)
 };
 
 /// How PosePool::generate() samples placements.
