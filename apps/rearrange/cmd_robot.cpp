@@ -1,5 +1,5 @@
-// `rearrange robot FILE`: inspects a robot. FILE is a URDF or a planning description (.json, or
-// an SRDF, .srdf).
+// `rearrange robot FILE`: inspects a robot. FILE is a URDF, a planning description (.json, or
+// an SRDF, .srdf), or a scene (its robot as the scene names it: files, group, states, TCP).
 // Prints the links (with their collision shapes), the joints (type, limits, velocity) and the
 // planning chain; `--fk LINK` prints only `LINK x y z qx qy qz qw`, the link's pose in the root
 // frame (metres, unit quaternion with qw >= 0) at the configuration given by --q (other joints at
@@ -28,6 +28,7 @@
 #include "rearrange/robot/robot_setup.hpp"
 #include "rearrange/robot/srdf.hpp"
 #include "rearrange/world/json_text.hpp"
+#include "rearrange/world/scene.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -46,6 +47,36 @@ struct RobotOptions {
 bool isPlanningFile(const std::string& path) {
   return (path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0) ||
          robot::isSrdfPath(path);
+}
+
+/// True when the JSON file `path` is a scene (an object with "support_regions"), whose robot is
+/// read as the scene names it (world/scene.hpp); a file that does not parse is left to the
+/// planning file's reader to report.
+bool isSceneFile(const std::string& path) {
+  if (robot::isSrdfPath(path)) return false;
+  const nlohmann::json document = nlohmann::json::parse(readTextFile(path), nullptr, false);
+  return document.is_object() && document.contains("support_regions");
+}
+
+/// The robot of a planning file, or of a scene with the scene's choices and home.
+robot::RobotSetup loadSetup(const RobotOptions& options) {
+  if (!isSceneFile(options.file)) return robot::RobotSetup::load(options.file, options.packagePaths);
+  world::RobotFiles files = world::Scene::load(options.file).robot;
+  files.packagePaths.insert(files.packagePaths.end(), options.packagePaths.begin(),
+                            options.packagePaths.end());
+  robot::RobotSetup setup;
+  try {
+    setup = robot::RobotSetup::load(files);
+  } catch (const Error& e) {
+    throw Error(e.kind(), options.file, "its robot: " + std::string(e.what()));
+  }
+  if (files.home) {
+    if (files.home->size() != setup.group->dof() || !setup.group->withinLimits(*files.home))
+      throw Error(ErrorKind::Schema, options.file,
+                  "robot.home is not a configuration of the planning group within its limits");
+    setup.home = *files.home;
+  }
+  return setup;
 }
 
 /// "name=value,name=value" into joint values of `model`: each value a number within its joint's
@@ -185,7 +216,7 @@ int runRobot(const RobotOptions& options) {
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;
   if (planning) {
-    setup = robot::RobotSetup::load(options.file, options.packagePaths);
+    setup = loadSetup(options);
     model = setup.model;
   } else {
     model = std::make_shared<const robot::RobotModel>(
@@ -259,7 +290,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   CLI::App* sub = app.add_subcommand(
       "robot", "Inspect a robot: links, joints, planning chain, forward kinematics");
   sub->add_option("file", options->file,
-                  "URDF file, or a planning description (.json, or an SRDF: .srdf)")
+                  "URDF file, a planning description (.json, or an SRDF: .srdf), or a scene")
       ->required();
   sub->add_option("--package-path", options->packagePaths,
                   "directory searched for package:// meshes (repeatable)");
