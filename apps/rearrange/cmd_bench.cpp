@@ -32,6 +32,7 @@
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/viz/viewer_page.hpp"
 #include "rearrange/world/plan_io.hpp"
+#include "rearrange/world/scene.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -137,18 +138,18 @@ void sortRecords(std::vector<RunRecord>& records) {
 // The runs of DIR/runs.json. Report and plot files are named after a run's environment, so
 // every name a run holds must be one this program knows: a name from a file is a label, never a
 // path ("../x" or "/x" would write outside --out).
-bench::BenchmarkRuns readRuns(const std::string& dir) {
+bench::BenchmarkRuns readRuns(const std::string& dir, const bench::EnvironmentOptions& scenes = {}) {
   const std::string path = (fs::path(dir) / "runs.json").string();
   bench::BenchmarkRuns runs = bench::runsFromJson(readTextFile(path), path);
   const std::vector<std::string>& envs = bench::environmentNames();
   for (std::size_t i = 0; i < runs.records.size(); ++i) {
     const RunRecord& r = runs.records[i];
     const std::string at = "runs[" + std::to_string(i) + "].";
-    if (std::find(envs.begin(), envs.end(), r.env) == envs.end())
+    if (std::find(envs.begin(), envs.end(), r.env) == envs.end() && !scenes.sceneFiles.count(r.env))
       throw Error(ErrorKind::UnknownName, path,
                   at + "env: '" + r.env + "' is not an environment; choose " + joinedNames(envs));
     try {
-      bench::checkObjectCounts(r.env, {r.objects});
+      bench::checkObjectCounts(r.env, {r.objects}, scenes);
     } catch (const Error& e) {
       throw Error(ErrorKind::Schema, path, at + "objects: " + e.reason());
     }
@@ -314,6 +315,22 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (opt.jobs == 0) opt.jobs = o.quick ? 2 : 1;
   if (envs.empty()) envs = {"tabletop", "shelf", "beer"};
 
+  // A scene file runs under its label; it is read now, as every argument is checked first.
+  bench::EnvironmentOptions envOptions;
+  envOptions.dataDir = dataDir();
+  envOptions.cacheDir = opt.cacheDir;
+  envOptions.roadmapVertices = opt.vertices;
+  for (std::string& env : envs) {
+    if (!bench::isSceneFile(env)) continue;
+    const std::string label = bench::sceneEnvironmentLabel(env);
+    world::Scene::load(env);
+    if (!envOptions.sceneFiles.emplace(label, env).second)
+      throw Error(ErrorKind::InvalidArgument, "--env",
+                  "scene files '" + envOptions.sceneFiles[label] + "' and '" + env +
+                      "' would both run under the name '" + label + "'");
+    env = label;
+  }
+
   // Every argument is checked before the first environment is built (which takes minutes).
   if (opt.out.empty() && opt.emitProblems.empty())
     throw Error(ErrorKind::InvalidArgument, "--out", "an output folder is required");
@@ -342,7 +359,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   for (const std::string& name : envs) {
     bench::BenchmarkRequest request;
     request.objectCounts =
-        opt.objects.empty() ? bench::defaultObjectCounts(name) : parseObjectCounts(opt.objects);
+        opt.objects.empty() ? bench::defaultObjectCounts(name, envOptions)
+                            : parseObjectCounts(opt.objects);
     if (o.quick && opt.objects.empty() && name != "beer") request.objectCounts = {2, 4};
     request.methods = methods;
     request.methodOptions = methodOptions;
@@ -353,7 +371,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     request.shardIndex = shard.first;
     request.shardCount = shard.second;
     bench::checkRequest(request);
-    bench::checkObjectCounts(name, request.objectCounts);
+    bench::checkObjectCounts(name, request.objectCounts, envOptions);
     requests.push_back(request);
   }
   if (!opt.out.empty()) {
@@ -374,11 +392,6 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
     request.stop = [] { return stopRequested.load(); };
-
-  bench::EnvironmentOptions envOptions;
-  envOptions.dataDir = dataDir();
-  envOptions.cacheDir = opt.cacheDir;
-  envOptions.roadmapVertices = opt.vertices;
 
   bench::BenchmarkInfo info;
   for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
@@ -440,7 +453,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
       bool merged = false;
       if (fs::exists(fs::symlink_status(fs::path(shardDir) / "runs.json"))) {
         try {
-          auto part = readRuns(shardDir).records;
+          auto part = readRuns(shardDir, envOptions).records;
           records.insert(records.end(), part.begin(), part.end());
           merged = true;
         } catch (const Error& e) {
@@ -567,7 +580,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_flag("--quick", options->quick,
                 "A small suite of every method and environment (minutes)");
   cmd->add_option("--env", options->envs,
-                  "Environments, comma-separated: " + joinedNames(bench::environmentNames()))
+                  "Environments, comma-separated: " + joinedNames(bench::environmentNames()) +
+                      ", or scene files (path/to/scene.json: goals and starts drawn from the "
+                      "reachable poses of its first object type)")
       ->check(listOfDistinctItems());
   cmd->add_option("--objects", options->objects,
                   "Object counts k, comma-separated (default: the paper's)")

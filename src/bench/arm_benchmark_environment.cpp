@@ -104,37 +104,18 @@ bool contains(const std::vector<PoseId>& poses, PoseId pose) {
 
 }  // namespace
 
-ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
-                                                 const EnvironmentOptions& options)
-    : name_(name) {
-  const BenchmarkLayout& layout = layoutNamed(name);
-  const auto start = std::chrono::steady_clock::now();
+void ArmBenchmarkEnvironment::build(
+    const std::string& scenePath, const std::vector<std::pair<TypeId, Eigen::Isometry3d>>& poses,
+    const EnvironmentOptions& options) {
   ArmSpaceOptions environment;
   environment.cacheDirectory = options.cacheDir;
   if (options.roadmapVertices > 0) environment.roadmap.vertices = options.roadmapVertices;
   environment.roadmap.seed = options.seed;
   if (!options.quiet)
     environment.log = [](const std::string& line) { std::cerr << line << std::endl; };
-  const std::string scenePath = options.dataDir + "/scenes/" + name + ".json";
-
   // The benchmark's goal placements, added to the environment as it is made (their labels then
   // belong to its label cache).
-  const world::Scene scene = world::Scene::load(scenePath);
-  cylinder_ = typeNamed(scene, "cylinder");
-  if (!layout.grid) {
-    beer_ = typeNamed(scene, "beer");
-    const world::SupportRegion& table = scene.regions[regionNamed(scene, kBeerGoalRegion)];
-    environment.poses.emplace_back(
-        beer_, world::makePlacement(table.center.x(), table.center.y(), table.z));
-  } else {
-    const GoalGrid& grid = *layout.grid;
-    const world::SupportRegion& region = scene.regions[regionNamed(scene, grid.region)];
-    for (int r = 0; r < grid.rows; ++r)
-      for (int c = 0; c < grid.columns; ++c)
-        environment.poses.emplace_back(
-            cylinder_, world::makePlacement(grid.backX - r * grid.rowPitch,
-                                            grid.firstY + c * grid.pitch, region.z));
-  }
+  environment.poses = poses;
   try {
     space_ = ArmSpace::load(scenePath, environment);
   } catch (const Error& e) {
@@ -142,7 +123,7 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
         e.kind() != ErrorKind::Overlap)
       throw;
     throw Error(e.kind(), scenePath,
-                "a goal of the " + name + " benchmark cannot be used: " + e.what());
+                "a goal of the " + name_ + " benchmark cannot be used: " + e.what());
   }
   // Every label up front (and in the cache): the runs then do no geometric checks at all, as in
   // the paper, and their times do not depend on which run first touched an edge.
@@ -155,16 +136,40 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
   space_->graph().prepareDistanceBounds();
   validator_.emplace(space_->armWorld().scenePtr(), space_->collisionChecker(), space_->home());
   timing_ = trajectory::timingLimits(space_->armWorld());
-  for (const auto& [type, X_WO] : environment.poses) {
+  for (const auto& [type, X_WO] : poses) {
     const PoseId id = space_->posePool().findPose(type, X_WO);
     if (id == kInvalidId || !contains(space_->reachablePoses(type), id))
       throw Error(ErrorKind::Unreachable, scenePath,
                   "the goal (" + std::to_string(X_WO.translation().x()) + ", " +
-                      std::to_string(X_WO.translation().y()) + ") of the " + name +
+                      std::to_string(X_WO.translation().y()) + ") of the " + name_ +
                       " benchmark has no grasp joined to the roadmap's home");
     goals_.push_back(id);
   }
+}
 
+ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
+                                                 const EnvironmentOptions& options)
+    : name_(name) {
+  const BenchmarkLayout& layout = layoutNamed(name);
+  const auto start = std::chrono::steady_clock::now();
+  const std::string scenePath = options.dataDir + "/scenes/" + name + ".json";
+
+  const world::Scene scene = world::Scene::load(scenePath);
+  objectType_ = typeNamed(scene, "cylinder");
+  std::vector<std::pair<TypeId, Eigen::Isometry3d>> poses;
+  if (!layout.grid) {
+    beer_ = typeNamed(scene, "beer");
+    const world::SupportRegion& table = scene.regions[regionNamed(scene, kBeerGoalRegion)];
+    poses.emplace_back(beer_, world::makePlacement(table.center.x(), table.center.y(), table.z));
+  } else {
+    const GoalGrid& grid = *layout.grid;
+    const world::SupportRegion& region = scene.regions[regionNamed(scene, grid.region)];
+    for (int r = 0; r < grid.rows; ++r)
+      for (int c = 0; c < grid.columns; ++c)
+        poses.emplace_back(objectType_, world::makePlacement(grid.backX - r * grid.rowPitch,
+                                                           grid.firstY + c * grid.pitch, region.z));
+  }
+  build(scenePath, poses, options);
   // Start candidates: every reachable pose (beer: in the bins, not on the table; tabletops: with
   // a top grasp).
   const int table = beer_ != kInvalidId ? regionNamed(scene, kBeerGoalRegion) : -1;
@@ -176,7 +181,7 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
         out.push_back(p);
     return out;
   };
-  starts_.candidates = candidates(cylinder_);
+  starts_.candidates = candidates(objectType_);
   starts_.minSpacing = layout.startSpacing;
   if (beer_ != kInvalidId) {
     // Only starts from which the beer, alone in the scene, has a move to the table: from the
@@ -191,6 +196,34 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& label,
+                                                 const std::string& scenePath,
+                                                 const EnvironmentOptions& options)
+    : name_(label) {
+  const auto start = std::chrono::steady_clock::now();
+  build(scenePath, {}, options);
+  objectType_ = 0;
+  const double spacing = sceneGoalSpacing(space_->armWorld().scene().types[0].radius);
+  starts_.candidates = space_->reachablePoses(objectType_);
+  starts_.minSpacing = spacing;
+  for (PoseId p : starts_.candidates) {
+    if (static_cast<int>(goals_.size()) == kMaxSceneGoals) break;
+    bool apart = true;
+    for (PoseId g : goals_) apart = apart && space_->poseDistance(p, g) >= spacing;
+    if (apart) goals_.push_back(p);
+  }
+  if (goals_.empty())
+    throw Error(ErrorKind::Unreachable, scenePath,
+                "no pose of object type '" + space_->armWorld().scene().types[0].name +
+                    "' is reachable: the benchmark has no goal");
+  precomputeSeconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int ArmBenchmarkEnvironment::maxObjects() const {
+  return beer_ != kInvalidId ? kBeerObjects : static_cast<int>(goals_.size());
+}
+
 std::pair<int, int> ArmBenchmarkEnvironment::objectCounts(const std::string& name) {
   const BenchmarkLayout& layout = layoutNamed(name);
   if (!layout.grid) return {kBeerObjects, kBeerObjects};
@@ -198,7 +231,7 @@ std::pair<int, int> ArmBenchmarkEnvironment::objectCounts(const std::string& nam
 }
 
 Instance ArmBenchmarkEnvironment::makeInstance(int k, std::uint64_t seed) {
-  if (beer_ == kInvalidId) return gridInstance(*space_, cylinder_, goals_, starts_, k, seed);
+  if (beer_ == kInvalidId) return gridInstance(*space_, objectType_, goals_, starts_, k, seed);
   if (k != kBeerObjects)
     throw Error(ErrorKind::InvalidArgument, "objects",
                 "the beer benchmark has " + std::to_string(kBeerObjects) + " objects, not " +
@@ -216,7 +249,7 @@ Instance ArmBenchmarkEnvironment::makeInstance(int k, std::uint64_t seed) {
   instance.objectTypes.push_back(beer_);
   std::vector<PoseId> start{beerStart}, goal{goals_[0]};
   for (PoseId p : cylinders.poses()) {
-    instance.objectTypes.push_back(cylinder_);
+    instance.objectTypes.push_back(objectType_);
     start.push_back(p);
     goal.push_back(p);  // back at its start
   }

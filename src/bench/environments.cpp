@@ -1,5 +1,9 @@
 #include "rearrange/bench/environments.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
 #include "rearrange/bench/arm_benchmark_environment.hpp"
 #include "rearrange/bench/planar_benchmark_environment.hpp"
 #include "rearrange/core/error.hpp"
@@ -12,7 +16,29 @@ const std::vector<std::string>& environmentNames() {
   return names;
 }
 
-std::vector<int> defaultObjectCounts(const std::string& name) {
+bool isSceneFile(const std::string& item) {
+  return item.size() > 5 && item.compare(item.size() - 5, 5, ".json") == 0;
+}
+
+std::string sceneEnvironmentLabel(const std::string& path) {
+  const std::string label = std::filesystem::path(path).stem().string();
+  const auto& names = environmentNames();
+  if (std::find(names.begin(), names.end(), label) != names.end())
+    throw Error(ErrorKind::InvalidArgument, "--env",
+                "scene file '" + path + "' would run under the name '" + label +
+                    "' of a named environment; rename the file");
+  const bool plain = !label.empty() && std::all_of(label.begin(), label.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+  });
+  if (!plain)
+    throw Error(ErrorKind::InvalidArgument, "--env",
+                "scene file '" + path + "': its name '" + label +
+                    "' names the report files; use letters, digits, '-' and '_'");
+  return label;
+}
+
+std::vector<int> defaultObjectCounts(const std::string& name, const EnvironmentOptions& options) {
+  if (options.sceneFiles.count(name)) return {2, 4};
   if (name == "tabletop" || name == "planar") return {2, 4, 6, 8, 10, 12, 14, 16};
   if (name == "tabletop-large") return {16, 20, 24, 28, 32};
   if (name == "shelf" || name == "shelf-deep") return {2, 4, 6, 8, 10, 12};
@@ -22,11 +48,13 @@ std::vector<int> defaultObjectCounts(const std::string& name) {
               "'" + name + "' is not an environment; choose " + joinedNames(environmentNames()));
 }
 
-void checkObjectCounts(const std::string& name, const std::vector<int>& counts) {
-  defaultObjectCounts(name);  // rejects unknown names with the list of valid ones
-  const auto [least, most] = name == "planar"
-                                 ? std::make_pair(1, PlanarBenchmarkEnvironment::kGoals)
-                                 : ArmBenchmarkEnvironment::objectCounts(name);
+void checkObjectCounts(const std::string& name, const std::vector<int>& counts,
+                       const EnvironmentOptions& options) {
+  defaultObjectCounts(name, options);  // rejects unknown names with the list of valid ones
+  const auto [least, most] =
+      name == "planar"              ? std::make_pair(1, PlanarBenchmarkEnvironment::kGoals)
+      : options.sceneFiles.count(name) ? std::make_pair(1, ArmBenchmarkEnvironment::kMaxSceneGoals)
+                                       : ArmBenchmarkEnvironment::objectCounts(name);
   for (int k : counts)
     if (k < least || k > most)
       throw Error(ErrorKind::InvalidArgument, "--objects",
@@ -38,6 +66,8 @@ void checkObjectCounts(const std::string& name, const std::vector<int>& counts) 
 
 std::unique_ptr<Environment> makeEnvironment(const std::string& name,
                                              const EnvironmentOptions& options) {
+  if (const auto scene = options.sceneFiles.find(name); scene != options.sceneFiles.end())
+    return std::make_unique<ArmBenchmarkEnvironment>(name, scene->second, options);
   defaultObjectCounts(name);  // rejects unknown names with the list of valid ones
   if (name == "planar") return std::make_unique<PlanarBenchmarkEnvironment>();
   return std::make_unique<ArmBenchmarkEnvironment>(name, options);

@@ -179,6 +179,39 @@ TEST(BenchCli, ImproveInfImprovesUntilNothingShortensThePlanAndMergeKeepsIt) {
             std::string::npos);
 }
 
+TEST(BenchCli, ASceneFileRunsTheProtocolUnderItsName) {
+  ArmTestDir dir;
+  const std::string scene = dir.scene("arm6-tabletop", 0.05, 0);
+  const std::string out = dir.file("out");
+  const nlohmann::json runs =
+      bench("--env " + scene + ",planar --objects 2,3 --runs 2 --time-limit 20 --vertices 300 "
+            "--methods mrs,birrt-fmrs --view",
+            out);
+  ASSERT_EQ(runs.size(), 16u);
+  int sceneRuns = 0;
+  for (const nlohmann::json& run : runs) {
+    if (run.at("env") != "arm6-tabletop") continue;
+    ++sceneRuns;
+    // Every plan the bench reports solved passed its validator.
+    EXPECT_EQ(run.at("status"), "exact solution") << run.dump();
+    EXPECT_TRUE(run.at("valid").get<bool>()) << run.dump();
+  }
+  EXPECT_EQ(sceneRuns, 8);
+  EXPECT_TRUE(std::filesystem::exists(out + "/views/arm6-tabletop_k3.html"));
+
+  // The scene's goals bound k, which is checked before anything is built; a scene whose name is
+  // a named environment's would mix their reports.
+  for (const auto& [arguments, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--env " + scene + " --objects 13", "k = 13 is out of range for arm6-tabletop (1..12)"},
+           {"--env " + dir.scene("tabletop"), "would run under the name 'tabletop'"},
+           {"--env " + dir.file("none.json"), "none.json"}}) {
+    const CliRun r = runCli("bench " + arguments + " --no-plots --out " + dir.file("bad"));
+    EXPECT_EQ(r.exitCode, 2) << arguments << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << arguments << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad"))) << arguments;
+  }
+}
+
 TEST(BenchCli, AnUnknownMcrStrategyExits2NamingTheOption) {
   ArmTestDir dir;
   const CliRun r =

@@ -53,6 +53,22 @@ class ArmBenchmarkEnvironment final : public Environment {
   ///         Error(Unreachable, scene file) if a goal pose of the benchmark is not reachable.
   ArmBenchmarkEnvironment(const std::string& name, const EnvironmentOptions& options);
 
+  /// The benchmark protocol on any scene file: `label` names it in reports. Its problems move
+  /// objects of the scene's first object type; the goals are up to kMaxSceneGoals reachable
+  /// poses of its pool taken in pool order (regions in order, grid rows from the back), each at
+  /// least sceneGoalSpacing() from those before; starts are drawn from every reachable pose at
+  /// the same spacing.
+  /// @throws Error as the constructor above; Error(Unreachable, scenePath) when no pose is
+  ///         reachable.
+  ArmBenchmarkEnvironment(const std::string& label, const std::string& scenePath,
+                          const EnvironmentOptions& options);
+
+  /// Most objects of a scene file's benchmark (its goals), known before it is built.
+  static constexpr int kMaxSceneGoals = 12;
+  /// Metres between the goals (and the starts) of a scene file's benchmark for objects of radius
+  /// `radius`: a gap of 5 cm between neighbours, room for open fingers.
+  static double sceneGoalSpacing(double radius) { return 2.0 * radius + 0.05; }
+
   /// The object counts [least, most] the environment `name` takes, known before it is built:
   /// 1 to the cells of its goal grid; the beer's 6 alone.
   /// @throws Error(UnknownName, "--env") for another name.
@@ -60,7 +76,7 @@ class ArmBenchmarkEnvironment final : public Environment {
 
   std::string name() const override { return name_; }
   ManipulationSpace& space() override { return *space_; }
-  int maxObjects() const override { return objectCounts(name_).second; }
+  int maxObjects() const override;
   /// @throws Error(InvalidArgument, "objects") for k out of [1, maxObjects()] (beer: k = 6
   ///         only) or when no starts could be drawn.
   Instance makeInstance(int k, std::uint64_t seed) override;
@@ -87,9 +103,15 @@ class ArmBenchmarkEnvironment final : public Environment {
   std::vector<PoseId> goals_;
   StartSampling starts_;      ///< cylinder starts
   StartSampling beerStarts_;  ///< beer starts (beer only)
-  TypeId cylinder_ = kInvalidId;
+  TypeId objectType_ = kInvalidId;  ///< the type of the grid's objects: the cylinder, or a scene file's first type
   TypeId beer_ = kInvalidId;
   double precomputeSeconds_ = 0.0;
+
+  /// The space of `scenePath` with the extra `poses`, its labels, validator and timing; progress
+  /// as options say.
+  void build(const std::string& scenePath,
+             const std::vector<std::pair<TypeId, Eigen::Isometry3d>>& poses,
+             const EnvironmentOptions& options);
 };
 
 }  // namespace rearrange::bench
