@@ -10,12 +10,15 @@
 // --tip with home and fixed values from --q. Each pair carries its reason: with --compute-acm N
 // the pairs are sampled and the reasons are "Adjacent", "Never" or "Always"; else a planning
 // file's pairs keep the reason their file gives, "Adjacent" for links joined by a joint, "User"
-// otherwise (a URDF alone then gets the adjacent pairs only).
+// otherwise (a URDF alone then gets the adjacent pairs only). `--check` (a scene or planning file)
+// lists what the user still has to fix, each with the line to add, and exits 1 if anything.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -25,8 +28,10 @@
 #include "rearrange/collision/collision_checker.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/robot/inverse_kinematics.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 #include "rearrange/robot/srdf.hpp"
+#include "rearrange/world/grasp_set.hpp"
 #include "rearrange/world/json_text.hpp"
 #include "rearrange/world/scene.hpp"
 
@@ -42,6 +47,7 @@ struct RobotOptions {
   int acmSamples = 0;
   std::uint64_t seed = 1;
   std::string writeSrdf;
+  bool check = false;
 };
 
 bool isPlanningFile(const std::string& path) {
@@ -210,6 +216,109 @@ int writeSrdf(const RobotOptions& options, robot::RobotSetup setup,
   return 0;
 }
 
+/// --check: what the user still has to supply or fix, each with the line that does it. Counts
+/// problems (a moving link without collision geometry, a home in collision, an object type no
+/// grasp reaches, a pair that collides in every sample) and suggestions (pairs that never
+/// collide, which only save time).
+int runCheck(const RobotOptions& options, const robot::RobotSetup& setup) {
+  const robot::RobotModel& model = *setup.model;
+  const robot::PlanningGroup& group = *setup.group;
+  const bool srdf = robot::isSrdfPath(setup.source);
+  int problems = 0, suggestions = 0;
+  auto report = [](const std::string& finding, const std::string& fix) {
+    std::cout << "check: " << printable(finding) << "\n  " << printable(fix) << "\n";
+  };
+  auto pairLine = [&](const std::string& a, const std::string& b, const std::string& reason) {
+    return srdf ? "add to the SRDF: <disable_collisions link1=\"" + a + "\" link2=\"" + b +
+                      "\" reason=\"" + reason + "\"/>"
+                : "add to \"allowed_collisions\": [\"" + a + "\", \"" + b + "\"]";
+  };
+
+  for (const robot::Link& link : model.links()) {
+    if (!link.collision.empty() || link.parentJoint < 0 || !model.joint(link.parentJoint).movable())
+      continue;
+    ++problems;
+    report("link '" + link.name + "' moves with joint '" + model.joint(link.parentJoint).name +
+               "' and has no collision geometry: nothing it touches is seen",
+           "add to the URDF's <link name=\"" + link.name +
+               "\">: <collision><geometry><box size=\"SX SY SZ\"/></geometry></collision>");
+  }
+
+  std::vector<geometry::PlacedShape> obstacles;
+  std::optional<world::Scene> scene;
+  if (isSceneFile(options.file)) {
+    scene = world::Scene::load(options.file);
+    for (const world::StaticObstacle& o : scene->obstacles)
+      obstacles.push_back({o.shape, o.X_WS, o.name});
+  }
+  const collision::CollisionChecker checker(setup.group, obstacles,
+                                            collision::AllowedCollisions(setup.allowedCollisions));
+  if (!checker.isValid(setup.home)) {
+    ++problems;
+    const auto pairs = checker.selfCollisions(setup.home);
+    for (const auto& [a, b] : pairs)
+      report("at home, links '" + a + "' and '" + b + "' collide",
+             pairLine(a, b, "User") + " if they cannot touch on the robot; else choose another "
+                                      "home");
+    if (pairs.empty())
+      report("at home, the robot collides with a static obstacle of the scene",
+             "choose another home (the scene's robot \"home\": a state name or joint values)");
+  }
+
+  if (scene) {
+    Rng rng(options.seed);
+    robot::IkOptions ik;
+    ik.maxAttempts = 20;
+    for (const world::ObjectType& type : scene->types) {
+      const world::GraspSet grasps(type);
+      bool reached = false;
+      for (const world::SupportRegion& region : scene->regions) {
+        const Eigen::Isometry3d X_WO =
+            world::makePlacement(region.center.x(), region.center.y(), region.z, region.yaw);
+        for (const world::Grasp& g : grasps.grasps())
+          reached = reached || !robot::solveIk(group, X_WO * g.X_OG, rng, ik).empty();
+      }
+      if (reached) continue;
+      ++problems;
+      report("no grasp of object type '" + type.name + "' reaches the centre of any support "
+                 "region: the TCP may be misplaced or turned, or the regions out of reach",
+             "set the scene's robot \"tcp\": {\"link\": \"" +
+                 model.link(model.link(group.tipLink()).parentJoint >= 0
+                                ? model.joint(model.link(group.tipLink()).parentJoint).parentLink
+                                : group.tipLink())
+                     .name +
+                 "\", \"xyz\": [X, Y, Z], \"rpy\": [R, P, Y]} with +z the approach axis and "
+                 "the fingers closing along y, or move the regions");
+    }
+  }
+
+  Rng rng(options.seed);
+  std::map<collision::AllowedCollisions::Pair, std::string> reasons;
+  const int samples = options.acmSamples > 0 ? options.acmSamples : 10000;
+  const collision::AllowedCollisions sampled =
+      collision::computeAllowedCollisions(setup.group, samples, rng, &reasons);
+  for (const auto& [a, b] : sampled.pairs()) {
+    if (checker.allowedCollisions().allowed(a, b)) continue;
+    const std::string& reason = reasons[{a, b}];
+    if (reason == "Always") {
+      ++problems;
+      report("links '" + a + "' and '" + b + "' collide in every one of " +
+                 std::to_string(samples) + " sampled configurations: no motion is valid",
+             pairLine(a, b, reason));
+    } else {
+      ++suggestions;
+      report("links '" + a + "' and '" + b + "' collide in none of " + std::to_string(samples) +
+                 " sampled configurations (optional: checks saved)",
+             pairLine(a, b, reason));
+    }
+  }
+  std::cout << world::jsonText(nlohmann::json{{"check", options.file},
+                                              {"problems", problems},
+                                              {"suggestions", suggestions}})
+            << "\n";
+  return problems > 0 ? 1 : 0;
+}
+
 int runRobot(const RobotOptions& options) {
   const bool planning = isPlanningFile(options.file);
   if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
@@ -227,6 +336,12 @@ int runRobot(const RobotOptions& options) {
   std::vector<std::string> inputs = robotInputFiles(*model);
   inputs.push_back(options.file);
   checkOutputIsNoInput("--write-srdf", options.writeSrdf, inputs);
+  if (options.check) {
+    if (!planning)
+      throw Error(ErrorKind::InvalidArgument, "--check",
+                  "needs a scene or a planning description (.json or .srdf), not a URDF");
+    return runCheck(options, setup);
+  }
   if (!options.writeSrdf.empty()) return writeSrdf(options, setup, model, planning);
   if (options.acmSamples > 0) {
     if (!planning)
@@ -303,6 +418,10 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
       "print the allowed-collision pairs sampled from this many configurations (planning file)", 0,
       100000000);
   addInteger(*sub, "--seed", options->seed, "seed of --compute-acm");
+  sub->add_flag("--check", options->check,
+                "list what is still to supply or fix (links without geometry, a home in "
+                "collision, a TCP no grasp reaches, allowed collisions missing: sampled from "
+                "--compute-acm N, default 10000), each with the line to add; exit 1 if any");
   sub->add_option("--write-srdf", options->writeSrdf,
                   "write the robot as an SRDF: group, home, fixed joints, allowed pairs with their "
                   "reason (with --compute-acm N: sampled)");

@@ -394,7 +394,9 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
       r.fail(s.line, "<group_state name=\"" + s.name + "\">",
              "names group '" + s.group + "', which the file does not define");
   const SrdfContents::State* home = stateOf(planning->name, homeName);
-  if (!home)
+  // Home joint values given by the caller (a scene's robot "home": [...]) need no state.
+  const bool homeGiven = robot.home && robot.home->size() == static_cast<Eigen::Index>(d.joints.size());
+  if (!home && !homeGiven)
     throw Error(ErrorKind::Schema, d.source,
                 "no home: group '" + planning->name + "' has no <group_state name=\"" + homeName +
                     "\"> (its states: " + statesOf(planning->name) + ")");
@@ -441,7 +443,12 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
   for (const SrdfContents::Group& g : c.groups)
     if (&g != planning && !robot.states.count(g.name))
       if (const SrdfContents::State* s = stateOf(g.name, homeName)) hold(*s, false);
-  hold(*home, true);
+  if (home) {
+    hold(*home, true);
+  } else {
+    for (std::size_t i = 0; i < d.joints.size(); ++i)
+      d.home[d.joints[i]] = (*robot.home)[static_cast<Eigen::Index>(i)];
+  }
   for (const auto& [group, name] : robot.states) hold(*stateOf(group, name), true);
 }
 

@@ -114,6 +114,57 @@ TEST(OwnRobot, SolveValidateViewAndExport) {
   EXPECT_EQ(trajectory.at("acceleration_limits").at(2).get<double>(), 5.0);
 }
 
+TEST(OwnRobot, CheckListsWhatIsLeftToFixWithTheLineToAdd) {
+  const testing::ArmTestDir dir;
+  const std::string data = REARRANGE_DATA_DIR;
+  const std::string robots = data + "/robots/rearrange_arm6/";
+  const CliRun clean = runCli("robot " + arm6Files(dir).scene + " --check");
+  ASSERT_EQ(clean.exitCode, 0) << clean.out << clean.err;
+  EXPECT_EQ(lastJsonLine(clean.out).at("problems"), 0);
+  EXPECT_EQ(lastJsonLine(clean.out).at("suggestions"), 0);
+
+  // Copies of the URDF and SRDF beside the scene, edited; the meshes stay in the package.
+  auto copy = [&](const std::string& from, const std::string& to, const std::regex& cut) {
+    writeFileAtomically(dir.file(to), std::regex_replace(readTextFile(robots + from), cut, ""));
+    return dir.file(to);
+  };
+  const std::string bareSrdf =
+      copy("config/rearrange_arm6.srdf", "bare.srdf", std::regex("  <disable_collisions[^\n]*\n"));
+  const std::string bareUrdf =
+      copy("urdf/rearrange_arm6.urdf", "bare.urdf",
+           std::regex("<collision><geometry><mesh filename=\"[^\"]*upper_arm.obj\"/></geometry>"
+                      "</collision>"));
+  struct Row {
+    const char* what;
+    int exitCode;  // 1 for a problem, 0 for suggestions only
+    std::function<std::string(std::string)> edit;
+    std::vector<std::string> output;
+  };
+  const std::vector<Row> rows = {
+      {"no allowed pairs", 0,
+       [&](std::string t) { return std::regex_replace(t, std::regex("\"[^\"]*rearrange_arm6.srdf\""), "\"" + bareSrdf + "\""); },
+       {"check: links 'finger_left' and 'finger_right' collide in none of 10000 sampled",
+        "add to the SRDF: <disable_collisions link1=\"finger_left\" link2=\"finger_right\" "
+        "reason=\"Never\"/>"}},
+      {"a link without geometry", 1,
+       [&](std::string t) { return std::regex_replace(t, std::regex("\"[^\"]*rearrange_arm6.urdf\""), "\"" + bareUrdf + "\""); },
+       {"link 'upper_arm_link' moves with joint 'joint_2' and has no collision geometry",
+        "add to the URDF's <link name=\"upper_arm_link\">: <collision>"}},
+      {"a TCP out of reach", 1,
+       [](std::string t) { return std::regex_replace(t, std::regex("\\[0, 0, 0.125\\]"), "[0, 0, 1.5]"); },
+       {"no grasp of object type 'can' reaches", "set the scene's robot \"tcp\": {\"link\": \"flange\""}},
+      {"home in the table", 1,
+       [](std::string t) { return std::regex_replace(t, std::regex("\"home\": \"ready\""), "\"home\": [0, 1.9, 0, 0, 0, 0]"); },
+       {"at home, the robot collides with a static obstacle of the scene"}},
+  };
+  for (const Row& row : rows) {
+    const CliRun r = runCli("robot " + arm6Files(dir, row.edit).scene + " --check");
+    EXPECT_EQ(r.exitCode, row.exitCode) << row.what << ": " << r.out << r.err;
+    for (const std::string& part : row.output)
+      EXPECT_TRUE(contains(r.out, part)) << row.what << ": " << r.out << r.err;
+  }
+}
+
 TEST(OwnRobot, BadRobotChoicesAreRefusedNamingTheSceneAndTheProblem) {
   const testing::ArmTestDir dir;
   struct Row {

@@ -33,6 +33,7 @@
 ///   tip.
 /// - **Home** is the planning group's group_state named as the caller says (a scene's robot
 ///   "home": "ready"), "home" by default. Its values for joints outside the group are held too.
+///   Home joint values given instead (a scene's robot "home": [...]) need no state.
 /// - **Other joints** are held at the values of the states the caller chooses for other groups
 ///   (a scene's robot "states": {"hand": "open"}), else of each other group's state of the
 ///   home's name if it has one, else at 0; a state's values for planning joints are not used.
