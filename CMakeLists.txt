@@ -134,6 +134,9 @@ rearrange_layer(world LAYERS geometry PUBLIC nlohmann_json::nlohmann_json)
 # reads MoveIt's joint_limits.yaml.
 rearrange_layer(robot LAYERS world PRIVATE urdfdom::urdfdom_model rearrange_deps::tinyxml yaml-cpp)
 rearrange_layer(collision LAYERS robot PRIVATE fcl)
+# The sphere broad phase's square roots become vector instructions only without errno.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/collision/sphere_broad_phase.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 rearrange_layer(roadmap LAYERS core)
 rearrange_layer(mcr LAYERS roadmap)
 rearrange_layer(space LAYERS mcr)

@@ -5,6 +5,7 @@
 
 #include "aabb_tree.hpp"
 #include "placement_set_impl.hpp"
+#include "sphere_broad_phase.hpp"
 #include "rearrange/core/error.hpp"
 
 namespace rearrange::collision {
@@ -46,6 +47,10 @@ struct CollisionChecker::Impl {
   /// joint's frame at angle 0: what hold() needs for the held object's turn about its axis.
   int wristJoint = -1;
   Eigen::Isometry3d X_JT = Eigen::Isometry3d::Identity();
+  /// The covering spheres of each moving shape, and the broad phase built on them.
+  std::vector<std::vector<Sphere>> movingSpheres;
+  SphereBroadPhase spheres;
+  Contacts everything;  ///< every self pair, every moving shape against the obstacles
   /// Tells the checkers apart in the per-thread placed state (a freed Impl's address may be
   /// reused, its id is not).
   std::uint64_t id = nextId();
@@ -310,6 +315,24 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> g
         return std::make_pair(impl->shapes[x.first].link, impl->shapes[x.second].link) <
                std::make_pair(impl->shapes[y.first].link, impl->shapes[y.second].link);
       });
+
+  std::vector<SphereBroadPhase::MovingShape> moving;
+  std::vector<std::pair<PreparedShape, Eigen::Isometry3d>> fixed, obstaclePlacements;
+  for (int i = 0; i < static_cast<int>(impl->shapes.size()); ++i) {
+    const RobotShape& s = impl->shapes[static_cast<std::size_t>(i)];
+    if (i >= impl->movingCount) {
+      fixed.emplace_back(s.shape, s.X_WS);
+      continue;
+    }
+    impl->movingSpheres.push_back(coveringSpheres(s.shape.shape()));
+    moving.push_back({s.slot, s.X_LS, impl->movingSpheres.back()});
+    impl->everything.obstacleShapes.push_back(i);
+  }
+  for (std::size_t o = 0; o < impl->obstacles.size(); ++o)
+    obstaclePlacements.emplace_back(impl->obstacleShapes[o], impl->obstacles[o].X_FS);
+  impl->spheres = SphereBroadPhase(g, moving, fixed, obstaclePlacements);
+  for (std::size_t p = 0; p < impl->selfPairs.size(); ++p)
+    impl->everything.selfPairs.push_back(static_cast<int>(p));
   impl_ = std::move(impl);
 }
 
@@ -570,6 +593,41 @@ bool CollisionChecker::isValidAmong(const GroupConfiguration& q, const Contacts&
   for (const int i : contacts.obstacleShapes)
     if (hitsObstacle(impl, impl.shapes[i].shape, s.shapePoses[i], s.shapeAabbs[i])) return false;
   return true;
+}
+
+const CollisionChecker::Contacts& CollisionChecker::allContacts() const {
+  return impl_->everything;
+}
+
+void CollisionChecker::sphereMayCollide(const GroupConfiguration* qs, std::size_t count,
+                                        const Contacts& contacts, char* mayCollide) const {
+  thread_local std::vector<const double*> values;
+  values.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    checkSize(*impl_, qs[i]);
+    values[i] = qs[i].data();
+  }
+  impl_->spheres.mayCollide(values.data(), count, impl_->selfPairs, contacts.selfPairs,
+                            contacts.obstacleShapes, mayCollide);
+}
+
+void CollisionChecker::areValid(const GroupConfiguration* qs, std::size_t count,
+                                char* valid) const {
+  sphereMayCollide(qs, count, impl_->everything, valid);
+  for (std::size_t i = 0; i < count; ++i)
+    valid[i] = impl_->group->withinLimits(qs[i]) &&
+               (!valid[i] || isValidAmong(qs[i], impl_->everything));
+}
+
+const std::vector<std::vector<Sphere>>& CollisionChecker::movingShapeSpheres() const {
+  return impl_->movingSpheres;
+}
+
+std::vector<geometry::Shape> CollisionChecker::movingShapes() const {
+  std::vector<geometry::Shape> out;
+  for (int i = 0; i < impl_->movingCount; ++i)
+    out.push_back(impl_->shapes[static_cast<std::size_t>(i)].shape.shape());
+  return out;
 }
 
 void CollisionChecker::armAabbs(const GroupConfiguration& q, std::vector<geometry::Aabb>& aabbs,

@@ -24,6 +24,7 @@
 #include "rearrange/collision/allowed_collisions.hpp"
 #include "rearrange/collision/placement_set.hpp"
 #include "rearrange/collision/prepared_shape.hpp"
+#include "rearrange/collision/sphere_model.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/robot/planning_group.hpp"
 
@@ -145,6 +146,26 @@ class CollisionChecker {
   /// isValid() at q (without the held object and the joint limits, which a motion between valid
   /// ends keeps) testing only `contacts`, from possibleContacts() over regions that hold q.
   bool isValidAmong(const GroupConfiguration& q, const Contacts& contacts) const;
+
+  /// Every self pair and every moving shape against the obstacles: what isValid() tests (besides
+  /// the limits and a held object), as isValidAmong() and sphereMayCollide() take it.
+  const Contacts& allContacts() const;
+  /// The broad phase of isValidAmong() for `count` configurations at once (kSphereLanes per
+  /// batch), on the conservative sphere model of the moving shapes (collision/sphere_model.hpp)
+  /// against the static robot shapes and the obstacles as primitives: mayCollide[i] = 0 when at
+  /// qs[i] the spheres of no pair and no shape of `contacts` meet, so that isValidAmong(qs[i],
+  /// contacts) holds; 1 when some meet and the exact test must decide.
+  void sphereMayCollide(const GroupConfiguration* qs, std::size_t count, const Contacts& contacts,
+                        char* mayCollide) const;
+  /// isValid() (without a held object) for `count` configurations: the limits, the sphere broad
+  /// phase, and the exact test only where spheres meet. The same answers, faster where most states
+  /// are clear.
+  void areValid(const GroupConfiguration* qs, std::size_t count, char* valid) const;
+  /// The covering spheres of the moving shapes, in their shape frames, one list per moving shape
+  /// (the shapes whose world AABBs movingShapeAabbs() gives, in that order).
+  const std::vector<std::vector<Sphere>>& movingShapeSpheres() const;
+  /// The moving shapes themselves, in the same order.
+  std::vector<geometry::Shape> movingShapes() const;
 
   /// World AABBs at q of each link of armAabbLinks() (the union of its shapes), followed by the
   /// held object's if `held`. `aabbs` is resized.
