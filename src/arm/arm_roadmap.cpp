@@ -399,8 +399,14 @@ std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& armWorld,
       }
     }
     valid.assign(batch.size(), 0);
-    parallelFor(batch.size(), options.threads,
-                [&](std::size_t i) { valid[i] = armWorld.planningChecker().isValid(batch[i]); });
+    // In runs of the sphere broad phase's lanes (CollisionChecker::areValid()).
+    constexpr auto lanes = static_cast<std::size_t>(collision::kSphereLanes);
+    parallelFor((batch.size() + lanes - 1) / lanes, options.threads, [&](std::size_t run) {
+      const std::size_t first = run * lanes;
+      armWorld.planningChecker().areValid(batch.data() + first,
+                                          std::min(lanes, batch.size() - first),
+                                          valid.data() + first);
+    });
     for (std::size_t i = 0; i < batch.size() && samples.size() < wanted; ++i) {
       ++attempts;
       if (valid[i]) samples.push_back(batch[i]);

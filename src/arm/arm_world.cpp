@@ -237,8 +237,11 @@ bool ArmWorld::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb)
   const int n = states.steps();
   thread_local std::vector<geometry::Aabb> from, to, regions;
   thread_local collision::CollisionChecker::Contacts contacts;
+  thread_local std::vector<Eigen::VectorXd> batch(kIntervalSteps);
+  thread_local std::vector<char> mayCollide(kIntervalSteps);
   // Interval m holds the states (k0, k1]; its ends bound its regions, and only what they show
-  // may touch is tested there. The limits hold between two valid ends.
+  // may touch is tested there: its states together through the sphere broad phase, the exact
+  // test only where spheres meet. The limits hold between two valid ends.
   const int intervals = (n + kIntervalSteps - 1) / kIntervalSteps;
   return inBisectionOrder(intervals - 1, [&](int m) {
     const int k0 = m * kIntervalSteps, k1 = std::min(k0 + kIntervalSteps, n);
@@ -249,8 +252,11 @@ bool ArmWorld::motionValid(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb)
       regions[i] = intervalRegion(from[i], to[i], k1 - k0, states.stepReach());
     checker.possibleContacts(regions, contacts);
     if (contacts.empty()) return true;
-    for (int k = k0 + 1; k <= k1; ++k)
-      if (!checker.isValidAmong(states.at(k), contacts)) return false;
+    const auto count = static_cast<std::size_t>(k1 - k0);
+    for (std::size_t i = 0; i < count; ++i) batch[i] = states.at(k0 + 1 + static_cast<int>(i));
+    checker.sphereMayCollide(batch.data(), count, contacts, mayCollide.data());
+    for (std::size_t i = 0; i < count; ++i)
+      if (mayCollide[i] && !checker.isValidAmong(batch[i], contacts)) return false;
     return true;
   });
 }

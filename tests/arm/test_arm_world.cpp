@@ -1,6 +1,6 @@
-// Tests of ArmWorld's motion checks (arm/arm_world.hpp): the interval culling of
-// motionValid() and heldMotionsClear() gives exactly the answers of testing every checked state
-// against everything.
+// Tests of ArmWorld's motion checks (arm/arm_world.hpp): the interval culling and the sphere broad
+// phase of motionValid(), and the culling of heldMotionsClear(), give exactly the answers of
+// testing every checked state against everything.
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,13 @@ namespace {
 const ArmWorld& tabletop() {
   static const std::shared_ptr<const ArmWorld> world =
       ArmWorld::load(std::string(REARRANGE_DATA_DIR) + "/scenes/tabletop.json");
+  return *world;
+}
+
+/// The confined shelf: boards close around the arm, where spheres meet most often.
+const ArmWorld& confinedShelf() {
+  static const std::shared_ptr<const ArmWorld> world =
+      ArmWorld::load(std::string(REARRANGE_DATA_DIR) + "/scenes/shelf-confined.json");
   return *world;
 }
 
@@ -40,19 +47,20 @@ Eigen::VectorXd stateAt(const Motion& m, int k, int n) {
 }
 
 TEST(ArmWorld, MotionValidEqualsEveryStateCheckedAgainstEverything) {
-  const ArmWorld& world = tabletop();
-  int valid = 0, invalid = 0;
-  for (const Motion& m : motions(world, 400, 21)) {
-    const int n = world.motionSteps(m.a, m.b);
-    bool expected = true;
-    for (int k = 0; k <= n && expected; ++k)
-      expected = world.planningChecker().isValid(stateAt(m, k, n));
-    ASSERT_EQ(world.motionValid(m.a, m.b), expected);
-    (expected ? valid : invalid) += 1;
+  for (const ArmWorld* world : {&tabletop(), &confinedShelf()}) {
+    int valid = 0, invalid = 0;
+    for (const Motion& m : motions(*world, 400, 21)) {
+      const int n = world->motionSteps(m.a, m.b);
+      bool expected = true;
+      for (int k = 0; k <= n && expected; ++k)
+        expected = world->planningChecker().isValid(stateAt(m, k, n));
+      ASSERT_EQ(world->motionValid(m.a, m.b), expected) << world->scene().source;
+      (expected ? valid : invalid) += 1;
+    }
+    // Both answers are common, so the culled intervals and the tested ones are both exercised.
+    EXPECT_GT(valid, 40) << world->scene().source;
+    EXPECT_GT(invalid, 40) << world->scene().source;
   }
-  // Both answers are common, so the culled intervals and the tested ones are both exercised.
-  EXPECT_GT(valid, 40);
-  EXPECT_GT(invalid, 40);
 }
 
 TEST(ArmWorld, HeldMotionsClearEqualsEveryStateCheckedAgainstEveryShape) {
