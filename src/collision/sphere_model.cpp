@@ -11,13 +11,13 @@ namespace {
 using geometry::Shape;
 using geometry::ShapeKind;
 
-double axisSpacing(double radius);
+double axisSpacing(double radius, double excess);
 
 /// Spheres on the capsule's segment (along z, centred), close enough (axisSpacing()) that each
 /// reaches at most kCapsuleSphereExcess beyond the capsule.
 std::vector<Sphere> capsuleSpheres(double radius, double length) {
   if (length <= 0.0) return {Sphere{Eigen::Vector3d::Zero(), radius}};
-  const int gaps = std::max(1, static_cast<int>(std::ceil(length / axisSpacing(radius))));
+  const int gaps = std::max(1, static_cast<int>(std::ceil(length / axisSpacing(radius, kCapsuleSphereExcess))));
   const double gap = length / gaps;
   const double reach = std::sqrt(radius * radius + 0.25 * gap * gap);
   std::vector<Sphere> out;
@@ -59,19 +59,19 @@ std::vector<Sphere> boxSpheres(const Eigen::Vector3d& extents) {
 }
 
 /// The spacing of spheres on an axis whose surface at `radius` from it they should reach beyond by
-/// at most kCapsuleSphereExcess: between two centres t apart that surface is sqrt(r^2 + (t/2)^2)
-/// from the nearer one.
-double axisSpacing(double radius) {
-  const double outer = radius + kCapsuleSphereExcess;
+/// at most `excess`: between two centres t apart that surface is sqrt(r^2 + (t/2)^2) from the
+/// nearer one.
+double axisSpacing(double radius, double excess) {
+  const double outer = radius + excess;
   return 2.0 * std::sqrt(outer * outer - radius * radius);
 }
 
 /// One sphere per slab of the cylinder (axis z, centred), on the axis, through the slab's rims:
-/// the slabs as thin as axisSpacing() asks, so the side is fitted within kCapsuleSphereExcess;
+/// the slabs as thin as axisSpacing() asks, so the side is fitted within kCylinderSphereExcess;
 /// the end spheres bulge beyond the flat ends (by up to about the radius for a flat cylinder),
 /// the price of a handful of spheres instead of a cell grid's hundred for a fat link.
 std::vector<Sphere> cylinderSpheres(double radius, double length) {
-  const int slabs = std::max(1, static_cast<int>(std::ceil(length / axisSpacing(radius))));
+  const int slabs = std::max(1, static_cast<int>(std::ceil(length / axisSpacing(radius, kCylinderSphereExcess))));
   const double slab = length / slabs;
   const double reach = std::hypot(radius, 0.5 * slab);
   std::vector<Sphere> out;

@@ -72,7 +72,7 @@ TEST(SphereModel, CoversEveryShapeWithABoundedOvershoot) {
     // radius, and its centre lies in the shape or within that of it; a cylinder's end spheres
     // bulge beyond its flat ends by less than its radius and the side's excess.
     const double bound = shape.kind == geometry::ShapeKind::Cylinder
-                             ? shape.radius + kCapsuleSphereExcess
+                             ? shape.radius + kCylinderSphereExcess
                              : std::sqrt(3.0) * kSphereCell;
     EXPECT_LE(overshoot, bound) << "kind " << static_cast<int>(shape.kind);
   }

@@ -30,12 +30,16 @@ struct Sphere {
 /// tighter and cost more spheres.
 inline constexpr double kSphereCell = 0.04;
 /// Capsules and cylinders are covered by spheres on their axis spaced so that none reaches more
-/// than this beyond the side (m).
-inline constexpr double kCapsuleSphereExcess = 0.01;
+/// than this beyond a capsule (m): the SDA10F's links, two of which come that close to each other
+/// in a fifth of its free states at 1 cm.
+inline constexpr double kCapsuleSphereExcess = 0.005;
+/// ... and beyond a cylinder's side (m). A cylinder's end spheres bulge beyond its flat ends by
+/// their radius less half a slab, so thinner slabs would cost more there than they gain.
+inline constexpr double kCylinderSphereExcess = 0.01;
 
 /// Spheres, in the shape frame, whose union holds `shape` (for a mesh, its triangles). A sphere
 /// is its own model; a capsule gets spheres along its segment, a cylinder one per slab on its
-/// axis (kCapsuleSphereExcess; they bulge beyond its flat ends, by up to about its radius); a box
+/// axis (kCylinderSphereExcess; they bulge beyond its flat ends, by up to about its radius); a box
 /// or mesh one sphere per cell of its local box (kSphereCell) that it reaches.
 /// @throws Error(InvalidArgument, "shape", ...) for a bad shape (geometry::checkShape()).
 std::vector<Sphere> coveringSpheres(const geometry::Shape& shape);
