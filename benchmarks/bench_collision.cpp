@@ -1,6 +1,7 @@
 // Collision kernels of the SDA10F left arm against a shelf-like scene: full state-validity checks
-// (limits, self-collision, static obstacles), the same holding an object, and the batch query of
-// which object placements (a pose grid in the shelf bin and on the table) collide with the arm.
+// (limits, self-collision, static obstacles), exact and through the batched sphere broad phase,
+// the same holding an object, the batch query of which object placements (a pose grid in the
+// shelf bin and on the table) collide with the arm, and the sphere model's fit.
 
 #include <benchmark/benchmark.h>
 
@@ -85,6 +86,82 @@ void BM_StateValidity(benchmark::State& state) {
   state.counters["valid"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_StateValidity);
+
+/// The valid half of configurations(): the states a roadmap edge mostly checks.
+std::vector<robot::GroupConfiguration> freeConfigurations(std::uint64_t seed) {
+  const auto qs = configurations(seed);
+  return {qs.begin() + 512, qs.end()};
+}
+
+void BM_StateValidityFree(benchmark::State& state) {
+  const auto qs = freeConfigurations(1);
+  std::size_t i = 0, valid = 0;
+  for (auto _ : state) valid += checker().isValid(qs[i++ % qs.size()]);
+  state.SetItemsProcessed(state.iterations());
+  state.counters["valid"] = static_cast<double>(valid) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_StateValidityFree);
+
+/// areValid() over batches of kSphereLanes states: the sphere broad phase, the exact test where
+/// spheres meet. Items are states, so the rate compares with BM_StateValidity's.
+void batchedValidity(benchmark::State& state, const std::vector<robot::GroupConfiguration>& qs) {
+  constexpr std::size_t lanes = collision::kSphereLanes;
+  char valid[lanes];
+  std::size_t first = 0, total = 0;
+  for (auto _ : state) {
+    checker().areValid(qs.data() + first, lanes, valid);
+    for (char v : valid) total += v;
+    first = (first + lanes) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(lanes));
+  state.counters["valid"] =
+      static_cast<double>(total) / static_cast<double>(state.iterations() * lanes);
+}
+void BM_StateValidityBatched(benchmark::State& state) { batchedValidity(state, configurations(1)); }
+BENCHMARK(BM_StateValidityBatched);
+void BM_StateValidityBatchedFree(benchmark::State& state) {
+  batchedValidity(state, freeConfigurations(1));
+}
+BENCHMARK(BM_StateValidityBatchedFree);
+
+/// The sphere broad phase alone, on the valid states: the share it clears is final.
+void BM_SphereBroadPhaseFree(benchmark::State& state) {
+  const auto qs = freeConfigurations(1);
+  constexpr std::size_t lanes = collision::kSphereLanes;
+  char mayCollide[lanes];
+  std::size_t first = 0, cleared = 0;
+  for (auto _ : state) {
+    checker().sphereMayCollide(qs.data() + first, lanes, checker().allContacts(), mayCollide);
+    for (char m : mayCollide) cleared += !m;
+    first = (first + lanes) % qs.size();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(lanes));
+  state.counters["cleared"] =
+      static_cast<double>(cleared) / static_cast<double>(state.iterations() * lanes);
+}
+BENCHMARK(BM_SphereBroadPhaseFree);
+
+/// Fitting the sphere model of every moving link shape (what a checker does once at load), with
+/// the fit's sphere count and worst overshoot (mm) over the shapes and over a can held upright.
+void BM_SphereFit(benchmark::State& state) {
+  const std::vector<geometry::Shape> shapes = checker().movingShapes();
+  std::size_t spheres = 0;
+  for (auto _ : state) {
+    spheres = 0;
+    for (const geometry::Shape& shape : shapes) spheres += collision::coveringSpheres(shape).size();
+  }
+  double overshoot = 0.0;
+  for (const geometry::Shape& shape : shapes)
+    overshoot = std::max(overshoot,
+                         collision::sphereOvershoot(shape, collision::coveringSpheres(shape)));
+  state.counters["shapes"] = static_cast<double>(shapes.size());
+  state.counters["spheres"] = static_cast<double>(spheres);
+  state.counters["overshoot_mm"] = 1e3 * overshoot;
+  state.counters["can_spheres"] = static_cast<double>(collision::coveringSpheres(kCan).size());
+  state.counters["can_overshoot_mm"] =
+      1e3 * collision::sphereOvershoot(kCan, collision::coveringSpheres(kCan));
+}
+BENCHMARK(BM_SphereFit);
 
 void BM_StateValidityHolding(benchmark::State& state) {
   const auto qs = configurations(2);
