@@ -23,7 +23,16 @@ std::vector<std::string>& commandLine() {
 }
 
 std::string dataDir() {
-  if (const char* env = std::getenv("REARRANGE_DATA_DIR")) return env;
+  // Absolute and without a trailing separator: the plot script is found beside it (its parent's
+  // scripts/), and a relative or empty path would take it from the working directory. Empty is
+  // unset, as for HOME and XDG_CACHE_HOME.
+  if (const char* env = std::getenv("REARRANGE_DATA_DIR"); env && *env) {
+    std::error_code ec;
+    std::filesystem::path dir = std::filesystem::absolute(env, ec).lexically_normal();
+    if (ec) return env;
+    if (dir.filename().empty()) dir = dir.parent_path();
+    return dir.string();
+  }
   // An installed binary finds its data beside it: <prefix>/bin/rearrange,
   // <prefix>/share/rearrange/data.
   std::error_code ec;

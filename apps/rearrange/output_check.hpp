@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/robot/joint_limits.hpp"
 #include "rearrange/robot/robot_model.hpp"
 #include "rearrange/world/scene.hpp"
 
@@ -31,9 +32,13 @@ inline void checkOutputIsNoInput(const std::string& option, const std::string& o
   }
 }
 
-/// The files `scene` reads: the scene file, its URDF and planning file, and its mesh files.
+/// The files `scene` reads: the scene file, its URDF, planning file and joint_limits.yaml, and
+/// its mesh files.
 inline std::vector<std::string> sceneInputFiles(const world::Scene& scene) {
-  std::vector<std::string> files = {scene.source, scene.robot.urdf, scene.robot.planning};
+  std::vector<std::string> files = {scene.source, scene.robot.urdf, scene.robot.planning,
+                                    scene.robot.jointLimits.empty()
+                                        ? robot::jointLimitsYamlPath(scene.robot.planning)
+                                        : scene.robot.jointLimits};
   for (const world::StaticObstacle& obstacle : scene.obstacles) files.push_back(obstacle.meshFile);
   for (const world::ObjectType& type : scene.types) files.push_back(type.meshFile);
   return files;

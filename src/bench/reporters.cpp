@@ -16,6 +16,7 @@
 #include <tuple>
 #include <utility>
 
+#include "rearrange/core/csv.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
@@ -109,13 +110,6 @@ const std::vector<Column>& columns() {
     return out;
   }();
   return list;
-}
-
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
 }
 
 // OMPL log values are separated by "; ", so strings must not contain it or newlines.

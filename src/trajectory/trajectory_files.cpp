@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "rearrange/core/csv.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/validate/object_motion.hpp"
 #include "rearrange/world/json_text.hpp"
@@ -120,7 +121,7 @@ std::string toCsv(const JointTrajectory& t) {
   std::ostringstream out;
   out << "time_from_start,move,segment,held_object";
   for (const char* suffix : {"", "_velocity", "_acceleration"})
-    for (const std::string& name : t.jointNames) out << ',' << name << suffix;
+    for (const std::string& name : t.jointNames) out << ',' << csvField(name + suffix);
   out << '\n';
   std::size_t e = 0;
   std::string held;
@@ -128,7 +129,7 @@ std::string toCsv(const JointTrajectory& t) {
   for (std::size_t i = 0; i < t.points.size(); ++i) {
     const TrajectoryPoint& p = t.points[i];
     std::snprintf(number, sizeof number, "%.9f", p.time);
-    out << number << ',' << p.move << ',' << segmentName(p.segment) << ',' << held;
+    out << number << ',' << p.move << ',' << segmentName(p.segment) << ',' << csvField(held);
     for (const Eigen::VectorXd* v : {&p.positions, &p.velocities, &p.accelerations})
       for (std::size_t k = 0; k < t.jointNames.size(); ++k) {
         out << ',';

@@ -106,6 +106,10 @@ void Problem::validate() const {
   };
   if (!scene) fail(ErrorKind::InvalidArgument, "the problem has no scene");
   if (objects.empty()) fail(ErrorKind::Schema, "objects: the problem has no object");
+  if (objects.size() > kMaxObjects)
+    fail(ErrorKind::Schema, "objects: the problem has " + std::to_string(objects.size()) +
+                                " objects, more than the " + std::to_string(kMaxObjects) +
+                                " a problem may hold");
 
   std::map<std::string, std::size_t> names;
   for (std::size_t i = 0; i < objects.size(); ++i) {

@@ -234,6 +234,24 @@ TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
     EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(dir_.file(written)))) << written;
 }
 
+TEST_F(HostileInput, AnEmptyDataDirectoryIsUnsetNotTheWorkingDirectory) {
+  // Before: REARRANGE_DATA_DIR= made the plot script scripts/plot_bench.py, relative: bench ran
+  // the one in the working directory.
+  const std::string cwd = dir_.file("cwd");
+  fs::create_directories(cwd + "/scripts");
+  std::ofstream(cwd + "/scripts/plot_bench.py") << "open('PWNED', 'w').write('ran')\n";
+  const fs::path before = fs::current_path();
+  fs::current_path(cwd);
+  ::setenv("REARRANGE_DATA_DIR", "", 1);
+  const CliRun r = runCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1", "--methods",
+                           "fmrs", "--work-limit", "1000", "--out", dir_.file("b")});
+  ::unsetenv("REARRANGE_DATA_DIR");
+  fs::current_path(before);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(fs::exists(cwd + "/PWNED")) << "a script of the working directory ran";
+  EXPECT_TRUE(fs::exists(dir_.file("b") + "/runs.json"));
+}
+
 TEST_F(HostileInput, AnOutputFolderIsWrittenByOneBenchAtATime) {
   // Before: two benches (or a bench and a merge) with one --out interleaved their reports.
   const std::string busy = dir_.file("busy");

@@ -118,8 +118,12 @@ class HostileInput : public ::testing::Test {
     editScene("deep_urdf_scene.json",
               [&](nlohmann::json& s) { s["robot"]["urdf"] = d + "/deep.urdf"; });
     fs::copy_file(kData + "/meshes/bowl.obj", d + "/bowl.obj");
+    std::ofstream(d + "/joint_limits.yaml")
+        << "joint_limits:\n  arm_left_joint_1_s:\n    has_acceleration_limits: true\n"
+           "    max_acceleration: 3.0\n";
     editScene("own_files_scene.json", [&](nlohmann::json& s) {
       s["robot"]["urdf"] = d + "/sda10f.urdf";
+      s["robot"]["joint_limits"] = d + "/joint_limits.yaml";
       s["static_obstacles"][1]["shape"]["file"] = d + "/bowl.obj";
     });
   }

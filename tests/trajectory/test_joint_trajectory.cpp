@@ -13,6 +13,7 @@
 #include <string>
 
 #include "rearrange/arm/arm_world.hpp"
+#include "rearrange/core/csv.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/trajectory/joint_trajectory.hpp"
 
@@ -545,6 +546,26 @@ TEST(TrajectoryFile, CsvHasAHeaderAndOneLinePerPoint) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
   EXPECT_NE(csv.find("1.250000000,0,transit_in,,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",0.384,"), std::string::npos) << csv;  // the first point's acceleration
+}
+
+TEST(TrajectoryFile, CsvQuotesNamesFromFilesAndNeutralisesFormulas) {
+  // Before: a held object named `=1+1,"x"<LF>forged` (a problem's name) added a column and a row,
+  // and a spreadsheet ran it as a formula; a joint name (the URDF's) likewise in the header.
+  JointTrajectory t = twoPoints();
+  t.jointNames[0] = "j,\"0\"";
+  ASSERT_FALSE(t.events.empty());
+  t.events[0].kind = EventKind::Attach;
+  t.events[0].objectName = "=1+1,\"x\"\nforged";
+  t.points.push_back(t.points.back());  // a point after the attach: it names what is held
+  t.points.back().time = 2.5;
+  const std::string csv = toCsv(t);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4 + 1) << csv;  // the name's own LF, quoted
+  EXPECT_NE(csv.find(",\"j,\"\"0\"\"\","), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",\"'=1+1,\"\"x\"\"\nforged\","), std::string::npos) << csv;
+  EXPECT_EQ(csvField("-0.25"), "-0.25");  // a number is no formula
+  EXPECT_EQ(csvField("@SUM(A1)"), "\"'@SUM(A1)\"");
+  EXPECT_EQ(csvField("a\rb"), "\"a\rb\"");
+  EXPECT_EQ(csvField("plain"), "plain");
 }
 
 TEST(MakeTrajectory, RefusesAScaleOutsideZeroToOne) {

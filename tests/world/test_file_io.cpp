@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -265,4 +267,29 @@ TEST(RemoveStaleTemporaries, RemovesOnlyOldTemporaryFiles) {
   EXPECT_FALSE(std::filesystem::exists(old));
   EXPECT_TRUE(std::filesystem::exists(fresh));
   EXPECT_TRUE(std::filesystem::exists(other));
+}
+
+TEST(WriteFileAtomically, AStopSignalDuringTheWriteLeavesNoTemporary) {
+  // Before: SIGTERM while `export` or `view` wrote left a partial ".<name>.tmp-<pid>-<n>" beside
+  // the output, which nothing removes. The writer holds the stop signals until it has renamed
+  // (or removed) its temporary file; the process then ends as the signal says.
+  TempDir dir;
+  const std::string path = dir.file("out.json");
+  const std::string contents(4 << 20, 'x');
+  for (const int delayMicroseconds : {2000, 5000, 11000, 23000}) {
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      for (;;) writeFileAtomically(path, contents);
+    }
+    ::usleep(delayMicroseconds);
+    ::kill(child, SIGTERM);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+      EXPECT_EQ(entry.path().filename(), "out.json") << "left behind after " << delayMicroseconds
+                                                     << " us";
+  }
+  EXPECT_EQ(readTextFile(path).size(), contents.size());
 }

@@ -337,3 +337,18 @@ TEST(ProblemErrors, UnreachablePoseIsUnreachableNamingTheObject) {
   EXPECT_TRUE(contains(e.reason(), "objects[1].goal")) << e.reason();
   EXPECT_TRUE(contains(e.reason(), "'b'")) << e.reason();
 }
+
+TEST(Problem, MoreObjectsThanTheBoundAreRefusedBeforeTheirChecks) {
+  // Before: 100 000 objects at one pose ran the obstacle checks of every one (over 60 s) before
+  // the overlap of the first two was found.
+  TempDir dir;
+  std::string objects = "[";
+  for (std::size_t i = 0; i <= Problem::kMaxObjects; ++i)
+    objects += (i ? ", " : "") + std::string(R"({"name": "o)") + std::to_string(i) +
+               R"(", "type": "cylinder", "start": {"x": 0.6, "y": 0.1}, "goal": {"x": 0.7, "y": 0.3}})";
+  const Error e = problemError(dir, problemText(objects + "]"));
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_NE(std::string(e.what()).find("the problem has 1001 objects, more than the 1000"),
+            std::string::npos)
+      << e.what();
+}

@@ -22,6 +22,8 @@
 
 #include <fcntl.h>
 #include <limits.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -134,6 +136,27 @@ inline int openInput(const std::string& path, std::uintmax_t& size, Links links)
 }
 
 /// The name of writeFileAtomically()'s `n`-th temporary file for the file named `name`.
+/// Blocks SIGINT, SIGTERM, SIGHUP and SIGQUIT in the calling thread while it lives; the signals
+/// that came meanwhile are delivered when it ends.
+class StopSignalsHeld {
+ public:
+  StopSignalsHeld() {
+    sigset_t stops;
+    sigemptyset(&stops);
+    for (int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&stops, signal);
+    held_ = ::pthread_sigmask(SIG_BLOCK, &stops, &before_) == 0;
+  }
+  ~StopSignalsHeld() {
+    if (held_) ::pthread_sigmask(SIG_SETMASK, &before_, nullptr);
+  }
+  StopSignalsHeld(const StopSignalsHeld&) = delete;
+  StopSignalsHeld& operator=(const StopSignalsHeld&) = delete;
+
+ private:
+  sigset_t before_{};
+  bool held_ = false;
+};
+
 inline std::string temporaryName(const std::string& name, unsigned n) {
   return "." + name + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(n);
 }
@@ -321,6 +344,10 @@ inline void writeFileAtomically(const std::string& path, const std::string& cont
                                 Links links = Links::Follow) {
   namespace fs = std::filesystem;
   checkOutputFile(path, links);
+  // A stop (Ctrl-C, SIGTERM, a hang-up) that arrives while the temporary file is written waits
+  // until it is renamed or removed, then ends the process as it would have: a signal at any
+  // other moment left a partial ".<name>.tmp-<pid>-<n>" that nothing removes.
+  const file_io_detail::StopSignalsHeld held;
   std::error_code ec;
   fs::path target(path);
   if (links == Links::Follow && fs::is_symlink(target, ec) && fs::exists(target, ec))

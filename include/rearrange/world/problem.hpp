@@ -54,6 +54,10 @@ struct Problem {
   std::shared_ptr<const Scene> scene;
   std::vector<ProblemObject> objects;
 
+  /// The most objects a problem may hold: far beyond what a planner solves (the benchmarks stop
+  /// at 32), and checked first, before the per-object checks (100 000 objects ran for minutes).
+  static constexpr std::size_t kMaxObjects = 1000;
+
   /// Loads a problem file and its scene, and validates it (see the file comment).
   /// @throws Error as listed in the file comment.
   static Problem load(const std::string& path);
