@@ -65,11 +65,12 @@ class MessageCollector : public console_bridge::OutputHandler {
   std::string messages;
 };
 
-/// Rejects a joint graph that is not a tree before urdfdom builds it: a link that is the child of
+/// Rejects names with control characters, and a joint graph that is not a tree, before urdfdom
+/// builds the model: a link that is the child of
 /// two joints, or joints that form a loop. urdfdom accepts a loop below the root (and a model
 /// walked from the root would then never end), and the shared pointers of a loop are never freed,
 /// whether or not urdfdom then fails. XML that does not parse is left to urdfdom to report.
-void checkJointTree(const std::string& xml, const std::string& source) {
+void checkNamesAndJointTree(const std::string& xml, const std::string& source) {
   TiXmlDocument document;
   document.Parse(xml.c_str());
   const TiXmlElement* robot = document.Error() ? nullptr : document.FirstChildElement("robot");
@@ -82,6 +83,22 @@ void checkJointTree(const std::string& xml, const std::string& source) {
     std::string joint;
     std::string link;
   };
+  // Names become labels in every output (trajectory files, CSV, SRDF, pages): a control
+  // character in one (CR LF forged CSV rows, ESC reached the terminal) is refused here.
+  const auto checkName = [&](const TiXmlElement* e) {
+    const char* name = e->Attribute("name");
+    if (!name) return;  // urdfdom reports it
+    for (const char* c = name; *c; ++c)
+      if (static_cast<unsigned char>(*c) < 0x20 || *c == 0x7f)
+        throw Error(ErrorKind::Robot, source,
+                    "line " + std::to_string(e->Row()) + ": the " + e->ValueStr() + " name '" +
+                        printable(name) + "' holds a control character");
+  };
+  checkName(robot);
+  for (const char* element : {"link", "joint"})
+    for (const TiXmlElement* e = robot->FirstChildElement(element); e;
+         e = e->NextSiblingElement(element))
+      checkName(e);
   std::map<std::string, Parent> parentOf;  // child link -> its parent joint and link
   for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
        joint = joint->NextSiblingElement("joint")) {
@@ -148,6 +165,24 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
+
+/// toIsometry() of an origin whose position lies within kMaxShapeLength of its frame, as every
+/// length of a scene does: urdfdom takes any double, and an origin at 1e308 m reached the
+/// forward kinematics. `what` names the origin ("joint 'j1'", "link 'a' collision").
+Eigen::Isometry3d boundedOrigin(const urdf::Pose& pose, const std::string& what,
+                                const std::string& source) {
+  for (double c : {pose.position.x, pose.position.y, pose.position.z})
+    if (!(std::abs(c) <= geometry::kMaxShapeLength))
+      throw Error(ErrorKind::Robot, source,
+                  what + " has its origin at " + world::formatNumber(c) + " m, beyond the " +
+                      world::formatNumber(geometry::kMaxShapeLength) + " m a robot may span");
+  return toIsometry(pose);
+}
+
+/// The largest magnitude of an axis component and of a mimic multiplier or offset: as joint
+/// limits, a bound far beyond any robot's, so that no product of them overflows (an axis of
+/// 1e308 1e308 0 had an infinite norm, passed the zero-axis check and normalised to 0).
+constexpr double kMaxJointFactor = 1e6;
 
 bool startsWith(const std::string& s, const std::string& prefix) {
   return s.compare(0, prefix.size(), prefix) == 0;
@@ -416,7 +451,7 @@ class UrdfReader {
                       "link '" + ul.name + "' collision mesh '" + e.source() + "': " + e.reason());
         }
         checkDimensions(placed.shape, source, ul.name);
-        placed.X_FS = toIsometry(c->origin);
+        placed.X_FS = boundedOrigin(c->origin, "link '" + ul.name + "' collision", source);
         placed.name = ul.name;
         geometry::checkShape(placed.shape, ul.name + " collision");
         link.collision.push_back(std::move(placed));
@@ -446,6 +481,12 @@ class UrdfReader {
           throw Error(ErrorKind::Robot, source,
                       "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +
                           "', which is not a movable, non-mimic joint");
+        if (!(std::abs(uj->mimic->multiplier) <= kMaxJointFactor &&
+              std::abs(uj->mimic->offset) <= kMaxJointFactor))
+          throw Error(ErrorKind::Robot, source,
+                      "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +
+                          "' with a multiplier or offset beyond " +
+                          world::formatNumber(kMaxJointFactor) + " in magnitude");
         joint.mimicJoint = master->second;
         joint.mimicMultiplier = uj->mimic->multiplier;
         joint.mimicOffset = uj->mimic->offset;
@@ -463,7 +504,8 @@ class UrdfReader {
     Joint joint;
     joint.name = uj.name;
     joint.parentLink = parentLink;
-    joint.X_PJ = toIsometry(uj.parent_to_joint_origin_transform);
+    joint.X_PJ = boundedOrigin(uj.parent_to_joint_origin_transform, "joint '" + uj.name + "'",
+                               source);
     switch (uj.type) {
       case urdf::Joint::REVOLUTE:
         joint.type = JointType::Revolute;
@@ -488,7 +530,11 @@ class UrdfReader {
     }
     if (joint.movable()) {
       const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
-      if (!axis.allFinite() || axis.norm() < 1e-9)
+      if (!(axis.cwiseAbs().maxCoeff() <= kMaxJointFactor))
+        throw Error(ErrorKind::Robot, source,
+                    "joint '" + uj.name + "' has an axis component beyond " +
+                        world::formatNumber(kMaxJointFactor) + " in magnitude");
+      if (axis.norm() < 1e-9)
         throw Error(ErrorKind::Robot, source, "joint '" + uj.name + "' has a zero axis");
       joint.axis = axis.normalized();
     }
@@ -542,7 +588,7 @@ RobotModel RobotModel::parseUrdf(const std::string& xml, const std::string& sour
                                  const std::string& baseDirectory,
                                  const std::vector<std::string>& packageDirs) {
   checkXmlBounds(xml, source);
-  checkJointTree(xml, source);
+  checkNamesAndJointTree(xml, source);
   std::string messages;
   const urdf::ModelInterfaceSharedPtr urdf = parseQuietly(xml, messages);
   const auto malformed = [&] {

@@ -39,6 +39,12 @@ class SrdfReader {
   std::string attribute(const TiXmlElement* e, const char* name) const {
     const char* value = e->Attribute(name);
     if (!value || !*value) fail(e, std::string("needs a non-empty attribute '") + name + "'");
+    // Names and reasons are written back (toSrdf(), reports): XML 1.0 has no form for most
+    // control characters, and ESC reached the terminal.
+    for (const char* c = value; *c; ++c)
+      if (static_cast<unsigned char>(*c) < 0x20 || *c == 0x7f)
+        fail(e, std::string("attribute '") + name + "' holds a control character: '" +
+                    printable(value) + "'");
     return value;
   }
   double number(const TiXmlElement* e, const char* name) const {
@@ -473,10 +479,10 @@ std::string toSrdf(const RobotSetup& setup, const std::vector<DisabledCollision>
   }
 
   std::string out = "<?xml version=\"1.0\"?>\n";
-  out += "<!-- Planning description of " + escaped(model.name()) +
-         " (rearrange robot --write-srdf): the planning\n"
-         "     group, its home state, the values the other joints are held at, and the link pairs\n"
-         "     whose contact is never reported. -->\n";
+  // No name in the comment, and no "--": XML forbids it there (the option's name had it).
+  out += "<!-- Planning description written by `rearrange robot` (option write-srdf): the\n"
+         "     planning group, its home state, the values the other joints are held at, and the\n"
+         "     link pairs whose contact is never reported. -->\n";
   out += "<robot name=\"" + escaped(model.name()) + "\">\n";
   out += "  <group name=\"" + escaped(name) + "\">\n";
   out += "    <chain base_link=\"" + escaped(model.link(group.baseLink()).name) + "\" tip_link=\"" +

@@ -65,6 +65,13 @@ TEST(Srdf, WrittenFromThePlanningJsonReadsBackTheSameRobot) {
   EXPECT_TRUE(contains(text, "<joint name=\"arm_right_joint_2_l\" value=\"-1.2\"/>"));
   // Written twice, the same text.
   EXPECT_EQ(toSrdf(srdf, disabledOf(srdf, "Never")), text);
+  // Well-formed XML: no "--" inside a comment (the option's name was in it).
+  for (std::size_t open = text.find("<!--"); open != std::string::npos;
+       open = text.find("<!--", open + 4)) {
+    const std::size_t close = text.find("-->", open + 4);
+    ASSERT_NE(close, std::string::npos);
+    EXPECT_EQ(text.substr(open + 4, close - open - 4).find("--"), std::string::npos) << text;
+  }
 }
 
 TEST(Srdf, TheShippedSrdfIsThePlanningJson) {
@@ -148,6 +155,13 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
   e = load(group + fullHome + R"(<disable_collisions link1="arm_left_link_1_s" link2="no_link"/>)");
   EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
   EXPECT_TRUE(contains(e.what(), "no_link")) << e.what();
+  // A control character in a name or reason (written back into SRDFs and reports as it was).
+  e = load(group + fullHome +
+           "<disable_collisions link1=\"arm_left_link_1_s\" link2=\"torso_link_b1\" "
+           "reason=\"A\x1b[2Jforged\"/>");
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "attribute 'reason' holds a control character: 'A\\x1b[2Jforged'"))
+      << e.what();
   // Home misses six of the group's seven joints.
   e = load(group + home);
   EXPECT_EQ(e.kind(), ErrorKind::Schema);

@@ -60,6 +60,53 @@ TEST(UrdfJointTree, LinkWithTwoParentJointsIsRobotError) {
   expectRobotError("diamond.urdf", "link 'd' is the child of joints 'bd' and 'cd'");
 }
 
+// Before: urdfdom took any double, so an origin at 1e308 m reached the forward kinematics, an
+// axis of 1e308 1e308 0 (infinite norm) passed the zero-axis check and normalised to 0 (FK gave
+// a quaternion of norm 0.81), and a mimic multiplier of 1e308 put its link at 1e308 m; a name
+// with CR LF forged the rows of a CSV trajectory.
+TEST(UrdfJointTree, OriginsAxesMimicFactorsAndNamesAreBounded) {
+  const auto urdf = [](const std::string& joints, const std::string& secondLink = "b") {
+    return "<robot name=\"r\"><link name=\"a\"/><link name=\"" + secondLink +
+           "\"/><link name=\"c\"/>" + joints + "</robot>";
+  };
+  const auto joint = [](const std::string& name, const std::string& child,
+                        const std::string& inside) {
+    return "<joint name=\"" + name + "\" type=\"prismatic\"><parent link=\"a\"/><child link=\"" +
+           child + "\"/>" + inside +
+           "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>";
+  };
+  const std::string axis = "<axis xyz=\"0 0 1\"/>";
+  const std::string c = joint("j2", "c", axis);
+  const auto reason = [](const std::string& xml) {
+    try {
+      RobotModel::parseUrdf(xml, "r.urdf", ".");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Robot) << e.what();
+      EXPECT_EQ(e.source(), "r.urdf");
+      return e.reason();
+    }
+    ADD_FAILURE() << "loaded: " << xml;
+    return std::string();
+  };
+  EXPECT_NE(reason(urdf(joint("j1", "b", "<origin xyz=\"1e308 0 0\"/>" + axis) + c))
+                .find("joint 'j1' has its origin at 1e+308 m, beyond the 1000 m"),
+            std::string::npos);
+  EXPECT_NE(reason(urdf(joint("j1", "b", "<axis xyz=\"1e308 1e308 0\"/>") + c))
+                .find("joint 'j1' has an axis component beyond 1e+06"),
+            std::string::npos);
+  EXPECT_NE(reason(urdf(joint("j1", "b", axis) +
+                        joint("j2", "c", axis + "<mimic joint=\"j1\" multiplier=\"1e308\"/>")))
+                .find("joint 'j2' mimics 'j1' with a multiplier or offset beyond 1e+06"),
+            std::string::npos);
+  EXPECT_NE(reason(urdf(joint("j1", "b\r\nforged", axis) + c, "b\r\nforged"))
+                .find("link name 'b\\r\\nforged' holds a control character"),
+            std::string::npos);
+  // At the bounds, it loads.
+  EXPECT_NO_THROW(RobotModel::parseUrdf(
+      urdf(joint("j1", "b", "<origin xyz=\"1000 0 0\"/><axis xyz=\"1e6 0 0\"/>") + c), "r.urdf",
+      "."));
+}
+
 TEST(UrdfJointTree, LongChainLoadsInOrder) {
   constexpr int kLinks = 20000;
   std::string xml = "<robot name=\"chain\"><link name=\"l0\"/>";
