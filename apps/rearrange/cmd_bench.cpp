@@ -572,7 +572,7 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (protocols.size() > 1)
     std::cerr << "warning: merged runs of " << protocols.size()
               << " different protocols (--allow-mixed)\n";
-  return finish(o.mergeOut, std::move(records), info, true);
+  return finish(o.mergeOut, std::move(records), info, !o.noPlots);
 }
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
@@ -623,9 +623,23 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   merge->add_option("--out", options->mergeOut, "Output folder")->required();
   merge->add_flag("--allow-mixed", options->allowMixed,
                   "Merge runs made with different protocols (seed, limits, version)");
-  return [options, merge]() {
+  merge->add_flag("--no-plots", options->noPlots, "Do not draw the plots (PNG and PDF)");
+  return [options, cmd, merge]() {
     const std::vector<std::string>& args = commandLine();
-    if (merge->parsed()) return runMerge(*options, args);
+    if (merge->parsed()) {
+      // `bench --env X merge ...` parsed --env and dropped it: say so, as for every option that
+      // changes nothing.
+      std::string ignored;
+      for (const CLI::Option* option : cmd->get_options())
+        if (option->count() > 0 && option->get_name() != "--help")
+          ignored += (ignored.empty() ? "" : ", ") + option->get_name();
+      if (!ignored.empty())
+        throw Error(ErrorKind::InvalidArgument, ignored,
+                    "bench options given before 'merge' change nothing a merge does; give "
+                    "merge its own options after it (bench merge DIRS --out OUT [--allow-mixed] "
+                    "[--no-plots])");
+      return runMerge(*options, args);
+    }
     return runBench(*options, args);
   };
 });

@@ -349,6 +349,20 @@ TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
   EXPECT_EQ(merged.at("runs").size(), 2u);
 }
 
+TEST_F(HostileInput, BenchOptionsBeforeMergeAreRefusedAndMergeTakesNoPlots) {
+  // Before: `bench --no-plots --env tabletop --out elsewhere merge D --out M` parsed the bench
+  // options and dropped them (plots drawn, nothing said), and merge refused --no-plots.
+  const std::string runs = runsFolder("runs", {planarRun()}, someProtocol());
+  expectRefused({"bench options before merge",
+                 {"bench", "--no-plots", "--env", "tabletop", "merge", runs, "--out", "{dir}/m"},
+                 {"--env, --no-plots", "change nothing a merge does"}});
+  const CliRun r = runCli({"bench", "merge", runs, "--out", dir_.file("m"), "--no-plots"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_.file("m") + "/runs.json"));
+  for (const auto& entry : fs::directory_iterator(dir_.file("m")))
+    EXPECT_NE(entry.path().extension(), ".png") << entry.path();
+}
+
 TEST_F(HostileInput, BenchMergeNeverWritesIntoAnInputFolder) {
   // Before: `bench merge A --out A` rewrote A's runs.json and summary.md. The same folder by
   // another name (a link) is the same input.
