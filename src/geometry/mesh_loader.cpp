@@ -71,27 +71,128 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
 
 }  // namespace
 
-/// Holds a PLY file's header to the mesh bounds before assimp reads it: its reader allocates the
-/// counts the header declares (`element vertex 4000000000` ran out of memory).
-void checkPlyHeader(const std::string& path) {
+/// The most vertices a polygon of a PLY face list may have: assimp's reader allocates the count
+/// each face states.
+constexpr double kMaxPolygonVertices = 1000;
+
+/// Holds a PLY file to the mesh bounds before assimp reads it, since its reader allocates what the
+/// file declares: the element counts of the header (`element vertex 4000000000` ran out of
+/// memory) and the length of every list (a face of 0x20000000 vertices took 4 GB and 17 s). The
+/// rows are walked as the header lays them out, ASCII or binary; a file that ends early is left
+/// to assimp to report.
+void checkPlyCounts(const std::string& path) {
+  const auto fail = [&](const std::string& why) {
+    throw Error(ErrorKind::MissingMesh, path, "cannot load the mesh: " + why);
+  };
+  struct Property {
+    bool list = false;
+    int countSize = 0, valueSize = 0;  ///< bytes (binary files)
+  };
+  struct Element {
+    std::string name;
+    double count = 0;
+    std::vector<Property> properties;
+  };
+  const auto sizeOf = [](const std::string& type) {
+    for (const auto& [names, size] : std::vector<std::pair<std::string, int>>{
+             {" char int8 uchar uint8 ", 1},
+             {" short int16 ushort uint16 ", 2},
+             {" int int32 uint uint32 float float32 ", 4},
+             {" double float64 ", 8}})
+      if (names.find(" " + type + " ") != std::string::npos) return size;
+    return 0;
+  };
   std::ifstream in(path, std::ios::binary);
-  std::string line;
+  std::string line, format;
+  std::vector<Element> elements;
   // The header is text of a few lines, even in a binary file; 1000 lines is far beyond any.
-  for (int lines = 0; lines < 1000 && std::getline(in, line) && line.rfind("end_header", 0) != 0;
-       ++lines) {
+  bool ended = false;
+  for (int lines = 0; lines < 1000 && std::getline(in, line); ++lines) {
+    if (line.rfind("end_header", 0) == 0) {
+      ended = true;
+      break;
+    }
     std::istringstream words(line);
-    std::string keyword, element;
-    double count = 0.0;
-    if (!(words >> keyword >> element >> count) || keyword != "element") continue;
-    const double bound = element == "vertex" ? 3.0 * kMaxMeshTriangles
-                         : element == "face" ? static_cast<double>(kMaxMeshTriangles)
-                                             : -1.0;
-    if (bound >= 0.0 && count > bound)
-      throw Error(ErrorKind::MissingMesh, path,
-                  "cannot load the mesh: its header declares " + line.substr(line.find(element)) +
-                      ", more than the " + std::to_string(static_cast<std::size_t>(bound)) +
-                      " a mesh of at most " + std::to_string(kMaxMeshTriangles) +
-                      " triangles holds");
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format") {
+      words >> format;
+    } else if (keyword == "element") {
+      Element e;
+      if (!(words >> e.name >> e.count)) continue;  // assimp reports it
+      const double bound = e.name == "vertex" ? 3.0 * kMaxMeshTriangles
+                           : e.name == "face" ? static_cast<double>(kMaxMeshTriangles)
+                                              : -1.0;
+      if (bound >= 0.0 && e.count > bound)
+        fail("its header declares " + line.substr(line.find(e.name)) + ", more than the " +
+             std::to_string(static_cast<std::size_t>(bound)) + " a mesh of at most " +
+             std::to_string(kMaxMeshTriangles) + " triangles holds");
+      elements.push_back(e);
+    } else if (keyword == "property" && !elements.empty()) {
+      std::string type, countType, valueType;
+      words >> type;
+      Property property;
+      property.list = type == "list";
+      if (property.list) {
+        words >> countType >> valueType;
+        // A list counted by a float is left to assimp (it is read as an integer here).
+        property.countSize = countType.find("float") == std::string::npos && countType != "double"
+                                 ? sizeOf(countType)
+                                 : 0;
+        property.valueSize = sizeOf(valueType);
+      } else {
+        property.valueSize = sizeOf(type);
+      }
+      elements.back().properties.push_back(property);
+    }
+  }
+  if (!ended) return;  // assimp reports the header
+  const bool ascii = format == "ascii";
+  const bool little = format == "binary_little_endian";
+  if (!ascii && !little && format != "binary_big_endian") return;
+  const auto listLength = [&](double length, const Element& e, double row) {
+    if (!(length >= 0 && length <= kMaxPolygonVertices))
+      fail(e.name + " " + std::to_string(static_cast<std::uint64_t>(row)) + " lists " +
+           std::to_string(static_cast<std::uint64_t>(std::max(length, 0.0))) +
+           " values, more than the " + std::to_string(static_cast<int>(kMaxPolygonVertices)) +
+           " a polygon may have");
+    return static_cast<std::size_t>(length);
+  };
+  for (const Element& e : elements) {
+    bool hasList = false;
+    std::size_t rowBytes = 0;
+    for (const Property& p : e.properties) {
+      hasList = hasList || p.list;
+      rowBytes += static_cast<std::size_t>(p.valueSize);
+      if ((!p.list && p.valueSize == 0) || (p.list && (p.countSize == 0 || p.valueSize == 0)))
+        return;  // a type assimp reports
+    }
+    if (!ascii && !hasList) {
+      in.seekg(static_cast<std::streamoff>(e.count * static_cast<double>(rowBytes)), std::ios::cur);
+      continue;
+    }
+    for (double row = 0; row < e.count && in; ++row)
+      for (const Property& p : e.properties) {
+        if (ascii) {
+          std::string token;
+          if (!(in >> token)) return;
+          if (!p.list) continue;
+          const std::size_t n = listLength(std::strtod(token.c_str(), nullptr), e, row);
+          for (std::size_t k = 0; k < n; ++k)
+            if (!(in >> token)) return;
+        } else if (!p.list) {
+          in.seekg(p.valueSize, std::ios::cur);
+        } else {
+          unsigned char bytes[8] = {};
+          if (!in.read(reinterpret_cast<char*>(bytes), p.countSize)) return;
+          std::uint64_t length = 0;
+          for (int b = 0; b < p.countSize; ++b)
+            length |= static_cast<std::uint64_t>(bytes[little ? b : p.countSize - 1 - b]) << (8 * b);
+          const std::size_t n = listLength(static_cast<double>(length), e, row);
+          in.seekg(static_cast<std::streamoff>(n * static_cast<std::size_t>(p.valueSize)),
+                   std::ios::cur);
+        }
+      }
   }
 }
 
@@ -112,7 +213,7 @@ void checkMeshFormat(const std::string& path) {
                     (extension.empty() ? std::string("the file name has no extension")
                                        : "'" + extension + "' files are not read") +
                     "; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) or COLLADA (.dae) file");
-  if (extension == ".ply") checkPlyHeader(path);
+  if (extension == ".ply") checkPlyCounts(path);
   if (isXmlMeshFormat(extension)) {
     try {
       checkXmlBounds(readTextFile(path), path, "a mesh file");

@@ -580,6 +580,22 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       "0 0 0\n0.01 0 0\n0 0.01 0\n";
   std::ofstream(d + "/far.ply") << ply << "3 0 1 1000000\n";
   std::ofstream(d + "/negative.ply") << ply << "3 0 1 -1\n";
+  // Face lists of 0x20000000 vertices, binary and ASCII (4 GB and 17 s in assimp's reader).
+  const std::string listHeader =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face "
+      "1\nproperty list uint int vertex_indices\nend_header\n";
+  {
+    std::ofstream binary(d + "/longlist.ply", std::ios::binary);
+    binary << "ply\nformat binary_little_endian 1.0\n" << listHeader;
+    const float vertices[9] = {0, 0, 0, 0.01f, 0, 0, 0, 0.01f, 0};
+    binary.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
+    const unsigned char count[4] = {0, 0, 0, 0x20};  // little endian 0x20000000
+    binary.write(reinterpret_cast<const char*>(count), 4);
+    const int indices[3] = {0, 1, 2};
+    binary.write(reinterpret_cast<const char*>(indices), sizeof indices);
+  }
+  std::ofstream(d + "/longlist_ascii.ply") << "ply\nformat ascii 1.0\n" << listHeader
+                                           << "0 0 0\n0.01 0 0\n0 0.01 0\n536870912 0 1 2\n";
   std::ofstream(d + "/huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex "
                                   "4000000000\nproperty float x\nproperty float y\nproperty "
                                   "float z\nend_header\n";
@@ -590,7 +606,10 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       {"far.ply", "face 0 of mesh 0 names vertex 1000000, of 3"},
       {"negative.ply", "face 0 of mesh 0 names vertex 4294967295, of 3"},
       {"huge.ply", "its header declares vertex 4000000000, more than the 750000 a mesh of at "
-                   "most 250000 triangles holds"}};
+                   "most 250000 triangles holds"},
+      {"longlist.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
+      {"longlist_ascii.ply",
+       "face 0 lists 536870912 values, more than the 1000 a polygon may have"}};
   for (const auto& [mesh, why] : meshes) {
     editScene(mesh + "_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/" + mesh;
