@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <utility>
 
 #include "rearrange/collision/placement_set.hpp"
@@ -453,8 +454,44 @@ ValidationReport PlanValidator::validate(const std::vector<ProblemObject>& objec
   return report;
 }
 
+namespace {
+
+std::string printedNumber(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+/// The states a replay checks along `plan` at `step` (rad) between waypoints: an upper bound
+/// (edges of unequal sizes or not finite, which the replay reports, count nothing).
+double statesToCheck(const Plan& plan, double step) {
+  double states = 0.0;
+  for (const Move& move : plan.moves)
+    for (const JointPath* path : {&move.transitIn, &move.transfer, &move.transitOut})
+      for (std::size_t i = 1; i < path->size(); ++i) {
+        const Eigen::VectorXd& a = (*path)[i - 1];
+        const Eigen::VectorXd& b = (*path)[i];
+        if (a.size() == 0 || a.size() != b.size()) continue;
+        const double largest = (b - a).cwiseAbs().maxCoeff();
+        if (std::isfinite(largest)) states += std::ceil(largest / step) + 1.0;
+      }
+  return states;
+}
+
+}  // namespace
+
 ValidationReport PlanValidator::validate(const world::Problem& problem,
                                          const PlanFile& file) const {
+  // Bounded before the replay: a 418 KB file of a wrist turned back and forth 10 000 times took
+  // 46 s, and one at the input bound would take hours.
+  const double states = statesToCheck(file.plan, options_.maxJointStep);
+  if (states > kMaxPlanStates)
+    throw Error(ErrorKind::Schema, file.source,
+                "its paths need " + std::to_string(static_cast<std::uint64_t>(states)) +
+                    " states checked at the step of " + printedNumber(options_.maxJointStep) +
+                    " rad, more than the " +
+                    std::to_string(static_cast<std::uint64_t>(kMaxPlanStates)) +
+                    " a plan file may need");
   const std::string fingerprint = problem.fingerprint();
   if (file.problemFingerprint != fingerprint)
     throw Error(ErrorKind::Mismatch, file.source,

@@ -293,6 +293,28 @@ TEST_F(HostileInput, NoArgumentReachesAShell) {
   EXPECT_TRUE(fs::exists(out + "/runs.json"));
 }
 
+TEST_F(HostileInput, APlanWhoseReplayWouldTakeHoursIsRefusedFirst) {
+  // Before: a valid plan whose wrist turns back and forth 10 000 times (418 KB) took 46 s to
+  // validate, and `export` and `view` validate first; one at the input bound took hours.
+  nlohmann::json plan = nlohmann::json::parse(readTextFile(dir_.file("plan.json")));
+  nlohmann::json& transit = plan["moves"][0]["transit_in"];
+  const nlohmann::json home = transit[0];
+  nlohmann::json swinging = nlohmann::json::array({home});
+  for (int i = 0; i < 3000; ++i) {
+    nlohmann::json q = home;
+    q[6] = i % 2 == 0 ? -1.9 : 1.9;
+    swinging.push_back(q);
+  }
+  for (std::size_t i = 0; i < transit.size(); ++i) swinging.push_back(transit[i]);
+  transit = swinging;
+  std::ofstream(dir_.file("swinging.plan.json")) << plan.dump();
+  for (const char* command : {"validate", "export"})
+    expectRefused({std::string(command) + " of a plan of 1.1e7 states",
+                   {command, kProblem, "{dir}/swinging.plan.json"},
+                   {"{dir}/swinging.plan.json", "states checked at the step of 0.001 rad, more "
+                                                "than the 10000000 a plan file may need"}});
+}
+
 TEST_F(HostileInput, ANameOfInvalidUtf8IsPrintedAndRecordedEscaped) {
   // Before: the plan was validated, then its name (byte 0xff) made the JSON line throw (exit 4).
   const std::string plan = dir_.file("plan-\xff.json");

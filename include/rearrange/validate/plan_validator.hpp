@@ -129,12 +129,18 @@ class PlanValidator {
   const Eigen::VectorXd& home() const { return home_; }
   const ValidatorOptions& options() const { return options_; }
 
+  /// The most states a plan file's replay may check (the interpolation of all its paths):
+  /// about 12 s of checks on a 2-core machine, far beyond any plan the planners return, which
+  /// check some 10^5.
+  static constexpr double kMaxPlanStates = 1e7;
+
   /// Replays the plan of a plan file against the problem it solves, with the placements the file
   /// records (no pose pool needed: pose ids are not used).
   /// @throws Error(Mismatch, file.source, ...) if the file is for another problem (its
   ///         fingerprint is not problem.fingerprint()), or a move names an object the problem does
   ///         not have or by another name; Error(Mismatch, problem.source, ...) if the problem's
-  ///         scene has other object types than this validator's.
+  ///         scene has other object types than this validator's; Error(Schema, file.source, ...)
+  ///         if its paths need more than kMaxPlanStates states checked.
   ValidationReport validate(const world::Problem& problem, const world::PlanFile& file) const;
 
   /// Replays `plan`, whose pose ids are of `pool`, from instance.start; the goal is
