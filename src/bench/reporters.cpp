@@ -554,15 +554,16 @@ void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
     if (std::find(cells.begin(), cells.end(), std::make_pair(r.env, r.objects)) == cells.end())
       cells.emplace_back(r.env, r.objects);
   const std::vector<std::string> files = reportFiles(cells);
-  // The user named the folder, not a link someone put in it: a link is replaced, not followed.
-  const auto write = [&](const std::string& file, const std::string& contents) {
-    writeFileAtomically((base / file).string(), contents, Links::NoFollow);
-  };
-  write(files[0], runsToCsv(records));
-  write(files[1], runsToJson(records, info.protocols));
-  write(files[2], summaryMarkdown(records, info));
+  std::vector<std::pair<std::string, std::string>> reports = {
+      {files[0], runsToCsv(records)},
+      {files[1], runsToJson(records, info.protocols)},
+      {files[2], summaryMarkdown(records, info)}};
   for (std::size_t i = 0; i < cells.size(); ++i)
-    write(files[3 + i], omplLog(cells[i].first, cells[i].second, records, info));
+    reports.emplace_back(files[3 + i], omplLog(cells[i].first, cells[i].second, records, info));
+  for (auto& report : reports) report.first = (base / report.first).string();
+  // One set: a full disk left the new runs.csv beside an earlier bench's runs.json. The user
+  // named the folder, not a link someone put in it: a link is replaced, not followed.
+  writeFilesAtomically(reports, Links::NoFollow);
 }
 
 std::string omplLogName(const std::string& env, int objects) {

@@ -293,3 +293,26 @@ TEST(WriteFileAtomically, AStopSignalDuringTheWriteLeavesNoTemporary) {
   }
   EXPECT_EQ(readTextFile(path).size(), contents.size());
 }
+
+TEST(WriteFilesAtomically, AFailureLeavesEveryFileOfTheSetAsItWas) {
+  // Before: a bench's reports were written one by one, and a full disk at runs.json left the new
+  // runs.csv beside the earlier bench's runs.json and summary.md.
+  TempDir dir;
+  writeFilesAtomically({{dir.file("a.csv"), "old a"}, {dir.file("b.json"), "old b"}});
+  ASSERT_EQ(::mkfifo(dir.file("c.md").c_str(), 0600), 0);  // the third cannot be written
+  EXPECT_THROW(writeFilesAtomically({{dir.file("a.csv"), "new a"},
+                                     {dir.file("b.json"), "new b"},
+                                     {dir.file("c.md"), "new c"}}),
+               Error);
+  EXPECT_EQ(readTextFile(dir.file("a.csv")), "old a");
+  EXPECT_EQ(readTextFile(dir.file("b.json")), "old b");
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    ++files;
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
+  EXPECT_EQ(files, 3);
+  writeFilesAtomically({{dir.file("a.csv"), "new a"}, {dir.file("b.json"), "new b"}});
+  EXPECT_EQ(readTextFile(dir.file("a.csv")), "new a");
+  EXPECT_EQ(readTextFile(dir.file("b.json")), "new b");
+}

@@ -81,8 +81,9 @@ void printSummaryTable(std::ostream& out, const std::vector<RunRecord>& records)
 /// summary.md and one omplLogName() per cell (the CLI checks them before the benchmark runs).
 std::vector<std::string> reportFiles(const std::vector<std::pair<std::string, int>>& cells);
 
-/// Writes reportFiles() into `dir` (created if missing); a symbolic link where a report goes is
-/// replaced, never written through (Links::NoFollow): the folder is named, not the link.
+/// Writes reportFiles() into `dir` (created if missing) as one set (writeFilesAtomically(): a
+/// failure leaves every report as it was); a symbolic link where a report goes is replaced,
+/// never written through (Links::NoFollow): the folder is named, not the link.
 void writeReports(const std::string& dir, const std::vector<RunRecord>& records,
                   const BenchmarkInfo& info);
 

@@ -35,6 +35,8 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 #include <system_error>
 
 #include "rearrange/core/error.hpp"
@@ -332,24 +334,25 @@ inline std::size_t removeStaleTemporaries(const std::string& directory,
   return removed;
 }
 
-/// Replaces (or creates) the file at `path` with `contents`, atomically: the bytes are written to
-/// a new temporary file beside it (".<name>.tmp-<pid>-<n>", n random), synced to disk, and
-/// renamed to `path`; a symbolic link to a regular file is written through (the file it names is
-/// replaced), with Links::NoFollow the link itself is replaced. A regular file replaced keeps its
-/// permission bits (a new file gets 0666 less the umask). On failure the temporary file is
-/// removed and `path` is left as it was.
-/// @throws Error(ErrorKind::Io, path, reason) for the reasons of checkOutputFile() and when
-///         writing fails (e.g. the disk is full).
-inline void writeFileAtomically(const std::string& path, const std::string& contents,
-                                Links links = Links::Follow) {
+namespace file_io_detail {
+
+/// A file's new contents written, synced and closed in a temporary file beside it, not yet
+/// renamed over it: the first half of an atomic write.
+struct PreparedFile {
+  std::string path;                ///< as the caller named it (messages)
+  std::filesystem::path target;    ///< the file replaced (a link's target when followed)
+  std::filesystem::path temporary;
+};
+
+/// Writes `contents` to a new temporary file beside `path`'s target (see writeFileAtomically()).
+/// @throws Error(ErrorKind::Io, path, reason); nothing is left behind then.
+inline PreparedFile prepareFile(const std::string& path, const std::string& contents,
+                                Links links) {
   namespace fs = std::filesystem;
   checkOutputFile(path, links);
-  // A stop (Ctrl-C, SIGTERM, a hang-up) that arrives while the temporary file is written waits
-  // until it is renamed or removed, then ends the process as it would have: a signal at any
-  // other moment left a partial ".<name>.tmp-<pid>-<n>" that nothing removes.
-  const file_io_detail::StopSignalsHeld held;
   std::error_code ec;
-  fs::path target(path);
+  PreparedFile prepared{path, fs::path(path), {}};
+  fs::path& target = prepared.target;
   if (links == Links::Follow && fs::is_symlink(target, ec) && fs::exists(target, ec))
     target = fs::canonical(target, ec);
   const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
@@ -359,10 +362,10 @@ inline void writeFileAtomically(const std::string& path, const std::string& cont
   // written through or removed.
   std::random_device random;
   constexpr int kNameAttempts = 100;
-  fs::path temporary;
+  fs::path& temporary = prepared.temporary;
   int fd = -1;
   for (int attempt = 0; fd < 0 && attempt < kNameAttempts; ++attempt) {
-    temporary = directory / file_io_detail::temporaryName(target.filename().string(), random());
+    temporary = directory / temporaryName(target.filename().string(), random());
     fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 && errno != EEXIST) break;
   }
@@ -400,13 +403,67 @@ inline void writeFileAtomically(const std::string& path, const std::string& cont
     fail("syncing the file to disk failed");
   }
   if (::close(fd) != 0) fail("closing the file failed");
+  return prepared;
+}
+
+/// Renames a prepared file over its target: the second half of an atomic write.
+/// @throws Error(ErrorKind::Io, path, reason); the temporary file is removed then.
+inline void commitFile(const PreparedFile& prepared) {
+  std::error_code ec;
+  const auto fail = [&](const std::string& what) {
+    const std::string reason = what + ": " + std::strerror(errno);
+    std::filesystem::remove(prepared.temporary, ec);
+    throw Error(ErrorKind::Io, prepared.path, reason);
+  };
   // A special file put at the target since the check is still not replaced.
   struct stat st {};
-  if (::lstat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
+  if (::lstat(prepared.target.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
     errno = EEXIST;
-    fail("it became " + file_io_detail::kindOf(st.st_mode) + " while being written");
+    fail("it became " + kindOf(st.st_mode) + " while being written");
   }
-  if (::rename(temporary.c_str(), target.c_str()) != 0) fail("renaming the temporary file failed");
+  if (::rename(prepared.temporary.c_str(), prepared.target.c_str()) != 0)
+    fail("renaming the temporary file failed");
+}
+
+}  // namespace file_io_detail
+
+/// Replaces (or creates) the file at `path` with `contents`, atomically: the bytes are written to
+/// a new temporary file beside it (".<name>.tmp-<pid>-<n>", n random), synced to disk, and
+/// renamed to `path`; a symbolic link to a regular file is written through (the file it names is
+/// replaced), with Links::NoFollow the link itself is replaced. A regular file replaced keeps its
+/// permission bits (a new file gets 0666 less the umask). On failure the temporary file is
+/// removed and `path` is left as it was.
+/// @throws Error(ErrorKind::Io, path, reason) for the reasons of checkOutputFile() and when
+///         writing fails (e.g. the disk is full).
+inline void writeFileAtomically(const std::string& path, const std::string& contents,
+                                Links links = Links::Follow) {
+  // A stop (Ctrl-C, SIGTERM, a hang-up) that arrives while the temporary file is written waits
+  // until it is renamed or removed, then ends the process as it would have: a signal at any
+  // other moment left a partial ".<name>.tmp-<pid>-<n>" that nothing removes.
+  const file_io_detail::StopSignalsHeld held;
+  file_io_detail::commitFile(file_io_detail::prepareFile(path, contents, links));
+}
+
+/// Writes several files as one set, (path, contents) each as writeFileAtomically() writes it:
+/// every file is written to its temporary first, and only once all are written are they renamed.
+/// A failure while writing (a full disk) leaves every file as it was, so a folder of reports
+/// never holds some of this set beside others of an earlier one.
+/// @throws Error(ErrorKind::Io, path, reason) naming the file that failed.
+inline void writeFilesAtomically(const std::vector<std::pair<std::string, std::string>>& files,
+                                 Links links = Links::Follow) {
+  const file_io_detail::StopSignalsHeld held;
+  std::vector<file_io_detail::PreparedFile> prepared;
+  std::size_t committed = 0;
+  try {
+    for (const auto& [path, contents] : files)
+      prepared.push_back(file_io_detail::prepareFile(path, contents, links));
+    for (; committed < prepared.size(); ++committed) file_io_detail::commitFile(prepared[committed]);
+  } catch (...) {
+    std::error_code ec;
+    for (std::size_t i = committed; i < prepared.size(); ++i)
+      std::filesystem::remove(prepared[i].temporary, ec);
+    throw;
+  }
 }
 
 }  // namespace rearrange
