@@ -189,6 +189,22 @@ bench::BenchmarkRuns readRuns(const std::string& dir, const bench::EnvironmentOp
                       (runs.protocols.size() > 1 ? " (nor does any other protocol of the file)"
                                                  : ""));
     }
+    // A run's limit is its protocol's (the runner records it): another made its time a
+    // different measure than the summary states.
+    const auto seconds = [](double value) {
+      std::ostringstream text;
+      text << value;
+      return text.str();
+    };
+    if (std::none_of(runs.protocols.begin(), runs.protocols.end(),
+                     [&](const bench::BenchmarkProtocol& p) {
+                       return r.timeLimit == std::max(0.0, p.timeLimit);
+                     }))
+      throw Error(ErrorKind::Mismatch, path,
+                  at + "time_limit: " + seconds(r.timeLimit) +
+                      " s is not the time limit of its protocol (" +
+                      seconds(std::max(0.0, runs.protocols.front().timeLimit)) +
+                      " s)");
   }
   return runs;
 }

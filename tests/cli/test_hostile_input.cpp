@@ -348,7 +348,9 @@ TEST_F(HostileInput, BenchMergeRefusesDuplicatesAndMixedProtocols) {
   other = seeded(other);
   bench::BenchmarkProtocol longer = protocol;
   longer.timeLimit = 60;
-  const std::string mixed = runsFolder("mixed", {other}, longer);
+  bench::RunRecord otherLonger = other;
+  otherLonger.timeLimit = 60;
+  const std::string mixed = runsFolder("mixed", {otherLonger}, longer);
   const std::string same = runsFolder("same", {other}, protocol);
 
   CliRun r = runCli({"bench", "merge", a, twin, "--out", dir_.file("m1")});
@@ -656,6 +658,13 @@ TEST_F(HostileInput, BenchMergeRefusesARunOfAnotherSeedThanItsProtocolGives) {
                  {"{dir}/forged/runs.json",
                   "runs[0].seed: run 0 of planar k=2 has seed 7, not " + expected +
                       ", the instance seed its protocol (seed 1) gives it"}});
+  bench::RunRecord limited = planarRun();
+  limited.timeLimit = 3;
+  expectRefused({"a run of another time limit than its protocol's",
+                 {"bench", "merge", runsFolder("limited", {limited}, someProtocol()), "--out",
+                  "{dir}/m"},
+                 {"{dir}/limited/runs.json",
+                  "runs[0].time_limit: 3 s is not the time limit of its protocol (10 s)"}});
   bench::RunRecord beyond = planarRun();
   beyond.run = 2;
   expectRefused({"a run beyond the runs per cell",

@@ -180,6 +180,7 @@ inline bench::RunRecord planarRun() {
   run.seed = bench::instanceSeed(1, "planar", 2, 0);
   run.status = "exact solution";
   run.solved = run.valid = true;
+  run.timeLimit = 10;  // someProtocol()'s
   return run;
 }
 
