@@ -14,6 +14,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "command.hpp"
 #include "explanation.hpp"
@@ -40,6 +41,7 @@ struct ViewOptions {
   double fps = viz::ViewerInput().fps;
   double velocityScale = 1.0;
   double accelerationScale = 1.0;
+  std::vector<const CLI::Option*> animationOptions;  ///< --fps and the scales: a plan's
 };
 
 std::string titleOf(const std::string& path) {
@@ -63,6 +65,12 @@ int run(const ViewOptions& o) {
     throw Error(ErrorKind::InvalidArgument, "--explain", "needs a problem file, not a scene");
   if (!o.plan.empty() && o.explain)
     throw Error(ErrorKind::InvalidArgument, "--explain", "draws a problem's MCR moves, not a plan");
+  // Options that change nothing are refused, as everywhere: these time a plan's animation.
+  if (o.plan.empty())
+    for (const CLI::Option* option : o.animationOptions)
+      if (option->count() > 0)
+        throw Error(ErrorKind::InvalidArgument, option->get_name(),
+                    "times a plan's animation; give the plan file, or leave the option out");
 
   viz::ViewerInput view;
   view.title = titleOf(input) + (o.plan.empty() ? "" : " + " + titleOf(o.plan));
@@ -170,11 +178,14 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   addInteger(*sub, "--vertices", options->input.vertices,
              "Roadmap samples of the environment (scene mode and --explain)", 1,
              kMaxRoadmapVertices);
-  addReal(*sub, "--fps", options->fps, "Animation frames per second of plan time", 1.0, 120.0);
-  addReal(*sub, "--velocity-scale", options->velocityScale,
-          "Fraction of the velocity limits the animation's timing uses, in (0, 1]", 1e-3, 1.0);
-  addReal(*sub, "--acceleration-scale", options->accelerationScale,
-          "Fraction of the acceleration limits the animation's timing uses, in (0, 1]", 1e-3, 1.0);
+  options->animationOptions = {
+      addReal(*sub, "--fps", options->fps, "Animation frames per second of plan time", 1.0,
+              120.0),
+      addReal(*sub, "--velocity-scale", options->velocityScale,
+              "Fraction of the velocity limits the animation's timing uses, in (0, 1]", 1e-3, 1.0),
+      addReal(*sub, "--acceleration-scale", options->accelerationScale,
+              "Fraction of the acceleration limits the animation's timing uses, in (0, 1]", 1e-3,
+              1.0)};
   return [options] { return run(*options); };
 });
 
