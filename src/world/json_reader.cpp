@@ -270,6 +270,11 @@ std::int64_t JsonReader::integer(std::int64_t min, std::int64_t max) const {
     v = value_->get<std::int64_t>();
   } else {
     const double d = value_->get<double>();
+    // An integer of more digits than 64 bits hold is parsed as a double: out of range, not
+    // written with a decimal point.
+    if (d == std::floor(d) && std::abs(d) >= 0x1p63)
+      fail(ErrorKind::Schema, formatNumber(d) + " is out of range [" + std::to_string(min) + ", " +
+                                  std::to_string(max) + "]");
     fail(ErrorKind::Schema,
          "expected an integer, got " + formatNumber(d) +
              (d == std::floor(d) ? " written with a decimal point or exponent" : ""));

@@ -104,7 +104,8 @@ TEST(JsonReader, MissingAndUnknownFieldsAreSchemaErrors) {
 
 TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
   const nlohmann::json doc = parseJson(
-      R"({"b": true, "big": 1e300, "neg": -2, "frac": 2.5, "ok": 0.25, "seed": 18446744073709551615})",
+      R"({"b": true, "big": 1e300, "neg": -2, "frac": 2.5, "ok": 0.25, "seed": 18446744073709551615,)"
+      R"( "digits": 123456789012345678901234567890})",
       "n.json");
   const JsonReader root(doc, "n.json");
   EXPECT_EQ(errorOf([&] { root.field("b").number(); }).kind(), ErrorKind::Schema);
@@ -115,6 +116,9 @@ TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
   EXPECT_EQ(errorOf([&] { root.field("frac").integer(0, 10); }).kind(), ErrorKind::Schema);
   EXPECT_EQ(errorOf([&] { root.field("neg").integer(0, 10); }).kind(), ErrorKind::Schema);
   EXPECT_EQ(errorOf([&] { root.field("neg").unsignedInteger(); }).kind(), ErrorKind::Schema);
+  // 30 digits parse as a double: out of range, not "written with a decimal point".
+  const std::string digits = errorOf([&] { root.field("digits").integer(0, 10); }).what();
+  EXPECT_NE(digits.find("is out of range [0, 10]"), std::string::npos) << digits;
   EXPECT_EQ(root.field("neg").integer(-5, 5), -2);
   EXPECT_EQ(root.field("ok").number(0.0, 1.0), 0.25);
   EXPECT_EQ(root.field("seed").unsignedInteger(), 18446744073709551615ull);
