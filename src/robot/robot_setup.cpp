@@ -59,7 +59,11 @@ RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
   for (const auto& [name, value] : d.home)
     if (std::find(joints.begin(), joints.end(), name) == joints.end())
       fail("home names '" + name + "', which is not a group joint");
-  if (!setup.group->withinLimits(setup.home)) fail("home is outside the joint limits");
+  for (int i = 0; i < setup.group->dof(); ++i)
+    if (!(setup.home[i] >= setup.group->lower()[i] && setup.home[i] <= setup.group->upper()[i]))
+      fail("home of joint '" + joints[i] + "' is " + world::formatNumber(setup.home[i]) +
+           ", outside its limits [" + world::formatNumber(setup.group->lower()[i]) + ", " +
+           world::formatNumber(setup.group->upper()[i]) + "]");
 
   for (const PlanningDescription::Pair& pair : d.allowedCollisions) {
     model->linkIndex(pair.link1);

@@ -185,8 +185,9 @@ PlanningDescription readSrdf(const std::string& path) {
       c.virtualJointLine = e->Row();
     } else if (name == "disable_collisions") {
       const char* reason = e->Attribute("reason");
-      d.allowedCollisions.push_back(
-          {r.attribute(e, "link1"), r.attribute(e, "link2"), reason ? reason : ""});
+      const std::string link1 = r.attribute(e, "link1"), link2 = r.attribute(e, "link2");
+      if (link1 == link2) r.fail(e, "pairs link '" + link1 + "' with itself");
+      d.allowedCollisions.push_back({link1, link2, reason ? reason : ""});
     } else if (name == "enable_collisions") {
       enabled.emplace_back(r.attribute(e, "link1"), r.attribute(e, "link2"));
     } else if (!ignored.count(name)) {

@@ -155,6 +155,16 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
   e = load(group + fullHome + R"(<disable_collisions link1="arm_left_link_1_s" link2="no_link"/>)");
   EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
   EXPECT_TRUE(contains(e.what(), "no_link")) << e.what();
+  // A link paired with itself; a home out of its joint's limits, named.
+  e = load(group + fullHome +
+           R"(<disable_collisions link1="arm_left_link_1_s" link2="arm_left_link_1_s"/>)");
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "pairs link 'arm_left_link_1_s' with itself")) << e.what();
+  std::string farHome = fullHome;
+  farHome.replace(farHome.find("value=\"0\""), 9, "value=\"1e308\"");
+  e = load(group + farHome);
+  EXPECT_TRUE(contains(e.what(), "home of joint 'arm_left_joint_1_s' is 1e+308, outside its limits"))
+      << e.what();
   // A control character in a name or reason (written back into SRDFs and reports as it was).
   e = load(group + fullHome +
            "<disable_collisions link1=\"arm_left_link_1_s\" link2=\"torso_link_b1\" "
