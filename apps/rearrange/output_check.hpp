@@ -33,23 +33,33 @@ inline void checkOutputIsNoInput(const std::string& option, const std::string& o
 }
 
 /// The files `scene` reads: the scene file, its URDF, planning file and joint_limits.yaml, and
-/// its mesh files.
+/// its mesh files with every file they read (an OBJ's materials).
 inline std::vector<std::string> sceneInputFiles(const world::Scene& scene) {
   std::vector<std::string> files = {scene.source, scene.robot.urdf, scene.robot.planning,
                                     scene.robot.jointLimits.empty()
                                         ? robot::jointLimitsYamlPath(scene.robot.planning)
                                         : scene.robot.jointLimits};
-  for (const world::StaticObstacle& obstacle : scene.obstacles) files.push_back(obstacle.meshFile);
-  for (const world::ObjectType& type : scene.types) files.push_back(type.meshFile);
+  const auto addMesh = [&](const geometry::Shape& shape) {
+    if (shape.mesh) files.insert(files.end(), shape.mesh->files.begin(), shape.mesh->files.end());
+  };
+  for (const world::StaticObstacle& obstacle : scene.obstacles) {
+    files.push_back(obstacle.meshFile);
+    addMesh(obstacle.shape);
+  }
+  for (const world::ObjectType& type : scene.types) {
+    files.push_back(type.meshFile);
+    addMesh(type.shape);
+  }
   return files;
 }
 
-/// The files `model` was read from: its URDF and the meshes of its collision shapes.
+/// The files `model` was read from: its URDF and every file its collision meshes read.
 inline std::vector<std::string> robotInputFiles(const robot::RobotModel& model) {
   std::vector<std::string> files = {model.source()};
   for (const robot::Link& link : model.links())
     for (const geometry::PlacedShape& placed : link.collision)
-      if (placed.shape.mesh) files.push_back(placed.shape.mesh->source);
+      if (placed.shape.mesh)
+        files.insert(files.end(), placed.shape.mesh->files.begin(), placed.shape.mesh->files.end());
   return files;
 }
 

@@ -55,8 +55,13 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
  public:
   bool Exists(const char* file) const override { return readable(file); }
   Assimp::IOStream* Open(const char* file, const char* mode) override {
-    return readable(file) ? Assimp::DefaultIOSystem::Open(file, mode) : nullptr;
+    if (!readable(file)) return nullptr;
+    Assimp::IOStream* stream = Assimp::DefaultIOSystem::Open(file, mode);
+    if (stream) opened.push_back(std::filesystem::absolute(file).lexically_normal().string());
+    return stream;
   }
+  /// Every file assimp read: the mesh file, an OBJ's materials, ... (TriangleMesh::files).
+  std::vector<std::string> opened;
 
  private:
   static bool readable(const char* file) {
@@ -273,7 +278,8 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
   }
   checkMeshFormat(path);
   Assimp::Importer importer;
-  importer.SetIOHandler(new CheckedIOSystem);  // the importer owns it
+  auto* files = new CheckedIOSystem;
+  importer.SetIOHandler(files);  // the importer owns it
   const aiScene* scene = importer.ReadFile(path, 0);
   const auto unreadable = [&] {
     return !scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE);
@@ -300,6 +306,7 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
                 std::string("cannot load the mesh: ") + importer.GetErrorString());
   auto mesh = std::make_shared<TriangleMesh>();
   mesh->source = path;
+  mesh->files = files->opened;
   appendNode(*scene, *scene->mRootNode, aiMatrix4x4(), scale, *mesh);
   if (mesh->triangles.empty())
     throw Error(ErrorKind::MissingMesh, path, "the file holds no triangle");

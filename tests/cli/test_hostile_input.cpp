@@ -648,6 +648,24 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   }
 }
 
+TEST_F(HostileInput, AFileAMeshReadsIsAnInputNoOutputReplaces) {
+  // Before: an OBJ's material library (read by assimp beside the mesh) was replaced by
+  // `export --out` with exit 0.
+  const std::string d = dir_.path().string();
+  std::ofstream(d + "/mat.obj") << "mtllib mat.mtl\n" << readTextFile(kData + "/meshes/bowl.obj");
+  std::ofstream(d + "/mat.mtl") << "newmtl m\nKd 1 0 0\n";
+  editScene("mat_scene.json", [&](nlohmann::json& s) {
+    s["static_obstacles"][1]["shape"]["file"] = d + "/mat.obj";
+  });
+  nlohmann::json problem = nlohmann::json::parse(readTextFile(kProblem));
+  problem["scene"] = d + "/mat_scene.json";
+  std::ofstream(d + "/mat_problem.json") << problem.dump(1);
+  expectRefused({"export onto a mesh's material library",
+                 {"export", "{dir}/mat_problem.json", "{dir}/plan.json", "--out", "{dir}/mat.mtl"},
+                 {"--out", "is the input file '{dir}/mat.mtl'"}});
+  EXPECT_EQ(readTextFile(d + "/mat.mtl"), "newmtl m\nKd 1 0 0\n");
+}
+
 TEST_F(HostileInput, BenchMergeRefusesARunOfAnotherSeedThanItsProtocolGives) {
   // Before: a run's seed was part of its key and never checked, so run 0 of a forged seed
   // beside the real run 0 was counted as a second instance (2 runs of a cell of 1).

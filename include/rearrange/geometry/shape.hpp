@@ -28,6 +28,9 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Eigen::Vector3i> triangles;
   std::string source;  ///< file it was loaded from, for messages
+  /// Every file its loading read (the mesh file, an OBJ's material library, ...): inputs that no
+  /// output may replace.
+  std::vector<std::string> files;
   /// Watertight (isClosed(), set by loadMesh()): the mesh bounds a solid, which has an inside.
   /// An open mesh is a surface only.
   bool closed = false;
