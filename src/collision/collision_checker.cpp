@@ -47,8 +47,7 @@ struct CollisionChecker::Impl {
   /// joint's frame at angle 0: what hold() needs for the held object's turn about its axis.
   int wristJoint = -1;
   Eigen::Isometry3d X_JT = Eigen::Isometry3d::Identity();
-  /// The covering spheres of each moving shape, and the broad phase built on them.
-  std::vector<std::vector<Sphere>> movingSpheres;
+  /// The broad phase on the moving shapes' covering spheres.
   SphereBroadPhase spheres;
   Contacts everything;  ///< every self pair, every moving shape against the obstacles
   /// Tells the checkers apart in the per-thread placed state (a freed Impl's address may be
@@ -324,8 +323,7 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> g
       fixed.emplace_back(s.shape, s.X_WS);
       continue;
     }
-    impl->movingSpheres.push_back(coveringSpheres(s.shape.shape()));
-    moving.push_back({s.slot, s.X_LS, impl->movingSpheres.back()});
+    moving.push_back({s.slot, s.X_LS, coveringSpheres(s.shape.shape())});
     impl->everything.obstacleShapes.push_back(i);
   }
   for (std::size_t o = 0; o < impl->obstacles.size(); ++o)
@@ -617,10 +615,6 @@ void CollisionChecker::areValid(const GroupConfiguration* qs, std::size_t count,
   for (std::size_t i = 0; i < count; ++i)
     valid[i] = impl_->group->withinLimits(qs[i]) &&
                (!valid[i] || isValidAmong(qs[i], impl_->everything));
-}
-
-const std::vector<std::vector<Sphere>>& CollisionChecker::movingShapeSpheres() const {
-  return impl_->movingSpheres;
 }
 
 std::vector<geometry::Shape> CollisionChecker::movingShapes() const {

@@ -59,9 +59,6 @@ class SphereBroadPhase {
                   const std::vector<std::pair<int, int>>& pairs, const std::vector<int>& pairIds,
                   const std::vector<int>& obstacleShapes, char* mayCollide) const;
 
-  /// The covering spheres' count over the moving shapes.
-  std::size_t sphereCount() const { return model_.radii.size(); }
-
   /// One joint of the moving subtree in lane form: X_child = X_parent * A * motion(value), value
   /// = multiplier * q[groupIndex] + offset (joints that do not follow q are folded into A).
   struct Step {

@@ -161,10 +161,8 @@ class CollisionChecker {
   /// phase, and the exact test only where spheres meet. The same answers, faster where most states
   /// are clear.
   void areValid(const GroupConfiguration* qs, std::size_t count, char* valid) const;
-  /// The covering spheres of the moving shapes, in their shape frames, one list per moving shape
-  /// (the shapes whose world AABBs movingShapeAabbs() gives, in that order).
-  const std::vector<std::vector<Sphere>>& movingShapeSpheres() const;
-  /// The moving shapes themselves, in the same order.
+  /// The moving robot shapes (those whose world AABBs movingShapeAabbs() gives, in that order),
+  /// in their own frames: what the sphere model covers.
   std::vector<geometry::Shape> movingShapes() const;
 
   /// World AABBs at q of each link of armAabbLinks() (the union of its shapes), followed by the
