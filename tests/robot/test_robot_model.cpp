@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -240,6 +241,36 @@ TEST_F(UrdfFiles, ResolvesRelativeAndPackageMeshPaths) {
   EXPECT_EQ(kindOf(path), ErrorKind::MissingMesh);
   EXPECT_EQ(lastSource_, path);
   EXPECT_NE(lastMessage_.find("link 'b' collision mesh 'package://my_robot/meshes/tri.obj'"),
+            std::string::npos)
+      << lastMessage_;
+}
+
+TEST_F(UrdfFiles, APackageIsFoundByTheNameItsManifestGives) {
+  // The folder is not named like the package, and lies two levels below the search directory.
+  write("ws/src/robot_description_folder/package.xml",
+        "<?xml version=\"1.0\"?>\n<package format=\"3\">\n  <name> my_robot </name>\n</package>\n");
+  write("ws/src/robot_description_folder/meshes/tri.obj", kTriangleObj);
+  write("ws/src/other/package.xml", "<package><name>other</name></package>");
+  const std::string path = write(
+      "r.urdf", robot("<link name=\"a\"><collision><geometry><mesh "
+                      "filename=\"package://my_robot/meshes/tri.obj\"/></geometry></collision>"
+                      "</link>"));
+  const RobotModel model = RobotModel::loadUrdf(path, {(dir_ / "ws").string()});
+  EXPECT_EQ(model.link(0).collision.at(0).shape.mesh->source,
+            (dir_ / "ws/src/robot_description_folder/meshes/tri.obj").string());
+  // ROS_PACKAGE_PATH is searched after the given directories.
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + (dir_ / "ws" / "src").string()).c_str(), 1);
+  EXPECT_NO_THROW(RobotModel::loadUrdf(path));
+  ::unsetenv("ROS_PACKAGE_PATH");
+  // A file the package does not have names the package and its folder.
+  const std::string missing = write(
+      "m.urdf", robot("<link name=\"a\"><collision><geometry><mesh "
+                      "filename=\"package://my_robot/meshes/none.obj\"/></geometry></collision>"
+                      "</link>"));
+  EXPECT_EQ(kindOf(missing, {(dir_ / "ws").string()}), ErrorKind::MissingMesh);
+  EXPECT_NE(lastMessage_.find("package 'my_robot' (" +
+                              (dir_ / "ws/src/robot_description_folder").string() +
+                              ") has no file 'meshes/none.obj'"),
             std::string::npos)
       << lastMessage_;
 }
