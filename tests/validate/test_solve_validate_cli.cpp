@@ -114,6 +114,7 @@ const std::map<std::string, std::vector<std::string>> kSolvedBy = {
     {"grid_tabletop_4", {"mrs", "fmrs"}},
     {"grid_shelf_deep_4", {"birrt-fmrs"}},
     {"grid_shelf_8", {"birrt-fmrs"}},
+    {"arm6_tabletop_swap", {"birrt-fmrs"}},  // the 6-joint arm of data/robots/rearrange_arm6
 };
 
 TEST(SolveValidateCli, ThereAreTabletopShelfAndNonmonotoneExamples) {
