@@ -138,7 +138,8 @@ void sortRecords(std::vector<RunRecord>& records) {
 // The runs of DIR/runs.json. Report and plot files are named after a run's environment, so
 // every name a run holds must be one this program knows: a name from a file is a label, never a
 // path ("../x" or "/x" would write outside --out).
-bench::BenchmarkRuns readRuns(const std::string& dir, const bench::EnvironmentOptions& scenes = {}) {
+bench::BenchmarkRuns readRuns(const std::string& dir,
+                              const bench::EnvironmentOptions& scenes = {}) {
   const std::string path = (fs::path(dir) / "runs.json").string();
   bench::BenchmarkRuns runs = bench::runsFromJson(readTextFile(path), path);
   const std::vector<std::string>& envs = bench::environmentNames();
@@ -358,9 +359,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   std::vector<bench::BenchmarkRequest> requests;
   for (const std::string& name : envs) {
     bench::BenchmarkRequest request;
-    request.objectCounts =
-        opt.objects.empty() ? bench::defaultObjectCounts(name, envOptions)
-                            : parseObjectCounts(opt.objects);
+    request.objectCounts = opt.objects.empty() ? bench::defaultObjectCounts(name, envOptions)
+                                               : parseObjectCounts(opt.objects);
     if (o.quick && opt.objects.empty() && name != "beer") request.objectCounts = {2, 4};
     request.methods = methods;
     request.methodOptions = methodOptions;

@@ -18,8 +18,8 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "command.hpp"
@@ -66,7 +66,8 @@ bool isSceneFile(const std::string& path) {
 
 /// The robot of a planning file, or of a scene with the scene's choices and home.
 robot::RobotSetup loadSetup(const RobotOptions& options) {
-  if (!isSceneFile(options.file)) return robot::RobotSetup::load(options.file, options.packagePaths);
+  if (!isSceneFile(options.file))
+    return robot::RobotSetup::load(options.file, options.packagePaths);
   world::RobotFiles files = world::Scene::load(options.file).robot;
   files.packagePaths.insert(files.packagePaths.end(), options.packagePaths.begin(),
                             options.packagePaths.end());
@@ -258,14 +259,17 @@ int runCheck(const RobotOptions& options, const robot::RobotSetup& setup) {
     const auto pairs = checker.selfCollisions(setup.home);
     for (const auto& [a, b] : pairs)
       report("at home, links '" + a + "' and '" + b + "' collide",
-             pairLine(a, b, "User") + " if they cannot touch on the robot; else choose another "
-                                      "home");
+             pairLine(a, b, "User") + " if they cannot touch on the robot; else another home");
     if (pairs.empty())
       report("at home, the robot collides with a static obstacle of the scene",
              "choose another home (the scene's robot \"home\": a state name or joint values)");
   }
 
   if (scene) {
+    // The link a TCP frame would be fixed to: the tip's parent.
+    const int tip = group.tipLink(), tipJoint = model.link(tip).parentJoint;
+    const std::string tcpParent =
+        model.link(tipJoint >= 0 ? model.joint(tipJoint).parentLink : tip).name;
     Rng rng(options.seed);
     robot::IkOptions ik;
     ik.maxAttempts = 20;
@@ -280,14 +284,10 @@ int runCheck(const RobotOptions& options, const robot::RobotSetup& setup) {
       }
       if (reached) continue;
       ++problems;
-      report("no grasp of object type '" + type.name + "' reaches the centre of any support "
+      report("no grasp of object type '" + type.name + "' reaches the centre of any support " +
                  "region: the TCP may be misplaced or turned, or the regions out of reach",
-             "set the scene's robot \"tcp\": {\"link\": \"" +
-                 model.link(model.link(group.tipLink()).parentJoint >= 0
-                                ? model.joint(model.link(group.tipLink()).parentJoint).parentLink
-                                : group.tipLink())
-                     .name +
-                 "\", \"xyz\": [X, Y, Z], \"rpy\": [R, P, Y]} with +z the approach axis and "
+             "set the scene's robot \"tcp\": {\"link\": \"" + tcpParent +
+                 "\", \"xyz\": [X, Y, Z], \"rpy\": [R, P, Y]} with +z the approach axis and " +
                  "the fingers closing along y, or move the regions");
     }
   }
@@ -312,9 +312,8 @@ int runCheck(const RobotOptions& options, const robot::RobotSetup& setup) {
              pairLine(a, b, reason));
     }
   }
-  std::cout << world::jsonText(nlohmann::json{{"check", options.file},
-                                              {"problems", problems},
-                                              {"suggestions", suggestions}})
+  std::cout << world::jsonText(nlohmann::json{
+                   {"check", options.file}, {"problems", problems}, {"suggestions", suggestions}})
             << "\n";
   return problems > 0 ? 1 : 0;
 }

@@ -104,9 +104,9 @@ bool contains(const std::vector<PoseId>& poses, PoseId pose) {
 
 }  // namespace
 
-void ArmBenchmarkEnvironment::build(
-    const std::string& scenePath, const std::vector<std::pair<TypeId, Eigen::Isometry3d>>& poses,
-    const EnvironmentOptions& options) {
+void ArmBenchmarkEnvironment::build(const std::string& scenePath,
+                                    const std::vector<std::pair<TypeId, Eigen::Isometry3d>>& poses,
+                                    const EnvironmentOptions& options) {
   ArmSpaceOptions environment;
   environment.cacheDirectory = options.cacheDir;
   if (options.roadmapVertices > 0) environment.roadmap.vertices = options.roadmapVertices;
@@ -166,8 +166,9 @@ ArmBenchmarkEnvironment::ArmBenchmarkEnvironment(const std::string& name,
     const world::SupportRegion& region = scene.regions[regionNamed(scene, grid.region)];
     for (int r = 0; r < grid.rows; ++r)
       for (int c = 0; c < grid.columns; ++c)
-        poses.emplace_back(objectType_, world::makePlacement(grid.backX - r * grid.rowPitch,
-                                                           grid.firstY + c * grid.pitch, region.z));
+        poses.emplace_back(objectType_,
+                           world::makePlacement(grid.backX - r * grid.rowPitch,
+                                                grid.firstY + c * grid.pitch, region.z));
   }
   build(scenePath, poses, options);
   // Start candidates: every reachable pose (beer: in the bins, not on the table; tabletops: with

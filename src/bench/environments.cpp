@@ -52,7 +52,7 @@ void checkObjectCounts(const std::string& name, const std::vector<int>& counts,
                        const EnvironmentOptions& options) {
   defaultObjectCounts(name, options);  // rejects unknown names with the list of valid ones
   const auto [least, most] =
-      name == "planar"              ? std::make_pair(1, PlanarBenchmarkEnvironment::kGoals)
+      name == "planar"                 ? std::make_pair(1, PlanarBenchmarkEnvironment::kGoals)
       : options.sceneFiles.count(name) ? std::make_pair(1, ArmBenchmarkEnvironment::kMaxSceneGoals)
                                        : ArmBenchmarkEnvironment::objectCounts(name);
   for (int k : counts)

@@ -173,8 +173,8 @@ std::string packageName(const fs::path& path) {
   TiXmlDocument document;
   document.Parse(text.c_str());
   const TiXmlElement* root = document.Error() ? nullptr : document.RootElement();
-  const TiXmlElement* name = root && root->ValueStr() == "package" ? root->FirstChildElement("name")
-                                                                   : nullptr;
+  const TiXmlElement* name =
+      root && root->ValueStr() == "package" ? root->FirstChildElement("name") : nullptr;
   if (!name || !name->GetText()) return "";
   std::string value = name->GetText();
   value.erase(0, value.find_first_not_of(" \t\r\n"));
@@ -223,14 +223,14 @@ class PackageFinder {
     }
     std::string searched;
     for (const std::string& dir : dirs_) searched += (searched.empty() ? "" : ", ") + dir;
-    throw Error(ErrorKind::MissingMesh, uri,
-                "package '" + package + "' not found: no package.xml names it below the package " +
-                    "search directories (" +
-                    (searched.empty()
-                         ? std::string("none given; add the scene's robot \"package_paths\", "
-                                       "--package-path or ROS_PACKAGE_PATH")
-                         : searched) +
-                    ")");
+    throw Error(
+        ErrorKind::MissingMesh, uri,
+        "package '" + package + "' not found: no package.xml names it below the package " +
+            "search directories (" +
+            (searched.empty() ? std::string("none given; add the scene's robot \"package_paths\", "
+                                            "--package-path or ROS_PACKAGE_PATH")
+                              : searched) +
+            ")");
   }
 
  private:

@@ -15,8 +15,9 @@ namespace {
 RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
   auto fail = [&](const std::string& reason) { throw Error(ErrorKind::Schema, d.source, reason); };
   if (!d.srdf && (!robot.group.empty() || !robot.homeState.empty() || !robot.states.empty()))
-    fail("is a JSON planning file: a planning group, home state or states chosen by name need an "
-         "SRDF");
+    fail(
+        "is a JSON planning file: a planning group, home state or states chosen by name need an "
+        "SRDF");
   std::vector<std::string> packages = d.packagePaths;
   packages.insert(packages.end(), robot.packagePaths.begin(), robot.packagePaths.end());
   if (robot.urdf.empty() && d.urdf.empty()) fail("missing field 'urdf' (the robot's URDF file)");
@@ -25,8 +26,9 @@ RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
     try {
       urdf = urdf.withFrame(robot.tcp->name, robot.tcp->link, robot.tcp->X_LT);
     } catch (const Error& e) {
-      throw Error(e.kind(), d.source, "the TCP frame '" + robot.tcp->name + "' on link '" +
-                                          robot.tcp->link + "': " + e.source() + ": " + e.reason());
+      throw Error(e.kind(), d.source,
+                  "the TCP frame '" + robot.tcp->name + "' on link '" + robot.tcp->link +
+                      "': " + e.source() + ": " + e.reason());
     }
   }
   if (d.srdf)

@@ -4,10 +4,10 @@
 
 #include <tinyxml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -165,9 +165,8 @@ PlanningDescription readSrdf(const std::string& path) {
       r.attribute(e, "name");
       r.attribute(e, "group");
       const char* parentGroup = e->Attribute("parent_group");
-      c.endEffectors.push_back(
-          {e->Attribute("name"), r.attribute(e, "parent_link"), parentGroup ? parentGroup : "",
-           e->Row()});
+      c.endEffectors.push_back({e->Attribute("name"), r.attribute(e, "parent_link"),
+                                parentGroup ? parentGroup : "", e->Row()});
     } else if (name == "passive_joint") {
       c.passiveJoints.insert(r.attribute(e, "name"));
     } else if (name == "virtual_joint") {
@@ -192,12 +191,12 @@ PlanningDescription readSrdf(const std::string& path) {
   }
   // An enabled pair is checked again, wherever in the file it was disabled.
   for (const auto& [a, b] : enabled)
-    d.allowedCollisions.erase(
-        std::remove_if(d.allowedCollisions.begin(), d.allowedCollisions.end(),
-                       [&](const PlanningDescription::Pair& p) {
-                         return (p.link1 == a && p.link2 == b) || (p.link1 == b && p.link2 == a);
-                       }),
-        d.allowedCollisions.end());
+    d.allowedCollisions.erase(std::remove_if(d.allowedCollisions.begin(), d.allowedCollisions.end(),
+                                             [&](const PlanningDescription::Pair& p) {
+                                               return (p.link1 == a && p.link2 == b) ||
+                                                      (p.link1 == b && p.link2 == a);
+                                             }),
+                              d.allowedCollisions.end());
   return d;
 }
 
@@ -221,7 +220,8 @@ class SrdfResolver {
   }
   std::string groupList() const {
     std::string names;
-    for (const SrdfContents::Group& g : c_.groups) names += (names.empty() ? "'" : ", '") + g.name + "'";
+    for (const SrdfContents::Group& g : c_.groups)
+      names += (names.empty() ? "'" : ", '") + g.name + "'";
     return names.empty() ? "none" : names;
   }
 
@@ -241,8 +241,7 @@ class SrdfResolver {
     if (std::find(path.begin(), path.end(), g.name) != path.end()) {
       std::string cycle;
       for (const std::string& n : path) cycle += n + " -> ";
-      fail(g.line, "<group name=\"" + g.name + "\">",
-           "is its own subgroup: " + cycle + g.name);
+      fail(g.line, "<group name=\"" + g.name + "\">", "is its own subgroup: " + cycle + g.name);
     }
     path.push_back(g.name);
     for (const std::string& name : g.joints) {
@@ -269,8 +268,8 @@ class SrdfResolver {
       const SrdfContents::Group* sub = find(name);
       if (!sub)
         fail(g.line, "<group name=\"" + g.name + "\">",
-             "names subgroup '" + name + "', which the file does not define (groups: " +
-                 groupList() + ")");
+             "names subgroup '" + name +
+                 "', which the file does not define (groups: " + groupList() + ")");
       collect(*sub, joints, chains, path);
     }
     path.pop_back();
@@ -395,7 +394,8 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
              "names group '" + s.group + "', which the file does not define");
   const SrdfContents::State* home = stateOf(planning->name, homeName);
   // Home joint values given by the caller (a scene's robot "home": [...]) need no state.
-  const bool homeGiven = robot.home && robot.home->size() == static_cast<Eigen::Index>(d.joints.size());
+  const bool homeGiven =
+      robot.home && robot.home->size() == static_cast<Eigen::Index>(d.joints.size());
   if (!home && !homeGiven)
     throw Error(ErrorKind::Schema, d.source,
                 "no home: group '" + planning->name + "' has no <group_state name=\"" + homeName +
@@ -403,12 +403,12 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
   for (const auto& [group, name] : robot.states) {
     if (!r.find(group))
       throw Error(ErrorKind::Schema, d.source,
-                  "has no group '" + group + "' for the state '" + name + "' (groups: " +
-                      r.groupList() + ")");
+                  "has no group '" + group + "' for the state '" + name +
+                      "' (groups: " + r.groupList() + ")");
     if (!stateOf(group, name))
       throw Error(ErrorKind::Schema, d.source,
-                  "group '" + group + "' has no state '" + name + "' (its states: " +
-                      statesOf(group) + ")");
+                  "group '" + group + "' has no state '" + name +
+                      "' (its states: " + statesOf(group) + ")");
   }
   d.home.clear();
   d.fixedJoints.clear();

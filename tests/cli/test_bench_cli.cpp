@@ -184,8 +184,9 @@ TEST(BenchCli, ASceneFileRunsTheProtocolUnderItsName) {
   const std::string scene = dir.scene("arm6-tabletop", 0.05, 0);
   const std::string out = dir.file("out");
   const nlohmann::json runs =
-      bench("--env " + scene + ",planar --objects 2,3 --runs 2 --time-limit 20 --vertices 300 "
-            "--methods mrs,birrt-fmrs --view",
+      bench("--env " + scene +
+                ",planar --objects 2,3 --runs 2 --time-limit 20 --vertices 300 "
+                "--methods mrs,birrt-fmrs --view",
             out);
   ASSERT_EQ(runs.size(), 16u);
   int sceneRuns = 0;

@@ -70,11 +70,11 @@ TEST(OwnRobot, TheSceneNamesTheMoveItConfigurationAndTheTcp) {
   // The TCP is 0.125 m along the flange's z axis, and the gripper is open (the scene's state).
   const std::vector<double> flange = fk(files.scene, "flange"), tcp = fk(files.scene, "tcp");
   const Eigen::Quaterniond q(flange[6], flange[3], flange[4], flange[5]);
-  const Eigen::Vector3d offset =
-      q.inverse() * (Eigen::Vector3d(tcp[0], tcp[1], tcp[2]) -
-                     Eigen::Vector3d(flange[0], flange[1], flange[2]));
+  const Eigen::Vector3d offset = q.inverse() * (Eigen::Vector3d(tcp[0], tcp[1], tcp[2]) -
+                                                Eigen::Vector3d(flange[0], flange[1], flange[2]));
   EXPECT_TRUE(offset.isApprox(Eigen::Vector3d(0, 0, 0.125), 1e-8)) << offset.transpose();
-  const std::vector<double> hand = fk(files.scene, "hand"), finger = fk(files.scene, "finger_right");
+  const std::vector<double> hand = fk(files.scene, "hand"),
+                            finger = fk(files.scene, "finger_right");
   const Eigen::Quaterniond qh(hand[6], hand[3], hand[4], hand[5]);
   const Eigen::Vector3d inHand = qh.inverse() * (Eigen::Vector3d(finger[0], finger[1], finger[2]) -
                                                  Eigen::Vector3d(hand[0], hand[1], hand[2]));
@@ -99,7 +99,8 @@ TEST(OwnRobot, SolveValidateViewAndExport) {
   ASSERT_EQ(validated.exitCode, 0) << validated.err;
   EXPECT_TRUE(lastJsonLine(validated.out).at("valid").get<bool>());
 
-  const CliRun viewed = runCli("view " + files.problem + " " + plan + " --out " + dir.file("p.html"));
+  const CliRun viewed =
+      runCli("view " + files.problem + " " + plan + " --out " + dir.file("p.html"));
   ASSERT_EQ(viewed.exitCode, 0) << viewed.err;
   EXPECT_TRUE(contains(readTextFile(dir.file("p.html")), "finger_left")) << "the gripper is drawn";
 
@@ -141,20 +142,36 @@ TEST(OwnRobot, CheckListsWhatIsLeftToFixWithTheLineToAdd) {
     std::vector<std::string> output;
   };
   const std::vector<Row> rows = {
-      {"no allowed pairs", 0,
-       [&](std::string t) { return std::regex_replace(t, std::regex("\"[^\"]*rearrange_arm6.srdf\""), "\"" + bareSrdf + "\""); },
+      {"no allowed pairs",
+       0,
+       [&](std::string t) {
+         return std::regex_replace(t, std::regex("\"[^\"]*rearrange_arm6.srdf\""),
+                                   "\"" + bareSrdf + "\"");
+       },
        {"check: links 'finger_left' and 'finger_right' collide in none of 10000 sampled",
         "add to the SRDF: <disable_collisions link1=\"finger_left\" link2=\"finger_right\" "
         "reason=\"Never\"/>"}},
-      {"a link without geometry", 1,
-       [&](std::string t) { return std::regex_replace(t, std::regex("\"[^\"]*rearrange_arm6.urdf\""), "\"" + bareUrdf + "\""); },
+      {"a link without geometry",
+       1,
+       [&](std::string t) {
+         return std::regex_replace(t, std::regex("\"[^\"]*rearrange_arm6.urdf\""),
+                                   "\"" + bareUrdf + "\"");
+       },
        {"link 'upper_arm_link' moves with joint 'joint_2' and has no collision geometry",
         "add to the URDF's <link name=\"upper_arm_link\">: <collision>"}},
-      {"a TCP out of reach", 1,
-       [](std::string t) { return std::regex_replace(t, std::regex("\\[0, 0, 0.125\\]"), "[0, 0, 1.5]"); },
-       {"no grasp of object type 'can' reaches", "set the scene's robot \"tcp\": {\"link\": \"flange\""}},
-      {"home in the table", 1,
-       [](std::string t) { return std::regex_replace(t, std::regex("\"home\": \"ready\""), "\"home\": [0, 1.9, 0, 0, 0, 0]"); },
+      {"a TCP out of reach",
+       1,
+       [](std::string t) {
+         return std::regex_replace(t, std::regex("\\[0, 0, 0.125\\]"), "[0, 0, 1.5]");
+       },
+       {"no grasp of object type 'can' reaches",
+        "set the scene's robot \"tcp\": {\"link\": \"flange\""}},
+      {"home in the table",
+       1,
+       [](std::string t) {
+         return std::regex_replace(t, std::regex("\"home\": \"ready\""),
+                                   "\"home\": [0, 1.9, 0, 0, 0, 0]");
+       },
        {"at home, the robot collides with a static obstacle of the scene"}},
   };
   for (const Row& row : rows) {
@@ -175,7 +192,9 @@ TEST(OwnRobot, BadRobotChoicesAreRefusedNamingTheSceneAndTheProblem) {
   const std::string data = REARRANGE_DATA_DIR;
   const std::vector<Row> rows = {
       {"unknown TCP link",
-       [](std::string t) { return std::regex_replace(t, std::regex("\"link\": \"flange\""), "\"link\": \"flang\""); },
+       [](std::string t) {
+         return std::regex_replace(t, std::regex("\"link\": \"flange\""), "\"link\": \"flang\"");
+       },
        {"the TCP frame 'tcp' on link 'flang'", "no such link"}},
       {"package not found",
        [&](std::string t) {

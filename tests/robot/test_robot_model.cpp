@@ -312,8 +312,11 @@ TEST_F(UrdfFiles, MimicAndContinuousJoints) {
   // A mimic joint's value sets its master's; given both, they must agree.
   const Eigen::VectorXd q = model.configuration({{"follow", 0.1}});
   EXPECT_DOUBLE_EQ(q[0], -0.1);
-  EXPECT_EQ(model.configuration({{"spin", 0.4}, {"follow", -0.4}}), model.configuration({{"spin", 0.4}}));
-  const Error e = rearrange::testing::errorOf([&] { model.configuration({{"spin", 0.4}, {"follow", 0.4}}); });
+  EXPECT_EQ(model.configuration({{"spin", 0.4}, {"follow", -0.4}}),
+            model.configuration({{"spin", 0.4}}));
+  const Error e = rearrange::testing::errorOf([&] {
+    model.configuration({{"spin", 0.4}, {"follow", 0.4}});
+  });
   EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
   EXPECT_NE(std::string(e.what()).find("is not the one joint 'spin' gives it (-0.4)"),
             std::string::npos)

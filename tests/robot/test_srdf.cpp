@@ -155,7 +155,6 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
       << e.what();
 }
 
-
 /// A three-joint arm with a hand whose right finger mimics the left, as a MoveIt package has it.
 const char* kHandArmUrdf = R"(<?xml version="1.0"?>
 <robot name="hand_arm">
@@ -238,8 +237,9 @@ TEST_F(MoveItSrdf, GroupsStatesEndEffectorAndPassiveJointsAsMoveItWritesThem) {
 
 TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
   std::string srdf = kHandArmSrdf;
-  srdf.replace(srdf.find("<group name=\"arm\">"), 0,
-               R"(<group name="joints"><joint name="j2"/><joint name="j1"/><joint name="j3"/></group>
+  srdf.replace(
+      srdf.find("<group name=\"arm\">"), 0,
+      R"(<group name="joints"><joint name="j2"/><joint name="j1"/><joint name="j3"/></group>
   <group_state name="home" group="joints"><joint name="j1" value="0"/><joint name="j2" value="0"/></group_state>
 )");
   world::RobotFiles robot = files(srdf);
@@ -279,7 +279,8 @@ TEST_F(MoveItSrdf, ATcpFrameOnALinkBecomesThePlanningTip) {
 }
 
 TEST_F(MoveItSrdf, BadChoicesAndGroupsRaiseErrorsWithTheLine) {
-  auto errorFor = [&](const std::string& srdf, const std::function<void(world::RobotFiles&)>& choose) {
+  auto errorFor = [&](const std::string& srdf,
+                      const std::function<void(world::RobotFiles&)>& choose) {
     world::RobotFiles robot = files(srdf);
     robot.homeState = "ready";
     choose(robot);
@@ -292,18 +293,21 @@ TEST_F(MoveItSrdf, BadChoicesAndGroupsRaiseErrorsWithTheLine) {
   Error e = errorFor(cycle, [](world::RobotFiles& r) { r.group = "arm_hand"; });
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   // Found in file order, whichever group is planned.
-  EXPECT_TRUE(contains(e.what(), "line 5: <group name=\"hand\"> is its own subgroup: "
-                                 "hand -> arm_hand -> hand"))
+  EXPECT_TRUE(contains(e.what(),
+                       "line 5: <group name=\"hand\"> is its own subgroup: "
+                       "hand -> arm_hand -> hand"))
       << e.what();
 
   e = errorFor(kHandArmSrdf, [](world::RobotFiles& r) { r.homeState = "up"; });
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
-  EXPECT_TRUE(contains(e.what(), "group 'arm' has no <group_state name=\"up\"> (its states: "
-                                 "'ready')"))
+  EXPECT_TRUE(contains(e.what(),
+                       "group 'arm' has no <group_state name=\"up\"> (its states: "
+                       "'ready')"))
       << e.what();
   e = errorFor(kHandArmSrdf, [](world::RobotFiles& r) { r.states = {{"hand", "half"}}; });
-  EXPECT_TRUE(contains(e.what(), "group 'hand' has no state 'half' (its states: 'open', "
-                                 "'closed')"))
+  EXPECT_TRUE(contains(e.what(),
+                       "group 'hand' has no state 'half' (its states: 'open', "
+                       "'closed')"))
       << e.what();
   e = errorFor(kHandArmSrdf, [](world::RobotFiles& r) { r.states = {{"gripper", "open"}}; });
   EXPECT_TRUE(contains(e.what(), "has no group 'gripper'")) << e.what();
@@ -319,8 +323,9 @@ TEST_F(MoveItSrdf, BadChoicesAndGroupsRaiseErrorsWithTheLine) {
       << e.what();
 
   std::string twoChains = kHandArmSrdf;
-  twoChains.replace(twoChains.find("<group name=\"hand\">"), 0,
-                    "<group name=\"arm2\"><chain base_link=\"base\" tip_link=\"flange\"/></group>\n");
+  twoChains.replace(
+      twoChains.find("<group name=\"hand\">"), 0,
+      "<group name=\"arm2\"><chain base_link=\"base\" tip_link=\"flange\"/></group>\n");
   e = errorFor(twoChains, none);
   EXPECT_TRUE(contains(e.what(), "line 5: <group name=\"arm2\"> is a second group with a chain"))
       << e.what();

@@ -473,8 +473,7 @@ TEST(SceneErrors, AMoveItRobotIsReadWithItsChoices) {
            R"(, "object_types": )" + kCylinder + "}";
   };
   const Scene s = Scene::load(dir.write(
-      "s.json",
-      scene(R"({"urdf": "u/r.urdf", "srdf": "c/r.srdf", "group": "arm", "home": "ready",
+      "s.json", scene(R"({"urdf": "u/r.urdf", "srdf": "c/r.srdf", "group": "arm", "home": "ready",
                 "states": {"hand": "open"}, "package_paths": ["pkgs"], "joint_limits": "c/l.yaml",
                 "tcp": {"link": "flange", "xyz": [0, 0, 0.1], "rpy": [0, 0, 1.5707963267948966]}})")));
   EXPECT_EQ(s.robot.planning, dir.file("c/r.srdf"));
@@ -494,15 +493,16 @@ TEST(SceneErrors, AMoveItRobotIsReadWithItsChoices) {
   struct Row {
     std::string robot, message;
   };
-  for (const Row& row : std::vector<Row>{
-           {R"({"urdf": "r.urdf"})", "'planning' (JSON or SRDF) or 'srdf'"},
-           {R"({"urdf": "r.urdf", "planning": "p.json", "srdf": "r.srdf"})", "or 'srdf'"},
-           {R"({"urdf": "r.urdf", "srdf": "r.xml"})", "an SRDF's name ends in '.srdf'"},
-           {R"({"urdf": "r.urdf", "srdf": "r.srdf", "tcp": {"link": "f", "xyz": [0, 0]}})", "xyz"},
-           {R"({"urdf": "r.urdf", "srdf": "r.srdf", "tcp": {"link": "f", "xyz": [0, 0, 0], "frame": "x"}})",
-            "frame"},
-           {R"({"urdf": "r.urdf", "srdf": "r.srdf", "states": ["open"]})", "state names by group"},
-       }) {
+  for (
+      const Row& row : std::vector<Row>{
+          {R"({"urdf": "r.urdf"})", "'planning' (JSON or SRDF) or 'srdf'"},
+          {R"({"urdf": "r.urdf", "planning": "p.json", "srdf": "r.srdf"})", "or 'srdf'"},
+          {R"({"urdf": "r.urdf", "srdf": "r.xml"})", "an SRDF's name ends in '.srdf'"},
+          {R"({"urdf": "r.urdf", "srdf": "r.srdf", "tcp": {"link": "f", "xyz": [0, 0]}})", "xyz"},
+          {R"({"urdf": "r.urdf", "srdf": "r.srdf", "tcp": {"link": "f", "xyz": [0, 0, 0], "frame": "x"}})",
+           "frame"},
+          {R"({"urdf": "r.urdf", "srdf": "r.srdf", "states": ["open"]})", "state names by group"},
+      }) {
     const Error e = sceneError(dir, scene(row.robot));
     EXPECT_EQ(e.kind(), ErrorKind::Schema) << row.robot;
     EXPECT_TRUE(contains(e.what(), row.message)) << row.robot << ": " << e.what();

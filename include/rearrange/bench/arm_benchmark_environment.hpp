@@ -103,7 +103,8 @@ class ArmBenchmarkEnvironment final : public Environment {
   std::vector<PoseId> goals_;
   StartSampling starts_;      ///< cylinder starts
   StartSampling beerStarts_;  ///< beer starts (beer only)
-  TypeId objectType_ = kInvalidId;  ///< the type of the grid's objects: the cylinder, or a scene file's first type
+  TypeId objectType_ =
+      kInvalidId;  ///< the type of the grid's objects: the cylinder, or a scene file's first type
   TypeId beer_ = kInvalidId;
   double precomputeSeconds_ = 0.0;
 

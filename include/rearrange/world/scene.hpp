@@ -170,8 +170,8 @@ struct TcpFrame {
 /// The robot's files and the choices among what they define. Paths are resolved (absolute or
 /// relative to the working directory); empty strings and containers mean "as the files say".
 struct RobotFiles {
-  std::string urdf;      ///< resolved path of the URDF
-  std::string planning;  ///< resolved path of the planning file (JSON or SRDF)
+  std::string urdf;                     ///< resolved path of the URDF
+  std::string planning;                 ///< resolved path of the planning file (JSON or SRDF)
   std::optional<Eigen::VectorXd> home;  ///< home configuration override (rad), if given
   std::string homeState;  ///< the planning group's group_state that is home (SRDF; "home")
   std::string group;      ///< the SRDF's planning group (""; the one group with a chain)
