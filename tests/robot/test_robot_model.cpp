@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -244,6 +245,36 @@ TEST_F(UrdfFiles, ResolvesRelativeAndPackageMeshPaths) {
       << lastMessage_;
 }
 
+TEST_F(UrdfFiles, APackageIsFoundByTheNameItsManifestGives) {
+  // The folder is not named like the package, and lies two levels below the search directory.
+  write("ws/src/robot_description_folder/package.xml",
+        "<?xml version=\"1.0\"?>\n<package format=\"3\">\n  <name> my_robot </name>\n</package>\n");
+  write("ws/src/robot_description_folder/meshes/tri.obj", kTriangleObj);
+  write("ws/src/other/package.xml", "<package><name>other</name></package>");
+  const std::string path = write(
+      "r.urdf", robot("<link name=\"a\"><collision><geometry><mesh "
+                      "filename=\"package://my_robot/meshes/tri.obj\"/></geometry></collision>"
+                      "</link>"));
+  const RobotModel model = RobotModel::loadUrdf(path, {(dir_ / "ws").string()});
+  EXPECT_EQ(model.link(0).collision.at(0).shape.mesh->source,
+            (dir_ / "ws/src/robot_description_folder/meshes/tri.obj").string());
+  // ROS_PACKAGE_PATH is searched after the given directories.
+  ::setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + (dir_ / "ws" / "src").string()).c_str(), 1);
+  EXPECT_NO_THROW(RobotModel::loadUrdf(path));
+  ::unsetenv("ROS_PACKAGE_PATH");
+  // A file the package does not have names the package and its folder.
+  const std::string missing = write(
+      "m.urdf", robot("<link name=\"a\"><collision><geometry><mesh "
+                      "filename=\"package://my_robot/meshes/none.obj\"/></geometry></collision>"
+                      "</link>"));
+  EXPECT_EQ(kindOf(missing, {(dir_ / "ws").string()}), ErrorKind::MissingMesh);
+  EXPECT_NE(lastMessage_.find("package 'my_robot' (" +
+                              (dir_ / "ws/src/robot_description_folder").string() +
+                              ") has no file 'meshes/none.obj'"),
+            std::string::npos)
+      << lastMessage_;
+}
+
 TEST_F(UrdfFiles, APackageUriThatLeavesItsPackageIsRefused) {
   write("pkgs/my_robot/meshes/tri.obj", kTriangleObj);
   write("secret.obj", kTriangleObj);
@@ -281,8 +312,11 @@ TEST_F(UrdfFiles, MimicAndContinuousJoints) {
   // A mimic joint's value sets its master's; given both, they must agree.
   const Eigen::VectorXd q = model.configuration({{"follow", 0.1}});
   EXPECT_DOUBLE_EQ(q[0], -0.1);
-  EXPECT_EQ(model.configuration({{"spin", 0.4}, {"follow", -0.4}}), model.configuration({{"spin", 0.4}}));
-  const Error e = rearrange::testing::errorOf([&] { model.configuration({{"spin", 0.4}, {"follow", 0.4}}); });
+  EXPECT_EQ(model.configuration({{"spin", 0.4}, {"follow", -0.4}}),
+            model.configuration({{"spin", 0.4}}));
+  const Error e = rearrange::testing::errorOf([&] {
+    model.configuration({{"spin", 0.4}, {"follow", 0.4}});
+  });
   EXPECT_EQ(e.kind(), ErrorKind::InvalidArgument);
   EXPECT_NE(std::string(e.what()).find("is not the one joint 'spin' gives it (-0.4)"),
             std::string::npos)
