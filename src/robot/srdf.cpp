@@ -39,14 +39,14 @@ class SrdfReader {
   std::string attribute(const TiXmlElement* e, const char* name) const {
     const char* value = e->Attribute(name);
     if (!value || !*value) fail(e, std::string("needs a non-empty attribute '") + name + "'");
-    // Names and reasons are written back (toSrdf(), reports): XML 1.0 has no form for most
-    // control characters, and ESC reached the terminal.
-    for (const char* c = value; *c; ++c)
-      if (static_cast<unsigned char>(*c) < 0x20 || *c == 0x7f)
-        fail(e, std::string("attribute '") + name + "' holds a control character: '" +
-                    printable(value) + "'");
-    return value;
+    return checkedText(e, name, value);
   }
+  /// An attribute that may be missing (""), checked as attribute() checks its text.
+  std::string optionalAttribute(const TiXmlElement* e, const char* name) const {
+    const char* value = e->Attribute(name);
+    return value ? checkedText(e, name, value) : std::string();
+  }
+
   double number(const TiXmlElement* e, const char* name) const {
     const std::string text = attribute(e, name);
     const double value = decimalValue(text);
@@ -63,7 +63,18 @@ class SrdfReader {
     return value;
   }
 
+
  private:
+  /// Names and reasons are written back (toSrdf(), reports): XML 1.0 has no form for most
+  /// control characters, and ESC reached the terminal.
+  std::string checkedText(const TiXmlElement* e, const char* name, const char* value) const {
+    for (const char* c = value; *c; ++c)
+      if (static_cast<unsigned char>(*c) < 0x20 || *c == 0x7f)
+        fail(e, std::string("attribute '") + name + "' holds a control character: '" +
+                    printable(value) + "'");
+    return value;
+  }
+
   std::string source_;
 };
 
@@ -168,11 +179,9 @@ PlanningDescription readSrdf(const std::string& path) {
           r.fail(e, "is a second state '" + state.name + "' of group '" + state.group + "'");
       c.states.push_back(state);
     } else if (name == "end_effector") {
-      r.attribute(e, "name");
       r.attribute(e, "group");
-      const char* parentGroup = e->Attribute("parent_group");
-      c.endEffectors.push_back({e->Attribute("name"), r.attribute(e, "parent_link"),
-                                parentGroup ? parentGroup : "", e->Row()});
+      c.endEffectors.push_back({r.attribute(e, "name"), r.attribute(e, "parent_link"),
+                                r.optionalAttribute(e, "parent_group"), e->Row()});
     } else if (name == "passive_joint") {
       c.passiveJoints.insert(r.attribute(e, "name"));
     } else if (name == "virtual_joint") {
@@ -183,10 +192,9 @@ PlanningDescription readSrdf(const std::string& path) {
       c.virtualJointChild = r.attribute(e, "child_link");
       c.virtualJointLine = e->Row();
     } else if (name == "disable_collisions") {
-      const char* reason = e->Attribute("reason");
       const std::string link1 = r.attribute(e, "link1"), link2 = r.attribute(e, "link2");
       if (link1 == link2) r.fail(e, "pairs link '" + link1 + "' with itself");
-      d.allowedCollisions.push_back({link1, link2, reason ? reason : ""});
+      d.allowedCollisions.push_back({link1, link2, r.optionalAttribute(e, "reason")});
     } else if (name == "enable_collisions") {
       enabled.emplace_back(r.attribute(e, "link1"), r.attribute(e, "link2"));
     } else if (!ignored.count(name)) {

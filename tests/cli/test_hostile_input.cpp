@@ -311,11 +311,14 @@ TEST_F(HostileInput, APlanWhoseReplayWouldTakeHoursIsRefusedFirst) {
   for (std::size_t i = 0; i < transit.size(); ++i) swinging.push_back(transit[i]);
   transit = swinging;
   std::ofstream(dir_.file("swinging.plan.json")) << plan.dump();
-  for (const char* command : {"validate", "export"})
-    expectRefused({std::string(command) + " of a plan of 1.1e7 states",
-                   {command, kProblem, "{dir}/swinging.plan.json"},
+  for (const std::vector<std::string>& command :
+       {std::vector<std::string>{"validate"}, {"export", "--out", "{dir}/t.json"}}) {
+    std::vector<std::string> args = {command[0], kProblem, "{dir}/swinging.plan.json"};
+    args.insert(args.end(), command.begin() + 1, command.end());
+    expectRefused({command[0] + " of a plan of 1.1e7 states", args,
                    {"{dir}/swinging.plan.json", "states checked at the step of 0.001 rad, more "
                                                 "than the 10000000 a plan file may need"}});
+  }
 }
 
 TEST_F(HostileInput, ANameOfInvalidUtf8IsPrintedAndRecordedEscaped) {
