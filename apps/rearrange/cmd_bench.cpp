@@ -624,7 +624,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   cmd->add_option("--out", options->out, "Output folder");
   cmd->add_option("--emit-problems", options->emitProblems,
                   "Write every instance as a problem file into this folder");
-  cmd->add_option("--cache-dir", options->cacheDir, "Roadmap cache folder");
+  addCacheDirOption(*cmd, options->cacheDir);
   addInteger(*cmd, "--vertices", options->vertices, "Roadmap vertices (0 = environment default)", 0,
              kMaxRoadmapVertices);
   cmd->add_flag("--no-plots", options->noPlots, "Do not draw the plots (PNG and PDF)");

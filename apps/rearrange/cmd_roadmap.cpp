@@ -100,8 +100,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   CLI::App* sub =
       app.add_subcommand("roadmap", "Build (or load from the cache) the arm roadmap of a scene");
   sub->add_option("scene", options->scene, "Scene file (JSON)")->required();
-  sub->add_option("--cache-dir", options->cacheDir,
-                  "Cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+  addCacheDirOption(*sub, options->cacheDir);
   sub->add_flag("--no-cache", options->noCache, "Neither read nor write the cache");
   addInteger(*sub, "--vertices", options->vertices, "Roadmap samples", 1, kMaxRoadmapVertices);
   addInteger(*sub, "--neighbors", options->neighbors,

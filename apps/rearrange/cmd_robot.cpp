@@ -377,8 +377,9 @@ int runRobot(const RobotOptions& options) {
     const Eigen::Vector3d p = X_WL.translation();
     // Values that print as zero print without a sign.
     auto clean = [](double v) { return std::abs(v) < 5e-10 ? 0.0 : v; };
-    std::printf("%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", options.fk.c_str(), clean(p.x()),
-                clean(p.y()), clean(p.z()), clean(rotation.x()), clean(rotation.y()),
+    // printf does not pass std::cout's escaping: the name is escaped here.
+    std::printf("%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", printable(options.fk).c_str(),
+                clean(p.x()), clean(p.y()), clean(p.z()), clean(rotation.x()), clean(rotation.y()),
                 clean(rotation.z()), clean(rotation.w()));
     return 0;
   }

@@ -172,9 +172,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--out", options->out, "The HTML page to write")->required();
   sub->add_flag("--explain", options->explain,
                 "Draw each object's minimum-constraint-removal move and the poses it touches");
-  sub->add_option(
-      "--cache-dir", options->input.cacheDir,
-      "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+  addCacheDirOption(*sub, options->input.cacheDir);
   addInteger(*sub, "--vertices", options->input.vertices,
              "Roadmap samples of the environment (scene mode and --explain)", 1,
              kMaxRoadmapVertices);

@@ -42,6 +42,14 @@ std::vector<std::string>& commandLine();
 /// The data directory (robots, scenes, problems): $REARRANGE_DATA_DIR, else the source tree's.
 std::string dataDir();
 
+/// Adds `--cache-dir` to `command`: every command that builds or reads an environment takes it,
+/// with the default of arm::RoadmapCache::defaultDirectory().
+inline CLI::Option* addCacheDirOption(CLI::App& command, std::string& directory) {
+  return command.add_option("--cache-dir", directory,
+                            "Environment cache folder (default $XDG_CACHE_HOME/rearrange, else "
+                            "~/.cache/rearrange, else ./.rearrange-cache)");
+}
+
 /// The progress log of every command (arm::ProgressLog): each line to stderr, escaped.
 inline void progressToStderr(const std::string& line) { std::cerr << printable(line) << std::endl; }
 

@@ -29,9 +29,7 @@ struct ProblemArguments {
   /// Adds the positional problem file, --cache-dir, --vertices and --precompute to `command`.
   void addTo(CLI::App& command) {
     command.add_option("problem", problem, "Problem file (JSON)")->required();
-    command.add_option(
-        "--cache-dir", cacheDir,
-        "Environment cache directory (default $XDG_CACHE_HOME/rearrange or ~/.cache/rearrange)");
+    addCacheDirOption(command, cacheDir);
     addInteger(command, "--vertices", vertices, "Roadmap samples of the environment", 1,
                kMaxRoadmapVertices);
     command.add_flag("--precompute", precompute,

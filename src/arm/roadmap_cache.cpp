@@ -112,9 +112,11 @@ RoadmapCache::RoadmapCache(std::string directory, std::uint64_t key, ProgressLog
     : directory_(std::move(directory)), key_(key), log_(std::move(log)) {}
 
 std::string RoadmapCache::defaultDirectory() {
-  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+  // Relative values are ignored, as the XDG base-directory specification says: they would
+  // name a folder of whatever the working directory is.
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && fs::path(xdg).is_absolute())
     return (fs::path(xdg) / "rearrange").string();
-  if (const char* home = std::getenv("HOME"); home && *home)
+  if (const char* home = std::getenv("HOME"); home && fs::path(home).is_absolute())
     return (fs::path(home) / ".cache" / "rearrange").string();
   return ".rearrange-cache";
 }

@@ -389,11 +389,21 @@ TEST(RoadmapCache, DefaultDirectoryFollowsXdgCacheHome) {
   const std::string before = saved ? saved : "";
   ::setenv("XDG_CACHE_HOME", "/tmp/xdg-test", 1);
   EXPECT_EQ(RoadmapCache::defaultDirectory(), "/tmp/xdg-test/rearrange");
+  const char* savedHome = std::getenv("HOME");
+  const std::string home = savedHome ? savedHome : "";
+  ::setenv("HOME", "/tmp/home-test", 1);
+  // A relative XDG_CACHE_HOME is ignored, as the XDG specification says (it named a folder of
+  // the working directory); so is a relative HOME.
+  ::setenv("XDG_CACHE_HOME", "relative", 1);
+  EXPECT_EQ(RoadmapCache::defaultDirectory(), "/tmp/home-test/.cache/rearrange");
   ::unsetenv("XDG_CACHE_HOME");
-  const char* home = std::getenv("HOME");
-  if (home) {
-    EXPECT_EQ(RoadmapCache::defaultDirectory(), std::string(home) + "/.cache/rearrange");
-  }
+  EXPECT_EQ(RoadmapCache::defaultDirectory(), "/tmp/home-test/.cache/rearrange");
+  ::setenv("HOME", "relative", 1);
+  EXPECT_EQ(RoadmapCache::defaultDirectory(), ".rearrange-cache");
+  if (savedHome)
+    ::setenv("HOME", home.c_str(), 1);
+  else
+    ::unsetenv("HOME");
   if (saved) ::setenv("XDG_CACHE_HOME", before.c_str(), 1);
 }
 

@@ -55,7 +55,8 @@ class RoadmapCache {
   /// `log` receives the reports of rejected files (the CLI prints them on stderr).
   RoadmapCache(std::string directory, std::uint64_t key, ProgressLog log = nullptr);
 
-  /// $XDG_CACHE_HOME/rearrange, else $HOME/.cache/rearrange, else ./.rearrange-cache.
+  /// $XDG_CACHE_HOME/rearrange, else $HOME/.cache/rearrange (each only when absolute), else
+  /// ./.rearrange-cache.
   static std::string defaultDirectory();
   /// Why the cache does not use `directory` (see the file comment): it is owned by another user,
   /// others can write into it, or its path can never be made; empty if it is this user's alone
