@@ -197,14 +197,16 @@ bench::BenchmarkRuns readRuns(const std::string& dir,
       text << value;
       return text.str();
     };
-    if (std::none_of(runs.protocols.begin(), runs.protocols.end(),
-                     [&](const bench::BenchmarkProtocol& p) {
-                       return r.timeLimit == std::max(0.0, p.timeLimit);
-                     }))
+    const auto ownLimit = [&](const bench::BenchmarkProtocol& p) {
+      return madeBy(p) && r.timeLimit == std::max(0.0, p.timeLimit);
+    };
+    if (std::none_of(runs.protocols.begin(), runs.protocols.end(), ownLimit))
       throw Error(ErrorKind::Mismatch, path,
                   at + "time_limit: " + seconds(r.timeLimit) +
                       " s is not the time limit of its protocol (" +
-                      seconds(std::max(0.0, runs.protocols.front().timeLimit)) +
+                      seconds(std::max(0.0, std::find_if(runs.protocols.begin(),
+                                                         runs.protocols.end(), madeBy)
+                                                ->timeLimit)) +
                       " s)");
   }
   return runs;
@@ -391,11 +393,14 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     bench::checkObjectCounts(name, request.objectCounts, envOptions);
     requests.push_back(request);
   }
+  std::optional<FolderLock> outLock;
   if (!opt.out.empty()) {
     std::vector<std::pair<std::string, int>> cells;
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (int k : requests[i].objectCounts) cells.emplace_back(envs[i], k);
     checkReportFolder(opt.out, cells, opt.view, !opt.noPlots);
+    // Held before anything in it is removed (the views below): a second bench is refused first.
+    outLock.emplace(opt.out);
     if (opt.jobs > 1 && opt.shard.empty())
       for (int i = 0; i < opt.jobs; ++i)
         checkReportFolder(shardFolder(opt.out, i), cells, opt.view);
@@ -406,8 +411,6 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (const std::string& file : bench::problemFiles(envs[i], requests[i]))
         checkFileToWrite((fs::path(opt.emitProblems) / file).string(), Links::NoFollow);
-  std::optional<FolderLock> outLock;
-  if (!opt.out.empty()) outLock.emplace(opt.out);
   stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
     request.stop = [] { return stopRequested.load(); };

@@ -276,11 +276,12 @@ T integerField(const nlohmann::json& object, const char* key, T minimum = 0) {
 
 double secondsField(const nlohmann::json& object, const char* key) {
   const nlohmann::json& value = member(object, key);
-  // A bound far beyond any run, so that sums and means over a merge stay finite.
-  constexpr double kMaxSeconds = 1e9;
+  // A bound far beyond any run (a time limit of 1e10 s is "none", and recorded so), so that sums
+  // and means over a merge stay finite.
+  constexpr double kMaxSeconds = 1e15;
   if (!value.is_number() || !(value.get<double>() >= 0.0 && value.get<double>() <= kMaxSeconds))
     throw std::domain_error(std::string(key) + ": " + world::jsonText(value) +
-                            " is not a number of seconds in [0, 1e9]");
+                            " is not a number of seconds in [0, 1e15]");
   return value.get<double>();
 }
 

@@ -4,6 +4,9 @@
 #include <assimp/scene.h>
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <utility>
 #include <vector>
 #include <assimp/DefaultIOSystem.h>
@@ -82,31 +85,42 @@ constexpr double kMaxPolygonVertices = 1000;
 
 /// Holds a PLY file to the mesh bounds before assimp reads it, since its reader allocates what the
 /// file declares: the element counts of the header (`element vertex 4000000000` ran out of
-/// memory) and the length of every list (a face of 0x20000000 vertices took 4 GB and 17 s). The
-/// rows are walked as the header lays them out, ASCII or binary; a file that ends early is left
-/// to assimp to report.
+/// memory; any element may hold at most as many rows as the file has bytes) and the length of
+/// every list (a face of 0x20000000 vertices took 4 GB and 17 s), with the list's count read as
+/// assimp reads it (a signed char of 0xff is -1, which it takes as 2^32 - 1). The rows are walked
+/// as the header lays them out, a line each in ASCII; a file that ends early is left to assimp to
+/// report.
 void checkPlyCounts(const std::string& path) {
   const auto fail = [&](const std::string& why) {
     throw Error(ErrorKind::MissingMesh, path, "cannot load the mesh: " + why);
   };
+  /// A scalar type of the format: its size in bytes, and how its bytes read.
+  struct Type {
+    int size = 0;  ///< 0: not a PLY type
+    bool isSigned = false, isFloat = false;
+  };
   struct Property {
     bool list = false;
-    int countSize = 0, valueSize = 0;  ///< bytes (binary files)
+    Type count, value;
   };
   struct Element {
     std::string name;
     double count = 0;
     std::vector<Property> properties;
   };
-  const auto sizeOf = [](const std::string& type) {
-    for (const auto& [names, size] : std::vector<std::pair<std::string, int>>{
-             {" char int8 uchar uint8 ", 1},
-             {" short int16 ushort uint16 ", 2},
-             {" int int32 uint uint32 float float32 ", 4},
-             {" double float64 ", 8}})
-      if (names.find(" " + type + " ") != std::string::npos) return size;
-    return 0;
+  const auto typeOf = [](const std::string& name) {
+    static const std::map<std::string, Type> types = {
+        {"char", {1, true, false}},    {"int8", {1, true, false}},    {"uchar", {1, false, false}},
+        {"uint8", {1, false, false}},  {"short", {2, true, false}},   {"int16", {2, true, false}},
+        {"ushort", {2, false, false}}, {"uint16", {2, false, false}}, {"int", {4, true, false}},
+        {"int32", {4, true, false}},   {"uint", {4, false, false}},   {"uint32", {4, false, false}},
+        {"float", {4, true, true}},    {"float32", {4, true, true}},  {"double", {8, true, true}},
+        {"float64", {8, true, true}}};
+    const auto it = types.find(name);
+    return it == types.end() ? Type{} : it->second;
   };
+  std::error_code ec;
+  const double fileBytes = static_cast<double>(std::filesystem::file_size(path, ec));
   std::ifstream in(path, std::ios::binary);
   std::string line, format;
   std::vector<Element> elements;
@@ -124,14 +138,17 @@ void checkPlyCounts(const std::string& path) {
       words >> format;
     } else if (keyword == "element") {
       Element e;
-      if (!(words >> e.name >> e.count)) continue;  // assimp reports it
+      if (!(words >> e.name >> e.count) || e.count < 0) return;  // assimp reports it
       const double bound = e.name == "vertex" ? 3.0 * kMaxMeshTriangles
                            : e.name == "face" ? static_cast<double>(kMaxMeshTriangles)
-                                              : -1.0;
-      if (bound >= 0.0 && e.count > bound)
+                                              : fileBytes;
+      if (!(e.count <= bound))
         fail("its header declares " + line.substr(line.find(e.name)) + ", more than the " +
-             std::to_string(static_cast<std::size_t>(bound)) + " a mesh of at most " +
-             std::to_string(kMaxMeshTriangles) + " triangles holds");
+             std::to_string(static_cast<std::uint64_t>(bound)) +
+             (e.name == "vertex" || e.name == "face"
+                  ? " a mesh of at most " + std::to_string(kMaxMeshTriangles) + " triangles holds"
+                  : " rows its " + std::to_string(static_cast<std::uint64_t>(fileBytes)) +
+                        " bytes can hold"));
       elements.push_back(e);
     } else if (keyword == "property" && !elements.empty()) {
       std::string type, countType, valueType;
@@ -140,14 +157,13 @@ void checkPlyCounts(const std::string& path) {
       property.list = type == "list";
       if (property.list) {
         words >> countType >> valueType;
-        // A list counted by a float is left to assimp (it is read as an integer here).
-        property.countSize = countType.find("float") == std::string::npos && countType != "double"
-                                 ? sizeOf(countType)
-                                 : 0;
-        property.valueSize = sizeOf(valueType);
+        property.count = typeOf(countType);
+        property.value = typeOf(valueType);
       } else {
-        property.valueSize = sizeOf(type);
+        property.value = typeOf(type);
       }
+      if (property.value.size == 0 || (property.list && property.count.size == 0))
+        return;  // a type assimp reports
       elements.back().properties.push_back(property);
     }
   }
@@ -155,49 +171,78 @@ void checkPlyCounts(const std::string& path) {
   const bool ascii = format == "ascii";
   const bool little = format == "binary_little_endian";
   if (!ascii && !little && format != "binary_big_endian") return;
+  // A list length as assimp takes it: a negative count is converted to unsigned.
   const auto listLength = [&](double length, const Element& e, double row) {
-    if (!(length >= 0 && length <= kMaxPolygonVertices))
+    if (length < 0) length += 4294967296.0;
+    if (!(length <= kMaxPolygonVertices))
       fail(e.name + " " + std::to_string(static_cast<std::uint64_t>(row)) + " lists " +
-           std::to_string(static_cast<std::uint64_t>(std::max(length, 0.0))) +
+           (std::isfinite(length) && length < 1e18
+                ? std::to_string(static_cast<std::uint64_t>(length))
+                : std::string("too many")) +
            " values, more than the " + std::to_string(static_cast<int>(kMaxPolygonVertices)) +
            " a polygon may have");
     return static_cast<std::size_t>(length);
+  };
+  // A binary scalar of `type` at the stream's position, as a double.
+  const auto readScalar = [&](const Type& type, double& value) {
+    unsigned char bytes[8] = {};
+    if (!in.read(reinterpret_cast<char*>(bytes), type.size)) return false;
+    if (!little) std::reverse(bytes, bytes + type.size);
+    if (type.isFloat) {
+      if (type.size == 4) {
+        float f = 0;
+        std::memcpy(&f, bytes, 4);
+        value = f;
+      } else {
+        std::memcpy(&value, bytes, 8);
+      }
+      return true;
+    }
+    std::uint64_t u = 0;
+    for (int b = 0; b < type.size; ++b) u |= static_cast<std::uint64_t>(bytes[b]) << (8 * b);
+    const int bits = 8 * type.size;
+    value = type.isSigned && (u >> (bits - 1)) ? static_cast<double>(u) - std::ldexp(1.0, bits)
+                                               : static_cast<double>(u);
+    return true;
   };
   for (const Element& e : elements) {
     bool hasList = false;
     std::size_t rowBytes = 0;
     for (const Property& p : e.properties) {
       hasList = hasList || p.list;
-      rowBytes += static_cast<std::size_t>(p.valueSize);
-      if ((!p.list && p.valueSize == 0) || (p.list && (p.countSize == 0 || p.valueSize == 0)))
-        return;  // a type assimp reports
+      rowBytes += static_cast<std::size_t>(p.value.size);
     }
     if (!ascii && !hasList) {
-      in.seekg(static_cast<std::streamoff>(e.count * static_cast<double>(rowBytes)), std::ios::cur);
+      in.seekg(static_cast<std::streamoff>(e.count) * static_cast<std::streamoff>(rowBytes),
+               std::ios::cur);
       continue;
     }
-    for (double row = 0; row < e.count && in; ++row)
-      for (const Property& p : e.properties) {
-        if (ascii) {
-          std::string token;
-          if (!(in >> token)) return;
+    for (double row = 0; row < e.count; ++row) {
+      if (ascii) {
+        if (!std::getline(in, line)) return;
+        std::istringstream tokens(line);
+        for (const Property& p : e.properties) {
+          double value = 0;
+          if (!(tokens >> value)) break;  // assimp reports a short row
           if (!p.list) continue;
-          const std::size_t n = listLength(std::strtod(token.c_str(), nullptr), e, row);
-          for (std::size_t k = 0; k < n; ++k)
-            if (!(in >> token)) return;
-        } else if (!p.list) {
-          in.seekg(p.valueSize, std::ios::cur);
-        } else {
-          unsigned char bytes[8] = {};
-          if (!in.read(reinterpret_cast<char*>(bytes), p.countSize)) return;
-          std::uint64_t length = 0;
-          for (int b = 0; b < p.countSize; ++b)
-            length |= static_cast<std::uint64_t>(bytes[little ? b : p.countSize - 1 - b]) << (8 * b);
-          const std::size_t n = listLength(static_cast<double>(length), e, row);
-          in.seekg(static_cast<std::streamoff>(n * static_cast<std::size_t>(p.valueSize)),
-                   std::ios::cur);
+          const std::size_t n = listLength(value, e, row);
+          std::size_t k = 0;
+          while (k < n && tokens >> value) ++k;
         }
+      } else {
+        for (const Property& p : e.properties) {
+          if (!p.list) {
+            in.seekg(p.value.size, std::ios::cur);
+            continue;
+          }
+          double length = 0;
+          if (!readScalar(p.count, length)) return;
+          const std::size_t n = listLength(length, e, row);
+          in.seekg(static_cast<std::streamoff>(n) * p.value.size, std::ios::cur);
+        }
+        if (!in) return;
       }
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 #include <utility>
 
@@ -458,7 +459,7 @@ namespace {
 
 std::string printedNumber(double value) {
   std::ostringstream out;
-  out << value;
+  out << std::setprecision(15) << value;
   return out.str();
 }
 
@@ -487,7 +488,7 @@ ValidationReport PlanValidator::validate(const world::Problem& problem,
   const double states = statesToCheck(file.plan, options_.maxJointStep);
   if (states > kMaxPlanStates)
     throw Error(ErrorKind::Schema, file.source,
-                "its paths need " + std::to_string(static_cast<std::uint64_t>(states)) +
+                "its paths need " + printedNumber(std::floor(states)) +
                     " states checked at the step of " + printedNumber(options_.maxJointStep) +
                     " rad, more than the " +
                     std::to_string(static_cast<std::uint64_t>(kMaxPlanStates)) +

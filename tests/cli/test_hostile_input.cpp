@@ -422,7 +422,7 @@ TEST_F(HostileInput, BenchMergeChecksEveryValueAndKeysRunsByTheirMcr) {
       {"run", -1, "is out of range"},
       {"seed", -1, "is out of range"},
       {"seconds", -1.0, "is not a number of seconds"},
-      {"seconds", 1e308, "is not a number of seconds in [0, 1e9]"},
+      {"seconds", 1e308, "is not a number of seconds in [0, 1e15]"},
       {"moves", "2", "is not an integer"}};
   for (std::size_t i = 0; i < forged.size(); ++i) {
     const auto& [field, value, why] = forged[i];
@@ -626,6 +626,16 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   }
   std::ofstream(d + "/longlist_ascii.ply") << "ply\nformat ascii 1.0\n" << listHeader
                                            << "0 0 0\n0.01 0 0\n0 0.01 0\n536870912 0 1 2\n";
+  // A signed char count of 0xff is -1, which assimp took as 2^32 - 1.
+  {
+    std::ofstream binary(d + "/signedlist.ply", std::ios::binary);
+    binary << "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty "
+              "float y\nproperty float z\nelement face 1\nproperty list char int "
+              "vertex_indices\nend_header\n";
+    const float vertices[9] = {0, 0, 0, 0.01f, 0, 0, 0, 0.01f, 0};
+    binary.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
+    binary.put(static_cast<char>(0xff));
+  }
   std::ofstream(d + "/huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex "
                                   "4000000000\nproperty float x\nproperty float y\nproperty "
                                   "float z\nend_header\n";
@@ -639,7 +649,8 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
                    "most 250000 triangles holds"},
       {"longlist.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"longlist_ascii.ply",
-       "face 0 lists 536870912 values, more than the 1000 a polygon may have"}};
+       "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
+      {"signedlist.ply", "face 0 lists 4294967295 values, more than the 1000 a polygon may have"}};
   for (const auto& [mesh, why] : meshes) {
     editScene(mesh + "_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/" + mesh;

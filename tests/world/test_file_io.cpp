@@ -276,6 +276,7 @@ TEST(WriteFileAtomically, AStopSignalDuringTheWriteLeavesNoTemporary) {
   TempDir dir;
   const std::string path = dir.file("out.json");
   const std::string contents(4 << 20, 'x');
+  writeFileAtomically(path, contents);  // there even if no child gets as far as a rename
   for (const int delayMicroseconds : {2000, 5000, 11000, 23000}) {
     const pid_t child = ::fork();
     ASSERT_GE(child, 0);
