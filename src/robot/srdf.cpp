@@ -205,13 +205,14 @@ PlanningDescription readSrdf(const std::string& path) {
     }
   }
   // An enabled pair is checked again, wherever in the file it was disabled.
-  for (const auto& [a, b] : enabled)
-    d.allowedCollisions.erase(std::remove_if(d.allowedCollisions.begin(), d.allowedCollisions.end(),
-                                             [&](const PlanningDescription::Pair& p) {
-                                               return (p.link1 == a && p.link2 == b) ||
-                                                      (p.link1 == b && p.link2 == a);
-                                             }),
-                              d.allowedCollisions.end());
+  for (const std::pair<std::string, std::string>& pair : enabled)
+    d.allowedCollisions.erase(
+        std::remove_if(d.allowedCollisions.begin(), d.allowedCollisions.end(),
+                       [&](const PlanningDescription::Pair& p) {
+                         return (p.link1 == pair.first && p.link2 == pair.second) ||
+                                (p.link1 == pair.second && p.link2 == pair.first);
+                       }),
+        d.allowedCollisions.end());
   return d;
 }
 
