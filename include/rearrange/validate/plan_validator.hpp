@@ -130,8 +130,8 @@ class PlanValidator {
   const ValidatorOptions& options() const { return options_; }
 
   /// The most states a plan file's replay may check (the interpolation of all its paths):
-  /// about 12 s of checks on a 2-core machine, far beyond any plan the planners return, which
-  /// check some 10^5.
+  /// about 12 s of checks on a 2-core machine, beyond any plan the planners return (a 46-move
+  /// first solution on the 12-object shelf checks 8 x 10^5, a 4-move tabletop plan 2 x 10^4).
   static constexpr double kMaxPlanStates = 1e7;
 
   /// Replays the plan of a plan file against the problem it solves, with the placements the file
