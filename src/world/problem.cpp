@@ -72,8 +72,10 @@ Problem Problem::parse(const std::string& text, const std::string& path) {
   try {
     problem.scene = std::make_shared<const Scene>(Scene::load(sceneFile));
   } catch (const Error& e) {
-    if (e.kind() != ErrorKind::Io || e.source() != sceneFile) throw;
-    throw Error(ErrorKind::Io, sceneFile, e.reason() + " (the scene of problem " + path + ")");
+    // An error of the scene file itself says that it was read as this problem's scene (a
+    // problem naming itself as its scene was told of an unknown field 'objects').
+    if (e.source() != sceneFile) throw;
+    throw Error(e.kind(), sceneFile, e.reason() + " (the scene of problem " + path + ")");
   }
   const Scene& scene = *problem.scene;
 

@@ -352,3 +352,17 @@ TEST(Problem, MoreObjectsThanTheBoundAreRefusedBeforeTheirChecks) {
             std::string::npos)
       << e.what();
 }
+
+TEST(Problem, AnErrorOfItsSceneSaysItWasReadAsTheProblemsScene) {
+  // Before: a problem naming itself as its scene was told only "unknown field 'objects'", as if
+  // it had been given as a scene.
+  TempDir dir;
+  const std::string path = dir.file("self.json");
+  const std::string text = R"({"scene": "self.json", "objects": )" + twoObjects() + "}";
+  dir.write("self.json", text);
+  const Error e = errorOf([&] { Problem::load(path); });
+  EXPECT_EQ(e.source(), path);
+  EXPECT_NE(std::string(e.what()).find("unknown field 'objects'"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("(the scene of problem " + path + ")"), std::string::npos)
+      << e.what();
+}
