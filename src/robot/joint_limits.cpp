@@ -43,7 +43,13 @@ class JointLimitsYaml {
     // Const, so that looking up a missing key does not add it.
     const YAML::Node root = [&] {
       try {
-        return YAML::Load(readTextFile(path_));
+        // Every document is read: a second one (after "---") was ignored without a word.
+        const std::vector<YAML::Node> documents = YAML::LoadAll(readTextFile(path_));
+        if (documents.size() > 1)
+          throw Error(ErrorKind::Schema, path_,
+                      "holds " + std::to_string(documents.size()) +
+                          " YAML documents; a joint_limits.yaml is one");
+        return documents.empty() ? YAML::Node() : documents.front();
       } catch (const YAML::DeepRecursion& e) {  // its message is "bad file"
         throw Error(ErrorKind::Parse, path_,
                     at(e.mark) + "the YAML nests too deep (joint_limits.yaml nests 3 levels)");
@@ -57,8 +63,15 @@ class JointLimitsYaml {
     checkUniqueKeys(root, "");
     for (const auto& entry : root) {
       const std::string key = scalar(entry.first);
-      if (key == "default_velocity_scaling_factor" || key == "default_acceleration_scaling_factor")
+      if (key == "default_velocity_scaling_factor" ||
+          key == "default_acceleration_scaling_factor") {
+        // Not used (timing takes its own scales), but held to MoveIt's meaning: in (0, 1].
+        double factor = 0.0;
+        if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, factor) ||
+            !(factor > 0.0 && factor <= 1.0))
+          fail(entry.second, key + ": expected a number in (0, 1]");
         continue;
+      }
       if (key != "joint_limits")
         fail(entry.first, "unknown key '" + key +
                               "' (known: joint_limits, default_velocity_scaling_factor, "

@@ -163,6 +163,14 @@ TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
            ErrorKind::Schema, "is out of range [1e-06, 1e+06]");
   rejected("joint_limits: " + std::string(100000, '[') + std::string(100000, ']') + "\n",
            ErrorKind::Parse, "the YAML nests too deep");
+  // Before: a second document was ignored, and the scaling factors were never read.
+  rejected("joint_limits: {}\n---\njoint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: "
+           "true, max_velocity: 0.000001}\n",
+           ErrorKind::Schema, "holds 2 YAML documents; a joint_limits.yaml is one");
+  rejected("default_velocity_scaling_factor: .nan\njoint_limits: {}\n", ErrorKind::Schema,
+           "line 1: default_velocity_scaling_factor: expected a number in (0, 1]");
+  rejected("default_acceleration_scaling_factor: [1, {a: b}]\njoint_limits: {}\n",
+           ErrorKind::Schema, "default_acceleration_scaling_factor: expected a number in (0, 1]");
 }
 
 TEST(JointLimits, AJointLimitsFileThatIsALinkToNothingIsAnError) {
