@@ -62,7 +62,7 @@ int run(const SolveOptions& o) {
             << (usesMcr ? " (MCR " + o.mcr + ")" : "") << std::endl;
   const bench::ProblemSolution solution =
       bench::solveProblem(space, problem, env.instance, o.method, o.seed, methodOptions,
-                          Termination::never().withLimits(o.timeLimit, o.workLimit));
+                          RunLimits{o.timeLimit, o.workLimit});
   const MethodRun& run = solution.run;
   keepComputedLabels(env);
 

@@ -301,7 +301,7 @@ SolveResult solve(const ProblemPtr& handle, const std::string& method,
     // A Ctrl-C stops it (the cancellation), then the limits.
     const bench::ProblemSolution solution = bench::solveProblem(
         space, handle->problem(), env.instance, method, seed, options,
-        cancellation.withLimits(limit.value_or(0.0), workLimit));
+        RunLimits{limit.value_or(0.0), workLimit}, cancellation);
     const MethodRun& run = solution.run;
     result.seconds = run.seconds;
     result.solved = run.solved();

@@ -121,10 +121,10 @@ std::vector<RunRecord> runBenchmark(
         rec.seed = seed;
         rec.timeLimit = std::max(0.0, request.timeLimit);
 
-        const Termination termination =
-            Termination::never().withLimits(request.timeLimit, request.workLimit);
+        const Termination termination = Termination::never();  // its work count is the run's
         const MethodRun result =
-            runMethod(method, env.space(), instance, seed, request.methodOptions, termination);
+            runMethod(method, env.space(), instance, seed, request.methodOptions,
+                      RunLimits{request.timeLimit, request.workLimit}, termination);
         rec.seconds = result.seconds;
         rec.overrun = request.timeLimit > 0 ? std::max(0.0, rec.seconds - request.timeLimit) : 0.0;
         rec.status = toString(result.status);

@@ -9,9 +9,9 @@ namespace rearrange::bench {
 ProblemSolution solveProblem(ArmSpace& space, const world::Problem& problem,
                              const Instance& instance, const std::string& method,
                              std::uint64_t seed, const MethodOptions& options,
-                             const Termination& termination) {
+                             const RunLimits& limits, const Termination& stop) {
   ProblemSolution solution;
-  solution.run = runMethod(method, space, instance, seed, options, termination);
+  solution.run = runMethod(method, space, instance, seed, options, limits, stop);
   if (!solution.run.solved()) return solution;
   std::vector<std::string> names;
   for (const world::ProblemObject& object : problem.objects) names.push_back(object.name);

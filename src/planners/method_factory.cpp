@@ -163,12 +163,12 @@ std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpa
 }
 
 MethodRun runMethod(const std::string& name, ManipulationSpace& space, const Instance& instance,
-                    std::uint64_t seed, const MethodOptions& options,
-                    const Termination& termination) {
+                    std::uint64_t seed, const MethodOptions& options, const RunLimits& limits,
+                    const Termination& stop) {
   const std::unique_ptr<TaskPlanner> planner = makeMethod(name, space, seed, options);
   MethodRun run;
   const auto start = std::chrono::steady_clock::now();
-  run.status = planner->solve(instance, termination);
+  run.status = planner->solve(instance, stop.withLimits(limits.seconds, limits.work));
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.data = planner->data();
   if (run.solved()) run.plan = planner->plan();

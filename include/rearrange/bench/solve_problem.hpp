@@ -29,11 +29,13 @@ struct ProblemSolution {
 };
 
 /// Runs `method` (runMethod()) on `instance`, the instance of `problem` in `space`, within
-/// `termination`; a solved plan is validated with the problem's object names and timed.
+/// `limits` and until `stop`; a solved plan is validated with the problem's object names and
+/// timed.
 /// @throws Error (UnknownName, "method") naming the valid methods.
 ProblemSolution solveProblem(ArmSpace& space, const world::Problem& problem,
                              const Instance& instance, const std::string& method,
                              std::uint64_t seed, const MethodOptions& options,
-                             const Termination& termination);
+                             const RunLimits& limits,
+                             const Termination& stop = Termination::never());
 
 }  // namespace rearrange::bench

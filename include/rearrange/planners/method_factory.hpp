@@ -78,13 +78,21 @@ struct MethodRun {
   bool solved() const { return status == PlannerStatus::ExactSolution; }
 };
 
-/// Builds the method `name` in `space` (makeMethod()) and solves `instance` within
-/// `termination`, timed: what `rearrange solve`, the benchmark runner and the Python module run.
-/// `termination` is shared, not copied: its work count is the run's afterwards.
+/// The limits of one run, as the CLI's --time-limit and --work-limit give them (0: none).
+struct RunLimits {
+  double seconds = 0.0;
+  std::uint64_t work = 0;
+};
+
+/// Builds the method `name` in `space` (makeMethod()) and solves `instance` within `limits`,
+/// timed: what `rearrange solve`, the benchmark runner and the Python module run. The deadline
+/// starts with the clock, after the method is built, so a run stopped by it took its full time.
+/// `stop` ends it early too (a cancellation); its work counter is shared, so after the run
+/// stop.work() is the run's work.
 /// @throws Error (UnknownName, "method") naming the valid methods.
 MethodRun runMethod(const std::string& name, ManipulationSpace& space, const Instance& instance,
-                    std::uint64_t seed, const MethodOptions& options,
-                    const Termination& termination);
+                    std::uint64_t seed, const MethodOptions& options, const RunLimits& limits,
+                    const Termination& stop = Termination::never());
 
 /// Parses a comma-separated method list ("all" = every method). @throws Error (UnknownName).
 std::vector<std::string> parseMethodList(const std::string& list);
