@@ -167,7 +167,8 @@ void checkPlyCounts(const std::string& path) {
       elements.back().properties.push_back(property);
     }
   }
-  if (!ended) return;  // assimp reports the header
+  // assimp's reader looks for end_header without end: a file without one hung the process.
+  if (!ended) fail("its header has no end_header line within its first 1000 lines");
   const bool ascii = format == "ascii";
   const bool little = format == "binary_little_endian";
   if (!ascii && !little && format != "binary_big_endian") return;

@@ -251,14 +251,23 @@ class SrdfResolver {
   }
 
   /// Every joint of group `g` (its joints, the parent joint of each of its links, the joints of
-  /// its chains and those of its subgroups), by joint index; `chains` collects its chains.
+  /// its chains and those of its subgroups), by joint index; `chains` collects its chains. A
+  /// group already in `collected` adds nothing again (subgroups shared by many groups were
+  /// expanded once per path: 40 levels of doubling would take days), and subgroups nest at most
+  /// kMaxXmlDepth deep.
   void collect(const SrdfContents::Group& g, std::set<int>& joints,
-               std::vector<std::pair<int, int>>& chains, std::vector<std::string>& path) const {
+               std::vector<std::pair<int, int>>& chains, std::vector<std::string>& path,
+               std::set<std::string>& collected) const {
     if (std::find(path.begin(), path.end(), g.name) != path.end()) {
       std::string cycle;
       for (const std::string& n : path) cycle += n + " -> ";
       fail(g.line, "<group name=\"" + g.name + "\">", "is its own subgroup: " + cycle + g.name);
     }
+    if (collected.count(g.name)) return;
+    if (path.size() >= static_cast<std::size_t>(kMaxXmlDepth))
+      fail(g.line, "<group name=\"" + g.name + "\">",
+           "is a subgroup " + std::to_string(path.size()) + " levels deep, more than the " +
+               std::to_string(kMaxXmlDepth) + " subgroups may nest");
     path.push_back(g.name);
     for (const std::string& name : g.joints) {
       const int j = model_.findJoint(name);
@@ -286,9 +295,10 @@ class SrdfResolver {
         fail(g.line, "<group name=\"" + g.name + "\">",
              "names subgroup '" + name +
                  "', which the file does not define (groups: " + groupList() + ")");
-      collect(*sub, joints, chains, path);
+      collect(*sub, joints, chains, path, collected);
     }
     path.pop_back();
+    collected.insert(g.name);
   }
 
  private:
@@ -310,11 +320,13 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
            ErrorKind::UnknownName);
 
   // Every group names links and joints of the URDF, and none contains itself.
-  for (const SrdfContents::Group& g : c.groups) {
+  // One walk for all: a group checked once is not checked again through another.
+  {
     std::set<int> joints;
     std::vector<std::pair<int, int>> chains;
     std::vector<std::string> path;
-    r.collect(g, joints, chains, path);
+    std::set<std::string> collected;
+    for (const SrdfContents::Group& g : c.groups) r.collect(g, joints, chains, path, collected);
   }
 
   // The planning group: the one chosen, else the one group with a chain of its own.
@@ -344,7 +356,8 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
   std::set<int> joints;
   std::vector<std::pair<int, int>> chains;
   std::vector<std::string> path;
-  r.collect(*planning, joints, chains, path);
+  std::set<std::string> collected;
+  r.collect(*planning, joints, chains, path, collected);
   // A chain with joints listed beside it (as toSrdf() writes a group) plans the joints listed.
   const bool listed = planning->chains.size() == 1 && !planning->joints.empty() &&
                       planning->links.empty() && planning->subgroups.empty();

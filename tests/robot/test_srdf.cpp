@@ -155,6 +155,29 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
   e = load(group + fullHome + R"(<disable_collisions link1="arm_left_link_1_s" link2="no_link"/>)");
   EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
   EXPECT_TRUE(contains(e.what(), "no_link")) << e.what();
+  // Subgroups shared by many groups are expanded once (40 levels of doubling took days), and
+  // they nest at most 100 deep (a chain of 5 000 took minutes).
+  std::string doubling;
+  for (int level = 0; level < 40; ++level)
+    for (const char* side : {"a", "b"}) {
+      doubling += "<group name=\"" + std::string(side) + std::to_string(level) + "\">";
+      doubling += level == 39 ? std::string("<joint name=\"arm_right_joint_1_s\"/>")
+                              : "<group name=\"a" + std::to_string(level + 1) +
+                                    "\"/><group name=\"b" + std::to_string(level + 1) + "\"/>";
+      doubling += "</group>";
+    }
+  EXPECT_NO_THROW(RobotSetup::load(dir.write("doubling.srdf",
+                                             "<robot name=\"r\">" + group + fullHome + doubling +
+                                                 "</robot>"),
+                                   {}, kUrdf));
+  std::string deep;
+  for (int level = 0; level < 150; ++level)
+    deep += "<group name=\"s" + std::to_string(level) + "\">" +
+            (level == 149 ? std::string("<joint name=\"arm_right_joint_1_s\"/>")
+                          : "<group name=\"s" + std::to_string(level + 1) + "\"/>") +
+            "</group>";
+  e = load(group + fullHome + deep);
+  EXPECT_TRUE(contains(e.what(), "levels deep, more than the 100 subgroups may nest")) << e.what();
   // A link paired with itself; a home out of its joint's limits, named.
   e = load(group + fullHome +
            R"(<disable_collisions link1="arm_left_link_1_s" link2="arm_left_link_1_s"/>)");
