@@ -626,6 +626,8 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   }
   std::ofstream(d + "/longlist_ascii.ply") << "ply\nformat ascii 1.0\n" << listHeader
                                            << "0 0 0\n0.01 0 0\n0 0.01 0\n536870912 0 1 2\n";
+  // No end_header: assimp's reader looked for it without end (the process hung).
+  std::ofstream(d + "/noend.ply") << "ply\nformat ascii 1.0\n";
   // A signed char count of 0xff is -1, which assimp took as 2^32 - 1.
   {
     std::ofstream binary(d + "/signedlist.ply", std::ios::binary);
@@ -650,7 +652,8 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       {"longlist.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"longlist_ascii.ply",
        "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
-      {"signedlist.ply", "face 0 lists 4294967295 values, more than the 1000 a polygon may have"}};
+      {"signedlist.ply", "face 0 lists 4294967295 values, more than the 1000 a polygon may have"},
+      {"noend.ply", "its header has no end_header line within its first 1000 lines"}};
   for (const auto& [mesh, why] : meshes) {
     editScene(mesh + "_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/" + mesh;
