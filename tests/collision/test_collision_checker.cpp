@@ -9,15 +9,12 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 #include "rearrange/robot/robot_setup.hpp"
+#include "support/sda10f_setup.hpp"
 
 namespace rearrange::collision {
 namespace {
 
-const robot::RobotSetup& setup() {
-  static const robot::RobotSetup s =
-      robot::RobotSetup::load(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
-  return s;
-}
+const robot::RobotSetup& setup() { return testing::sda10fSetup(); }
 
 Eigen::Isometry3d translation(double x, double y, double z) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

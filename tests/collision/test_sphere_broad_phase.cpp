@@ -7,15 +7,12 @@
 #include "rearrange/collision/collision_checker.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 #include "rearrange/world/scene.hpp"
+#include "support/sda10f_setup.hpp"
 
 namespace rearrange::collision {
 namespace {
 
-const robot::RobotSetup& setup() {
-  static const robot::RobotSetup s =
-      robot::RobotSetup::load(std::string(REARRANGE_DATA_DIR) + "/robots/sda10f.planning.json");
-  return s;
-}
+const robot::RobotSetup& setup() { return testing::sda10fSetup(); }
 
 /// Random configurations within the limits, and states on the border of contact: bisected
 /// between a valid and an invalid one, where a broad phase that misses contact would show it.
