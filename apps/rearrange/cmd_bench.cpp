@@ -27,6 +27,7 @@
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/bench/runner.hpp"
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
@@ -192,21 +193,16 @@ bench::BenchmarkRuns readRuns(const std::string& dir,
     }
     // A run's limit is its protocol's (the runner records it): another made its time a
     // different measure than the summary states.
-    const auto seconds = [](double value) {
-      std::ostringstream text;
-      text << value;
-      return text.str();
-    };
     const auto ownLimit = [&](const bench::BenchmarkProtocol& p) {
       return madeBy(p) && r.timeLimit == std::max(0.0, p.timeLimit);
     };
     if (std::none_of(runs.protocols.begin(), runs.protocols.end(), ownLimit))
       throw Error(ErrorKind::Mismatch, path,
-                  at + "time_limit: " + seconds(r.timeLimit) +
+                  at + "time_limit: " + decimalText(r.timeLimit) +
                       " s is not the time limit of its protocol (" +
-                      seconds(std::max(0.0, std::find_if(runs.protocols.begin(),
-                                                         runs.protocols.end(), madeBy)
-                                                ->timeLimit)) +
+                      decimalText(std::max(0.0, std::find_if(runs.protocols.begin(),
+                                                             runs.protocols.end(), madeBy)
+                                                    ->timeLimit)) +
                       " s)");
   }
   return runs;

@@ -108,8 +108,10 @@ MoveResult ArmSpace::findMove(const MoveQuery& query, const Termination& termina
                 "pose " + std::to_string(query.from) + " is of type " + std::to_string(type) +
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(pool.type(query.to)));
-  return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
-                       armWorld_->graspSet(type).graspClasses(), termination);
+  return answers_.answer(query, [&] {
+    return mcr::findMove(search_, roadmap_->graph, *labels_, query, type,
+                         armWorld_->graspSet(type).graspClasses(), termination);
+  });
 }
 
 std::vector<PoseId> ArmSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {
@@ -218,7 +220,10 @@ VertexId ArmSpace::vertexAt(const Eigen::VectorXd& q) {
 PoseId ArmSpace::addPose(TypeId type, const Eigen::Isometry3d& X_WO) {
   const std::size_t before = poseCount();
   const PoseId id = arm::addRoadmapPose(*roadmap_, *armWorld_, options_, type, X_WO);
-  if (poseCount() != before) updateReachable();
+  if (poseCount() != before) {
+    updateReachable();
+    answers_.clear();
+  }
   return id;
 }
 

@@ -288,6 +288,7 @@ PoseId PlanarSpace::addPose(const PlanarPose& pose) {
   addGraspVertices(id);
   graph_.finalize();
   updateReachable(id);
+  answers_.clear();
   return id;
 }
 
@@ -334,7 +335,8 @@ MoveResult PlanarSpace::findMove(const MoveQuery& query, const Termination& term
                     ", pose " + std::to_string(query.to) + " of type " +
                     std::to_string(scene_.poses[query.to].type));
   // A disc gripper at a grasp offset: every grasp holds the object in its own place.
-  return mcr::findMove(search_, graph_, *labels_, query, type, {}, termination);
+  return answers_.answer(
+      query, [&] { return mcr::findMove(search_, graph_, *labels_, query, type, {}, termination); });
 }
 
 std::vector<PoseId> PlanarSpace::moveLabels(const Move& move, const std::vector<PoseId>& poses) {

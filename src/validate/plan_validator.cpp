@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <iomanip>
-#include <sstream>
 #include <utility>
 
 #include "rearrange/collision/placement_set.hpp"
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
 #include "rearrange/robot/inverse_kinematics.hpp"
@@ -457,12 +456,6 @@ ValidationReport PlanValidator::validate(const std::vector<ProblemObject>& objec
 
 namespace {
 
-std::string printedNumber(double value) {
-  std::ostringstream out;
-  out << std::setprecision(15) << value;
-  return out.str();
-}
-
 /// The states a replay checks along `plan` at `step` (rad) between waypoints: an upper bound
 /// (edges of unequal sizes or not finite, which the replay reports, count nothing).
 double statesToCheck(const Plan& plan, double step) {
@@ -488,8 +481,8 @@ ValidationReport PlanValidator::validate(const world::Problem& problem,
   const double states = statesToCheck(file.plan, options_.maxJointStep);
   if (states > kMaxPlanStates)
     throw Error(ErrorKind::Schema, file.source,
-                "its paths need " + printedNumber(std::floor(states)) +
-                    " states checked at the step of " + printedNumber(options_.maxJointStep) +
+                "its paths need " + decimalText(std::floor(states)) +
+                    " states checked at the step of " + decimalText(options_.maxJointStep) +
                     " rad, more than the " +
                     std::to_string(static_cast<std::uint64_t>(kMaxPlanStates)) +
                     " a plan file may need");

@@ -158,7 +158,15 @@ TEST(ArmSpace, BackObjectMcrMoveIsLabelledWithTheObjectsInFrontOfIt) {
     EXPECT_TRUE(frontHit) << "a front object must be in the way";
     for (PoseId p : r.labels) EXPECT_NE(std::find(q.soft.begin(), q.soft.end(), p), q.soft.end());
     EXPECT_GT(r.length, 0.0);
-    EXPECT_GT(r.counters.nodesExpanded, 0u);
+    EXPECT_EQ(r.counters.queries, 1u);
+    // Asked again (with the soft poses in another order), the space answers from its cache:
+    // the same move, no search.
+    MoveQuery reordered = q.with(mcr::Strategy::Greedy);
+    std::reverse(reordered.soft.begin(), reordered.soft.end());
+    const MoveResult again = space.findMove(reordered, Termination::never());
+    EXPECT_EQ(again.counters.nodesExpanded, 0u);
+    EXPECT_EQ(again.labels, r.labels);
+    EXPECT_EQ(again.move.transfer, r.move.transfer);
     // The labels of the returned motion, forwards and backwards: read from the edges the
     // search labelled (nothing computed again), and the same when its waypoints are nudged off
     // the roadmap's vertices, so that every segment is checked geometrically.

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "rearrange/core/error.hpp"
@@ -391,4 +392,29 @@ TEST(PlanarSpace, RejectsBadInput) {
   });
   EXPECT_FALSE(space.reachable({0, 1.5, 0.3}));
   EXPECT_FALSE(space.reachable({0, 1.99, 0.5}));
+}
+
+TEST(PlanarSpace, ARepeatedQueryGivesTheSameMoveWithoutASearchUntilAPoseIsAdded) {
+  const PlanarProblem problem = planarClutteredField(8, 2);
+  PlanarSpace space(problem.scene);
+  const Instance& inst = problem.instance;
+  MoveQuery q{0, inst.start[0], inst.goal[0], {}, {}};
+  for (ObjectId j = 1; j < static_cast<ObjectId>(inst.objectCount()); ++j)
+    q.soft.insert(q.soft.end(), {inst.start[j], inst.goal[j]});
+  const MoveQuery greedy = q.with(mcr::Strategy::Greedy);
+  const MoveResult first = space.findMove(greedy, Termination::never());
+  ASSERT_TRUE(first.found);
+  ASSERT_GT(first.counters.nodesExpanded, 0u);
+  MoveQuery reordered = greedy;
+  std::reverse(reordered.soft.begin(), reordered.soft.end());
+  const MoveResult again = space.findMove(reordered, Termination::never());
+  EXPECT_EQ(again.counters.nodesExpanded, 0u);
+  EXPECT_EQ(again.labels, first.labels);
+  EXPECT_EQ(again.length, first.length);
+  EXPECT_EQ(again.move.transfer, first.move.transfer);
+  // A pose added changes the graph: the query is searched again, with the same answer here.
+  space.addPose(problem.scene.poses.back());  // a copy of a buffer pose
+  const MoveResult after = space.findMove(greedy, Termination::never());
+  EXPECT_GT(after.counters.nodesExpanded, 0u);
+  EXPECT_EQ(after.labels, first.labels);
 }

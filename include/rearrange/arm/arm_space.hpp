@@ -50,6 +50,7 @@
 #include "rearrange/arm/roadmap_cache.hpp"
 #include "rearrange/core/instance.hpp"
 #include "rearrange/mcr/layered_search.hpp"
+#include "rearrange/mcr/move_cache.hpp"
 #include "rearrange/space/manipulation_space.hpp"
 #include "rearrange/world/problem.hpp"
 
@@ -262,6 +263,7 @@ class ArmSpace final : public ManipulationSpace {
   std::optional<arm::RoadmapCache> cache_;
   std::unique_ptr<arm::ArmLabels> labels_;
   mcr::LayeredSearch search_;
+  mcr::MoveCache answers_;  ///< cleared by addPose()
   std::vector<std::vector<PoseId>> reachable_;
   std::vector<char> poseReachable_;
   /// The roadmap's vertices by a hash of their configuration, for the first indexedVertices_.

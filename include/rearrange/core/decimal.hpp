@@ -1,12 +1,14 @@
 #pragma once
 /// @file
 /// Numbers in plain decimal notation: the one rule for every number a user writes outside JSON
-/// (command-line options, SRDF attributes). strtod() alone would also take hex ("0x1p3"),
-/// "inf", "nan" and leading spaces.
+/// (command-line options, SRDF attributes), and how messages print numbers back. strtod() alone
+/// would also take hex ("0x1p3"), "inf", "nan" and leading spaces.
 
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 namespace rearrange {
@@ -49,6 +51,14 @@ inline bool namesNonFinite(const std::string& text) {
   std::string word = text.substr(!text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0);
   for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return word == "nan" || word == "inf" || word == "infinity";
+}
+
+/// `value` as a message prints it: 15 significant digits, so a count up to 10^15 is exact and a
+/// user's own number reads as written ("60", "0.1", "1e+300").
+inline std::string decimalText(double value) {
+  std::ostringstream out;
+  out << std::setprecision(15) << value;
+  return out.str();
 }
 
 }  // namespace rearrange

@@ -46,6 +46,7 @@
 #include "rearrange/core/instance.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/mcr/layered_search.hpp"
+#include "rearrange/mcr/move_cache.hpp"
 #include "rearrange/roadmap/label_source.hpp"
 #include "rearrange/roadmap/labeled_graph.hpp"
 #include "rearrange/space/manipulation_space.hpp"
@@ -176,6 +177,7 @@ class PlanarSpace final : public ManipulationSpace {
   std::vector<std::vector<PoseId>> reachable_;
   std::unique_ptr<Labels> labels_;
   mcr::LayeredSearch search_;
+  mcr::MoveCache answers_;  ///< cleared by addPose()
 };
 
 }  // namespace rearrange
