@@ -6,7 +6,6 @@
 
 #include <map>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -31,13 +30,13 @@ struct SrdfContents {
     std::vector<std::pair<std::string, double>> values;  ///< (joint, rad or m), as written
   };
   struct EndEffector {
-    std::string name, parentLink, parentGroup;
+    std::string name, group, parentLink, parentGroup;
     int line = 0;
   };
   std::vector<Group> groups;
   std::vector<State> states;
   std::vector<EndEffector> endEffectors;
-  std::set<std::string> passiveJoints;
+  std::map<std::string, int> passiveJoints;  ///< joint name -> line
   /// The virtual joint's child link ("" without one) and its line.
   std::string virtualJointChild;
   int virtualJointLine = 0;

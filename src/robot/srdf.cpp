@@ -150,9 +150,12 @@ PlanningDescription readSrdf(const std::string& path) {
         r.fail(e, "is a second group named '" + group.name + "'");
       for (const TiXmlElement* m = e->FirstChildElement(); m; m = m->NextSiblingElement()) {
         const std::string& kind = m->ValueStr();
-        if (kind == "chain")
+        if (kind == "chain") {
+          // Two chains make no chain: the planning group would have no one base and tip.
+          if (!group.chains.empty())
+            r.fail(m, "is a second chain of group '" + group.name + "'; a group has one chain");
           group.chains.emplace_back(r.attribute(m, "base_link"), r.attribute(m, "tip_link"));
-        else if (kind == "joint")
+        } else if (kind == "joint")
           group.joints.push_back(r.attribute(m, "name"));
         else if (kind == "link")
           group.links.push_back(r.attribute(m, "name"));
@@ -161,6 +164,9 @@ PlanningDescription readSrdf(const std::string& path) {
         else
           r.fail(m, "is not supported in a group (link, joint, chain and group elements are)");
       }
+      if (group.chains.empty() && group.joints.empty() && group.links.empty() &&
+          group.subgroups.empty())
+        r.fail(e, "is empty: a group holds links, joints, a chain or subgroups");
       c.groups.push_back(group);
     } else if (name == "group_state") {
       SrdfContents::State state;
@@ -179,14 +185,16 @@ PlanningDescription readSrdf(const std::string& path) {
           r.fail(e, "is a second state '" + state.name + "' of group '" + state.group + "'");
       c.states.push_back(state);
     } else if (name == "end_effector") {
-      r.attribute(e, "group");
-      c.endEffectors.push_back({r.attribute(e, "name"), r.attribute(e, "parent_link"),
+      c.endEffectors.push_back({r.attribute(e, "name"), r.attribute(e, "group"),
+                                r.attribute(e, "parent_link"),
                                 r.optionalAttribute(e, "parent_group"), e->Row()});
     } else if (name == "passive_joint") {
-      c.passiveJoints.insert(r.attribute(e, "name"));
+      c.passiveJoints.emplace(r.attribute(e, "name"), e->Row());
     } else if (name == "virtual_joint") {
       r.attribute(e, "name");
-      r.attribute(e, "type");
+      const std::string type = r.attribute(e, "type");
+      if (type != "fixed" && type != "floating" && type != "planar")
+        r.fail(e, "has type '" + type + "'; a virtual joint is fixed, floating or planar");
       r.attribute(e, "parent_frame");
       if (!c.virtualJointChild.empty()) r.fail(e, "is a second virtual joint");
       c.virtualJointChild = r.attribute(e, "child_link");
@@ -328,6 +336,18 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
     std::set<std::string> collected;
     for (const SrdfContents::Group& g : c.groups) r.collect(g, joints, chains, path, collected);
   }
+  // So do the end effectors and passive joints (an end effector of an unknown group was taken).
+  for (const SrdfContents::EndEffector& ee : c.endEffectors)
+    for (const std::string& group : {ee.group, ee.parentGroup})
+      if (!group.empty() && !r.find(group))
+        r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
+               "names group '" + group + "', which the file does not define (groups: " +
+                   r.groupList() + ")");
+  for (const auto& [joint, line] : c.passiveJoints)
+    if (model.findJoint(joint) < 0)
+      r.fail(line, "<passive_joint name=\"" + joint + "\">",
+             "names a joint robot '" + model.source() + "' does not have",
+             ErrorKind::UnknownName);
 
   // The planning group: the one chosen, else the one group with a chain of its own.
   const SrdfContents::Group* planning = nullptr;
@@ -358,6 +378,17 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
   std::vector<std::string> path;
   std::set<std::string> collected;
   r.collect(*planning, joints, chains, path, collected);
+  const std::string planningElement = "<group name=\"" + planning->name + "\">";
+  // A passive joint is not driven: in the planning group it was left out without a word, and
+  // the arm moved as if it had one joint less.
+  for (int j : joints)
+    if (const auto passive = c.passiveJoints.find(model.joint(j).name);
+        passive != c.passiveJoints.end())
+      r.fail(planning->line, planningElement,
+             "is the planning group and holds joint '" + passive->first +
+                 "', which is a passive joint (line " + std::to_string(passive->second) +
+                 "): a planned joint is driven; take it out of the group or drop the "
+                 "passive_joint");
   // A chain with joints listed beside it (as toSrdf() writes a group) plans the joints listed.
   const bool listed = planning->chains.size() == 1 && !planning->joints.empty() &&
                       planning->links.empty() && planning->subgroups.empty();
@@ -366,12 +397,11 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
     d.joints = planning->joints;
   } else {
     for (int j : joints)
-      if (model.joint(j).variable >= 0 && !c.passiveJoints.count(model.joint(j).name))
-        d.joints.push_back(model.joint(j).name);
+      if (model.joint(j).variable >= 0) d.joints.push_back(model.joint(j).name);
   }
   if (d.joints.empty())
-    r.fail(planning->line, "<group name=\"" + planning->name + "\">",
-           "has no joint to plan (its movable joints are fixed, mimic or passive)");
+    r.fail(planning->line, planningElement,
+           "has no joint to plan (its movable joints are fixed or mimic joints)");
 
   // Base and tip: the chain's; for a group of joints or links, from the root to the child link
   // of its deepest joint, through which every other joint must pass.
@@ -383,11 +413,30 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
     const std::vector<int> chain = model.chain(0, model.joint(deepest).childLink);
     for (const std::string& name : d.joints)
       if (std::find(chain.begin(), chain.end(), model.jointIndex(name)) == chain.end())
-        r.fail(planning->line, "<group name=\"" + planning->name + "\">",
+        r.fail(planning->line, planningElement,
                "is not one chain: joint '" + name + "' is not on the way from the root to '" +
                    model.link(model.joint(deepest).childLink).name + "'");
     d.baseLink = model.link(0).name;
     d.tipLink = model.link(model.joint(deepest).childLink).name;
+  }
+  // The planned joints are one stretch of the chain: a movable joint between two of them that
+  // the group leaves out is held, and what lies beyond it is cut off from the joints before (a
+  // group of loose links, l1 and flange around l2, planned j1 and j3 and reached no pose).
+  {
+    const std::vector<int> chain =
+        model.chain(model.linkIndex(d.baseLink), model.linkIndex(d.tipLink));
+    const auto planned = [&](int j) {
+      return std::find(d.joints.begin(), d.joints.end(), model.joint(j).name) != d.joints.end();
+    };
+    const auto first = std::find_if(chain.begin(), chain.end(), planned);
+    const auto last = std::find_if(chain.rbegin(), chain.rend(), planned).base();
+    for (auto j = first; j < last; ++j)
+      if (model.joint(*j).variable >= 0 && !planned(*j))
+        r.fail(planning->line, planningElement,
+               "is not one chain: joint '" + model.joint(*j).name + "' lies between its joints '" +
+                   model.joint(*first).name + "' and '" + model.joint(*(last - 1)).name +
+                   "' and is not in the group (it would be held, and the links past it cut off "
+                   "from the joints before)");
   }
   if (!tip.empty()) {
     d.tipLink = tip;
@@ -430,6 +479,12 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
                 "no home: group '" + planning->name + "' has no <group_state name=\"" + homeName +
                     "\"> (its states: " + statesOf(planning->name) + ")");
   for (const auto& [group, name] : robot.states) {
+    // Its joints are planned, not held: the state would change nothing, or hold what it names.
+    if (group == planning->name)
+      throw Error(ErrorKind::Schema, d.source,
+                  "the scene's robot.states names the planning group '" + group +
+                      "' (state '" + name +
+                      "'): its joints are planned, not held; its start is robot.home");
     if (!r.find(group))
       throw Error(ErrorKind::Schema, d.source,
                   "has no group '" + group + "' for the state '" + name +

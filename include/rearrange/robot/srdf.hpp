@@ -22,12 +22,15 @@
 ///   </robot>
 /// @endverbatim
 /// - **The planning group** is the one the caller names (a scene's robot "group"), else the one
-///   group with a `<chain>` of its own. It plans its movable joints that are not mimic or passive
-///   joints, in chain order. Its base and tip are its chain's (of it or its subgroups) when it
-///   has exactly one; otherwise the URDF's root and the child link of its deepest joint, every
-///   other joint on the way there. One exception keeps the files toSrdf() writes: a group of one
-///   chain and joint elements only plans the joints listed, in their order (MoveIt would plan
-///   the union).
+///   group with a `<chain>` of its own. It plans its movable joints that are not mimic joints, in
+///   chain order; a passive joint in it is an error (a planned joint is driven). Its base and tip
+///   are its chain's (of it or its subgroups) when it has exactly one; otherwise the URDF's root
+///   and the child link of its deepest joint, every other joint on the way there. Its joints are
+///   one stretch of that chain: a movable joint between two of them that it leaves out (a group
+///   of links that are not joined) is an error. One exception keeps the files toSrdf() writes: a
+///   group of one chain and joint elements only plans the joints listed, in their order (MoveIt
+///   would plan the union).
+/// - **A group** holds something (links, joints, a chain or subgroups) and at most one chain.
 /// - **The tip** (where grasps are) is, in order: the caller's TCP frame (a scene's robot "tcp");
 ///   the parent_link of the end effector whose parent_group is the planning group; the chain's
 ///   tip.
@@ -36,13 +39,17 @@
 ///   Home joint values given instead (a scene's robot "home": [...]) need no state.
 /// - **Other joints** are held at the values of the states the caller chooses for other groups
 ///   (a scene's robot "states": {"hand": "open"}), else of each other group's state of the
-///   home's name if it has one, else at 0; a state's values for planning joints are not used.
+///   home's name if it has one, else at 0; a state's values for planning joints are not used,
+///   and a state chosen for the planning group itself is an error (its start is the home).
 ///   Two chosen states that give a joint different values are an error. A mimic joint's value
 ///   sets its master's (RobotModel::configuration()).
 /// - **Allowed collisions** are the disable_collisions pairs; an enable_collisions pair takes one
 ///   back (in either order).
 /// - The **virtual joint** places the robot in the world: W is the URDF's root whatever its type
-///   (the planner moves no base), so only its child link is checked.
+///   (the planner moves no base), so only its type (fixed, floating or planar) and its child link
+///   are checked.
+/// - An **end effector**'s group and parent group are groups of the file; a passive joint is a
+///   joint of the URDF.
 /// - **Ignored**: link_sphere_approximation and joint_property (MoveIt 2's joint weights), and
 ///   the end effectors' own groups (a hand is held at its state). Any other element (e.g.
 ///   disable_default_collisions) is an Error(Schema) naming it and its line.
