@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rearrange/core/error.hpp"
+#include "world/text.hpp"
 
 namespace rearrange::robot {
 
@@ -50,8 +51,9 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     }
   }
   if (jointIndices_.empty())
-    throw Error(ErrorKind::Robot, tipLink,
-                "no movable joint between '" + baseLink + "' and this link");
+    throw Error(ErrorKind::Robot, m.source(),
+                "the planning chain from link '" + baseLink + "' to link '" + tipLink +
+                    "' has no movable joint");
 
   const int n = dof();
   lower_.resize(n);
@@ -74,6 +76,36 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
   }
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     if (m.joints()[j].mimicJoint >= 0) groupOf[j] = groupOf[m.joints()[j].mimicJoint];
+  // A mimic joint is never driven past its own limits (a finger that mimics another was moved
+  // past its stop without a word): a group joint's range is cut to what keeps its mimics within
+  // theirs, and a held joint's value must keep them there.
+  for (std::size_t j = 0; j < m.joints().size(); ++j) {
+    const Joint& mimic = m.joints()[j];
+    if (mimic.mimicJoint < 0 || mimic.type == JointType::Continuous) continue;
+    const Joint& master = m.joint(mimic.mimicJoint);
+    const std::string limits = "[" + world::formatNumber(mimic.lower) + ", " +
+                               world::formatNumber(mimic.upper) + "]";
+    const int i = groupOf[j];
+    if (i < 0 || mimic.mimicMultiplier == 0.0) {
+      const double value = m.jointValue(static_cast<int>(j), fixed_);
+      if (!(value >= mimic.lower - 1e-9 && value <= mimic.upper + 1e-9))
+        throw Error(ErrorKind::Robot, m.source(),
+                    "mimic joint '" + mimic.name + "' is " + world::formatNumber(value) +
+                        " with joint '" + master.name + "' at " +
+                        world::formatNumber(fixed_[master.variable]) + ", outside its limits " +
+                        limits);
+      continue;
+    }
+    double low = (mimic.lower - mimic.mimicOffset) / mimic.mimicMultiplier;
+    double high = (mimic.upper - mimic.mimicOffset) / mimic.mimicMultiplier;
+    if (low > high) std::swap(low, high);
+    lower_[i] = std::max(lower_[i], low);
+    upper_[i] = std::min(upper_[i], high);
+    if (!(lower_[i] <= upper_[i]))
+      throw Error(ErrorKind::Robot, m.source(),
+                  "group joint '" + master.name + "' has no value that keeps its mimic joint '" +
+                      mimic.name + "' within its limits " + limits);
+  }
   auto motionOf = [&](int j) {
     const Joint& joint = m.joint(j);
     if (groupOf[j] < 0) return Motion();

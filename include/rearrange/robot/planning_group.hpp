@@ -38,8 +38,8 @@ class PlanningGroup {
   ///        of every joint outside the group.
   /// @throws Error(Robot, name) for a broken chain: an unknown base or tip link, a tip not below
   ///         the base, an unknown joint, a joint not on the chain, a fixed, mimic or repeated
-  ///         joint, or no movable joint at all; Error(InvalidArgument, "fixedConfiguration") for a
-  ///         vector of the wrong size.
+  ///         joint; Error(Robot, model's source) for a chain of no movable joint at all;
+  ///         Error(InvalidArgument, "fixedConfiguration") for a vector of the wrong size.
   PlanningGroup(std::shared_ptr<const RobotModel> model, const std::string& baseLink,
                 const std::string& tipLink, const std::vector<std::string>& jointNames,
                 const Eigen::VectorXd& fixedConfiguration);
