@@ -23,6 +23,7 @@
 #include "folder_lock.hpp"
 #include "output_check.hpp"
 #include "process.hpp"
+#include "rearrange/arm/arm_world.hpp"
 #include "rearrange/bench/arm_benchmark_environment.hpp"
 #include "rearrange/bench/environments.hpp"
 #include "rearrange/bench/reporters.hpp"
@@ -33,7 +34,6 @@
 #include "rearrange/trajectory/joint_trajectory.hpp"
 #include "rearrange/viz/viewer_page.hpp"
 #include "rearrange/world/plan_io.hpp"
-#include "rearrange/world/scene.hpp"
 
 namespace rearrange::cli {
 namespace {
@@ -335,7 +335,9 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (opt.jobs == 0) opt.jobs = o.quick ? 2 : 1;
   if (envs.empty()) envs = {"tabletop", "shelf", "beer"};
 
-  // A scene file runs under its label; it is read now, as every argument is checked first.
+  // A scene file runs under its label; it is read now with its robot (its files, joint limits,
+  // home), as every argument is checked first: a second scene's robot was found after the first
+  // environment was built.
   bench::EnvironmentOptions envOptions;
   envOptions.dataDir = dataDir();
   envOptions.cacheDir = opt.cacheDir;
@@ -343,7 +345,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   for (std::string& env : envs) {
     if (!bench::isSceneFile(env)) continue;
     const std::string label = bench::sceneEnvironmentLabel(env);
-    world::Scene::load(env);
+    arm::ArmWorld::load(env);
     if (!envOptions.sceneFiles.emplace(label, env).second)
       throw Error(ErrorKind::InvalidArgument, "--env",
                   "scene files '" + envOptions.sceneFiles[label] + "' and '" + env +

@@ -76,6 +76,17 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
     }
   }();
   armWorld->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
+  // Read with the robot: it was read when the first plan was timed, after the work, and its
+  // errors named the YAML file alone.
+  try {
+    armWorld->jointLimits_ = robot::JointLimits::load(*robotSetup.model, armWorld->planningFile_,
+                                                      scene.robot.jointLimits);
+  } catch (const Error& e) {
+    throw Error(e.kind(), scene.source,
+                (scene.robot.jointLimits.empty() ? "its robot's joint limits"
+                                                 : std::string("robot.joint_limits")) +
+                    ": " + e.what());
+  }
   armWorld->model_ = robotSetup.model;
   armWorld->group_ = robotSetup.group;
   const robot::PlanningGroup& group = *armWorld->group_;

@@ -151,10 +151,7 @@ TimingLimits timingLimits(const robot::PlanningGroup& group, const robot::JointL
 }
 
 TimingLimits timingLimits(const arm::ArmWorld& world, const TrajectoryOptions& options) {
-  return timingLimits(world.group(),
-                      robot::JointLimits::load(world.model(), world.planningFile(),
-                                               world.scene().robot.jointLimits),
-                      options);
+  return timingLimits(world.group(), world.jointLimits(), options);
 }
 
 namespace {
@@ -338,8 +335,7 @@ JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Probl
                                const world::PlanFile& file, const TrajectoryOptions& options) {
   const robot::RobotModel& model = armWorld.model();
   const robot::PlanningGroup& group = armWorld.group();
-  const robot::JointLimits jointLimits =
-      robot::JointLimits::load(model, armWorld.planningFile(), armWorld.scene().robot.jointLimits);
+  const robot::JointLimits& jointLimits = armWorld.jointLimits();
   const TimingLimits limits = timingLimits(group, jointLimits, options);
   if (file.problemFingerprint != problem.fingerprint())
     throw Error(ErrorKind::Mismatch, file.source,

@@ -38,6 +38,7 @@
 #include "rearrange/collision/prepared_shape.hpp"
 #include "rearrange/core/ids.hpp"
 #include "rearrange/geometry/shape.hpp"
+#include "rearrange/robot/joint_limits.hpp"
 #include "rearrange/robot/planning_group.hpp"
 #include "rearrange/robot/robot_model.hpp"
 #include "rearrange/world/grasp_set.hpp"
@@ -58,9 +59,11 @@ struct ArmWorldOptions {
 /// checkers and grasp sets.
 class ArmWorld {
  public:
-  /// Loads the scene at `scenePath`, its planning file (robot::RobotSetup) and URDF, and prepares
-  /// the checkers and grasp sets. The scene's home override, if any, replaces the planning file's.
-  /// @throws Error as world::Scene::load() and robot::RobotSetup::load() do;
+  /// Loads the scene at `scenePath`, its planning file (robot::RobotSetup), URDF and joint limits,
+  /// and prepares the checkers and grasp sets. The scene's home override, if any, replaces the
+  /// planning file's.
+  /// @throws Error as world::Scene::load() and robot::RobotSetup::load() do, and those of
+  ///         robot::JointLimits::load() as Error(kind, scene) naming `robot.joint_limits`;
   ///         Error(InvalidArgument, "options") for a margin or resolution out of range;
   ///         Error(Schema, scene) for a home of the wrong size or outside the joint limits;
   ///         Error(Overlap, scene) if the home configuration is in collision.
@@ -75,6 +78,9 @@ class ArmWorld {
   const std::shared_ptr<const robot::PlanningGroup>& groupPtr() const { return group_; }
   /// The planning description file the robot came from.
   const std::string& planningFile() const { return planningFile_; }
+  /// The joints' velocity and acceleration limits (robot::JointLimits::load() of the scene's
+  /// robot.joint_limits, else the joint_limits.yaml beside the planning file), for timing.
+  const robot::JointLimits& jointLimits() const { return jointLimits_; }
   /// q_home, in group joint order (rad).
   const Eigen::VectorXd& home() const { return home_; }
   /// The checker with the scene's obstacles as given (validation, replays).
@@ -183,6 +189,7 @@ class ArmWorld {
   std::shared_ptr<const robot::RobotModel> model_;
   std::shared_ptr<const robot::PlanningGroup> group_;
   std::string planningFile_;
+  robot::JointLimits jointLimits_;
   Eigen::VectorXd home_;
   std::optional<collision::CollisionChecker> exact_;
   std::optional<collision::CollisionChecker> planning_;

@@ -244,9 +244,9 @@ struct CornerBlend {
 TimingLimits timingLimits(const robot::PlanningGroup& group, const robot::JointLimits& limits,
                           const TrajectoryOptions& options = {});
 
-/// The limits makeTrajectory() times `world`'s plans with: robot::JointLimits::load() of its
-/// robot and planning file, scaled.
-/// @throws Error as timingLimits() above and robot::JointLimits::load().
+/// The limits makeTrajectory() times `world`'s plans with: its joint limits
+/// (arm::ArmWorld::jointLimits()), scaled.
+/// @throws Error as timingLimits() above.
 TimingLimits timingLimits(const arm::ArmWorld& world, const TrajectoryOptions& options = {});
 
 /// The duration (s) of the arm motion of `plan` timed as makeTrajectory() does with this blend
