@@ -48,6 +48,7 @@ struct RobotOptions {
   std::uint64_t seed = 1;
   std::string writeSrdf;
   bool check = false;
+  const CLI::App* command = nullptr;  ///< what was given (refuseIgnoredOptions)
 };
 
 bool isPlanningFile(const std::string& path) {
@@ -318,8 +319,50 @@ int runCheck(const RobotOptions& options, const robot::RobotSetup& setup) {
   return problems > 0 ? 1 : 0;
 }
 
+/// Options the chosen output does not read are refused naming them, as everywhere: `--check`
+/// ignored --q, --fk and --write-srdf without a word. The outputs, first given first: --check,
+/// --write-srdf, --compute-acm's pairs, --fk's pose, the model.
+void refuseIgnoredOptions(const RobotOptions& o, bool planning) {
+  struct Output {
+    bool chosen;
+    std::string name, what;
+    std::vector<std::string> ignored;
+  };
+  const bool acm = o.acmSamples > 0;
+  const std::vector<Output> outputs = {
+      {o.check, "--check", "checks the robot as its file gives it (its home and chain)",
+       {"--q", "--fk", "--tip", "--write-srdf"}},
+      {!o.writeSrdf.empty(), "--write-srdf",
+       planning ? "writes the planning file's group and home" : "writes the chain to --tip at --q",
+       planning ? std::vector<std::string>{"--fk", "--q", "--tip"}
+                : std::vector<std::string>{"--fk"}},
+      {acm, "--compute-acm", "prints the pairs of every sampled configuration",
+       {"--q", "--fk", "--tip"}},
+      {!o.fk.empty(), "--fk", "prints the link's pose at --q", {"--tip"}},
+      {true, "robot FILE",
+       planning ? "prints the model and its planning group's chain"
+                : "prints the model and the chain to --tip",
+       planning ? std::vector<std::string>{"--tip"} : std::vector<std::string>{}}};
+  for (const Output& output : outputs) {
+    if (!output.chosen) continue;
+    std::vector<std::string> ignored = output.ignored;
+    if (!acm && !o.check) ignored.push_back("--seed");  // it seeds the sampling alone
+    std::string given;
+    for (const std::string& option : ignored)
+      if (o.command->count(option) > 0) given += (given.empty() ? "" : ", ") + option;
+    if (!given.empty())
+      throw Error(ErrorKind::InvalidArgument, given,
+                  output.name + " " + output.what + " and takes no " + given + " (" +
+                      (output.name == "robot FILE" ? "leave out " + given
+                                                   : "run " + given + " without " + output.name) +
+                      ")");
+    return;
+  }
+}
+
 int runRobot(const RobotOptions& options) {
   const bool planning = isPlanningFile(options.file);
+  refuseIgnoredOptions(options, planning);
   if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;
@@ -425,6 +468,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--write-srdf", options->writeSrdf,
                   "write the robot as an SRDF: group, home, fixed joints, allowed pairs with their "
                   "reason (with --compute-acm N: sampled)");
+  options->command = sub;
   return [options] { return runRobot(*options); };
 });
 
