@@ -13,6 +13,7 @@
 #include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -82,6 +83,25 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
 /// The most vertices a polygon of a PLY face list may have: assimp's reader allocates the count
 /// each face states.
 constexpr double kMaxPolygonVertices = 1000;
+/// The most lines a PLY header may have (a mesh's has about ten): assimp's reader takes time
+/// quadratic in the header's elements (200 000 took 26 s).
+constexpr int kMaxPlyHeaderLines = 1000;
+
+/// The next line of a PLY file as assimp's reader takes it (IOStreamBuffer::getNextLine): it ends
+/// at CR, LF, NUL or FF, and one that starts at such a character first skips past the next LF.
+/// Lines split at LF alone had 200 000 CR-separated elements on one line, which assimp read.
+bool plyLine(std::istream& in, std::string& line, int& end) {
+  const auto isLineEnd = [](int c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; };
+  line.clear();
+  int c = in.get();
+  if (isLineEnd(c))
+    while (c != '\n' && c != EOF) c = in.get();
+  if (c == '\n') c = in.get();
+  if (c == EOF) return false;
+  for (; c != EOF && !isLineEnd(c); c = in.get()) line += static_cast<char>(c);
+  end = c;
+  return true;
+}
 
 /// Holds a PLY file to the mesh bounds before assimp reads it, since its reader allocates what the
 /// file declares: the element counts of the header (`element vertex 4000000000` ran out of
@@ -124,11 +144,15 @@ void checkPlyCounts(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string line, format;
   std::vector<Element> elements;
-  // The header is text of a few lines, even in a binary file; 1000 lines is far beyond any.
+  // The header is text of a few lines, even in a binary file.
   bool ended = false;
-  for (int lines = 0; lines < 1000 && std::getline(in, line); ++lines) {
+  int end = 0;
+  for (int lines = 0; lines < kMaxPlyHeaderLines && plyLine(in, line, end); ++lines) {
     if (line.rfind("end_header", 0) == 0) {
       ended = true;
+      // Binary rows start after the line's LF (a CR LF's too).
+      if (format != "ascii" && end != '\n' && end != EOF)
+        in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
       break;
     }
     std::istringstream words(line);
@@ -168,7 +192,9 @@ void checkPlyCounts(const std::string& path) {
     }
   }
   // assimp's reader looks for end_header without end: a file without one hung the process.
-  if (!ended) fail("its header has no end_header line within its first 1000 lines");
+  if (!ended)
+    fail("its header has no end_header line within its first " +
+         std::to_string(kMaxPlyHeaderLines) + " lines, more than a PLY header may have");
   const bool ascii = format == "ascii";
   const bool little = format == "binary_little_endian";
   if (!ascii && !little && format != "binary_big_endian") return;
@@ -220,7 +246,7 @@ void checkPlyCounts(const std::string& path) {
     }
     for (double row = 0; row < e.count; ++row) {
       if (ascii) {
-        if (!std::getline(in, line)) return;
+        if (!plyLine(in, line, end)) return;
         std::istringstream tokens(line);
         for (const Property& p : e.properties) {
           double value = 0;
