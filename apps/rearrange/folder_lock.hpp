@@ -1,20 +1,29 @@
 #pragma once
 // The output folder of a bench held by one process at a time: two benches writing into one
 // folder would interleave their reports (each runs.json naming only its own runs, the summary
-// the last one's). An advisory flock(2) on the folder itself, so nothing is left in it, released
-// by the kernel when the process ends however it ends.
+// the last one's). A bench writes by path, so what it holds is the folder's name as a user means
+// it: its real path (links, `.` and `..` resolved), by an advisory flock(2) on a lock file beside
+// the folder, `.<name>.lock`, removed when the bench ends (the kernel releases the lock however
+// the process ends). The lock was the folder's inode alone: a folder renamed away and made again
+// under a bench was a new folder to a second bench, and both wrote into it. The folder itself is
+// locked too, which is all there is where its parent cannot be written (nobody who cannot write
+// the parent can replace the folder either).
 
 #include <fcntl.h>
+#include <limits.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
 #include <system_error>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/fnv_hash.hpp"
 
 namespace rearrange::cli {
 
@@ -22,10 +31,10 @@ namespace rearrange::cli {
 /// bench that failed before writing) are removed again.
 class FolderLock {
  public:
-  /// @throws Error(Io, dir) when the folder cannot be made or opened; Error(InvalidArgument, dir)
-  ///         when another process holds it.
+  /// @throws Error(Io, dir) when the folder cannot be made, opened or locked; Error(InvalidArgument,
+  ///         dir) when another process holds it.
   explicit FolderLock(const std::string& dir)
-      : dir_(std::filesystem::path(dir).lexically_normal()) {
+      : dir_(std::filesystem::path(dir).lexically_normal()), name_(dir) {
     if (dir_.filename().empty()) dir_ = dir_.parent_path();  // "out/a/" is "out/a"
     std::error_code ec;
     // The outermost folder this lock makes: what a failed bench removes again, parents included.
@@ -35,34 +44,86 @@ class FolderLock {
       if (p == p.parent_path()) break;
     }
     std::filesystem::create_directories(dir_, ec);
-    if (ec) {
-      release();
-      throw Error(ErrorKind::Io, dir, "cannot create the folder: " + ec.message());
-    }
+    if (ec) fail(ErrorKind::Io, "cannot create the folder: " + ec.message());
     // A link to a folder is followed, as for every output path named directly.
+    const std::filesystem::path real = std::filesystem::canonical(dir_, ec);
+    if (ec) fail(ErrorKind::Io, "cannot resolve the folder's path: " + ec.message());
+    if (real.has_parent_path() && real != real.root_path()) lockName(real);
     fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ < 0) {
-      const std::string why = std::strerror(errno);
-      release();
-      throw Error(ErrorKind::Io, dir, "cannot open the folder: " + why);
-    }
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const bool busy = errno == EWOULDBLOCK;
-      const std::string why = std::strerror(errno);
-      // Another bench may have made the folder since it was found missing: it is theirs.
-      topMade_.clear();
-      release();
-      throw Error(busy ? ErrorKind::InvalidArgument : ErrorKind::Io, dir,
-                  busy ? "another rearrange bench is writing into this folder; wait for it to "
-                         "end or choose another --out"
-                       : "cannot lock the folder: " + why);
-    }
+    if (fd_ < 0) fail(ErrorKind::Io, std::string("cannot open the folder: ") + std::strerror(errno));
+    lock(fd_);
+    // Replaced between its creation and its lock: the folder named is not the one held.
+    if (!sameFile(dir_, fd_, true)) fail(ErrorKind::Io, "the folder was replaced while it was locked");
   }
   ~FolderLock() { release(); }
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
  private:
+  /// Holds the lock file of the folder at the real path `real`, made if missing, unless its parent
+  /// cannot be written. A lock file removed by its holder after this process opened it is
+  /// another file than the one at the name now: opened again.
+  void lockName(const std::filesystem::path& real) {
+    std::string name = "." + real.filename().string() + ".lock";
+    if (name.size() > NAME_MAX) {
+      char hash[17];
+      std::snprintf(hash, sizeof hash, "%016llx",
+                    static_cast<unsigned long long>(Fnv1a().bytes(name.data(), name.size()).value()));
+      name = name.substr(0, NAME_MAX - 22) + "-" + hash + ".lock";
+    }
+    lockFile_ = real.parent_path() / name;
+    for (;;) {
+      const int fd = ::open(lockFile_.c_str(),
+                            O_RDONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+      if (fd < 0 && (errno == EACCES || errno == EROFS || errno == EPERM)) return;
+      if (fd < 0)
+        fail(ErrorKind::Io, "cannot open its lock file '" + lockFile_.string() +
+                                "': " + std::strerror(errno));
+      struct stat st {};
+      const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+      if (regular && ::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        if (sameFile(lockFile_, fd, false)) {
+          lockFd_ = fd;
+          return;
+        }
+        ::close(fd);
+        continue;
+      }
+      const int error = errno;
+      ::close(fd);
+      if (!regular)
+        fail(ErrorKind::Io, "its lock file '" + lockFile_.string() + "' is not a regular file");
+      refuseLocked(error);
+    }
+  }
+
+  /// flock(2) on the folder, refused when another process holds it.
+  void lock(int fd) {
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) refuseLocked(errno);
+  }
+
+  [[noreturn]] void refuseLocked(int error) {
+    const bool busy = error == EWOULDBLOCK;
+    // Another bench may have made the folder since it was found missing: it is theirs.
+    if (busy) topMade_.clear();
+    fail(busy ? ErrorKind::InvalidArgument : ErrorKind::Io,
+         busy ? "another rearrange bench is writing into this folder; wait for it to end or "
+                "choose another --out"
+              : std::string("cannot lock the folder: ") + std::strerror(error));
+  }
+
+  /// True when `path` (links followed if `follow`) is the file open as `fd`.
+  static bool sameFile(const std::filesystem::path& path, int fd, bool follow) {
+    struct stat named {}, held {};
+    return (follow ? ::stat(path.c_str(), &named) : ::lstat(path.c_str(), &named)) == 0 &&
+           ::fstat(fd, &held) == 0 && named.st_dev == held.st_dev && named.st_ino == held.st_ino;
+  }
+
+  [[noreturn]] void fail(ErrorKind kind, const std::string& why) {
+    release();
+    throw Error(kind, name_, why);
+  }
+
   void release() {
     // The folders are removed while the lock is still held: no other bench is writing there.
     std::error_code ec;
@@ -70,14 +131,29 @@ class FolderLock {
       for (std::filesystem::path p = dir_; std::filesystem::is_empty(p, ec); p = p.parent_path()) {
         std::filesystem::remove(p, ec);
         if (ec || p == topMade_) break;
+        // The lock file may be all the folder above holds: it goes first.
+        if (p == dir_) removeLockFile();
       }
     topMade_.clear();
+    removeLockFile();
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
   }
 
+  /// Removed while still held, and only if it is the one held: a process that opened it before
+  /// takes a file no longer at the name, and opens the name again (lockName()).
+  void removeLockFile() {
+    if (lockFd_ < 0) return;
+    if (sameFile(lockFile_, lockFd_, false)) ::unlink(lockFile_.c_str());
+    ::close(lockFd_);
+    lockFd_ = -1;
+  }
+
   std::filesystem::path dir_;
+  std::string name_;               ///< as the user gave it, for errors
+  std::filesystem::path lockFile_;
   int fd_ = -1;
+  int lockFd_ = -1;  ///< -1 unless the lock file is held (its parent may not be writable)
   std::filesystem::path topMade_;  ///< empty: the folder existed
 };
 
