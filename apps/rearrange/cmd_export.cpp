@@ -70,7 +70,17 @@ int run(const ExportOptions& o) {
     return 1;
   }
   const trajectory::JointTrajectory& t = *made.trajectory;
-  writeFileAtomically(o.out, o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t));
+  const std::string text = o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t);
+  // An output is a file the project can read back (parseTrajectory(), within the input bound):
+  // a plan near the replay bound wrote 73 MB, and slow scales write more.
+  if (text.size() > kMaxInputFileBytes)
+    throw Error(ErrorKind::InvalidArgument, o.out,
+                "the trajectory of " + o.plan + " takes " + std::to_string(text.size()) +
+                    " bytes (" + std::to_string(t.points.size()) + " points), more than the " +
+                    std::to_string(kMaxInputFileBytes >> 20) +
+                    " MiB a file may have; nothing written (export fewer moves, or at higher "
+                    "--velocity-scale and --acceleration-scale)");
+  writeFileAtomically(o.out, text);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "wrote " << printable(o.out) << ": " << t.points.size() << " points, "

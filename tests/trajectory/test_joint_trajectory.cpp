@@ -566,6 +566,11 @@ TEST(TrajectoryFile, CsvQuotesNamesFromFilesAndNeutralisesFormulas) {
   EXPECT_EQ(csvField("@SUM(A1)"), "\"'@SUM(A1)\"");
   EXPECT_EQ(csvField("a\rb"), "\"a\rb\"");
   EXPECT_EQ(csvField("plain"), "plain");
+  // Spreadsheets skip the spaces before a formula (" =1+1" was written as it was, and computed).
+  EXPECT_EQ(csvField(" =1+1"), "\"' =1+1\"");
+  EXPECT_EQ(csvField("  @SUM(A1)"), "\"'  @SUM(A1)\"");
+  EXPECT_EQ(csvField(" -0.25"), " -0.25");  // still a number
+  EXPECT_EQ(csvField("a b"), "a b");
 }
 
 TEST(MakeTrajectory, RefusesAScaleOutsideZeroToOne) {
