@@ -286,13 +286,13 @@ TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
   std::string srdf = kHandArmSrdf;
   srdf.replace(
       srdf.find("<group name=\"arm\">"), 0,
-      R"(<group name="joints"><joint name="j2"/><joint name="j1"/><joint name="j3"/></group>
+      R"(<group name="joints"><joint name="j2"/><joint name="j1"/></group>
   <group_state name="home" group="joints"><joint name="j1" value="0"/><joint name="j2" value="0"/></group_state>
 )");
   world::RobotFiles robot = files(srdf);
   robot.group = "joints";
   const RobotSetup setup = RobotSetup::load(robot);
-  EXPECT_EQ(setup.group->jointNames(), (std::vector<std::string>{"j1", "j2"}));  // j3 passive
+  EXPECT_EQ(setup.group->jointNames(), (std::vector<std::string>{"j1", "j2"}));
   EXPECT_EQ(setup.model->link(setup.group->baseLink()).name, "base");
   EXPECT_EQ(setup.model->link(setup.group->tipLink()).name, "l2");
 }
@@ -384,6 +384,102 @@ TEST_F(MoveItSrdf, BadChoicesAndGroupsRaiseErrorsWithTheLine) {
   e = errorFor(clash, [](world::RobotFiles& r) { r.states = {{"hand", "open"}}; });
   EXPECT_TRUE(contains(e.what(), "gives joint 'finger_l_joint' another value than state 'ready'"))
       << e.what();
+}
+
+TEST_F(MoveItSrdf, APlanningGroupOfAPassiveJointOrOfLooseLinksIsRefused) {
+  auto errorFor = [&](std::string srdf, const std::string& group) {
+    world::RobotFiles robot = files(srdf);
+    robot.homeState = "ready";
+    robot.group = group;
+    return errorOf([&] { RobotSetup::load(robot); });
+  };
+  // Before: j2, passive, was left out of the group's joints without a word.
+  std::string passive = kHandArmSrdf;
+  passive.replace(passive.find("<passive_joint name=\"j3\"/>"), 25, "<passive_joint name=\"j2\"/>");
+  Error e = errorFor(passive, "");
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "hand_arm.srdf: line 4: <group name=\"arm\"> is the planning "
+                                 "group and holds joint 'j2', which is a passive joint (line 13)"))
+      << e.what();
+  // Before: links l1 and flange planned j1 and j3 around a held j2, and reached no pose.
+  std::string loose = kHandArmSrdf;
+  loose.replace(loose.find("<group name=\"hand\">"), 0,
+                "<group name=\"loose\"><link name=\"l1\"/><link name=\"flange\"/></group>\n"
+                "<group_state name=\"ready\" group=\"loose\"><joint name=\"j1\" value=\"0\"/>"
+                "<joint name=\"j3\" value=\"0\"/></group_state>\n");
+  loose.replace(loose.find("<passive_joint name=\"j3\"/>"), 25, "");
+  e = errorFor(loose, "loose");
+  EXPECT_TRUE(contains(e.what(), "hand_arm.srdf: line 5: <group name=\"loose\"> is not one chain: "
+                                 "joint 'j2' lies between its joints 'j1' and 'j3'"))
+      << e.what();
+  // The same group of consecutive links is a chain.
+  std::string joined = loose;
+  joined.replace(joined.find("<link name=\"flange\"/>"), 0, "<link name=\"l2\"/>");
+  joined.replace(joined.find("<joint name=\"j3\" value=\"0\"/>"), 0,
+                 "<joint name=\"j2\" value=\"0\"/>");
+  world::RobotFiles robot = files(joined);
+  robot.homeState = "ready";
+  robot.group = "loose";
+  EXPECT_EQ(RobotSetup::load(robot).group->jointNames(),
+            (std::vector<std::string>{"j1", "j2", "j3"}));
+}
+
+TEST_F(MoveItSrdf, AMimicJointIsNeverDrivenPastItsOwnLimits) {
+  // Before: the right finger, whose stop is at 0.02, followed the left one to 0.04.
+  std::string urdf = kHandArmUrdf;
+  const std::string mimicLimit = R"(<mimic joint="finger_l_joint"/>
+    <limit lower="0" upper="0.04")";
+  urdf.replace(urdf.find(mimicLimit) + mimicLimit.size() - 5, 4, "0.02");
+  world::RobotFiles robot = files(kHandArmSrdf);
+  robot.urdf = dir_.write("hand_arm.urdf", urdf);
+  robot.homeState = "ready";
+  robot.states = {{"hand", "open"}};
+  const Error e = errorOf([&] { RobotSetup::load(robot); });
+  EXPECT_EQ(e.kind(), ErrorKind::Robot);
+  EXPECT_TRUE(contains(e.what(), "hand_arm.urdf: mimic joint 'finger_r_joint' is 0.04 with joint "
+                                 "'finger_l_joint' at 0.04, outside its limits [0, 0.02]"))
+      << e.what();
+  // Planned, the master's range is cut to what keeps the mimic within its own.
+  const auto model = std::make_shared<const RobotModel>(RobotModel::loadUrdf(robot.urdf));
+  const PlanningGroup fingers(model, "hand", "finger_l", {},
+                              Eigen::VectorXd::Zero(model->variableCount()));
+  EXPECT_DOUBLE_EQ(fingers.upper()[0], 0.02);
+}
+
+TEST_F(MoveItSrdf, StatesOfThePlanningGroupAndUncheckedElementsAreRefused) {
+  world::RobotFiles robot = files(kHandArmSrdf);
+  robot.homeState = "ready";
+  // Before: a state chosen for the planning group itself was taken without a word.
+  robot.states = {{"arm", "ready"}};
+  Error e = errorOf([&] { RobotSetup::load(robot); });
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "robot.states names the planning group 'arm' (state 'ready')"))
+      << e.what();
+  // Elements read and never checked: each is an error naming its line.
+  const std::vector<std::pair<std::pair<std::string, std::string>, std::string>> edits = {
+      {{"group=\"hand\" parent_group", "group=\"paw\" parent_group"},
+       "<end_effector name=\"gripper\"> names group 'paw', which the file does not define"},
+      {{"parent_group=\"arm\"", "parent_group=\"leg\""},
+       "<end_effector name=\"gripper\"> names group 'leg'"},
+      {{"type=\"fixed\"", "type=\"wobbly\""},
+       "line 3: <virtual_joint> has type 'wobbly'; a virtual joint is fixed, floating or planar"},
+      {{"tip_link=\"l2\"/>", "tip_link=\"l2\"/><chain base_link=\"base\" tip_link=\"l1\"/>"},
+       "line 4: <chain> is a second chain of group 'arm'; a group has one chain"},
+      {{"<group name=\"hand\">", "<group name=\"none\"/><group name=\"hand\">"},
+       "line 5: <group> is empty: a group holds links, joints, a chain or subgroups"},
+      {{"<passive_joint name=\"j3\"/>", "<passive_joint name=\"j9\"/>"},
+       "<passive_joint name=\"j9\"> names a joint robot"}};
+  for (const auto& [edit, why] : edits) {
+    std::string srdf = kHandArmSrdf;
+    const std::size_t at = srdf.find(edit.first);
+    ASSERT_NE(at, std::string::npos) << edit.first;
+    srdf.replace(at, edit.first.size(), edit.second);
+    world::RobotFiles bad = files(srdf);
+    bad.homeState = "ready";
+    e = errorOf([&] { RobotSetup::load(bad); });
+    EXPECT_TRUE(contains(e.what(), "hand_arm.srdf")) << e.what();
+    EXPECT_TRUE(contains(e.what(), why)) << e.what();
+  }
 }
 
 }  // namespace
