@@ -258,6 +258,41 @@ const std::vector<HostileCase>& table() {
       {"scene naming a URDF nested 50 000 deep",
        {"scene", "{dir}/deep_urdf_scene.json"},
        {"{dir}/deep_urdf_scene.json", "{dir}/deep.urdf", "nested more than 100 deep"}},
+      // A scene's joint_limits.yaml is read with its robot: it was read when the first plan was
+      // timed, after the roadmap was built (and cached), and its error named neither the scene
+      // nor the key; bench read it after the environments before it.
+      {"solve on a scene whose joint_limits.yaml names no joint of the robot",
+       solve({}, "{dir}/bad_limits_problem.json"),
+       {"{dir}/bad_limits_scene.json: robot.joint_limits: {dir}/bad_limits.yaml: line 2",
+        "'no_such_joint' is not a joint of the robot"}},
+      {"bench on a second scene whose joint_limits.yaml is bad",
+       bench({"--env", "tabletop,{dir}/bad_limits_scene.json"}),
+       {"{dir}/bad_limits_scene.json: robot.joint_limits"}},
+      // A state chosen for the planning group itself was accepted and changed nothing.
+      {"scene whose robot.states names the planning group",
+       {"scene", "{dir}/arm_state_scene.json"},
+       {"{dir}/arm_state_scene.json", "robot.states names the planning group 'arm'"}},
+      // robot makes one output and refuses the options it would ignore (--check ignored --q,
+      // --fk and --write-srdf without a word).
+      {"robot --check with --q and --write-srdf",
+       {"robot", kData + "/scenes/arm6-tabletop.json", "--check", "--q", "joint_1=0.1",
+        "--write-srdf", "{dir}/x.srdf"},
+       {"--q, --write-srdf: --check checks the robot as its file gives it", "takes no"}},
+      {"robot --check with --fk",
+       {"robot", kData + "/robots/sda10f.planning.json", "--check", "--fk", "arm_left_tcp"},
+       {"--fk: --check checks the robot"}},
+      {"robot --write-srdf with --fk",
+       {"robot", kData + "/robots/sda10f.urdf", "--write-srdf", "{dir}/x.srdf", "--fk",
+        "base_link"},
+       {"--fk: --write-srdf writes the chain to --tip at --q and takes no --fk"}},
+      {"robot --tip with a planning file",
+       {"robot", kData + "/robots/sda10f.planning.json", "--tip", "arm_left_link_1_s"},
+       {"--tip: robot FILE prints the model and its planning group's chain"}},
+      // A chain without a joint named the link alone, not the robot's file.
+      {"robot --tip at the root",
+       {"robot", kData + "/robots/sda10f.urdf", "--tip", "base_link"},
+       {kData + "/robots/sda10f.urdf: the planning chain from link 'base_link' to link "
+                "'base_link' has no movable joint"}},
       // Control characters from input files are escaped in messages.
       {"object type with a newline and escapes",
        solve({}, "{dir}/forged.json"),
@@ -274,6 +309,16 @@ TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
   std::ofstream(dir_.file("own_scene_problem.json")) << problem.dump(1);
   problem["scene"] = dir_.file("own_files_scene.json");
   std::ofstream(dir_.file("own_files_problem.json")) << problem.dump(1);
+  std::ofstream(dir_.file("bad_limits.yaml"))
+      << "joint_limits:\n  no_such_joint:\n    has_velocity_limits: true\n    max_velocity: 1\n";
+  editScene("bad_limits_scene.json", [&](nlohmann::json& s) {
+    s["robot"]["joint_limits"] = dir_.file("bad_limits.yaml");
+  });
+  problem["scene"] = dir_.file("bad_limits_scene.json");
+  std::ofstream(dir_.file("bad_limits_problem.json")) << problem.dump(1);
+  nlohmann::json arm6 = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
+  arm6["robot"]["states"] = {{"arm", "all-zeros"}};
+  std::ofstream(dir_.file("arm_state_scene.json")) << arm6.dump(1);
   for (const HostileCase& row : table()) expectRefused(row);
 }
 
@@ -329,6 +374,15 @@ TEST_F(HostileInput, ANameOfInvalidUtf8IsPrintedAndRecordedEscaped) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const std::string line = r.out.substr(r.out.rfind('{'));
   EXPECT_EQ(nlohmann::json::parse(line).at("plan"), dir_.file("plan-\\xff.json")) << line;
+}
+
+TEST_F(HostileInput, AnExportBeyondTheFileBoundIsRefusedBeforeItIsWritten) {
+  // Before: a plan near the replay bound, or one timed at slow scales, was written whatever its
+  // size (73 MB), beyond what any file the project reads may hold.
+  expectRefused({"export of a trajectory beyond 64 MiB",
+                 {"export", kProblem, "{dir}/plan.json", "--velocity-scale", "0.0025",
+                  "--acceleration-scale", "0.0025", "--out", "{dir}/t.json"},
+                 {"{dir}/t.json", "points), more than the 64 MiB a file may have; nothing written"}});
 }
 
 TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
@@ -638,6 +692,16 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
     binary.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
     binary.put(static_cast<char>(0xff));
   }
+  // Lines as assimp reads them end at CR too: 200 000 elements on one LF line took it 26 s
+  // (quadratic), and a face row after a CR hid its list of 0x20000000 vertices.
+  std::string crElements;
+  for (int i = 0; i < 200000; ++i) crElements += "element a 0\r";
+  std::ofstream(d + "/crheader.ply") << "ply\nformat ascii 1.0\n" << crElements << "\n"
+                                     << ply.substr(ply.find("element")) << "3 0 1 2\n";
+  std::string twoFaces = listHeader;
+  twoFaces.replace(twoFaces.find("face 1"), 6, "face 2");
+  std::ofstream(d + "/crrows.ply") << "ply\nformat ascii 1.0\n" << twoFaces
+                                   << "0 0 0\r0.01 0 0\r0 0.01 0\r3 0 1 2\r536870912 0 1 2\n";
   std::ofstream(d + "/huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex "
                                   "4000000000\nproperty float x\nproperty float y\nproperty "
                                   "float z\nend_header\n";
@@ -653,7 +717,10 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       {"longlist_ascii.ply",
        "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"signedlist.ply", "face 0 lists 4294967295 values, more than the 1000 a polygon may have"},
-      {"noend.ply", "its header has no end_header line within its first 1000 lines"}};
+      {"noend.ply", "its header has no end_header line within its first 1000 lines"},
+      {"crheader.ply", "its header has no end_header line within its first 1000 lines, more "
+                       "than a PLY header may have"},
+      {"crrows.ply", "face 1 lists 536870912 values, more than the 1000 a polygon may have"}};
   for (const auto& [mesh, why] : meshes) {
     editScene(mesh + "_scene.json", [&](nlohmann::json& s) {
       s["static_obstacles"][1]["shape"]["file"] = d + "/" + mesh;

@@ -274,6 +274,38 @@ TEST_F(HostileInput, AnOutputFolderIsWrittenByOneBenchAtATime) {
   EXPECT_TRUE(fs::exists(busy + "/runs.json"));
 }
 
+TEST_F(HostileInput, AnOutputFolderIsHeldByItsNameNotItsInode) {
+  // Before: the lock was the folder's inode. With a bench writing into OUT, OUT renamed away and
+  // made again was a free folder to a second bench or merge, which wrote its reports into the
+  // folder the first bench was writing into too.
+  const std::string out = dir_.file("out");
+  const pid_t first = startCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1000000",
+                                "--methods", "fmrs", "--work-limit", "1000", "--no-plots", "--out",
+                                out});
+  for (int i = 0; i < 200 && !fs::exists(out); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // it locks as it makes it
+  fs::rename(out, dir_.file("old"));
+  fs::create_directory(out);
+  fs::create_directory_symlink(dir_.path(), dir_.file("link"));
+  const std::string runs = runsFolder("runs", {planarRun()}, someProtocol());
+  // The same name, by other spellings too: through a linked parent, with "." and a final "/".
+  for (const std::string& spelling : {out, dir_.file("link/out"), dir_.file("./out/")}) {
+    const CliRun r = runCli({"bench", "merge", runs, "--out", spelling});
+    EXPECT_EQ(r.exitCode, 2) << spelling << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "another rearrange bench is writing into this folder")) << r.err;
+    EXPECT_FALSE(fs::exists(out + "/runs.json")) << spelling;
+  }
+  ::kill(first, SIGTERM);
+  EXPECT_EQ(exitCodeOf(first), 128 + SIGTERM);
+  EXPECT_TRUE(fs::exists(out + "/runs.json"));  // the first bench's, written by name
+  // Once it has ended, the folder is free and no lock file is left beside it.
+  const CliRun r = runCli({"bench", "merge", runs, "--out", out});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  for (const auto& entry : fs::directory_iterator(dir_.path()))
+    EXPECT_NE(entry.path().extension(), ".lock") << entry.path();
+}
+
 TEST_F(HostileInput, AViewOfAnEarlierBenchIsNeverKept) {
   // Before: a cell whose page an earlier bench into the same --out had left kept that page, so
   // the views showed another seed's instance than the report.
