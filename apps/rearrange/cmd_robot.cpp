@@ -330,13 +330,17 @@ void refuseIgnoredOptions(const RobotOptions& o, bool planning) {
   };
   const bool acm = o.acmSamples > 0;
   const std::vector<Output> outputs = {
-      {o.check, "--check", "checks the robot as its file gives it (its home and chain)",
+      {o.check,
+       "--check",
+       "checks the robot as its file gives it (its home and chain)",
        {"--q", "--fk", "--tip", "--write-srdf"}},
       {!o.writeSrdf.empty(), "--write-srdf",
        planning ? "writes the planning file's group and home" : "writes the chain to --tip at --q",
        planning ? std::vector<std::string>{"--fk", "--q", "--tip"}
                 : std::vector<std::string>{"--fk"}},
-      {acm, "--compute-acm", "prints the pairs of every sampled configuration",
+      {acm,
+       "--compute-acm",
+       "prints the pairs of every sampled configuration",
        {"--q", "--fk", "--tip"}},
       {!o.fk.empty(), "--fk", "prints the link's pose at --q", {"--tip"}},
       {true, "robot FILE",

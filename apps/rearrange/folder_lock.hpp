@@ -4,10 +4,10 @@
 // the last one's). A bench writes by path, so what it holds is the folder's name as a user means
 // it: its real path (links, `.` and `..` resolved), by an advisory flock(2) on a lock file beside
 // the folder, `.<name>.lock`, removed when the bench ends (the kernel releases the lock however
-// the process ends). The lock was the folder's inode alone: a folder renamed away and made again
-// under a bench was a new folder to a second bench, and both wrote into it. The folder itself is
-// locked too, which is all there is where its parent cannot be written (nobody who cannot write
-// the parent can replace the folder either).
+// the process ends: one a killed bench left is taken over by the next). The lock was the folder's
+// inode alone: a folder renamed away and made again under a bench was a new folder to a second
+// bench, and both wrote into it. The folder itself is locked too, which is all there is where its
+// parent cannot be written (nobody who cannot write the parent can replace the folder either).
 
 #include <fcntl.h>
 #include <limits.h>
@@ -31,8 +31,8 @@ namespace rearrange::cli {
 /// bench that failed before writing) are removed again.
 class FolderLock {
  public:
-  /// @throws Error(Io, dir) when the folder cannot be made, opened or locked; Error(InvalidArgument,
-  ///         dir) when another process holds it.
+  /// @throws Error(Io, dir) when the folder cannot be made, opened or locked, or its lock file
+  ///         is not a regular file; Error(InvalidArgument, dir) when another process holds it.
   explicit FolderLock(const std::string& dir)
       : dir_(std::filesystem::path(dir).lexically_normal()), name_(dir) {
     if (dir_.filename().empty()) dir_ = dir_.parent_path();  // "out/a/" is "out/a"
@@ -50,10 +50,12 @@ class FolderLock {
     if (ec) fail(ErrorKind::Io, "cannot resolve the folder's path: " + ec.message());
     if (real.has_parent_path() && real != real.root_path()) lockName(real);
     fd_ = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd_ < 0) fail(ErrorKind::Io, std::string("cannot open the folder: ") + std::strerror(errno));
+    if (fd_ < 0)
+      fail(ErrorKind::Io, std::string("cannot open the folder: ") + std::strerror(errno));
     lock(fd_);
     // Replaced between its creation and its lock: the folder named is not the one held.
-    if (!sameFile(dir_, fd_, true)) fail(ErrorKind::Io, "the folder was replaced while it was locked");
+    if (!sameFile(dir_, fd_, true))
+      fail(ErrorKind::Io, "the folder was replaced while it was locked");
   }
   ~FolderLock() { release(); }
   FolderLock(const FolderLock&) = delete;
@@ -67,18 +69,19 @@ class FolderLock {
     std::string name = "." + real.filename().string() + ".lock";
     if (name.size() > NAME_MAX) {
       char hash[17];
-      std::snprintf(hash, sizeof hash, "%016llx",
-                    static_cast<unsigned long long>(Fnv1a().bytes(name.data(), name.size()).value()));
+      std::snprintf(
+          hash, sizeof hash, "%016llx",
+          static_cast<unsigned long long>(Fnv1a().bytes(name.data(), name.size()).value()));
       name = name.substr(0, NAME_MAX - 22) + "-" + hash + ".lock";
     }
     lockFile_ = real.parent_path() / name;
     for (;;) {
-      const int fd = ::open(lockFile_.c_str(),
-                            O_RDONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+      const int fd =
+          ::open(lockFile_.c_str(), O_RDONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
       if (fd < 0 && (errno == EACCES || errno == EROFS || errno == EPERM)) return;
       if (fd < 0)
-        fail(ErrorKind::Io, "cannot open its lock file '" + lockFile_.string() +
-                                "': " + std::strerror(errno));
+        fail(ErrorKind::Io,
+             "cannot open its lock file '" + lockFile_.string() + "': " + std::strerror(errno));
       struct stat st {};
       const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
       if (regular && ::flock(fd, LOCK_EX | LOCK_NB) == 0) {
@@ -114,7 +117,8 @@ class FolderLock {
 
   /// True when `path` (links followed if `follow`) is the file open as `fd`.
   static bool sameFile(const std::filesystem::path& path, int fd, bool follow) {
-    struct stat named {}, held {};
+    struct stat named {};
+    struct stat held {};
     return (follow ? ::stat(path.c_str(), &named) : ::lstat(path.c_str(), &named)) == 0 &&
            ::fstat(fd, &held) == 0 && named.st_dev == held.st_dev && named.st_ino == held.st_ino;
   }
@@ -150,7 +154,7 @@ class FolderLock {
   }
 
   std::filesystem::path dir_;
-  std::string name_;               ///< as the user gave it, for errors
+  std::string name_;  ///< as the user gave it, for errors
   std::filesystem::path lockFile_;
   int fd_ = -1;
   int lockFd_ = -1;  ///< -1 unless the lock file is held (its parent may not be writable)

@@ -83,8 +83,8 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     const Joint& mimic = m.joints()[j];
     if (mimic.mimicJoint < 0 || mimic.type == JointType::Continuous) continue;
     const Joint& master = m.joint(mimic.mimicJoint);
-    const std::string limits = "[" + world::formatNumber(mimic.lower) + ", " +
-                               world::formatNumber(mimic.upper) + "]";
+    const std::string limits =
+        "[" + world::formatNumber(mimic.lower) + ", " + world::formatNumber(mimic.upper) + "]";
     const int i = groupOf[j];
     if (i < 0 || mimic.mimicMultiplier == 0.0) {
       const double value = m.jointValue(static_cast<int>(j), fixed_);

@@ -341,13 +341,12 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
     for (const std::string& group : {ee.group, ee.parentGroup})
       if (!group.empty() && !r.find(group))
         r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
-               "names group '" + group + "', which the file does not define (groups: " +
-                   r.groupList() + ")");
+               "names group '" + group +
+                   "', which the file does not define (groups: " + r.groupList() + ")");
   for (const auto& [joint, line] : c.passiveJoints)
     if (model.findJoint(joint) < 0)
       r.fail(line, "<passive_joint name=\"" + joint + "\">",
-             "names a joint robot '" + model.source() + "' does not have",
-             ErrorKind::UnknownName);
+             "names a joint robot '" + model.source() + "' does not have", ErrorKind::UnknownName);
 
   // The planning group: the one chosen, else the one group with a chain of its own.
   const SrdfContents::Group* planning = nullptr;
@@ -482,9 +481,8 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
     // Its joints are planned, not held: the state would change nothing, or hold what it names.
     if (group == planning->name)
       throw Error(ErrorKind::Schema, d.source,
-                  "the scene's robot.states names the planning group '" + group +
-                      "' (state '" + name +
-                      "'): its joints are planned, not held; its start is robot.home");
+                  "the scene's robot.states names the planning group '" + group + "' (state '" +
+                      name + "'): its joints are planned, not held; its start is robot.home");
     if (!r.find(group))
       throw Error(ErrorKind::Schema, d.source,
                   "has no group '" + group + "' for the state '" + name +

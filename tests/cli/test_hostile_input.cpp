@@ -311,9 +311,8 @@ TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
   std::ofstream(dir_.file("own_files_problem.json")) << problem.dump(1);
   std::ofstream(dir_.file("bad_limits.yaml"))
       << "joint_limits:\n  no_such_joint:\n    has_velocity_limits: true\n    max_velocity: 1\n";
-  editScene("bad_limits_scene.json", [&](nlohmann::json& s) {
-    s["robot"]["joint_limits"] = dir_.file("bad_limits.yaml");
-  });
+  editScene("bad_limits_scene.json",
+            [&](nlohmann::json& s) { s["robot"]["joint_limits"] = dir_.file("bad_limits.yaml"); });
   problem["scene"] = dir_.file("bad_limits_scene.json");
   std::ofstream(dir_.file("bad_limits_problem.json")) << problem.dump(1);
   nlohmann::json arm6 = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
@@ -379,10 +378,11 @@ TEST_F(HostileInput, ANameOfInvalidUtf8IsPrintedAndRecordedEscaped) {
 TEST_F(HostileInput, AnExportBeyondTheFileBoundIsRefusedBeforeItIsWritten) {
   // Before: a plan near the replay bound, or one timed at slow scales, was written whatever its
   // size (73 MB), beyond what any file the project reads may hold.
-  expectRefused({"export of a trajectory beyond 64 MiB",
-                 {"export", kProblem, "{dir}/plan.json", "--velocity-scale", "0.0025",
-                  "--acceleration-scale", "0.0025", "--out", "{dir}/t.json"},
-                 {"{dir}/t.json", "points), more than the 64 MiB a file may have; nothing written"}});
+  expectRefused(
+      {"export of a trajectory beyond 64 MiB",
+       {"export", kProblem, "{dir}/plan.json", "--velocity-scale", "0.0025", "--acceleration-scale",
+        "0.0025", "--out", "{dir}/t.json"},
+       {"{dir}/t.json", "points), more than the 64 MiB a file may have; nothing written"}});
 }
 
 TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
@@ -696,30 +696,35 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   // (quadratic), and a face row after a CR hid its list of 0x20000000 vertices.
   std::string crElements;
   for (int i = 0; i < 200000; ++i) crElements += "element a 0\r";
-  std::ofstream(d + "/crheader.ply") << "ply\nformat ascii 1.0\n" << crElements << "\n"
+  std::ofstream(d + "/crheader.ply") << "ply\nformat ascii 1.0\n"
+                                     << crElements << "\n"
                                      << ply.substr(ply.find("element")) << "3 0 1 2\n";
   std::string twoFaces = listHeader;
   twoFaces.replace(twoFaces.find("face 1"), 6, "face 2");
-  std::ofstream(d + "/crrows.ply") << "ply\nformat ascii 1.0\n" << twoFaces
-                                   << "0 0 0\r0.01 0 0\r0 0.01 0\r3 0 1 2\r536870912 0 1 2\n";
+  std::ofstream(d + "/crrows.ply")
+      << "ply\nformat ascii 1.0\n"
+      << twoFaces << "0 0 0\r0.01 0 0\r0 0.01 0\r3 0 1 2\r536870912 0 1 2\n";
   std::ofstream(d + "/huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex "
                                   "4000000000\nproperty float x\nproperty float y\nproperty "
                                   "float z\nend_header\n";
   const std::vector<std::pair<std::string, std::string>> meshes = {
-      {"deep.gltf", "'.gltf' files are not read; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) "
-                    "or COLLADA (.dae) file"},
+      {"deep.gltf",
+       "'.gltf' files are not read; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) "
+       "or COLLADA (.dae) file"},
       {"deep.dae", "XML elements nested more than 100 deep (line 1); a mesh file may nest at most"},
       {"far.ply", "face 0 of mesh 0 names vertex 1000000, of 3"},
       {"negative.ply", "face 0 of mesh 0 names vertex 4294967295, of 3"},
-      {"huge.ply", "its header declares vertex 4000000000, more than the 750000 a mesh of at "
-                   "most 250000 triangles holds"},
+      {"huge.ply",
+       "its header declares vertex 4000000000, more than the 750000 a mesh of at "
+       "most 250000 triangles holds"},
       {"longlist.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"longlist_ascii.ply",
        "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"signedlist.ply", "face 0 lists 4294967295 values, more than the 1000 a polygon may have"},
       {"noend.ply", "its header has no end_header line within its first 1000 lines"},
-      {"crheader.ply", "its header has no end_header line within its first 1000 lines, more "
-                       "than a PLY header may have"},
+      {"crheader.ply",
+       "its header has no end_header line within its first 1000 lines, more "
+       "than a PLY header may have"},
       {"crrows.ply", "face 1 lists 536870912 values, more than the 1000 a polygon may have"}};
   for (const auto& [mesh, why] : meshes) {
     editScene(mesh + "_scene.json", [&](nlohmann::json& s) {

@@ -279,9 +279,9 @@ TEST_F(HostileInput, AnOutputFolderIsHeldByItsNameNotItsInode) {
   // made again was a free folder to a second bench or merge, which wrote its reports into the
   // folder the first bench was writing into too.
   const std::string out = dir_.file("out");
-  const pid_t first = startCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1000000",
-                                "--methods", "fmrs", "--work-limit", "1000", "--no-plots", "--out",
-                                out});
+  const pid_t first =
+      startCli({"bench", "--env", "planar", "--objects", "2", "--runs", "1000000", "--methods",
+                "fmrs", "--work-limit", "1000", "--no-plots", "--out", out});
   for (int i = 0; i < 200 && !fs::exists(out); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // it locks as it makes it

@@ -284,9 +284,8 @@ TEST_F(MoveItSrdf, GroupsStatesEndEffectorAndPassiveJointsAsMoveItWritesThem) {
 
 TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
   std::string srdf = kHandArmSrdf;
-  srdf.replace(
-      srdf.find("<group name=\"arm\">"), 0,
-      R"(<group name="joints"><joint name="j2"/><joint name="j1"/></group>
+  srdf.replace(srdf.find("<group name=\"arm\">"), 0,
+               R"(<group name="joints"><joint name="j2"/><joint name="j1"/></group>
   <group_state name="home" group="joints"><joint name="j1" value="0"/><joint name="j2" value="0"/></group_state>
 )");
   world::RobotFiles robot = files(srdf);
@@ -398,8 +397,9 @@ TEST_F(MoveItSrdf, APlanningGroupOfAPassiveJointOrOfLooseLinksIsRefused) {
   passive.replace(passive.find("<passive_joint name=\"j3\"/>"), 25, "<passive_joint name=\"j2\"/>");
   Error e = errorFor(passive, "");
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
-  EXPECT_TRUE(contains(e.what(), "hand_arm.srdf: line 4: <group name=\"arm\"> is the planning "
-                                 "group and holds joint 'j2', which is a passive joint (line 13)"))
+  EXPECT_TRUE(contains(e.what(),
+                       "hand_arm.srdf: line 4: <group name=\"arm\"> is the planning "
+                       "group and holds joint 'j2', which is a passive joint (line 13)"))
       << e.what();
   // Before: links l1 and flange planned j1 and j3 around a held j2, and reached no pose.
   std::string loose = kHandArmSrdf;
@@ -409,8 +409,9 @@ TEST_F(MoveItSrdf, APlanningGroupOfAPassiveJointOrOfLooseLinksIsRefused) {
                 "<joint name=\"j3\" value=\"0\"/></group_state>\n");
   loose.replace(loose.find("<passive_joint name=\"j3\"/>"), 25, "");
   e = errorFor(loose, "loose");
-  EXPECT_TRUE(contains(e.what(), "hand_arm.srdf: line 5: <group name=\"loose\"> is not one chain: "
-                                 "joint 'j2' lies between its joints 'j1' and 'j3'"))
+  EXPECT_TRUE(contains(e.what(),
+                       "hand_arm.srdf: line 5: <group name=\"loose\"> is not one chain: "
+                       "joint 'j2' lies between its joints 'j1' and 'j3'"))
       << e.what();
   // The same group of consecutive links is a chain.
   std::string joined = loose;
@@ -436,8 +437,9 @@ TEST_F(MoveItSrdf, AMimicJointIsNeverDrivenPastItsOwnLimits) {
   robot.states = {{"hand", "open"}};
   const Error e = errorOf([&] { RobotSetup::load(robot); });
   EXPECT_EQ(e.kind(), ErrorKind::Robot);
-  EXPECT_TRUE(contains(e.what(), "hand_arm.urdf: mimic joint 'finger_r_joint' is 0.04 with joint "
-                                 "'finger_l_joint' at 0.04, outside its limits [0, 0.02]"))
+  EXPECT_TRUE(contains(e.what(),
+                       "hand_arm.urdf: mimic joint 'finger_r_joint' is 0.04 with joint "
+                       "'finger_l_joint' at 0.04, outside its limits [0, 0.02]"))
       << e.what();
   // Planned, the master's range is cut to what keeps the mimic within its own.
   const auto model = std::make_shared<const RobotModel>(RobotModel::loadUrdf(robot.urdf));
