@@ -148,7 +148,11 @@ void checkPlyCounts(const std::string& path) {
   bool ended = false;
   int end = 0;
   for (int lines = 0; lines < kMaxPlyHeaderLines && plyLine(in, line, end); ++lines) {
-    if (line.rfind("end_header", 0) == 0) {
+    // assimp ends the header at the token alone, after blanks (TokenMatch): `end_headerX` does
+    // not end it, and the check read no further while assimp went on to a later element line.
+    const std::size_t token = line.find_first_not_of(" \t");
+    if (token != std::string::npos && line.compare(token, 10, "end_header") == 0 &&
+        (line.size() == token + 10 || line[token + 10] == ' ' || line[token + 10] == '\t')) {
       ended = true;
       // Binary rows start after the line's LF (a CR LF's too).
       if (format != "ascii" && end != '\n' && end != EOF)
@@ -159,7 +163,9 @@ void checkPlyCounts(const std::string& path) {
     std::string keyword;
     words >> keyword;
     if (keyword == "format") {
-      words >> format;
+      // assimp takes the first format line and skips later ones: the check took the last and
+      // walked the rows in another encoding than assimp's.
+      if (format.empty()) words >> format;
     } else if (keyword == "element") {
       Element e;
       if (!(words >> e.name >> e.count) || e.count < 0) return;  // assimp reports it

@@ -707,7 +707,39 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   std::ofstream(d + "/huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex "
                                   "4000000000\nproperty float x\nproperty float y\nproperty "
                                   "float z\nend_header\n";
+  // assimp ends the header at the whole token `end_header`, after blanks: the check ended it at
+  // `end_headerX` and never saw the 300 000 000 vertices assimp then read (hung, 3.4 GB), and
+  // refused ` end_header` as no end at all.
+  std::ofstream(d + "/endheaderx.ply")
+      << "ply\nformat ascii 1.0\nend_headerX\nelement vertex 300000000\n"
+      << ply.substr(ply.find("property"));
+  std::ofstream(d + "/blankend.ply")
+      << "ply\nformat ascii 1.0\n"
+      << listHeader.substr(0, listHeader.find("end_header")) << " end_header\n"
+      << "0 0 0\n0.01 0 0\n0 0.01 0\n536870912 0 1 2\n";
+  // assimp takes the first format line: the check took the last and walked the rows in another
+  // encoding, missing a list of 0x20000000 values (4.1 GB).
+  std::ofstream(d + "/twoformats.ply")
+      << "ply\nformat ascii 1.0\n"
+      << listHeader.substr(0, listHeader.find("end_header"))
+      << "format binary_little_endian 1.0\nend_header\n0 0 0\n0.01 0 0\n0 0.01 0\n536870912 0 1 2\n";
+  {
+    std::ofstream binary(d + "/twoformats_binary.ply", std::ios::binary);
+    binary << "ply\nformat binary_big_endian 1.0\nformat binary_little_endian 1.0\n" << listHeader;
+    const unsigned char vertices[36] = {};
+    binary.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
+    const unsigned char count[4] = {0x20, 0, 0, 0};  // big endian 0x20000000
+    binary.write(reinterpret_cast<const char*>(count), 4);
+    binary.write(std::string(200, '\0').data(), 200);
+  }
   const std::vector<std::pair<std::string, std::string>> meshes = {
+      {"endheaderx.ply",
+       "its header declares vertex 300000000, more than the 750000 a mesh of at most 250000 "
+       "triangles holds"},
+      {"blankend.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
+      {"twoformats.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
+      {"twoformats_binary.ply",
+       "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"deep.gltf",
        "'.gltf' files are not read; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) "
        "or COLLADA (.dae) file"},
