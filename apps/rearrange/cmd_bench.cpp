@@ -399,6 +399,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     checkReportFolder(opt.out, cells, opt.view, !opt.noPlots);
     // Held before anything in it is removed (the views below): a second bench is refused first.
     outLock.emplace(opt.out);
+    opt.out = outLock->path().string();  // the folder held, whatever the links do from here on
     if (opt.jobs > 1 && opt.shard.empty())
       for (int i = 0; i < opt.jobs; ++i)
         checkReportFolder(shardFolder(opt.out, i), cells, opt.view);
@@ -546,6 +547,7 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
   checkReportFolder(o.mergeOut, {});
   const FolderLock outLock(o.mergeOut);
+  const std::string out = outLock.path().string();  // the folder held
   std::vector<RunRecord> records;
   std::vector<bench::BenchmarkProtocol> protocols;
   // The MCR strategy is part of a run: greedy and exact runs of one method are different runs.
@@ -580,7 +582,7 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   }
   std::vector<std::pair<std::string, int>> cells;
   for (const RunRecord& r : records) cells.emplace_back(r.env, r.objects);
-  checkReportFolder(o.mergeOut, cells, false, true);
+  checkReportFolder(out, cells, false, true);
   bench::BenchmarkInfo info;
   for (const auto& a : argv) info.command += (info.command.empty() ? "" : " ") + a;
   info.host = hostName();
@@ -589,7 +591,7 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (protocols.size() > 1)
     std::cerr << "warning: merged runs of " << protocols.size()
               << " different protocols (--allow-mixed)\n";
-  return finish(o.mergeOut, std::move(records), info, !o.noPlots);
+  return finish(out, std::move(records), info, !o.noPlots);
 }
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {

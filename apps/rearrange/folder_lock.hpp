@@ -33,10 +33,14 @@ class FolderLock {
  public:
   /// @throws Error(Io, dir) when the folder cannot be made, opened or locked, or its lock file
   ///         is not a regular file; Error(InvalidArgument, dir) when another process holds it.
-  explicit FolderLock(const std::string& dir)
-      : dir_(std::filesystem::path(dir).lexically_normal()), name_(dir) {
-    if (dir_.filename().empty()) dir_ = dir_.parent_path();  // "out/a/" is "out/a"
+  explicit FolderLock(const std::string& dir) : name_(dir) {
     std::error_code ec;
+    // Resolved as the kernel resolves it before anything is made: the lexical `L/../o` is `./o`,
+    // while the kernel writes through the link L; the lock made and held `./o`, not the folder
+    // written.
+    dir_ = std::filesystem::weakly_canonical(dir, ec);
+    if (ec) fail(ErrorKind::Io, "cannot resolve the folder's path: " + ec.message());
+    if (dir_.filename().empty()) dir_ = dir_.parent_path();  // "out/a/" is "out/a"
     // The outermost folder this lock makes: what a failed bench removes again, parents included.
     for (std::filesystem::path p = dir_; !p.empty() && !std::filesystem::exists(p, ec);
          p = p.parent_path()) {
@@ -58,6 +62,8 @@ class FolderLock {
       fail(ErrorKind::Io, "the folder was replaced while it was locked");
   }
   ~FolderLock() { release(); }
+  /// The folder held, resolved: the one path everything written into it goes by.
+  const std::filesystem::path& path() const { return dir_; }
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 

@@ -274,6 +274,29 @@ TEST_F(HostileInput, AnOutputFolderIsWrittenByOneBenchAtATime) {
   EXPECT_TRUE(fs::exists(busy + "/runs.json"));
 }
 
+TEST_F(HostileInput, AnOutputFolderThroughALinkIsTheOneTheKernelWrites) {
+  // Before: `L/../o` was locked and made as its lexical form, `./o` beside L, while the kernel
+  // wrote the reports into o beside L's target: a bench holding that folder did not stop a
+  // second one, and a folder nobody named was made (and left by a killed bench).
+  fs::create_directories(dir_.file("deep/a/b"));
+  fs::create_directory(dir_.file("deep/a/busy"));
+  fs::create_directory_symlink(dir_.file("deep/a/b"), dir_.file("L"));
+  const std::string busy = dir_.file("deep/a/busy");
+  const int held = ::open(busy.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  const std::string runs = runsFolder("runs", {planarRun()}, someProtocol());
+  expectRefused({"a merge through a link into a folder another bench holds",
+                 {"bench", "merge", runs, "--out", "{dir}/L/../busy"},
+                 {"{dir}/L/../busy", "another rearrange bench is writing into this folder"}});
+  ::close(held);
+  const CliRun r = runCli({"bench", "merge", runs, "--out", dir_.file("L/../m")});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_.file("deep/a/m/runs.json")));
+  for (const char* unnamed : {"busy", "m", ".busy.lock", ".m.lock"})
+    EXPECT_FALSE(fs::exists(fs::symlink_status(dir_.file(unnamed)))) << unnamed;
+}
+
 TEST_F(HostileInput, AnOutputFolderIsHeldByItsNameNotItsInode) {
   // Before: the lock was the folder's inode. With a bench writing into OUT, OUT renamed away and
   // made again was a free folder to a second bench or merge, which wrote its reports into the
