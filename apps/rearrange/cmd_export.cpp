@@ -51,6 +51,9 @@ int run(const ExportOptions& o) {
   options.velocityScale = o.velocityScale;
   options.accelerationScale = o.accelerationScale;
   options.blendDeviation = o.blendDeviation;
+  // Each point holds a position, a velocity and an acceleration of every joint, of 2 bytes or
+  // more each: more values than this cannot fit the file bound checked below.
+  options.maxValues = static_cast<double>(kMaxInputFileBytes) / 6;
   const trajectory::ValidTrajectory made = trajectory::makeValidTrajectory(
       *armWorld, validator, problem, file, options, [&](int move, const std::string& violation) {
         std::cerr << "note: move " << move << " with blends of " << options.blendDeviation

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -398,6 +399,23 @@ JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Probl
   const TimedPath path =
       timedPath(file.plan, limits, options.blendDeviation, options.unblendedMoves, file.source);
   if (!path.start) return t;
+  if (options.maxValues > 0) {
+    // Consecutive points are at most kMaxPointInterval apart: the duration alone bounds them.
+    double duration = 0.0;
+    for (const Stretch& stretch : path.stretches)
+      for (const Piece& piece : stretch.pieces)
+        duration += piece.profile.duration() +
+                    (piece.blend.empty() ? 0.0 : piece.blend.arcLength() / piece.blendSpeed);
+    const double points = duration / kMaxPointInterval;
+    if (!(points * model.variableCount() <= options.maxValues))
+      throw Error(ErrorKind::InvalidArgument, file.source,
+                  "its trajectory takes " + std::to_string(duration) + " s, at least " +
+                      std::to_string(static_cast<std::uint64_t>(std::min(points, 1e18))) +
+                      " points of " + std::to_string(model.variableCount()) +
+                      " joints, more than the " +
+                      std::to_string(static_cast<std::uint64_t>(options.maxValues)) +
+                      " values it may hold");
+  }
   // Velocities or accelerations of the group's joints as those of every joint (the others rest).
   const auto full = [&](const Eigen::VectorXd& values) {
     Eigen::VectorXd out = Eigen::VectorXd::Zero(model.variableCount());

@@ -385,6 +385,28 @@ TEST_F(HostileInput, AnExportBeyondTheFileBoundIsRefusedBeforeItIsWritten) {
        {"{dir}/t.json", "points), more than the 64 MiB a file may have; nothing written"}});
 }
 
+TEST_F(HostileInput, AnExportOfTooManyPointsIsRefusedBeforeItsPointsAreMade) {
+  // Before: joint limits of 1e-6 rad/s (allowed) timed the plan at 2e7 points, made in 16 s and
+  // 4.1 GB before the file bound was checked, and ran out of memory (exit 4).
+  std::string limits = "joint_limits:\n";
+  for (const char* joint : {"1_s", "2_l", "3_e", "4_u", "5_r", "6_b", "7_t"})
+    limits += std::string("  arm_left_joint_") + joint +
+              ": {has_velocity_limits: true, max_velocity: 1e-6, has_acceleration_limits: true, "
+              "max_acceleration: 1e-6}\n";
+  std::ofstream(dir_.file("slow.yaml")) << limits;
+  editScene("slow_scene.json",
+            [&](nlohmann::json& s) { s["robot"]["joint_limits"] = dir_.file("slow.yaml"); });
+  nlohmann::json problem = nlohmann::json::parse(readTextFile(kProblem));
+  problem["scene"] = dir_.file("slow_scene.json");
+  std::ofstream(dir_.file("slow_problem.json")) << problem.dump(1);
+  expectRefused({"export at joint limits of 1e-6 rad/s",
+                 {"export", "{dir}/slow_problem.json", "{dir}/plan.json", "--out", "{dir}/t.json"},
+                 {"{dir}/plan.json", "points of", "joints, more than the 11184810 values it may "
+                                                  "hold"}});
+}
+
+}
+
 TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
   // Before: 1e10 s overflowed the deadline, and every run timed out at once.
   for (const std::string limit : {"1e10", "inf"}) {

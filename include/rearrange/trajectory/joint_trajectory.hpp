@@ -140,6 +140,10 @@ struct TrajectoryOptions {
   /// fallback for a move whose blends collide. The stretch from a place to the next pick is
   /// one, shared by two moves: it goes without blends if either move is listed.
   std::vector<int> unblendedMoves;
+  /// The most values (points times joints) the trajectory may hold, 0 for no bound: a longer one
+  /// is refused by makeTrajectory() before its points are made (slow limits timed a plan at
+  /// 2e7 points, 4 GB).
+  double maxValues = 0;
 };
 
 /// Consecutive edges whose unit directions differ by less than this (the angle, rad) are one
