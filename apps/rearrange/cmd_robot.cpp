@@ -57,12 +57,11 @@ bool isPlanningFile(const std::string& path) {
 }
 
 /// True when the JSON file `path` is a scene (an object with "support_regions"), whose robot is
-/// read as the scene names it (world/scene.hpp); a file that does not parse is left to the
-/// planning file's reader to report.
+/// read as the scene names it (world/scene.hpp). Read by the bounded JSON reader, whose errors
+/// the planning file's reader would give too: an unbounded parse of 60 MB of `[` took 4.3 GB.
 bool isSceneFile(const std::string& path) {
-  if (robot::isSrdfPath(path)) return false;
-  const nlohmann::json document = nlohmann::json::parse(readTextFile(path), nullptr, false);
-  return document.is_object() && document.contains("support_regions");
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0 &&
+         world::Scene::isSceneFile(path);
 }
 
 /// The robot of a planning file, or of a scene with the scene's choices and home.

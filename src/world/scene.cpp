@@ -342,6 +342,11 @@ ObjectType ObjectType::cylinder(std::string name, double radius, double height) 
 
 Scene Scene::load(const std::string& path) { return parse(readTextFile(path), path); }
 
+bool Scene::isSceneFile(const std::string& path) {
+  const nlohmann::json document = readJsonFile(path);
+  return document.is_object() && document.contains("support_regions");
+}
+
 Scene Scene::parse(const std::string& text, const std::string& path) {
   const nlohmann::json document = parseJson(text, path);
   const JsonReader root(document, path);

@@ -81,15 +81,22 @@ TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
   const int depth = 20'000'000;
   std::ofstream(dir_.file("deep.json")) << std::string(depth, '[') << std::string(depth, ']');
   const std::string deep = dir_.file("deep.json"), page = dir_.file("page.html");
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const rlimit memory = {rlim_t{1} << 30, rlim_t{1} << 30};  // 1 GiB
-    ::setrlimit(RLIMIT_AS, &memory);
-    ::execl(REARRANGE_CLI, REARRANGE_CLI, "view", deep.c_str(), "--out", page.c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
+  // `robot` told a scene from a planning file the same way (60 M `[`: 4.3 GB), with --check too.
+  const std::vector<std::vector<std::string>> commands = {
+      {"view", deep, "--out", page}, {"robot", deep}, {"robot", deep, "--check"}};
+  for (const std::vector<std::string>& command : commands) {
+    std::vector<char*> argv = {const_cast<char*>(REARRANGE_CLI)};
+    for (const std::string& a : command) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const rlimit memory = {rlim_t{1} << 30, rlim_t{1} << 30};  // 1 GiB
+      ::setrlimit(RLIMIT_AS, &memory);
+      ::execv(REARRANGE_CLI, argv.data());
+      ::_exit(127);
+    }
+    EXPECT_EQ(exitCodeOf(pid), 2) << command[0] << ": not refused within 1 GiB";
   }
-  EXPECT_EQ(exitCodeOf(pid), 2) << "not refused within 1 GiB";
   EXPECT_FALSE(fs::exists(page));
 }
 

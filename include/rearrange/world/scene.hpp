@@ -209,6 +209,11 @@ struct Scene {
   /// messages and relative paths are resolved against its directory (the file itself is not read).
   /// @throws Error as load(), except Io for the scene file itself.
   static Scene parse(const std::string& text, const std::string& source);
+  /// True iff the JSON file at `path` is a scene file (its root has "support_regions"), false for
+  /// another JSON document (a robot's planning file). Read within the bounds every JSON file is
+  /// read within.
+  /// @throws Error(Io) when the file cannot be read, Error(Parse) when it is not such JSON.
+  static bool isSceneFile(const std::string& path);
 
   /// The id of the object type called `name`, or kInvalidId.
   TypeId findType(const std::string& name) const;
