@@ -470,9 +470,14 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
       r.fail(s.line, "<group_state name=\"" + s.name + "\">",
              "names group '" + s.group + "', which the file does not define");
   const SrdfContents::State* home = stateOf(planning->name, homeName);
-  // Home joint values given by the caller (a scene's robot "home": [...]) need no state.
-  const bool homeGiven =
-      robot.home && robot.home->size() == static_cast<Eigen::Index>(d.joints.size());
+  // Home joint values given by the caller (a scene's robot "home": [...]) need no state; given
+  // of another length, they are the caller's error, not a state missing from the SRDF.
+  const bool homeGiven = robot.home.has_value();
+  if (homeGiven && robot.home->size() != static_cast<Eigen::Index>(d.joints.size()))
+    throw Error(ErrorKind::Schema, "robot.home",
+                std::to_string(robot.home->size()) + " values, the planning group '" +
+                    planning->name + "' has " + std::to_string(d.joints.size()) + " joints (" +
+                    joinedNames(d.joints) + ")");
   if (!home && !homeGiven)
     throw Error(ErrorKind::Schema, d.source,
                 "no home: group '" + planning->name + "' has no <group_state name=\"" + homeName +

@@ -405,6 +405,20 @@ TEST_F(HostileInput, AnExportOfTooManyPointsIsRefusedBeforeItsPointsAreMade) {
                                                   "hold"}});
 }
 
+TEST_F(HostileInput, ARobotHomeOfTheWrongLengthIsTheScenesError) {
+  // Before: a scene's robot.home of 5 or 7 values for the 6 planned joints was reported as a
+  // missing <group_state name="home"> of the SRDF, a state the scene never named.
+  nlohmann::json scene = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
+  for (const std::size_t values : {5, 7}) {
+    scene["robot"]["home"] = std::vector<double>(values, 0.1);
+    std::ofstream(dir_.file("home_scene.json")) << scene.dump(1);
+    expectRefused({"a robot.home of " + std::to_string(values) + " values",
+                   {"robot", "{dir}/home_scene.json"},
+                   {"{dir}/home_scene.json", "robot.home: " + std::to_string(values) +
+                                                 " values, the planning group 'arm' has 6 joints "
+                                                 "(joint_1, joint_2, joint_3, joint_4, joint_5, "
+                                                 "joint_6)"}});
+  }
 }
 
 TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
