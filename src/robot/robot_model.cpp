@@ -475,8 +475,10 @@ class UrdfReader {
       const urdf::JointConstSharedPtr uj = urdf.getJoint(joint.name);
       if (uj->mimic) {
         const auto master = model.jointByName_.find(uj->mimic->joint_name);
+        // Whether the master mimics is asked of the URDF, which knows every joint: the model
+        // knows only those before this one, and a mimic of a mimic named first was taken.
         if (master == model.jointByName_.end() || !model.joints_[master->second].movable() ||
-            model.joints_[master->second].mimicJoint >= 0 ||
+            urdf.getJoint(uj->mimic->joint_name)->mimic ||
             master->second == model.jointByName_[joint.name])
           throw Error(ErrorKind::Robot, source,
                       "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +

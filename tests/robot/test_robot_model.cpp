@@ -323,6 +323,31 @@ TEST_F(UrdfFiles, MimicAndContinuousJoints) {
       << e.what();
 }
 
+TEST_F(UrdfFiles, AMimicOfAMimicIsRefusedWhateverItsName) {
+  // Before: a mimic of the mimic `follow` named before it (`e_joint`, a sibling) was accepted and
+  // never moved; named after it (`g_joint`), it was refused.
+  for (const std::string name : {"e_joint", "g_joint"}) {
+    const std::string path = write(
+        name + ".urdf",
+        robot("<link name=\"a\"/><link name=\"b\"/><link name=\"c\"/><link name=\"d\"/>"
+              "<joint name=\"spin\" type=\"continuous\"><parent link=\"a\"/><child "
+              "link=\"b\"/><axis xyz=\"0 0 1\"/></joint>"
+              "<joint name=\"follow\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/>"
+              "<axis xyz=\"0 0 1\"/><mimic joint=\"spin\"/>"
+              "<limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>"
+              "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"b\"/><child "
+              "link=\"d\"/><axis xyz=\"0 0 1\"/><mimic joint=\"follow\"/>"
+              "<limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/></joint>"));
+    const Error e = rearrange::testing::errorOf([&] { RobotModel::loadUrdf(path); });
+    EXPECT_EQ(e.kind(), ErrorKind::Robot) << name;
+    EXPECT_NE(std::string(e.what()).find("joint '" + name +
+                                         "' mimics 'follow', which is not a movable, non-mimic "
+                                         "joint"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(UrdfFiles, AJointVelocityLimitOfZeroOrBelowIsRefusedNamingTheJoint) {
   // Before: velocity="0" (or below) was read as no limit, and export shortened the trajectory;
   // a positive 1e-320 timed a move as infinitely long (the limits' range, kMinJointRate).
