@@ -46,6 +46,7 @@ int run(const ExportOptions& o) {
   checkOutputIsNoInput("--out", o.out, sceneInputFiles(*problem.scene));
   const world::PlanFile file = world::readPlan(o.plan);
   const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(problem.scene->source);
+  checkOutputIsNoInput("--out", o.out, robotInputFiles(armWorld->model()));
   const validate::PlanValidator validator(*armWorld);
   trajectory::TrajectoryOptions options;
   options.velocityScale = o.velocityScale;

@@ -64,11 +64,16 @@ bool isSceneFile(const std::string& path) {
          world::Scene::isSceneFile(path);
 }
 
-/// The robot of a planning file, or of a scene with the scene's choices and home.
-robot::RobotSetup loadSetup(const RobotOptions& options) {
-  if (!isSceneFile(options.file))
+/// The robot of a planning file, or of a scene with the scene's choices and home; `inputs` gets
+/// the files the scene or planning file names (planning file, joint limits, meshes).
+robot::RobotSetup loadSetup(const RobotOptions& options, std::vector<std::string>& inputs) {
+  if (!isSceneFile(options.file)) {
+    inputs = {options.file, robot::jointLimitsYamlPath(options.file)};
     return robot::RobotSetup::load(options.file, options.packagePaths);
-  world::RobotFiles files = world::Scene::load(options.file).robot;
+  }
+  const world::Scene scene = world::Scene::load(options.file);
+  inputs = sceneInputFiles(scene);
+  world::RobotFiles files = scene.robot;
   files.packagePaths.insert(files.packagePaths.end(), options.packagePaths.begin(),
                             options.packagePaths.end());
   robot::RobotSetup setup;
@@ -369,17 +374,18 @@ int runRobot(const RobotOptions& options) {
   if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;
+  std::vector<std::string> inputs = {options.file};
   if (planning) {
-    setup = loadSetup(options);
+    setup = loadSetup(options, inputs);
     model = setup.model;
   } else {
     model = std::make_shared<const robot::RobotModel>(
         robot::RobotModel::loadUrdf(options.file, options.packagePaths));
   }
-  // Once the files are read (cheap; the collision matrix comes later): the planning file's URDF
-  // and meshes are inputs too.
-  std::vector<std::string> inputs = robotInputFiles(*model);
-  inputs.push_back(options.file);
+  // Once the files are read (cheap; the collision matrix comes later): the planning file's URDF,
+  // package manifests and meshes are inputs too, and a scene's SRDF and joint limits.
+  const std::vector<std::string> modelFiles = robotInputFiles(*model);
+  inputs.insert(inputs.end(), modelFiles.begin(), modelFiles.end());
   checkOutputIsNoInput("--write-srdf", options.writeSrdf, inputs);
   if (options.check) {
     if (!planning)

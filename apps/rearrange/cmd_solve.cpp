@@ -57,6 +57,8 @@ int run(const SolveOptions& o) {
   });
   const world::Problem& problem = env.problem;
   ArmSpace& space = *env.space;
+  // The package.xml files the robot's package search read are known once it is loaded.
+  checkOutputIsNoInput("--out", o.out, robotInputFiles(space.armWorld().model()));
 
   std::cerr << "solving " << problem.objects.size() << " objects with " << o.method
             << (usesMcr ? " (MCR " + o.mcr + ")" : "") << std::endl;

@@ -53,9 +53,11 @@ inline std::vector<std::string> sceneInputFiles(const world::Scene& scene) {
   return files;
 }
 
-/// The files `model` was read from: its URDF and every file its collision meshes read.
+/// The files `model` was read from: its URDF, the package.xml files its package search read and
+/// every file its collision meshes read.
 inline std::vector<std::string> robotInputFiles(const robot::RobotModel& model) {
   std::vector<std::string> files = {model.source()};
+  files.insert(files.end(), model.packageFiles().begin(), model.packageFiles().end());
   for (const robot::Link& link : model.links())
     for (const geometry::PlacedShape& placed : link.collision)
       if (placed.shape.mesh)

@@ -235,6 +235,9 @@ class PackageFinder {
     }
   }
 
+  /// The package.xml files the search read (none before a package URI).
+  const std::vector<std::string>& manifests() const { return manifests_; }
+
   /// The file `inside` of `package`, or an Error naming the package and where it was looked for.
   std::string resolve(const std::string& uri, const std::string& package,
                       const std::string& inside) {
@@ -282,15 +285,18 @@ class PackageFinder {
         const bool hidden = path.filename().string().rfind('.', 0) == 0;
         if (it.depth() >= kPackageSearchDepth || (hidden && it->is_directory(ec)))
           it.disable_recursion_pending();
-        if (path.filename() == "package.xml" && it->is_regular_file(ec))
+        if (path.filename() == "package.xml" && it->is_regular_file(ec)) {
+          manifests_.push_back(path.string());
           if (const std::string name = packageName(path); !name.empty())
             roots_.emplace(name, path.parent_path().string());
+        }
       }
     }
   }
 
   std::vector<std::string> dirs_;
   std::map<std::string, std::string> roots_;  ///< package name -> its directory
+  std::vector<std::string> manifests_;       ///< every package.xml read
   bool indexed_ = false;
 };
 
@@ -497,6 +503,7 @@ class UrdfReader {
         model.variableJoints_.push_back(model.jointByName_[joint.name]);
       }
     }
+    model.packageFiles_ = packages.manifests();
     return model;
   }
 

@@ -823,6 +823,35 @@ TEST_F(HostileInput, AFileAMeshReadsIsAnInputNoOutputReplaces) {
   EXPECT_EQ(readTextFile(d + "/mat.mtl"), "newmtl m\nKd 1 0 0\n");
 }
 
+TEST_F(HostileInput, EveryFileARobotIsReadFromIsAnInputNoOutputReplaces) {
+  // Before: the scene's SRDF and joint_limits.yaml (robot --write-srdf) and the package.xml the
+  // package search read (robot, solve --out, export --out) were replaced, exit 0, and the scene
+  // no longer loaded.
+  fs::copy(kData + "/robots/rearrange_arm6", dir_.file("arm6"), fs::copy_options::recursive);
+  nlohmann::json scene = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
+  scene["robot"]["urdf"] = dir_.file("arm6/urdf/rearrange_arm6.urdf");
+  scene["robot"]["srdf"] = dir_.file("arm6/config/rearrange_arm6.srdf");
+  scene["robot"]["package_paths"] = {dir_.file("arm6")};
+  std::ofstream(dir_.file("arm6_scene.json")) << scene.dump(1);
+  nlohmann::json problem =
+      nlohmann::json::parse(readTextFile(kData + "/problems/arm6_tabletop_swap.json"));
+  problem["scene"] = dir_.file("arm6_scene.json");
+  std::ofstream(dir_.file("arm6_problem.json")) << problem.dump(1);
+  const std::string why = "', which the output would replace; write elsewhere";
+  for (const char* file : {"config/rearrange_arm6.srdf", "config/joint_limits.yaml", "package.xml"})
+    expectRefused({std::string("robot --write-srdf onto ") + file,
+                   {"robot", "{dir}/arm6_scene.json", "--write-srdf", "{dir}/arm6/" + std::string(file)},
+                   {"--write-srdf", "{dir}/arm6/" + std::string(file) + why}});
+  expectRefused({"export --out onto the package.xml",
+                 {"export", "{dir}/arm6_problem.json", "{dir}/plan.json", "--out",
+                  "{dir}/arm6/package.xml"},
+                 {"--out", "{dir}/arm6/package.xml" + why}});
+  expectRefused({"solve --out onto the package.xml",
+                 solve({"--out", "{dir}/arm6/package.xml", "--cache-dir", sharedCliCacheDir()},
+                       "{dir}/arm6_problem.json"),
+                 {"--out", "{dir}/arm6/package.xml" + why}});
+}
+
 TEST_F(HostileInput, BenchMergeRefusesARunOfAnotherSeedThanItsProtocolGives) {
   // Before: a run's seed was part of its key and never checked, so run 0 of a forged seed
   // beside the real run 0 was counted as a second instance (2 runs of a cell of 1).

@@ -90,6 +90,8 @@ class RobotModel {
   const std::string& name() const { return name_; }
   /// The file (or source) the model was read from.
   const std::string& source() const { return source_; }
+  /// The package.xml files read to resolve its package:// URIs.
+  const std::vector<std::string>& packageFiles() const { return packageFiles_; }
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Joint>& joints() const { return joints_; }
   const Link& link(int index) const { return links_.at(index); }
@@ -143,6 +145,7 @@ class RobotModel {
 
   std::string name_;
   std::string source_;
+  std::vector<std::string> packageFiles_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<int> variableJoints_;
