@@ -46,11 +46,15 @@ int run(const ExportOptions& o) {
   checkOutputIsNoInput("--out", o.out, sceneInputFiles(*problem.scene));
   const world::PlanFile file = world::readPlan(o.plan);
   const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(problem.scene->source);
+  checkOutputIsNoInput("--out", o.out, robotInputFiles(armWorld->model()));
   const validate::PlanValidator validator(*armWorld);
   trajectory::TrajectoryOptions options;
   options.velocityScale = o.velocityScale;
   options.accelerationScale = o.accelerationScale;
   options.blendDeviation = o.blendDeviation;
+  // Each point holds a position, a velocity and an acceleration of every joint, of 2 bytes or
+  // more each: more values than this cannot fit the file bound checked below.
+  options.maxValues = static_cast<double>(kMaxInputFileBytes) / 6;
   const trajectory::ValidTrajectory made = trajectory::makeValidTrajectory(
       *armWorld, validator, problem, file, options, [&](int move, const std::string& violation) {
         std::cerr << "note: move " << move << " with blends of " << options.blendDeviation

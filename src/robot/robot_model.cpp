@@ -235,6 +235,9 @@ class PackageFinder {
     }
   }
 
+  /// The package.xml files the search read (none before a package URI).
+  const std::vector<std::string>& manifests() const { return manifests_; }
+
   /// The file `inside` of `package`, or an Error naming the package and where it was looked for.
   std::string resolve(const std::string& uri, const std::string& package,
                       const std::string& inside) {
@@ -282,15 +285,18 @@ class PackageFinder {
         const bool hidden = path.filename().string().rfind('.', 0) == 0;
         if (it.depth() >= kPackageSearchDepth || (hidden && it->is_directory(ec)))
           it.disable_recursion_pending();
-        if (path.filename() == "package.xml" && it->is_regular_file(ec))
+        if (path.filename() == "package.xml" && it->is_regular_file(ec)) {
+          manifests_.push_back(path.string());
           if (const std::string name = packageName(path); !name.empty())
             roots_.emplace(name, path.parent_path().string());
+        }
       }
     }
   }
 
   std::vector<std::string> dirs_;
   std::map<std::string, std::string> roots_;  ///< package name -> its directory
+  std::vector<std::string> manifests_;       ///< every package.xml read
   bool indexed_ = false;
 };
 
@@ -475,8 +481,10 @@ class UrdfReader {
       const urdf::JointConstSharedPtr uj = urdf.getJoint(joint.name);
       if (uj->mimic) {
         const auto master = model.jointByName_.find(uj->mimic->joint_name);
+        // Whether the master mimics is asked of the URDF, which knows every joint: the model
+        // knows only those before this one, and a mimic of a mimic named first was taken.
         if (master == model.jointByName_.end() || !model.joints_[master->second].movable() ||
-            model.joints_[master->second].mimicJoint >= 0 ||
+            urdf.getJoint(uj->mimic->joint_name)->mimic ||
             master->second == model.jointByName_[joint.name])
           throw Error(ErrorKind::Robot, source,
                       "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +
@@ -495,6 +503,7 @@ class UrdfReader {
         model.variableJoints_.push_back(model.jointByName_[joint.name]);
       }
     }
+    model.packageFiles_ = packages.manifests();
     return model;
   }
 

@@ -385,6 +385,42 @@ TEST_F(HostileInput, AnExportBeyondTheFileBoundIsRefusedBeforeItIsWritten) {
        {"{dir}/t.json", "points), more than the 64 MiB a file may have; nothing written"}});
 }
 
+TEST_F(HostileInput, AnExportOfTooManyPointsIsRefusedBeforeItsPointsAreMade) {
+  // Before: joint limits of 1e-6 rad/s (allowed) timed the plan at 2e7 points, made in 16 s and
+  // 4.1 GB before the file bound was checked, and ran out of memory (exit 4).
+  std::string limits = "joint_limits:\n";
+  for (const char* joint : {"1_s", "2_l", "3_e", "4_u", "5_r", "6_b", "7_t"})
+    limits += std::string("  arm_left_joint_") + joint +
+              ": {has_velocity_limits: true, max_velocity: 1e-6, has_acceleration_limits: true, "
+              "max_acceleration: 1e-6}\n";
+  std::ofstream(dir_.file("slow.yaml")) << limits;
+  editScene("slow_scene.json",
+            [&](nlohmann::json& s) { s["robot"]["joint_limits"] = dir_.file("slow.yaml"); });
+  nlohmann::json problem = nlohmann::json::parse(readTextFile(kProblem));
+  problem["scene"] = dir_.file("slow_scene.json");
+  std::ofstream(dir_.file("slow_problem.json")) << problem.dump(1);
+  expectRefused({"export at joint limits of 1e-6 rad/s",
+                 {"export", "{dir}/slow_problem.json", "{dir}/plan.json", "--out", "{dir}/t.json"},
+                 {"{dir}/plan.json", "points of", "joints, more than the 11184810 values it may "
+                                                  "hold"}});
+}
+
+TEST_F(HostileInput, ARobotHomeOfTheWrongLengthIsTheScenesError) {
+  // Before: a scene's robot.home of 5 or 7 values for the 6 planned joints was reported as a
+  // missing <group_state name="home"> of the SRDF, a state the scene never named.
+  nlohmann::json scene = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
+  for (const std::size_t values : {5, 7}) {
+    scene["robot"]["home"] = std::vector<double>(values, 0.1);
+    std::ofstream(dir_.file("home_scene.json")) << scene.dump(1);
+    expectRefused({"a robot.home of " + std::to_string(values) + " values",
+                   {"robot", "{dir}/home_scene.json"},
+                   {"{dir}/home_scene.json", "robot.home: " + std::to_string(values) +
+                                                 " values, the planning group 'arm' has 6 joints "
+                                                 "(joint_1, joint_2, joint_3, joint_4, joint_5, "
+                                                 "joint_6)"}});
+  }
+}
+
 TEST_F(HostileInput, AnEndlessTimeLimitIsNoLimit) {
   // Before: 1e10 s overflowed the deadline, and every run timed out at once.
   for (const std::string limit : {"1e10", "inf"}) {
@@ -707,7 +743,39 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   std::ofstream(d + "/huge.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex "
                                   "4000000000\nproperty float x\nproperty float y\nproperty "
                                   "float z\nend_header\n";
+  // assimp ends the header at the whole token `end_header`, after blanks: the check ended it at
+  // `end_headerX` and never saw the 300 000 000 vertices assimp then read (hung, 3.4 GB), and
+  // refused ` end_header` as no end at all.
+  std::ofstream(d + "/endheaderx.ply")
+      << "ply\nformat ascii 1.0\nend_headerX\nelement vertex 300000000\n"
+      << ply.substr(ply.find("property"));
+  std::ofstream(d + "/blankend.ply")
+      << "ply\nformat ascii 1.0\n"
+      << listHeader.substr(0, listHeader.find("end_header")) << " end_header\n"
+      << "0 0 0\n0.01 0 0\n0 0.01 0\n536870912 0 1 2\n";
+  // assimp takes the first format line: the check took the last and walked the rows in another
+  // encoding, missing a list of 0x20000000 values (4.1 GB).
+  std::ofstream(d + "/twoformats.ply")
+      << "ply\nformat ascii 1.0\n"
+      << listHeader.substr(0, listHeader.find("end_header"))
+      << "format binary_little_endian 1.0\nend_header\n0 0 0\n0.01 0 0\n0 0.01 0\n536870912 0 1 2\n";
+  {
+    std::ofstream binary(d + "/twoformats_binary.ply", std::ios::binary);
+    binary << "ply\nformat binary_big_endian 1.0\nformat binary_little_endian 1.0\n" << listHeader;
+    const unsigned char vertices[36] = {};
+    binary.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
+    const unsigned char count[4] = {0x20, 0, 0, 0};  // big endian 0x20000000
+    binary.write(reinterpret_cast<const char*>(count), 4);
+    binary.write(std::string(200, '\0').data(), 200);
+  }
   const std::vector<std::pair<std::string, std::string>> meshes = {
+      {"endheaderx.ply",
+       "its header declares vertex 300000000, more than the 750000 a mesh of at most 250000 "
+       "triangles holds"},
+      {"blankend.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
+      {"twoformats.ply", "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
+      {"twoformats_binary.ply",
+       "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"deep.gltf",
        "'.gltf' files are not read; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) "
        "or COLLADA (.dae) file"},
@@ -753,6 +821,35 @@ TEST_F(HostileInput, AFileAMeshReadsIsAnInputNoOutputReplaces) {
                  {"export", "{dir}/mat_problem.json", "{dir}/plan.json", "--out", "{dir}/mat.mtl"},
                  {"--out", "is the input file '{dir}/mat.mtl'"}});
   EXPECT_EQ(readTextFile(d + "/mat.mtl"), "newmtl m\nKd 1 0 0\n");
+}
+
+TEST_F(HostileInput, EveryFileARobotIsReadFromIsAnInputNoOutputReplaces) {
+  // Before: the scene's SRDF and joint_limits.yaml (robot --write-srdf) and the package.xml the
+  // package search read (robot, solve --out, export --out) were replaced, exit 0, and the scene
+  // no longer loaded.
+  fs::copy(kData + "/robots/rearrange_arm6", dir_.file("arm6"), fs::copy_options::recursive);
+  nlohmann::json scene = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
+  scene["robot"]["urdf"] = dir_.file("arm6/urdf/rearrange_arm6.urdf");
+  scene["robot"]["srdf"] = dir_.file("arm6/config/rearrange_arm6.srdf");
+  scene["robot"]["package_paths"] = {dir_.file("arm6")};
+  std::ofstream(dir_.file("arm6_scene.json")) << scene.dump(1);
+  nlohmann::json problem =
+      nlohmann::json::parse(readTextFile(kData + "/problems/arm6_tabletop_swap.json"));
+  problem["scene"] = dir_.file("arm6_scene.json");
+  std::ofstream(dir_.file("arm6_problem.json")) << problem.dump(1);
+  const std::string why = "', which the output would replace; write elsewhere";
+  for (const char* file : {"config/rearrange_arm6.srdf", "config/joint_limits.yaml", "package.xml"})
+    expectRefused({std::string("robot --write-srdf onto ") + file,
+                   {"robot", "{dir}/arm6_scene.json", "--write-srdf", "{dir}/arm6/" + std::string(file)},
+                   {"--write-srdf", "{dir}/arm6/" + std::string(file) + why}});
+  expectRefused({"export --out onto the package.xml",
+                 {"export", "{dir}/arm6_problem.json", "{dir}/plan.json", "--out",
+                  "{dir}/arm6/package.xml"},
+                 {"--out", "{dir}/arm6/package.xml" + why}});
+  expectRefused({"solve --out onto the package.xml",
+                 solve({"--out", "{dir}/arm6/package.xml", "--cache-dir", sharedCliCacheDir()},
+                       "{dir}/arm6_problem.json"),
+                 {"--out", "{dir}/arm6/package.xml" + why}});
 }
 
 TEST_F(HostileInput, BenchMergeRefusesARunOfAnotherSeedThanItsProtocolGives) {

@@ -81,15 +81,22 @@ TEST_F(HostileInput, ViewReadsItsInputWithinTheJsonBounds) {
   const int depth = 20'000'000;
   std::ofstream(dir_.file("deep.json")) << std::string(depth, '[') << std::string(depth, ']');
   const std::string deep = dir_.file("deep.json"), page = dir_.file("page.html");
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const rlimit memory = {rlim_t{1} << 30, rlim_t{1} << 30};  // 1 GiB
-    ::setrlimit(RLIMIT_AS, &memory);
-    ::execl(REARRANGE_CLI, REARRANGE_CLI, "view", deep.c_str(), "--out", page.c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
+  // `robot` told a scene from a planning file the same way (60 M `[`: 4.3 GB), with --check too.
+  const std::vector<std::vector<std::string>> commands = {
+      {"view", deep, "--out", page}, {"robot", deep}, {"robot", deep, "--check"}};
+  for (const std::vector<std::string>& command : commands) {
+    std::vector<char*> argv = {const_cast<char*>(REARRANGE_CLI)};
+    for (const std::string& a : command) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const rlimit memory = {rlim_t{1} << 30, rlim_t{1} << 30};  // 1 GiB
+      ::setrlimit(RLIMIT_AS, &memory);
+      ::execv(REARRANGE_CLI, argv.data());
+      ::_exit(127);
+    }
+    EXPECT_EQ(exitCodeOf(pid), 2) << command[0] << ": not refused within 1 GiB";
   }
-  EXPECT_EQ(exitCodeOf(pid), 2) << "not refused within 1 GiB";
   EXPECT_FALSE(fs::exists(page));
 }
 
@@ -272,6 +279,29 @@ TEST_F(HostileInput, AnOutputFolderIsWrittenByOneBenchAtATime) {
   const CliRun r = runCli({"bench", "merge", runs, "--out", busy});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_TRUE(fs::exists(busy + "/runs.json"));
+}
+
+TEST_F(HostileInput, AnOutputFolderThroughALinkIsTheOneTheKernelWrites) {
+  // Before: `L/../o` was locked and made as its lexical form, `./o` beside L, while the kernel
+  // wrote the reports into o beside L's target: a bench holding that folder did not stop a
+  // second one, and a folder nobody named was made (and left by a killed bench).
+  fs::create_directories(dir_.file("deep/a/b"));
+  fs::create_directory(dir_.file("deep/a/busy"));
+  fs::create_directory_symlink(dir_.file("deep/a/b"), dir_.file("L"));
+  const std::string busy = dir_.file("deep/a/busy");
+  const int held = ::open(busy.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  const std::string runs = runsFolder("runs", {planarRun()}, someProtocol());
+  expectRefused({"a merge through a link into a folder another bench holds",
+                 {"bench", "merge", runs, "--out", "{dir}/L/../busy"},
+                 {"{dir}/L/../busy", "another rearrange bench is writing into this folder"}});
+  ::close(held);
+  const CliRun r = runCli({"bench", "merge", runs, "--out", dir_.file("L/../m")});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_.file("deep/a/m/runs.json")));
+  for (const char* unnamed : {"busy", "m", ".busy.lock", ".m.lock"})
+    EXPECT_FALSE(fs::exists(fs::symlink_status(dir_.file(unnamed)))) << unnamed;
 }
 
 TEST_F(HostileInput, AnOutputFolderIsHeldByItsNameNotItsInode) {
