@@ -795,9 +795,9 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
        "than a PLY header may have"},
       {"crrows.ply", "face 1 lists 536870912 values, more than the 1000 a polygon may have"}};
   for (const auto& [mesh, why] : meshes) {
-    editScene(mesh + "_scene.json", [&](nlohmann::json& s) {
-      s["static_obstacles"][1]["shape"]["file"] = d + "/" + mesh;
-    });
+    const std::string file = d + "/" + mesh;  // clang: a lambda may not capture a binding
+    editScene(mesh + "_scene.json",
+              [&](nlohmann::json& s) { s["static_obstacles"][1]["shape"]["file"] = file; });
     expectRefused({"a mesh " + mesh,
                    {"scene", "{dir}/" + mesh + "_scene.json"},
                    {"{dir}/" + mesh + "_scene.json", "static_obstacles[1].shape.file",
