@@ -203,6 +203,11 @@ struct TimedPath {
   std::vector<Stretch> stretches;
   /// Per move, how many stretches come before its attach and before its detach.
   std::vector<std::array<std::size_t, 2>> events;
+  double duration() const {
+    double d = 0.0;
+    for (const Stretch& stretch : stretches) d += stretch.duration();
+    return d;
+  }
 };
 
 /// The speed and acceleration limits along `edges` within `limits`: min_i v_i / |u_i|,
@@ -326,10 +331,7 @@ TimedPath timedPath(const Plan& plan, const TimingLimits& limits, double deviati
 }  // namespace
 
 double planDuration(const Plan& plan, const TimingLimits& limits, double blendDeviation) {
-  double duration = 0.0;
-  for (const Stretch& stretch : timedPath(plan, limits, blendDeviation, {}, "plan").stretches)
-    duration += stretch.duration();
-  return duration;
+  return timedPath(plan, limits, blendDeviation, {}, "plan").duration();
 }
 
 JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Problem& problem,
@@ -401,11 +403,7 @@ JointTrajectory makeTrajectory(const arm::ArmWorld& armWorld, const world::Probl
   if (!path.start) return t;
   if (options.maxValues > 0) {
     // Consecutive points are at most kMaxPointInterval apart: the duration alone bounds them.
-    double duration = 0.0;
-    for (const Stretch& stretch : path.stretches)
-      for (const Piece& piece : stretch.pieces)
-        duration += piece.profile.duration() +
-                    (piece.blend.empty() ? 0.0 : piece.blend.arcLength() / piece.blendSpeed);
+    const double duration = path.duration();
     const double points = duration / kMaxPointInterval;
     if (!(points * model.variableCount() <= options.maxValues))
       throw Error(ErrorKind::InvalidArgument, file.source,
