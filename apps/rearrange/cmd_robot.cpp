@@ -51,17 +51,17 @@ struct RobotOptions {
   const CLI::App* command = nullptr;  ///< what was given (refuseIgnoredOptions)
 };
 
-bool isPlanningFile(const std::string& path) {
-  return (path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0) ||
-         robot::isSrdfPath(path);
+bool isJsonPath(const std::string& path) {
+  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
 }
+
+bool isPlanningFile(const std::string& path) { return isJsonPath(path) || robot::isSrdfPath(path); }
 
 /// True when the JSON file `path` is a scene (an object with "support_regions"), whose robot is
 /// read as the scene names it (world/scene.hpp). Read by the bounded JSON reader, whose errors
 /// the planning file's reader would give too: an unbounded parse of 60 MB of `[` took 4.3 GB.
 bool isSceneFile(const std::string& path) {
-  return path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0 &&
-         world::Scene::isSceneFile(path);
+  return isJsonPath(path) && world::Scene::isSceneFile(path);
 }
 
 /// The robot of a planning file, or of a scene with the scene's choices and home; `inputs` gets
