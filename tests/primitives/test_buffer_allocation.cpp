@@ -225,3 +225,32 @@ TEST(BufferAllocation, StopsWhenTold) {
   EXPECT_TRUE(r.moves.empty());
   EXPECT_EQ(r.reached, p.instance.start);
 }
+
+// The corridor cycle of 3 needs 6 moves. A budget of 6 changes nothing; below it the call gives
+// up, not stopped by the termination, having asked fewer queries; below the 3 objects to move it
+// asks none.
+TEST(BufferAllocation, GivesUpOnceItsMoveBudgetCannotBeKept) {
+  const PlanarProblem p = planarCorridorCycle(3);
+  const auto run = [&](std::size_t budget) {
+    PlanarSpace space(p.scene);
+    BufferAllocation primitive(space);
+    return primitive.extendWithin(p.instance.start, p.instance.goal, true, Termination::never(),
+                                  budget);
+  };
+  const ExtendResult unbounded = run(kAnyMoveCount);
+  ASSERT_TRUE(unbounded.complete);
+  ASSERT_EQ(unbounded.moves.size(), 6u);
+  const ExtendResult enough = run(6);
+  EXPECT_TRUE(enough.complete);
+  EXPECT_EQ(enough.moves.size(), 6u);
+  EXPECT_EQ(enough.counters.queries, unbounded.counters.queries);
+  const ExtendResult short1 = run(5);
+  EXPECT_FALSE(short1.complete);
+  EXPECT_FALSE(short1.stopped);
+  EXPECT_LE(short1.moves.size(), 5u);
+  EXPECT_LT(short1.counters.queries, unbounded.counters.queries);
+  const ExtendResult none = run(2);
+  EXPECT_FALSE(none.complete);
+  EXPECT_TRUE(none.moves.empty());
+  EXPECT_EQ(none.counters.queries, 0u);
+}

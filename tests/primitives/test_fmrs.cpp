@@ -104,6 +104,25 @@ TEST(FMRS, StandaloneFailsOnTheCorridorSwapAndPartialSolvesIt) {
   EXPECT_EQ(r.counters.queries, 8u);
 }
 
+// The corridor swap takes partial fmRS 4 moves (above): two parks, then both objects to their
+// targets. Within a budget of 3 it gives up after the second park (2 moves made, 2 objects
+// away), before the queries that would place them, not stopped by the termination.
+TEST(FMRS, PartialGivesUpOnceItsMoveBudgetCannotBeKept) {
+  FakeScene s = corridorSwap();
+  FMRS fmrs(s.space);
+  const ExtendResult r =
+      fmrs.extendWithin(s.instance.start, s.instance.goal, true, Termination::never(), 3);
+  EXPECT_FALSE(r.complete);
+  EXPECT_FALSE(r.stopped);
+  EXPECT_EQ(objectsOf(r.moves), std::vector<ObjectId>({A, B}));
+  EXPECT_EQ(r.reached, Arrangement({2, 3}));
+  EXPECT_LT(r.counters.queries, 8u);
+  const ExtendResult enough =
+      fmrs.extendWithin(s.instance.start, s.instance.goal, true, Termination::never(), 4);
+  EXPECT_TRUE(enough.complete);
+  EXPECT_EQ(enough.moves.size(), 4u);
+}
+
 /// A and B coupled: A's path is free, B's path crosses A's start and A's goal. Pose 4 is a
 /// buffer beside A's start that B's path also crosses, pose 5 a free buffer further away.
 FakeScene coupledPairWithBuffers() {

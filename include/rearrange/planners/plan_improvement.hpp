@@ -118,7 +118,8 @@ inline void shortcutArrangements(ManipulationSpace& space, Primitive& shortcut,
       if (termination.shouldStop()) return;
       tried.insert({id[i], id[j]});
       ++report.shortcutsTried;
-      ExtendResult r = shortcut.extend(at[i], at[j], true, termination);
+      // A join of j - i moves or more saves nothing: the primitive may give up there.
+      ExtendResult r = shortcut.extendWithin(at[i], at[j], true, termination, j - i - 1);
       report.counters += r.counters;
       if (r.reached != at[j] || r.moves.size() >= j - i) continue;
       moves.erase(moves.begin() + static_cast<std::ptrdiff_t>(i),

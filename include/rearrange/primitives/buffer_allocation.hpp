@@ -24,8 +24,11 @@
 /// move is missing). A round that placed nothing is followed by a rescue, at most one per object
 /// of the call: the first object (by id) that reaches its target by an MCR path on which every
 /// other object is soft, those on it (at their targets too) leaving first. So an object at its
-/// target moves again only in a rescue, and the rounds end. The result is complete iff every
-/// object reaches its target; in complete mode an incomplete result has no moves. Every choice is
+/// target moves again only in a rescue, and the rounds end. With a move budget (extendWithin(),
+/// the plan improvement's joins) the call gives up once the moves made and one per object away
+/// from its target exceed it, and when a round's order does, each object it buffers moving
+/// twice (a later round's other paths might need fewer buffers: the joins give those up for the
+/// time saved). The result is complete iff every object reaches its target; in complete mode an incomplete result has no moves. Every choice is
 /// deterministic; one unit of work is counted per query. Not in the ICRA 2016 paper: the later
 /// literature's lazy buffer allocation, with the paper's MCR paths as the dependencies.
 ///
@@ -63,19 +66,19 @@ class BufferAllocation : public Primitive {
   std::string name() const override { return "buffer-alloc"; }
 
   /// @throws Error (InvalidArgument) if `from` and `to` differ in size.
-  ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
-                      const Termination& termination) override {
+  ExtendResult extendWithin(const Arrangement& from, const Arrangement& to, bool partial,
+                            const Termination& termination, std::size_t maxMoves) override {
     requireSameSize(from, to, "BufferAllocation::extend");
-    Run run(from, to, termination);
+    Run run(from, to, termination, maxMoves);
     std::size_t rescues = 0;
     for (std::vector<ObjectId> objects = from.differingObjects(to); !objects.empty();) {
       bool placed = round(run, objects);
-      if (!placed && !run.stopped && rescues < from.size()) {
+      if (!placed && !run.stopped && !run.overBudget && rescues < from.size()) {
         ++rescues;
         placed = rescue(run, objects);
       }
       objects = run.current.differingObjects(to);
-      if (!placed || run.stopped) break;
+      if (!placed || run.stopped || run.overBudget) break;
     }
     return run.result(from, partial);
   }
@@ -108,6 +111,8 @@ class BufferAllocation : public Primitive {
     }
     const BufferOrder order =
         bufferOrder(objects, labels, run.current, run.target, options_.objective);
+    // Each object the order buffers moves twice: an order beyond the budget is not executed.
+    if (!run.withinBudget(order.buffered.size())) return false;
     Step step{objects, paths, BufferPoses(space_, objects, run.current, paths),
               std::vector<bool>(objects.size(), true), order.order, 0};
     bool placed = false;

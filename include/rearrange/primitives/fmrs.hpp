@@ -95,10 +95,10 @@ class FMRS : public Primitive {
   /// @throws Error (InvalidArgument) if `from` and `to` differ in size.
   /// @throws std::logic_error if the space returns an infeasible move, or if an MCR move is blocked
   /// where the acyclic constraint graph says it is free (inconsistent labels in the space).
-  ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
-                      const Termination& termination) override {
+  ExtendResult extendWithin(const Arrangement& from, const Arrangement& to, bool partial,
+                            const Termination& termination, std::size_t maxMoves) override {
     requireSameSize(from, to, "FMRS::extend");
-    Run run(from, to, termination, partial);
+    Run run(from, to, termination, partial, maxMoves);
     report_ = FmrsReport{};
     solve(run, from.differingObjects(to), true);
     ExtendResult out = run.result(from, partial);
@@ -145,8 +145,10 @@ class FMRS : public Primitive {
  private:
   struct Run : ExtendRun {
     Run(const Arrangement& from, const Arrangement& to, const Termination& termination,
-        bool partialMode)
-        : ExtendRun(from, to, termination), partial(partialMode), parked(from.size(), false) {}
+        bool partialMode, std::size_t maxMoves)
+        : ExtendRun(from, to, termination, maxMoves),
+          partial(partialMode),
+          parked(from.size(), false) {}
     bool partial;
     std::vector<bool> parked;  ///< objects the progress rule has parked, by id
   };

@@ -32,8 +32,9 @@ class PickPlace : public Primitive {
 
   /// @throws Error (InvalidArgument) if `from` and `to` differ in size.
   /// @throws std::logic_error if the space returns an infeasible move.
-  ExtendResult extend(const Arrangement& from, const Arrangement& to, bool partial,
-                      const Termination& termination) override {
+  /// This primitive does not use the move budget.
+  ExtendResult extendWithin(const Arrangement& from, const Arrangement& to, bool partial,
+                            const Termination& termination, std::size_t /*maxMoves*/) override {
     requireSameSize(from, to, "PickPlace::extend");
     ExtendResult out;
     out.reached = from;
