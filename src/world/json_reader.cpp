@@ -114,12 +114,9 @@ class StructureCheck final : public nlohmann::json::json_sax_t {
   std::vector<Frame> frames_;
 };
 
-/// `text` cut to its first `most` characters, saying how long it was: a parse error quotes the
-/// token it stopped at, which may be a number or a string of millions of characters.
-std::string abbreviated(const std::string& text, std::size_t most = 120) {
-  if (text.size() <= most) return text;
-  return text.substr(0, most) + "... (" + std::to_string(text.size()) + " characters)";
-}
+/// The most of a token a parse error quotes: the token it stopped at may be a number or a
+/// string of millions of characters.
+constexpr std::size_t kMaxQuotedToken = 120;
 
 std::string typeName(const nlohmann::json& j) {
   if (j.is_boolean()) return "a boolean";
@@ -158,16 +155,19 @@ nlohmann::json parseJson(const std::string& text, const std::string& source) {
     const std::size_t column = what.find("column ");
     const std::size_t colon = column == std::string::npos ? column : what.find(": ", column);
     const std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
-    throw Error(ErrorKind::Parse, source, location(text, last) + ": " + abbreviated(detail));
+    throw Error(ErrorKind::Parse, source,
+                location(text, last) + ": " + withoutMiddle(detail, kMaxQuotedToken, 0));
   } catch (const nlohmann::json::out_of_range& e) {
     // Number overflow ("number overflow parsing '1e400'"): locate the literal for the message.
     const std::string what = e.what();
     const std::size_t open = what.find('\'');
     const std::size_t close = open == std::string::npos ? open : what.find('\'', open + 1);
-    if (close == std::string::npos) throw Error(ErrorKind::NonFinite, source, abbreviated(what));
+    if (close == std::string::npos)
+      throw Error(ErrorKind::NonFinite, source, withoutMiddle(what, kMaxQuotedToken, 0));
     const std::string literal = what.substr(open + 1, close - open - 1);
     throw Error(ErrorKind::NonFinite, source,
-                location(text, text.find(literal)) + ": number " + abbreviated(literal) +
+                location(text, text.find(literal)) + ": number " +
+                    withoutMiddle(literal, kMaxQuotedToken, 0) +
                     " is too large for a double (every number must be finite)");
   }
 }

@@ -571,6 +571,13 @@ TEST(TrajectoryFile, CsvQuotesNamesFromFilesAndNeutralisesFormulas) {
   EXPECT_EQ(csvField("  @SUM(A1)"), "\"'  @SUM(A1)\"");
   EXPECT_EQ(csvField(" -0.25"), " -0.25");  // still a number
   EXPECT_EQ(csvField("a b"), "a b");
+  // Before: a no-break space, an ideographic space or a byte-order mark first, and the fullwidth
+  // formula characters, were written as they were.
+  EXPECT_EQ(csvField("\u00a0=1+1"), "\"'\u00a0=1+1\"");
+  EXPECT_EQ(csvField("\u3000\ufeff@SUM(A1)"), "\"'\u3000\ufeff@SUM(A1)\"");
+  EXPECT_EQ(csvField("\uff1d1+1"), "\"'\uff1d1+1\"");
+  EXPECT_EQ(csvField("\u2009\uff0b1"), "\"'\u2009\uff0b1\"");
+  EXPECT_EQ(csvField("\u00a0plain"), "\u00a0plain");
 }
 
 TEST(MakeTrajectory, RefusesAScaleOutsideZeroToOne) {

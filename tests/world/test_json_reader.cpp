@@ -43,7 +43,7 @@ TEST(ParseJson, AnErrorQuotesALongTokenInPart) {
   const Error number = errorOf([] { parseJson("[" + std::string(100'000, '9') + "]", "n.json"); });
   EXPECT_EQ(number.kind(), ErrorKind::NonFinite);
   EXPECT_LT(std::string(number.what()).size(), 400u) << std::string(number.what()).substr(0, 400);
-  EXPECT_TRUE(contains(number.what(), "(100000 characters)")) << number.what();
+  EXPECT_TRUE(contains(number.what(), "(100000 bytes)")) << number.what();
   const Error text = errorOf([] { parseJson("[\"" + std::string(100'000, 'a'), "s.json"); });
   EXPECT_EQ(text.kind(), ErrorKind::Parse);
   EXPECT_LT(std::string(text.what()).size(), 400u) << std::string(text.what()).substr(0, 400);

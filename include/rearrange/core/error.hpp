@@ -157,12 +157,50 @@ inline std::string printable(const std::string& text) {
   return delAndC1Escaped(out);
 }
 
+/// The longest run of text without a blank that an error message quotes whole (far beyond any
+/// name a user reads), and the longest message.
+constexpr std::size_t kMaxMessageRun = 256;
+constexpr std::size_t kMaxMessage = 8192;
+
+/// `text` without its middle when longer than `head` + `tail` bytes (cut between UTF-8
+/// sequences), saying how long it was: "abc…(4100 bytes)…xyz". A message quotes names and tokens
+/// from input files, which may be millions of characters long; the end of a long path, the file
+/// name, stays.
+inline std::string withoutMiddle(const std::string& text, std::size_t head, std::size_t tail) {
+  if (text.size() <= head + tail) return text;
+  const auto continuation = [&](std::size_t i) {
+    return (static_cast<unsigned char>(text[i]) & 0xc0) == 0x80;
+  };
+  while (head > 0 && continuation(head)) --head;
+  std::size_t from = text.size() - tail;
+  while (from < text.size() && continuation(from)) ++from;
+  return text.substr(0, head) + "\u2026(" + std::to_string(text.size()) + " bytes)\u2026" +
+         text.substr(from);
+}
+
+/// `message` with each run of more than kMaxMessageRun bytes without a blank cut in the middle,
+/// and, if still longer than kMaxMessage, the message: a 2 MB SRDF group name was echoed whole,
+/// twice, in 6 MB of stderr. Every Error's what() goes through it.
+inline std::string boundedMessage(const std::string& message) {
+  std::string out;
+  for (std::size_t i = 0; i < message.size();) {
+    std::size_t end = message.find_first_of(" \n", i);
+    if (end == std::string::npos) end = message.size();
+    out += withoutMiddle(message.substr(i, end - i), kMaxMessageRun / 2, kMaxMessageRun / 2);
+    if (end < message.size()) out += message[end];
+    i = end + 1;
+  }
+  return withoutMiddle(out, kMaxMessage / 2, kMaxMessage / 4);
+}
+
 /// Bad input. what() reads "<source>: <reason>"; source is a file path or an argument name.
-/// what() is printable(): text of the input it quotes cannot drive the terminal.
+/// what() is printable() and boundedMessage(): text of the input it quotes can neither drive the
+/// terminal nor flood it.
 class Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, std::string source, std::string reason)
-      : std::runtime_error(printable(source.empty() ? reason : source + ": " + reason)),
+      : std::runtime_error(
+            printable(boundedMessage(source.empty() ? reason : source + ": " + reason))),
         kind_(kind),
         source_(std::move(source)),
         reason_(std::move(reason)) {}
