@@ -29,6 +29,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/robot/inverse_kinematics.hpp"
+#include "rearrange/robot/joint_limits.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 #include "rearrange/robot/srdf.hpp"
 #include "rearrange/world/grasp_set.hpp"
@@ -64,8 +65,9 @@ bool isSceneFile(const std::string& path) {
   return isJsonPath(path) && world::Scene::isSceneFile(path);
 }
 
-/// The robot of a planning file, or of a scene with the scene's choices and home; `inputs` gets
-/// the files the scene or planning file names (planning file, joint limits, meshes).
+/// The robot of a planning file, or of a scene with the scene's choices and home (its joint
+/// limits read too, as every command that loads the scene reads them); `inputs` gets the files
+/// the scene or planning file names (planning file, joint limits, meshes).
 robot::RobotSetup loadSetup(const RobotOptions& options, std::vector<std::string>& inputs) {
   if (!isSceneFile(options.file)) {
     inputs = {options.file, robot::jointLimitsYamlPath(options.file)};
@@ -82,12 +84,9 @@ robot::RobotSetup loadSetup(const RobotOptions& options, std::vector<std::string
   } catch (const Error& e) {
     throw Error(e.kind(), options.file, "its robot: " + std::string(e.what()));
   }
-  if (files.home) {
-    if (files.home->size() != setup.group->dof() || !setup.group->withinLimits(*files.home))
-      throw Error(ErrorKind::Schema, options.file,
-                  "robot.home is not a configuration of the planning group within its limits");
-    setup.home = *files.home;
-  }
+  setup.applyHomeOf(scene);
+  robot::JointLimits::loadOfScene(
+      *setup.model, setup.source.empty() ? scene.robot.planning : setup.source, scene);
   return setup;
 }
 

@@ -66,7 +66,7 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
   const world::Scene& scene = *armWorld->scene_;
   // The scene's robot.urdf is the URDF (the planning file's own "urdf" is for the file alone);
   // an error in either robot file names the scene that refers to it.
-  const robot::RobotSetup robotSetup = [&] {
+  robot::RobotSetup robotSetup = [&] {
     try {
       return robot::RobotSetup::load(scene.robot);
     } catch (const Error& e) {
@@ -75,30 +75,15 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
                       "'): " + e.what());
     }
   }();
+  robotSetup.applyHomeOf(scene);  // the scene's own key: its errors name the scene
   armWorld->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
   // Read with the robot: it was read when the first plan was timed, after the work, and its
   // errors named the YAML file alone.
-  try {
-    armWorld->jointLimits_ = robot::JointLimits::load(*robotSetup.model, armWorld->planningFile_,
-                                                      scene.robot.jointLimits);
-  } catch (const Error& e) {
-    throw Error(e.kind(), scene.source,
-                (scene.robot.jointLimits.empty() ? "its robot's joint limits"
-                                                 : std::string("robot.joint_limits")) +
-                    ": " + e.what());
-  }
+  armWorld->jointLimits_ =
+      robot::JointLimits::loadOfScene(*robotSetup.model, armWorld->planningFile_, scene);
   armWorld->model_ = robotSetup.model;
   armWorld->group_ = robotSetup.group;
-  const robot::PlanningGroup& group = *armWorld->group_;
-
-  armWorld->home_ = scene.robot.home ? *scene.robot.home : robotSetup.home;
-  if (armWorld->home_.size() != group.dof())
-    throw Error(ErrorKind::Schema, scene.source,
-                "robot.home has " + std::to_string(armWorld->home_.size()) +
-                    " values, the planning group has " + std::to_string(group.dof()) + " joints");
-  if (!group.withinLimits(armWorld->home_))
-    throw Error(ErrorKind::Schema, scene.source,
-                "the home configuration is outside the joint limits");
+  armWorld->home_ = robotSetup.home;
 
   std::vector<geometry::PlacedShape> exact, inflated;
   for (const world::StaticObstacle& o : scene.obstacles) {

@@ -37,6 +37,8 @@ struct SrdfContents {
   std::vector<State> states;
   std::vector<EndEffector> endEffectors;
   std::map<std::string, int> passiveJoints;  ///< joint name -> line
+  /// The links each enable_collisions names, with its line (the pairs act in readSrdf()).
+  std::vector<std::pair<std::string, int>> enabledLinks;
   /// The virtual joint's child link ("" without one) and its line.
   std::string virtualJointChild;
   int virtualJointLine = 0;
@@ -62,6 +64,9 @@ struct PlanningDescription {
   std::vector<Pair> allowedCollisions;
   /// Set for an SRDF: the group, joints and home above are then filled by resolveSrdf().
   std::optional<SrdfContents> srdf;
+  /// For an SRDF, "line N: <group name=\"G\">" of the planning group and of its home state
+  /// (resolveSrdf()): the checks made on them afterwards name the element, as the reader's do.
+  std::string groupElement, homeElement;
 };
 
 /// Reads a JSON planning description (robot/robot_setup.hpp has the format).

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <mutex>
 
 #include "rearrange/core/error.hpp"
@@ -243,6 +244,12 @@ class PackageFinder {
                       const std::string& inside) {
     index();
     std::error_code ec;
+    if (const auto twice = duplicates_.find(package); twice != duplicates_.end())
+      throw Error(ErrorKind::Schema, uri,
+                  "package '" + package + "' is named by two package.xml files below one search " +
+                      "directory, in " + twice->second +
+                      ": which one is meant is not known; remove one or search a narrower "
+                      "directory");
     if (const auto it = roots_.find(package); it != roots_.end()) {
       const fs::path file = fs::path(it->second) / inside;
       if (!fs::exists(file, ec))
@@ -250,14 +257,19 @@ class PackageFinder {
                     "package '" + package + "' (" + it->second + ") has no file '" + inside + "'");
       return file.string();
     }
-    // Without a package.xml: a directory called NAME, or a search directory itself so named.
+    // Without a package.xml: a directory called NAME, or a search directory itself so named. A
+    // directory with a package.xml is that package, and answers to its <name> alone (a folder
+    // 'arm6' holding package 'arm6_description' took package://arm6 without a word).
+    const auto unnamedPackage = [&](const fs::path& root, const fs::path& file) {
+      return !fs::exists(root / "package.xml", ec) && fs::exists(file, ec);
+    };
     for (const std::string& dir : dirs_) {
       const fs::path nested = fs::path(dir) / package / inside;
-      if (fs::exists(nested, ec)) return nested.string();
+      if (unnamedPackage(fs::path(dir) / package, nested)) return nested.string();
       const fs::path self = fs::path(dir) / inside;
       if (fs::path(dir).lexically_normal().filename() == package ||
           fs::path(dir).lexically_normal().parent_path().filename() == package)
-        if (fs::exists(self, ec)) return self.string();
+        if (unnamedPackage(dir, self)) return self.string();
     }
     std::string searched;
     for (const std::string& dir : dirs_) searched += (searched.empty() ? "" : ", ") + dir;
@@ -277,6 +289,7 @@ class PackageFinder {
     indexed_ = true;
     std::size_t entries = 0;
     for (const std::string& dir : dirs_) {
+      std::map<std::string, std::string> inDir;  ///< the packages found below `dir`
       std::error_code ec;
       fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec);
       for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
@@ -287,8 +300,15 @@ class PackageFinder {
           it.disable_recursion_pending();
         if (path.filename() == "package.xml" && it->is_regular_file(ec)) {
           manifests_.push_back(path.string());
-          if (const std::string name = packageName(path); !name.empty())
-            roots_.emplace(name, path.parent_path().string());
+          // A first search directory overlays the later ones (as ROS_PACKAGE_PATH does); two
+          // packages of one name below one directory are ambiguous (rospack warns).
+          if (const std::string name = packageName(path); !name.empty()) {
+            const std::string root = path.parent_path().string();
+            const auto [first, fresh] = inDir.emplace(name, root);
+            if (!fresh && roots_.at(name) == first->second)
+              duplicates_.emplace(name, first->second + " and " + root);
+            roots_.emplace(name, root);
+          }
         }
       }
     }
@@ -296,6 +316,8 @@ class PackageFinder {
 
   std::vector<std::string> dirs_;
   std::map<std::string, std::string> roots_;  ///< package name -> its directory
+  /// package name -> the two directories below one search directory that hold it
+  std::map<std::string, std::string> duplicates_;
   std::vector<std::string> manifests_;       ///< every package.xml read
   bool indexed_ = false;
 };
@@ -712,6 +734,7 @@ RobotModel RobotModel::withFrame(const std::string& name, const std::string& par
   Link frame;
   frame.name = name;
   frame.parentJoint = joint;
+  frame.addedFrame = true;
   model.links_.push_back(frame);
   model.linkByName_[name] = link;
   model.links_[static_cast<std::size_t>(parentLink)].childJoints.push_back(joint);

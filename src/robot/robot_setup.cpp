@@ -11,6 +11,31 @@ namespace rearrange::robot {
 
 namespace {
 
+/// The home `d` gives, in `group`'s joint order, checked against the group. An SRDF's errors
+/// name its home state's element, as the reader's do.
+GroupConfiguration descriptionHome(const PlanningDescription& d, const PlanningGroup& group) {
+  const std::string at = d.homeElement.empty() ? "" : d.homeElement + " ";
+  auto fail = [&](const std::string& reason) {
+    throw Error(ErrorKind::Schema, d.source, at + reason);
+  };
+  const std::vector<std::string>& joints = group.jointNames();
+  GroupConfiguration home(group.dof());
+  for (int i = 0; i < group.dof(); ++i) {
+    const auto it = d.home.find(joints[i]);
+    if (it == d.home.end()) fail("home has no value for group joint '" + joints[i] + "'");
+    home[i] = it->second;
+  }
+  for (const auto& [name, value] : d.home)
+    if (std::find(joints.begin(), joints.end(), name) == joints.end())
+      fail("home names '" + name + "', which is not a group joint");
+  for (int i = 0; i < group.dof(); ++i)
+    if (!(home[i] >= group.lower()[i] && home[i] <= group.upper()[i]))
+      fail("home of joint '" + joints[i] + "' is " + world::formatNumber(home[i]) +
+           ", outside its limits [" + world::formatNumber(group.lower()[i]) + ", " +
+           world::formatNumber(group.upper()[i]) + "]");
+  return home;
+}
+
 /// The robot of a planning description, checked against its URDF.
 RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
   auto fail = [&](const std::string& reason) { throw Error(ErrorKind::Schema, d.source, reason); };
@@ -49,23 +74,15 @@ RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
            " is outside its limits [" + world::formatNumber(joint.lower) + ", " +
            world::formatNumber(joint.upper) + "]");
   }
-  setup.group = std::make_shared<const PlanningGroup>(model, d.baseLink, d.tipLink, d.joints,
-                                                      model->configuration(d.fixedJoints));
-  const std::vector<std::string>& joints = setup.group->jointNames();
-  setup.home.resize(setup.group->dof());
-  for (int i = 0; i < setup.group->dof(); ++i) {
-    const auto it = d.home.find(joints[i]);
-    if (it == d.home.end()) fail("home has no value for group joint '" + joints[i] + "'");
-    setup.home[i] = it->second;
+  try {
+    setup.group = std::make_shared<const PlanningGroup>(model, d.baseLink, d.tipLink, d.joints,
+                                                        model->configuration(d.fixedJoints));
+  } catch (const Error& e) {
+    if (d.groupElement.empty()) throw;
+    throw Error(e.kind(), d.source, d.groupElement + " " + e.source() + ": " + e.reason());
   }
-  for (const auto& [name, value] : d.home)
-    if (std::find(joints.begin(), joints.end(), name) == joints.end())
-      fail("home names '" + name + "', which is not a group joint");
-  for (int i = 0; i < setup.group->dof(); ++i)
-    if (!(setup.home[i] >= setup.group->lower()[i] && setup.home[i] <= setup.group->upper()[i]))
-      fail("home of joint '" + joints[i] + "' is " + world::formatNumber(setup.home[i]) +
-           ", outside its limits [" + world::formatNumber(setup.group->lower()[i]) + ", " +
-           world::formatNumber(setup.group->upper()[i]) + "]");
+  // A caller's home (a scene's robot.home) stands for a missing home state: applyHome().
+  if (!robot.home || !d.home.empty()) setup.home = descriptionHome(d, *setup.group);
 
   for (const PlanningDescription::Pair& pair : d.allowedCollisions) {
     model->linkIndex(pair.link1);
@@ -77,6 +94,24 @@ RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
 }
 
 }  // namespace
+
+void RobotSetup::applyHomeOf(const world::Scene& scene) {
+  if (!scene.robot.home) return;
+  const Eigen::VectorXd& values = *scene.robot.home;
+  const std::vector<std::string>& joints = group->jointNames();
+  const auto fail = [&](const std::string& reason) {
+    throw Error(ErrorKind::Schema, scene.source, "robot.home: " + reason);
+  };
+  if (values.size() != group->dof())
+    fail(std::to_string(values.size()) + " values, the planning group '" + groupName + "' has " +
+         std::to_string(group->dof()) + " joints (" + joinedNames(joints) + ")");
+  for (int i = 0; i < group->dof(); ++i)
+    if (!(values[i] >= group->lower()[i] && values[i] <= group->upper()[i]))
+      fail("joint '" + joints[i] + "' = " + world::formatNumber(values[i]) +
+           " is outside its limits [" + world::formatNumber(group->lower()[i]) + ", " +
+           world::formatNumber(group->upper()[i]) + "]");
+  home = values;
+}
 
 RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::string>& packageDirs,
                             const std::string& urdf) {

@@ -205,6 +205,8 @@ PlanningDescription readSrdf(const std::string& path) {
       d.allowedCollisions.push_back({link1, link2, r.optionalAttribute(e, "reason")});
     } else if (name == "enable_collisions") {
       enabled.emplace_back(r.attribute(e, "link1"), r.attribute(e, "link2"));
+      c.enabledLinks.emplace_back(enabled.back().first, e->Row());
+      c.enabledLinks.emplace_back(enabled.back().second, e->Row());
     } else if (!ignored.count(name)) {
       r.fail(e,
              "is not supported (group, group_state, end_effector, passive_joint, virtual_joint, "
@@ -347,6 +349,12 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
     if (model.findJoint(joint) < 0)
       r.fail(line, "<passive_joint name=\"" + joint + "\">",
              "names a joint robot '" + model.source() + "' does not have", ErrorKind::UnknownName);
+  // As a disabled pair's links are: an unknown one (a misspelling) enabled nothing.
+  for (const auto& [link, line] : c.enabledLinks)
+    if (model.findLink(link) < 0)
+      r.fail(line, "<enable_collisions>",
+             "names link '" + link + "', which robot '" + model.source() + "' does not have",
+             ErrorKind::UnknownName);
 
   // The planning group: the one chosen, else the one group with a chain of its own.
   const SrdfContents::Group* planning = nullptr;
@@ -470,14 +478,13 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
       r.fail(s.line, "<group_state name=\"" + s.name + "\">",
              "names group '" + s.group + "', which the file does not define");
   const SrdfContents::State* home = stateOf(planning->name, homeName);
-  // Home joint values given by the caller (a scene's robot "home": [...]) need no state; given
-  // of another length, they are the caller's error, not a state missing from the SRDF.
+  d.groupElement = "line " + std::to_string(planning->line) + ": " + planningElement;
+  if (home)
+    d.homeElement =
+        "line " + std::to_string(home->line) + ": <group_state name=\"" + home->name + "\">";
+  // Home joint values given by the caller (a scene's robot "home": [...]) need no state; the
+  // caller applies and checks them (RobotSetup::applyHome), as the scene's own key.
   const bool homeGiven = robot.home.has_value();
-  if (homeGiven && robot.home->size() != static_cast<Eigen::Index>(d.joints.size()))
-    throw Error(ErrorKind::Schema, "robot.home",
-                std::to_string(robot.home->size()) + " values, the planning group '" +
-                    planning->name + "' has " + std::to_string(d.joints.size()) + " joints (" +
-                    joinedNames(d.joints) + ")");
   if (!home && !homeGiven)
     throw Error(ErrorKind::Schema, d.source,
                 "no home: group '" + planning->name + "' has no <group_state name=\"" + homeName +
@@ -530,12 +537,7 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
   for (const SrdfContents::Group& g : c.groups)
     if (&g != planning && !robot.states.count(g.name))
       if (const SrdfContents::State* s = stateOf(g.name, homeName)) hold(*s, false);
-  if (home) {
-    hold(*home, true);
-  } else {
-    for (std::size_t i = 0; i < d.joints.size(); ++i)
-      d.home[d.joints[i]] = (*robot.home)[static_cast<Eigen::Index>(i)];
-  }
+  if (home) hold(*home, true);
   for (const auto& [group, name] : robot.states) hold(*stateOf(group, name), true);
 }
 
@@ -566,8 +568,12 @@ std::string toSrdf(const RobotSetup& setup, const std::vector<DisabledCollision>
          "     link pairs whose contact is never reported. -->\n";
   out += "<robot name=\"" + escaped(model.name()) + "\">\n";
   out += "  <group name=\"" + escaped(name) + "\">\n";
+  // The chain ends at a URDF link: a scene's TCP frame is not one (MoveIt refuses it, and a scene
+  // without that TCP could not read the file); the scene's tcp puts the tip on it again.
+  int tip = group.tipLink();
+  while (model.link(tip).addedFrame) tip = model.joint(model.link(tip).parentJoint).parentLink;
   out += "    <chain base_link=\"" + escaped(model.link(group.baseLink()).name) + "\" tip_link=\"" +
-         escaped(model.link(group.tipLink()).name) + "\"/>\n";
+         escaped(model.link(tip).name) + "\"/>\n";
   if (group.jointNames() != chainJoints)
     for (const std::string& joint : group.jointNames())
       out += "    <joint name=\"" + escaped(joint) + "\"/>\n";

@@ -57,6 +57,9 @@ struct Link {
   /// Collision shapes, each placed in the link frame (PlacedShape::X_FS is X_LS). A URDF cylinder
   /// with two spheres of its radius centred on its end faces is read as one Capsule.
   std::vector<geometry::PlacedShape> collision;
+  /// Added by RobotModel::withFrame(), not in the URDF: a file written for the URDF (an SRDF)
+  /// names its parent instead.
+  bool addedFrame = false;
 };
 
 /// A robot read from URDF. Links are ordered so that every joint's parent link comes before its

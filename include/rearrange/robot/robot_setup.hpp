@@ -64,12 +64,18 @@ struct RobotSetup {
   /// As load() above for a scene's robot: `robot.planning` read with `robot.urdf` (if not empty)
   /// and `robot.packagePaths`, its TCP frame added to the URDF's model as the planning tip, and
   /// an SRDF's group, home state and other groups' states chosen as `robot` says
-  /// (robot/srdf.hpp). `robot.home` and `robot.jointLimits` are the caller's to apply.
+  /// (robot/srdf.hpp). `robot.home` and `robot.jointLimits` are the caller's to apply
+  /// (applyHomeOf(); `home` is empty when robot.home stands for a missing home state).
   /// @throws Error as load() above; Error(Schema, planning) for a group or state chosen by name
   ///         with a JSON planning file, or for an SRDF's choices (resolveSrdf, robot/srdf.hpp);
   ///         Error(UnknownName, planning) for a TCP on a link the URDF does not have;
   ///         Error(Robot, planning) for a TCP frame name the URDF already has.
   static RobotSetup load(const world::RobotFiles& robot);
+
+  /// The home of `scene`'s robot.home, if it gives one, in group joint order.
+  /// @throws Error(Schema, scene.source) "robot.home: ..." for a count other than the group's
+  ///         joints, naming them, or a value outside its joint's limits; nothing is changed then.
+  void applyHomeOf(const world::Scene& scene);
 };
 
 }  // namespace rearrange::robot
