@@ -204,6 +204,16 @@ bench::BenchmarkRuns readRuns(const std::string& dir,
                                                              runs.protocols.end(), madeBy)
                                                     ->timeLimit)) +
                       " s)");
+    // Without plan improvement the first solution is the plan.
+    const auto improvedIfShorter = [&](const bench::BenchmarkProtocol& p) {
+      return ownLimit(p) && (p.improveSeconds > 0.0 || !r.solved ||
+                             r.planner.firstSolutionMoves == static_cast<std::uint64_t>(r.moves));
+    };
+    if (std::none_of(runs.protocols.begin(), runs.protocols.end(), improvedIfShorter))
+      throw Error(ErrorKind::Mismatch, path,
+                  at + "first_moves: " + std::to_string(r.planner.firstSolutionMoves) +
+                      " is not the plan's " + std::to_string(r.moves) +
+                      " moves, and its protocol improves no plan");
   }
   return runs;
 }
@@ -580,6 +590,11 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
     }
     records.insert(records.end(), part.records.begin(), part.records.end());
   }
+  // Reports of no run say nothing; they replaced the folder's earlier reports with empty ones.
+  if (records.empty())
+    throw Error(ErrorKind::Schema, o.mergeDirs.front(),
+                "the folders merged hold no run (each runs.json has \"runs\": []): nothing to "
+                "report");
   std::vector<std::pair<std::string, int>> cells;
   for (const RunRecord& r : records) cells.emplace_back(r.env, r.objects);
   checkReportFolder(out, cells, false, true);

@@ -40,6 +40,7 @@ class FolderLock {
     // written.
     dir_ = std::filesystem::weakly_canonical(dir, ec);
     if (ec) fail(ErrorKind::Io, "cannot resolve the folder's path: " + ec.message());
+    refuseDotDotAfterAMissingFolder(dir);
     if (dir_.filename().empty()) dir_ = dir_.parent_path();  // "out/a/" is "out/a"
     // The outermost folder this lock makes: what a failed bench removes again, parents included.
     for (std::filesystem::path p = dir_; !p.empty() && !std::filesystem::exists(p, ec);
@@ -85,6 +86,10 @@ class FolderLock {
       const int fd =
           ::open(lockFile_.c_str(), O_RDONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
       if (fd < 0 && (errno == EACCES || errno == EROFS || errno == EPERM)) return;
+      // O_NOFOLLOW's ELOOP said "Too many levels of symbolic links" of one link.
+      if (fd < 0 && errno == ELOOP)
+        fail(ErrorKind::Io, "its lock file '" + lockFile_.string() +
+                                "' is a symbolic link: a lock file is never one; remove it");
       if (fd < 0)
         fail(ErrorKind::Io,
              "cannot open its lock file '" + lockFile_.string() + "': " + std::strerror(errno));
@@ -103,6 +108,21 @@ class FolderLock {
       if (!regular)
         fail(ErrorKind::Io, "its lock file '" + lockFile_.string() + "' is not a regular file");
       refuseLocked(error);
+    }
+  }
+
+  /// A `..` after a folder that does not exist names no folder to the kernel (`x/../o` is ENOENT
+  /// while x is missing); weakly_canonical() drops both lexically, and the bench wrote `./o`.
+  void refuseDotDotAfterAMissingFolder(const std::filesystem::path& given) {
+    std::error_code ec;
+    std::filesystem::path walked;
+    bool missing = false;
+    for (const std::filesystem::path& part : given) {
+      if (part == ".." && missing)
+        fail(ErrorKind::Io,
+             "'" + walked.string() + "' does not exist, so the '..' after it names no folder");
+      walked /= part;
+      missing = missing || !std::filesystem::exists(walked, ec);
     }
   }
 

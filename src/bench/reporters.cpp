@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "rearrange/core/csv.hpp"
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/planners/method_factory.hpp"
@@ -325,6 +326,66 @@ std::string nameField(const nlohmann::json& object, const char* key,
                           joinedNames(quoted));
 }
 
+// Every member of `object` is one of `known` (a misspelt field was taken as missing, and its
+// value lost without a word).
+void knownFieldsOnly(const nlohmann::json& object, const std::vector<std::string>& known) {
+  for (const auto& item : object.items())
+    if (std::find(known.begin(), known.end(), item.key()) == known.end())
+      throw std::domain_error("'" + item.key() + "' is not a field (fields: " + joinedNames(known) +
+                              ")");
+}
+
+const std::vector<std::string>& runFields() {
+  static const std::vector<std::string> fields = [] {
+    std::vector<std::string> out = {"env",
+                                    "objects",
+                                    "method",
+                                    "mcr",
+                                    "run",
+                                    "seed",
+                                    "solved",
+                                    "valid",
+                                    "status",
+                                    "invalid_reason",
+                                    "seconds",
+                                    "time_limit",
+                                    "overrun",
+                                    "moves",
+                                    "first_seconds",
+                                    "first_moves",
+                                    "moves_reference",
+                                    "moves_reference_exact",
+                                    "duration",
+                                    "primitive_seconds",
+                                    "plan_digest"};
+    for (const PlannerCounter& counter : plannerCounters()) out.push_back(counter.name);
+    return out;
+  }();
+  return fields;
+}
+
+// A run's fields agree with each other as the runner writes them (runner.cpp): a forged or
+// edited run that contradicts itself (first_moves 50 of a 2-move plan, a first solution after
+// the run's end, a time far past its limit without an overrun) made the summary's means wrong.
+void checkRunIsConsistent(const RunRecord& r) {
+  const auto contradiction = [](const std::string& what) { throw std::domain_error(what); };
+  if (r.planner.firstSolutionSeconds > r.seconds)
+    contradiction("first_seconds " + decimalText(r.planner.firstSolutionSeconds) +
+                  " is after the run's end (seconds " + decimalText(r.seconds) + ")");
+  if (r.planner.primitiveSeconds > r.seconds)
+    contradiction("primitive_seconds " + decimalText(r.planner.primitiveSeconds) +
+                  " is more than the run's seconds " + decimalText(r.seconds));
+  const double overrun = r.timeLimit > 0 ? std::max(0.0, r.seconds - r.timeLimit) : 0.0;
+  if (std::abs(r.overrun - overrun) > 1e-9 * std::max(1.0, r.seconds))
+    contradiction("overrun " + decimalText(r.overrun) + " is not seconds - time_limit (" +
+                  decimalText(overrun) + ")");
+  if (r.solved && r.planner.firstSolutionMoves < static_cast<std::uint64_t>(r.moves))
+    contradiction("first_moves " + std::to_string(r.planner.firstSolutionMoves) +
+                  " is fewer than the improved plan's moves " + std::to_string(r.moves));
+  if (r.solved && r.planDigest.empty()) contradiction("a solved run has an empty plan_digest");
+  if (r.valid && !r.invalidReason.empty()) contradiction("a valid run has an invalid_reason");
+}
+
 }  // namespace
 
 BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
@@ -332,9 +393,16 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
   if (!doc.is_object() || !doc.contains("runs") || !doc["runs"].is_array())
     throw Error(ErrorKind::Schema, source, "expected an object with a \"runs\" array");
   BenchmarkRuns out;
+  try {
+    knownFieldsOnly(doc, {"protocols", "runs"});
+  } catch (const std::exception& e) {
+    throw Error(ErrorKind::Schema, source, e.what());
+  }
   if (doc.contains("protocols")) {
     try {
       for (const auto& p : doc.at("protocols")) {
+        knownFieldsOnly(p, {"version", "git_commit", "seed", "time_limit", "work_limit",
+                            "runs_per_cell", "roadmap_vertices", "improve_seconds"});
         BenchmarkProtocol protocol;
         protocol.version = textField(p, "version");
         protocol.commit = p.contains("git_commit") ? textField(p, "git_commit") : "unknown";
@@ -357,6 +425,7 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
   std::size_t index = 0;
   for (const auto& row : doc["runs"]) {
     try {
+      knownFieldsOnly(row, runFields());
       RunRecord r;
       r.env = textField(row, "env");
       r.objects = integerField<int>(row, "objects", 1);
@@ -398,6 +467,7 @@ BenchmarkRuns runsFromJson(const std::string& text, const std::string& source) {
       r.planDigest = textField(row, "plan_digest");
       if (r.planDigest.find_first_not_of("0123456789abcdef") != std::string::npos)
         throw std::domain_error("plan_digest: '" + r.planDigest + "' is not hexadecimal");
+      checkRunIsConsistent(r);
       out.records.push_back(std::move(r));
     } catch (const std::exception& e) {  // nlohmann's errors and the checks above
       throw Error(ErrorKind::Schema, source, "runs[" + std::to_string(index) + "]: " + e.what());
