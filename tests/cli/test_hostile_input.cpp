@@ -418,6 +418,8 @@ TEST_F(HostileInput, ARobotHomeOfTheWrongLengthIsTheScenesError) {
                                                  " values, the planning group 'arm' has 6 joints "
                                                  "(joint_1, joint_2, joint_3, joint_4, joint_5, "
                                                  "joint_6)"}});
+    const CliRun r = runCli({"robot", dir_.file("home_scene.json")});
+    EXPECT_FALSE(contains(r.err, ".srdf")) << "the SRDF is not at fault: " << r.err;
   }
 }
 
@@ -878,6 +880,185 @@ TEST_F(HostileInput, BenchMergeRefusesARunOfAnotherSeedThanItsProtocolGives) {
                  {"bench", "merge", runsFolder("beyond", {seeded(beyond)}, someProtocol()),
                   "--out", "{dir}/m"},
                  {"{dir}/beyond/runs.json", "beyond the 2 runs per cell of its protocol"}});
+}
+
+/// A copy of rearrange_arm6 in `folder` (its SRDF edited by `editSrdf`) and the arm6 tabletop
+/// scene `folder`.json that reads it.
+std::string arm6Scene(ArmTestDir& dir, const std::string& folder,
+                      const std::function<void(std::string&)>& editSrdf) {
+  fs::copy(kData + "/robots/rearrange_arm6", dir.file(folder), fs::copy_options::recursive);
+  const std::string srdf = dir.file(folder + "/config/rearrange_arm6.srdf");
+  std::string text = readTextFile(srdf);
+  editSrdf(text);
+  std::ofstream(srdf) << text;
+  nlohmann::json scene = nlohmann::json::parse(readTextFile(dir.scene("arm6-tabletop")));
+  scene["robot"]["urdf"] = dir.file(folder + "/urdf/rearrange_arm6.urdf");
+  scene["robot"]["srdf"] = srdf;
+  scene["robot"]["package_paths"] = {dir.file(folder)};
+  std::ofstream(dir.file(folder + ".json")) << scene.dump(1);
+  return dir.file(folder + ".json");
+}
+
+void replaceOnce(std::string& text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {
+  // Before: a joint listed beside the chain that is off it, a mimic or fixed, and a home state
+  // without a value of a group joint, named the SRDF alone; an enable_collisions of an unknown
+  // link was taken without a word.
+  const std::string offChain = arm6Scene(dir_, "off_chain", [](std::string& t) {
+    replaceOnce(t, "<chain base_link=\"base_link\" tip_link=\"flange\"/>",
+                "<chain base_link=\"base_link\" tip_link=\"flange\"/><joint name=\"joint_1\"/>"
+                "<joint name=\"finger_right_joint\"/>");
+  });
+  expectRefused({"a listed joint off the chain",
+                 {"robot", offChain},
+                 {"rearrange_arm6.srdf: line 7: <group name=\"arm\"> finger_right_joint"}});
+  const std::string noValue = arm6Scene(dir_, "no_value", [](std::string& t) {
+    replaceOnce(t, "    <joint name=\"joint_6\" value=\"0\"/>\n", "");
+  });
+  expectRefused({"a home state without a group joint's value",
+                 {"robot", noValue},
+                 {"rearrange_arm6.srdf: line 19: <group_state name=\"ready\"> home has no value "
+                  "for group joint 'joint_6'"}});
+  const std::string enabled = arm6Scene(dir_, "enabled", [](std::string& t) {
+    replaceOnce(t, "</robot>", "<enable_collisions link1=\"hand\" link2=\"hnad\"/>\n</robot>");
+  });
+  expectRefused({"an enable_collisions of an unknown link",
+                 {"robot", enabled},
+                 {"<enable_collisions> names link 'hnad', which robot"}});
+}
+
+TEST_F(HostileInput, RobotReadsTheScenesJointLimits) {
+  // Before: `robot SCENE --check` exited 0 on a joint_limits.yaml that every other command
+  // refused the scene for.
+  const std::string scene = arm6Scene(dir_, "bad_limits", [](std::string&) {});
+  std::ofstream(dir_.file("bad_limits/config/joint_limits.yaml"))
+      << "joint_limits:\n  joint_1: {has_velocity_limits: true, max_velocity: -1}\n";
+  for (const bool check : {false, true}) {
+    std::vector<std::string> args = {"robot", scene};
+    if (check) args.push_back("--check");
+    expectRefused(
+        {"a scene's bad joint limits in robot",
+         args,
+         {scene + ": its robot's joint limits: ", "joint_1.max_velocity: must be positive"}});
+  }
+}
+
+TEST_F(HostileInput, AVeryLongNameIsQuotedInPart) {
+  // Before: a 2 MB SRDF group name and a 2 MB subgroup name were echoed whole: 6 MB of stderr.
+  const std::string scene = arm6Scene(dir_, "long_names", [](std::string& t) {
+    replaceOnce(t, "</robot>",
+                "<group name=\"" + std::string(2'000'000, 'x') + "\"><group name=\"" +
+                    std::string(2'000'000, 'y') + "\"/></group>\n</robot>");
+  });
+  const CliRun r = runCli({"robot", scene});
+  EXPECT_EQ(r.exitCode, 2) << r.err.substr(0, 2000);
+  EXPECT_LT(r.err.size(), 4000u) << r.err.substr(0, 2000);
+  EXPECT_TRUE(contains(r.err, "\u2026(2000008 bytes)\u2026xxx\">")) << r.err.substr(0, 2000);
+  EXPECT_TRUE(contains(r.err, "which the file does not define")) << r.err.substr(0, 2000);
+}
+
+TEST_F(HostileInput, AnSrdfWrittenFromASceneEndsItsChainAtAUrdfLink) {
+  // Before: `robot SCENE --write-srdf` wrote tip_link="tcp", the scene's TCP frame, which the
+  // URDF does not have: MoveIt, and a scene without that TCP, refused the file.
+  const CliRun r =
+      runCli({"robot", dir_.scene("arm6-tabletop"), "--write-srdf", dir_.file("w.srdf")});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const std::string srdf = readTextFile(dir_.file("w.srdf"));
+  EXPECT_TRUE(contains(srdf, "tip_link=\"flange\"")) << srdf;
+  EXPECT_FALSE(contains(srdf, "\"tcp\"")) << srdf;
+  nlohmann::json scene = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
+  scene["robot"]["srdf"] = dir_.file("w.srdf");
+  scene["robot"].erase("tcp");
+  scene["robot"].erase("states");  // the file holds the planning group and its fixed joints
+  scene["robot"]["home"] = "home";
+  std::ofstream(dir_.file("w_scene.json")) << scene.dump(1);
+  const CliRun again = runCli({"robot", dir_.file("w_scene.json")});
+  EXPECT_EQ(again.exitCode, 0) << again.err;
+}
+
+TEST_F(HostileInput, APackageNameIsResolvedOnlyWhenItIsUnambiguous) {
+  // Before: two package.xml naming one package below one search directory were resolved by
+  // directory order without a word, and package://NAME took a folder NAME whose package.xml
+  // names another package.
+  fs::create_directories(dir_.file("two"));
+  const std::string scene = arm6Scene(dir_, "two/arm6", [](std::string&) {});
+  fs::copy(dir_.file("two/arm6"), dir_.file("two/arm6w"), fs::copy_options::recursive);
+  nlohmann::json both = nlohmann::json::parse(readTextFile(scene));
+  both["robot"]["package_paths"] = {dir_.file("two")};
+  std::ofstream(dir_.file("both.json")) << both.dump(1);
+  expectRefused({"two packages of one name",
+                 {"robot", "{dir}/both.json"},
+                 {"package 'rearrange_arm6_description' is named by two package.xml files below "
+                  "one search directory"}});
+  const std::string urdf = dir_.file("two/arm6/urdf/rearrange_arm6.urdf");
+  std::string text = readTextFile(urdf);
+  for (std::size_t at;
+       (at = text.find("package://rearrange_arm6_description/")) != std::string::npos;)
+    text.replace(at, 37, "package://arm6/");
+  std::ofstream(urdf) << text;
+  nlohmann::json byFolder = nlohmann::json::parse(readTextFile(scene));
+  byFolder["robot"]["package_paths"] = {dir_.file("two")};
+  std::ofstream(dir_.file("by_folder.json")) << byFolder.dump(1);
+  expectRefused({"a folder named like the package that holds another package",
+                 {"robot", "{dir}/by_folder.json"},
+                 {"package 'arm6' not found"}});
+}
+
+TEST_F(HostileInput, BenchMergeRefusesARunThatContradictsItself) {
+  // Before: each was merged, exit 0, and the summary's means were wrong (26.0 first moves of a
+  // 2-move plan, a mean time of 2000 s in a 10 s protocol at 100 % success).
+  const std::vector<std::pair<nlohmann::json, std::string>> contradictions = {
+      {{{"first_moves", 1}, {"moves", 2}},
+       "first_moves 1 is fewer than the improved plan's moves 2"},
+      {{{"first_seconds", 99}, {"seconds", 0.05}}, "first_seconds 99 is after the run's end"},
+      {{{"seconds", 4000}, {"overrun", 0}}, "overrun 0 is not seconds - time_limit (3990)"},
+      {{{"primitive_seconds", 5}, {"seconds", 1}}, "primitive_seconds 5 is more than"},
+      {{{"plan_digest", ""}}, "a solved run has an empty plan_digest"},
+      {{{"invalid_reason", "collides"}}, "a valid run has an invalid_reason"},
+      {{{"colour", "red"}}, "'colour' is not a field"}};
+  for (std::size_t i = 0; i < contradictions.size(); ++i) {
+    const std::string folder =
+        runsFolder("self" + std::to_string(i), {planarRun()}, someProtocol());
+    nlohmann::json runs = nlohmann::json::parse(readTextFile(folder + "/runs.json"));
+    runs["runs"][0].update(contradictions[i].first);
+    std::ofstream(folder + "/runs.json") << runs.dump(1);
+    const std::string& why = contradictions[i].second;
+    expectRefused({"a run that contradicts itself",
+                   {"bench", "merge", folder, "--out", "{dir}/m"},
+                   {folder + "/runs.json", "runs[0]: " + why}});
+  }
+  const std::string unimproved = runsFolder("unimproved", {planarRun()}, someProtocol());
+  nlohmann::json longer = nlohmann::json::parse(readTextFile(unimproved + "/runs.json"));
+  longer["runs"][0]["first_moves"] = 50;
+  std::ofstream(unimproved + "/runs.json") << longer.dump(1);
+  expectRefused({"a first plan longer than the plan without improvement",
+                 {"bench", "merge", unimproved, "--out", "{dir}/m"},
+                 {"runs[0].first_moves: 50 is not the plan's 2 moves, and its protocol improves "
+                  "no plan"}});
+  const std::string extra = runsFolder("extra", {planarRun()}, someProtocol());
+  nlohmann::json runs = nlohmann::json::parse(readTextFile(extra + "/runs.json"));
+  runs["note"] = "x";
+  std::ofstream(extra + "/runs.json") << runs.dump(1);
+  expectRefused({"an unknown top-level field",
+                 {"bench", "merge", extra, "--out", "{dir}/m"},
+                 {"'note' is not a field (fields: protocols, runs)"}});
+  expectRefused({"no runs at all",
+                 {"bench", "merge", runsFolder("none", {}, someProtocol()), "--out", "{dir}/m"},
+                 {"hold no run"}});
+}
+
+TEST_F(HostileInput, AMergeFolderBehindAMissingFolderAndDotDotIsRefused) {
+  // Before: `--out nothere/../o` was taken lexically as ./o, which the kernel never names while
+  // nothere is missing.
+  const std::string runs = runsFolder("runs", {planarRun()}, someProtocol());
+  expectRefused({"--out behind a missing folder and ..",
+                 {"bench", "merge", runs, "--no-plots", "--out", "{dir}/nothere/../o"},
+                 {"'{dir}/nothere' does not exist, so the '..' after it names no folder"}});
 }
 
 }  // namespace

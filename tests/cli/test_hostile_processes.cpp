@@ -304,6 +304,18 @@ TEST_F(HostileInput, AnOutputFolderThroughALinkIsTheOneTheKernelWrites) {
     EXPECT_FALSE(fs::exists(fs::symlink_status(dir_.file(unnamed)))) << unnamed;
 }
 
+TEST_F(HostileInput, ALockFileThatIsALinkIsSaidToBeOne) {
+  // Before: "cannot open its lock file ...: Too many levels of symbolic links" (O_NOFOLLOW's
+  // ELOOP) of a link to a regular file.
+  std::ofstream(dir_.file("target")) << "x";
+  fs::create_symlink(dir_.file("target"), dir_.file(".o.lock"));
+  expectRefused(
+      {"a lock file that is a link",
+       {"bench", "merge", runsFolder("runs", {planarRun()}, someProtocol()), "--out", "{dir}/o"},
+       {"its lock file '{dir}/.o.lock' is a symbolic link"}});
+  EXPECT_EQ(readTextFile(dir_.file("target")), "x");
+}
+
 TEST_F(HostileInput, AnOutputFolderIsHeldByItsNameNotItsInode) {
   // Before: the lock was the folder's inode. With a bench writing into OUT, OUT renamed away and
   // made again was a free folder to a second bench or merge, which wrote its reports into the

@@ -180,6 +180,9 @@ inline bench::RunRecord planarRun() {
   run.seed = bench::instanceSeed(1, "planar", 2, 0);
   run.status = "exact solution";
   run.solved = run.valid = true;
+  run.moves = 2;
+  run.planner.firstSolutionMoves = 2;
+  run.planDigest = "9e3779b97f4a7c15";
   run.timeLimit = 10;  // someProtocol()'s
   return run;
 }
