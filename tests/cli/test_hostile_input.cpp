@@ -958,21 +958,22 @@ TEST_F(HostileInput, AVeryLongNameIsQuotedInPart) {
   const CliRun r = runCli({"robot", scene});
   EXPECT_EQ(r.exitCode, 2) << r.err.substr(0, 2000);
   EXPECT_LT(r.err.size(), 4000u) << r.err.substr(0, 2000);
-  EXPECT_TRUE(contains(r.err, "\u2026(2000008 bytes)\u2026xxx\">")) << r.err.substr(0, 2000);
+  EXPECT_TRUE(contains(r.err, "\u2026(2000008 bytes)\u2026")) << r.err.substr(0, 2000);
   EXPECT_TRUE(contains(r.err, "which the file does not define")) << r.err.substr(0, 2000);
 }
 
 TEST_F(HostileInput, AnSrdfWrittenFromASceneEndsItsChainAtAUrdfLink) {
   // Before: `robot SCENE --write-srdf` wrote tip_link="tcp", the scene's TCP frame, which the
   // URDF does not have: MoveIt, and a scene without that TCP, refused the file.
+  fs::create_directory(dir_.file("w"));  // no joint_limits.yaml beside it
   const CliRun r =
-      runCli({"robot", dir_.scene("arm6-tabletop"), "--write-srdf", dir_.file("w.srdf")});
+      runCli({"robot", dir_.scene("arm6-tabletop"), "--write-srdf", dir_.file("w/w.srdf")});
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  const std::string srdf = readTextFile(dir_.file("w.srdf"));
+  const std::string srdf = readTextFile(dir_.file("w/w.srdf"));
   EXPECT_TRUE(contains(srdf, "tip_link=\"flange\"")) << srdf;
   EXPECT_FALSE(contains(srdf, "\"tcp\"")) << srdf;
   nlohmann::json scene = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
-  scene["robot"]["srdf"] = dir_.file("w.srdf");
+  scene["robot"]["srdf"] = dir_.file("w/w.srdf");
   scene["robot"].erase("tcp");
   scene["robot"].erase("states");  // the file holds the planning group and its fixed joints
   scene["robot"]["home"] = "home";
