@@ -464,10 +464,11 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--fk", options->fk, "print only the pose of this link: LINK x y z qx qy qz qw");
   sub->add_option("--tip", options->tip,
                   "tip link of the planning chain shown for a URDF (default: the deepest leaf)");
+  // 10^6 samples take seconds (MoveIt's setup assistant offers 10^4 to 10^5); 10^8 took minutes.
   addInteger(
       *sub, "--compute-acm", options->acmSamples,
       "print the allowed-collision pairs sampled from this many configurations (planning file)", 0,
-      100000000);
+      1000000);
   addInteger(*sub, "--seed", options->seed, "seed of --compute-acm");
   sub->add_flag("--check", options->check,
                 "list what is still to supply or fix (links without geometry, a home in "

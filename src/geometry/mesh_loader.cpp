@@ -279,6 +279,53 @@ void checkPlyCounts(const std::string& path) {
   }
 }
 
+/// The line (from 1) of `text` at byte `at`.
+std::size_t lineAt(const std::string& text, std::size_t at) {
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+/// The most objects (`o` lines) an OBJ file may declare: assimp's reader makes a mesh per object
+/// and takes longer than linear time in their count (200 000 one-triangle objects, 3.6 MB, ran
+/// past 60 s; 20 000 took 4 s).
+constexpr std::size_t kMaxObjObjects = 10'000;
+
+/// Holds an OBJ file to kMaxObjObjects, its lines split as assimp's reader splits them (at CR,
+/// LF, NUL or FF).
+void checkObjObjects(const std::string& text, const std::string& path) {
+  const auto lineEnd = [](char c) { return c == '\n' || c == '\r' || c == '\0' || c == '\f'; };
+  std::size_t objects = 0, line = 1;
+  bool lineStart = true;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (lineEnd(c)) {
+      line += c == '\n' ? 1 : 0;
+      lineStart = true;
+      continue;
+    }
+    if (!lineStart || c == ' ' || c == '\t') continue;
+    lineStart = false;
+    if (c == 'o' && i + 1 < text.size() && (text[i + 1] == ' ' || text[i + 1] == '\t') &&
+        ++objects > kMaxObjObjects)
+      throw Error(ErrorKind::MissingMesh, path,
+                  "cannot load the mesh: more than " + std::to_string(kMaxObjObjects) +
+                      " objects ('o' lines; line " + std::to_string(line) +
+                      "); merge them into fewer");
+  }
+}
+
+/// A COLLADA file may not instance nodes by reference (`<instance_node>`): assimp's reader follows
+/// them without looking for cycles (a node that instances itself crashed the process) or counting
+/// what they multiply (24 nodes each instancing the next twice are 2^24 copies: 2.9 GB).
+void checkNoInstancedNodes(const std::string& text, const std::string& path) {
+  const std::size_t at = text.find("<instance_node");
+  if (at != std::string::npos)
+    throw Error(ErrorKind::MissingMesh, path,
+                "cannot load the mesh: it instances a node by reference (<instance_node>, line " +
+                    std::to_string(lineAt(text, at)) +
+                    "), which is not read: such references may form cycles or multiply without "
+                    "bound; export the mesh without node instances");
+}
+
 /// The formats a mesh may be in, by the file's extension: those whose reader neither recurses
 /// per level of the file nor trusts its indices, or (COLLADA) whose XML is first held to the XML
 /// bounds. assimp picks its reader by the extension, so a file of another format is never parsed.
@@ -297,12 +344,15 @@ void checkMeshFormat(const std::string& path) {
                                        : "'" + extension + "' files are not read") +
                     "; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) or COLLADA (.dae) file");
   if (extension == ".ply") checkPlyCounts(path);
+  if (extension == ".obj") checkObjObjects(readTextFile(path), path);
   if (isXmlMeshFormat(extension)) {
+    const std::string text = readTextFile(path);
     try {
-      checkXmlBounds(readTextFile(path), path, "a mesh file");
+      checkXmlBounds(text, path, "a mesh file");
     } catch (const Error& e) {
       throw Error(ErrorKind::MissingMesh, path, e.reason());
     }
+    checkNoInstancedNodes(text, path);
   }
 }
 

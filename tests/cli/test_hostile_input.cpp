@@ -56,6 +56,9 @@ const std::vector<HostileCase>& table() {
        {"roadmap", kData + "/scenes/tabletop.json", "--vertices", "50", "--neighbors", "1000",
         "--cache-dir", "{dir}/cache"},
        {"--neighbors", "'1000' is out of range", "[1, 50]"}},
+      {"robot allowed-collision samples beyond the bound",
+       {"robot", kData + "/robots/sda10f.planning.json", "--compute-acm", "100000000"},
+       {"--compute-acm", "'100000000' is out of range", "[0, 1000000]"}},
       {"validate step far too fine",
        validate({"--max-joint-step", "1e-12"}),
        {"--max-joint-step", "out of range"}},
@@ -770,6 +773,17 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
     binary.write(reinterpret_cast<const char*>(count), 4);
     binary.write(std::string(200, '\0').data(), 200);
   }
+  // COLLADA node instances: assimp follows them without a cycle check (a node instancing itself
+  // crashed the process, SIGSEGV) or a count of the copies (2^24 from 24 nodes: 2.9 GB).
+  std::ofstream(d + "/instanced.dae")
+      << "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\"><library_visual_scenes>"
+         "<visual_scene id=\"s\">\n<node id=\"n\"><instance_node url=\"#n\"/></node>"
+         "</visual_scene></library_visual_scenes></COLLADA>\n";
+  // 200 000 one-triangle OBJ objects (3.6 MB) ran past 60 s in assimp's reader; CR ends a line
+  // for it as LF does.
+  std::string objects = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
+  for (int i = 0; i < 10001; ++i) objects += "o p\rf 1 2 3\r";
+  std::ofstream(d + "/objects.obj") << objects;
   const std::vector<std::pair<std::string, std::string>> meshes = {
       {"endheaderx.ply",
        "its header declares vertex 300000000, more than the 750000 a mesh of at most 250000 "
@@ -795,7 +809,9 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       {"crheader.ply",
        "its header has no end_header line within its first 1000 lines, more "
        "than a PLY header may have"},
-      {"crrows.ply", "face 1 lists 536870912 values, more than the 1000 a polygon may have"}};
+      {"crrows.ply", "face 1 lists 536870912 values, more than the 1000 a polygon may have"},
+      {"instanced.dae", "it instances a node by reference (<instance_node>, line 3)"},
+      {"objects.obj", "more than 10000 objects ('o' lines; line 4)"}};
   for (const auto& [mesh, why] : meshes) {
     const std::string file = d + "/" + mesh;  // clang: a lambda may not capture a binding
     editScene(mesh + "_scene.json",
