@@ -279,11 +279,6 @@ void checkPlyCounts(const std::string& path) {
   }
 }
 
-/// The line (from 1) of `text` at byte `at`.
-std::size_t lineAt(const std::string& text, std::size_t at) {
-  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
-}
-
 /// The most objects (`o` lines) an OBJ file may declare: assimp's reader makes a mesh per object
 /// and takes longer than linear time in their count (200 000 one-triangle objects, 3.6 MB, ran
 /// past 60 s; 20 000 took 4 s).

@@ -20,6 +20,13 @@ constexpr int kMaxXmlDepth = 100;
 /// Most elements an XML input file may hold.
 constexpr std::size_t kMaxXmlElements = 1000000;
 
+/// The line (from 1) of `text` at byte `at`: where a check of an input file's text found its
+/// problem.
+inline std::size_t lineAt(const std::string& text, std::size_t at) {
+  return 1 + static_cast<std::size_t>(
+                 std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+}
+
 /// Checks `xml` against kMaxXmlDepth and kMaxXmlElements in one pass that does not recurse. It
 /// counts at least the elements (and the depth) TinyXML would build: comments, CDATA,
 /// declarations and DOCTYPE end where TinyXML ends them; any other '<' not closing an element
@@ -34,9 +41,7 @@ inline void checkXmlBounds(const std::string& xml, const std::string& source,
     const std::size_t at = xml.find(end, from);
     return at == std::string::npos ? n : at + std::strlen(end);
   };
-  const auto lineOf = [&](std::size_t at) {
-    return std::to_string(1 + std::count(xml.begin(), xml.begin() + static_cast<long>(at), '\n'));
-  };
+  const auto lineOf = [&](std::size_t at) { return std::to_string(lineAt(xml, at)); };
   int depth = 0;
   std::size_t elements = 0;
   for (std::size_t i = xml.find('<'); i < n; i = xml.find('<', i)) {
