@@ -85,8 +85,7 @@ robot::RobotSetup loadSetup(const RobotOptions& options, std::vector<std::string
     throw Error(e.kind(), options.file, "its robot: " + std::string(e.what()));
   }
   setup.applyHomeOf(scene);
-  robot::JointLimits::loadOfScene(
-      *setup.model, setup.source.empty() ? scene.robot.planning : setup.source, scene);
+  setup.jointLimitsOf(scene);  // read for its errors, as every command reading the scene does
   return setup;
 }
 

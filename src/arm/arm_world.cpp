@@ -79,8 +79,7 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
   armWorld->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
   // Read with the robot: it was read when the first plan was timed, after the work, and its
   // errors named the YAML file alone.
-  armWorld->jointLimits_ =
-      robot::JointLimits::loadOfScene(*robotSetup.model, armWorld->planningFile_, scene);
+  armWorld->jointLimits_ = robotSetup.jointLimitsOf(scene);
   armWorld->model_ = robotSetup.model;
   armWorld->group_ = robotSetup.group;
   armWorld->home_ = robotSetup.home;

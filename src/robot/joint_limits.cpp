@@ -166,18 +166,6 @@ std::string jointLimitsYamlPath(const std::string& planningFile) {
       .string();
 }
 
-JointLimits JointLimits::loadOfScene(const RobotModel& model, const std::string& planningFile,
-                                     const world::Scene& scene) {
-  try {
-    return load(model, planningFile, scene.robot.jointLimits);
-  } catch (const Error& e) {
-    throw Error(e.kind(), scene.source,
-                (scene.robot.jointLimits.empty() ? "its robot's joint limits"
-                                                 : std::string("robot.joint_limits")) +
-                    ": " + e.what());
-  }
-}
-
 JointLimits JointLimits::load(const RobotModel& model, const std::string& planningFile,
                               const std::string& yamlFile) {
   const std::size_t n = model.joints().size();

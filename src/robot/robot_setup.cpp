@@ -113,6 +113,18 @@ void RobotSetup::applyHomeOf(const world::Scene& scene) {
   home = values;
 }
 
+JointLimits RobotSetup::jointLimitsOf(const world::Scene& scene) const {
+  try {
+    return JointLimits::load(*model, source.empty() ? scene.robot.planning : source,
+                             scene.robot.jointLimits);
+  } catch (const Error& e) {
+    throw Error(e.kind(), scene.source,
+                (scene.robot.jointLimits.empty() ? "its robot's joint limits"
+                                                 : std::string("robot.joint_limits")) +
+                    ": " + e.what());
+  }
+}
+
 RobotSetup RobotSetup::load(const std::string& path, const std::vector<std::string>& packageDirs,
                             const std::string& urdf) {
   world::RobotFiles robot;

@@ -35,7 +35,6 @@
 #include <string>
 
 #include "rearrange/robot/robot_model.hpp"
-#include "rearrange/world/scene.hpp"
 
 namespace rearrange::robot {
 
@@ -78,14 +77,6 @@ struct JointLimits {
   /// "joint_limits"), which must then exist.
   static JointLimits load(const RobotModel& model, const std::string& planningFile,
                           const std::string& yaml = "");
-
-  /// load() for the robot of `scene` (its robot.joint_limits, else the planning file's), as
-  /// every command that reads the scene reads them: `robot SCENE` and `--check` did not, and
-  /// said nothing of a joint_limits.yaml every other command refused.
-  /// @throws Error(kind, scene.source) "robot.joint_limits: ..." or "its robot's joint limits:
-  ///         ..." with the error of load().
-  static JointLimits loadOfScene(const RobotModel& model, const std::string& planningFile,
-                                 const world::Scene& scene);
 };
 
 /// The joint_limits.yaml JointLimits::load() reads for `planningFile` (whether or not it exists):

@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "rearrange/robot/joint_limits.hpp"
 #include "rearrange/robot/planning_group.hpp"
 #include "rearrange/robot/robot_model.hpp"
 #include "rearrange/world/scene.hpp"
@@ -76,6 +77,13 @@ struct RobotSetup {
   /// @throws Error(Schema, scene.source) "robot.home: ..." for a count other than the group's
   ///         joints, naming them, or a value outside its joint's limits; nothing is changed then.
   void applyHomeOf(const world::Scene& scene);
+
+  /// The joint limits of `scene`'s robot (JointLimits::load(): its robot.joint_limits, else the
+  /// planning file's), read as every command that reads the scene reads them: `robot SCENE` and
+  /// `--check` did not, and said nothing of a joint_limits.yaml every other command refused.
+  /// @throws Error(kind, scene.source) "robot.joint_limits: ..." or "its robot's joint limits:
+  ///         ..." with the error of JointLimits::load().
+  JointLimits jointLimitsOf(const world::Scene& scene) const;
 };
 
 }  // namespace rearrange::robot
