@@ -1,8 +1,9 @@
 // Greedy against exact MCR move queries on PlanarSpace scenes with 12 and 16 objects, and on
 // the arm's tabletop environment with 16 objects (BM_Arm*: five instances, the environment
 // loaded from the roadmap cache or built there first, which takes minutes once; greedy, exact
-// and the queries' feasible form, argument 1 with the search's pose distance bounds, 0 with
-// landmark bounds alone).
+// and the queries' feasible form; argument 0: forwards with landmark bounds alone, 1: forwards
+// with the pose distance bounds, 2: the default search, which also searches the transit-in from
+// the object's grasps back to home).
 // The queries are fmRS's (Alg. 2, line 2): for every object, its move from αI to αF with
 // soft = αI and αF of all other objects, no hard poses. One iteration runs the queries of every
 // object of the scene. The label cache is warmed before timing, so the time is the search
@@ -110,16 +111,18 @@ ArmScene& armScene() {
 }
 
 /// Whole-move queries on the arm, `strategy` (Feasible: their feasible form), by one
-/// LayeredSearch with or without the pose distance bounds: queries/s (items) and expanded
-/// states/s.
-void armMoveQueries(benchmark::State& state, mcr::Strategy strategy, bool poseBounds) {
+/// LayeredSearch set up as state.range(0) says (see the file comment): queries/s (items) and
+/// expanded states/s.
+void armMoveQueries(benchmark::State& state, mcr::Strategy strategy) {
+  const auto setting = state.range(0);
   ArmScene& s = armScene();
   std::vector<MoveQuery> queries = s.feasible;
   if (strategy != mcr::Strategy::Feasible)
     for (std::size_t i = 0; i < queries.size(); ++i) queries[i] = s.queries[i].with(strategy);
   ArmSpace& space = s.environment->armSpace();
   mcr::LayeredSearch search;
-  search.setPoseDistanceBounds(poseBounds);
+  search.setPoseDistanceBounds(setting >= 1);
+  search.setStartLayerFromItsEnds(setting >= 2);
   double nodes = 0;
   for (auto _ : state) {
     nodes = 0;
@@ -135,18 +138,14 @@ void armMoveQueries(benchmark::State& state, mcr::Strategy strategy, bool poseBo
   state.counters["nodes/query"] = nodes / static_cast<double>(s.queries.size());
   state.counters["states/s"] = benchmark::Counter(nodes * static_cast<double>(state.iterations()),
                                                   benchmark::Counter::kIsRate);
-  state.SetLabel(poseBounds ? "pose bounds" : "landmarks only");
+  state.SetLabel(setting == 0   ? "forwards, landmarks only"
+                 : setting == 1 ? "forwards, pose bounds"
+                                : "transit-in from the grasps, pose bounds");
 }
 
-void BM_ArmGreedyMcr(benchmark::State& state) {
-  armMoveQueries(state, mcr::Strategy::Greedy, state.range(0) != 0);
-}
-void BM_ArmExactMcr(benchmark::State& state) {
-  armMoveQueries(state, mcr::Strategy::Exact, state.range(0) != 0);
-}
-void BM_ArmFeasible(benchmark::State& state) {
-  armMoveQueries(state, mcr::Strategy::Feasible, state.range(0) != 0);
-}
+void BM_ArmGreedyMcr(benchmark::State& state) { armMoveQueries(state, mcr::Strategy::Greedy); }
+void BM_ArmExactMcr(benchmark::State& state) { armMoveQueries(state, mcr::Strategy::Exact); }
+void BM_ArmFeasible(benchmark::State& state) { armMoveQueries(state, mcr::Strategy::Feasible); }
 
 void BM_GreedyMcr(benchmark::State& state) { mcrQueries(state, mcr::Strategy::Greedy); }
 void BM_ExactMcr(benchmark::State& state) { mcrQueries(state, mcr::Strategy::Exact); }
@@ -161,8 +160,8 @@ void sceneArgs(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_GreedyMcr)->Apply(sceneArgs);
 BENCHMARK(BM_ExactMcr)->Apply(sceneArgs);
-BENCHMARK(BM_ArmGreedyMcr)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ArmExactMcr)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ArmFeasible)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmGreedyMcr)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmExactMcr)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);  // forwards either way
+BENCHMARK(BM_ArmFeasible)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -178,5 +178,45 @@ TEST(ArmMoveQueries, PoseDistanceBoundsKeepExactAndFeasibleAnswersAndExpandFewer
   RecordProperty("expandedLandmarksOnly", static_cast<int>(expandedWithout));
 }
 
+// Searching the transit-in from the object's grasps back to home keeps what a feasible answer
+// costs and whether a greedy one exists, and expands fewer states than searching it from home.
+TEST(ArmMoveQueries, TransitInFromTheGraspsKeepsFeasibleAnswersAndExpandsFewerStates) {
+  ArmBenchmarkEnvironment& env = tabletop();
+  ArmSpace& space = env.armSpace();
+  const ArmQueries all = armQueries(env);
+  mcr::LayeredSearch fromTheGrasps, forwards;
+  forwards.setStartLayerFromItsEnds(false);
+  std::uint64_t expandedFromTheGrasps = 0, expandedForwards = 0;
+  int greedyLabelsFromTheGrasps = 0, greedyLabelsForwards = 0;
+  for (std::size_t i = 0; i < all.mcr.size(); ++i) {
+    const TypeId type = space.posePool().type(all.mcr[i].from);
+    const std::vector<GraspId>& classes = space.graspSet(type).graspClasses();
+    for (const MoveQuery& q : {all.mcr[i].with(mcr::Strategy::Greedy), all.feasible[i]}) {
+      const std::string what =
+          "query " + std::to_string(i) + " " + mcr::strategyName(q.strategy);
+      const MoveResult a =
+          mcr::findMove(fromTheGrasps, space.graph(), space.labels(), q, type, classes);
+      const MoveResult b = mcr::findMove(forwards, space.graph(), space.labels(), q, type, classes);
+      ASSERT_EQ(a.found, b.found) << what;
+      expandedFromTheGrasps += a.counters.nodesExpanded;
+      expandedForwards += b.counters.nodesExpanded;
+      if (!a.found) continue;
+      ASSERT_TRUE(a.move.transitIn.front() == space.graph().configuration(space.graph().home()))
+          << what;
+      if (q.strategy == mcr::Strategy::Feasible) {
+        EXPECT_NEAR(a.length, b.length, 1e-9 * b.length) << what;
+      } else {
+        greedyLabelsFromTheGrasps += static_cast<int>(a.labels.size());
+        greedyLabelsForwards += static_cast<int>(b.labels.size());
+      }
+    }
+  }
+  EXPECT_LT(expandedFromTheGrasps, expandedForwards);
+  RecordProperty("expandedFromTheGrasps", static_cast<int>(expandedFromTheGrasps));
+  RecordProperty("expandedForwards", static_cast<int>(expandedForwards));
+  RecordProperty("greedyLabelsFromTheGrasps", greedyLabelsFromTheGrasps);
+  RecordProperty("greedyLabelsForwards", greedyLabelsForwards);
+}
+
 }  // namespace
 }  // namespace rearrange::bench

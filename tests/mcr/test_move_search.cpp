@@ -215,10 +215,12 @@ INSTANTIATE_TEST_SUITE_P(GraspClasses, MoveSearchBruteForce,
 TEST_P(MoveSearchBruteForce, ExactGreedyAndFeasible) {
   mcr::LayeredSearch search;
   int found = 0, greedyOptimal = 0, regrasped = 0;
-  // Every query with the pose distance bounds and with landmark bounds alone.
-  for (std::uint64_t run = 0; run < 800; ++run) {
-    const std::uint64_t seed = run / 2 + 1;
+  // Every query with the pose distance bounds and with landmark bounds alone, each with the
+  // transit-in searched from the grasps back to home and forwards from home.
+  for (std::uint64_t run = 0; run < 1600; ++run) {
+    const std::uint64_t seed = run / 4 + 1;
     search.setPoseDistanceBounds(run % 2 == 0);
+    search.setStartLayerFromItsEnds(run / 2 % 2 == 0);
     MoveCase c;
     makeCase(c, seed, GetParam());
     const Brute mcrBest = bruteForce(c, false);
@@ -248,11 +250,11 @@ TEST_P(MoveSearchBruteForce, ExactGreedyAndFeasible) {
     expectConsistent(c, feasible, true);
     regrasped += exact.move.grasp != exact.move.placeGrasp;
   }
-  EXPECT_GT(found, 200);
+  EXPECT_GT(found, 400);
   if (GetParam().empty()) {
     EXPECT_EQ(regrasped, 0);
   } else {
-    EXPECT_GT(regrasped, 20);  // the classes matter: some optimal moves change grasp
+    EXPECT_GT(regrasped, 40);  // the classes matter: some optimal moves change grasp
   }
   std::printf("[ greedy MCR ] optimal on %d of %d random move queries (%.1f %%)\n", greedyOptimal,
               found, 100.0 * greedyOptimal / found);

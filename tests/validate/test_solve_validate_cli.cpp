@@ -188,7 +188,7 @@ TEST(SolveValidateCli, ANewSceneIsLabelledAsTheSearchesReachItAndTheCacheKeepsIt
   const std::string lazyCache = (scratch() / "lazy-cache").string();
   const std::string eagerCache = (scratch() / "eager-cache").string();
   auto solveIn = [&](const std::string& cache, const std::string& plan, const std::string& extra) {
-    return runCli("solve " + problemPath("grid_tabletop_4") + " --method fmrs --seed 1 " +
+    return runCli("solve " + problemPath("grid_tabletop_4") + " --method mrs --seed 1 " +
                   "--time-limit 120 --cache-dir " + cache + " --vertices " + kRoadmapVertices +
                   " --out " + (scratch() / plan).string() + extra);
   };

@@ -36,6 +36,17 @@
 /// towards a vertex that is not a landmark barely tells the states at one distance from home
 /// apart. labels ∩ P is a bitset over P's indices; hard poses are a membership array over the pool.
 ///
+/// The start layer from its ends (on by default; Feasible and Greedy): when the start layer's
+/// segment ends are transitions (a move's transit-in, from home to the object's grasps), that
+/// layer is searched backwards, one single-layer search from each end to the start, and the
+/// query goes on from those ends with each way's labels and length. Counting first, a search
+/// from home expands every state of the open space it can reach with fewer labels than the
+/// answer before it enters the clutter around the object; from a grasp vertex the search leaves
+/// the clutter at once and heads home (the transit-out is searched that way already). Feasible
+/// keeps its answer (each end's way is a shortest one). Greedy keeps one label per state in
+/// either direction, so its answers are of the same kind but may differ. Exact searches
+/// forwards: from the ends it would need every non-dominated way of each.
+///
 /// Exact keeps each state's labels in chunks of contiguous records, so the dominance scans
 /// stay in cache. Buffers (per-state arrays, label records and chunks, label-set words, the
 /// heap) are members reused by every query: keep one LayeredSearch per thread and pass it to the
@@ -70,6 +81,10 @@ class LayeredSearch {
   /// so Feasible and Exact answers keep their length and labels; off, the search is the one
   /// with landmark bounds alone (for comparisons).
   void setPoseDistanceBounds(bool on) { poseDistanceBounds_ = on; }
+  /// Whether Feasible and Greedy search a start layer that ends in transitions backwards, from
+  /// those ends to the start (see the file comment; on by default). Off, every query is searched
+  /// forwards from its start (for comparisons).
+  void setStartLayerFromItsEnds(bool on) { startLayerFromItsEnds_ = on; }
 
   /// Runs `query` on `graph` with labels from `source`.
   /// @throws Error(InvalidArgument) if the graph is not finalized, the query has no layer, a
@@ -80,7 +95,17 @@ class LayeredSearch {
                        const Termination& termination) {
     const std::uint64_t labelsBefore = source.labelsComputed();
     LayeredResult result;
-    pass(graph, source, query, strategy, termination, result);
+    if (startLayerFromItsEnds_ && strategy != Strategy::Exact && endsInTransitions(query)) {
+      // Whether any segment end can be reached (not when every approach to the goal is hard) is
+      // known before any way is searched.
+      if (anEndReachable(graph, source, query, strategy, termination)) {
+        const std::vector<Way> ways =
+            startLayerWays(graph, source, query, strategy, termination, result);
+        if (!result.stopped) pass(graph, source, query, strategy, termination, result, &ways);
+      }
+    } else {
+      pass(graph, source, query, strategy, termination, result, nullptr);
+    }
     result.counters.queries = 1;
     result.counters.labelsComputed = source.labelsComputed() - labelsBefore;
     return result;
@@ -138,6 +163,60 @@ class LayeredSearch {
     VertexId vertex;
     double value;  ///< lower bound on the cost from this exit to the goal
   };
+  /// A way through the start layer found backwards: from the transition's vertex to the start.
+  struct Way {
+    LayerTransition transition;
+    LayeredResult path;
+  };
+
+  /// True iff the start layer has transitions and not the goal: its ways end at those.
+  static bool endsInTransitions(const LayeredQuery& query) {
+    if (query.goalLayer == query.startLayer) return false;
+    for (const LayerTransition& t : query.transitions)
+      if (t.layer == query.startLayer) return true;
+    return false;
+  }
+
+  /// False if no way through the layers reaches the goal past the edges it must take
+  /// (forcedSets()).
+  bool anEndReachable(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+                      const LayeredQuery& query, Strategy strategy,
+                      const Termination& termination) {
+    bool reachable = false;
+    prepared(graph, source, query, strategy,
+             [&] { reachable = forcedSets(graph, source, query, termination); });
+    return reachable;
+  }
+
+  /// One single-layer search per transition out of the start layer, from its vertex back to the
+  /// start; the ways found. Sets result.stopped (and counts the expansions) if one is stopped.
+  std::vector<Way> startLayerWays(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+                                  const LayeredQuery& query, Strategy strategy,
+                                  const Termination& termination, LayeredResult& result) {
+    const auto layerCount = static_cast<int>(query.layers.size());
+    if (query.startLayer < 0 || query.startLayer >= layerCount)
+      throw Error(ErrorKind::InvalidArgument, "LayeredSearch",
+                  "start layer " + std::to_string(query.startLayer) + " out of range");
+    LayeredQuery back;
+    back.layers.push_back(query.layers[static_cast<std::size_t>(query.startLayer)]);
+    back.goal = query.start;
+    back.hard = query.hard;
+    back.soft = query.soft;
+    std::vector<Way> ways;
+    for (const LayerTransition& t : query.transitions) {
+      if (t.layer != query.startLayer) continue;
+      back.start = t.vertex;
+      Way way{t, {}};
+      pass(graph, source, back, strategy, termination, way.path, nullptr);
+      result.counters.nodesExpanded += way.path.counters.nodesExpanded;
+      if (way.path.stopped) {
+        result.stopped = true;
+        break;
+      }
+      if (way.path.found) ways.push_back(std::move(way));
+    }
+    return ways;
+  }
 
   void setup(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
              const LayeredQuery& query, Strategy strategy) {
@@ -237,13 +316,22 @@ class LayeredSearch {
     heap_.clear();
   }
 
-  /// The search; the pose maps and layer views are cleared afterwards whatever happens.
+  /// The search, from the start or (`ways`) from the ends of the start layer's ways.
   void pass(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
             const LayeredQuery& query, Strategy strategy, const Termination& termination,
-            LayeredResult& result) {
+            LayeredResult& result, const std::vector<Way>* ways) {
+    prepared(graph, source, query, strategy,
+             [&] { run(graph, source, query, strategy, termination, result, ways); });
+  }
+
+  /// Runs `work` on `query` set up; the pose maps and layer views are cleared afterwards
+  /// whatever happens.
+  template <typename Work>
+  void prepared(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
+                const LayeredQuery& query, Strategy strategy, Work&& work) {
     setup(graph, source, query, strategy);
     try {
-      run(graph, source, query, strategy, termination, result);
+      work();
     } catch (...) {
       resetPoseMaps(query);
       throw;
@@ -260,11 +348,15 @@ class LayeredSearch {
 
   void run(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
            const LayeredQuery& query, Strategy strategy, const Termination& termination,
-           LayeredResult& result) {
+           LayeredResult& result, const std::vector<Way>* ways) {
     const bool exact = strategy == Strategy::Exact;
     if (!forcedSets(graph, source, query, termination)) return;  // no segment end can be reached
-    relax(stateOf(query.startLayer, query.start), -1, kInvalidId, 0, 0, 0.0,
-          heuristic(graph, query.startLayer, query.start), exact);
+    if (ways) {
+      for (const Way& way : *ways) seed(graph, query, way);
+    } else {
+      relax(stateOf(query.startLayer, query.start), -1, kInvalidId, 0, 0, 0.0,
+            heuristic(graph, query.startLayer, query.start), exact);
+    }
     std::uint64_t expanded = 0;
     std::uint64_t labelsSeen = source.labelsComputed();
     while (!heap_.empty()) {
@@ -319,7 +411,7 @@ class LayeredSearch {
             labelsSeen = source.labelsComputed();
             if (termination.shouldStop()) {
               result.stopped = true;
-              result.counters.nodesExpanded = expanded;
+              result.counters.nodesExpanded += expanded;
               return;
             }
           }
@@ -353,7 +445,30 @@ class LayeredSearch {
         relax(child, id, n.edge, set, count, parent.g + graph.edgeCost(n.edge), h, exact);
       }
     }
-    result.counters.nodesExpanded = expanded;
+    result.counters.nodesExpanded += expanded;
+  }
+
+  /// Queues the state after `way`'s transition with the way's labels and length; the way's
+  /// states, start first, become its chain of parents (never queued), so the path found reads
+  /// from the start.
+  void seed(const roadmap::LabeledGraph& graph, const LayeredQuery& query, const Way& way) {
+    const std::vector<PathStep>& back = way.path.steps;  // the transition's vertex first
+    std::int32_t parent = -1;
+    for (std::size_t i = back.size(); i-- > 0;) {
+      const EdgeId edge = i + 1 < back.size() ? back[i + 1].edge : kInvalidId;
+      labels_.push_back(
+          Label{stateOf(query.startLayer, back[i].vertex), parent, 0, 0, edge, 0.0, true});
+      parent = static_cast<std::int32_t>(labels_.size() - 1);
+    }
+    std::fill(edgeSet_.begin(), edgeSet_.end(), 0);
+    for (PoseId p : way.path.labels) {
+      const std::int32_t bit = softIndex_[p];
+      edgeSet_[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+    }
+    const LayerTransition& t = way.transition;
+    relax(stateOf(t.toLayer, t.vertex), parent, kInvalidId, way.path.labels.empty() ? 0 : -1,
+          static_cast<std::int32_t>(way.path.labels.size()), way.path.length,
+          heuristic(graph, t.toLayer, t.vertex), false);
   }
 
   /// Adds to `set` the soft labels of the edge a path must take in `layer` to arrive at `v`
@@ -577,6 +692,7 @@ class LayeredSearch {
   std::vector<Exit> exits_;
   std::vector<std::size_t> exitBegin_, exitFill_;
   bool poseDistanceBounds_ = true;
+  bool startLayerFromItsEnds_ = true;
   /// Per layer, the distances to the pose of its segment ends, or nullptr (poseField()), and
   /// the least cost on from those ends.
   std::vector<const std::vector<double>*> layerField_;
