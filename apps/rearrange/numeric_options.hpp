@@ -59,12 +59,12 @@ T parseInteger(const std::string& name, const std::string& text, T min, T max) {
 /// @throws Error(InvalidArgument, name) otherwise.
 inline double parseReal(const std::string& name, const std::string& text, double min, double max) {
   const double value = decimalValue(text);
-  std::ostringstream range;
-  range << " (a decimal number in [" << min << ", " << max << "])";
+  const std::string range =
+      " (a decimal number in [" + decimalText(min) + ", " + decimalText(max) + "])";
   if (std::isnan(value))
-    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is not a number" + range.str());
+    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is not a number" + range);
   if (!std::isfinite(value) || !(value >= min && value <= max))
-    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range.str());
+    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range);
   return value;
 }
 

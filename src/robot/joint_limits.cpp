@@ -148,9 +148,8 @@ class JointLimitsYaml {
       fail(number, where + "." + value + ": not finite", ErrorKind::NonFinite);
     if (!(limit.value > 0.0)) fail(number, where + "." + value + ": must be positive");
     if (!(limit.value >= kMinJointRate && limit.value <= kMaxJointRate))
-      fail(number, where + "." + value + ": " + world::formatNumber(limit.value) +
-                       " is out of range [" + world::formatNumber(kMinJointRate) + ", " +
-                       world::formatNumber(kMaxJointRate) + "]");
+      fail(number,
+           where + "." + value + ": " + outOfRange(limit.value, kMinJointRate, kMaxJointRate));
     return limit;
   }
 

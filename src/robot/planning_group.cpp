@@ -84,15 +84,15 @@ PlanningGroup::PlanningGroup(std::shared_ptr<const RobotModel> model, const std:
     if (mimic.mimicJoint < 0 || mimic.type == JointType::Continuous) continue;
     const Joint& master = m.joint(mimic.mimicJoint);
     const std::string limits =
-        "[" + world::formatNumber(mimic.lower) + ", " + world::formatNumber(mimic.upper) + "]";
+        "[" + decimalText(mimic.lower) + ", " + decimalText(mimic.upper) + "]";
     const int i = groupOf[j];
     if (i < 0 || mimic.mimicMultiplier == 0.0) {
       const double value = m.jointValue(static_cast<int>(j), fixed_);
       if (!(value >= mimic.lower - 1e-9 && value <= mimic.upper + 1e-9))
         throw Error(ErrorKind::Robot, m.source(),
-                    "mimic joint '" + mimic.name + "' is " + world::formatNumber(value) +
+                    "mimic joint '" + mimic.name + "' is " + decimalText(value) +
                         " with joint '" + master.name + "' at " +
-                        world::formatNumber(fixed_[master.variable]) + ", outside its limits " +
+                        decimalText(fixed_[master.variable]) + ", outside its limits " +
                         limits);
       continue;
     }

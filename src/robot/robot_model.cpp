@@ -175,8 +175,8 @@ Eigen::Isometry3d boundedOrigin(const urdf::Pose& pose, const std::string& what,
   for (double c : {pose.position.x, pose.position.y, pose.position.z})
     if (!(std::abs(c) <= geometry::kMaxShapeLength))
       throw Error(ErrorKind::Robot, source,
-                  what + " has its origin at " + world::formatNumber(c) + " m, beyond the " +
-                      world::formatNumber(geometry::kMaxShapeLength) + " m a robot may span");
+                  what + " has its origin at " + decimalText(c) + " m, beyond the " +
+                      decimalText(geometry::kMaxShapeLength) + " m a robot may span");
   return toIsometry(pose);
 }
 
@@ -355,9 +355,9 @@ void checkDimensions(const geometry::Shape& shape, const std::string& source,
   const auto check = [&](const std::string& what, double value) {
     if (!(value >= geometry::kMinShapeLength && value <= geometry::kMaxShapeLength))
       throw Error(ErrorKind::Robot, source,
-                  "link '" + link + "' collision: " + what + " " + world::formatNumber(value) +
-                      " is out of range [" + world::formatNumber(geometry::kMinShapeLength) +
-                      ", " + world::formatNumber(geometry::kMaxShapeLength) + "] m");
+                  "link '" + link + "' collision: " + what + " " +
+                      outOfRange(value, geometry::kMinShapeLength, geometry::kMaxShapeLength) +
+                      " m");
   };
   switch (shape.kind) {
     case geometry::ShapeKind::Box:
@@ -516,7 +516,7 @@ class UrdfReader {
           throw Error(ErrorKind::Robot, source,
                       "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +
                           "' with a multiplier or offset beyond " +
-                          world::formatNumber(kMaxJointFactor) + " in magnitude");
+                          decimalText(kMaxJointFactor) + " in magnitude");
         joint.mimicJoint = master->second;
         joint.mimicMultiplier = uj->mimic->multiplier;
         joint.mimicOffset = uj->mimic->offset;
@@ -564,7 +564,7 @@ class UrdfReader {
       if (!(axis.cwiseAbs().maxCoeff() <= kMaxJointFactor))
         throw Error(ErrorKind::Robot, source,
                     "joint '" + uj.name + "' has an axis component beyond " +
-                        world::formatNumber(kMaxJointFactor) + " in magnitude");
+                        decimalText(kMaxJointFactor) + " in magnitude");
       if (axis.norm() < 1e-9)
         throw Error(ErrorKind::Robot, source, "joint '" + uj.name + "' has a zero axis");
       joint.axis = axis.normalized();
@@ -579,9 +579,9 @@ class UrdfReader {
       for (const double limit : {joint.lower, joint.upper})
         if (!(std::abs(limit) <= world::JsonReader::kMaxMagnitude))
           throw Error(ErrorKind::Robot, source,
-                      "joint '" + uj.name + "' has limit " + world::formatNumber(limit) +
+                      "joint '" + uj.name + "' has limit " + decimalText(limit) +
                           "; a limit's magnitude must be at most " +
-                          world::formatNumber(world::JsonReader::kMaxMagnitude));
+                          decimalText(world::JsonReader::kMaxMagnitude));
       if (!(joint.lower <= joint.upper))
         throw Error(ErrorKind::Robot, source,
                     "joint '" + uj.name + "' has lower limit above its upper limit");
@@ -591,15 +591,13 @@ class UrdfReader {
     // would be taken as none, and timed trajectories would move the joint without bound.
     if (joint.movable() && uj.limits && !(joint.velocity > 0.0))
       throw Error(ErrorKind::Robot, source,
-                  "joint '" + uj.name + "' has velocity limit " + std::to_string(joint.velocity) +
+                  "joint '" + uj.name + "': velocity limit " + decimalText(joint.velocity) +
                       "; a <limit> must give a velocity above 0");
     if (joint.movable() && uj.limits &&
         !(joint.velocity >= kMinJointRate && joint.velocity <= kMaxJointRate))
       throw Error(ErrorKind::Robot, source,
-                  "joint '" + uj.name + "' has velocity limit " +
-                      world::formatNumber(joint.velocity) + ", out of range [" +
-                      world::formatNumber(kMinJointRate) + ", " +
-                      world::formatNumber(kMaxJointRate) + "]");
+                  "joint '" + uj.name + "': velocity limit " +
+                      outOfRange(joint.velocity, kMinJointRate, kMaxJointRate));
     const int index = static_cast<int>(model.joints_.size());
     model.joints_.push_back(std::move(joint));
     model.jointByName_[uj.name] = index;
@@ -687,8 +685,8 @@ Eigen::VectorXd RobotModel::configuration(const std::map<std::string, double>& v
     const double follows = jointValue(jointIndex(name), q);
     if (!(std::abs(follows - value) <= 1e-9))
       throw Error(ErrorKind::InvalidArgument, name,
-                  "mimic joint's value " + world::formatNumber(value) + " is not the one joint '" +
-                      master.name + "' gives it (" + world::formatNumber(follows) + ")");
+                  "mimic joint's value " + decimalText(value) + " is not the one joint '" +
+                      master.name + "' gives it (" + decimalText(follows) + ")");
   }
   return q;
 }

@@ -30,9 +30,9 @@ GroupConfiguration descriptionHome(const PlanningDescription& d, const PlanningG
       fail("home names '" + name + "', which is not a group joint");
   for (int i = 0; i < group.dof(); ++i)
     if (!(home[i] >= group.lower()[i] && home[i] <= group.upper()[i]))
-      fail("home of joint '" + joints[i] + "' is " + world::formatNumber(home[i]) +
-           ", outside its limits [" + world::formatNumber(group.lower()[i]) + ", " +
-           world::formatNumber(group.upper()[i]) + "]");
+      fail("home of joint '" + joints[i] + "' is " + decimalText(home[i]) +
+           ", outside its limits [" + decimalText(group.lower()[i]) + ", " +
+           decimalText(group.upper()[i]) + "]");
   return home;
 }
 
@@ -70,9 +70,9 @@ RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
   for (const auto& [name, value] : d.fixedJoints) {
     const Joint& joint = model->joint(model->jointIndex(name));
     if (!(value >= joint.lower && value <= joint.upper))
-      fail("fixed joint '" + name + "' = " + world::formatNumber(value) +
-           " is outside its limits [" + world::formatNumber(joint.lower) + ", " +
-           world::formatNumber(joint.upper) + "]");
+      fail("fixed joint '" + name + "' = " + decimalText(value) +
+           " is outside its limits [" + decimalText(joint.lower) + ", " +
+           decimalText(joint.upper) + "]");
   }
   try {
     setup.group = std::make_shared<const PlanningGroup>(model, d.baseLink, d.tipLink, d.joints,
@@ -107,9 +107,9 @@ void RobotSetup::applyHomeOf(const world::Scene& scene) {
          std::to_string(group->dof()) + " joints (" + joinedNames(joints) + ")");
   for (int i = 0; i < group->dof(); ++i)
     if (!(values[i] >= group->lower()[i] && values[i] <= group->upper()[i]))
-      fail("joint '" + joints[i] + "' = " + world::formatNumber(values[i]) +
-           " is outside its limits [" + world::formatNumber(group->lower()[i]) + ", " +
-           world::formatNumber(group->upper()[i]) + "]");
+      fail("joint '" + joints[i] + "' = " + decimalText(values[i]) +
+           " is outside its limits [" + decimalText(group->lower()[i]) + ", " +
+           decimalText(group->upper()[i]) + "]");
   home = values;
 }
 

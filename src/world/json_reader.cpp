@@ -232,28 +232,27 @@ double JsonReader::number() const {
   if (!std::isfinite(v)) fail(ErrorKind::NonFinite, "the number must be finite");
   if (std::abs(v) > kMaxMagnitude)
     fail(ErrorKind::Schema,
-         "the number " + formatNumber(v) +
-             " is absurdly large (|value| must be <= " + formatNumber(kMaxMagnitude) + ")");
+         "the number " + decimalText(v) +
+             " is absurdly large (|value| must be <= " + decimalText(kMaxMagnitude) + ")");
   return v;
 }
 
 double JsonReader::number(double min, double max) const {
   const double v = number();
   if (v < min || v > max)
-    fail(ErrorKind::Schema, formatNumber(v) + " is out of range [" + formatNumber(min) + ", " +
-                                formatNumber(max) + "]");
+    fail(ErrorKind::Schema, outOfRange(v, min, max));
   return v;
 }
 
 double JsonReader::positiveNumber() const {
   const double v = number();
-  if (!(v > 0.0)) fail(ErrorKind::Schema, formatNumber(v) + " must be positive");
+  if (!(v > 0.0)) fail(ErrorKind::Schema, decimalText(v) + " must be positive");
   return v;
 }
 
 double JsonReader::nonNegativeNumber() const {
   const double v = number();
-  if (v < 0.0) fail(ErrorKind::Schema, formatNumber(v) + " must not be negative");
+  if (v < 0.0) fail(ErrorKind::Schema, decimalText(v) + " must not be negative");
   return v;
 }
 
@@ -273,10 +272,10 @@ std::int64_t JsonReader::integer(std::int64_t min, std::int64_t max) const {
     // An integer of more digits than 64 bits hold is parsed as a double: out of range, not
     // written with a decimal point.
     if (d == std::floor(d) && std::abs(d) >= 0x1p63)
-      fail(ErrorKind::Schema, formatNumber(d) + " is out of range [" + std::to_string(min) + ", " +
+      fail(ErrorKind::Schema, decimalText(d) + " is out of range [" + std::to_string(min) + ", " +
                                   std::to_string(max) + "]");
     fail(ErrorKind::Schema,
-         "expected an integer, got " + formatNumber(d) +
+         "expected an integer, got " + decimalText(d) +
              (d == std::floor(d) ? " written with a decimal point or exponent" : ""));
   }
   if (v < min || v > max)
@@ -291,7 +290,7 @@ std::uint64_t JsonReader::unsignedInteger() const {
     fail(ErrorKind::Schema, std::to_string(value_->get<std::int64_t>()) + " must not be negative");
   if (value_->is_number())
     fail(ErrorKind::Schema,
-         "expected a non-negative integer, got " + formatNumber(value_->get<double>()));
+         "expected a non-negative integer, got " + decimalText(value_->get<double>()));
   fail(ErrorKind::Schema, "expected a non-negative integer, got " + describe());
 }
 

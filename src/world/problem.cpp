@@ -29,16 +29,16 @@ Eigen::Isometry3d readPlacement(const JsonReader& r, const Scene& scene, TypeId 
   if (r.has("z")) return makePlacement(xy.x(), xy.y(), r.field("z").number(), yaw);
   const std::vector<int> under = scene.regionsUnder(type, xy);
   if (under.empty())
-    r.fail(ErrorKind::OffSurface, "no support surface lies under (" + formatNumber(xy.x()) + ", " +
-                                      formatNumber(xy.y()) + ") for a '" + scene.type(type).name +
+    r.fail(ErrorKind::OffSurface, "no support surface lies under (" + decimalText(xy.x()) + ", " +
+                                      decimalText(xy.y()) + ") for a '" + scene.type(type).name +
                                       "'");
   const SupportRegion& first = scene.regions[static_cast<std::size_t>(under.front())];
   for (int i : under) {
     const SupportRegion& other = scene.regions[static_cast<std::size_t>(i)];
     if (std::abs(other.z - first.z) > kSurfaceTolerance)
       r.fail(ErrorKind::Schema, "give z: surfaces at several heights lie under this point ('" +
-                                    first.name + "' at " + formatNumber(first.z) + ", '" +
-                                    other.name + "' at " + formatNumber(other.z) + ")");
+                                    first.name + "' at " + decimalText(first.z) + ", '" +
+                                    other.name + "' at " + decimalText(other.z) + ")");
   }
   return makePlacement(xy.x(), xy.y(), first.z, yaw);
 }
@@ -132,7 +132,7 @@ void Problem::validate() const {
         for (int r : scene->regionsUnder(o.type, X_WO.translation().head<2>()))
           hint += std::string(hint.empty() ? " (surfaces under it: " : ", ") + "'" +
                   scene->regions[static_cast<std::size_t>(r)].name + "' at z " +
-                  formatNumber(scene->regions[static_cast<std::size_t>(r)].z);
+                  decimalText(scene->regions[static_cast<std::size_t>(r)].z);
         fail(ErrorKind::OffSurface, what + " rests on no support surface" +
                                         (hint.empty() ? " (none lies under it)" : hint + ")"));
       }

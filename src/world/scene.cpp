@@ -127,10 +127,10 @@ SupportRegion readRegion(const JsonReader& item) {
   if (auto margin = item.optionalField("margin")) {
     region.margin = margin->nonNegativeNumber();
     if (2.0 * region.margin >= region.size.minCoeff())
-      margin->fail(ErrorKind::Schema, "a margin of " + formatNumber(region.margin) +
+      margin->fail(ErrorKind::Schema, "a margin of " + decimalText(region.margin) +
                                           " leaves no room in a region of size " +
-                                          formatNumber(region.size.x()) + " x " +
-                                          formatNumber(region.size.y()));
+                                          decimalText(region.size.x()) + " x " +
+                                          decimalText(region.size.y()));
   }
   return region;
 }
@@ -145,9 +145,9 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
     if (auto height = side->optionalField("height")) {
       p.sideHeight = height->positiveNumber();
       if (p.sideHeight > type.height)
-        height->fail(ErrorKind::Schema, "the grasp height " + formatNumber(p.sideHeight) +
+        height->fail(ErrorKind::Schema, "the grasp height " + decimalText(p.sideHeight) +
                                             " is above the object's height " +
-                                            formatNumber(type.height));
+                                            decimalText(type.height));
     }
     if (auto range = side->optionalField("yaw_range")) {
       const Eigen::Vector2d r = range->numbers(2);
@@ -165,9 +165,9 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
     const JsonReader depth = top->field("depth");
     p.topDepth = depth.positiveNumber();
     if (p.topDepth > type.height)
-      depth.fail(ErrorKind::Schema, "the depth " + formatNumber(p.topDepth) +
+      depth.fail(ErrorKind::Schema, "the depth " + decimalText(p.topDepth) +
                                         " is more than the object's height " +
-                                        formatNumber(type.height));
+                                        decimalText(type.height));
   }
   if (auto d = grasps.optionalField("pre_grasp_distance")) p.preGraspDistance = d->positiveNumber();
   if (p.sideCount + p.topCount == 0) grasps.fail(ErrorKind::Schema, "the object type has no grasp");

@@ -171,6 +171,10 @@ TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
            "line 1: default_velocity_scaling_factor: expected a number in (0, 1]");
   rejected("default_acceleration_scaling_factor: [1, {a: b}]\njoint_limits: {}\n",
            ErrorKind::Schema, "default_acceleration_scaling_factor: expected a number in (0, 1]");
+  // Before: a refused value was printed in 6 digits, as the bound it lies beyond.
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true, "
+           "max_velocity: 1000000.0000001}\n",
+           ErrorKind::Schema, "max_velocity: 1000000.0000001 is out of range [1e-06, 1e+06]");
 }
 
 TEST(JointLimits, AJointLimitsFileThatIsALinkToNothingIsAnError) {

@@ -364,7 +364,7 @@ TEST_F(UrdfFiles, AJointVelocityLimitOfZeroOrBelowIsRefusedNamingTheJoint) {
     } catch (const Error& e) {
       EXPECT_EQ(e.kind(), ErrorKind::Robot);
       EXPECT_EQ(e.source(), path);
-      EXPECT_NE(e.reason().find("joint 'elbow' has velocity limit"), std::string::npos)
+      EXPECT_NE(e.reason().find("joint 'elbow': velocity limit"), std::string::npos)
           << e.reason();
     }
   }

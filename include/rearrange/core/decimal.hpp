@@ -6,9 +6,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <iomanip>
-#include <sstream>
 #include <string>
 
 namespace rearrange {
@@ -53,12 +52,23 @@ inline bool namesNonFinite(const std::string& text) {
   return word == "nan" || word == "inf" || word == "infinity";
 }
 
-/// `value` as a message prints it: 15 significant digits, so a count up to 10^15 is exact and a
-/// user's own number reads as written ("60", "0.1", "1e+300").
+/// `value` as a message prints it: in the shortest of printf's "%g" forms of 6 or more
+/// significant digits that reads back as `value`, so a user's own number reads as written ("60",
+/// "0.1", "1e+300", "1000000.0000001") and a count up to 10^15 is exact.
 inline std::string decimalText(double value) {
-  std::ostringstream out;
-  out << std::setprecision(15) << value;
-  return out.str();
+  char text[32];
+  for (int digits = 6;; ++digits) {
+    std::snprintf(text, sizeof text, "%.*g", digits, value);
+    if (digits >= 17 || std::strtod(text, nullptr) == value) return text;
+  }
+}
+
+/// "V is out of range [MIN, MAX]": how a message says a number was refused for its range, every
+/// number by decimalText(), so a value refused never prints as a bound it lies beyond
+/// (1000000.0000001 was "1e+06 is out of range [1e-06, 1e+06]").
+inline std::string outOfRange(double value, double min, double max) {
+  return decimalText(value) + " is out of range [" + decimalText(min) + ", " + decimalText(max) +
+         "]";
 }
 
 }  // namespace rearrange
