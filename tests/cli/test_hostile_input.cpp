@@ -921,6 +921,41 @@ void replaceOnce(std::string& text, const std::string& from, const std::string& 
   text.replace(at, from.size(), to);
 }
 
+/// A URDF of one link `a` holding `collisions`, in the scratch directory as `name`.
+std::string oneLinkUrdf(ArmTestDir& dir, const std::string& name, const std::string& collisions) {
+  std::ofstream(dir.file(name)) << "<robot name=\"r\"><link name=\"a\">" << collisions
+                                << "</link></robot>\n";
+  return dir.file(name);
+}
+
+TEST_F(HostileInput, ARobotFileTheReadersWouldMisreadIsRefused) {
+  // Before: a UTF-16 URDF was "nested more than 100 deep", and a mesh file name holding `&#0;`
+  // loaded the file named by the text before it.
+  const std::string urdf = readTextFile(kData + "/robots/sda10f.urdf");
+  std::string utf16 = "\xFF\xFE";
+  for (const char c : urdf) utf16 += std::string{c, '\0'};
+  std::ofstream(dir_.file("utf16.urdf"), std::ios::binary) << utf16;
+  expectRefused({"a URDF in UTF-16",
+                 {"robot", "{dir}/utf16.urdf"},
+                 {"{dir}/utf16.urdf: the text is UTF-16 (little-endian, with a byte-order mark); "
+                  "a robot file is read as UTF-8: convert it (iconv -f UTF-16 -t UTF-8)"}});
+  std::ofstream(dir_.file("utf16.dae"), std::ios::binary) << utf16;
+  editScene("utf16_mesh_scene.json", [&](nlohmann::json& s) {
+    s["static_obstacles"][1]["shape"]["file"] = dir_.file("utf16.dae");
+  });
+  expectRefused({"a COLLADA mesh in UTF-16",
+                 {"scene", "{dir}/utf16_mesh_scene.json"},
+                 {"{dir}/utf16_mesh_scene.json", "static_obstacles[1].shape.file",
+                  "the text is UTF-16", "a mesh file is read as UTF-8"}});
+  const std::string mesh = "<collision><geometry><mesh filename=\"bowl.obj&#0;x\"/></geometry>"
+                           "</collision>";
+  oneLinkUrdf(dir_, "nul_name.urdf", mesh);
+  expectRefused({"a mesh file name holding a NUL",
+                 {"robot", "{dir}/nul_name.urdf"},
+                 {"{dir}/nul_name.urdf: a reference to the character NUL ('&#0;', line 1), which "
+                  "XML forbids"}});
+}
+
 TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {
   // Before: a joint listed beside the chain that is off it, a mimic or fixed, and a home state
   // without a value of a group joint, named the SRDF alone; an enable_collisions of an unknown

@@ -10,6 +10,7 @@
 #include "rearrange/core/plan.hpp"
 #include "rearrange/core/rng.hpp"
 #include "rearrange/core/termination.hpp"
+#include "rearrange/core/xml_bounds.hpp"
 
 using namespace rearrange;
 
@@ -129,4 +130,37 @@ TEST(Printable, EscapesEveryByteThatIsNotUtf8) {
             "\\xc0\\xaf \\xed\\xa0\\x80 \\xf4\\x90\\x80\\x80 \\xe2\\x82");
   EXPECT_EQ(utf8Escaped("\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80\xf4\x8f\xbf\xbf"),
             "\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80\xf4\x8f\xbf\xbf");
+}
+
+TEST(XmlBounds, TextTheReadersWouldMisreadIsRefusedNamingItsEncodingOrLine) {
+  // Before: a UTF-16 URDF was "XML elements nested more than 100 deep", and a file name
+  // `base.obj&#0;x` was read as `base.obj` (the readers end a text at a NUL).
+  const auto reason = [](const std::string& xml) {
+    try {
+      checkXmlBounds(xml, "r.urdf");
+    } catch (const Error& e) {
+      return std::string(e.reason());
+    }
+    return std::string("accepted");
+  };
+  const std::string utf16le("\xFF\xFE<\0r\0/\0>\0", 10);
+  EXPECT_EQ(reason(utf16le),
+            "the text is UTF-16 (little-endian, with a byte-order mark); a robot file is read as "
+            "UTF-8: convert it (iconv -f UTF-16 -t UTF-8)");
+  EXPECT_NE(reason(std::string("\xFE\xFF\0<\0r", 6)).find("UTF-16 (big-endian"),
+            std::string::npos);
+  EXPECT_NE(reason(std::string("\xFF\xFE\0\0<\0\0\0", 8)).find("UTF-32 (little-endian"),
+            std::string::npos);
+  EXPECT_NE(reason(std::string("<\0r\0/\0>\0", 8)).find("UTF-16 (little-endian); "),
+            std::string::npos);
+  EXPECT_NE(reason(std::string("\0\0\0<\0\0\0r", 8)).find("UTF-32 (big-endian); "),
+            std::string::npos);
+  EXPECT_EQ(reason(std::string("<r>\n<a/>\0</r>", 15)),
+            "a NUL byte (line 2): XML text holds none, and the readers would end the text there");
+  for (const char* nul : {"&#0;", "&#x0;", "&#000;", "&#x00;"})
+    EXPECT_EQ(reason(std::string("<r>\n<mesh filename=\"a.obj") + nul + "x\"/></r>"),
+              std::string("a reference to the character NUL ('") + nul +
+                  "', line 2), which XML forbids: the readers would end the text there");
+  // A UTF-8 byte-order mark, and references to other characters, are read.
+  EXPECT_EQ(reason("\xEF\xBB\xBF<r a=\"&#10;&#x30;&#;&#x;\"/>"), "accepted");
 }
