@@ -66,7 +66,8 @@ class MessageCollector : public console_bridge::OutputHandler {
   std::string messages;
 };
 
-/// Rejects names with control characters, and a joint graph that is not a tree, before urdfdom
+/// Rejects names with control characters, more collision shapes than kMaxLinkCollisionShapes on
+/// a link or kMaxRobotCollisionShapes in all, and a joint graph that is not a tree, before urdfdom
 /// builds the model: a link that is the child of
 /// two joints, or joints that form a loop. urdfdom accepts a loop below the root (and a model
 /// walked from the root would then never end), and the shared pointers of a loop are never freed,
@@ -100,6 +101,27 @@ void checkNamesAndJointTree(const std::string& xml, const std::string& source) {
     for (const TiXmlElement* e = robot->FirstChildElement(element); e;
          e = e->NextSiblingElement(element))
       checkName(e);
+  // The collision work grows with the shapes: bounded before urdfdom reads them.
+  std::size_t robotShapes = 0;
+  for (const TiXmlElement* link = robot->FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
+    std::size_t shapes = 0;
+    for (const TiXmlElement* c = link->FirstChildElement("collision"); c;
+         c = c->NextSiblingElement("collision"))
+      ++shapes;
+    robotShapes += shapes;
+    const std::string at = "line " + std::to_string(link->Row()) + ": link '" +
+                           printable(link->Attribute("name") ? link->Attribute("name") : "") + "'";
+    if (shapes > kMaxLinkCollisionShapes)
+      throw Error(ErrorKind::Robot, source,
+                  at + " has " + std::to_string(shapes) + " collision shapes, more than the " +
+                      std::to_string(kMaxLinkCollisionShapes) + " a link may have");
+    if (robotShapes > kMaxRobotCollisionShapes)
+      throw Error(ErrorKind::Robot, source,
+                  "with " + at + " the robot has " + std::to_string(robotShapes) +
+                      " collision shapes, more than the " +
+                      std::to_string(kMaxRobotCollisionShapes) + " a robot may have");
+  }
   std::map<std::string, Parent> parentOf;  // child link -> its parent joint and link
   for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
        joint = joint->NextSiblingElement("joint")) {

@@ -17,6 +17,7 @@
 
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/robot/robot_model.hpp"
 #include "rearrange/world/problem.hpp"
 #include "support/cli_run.hpp"
 #include "support/hostile_input.hpp"
@@ -926,6 +927,34 @@ std::string oneLinkUrdf(ArmTestDir& dir, const std::string& name, const std::str
   std::ofstream(dir.file(name)) << "<robot name=\"r\"><link name=\"a\">" << collisions
                                 << "</link></robot>\n";
   return dir.file(name);
+}
+
+std::string repeated(const std::string& text, std::size_t times) {
+  std::string out;
+  for (std::size_t i = 0; i < times; ++i) out += text;
+  return out;
+}
+
+TEST_F(HostileInput, ARobotOfTooManyCollisionShapesIsRefusedFirst) {
+  // Before: a link of 200 000 boxes (6.6 MB) ran `robot --check` and `scene` past 60 s.
+  const std::string box = "<collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>";
+  oneLinkUrdf(dir_, "boxes.urdf", repeated(box, robot::kMaxLinkCollisionShapes + 1));
+  expectRefused({"a link of more collision shapes than the bound",
+                 {"robot", "{dir}/boxes.urdf", "--check"},
+                 {"{dir}/boxes.urdf: line 1: link 'a' has 257 collision shapes, more than the "
+                  "256 a link may have"}});
+  std::string links;
+  for (int i = 0; i < 5; ++i)
+    links += "<link name=\"l" + std::to_string(i) + "\">" + repeated(box, 205) +
+             "</link><joint name=\"j" + std::to_string(i) +
+             "\" type=\"fixed\"><parent link=\"a\"/><child link=\"l" + std::to_string(i) +
+             "\"/></joint>";
+  std::ofstream(dir_.file("many.urdf")) << "<robot name=\"r\"><link name=\"a\"/>" << links
+                                        << "</robot>\n";
+  expectRefused({"a robot of more collision shapes than the bound",
+                 {"robot", "{dir}/many.urdf"},
+                 {"{dir}/many.urdf: with line 1: link 'l4' the robot has 1025 collision shapes, "
+                  "more than the 1024 a robot may have"}});
 }
 
 TEST_F(HostileInput, ARobotFileTheReadersWouldMisreadIsRefused) {

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <string>
@@ -49,6 +50,14 @@ struct Joint {
   Eigen::Isometry3d motion(double value) const;
 };
 
+/// The most collision shapes (`<collision>` elements) one link may have, and the links of one
+/// robot together: a real robot's link has a handful (the SDA10F's at most 3, 41 in all), and
+/// every shape takes part in the collision checks of the links it may touch: their cost grows with
+/// the square of the shapes (1 020 take `robot --check` about 14 s, and 200 000 boxes on one link
+/// ran it past 60 s).
+constexpr std::size_t kMaxLinkCollisionShapes = 256;
+constexpr std::size_t kMaxRobotCollisionShapes = 1024;
+
 /// A link of the URDF: name, collision shapes, parent and child joints.
 struct Link {
   std::string name;
@@ -77,8 +86,10 @@ class RobotModel {
   /// @throws Error(Io, path) when the file cannot be read; Error(Parse, path) for malformed XML or
   ///         URDF (the parser's reason is in the message) and for XML nested more than 100 deep
   ///         or of more than 1 000 000 elements (checked before parsing); Error(Robot, path)
-  ///         for a floating or planar joint or a bad mimic; Error(MissingMesh, path) naming the
-  ///         link and the mesh for a mesh that cannot be found or loaded; Error(Schema, path)
+  ///         for a floating or planar joint, a bad mimic, or more collision shapes than
+  ///         kMaxLinkCollisionShapes on a link or kMaxRobotCollisionShapes in all;
+  ///         Error(MissingMesh, path) naming the link and the mesh for a mesh that cannot be found
+  ///         or loaded; Error(Schema, path)
   ///         for a package URI that leaves its package; Error(InvalidArgument,
   ///         "<link> collision") for a bad shape dimension.
   static RobotModel loadUrdf(const std::string& path,
