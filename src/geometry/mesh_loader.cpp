@@ -449,6 +449,15 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
 
 }  // namespace
 
+void TriangleTally::add(const TriangleMesh& mesh) {
+  triangles_ += mesh.triangles.size();
+  if (triangles_ > kMaxModelTriangles)
+    throw Error(ErrorKind::MissingMesh, mesh.source,
+                "with this mesh the " + model_ + "'s meshes hold " + std::to_string(triangles_) +
+                    " triangles, more than the " + std::to_string(kMaxModelTriangles) + " a " +
+                    model_ + " may hold");
+}
+
 std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path,
                                              const Eigen::Vector3d& scale) {
   if (!scale.allFinite() || (scale.array() == 0.0).any())

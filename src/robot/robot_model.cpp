@@ -398,8 +398,9 @@ void checkDimensions(const geometry::Shape& shape, const std::string& source,
   }
 }
 
+/// The shape of `g`; a mesh's triangles are counted in `robotTriangles`.
 geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirectory,
-                        PackageFinder& packages) {
+                        PackageFinder& packages, geometry::TriangleTally& robotTriangles) {
   switch (g.type) {
     case urdf::Geometry::SPHERE:
       return geometry::Shape::sphere(static_cast<const urdf::Sphere&>(g).radius);
@@ -413,9 +414,10 @@ geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirector
     }
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(g);
-      return geometry::Shape::fromMesh(
-          geometry::loadMesh(resolveMeshPath(m.filename, baseDirectory, packages),
-                             Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z)));
+      const auto mesh = geometry::loadMesh(resolveMeshPath(m.filename, baseDirectory, packages),
+                                           Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z));
+      robotTriangles.add(*mesh);
+      return geometry::Shape::fromMesh(mesh);
     }
   }
   throw Error(ErrorKind::Parse, "geometry", "unknown URDF geometry type");
@@ -476,6 +478,7 @@ class UrdfReader {
       int parentLink;
     };
     std::vector<Pending> stack{{root.get(), nullptr, -1}};
+    geometry::TriangleTally robotTriangles("robot");
     while (!stack.empty()) {
       const Pending next = stack.back();
       stack.pop_back();
@@ -494,7 +497,7 @@ class UrdfReader {
         if (!c || !c->geometry) continue;
         geometry::PlacedShape placed;
         try {
-          placed.shape = toShape(*c->geometry, baseDirectory, packages);
+          placed.shape = toShape(*c->geometry, baseDirectory, packages, robotTriangles);
         } catch (const Error& e) {
           // A mesh's error names the mesh; the user needs the URDF and the link that named it.
           throw Error(e.kind(), source,

@@ -50,11 +50,11 @@ double readLength(const JsonReader& length) {
 }
 
 /// {"type": "mesh", "file": ..., "scale": s or [sx, sy, sz]}; sets `file` to the resolved path
-/// and adds the mesh's triangles to `sceneTriangles`, which must stay within kMaxSceneTriangles.
+/// and counts the mesh's triangles in `sceneTriangles`.
 std::shared_ptr<const geometry::TriangleMesh> readMesh(const JsonReader& shape,
                                                        const fs::path& baseDirectory,
                                                        std::string& file,
-                                                       std::size_t& sceneTriangles) {
+                                                       geometry::TriangleTally& sceneTriangles) {
   shape.allowOnly({"type", "file", "scale"});
   const JsonReader fileField = shape.field("file");
   file = resolvePath(baseDirectory, fileField.string());
@@ -71,20 +71,15 @@ std::shared_ptr<const geometry::TriangleMesh> readMesh(const JsonReader& shape,
   std::shared_ptr<const geometry::TriangleMesh> mesh;
   try {
     mesh = geometry::loadMesh(file, scale);
+    sceneTriangles.add(*mesh);
   } catch (const Error& e) {
     fileField.fail(ErrorKind::MissingMesh, "cannot load mesh '" + file + "': " + e.reason());
   }
-  sceneTriangles += mesh->triangles.size();
-  if (sceneTriangles > kMaxSceneTriangles)
-    fileField.fail(ErrorKind::MissingMesh,
-                   "with mesh '" + file + "' the scene's meshes hold " +
-                       std::to_string(sceneTriangles) + " triangles, more than the " +
-                       std::to_string(kMaxSceneTriangles) + " a scene may hold");
   return mesh;
 }
 
 StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirectory,
-                            std::size_t& sceneTriangles) {
+                            geometry::TriangleTally& sceneTriangles) {
   item.allowOnly({"name", "shape", "pose"});
   StaticObstacle obstacle;
   obstacle.name = item.field("name").string();
@@ -174,7 +169,7 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
 }
 
 ObjectType readType(const JsonReader& item, const fs::path& baseDirectory,
-                    std::size_t& sceneTriangles) {
+                    geometry::TriangleTally& sceneTriangles) {
   item.allowOnly({"name", "shape", "placement", "symmetry", "grasps"});
   const std::string name = item.field("name").string();
   const JsonReader shape = item.field("shape");
@@ -358,7 +353,7 @@ Scene Scene::parse(const std::string& text, const std::string& path) {
   scene.source = path;
   scene.name = root.has("name") ? root.field("name").string() : fs::path(path).stem().string();
   scene.robot = readRobot(root.field("robot"), baseDirectory);
-  std::size_t triangles = 0;
+  geometry::TriangleTally triangles("scene");
   if (auto obstacles = root.optionalField("static_obstacles"))
     scene.obstacles = readNamedList<StaticObstacle>(*obstacles, false, [&](const JsonReader& item) {
       return readObstacle(item, baseDirectory, triangles);

@@ -957,6 +957,27 @@ TEST_F(HostileInput, ARobotOfTooManyCollisionShapesIsRefusedFirst) {
                   "more than the 1024 a robot may have"}});
 }
 
+TEST_F(HostileInput, ARobotsMeshesAreHeldToTheTriangleBoundOfAModel) {
+  // Before: 30 links of 120 000-triangle meshes passed `robot --check` in 12.6 s (the scene's
+  // triangle bound left robots out).
+  std::string faces = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
+  for (std::size_t i = 0; i < geometry::kMaxModelTriangles / 5 + 1; ++i) faces += "f 1 2 3\n";
+  std::ofstream(dir_.file("part.obj")) << faces;
+  std::string meshes;
+  for (int i = 0; i < 5; ++i)
+    meshes += "<link name=\"m" + std::to_string(i) +
+              "\"><collision><geometry><mesh filename=\"part.obj\"/></geometry></collision></link>"
+              "<joint name=\"j" + std::to_string(i) + "\" type=\"fixed\"><parent link=\"a\"/>"
+              "<child link=\"m" + std::to_string(i) + "\"/></joint>";
+  std::ofstream(dir_.file("meshes.urdf")) << "<robot name=\"r\"><link name=\"a\"/>" << meshes
+                                          << "</robot>\n";
+  expectRefused({"a robot of more mesh triangles than the bound",
+                 {"robot", "{dir}/meshes.urdf", "--check"},
+                 {"{dir}/meshes.urdf",
+                  "collision mesh '{dir}/part.obj': with this mesh the robot's meshes hold "
+                  "1000005 triangles, more than the 1000000 a robot may hold"}});
+}
+
 TEST_F(HostileInput, ARobotFileTheReadersWouldMisreadIsRefused) {
   // Before: a UTF-16 URDF was "nested more than 100 deep", and a mesh file name holding `&#0;`
   // loaded the file named by the text before it.

@@ -395,7 +395,7 @@ TEST(SceneErrors, TrianglesAreBoundedPerMeshAndPerScene) {
   EXPECT_TRUE(contains(e.reason(), std::to_string(geometry::kMaxMeshTriangles + 1) + " triangles"))
       << e.reason();
   // Each mesh within its bound, five references to one together beyond the scene's.
-  writeObj(dir.file("part.obj"), kMaxSceneTriangles / 5 + 1);
+  writeObj(dir.file("part.obj"), geometry::kMaxModelTriangles / 5 + 1);
   e = sceneError(dir, sceneText(kCylinder, kRegion, meshObstacles("part.obj", 5)));
   EXPECT_EQ(e.kind(), ErrorKind::MissingMesh);
   EXPECT_TRUE(contains(e.reason(), "static_obstacles[4].shape.file")) << e.reason();

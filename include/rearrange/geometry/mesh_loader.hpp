@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "rearrange/geometry/shape.hpp"
 
@@ -16,6 +17,26 @@ namespace rearrange::geometry {
 /// 0.7 KB and a few microseconds per triangle (4.9 M triangles, which fit in the 64 MiB file
 /// limit as OBJ, took 3.5 GB and over a minute); collision meshes need far fewer.
 constexpr std::size_t kMaxMeshTriangles = 250'000;
+/// The most triangles the meshes of one model may hold together: a scene's (its static obstacles
+/// and object types) or a robot's (its links' collision meshes), each mesh counted as often as it
+/// is used. A robot of 30 links of 120 000-triangle meshes took 12.6 s to check.
+constexpr std::size_t kMaxModelTriangles = 1'000'000;
+
+/// @brief The triangles of the meshes one model (a scene, a robot) uses, counted as each is
+/// loaded, within kMaxModelTriangles.
+class TriangleTally {
+ public:
+  /// `model` names what holds the meshes in messages ("scene", "robot").
+  explicit TriangleTally(std::string model) : model_(std::move(model)) {}
+  /// Counts the triangles of `mesh` once more.
+  /// @throws Error(ErrorKind::MissingMesh, mesh.source, reason) when the meshes counted then
+  ///         hold more than kMaxModelTriangles.
+  void add(const TriangleMesh& mesh);
+
+ private:
+  std::string model_;
+  std::size_t triangles_ = 0;
+};
 
 /// Loads every triangle of every mesh of the file at `path` into one TriangleMesh, in the file's
 /// root frame (node transforms applied), each vertex multiplied component-wise by `scale`

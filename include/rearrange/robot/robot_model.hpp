@@ -89,7 +89,7 @@ class RobotModel {
   ///         for a floating or planar joint, a bad mimic, or more collision shapes than
   ///         kMaxLinkCollisionShapes on a link or kMaxRobotCollisionShapes in all;
   ///         Error(MissingMesh, path) naming the link and the mesh for a mesh that cannot be found
-  ///         or loaded; Error(Schema, path)
+  ///         or loaded, or meshes beyond geometry::kMaxModelTriangles together; Error(Schema, path)
   ///         for a package URI that leaves its package; Error(InvalidArgument,
   ///         "<link> collision") for a bad shape dimension.
   static RobotModel loadUrdf(const std::string& path,

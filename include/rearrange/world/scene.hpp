@@ -90,11 +90,6 @@ inline constexpr double kSurfaceTolerance = 1e-4;
 /// A resting object is tested against static obstacles lifted by this much (m), so that the
 /// surface it stands on does not count as a collision.
 inline constexpr double kRestingClearance = 1e-3;
-/// The most triangles the meshes of one scene (static obstacles and object types, each mesh
-/// reference counted) may hold together; each file is also bounded by
-/// geometry::kMaxMeshTriangles.
-inline constexpr std::size_t kMaxSceneTriangles = 1'000'000;
-
 /// X_WO for an object resting at (x, y, z) with rotation `yaw` (rad) about world z.
 Eigen::Isometry3d makePlacement(double x, double y, double z, double yaw = 0.0);
 /// The yaw (rad, in (-π, π]) of a placement made by makePlacement().
@@ -203,7 +198,7 @@ struct Scene {
   /// @throws Error with the file and the reason: Io (unreadable), Parse (malformed JSON),
   ///         Schema (a missing, unknown, wrong-typed or out-of-range field, named by its JSON
   ///         path), NonFinite, MissingMesh (a mesh that cannot be loaded, or meshes of more than
-  ///         geometry::kMaxMeshTriangles each or kMaxSceneTriangles together).
+  ///         geometry::kMaxMeshTriangles each or geometry::kMaxModelTriangles together).
   static Scene load(const std::string& path);
   /// As load() for `text`, the JSON contents of the file `source`: `source` names the file in
   /// messages and relative paths are resolved against its directory (the file itself is not read).
