@@ -19,6 +19,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/core/xml_bounds.hpp"
@@ -449,6 +450,14 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
 
 }  // namespace
 
+void checkMeshScale(const Eigen::Vector3d& scale, const std::string& source) {
+  for (int i = 0; i < 3; ++i)
+    if (!(scale[i] >= kMinMeshScale && scale[i] <= kMaxMeshScale))
+      throw Error(ErrorKind::InvalidArgument, source,
+                  std::string("scale factor ") + "xyz"[i] + ": " +
+                      outOfRange(scale[i], kMinMeshScale, kMaxMeshScale));
+}
+
 void TriangleTally::add(const TriangleMesh& mesh) {
   triangles_ += mesh.triangles.size();
   if (triangles_ > kMaxModelTriangles)
@@ -460,9 +469,7 @@ void TriangleTally::add(const TriangleMesh& mesh) {
 
 std::shared_ptr<const TriangleMesh> loadMesh(const std::string& path,
                                              const Eigen::Vector3d& scale) {
-  if (!scale.allFinite() || (scale.array() == 0.0).any())
-    throw Error(ErrorKind::InvalidArgument, "scale",
-                "mesh scale must be finite and non-zero (mesh '" + path + "')");
+  checkMeshScale(scale, path);
   std::error_code ec;
   std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
   const std::string key = ec ? path : canonical.string();

@@ -60,12 +60,14 @@ std::shared_ptr<const geometry::TriangleMesh> readMesh(const JsonReader& shape,
   file = resolvePath(baseDirectory, fileField.string());
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
   if (auto s = shape.optionalField("scale")) {
-    if (s->json().is_array()) {
+    if (s->json().is_array())
       scale = s->numbers(3);
-      for (int i = 0; i < 3; ++i)
-        if (!(scale[i] > 0.0)) s->fail(ErrorKind::Schema, "every scale factor must be positive");
-    } else {
-      scale.setConstant(s->positiveNumber());
+    else
+      scale.setConstant(s->number());
+    try {
+      geometry::checkMeshScale(scale, file);
+    } catch (const Error& e) {
+      s->fail(ErrorKind::Schema, e.reason());
     }
   }
   std::shared_ptr<const geometry::TriangleMesh> mesh;

@@ -1006,6 +1006,29 @@ TEST_F(HostileInput, ARobotFileTheReadersWouldMisreadIsRefused) {
                   "XML forbids"}});
 }
 
+TEST_F(HostileInput, AMeshScaleIsHeldToOneRuleInScenesAndUrdfs) {
+  // Before: a URDF took scale 1e-300 (a degenerate mesh) and -1, which the scene refused, and
+  // its message for 0 named the attribute where the mesh goes.
+  for (const auto& [scale, why] : std::vector<std::pair<std::string, std::string>>{
+           {"1e-300 1 1", "scale factor x: 1e-300 is out of range [1e-06, 1e+06]"},
+           {"1 0 1", "scale factor y: 0 is out of range"},
+           {"1 1 -1", "scale factor z: -1 is out of range"}}) {
+    oneLinkUrdf(dir_, "scaled.urdf",
+                "<collision><geometry><mesh filename=\"bowl.obj\" scale=\"" + scale +
+                    "\"/></geometry></collision>");
+    expectRefused({"a URDF mesh scale of " + scale,
+                   {"robot", "{dir}/scaled.urdf"},
+                   {"{dir}/scaled.urdf: link 'a' collision mesh '{dir}/bowl.obj': " + why}});
+  }
+  editScene("tiny_scale_scene.json", [&](nlohmann::json& s) {
+    s["static_obstacles"][1]["shape"]["scale"] = {1e-300, 1, 1};
+  });
+  expectRefused({"a scene mesh scale of 1e-300",
+                 {"scene", "{dir}/tiny_scale_scene.json"},
+                 {"{dir}/tiny_scale_scene.json", "static_obstacles[1].shape.scale: scale factor x: "
+                                                 "1e-300 is out of range [1e-06, 1e+06]"}});
+}
+
 TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {
   // Before: a joint listed beside the chain that is off it, a mimic or fixed, and a home state
   // without a value of a group joint, named the SRDF alone; an enable_collisions of an unknown

@@ -22,6 +22,15 @@ constexpr std::size_t kMaxMeshTriangles = 250'000;
 /// is used. A robot of 30 links of 120 000-triangle meshes took 12.6 s to check.
 constexpr std::size_t kMaxModelTriangles = 1'000'000;
 
+/// The range of each factor of a mesh's scale, a scene's or a URDF's: a factor of 1e-300
+/// collapsed a mesh to a plane, and a negative one mirrors it, turning its triangles inside out.
+constexpr double kMinMeshScale = 1e-6;
+constexpr double kMaxMeshScale = 1e6;
+
+/// @throws Error(ErrorKind::InvalidArgument, source, reason) naming the factor when one of
+///         `scale` lies outside [kMinMeshScale, kMaxMeshScale] (NaN included).
+void checkMeshScale(const Eigen::Vector3d& scale, const std::string& source);
+
 /// @brief The triangles of the meshes one model (a scene, a robot) uses, counted as each is
 /// loaded, within kMaxModelTriangles.
 class TriangleTally {
@@ -48,8 +57,8 @@ class TriangleTally {
 ///         cannot be parsed, names a vertex or mesh it lacks or nests its nodes beyond
 ///         kMaxXmlDepth, holds no triangle or more than kMaxMeshTriangles (counted after
 ///         parsing, before triangulation, vertex joining or any copy), or a vertex coordinate beyond
-///         kMaxShapeLength once scaled; Error(ErrorKind::InvalidArgument,
-///         "scale", ...) for a zero or non-finite scale.
+///         kMaxShapeLength once scaled; Error(ErrorKind::InvalidArgument, path, ...) for a
+///         scale checkMeshScale() refuses.
 std::shared_ptr<const TriangleMesh> loadMesh(
     const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
