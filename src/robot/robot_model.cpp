@@ -216,27 +216,38 @@ bool startsWith(const std::string& s, const std::string& prefix) {
 /// directory given by mistake must not be walked whole.
 constexpr int kPackageSearchDepth = 6;
 constexpr std::size_t kPackageSearchEntries = 200000;
+/// How many of the package.xml files that name no package a "not found" error lists.
+constexpr std::size_t kSkippedManifestsNamed = 5;
 
-/// The `<name>` of the package.xml at `path`, "" when it has none or is no package manifest.
+/// The most bytes a package.xml may have: a manifest is a few kilobytes.
+constexpr std::uintmax_t kMaxPackageXmlBytes = 1000000;
+
+/// The `<name>` of the package.xml at `path`.
+/// @throws Error(Parse or Io, path, why) when it names no package: over kMaxPackageXmlBytes,
+///         unreadable, XML that does not parse or the bounds refuse, or no package manifest.
 std::string packageName(const fs::path& path) {
+  const auto skip = [&](const std::string& why) {
+    return Error(ErrorKind::Parse, path.string(), why);
+  };
   std::error_code ec;
-  if (fs::file_size(path, ec) > 1000000 || ec) return "";
-  std::string text;
-  try {
-    text = readTextFile(path.string());
-    checkXmlBounds(text, path.string());
-  } catch (const Error&) {
-    return "";  // not a manifest this search can read: it names no package
-  }
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) throw skip("cannot read its size: " + ec.message());
+  if (bytes > kMaxPackageXmlBytes)
+    throw skip(std::to_string(bytes) + " bytes, more than the " +
+               std::to_string(kMaxPackageXmlBytes) + " a package.xml may have");
+  const std::string text = readTextFile(path.string());
+  checkXmlBounds(text, path.string(), "a package.xml");
   TiXmlDocument document;
   document.Parse(text.c_str());
-  const TiXmlElement* root = document.Error() ? nullptr : document.RootElement();
-  const TiXmlElement* name =
-      root && root->ValueStr() == "package" ? root->FirstChildElement("name") : nullptr;
-  if (!name || !name->GetText()) return "";
-  std::string value = name->GetText();
+  if (document.Error())
+    throw skip("line " + std::to_string(document.ErrorRow()) + ": " + document.ErrorDesc());
+  const TiXmlElement* root = document.RootElement();
+  if (!root || root->ValueStr() != "package") throw skip("its root element is not <package>");
+  const TiXmlElement* name = root->FirstChildElement("name");
+  std::string value = name && name->GetText() ? name->GetText() : "";
   value.erase(0, value.find_first_not_of(" \t\r\n"));
   value.erase(value.find_last_not_of(" \t\r\n") + 1);
+  if (value.empty()) throw skip("its <package> has no <name>");
   return value;
 }
 
@@ -295,6 +306,12 @@ class PackageFinder {
     }
     std::string searched;
     for (const std::string& dir : dirs_) searched += (searched.empty() ? "" : ", ") + dir;
+    // A manifest that names no package may be the one meant: said with why.
+    std::string skipped;
+    for (std::size_t i = 0; i < skipped_.size() && i < kSkippedManifestsNamed; ++i)
+      skipped += (i ? "; " : "") + skipped_[i];
+    if (skipped_.size() > kSkippedManifestsNamed)
+      skipped += "; and " + std::to_string(skipped_.size() - kSkippedManifestsNamed) + " more";
     throw Error(
         ErrorKind::MissingMesh, uri,
         "package '" + package + "' not found: no package.xml names it below the package " +
@@ -302,7 +319,7 @@ class PackageFinder {
             (searched.empty() ? std::string("none given; add the scene's robot \"package_paths\", "
                                             "--package-path or ROS_PACKAGE_PATH")
                               : searched) +
-            ")");
+            ")" + (skipped.empty() ? "" : "; skipped as naming no package: " + skipped));
   }
 
  private:
@@ -322,15 +339,20 @@ class PackageFinder {
           it.disable_recursion_pending();
         if (path.filename() == "package.xml" && it->is_regular_file(ec)) {
           manifests_.push_back(path.string());
+          std::string name;
+          try {
+            name = packageName(path);
+          } catch (const Error& e) {
+            skipped_.push_back(path.string() + " (" + e.reason() + ")");
+            continue;
+          }
           // A first search directory overlays the later ones (as ROS_PACKAGE_PATH does); two
           // packages of one name below one directory are ambiguous (rospack warns).
-          if (const std::string name = packageName(path); !name.empty()) {
-            const std::string root = path.parent_path().string();
-            const auto [first, fresh] = inDir.emplace(name, root);
-            if (!fresh && roots_.at(name) == first->second)
-              duplicates_.emplace(name, first->second + " and " + root);
-            roots_.emplace(name, root);
-          }
+          const std::string root = path.parent_path().string();
+          const auto [first, fresh] = inDir.emplace(name, root);
+          if (!fresh && roots_.at(name) == first->second)
+            duplicates_.emplace(name, first->second + " and " + root);
+          roots_.emplace(name, root);
         }
       }
     }
@@ -341,6 +363,7 @@ class PackageFinder {
   /// package name -> the two directories below one search directory that hold it
   std::map<std::string, std::string> duplicates_;
   std::vector<std::string> manifests_;       ///< every package.xml read
+  std::vector<std::string> skipped_;  ///< "PATH (why)" of each that names no package
   bool indexed_ = false;
 };
 

@@ -1029,6 +1029,27 @@ TEST_F(HostileInput, AMeshScaleIsHeldToOneRuleInScenesAndUrdfs) {
                                                  "1e-300 is out of range [1e-06, 1e+06]"}});
 }
 
+TEST_F(HostileInput, APackageXmlThatNamesNoPackageIsNamedWithWhy) {
+  // Before: a package.xml over 1 MB or of broken XML was skipped without a word, and the error
+  // said no package.xml names the package.
+  const std::string scene = arm6Scene(dir_, "pkg", [](std::string&) {});
+  const std::string manifest = dir_.file("pkg/package.xml");
+  const std::string text = readTextFile(manifest);
+  std::ofstream(manifest) << text.substr(0, text.find("</package>"));
+  expectRefused({"a package.xml of broken XML",
+                 {"robot", scene},
+                 {"package 'rearrange_arm6_description' not found",
+                  "skipped as naming no package: " + manifest + " (line "}});
+  std::string huge = text;
+  huge.insert(huge.find("</description>"), std::string(1000000, 'x'));
+  std::ofstream(manifest) << huge;
+  expectRefused({"a package.xml over the bound",
+                 {"robot", scene},
+                 {"skipped as naming no package: " + manifest + " (" +
+                  std::to_string(huge.size()) +
+                  " bytes, more than the 1000000 a package.xml may have)"}});
+}
+
 TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {
   // Before: a joint listed beside the chain that is off it, a mimic or fixed, and a home state
   // without a value of a group joint, named the SRDF alone; an enable_collisions of an unknown
