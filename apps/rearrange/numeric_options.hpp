@@ -3,8 +3,9 @@
 // means what it says or the command exits 2 naming the option: the whole text must be the number in
 // plain decimal notation (no "10s", no empty value, no hex: "0x10" and "0x1p3" are refused by
 // integer and real options alike), an integer must be in its range (an unsigned option refuses
-// "-1" instead of wrapping it to 2^64 - 1), a real must be finite and in its range, and a time
-// limit is >= 0 seconds where 0, "inf" and anything too large for the clock mean no limit.
+// "-1" instead of wrapping it to 2^64 - 1) and takes no sign where it cannot be negative ("-0",
+// "+2"), a real must be finite and in its range, and a time limit is >= 0 seconds where 0, "inf"
+// and anything too large for the clock mean no limit.
 // The add*() functions parse while CLI11 reads the command line; the Error they raise exits 2
 // before the command starts.
 
@@ -37,20 +38,29 @@ constexpr int kMaxRoadmapVertices = 1000000;
 template <typename T>
 T parseInteger(const std::string& name, const std::string& text, T min, T max) {
   static_assert(std::is_integral<T>::value, "integers only");
-  T value{};
-  const char* begin = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
-  const char* end = text.data() + text.size();
-  const auto [stop, error] = std::from_chars(begin, end, value);
   const auto range = [&] {
     return " (an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "])";
   };
-  const bool negative = std::is_unsigned<T>::value && begin != end && *begin == '-' &&
-                        text.find_first_not_of("0123456789", 1) == std::string::npos &&
-                        text.size() > 1;
-  if (!negative && (begin == end || stop != end ||
-                    (error != std::errc() && error != std::errc::result_out_of_range)))
+  const bool sign = !text.empty() && (text[0] == '+' || text[0] == '-');
+  // A value that cannot be negative takes no sign (as in JSON files): "-1" of an unsigned
+  // option wrapped to 2^64 - 1, and "-0" passed for 0.
+  bool nonNegative = true;
+  if constexpr (std::is_signed<T>::value) nonNegative = min >= 0;
+  if (nonNegative && sign && text.size() > 1 &&
+      text.find_first_not_of("0123456789", 1) == std::string::npos) {
+    if (text[0] == '-' && text.find_first_not_of('0', 1) != std::string::npos)
+      throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range());
+    throw Error(ErrorKind::InvalidArgument, name,
+                "'" + text + "' has a sign; the option takes digits alone" + range());
+  }
+  T value{};
+  const char* begin = text.data() + (sign && text[0] == '+' ? 1 : 0);
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(begin, end, value);
+  if (begin == end || stop != end ||
+      (error != std::errc() && error != std::errc::result_out_of_range))
     throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is not an integer" + range());
-  if (negative || error == std::errc::result_out_of_range || value < min || value > max)
+  if (error == std::errc::result_out_of_range || value < min || value > max)
     throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range());
   return value;
 }

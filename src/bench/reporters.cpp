@@ -268,7 +268,9 @@ T integerField(const nlohmann::json& object, const char* key, T minimum = 0) {
     return std::domain_error(std::string(key) + ": " + world::jsonText(value) + " " + why);
   };
   if (!value.is_number_integer()) throw bad("is not an integer");
-  const bool negative = !value.is_number_unsigned() && value.get<std::int64_t>() < 0;
+  const bool negative = world::hasMinusSign(value);
+  if (negative && value.get<std::int64_t>() == 0)
+    throw std::domain_error(std::string(key) + ": " + world::kMinusZero);
   if (negative || value.get<std::uint64_t>() < static_cast<std::uint64_t>(minimum) ||
       value.get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
     throw bad("is out of range");

@@ -267,6 +267,7 @@ std::int64_t JsonReader::integer(std::int64_t min, std::int64_t max) const {
     v = static_cast<std::int64_t>(u);
   } else if (value_->is_number_integer()) {
     v = value_->get<std::int64_t>();
+    if (v == 0 && min >= 0) fail(ErrorKind::Schema, kMinusZero);
   } else {
     const double d = value_->get<double>();
     // An integer of more digits than 64 bits hold is parsed as a double: out of range, not
@@ -286,8 +287,11 @@ std::int64_t JsonReader::integer(std::int64_t min, std::int64_t max) const {
 
 std::uint64_t JsonReader::unsignedInteger() const {
   if (value_->is_number_unsigned()) return value_->get<std::uint64_t>();
-  if (value_->is_number_integer())
-    fail(ErrorKind::Schema, std::to_string(value_->get<std::int64_t>()) + " must not be negative");
+  if (hasMinusSign(*value_))
+    fail(ErrorKind::Schema, value_->get<std::int64_t>() == 0
+                                ? kMinusZero
+                                : std::to_string(value_->get<std::int64_t>()) +
+                                      " must not be negative");
   if (value_->is_number())
     fail(ErrorKind::Schema,
          "expected a non-negative integer, got " + decimalText(value_->get<double>()));

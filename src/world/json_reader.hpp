@@ -36,6 +36,16 @@ inline constexpr int kMaxJsonDepth = 256;
 ///         parseJson().
 nlohmann::json readJsonFile(const std::string& path);
 
+/// True when `value` is an integer written with a minus sign, "-0" included: nlohmann reads a
+/// written minus as a signed integer and keeps no sign of zero. A count or an index takes no
+/// sign, as on the command line ("-0" passed for 0).
+inline bool hasMinusSign(const nlohmann::json& value) {
+  return value.is_number_integer() && !value.is_number_unsigned();
+}
+/// Why a count or index written "-0" is refused.
+inline constexpr const char* kMinusZero =
+    "-0 has a sign; a count or an index is written in digits alone";
+
 /// A view of one value of a parsed JSON document, knowing its path in the document and the file
 /// it came from, with typed accessors that validate. Every failure raises
 /// Error(kind, source(), "<path>: <reason>"). The document must outlive the reader.
@@ -81,11 +91,12 @@ class JsonReader {
   double positiveNumber() const;
   /// A number >= 0.
   double nonNegativeNumber() const;
-  /// An integer in [min, max] (a number with a fractional part is rejected).
-  /// @throws Error(Schema) for another type, a fraction or a value out of range.
+  /// An integer in [min, max] (a number with a fractional part is rejected; for min >= 0, one
+  /// written with a minus sign, "-0" too).
+  /// @throws Error(Schema) for another type, a fraction, a sign or a value out of range.
   std::int64_t integer(std::int64_t min, std::int64_t max) const;
   /// A non-negative integer of up to 64 bits (seeds).
-  /// @throws Error(Schema) for another type or a negative value.
+  /// @throws Error(Schema) for another type or a value written with a minus sign ("-0" too).
   std::uint64_t unsignedInteger() const;
   /// A boolean.
   /// @throws Error(Schema) for another type.

@@ -44,6 +44,12 @@ const std::vector<HostileCase>& table() {
       {"bench zero jobs", bench({"--jobs", "0"}), {"--jobs", "out of range"}},
       {"bench fractional vertices", bench({"--vertices", "1.5"}), {"--vertices", "not an integer"}},
       {"bench shard out of range", bench({"--shard", "2/2"}), {"--shard", "out of range"}},
+      // A value that cannot be negative takes no sign ("-0/2" ran shard 0 of 2).
+      {"bench shard -0", bench({"--shard", "-0/2"}), {"--shard", "'-0' has a sign"}},
+      {"bench runs +2", bench({"--runs", "+2"}), {"--runs", "'+2' has a sign"}},
+      {"a plan's object -0",
+       {"validate", kProblem, "{dir}/minus_zero.plan.json"},
+       {"{dir}/minus_zero.plan.json", "moves[0].object: -0 has a sign"}},
       {"bench a shard with --jobs (which it ignored)",
        bench({"--shard", "0/2", "--jobs", "2"}),
        {"--jobs", "a shard (--shard 0/2) runs in one process"}},
@@ -322,6 +328,10 @@ TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
   nlohmann::json arm6 = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
   arm6["robot"]["states"] = {{"arm", "all-zeros"}};
   std::ofstream(dir_.file("arm_state_scene.json")) << arm6.dump(1);
+  std::string plan = readTextFile(dir_.file("plan.json"));
+  const std::string objectZero = "\"object\":0";
+  plan.replace(plan.find(objectZero), objectZero.size(), "\"object\":-0");
+  std::ofstream(dir_.file("minus_zero.plan.json")) << plan;
   for (const HostileCase& row : table()) expectRefused(row);
 }
 

@@ -124,6 +124,20 @@ TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
   EXPECT_EQ(root.field("seed").unsignedInteger(), 18446744073709551615ull);
 }
 
+TEST(JsonReader, ACountOrIndexTakesNoSign) {
+  // Before: a plan's "object": -0 was object 0 (the command line's `--shard -0/2` too).
+  const nlohmann::json doc = parseJson(R"({"z": -0, "one": 1})", "s.json");
+  const JsonReader root(doc, "s.json");
+  for (const Error& e : {errorOf([&] { root.field("z").integer(0, 10); }),
+                         errorOf([&] { root.field("z").unsignedInteger(); })}) {
+    EXPECT_EQ(e.kind(), ErrorKind::Schema);
+    EXPECT_EQ(e.reason(), "z: -0 has a sign; a count or an index is written in digits alone");
+  }
+  EXPECT_EQ(root.field("z").integer(-5, 5), 0);  // where negative values are allowed
+  EXPECT_EQ(root.field("z").number(), 0.0);
+  EXPECT_EQ(root.field("one").integer(0, 10), 1);
+}
+
 TEST(JsonReader, NonFiniteValuesBuiltInCodeAreRejected) {
   const nlohmann::json doc = {{"x", std::numeric_limits<double>::quiet_NaN()}};
   EXPECT_EQ(errorOf([&] { JsonReader(doc, "c").field("x").number(); }).kind(),
