@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <set>
 #include <string>
 #include <utility>
@@ -67,7 +68,7 @@ class JointLimitsYaml {
           key == "default_acceleration_scaling_factor") {
         // Not used (timing takes its own scales), but held to MoveIt's meaning: in (0, 1].
         double factor = 0.0;
-        if (!entry.second.IsScalar() || !YAML::convert<double>::decode(entry.second, factor) ||
+        if (!isNumber(entry.second) || !YAML::convert<double>::decode(entry.second, factor) ||
             !(factor > 0.0 && factor <= 1.0))
           fail(entry.second, key + ": expected a number in (0, 1]");
         continue;
@@ -85,7 +86,7 @@ class JointLimitsYaml {
           throw Error(ErrorKind::UnknownName, path_,
                       at(joint.first.Mark()) + "joint_limits: '" + name +
                           "' is not a joint of the robot (" + model_.source() + ")");
-        joints.emplace_back(index, readJoint(name, joint.second));
+        joints.emplace_back(index, readJoint(model_.joint(index), joint.second));
       }
     }
     return joints;
@@ -112,45 +113,102 @@ class JointLimitsYaml {
         fail(entry.first, where + "duplicate key '" + entry.first.Scalar() + "'");
   }
 
-  YamlJoint readJoint(const std::string& name, const YAML::Node& node) const {
-    const std::string where = "joint_limits." + name;
+  YamlJoint readJoint(const Joint& urdfJoint, const YAML::Node& node) const {
+    const std::string where = "joint_limits." + urdfJoint.name;
     if (!node.IsMap()) fail(node, where + ": expected a map of limits");
     checkUniqueKeys(node, where + ": ");
-    static const std::set<std::string> unused = {
-        "has_position_limits", "min_position", "max_position",    "has_jerk_limits", "max_jerk",
-        "has_effort_limits",   "max_effort",   "angle_wraparound"};
+    static const char* const known[] = {
+        "has_velocity_limits", "max_velocity", "has_acceleration_limits", "max_acceleration",
+        "has_position_limits", "min_position", "max_position",            "has_jerk_limits",
+        "max_jerk",            "has_effort_limits", "max_effort",         "angle_wraparound"};
     for (const auto& entry : node) {
       const std::string key = scalar(entry.first);
-      if (key != "has_velocity_limits" && key != "max_velocity" &&
-          key != "has_acceleration_limits" && key != "max_acceleration" && !unused.count(key))
-        fail(entry.first, where + ": unknown key '" + key + "'");
+      if (std::find(std::begin(known), std::end(known), key) == std::end(known)) {
+        std::string list;
+        for (const char* k : known) list += std::string(list.empty() ? "" : ", ") + k;
+        fail(entry.first, where + ": unknown key '" + key + "' (MoveIt's keys: " + list + ")");
+      }
     }
     YamlJoint joint;
-    joint.velocity = limit(node, where, "has_velocity_limits", "max_velocity");
-    joint.acceleration = limit(node, where, "has_acceleration_limits", "max_acceleration");
+    joint.velocity = limit(node, where, "has_velocity_limits", "max_velocity", true);
+    joint.acceleration = limit(node, where, "has_acceleration_limits", "max_acceleration", true);
+    // Timing bounds no jerk or effort (nor does MoveIt's time-optimal parameterisation): each is
+    // still a positive number where its flag is true.
+    limit(node, where, "has_jerk_limits", "max_jerk", false);
+    limit(node, where, "has_effort_limits", "max_effort", false);
+    flag(node, where, "angle_wraparound");
+    checkPositionLimits(urdfJoint, node, where);
     return joint;
   }
 
-  /// The limit `value` of a joint's map, read only when its flag `has` is true, as MoveIt does.
+  /// The limit `value` of a joint's map, read only when its flag `has` is true, as MoveIt does: a
+  /// positive number and, for a `rate` the timing applies (velocity, acceleration), one within
+  /// [kMinJointRate, kMaxJointRate].
   YamlLimit limit(const YAML::Node& joint, const std::string& where, const char* has,
-                  const char* value) const {
+                  const char* value, bool rate) const {
     YamlLimit limit;
-    if (const YAML::Node flag = joint[has]) {
-      if (!YAML::convert<bool>::decode(flag, limit.has))
-        fail(flag, where + "." + has + ": expected true or false");
-    }
+    limit.has = flag(joint, where, has);
     if (!limit.has) return limit;
-    const YAML::Node number = joint[value];
-    if (!number) fail(joint, where + ": " + has + " is true but there is no " + value);
-    if (!number.IsScalar() || !YAML::convert<double>::decode(number, limit.value))
-      fail(number, where + "." + value + ": expected a number");
-    if (!std::isfinite(limit.value))
-      fail(number, where + "." + value + ": not finite", ErrorKind::NonFinite);
-    if (!(limit.value > 0.0)) fail(number, where + "." + value + ": must be positive");
-    if (!(limit.value >= kMinJointRate && limit.value <= kMaxJointRate))
-      fail(number,
+    const YAML::Node node = joint[value];
+    if (!node) fail(joint, where + ": " + has + " is true but there is no " + value);
+    limit.value = number(node, where + "." + value);
+    if (!(limit.value > 0.0)) fail(node, where + "." + value + ": must be positive");
+    if (rate && !(limit.value >= kMinJointRate && limit.value <= kMaxJointRate))
+      fail(node,
            where + "." + value + ": " + outOfRange(limit.value, kMinJointRate, kMaxJointRate));
     return limit;
+  }
+
+  /// MoveIt's position limits replace the URDF's; plans here keep within the URDF's, so limits
+  /// narrower than those are refused (they were taken and ignored: a plan moved the joint past
+  /// them). Wider ones change nothing, as a joint never leaves its URDF limits.
+  void checkPositionLimits(const Joint& joint, const YAML::Node& node,
+                           const std::string& where) const {
+    if (!flag(node, where, "has_position_limits")) return;
+    double bounds[2] = {0.0, 0.0};
+    const char* keys[2] = {"min_position", "max_position"};
+    for (int i = 0; i < 2; ++i) {
+      const YAML::Node value = node[keys[i]];
+      if (!value) fail(node, where + ": has_position_limits is true but there is no " + keys[i]);
+      bounds[i] = number(value, where + "." + keys[i]);
+    }
+    if (!(bounds[0] <= bounds[1]))
+      fail(node, where + ": min_position " + decimalText(bounds[0]) + " is above max_position " +
+                     decimalText(bounds[1]));
+    if (bounds[0] > joint.lower || bounds[1] < joint.upper)
+      fail(node, where + ": the position limits [" + decimalText(bounds[0]) + ", " +
+                     decimalText(bounds[1]) + "] are narrower than the URDF's [" +
+                     decimalText(joint.lower) + ", " + decimalText(joint.upper) +
+                     "], which plans keep within; give them in the URDF");
+  }
+
+  /// The flag `key` of `map`, false where it is not given.
+  bool flag(const YAML::Node& map, const std::string& where, const char* key) const {
+    bool value = false;
+    const YAML::Node node = map[key];
+    if (node && (!plainOr(node, "bool") || !YAML::convert<bool>::decode(node, value)))
+      fail(node, where + "." + key + ": expected true or false");
+    return value;
+  }
+
+  /// `node` as a finite number (a plain scalar, or one tagged !!float or !!int).
+  double number(const YAML::Node& node, const std::string& what) const {
+    double value = 0.0;
+    if (!isNumber(node) || !YAML::convert<double>::decode(node, value))
+      fail(node, what + ": expected a number");
+    if (!std::isfinite(value)) fail(node, what + ": not finite", ErrorKind::NonFinite);
+    return value;
+  }
+
+  /// True when `node` is a scalar written plain or tagged as the YAML type `type` ("bool"): a
+  /// string ("2.0" quoted, `!!str 2.0`) is no number or flag to MoveIt, and yaml-cpp read it as
+  /// one.
+  static bool plainOr(const YAML::Node& node, const char* type) {
+    return node.IsScalar() &&
+           (node.Tag() == "?" || node.Tag() == std::string("tag:yaml.org,2002:") + type);
+  }
+  static bool isNumber(const YAML::Node& node) {
+    return plainOr(node, "float") || plainOr(node, "int");
   }
 
   const RobotModel& model_;

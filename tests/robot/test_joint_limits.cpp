@@ -175,6 +175,41 @@ TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
   rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true, "
            "max_velocity: 1000000.0000001}\n",
            ErrorKind::Schema, "max_velocity: 1000000.0000001 is out of range [1e-06, 1e+06]");
+  // Before: a string was read as a number, and MoveIt's position and jerk limits, read by
+  // MoveIt, were taken and ignored: plans moved the joint past a narrower position limit.
+  for (const char* text : {"!!str 2.0", "\"2.0\""})
+    rejected(std::string("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true, "
+                         "max_velocity: ") +
+                 text + "}\n",
+             ErrorKind::Schema, "line 2: joint_limits.arm_left_joint_1_s.max_velocity: expected a "
+                                "number");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: !!str true, "
+           "max_velocity: 2}\n",
+           ErrorKind::Schema, "has_velocity_limits: expected true or false");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_position_limits: true, min_position: 0, "
+           "max_position: 0.1}\n",
+           ErrorKind::Schema,
+           "joint_limits.arm_left_joint_1_s: the position limits [0, 0.1] are narrower than the "
+           "URDF's [-3.14159, 3.14159], which plans keep within; give them in the URDF");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_position_limits: true, min_position: -4}\n",
+           ErrorKind::Schema, "has_position_limits is true but there is no max_position");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_jerk_limits: true, max_jerk: -1}\n",
+           ErrorKind::Schema, "joint_limits.arm_left_joint_1_s.max_jerk: must be positive");
+  rejected("joint_limits:\n  arm_left_joint_1_s: {max_snap: 1}\n", ErrorKind::Schema,
+           "unknown key 'max_snap' (MoveIt's keys: has_velocity_limits, max_velocity");
+}
+
+TEST(JointLimits, MoveItsOtherKeysAreCheckedAndLeaveTheTimingAsItIs) {
+  const testing::TempDir dir;
+  const std::string planning = planningFile(dir);
+  dir.write("joint_limits.yaml",
+            "joint_limits:\n  arm_left_joint_1_s:\n    has_velocity_limits: true\n"
+            "    max_velocity: !!float 2\n    has_position_limits: true\n"
+            "    min_position: -3.2\n    max_position: 3.2\n    has_jerk_limits: true\n"
+            "    max_jerk: 100\n    has_effort_limits: false\n    max_effort: 0\n"
+            "    angle_wraparound: false\n");
+  const JointLimits limits = JointLimits::load(model(), planning);
+  EXPECT_EQ(velocity(limits, "arm_left_joint_1_s"), 2.0);
 }
 
 TEST(JointLimits, AJointLimitsFileThatIsALinkToNothingIsAnError) {
