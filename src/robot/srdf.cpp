@@ -339,12 +339,19 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
     for (const SrdfContents::Group& g : c.groups) r.collect(g, joints, chains, path, collected);
   }
   // So do the end effectors and passive joints (an end effector of an unknown group was taken).
-  for (const SrdfContents::EndEffector& ee : c.endEffectors)
+  for (const SrdfContents::EndEffector& ee : c.endEffectors) {
     for (const std::string& group : {ee.group, ee.parentGroup})
       if (!group.empty() && !r.find(group))
         r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
                "names group '" + group +
                    "', which the file does not define (groups: " + r.groupList() + ")");
+    // An end effector is a group attached to another one (the arm it ends): its own group as its
+    // parent attaches it to nothing.
+    if (!ee.parentGroup.empty() && ee.parentGroup == ee.group)
+      r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
+             "has group '" + ee.group +
+                 "' as its own parent_group; the parent group is the one it is attached to");
+  }
   for (const auto& [joint, line] : c.passiveJoints)
     if (model.findJoint(joint) < 0)
       r.fail(line, "<passive_joint name=\"" + joint + "\">",

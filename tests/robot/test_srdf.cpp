@@ -463,6 +463,9 @@ TEST_F(MoveItSrdf, StatesOfThePlanningGroupAndUncheckedElementsAreRefused) {
        "<end_effector name=\"gripper\"> names group 'paw', which the file does not define"},
       {{"parent_group=\"arm\"", "parent_group=\"leg\""},
        "<end_effector name=\"gripper\"> names group 'leg'"},
+      // Before: an end effector that is its own parent group was accepted.
+      {{"parent_group=\"arm\"", "parent_group=\"hand\""},
+       "<end_effector name=\"gripper\"> has group 'hand' as its own parent_group"},
       {{"type=\"fixed\"", "type=\"wobbly\""},
        "line 3: <virtual_joint> has type 'wobbly'; a virtual joint is fixed, floating or planar"},
       {{"tip_link=\"l2\"/>", "tip_link=\"l2\"/><chain base_link=\"base\" tip_link=\"l1\"/>"},
