@@ -278,17 +278,19 @@ bool RoadmapCache::readPayload(const std::string& path, const char* magic,
   return true;
 }
 
-bool RoadmapCache::writeFile(const std::string& path, const char* magic,
-                             const std::string& payload) const {
+bool RoadmapCache::unsaved(const std::string& path, const std::string& why) const {
   // The cache is an optimisation: a directory that cannot be created or written, or a full
   // disk, costs the next run a rebuild, not this run its result. One warning per process.
   static std::atomic<bool> warned{false};
-  const auto skip = [&](const std::string& why) {
-    if (!warned.exchange(true))
-      report("warning: cache: cannot write " + path + " (" + why +
-             "); going on without saving the environment");
-    return false;
-  };
+  if (!warned.exchange(true))
+    report("warning: cache: cannot write " + path + " (" + why +
+           "); going on without saving the environment");
+  return false;
+}
+
+bool RoadmapCache::writeFile(const std::string& path, const char* magic,
+                             const std::string& payload) const {
+  const auto skip = [&](const std::string& why) { return unsaved(path, why); };
   // Checked before creating (a path that can never be made is said once, not as a failed
   // write) and after (a directory another user made meanwhile is not written into).
   if (!trusted()) return false;
@@ -360,8 +362,18 @@ bool RoadmapCache::saveRoadmap(const ArmRoadmap& roadmap) const {
 }
 
 std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const arm::ArmWorld& armWorld) const {
+  // Without a roadmap here the caller builds one (minutes) and saves it: a directory it cannot
+  // be saved into is said now, not once it is built.
+  const auto none = [&] {
+    try {
+      if (trusted()) checkOutputDirectory(directory_);
+    } catch (const Error& e) {
+      unsaved(roadmapPath(), e.reason());
+    }
+    return std::unique_ptr<ArmRoadmap>();
+  };
   std::string payload;
-  if (!readPayload(roadmapPath(), kRoadmapMagic, payload)) return nullptr;
+  if (!readPayload(roadmapPath(), kRoadmapMagic, payload)) return none();
   try {
     Reader r(payload);
     const int dof = armWorld.group().dof();
@@ -442,7 +454,7 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const arm::ArmWorld& armWo
   } catch (const Error& e) {
     reject(roadmapPath(), e.what(), "rebuilding");
   }
-  return nullptr;
+  return none();
 }
 
 }  // namespace rearrange::arm

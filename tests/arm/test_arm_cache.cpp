@@ -137,6 +137,23 @@ TEST(RoadmapCache, AnUnwritableDirectoryIsWarnedOnceAndSkipped) {
   EXPECT_NE(log[0].find("is a file, not a directory"), std::string::npos) << log[0];
 }
 
+TEST(RoadmapCache, ADirectoryItCannotWriteIsWarnedAboutBeforeTheBuild) {
+  // Before: a directory it can read but not write (/proc/self, even for root) was found when the
+  // environment built was saved, seconds to minutes later.
+  const Env& env = Env::get();
+  std::vector<std::string> log;
+  const RoadmapCache cache("/proc/self",
+                           RoadmapCache::environmentKey(*env.armWorld, smallOptions()),
+                           [&](const std::string& line) { log.push_back(line); });
+  EXPECT_EQ(cache.loadRoadmap(*env.armWorld), nullptr);
+  ASSERT_EQ(log.size(), 1u) << "warned at the load, before any build";
+  EXPECT_NE(log[0].find("warning: cache: cannot write " + cache.roadmapPath()), std::string::npos)
+      << log[0];
+  EXPECT_NE(log[0].find("'/proc/self' is not writable"), std::string::npos) << log[0];
+  EXPECT_FALSE(cache.saveRoadmap(*env.built));
+  EXPECT_EQ(log.size(), 1u) << "one warning";
+}
+
 TEST(RoadmapCache, ASaveReclaimsTemporaryFilesOfKilledWriters) {
   const Env& env = Env::get();
   Cache c(env);

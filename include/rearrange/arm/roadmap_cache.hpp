@@ -77,7 +77,9 @@ class RoadmapCache {
   std::string roadmapPath() const;
   std::string labelsPath() const;
 
-  /// The cached roadmap of `armWorld`, or null if there is none or it is rejected (reported).
+  /// The cached roadmap of `armWorld`, or null if there is none or it is rejected (reported;
+  /// and, as the caller will build and save one, a directory it cannot be written into is
+  /// warned about now, as saveRoadmap() would).
   std::unique_ptr<ArmRoadmap> loadRoadmap(const arm::ArmWorld& armWorld) const;
   /// Writes `roadmap` (atomically). Returns false (warned once through the log) if the directory
   /// cannot be created or the file cannot be written.
@@ -119,6 +121,8 @@ class RoadmapCache {
   bool readPayload(const std::string& path, const char* magic, std::string& payload) const;
   /// False (warned once per directory and process) if distrust() gives a reason.
   bool trusted() const;
+  /// False, warning once per process that `path` cannot be written and `why`.
+  bool unsaved(const std::string& path, const std::string& why) const;
   /// False (warned once per process) if the file cannot be written.
   bool writeFile(const std::string& path, const char* magic, const std::string& payload) const;
   void report(const std::string& line) const;
