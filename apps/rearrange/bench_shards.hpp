@@ -11,28 +11,35 @@
 #include <array>
 #include <atomic>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <system_error>
 #include <vector>
 
+#include "folder_lock.hpp"
 #include "process.hpp"
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/file_io.hpp"
 
 namespace rearrange::cli {
 
 namespace fs = std::filesystem;
 
-// Set by SIGINT, SIGTERM or SIGHUP (or by a failure after the runs began): no further run starts,
-// and the reports of the finished runs are written. The signal also goes on to the shard
-// processes, which stop the same way. A second Ctrl-C (SIGINT) ends the process at once
-// (SA_RESETHAND); SIGTERM never does: `timeout`, job schedulers and service managers send it to
-// the process and again to its group, and the copy must not lose the reports (SIGKILL ends at
-// once). SIGHUP (the terminal closed) is a stop as SIGTERM is: it ended bench without a report.
-// While the environments are prepared (`preparing`), before any run, there is nothing to write:
-// a stop ends the process at once (the build does not look at the flag, and took minutes).
+// Set by a stop signal (kStopSignals: SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2,
+// SIGALRM) or by a failure after the runs began: no further run starts, and the reports of the
+// finished runs are written. The signal also goes on to the shard processes, as SIGTERM, which
+// stop the same way. A second Ctrl-C (SIGINT) or Ctrl-\ (SIGQUIT) ends the process at once
+// (SA_RESETHAND); the others never do: `timeout`, job schedulers and service managers send
+// SIGTERM to the process and again to its group, and the copy must not lose the reports (SIGKILL
+// ends at once). SIGHUP (the terminal closed) and the signals whose default ended the process
+// (SIGUSR2 left the folder and its lock) are stops as SIGTERM is.
+// Before the runs (`stopEndsAtOnceSaying` set: the environments are prepared, or a merge is under
+// way) there is nothing to write: a stop ends the process at once, saying so, and removes the
+// output folder it made if still empty and its lock file, as a failure does (the build does not
+// look at the flag, and took minutes).
 inline std::atomic<bool> stopRequested{false};
-inline std::atomic<bool> preparing{false};
+inline std::atomic<const char*> stopEndsAtOnceSaying{nullptr};
 inline volatile std::sig_atomic_t stopSignal = 0;
 inline std::array<pid_t, 64> shardPids{};  // --jobs is at most 64
 inline std::array<std::atomic<bool>, 64> shardStopped{};
@@ -47,32 +54,33 @@ inline void stopShard(int i) {
 extern "C" inline void onStopSignal(int signal) {
   stopSignal = signal;
   stopRequested = true;
-  if (preparing) {  // async-signal-safe: write() and _exit() only
+  // Async-signal-safe: write(), the system calls of FolderLock::releaseAtExit() and _exit() only.
+  if (const char* tail = stopEndsAtOnceSaying.load()) {
     const char head[] = "interrupted (signal ";
-    const char tail[] = ") while preparing the environments: no run was made\n";
     char digits[2] = {static_cast<char>('0' + signal / 10 % 10),
                       static_cast<char>('0' + signal % 10)};
     const bool one = signal < 10;
     ssize_t ignored = ::write(2, head, sizeof head - 1);
     ignored = ::write(2, digits + (one ? 1 : 0), one ? 1 : 2);
-    ignored = ::write(2, tail, sizeof tail - 1);
+    ignored = ::write(2, tail, std::strlen(tail));
     (void)ignored;
+    FolderLock::releaseAtExit();
     ::_exit(128 + signal);
   }
   for (int i = 0; i < shardCount; ++i) stopShard(i);
 }
 
-// Installs the stop handler; the process is then preparing its environments until
-// `preparing` is cleared.
-inline void stopOnSignals() {
-  preparing = true;
+// Installs the stop handler; until `stopEndsAtOnceSaying` is cleared, a stop ends the process at
+// once with `atOnce` ("interrupted (signal N)" and `atOnce`, e.g. ") while ...\n").
+inline void stopOnSignals(const char* atOnce) {
+  stopEndsAtOnceSaying = atOnce;
   struct sigaction action {};
   action.sa_handler = onStopSignal;
   sigemptyset(&action.sa_mask);
-  ::sigaction(SIGTERM, &action, nullptr);
-  ::sigaction(SIGHUP, &action, nullptr);
-  action.sa_flags = SA_RESETHAND;
-  ::sigaction(SIGINT, &action, nullptr);
+  for (int signal : kStopSignals) {
+    action.sa_flags = signal == SIGINT || signal == SIGQUIT ? SA_RESETHAND : 0;
+    ::sigaction(signal, &action, nullptr);
+  }
 }
 
 // A folder bench fills inside --out (views, shards, shards/<i>) is made a directory: a symbolic

@@ -401,6 +401,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     bench::checkObjectCounts(name, request.objectCounts, envOptions);
     requests.push_back(request);
   }
+  // From the lock on, a stop removes what the bench made (its empty folder, the lock file).
+  stopOnSignals(") while preparing the environments: no run was made\n");
   std::optional<FolderLock> outLock;
   if (!opt.out.empty()) {
     std::vector<std::pair<std::string, int>> cells;
@@ -420,7 +422,6 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (const std::string& file : bench::problemFiles(envs[i], requests[i]))
         checkFileToWrite((fs::path(opt.emitProblems) / file).string(), Links::NoFollow);
-  stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
     request.stop = [] { return stopRequested.load(); };
 
@@ -449,7 +450,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     std::cerr << "[" << name << "] ready in " << std::fixed << std::setprecision(2)
               << built.back()->precomputeSeconds() << " s\n";
   }
-  preparing = false;  // a stop from here on writes the reports of the runs finished
+  stopEndsAtOnceSaying = nullptr;  // a stop from here on writes the reports of the runs finished
 
   if (!opt.emitProblems.empty()) {
     for (std::size_t i = 0; i < built.size(); ++i)
@@ -556,6 +557,9 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   checkOutputIsNoInput("--out", o.mergeOut, o.mergeDirs);
   // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
   checkReportFolder(o.mergeOut, {});
+  // Until its reports are written a merge has nothing to finish: a stop ends it at once, as a
+  // failure does.
+  stopOnSignals(") before the merge ended\n");
   const FolderLock outLock(o.mergeOut);
   const std::string out = outLock.path().string();  // the folder held
   std::vector<RunRecord> records;
@@ -606,7 +610,9 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (protocols.size() > 1)
     std::cerr << "warning: merged runs of " << protocols.size()
               << " different protocols (--allow-mixed)\n";
-  return finish(out, std::move(records), info, !o.noPlots);
+  // The reports and plots are written from here, as a bench's after its runs, then a stop is said.
+  stopEndsAtOnceSaying = nullptr;
+  return finishOrStop(out, std::move(records), info, !o.noPlots, std::nullopt);
 }
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {

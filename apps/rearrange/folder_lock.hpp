@@ -15,12 +15,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/fnv_hash.hpp"
@@ -42,10 +44,10 @@ class FolderLock {
     if (ec) fail(ErrorKind::Io, "cannot resolve the folder's path: " + ec.message());
     refuseDotDotAfterAMissingFolder(dir);
     if (dir_.filename().empty()) dir_ = dir_.parent_path();  // "out/a/" is "out/a"
-    // The outermost folder this lock makes: what a failed bench removes again, parents included.
+    // The folders this lock makes: what a failed bench removes again, parents included.
     for (std::filesystem::path p = dir_; !p.empty() && !std::filesystem::exists(p, ec);
          p = p.parent_path()) {
-      topMade_ = p;
+      made_.push_back(p.string());
       if (p == p.parent_path()) break;
     }
     std::filesystem::create_directories(dir_, ec);
@@ -61,8 +63,16 @@ class FolderLock {
     // Replaced between its creation and its lock: the folder named is not the one held.
     if (!sameFile(dir_, fd_, true))
       fail(ErrorKind::Io, "the folder was replaced while it was locked");
+    held_ = this;
   }
   ~FolderLock() { release(); }
+
+  /// Releases the folder this process holds as the destructor does, with system calls alone: for
+  /// a signal handler that ends the process at once (_exit() runs no destructor, and a bench
+  /// stopped while it prepared its environments left its empty folder and lock file).
+  static void releaseAtExit() {
+    if (FolderLock* lock = held_.exchange(nullptr)) lock->removeMade();
+  }
   /// The folder held, resolved: the one path everything written into it goes by.
   const std::filesystem::path& path() const { return dir_; }
   FolderLock(const FolderLock&) = delete;
@@ -134,7 +144,7 @@ class FolderLock {
   [[noreturn]] void refuseLocked(int error) {
     const bool busy = error == EWOULDBLOCK;
     // Another bench may have made the folder since it was found missing: it is theirs.
-    if (busy) topMade_.clear();
+    if (busy) made_.clear();
     fail(busy ? ErrorKind::InvalidArgument : ErrorKind::Io,
          busy ? "another rearrange bench is writing into this folder; wait for it to end or "
                 "choose another --out"
@@ -155,16 +165,17 @@ class FolderLock {
   }
 
   void release() {
-    // The folders are removed while the lock is still held: no other bench is writing there.
-    std::error_code ec;
-    if (!topMade_.empty())
-      for (std::filesystem::path p = dir_; std::filesystem::is_empty(p, ec); p = p.parent_path()) {
-        std::filesystem::remove(p, ec);
-        if (ec || p == topMade_) break;
-        // The lock file may be all the folder above holds: it goes first.
-        if (p == dir_) removeLockFile();
-      }
-    topMade_.clear();
+    FolderLock* self = this;
+    held_.compare_exchange_strong(self, nullptr);
+    removeMade();
+  }
+
+  /// Removes each folder this lock made while it is empty, innermost first, and the lock file,
+  /// while the lock is still held (no other bench is writing there); then closes the folder.
+  /// Once, with system calls alone: releaseAtExit() calls it in a signal handler.
+  void removeMade() {
+    for (std::size_t i = 0; i < made_.size() && ::rmdir(made_[i].c_str()) == 0; ++i)
+      if (i == 0) removeLockFile();  // it may be all the folder above holds: it goes first
     removeLockFile();
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
@@ -184,7 +195,9 @@ class FolderLock {
   std::filesystem::path lockFile_;
   int fd_ = -1;
   int lockFd_ = -1;  ///< -1 unless the lock file is held (its parent may not be writable)
-  std::filesystem::path topMade_;  ///< empty: the folder existed
+  std::vector<std::string> made_;  ///< the folders made, innermost first; empty: it existed
+  /// The lock this process holds (a bench holds one), for releaseAtExit().
+  inline static std::atomic<FolderLock*> held_{nullptr};
 };
 
 }  // namespace rearrange::cli

@@ -542,20 +542,55 @@ TEST_F(HostileInput, AHangupStopsABenchAsATermDoes) {
 TEST_F(HostileInput, AStopWhileTheEnvironmentIsPreparedEndsAtOnce) {
   // Before: the stop was looked at between runs only, so SIGTERM during the environment's
   // build (here 20 s and more) was acted on when the build ended, minutes later by default.
+  // Then the stop ended it at once but left the empty --out folder and its lock file, as did
+  // SIGUSR2 (no handler: its default action), and SIGTERM to the group of a --jobs bench.
   const std::string err = dir_.file("err.txt");
-  std::vector<std::string> argv;
-  for (const std::string& a : bench({"--methods", "fmrs", "--cache-dir", "{dir}/fresh_cache"}))
-    argv.push_back(expand(a, dir_.path().string()));
-  const pid_t process = startCli(argv, "/dev/null", err);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  const auto stopped = std::chrono::steady_clock::now();
-  ::kill(process, SIGTERM);
-  EXPECT_EQ(exitCodeOf(process), 128 + SIGTERM);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count(), 5.0);
-  EXPECT_TRUE(contains(readTextFile(err),
-                       "interrupted (signal 15) while preparing the environments: no run was made"))
+  for (const auto& [signal, jobs] : {std::pair{SIGTERM, "1"}, {SIGUSR2, "1"}, {SIGTERM, "2"}}) {
+    SCOPED_TRACE("signal " + std::to_string(signal) + ", --jobs " + jobs);
+    std::vector<std::string> argv;
+    for (const std::string& a :
+         bench({"--methods", "fmrs", "--cache-dir", "{dir}/fresh_cache", "--jobs", jobs}))
+      argv.push_back(expand(a, dir_.path().string()));
+    const pid_t process = startCli(argv, "/dev/null", err);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    const auto stopped = std::chrono::steady_clock::now();
+    ::kill(std::string(jobs) == "2" ? -process : process, signal);
+    EXPECT_EQ(exitCodeOf(process), 128 + signal);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count(),
+              5.0);
+    EXPECT_TRUE(contains(readTextFile(err), "interrupted (signal " + std::to_string(signal) +
+                                                ") while preparing the environments: no run "
+                                                "was made"))
+        << readTextFile(err);
+    EXPECT_FALSE(fs::exists(dir_.file("out"))) << "the empty folder the bench made is left";
+    EXPECT_FALSE(fs::exists(dir_.file(".out.lock"))) << "its lock file is left";
+  }
+}
+
+TEST_F(HostileInput, AStoppedMergeLeavesNoFolderOrLockFile) {
+  // Before: `bench merge` had no stop handler, and SIGTERM left its --out folder and lock file.
+  // Runs enough that reading them takes a while (tens of megabytes).
+  bench::BenchmarkProtocol protocol = someProtocol();
+  protocol.runsPerCell = 60000;
+  std::vector<bench::RunRecord> runs;
+  for (int i = 0; i < protocol.runsPerCell; ++i) {
+    bench::RunRecord run = planarRun();
+    run.run = i;
+    runs.push_back(seeded(run));
+  }
+  const std::string folder = runsFolder("many", runs, protocol);
+  const std::string err = dir_.file("err.txt");
+  const pid_t merge =
+      startCli({"bench", "merge", folder, "--no-plots", "--out", dir_.file("m")}, "/dev/null", err);
+  // The lock file is made once the handler is in place, before the runs are read.
+  while (!fs::exists(dir_.file(".m.lock")) && ::waitpid(merge, nullptr, WNOHANG) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(merge, SIGTERM);
+  EXPECT_EQ(exitCodeOf(merge), 128 + SIGTERM) << readTextFile(err);
+  EXPECT_TRUE(contains(readTextFile(err), "interrupted (signal 15) before the merge ended"))
       << readTextFile(err);
-  EXPECT_FALSE(fs::exists(dir_.file("out/runs.json")));
+  EXPECT_FALSE(fs::exists(dir_.file("m")));
+  EXPECT_FALSE(fs::exists(dir_.file(".m.lock")));
 }
 
 TEST_F(HostileInput, AShardThatDiesLosesOnlyItsOwnRunsAndIsNamed) {

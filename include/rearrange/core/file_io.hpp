@@ -49,6 +49,13 @@ constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
 /// Whether a symbolic link at the path itself is followed (see the file comment).
 enum class Links { Follow, NoFollow };
 
+/// The signals that ask a process to stop, each of which ends it unless handled: from the keyboard
+/// (SIGINT, SIGQUIT), the terminal (SIGHUP), a user, a tool or a service manager (SIGTERM,
+/// SIGUSR1, SIGUSR2, SIGALRM). The atomic writer holds them while its temporary file exists, and
+/// `rearrange bench` takes each as a stop. SIGPIPE is not one (the CLI ignores it: the write
+/// fails instead), nor are those of a crash (SIGSEGV, SIGABRT) or SIGKILL, which none handles.
+inline constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2, SIGALRM};
+
 namespace file_io_detail {
 
 /// "a FIFO (named pipe)", "a character device", ... for a non-regular file mode.
@@ -137,15 +144,14 @@ inline int openInput(const std::string& path, std::uintmax_t& size, Links links)
   return fd;
 }
 
-/// The name of writeFileAtomically()'s `n`-th temporary file for the file named `name`.
-/// Blocks SIGINT, SIGTERM, SIGHUP and SIGQUIT in the calling thread while it lives; the signals
-/// that came meanwhile are delivered when it ends.
+/// Blocks kStopSignals in the calling thread while it lives; the signals that came meanwhile are
+/// delivered when it ends.
 class StopSignalsHeld {
  public:
   StopSignalsHeld() {
     sigset_t stops;
     sigemptyset(&stops);
-    for (int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&stops, signal);
+    for (int signal : kStopSignals) sigaddset(&stops, signal);
     held_ = ::pthread_sigmask(SIG_BLOCK, &stops, &before_) == 0;
   }
   ~StopSignalsHeld() {
@@ -159,6 +165,7 @@ class StopSignalsHeld {
   bool held_ = false;
 };
 
+/// The name of writeFileAtomically()'s `n`-th temporary file for the file named `name`.
 inline std::string temporaryName(const std::string& name, unsigned n) {
   return "." + name + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(n);
 }
