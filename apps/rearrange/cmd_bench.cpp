@@ -548,11 +548,25 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, late);
 }
 
+// Each folder `bench merge` reads is a bench's output folder: CLI11's check said "dirs: Directory
+// is actually a file" of the runs.json given in its place.
+void checkMergeInput(const std::string& dir) {
+  try {
+    checkInputDirectory(dir);
+  } catch (const Error& e) {
+    throw Error(e.kind(), dir,
+                e.reason() +
+                    "; a merge input is the output folder of a bench (its --out), which holds its "
+                    "runs.json");
+  }
+}
+
 // Merges the runs of several output folders. A run (environment, k, method, run index and
 // instance seed) found twice would be counted twice: an error. Runs made under different
 // protocols (or whose folder does not record its protocol) are refused unless --allow-mixed;
 // the summary then lists every protocol merged.
 int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
+  for (const std::string& dir : o.mergeDirs) checkMergeInput(dir);
   // The reports would replace an input folder's runs.json and summary.md.
   checkOutputIsNoInput("--out", o.mergeOut, o.mergeDirs);
   // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
@@ -657,9 +671,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
                 "viewer page in OUT/views/");
   cmd->require_subcommand(0, 1);
   CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output folders into one report");
-  merge->add_option("dirs", options->mergeDirs, "Shard output folders")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  merge->add_option("dirs", options->mergeDirs, "Shard output folders")->required();
   merge->add_option("--out", options->mergeOut, "Output folder")->required();
   merge->add_flag("--allow-mixed", options->allowMixed,
                   "Merge runs made with different protocols (seed, limits, version)");

@@ -303,6 +303,16 @@ const std::vector<HostileCase>& table() {
        {"robot", kData + "/robots/sda10f.urdf", "--tip", "base_link"},
        {kData + "/robots/sda10f.urdf: the planning chain from link 'base_link' to link "
                 "'base_link' has no movable joint"}},
+      // A merge input is a bench's output folder (CLI11 said "dirs: Directory is actually a
+      // file").
+      {"bench merge of a file",
+       {"bench", "merge", "{dir}/file", "--out", "{dir}/m"},
+       {"{dir}/file: it is a file, not a directory; a merge input is the output folder of a "
+        "bench"}},
+      {"bench merge of a FIFO",
+       {"bench", "merge", "{dir}/fifo.json", "--out", "{dir}/m"},
+       {"{dir}/fifo.json: it is a FIFO (named pipe), not a directory; a merge input is the "
+        "output folder"}},
       // Control characters from input files are escaped in messages.
       {"object type with a newline and escapes",
        solve({}, "{dir}/forged.json"),

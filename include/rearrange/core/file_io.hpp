@@ -180,6 +180,22 @@ inline void checkInputFile(const std::string& path) {
   ::close(file_io_detail::openInput(path, size, Links::Follow));
 }
 
+/// Checks that `path` is a directory (links followed), as checkInputFile() checks a file.
+/// @throws Error(ErrorKind::Io, path, reason) saying what is there instead: nothing, a file, a
+///         FIFO, a device.
+inline void checkInputDirectory(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int error = errno;
+    throw Error(ErrorKind::Io, path, file_io_detail::reachError(path, error));
+  }
+  if (!S_ISDIR(st.st_mode)) {
+    const std::string kind =
+        S_ISREG(st.st_mode) ? std::string("a file") : file_io_detail::kindOf(st.st_mode);
+    throw Error(ErrorKind::Io, path, "it is " + kind + ", not a directory");
+  }
+}
+
 /// The whole contents of the file at `path` (bytes as stored; no newline conversion).
 /// @throws Error(ErrorKind::Io, path, reason) when the file does not exist (or a symbolic link
 ///         loops, or a component of the path is a file), is a directory or another non-regular
