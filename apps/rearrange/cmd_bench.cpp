@@ -401,6 +401,8 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     bench::checkObjectCounts(name, request.objectCounts, envOptions);
     requests.push_back(request);
   }
+  // From the lock on, a stop removes what the bench made (its empty folder, the lock file).
+  stopOnSignals(") while preparing the environments: no run was made\n");
   std::optional<FolderLock> outLock;
   if (!opt.out.empty()) {
     std::vector<std::pair<std::string, int>> cells;
@@ -420,7 +422,6 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     for (std::size_t i = 0; i < envs.size(); ++i)
       for (const std::string& file : bench::problemFiles(envs[i], requests[i]))
         checkFileToWrite((fs::path(opt.emitProblems) / file).string(), Links::NoFollow);
-  stopOnSignals();
   for (bench::BenchmarkRequest& request : requests)
     request.stop = [] { return stopRequested.load(); };
 
@@ -449,7 +450,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     std::cerr << "[" << name << "] ready in " << std::fixed << std::setprecision(2)
               << built.back()->precomputeSeconds() << " s\n";
   }
-  preparing = false;  // a stop from here on writes the reports of the runs finished
+  stopEndsAtOnceSaying = nullptr;  // a stop from here on writes the reports of the runs finished
 
   if (!opt.emitProblems.empty()) {
     for (std::size_t i = 0; i < built.size(); ++i)
@@ -547,15 +548,32 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
   return finishOrStop(opt.out, std::move(records), info, !opt.noPlots, late);
 }
 
+// Each folder `bench merge` reads is a bench's output folder: CLI11's check said "dirs: Directory
+// is actually a file" of the runs.json given in its place.
+void checkMergeInput(const std::string& dir) {
+  try {
+    checkInputDirectory(dir);
+  } catch (const Error& e) {
+    throw Error(e.kind(), dir,
+                e.reason() +
+                    "; a merge input is the output folder of a bench (its --out), which holds its "
+                    "runs.json");
+  }
+}
+
 // Merges the runs of several output folders. A run (environment, k, method, run index and
 // instance seed) found twice would be counted twice: an error. Runs made under different
 // protocols (or whose folder does not record its protocol) are refused unless --allow-mixed;
 // the summary then lists every protocol merged.
 int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
+  for (const std::string& dir : o.mergeDirs) checkMergeInput(dir);
   // The reports would replace an input folder's runs.json and summary.md.
   checkOutputIsNoInput("--out", o.mergeOut, o.mergeDirs);
   // The OMPL logs are checked once the runs, hence their (environment, k) cells, are known.
   checkReportFolder(o.mergeOut, {});
+  // Until its reports are written a merge has nothing to finish: a stop ends it at once, as a
+  // failure does.
+  stopOnSignals(") before the merge ended\n");
   const FolderLock outLock(o.mergeOut);
   const std::string out = outLock.path().string();  // the folder held
   std::vector<RunRecord> records;
@@ -606,7 +624,9 @@ int runMerge(const BenchOptions& o, const std::vector<std::string>& argv) {
   if (protocols.size() > 1)
     std::cerr << "warning: merged runs of " << protocols.size()
               << " different protocols (--allow-mixed)\n";
-  return finish(out, std::move(records), info, !o.noPlots);
+  // The reports and plots are written from here, as a bench's after its runs, then a stop is said.
+  stopEndsAtOnceSaying = nullptr;
+  return finishOrStop(out, std::move(records), info, !o.noPlots, std::nullopt);
 }
 
 const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
@@ -651,9 +671,7 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
                 "viewer page in OUT/views/");
   cmd->require_subcommand(0, 1);
   CLI::App* merge = cmd->add_subcommand("merge", "Combine shard output folders into one report");
-  merge->add_option("dirs", options->mergeDirs, "Shard output folders")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  merge->add_option("dirs", options->mergeDirs, "Shard output folders")->required();
   merge->add_option("--out", options->mergeOut, "Output folder")->required();
   merge->add_flag("--allow-mixed", options->allowMixed,
                   "Merge runs made with different protocols (seed, limits, version)");

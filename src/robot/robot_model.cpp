@@ -66,7 +66,8 @@ class MessageCollector : public console_bridge::OutputHandler {
   std::string messages;
 };
 
-/// Rejects names with control characters, and a joint graph that is not a tree, before urdfdom
+/// Rejects names with control characters, more collision shapes than kMaxLinkCollisionShapes on
+/// a link or kMaxRobotCollisionShapes in all, and a joint graph that is not a tree, before urdfdom
 /// builds the model: a link that is the child of
 /// two joints, or joints that form a loop. urdfdom accepts a loop below the root (and a model
 /// walked from the root would then never end), and the shared pointers of a loop are never freed,
@@ -100,6 +101,27 @@ void checkNamesAndJointTree(const std::string& xml, const std::string& source) {
     for (const TiXmlElement* e = robot->FirstChildElement(element); e;
          e = e->NextSiblingElement(element))
       checkName(e);
+  // The collision work grows with the shapes: bounded before urdfdom reads them.
+  std::size_t robotShapes = 0;
+  for (const TiXmlElement* link = robot->FirstChildElement("link"); link;
+       link = link->NextSiblingElement("link")) {
+    std::size_t shapes = 0;
+    for (const TiXmlElement* c = link->FirstChildElement("collision"); c;
+         c = c->NextSiblingElement("collision"))
+      ++shapes;
+    robotShapes += shapes;
+    const std::string at = "line " + std::to_string(link->Row()) + ": link '" +
+                           printable(link->Attribute("name") ? link->Attribute("name") : "") + "'";
+    if (shapes > kMaxLinkCollisionShapes)
+      throw Error(ErrorKind::Robot, source,
+                  at + " has " + std::to_string(shapes) + " collision shapes, more than the " +
+                      std::to_string(kMaxLinkCollisionShapes) + " a link may have");
+    if (robotShapes > kMaxRobotCollisionShapes)
+      throw Error(ErrorKind::Robot, source,
+                  "with " + at + " the robot has " + std::to_string(robotShapes) +
+                      " collision shapes, more than the " +
+                      std::to_string(kMaxRobotCollisionShapes) + " a robot may have");
+  }
   std::map<std::string, Parent> parentOf;  // child link -> its parent joint and link
   for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
        joint = joint->NextSiblingElement("joint")) {
@@ -175,8 +197,8 @@ Eigen::Isometry3d boundedOrigin(const urdf::Pose& pose, const std::string& what,
   for (double c : {pose.position.x, pose.position.y, pose.position.z})
     if (!(std::abs(c) <= geometry::kMaxShapeLength))
       throw Error(ErrorKind::Robot, source,
-                  what + " has its origin at " + world::formatNumber(c) + " m, beyond the " +
-                      world::formatNumber(geometry::kMaxShapeLength) + " m a robot may span");
+                  what + " has its origin at " + decimalText(c) + " m, beyond the " +
+                      decimalText(geometry::kMaxShapeLength) + " m a robot may span");
   return toIsometry(pose);
 }
 
@@ -194,27 +216,38 @@ bool startsWith(const std::string& s, const std::string& prefix) {
 /// directory given by mistake must not be walked whole.
 constexpr int kPackageSearchDepth = 6;
 constexpr std::size_t kPackageSearchEntries = 200000;
+/// How many of the package.xml files that name no package a "not found" error lists.
+constexpr std::size_t kSkippedManifestsNamed = 5;
 
-/// The `<name>` of the package.xml at `path`, "" when it has none or is no package manifest.
+/// The most bytes a package.xml may have: a manifest is a few kilobytes.
+constexpr std::uintmax_t kMaxPackageXmlBytes = 1000000;
+
+/// The `<name>` of the package.xml at `path`.
+/// @throws Error(Parse or Io, path, why) when it names no package: over kMaxPackageXmlBytes,
+///         unreadable, XML that does not parse or the bounds refuse, or no package manifest.
 std::string packageName(const fs::path& path) {
+  const auto skip = [&](const std::string& why) {
+    return Error(ErrorKind::Parse, path.string(), why);
+  };
   std::error_code ec;
-  if (fs::file_size(path, ec) > 1000000 || ec) return "";
-  std::string text;
-  try {
-    text = readTextFile(path.string());
-    checkXmlBounds(text, path.string());
-  } catch (const Error&) {
-    return "";  // not a manifest this search can read: it names no package
-  }
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) throw skip("cannot read its size: " + ec.message());
+  if (bytes > kMaxPackageXmlBytes)
+    throw skip(std::to_string(bytes) + " bytes, more than the " +
+               std::to_string(kMaxPackageXmlBytes) + " a package.xml may have");
+  const std::string text = readTextFile(path.string());
+  checkXmlBounds(text, path.string(), "a package.xml");
   TiXmlDocument document;
   document.Parse(text.c_str());
-  const TiXmlElement* root = document.Error() ? nullptr : document.RootElement();
-  const TiXmlElement* name =
-      root && root->ValueStr() == "package" ? root->FirstChildElement("name") : nullptr;
-  if (!name || !name->GetText()) return "";
-  std::string value = name->GetText();
+  if (document.Error())
+    throw skip("line " + std::to_string(document.ErrorRow()) + ": " + document.ErrorDesc());
+  const TiXmlElement* root = document.RootElement();
+  if (!root || root->ValueStr() != "package") throw skip("its root element is not <package>");
+  const TiXmlElement* name = root->FirstChildElement("name");
+  std::string value = name && name->GetText() ? name->GetText() : "";
   value.erase(0, value.find_first_not_of(" \t\r\n"));
   value.erase(value.find_last_not_of(" \t\r\n") + 1);
+  if (value.empty()) throw skip("its <package> has no <name>");
   return value;
 }
 
@@ -273,6 +306,12 @@ class PackageFinder {
     }
     std::string searched;
     for (const std::string& dir : dirs_) searched += (searched.empty() ? "" : ", ") + dir;
+    // A manifest that names no package may be the one meant: said with why.
+    std::string skipped;
+    for (std::size_t i = 0; i < skipped_.size() && i < kSkippedManifestsNamed; ++i)
+      skipped += (i ? "; " : "") + skipped_[i];
+    if (skipped_.size() > kSkippedManifestsNamed)
+      skipped += "; and " + std::to_string(skipped_.size() - kSkippedManifestsNamed) + " more";
     throw Error(
         ErrorKind::MissingMesh, uri,
         "package '" + package + "' not found: no package.xml names it below the package " +
@@ -280,7 +319,7 @@ class PackageFinder {
             (searched.empty() ? std::string("none given; add the scene's robot \"package_paths\", "
                                             "--package-path or ROS_PACKAGE_PATH")
                               : searched) +
-            ")");
+            ")" + (skipped.empty() ? "" : "; skipped as naming no package: " + skipped));
   }
 
  private:
@@ -300,15 +339,20 @@ class PackageFinder {
           it.disable_recursion_pending();
         if (path.filename() == "package.xml" && it->is_regular_file(ec)) {
           manifests_.push_back(path.string());
+          std::string name;
+          try {
+            name = packageName(path);
+          } catch (const Error& e) {
+            skipped_.push_back(path.string() + " (" + e.reason() + ")");
+            continue;
+          }
           // A first search directory overlays the later ones (as ROS_PACKAGE_PATH does); two
           // packages of one name below one directory are ambiguous (rospack warns).
-          if (const std::string name = packageName(path); !name.empty()) {
-            const std::string root = path.parent_path().string();
-            const auto [first, fresh] = inDir.emplace(name, root);
-            if (!fresh && roots_.at(name) == first->second)
-              duplicates_.emplace(name, first->second + " and " + root);
-            roots_.emplace(name, root);
-          }
+          const std::string root = path.parent_path().string();
+          const auto [first, fresh] = inDir.emplace(name, root);
+          if (!fresh && roots_.at(name) == first->second)
+            duplicates_.emplace(name, first->second + " and " + root);
+          roots_.emplace(name, root);
         }
       }
     }
@@ -319,6 +363,7 @@ class PackageFinder {
   /// package name -> the two directories below one search directory that hold it
   std::map<std::string, std::string> duplicates_;
   std::vector<std::string> manifests_;       ///< every package.xml read
+  std::vector<std::string> skipped_;  ///< "PATH (why)" of each that names no package
   bool indexed_ = false;
 };
 
@@ -355,9 +400,9 @@ void checkDimensions(const geometry::Shape& shape, const std::string& source,
   const auto check = [&](const std::string& what, double value) {
     if (!(value >= geometry::kMinShapeLength && value <= geometry::kMaxShapeLength))
       throw Error(ErrorKind::Robot, source,
-                  "link '" + link + "' collision: " + what + " " + world::formatNumber(value) +
-                      " is out of range [" + world::formatNumber(geometry::kMinShapeLength) +
-                      ", " + world::formatNumber(geometry::kMaxShapeLength) + "] m");
+                  "link '" + link + "' collision: " + what + " " +
+                      outOfRange(value, geometry::kMinShapeLength, geometry::kMaxShapeLength) +
+                      " m");
   };
   switch (shape.kind) {
     case geometry::ShapeKind::Box:
@@ -376,8 +421,9 @@ void checkDimensions(const geometry::Shape& shape, const std::string& source,
   }
 }
 
+/// The shape of `g`; a mesh's triangles are counted in `robotTriangles`.
 geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirectory,
-                        PackageFinder& packages) {
+                        PackageFinder& packages, geometry::TriangleTally& robotTriangles) {
   switch (g.type) {
     case urdf::Geometry::SPHERE:
       return geometry::Shape::sphere(static_cast<const urdf::Sphere&>(g).radius);
@@ -391,9 +437,10 @@ geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirector
     }
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(g);
-      return geometry::Shape::fromMesh(
-          geometry::loadMesh(resolveMeshPath(m.filename, baseDirectory, packages),
-                             Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z)));
+      const auto mesh = geometry::loadMesh(resolveMeshPath(m.filename, baseDirectory, packages),
+                                           Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z));
+      robotTriangles.add(*mesh);
+      return geometry::Shape::fromMesh(mesh);
     }
   }
   throw Error(ErrorKind::Parse, "geometry", "unknown URDF geometry type");
@@ -454,6 +501,7 @@ class UrdfReader {
       int parentLink;
     };
     std::vector<Pending> stack{{root.get(), nullptr, -1}};
+    geometry::TriangleTally robotTriangles("robot");
     while (!stack.empty()) {
       const Pending next = stack.back();
       stack.pop_back();
@@ -472,7 +520,7 @@ class UrdfReader {
         if (!c || !c->geometry) continue;
         geometry::PlacedShape placed;
         try {
-          placed.shape = toShape(*c->geometry, baseDirectory, packages);
+          placed.shape = toShape(*c->geometry, baseDirectory, packages, robotTriangles);
         } catch (const Error& e) {
           // A mesh's error names the mesh; the user needs the URDF and the link that named it.
           throw Error(e.kind(), source,
@@ -516,7 +564,7 @@ class UrdfReader {
           throw Error(ErrorKind::Robot, source,
                       "joint '" + joint.name + "' mimics '" + uj->mimic->joint_name +
                           "' with a multiplier or offset beyond " +
-                          world::formatNumber(kMaxJointFactor) + " in magnitude");
+                          decimalText(kMaxJointFactor) + " in magnitude");
         joint.mimicJoint = master->second;
         joint.mimicMultiplier = uj->mimic->multiplier;
         joint.mimicOffset = uj->mimic->offset;
@@ -564,7 +612,7 @@ class UrdfReader {
       if (!(axis.cwiseAbs().maxCoeff() <= kMaxJointFactor))
         throw Error(ErrorKind::Robot, source,
                     "joint '" + uj.name + "' has an axis component beyond " +
-                        world::formatNumber(kMaxJointFactor) + " in magnitude");
+                        decimalText(kMaxJointFactor) + " in magnitude");
       if (axis.norm() < 1e-9)
         throw Error(ErrorKind::Robot, source, "joint '" + uj.name + "' has a zero axis");
       joint.axis = axis.normalized();
@@ -579,9 +627,9 @@ class UrdfReader {
       for (const double limit : {joint.lower, joint.upper})
         if (!(std::abs(limit) <= world::JsonReader::kMaxMagnitude))
           throw Error(ErrorKind::Robot, source,
-                      "joint '" + uj.name + "' has limit " + world::formatNumber(limit) +
+                      "joint '" + uj.name + "' has limit " + decimalText(limit) +
                           "; a limit's magnitude must be at most " +
-                          world::formatNumber(world::JsonReader::kMaxMagnitude));
+                          decimalText(world::JsonReader::kMaxMagnitude));
       if (!(joint.lower <= joint.upper))
         throw Error(ErrorKind::Robot, source,
                     "joint '" + uj.name + "' has lower limit above its upper limit");
@@ -591,15 +639,13 @@ class UrdfReader {
     // would be taken as none, and timed trajectories would move the joint without bound.
     if (joint.movable() && uj.limits && !(joint.velocity > 0.0))
       throw Error(ErrorKind::Robot, source,
-                  "joint '" + uj.name + "' has velocity limit " + std::to_string(joint.velocity) +
+                  "joint '" + uj.name + "': velocity limit " + decimalText(joint.velocity) +
                       "; a <limit> must give a velocity above 0");
     if (joint.movable() && uj.limits &&
         !(joint.velocity >= kMinJointRate && joint.velocity <= kMaxJointRate))
       throw Error(ErrorKind::Robot, source,
-                  "joint '" + uj.name + "' has velocity limit " +
-                      world::formatNumber(joint.velocity) + ", out of range [" +
-                      world::formatNumber(kMinJointRate) + ", " +
-                      world::formatNumber(kMaxJointRate) + "]");
+                  "joint '" + uj.name + "': velocity limit " +
+                      outOfRange(joint.velocity, kMinJointRate, kMaxJointRate));
     const int index = static_cast<int>(model.joints_.size());
     model.joints_.push_back(std::move(joint));
     model.jointByName_[uj.name] = index;
@@ -687,8 +733,8 @@ Eigen::VectorXd RobotModel::configuration(const std::map<std::string, double>& v
     const double follows = jointValue(jointIndex(name), q);
     if (!(std::abs(follows - value) <= 1e-9))
       throw Error(ErrorKind::InvalidArgument, name,
-                  "mimic joint's value " + world::formatNumber(value) + " is not the one joint '" +
-                      master.name + "' gives it (" + world::formatNumber(follows) + ")");
+                  "mimic joint's value " + decimalText(value) + " is not the one joint '" +
+                      master.name + "' gives it (" + decimalText(follows) + ")");
   }
   return q;
 }

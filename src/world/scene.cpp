@@ -50,41 +50,38 @@ double readLength(const JsonReader& length) {
 }
 
 /// {"type": "mesh", "file": ..., "scale": s or [sx, sy, sz]}; sets `file` to the resolved path
-/// and adds the mesh's triangles to `sceneTriangles`, which must stay within kMaxSceneTriangles.
+/// and counts the mesh's triangles in `sceneTriangles`.
 std::shared_ptr<const geometry::TriangleMesh> readMesh(const JsonReader& shape,
                                                        const fs::path& baseDirectory,
                                                        std::string& file,
-                                                       std::size_t& sceneTriangles) {
+                                                       geometry::TriangleTally& sceneTriangles) {
   shape.allowOnly({"type", "file", "scale"});
   const JsonReader fileField = shape.field("file");
   file = resolvePath(baseDirectory, fileField.string());
   Eigen::Vector3d scale = Eigen::Vector3d::Ones();
   if (auto s = shape.optionalField("scale")) {
-    if (s->json().is_array()) {
+    if (s->json().is_array())
       scale = s->numbers(3);
-      for (int i = 0; i < 3; ++i)
-        if (!(scale[i] > 0.0)) s->fail(ErrorKind::Schema, "every scale factor must be positive");
-    } else {
-      scale.setConstant(s->positiveNumber());
+    else
+      scale.setConstant(s->number());
+    try {
+      geometry::checkMeshScale(scale, file);
+    } catch (const Error& e) {
+      s->fail(ErrorKind::Schema, e.reason());
     }
   }
   std::shared_ptr<const geometry::TriangleMesh> mesh;
   try {
     mesh = geometry::loadMesh(file, scale);
+    sceneTriangles.add(*mesh);
   } catch (const Error& e) {
     fileField.fail(ErrorKind::MissingMesh, "cannot load mesh '" + file + "': " + e.reason());
   }
-  sceneTriangles += mesh->triangles.size();
-  if (sceneTriangles > kMaxSceneTriangles)
-    fileField.fail(ErrorKind::MissingMesh,
-                   "with mesh '" + file + "' the scene's meshes hold " +
-                       std::to_string(sceneTriangles) + " triangles, more than the " +
-                       std::to_string(kMaxSceneTriangles) + " a scene may hold");
   return mesh;
 }
 
 StaticObstacle readObstacle(const JsonReader& item, const fs::path& baseDirectory,
-                            std::size_t& sceneTriangles) {
+                            geometry::TriangleTally& sceneTriangles) {
   item.allowOnly({"name", "shape", "pose"});
   StaticObstacle obstacle;
   obstacle.name = item.field("name").string();
@@ -127,10 +124,10 @@ SupportRegion readRegion(const JsonReader& item) {
   if (auto margin = item.optionalField("margin")) {
     region.margin = margin->nonNegativeNumber();
     if (2.0 * region.margin >= region.size.minCoeff())
-      margin->fail(ErrorKind::Schema, "a margin of " + formatNumber(region.margin) +
+      margin->fail(ErrorKind::Schema, "a margin of " + decimalText(region.margin) +
                                           " leaves no room in a region of size " +
-                                          formatNumber(region.size.x()) + " x " +
-                                          formatNumber(region.size.y()));
+                                          decimalText(region.size.x()) + " x " +
+                                          decimalText(region.size.y()));
   }
   return region;
 }
@@ -145,9 +142,9 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
     if (auto height = side->optionalField("height")) {
       p.sideHeight = height->positiveNumber();
       if (p.sideHeight > type.height)
-        height->fail(ErrorKind::Schema, "the grasp height " + formatNumber(p.sideHeight) +
+        height->fail(ErrorKind::Schema, "the grasp height " + decimalText(p.sideHeight) +
                                             " is above the object's height " +
-                                            formatNumber(type.height));
+                                            decimalText(type.height));
     }
     if (auto range = side->optionalField("yaw_range")) {
       const Eigen::Vector2d r = range->numbers(2);
@@ -165,16 +162,16 @@ void readGrasps(const JsonReader& grasps, ObjectType& type) {
     const JsonReader depth = top->field("depth");
     p.topDepth = depth.positiveNumber();
     if (p.topDepth > type.height)
-      depth.fail(ErrorKind::Schema, "the depth " + formatNumber(p.topDepth) +
+      depth.fail(ErrorKind::Schema, "the depth " + decimalText(p.topDepth) +
                                         " is more than the object's height " +
-                                        formatNumber(type.height));
+                                        decimalText(type.height));
   }
   if (auto d = grasps.optionalField("pre_grasp_distance")) p.preGraspDistance = d->positiveNumber();
   if (p.sideCount + p.topCount == 0) grasps.fail(ErrorKind::Schema, "the object type has no grasp");
 }
 
 ObjectType readType(const JsonReader& item, const fs::path& baseDirectory,
-                    std::size_t& sceneTriangles) {
+                    geometry::TriangleTally& sceneTriangles) {
   item.allowOnly({"name", "shape", "placement", "symmetry", "grasps"});
   const std::string name = item.field("name").string();
   const JsonReader shape = item.field("shape");
@@ -358,7 +355,7 @@ Scene Scene::parse(const std::string& text, const std::string& path) {
   scene.source = path;
   scene.name = root.has("name") ? root.field("name").string() : fs::path(path).stem().string();
   scene.robot = readRobot(root.field("robot"), baseDirectory);
-  std::size_t triangles = 0;
+  geometry::TriangleTally triangles("scene");
   if (auto obstacles = root.optionalField("static_obstacles"))
     scene.obstacles = readNamedList<StaticObstacle>(*obstacles, false, [&](const JsonReader& item) {
       return readObstacle(item, baseDirectory, triangles);

@@ -17,6 +17,7 @@
 
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/robot/robot_model.hpp"
 #include "rearrange/world/problem.hpp"
 #include "support/cli_run.hpp"
 #include "support/hostile_input.hpp"
@@ -43,6 +44,12 @@ const std::vector<HostileCase>& table() {
       {"bench zero jobs", bench({"--jobs", "0"}), {"--jobs", "out of range"}},
       {"bench fractional vertices", bench({"--vertices", "1.5"}), {"--vertices", "not an integer"}},
       {"bench shard out of range", bench({"--shard", "2/2"}), {"--shard", "out of range"}},
+      // A value that cannot be negative takes no sign ("-0/2" ran shard 0 of 2).
+      {"bench shard -0", bench({"--shard", "-0/2"}), {"--shard", "'-0' has a sign"}},
+      {"bench runs +2", bench({"--runs", "+2"}), {"--runs", "'+2' has a sign"}},
+      {"a plan's object -0",
+       {"validate", kProblem, "{dir}/minus_zero.plan.json"},
+       {"{dir}/minus_zero.plan.json", "moves[0].object: -0 has a sign"}},
       {"bench a shard with --jobs (which it ignored)",
        bench({"--shard", "0/2", "--jobs", "2"}),
        {"--jobs", "a shard (--shard 0/2) runs in one process"}},
@@ -296,6 +303,16 @@ const std::vector<HostileCase>& table() {
        {"robot", kData + "/robots/sda10f.urdf", "--tip", "base_link"},
        {kData + "/robots/sda10f.urdf: the planning chain from link 'base_link' to link "
                 "'base_link' has no movable joint"}},
+      // A merge input is a bench's output folder (CLI11 said "dirs: Directory is actually a
+      // file").
+      {"bench merge of a file",
+       {"bench", "merge", "{dir}/file", "--out", "{dir}/m"},
+       {"{dir}/file: it is a file, not a directory; a merge input is the output folder of a "
+        "bench"}},
+      {"bench merge of a FIFO",
+       {"bench", "merge", "{dir}/fifo.json", "--out", "{dir}/m"},
+       {"{dir}/fifo.json: it is a FIFO (named pipe), not a directory; a merge input is the "
+        "output folder"}},
       // Control characters from input files are escaped in messages.
       {"object type with a newline and escapes",
        solve({}, "{dir}/forged.json"),
@@ -321,6 +338,10 @@ TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
   nlohmann::json arm6 = nlohmann::json::parse(readTextFile(dir_.scene("arm6-tabletop")));
   arm6["robot"]["states"] = {{"arm", "all-zeros"}};
   std::ofstream(dir_.file("arm_state_scene.json")) << arm6.dump(1);
+  std::string plan = readTextFile(dir_.file("plan.json"));
+  const std::string objectZero = "\"object\":0";
+  plan.replace(plan.find(objectZero), objectZero.size(), "\"object\":-0");
+  std::ofstream(dir_.file("minus_zero.plan.json")) << plan;
   for (const HostileCase& row : table()) expectRefused(row);
 }
 
@@ -919,6 +940,134 @@ void replaceOnce(std::string& text, const std::string& from, const std::string& 
   const std::size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
+}
+
+/// A URDF of one link `a` holding `collisions`, in the scratch directory as `name`.
+std::string oneLinkUrdf(ArmTestDir& dir, const std::string& name, const std::string& collisions) {
+  std::ofstream(dir.file(name)) << "<robot name=\"r\"><link name=\"a\">" << collisions
+                                << "</link></robot>\n";
+  return dir.file(name);
+}
+
+std::string repeated(const std::string& text, std::size_t times) {
+  std::string out;
+  for (std::size_t i = 0; i < times; ++i) out += text;
+  return out;
+}
+
+TEST_F(HostileInput, ARobotOfTooManyCollisionShapesIsRefusedFirst) {
+  // Before: a link of 200 000 boxes (6.6 MB) ran `robot --check` and `scene` past 60 s.
+  const std::string box = "<collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>";
+  oneLinkUrdf(dir_, "boxes.urdf", repeated(box, robot::kMaxLinkCollisionShapes + 1));
+  expectRefused({"a link of more collision shapes than the bound",
+                 {"robot", "{dir}/boxes.urdf", "--check"},
+                 {"{dir}/boxes.urdf: line 1: link 'a' has 257 collision shapes, more than the "
+                  "256 a link may have"}});
+  std::string links;
+  for (int i = 0; i < 5; ++i)
+    links += "<link name=\"l" + std::to_string(i) + "\">" + repeated(box, 205) +
+             "</link><joint name=\"j" + std::to_string(i) +
+             "\" type=\"fixed\"><parent link=\"a\"/><child link=\"l" + std::to_string(i) +
+             "\"/></joint>";
+  std::ofstream(dir_.file("many.urdf")) << "<robot name=\"r\"><link name=\"a\"/>" << links
+                                        << "</robot>\n";
+  expectRefused({"a robot of more collision shapes than the bound",
+                 {"robot", "{dir}/many.urdf"},
+                 {"{dir}/many.urdf: with line 1: link 'l4' the robot has 1025 collision shapes, "
+                  "more than the 1024 a robot may have"}});
+}
+
+TEST_F(HostileInput, ARobotsMeshesAreHeldToTheTriangleBoundOfAModel) {
+  // Before: 30 links of 120 000-triangle meshes passed `robot --check` in 12.6 s (the scene's
+  // triangle bound left robots out).
+  std::string faces = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
+  for (std::size_t i = 0; i < geometry::kMaxModelTriangles / 5 + 1; ++i) faces += "f 1 2 3\n";
+  std::ofstream(dir_.file("part.obj")) << faces;
+  std::string meshes;
+  for (int i = 0; i < 5; ++i)
+    meshes += "<link name=\"m" + std::to_string(i) +
+              "\"><collision><geometry><mesh filename=\"part.obj\"/></geometry></collision></link>"
+              "<joint name=\"j" + std::to_string(i) + "\" type=\"fixed\"><parent link=\"a\"/>"
+              "<child link=\"m" + std::to_string(i) + "\"/></joint>";
+  std::ofstream(dir_.file("meshes.urdf")) << "<robot name=\"r\"><link name=\"a\"/>" << meshes
+                                          << "</robot>\n";
+  expectRefused({"a robot of more mesh triangles than the bound",
+                 {"robot", "{dir}/meshes.urdf", "--check"},
+                 {"{dir}/meshes.urdf",
+                  "collision mesh '{dir}/part.obj': with this mesh the robot's meshes hold "
+                  "1000005 triangles, more than the 1000000 a robot may hold"}});
+}
+
+TEST_F(HostileInput, ARobotFileTheReadersWouldMisreadIsRefused) {
+  // Before: a UTF-16 URDF was "nested more than 100 deep", and a mesh file name holding `&#0;`
+  // loaded the file named by the text before it.
+  const std::string urdf = readTextFile(kData + "/robots/sda10f.urdf");
+  std::string utf16 = "\xFF\xFE";
+  for (const char c : urdf) utf16 += std::string{c, '\0'};
+  std::ofstream(dir_.file("utf16.urdf"), std::ios::binary) << utf16;
+  expectRefused({"a URDF in UTF-16",
+                 {"robot", "{dir}/utf16.urdf"},
+                 {"{dir}/utf16.urdf: the text is UTF-16 (little-endian, with a byte-order mark); "
+                  "a robot file is read as UTF-8: convert it (iconv -f UTF-16 -t UTF-8)"}});
+  std::ofstream(dir_.file("utf16.dae"), std::ios::binary) << utf16;
+  editScene("utf16_mesh_scene.json", [&](nlohmann::json& s) {
+    s["static_obstacles"][1]["shape"]["file"] = dir_.file("utf16.dae");
+  });
+  expectRefused({"a COLLADA mesh in UTF-16",
+                 {"scene", "{dir}/utf16_mesh_scene.json"},
+                 {"{dir}/utf16_mesh_scene.json", "static_obstacles[1].shape.file",
+                  "the text is UTF-16", "a mesh file is read as UTF-8"}});
+  const std::string mesh = "<collision><geometry><mesh filename=\"bowl.obj&#0;x\"/></geometry>"
+                           "</collision>";
+  oneLinkUrdf(dir_, "nul_name.urdf", mesh);
+  expectRefused({"a mesh file name holding a NUL",
+                 {"robot", "{dir}/nul_name.urdf"},
+                 {"{dir}/nul_name.urdf: a reference to the character NUL ('&#0;', line 1), which "
+                  "XML forbids"}});
+}
+
+TEST_F(HostileInput, AMeshScaleIsHeldToOneRuleInScenesAndUrdfs) {
+  // Before: a URDF took scale 1e-300 (a degenerate mesh) and -1, which the scene refused, and
+  // its message for 0 named the attribute where the mesh goes.
+  for (const auto& [scale, why] : std::vector<std::pair<std::string, std::string>>{
+           {"1e-300 1 1", "scale factor x: 1e-300 is out of range [1e-06, 1e+06]"},
+           {"1 0 1", "scale factor y: 0 is out of range"},
+           {"1 1 -1", "scale factor z: -1 is out of range"}}) {
+    oneLinkUrdf(dir_, "scaled.urdf",
+                "<collision><geometry><mesh filename=\"bowl.obj\" scale=\"" + scale +
+                    "\"/></geometry></collision>");
+    expectRefused({"a URDF mesh scale of " + scale,
+                   {"robot", "{dir}/scaled.urdf"},
+                   {"{dir}/scaled.urdf: link 'a' collision mesh '{dir}/bowl.obj': " + why}});
+  }
+  editScene("tiny_scale_scene.json", [&](nlohmann::json& s) {
+    s["static_obstacles"][1]["shape"]["scale"] = {1e-300, 1, 1};
+  });
+  expectRefused({"a scene mesh scale of 1e-300",
+                 {"scene", "{dir}/tiny_scale_scene.json"},
+                 {"{dir}/tiny_scale_scene.json", "static_obstacles[1].shape.scale: scale factor x: "
+                                                 "1e-300 is out of range [1e-06, 1e+06]"}});
+}
+
+TEST_F(HostileInput, APackageXmlThatNamesNoPackageIsNamedWithWhy) {
+  // Before: a package.xml over 1 MB or of broken XML was skipped without a word, and the error
+  // said no package.xml names the package.
+  const std::string scene = arm6Scene(dir_, "pkg", [](std::string&) {});
+  const std::string manifest = dir_.file("pkg/package.xml");
+  const std::string text = readTextFile(manifest);
+  std::ofstream(manifest) << text.substr(0, text.find("</package>"));
+  expectRefused({"a package.xml of broken XML",
+                 {"robot", scene},
+                 {"package 'rearrange_arm6_description' not found",
+                  "skipped as naming no package: " + manifest + " (line "}});
+  std::string huge = text;
+  huge.insert(huge.find("</description>"), std::string(1000000, 'x'));
+  std::ofstream(manifest) << huge;
+  expectRefused({"a package.xml over the bound",
+                 {"robot", scene},
+                 {"skipped as naming no package: " + manifest + " (" +
+                  std::to_string(huge.size()) +
+                  " bytes, more than the 1000000 a package.xml may have)"}});
 }
 
 TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {
