@@ -155,7 +155,7 @@ TEST(XmlBounds, TextTheReadersWouldMisreadIsRefusedNamingItsEncodingOrLine) {
             std::string::npos);
   EXPECT_NE(reason(std::string("\0\0\0<\0\0\0r", 8)).find("UTF-32 (big-endian); "),
             std::string::npos);
-  EXPECT_EQ(reason(std::string("<r>\n<a/>\0</r>", 15)),
+  EXPECT_EQ(reason(std::string("<r>\n<a/>\0</r>", 13)),
             "a NUL byte (line 2): XML text holds none, and the readers would end the text there");
   for (const char* nul : {"&#0;", "&#x0;", "&#000;", "&#x00;"})
     EXPECT_EQ(reason(std::string("<r>\n<mesh filename=\"a.obj") + nul + "x\"/></r>"),
