@@ -76,7 +76,7 @@ std::shared_ptr<const ArmWorld> ArmWorld::load(const std::string& scenePath,
     }
   }();
   robotSetup.applyHomeOf(scene);  // the scene's own key: its errors name the scene
-  armWorld->planningFile_ = robotSetup.source.empty() ? scene.robot.planning : robotSetup.source;
+  armWorld->planningFile_ = robotSetup.planningFileOf(scene);
   // Read with the robot: it was read when the first plan was timed, after the work, and its
   // errors named the YAML file alone.
   armWorld->jointLimits_ = robotSetup.jointLimitsOf(scene);

@@ -115,8 +115,7 @@ void RobotSetup::applyHomeOf(const world::Scene& scene) {
 
 JointLimits RobotSetup::jointLimitsOf(const world::Scene& scene) const {
   try {
-    return JointLimits::load(*model, source.empty() ? scene.robot.planning : source,
-                             scene.robot.jointLimits);
+    return JointLimits::load(*model, planningFileOf(scene), scene.robot.jointLimits);
   } catch (const Error& e) {
     throw Error(e.kind(), scene.source,
                 (scene.robot.jointLimits.empty() ? "its robot's joint limits"

@@ -58,8 +58,9 @@ inline constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1
 
 namespace file_io_detail {
 
-/// "a FIFO (named pipe)", "a character device", ... for a non-regular file mode.
+/// "a file", "a directory", "a FIFO (named pipe)", "a character device", ... for a file mode.
 inline std::string kindOf(mode_t mode) {
+  if (S_ISREG(mode)) return "a file";
   if (S_ISDIR(mode)) return "a directory";
   if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
   if (S_ISCHR(mode)) return "a character device";
@@ -190,9 +191,8 @@ inline void checkInputDirectory(const std::string& path) {
     throw Error(ErrorKind::Io, path, file_io_detail::reachError(path, error));
   }
   if (!S_ISDIR(st.st_mode)) {
-    const std::string kind =
-        S_ISREG(st.st_mode) ? std::string("a file") : file_io_detail::kindOf(st.st_mode);
-    throw Error(ErrorKind::Io, path, "it is " + kind + ", not a directory");
+    throw Error(ErrorKind::Io, path,
+                "it is " + file_io_detail::kindOf(st.st_mode) + ", not a directory");
   }
 }
 
@@ -318,8 +318,7 @@ inline std::filesystem::path checkDirectoryPath(const std::string& directory) {
     throw Error(
         ErrorKind::Io, directory,
         "cannot use the directory: '" + existing.string() + "' is " +
-            (S_ISREG(st.st_mode) ? std::string("a file") : file_io_detail::kindOf(st.st_mode)) +
-            ", not a directory");
+            file_io_detail::kindOf(st.st_mode) + ", not a directory");
   return existing;
 }
 

@@ -193,11 +193,7 @@ class LayeredSearch {
   std::vector<Way> startLayerWays(const roadmap::LabeledGraph& graph, roadmap::LabelSource& source,
                                   const LayeredQuery& query, Strategy strategy,
                                   const Termination& termination, LayeredResult& result) {
-    const auto layerCount = static_cast<int>(query.layers.size());
-    if (query.startLayer < 0 || query.startLayer >= layerCount)
-      throw Error(ErrorKind::InvalidArgument, "LayeredSearch",
-                  "start layer " + std::to_string(query.startLayer) + " out of range");
-    LayeredQuery back;
+    LayeredQuery back;  // anEndReachable() has checked the query's layers and states
     back.layers.push_back(query.layers[static_cast<std::size_t>(query.startLayer)]);
     back.goal = query.start;
     back.hard = query.hard;

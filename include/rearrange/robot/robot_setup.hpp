@@ -78,8 +78,14 @@ struct RobotSetup {
   ///         joints, naming them, or a value outside its joint's limits; nothing is changed then.
   void applyHomeOf(const world::Scene& scene);
 
-  /// The joint limits of `scene`'s robot (JointLimits::load(): its robot.joint_limits, else the
-  /// planning file's), read as every command that reads the scene reads them: `robot SCENE` and
+  /// The planning file of `scene`'s robot: `source`, or the scene's robot.planning when the setup
+  /// was read without one.
+  const std::string& planningFileOf(const world::Scene& scene) const {
+    return source.empty() ? scene.robot.planning : source;
+  }
+
+  /// The joint limits of `scene`'s robot (JointLimits::load(): its robot.joint_limits, else
+  /// planningFileOf(scene)'s), read as every command that reads the scene reads them: `robot SCENE` and
   /// `--check` did not, and said nothing of a joint_limits.yaml every other command refused.
   /// @throws Error(kind, scene.source) "robot.joint_limits: ..." or "its robot's joint limits:
   ///         ..." with the error of JointLimits::load().
