@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -18,17 +19,22 @@
 namespace rearrange {
 namespace {
 
+// A planner of the primitive drawing from the seed; none stands for a deterministic planner.
+using PlannerMaker = std::function<std::unique_ptr<TaskPlanner>(Primitive&, std::uint64_t seed)>;
+
 // A task planner together with the primitive it calls, so that one object owns both; it
 // improves the planner's first solution (MethodOptions::improve) with a buffer allocation of its
-// own.
+// own, restarting from the solutions of planners of other seeds if the planner is randomized.
 class ComposedPlanner final : public TaskPlanner {
  public:
   ComposedPlanner(ManipulationSpace& space, std::unique_ptr<Primitive> primitive,
-                  const std::function<std::unique_ptr<TaskPlanner>(Primitive&)>& makePlanner,
-                  std::uint64_t seed, const MethodOptions& options)
+                  PlannerMaker makePlanner, bool randomized, std::uint64_t seed,
+                  const MethodOptions& options)
       : space_(space),
         primitive_(std::move(primitive)),
-        planner_(makePlanner(*primitive_)),
+        makePlanner_(std::move(makePlanner)),
+        planner_(makePlanner_(*primitive_, seed)),
+        randomized_(randomized),
         shortcut_(space, BufferAllocationOptions{options.mcr}),
         seed_(seed),
         improve_(options.improve) {}
@@ -46,8 +52,18 @@ class ComposedPlanner final : public TaskPlanner {
     // A seed of its own, so that improving does not change what the planner draws.
     Rng rng(seed_ ^ 0x1A9B0F3C5D7E2B61ull);
     ImproveReport report;
+    DrawSolution draw;
+    if (randomized_)
+      draw = [&](const Termination& within) -> std::optional<Plan> {
+        const std::unique_ptr<TaskPlanner> other = makePlanner_(*primitive_, rng.fork());
+        if (other->solve(instance, within) != PlannerStatus::ExactSolution) return std::nullopt;
+        const PlannerData drawn = other->data();
+        data_.queries += drawn.queries;
+        data_.nodesExpanded += drawn.nodesExpanded;
+        return other->plan();
+      };
     plan_ = improvePlan(space_, shortcut_, instance.start, plan_, rng, improve_, termination,
-                        report);
+                        report, draw);
     if (replayMoves(space_, instance.start, plan_.moves, "plan improvement") != instance.goal)
       throw std::logic_error("plan improvement: the plan does not reach the goal");
     data_.improveSeconds =
@@ -69,7 +85,9 @@ class ComposedPlanner final : public TaskPlanner {
  private:
   ManipulationSpace& space_;
   std::unique_ptr<Primitive> primitive_;
+  PlannerMaker makePlanner_;
   std::unique_ptr<TaskPlanner> planner_;
+  bool randomized_;
   BufferAllocation shortcut_;
   std::uint64_t seed_;
   ImproveOptions improve_;
@@ -152,14 +170,14 @@ std::unique_ptr<TaskPlanner> makeMethod(const std::string& name, ManipulationSpa
   const std::pair<std::string, std::string> parts = partsOf(name);
   const std::string& planner = parts.first;
   std::unique_ptr<Primitive> primitive = makePrimitive(parts.second, space, options);
-  return std::make_unique<ComposedPlanner>(
-      space, std::move(primitive),
-      [&](Primitive& p) -> std::unique_ptr<TaskPlanner> {
-        if (planner == "prm") return std::make_unique<ArrangementPRM>(space, p, seed);
-        if (planner == "birrt") return std::make_unique<BiRRT>(space, p, seed);
-        return std::make_unique<Direct>(space, p);
-      },
-      seed, options);
+  PlannerMaker make = [planner, &space](Primitive& p,
+                                        std::uint64_t seed) -> std::unique_ptr<TaskPlanner> {
+    if (planner == "prm") return std::make_unique<ArrangementPRM>(space, p, seed);
+    if (planner == "birrt") return std::make_unique<BiRRT>(space, p, seed);
+    return std::make_unique<Direct>(space, p);
+  };
+  return std::make_unique<ComposedPlanner>(space, std::move(primitive), std::move(make),
+                                           planner != "direct", seed, options);
 }
 
 MethodRun runMethod(const std::string& name, ManipulationSpace& space, const Instance& instance,

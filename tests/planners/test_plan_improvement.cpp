@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "rearrange/planners/birrt.hpp"
 #include "rearrange/planners/method_factory.hpp"
@@ -136,6 +137,34 @@ TEST(PlanImprovement, TransitsBetweenMovesAreJoinedWithoutTheDetourHome) {
   Plan broken = joined;
   broken.moves[skipping + 1].transitIn.front() = home;
   EXPECT_NE(space.checkPlan(p.instance, broken), std::nullopt);
+}
+
+// Random restarts: the first solutions a caller draws are shortcut too, and the plan of fewest
+// moves is kept; with the same first solution, never more moves than without restarts.
+TEST(PlanImprovement, RestartsKeepThePlanOfFewestMoves) {
+  const PlanarProblem p = planarClutteredField(6, 3);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    PlanarSpace space(p.scene);
+    const Plan first = longPlan(space, p, seed);
+    ImproveReport alone;
+    const Plan without = improved(space, p, first, seed, alone);
+    std::uint64_t drawn = 0;
+    const DrawSolution draw = [&](const Termination&) -> std::optional<Plan> {
+      return longPlan(space, p, 100 * seed + ++drawn);
+    };
+    FMRS fmrs(space);
+    Rng rng(seed);
+    ImproveOptions options;
+    options.seconds = kUntilConverged;
+    ImproveReport report;
+    const Plan with = improvePlan(space, fmrs, p.instance.start, first, rng, options,
+                                  Termination::never(), report, draw);
+    EXPECT_EQ(space.checkPlan(p.instance, with), std::nullopt) << "seed " << seed;
+    EXPECT_LE(with.moves.size(), without.moves.size()) << "seed " << seed;
+    EXPECT_EQ(report.restarts, drawn);
+    // Each draw that gave fewer moves restarts the patience.
+    EXPECT_GE(drawn, options.restartPatience + report.restartsTaken);
+  }
 }
 
 // The improvement stops when told to and still returns a valid plan.
