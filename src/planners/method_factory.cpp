@@ -54,9 +54,12 @@ class ComposedPlanner final : public TaskPlanner {
     ImproveReport report;
     DrawSolution draw;
     if (randomized_)
-      draw = [&](const Termination& within) -> std::optional<Plan> {
+      draw = [&](const Arrangement& from, const Arrangement& to,
+                 const Termination& within) -> std::optional<Plan> {
         const std::unique_ptr<TaskPlanner> other = makePlanner_(*primitive_, rng.fork());
-        if (other->solve(instance, within) != PlannerStatus::ExactSolution) return std::nullopt;
+        if (other->solve(Instance{instance.objectTypes, from, to}, within) !=
+            PlannerStatus::ExactSolution)
+          return std::nullopt;
         const PlannerData drawn = other->data();
         data_.queries += drawn.queries;
         data_.nodesExpanded += drawn.nodesExpanded;

@@ -139,8 +139,8 @@ TEST(PlanImprovement, TransitsBetweenMovesAreJoinedWithoutTheDetourHome) {
   EXPECT_NE(space.checkPlan(p.instance, broken), std::nullopt);
 }
 
-// Random restarts: the first solutions a caller draws are shortcut too, and the plan of fewest
-// moves is kept; with the same first solution, never more moves than without restarts.
+// Random restarts: spans of the plan drawn again by the caller are shortcut too, and the plan of
+// fewest moves is kept; with the same first solution, never more moves than without restarts.
 TEST(PlanImprovement, RestartsKeepThePlanOfFewestMoves) {
   const PlanarProblem p = planarClutteredField(6, 3);
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -149,13 +149,16 @@ TEST(PlanImprovement, RestartsKeepThePlanOfFewestMoves) {
     ImproveReport alone;
     const Plan without = improved(space, p, first, seed, alone);
     std::uint64_t drawn = 0;
-    const DrawSolution draw = [&](const Termination&) -> std::optional<Plan> {
-      return longPlan(space, p, 100 * seed + ++drawn);
+    const DrawSolution draw = [&](const Arrangement& from, const Arrangement& to,
+                                  const Termination&) -> std::optional<Plan> {
+      return longPlan(space, {p.scene, Instance{p.instance.objectTypes, from, to}},
+                      100 * seed + ++drawn);
     };
     FMRS fmrs(space);
     Rng rng(seed);
     ImproveOptions options;
     options.seconds = kUntilConverged;
+    options.restartPatience = 5;
     ImproveReport report;
     const Plan with = improvePlan(space, fmrs, p.instance.start, first, rng, options,
                                   Termination::never(), report, draw);

@@ -22,12 +22,13 @@
 ///    sampling-based motion planners applied to the path through arrangement space.
 ///    Shortcuts end in a local minimum that depends on the first solution: on the shelf at 12
 ///    objects plans of the same instance converged to 19-24 moves. So while the phase's budget
-///    lasts, a caller that can draw another first solution (a randomized planner with another
-///    seed) is asked for one, it is shortcut the same way, and the plan of fewest moves is kept
-///    (random restarts); the phase ends after `restartPatience` draws in a row that give no
-///    fewer moves. (Splicing two such plans, OMPL's path hybridization, is not done: two plans
-///    of one instance share no arrangement but the ends, and joins between near ones saved 0.07
-///    moves a plan at 12 objects.)
+///    lasts, a caller that can draw solutions at random (a randomized planner with another seed)
+///    is asked for one between the arrangements α_i and α_j of a random span of the best plan
+///    (the whole plan among them); the plan with that span replaced is shortcut the same way and
+///    kept if it has fewer moves (random restarts, local as in large-neighbourhood search). The
+///    phase ends after `restartPatience` draws in a row that give no fewer moves. (Splicing two
+///    plans, OMPL's path hybridization, is not done: two plans of one instance share no
+///    arrangement but the ends, and joins between near ones saved 0.07 moves at 12 objects.)
 /// 2. Motion shortcuts. In each segment of each move, random pairs of waypoints are joined by a
 ///    straight joint-space motion when ManipulationSpace::motionClear() says it is valid with the
 ///    objects where they are during that move (the moved object's own pose too in the transits),
@@ -84,14 +85,15 @@ struct ImproveOptions {
   double arrangementShare = 0.7;
   /// Motion shortcuts: a segment stops after this many failed attempts in a row per waypoint.
   double motionAttemptsPerWaypoint = 4.0;
-  /// Random restarts end after this many other first solutions in a row that, shortcut, give
-  /// no fewer moves than the best plan.
-  std::size_t restartPatience = 3;
+  /// Random restarts end after this many draws in a row that, shortcut, give no fewer moves
+  /// than the best plan.
+  std::size_t restartPatience = 40;
 };
 
-/// Another first solution from the same start to the same goal within the termination
-/// condition, or none (a deterministic planner, or none found in time).
-using DrawSolution = std::function<std::optional<Plan>(const Termination&)>;
+/// Another solution from one arrangement to another within the termination condition, or none
+/// (a deterministic planner, or none found in time).
+using DrawSolution = std::function<std::optional<Plan>(const Arrangement& from,
+                                                       const Arrangement& to, const Termination&)>;
 
 /// What improvePlan() did.
 struct ImproveReport {
@@ -99,7 +101,7 @@ struct ImproveReport {
   std::uint64_t shortcutsTaken = 0;  ///< of those, the ones that shortened the plan
   std::uint64_t motionChecks = 0;    ///< straight motions checked for motion shortcuts
   std::uint64_t waypointsRemoved = 0;
-  std::uint64_t restarts = 0;       ///< other first solutions shortcut
+  std::uint64_t restarts = 0;       ///< spans drawn again (random restarts)
   std::uint64_t restartsTaken = 0;  ///< of those, the ones that gave fewer moves
   SearchCounters counters;  ///< the queries of the shortcut primitive and of postProcessPlan
 };
@@ -252,22 +254,36 @@ inline void joinTransits(ManipulationSpace& space, const Arrangement& start,
   }
 }
 
-/// Phase 1 with its random restarts: `moves` shortcut, then while `termination` allows, the
-/// solutions `draw` gives shortcut the same way; `moves` becomes the one of fewest moves.
+/// Phase 1 with its random restarts: `moves` shortcut, then while `termination` allows, random
+/// spans of it drawn again by `draw` (the spans from `rng`) and the result shortcut the same way;
+/// `moves` becomes the plan of fewest moves.
 inline void shortcutWithRestarts(ManipulationSpace& space, Primitive& shortcut,
                                  const Arrangement& start, std::vector<Move>& moves,
-                                 const DrawSolution& draw, const ImproveOptions& options,
+                                 const DrawSolution& draw, Rng& rng, const ImproveOptions& options,
                                  const Termination& termination, ImproveReport& report) {
   shortcutArrangements(space, shortcut, start, moves, termination, report);
   if (!draw) return;
   for (std::size_t fruitless = 0;
        fruitless < options.restartPatience && !termination.shouldStop();) {
-    std::optional<Plan> other = draw(termination);
-    if (!other) return;
+    // Moves i..j-1 drawn again: i uniform, then j uniform past i + 1 (the whole plan included).
+    std::size_t i = 0, j = moves.size();
+    if (moves.size() >= 3) {
+      i = rng.index(moves.size() - 2);
+      j = i + 2 + rng.index(moves.size() - i - 1);
+    }
+    const std::vector<Arrangement> at = planArrangements(start, moves);
+    const std::optional<Plan> span = draw(at[i], at[j], termination);
     ++report.restarts;
-    shortcutArrangements(space, shortcut, start, other->moves, termination, report);
-    if (other->moves.size() < moves.size()) {
-      moves = std::move(other->moves);
+    if (!span) {
+      ++fruitless;
+      continue;
+    }
+    std::vector<Move> other(moves.begin(), moves.begin() + static_cast<std::ptrdiff_t>(i));
+    other.insert(other.end(), span->moves.begin(), span->moves.end());
+    other.insert(other.end(), moves.begin() + static_cast<std::ptrdiff_t>(j), moves.end());
+    shortcutArrangements(space, shortcut, start, other, termination, report);
+    if (other.size() < moves.size()) {
+      moves = std::move(other);
       ++report.restartsTaken;
       fruitless = 0;
     } else {
@@ -278,8 +294,8 @@ inline void shortcutWithRestarts(ManipulationSpace& space, Primitive& shortcut,
 
 /// `plan` (executable from `start`) improved as the file comment says within
 /// `termination` and options.seconds, the arrangement shortcuts made by `shortcut` (in partial
-/// mode) and restarted from the solutions `draw` gives (none if empty), the motion shortcuts
-/// drawing from `rng`. What was done is added to `report`.
+/// mode) and restarted from the solutions `draw` gives (none if empty), the restarts' spans and
+/// the motion shortcuts drawing from `rng`. What was done is added to `report`.
 /// @throws Error (InvalidArgument) if `plan` is not executable from `start`.
 inline Plan improvePlan(ManipulationSpace& space, Primitive& shortcut, const Arrangement& start,
                         const Plan& plan, Rng& rng, const ImproveOptions& options,
@@ -288,7 +304,7 @@ inline Plan improvePlan(ManipulationSpace& space, Primitive& shortcut, const Arr
   std::vector<Move> moves = plan.moves;
   if (options.seconds <= 0.0 || moves.empty()) return Plan{std::move(moves)};
   const Termination budget = termination.withTimeLimit(options.seconds);
-  shortcutWithRestarts(space, shortcut, start, moves, draw, options,
+  shortcutWithRestarts(space, shortcut, start, moves, draw, rng, options,
                        budget.withTimeLimit(options.arrangementShare * options.seconds), report);
   shortcutMotions(space, start, moves, rng, options, budget, report);
   joinTransits(space, start, moves, rng, options, budget, report);
