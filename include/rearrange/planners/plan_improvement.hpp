@@ -263,8 +263,10 @@ inline void shortcutWithRestarts(ManipulationSpace& space, Primitive& shortcut,
                                  const Termination& termination, ImproveReport& report) {
   shortcutArrangements(space, shortcut, start, moves, termination, report);
   if (!draw) return;
-  for (std::size_t fruitless = 0;
-       fruitless < options.restartPatience && !termination.shouldStop();) {
+  // No plan moves fewer objects than those away from their goal.
+  const std::size_t fewest = start.differingObjects(planArrangements(start, moves).back()).size();
+  for (std::size_t fruitless = 0; fruitless < options.restartPatience &&
+                                  moves.size() > fewest && !termination.shouldStop();) {
     // Moves i..j-1 drawn again: i uniform, then j uniform past i + 1 (the whole plan included).
     std::size_t i = 0, j = moves.size();
     if (moves.size() >= 3) {
