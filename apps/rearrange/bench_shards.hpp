@@ -83,6 +83,12 @@ inline void stopOnSignals(const char* atOnce) {
   }
 }
 
+// Gives the stop signals their default actions back (main() installs the handler for every
+// command until its arguments are read; only bench keeps it).
+inline void defaultStopActions() {
+  for (int signal : kStopSignals) std::signal(signal, SIG_DFL);
+}
+
 // A folder bench fills inside --out (views, shards, shards/<i>) is made a directory: a symbolic
 // link put there is replaced, not followed (the user named --out, not the link).
 inline void makeFolderInside(const fs::path& folder) {

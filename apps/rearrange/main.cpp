@@ -11,6 +11,7 @@
 #include <streambuf>
 #include <string>
 
+#include "bench_shards.hpp"
 #include "command.hpp"
 #include "process.hpp"
 #include "rearrange/core/error.hpp"
@@ -96,6 +97,18 @@ void refuseEmptyValues(CLI::App& app) {
   }
 }
 
+/// The option of `app` or of one of its subcommands given more often than it takes a value, or
+/// null: CLI11 said "--runs: At Most 1 required but received 2" for `--runs 1 --runs 2`.
+const CLI::Option* optionGivenTooOften(CLI::App& app) {
+  for (const CLI::Option* option : app.get_options())
+    if (option->get_multi_option_policy() == CLI::MultiOptionPolicy::Throw &&
+        option->count() > static_cast<std::size_t>(std::max(1, option->get_items_expected_max())))
+      return option;
+  for (CLI::App* sub : app.get_subcommands({}))
+    if (const CLI::Option* option = optionGivenTooOften(*sub)) return option;
+  return nullptr;
+}
+
 /// `code`, once standard output is flushed; 2 if it could not be written (a full disk, a closed
 /// stdout): the result line was lost and the command exited 0.
 int withOutputWritten(int code) {
@@ -115,6 +128,12 @@ int withOutputWritten(int code) {
 }  // namespace rearrange::cli
 
 int main(int argc, char** argv) {
+  // A stop signal from here on ends the process saying so (bench_shards.hpp), not by the default
+  // action without a word (bench and bench merge, stopped in their first tens of milliseconds).
+  // bench keeps the handler and sets its own words; the other commands get the default actions
+  // back once their arguments are read. Only the dynamic linker's few milliseconds before main()
+  // remain without it.
+  rearrange::cli::stopOnSignals(") before the command's work began: nothing was done\n");
   if (!rearrange::cli::tieToParent()) return 2;
   // A write to a closed pipe fails (EPIPE) instead of ending the process: `bench ... 2>&1 | head`
   // ended bench at its next progress line, before any report was written. The failure is found
@@ -168,12 +187,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const CLI::Option* option = rearrange::cli::optionGivenTooOften(app)) {
+      const std::size_t times = option->count();
+      std::cerr << "error: " << rearrange::printable(option->get_name()) << " is given "
+                << (times == 2 ? std::string("twice") : std::to_string(times) + " times")
+                << "; it takes one value: give it once\n";
+      return 2;
+    }
     std::cerr << rearrange::printable(e.what()) << "\nRun with --help for more information.\n";
     return 2;
   } catch (const rearrange::Error& e) {  // a numeric option (numeric_options.hpp)
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
+  if (!app.got_subcommand("bench")) rearrange::cli::defaultStopActions();
   int code = 2;
   try {
     for (auto& [sub, run] : runners)

@@ -3,9 +3,11 @@
 // means what it says or the command exits 2 naming the option: the whole text must be the number in
 // plain decimal notation (no "10s", no empty value, no hex: "0x10" and "0x1p3" are refused by
 // integer and real options alike), an integer must be in its range (an unsigned option refuses
-// "-1" instead of wrapping it to 2^64 - 1) and takes no sign where it cannot be negative ("-0",
-// "+2"), a real must be finite and in its range, and a time limit is >= 0 seconds where 0, "inf"
-// and anything too large for the clock mean no limit.
+// "-1" instead of wrapping it to 2^64 - 1), a number of either kind takes no sign where it
+// cannot be negative ("-0", "+2"), a real has digits before and after any point ("5.", ".5e1"
+// are refused, as in JSON), is finite, in its range and not so small that it reads as another
+// number ("1e-320"), and a time limit is >= 0 seconds where 0, "inf" and anything too large for
+// the clock mean no limit.
 // The add*() functions parse while CLI11 reads the command line; the Error they raise exits 2
 // before the command starts.
 
@@ -33,6 +35,26 @@ namespace rearrange::cli {
 /// fit a workstation's memory with the labels).
 constexpr int kMaxRoadmapVertices = 1000000;
 
+/// Refuses the sign of a number that cannot be negative, integer or real (as in JSON files):
+/// "+2" and "-0" have one ("-0/2" ran shard 0, a time limit of "-0" was none); "-1" is left to
+/// the caller's range check. `range` ends the message.
+/// @throws Error(InvalidArgument, name).
+inline void refuseSign(const std::string& name, const std::string& text, const std::string& range) {
+  if (text.size() < 2 || (text[0] != '+' && text[0] != '-') || !isDecimal(text.substr(1))) return;
+  if (text[0] == '-' && decimalValue(text) != 0.0) return;
+  throw Error(ErrorKind::InvalidArgument, name,
+              "'" + text + "' has a sign; the option takes digits alone" + range);
+}
+
+/// The refusal of a nonzero decimal that strtod cannot read as written (underflows()).
+inline Error underflowError(const std::string& name, const std::string& text,
+                            const std::string& range) {
+  return Error(ErrorKind::InvalidArgument, name,
+               "'" + text + "' is out of range: not 0 and below the smallest normal double (" +
+                   decimalText(std::numeric_limits<double>::min()) +
+                   "), it would not be read as written" + range);
+}
+
 /// `text` as an integer of type T in [min, max].
 /// @throws Error(InvalidArgument, name) otherwise.
 template <typename T>
@@ -42,16 +64,13 @@ T parseInteger(const std::string& name, const std::string& text, T min, T max) {
     return " (an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "])";
   };
   const bool sign = !text.empty() && (text[0] == '+' || text[0] == '-');
-  // A value that cannot be negative takes no sign (as in JSON files): "-1" of an unsigned
-  // option wrapped to 2^64 - 1, and "-0" passed for 0.
   bool nonNegative = true;
   if constexpr (std::is_signed<T>::value) nonNegative = min >= 0;
-  if (nonNegative && sign && text.size() > 1 &&
-      text.find_first_not_of("0123456789", 1) == std::string::npos) {
-    if (text[0] == '-' && text.find_first_not_of('0', 1) != std::string::npos)
+  if (nonNegative) {
+    refuseSign(name, text, range());
+    // "-1" of an unsigned option wrapped to 2^64 - 1.
+    if (sign && text.size() > 1 && text.find_first_not_of("0123456789", 1) == std::string::npos)
       throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range());
-    throw Error(ErrorKind::InvalidArgument, name,
-                "'" + text + "' has a sign; the option takes digits alone" + range());
   }
   T value{};
   const char* begin = text.data() + (sign && text[0] == '+' ? 1 : 0);
@@ -71,8 +90,10 @@ inline double parseReal(const std::string& name, const std::string& text, double
   const double value = decimalValue(text);
   const std::string range =
       " (a decimal number in [" + decimalText(min) + ", " + decimalText(max) + "])";
+  if (min >= 0.0) refuseSign(name, text, range);
   if (std::isnan(value))
     throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is not a number" + range);
+  if (underflows(text, value)) throw underflowError(name, text, range);
   if (!std::isfinite(value) || !(value >= min && value <= max))
     throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is out of range" + range);
   return value;
@@ -84,13 +105,15 @@ inline double parseReal(const std::string& name, const std::string& text, double
 inline double parseSecondsOrInfinity(const std::string& name, const std::string& text,
                                      const std::string& meaning) {
   const double seconds = text == "inf" ? std::numeric_limits<double>::infinity() : decimalValue(text);
+  const std::string range = " (seconds >= 0; " + meaning + ")";
+  refuseSign(name, text, range);
   if (std::isnan(seconds))
     throw Error(
         ErrorKind::InvalidArgument, name,
         "'" + text + "' is not a number of seconds in decimal notation (>= 0; " + meaning + ")");
+  if (underflows(text, seconds)) throw underflowError(name, text, range);
   if (seconds < 0.0)
-    throw Error(ErrorKind::InvalidArgument, name,
-                "'" + text + "' is negative (seconds >= 0; " + meaning + ")");
+    throw Error(ErrorKind::InvalidArgument, name, "'" + text + "' is negative" + range);
   return seconds;
 }
 

@@ -27,8 +27,8 @@ inline void checkOutputIsNoInput(const std::string& option, const std::string& o
     if (!input.empty() && ::stat(input.c_str(), &in) == 0 && in.st_dev == out.st_dev &&
         in.st_ino == out.st_ino)
       throw Error(ErrorKind::InvalidArgument, option,
-                  "'" + output + "' is the input file '" + input +
-                      "', which the output would replace; write elsewhere");
+                  "'" + output + "' is the input " + (S_ISDIR(in.st_mode) ? "folder" : "file") +
+                      " '" + input + "', which the output would replace; write elsewhere");
   }
 }
 

@@ -444,6 +444,19 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
       if (!v.allFinite()) why << " (a value beyond single precision, 3.4e38, reads as infinite)";
       throw Error(ErrorKind::MissingMesh, path, why.str());
     }
+  // A mesh is a shape as a box is, within kMinShapeLength: a URDF scale of 1e-6 shrank one to
+  // micrometres, smaller than any scene shape may be. Its largest extent is held to it (a flat
+  // mesh has no depth).
+  Eigen::Vector3d low = mesh->vertices.front(), high = low;
+  for (const Eigen::Vector3d& v : mesh->vertices) {
+    low = low.cwiseMin(v);
+    high = high.cwiseMax(v);
+  }
+  if (const double extent = (high - low).maxCoeff(); !(extent >= kMinShapeLength))
+    throw Error(ErrorKind::MissingMesh, path,
+                "the mesh, scale applied, spans " + decimalText(extent) +
+                    " m at most, less than the " + decimalText(kMinShapeLength) +
+                    " m a shape must span");
   mesh->closed = isClosed(*mesh);
   return mesh;
 }

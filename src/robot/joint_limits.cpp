@@ -136,20 +136,32 @@ class JointLimitsYaml {
     // still a positive number where its flag is true.
     limit(node, where, "has_jerk_limits", "max_jerk", false);
     limit(node, where, "has_effort_limits", "max_effort", false);
-    flag(node, where, "angle_wraparound");
+    // MoveIt wraps a joint's angle only where it has no bounds: on a limited joint the flag
+    // would let a move take the short way round, through its stops.
+    if (flag(node, where, "angle_wraparound") && urdfJoint.type != JointType::Continuous)
+      fail(node["angle_wraparound"],
+           where + ".angle_wraparound: true on a " + toString(urdfJoint.type) +
+               " joint; MoveIt wraps continuous joints alone (the URDF bounds this one to [" +
+               decimalText(urdfJoint.lower) + ", " + decimalText(urdfJoint.upper) + "])");
     checkPositionLimits(urdfJoint, node, where);
     return joint;
   }
 
-  /// The limit `value` of a joint's map, read only when its flag `has` is true, as MoveIt does: a
-  /// positive number and, for a `rate` the timing applies (velocity, acceleration), one within
-  /// [kMinJointRate, kMaxJointRate].
+  /// The limit `value` of a joint's map, applied only when its flag `has` is true, as MoveIt
+  /// does: then a positive number and, for a `rate` the timing applies (velocity, acceleration),
+  /// one within [kMinJointRate, kMaxJointRate]. With the flag false a value given is still a
+  /// number and not negative (`max_acceleration: -4` was taken): MoveIt's setup assistant writes
+  /// 0 there.
   YamlLimit limit(const YAML::Node& joint, const std::string& where, const char* has,
                   const char* value, bool rate) const {
     YamlLimit limit;
     limit.has = flag(joint, where, has);
-    if (!limit.has) return limit;
     const YAML::Node node = joint[value];
+    if (!limit.has) {
+      if (node && number(node, where + "." + value) < 0.0)
+        fail(node, where + "." + value + ": must not be negative, even with " + has + " false");
+      return limit;
+    }
     if (!node) fail(joint, where + ": " + has + " is true but there is no " + value);
     limit.value = number(node, where + "." + value);
     if (!(limit.value > 0.0)) fail(node, where + "." + value + ": must be positive");
@@ -257,6 +269,22 @@ JointLimits JointLimits::load(const RobotModel& model, const std::string& planni
                                ? std::min(limits.velocity[j], joint.velocity.value)
                                : joint.velocity.value;
     if (joint.acceleration.has) limits.acceleration[j] = joint.acceleration.value;
+  }
+  // A mimic joint is not timed itself (no trajectory joint): it moves with its master at
+  // |multiplier| times its speed, so its limits bound the master's, as its position limits cut the
+  // master's range (PlanningGroup). MoveIt's files give limits for mimic joints too.
+  for (std::size_t j = 0; j < n; ++j) {
+    const Joint& mimic = model.joints()[j];
+    if (mimic.mimicJoint < 0 || mimic.mimicMultiplier == 0.0) continue;
+    const auto master = static_cast<Eigen::Index>(mimic.mimicJoint);
+    const double factor = std::abs(mimic.mimicMultiplier);
+    const auto i = static_cast<Eigen::Index>(j);
+    if (limits.velocity[i] > 0.0)
+      limits.velocity[master] = limits.velocity[master] > 0.0
+                                    ? std::min(limits.velocity[master], limits.velocity[i] / factor)
+                                    : limits.velocity[i] / factor;
+    limits.acceleration[master] =
+        std::min(limits.acceleration[master], limits.acceleration[i] / factor);
   }
   return limits;
 }

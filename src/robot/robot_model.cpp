@@ -67,7 +67,8 @@ class MessageCollector : public console_bridge::OutputHandler {
 };
 
 /// Rejects names with control characters, more collision shapes than kMaxLinkCollisionShapes on
-/// a link or kMaxRobotCollisionShapes in all, and a joint graph that is not a tree, before urdfdom
+/// a link or pairs of them across links than kMaxCollisionShapePairs, and a joint graph that is
+/// not a tree, before urdfdom
 /// builds the model: a link that is the child of
 /// two joints, or joints that form a loop. urdfdom accepts a loop below the root (and a model
 /// walked from the root would then never end), and the shared pointers of a loop are never freed,
@@ -101,14 +102,16 @@ void checkNamesAndJointTree(const std::string& xml, const std::string& source) {
     for (const TiXmlElement* e = robot->FirstChildElement(element); e;
          e = e->NextSiblingElement(element))
       checkName(e);
-  // The collision work grows with the shapes: bounded before urdfdom reads them.
-  std::size_t robotShapes = 0;
+  // The collision work grows with the shapes: bounded before urdfdom reads them. A link's shapes
+  // are tested against those of every other link, so the pairs across links bound the work.
+  std::size_t robotShapes = 0, shapePairs = 0;
   for (const TiXmlElement* link = robot->FirstChildElement("link"); link;
        link = link->NextSiblingElement("link")) {
     std::size_t shapes = 0;
     for (const TiXmlElement* c = link->FirstChildElement("collision"); c;
          c = c->NextSiblingElement("collision"))
       ++shapes;
+    shapePairs += shapes * robotShapes;
     robotShapes += shapes;
     const std::string at = "line " + std::to_string(link->Row()) + ": link '" +
                            printable(link->Attribute("name") ? link->Attribute("name") : "") + "'";
@@ -116,11 +119,12 @@ void checkNamesAndJointTree(const std::string& xml, const std::string& source) {
       throw Error(ErrorKind::Robot, source,
                   at + " has " + std::to_string(shapes) + " collision shapes, more than the " +
                       std::to_string(kMaxLinkCollisionShapes) + " a link may have");
-    if (robotShapes > kMaxRobotCollisionShapes)
+    if (shapePairs > kMaxCollisionShapePairs)
       throw Error(ErrorKind::Robot, source,
-                  "with " + at + " the robot has " + std::to_string(robotShapes) +
-                      " collision shapes, more than the " +
-                      std::to_string(kMaxRobotCollisionShapes) + " a robot may have");
+                  "with " + at + " the robot has " + std::to_string(shapePairs) +
+                      " pairs of collision shapes on different links, more than the " +
+                      std::to_string(kMaxCollisionShapePairs) +
+                      " a robot may have (every collision check tests each pair)");
   }
   std::map<std::string, Parent> parentOf;  // child link -> its parent joint and link
   for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
@@ -319,7 +323,14 @@ class PackageFinder {
             (searched.empty() ? std::string("none given; add the scene's robot \"package_paths\", "
                                             "--package-path or ROS_PACKAGE_PATH")
                               : searched) +
-            ")" + (skipped.empty() ? "" : "; skipped as naming no package: " + skipped));
+            ")" + (skipped.empty() ? "" : "; skipped as naming no package: " + skipped) +
+            // The package may lie in what was never searched: said, not taken for absent.
+            (cutOffIn_.empty()
+                 ? ""
+                 : "; the search was cut off after " + std::to_string(kPackageSearchEntries) +
+                       " entries (the most it reads), in " + cutOffIn_ +
+                       ", so what lies beyond was not searched: give narrower package "
+                       "directories"));
   }
 
  private:
@@ -332,7 +343,10 @@ class PackageFinder {
       std::error_code ec;
       fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec);
       for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
-        if (++entries > kPackageSearchEntries) return;
+        if (++entries > kPackageSearchEntries) {
+          cutOffIn_ = dir;
+          return;
+        }
         const fs::path& path = it->path();
         const bool hidden = path.filename().string().rfind('.', 0) == 0;
         if (it.depth() >= kPackageSearchDepth || (hidden && it->is_directory(ec)))
@@ -364,6 +378,7 @@ class PackageFinder {
   std::map<std::string, std::string> duplicates_;
   std::vector<std::string> manifests_;       ///< every package.xml read
   std::vector<std::string> skipped_;  ///< "PATH (why)" of each that names no package
+  std::string cutOffIn_;  ///< the directory being searched when kPackageSearchEntries ran out
   bool indexed_ = false;
 };
 

@@ -185,8 +185,18 @@ PlanningDescription readSrdf(const std::string& path) {
           r.fail(e, "is a second state '" + state.name + "' of group '" + state.group + "'");
       c.states.push_back(state);
     } else if (name == "end_effector") {
-      c.endEffectors.push_back({r.attribute(e, "name"), r.attribute(e, "group"),
-                                r.attribute(e, "parent_link"),
+      const std::string effector = r.attribute(e, "name");
+      // MoveIt keys end effectors by name: a second of one name replaces the first unsaid.
+      for (const SrdfContents::EndEffector& seen : c.endEffectors)
+        if (seen.name == effector)
+          r.fail(e, "is a second end effector named '" + effector + "' (the first is on line " +
+                        std::to_string(seen.line) + ")");
+      // Left out, parent_group is none; given empty (as parent_link may not be), it is a slip.
+      if (const char* parentGroup = e->Attribute("parent_group"); parentGroup && !*parentGroup)
+        r.fail(e,
+               "has an empty attribute 'parent_group': name the group it is attached to, or "
+               "leave the attribute out");
+      c.endEffectors.push_back({effector, r.attribute(e, "group"), r.attribute(e, "parent_link"),
                                 r.optionalAttribute(e, "parent_group"), e->Row()});
     } else if (name == "passive_joint") {
       c.passiveJoints.emplace(r.attribute(e, "name"), e->Row());
@@ -243,6 +253,17 @@ class SrdfResolver {
     for (const SrdfContents::Group& g : c_.groups)
       if (g.name == name) return &g;
     return nullptr;
+  }
+  /// True when `g` holds the group `name` among its subgroups, at any depth (cycles are refused
+  /// before: collect()). Each group is walked once.
+  bool holdsSubgroup(const SrdfContents::Group& g, const std::string& name,
+                     std::set<std::string>& walked) const {
+    for (const std::string& sub : g.subgroups) {
+      if (sub == name) return true;
+      const SrdfContents::Group* next = find(sub);
+      if (next && walked.insert(sub).second && holdsSubgroup(*next, name, walked)) return true;
+    }
+    return false;
   }
   std::string groupList() const {
     std::string names;
@@ -347,10 +368,25 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
                    "', which the file does not define (groups: " + r.groupList() + ")");
     // An end effector is a group attached to another one (the arm it ends): its own group as its
     // parent attaches it to nothing.
+    const std::string element = "<end_effector name=\"" + ee.name + "\">";
     if (!ee.parentGroup.empty() && ee.parentGroup == ee.group)
-      r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
+      r.fail(ee.line, element,
              "has group '" + ee.group +
                  "' as its own parent_group; the parent group is the one it is attached to");
+    std::set<std::string> walked;
+    if (!ee.parentGroup.empty() && r.holdsSubgroup(*r.find(ee.parentGroup), ee.group, walked))
+      r.fail(ee.line, element,
+             "has parent_group '" + ee.parentGroup + "', which holds its own group '" + ee.group +
+                 "' as a subgroup; the parent group is the one it is attached to (the arm), not "
+                 "one that holds it");
+    // As MoveIt refuses it, whether or not the tip is taken from it (a scene's tcp gives one).
+    // A parent link inside the end effector's own group is MoveIt's to take: Universal Robots'
+    // MoveIt configuration attaches group 'endeffector' (link tool0) at parent_link tool0.
+    if (model.findLink(ee.parentLink) < 0)
+      r.fail(ee.line, element,
+             "names parent link '" + ee.parentLink + "', which robot '" + model.source() +
+                 "' does not have",
+             ErrorKind::UnknownName);
   }
   for (const auto& [joint, line] : c.passiveJoints)
     if (model.findJoint(joint) < 0)
@@ -386,6 +422,13 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
                       r.groupList() + ")");
   }
   d.groupName = planning->name;
+  // An end effector is what the planned chain carries, not the chain itself.
+  for (const SrdfContents::EndEffector& ee : c.endEffectors)
+    if (ee.group == planning->name)
+      r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
+             "has the planning group '" + planning->name +
+                 "' as its group; an end effector is the group the planned chain carries (a "
+                 "gripper), attached at the chain's end");
 
   std::set<int> joints;
   std::vector<std::pair<int, int>> chains;
@@ -457,11 +500,6 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
   } else {
     for (const SrdfContents::EndEffector& ee : c.endEffectors)
       if (ee.parentGroup == planning->name) {
-        if (model.findLink(ee.parentLink) < 0)
-          r.fail(ee.line, "<end_effector name=\"" + ee.name + "\">",
-                 "names parent link '" + ee.parentLink + "', which robot '" + model.source() +
-                     "' does not have",
-                 ErrorKind::UnknownName);
         d.tipLink = ee.parentLink;
         break;
       }

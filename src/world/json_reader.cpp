@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <set>
 
 #include "rearrange/core/decimal.hpp"
@@ -41,7 +43,19 @@ class StructureCheck final : public nlohmann::json::json_sax_t {
   bool boolean(bool) override { return valueDone(); }
   bool number_integer(number_integer_t) override { return valueDone(); }
   bool number_unsigned(number_unsigned_t) override { return valueDone(); }
-  bool number_float(number_float_t, const string_t&) override { return valueDone(); }
+  // An integer beyond 64 bits reaches the document as the nearest double, and its message would
+  // print that ("1.8446744073709552e+19" for 18446744073709551616): refused here as written.
+  bool number_float(number_float_t, const string_t& token) override {
+    if (token.find_first_not_of("-0123456789") == std::string::npos) {
+      const std::string path = currentPath();
+      throw Error(ErrorKind::Schema, source_,
+                  (path.empty() ? std::string("document root") : path) + ": " + token +
+                      " is out of range: an integer of a JSON file lies within 64 bits, in [" +
+                      std::to_string(std::numeric_limits<std::int64_t>::min()) + ", " +
+                      std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
+    }
+    return valueDone();
+  }
   bool string(string_t&) override { return valueDone(); }
   bool binary(binary_t&) override { return valueDone(); }
   bool start_object(std::size_t) override { return open(false); }
@@ -269,12 +283,8 @@ std::int64_t JsonReader::integer(std::int64_t min, std::int64_t max) const {
     v = value_->get<std::int64_t>();
     if (v == 0 && min >= 0) fail(ErrorKind::Schema, kMinusZero);
   } else {
+    // An integer of more digits than 64 bits hold was refused by the parse (parseJson()).
     const double d = value_->get<double>();
-    // An integer of more digits than 64 bits hold is parsed as a double: out of range, not
-    // written with a decimal point.
-    if (d == std::floor(d) && std::abs(d) >= 0x1p63)
-      fail(ErrorKind::Schema, decimalText(d) + " is out of range [" + std::to_string(min) + ", " +
-                                  std::to_string(max) + "]");
     fail(ErrorKind::Schema,
          "expected an integer, got " + decimalText(d) +
              (d == std::floor(d) ? " written with a decimal point or exponent" : ""));

@@ -1,5 +1,6 @@
 #include "rearrange/world/plan_io.hpp"
 
+#include <cctype>
 #include <filesystem>
 
 #include "rearrange/core/error.hpp"
@@ -132,7 +133,12 @@ PlanFile parsePlan(const std::string& text, const std::string& path) {
   const JsonReader header = root.field("problem");
   header.allowOnly({"file", "fingerprint"});
   if (header.has("file")) file.problemFile = header.field("file").string();
+  // Hexadecimal digits in either case name one value: lower case, as Problem::fingerprint()
+  // writes them, so every comparison of a plan with its problem agrees ("FB3F..." was "another
+  // problem").
   file.problemFingerprint = header.field("fingerprint").string();
+  for (char& c : file.problemFingerprint)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
 
   Eigen::Index dimension = -1;
   for (const JsonReader& item : root.field("moves").elements()) {

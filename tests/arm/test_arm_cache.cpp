@@ -154,6 +154,26 @@ TEST(RoadmapCache, ADirectoryItCannotWriteIsWarnedAboutBeforeTheBuild) {
   EXPECT_EQ(log.size(), 1u) << "one warning";
 }
 
+TEST(RoadmapCache, ADirectoryThatTakesNoFileIsWarnedAboutBeforeTheBuild) {
+  // Before: a link to /proc/self/fd (mode dr-x------, which access() grants root) was found when
+  // the environment built was saved, with "cannot create a temporary file ... No such file or
+  // directory".
+  const Env& env = Env::get();
+  const testing::TempDir dir;
+  const std::string procfd = dir.file("procfd");
+  std::filesystem::create_directory_symlink("/proc/self/fd", procfd);
+  std::vector<std::string> log;
+  const RoadmapCache cache(procfd, RoadmapCache::environmentKey(*env.armWorld, smallOptions()),
+                           [&](const std::string& line) { log.push_back(line); });
+  EXPECT_EQ(cache.loadRoadmap(*env.armWorld), nullptr);
+  ASSERT_EQ(log.size(), 1u) << "warned at the load, before any build";
+  EXPECT_NE(log[0].find("warning: cache: cannot write " + cache.roadmapPath() +
+                        " (cannot use the directory: no file can be created in '" + procfd +
+                        "' (its file system takes none: No such file or directory))"),
+            std::string::npos)
+      << log[0];
+}
+
 TEST(RoadmapCache, ASaveReclaimsTemporaryFilesOfKilledWriters) {
   const Env& env = Env::get();
   Cache c(env);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -50,6 +51,13 @@ const std::vector<HostileCase>& table() {
       {"a plan's object -0",
        {"validate", kProblem, "{dir}/minus_zero.plan.json"},
        {"{dir}/minus_zero.plan.json", "moves[0].object: -0 has a sign"}},
+      // An integer beyond 64 bits was echoed as the double it became (1.8446744073709552e+19).
+      {"a plan's object beyond 64 bits",
+       {"validate", kProblem, "{dir}/huge_object.plan.json"},
+       {"{dir}/huge_object.plan.json", "moves[0].object: 18446744073709551616 is out of range"}},
+      {"a plan's version beyond 64 bits",
+       {"validate", kProblem, "{dir}/huge_version.plan.json"},
+       {"{dir}/huge_version.plan.json", "version: -99999999999999999999 is out of range"}},
       {"bench a shard with --jobs (which it ignored)",
        bench({"--shard", "0/2", "--jobs", "2"}),
        {"--jobs", "a shard (--shard 0/2) runs in one process"}},
@@ -84,6 +92,26 @@ const std::vector<HostileCase>& table() {
        validate({"--max-joint-step", "0x1p-10"}),
        {"--max-joint-step", "'0x1p-10' is not a number", "decimal"}},
       {"hex seed", solve({"--seed", "0x10"}), {"--seed", "'0x10' is not an integer"}},
+      // One rule for reals as for integers: no sign where none can be negative, digits on both
+      // sides of a point, read as written (each was a time limit; "-0" none at all).
+      {"time limit -0", solve({"--time-limit", "-0"}), {"--time-limit", "'-0' has a sign"}},
+      {"time limit +5", solve({"--time-limit", "+5"}), {"--time-limit", "'+5' has a sign"}},
+      {"time limit 5.", solve({"--time-limit", "5."}), {"--time-limit", "'5.' is not a number"}},
+      {"time limit .5e1",
+       solve({"--time-limit", ".5e1"}),
+       {"--time-limit", "'.5e1' is not a number"}},
+      {"time limit 1e-320",
+       solve({"--time-limit", "1e-320"}),
+       {"--time-limit",
+        "'1e-320' is out of range: not 0 and below the smallest normal double "
+        "(2.2250738585072014e-308)"}},
+      {"joint step +0.001",
+       validate({"--max-joint-step", "+0.001"}),
+       {"--max-joint-step", "'+0.001' has a sign"}},
+      // CLI11 said "--runs: At Most 1 required but received 2".
+      {"bench --runs twice",
+       bench({"--runs", "1", "--runs", "2"}),
+       {"--runs is given twice; it takes one value: give it once"}},
       // robot --q: the numeric options' parser, within the joint's limits, each joint once.
       {"robot --q beyond a joint limit",
        {"robot", kData + "/robots/sda10f.urdf", "--q", "arm_left_joint_2_l=2"},
@@ -340,8 +368,15 @@ TEST_F(HostileInput, EveryRowOfTheTableIsRefusedCleanly) {
   std::ofstream(dir_.file("arm_state_scene.json")) << arm6.dump(1);
   std::string plan = readTextFile(dir_.file("plan.json"));
   const std::string objectZero = "\"object\":0";
+  std::string huge = plan;
   plan.replace(plan.find(objectZero), objectZero.size(), "\"object\":-0");
   std::ofstream(dir_.file("minus_zero.plan.json")) << plan;
+  std::string version = huge;
+  huge.replace(huge.find(objectZero), objectZero.size(), "\"object\":18446744073709551616");
+  std::ofstream(dir_.file("huge_object.plan.json")) << huge;
+  const std::size_t at = version.find("\"version\"");
+  version.replace(at, version.find(',', at) - at, "\"version\": -99999999999999999999");
+  std::ofstream(dir_.file("huge_version.plan.json")) << version;
   for (const HostileCase& row : table()) expectRefused(row);
 }
 
@@ -515,9 +550,13 @@ TEST_F(HostileInput, BenchMergeNeverWritesIntoAnInputFolder) {
   const std::string a = runsFolder("a", {planarRun()}, someProtocol());
   fs::create_directory_symlink(a, dir_.file("link"));
   const std::string runs = readTextFile(a + "/runs.json");
+  // It said "input file" of a folder.
   expectRefused({"bench merge into its input folder",
                  {"bench", "merge", a, "--out", "{dir}/link"},
-                 {"--out", "'{dir}/link' is the input file '" + a + "'"}});
+                 {"--out", "'{dir}/link' is the input folder '" + a + "'"}});
+  expectRefused({"bench merge into its second input folder",
+                 {"bench", "merge", dir_.file("link"), a, "--out", a},
+                 {"--out", "'" + a + "' is the input folder '{dir}/link'"}});
   EXPECT_EQ(readTextFile(a + "/runs.json"), runs);
 }
 
@@ -971,10 +1010,36 @@ TEST_F(HostileInput, ARobotOfTooManyCollisionShapesIsRefusedFirst) {
              "\"/></joint>";
   std::ofstream(dir_.file("many.urdf")) << "<robot name=\"r\"><link name=\"a\"/>" << links
                                         << "</robot>\n";
+  // Refused by their pairs across links (the bound of 1 024 shapes let 256 on each of four).
   expectRefused({"a robot of more collision shapes than the bound",
                  {"robot", "{dir}/many.urdf"},
-                 {"{dir}/many.urdf: with line 1: link 'l4' the robot has 1025 collision shapes, "
-                  "more than the 1024 a robot may have"}});
+                 {"{dir}/many.urdf: with line 1: link 'l1' the robot has 42025 pairs of collision "
+                  "shapes on different links, more than the 10000 a robot may have"}});
+}
+
+TEST_F(HostileInput, ARobotOfTooManyShapePairsIsRefusedFirst) {
+  // Before: 256 copies of a link's own mesh on each of four links (1 024 shapes, within the
+  // count bounds) ran `robot --check` 41 s and `scene` past 60 s.
+  const std::string box = "<collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>";
+  std::string links;
+  for (int i = 0; i < 3; ++i)
+    links += "<link name=\"l" + std::to_string(i) + "\">" + repeated(box, 100) +
+             "</link><joint name=\"j" + std::to_string(i) +
+             "\" type=\"fixed\"><parent link=\"a\"/><child link=\"l" + std::to_string(i) +
+             "\"/></joint>";
+  std::ofstream(dir_.file("pairs.urdf"))
+      << "<robot name=\"r\"><link name=\"a\"/>" << links << "</robot>\n";
+  const auto start = std::chrono::steady_clock::now();
+  expectRefused({"a robot of more shape pairs than the bound",
+                 {"robot", "{dir}/pairs.urdf", "--check"},
+                 {"{dir}/pairs.urdf: with line 1: link 'l2' the robot has 30000 pairs of collision "
+                  "shapes on different links, more than the " +
+                  std::to_string(robot::kMaxCollisionShapePairs) + " a robot may have"}});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(3));
+  // The robots shipped lie well within it.
+  for (const std::string& urdf :
+       {kData + "/robots/sda10f.urdf", kData + "/robots/rearrange_arm6/urdf/rearrange_arm6.urdf"})
+    EXPECT_NO_THROW(robot::RobotModel::loadUrdf(urdf, {kData + "/robots"})) << urdf;
 }
 
 TEST_F(HostileInput, ARobotsMeshesAreHeldToTheTriangleBoundOfAModel) {
@@ -1024,6 +1089,34 @@ TEST_F(HostileInput, ARobotFileTheReadersWouldMisreadIsRefused) {
                  {"robot", "{dir}/nul_name.urdf"},
                  {"{dir}/nul_name.urdf: a reference to the character NUL ('&#0;', line 1), which "
                   "XML forbids"}});
+  // Before: TinyXML read `&#x100000000;` as NUL (its multiplier is 32 bits) and, in a text not
+  // declared UTF-8, `&#256;` as (char)0: bowl.obj was loaded, exit 0.
+  const auto named = [](const std::string& reference) {
+    return "<collision><geometry><mesh filename=\"bowl.obj" + reference +
+           "x\"/></geometry></collision>";
+  };
+  oneLinkUrdf(dir_, "wrapped.urdf", named("&#x100000000;"));
+  expectRefused({"a reference beyond U+10FFFF",
+                 {"robot", "{dir}/wrapped.urdf", "--check"},
+                 {"{dir}/wrapped.urdf: a character reference beyond U+10FFFF ('&#x100000000;', "
+                  "line 1), which names no character"}});
+  oneLinkUrdf(dir_, "latin.urdf", named("&#256;"));
+  expectRefused({"a reference above U+00FF without a declaration",
+                 {"robot", "{dir}/latin.urdf"},
+                 {"{dir}/latin.urdf: a reference to a character above U+00FF ('&#256;', line 1) "
+                  "in a text not declared UTF-8"}});
+  std::ofstream(dir_.file("iso.urdf"))
+      << "<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>\n<robot name=\"r\"><link name=\"a\">"
+      << named("&#256;") << "</link></robot>\n";
+  expectRefused({"a reference above U+00FF in ISO-8859-1",
+                 {"robot", "{dir}/iso.urdf"},
+                 {"{dir}/iso.urdf: a reference to a character above U+00FF ('&#256;', line 2)"}});
+  const std::string srdf = arm6Scene(dir_, "srdf_wrapped", [](std::string& t) {
+    replaceOnce(t, "<group name=\"arm\">", "<group name=\"arm&#x100000000;junk\">");
+  });
+  expectRefused({"an SRDF group name with a reference beyond U+10FFFF",
+                 {"robot", srdf, "--check"},
+                 {"rearrange_arm6.srdf: a character reference beyond U+10FFFF ('&#x100000000;'"}});
 }
 
 TEST_F(HostileInput, AMeshScaleIsHeldToOneRuleInScenesAndUrdfs) {
@@ -1032,7 +1125,11 @@ TEST_F(HostileInput, AMeshScaleIsHeldToOneRuleInScenesAndUrdfs) {
   for (const auto& [scale, why] : std::vector<std::pair<std::string, std::string>>{
            {"1e-300 1 1", "scale factor x: 1e-300 is out of range [1e-06, 1e+06]"},
            {"1 0 1", "scale factor y: 0 is out of range"},
-           {"1 1 -1", "scale factor z: -1 is out of range"}}) {
+           {"1 1 -1", "scale factor z: -1 is out of range"},
+           // Before: taken, the base's mesh shrunk to micrometres.
+           {"1e-6 1e-6 1e-6",
+            "the mesh, scale applied, spans 1.5000000596046446e-07 m at most, "
+            "less than the 0.0001 m a shape must span"}}) {
     oneLinkUrdf(dir_, "scaled.urdf",
                 "<collision><geometry><mesh filename=\"bowl.obj\" scale=\"" + scale +
                     "\"/></geometry></collision>");
@@ -1068,6 +1165,43 @@ TEST_F(HostileInput, APackageXmlThatNamesNoPackageIsNamedWithWhy) {
                  {"skipped as naming no package: " + manifest + " (" +
                   std::to_string(huge.size()) +
                   " bytes, more than the 1000000 a package.xml may have)"}});
+}
+
+TEST_F(HostileInput, APackageSearchThatWasCutOffSaysSo) {
+  // Before: past 200 000 entries the search stopped without a word, and the package, in a
+  // directory never reached, was "not found: no package.xml names it".
+  const std::string scene = arm6Scene(dir_, "pkg", [](std::string&) {});
+  fs::create_directory(dir_.file("junk"));
+  for (int i = 0; i <= 200000; ++i) std::ofstream(dir_.file("junk/" + std::to_string(i)));
+  nlohmann::json s = nlohmann::json::parse(readTextFile(scene));
+  s["robot"]["package_paths"] = {dir_.file("junk"), dir_.file("pkg")};
+  std::ofstream(dir_.file("cut.json")) << s.dump(1);
+  expectRefused({"a package search cut off",
+                 {"robot", "{dir}/cut.json"},
+                 {"package 'rearrange_arm6_description' not found",
+                  "the search was cut off after 200000 entries (the most it reads), in "
+                  "{dir}/junk, so what lies beyond was not searched"}});
+}
+
+TEST_F(HostileInput, ACacheDirectoryThatTakesNoFileIsRefusedByRoadmapFirst) {
+  // Before: a link to /proc/self/fd (access() grants root writing; it takes no file) was found
+  // once the roadmap was built, "No such file or directory".
+  fs::create_directory_symlink("/proc/self/fd", dir_.file("procfd"));
+  expectRefused({"roadmap into a folder that takes no file",
+                 {"roadmap", kData + "/scenes/tabletop.json", "--cache-dir", "{dir}/procfd"},
+                 {"{dir}/procfd: cannot use the directory: no file can be created in "
+                  "'{dir}/procfd' (its file system takes none: No such file or directory)"}});
+}
+
+TEST_F(HostileInput, APlanFingerprintIsReadInEitherCase) {
+  // Before: "FB3F..." was "the plan is for another problem", the problem's being "fb3f...".
+  std::string plan = readTextFile(dir_.file("plan.json"));
+  const std::string fingerprint = "160da37fd7c16171";
+  plan.replace(plan.find(fingerprint), fingerprint.size(), "160DA37FD7C16171");
+  std::ofstream(dir_.file("upper.plan.json")) << plan;
+  const CliRun r = runCli({"validate", kProblem, dir_.file("upper.plan.json")});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(contains(r.err, "another problem")) << r.err;
 }
 
 TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {

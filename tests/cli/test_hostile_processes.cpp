@@ -593,6 +593,42 @@ TEST_F(HostileInput, AStoppedMergeLeavesNoFolderOrLockFile) {
   EXPECT_FALSE(fs::exists(dir_.file(".m.lock")));
 }
 
+/// True when the process `pid` catches `signal` (its SigCgt mask in /proc); false once it is gone.
+bool catches(pid_t pid, int signal) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("SigCgt:", 0) == 0)
+      return (std::stoull(line.substr(7), nullptr, 16) >> (signal - 1)) & 1u;
+  return false;
+}
+
+TEST_F(HostileInput, AStopBeforeTheCommandsWorkEndsItSayingSo) {
+  // Before: bench and bench merge set their handler only after reading their arguments, and a
+  // stop in their first tens of milliseconds ended them by the default action, without a word
+  // (here the arguments are refused: the handler was never set). It is set as main() starts.
+  bool interrupted = false;
+  for (int attempt = 0; attempt < 5 && !interrupted; ++attempt) {
+    const std::string err = dir_.file("err.txt");
+    const pid_t bench =
+        startCli({"bench", "--objects", "0", "--out", dir_.file("o")}, "/dev/null", err);
+    bool caught = false;
+    while (!(caught = catches(bench, SIGTERM)) && ::waitpid(bench, nullptr, WNOHANG) == 0) {
+    }
+    ASSERT_TRUE(caught) << "the process never caught SIGTERM";
+    ::kill(bench, SIGTERM);
+    const int code = exitCodeOf(bench);
+    if (code == 2) continue;  // it ended on its own first
+    EXPECT_EQ(code, 128 + SIGTERM) << readTextFile(err);
+    EXPECT_TRUE(
+        contains(readTextFile(err),
+                 "interrupted (signal 15) before the command's work began: nothing was done"))
+        << readTextFile(err);
+    interrupted = true;
+  }
+  EXPECT_TRUE(interrupted) << "each attempt ended before the signal came";
+  EXPECT_FALSE(fs::exists(dir_.file("o")));
+}
+
 TEST_F(HostileInput, AShardThatDiesLosesOnlyItsOwnRunsAndIsNamed) {
   // Before: one shard killed (the OOM killer's SIGKILL) made bench wait for the others, then
   // throw every run away: "a shard process failed (exit 4)", no report.

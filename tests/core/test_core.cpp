@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "rearrange/core/arrangement.hpp"
+#include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/plan.hpp"
 #include "rearrange/core/rng.hpp"
@@ -163,4 +164,50 @@ TEST(XmlBounds, TextTheReadersWouldMisreadIsRefusedNamingItsEncodingOrLine) {
                   "', line 2), which XML forbids: the readers would end the text there");
   // A UTF-8 byte-order mark, and references to other characters, are read.
   EXPECT_EQ(reason("\xEF\xBB\xBF<r a=\"&#10;&#x30;&#;&#x;\"/>"), "accepted");
+}
+
+TEST(XmlBounds, AReferenceTinyXmlWouldReadAsAnotherCharacterIsRefused) {
+  // Before: TinyXML's 32-bit multiplier dropped a ninth hex digit (`&#x100000000;` was NUL), and
+  // without a declaration of UTF-8 it cast `&#256;` to one byte, NUL again.
+  const auto reason = [](const std::string& xml) {
+    try {
+      checkXmlBounds(xml, "r.urdf");
+    } catch (const Error& e) {
+      return std::string(e.reason());
+    }
+    return std::string("accepted");
+  };
+  const std::string utf8 = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  for (const char* wide : {"&#x100000000;", "&#x110000;", "&#1114112;", "&#99999999999;"})
+    EXPECT_EQ(reason(utf8 + "<r a=\"x" + wide + "\"/>"),
+              std::string("a character reference beyond U+10FFFF ('") + wide +
+                  "', line 2), which names no character: the readers would take another "
+                  "(TinyXML keeps 8 hex digits and read '&#x100000000;' as NUL)");
+  const std::string above = "a reference to a character above U+00FF ('&#256;', line ";
+  EXPECT_EQ(reason("<r a=\"x&#256;\"/>").rfind(above + "1) in a text not declared UTF-8", 0), 0u);
+  for (const char* declaration :
+       {"<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>",
+        "<?xml version=\"1.0\" x=\"encoding='UTF-8'\" encoding=\"latin1\"?>"})
+    EXPECT_EQ(reason(std::string(declaration) + "\n<r a=\"&#256;\"/>").rfind(above + "2)", 0), 0u)
+        << declaration;
+  // Read as UTF-8 (TinyXML writes the character's bytes): leading zeros, any case.
+  for (const char* declaration :
+       {"<?xml version=\"1.0\"?>", "<?XML version='1.0' encoding='utf8'?>", "\xEF\xBB\xBF",
+        "<?xml version=\"1.0\" encoding=\"\"?>"})
+    EXPECT_EQ(reason(std::string(declaration) + "\n<r a=\"&#256;&#x0000000000010FFFF;&#xe9;\"/>"),
+              "accepted")
+        << declaration;
+  EXPECT_EQ(reason("<r a=\"&#255;&#xFF;\"/>"), "accepted");
+}
+
+TEST(Decimal, APlainDecimalHasDigitsOnBothSidesOfItsPointAndReadsAsWritten) {
+  // Before: ".5e1" and "5." were numbers, and "1e-320" read as a subnormal.
+  for (const char* text : {"12", "-0.5", "1e-5", "+2", "0.5E+3"})
+    EXPECT_TRUE(isDecimal(text)) << text;
+  for (const char* text : {".5", "5.", ".5e1", "-.5", "1e", "0x10", ""})
+    EXPECT_FALSE(isDecimal(text)) << text;
+  EXPECT_TRUE(underflows("1e-320", decimalValue("1e-320")));
+  EXPECT_TRUE(underflows("1e-400", decimalValue("1e-400")));
+  EXPECT_FALSE(underflows("0e-400", decimalValue("0e-400")));
+  EXPECT_FALSE(underflows("2.3e-308", decimalValue("2.3e-308")));
 }

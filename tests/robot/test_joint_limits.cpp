@@ -197,6 +197,33 @@ TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
            ErrorKind::Schema, "joint_limits.arm_left_joint_1_s.max_jerk: must be positive");
   rejected("joint_limits:\n  arm_left_joint_1_s: {max_snap: 1}\n", ErrorKind::Schema,
            "unknown key 'max_snap' (MoveIt's keys: has_velocity_limits, max_velocity");
+  // Before: MoveIt's wraparound on a joint with stops, and a negative limit whose flag is false,
+  // were taken (MoveIt's setup assistant writes 0 there, which is).
+  rejected("joint_limits:\n  arm_left_joint_1_s: {angle_wraparound: true}\n", ErrorKind::Schema,
+           "line 2: joint_limits.arm_left_joint_1_s.angle_wraparound: true on a revolute joint; "
+           "MoveIt wraps continuous joints alone (the URDF bounds this one to [-3.14159, "
+           "3.14159])");
+  rejected(
+      "joint_limits:\n  arm_left_joint_1_s: {has_acceleration_limits: false, "
+      "max_acceleration: -4}\n",
+      ErrorKind::Schema,
+      "line 2: joint_limits.arm_left_joint_1_s.max_acceleration: must not be negative, even "
+      "with has_acceleration_limits false");
+}
+
+TEST(JointLimits, AMimicJointsLimitsBoundItsMaster) {
+  // A mimic joint is timed through its master, which moves it at |multiplier| times its own
+  // speed: its limits (1e-6 rad/s in the probe, taken and never applied) bound the master's.
+  const testing::TempDir dir;
+  const RobotModel arm6 =
+      RobotModel::loadUrdf(kRobots + "/rearrange_arm6/urdf/rearrange_arm6.urdf", {kRobots});
+  const std::string yaml = dir.write(
+      "limits.yaml",
+      "joint_limits:\n  finger_right_joint: {has_velocity_limits: true, max_velocity: 1e-6, "
+      "has_acceleration_limits: true, max_acceleration: 0.5}\n");
+  const JointLimits limits = JointLimits::load(arm6, dir.file("arm6.srdf"), yaml);
+  EXPECT_EQ(limits.velocity[arm6.jointIndex("finger_left_joint")], 1e-6);
+  EXPECT_EQ(limits.acceleration[arm6.jointIndex("finger_left_joint")], 0.5);
 }
 
 TEST(JointLimits, MoveItsOtherKeysAreCheckedAndLeaveTheTimingAsItIs) {

@@ -487,5 +487,44 @@ TEST_F(MoveItSrdf, StatesOfThePlanningGroupAndUncheckedElementsAreRefused) {
   }
 }
 
+TEST_F(MoveItSrdf, EndEffectorsAreCheckedAsMoveItReadsThem) {
+  // Before: each of these was taken, exit 0. The parent link was checked only where the end
+  // effector gave the tip; a scene's tcp gives it, and "nolink" passed.
+  const std::string effector =
+      R"(<end_effector name="gripper" parent_link="flange" group="hand" parent_group="arm"/>)";
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      {R"(<end_effector name="gripper" parent_link="nolink" group="hand" parent_group="arm"/>)",
+       "line 12: <end_effector name=\"gripper\"> names parent link 'nolink', which robot"},
+      {R"(<end_effector name="gripper" parent_link="flange" group="hand" parent_group=""/>)",
+       "line 12: <end_effector> has an empty attribute 'parent_group'"},
+      {R"(<end_effector name="gripper" parent_link="flange" group="hand" parent_group="arm_hand"/>)",
+       "line 12: <end_effector name=\"gripper\"> has parent_group 'arm_hand', which holds its "
+       "own group 'hand' as a subgroup"},
+      {R"(<end_effector name="gripper" parent_link="flange" group="arm" parent_group="hand"/>)",
+       "line 12: <end_effector name=\"gripper\"> has the planning group 'arm' as its group"},
+      {effector + effector,
+       "line 12: <end_effector> is a second end effector named 'gripper' (the first is on line "
+       "12)"}};
+  for (const bool tcpGiven : {false, true})
+    for (const auto& [edit, why] : edits) {
+      std::string srdf = kHandArmSrdf;
+      srdf.replace(srdf.find(effector), effector.size(), edit);
+      world::RobotFiles bad = files(srdf);
+      bad.homeState = "ready";
+      if (tcpGiven) bad.tcp = world::TcpFrame{"tcp", "flange", Eigen::Isometry3d::Identity()};
+      const Error e = errorOf([&] { RobotSetup::load(bad); });
+      EXPECT_TRUE(contains(e.what(), "hand_arm.srdf: " + why)) << e.what();
+    }
+  // A parent link inside the end effector's own group is MoveIt's to take (Universal Robots'
+  // configuration attaches its group 'endeffector', link tool0, at tool0).
+  std::string srdf = kHandArmSrdf;
+  srdf.replace(
+      srdf.find(effector), effector.size(),
+      R"(<end_effector name="gripper" parent_link="hand" group="hand" parent_group="arm"/>)");
+  world::RobotFiles inside = files(srdf);
+  inside.homeState = "ready";
+  EXPECT_NO_THROW(RobotSetup::load(inside));
+}
+
 }  // namespace
 }  // namespace rearrange::robot

@@ -104,8 +104,7 @@ TEST(JsonReader, MissingAndUnknownFieldsAreSchemaErrors) {
 
 TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
   const nlohmann::json doc = parseJson(
-      R"({"b": true, "big": 1e300, "neg": -2, "frac": 2.5, "ok": 0.25, "seed": 18446744073709551615,)"
-      R"( "digits": 123456789012345678901234567890})",
+      R"({"b": true, "big": 1e300, "neg": -2, "frac": 2.5, "ok": 0.25, "seed": 18446744073709551615})",
       "n.json");
   const JsonReader root(doc, "n.json");
   EXPECT_EQ(errorOf([&] { root.field("b").number(); }).kind(), ErrorKind::Schema);
@@ -116,9 +115,14 @@ TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
   EXPECT_EQ(errorOf([&] { root.field("frac").integer(0, 10); }).kind(), ErrorKind::Schema);
   EXPECT_EQ(errorOf([&] { root.field("neg").integer(0, 10); }).kind(), ErrorKind::Schema);
   EXPECT_EQ(errorOf([&] { root.field("neg").unsignedInteger(); }).kind(), ErrorKind::Schema);
-  // 30 digits parse as a double: out of range, not "written with a decimal point".
-  const std::string digits = errorOf([&] { root.field("digits").integer(0, 10); }).what();
-  EXPECT_NE(digits.find("is out of range [0, 10]"), std::string::npos) << digits;
+  // 30 digits would become a double: out of range as written, with its path, when parsed
+  // (18446744073709551616 was echoed as 1.8446744073709552e+19).
+  const Error digits = errorOf(
+      [&] { parseJson(R"({"a": [1, {"digits": 123456789012345678901234567890}]})", "n.json"); });
+  EXPECT_EQ(digits.kind(), ErrorKind::Schema);
+  EXPECT_EQ(digits.reason(),
+            "a[1].digits: 123456789012345678901234567890 is out of range: an integer of a JSON "
+            "file lies within 64 bits, in [-9223372036854775808, 18446744073709551615]");
   EXPECT_EQ(root.field("neg").integer(-5, 5), -2);
   EXPECT_EQ(root.field("ok").number(0.0, 1.0), 0.25);
   EXPECT_EQ(root.field("seed").unsignedInteger(), 18446744073709551615ull);

@@ -13,7 +13,9 @@
 namespace rearrange {
 
 /// True when `text` is a number in plain decimal notation: an optional sign, digits with an
-/// optional fraction, an optional exponent ("12", "-0.5", ".5", "1e-5").
+/// optional fraction of digits after the point, an optional exponent ("12", "-0.5", "1e-5"), as
+/// JSON writes numbers: ".5" and "5." are not ("5." was taken by a real option and refused by an
+/// integer one).
 inline bool isDecimal(const std::string& text) {
   std::size_t i = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
   const auto digits = [&] {
@@ -21,12 +23,11 @@ inline bool isDecimal(const std::string& text) {
     while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
     return i - from;
   };
-  std::size_t mantissa = digits();
+  if (digits() == 0) return false;
   if (i < text.size() && text[i] == '.') {
     ++i;
-    mantissa += digits();
+    if (digits() == 0) return false;
   }
-  if (mantissa == 0) return false;
   if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
     ++i;
     if (i < text.size() && (text[i] == '+' || text[i] == '-')) ++i;
@@ -42,6 +43,15 @@ inline double decimalValue(const std::string& text) {
   char* stop = nullptr;
   const double value = std::strtod(text.c_str(), &stop);
   return stop == text.c_str() + text.size() ? value : std::nan("");
+}
+
+/// True when the decimal `text`, read as `value`, is not zero but lies below the smallest normal
+/// double (about 2.2e-308) in magnitude: strtod then gives a subnormal of fewer digits, or 0, not
+/// the number written ("1e-320" was taken as a time limit, and "1e-400" would be none).
+inline bool underflows(const std::string& text, double value) {
+  if (value != 0.0) return std::fpclassify(value) == FP_SUBNORMAL;
+  const std::size_t exponent = text.find_first_of("eE");
+  return text.substr(0, exponent).find_first_of("123456789") != std::string::npos;
 }
 
 /// True when `text` is how tools write a non-finite number: "nan", "inf" or "infinity" in any

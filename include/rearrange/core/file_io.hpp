@@ -323,14 +323,28 @@ inline std::filesystem::path checkDirectoryPath(const std::string& directory) {
 }
 
 /// Checks that `directory` is, or can be created as, a writable directory (every missing
-/// component is created by the writer): checkDirectoryPath(), and the deepest existing component
-/// is writable.
+/// component is created by the writer): checkDirectoryPath(), and a file can be created (and is
+/// removed at once) in the deepest existing component. access() alone passed what only a write
+/// finds: /proc/self/fd (mode dr-x------) grants root everything and takes no file, so the
+/// cache said so after the build, with "No such file or directory".
 /// @throws Error(ErrorKind::Io, directory, reason) naming what is wrong.
 inline void checkOutputDirectory(const std::string& directory) {
   const std::filesystem::path existing = checkDirectoryPath(directory);
   if (::access(existing.c_str(), W_OK | X_OK) != 0)
     throw Error(ErrorKind::Io, directory,
                 "cannot use the directory: '" + existing.string() + "' is not writable");
+  std::string probe = (existing / ".rearrange-write-test-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) {
+    const int error = errno;
+    // The folder exists: ENOENT says the file system takes no new file there.
+    throw Error(ErrorKind::Io, directory,
+                "cannot use the directory: no file can be created in '" + existing.string() +
+                    "' (" + (error == ENOENT ? "its file system takes none: " : "") +
+                    std::strerror(error) + ")");
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 /// Removes the temporary files that writeFileAtomically() left in `directory` because their

@@ -8,6 +8,7 @@
 /// must also be what the parsers read: UTF-8 without NUL characters.
 
 #include <algorithm>
+#include <cctype>
 #include <cstddef>
 #include <cstring>
 #include <string>
@@ -28,11 +29,69 @@ inline std::size_t lineAt(const std::string& text, std::size_t at) {
                  std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
 }
 
+/// True when TinyXML (the parser of urdfdom and of the URDF checks) reads `xml` as UTF-8 and
+/// writes a character reference as its UTF-8 bytes: the text starts with a UTF-8 byte-order mark,
+/// or its first node is a declaration (`<?xml`, any case) whose encoding is absent, empty or
+/// starts with "UTF-8" or "UTF8" (any case). Otherwise it casts a reference to one byte:
+/// `&#256;` became (char)0. The declaration is scanned as TinyXML scans it: up to a '>' outside
+/// quotes, the tokens version, encoding and standalone read as attributes, any other skipped to
+/// the next blank. A declaration after another node also counts for TinyXML, but only from
+/// there on; here it does not, which refuses more, never less.
+inline bool tinyXmlReadsAsUtf8(const std::string& xml) {
+  if (xml.compare(0, 3, "\xEF\xBB\xBF") == 0) return true;
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  const auto startsWith = [&](std::size_t at, const char* word) {
+    for (std::size_t k = 0; word[k]; ++k)
+      if (at + k >= xml.size() || std::tolower(static_cast<unsigned char>(xml[at + k])) != word[k])
+        return false;
+    return true;
+  };
+  std::size_t i = 0;
+  while (i < xml.size() && blank(xml[i])) ++i;
+  if (!startsWith(i, "<?xml")) return false;
+  std::string encoding;
+  for (i += 5; i < xml.size() && xml[i] != '>';) {
+    while (i < xml.size() && blank(xml[i])) ++i;
+    const bool isEncoding = startsWith(i, "encoding");
+    if (isEncoding || startsWith(i, "version") || startsWith(i, "standalone")) {
+      while (i < xml.size() && xml[i] != '=' && !blank(xml[i]) && xml[i] != '>') ++i;
+      while (i < xml.size() && blank(xml[i])) ++i;
+      if (i >= xml.size() || xml[i] != '=') return false;  // TinyXML fails to parse it
+      ++i;
+      while (i < xml.size() && blank(xml[i])) ++i;
+      std::string value;
+      if (i < xml.size() && (xml[i] == '"' || xml[i] == '\'')) {
+        const std::size_t close = xml.find(xml[i], i + 1);
+        if (close == std::string::npos) return false;
+        value = xml.substr(i + 1, close - i - 1);
+        i = close + 1;
+      } else {
+        for (; i < xml.size() && !blank(xml[i]) && xml[i] != '/' && xml[i] != '>'; ++i)
+          value += xml[i];
+      }
+      if (isEncoding) encoding = value;
+    } else {
+      while (i < xml.size() && xml[i] != '>' && !blank(xml[i])) ++i;
+    }
+  }
+  std::string lower;
+  for (char c : encoding.substr(0, 5))
+    lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return encoding.empty() || lower == "utf-8" || lower.compare(0, 4, "utf8") == 0;
+}
+
+/// The largest code point: a character reference beyond it names no character.
+constexpr unsigned long kMaxCodePoint = 0x10FFFF;
+
 /// Refuses XML text the readers would misread: text in UTF-16 or UTF-32 (by its byte-order mark,
 /// or by the NUL bytes between the characters of its first '<'), a NUL byte, and a character
-/// reference to NUL (`&#0;`, `&#x00;`), which XML forbids. The readers take UTF-8 and end a text
-/// at a NUL: a UTF-16 URDF was reported as nested more than 100 deep, and a mesh file name
-/// `base.obj&#0;x` loaded `base.obj`.
+/// reference (`&#N;`, `&#xH;`) to NUL (which XML forbids), beyond U+10FFFF, or above U+00FF in
+/// a document TinyXML does not read as UTF-8 (tinyXmlReadsAsUtf8()). The readers take UTF-8 and
+/// end a text at a NUL: a UTF-16 URDF was reported as nested more than 100 deep, a mesh file name
+/// `base.obj&#0;x` loaded `base.obj`, and so did `base.obj&#x100000000;x` (TinyXML's multiplier
+/// is 32 bits: the ninth hex digit weighs 0) and, without a declaration of UTF-8,
+/// `base.obj&#256;x` (cast to one byte). Leading zeros are skipped; the value is bounded while
+/// the digits are read, so a reference of any length is judged by what it names.
 /// @throws Error(ErrorKind::Parse, source, reason) naming the encoding or the line.
 inline void checkXmlText(const std::string& xml, const std::string& source,
                          const std::string& what) {
@@ -61,17 +120,40 @@ inline void checkXmlText(const std::string& xml, const std::string& source,
     throw Error(ErrorKind::Parse, source,
                 "a NUL byte (line " + std::to_string(lineAt(xml, nul)) +
                     "): XML text holds none, and the readers would end the text there");
+  const bool utf8 = tinyXmlReadsAsUtf8(xml);
   for (std::size_t at = xml.find("&#"); at != std::string::npos; at = xml.find("&#", at + 2)) {
     std::size_t i = at + 2;
     const bool hex = i < xml.size() && xml[i] == 'x';
     i += hex ? 1 : 0;
     const std::size_t digits = i;
-    while (i < xml.size() && xml[i] == '0') ++i;
-    if (i > digits && i < xml.size() && xml[i] == ';')
+    unsigned long value = 0;
+    for (; i < xml.size() && (hex ? std::isxdigit(static_cast<unsigned char>(xml[i]))
+                                  : std::isdigit(static_cast<unsigned char>(xml[i])));
+         ++i) {
+      const int c = std::tolower(static_cast<unsigned char>(xml[i]));
+      value = std::min(
+          value * (hex ? 16 : 10) + static_cast<unsigned long>(c <= '9' ? c - '0' : c - 'a' + 10),
+          kMaxCodePoint + 1);
+    }
+    if (i == digits || i >= xml.size() || xml[i] != ';') continue;  // the parser's to report
+    const std::string reference = "'" + xml.substr(at, std::min<std::size_t>(i + 1 - at, 40)) +
+                                  (i + 1 - at > 40 ? "...'" : "'") + ", line " +
+                                  std::to_string(lineAt(xml, at));
+    if (value == 0)
       throw Error(ErrorKind::Parse, source,
-                  "a reference to the character NUL ('" + xml.substr(at, i + 1 - at) + "', line " +
-                      std::to_string(lineAt(xml, at)) +
+                  "a reference to the character NUL (" + reference +
                       "), which XML forbids: the readers would end the text there");
+    if (value > kMaxCodePoint)
+      throw Error(ErrorKind::Parse, source,
+                  "a character reference beyond U+10FFFF (" + reference +
+                      "), which names no character: the readers would take another (TinyXML "
+                      "keeps 8 hex digits and read '&#x100000000;' as NUL)");
+    if (value > 0xFF && !utf8)
+      throw Error(ErrorKind::Parse, source,
+                  "a reference to a character above U+00FF (" + reference +
+                      ") in a text not declared UTF-8: the readers would keep one byte of it "
+                      "('&#256;' became NUL); begin the file with <?xml version=\"1.0\" "
+                      "encoding=\"UTF-8\"?>");
   }
 }
 

@@ -56,9 +56,9 @@ class TriangleTally {
 ///         format (extension), is a COLLADA file beyond the XML bounds (core/xml_bounds.hpp),
 ///         cannot be parsed, names a vertex or mesh it lacks or nests its nodes beyond
 ///         kMaxXmlDepth, holds no triangle or more than kMaxMeshTriangles (counted after
-///         parsing, before triangulation, vertex joining or any copy), or a vertex coordinate beyond
-///         kMaxShapeLength once scaled; Error(ErrorKind::InvalidArgument, path, ...) for a
-///         scale checkMeshScale() refuses.
+///         parsing, before triangulation, vertex joining or any copy), a vertex coordinate beyond
+///         kMaxShapeLength once scaled, or a largest extent below kMinShapeLength once scaled;
+///         Error(ErrorKind::InvalidArgument, path, ...) for a scale checkMeshScale() refuses.
 std::shared_ptr<const TriangleMesh> loadMesh(
     const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 

@@ -28,8 +28,11 @@
 /// @endcode
 /// Every key names a joint of the URDF. MoveIt's other per-joint keys (`has_position_limits`,
 /// `min_position`, `max_position`, `has_jerk_limits`, `max_jerk`, `has_effort_limits`,
-/// `max_effort`, `angle_wraparound`) are accepted and not used: positions are limited by the URDF,
-/// and the timing has no jerk or effort limits. Any other key is an error.
+/// `max_effort`, `angle_wraparound`) are checked and not used: positions are limited by the URDF,
+/// the timing has no jerk or effort limits, and `angle_wraparound: true` is refused on a joint
+/// that is not continuous. A limit given with its flag false is still never negative. Any other
+/// key is an error. A mimic joint's limits bound its master's, divided by |multiplier| (it moves
+/// with the master and is not timed itself).
 
 #include <Eigen/Core>
 #include <string>

@@ -50,13 +50,18 @@ struct Joint {
   Eigen::Isometry3d motion(double value) const;
 };
 
-/// The most collision shapes (`<collision>` elements) one link may have, and the links of one
-/// robot together: a real robot's link has a handful (the SDA10F's at most 3, 41 in all), and
-/// every shape takes part in the collision checks of the links it may touch: their cost grows with
-/// the square of the shapes (1 020 take `robot --check` about 14 s, and 200 000 boxes on one link
-/// ran it past 60 s).
+/// The most collision shapes (`<collision>` elements) one link may have: a real robot's link has
+/// a handful (the SDA10F's at most 3), and 200 000 boxes on one link ran `robot --check` past
+/// 60 s.
 constexpr std::size_t kMaxLinkCollisionShapes = 256;
-constexpr std::size_t kMaxRobotCollisionShapes = 1024;
+/// The most pairs of collision shapes on different links a robot may have (the sum over pairs of
+/// links of the product of their shapes): the self-collision checks test each pair, so their cost
+/// grows with it. 256 copies of a link's own mesh on each of four links, 1 024 shapes, are about
+/// 400 000 pairs and took `robot --check` 41 s and `scene` past 60 s; the SDA10F has 788 (41
+/// shapes), rearrange_arm6 45. At 10 575 `robot --check` of the arm6 tabletop took 1.5 s (0.2 s as
+/// shipped) and `scene` 5 s (1.9 s). It bounds the shapes too: with at most 256 on a link, a robot
+/// within it has fewer than 300.
+constexpr std::size_t kMaxCollisionShapePairs = 10000;
 
 /// A link of the URDF: name, collision shapes, parent and child joints.
 struct Link {
@@ -87,7 +92,8 @@ class RobotModel {
   ///         URDF (the parser's reason is in the message) and for XML nested more than 100 deep
   ///         or of more than 1 000 000 elements (checked before parsing); Error(Robot, path)
   ///         for a floating or planar joint, a bad mimic, or more collision shapes than
-  ///         kMaxLinkCollisionShapes on a link or kMaxRobotCollisionShapes in all;
+  ///         kMaxLinkCollisionShapes on a link, or more pairs of them across links than
+  ///         kMaxCollisionShapePairs;
   ///         Error(MissingMesh, path) naming the link and the mesh for a mesh that cannot be found
   ///         or loaded, or meshes beyond geometry::kMaxModelTriangles together; Error(Schema, path)
   ///         for a package URI that leaves its package; Error(InvalidArgument,

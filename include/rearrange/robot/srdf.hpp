@@ -48,8 +48,11 @@
 /// - The **virtual joint** places the robot in the world: W is the URDF's root whatever its type
 ///   (the planner moves no base), so only its type (fixed, floating or planar) and its child link
 ///   are checked.
-/// - An **end effector**'s group and parent group are groups of the file; a passive joint is a
-///   joint of the URDF.
+/// - An **end effector** has a name of its own; its group and parent group (left out, or not
+///   empty) are groups of the file, the parent group neither its group nor one holding it as a
+///   subgroup; its group is not the planning group; its parent link is a link of the URDF (it
+///   may lie in its own group, as in Universal Robots' MoveIt configurations). A passive joint
+///   is a joint of the URDF.
 /// - **Ignored**: link_sphere_approximation and joint_property (MoveIt 2's joint weights), and
 ///   the end effectors' own groups (a hand is held at its state). Any other element (e.g.
 ///   disable_default_collisions) is an Error(Schema) naming it and its line.
