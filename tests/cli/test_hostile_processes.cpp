@@ -607,14 +607,14 @@ TEST_F(HostileInput, AStopBeforeTheCommandsWorkEndsItSayingSo) {
   // stop in their first tens of milliseconds ended them by the default action, without a word
   // (here the arguments are refused: the handler was never set). It is set as main() starts.
   bool interrupted = false;
-  for (int attempt = 0; attempt < 5 && !interrupted; ++attempt) {
+  for (int attempt = 0; attempt < 20 && !interrupted; ++attempt) {
     const std::string err = dir_.file("err.txt");
     const pid_t bench =
         startCli({"bench", "--objects", "0", "--out", dir_.file("o")}, "/dev/null", err);
     bool caught = false;
     while (!(caught = catches(bench, SIGTERM)) && ::waitpid(bench, nullptr, WNOHANG) == 0) {
     }
-    ASSERT_TRUE(caught) << "the process never caught SIGTERM";
+    if (!caught) continue;  // it ended (and was reaped) between two looks at its handlers
     ::kill(bench, SIGTERM);
     const int code = exitCodeOf(bench);
     if (code == 2) continue;  // it ended on its own first

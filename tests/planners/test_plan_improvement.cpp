@@ -141,32 +141,38 @@ TEST(PlanImprovement, TransitsBetweenMovesAreJoinedWithoutTheDetourHome) {
 
 // Random restarts: spans of the plan drawn again by the caller are shortcut too, and the plan of
 // fewest moves is kept; with the same first solution, never more moves than without restarts.
+// The draws stop after the patience, or at once when the plan moves only the objects away from
+// their goal.
 TEST(PlanImprovement, RestartsKeepThePlanOfFewestMoves) {
-  const PlanarProblem p = planarClutteredField(6, 3);
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    PlanarSpace space(p.scene);
-    const Plan first = longPlan(space, p, seed);
-    ImproveReport alone;
-    const Plan without = improved(space, p, first, seed, alone);
-    std::uint64_t drawn = 0;
-    const DrawSolution draw = [&](const Arrangement& from, const Arrangement& to,
-                                  const Termination&) -> std::optional<Plan> {
-      return longPlan(space, {p.scene, Instance{p.instance.objectTypes, from, to}},
-                      100 * seed + ++drawn);
-    };
-    FMRS fmrs(space);
-    Rng rng(seed);
-    ImproveOptions options;
-    options.seconds = kUntilConverged;
-    options.restartPatience = 5;
-    ImproveReport report;
-    const Plan with = improvePlan(space, fmrs, p.instance.start, first, rng, options,
-                                  Termination::never(), report, draw);
-    EXPECT_EQ(space.checkPlan(p.instance, with), std::nullopt) << "seed " << seed;
-    EXPECT_LE(with.moves.size(), without.moves.size()) << "seed " << seed;
-    EXPECT_EQ(report.restarts, drawn);
-    // Each draw that gave fewer moves restarts the patience.
-    EXPECT_GE(drawn, options.restartPatience + report.restartsTaken);
+  for (const PlanarProblem& p : {planarCorridorCycle(3), planarClutteredField(6, 3)}) {
+    const std::size_t displaced = p.instance.start.differingObjects(p.instance.goal).size();
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      PlanarSpace space(p.scene);
+      const Plan first = longPlan(space, p, seed);
+      ImproveReport alone;
+      const Plan without = improved(space, p, first, seed, alone);
+      std::uint64_t drawn = 0;
+      const DrawSolution draw = [&](const Arrangement& from, const Arrangement& to,
+                                    const Termination&) -> std::optional<Plan> {
+        return longPlan(space, {p.scene, Instance{p.instance.objectTypes, from, to}},
+                        100 * seed + ++drawn);
+      };
+      FMRS fmrs(space);
+      Rng rng(seed);
+      ImproveOptions options;
+      options.seconds = kUntilConverged;
+      options.restartPatience = 5;
+      ImproveReport report;
+      const Plan with = improvePlan(space, fmrs, p.instance.start, first, rng, options,
+                                    Termination::never(), report, draw);
+      EXPECT_EQ(space.checkPlan(p.instance, with), std::nullopt) << "seed " << seed;
+      EXPECT_LE(with.moves.size(), without.moves.size()) << "seed " << seed;
+      EXPECT_EQ(report.restarts, drawn);
+      if (without.moves.size() == displaced)
+        EXPECT_EQ(drawn, 0u) << "seed " << seed;
+      else  // each draw that gave fewer moves restarts the patience
+        EXPECT_GE(drawn, options.restartPatience + report.restartsTaken) << "seed " << seed;
+    }
   }
 }
 
