@@ -46,34 +46,19 @@ include(cmake/rearrangeImportedTargets.cmake)
 
 set(REARRANGE_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
-# One version: project(VERSION) above, plus the git commit when configured from a checkout, in
-# the generated public header rearrange/core/version.hpp.
-set(REARRANGE_GIT_COMMIT "unknown")
+# One version: project(VERSION) above, plus the git commit of the tree being built, in the
+# generated public header rearrange/core/version.hpp. cmake/git_version.cmake writes it now and,
+# through the target below, at every build, so the commit named is the one built (with "-dirty"
+# for uncommitted changes), not the one configured.
 find_package(Git QUIET)
-if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
-  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --short HEAD
-    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" RESULT_VARIABLE _git_result
-    OUTPUT_VARIABLE _git_commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(_git_result EQUAL 0 AND _git_commit)
-    set(REARRANGE_GIT_COMMIT "${_git_commit}")
-  endif()
-  # A commit or checkout changes HEAD or the branch file it names: the next build configures
-  # again, so the commit recorded is the one built, not the one first configured.
-  execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --symbolic-full-name HEAD
-    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE _git_ref
-    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  foreach(_git_name HEAD ${_git_ref})
-    execute_process(COMMAND "${GIT_EXECUTABLE}" rev-parse --git-path "${_git_name}"
-      WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}" OUTPUT_VARIABLE _git_file
-      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    get_filename_component(_git_file "${_git_file}" ABSOLUTE BASE_DIR "${PROJECT_SOURCE_DIR}")
-    if(EXISTS "${_git_file}")
-      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_git_file}")
-    endif()
-  endforeach()
-endif()
 set(REARRANGE_GENERATED_INCLUDE "${PROJECT_BINARY_DIR}/include")
-configure_file(cmake/version.hpp.in "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp" @ONLY)
+set(REARRANGE_VERSION_ARGS -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+  -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -DPROJECT_VERSION=${PROJECT_VERSION})
+execute_process(COMMAND ${CMAKE_COMMAND} ${REARRANGE_VERSION_ARGS}
+  -P ${PROJECT_SOURCE_DIR}/cmake/git_version.cmake)
+add_custom_target(rearrange_version
+  COMMAND ${CMAKE_COMMAND} ${REARRANGE_VERSION_ARGS} -P ${PROJECT_SOURCE_DIR}/cmake/git_version.cmake
+  BYPRODUCTS "${REARRANGE_GENERATED_INCLUDE}/rearrange/core/version.hpp" VERBATIM)
 
 # One library per layer of docs/architecture.md, linking the layers its headers and sources
 # include and the third-party libraries it uses, nothing more: the include graph is a tree with an
@@ -128,6 +113,7 @@ function(rearrange_layer layer)
     PARENT_SCOPE)
 endfunction()
 rearrange_layer(core PUBLIC Eigen3::Eigen Threads::Threads)
+add_dependencies(rearrange_core rearrange_version)  # followed by every target that links core
 rearrange_layer(geometry LAYERS core PRIVATE fcl assimp::assimp)
 rearrange_layer(world LAYERS geometry PUBLIC nlohmann_json::nlohmann_json)
 # tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses; yaml-cpp

@@ -28,12 +28,14 @@ TEST(CliConventions, VersionPrintsTheVersionAndTheGitCommit) {
   const CliRun sub = runCli("version");
   EXPECT_EQ(sub.exitCode, 0) << sub.err;
   EXPECT_EQ(sub.out, kVersionLine);
-  // The version is MAJOR.MINOR.PATCH; the commit a short hash or "unknown".
+  // The version is MAJOR.MINOR.PATCH; the commit a short hash, "-dirty" after it for a tree with
+  // uncommitted changes, or "unknown".
   const std::string version = kVersion, commit = kGitCommit;
   EXPECT_EQ(std::count(version.begin(), version.end(), '.'), 2) << version;
-  EXPECT_TRUE(
-      commit == "unknown" ||
-      (commit.size() >= 7 && commit.find_first_not_of("0123456789abcdef") == std::string::npos))
+  const std::string hash = commit.substr(0, commit.rfind("-dirty"));
+  EXPECT_TRUE(commit == "unknown" ||
+              (hash.size() >= 7 && hash.find_first_not_of("0123456789abcdef") == std::string::npos &&
+               (hash == commit || hash + "-dirty" == commit)))
       << commit;
 }
 
