@@ -54,6 +54,15 @@ TEST(Termination, DeadlineExpires) {
   EXPECT_TRUE(Termination::afterSeconds(1000.0).withTimeLimit(0.0).shouldStop());
 }
 
+// The time left is the earlier deadline's, none is infinite, and a passed one leaves 0.
+TEST(Termination, RemainingSecondsAreTheEarlierDeadlines) {
+  EXPECT_EQ(Termination::never().remainingSeconds(), std::numeric_limits<double>::infinity());
+  const Termination t = Termination::afterSeconds(100).withTimeLimit(10);
+  EXPECT_GT(t.remainingSeconds(), 9.0);
+  EXPECT_LE(t.remainingSeconds(), 10.0);
+  EXPECT_EQ(Termination::afterSeconds(-1).remainingSeconds(), 0.0);
+}
+
 TEST(Termination, CancellingOneCopyStopsEveryCopy) {
   const Termination base = Termination::never();
   const Termination derived = base.withTimeLimit(1000.0).withWorkLimit(1000);

@@ -101,6 +101,12 @@ class Termination {
 
   bool hasDeadline() const { return state_->hasDeadline; }
 
+  /// Seconds until the deadline (0 once it has passed), infinity without one.
+  double remainingSeconds() const {
+    if (!state_->hasDeadline) return std::numeric_limits<double>::infinity();
+    return std::max(0.0, std::chrono::duration<double>(state_->deadline - Clock::now()).count());
+  }
+
  private:
   struct State {
     Clock::time_point start = Clock::now();

@@ -44,7 +44,8 @@
 ///    compose in any order, which is why this phase is the last.
 /// Every change keeps the plan executable from the same start to the same goal, so the plan
 /// improved so far is returned whenever the termination condition says stop. The first phase
-/// stops at `arrangementShare` of the budget so the others always get time.
+/// stops at `arrangementShare` of the budget (or of the time to the termination's deadline, if
+/// that is shorter) so the others always get time.
 ///
 /// @par External documentation
 /// R. Geraerts, M. H. Overmars, "Creating High-quality Paths for Motion Planning", IJRR 2007
@@ -305,9 +306,12 @@ inline Plan improvePlan(ManipulationSpace& space, Primitive& shortcut, const Arr
                         const DrawSolution& draw = {}) {
   std::vector<Move> moves = plan.moves;
   if (options.seconds <= 0.0 || moves.empty()) return Plan{std::move(moves)};
-  const Termination budget = termination.withTimeLimit(options.seconds);
+  // The shares are of the time there is: with a deadline before the budget ends, the motion
+  // phases would otherwise get only what the arrangement phase leaves of it.
+  const double seconds = std::min(options.seconds, termination.remainingSeconds());
+  const Termination budget = termination.withTimeLimit(seconds);
   shortcutWithRestarts(space, shortcut, start, moves, draw, rng, options,
-                       budget.withTimeLimit(options.arrangementShare * options.seconds), report);
+                       budget.withTimeLimit(options.arrangementShare * seconds), report);
   shortcutMotions(space, start, moves, rng, options, budget, report);
   joinTransits(space, start, moves, rng, options, budget, report);
   return Plan{std::move(moves)};
