@@ -19,7 +19,7 @@
 namespace rearrange {
 namespace {
 
-// A planner of the primitive drawing from the seed; none stands for a deterministic planner.
+// A planner of the primitive, drawing from the seed if it draws at all.
 using PlannerMaker = std::function<std::unique_ptr<TaskPlanner>(Primitive&, std::uint64_t seed)>;
 
 // A task planner together with the primitive it calls, so that one object owns both; it

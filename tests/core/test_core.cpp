@@ -142,71 +142,67 @@ TEST(Printable, EscapesEveryByteThatIsNotUtf8) {
             "\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80\xf4\x8f\xbf\xbf");
 }
 
+namespace {
+// Why checkXmlBounds() refuses `xml` (read as "r.urdf"), or "accepted".
+std::string xmlRefusal(const std::string& xml) {
+  try {
+    checkXmlBounds(xml, "r.urdf");
+  } catch (const Error& e) {
+    return std::string(e.reason());
+  }
+  return std::string("accepted");
+}
+}  // namespace
+
 TEST(XmlBounds, TextTheReadersWouldMisreadIsRefusedNamingItsEncodingOrLine) {
   // Before: a UTF-16 URDF was "XML elements nested more than 100 deep", and a file name
   // `base.obj&#0;x` was read as `base.obj` (the readers end a text at a NUL).
-  const auto reason = [](const std::string& xml) {
-    try {
-      checkXmlBounds(xml, "r.urdf");
-    } catch (const Error& e) {
-      return std::string(e.reason());
-    }
-    return std::string("accepted");
-  };
   const std::string utf16le("\xFF\xFE<\0r\0/\0>\0", 10);
-  EXPECT_EQ(reason(utf16le),
+  EXPECT_EQ(xmlRefusal(utf16le),
             "the text is UTF-16 (little-endian, with a byte-order mark); a robot file is read as "
             "UTF-8: convert it (iconv -f UTF-16 -t UTF-8)");
-  EXPECT_NE(reason(std::string("\xFE\xFF\0<\0r", 6)).find("UTF-16 (big-endian"),
+  EXPECT_NE(xmlRefusal(std::string("\xFE\xFF\0<\0r", 6)).find("UTF-16 (big-endian"),
             std::string::npos);
-  EXPECT_NE(reason(std::string("\xFF\xFE\0\0<\0\0\0", 8)).find("UTF-32 (little-endian"),
+  EXPECT_NE(xmlRefusal(std::string("\xFF\xFE\0\0<\0\0\0", 8)).find("UTF-32 (little-endian"),
             std::string::npos);
-  EXPECT_NE(reason(std::string("<\0r\0/\0>\0", 8)).find("UTF-16 (little-endian); "),
+  EXPECT_NE(xmlRefusal(std::string("<\0r\0/\0>\0", 8)).find("UTF-16 (little-endian); "),
             std::string::npos);
-  EXPECT_NE(reason(std::string("\0\0\0<\0\0\0r", 8)).find("UTF-32 (big-endian); "),
+  EXPECT_NE(xmlRefusal(std::string("\0\0\0<\0\0\0r", 8)).find("UTF-32 (big-endian); "),
             std::string::npos);
-  EXPECT_EQ(reason(std::string("<r>\n<a/>\0</r>", 13)),
+  EXPECT_EQ(xmlRefusal(std::string("<r>\n<a/>\0</r>", 13)),
             "a NUL byte (line 2): XML text holds none, and the readers would end the text there");
   for (const char* nul : {"&#0;", "&#x0;", "&#000;", "&#x00;"})
-    EXPECT_EQ(reason(std::string("<r>\n<mesh filename=\"a.obj") + nul + "x\"/></r>"),
+    EXPECT_EQ(xmlRefusal(std::string("<r>\n<mesh filename=\"a.obj") + nul + "x\"/></r>"),
               std::string("a reference to the character NUL ('") + nul +
                   "', line 2), which XML forbids: the readers would end the text there");
   // A UTF-8 byte-order mark, and references to other characters, are read.
-  EXPECT_EQ(reason("\xEF\xBB\xBF<r a=\"&#10;&#x30;&#;&#x;\"/>"), "accepted");
+  EXPECT_EQ(xmlRefusal("\xEF\xBB\xBF<r a=\"&#10;&#x30;&#;&#x;\"/>"), "accepted");
 }
 
 TEST(XmlBounds, AReferenceTinyXmlWouldReadAsAnotherCharacterIsRefused) {
   // Before: TinyXML's 32-bit multiplier dropped a ninth hex digit (`&#x100000000;` was NUL), and
   // without a declaration of UTF-8 it cast `&#256;` to one byte, NUL again.
-  const auto reason = [](const std::string& xml) {
-    try {
-      checkXmlBounds(xml, "r.urdf");
-    } catch (const Error& e) {
-      return std::string(e.reason());
-    }
-    return std::string("accepted");
-  };
   const std::string utf8 = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   for (const char* wide : {"&#x100000000;", "&#x110000;", "&#1114112;", "&#99999999999;"})
-    EXPECT_EQ(reason(utf8 + "<r a=\"x" + wide + "\"/>"),
+    EXPECT_EQ(xmlRefusal(utf8 + "<r a=\"x" + wide + "\"/>"),
               std::string("a character reference beyond U+10FFFF ('") + wide +
                   "', line 2), which names no character: the readers would take another "
                   "(TinyXML keeps 8 hex digits and read '&#x100000000;' as NUL)");
   const std::string above = "a reference to a character above U+00FF ('&#256;', line ";
-  EXPECT_EQ(reason("<r a=\"x&#256;\"/>").rfind(above + "1) in a text not declared UTF-8", 0), 0u);
+  EXPECT_EQ(xmlRefusal("<r a=\"x&#256;\"/>").rfind(above + "1) in a text not declared UTF-8", 0), 0u);
   for (const char* declaration :
        {"<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?>",
         "<?xml version=\"1.0\" x=\"encoding='UTF-8'\" encoding=\"latin1\"?>"})
-    EXPECT_EQ(reason(std::string(declaration) + "\n<r a=\"&#256;\"/>").rfind(above + "2)", 0), 0u)
+    EXPECT_EQ(xmlRefusal(std::string(declaration) + "\n<r a=\"&#256;\"/>").rfind(above + "2)", 0), 0u)
         << declaration;
   // Read as UTF-8 (TinyXML writes the character's bytes): leading zeros, any case.
   for (const char* declaration :
        {"<?xml version=\"1.0\"?>", "<?XML version='1.0' encoding='utf8'?>", "\xEF\xBB\xBF",
         "<?xml version=\"1.0\" encoding=\"\"?>"})
-    EXPECT_EQ(reason(std::string(declaration) + "\n<r a=\"&#256;&#x0000000000010FFFF;&#xe9;\"/>"),
+    EXPECT_EQ(xmlRefusal(std::string(declaration) + "\n<r a=\"&#256;&#x0000000000010FFFF;&#xe9;\"/>"),
               "accepted")
         << declaration;
-  EXPECT_EQ(reason("<r a=\"&#255;&#xFF;\"/>"), "accepted");
+  EXPECT_EQ(xmlRefusal("<r a=\"&#255;&#xFF;\"/>"), "accepted");
 }
 
 TEST(Decimal, APlainDecimalHasDigitsOnBothSidesOfItsPointAndReadsAsWritten) {

@@ -26,7 +26,8 @@
 ///    is asked for one between the arrangements α_i and α_j of a random span of the best plan
 ///    (the whole plan among them); the plan with that span replaced is shortcut the same way and
 ///    kept if it has fewer moves (random restarts, local as in large-neighbourhood search). The
-///    phase ends after `restartPatience` draws in a row that give no fewer moves. (Splicing two
+///    phase ends after `restartPatience` draws in a row that give no fewer moves, or once the
+///    plan moves only the objects away from their goal, the fewest any plan can. (Splicing two
 ///    plans, OMPL's path hybridization, is not done: two plans of one instance share no
 ///    arrangement but the ends, and joins between near ones saved 0.07 moves at 12 objects.)
 /// 2. Motion shortcuts. In each segment of each move, random pairs of waypoints are joined by a
@@ -264,8 +265,9 @@ inline void shortcutWithRestarts(ManipulationSpace& space, Primitive& shortcut,
                                  const Termination& termination, ImproveReport& report) {
   shortcutArrangements(space, shortcut, start, moves, termination, report);
   if (!draw) return;
+  std::vector<Arrangement> at = planArrangements(start, moves);
   // No plan moves fewer objects than those away from their goal.
-  const std::size_t fewest = start.differingObjects(planArrangements(start, moves).back()).size();
+  const std::size_t fewest = start.differingObjects(at.back()).size();
   for (std::size_t fruitless = 0; fruitless < options.restartPatience &&
                                   moves.size() > fewest && !termination.shouldStop();) {
     // Moves i..j-1 drawn again: i uniform, then j uniform past i + 1 (the whole plan included).
@@ -274,7 +276,6 @@ inline void shortcutWithRestarts(ManipulationSpace& space, Primitive& shortcut,
       i = rng.index(moves.size() - 2);
       j = i + 2 + rng.index(moves.size() - i - 1);
     }
-    const std::vector<Arrangement> at = planArrangements(start, moves);
     const std::optional<Plan> span = draw(at[i], at[j], termination);
     ++report.restarts;
     if (!span) {
@@ -287,6 +288,7 @@ inline void shortcutWithRestarts(ManipulationSpace& space, Primitive& shortcut,
     shortcutArrangements(space, shortcut, start, other, termination, report);
     if (other.size() < moves.size()) {
       moves = std::move(other);
+      at = planArrangements(start, moves);
       ++report.restartsTaken;
       fruitless = 0;
     } else {
