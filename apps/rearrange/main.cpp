@@ -82,18 +82,32 @@ class PrintableStreambuf : public std::streambuf {
   std::streambuf* target_;
 };
 
+constexpr const char* kEmptyValue = "the value is empty";
+
 /// Adds to every option and argument of `app`'s subcommands that takes a value a check refusing
 /// the empty value, which names no file, folder, link or joint: `solve --out ''` wrote nothing
 /// and said nothing, `--cache-dir ''` meant the default, `bench --emit-problems ''` was ignored.
 void refuseEmptyValues(CLI::App& app) {
   // No description, so that --help shows each option's type and default as before.
   const CLI::Validator nonEmpty(
-      [](std::string& value) { return value.empty() ? std::string("the value is empty") : ""; },
-      "");
+      [](std::string& value) { return value.empty() ? std::string(kEmptyValue) : ""; }, "");
   for (CLI::App* sub : app.get_subcommands({})) {
     for (CLI::Option* option : sub->get_options())
       if (option->get_type_size_max() > 0) option->check(nonEmpty);
     refuseEmptyValues(*sub);
+  }
+}
+
+/// Refuses, before CLI11 parses `args`, an argument `--name=` (an empty value after '='), with the
+/// message of refuseEmptyValues(): CLI11 took the next argument as its value, so
+/// `solve --out= --precompute` wrote the plan to `./--precompute` and lost the flag. Arguments
+/// after `--` are positional and left alone.
+void refuseEmptyValuesAfterEquals(const std::vector<std::string>& args) {
+  for (std::size_t i = 1; i < args.size() && args[i] != "--"; ++i) {
+    const std::string& arg = args[i];
+    if (arg.size() > 3 && arg.compare(0, 2, "--") == 0 && arg.back() == '=' &&
+        arg.find('=') == arg.size() - 1)
+      throw CLI::ValidationError(arg.substr(0, arg.size() - 1), kEmptyValue);
   }
 }
 
@@ -179,6 +193,7 @@ int main(int argc, char** argv) {
   // Messages echo arguments and file contents: printable() keeps their control characters from
   // reaching the terminal (rearrange::Error's what() is printable already).
   try {
+    rearrange::cli::refuseEmptyValuesAfterEquals(rearrange::cli::commandLine());
     app.parse(argc, argv);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);

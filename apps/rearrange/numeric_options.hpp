@@ -50,9 +50,7 @@ inline void refuseSign(const std::string& name, const std::string& text, const s
 inline Error underflowError(const std::string& name, const std::string& text,
                             const std::string& range) {
   return Error(ErrorKind::InvalidArgument, name,
-               "'" + text + "' is out of range: not 0 and below the smallest normal double (" +
-                   decimalText(std::numeric_limits<double>::min()) +
-                   "), it would not be read as written" + range);
+               "'" + text + "' is out of range: " + underflowReason() + range);
 }
 
 /// `text` as an integer of type T in [min, max].

@@ -179,9 +179,18 @@ void RoadmapCache::report(const std::string& line) const {
   if (log_) log_(line);
 }
 
+void RoadmapCache::reportOnce(const std::string& line) const {
+  // A file or directory read twice in one run (the roadmap's labels by two loads) was reported
+  // twice.
+  static std::mutex mutex;
+  static std::set<std::string> said;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (said.insert(line).second) report(line);
+}
+
 void RoadmapCache::reject(const std::string& path, const std::string& why,
                           const char* instead) const {
-  report("cache: rejecting " + path + " (" + why + "); " + instead);
+  reportOnce("cache: rejecting " + path + " (" + why + "); " + instead);
 }
 
 std::string RoadmapCache::distrust(const std::string& directory) {
@@ -230,12 +239,8 @@ std::string RoadmapCache::distrust(const std::string& directory) {
 bool RoadmapCache::trusted() const {
   const std::string why = distrust(directory_);
   if (why.empty()) return true;
-  static std::mutex mutex;
-  static std::set<std::string> warned;  // once per directory and process
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (warned.insert(directory_).second)
-    report("warning: cache: not using " + directory_ + ": " + why +
-           "; environments are built afresh and not saved");
+  reportOnce("warning: cache: not using " + directory_ + ": " + why +
+             "; environments are built afresh and not saved");
   return false;
 }
 
@@ -247,7 +252,7 @@ bool RoadmapCache::readPayload(const std::string& path, const char* magic,
   try {
     bytes = readTextFile(path, Links::NoFollow);
   } catch (const Error& e) {
-    report(std::string("cache: cannot read ") + e.what() + "; rebuilding");
+    reportOnce(std::string("cache: cannot read ") + e.what() + "; rebuilding");
     return false;
   }
   auto rejected = [&](const std::string& why) {

@@ -385,6 +385,16 @@ void checkRunIsConsistent(const RunRecord& r) {
     contradiction("first_moves " + std::to_string(r.planner.firstSolutionMoves) +
                   " is fewer than the improved plan's moves " + std::to_string(r.moves));
   if (r.solved && r.planDigest.empty()) contradiction("a solved run has an empty plan_digest");
+  // The runner writes a digest of 16 hexadecimal digits (runner.cpp, planDigest()).
+  if (!r.planDigest.empty() && r.planDigest.size() != 16)
+    contradiction("plan_digest has " + std::to_string(r.planDigest.size()) +
+                  " digits; the runner writes 16");
+  // A reference above 0 means an object is away from its goal, so a plan moves it. A reference
+  // above the moves is no contradiction (move_reference.hpp: other paths may beat it).
+  if (r.solved && r.moves == 0 && r.movesReference > 0)
+    contradiction("a solved run of 0 moves, though moves_reference " +
+                  std::to_string(r.movesReference) +
+                  " says objects are away from their goals (each must move)");
   if (r.valid && !r.invalidReason.empty()) contradiction("a valid run has an invalid_reason");
 }
 

@@ -22,6 +22,7 @@
 #include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/text_encoding.hpp"
 #include "rearrange/core/xml_bounds.hpp"
 
 namespace rearrange::geometry {
@@ -280,32 +281,64 @@ void checkPlyCounts(const std::string& path) {
   }
 }
 
-/// The most objects (`o` lines) an OBJ file may declare: assimp's reader makes a mesh per object
-/// and takes longer than linear time in their count (200 000 one-triangle objects, 3.6 MB, ran
-/// past 60 s; 20 000 took 4 s).
+/// The most objects (`o` lines) an OBJ file may declare, and the most groups (`g` lines):
+/// assimp's reader makes a mesh per object and takes longer than linear time in their count
+/// (200 000 one-triangle objects, 3.6 MB, ran past 60 s; 20 000 took 4 s); 200 000 groups took
+/// 2.5 s and 680 MB.
 constexpr std::size_t kMaxObjObjects = 10'000;
+/// The most vertices one OBJ face (`f` line, with its `\` continuations) may have, as a PLY
+/// row's list is bounded: assimp triangulates a polygon in quadratic time (one face of 200 000
+/// vertices, within kMaxMeshTriangles, ran past 60 s; 40 000 took 6.4 s).
+constexpr std::size_t kMaxObjFaceVertices = 1'000;
 
-/// Holds an OBJ file to kMaxObjObjects, its lines split as assimp's reader splits them (at CR,
-/// LF, NUL or FF).
-void checkObjObjects(const std::string& text, const std::string& path) {
+/// Holds an OBJ file to kMaxObjObjects and kMaxObjFaceVertices, its lines split as assimp's
+/// reader splits them (at CR, LF, NUL or FF; a `\` before the end continues the line).
+void checkObjCounts(const std::string& text, const std::string& path) {
   const auto lineEnd = [](char c) { return c == '\n' || c == '\r' || c == '\0' || c == '\f'; };
-  std::size_t objects = 0, line = 1;
-  bool lineStart = true;
+  const auto blank = [](char c) { return c == ' ' || c == '\t'; };
+  std::size_t objects = 0, groups = 0, line = 1, faceLine = 0, faceVertices = 0;
+  bool lineStart = true, inFace = false, inToken = false, continued = false;
+  const auto refuse = [&](std::size_t at, const std::string& what) {
+    throw Error(ErrorKind::MissingMesh, path,
+                "cannot load the mesh: line " + std::to_string(at) + ": " + what);
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (lineEnd(c)) {
       line += c == '\n' ? 1 : 0;
-      lineStart = true;
+      // A CR LF after the `\` is one line end.
+      continued = inFace && i > 0 && (text[i - 1] == '\\' || (continued && lineEnd(text[i - 1])));
+      inFace = continued;
+      inToken = false;
+      lineStart = !inFace;
       continue;
     }
-    if (!lineStart || c == ' ' || c == '\t') continue;
+    if (inFace) {
+      if (blank(c) || c == '\\') {
+        inToken = false;
+      } else if (!inToken) {
+        inToken = true;
+        if (++faceVertices > kMaxObjFaceVertices)
+          refuse(faceLine, "a face of more than " + std::to_string(kMaxObjFaceVertices) +
+                               " vertices; split it into smaller faces");
+      }
+      continue;
+    }
+    if (!lineStart || blank(c)) continue;
     lineStart = false;
-    if (c == 'o' && i + 1 < text.size() && (text[i + 1] == ' ' || text[i + 1] == '\t') &&
-        ++objects > kMaxObjObjects)
-      throw Error(ErrorKind::MissingMesh, path,
-                  "cannot load the mesh: more than " + std::to_string(kMaxObjObjects) +
-                      " objects ('o' lines; line " + std::to_string(line) +
-                      "); merge them into fewer");
+    if (i + 1 >= text.size() || !blank(text[i + 1])) continue;
+    if (c == 'o' && ++objects > kMaxObjObjects)
+      refuse(line, "more than " + std::to_string(kMaxObjObjects) +
+                       " objects ('o' lines); merge them into fewer");
+    if (c == 'g' && ++groups > kMaxObjObjects)
+      refuse(line, "more than " + std::to_string(kMaxObjObjects) +
+                       " groups ('g' lines); merge them into fewer");
+    if (c == 'f') {
+      inFace = true;
+      faceLine = line;
+      faceVertices = 0;
+      ++i;  // past the blank after 'f'
+    }
   }
 }
 
@@ -340,7 +373,13 @@ void checkMeshFormat(const std::string& path) {
                                        : "'" + extension + "' files are not read") +
                     "; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) or COLLADA (.dae) file");
   if (extension == ".ply") checkPlyCounts(path);
-  if (extension == ".obj") checkObjObjects(readTextFile(path), path);
+  if (extension == ".obj") {
+    const std::string text = readTextFile(path);
+    // assimp read a UTF-16 OBJ as one of no triangle.
+    if (const std::string problem = wideEncodingProblem(text, "an OBJ file"); !problem.empty())
+      throw Error(ErrorKind::MissingMesh, path, "cannot load the mesh: " + problem);
+    checkObjCounts(text, path);
+  }
   if (isXmlMeshFormat(extension)) {
     const std::string text = readTextFile(path);
     try {
@@ -457,6 +496,16 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
                 "the mesh, scale applied, spans " + decimalText(extent) +
                     " m at most, less than the " + decimalText(kMinShapeLength) +
                     " m a shape must span");
+  // Triangles that are all degenerate (collinear, `f 1 1 1`) bound nothing: such an obstacle was
+  // used. Asked once the vertices are known to be finite.
+  const auto hasArea = [&](const Eigen::Vector3i& t) {
+    const Eigen::Vector3d& a = mesh->vertices[static_cast<std::size_t>(t[0])];
+    return (mesh->vertices[static_cast<std::size_t>(t[1])] - a)
+               .cross(mesh->vertices[static_cast<std::size_t>(t[2])] - a)
+               .squaredNorm() > 0.0;
+  };
+  if (std::none_of(mesh->triangles.begin(), mesh->triangles.end(), hasArea))
+    throw Error(ErrorKind::MissingMesh, path, "the file holds no triangle of area > 0");
   mesh->closed = isClosed(*mesh);
   return mesh;
 }
@@ -473,10 +522,10 @@ void checkMeshScale(const Eigen::Vector3d& scale, const std::string& source) {
 
 void TriangleTally::add(const TriangleMesh& mesh) {
   triangles_ += mesh.triangles.size();
-  if (triangles_ > kMaxModelTriangles)
+  if (triangles_ > limit_)
     throw Error(ErrorKind::MissingMesh, mesh.source,
                 "with this mesh the " + model_ + "'s meshes hold " + std::to_string(triangles_) +
-                    " triangles, more than the " + std::to_string(kMaxModelTriangles) + " a " +
+                    " triangles, more than the " + std::to_string(limit_) + " a " +
                     model_ + " may hold");
 }
 

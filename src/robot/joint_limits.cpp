@@ -203,11 +203,18 @@ class JointLimitsYaml {
     return value;
   }
 
-  /// `node` as a finite number (a plain scalar, or one tagged !!float or !!int).
+  /// `node` as a finite number (a plain scalar, or one tagged !!float or !!int, the latter
+  /// digits alone: `!!int 2.5` was read as 2.5).
   double number(const YAML::Node& node, const std::string& what) const {
     double value = 0.0;
     if (!isNumber(node) || !YAML::convert<double>::decode(node, value))
       fail(node, what + ": expected a number");
+    if (node.Tag() == "tag:yaml.org,2002:int") {
+      const std::string& text = node.Scalar();
+      const std::size_t digits = !text.empty() && (text[0] == '+' || text[0] == '-') ? 1 : 0;
+      if (digits == text.size() || text.find_first_not_of("0123456789", digits) != std::string::npos)
+        fail(node, what + ": '" + text + "' is tagged !!int but is not an integer");
+    }
     if (!std::isfinite(value)) fail(node, what + ": not finite", ErrorKind::NonFinite);
     return value;
   }

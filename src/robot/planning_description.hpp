@@ -67,6 +67,9 @@ struct PlanningDescription {
   /// For an SRDF, "line N: <group name=\"G\">" of the planning group and of its home state
   /// (resolveSrdf()): the checks made on them afterwards name the element, as the reader's do.
   std::string groupElement, homeElement;
+  /// For an SRDF, "line N: <group_state name=\"S\">" of the state that holds each of
+  /// fixedJoints: a conflict of their values names it (it named the planning group).
+  std::map<std::string, std::string> fixedJointElements;
 };
 
 /// Reads a JSON planning description (robot/robot_setup.hpp has the format).

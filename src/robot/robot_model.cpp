@@ -461,6 +461,38 @@ geometry::Shape toShape(const urdf::Geometry& g, const std::string& baseDirector
   throw Error(ErrorKind::Parse, "geometry", "unknown URDF geometry type");
 }
 
+/// The self-collision work of a robot's shapes, counted as they are read, link after link: each
+/// shape pairs with every shape of the links read before (kMaxCollisionPairTriangles). Refused as
+/// soon as a shape takes it beyond the bound, before the meshes after it are loaded.
+class CollisionPairWork {
+ public:
+  void addShape(const geometry::Shape& shape, const std::string& link, const std::string& source) {
+    const std::size_t triangles = shape.kind == geometry::ShapeKind::Mesh
+                                      ? shape.mesh->triangles.size()
+                                      : kPrimitiveCollisionTriangles;
+    work_ += triangles * earlierShapes_ + earlierTriangles_;
+    linkShapes_ += 1;
+    linkTriangles_ += triangles;
+    if (work_ > kMaxCollisionPairTriangles)
+      throw Error(ErrorKind::Robot, source,
+                  "with a collision shape of link '" + link + "' (" + std::to_string(triangles) +
+                      " triangles) the pairs of shapes on different links hold " +
+                      std::to_string(work_) + " triangles together (each pair counts both), " +
+                      "more than the " + std::to_string(kMaxCollisionPairTriangles) +
+                      " a robot may have (every self-collision check tests each pair; a " +
+                      "primitive counts as " + std::to_string(kPrimitiveCollisionTriangles) + ")");
+  }
+  void endLink() {
+    earlierShapes_ += linkShapes_;
+    earlierTriangles_ += linkTriangles_;
+    linkShapes_ = linkTriangles_ = 0;
+  }
+
+ private:
+  std::size_t work_ = 0, earlierShapes_ = 0, earlierTriangles_ = 0;
+  std::size_t linkShapes_ = 0, linkTriangles_ = 0;
+};
+
 /// Replaces each cylinder that has two spheres of its radius centred on its end faces by one
 /// capsule (FCL's capsule test is exact and cheaper than three shapes).
 void mergeCapsules(std::vector<geometry::PlacedShape>& shapes) {
@@ -516,7 +548,8 @@ class UrdfReader {
       int parentLink;
     };
     std::vector<Pending> stack{{root.get(), nullptr, -1}};
-    geometry::TriangleTally robotTriangles("robot");
+    geometry::TriangleTally robotTriangles("robot", kMaxRobotTriangles);
+    CollisionPairWork pairWork;
     while (!stack.empty()) {
       const Pending next = stack.back();
       stack.pop_back();
@@ -545,8 +578,10 @@ class UrdfReader {
         placed.X_FS = boundedOrigin(c->origin, "link '" + ul.name + "' collision", source);
         placed.name = ul.name;
         geometry::checkShape(placed.shape, ul.name + " collision");
+        pairWork.addShape(placed.shape, ul.name, source);
         link.collision.push_back(std::move(placed));
       }
+      pairWork.endLink();
       mergeCapsules(link.collision);
       model.links_.push_back(std::move(link));
       model.linkByName_[ul.name] = index;

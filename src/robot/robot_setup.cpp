@@ -74,9 +74,17 @@ RobotSetup build(PlanningDescription& d, const world::RobotFiles& robot) {
            " is outside its limits [" + decimalText(joint.lower) + ", " +
            decimalText(joint.upper) + "]");
   }
+  Eigen::VectorXd fixed;
   try {
-    setup.group = std::make_shared<const PlanningGroup>(model, d.baseLink, d.tipLink, d.joints,
-                                                        model->configuration(d.fixedJoints));
+    fixed = model->configuration(d.fixedJoints);
+  } catch (const Error& e) {  // e.g. a mimic joint's value its master's does not give
+    const auto element = d.fixedJointElements.find(e.source());
+    if (element == d.fixedJointElements.end()) throw;
+    throw Error(e.kind(), d.source, element->second + " " + e.source() + ": " + e.reason());
+  }
+  try {
+    setup.group =
+        std::make_shared<const PlanningGroup>(model, d.baseLink, d.tipLink, d.joints, fixed);
   } catch (const Error& e) {
     if (d.groupElement.empty()) throw;
     throw Error(e.kind(), d.source, d.groupElement + " " + e.source() + ": " + e.reason());

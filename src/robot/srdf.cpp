@@ -60,6 +60,9 @@ class SrdfReader {
     if (!std::isfinite(value))
       fail(e, std::string("attribute '") + name + "' is not finite: '" + text + "'",
            ErrorKind::NonFinite);
+    if (underflows(text, value))  // the command line's rule: `1e-320` was taken
+      fail(e, std::string("attribute '") + name + "' is out of range: '" + text + "' is " +
+                  underflowReason());
     return value;
   }
 
@@ -349,6 +352,12 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
            "names child link '" + c.virtualJointChild + "', which robot '" + model.source() +
                "' does not have",
            ErrorKind::UnknownName);
+  // It joins the robot's root to the world; MoveIt skips one of another link without a word.
+  if (!c.virtualJointChild.empty() && model.findLink(c.virtualJointChild) != 0)
+    r.fail(c.virtualJointLine, "<virtual_joint>",
+           "names child link '" + c.virtualJointChild + "', which is not the root link '" +
+               model.link(0).name + "' of robot '" + model.source() +
+               "' (a virtual joint joins the root to the world; MoveIt skips this one)");
 
   // Every group names links and joints of the URDF, and none contains itself.
   // One walk for all: a group checked once is not checked again through another.
@@ -551,6 +560,7 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
   }
   d.home.clear();
   d.fixedJoints.clear();
+  d.fixedJointElements.clear();
   // Chosen states after the default ones, so a chosen state's value holds; two chosen states
   // must agree.
   std::map<std::string, const SrdfContents::State*> chosenBy;
@@ -577,6 +587,8 @@ void resolveSrdf(PlanningDescription& d, const RobotModel& model, const world::R
                      std::to_string(it->second->line) + ")");
       }
       d.fixedJoints[joint] = value;
+      d.fixedJointElements[joint] =
+          "line " + std::to_string(s.line) + ": <group_state name=\"" + s.name + "\">";
     }
   };
   for (const SrdfContents::Group& g : c.groups)

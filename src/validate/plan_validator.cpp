@@ -486,11 +486,7 @@ ValidationReport PlanValidator::validate(const world::Problem& problem,
                     " rad, more than the " +
                     std::to_string(static_cast<std::uint64_t>(kMaxPlanStates)) +
                     " a plan file may need");
-  const std::string fingerprint = problem.fingerprint();
-  if (file.problemFingerprint != fingerprint)
-    throw Error(ErrorKind::Mismatch, file.source,
-                "the plan is for another problem: its fingerprint is " + file.problemFingerprint +
-                    " (problem '" + file.problemFile + "'), the problem's is " + fingerprint);
+  world::checkPlanFingerprint(file, problem);
   if (problem.scene)
     checkSameTypes(*scene_, *problem.scene, problem.source.empty() ? "problem" : problem.source);
   for (std::size_t i = 0; i < file.plan.moves.size(); ++i) {

@@ -9,6 +9,7 @@
 
 #include "rearrange/core/decimal.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/text_encoding.hpp"
 #include "text.hpp"
 
 namespace rearrange::world {
@@ -146,6 +147,8 @@ std::string typeName(const nlohmann::json& j) {
 nlohmann::json parseJson(const std::string& text, const std::string& source) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw Error(ErrorKind::Parse, source, "the file is empty (expected a JSON document)");
+  if (const std::string problem = wideEncodingProblem(text, "a JSON file"); !problem.empty())
+    throw Error(ErrorKind::Parse, source, problem);
   // The parser takes a NUL byte for the end of its input and would ignore what follows.
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
     throw Error(ErrorKind::Parse, source,

@@ -168,14 +168,20 @@ PlanFile parsePlan(const std::string& text, const std::string& path) {
   return file;
 }
 
+void checkPlanFingerprint(const PlanFile& file, const Problem& problem) {
+  const std::string fingerprint = problem.fingerprint();
+  if (file.problemFingerprint != fingerprint)
+    throw Error(ErrorKind::Mismatch, file.source,
+                "the plan is for another problem: its fingerprint is '" +
+                    file.problemFingerprint + "' (problem '" + file.problemFile +
+                    "'), the problem's is '" + fingerprint + "'");
+}
+
 void checkPlanMatches(const PlanFile& file, const Problem& problem, const PosePool& pool) {
   const auto mismatch = [&](const std::string& why) {
     throw Error(ErrorKind::Mismatch, file.source, why);
   };
-  const std::string fingerprint = problem.fingerprint();
-  if (file.problemFingerprint != fingerprint)
-    mismatch("the plan is for another problem: its fingerprint is " + file.problemFingerprint +
-             " (problem '" + file.problemFile + "'), the problem's is " + fingerprint);
+  checkPlanFingerprint(file, problem);
   for (std::size_t i = 0; i < file.plan.moves.size(); ++i) {
     const Move& m = file.plan.moves[i];
     const PlanFile::MoveRecord& r = file.records[i];

@@ -276,6 +276,14 @@ TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   corrupt(c.cache.labelsPath(), readTextFile(c.cache.labelsPath()).size() - 3);
   EXPECT_EQ(c.cache.loadLabels(again, graph.edgeCount(), poses), 0u);
   EXPECT_TRUE(c.reported("payload checksum"));
+  // Read again in the same process (a solve loads the labels twice), it is reported once: it was
+  // reported at each load.
+  EXPECT_EQ(c.cache.loadLabels(again, graph.edgeCount(), poses), 0u);
+  EXPECT_EQ(std::count_if(c.log.begin(), c.log.end(),
+                          [](const std::string& line) {
+                            return line.find("payload checksum") != std::string::npos;
+                          }),
+            1);
 }
 
 TEST(RoadmapCache, ALinkInPlaceOfACacheFileIsReportedAndReplacedNotWrittenThrough) {

@@ -151,7 +151,7 @@ TEST(PlanarBenchmark, RunsFromBeforeTheMcrColumnWereGreedy) {
       "run": 0, "seed": 1, "solved": true, "valid": true, "status": "exact solution",
       "invalid_reason": "", "seconds": 0.1, "time_limit": 1, "overrun": 0, "moves": 2,
       "primitive_calls": 1, "primitive_seconds": 0.1, "iterations": 0, "start_tree_size": 0,
-      "goal_tree_size": 0, "queries": 2, "nodes_expanded": 9, "plan_digest": "ab"}]})";
+      "goal_tree_size": 0, "queries": 2, "nodes_expanded": 9, "plan_digest": "00000000000000ab"}]})";
   std::vector<RunRecord> runs = runsFromJson(old, "old.json").records;
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_EQ(runs[0].mcr, "greedy");

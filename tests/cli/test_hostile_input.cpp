@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -177,6 +178,17 @@ const std::vector<HostileCase>& table() {
       {"robot with an empty --tip",
        {"robot", kData + "/robots/sda10f.urdf", "--tip", ""},
        {"--tip: the value is empty"}},
+      // `--opt=` is an empty value too: CLI11 took the next argument as the value, so
+      // `--out= --precompute` wrote the plan to `./--precompute` and lost the flag.
+      {"solve --out= before a flag",
+       solve({"--out=", "--precompute"}),
+       {"--out: the value is empty"}},
+      {"robot --write-srdf= before a flag",
+       {"robot", kData + "/scenes/arm6-tabletop.json", "--write-srdf=", "--check"},
+       {"--write-srdf: the value is empty"}},
+      {"bench --out= before a flag",
+       bench({"--out=", "--no-plots"}),
+       {"--out: the value is empty"}},
       {"robot --q with a trailing comma",
        {"robot", kData + "/robots/sda10f.urdf", "--q", "torso_joint_b1=0.1,"},
        {"--q", "'torso_joint_b1=0.1,' has an empty item"}},
@@ -844,6 +856,26 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   std::string objects = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
   for (int i = 0; i < 10001; ++i) objects += "o p\rf 1 2 3\r";
   std::ofstream(d + "/objects.obj") << objects;
+  // 200 000 groups took 2.5 s and 680 MB.
+  std::string groups = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
+  for (int i = 0; i < 10001; ++i) groups += "g p\nf 1 2 3\n";
+  std::ofstream(d + "/groups.obj") << groups;
+  // One face of 200 000 vertices (within the triangle bound) ran past 60 s: assimp triangulates a
+  // polygon in quadratic time. Its second half is on a line the `\` continues.
+  std::string disc, face = "f";
+  for (int i = 0; i < 1001; ++i) {
+    disc += "v " + std::to_string(0.05 * std::cos(i * 6.283 / 1001)) + " " +
+            std::to_string(0.05 * std::sin(i * 6.283 / 1001)) + " 0\n";
+    face += " " + std::to_string(i + 1) + (i == 500 ? " \\\r\n" : "");
+  }
+  std::ofstream(d + "/bigface.obj") << disc << "\n" << face << "\n";
+  // A UTF-16 OBJ held "no triangle" for assimp.
+  std::string utf16 = "\xFF\xFE";
+  for (const char c : std::string("v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\nf 1 2 3\n"))
+    utf16 += std::string{c, '\0'};
+  std::ofstream(d + "/utf16.obj", std::ios::binary) << utf16;
+  // Only degenerate triangles, collinear and of one vertex: the obstacle was loaded and used.
+  std::ofstream(d + "/degenerate.obj") << "v 0 0 0\nv 0.01 0 0\nv 0.02 0 0\nf 1 2 3\nf 1 1 1\n";
   const std::vector<std::pair<std::string, std::string>> meshes = {
       {"endheaderx.ply",
        "its header declares vertex 300000000, more than the 750000 a mesh of at most 250000 "
@@ -871,7 +903,13 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
        "than a PLY header may have"},
       {"crrows.ply", "face 1 lists 536870912 values, more than the 1000 a polygon may have"},
       {"instanced.dae", "it instances a node by reference (<instance_node>, line 3)"},
-      {"objects.obj", "more than 10000 objects ('o' lines; line 4)"}};
+      {"objects.obj", "line 4: more than 10000 objects ('o' lines)"},
+      {"groups.obj", "line 20004: more than 10000 groups ('g' lines)"},
+      {"bigface.obj", "line 1003: a face of more than 1000 vertices"},
+      {"degenerate.obj", "the file holds no triangle of area > 0"},
+      {"utf16.obj",
+       "the text is UTF-16 (little-endian, with a byte-order mark); an OBJ file is read as UTF-8: "
+       "convert it (iconv -f UTF-16 -t UTF-8)"}};
   for (const auto& [mesh, why] : meshes) {
     const std::string file = d + "/" + mesh;  // clang: a lambda may not capture a binding
     editScene(mesh + "_scene.json",
@@ -1042,11 +1080,48 @@ TEST_F(HostileInput, ARobotOfTooManyShapePairsIsRefusedFirst) {
     EXPECT_NO_THROW(robot::RobotModel::loadUrdf(urdf, {kData + "/robots"})) << urdf;
 }
 
+TEST_F(HostileInput, ARobotWhosePairsOfShapesHoldTooManyTrianglesIsRefusedFirst) {
+  // Before: 92 meshes of about 5 200 triangles on each of two links (9 964 shape pairs, within
+  // the pair bound) ran `robot --check` 18 s and `scene` past 60 s: a pair costs with its
+  // triangles, which the pair count does not see.
+  std::string strip;
+  for (int i = 0; i <= 250; ++i)
+    strip += "v " + std::to_string(i * 1e-4) + " 0 0\nv " + std::to_string(i * 1e-4) + " 0.01 0\n";
+  for (int i = 0; i < 250; ++i) {
+    const int a = 2 * i + 1;  // the strip's quad i: vertices a, a + 1, a + 2, a + 3
+    strip += "f " + std::to_string(a) + " " + std::to_string(a + 2) + " " + std::to_string(a + 1) +
+             "\nf " + std::to_string(a + 1) + " " + std::to_string(a + 2) + " " +
+             std::to_string(a + 3) + "\n";
+  }
+  std::ofstream(dir_.file("strip.obj")) << strip;  // 500 triangles
+  const std::string mesh =
+      "<collision><geometry><mesh filename=\"strip.obj\"/></geometry></collision>";
+  std::string links;
+  for (int i = 0; i < 2; ++i)
+    links += "<link name=\"l" + std::to_string(i) + "\">" + repeated(mesh, 100) +
+             "</link><joint name=\"j" + std::to_string(i) +
+             "\" type=\"fixed\"><parent link=\"a\"/><child link=\"l" + std::to_string(i) +
+             "\"/></joint>";
+  std::ofstream(dir_.file("heavy.urdf"))
+      << "<robot name=\"r\"><link name=\"a\"/>" << links << "</robot>\n";
+  // 10 000 pairs and 100 000 triangles, at their bounds; each mesh of l1 adds 100 x 500 + 50 000
+  // triangles of pairs, so the 13th takes them to 1 300 000.
+  const auto start = std::chrono::steady_clock::now();
+  expectRefused({"a robot whose shape pairs hold more triangles than the bound",
+                 {"robot", "{dir}/heavy.urdf", "--check"},
+                 {"{dir}/heavy.urdf: with a collision shape of link 'l1' (500 triangles) the "
+                  "pairs of shapes on different links hold 1300000 triangles together",
+                  "more than the " + std::to_string(robot::kMaxCollisionPairTriangles) +
+                      " a robot may have"}});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(3));
+}
+
 TEST_F(HostileInput, ARobotsMeshesAreHeldToTheTriangleBoundOfAModel) {
   // Before: 30 links of 120 000-triangle meshes passed `robot --check` in 12.6 s (the scene's
-  // triangle bound left robots out).
+  // triangle bound left robots out), and under that bound (1 000 000) a hand of 238 000
+  // triangles took `scene` 25 s.
   std::string faces = "v 0 0 0\nv 0.01 0 0\nv 0 0.01 0\n";
-  for (std::size_t i = 0; i < geometry::kMaxModelTriangles / 5 + 1; ++i) faces += "f 1 2 3\n";
+  for (std::size_t i = 0; i < robot::kMaxRobotTriangles / 5 + 1; ++i) faces += "f 1 2 3\n";
   std::ofstream(dir_.file("part.obj")) << faces;
   std::string meshes;
   for (int i = 0; i < 5; ++i)
@@ -1060,7 +1135,7 @@ TEST_F(HostileInput, ARobotsMeshesAreHeldToTheTriangleBoundOfAModel) {
                  {"robot", "{dir}/meshes.urdf", "--check"},
                  {"{dir}/meshes.urdf",
                   "collision mesh '{dir}/part.obj': with this mesh the robot's meshes hold "
-                  "1000005 triangles, more than the 1000000 a robot may hold"}});
+                  "100005 triangles, more than the 100000 a robot may hold"}});
 }
 
 TEST_F(HostileInput, ARobotFileTheReadersWouldMisreadIsRefused) {
@@ -1202,6 +1277,15 @@ TEST_F(HostileInput, APlanFingerprintIsReadInEitherCase) {
   const CliRun r = runCli({"validate", kProblem, dir_.file("upper.plan.json")});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_FALSE(contains(r.err, "another problem")) << r.err;
+  // A fingerprint of another problem is quoted: " 160d..." printed as "is  160d...", which looked
+  // like the problem's.
+  plan = readTextFile(dir_.file("plan.json"));
+  plan.replace(plan.find(fingerprint), fingerprint.size(), " " + fingerprint);
+  std::ofstream(dir_.file("space.plan.json")) << plan;
+  expectRefused({"a plan whose fingerprint has a blank first",
+                 {"validate", kProblem, "{dir}/space.plan.json"},
+                 {"the plan is for another problem: its fingerprint is ' " + fingerprint +
+                  "' (problem '", "the problem's is '" + fingerprint + "'"}});
 }
 
 TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {
@@ -1229,6 +1313,34 @@ TEST_F(HostileInput, EverySrdfErrorNamesItsElementAndLine) {
   expectRefused({"an enable_collisions of an unknown link",
                  {"robot", enabled},
                  {"<enable_collisions> names link 'hnad', which robot"}});
+  // A mimic joint's value its master's does not give named the planning group (line 7), not the
+  // state that sets it.
+  const std::string mimicOpen = arm6Scene(dir_, "mimic_open", [](std::string& t) {
+    replaceOnce(t, "<joint name=\"finger_left_joint\" value=\"0.045\"/>",
+                "<joint name=\"finger_left_joint\" value=\"0.045\"/>"
+                "<joint name=\"finger_right_joint\" value=\"0.0\"/>");
+  });
+  expectRefused({"a mimic joint's value in a state that its master's contradicts",
+                 {"robot", mimicOpen},
+                 {"rearrange_arm6.srdf: line 35: <group_state name=\"open\"> finger_right_joint: "
+                  "mimic joint's value 0 is not the one joint 'finger_left_joint' gives it"}});
+  // A virtual joint of a link other than the root was taken (MoveIt skips it).
+  const std::string notRoot = arm6Scene(dir_, "vj_child", [](std::string& t) {
+    replaceOnce(t, "child_link=\"base_link\"", "child_link=\"hand\"");
+  });
+  expectRefused({"a virtual joint whose child is not the root",
+                 {"robot", notRoot, "--check"},
+                 {"rearrange_arm6.srdf: line 6: <virtual_joint> names child link 'hand', which is "
+                  "not the root link 'base_link'"}});
+  // SRDF numbers are read as written, as the command line's are: `1e-320` was taken.
+  const std::string underflow = arm6Scene(dir_, "underflow", [](std::string& t) {
+    replaceOnce(t, "<joint name=\"joint_4\" value=\"0\"/>",
+                "<joint name=\"joint_4\" value=\"1e-320\"/>");
+  });
+  expectRefused({"an SRDF value that underflows",
+                 {"robot", underflow, "--check"},
+                 {"rearrange_arm6.srdf: line 23: <joint> attribute 'value' is out of range: "
+                  "'1e-320' is not 0 and below the smallest normal double"}});
 }
 
 TEST_F(HostileInput, RobotReadsTheScenesJointLimits) {
@@ -1320,6 +1432,9 @@ TEST_F(HostileInput, BenchMergeRefusesARunThatContradictsItself) {
       {{{"primitive_seconds", 5}, {"seconds", 1}}, "primitive_seconds 5 is more than"},
       {{{"plan_digest", ""}}, "a solved run has an empty plan_digest"},
       {{{"invalid_reason", "collides"}}, "a valid run has an invalid_reason"},
+      {{{"plan_digest", std::string(1000, 'a')}}, "plan_digest has 1000 digits; the runner writes 16"},
+      {{{"moves", 0}, {"first_moves", 0}, {"moves_reference", 2}},
+       "a solved run of 0 moves, though moves_reference 2 says objects are away from their goals"},
       {{{"colour", "red"}}, "'colour' is not a field"}};
   for (std::size_t i = 0; i < contradictions.size(); ++i) {
     const std::string folder =

@@ -162,8 +162,13 @@ TEST(XmlBounds, TextTheReadersWouldMisreadIsRefusedNamingItsEncodingOrLine) {
     EXPECT_EQ(reason(std::string("<r>\n<mesh filename=\"a.obj") + nul + "x\"/></r>"),
               std::string("a reference to the character NUL ('") + nul +
                   "', line 2), which XML forbids: the readers would end the text there");
+  // A reference without digits is not XML: TinyXML dropped it (`base.obj&#x;` loaded base.obj).
+  for (const char* empty : {"&#;", "&#x;"})
+    EXPECT_EQ(reason(std::string("<r>\n<mesh filename=\"base.obj") + empty + "\"/></r>"),
+              std::string("a character reference without digits ('") + empty +
+                  "', line 2), which XML forbids: the readers would drop it");
   // A UTF-8 byte-order mark, and references to other characters, are read.
-  EXPECT_EQ(reason("\xEF\xBB\xBF<r a=\"&#10;&#x30;&#;&#x;\"/>"), "accepted");
+  EXPECT_EQ(reason("\xEF\xBB\xBF<r a=\"&#10;&#x30;\"/>"), "accepted");
 }
 
 TEST(XmlBounds, AReferenceTinyXmlWouldReadAsAnotherCharacterIsRefused) {
@@ -178,11 +183,18 @@ TEST(XmlBounds, AReferenceTinyXmlWouldReadAsAnotherCharacterIsRefused) {
     return std::string("accepted");
   };
   const std::string utf8 = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  for (const char* wide : {"&#x100000000;", "&#x110000;", "&#1114112;", "&#99999999999;"})
+  // The message shows what TinyXML would read of the reference written (it always cited
+  // '&#x100000000;').
+  for (const auto& [wide, read] :
+       std::vector<std::pair<std::string, std::string>>{{"&#x100000000;", "NUL"},
+                                                        {"&#x110000;", "U+110000"},
+                                                        {"&#1114112;", "U+110000"},
+                                                        {"&#4294967296;", "NUL"},
+                                                        {"&#99999999999;", "U+4876E7FF"}})
     EXPECT_EQ(reason(utf8 + "<r a=\"x" + wide + "\"/>"),
-              std::string("a character reference beyond U+10FFFF ('") + wide +
+              "a character reference beyond U+10FFFF ('" + wide +
                   "', line 2), which names no character: the readers would take another "
-                  "(TinyXML keeps 8 hex digits and read '&#x100000000;' as NUL)");
+                  "(TinyXML computes it in 32 bits and would read '" + wide + "' as " + read + ")");
   const std::string above = "a reference to a character above U+00FF ('&#256;', line ";
   EXPECT_EQ(reason("<r a=\"x&#256;\"/>").rfind(above + "1) in a text not declared UTF-8", 0), 0u);
   for (const char* declaration :

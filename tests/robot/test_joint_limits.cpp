@@ -183,6 +183,12 @@ TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
                  text + "}\n",
              ErrorKind::Schema, "line 2: joint_limits.arm_left_joint_1_s.max_velocity: expected a "
                                 "number");
+  // A value tagged !!int is an integer (`!!int 2.5` was read as 2.5).
+  rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: true, "
+           "max_velocity: !!int 2.5}\n",
+           ErrorKind::Schema,
+           "line 2: joint_limits.arm_left_joint_1_s.max_velocity: '2.5' is tagged !!int but is not "
+           "an integer");
   rejected("joint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: !!str true, "
            "max_velocity: 2}\n",
            ErrorKind::Schema, "has_velocity_limits: expected true or false");

@@ -152,6 +152,13 @@ TEST(Srdf, BadFilesRaiseSpecificErrors) {
                    R"(<joint name="arm_left_joint_1_s" value="0x1p-1"/></group_state>)");
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.what(), "not a number in decimal notation: '0x1p-1'")) << e.what();
+  // Read as written, as on the command line: `1e-320` was taken as a subnormal.
+  e = load(group + R"(<group_state name="home" group="g">)"
+                   R"(<joint name="arm_left_joint_1_s" value="1e-320"/></group_state>)");
+  EXPECT_EQ(e.kind(), ErrorKind::Schema);
+  EXPECT_TRUE(contains(e.what(), "attribute 'value' is out of range: '1e-320' is not 0 and below "
+                                 "the smallest normal double"))
+      << e.what();
   e = load(group + fullHome + R"(<disable_collisions link1="arm_left_link_1_s" link2="no_link"/>)");
   EXPECT_EQ(e.kind(), ErrorKind::UnknownName);
   EXPECT_TRUE(contains(e.what(), "no_link")) << e.what();

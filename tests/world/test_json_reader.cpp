@@ -205,6 +205,20 @@ TEST(ParseJson, ADuplicateKeyIsNamedByItsPathAmongManyObjects) {
 }
 
 // The parser stops at a NUL byte as at the end of its input; what follows must not be ignored.
+TEST(ParseJson, AUtf16FileIsSaidToBeOne) {
+  // Before: "line 1 column 4: a NUL byte", where the XML checker names UTF-16 and the conversion.
+  std::string utf16 = "\xFF\xFE";
+  for (const char c : std::string("{\"version\": 1}")) utf16 += std::string{c, '\0'};
+  EXPECT_EQ(errorOf([&] { parseJson(utf16, "p.json"); }).reason(),
+            "the text is UTF-16 (little-endian, with a byte-order mark); a JSON file is read as "
+            "UTF-8: convert it (iconv -f UTF-16 -t UTF-8)");
+  std::string bigEndian;
+  for (const char c : std::string("{}")) bigEndian += std::string{'\0', c};
+  EXPECT_EQ(errorOf([&] { parseJson(bigEndian, "p.json"); }).reason().rfind(
+                "the text is UTF-16 (big-endian); ", 0),
+            0u);
+}
+
 TEST(ParseJson, ANulByteIsAParseErrorWithItsLocation) {
   const std::string text = std::string("{\"a\": 1}\n") + '\0' + "{\"b\": 2}";
   const Error e = errorOf([&] { parseJson(text, "f.json"); });

@@ -119,13 +119,15 @@ class RoadmapCache {
  private:
   /// The payload of the file at `path` if its header is valid for `magic`, else empty (reported).
   bool readPayload(const std::string& path, const char* magic, std::string& payload) const;
-  /// False (warned once per directory and process) if distrust() gives a reason.
+  /// False (warned once per directory, reason and process) if distrust() gives a reason.
   bool trusted() const;
   /// False, warning once per process that `path` cannot be written and `why`.
   bool unsaved(const std::string& path, const std::string& why) const;
   /// False (warned once per process) if the file cannot be written.
   bool writeFile(const std::string& path, const char* magic, const std::string& payload) const;
   void report(const std::string& line) const;
+  /// report(), once per process for each line.
+  void reportOnce(const std::string& line) const;
   /// Reports a cache file that does not decode, and what happens instead.
   void reject(const std::string& path, const std::string& why, const char* instead) const;
 

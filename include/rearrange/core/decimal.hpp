@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 namespace rearrange {
@@ -71,6 +72,12 @@ inline std::string decimalText(double value) {
     std::snprintf(text, sizeof text, "%.*g", digits, value);
     if (digits >= 17 || std::strtod(text, nullptr) == value) return text;
   }
+}
+
+/// Why a decimal that underflows() is refused: one text for the command line and the SRDF.
+inline std::string underflowReason() {
+  return "not 0 and below the smallest normal double (" +
+         decimalText(std::numeric_limits<double>::min()) + "), it would not be read as written";
 }
 
 /// "V is out of range [MIN, MAX]": how a message says a number was refused for its range, every

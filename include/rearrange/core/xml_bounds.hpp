@@ -10,10 +10,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/text_encoding.hpp"
 
 namespace rearrange {
 
@@ -84,9 +87,9 @@ inline bool tinyXmlReadsAsUtf8(const std::string& xml) {
 constexpr unsigned long kMaxCodePoint = 0x10FFFF;
 
 /// Refuses XML text the readers would misread: text in UTF-16 or UTF-32 (by its byte-order mark,
-/// or by the NUL bytes between the characters of its first '<'), a NUL byte, and a character
-/// reference (`&#N;`, `&#xH;`) to NUL (which XML forbids), beyond U+10FFFF, or above U+00FF in
-/// a document TinyXML does not read as UTF-8 (tinyXmlReadsAsUtf8()). The readers take UTF-8 and
+/// or by the NUL bytes around its first character: wideEncodingProblem()), a NUL byte, a character
+/// reference (`&#N;`, `&#xH;`) without digits or to NUL (which XML forbids), beyond U+10FFFF,
+/// or above U+00FF in a document TinyXML does not read as UTF-8 (tinyXmlReadsAsUtf8()). The readers take UTF-8 and
 /// end a text at a NUL: a UTF-16 URDF was reported as nested more than 100 deep, a mesh file name
 /// `base.obj&#0;x` loaded `base.obj`, and so did `base.obj&#x100000000;x` (TinyXML's multiplier
 /// is 32 bits: the ninth hex digit weighs 0) and, without a declaration of UTF-8,
@@ -95,27 +98,8 @@ constexpr unsigned long kMaxCodePoint = 0x10FFFF;
 /// @throws Error(ErrorKind::Parse, source, reason) naming the encoding or the line.
 inline void checkXmlText(const std::string& xml, const std::string& source,
                          const std::string& what) {
-  struct Encoding {
-    const char* start;
-    std::size_t bytes;
-    const char* name;
-    const char* iconvName;
-  };
-  // UTF-32 first: its little-endian mark begins with UTF-16's.
-  static const Encoding encodings[] = {
-      {"\x00\x00\xFE\xFF", 4, "UTF-32 (big-endian, with a byte-order mark)", "UTF-32"},
-      {"\xFF\xFE\x00\x00", 4, "UTF-32 (little-endian, with a byte-order mark)", "UTF-32"},
-      {"\xFE\xFF", 2, "UTF-16 (big-endian, with a byte-order mark)", "UTF-16"},
-      {"\xFF\xFE", 2, "UTF-16 (little-endian, with a byte-order mark)", "UTF-16"},
-      {"\x00\x00\x00<", 4, "UTF-32 (big-endian)", "UTF-32BE"},
-      {"<\x00\x00\x00", 4, "UTF-32 (little-endian)", "UTF-32LE"},
-      {"\x00<", 2, "UTF-16 (big-endian)", "UTF-16BE"},
-      {"<\x00", 2, "UTF-16 (little-endian)", "UTF-16LE"}};
-  for (const Encoding& e : encodings)
-    if (xml.compare(0, e.bytes, e.start, e.bytes) == 0)
-      throw Error(ErrorKind::Parse, source,
-                  std::string("the text is ") + e.name + "; " + what +
-                      " is read as UTF-8: convert it (iconv -f " + e.iconvName + " -t UTF-8)");
+  if (const std::string problem = wideEncodingProblem(xml, what); !problem.empty())
+    throw Error(ErrorKind::Parse, source, problem);
   if (const std::size_t nul = xml.find('\0'); nul != std::string::npos)
     throw Error(ErrorKind::Parse, source,
                 "a NUL byte (line " + std::to_string(lineAt(xml, nul)) +
@@ -127,27 +111,36 @@ inline void checkXmlText(const std::string& xml, const std::string& source,
     i += hex ? 1 : 0;
     const std::size_t digits = i;
     unsigned long value = 0;
+    std::uint32_t tinyXmlValue = 0;  // TinyXML computes in 32 bits: the value modulo 2^32
     for (; i < xml.size() && (hex ? std::isxdigit(static_cast<unsigned char>(xml[i]))
                                   : std::isdigit(static_cast<unsigned char>(xml[i])));
          ++i) {
       const int c = std::tolower(static_cast<unsigned char>(xml[i]));
-      value = std::min(
-          value * (hex ? 16 : 10) + static_cast<unsigned long>(c <= '9' ? c - '0' : c - 'a' + 10),
-          kMaxCodePoint + 1);
+      const unsigned digit = static_cast<unsigned>(c <= '9' ? c - '0' : c - 'a' + 10);
+      value = std::min(value * (hex ? 16 : 10) + digit, kMaxCodePoint + 1);
+      tinyXmlValue = tinyXmlValue * (hex ? 16u : 10u) + digit;
     }
-    if (i == digits || i >= xml.size() || xml[i] != ';') continue;  // the parser's to report
-    const std::string reference = "'" + xml.substr(at, std::min<std::size_t>(i + 1 - at, 40)) +
-                                  (i + 1 - at > 40 ? "...'" : "'") + ", line " +
-                                  std::to_string(lineAt(xml, at));
+    if (i >= xml.size() || xml[i] != ';') continue;  // the parser's to report
+    const std::string written =
+        "'" + xml.substr(at, std::min<std::size_t>(i + 1 - at, 40)) + (i + 1 - at > 40 ? "...'" : "'");
+    const std::string reference = written + ", line " + std::to_string(lineAt(xml, at));
+    if (i == digits)  // `&#;`, `&#x;`: TinyXML dropped them, and `base.obj&#x;` loaded base.obj
+      throw Error(ErrorKind::Parse, source,
+                  "a character reference without digits (" + reference +
+                      "), which XML forbids: the readers would drop it");
     if (value == 0)
       throw Error(ErrorKind::Parse, source,
                   "a reference to the character NUL (" + reference +
                       "), which XML forbids: the readers would end the text there");
-    if (value > kMaxCodePoint)
+    if (value > kMaxCodePoint) {
+      char codePoint[16];
+      std::snprintf(codePoint, sizeof codePoint, "U+%04X", static_cast<unsigned>(tinyXmlValue));
       throw Error(ErrorKind::Parse, source,
                   "a character reference beyond U+10FFFF (" + reference +
                       "), which names no character: the readers would take another (TinyXML "
-                      "keeps 8 hex digits and read '&#x100000000;' as NUL)");
+                      "computes it in 32 bits and would read " + written + " as " +
+                      (tinyXmlValue == 0 ? std::string("NUL") : std::string(codePoint)) + ")");
+    }
     if (value > 0xFF && !utf8)
       throw Error(ErrorKind::Parse, source,
                   "a reference to a character above U+00FF (" + reference +

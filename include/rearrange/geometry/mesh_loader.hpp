@@ -18,8 +18,9 @@ namespace rearrange::geometry {
 /// limit as OBJ, took 3.5 GB and over a minute); collision meshes need far fewer.
 constexpr std::size_t kMaxMeshTriangles = 250'000;
 /// The most triangles the meshes of one model may hold together: a scene's (its static obstacles
-/// and object types) or a robot's (its links' collision meshes), each mesh counted as often as it
-/// is used. A robot of 30 links of 120 000-triangle meshes took 12.6 s to check.
+/// and object types), each mesh counted as often as it is used (a robot has a lower bound of its
+/// own, robot::kMaxRobotTriangles). A robot of 30 links of 120 000-triangle meshes took 12.6 s to
+/// check.
 constexpr std::size_t kMaxModelTriangles = 1'000'000;
 
 /// The range of each factor of a mesh's scale, a scene's or a URDF's: a factor of 1e-300
@@ -32,18 +33,20 @@ constexpr double kMaxMeshScale = 1e6;
 void checkMeshScale(const Eigen::Vector3d& scale, const std::string& source);
 
 /// @brief The triangles of the meshes one model (a scene, a robot) uses, counted as each is
-/// loaded, within kMaxModelTriangles.
+/// loaded, within a bound (kMaxModelTriangles, or a robot's own).
 class TriangleTally {
  public:
   /// `model` names what holds the meshes in messages ("scene", "robot").
-  explicit TriangleTally(std::string model) : model_(std::move(model)) {}
+  explicit TriangleTally(std::string model, std::size_t limit = kMaxModelTriangles)
+      : model_(std::move(model)), limit_(limit) {}
   /// Counts the triangles of `mesh` once more.
   /// @throws Error(ErrorKind::MissingMesh, mesh.source, reason) when the meshes counted then
-  ///         hold more than kMaxModelTriangles.
+  ///         hold more than the bound.
   void add(const TriangleMesh& mesh);
 
  private:
   std::string model_;
+  std::size_t limit_;
   std::size_t triangles_ = 0;
 };
 

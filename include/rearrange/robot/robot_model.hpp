@@ -62,6 +62,26 @@ constexpr std::size_t kMaxLinkCollisionShapes = 256;
 /// shipped) and `scene` 5 s (1.9 s). It bounds the shapes too: with at most 256 on a link, a robot
 /// within it has fewer than 300.
 constexpr std::size_t kMaxCollisionShapePairs = 10000;
+/// The most triangles a robot's collision meshes may hold together, each mesh counted as often
+/// as it is used: every collision check of the robot against the scene tests them, and the hand's
+/// meet the objects at every grasp. A hand of 238 000 triangles took `scene` of the arm6 tabletop
+/// 25 s, one of 99 000 6.7 s and one of 49 000 5.1 s (1.7 s as shipped: rearrange_arm6 has a few
+/// hundred triangles, the SDA10F none); the bound of a scene's meshes (geometry::
+/// kMaxModelTriangles, 1 000 000) let four such links take `scene` 31 s.
+constexpr std::size_t kMaxRobotTriangles = 100'000;
+/// What a primitive (box, sphere, cylinder) weighs in kMaxCollisionPairTriangles: a box's 12
+/// triangles.
+constexpr std::size_t kPrimitiveCollisionTriangles = 12;
+/// The most work the self-collision checks may have, counted as the sum over pairs of collision
+/// shapes on different links of the triangles of both shapes (a primitive weighing
+/// kPrimitiveCollisionTriangles): a pair of meshes costs with their triangles, which the pair
+/// count does not see. On the arm6 tabletop, 36 meshes on each of `wrist_1_link` and `hand`
+/// (about 1 900 pairs of meshes) took `scene` 8.4 s at 256 and 432 triangles a mesh (1 120 000)
+/// and 24.8 s at 1 024 and 1 452 (3 950 000); 60 on each at 256 and 432 (2 860 000) 13.3 s; 92
+/// on each at 5 200 (8.9e7) took `robot --check` 18 s and `scene` past 60 s. rearrange_arm6
+/// weighs about 6 000, the SDA10F (primitives) under 20 000. Calibration: docs/hostile-inputs.md
+/// ("collision shapes").
+constexpr std::size_t kMaxCollisionPairTriangles = 1'200'000;
 
 /// A link of the URDF: name, collision shapes, parent and child joints.
 struct Link {
@@ -93,9 +113,9 @@ class RobotModel {
   ///         or of more than 1 000 000 elements (checked before parsing); Error(Robot, path)
   ///         for a floating or planar joint, a bad mimic, or more collision shapes than
   ///         kMaxLinkCollisionShapes on a link, or more pairs of them across links than
-  ///         kMaxCollisionShapePairs;
+  ///         kMaxCollisionShapePairs, or pairs holding more than kMaxCollisionPairTriangles;
   ///         Error(MissingMesh, path) naming the link and the mesh for a mesh that cannot be found
-  ///         or loaded, or meshes beyond geometry::kMaxModelTriangles together; Error(Schema, path)
+  ///         or loaded, or meshes beyond kMaxRobotTriangles together; Error(Schema, path)
   ///         for a package URI that leaves its package; Error(InvalidArgument,
   ///         "<link> collision") for a bad shape dimension.
   static RobotModel loadUrdf(const std::string& path,

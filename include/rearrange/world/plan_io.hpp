@@ -92,4 +92,9 @@ PlanFile parsePlan(const std::string& text, const std::string& source);
 /// @throws Error(Mismatch, file.source, ...) naming the first move that does not match.
 void checkPlanMatches(const PlanFile& file, const Problem& problem, const PosePool& pool);
 
+/// @throws Error(ErrorKind::Mismatch, file.source) when `file` is for another problem than
+///         `problem` (their fingerprints differ), both fingerprints quoted so that a difference
+///         of blanks or a prefix shows.
+void checkPlanFingerprint(const PlanFile& file, const Problem& problem);
+
 }  // namespace rearrange::world
