@@ -11,6 +11,8 @@
 
 #include <fcntl.h>
 #include <limits.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -36,6 +38,10 @@ class FolderLock {
   /// @throws Error(Io, dir) when the folder cannot be made, opened or locked, or its lock file
   ///         is not a regular file; Error(InvalidArgument, dir) when another process holds it.
   explicit FolderLock(const std::string& dir) : name_(dir) {
+    // A stop signal waits until the lock is whole (or refused): the handler releases what
+    // releaseAtExit() finds, and a SIGTERM between the lock file's creation and `held_` left the
+    // folder and its lock file behind.
+    const SignalsDeferred deferred;
     std::error_code ec;
     // Resolved as the kernel resolves it before anything is made: the lexical `L/../o` is `./o`,
     // while the kernel writes through the link L; the lock made and held `./o`, not the folder
@@ -79,6 +85,23 @@ class FolderLock {
   FolderLock& operator=(const FolderLock&) = delete;
 
  private:
+  /// Blocks every signal that can be blocked in this thread while it lives; those that came are
+  /// delivered when it ends.
+  class SignalsDeferred {
+   public:
+    SignalsDeferred() {
+      sigset_t all;
+      sigfillset(&all);
+      pthread_sigmask(SIG_BLOCK, &all, &before_);
+    }
+    ~SignalsDeferred() { pthread_sigmask(SIG_SETMASK, &before_, nullptr); }
+    SignalsDeferred(const SignalsDeferred&) = delete;
+    SignalsDeferred& operator=(const SignalsDeferred&) = delete;
+
+   private:
+    sigset_t before_;
+  };
+
   /// Holds the lock file of the folder at the real path `real`, made if missing, unless its parent
   /// cannot be written. A lock file removed by its holder after this process opened it is
   /// another file than the one at the name now: opened again.

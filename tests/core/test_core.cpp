@@ -175,19 +175,31 @@ TEST(XmlBounds, TextTheReadersWouldMisreadIsRefusedNamingItsEncodingOrLine) {
     EXPECT_EQ(xmlRefusal(std::string("<r>\n<mesh filename=\"a.obj") + nul + "x\"/></r>"),
               std::string("a reference to the character NUL ('") + nul +
                   "', line 2), which XML forbids: the readers would end the text there");
+  // A reference without digits is not XML: TinyXML dropped it (`base.obj&#x;` loaded base.obj).
+  for (const char* empty : {"&#;", "&#x;"})
+    EXPECT_EQ(xmlRefusal(std::string("<r>\n<mesh filename=\"base.obj") + empty + "\"/></r>"),
+              std::string("a character reference without digits ('") + empty +
+                  "', line 2), which XML forbids: the readers would drop it");
   // A UTF-8 byte-order mark, and references to other characters, are read.
-  EXPECT_EQ(xmlRefusal("\xEF\xBB\xBF<r a=\"&#10;&#x30;&#;&#x;\"/>"), "accepted");
+  EXPECT_EQ(xmlRefusal("\xEF\xBB\xBF<r a=\"&#10;&#x30;\"/>"), "accepted");
 }
 
 TEST(XmlBounds, AReferenceTinyXmlWouldReadAsAnotherCharacterIsRefused) {
   // Before: TinyXML's 32-bit multiplier dropped a ninth hex digit (`&#x100000000;` was NUL), and
   // without a declaration of UTF-8 it cast `&#256;` to one byte, NUL again.
   const std::string utf8 = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  for (const char* wide : {"&#x100000000;", "&#x110000;", "&#1114112;", "&#99999999999;"})
+  // The message shows what TinyXML would read of the reference written (it always cited
+  // '&#x100000000;').
+  for (const auto& [wide, read] :
+       std::vector<std::pair<std::string, std::string>>{{"&#x100000000;", "NUL"},
+                                                        {"&#x110000;", "U+110000"},
+                                                        {"&#1114112;", "U+110000"},
+                                                        {"&#4294967296;", "NUL"},
+                                                        {"&#99999999999;", "U+4876E7FF"}})
     EXPECT_EQ(xmlRefusal(utf8 + "<r a=\"x" + wide + "\"/>"),
-              std::string("a character reference beyond U+10FFFF ('") + wide +
+              "a character reference beyond U+10FFFF ('" + wide +
                   "', line 2), which names no character: the readers would take another "
-                  "(TinyXML keeps 8 hex digits and read '&#x100000000;' as NUL)");
+                  "(TinyXML computes it in 32 bits and would read '" + wide + "' as " + read + ")");
   const std::string above = "a reference to a character above U+00FF ('&#256;', line ";
   EXPECT_EQ(xmlRefusal("<r a=\"x&#256;\"/>").rfind(above + "1) in a text not declared UTF-8", 0), 0u);
   for (const char* declaration :
@@ -203,6 +215,24 @@ TEST(XmlBounds, AReferenceTinyXmlWouldReadAsAnotherCharacterIsRefused) {
               "accepted")
         << declaration;
   EXPECT_EQ(xmlRefusal("<r a=\"&#255;&#xFF;\"/>"), "accepted");
+}
+
+TEST(XmlBounds, BytesThatAreNotUtf8AreRefusedUnlessTheDeclarationNamesAnotherEncoding) {
+  // Before: TinyXML, reading UTF-8, stepped over a truncated sequence at the end past the text.
+  EXPECT_EQ(xmlRefusal("<?xml version=\"1.0\"?>\n<r a='\xF0"),
+            "bytes that are not UTF-8 (line 2: '\\xf0'); a robot file is read as UTF-8 unless its "
+            "declaration names another encoding");
+  // Undeclared text may meet a declaration later, which switches TinyXML to UTF-8.
+  EXPECT_EQ(xmlRefusal("<!-- c --><?xml version=\"1.0\"?><r a=\"\xC3\"/>").rfind("bytes that are "
+                                                                          "not UTF-8 (line 1",
+                                                                          0),
+            0u);
+  EXPECT_EQ(xmlRefusal("<r a=\"\xC3\xA9\xE2\x82\xAC\"/>"), "accepted");
+  EXPECT_EQ(xmlRefusal("<?xml version=\"1.0\" encoding=\"ISO-8859-1\"?><r a=\"M\xFCller\"/>"),
+            "accepted");
+  EXPECT_EQ(tinyXmlEncoding("<r/>"), TinyXmlEncoding::Undeclared);
+  EXPECT_EQ(tinyXmlEncoding("<?xml version='1.0' encoding='latin1'?><r/>"), TinyXmlEncoding::Other);
+  EXPECT_EQ(tinyXmlEncoding("\xEF\xBB\xBF<r/>"), TinyXmlEncoding::Utf8);
 }
 
 TEST(Decimal, APlainDecimalHasDigitsOnBothSidesOfItsPointAndReadsAsWritten) {

@@ -10,10 +10,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cstddef>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "rearrange/core/error.hpp"
+#include "rearrange/core/text_encoding.hpp"
 
 namespace rearrange {
 
@@ -29,16 +32,23 @@ inline std::size_t lineAt(const std::string& text, std::size_t at) {
                  std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
 }
 
-/// True when TinyXML (the parser of urdfdom and of the URDF checks) reads `xml` as UTF-8 and
-/// writes a character reference as its UTF-8 bytes: the text starts with a UTF-8 byte-order mark,
-/// or its first node is a declaration (`<?xml`, any case) whose encoding is absent, empty or
-/// starts with "UTF-8" or "UTF8" (any case). Otherwise it casts a reference to one byte:
-/// `&#256;` became (char)0. The declaration is scanned as TinyXML scans it: up to a '>' outside
-/// quotes, the tokens version, encoding and standalone read as attributes, any other skipped to
-/// the next blank. A declaration after another node also counts for TinyXML, but only from
-/// there on; here it does not, which refuses more, never less.
-inline bool tinyXmlReadsAsUtf8(const std::string& xml) {
-  if (xml.compare(0, 3, "\xEF\xBB\xBF") == 0) return true;
+/// How TinyXML (the parser of urdfdom and of the URDF checks) reads a text's bytes.
+enum class TinyXmlEncoding {
+  Utf8,        ///< as UTF-8: a reference is written as its UTF-8 bytes
+  Undeclared,  ///< byte by byte until a declaration, which may then switch to UTF-8
+  Other,       ///< byte by byte throughout (a declared ISO-8859-1, say)
+};
+
+/// How TinyXML reads `xml`: as UTF-8 when the text starts with a UTF-8 byte-order mark, or its
+/// first node is a declaration (`<?xml`, any case) whose encoding is absent, empty or starts with
+/// "UTF-8" or "UTF8" (any case); as another encoding, for good, when that declaration names
+/// another; otherwise undeclared. Read byte by byte, a reference is cast to one byte: `&#256;`
+/// became (char)0. The declaration is scanned as TinyXML scans it: up to a '>' outside quotes,
+/// the tokens version, encoding and standalone read as attributes, any other skipped to the next
+/// blank. A declaration after another node also counts for TinyXML, from there on; here the text
+/// is then undeclared, which the checks below treat as the stricter of the two.
+inline TinyXmlEncoding tinyXmlEncoding(const std::string& xml) {
+  if (xml.compare(0, 3, "\xEF\xBB\xBF") == 0) return TinyXmlEncoding::Utf8;
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
   const auto startsWith = [&](std::size_t at, const char* word) {
     for (std::size_t k = 0; word[k]; ++k)
@@ -48,7 +58,7 @@ inline bool tinyXmlReadsAsUtf8(const std::string& xml) {
   };
   std::size_t i = 0;
   while (i < xml.size() && blank(xml[i])) ++i;
-  if (!startsWith(i, "<?xml")) return false;
+  if (!startsWith(i, "<?xml")) return TinyXmlEncoding::Undeclared;
   std::string encoding;
   for (i += 5; i < xml.size() && xml[i] != '>';) {
     while (i < xml.size() && blank(xml[i])) ++i;
@@ -56,13 +66,13 @@ inline bool tinyXmlReadsAsUtf8(const std::string& xml) {
     if (isEncoding || startsWith(i, "version") || startsWith(i, "standalone")) {
       while (i < xml.size() && xml[i] != '=' && !blank(xml[i]) && xml[i] != '>') ++i;
       while (i < xml.size() && blank(xml[i])) ++i;
-      if (i >= xml.size() || xml[i] != '=') return false;  // TinyXML fails to parse it
+      if (i >= xml.size() || xml[i] != '=') return TinyXmlEncoding::Undeclared;  // a parse error
       ++i;
       while (i < xml.size() && blank(xml[i])) ++i;
       std::string value;
       if (i < xml.size() && (xml[i] == '"' || xml[i] == '\'')) {
         const std::size_t close = xml.find(xml[i], i + 1);
-        if (close == std::string::npos) return false;
+        if (close == std::string::npos) return TinyXmlEncoding::Undeclared;
         value = xml.substr(i + 1, close - i - 1);
         i = close + 1;
       } else {
@@ -77,16 +87,19 @@ inline bool tinyXmlReadsAsUtf8(const std::string& xml) {
   std::string lower;
   for (char c : encoding.substr(0, 5))
     lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return encoding.empty() || lower == "utf-8" || lower.compare(0, 4, "utf8") == 0;
+  return encoding.empty() || lower == "utf-8" || lower.compare(0, 4, "utf8") == 0
+             ? TinyXmlEncoding::Utf8
+             : TinyXmlEncoding::Other;
 }
 
 /// The largest code point: a character reference beyond it names no character.
 constexpr unsigned long kMaxCodePoint = 0x10FFFF;
 
 /// Refuses XML text the readers would misread: text in UTF-16 or UTF-32 (by its byte-order mark,
-/// or by the NUL bytes between the characters of its first '<'), a NUL byte, and a character
-/// reference (`&#N;`, `&#xH;`) to NUL (which XML forbids), beyond U+10FFFF, or above U+00FF in
-/// a document TinyXML does not read as UTF-8 (tinyXmlReadsAsUtf8()). The readers take UTF-8 and
+/// or by the NUL bytes around its first character: wideEncodingProblem()), a NUL byte, a character
+/// reference (`&#N;`, `&#xH;`) without digits or to NUL (which XML forbids), beyond U+10FFFF,
+/// or above U+00FF in a document TinyXML does not read as UTF-8 (tinyXmlEncoding()), and bytes
+/// that are not UTF-8 unless a declaration names another encoding. The readers take UTF-8 and
 /// end a text at a NUL: a UTF-16 URDF was reported as nested more than 100 deep, a mesh file name
 /// `base.obj&#0;x` loaded `base.obj`, and so did `base.obj&#x100000000;x` (TinyXML's multiplier
 /// is 32 bits: the ninth hex digit weighs 0) and, without a declaration of UTF-8,
@@ -95,60 +108,62 @@ constexpr unsigned long kMaxCodePoint = 0x10FFFF;
 /// @throws Error(ErrorKind::Parse, source, reason) naming the encoding or the line.
 inline void checkXmlText(const std::string& xml, const std::string& source,
                          const std::string& what) {
-  struct Encoding {
-    const char* start;
-    std::size_t bytes;
-    const char* name;
-    const char* iconvName;
-  };
-  // UTF-32 first: its little-endian mark begins with UTF-16's.
-  static const Encoding encodings[] = {
-      {"\x00\x00\xFE\xFF", 4, "UTF-32 (big-endian, with a byte-order mark)", "UTF-32"},
-      {"\xFF\xFE\x00\x00", 4, "UTF-32 (little-endian, with a byte-order mark)", "UTF-32"},
-      {"\xFE\xFF", 2, "UTF-16 (big-endian, with a byte-order mark)", "UTF-16"},
-      {"\xFF\xFE", 2, "UTF-16 (little-endian, with a byte-order mark)", "UTF-16"},
-      {"\x00\x00\x00<", 4, "UTF-32 (big-endian)", "UTF-32BE"},
-      {"<\x00\x00\x00", 4, "UTF-32 (little-endian)", "UTF-32LE"},
-      {"\x00<", 2, "UTF-16 (big-endian)", "UTF-16BE"},
-      {"<\x00", 2, "UTF-16 (little-endian)", "UTF-16LE"}};
-  for (const Encoding& e : encodings)
-    if (xml.compare(0, e.bytes, e.start, e.bytes) == 0)
-      throw Error(ErrorKind::Parse, source,
-                  std::string("the text is ") + e.name + "; " + what +
-                      " is read as UTF-8: convert it (iconv -f " + e.iconvName + " -t UTF-8)");
+  if (const std::string problem = wideEncodingProblem(xml, what); !problem.empty())
+    throw Error(ErrorKind::Parse, source, problem);
   if (const std::size_t nul = xml.find('\0'); nul != std::string::npos)
     throw Error(ErrorKind::Parse, source,
                 "a NUL byte (line " + std::to_string(lineAt(xml, nul)) +
                     "): XML text holds none, and the readers would end the text there");
-  const bool utf8 = tinyXmlReadsAsUtf8(xml);
+  const TinyXmlEncoding encoding = tinyXmlEncoding(xml);
+  // Read as UTF-8, TinyXML steps over a character by its first byte's length, even past the
+  // text's end: a truncated sequence in the last bytes made it read beyond the buffer.
+  if (encoding != TinyXmlEncoding::Other)
+    for (std::size_t i = 0; i < xml.size();) {
+      const std::size_t n = utf8SequenceLength(xml, i);
+      if (n == 0)
+        throw Error(ErrorKind::Parse, source,
+                    "bytes that are not UTF-8 (line " + std::to_string(lineAt(xml, i)) + ": '" +
+                        utf8Escaped(xml.substr(i, 4)) + "'); " + what +
+                        " is read as UTF-8 unless its declaration names another encoding");
+      i += n;
+    }
   for (std::size_t at = xml.find("&#"); at != std::string::npos; at = xml.find("&#", at + 2)) {
     std::size_t i = at + 2;
     const bool hex = i < xml.size() && xml[i] == 'x';
     i += hex ? 1 : 0;
     const std::size_t digits = i;
     unsigned long value = 0;
+    std::uint32_t tinyXmlValue = 0;  // TinyXML computes in 32 bits: the value modulo 2^32
     for (; i < xml.size() && (hex ? std::isxdigit(static_cast<unsigned char>(xml[i]))
                                   : std::isdigit(static_cast<unsigned char>(xml[i])));
          ++i) {
       const int c = std::tolower(static_cast<unsigned char>(xml[i]));
-      value = std::min(
-          value * (hex ? 16 : 10) + static_cast<unsigned long>(c <= '9' ? c - '0' : c - 'a' + 10),
-          kMaxCodePoint + 1);
+      const unsigned digit = static_cast<unsigned>(c <= '9' ? c - '0' : c - 'a' + 10);
+      value = std::min(value * (hex ? 16 : 10) + digit, kMaxCodePoint + 1);
+      tinyXmlValue = tinyXmlValue * (hex ? 16u : 10u) + digit;
     }
-    if (i == digits || i >= xml.size() || xml[i] != ';') continue;  // the parser's to report
-    const std::string reference = "'" + xml.substr(at, std::min<std::size_t>(i + 1 - at, 40)) +
-                                  (i + 1 - at > 40 ? "...'" : "'") + ", line " +
-                                  std::to_string(lineAt(xml, at));
+    if (i >= xml.size() || xml[i] != ';') continue;  // the parser's to report
+    const std::string written =
+        "'" + xml.substr(at, std::min<std::size_t>(i + 1 - at, 40)) + (i + 1 - at > 40 ? "...'" : "'");
+    const std::string reference = written + ", line " + std::to_string(lineAt(xml, at));
+    if (i == digits)  // `&#;`, `&#x;`: TinyXML dropped them, and `base.obj&#x;` loaded base.obj
+      throw Error(ErrorKind::Parse, source,
+                  "a character reference without digits (" + reference +
+                      "), which XML forbids: the readers would drop it");
     if (value == 0)
       throw Error(ErrorKind::Parse, source,
                   "a reference to the character NUL (" + reference +
                       "), which XML forbids: the readers would end the text there");
-    if (value > kMaxCodePoint)
+    if (value > kMaxCodePoint) {
+      char codePoint[16];
+      std::snprintf(codePoint, sizeof codePoint, "U+%04X", static_cast<unsigned>(tinyXmlValue));
       throw Error(ErrorKind::Parse, source,
                   "a character reference beyond U+10FFFF (" + reference +
                       "), which names no character: the readers would take another (TinyXML "
-                      "keeps 8 hex digits and read '&#x100000000;' as NUL)");
-    if (value > 0xFF && !utf8)
+                      "computes it in 32 bits and would read " + written + " as " +
+                      (tinyXmlValue == 0 ? std::string("NUL") : std::string(codePoint)) + ")");
+    }
+    if (value > 0xFF && encoding != TinyXmlEncoding::Utf8)
       throw Error(ErrorKind::Parse, source,
                   "a reference to a character above U+00FF (" + reference +
                       ") in a text not declared UTF-8: the readers would keep one byte of it "

@@ -191,7 +191,7 @@
       <geometry><cylinder radius="0.099" length="0.165"/></geometry>
     </collision>
     <collision name="arm_right_link_2_l_capsule_end0">
-    Èﬂ<origin xyz="0 0 0.033"/>
+    xx<origin xyz="0 0 0.033"/>
       <geometry><sphere radius="0.099"/></geometry>
     </collision>
     <collision name="arm_right_link_2_l_capsule_end1">
@@ -345,7 +345,7 @@
       <geometry><box size="0.022 0.00635 0.0375"/></geometry>
     </collision>
     <collision name="arm_left_gripper_finger_neg_y_knuckle">
-   ‡ﬂﬂ¬origin xyz="0 -0.046175 0.104625"/>
+   xxxxorigin xyz="0 -0.046175 0.104625"/>
       <geometry><box size="0.022 0.00635 0.02325"/></geometry>
     </collision>
   </link>
