@@ -114,7 +114,8 @@ function(rearrange_layer layer)
 endfunction()
 rearrange_layer(core PUBLIC Eigen3::Eigen Threads::Threads)
 add_dependencies(rearrange_core rearrange_version)  # followed by every target that links core
-rearrange_layer(geometry LAYERS core PRIVATE fcl assimp::assimp)
+# tinyxml: the COLLADA check reads the counts assimp indexes by.
+rearrange_layer(geometry LAYERS core PRIVATE fcl assimp::assimp rearrange_deps::tinyxml)
 rearrange_layer(world LAYERS geometry PUBLIC nlohmann_json::nlohmann_json)
 # tinyxml: the robot layer checks the URDF joint tree with the XML parser urdfdom uses; yaml-cpp
 # reads MoveIt's joint_limits.yaml.

@@ -16,6 +16,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -24,6 +25,8 @@
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/core/text_encoding.hpp"
 #include "rearrange/core/xml_bounds.hpp"
+
+#include <tinyxml.h>
 
 namespace rearrange::geometry {
 
@@ -85,6 +88,8 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
 /// The most vertices a polygon of a PLY face list may have: assimp's reader allocates the count
 /// each face states.
 constexpr double kMaxPolygonVertices = 1000;
+/// The largest `offset` of a COLLADA primitive's input: one per input, and a file has a handful.
+constexpr int kMaxColladaInputOffset = 32;
 /// The most lines a PLY header may have (a mesh's has about ten): assimp's reader takes time
 /// quadratic in the header's elements (200 000 took 26 s).
 constexpr int kMaxPlyHeaderLines = 1000;
@@ -206,6 +211,13 @@ void checkPlyCounts(const std::string& path) {
   const bool ascii = format == "ascii";
   const bool little = format == "binary_little_endian";
   if (!ascii && !little && format != "binary_big_endian") return;
+  // assimp's reader steps over a line end where the binary rows begin: with a first byte of LF
+  // (a vertex at x = -0.02 in floats) it read every value one byte late, a valid file aborted in
+  // triangulation, and shifted list lengths passed the bound below.
+  if (!ascii && in.peek() == '\n')
+    fail("its binary rows begin with the byte 0x0a, which the PLY reader takes for the header's "
+         "line end and then reads every value one byte late; write the mesh as ASCII PLY or in "
+         "another format");
   // A list length as assimp takes it: a negative count is converted to unsigned.
   const auto listLength = [&](double length, const Element& e, double row) {
     if (length < 0) length += 4294967296.0;
@@ -355,6 +367,91 @@ void checkNoInstancedNodes(const std::string& text, const std::string& path) {
                     "bound; export the mesh without node instances");
 }
 
+/// A COLLADA file's numbers as assimp's reader indexes by them, checked before it reads them: it
+/// sizes an array by its `count` and reads an accessor's values at offset + i * stride without
+/// comparing either with the values there, so `<float_array count="0">` over 12 values, an
+/// accessor's stride or offset of 10^9 and skin weights beyond their source crashed the process,
+/// and `count="11"` over 12 loaded a coordinate from past the array. Checked: every array's
+/// `count` is the number of its values; every accessor names an array of the file and stays
+/// within it (offset + count x stride values, stride at least 1 and at least its params); a
+/// primitive's `count` is within kMaxMeshTriangles and an input's `offset` small; controllers
+/// (skins, morphs), which a collision mesh does not need, are refused. Text that does not parse
+/// is assimp's to report.
+void checkColladaData(const std::string& text, const std::string& path) {
+  TiXmlDocument document;
+  document.Parse(text.c_str());
+  if (document.Error() || !document.RootElement()) return;
+  const auto refuse = [&](const TiXmlElement* e, const std::string& why) {
+    throw Error(ErrorKind::MissingMesh, path,
+                "cannot load the mesh: line " + std::to_string(e->Row()) + ": <" + e->ValueStr() +
+                    "> " + why);
+  };
+  // A count as the file writes it: digits only; nullopt when absent.
+  const auto number = [&](const TiXmlElement* e, const char* name) -> std::optional<double> {
+    const char* value = e->Attribute(name);
+    if (!value) return std::nullopt;
+    const std::string digits(value);
+    if (digits.empty() || digits.size() > 15 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      refuse(e, std::string("has ") + name + " '" + printable(digits) +
+                    "', which is not a count (digits, at most 15)");
+    return std::stod(digits);
+  };
+  std::vector<const TiXmlElement*> elements;
+  for (std::vector<const TiXmlElement*> open{document.RootElement()}; !open.empty();) {
+    const TiXmlElement* e = open.back();
+    open.pop_back();
+    elements.push_back(e);
+    for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+      open.push_back(c);
+  }
+  std::map<std::string, double> arrayValues;  // by id
+  for (const TiXmlElement* e : elements) {
+    const std::string& name = e->ValueStr();
+    if (name == "controller") refuse(e, "(a skin or morph) is not read: a collision mesh is its geometry; export the mesh without controllers");
+    if (name.size() < 6 || name.compare(name.size() - 6, 6, "_array") != 0) continue;
+    double values = 0;
+    std::istringstream words(e->GetText() ? e->GetText() : "");
+    for (std::string word; words >> word;) ++values;
+    const std::optional<double> count = number(e, "count");
+    if (!count || *count != values)
+      refuse(e, "declares count " + (count ? std::to_string(static_cast<std::uint64_t>(*count)) : std::string("none")) +
+                    " and holds " + std::to_string(static_cast<std::uint64_t>(values)) + " values");
+    if (const char* id = e->Attribute("id")) arrayValues[id] = values;
+  }
+  for (const TiXmlElement* e : elements) {
+    const std::string& name = e->ValueStr();
+    if (name == "accessor") {
+      const char* source = e->Attribute("source");
+      const auto array = source && source[0] == '#' ? arrayValues.find(source + 1) : arrayValues.end();
+      if (array == arrayValues.end())
+        refuse(e, "names the source '" + printable(source ? source : "") + "', which is no array of the file");
+      const double count = number(e, "count").value_or(0);
+      const double offset = number(e, "offset").value_or(0);
+      const double stride = number(e, "stride").value_or(1);
+      double params = 0;
+      for (const TiXmlElement* c = e->FirstChildElement("param"); c; c = c->NextSiblingElement("param")) ++params;
+      if (stride < 1 || stride < params)
+        refuse(e, "has stride " + std::to_string(static_cast<std::uint64_t>(stride)) + " for " +
+                      std::to_string(static_cast<std::uint64_t>(params)) + " params");
+      if (count > 0 && offset + count * stride > array->second)
+        refuse(e, "reads " + std::to_string(static_cast<std::uint64_t>(offset + count * stride)) +
+                      " values (offset + count x stride) of an array of " +
+                      std::to_string(static_cast<std::uint64_t>(array->second)));
+    } else if (name == "input") {
+      if (number(e, "offset").value_or(0) > kMaxColladaInputOffset)
+        refuse(e, "has offset " + printable(e->Attribute("offset")) + ", more than the " +
+                      std::to_string(kMaxColladaInputOffset) + " a primitive's inputs need");
+    } else if (name == "triangles" || name == "polylist" || name == "polygons" ||
+               name == "trifans" || name == "tristrips" || name == "lines" ||
+               name == "linestrips") {
+      if (number(e, "count").value_or(0) > static_cast<double>(kMaxMeshTriangles))
+        refuse(e, "has count " + printable(e->Attribute("count")) + ", more than the " +
+                      std::to_string(kMaxMeshTriangles) + " triangles a mesh may hold");
+    }
+  }
+}
+
 /// The formats a mesh may be in, by the file's extension: those whose reader neither recurses
 /// per level of the file nor trusts its indices, or (COLLADA) whose XML is first held to the XML
 /// bounds. assimp picks its reader by the extension, so a file of another format is never parsed.
@@ -388,6 +485,7 @@ void checkMeshFormat(const std::string& path) {
       throw Error(ErrorKind::MissingMesh, path, e.reason());
     }
     checkNoInstancedNodes(text, path);
+    checkColladaData(text, path);
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -805,6 +806,52 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
     binary.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
     binary.put(static_cast<char>(0xff));
   }
+  // A valid tetrahedron whose first vertex has x = -0.02: its float begins with 0x0a, which
+  // assimp stepped over, and reading every value one byte late it aborted (exit 134).
+  {
+    std::ofstream binary(d + "/firstlf.ply", std::ios::binary);
+    binary << "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty "
+              "float y\nproperty float z\nelement face 4\nproperty list uchar int "
+              "vertex_indices\nend_header\n";
+    const float vertices[12] = {-0.02f, 0, 0, 0.02f, 0, 0, 0, 0.02f, 0, 0, 0, 0.02f};
+    binary.write(reinterpret_cast<const char*>(vertices), sizeof vertices);
+    const std::int32_t faces[4][3] = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+    for (const auto& face : faces) {
+      binary.put(3);
+      binary.write(reinterpret_cast<const char*>(face), sizeof face);
+    }
+  }
+  // COLLADA's counts, strides and offsets, which assimp indexes by: each of these crashed it
+  // (exit 139 or 134), and count="11" over 12 values loaded a coordinate from past the array.
+  const auto dae = [&](const std::string& name, const std::string& from, const std::string& to,
+                       const std::string& extra = "") {
+    std::string text =
+        "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<COLLADA "
+        "xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+        "<asset><unit meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n<library_geometries>\n"
+        "<geometry id=\"g\"><mesh>\n<source id=\"pos\"><float_array id=\"pos-a\" count=\"12\">"
+        "-0.02 -0.02 0  0.02 -0.02 0  0 0.02 0  0 0 0.03</float_array>\n<technique_common>"
+        "<accessor source=\"#pos-a\" count=\"4\" stride=\"3\"><param name=\"X\" type=\"float\"/>"
+        "<param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor>"
+        "</technique_common></source>\n<vertices id=\"v\"><input semantic=\"POSITION\" "
+        "source=\"#pos\"/></vertices>\n<triangles count=\"4\"><input semantic=\"VERTEX\" "
+        "source=\"#v\" offset=\"0\"/><p>0 1 2 0 1 3 1 2 3 0 2 3</p></triangles>\n</mesh></geometry>\n"
+        "</library_geometries>\n" + extra +
+        "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\"><instance_geometry "
+        "url=\"#g\"/></node></visual_scene></library_visual_scenes>\n<scene><instance_visual_scene "
+        "url=\"#s\"/></scene>\n</COLLADA>\n";
+    if (!from.empty()) text.replace(text.find(from), from.size(), to);
+    std::ofstream(d + "/" + name) << text;
+  };
+  dae("tetrahedron.dae", "", "");
+  dae("count0.dae", "count=\"12\"", "count=\"0\"");
+  dae("count11.dae", "count=\"12\"", "count=\"11\"");
+  dae("countneg.dae", "count=\"12\"", "count=\"-1\"");
+  dae("stride.dae", "stride=\"3\"", "stride=\"1000000000\"");
+  dae("offset.dae", "stride=\"3\"", "stride=\"3\" offset=\"1000000000\"");
+  dae("skin.dae", "", "",
+      "<library_controllers><controller id=\"c\"><skin source=\"#g\"/></controller>"
+      "</library_controllers>\n");
   // Lines as assimp reads them end at CR too: 200 000 elements on one LF line took it 26 s
   // (quadratic), and a face row after a CR hid its list of 0x20000000 vertices.
   std::string crElements;
@@ -897,6 +944,17 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       {"longlist_ascii.ply",
        "face 0 lists 536870912 values, more than the 1000 a polygon may have"},
       {"signedlist.ply", "face 0 lists 4294967295 values, more than the 1000 a polygon may have"},
+      {"count0.dae", "line 6: <float_array> declares count 0 and holds 12 values"},
+      {"count11.dae", "line 6: <float_array> declares count 11 and holds 12 values"},
+      {"countneg.dae", "line 6: <float_array> has count '-1', which is not a count"},
+      {"stride.dae",
+       "line 7: <accessor> reads 4000000000 values (offset + count x stride) of an array of 12"},
+      {"offset.dae",
+       "line 7: <accessor> reads 1000000012 values (offset + count x stride) of an array of 12"},
+      {"skin.dae", "line 12: <controller> (a skin or morph) is not read"},
+      {"firstlf.ply",
+       "its binary rows begin with the byte 0x0a, which the PLY reader takes for the header's line "
+       "end"},
       {"noend.ply", "its header has no end_header line within its first 1000 lines"},
       {"crheader.ply",
        "its header has no end_header line within its first 1000 lines, more "

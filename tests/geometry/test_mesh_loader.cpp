@@ -93,6 +93,29 @@ TEST_F(MeshFiles, LoadsAnAsciiStl) {
   EXPECT_EQ(mesh->vertices.size(), 3u);
 }
 
+// The COLLADA check of counts, strides and offsets passes a file whose numbers fit its data,
+// offsets and several params included.
+TEST_F(MeshFiles, LoadsACollada) {
+  const std::string path = write(
+      "tet.dae",
+      "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<COLLADA "
+      "xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+      "<asset><unit meter=\"1\"/><up_axis>Z_UP</up_axis></asset><library_geometries>\n"
+      "<geometry id=\"g\"><mesh><source id=\"pos\"><float_array id=\"pos-a\" count=\"13\">9 "
+      "-0.02 -0.02 0  0.02 -0.02 0  0 0.02 0  0 0 0.03</float_array><technique_common><accessor "
+      "source=\"#pos-a\" count=\"4\" stride=\"3\" offset=\"1\"><param name=\"X\" type=\"float\"/>"
+      "<param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor>"
+      "</technique_common></source><vertices id=\"v\"><input semantic=\"POSITION\" "
+      "source=\"#pos\"/></vertices><triangles count=\"4\"><input semantic=\"VERTEX\" "
+      "source=\"#v\" offset=\"0\"/><p>0 1 2 0 1 3 1 2 3 0 2 3</p></triangles></mesh></geometry>"
+      "</library_geometries><library_visual_scenes><visual_scene id=\"s\"><node "
+      "id=\"n\"><instance_geometry url=\"#g\"/></node></visual_scene></library_visual_scenes>"
+      "<scene><instance_visual_scene url=\"#s\"/></scene></COLLADA>\n");
+  const auto mesh = loadMesh(path);
+  EXPECT_EQ(mesh->triangles.size(), 4u);
+  EXPECT_EQ(mesh->vertices.size(), 4u);
+}
+
 TEST_F(MeshFiles, SamePathAndScaleShareOneMesh) {
   const std::string path = write("cube.obj", kCubeObj);
   EXPECT_EQ(loadMesh(path), loadMesh(path));
