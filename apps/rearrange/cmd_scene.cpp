@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "command.hpp"
 #include "numeric_options.hpp"
@@ -38,24 +39,26 @@ int run(const SceneCommandOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::shared_ptr<const arm::ArmWorld> armWorld = arm::ArmWorld::load(o.scene);
   const world::Scene& scene = armWorld->scene();
-  std::cout << "scene " << printable(scene.name.empty() ? o.scene : scene.name) << "\n";
-  std::cout << "robot " << printable(armWorld->model().source()) << " (planning "
+  // Printed once the pool is built: a scene the pool refuses printed its listing, then failed.
+  std::ostringstream listing;
+  listing << "scene " << printable(scene.name.empty() ? o.scene : scene.name) << "\n";
+  listing << "robot " << printable(armWorld->model().source()) << " (planning "
             << printable(armWorld->planningFile()) << ", " << armWorld->group().dof()
             << " joints)\n";
-  std::cout << "static obstacles: " << scene.obstacles.size() << "\n";
+  listing << "static obstacles: " << scene.obstacles.size() << "\n";
   for (const world::StaticObstacle& ob : scene.obstacles)
-    std::cout << "  " << printable(ob.name) << ": " << printable(geometry::shapeText(ob.shape))
+    listing << "  " << printable(ob.name) << ": " << printable(geometry::shapeText(ob.shape))
               << " at " << xyz(ob.X_WS.translation()) << "\n";
-  std::cout << "support regions: " << scene.regions.size() << "\n";
+  listing << "support regions: " << scene.regions.size() << "\n";
   for (const world::SupportRegion& r : scene.regions) {
     char text[200];
     std::snprintf(text, sizeof text,
                   "  %s: centre (%.3f, %.3f) size %.3f x %.3f yaw %.3f z %.3f margin %.3f%s",
                   printable(r.name).c_str(), r.center.x(), r.center.y(), r.size.x(), r.size.y(),
                   r.yaw, r.z, r.margin, r.topGraspsAllowed ? "" : " (no top grasps)");
-    std::cout << text << "\n";
+    listing << text << "\n";
   }
-  std::cout << "object types: " << scene.types.size() << "\n";
+  listing << "object types: " << scene.types.size() << "\n";
   for (std::size_t t = 0; t < scene.types.size(); ++t) {
     const world::ObjectType& type = scene.types[t];
     const world::GraspSet& grasps = armWorld->graspSet(static_cast<TypeId>(t));
@@ -64,13 +67,13 @@ int run(const SceneCommandOptions& o) {
                   "  %s: %s, placement r %.3f h %.3f, %zu grasps, pre-grasp %.3f m",
                   printable(type.name).c_str(), printable(geometry::shapeText(type.shape)).c_str(),
                   type.radius, type.height, grasps.size(), grasps.preGraspDistance());
-    std::cout << text << "\n";
+    listing << text << "\n";
     for (std::size_t g = 0; g < grasps.size(); ++g) {
       const world::Grasp& grasp = grasps.grasp(static_cast<GraspId>(g));
       std::snprintf(text, sizeof text, "    grasp %zu: %s at %.3f rad, TCP %s in the object frame",
                     g, grasp.kind == world::GraspKind::Side ? "side" : "top", grasp.angle,
                     xyz(grasp.X_OG.translation()).c_str());
-      std::cout << text << "\n";
+      listing << text << "\n";
     }
   }
 
@@ -80,6 +83,7 @@ int run(const SceneCommandOptions& o) {
   const std::unique_ptr<arm::ArmRoadmap> pool = arm::buildArmPosePool(
       *armWorld, options,
       progressToStderr);
+  std::cout << listing.str();
   std::size_t grasps = 0, topReachable = 0;
   for (const auto& perPose : pool->grasps) grasps += perPose.size();
   // Per region a map of its poses, back (largest x) row first: which grasps reach each one. Top

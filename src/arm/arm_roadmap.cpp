@@ -314,6 +314,29 @@ std::vector<GraspConfiguration> solveGraspConfigurations(const arm::ArmWorld& ar
   return out;
 }
 
+namespace {
+
+/// Refuses a pool whose candidates ask for more than kMaxGraspSolves grasp IK solves, before
+/// any is made.
+void checkGraspSolves(const world::Scene& scene, const world::PosePool& candidates) {
+  std::size_t solves = 0;
+  for (PoseId id = 0; id < static_cast<PoseId>(candidates.size()); ++id) {
+    const world::GraspParams& g = scene.types[static_cast<std::size_t>(candidates.type(id))].grasps;
+    solves += static_cast<std::size_t>(std::max(0, g.sideCount) + std::max(0, g.topCount));
+  }
+  if (solves > kMaxGraspSolves)
+    throw Error(ErrorKind::InvalidArgument, scene.source.empty() ? "pose_pool" : scene.source,
+                std::string(scene.source.empty() ? "" : "pose_pool: ") + "its " +
+                    std::to_string(candidates.size()) +
+                    " candidate poses with the grasps of their types make " +
+                    std::to_string(solves) + " grasp IK solves, more than the " +
+                    std::to_string(kMaxGraspSolves) +
+                    " a scene may ask for; increase grid_spacing, draw fewer random_samples or "
+                    "give the object types fewer grasps");
+}
+
+}  // namespace
+
 std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& armWorld,
                                              const ArmRoadmapOptions& options,
                                              const ProgressLog& log) {
@@ -324,6 +347,7 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& armWorld,
   // Pose pool: the candidates first, their grasp IK on every thread, then the pool keeping the
   // reachable ones (generate() visits candidates in the same order both times).
   const world::PosePool candidates = world::PosePool::generate(armWorld.scenePtr());
+  checkGraspSolves(armWorld.scene(), candidates);
   say(log,
       "pose pool: solving grasp IK for " + std::to_string(candidates.size()) + " candidate poses");
   // The references of every (type, region), each solved once.

@@ -38,6 +38,8 @@ struct CollisionChecker::Impl {
   int movingCount = 0;
   /// Pairs of shapes tested for self-collision, grouped by link pair.
   std::vector<std::pair<int, int>> selfPairs;
+  /// Link pairs (indices) of one rigid body that are apart (rigidBodies()): never checked.
+  std::vector<std::pair<int, int>> apartPairs;
   /// Shapes a held object is tested against (every non-gripper shape).
   std::vector<int> heldTargets;
   std::vector<int> gripperLinks;
@@ -212,6 +214,32 @@ std::vector<int> rigidWith(const robot::RobotModel& model, int root) {
   return links;
 }
 
+/// For every link, the top link of the rigid body it belongs to while the group moves: reached
+/// up through every joint that is neither the group's nor a mimic of one (the others hold their
+/// values). Two links of one body keep their relative pose in every configuration, so whether
+/// they touch never changes: a pair apart at the fixed configuration is never checked again
+/// (MoveIt's setup assistant disables such pairs as never in contact): the static links, the
+/// fingers held open, a shape fixed to a finger. Two interleaved meshes of 100 triangles on the fingers,
+/// whose every pair of bounding boxes overlaps, took each self-collision check 10 000 triangle
+/// tests and `robot --check` 22.7 s.
+std::vector<int> rigidBodies(const robot::PlanningGroup& g) {
+  const robot::RobotModel& model = g.model();
+  std::vector<bool> moves(model.joints().size(), false);
+  for (int j : g.jointIndices()) moves[static_cast<std::size_t>(j)] = true;
+  for (std::size_t j = 0; j < model.joints().size(); ++j)  // a mimic follows a non-mimic joint
+    if (const int leader = model.joints()[j].mimicJoint; leader >= 0)
+      moves[j] = moves[static_cast<std::size_t>(leader)];
+  std::vector<int> bodyOf(model.links().size());
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    int top = static_cast<int>(l);
+    for (int j = model.link(top).parentJoint; j >= 0 && !moves[static_cast<std::size_t>(j)];
+         j = model.link(top).parentJoint)
+      top = model.joint(j).parentLink;
+    bodyOf[l] = top;
+  }
+  return bodyOf;
+}
+
 /// The nearest ancestor of `link` with collision geometry, or -1.
 int geometricParent(const robot::RobotModel& model, int link) {
   for (int j = model.link(link).parentJoint; j >= 0;
@@ -299,11 +327,20 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const robot::PlanningGroup> g
       if (pass == 0) impl->movingCount = static_cast<int>(impl->shapes.size());
     }
 
+  const std::vector<int> bodyOf = rigidBodies(g);
   for (int a = 0; a < static_cast<int>(impl->shapes.size()); ++a) {
     if (!impl->shapes[a].gripper) impl->heldTargets.push_back(a);
     for (int b = a + 1; b < static_cast<int>(impl->shapes.size()); ++b) {
       const RobotShape &sa = impl->shapes[a], &sb = impl->shapes[b];
       if (sa.link == sb.link || (sa.slot < 0 && sb.slot < 0)) continue;
+      // One rigid body: apart now, apart in every configuration (in contact, the pair stays
+      // checked, and every configuration is in self-collision as before).
+      if (bodyOf[static_cast<std::size_t>(sa.link)] == bodyOf[static_cast<std::size_t>(sb.link)] &&
+          !collide(sa.shape, g.fixedLinkPoses()[static_cast<std::size_t>(sa.link)] * sa.X_LS,
+                   sb.shape, g.fixedLinkPoses()[static_cast<std::size_t>(sb.link)] * sb.X_LS)) {
+        impl->apartPairs.emplace_back(sa.link, sb.link);
+        continue;
+      }
       if (impl->allowed.allowed(model.link(sa.link).name, model.link(sb.link).name)) continue;
       impl->selfPairs.emplace_back(a, b);
     }
@@ -358,12 +395,13 @@ bool CollisionChecker::inSelfCollision(const GroupConfiguration& q) const {
 
 std::vector<AllowedCollisions::Pair> CollisionChecker::testedLinkPairs() const {
   const robot::RobotModel& model = impl_->group->model();
+  std::vector<std::pair<int, int>> links = impl_->apartPairs;
+  for (const auto& [a, b] : impl_->selfPairs)
+    links.emplace_back(impl_->shapes[a].link, impl_->shapes[b].link);
+  std::sort(links.begin(), links.end());
+  links.erase(std::unique(links.begin(), links.end()), links.end());
   std::vector<AllowedCollisions::Pair> named;
-  for (const auto& [a, b] : impl_->selfPairs) {
-    AllowedCollisions::Pair pair(model.link(impl_->shapes[a].link).name,
-                                 model.link(impl_->shapes[b].link).name);
-    if (named.empty() || named.back() != pair) named.push_back(std::move(pair));
-  }
+  for (const auto& [a, b] : links) named.emplace_back(model.link(a).name, model.link(b).name);
   return named;
 }
 

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "rearrange/arm/arm_roadmap.hpp"
 #include "rearrange/bench/reporters.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/robot/robot_model.hpp"
@@ -977,6 +978,22 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
                    {"{dir}/" + mesh + "_scene.json", "static_obstacles[1].shape.file",
                     "{dir}/" + mesh, why}});
   }
+}
+
+TEST_F(HostileInput, APosePoolOfTooManyGraspSolvesIsRefusedFirst) {
+  // Before: the pool's bound counted candidates, and each costs one IK per grasp: 360 + 360
+  // grasps on the arm6 tabletop's 105 candidates ran `scene` past 60 s.
+  editScene("grasps_scene.json", [](nlohmann::json& s) {
+    s["object_types"][0]["grasps"]["side"]["count"] = 360;
+    s["object_types"][0]["grasps"]["top"]["count"] = 360;
+  });
+  const auto start = std::chrono::steady_clock::now();
+  expectRefused({"a pose pool of too many grasp IK solves",
+                 {"scene", "{dir}/grasps_scene.json"},
+                 {"{dir}/grasps_scene.json: pose_pool: its ", "grasp IK solves, more than the " +
+                                                                  std::to_string(arm::kMaxGraspSolves) +
+                                                                  " a scene may ask for"}});
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
 }
 
 TEST_F(HostileInput, AFileAMeshReadsIsAnInputNoOutputReplaces) {

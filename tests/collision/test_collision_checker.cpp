@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "rearrange/collision/collision_free_ik.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/geometry/shape_collision.hpp"
+#include "rearrange/robot/planning_group.hpp"
+#include "rearrange/robot/robot_model.hpp"
 #include "rearrange/robot/robot_setup.hpp"
 #include "support/sda10f_setup.hpp"
 
@@ -92,6 +95,57 @@ TEST(CollisionChecker, AllowedCollisionsHoldTheAdjacentPairs) {
           setup().group, {},
           AllowedCollisions({AllowedCollisions::Pair("arm_left_link_3_e", "no_such_link")})),
       Error);
+}
+
+// Links that keep their relative pose while the group moves (fingers held by joints outside the
+// group, neither the other's parent) are one rigid body: whether they touch never changes. A
+// pair apart is listed among the tested pairs (a sampled matrix calls it Never) and never checked
+// again; a pair in contact stays checked, so every configuration is in self-collision as before.
+// A mimic of a group joint moves with the group, so its link is checked.
+TEST(CollisionChecker, PairsOfOneRigidBodyAreCheckedOnce) {
+  const auto box = [](const std::string& at) {
+    return "<collision><origin xyz=\"" + at +
+           "\"/><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision>";
+  };
+  const auto joint = [](const std::string& name, const std::string& type,
+                        const std::string& parent, const std::string& child,
+                        const std::string& extra = "") {
+    return "<joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child +
+           "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" "
+           "velocity=\"1\"/>" + extra + "</joint>";
+  };
+  const std::string urdf =
+      "<robot name=\"r\"><link name=\"base\"/><link name=\"arm\"/><link name=\"finger\">" +
+      box("0 0 0") + "</link><link name=\"pad\">" + box("0 0 0") + "</link><link name=\"far\">" +
+      box("0.5 0 0") + "</link><link name=\"follower\">" + box("0 0 0") +
+      "</link><link name=\"tip\"/>" + joint("j", "revolute", "base", "arm") +
+      joint("finger_joint", "prismatic", "arm", "finger") +
+      joint("pad_joint", "revolute", "arm", "pad") + joint("far_joint", "revolute", "arm", "far") +
+      joint("tip_joint", "fixed", "arm", "tip") +
+      joint("follower_joint", "revolute", "base", "follower", "<mimic joint=\"j\" multiplier=\"-1\"/>") +
+      "</robot>";
+  const auto model = std::make_shared<const robot::RobotModel>(
+      robot::RobotModel::parseUrdf(urdf, "rigid.urdf", "."));
+  const auto group = std::make_shared<const robot::PlanningGroup>(
+      model, "base", "tip", std::vector<std::string>{"j"}, model->configuration());
+  const CollisionChecker c(group);
+  const auto has = [](const std::vector<AllowedCollisions::Pair>& pairs, const std::string& a,
+                      const std::string& b) {
+    return std::find(pairs.begin(), pairs.end(), AllowedCollisions::Pair(a, b)) != pairs.end() ||
+           std::find(pairs.begin(), pairs.end(), AllowedCollisions::Pair(b, a)) != pairs.end();
+  };
+  EXPECT_TRUE(has(c.testedLinkPairs(), "finger", "far"));
+  EXPECT_TRUE(has(c.testedLinkPairs(), "finger", "pad"));
+  for (const double q : {0.0, 0.5}) {
+    const std::vector<AllowedCollisions::Pair> hits = c.selfCollisions(config({q}));
+    EXPECT_TRUE(has(hits, "finger", "pad")) << q;
+    EXPECT_FALSE(has(hits, "finger", "far")) << q;
+    EXPECT_TRUE(c.inSelfCollision(config({q})));
+  }
+  // The follower turns against the arm: at 0.5 each box is turned 1 rad from the other, still
+  // overlapping, and it is reported with the finger.
+  EXPECT_TRUE(has(c.selfCollisions(config({0.5})), "finger", "follower"));
 }
 
 TEST(CollisionChecker, ForearmFoldedIntoTheTorsoIsSelfCollision) {

@@ -163,6 +163,14 @@ struct ArmRoadmap {
                                const ArmRoadmapOptions& options);
 };
 
+/// The most grasp IK solves a pose pool may ask for: each candidate pose times the grasps of its
+/// type (side and top). A solve costs about a millisecond and a half on the arm6 tabletop, so
+/// the bound is about a minute on two threads. The candidate bound alone
+/// (world::PosePool::kMaxCandidates) let 360 + 360 grasps on the arm6 tabletop's 105 candidates
+/// run past 60 s, and its 20 000 candidates of 12 grasps take about 5 minutes; the bundled
+/// scenes ask for at most 6 776 (the beer challenge: 484 candidates of 14 grasps).
+constexpr std::size_t kMaxGraspSolves = 40'000;
+
 /// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph
 /// is empty.
 /// @throws as buildArmRoadmap().
@@ -172,7 +180,8 @@ std::unique_ptr<ArmRoadmap> buildArmPosePool(const arm::ArmWorld& armWorld,
 
 /// Builds the pool, the grasp table and the finalized roadmap graph.
 /// @throws Error(InvalidArgument, "options") for non-positive vertices, neighbors or ikAttempts,
-///         neighbors above kMaxNeighbors, or a bias outside [0, 1]; Error as
+///         neighbors above kMaxNeighbors, or a bias outside [0, 1]; Error(InvalidArgument,
+///         scene file) for a pool of more than kMaxGraspSolves grasp IK solves; Error as
 ///         world::PosePool::generate() does.
 std::unique_ptr<ArmRoadmap> buildArmRoadmap(const arm::ArmWorld& armWorld,
                                             const ArmRoadmapOptions& options,

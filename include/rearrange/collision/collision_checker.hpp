@@ -79,7 +79,8 @@ class CollisionChecker {
   /// testedLinkPairs().
   std::vector<AllowedCollisions::Pair> selfCollisions(const GroupConfiguration& q) const;
   /// The link pairs self-collision is tested for (both with shapes, at least one moved by the
-  /// group, not allowed), by name, each once.
+  /// group, not allowed), by name, each once, in link order; among them the pairs of one rigid
+  /// body that are apart, which no configuration changes and so are never checked.
   std::vector<AllowedCollisions::Pair> testedLinkPairs() const;
   /// The group's links (and the held object, lifted by kHeldObjectLift) against the static
   /// obstacles; the held object also against the robot's non-gripper links.
