@@ -55,6 +55,22 @@ int run(const ExportOptions& o) {
   // Each point holds a position, a velocity and an acceleration of every joint, of 2 bytes or
   // more each: more values than this cannot fit the file bound checked below.
   options.maxValues = static_cast<double>(kMaxInputFileBytes) / 6;
+  // The text of each trajectory made, written before the validator replays it: one beyond the
+  // file bound is refused without that wait (a 4-move plan at slow limits wrote 340 MB after
+  // 11 s and 2.2 GB).
+  std::string text;
+  options.beforeValidation = [&](const trajectory::JointTrajectory& t) {
+    text = o.format == "csv" ? trajectory::toCsv(t, kMaxInputFileBytes)
+                             : trajectory::toJson(t, kMaxInputFileBytes);
+    // An output is a file the project can read back (parseTrajectory(), within the input bound):
+    // a plan near the replay bound wrote 73 MB, and slow scales write more.
+    if (text.size() > kMaxInputFileBytes)
+      throw Error(ErrorKind::InvalidArgument, o.out,
+                  "the trajectory of " + o.plan + " (" + std::to_string(t.points.size()) +
+                      " points) takes more than the " + std::to_string(kMaxInputFileBytes >> 20) +
+                      " MiB a file may have; nothing written (export fewer moves, or at higher "
+                      "--velocity-scale and --acceleration-scale)");
+  };
   const trajectory::ValidTrajectory made = trajectory::makeValidTrajectory(
       *armWorld, validator, problem, file, options, [&](int move, const std::string& violation) {
         std::cerr << "note: move " << move << " with blends of " << options.blendDeviation
@@ -73,17 +89,7 @@ int run(const ExportOptions& o) {
               << std::endl;
     return 1;
   }
-  const trajectory::JointTrajectory& t = *made.trajectory;
-  const std::string text = o.format == "csv" ? trajectory::toCsv(t) : trajectory::toJson(t);
-  // An output is a file the project can read back (parseTrajectory(), within the input bound):
-  // a plan near the replay bound wrote 73 MB, and slow scales write more.
-  if (text.size() > kMaxInputFileBytes)
-    throw Error(ErrorKind::InvalidArgument, o.out,
-                "the trajectory of " + o.plan + " takes " + std::to_string(text.size()) +
-                    " bytes (" + std::to_string(t.points.size()) + " points), more than the " +
-                    std::to_string(kMaxInputFileBytes >> 20) +
-                    " MiB a file may have; nothing written (export fewer moves, or at higher "
-                    "--velocity-scale and --acceleration-scale)");
+  const trajectory::JointTrajectory& t = *made.trajectory;  // the last made: `text` is its
   writeFileAtomically(o.out, text);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

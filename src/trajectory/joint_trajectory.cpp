@@ -551,6 +551,7 @@ ValidTrajectory makeValidTrajectory(
   }
   for (;;) {
     JointTrajectory t = makeTrajectory(armWorld, problem, file, options);
+    if (options.beforeValidation) options.beforeValidation(t);
     const validate::ValidationReport written =
         validator.validate(problem, toPlanFile(t, armWorld.group()));
     if (written.valid()) {

@@ -67,8 +67,11 @@ Eigen::VectorXd groupPositions(const JointTrajectory& trajectory, const robot::P
   return q;
 }
 
-std::string toJson(const JointTrajectory& t) {
-  nlohmann::json points = nlohmann::json::array();
+std::string toJson(const JointTrajectory& t, std::size_t maxBytes) {
+  // The points are written one at a time, as the whole document would write them (two levels
+  // deeper), so that a trajectory of a million points is neither one document in memory (the
+  // 489 939 points of a slow timing took 2.2 GB) nor written past maxBytes.
+  std::string points;
   for (const TrajectoryPoint& p : t.points) {
     const double whole = std::floor(p.time);
     auto nanosec = static_cast<long long>(std::llround((p.time - whole) * 1e9));
@@ -77,12 +80,19 @@ std::string toJson(const JointTrajectory& t) {
       ++sec;
       nanosec -= 1000000000LL;
     }
-    points.push_back({{"positions", values(p.positions)},
-                      {"velocities", values(p.velocities)},
-                      {"accelerations", values(p.accelerations)},
-                      {"time_from_start", {{"sec", sec}, {"nanosec", nanosec}}},
-                      {"move", p.move},
-                      {"segment", segmentName(p.segment)}});
+    const std::string point = world::jsonText({{"positions", values(p.positions)},
+                                                {"velocities", values(p.velocities)},
+                                                {"accelerations", values(p.accelerations)},
+                                                {"time_from_start", {{"sec", sec}, {"nanosec", nanosec}}},
+                                                {"move", p.move},
+                                                {"segment", segmentName(p.segment)}},
+                                               1);
+    points += points.empty() ? "  " : ",\n  ";
+    for (const char c : point) {
+      points += c;
+      if (c == '\n') points += "  ";
+    }
+    if (points.size() > maxBytes) return points;
   }
   nlohmann::json events = nlohmann::json::array();
   for (const GraspEvent& e : t.events)
@@ -112,12 +122,17 @@ std::string toJson(const JointTrajectory& t) {
       {"unblended_moves", t.unblendedMoves},
       {"time_parameterization", kTimeParameterization},
       {"tcp_link", t.tcpLink},
-      {"points", points},
+      {"points", nlohmann::json::array()},
       {"events", events}};
-  return world::jsonText(out, 1) + "\n";
+  std::string text = world::jsonText(out, 1) + "\n";
+  // No string holds this unescaped: a quote inside one is written \".
+  const std::string empty = "\"points\": []";
+  if (!points.empty())
+    text.replace(text.find(empty), empty.size(), "\"points\": [\n" + points + "\n ]");
+  return text;
 }
 
-std::string toCsv(const JointTrajectory& t) {
+std::string toCsv(const JointTrajectory& t, std::size_t maxBytes) {
   std::ostringstream out;
   out << "time_from_start,move,segment,held_object";
   for (const char* suffix : {"", "_velocity", "_acceleration"})
@@ -142,6 +157,7 @@ std::string toCsv(const JointTrajectory& t) {
     // Events at this point change what the next edge carries.
     for (; e < t.events.size() && t.events[e].point == static_cast<int>(i); ++e)
       held = t.events[e].kind == EventKind::Attach ? t.events[e].objectName : std::string();
+    if (static_cast<std::size_t>(out.tellp()) > maxBytes) break;
   }
   return out.str();
 }

@@ -455,7 +455,7 @@ TEST_F(HostileInput, AnExportBeyondTheFileBoundIsRefusedBeforeItIsWritten) {
       {"export of a trajectory beyond 64 MiB",
        {"export", kProblem, "{dir}/plan.json", "--velocity-scale", "0.0025", "--acceleration-scale",
         "0.0025", "--out", "{dir}/t.json"},
-       {"{dir}/t.json", "points), more than the 64 MiB a file may have; nothing written"}});
+       {"{dir}/t.json", "points) takes more than the 64 MiB a file may have; nothing written"}});
 }
 
 TEST_F(HostileInput, AnExportOfTooManyPointsIsRefusedBeforeItsPointsAreMade) {

@@ -459,6 +459,21 @@ JointTrajectory twoPoints() {
   return t;
 }
 
+// Written point by point, the file is the document a JSON writer makes of it, and a bound on
+// its bytes stops the writing once passed.
+TEST(TrajectoryFile, WrittenPointByPointAsOneDocumentWithinABound) {
+  const JointTrajectory t = twoPoints();
+  const std::string text = toJson(t);
+  EXPECT_EQ(text, nlohmann::json::parse(text).dump(1) + "\n");
+  EXPECT_EQ(nlohmann::json::parse(text).at("points").size(), 2u);
+  const std::string cut = toJson(t, 100);
+  EXPECT_GT(cut.size(), 100u);
+  EXPECT_LT(cut.size(), text.size());
+  const std::string csv = toCsv(t);
+  EXPECT_LT(toCsv(t, 10).size(), csv.size());
+  EXPECT_GT(toCsv(t, 10).size(), 10u);
+}
+
 TEST(TrajectoryFile, WrittenAndReadBack) {
   const JointTrajectory t = twoPoints();
   const std::string text = toJson(t);

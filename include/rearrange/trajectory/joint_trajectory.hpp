@@ -107,7 +107,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -127,6 +129,8 @@ namespace rearrange::trajectory {
 /// the straight edges yet enough to keep the arm moving through most corners.
 inline constexpr double kDefaultBlendDeviation = 0.02;
 
+struct JointTrajectory;
+
 /// How makeTrajectory() and timingLimits() time a plan.
 struct TrajectoryOptions {
   /// Fraction of the velocity limits the trajectory uses, in (0, 1].
@@ -144,6 +148,10 @@ struct TrajectoryOptions {
   /// is refused by makeTrajectory() before its points are made (slow limits timed a plan at
   /// 2e7 points, 4 GB).
   double maxValues = 0;
+  /// Called by makeValidTrajectory() on each trajectory it makes, before the validator replays
+  /// it (which takes seconds at a million points): `rearrange export` writes the text there and
+  /// refuses one beyond the file bound without that wait. May throw.
+  std::function<void(const JointTrajectory&)> beforeValidation;
 };
 
 /// Consecutive edges whose unit directions differ by less than this (the angle, rad) are one
@@ -348,9 +356,13 @@ ValidTrajectory makeValidTrajectory(
 Eigen::VectorXd groupPositions(const JointTrajectory& trajectory,
                                const robot::PlanningGroup& group, const TrajectoryPoint& point);
 
-/// The trajectory file text (see the file comment), and its CSV form.
-std::string toJson(const JointTrajectory& trajectory);
-std::string toCsv(const JointTrajectory& trajectory);
+/// The trajectory file text (see the file comment), and its CSV form. Written point by point,
+/// they stop once the text passes `maxBytes`: a text longer than maxBytes is then incomplete
+/// (the caller refuses it), and a trajectory too long to write costs no more than that.
+std::string toJson(const JointTrajectory& trajectory,
+                   std::size_t maxBytes = std::numeric_limits<std::size_t>::max());
+std::string toCsv(const JointTrajectory& trajectory,
+                  std::size_t maxBytes = std::numeric_limits<std::size_t>::max());
 
 /// Reads a trajectory file written by toJson(); `source` names it in messages.
 /// @throws Error(Parse, source, ...) for malformed JSON; Error(Schema, source, ...) for another
