@@ -193,6 +193,20 @@ TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
   EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
 }
 
+TEST_F(HostileInput, ABidirectionalControlIsEscapedInTheJsonLine) {
+  // Before: U+202E (the right-to-left override, bytes E2 80 AE) in a file name reached the
+  // terminal raw, and showed the rest of the line reversed.
+  const std::string override = "\xe2\x80\xae";
+  const std::string plan = dir_.file("plan-" + override + "nosj.json");
+  fs::copy_file(kPlan, plan);
+  const CliRun r = runCli({"validate", kProblem, plan});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_FALSE(contains(r.out, override)) << r.out;
+  const std::string line = r.out.substr(r.out.rfind('{'));
+  EXPECT_TRUE(contains(line, "plan-\\u202enosj.json")) << line;
+  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+}
+
 TEST_F(HostileInput, ADelCharacterIsEscapedInTheJsonLine) {
   // Before: DEL (0x7f) in a file name became "\x7f" on the way to the terminal, an escape JSON
   // does not have, so the result line no longer parsed.

@@ -130,6 +130,16 @@ TEST(Printable, EscapesControlCharactersAndKeepsUtf8) {
   EXPECT_EQ(std::string(e.what()), "a\\nb.json: name 'x\\x1b]0;title\\x07'");
 }
 
+TEST(Printable, EscapesTheBidirectionalFormatControls) {
+  // Before: U+202E (the right-to-left override) in an object name reached the terminal raw and
+  // showed the rest of the line reversed.
+  EXPECT_EQ(printable("b\xe2\x80\xae" "evil"), "b\\u202eevil");
+  EXPECT_EQ(controlsEscaped("\xe2\x80\x8e\xe2\x80\x8f\xe2\x80\xaa\xe2\x81\xa6\xe2\x81\xa9\xd8\x9c"),
+            "\\u200e\\u200f\\u202a\\u2066\\u2069\\u061c");
+  // Neighbours of the controls are kept: U+2010 (hyphen), U+202F (narrow no-break space), U+2070.
+  EXPECT_EQ(controlsEscaped("\xe2\x80\x90\xe2\x80\xaf\xe2\x81\xb0"), "\xe2\x80\x90\xe2\x80\xaf\xe2\x81\xb0");
+}
+
 TEST(Printable, EscapesEveryByteThatIsNotUtf8) {
   // Before: a lone 0x9b (the 8-bit CSI) reached the terminal raw, and a name of invalid UTF-8
   // made the JSON line throw after the work.

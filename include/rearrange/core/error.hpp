@@ -107,25 +107,42 @@ inline std::string utf8Escaped(const std::string& text) {
   return out;
 }
 
-/// `utf8` (valid UTF-8) with DEL (U+007F) and each C1 control character (U+0080 to U+009F, the
-/// bytes C2 80 to C2 9F; U+009B is the 8-bit CSI, which starts an escape sequence) written as
-/// "\u00NN": JSON allows them raw, terminals act on them. The escape is JSON's, so JSON text
-/// stays valid and means the same.
-inline std::string delAndC1Escaped(const std::string& utf8) {
+/// `utf8` (valid UTF-8) with DEL (U+007F), each C1 control character (U+0080 to U+009F, the
+/// bytes C2 80 to C2 9F; U+009B is the 8-bit CSI, which starts an escape sequence) and each
+/// bidirectional format control (U+061C, U+200E, U+200F, U+202A to U+202E, U+2066 to U+2069)
+/// written as "\uNNNN": JSON allows them raw, terminals act on them (U+202E, the right-to-left
+/// override, showed the rest of a line reversed). The escape is JSON's, so JSON text stays valid
+/// and means the same.
+inline std::string controlsEscaped(const std::string& utf8) {
   static const char* digits = "0123456789abcdef";
+  const auto at = [&](std::size_t k) {
+    return k < utf8.size() ? static_cast<unsigned char>(utf8[k]) : 0u;
+  };
   std::string out;
   out.reserve(utf8.size());
   for (std::size_t i = 0; i < utf8.size(); ++i) {
-    const auto c = static_cast<unsigned char>(utf8[i]);
-    const auto next = i + 1 < utf8.size() ? static_cast<unsigned char>(utf8[i + 1]) : 0u;
+    const unsigned c = at(i), next = at(i + 1), third = at(i + 2);
+    unsigned codePoint = 0;
+    std::size_t bytes = 1;
     if (c == 0x7f) {
-      out += "\\u007f";
+      codePoint = 0x7f;
     } else if (c == 0xc2 && next >= 0x80 && next <= 0x9f) {
-      out += {'\\', 'u', '0', '0', digits[next >> 4], digits[next & 15]};
-      ++i;
-    } else {
-      out += static_cast<char>(c);
+      codePoint = next, bytes = 2;
+    } else if (c == 0xd8 && next == 0x9c) {
+      codePoint = 0x061c, bytes = 2;
+    } else if (c == 0xe2 && next == 0x80 &&
+               (third == 0x8e || third == 0x8f || (third >= 0xaa && third <= 0xae))) {
+      codePoint = 0x2000 + (third - 0x80), bytes = 3;
+    } else if (c == 0xe2 && next == 0x81 && third >= 0xa6 && third <= 0xa9) {
+      codePoint = 0x2040 + (third - 0x80), bytes = 3;
     }
+    if (codePoint == 0) {
+      out += static_cast<char>(c);
+      continue;
+    }
+    out += {'\\', 'u', digits[codePoint >> 12], digits[(codePoint >> 8) & 15],
+            digits[(codePoint >> 4) & 15], digits[codePoint & 15]};
+    i += bytes - 1;
   }
   return out;
 }
@@ -154,7 +171,7 @@ inline std::string printable(const std::string& text) {
       out += byte;
     }
   }
-  return delAndC1Escaped(out);
+  return controlsEscaped(out);
 }
 
 /// The longest run of text without a blank that an error message quotes whole (far beyond any

@@ -3,8 +3,8 @@
 /// JSON text that never fails on the bytes of a name. nlohmann's dump() throws (type_error 316)
 /// on a string that is not valid UTF-8, and a file name from the command line may be any bytes:
 /// every JSON line or file the library and the CLI write goes through jsonText(), which writes
-/// such a string (or key) with its invalid bytes as "\xNN" (utf8Escaped()), and DEL and the C1
-/// control characters as "\u00NN" (delAndC1Escaped()).
+/// such a string (or key) with its invalid bytes as "\xNN" (utf8Escaped()), and DEL, the C1
+/// controls and the bidirectional format controls as "\uNNNN" (controlsEscaped()).
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -30,15 +30,15 @@ inline nlohmann::json withValidUtf8(const nlohmann::json& value) {
 }
 
 /// `document.dump(indent)`, with the strings of invalid UTF-8 escaped (only then is the document
-/// copied) and DEL and the C1 control characters written as "\u00NN" (delAndC1Escaped(): dump()
-/// keeps them raw, and a JSON line reaches the terminal).
+/// copied) and DEL, the C1 controls and the bidirectional format controls written as "\uNNNN"
+/// (controlsEscaped(): dump() keeps them raw, and a JSON line reaches the terminal).
 inline std::string jsonText(const nlohmann::json& document, int indent = -1) {
   try {
-    return delAndC1Escaped(document.dump(indent));
+    return controlsEscaped(document.dump(indent));
   } catch (const nlohmann::json::type_error& e) {
     if (e.id != 316) throw;
   }
-  return delAndC1Escaped(withValidUtf8(document).dump(indent));
+  return controlsEscaped(withValidUtf8(document).dump(indent));
 }
 
 }  // namespace rearrange::world
