@@ -179,44 +179,37 @@ TEST_F(HostileInput, AParentPidThatIsNotTheParentIsRefusedAndSaysSo) {
   ::unsetenv("REARRANGE_PARENT_PID");
 }
 
-TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
-  // Before: U+009B (the 8-bit CSI, bytes C2 9B) in a file name reached the terminal raw in the
-  // JSON line, which escaped only C0 controls.
-  const std::string csi = "\xc2\x9b";
-  const std::string plan = dir_.file("plan-" + csi + "31mRED.json");
+/// `validate` of the shipped plan copied to `plan`, a name holding the bytes `raw`: the result
+/// line holds `escaped` where the name has them, never `raw`, and still reads as the name.
+void expectNameEscapedInTheJsonLine(const std::string& plan, const std::string& raw,
+                                    const std::string& escaped) {
   fs::copy_file(kPlan, plan);
   const CliRun r = runCli({"validate", kProblem, plan});
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_FALSE(contains(r.out, csi)) << r.out;
+  EXPECT_FALSE(contains(r.out, raw)) << r.out;
   const std::string line = r.out.substr(r.out.rfind('{'));
-  EXPECT_TRUE(contains(line, "plan-\\u009b31mRED.json")) << line;
+  EXPECT_TRUE(contains(line, escaped)) << line;
   EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+}
+
+TEST_F(HostileInput, AC1ControlCharacterIsEscapedInTheJsonLine) {
+  // Before: U+009B (the 8-bit CSI, bytes C2 9B) in a file name reached the terminal raw in the
+  // JSON line, which escaped only C0 controls.
+  expectNameEscapedInTheJsonLine(dir_.file("plan-\xc2\x9b" "31mRED.json"), "\xc2\x9b",
+                                 "plan-\\u009b31mRED.json");
 }
 
 TEST_F(HostileInput, ABidirectionalControlIsEscapedInTheJsonLine) {
   // Before: U+202E (the right-to-left override, bytes E2 80 AE) in a file name reached the
   // terminal raw, and showed the rest of the line reversed.
-  const std::string override = "\xe2\x80\xae";
-  const std::string plan = dir_.file("plan-" + override + "nosj.json");
-  fs::copy_file(kPlan, plan);
-  const CliRun r = runCli({"validate", kProblem, plan});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_FALSE(contains(r.out, override)) << r.out;
-  const std::string line = r.out.substr(r.out.rfind('{'));
-  EXPECT_TRUE(contains(line, "plan-\\u202enosj.json")) << line;
-  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+  expectNameEscapedInTheJsonLine(dir_.file("plan-\xe2\x80\xae" "nosj.json"), "\xe2\x80\xae",
+                                 "plan-\\u202enosj.json");
 }
 
 TEST_F(HostileInput, ADelCharacterIsEscapedInTheJsonLine) {
   // Before: DEL (0x7f) in a file name became "\x7f" on the way to the terminal, an escape JSON
   // does not have, so the result line no longer parsed.
-  const std::string plan = dir_.file("plan-\x7f.json");
-  fs::copy_file(kPlan, plan);
-  const CliRun r = runCli({"validate", kProblem, plan});
-  ASSERT_EQ(r.exitCode, 0) << r.err;
-  const std::string line = r.out.substr(r.out.rfind('{'));
-  EXPECT_TRUE(contains(line, "plan-\\u007f.json")) << line;
-  EXPECT_EQ(nlohmann::json::parse(line).at("plan"), plan) << line;
+  expectNameEscapedInTheJsonLine(dir_.file("plan-\x7f.json"), "\x7f", "plan-\\u007f.json");
 }
 
 TEST_F(HostileInput, ALinkInAnOutputFolderIsReplacedNotWrittenThrough) {
