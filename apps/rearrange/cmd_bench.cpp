@@ -124,7 +124,8 @@ std::string hostName() {
   return gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("unknown");
 }
 
-// Orders records as a single process enumerates them: environment, k, run, method.
+// Orders records as a single process enumerates them: environment, k, run, method. The labels of
+// scene files, which the list does not hold, follow the named environments by name.
 void sortRecords(std::vector<RunRecord>& records) {
   const auto& envs = bench::environmentNames();
   const auto& methods = rearrange::methodNames();
@@ -132,25 +133,32 @@ void sortRecords(std::vector<RunRecord>& records) {
     return std::find(list.begin(), list.end(), s) - list.begin();
   };
   std::stable_sort(records.begin(), records.end(), [&](const RunRecord& a, const RunRecord& b) {
-    return std::make_tuple(position(envs, a.env), a.objects, a.run, position(methods, a.method)) <
-           std::make_tuple(position(envs, b.env), b.objects, b.run, position(methods, b.method));
+    return std::make_tuple(position(envs, a.env), a.env, a.objects, a.run,
+                           position(methods, a.method)) <
+           std::make_tuple(position(envs, b.env), b.env, b.objects, b.run,
+                           position(methods, b.method));
   });
 }
 
 // The runs of DIR/runs.json. Report and plot files are named after a run's environment, so
-// every name a run holds must be one this program knows: a name from a file is a label, never a
-// path ("../x" or "/x" would write outside --out).
-bench::BenchmarkRuns readRuns(const std::string& dir,
-                              const bench::EnvironmentOptions& scenes = {}) {
+// every environment a run names is one this program knows or a scene file's label
+// (bench::isSceneLabel()): a name from a file is a label, never a path ("../x" or "/x" would
+// write outside --out). A scene file's runs are merged without the file.
+bench::BenchmarkRuns readRuns(const std::string& dir) {
   const std::string path = (fs::path(dir) / "runs.json").string();
   bench::BenchmarkRuns runs = bench::runsFromJson(readTextFile(path), path);
   const std::vector<std::string>& envs = bench::environmentNames();
+  bench::EnvironmentOptions scenes;
   for (std::size_t i = 0; i < runs.records.size(); ++i) {
     const RunRecord& r = runs.records[i];
     const std::string at = "runs[" + std::to_string(i) + "].";
-    if (std::find(envs.begin(), envs.end(), r.env) == envs.end() && !scenes.sceneFiles.count(r.env))
-      throw Error(ErrorKind::UnknownName, path,
-                  at + "env: '" + r.env + "' is not an environment; choose " + joinedNames(envs));
+    if (std::find(envs.begin(), envs.end(), r.env) == envs.end()) {
+      if (!bench::isSceneLabel(r.env))
+        throw Error(ErrorKind::UnknownName, path,
+                    at + "env: '" + r.env + "' is not an environment (" + joinedNames(envs) +
+                        ") nor a scene file's label (letters, digits, '-' and '_')");
+      scenes.sceneFiles.emplace(r.env, std::string());
+    }
     try {
       bench::checkObjectCounts(r.env, {r.objects}, scenes);
     } catch (const Error& e) {
@@ -367,10 +375,15 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
     throw Error(ErrorKind::InvalidArgument, "--view", "needs an output folder (--out)");
   if (opt.view) checkOutputDirectory((fs::path(opt.out) / "views").string());
   if (!opt.emitProblems.empty()) checkOutputDirectory(opt.emitProblems);
-  // Planar instances have no scene, hence no problem file (PlanarBenchmarkEnvironment).
+  // Planar instances have no scene, hence no problem file and no view
+  // (PlanarBenchmarkEnvironment).
   if (!opt.emitProblems.empty() && std::find(envs.begin(), envs.end(), "planar") != envs.end())
     throw Error(ErrorKind::InvalidArgument, "--emit-problems",
                 "the planar environment has no problem-file format; choose arm environments");
+  if (opt.view &&
+      std::all_of(envs.begin(), envs.end(), [](const auto& e) { return e == "planar"; }))
+    throw Error(ErrorKind::InvalidArgument, "--view",
+                "the planar environment has no view; choose arm environments beside it");
   const std::vector<std::string> methods = rearrange::parseMethodList(opt.methods);
   rearrange::MethodOptions methodOptions;
   methodOptions.mcr = rearrange::parseMcrStrategy(opt.mcr);
@@ -485,7 +498,7 @@ int runBench(const BenchOptions& o, const std::vector<std::string>& argv) {
       bool merged = false;
       if (fs::exists(fs::symlink_status(fs::path(shardDir) / "runs.json"))) {
         try {
-          auto part = readRuns(shardDir, envOptions).records;
+          auto part = readRuns(shardDir).records;
           records.insert(records.end(), part.begin(), part.end());
           merged = true;
         } catch (const Error& e) {

@@ -124,9 +124,9 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
       ->check(CLI::IsMember({"trajectory", "csv"}));
   sub->add_option("--out", options->out, "Output file")->required();
   addReal(*sub, "--velocity-scale", options->velocityScale,
-          "Fraction of the velocity limits to use, in (0, 1]", 1e-3, 1.0);
+          "Fraction of the velocity limits to use, in [0.001, 1]", 1e-3, 1.0);
   addReal(*sub, "--acceleration-scale", options->accelerationScale,
-          "Fraction of the acceleration limits to use, in (0, 1]", 1e-3, 1.0);
+          "Fraction of the acceleration limits to use, in [0.001, 1]", 1e-3, 1.0);
   addReal(*sub, "--blend-deviation", options->blendDeviation,
           "How far (rad, joint space) the motion may pass from a corner of the plan's path, "
           "so that the arm need not stop there; 0 stops at every corner",

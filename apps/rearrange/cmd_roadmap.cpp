@@ -32,6 +32,9 @@ struct RoadmapCommandOptions {
 };
 
 int run(const RoadmapCommandOptions& o) {
+  if (o.noCache && !o.cacheDir.empty())
+    throw Error(ErrorKind::InvalidArgument, "--cache-dir",
+                "is neither read nor written with --no-cache; leave one of them out");
   // The cache is what this command makes: a directory it cannot write, or would not use (where
   // other commands warn and go on), is refused up front.
   if (!o.noCache) {

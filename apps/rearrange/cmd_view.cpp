@@ -42,6 +42,7 @@ struct ViewOptions {
   double velocityScale = 1.0;
   double accelerationScale = 1.0;
   std::vector<const CLI::Option*> animationOptions;  ///< --fps and the scales: a plan's
+  std::vector<const CLI::Option*> roadmapOptions;    ///< --cache-dir, --vertices: a roadmap's
 };
 
 std::string titleOf(const std::string& path) {
@@ -71,6 +72,12 @@ int run(const ViewOptions& o) {
       if (option->count() > 0)
         throw Error(ErrorKind::InvalidArgument, option->get_name(),
                     "times a plan's animation; give the plan file, or leave the option out");
+  if (problemMode && !o.explain)
+    for (const CLI::Option* option : o.roadmapOptions)
+      if (option->count() > 0)
+        throw Error(ErrorKind::InvalidArgument, option->get_name(),
+                    "sets the roadmap a scene view or --explain draws; a problem or plan view "
+                    "draws none: leave the option out");
 
   viz::ViewerInput view;
   view.title = titleOf(input) + (o.plan.empty() ? "" : " + " + titleOf(o.plan));
@@ -172,18 +179,19 @@ const CommandRegistrar registrar([](CLI::App& app) -> std::function<int()> {
   sub->add_option("--out", options->out, "The HTML page to write")->required();
   sub->add_flag("--explain", options->explain,
                 "Draw each object's minimum-constraint-removal move and the poses it touches");
-  addCacheDirOption(*sub, options->input.cacheDir);
-  addInteger(*sub, "--vertices", options->input.vertices,
-             "Roadmap samples of the environment (scene mode and --explain)", 1,
-             kMaxRoadmapVertices);
+  options->roadmapOptions = {
+      addCacheDirOption(*sub, options->input.cacheDir),
+      addInteger(*sub, "--vertices", options->input.vertices,
+                 "Roadmap samples of the environment (scene mode and --explain)", 1,
+                 kMaxRoadmapVertices)};
   options->animationOptions = {
-      addReal(*sub, "--fps", options->fps, "Animation frames per second of plan time", 1.0,
-              120.0),
+      addReal(*sub, "--fps", options->fps, "Animation frames per second of plan time", 1.0, 120.0),
       addReal(*sub, "--velocity-scale", options->velocityScale,
-              "Fraction of the velocity limits the animation's timing uses, in (0, 1]", 1e-3, 1.0),
+              "Fraction of the velocity limits the animation's timing uses, in [0.001, 1]", 1e-3,
+              1.0),
       addReal(*sub, "--acceleration-scale", options->accelerationScale,
-              "Fraction of the acceleration limits the animation's timing uses, in (0, 1]", 1e-3,
-              1.0)};
+              "Fraction of the acceleration limits the animation's timing uses, in [0.001, 1]",
+              1e-3, 1.0)};
   return [options] { return run(*options); };
 });
 

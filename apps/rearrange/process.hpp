@@ -48,9 +48,13 @@ inline bool tieToParent() {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   const std::string actual = std::to_string(::getppid());
   if (actual == parent) return true;
+  const std::string text = parent;
+  const bool pid = !text.empty() && text.size() <= 19 && text[0] != '0' &&
+                   text.find_first_not_of("0123456789") == std::string::npos;
   std::cerr << "error: " << kParentVariable << "=" << printable(parent)
-            << " names a process that is not this one's parent (" << actual
-            << "): the variable ties a `bench --jobs` shard to the bench that started it, which "
+            << (pid ? " names a process that is not this one's parent (" + actual + ")"
+                    : " is not a process id (digits, as " + actual + ", this one's parent)")
+            << ": the variable ties a `bench --jobs` shard to the bench that started it, which "
                "has ended or is not this one's parent; unset it to run the command\n";
   return false;
 }

@@ -413,11 +413,20 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const arm::ArmWorld& armWo
 
     if (r.get<std::uint32_t>() != static_cast<std::uint32_t>(dof))
       throw Corrupt{"configurations of another size"};
+    // A grasp id indexes its type's grasp set wherever it is used: one out of range is a
+    // corrupt file here, not a failed command later.
+    const auto checkGrasp = [&](GraspId grasp, PoseId pose, const char* what) {
+      if (grasp < 0 || static_cast<std::size_t>(grasp) >= armWorld.graspSet(pool.type(pose)).size())
+        throw Corrupt{std::string(what) + " of pose " + std::to_string(pose) + " has grasp id " +
+                      std::to_string(grasp) + ", out of its type's grasp set"};
+    };
     roadmap->grasps.resize(poseCount);
-    for (auto& configs : roadmap->grasps) {
+    for (PoseId p = 0; p < static_cast<PoseId>(poseCount); ++p) {
+      auto& configs = roadmap->grasps[static_cast<std::size_t>(p)];
       configs.resize(r.count(sizeof(GraspId) + 2 * sizeof(double) * dof));
       for (GraspConfiguration& g : configs) {
         g.grasp = r.get<GraspId>();
+        checkGrasp(g.grasp, p, "a grasp configuration");
         g.q = r.vector(dof);
         g.preGrasp = r.vector(dof);
       }
@@ -437,6 +446,8 @@ std::unique_ptr<ArmRoadmap> RoadmapCache::loadRoadmap(const arm::ArmWorld& armWo
       if (graph.kinds.back() >= roadmap::VertexKind::PreGrasp &&
           (graph.poses.back() < 0 || static_cast<std::uint64_t>(graph.poses.back()) >= poseCount))
         throw Corrupt{"a grasp vertex of an unknown pose"};
+      if (graph.kinds.back() >= roadmap::VertexKind::PreGrasp)
+        checkGrasp(graph.grasps.back(), graph.poses.back(), "a grasp vertex");
     }
     const std::uint64_t edgeCount = r.count(2 * sizeof(VertexId));
     for (std::uint64_t e = 0; e < edgeCount; ++e) {

@@ -20,6 +20,14 @@ bool isSceneFile(const std::string& item) {
   return item.size() > 5 && item.compare(item.size() - 5, 5, ".json") == 0;
 }
 
+bool isSceneLabel(const std::string& label) {
+  const auto& names = environmentNames();
+  return !label.empty() && std::find(names.begin(), names.end(), label) == names.end() &&
+         std::all_of(label.begin(), label.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+         });
+}
+
 std::string sceneEnvironmentLabel(const std::string& path) {
   const std::string label = std::filesystem::path(path).stem().string();
   const auto& names = environmentNames();
@@ -27,10 +35,7 @@ std::string sceneEnvironmentLabel(const std::string& path) {
     throw Error(ErrorKind::InvalidArgument, "--env",
                 "scene file '" + path + "' would run under the name '" + label +
                     "' of a named environment; rename the file");
-  const bool plain = !label.empty() && std::all_of(label.begin(), label.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
-  });
-  if (!plain)
+  if (!isSceneLabel(label))
     throw Error(ErrorKind::InvalidArgument, "--env",
                 "scene file '" + path + "': its name '" + label +
                     "' names the report files; use letters, digits, '-' and '_'");

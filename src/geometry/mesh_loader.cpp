@@ -1,24 +1,25 @@
 #include "rearrange/geometry/mesh_loader.hpp"
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <utility>
-#include <vector>
-#include <assimp/DefaultIOSystem.h>
-#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <mutex>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include "rearrange/core/decimal.hpp"
 #include "rearrange/core/error.hpp"
@@ -303,8 +304,23 @@ constexpr std::size_t kMaxObjObjects = 10'000;
 /// vertices, within kMaxMeshTriangles, ran past 60 s; 40 000 took 6.4 s).
 constexpr std::size_t kMaxObjFaceVertices = 1'000;
 
+/// True when `word` is a number as mesh files write them and assimp's readers take them: decimal,
+/// starting with a digit or a sign, with an optional point and exponent. Its number reader stops
+/// at the first other character and keeps what it read (`0x1p-5` was 0), and its OBJ reader
+/// counts a vertex's numbers by their first character (`.02` was none).
+bool isMeshNumber(const std::string& word) {
+  if (word.empty() || word.find_first_not_of("0123456789+-.eE") != std::string::npos ||
+      word[0] == '.' || word[0] == 'e' || word[0] == 'E')
+    return false;
+  char* stop = nullptr;
+  std::strtod(word.c_str(), &stop);
+  return stop == word.c_str() + word.size();
+}
+
 /// Holds an OBJ file to kMaxObjObjects and kMaxObjFaceVertices, its lines split as assimp's
-/// reader splits them (at CR, LF, NUL or FF; a `\` before the end continues the line).
+/// reader splits them (at CR, LF, NUL or FF; a `\` before the end continues the line), and
+/// every vertex (`v` line) to 3, 4 or 6 numbers (a position, with w or a colour): `v 0 0` took a
+/// coordinate from the next line.
 void checkObjCounts(const std::string& text, const std::string& path) {
   const auto lineEnd = [](char c) { return c == '\n' || c == '\r' || c == '\0' || c == '\f'; };
   const auto blank = [](char c) { return c == ' ' || c == '\t'; };
@@ -345,6 +361,22 @@ void checkObjCounts(const std::string& text, const std::string& path) {
     if (c == 'g' && ++groups > kMaxObjObjects)
       refuse(line, "more than " + std::to_string(kMaxObjObjects) +
                        " groups ('g' lines); merge them into fewer");
+    if (c == 'v') {
+      std::size_t end = i + 1;
+      while (end < text.size() && !lineEnd(text[end])) ++end;
+      if (text[end - 1] == '\\') continue;  // continued: its numbers are on the next line too
+      std::istringstream words(text.substr(i + 2, end - i - 2));
+      std::size_t numbers = 0;
+      for (std::string word; words >> word; ++numbers)
+        if (!isMeshNumber(word))
+          refuse(line, "a vertex coordinate '" + printable(word) +
+                           "', which is not a decimal number that starts with a digit or a sign");
+      if (numbers != 3 && numbers != 4 && numbers != 6)
+        refuse(line, "a vertex of " + std::to_string(numbers) +
+                         " numbers; a 'v' line holds x y z, with w or r g b after them");
+      i = end - 1;
+      continue;
+    }
     if (c == 'f') {
       inFace = true;
       faceLine = line;
@@ -352,6 +384,68 @@ void checkObjCounts(const std::string& text, const std::string& path) {
       ++i;  // past the blank after 'f'
     }
   }
+}
+
+/// Holds an ASCII STL file (one that assimp's reader takes for ASCII: it starts with `solid`
+/// and is not sized as a binary file of its header's facet count) to its grammar where assimp's
+/// reader is lenient: every facet's loop has 3 vertices of 3 numbers (a fourth vertex was
+/// dropped without a word), and every solid ends with `endsolid` (a file cut short loaded what
+/// it held).
+void checkAsciiStl(const std::string& text, const std::string& path) {
+  if (text.size() >= 84) {
+    std::uint32_t facets = 0;
+    std::memcpy(&facets, text.data() + 80, 4);
+    if (84 + 50.0 * facets == static_cast<double>(text.size())) return;  // binary
+  }
+  const std::size_t start = text.find_first_not_of(" \t\r\n\f\v");
+  if (start == std::string::npos || text.compare(start, 5, "solid") != 0) return;
+  // assimp's test of the text: a byte beyond ASCII in the first 500 is a binary file's.
+  if (text.size() >= 500 && std::any_of(text.begin() + static_cast<std::ptrdiff_t>(start),
+                                        text.begin() + static_cast<std::ptrdiff_t>(start) + 500,
+                                        [](char c) { return static_cast<unsigned char>(c) > 127; }))
+    return;
+  const auto refuse = [&](std::size_t line, const std::string& what) {
+    throw Error(ErrorKind::MissingMesh, path,
+                "cannot load the mesh: line " + std::to_string(line) + ": " + what);
+  };
+  std::size_t line = 1, loopLine = 0, vertices = 0;
+  bool inSolid = false, inLoop = false;
+  for (std::size_t i = 0; i < text.size();) {
+    if (std::isspace(static_cast<unsigned char>(text[i]))) {
+      line += text[i++] == '\n' ? 1 : 0;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < text.size() && !std::isspace(static_cast<unsigned char>(text[end]))) ++end;
+    const std::string word = text.substr(i, end - i);
+    i = end;
+    if (word == "solid" || word == "endsolid") {
+      inSolid = word == "solid";
+      while (i < text.size() && text[i] != '\n') ++i;  // the solid's name
+    } else if (word == "loop") {
+      inLoop = true;
+      loopLine = line;
+      vertices = 0;
+    } else if (word == "vertex") {
+      ++vertices;
+      for (int k = 0; k < 3; ++k) {
+        while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+        end = i;
+        while (end < text.size() && !std::isspace(static_cast<unsigned char>(text[end]))) ++end;
+        if (!isMeshNumber(text.substr(i, end - i)))
+          refuse(line, "a vertex of fewer than 3 numbers, or one that is not a decimal number");
+        i = end;
+      }
+    } else if (word == "endloop") {
+      if (vertices != 3)
+        refuse(loopLine, "a facet of " + std::to_string(vertices) +
+                             " vertices; an STL facet is a triangle of 3");
+      inLoop = false;
+    }
+  }
+  if (inSolid || inLoop)
+    refuse(line, "the file ends inside a " + std::string(inLoop ? "facet" : "solid") +
+                     ", before its 'endsolid' line (cut short?)");
 }
 
 /// A COLLADA file may not instance nodes by reference (`<instance_node>`): assimp's reader follows
@@ -438,6 +532,12 @@ void checkColladaData(const std::string& text, const std::string& path) {
         refuse(e, "reads " + std::to_string(static_cast<std::uint64_t>(offset + count * stride)) +
                       " values (offset + count x stride) of an array of " +
                       std::to_string(static_cast<std::uint64_t>(array->second)));
+    } else if (name == "p" || name == "vcount") {
+      // assimp reads an index of "-5" as 4294967291 and a vertex count of "-1" alike.
+      std::istringstream words(e->GetText() ? e->GetText() : "");
+      for (std::string word; words >> word;)
+        if (word.find_first_not_of("0123456789") != std::string::npos)
+          refuse(e, "holds '" + printable(word) + "', which is not an index (digits)");
     } else if (name == "input") {
       if (number(e, "offset").value_or(0) > kMaxColladaInputOffset)
         refuse(e, "has offset " + printable(e->Attribute("offset")) + ", more than the " +
@@ -470,6 +570,7 @@ void checkMeshFormat(const std::string& path) {
                                        : "'" + extension + "' files are not read") +
                     "; a mesh is an OBJ (.obj), STL (.stl), PLY (.ply) or COLLADA (.dae) file");
   if (extension == ".ply") checkPlyCounts(path);
+  if (extension == ".stl") checkAsciiStl(readTextFile(path), path);
   if (extension == ".obj") {
     const std::string text = readTextFile(path);
     // assimp read a UTF-16 OBJ as one of no triangle.
@@ -541,13 +642,23 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
   Assimp::Importer importer;
   auto* files = new CheckedIOSystem;
   importer.SetIOHandler(files);  // the importer owns it
-  const aiScene* scene = importer.ReadFile(path, 0);
-  const auto unreadable = [&] {
-    return !scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE);
+  const aiScene* scene = nullptr;
+  const auto read = [&](const auto& step) {
+    try {
+      scene = step();
+    } catch (const std::bad_alloc&) {  // said "std::bad_alloc" (a PLY list beyond memory)
+      throw Error(ErrorKind::MissingMesh, path,
+                  "cannot load the mesh: reading it takes more memory than there is");
+    }
+    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+      // assimp says nothing of some failures (a COLLADA <instance_geometry> of no geometry).
+      const std::string why = importer.GetErrorString();
+      throw Error(ErrorKind::MissingMesh, path,
+                  "cannot load the mesh: " +
+                      (why.empty() ? std::string("the reader made no complete scene of it") : why));
+    }
   };
-  if (unreadable())
-    throw Error(ErrorKind::MissingMesh, path,
-                std::string("cannot load the mesh: ") + importer.GetErrorString());
+  read([&] { return importer.ReadFile(path, 0); });
   checkParsedMesh(*scene, path);
   // Counted on the parsed polygons (an n-gon is n - 2 triangles), before the post-processing
   // steps that cost the most.
@@ -560,11 +671,10 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
                 "the mesh holds " + std::to_string(triangles) + " triangles, more than the " +
                     std::to_string(kMaxMeshTriangles) + " a mesh may hold");
   // Keep vertices where they are (no pre-transform): node transforms are applied by appendNode.
-  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                       aiProcess_SortByPType);
-  if (unreadable())
-    throw Error(ErrorKind::MissingMesh, path,
-                std::string("cannot load the mesh: ") + importer.GetErrorString());
+  read([&] {
+    return importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                        aiProcess_SortByPType);
+  });
   auto mesh = std::make_shared<TriangleMesh>();
   mesh->source = path;
   mesh->files = files->opened;

@@ -18,6 +18,7 @@
 #include "planning_description.hpp"
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
+#include "rearrange/core/text_encoding.hpp"
 #include "rearrange/robot/srdf.hpp"
 #include "world/text.hpp"
 
@@ -45,7 +46,16 @@ class JointLimitsYaml {
     const YAML::Node root = [&] {
       try {
         // Every document is read: a second one (after "---") was ignored without a word.
-        const std::vector<YAML::Node> documents = YAML::LoadAll(readTextFile(path_));
+        const std::string text = readTextFile(path_);
+        // yaml-cpp reads a NUL byte of UTF-8 text as an escape ("unknown escape character").
+        // UTF-16 and UTF-32, which YAML allows, hold NUL bytes by design.
+        if (const std::size_t nul = text.find('\0');
+            nul != std::string::npos && wideEncodingProblem(text, "").empty())
+          throw Error(ErrorKind::Parse, path_,
+                      "line " +
+                          std::to_string(1 + std::count(text.begin(), text.begin() + nul, '\n')) +
+                          ": a NUL byte (a YAML file holds text only)");
+        const std::vector<YAML::Node> documents = YAML::LoadAll(text);
         if (documents.size() > 1)
           throw Error(ErrorKind::Schema, path_,
                       "holds " + std::to_string(documents.size()) +

@@ -45,16 +45,20 @@ class StructureCheck final : public nlohmann::json::json_sax_t {
   bool number_integer(number_integer_t) override { return valueDone(); }
   bool number_unsigned(number_unsigned_t) override { return valueDone(); }
   // An integer beyond 64 bits reaches the document as the nearest double, and its message would
-  // print that ("1.8446744073709552e+19" for 18446744073709551616): refused here as written.
-  bool number_float(number_float_t, const string_t& token) override {
-    if (token.find_first_not_of("-0123456789") == std::string::npos) {
+  // print that ("1.8446744073709552e+19" for 18446744073709551616): refused here as written. A
+  // nonzero number below the smallest normal double is refused as the command line and the SRDF
+  // refuse it (underflows()): 1e-320 would be read as 9.99989e-321.
+  bool number_float(number_float_t value, const string_t& token) override {
+    const auto refused = [&](const std::string& why) {
       const std::string path = currentPath();
       throw Error(ErrorKind::Schema, source_,
-                  (path.empty() ? std::string("document root") : path) + ": " + token +
-                      " is out of range: an integer of a JSON file lies within 64 bits, in [" +
-                      std::to_string(std::numeric_limits<std::int64_t>::min()) + ", " +
-                      std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
-    }
+                  (path.empty() ? std::string("document root") : path) + ": " + token + why);
+    };
+    if (underflows(token, value)) refused(" is " + underflowReason());
+    if (token.find_first_not_of("-0123456789") == std::string::npos)
+      refused(" is out of range: an integer of a JSON file lies within 64 bits, in [" +
+              std::to_string(std::numeric_limits<std::int64_t>::min()) + ", " +
+              std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
     return valueDone();
   }
   bool string(string_t&) override { return valueDone(); }

@@ -239,6 +239,24 @@ TEST(RoadmapCache, CorruptTruncatedAndForeignFilesAreReportedAndRejected) {
   expectEqual(*env.built, *loaded);
 }
 
+TEST(RoadmapCache, AGraspIdOutOfItsTypesSetIsRejectedAndRebuilt) {
+  // Before: a file whose checksums matched loaded with grasp id 1000000, and the command failed
+  // later with "grasp id 1000000 is out of range", naming neither the cache nor the problem.
+  const Env& env = Env::get();
+  Cache c(env);
+  c.cache.saveRoadmap(*env.built);
+  std::unique_ptr<ArmRoadmap> forged = c.cache.loadRoadmap(*env.armWorld);
+  ASSERT_NE(forged, nullptr);
+  const auto withGrasps = std::find_if(forged->grasps.begin(), forged->grasps.end(),
+                                       [](const auto& configs) { return !configs.empty(); });
+  ASSERT_NE(withGrasps, forged->grasps.end());
+  withGrasps->front().grasp = 1000000;
+  c.cache.saveRoadmap(*forged);
+  EXPECT_EQ(c.cache.loadRoadmap(*env.armWorld), nullptr);
+  EXPECT_TRUE(c.reported("has grasp id 1000000, out of its type's grasp set")) << c.log.back();
+  EXPECT_TRUE(c.reported("rebuilding"));
+}
+
 TEST(RoadmapCache, LabelsAreSavedAndLoaded) {
   const Env& env = Env::get();
   Cache c(env);

@@ -229,6 +229,20 @@ const std::vector<HostileCase>& table() {
       {"view --fps without a plan",
        {"view", kProblem, "--out", "{dir}/v.html", "--fps", "30"},
        {"--fps", "times a plan's animation; give the plan file, or leave the option out"}},
+      // Before: options that change nothing were taken without a word.
+      {"view --vertices of a problem",
+       {"view", kProblem, "--out", "{dir}/v.html", "--vertices", "5"},
+       {"--vertices", "a problem or plan view draws none: leave the option out"}},
+      {"view --cache-dir of a plan",
+       {"view", "{dir}/own_files_problem.json", "{dir}/plan.json", "--out", "{dir}/v.html",
+        "--cache-dir", "{dir}/nowhere"},
+       {"--cache-dir", "sets the roadmap a scene view or --explain draws"}},
+      {"roadmap --no-cache with --cache-dir",
+       {"roadmap", kData + "/scenes/shelf.json", "--no-cache", "--cache-dir", "{dir}/cache"},
+       {"--cache-dir", "is neither read nor written with --no-cache"}},
+      {"bench views of the planar environment",
+       bench({"--env", "planar", "--view"}),
+       {"--view", "the planar environment has no view"}},
       {"view onto the problem's scene",
        {"view", "{dir}/own_files_problem.json", "--out", "{dir}/own_files_scene.json"},
        {"--out", "is the input file '{dir}/own_files_scene.json'"}},
@@ -278,10 +292,12 @@ const std::vector<HostileCase>& table() {
        {"scene", "{dir}/far_vertex_scene.json"},
        {"{dir}/far_vertex_scene.json", "static_obstacles[1].shape.file", "{dir}/far.obj",
         "is out of range", "reads as infinite"}},
+      // Refused as every JSON number below the smallest normal double is (it read as 9.99989e-321).
       {"cylinder radius of 1e-320",
        {"scene", "{dir}/tiny_cylinder_scene.json"},
-       {"{dir}/tiny_cylinder_scene.json", "object_types[0].shape.radius",
-        "is out of range [0.0001, 1000]"}},
+       {"{dir}/tiny_cylinder_scene.json",
+        "object_types[0].shape.radius: 1e-320 is not 0 and below "
+        "the smallest normal double"}},
       // The scene's robot.urdf is the URDF: a missing one names the scene and the file.
       {"scene names a missing URDF",
        {"scene", "{dir}/no_urdf_scene.json"},
@@ -682,6 +698,25 @@ TEST_F(HostileInput, NamesFromARunsFileNeverBecomePaths) {
   EXPECT_EQ(readTextFile(dir_.file("victim-k2.log")), "precious");
 }
 
+TEST_F(HostileInput, BenchMergeTakesTheRunsOfASceneFileByItsLabel) {
+  // Before: the runs `bench --env scene.json` wrote (and its shards) were refused by merge:
+  // "runs[0].env: 'arm6-tabletop' is not an environment". A label is letters, digits, '-' and
+  // '_', so it names report files inside --out and nothing else.
+  bench::RunRecord run = planarRun();
+  run.env = "arm6-tabletop";
+  run = seeded(run);
+  const std::string folder = runsFolder("scene", {run}, someProtocol());
+  const CliRun r = runCli({"bench", "merge", folder, "--out", dir_.file("merged"), "--no-plots"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_.file("merged/arm6-tabletop-k2.log")));
+  run.env = "arm6.tabletop";
+  expectRefused(
+      {"an env that is neither an environment nor a label",
+       {"bench", "merge", runsFolder("dotted", {seeded(run)}, someProtocol()), "--out", "{dir}/m"},
+       {"runs[0].env: 'arm6.tabletop' is not an environment",
+        "nor a scene file's label (letters, digits, '-' and '_')"}});
+}
+
 TEST_F(HostileInput, BenchMergeIntoAMissingFolderChecksEveryReportFirst) {
   // Before: with --out missing, the reports' paths went unchecked; runs.csv, runs.json and
   // summary.md were written, then the temporary file of the longer OMPL log had too long a path:
@@ -850,6 +885,22 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   dae("countneg.dae", "count=\"12\"", "count=\"-1\"");
   dae("stride.dae", "stride=\"3\"", "stride=\"1000000000\"");
   dae("offset.dae", "stride=\"3\"", "stride=\"3\" offset=\"1000000000\"");
+  dae("pneg.dae", "0 2 3</p>", "0 2 -5</p>");
+  dae("nogeometry.dae", "url=\"#g\"", "url=\"#nope\"");  // assimp gave no reason
+  // Read as other data than written, without a word: a fourth vertex of a facet dropped, a file
+  // cut short loaded as far as it went, `0x1p-5` read as 0, `v 0 0` completed from the next line.
+  const std::string facet =
+      "facet normal 0 0 0\nouter loop\nvertex -0.02 -0.02 0\n"
+      "vertex 0.02 -0.02 0\nvertex 0 0.02 0\n";
+  std::ofstream(d + "/four.stl") << "solid s\n"
+                                 << facet << "vertex 0 0 0.03\nendloop\nendfacet\n"
+                                 << "endsolid s\n";
+  std::ofstream(d + "/cut.stl") << "solid s\n" << facet << "endloop\nendfacet\n" << facet;
+  const std::string tetrahedron = "f 1 2 3\nf 1 2 4\nf 2 3 4\nf 1 3 4\n";
+  std::ofstream(d + "/hex.obj") << "v 0x1p-5 0 0\nv 0.02 -0.02 0\nv 0 0.02 0\nv 0 0 0.03\n"
+                                << tetrahedron;
+  std::ofstream(d + "/short.obj") << "v 0 0\nv 0.02 -0.02 0\nv 0 0.02 0\nv 0 0 0.03\n"
+                                  << tetrahedron;
   dae("skin.dae", "", "",
       "<library_controllers><controller id=\"c\"><skin source=\"#g\"/></controller>"
       "</library_controllers>\n");
@@ -953,6 +1004,12 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       {"offset.dae",
        "line 7: <accessor> reads 1000000012 values (offset + count x stride) of an array of 12"},
       {"skin.dae", "line 12: <controller> (a skin or morph) is not read"},
+      {"pneg.dae", "line 9: <p> holds '-5', which is not an index (digits)"},
+      {"nogeometry.dae", "cannot load the mesh: the reader made no complete scene of it"},
+      {"four.stl", "line 3: a facet of 4 vertices; an STL facet is a triangle of 3"},
+      {"cut.stl", "the file ends inside a facet, before its 'endsolid' line (cut short?)"},
+      {"hex.obj", "line 1: a vertex coordinate '0x1p-5', which is not a decimal number"},
+      {"short.obj", "line 1: a vertex of 2 numbers; a 'v' line holds x y z, with w or r g b"},
       {"firstlf.ply",
        "its binary rows begin with the byte 0x0a, which the PLY reader takes for the header's line "
        "end"},

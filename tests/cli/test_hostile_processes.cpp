@@ -176,6 +176,14 @@ TEST_F(HostileInput, AParentPidThatIsNotTheParentIsRefusedAndSaysSo) {
   expectRefused({"a parent pid that is not the parent's",
                  {"version"},
                  {"REARRANGE_PARENT_PID=1", "not this one's parent", "unset it"}});
+  // Before: a value that is no number was told it "names a process".
+  for (const char* value : {"abc", "0x10", "-1", "012"}) {
+    ::setenv("REARRANGE_PARENT_PID", value, 1);
+    expectRefused(
+        {"a parent pid that is no process id",
+         {"version"},
+         {"REARRANGE_PARENT_PID=" + std::string(value), "is not a process id", "unset it"}});
+  }
   ::unsetenv("REARRANGE_PARENT_PID");
 }
 

@@ -93,6 +93,21 @@ TEST_F(MeshFiles, LoadsAnAsciiStl) {
   EXPECT_EQ(mesh->vertices.size(), 3u);
 }
 
+// The vertex check takes what OBJ writers write: a position, with w or a colour after it.
+TEST_F(MeshFiles, LoadsAnObjWithVertexWeightsAndColours) {
+  const std::string path = write("tet.obj",
+                                 "v -0.02 -0.02 0 1.0\nv 0.02 -0.02 0 1\nv 0 +2e-2 0 1\n"
+                                 "v 0 0 0.03 1\nf 1 2 3\nf 1 2 4\nf 2 3 4\nf 1 3 4\n");
+  EXPECT_EQ(loadMesh(path)->triangles.size(), 4u);
+  const std::string coloured =
+      write("coloured.obj",
+            "v -0.02 -0.02 0 1 0 0\nv 0.02 -0.02 0 0 1 0\nv 0 0.02 0 0 0 1\nv 0 0 0.03 1 1 1\n"
+            "f 1 2 3\nf 1 2 4\nf 2 3 4\nf 1 3 4\n");
+  const auto mesh = loadMesh(coloured);
+  EXPECT_EQ(mesh->triangles.size(), 4u);
+  EXPECT_EQ(mesh->vertices.size(), 4u);
+}
+
 // The COLLADA check of counts, strides and offsets passes a file whose numbers fit its data,
 // offsets and several params included.
 TEST_F(MeshFiles, LoadsACollada) {

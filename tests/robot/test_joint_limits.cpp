@@ -163,6 +163,9 @@ TEST(JointLimits, BadYamlIsAnErrorNamingTheFileAndTheLine) {
            ErrorKind::Schema, "is out of range [1e-06, 1e+06]");
   rejected("joint_limits: " + std::string(100000, '[') + std::string(100000, ']') + "\n",
            ErrorKind::Parse, "the YAML nests too deep");
+  // Before: a NUL byte was "line 3: unknown escape character".
+  rejected(std::string("joint_limits:\n  arm_left_joint_1_s:\n    \0max_velocity: 1\n", 57),
+           ErrorKind::Parse, "line 3: a NUL byte (a YAML file holds text only)");
   // Before: a second document was ignored, and the scaling factors were never read.
   rejected("joint_limits: {}\n---\njoint_limits:\n  arm_left_joint_1_s: {has_velocity_limits: "
            "true, max_velocity: 0.000001}\n",

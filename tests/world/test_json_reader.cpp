@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rearrange/core/decimal.hpp"
 #include "support/error_of.hpp"
 #include "support/temp_dir.hpp"
 
@@ -126,6 +127,18 @@ TEST(JsonReader, NumbersAreCheckedForTypeRangeAndMagnitude) {
   EXPECT_EQ(root.field("neg").integer(-5, 5), -2);
   EXPECT_EQ(root.field("ok").number(0.0, 1.0), 0.25);
   EXPECT_EQ(root.field("seed").unsignedInteger(), 18446744073709551615ull);
+}
+
+TEST(JsonReader, ANumberBelowTheSmallestNormalDoubleIsRefusedAsWritten) {
+  // Before: a problem's "z": 1e-320 and a planning file's home value were taken, though the
+  // command line and the SRDF refuse such numbers: they are not read as written.
+  for (const std::string number : {"1e-320", "-4.9e-324", "1e-400"}) {
+    const Error e = errorOf([&] { parseJson(R"({"pose": {"z": )" + number + "}}", "p.json"); });
+    EXPECT_EQ(e.kind(), ErrorKind::Schema) << number;
+    EXPECT_EQ(e.reason(), "pose.z: " + number + " is " + underflowReason()) << number;
+  }
+  for (const std::string number : {"0.0", "0e-400", "2.3e-308", "-1e-300"})
+    EXPECT_NO_THROW(parseJson(R"({"z": )" + number + "}", "p.json")) << number;
 }
 
 TEST(JsonReader, ACountOrIndexTakesNoSign) {

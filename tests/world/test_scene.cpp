@@ -405,12 +405,13 @@ TEST(SceneErrors, TrianglesAreBoundedPerMeshAndPerScene) {
 }
 
 TEST(SceneErrors, ShapeLengthsAndMeshVerticesAreBoundedNamingTheSceneAndPath) {
-  // Before: a radius of 1e-320 (positive) passed, and a derived shape failed later as "shape:
-  // cylinder length 0"; a vertex of 1e300 (infinite once assimp read it as a float) or 1e30 was
-  // called "non-finite", or accepted, by the obstacle's name alone.
+  // Before: a radius of 1e-10 (positive; 1e-320 is now refused by the JSON reader) passed, and a
+  // derived shape failed later as "shape: cylinder length 0"; a vertex of 1e300 (infinite once
+  // assimp read it as a float) or 1e30 was called "non-finite", or accepted, by the obstacle's name
+  // alone.
   TempDir dir;
   const std::string tiny =
-      R"([{"name": "c", "shape": {"type": "cylinder", "radius": 1e-320, "height": 0.2}}])";
+      R"([{"name": "c", "shape": {"type": "cylinder", "radius": 1e-10, "height": 0.2}}])";
   Error e = sceneError(dir, sceneText(tiny, kRegion));
   EXPECT_EQ(e.kind(), ErrorKind::Schema);
   EXPECT_TRUE(contains(e.reason(), "object_types[0].shape.radius: ")) << e.reason();

@@ -27,6 +27,10 @@ struct EnvironmentOptions {
 /// True when the --env item `item` is a scene file (it ends in ".json"), not a name.
 bool isSceneFile(const std::string& item);
 
+/// True when `label` can name a scene file's environment: letters, digits, '-' and '_' only (it
+/// names report files), and no named environment's name.
+bool isSceneLabel(const std::string& label);
+
 /// The name a scene file runs under in reports and file names: its stem.
 /// @throws Error(InvalidArgument, "--env") for a stem that is a named environment's, or holds
 ///         other characters than letters, digits, '-' and '_' (it names report files).
