@@ -31,9 +31,10 @@
 
 namespace rearrange::cli {
 
-/// Most roadmap vertices an option may ask for (far beyond any benchmark's 3000; more would not
-/// fit a workstation's memory with the labels).
-constexpr int kMaxRoadmapVertices = 1000000;
+/// Most roadmap vertices an option may ask for: far beyond any benchmark's 3000; 100 000 take a
+/// roadmap build about 26 s on two cores, and their labels grow with them (1 000 000, the bound
+/// before, took minutes).
+constexpr int kMaxRoadmapVertices = 100000;
 
 /// Refuses the sign of a number that cannot be negative, integer or real (as in JSON files):
 /// "+2" and "-0" have one ("-0/2" ran shard 0, a time limit of "-0" was none); "-1" is left to

@@ -314,6 +314,11 @@ bool RoadmapCache::writeFile(const std::string& path, const char* magic,
   std::memcpy(header.data() + 16, &key_, 8);
   std::memcpy(header.data() + 24, &length, 8);
   std::memcpy(header.data() + 32, &checksum, 8);
+  // A file larger than any input may be could not be read back: every run would redo its work.
+  if (header.size() + payload.size() > kMaxInputFileBytes)
+    return skip("it would take " + std::to_string(header.size() + payload.size()) +
+                " bytes, more than the " + std::to_string(kMaxInputFileBytes / (1024 * 1024)) +
+                " MiB an input file may have (too many objects or vertices for the cache)");
   const std::uint64_t headerChecksum = Fnv1a().bytes(header.data(), 40).value();
   std::memcpy(header.data() + 40, &headerChecksum, 8);
   try {

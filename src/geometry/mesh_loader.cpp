@@ -17,6 +17,7 @@
 #include <new>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -91,6 +92,10 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
 constexpr double kMaxPolygonVertices = 1000;
 /// The largest `offset` of a COLLADA primitive's input: one per input, and a file has a handful.
 constexpr int kMaxColladaInputOffset = 32;
+/// The most `<instance_geometry>` elements a COLLADA file may hold: assimp's reader copies the
+/// geometry for each before any count of the result can be made (5 000 instances of a
+/// 9 800-triangle grid, a 374 KB file, took 16 s and 2.35 GB), and a collision mesh needs a few.
+constexpr std::size_t kMaxColladaInstances = 1'000;
 /// The most lines a PLY header may have (a mesh's has about ten): assimp's reader takes time
 /// quadratic in the header's elements (200 000 took 26 s).
 constexpr int kMaxPlyHeaderLines = 1000;
@@ -177,16 +182,18 @@ void checkPlyCounts(const std::string& path) {
     } else if (keyword == "element") {
       Element e;
       if (!(words >> e.name >> e.count) || e.count < 0) return;  // assimp reports it
+      // Any other element is read row by row as well (30 million rows of one took 10 s).
       const double bound = e.name == "vertex" ? 3.0 * kMaxMeshTriangles
                            : e.name == "face" ? static_cast<double>(kMaxMeshTriangles)
-                                              : fileBytes;
+                                              : std::min(fileBytes, 3.0 * kMaxMeshTriangles);
       if (!(e.count <= bound))
         fail("its header declares " + line.substr(line.find(e.name)) + ", more than the " +
              std::to_string(static_cast<std::uint64_t>(bound)) +
              (e.name == "vertex" || e.name == "face"
                   ? " a mesh of at most " + std::to_string(kMaxMeshTriangles) + " triangles holds"
-                  : " rows its " + std::to_string(static_cast<std::uint64_t>(fileBytes)) +
-                        " bytes can hold"));
+                  : " rows another element may have (as many as a mesh's vertices, and at "
+                    "most a row per byte of the file's " +
+                        std::to_string(static_cast<std::uint64_t>(fileBytes)) + ")"));
       elements.push_back(e);
     } else if (keyword == "property" && !elements.empty()) {
       std::string type, countType, valueType;
@@ -421,7 +428,7 @@ void checkAsciiStl(const std::string& text, const std::string& path) {
     i = end;
     if (word == "solid" || word == "endsolid") {
       inSolid = word == "solid";
-      while (i < text.size() && text[i] != '\n') ++i;  // the solid's name
+      while (i < text.size() && text[i] != '\n' && text[i] != '\r') ++i;  // the solid's name
     } else if (word == "loop") {
       inLoop = true;
       loopLine = line;
@@ -499,27 +506,78 @@ void checkColladaData(const std::string& text, const std::string& path) {
     for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
       open.push_back(c);
   }
-  std::map<std::string, double> arrayValues;  // by id
+  // An id names one element: assimp resolves a reference to the last of a name, this check
+  // would to the first (an array of 12 values checked, one of 11 read).
+  std::map<std::string, const TiXmlElement*> ids;
+  for (const TiXmlElement* e : elements) {
+    const char* id = e->Attribute("id");
+    if (!id) continue;
+    const auto [it, first] = ids.emplace(id, e);
+    if (first) continue;
+    const auto [before, after] = std::minmax(
+        it->second, e, [](const auto* a, const auto* b) { return a->Row() < b->Row(); });
+    refuse(after, "has the id '" + printable(id) + "' of the <" + before->ValueStr() +
+                      "> of line " + std::to_string(before->Row()) + "; an id names one element");
+  }
+  std::map<std::string, double> arrayValues;  // the float arrays' values, by id
   for (const TiXmlElement* e : elements) {
     const std::string& name = e->ValueStr();
     if (name == "controller") refuse(e, "(a skin or morph) is not read: a collision mesh is its geometry; export the mesh without controllers");
     if (name.size() < 6 || name.compare(name.size() - 6, 6, "_array") != 0) continue;
     double values = 0;
     std::istringstream words(e->GetText() ? e->GetText() : "");
-    for (std::string word; words >> word;) ++values;
+    for (std::string word; words >> word; ++values)
+      // assimp's number reader reads "0x1p-5" as 0 and stops there.
+      if (name == "float_array" && !isMeshNumber(word) &&
+          !(word[0] == '.' && isMeshNumber("0" + word)))
+        refuse(e, "holds '" + printable(word) + "', which is not a decimal number");
     const std::optional<double> count = number(e, "count");
     if (!count || *count != values)
       refuse(e, "declares count " + (count ? std::to_string(static_cast<std::uint64_t>(*count)) : std::string("none")) +
                     " and holds " + std::to_string(static_cast<std::uint64_t>(values)) + " values");
-    if (const char* id = e->Attribute("id")) arrayValues[id] = values;
+    // A geometry's coordinates are floats: assimp keeps a Name_array's or an IDREF_array's
+    // words as text and then read their numbers, which it never made (a crash).
+    if (const char* id = e->Attribute("id"); id && name == "float_array") arrayValues[id] = values;
   }
+  // The primitives (triangles, polygons, strips) each geometry declares, by id: its instances
+  // together are the mesh assimp makes.
+  const auto isPrimitive = [](const std::string& name) {
+    return name == "triangles" || name == "polylist" || name == "polygons" || name == "trifans" ||
+           name == "tristrips" || name == "lines" || name == "linestrips";
+  };
+  std::map<std::string, double> geometryPrimitives;
+  for (const TiXmlElement* g : elements) {
+    const char* id = g->Attribute("id");
+    if (g->ValueStr() != "geometry" || !id) continue;
+    double primitives = 0;
+    for (std::vector<const TiXmlElement*> open{g}; !open.empty();) {
+      const TiXmlElement* e = open.back();
+      open.pop_back();
+      if (isPrimitive(e->ValueStr())) primitives += number(e, "count").value_or(0);
+      for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement())
+        open.push_back(c);
+    }
+    geometryPrimitives[id] = primitives;
+  }
+  std::size_t instances = 0;
+  double instancedPrimitives = 0;
   for (const TiXmlElement* e : elements) {
     const std::string& name = e->ValueStr();
+    if (name == "instance_geometry") {
+      const char* url = e->Attribute("url");
+      const auto geometry =
+          url && url[0] == '#' ? geometryPrimitives.find(url + 1) : geometryPrimitives.end();
+      instancedPrimitives += geometry == geometryPrimitives.end() ? 0 : geometry->second;
+      if (instancedPrimitives > static_cast<double>(kMaxMeshTriangles))
+        refuse(e, "makes the instances hold more than the " + std::to_string(kMaxMeshTriangles) +
+                      " triangles a mesh may hold (each instance is a copy of its geometry)");
+    }
     if (name == "accessor") {
       const char* source = e->Attribute("source");
       const auto array = source && source[0] == '#' ? arrayValues.find(source + 1) : arrayValues.end();
       if (array == arrayValues.end())
-        refuse(e, "names the source '" + printable(source ? source : "") + "', which is no array of the file");
+        refuse(e, "names the source '" + printable(source ? source : "") +
+                      "', which is no <float_array> of the file");
       const double count = number(e, "count").value_or(0);
       const double offset = number(e, "offset").value_or(0);
       const double stride = number(e, "stride").value_or(1);
@@ -533,18 +591,26 @@ void checkColladaData(const std::string& text, const std::string& path) {
                       " values (offset + count x stride) of an array of " +
                       std::to_string(static_cast<std::uint64_t>(array->second)));
     } else if (name == "p" || name == "vcount") {
-      // assimp reads an index of "-5" as 4294967291 and a vertex count of "-1" alike.
+      // assimp reads an index of "-5" as 4294967291 and a vertex count of "-1" alike; 2^32
+      // wraps; a polygon of no vertices (a count of 0, an empty <p>) aborts its triangulation.
       std::istringstream words(e->GetText() ? e->GetText() : "");
-      for (std::string word; words >> word;)
-        if (word.find_first_not_of("0123456789") != std::string::npos)
-          refuse(e, "holds '" + printable(word) + "', which is not an index (digits)");
+      std::size_t count = 0;
+      for (std::string word; words >> word; ++count)
+        if (word.size() > 9 || word.find_first_not_of("0123456789") != std::string::npos ||
+            (name == "vcount" && std::stoul(word) == 0))
+          refuse(e, "holds '" + printable(word) + "', which is not " +
+                        (name == "p" ? "an index (digits, below 10^9)"
+                                     : "a polygon's vertex count (1 to 999999999)"));
+      if (count == 0) refuse(e, "is empty: a primitive of no vertex");
+    } else if (name == "instance_geometry" && ++instances > kMaxColladaInstances) {
+      refuse(e, "makes " + std::to_string(instances) + " geometry instances, more than the " +
+                    std::to_string(kMaxColladaInstances) +
+                    " a mesh file may hold (each is a copy of its geometry)");
     } else if (name == "input") {
       if (number(e, "offset").value_or(0) > kMaxColladaInputOffset)
         refuse(e, "has offset " + printable(e->Attribute("offset")) + ", more than the " +
                       std::to_string(kMaxColladaInputOffset) + " a primitive's inputs need");
-    } else if (name == "triangles" || name == "polylist" || name == "polygons" ||
-               name == "trifans" || name == "tristrips" || name == "lines" ||
-               name == "linestrips") {
+    } else if (isPrimitive(name)) {
       if (number(e, "count").value_or(0) > static_cast<double>(kMaxMeshTriangles))
         refuse(e, "has count " + printable(e->Attribute("count")) + ", more than the " +
                       std::to_string(kMaxMeshTriangles) + " triangles a mesh may hold");
@@ -605,6 +671,9 @@ void checkParsedMesh(const aiScene& scene, const std::string& path) {
       fail("mesh " + std::to_string(m) + " is incomplete");
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
+      // The triangulation asserts on a face of no vertex (a PLY list of count 0): an abort.
+      if (face.mNumIndices == 0)
+        fail("face " + std::to_string(f) + " of mesh " + std::to_string(m) + " has no vertex");
       if (face.mNumIndices > 0 && !face.mIndices)
         fail("face " + std::to_string(f) + " of mesh " + std::to_string(m) + " is incomplete");
       for (unsigned i = 0; i < face.mNumIndices; ++i)
@@ -649,6 +718,9 @@ std::shared_ptr<const TriangleMesh> readMesh(const std::string& path,
     } catch (const std::bad_alloc&) {  // said "std::bad_alloc" (a PLY list beyond memory)
       throw Error(ErrorKind::MissingMesh, path,
                   "cannot load the mesh: reading it takes more memory than there is");
+    } catch (const std::length_error&) {  // said "vector::reserve" (an empty PLY tristrip)
+      throw Error(ErrorKind::MissingMesh, path,
+                  "cannot load the mesh: the reader met a list it cannot hold (a count of 0?)");
     }
     if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
       // assimp says nothing of some failures (a COLLADA <instance_geometry> of no geometry).

@@ -39,8 +39,8 @@ struct SrdfContents {
   std::map<std::string, int> passiveJoints;  ///< joint name -> line
   /// The links each enable_collisions names, with its line (the pairs act in readSrdf()).
   std::vector<std::pair<std::string, int>> enabledLinks;
-  /// The virtual joint's child link ("" without one) and its line.
-  std::string virtualJointChild;
+  /// The virtual joint's child link ("" without one), name, type and line.
+  std::string virtualJointChild, virtualJointName, virtualJointType;
   int virtualJointLine = 0;
 };
 

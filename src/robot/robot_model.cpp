@@ -538,6 +538,11 @@ class UrdfReader {
     model.source_ = source;
     const urdf::LinkConstSharedPtr root = urdf.getRoot();
     if (!root) throw Error(ErrorKind::Parse, source, "the URDF has no root link");
+    if (urdf.links_.size() > kMaxRobotLinks)
+      throw Error(ErrorKind::Robot, source,
+                  "the robot has " + std::to_string(urdf.links_.size()) + " links, more than the " +
+                      std::to_string(kMaxRobotLinks) +
+                      " a robot may have (every check walks them all)");
 
     // Depth-first from the root, parents before children, with a stack of its own (a chain of
     // links may be longer than the call stack is deep). Each link's child joints are numbered as

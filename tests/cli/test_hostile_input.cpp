@@ -814,6 +814,11 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       "0 0 0\n0.01 0 0\n0 0.01 0\n";
   std::ofstream(d + "/far.ply") << ply << "3 0 1 1000000\n";
   std::ofstream(d + "/negative.ply") << ply << "3 0 1 -1\n";
+  // A face of no vertex aborted assimp's triangulation (exit 134); another element of 30 million
+  // rows took its reader 10 s.
+  std::ofstream(d + "/face0.ply") << ply << "0\n";
+  std::ofstream(d + "/rows.ply") << "ply\nformat ascii 1.0\ncomment " << std::string(1000000, 'x')
+                                 << "\nelement edge 800000\nproperty int a\nend_header\n";
   // Face lists of 0x20000000 vertices, binary and ASCII (4 GB and 17 s in assimp's reader).
   const std::string listHeader =
       "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face "
@@ -887,6 +892,19 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
   dae("offset.dae", "stride=\"3\"", "stride=\"3\" offset=\"1000000000\"");
   dae("pneg.dae", "0 2 3</p>", "0 2 -5</p>");
   dae("nogeometry.dae", "url=\"#g\"", "url=\"#nope\"");  // assimp gave no reason
+  // Coordinates of a Name_array (a crash), an id used twice (the check read one array, assimp
+  // another), an empty <p> (an abort), 1 001 instances of one geometry (16 s and 2.35 GB at 5 000).
+  const std::string floats =
+      "<float_array id=\"pos-a\" count=\"12\">-0.02 -0.02 0  0.02 -0.02 0  0 "
+      "0.02 0  0 0 0.03</float_array>";
+  dae("namearray.dae", floats,
+      "<Name_array id=\"pos-a\" count=\"12\">a b c d e f g h i j k l</Name_array>");
+  dae("twoids.dae", "", "", "<library_images><image id=\"pos-a\"/></library_images>\n");
+  dae("emptyp.dae", "<p>0 1 2 0 1 3 1 2 3 0 2 3</p>", "<p></p>");
+  dae("hexfloat.dae", "0 0 0.03</float_array>", "0 0 0x1p-5</float_array>");  // read as 0
+  std::string instances;
+  for (int i = 0; i < 1001; ++i) instances += "<instance_geometry url=\"#g\"/>";
+  dae("instances.dae", "<instance_geometry url=\"#g\"/>", instances);
   // Read as other data than written, without a word: a fourth vertex of a facet dropped, a file
   // cut short loaded as far as it went, `0x1p-5` read as 0, `v 0 0` completed from the next line.
   const std::string facet =
@@ -1004,8 +1022,16 @@ TEST_F(HostileInput, AMeshIsReadOnlyInAFormatWhoseReaderIsBounded) {
       {"offset.dae",
        "line 7: <accessor> reads 1000000012 values (offset + count x stride) of an array of 12"},
       {"skin.dae", "line 12: <controller> (a skin or morph) is not read"},
-      {"pneg.dae", "line 9: <p> holds '-5', which is not an index (digits)"},
+      {"pneg.dae", "line 9: <p> holds '-5', which is not an index (digits, below 10^9)"},
       {"nogeometry.dae", "cannot load the mesh: the reader made no complete scene of it"},
+      {"namearray.dae", "line 7: <accessor> names the source '#pos-a', which is no <float_array>"},
+      {"twoids.dae", "line 12: <image> has the id 'pos-a' of the <float_array> of line 6"},
+      {"emptyp.dae", "line 9: <p> is empty: a primitive of no vertex"},
+      {"hexfloat.dae", "line 6: <float_array> holds '0x1p-5', which is not a decimal number"},
+      {"instances.dae",
+       "line 12: <instance_geometry> makes 1001 geometry instances, more than the 1000"},
+      {"face0.ply", "face 0 of mesh 0 has no vertex"},
+      {"rows.ply", "its header declares edge 800000, more than the 750000 rows another element"},
       {"four.stl", "line 3: a facet of 4 vertices; an STL facet is a triangle of 3"},
       {"cut.stl", "the file ends inside a facet, before its 'endsolid' line (cut short?)"},
       {"hex.obj", "line 1: a vertex coordinate '0x1p-5', which is not a decimal number"},

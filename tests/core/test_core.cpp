@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -138,6 +140,14 @@ TEST(Printable, EscapesTheBidirectionalFormatControls) {
             "\\u200e\\u200f\\u202a\\u2066\\u2069\\u061c");
   // Neighbours of the controls are kept: U+2010 (hyphen), U+202F (narrow no-break space), U+2070.
   EXPECT_EQ(controlsEscaped("\xe2\x80\x90\xe2\x80\xaf\xe2\x81\xb0"), "\xe2\x80\x90\xe2\x80\xaf\xe2\x81\xb0");
+  // Before: the invisible ones reached the terminal raw, so two names that looked alike differed:
+  // U+200B (zero width space), U+2028 (line separator), U+2060 (word joiner), U+FEFF and the tag
+  // U+E0041, which JSON writes as a surrogate pair.
+  EXPECT_EQ(controlsEscaped("a\xe2\x80\x8b\xe2\x80\xa8\xe2\x81\xa0\xef\xbb\xbf\xf3\xa0\x81\x81z"),
+            "a\\u200b\\u2028\\u2060\\ufeff\\udb40\\udc41z");
+  EXPECT_EQ(
+      nlohmann::json::parse("\"" + controlsEscaped("\xf3\xa0\x81\x81") + "\"").get<std::string>(),
+      "\xf3\xa0\x81\x81");
 }
 
 TEST(Printable, EscapesEveryByteThatIsNotUtf8) {

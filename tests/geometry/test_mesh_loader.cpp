@@ -91,6 +91,12 @@ TEST_F(MeshFiles, LoadsAnAsciiStl) {
   const auto mesh = loadMesh(path);
   EXPECT_EQ(mesh->triangles.size(), 1u);
   EXPECT_EQ(mesh->vertices.size(), 3u);
+  // Lines may end in CR alone (the solid's name was skipped to the end of the file).
+  const std::string cr =
+      write("cr.stl",
+            "solid t\rfacet normal 0 0 1\router loop\rvertex 0 0 0\rvertex 1 0 0\r"
+            "vertex 0 1 0\rendloop\rendfacet\rendsolid t\r");
+  EXPECT_EQ(loadMesh(cr)->triangles.size(), 1u);
 }
 
 // The vertex check takes what OBJ writers write: a position, with w or a colour after it.

@@ -406,6 +406,26 @@ TEST_F(UrdfFiles, AJointLimitBeyondTheMagnitudeBoundIsRefused) {
       << lastMessage_;
 }
 
+TEST_F(UrdfFiles, MoreLinksThanTheBoundAreRefused) {
+  // Before: links without geometry were never counted, and every check walks them: 5 000 took
+  // `scene` 16 s, 20 000 past 60 s.
+  const auto chain = [&](std::size_t links) {
+    std::string body = "<link name=\"l0\"/>";
+    for (std::size_t i = 1; i < links; ++i)
+      body += "<link name=\"l" + std::to_string(i) + "\"/><joint name=\"j" + std::to_string(i) +
+              "\" type=\"fixed\"><parent link=\"l" + std::to_string(i - 1) + "\"/><child link=\"l" +
+              std::to_string(i) + "\"/></joint>";
+    return write("chain" + std::to_string(links) + ".urdf", robot(body));
+  };
+  EXPECT_EQ(RobotModel::loadUrdf(chain(kMaxRobotLinks)).links().size(), kMaxRobotLinks);
+  const std::string beyond = chain(kMaxRobotLinks + 1);
+  EXPECT_EQ(kindOf(beyond), ErrorKind::Robot);
+  EXPECT_EQ(lastSource_, beyond);
+  EXPECT_NE(lastMessage_.find("the robot has 501 links, more than the 500 a robot may have"),
+            std::string::npos)
+      << lastMessage_;
+}
+
 TEST_F(UrdfFiles, BadFilesRaiseTheRightKindNamingTheFile) {
   const std::string missing = (dir_ / "missing.urdf").string();
   EXPECT_EQ(kindOf(missing), ErrorKind::Io);

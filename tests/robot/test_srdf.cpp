@@ -303,6 +303,30 @@ TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
   EXPECT_EQ(setup.model->link(setup.group->tipLink()).name, "l2");
 }
 
+TEST_F(MoveItSrdf, AGroupOfJointsMayListTheFixedVirtualJoint) {
+  // Before: the setup assistant's joint groups, which list the virtual joint, were refused: "names
+  // joint 'world_joint', which robot ... does not have".
+  std::string srdf = kHandArmSrdf;
+  srdf.replace(
+      srdf.find("<group name=\"arm\">"), 0,
+      R"(<group name="joints"><joint name="world_joint"/><joint name="j1"/><joint name="j2"/></group>
+  <group_state name="home" group="joints"><joint name="j1" value="0"/><joint name="j2" value="0"/></group_state>
+)");
+  world::RobotFiles robot = files(srdf);
+  robot.group = "joints";
+  const RobotSetup setup = RobotSetup::load(robot);
+  EXPECT_EQ(setup.group->jointNames(), (std::vector<std::string>{"j1", "j2"}));
+  // A moving base is not planned: a floating virtual joint in the group is refused, saying so.
+  srdf.replace(srdf.find("type=\"fixed\""), 12, "type=\"floating\"");
+  world::RobotFiles floating = files(srdf);
+  floating.group = "joints";
+  const Error e = errorOf([&] { RobotSetup::load(floating); });
+  EXPECT_TRUE(contains(e.what(),
+                       "names the floating virtual joint 'world_joint': a moving base "
+                       "is not planned; leave it out of the group"))
+      << e.what();
+}
+
 TEST_F(MoveItSrdf, ATcpFrameOnALinkBecomesThePlanningTip) {
   world::RobotFiles robot = files(kHandArmSrdf);
   robot.homeState = "ready";

@@ -108,7 +108,8 @@ TEST(UrdfJointTree, OriginsAxesMimicFactorsAndNamesAreBounded) {
 }
 
 TEST(UrdfJointTree, LongChainLoadsInOrder) {
-  constexpr int kLinks = 20000;
+  // The longest chain a robot may have (kMaxRobotLinks), its links in order.
+  constexpr int kLinks = static_cast<int>(kMaxRobotLinks);
   std::string xml = "<robot name=\"chain\"><link name=\"l0\"/>";
   for (int i = 1; i < kLinks; ++i) {
     const std::string p = "l" + std::to_string(i - 1), c = "l" + std::to_string(i);

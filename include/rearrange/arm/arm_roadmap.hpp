@@ -164,12 +164,13 @@ struct ArmRoadmap {
 };
 
 /// The most grasp IK solves a pose pool may ask for: each candidate pose times the grasps of its
-/// type (side and top). A solve costs about a millisecond and a half on the arm6 tabletop, so
-/// the bound is about a minute on two threads. The candidate bound alone
-/// (world::PosePool::kMaxCandidates) let 360 + 360 grasps on the arm6 tabletop's 105 candidates
-/// run past 60 s, and its 20 000 candidates of 12 grasps take about 5 minutes; the bundled
-/// scenes ask for at most 6 776 (the beer challenge: 484 candidates of 14 grasps).
-constexpr std::size_t kMaxGraspSolves = 40'000;
+/// type (side and top). A solve costs about a millisecond and a half on the arm6 tabletop (39 900
+/// took `scene` 53 s), so the bound is about 13 s there, more with heavier collision meshes. The
+/// candidate bound alone (world::PosePool::kMaxCandidates) let 360 + 360 grasps on the arm6
+/// tabletop's 105 candidates run past 60 s, and its 20 000 candidates of 12 grasps take about 5
+/// minutes; the bundled scenes ask for at most 6 776 (the beer challenge: 484 candidates of 14
+/// grasps).
+constexpr std::size_t kMaxGraspSolves = 10'000;
 
 /// The pool and its grasp configurations only (the first part of buildArmRoadmap()); the graph
 /// is empty.

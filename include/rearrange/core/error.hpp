@@ -109,10 +109,13 @@ inline std::string utf8Escaped(const std::string& text) {
 
 /// `utf8` (valid UTF-8) with DEL (U+007F), each C1 control character (U+0080 to U+009F, the
 /// bytes C2 80 to C2 9F; U+009B is the 8-bit CSI, which starts an escape sequence) and each
-/// bidirectional format control (U+061C, U+200E, U+200F, U+202A to U+202E, U+2066 to U+2069)
-/// written as "\uNNNN": JSON allows them raw, terminals act on them (U+202E, the right-to-left
-/// override, showed the rest of a line reversed). The escape is JSON's, so JSON text stays valid
-/// and means the same.
+/// invisible format character written as "\uNNNN" (a tag character as its surrogate pair): the
+/// bidirectional controls (U+061C, U+200E, U+200F, U+202A to U+202E, U+2066 to U+2069), the
+/// zero-width ones (U+200B to U+200D, U+2060 to U+2064, U+FEFF), the line and paragraph
+/// separators (U+2028, U+2029), U+206A to U+206F and the tags (U+E0000 to U+E007F). JSON allows
+/// them raw; terminals act on them (U+202E, the right-to-left override, showed the rest of a line
+/// reversed) or show nothing of them, so that two names that look alike differ. The escape is
+/// JSON's, so JSON text stays valid and means the same.
 inline std::string controlsEscaped(const std::string& utf8) {
   static const char* digits = "0123456789abcdef";
   const auto at = [&](std::size_t k) {
@@ -121,7 +124,7 @@ inline std::string controlsEscaped(const std::string& utf8) {
   std::string out;
   out.reserve(utf8.size());
   for (std::size_t i = 0; i < utf8.size(); ++i) {
-    const unsigned c = at(i), next = at(i + 1), third = at(i + 2);
+    const unsigned c = at(i), next = at(i + 1), third = at(i + 2), fourth = at(i + 3);
     unsigned codePoint = 0;
     std::size_t bytes = 1;
     if (c == 0x7f) {
@@ -131,17 +134,33 @@ inline std::string controlsEscaped(const std::string& utf8) {
     } else if (c == 0xd8 && next == 0x9c) {
       codePoint = 0x061c, bytes = 2;
     } else if (c == 0xe2 && next == 0x80 &&
-               (third == 0x8e || third == 0x8f || (third >= 0xaa && third <= 0xae))) {
+               ((third >= 0x8b && third <= 0x8f) || (third >= 0xa8 && third <= 0xae))) {
       codePoint = 0x2000 + (third - 0x80), bytes = 3;
-    } else if (c == 0xe2 && next == 0x81 && third >= 0xa6 && third <= 0xa9) {
+    } else if (c == 0xe2 && next == 0x81 && third >= 0xa0 && third <= 0xaf && third != 0xa5) {
       codePoint = 0x2040 + (third - 0x80), bytes = 3;
+    } else if (c == 0xef && next == 0xbb && third == 0xbf) {
+      codePoint = 0xfeff, bytes = 3;
+    } else if (c == 0xf3 && next == 0xa0 && (third == 0x80 || third == 0x81)) {
+      codePoint = 0xe0000 + ((third - 0x80) << 6) + (fourth - 0x80), bytes = 4;
     }
     if (codePoint == 0) {
       out += static_cast<char>(c);
       continue;
     }
-    out += {'\\', 'u', digits[codePoint >> 12], digits[(codePoint >> 8) & 15],
-            digits[(codePoint >> 4) & 15], digits[codePoint & 15]};
+    const auto escape = [&](unsigned unit) {
+      out += {'\\',
+              'u',
+              digits[unit >> 12],
+              digits[(unit >> 8) & 15],
+              digits[(unit >> 4) & 15],
+              digits[unit & 15]};
+    };
+    if (codePoint >= 0x10000) {  // JSON writes it as a UTF-16 surrogate pair
+      escape(0xd800 + ((codePoint - 0x10000) >> 10));
+      escape(0xdc00 + ((codePoint - 0x10000) & 0x3ff));
+    } else {
+      escape(codePoint);
+    }
     i += bytes - 1;
   }
   return out;

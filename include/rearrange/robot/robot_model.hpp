@@ -50,6 +50,11 @@ struct Joint {
   Eigen::Isometry3d motion(double value) const;
 };
 
+/// The most links a robot may have: forward kinematics and the collision update walk every link
+/// at every check, shapes or not, so 5 000 links without geometry took `scene` of the arm6
+/// tabletop 16 s (1.7 s as shipped) and 20 000 ran past 60 s. The SDA10F has 23 links,
+/// rearrange_arm6 10; a cell of several arms with their grippers and fixtures a few hundred.
+constexpr std::size_t kMaxRobotLinks = 500;
 /// The most collision shapes (`<collision>` elements) one link may have: a real robot's link has
 /// a handful (the SDA10F's at most 3), and 200 000 boxes on one link ran `robot --check` past
 /// 60 s.
@@ -115,7 +120,8 @@ class RobotModel {
   /// @throws Error(Io, path) when the file cannot be read; Error(Parse, path) for malformed XML or
   ///         URDF (the parser's reason is in the message) and for XML nested more than 100 deep
   ///         or of more than 1 000 000 elements (checked before parsing); Error(Robot, path)
-  ///         for a floating or planar joint, a bad mimic, or more collision shapes than
+  ///         for more links than kMaxRobotLinks, a floating or planar joint, a bad mimic, or more
+  ///         collision shapes than
   ///         kMaxLinkCollisionShapes on a link, or more pairs of them across links than
   ///         kMaxCollisionShapePairs, or pairs holding more than kMaxCollisionPairTriangles;
   ///         Error(MissingMesh, path) naming the link and the mesh for a mesh that cannot be found
