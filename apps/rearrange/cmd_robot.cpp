@@ -369,6 +369,14 @@ void refuseIgnoredOptions(const RobotOptions& o, bool planning) {
 int runRobot(const RobotOptions& options) {
   const bool planning = isPlanningFile(options.file);
   refuseIgnoredOptions(options, planning);
+  // A folder that is not there was searched without a word.
+  for (const std::string& folder : options.packagePaths) {
+    try {
+      checkInputDirectory(folder);
+    } catch (const Error& e) {
+      throw Error(ErrorKind::InvalidArgument, "--package-path", e.what());
+    }
+  }
   if (!options.writeSrdf.empty()) checkOutputFile(options.writeSrdf);
   std::shared_ptr<const robot::RobotModel> model;
   robot::RobotSetup setup;

@@ -303,8 +303,12 @@ std::optional<arm::RoadmapCache> ArmSpace::addedPoseCache(const arm::ProgressLog
 
 ArmSpace::PreparedLabels ArmSpace::prepareLabels(LabelPolicy policy, const arm::ProgressLog& log) {
   const auto started = std::chrono::steady_clock::now();
+  // Labelling the added poses costs what labelling the environment's did, times their share:
+  // beyond as many as the environment has, the searches label what they reach, within their
+  // time limit (a problem of 500 objects spent 52 s labelling before a 5 s search).
+  const bool fewAdded = roadmap_->pool.size() <= 2 * static_cast<std::size_t>(basePoses_);
   if (policy == LabelPolicy::Automatic)
-    policy = environmentLabelled() ? LabelPolicy::AddedPoses : LabelPolicy::OnRequest;
+    policy = environmentLabelled() && fewAdded ? LabelPolicy::AddedPoses : LabelPolicy::OnRequest;
   const PreparedLabels out = labelPoses(policy, log);
   if (policy == LabelPolicy::OnRequest)
     setLazyLabelLimit(std::max<std::size_t>(1, roadmap_->graph.edgeCount() / kLazyLabelShare), log);

@@ -314,6 +314,44 @@ world::Problem twoObjectsOnTheGrid() {
   return problem;
 }
 
+TEST(ArmSpace, AProblemOfMorePosesThanItsEnvironmentIsLabelledByItsSearches) {
+  // Before: a problem's own poses were labelled on every edge before its method started, whatever
+  // their number: 500 objects spent 52 s there before a search of a 5 s limit.
+  testing::ArmTestDir dir;
+  ArmSpaceOptions options;
+  options.cacheDirectory = dir.file("cache");
+  options.roadmap.vertices = 120;
+  const std::string scene = dir.scene("shelf-deep", 0.1, 2);
+  const std::vector<std::pair<TypeId, Eigen::Isometry3d>> grid = ShelfGrid::gridPoses();
+  // Poses of the grid shifted by a millimetre at a time: new poses, reachable as the grid's.
+  const auto addShifted = [&](ArmSpace& space, std::size_t count) {
+    std::size_t added = 0;
+    for (int k = 1; added < count && k < 50; ++k)
+      for (const auto& [type, X] : grid) {
+        if (added == count) break;
+        Eigen::Isometry3d shifted = X;
+        shifted.translation().x() += 0.001 * k;
+        try {
+          space.addPose(type, shifted);
+          ++added;
+        } catch (const Error&) {  // one the arm cannot reach is no problem's pose
+        }
+      }
+    return added;
+  };
+  const std::unique_ptr<ArmSpace> few = ArmSpace::load(scene, options);
+  few->prepareLabels(ArmSpace::LabelPolicy::Everything);
+  ASSERT_EQ(addShifted(*few, 2), 2u);
+  EXPECT_EQ(few->prepareLabels(ArmSpace::LabelPolicy::Automatic).policy,
+            ArmSpace::LabelPolicy::AddedPoses);
+  const std::unique_ptr<ArmSpace> many = ArmSpace::load(scene, options);
+  ASSERT_TRUE(many->environmentLabelled());
+  const auto base = static_cast<std::size_t>(many->basePoseCount());
+  ASSERT_EQ(addShifted(*many, base + 1), base + 1);
+  EXPECT_EQ(many->prepareLabels(ArmSpace::LabelPolicy::Automatic).policy,
+            ArmSpace::LabelPolicy::OnRequest);
+}
+
 TEST(ArmSpace, AProblemsPosesAreLabelledOnceAndLoadedFromTheCacheNextTime) {
   testing::ArmTestDir dir;
   ArmSpaceOptions options;

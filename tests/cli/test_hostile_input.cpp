@@ -126,6 +126,9 @@ const std::vector<HostileCase>& table() {
        {"robot", kData + "/robots/sda10f.urdf", "--q", "torso_joint_b1=0.1,torso_joint_b1=0.2"},
        {"--q joint 'torso_joint_b1'", "given twice"}},
       // robot: every check before any output (the model was printed, then the bad tip refused).
+      {"robot --package-path of no folder",
+       {"robot", kData + "/robots/sda10f.urdf", "--package-path", "{dir}/nowhere"},
+       {"--package-path", "{dir}/nowhere"}},
       {"robot with an unknown --tip",
        {"robot", kData + "/robots/sda10f.urdf", "--tip", "no_such_link"},
        {"no_such_link"}},

@@ -174,6 +174,15 @@ std::string xmlRefusal(const std::string& xml) {
 }
 }  // namespace
 
+TEST(XmlBounds, ADoctypeWithDefinitionsIsRefusedSayingSo) {
+  // Before: TinyXML read past the internal subset and missed the root: "malformed URDF: Could not
+  // find the 'robot' element in the xml file". No entity was ever expanded.
+  EXPECT_EQ(xmlRefusal("<?xml version=\"1.0\"?>\n<!DOCTYPE robot [<!ENTITY x \"y\">]>\n<robot/>"),
+            "line 2: a DOCTYPE with definitions ('[...]'), which are not read (no entity is "
+            "expanded); remove it");
+  EXPECT_EQ(xmlRefusal("<!DOCTYPE robot>\n<robot><link name=\"a\"/></robot>"), "accepted");
+}
+
 TEST(XmlBounds, TextTheReadersWouldMisreadIsRefusedNamingItsEncodingOrLine) {
   // Before: a UTF-16 URDF was "XML elements nested more than 100 deep", and a file name
   // `base.obj&#0;x` was read as `base.obj` (the readers end a text at a NUL).

@@ -289,13 +289,18 @@ TEST_F(MoveItSrdf, GroupsStatesEndEffectorAndPassiveJointsAsMoveItWritesThem) {
       0.04);
 }
 
-TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
+/// kHandArmSrdf with a group "joints" of `joints` (<joint> elements) and its home state.
+std::string withJointsGroup(const std::string& joints) {
   std::string srdf = kHandArmSrdf;
   srdf.replace(srdf.find("<group name=\"arm\">"), 0,
-               R"(<group name="joints"><joint name="j2"/><joint name="j1"/></group>
-  <group_state name="home" group="joints"><joint name="j1" value="0"/><joint name="j2" value="0"/></group_state>
-)");
-  world::RobotFiles robot = files(srdf);
+               "<group name=\"joints\">" + joints +
+                   "</group>\n  <group_state name=\"home\" group=\"joints\"><joint name=\"j1\" "
+                   "value=\"0\"/><joint name=\"j2\" value=\"0\"/></group_state>\n");
+  return srdf;
+}
+
+TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
+  world::RobotFiles robot = files(withJointsGroup("<joint name=\"j2\"/><joint name=\"j1\"/>"));
   robot.group = "joints";
   const RobotSetup setup = RobotSetup::load(robot);
   EXPECT_EQ(setup.group->jointNames(), (std::vector<std::string>{"j1", "j2"}));
@@ -306,12 +311,8 @@ TEST_F(MoveItSrdf, AGroupOfJointsRunsFromTheRootToItsDeepestJoint) {
 TEST_F(MoveItSrdf, AGroupOfJointsMayListTheFixedVirtualJoint) {
   // Before: the setup assistant's joint groups, which list the virtual joint, were refused: "names
   // joint 'world_joint', which robot ... does not have".
-  std::string srdf = kHandArmSrdf;
-  srdf.replace(
-      srdf.find("<group name=\"arm\">"), 0,
-      R"(<group name="joints"><joint name="world_joint"/><joint name="j1"/><joint name="j2"/></group>
-  <group_state name="home" group="joints"><joint name="j1" value="0"/><joint name="j2" value="0"/></group_state>
-)");
+  std::string srdf =
+      withJointsGroup("<joint name=\"world_joint\"/><joint name=\"j1\"/><joint name=\"j2\"/>");
   world::RobotFiles robot = files(srdf);
   robot.group = "joints";
   const RobotSetup setup = RobotSetup::load(robot);

@@ -199,8 +199,10 @@ class ArmSpace final : public ManipulationSpace {
     /// added poses bring a mode the environment's poses lack (its base edges are labelled too
     /// then). Progress lines go to the log.
     Everything,
-    /// AddedPoses where environmentLabelled(), else OnRequest: a cached environment costs a
-    /// problem its own poses only, a new one no pass over edges no search reaches.
+    /// AddedPoses where environmentLabelled() and at most as many poses were added as the
+    /// environment has, else OnRequest: a cached environment costs a problem its own poses only,
+    /// a new one (or a problem of more poses than its environment) no pass over edges no search
+    /// reaches.
     Automatic,
   };
   /// OnRequest's bound: a share of the roadmap's edges (measured on the tabletop: the Bi-RRT

@@ -198,7 +198,15 @@ inline void checkXmlBounds(const std::string& xml, const std::string& source,
     } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
       i = past(i + 9, "]]>");
     } else if (next == '!' || next == '?') {
-      i = past(i + 2, ">");
+      // A DOCTYPE's internal subset (entity definitions) is not read by TinyXML, which then
+      // missed the root element: "Could not find the 'robot' element".
+      const std::size_t end = past(i + 2, ">");
+      if (xml.compare(i, 9, "<!DOCTYPE") == 0 && xml.find('[', i) < end)
+        throw Error(ErrorKind::Parse, source,
+                    "line " + lineOf(i) +
+                        ": a DOCTYPE with definitions ('[...]'), which are not "
+                        "read (no entity is expanded); remove it");
+      i = end;
     } else if (next == '/') {
       depth = std::max(0, depth - 1);
       i = past(i + 2, ">");
