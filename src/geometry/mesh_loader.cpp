@@ -571,8 +571,11 @@ void checkColladaData(const std::string& text, const std::string& path) {
       if (instancedPrimitives > static_cast<double>(kMaxMeshTriangles))
         refuse(e, "makes the instances hold more than the " + std::to_string(kMaxMeshTriangles) +
                       " triangles a mesh may hold (each instance is a copy of its geometry)");
-    }
-    if (name == "accessor") {
+      if (++instances > kMaxColladaInstances)
+        refuse(e, "makes " + std::to_string(instances) + " geometry instances, more than the " +
+                      std::to_string(kMaxColladaInstances) +
+                      " a mesh file may hold (each is a copy of its geometry)");
+    } else if (name == "accessor") {
       const char* source = e->Attribute("source");
       const auto array = source && source[0] == '#' ? arrayValues.find(source + 1) : arrayValues.end();
       if (array == arrayValues.end())
@@ -602,10 +605,6 @@ void checkColladaData(const std::string& text, const std::string& path) {
                         (name == "p" ? "an index (digits, below 10^9)"
                                      : "a polygon's vertex count (1 to 999999999)"));
       if (count == 0) refuse(e, "is empty: a primitive of no vertex");
-    } else if (name == "instance_geometry" && ++instances > kMaxColladaInstances) {
-      refuse(e, "makes " + std::to_string(instances) + " geometry instances, more than the " +
-                    std::to_string(kMaxColladaInstances) +
-                    " a mesh file may hold (each is a copy of its geometry)");
     } else if (name == "input") {
       if (number(e, "offset").value_or(0) > kMaxColladaInputOffset)
         refuse(e, "has offset " + printable(e->Attribute("offset")) + ", more than the " +

@@ -19,6 +19,7 @@
 #include "rearrange/core/error.hpp"
 #include "rearrange/core/file_io.hpp"
 #include "rearrange/core/text_encoding.hpp"
+#include "rearrange/core/xml_bounds.hpp"
 #include "rearrange/robot/srdf.hpp"
 #include "world/text.hpp"
 
@@ -52,8 +53,7 @@ class JointLimitsYaml {
         if (const std::size_t nul = text.find('\0');
             nul != std::string::npos && wideEncodingProblem(text, "").empty())
           throw Error(ErrorKind::Parse, path_,
-                      "line " +
-                          std::to_string(1 + std::count(text.begin(), text.begin() + nul, '\n')) +
+                      "line " + std::to_string(lineAt(text, nul)) +
                           ": a NUL byte (a YAML file holds text only)");
         const std::vector<YAML::Node> documents = YAML::LoadAll(text);
         if (documents.size() > 1)
